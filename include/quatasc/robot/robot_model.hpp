@@ -1,0 +1,90 @@
+#pragma once
+/// \file
+/// A serial robot model (built from URDF by robot/urdf.hpp, or by hand), its forward
+/// kinematics, geometric Jacobian and joint-space inertia matrix.
+///
+/// Model/Data split (as Pinocchio): RobotModel is constant after loading; RobotData is a
+/// workspace sized from it once, and the `*_into` functions write into it without
+/// allocating. The plain functions below allocate and are for configuration and tests.
+
+#include <quatasc/geometry/conventions.hpp>
+
+#include <string>
+#include <vector>
+
+namespace quatasc::robot {
+
+enum class JointType { kRevolute, kContinuous, kPrismatic };
+
+/// Mass properties of the rigid body that a joint moves (all fixed children merged).
+struct Inertial {
+  double mass = 0.0;                                        ///< [kg]
+  Eigen::Vector3d com = Eigen::Vector3d::Zero();            ///< centre of mass in the body frame [m]
+  Eigen::Matrix3d inertia = Eigen::Matrix3d::Zero();        ///< about the com, body axes [kg m²]
+};
+
+/// One moving joint of the chain. Fixed joints of the URDF are folded into `X_parent_joint`.
+struct Joint {
+  std::string name;
+  JointType type = JointType::kRevolute;
+  /// Pose of the joint frame in the previous moving body's frame (or the base) at q = 0.
+  Eigen::Isometry3d X_parent_joint = Eigen::Isometry3d::Identity();
+  /// Unit axis in the joint frame.
+  Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();
+  double lower = -1e300, upper = 1e300;  ///< position limits [rad or m] (±∞-like for continuous)
+  double velocity_limit = 1e300;         ///< [rad/s or m/s]
+  double effort_limit = 1e300;           ///< [N m or N]
+  /// Body moved by this joint, in the joint frame.
+  Inertial body;
+};
+
+struct RobotModel {
+  std::string name;
+  std::string base_link;
+  std::string tip_link;
+  std::string source_file;  ///< where it was loaded from (for messages)
+  std::vector<Joint> joints;
+  /// Pose of the tip link in the last joint's frame (fixed joints folded in).
+  Eigen::Isometry3d X_last_tip = Eigen::Isometry3d::Identity();
+  /// Mass of bodies rigidly attached to the base (not moved by any joint).
+  Inertial base_body;
+
+  int dof() const { return static_cast<int>(joints.size()); }
+  Eigen::VectorXd lower_limits() const;
+  Eigen::VectorXd upper_limits() const;
+  Eigen::VectorXd velocity_limits() const;
+  Eigen::VectorXd effort_limits() const;
+};
+
+/// Workspace for the allocation-free algorithms. Construct from the model (allocates).
+struct RobotData {
+  explicit RobotData(const RobotModel& model);
+  std::vector<Eigen::Isometry3d> X_base_joint;  ///< pose of each joint frame in the base, per joint
+  Eigen::Isometry3d X_base_tip = Eigen::Isometry3d::Identity();
+  Matrix6Xd J;                                  ///< 6×n geometric Jacobian [linear; angular]
+  Eigen::MatrixXd M;                            ///< n×n joint-space inertia
+  Matrix6Xd scratch_6n;                         ///< internal
+};
+
+/// Forward kinematics into data.X_base_joint and data.X_base_tip. No allocation.
+void forward_kinematics_into(const RobotModel& model, RobotData& data, const Eigen::VectorXd& q);
+/// Geometric Jacobian of the tip, base frame, reference point at the tip, into data.J
+/// (also updates the kinematics). No allocation.
+void jacobian_into(const RobotModel& model, RobotData& data, const Eigen::VectorXd& q);
+/// The same with the reference point at `p_base_point` (a point fixed to the tip body,
+/// given in the base frame at this q).
+void jacobian_at_point_into(const RobotModel& model, RobotData& data, const Eigen::VectorXd& q,
+                            const Eigen::Vector3d& p_base_point);
+/// Joint-space inertia matrix M(q) into data.M (composite rigid bodies). No allocation.
+void inertia_matrix_into(const RobotModel& model, RobotData& data, const Eigen::VectorXd& q);
+
+/// Tip pose in the base frame.
+Eigen::Isometry3d forward_kinematics(const RobotModel& model, const Eigen::VectorXd& q);
+/// Pose of every joint frame (moving body frame) in the base frame.
+std::vector<Eigen::Isometry3d> link_poses(const RobotModel& model, const Eigen::VectorXd& q);
+/// 6×n geometric Jacobian [linear; angular], base frame, reference point at the tip.
+Eigen::Matrix<double, 6, Eigen::Dynamic> jacobian(const RobotModel& model, const Eigen::VectorXd& q);
+/// Joint-space inertia matrix M(q), symmetric positive definite for a model with mass.
+Eigen::MatrixXd inertia_matrix(const RobotModel& model, const Eigen::VectorXd& q);
+
+}  // namespace quatasc::robot

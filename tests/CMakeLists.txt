@@ -1,0 +1,30 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# Tests find data through this definition, so they run from any working directory.
+set(QUATASC_TEST_DATA_DIR ${PROJECT_SOURCE_DIR}/data)
+set(QUATASC_SHARED_DIR ${PROJECT_SOURCE_DIR}/../shared)
+
+# Shared test helpers (counting allocator, finite differences, random numbers).
+file(GLOB QUATASC_TEST_SUPPORT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/support/*.cpp)
+add_library(quatasc_test_support STATIC ${QUATASC_TEST_SUPPORT_SOURCES})
+target_include_directories(quatasc_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(quatasc_test_support PUBLIC quatasc_core GTest::gtest PRIVATE quatasc_warnings)
+
+# quatasc_add_gtest(<name> SOURCES ... [LIBS ...] [LABELS ...])
+function(quatasc_add_gtest name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS;LABELS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE quatasc_test_support ${ARG_LIBS} GTest::gtest_main quatasc_warnings)
+  target_compile_definitions(${name} PRIVATE
+    QUATASC_TEST_DATA_DIR="${QUATASC_TEST_DATA_DIR}"
+    QUATASC_SHARED_DIR="${QUATASC_SHARED_DIR}"
+    QUATASC_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${ARG_LABELS}")
+endfunction()
+
+foreach(layer geometry robot chain task qp solvers controller sim assembly benchmarks install)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/CMakeLists.txt)
+    add_subdirectory(${layer})
+  endif()
+endforeach()
