@@ -1,17 +1,17 @@
 # One folder, one target, one public header per QP backend (see qp/solver.hpp).
 quatasc_add_library(quatasc_solver_pinv solver_pinv
   SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/pinv/pinv_solver.cpp
-  PUBLIC_DEPS quatasc_core)
+  PUBLIC_DEPS quatasc_qp)
 
 file(GLOB QUATASC_ACTIVE_SET_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/active_set/*.cpp)
 quatasc_add_library(quatasc_solver_active_set solver_active_set
   SOURCES ${QUATASC_ACTIVE_SET_SOURCES}
-  PUBLIC_DEPS quatasc_core)
+  PUBLIC_DEPS quatasc_qp)
 
 pkg_check_modules(QUATASC_DEP_IPOPT REQUIRED IMPORTED_TARGET ipopt)
 quatasc_add_library(quatasc_solver_ipopt solver_ipopt
   SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/ipopt/ipopt_solver.cpp
-  PUBLIC_DEPS quatasc_core
+  PUBLIC_DEPS quatasc_qp
   PRIVATE_DEPS PkgConfig::QUATASC_DEP_IPOPT)
 
 # The registry makes a backend from its name ("pinv", "active_set", "ipopt").

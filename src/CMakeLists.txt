@@ -1,23 +1,33 @@
 # quatasc::core — geometry, robot model (kinematics, inertia), feature chains, task
-# constraints, the QP data types and the per-sample controller. Eigen only.
-# Sources are globbed per layer so each layer's folder is the single place to add a file.
-file(GLOB QUATASC_CORE_SOURCES CONFIGURE_DEPENDS
-  ${CMAKE_CURRENT_SOURCE_DIR}/geometry/*.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/robot/*.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/chain/*.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/task/*.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/qp/*.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/controller/*.cpp)
-# The URDF loader is the one robot/ file that needs urdfdom: it is its own target.
-list(FILTER QUATASC_CORE_SOURCES EXCLUDE REGEX ".*/robot/urdf_loader\\.cpp$")
-quatasc_add_library(quatasc_core core
-  SOURCES ${QUATASC_CORE_SOURCES}
-  PUBLIC_DEPS Eigen3::Eigen)
+# constraints, the QP data types and the per-sample controller; Eigen only.
+# Each layer is its own library so that a layer links only what it stands on; the
+# interface target quatasc::core joins them. Sources are globbed per layer folder, so the
+# folder is the one place to add a file.
+function(quatasc_add_layer layer)
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/*.cpp)
+  list(FILTER sources EXCLUDE REGEX ".*/robot/urdf_loader\\.cpp$")
+  quatasc_add_library(quatasc_${layer} ${layer} SOURCES ${sources} PUBLIC_DEPS ${ARGN})
+endfunction()
 
+quatasc_add_layer(geometry Eigen3::Eigen)
+quatasc_add_layer(robot quatasc_geometry)
+quatasc_add_layer(chain quatasc_geometry)
+quatasc_add_layer(task quatasc_chain)
+quatasc_add_layer(qp Eigen3::Eigen)
+quatasc_add_layer(controller quatasc_robot quatasc_task quatasc_qp)
+
+add_library(quatasc_core INTERFACE)
+add_library(quatasc::core ALIAS quatasc_core)
+set_target_properties(quatasc_core PROPERTIES EXPORT_NAME core)
+target_link_libraries(quatasc_core INTERFACE
+  quatasc_geometry quatasc_robot quatasc_chain quatasc_task quatasc_qp quatasc_controller)
+install(TARGETS quatasc_core EXPORT quatascTargets)
+
+# The URDF loader is the one robot/ file that needs urdfdom: it is its own target.
 pkg_check_modules(QUATASC_DEP_URDFDOM REQUIRED IMPORTED_TARGET urdfdom)
 quatasc_add_library(quatasc_urdf urdf
   SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/robot/urdf_loader.cpp
-  PUBLIC_DEPS quatasc_core
+  PUBLIC_DEPS quatasc_robot
   PRIVATE_DEPS PkgConfig::QUATASC_DEP_URDFDOM)
 
 # quatasc::sim — Bullet (double precision) contact scene, servo and F/T sensor models.
@@ -26,7 +36,7 @@ pkg_check_modules(QUATASC_DEP_BULLET REQUIRED IMPORTED_TARGET bullet-float64)
 file(GLOB QUATASC_SIM_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/sim/*.cpp)
 quatasc_add_library(quatasc_sim sim
   SOURCES ${QUATASC_SIM_SOURCES}
-  PUBLIC_DEPS quatasc_core
+  PUBLIC_DEPS quatasc_robot
   PRIVATE_DEPS PkgConfig::QUATASC_DEP_BULLET yaml-cpp)
 
 # quatasc::assembly — task files (YAML), state machine, scenario runner, logs.

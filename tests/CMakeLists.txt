@@ -9,7 +9,7 @@ set(QUATASC_SHARED_DIR ${PROJECT_SOURCE_DIR}/../shared)
 file(GLOB QUATASC_TEST_SUPPORT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/support/*.cpp)
 add_library(quatasc_test_support STATIC ${QUATASC_TEST_SUPPORT_SOURCES})
 target_include_directories(quatasc_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(quatasc_test_support PUBLIC quatasc_core GTest::gtest PRIVATE quatasc_warnings)
+target_link_libraries(quatasc_test_support PUBLIC quatasc_geometry GTest::gtest PRIVATE quatasc_warnings)
 
 # quatasc_add_gtest(<name> SOURCES ... [LIBS ...] [LABELS ...])
 function(quatasc_add_gtest name)
