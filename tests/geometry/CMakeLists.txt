@@ -1,0 +1,2 @@
+quatasc_add_gtest(geometry_quaternion_test SOURCES quaternion_test.cpp LIBS quatasc_geometry LABELS geometry)
+quatasc_add_gtest(geometry_spatial_test SOURCES spatial_test.cpp LIBS quatasc_geometry LABELS geometry)
