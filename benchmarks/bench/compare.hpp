@@ -1,0 +1,65 @@
+#pragma once
+/// \file
+/// `quatasc-bench compare`: the sweep solver × weighting × representation × seed, run in
+/// parallel child processes (Ipopt's MUMPS is not thread-safe, and a crashing run must not
+/// take the sweep with it), optionally one shard of it; and `merge`, which joins shards.
+
+#include <quatasc/assembly/runner.hpp>
+
+#include "bench/table.hpp"
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace quatasc::bench {
+
+struct CompareOptions {
+  std::string task_file;
+  std::vector<std::string> solvers{"pinv", "active_set", "ipopt"};
+  std::vector<std::string> weightings{"identity", "paper", "inertia", "velocity"};
+  std::vector<std::string> representations{"quaternion", "zyz", "xyz"};
+  int seeds = 3;                  ///< uncertainty draws 1 … seeds (the same for every cell)
+  int jobs = 1;                   ///< concurrent runs
+  int shard_index = 0;            ///< run only the runs i with i % shard_count == shard_index
+  int shard_count = 1;
+  std::string out_dir = "results/compare";
+  bool progress = true;           ///< progress line with ETA on stderr
+};
+
+/// One cell and seed of the sweep; `index` is its place in the canonical order.
+struct RunSpec {
+  int index = 0;
+  std::string solver, weighting, representation;
+  std::uint64_t seed = 0;
+  /// Where this run writes its log (one trace run per representation), or empty.
+  std::string trace_dir;
+};
+
+/// The whole sweep in canonical order (representation, weighting, solver, seed), before sharding.
+std::vector<RunSpec> make_grid(const CompareOptions& options);
+
+/// Runs one RunSpec; the default calls assembly::run_assembly with the uncertainty drawn.
+using RunFunction = std::function<assembly::RunSummary(const CompareOptions&, const RunSpec&)>;
+assembly::RunSummary run_one(const CompareOptions& options, const RunSpec& spec);
+
+/// Runs this shard of the sweep and returns its rows (ordered by run index).
+Table run_compare(const CompareOptions& options, const RunFunction& run = run_one);
+
+/// compare.csv row of one run (every column of compare_header()).
+std::vector<std::string> summary_row(const RunSpec& spec, const assembly::RunSummary& summary, int joints);
+std::vector<std::string> compare_header(int joints);
+
+/// Writes compare.csv, compare.md, compare.json and the plots into `out_dir` from `rows`.
+void write_compare_outputs(const Table& rows, const std::string& out_dir);
+
+/// Joins shard tables (same header) into one, ordered by run index; throws on a header
+/// mismatch or a run index present twice.
+Table merge_tables(const std::vector<Table>& shards);
+
+/// `merge DIR... --out DIR`: reads DIR/compare.csv of each shard, copies their traces, and
+/// writes the same outputs an unsharded run writes.
+void merge_directories(const std::vector<std::string>& shard_dirs, const std::string& out_dir);
+
+}  // namespace quatasc::bench

@@ -1,0 +1,248 @@
+#include "bench/report.hpp"
+
+#include <quatasc/assembly/plots.hpp>
+#include <quatasc/assembly/run_summary.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+#include <thread>
+
+#ifndef QUATASC_BUILD_TYPE
+#define QUATASC_BUILD_TYPE "unknown"
+#endif
+
+namespace quatasc::bench {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+double median(std::vector<double> v) {
+  if (v.empty()) return std::nan("");
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+std::string fmt(double v, int precision = 3) {
+  if (!std::isfinite(v)) return "–";
+  std::ostringstream o;
+  o.setf(std::ios::fixed);
+  o.precision(precision);
+  o << v;
+  return o.str();
+}
+
+// Columns summarised by their median over a cell's runs, and how they are shown.
+struct MedianColumn {
+  const char* column;
+  const char* title;
+  int precision;
+};
+constexpr MedianColumn kMedians[] = {
+    {"cycle_time_s", "cycle time [s]", 2},
+    {"peak_force_N", "peak force [N]", 1},
+    {"motion_base_rad", "base motion [rad]", 3},
+    {"motion_wrist_rad", "wrist motion [rad]", 3},
+    {"kinetic_energy_J", "∫KE dt [J·s]", 4},
+    {"redundant_rotation_rad", "redundant rot. [rad]", 3},
+    {"max_qdot_ratio", "max q̇/q̇max", 3},
+    {"max_qdot_jump", "max Δq̇ [rad/s]", 4},
+    {"insertion_depth_mm", "depth [mm]", 2},
+    {"step_time_us_median", "step [µs] median", 1},
+    {"solve_time_us_median", "QP [µs] median", 2},
+    {"solve_time_us_p99", "QP [µs] p99", 2},
+};
+
+}  // namespace
+
+std::string provenance() {
+  const std::time_t now = std::time(nullptr);
+  char date[32];
+  std::strftime(date, sizeof date, "%Y-%m-%d", std::gmtime(&now));
+  std::string cpu = "unknown CPU";
+  std::ifstream info("/proc/cpuinfo");
+  for (std::string line; std::getline(info, line);)
+    if (line.rfind("model name", 0) == 0) {
+      cpu = line.substr(line.find(':') + 2);
+      break;
+    }
+  return std::string(date) + ", " + QUATASC_BUILD_TYPE + " build, " + cpu + ", " +
+         std::to_string(std::thread::hardware_concurrency()) + " cores";
+}
+
+Table aggregate_cells(const Table& rows) {
+  Table cells;
+  cells.header = {"solver", "weighting", "representation", "runs", "success_rate", "failures"};
+  for (const auto& m : kMedians) cells.header.push_back(m.column);
+  cells.header.push_back("qp_not_solved");
+  std::vector<std::string> order;
+  std::map<std::string, std::vector<std::size_t>> members;
+  for (std::size_t r = 0; r < rows.rows.size(); ++r) {
+    const std::string key = rows.at(r, "solver") + "\t" + rows.at(r, "weighting") + "\t" + rows.at(r, "representation");
+    if (!members.count(key)) order.push_back(key);
+    members[key].push_back(r);
+  }
+  for (const auto& key : order) {
+    const auto& m = members[key];
+    std::vector<std::string> out{rows.at(m[0], "solver"), rows.at(m[0], "weighting"), rows.at(m[0], "representation"),
+                                 std::to_string(m.size())};
+    int ok = 0, not_solved = 0;
+    std::set<std::string> reasons;
+    for (const std::size_t r : m) {
+      ok += rows.at(r, "success") == "true";
+      not_solved += static_cast<int>(rows.number(r, "qp_not_solved"));
+      if (rows.at(r, "success") != "true") reasons.insert(rows.at(r, "reason"));
+    }
+    out.push_back(fmt(static_cast<double>(ok) / static_cast<double>(m.size()), 3));
+    std::string failures;
+    for (const auto& reason : reasons) failures += (failures.empty() ? "" : "; ") + reason;
+    out.push_back(failures);
+    for (const auto& col : kMedians) {
+      std::vector<double> v;
+      for (const std::size_t r : m) v.push_back(rows.number(r, col.column));
+      out.push_back(fmt(median(v), col.precision));
+    }
+    out.push_back(std::to_string(not_solved));
+    cells.rows.push_back(out);
+  }
+  return cells;
+}
+
+namespace {
+
+void write_markdown(const Table& rows, const Table& cells, const std::string& path) {
+  std::ofstream f(path);
+  if (!f) throw std::runtime_error(path + ": cannot open for writing");
+  f << "# quatasc-bench compare\n\n" << provenance() << "; " << rows.rows.size() << " runs.\n\n";
+  f << "Medians over each cell's runs (seeds). ∫KE dt is ∫½q̇ᵀM(q)q̇ dt; redundant rot. is ∫|ω| about "
+       "the button axis; max Δq̇ is the largest per-sample change of a commanded joint velocity.\n\n";
+  f << "| solver | weighting | repr. | runs | success |";
+  for (const auto& m : kMedians) f << ' ' << m.title << " |";
+  f << " QP not solved | failures |\n|---|---|---|---|---|";
+  for (std::size_t i = 0; i < std::size(kMedians); ++i) f << "---|";
+  f << "---|---|\n";
+  for (std::size_t r = 0; r < cells.rows.size(); ++r) {
+    f << "| " << cells.at(r, "solver") << " | " << cells.at(r, "weighting") << " | " << cells.at(r, "representation")
+      << " | " << cells.at(r, "runs") << " | " << cells.at(r, "success_rate") << " |";
+    for (const auto& m : kMedians) f << ' ' << cells.at(r, m.column) << " |";
+    std::string failures = cells.at(r, "failures");
+    std::replace(failures.begin(), failures.end(), '|', '/');
+    f << ' ' << cells.at(r, "qp_not_solved") << " | " << failures << " |\n";
+  }
+}
+
+std::string json_value(const std::string& text) {
+  if (text == "true" || text == "false") return text;
+  char* end = nullptr;
+  const double v = std::strtod(text.c_str(), &end);
+  if (!text.empty() && *end == '\0') return std::isfinite(v) ? text : "null";
+  return assembly::json_quote(text);
+}
+
+void write_json_table(std::ostream& f, const Table& t) {
+  f << "[\n";
+  for (std::size_t r = 0; r < t.rows.size(); ++r) {
+    f << "    {";
+    for (std::size_t c = 0; c < t.header.size(); ++c)
+      f << (c ? ", " : "") << assembly::json_quote(t.header[c]) << ": " << json_value(t.rows[r][c]);
+    f << (r + 1 < t.rows.size() ? "},\n" : "}\n");
+  }
+  f << "  ]";
+}
+
+void write_json(const Table& rows, const Table& cells, const std::string& path) {
+  std::ofstream f(path);
+  if (!f) throw std::runtime_error(path + ": cannot open for writing");
+  f << "{\n  \"provenance\": " << assembly::json_quote(provenance()) << ",\n  \"cells\": ";
+  write_json_table(f, cells);
+  f << ",\n  \"runs\": ";
+  write_json_table(f, rows);
+  f << "\n}\n";
+}
+
+// Joint motion per joint, one bar per weighting (median over that weighting's runs).
+void plot_joint_motion(const Table& rows, const fs::path& dir) {
+  std::vector<std::string> weightings;
+  for (std::size_t r = 0; r < rows.rows.size(); ++r)
+    if (std::find(weightings.begin(), weightings.end(), rows.at(r, "weighting")) == weightings.end())
+      weightings.push_back(rows.at(r, "weighting"));
+  int joints = 0;
+  while (std::find(rows.header.begin(), rows.header.end(), "motion_joint_" + std::to_string(joints + 1)) !=
+         rows.header.end())
+    ++joints;
+  const fs::path data = dir / "joint_motion.dat";
+  {
+    std::ofstream f(data);
+    f << "joint";
+    for (const auto& w : weightings) f << ' ' << w;
+    f << '\n';
+    for (int j = 1; j <= joints; ++j) {
+      f << j;
+      for (const auto& w : weightings) {
+        std::vector<double> v;
+        for (std::size_t r = 0; r < rows.rows.size(); ++r)
+          if (rows.at(r, "weighting") == w) v.push_back(rows.number(r, "motion_joint_" + std::to_string(j)));
+        f << ' ' << median(v);
+      }
+      f << '\n';
+    }
+  }
+  const fs::path script = dir / "joint_motion.gp";
+  std::ofstream f(script);
+  f << "set terminal pngcairo size 1000,600 font 'Sans,11'\nset output '" << (dir / "joint_motion.png").string()
+    << "'\nset title 'Joint motion Σ|Δq_i| per joint, median over runs, per redundancy weighting'\n"
+       "set style data histograms\nset style histogram clustered gap 1\nset style fill solid 0.8 border -1\n"
+       "set xlabel 'joint'\nset ylabel 'motion [rad]'\nset grid ytics\nset key top left\n"
+       "plot for [i=2:" << weightings.size() + 1 << "] '" << data.string()
+    << "' using i:xtic(1) title columnheader(i)\n";
+  f.close();
+  assembly::run_gnuplot(script.string());
+}
+
+// q̇ and the ZYZ read-out against time, one panel per representation that left a trace.
+void plot_representations(const fs::path& dir) {
+  std::vector<std::string> reps;
+  for (const char* r : {"quaternion", "zyz", "xyz"})
+    if (fs::exists(dir / "traces" / r / "log.csv")) reps.push_back(r);
+  if (reps.empty()) return;
+  const fs::path script = dir / "representations.gp";
+  std::ofstream f(script);
+  f << "set datafile separator ','\nset terminal pngcairo size 1100," << 320 * reps.size()
+    << " font 'Sans,10'\nset grid\nset key outside right top\nset xlabel 't [s]'\n";
+  f << "set output '" << (dir / "representations_qdot.png").string() << "'\nset multiplot layout " << reps.size()
+    << ",1 title 'Commanded joint velocities per orientation representation'\nset ylabel 'q̇ [rad/s]'\n";
+  for (const auto& r : reps)
+    f << "set title '" << r << "'\nplot for [j=1:6] '" << (dir / "traces" / r / "log.csv").string()
+      << "' using 't':'qdot_'.j with lines title 'q̇_'.j\n";
+  f << "unset multiplot\n";
+  f << "set output '" << (dir / "representations_euler.png").string() << "'\nset multiplot layout " << reps.size()
+    << ",1 title 'ZYZ read-out (φ, θ, ψ) of the button orientation per representation'\nset ylabel 'angle [deg]'\n";
+  for (const auto& r : reps) {
+    const std::string log = (dir / "traces" / r / "log.csv").string();
+    f << "set title '" << r << "'\nplot '" << log << "' using 't':'phi_deg' with lines title 'φ', '" << log
+      << "' using 't':'theta_deg' with lines title 'θ', '" << log << "' using 't':'psi_deg' with lines title 'ψ'\n";
+  }
+  f << "unset multiplot\n";
+  f.close();
+  assembly::run_gnuplot(script.string());
+}
+
+}  // namespace
+
+void write_report(const Table& rows, const std::string& out_dir) {
+  const fs::path dir(out_dir);
+  const Table cells = aggregate_cells(rows);
+  write_markdown(rows, cells, (dir / "compare.md").string());
+  write_json(rows, cells, (dir / "compare.json").string());
+  if (!rows.rows.empty()) plot_joint_motion(rows, dir);
+  plot_representations(dir);
+}
+
+}  // namespace quatasc::bench

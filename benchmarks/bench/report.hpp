@@ -1,0 +1,22 @@
+#pragma once
+/// \file
+/// The comparison report: compare.md (one aggregated row per cell), compare.json (rows and
+/// cells) and the plots (joint motion per weighting; q̇ and the ZYZ read-out per
+/// representation), all computed from the rows alone so a merge reproduces them.
+
+#include "bench/table.hpp"
+
+#include <string>
+
+namespace quatasc::bench {
+
+/// One aggregated row per (solver, weighting, representation), in order of appearance.
+Table aggregate_cells(const Table& rows);
+
+/// Writes compare.md, compare.json and the PNG plots into out_dir.
+void write_report(const Table& rows, const std::string& out_dir);
+
+/// "2026-12-13, Release build, <cpu model>, <n> cores" — the run's provenance line.
+std::string provenance();
+
+}  // namespace quatasc::bench

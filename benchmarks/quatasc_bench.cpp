@@ -1,0 +1,216 @@
+// quatasc-bench: the main program. `run` one assembly, `compare` a sweep of solvers ×
+// weightings × representations × seeds, `merge` shards of a sweep.
+
+#include <quatasc/assembly/plots.hpp>
+#include <quatasc/assembly/runner.hpp>
+
+#include "bench/compare.hpp"
+#include "bench/report.hpp"
+
+#include <boost/program_options.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <sstream>
+#include <thread>
+
+namespace po = boost::program_options;
+using quatasc::assembly::RunSummary;
+
+namespace {
+
+constexpr const char* kUsage =
+    "usage: quatasc-bench <command> [options]\n"
+    "commands:\n"
+    "  run       run one assembly and write log.csv, summary.json and figures\n"
+    "  compare   sweep solvers x weightings x representations x seeds\n"
+    "  merge     join the outputs of compare shards\n"
+    "`quatasc-bench <command> --help` lists the command's options.\n";
+
+std::vector<std::string> split(const std::string& text, char sep) {
+  std::vector<std::string> out;
+  std::stringstream s(text);
+  for (std::string item; std::getline(s, item, sep);)
+    if (!item.empty()) out.push_back(item);
+  return out;
+}
+
+double parse_number(const std::string& text, const std::string& option) {
+  std::size_t used = 0;
+  double v = 0;
+  try {
+    v = std::stod(text, &used);
+  } catch (...) {
+    used = 0;
+  }
+  if (used != text.size() || !std::isfinite(v))
+    throw std::invalid_argument(option + ": '" + text + "' is not a finite number");
+  return v;
+}
+
+// Checks every item of a list option against the valid names.
+void check_names(const std::vector<std::string>& items, const std::vector<std::string>& valid, const std::string& option) {
+  if (items.empty()) throw std::invalid_argument(option + ": empty list");
+  for (const auto& item : items) {
+    bool ok = false;
+    for (const auto& v : valid) ok = ok || v == item;
+    if (!ok) {
+      std::string list;
+      for (const auto& v : valid) list += (list.empty() ? "" : ", ") + v;
+      throw std::invalid_argument(option + ": unknown value '" + item + "'; valid values are [" + list + "]");
+    }
+  }
+}
+
+const std::vector<std::string> kSolvers{"pinv", "active_set", "ipopt"};
+const std::vector<std::string> kWeightings{"identity", "paper", "inertia", "velocity"};
+const std::vector<std::string> kRepresentations{"quaternion", "zyz", "xyz"};
+
+void print_summary(const RunSummary& s, const std::string& out_dir) {
+  std::printf("assembly: %s (%s)\n", s.success ? "SUCCESS" : "FAILED", s.reason.c_str());
+  std::printf("  states:");
+  for (std::size_t i = 0; i < s.states.size(); ++i) std::printf(" %s(%.2fs)", s.states[i].c_str(), s.time_in_state_s[i]);
+  std::printf("\n  cycle time %.2f s, peak force %.1f N, insertion depth %.2f of %.2f mm, final tilt %.2f deg\n",
+              s.cycle_time_s, s.peak_force_N, s.insertion_depth_mm, s.full_depth_mm, s.final_tilt_deg);
+  std::printf("  max |qdot|/qdot_max %.3f, QP not solved %d of %d, solve time median %.2f us (p99 %.2f, max %.2f)\n",
+              s.max_qdot_ratio, s.qp_not_solved, s.samples, s.solve_time_us.median, s.solve_time_us.p99,
+              s.solve_time_us.max);
+  if (!out_dir.empty())
+    std::printf("  wrote %s/{log.csv, summary.json, fig5_forces.png, fig6_euler.png, fig7_redundant.png}\n",
+                out_dir.c_str());
+}
+
+int command_run(int argc, char** argv) {
+  quatasc::assembly::RunOptions o;
+  std::string case_offset;
+  po::options_description desc("quatasc-bench run: run one assembly");
+  desc.add_options()("help,h", "this help")(
+      "task", po::value(&o.task_file)->default_value(quatasc::assembly::default_task_file()), "task file (YAML)")(
+      "solver", po::value(&o.solver), "QP backend: pinv | active_set | ipopt (default: the task file's)")(
+      "weighting", po::value(&o.weighting), "redundancy weighting M: identity | paper | inertia | velocity (default: the task file's)")(
+      "representation", po::value(&o.representation)->default_value("quaternion"), "orientation representation: quaternion | zyz | xyz")(
+      "seed", po::value(&o.seed)->default_value(0), "seed of the sensor noise")(
+      "case-offset", po::value(&case_offset), "true case pose error DX_MM,DY_MM,DYAW_DEG, unknown to the controller")(
+      "out", po::value(&o.out_dir)->default_value("results"), "output folder")(
+      "quiet,q", "no progress lines");
+  po::variables_map vm;
+  po::store(po::command_line_parser(argc, argv).options(desc).run(), vm);
+  if (vm.count("help")) {
+    std::cout << desc;
+    return 0;
+  }
+  po::notify(vm);
+  if (!o.solver.empty()) check_names({o.solver}, kSolvers, "--solver");
+  if (!o.weighting.empty()) check_names({o.weighting}, kWeightings, "--weighting");
+  check_names({o.representation}, kRepresentations, "--representation");
+  if (vm.count("case-offset")) {
+    const auto parts = split(case_offset, ',');
+    if (parts.size() != 3) throw std::invalid_argument("--case-offset: expected DX_MM,DY_MM,DYAW_DEG, got '" + case_offset + "'");
+    o.case_offset = Eigen::Vector3d(parse_number(parts[0], "--case-offset") * 1e-3,
+                                    parse_number(parts[1], "--case-offset") * 1e-3,
+                                    parse_number(parts[2], "--case-offset") * M_PI / 180.0);
+  }
+  o.verbose = !vm.count("quiet");
+  const RunSummary s = quatasc::assembly::run_assembly(o);
+  print_summary(s, o.out_dir);
+  return s.success ? 0 : 2;
+}
+
+int command_compare(int argc, char** argv) {
+  quatasc::bench::CompareOptions o;
+  o.task_file = quatasc::assembly::default_task_file();
+  o.jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  std::string solvers = "pinv,active_set,ipopt", weightings = "identity,paper,inertia,velocity",
+              representations = "quaternion,zyz,xyz", shard = "0/1";
+  po::options_description desc("quatasc-bench compare: sweep solvers x weightings x representations x seeds");
+  desc.add_options()("help,h", "this help")("task", po::value(&o.task_file)->default_value(o.task_file), "task file (YAML)")(
+      "solvers", po::value(&solvers)->default_value(solvers), "comma-separated QP backends")(
+      "weightings", po::value(&weightings)->default_value(weightings), "comma-separated redundancy weightings")(
+      "representations", po::value(&representations)->default_value(representations), "comma-separated orientation representations")(
+      "seeds", po::value(&o.seeds)->default_value(o.seeds), "uncertainty draws per cell (seeds 1..N)")(
+      "jobs,j", po::value(&o.jobs)->default_value(o.jobs), "concurrent runs")(
+      "shard", po::value(&shard)->default_value(shard), "run only shard I of N (I/N, 0-based)")(
+      "out", po::value(&o.out_dir)->default_value("results/compare"), "output folder")("quiet,q", "no progress line");
+  po::variables_map vm;
+  po::store(po::command_line_parser(argc, argv).options(desc).run(), vm);
+  if (vm.count("help")) {
+    std::cout << desc;
+    return 0;
+  }
+  po::notify(vm);
+  o.solvers = split(solvers, ',');
+  o.weightings = split(weightings, ',');
+  o.representations = split(representations, ',');
+  check_names(o.solvers, kSolvers, "--solvers");
+  check_names(o.weightings, kWeightings, "--weightings");
+  check_names(o.representations, kRepresentations, "--representations");
+  if (o.seeds < 1 || o.seeds > 100000) throw std::invalid_argument("--seeds: expected 1..100000, got " + std::to_string(o.seeds));
+  if (o.jobs < 1 || o.jobs > 1024) throw std::invalid_argument("--jobs: expected 1..1024, got " + std::to_string(o.jobs));
+  const auto parts = split(shard, '/');
+  if (parts.size() != 2) throw std::invalid_argument("--shard: expected I/N, got '" + shard + "'");
+  o.shard_index = static_cast<int>(parse_number(parts[0], "--shard"));
+  o.shard_count = static_cast<int>(parse_number(parts[1], "--shard"));
+  if (o.shard_count < 1 || o.shard_index < 0 || o.shard_index >= o.shard_count)
+    throw std::invalid_argument("--shard: expected 0 <= I < N, got '" + shard + "'");
+  o.progress = !vm.count("quiet");
+  const quatasc::bench::Table rows = quatasc::bench::run_compare(o);
+  quatasc::bench::write_compare_outputs(rows, o.out_dir);
+  const quatasc::bench::Table cells = quatasc::bench::aggregate_cells(rows);
+  std::printf("compare: %zu runs in %zu cells -> %s/{compare.csv, compare.md, compare.json, *.png}\n", rows.rows.size(),
+              cells.rows.size(), o.out_dir.c_str());
+  std::printf("%-11s %-9s %-11s %7s %9s %10s %10s %12s %9s\n", "solver", "weighting", "repr", "success", "cycle_s",
+              "base_rad", "wrist_rad", "KE_Js", "QP_us");
+  for (std::size_t r = 0; r < cells.rows.size(); ++r)
+    std::printf("%-11s %-9s %-11s %7s %9s %10s %10s %12s %9s\n", cells.at(r, "solver").c_str(),
+                cells.at(r, "weighting").c_str(), cells.at(r, "representation").c_str(),
+                cells.at(r, "success_rate").c_str(), cells.at(r, "cycle_time_s").c_str(),
+                cells.at(r, "motion_base_rad").c_str(), cells.at(r, "motion_wrist_rad").c_str(),
+                cells.at(r, "kinetic_energy_J").c_str(), cells.at(r, "solve_time_us_median").c_str());
+  return 0;
+}
+
+int command_merge(int argc, char** argv) {
+  std::vector<std::string> dirs;
+  std::string out;
+  po::options_description desc("quatasc-bench merge DIR... --out DIR: join compare shards");
+  desc.add_options()("help,h", "this help")("out", po::value(&out)->required(), "output folder")(
+      "dirs", po::value(&dirs)->multitoken(), "shard output folders");
+  po::positional_options_description pos;
+  pos.add("dirs", -1);
+  po::variables_map vm;
+  po::store(po::command_line_parser(argc, argv).options(desc).positional(pos).run(), vm);
+  if (vm.count("help")) {
+    std::cout << desc;
+    return 0;
+  }
+  po::notify(vm);
+  if (dirs.empty()) throw std::invalid_argument("merge: give at least one shard folder");
+  quatasc::bench::merge_directories(dirs, out);
+  std::printf("merge: %zu shards -> %s/compare.csv\n", dirs.size(), out.c_str());
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2) {
+    std::fputs(kUsage, stderr);
+    return 1;
+  }
+  const std::string command = argv[1];
+  try {
+    if (command == "--help" || command == "-h" || command == "help") {
+      std::fputs(kUsage, stdout);
+      return 0;
+    }
+    if (command == "run") return command_run(argc - 1, argv + 1);
+    if (command == "compare") return command_compare(argc - 1, argv + 1);
+    if (command == "merge") return command_merge(argc - 1, argv + 1);
+    std::fprintf(stderr, "quatasc-bench: unknown command '%s'\n%s", command.c_str(), kUsage);
+    return 1;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "quatasc-bench %s: %s\n", command.c_str(), e.what());
+    return 1;
+  }
+}

@@ -1,0 +1,87 @@
+#pragma once
+/// \file
+/// Metrics of one assembly run: accumulated per control sample without allocation
+/// (storage reserved at configuration), summarised at the end, written as summary.json.
+/// The same record is one row of `quatasc-bench compare`'s compare.csv.
+
+#include <quatasc/qp/problem.hpp>
+
+#include <array>
+#include <string>
+#include <vector>
+
+namespace quatasc::assembly {
+
+/// Median, 99th percentile and maximum of a sample of timings [µs].
+struct TimingStats {
+  double median = 0.0;
+  double p99 = 0.0;
+  double max = 0.0;
+};
+/// Order statistics of `values` (sorted in place). Zero for an empty sample.
+TimingStats timing_stats(std::vector<double>& values);
+
+/// What one run of the assembly produced.
+struct RunSummary {
+  // Identification of the run (the cell of a comparison and its uncertainty draw).
+  std::string task;
+  std::string solver;
+  std::string weighting;
+  std::string representation;
+  std::uint64_t seed = 0;
+
+  bool success = false;
+  std::string reason;                 ///< "inserted", "timeout in state 'search'", ...
+  std::vector<std::string> states;    ///< visited states in order
+  std::vector<double> time_in_state_s;  ///< parallel to `states`
+  double cycle_time_s = 0.0;          ///< from start to the end of the last state
+  double peak_force_N = 0.0;          ///< max |f| of the measured contact force
+  double insertion_depth_mm = 0.0;    ///< ground truth at the end (full insertion = scene's value)
+  double full_depth_mm = 0.0;         ///< the scene's full insertion depth
+  double final_tilt_deg = 0.0;        ///< ground truth: angle between button and hole axes
+  double max_qdot_ratio = 0.0;        ///< max over samples and joints of |q̇_i| / q̇_max,i
+  double max_qdot_jump = 0.0;         ///< max over samples of ‖q̇(k) − q̇(k−1)‖_∞ [rad/s]
+  std::vector<double> motion_joint;   ///< Σ|Δq_i| per joint [rad]
+  double motion_base_rad = 0.0;       ///< joints 1–3
+  double motion_wrist_rad = 0.0;      ///< joints 4–6 (and beyond)
+  double kinetic_energy_J = 0.0;      ///< ∫ ½ q̇ᵀ M(q) q̇ dt  [J·s]
+  double redundant_rotation_rad = 0.0;  ///< ∫ |ω about the button axis| dt
+  bool joint_limits_respected = true;
+  bool velocity_limits_respected = true;
+  TimingStats step_time_us;           ///< one controller step (loop closure + rows + QP)
+  TimingStats solve_time_us;          ///< the QP solve alone
+  std::array<int, 5> qp_status_counts{};  ///< indexed by qp::Status
+  int qp_not_solved = 0;
+  int samples = 0;
+};
+
+/// Accumulates the per-sample metrics of a run. configure() allocates; add_sample() does not.
+class MetricsAccumulator {
+ public:
+  /// `velocity_limits` and position limits per joint; storage for `max_samples` timings.
+  void configure(const Eigen::VectorXd& lower, const Eigen::VectorXd& upper,
+                 const Eigen::VectorXd& velocity_limits, int max_samples);
+  /// One control sample of length h [s]: measured q, commanded q̇, ½q̇ᵀM(q)q̇ [J],
+  /// |contact force| [N], ω about the redundant axis [rad/s], step and solve time [µs].
+  void add_sample(double h, const Eigen::VectorXd& q, const Eigen::VectorXd& qdot_command,
+                  double kinetic_energy, double contact_force, double redundant_omega,
+                  double step_time_us, double solve_time_us, qp::Status status);
+  /// Writes the accumulated metrics into `summary` (allocates; call once at the end).
+  void finish(RunSummary& summary);
+
+ private:
+  Eigen::VectorXd lower_, upper_, vmax_, q_prev_, qdot_prev_, motion_;
+  std::vector<double> step_us_, solve_us_;
+  bool have_prev_ = false;
+  RunSummary partial_;
+};
+
+/// summary.json of one run.
+std::string to_json(const RunSummary& summary);
+/// Writes to_json(summary) to `path`; throws std::runtime_error naming the path on failure.
+void write_summary_json(const RunSummary& summary, const std::string& path);
+
+/// JSON string literal of `text` (quotes and escapes).
+std::string json_quote(const std::string& text);
+
+}  // namespace quatasc::assembly

@@ -1,0 +1,47 @@
+#pragma once
+/// \file
+/// The scenario runner: a task file's state machine drives the controller (loop closure,
+/// constraint rows, QP) at the task's control rate against the Bullet scene, and the run
+/// is logged and summarised. Nothing about a particular task is hard-coded here.
+
+#include <quatasc/assembly/run_summary.hpp>
+
+#include <Eigen/Core>
+
+#include <cstdint>
+#include <optional>
+#include <string>
+
+namespace quatasc::assembly {
+
+/// How to run one assembly. Empty strings mean "as the task file says".
+struct RunOptions {
+  std::string task_file;             ///< YAML task file
+  std::string solver;                ///< "pinv", "active_set", "ipopt"
+  std::string weighting;             ///< "identity", "paper", "inertia", "velocity"
+  std::string representation = "quaternion";  ///< "quaternion", "zyz", "xyz"
+  std::uint64_t seed = 0;            ///< sensor noise and (if draw_uncertainty) the pose draws
+  /// True case pose error (dx [m], dy [m], dyaw [rad]) unknown to the controller. When not
+  /// given: drawn from the scene's ranges if draw_uncertainty, else zero.
+  std::optional<Eigen::Vector3d> case_offset;
+  /// Draw the case pose, grasp and sensor errors from the scene file's ranges with `seed`
+  /// (what `quatasc-bench compare` does); otherwise the nominal scene plus case_offset.
+  bool draw_uncertainty = false;
+  std::string out_dir;               ///< where log.csv, summary.json and the figures go; empty: nowhere
+  bool write_log = true;
+  bool write_plots = true;
+  /// Progress lines (state transitions) to stderr.
+  bool verbose = false;
+};
+
+/// Runs one assembly to its end (success, safe stop or timeout) and returns its summary.
+/// Configuration errors (bad task or scene file, unknown solver, ...) throw
+/// std::runtime_error / std::invalid_argument with a message naming file, line and field;
+/// nothing during the run throws.
+RunSummary run_assembly(const RunOptions& options);
+
+/// The task file the programs use when none is given: data/tasks/estop_insertion.yaml of
+/// the source tree (or of the installed data directory).
+std::string default_task_file();
+
+}  // namespace quatasc::assembly

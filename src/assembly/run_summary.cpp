@@ -1,0 +1,177 @@
+#include <quatasc/assembly/run_summary.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+namespace quatasc::assembly {
+
+TimingStats timing_stats(std::vector<double>& values) {
+  TimingStats s;
+  if (values.empty()) return s;
+  std::sort(values.begin(), values.end());
+  const auto at = [&](double fraction) {
+    // Nearest-rank percentile: the smallest value with at least `fraction` of the sample at or below it.
+    const auto rank = static_cast<std::size_t>(std::ceil(fraction * static_cast<double>(values.size())));
+    return values[std::min(values.size() - 1, rank == 0 ? 0 : rank - 1)];
+  };
+  s.median = at(0.5);
+  s.p99 = at(0.99);
+  s.max = values.back();
+  return s;
+}
+
+void MetricsAccumulator::configure(const Eigen::VectorXd& lower, const Eigen::VectorXd& upper,
+                                   const Eigen::VectorXd& velocity_limits, int max_samples) {
+  lower_ = lower;
+  upper_ = upper;
+  vmax_ = velocity_limits;
+  q_prev_.setZero(lower.size());
+  qdot_prev_.setZero(lower.size());
+  motion_.setZero(lower.size());
+  step_us_.clear();
+  solve_us_.clear();
+  step_us_.reserve(static_cast<std::size_t>(max_samples));
+  solve_us_.reserve(static_cast<std::size_t>(max_samples));
+  have_prev_ = false;
+  partial_ = RunSummary{};
+}
+
+void MetricsAccumulator::add_sample(double h, const Eigen::VectorXd& q, const Eigen::VectorXd& qdot,
+                                    double kinetic_energy, double contact_force, double redundant_omega,
+                                    double step_time_us, double solve_time_us, qp::Status status) {
+  RunSummary& s = partial_;
+  ++s.samples;
+  for (Eigen::Index i = 0; i < q.size(); ++i) {
+    // A small tolerance absorbs the rounding of the servo's clamping.
+    if (q[i] < lower_[i] - 1e-9 || q[i] > upper_[i] + 1e-9) s.joint_limits_respected = false;
+    const double ratio = std::abs(qdot[i]) / vmax_[i];
+    if (ratio > 1.0 + 1e-9) s.velocity_limits_respected = false;
+    s.max_qdot_ratio = std::max(s.max_qdot_ratio, ratio);
+    if (have_prev_) {
+      motion_[i] += std::abs(q[i] - q_prev_[i]);
+      s.max_qdot_jump = std::max(s.max_qdot_jump, std::abs(qdot[i] - qdot_prev_[i]));
+    }
+  }
+  q_prev_ = q;
+  qdot_prev_ = qdot;
+  have_prev_ = true;
+  s.kinetic_energy_J += kinetic_energy * h;
+  s.redundant_rotation_rad += std::abs(redundant_omega) * h;
+  s.peak_force_N = std::max(s.peak_force_N, contact_force);
+  // Capacity was reserved in configure(); beyond it samples are not timed rather than reallocating.
+  if (step_us_.size() < step_us_.capacity()) step_us_.push_back(step_time_us);
+  if (solve_us_.size() < solve_us_.capacity()) solve_us_.push_back(solve_time_us);
+  ++s.qp_status_counts[static_cast<std::size_t>(status)];
+  if (status != qp::Status::kSolved) ++s.qp_not_solved;
+}
+
+void MetricsAccumulator::finish(RunSummary& out) {
+  const RunSummary& s = partial_;
+  out.samples = s.samples;
+  out.peak_force_N = s.peak_force_N;
+  out.max_qdot_ratio = s.max_qdot_ratio;
+  out.max_qdot_jump = s.max_qdot_jump;
+  out.kinetic_energy_J = s.kinetic_energy_J;
+  out.redundant_rotation_rad = s.redundant_rotation_rad;
+  out.joint_limits_respected = s.joint_limits_respected;
+  out.velocity_limits_respected = s.velocity_limits_respected;
+  out.qp_status_counts = s.qp_status_counts;
+  out.qp_not_solved = s.qp_not_solved;
+  out.motion_joint.assign(motion_.data(), motion_.data() + motion_.size());
+  out.motion_base_rad = out.motion_wrist_rad = 0.0;
+  for (std::size_t i = 0; i < out.motion_joint.size(); ++i)
+    (i < 3 ? out.motion_base_rad : out.motion_wrist_rad) += out.motion_joint[i];
+  out.step_time_us = timing_stats(step_us_);
+  out.solve_time_us = timing_stats(solve_us_);
+}
+
+std::string json_quote(const std::string& text) {
+  std::string out = "\"";
+  for (const char c : text) {
+    switch (c) {
+      case '"': out += "\\\""; break;
+      case '\\': out += "\\\\"; break;
+      case '\n': out += "\\n"; break;
+      case '\t': out += "\\t"; break;
+      default:
+        if (static_cast<unsigned char>(c) < 0x20) {
+          char buf[8];
+          std::snprintf(buf, sizeof buf, "\\u%04x", c);
+          out += buf;
+        } else {
+          out += c;
+        }
+    }
+  }
+  return out + "\"";
+}
+
+namespace {
+// JSON has no NaN or infinity: such a value is written as null.
+std::string number(double v) {
+  if (!std::isfinite(v)) return "null";
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.10g", v);
+  return buf;
+}
+std::string timing(const TimingStats& t) {
+  return "{\"median\": " + number(t.median) + ", \"p99\": " + number(t.p99) + ", \"max\": " + number(t.max) + "}";
+}
+}  // namespace
+
+std::string to_json(const RunSummary& s) {
+  std::ostringstream o;
+  o << "{\n";
+  o << "  \"task\": " << json_quote(s.task) << ",\n";
+  o << "  \"solver\": " << json_quote(s.solver) << ",\n";
+  o << "  \"weighting\": " << json_quote(s.weighting) << ",\n";
+  o << "  \"representation\": " << json_quote(s.representation) << ",\n";
+  o << "  \"seed\": " << s.seed << ",\n";
+  o << "  \"success\": " << (s.success ? "true" : "false") << ",\n";
+  o << "  \"reason\": " << json_quote(s.reason) << ",\n";
+  o << "  \"states\": [";
+  for (std::size_t i = 0; i < s.states.size(); ++i) o << (i ? ", " : "") << json_quote(s.states[i]);
+  o << "],\n  \"time_in_state_s\": [";
+  for (std::size_t i = 0; i < s.time_in_state_s.size(); ++i)
+    o << (i ? ", " : "") << "{\"state\": " << json_quote(s.states[i]) << ", \"s\": " << number(s.time_in_state_s[i]) << "}";
+  o << "],\n";
+  o << "  \"cycle_time_s\": " << number(s.cycle_time_s) << ",\n";
+  o << "  \"peak_force_N\": " << number(s.peak_force_N) << ",\n";
+  o << "  \"insertion_depth_mm\": " << number(s.insertion_depth_mm) << ",\n";
+  o << "  \"full_depth_mm\": " << number(s.full_depth_mm) << ",\n";
+  o << "  \"final_tilt_deg\": " << number(s.final_tilt_deg) << ",\n";
+  o << "  \"max_qdot_ratio\": " << number(s.max_qdot_ratio) << ",\n";
+  o << "  \"max_qdot_jump\": " << number(s.max_qdot_jump) << ",\n";
+  o << "  \"motion_joint_rad\": [";
+  for (std::size_t i = 0; i < s.motion_joint.size(); ++i) o << (i ? ", " : "") << number(s.motion_joint[i]);
+  o << "],\n";
+  o << "  \"motion_base_rad\": " << number(s.motion_base_rad) << ",\n";
+  o << "  \"motion_wrist_rad\": " << number(s.motion_wrist_rad) << ",\n";
+  o << "  \"kinetic_energy_J\": " << number(s.kinetic_energy_J) << ",\n";
+  o << "  \"redundant_rotation_rad\": " << number(s.redundant_rotation_rad) << ",\n";
+  o << "  \"joint_limits_respected\": " << (s.joint_limits_respected ? "true" : "false") << ",\n";
+  o << "  \"velocity_limits_respected\": " << (s.velocity_limits_respected ? "true" : "false") << ",\n";
+  o << "  \"step_time_us\": " << timing(s.step_time_us) << ",\n";
+  o << "  \"solve_time_us\": " << timing(s.solve_time_us) << ",\n";
+  o << "  \"qp_status_counts\": {";
+  for (std::size_t i = 0; i < s.qp_status_counts.size(); ++i)
+    o << (i ? ", " : "") << json_quote(qp::to_string(static_cast<qp::Status>(i))) << ": " << s.qp_status_counts[i];
+  o << "},\n";
+  o << "  \"qp_not_solved\": " << s.qp_not_solved << ",\n";
+  o << "  \"samples\": " << s.samples << "\n";
+  o << "}\n";
+  return o.str();
+}
+
+void write_summary_json(const RunSummary& summary, const std::string& path) {
+  std::ofstream f(path);
+  if (!f) throw std::runtime_error(path + ": cannot open for writing");
+  f << to_json(summary);
+  if (!f) throw std::runtime_error(path + ": write failed");
+}
+
+}  // namespace quatasc::assembly
