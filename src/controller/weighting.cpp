@@ -1,0 +1,60 @@
+#include <quatasc/controller/weighting.hpp>
+
+#include <stdexcept>
+
+namespace quatasc::controller {
+
+const char* to_string(Weighting weighting) {
+  switch (weighting) {
+    case Weighting::kIdentity: return "identity";
+    case Weighting::kPaper: return "paper";
+    case Weighting::kInertia: return "inertia";
+    case Weighting::kVelocity: return "velocity";
+  }
+  return "unknown";
+}
+
+std::optional<Weighting> parse_weighting(std::string_view name) {
+  for (const Weighting w : {Weighting::kIdentity, Weighting::kPaper, Weighting::kInertia, Weighting::kVelocity})
+    if (name == to_string(w)) return w;
+  return std::nullopt;
+}
+
+Weighting weighting_from_name(const std::string& name) {
+  if (const auto w = parse_weighting(name)) return *w;
+  throw std::invalid_argument("unknown weighting '" + name + "'; valid weightings are [identity, paper, inertia, velocity]");
+}
+
+WeightingMatrix::WeightingMatrix(const robot::RobotModel& model, Weighting weighting)
+    : model_(&model), weighting_(weighting), data_(model), M_(Eigen::MatrixXd::Identity(model.dof(), model.dof())) {
+  const int n = model.dof();
+  switch (weighting) {
+    case Weighting::kIdentity:
+    case Weighting::kInertia:  // set by update(); identity until then
+      break;
+    case Weighting::kPaper:
+      // Eq. (14): the base joints (1–3) cost ten times as much as the wrist joints.
+      for (int i = 0; i < n && i < 3; ++i) M_(i, i) = 10.0;
+      break;
+    case Weighting::kVelocity: {
+      const Eigen::VectorXd vmax = model.velocity_limits();
+      for (int i = 0; i < n; ++i) {
+        if (!(vmax[i] > 0.0) || vmax[i] > 1e100)
+          throw std::invalid_argument("weighting 'velocity' needs a finite positive velocity limit for joint '" +
+                                      model.joints[static_cast<std::size_t>(i)].name + "'");
+        M_(i, i) = 1.0 / (vmax[i] * vmax[i]);
+      }
+      break;
+    }
+  }
+}
+
+const Eigen::MatrixXd& WeightingMatrix::update(const Eigen::VectorXd& q) {
+  if (weighting_ == Weighting::kInertia) {
+    robot::inertia_matrix_into(*model_, data_, q);
+    M_ = data_.M;
+  }
+  return M_;
+}
+
+}  // namespace quatasc::controller
