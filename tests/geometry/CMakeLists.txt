@@ -1,2 +1,3 @@
 quatasc_add_gtest(geometry_quaternion_test SOURCES quaternion_test.cpp LIBS quatasc_geometry LABELS geometry)
 quatasc_add_gtest(geometry_spatial_test SOURCES spatial_test.cpp LIBS quatasc_geometry LABELS geometry)
+quatasc_add_gtest(geometry_euler_test SOURCES euler_test.cpp euler_rates_test.cpp LIBS quatasc_geometry LABELS geometry)
