@@ -153,7 +153,9 @@ EulerDecomposition decompose_euler(EulerSequence sequence, const Eigen::Quaterni
     sum_only = 0.5 * kPi - ax.eps * theta <= singular_tolerance;
     diff_only = 0.5 * kPi + ax.eps * theta <= singular_tolerance;
   }
-  // At a singularity ψ = 0 by convention and the defined combination goes to φ.
+  // At a singularity ψ = 0 by convention and the defined combination goes to φ. When the
+  // middle angle is flagged but not exactly singular (|offset| ≤ tolerance) this changes
+  // the rotation by at most about tolerance·|ψ|/2 (quaternion distance).
   if (sum_only) {
     out.angles = Eigen::Vector3d(wrap(2.0 * a), theta, 0.0);
   } else if (diff_only) {
