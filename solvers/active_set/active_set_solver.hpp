@@ -1,44 +1,95 @@
 #pragma once
 /// \file
-/// Dense dual active-set QP solver (Goldfarb–Idnani family) for strictly convex problems
-/// of the form of qp/problem.hpp. The project's real-time backend: setup() sizes a fixed
-/// workspace, solve() neither allocates nor throws.
+/// Dense dual active-set QP solver for strictly convex problems of the form of
+/// qp/problem.hpp (H ≻ 0): the project's real-time backend.
+///
+/// Method: the dual method of Goldfarb and Idnani in range-space form. Starting from the
+/// unconstrained minimum x₀ = −H⁻¹g, the equality rows are added first (rows dependent on
+/// earlier ones are skipped, and must then be consistent), then the previous sample's
+/// active set when warm-starting (dependent entries skipped, entries with a negative
+/// multiplier dropped), then violated inequalities one at a time, each with a full step
+/// (it enters the working set) or a partial step (an active constraint whose multiplier
+/// would turn negative leaves). A violated constraint that depends on the working set
+/// and lets no multiplier leave proves the problem infeasible. The working set is kept
+/// as an LDLᵀ factor of N_W H⁻¹ N_Wᵀ, updated in place when a row enters or leaves; a
+/// diagonal H (problem.hessian_is_diagonal, or detected) is used directly, otherwise H
+/// is Cholesky-factored once per solve. With equality rows only this is exactly the
+/// weighted pseudoinverse A† = H⁻¹Aᵀ(AH⁻¹Aᵀ)⁻¹ of eq. (12). The optimum is recomputed from
+/// the factor and refined once against the true residuals before it is returned.
+///
+/// Statuses: kSolved; kInfeasible (x is the last iterate, finite); kIterationLimit (x is
+/// the last iterate, finite); kNumericalError for non-finite data, an H that is not
+/// positive definite, or sizes that differ from setup() (x = 0, residuals = +inf).
+///
+/// Solution::iterations counts the working-set changes after the equality rows and the
+/// warm-start set were installed: each violated constraint added and each constraint
+/// dropped (including warm-start entries dropped for a negative multiplier). A cold
+/// solve whose optimum has only equalities active therefore reports 0.
+///
+/// Allocation: setup() sizes every buffer; solve() allocates nothing and never throws.
 
 #include <quatasc/qp/solver.hpp>
 
+#include <cstdint>
+#include <memory>
 #include <vector>
 
 namespace quatasc::solvers {
 
+namespace detail {
+class DualEngine;
+}
+
 /// Settings of the active-set backend.
 struct ActiveSetSettings {
-  /// Limit on constraint additions + drops per solve; 0 selects 10·(n + n_eq + n_ineq) + 10.
+  /// Limit on working-set changes per solve; 0 selects 5·(n_eq + n_ineq + n) + 50.
   int max_iterations = 0;
-  /// A constraint counts as violated if it is violated by more than this (absolute) [units of the row].
-  double feasibility_tolerance = 1e-10;
-  /// Use the warm_start argument of solve() (previous active set).
+  /// A row counts as violated when (b − nᵀx)/‖n‖ exceeds this times max(1, |b|/‖n‖)
+  /// (relative for large bounds, absolute for small ones) [units of x].
+  double feasibility_tolerance = 1e-9;
+  /// A constraint whose pivot in N_W H⁻¹ N_Wᵀ falls below this fraction of nᵀH⁻¹n is
+  /// treated as linearly dependent on the working set.
+  double dependence_tolerance = 1e-11;
+  /// An active inequality whose recomputed multiplier is below −dual_tolerance·max(1, |u|∞)
+  /// is dropped; smaller negative values are rounding and are reported as 0.
+  double dual_tolerance = 1e-12;
+  /// Use the warm_start argument of solve() (its active_c / active_b).
   bool warm_start = true;
 };
 
-/// Dual active-set QP solver, see the file comment.
+/// Dual active-set QP solver (see the file comment). Registry name "active_set".
 class ActiveSetSolver final : public qp::Solver {
  public:
   ActiveSetSolver();
   explicit ActiveSetSolver(const ActiveSetSettings& settings);
+  ~ActiveSetSolver() override;
+  ActiveSetSolver(const ActiveSetSolver&) = delete;
+  ActiveSetSolver& operator=(const ActiveSetSolver&) = delete;
 
   const char* name() const override { return "active_set"; }
   qp::Capabilities capabilities() const override { return {true, true, true}; }
+  /// Sizes the workspace (O(n² + n_ineq) doubles). Throws std::invalid_argument for
+  /// negative sizes.
   void setup(const qp::Dimensions& dims) override;
+  /// Solves `problem` (dimensions as given to setup()); `warm_start` (may be &solution)
+  /// supplies the previous active set. A warm start changes the work, never the answer.
   qp::Status solve(const qp::Problem& problem, const qp::Solution* warm_start,
                    qp::Solution& solution) noexcept override;
 
   const ActiveSetSettings& settings() const { return settings_; }
 
  private:
+  bool sizes_match(const qp::Problem& problem, const qp::Solution& solution) const;
+  qp::Status fail(qp::Solution& solution, qp::Status status) const;
+  void write_solution(const qp::Problem& problem, qp::Solution& solution) const;
+
   ActiveSetSettings settings_;
   qp::Dimensions dims_{};
   bool is_setup_ = false;
-  std::vector<double> work_;
+  std::unique_ptr<detail::DualEngine> engine_;
+  // The warm-start set is copied out first because warm_start may alias the solution.
+  std::vector<int> warm_index_;
+  std::vector<std::int8_t> warm_side_;
 };
 
 }  // namespace quatasc::solvers

@@ -1,0 +1,426 @@
+#include "dual_engine.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <limits>
+
+namespace quatasc::solvers::detail {
+
+namespace {
+constexpr double kInfinity = std::numeric_limits<double>::infinity();
+
+inline double dot(const double* a, const double* b, int n) {
+  double s = 0.0;
+  for (int i = 0; i < n; ++i) s += a[i] * b[i];
+  return s;
+}
+}  // namespace
+
+void DualEngine::reserve(const qp::Dimensions& dims) {
+  n_ = dims.n;
+  n_eq_ = dims.n_eq;
+  n_ineq_ = dims.n_ineq;
+  const auto n = static_cast<std::size_t>(n_);
+  // An independent working set has at most n rows.
+  const auto cap = n;
+  inv_d_.assign(n, 0.0);
+  Lh_.assign(n * n, 0.0);
+  for (auto* v : {&x0_, &x_, &z_, &np_, &hp_, &tmp_}) v->assign(n, 0.0);
+  hs_.assign(cap * n, 0.0);
+  for (auto* v : {&u_, &r_, &w_, &l_}) v->assign(cap + 1, 0.0);
+  act_idx_.assign(cap + 1, 0);
+  act_side_.assign(cap + 1, 0);
+  state_.assign(static_cast<std::size_t>(n_eq_ + n_ineq_ + n_), 0);
+  cx_.assign(static_cast<std::size_t>(n_ineq_), 0.0);
+  cnorm_.assign(static_cast<std::size_t>(n_ineq_), 0.0);
+  factor_.reserve(static_cast<int>(cap));
+  set_tolerances(tol_);
+}
+
+void DualEngine::set_tolerances(const DualTolerances& t) {
+  tol_ = t;
+  max_iterations_ = t.max_iterations > 0 ? t.max_iterations : 5 * (n_eq_ + n_ineq_ + n_) + 50;
+}
+
+bool DualEngine::load(const qp::Problem& p, bool diagonal) {
+  H_ = p.H.data();
+  g_ = p.g.data();
+  A_ = p.A_eq.data();
+  b_ = p.b_eq.data();
+  C_ = p.C.data();
+  lc_ = p.l_c.data();
+  uc_ = p.u_c.data();
+  lb_ = p.l.data();
+  ub_ = p.u.data();
+  diagonal_ = diagonal;
+  const int n = n_;
+  if (diagonal) {
+    for (int i = 0; i < n; ++i) {
+      const double d = H_[i + static_cast<std::size_t>(i) * n];
+      if (!(d > 0.0)) return false;
+      inv_d_[i] = 1.0 / d;
+      x0_[i] = -g_[i] * inv_d_[i];
+    }
+  } else {
+    // Cholesky H = L Lᵀ from the lower triangle; L row-major so solves run along rows.
+    for (int i = 0; i < n; ++i) {
+      double* Li = &Lh_[static_cast<std::size_t>(i) * n];
+      for (int j = 0; j <= i; ++j) {
+        const double* Lj = &Lh_[static_cast<std::size_t>(j) * n];
+        double s = H_[i + static_cast<std::size_t>(j) * n] - dot(Li, Lj, j);
+        if (i == j) {
+          // A pivot lost to cancellation means H is not (numerically) positive definite.
+          if (!(s > 1e-14 * H_[i + static_cast<std::size_t>(i) * n])) return false;
+          Li[i] = std::sqrt(s);
+        } else {
+          Li[j] = s / Lj[j];
+        }
+      }
+    }
+    for (int i = 0; i < n; ++i) x0_[i] = -g_[i];
+    chol_solve(x0_.data(), 0);
+  }
+  if (n_ineq_ > 0) {
+    std::fill(cnorm_.begin(), cnorm_.end(), 0.0);
+    for (int k = 0; k < n; ++k) {
+      const double* Ck = C_ + static_cast<std::size_t>(k) * n_ineq_;
+      for (int i = 0; i < n_ineq_; ++i) cnorm_[i] += Ck[i] * Ck[i];
+    }
+    // A zero row keeps norm 1: its violation is then the plain one, and adding it is
+    // detected as dependent (→ infeasible), which is what a violated constant row is.
+    for (int i = 0; i < n_ineq_; ++i) cnorm_[i] = cnorm_[i] > 0.0 ? std::sqrt(cnorm_[i]) : 1.0;
+  }
+  factor_.clear();
+  std::fill(state_.begin(), state_.end(), std::int8_t{0});
+  std::copy(x0_.begin(), x0_.end(), x_.begin());
+  iterations_ = 0;
+  return true;
+}
+
+void DualEngine::chol_solve(double* v, int start) const {
+  const int n = n_;
+  // Forward L y = v; entries before `start` are zero (a bound's normal e_start).
+  for (int i = start; i < n; ++i) {
+    const double* Li = &Lh_[static_cast<std::size_t>(i) * n];
+    double s = v[i];
+    for (int j = start; j < i; ++j) s -= Li[j] * v[j];
+    v[i] = s / Li[i];
+  }
+  // Backward Lᵀ h = y, column-oriented so the inner loop runs along rows of L.
+  for (int r = n - 1; r >= 0; --r) {
+    const double* Lr = &Lh_[static_cast<std::size_t>(r) * n];
+    v[r] /= Lr[r];
+    const double vr = v[r];
+    for (int i = 0; i < r; ++i) v[i] -= Lr[i] * vr;
+  }
+}
+
+double DualEngine::rhs(int g, int sigma) const {
+  if (g < n_eq_) return b_[g];
+  if (g < n_eq_ + n_ineq_) {
+    const int i = g - n_eq_;
+    return sigma > 0 ? lc_[i] : -uc_[i];
+  }
+  const int i = g - n_eq_ - n_ineq_;
+  return sigma > 0 ? lb_[i] : -ub_[i];
+}
+
+void DualEngine::gather(int g, int sigma) {
+  const int n = n_;
+  if (g < n_eq_) {
+    for (int k = 0; k < n; ++k) np_[k] = A_[g + static_cast<std::size_t>(k) * n_eq_];
+  } else {
+    const int i = g - n_eq_;
+    const double s = static_cast<double>(sigma);
+    for (int k = 0; k < n; ++k) np_[k] = s * C_[i + static_cast<std::size_t>(k) * n_ineq_];
+  }
+}
+
+void DualEngine::compute_h(int g, int sigma, double* h) const {
+  const int n = n_;
+  if (is_bound(g)) {
+    const int i = g - n_eq_ - n_ineq_;
+    std::fill(h, h + n, 0.0);
+    if (diagonal_) {
+      h[i] = sigma * inv_d_[i];
+    } else {
+      h[i] = static_cast<double>(sigma);
+      chol_solve(h, i);
+    }
+    return;
+  }
+  if (diagonal_) {
+    for (int k = 0; k < n; ++k) h[k] = np_[k] * inv_d_[k];
+  } else {
+    std::copy(np_.begin(), np_.end(), h);
+    chol_solve(h, 0);
+  }
+}
+
+double DualEngine::normal_dot(int g, int sigma, const double* v) const {
+  if (is_bound(g)) return sigma * v[g - n_eq_ - n_ineq_];
+  return dot(np_.data(), v, n_);
+}
+
+bool DualEngine::append_no_step(int g, int sigma) {
+  const int k = factor_.size();
+  if (k >= factor_.capacity()) return false;
+  if (!is_bound(g)) gather(g, sigma);
+  double* hk = &hs_[static_cast<std::size_t>(k) * n_];
+  compute_h(g, sigma, hk);
+  const double nphp = normal_dot(g, sigma, hk);
+  for (int j = 0; j < k; ++j) w_[j] = normal_dot(g, sigma, &hs_[static_cast<std::size_t>(j) * n_]);
+  const double pivot = nphp - factor_.forward(w_.data(), l_.data());
+  if (!(pivot > tol_.dependence * nphp)) return false;
+  factor_.append(l_.data(), pivot);
+  act_idx_[k] = g;
+  act_side_[k] = static_cast<std::int8_t>(sigma);
+  u_[k] = 0.0;
+  state_[g] = static_cast<std::int8_t>(sigma);
+  return true;
+}
+
+bool DualEngine::add_equalities() {
+  bool any_skipped = false;
+  for (int g = 0; g < n_eq_; ++g) any_skipped |= !append_no_step(g, 1);
+  solve_multipliers();
+  if (!any_skipped) return true;
+  // A row dependent on the others must agree with them at x.
+  for (int g = 0; g < n_eq_; ++g) {
+    if (state_[g] != 0) continue;
+    gather(g, 1);
+    const double norm = std::sqrt(dot(np_.data(), np_.data(), n_));
+    const double residual = dot(np_.data(), x_.data(), n_) - b_[g];
+    if (std::abs(residual) > tol_feas(b_[g], norm > 0.0 ? norm : 1.0)) return false;
+  }
+  return true;
+}
+
+void DualEngine::add_warm(int i, bool bound, int sigma) {
+  const int g = bound ? n_eq_ + n_ineq_ + i : n_eq_ + i;
+  if (state_[g] != 0 || !std::isfinite(rhs(g, sigma))) return;
+  append_no_step(g, sigma);
+}
+
+void DualEngine::solve_multipliers() {
+  const int k = factor_.size();
+  const int n = n_;
+  // b_j − n_jᵀx₀ = b_j + h_jᵀg, which needs no access to the (strided) normal.
+  for (int j = 0; j < k; ++j)
+    u_[j] = rhs(act_idx_[j], act_side_[j]) + dot(&hs_[static_cast<std::size_t>(j) * n], g_, n);
+  factor_.solve(u_.data());
+  std::copy(x0_.begin(), x0_.end(), x_.begin());
+  for (int j = 0; j < k; ++j) {
+    const double* hj = &hs_[static_cast<std::size_t>(j) * n];
+    const double uj = u_[j];
+    for (int i = 0; i < n; ++i) x_[i] += uj * hj[i];
+  }
+}
+
+void DualEngine::refine() {
+  const int k = factor_.size();
+  const int n = n_;
+  for (int j = 0; j < k; ++j) {
+    const int g = act_idx_[j];
+    if (!is_bound(g)) gather(g, act_side_[j]);
+    w_[j] = rhs(g, act_side_[j]) - normal_dot(g, act_side_[j], x_.data());
+  }
+  factor_.solve(w_.data());
+  for (int j = 0; j < k; ++j) {
+    const double* hj = &hs_[static_cast<std::size_t>(j) * n];
+    const double dj = w_[j];
+    u_[j] += dj;
+    for (int i = 0; i < n; ++i) x_[i] += dj * hj[i];
+  }
+}
+
+void DualEngine::drop(int j) {
+  const int k = factor_.size();
+  state_[act_idx_[j]] = 0;
+  factor_.remove(j);
+  const auto n = static_cast<std::size_t>(n_);
+  if (j + 1 < k)
+    std::memmove(&hs_[j * n], &hs_[(j + 1) * n], (k - 1 - j) * n * sizeof(double));
+  for (int i = j; i + 1 < k; ++i) {
+    act_idx_[i] = act_idx_[i + 1];
+    act_side_[i] = act_side_[i + 1];
+    u_[i] = u_[i + 1];
+  }
+}
+
+int DualEngine::most_negative_multiplier() const {
+  const int k = factor_.size();
+  double scale = 1.0;
+  for (int j = 0; j < k; ++j) scale = std::max(scale, std::abs(u_[j]));
+  int worst = -1;
+  double worst_u = -tol_.dual * scale;
+  for (int j = 0; j < k; ++j) {
+    if (is_equality(act_idx_[j])) continue;
+    if (u_[j] < worst_u) {
+      worst_u = u_[j];
+      worst = j;
+    }
+  }
+  return worst;
+}
+
+void DualEngine::make_dual_feasible() {
+  for (;;) {
+    solve_multipliers();
+    const int j = most_negative_multiplier();
+    if (j < 0) return;
+    drop(j);
+    ++iterations_;
+  }
+}
+
+double DualEngine::tol_feas(double b, double norm) const {
+  return tol_.feasibility * std::max(1.0, std::abs(b) / norm);
+}
+
+bool DualEngine::most_violated(int* g_out, int* sigma_out) {
+  const int n = n_;
+  double best = 0.0;
+  bool found = false;
+  if (n_ineq_ > 0) {
+    std::fill(cx_.begin(), cx_.end(), 0.0);
+    for (int k = 0; k < n; ++k) {
+      const double* Ck = C_ + static_cast<std::size_t>(k) * n_ineq_;
+      const double xk = x_[k];
+      for (int i = 0; i < n_ineq_; ++i) cx_[i] += Ck[i] * xk;
+    }
+    // A row active on one side is still checked on the other (crossed bounds l > u).
+    for (int i = 0; i < n_ineq_; ++i) {
+      const int st = state_[n_eq_ + i];
+      const double norm = cnorm_[i];
+      const double lo = st > 0 ? 0.0 : (lc_[i] - cx_[i]) / norm;
+      if (lo > best && lo > tol_feas(lc_[i], norm)) {
+        best = lo;
+        *g_out = n_eq_ + i;
+        *sigma_out = 1;
+        found = true;
+      }
+      const double up = st < 0 ? 0.0 : (cx_[i] - uc_[i]) / norm;
+      if (up > best && up > tol_feas(uc_[i], norm)) {
+        best = up;
+        *g_out = n_eq_ + i;
+        *sigma_out = -1;
+        found = true;
+      }
+    }
+  }
+  const int off = n_eq_ + n_ineq_;
+  for (int i = 0; i < n; ++i) {
+    const int st = state_[off + i];
+    const double lo = st > 0 ? 0.0 : lb_[i] - x_[i];
+    if (lo > best && lo > tol_feas(lb_[i], 1.0)) {
+      best = lo;
+      *g_out = off + i;
+      *sigma_out = 1;
+      found = true;
+    }
+    const double up = st < 0 ? 0.0 : x_[i] - ub_[i];
+    if (up > best && up > tol_feas(ub_[i], 1.0)) {
+      best = up;
+      *g_out = off + i;
+      *sigma_out = -1;
+      found = true;
+    }
+  }
+  return found;
+}
+
+bool DualEngine::add_violated(int g, int sigma, bool* limit) {
+  const int n = n_;
+  const bool bound = is_bound(g);
+  if (!bound) gather(g, sigma);
+  const double b = rhs(g, sigma);
+  double u_p = 0.0;  // multiplier of the entering constraint, grown by partial steps
+  for (;;) {
+    const int k = factor_.size();
+    compute_h(g, sigma, hp_.data());
+    const double nphp = normal_dot(g, sigma, hp_.data());
+    for (int j = 0; j < k; ++j) w_[j] = normal_dot(g, sigma, &hs_[static_cast<std::size_t>(j) * n]);
+    const double pivot = nphp - factor_.forward(w_.data(), l_.data());
+    // With n rows active any further normal is dependent, whatever rounding says.
+    const bool dependent = k >= factor_.capacity() || !(pivot > tol_.dependence * nphp);
+    // r = G⁻¹ N_W H⁻¹ n_p: the working set's multipliers fall by t·r along the step.
+    std::copy(l_.begin(), l_.begin() + k, r_.begin());
+    factor_.backward(r_.data());
+    const double slack = normal_dot(g, sigma, x_.data()) - b;  // < 0: violated
+    const double t_full = dependent ? kInfinity : std::max(0.0, -slack) / pivot;
+    double r_max = 0.0;
+    for (int j = 0; j < k; ++j) r_max = std::max(r_max, std::abs(r_[j]));
+    // r entries that are rounding noise must not block (they would allow huge dual steps).
+    const double r_tiny = 1e-14 * std::max(1.0, r_max);
+    double t_partial = kInfinity;
+    int blocking = -1;
+    for (int j = 0; j < k; ++j) {
+      if (is_equality(act_idx_[j]) || !(r_[j] > r_tiny)) continue;
+      const double t = std::max(0.0, u_[j]) / r_[j];
+      if (t < t_partial) {
+        t_partial = t;
+        blocking = j;
+      }
+    }
+    if (blocking < 0 && dependent) return false;  // no primal and no dual step: infeasible
+    const bool full = t_full <= t_partial;
+    const double t = full ? t_full : t_partial;
+    if (!dependent && t > 0.0) {
+      // z = H⁻¹(n_p − N_Wᵀ r): the primal step direction.
+      std::copy(hp_.begin(), hp_.end(), z_.begin());
+      for (int j = 0; j < k; ++j) {
+        const double* hj = &hs_[static_cast<std::size_t>(j) * n];
+        const double rj = r_[j];
+        for (int i = 0; i < n; ++i) z_[i] -= rj * hj[i];
+      }
+      for (int i = 0; i < n; ++i) x_[i] += t * z_[i];
+    }
+    for (int j = 0; j < k; ++j) u_[j] -= t * r_[j];
+    u_p += t;
+    ++iterations_;
+    if (full) {
+      factor_.append(l_.data(), pivot);
+      std::copy(hp_.begin(), hp_.end(), &hs_[static_cast<std::size_t>(k) * n]);
+      act_idx_[k] = g;
+      act_side_[k] = static_cast<std::int8_t>(sigma);
+      u_[k] = u_p;
+      state_[g] = static_cast<std::int8_t>(sigma);
+      if (bound) x_[g - n_eq_ - n_ineq_] = sigma * b;  // exactly on the bound
+      return true;
+    }
+    drop(blocking);
+    if (iterations_ >= max_iterations_) {
+      *limit = true;
+      return true;
+    }
+  }
+}
+
+DualResult DualEngine::iterate() {
+  int g = 0;
+  int sigma = 0;
+  for (;;) {
+    if (!most_violated(&g, &sigma)) {
+      // Candidate optimum: recompute it from the factor (rounding of the incremental
+      // steps does not accumulate into the answer), refine once, and check again.
+      solve_multipliers();
+      refine();
+      const int j = most_negative_multiplier();
+      if (j >= 0) {
+        drop(j);
+        ++iterations_;
+        if (iterations_ >= max_iterations_) return DualResult::kIterationLimit;
+        continue;
+      }
+      if (!most_violated(&g, &sigma)) return DualResult::kOptimal;
+    }
+    if (iterations_ >= max_iterations_) return DualResult::kIterationLimit;
+    bool limit = false;
+    if (!add_violated(g, sigma, &limit)) return DualResult::kInfeasible;
+    if (limit) return DualResult::kIterationLimit;
+  }
+}
+
+}  // namespace quatasc::solvers::detail

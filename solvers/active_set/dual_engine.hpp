@@ -1,0 +1,126 @@
+#pragma once
+/// \file
+/// Internal to the active-set backend: the dual (Goldfarb–Idnani) iteration in range-space
+/// form over a fixed workspace.
+///
+/// Every constraint is written as nᵀx ≥ b with a side σ: a C row or a bound on its lower
+/// side is (n, b) = (c, l), on its upper side (−c, −u); an equality row is (a, b_eq).
+/// With multipliers u ≥ 0 of the GI Lagrangian ½xᵀHx + gᵀx − Σ u_j (n_jᵀx − b_j), the
+/// working set W gives x = x₀ + Σ_W u_j h_j with x₀ = −H⁻¹g, h_j = H⁻¹n_j and
+/// G u = b_W − N_W x₀, G = N_W H⁻¹ N_Wᵀ (factored by GramFactor). In the sign convention
+/// of qp/problem.hpp the multiplier of a row is −σ u.
+
+#include <quatasc/qp/problem.hpp>
+
+#include "gram_factor.hpp"
+
+#include <cstdint>
+#include <vector>
+
+namespace quatasc::solvers::detail {
+
+/// Result of the dual iteration.
+enum class DualResult : std::uint8_t { kOptimal, kInfeasible, kIterationLimit };
+
+/// Tolerances of the iteration (see ActiveSetSettings for their meaning).
+struct DualTolerances {
+  double feasibility = 1e-9;
+  double dependence = 1e-11;
+  double dual = 1e-12;
+  int max_iterations = 0;
+};
+
+/// Workspace and algorithm. Sized by reserve(); run() allocates nothing.
+class DualEngine {
+ public:
+  void reserve(const qp::Dimensions& dims);
+
+  /// Loads the problem's data (pointers only) and factors H. Returns false if H is not
+  /// positive definite (pivot ≤ 0). `diagonal`: use only H's diagonal.
+  bool load(const qp::Problem& problem, bool diagonal);
+
+  /// Adds the equality rows, skipping rows dependent on the previous ones. Returns false
+  /// if a skipped row is inconsistent with the others (the equalities have no solution).
+  bool add_equalities();
+  /// Re-adds a previously active inequality (C row i, or bound i when `bound`) on side σ,
+  /// without a step, unless it makes the working set dependent.
+  void add_warm(int i, bool bound, int sigma);
+  /// Solves for the working set's multipliers and drops inequalities with negative ones
+  /// until the working set is dual feasible (each drop counts as an iteration).
+  void make_dual_feasible();
+  /// The dual iteration from the current working set.
+  DualResult iterate();
+
+  // Results (valid after iterate(), whatever its result).
+  const double* x() const { return x_.data(); }
+  int working_size() const { return factor_.size(); }
+  /// Global index (eq rows, then C rows, then bounds), side and multiplier u ≥ 0 of entry j.
+  int working_index(int j) const { return act_idx_[j]; }
+  int working_side(int j) const { return act_side_[j]; }
+  double working_multiplier(int j) const { return u_[j]; }
+  int iterations() const { return iterations_; }
+  int bound_offset() const { return n_eq_ + n_ineq_; }
+
+ private:
+  // Constraint access by global index g.
+  bool is_bound(int g) const { return g >= n_eq_ + n_ineq_; }
+  bool is_equality(int g) const { return g < n_eq_; }
+  double rhs(int g, int sigma) const;
+  /// Dense normal of row g on side σ into np_ (not for bounds).
+  void gather(int g, int sigma);
+  /// h = H⁻¹ n for constraint (g, σ); np_ must hold the normal for a dense row.
+  void compute_h(int g, int sigma, double* h) const;
+  /// nᵀv for constraint (g, σ) (np_ must hold a dense row's normal).
+  double normal_dot(int g, int sigma, const double* v) const;
+
+  /// Appends (g, σ) to the factor without a step if independent. Returns false if dependent.
+  bool append_no_step(int g, int sigma);
+  /// v ← H⁻¹ v with the Cholesky factor; v[0..start) must be zero.
+  void chol_solve(double* v, int start) const;
+  /// Working-set entry of the most negative inequality multiplier below −tol·scale, or −1.
+  int most_negative_multiplier() const;
+  /// Multipliers of the working set from the factor and x = x₀ + Σ u_j h_j.
+  void solve_multipliers();
+  /// One step of iterative refinement with the true residuals of the working set.
+  void refine();
+  void drop(int j);
+  /// Most violated inactive inequality; false if none exceeds the tolerance.
+  bool most_violated(int* g, int* sigma);
+  /// The GI inner loop for violated constraint (g, σ): partial steps (drops) until the
+  /// full step adds it. Returns false if the problem is infeasible.
+  bool add_violated(int g, int sigma, bool* limit);
+  double tol_feas(double b, double norm) const;
+
+  int n_ = 0, n_eq_ = 0, n_ineq_ = 0;
+  bool diagonal_ = true;
+  DualTolerances tol_{};
+  // Problem data (column-major Eigen storage), valid during one solve.
+  const double* H_ = nullptr;
+  const double* g_ = nullptr;
+  const double* A_ = nullptr;
+  const double* b_ = nullptr;
+  const double* C_ = nullptr;
+  const double* lc_ = nullptr;
+  const double* uc_ = nullptr;
+  const double* lb_ = nullptr;
+  const double* ub_ = nullptr;
+
+  std::vector<double> inv_d_;  ///< 1 / H_ii (diagonal H)
+  std::vector<double> Lh_;     ///< Cholesky factor of H, row-major lower (general H)
+  std::vector<double> x0_, x_, z_, np_, hp_, tmp_;  ///< n
+  std::vector<double> hs_;     ///< h_j of the working set, row j contiguous (capacity × n)
+  std::vector<double> u_, r_, w_, l_;  ///< capacity
+  std::vector<int> act_idx_;
+  std::vector<std::int8_t> act_side_;
+  std::vector<std::int8_t> state_;  ///< per global index: 0 inactive, else side in W (eq: 1)
+  std::vector<double> cx_, cnorm_;  ///< n_ineq
+  GramFactor factor_;
+  int iterations_ = 0;
+  int max_iterations_ = 0;
+
+ public:
+  void set_tolerances(const DualTolerances& t);
+  void reset_iterations() { iterations_ = 0; }
+};
+
+}  // namespace quatasc::solvers::detail
