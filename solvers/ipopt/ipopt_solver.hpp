@@ -1,0 +1,84 @@
+#pragma once
+/// \file
+/// The QP of qp/problem.hpp solved by Ipopt (interior point, Debian's coinor-libipopt
+/// 3.11) through its TNLP C++ interface, with the exact (constant) Hessian H and the
+/// constant constraint Jacobian [A_eq; C] passed as sparse patterns of their non-zeros.
+/// An independent reference for the other backends, not real-time: solve() allocates
+/// (Ipopt does), takes milliseconds, and ignores warm starts. capabilities() = {true, false, false}.
+///
+/// Mapping to Ipopt: the constraint function is g(x) = [A_eq x; C x] with bounds
+/// [b_eq, b_eq] and [l_c, u_c] (rows of C with both sides infinite are left out and get
+/// z_c = 0); variable bounds are l, u; ±inf become ±1e20 (Ipopt's "no bound" is beyond
+/// ±1e19). Ipopt's stationarity ∇f + Jᵀλ − z_L + z_U = 0 is problem.hpp's with
+/// y_eq = λ_eq, z_c = λ_c, z_b = z_U − z_L. Fixed variables (l = u) are parameters inside
+/// Ipopt (fixed_variable_treatment make_parameter), so their multiplier z_b,i is recovered
+/// from the stationarity row i.
+///
+/// Algorithm options fixed here: adaptive barrier parameter with the probing oracle
+/// (the monotone default fails two Maros–Meszaros problems), constant Hessian and
+/// Jacobians declared, no bound relaxation by default (see IpoptSettings).
+///
+/// Status mapping (Ipopt's ApplicationReturnStatus → qp::Status):
+///   Solve_Succeeded, Solved_To_Acceptable_Level   → kSolved
+///   Infeasible_Problem_Detected                   → kInfeasible
+///   Maximum_Iterations_Exceeded, Maximum_CpuTime_Exceeded → kIterationLimit
+///   every other value, and any exception         → kNumericalError
+/// The acceptable level is set tight (IpoptSettings::acceptable_tolerance), so both
+/// "solved" values carry residuals of that order; solution.primal_residual and
+/// dual_residual are recomputed here from the data and say what was reached.
+/// On a status other than kSolved, x is Ipopt's last iterate if finite, else 0.
+/// solve() never throws; nothing is printed (print_level 0, banner suppressed, no
+/// options file read).
+
+#include <quatasc/qp/solver.hpp>
+
+#include <memory>
+
+namespace quatasc::solvers {
+
+/// Settings of the Ipopt backend (Ipopt option names in brackets).
+struct IpoptSettings {
+  double tolerance = 1e-10;             ///< [tol] scaled KKT error for convergence
+  double constraint_tolerance = 1e-10;  ///< [constr_viol_tol] absolute
+  double dual_tolerance = 1e-10;        ///< [dual_inf_tol] absolute
+  double complementarity_tolerance = 1e-10;  ///< [compl_inf_tol] absolute
+  double acceptable_tolerance = 1e-8;   ///< [acceptable_tol] and the acceptable absolute tolerances
+  int max_iterations = 3000;            ///< [max_iter]
+  double max_cpu_time = 1e6;            ///< [max_cpu_time] seconds
+  /// [bound_relax_factor]: Ipopt relaxes bounds by this relative amount internally; 0 keeps
+  /// them exact (primal residuals at round-off level).
+  double bound_relax_factor = 0.0;
+  int print_level = 0;  ///< [print_level] 0 = silent
+};
+
+/// Ipopt backend, see the file comment.
+class IpoptSolver final : public qp::Solver {
+ public:
+  IpoptSolver();
+  explicit IpoptSolver(const IpoptSettings& settings);
+  ~IpoptSolver() override;
+  IpoptSolver(const IpoptSolver&) = delete;
+  IpoptSolver& operator=(const IpoptSolver&) = delete;
+
+  const char* name() const override { return "ipopt"; }
+  qp::Capabilities capabilities() const override { return {true, false, false}; }
+  /// Creates and initializes the Ipopt application. Throws std::invalid_argument for
+  /// negative sizes, std::runtime_error if Ipopt rejects the options.
+  void setup(const qp::Dimensions& dims) override;
+  /// See the file comment. Allocates; never throws.
+  qp::Status solve(const qp::Problem& problem, const qp::Solution* warm_start,
+                   qp::Solution& solution) noexcept override;
+
+  const IpoptSettings& settings() const { return settings_; }
+  /// Ipopt's ApplicationReturnStatus of the last solve (as an int, see IpReturnCodes_inc.h).
+  int last_ipopt_status() const { return last_ipopt_status_; }
+
+ private:
+  struct Impl;
+  IpoptSettings settings_{};
+  qp::Dimensions dims_{};
+  std::unique_ptr<Impl> impl_;
+  int last_ipopt_status_ = 0;
+};
+
+}  // namespace quatasc::solvers

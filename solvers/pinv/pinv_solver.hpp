@@ -1,0 +1,111 @@
+#pragma once
+/// \file
+/// The paper's baseline (eqs. 12–13): the weighted pseudoinverse solution of
+///
+///   minimize ½ xᵀHx + gᵀx   subject to   A x = b            (A = A_eq, b = b_eq)
+///
+/// which, with S = A H⁻¹ Aᵀ and w = S⁻¹(b + A H⁻¹ g), is
+///
+///   x = −H⁻¹g + H⁻¹Aᵀ w,        y_eq = −w                    (problem.hpp's signs)
+///
+/// For g = 0 this is eq. (12), x = A†b with A† = H⁻¹Aᵀ(AH⁻¹Aᵀ)⁻¹, H = M.
+///
+/// Factorizations: H by Cholesky (or its reciprocal diagonal when
+/// Problem::hessian_is_diagonal), S by a diagonally pivoted LDLᵀ, all written here on
+/// buffers sized by setup(); solve() neither allocates nor throws.
+///
+/// Rank deficiency and damping. The pivoted LDLᵀ reveals the rank of S: a pivot below
+/// `PinvSettings::singular_threshold` times the largest diagonal of S marks the remaining
+/// rows as dependent on the ones already eliminated.
+///  - damping λ = 0 (default): dependent rows are dropped (their part of w is zero), which
+///    is exact for consistent dependent rows (duplicated or combined task rows) because
+///    Aᵀw only matters modulo null(Aᵀ) = null(S). Inconsistent rows are detected afterwards
+///    (A x ≠ b) and answered with Status::kInfeasible.
+///  - damping λ > 0: when S is near singular — its smallest pivot is below
+///    `PinvSettings::damping_threshold` times its largest diagonal — S + λ²I is factored
+///    instead (damped least squares near singularity, as in Nakamura/Wampler); away from
+///    singularity the exact solution is returned. A damped solution does not satisfy
+///    A x = b exactly: it is returned as Status::kSolved, reported by damped() and by a
+///    non-zero primal_residual.
+///
+/// Inequalities. This backend cannot honour them: a problem with any finite C row or
+/// bound (Problem::has_inequalities()) gets Status::kUnsupported and x = 0 — unless
+/// `PinvSettings::clamp` is set, in which case finite *variable bounds* are honoured by
+/// saturation: the equality solution is computed ignoring them and then clipped into
+/// [l, u]; clamped() says whether any variable was clipped, solution.active_b marks which,
+/// and solution.primal_residual shows the equality violation the clipping caused (the
+/// clipped x is not the QP optimum, z_b stays 0). Finite C rows are unsupported even with
+/// clamping.
+
+#include <quatasc/qp/solver.hpp>
+
+#include <Eigen/Core>
+
+namespace quatasc::solvers {
+
+/// Settings of the pseudoinverse backend.
+struct PinvSettings {
+  /// Damping λ [units of the rows of A·H^{-1/2}] applied as S + λ²I when S is near singular;
+  /// 0 disables damping (dependent rows are dropped instead, see the file comment).
+  double damping = 0.0;
+  /// Relative pivot (pivot / largest diagonal of S) below which damping switches on.
+  double damping_threshold = 1e-6;
+  /// Relative pivot below which a row of S counts as dependent and is dropped (rank cut).
+  double singular_threshold = 1e-12;
+  /// Saturate x to finite variable bounds instead of answering kUnsupported.
+  bool clamp = false;
+  /// Equality rows violated by more than this (absolute, after solving with λ = 0) make the
+  /// problem infeasible (inconsistent dependent rows).
+  double feasibility_tolerance = 1e-9;
+};
+
+/// Weighted pseudoinverse backend, see the file comment. capabilities() = {false, false, true}.
+class PinvSolver final : public qp::Solver {
+ public:
+  PinvSolver() = default;
+  explicit PinvSolver(const PinvSettings& settings);
+
+  const char* name() const override { return "pinv"; }
+  qp::Capabilities capabilities() const override { return {false, false, true}; }
+  /// Sizes the workspace. Throws std::invalid_argument for negative sizes or invalid settings.
+  void setup(const qp::Dimensions& dims) override;
+  /// See the file comment. `warm_start` is ignored. Never allocates or throws.
+  qp::Status solve(const qp::Problem& problem, const qp::Solution* warm_start,
+                   qp::Solution& solution) noexcept override;
+
+  const PinvSettings& settings() const { return settings_; }
+  /// True if the last solve clipped at least one variable to its bounds (clamp mode).
+  bool clamped() const { return clamped_; }
+  /// True if the last solve factored S + λ²I (near singular, damping > 0).
+  bool damped() const { return damped_; }
+  /// Numerical rank of S = A H⁻¹ Aᵀ found by the last solve (rows kept).
+  int rank() const { return rank_; }
+
+ private:
+  bool factor_hessian(const qp::Problem& problem) noexcept;
+  void apply_hessian_inverse(Eigen::Ref<Eigen::VectorXd> v) const noexcept;
+  int factor_schur(double shift) noexcept;
+  void solve_schur(int rank, Eigen::Ref<Eigen::VectorXd> rhs) noexcept;
+
+  PinvSettings settings_{};
+  qp::Dimensions dims_{};
+  bool is_setup_ = false;
+  bool clamped_ = false;
+  bool damped_ = false;
+  int rank_ = 0;
+  double min_pivot_ratio_ = 1.0;  ///< smallest pivot / largest diagonal of S, last factorization
+  bool diagonal_ = false;
+
+  Eigen::MatrixXd L_h_;     ///< Cholesky factor of H (lower), dense case
+  Eigen::VectorXd h_inv_;   ///< 1/H_ii, diagonal case
+  Eigen::MatrixXd HinvAt_;  ///< H⁻¹Aᵀ, n×m
+  Eigen::MatrixXd S_;       ///< A H⁻¹ Aᵀ, m×m
+  Eigen::MatrixXd L_s_;     ///< pivoted LDLᵀ of S: unit lower L below the diagonal, D on it
+  Eigen::VectorXi perm_;    ///< row i of the factorization is row perm_[i] of S
+  Eigen::VectorXd w_;       ///< m
+  Eigen::VectorXd t_;       ///< m, permuted right-hand side
+  Eigen::VectorXd hg_;      ///< n, H⁻¹g
+  Eigen::VectorXd r_;       ///< n, residual buffer
+};
+
+}  // namespace quatasc::solvers
