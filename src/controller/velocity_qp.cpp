@@ -1,0 +1,122 @@
+#include <quatasc/controller/velocity_qp.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace quatasc::controller {
+
+namespace {
+void check_vector(const Eigen::VectorXd& v, int n, const std::string& field) {
+  if (v.size() != n)
+    throw std::invalid_argument("velocity_qp: " + field + ": expected " + std::to_string(n) +
+                                " entries, got " + std::to_string(v.size()));
+  for (int i = 0; i < n; ++i)
+    if (std::isnan(v[i])) throw std::invalid_argument("velocity_qp: " + field + "[" + std::to_string(i) + "]: NaN");
+}
+}  // namespace
+
+VelocityQp::VelocityQp(int n_joints, int n_rows, const JointLimits& limits, const VelocityQpSettings& settings)
+    : n_(n_joints), m_(n_rows), limits_(limits), settings_(settings) {
+  if (n_joints < 1) throw std::invalid_argument("velocity_qp: n_joints: expected >= 1, got " + std::to_string(n_joints));
+  if (n_rows < 0) throw std::invalid_argument("velocity_qp: n_rows: expected >= 0, got " + std::to_string(n_rows));
+  check_vector(limits.lower, n_, "limits.lower");
+  check_vector(limits.upper, n_, "limits.upper");
+  check_vector(limits.velocity, n_, "limits.velocity");
+  for (int i = 0; i < n_; ++i) {
+    if (limits.lower[i] > limits.upper[i])
+      throw std::invalid_argument("velocity_qp: limits.lower[" + std::to_string(i) + "]: " +
+                                  std::to_string(limits.lower[i]) + " > upper " + std::to_string(limits.upper[i]));
+    if (!(limits.velocity[i] >= 0.0))
+      throw std::invalid_argument("velocity_qp: limits.velocity[" + std::to_string(i) + "]: expected >= 0, got " +
+                                  std::to_string(limits.velocity[i]));
+  }
+  if (!(settings.sample_period > 0.0) || !std::isfinite(settings.sample_period))
+    throw std::invalid_argument("velocity_qp: sample_period: expected a finite value > 0 [s], got " +
+                                std::to_string(settings.sample_period));
+  if (settings.damper.enabled) {
+    if (!(settings.damper.gain > 0.0) || !std::isfinite(settings.damper.gain))
+      throw std::invalid_argument("velocity_qp: damper.gain: expected a finite value > 0 [1/s], got " +
+                                  std::to_string(settings.damper.gain));
+    if (!(settings.damper.margin >= 0.0) || !std::isfinite(settings.damper.margin))
+      throw std::invalid_argument("velocity_qp: damper.margin: expected a finite value >= 0, got " +
+                                  std::to_string(settings.damper.margin));
+  }
+  if (settings.slack.enabled && (!(settings.slack.weight > 0.0) || !std::isfinite(settings.slack.weight)))
+    throw std::invalid_argument("velocity_qp: slack.weight: expected a finite value > 0, got " +
+                                std::to_string(settings.slack.weight));
+  dims_ = qp::Dimensions{n_ + (settings.slack.enabled ? m_ : 0), m_, 0};
+}
+
+void VelocityQp::setup(qp::Problem& problem) const {
+  problem.resize(dims_);
+  write_hold(problem);
+}
+
+void VelocityQp::write_hold(qp::Problem& p) const noexcept {
+  p.H.setIdentity();
+  p.g.setZero();
+  p.A_eq.setZero();
+  p.b_eq.setZero();
+  p.l.setConstant(-qp::kInf);
+  p.u.setConstant(qp::kInf);
+  p.hessian_is_diagonal = true;
+}
+
+void VelocityQp::joint_velocity_bounds(const Eigen::Ref<const Eigen::VectorXd>& q, Eigen::Ref<Eigen::VectorXd> lo,
+                                       Eigen::Ref<Eigen::VectorXd> hi) const noexcept {
+  const DamperSettings& d = settings_.damper;
+  // k·h ≤ 1 keeps q + h·q̇ inside the safety window (see the header).
+  const double k = std::min(d.gain, 1.0 / settings_.sample_period);
+  for (int i = 0; i < n_; ++i) {
+    const double v = limits_.velocity[i];
+    double a = -v, b = v;
+    if (d.enabled) {
+      const double q_lo = limits_.lower[i] + d.margin, q_hi = limits_.upper[i] - d.margin;
+      // Infinite limits give ∓inf here (k > 0), which max/min ignore.
+      a = std::min(std::max(a, -k * (q[i] - q_lo)), v);
+      b = std::max(std::min(b, k * (q_hi - q[i])), -v);
+      if (a > b) a = b = 0.5 * (a + b);
+    }
+    lo[i] = a;
+    hi[i] = b;
+  }
+}
+
+bool VelocityQp::fill(const Eigen::Ref<const Eigen::MatrixXd>& A, const Eigen::Ref<const Eigen::VectorXd>& ydot_d,
+                      const Eigen::Ref<const Eigen::MatrixXd>& M, bool M_is_diagonal,
+                      const Eigen::Ref<const Eigen::VectorXd>& q, qp::Problem& p) const noexcept {
+  if (p.dimensions() != dims_ || p.H.rows() != dims_.n || p.H.cols() != dims_.n || p.A_eq.cols() != dims_.n ||
+      p.C.cols() != dims_.n)
+    return false;
+  if (A.rows() != m_ || A.cols() != n_ || ydot_d.size() != m_ || M.rows() != n_ || M.cols() != n_ ||
+      q.size() != n_ || !A.allFinite() || !ydot_d.allFinite() || !M.allFinite() || !q.allFinite()) {
+    write_hold(p);
+    return false;
+  }
+  const int ns = dims_.n - n_;  // slack variables (0 or m)
+  p.H.topLeftCorner(n_, n_) = M;
+  p.g.setZero();
+  p.A_eq.leftCols(n_) = A;
+  p.b_eq = ydot_d;
+  if (ns > 0) {
+    p.H.topRightCorner(n_, ns).setZero();
+    p.H.bottomLeftCorner(ns, n_).setZero();
+    p.H.bottomRightCorner(ns, ns).setIdentity();
+    p.H.bottomRightCorner(ns, ns) *= settings_.slack.weight;
+    p.A_eq.rightCols(ns).setIdentity();
+    p.l.tail(ns).setConstant(-qp::kInf);
+    p.u.tail(ns).setConstant(qp::kInf);
+  }
+  if (settings_.joint_bounds) {
+    joint_velocity_bounds(q, p.l.head(n_), p.u.head(n_));
+  } else {
+    p.l.head(n_).setConstant(-qp::kInf);
+    p.u.head(n_).setConstant(qp::kInf);
+  }
+  p.hessian_is_diagonal = M_is_diagonal;
+  return true;
+}
+
+}  // namespace quatasc::controller
