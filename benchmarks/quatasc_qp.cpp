@@ -1,0 +1,121 @@
+// quatasc-qp: solve one .qp file with one backend (JSON on stdout), or benchmark the
+// backends on a folder of .qp files (see quatasc_qp_bench.cpp).
+//
+//   quatasc-qp solve data/reference/maros_meszaros/HS21.qp --solver active_set
+//   quatasc-qp bench data/reference/maros_meszaros --solvers active_set,ipopt --repeat 5 --csv mm.csv
+//
+// Errors (unreadable or malformed file, unknown solver, bad options) print one line on
+// stderr and exit with 1. A solve that ends in a status other than "solved" still
+// prints its JSON and exits with 0: the status is the answer.
+
+#include "quatasc_qp_bench.hpp"
+
+#include <quatasc/qp/qp_file.hpp>
+#include <quatasc/solvers/registry/registry.hpp>
+
+#include <boost/program_options.hpp>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace po = boost::program_options;
+
+namespace {
+
+const char* kUsage =
+    "usage: quatasc-qp solve FILE [--solver NAME]\n"
+    "       quatasc-qp bench DIR [--solvers LIST] [--repeat K] [--csv FILE] [--tolerance T]\n";
+
+// A JSON number; JSON has no inf/nan, so those become null.
+std::string json_number(double v) {
+  if (!std::isfinite(v)) return "null";
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  return buf;
+}
+
+int run_solve(const std::string& file, const std::string& solver_name) {
+  auto solver = quatasc::solvers::make(solver_name);  // before reading: a bad name is the first error
+  const quatasc::qp::QpFile qp = quatasc::qp::read_qp_file(file);
+  const quatasc::qp::Problem problem = quatasc::qp::to_problem(qp);
+  solver->setup(problem.dimensions());
+  quatasc::qp::Solution solution;
+  solution.resize(problem.dimensions());
+  const auto t0 = std::chrono::steady_clock::now();
+  const quatasc::qp::Status status = solver->solve(problem, nullptr, solution);
+  const auto t1 = std::chrono::steady_clock::now();
+  const double time_us = std::chrono::duration<double, std::micro>(t1 - t0).count();
+  const bool solved = status == quatasc::qp::Status::kSolved;
+
+  std::ostringstream out;
+  out << "{\"status\": \"" << quatasc::qp::to_string(status) << "\", \"objective\": "
+      << (solved ? json_number(problem.objective(solution.x) + qp.r) : "null") << ", \"x\": [";
+  for (Eigen::Index i = 0; i < solution.x.size(); ++i)
+    out << (i ? ", " : "") << json_number(solution.x[i]);
+  out << "], \"iterations\": " << solution.iterations << ", \"time_us\": " << json_number(time_us) << "}\n";
+  std::cout << out.str();
+  return 0;
+}
+
+std::vector<std::string> split_list(const std::string& s) {
+  std::vector<std::string> items;
+  std::string item;
+  std::istringstream ss(s);
+  while (std::getline(ss, item, ','))
+    if (!item.empty()) items.push_back(item);
+  return items;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    po::options_description named("options");
+    named.add_options()
+        ("help,h", "print this help")
+        ("solver", po::value<std::string>()->default_value("active_set"), "solve: backend (pinv, active_set, ipopt)")
+        ("solvers", po::value<std::string>(), "bench: comma-separated backends (default: all)")
+        ("repeat", po::value<int>()->default_value(5), "bench: cold solves per problem and backend (median time)")
+        ("csv", po::value<std::string>(), "bench: write the per-problem table here and the summary to <stem>_summary.csv")
+        ("tolerance", po::value<double>()->default_value(1e-6), "bench: success = solved and relative objective error <= this");
+    po::options_description hidden;
+    hidden.add_options()("command", po::value<std::string>())("path", po::value<std::string>());
+    po::options_description all;
+    all.add(named).add(hidden);
+    po::positional_options_description positional;
+    positional.add("command", 1).add("path", 1);
+    po::variables_map vm;
+    po::store(po::command_line_parser(argc, argv).options(all).positional(positional).run(), vm);
+    po::notify(vm);
+    if (vm.count("help")) {
+      std::cout << kUsage << named;
+      return 0;
+    }
+    if (!vm.count("command") || !vm.count("path")) 
+      throw std::invalid_argument("missing command or path; usage: quatasc-qp solve FILE | bench DIR (see --help)");
+    const std::string command = vm["command"].as<std::string>();
+    const std::string path = vm["path"].as<std::string>();
+    if (command == "solve") return run_solve(path, vm["solver"].as<std::string>());
+    if (command == "bench") {
+      quatasc::programs::QpBenchOptions options;
+      options.directory = path;
+      options.solvers = vm.count("solvers") ? split_list(vm["solvers"].as<std::string>())
+                                            : quatasc::solvers::available();
+      options.repeat = vm["repeat"].as<int>();
+      if (options.repeat < 1) throw std::invalid_argument("--repeat: expected an integer >= 1, got " + std::to_string(options.repeat));
+      options.tolerance = vm["tolerance"].as<double>();
+      if (vm.count("csv")) options.csv = vm["csv"].as<std::string>();
+      return quatasc::programs::run_qp_bench(options);
+    }
+    throw std::invalid_argument("unknown command '" + command + "'; commands are [solve, bench]");
+  } catch (const std::exception& e) {
+    std::cerr << "quatasc-qp: " << e.what() << "\n";
+    return 1;
+  }
+}
