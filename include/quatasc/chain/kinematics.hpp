@@ -1,0 +1,82 @@
+#pragma once
+/// \file
+/// Pose T(χf) and Jacobian J_f of a feature chain, written into a preallocated workspace.
+///
+/// J_f is 6 × n_f, expressed in the world W, with the reference point at the chain's end
+/// frame o2 (DESIGN §3): J_f χ̇f = V_W_o2 = (v of o2's origin; ω of o2), both in W, relative
+/// to o1 (fixed in W). Columns:
+///   translation along a (frame i):  [a_W; 0]
+///   rotation about a (frame i):     [a_W × t̄; a_W]
+///   QuaternionJoint (eq. 3):        [x × t̄, y × t̄, z × t̄; x, y, z]
+/// with a_W the axis in W, x, y, z the axes of the frame after the quaternion in W, and
+/// t̄ = p_W_o2 − p_W_i the vector from the rotation point to the chain's end.
+///
+/// update_kinematics and update_jacobian do not allocate and do not throw.
+
+#include <quatasc/chain/feature_chain.hpp>
+
+#include <Eigen/Cholesky>
+
+#include <vector>
+
+namespace quatasc::chain {
+
+/// Workspace of one FeatureChain (allocates once in the constructor).
+struct ChainData {
+  explicit ChainData(const FeatureChain& chain);
+
+  /// Current feature coordinates; loop closure warm-starts from here.
+  FeatureCoordinates chi;
+  /// Pose of every frame in W after update_kinematics: [0] = o1, [num_primitives] = o2.
+  std::vector<Eigen::Isometry3d> X_W_frame;
+  /// Copies of the named frames (world poses) [m].
+  Eigen::Isometry3d X_W_o1 = Eigen::Isometry3d::Identity();
+  Eigen::Isometry3d X_W_f1 = Eigen::Isometry3d::Identity();
+  Eigen::Isometry3d X_W_f2 = Eigen::Isometry3d::Identity();
+  Eigen::Isometry3d X_W_o2 = Eigen::Isometry3d::Identity();
+  /// T(χf): pose of o2 in o1.
+  Eigen::Isometry3d X_o1_o2 = Eigen::Isometry3d::Identity();
+  /// 6 × n_f chain Jacobian (W, reference point o2, [linear; angular]).
+  Matrix6Xd J_f;
+
+  /// Loop-closure workspace (see loop_closure.hpp).
+  Matrix6Xd J_sel;
+  Eigen::MatrixXd normal_matrix;
+  Eigen::VectorXd rhs;
+  Eigen::VectorXd step;
+  Eigen::LDLT<Eigen::MatrixXd> ldlt;
+  FeatureCoordinates chi_backup;
+};
+
+/// Frame poses from data.chi (and the chain's constants) into data.X_W_frame and the named
+/// frames. No allocation.
+void update_kinematics(const FeatureChain& chain, ChainData& data);
+
+/// J_f from the current frame poses into data.J_f (call update_kinematics first). No
+/// allocation.
+void update_jacobian(const FeatureChain& chain, ChainData& data);
+
+/// update_kinematics then update_jacobian.
+void update_kinematics_and_jacobian(const FeatureChain& chain, ChainData& data);
+
+/// χf ⊕ h·χ̇f: scalars += h·χ̇f, and the feature quaternion rotated by the constant
+/// local angular velocity for h seconds (eq. 9 form). `chidot` has n_f entries laid out as
+/// the columns of J_f. No allocation.
+void integrate(const FeatureChain& chain, FeatureCoordinates& chi, const Eigen::VectorXd& chidot, double h);
+
+/// Rotation of an element: orientation of the frame after it relative to the frame before
+/// it (for an Euler triple in the Euler representation, the product of its three
+/// rotations), at the current data.X_W_frame. No allocation.
+Eigen::Quaterniond element_rotation(const FeatureChain& chain, const ChainData& data, int element);
+
+/// Euler read-out of an Euler element (what Fig. 6 plots): in the quaternion
+/// representation decompose_euler of the element's rotation (angles on the conventional
+/// branch, jumping at the singularity); in the Euler representation the three rotation
+/// coordinates themselves (continuous, as the loop closure carried them). Throws
+/// std::invalid_argument if `element` is not an Euler element (configuration misuse).
+geometry::EulerDecomposition euler_readout(const FeatureChain& chain, const ChainData& data, int element);
+
+/// Allocating convenience for tests and tools: T(χf) as the pose of o2 in W.
+Eigen::Isometry3d chain_pose(const FeatureChain& chain, const FeatureCoordinates& chi);
+
+}  // namespace quatasc::chain
