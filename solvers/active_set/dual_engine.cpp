@@ -87,9 +87,10 @@ bool DualEngine::load(const qp::Problem& p, bool diagonal) {
       const double* Ck = C_ + static_cast<std::size_t>(k) * n_ineq_;
       for (int i = 0; i < n_ineq_; ++i) cnorm_[i] += Ck[i] * Ck[i];
     }
-    // A zero row keeps norm 1: its violation is then the plain one, and adding it is
+    // C rows are used normalised (n = c/‖c‖): ratio tests and tolerances then do not
+    // depend on how a row happens to be scaled. A zero row keeps scale 1: adding it is
     // detected as dependent (→ infeasible), which is what a violated constant row is.
-    for (int i = 0; i < n_ineq_; ++i) cnorm_[i] = cnorm_[i] > 0.0 ? std::sqrt(cnorm_[i]) : 1.0;
+    for (int i = 0; i < n_ineq_; ++i) cnorm_[i] = cnorm_[i] > 0.0 ? 1.0 / std::sqrt(cnorm_[i]) : 1.0;
   }
   factor_.clear();
   std::fill(state_.begin(), state_.end(), std::int8_t{0});
@@ -120,7 +121,7 @@ double DualEngine::rhs(int g, int sigma) const {
   if (g < n_eq_) return b_[g];
   if (g < n_eq_ + n_ineq_) {
     const int i = g - n_eq_;
-    return sigma > 0 ? lc_[i] : -uc_[i];
+    return (sigma > 0 ? lc_[i] : -uc_[i]) * cnorm_[i];
   }
   const int i = g - n_eq_ - n_ineq_;
   return sigma > 0 ? lb_[i] : -ub_[i];
@@ -132,7 +133,7 @@ void DualEngine::gather(int g, int sigma) {
     for (int k = 0; k < n; ++k) np_[k] = A_[g + static_cast<std::size_t>(k) * n_eq_];
   } else {
     const int i = g - n_eq_;
-    const double s = static_cast<double>(sigma);
+    const double s = sigma * cnorm_[i];
     for (int k = 0; k < n; ++k) np_[k] = s * C_[i + static_cast<std::size_t>(k) * n_ineq_];
   }
 }
@@ -187,12 +188,15 @@ bool DualEngine::add_equalities() {
   solve_multipliers();
   if (!any_skipped) return true;
   // A row dependent on the others must agree with them at x.
+  x_scale_ = 0.0;
+  for (int i = 0; i < n_; ++i) x_scale_ = std::max(x_scale_, std::abs(x_[i]));
   for (int g = 0; g < n_eq_; ++g) {
     if (state_[g] != 0) continue;
     gather(g, 1);
     const double norm = std::sqrt(dot(np_.data(), np_.data(), n_));
     const double residual = dot(np_.data(), x_.data(), n_) - b_[g];
-    if (std::abs(residual) > tol_feas(b_[g], norm > 0.0 ? norm : 1.0)) return false;
+    const double scale = norm > 0.0 ? norm : 1.0;
+    if (std::abs(residual) / scale > tol_feas(b_[g] / scale)) return false;
   }
   return true;
 }
@@ -275,14 +279,25 @@ void DualEngine::make_dual_feasible() {
   }
 }
 
-double DualEngine::tol_feas(double b, double norm) const {
-  return tol_.feasibility * std::max(1.0, std::abs(b) / norm);
+double DualEngine::tol_feas(double b) const {
+  return tol_.feasibility * std::max({1.0, std::abs(b), x_scale_});
 }
 
 bool DualEngine::most_violated(int* g_out, int* sigma_out) {
   const int n = n_;
+  // Rounding in x grows with its size, so tolerances are relative to ‖x‖∞ above 1.
+  x_scale_ = 0.0;
+  for (int i = 0; i < n; ++i) x_scale_ = std::max(x_scale_, std::abs(x_[i]));
   double best = 0.0;
   bool found = false;
+  auto consider = [&](double violation, double bound, int g, int sigma) {
+    if (violation > best && violation > tol_feas(bound)) {
+      best = violation;
+      *g_out = g;
+      *sigma_out = sigma;
+      found = true;
+    }
+  };
   if (n_ineq_ > 0) {
     std::fill(cx_.begin(), cx_.end(), 0.0);
     for (int k = 0; k < n; ++k) {
@@ -293,40 +308,17 @@ bool DualEngine::most_violated(int* g_out, int* sigma_out) {
     // A row active on one side is still checked on the other (crossed bounds l > u).
     for (int i = 0; i < n_ineq_; ++i) {
       const int st = state_[n_eq_ + i];
-      const double norm = cnorm_[i];
-      const double lo = st > 0 ? 0.0 : (lc_[i] - cx_[i]) / norm;
-      if (lo > best && lo > tol_feas(lc_[i], norm)) {
-        best = lo;
-        *g_out = n_eq_ + i;
-        *sigma_out = 1;
-        found = true;
-      }
-      const double up = st < 0 ? 0.0 : (cx_[i] - uc_[i]) / norm;
-      if (up > best && up > tol_feas(uc_[i], norm)) {
-        best = up;
-        *g_out = n_eq_ + i;
-        *sigma_out = -1;
-        found = true;
-      }
+      const double s = cnorm_[i];
+      const double cx = cx_[i] * s, lo = lc_[i] * s, up = uc_[i] * s;
+      if (st <= 0) consider(lo - cx, lo, n_eq_ + i, 1);
+      if (st >= 0) consider(cx - up, up, n_eq_ + i, -1);
     }
   }
   const int off = n_eq_ + n_ineq_;
   for (int i = 0; i < n; ++i) {
     const int st = state_[off + i];
-    const double lo = st > 0 ? 0.0 : lb_[i] - x_[i];
-    if (lo > best && lo > tol_feas(lb_[i], 1.0)) {
-      best = lo;
-      *g_out = off + i;
-      *sigma_out = 1;
-      found = true;
-    }
-    const double up = st < 0 ? 0.0 : x_[i] - ub_[i];
-    if (up > best && up > tol_feas(ub_[i], 1.0)) {
-      best = up;
-      *g_out = off + i;
-      *sigma_out = -1;
-      found = true;
-    }
+    if (st <= 0) consider(lb_[i] - x_[i], lb_[i], off + i, 1);
+    if (st >= 0) consider(x_[i] - ub_[i], ub_[i], off + i, -1);
   }
   return found;
 }
@@ -353,7 +345,7 @@ bool DualEngine::add_violated(int g, int sigma, bool* limit) {
     double r_max = 0.0;
     for (int j = 0; j < k; ++j) r_max = std::max(r_max, std::abs(r_[j]));
     // r entries that are rounding noise must not block (they would allow huge dual steps).
-    const double r_tiny = 1e-14 * std::max(1.0, r_max);
+    const double r_tiny = 1e-12 * std::max(1.0, r_max);
     double t_partial = kInfinity;
     int blocking = -1;
     for (int j = 0; j < k; ++j) {

@@ -57,7 +57,11 @@ class DualEngine {
   /// Global index (eq rows, then C rows, then bounds), side and multiplier u ≥ 0 of entry j.
   int working_index(int j) const { return act_idx_[j]; }
   int working_side(int j) const { return act_side_[j]; }
-  double working_multiplier(int j) const { return u_[j]; }
+  /// Multiplier of entry j for the row as given (a C row's normalisation undone).
+  double working_multiplier(int j) const {
+    const int g = act_idx_[j];
+    return g >= n_eq_ && g < n_eq_ + n_ineq_ ? u_[j] * cnorm_[g - n_eq_] : u_[j];
+  }
   int iterations() const { return iterations_; }
   int bound_offset() const { return n_eq_ + n_ineq_; }
 
@@ -89,7 +93,8 @@ class DualEngine {
   /// The GI inner loop for violated constraint (g, σ): partial steps (drops) until the
   /// full step adds it. Returns false if the problem is infeasible.
   bool add_violated(int g, int sigma, bool* limit);
-  double tol_feas(double b, double norm) const;
+  /// Violation tolerance of a (normalised) row with right-hand side b.
+  double tol_feas(double b) const;
 
   int n_ = 0, n_eq_ = 0, n_ineq_ = 0;
   bool diagonal_ = true;
@@ -113,7 +118,9 @@ class DualEngine {
   std::vector<int> act_idx_;
   std::vector<std::int8_t> act_side_;
   std::vector<std::int8_t> state_;  ///< per global index: 0 inactive, else side in W (eq: 1)
-  std::vector<double> cx_, cnorm_;  ///< n_ineq
+  std::vector<double> cx_;     ///< C x (n_ineq)
+  std::vector<double> cnorm_;  ///< 1/‖c_i‖ of the C rows (1 for a zero row)
+  double x_scale_ = 1.0;       ///< ‖x‖∞ at the last violation check
   GramFactor factor_;
   int iterations_ = 0;
   int max_iterations_ = 0;
