@@ -1,0 +1,46 @@
+#pragma once
+/// \file
+/// The uncertainty the assembly strategy has to resolve: the true case pose and the true
+/// grasp differ from the nominal ones by a planar offset (x, y, yaw). The controller only
+/// ever sees the nominal values (EstopScene's nominal_* accessors); the truth is in
+/// EstopScene::ground_truth().
+
+#include <quatasc/sim/scene_config.hpp>
+
+#include <cstdint>
+
+namespace quatasc::sim {
+
+/// A rigid motion in a plane: translation (x, y) and rotation yaw about the plane's normal.
+struct PlanarOffset {
+  double x = 0.0;    ///< [m]
+  double y = 0.0;    ///< [m]
+  double yaw = 0.0;  ///< [rad]
+  /// The offset as a pose: translation (x, y, 0) then rotation yaw about z.
+  Eigen::Isometry3d pose() const;
+};
+
+/// One draw of the scene's uncertainty.
+struct Uncertainty {
+  /// True case: X_W_C = X_W_C_nominal · case_offset.pose() (offset in C, about C's origin).
+  PlanarOffset case_offset;
+  /// True grasp: X_G_T = grasp_offset.pose() · X_G_T_nominal (offset in G, about G's origin).
+  PlanarOffset grasp_offset;
+  /// Seed of the sensor noise generator.
+  std::uint64_t noise_seed = 0;
+};
+
+/// Uniform draw within config.uncertainty's half-ranges, from `seed` (deterministic:
+/// mt19937_64 and an explicit uniform mapping, the same on every platform). The noise
+/// seed is derived from `seed` as well.
+Uncertainty draw_uncertainty(const SceneConfig& config, std::uint64_t seed);
+/// The same with config.uncertainty.seed.
+Uncertainty draw_uncertainty(const SceneConfig& config);
+/// No perturbation (true = nominal), with the given noise seed.
+Uncertainty no_uncertainty(std::uint64_t noise_seed = 0);
+
+/// The true case pose X_W_C and grasp X_G_T of a draw.
+Eigen::Isometry3d true_case_pose(const SceneConfig& config, const Uncertainty& u);
+Eigen::Isometry3d true_grasp(const SceneConfig& config, const Uncertainty& u);
+
+}  // namespace quatasc::sim

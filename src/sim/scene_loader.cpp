@@ -1,0 +1,301 @@
+// load_scene(): the YAML scene file → SceneConfig. Structural checks (unknown, missing,
+// wrongly typed, non-finite values) happen here with the node's line; range and
+// cross-field checks are validate_scene()'s, re-thrown here with the key's line.
+
+#include <quatasc/sim/scene_config.hpp>
+
+#include "scene_errors.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <map>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+
+namespace quatasc::sim {
+namespace {
+
+constexpr double kDeg = 3.14159265358979323846 / 180.0;
+
+// Where each key was found: "case.hole_diameter_m" → line (1-based).
+using LineMap = std::map<std::string, int>;
+
+std::string scalar_text(const YAML::Node& n) {
+  if (n.IsScalar()) return "'" + n.Scalar() + "'";
+  if (n.IsSequence()) return "a sequence";
+  if (n.IsMap()) return "a mapping";
+  return "nothing";
+}
+
+class MapReader {
+ public:
+  MapReader(const YAML::Node& node, std::string path, const std::string& file, LineMap& lines)
+      : node_(node), path_(std::move(path)), file_(file), lines_(lines) {
+    if (!node_.IsMap()) fail(node_, "expected a mapping, got " + scalar_text(node_));
+    for (const auto& kv : node_) {
+      const std::string key = kv.first.as<std::string>();
+      lines_[full(key)] = kv.first.Mark().line + 1;
+    }
+  }
+
+  [[noreturn]] void fail(const YAML::Node& at, const std::string& why, const std::string& key = "") const {
+    std::ostringstream os;
+    os << file_;
+    if (!at.Mark().is_null()) os << ":" << at.Mark().line + 1;
+    os << ": key '" << (key.empty() ? (path_.empty() ? std::string("<root>") : path_) : full(key)) << "': " << why;
+    throw std::runtime_error(os.str());
+  }
+
+  YAML::Node get(const char* key, const char* expected) {
+    seen_.insert(key);
+    const YAML::Node n = node_[key];
+    if (!n.IsDefined() || n.IsNull()) {
+      std::ostringstream os;
+      os << file_;
+      if (!node_.Mark().is_null()) os << ":" << node_.Mark().line + 1;
+      os << ": key '" << (path_.empty() ? std::string("<root>") : path_) << "' is missing '" << key << "' ("
+         << expected << ")";
+      throw std::runtime_error(os.str());
+    }
+    return n;
+  }
+
+  double number(const char* key, const char* expected = "a finite number") {
+    const YAML::Node n = get(key, expected);
+    return as_number(n, key, expected);
+  }
+
+  double as_number(const YAML::Node& n, const std::string& key, const char* expected) const {
+    double v = 0;
+    if (!n.IsScalar() || !YAML::convert<double>::decode(n, v)) fail(n, std::string("expected ") + expected + ", got " + scalar_text(n), key);
+    if (!std::isfinite(v)) fail(n, std::string("expected ") + expected + " (finite), got " + scalar_text(n), key);
+    return v;
+  }
+
+  long long integer(const char* key, const char* expected = "an integer") {
+    const YAML::Node n = get(key, expected);
+    long long v = 0;
+    if (!n.IsScalar() || !YAML::convert<long long>::decode(n, v))
+      fail(n, std::string("expected ") + expected + ", got " + scalar_text(n), key);
+    return v;
+  }
+
+  std::uint64_t unsigned_integer(const char* key, const char* expected) {
+    const YAML::Node n = get(key, expected);
+    std::uint64_t v = 0;
+    if (!n.IsScalar() || n.Scalar().empty() || n.Scalar()[0] == '-' || !YAML::convert<std::uint64_t>::decode(n, v))
+      fail(n, std::string("expected ") + expected + ", got " + scalar_text(n), key);
+    return v;
+  }
+
+  bool boolean(const char* key) {
+    const YAML::Node n = get(key, "true or false");
+    bool v = false;
+    if (!n.IsScalar() || !YAML::convert<bool>::decode(n, v)) fail(n, "expected true or false, got " + scalar_text(n), key);
+    return v;
+  }
+
+  Eigen::VectorXd vector(const char* key, int size, const char* expected) {
+    const YAML::Node n = get(key, expected);
+    return as_vector(n, key, size, expected);
+  }
+
+  Eigen::VectorXd as_vector(const YAML::Node& n, const std::string& key, int size, const char* expected) const {
+    if (!n.IsSequence() || (size > 0 && static_cast<int>(n.size()) != size))
+      fail(n, std::string("expected ") + expected + ", got " + scalar_text(n) +
+                  (n.IsSequence() ? " of " + std::to_string(n.size()) + " entries" : ""), key);
+    Eigen::VectorXd v(static_cast<int>(n.size()));
+    for (std::size_t i = 0; i < n.size(); ++i) v[static_cast<int>(i)] = as_number(n[i], key, expected);
+    return v;
+  }
+
+  Eigen::Isometry3d pose(const std::string& prefix) {
+    const std::string xyz = prefix + "_xyz_m", rpy = prefix + "_rpy_deg";
+    const Eigen::Vector3d p = vector(xyz.c_str(), 3, "[x, y, z] in metres");
+    const Eigen::Vector3d r = vector(rpy.c_str(), 3, "[roll, pitch, yaw] in degrees") * kDeg;
+    // URDF's convention: R = Rz(yaw) Ry(pitch) Rx(roll).
+    Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+    X.linear() = (Eigen::AngleAxisd(r.z(), Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(r.y(), Eigen::Vector3d::UnitY()) *
+                  Eigen::AngleAxisd(r.x(), Eigen::Vector3d::UnitX()))
+                     .toRotationMatrix();
+    X.translation() = p;
+    return X;
+  }
+
+  MapReader map(const char* key) { return MapReader(get(key, "a mapping"), full(key), file_, lines_); }
+
+  /// Every key of the mapping must have been read.
+  void finish() const {
+    for (const auto& kv : node_) {
+      const std::string key = kv.first.as<std::string>();
+      if (!seen_.count(key)) {
+        std::string known;
+        for (const auto& s : seen_) known += (known.empty() ? "" : ", ") + s;
+        fail(kv.first, "unknown key; keys of '" + (path_.empty() ? std::string("<root>") : path_) + "' are [" + known + "]", key);
+      }
+    }
+  }
+
+  std::string full(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
+  const YAML::Node& node() const { return node_; }
+  const std::string& file() const { return file_; }
+  LineMap& lines() { return lines_; }
+
+ private:
+  YAML::Node node_;
+  std::string path_;
+  std::string file_;
+  LineMap& lines_;
+  std::set<std::string> seen_;
+};
+
+void read_case(MapReader r, CaseConfig& c) {
+  c.X_W_C_nominal = r.pose("nominal");
+  c.outer_size = r.vector("outer_size_m", 3, "[x, y, z] in metres");
+  c.top_thickness = r.number("top_thickness_m");
+  c.wall_thickness = r.number("wall_thickness_m");
+  c.hole_center = r.vector("hole_center_m", 2, "[x, y] in metres");
+  c.hole_diameter = r.number("hole_diameter_m");
+  c.hole_wedges = static_cast<int>(r.integer("hole_wedges"));
+  c.wedge_ring_width = r.number("wedge_ring_width_m");
+  c.margin = r.number("margin_m");
+  c.friction = r.number("friction");
+  r.finish();
+}
+
+void read_button(MapReader r, ButtonConfig& b) {
+  b.body_diameter = r.number("body_diameter_m");
+  b.body_length = r.number("body_length_m");
+  b.head_diameter = r.number("head_diameter_m");
+  b.head_length = r.number("head_length_m");
+  b.mass = r.number("mass_kg");
+  b.margin = r.number("margin_m");
+  b.friction = r.number("friction");
+  r.finish();
+}
+
+void read_gripper(MapReader r, GripperConfig& g) {
+  const YAML::Node parts = r.get("parts", "a sequence of {name, size_m, center_m, mass_kg}");
+  if (!parts.IsSequence()) r.fail(parts, "expected a sequence of {name, size_m, center_m, mass_kg}, got " + scalar_text(parts), "parts");
+  g.parts.clear();
+  for (std::size_t i = 0; i < parts.size(); ++i) {
+    MapReader p(parts[i], r.full("parts[" + std::to_string(i) + "]"), r.file(), r.lines());
+    GripperPart part;
+    const YAML::Node name = p.get("name", "a string");
+    if (!name.IsScalar()) p.fail(name, "expected a string, got " + scalar_text(name), "name");
+    part.name = name.Scalar();
+    part.size = p.vector("size_m", 3, "[x, y, z] edge lengths in metres");
+    part.center = p.vector("center_m", 3, "[x, y, z] in metres");
+    part.mass = p.number("mass_kg");
+    p.finish();
+    g.parts.push_back(part);
+  }
+  g.margin = r.number("margin_m");
+  g.friction = r.number("friction");
+  g.X_G_T_nominal = r.pose("grasp");
+  r.finish();
+}
+
+void read_sensor(MapReader r, SensorConfig& s) {
+  s.X_F_S = r.pose("flange_to_sensor");
+  s.linear_stiffness = r.vector("linear_stiffness_N_m", 3, "[kx, ky, kz] in N/m");
+  s.angular_stiffness = r.vector("angular_stiffness_Nm_rad", 3, "[kx, ky, kz] in N m/rad");
+  s.damping_ratio = r.number("damping_ratio");
+  s.lowpass_time_constant = r.number("lowpass_time_constant_s");
+  s.bias.head<3>() = r.vector("bias_force_N", 3, "[fx, fy, fz] in N");
+  s.bias.tail<3>() = r.vector("bias_torque_Nm", 3, "[tx, ty, tz] in N m");
+  s.noise_stddev.head<3>() = r.vector("noise_force_stddev_N", 3, "[fx, fy, fz] in N");
+  s.noise_stddev.tail<3>() = r.vector("noise_torque_stddev_Nm", 3, "[tx, ty, tz] in N m");
+  s.payload_compensation = r.boolean("payload_compensation");
+  r.finish();
+}
+
+void read_servo(MapReader r, ServoConfig& s) {
+  s.time_constant = r.number("time_constant_s");
+  const char* what = "a number or a list of numbers in rad/s^2";
+  const YAML::Node a = r.get("acceleration_limit_rad_s2", what);
+  if (a.IsSequence())
+    s.acceleration_limits = r.as_vector(a, "acceleration_limit_rad_s2", 0, what);
+  else
+    s.acceleration_limits = Eigen::VectorXd::Constant(1, r.as_number(a, "acceleration_limit_rad_s2", what));
+  r.finish();
+}
+
+void read_simulation(MapReader r, SimulationConfig& m) {
+  m.gravity = r.number("gravity_m_s2");
+  m.control_period = r.number("control_period_s");
+  m.substeps = static_cast<int>(r.integer("substeps_per_control_period"));
+  m.solver_iterations = static_cast<int>(r.integer("solver_iterations"));
+  m.contact_erp = r.number("contact_erp");
+  m.settle_time = r.number("settle_time_s");
+  r.finish();
+}
+
+void read_uncertainty(MapReader r, UncertaintyConfig& u) {
+  u.seed = r.unsigned_integer("seed", "a non-negative integer");
+  u.case_xy = r.vector("case_xy_half_range_m", 2, "[x, y] in metres");
+  u.case_yaw = r.number("case_yaw_half_range_deg") * kDeg;
+  u.grasp_xy = r.vector("grasp_xy_half_range_m", 2, "[x, y] in metres");
+  u.grasp_yaw = r.number("grasp_yaw_half_range_deg") * kDeg;
+  r.finish();
+}
+
+int line_of(const LineMap& lines, const std::string& key) {
+  // validate_scene() names poses by prefix ("case.nominal"); the file has "_xyz_m".
+  for (const std::string& k : {key, key + "_xyz_m", key + "_rpy_deg"}) {
+    const auto it = lines.find(k);
+    if (it != lines.end()) return it->second;
+  }
+  const auto dot = key.rfind('.');
+  return dot == std::string::npos ? 0 : line_of(lines, key.substr(0, dot));
+}
+
+}  // namespace
+
+SceneConfig load_scene(const std::string& file) {
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(file);
+  } catch (const YAML::BadFile&) {
+    throw std::runtime_error(file + ": cannot open the scene file");
+  } catch (const YAML::Exception& e) {
+    std::ostringstream os;
+    os << file;
+    if (!e.mark.is_null()) os << ":" << e.mark.line + 1;
+    os << ": YAML syntax error: " << e.msg;
+    throw std::runtime_error(os.str());
+  }
+
+  SceneConfig c;
+  c.source_file = file;
+  LineMap lines;
+  MapReader r(root, "", file, lines);
+  {
+    MapReader w = r.map("world");
+    c.X_W_B = w.pose("robot_base");
+    w.finish();
+  }
+  read_case(r.map("case"), c.casing);
+  read_button(r.map("button"), c.button);
+  read_gripper(r.map("gripper"), c.gripper);
+  read_sensor(r.map("sensor"), c.sensor);
+  read_servo(r.map("servo"), c.servo);
+  read_simulation(r.map("simulation"), c.simulation);
+  read_uncertainty(r.map("uncertainty"), c.uncertainty);
+  r.finish();
+
+  try {
+    validate_scene(c);
+  } catch (const detail::FieldError& e) {
+    std::ostringstream os;
+    os << file;
+    if (const int line = line_of(lines, e.key())) os << ":" << line;
+    os << ": key '" << e.key() << "': " << e.reason();
+    throw std::runtime_error(os.str());
+  }
+  return c;
+}
+
+}  // namespace quatasc::sim
