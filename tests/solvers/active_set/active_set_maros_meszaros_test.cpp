@@ -1,5 +1,5 @@
 // Active-set backend on the Maros–Meszaros dense positive-definite set
-// (QUATASC_SHARED_DIR/data/maros_meszaros_pd): every problem solved within 1e-6 relative
+// (data/reference/maros_meszaros, a copy of the shared set): every problem solved within 1e-6 relative
 // objective error, cold and warm-started from its own solution.
 
 #include <quatasc/solvers/active_set/active_set_solver.hpp>
@@ -17,7 +17,7 @@ namespace {
 
 std::vector<std::string> problem_files() {
   std::vector<std::string> files;
-  const std::filesystem::path dir = std::filesystem::path(QUATASC_SHARED_DIR) / "data" / "maros_meszaros_pd";
+  const std::filesystem::path dir = std::filesystem::path(QUATASC_TEST_DATA_DIR) / "reference" / "maros_meszaros";
   if (!std::filesystem::is_directory(dir)) return files;
   for (const auto& entry : std::filesystem::directory_iterator(dir))
     if (entry.path().extension() == ".qp") files.push_back(entry.path().string());
@@ -27,7 +27,7 @@ std::vector<std::string> problem_files() {
 
 TEST(ActiveSetMarosMeszaros, AllEighteenSolveColdAndWarm) {
   const std::vector<std::string> files = problem_files();
-  ASSERT_EQ(files.size(), 18u) << "expected the 18 problems in " << QUATASC_SHARED_DIR "/data/maros_meszaros_pd";
+  ASSERT_EQ(files.size(), 18u) << "expected the 18 problems in " << QUATASC_TEST_DATA_DIR "/reference/maros_meszaros";
   int solved = 0;
   for (const std::string& path : files) {
     const qp::QpFile file = qp::read_qp_file(path);
