@@ -1,0 +1,267 @@
+/// \file
+/// The per-sample work of a task (see quatasc/task/task_data.hpp): no allocation, no throw.
+
+#include <quatasc/task/task_data.hpp>
+
+#include <quatasc/geometry/euler.hpp>
+#include <quatasc/geometry/quaternion.hpp>
+#include <quatasc/geometry/spatial.hpp>
+#include <quatasc/task/orientation_control.hpp>
+
+namespace quatasc::task {
+
+const char* to_string(TaskStatus status) {
+  switch (status) {
+    case TaskStatus::kOk: return "ok";
+    case TaskStatus::kChainSingular: return "chain_singular";
+    case TaskStatus::kLoopClosureNotConverged: return "loop_closure_not_converged";
+    case TaskStatus::kNonFiniteInput: return "non_finite_input";
+  }
+  return "?";
+}
+
+TaskData::TaskData(const Task& task)
+    : chain(task.chain()),
+      commands(static_cast<std::size_t>(task.num_outputs())),
+      Q_ref(task.groups().size(), Eigen::Quaterniond::Identity()),
+      y(Eigen::VectorXd::Zero(task.num_outputs())),
+      generalized_force(Eigen::VectorXd::Zero(task.num_outputs())),
+      A(Eigen::MatrixXd::Zero(task.num_outputs(), task.num_joints())),
+      ydot_d(Eigen::VectorXd::Zero(task.num_outputs())),
+      orientation_error(task.groups().size(), Eigen::Vector3d::Zero()),
+      Q_cur(task.groups().size(), Eigen::Quaterniond::Identity()),
+      active_outputs(Eigen::VectorXi::Zero(task.num_outputs())),
+      J_r(Matrix6Xd::Zero(6, task.num_joints())),
+      Jf_inv_Jr(Matrix6Xd::Zero(6, task.num_joints())),
+      Jf_inv(Matrix6d::Zero()),
+      F_W_o2(Vector6d::Zero()) {
+  for (std::size_t g = 0; g < task.groups().size(); ++g) {
+    Q_cur[g] = chain::element_rotation(task.chain(), chain, task.groups()[g].element);
+    Q_ref[g] = Q_cur[g];
+  }
+  for (int i = 0; i < task.num_outputs(); ++i) {
+    const Output& o = task.output(i);
+    if (o.kind == OutputKind::kFeatureCoordinate) y[i] = chain.chi.scalars[o.index];
+    commands[static_cast<std::size_t>(i)].position = y[i];
+  }
+}
+
+namespace {
+
+// The three Euler angles of an element run as rotation coordinates.
+Eigen::Vector3d euler_coordinates(const Task& task, const TaskData& data, const OrientationGroup& group) {
+  const chain::FeatureChain& chain = task.chain();
+  const int first = chain.elements()[static_cast<std::size_t>(group.element)].first_primitive;
+  Eigen::Vector3d angles;
+  for (int k = 0; k < 3; ++k) {
+    angles[k] = data.chain.chi.scalars[chain.primitives()[static_cast<std::size_t>(first + k)].scalar_index];
+  }
+  return angles;
+}
+
+void zero_results(TaskData& data) {
+  data.A.setZero();
+  data.ydot_d.setZero();
+}
+
+}  // namespace
+
+TaskStatus update_constraints(const Task& task, TaskData& data, const Eigen::VectorXd& q,
+                              const Eigen::Isometry3d& X_B_flange, const Matrix6Xd& J_B_flange) {
+  const int n = task.num_joints();
+  if (q.size() != n || J_B_flange.cols() != n || !q.allFinite() || !X_B_flange.matrix().allFinite() ||
+      !J_B_flange.allFinite()) {
+    zero_results(data);
+    data.status = TaskStatus::kNonFiniteInput;
+    return data.status;
+  }
+  data.status = TaskStatus::kOk;
+
+  // 1. Loop closure from the robot side.
+  data.X_W_flange = task.X_W_base() * X_B_flange;
+  data.X_W_o2_robot = data.X_W_flange * task.X_flange_o2();
+  data.closure = chain::close_loop(task.chain(), data.chain, data.X_W_o2_robot, task.settings().loop_closure);
+  if (!data.closure.converged()) data.status = TaskStatus::kLoopClosureNotConverged;
+
+  // 2. J_r: robot Jacobian in W with the reference point moved from the flange to o2.
+  Matrix6d to_o2 = Matrix6d::Zero();
+  const Eigen::Matrix3d& R_WB = task.X_W_base().linear();
+  to_o2.topLeftCorner<3, 3>() = R_WB;
+  to_o2.bottomRightCorner<3, 3>() = R_WB;
+  to_o2 = geometry::twist_shift_matrix(data.X_W_o2_robot.translation() - data.X_W_flange.translation()) * to_o2;
+  data.J_r.noalias() = to_o2 * J_B_flange;
+
+  // 3. J_f⁻¹ through its SVD (6 × 6, fixed size: no allocation); damped near a singularity.
+  const Matrix6d J_f = data.chain.J_f;
+  data.svd.compute(J_f, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  const Vector6d& sigma = data.svd.singularValues();
+  data.jf_sigma_min = sigma[5];
+  Vector6d inv_sigma;
+  const bool damped = !(sigma[5] >= task.settings().singular_value_threshold);
+  const double lambda2 = task.settings().damping * task.settings().damping;
+  for (int k = 0; k < 6; ++k) inv_sigma[k] = damped ? sigma[k] / (sigma[k] * sigma[k] + lambda2) : 1.0 / sigma[k];
+  if (damped && data.status == TaskStatus::kOk) data.status = TaskStatus::kChainSingular;
+  data.Jf_inv.noalias() = data.svd.matrixV() * inv_sigma.asDiagonal() * data.svd.matrixU().transpose();
+  data.Jf_inv_Jr.noalias() = data.Jf_inv * data.J_r;
+
+  // A = C_q + C_f J_f⁻¹ J_r, row by row, and the position-level values y.
+  for (int i = 0; i < task.num_outputs(); ++i) {
+    const Output& o = task.output(i);
+    switch (o.kind) {
+      case OutputKind::kFeatureCoordinate:
+        data.A.row(i) = data.Jf_inv_Jr.row(o.velocity_index);
+        data.y[i] = data.chain.chi.scalars[o.index];
+        break;
+      case OutputKind::kJointCoordinate:
+        data.A.row(i).setZero();
+        data.A(i, o.index) = 1.0;
+        data.y[i] = q[o.index];
+        break;
+      case OutputKind::kAngularVelocity: {
+        const OrientationGroup& group = task.groups()[static_cast<std::size_t>(o.index)];
+        if (group.euler_coordinates) {
+          // ω_local = E_local(φ, θ, ψ) θ̇: C_f's row is a row of the rate matrix.
+          const Eigen::Matrix3d E =
+              geometry::euler_rate_matrix_local(group.sequence, euler_coordinates(task, data, group));
+          data.A.row(i).noalias() = E.row(o.axis) * data.Jf_inv_Jr.middleRows<3>(o.velocity_index);
+        } else {
+          data.A.row(i) = data.Jf_inv_Jr.row(o.velocity_index + o.axis);
+        }
+        data.y[i] = 0.0;
+        break;
+      }
+    }
+  }
+  for (std::size_t g = 0; g < task.groups().size(); ++g) {
+    data.Q_cur[g] = chain::element_rotation(task.chain(), data.chain, task.groups()[g].element);
+  }
+  return data.status;
+}
+
+void update_wrench(const Task& task, TaskData& data, const Vector6d& F_S) {
+  // Sensor wrench → W → reference point o2.
+  const Eigen::Isometry3d X_W_S = data.X_W_flange * task.X_flange_sensor();
+  const Eigen::Vector3d p_o2 = data.chain.X_W_o2.translation();
+  data.F_W_o2 = geometry::shift_wrench(geometry::rotate_spatial(X_W_S.linear(), F_S), p_o2 - X_W_S.translation());
+  const Eigen::Vector3d f = data.F_W_o2.head<3>();
+  const Eigen::Vector3d tau_o2 = data.F_W_o2.tail<3>();
+  for (int i = 0; i < task.num_outputs(); ++i) {
+    const Output& o = task.output(i);
+    switch (o.kind) {
+      case OutputKind::kFeatureCoordinate:
+        // The dual of χf,i: J_f,iᵀ F (power ⟨J_f,i χ̇, F⟩ = χ̇ F_i).
+        data.generalized_force[i] = data.chain.J_f.col(o.velocity_index).dot(data.F_W_o2);
+        break;
+      case OutputKind::kJointCoordinate:
+        data.generalized_force[i] = 0.0;
+        break;
+      case OutputKind::kAngularVelocity: {
+        // Torque about the element's local axis at its rotation point (the frame after it
+        // shares the origin of the frame before it).
+        const OrientationGroup& group = task.groups()[static_cast<std::size_t>(o.index)];
+        const Eigen::Isometry3d& X_W_E =
+            data.chain.X_W_frame[static_cast<std::size_t>(task.chain().element_frame_after(group.element))];
+        const Eigen::Vector3d tau_E = tau_o2 + (p_o2 - X_W_E.translation()).cross(f);
+        data.generalized_force[i] = X_W_E.linear().col(o.axis).dot(tau_E);
+        break;
+      }
+    }
+  }
+}
+
+void update_rates(const Task& task, TaskData& data, double h) {
+  const std::vector<OrientationGroup>& groups = task.groups();
+  // Eq. (8) per group, projected onto the position-controlled axes.
+  for (std::size_t g = 0; g < groups.size(); ++g) {
+    Eigen::Vector3d gains = Eigen::Vector3d::Zero(), feed_forward = Eigen::Vector3d::Zero();
+    std::array<bool, 3> position_axes{{false, false, false}};
+    for (int k = 0; k < 3; ++k) {
+      const int i = groups[g].output_of_axis[static_cast<std::size_t>(k)];
+      if (i < 0) continue;
+      const OutputCommand& c = data.commands[static_cast<std::size_t>(i)];
+      position_axes[static_cast<std::size_t>(k)] = c.mode == ControlMode::kPosition;
+      gains[k] = c.position_gain;
+      feed_forward[k] = c.velocity;
+    }
+    data.orientation_error[g] = geometry::orientation_error(data.Q_cur[g], data.Q_ref[g]);
+    const Eigen::Vector3d omega = orientation_control(data.Q_cur[g], data.Q_ref[g], gains, position_axes, feed_forward);
+    for (int k = 0; k < 3; ++k) {
+      const int i = groups[g].output_of_axis[static_cast<std::size_t>(k)];
+      if (i >= 0 && position_axes[static_cast<std::size_t>(k)]) data.ydot_d[i] = omega[k];
+    }
+  }
+
+  data.num_active = 0;
+  for (int i = 0; i < task.num_outputs(); ++i) {
+    const Output& o = task.output(i);
+    const OutputCommand& c = data.commands[static_cast<std::size_t>(i)];
+    double rate = 0.0;
+    switch (c.mode) {
+      case ControlMode::kFree:
+        rate = 0.0;
+        break;
+      case ControlMode::kPosition:
+        // Angular outputs were set above from eq. (8).
+        rate = o.kind == OutputKind::kAngularVelocity ? data.ydot_d[i]
+                                                       : c.velocity + c.position_gain * (c.position - data.y[i]);
+        break;
+      case ControlMode::kVelocity:
+        rate = c.velocity;
+        break;
+      case ControlMode::kForce:
+      case ControlMode::kTorque:
+        // ẏd = K_f (F − F_d), K_f ≥ 0: see the sign discussion in task_data.hpp.
+        rate = c.force_gain * (data.generalized_force[i] - c.force);
+        break;
+    }
+    data.ydot_d[i] = std::isfinite(rate) ? rate : 0.0;
+    if (c.mode != ControlMode::kFree) data.active_outputs[data.num_active++] = i;
+  }
+
+  // Eq. (9): integrate each group's reference with the angular velocity commanded on its
+  // velocity- and torque-controlled axes, so that the position-controlled axes compare
+  // against a reference that moved along with the rest of the orientation.
+  if (!(h > 0.0) || !std::isfinite(h)) return;
+  for (std::size_t g = 0; g < groups.size(); ++g) {
+    Eigen::Vector3d omega = Eigen::Vector3d::Zero();
+    for (int k = 0; k < 3; ++k) {
+      const int i = groups[g].output_of_axis[static_cast<std::size_t>(k)];
+      if (i < 0) continue;
+      const ControlMode m = data.commands[static_cast<std::size_t>(i)].mode;
+      if (m == ControlMode::kVelocity || m == ControlMode::kTorque) omega[k] = data.ydot_d[i];
+    }
+    data.Q_ref[g] = integrate_reference(data.Q_ref[g], omega, h);
+  }
+}
+
+TaskStatus update(const Task& task, TaskData& data, const Eigen::VectorXd& q, const Eigen::Isometry3d& X_B_flange,
+                  const Matrix6Xd& J_B_flange, const Vector6d& F_S, double h) {
+  const TaskStatus status = update_constraints(task, data, q, X_B_flange, J_B_flange);
+  if (status == TaskStatus::kNonFiniteInput || !F_S.allFinite()) {
+    // Safe fallback: with A = 0 and ẏd = 0 every solver answers q̇ = 0. The active rows
+    // keep their count so that the caller's problem keeps its shape.
+    zero_results(data);
+    data.generalized_force.setZero();
+    data.num_active = 0;
+    for (int i = 0; i < task.num_outputs(); ++i) {
+      if (data.commands[static_cast<std::size_t>(i)].mode != ControlMode::kFree) data.active_outputs[data.num_active++] = i;
+    }
+    data.status = TaskStatus::kNonFiniteInput;
+    return data.status;
+  }
+  update_wrench(task, data, F_S);
+  update_rates(task, data, h);
+  return data.status;
+}
+
+int gather_active_rows(const TaskData& data, Eigen::Ref<Eigen::MatrixXd> A_out, Eigen::Ref<Eigen::VectorXd> b_out) {
+  const int m = std::min<int>(data.num_active, static_cast<int>(std::min(A_out.rows(), b_out.size())));
+  for (int r = 0; r < m; ++r) {
+    const int i = data.active_outputs[r];
+    A_out.row(r) = data.A.row(i);
+    b_out[r] = data.ydot_d[i];
+  }
+  return m;
+}
+
+}  // namespace quatasc::task
