@@ -6,6 +6,14 @@
 /// Model/Data split (as Pinocchio): RobotModel is constant after loading; RobotData is a
 /// workspace sized from it once, and the `*_into` functions write into it without
 /// allocating. The plain functions below allocate and are for configuration and tests.
+///
+/// Frames: "base" is the frame of the chain's base link (B), each moving joint i has a
+/// joint frame J_i that is the frame of the URDF child link it moves, and "tip" is the
+/// frame of the tip link (T). Poses are X_BJi, X_BT in the monogram notation of
+/// geometry/conventions.hpp. Joint positions q are in rad (revolute, continuous) or m
+/// (prismatic), in chain order from the base. Preconditions of every function:
+/// q.size() == model.dof() and `data` was constructed from `model` (checked by assert only,
+/// so that the loop never throws).
 
 #include <quatasc/geometry/conventions.hpp>
 
@@ -14,7 +22,13 @@
 
 namespace quatasc::robot {
 
-enum class JointType { kRevolute, kContinuous, kPrismatic };
+/// Kind of a moving joint (URDF fixed joints are folded away; planar and floating are not
+/// supported).
+enum class JointType {
+  kRevolute,    ///< rotation about the axis, with position limits [rad]
+  kContinuous,  ///< rotation about the axis, unlimited position [rad]
+  kPrismatic,   ///< translation along the axis [m]
+};
 
 /// Mass properties of the rigid body that a joint moves (all fixed children merged).
 struct Inertial {
@@ -25,7 +39,7 @@ struct Inertial {
 
 /// One moving joint of the chain. Fixed joints of the URDF are folded into `X_parent_joint`.
 struct Joint {
-  std::string name;
+  std::string name;  ///< the URDF joint name
   JointType type = JointType::kRevolute;
   /// Pose of the joint frame in the previous moving body's frame (or the base) at q = 0.
   Eigen::Isometry3d X_parent_joint = Eigen::Isometry3d::Identity();
@@ -38,10 +52,11 @@ struct Joint {
   Inertial body;
 };
 
+/// A serial chain of moving joints from a base link to a tip link. Constant after loading.
 struct RobotModel {
-  std::string name;
-  std::string base_link;
-  std::string tip_link;
+  std::string name;       ///< robot name from the URDF
+  std::string base_link;  ///< frame B of all base-frame quantities
+  std::string tip_link;   ///< frame T of forward_kinematics() and jacobian()
   std::string source_file;  ///< where it was loaded from (for messages)
   std::vector<Joint> joints;
   /// Pose of the tip link in the last joint's frame (fixed joints folded in).
@@ -49,21 +64,27 @@ struct RobotModel {
   /// Mass of bodies rigidly attached to the base (not moved by any joint).
   Inertial base_body;
 
+  /// Number of moving joints n.
   int dof() const { return static_cast<int>(joints.size()); }
+  /// Position limits per joint [rad or m]; ∓1e300 for continuous joints. Allocates.
   Eigen::VectorXd lower_limits() const;
   Eigen::VectorXd upper_limits() const;
+  /// Velocity limits per joint [rad/s or m/s]; 1e300 where the URDF gives none. Allocates.
   Eigen::VectorXd velocity_limits() const;
+  /// Effort limits per joint [N m or N]; 1e300 where the URDF gives none. Allocates.
   Eigen::VectorXd effort_limits() const;
 };
 
 /// Workspace for the allocation-free algorithms. Construct from the model (allocates).
 struct RobotData {
   explicit RobotData(const RobotModel& model);
-  std::vector<Eigen::Isometry3d> X_base_joint;  ///< pose of each joint frame in the base, per joint
-  Eigen::Isometry3d X_base_tip = Eigen::Isometry3d::Identity();
-  Matrix6Xd J;                                  ///< 6×n geometric Jacobian [linear; angular]
-  Eigen::MatrixXd M;                            ///< n×n joint-space inertia
-  Matrix6Xd scratch_6n;                         ///< internal
+  std::vector<Eigen::Isometry3d> X_base_joint;  ///< X_BJi: pose of each joint frame in the base, per joint
+  Eigen::Isometry3d X_base_tip = Eigen::Isometry3d::Identity();  ///< X_BT: tip pose in the base
+  /// 6×n geometric Jacobian [linear; angular], expressed in the base frame, at the reference
+  /// point of the last jacobian*_into call: V = J q̇ with V = (v of that point; ω) [m/s; rad/s].
+  Matrix6Xd J;
+  Eigen::MatrixXd M;                            ///< n×n joint-space inertia [kg m², kg m, kg]
+  Matrix6Xd scratch_6n;                         ///< internal (joint motion axes of the CRBA)
 };
 
 /// Forward kinematics into data.X_base_joint and data.X_base_tip. No allocation.
@@ -75,7 +96,9 @@ void jacobian_into(const RobotModel& model, RobotData& data, const Eigen::Vector
 /// given in the base frame at this q).
 void jacobian_at_point_into(const RobotModel& model, RobotData& data, const Eigen::VectorXd& q,
                             const Eigen::Vector3d& p_base_point);
-/// Joint-space inertia matrix M(q) into data.M (composite rigid bodies). No allocation.
+/// Joint-space inertia matrix M(q) into data.M (composite rigid bodies): the kinetic energy
+/// of the moving bodies is ½ q̇ᵀ M q̇ (base_body does not move and is not part of it).
+/// Also updates the kinematics. No allocation.
 void inertia_matrix_into(const RobotModel& model, RobotData& data, const Eigen::VectorXd& q);
 
 /// Tip pose in the base frame.
