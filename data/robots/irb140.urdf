@@ -9,6 +9,10 @@
   so tool0's z axis (the tool approach direction) is link_6's x axis.
   Position limits and maximum speeds are the IRB140 data-sheet values (the IRB140T is
   faster on axes 1-2: 250 deg/s); all in SI (rad, rad/s).
+  Against the standard DH table of facts.md, (theta, d, a, alpha) = (q1, 0.352, 0.070, -pi/2),
+  (q2, 0, 0.360, 0), (q3, 0, 0, pi/2), (q4, 0.380, 0, -pi/2), (q5, 0, 0, pi/2), (q6, 0.065, 0,
+  pi/2): theta = q + (0, -pi/2, pi, 0, 0, 0), same joint directions, and tool0 = DH frame 6
+  rotated -pi/2 about its x (checked in tests/robot/kinematics_test.cpp).
 
   ESTIMATES (not published by ABB, chosen for this project):
   * Masses: total 98 kg (the data-sheet figure) split as base 27, link_1 28, link_2 12,

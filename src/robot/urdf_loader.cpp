@@ -39,19 +39,21 @@ class CollectingHandler : public console_bridge::OutputHandler {
 
 std::mutex g_console_mutex;
 
-urdf::ModelInterfaceSharedPtr parse_collecting(const std::string& xml, std::string& messages) {
+urdf::ModelInterfaceSharedPtr parse_collecting(const std::string& xml, const std::string& file,
+                                               std::string& messages) {
   std::lock_guard<std::mutex> lock(g_console_mutex);
   CollectingHandler handler;
   console_bridge::useOutputHandler(&handler);
   urdf::ModelInterfaceSharedPtr model;
+  std::string thrown;
   try {
     model = urdf::parseURDF(xml);
-  } catch (...) {
-    console_bridge::restorePreviousOutputHandler();
-    throw;
+  } catch (const std::exception& e) {
+    thrown = e.what();
   }
   console_bridge::restorePreviousOutputHandler();
   messages = handler.text();
+  if (!thrown.empty()) throw UrdfError(file + ": urdfdom failed: " + thrown + (messages.empty() ? "" : "; " + messages));
   return model;
 }
 
@@ -121,7 +123,7 @@ const char* joint_type_name(int type) {
 RobotModel build_model(const std::string& xml, const std::string& file, const std::string& base_link,
                        const std::string& tip_link) {
   std::string messages;
-  const urdf::ModelInterfaceSharedPtr urdf_model = parse_collecting(xml, messages);
+  const urdf::ModelInterfaceSharedPtr urdf_model = parse_collecting(xml, file, messages);
   if (!urdf_model)
     throw UrdfError(file + ": not a valid URDF document (urdfdom: " +
                     (messages.empty() ? std::string("no reason given") : messages) + ")");
@@ -156,7 +158,8 @@ RobotModel build_model(const std::string& xml, const std::string& file, const st
   path_body[base_link] = -1;
   Eigen::Isometry3d X_acc = Eigen::Isometry3d::Identity();  // fixed joints since the last moving one
   for (const urdf::JointConstSharedPtr& uj : path) {
-    const std::string at = where(file, xml, "joint", uj->name);
+    // Only built for a message: the regex search is far slower than the rest of loading.
+    const auto at = [&] { return where(file, xml, "joint", uj->name); };
     const Eigen::Isometry3d X_origin = to_isometry(uj->parent_to_joint_origin_transform);
     if (uj->type == urdf::Joint::FIXED) {
       X_acc = X_acc * X_origin;
@@ -170,14 +173,14 @@ RobotModel build_model(const std::string& xml, const std::string& file, const st
       case urdf::Joint::CONTINUOUS: joint.type = JointType::kContinuous; break;
       case urdf::Joint::PRISMATIC: joint.type = JointType::kPrismatic; break;
       default:
-        throw UrdfError(at + ": joint '" + uj->name + "': type '" + joint_type_name(uj->type) +
+        throw UrdfError(at() + ": joint '" + uj->name + "': type '" + joint_type_name(uj->type) +
                         "' is not supported on the chain " + base_link + " -> " + tip_link +
                         " (supported: revolute, continuous, prismatic, fixed)");
     }
     const Eigen::Vector3d axis(uj->axis.x, uj->axis.y, uj->axis.z);
     // urdfdom 3 keeps the axis as written (a zero axis is accepted), so check it here.
     if (!axis.allFinite() || axis.norm() < 1e-9)
-      throw UrdfError(at + ": joint '" + uj->name + "': <axis xyz=\"" + std::to_string(axis.x()) + " " +
+      throw UrdfError(at() + ": joint '" + uj->name + "': <axis xyz=\"" + std::to_string(axis.x()) + " " +
                       std::to_string(axis.y()) + " " + std::to_string(axis.z()) +
                       "\"> is a zero vector; a moving joint needs a non-zero axis");
     joint.axis = axis.normalized();
@@ -188,7 +191,7 @@ RobotModel build_model(const std::string& xml, const std::string& file, const st
         joint.lower = uj->limits->lower;
         joint.upper = uj->limits->upper;
         if (!(joint.lower <= joint.upper))
-          throw UrdfError(at + ": joint '" + uj->name + "': <limit lower=" + std::to_string(joint.lower) +
+          throw UrdfError(at() + ": joint '" + uj->name + "': <limit lower=" + std::to_string(joint.lower) +
                           " upper=" + std::to_string(joint.upper) + ">: lower must not exceed upper");
       }
       // URDF requires velocity and effort; 0 is read as "not given" (unlimited), since a

@@ -174,6 +174,17 @@ TEST(UrdfErrors, InvalidUrdfElementIsReportedWithUrdfdomsReason) {
   EXPECT_NE(msg.find("[jx]"), std::string::npos) << msg;
 }
 
+TEST(UrdfErrors, UrdfdomConsoleOutputIsCapturedNotPrinted) {
+  ::testing::internal::CaptureStderr();
+  ::testing::internal::CaptureStdout();
+  const std::string msg = message_of([] { load_urdf_string("<robot name=\"r\"><link name=\"a\"/><link ", "a", "a", "q.urdf"); });
+  const std::string out = ::testing::internal::GetCapturedStdout();
+  const std::string err = ::testing::internal::GetCapturedStderr();
+  EXPECT_EQ(out, "");
+  EXPECT_EQ(err, "");
+  EXPECT_NE(msg.find("q.urdf"), std::string::npos) << msg;
+}
+
 TEST(UrdfErrors, MissingBaseAndTipLinks) {
   std::string msg = message_of([] { load_urdf(test::irb140_path(), "base", "tool0"); });
   EXPECT_EQ(msg.rfind(test::irb140_path() + ": base link 'base' not found", 0), 0u) << msg;
