@@ -1,0 +1,120 @@
+#pragma once
+/// \file
+/// The per-sample pipeline of DESIGN §2, in one object:
+///
+///   q, F_S ──► robot FK + Jacobian ──► task: loop closure, J_f, A, ẏd (controllers)
+///          ──► M (weighting) ──► QP  min ½q̇ᵀMq̇  s.t. A q̇ = ẏd, joint bounds
+///          ──► backend ──► q̇ (or the fallback)
+///
+/// Configuration (the constructor) allocates and may throw; update() does neither.
+///
+/// Active rows. Only the outputs not in ControlMode::kFree give rows; their number m may
+/// change at a state change. One QP (problem, solution, backend) is prepared for every
+/// m = 0 … num_outputs, so a change of m costs nothing at run time.
+///
+/// Infeasibility. The hard QP (task rows as equalities) is solved first. If the backend
+/// reports kInfeasible — the task conflicts with the joint bounds — the soft QP with slack
+/// variables (weight ρ, controller/velocity_qp.hpp) is solved instead: the task error is
+/// then minimized in the weighted least-squares sense. A backend without inequalities
+/// (pinv) gets no joint bounds at all (the servo saturates), so it cannot be infeasible.
+///
+/// Fallback. Any other failure (iteration limit, numerical error, unsupported, a
+/// non-finite input, a non-finite q̇) answers q̇ = 0 (hold) and says so in the status; a
+/// NaN never leaves update().
+
+#include <quatasc/controller/velocity_qp.hpp>
+#include <quatasc/controller/weighting.hpp>
+#include <quatasc/qp/solver.hpp>
+#include <quatasc/robot/robot_model.hpp>
+#include <quatasc/task/task_data.hpp>
+
+#include <functional>
+#include <memory>
+#include <vector>
+
+namespace quatasc::controller {
+
+/// Makes a QP backend (one per QP the controller prepares), e.g. `[] { return solvers::make("active_set"); }`.
+using SolverFactory = std::function<std::unique_ptr<qp::Solver>()>;
+
+struct ControllerSettings {
+  /// Sample period h [s].
+  double sample_period = 0.004;
+  /// Position limits as velocity dampers (ignored for a backend without inequalities).
+  DamperSettings damper;
+  /// Slack weight ρ of the soft QP used when the hard one is infeasible.
+  double slack_weight = 1e4;
+};
+
+/// What one update() produced (a reference into the controller's workspace).
+struct ControlStep {
+  Eigen::VectorXd qdot;                 ///< commanded joint velocities [rad/s]; 0 on fallback
+  qp::Status qp_status = qp::Status::kSolved;  ///< of the QP whose answer was used (or that failed)
+  task::TaskStatus task_status = task::TaskStatus::kOk;
+  bool used_slack = false;              ///< the hard QP was infeasible; the soft one answered
+  bool fallback = false;                ///< q̇ = 0 was commanded because of a failure
+  int iterations = 0;                   ///< backend iterations (hard + soft)
+  double solve_time_us = 0.0;           ///< wall time of the backend solve(s) [µs]
+  int active_rows = 0;                  ///< m
+};
+
+class Controller {
+ public:
+  /// `model` must outlive the controller; `task` is the compiled task (its num_joints()
+  /// must equal model.dof()). Throws std::invalid_argument on mismatched sizes.
+  Controller(const robot::RobotModel& model, task::Task task, Weighting weighting, const SolverFactory& make_solver,
+             const ControllerSettings& settings = {});
+
+  /// One sample: measured q [rad] and the sensor wrench F_S (what the environment exerts
+  /// on the tool, sensor frame, at its origin [N; N m]). measure() then command().
+  /// No allocation, no throw.
+  const ControlStep& update(const Eigen::VectorXd& q, const Vector6d& F_S) noexcept;
+  /// First half of a sample: kinematics, loop closure, constraint rows and the measured
+  /// generalized forces (task::update_constraints, task::update_wrench). A caller may then
+  /// read task_data() (outputs, forces) and change modes and references before command().
+  /// Returns false (and command() will hold) on non-finite input.
+  bool measure(const Eigen::VectorXd& q, const Vector6d& F_S) noexcept;
+  /// Second half: ẏd from the current modes (task::update_rates, eq. 9 included), the QP
+  /// and the fallback.
+  const ControlStep& command() noexcept;
+
+  /// The task's modes, references and results (set modes and references between updates
+  /// with the functions of task/task_data.hpp).
+  const task::Task& task() const { return task_; }
+  task::TaskData& task_data() { return task_data_; }
+  const task::TaskData& task_data() const { return task_data_; }
+  const robot::RobotData& robot_data() const { return robot_data_; }
+  const Eigen::MatrixXd& weighting_matrix() const { return weighting_.matrix(); }
+  const ControlStep& last_step() const { return step_; }
+  const char* solver_name() const { return solver_name_; }
+  /// The QP last solved (for tests and logs).
+  const qp::Problem& last_problem() const;
+  const qp::Solution& last_solution() const;
+
+ private:
+  struct QpSlot {
+    VelocityQp hard, soft;
+    qp::Problem hard_problem, soft_problem;
+    qp::Solution hard_solution, soft_solution;
+    std::unique_ptr<qp::Solver> hard_solver, soft_solver;
+    Eigen::MatrixXd A;    // m × n active rows
+    Eigen::VectorXd b;    // m
+  };
+
+  const robot::RobotModel* model_;
+  task::Task task_;
+  task::TaskData task_data_;
+  robot::RobotData robot_data_;
+  WeightingMatrix weighting_;
+  ControllerSettings settings_;
+  std::vector<QpSlot> slots_;  // index m
+  const char* solver_name_ = "";
+  bool bounds_supported_ = true;
+  ControlStep step_;
+  int last_slot_ = 0;
+  bool last_soft_ = false;
+  bool measured_ok_ = false;
+  Eigen::VectorXd q_;  // of the last measure()
+};
+
+}  // namespace quatasc::controller

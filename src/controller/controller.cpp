@@ -1,0 +1,173 @@
+#include <quatasc/controller/controller.hpp>
+
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+
+namespace quatasc::controller {
+
+namespace {
+
+JointLimits joint_limits(const robot::RobotModel& model) {
+  JointLimits limits;
+  limits.lower = model.lower_limits();
+  limits.upper = model.upper_limits();
+  limits.velocity = model.velocity_limits();
+  // A URDF without a limit is stored as ±1e300 ("none"); the QP formulation wants ±inf.
+  for (Eigen::Index i = 0; i < limits.lower.size(); ++i) {
+    if (limits.lower[i] <= -1e299) limits.lower[i] = -qp::kInf;
+    if (limits.upper[i] >= 1e299) limits.upper[i] = qp::kInf;
+    if (limits.velocity[i] >= 1e299) limits.velocity[i] = qp::kInf;
+  }
+  return limits;
+}
+
+double elapsed_us(std::chrono::steady_clock::time_point a, std::chrono::steady_clock::time_point b) {
+  return std::chrono::duration<double, std::micro>(b - a).count();
+}
+
+}  // namespace
+
+Controller::Controller(const robot::RobotModel& model, task::Task task, Weighting weighting,
+                       const SolverFactory& make_solver, const ControllerSettings& settings)
+    : model_(&model),
+      task_(std::move(task)),
+      task_data_(task_),
+      robot_data_(model),
+      weighting_(model, weighting),
+      settings_(settings) {
+  if (task_.num_joints() != model.dof())
+    throw std::invalid_argument("controller: the task is for " + std::to_string(task_.num_joints()) +
+                                " joints, the robot has " + std::to_string(model.dof()));
+  if (!(settings.sample_period > 0.0) || !std::isfinite(settings.sample_period))
+    throw std::invalid_argument("controller: sample_period must be positive and finite");
+  if (!make_solver) throw std::invalid_argument("controller: no solver factory");
+  const int n = model.dof();
+  {
+    auto probe = make_solver();
+    if (!probe) throw std::invalid_argument("controller: the solver factory returned no solver");
+    solver_name_ = probe->name();
+    bounds_supported_ = probe->capabilities().inequalities;
+  }
+  const JointLimits limits = joint_limits(model);
+  VelocityQpSettings hard;
+  hard.sample_period = settings.sample_period;
+  hard.joint_bounds = bounds_supported_;
+  hard.damper = settings.damper;
+  hard.slack.enabled = false;
+  VelocityQpSettings soft = hard;
+  soft.slack.enabled = true;
+  soft.slack.weight = settings.slack_weight;
+
+  const int m_max = task_.num_outputs();
+  slots_.reserve(static_cast<std::size_t>(m_max + 1));
+  for (int m = 0; m <= m_max; ++m) {
+    QpSlot slot{VelocityQp(n, m, limits, hard), VelocityQp(n, m, limits, soft), {}, {}, {}, {}, make_solver(),
+                bounds_supported_ ? make_solver() : nullptr, Eigen::MatrixXd::Zero(m, n), Eigen::VectorXd::Zero(m)};
+    slot.hard.setup(slot.hard_problem);
+    slot.hard_solution.resize(slot.hard.dimensions());
+    slot.hard_solver->setup(slot.hard.dimensions());
+    if (slot.soft_solver) {
+      slot.soft.setup(slot.soft_problem);
+      slot.soft_solution.resize(slot.soft.dimensions());
+      slot.soft_solver->setup(slot.soft.dimensions());
+    }
+    slots_.push_back(std::move(slot));
+  }
+  step_.qdot.setZero(n);
+  q_.setZero(n);
+}
+
+const qp::Problem& Controller::last_problem() const {
+  const QpSlot& s = slots_[static_cast<std::size_t>(last_slot_)];
+  return last_soft_ ? s.soft_problem : s.hard_problem;
+}
+const qp::Solution& Controller::last_solution() const {
+  const QpSlot& s = slots_[static_cast<std::size_t>(last_slot_)];
+  return last_soft_ ? s.soft_solution : s.hard_solution;
+}
+
+const ControlStep& Controller::update(const Eigen::VectorXd& q, const Vector6d& F_S) noexcept {
+  measure(q, F_S);
+  return command();
+}
+
+bool Controller::measure(const Eigen::VectorXd& q, const Vector6d& F_S) noexcept {
+  measured_ok_ = q.size() == model_->dof() && q.allFinite() && F_S.allFinite();
+  if (measured_ok_) {
+    q_ = q;
+    robot::jacobian_into(*model_, robot_data_, q);
+    step_.task_status = task::update_constraints(task_, task_data_, q, robot_data_.X_base_tip, robot_data_.J);
+    measured_ok_ = step_.task_status != task::TaskStatus::kNonFiniteInput;
+    if (measured_ok_) task::update_wrench(task_, task_data_, F_S);
+  } else {
+    step_.task_status = task::TaskStatus::kNonFiniteInput;
+  }
+  return measured_ok_;
+}
+
+const ControlStep& Controller::command() noexcept {
+  ControlStep& out = step_;
+  out.used_slack = false;
+  out.fallback = false;
+  out.iterations = 0;
+  out.solve_time_us = 0.0;
+  out.qdot.setZero();
+  if (!measured_ok_) {
+    out.qp_status = qp::Status::kNumericalError;
+    out.fallback = true;
+    return out;
+  }
+  task::update_rates(task_, task_data_, settings_.sample_period);
+  const Eigen::VectorXd& q = q_;
+
+  const int m = task_data_.num_active;
+  QpSlot& slot = slots_[static_cast<std::size_t>(m)];
+  last_slot_ = m;
+  last_soft_ = false;
+  task::gather_active_rows(task_data_, slot.A, slot.b);
+  const Eigen::MatrixXd& M = weighting_.update(q);
+
+  if (!slot.hard.fill(slot.A, slot.b, M, weighting_.is_diagonal(), q, slot.hard_problem)) {
+    out.qp_status = qp::Status::kNumericalError;
+    out.fallback = true;
+    return out;
+  }
+  auto t0 = std::chrono::steady_clock::now();
+  qp::Status status = slot.hard_solver->solve(slot.hard_problem, &slot.hard_solution, slot.hard_solution);
+  auto t1 = std::chrono::steady_clock::now();
+  out.solve_time_us = elapsed_us(t0, t1);
+  out.iterations = slot.hard_solution.iterations;
+  const qp::Solution* used = &slot.hard_solution;
+  const VelocityQp* formulation = &slot.hard;
+
+  if (status == qp::Status::kInfeasible && slot.soft_solver) {
+    // The task conflicts with the joint bounds: minimise its error instead (slack QP).
+    if (slot.soft.fill(slot.A, slot.b, M, weighting_.is_diagonal(), q, slot.soft_problem)) {
+      t0 = std::chrono::steady_clock::now();
+      status = slot.soft_solver->solve(slot.soft_problem, &slot.soft_solution, slot.soft_solution);
+      t1 = std::chrono::steady_clock::now();
+      out.solve_time_us += elapsed_us(t0, t1);
+      out.iterations += slot.soft_solution.iterations;
+      out.used_slack = true;
+      used = &slot.soft_solution;
+      formulation = &slot.soft;
+      last_soft_ = true;
+    }
+  }
+  out.qp_status = status;
+  out.active_rows = m;
+  if (status != qp::Status::kSolved) {
+    out.fallback = true;
+    return out;
+  }
+  out.qdot = formulation->qdot(*used);
+  if (!out.qdot.allFinite()) {
+    out.qdot.setZero();
+    out.qp_status = qp::Status::kNumericalError;
+    out.fallback = true;
+  }
+  return out;
+}
+
+}  // namespace quatasc::controller
