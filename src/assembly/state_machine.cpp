@@ -1,0 +1,328 @@
+// The task state machine. Configuration flattens the spec: guards into one array, each
+// condition tree into contiguous node ranges (children of a node are consecutive), and
+// the per-state commands into a states × outputs table; update() then walks indices only.
+
+#include <quatasc/assembly/state_machine.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <unordered_map>
+
+namespace quatasc::assembly {
+
+namespace {
+
+double wrench_component(const Eigen::Vector3d& v, int component, bool absolute) noexcept {
+  double value = 0.0;
+  switch (static_cast<WrenchComponent>(component)) {
+    case WrenchComponent::kX: value = v.x(); break;
+    case WrenchComponent::kY: value = v.y(); break;
+    case WrenchComponent::kZ: value = v.z(); break;
+    case WrenchComponent::kXY: value = std::hypot(v.x(), v.y()); break;
+    case WrenchComponent::kNorm: value = v.norm(); break;
+  }
+  return absolute ? std::abs(value) : value;
+}
+
+// Angle of the rotation between two orientations, in [0, π]; neither needs to be unit.
+double angle_between(const Eigen::Quaterniond& a, const Eigen::Quaterniond& b) noexcept {
+  const double na = a.norm(), nb = b.norm();
+  const double dot = std::abs(a.coeffs().dot(b.coeffs())) / (na * nb);
+  return 2.0 * std::acos(std::min(1.0, dot));
+}
+
+// Stand-in measurements for entering the safe stop from request_safe_stop(): the safe stop
+// captures nothing (no holds), so their values are never read. Empty: no allocation.
+const Measurements kNoMeasurements{};
+
+}  // namespace
+
+const char* to_string(MachineStatus status) {
+  switch (status) {
+    case MachineStatus::kRunning: return "running";
+    case MachineStatus::kSucceeded: return "succeeded";
+    case MachineStatus::kFailed: return "failed";
+    case MachineStatus::kSafeStop: return "safe_stop";
+  }
+  return "?";
+}
+
+const char* to_string(StopReason reason) {
+  switch (reason) {
+    case StopReason::kNone: return "none";
+    case StopReason::kTimeout: return "timeout";
+    case StopReason::kForceLimit: return "force_limit";
+    case StopReason::kTorqueLimit: return "torque_limit";
+    case StopReason::kInvalidMeasurement: return "invalid_measurement";
+    case StopReason::kGuard: return "guard";
+    case StopReason::kFailureState: return "failure_state";
+    case StopReason::kRequested: return "requested";
+  }
+  return "?";
+}
+
+StateMachine::StateMachine(const TaskSpec& spec, std::size_t max_visits) {
+  validate_task_spec(spec);
+  output_count_ = static_cast<int>(spec.outputs.size());
+  force_limit_ = spec.limits.force;
+  torque_limit_ = spec.limits.torque;
+  std::unordered_map<std::string, int> state_index;
+  for (std::size_t i = 0; i < spec.states.size(); ++i) state_index.emplace(spec.states[i].name, static_cast<int>(i));
+  const int safe_stop = static_cast<int>(spec.states.size());
+  initial_ = spec.initial_state.empty() ? 0 : state_index.at(spec.initial_state);
+
+  position_level_.resize(spec.outputs.size());
+  for (std::size_t k = 0; k < spec.outputs.size(); ++k)
+    position_level_[k] = spec.outputs[k].kind != OutputKind::kAngularVelocity;
+
+  const std::size_t n_out = spec.outputs.size();
+  states_.resize(spec.states.size() + 1);
+  state_commands_.assign(states_.size() * n_out, OutputCommand{});
+  hold_.assign(states_.size() * n_out, 0);
+  for (std::size_t i = 0; i < spec.states.size(); ++i) {
+    const StateSpec& s = spec.states[i];
+    State& st = states_[i];
+    st.name = s.name;
+    st.terminal = s.terminal;
+    st.timeout = s.timeout;
+    st.first_command = static_cast<int>(i * n_out);
+    for (Action a : s.actions) st.actions |= 1u << static_cast<unsigned>(a);
+    if (s.orientation) {
+      st.has_orientation = true;
+      st.orientation_hold = s.orientation->hold;
+      st.orientation = s.orientation->value.quaternion;
+    }
+    for (const OutputModeSpec& m : s.outputs) {
+      const int k = spec.find_output(m.output);
+      const OutputSpec& o = spec.outputs[static_cast<std::size_t>(k)];
+      OutputCommand& c = state_commands_[i * n_out + static_cast<std::size_t>(k)];
+      c.mode = m.mode;
+      c.reference = m.mode == OutputMode::kFree ? 0.0 : m.reference;
+      switch (m.mode) {
+        case OutputMode::kPosition: c.gain = m.gain.value_or(o.position_gain.value_or(0.0)); break;
+        case OutputMode::kForce: c.gain = m.gain.value_or(o.force_gain.value_or(0.0)); break;
+        case OutputMode::kTorque: c.gain = m.gain.value_or(o.torque_gain.value_or(0.0)); break;
+        case OutputMode::kVelocity:
+        case OutputMode::kFree: c.gain = 0.0; break;
+      }
+      if (m.mode == OutputMode::kPosition && o.kind == OutputKind::kAngularVelocity) c.reference = 0.0;
+      hold_[i * n_out + static_cast<std::size_t>(k)] = m.hold;
+    }
+    st.first_guard = static_cast<int>(guards_.size());
+    st.guard_count = static_cast<int>(s.guards.size());
+    for (const GuardSpec& g : s.guards) {
+      Guard guard;
+      guard.next = g.next == kSafeStopState ? safe_stop : state_index.at(g.next);
+      guard.root = static_cast<int>(nodes_.size());
+      nodes_.emplace_back();
+      guards_.push_back(guard);
+      compile_condition(spec, g.when, guard.root);
+    }
+  }
+  // The implicit safe stop: a failure terminal whose commands (zero velocity) are the defaults.
+  State& stop_state = states_.back();
+  stop_state.name = kSafeStopState;
+  stop_state.terminal = Terminal::kFailure;
+  stop_state.first_command = static_cast<int>(spec.states.size() * n_out);
+
+  commands_.assign(n_out, OutputCommand{});
+  accumulated_.assign(states_.size(), 0.0);
+  visits_.assign(max_visits, Visit{});
+  reset();
+}
+
+void StateMachine::compile_condition(const TaskSpec& spec, const ConditionSpec& c, int slot) {
+  Node n;
+  n.kind = c.kind;
+  n.comparison = c.comparison;
+  n.absolute = c.absolute;
+  n.flag_value = c.flag_value;
+  n.threshold = c.threshold;
+  n.tolerance = c.tolerance;
+  switch (c.kind) {
+    case ConditionKind::kForce:
+    case ConditionKind::kTorque: n.index = static_cast<int>(c.component); break;
+    case ConditionKind::kOutput:
+    case ConditionKind::kReached: n.index = spec.find_output(c.name); break;
+    case ConditionKind::kFlag: n.index = spec.find_flag(c.name); break;
+    case ConditionKind::kOrientationReached:
+      n.index = -1;
+      if (c.target) {
+        n.index = static_cast<int>(targets_.size());
+        targets_.push_back(c.target->quaternion);
+      }
+      break;
+    default: break;
+  }
+  n.child_count = static_cast<int>(c.children.size());
+  n.first_child = static_cast<int>(nodes_.size());
+  nodes_.resize(nodes_.size() + c.children.size());
+  nodes_[static_cast<std::size_t>(slot)] = n;
+  for (std::size_t i = 0; i < c.children.size(); ++i)
+    compile_condition(spec, c.children[i], n.first_child + static_cast<int>(i));
+}
+
+Measurements StateMachine::make_measurements() const {
+  Measurements m;
+  m.outputs = Eigen::VectorXd::Zero(output_count_);
+  return m;
+}
+
+int StateMachine::find_state(const std::string& name) const {
+  for (std::size_t i = 0; i < states_.size(); ++i)
+    if (states_[i].name == name) return static_cast<int>(i);
+  return -1;
+}
+
+void StateMachine::reset() noexcept {
+  result_ = StepResult{};
+  for (OutputCommand& c : commands_) c = OutputCommand{};
+  has_orientation_ = false;
+  orientation_ = Eigen::Quaterniond::Identity();
+  actions_ = 0;
+  entry_time_ = last_time_ = 0.0;
+  stop_reason_ = StopReason::kNone;
+  stop_state_ = -1;
+  stop_time_ = 0.0;
+  for (double& t : accumulated_) t = 0.0;
+  visit_count_ = total_visits_ = 0;
+}
+
+bool StateMachine::valid(const Measurements& m) const noexcept {
+  if (!std::isfinite(m.time) || !m.force.allFinite() || !m.torque.allFinite()) return false;
+  if (!m.orientation.coeffs().allFinite() || m.orientation.norm() < 1e-6) return false;
+  if (m.outputs.size() != output_count_) return false;
+  for (int k = 0; k < output_count_; ++k)
+    if (position_level_[static_cast<std::size_t>(k)] && !std::isfinite(m.outputs[k])) return false;
+  return true;
+}
+
+bool StateMachine::evaluate(int index, const Measurements& m) const noexcept {
+  const Node& n = nodes_[static_cast<std::size_t>(index)];
+  const auto compare = [&n](double v) {
+    return n.comparison == Comparison::kAbove ? v > n.threshold : v < n.threshold;
+  };
+  switch (n.kind) {
+    case ConditionKind::kForce: return compare(wrench_component(m.force, n.index, n.absolute));
+    case ConditionKind::kTorque: return compare(wrench_component(m.torque, n.index, n.absolute));
+    case ConditionKind::kOutput: return compare(m.outputs[n.index]);
+    case ConditionKind::kReached:
+      return std::abs(m.outputs[n.index] - commands_[static_cast<std::size_t>(n.index)].reference) <= n.tolerance;
+    case ConditionKind::kOrientationReached: {
+      const Eigen::Quaterniond& target = n.index >= 0 ? targets_[static_cast<std::size_t>(n.index)] : orientation_;
+      return angle_between(m.orientation, target) <= n.tolerance;
+    }
+    case ConditionKind::kTimeInState: return m.time - entry_time_ >= n.threshold;
+    case ConditionKind::kFlag: return (((m.flags >> n.index) & 1u) != 0) == n.flag_value;
+    case ConditionKind::kAll:
+      for (int i = 0; i < n.child_count; ++i)
+        if (!evaluate(n.first_child + i, m)) return false;
+      return true;
+    case ConditionKind::kAny:
+      for (int i = 0; i < n.child_count; ++i)
+        if (evaluate(n.first_child + i, m)) return true;
+      return false;
+    case ConditionKind::kNot: return !evaluate(n.first_child, m);
+  }
+  return false;
+}
+
+void StateMachine::enter(int state, const Measurements& m, double time) noexcept {
+  const int previous = result_.state;
+  if (previous >= 0) {
+    accumulated_[static_cast<std::size_t>(previous)] += time - entry_time_;
+    if (visit_count_ > 0 && visits_[visit_count_ - 1].state == previous) visits_[visit_count_ - 1].exit_time = time;
+  }
+  if (visit_count_ < visits_.size())
+    visits_[visit_count_++] = Visit{state, time, std::numeric_limits<double>::quiet_NaN()};
+  ++total_visits_;
+
+  const State& s = states_[static_cast<std::size_t>(state)];
+  const std::size_t first = static_cast<std::size_t>(s.first_command);
+  for (int k = 0; k < output_count_; ++k) {
+    OutputCommand c = state_commands_[first + static_cast<std::size_t>(k)];
+    if (s.terminal != Terminal::kNone) c = OutputCommand{};  // zero velocity
+    else if (hold_[first + static_cast<std::size_t>(k)]) c.reference = m.outputs[k];
+    commands_[static_cast<std::size_t>(k)] = c;
+  }
+  has_orientation_ = s.has_orientation;
+  orientation_ = s.orientation_hold ? m.orientation.normalized() : s.orientation;
+  actions_ = s.actions;
+  entry_time_ = last_time_ = time;
+
+  result_.entered = true;
+  result_.previous = previous;
+  result_.state = state;
+  switch (s.terminal) {
+    case Terminal::kNone: result_.status = MachineStatus::kRunning; break;
+    case Terminal::kSuccess: result_.status = MachineStatus::kSucceeded; break;
+    case Terminal::kFailure:
+      result_.status = state == safe_stop_state() ? MachineStatus::kSafeStop : MachineStatus::kFailed;
+      break;
+  }
+}
+
+void StateMachine::stop(StopReason reason, double time) noexcept {
+  stop_reason_ = reason;
+  stop_state_ = result_.state;
+  stop_time_ = time;
+  enter(safe_stop_state(), kNoMeasurements, time);
+}
+
+void StateMachine::request_safe_stop(double time, StopReason reason) noexcept {
+  if (finished()) return;
+  result_.entered = false;
+  result_.previous = -1;
+  stop(reason, std::isfinite(time) ? std::max(time, last_time_) : last_time_);
+}
+
+const StepResult& StateMachine::update(const Measurements& m) noexcept {
+  result_.entered = false;
+  result_.previous = -1;
+  if (finished()) return result_;
+  if (!valid(m)) {
+    stop(StopReason::kInvalidMeasurement, std::isfinite(m.time) ? m.time : last_time_);
+    return result_;
+  }
+  if (m.force.norm() > force_limit_) {
+    stop(StopReason::kForceLimit, m.time);
+    return result_;
+  }
+  if (m.torque.norm() > torque_limit_) {
+    stop(StopReason::kTorqueLimit, m.time);
+    return result_;
+  }
+  if (result_.state < 0) {
+    enter(initial_, m, m.time);
+    return result_;
+  }
+  last_time_ = m.time;
+  const State& s = states_[static_cast<std::size_t>(result_.state)];
+  for (int g = 0; g < s.guard_count; ++g) {
+    const Guard& guard = guards_[static_cast<std::size_t>(s.first_guard + g)];
+    if (!evaluate(guard.root, m)) continue;
+    if (guard.next == safe_stop_state()) {
+      stop(StopReason::kGuard, m.time);
+    } else {
+      const int from = result_.state;
+      enter(guard.next, m, m.time);
+      if (result_.status == MachineStatus::kFailed) {
+        stop_reason_ = StopReason::kFailureState;
+        stop_state_ = from;
+        stop_time_ = m.time;
+      }
+    }
+    return result_;
+  }
+  if (m.time - entry_time_ >= s.timeout) stop(StopReason::kTimeout, m.time);
+  return result_;
+}
+
+double StateMachine::time_in_state(int state) const {
+  double t = accumulated_[static_cast<std::size_t>(state)];
+  if (state == result_.state && !finished()) t += last_time_ - entry_time_;
+  return t;
+}
+
+}  // namespace quatasc::assembly

@@ -1,0 +1,330 @@
+#include "task_file_reader.hpp"
+
+#include <quatasc/geometry/euler.hpp>
+
+#include <algorithm>
+#include <cctype>
+#include <charconv>
+#include <cmath>
+#include <sstream>
+
+namespace quatasc::assembly::detail {
+
+namespace {
+
+std::string lower(std::string s) {
+  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return s;
+}
+
+// Quoted scalars carry the non-specific tag "!" in yaml-cpp; plain ones "?".
+bool quoted(const YAML::Node& node) { return node.Tag() == "!"; }
+
+std::vector<std::string> sequence_names() {
+  std::vector<std::string> names;
+  for (geometry::EulerSequence s : geometry::kAllEulerSequences) names.emplace_back(geometry::to_string(s));
+  return names;
+}
+
+}  // namespace
+
+std::string join(const std::string& context, std::string_view key) {
+  if (context.empty()) return std::string(key);
+  const char last = context.back();
+  const bool path = std::isalnum(static_cast<unsigned char>(last)) || last == '_' || last == ']';
+  return context + (path ? "." : ": ") + std::string(key);
+}
+
+std::string list_text(const std::vector<std::string>& items) {
+  std::string out = "[";
+  for (std::size_t i = 0; i < items.size(); ++i) {
+    if (i) out += ", ";
+    out += items[i];
+  }
+  return out + "]";
+}
+
+std::string number_text(double value) {
+  std::ostringstream s;
+  s.imbue(std::locale::classic());
+  s << value;
+  return s.str();
+}
+
+const YAML::Node* MapView::find(std::string_view key) const {
+  for (const Entry& e : entries_)
+    if (e.key == key) return &e.value;
+  return nullptr;
+}
+
+int MapView::key_line(std::string_view key) const {
+  for (const Entry& e : entries_)
+    if (e.key == key) return e.key_line;
+  return 0;
+}
+
+void Reader::fail(int line, const std::string& message) const { throw TaskFileError(file_, line, message); }
+
+int Reader::line_of(const YAML::Node& node) {
+  if (!node.IsDefined()) return 0;
+  const YAML::Mark mark = node.Mark();
+  return mark.line >= 0 ? mark.line + 1 : 0;
+}
+
+std::string Reader::describe(const YAML::Node& node) {
+  if (!node.IsDefined() || node.IsNull()) return "nothing";
+  if (node.IsMap()) return "a map";
+  if (node.IsSequence()) return "a sequence";
+  std::string s = node.Scalar();
+  if (s.size() > 40) s = s.substr(0, 40) + "...";
+  return "'" + s + "'";
+}
+
+MapView Reader::map(const YAML::Node& node, const std::string& context,
+                    std::initializer_list<std::string_view> allowed) const {
+  std::vector<std::string> list;
+  for (std::string_view a : allowed) list.emplace_back(a);
+  return map(node, context, list);
+}
+
+MapView Reader::map(const YAML::Node& node, const std::string& context,
+                    const std::vector<std::string>& allowed) const {
+  if (!node.IsMap()) fail(line_of(node), context + ": expected a map, got " + describe(node));
+  MapView view;
+  view.line_ = line_of(node);
+  view.context_ = context;
+  for (auto it = node.begin(); it != node.end(); ++it) {
+    const YAML::Node key = it->first;
+    const int key_line = line_of(key);
+    if (!key.IsScalar() || key.Scalar().empty())
+      fail(key_line, context + ": keys must be plain names, got " + describe(key));
+    const std::string& name = key.Scalar();
+    if (view.find(name) != nullptr) fail(key_line, join(context, name) + ": duplicate key");
+    if (!allowed.empty() && std::find(allowed.begin(), allowed.end(), name) == allowed.end())
+      fail(key_line, context + ": unknown key '" + name + "'; valid keys are " + list_text(allowed));
+    view.entries_.push_back({name, key_line, it->second});
+  }
+  return view;
+}
+
+const YAML::Node& Reader::require(const MapView& map, std::string_view key) const {
+  const YAML::Node* value = map.find(key);
+  if (value == nullptr) fail(map.line(), map.context() + ": missing field '" + std::string(key) + "'");
+  return *value;
+}
+
+std::string_view Reader::one_of(const MapView& map, std::initializer_list<std::string_view> keys) const {
+  std::vector<std::string> names;
+  std::string_view found;
+  int count = 0;
+  for (std::string_view k : keys) {
+    names.emplace_back(k);
+    if (map.has(k)) {
+      if (count++ == 0) found = k;
+    }
+  }
+  if (count != 1) {
+    const int line = count == 0 ? map.line() : map.key_line(found);
+    fail(line, map.context() + ": give exactly one of " + list_text(names));
+  }
+  return found;
+}
+
+void Reader::require_sequence(const YAML::Node& node, const std::string& context) const {
+  if (!node.IsSequence()) fail(line_of(node), context + ": expected a sequence, got " + describe(node));
+}
+
+double Reader::number(const YAML::Node& node, const std::string& context) const {
+  if (!node.IsScalar()) fail(line_of(node), context + ": expected a number, got " + describe(node));
+  const std::string& s = node.Scalar();
+  if (quoted(node)) fail(line_of(node), context + ": expected a number, got the quoted string \"" + s + "\"");
+  const std::string l = lower(s);
+  if (l == ".nan" || l == ".inf" || l == "+.inf" || l == "-.inf" || l == "nan" || l == "inf" ||
+      l == "-inf" || l == "+inf")
+    fail(line_of(node), context + ": '" + s + "' is not a finite number");
+  const char* begin = s.data();
+  const char* end = s.data() + s.size();
+  if (begin != end && *begin == '+') ++begin;
+  double value = 0.0;
+  const auto [ptr, ec] = std::from_chars(begin, end, value);
+  if (ec == std::errc::result_out_of_range)
+    fail(line_of(node), context + ": '" + s + "' is out of the range of a double");
+  if (ec != std::errc() || ptr != end || begin == end)
+    fail(line_of(node), context + ": expected a number, got " + describe(node));
+  if (!std::isfinite(value)) fail(line_of(node), context + ": '" + s + "' is not a finite number");
+  return value;
+}
+
+double Reader::positive(const YAML::Node& node, const std::string& context) const {
+  const double v = number(node, context);
+  if (!(v > 0.0)) fail(line_of(node), context + ": must be positive, got " + number_text(v));
+  return v;
+}
+
+int Reader::integer(const YAML::Node& node, const std::string& context) const {
+  if (!node.IsScalar() || quoted(node))
+    fail(line_of(node), context + ": expected an integer, got " + describe(node));
+  const std::string& s = node.Scalar();
+  int value = 0;
+  const auto [ptr, ec] = std::from_chars(s.data(), s.data() + s.size(), value);
+  if (ec != std::errc() || ptr != s.data() + s.size() || s.empty())
+    fail(line_of(node), context + ": expected an integer, got " + describe(node));
+  return value;
+}
+
+bool Reader::boolean(const YAML::Node& node, const std::string& context) const {
+  if (node.IsScalar() && !quoted(node)) {
+    const std::string l = lower(node.Scalar());
+    if (l == "true") return true;
+    if (l == "false") return false;
+  }
+  fail(line_of(node), context + ": expected true or false, got " + describe(node));
+}
+
+std::string Reader::text(const YAML::Node& node, const std::string& context) const {
+  if (!node.IsScalar() || node.Scalar().empty())
+    fail(line_of(node), context + ": expected a text value, got " + describe(node));
+  return node.Scalar();
+}
+
+std::string Reader::identifier(const YAML::Node& node, const std::string& context) const {
+  if (!node.IsScalar()) fail(line_of(node), context + ": expected a name, got " + describe(node));
+  const std::string& s = node.Scalar();
+  bool ok = !s.empty() && s.size() <= 64 &&
+            (std::isalpha(static_cast<unsigned char>(s[0])) || s[0] == '_');
+  for (char c : s) ok = ok && (std::isalnum(static_cast<unsigned char>(c)) || c == '_');
+  if (!ok)
+    fail(line_of(node), context + ": " + describe(node) +
+                            " is not a name (letters, digits and '_', starting with a letter or '_', at most 64)");
+  return s;
+}
+
+int Reader::choice(const YAML::Node& node, const std::string& context,
+                   const std::vector<std::string>& choices) const {
+  if (node.IsScalar()) {
+    for (std::size_t i = 0; i < choices.size(); ++i)
+      if (node.Scalar() == choices[i]) return static_cast<int>(i);
+  }
+  fail(line_of(node), context + ": unknown value " + describe(node) + "; valid values are " + list_text(choices));
+}
+
+std::vector<double> Reader::numbers(const YAML::Node& node, const std::string& context,
+                                    std::size_t count) const {
+  if (!node.IsSequence() || (count != 0 && node.size() != count))
+    fail(line_of(node), context + ": expected a sequence of " + (count ? std::to_string(count) + " " : "") +
+                            "numbers, got " + (node.IsSequence() ? std::to_string(node.size()) + " values" : describe(node)));
+  std::vector<double> out;
+  out.reserve(node.size());
+  for (std::size_t i = 0; i < node.size(); ++i)
+    out.push_back(number(node[i], context + "[" + std::to_string(i) + "]"));
+  return out;
+}
+
+Eigen::Vector3d Reader::vector3(const YAML::Node& node, const std::string& context) const {
+  const std::vector<double> v = numbers(node, context, 3);
+  return Eigen::Vector3d(v[0], v[1], v[2]);
+}
+
+Eigen::Vector3d Reader::axis(const YAML::Node& node, const std::string& context) const {
+  if (node.IsScalar()) {
+    if (node.Scalar() == "x") return Eigen::Vector3d::UnitX();
+    if (node.Scalar() == "y") return Eigen::Vector3d::UnitY();
+    if (node.Scalar() == "z") return Eigen::Vector3d::UnitZ();
+    fail(line_of(node), context + ": expected x, y, z or a unit vector [ax, ay, az], got " + describe(node));
+  }
+  const Eigen::Vector3d a = vector3(node, context);
+  const double n = a.norm();
+  if (n < 1e-12) fail(line_of(node), context + ": the axis is zero; give a unit vector");
+  // Written unit vectors are rounded (0.7071); 1e-3 accepts that and rejects real mistakes.
+  if (std::abs(n - 1.0) > 1e-3) {
+    const Eigen::Vector3d u = a / n;
+    fail(line_of(node), context + ": the axis has length " + number_text(n) +
+                            ", not 1; give a unit vector, e.g. [" + number_text(u.x()) + ", " +
+                            number_text(u.y()) + ", " + number_text(u.z()) + "]");
+  }
+  return a / n;
+}
+
+std::optional<double> Reader::angle(const MapView& map, std::string_view key, double bound,
+                                    const char* unit) const {
+  const std::string deg_key = std::string(key) + "_deg";
+  const YAML::Node* rad = map.find(key);
+  const YAML::Node* deg = map.find(deg_key);
+  if (rad && deg)
+    fail(map.key_line(deg_key), map.context() + ": give either '" + std::string(key) + "' [" + unit +
+                                    "] or '" + deg_key + "', not both");
+  if (deg) return number(*deg, join(map.context(), deg_key)) * kPi / 180.0;
+  if (!rad) return std::nullopt;
+  const std::string ctx = join(map.context(), key);
+  const double v = number(*rad, ctx);
+  if (std::abs(v) > bound)
+    fail(line_of(*rad), ctx + ": " + number_text(v) + " is outside [-" + number_text(bound) + ", " +
+                            number_text(bound) + "] " + unit + "; use " + deg_key +
+                            " for degrees or give radians");
+  return v;
+}
+
+std::optional<Eigen::Vector3d> Reader::angles3(const MapView& map, std::string_view key) const {
+  const std::string deg_key = std::string(key) + "_deg";
+  const YAML::Node* rad = map.find(key);
+  const YAML::Node* deg = map.find(deg_key);
+  if (rad && deg)
+    fail(map.key_line(deg_key), map.context() + ": give either '" + std::string(key) + "' [rad] or '" +
+                                    deg_key + "', not both");
+  if (deg) return vector3(*deg, join(map.context(), deg_key)) * (kPi / 180.0);
+  if (!rad) return std::nullopt;
+  const std::string ctx = join(map.context(), key);
+  const Eigen::Vector3d v = vector3(*rad, ctx);
+  for (int i = 0; i < 3; ++i)
+    if (std::abs(v[i]) > kRadianBound)
+      fail(line_of(*rad), ctx + ": " + number_text(v[i]) + " is outside [-2pi, 2pi] rad; use " + deg_key +
+                              " for degrees or give radians");
+  return v;
+}
+
+geometry::EulerSequence Reader::euler_sequence(const YAML::Node& node, const std::string& context) const {
+  if (node.IsScalar())
+    if (auto seq = geometry::parse_euler_sequence(node.Scalar())) return *seq;
+  fail(line_of(node), context + ": unknown Euler sequence " + describe(node) + "; valid sequences are " +
+                          list_text(sequence_names()));
+}
+
+OrientationSpec Reader::orientation(const YAML::Node& node, const std::string& context) const {
+  if (node.IsScalar() && node.Scalar() == "identity") return OrientationSpec{};
+  const MapView m = map(node, context, {"euler", "angles", "angles_deg", "quaternion_wxyz"});
+  const std::string_view form = one_of(m, {"euler", "quaternion_wxyz"});
+  if (form == "euler") {
+    const geometry::EulerSequence seq = euler_sequence(*m.find("euler"), join(context, "euler"));
+    const std::optional<Eigen::Vector3d> a = angles3(m, "angles");
+    if (!a) fail(m.line(), context + ": missing field 'angles' [rad] or 'angles_deg'");
+    return orientation_from_euler(seq, *a);
+  }
+  if (m.has("angles") || m.has("angles_deg"))
+    fail(m.line(), context + ": angles belong to an Euler orientation, not to quaternion_wxyz");
+  const YAML::Node& qn = *m.find("quaternion_wxyz");
+  const std::string ctx = join(context, "quaternion_wxyz");
+  const std::vector<double> c = numbers(qn, ctx, 4);
+  const Eigen::Quaterniond q(c[0], c[1], c[2], c[3]);
+  const double n = q.norm();
+  if (n < 1e-12) fail(line_of(qn), ctx + ": the quaternion is zero");
+  if (std::abs(n - 1.0) > 1e-3)
+    fail(line_of(qn), ctx + ": the quaternion has norm " + number_text(n) + ", not 1 (order is [w, x, y, z])");
+  return orientation_from_quaternion(q);
+}
+
+PoseSpec Reader::pose(const YAML::Node& node, const std::string& context, bool allow_inverse) const {
+  const MapView m = allow_inverse ? map(node, context, {"position", "orientation", "inverse"})
+                                  : map(node, context, {"position", "orientation"});
+  PoseSpec pose;
+  if (const YAML::Node* p = m.find("position")) pose.position = vector3(*p, join(context, "position"));
+  if (const YAML::Node* o = m.find("orientation")) pose.orientation = orientation(*o, join(context, "orientation"));
+  if (const YAML::Node* inv = m.find("inverse"); inv && boolean(*inv, join(context, "inverse"))) {
+    // The numbers give the previous frame in the next one; the chain wants the converse.
+    const Eigen::Isometry3d X = pose.isometry().inverse();
+    pose.orientation = orientation_from_quaternion(Eigen::Quaterniond(X.linear()));
+    pose.position = X.translation();
+  }
+  return pose;
+}
+
+}  // namespace quatasc::assembly::detail

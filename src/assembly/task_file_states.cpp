@@ -1,0 +1,263 @@
+// The `states` section of a task file: per-output modes with unit-checked reference keys,
+// orientation references, guards (condition trees) and timeouts.
+
+#include <quatasc/assembly/task_file.hpp>
+
+#include "task_file_reader.hpp"
+
+#include <algorithm>
+
+namespace quatasc::assembly::detail {
+
+namespace {
+
+// Quantity of an output by name; nullopt when there is no such output (validate_task_spec
+// reports that with the list of outputs, so the parser stays lenient here).
+std::optional<OutputQuantity> quantity_of(const TaskSpec& spec, const std::string& output) {
+  const int i = spec.find_output(output);
+  if (i < 0) return std::nullopt;
+  return spec.quantity(i);
+}
+
+const char* length_or_angle_unit(std::optional<OutputQuantity> q, const char* length, const char* angle) {
+  return q == OutputQuantity::kLength ? length : angle;
+}
+
+// A `<key>_deg` on a length output is a unit mistake; say so before reading it.
+void forbid_deg_on_length(const Reader& r, const MapView& m, std::optional<OutputQuantity> q,
+                          const std::string& output, std::string_view key, const char* unit = "m") {
+  const std::string deg = std::string(key) + "_deg";
+  if (q == OutputQuantity::kLength && m.has(deg))
+    r.fail(m.key_line(deg), m.context() + ": '" + deg + "' applies to angles only; output '" + output +
+                                "' is a length, give '" + std::string(key) + "' [" + unit + "]");
+}
+
+OutputModeSpec parse_output_mode(const Reader& r, const MapView::Entry& e, const std::string& state_ctx,
+                                 const TaskSpec& spec) {
+  const std::string ctx = state_ctx + ": output '" + e.key + "'";
+  const MapView m = r.map(e.value, ctx,
+                          {"mode", "position", "position_deg", "velocity", "velocity_deg", "force", "torque", "gain"});
+  OutputModeSpec o;
+  o.output = e.key;
+  o.line = e.key_line;
+  static const std::vector<std::string> kModes = {"position", "velocity", "force", "torque", "free"};
+  o.mode = static_cast<OutputMode>(r.choice(r.require(m, "mode"), join(ctx, "mode"), kModes));
+  const std::optional<OutputQuantity> q = quantity_of(spec, e.key);
+
+  // The reference key carries the unit, so it must be the one of the mode.
+  static const std::vector<std::vector<std::string>> kKeys = {
+      {"position", "position_deg"}, {"velocity", "velocity_deg"}, {"force"}, {"torque"}, {}};
+  const std::vector<std::string>& mine = kKeys[static_cast<std::size_t>(o.mode)];
+  for (const MapView::Entry& k : m.entries()) {
+    if (k.key == "mode" || k.key == "gain") continue;
+    if (std::find(mine.begin(), mine.end(), k.key) == mine.end())
+      r.fail(k.key_line, ctx + ": mode " + kModes[static_cast<std::size_t>(o.mode)] +
+                             (mine.empty() ? std::string(" takes no reference") : " takes " + list_text(mine)) +
+                             ", not '" + k.key + "'");
+  }
+  if (o.mode == OutputMode::kFree && m.has("gain"))
+    r.fail(m.key_line("gain"), ctx + ": mode free has no gain");
+  if (const YAML::Node* g = m.find("gain")) o.gain = r.positive(*g, join(ctx, "gain"));
+
+  switch (o.mode) {
+    case OutputMode::kPosition: {
+      if (q == OutputQuantity::kAngularVelocity) {
+        if (m.has("position") || m.has("position_deg"))
+          r.fail(m.line(), ctx + ": output '" + e.key + "' is an angular velocity of the quaternion; its position "
+                                 "reference is the state's orientation, remove the scalar position");
+        break;
+      }
+      if (const YAML::Node* p = m.find("position"); p && p->IsScalar() && p->Scalar() == "hold") {
+        o.hold = true;
+        break;
+      }
+      forbid_deg_on_length(r, m, q, e.key, "position");
+      std::optional<double> v;
+      if (q == OutputQuantity::kLength) {
+        if (const YAML::Node* p = m.find("position")) v = r.number(*p, join(ctx, "position"));
+      } else {
+        v = r.angle(m, "position");
+      }
+      if (!v)
+        r.fail(m.line(), ctx + ": mode position needs 'position' [" + length_or_angle_unit(q, "m", "rad") + "]" +
+                             (q == OutputQuantity::kLength ? "" : ", 'position_deg'") + " or 'position: hold'");
+      o.reference = *v;
+      break;
+    }
+    case OutputMode::kVelocity: {
+      forbid_deg_on_length(r, m, q, e.key, "velocity", "m/s");
+      std::optional<double> v;
+      if (q == OutputQuantity::kLength) {
+        if (const YAML::Node* p = m.find("velocity")) v = r.number(*p, join(ctx, "velocity"));
+      } else {
+        v = r.angle(m, "velocity", kRadianBound, "rad/s");
+      }
+      if (!v)
+        r.fail(m.line(), ctx + ": mode velocity needs 'velocity' [" + length_or_angle_unit(q, "m/s", "rad/s") + "]" +
+                             (q == OutputQuantity::kLength ? "" : " or 'velocity_deg'"));
+      o.reference = *v;
+      break;
+    }
+    case OutputMode::kForce:
+      o.reference = r.number(r.require(m, "force"), join(ctx, "force"));
+      break;
+    case OutputMode::kTorque:
+      o.reference = r.number(r.require(m, "torque"), join(ctx, "torque"));
+      break;
+    case OutputMode::kFree: break;
+  }
+  return o;
+}
+
+struct ConditionBudget {
+  int nodes = 0;
+};
+
+ConditionSpec parse_condition(const Reader& r, const YAML::Node& node, const std::string& ctx, const TaskSpec& spec,
+                              int depth, ConditionBudget& budget) {
+  if (depth > kMaxConditionDepth)
+    r.fail(Reader::line_of(node), ctx + ": conditions are nested deeper than " + std::to_string(kMaxConditionDepth) +
+                                      " levels");
+  if (++budget.nodes > kMaxConditionNodes)
+    r.fail(Reader::line_of(node), ctx + ": more than " + std::to_string(kMaxConditionNodes) +
+                                      " condition nodes in the task");
+  const MapView m = r.map(node, ctx,
+                          {"force", "torque", "output", "reached", "orientation_reached", "time_in_state", "flag",
+                           "all", "any", "not"});
+  const std::string_view kind = r.one_of(
+      m, {"force", "torque", "output", "reached", "orientation_reached", "time_in_state", "flag", "all", "any", "not"});
+  const YAML::Node& value = *m.find(kind);
+  const std::string vctx = join(ctx, kind);
+  ConditionSpec c;
+  c.line = Reader::line_of(node);
+
+  if (kind == "force" || kind == "torque") {
+    c.kind = kind == "force" ? ConditionKind::kForce : ConditionKind::kTorque;
+    const MapView v = r.map(value, vctx, {"component", "above", "below", "abs"});
+    c.component = static_cast<WrenchComponent>(
+        r.choice(r.require(v, "component"), join(vctx, "component"), {"x", "y", "z", "xy", "norm"}));
+    const std::string_view cmp = r.one_of(v, {"above", "below"});
+    c.comparison = cmp == "above" ? Comparison::kAbove : Comparison::kBelow;
+    c.threshold = r.number(*v.find(cmp), join(vctx, cmp));
+    if (const YAML::Node* a = v.find("abs")) c.absolute = r.boolean(*a, join(vctx, "abs"));
+  } else if (kind == "output") {
+    c.kind = ConditionKind::kOutput;
+    const MapView v = r.map(value, vctx, {"name", "above", "below", "above_deg", "below_deg"});
+    c.name = r.identifier(r.require(v, "name"), join(vctx, "name"));
+    const std::optional<OutputQuantity> q = quantity_of(spec, c.name);
+    forbid_deg_on_length(r, v, q, c.name, "above");
+    forbid_deg_on_length(r, v, q, c.name, "below");
+    const std::string_view cmp = r.one_of(v, {"above", "below", "above_deg", "below_deg"});
+    c.comparison = cmp.substr(0, 5) == "above" ? Comparison::kAbove : Comparison::kBelow;
+    const std::string base(cmp.substr(0, 5));
+    c.threshold = q == OutputQuantity::kLength ? r.number(*v.find(base), join(vctx, base)) : *r.angle(v, base);
+  } else if (kind == "reached") {
+    c.kind = ConditionKind::kReached;
+    const MapView v = r.map(value, vctx, {"output", "tolerance", "tolerance_deg"});
+    c.name = r.identifier(r.require(v, "output"), join(vctx, "output"));
+    const std::optional<OutputQuantity> q = quantity_of(spec, c.name);
+    forbid_deg_on_length(r, v, q, c.name, "tolerance");
+    std::optional<double> t;
+    if (q == OutputQuantity::kLength) {
+      if (const YAML::Node* n = v.find("tolerance")) t = r.positive(*n, join(vctx, "tolerance"));
+    } else {
+      t = r.angle(v, "tolerance");
+    }
+    if (!t) r.fail(v.line(), vctx + ": missing field 'tolerance'");
+    if (!(*t > 0.0)) r.fail(v.line(), vctx + ": the tolerance must be positive");
+    c.tolerance = *t;
+  } else if (kind == "orientation_reached") {
+    c.kind = ConditionKind::kOrientationReached;
+    const MapView v = r.map(value, vctx, {"tolerance", "tolerance_deg", "target"});
+    // An angle between two orientations lies in [0, π].
+    const std::optional<double> t = r.angle(v, "tolerance", kPi);
+    if (!t) r.fail(v.line(), vctx + ": missing field 'tolerance' [rad] or 'tolerance_deg'");
+    if (!(*t > 0.0)) r.fail(v.line(), vctx + ": the tolerance must be positive");
+    c.tolerance = *t;
+    if (const YAML::Node* target = v.find("target")) c.target = r.orientation(*target, join(vctx, "target"));
+  } else if (kind == "time_in_state") {
+    c.kind = ConditionKind::kTimeInState;
+    const MapView v = r.map(value, vctx, {"at_least"});
+    c.threshold = r.number(r.require(v, "at_least"), join(vctx, "at_least"));
+    if (c.threshold < 0.0) r.fail(v.line(), vctx + ": at_least must not be negative");
+  } else if (kind == "flag") {
+    c.kind = ConditionKind::kFlag;
+    const MapView v = r.map(value, vctx, {"name", "value"});
+    c.name = r.identifier(r.require(v, "name"), join(vctx, "name"));
+    if (const YAML::Node* b = v.find("value")) c.flag_value = r.boolean(*b, join(vctx, "value"));
+  } else if (kind == "not") {
+    c.kind = ConditionKind::kNot;
+    c.children.push_back(parse_condition(r, value, vctx, spec, depth + 1, budget));
+  } else {
+    c.kind = kind == "all" ? ConditionKind::kAll : ConditionKind::kAny;
+    r.require_sequence(value, vctx);
+    if (value.size() == 0) r.fail(Reader::line_of(value), vctx + ": needs at least one condition");
+    for (std::size_t i = 0; i < value.size(); ++i)
+      c.children.push_back(parse_condition(r, value[i], vctx + "[" + std::to_string(i) + "]", spec, depth + 1, budget));
+  }
+  return c;
+}
+
+StateSpec parse_state(const Reader& r, const YAML::Node& node, std::size_t index, const TaskSpec& spec,
+                      ConditionBudget& budget) {
+  // The name first, so that every later message can say which state it is about.
+  const MapView any = r.map(node, "states[" + std::to_string(index) + "]", {});
+  StateSpec s;
+  s.line = any.line();
+  s.name = r.identifier(r.require(any, "name"), "states[" + std::to_string(index) + "].name");
+  const std::string ctx = "state '" + s.name + "'";
+  const YAML::Node* terminal = any.find("terminal");
+  const MapView m = terminal ? r.map(node, ctx, {"name", "description", "terminal", "actions"})
+                             : r.map(node, ctx,
+                                     {"name", "description", "terminal", "outputs", "orientation", "guards", "timeout",
+                                      "actions"});
+  if (const YAML::Node* d = m.find("description")) s.description = r.text(*d, join(ctx, "description"));
+  if (const YAML::Node* a = m.find("actions")) {
+    r.require_sequence(*a, join(ctx, "actions"));
+    for (std::size_t i = 0; i < a->size(); ++i)
+      s.actions.push_back(static_cast<Action>(
+          r.choice((*a)[i], join(ctx, "actions") + "[" + std::to_string(i) + "]", {"release", "tare"})));
+  }
+  if (terminal) {
+    s.terminal = r.choice(*terminal, join(ctx, "terminal"), {"success", "failure"}) == 0 ? Terminal::kSuccess
+                                                                                         : Terminal::kFailure;
+    return s;
+  }
+
+  const MapView outputs = r.map(r.require(m, "outputs"), join(ctx, "outputs"), {});
+  for (const MapView::Entry& e : outputs.entries()) s.outputs.push_back(parse_output_mode(r, e, ctx, spec));
+
+  if (const YAML::Node* o = m.find("orientation")) {
+    OrientationReferenceSpec ref;
+    ref.line = Reader::line_of(*o);
+    if (o->IsScalar() && o->Scalar() == "hold") ref.hold = true;
+    else ref.value = r.orientation(*o, join(ctx, "orientation"));
+    s.orientation = ref;
+  }
+
+  s.timeout = r.positive(r.require(m, "timeout"), join(ctx, "timeout"));
+
+  const YAML::Node& guards = r.require(m, "guards");
+  r.require_sequence(guards, join(ctx, "guards"));
+  for (std::size_t i = 0; i < guards.size(); ++i) {
+    const std::string gctx = ctx + ": guards[" + std::to_string(i) + "]";
+    const MapView g = r.map(guards[i], gctx, {"when", "next"});
+    GuardSpec guard;
+    guard.line = g.line();
+    guard.next = r.identifier(r.require(g, "next"), join(gctx, "next"));
+    guard.when = parse_condition(r, r.require(g, "when"), join(gctx, "when"), spec, 1, budget);
+    s.guards.push_back(std::move(guard));
+  }
+  return s;
+}
+
+}  // namespace
+
+void parse_states(const Reader& reader, const YAML::Node& node, TaskSpec& spec) {
+  reader.require_sequence(node, "states");
+  ConditionBudget budget;
+  spec.states.reserve(node.size());
+  for (std::size_t i = 0; i < node.size(); ++i) spec.states.push_back(parse_state(reader, node[i], i, spec, budget));
+}
+
+}  // namespace quatasc::assembly::detail

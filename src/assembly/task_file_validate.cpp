@@ -1,0 +1,362 @@
+// validate_task_spec: every rule that relates one part of a task to another (names,
+// modes against quantities, gains, guards, reachability). One place for a loaded and a
+// hand-built spec; messages name the element's line. Look-ups go through hash maps so
+// that tasks with many states validate in linear time.
+
+#include <quatasc/assembly/task_file.hpp>
+
+#include "task_file_reader.hpp"
+
+#include <cmath>
+#include <unordered_map>
+
+namespace quatasc::assembly {
+
+namespace {
+
+using detail::list_text;
+using detail::number_text;
+
+class Validator {
+ public:
+  explicit Validator(const TaskSpec& spec) : spec_(spec) {}
+
+  void run() {
+    check_settings();
+    check_chain();
+    check_outputs();
+    check_flags();
+    check_states();
+    check_reachability();
+  }
+
+ private:
+  [[noreturn]] void fail(int line, const std::string& message) const {
+    throw TaskFileError(spec_.source_file, line, message);
+  }
+
+  void finite(double v, int line, const std::string& field) const {
+    if (!std::isfinite(v)) fail(line, field + ": not a finite number");
+  }
+
+  void check_settings() const {
+    const ControlSpec& c = spec_.control;
+    if (!(std::isfinite(c.period) && c.period > 0.0 && c.period <= 1.0))
+      fail(c.line, "control.period: must lie in (0, 1] s, got " + number_text(c.period));
+    if (c.solver.empty()) fail(c.solver_line ? c.solver_line : c.line, "control.solver: empty solver name");
+    const WeightingSpec& w = c.weighting;
+    if (w.kind == WeightingSpec::Kind::kDiagonal) {
+      if (w.diagonal.empty()) fail(w.line, "control.weighting.diagonal: needs one positive entry per joint");
+      for (std::size_t i = 0; i < w.diagonal.size(); ++i)
+        if (!(std::isfinite(w.diagonal[i]) && w.diagonal[i] > 0.0))
+          fail(w.line, "control.weighting.diagonal[" + std::to_string(i) + "]: must be positive and finite, got " +
+                           number_text(w.diagonal[i]));
+    }
+    const LimitsSpec& l = spec_.limits;
+    if (!(std::isfinite(l.force) && l.force > 0.0)) fail(l.line, "limits.force: must be positive");
+    if (!(std::isfinite(l.torque) && l.torque > 0.0)) fail(l.line, "limits.torque: must be positive");
+    if (!(std::isfinite(l.joint_margin) && l.joint_margin >= 0.0))
+      fail(l.line, "limits.joint_margin: must not be negative");
+    if (spec_.robot.urdf.empty()) fail(spec_.robot.line, "robot.urdf: missing");
+    check_pose(spec_.X_W_o1, spec_.o1_line, "frames.o1");
+    check_pose(spec_.X_F_o2, spec_.o2_line, "frames.o2");
+  }
+
+  void check_pose(const PoseSpec& p, int line, const std::string& field) const {
+    if (!p.position.allFinite()) fail(line, field + ".position: not finite");
+    const double n = p.orientation.quaternion.norm();
+    if (!p.orientation.quaternion.coeffs().allFinite() || std::abs(n - 1.0) > 1e-9)
+      fail(line, field + ".orientation: not a unit quaternion");
+  }
+
+  void check_chain() {
+    const PrimitiveSpec* orientation = nullptr;
+    const std::pair<const std::vector<PrimitiveSpec>*, const char*> segments[] = {
+        {&spec_.chain.o1_f1, "chain.o1_f1"}, {&spec_.chain.f1_f2, "chain.f1_f2"}, {&spec_.chain.f2_o2, "chain.f2_o2"}};
+    for (const auto& [segment, name] : segments) {
+      for (std::size_t i = 0; i < segment->size(); ++i) {
+        const PrimitiveSpec& p = (*segment)[i];
+        const std::string ctx = std::string(name) + "[" + std::to_string(i) + "]";
+        switch (p.kind) {
+          case PrimitiveKind::kFixed: check_pose(p.pose, p.line, ctx); continue;
+          case PrimitiveKind::kTranslation:
+          case PrimitiveKind::kRotation:
+            if (!p.axis.allFinite() || std::abs(p.axis.norm() - 1.0) > 1e-9)
+              fail(p.line, ctx + ": the axis must be a unit vector");
+            break;
+          case PrimitiveKind::kQuaternion:
+          case PrimitiveKind::kEuler:
+            if (orientation != nullptr)
+              fail(p.line, ctx + ": only one quaternion or Euler primitive may carry feature coordinates; '" +
+                               orientation->name + "' (line " + std::to_string(orientation->line) + ") already does");
+            orientation = &p;
+            break;
+        }
+        add_coordinate(p.name, p.line, ctx);
+        if (p.kind == PrimitiveKind::kEuler)
+          for (const std::string& c : p.coordinates) add_coordinate(c, p.line, ctx);
+        if (p.kind == PrimitiveKind::kTranslation || p.kind == PrimitiveKind::kRotation) scalars_.push_back(p.name);
+      }
+    }
+  }
+
+  void add_coordinate(const std::string& name, int line, const std::string& ctx) {
+    if (name.empty()) fail(line, ctx + ": missing coordinate name");
+    const auto [it, inserted] = coordinates_.emplace(name, line);
+    if (!inserted)
+      fail(line, ctx + ": coordinate '" + name + "' is defined twice (first at line " + std::to_string(it->second) + ")");
+  }
+
+  void check_outputs() {
+    if (spec_.outputs.empty()) fail(0, "outputs: the task has no outputs");
+    std::unordered_map<std::string, std::string> measured;  // what → output name
+    for (std::size_t i = 0; i < spec_.outputs.size(); ++i) {
+      const OutputSpec& o = spec_.outputs[i];
+      const std::string ctx = "output '" + o.name + "'";
+      if (o.name.empty()) fail(o.line, "outputs[" + std::to_string(i) + "]: missing name");
+      if (!output_index_.emplace(o.name, static_cast<int>(i)).second)
+        fail(o.line, "outputs: output '" + o.name + "' is defined twice");
+      output_names_.push_back(o.name);
+      std::string what;
+      switch (o.kind) {
+        case OutputKind::kCoordinate: {
+          const PrimitiveSpec* p = spec_.find_coordinate(o.coordinate);
+          if (p == nullptr)
+            fail(o.line, ctx + ": unknown coordinate '" + o.coordinate + "'; scalar coordinates are " +
+                             list_text(scalars_));
+          if (p->kind == PrimitiveKind::kEuler || p->kind == PrimitiveKind::kQuaternion)
+            fail(o.line, ctx + ": '" + o.coordinate + "' belongs to the orientation '" + p->name +
+                             "', which runs as a quaternion; use angular_velocity: x, y or z");
+          what = "coordinate '" + o.coordinate + "'";
+          break;
+        }
+        case OutputKind::kAngularVelocity:
+          if (spec_.orientation_primitive() == nullptr)
+            fail(o.line, ctx + ": angular_velocity needs a quaternion or Euler primitive in the chain");
+          if (o.component < 0 || o.component > 2) fail(o.line, ctx + ": angular_velocity component must be x, y or z");
+          what = std::string("angular velocity ") + "xyz"[o.component];
+          break;
+        case OutputKind::kJoint:
+          if (o.joint_index < 0) fail(o.line, ctx + ": joint_index must not be negative");
+          what = "joint " + std::to_string(o.joint_index);
+          break;
+      }
+      const auto [it, inserted] = measured.emplace(what, o.name);
+      if (!inserted) fail(o.line, ctx + ": output '" + it->second + "' already measures " + what);
+      check_gains(static_cast<int>(i));
+    }
+  }
+
+  void check_gains(int i) const {
+    const OutputSpec& o = spec_.outputs[static_cast<std::size_t>(i)];
+    const int line = o.gains_line ? o.gains_line : o.line;
+    const std::string ctx = "gains." + o.name;
+    const bool length = spec_.quantity(i) == OutputQuantity::kLength;
+    for (const auto& [gain, name] : {std::pair{o.position_gain, "position"}, std::pair{o.force_gain, "force"},
+                                     std::pair{o.torque_gain, "torque"}})
+      if (gain && !(std::isfinite(*gain) && *gain > 0.0)) fail(line, ctx + "." + name + ": must be positive");
+    if (o.force_gain && !length)
+      fail(line, ctx + ": output '" + o.name + "' is rotational; it takes a 'torque' gain, not 'force'");
+    if (o.torque_gain && length)
+      fail(line, ctx + ": output '" + o.name + "' is a length; it takes a 'force' gain, not 'torque'");
+  }
+
+  void check_flags() {
+    if (spec_.flags.size() > 32) fail(0, "flags: at most 32 flags");
+    for (const std::string& f : spec_.flags)
+      if (!flag_index_.emplace(f, 0).second) fail(0, "flags: flag '" + f + "' is defined twice");
+  }
+
+  void check_states() {
+    if (spec_.states.empty()) fail(0, "states: the task has no states");
+    for (std::size_t i = 0; i < spec_.states.size(); ++i) {
+      const StateSpec& s = spec_.states[i];
+      if (s.name == kSafeStopState)
+        fail(s.line, "state 'safe_stop': the name is reserved for the implicit safe stop");
+      const auto [it, inserted] = state_index_.emplace(s.name, static_cast<int>(i));
+      if (!inserted)
+        fail(s.line, "state '" + s.name + "' is defined twice (first at line " +
+                         std::to_string(spec_.states[static_cast<std::size_t>(it->second)].line) + ")");
+      state_names_.push_back(s.name);
+    }
+    state_names_.push_back(kSafeStopState);
+    initial_ = 0;
+    if (!spec_.initial_state.empty()) {
+      const auto it = state_index_.find(spec_.initial_state);
+      if (it == state_index_.end())
+        fail(0, "initial: unknown state '" + spec_.initial_state + "'; states are " + list_text(state_names_));
+      initial_ = it->second;
+    }
+    if (spec_.states[static_cast<std::size_t>(initial_)].terminal != Terminal::kNone)
+      fail(spec_.states[static_cast<std::size_t>(initial_)].line,
+           "state '" + spec_.states[static_cast<std::size_t>(initial_)].name + "': the initial state cannot be terminal");
+    for (const StateSpec& s : spec_.states) check_state(s);
+  }
+
+  void check_state(const StateSpec& s) const {
+    const std::string ctx = "state '" + s.name + "'";
+    if (s.terminal != Terminal::kNone) {
+      if (!s.outputs.empty() || !s.guards.empty() || s.orientation)
+        fail(s.line, ctx + ": a terminal state has no outputs, orientation or guards");
+      return;
+    }
+    if (!(std::isfinite(s.timeout) && s.timeout > 0.0))
+      fail(s.line, ctx + ": timeout: every state needs a positive timeout [s] (it leads to the safe stop)");
+    std::vector<const OutputModeSpec*> by_output(spec_.outputs.size(), nullptr);
+    for (const OutputModeSpec& m : s.outputs) {
+      const auto it = output_index_.find(m.output);
+      if (it == output_index_.end())
+        fail(m.line, ctx + ": unknown output '" + m.output + "'; outputs are " + list_text(output_names_));
+      const auto k = static_cast<std::size_t>(it->second);
+      if (by_output[k] != nullptr) fail(m.line, ctx + ": output '" + m.output + "' is given twice");
+      by_output[k] = &m;
+      check_mode(s, m, it->second);
+    }
+    std::vector<std::string> angular_position;
+    for (std::size_t k = 0; k < by_output.size(); ++k) {
+      if (by_output[k] == nullptr)
+        fail(s.line, ctx + ": no mode for output '" + spec_.outputs[k].name +
+                         "'; give every output a mode (free leaves it unconstrained)");
+      if (by_output[k]->mode == OutputMode::kPosition &&
+          spec_.quantity(static_cast<int>(k)) == OutputQuantity::kAngularVelocity)
+        angular_position.push_back(spec_.outputs[k].name);
+    }
+    if (!angular_position.empty() && !s.orientation)
+      fail(s.line, ctx + ": outputs " + list_text(angular_position) +
+                       " are in position mode; give the complete orientation reference 'orientation' "
+                       "(euler + angles_deg, quaternion_wxyz, or hold)");
+    if (angular_position.empty() && s.orientation)
+      fail(s.orientation->line, ctx + ": orientation is given but no angular-velocity output is in position mode");
+    if (s.guards.empty()) fail(s.line, ctx + ": no guards; only the timeout would leave this state");
+    for (std::size_t g = 0; g < s.guards.size(); ++g) {
+      const GuardSpec& guard = s.guards[g];
+      const std::string gctx = ctx + ": guards[" + std::to_string(g) + "]";
+      if (guard.next != kSafeStopState && state_index_.count(guard.next) == 0)
+        fail(guard.line, gctx + ": next: unknown state '" + guard.next + "'; states are " + list_text(state_names_));
+      if (guard.next == s.name) fail(guard.line, gctx + ": next: a guard cannot lead back to its own state");
+      check_condition(s, by_output, guard.when, gctx + ".when", 1);
+    }
+  }
+
+  void check_mode(const StateSpec& s, const OutputModeSpec& m, int output) const {
+    const std::string ctx = "state '" + s.name + "': output '" + m.output + "'";
+    const OutputSpec& o = spec_.outputs[static_cast<std::size_t>(output)];
+    const OutputQuantity q = spec_.quantity(output);
+    if (!std::isfinite(m.reference)) fail(m.line, ctx + ": the reference is not finite");
+    if (m.gain && !(std::isfinite(*m.gain) && *m.gain > 0.0)) fail(m.line, ctx + ": gain must be positive");
+    const std::string gains = "gains." + o.name;
+    switch (m.mode) {
+      case OutputMode::kPosition:
+        if (!m.gain && !o.position_gain)
+          fail(m.line, ctx + ": mode position needs a gain; give " + gains + ".position or 'gain' here");
+        break;
+      case OutputMode::kForce:
+        if (q != OutputQuantity::kLength)
+          fail(m.line, ctx + ": mode force applies to length outputs; '" + o.name + "' is rotational, use torque");
+        if (!m.gain && !o.force_gain)
+          fail(m.line, ctx + ": mode force needs a gain; give " + gains + ".force or 'gain' here");
+        break;
+      case OutputMode::kTorque:
+        if (q == OutputQuantity::kLength)
+          fail(m.line, ctx + ": mode torque applies to rotational outputs; '" + o.name + "' is a length, use force");
+        if (!m.gain && !o.torque_gain)
+          fail(m.line, ctx + ": mode torque needs a gain; give " + gains + ".torque or 'gain' here");
+        break;
+      case OutputMode::kVelocity:
+      case OutputMode::kFree: break;
+    }
+  }
+
+  void check_condition(const StateSpec& s, const std::vector<const OutputModeSpec*>& modes, const ConditionSpec& c,
+                       const std::string& ctx, int depth) const {
+    if (depth > kMaxConditionDepth)
+      fail(c.line, ctx + ": conditions are nested deeper than " + std::to_string(kMaxConditionDepth) + " levels");
+    finite(c.threshold, c.line, ctx);
+    finite(c.tolerance, c.line, ctx);
+    switch (c.kind) {
+      case ConditionKind::kOutput:
+      case ConditionKind::kReached: {
+        const char* what = c.kind == ConditionKind::kOutput ? "output" : "reached";
+        const auto it = output_index_.find(c.name);
+        if (it == output_index_.end())
+          fail(c.line, ctx + ": " + what + ": unknown output '" + c.name + "'; outputs are " + list_text(output_names_));
+        if (spec_.quantity(it->second) == OutputQuantity::kAngularVelocity)
+          fail(c.line, ctx + ": " + what + ": output '" + c.name +
+                           "' is an angular velocity and has no position value; use orientation_reached");
+        if (c.kind == ConditionKind::kReached) {
+          if (!(c.tolerance > 0.0)) fail(c.line, ctx + ": reached: the tolerance must be positive");
+          const OutputModeSpec* m = modes[static_cast<std::size_t>(it->second)];
+          if (m->mode != OutputMode::kPosition)
+            fail(c.line, ctx + ": reached: output '" + c.name + "' is in " + to_string(m->mode) + " mode in state '" +
+                             s.name + "'; reached needs position mode");
+        }
+        break;
+      }
+      case ConditionKind::kOrientationReached:
+        if (!(c.tolerance > 0.0)) fail(c.line, ctx + ": orientation_reached: the tolerance must be positive");
+        if (!c.target && !s.orientation)
+          fail(c.line, ctx + ": orientation_reached needs the state's orientation reference or a 'target'");
+        break;
+      case ConditionKind::kFlag:
+        if (flag_index_.count(c.name) == 0)
+          fail(c.line, ctx + ": flag: unknown flag '" + c.name + "'; flags are " + list_text(spec_.flags));
+        break;
+      case ConditionKind::kTimeInState:
+        if (c.threshold < 0.0) fail(c.line, ctx + ": time_in_state: at_least must not be negative");
+        break;
+      case ConditionKind::kAll:
+      case ConditionKind::kAny:
+      case ConditionKind::kNot:
+        if (c.children.empty() || (c.kind == ConditionKind::kNot && c.children.size() != 1))
+          fail(c.line, ctx + ": " + (c.kind == ConditionKind::kNot ? "not takes one condition" : "needs at least one condition"));
+        for (std::size_t i = 0; i < c.children.size(); ++i)
+          check_condition(s, modes, c.children[i], ctx + "[" + std::to_string(i) + "]", depth + 1);
+        break;
+      case ConditionKind::kForce:
+      case ConditionKind::kTorque: break;
+    }
+  }
+
+  void check_reachability() const {
+    const std::size_t n = spec_.states.size();
+    std::vector<char> seen(n, 0);
+    std::vector<int> stack = {initial_};
+    seen[static_cast<std::size_t>(initial_)] = 1;
+    bool success = false;
+    while (!stack.empty()) {
+      const StateSpec& s = spec_.states[static_cast<std::size_t>(stack.back())];
+      stack.pop_back();
+      success = success || s.terminal == Terminal::kSuccess;
+      for (const GuardSpec& g : s.guards) {
+        const auto it = state_index_.find(g.next);
+        if (it == state_index_.end()) continue;  // safe_stop
+        if (!seen[static_cast<std::size_t>(it->second)]) {
+          seen[static_cast<std::size_t>(it->second)] = 1;
+          stack.push_back(it->second);
+        }
+      }
+    }
+    const std::string& initial = spec_.states[static_cast<std::size_t>(initial_)].name;
+    for (std::size_t i = 0; i < n; ++i)
+      if (!seen[i])
+        fail(spec_.states[i].line, "state '" + spec_.states[i].name + "' is unreachable: no guard leads to it from '" +
+                                       initial + "'");
+    if (!success) fail(0, "states: no state with 'terminal: success' is reachable from '" + initial + "'");
+  }
+
+  const TaskSpec& spec_;
+  std::unordered_map<std::string, int> coordinates_;  // name → line
+  std::vector<std::string> scalars_;
+  std::unordered_map<std::string, int> output_index_;
+  std::vector<std::string> output_names_;
+  std::unordered_map<std::string, int> flag_index_;
+  std::unordered_map<std::string, int> state_index_;
+  std::vector<std::string> state_names_;
+  int initial_ = 0;
+};
+
+}  // namespace
+
+void validate_task_spec(const TaskSpec& spec) { Validator(spec).run(); }
+
+}  // namespace quatasc::assembly
