@@ -98,9 +98,15 @@ void ServoModel::step(double dt) {
     const double dv_max = amax * dt;
     double vn = v + std::clamp((vref - v) * lag, -dv_max, dv_max);
     vn = std::clamp(vn, -vmax, vmax);
-    // Brake for the position limits, never harder than amax.
-    if (vn > 0) vn = std::max(std::min(vn, braking_cap(v, limits_.upper[i] - q_[i], amax, dt)), v - dv_max);
-    if (vn < 0) vn = std::min(std::max(vn, -braking_cap(-v, q_[i] - limits_.lower[i], amax, dt)), v + dv_max);
+    // Brake for the position limits, never harder than amax; at the limit come to rest
+    // rather than chatter back and forth across it.
+    if (vn > 0) {
+      const double cap = braking_cap(v, limits_.upper[i] - q_[i], amax, dt);
+      if (vn > cap) vn = std::max(cap, std::max(v - dv_max, 0.0));
+    } else if (vn < 0) {
+      const double cap = braking_cap(-v, q_[i] - limits_.lower[i], amax, dt);
+      if (-vn > cap) vn = -std::max(cap, std::max(-v - dv_max, 0.0));
+    }
     vn = std::clamp(vn, -vmax, vmax);
     q_[i] = std::clamp(q_[i] + 0.5 * (v + vn) * dt, limits_.lower[i], limits_.upper[i]);
     a_[i] = (vn - v) / dt;

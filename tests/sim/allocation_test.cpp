@@ -1,0 +1,42 @@
+// The scene's control period after warm-up does not allocate in steady contact (Bullet's
+// pools and arrays are sized by then); the ground truth fills existing storage.
+
+#include "scene_helpers.hpp"
+#include "support/counting_allocator.hpp"
+
+#include <gtest/gtest.h>
+
+namespace quatasc::sim {
+namespace {
+
+TEST(Allocation, SteadyContactPeriodsDoNotAllocate) {
+  SceneConfig c = load_scene(testing::scene_file());  // with noise, filter, bias
+  c.simulation.settle_time = 0.1;
+  const Eigen::Isometry3d X_W_T =
+      testing::pose(c.casing.X_W_C_nominal.linear(), c.casing.X_W_C_nominal * Eigen::Vector3d(-0.03, 0, 0.001));
+  EstopScene s(c, testing::flange_for_tip_nominal(c, X_W_T, c.gripper.X_G_T_nominal), no_uncertainty(3));
+  Eigen::Isometry3d down = s.flange_pose();
+  down.translation().z() -= 0.003;
+  testing::move_flange(s, down, 0.01, [](const SensorReading&) { return true; });
+  testing::hold(s, 0.1);  // warm-up in contact
+  GroundTruth g;
+  s.ground_truth(g);
+  ASSERT_GT(g.num_contacts, 0);
+  const Eigen::Isometry3d X = s.flange_pose();
+  std::size_t count = 0;
+  {
+    test::AllocationCounter counter;
+    for (int k = 0; k < 100; ++k) {
+      Eigen::Isometry3d Xk = X;
+      Xk.translation().x() += 1e-5 * (k % 10);  // a little sliding keeps the contact changing
+      s.step_flange(Xk);
+      s.ground_truth(g);
+    }
+    count = counter.count();
+  }
+  EXPECT_EQ(count, 0u);
+  EXPECT_GT(g.num_contacts, 0);
+}
+
+}  // namespace
+}  // namespace quatasc::sim

@@ -1,0 +1,123 @@
+// A run is a function of its seed: the same seed gives bit-identical sensor logs, another
+// seed gives other noise and another draw of the uncertain case pose and grasp.
+
+#include "scene_helpers.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <vector>
+
+namespace quatasc::sim {
+namespace {
+
+using testing::move_flange;
+using testing::pose;
+
+struct Log {
+  std::vector<double> values;  // per period: time, wrench (6), valid
+  std::vector<double> truth;   // per period: tip position (3), raw sensor (6)
+};
+
+// Press the (uncertain) case top with the default, noisy sensor: contact, motion, hold.
+Log run(std::uint64_t seed) {
+  SceneConfig c = load_scene(testing::scene_file());
+  c.simulation.settle_time = 0.1;
+  const Uncertainty u = draw_uncertainty(c, seed);
+  const Eigen::Isometry3d X_W_C = c.casing.X_W_C_nominal;  // the controller's view
+  const Eigen::Isometry3d X_W_T = pose(X_W_C.linear(), X_W_C * Eigen::Vector3d(-0.03, 0.0, 0.002));
+  EstopScene s(c, testing::flange_for_tip_nominal(c, X_W_T, c.gripper.X_G_T_nominal), u);
+  Log log;
+  auto record = [&](const SensorReading& r) {
+    log.values.push_back(r.time);
+    for (int i = 0; i < 6; ++i) log.values.push_back(r.wrench[i]);
+    log.values.push_back(r.valid ? 1.0 : 0.0);
+    const GroundTruth g = s.ground_truth();
+    for (int i = 0; i < 3; ++i) log.truth.push_back(g.X_W_T.translation()[i]);
+    for (int i = 0; i < 6; ++i) log.truth.push_back(g.sensor_raw_S[i]);
+    return true;
+  };
+  Eigen::Isometry3d down = s.flange_pose();
+  down.translation().z() -= 0.004;  // 2 mm past contact
+  move_flange(s, down, 0.010, record);
+  for (int k = 0; k < 25; ++k) record(s.step_flange(s.flange_pose()));
+  return log;
+}
+
+bool bit_identical(const std::vector<double>& a, const std::vector<double>& b) {
+  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0;
+}
+
+TEST(Determinism, SameSeedGivesBitIdenticalLogsOtherSeedDiffers) {
+  const Log a = run(7), b = run(7), other = run(8);
+  ASSERT_GT(a.values.size(), 100u);
+  EXPECT_TRUE(bit_identical(a.values, b.values));
+  EXPECT_TRUE(bit_identical(a.truth, b.truth));
+  ASSERT_EQ(a.values.size(), other.values.size());
+  // Another seed: the noise differs in (nearly) every sample, not in just a few.
+  int differing = 0;
+  for (std::size_t i = 0; i < a.values.size(); i += 8)
+    for (int j = 1; j <= 6; ++j) differing += a.values[i + j] != other.values[i + j];
+  EXPECT_GT(differing, static_cast<int>(0.9 * 6 * a.values.size() / 8));
+  // The contact really happened (the press reads several newtons upwards, i.e. f_z < 0 in S).
+  const std::size_t last = a.values.size() - 8;
+  EXPECT_LT(a.values[last + 3], -10.0);
+}
+
+TEST(Determinism, UncertaintyDrawsAreSeededAndWithinRange) {
+  const SceneConfig c = load_scene(testing::scene_file());
+  const Uncertainty a = draw_uncertainty(c, 42), b = draw_uncertainty(c, 42), d = draw_uncertainty(c, 43);
+  EXPECT_EQ(std::memcmp(&a.case_offset, &b.case_offset, sizeof(PlanarOffset)), 0);
+  EXPECT_EQ(a.noise_seed, b.noise_seed);
+  EXPECT_NE(a.case_offset.x, d.case_offset.x);
+  EXPECT_NE(a.noise_seed, d.noise_seed);
+  double max_x = 0, max_yaw = 0, max_gx = 0;
+  for (std::uint64_t seed = 0; seed < 2000; ++seed) {
+    const Uncertainty u = draw_uncertainty(c, seed);
+    EXPECT_LE(std::abs(u.case_offset.x), c.uncertainty.case_xy.x());
+    EXPECT_LE(std::abs(u.case_offset.y), c.uncertainty.case_xy.y());
+    EXPECT_LE(std::abs(u.case_offset.yaw), c.uncertainty.case_yaw);
+    EXPECT_LE(std::abs(u.grasp_offset.x), c.uncertainty.grasp_xy.x());
+    EXPECT_LE(std::abs(u.grasp_offset.yaw), c.uncertainty.grasp_yaw);
+    max_x = std::max(max_x, std::abs(u.case_offset.x));
+    max_yaw = std::max(max_yaw, std::abs(u.case_offset.yaw));
+    max_gx = std::max(max_gx, std::abs(u.grasp_offset.x));
+  }
+  // The draws fill their ranges.
+  EXPECT_GT(max_x, 0.99 * c.uncertainty.case_xy.x());
+  EXPECT_GT(max_yaw, 0.99 * c.uncertainty.case_yaw);
+  EXPECT_GT(max_gx, 0.99 * c.uncertainty.grasp_xy.x());
+}
+
+TEST(Determinism, ControllerSeesNominalGroundTruthSeesTrue) {
+  SceneConfig c = testing::clean_config();
+  c.simulation.settle_time = 0.0;
+  Uncertainty u = no_uncertainty();
+  u.case_offset = {0.0015, -0.001, 0.02};
+  u.grasp_offset = {0.0004, 0.0002, 0.01};
+  const Eigen::Isometry3d X_W_F = testing::flange_for_tip_nominal(
+      c, pose(Eigen::Matrix3d::Identity(), c.casing.X_W_C_nominal * Eigen::Vector3d(0, 0, 0.05)), c.gripper.X_G_T_nominal);
+  EstopScene s(c, X_W_F, u);
+  EXPECT_TRUE(s.nominal_case_pose().isApprox(c.casing.X_W_C_nominal, 1e-15));
+  EXPECT_TRUE(s.nominal_grasp().isApprox(c.gripper.X_G_T_nominal, 1e-15));
+  const GroundTruth g = s.ground_truth();
+  const Eigen::Isometry3d dC = c.casing.X_W_C_nominal.inverse() * g.X_W_C;
+  EXPECT_NEAR(dC.translation().x(), 0.0015, 1e-12);
+  EXPECT_NEAR(dC.translation().y(), -0.001, 1e-12);
+  EXPECT_NEAR(Eigen::AngleAxisd(dC.linear()).angle(), 0.02, 1e-12);
+  // The hole moves with the case's yaw about C's origin (the hole is off-centre).
+  const Eigen::Vector3d hole_nominal = s.nominal_hole_pose().translation();
+  const Eigen::Vector3d hole_true = g.X_W_H.translation();
+  const Eigen::Vector3d expect = c.casing.X_W_C_nominal *
+                                 (Eigen::Vector3d(0.0015, -0.001, 0) +
+                                  Eigen::AngleAxisd(0.02, Eigen::Vector3d::UnitZ()) *
+                                      Eigen::Vector3d(c.casing.hole_center.x(), c.casing.hole_center.y(), 0));
+  EXPECT_LT((hole_true - expect).norm(), 1e-12);
+  EXPECT_GT((hole_true - hole_nominal).norm(), 1e-3);
+  const Eigen::Isometry3d dG = g.X_G_T * c.gripper.X_G_T_nominal.inverse();
+  EXPECT_NEAR(dG.translation().x(), 0.0004, 1e-12);
+  EXPECT_NEAR(Eigen::AngleAxisd(dG.linear()).angle(), 0.01, 1e-12);
+}
+
+}  // namespace
+}  // namespace quatasc::sim

@@ -1,0 +1,203 @@
+// load_scene(): the default scene file, and clear errors (file, line, key, expectation)
+// for unknown, missing, wrongly typed, non-finite and out-of-range values.
+
+#include <quatasc/sim/scene_config.hpp>
+
+#include "scene_helpers.hpp"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <sstream>
+
+namespace quatasc::sim {
+namespace {
+
+std::string read_text(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// 1-based line of the first occurrence of `needle` in `text`.
+int line_of(const std::string& text, const std::string& needle) {
+  const auto pos = text.find(needle);
+  EXPECT_NE(pos, std::string::npos) << needle;
+  return 1 + static_cast<int>(std::count(text.begin(), text.begin() + static_cast<long>(pos), '\n'));
+}
+
+struct Edited {
+  std::string path;
+  std::string text;
+};
+
+// The default scene with `from` replaced by `to`, written to the build tree.
+Edited edited(const std::string& name, const std::string& from, const std::string& to) {
+  Edited e;
+  e.text = read_text(testing::scene_file());
+  const auto pos = e.text.find(from);
+  EXPECT_NE(pos, std::string::npos) << from;
+  if (pos != std::string::npos) e.text.replace(pos, from.size(), to);
+  e.path = std::string(QUATASC_BINARY_DIR) + "/" + name + ".yaml";
+  std::ofstream(e.path) << e.text;
+  return e;
+}
+
+std::string load_error(const std::string& path) {
+  try {
+    load_scene(path);
+  } catch (const std::runtime_error& e) {
+    return e.what();
+  }
+  ADD_FAILURE() << path << " loaded without error";
+  return "";
+}
+
+void expect_contains(const std::string& message, const std::string& part) {
+  EXPECT_NE(message.find(part), std::string::npos) << "message: " << message << "\nexpected to contain: " << part;
+}
+
+TEST(SceneConfig, DefaultSceneLoads) {
+  const SceneConfig c = load_scene(testing::scene_file());
+  EXPECT_DOUBLE_EQ(c.casing.hole_diameter, 0.0223);
+  EXPECT_DOUBLE_EQ(c.button.body_diameter, 0.0220);
+  EXPECT_EQ(c.casing.hole_wedges, 64);
+  EXPECT_EQ(c.gripper.parts.size(), 2u);
+  EXPECT_EQ(c.simulation.substeps, 8);
+  EXPECT_DOUBLE_EQ(c.simulation.physics_step(), 0.0005);
+  EXPECT_EQ(c.servo.acceleration_limits.size(), 6);
+  EXPECT_NEAR(c.uncertainty.case_yaw, 2.0 * M_PI / 180, 1e-15);
+  // The grasp: 180° about x, so the button axis points back at the flange.
+  EXPECT_NEAR(c.gripper.X_G_T_nominal.linear()(2, 2), -1.0, 1e-15);
+  // dt ≤ 0.25/ω for the tool with and without the button (the recipe's bound).
+  for (bool with_button : {true, false}) EXPECT_LE(c.simulation.physics_step() * sensor_max_frequency(c, with_button), 0.25);
+  const MassProperties tool = tool_mass_properties(c, true);
+  EXPECT_NEAR(tool.mass, 0.93, 1e-12);
+  EXPECT_NEAR(button_mass_properties(c.button).mass, 0.03, 1e-15);
+}
+
+TEST(SceneConfig, FrequencyMatchesASingleAxisSpringWhenDecoupled) {
+  // A point-like payload at S: ω = √(k/m) for the translational modes.
+  SceneConfig c = load_scene(testing::scene_file());
+  c.gripper.parts = {GripperPart{"cube", Eigen::Vector3d::Constant(1e-3), Eigen::Vector3d::Zero(), 1.0}};
+  c.sensor.angular_stiffness.setConstant(1e-9);
+  EXPECT_NEAR(sensor_max_frequency(c, false), std::sqrt(1e4 / 1.0), 1e-6);
+}
+
+TEST(SceneConfig, UnknownKeyNamesFileLineAndKey) {
+  const Edited e = edited("bad_unknown", "  hole_wedges: 64", "  hole_wedges: 64\n  hole_diam_m: 0.02");
+  const std::string m = load_error(e.path);
+  expect_contains(m, e.path + ":" + std::to_string(line_of(e.text, "hole_diam_m")) + ":");
+  expect_contains(m, "'case.hole_diam_m'");
+  expect_contains(m, "unknown key");
+  expect_contains(m, "hole_diameter_m");  // lists the valid keys
+}
+
+TEST(SceneConfig, MissingKey) {
+  const Edited e = edited("bad_missing", "  hole_diameter_m: 0.0223", "");
+  const std::string m = load_error(e.path);
+  expect_contains(m, e.path + ":" + std::to_string(line_of(e.text, "nominal_xyz_m: [0.45")) + ":");
+  expect_contains(m, "'case' is missing 'hole_diameter_m'");
+}
+
+TEST(SceneConfig, WrongTypes) {
+  {
+    const Edited e = edited("bad_type_int", "hole_wedges: 64", "hole_wedges: many");
+    const std::string m = load_error(e.path);
+    expect_contains(m, e.path + ":" + std::to_string(line_of(e.text, "hole_wedges")) + ":");
+    expect_contains(m, "'case.hole_wedges': expected an integer, got 'many'");
+  }
+  {
+    const Edited e = edited("bad_type_vec", "outer_size_m: [0.12, 0.08, 0.06]", "outer_size_m: [0.12, 0.08]");
+    const std::string m = load_error(e.path);
+    expect_contains(m, ":" + std::to_string(line_of(e.text, "outer_size_m")) + ":");
+    expect_contains(m, "'case.outer_size_m': expected [x, y, z] in metres, got a sequence of 2 entries");
+  }
+  {
+    const Edited e = edited("bad_type_bool", "payload_compensation: true", "payload_compensation: 3");
+    expect_contains(load_error(e.path), "'sensor.payload_compensation': expected true or false");
+  }
+  {
+    const Edited e = edited("bad_type_map", "\nbutton:", "\nbutton: 3\nbutton_old:");
+    expect_contains(load_error(e.path), "'button': expected a mapping");
+  }
+}
+
+TEST(SceneConfig, NonFiniteAndNonPositiveValues) {
+  {
+    const Edited e = edited("bad_nan", "mass_kg: 0.030", "mass_kg: .nan");
+    const std::string m = load_error(e.path);
+    expect_contains(m, e.path + ":" + std::to_string(line_of(e.text, "mass_kg: .nan")) + ":");
+    expect_contains(m, "'button.mass_kg'");
+    expect_contains(m, "finite");
+  }
+  {
+    const Edited e = edited("bad_mass", "mass_kg: 0.030", "mass_kg: -0.03");
+    const std::string m = load_error(e.path);
+    expect_contains(m, e.path + ":" + std::to_string(line_of(e.text, "mass_kg: -0.03")) + ":");
+    expect_contains(m, "'button.mass_kg': expected a positive number, got -0.03");
+  }
+  {
+    const Edited e = edited("bad_part_mass", "      mass_kg: 0.40", "      mass_kg: 0");
+    const std::string m = load_error(e.path);
+    expect_contains(m, ":" + std::to_string(line_of(e.text, "      mass_kg: 0\n")) + ":");
+    expect_contains(m, "'gripper.parts[0].mass_kg': expected a positive number");
+  }
+  {
+    const Edited e = edited("bad_stiffness", "linear_stiffness_N_m: [1.0e4, 1.0e4, 1.0e4]",
+                            "linear_stiffness_N_m: [1.0e4, 0.0, 1.0e4]");
+    const std::string m = load_error(e.path);
+    expect_contains(m, ":" + std::to_string(line_of(e.text, "linear_stiffness_N_m")) + ":");
+    expect_contains(m, "'sensor.linear_stiffness_N_m': expected a positive number, got 0");
+  }
+}
+
+TEST(SceneConfig, InconsistentGeometryAndTooLargeStep) {
+  {
+    const Edited e = edited("bad_head", "head_diameter_m: 0.030", "head_diameter_m: 0.020");
+    const std::string m = load_error(e.path);
+    expect_contains(m, ":" + std::to_string(line_of(e.text, "head_diameter_m")) + ":");
+    expect_contains(m, "must exceed case.hole_diameter_m");
+  }
+  {
+    const Edited e = edited("bad_hole", "hole_diameter_m: 0.0223", "hole_diameter_m: 0.0219");
+    expect_contains(load_error(e.path), "'case.hole_diameter_m': must exceed button.body_diameter_m");
+  }
+  {
+    const Edited e = edited("bad_step", "substeps_per_control_period: 8", "substeps_per_control_period: 4");
+    const std::string m = load_error(e.path);
+    expect_contains(m, ":" + std::to_string(line_of(e.text, "substeps_per_control_period")) + ":");
+    expect_contains(m, "exceeds 0.25/omega");
+  }
+  {
+    const Edited e = edited("bad_margin", "margin_m: 0.0001", "margin_m: 0.04");  // the case's, first in the file
+    expect_contains(load_error(e.path), "'case.margin_m': expected a margin in (0, 0.001]");
+  }
+}
+
+TEST(SceneConfig, UnreadableFiles) {
+  expect_contains(load_error("/nonexistent/estop.yaml"), "/nonexistent/estop.yaml: cannot open");
+  const Edited e = edited("bad_syntax", "\ncase:", "\ncase: [");
+  const std::string m = load_error(e.path);
+  expect_contains(m, e.path + ":");
+  expect_contains(m, "YAML syntax error");
+}
+
+TEST(SceneConfig, ProgrammaticConfigIsValidatedByField) {
+  SceneConfig c = load_scene(testing::scene_file());
+  c.source_file.clear();
+  c.sensor.damping_ratio = -1;
+  try {
+    validate_scene(c);
+    FAIL() << "accepted a negative damping ratio";
+  } catch (const std::invalid_argument& e) {
+    expect_contains(e.what(), "<programmatic>: field 'sensor.damping_ratio': expected a positive number, got -1");
+  }
+  c = load_scene(testing::scene_file());
+  c.casing.hole_wedges = 3;
+  EXPECT_THROW(validate_scene(c), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace quatasc::sim

@@ -1,0 +1,99 @@
+#pragma once
+// Helpers shared by the contact tests: clean configurations, poses of the button tip,
+// flange motions.
+
+#include <quatasc/sim/estop_scene.hpp>
+
+#include <string>
+
+namespace quatasc::sim::testing {
+
+inline std::string scene_file() { return std::string(QUATASC_TEST_DATA_DIR) + "/scenes/estop.yaml"; }
+
+/// The scene file with the sensor's noise, bias and low-pass off: tests compare physics.
+inline SceneConfig clean_config() {
+  SceneConfig c = load_scene(scene_file());
+  c.sensor.noise_stddev.setZero();
+  c.sensor.bias.setZero();
+  c.sensor.lowpass_time_constant = 0.0;
+  c.simulation.settle_time = 0.2;  // the slowest spring mode (~99 rad/s, zeta 0.7) is gone by then
+  return c;
+}
+
+/// The same tool with the button on the flange axis (grasp without lateral offset, finger
+/// block centred): a press along the axis then loads the sensor without a moment, so
+/// pure mechanics predicts F = k δ and zero lateral force exactly.
+inline SceneConfig axial_grasp(SceneConfig c) {
+  c.gripper.X_G_T_nominal.translation().x() = 0.0;
+  for (auto& p : c.gripper.parts)
+    if (p.name == "finger_block") p.center.x() = 0.0;
+  return c;
+}
+
+inline Eigen::Isometry3d pose(const Eigen::Matrix3d& R, const Eigen::Vector3d& p) {
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.linear() = R;
+  X.translation() = p;
+  return X;
+}
+
+/// Flange pose that would put the tip at X_W_T with the current deflection of the sensor
+/// spring (ground truth): corrects for the sag of the hanging tool.
+inline Eigen::Isometry3d flange_for_tip(const EstopScene& s, const Eigen::Isometry3d& X_W_T) {
+  const GroundTruth g = s.ground_truth();
+  const Eigen::Isometry3d X_F_T = g.X_W_F.inverse() * g.X_W_T;
+  return X_W_T * X_F_T.inverse();
+}
+
+/// Flange pose for the tip at X_W_T with an undeflected spring (nominal kinematics).
+inline Eigen::Isometry3d flange_for_tip_nominal(const SceneConfig& c, const Eigen::Isometry3d& X_W_T,
+                                                const Eigen::Isometry3d& X_G_T) {
+  return X_W_T * X_G_T.inverse() * c.sensor.X_F_S.inverse();
+}
+
+inline void hold(EstopScene& s, double seconds) {
+  const Eigen::Isometry3d X = s.flange_pose();
+  const int n = static_cast<int>(seconds / s.control_period() + 0.5);
+  for (int k = 0; k < n; ++k) s.step_flange(X);
+}
+
+/// Build a flange-mode scene whose button tip hangs at X_W_T (sag corrected from ground
+/// truth, two iterations), then re-tare.
+inline EstopScene scene_with_tip_at(const SceneConfig& c, const Eigen::Isometry3d& X_W_T,
+                                    const Uncertainty& u = no_uncertainty()) {
+  EstopScene s(c, flange_for_tip_nominal(c, X_W_T, true_grasp(c, u)), u);
+  for (int it = 0; it < 2; ++it) {
+    s.step_flange(flange_for_tip(s, X_W_T));
+    hold(s, 0.1);
+  }
+  s.tare_sensor();
+  return s;
+}
+
+/// Move the flange along a straight line to `target` at `speed` [m/s] (orientation
+/// slerped), calling per_period(reading) after each control period; stops early when it
+/// returns false. Returns whether the target was reached.
+template <class F>
+bool move_flange(EstopScene& s, const Eigen::Isometry3d& target, double speed, F&& per_period) {
+  const Eigen::Isometry3d X0 = s.flange_pose();
+  const double dist = (target.translation() - X0.translation()).norm();
+  const int n = std::max(1, static_cast<int>(std::ceil(dist / (speed * s.control_period()))));
+  const Eigen::Quaterniond q0(X0.linear()), q1(target.linear());
+  for (int k = 1; k <= n; ++k) {
+    const double f = static_cast<double>(k) / n;
+    const SensorReading& r =
+        s.step_flange(pose(q0.slerp(f, q1).toRotationMatrix(), (1 - f) * X0.translation() + f * target.translation()));
+    if (!per_period(r)) return false;
+  }
+  return true;
+}
+
+/// The reading's force / torque expressed in the world.
+inline Eigen::Vector3d force_W(const EstopScene& s, const SensorReading& r) {
+  return (s.flange_pose() * s.sensor_in_flange()).linear() * r.wrench.head<3>();
+}
+inline Eigen::Vector3d torque_W(const EstopScene& s, const SensorReading& r) {
+  return (s.flange_pose() * s.sensor_in_flange()).linear() * r.wrench.tail<3>();
+}
+
+}  // namespace quatasc::sim::testing
