@@ -14,12 +14,19 @@ using qp::Status;
 
 namespace {
 
-// v·0 is NaN exactly when v is ±inf or NaN, and the sum stays NaN: one branch for a
-// whole array instead of one per entry.
+// v·0 is NaN exactly when v is ±inf or NaN, and a sum stays NaN: one branch for a whole
+// array instead of one per entry (four sums, so the adds do not wait on each other).
 inline bool all_finite(const double* v, Eigen::Index size) {
-  double acc = 0.0;
-  for (Eigen::Index i = 0; i < size; ++i) acc += v[i] * 0.0;
-  return acc == 0.0;
+  double a0 = 0.0, a1 = 0.0, a2 = 0.0, a3 = 0.0;
+  Eigen::Index i = 0;
+  for (; i + 4 <= size; i += 4) {
+    a0 += v[i] * 0.0;
+    a1 += v[i + 1] * 0.0;
+    a2 += v[i + 2] * 0.0;
+    a3 += v[i + 3] * 0.0;
+  }
+  for (; i < size; ++i) a0 += v[i] * 0.0;
+  return (a0 + a1) + (a2 + a3) == 0.0;
 }
 
 // Bounds may be infinite but not NaN; a lower bound of +inf or an upper bound of −inf
@@ -62,6 +69,7 @@ void ActiveSetSolver::setup(const qp::Dimensions& dims) {
   tol.max_iterations = settings_.max_iterations;
   engine_->set_tolerances(tol);
   warm_index_.assign(static_cast<std::size_t>(dims.n_ineq + dims.n), 0);
+  row_values_.assign(static_cast<std::size_t>(dims.n_eq + dims.n_ineq), 0.0);
   warm_side_.assign(static_cast<std::size_t>(dims.n_ineq + dims.n), 0);
   is_setup_ = true;
 }
@@ -143,7 +151,7 @@ Status ActiveSetSolver::solve(const qp::Problem& p, const qp::Solution* warm_sta
   if (!e.load(p, diagonal)) return fail(s, Status::kNumericalError);
 
   detail::DualResult result = detail::DualResult::kInfeasible;
-  if (e.add_equalities()) {
+  if (e.add_equalities(n_warm == 0)) {
     if (n_warm > 0) {
       for (int j = 0; j < n_warm; ++j) {
         const int i = warm_index_[j];
@@ -166,21 +174,20 @@ Status ActiveSetSolver::solve(const qp::Problem& p, const qp::Solution* warm_sta
   return s.status;
 }
 
-void ActiveSetSolver::write_solution(const qp::Problem& p, qp::Solution& s) const {
+void ActiveSetSolver::write_solution(const qp::Problem& p, qp::Solution& s) {
   const detail::DualEngine& e = *engine_;
   const int n = dims_.n, n_eq = dims_.n_eq, n_ineq = dims_.n_ineq;
   const double* x = e.x();
-  for (int i = 0; i < n; ++i) s.x[i] = x[i];
-  s.y_eq.setZero();
-  s.z_c.setZero();
-  s.z_b.setZero();
-  s.active_c.setConstant(Active::kInactive);
-  s.active_b.setConstant(Active::kInactive);
-
-  // With the hint set only H's diagonal is read, as in the solve itself.
-  const bool diag = p.hessian_is_diagonal;
-  double objective = 0.0;
-  double dual = 0.0;
+  double* sx = s.x.data();
+  double* y = s.y_eq.data();
+  double* zc = s.z_c.data();
+  double* zb = s.z_b.data();
+  for (int i = 0; i < n; ++i) sx[i] = x[i];
+  for (int i = 0; i < n_eq; ++i) y[i] = 0.0;
+  for (int i = 0; i < n_ineq; ++i) zc[i] = 0.0;
+  for (int i = 0; i < n; ++i) zb[i] = 0.0;
+  for (int i = 0; i < n_ineq; ++i) s.active_c[i] = Active::kInactive;
+  for (int i = 0; i < n; ++i) s.active_b[i] = Active::kInactive;
 
   const int k = e.working_size();
   for (int j = 0; j < k; ++j) {
@@ -188,50 +195,58 @@ void ActiveSetSolver::write_solution(const qp::Problem& p, qp::Solution& s) cons
     const int side = e.working_side(j);
     double u = e.working_multiplier(j);
     if (g < n_eq) {
-      s.y_eq[g] = -u;
+      y[g] = -u;
       continue;
     }
     u = std::max(u, 0.0);  // residual rounding below dual_tolerance
     if (g < n_eq + n_ineq) {
       const int i = g - n_eq;
-      s.z_c[i] = -side * u;
+      zc[i] = -side * u;
       s.active_c[i] = p.l_c[i] == p.u_c[i] ? Active::kEquality : (side > 0 ? Active::kLower : Active::kUpper);
     } else {
       const int i = g - n_eq - n_ineq;
-      s.z_b[i] = -side * u;
+      zb[i] = -side * u;
       s.active_b[i] = p.l[i] == p.u[i] ? Active::kEquality : (side > 0 ? Active::kLower : Active::kUpper);
     }
   }
 
-  // Objective, stationarity Hx + g + A_eqᵀy + Cᵀz_c + z_b and feasibility, without
-  // Eigen temporaries (no allocation).
-  double primal = 0.0;
+  // Objective, stationarity Hx + g + A_eqᵀy + Cᵀz_c + z_b and feasibility in one pass over
+  // the columns of H, A_eq and C (column-major: contiguous inner loops), no temporaries.
+  // With the hint set only H's diagonal is read, as in the solve itself.
+  const bool diag = p.hessian_is_diagonal;
+  const double* H = p.H.data();
+  const double* A = p.A_eq.data();
+  const double* C = p.C.data();
+  double* ax = row_values_.data();           // A_eq x, then C x
+  double* cx = row_values_.data() + n_eq;
+  for (int r = 0; r < n_eq + n_ineq; ++r) row_values_[r] = 0.0;
+  double objective = 0.0, dual = 0.0, primal = 0.0;
   for (int c = 0; c < n; ++c) {
-    double hx_c = 0.0;
+    const double xc = sx[c];
+    double hx = 0.0;
     if (diag) {
-      hx_c = p.H(c, c) * s.x[c];
+      hx = H[static_cast<std::size_t>(c) * n + c] * xc;
     } else {
-      for (int r = 0; r < n; ++r) hx_c += p.H(c, r) * s.x[r];
+      const double* Hc = H + static_cast<std::size_t>(c) * n;  // column c = row c (symmetric)
+      for (int r = 0; r < n; ++r) hx += Hc[r] * sx[r];
     }
-    double grad = hx_c + p.g[c] + s.z_b[c];
-    for (int r = 0; r < n_eq; ++r) grad += p.A_eq(r, c) * s.y_eq[r];
+    double grad = hx + p.g[c] + zb[c];
+    const double* Ac = A + static_cast<std::size_t>(c) * n_eq;
+    for (int r = 0; r < n_eq; ++r) {
+      grad += Ac[r] * y[r];
+      ax[r] += Ac[r] * xc;
+    }
+    const double* Cc = C + static_cast<std::size_t>(c) * n_ineq;
     for (int r = 0; r < n_ineq; ++r) {
-      if (s.z_c[r] != 0.0) grad += p.C(r, c) * s.z_c[r];
+      grad += Cc[r] * zc[r];
+      cx[r] += Cc[r] * xc;
     }
     dual = std::max(dual, std::abs(grad));
-    objective += (0.5 * hx_c + p.g[c]) * s.x[c];
-    primal = std::max({primal, p.l[c] - s.x[c], s.x[c] - p.u[c]});
+    objective += (0.5 * hx + p.g[c]) * xc;
+    primal = std::max(primal, std::max(p.l[c] - xc, xc - p.u[c]));
   }
-  for (int r = 0; r < n_eq; ++r) {
-    double ax = 0.0;
-    for (int c = 0; c < n; ++c) ax += p.A_eq(r, c) * s.x[c];
-    primal = std::max(primal, std::abs(ax - p.b_eq[r]));
-  }
-  for (int r = 0; r < n_ineq; ++r) {
-    double cx = 0.0;
-    for (int c = 0; c < n; ++c) cx += p.C(r, c) * s.x[c];
-    primal = std::max({primal, p.l_c[r] - cx, cx - p.u_c[r]});
-  }
+  for (int r = 0; r < n_eq; ++r) primal = std::max(primal, std::abs(ax[r] - p.b_eq[r]));
+  for (int r = 0; r < n_ineq; ++r) primal = std::max(primal, std::max(p.l_c[r] - cx[r], cx[r] - p.u_c[r]));
   s.objective = objective;
   s.primal_residual = primal;
   s.dual_residual = dual;

@@ -81,7 +81,7 @@ class ActiveSetSolver final : public qp::Solver {
  private:
   bool sizes_match(const qp::Problem& problem, const qp::Solution& solution) const;
   qp::Status fail(qp::Solution& solution, qp::Status status) const;
-  void write_solution(const qp::Problem& problem, qp::Solution& solution) const;
+  void write_solution(const qp::Problem& problem, qp::Solution& solution);
 
   ActiveSetSettings settings_;
   qp::Dimensions dims_{};
@@ -90,6 +90,8 @@ class ActiveSetSolver final : public qp::Solver {
   // The warm-start set is copied out first because warm_start may alias the solution.
   std::vector<int> warm_index_;
   std::vector<std::int8_t> warm_side_;
+  std::vector<double> row_values_;  // A_eq x and C x for the residuals
+
 };
 
 }  // namespace quatasc::solvers

@@ -92,10 +92,16 @@ bool DualEngine::load(const qp::Problem& p, bool diagonal) {
     // detected as dependent (→ infeasible), which is what a violated constant row is.
     for (int i = 0; i < n_ineq_; ++i) cnorm_[i] = cnorm_[i] > 0.0 ? 1.0 / std::sqrt(cnorm_[i]) : 1.0;
   }
+  g_zero_ = true;
+  for (int i = 0; i < n; ++i) g_zero_ = g_zero_ && g_[i] == 0.0;
   factor_.clear();
   std::fill(state_.begin(), state_.end(), std::int8_t{0});
   std::copy(x0_.begin(), x0_.end(), x_.begin());
   iterations_ = 0;
+  exact_ = true;  // x = x₀ is the optimum of the empty working set
+  steps_since_exact_ = 0;
+  min_pivot_ratio_ = 1.0;
+  refined_ = false;
   return true;
 }
 
@@ -117,53 +123,6 @@ void DualEngine::chol_solve(double* v, int start) const {
   }
 }
 
-double DualEngine::rhs(int g, int sigma) const {
-  if (g < n_eq_) return b_[g];
-  if (g < n_eq_ + n_ineq_) {
-    const int i = g - n_eq_;
-    return (sigma > 0 ? lc_[i] : -uc_[i]) * cnorm_[i];
-  }
-  const int i = g - n_eq_ - n_ineq_;
-  return sigma > 0 ? lb_[i] : -ub_[i];
-}
-
-void DualEngine::gather(int g, int sigma) {
-  const int n = n_;
-  if (g < n_eq_) {
-    for (int k = 0; k < n; ++k) np_[k] = A_[g + static_cast<std::size_t>(k) * n_eq_];
-  } else {
-    const int i = g - n_eq_;
-    const double s = sigma * cnorm_[i];
-    for (int k = 0; k < n; ++k) np_[k] = s * C_[i + static_cast<std::size_t>(k) * n_ineq_];
-  }
-}
-
-void DualEngine::compute_h(int g, int sigma, double* h) const {
-  const int n = n_;
-  if (is_bound(g)) {
-    const int i = g - n_eq_ - n_ineq_;
-    std::fill(h, h + n, 0.0);
-    if (diagonal_) {
-      h[i] = sigma * inv_d_[i];
-    } else {
-      h[i] = static_cast<double>(sigma);
-      chol_solve(h, i);
-    }
-    return;
-  }
-  if (diagonal_) {
-    for (int k = 0; k < n; ++k) h[k] = np_[k] * inv_d_[k];
-  } else {
-    std::copy(np_.begin(), np_.end(), h);
-    chol_solve(h, 0);
-  }
-}
-
-double DualEngine::normal_dot(int g, int sigma, const double* v) const {
-  if (is_bound(g)) return sigma * v[g - n_eq_ - n_ineq_];
-  return dot(np_.data(), v, n_);
-}
-
 bool DualEngine::append_no_step(int g, int sigma) {
   const int k = factor_.size();
   if (k >= factor_.capacity()) return false;
@@ -175,18 +134,23 @@ bool DualEngine::append_no_step(int g, int sigma) {
   const double pivot = nphp - factor_.forward(w_.data(), l_.data());
   if (!(pivot > tol_.dependence * nphp)) return false;
   factor_.append(l_.data(), pivot);
+  min_pivot_ratio_ = std::min(min_pivot_ratio_, pivot / nphp);
   act_idx_[k] = g;
   act_side_[k] = static_cast<std::int8_t>(sigma);
   u_[k] = 0.0;
   state_[g] = static_cast<std::int8_t>(sigma);
+  exact_ = false;  // the multipliers no longer match the working set
   return true;
 }
 
-bool DualEngine::add_equalities() {
+bool DualEngine::add_equalities(bool solve_now) {
   bool any_skipped = false;
   for (int g = 0; g < n_eq_; ++g) any_skipped |= !append_no_step(g, 1);
+  if (!any_skipped) {
+    if (solve_now) solve_multipliers();
+    return true;
+  }
   solve_multipliers();
-  if (!any_skipped) return true;
   // A row dependent on the others must agree with them at x.
   x_scale_ = 0.0;
   for (int i = 0; i < n_; ++i) x_scale_ = std::max(x_scale_, std::abs(x_[i]));
@@ -211,8 +175,9 @@ void DualEngine::solve_multipliers() {
   const int k = factor_.size();
   const int n = n_;
   // b_j − n_jᵀx₀ = b_j + h_jᵀg, which needs no access to the (strided) normal.
-  for (int j = 0; j < k; ++j)
-    u_[j] = rhs(act_idx_[j], act_side_[j]) + dot(&hs_[static_cast<std::size_t>(j) * n], g_, n);
+  for (int j = 0; j < k; ++j) u_[j] = rhs(act_idx_[j], act_side_[j]);
+  if (!g_zero_)
+    for (int j = 0; j < k; ++j) u_[j] += dot(&hs_[static_cast<std::size_t>(j) * n], g_, n);
   factor_.solve(u_.data());
   std::copy(x0_.begin(), x0_.end(), x_.begin());
   for (int j = 0; j < k; ++j) {
@@ -220,6 +185,8 @@ void DualEngine::solve_multipliers() {
     const double uj = u_[j];
     for (int i = 0; i < n; ++i) x_[i] += uj * hj[i];
   }
+  exact_ = true;
+  steps_since_exact_ = 0;
 }
 
 void DualEngine::refine() {
@@ -242,6 +209,7 @@ void DualEngine::refine() {
 void DualEngine::drop(int j) {
   const int k = factor_.size();
   state_[act_idx_[j]] = 0;
+  exact_ = false;
   factor_.remove(j);
   const auto n = static_cast<std::size_t>(n_);
   if (j + 1 < k)
@@ -372,8 +340,11 @@ bool DualEngine::add_violated(int g, int sigma, bool* limit) {
     for (int j = 0; j < k; ++j) u_[j] -= t * r_[j];
     u_p += t;
     ++iterations_;
+    exact_ = false;
+    ++steps_since_exact_;
     if (full) {
       factor_.append(l_.data(), pivot);
+      min_pivot_ratio_ = std::min(min_pivot_ratio_, pivot / nphp);
       std::copy(hp_.begin(), hp_.end(), &hs_[static_cast<std::size_t>(k) * n]);
       act_idx_[k] = g;
       act_side_[k] = static_cast<std::int8_t>(sigma);
@@ -395,23 +366,40 @@ DualResult DualEngine::iterate() {
   int sigma = 0;
   for (;;) {
     if (!most_violated(&g, &sigma)) {
-      // Candidate optimum: recompute it from the factor (rounding of the incremental
-      // steps does not accumulate into the answer), refine once, and check again.
-      solve_multipliers();
-      refine();
+      // Candidate optimum. After many incremental steps, or with an ill-conditioned
+      // working set, recompute it from the factor (step rounding must not accumulate into
+      // the answer) and refine it once against the true residuals; then check again. A
+      // few steps on a small well-conditioned set are already accurate to rounding, and
+      // skipping the recomputation there is what keeps the controller's case fast.
+      // Large working sets are always refined: that costs little next to their iterations.
+      const bool ill_conditioned = min_pivot_ratio_ < kRefinePivotRatio || factor_.size() > kAlwaysRefineSize;
+      bool moved = false;
+      if (!exact_ && (steps_since_exact_ > kPolishAfterSteps || ill_conditioned)) {
+        solve_multipliers();
+        moved = true;
+      }
+      if (ill_conditioned && !refined_) {
+        refine();
+        refined_ = true;
+        moved = true;
+      }
       const int j = most_negative_multiplier();
       if (j >= 0) {
+        // Rounding let a multiplier turn negative: leave, and restart from the optimum of
+        // the smaller working set.
         drop(j);
         ++iterations_;
+        solve_multipliers();
         if (iterations_ >= max_iterations_) return DualResult::kIterationLimit;
         continue;
       }
-      if (!most_violated(&g, &sigma)) return DualResult::kOptimal;
+      if (!moved || !most_violated(&g, &sigma)) return DualResult::kOptimal;
     }
     if (iterations_ >= max_iterations_) return DualResult::kIterationLimit;
     bool limit = false;
     if (!add_violated(g, sigma, &limit)) return DualResult::kInfeasible;
     if (limit) return DualResult::kIterationLimit;
+    refined_ = false;
   }
 }
 

@@ -39,9 +39,10 @@ class DualEngine {
   /// positive definite (pivot ≤ 0). `diagonal`: use only H's diagonal.
   bool load(const qp::Problem& problem, bool diagonal);
 
-  /// Adds the equality rows, skipping rows dependent on the previous ones. Returns false
-  /// if a skipped row is inconsistent with the others (the equalities have no solution).
-  bool add_equalities();
+  /// Adds the equality rows, skipping rows dependent on the previous ones, and (if
+  /// `solve_now`) solves for x. Returns false if a skipped row is inconsistent with the
+  /// others (the equalities have no solution).
+  bool add_equalities(bool solve_now);
   /// Re-adds a previously active inequality (C row i, or bound i when `bound`) on side σ,
   /// without a step, unless it makes the working set dependent.
   void add_warm(int i, bool bound, int sigma);
@@ -66,16 +67,63 @@ class DualEngine {
   int bound_offset() const { return n_eq_ + n_ineq_; }
 
  private:
-  // Constraint access by global index g.
+  // Constraint access by global index g (inline: these run in every inner loop).
   bool is_bound(int g) const { return g >= n_eq_ + n_ineq_; }
   bool is_equality(int g) const { return g < n_eq_; }
-  double rhs(int g, int sigma) const;
+  /// Right-hand side b of constraint (g, σ) written as nᵀx ≥ b (an equality: nᵀx = b).
+  double rhs(int g, int sigma) const {
+    if (g < n_eq_) return b_[g];
+    if (g < n_eq_ + n_ineq_) {
+      const int i = g - n_eq_;
+      return (sigma > 0 ? lc_[i] : -uc_[i]) * cnorm_[i];
+    }
+    const int i = g - n_eq_ - n_ineq_;
+    return sigma > 0 ? lb_[i] : -ub_[i];
+  }
   /// Dense normal of row g on side σ into np_ (not for bounds).
-  void gather(int g, int sigma);
+  void gather(int g, int sigma) {
+    const int n = n_;
+    double* np = np_.data();
+    if (g < n_eq_) {
+      const double* a = A_ + g;
+      for (int k = 0; k < n; ++k) np[k] = a[static_cast<std::size_t>(k) * n_eq_];
+    } else {
+      const int i = g - n_eq_;
+      const double s = sigma * cnorm_[i];
+      const double* c = C_ + i;
+      for (int k = 0; k < n; ++k) np[k] = s * c[static_cast<std::size_t>(k) * n_ineq_];
+    }
+  }
   /// h = H⁻¹ n for constraint (g, σ); np_ must hold the normal for a dense row.
-  void compute_h(int g, int sigma, double* h) const;
+  void compute_h(int g, int sigma, double* h) const {
+    const int n = n_;
+    if (is_bound(g)) {
+      const int i = g - n_eq_ - n_ineq_;
+      for (int k = 0; k < n; ++k) h[k] = 0.0;
+      if (diagonal_) {
+        h[i] = sigma * inv_d_[i];
+      } else {
+        h[i] = static_cast<double>(sigma);
+        chol_solve(h, i);
+      }
+      return;
+    }
+    const double* np = np_.data();
+    if (diagonal_) {
+      for (int k = 0; k < n; ++k) h[k] = np[k] * inv_d_[k];
+    } else {
+      for (int k = 0; k < n; ++k) h[k] = np[k];
+      chol_solve(h, 0);
+    }
+  }
   /// nᵀv for constraint (g, σ) (np_ must hold a dense row's normal).
-  double normal_dot(int g, int sigma, const double* v) const;
+  double normal_dot(int g, int sigma, const double* v) const {
+    if (is_bound(g)) return sigma * v[g - n_eq_ - n_ineq_];
+    const double* np = np_.data();
+    double s = 0.0;
+    for (int k = 0; k < n_; ++k) s += np[k] * v[k];
+    return s;
+  }
 
   /// Appends (g, σ) to the factor without a step if independent. Returns false if dependent.
   bool append_no_step(int g, int sigma);
@@ -124,6 +172,18 @@ class DualEngine {
   GramFactor factor_;
   int iterations_ = 0;
   int max_iterations_ = 0;
+  bool g_zero_ = true;           ///< g = 0 (the controller's problems): skip its terms
+  bool exact_ = true;            ///< x and u were last computed from the factor
+  bool refined_ = false;         ///< refine() ran since the last change of the working set
+  int steps_since_exact_ = 0;    ///< incremental GI steps since then
+  double min_pivot_ratio_ = 1.0; ///< smallest pivot / nᵀH⁻¹n accepted (conditioning)
+  /// A candidate optimum reached by more incremental steps than this is recomputed.
+  static constexpr int kPolishAfterSteps = 4;
+  /// Working sets with a pivot ratio below this (conditioning of N_W H⁻¹ N_Wᵀ roughly
+  /// above its inverse) are refined once against the true residuals ...
+  static constexpr double kRefinePivotRatio = 1e-4;
+  /// ... and so are working sets of more rows than this.
+  static constexpr int kAlwaysRefineSize = 16;
 
  public:
   void set_tolerances(const DualTolerances& t);

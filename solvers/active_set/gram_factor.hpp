@@ -6,8 +6,10 @@
 ///
 /// This is the range-space form of the dual method: with equality rows only it is the
 /// weighted pseudoinverse's factorization of A M⁻¹ Aᵀ, which is why the controller's
-/// common case costs one small LDLᵀ.
+/// common case costs one small LDLᵀ. The hot operations are inline: at the controller's
+/// sizes (k ≤ 6) call overhead would be a sizeable part of their cost.
 
+#include <cstddef>
 #include <vector>
 
 namespace quatasc::solvers::detail {
@@ -24,26 +26,60 @@ class GramFactor {
   /// For a candidate row with cross products w = N_W H⁻¹ n (length size()):
   /// overwrites w with L⁻¹ w, writes l = D⁻¹ L⁻¹ w (the candidate's row of L) and returns
   /// wᵀ G⁻¹ w, so that the candidate's pivot is nᵀH⁻¹n minus the return value.
-  double forward(double* w, double* l) const;
+  double forward(double* w, double* l) const {
+    double quad = 0.0;
+    for (int i = 0; i < k_; ++i) {
+      const double* Li = row(i);
+      double s = w[i];
+      for (int j = 0; j < i; ++j) s -= Li[j] * w[j];
+      w[i] = s;
+      l[i] = s * inv_d_[i];
+      quad += s * l[i];
+    }
+    return quad;
+  }
   /// v ← L⁻ᵀ v (turns the l of forward() into G⁻¹ w).
-  void backward(double* v) const;
+  void backward(double* v) const {
+    // Row-oriented so that the inner loop runs along a contiguous row of L.
+    for (int r = k_ - 1; r > 0; --r) {
+      const double* Lr = row(r);
+      const double vr = v[r];
+      for (int i = 0; i < r; ++i) v[i] -= Lr[i] * vr;
+    }
+  }
   /// v ← G⁻¹ v.
-  void solve(double* v) const;
+  void solve(double* v) const {
+    for (int i = 0; i < k_; ++i) {
+      const double* Li = row(i);
+      double s = v[i];
+      for (int j = 0; j < i; ++j) s -= Li[j] * v[j];
+      v[i] = s;
+    }
+    for (int i = 0; i < k_; ++i) v[i] *= inv_d_[i];
+    backward(v);
+  }
   /// Appends the row (l, d) computed by forward() (d > 0: the candidate's pivot).
-  void append(const double* l, double d);
+  void append(const double* l, double d) {
+    double* Lk = row(k_);
+    for (int j = 0; j < k_; ++j) Lk[j] = l[j];
+    d_[k_] = d;
+    inv_d_[k_] = 1.0 / d;
+    ++k_;
+  }
   /// Removes row and column j and restores the factor of the remaining rows by a
   /// rank-one update of the trailing block (Gill–Golub–Murray–Saunders method C1),
   /// O((size() − j)²).
   void remove(int j);
 
  private:
-  double& L(int i, int j) { return L_[static_cast<std::size_t>(i) * cap_ + j]; }
-  double L(int i, int j) const { return L_[static_cast<std::size_t>(i) * cap_ + j]; }
+  double* row(int i) { return &L_[static_cast<std::size_t>(i) * static_cast<std::size_t>(cap_)]; }
+  const double* row(int i) const { return &L_[static_cast<std::size_t>(i) * static_cast<std::size_t>(cap_)]; }
 
   int cap_ = 0;
   int k_ = 0;
   std::vector<double> L_;
-  std::vector<double> D_;
+  std::vector<double> d_;
+  std::vector<double> inv_d_;
   std::vector<double> v_;  // column being removed
 };
 
