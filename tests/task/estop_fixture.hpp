@@ -93,3 +93,32 @@ inline Eigen::VectorXd estop_start_q(const robot::RobotModel& robot, const task:
 }
 
 }  // namespace quatasc::test
+
+#include <quatasc/geometry/spatial.hpp>
+
+namespace quatasc::test {
+
+/// The sensor reading (sensor frame, at its origin) of a force f_W [N] that the environment
+/// applies to the tool at the world point p_W, given the flange pose.
+inline Vector6d sensor_wrench(const task::Task& task, const Eigen::Isometry3d& X_W_flange, const Eigen::Vector3d& f_W,
+                              const Eigen::Vector3d& p_W) {
+  const Eigen::Isometry3d X_W_S = X_W_flange * task.X_flange_sensor();
+  Vector6d F_at_p;
+  F_at_p << f_W, Eigen::Vector3d::Zero();
+  const Vector6d F_W_S = geometry::shift_wrench(F_at_p, X_W_S.translation() - p_W);
+  return geometry::rotate_spatial(X_W_S.linear().transpose(), F_W_S);
+}
+
+/// q̇ = A† ẏd (eq. 12) for the active rows.
+Eigen::VectorXd weighted_solution(const task::TaskData& data, const Eigen::MatrixXd& M);
+
+}  // namespace quatasc::test
+
+#include <quatasc/task/pseudoinverse.hpp>
+
+inline Eigen::VectorXd quatasc::test::weighted_solution(const task::TaskData& data, const Eigen::MatrixXd& M) {
+  Eigen::MatrixXd A(data.num_active, data.A.cols());
+  Eigen::VectorXd b(data.num_active);
+  task::gather_active_rows(data, A, b);
+  return task::weighted_pseudoinverse(A, M) * b;
+}

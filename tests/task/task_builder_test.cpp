@@ -1,0 +1,152 @@
+// TaskBuilder and command errors, joint outputs, active rows, the non-finite fallback,
+// and eq. (12) as the reference computation.
+
+#include <quatasc/task/pseudoinverse.hpp>
+#include <quatasc/task/task_data.hpp>
+
+#include "task/estop_fixture.hpp"
+
+#include <gtest/gtest.h>
+
+namespace quatasc::task {
+namespace {
+
+template <typename F>
+void expect_invalid(F&& f, std::initializer_list<const char*> fragments) {
+  try {
+    f();
+    ADD_FAILURE() << "no exception";
+  } catch (const std::invalid_argument& e) {
+    const std::string what = e.what();
+    for (const char* fragment : fragments) {
+      EXPECT_NE(what.find(fragment), std::string::npos) << "message '" << what << "' lacks '" << fragment << "'";
+    }
+  }
+}
+
+chain::FeatureChain estop_chain(chain::Representation rep = chain::Representation::kQuaternion) {
+  return test::estop_chain_builder(test::estop_case_pose(), test::kStartAngles).build(rep);
+}
+
+TEST(TaskBuilder, BadDataThrowsWithClearMessages) {
+  chain::ChainBuilder short_chain;
+  short_chain.frame_f1().translation("x", Eigen::Vector3d::UnitX()).frame_f2();
+  expect_invalid([&] { TaskBuilder(short_chain.build(), 6); }, {"1 feature velocities", "exactly 6"});
+  TaskBuilder b(estop_chain(), 6);
+  b.feature_output("x", "x");
+  expect_invalid([&] { b.feature_output("x", "y"); }, {"output #1 'x'", "already used"});
+  expect_invalid([&] { b.feature_output("theta", "theta"); },
+                 {"unknown feature coordinate 'theta'", "[x, y, z]", "angular_velocity"});
+  expect_invalid([&] { b.angular_velocity_output("wq", "case_to_hole", 0); },
+                 {"'case_to_hole' is not a feature orientation element", "[Q]"});
+  expect_invalid([&] { b.angular_velocity_output("wq", "Q", "w"); }, {"axis 'w'", "[x, y, z]"});
+  expect_invalid([&] { b.angular_velocity_output("wq", "Q", 3); }, {"axis 3"});
+  b.angular_velocity_output("wx", "Q", "x");
+  expect_invalid([&] { b.angular_velocity_output("wx2", "Q", 0); }, {"axis x of 'Q' is already output 'wx'"});
+  expect_invalid([&] { b.joint_output("q7", 6); }, {"joint index 6 out of range [0, 5]"});
+  Eigen::Isometry3d bad = Eigen::Isometry3d::Identity();
+  bad.linear() *= 2.0;
+  expect_invalid([&] { b.grasp(bad); }, {"grasp", "not a rigid"});
+  expect_invalid([&] { TaskBuilder(estop_chain(), 6).build(); }, {"no outputs"});
+  const Task task = b.build();
+  expect_invalid([&] { task.output_index("z"); }, {"unknown output 'z'", "[x, wx]"});
+  expect_invalid([&] { task.group_index("x"); }, {"'x' has no angular velocity outputs", "[Q]"});
+  expect_invalid([&] { task.check_mode(0, ControlMode::kTorque); },
+                 {"'x'", "cannot be torque controlled", "[free, position, velocity, force]"});
+  expect_invalid([&] { task.check_mode(1, ControlMode::kForce); }, {"'wx'", "[free, position, velocity, torque]"});
+  task.check_mode(1, ControlMode::kTorque);
+  // Euler representation: the angles are scalar coordinates, rotations take torque mode.
+  TaskBuilder eb(estop_chain(chain::Representation::kEuler), 6);
+  eb.feature_output("theta", "theta").angular_velocity_output("wx", "Q", 0);
+  const Task et = eb.build();
+  EXPECT_TRUE(et.supports(0, ControlMode::kTorque));
+  EXPECT_FALSE(et.supports(0, ControlMode::kForce));
+  EXPECT_TRUE(et.groups()[0].euler_coordinates);
+}
+
+TEST(TaskData, JointOutputsActiveRowsAndNonFiniteFallback) {
+  const robot::RobotModel robot = test::irb140();
+  TaskBuilder b(test::estop_chain_builder(test::estop_case_on_table(), test::kStartAngles).build(), 6);
+  b.grasp(test::estop_grasp()).feature_output("z", "z").joint_output("q4", 3).angular_velocity_output("wy", "Q", 1);
+  const Task task = b.build();
+  TaskData data(task);
+  robot::RobotData rd(robot);
+  const Eigen::VectorXd q = test::estop_start_q(robot, task);
+  robot::jacobian_into(robot, rd, q);
+  set_mode(task, data, 1, ControlMode::kPosition);
+  set_position_reference(data, 1, 0.5);
+  set_gains(data, 1, 2.0, 0.0);
+  set_mode(task, data, 2, ControlMode::kVelocity);
+  set_velocity_reference(data, 2, -0.1);
+  ASSERT_EQ(update(task, data, q, rd.X_base_tip, rd.J, Vector6d::Zero(), 0.004), TaskStatus::kOk);
+  // Joint output: C_q row, y = q_4.
+  Eigen::RowVectorXd e4 = Eigen::RowVectorXd::Zero(6);
+  e4[3] = 1.0;
+  EXPECT_EQ(data.A.row(1), e4);
+  EXPECT_DOUBLE_EQ(data.y[1], q[3]);
+  EXPECT_DOUBLE_EQ(data.ydot_d[1], 2.0 * (0.5 - q[3]));
+  EXPECT_DOUBLE_EQ(data.ydot_d[2], -0.1);
+  EXPECT_DOUBLE_EQ(data.ydot_d[0], 0.0);  // free
+  ASSERT_EQ(data.num_active, 2);
+  Eigen::MatrixXd A(3, 6);
+  Eigen::VectorXd b_out(3);
+  ASSERT_EQ(gather_active_rows(data, A, b_out), 2);
+  EXPECT_EQ(A.row(0), data.A.row(1));
+  EXPECT_EQ(A.row(1), data.A.row(2));
+  EXPECT_DOUBLE_EQ(b_out[1], -0.1);
+  EXPECT_GT(data.A.row(0).norm(), 0.1);  // the free row is still computed (for logs)
+
+  // Non-finite wrench or joint angle: A = 0, ẏd = 0, warm start kept.
+  const chain::FeatureCoordinates before = data.chain.chi;
+  Vector6d F = Vector6d::Zero();
+  F[2] = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(update(task, data, q, rd.X_base_tip, rd.J, F, 0.004), TaskStatus::kNonFiniteInput);
+  EXPECT_EQ(data.A.norm(), 0.0);
+  EXPECT_EQ(data.ydot_d.norm(), 0.0);
+  EXPECT_EQ(data.num_active, 2);
+  Eigen::VectorXd q_nan = q;
+  q_nan[2] = std::numeric_limits<double>::infinity();
+  EXPECT_EQ(update(task, data, q_nan, rd.X_base_tip, rd.J, Vector6d::Zero(), 0.004), TaskStatus::kNonFiniteInput);
+  EXPECT_EQ(data.A.norm(), 0.0);
+  EXPECT_LT((data.chain.chi.scalars - before.scalars).norm(), 1e-12);
+  EXPECT_EQ(update(task, data, q, rd.X_base_tip, rd.J, Vector6d::Zero(), 0.004), TaskStatus::kOk);
+  EXPECT_GT(data.A.norm(), 0.1);
+  // Bad command input is ignored, never stored.
+  EXPECT_FALSE(set_mode(task, data, 7, ControlMode::kPosition));
+  set_position_reference(data, 1, std::numeric_limits<double>::quiet_NaN());
+  EXPECT_DOUBLE_EQ(data.commands[1].position, 0.5);
+}
+
+TEST(WeightedPseudoinverse, Eq12SolvesTheWeightedMinimumNormProblem) {
+  test::Random rng(12);
+  const Eigen::MatrixXd M = paper_weighting();
+  EXPECT_EQ(M.diagonal(), (Eigen::VectorXd(6) << 10, 10, 10, 1, 1, 1).finished());
+  for (int trial = 0; trial < 20; ++trial) {
+    const Eigen::MatrixXd A = Eigen::MatrixXd::Random(5, 6) + Eigen::MatrixXd::Identity(5, 6) * rng.uniform(0.5, 1.5);
+    const Eigen::VectorXd b = rng.uniform_vector(5, -1, 1);
+    const Eigen::MatrixXd A_pinv = weighted_pseudoinverse(A, M);
+    EXPECT_LT((A * A_pinv - Eigen::MatrixXd::Identity(5, 5)).cwiseAbs().maxCoeff(), 1e-12);
+    const Eigen::VectorXd qdot = A_pinv * b;
+    // KKT of eq. (13): [M Aᵀ; A 0] [q̇; λ] = [0; b].
+    Eigen::MatrixXd K = Eigen::MatrixXd::Zero(11, 11);
+    K.topLeftCorner(6, 6) = M;
+    K.topRightCorner(6, 5) = A.transpose();
+    K.bottomLeftCorner(5, 6) = A;
+    Eigen::VectorXd rhs = Eigen::VectorXd::Zero(11);
+    rhs.tail(5) = b;
+    const Eigen::VectorXd kkt = K.fullPivLu().solve(rhs);
+    EXPECT_LT((qdot - kkt.head(6)).norm(), 1e-10);
+    // Any other solution costs more.
+    const Eigen::VectorXd null = Eigen::FullPivLU<Eigen::MatrixXd>(A).kernel().col(0);
+    const Eigen::VectorXd other = qdot + 0.1 * null;
+    EXPECT_LT((A * other - b).norm(), 1e-10);
+    EXPECT_GT(other.dot(M * other), qdot.dot(M * qdot));
+  }
+  Eigen::MatrixXd rank_deficient = Eigen::MatrixXd::Zero(2, 6);
+  rank_deficient(0, 0) = rank_deficient(1, 0) = 1.0;
+  expect_invalid([&] { weighted_pseudoinverse(rank_deficient, M); }, {"rank deficient"});
+  expect_invalid([&] { weighted_pseudoinverse(rank_deficient, Eigen::MatrixXd::Identity(5, 5)); }, {"expected 6x6"});
+}
+
+}  // namespace
+}  // namespace quatasc::task
