@@ -32,6 +32,7 @@ void DualEngine::reserve(const qp::Dimensions& dims) {
   act_idx_.assign(cap + 1, 0);
   act_side_.assign(cap + 1, 0);
   state_.assign(static_cast<std::size_t>(n_eq_ + n_ineq_ + n_), 0);
+  gram_.assign(static_cast<std::size_t>(n_eq_) * static_cast<std::size_t>(n_eq_), 0.0);
   cx_.assign(static_cast<std::size_t>(n_ineq_), 0.0);
   cnorm_.assign(static_cast<std::size_t>(n_ineq_), 0.0);
   factor_.reserve(static_cast<int>(cap));
@@ -143,9 +144,56 @@ bool DualEngine::append_no_step(int g, int sigma) {
   return true;
 }
 
+bool DualEngine::add_equalities_diagonal() {
+  const int n = n_, m = n_eq_;
+  const auto un = static_cast<std::size_t>(n);
+  const auto um = static_cast<std::size_t>(m);
+  double* G = gram_.data();  // m×m row-major, lower triangle
+  for (std::size_t i = 0; i < um * um; ++i) G[i] = 0.0;
+  // One pass over A's columns (contiguous in column-major storage): h_i = D⁻¹a_i into the
+  // working set's rows, and G = A D⁻¹ Aᵀ accumulated as independent sums.
+  for (int c = 0; c < n; ++c) {
+    const double* Ac = A_ + static_cast<std::size_t>(c) * um;
+    const double dc = inv_d_[c];
+    for (int i = 0; i < m; ++i) {
+      const double hic = Ac[i] * dc;
+      hs_[static_cast<std::size_t>(i) * un + static_cast<std::size_t>(c)] = hic;
+      double* Gi = G + static_cast<std::size_t>(i) * um;
+      for (int j = 0; j <= i; ++j) Gi[j] += hic * Ac[j];
+    }
+  }
+  // Factor row by row; a row whose pivot vanishes depends on the rows before it and is
+  // left out (its h row is overwritten by the next accepted one).
+  bool any_skipped = false;
+  for (int i = 0; i < m; ++i) {
+    const int k = factor_.size();
+    double* Gi = G + static_cast<std::size_t>(i) * um;
+    for (int j = 0; j < k; ++j) w_[j] = Gi[act_idx_[j]];
+    const double nphp = Gi[i];
+    const double pivot = nphp - factor_.forward(w_.data(), factor_.next_row());
+    if (!(pivot > tol_.dependence * nphp)) {
+      any_skipped = true;
+      continue;
+    }
+    factor_.append_next_row(pivot);
+    min_pivot_ratio_ = std::min(min_pivot_ratio_, pivot / nphp);
+    if (k != i) std::memcpy(&hs_[static_cast<std::size_t>(k) * un], &hs_[static_cast<std::size_t>(i) * un], un * sizeof(double));
+    act_idx_[k] = i;
+    act_side_[k] = 1;
+    u_[k] = 0.0;
+    state_[i] = 1;
+  }
+  exact_ = false;
+  return any_skipped;
+}
+
 bool DualEngine::add_equalities(bool solve_now) {
   bool any_skipped = false;
-  for (int g = 0; g < n_eq_; ++g) any_skipped |= !append_no_step(g, 1);
+  if (diagonal_ && n_eq_ <= factor_.capacity()) {
+    any_skipped = add_equalities_diagonal();
+  } else {
+    for (int g = 0; g < n_eq_; ++g) any_skipped |= !append_no_step(g, 1);
+  }
   if (!any_skipped) {
     if (solve_now) solve_multipliers();
     return true;

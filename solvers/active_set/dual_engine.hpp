@@ -125,6 +125,9 @@ class DualEngine {
     return s;
   }
 
+  /// add_equalities() for a diagonal H with n_eq ≤ n: the Gram matrix in one pass over A,
+  /// then its LDLᵀ. Returns true if a dependent row was skipped.
+  bool add_equalities_diagonal();
   /// Appends (g, σ) to the factor without a step if independent. Returns false if dependent.
   bool append_no_step(int g, int sigma);
   /// v ← H⁻¹ v with the Cholesky factor; v[0..start) must be zero.
@@ -166,6 +169,7 @@ class DualEngine {
   std::vector<int> act_idx_;
   std::vector<std::int8_t> act_side_;
   std::vector<std::int8_t> state_;  ///< per global index: 0 inactive, else side in W (eq: 1)
+  std::vector<double> gram_;   ///< A_eq D⁻¹ A_eqᵀ (n_eq × n_eq, diagonal-H equality phase)
   std::vector<double> cx_;     ///< C x (n_ineq)
   std::vector<double> cnorm_;  ///< 1/‖c_i‖ of the C rows (1 for a zero row)
   double x_scale_ = 1.0;       ///< ‖x‖∞ at the last violation check

@@ -66,6 +66,14 @@ class GramFactor {
     inv_d_[k_] = 1.0 / d;
     ++k_;
   }
+  /// Storage of the next row: forward(w, next_row()) then append_next_row(d) appends
+  /// without copying the row.
+  double* next_row() { return row(k_); }
+  void append_next_row(double d) {
+    d_[k_] = d;
+    inv_d_[k_] = 1.0 / d;
+    ++k_;
+  }
   /// Removes row and column j and restores the factor of the remaining rows by a
   /// rank-one update of the trailing block (Gill–Golub–Murray–Saunders method C1),
   /// O((size() − j)²).
