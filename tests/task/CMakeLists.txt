@@ -5,3 +5,6 @@ quatasc_add_gtest(task_tests
 quatasc_add_gtest(task_no_allocation_test
   SOURCES no_allocation_test.cpp ../chain/malloc_counter.cpp
   LIBS quatasc_task quatasc_robot quatasc_urdf LABELS task)
+quatasc_add_gtest(task_readme_example
+  SOURCES readme_example.cpp
+  LIBS quatasc_task quatasc_robot quatasc_urdf LABELS task)
