@@ -100,6 +100,26 @@ Status ActiveSetSolver::fail(qp::Solution& s, Status status) const {
   return status;
 }
 
+Status ActiveSetSolver::solve_empty(const qp::Problem& p, qp::Solution& s) const {
+  // No variables: the rows are constants 0 that either hold or do not.
+  bool feasible = true;
+  for (int i = 0; i < dims_.n_eq; ++i) feasible = feasible && std::abs(p.b_eq[i]) <= settings_.feasibility_tolerance;
+  for (int i = 0; i < dims_.n_ineq; ++i)
+    feasible = feasible && p.l_c[i] <= settings_.feasibility_tolerance && p.u_c[i] >= -settings_.feasibility_tolerance;
+  s.y_eq.setZero();
+  s.z_c.setZero();
+  s.active_c.setConstant(Active::kInactive);
+  s.iterations = 0;
+  s.objective = 0.0;
+  double primal = 0.0;
+  for (int i = 0; i < dims_.n_eq; ++i) primal = std::max(primal, std::abs(p.b_eq[i]));
+  for (int i = 0; i < dims_.n_ineq; ++i) primal = std::max({primal, p.l_c[i], -p.u_c[i]});
+  s.primal_residual = primal;
+  s.dual_residual = 0.0;
+  s.status = feasible ? Status::kSolved : Status::kInfeasible;
+  return s.status;
+}
+
 Status ActiveSetSolver::solve(const qp::Problem& p, const qp::Solution* warm_start,
                               qp::Solution& s) noexcept {
   if (!is_setup_ || !sizes_match(p, s)) {
@@ -145,6 +165,8 @@ Status ActiveSetSolver::solve(const qp::Problem& p, const qp::Solution* warm_sta
   const BoundCheck bb = check_bounds(p.l.data(), p.u.data(), n);
   if (!finite || bc == BoundCheck::kNaN || bb == BoundCheck::kNaN) return fail(s, Status::kNumericalError);
   if (bc == BoundCheck::kImpossible || bb == BoundCheck::kImpossible) return fail(s, Status::kInfeasible);
+
+  if (n == 0) return solve_empty(p, s);
 
   detail::DualEngine& e = *engine_;
   const bool diagonal = diagonal_hint || off_diagonal_zero(p.H);

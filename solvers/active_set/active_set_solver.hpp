@@ -81,6 +81,7 @@ class ActiveSetSolver final : public qp::Solver {
  private:
   bool sizes_match(const qp::Problem& problem, const qp::Solution& solution) const;
   qp::Status fail(qp::Solution& solution, qp::Status status) const;
+  qp::Status solve_empty(const qp::Problem& problem, qp::Solution& solution) const;
   void write_solution(const qp::Problem& problem, qp::Solution& solution);
 
   ActiveSetSettings settings_;

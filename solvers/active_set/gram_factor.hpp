@@ -80,8 +80,8 @@ class GramFactor {
   void remove(int j);
 
  private:
-  double* row(int i) { return &L_[static_cast<std::size_t>(i) * static_cast<std::size_t>(cap_)]; }
-  const double* row(int i) const { return &L_[static_cast<std::size_t>(i) * static_cast<std::size_t>(cap_)]; }
+  double* row(int i) { return L_.data() + static_cast<std::size_t>(i) * static_cast<std::size_t>(cap_); }
+  const double* row(int i) const { return L_.data() + static_cast<std::size_t>(i) * static_cast<std::size_t>(cap_); }
 
   int cap_ = 0;
   int k_ = 0;

@@ -1,6 +1,6 @@
 # Tests of the active-set backend (added by tests/solvers/CMakeLists.txt).
 quatasc_add_gtest(active_set_test
-  SOURCES active_set_random_test.cpp random_qp.cpp
+  SOURCES active_set_random_test.cpp active_set_api_test.cpp random_qp.cpp
   LIBS quatasc_solver_active_set quatasc_robot quatasc_urdf
   LABELS solvers)
 
