@@ -17,6 +17,20 @@ thread_local bool g_count_malloc = false;
 thread_local std::size_t g_mallocs = 0;
 }  // namespace
 
+#if defined(__SANITIZE_ADDRESS__)
+// AddressSanitizer owns malloc (a replacement would crash it); it calls these hooks on
+// every allocation instead.
+// (Declared here: GCC ships the runtime but not <sanitizer/allocator_interface.h>.)
+extern "C" int __sanitizer_install_malloc_and_free_hooks(void (*)(const volatile void*, std::size_t),
+                                                         void (*)(const volatile void*));
+namespace {
+void count_hook(const volatile void*, std::size_t) {
+  if (g_count_malloc) ++g_mallocs;
+}
+void free_hook(const volatile void*) {}
+const int g_hooks_installed = __sanitizer_install_malloc_and_free_hooks(count_hook, free_hook);
+}  // namespace
+#else
 // glibc's own allocator entry points, which the replacements forward to.
 extern "C" void* __libc_malloc(std::size_t size);
 extern "C" void* __libc_calloc(std::size_t n, std::size_t size);
@@ -33,9 +47,18 @@ extern "C" void* realloc(void* p, std::size_t size) {
   if (g_count_malloc) ++g_mallocs;
   return __libc_realloc(p, size);
 }
+#endif
 
 namespace quatasc::robot {
 namespace {
+
+// 10 000 calls of each function; a tenth under AddressSanitizer, where the sanitized debug
+// build takes about 70 s for 10 000 and the allocation paths are the same.
+#if defined(__SANITIZE_ADDRESS__)
+constexpr int kIterations = 1000;
+#else
+constexpr int kIterations = 10000;
+#endif
 
 struct MallocCounter {
   MallocCounter() : start(g_mallocs) { g_count_malloc = true; }
@@ -64,7 +87,7 @@ void expect_no_allocation(const RobotModel& model) {
   {
     quatasc::test::AllocationCounter new_counter;
     MallocCounter malloc_counter;
-    for (int i = 0; i < 10000; ++i) {
+    for (int i = 0; i < kIterations; ++i) {
       const Eigen::VectorXd& q = qs[static_cast<std::size_t>(i % 16)];
       forward_kinematics_into(model, data, q);
       jacobian_into(model, data, q);
