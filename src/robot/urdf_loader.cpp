@@ -178,11 +178,15 @@ RobotModel build_model(const std::string& xml, const std::string& file, const st
                         " (supported: revolute, continuous, prismatic, fixed)");
     }
     const Eigen::Vector3d axis(uj->axis.x, uj->axis.y, uj->axis.z);
-    // urdfdom 3 keeps the axis as written (a zero axis is accepted), so check it here.
-    if (!axis.allFinite() || axis.norm() < 1e-9)
-      throw UrdfError(at() + ": joint '" + uj->name + "': <axis xyz=\"" + std::to_string(axis.x()) + " " +
-                      std::to_string(axis.y()) + " " + std::to_string(axis.z()) +
-                      "\"> is a zero vector; a moving joint needs a non-zero axis");
+    // urdfdom 3 keeps the axis as written: it neither normalises nor rejects a zero axis,
+    // and an <axis/> without xyz reads as (0, 0, 0). So the check is here.
+    if (!axis.allFinite() || axis.norm() < 1e-9) {
+      std::ostringstream text;
+      text << at() << ": joint '" << uj->name << "': <axis xyz=\"" << axis.x() << " " << axis.y() << " "
+           << axis.z() << "\"> has zero length (an <axis> without xyz reads as zero too); "
+           << "a moving joint needs a non-zero axis";
+      throw UrdfError(text.str());
+    }
     joint.axis = axis.normalized();
     joint.X_parent_joint = X_acc * X_origin;
     X_acc.setIdentity();

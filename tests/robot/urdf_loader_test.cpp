@@ -208,7 +208,15 @@ TEST(UrdfErrors, ZeroJointAxisNamesTheJointAndLine) {
   const std::string msg = message_of([&] { load_urdf_string(xml, "a", "b", "axis.urdf"); });
   // The joint element is on line 4 of the text.
   EXPECT_EQ(msg.rfind("axis.urdf:4: joint 'bad_axis': <axis", 0), 0u) << msg;
-  EXPECT_NE(msg.find("zero vector"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("<axis xyz=\"0 0 0\"> has zero length"), std::string::npos) << msg;
+  // An <axis/> without xyz, and a tiny axis, are caught the same way.
+  for (const std::string axis : {"<axis/>", "<axis xyz=\"0 1e-300 0\"/>"}) {
+    const std::string xml2 = std::string(kTwoLinks) + "<joint name=\"tiny\" type=\"continuous\">" +
+                             "<parent link=\"a\"/><child link=\"b\"/>" + axis + "</joint></robot>";
+    const std::string msg2 = message_of([&] { load_urdf_string(xml2, "a", "b", "axis2.urdf"); });
+    EXPECT_EQ(msg2.rfind("axis2.urdf:4: joint 'tiny': <axis", 0), 0u) << msg2;
+    EXPECT_NE(msg2.find("has zero length"), std::string::npos) << msg2;
+  }
 }
 
 TEST(UrdfErrors, PlanarAndFloatingJointsOnTheChainAreUnsupported) {
