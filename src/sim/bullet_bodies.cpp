@@ -15,6 +15,22 @@ constexpr double kPi = 3.14159265358979323846;
 
 btTransform child_pose(const Eigen::Isometry3d& X) { return to_bt(X); }
 
+// A compound with a fixed contact-breaking threshold. Bullet's default scales with the
+// shape (2 % of its bounding radius): ~2 mm for the case, which turns every wedge of the
+// ring near the button into a contact pair with its own manifold and solver rows.
+class ThresholdCompound : public btCompoundShape {
+ public:
+  ThresholdCompound(int capacity, double threshold) : btCompoundShape(true, capacity), threshold_(threshold) {}
+  btScalar getContactBreakingThreshold(btScalar) const override { return threshold_; }
+
+ private:
+  btScalar threshold_;
+};
+
+std::unique_ptr<btCompoundShape> make_compound(const SceneConfig& config, int capacity) {
+  return std::make_unique<ThresholdCompound>(capacity, config.simulation.contact_breaking_threshold);
+}
+
 Eigen::Isometry3d translation(const Eigen::Vector3d& p) {
   Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
   X.translation() = p;
@@ -53,7 +69,7 @@ Eigen::Isometry3d principal_frame(const MassProperties& mp, Eigen::Vector3d& pri
   return X;
 }
 
-void make_dynamic(Body& b, const MassProperties& mp, double friction) {
+void make_dynamic(Body& b, const MassProperties& mp, double friction, double processing_threshold) {
   Eigen::Vector3d I_principal;
   b.mass_properties = mp;
   b.X_ref_P = principal_frame(mp, I_principal);
@@ -66,6 +82,7 @@ void make_dynamic(Body& b, const MassProperties& mp, double friction) {
   // A sleeping button would "stay put" trivially; keep every body awake so the drift
   // measured after release is the simulation's, not the sleeping heuristic's.
   b.body->setActivationState(DISABLE_DEACTIVATION);
+  b.body->setContactProcessingThreshold(processing_threshold);
 }
 
 void add_button_shapes(Body& b, const ButtonConfig& cfg, const Eigen::Isometry3d& X_ref_T, const Eigen::Isometry3d& X_P_ref) {
@@ -102,7 +119,7 @@ void Body::set_reference_pose(const Eigen::Isometry3d& X_W_ref) {
 
 void build_case(const SceneConfig& config, const Eigen::Isometry3d& X_W_C, Body& out) {
   const CaseConfig& c = config.casing;
-  out.shape = std::make_unique<btCompoundShape>(true, 2 * c.hole_wedges + 16);
+  out.shape = make_compound(config, 2 * c.hole_wedges + 16);
   const Eigen::Isometry3d I = Eigen::Isometry3d::Identity();
   const double m = c.margin, R = 0.5 * c.hole_diameter, t = c.top_thickness;
   const double a = R + c.wedge_ring_width;  // half-size of the square the wedges fill
@@ -164,6 +181,7 @@ void build_case(const SceneConfig& config, const Eigen::Isometry3d& X_W_C, Body&
   ci.m_friction = c.friction;
   ci.m_restitution = 0.0;
   out.body = std::make_unique<btRigidBody>(ci);
+  out.body->setContactProcessingThreshold(config.simulation.contact_processing_threshold);
   out.X_ref_P = Eigen::Isometry3d::Identity();
   out.set_reference_pose(X_W_C);
 }
@@ -172,32 +190,32 @@ void build_tool(const SceneConfig& config, const Eigen::Isometry3d& X_G_T, Body&
   const MassProperties mp = tool_mass_properties(config, true, X_G_T);
   Eigen::Vector3d unused;
   const Eigen::Isometry3d X_P_G = principal_frame(mp, unused).inverse();
-  out.shape = std::make_unique<btCompoundShape>(true, static_cast<int>(config.gripper.parts.size()) + 2);
+  out.shape = make_compound(config, static_cast<int>(config.gripper.parts.size()) + 2);
   for (const auto& p : config.gripper.parts) add_box(out, p.size, translation(p.center), config.gripper.margin, X_P_G);
   out.first_button_child = out.shape->getNumChildShapes();
   add_button_shapes(out, config.button, X_G_T, X_P_G);
   // One friction per body: the tool's contacts with the case are the button's (the
   // gripper touches the case only in a faulty run), so the tool carries the button's.
-  make_dynamic(out, mp, config.button.friction);
+  make_dynamic(out, mp, config.button.friction, config.simulation.contact_processing_threshold);
 }
 
 void build_gripper(const SceneConfig& config, Body& out) {
   const MassProperties mp = tool_mass_properties(config, false);
   Eigen::Vector3d unused;
   const Eigen::Isometry3d X_P_G = principal_frame(mp, unused).inverse();
-  out.shape = std::make_unique<btCompoundShape>(true, static_cast<int>(config.gripper.parts.size()));
+  out.shape = make_compound(config, static_cast<int>(config.gripper.parts.size()));
   for (const auto& p : config.gripper.parts) add_box(out, p.size, translation(p.center), config.gripper.margin, X_P_G);
-  make_dynamic(out, mp, config.gripper.friction);
+  make_dynamic(out, mp, config.gripper.friction, config.simulation.contact_processing_threshold);
 }
 
 void build_button(const SceneConfig& config, Body& out) {
   const MassProperties mp = button_mass_properties(config.button);
   Eigen::Vector3d unused;
   const Eigen::Isometry3d X_P_T = principal_frame(mp, unused).inverse();
-  out.shape = std::make_unique<btCompoundShape>(true, 2);
+  out.shape = make_compound(config, 2);
   out.first_button_child = 0;
   add_button_shapes(out, config.button, Eigen::Isometry3d::Identity(), X_P_T);
-  make_dynamic(out, mp, config.button.friction);
+  make_dynamic(out, mp, config.button.friction, config.simulation.contact_processing_threshold);
 }
 
 void build_flange(Body& out, btMotionState* motion_state) {

@@ -11,6 +11,12 @@ namespace quatasc::sim {
 using detail::to_bt;
 using detail::to_eigen;
 
+std::string physics_engine() {
+  const int v = btGetVersion();
+  return "Bullet " + std::to_string(v / 100) + "." + std::to_string(v % 100) + ", " +
+         (btIsDoublePrecision() ? "double" : "single") + " precision, sequential impulse";
+}
+
 EstopScene::Impl::Impl(const SceneConfig& cfg, const Uncertainty& u, const Eigen::Isometry3d& X_W_F0)
     : config(cfg),
       uncertainty(u),

@@ -240,6 +240,10 @@ void validate_scene(const SceneConfig& c) {
   ck.positive("simulation.contact_erp", m.contact_erp);
   if (m.contact_erp > 1) ck.fail("simulation.contact_erp", "expected a number in (0, 1], got " + num(m.contact_erp));
   ck.non_negative("simulation.settle_time_s", m.settle_time);
+  ck.positive("simulation.contact_breaking_threshold_m", m.contact_breaking_threshold);
+  ck.non_negative("simulation.contact_processing_threshold_m", m.contact_processing_threshold);
+  if (!(m.contact_processing_threshold <= m.contact_breaking_threshold))
+    ck.fail("simulation.contact_processing_threshold_m", "must not exceed simulation.contact_breaking_threshold_m");
 
   // The recipe's stability/accuracy bound on the explicit spring: dt ≤ 0.25/ω, for the
   // tool with the button and for the lighter empty gripper after release.

@@ -230,6 +230,8 @@ void read_simulation(MapReader r, SimulationConfig& m) {
   m.solver_iterations = static_cast<int>(r.integer("solver_iterations"));
   m.contact_erp = r.number("contact_erp");
   m.settle_time = r.number("settle_time_s");
+  m.contact_breaking_threshold = r.number("contact_breaking_threshold_m");
+  m.contact_processing_threshold = r.number("contact_processing_threshold_m");
   r.finish();
 }
 

@@ -30,6 +30,7 @@
 
 #include <array>
 #include <memory>
+#include <string>
 
 namespace quatasc::robot {
 struct RobotModel;
@@ -101,6 +102,10 @@ struct StepResult {
   CommandStatus command_status = CommandStatus::kAccepted;
   bool physics_ok = true;                  ///< false if Bullet produced a non-finite state
 };
+
+/// The physics engine behind the scene, e.g. "Bullet 3.24, double precision,
+/// sequential impulse" (for logs and benchmark reports).
+std::string physics_engine();
 
 class EstopScene {
  public:

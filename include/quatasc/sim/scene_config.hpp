@@ -97,6 +97,11 @@ struct SimulationConfig {
   int solver_iterations = 50;         ///< sequential-impulse iterations per step
   double contact_erp = 0.2;           ///< contact error reduction parameter [-]
   double settle_time = 0.3;           ///< free-hanging settling before the tare [s]
+  /// Pairs closer than this (beyond their margins) get contact points: Bullet's default
+  /// (2 % of a shape's size, ~2 mm here) makes every wedge of the ring a pair [m].
+  double contact_breaking_threshold = 5e-4;
+  /// Contact points closer than this go to the solver (speculative contacts) [m].
+  double contact_processing_threshold = 1e-4;
   double physics_step() const { return control_period / substeps; }  ///< dt [s]
 };
 
