@@ -38,5 +38,27 @@ TEST(Allocation, SteadyContactPeriodsDoNotAllocate) {
   EXPECT_GT(g.num_contacts, 0);
 }
 
+TEST(Allocation, RobotModePeriodsDoNotAllocate) {
+  const robot::RobotModel model = testing::irb140_like();
+  SceneConfig c = load_scene(testing::scene_file());
+  c.simulation.settle_time = 0.1;
+  const Eigen::VectorXd q0 = (Eigen::VectorXd(6) << 0, 0, 0, 0, M_PI / 2, 0).finished();
+  EstopScene s(c, model, q0, draw_uncertainty(c, 9));
+  Eigen::VectorXd cmd = Eigen::VectorXd::Zero(6);
+  for (int k = 0; k < 25; ++k) s.step(cmd);
+  std::size_t count = 0;
+  {
+    test::AllocationCounter counter;
+    for (int k = 0; k < 100; ++k) {
+      cmd[0] = 0.1 * std::sin(0.05 * k);
+      cmd[4] = 0.1 * std::cos(0.05 * k);
+      s.step(cmd);
+    }
+    count = counter.count();
+  }
+  EXPECT_EQ(count, 0u);
+  EXPECT_GT((s.q() - q0).norm(), 1e-3);
+}
+
 }  // namespace
 }  // namespace quatasc::sim

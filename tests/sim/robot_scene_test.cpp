@@ -3,7 +3,9 @@
 // IRB140-like model (joint layout from ../shared/notes/facts.md), so this test does not
 // depend on the URDF loader.
 
+#include <quatasc/geometry/quaternion.hpp>
 #include <quatasc/robot/robot_model.hpp>
+#include <quatasc/robot/urdf.hpp>
 #include <quatasc/sim/estop_scene.hpp>
 
 #include "scene_helpers.hpp"
@@ -16,34 +18,7 @@
 namespace quatasc::sim {
 namespace {
 
-constexpr double kDeg = M_PI / 180.0;
-
-robot::RobotModel irb140_like() {
-  struct Row {
-    Eigen::Vector3d origin, axis;
-    double lo, hi, vmax;
-  };
-  const Row rows[6] = {
-      {{0, 0, 0.104}, Eigen::Vector3d::UnitZ(), -180, 180, 200}, {{0.070, 0, 0.248}, Eigen::Vector3d::UnitY(), -90, 110, 200},
-      {{0, 0, 0.360}, Eigen::Vector3d::UnitY(), -230, 50, 260},  {{0.380, 0, 0}, Eigen::Vector3d::UnitX(), -200, 200, 360},
-      {{0, 0, 0}, Eigen::Vector3d::UnitY(), -115, 115, 360},     {{0.065, 0, 0}, Eigen::Vector3d::UnitX(), -400, 400, 450}};
-  robot::RobotModel m;
-  m.name = "irb140_like";
-  m.base_link = "base_link";
-  m.tip_link = "tool0";
-  for (int i = 0; i < 6; ++i) {
-    robot::Joint j;
-    j.name = "joint_" + std::to_string(i + 1);
-    j.X_parent_joint = testing::pose(Eigen::Matrix3d::Identity(), rows[i].origin);
-    j.axis = rows[i].axis;
-    j.lower = rows[i].lo * kDeg;
-    j.upper = rows[i].hi * kDeg;
-    j.velocity_limit = rows[i].vmax * kDeg;
-    m.joints.push_back(j);
-  }
-  m.X_last_tip.linear() = Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitY()).toRotationMatrix();
-  return m;
-}
+using testing::irb140_like;
 
 Eigen::VectorXd q_start() { return (Eigen::VectorXd(6) << 0, 0, 0, 0, M_PI / 2, 0).finished(); }
 
@@ -132,6 +107,58 @@ TEST(RobotScene, ConfigurationErrorsThrow) {
   Eigen::VectorXd q = q_start();
   q[1] = 2.5;  // beyond joint 2's 110°
   EXPECT_THROW(EstopScene(config(), model, q, no_uncertainty()), std::invalid_argument);
+}
+
+// Damped least-squares IK of the flange pose (test set-up only).
+Eigen::VectorXd flange_ik(const robot::RobotModel& m, const Eigen::Isometry3d& X_B_F, Eigen::VectorXd q) {
+  for (int it = 0; it < 200; ++it) {
+    const Eigen::Isometry3d X = robot::forward_kinematics(m, q);
+    Vector6d e;
+    e << X_B_F.translation() - X.translation(), geometry::rotation_log(X_B_F.linear() * X.linear().transpose());
+    if (e.norm() < 1e-12) break;
+    const Matrix6Xd J = robot::jacobian(m, q);
+    q += J.transpose() * (J * J.transpose() + 1e-8 * Matrix6d::Identity()).ldlt().solve(e);
+  }
+  return q;
+}
+
+TEST(RobotScene, Irb140UrdfDescendsOntoTheCaseUnderJointVelocityControl) {
+  // End to end with the project's URDF: joint velocities q̇ = J⁺ v move the tool down at
+  // 10 mm/s through servo and FK until the sensor reads the case pushing back.
+  const robot::RobotModel model =
+      robot::load_urdf(std::string(QUATASC_TEST_DATA_DIR) + "/robots/irb140.urdf", "base_link", "tool0");
+  const SceneConfig c = config();
+  const Eigen::Isometry3d X_W_C = c.casing.X_W_C_nominal;
+  const Eigen::Isometry3d X_W_T = testing::pose(X_W_C.linear(), X_W_C * Eigen::Vector3d(-0.03, 0, 0.004));
+  const Eigen::Isometry3d X_W_F = testing::flange_for_tip_nominal(c, X_W_T, c.gripper.X_G_T_nominal);
+  const Eigen::VectorXd q0 =
+      flange_ik(model, c.X_W_B.inverse() * X_W_F, (Eigen::VectorXd(6) << 0, 0.4, 0.3, 0, 0.9, 0).finished());
+  ASSERT_LT((c.X_W_B * robot::forward_kinematics(model, q0)).translation().x() - X_W_F.translation().x(), 1e-9);
+  EstopScene scene(c, model, q0, no_uncertainty());
+  EXPECT_EQ(scene.servo()->limits().velocity, model.velocity_limits());
+  EXPECT_EQ(scene.servo()->limits().upper, model.upper_limits());
+
+  Vector6d v_des;
+  v_des << 0, 0, -0.010, 0, 0, 0;  // flange twist in the base frame (base = world here)
+  double fz = 0;
+  int k = 0;
+  for (; k < 250 && fz < 5.0; ++k) {
+    const Matrix6Xd J = robot::jacobian(model, scene.q());
+    const Eigen::VectorXd qdot = J.transpose() * (J * J.transpose()).ldlt().solve(v_des);
+    const StepResult r = scene.step(qdot);
+    ASSERT_TRUE(r.physics_ok);
+    fz = (scene.flange_pose() * scene.sensor_in_flange()).linear().row(2).dot(r.sensor->wrench.head<3>());
+  }
+  const GroundTruth g = scene.ground_truth();
+  std::printf("IRB140 descent: contact force %.3f N after %.3f s, tip drift across %.3f mm\n", fz, k * c.simulation.control_period,
+              1e3 * (g.X_W_T.translation() - X_W_T.translation()).head<2>().norm());
+  EXPECT_GE(fz, 5.0);
+  // 4 mm less the ~0.9 mm sag of the hanging tool at 10 mm/s, the 20 ms servo lag, then
+  // 0.5 mm of spring for 5 N: ≈ 0.38 s.
+  EXPECT_GT(k * c.simulation.control_period, 0.33);
+  EXPECT_LT(k * c.simulation.control_period, 0.43);
+  EXPECT_GT(g.num_contacts, 0);
+  EXPECT_LT((g.X_W_T.translation() - X_W_T.translation()).head<2>().norm(), 5e-4);
 }
 
 }  // namespace

@@ -2,7 +2,10 @@
 // Helpers shared by the contact tests: clean configurations, poses of the button tip,
 // flange motions.
 
+#include <quatasc/robot/robot_model.hpp>
 #include <quatasc/sim/estop_scene.hpp>
+
+#include <cmath>
 
 #include <string>
 
@@ -49,6 +52,36 @@ inline Eigen::Isometry3d flange_for_tip(const EstopScene& s, const Eigen::Isomet
 inline Eigen::Isometry3d flange_for_tip_nominal(const SceneConfig& c, const Eigen::Isometry3d& X_W_T,
                                                 const Eigen::Isometry3d& X_G_T) {
   return X_W_T * X_G_T.inverse() * c.sensor.X_F_S.inverse();
+}
+
+/// A hand-built IRB140-like model (joint layout and limits of ../shared/notes/facts.md),
+/// so the sim tests do not depend on the URDF loader.
+inline robot::RobotModel irb140_like() {
+  constexpr double kDeg = M_PI / 180.0;
+  struct Row {
+    Eigen::Vector3d origin, axis;
+    double lo, hi, vmax;
+  };
+  const Row rows[6] = {
+      {{0, 0, 0.104}, Eigen::Vector3d::UnitZ(), -180, 180, 200}, {{0.070, 0, 0.248}, Eigen::Vector3d::UnitY(), -90, 110, 200},
+      {{0, 0, 0.360}, Eigen::Vector3d::UnitY(), -230, 50, 260},  {{0.380, 0, 0}, Eigen::Vector3d::UnitX(), -200, 200, 360},
+      {{0, 0, 0}, Eigen::Vector3d::UnitY(), -115, 115, 360},     {{0.065, 0, 0}, Eigen::Vector3d::UnitX(), -400, 400, 450}};
+  robot::RobotModel m;
+  m.name = "irb140_like";
+  m.base_link = "base_link";
+  m.tip_link = "tool0";
+  for (int i = 0; i < 6; ++i) {
+    robot::Joint j;
+    j.name = "joint_" + std::to_string(i + 1);
+    j.X_parent_joint = pose(Eigen::Matrix3d::Identity(), rows[i].origin);
+    j.axis = rows[i].axis;
+    j.lower = rows[i].lo * kDeg;
+    j.upper = rows[i].hi * kDeg;
+    j.velocity_limit = rows[i].vmax * kDeg;
+    m.joints.push_back(j);
+  }
+  m.X_last_tip.linear() = Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  return m;
 }
 
 inline void hold(EstopScene& s, double seconds) {
