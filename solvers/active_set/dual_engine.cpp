@@ -32,6 +32,7 @@ void DualEngine::reserve(const qp::Dimensions& dims) {
   act_idx_.assign(cap + 1, 0);
   act_side_.assign(cap + 1, 0);
   state_.assign(static_cast<std::size_t>(n_eq_ + n_ineq_ + n_), 0);
+  skip_.assign(static_cast<std::size_t>(n_eq_ + n_ineq_ + n_), 0);
   gram_.assign(static_cast<std::size_t>(n_eq_) * static_cast<std::size_t>(n_eq_), 0.0);
   cx_.assign(static_cast<std::size_t>(n_ineq_), 0.0);
   cnorm_.assign(static_cast<std::size_t>(n_ineq_), 0.0);
@@ -97,6 +98,7 @@ bool DualEngine::load(const qp::Problem& p, bool diagonal) {
   for (int i = 0; i < n; ++i) g_zero_ = g_zero_ && g_[i] == 0.0;
   factor_.clear();
   std::fill(state_.begin(), state_.end(), std::int8_t{0});
+  std::fill(skip_.begin(), skip_.end(), std::int8_t{0});
   std::copy(x0_.begin(), x0_.end(), x_.begin());
   iterations_ = 0;
   exact_ = true;  // x = x₀ is the optimum of the empty working set
@@ -299,19 +301,28 @@ double DualEngine::tol_feas(double b) const {
   return tol_.feasibility * std::max({1.0, std::abs(b), x_scale_});
 }
 
-bool DualEngine::most_violated(int* g_out, int* sigma_out) {
+Violation DualEngine::most_violated(int* g_out, int* sigma_out) {
   const int n = n_;
   // Rounding in x grows with its size, so tolerances are relative to ‖x‖∞ above 1.
   x_scale_ = 0.0;
   for (int i = 0; i < n; ++i) x_scale_ = std::max(x_scale_, std::abs(x_[i]));
-  double best = 0.0;
+  double best = 0.0, best_tight = 0.0;
+  int g_tight = -1, sigma_tight = 0;
   bool found = false;
   auto consider = [&](double violation, double bound, int g, int sigma) {
-    if (violation > best && violation > tol_feas(bound)) {
-      best = violation;
-      *g_out = g;
-      *sigma_out = sigma;
-      found = true;
+    if (!(violation > 0.0)) return;  // the common case, and NaN-safe
+    const double tol = tol_feas(bound);
+    if (violation > tol) {
+      if (violation > best) {
+        best = violation;
+        *g_out = g;
+        *sigma_out = sigma;
+        found = true;
+      }
+    } else if (violation > best_tight && violation > kTightFactor * tol && skip_[g] == 0) {
+      best_tight = violation;
+      g_tight = g;
+      sigma_tight = sigma;
     }
   };
   if (n_ineq_ > 0) {
@@ -336,10 +347,14 @@ bool DualEngine::most_violated(int* g_out, int* sigma_out) {
     if (st <= 0) consider(lb_[i] - x_[i], lb_[i], off + i, 1);
     if (st >= 0) consider(x_[i] - ub_[i], ub_[i], off + i, -1);
   }
-  return found;
+  if (found) return Violation::kAboveTolerance;
+  if (g_tight < 0) return Violation::kNone;
+  *g_out = g_tight;
+  *sigma_out = sigma_tight;
+  return Violation::kSmall;
 }
 
-bool DualEngine::add_violated(int g, int sigma, bool* limit) {
+bool DualEngine::add_violated(int g, int sigma, bool small, bool* limit) {
   const int n = n_;
   const bool bound = is_bound(g);
   if (!bound) gather(g, sigma);
@@ -353,6 +368,12 @@ bool DualEngine::add_violated(int g, int sigma, bool* limit) {
     const double pivot = nphp - factor_.forward(w_.data(), l_.data());
     // With n rows active any further normal is dependent, whatever rounding says.
     const bool dependent = k >= factor_.capacity() || !(pivot > tol_.dependence * nphp);
+    if (small && dependent && u_p == 0.0) {
+      // A violation below the tolerance by a row that depends on the working set is the
+      // working set's own rounding: leave it out of the final pass.
+      skip_[g] = 1;
+      return true;
+    }
     // r = G⁻¹ N_W H⁻¹ n_p: the working set's multipliers fall by t·r along the step.
     std::copy(l_.begin(), l_.begin() + k, r_.begin());
     factor_.backward(r_.data());
@@ -413,7 +434,8 @@ DualResult DualEngine::iterate() {
   int g = 0;
   int sigma = 0;
   for (;;) {
-    if (!most_violated(&g, &sigma)) {
+    Violation v = most_violated(&g, &sigma);
+    if (v != Violation::kAboveTolerance) {
       // Candidate optimum. After many incremental steps, or with an ill-conditioned
       // working set, recompute it from the factor (step rounding must not accumulate into
       // the answer) and refine it once against the true residuals; then check again. A
@@ -441,11 +463,15 @@ DualResult DualEngine::iterate() {
         if (iterations_ >= max_iterations_) return DualResult::kIterationLimit;
         continue;
       }
-      if (!moved || !most_violated(&g, &sigma)) return DualResult::kOptimal;
+      if (moved) v = most_violated(&g, &sigma);
+      // Violations below the tolerance but above kTightFactor times it are still added
+      // when the row is independent of the working set: in nearly degenerate problems
+      // that is the difference between x to 1e-12 and x to 1e-6.
+      if (v == Violation::kNone) return DualResult::kOptimal;
     }
     if (iterations_ >= max_iterations_) return DualResult::kIterationLimit;
     bool limit = false;
-    if (!add_violated(g, sigma, &limit)) return DualResult::kInfeasible;
+    if (!add_violated(g, sigma, v == Violation::kSmall, &limit)) return DualResult::kInfeasible;
     if (limit) return DualResult::kIterationLimit;
     refined_ = false;
   }

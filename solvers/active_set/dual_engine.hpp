@@ -22,6 +22,13 @@ namespace quatasc::solvers::detail {
 /// Result of the dual iteration.
 enum class DualResult : std::uint8_t { kOptimal, kInfeasible, kIterationLimit };
 
+/// Outcome of the search for a violated constraint.
+enum class Violation : std::uint8_t {
+  kNone,            ///< nothing violated beyond kTightFactor × tolerance
+  kAboveTolerance,  ///< a row violated beyond the feasibility tolerance
+  kSmall,           ///< only violations between kTightFactor × tolerance and the tolerance
+};
+
 /// Tolerances of the iteration (see ActiveSetSettings for their meaning).
 struct DualTolerances {
   double feasibility = 1e-9;
@@ -139,11 +146,13 @@ class DualEngine {
   /// One step of iterative refinement with the true residuals of the working set.
   void refine();
   void drop(int j);
-  /// Most violated inactive inequality; false if none exceeds the tolerance.
-  bool most_violated(int* g, int* sigma);
+  /// Most violated inactive inequality side: beyond the tolerance if any, else the most
+  /// violated beyond kTightFactor × tolerance (not marked in skip_).
+  Violation most_violated(int* g, int* sigma);
   /// The GI inner loop for violated constraint (g, σ): partial steps (drops) until the
-  /// full step adds it. Returns false if the problem is infeasible.
-  bool add_violated(int g, int sigma, bool* limit);
+  /// full step adds it. Returns false if the problem is infeasible. With `small` (a
+  /// violation below the tolerance), a dependent row is marked in skip_ and left out.
+  bool add_violated(int g, int sigma, bool small, bool* limit);
   /// Violation tolerance of a (normalised) row with right-hand side b.
   double tol_feas(double b) const;
 
@@ -168,6 +177,7 @@ class DualEngine {
   std::vector<double> u_, r_, w_, l_;  ///< capacity
   std::vector<int> act_idx_;
   std::vector<std::int8_t> act_side_;
+  std::vector<std::int8_t> skip_;   ///< per global index: dependent row left out of the final pass
   std::vector<std::int8_t> state_;  ///< per global index: 0 inactive, else side in W (eq: 1)
   std::vector<double> gram_;   ///< A_eq D⁻¹ A_eqᵀ (n_eq × n_eq, diagonal-H equality phase)
   std::vector<double> cx_;     ///< C x (n_ineq)
@@ -188,6 +198,9 @@ class DualEngine {
   static constexpr double kRefinePivotRatio = 1e-4;
   /// ... and so are working sets of more rows than this.
   static constexpr int kAlwaysRefineSize = 16;
+  /// Final pass: violations above this fraction of the tolerance by rows independent of
+  /// the working set are added too.
+  static constexpr double kTightFactor = 1e-3;
 
  public:
   void set_tolerances(const DualTolerances& t);
