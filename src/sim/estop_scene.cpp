@@ -28,6 +28,7 @@ EstopScene::Impl::Impl(const SceneConfig& cfg, const Uncertainty& u, const Eigen
       sensor(cfg.sensor, cfg.simulation.control_period, cfg.simulation.gravity, tool_mass_properties(cfg, true),
              u.noise_seed),
       X_W_F(X_W_F0) {
+  detail::install_physics_allocation_hook();
   X_W_H_true = X_W_C_true;
   X_W_H_true.translation() += X_W_C_true.linear() * Eigen::Vector3d(cfg.casing.hole_center.x(), cfg.casing.hole_center.y(), 0);
 

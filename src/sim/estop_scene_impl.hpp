@@ -50,6 +50,9 @@ struct Body {
   void set_reference_pose(const Eigen::Isometry3d& X_W_ref);
 };
 
+/// Counts Bullet's allocations from now on (diagnostics.hpp); idempotent, thread-safe.
+void install_physics_allocation_hook();
+
 /// The static case: wedge compound around the hole, plate boxes, walls and bottom.
 void build_case(const SceneConfig& config, const Eigen::Isometry3d& X_W_C, Body& out);
 /// The tool (gripper parts + button at the true grasp), the empty gripper, the button.

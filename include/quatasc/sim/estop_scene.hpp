@@ -17,8 +17,10 @@
 /// One control period (h = substeps · dt): the command is latched, then per physics step
 /// the servo integrates q over dt, the flange follows FK(q), Bullet steps, the sensor
 /// accumulates; at the end the sensor averages, filters and returns the reading. Stepping
-/// never throws; it does not allocate except what Bullet itself does when contact pairs
-/// appear (measured in tests/sim/allocation_test.cpp).
+/// never throws. Allocation (tests/sim/allocation_test.cpp, diagnostics.hpp): none through
+/// operator new; none inside Bullet in free motion or steady contact; Bullet's internal
+/// arrays and pair caches do grow (malloc) the first time new pairs of shapes touch — 98
+/// blocks over one whole insertion were measured — and release() allocates ~14 blocks.
 ///
 /// What the controller may read: nominal_* poses, the flange pose, q, the sensor reading.
 /// ground_truth() is for tests and logs only.
