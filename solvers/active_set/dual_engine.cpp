@@ -17,6 +17,27 @@ inline double dot(const double* a, const double* b, int n) {
 }
 }  // namespace
 
+void DualEngine::add_combination(const double* c, double* __restrict v) const {
+  // v += Σ_j c_j h_j, four rows per pass so that v is loaded and stored k/4 times.
+  const int k = factor_.size();
+  const auto n = static_cast<std::size_t>(n_);
+  const double* __restrict h = hs_.data();
+  int j = 0;
+  for (; j + 4 <= k; j += 4) {
+    const double* h0 = h + static_cast<std::size_t>(j) * n;
+    const double* h1 = h0 + n;
+    const double* h2 = h1 + n;
+    const double* h3 = h2 + n;
+    const double c0 = c[j], c1 = c[j + 1], c2 = c[j + 2], c3 = c[j + 3];
+    for (std::size_t i = 0; i < n; ++i) v[i] += (c0 * h0[i] + c1 * h1[i]) + (c2 * h2[i] + c3 * h3[i]);
+  }
+  for (; j < k; ++j) {
+    const double* hj = h + static_cast<std::size_t>(j) * n;
+    const double cj = c[j];
+    for (std::size_t i = 0; i < n; ++i) v[i] += cj * hj[i];
+  }
+}
+
 void DualEngine::reserve(const qp::Dimensions& dims) {
   n_ = dims.n;
   n_eq_ = dims.n_eq;
@@ -25,6 +46,9 @@ void DualEngine::reserve(const qp::Dimensions& dims) {
   // An independent working set has at most n rows.
   const auto cap = n;
   inv_d_.assign(n, 0.0);
+  last_diagonal_.assign(n, 0.0);
+  have_diagonal_ = false;
+  arow_.assign(n * static_cast<std::size_t>(n_eq_), 0.0);
   Lh_.assign(n * n, 0.0);
   for (auto* v : {&x0_, &x_, &z_, &np_, &hp_, &tmp_}) v->assign(n, 0.0);
   hs_.assign(cap * n, 0.0);
@@ -58,13 +82,26 @@ bool DualEngine::load(const qp::Problem& p, bool diagonal) {
   diagonal_ = diagonal;
   const int n = n_;
   if (diagonal) {
+    // The weighting rarely changes between samples: reuse 1/H_ii when the diagonal is
+    // bit-for-bit the previous one (saves n divisions).
+    bool same = have_diagonal_;
     for (int i = 0; i < n; ++i) {
       const double d = H_[i + static_cast<std::size_t>(i) * n];
-      if (!(d > 0.0)) return false;
-      inv_d_[i] = 1.0 / d;
-      x0_[i] = -g_[i] * inv_d_[i];
+      same = same && d == last_diagonal_[i];
     }
+    if (!same) {
+      have_diagonal_ = false;
+      for (int i = 0; i < n; ++i) {
+        const double d = H_[i + static_cast<std::size_t>(i) * n];
+        if (!(d > 0.0)) return false;
+        inv_d_[i] = 1.0 / d;
+        last_diagonal_[i] = d;
+      }
+      have_diagonal_ = true;
+    }
+    for (int i = 0; i < n; ++i) x0_[i] = -g_[i] * inv_d_[i];
   } else {
+    have_diagonal_ = false;
     // Cholesky H = L Lᵀ from the lower triangle; L row-major so solves run along rows.
     for (int i = 0; i < n; ++i) {
       double* Li = &Lh_[static_cast<std::size_t>(i) * n];
@@ -151,18 +188,22 @@ bool DualEngine::add_equalities_diagonal() {
   const auto un = static_cast<std::size_t>(n);
   const auto um = static_cast<std::size_t>(m);
   double* G = gram_.data();  // m×m row-major, lower triangle
-  for (std::size_t i = 0; i < um * um; ++i) G[i] = 0.0;
-  // One pass over A's columns (contiguous in column-major storage): h_i = D⁻¹a_i into the
-  // working set's rows, and G = A D⁻¹ Aᵀ accumulated as independent sums.
+  // Transpose A into contiguous rows a_i and h_i = D⁻¹a_i (the working set's h rows),
+  // then G = A D⁻¹ Aᵀ as independent dot products held in registers.
+  double* __restrict arow = arow_.data();
+  double* __restrict hs = hs_.data();
   for (int c = 0; c < n; ++c) {
     const double* Ac = A_ + static_cast<std::size_t>(c) * um;
     const double dc = inv_d_[c];
     for (int i = 0; i < m; ++i) {
-      const double hic = Ac[i] * dc;
-      hs_[static_cast<std::size_t>(i) * un + static_cast<std::size_t>(c)] = hic;
-      double* Gi = G + static_cast<std::size_t>(i) * um;
-      for (int j = 0; j <= i; ++j) Gi[j] += hic * Ac[j];
+      arow[static_cast<std::size_t>(i) * un + static_cast<std::size_t>(c)] = Ac[i];
+      hs[static_cast<std::size_t>(i) * un + static_cast<std::size_t>(c)] = Ac[i] * dc;
     }
+  }
+  for (int i = 0; i < m; ++i) {
+    const double* hi = hs + static_cast<std::size_t>(i) * un;
+    double* Gi = G + static_cast<std::size_t>(i) * um;
+    for (int j = 0; j <= i; ++j) Gi[j] = dot(hi, arow + static_cast<std::size_t>(j) * un, n);
   }
   // Factor row by row; a row whose pivot vanishes depends on the rows before it and is
   // left out (its h row is overwritten by the next accepted one).
@@ -230,30 +271,21 @@ void DualEngine::solve_multipliers() {
     for (int j = 0; j < k; ++j) u_[j] += dot(&hs_[static_cast<std::size_t>(j) * n], g_, n);
   factor_.solve(u_.data());
   std::copy(x0_.begin(), x0_.end(), x_.begin());
-  for (int j = 0; j < k; ++j) {
-    const double* hj = &hs_[static_cast<std::size_t>(j) * n];
-    const double uj = u_[j];
-    for (int i = 0; i < n; ++i) x_[i] += uj * hj[i];
-  }
+  add_combination(u_.data(), x_.data());
   exact_ = true;
   steps_since_exact_ = 0;
 }
 
 void DualEngine::refine() {
   const int k = factor_.size();
-  const int n = n_;
   for (int j = 0; j < k; ++j) {
     const int g = act_idx_[j];
     if (!is_bound(g)) gather(g, act_side_[j]);
     w_[j] = rhs(g, act_side_[j]) - normal_dot(g, act_side_[j], x_.data());
   }
   factor_.solve(w_.data());
-  for (int j = 0; j < k; ++j) {
-    const double* hj = &hs_[static_cast<std::size_t>(j) * n];
-    const double dj = w_[j];
-    u_[j] += dj;
-    for (int i = 0; i < n; ++i) x_[i] += dj * hj[i];
-  }
+  for (int j = 0; j < k; ++j) u_[j] += w_[j];
+  add_combination(w_.data(), x_.data());
 }
 
 void DualEngine::drop(int j) {
@@ -399,11 +431,8 @@ bool DualEngine::add_violated(int g, int sigma, bool small, bool* limit) {
     if (!dependent && t > 0.0) {
       // z = H⁻¹(n_p − N_Wᵀ r): the primal step direction.
       std::copy(hp_.begin(), hp_.end(), z_.begin());
-      for (int j = 0; j < k; ++j) {
-        const double* hj = &hs_[static_cast<std::size_t>(j) * n];
-        const double rj = r_[j];
-        for (int i = 0; i < n; ++i) z_[i] -= rj * hj[i];
-      }
+      for (int j = 0; j < k; ++j) w_[j] = -r_[j];
+      add_combination(w_.data(), z_.data());
       for (int i = 0; i < n; ++i) x_[i] += t * z_[i];
     }
     for (int j = 0; j < k; ++j) u_[j] -= t * r_[j];

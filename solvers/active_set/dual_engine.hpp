@@ -141,6 +141,8 @@ class DualEngine {
   void chol_solve(double* v, int start) const;
   /// Working-set entry of the most negative inequality multiplier below −tol·scale, or −1.
   int most_negative_multiplier() const;
+  /// v += Σ_j c_j h_j over the working set.
+  void add_combination(const double* c, double* v) const;
   /// Multipliers of the working set from the factor and x = x₀ + Σ u_j h_j.
   void solve_multipliers();
   /// One step of iterative refinement with the true residuals of the working set.
@@ -171,6 +173,9 @@ class DualEngine {
   const double* ub_ = nullptr;
 
   std::vector<double> inv_d_;  ///< 1 / H_ii (diagonal H)
+  std::vector<double> last_diagonal_;  ///< the H_ii that inv_d_ belongs to
+  bool have_diagonal_ = false;
+  std::vector<double> arow_;   ///< A_eq's rows, contiguous (diagonal-H equality phase)
   std::vector<double> Lh_;     ///< Cholesky factor of H, row-major lower (general H)
   std::vector<double> x0_, x_, z_, np_, hp_, tmp_;  ///< n
   std::vector<double> hs_;     ///< h_j of the working set, row j contiguous (capacity × n)
