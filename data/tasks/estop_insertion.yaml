@@ -20,6 +20,7 @@ robot:
   urdf: ../robots/irb140.urdf
   base_link: base_link
   tip_link: tool0                    # the flange; o2 is fixed to it
+  initial_q_deg: [0, 20, 20, 0, 50, 0]  # tool pointing down about 0.15 m above the case: state 1 has a short, slow approach
 
 scene: ../scenes/estop.yaml
 
@@ -31,32 +32,34 @@ control:
 
 limits:
   force: 50                          # [N] safe stop above it: 5x the 10 N pressing force, above the 40 N the tests allow
-  torque: 5                          # [N m] safe stop above it: 10 N at the 0.12 m tool length is 1.2 N m
+  torque: 5                          # [N m] safe stop above it: at the tip, 10 N at the 11 mm button radius is 0.11 N m; 5 N m is a jam
   joint_margin_deg: 5                # velocity dampers act within 5 deg of a joint limit
 
 frames:
-  o1:                                # nominal case pose in the world (the true one may be off; the strategy resolves it)
-    position: [0.50, 0.0, 0.15]      # 0.5 m in front of the IRB140's axis 1, top face 0.15 m up: mid-workspace, wrist not stretched
+  # The controller's nominal model; each figure is the scene file's nominal one (checked
+  # by tests/assembly/estop_consistency_test.cpp), the true case pose may be perturbed.
+  o1:                                # the case C in the world (scene: case.nominal_*)
+    position: [0.45, 0.0, 0.10]      # 0.45 m in front of axis 1, top face 0.10 m up: the wrist is neither stretched nor folded
     orientation: {euler: ZYX, angles_deg: [0, 0, 0]}  # case edges along the world axes
-  o2:                                # gripper base in the flange (tool0) frame
-    position: [0, 0, 0.05]           # sensor and adapter plate: 50 mm from the flange face
+  o2:                                # gripper base G in the flange (tool0) frame (scene: sensor.flange_to_sensor_*)
+    position: [0, 0, 0.035]          # on the tool face of the 35 mm F/T sensor
     orientation: identity            # the paper: o2 has the flange's orientation
 
 chain:
   o1_f1:
-    - fixed: {position: [0, 0, 0]}   # the hole is at the centre of the top face
+    - fixed: {position: [0.02, 0, 0]}  # the hole centre, 20 mm off the case centre (scene: case.hole_center_m)
   f1_f2:
     - translation: {name: x, axis: x}  # tip position along the f1 axes [m]
     - translation: {name: y, axis: y}
     - translation: {name: z, axis: z}
     - euler: {name: Q, sequence: ZYZ, coordinates: [phi, theta, psi]}  # run as one quaternion Q
   f2_o2:
-    # The grasp, written as the button tip in the gripper base and inverted by the reader.
-    # The button axis is tilted 30 deg from the flange axis and its tip 30 mm off it, so
-    # the button axis is not the joint-6 axis and the redundancy (psi) is not trivial.
+    # The grasp, written as the button tip in the gripper base (scene: gripper.grasp_*)
+    # and inverted by the reader. The button axis is parallel to the flange axis but 30 mm
+    # off it, so it is not the joint-6 axis and the redundant rotation psi moves the wrist.
     - fixed:
-        position: [0.03, 0, 0.12]                       # tip 120 mm out from the gripper base, 30 mm to the side
-        orientation: {euler: XYZ, angles_deg: [0, -150, 0]}  # z_f2 points back into the gripper, 30 deg off -z_o2
+        position: [0.030, 0, 0.092]                        # 60 mm to the head's top + 12 mm head + 20 mm body
+        orientation: {euler: ZYX, angles_deg: [0, 0, 180]}  # R_z(0) R_y(0) R_x(180 deg): z_f2 points back to the flange
         inverse: true
 
 outputs:                             # eq. (10)
@@ -69,14 +72,15 @@ outputs:                             # eq. (10)
 gains:
   # position [1/s]; force [m/(N s)]; torque [rad/(N m s)].
   # Position 2/s: a 0.1 m approach starts at 0.2 m/s and settles to 0.5 mm in 2.7 s.
-  # Force 5e-4: with the 1e4 N/m sensor spring the force loop closes at 5 rad/s, far
-  # below the 2/h = 500 rad/s stability bound of the sampled loop.
-  # Torque 5e-3: with about 1e3 N m/rad of contact and sensor stiffness, also 5 rad/s.
+  # Force 5e-4: with the 1e4 N/m sensor spring (scene: sensor.linear_stiffness) the force
+  # loop closes at 5 rad/s, far below the 2/h = 500 rad/s stability bound of the sampled loop.
+  # Torque 0.05: with the 100 N m/rad grasp and sensor spring (the softest link) the
+  # torque loop also closes at 5 rad/s.
   x: {position: 2.0, force: 5.0e-4}
   y: {position: 2.0, force: 5.0e-4}
   z: {position: 2.0, force: 5.0e-4}
-  wx: {position: 2.0, torque: 5.0e-3}  # eq. (8) gain about x_Q
-  wy: {position: 2.0, torque: 5.0e-3}
+  wx: {position: 2.0, torque: 0.05}  # position: the eq. (8) gain about x_Q
+  wy: {position: 2.0, torque: 0.05}
 
 initial: go_to_start
 

@@ -8,6 +8,7 @@
 #include "task_file_reader.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -190,12 +191,31 @@ void parse_limits(const Reader& r, const YAML::Node& node, TaskSpec& spec) {
 }
 
 void parse_robot(const Reader& r, const YAML::Node& node, const std::string& base, TaskSpec& spec) {
-  const MapView m = r.map(node, "robot", {"urdf", "base_link", "tip_link"});
+  const MapView m = r.map(node, "robot", {"urdf", "base_link", "tip_link", "initial_q", "initial_q_deg"});
   const YAML::Node& urdf = r.require(m, "urdf");
   spec.robot.urdf = resolve(base, r.text(urdf, "robot.urdf"));
   spec.robot.line = Reader::line_of(urdf);
   if (const YAML::Node* v = m.find("base_link")) spec.robot.base_link = r.text(*v, "robot.base_link");
   if (const YAML::Node* v = m.find("tip_link")) spec.robot.tip_link = r.text(*v, "robot.tip_link");
+  // Optional start configuration of the robot; its size is checked against the robot by the runner.
+  const YAML::Node* rad = m.find("initial_q");
+  const YAML::Node* deg = m.find("initial_q_deg");
+  if (rad && deg) r.fail(m.key_line("initial_q_deg"), "robot: give either 'initial_q' [rad] or 'initial_q_deg', not both");
+  if (const YAML::Node* v = rad ? rad : deg) {
+    const int line = Reader::line_of(*v);
+    const std::string key = rad ? "robot.initial_q" : "robot.initial_q_deg";
+    if (!v->IsSequence() || v->size() == 0 || v->size() > 64)
+      r.fail(line, key + ": expected a sequence of 1 to 64 joint positions, got " + Reader::describe(*v));
+    const std::vector<double> values = r.numbers(*v, key, v->size());
+    spec.robot.initial_q.resize(static_cast<Eigen::Index>(values.size()));
+    for (std::size_t i = 0; i < values.size(); ++i) {
+      if (rad && std::abs(values[i]) > detail::kRadianBound)
+        r.fail(line, key + "[" + std::to_string(i) + "]: " + detail::number_text(values[i]) +
+                         " is outside [-2pi, 2pi] rad; use initial_q_deg for degrees or give radians");
+      spec.robot.initial_q[static_cast<Eigen::Index>(i)] = rad ? values[i] : values[i] * detail::kPi / 180.0;
+    }
+    spec.robot.initial_q_line = line;
+  }
 }
 
 void check_file(const TaskSpec& spec, const std::string& path, int line, const std::string& field) {

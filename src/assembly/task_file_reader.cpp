@@ -36,11 +36,14 @@ std::string join(const std::string& context, std::string_view key) {
 }
 
 std::string list_text(const std::vector<std::string>& items) {
+  // A task may have thousands of states; a message lists the first ones.
+  constexpr std::size_t kShown = 24;
   std::string out = "[";
-  for (std::size_t i = 0; i < items.size(); ++i) {
+  for (std::size_t i = 0; i < items.size() && i < kShown; ++i) {
     if (i) out += ", ";
     out += items[i];
   }
+  if (items.size() > kShown) out += ", ... (" + std::to_string(items.size() - kShown) + " more)";
   return out + "]";
 }
 

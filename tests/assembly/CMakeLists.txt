@@ -20,3 +20,9 @@ quatasc_add_gtest(assembly_state_machine_test
   SOURCES state_machine_test.cpp
   LIBS quatasc_assembly_task_objects
   LABELS assembly)
+
+# The e-stop task against the scene file and the robot model (links the sim and URDF layers).
+quatasc_add_gtest(assembly_estop_consistency_test
+  SOURCES estop_consistency_test.cpp
+  LIBS quatasc_assembly_task_objects quatasc_sim quatasc_urdf
+  LABELS assembly)

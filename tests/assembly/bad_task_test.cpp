@@ -69,6 +69,8 @@ const BadTask kBadTasks[] = {
     {"no_success_reachable", 0, "states: no state with 'terminal: success' is reachable from 'approach'"},
     {"negative_timeout", 24, "state 'approach': timeout: must be positive, got -1"},
     {"duplicate_key", 3, "task.scene: duplicate key"},
+    {"initial_q_degrees", 1,
+     "robot.initial_q[1]: 20 is outside [-2pi, 2pi] rad; use initial_q_deg for degrees or give radians"},
     {"top_level_list", 1,
      "task: expected a map of sections (robot, scene, ...) at the top level, got a sequence"},
 };

@@ -160,7 +160,7 @@ TEST(StateMachine, EstopWalksThroughTheSixStates) {
   m.orientation = Eigen::Quaterniond(Eigen::AngleAxisd(0.9 * kDeg, Eigen::Vector3d(1, 1, 0).normalized()));
   EXPECT_EQ(sm.state_name(sm.update(m).state), "align");
   EXPECT_EQ(sm.commands()[3].mode, qa::OutputMode::kTorque);
-  EXPECT_DOUBLE_EQ(sm.commands()[4].gain, 5e-3);
+  EXPECT_DOUBLE_EQ(sm.commands()[4].gain, 0.05);
   EXPECT_FALSE(sm.has_orientation_reference());
 
   // Fully down (z = −19.5 mm) after 0.5 s: release.

@@ -79,6 +79,9 @@ TEST(EstopTask, SettingsAndFiles) {
   EXPECT_EQ(t.robot.base_link, "base_link");
   EXPECT_EQ(t.robot.tip_link, "tool0");
   EXPECT_GT(t.robot.line, 0);
+  ASSERT_EQ(t.robot.initial_q.size(), 6);
+  const Eigen::VectorXd q0_deg = (Eigen::VectorXd(6) << 0, 20, 20, 0, 50, 0).finished();
+  EXPECT_TRUE(t.robot.initial_q.isApprox(q0_deg * kDeg, 1e-15));
   EXPECT_DOUBLE_EQ(t.control.period, 0.004);
   EXPECT_EQ(t.control.solver, "active_set");
   ASSERT_EQ(t.control.weighting.kind, qa::WeightingSpec::Kind::kDiagonal);
@@ -90,12 +93,14 @@ TEST(EstopTask, SettingsAndFiles) {
 
 TEST(EstopTask, FramesAndChain) {
   const qa::TaskSpec t = load_estop();
-  EXPECT_TRUE(t.X_W_o1.position.isApprox(Eigen::Vector3d(0.5, 0.0, 0.15)));
+  EXPECT_TRUE(t.X_W_o1.position.isApprox(Eigen::Vector3d(0.45, 0.0, 0.10)));
   EXPECT_NEAR(t.X_W_o1.orientation.quaternion.angularDistance(Eigen::Quaterniond::Identity()), 0.0, 1e-15);
-  EXPECT_TRUE(t.X_F_o2.position.isApprox(Eigen::Vector3d(0, 0, 0.05)));
+  EXPECT_TRUE(t.X_F_o2.position.isApprox(Eigen::Vector3d(0, 0, 0.035)));
+  EXPECT_EQ(t.X_F_o2.orientation.form, qa::OrientationSpec::Form::kIdentity);
 
   ASSERT_EQ(t.chain.o1_f1.size(), 1u);
   EXPECT_EQ(t.chain.o1_f1[0].kind, qa::PrimitiveKind::kFixed);
+  EXPECT_TRUE(t.chain.o1_f1[0].pose.position.isApprox(Eigen::Vector3d(0.02, 0, 0)));
   ASSERT_EQ(t.chain.f1_f2.size(), 4u);
   const char* names[] = {"x", "y", "z"};
   for (int i = 0; i < 3; ++i) {
@@ -110,15 +115,16 @@ TEST(EstopTask, FramesAndChain) {
   EXPECT_EQ(euler.coordinates, (std::array<std::string, 3>{"phi", "theta", "psi"}));
   EXPECT_EQ(t.orientation_primitive(), &euler);
 
-  // The grasp was written as the tip in the gripper base, p = (0.03, 0, 0.12), R = R_y(−150°),
-  // and stored inverted (o2 in f2).
+  // The grasp was written as the tip in the gripper base, p = (0.03, 0, 0.092),
+  // R = R_x(180°), and stored inverted (o2 in f2).
   ASSERT_EQ(t.chain.f2_o2.size(), 1u);
   const Eigen::Isometry3d X_o2_f2 = t.chain.f2_o2[0].pose.isometry().inverse();
-  EXPECT_TRUE(X_o2_f2.translation().isApprox(Eigen::Vector3d(0.03, 0, 0.12), 1e-12));
-  const Eigen::Matrix3d R = Eigen::AngleAxisd(-150 * kDeg, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  EXPECT_TRUE(X_o2_f2.translation().isApprox(Eigen::Vector3d(0.03, 0, 0.092), 1e-12));
+  const Eigen::Matrix3d R = Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX()).toRotationMatrix();
   EXPECT_TRUE(X_o2_f2.linear().isApprox(R, 1e-12));
-  // Not coaxial with joint 6: the button axis z_f2 makes 150° with the flange axis z_o2.
-  EXPECT_NEAR(std::acos(X_o2_f2.linear().col(2).dot(Eigen::Vector3d::UnitZ())), 150 * kDeg, 1e-12);
+  EXPECT_TRUE(t.chain.f2_o2[0].pose.position.isApprox(Eigen::Vector3d(-0.03, 0, 0.092), 1e-12));
+  // Not coaxial with joint 6: the button axis is 30 mm off the flange axis.
+  EXPECT_NEAR(X_o2_f2.translation().head<2>().norm(), 0.03, 1e-12);
 }
 
 TEST(EstopTask, OutputsAndGains) {
@@ -139,7 +145,7 @@ TEST(EstopTask, OutputsAndGains) {
       EXPECT_EQ(o.kind, qa::OutputKind::kAngularVelocity);
       EXPECT_EQ(o.component, i - 3);
       EXPECT_EQ(t.quantity(i), qa::OutputQuantity::kAngularVelocity);
-      EXPECT_DOUBLE_EQ(*o.torque_gain, 5e-3);
+      EXPECT_DOUBLE_EQ(*o.torque_gain, 0.05);
       EXPECT_FALSE(o.force_gain);
     }
   }

@@ -171,6 +171,10 @@ struct RobotSpec {
   std::string base_link = "base_link";
   /// The flange link o2 is attached to.
   std::string tip_link = "tool0";
+  /// Joint positions the robot starts at [rad] (`initial_q` or `initial_q_deg`); the
+  /// runner checks the size against the robot.
+  Eigen::VectorXd initial_q;
+  int initial_q_line = 0;
   int line = 0;
 };
 
