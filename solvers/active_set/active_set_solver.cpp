@@ -33,11 +33,14 @@ inline bool all_finite(const double* v, Eigen::Index size) {
 // can never hold.
 enum class BoundCheck { kOk, kNaN, kImpossible };
 inline BoundCheck check_bounds(const double* lo, const double* hi, Eigen::Index size) {
-  for (Eigen::Index i = 0; i < size; ++i) {
+  // Branch-free pass first (the common case is that all is well), details only if not.
+  bool bad = false;
+  for (Eigen::Index i = 0; i < size; ++i)
+    bad |= (lo[i] != lo[i]) | (hi[i] != hi[i]) | (lo[i] == qp::kInf) | (hi[i] == -qp::kInf);
+  if (!bad) return BoundCheck::kOk;
+  for (Eigen::Index i = 0; i < size; ++i)
     if (std::isnan(lo[i]) || std::isnan(hi[i])) return BoundCheck::kNaN;
-    if (lo[i] == qp::kInf || hi[i] == -qp::kInf) return BoundCheck::kImpossible;
-  }
-  return BoundCheck::kOk;
+  return BoundCheck::kImpossible;
 }
 
 inline bool off_diagonal_zero(const Eigen::MatrixXd& H) {
@@ -239,6 +242,9 @@ void ActiveSetSolver::write_solution(const qp::Problem& p, qp::Solution& s) {
   const double* H = p.H.data();
   const double* A = p.A_eq.data();
   const double* C = p.C.data();
+  const double* g = p.g.data();
+  const double* lb = p.l.data();
+  const double* ub = p.u.data();
   double* ax = row_values_.data();           // A_eq x, then C x
   double* cx = row_values_.data() + n_eq;
   for (int r = 0; r < n_eq + n_ineq; ++r) row_values_[r] = 0.0;
@@ -252,20 +258,28 @@ void ActiveSetSolver::write_solution(const qp::Problem& p, qp::Solution& s) {
       const double* Hc = H + static_cast<std::size_t>(c) * n;  // column c = row c (symmetric)
       for (int r = 0; r < n; ++r) hx += Hc[r] * sx[r];
     }
-    double grad = hx + p.g[c] + zb[c];
+    // Two partial sums: shorter dependency chains in these short loops.
+    double grad = hx + g[c] + zb[c], grad1 = 0.0;
     const double* Ac = A + static_cast<std::size_t>(c) * n_eq;
-    for (int r = 0; r < n_eq; ++r) {
+    int r = 0;
+    for (; r + 2 <= n_eq; r += 2) {
+      grad += Ac[r] * y[r];
+      grad1 += Ac[r + 1] * y[r + 1];
+      ax[r] += Ac[r] * xc;
+      ax[r + 1] += Ac[r + 1] * xc;
+    }
+    if (r < n_eq) {
       grad += Ac[r] * y[r];
       ax[r] += Ac[r] * xc;
     }
     const double* Cc = C + static_cast<std::size_t>(c) * n_ineq;
-    for (int r = 0; r < n_ineq; ++r) {
-      grad += Cc[r] * zc[r];
+    for (r = 0; r < n_ineq; ++r) {
+      grad1 += Cc[r] * zc[r];
       cx[r] += Cc[r] * xc;
     }
-    dual = std::max(dual, std::abs(grad));
-    objective += (0.5 * hx + p.g[c]) * xc;
-    primal = std::max(primal, std::max(p.l[c] - xc, xc - p.u[c]));
+    dual = std::max(dual, std::abs(grad + grad1));
+    objective += (0.5 * hx + g[c]) * xc;
+    primal = std::max(primal, std::max(lb[c] - xc, xc - ub[c]));
   }
   for (int r = 0; r < n_eq; ++r) primal = std::max(primal, std::abs(ax[r] - p.b_eq[r]));
   for (int r = 0; r < n_ineq; ++r) primal = std::max(primal, std::max(p.l_c[r] - cx[r], cx[r] - p.u_c[r]));

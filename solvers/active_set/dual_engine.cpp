@@ -10,10 +10,17 @@ namespace quatasc::solvers::detail {
 namespace {
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
 
+// Two partial sums halve the dependency chain of the short dot products that dominate
+// at the controller's sizes.
 inline double dot(const double* a, const double* b, int n) {
-  double s = 0.0;
-  for (int i = 0; i < n; ++i) s += a[i] * b[i];
-  return s;
+  double s0 = 0.0, s1 = 0.0;
+  int i = 0;
+  for (; i + 2 <= n; i += 2) {
+    s0 += a[i] * b[i];
+    s1 += a[i + 1] * b[i + 1];
+  }
+  if (i < n) s0 += a[i] * b[i];
+  return s0 + s1;
 }
 }  // namespace
 
