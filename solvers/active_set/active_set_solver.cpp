@@ -128,6 +128,9 @@ Status ActiveSetSolver::solve(const qp::Problem& p, const qp::Solution* warm_sta
   if (!is_setup_ || !sizes_match(p, s)) {
     // Nothing can be trusted about the sizes: touch only what fits.
     if (s.x.size() == dims_.n) s.x.setZero();
+    s.iterations = 0;
+    s.objective = 0.0;
+    s.primal_residual = s.dual_residual = qp::kInf;
     s.status = Status::kNumericalError;
     return s.status;
   }

@@ -57,7 +57,7 @@ void DualEngine::reserve(const qp::Dimensions& dims) {
   have_diagonal_ = false;
   arow_.assign(n * static_cast<std::size_t>(n_eq_), 0.0);
   Lh_.assign(n * n, 0.0);
-  for (auto* v : {&x0_, &x_, &z_, &np_, &hp_, &tmp_}) v->assign(n, 0.0);
+  for (auto* v : {&x0_, &x_, &z_, &np_, &hp_}) v->assign(n, 0.0);
   hs_.assign(cap * n, 0.0);
   for (auto* v : {&u_, &r_, &w_, &l_}) v->assign(cap + 1, 0.0);
   act_idx_.assign(cap + 1, 0);

@@ -177,7 +177,7 @@ class DualEngine {
   bool have_diagonal_ = false;
   std::vector<double> arow_;   ///< A_eq's rows, contiguous (diagonal-H equality phase)
   std::vector<double> Lh_;     ///< Cholesky factor of H, row-major lower (general H)
-  std::vector<double> x0_, x_, z_, np_, hp_, tmp_;  ///< n
+  std::vector<double> x0_, x_, z_, np_, hp_;  ///< n
   std::vector<double> hs_;     ///< h_j of the working set, row j contiguous (capacity × n)
   std::vector<double> u_, r_, w_, l_;  ///< capacity
   std::vector<int> act_idx_;
