@@ -4,6 +4,8 @@
 #include <IpSolveStatistics.hpp>
 #include <IpTNLP.hpp>
 
+#include <Eigen/QR>
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -24,7 +26,7 @@ double to_ipopt(double v) { return std::isfinite(v) ? v : (v > 0 ? kIpoptInf : -
 // The QP as an Ipopt NLP; it keeps a reference to the problem for the duration of one solve.
 class QpNlp final : public Ipopt::TNLP {
  public:
-  explicit QpNlp(const qp::Problem& p) : p_(p) {
+  QpNlp(const qp::Problem& p, std::vector<int> eq_rows) : p_(p), eq_rows_(std::move(eq_rows)) {
     const int n = static_cast<int>(p.g.size());
     for (Eigen::Index i = 0; i < p.C.rows(); ++i)
       if (std::isfinite(p.l_c[i]) || std::isfinite(p.u_c[i])) kept_rows_.push_back(static_cast<int>(i));
@@ -47,7 +49,8 @@ class QpNlp final : public Ipopt::TNLP {
     lambda_.assign(m, 0.0);
   }
 
-  int rows() const { return static_cast<int>(p_.A_eq.rows()) + static_cast<int>(kept_rows_.size()); }
+  int rows() const { return static_cast<int>(eq_rows_.size() + kept_rows_.size()); }
+  const std::vector<int>& eq_rows() const { return eq_rows_; }
   const std::vector<int>& kept_rows() const { return kept_rows_; }
 
   bool get_nlp_info(Index& n, Index& m, Index& nnz_jac_g, Index& nnz_h_lag,
@@ -66,8 +69,8 @@ class QpNlp final : public Ipopt::TNLP {
       x_l[i] = to_ipopt(p_.l[i]);
       x_u[i] = to_ipopt(p_.u[i]);
     }
-    const int n_eq = static_cast<int>(p_.A_eq.rows());
-    for (int r = 0; r < n_eq; ++r) g_l[r] = g_u[r] = p_.b_eq[r];
+    const int n_eq = static_cast<int>(eq_rows_.size());
+    for (int r = 0; r < n_eq; ++r) g_l[r] = g_u[r] = p_.b_eq[eq_rows_[r]];
     for (std::size_t k = 0; k < kept_rows_.size(); ++k) {
       g_l[n_eq + k] = to_ipopt(p_.l_c[kept_rows_[k]]);
       g_u[n_eq + k] = to_ipopt(p_.u_c[kept_rows_[k]]);
@@ -97,9 +100,9 @@ class QpNlp final : public Ipopt::TNLP {
 
   bool eval_g(Index n, const Number* x, bool, Index m, Number* g) override {
     const Eigen::Map<const Eigen::VectorXd> v(x, n);
-    const int n_eq = static_cast<int>(p_.A_eq.rows());
+    const int n_eq = static_cast<int>(eq_rows_.size());
     for (Index r = 0; r < m; ++r)
-      g[r] = r < n_eq ? p_.A_eq.row(r).dot(v) : p_.C.row(kept_rows_[r - n_eq]).dot(v);
+      g[r] = r < n_eq ? p_.A_eq.row(eq_rows_[r]).dot(v) : p_.C.row(kept_rows_[r - n_eq]).dot(v);
     return true;
   }
 
@@ -145,19 +148,19 @@ class QpNlp final : public Ipopt::TNLP {
 
  private:
   double row_coeff(int r, int j) const {
-    const int n_eq = static_cast<int>(p_.A_eq.rows());
-    return r < n_eq ? p_.A_eq(r, j) : p_.C(kept_rows_[r - n_eq], j);
+    const int n_eq = static_cast<int>(eq_rows_.size());
+    return r < n_eq ? p_.A_eq(eq_rows_[r], j) : p_.C(kept_rows_[r - n_eq], j);
   }
 
   const qp::Problem& p_;
-  std::vector<int> kept_rows_;
+  std::vector<int> eq_rows_;    // independent rows of A_eq passed to Ipopt
+  std::vector<int> kept_rows_;  // rows of C with a finite side
   std::vector<Index> jac_row_, jac_col_, hes_row_, hes_col_;
 };
 
 qp::Status map_status(Ipopt::ApplicationReturnStatus s) {
   switch (s) {
-    case Ipopt::Solve_Succeeded:
-    case Ipopt::Solved_To_Acceptable_Level: return qp::Status::kSolved;
+    case Ipopt::Solve_Succeeded: return qp::Status::kSolved;
     case Ipopt::Infeasible_Problem_Detected: return qp::Status::kInfeasible;
     case Ipopt::Maximum_Iterations_Exceeded:
     case Ipopt::Maximum_CpuTime_Exceeded: return qp::Status::kIterationLimit;
@@ -173,6 +176,45 @@ qp::Active activity(double v, double lo, double hi) {
   if (near(v, hi)) return qp::Active::kUpper;
   if (near(v, lo)) return qp::Active::kLower;
   return qp::Active::kInactive;
+}
+
+// Ipopt 3.11 built without HSL has no dependency detector, and linearly dependent
+// equality rows (duplicated task rows, say) make it cycle to max_iter. They are removed
+// here: a column-pivoted QR of A_eqᵀ picks a maximal independent set of rows; every other
+// row a_d = cᵀA_kept must then have b_d = cᵀb_kept, or no x satisfies the rows.
+// Returns false for such an inconsistency.
+bool independent_equality_rows(const qp::Problem& p, std::vector<int>& kept) {
+  const int m = static_cast<int>(p.A_eq.rows());
+  kept.clear();
+  if (m == 0) return true;
+  Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(p.A_eq.transpose());
+  qr.setThreshold(1e-10);
+  const int rank = static_cast<int>(qr.rank());
+  const auto& perm = qr.colsPermutation().indices();
+  for (int k = 0; k < rank; ++k) kept.push_back(perm[k]);
+  std::sort(kept.begin(), kept.end());
+  if (rank == m) return true;
+  if (rank == 0) {  // all rows zero: 0 = b_d must hold
+    for (int d = 0; d < m; ++d)
+      if (std::abs(p.b_eq[d]) > 1e-9) return false;
+    return true;
+  }
+  Eigen::MatrixXd A_kept(rank, p.A_eq.cols());
+  Eigen::VectorXd b_kept(rank);
+  for (int k = 0; k < rank; ++k) {
+    A_kept.row(k) = p.A_eq.row(kept[k]);
+    b_kept[k] = p.b_eq[kept[k]];
+  }
+  const Eigen::ColPivHouseholderQR<Eigen::MatrixXd> kept_qr(A_kept.transpose());
+  std::vector<bool> is_kept(static_cast<std::size_t>(m), false);
+  for (int k : kept) is_kept[static_cast<std::size_t>(k)] = true;
+  for (int d = 0; d < m; ++d) {
+    if (is_kept[static_cast<std::size_t>(d)]) continue;
+    const Eigen::VectorXd c = kept_qr.solve(Eigen::VectorXd(p.A_eq.row(d).transpose()));
+    const double scale = 1.0 + std::abs(p.b_eq[d]) + c.cwiseAbs().dot(b_kept.cwiseAbs());
+    if (std::abs(p.b_eq[d] - c.dot(b_kept)) > 1e-9 * scale) return false;
+  }
+  return true;
 }
 
 }  // namespace
@@ -207,6 +249,7 @@ void IpoptSolver::setup(const qp::Dimensions& dims) {
   ok &= opts->SetIntegerValue("max_iter", settings_.max_iterations);
   ok &= opts->SetNumericValue("max_cpu_time", settings_.max_cpu_time);
   ok &= opts->SetNumericValue("bound_relax_factor", settings_.bound_relax_factor);
+  ok &= opts->SetNumericValue("mu_min", settings_.mu_min);
   // A QP: constant derivatives let Ipopt skip re-evaluations.
   ok &= opts->SetStringValue("hessian_constant", "yes");
   ok &= opts->SetStringValue("jac_c_constant", "yes");
@@ -247,13 +290,17 @@ qp::Status IpoptSolver::solve(const qp::Problem& p, const qp::Solution* /*warm_s
       s.status = qp::Status::kNumericalError;
       return s.status;
     }
-    Ipopt::SmartPtr<QpNlp> nlp = new QpNlp(p);
+    std::vector<int> eq_rows;
+    if (!independent_equality_rows(p, eq_rows)) {
+      s.status = qp::Status::kInfeasible;
+      return s.status;
+    }
+    Ipopt::SmartPtr<QpNlp> nlp = new QpNlp(p, std::move(eq_rows));
     const Ipopt::ApplicationReturnStatus rc = impl_->app->OptimizeTNLP(Ipopt::SmartPtr<Ipopt::TNLP>(Ipopt::GetRawPtr(nlp)));
     last_ipopt_status_ = static_cast<int>(rc);
     qp::Status status = map_status(rc);
     if (auto stats = impl_->app->Statistics(); Ipopt::IsValid(stats)) s.iterations = stats->IterationCount();
 
-    const int n_eq = dims_.n_eq;
     bool finite = nlp->finalized_;
     for (int i = 0; finite && i < n; ++i) finite = std::isfinite(nlp->x_[i]);
     if (finite) {
@@ -262,9 +309,10 @@ qp::Status IpoptSolver::solve(const qp::Problem& p, const qp::Solution* /*warm_s
         s.z_b[i] = nlp->z_u_[i] - nlp->z_l_[i];
         s.active_b[i] = activity(s.x[i], p.l[i], p.u[i]);
       }
-      for (int r = 0; r < n_eq; ++r) s.y_eq[r] = nlp->lambda_[r];
+      const auto& eq = nlp->eq_rows();  // dropped dependent rows keep y = 0
+      for (std::size_t r = 0; r < eq.size(); ++r) s.y_eq[eq[r]] = nlp->lambda_[r];
       const auto& kept = nlp->kept_rows();
-      for (std::size_t k = 0; k < kept.size(); ++k) s.z_c[kept[k]] = nlp->lambda_[n_eq + k];
+      for (std::size_t k = 0; k < kept.size(); ++k) s.z_c[kept[k]] = nlp->lambda_[eq.size() + k];
       const Eigen::VectorXd Cx = p.C * s.x;
       for (std::size_t k = 0; k < kept.size(); ++k)
         s.active_c[kept[k]] = activity(Cx[kept[k]], p.l_c[kept[k]], p.u_c[kept[k]]);
@@ -283,6 +331,12 @@ qp::Status IpoptSolver::solve(const qp::Problem& p, const qp::Solution* /*warm_s
       s.objective = p.objective(s.x);
       s.primal_residual = kkt.primal;
       s.dual_residual = kkt.stationarity;
+      if (rc == Ipopt::Solved_To_Acceptable_Level || rc == Ipopt::Search_Direction_Becomes_Too_Small) {
+        const double scale = 1.0 + p.g.lpNorm<Eigen::Infinity>() + (p.H * s.x).lpNorm<Eigen::Infinity>() +
+                             (dims_.n_eq > 0 ? p.b_eq.lpNorm<Eigen::Infinity>() : 0.0);
+        const double worst = std::max({kkt.stationarity, kkt.primal, kkt.complementarity, kkt.multiplier_sign});
+        status = worst <= settings_.verify_tolerance * scale ? qp::Status::kSolved : qp::Status::kNumericalError;
+      }
     } else if (status == qp::Status::kSolved) {
       status = qp::Status::kNumericalError;
     }

@@ -6,6 +6,10 @@
 /// An independent reference for the other backends, not real-time: solve() allocates
 /// (Ipopt does), takes milliseconds, and ignores warm starts. capabilities() = {true, false, false}.
 ///
+/// Presolve: linearly dependent rows of A_eq are removed before Ipopt sees them (Ipopt 3.11
+/// without HSL has no dependency detector and cycles on them); an inconsistent dependent
+/// row answers kInfeasible without calling Ipopt; removed rows get y_eq = 0.
+///
 /// Mapping to Ipopt: the constraint function is g(x) = [A_eq x; C x] with bounds
 /// [b_eq, b_eq] and [l_c, u_c] (rows of C with both sides infinite are left out and get
 /// z_c = 0); variable bounds are l, u; ±inf become ±1e20 (Ipopt's "no bound" is beyond
@@ -19,13 +23,19 @@
 /// Jacobians declared, no bound relaxation by default (see IpoptSettings).
 ///
 /// Status mapping (Ipopt's ApplicationReturnStatus → qp::Status):
-///   Solve_Succeeded, Solved_To_Acceptable_Level   → kSolved
+///   Solve_Succeeded                               → kSolved
+///   Solved_To_Acceptable_Level,
+///   Search_Direction_Becomes_Too_Small            → kSolved if the KKT residuals recomputed
+///                                                   here (qp::kkt_residuals) are all below
+///                                                   IpoptSettings::verify_tolerance × scale,
+///                                                   else kNumericalError (Ipopt reports the
+///                                                   tiny step also *at* an optimum it cannot
+///                                                   certify to tol, e.g. on degenerate QPs)
 ///   Infeasible_Problem_Detected                   → kInfeasible
 ///   Maximum_Iterations_Exceeded, Maximum_CpuTime_Exceeded → kIterationLimit
 ///   every other value, and any exception         → kNumericalError
-/// The acceptable level is set tight (IpoptSettings::acceptable_tolerance), so both
-/// "solved" values carry residuals of that order; solution.primal_residual and
-/// dual_residual are recomputed here from the data and say what was reached.
+/// scale = 1 + ‖g‖∞ + ‖Hx‖∞ + ‖b_eq‖∞. solution.primal_residual and dual_residual are
+/// recomputed from the data and say what was reached.
 /// On a status other than kSolved, x is Ipopt's last iterate if finite, else 0.
 /// solve() never throws; nothing is printed (print_level 0, banner suppressed, no
 /// options file read).
@@ -38,16 +48,24 @@ namespace quatasc::solvers {
 
 /// Settings of the Ipopt backend (Ipopt option names in brackets).
 struct IpoptSettings {
-  double tolerance = 1e-10;             ///< [tol] scaled KKT error for convergence
+  double tolerance = 1e-12;             ///< [tol] scaled KKT error for convergence
   double constraint_tolerance = 1e-10;  ///< [constr_viol_tol] absolute
   double dual_tolerance = 1e-10;        ///< [dual_inf_tol] absolute
-  double complementarity_tolerance = 1e-10;  ///< [compl_inf_tol] absolute
+  /// [compl_inf_tol] absolute. Tight on purpose: at a constraint active with zero multiplier
+  /// both the multiplier and the slack are ~√(this), and so is the error of x.
+  double complementarity_tolerance = 1e-14;
   double acceptable_tolerance = 1e-8;   ///< [acceptable_tol] and the acceptable absolute tolerances
-  int max_iterations = 3000;            ///< [max_iter]
+  int max_iterations = 1000;            ///< [max_iter]
+  /// Relative KKT tolerance that turns Ipopt's "acceptable" and "tiny step" ends into kSolved.
+  double verify_tolerance = 1e-8;
   double max_cpu_time = 1e6;            ///< [max_cpu_time] seconds
   /// [bound_relax_factor]: Ipopt relaxes bounds by this relative amount internally; 0 keeps
   /// them exact (primal residuals at round-off level).
   double bound_relax_factor = 0.0;
+  /// [mu_min] lower bound of the barrier parameter μ. At a degenerate solution (a constraint
+  /// active with zero multiplier) an interior point's x is only within ~√μ of the optimum;
+  /// Ipopt's default 1e-11 limits that to ~3e-6, hence a smaller value.
+  double mu_min = 1e-16;
   int print_level = 0;  ///< [print_level] 0 = silent
 };
 

@@ -208,14 +208,17 @@ qp::Status PinvSolver::solve(const qp::Problem& p, const qp::Solution* /*warm_st
   s.y_eq = -w_;
 
   // Residuals of the equality solution (before any clipping).
-  double eq_residual = 0.0, b_scale = 1.0;
+  // The tolerance scales with the terms of A x − b: round-off in an ill-conditioned but
+  // consistent S grows with |A||x|, an inconsistency does not.
+  double eq_residual = 0.0, scale = 1.0;
+  const double x_max = n > 0 ? s.x.cwiseAbs().maxCoeff() : 0.0;
   for (int i = 0; i < m; ++i) {
     eq_residual = std::max(eq_residual, std::abs(p.A_eq.row(i).dot(s.x) - p.b_eq[i]));
-    b_scale = std::max(b_scale, std::abs(p.b_eq[i]));
+    scale = std::max({scale, std::abs(p.b_eq[i]), p.A_eq.row(i).cwiseAbs().sum() * x_max});
   }
   if (!s.x.allFinite() || !s.y_eq.allFinite() || !std::isfinite(eq_residual))
     return finish(qp::Status::kNumericalError);
-  if (!damped_ && !(eq_residual <= settings_.feasibility_tolerance * b_scale))
+  if (!damped_ && !(eq_residual <= settings_.feasibility_tolerance * scale))
     return finish(qp::Status::kInfeasible);
 
   if (settings_.clamp) {

@@ -54,8 +54,8 @@ struct PinvSettings {
   double singular_threshold = 1e-12;
   /// Saturate x to finite variable bounds instead of answering kUnsupported.
   bool clamp = false;
-  /// Equality rows violated by more than this (absolute, after solving with λ = 0) make the
-  /// problem infeasible (inconsistent dependent rows).
+  /// Equality rows violated by more than this, relative to max(1, |b|∞, maxᵢ‖aᵢ‖₁‖x‖∞), after
+  /// an undamped solve make the problem infeasible (inconsistent dependent rows).
   double feasibility_tolerance = 1e-9;
 };
 

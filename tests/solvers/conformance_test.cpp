@@ -1,0 +1,202 @@
+// Solver conformance: one test body, run for every backend of the registry, on the seeded
+// problem set of conformance_problems.hpp (300 problems: equality-only, mixed, degenerate,
+// many active bounds, inactive bounds, infeasible). Every solve must return a finite x and
+// never throw; a backend without inequalities must answer kUnsupported to a problem with a
+// finite row or bound; feasible problems must be solved with KKT residuals (qp::kkt_residuals)
+// ≤ 1e-8 (Ipopt 1e-6) and x within 1e-6 of the known optimum — so the backends agree with
+// each other; infeasible problems must give kInfeasible.
+
+#include "conformance_problems.hpp"
+
+#include <quatasc/solvers/pinv/pinv_solver.hpp>
+#include <quatasc/solvers/registry/registry.hpp>
+
+#include <gtest/gtest.h>
+
+#include <map>
+
+namespace quatasc {
+namespace {
+
+constexpr int kProblemCount = 300;
+
+const std::vector<test::ConformanceQp>& problems() {
+  static const std::vector<test::ConformanceQp> set = test::conformance_problems(kProblemCount);
+  return set;
+}
+
+double kkt_tolerance(const std::string& backend) { return backend == "ipopt" ? 1e-6 : 1e-8; }
+
+bool solution_finite(const qp::Solution& s) {
+  return s.x.allFinite() && s.y_eq.allFinite() && s.z_c.allFinite() && s.z_b.allFinite();
+}
+
+class Conformance : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(Conformance, RandomProblems) {
+  const std::string name = GetParam();
+  const double tol = kkt_tolerance(name);
+  std::map<std::string, int> solved, unsupported, infeasible;
+  int feasible_supported = 0, infeasible_supported = 0;
+  for (const auto& c : problems()) {
+    SCOPED_TRACE(name + ": " + c.label);
+    auto solver = solvers::make(name);
+    ASSERT_STREQ(solver->name(), name.c_str());
+    const qp::Dimensions d = c.problem.dimensions();
+    solver->setup(d);
+    qp::Solution s;
+    s.resize(d);
+    qp::Status status = qp::Status::kNumericalError;
+    EXPECT_NO_THROW(status = solver->solve(c.problem, nullptr, s));
+    EXPECT_EQ(status, s.status);
+    ASSERT_TRUE(solution_finite(s)) << qp::to_string(status);
+    const std::string kind = test::to_string(c.kind);
+    if (!solver->capabilities().inequalities && c.problem.has_inequalities()) {
+      EXPECT_EQ(status, qp::Status::kUnsupported);
+      EXPECT_TRUE(s.x.isZero(0.0));
+      unsupported[kind] += status == qp::Status::kUnsupported;
+      continue;
+    }
+    if (c.kind == test::ConformanceKind::kInfeasible) {
+      ++infeasible_supported;
+      EXPECT_EQ(status, qp::Status::kInfeasible);
+      infeasible[kind] += status == qp::Status::kInfeasible;
+      continue;
+    }
+    ++feasible_supported;
+    EXPECT_EQ(status, qp::Status::kSolved);
+    if (status != qp::Status::kSolved) continue;
+    solved[kind] += 1;
+    const qp::KktResiduals r = qp::kkt_residuals(c.problem, s);
+    EXPECT_LE(r.stationarity, tol);
+    EXPECT_LE(r.primal, tol);
+    EXPECT_LE(r.complementarity, tol);
+    EXPECT_LE(r.multiplier_sign, tol);
+    EXPECT_LE((s.x - c.x_star).cwiseAbs().maxCoeff(), 1e-6);
+    EXPECT_NEAR(s.objective, c.problem.objective(s.x), 1e-9 * (1.0 + std::abs(s.objective)));
+    // The backend's own residuals are those of its answer.
+    EXPECT_LE(s.primal_residual, tol);
+    EXPECT_LE(s.dual_residual, tol);
+  }
+  // The set is what it claims: each backend faced the number of problems expected of it.
+  const int per_kind = kProblemCount / 6;
+  if (solvers::make(name)->capabilities().inequalities) {
+    EXPECT_EQ(feasible_supported, 5 * per_kind);
+    EXPECT_EQ(infeasible_supported, per_kind);
+    for (const char* k : {"equality only", "mixed", "degenerate", "many active bounds", "inactive bounds"})
+      EXPECT_EQ(solved[k], per_kind) << k;
+  } else {
+    int feasible_without_inequalities = 0;
+    for (const auto& c : problems())
+      feasible_without_inequalities += c.kind != test::ConformanceKind::kInfeasible && !c.problem.has_inequalities();
+    EXPECT_GE(feasible_without_inequalities, per_kind);  // at least the equality-only problems
+    EXPECT_EQ(feasible_supported, feasible_without_inequalities);
+    EXPECT_EQ(solved["equality only"], per_kind);
+    // Infeasible ones it can see: the inconsistent equality rows (variant 2 of 4).
+    EXPECT_GT(infeasible_supported, 0);
+    EXPECT_EQ(infeasible["infeasible"], infeasible_supported);
+    int with_inequalities = 0, answered_unsupported = 0;
+    for (const auto& c : problems()) with_inequalities += c.problem.has_inequalities();
+    for (const auto& [k, count] : unsupported) answered_unsupported += count;
+    EXPECT_EQ(answered_unsupported, with_inequalities);
+    EXPECT_GT(with_inequalities, 3 * per_kind);
+  }
+}
+
+// The same problems, warm-started from the previous solution of a neighbouring problem
+// (g perturbed): the answer must not depend on the warm start.
+TEST_P(Conformance, WarmStartSequences) {
+  const std::string name = GetParam();
+  const double tol = kkt_tolerance(name);
+  // A backend that ignores warm starts only has to show that passing one is harmless.
+  const int wanted = solvers::make(name)->capabilities().warm_start ? 20 : 4;
+  int checked = 0;
+  for (const auto& c : problems()) {
+    if (c.kind != test::ConformanceKind::kMixed && c.kind != test::ConformanceKind::kManyBounds) continue;
+    if (checked >= wanted) break;
+    auto solver = solvers::make(name);
+    const qp::Dimensions d = c.problem.dimensions();
+    solver->setup(d);
+    if (!solver->capabilities().inequalities && c.problem.has_inequalities()) continue;
+    SCOPED_TRACE(name + ": " + c.label);
+    ++checked;
+    qp::Solution warm, cold;
+    warm.resize(d);
+    cold.resize(d);
+    qp::Problem p = c.problem;
+    ASSERT_EQ(solver->solve(p, nullptr, warm), qp::Status::kSolved);
+    for (int step = 1; step <= 5; ++step) {
+      p.g += 0.05 * Eigen::VectorXd::LinSpaced(d.n, -1.0, 1.0);  // moves the optimum, changes the active set
+      const qp::Status sw = solver->solve(p, &warm, warm);
+      const qp::Status sc = solver->solve(p, nullptr, cold);
+      ASSERT_EQ(sw, sc);
+      if (sc != qp::Status::kSolved) continue;
+      EXPECT_LE((warm.x - cold.x).cwiseAbs().maxCoeff(), 1e-7);
+      const qp::KktResiduals r = qp::kkt_residuals(p, warm);
+      EXPECT_LE(std::max({r.stationarity, r.primal, r.complementarity, r.multiplier_sign}), tol);
+    }
+  }
+  EXPECT_EQ(checked, solvers::make(name)->capabilities().inequalities ? wanted : 0);
+}
+
+INSTANTIATE_TEST_SUITE_P(Backends, Conformance, ::testing::ValuesIn(solvers::available()),
+                         [](const auto& info) { return info.param; });
+
+// Every pair of backends that accepts a problem gives the same x (1e-6), checked directly.
+TEST(ConformanceAgreement, BackendsAgreeOnX) {
+  const auto names = solvers::available();
+  int compared = 0;
+  for (std::size_t k = 0; k < problems().size(); k += 3) {
+    const auto& c = problems()[k];
+    if (c.kind == test::ConformanceKind::kInfeasible) continue;
+    SCOPED_TRACE(c.label);
+    std::vector<Eigen::VectorXd> xs;
+    for (const auto& name : names) {
+      auto solver = solvers::make(name);
+      solver->setup(c.problem.dimensions());
+      qp::Solution s;
+      s.resize(c.problem.dimensions());
+      if (solver->solve(c.problem, nullptr, s) == qp::Status::kSolved) xs.push_back(s.x);
+    }
+    for (std::size_t i = 1; i < xs.size(); ++i) {
+      EXPECT_LE((xs[i] - xs[0]).cwiseAbs().maxCoeff(), 1e-6);
+      ++compared;
+    }
+  }
+  EXPECT_GE(compared, 80);
+}
+
+// pinv equals active_set within 1e-10 when no bound is active: active_set solves the problem
+// with its (inactive) rows and bounds, pinv the same problem with them removed.
+TEST(ConformanceAgreement, PinvEqualsActiveSetWhenNoBoundIsActive) {
+  int compared = 0;
+  for (const auto& c : problems()) {
+    if (c.kind != test::ConformanceKind::kInactiveBounds && c.kind != test::ConformanceKind::kEqualityOnly) continue;
+    SCOPED_TRACE(c.label);
+    const qp::Dimensions d = c.problem.dimensions();
+    auto active_set = solvers::make("active_set");
+    active_set->setup(d);
+    qp::Solution sa;
+    sa.resize(d);
+    ASSERT_EQ(active_set->solve(c.problem, nullptr, sa), qp::Status::kSolved);
+    for (Eigen::Index i = 0; i < sa.active_b.size(); ++i) ASSERT_EQ(sa.active_b[i], qp::Active::kInactive);
+    for (Eigen::Index i = 0; i < sa.active_c.size(); ++i) ASSERT_EQ(sa.active_c[i], qp::Active::kInactive);
+
+    qp::Problem stripped = c.problem;
+    stripped.l_c.setConstant(-qp::kInf);
+    stripped.u_c.setConstant(qp::kInf);
+    stripped.l.setConstant(-qp::kInf);
+    stripped.u.setConstant(qp::kInf);
+    solvers::PinvSolver pinv;
+    pinv.setup(d);
+    qp::Solution sp;
+    sp.resize(d);
+    ASSERT_EQ(pinv.solve(stripped, nullptr, sp), qp::Status::kSolved);
+    EXPECT_LE((sp.x - sa.x).cwiseAbs().maxCoeff(), 1e-10);
+    ++compared;
+  }
+  EXPECT_EQ(compared, 2 * kProblemCount / 6);
+}
+
+}  // namespace
+}  // namespace quatasc
