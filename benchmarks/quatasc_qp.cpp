@@ -32,11 +32,11 @@ const char* kUsage =
     "usage: quatasc-qp solve FILE [--solver NAME]\n"
     "       quatasc-qp bench DIR [--solvers LIST] [--repeat K] [--csv FILE] [--tolerance T]\n";
 
-// A JSON number; JSON has no inf/nan, so those become null.
-std::string json_number(double v) {
+// A JSON number (round-trip precision by default); JSON has no inf/nan: those become null.
+std::string json_number(double v, const char* format = "%.17g") {
   if (!std::isfinite(v)) return "null";
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
+  char buf[64];
+  std::snprintf(buf, sizeof buf, format, v);
   return buf;
 }
 
@@ -58,7 +58,7 @@ int run_solve(const std::string& file, const std::string& solver_name) {
       << (solved ? json_number(problem.objective(solution.x) + qp.r) : "null") << ", \"x\": [";
   for (Eigen::Index i = 0; i < solution.x.size(); ++i)
     out << (i ? ", " : "") << json_number(solution.x[i]);
-  out << "], \"iterations\": " << solution.iterations << ", \"time_us\": " << json_number(time_us) << "}\n";
+  out << "], \"iterations\": " << solution.iterations << ", \"time_us\": " << json_number(time_us, "%.3f") << "}\n";
   std::cout << out.str();
   return 0;
 }
@@ -83,7 +83,7 @@ int main(int argc, char** argv) {
         ("solvers", po::value<std::string>(), "bench: comma-separated backends (default: all)")
         ("repeat", po::value<int>()->default_value(5), "bench: cold solves per problem and backend (median time)")
         ("csv", po::value<std::string>(), "bench: write the per-problem table here and the summary to <stem>_summary.csv")
-        ("tolerance", po::value<double>()->default_value(1e-6), "bench: success = solved and relative objective error <= this");
+        ("tolerance", po::value<double>()->default_value(1e-6, "1e-6"), "bench: success = solved and relative objective error <= this");
     po::options_description hidden;
     hidden.add_options()("command", po::value<std::string>())("path", po::value<std::string>());
     po::options_description all;
