@@ -4,6 +4,7 @@
 #include <quatasc/solvers/active_set/active_set_solver.hpp>
 
 #include "random_qp.hpp"
+#include "support/counting_allocator.hpp"
 
 #include <gtest/gtest.h>
 
@@ -126,6 +127,32 @@ TEST(ActiveSetInfeasible, DetectedWithFiniteX) {
     EXPECT_TRUE(o.solution.x.allFinite()) << q.description;
     EXPECT_GT(o.solution.primal_residual, 1e-6) << q.description;
   }
+}
+
+// Dense H, C rows, bounds, degenerate rows, warm starts: solve() allocates nothing after
+// setup() on general problems too (the e-stop test covers the controller's case).
+TEST(ActiveSetAllocation, NoAllocationOnGeneralProblems) {
+  test::Random rng(4242);
+  std::size_t allocations = 0;
+  int solves = 0;
+  for (int k = 0; k < 100; ++k) {
+    const test::GeneratedQp q = test::random_feasible_qp(rng, static_cast<QpKind>(k % 5));
+    ActiveSetSolver solver;
+    solver.setup(q.problem.dimensions());
+    qp::Solution s, warm;
+    s.resize(q.problem.dimensions());
+    warm.resize(q.problem.dimensions());
+    warm.active_b.setConstant(qp::Active::kLower);
+    test::AllocationCounter counter;
+    solver.solve(q.problem, nullptr, s);
+    solver.solve(q.problem, &s, s);
+    solver.solve(q.problem, &warm, warm);
+    allocations += counter.count();
+    solves += 3;
+    EXPECT_EQ(s.status, Status::kSolved) << q.description;
+  }
+  EXPECT_EQ(solves, 300);
+  EXPECT_EQ(allocations, 0u);
 }
 
 }  // namespace
