@@ -19,6 +19,19 @@
 
 namespace quatasc::solvers::detail {
 
+// Two partial sums halve the dependency chain of the short dot products that dominate
+// at the controller's sizes.
+inline double dot(const double* a, const double* b, int n) {
+  double s0 = 0.0, s1 = 0.0;
+  int i = 0;
+  for (; i + 2 <= n; i += 2) {
+    s0 += a[i] * b[i];
+    s1 += a[i + 1] * b[i + 1];
+  }
+  if (i < n) s0 += a[i] * b[i];
+  return s0 + s1;
+}
+
 /// Result of the dual iteration.
 enum class DualResult : std::uint8_t { kOptimal, kInfeasible, kIterationLimit };
 
