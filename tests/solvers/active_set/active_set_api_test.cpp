@@ -178,6 +178,29 @@ TEST(ActiveSetApi, MisuseIsAStatusNotAThrow) {
   EXPECT_TRUE(caps.inequalities && caps.warm_start && caps.real_time_safe);
 }
 
+// More equality rows than variables: consistent ones reduce to an independent subset,
+// an inconsistent one makes the problem infeasible (diagonal and dense H paths).
+TEST(ActiveSetApi, MoreEqualityRowsThanVariables) {
+  for (const bool dense : {false, true}) {
+    qp::Problem p({2, 4, 0});
+    p.H << 2.0, dense ? 0.5 : 0.0, dense ? 0.5 : 0.0, 1.0;
+    p.A_eq << 1.0, 1.0,   //
+        1.0, -1.0,        //
+        2.0, 2.0,         // = 2 × row 0
+        3.0, -1.0;        // = row 0 + 2 × row 1
+    const Eigen::Vector2d x(0.75, 0.25);
+    p.b_eq = p.A_eq * x;
+    qp::Solution s = solve(p);
+    ASSERT_EQ(s.status, Status::kSolved) << dense;
+    EXPECT_LE((s.x - x).cwiseAbs().maxCoeff(), 1e-14) << dense;
+    EXPECT_LE(qp::kkt_residuals(p, s).stationarity, 1e-14) << dense;
+    p.b_eq[3] += 1e-6;  // no longer row 0 + 2 × row 1
+    s = solve(p);
+    EXPECT_EQ(s.status, Status::kInfeasible) << dense;
+    EXPECT_TRUE(s.x.allFinite());
+  }
+}
+
 TEST(ActiveSetApi, ProblemWithoutVariables) {
   qp::Problem p({0, 1, 1});
   p.l_c[0] = -1.0;
