@@ -5,6 +5,7 @@
 #include <quatasc/assembly/state_machine.hpp>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <unordered_map>
@@ -30,6 +31,18 @@ double angle_between(const Eigen::Quaterniond& a, const Eigen::Quaterniond& b) n
   const double na = a.norm(), nb = b.norm();
   const double dot = std::abs(a.coeffs().dot(b.coeffs())) / (na * nb);
   return 2.0 * std::acos(std::min(1.0, dot));
+}
+
+// Angle between two orientations that ignores rotation about local axis `free_axis` of
+// `b` (−1: none): the angle of the swing of a⁻¹b after its twist about that axis is
+// removed. For a rotationally symmetric part (free axis = symmetry axis) it is the tilt.
+double controlled_angle(const Eigen::Quaterniond& a, const Eigen::Quaterniond& b, int free_axis) noexcept {
+  if (free_axis < 0) return angle_between(a, b);
+  const Eigen::Quaterniond e = a.normalized().conjugate() * b.normalized();
+  const double w = e.w(), v = e.vec()[free_axis];
+  // With e = swing ⊗ twist (twist about the free axis, swing's axis orthogonal to it),
+  // w_e = w_s cos(α/2) and e_k = w_s sin(α/2), so |w_s| = hypot(w_e, e_k).
+  return 2.0 * std::acos(std::min(1.0, std::hypot(w, v)));
 }
 
 // Stand-in measurements for entering the safe stop from request_safe_stop(): the safe stop
@@ -73,8 +86,11 @@ StateMachine::StateMachine(const TaskSpec& spec, std::size_t max_visits) {
   initial_ = spec.initial_state.empty() ? 0 : state_index.at(spec.initial_state);
 
   position_level_.resize(spec.outputs.size());
-  for (std::size_t k = 0; k < spec.outputs.size(); ++k)
+  angular_axis_.resize(spec.outputs.size());
+  for (std::size_t k = 0; k < spec.outputs.size(); ++k) {
     position_level_[k] = spec.outputs[k].kind != OutputKind::kAngularVelocity;
+    angular_axis_[k] = spec.outputs[k].kind == OutputKind::kAngularVelocity ? spec.outputs[k].component : -1;
+  }
 
   const std::size_t n_out = spec.outputs.size();
   states_.resize(spec.states.size() + 1);
@@ -169,6 +185,12 @@ Measurements StateMachine::make_measurements() const {
   return m;
 }
 
+const std::string& StateMachine::state_name(int state) const {
+  static const std::string kNoState;
+  if (state < 0 || state >= state_count()) return kNoState;
+  return states_[static_cast<std::size_t>(state)].name;
+}
+
 int StateMachine::find_state(const std::string& name) const {
   for (std::size_t i = 0; i < states_.size(); ++i)
     if (states_[i].name == name) return static_cast<int>(i);
@@ -211,7 +233,7 @@ bool StateMachine::evaluate(int index, const Measurements& m) const noexcept {
       return std::abs(m.outputs[n.index] - commands_[static_cast<std::size_t>(n.index)].reference) <= n.tolerance;
     case ConditionKind::kOrientationReached: {
       const Eigen::Quaterniond& target = n.index >= 0 ? targets_[static_cast<std::size_t>(n.index)] : orientation_;
-      return angle_between(m.orientation, target) <= n.tolerance;
+      return controlled_angle(m.orientation, target, free_axis_) <= n.tolerance;
     }
     case ConditionKind::kTimeInState: return m.time - entry_time_ >= n.threshold;
     case ConditionKind::kFlag: return (((m.flags >> n.index) & 1u) != 0) == n.flag_value;
@@ -245,6 +267,20 @@ void StateMachine::enter(int state, const Measurements& m, double time) noexcept
     if (s.terminal != Terminal::kNone) c = OutputCommand{};  // zero velocity
     else if (hold_[first + static_cast<std::size_t>(k)]) c.reference = m.outputs[k];
     commands_[static_cast<std::size_t>(k)] = c;
+  }
+  // The orientation axes this state controls: angular-velocity outputs in position mode.
+  // With exactly one axis uncontrolled, "orientation reached" ignores rotation about it
+  // (the redundant axis), as the controller does.
+  free_axis_ = -1;
+  {
+    std::array<bool, 3> controlled{false, false, false};
+    for (int k = 0; k < output_count_; ++k) {
+      const int axis = angular_axis_[static_cast<std::size_t>(k)];
+      if (axis >= 0 && commands_[static_cast<std::size_t>(k)].mode == OutputMode::kPosition)
+        controlled[static_cast<std::size_t>(axis)] = true;
+    }
+    if (controlled[0] + controlled[1] + controlled[2] == 2)
+      free_axis_ = !controlled[0] ? 0 : (!controlled[1] ? 1 : 2);
   }
   has_orientation_ = s.has_orientation;
   orientation_ = s.orientation_hold ? m.orientation.normalized() : s.orientation;

@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <functional>
 
 namespace qa = quatasc::assembly;
 
@@ -235,16 +236,23 @@ TEST(StateMachine, TimeoutLeadsToTheSafeStopWithReason) {
 }
 
 TEST(StateMachine, LimitsAndInvalidMeasurementsStop) {
-  qa::StateMachine sm(estop());
+  const qa::TaskSpec spec = estop();
+  qa::StateMachine sm(spec);
+  const double f = spec.limits.force, tau = spec.limits.torque;
   struct Case {
-    const char* what;
-    void (*edit)(qa::Measurements&);
-    qa::StopReason reason;
+    std::string what;
+    std::function<void(qa::Measurements&)> edit;
+    qa::StopReason reason;  // kNone: must keep running
   };
   const Case cases[] = {
-      {"force 51 N", [](qa::Measurements& m) { m.force = Eigen::Vector3d(30, 30, 30); }, qa::StopReason::kForceLimit},
-      {"torque 5.1 N m", [](qa::Measurements& m) { m.torque = Eigen::Vector3d(0, 5.1, 0); },
+      {"|F| just above the limit", [f](qa::Measurements& m) { m.force = Eigen::Vector3d(1, 1, 1).normalized() * f * 1.001; },
+       qa::StopReason::kForceLimit},
+      {"|F| just below the limit", [f](qa::Measurements& m) { m.force = Eigen::Vector3d(1, 1, 1).normalized() * f * 0.999; },
+       qa::StopReason::kNone},
+      {"|tau| just above the limit", [tau](qa::Measurements& m) { m.torque = Eigen::Vector3d(0, tau * 1.001, 0); },
        qa::StopReason::kTorqueLimit},
+      {"|tau| just below the limit", [tau](qa::Measurements& m) { m.torque = Eigen::Vector3d(0, 0, -tau * 0.999); },
+       qa::StopReason::kNone},
       {"NaN force", [](qa::Measurements& m) { m.force.x() = std::nan(""); }, qa::StopReason::kInvalidMeasurement},
       {"NaN output", [](qa::Measurements& m) { m.outputs[2] = std::nan(""); }, qa::StopReason::kInvalidMeasurement},
       {"infinite time", [](qa::Measurements& m) { m.time = INFINITY; }, qa::StopReason::kInvalidMeasurement},
@@ -257,9 +265,10 @@ TEST(StateMachine, LimitsAndInvalidMeasurementsStop) {
     sm.update(m);
     m.time = 0.1;
     c.edit(m);
-    EXPECT_EQ(sm.update(m).status, qa::MachineStatus::kSafeStop) << c.what;
+    const bool stops = c.reason != qa::StopReason::kNone;
+    EXPECT_EQ(sm.update(m).status, stops ? qa::MachineStatus::kSafeStop : qa::MachineStatus::kRunning) << c.what;
     EXPECT_EQ(sm.stop_reason(), c.reason) << c.what;
-    EXPECT_EQ(sm.state_name(sm.stop_state()), "go_to_start") << c.what;
+    EXPECT_EQ(sm.state_name(sm.stop_state()), stops ? "go_to_start" : "") << c.what;
   }
   // A NaN in an angular-velocity output's slot is ignored: it has no value.
   sm.reset();
@@ -450,7 +459,8 @@ TEST(StateMachine, GuardBeatsTimeoutAndLogOverflowIsCounted) {
 }
 
 TEST(StateMachine, UpdateDoesNotAllocate) {
-  qa::StateMachine sm(estop());
+  const qa::TaskSpec spec = estop();
+  qa::StateMachine sm(spec);
   // The walk of EstopWalksThroughTheSixStates, prepared before counting: 8 samples, 7
   // transitions (the first enters go_to_start, the last enters done).
   struct Sample {
@@ -470,7 +480,7 @@ TEST(StateMachine, UpdateDoesNotAllocate) {
     samples.push_back(m);
   }
   qa::Measurements overload = samples.back();
-  overload.force.x() = 60.0;  // every fifth walk ends in a force-limit stop instead
+  overload.force.x() = spec.limits.force + 10.0;  // every fifth walk ends in a force-limit stop instead
 
   int transitions = 0, successes = 0, stops = 0;
   std::size_t allocations = 0;

@@ -87,7 +87,10 @@ TEST(EstopTask, SettingsAndFiles) {
   ASSERT_EQ(t.control.weighting.kind, qa::WeightingSpec::Kind::kDiagonal);
   EXPECT_EQ(t.control.weighting.diagonal, (std::vector<double>{10, 10, 10, 1, 1, 1}));
   EXPECT_DOUBLE_EQ(t.limits.force, 50.0);
-  EXPECT_DOUBLE_EQ(t.limits.torque, 5.0);
+  // Tuned in simulation: above the torques of a normal insertion (a few N m at the start
+  // of the reorientation), far below what a jam against the 100 N m/rad grasp reaches.
+  EXPECT_GE(t.limits.torque, 2.0);
+  EXPECT_LE(t.limits.torque, 20.0);
   EXPECT_NEAR(t.limits.joint_margin, 5 * kDeg, 1e-15);
 }
 
@@ -155,9 +158,17 @@ TEST(EstopTask, TheSixStates) {
   const qa::TaskSpec t = load_estop();
   ASSERT_EQ(t.states.size(), 7u);
   const char* names[] = {"go_to_start", "search", "centre", "reorient", "align", "release", "done"};
-  const double timeouts[] = {10, 5, 6, 8, 5, 6};
   for (int i = 0; i < 7; ++i) EXPECT_EQ(t.states[i].name, names[i]);
-  for (int i = 0; i < 6; ++i) EXPECT_DOUBLE_EQ(t.states[i].timeout, timeouts[i]);
+  // Timeouts are tuned in simulation; what must hold is that a state's own time-based
+  // fallback guard (any: [..., time_in_state]) fires before its timeout.
+  for (int i = 0; i < 6; ++i) {
+    EXPECT_GE(t.states[i].timeout, 5.0) << names[i];
+    EXPECT_LE(t.states[i].timeout, 20.0) << names[i];
+    const qa::ConditionSpec& when = t.states[i].guards[0].when;
+    if (when.kind == qa::ConditionKind::kAny && when.children.back().kind == qa::ConditionKind::kTimeInState) {
+      EXPECT_LT(when.children.back().threshold, t.states[i].timeout) << names[i];
+    }
+  }
   EXPECT_EQ(t.initial_state, "go_to_start");
   EXPECT_EQ(t.states[6].terminal, qa::Terminal::kSuccess);
 

@@ -127,7 +127,8 @@ class StateMachine {
   /// Number of states including the implicit safe stop (the last one).
   int state_count() const { return static_cast<int>(states_.size()); }
   int safe_stop_state() const { return state_count() - 1; }
-  const std::string& state_name(int state) const { return states_[static_cast<std::size_t>(state)].name; }
+  /// Name of a state; "" for an index out of range (e.g. −1 before the first update).
+  const std::string& state_name(int state) const;
   /// Index of a state by name, or −1 (configuration time).
   int find_state(const std::string& name) const;
 
@@ -191,6 +192,8 @@ class StateMachine {
 
   int output_count_ = 0;
   std::vector<char> position_level_;  // per output: has a value in Measurements::outputs
+  std::vector<int> angular_axis_;     // per output: local axis of an angular-velocity output, else −1
+  int free_axis_ = -1;                // orientation axis the current state leaves free (−1: none)
   int initial_ = 0;
   double force_limit_ = 0.0;
   double torque_limit_ = 0.0;
