@@ -342,6 +342,36 @@ class Validator {
         fail(spec_.states[i].line, "state '" + spec_.states[i].name + "' is unreachable: no guard leads to it from '" +
                                        initial + "'");
     if (!success) fail(0, "states: no state with 'terminal: success' is reachable from '" + initial + "'");
+
+    // Dangling states: from every state some chain of guards must end in a terminal state
+    // (or the safe stop); otherwise a cycle of states can only be left by a timeout.
+    std::vector<std::vector<int>> into(n);
+    std::vector<char> ends(n, 0);
+    for (std::size_t i = 0; i < n; ++i) {
+      const StateSpec& s = spec_.states[i];
+      if (s.terminal != Terminal::kNone) ends[i] = 1;
+      for (const GuardSpec& g : s.guards) {
+        const auto it = state_index_.find(g.next);
+        if (it == state_index_.end()) ends[i] = 1;  // a guard to safe_stop ends the run
+        else into[static_cast<std::size_t>(it->second)].push_back(static_cast<int>(i));
+      }
+    }
+    for (std::size_t i = 0; i < n; ++i)
+      if (ends[i]) stack.push_back(static_cast<int>(i));
+    while (!stack.empty()) {
+      const int k = stack.back();
+      stack.pop_back();
+      for (int from : into[static_cast<std::size_t>(k)])
+        if (!ends[static_cast<std::size_t>(from)]) {
+          ends[static_cast<std::size_t>(from)] = 1;
+          stack.push_back(from);
+        }
+    }
+    for (std::size_t i = 0; i < n; ++i)
+      if (!ends[i])
+        fail(spec_.states[i].line, "state '" + spec_.states[i].name +
+                                       "' is dangling: no chain of guards leads from it to a terminal state, so only "
+                                       "its timeout would end the run");
   }
 
   const TaskSpec& spec_;

@@ -28,6 +28,9 @@ const BadTask kBadTasks[] = {
     {"dangling_next", 22,
      "state 'approach': guards[0]: next: unknown state 'finish'; states are [approach, done, safe_stop]"},
     {"unreachable_state", 27, "state 'orphan' is unreachable: no guard leads to it from 'approach'"},
+    {"dangling_cycle", 29,
+     "state 'loop1' is dangling: no chain of guards leads from it to a terminal state, so only its timeout would end "
+     "the run"},
     {"missing_field", 3, "control: missing field 'period'"},
     {"wrong_type", 24, "state 'approach': timeout: expected a number, got a sequence"},
     {"degrees_without_deg", 7,
