@@ -7,6 +7,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <iomanip>
+#include <sstream>
 
 namespace quatasc::robot {
 namespace {
@@ -63,7 +65,9 @@ void expect_jacobian_matches_fd(const RobotModel& model, std::uint64_t seed, boo
                              << "\nfd  " << fd.transpose();
     }
   }
-  ::testing::Test::RecordProperty("worst_abs_error", std::to_string(worst));
+  std::ostringstream text;
+  text << std::scientific << std::setprecision(2) << worst;
+  ::testing::Test::RecordProperty("worst_abs_error", text.str());
 }
 
 TEST(Jacobian, Irb140AtTipMatchesFiniteDifferences) { expect_jacobian_matches_fd(test::load_irb140(), 1, false); }
