@@ -25,6 +25,7 @@ void PinvSolver::setup(const qp::Dimensions& dims) {
   const int n = dims.n, m = dims.n_eq;
   L_h_.setZero(n, n);
   h_inv_.setZero(n);
+  At_.setZero(n, m);
   HinvAt_.setZero(n, m);
   S_.setZero(m, m);
   L_s_.setZero(m, m);
@@ -179,20 +180,21 @@ qp::Status PinvSolver::solve(const qp::Problem& p, const qp::Solution* /*warm_st
     for (int i = 0; i < n; ++i)
       if (std::isfinite(p.l[i]) || std::isfinite(p.u[i])) return finish(qp::Status::kUnsupported);
 
-  if (!p.H.allFinite() || !p.g.allFinite() || !p.A_eq.allFinite() || !p.b_eq.allFinite())
+  // With the diagonal hint only H's diagonal is read, so only it is checked.
+  const bool h_finite = p.hessian_is_diagonal ? p.H.diagonal().allFinite() : p.H.allFinite();
+  if (!h_finite || !p.g.allFinite() || !p.A_eq.allFinite() || !p.b_eq.allFinite())
     return finish(qp::Status::kNumericalError);
   if (!factor_hessian(p)) return finish(qp::Status::kNumericalError);
 
-  // H⁻¹g and H⁻¹Aᵀ (column i = H⁻¹ aᵢ).
+  // Aᵀ once, so that every row product below is a contiguous dot; H⁻¹g and H⁻¹Aᵀ.
+  At_ = p.A_eq.transpose();
   hg_ = p.g;
   apply_hessian_inverse(hg_);
-  for (int i = 0; i < m; ++i) {
-    HinvAt_.col(i) = p.A_eq.row(i).transpose();
-    apply_hessian_inverse(HinvAt_.col(i));
-  }
+  HinvAt_ = At_;
+  for (int i = 0; i < m; ++i) apply_hessian_inverse(HinvAt_.col(i));
   // S = A H⁻¹ Aᵀ (symmetric: compute the lower triangle, mirror it).
   for (int j = 0; j < m; ++j)
-    for (int i = j; i < m; ++i) S_(i, j) = S_(j, i) = p.A_eq.row(i).dot(HinvAt_.col(j));
+    for (int i = j; i < m; ++i) S_(i, j) = S_(j, i) = At_.col(i).dot(HinvAt_.col(j));
 
   rank_ = factor_schur(0.0);
   if (settings_.damping > 0.0 && m > 0 && min_pivot_ratio_ < settings_.damping_threshold) {
@@ -201,7 +203,7 @@ qp::Status PinvSolver::solve(const qp::Problem& p, const qp::Solution* /*warm_st
   }
 
   // w = S⁻¹(b + A H⁻¹g);  x = −H⁻¹g + H⁻¹Aᵀw;  y_eq = −w.
-  for (int i = 0; i < m; ++i) w_[i] = p.b_eq[i] + p.A_eq.row(i).dot(hg_);
+  for (int i = 0; i < m; ++i) w_[i] = p.b_eq[i] + At_.col(i).dot(hg_);
   solve_schur(rank_, w_);
   s.x = -hg_;
   for (int i = 0; i < m; ++i) s.x += w_[i] * HinvAt_.col(i);
@@ -213,8 +215,8 @@ qp::Status PinvSolver::solve(const qp::Problem& p, const qp::Solution* /*warm_st
   double eq_residual = 0.0, scale = 1.0;
   const double x_max = n > 0 ? s.x.cwiseAbs().maxCoeff() : 0.0;
   for (int i = 0; i < m; ++i) {
-    eq_residual = std::max(eq_residual, std::abs(p.A_eq.row(i).dot(s.x) - p.b_eq[i]));
-    scale = std::max({scale, std::abs(p.b_eq[i]), p.A_eq.row(i).cwiseAbs().sum() * x_max});
+    eq_residual = std::max(eq_residual, std::abs(At_.col(i).dot(s.x) - p.b_eq[i]));
+    scale = std::max({scale, std::abs(p.b_eq[i]), At_.col(i).cwiseAbs().sum() * x_max});
   }
   if (!s.x.allFinite() || !s.y_eq.allFinite() || !std::isfinite(eq_residual))
     return finish(qp::Status::kNumericalError);
@@ -236,7 +238,7 @@ qp::Status PinvSolver::solve(const qp::Problem& p, const qp::Solution* /*warm_st
     if (clamped_) {
       eq_residual = 0.0;
       for (int i = 0; i < m; ++i)
-        eq_residual = std::max(eq_residual, std::abs(p.A_eq.row(i).dot(s.x) - p.b_eq[i]));
+        eq_residual = std::max(eq_residual, std::abs(At_.col(i).dot(s.x) - p.b_eq[i]));
     }
   }
 
@@ -247,7 +249,7 @@ qp::Status PinvSolver::solve(const qp::Problem& p, const qp::Solution* /*warm_st
     r_.noalias() = p.H.lazyProduct(s.x);
   s.objective = 0.5 * s.x.dot(r_) + p.g.dot(s.x);
   r_ += p.g;
-  for (int i = 0; i < m; ++i) r_ += s.y_eq[i] * p.A_eq.row(i).transpose();
+  for (int i = 0; i < m; ++i) r_ += s.y_eq[i] * At_.col(i);
   s.dual_residual = n > 0 ? r_.cwiseAbs().maxCoeff() : 0.0;
   s.primal_residual = eq_residual;
   return finish(qp::Status::kSolved);

@@ -98,6 +98,7 @@ class PinvSolver final : public qp::Solver {
 
   Eigen::MatrixXd L_h_;     ///< Cholesky factor of H (lower), dense case
   Eigen::VectorXd h_inv_;   ///< 1/H_ii, diagonal case
+  Eigen::MatrixXd At_;      ///< A_eqᵀ, n×m (contiguous rows of A)
   Eigen::MatrixXd HinvAt_;  ///< H⁻¹Aᵀ, n×m
   Eigen::MatrixXd S_;       ///< A H⁻¹ Aᵀ, m×m
   Eigen::MatrixXd L_s_;     ///< pivoted LDLᵀ of S: unit lower L below the diagonal, D on it
