@@ -17,7 +17,7 @@ target_compile_definitions(assembly_task_file_test PRIVATE
   QUATASC_BAD_TASKS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/bad_tasks")
 
 quatasc_add_gtest(assembly_state_machine_test
-  SOURCES state_machine_test.cpp
+  SOURCES state_machine_test.cpp state_machine_alloc_test.cpp
   LIBS quatasc_assembly_task_objects
   LABELS assembly)
 

@@ -1,11 +1,9 @@
 // The state machine: the e-stop task walked through its six states on scripted
 // measurements, guard conditions and their combinations, timeouts and limits leading to
-// the safe stop with a reason, the visit log, and no allocation per update.
+// the safe stop with a reason, the visit log (no allocation: state_machine_alloc_test.cpp).
 
 #include <quatasc/assembly/state_machine.hpp>
 #include <quatasc/assembly/task_file.hpp>
-
-#include "support/counting_allocator.hpp"
 
 #include <gtest/gtest.h>
 
@@ -456,50 +454,4 @@ TEST(StateMachine, GuardBeatsTimeoutAndLogOverflowIsCounted) {
   EXPECT_EQ(sm.visit_count(), 2);  // the log holds two
   EXPECT_EQ(sm.total_visits(), 3u);
   EXPECT_EQ(sm.state_name(sm.visit(1).state), "one");
-}
-
-TEST(StateMachine, UpdateDoesNotAllocate) {
-  const qa::TaskSpec spec = estop();
-  qa::StateMachine sm(spec);
-  // The walk of EstopWalksThroughTheSixStates, prepared before counting: 8 samples, 7
-  // transitions (the first enters go_to_start, the last enters done).
-  struct Sample {
-    double t, x, y, z, fx, fy, fz, tilt_deg;
-  };
-  const Sample walk[] = {{0.0, 0.05, -0.02, 0.1, 0, 0, 0, 0},         {2.0, 0.0004, 0.0031, 0.0152, 0, 0, 0, 36},
-                         {3.0, 0.0004, 0.0031, 0.0152, 0.5, -1, 2.9, 36}, {3.004, 0.0004, 0.0031, 0.0152, 0.5, -1, 3.1, 36},
-                         {3.504, 0.0004, 0.0031, -0.003, 0.6, 0.5, 10, 36}, {5.5, 0.0004, 0.0031, -0.003, 0.6, 0.5, 10, 0.9},
-                         {6.0, 0.0004, 0.0031, -0.0195, 0.6, 0.5, 10, 0.9}, {8.5, 0.0004, 0.0031, 0.031, 0, 0, 0, 0.9}};
-  std::vector<qa::Measurements> samples;
-  for (const Sample& w : walk) {
-    qa::Measurements m = sm.make_measurements();
-    m.time = w.t;
-    m.outputs << w.x, w.y, w.z, 0, 0;
-    m.force = Eigen::Vector3d(w.fx, w.fy, w.fz);
-    m.orientation = Eigen::Quaterniond(Eigen::AngleAxisd(w.tilt_deg * kDeg, Eigen::Vector3d::UnitX()));
-    samples.push_back(m);
-  }
-  qa::Measurements overload = samples.back();
-  overload.force.x() = spec.limits.force + 10.0;  // every fifth walk ends in a force-limit stop instead
-
-  int transitions = 0, successes = 0, stops = 0;
-  std::size_t allocations = 0;
-  {
-    quatasc::test::AllocationCounter counter;
-    for (int i = 0; i < 1000; ++i) {
-      const int k = i % 8;
-      const bool overloaded = k == 7 && (i / 8) % 5 == 4;
-      if (sm.update(overloaded ? overload : samples[static_cast<std::size_t>(k)]).entered) ++transitions;
-      if (sm.finished()) {
-        successes += sm.status() == qa::MachineStatus::kSucceeded;
-        stops += sm.stop_reason() == qa::StopReason::kForceLimit;
-        sm.reset();
-      }
-    }
-    allocations = counter.count();
-  }
-  EXPECT_EQ(allocations, 0u);
-  EXPECT_EQ(transitions, 125 * 7);  // the loop really went through every state
-  EXPECT_EQ(successes, 100);
-  EXPECT_EQ(stops, 25);
 }
