@@ -4,6 +4,6 @@ quatasc_add_gtest(quatasc_sim_config_test SOURCES scene_config_test.cpp LIBS qua
 quatasc_add_gtest(quatasc_sim_servo_test SOURCES servo_test.cpp LIBS quatasc_sim LABELS sim)
 quatasc_add_gtest(quatasc_sim_sensor_test SOURCES ft_sensor_test.cpp LIBS quatasc_sim LABELS sim)
 quatasc_add_gtest(quatasc_sim_contact_test SOURCES contact_test.cpp LIBS quatasc_sim LABELS sim)
-quatasc_add_gtest(quatasc_sim_determinism_test SOURCES determinism_test.cpp LIBS quatasc_sim LABELS sim)
+quatasc_add_gtest(quatasc_sim_determinism_test SOURCES determinism_test.cpp LIBS quatasc_sim Threads::Threads LABELS sim)
 quatasc_add_gtest(quatasc_sim_robot_test SOURCES robot_scene_test.cpp LIBS quatasc_sim quatasc_urdf LABELS sim)
 quatasc_add_gtest(quatasc_sim_allocation_test SOURCES allocation_test.cpp LIBS quatasc_sim LABELS sim)

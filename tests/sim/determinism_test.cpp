@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cstring>
+#include <thread>
 #include <vector>
 
 namespace quatasc::sim {
@@ -62,6 +63,20 @@ TEST(Determinism, SameSeedGivesBitIdenticalLogsOtherSeedDiffers) {
   // The contact really happened (the press reads several newtons upwards, i.e. f_z < 0 in S).
   const std::size_t last = a.values.size() - 8;
   EXPECT_LT(a.values[last + 3], -10.0);
+}
+
+TEST(Determinism, ScenesInParallelThreadsMatchTheSequentialRun) {
+  // A sweep runs scenes in threads: Bullet's global state (statistics counters, the
+  // allocator hook) must not leak into the physics.
+  const Log sequential = run(11);
+  Log a, b;
+  std::thread ta([&] { a = run(11); });
+  std::thread tb([&] { b = run(12); });
+  ta.join();
+  tb.join();
+  EXPECT_TRUE(bit_identical(a.values, sequential.values));
+  EXPECT_TRUE(bit_identical(a.truth, sequential.truth));
+  EXPECT_FALSE(bit_identical(b.values, sequential.values));
 }
 
 TEST(Determinism, UncertaintyDrawsAreSeededAndWithinRange) {
