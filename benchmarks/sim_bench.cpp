@@ -97,6 +97,11 @@ std::vector<Scenario> scenarios() {
          const Eigen::Vector3d P = X_W_H * Eigen::Vector3d(0.5 * c.casing.hole_diameter - 0.002, 0, 0.001);
          return prepare(c, pose(R, P - 0.5 * c.button.body_diameter * e), 10.0);
        }},
+      {"in_hole", "body 10 mm deep in the hole, aligned, no contact",
+       [hole](const SceneConfig& c) {
+         const Eigen::Isometry3d X_W_H = hole(c);
+         return prepare(c, pose(X_W_H.linear(), X_W_H * Eigen::Vector3d(0, 0, -0.010)), 0);
+       }},
       {"inserted", "body in the hole, head pressed on the case at 5 N",
        [hole](const SceneConfig& c) {
          const Eigen::Isometry3d X_W_H = hole(c);
@@ -129,7 +134,7 @@ int main(int argc, char** argv) {
   opts.add_options()("help,h", "this help")(
       "scene", po::value(&scene_file)->default_value(scene_file), "scene file (YAML)")(
       "seconds", po::value(&seconds)->default_value(seconds), "simulated seconds measured per scenario")(
-      "scenario", po::value(&only)->default_value(""), "only this scenario: free, face, rim, inserted");
+      "scenario", po::value(&only)->default_value(""), "only this scenario: free, face, rim, in_hole, inserted");
   try {
     po::variables_map vm;
     po::store(po::parse_command_line(argc, argv, opts), vm);
@@ -172,7 +177,7 @@ int main(int argc, char** argv) {
                   g.num_contacts, steps / total, steps / cpu, periods * s.control_period() / total, 1e6 * percentile(wall, 0.5),
                   1e6 * percentile(wall, 0.99), 1e6 * *std::max_element(wall.begin(), wall.end()));
     }
-    if (!any) throw std::invalid_argument("unknown --scenario '" + only + "'; scenarios are free, face, rim, inserted");
+    if (!any) throw std::invalid_argument("unknown --scenario '" + only + "'; scenarios are free, face, rim, in_hole, inserted");
   } catch (const std::exception& e) {
     std::cerr << "quatasc-sim-bench: " << e.what() << "\n";
     return 1;
