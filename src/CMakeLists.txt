@@ -45,3 +45,5 @@ quatasc_add_library(quatasc_assembly assembly
   SOURCES ${QUATASC_ASSEMBLY_SOURCES}
   PUBLIC_DEPS quatasc_core quatasc_urdf quatasc_solvers quatasc_sim
   PRIVATE_DEPS yaml-cpp)
+# The programs' default task file (data/tasks/estop_insertion.yaml) is found through this.
+target_compile_definitions(quatasc_assembly PRIVATE QUATASC_DATA_DIR="${PROJECT_SOURCE_DIR}/data")

@@ -28,13 +28,13 @@ double elapsed_us(std::chrono::steady_clock::time_point a, std::chrono::steady_c
 
 }  // namespace
 
-Controller::Controller(const robot::RobotModel& model, task::Task task, Weighting weighting,
+Controller::Controller(const robot::RobotModel& model, task::Task task, WeightingMatrix weighting,
                        const SolverFactory& make_solver, const ControllerSettings& settings)
     : model_(&model),
       task_(std::move(task)),
       task_data_(task_),
       robot_data_(model),
-      weighting_(model, weighting),
+      weighting_(std::move(weighting)),
       settings_(settings) {
   if (task_.num_joints() != model.dof())
     throw std::invalid_argument("controller: the task is for " + std::to_string(task_.num_joints()) +

@@ -1,6 +1,8 @@
 #include <quatasc/controller/weighting.hpp>
 
+#include <cmath>
 #include <stdexcept>
+#include <string>
 
 namespace quatasc::controller {
 
@@ -10,6 +12,7 @@ const char* to_string(Weighting weighting) {
     case Weighting::kPaper: return "paper";
     case Weighting::kInertia: return "inertia";
     case Weighting::kVelocity: return "velocity";
+    case Weighting::kDiagonal: return "diagonal";
   }
   return "unknown";
 }
@@ -30,7 +33,8 @@ WeightingMatrix::WeightingMatrix(const robot::RobotModel& model, Weighting weigh
   const int n = model.dof();
   switch (weighting) {
     case Weighting::kIdentity:
-    case Weighting::kInertia:  // set by update(); identity until then
+    case Weighting::kDiagonal:  // needs the diagonal: the other constructor
+    case Weighting::kInertia:   // set by update(); identity until then
       break;
     case Weighting::kPaper:
       // Eq. (14): the base joints (1–3) cost ten times as much as the wrist joints.
@@ -47,6 +51,18 @@ WeightingMatrix::WeightingMatrix(const robot::RobotModel& model, Weighting weigh
       break;
     }
   }
+}
+
+WeightingMatrix::WeightingMatrix(const robot::RobotModel& model, const Eigen::VectorXd& diagonal)
+    : WeightingMatrix(model, Weighting::kIdentity) {
+  weighting_ = Weighting::kDiagonal;
+  if (diagonal.size() != model.dof())
+    throw std::invalid_argument("weighting diagonal has " + std::to_string(diagonal.size()) + " entries; the robot has " +
+                                std::to_string(model.dof()) + " joints");
+  for (Eigen::Index i = 0; i < diagonal.size(); ++i)
+    if (!(diagonal[i] > 0.0) || !std::isfinite(diagonal[i]))
+      throw std::invalid_argument("weighting diagonal entry " + std::to_string(i + 1) + " must be positive and finite");
+  M_ = diagonal.asDiagonal();
 }
 
 const Eigen::MatrixXd& WeightingMatrix::update(const Eigen::VectorXd& q) {

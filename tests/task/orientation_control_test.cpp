@@ -184,7 +184,7 @@ TEST(EulerReferences, EquivalentTriplesGiveTheSameQuaternionAndRates) {
     ydot[r] = data.ydot_d;
   }
   EXPECT_GT(ydot[0].norm(), 0.5);
-  EXPECT_LT((ydot[0] - ydot[1]).cwiseAbs().maxCoeff(), 1e-15);
+  EXPECT_LT((ydot[0] - ydot[1]).cwiseAbs().maxCoeff(), 1e-13);  // same reference up to rounding of the two triples
   // Every sequence: the other branch of the same orientation gives the same quaternion.
   test::Random rng(12);
   for (EulerSequence s : geometry::kAllEulerSequences) {

@@ -62,7 +62,7 @@ class Controller {
  public:
   /// `model` must outlive the controller; `task` is the compiled task (its num_joints()
   /// must equal model.dof()). Throws std::invalid_argument on mismatched sizes.
-  Controller(const robot::RobotModel& model, task::Task task, Weighting weighting, const SolverFactory& make_solver,
+  Controller(const robot::RobotModel& model, task::Task task, WeightingMatrix weighting, const SolverFactory& make_solver,
              const ControllerSettings& settings = {});
 
   /// One sample: measured q [rad] and the sensor wrench F_S (what the environment exerts

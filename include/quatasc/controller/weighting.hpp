@@ -7,6 +7,7 @@
 ///  inertia   M = M(q), the joint-space inertia matrix at every sample: the solution has the
 ///            least kinetic energy ½q̇ᵀM(q)q̇ among those that satisfy the task
 ///  velocity  M = diag(1/q̇_max,i²): each joint's velocity measured against its limit
+///  diagonal  M = diag(d) given by the user (a task file's `weighting: {diagonal: [...]}`)
 
 #include <quatasc/robot/robot_model.hpp>
 
@@ -16,9 +17,9 @@
 
 namespace quatasc::controller {
 
-enum class Weighting { kIdentity, kPaper, kInertia, kVelocity };
+enum class Weighting { kIdentity, kPaper, kInertia, kVelocity, kDiagonal };
 
-/// "identity", "paper", "inertia", "velocity".
+/// "identity", "paper", "inertia", "velocity", "diagonal".
 const char* to_string(Weighting weighting);
 /// Parses a name; nullopt if unknown.
 std::optional<Weighting> parse_weighting(std::string_view name);
@@ -30,6 +31,8 @@ class WeightingMatrix {
  public:
   /// Allocates. The model must outlive this object.
   WeightingMatrix(const robot::RobotModel& model, Weighting weighting);
+  /// M = diag(diagonal): one positive finite entry per joint, else std::invalid_argument.
+  WeightingMatrix(const robot::RobotModel& model, const Eigen::VectorXd& diagonal);
   /// M at configuration q (only `inertia` depends on q). No allocation, no throw.
   const Eigen::MatrixXd& update(const Eigen::VectorXd& q);
   const Eigen::MatrixXd& matrix() const { return M_; }

@@ -16,6 +16,12 @@ namespace quatasc::task {
 /// is gains[k] · (θ_err v_err)[k] + omega_ff[k] if position_axes[k], else exactly 0. The
 /// projection leaves the other axes to velocity/torque control or to the redundancy
 /// (§3.4): only the part of the error that lies in the task's axes is removed.
+/// When exactly two axes are position-controlled, the twist about the third (free) axis
+/// is first removed from Q_err (swing–twist decomposition, Q_err = swing ⊗ twist): the
+/// reference is taken as the nearest of the equivalent orientations Q_des ⊗ R_k(α), so the
+/// controlled axes move along the shortest path whatever the free axis' error. This goes
+/// beyond the paper, whose plain projection lets a large error about the free (redundant)
+/// axis leak into the controlled ones.
 /// Units: gains [1/s], result [rad/s].
 Eigen::Vector3d orientation_control(const Eigen::Quaterniond& Q_cur, const Eigen::Quaterniond& Q_des,
                                     const Eigen::Vector3d& gains, const std::array<bool, 3>& position_axes,

@@ -1,0 +1,334 @@
+#include <quatasc/assembly/runner.hpp>
+
+#include <quatasc/assembly/plots.hpp>
+#include <quatasc/assembly/run_log.hpp>
+#include <quatasc/assembly/state_machine.hpp>
+#include <quatasc/assembly/task_compiler.hpp>
+#include <quatasc/assembly/task_file.hpp>
+#include <quatasc/controller/controller.hpp>
+#include <quatasc/geometry/euler.hpp>
+#include <quatasc/geometry/quaternion.hpp>
+#include <quatasc/geometry/spatial.hpp>
+#include <quatasc/robot/urdf.hpp>
+#include <quatasc/sim/estop_scene.hpp>
+#include <quatasc/solvers/registry/registry.hpp>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+
+#ifndef QUATASC_DATA_DIR
+#define QUATASC_DATA_DIR "data"
+#endif
+
+namespace quatasc::assembly {
+
+namespace fs = std::filesystem;
+
+std::string default_task_file() {
+  // The source tree's data/ (compile definition), else data/ of the working directory.
+  const fs::path built_in = fs::path(QUATASC_DATA_DIR) / "tasks" / "estop_insertion.yaml";
+  if (fs::exists(built_in)) return built_in.string();
+  return (fs::path("data") / "tasks" / "estop_insertion.yaml").string();
+}
+
+namespace {
+
+constexpr double kRadToDeg = 180.0 / M_PI;
+
+controller::WeightingMatrix make_weighting(const TaskSpec& spec, const std::string& override_name,
+                                           const robot::RobotModel& model) {
+  if (!override_name.empty()) return {model, controller::weighting_from_name(override_name)};
+  switch (spec.control.weighting.kind) {
+    case WeightingSpec::Kind::kIdentity: return {model, controller::Weighting::kIdentity};
+    case WeightingSpec::Kind::kPaper: return {model, controller::Weighting::kPaper};
+    case WeightingSpec::Kind::kInertia: return {model, controller::Weighting::kInertia};
+    case WeightingSpec::Kind::kVelocity: return {model, controller::Weighting::kVelocity};
+    case WeightingSpec::Kind::kDiagonal: {
+      const auto& d = spec.control.weighting.diagonal;
+      try {
+        return {model, Eigen::Map<const Eigen::VectorXd>(d.data(), static_cast<Eigen::Index>(d.size()))};
+      } catch (const std::invalid_argument& e) {
+        throw TaskFileError(spec.source_file, spec.control.weighting.line, e.what());
+      }
+    }
+  }
+  return {model, controller::Weighting::kIdentity};
+}
+
+// The task's model of the world must be the scene's nominal one: the controller knows
+// the nominal poses only, and a mismatch would be a silent modelling error.
+void check_frames(const TaskSpec& spec, const task::Task& task, const sim::EstopScene& scene) {
+  const auto close = [](const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) {
+    return (a.translation() - b.translation()).norm() < 1e-6 && (a.linear() - b.linear()).norm() < 1e-6;
+  };
+  chain::ChainData data(task.chain());
+  chain::update_kinematics(task.chain(), data);
+  if (!close(data.X_W_f1, scene.nominal_hole_pose()))
+    throw TaskFileError(spec.source_file, spec.o1_line,
+                        "frames: f1 (o1 and chain o1_f1) is not the scene's nominal hole frame (scene " +
+                            scene.config().source_file + ")");
+  if (!close(task.X_flange_o2(), scene.sensor_in_flange()))
+    throw TaskFileError(spec.source_file, spec.o2_line,
+                        "frames: o2 in the flange is not the scene's sensor frame (scene " + scene.config().source_file + ")");
+  const Eigen::Isometry3d X_f2_o2 = data.X_W_f2.inverse() * data.X_W_o2;
+  if (!close(X_f2_o2.inverse(), scene.nominal_grasp()))
+    throw TaskFileError(spec.source_file, spec.o2_line,
+                        "frames: chain f2_o2 is not the scene's nominal grasp (scene " + scene.config().source_file + ")");
+}
+
+struct LogColumns {
+  int t, state, state_number, q0, qdot0, F, chi0, Q, euler, omega_redundant, qp_status, qp_iterations, solve_us,
+      step_us, depth_mm, tilt_deg, slack;
+};
+
+}  // namespace
+
+RunSummary run_assembly(const RunOptions& o) {
+  // ---- configuration (may allocate and throw) -------------------------------------------
+  const TaskSpec spec = load_task_file(o.task_file.empty() ? default_task_file() : o.task_file);
+  const Representation representation = parse_representation(o.representation);
+  robot::RobotModel model = robot::load_urdf(spec.robot.urdf, spec.robot.base_link, spec.robot.tip_link);
+  const int n = model.dof();
+  const sim::SceneConfig scene_config = sim::load_scene(spec.scene);
+  if (std::abs(scene_config.simulation.control_period - spec.control.period) > 1e-12)
+    throw TaskFileError(spec.source_file, spec.control.line,
+                        "control.period differs from the scene's control period (" + scene_config.source_file + ")");
+  if (spec.robot.initial_q.size() != n)
+    throw TaskFileError(spec.source_file, spec.robot.initial_q_line ? spec.robot.initial_q_line : spec.robot.line,
+                        "robot.initial_q needs " + std::to_string(n) + " joint values");
+
+  sim::Uncertainty uncertainty = o.draw_uncertainty ? sim::draw_uncertainty(scene_config, o.seed) : sim::no_uncertainty(o.seed);
+  if (o.case_offset) uncertainty.case_offset = {(*o.case_offset)[0], (*o.case_offset)[1], (*o.case_offset)[2]};
+  sim::EstopScene scene(scene_config, model, spec.robot.initial_q, uncertainty);
+
+  const std::string solver_name = o.solver.empty() ? spec.control.solver : o.solver;
+  controller::SolverFactory factory = [solver_name] { return solvers::make(solver_name); };
+  factory();  // an unknown name throws here, at configuration
+  controller::WeightingMatrix weighting = make_weighting(spec, o.weighting, model);
+  const std::string weighting_name = o.weighting.empty() ? controller::to_string(weighting.weighting()) : o.weighting;
+
+  task::Task task = compile_task(spec, compile_chain(spec, representation), n, scene_config.X_W_B, scene.sensor_in_flange());
+  check_frames(spec, task, scene);
+  controller::ControllerSettings settings;
+  settings.sample_period = spec.control.period;
+  settings.damper.margin = spec.limits.joint_margin;
+  controller::Controller ctrl(model, std::move(task), std::move(weighting), factory, settings);
+  const task::Task& tk = ctrl.task();
+  task::TaskData& td = ctrl.task_data();
+
+  // An Euler chain's first loop closure starts at its coordinates; start them on the
+  // conventional branch of the true orientation (from a quaternion closure) rather than at 0.
+  if (!representation.quaternion && !tk.groups().empty()) {
+    chain::FeatureChain twin = compile_chain(spec, parse_representation("quaternion"));
+    task::Task twin_task = compile_task(spec, std::move(twin), n, scene_config.X_W_B, scene.sensor_in_flange());
+    task::TaskData twin_data(twin_task);
+    robot::RobotData rd(model);
+    robot::jacobian_into(model, rd, spec.robot.initial_q);
+    task::update_constraints(twin_task, twin_data, spec.robot.initial_q, rd.X_base_tip, rd.J);
+    const Eigen::Vector3d angles = geometry::quaternion_to_euler(representation.sequence, twin_data.chain.chi.Q);
+    const chain::Element& e = tk.chain().elements()[static_cast<std::size_t>(tk.groups()[0].element)];
+    for (int k = 0; k < 3; ++k) {
+      const chain::Primitive& p = tk.chain().primitives()[static_cast<std::size_t>(e.first_primitive + k)];
+      if (p.scalar_index >= 0) td.chain.chi.scalars[p.scalar_index] = angles[k];
+    }
+    for (int s = 0; s < tk.chain().num_scalars(); ++s) {
+      const int tp = twin_task.chain().find_scalar(tk.chain().scalar_names()[static_cast<std::size_t>(s)]);
+      if (tp >= 0) td.chain.chi.scalars[s] = twin_data.chain.chi.scalars[tp];
+    }
+  }
+
+  StateMachine machine(spec);
+  Measurements meas = machine.make_measurements();
+  const double h = spec.control.period;
+  double horizon = 1.0;
+  for (const auto& s : spec.states) horizon += s.timeout;
+  const int max_samples = static_cast<int>(std::ceil(horizon / h)) + 2;
+
+  std::vector<std::string> columns{"t", "state", "state_number"};
+  for (int j = 1; j <= n; ++j) columns.push_back("q_" + std::to_string(j));
+  for (int j = 1; j <= n; ++j) columns.push_back("qdot_" + std::to_string(j));
+  for (const char* c : {"Fx", "Fy", "Fz", "Tx", "Ty", "Tz"}) columns.push_back(c);
+  for (const auto& name : tk.chain().scalar_names()) columns.push_back("chi_" + name);
+  for (const char* c : {"Qw", "Qx", "Qy", "Qz", "phi_deg", "theta_deg", "psi_deg", "omega_redundant", "qp_status",
+                        "qp_iterations", "solve_time_us", "step_time_us", "depth_mm", "tilt_deg", "slack"})
+    columns.push_back(c);
+  RunLog log(columns, o.write_log && !o.out_dir.empty() ? max_samples : 0);
+  LogColumns lc{};
+  {
+    lc.t = log.column("t");
+    lc.state = log.column("state");
+    lc.state_number = log.column("state_number");
+    lc.q0 = log.column("q_1");
+    lc.qdot0 = log.column("qdot_1");
+    lc.F = log.column("Fx");
+    lc.chi0 = tk.chain().num_scalars() > 0 ? log.column("chi_" + tk.chain().scalar_names()[0]) : 0;
+    lc.Q = log.column("Qw");
+    lc.euler = log.column("phi_deg");
+    lc.omega_redundant = log.column("omega_redundant");
+    lc.qp_status = log.column("qp_status");
+    lc.qp_iterations = log.column("qp_iterations");
+    lc.solve_us = log.column("solve_time_us");
+    lc.step_us = log.column("step_time_us");
+    lc.depth_mm = log.column("depth_mm");
+    lc.tilt_deg = log.column("tilt_deg");
+    lc.slack = log.column("slack");
+  }
+
+  MetricsAccumulator metrics;
+  metrics.configure(model.lower_limits(), model.upper_limits(), model.velocity_limits(), max_samples);
+  robot::RobotData metric_data(model);
+  sim::GroundTruth truth;
+  const Eigen::Matrix3d R_W_B = scene_config.X_W_B.linear();
+  const int group = tk.groups().empty() ? -1 : 0;
+  std::vector<double> state_numbers(static_cast<std::size_t>(machine.state_count()));
+  for (int s = 0; s < machine.state_count(); ++s) state_numbers[static_cast<std::size_t>(s)] = s + 1;
+  Eigen::VectorXd qdot_command = Eigen::VectorXd::Zero(n);
+  Eigen::VectorXd q = spec.robot.initial_q;  // measured at the start of each sample
+
+  RunSummary summary;
+  summary.task = spec.name;
+  summary.solver = solver_name;
+  summary.weighting = weighting_name;
+  summary.representation = representation.name;
+  summary.seed = o.seed;
+
+  // ---- the run: one iteration per control sample ----------------------------------------
+  for (int k = 0; k < max_samples; ++k) {
+    const double t = scene.time();
+    q = scene.q();
+    const Vector6d& F_S = scene.sensor().wrench;
+    const auto t_step0 = std::chrono::steady_clock::now();
+    const bool measured = ctrl.measure(q, F_S);
+
+    // What the guards read: contact force along f1, torque about f2 at its origin.
+    const Eigen::Isometry3d& X_W_f1 = td.chain.X_W_f1;
+    const Eigen::Isometry3d& X_W_f2 = td.chain.X_W_f2;
+    const Vector6d F_W_f2 = geometry::shift_wrench(td.F_W_o2, X_W_f2.translation() - td.chain.X_W_o2.translation());
+    meas.time = t;
+    meas.force = X_W_f1.linear().transpose() * F_W_f2.head<3>();
+    meas.torque = X_W_f2.linear().transpose() * F_W_f2.tail<3>();
+    meas.outputs = td.y;
+    meas.orientation = Eigen::Quaterniond(X_W_f1.linear().transpose() * X_W_f2.linear());
+    if (!measured) meas.force.setConstant(std::nan(""));  // the machine answers with the safe stop
+
+    const StepResult& r = machine.update(meas);
+    if (r.entered) {
+      if (o.verbose) std::fprintf(stderr, "  t = %6.3f s  state %s\n", t, machine.state_name(r.state).c_str());
+      for (int i = 0; i < tk.num_outputs(); ++i) {
+        const auto& c = machine.commands()[static_cast<std::size_t>(i)];
+        const task::ControlMode mode = to_control_mode(c.mode);
+        task::set_mode(tk, td, i, mode);
+        const task::OutputCommand& current = td.commands[static_cast<std::size_t>(i)];
+        switch (mode) {
+          case task::ControlMode::kPosition:
+            task::set_position_reference(td, i, c.reference);
+            task::set_gains(td, i, c.gain, current.force_gain);
+            break;
+          case task::ControlMode::kVelocity: task::set_velocity_reference(td, i, c.reference); break;
+          case task::ControlMode::kForce:
+          case task::ControlMode::kTorque:
+            task::set_force_reference(td, i, c.reference);
+            task::set_gains(td, i, current.position_gain, c.gain);
+            break;
+          case task::ControlMode::kFree: break;
+        }
+      }
+      if (group >= 0)
+        task::set_orientation_reference(td, group,
+                                        machine.has_orientation_reference() ? machine.orientation_reference()
+                                                                            : td.Q_cur[static_cast<std::size_t>(group)]);
+      if (machine.has_action(Action::kTare)) scene.tare_sensor();
+      if (machine.has_action(Action::kRelease)) scene.release();
+    }
+    if (machine.finished()) break;
+
+    const controller::ControlStep& step = ctrl.command();
+    const double step_us =
+        std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t_step0).count();
+    qdot_command = step.qdot;
+    // A failed QP does not stop the run: its fallback (hold, q̇ = 0) is already in
+    // step.qdot, the next solvable sample resumes, and the summary counts it.
+    scene.step(qdot_command);
+
+    // Metrics (outside the timed controller step).
+    const Eigen::VectorXd& qdot_meas = scene.qdot();
+    robot::jacobian_into(model, metric_data, scene.q());
+    robot::inertia_matrix_into(model, metric_data, scene.q());
+    const double kinetic = 0.5 * qdot_meas.dot(metric_data.M * qdot_meas);
+    const Eigen::Vector3d omega_W = R_W_B * (metric_data.J.bottomRows<3>() * qdot_meas);
+    const double omega_redundant = X_W_f2.linear().col(2).dot(omega_W);
+    metrics.add_sample(h, q, qdot_command, kinetic, meas.force.norm(), omega_redundant, step_us, step.solve_time_us,
+                       step.qp_status);
+
+    if (log.begin_row()) {
+      scene.ground_truth(truth);
+      log.set(lc.t, t);
+      log.set(lc.state, r.state);
+      log.set(lc.state_number, state_numbers[static_cast<std::size_t>(r.state)]);
+      for (int j = 0; j < n; ++j) {
+        log.set(lc.q0 + j, q[j]);
+        log.set(lc.qdot0 + j, qdot_command[j]);
+      }
+      for (int j = 0; j < 3; ++j) {
+        log.set(lc.F + j, meas.force[j]);
+        log.set(lc.F + 3 + j, meas.torque[j]);
+      }
+      for (int s = 0; s < tk.chain().num_scalars(); ++s) log.set(lc.chi0 + s, td.chain.chi.scalars[s]);
+      const Eigen::Quaterniond& Q = meas.orientation;
+      log.set(lc.Q, Q.w());
+      log.set(lc.Q + 1, Q.x());
+      log.set(lc.Q + 2, Q.y());
+      log.set(lc.Q + 3, Q.z());
+      // Fig. 6 of the paper: the ZYZ read-out of the button orientation, whatever the representation.
+      const Eigen::Vector3d zyz = geometry::quaternion_to_euler(geometry::EulerSequence::ZYZ, Q) * kRadToDeg;
+      for (int j = 0; j < 3; ++j) log.set(lc.euler + j, zyz[j]);
+      log.set(lc.omega_redundant, omega_redundant);
+      log.set(lc.qp_status, static_cast<double>(step.qp_status));
+      log.set(lc.qp_iterations, step.iterations);
+      log.set(lc.solve_us, step.solve_time_us);
+      log.set(lc.step_us, step_us);
+      log.set(lc.depth_mm, truth.insertion_depth * 1e3);
+      log.set(lc.tilt_deg, truth.tilt * kRadToDeg);
+      log.set(lc.slack, step.used_slack ? 1.0 : 0.0);
+    }
+  }
+  if (!machine.finished()) machine.request_safe_stop(scene.time(), StopReason::kTimeout);
+
+  // ---- summary ---------------------------------------------------------------------------
+  metrics.finish(summary);
+  scene.ground_truth(truth);
+  summary.success = machine.status() == MachineStatus::kSucceeded;
+  if (summary.success) {
+    summary.reason = "reached '" + machine.state_name(machine.state()) + "'";
+  } else {
+    const int s = machine.stop_state();
+    summary.reason = std::string(to_string(machine.stop_reason())) +
+                     (s >= 0 ? " in state '" + machine.state_name(s) + "'" : std::string());
+  }
+  for (int i = 0; i < machine.visit_count(); ++i) {
+    const Visit& v = machine.visit(i);
+    summary.states.push_back(machine.state_name(v.state));
+    const double exit = std::isfinite(v.exit_time) ? v.exit_time : scene.time();
+    summary.time_in_state_s.push_back(exit - v.enter_time);
+  }
+  summary.cycle_time_s = scene.time();
+  summary.insertion_depth_mm = truth.insertion_depth * 1e3;
+  summary.full_depth_mm = scene_config.button.body_length * 1e3;
+  summary.final_tilt_deg = truth.tilt * kRadToDeg;
+
+  if (!o.out_dir.empty()) {
+    fs::create_directories(o.out_dir);
+    if (o.write_log) {
+      std::vector<std::string> names;
+      for (int s = 0; s < machine.state_count(); ++s) names.push_back(machine.state_name(s));
+      log.write_csv((fs::path(o.out_dir) / "log.csv").string(), lc.state, names);
+    }
+    write_summary_json(summary, (fs::path(o.out_dir) / "summary.json").string());
+    if (o.write_log && o.write_plots) plot_run(o.out_dir);
+  }
+  return summary;
+}
+
+}  // namespace quatasc::assembly
