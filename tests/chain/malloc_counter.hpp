@@ -1,28 +1,12 @@
 #pragma once
 /// \file
-/// Counts calls to malloc/calloc/realloc/memalign (glibc interposition) on this thread.
-///
-/// Why next to support/counting_allocator.hpp: Eigen's dynamic matrices allocate through
-/// std::malloc, not operator new, so a counting operator new alone does not see them.
-/// Linking malloc_counter.cpp into a test replaces the C allocation functions of that
-/// executable (they forward to glibc's __libc_* functions). operator new of the support
-/// library ends in malloc too, so this counter sees both kinds.
+/// Transitional alias: the malloc-level counter that lived here is now the shared
+/// support/counting_allocator.hpp (AllocationCounter counts malloc and operator new, and
+/// works under QUATASC_SANITIZE). Kept only while tests/task still includes this header and
+/// lists ../chain/malloc_counter.cpp; delete both files once it uses the support counter.
 
-#include <cstddef>
+#include "support/counting_allocator.hpp"
 
 namespace quatasc::test {
-
-class MallocCounter {
- public:
-  MallocCounter();
-  ~MallocCounter();
-  MallocCounter(const MallocCounter&) = delete;
-  MallocCounter& operator=(const MallocCounter&) = delete;
-  /// Allocation calls since construction.
-  std::size_t count() const;
-
- private:
-  std::size_t start_;
-};
-
+using MallocCounter = AllocationCounter;
 }  // namespace quatasc::test

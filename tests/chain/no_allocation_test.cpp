@@ -1,10 +1,10 @@
 // Kinematics, Jacobian, integration and loop closure do not allocate after ChainData is
-// constructed (counted at the malloc level, which also sees Eigen's allocations).
+// constructed (support/counting_allocator.hpp counts at the malloc level, which also
+// sees Eigen's allocations, as well as operator new).
 
 #include <quatasc/chain/loop_closure.hpp>
 
 #include "chain/chain_test_util.hpp"
-#include "chain/malloc_counter.hpp"
 #include "support/counting_allocator.hpp"
 
 #include <gtest/gtest.h>
@@ -31,8 +31,7 @@ TEST(ChainNoAllocation, PerSampleWorkIsAllocationFree) {
     }
     const Eigen::VectorXd chidot = Eigen::VectorXd::Constant(chain.num_velocities(), 0.1);
     int converged = 0;
-    test::MallocCounter mallocs;
-    test::AllocationCounter news;
+    test::AllocationCounter allocations;
     for (const Eigen::Isometry3d& target : targets) {
       converged += close_loop(chain, data, target).converged() ? 1 : 0;
       update_kinematics_and_jacobian(chain, data);
@@ -40,17 +39,16 @@ TEST(ChainNoAllocation, PerSampleWorkIsAllocationFree) {
       (void)element_rotation(chain, data, 4);
       (void)euler_readout(chain, data, 4);
     }
-    EXPECT_EQ(mallocs.count(), 0u) << to_string(rep);
-    EXPECT_EQ(news.count(), 0u) << to_string(rep);
+    EXPECT_EQ(allocations.count(), 0u) << to_string(rep);
     EXPECT_EQ(converged, 200);
   }
 }
 
 TEST(ChainNoAllocation, CounterSeesEigenAllocations) {
   // Guard: the counter must be able to fail.
-  test::MallocCounter mallocs;
+  test::AllocationCounter allocations;
   Eigen::MatrixXd M = Eigen::MatrixXd::Identity(7, 7);
-  EXPECT_GE(mallocs.count(), 1u);
+  EXPECT_GE(allocations.count(), 1u);
   EXPECT_EQ(M.rows(), 7);
 }
 
