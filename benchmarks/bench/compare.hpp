@@ -20,7 +20,7 @@ struct CompareOptions {
   std::vector<std::string> solvers{"pinv", "active_set", "ipopt"};
   std::vector<std::string> weightings{"identity", "paper", "inertia", "velocity"};
   std::vector<std::string> representations{"quaternion", "zyz", "xyz"};
-  int seeds = 3;                  ///< uncertainty draws 1 … seeds (the same for every cell)
+  int seeds = 2;                  ///< uncertainty draws 1 … seeds (the same for every cell)
   int jobs = 1;                   ///< concurrent runs
   int shard_index = 0;            ///< run only the runs i with i % shard_count == shard_index
   int shard_count = 1;

@@ -26,3 +26,17 @@ quatasc_add_gtest(assembly_estop_consistency_test
   SOURCES estop_consistency_test.cpp
   LIBS quatasc_assembly_task_objects quatasc_sim quatasc_urdf
   LABELS assembly)
+
+# The whole assembly in the Bullet scene (a few simulated runs: label sim too).
+quatasc_add_gtest(assembly_runner_test
+  SOURCES runner_test.cpp
+  LIBS quatasc_assembly
+  LABELS "assembly;sim")
+
+# `quatasc-bench run` on every broken task file: one error line naming file:line, exit 1.
+if(TARGET quatasc-bench)
+  add_test(NAME assembly.cli_rejects_bad_tasks
+    COMMAND ${CMAKE_COMMAND} -DBENCH=$<TARGET_FILE:quatasc-bench> -DDIR=${CMAKE_CURRENT_SOURCE_DIR}/bad_tasks
+            -DOUT=${CMAKE_CURRENT_BINARY_DIR}/cli_bad_tasks -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_bad_tasks.cmake)
+  set_tests_properties(assembly.cli_rejects_bad_tasks PROPERTIES LABELS assembly TIMEOUT 120)
+endif()

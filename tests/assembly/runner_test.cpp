@@ -1,0 +1,166 @@
+// The whole assembly (task file → state machine → controller → Bullet scene) on the
+// e-stop task: the runs of issue 6, each asserting physical numbers.
+
+#include <quatasc/assembly/runner.hpp>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace quatasc::assembly {
+namespace {
+
+namespace fs = std::filesystem;
+
+const std::vector<std::string> kPaperStates{"go_to_start", "search", "centre", "reorient", "align", "release", "done"};
+
+// log.csv as columns of numbers (the text column `state` is kept separately).
+struct Log {
+  std::vector<std::string> header;
+  std::vector<std::vector<double>> rows;
+  std::vector<std::string> states;
+  int column(const std::string& name) const {
+    for (std::size_t i = 0; i < header.size(); ++i)
+      if (header[i] == name) return static_cast<int>(i);
+    ADD_FAILURE() << "no column " << name;
+    return 0;
+  }
+};
+
+Log read_log(const fs::path& path) {
+  Log log;
+  std::ifstream f(path);
+  std::string line;
+  std::getline(f, line);
+  std::stringstream h(line);
+  for (std::string c; std::getline(h, c, ',');) log.header.push_back(c);
+  const std::size_t state_col = 1;
+  while (std::getline(f, line)) {
+    std::stringstream s(line);
+    std::vector<double> row;
+    std::size_t c = 0;
+    for (std::string v; std::getline(s, v, ','); ++c) {
+      if (c == state_col) {
+        log.states.push_back(v);
+        row.push_back(0.0);
+      } else {
+        row.push_back(std::stod(v));
+      }
+    }
+    log.rows.push_back(row);
+  }
+  return log;
+}
+
+fs::path fresh_dir(const std::string& name) {
+  const fs::path dir = fs::path(QUATASC_BINARY_DIR) / "test_runs" / name;
+  fs::remove_all(dir);
+  return dir;
+}
+
+void expect_inserted(const RunSummary& s) {
+  EXPECT_TRUE(s.success) << s.reason;
+  EXPECT_EQ(s.states, kPaperStates);
+  EXPECT_NEAR(s.insertion_depth_mm, s.full_depth_mm, 0.5);
+  EXPECT_LT(s.final_tilt_deg, 1.0);
+  EXPECT_LE(s.peak_force_N, 40.0);
+  EXPECT_TRUE(s.joint_limits_respected);
+  EXPECT_TRUE(s.velocity_limits_respected);
+  EXPECT_LE(s.max_qdot_ratio, 1.0);
+  EXPECT_EQ(s.qp_not_solved, 0);
+  EXPECT_GT(s.samples, 1000);
+}
+
+// One nominal run, read three ways (ctest runs every TEST in its own process, so one TEST
+// keeps it to one simulated run).
+TEST(Runner, NominalCase) {
+  RunOptions o;
+  o.task_file = default_task_file();
+  o.out_dir = fresh_dir("nominal").string();
+  const RunSummary nominal = run_assembly(o);
+  const fs::path dir(o.out_dir);
+
+  // States 1 → 6 in order, the button fully inserted, released, within the limits.
+  expect_inserted(nominal);
+  EXPECT_EQ(nominal.solver, "active_set");
+  EXPECT_GT(nominal.time_in_state_s[1], 0.1);  // contact found by the F_z guard while moving down
+  for (const char* f : {"log.csv", "summary.json", "fig5_forces.png", "fig6_euler.png", "fig7_redundant.png"})
+    EXPECT_GT(fs::file_size(dir / f), 1000u) << f;
+
+  // The log: one row per control sample; in the centring state F_z is regulated to the
+  // paper's 10 N (mean over the state's last second).
+  const Log log = read_log(dir / "log.csv");
+  ASSERT_EQ(static_cast<int>(log.rows.size()), nominal.samples);
+  const int fz = log.column("Fz"), t = log.column("t");
+  double centre_end = 0, sum = 0;
+  int count = 0;
+  for (std::size_t r = 0; r < log.rows.size(); ++r)
+    if (log.states[r] == "centre") centre_end = log.rows[r][static_cast<std::size_t>(t)];
+  for (std::size_t r = 0; r < log.rows.size(); ++r)
+    if (log.states[r] == "centre" && log.rows[r][static_cast<std::size_t>(t)] > centre_end - 1.0) {
+      sum += log.rows[r][static_cast<std::size_t>(fz)];
+      ++count;
+    }
+  ASSERT_GT(count, 100);
+  EXPECT_NEAR(sum / count, 10.0, 0.3);
+
+  // Reorientation to upright, the ZYZ representation's singular orientation (θ = 0), with a
+  // smooth joint-velocity command. Bound: the servo's smallest acceleration limit times the
+  // sample period, 15 rad/s² · 4 ms = 0.06 rad/s, is the largest change per sample the robot
+  // can follow at all; a command below it has no spike. The first sample of the state is
+  // excluded: there the task itself steps its reference (new mode and gain).
+  const int theta = log.column("theta_deg"), qd1 = log.column("qdot_1"), phi = log.column("phi_deg");
+  double theta_start = -1, theta_end = -1, max_jump = 0;
+  for (std::size_t r = 1; r < log.rows.size(); ++r) {
+    if (log.states[r] != "reorient") continue;
+    if (theta_start < 0) theta_start = log.rows[r][static_cast<std::size_t>(theta)];
+    theta_end = log.rows[r][static_cast<std::size_t>(theta)];
+    if (log.states[r - 1] != "reorient") continue;
+    for (int j = 0; j < 6; ++j)
+      max_jump = std::max(max_jump, std::abs(log.rows[r][static_cast<std::size_t>(qd1 + j)] -
+                                             log.rows[r - 1][static_cast<std::size_t>(qd1 + j)]));
+  }
+  EXPECT_NEAR(theta_start, 36.0, 1.0);
+  EXPECT_LT(theta_end, 1.05);  // the guard fires at 1° (measured one sample earlier)
+  EXPECT_LT(max_jump, 0.06);
+  // The read-out itself: where the orientation is at θ ≈ 0 (the upright initial pose), φ
+  // jumps by about 180° between two samples: the representation singularity of Fig. 6.
+  double start_phi_jump = 0;
+  for (std::size_t r = 1; r < log.rows.size() && log.states[r] == "go_to_start"; ++r)
+    start_phi_jump = std::max(start_phi_jump, std::abs(log.rows[r][static_cast<std::size_t>(phi)] -
+                                                       log.rows[r - 1][static_cast<std::size_t>(phi)]));
+  EXPECT_GE(start_phi_jump, 150.0);
+}
+
+TEST(Runner, CaseOffUnknownToTheControllerIsStillInserted) {
+  RunOptions o;
+  o.task_file = default_task_file();
+  o.case_offset = Eigen::Vector3d(0.002, -0.0015, 2.0 * M_PI / 180.0);
+  o.write_plots = false;
+  o.out_dir = fresh_dir("case_offset").string();
+  const RunSummary s = run_assembly(o);
+  expect_inserted(s);
+}
+
+TEST(Runner, ConfigurationErrorsThrowWithTheFileName) {
+  RunOptions o;
+  o.task_file = default_task_file();
+  o.solver = "simplex";
+  try {
+    run_assembly(o);
+    FAIL() << "an unknown solver was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("valid solvers are [pinv, active_set, ipopt]"), std::string::npos) << e.what();
+  }
+  o.solver.clear();
+  o.task_file = "/nonexistent/task.yaml";
+  EXPECT_THROW(run_assembly(o), std::runtime_error);
+}
+
+}  // namespace
+}  // namespace quatasc::assembly

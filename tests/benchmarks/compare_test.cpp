@@ -1,0 +1,118 @@
+// `quatasc-bench compare` and `merge` on a tiny grid (2 solvers × 2 weightings × 2
+// representations × 1 seed): one row per run, one aggregated row per cell, every metric
+// present; two shards merged equal the unsharded sweep row for row, which also shows that
+// fixed seeds give identical results across runs (timing columns aside).
+
+#include "bench/compare.hpp"
+#include "bench/report.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <set>
+
+namespace quatasc::bench {
+namespace {
+
+namespace fs = std::filesystem;
+
+CompareOptions tiny(const std::string& out) {
+  CompareOptions o;
+  o.task_file = assembly::default_task_file();
+  o.solvers = {"active_set", "pinv"};
+  o.weightings = {"identity", "paper"};
+  o.representations = {"quaternion", "xyz"};
+  o.seeds = 1;
+  o.jobs = 2;
+  o.progress = false;
+  o.out_dir = (fs::path(QUATASC_BINARY_DIR) / "test_runs" / out).string();
+  fs::remove_all(o.out_dir);
+  return o;
+}
+
+bool is_timing(const std::string& column) { return column.find("_us") != std::string::npos; }
+
+TEST(Compare, TinyGridShardsAndMerge) {
+  const CompareOptions whole = tiny("compare_whole");
+  const Table rows = run_compare(whole);
+  write_compare_outputs(rows, whole.out_dir);
+
+  // One row per run, in run order, each with every column filled.
+  ASSERT_EQ(rows.rows.size(), 8u);
+  for (const char* c : {"solver", "weighting", "representation", "seed", "success", "reason", "cycle_time_s",
+                        "peak_force_N", "motion_joint_1", "motion_joint_6", "motion_base_rad", "motion_wrist_rad",
+                        "kinetic_energy_J", "redundant_rotation_rad", "max_qdot_ratio", "max_qdot_jump",
+                        "step_time_us_median", "step_time_us_p99", "step_time_us_max", "solve_time_us_median",
+                        "solve_time_us_p99", "solve_time_us_max", "qp_not_solved"})
+    EXPECT_NO_THROW(rows.column(c)) << c;
+  for (std::size_t r = 0; r < rows.rows.size(); ++r) {
+    EXPECT_EQ(rows.number(r, "run_index"), static_cast<double>(r));
+    for (const auto& c : rows.header) {
+      if (c == "solver" || c == "weighting" || c == "representation" || c == "reason") continue;
+      const double v = rows.number(r, c);
+      EXPECT_TRUE(std::isfinite(v)) << c << " of run " << r;
+    }
+    // Every run ends (inserted or with a reason), moves the robot and takes samples.
+    EXPECT_FALSE(rows.at(r, "reason").empty());
+    EXPECT_GT(rows.number(r, "samples"), 100.0);
+    EXPECT_GT(rows.number(r, "motion_base_rad") + rows.number(r, "motion_wrist_rad"), 0.01);
+  }
+  // The quaternion cells insert the button.
+  for (std::size_t r = 0; r < rows.rows.size(); ++r)
+    if (rows.at(r, "representation") == "quaternion") {
+      EXPECT_EQ(rows.at(r, "success"), "true") << r;
+    }
+
+  const Table cells = aggregate_cells(rows);
+  ASSERT_EQ(cells.rows.size(), 8u);
+  std::set<std::string> keys;
+  for (std::size_t r = 0; r < cells.rows.size(); ++r) {
+    keys.insert(cells.at(r, "solver") + cells.at(r, "weighting") + cells.at(r, "representation"));
+    EXPECT_EQ(cells.at(r, "runs"), "1");
+  }
+  EXPECT_EQ(keys.size(), 8u);
+  for (const char* f : {"compare.csv", "compare.md", "compare.json", "joint_motion.png", "representations_qdot.png",
+                        "representations_euler.png"})
+    EXPECT_TRUE(fs::exists(fs::path(whole.out_dir) / f)) << f;
+
+  // Shards 0/2 and 1/2, merged, equal the unsharded sweep (timing columns aside).
+  std::vector<std::string> dirs;
+  for (int i = 0; i < 2; ++i) {
+    CompareOptions shard = tiny("compare_shard_" + std::to_string(i));
+    shard.shard_index = i;
+    shard.shard_count = 2;
+    shard.jobs = 1;
+    const Table part = run_compare(shard);
+    EXPECT_EQ(part.rows.size(), 4u);
+    write_compare_outputs(part, shard.out_dir);
+    dirs.push_back(shard.out_dir);
+  }
+  const std::string merged_dir = (fs::path(QUATASC_BINARY_DIR) / "test_runs" / "compare_merged").string();
+  fs::remove_all(merged_dir);
+  merge_directories(dirs, merged_dir);
+  const Table merged = read_csv((fs::path(merged_dir) / "compare.csv").string());
+  ASSERT_EQ(merged.header, rows.header);
+  ASSERT_EQ(merged.rows.size(), rows.rows.size());
+  for (std::size_t r = 0; r < rows.rows.size(); ++r)
+    for (std::size_t c = 0; c < rows.header.size(); ++c)
+      if (!is_timing(rows.header[c])) {
+        EXPECT_EQ(merged.rows[r][c], rows.rows[r][c]) << "run " << r << " column " << rows.header[c];
+      }
+  EXPECT_TRUE(fs::exists(fs::path(merged_dir) / "compare.md"));
+  EXPECT_TRUE(fs::exists(fs::path(merged_dir) / "traces" / "quaternion" / "log.csv"));
+}
+
+TEST(Compare, BadShardAndDuplicateRunsAreErrors) {
+  CompareOptions o = tiny("compare_bad");
+  o.shard_index = 2;
+  o.shard_count = 2;
+  EXPECT_THROW(run_compare(o), std::invalid_argument);
+  Table t;
+  t.header = {"run_index", "x"};
+  t.rows = {{"0", "a"}};
+  EXPECT_THROW(merge_tables({t, t}), std::runtime_error);
+}
+
+}  // namespace
+}  // namespace quatasc::bench
