@@ -13,6 +13,7 @@
 #include <quatasc/sim/estop_scene.hpp>
 #include <quatasc/solvers/registry/registry.hpp>
 
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -118,9 +119,14 @@ RunSummary run_assembly(const RunOptions& o) {
   const task::Task& tk = ctrl.task();
   task::TaskData& td = ctrl.task_data();
 
+  // The chain's feature orientation element (quaternion or Euler triple), or −1.
+  int orientation_element = -1;
+  for (std::size_t e = 0; e < tk.chain().elements().size(); ++e)
+    if (tk.chain().elements()[e].is_feature_orientation()) orientation_element = static_cast<int>(e);
+
   // An Euler chain's first loop closure starts at its coordinates; start them on the
   // conventional branch of the true orientation (from a quaternion closure) rather than at 0.
-  if (!representation.quaternion && !tk.groups().empty()) {
+  if (!representation.quaternion && orientation_element >= 0) {
     chain::FeatureChain twin = compile_chain(spec, parse_representation("quaternion"));
     task::Task twin_task = compile_task(spec, std::move(twin), n, scene_config.X_W_B, scene.sensor_in_flange());
     task::TaskData twin_data(twin_task);
@@ -128,7 +134,7 @@ RunSummary run_assembly(const RunOptions& o) {
     robot::jacobian_into(model, rd, spec.robot.initial_q);
     task::update_constraints(twin_task, twin_data, spec.robot.initial_q, rd.X_base_tip, rd.J);
     const Eigen::Vector3d angles = geometry::quaternion_to_euler(representation.sequence, twin_data.chain.chi.Q);
-    const chain::Element& e = tk.chain().elements()[static_cast<std::size_t>(tk.groups()[0].element)];
+    const chain::Element& e = tk.chain().elements()[static_cast<std::size_t>(orientation_element)];
     for (int k = 0; k < 3; ++k) {
       const chain::Primitive& p = tk.chain().primitives()[static_cast<std::size_t>(e.first_primitive + k)];
       if (p.scalar_index >= 0) td.chain.chi.scalars[p.scalar_index] = angles[k];
@@ -137,6 +143,21 @@ RunSummary run_assembly(const RunOptions& o) {
       const int tp = twin_task.chain().find_scalar(tk.chain().scalar_names()[static_cast<std::size_t>(s)]);
       if (tp >= 0) td.chain.chi.scalars[s] = twin_data.chain.chi.scalars[tp];
     }
+  }
+
+  // Outputs that the Euler representation turned into Euler-coordinate outputs, and the
+  // scalar indices of the three Euler coordinates.
+  std::vector<int> euler_outputs;
+  std::array<int, 3> euler_scalars{-1, -1, -1};
+  if (!representation.quaternion && orientation_element >= 0) {
+    for (int i = 0; i < tk.num_outputs(); ++i)
+      if (spec.outputs[static_cast<std::size_t>(i)].kind == OutputKind::kAngularVelocity &&
+          tk.output(i).kind == task::OutputKind::kFeatureCoordinate)
+        euler_outputs.push_back(i);
+    const chain::Element& e = tk.chain().elements()[static_cast<std::size_t>(orientation_element)];
+    for (int k = 0; k < 3; ++k)
+      euler_scalars[static_cast<std::size_t>(k)] =
+          tk.chain().primitives()[static_cast<std::size_t>(e.first_primitive + k)].scalar_index;
   }
 
   StateMachine machine(spec);
@@ -239,6 +260,20 @@ RunSummary run_assembly(const RunOptions& o) {
         task::set_orientation_reference(td, group,
                                         machine.has_orientation_reference() ? machine.orientation_reference()
                                                                             : td.Q_cur[static_cast<std::size_t>(group)]);
+      if (!euler_outputs.empty()) {
+        // Euler representation: the orientation reference becomes position references of
+        // the Euler coordinates, on the branch nearest to the chain's current angles.
+        Eigen::Vector3d current;
+        for (int k = 0; k < 3; ++k) current[k] = td.chain.chi.scalars[euler_scalars[static_cast<std::size_t>(k)]];
+        const Eigen::Quaterniond Q_ref = machine.has_orientation_reference() ? machine.orientation_reference()
+                                                                              : meas.orientation;
+        const Eigen::Vector3d angles = nearest_euler_angles(representation.sequence, Q_ref, current);
+        for (std::size_t k = 0; k < euler_outputs.size(); ++k) {
+          const int i = euler_outputs[k];
+          if (machine.commands()[static_cast<std::size_t>(i)].mode == OutputMode::kPosition)
+            task::set_position_reference(td, i, angles[static_cast<Eigen::Index>(k)]);
+        }
+      }
       if (machine.has_action(Action::kTare)) scene.tare_sensor();
       if (machine.has_action(Action::kRelease)) scene.release();
     }

@@ -1,7 +1,10 @@
 #include <quatasc/assembly/task_compiler.hpp>
 
+#include <array>
 #include <cctype>
+#include <cmath>
 #include <stdexcept>
+#include <vector>
 
 namespace quatasc::assembly {
 
@@ -18,6 +21,42 @@ Representation parse_representation(const std::string& name) {
   }
   throw std::invalid_argument("unknown orientation representation '" + name +
                               "'; valid are [quaternion, or an Euler sequence: zyz, xyz, zxz, ...]");
+}
+
+Eigen::Vector3d nearest_euler_angles(geometry::EulerSequence sequence, const Eigen::Quaterniond& Q,
+                                     const Eigen::Vector3d& current) {
+  const auto wrap_near = [](double angle, double reference) {
+    return reference + std::remainder(angle - reference, 2.0 * M_PI);
+  };
+  const geometry::EulerDecomposition d = geometry::decompose_euler(sequence, Q, 1e-6);
+  const std::array<int, 3> axes = geometry::euler_axes(sequence);
+  if (d.singular) {
+    // Only the combination of the outer angles is defined: keep the first, solve the last
+    // from R_a2(ψ) = (R_a0(φ) R_a1(θ))⁻¹ R.
+    Eigen::Vector3d a(current[0], d.angles[1], 0.0);
+    const Eigen::Quaterniond rest = (Eigen::Quaterniond(Eigen::AngleAxisd(a[0], Eigen::Vector3d::Unit(axes[0]))) *
+                                     Eigen::Quaterniond(Eigen::AngleAxisd(a[1], Eigen::Vector3d::Unit(axes[1]))))
+                                        .conjugate() *
+                                    Q.normalized();
+    a[2] = wrap_near(2.0 * std::atan2(rest.vec()[axes[2]], rest.w()), current[2]);
+    return a;
+  }
+  // The two branches of a regular orientation: (φ, θ, ψ) and (φ + π, −θ, ψ + π) for proper
+  // sequences, (φ + π, π − θ, ψ + π) for Tait–Bryan ones.
+  const Eigen::Vector3d& a = d.angles;
+  const Eigen::Vector3d b(a[0] + M_PI, geometry::is_proper(sequence) ? -a[1] : M_PI - a[1], a[2] + M_PI);
+  Eigen::Vector3d best = a;
+  double best_distance = 1e300;
+  for (const Eigen::Vector3d& c : {a, b}) {
+    Eigen::Vector3d w;
+    for (int k = 0; k < 3; ++k) w[k] = wrap_near(c[k], current[k]);
+    const double distance = (w - current).squaredNorm();
+    if (distance < best_distance) {
+      best_distance = distance;
+      best = w;
+    }
+  }
+  return best;
 }
 
 task::ControlMode to_control_mode(OutputMode mode) {
@@ -84,9 +123,39 @@ chain::FeatureChain compile_chain(const TaskSpec& spec, const Representation& r)
   }
 }
 
+namespace {
+
+// In an Euler representation the angular-velocity outputs become the Euler coordinates
+// themselves (the classic iTaSC chain the paper compares against): the outputs on the two
+// local axes other than the sequence's last axis map, in output order, to the first two
+// angles (ZYZ: φ, θ with ψ free; XYZ: α, β with γ free); three angular outputs map to all
+// three. Returns, per output, the Euler coordinate's name or "".
+std::vector<std::string> euler_output_coordinates(const TaskSpec& spec, const chain::FeatureChain& chain,
+                                                  const PrimitiveSpec* orientation) {
+  std::vector<std::string> names(spec.outputs.size());
+  if (orientation == nullptr || chain.representation() != chain::Representation::kEuler) return names;
+  const chain::Element& e = chain.elements()[static_cast<std::size_t>(chain.element_index(orientation->name))];
+  const int last_axis = geometry::euler_axes(e.sequence)[2];
+  std::vector<int> angular;
+  for (std::size_t i = 0; i < spec.outputs.size(); ++i)
+    if (spec.outputs[i].kind == OutputKind::kAngularVelocity) angular.push_back(static_cast<int>(i));
+  for (std::size_t k = 0; k < angular.size(); ++k) {
+    const OutputSpec& o = spec.outputs[static_cast<std::size_t>(angular[k])];
+    if (angular.size() < 3 && o.component == last_axis)
+      throw TaskFileError(spec.source_file, o.line,
+                          std::string("output '") + o.name + "': representation " + geometry::to_string(e.sequence) +
+                              " leaves its last axis free, but this output constrains it");
+    if (k < 3) names[static_cast<std::size_t>(angular[k])] = e.angle_names[k];
+  }
+  return names;
+}
+
+}  // namespace
+
 task::Task compile_task(const TaskSpec& spec, chain::FeatureChain chain, int num_joints,
                         const Eigen::Isometry3d& X_W_base, const Eigen::Isometry3d& X_flange_sensor) {
   const PrimitiveSpec* orientation = spec.orientation_primitive();
+  const std::vector<std::string> euler_coordinate = euler_output_coordinates(spec, chain, orientation);
   int line = spec.o2_line;
   try {
     task::TaskBuilder b(std::move(chain), num_joints);
@@ -96,11 +165,14 @@ task::Task compile_task(const TaskSpec& spec, chain::FeatureChain chain, int num
       switch (o.kind) {
         case OutputKind::kCoordinate: b.feature_output(o.name, o.coordinate); break;
         case OutputKind::kJoint: b.joint_output(o.name, o.joint_index); break;
-        case OutputKind::kAngularVelocity:
+        case OutputKind::kAngularVelocity: {
           if (orientation == nullptr)
             throw std::invalid_argument("output '" + o.name + "' needs a quaternion or Euler element in the chain");
-          b.angular_velocity_output(o.name, orientation->name, o.component);
+          const std::string& coordinate = euler_coordinate[static_cast<std::size_t>(&o - spec.outputs.data())];
+          if (!coordinate.empty()) b.feature_output(o.name, coordinate);
+          else b.angular_velocity_output(o.name, orientation->name, o.component);
           break;
+        }
       }
     }
     return b.build();
