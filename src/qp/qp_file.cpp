@@ -13,7 +13,8 @@ namespace quatasc::qp {
 
 namespace {
 
-// Dense storage is used, so absurd counts are refused before allocating.
+// Dense storage is used, so absurd counts are refused before allocating: P (n×n) and A
+// (m×n) each hold at most kMaxDenseEntries doubles (400 MB).
 constexpr long kMaxVariables = 20000;
 constexpr long kMaxDenseEntries = 50'000'000;
 
@@ -36,6 +37,8 @@ class Reader {
     std::string line;
     while (std::getline(in_, line)) {
       ++line_no_;
+      // A UTF-8 byte-order mark (what some Windows editors write first) is not content.
+      if (line_no_ == 1 && line.compare(0, 3, "\xEF\xBB\xBF") == 0) line.erase(0, 3);
       if (!line.empty() && line.back() == '\r') line.pop_back();
       const auto first = line.find_first_not_of(" \t");
       if (first == std::string::npos || line[first] == '#') continue;
@@ -159,8 +162,12 @@ QpFile parse_qp(std::istream& in, const std::string& source) {
   const long n = rd.integer(rd.keyword_value("n", "<variables>"), "n");
   if (n < 1 || n > kMaxVariables)
     rd.fail("n", "variable count " + std::to_string(n) + " outside [1, " + std::to_string(kMaxVariables) + "]");
+  if (n * n > kMaxDenseEntries)  // n ≤ 20000: no overflow
+    rd.fail("n", "variable count " + std::to_string(n) + ": the dense P would have n*n = " + std::to_string(n * n) +
+                     " entries, more than " + std::to_string(kMaxDenseEntries));
   const long m = rd.integer(rd.keyword_value("m", "<constraints>"), "m");
-  if (m < 0 || m * n > kMaxDenseEntries)
+  // m > limit / n, not m * n > limit: the product of two file integers may overflow.
+  if (m < 0 || m > kMaxDenseEntries / n)
     rd.fail("m", "constraint count " + std::to_string(m) + " outside [0, " +
                      std::to_string(kMaxDenseEntries / n) + "] for n = " + std::to_string(n));
   rd.triplets("P", f.P, n, n, true);

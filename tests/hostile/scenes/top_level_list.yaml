@@ -1,0 +1,3 @@
+# hostile: a list document
+- world
+- case

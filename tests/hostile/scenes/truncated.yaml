@@ -1,0 +1,55 @@
+# quatasc — the e-stop button insertion scene (Bullet, quatasc::sim::load_scene).
+#
+# Units: SI (m, kg, s, N, N m, rad); keys say the unit. Angles only in keys ending _deg.
+# Poses are given as <name>_xyz_m and <name>_rpy_deg with URDF's convention
+# R = Rz(yaw) Ry(pitch) Rx(roll).
+# Frames (include/quatasc/sim/scene_config.hpp): W world, C case (o1: centre of the top
+# face, z up), H hole (f1), F flange (tool0), S sensor (= undeflected gripper base G, o2),
+# T button tip (f2: centre of the body's end face, z along the axis towards the head).
+# Every key is required; unknown keys are errors.
+# Where a figure is not a published one it is an estimate, marked (est.).
+
+world:
+  robot_base_xyz_m: [0.0, 0.0, 0.0]       # the IRB140's base_link in the world
+  robot_base_rpy_deg: [0.0, 0.0, 0.0]
+
+case:                                     # the yellow case: hollow box, hole in its top plate
+  nominal_xyz_m: [0.45, 0.0, 0.10]        # nominal pose of C (what the controller knows)
+  nominal_rpy_deg: [0.0, 0.0, 0.0]
+  outer_size_m: [0.12, 0.08, 0.06]        # x, y, z of the box (est.); top face at z_C = 0
+  top_thickness_m: 0.004                  # panel thickness = length of the hole (est.)
+  wall_thickness_m: 0.004                 # side walls and bottom (est.)
+  hole_center_m: [0.02, 0.0]              # hole centre in C: off-centre, so case yaw moves it
+  hole_diameter_m: 0.0223                 # standard mounting hole of a 22 mm device
+  hole_wedges: 64                         # convex wedges around the hole (recipe: 64)
+  wedge_ring_width_m: 0.008               # radial extent of the wedge ring beyond the hole
+  margin_m: 0.0001                        # Bullet collision margin, compensated in the geometry
+  friction: 0.3                           # Coulomb coefficient button/case (est., PBT plastics)
+
+button:                                   # the red button (rotationally symmetric)
+  body_diameter_m: 0.0220                 # standard 22 mm device
+  body_length_m: 0.020                    # tip face to the underside of the head (est.)
+  head_diameter_m: 0.030                  # rests on the case when fully inserted (est.)
+  head_length_m: 0.012                    # (est.)
+  mass_kg: 0.030                          # (est.)
+  margin_m: 0.0001
+  friction: 1.0                           # multiplies the partner's coefficient (Bullet's rule)
+
+gripper:                                  # rigid parts carried by the sensor, in G (z_G away from the flange)
+  parts:
+    - name: mount                         # adapter plate on the sensor's tool face (est.)
+      size_m: [0.080, 0.080, 0.015]
+      center_m: [0.0, 0.0, 0.0075]
+      mass_kg: 0.40
+    - name: finger_block                  # gripper housing + fingers on the button's head, off the flange axis (est.)
+      size_m: [0.040, 0.040, 0.045]       # narrow around the button axis, so a 36 deg tilt keeps it off the case
+      center_m: [0.030, 0.0, 0.0375]
+      mass_kg: 0.50
+  margin_m: 0.0001
+  friction: 0.5                           # gripper on button / case, times the partner's (est.)
+  # Nominal grasp: button tip T in G. The button axis is parallel to the flange axis but
+  # 30 mm off it, so the redundant rotation about the button axis moves the wrist (paper §4).
+  grasp_xyz_m: [0.030, 0.0, 0.092]        # 0.060 to the head's top + 0.012 head + 0.020 body
+  grasp_rpy_deg: [180.0, 0.0, 0.0]        # z_T points back towards the flange
+
+sensor:                                 

@@ -1,0 +1,3 @@
+# hostile: nothing but comments
+# a
+# b

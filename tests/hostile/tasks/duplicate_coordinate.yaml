@@ -1,0 +1,196 @@
+# hostile: two chain coordinates named x
+# The emergency-stop button insertion of Stolt et al., §4 (the paper's experiment).
+#
+# Units are SI (m, rad, s, N, N m); degrees only in keys ending in _deg.
+# Frames (as the scene file data/scenes/estop.yaml names them):
+#   o1  the yellow case: origin at the centre of its top face, z up out of the hole
+#   f1  the hole centre on the top face, with o1's orientation
+#   f2  the button tip: centre of the end face, z along the symmetry axis towards the head
+#   o2  the gripper base, with the flange's orientation (fixed to the flange)
+# Feature coordinates f1 -> f2: x, y, z along the f1 axes, then ZYZ (phi, theta, psi),
+# which the library runs as one quaternion Q (the paper's §4.1); psi, the rotation about
+# the button axis, is the redundant direction and is no output.
+# Forces are those the environment exerts on the tool, along the f1 axes; pressing the
+# button down into the case reads F_z > 0. Torques are about the f2 axes at the tip.
+
+version: 1
+name: estop_insertion
+description: Insert a 22 mm emergency-stop button into a 22.3 mm hole (Stolt et al. 2012, §4.3)
+
+robot:
+  urdf: ../../../data/robots/irb140.urdf
+  base_link: base_link
+  tip_link: tool0                    # the flange; o2 is fixed to it
+  initial_q_deg: [0, 20, 20, 0, 50, 0]  # tool pointing down about 0.15 m above the case: state 1 has a short, slow approach
+
+scene: ../../../data/scenes/estop.yaml
+
+control:
+  period: 0.004                      # 250 Hz, the rate of the paper's controller (and of ABB's external interface)
+  solver: active_set                 # the real-time QP backend
+  weighting:
+    diagonal: [10, 10, 10, 1, 1, 1]  # eq. (14): move the wrist (joints 4-6) rather than the base joints
+
+limits:
+  force: 50                          # [N] safe stop above it: 5x the 10 N pressing force, above the 40 N the tests allow
+  torque: 10                         # [N m] safe stop above it: the jam at the start of reorientation peaks at 5.2 N m (nominal run); a real jam goes well beyond
+  joint_margin_deg: 5                # velocity dampers act within 5 deg of a joint limit
+
+frames:
+  # The controller's nominal model; each figure is the scene file's nominal one (checked
+  # by tests/assembly/estop_consistency_test.cpp), the true case pose may be perturbed.
+  o1:                                # the case C in the world (scene: case.nominal_*)
+    position: [0.45, 0.0, 0.10]      # 0.45 m in front of axis 1, top face 0.10 m up: the wrist is neither stretched nor folded
+    orientation: {euler: ZYX, angles_deg: [0, 0, 0]}  # case edges along the world axes
+  o2:                                # gripper base G in the flange (tool0) frame (scene: sensor.flange_to_sensor_*)
+    position: [0, 0, 0.035]          # on the tool face of the 35 mm F/T sensor
+    orientation: identity            # the paper: o2 has the flange's orientation
+
+chain:
+  o1_f1:
+    - fixed: {position: [0.02, 0, 0]}  # the hole centre, 20 mm off the case centre (scene: case.hole_center_m)
+  f1_f2:
+    - translation: {name: x, axis: x}  # tip position along the f1 axes [m]
+    - translation: {name: x, axis: y}
+    - translation: {name: z, axis: z}
+    - euler: {name: Q, sequence: ZYZ, coordinates: [phi, theta, psi]}  # run as one quaternion Q
+  f2_o2:
+    # The grasp, written as the button tip in the gripper base (scene: gripper.grasp_*)
+    # and inverted by the reader. The button axis is parallel to the flange axis but 30 mm
+    # off it, so it is not the joint-6 axis and the redundant rotation psi moves the wrist.
+    - fixed:
+        position: [0.030, 0, 0.092]                        # 60 mm to the head's top + 12 mm head + 20 mm body
+        orientation: {euler: ZYX, angles_deg: [0, 0, 180]}  # R_z(0) R_y(0) R_x(180 deg): z_f2 points back to the flange
+        inverse: true
+
+outputs:                             # eq. (10)
+  - {name: x, coordinate: x}
+  - {name: y, coordinate: y}
+  - {name: z, coordinate: z}
+  - {name: wx, angular_velocity: x}  # angular velocity of Q about its local x axis (f2)
+  - {name: wy, angular_velocity: y}
+
+gains:
+  # position [1/s]; force [m/(N s)]; torque [rad/(N m s)].
+  # Position 2/s: a 0.1 m approach starts at 0.2 m/s and settles to 0.5 mm in 2.7 s.
+  # Force 5e-4: with the 1e4 N/m sensor spring (scene: sensor.linear_stiffness) the force
+  # loop closes at 5 rad/s, far below the 2/h = 500 rad/s stability bound of the sampled loop.
+  # Torque 0.05: with the 100 N m/rad grasp and sensor spring (the softest link) the
+  # torque loop also closes at 5 rad/s.
+  x: {position: 2.0, force: 5.0e-4}
+  y: {position: 2.0, force: 5.0e-4}
+  z: {position: 2.0, force: 5.0e-4}
+  wx: {position: 2.0, torque: 0.05}  # position: the eq. (8) gain about x_Q
+  wy: {position: 2.0, torque: 0.05}
+
+initial: go_to_start
+
+states:
+  - name: go_to_start
+    description: (1) position control to a start pose above the nominal hole, tilted
+    outputs:
+      x: {mode: position, position: 0.0}     # over the nominal hole centre in x
+      y: {mode: position, position: 0.003}   # 3 mm to +y: the tilted button's lowest rim point (8.9 mm to -y of the tip) lands 5.9 mm from the centre, inside the 11.15 mm radius also with a 2 mm case error
+      z: {mode: position, position: 0.015}   # tip 15 mm up: the lowest rim point (6.5 mm below the tip at 36 deg) clears the case by 8.5 mm
+      wx: {mode: position}
+      wy: {mode: position}
+    orientation: {euler: ZYZ, angles_deg: [-90, 36, 90]}  # the paper's start: 36 deg tilt about x_f1
+    guards:
+      - when:
+          all:
+            - reached: {output: x, tolerance: 0.0005}   # 0.5 mm: well inside the 5.9 mm margin above
+            - reached: {output: y, tolerance: 0.0005}
+            - reached: {output: z, tolerance: 0.0005}
+            - orientation_reached: {tolerance_deg: 0.5}  # 0.5 deg of tilt moves the lowest rim point by 0.1 mm
+        next: search
+    timeout: 10.0                    # [s] 3.7x the 2.7 s a 0.1 m approach needs at 2/s
+
+  - name: search
+    description: (2) guarded search for contact along z (velocity control of y3)
+    actions: [tare]                  # the tool hangs free at the start pose: zero the sensor here
+    outputs:
+      x: {mode: position, position: hold}
+      y: {mode: position, position: hold}
+      z: {mode: velocity, velocity: -0.01}   # 10 mm/s down: contact at k = 1e4 N/m grows 0.4 N per 4 ms sample, so 3 N is seen within 8 samples
+      wx: {mode: position}
+      wy: {mode: position}
+    orientation: hold
+    guards:
+      - when: {force: {component: z, above: 3.0}}  # [N] ten times the sensor noise of a few tenths of a newton, below the 10 N press
+        next: centre
+    timeout: 5.0                     # [s] 25 mm at 10 mm/s is 2.5 s; no contact by then means the case is not where it should be
+
+  - name: centre
+    description: (3) force control to the hole centre (F_x, F_y -> 0, F_z -> 10 N)
+    outputs:
+      x: {mode: force, force: 0.0}
+      y: {mode: force, force: 0.0}
+      z: {mode: force, force: 10.0}  # [N] the paper's pressing force
+      wx: {mode: position}
+      wy: {mode: position}
+    orientation: hold                # keep the tilt while centring
+    guards:
+      - when:
+          any:
+            - all:
+                - force: {component: xy, below: 1.0}   # [N] lateral force 10 % of the press: centred
+                - output: {name: z, below: -0.002}     # [m] tip 2 mm below the top face: the tilted button is in the hole
+                - time_in_state: {at_least: 0.5}       # [s] 2.5 force-loop time constants: not a transient
+            - time_in_state: {at_least: 3.0}           # [s] 15 time constants: centred as well as it will be
+        next: reorient
+    timeout: 6.0                     # [s] never reached (the 3 s guard fires first); kept because every state has one
+
+  - name: reorient
+    description: (4) reorient to the assumed upright position while pressing
+    outputs:
+      x: {mode: force, force: 0.0}
+      y: {mode: force, force: 0.0}
+      z: {mode: force, force: 10.0}  # [N] keep pressing: the button slides down as it straightens
+      wx: {mode: position, gain: 0.5}  # [1/s] slow: the rim must slide along the hole edge, not be levered against it
+      wy: {mode: position, gain: 0.5}
+    # Upright. In ZYZ this is theta = 0, the representation singularity; as a quaternion
+    # it is the identity and perfectly regular (the point of the paper).
+    orientation: {euler: ZYZ, angles_deg: [-90, 0, 90]}
+    guards:
+      - when: {orientation_reached: {tolerance_deg: 1.0}}  # 1 deg, the tilt the issue accepts after insertion
+        next: align
+    timeout: 15.0                    # [s] 36 deg at 0.5/s decays to 1 deg in 7.2 s free; contact friction slows it
+
+  - name: align
+    description: (5) torques about x and y -> 0, pushing the button fully down
+    outputs:
+      x: {mode: force, force: 0.0}
+      y: {mode: force, force: 0.0}
+      z: {mode: force, force: 10.0}  # [N]
+      wx: {mode: torque, torque: 0.0}
+      wy: {mode: torque, torque: 0.0}
+    guards:
+      - when:
+          any:
+            - all:
+                - output: {name: z, below: -0.019}   # [m] within 1 mm of the 20 mm body length: the head is on the case
+                - time_in_state: {at_least: 0.5}     # [s] let the torque loop settle
+            - time_in_state: {at_least: 3.0}         # [s] 15 torque-loop time constants
+        next: release
+    timeout: 5.0                     # [s] never reached (the 3 s guard fires first)
+
+  - name: release
+    description: (6) release the button and move away in +z
+    actions: [release]
+    outputs:
+      x: {mode: position, position: hold}
+      y: {mode: position, position: hold}
+      z: {mode: velocity, velocity: 0.02}  # [m/s] 20 mm/s up
+      wx: {mode: position}
+      wy: {mode: position}
+    orientation: hold
+    guards:
+      - when:
+          any:
+            - output: {name: z, above: 0.03}     # [m] 50 mm above the inserted tip: clear of the button head
+            - time_in_state: {at_least: 4.0}     # [s] 80 mm of travel at 20 mm/s
+        next: done
+    timeout: 6.0                     # [s] never reached (the 4 s guard fires first)
+
+  - name: done
+    terminal: success

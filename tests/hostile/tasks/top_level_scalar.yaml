@@ -1,0 +1,2 @@
+# hostile: a scalar document
+just text
