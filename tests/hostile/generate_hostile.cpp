@@ -78,14 +78,17 @@ std::string states_20000(const std::string& head) {
   const std::string outputs =
       "outputs: {x: {mode: position, position: 0.0}, y: {mode: position, position: 0.003}, "
       "z: {mode: position, position: 0.015}, wx: {mode: position}, wy: {mode: position}}, "
-      "orientation: {euler: ZYZ, angles_deg: [-90, 36, 90]}";
+      "orientation: &r {euler: ZYZ, angles_deg: [-90, 36, 90]}";
   constexpr int kStates = 20000;
   for (int i = 0; i < kStates; ++i) {
     // The last state's guard points nowhere: the reader must get through all of them and
-    // name that line.
+    // name that line. State 0 anchors its outputs, orientation and guard condition, the
+    // others alias them, so that 20 000 states stay below the 4 MiB file limit.
     const std::string next = i + 1 < kStates ? "s" + std::to_string(i + 1) : "nowhere";
-    t += "  - {name: s" + std::to_string(i) + ", " + outputs +
-         ", guards: [{when: {time_in_state: {at_least: 0.01}}, next: " + next + "}], timeout: 1.0}\n";
+    const std::string body = i == 0 ? "outputs: &o " + outputs.substr(9) : "outputs: *o, orientation: *r";
+    const std::string when = i == 0 ? "&w {time_in_state: {at_least: 0.01}}" : "*w";
+    t += "  - {name: s" + std::to_string(i) + ", " + body + ", guards: [{when: " + when + ", next: " + next +
+         "}], timeout: 1.0}\n";
   }
   return t + "  - {name: done, terminal: success}\n";
 }
