@@ -162,7 +162,13 @@ std::string to_json(const RunSummary& s) {
     o << (i ? ", " : "") << json_quote(qp::to_string(static_cast<qp::Status>(i))) << ": " << s.qp_status_counts[i];
   o << "},\n";
   o << "  \"qp_not_solved\": " << s.qp_not_solved << ",\n";
-  o << "  \"samples\": " << s.samples << "\n";
+  o << "  \"samples\": " << s.samples << ",\n";
+  o << "  \"fault\": " << json_quote(s.fault) << ",\n";
+  o << "  \"fault_time_s\": " << number(s.fault_time_s) << ",\n";
+  o << "  \"fault_sample\": " << s.fault_sample << ",\n";
+  o << "  \"stopped_at_max_time\": " << (s.stopped_at_max_time ? "true" : "false") << ",\n";
+  o << "  \"injected_sensor_samples\": " << s.injected_sensor_samples << ",\n";
+  o << "  \"injected_solver_samples\": " << s.injected_solver_samples << "\n";
   o << "}\n";
   return o.str();
 }

@@ -105,7 +105,9 @@ RunSummary run_assembly(const RunOptions& o) {
   sim::EstopScene scene(scene_config, model, spec.robot.initial_q, uncertainty);
 
   const std::string solver_name = o.solver.empty() ? spec.control.solver : o.solver;
-  controller::SolverFactory factory = [solver_name] { return solvers::make(solver_name); };
+  // Injected faults (tests, --inject-fault): forced QP failures act through the factory.
+  FaultInjector injector(o.faults, spec.control.period);
+  controller::SolverFactory factory = injector.wrap([solver_name] { return solvers::make(solver_name); });
   factory();  // an unknown name throws here, at configuration
   controller::WeightingMatrix weighting = make_weighting(spec, o.weighting, model);
   const std::string weighting_name = o.weighting.empty() ? controller::to_string(weighting.weighting()) : o.weighting;
@@ -162,6 +164,8 @@ RunSummary run_assembly(const RunOptions& o) {
 
   StateMachine machine(spec);
   Measurements meas = machine.make_measurements();
+  SensorMonitor monitor(o.sensor_monitor, spec.limits.force, machine);  // sensor fault detection
+  bool stopped_at_max_time = false;
   const double h = spec.control.period;
   double horizon = 1.0;
   for (const auto& s : spec.states) horizon += s.timeout;
@@ -219,7 +223,19 @@ RunSummary run_assembly(const RunOptions& o) {
   for (int k = 0; k < max_samples; ++k) {
     const double t = scene.time();
     q = scene.q();
-    const Vector6d& F_S = scene.sensor().wrench;
+    if (!(t < o.max_time - 0.5 * h)) {
+      stopped_at_max_time = true;
+      break;
+    }
+    // The reading as the controller sees it (injected faults applied), checked before use:
+    // a fault stops the task in this sample (the machine's update below then only
+    // confirms the stop and the loop ends before any command reaches the servo).
+    const sim::SensorReading& reading = injector.sensor(k, t, scene.sensor());
+    if (monitor.check(reading, k, t, machine.state()) != SensorFault::kNone) {
+      if (o.verbose) std::fprintf(stderr, "  t = %6.3f s  %s\n", t, to_string(monitor.last_fault().fault));
+      machine.request_safe_stop(t, monitor.last_fault().stop_reason);
+    }
+    const Vector6d& F_S = reading.wrench;
     const auto t_step0 = std::chrono::steady_clock::now();
     const bool measured = ctrl.measure(q, F_S);
 
@@ -282,6 +298,11 @@ RunSummary run_assembly(const RunOptions& o) {
     const controller::ControlStep& step = ctrl.command();
     const double step_us =
         std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t_step0).count();
+    if (r.entered && machine.has_action(Action::kTare)) {
+      monitor.tared();  // the reading steps at a tare: not a spike
+      injector.tared(t);
+    }
+    if (o.on_sample) o.on_sample(SampleView{k, t, r.state, &q, &reading, &step, &scene});
     qdot_command = step.qdot;
     // A failed QP does not stop the run: its fallback (hold, q̇ = 0) is already in
     // step.qdot, the next solvable sample resumes, and the summary counts it.
@@ -342,6 +363,27 @@ RunSummary run_assembly(const RunOptions& o) {
     summary.reason = std::string(to_string(machine.stop_reason())) +
                      (s >= 0 ? " in state '" + machine.state_name(s) + "'" : std::string());
   }
+  // Fault handling: a detected sensor fault names itself in the reason (the machine only
+  // knows "invalid measurement"; a spike above the force limit stays "force_limit"), with
+  // its numbers in `fault`; a run cut at max_time says so rather than "timeout".
+  const SensorFaultRecord& fault = monitor.first_fault();
+  if (fault.fault != SensorFault::kNone) {
+    summary.fault = monitor.describe(fault, machine);
+    summary.fault_time_s = fault.time;
+    summary.fault_sample = fault.sample;
+    if (machine.stop_reason() == StopReason::kInvalidMeasurement) {
+      const int s = machine.stop_state();
+      summary.reason = std::string("sensor fault: ") + to_string(fault.fault) +
+                       (s >= 0 ? " in state '" + machine.state_name(s) + "'" : std::string());
+    }
+  }
+  if (stopped_at_max_time) {
+    summary.stopped_at_max_time = true;
+    const int s = machine.stop_state();
+    summary.reason = "stopped at max_time" + (s >= 0 ? " in state '" + machine.state_name(s) + "'" : std::string());
+  }
+  summary.injected_sensor_samples = injector.corrupted_sensor_samples();
+  summary.injected_solver_samples = injector.forced_solver_samples();
   for (int i = 0; i < machine.visit_count(); ++i) {
     const Visit& v = machine.visit(i);
     summary.states.push_back(machine.state_name(v.state));

@@ -40,3 +40,10 @@ if(TARGET quatasc-bench)
             -DOUT=${CMAKE_CURRENT_BINARY_DIR}/cli_bad_tasks -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_bad_tasks.cmake)
   set_tests_properties(assembly.cli_rejects_bad_tasks PROPERTIES LABELS assembly TIMEOUT 120)
 endif()
+
+# Faults (issue 8): sensor faults, forced QP failures and limits in simulated runs, and
+# the detector and injector on their own.
+quatasc_add_gtest(assembly_faults_test
+  SOURCES faults_test.cpp sensor_monitor_test.cpp
+  LIBS quatasc_assembly
+  LABELS "assembly;sim")

@@ -53,6 +53,17 @@ struct RunSummary {
   std::array<int, 5> qp_status_counts{};  ///< indexed by qp::Status
   int qp_not_solved = 0;
   int samples = 0;
+
+  // Fault handling (issue 8).
+  /// The first detected sensor fault: what, in which state, when ("" if none), e.g.
+  /// "sensor fault: stale reading (time stamp not advanced for 3 samples) in state 'search'
+  /// at t = 3.008 s (sample 752)". A detected fault ends the run in the safe stop.
+  std::string fault;
+  double fault_time_s = -1.0;          ///< time of that fault [s]; −1 if none
+  int fault_sample = -1;               ///< its control sample; −1 if none
+  bool stopped_at_max_time = false;    ///< the run was cut at RunOptions::max_time
+  int injected_sensor_samples = 0;     ///< samples whose reading fault injection corrupted
+  int injected_solver_samples = 0;     ///< samples whose QP solves fault injection forced to fail
 };
 
 /// Accumulates the per-sample metrics of a run. configure() allocates; add_sample() does not.

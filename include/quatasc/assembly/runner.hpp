@@ -4,13 +4,19 @@
 /// constraint rows, QP) at the task's control rate against the Bullet scene, and the run
 /// is logged and summarised. Nothing about a particular task is hard-coded here.
 
+#include <quatasc/assembly/fault_injection.hpp>
 #include <quatasc/assembly/run_summary.hpp>
+#include <quatasc/assembly/sample_view.hpp>
+#include <quatasc/assembly/sensor_monitor.hpp>
 
 #include <Eigen/Core>
 
 #include <cstdint>
+#include <functional>
+#include <limits>
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace quatasc::assembly {
 
@@ -32,6 +38,19 @@ struct RunOptions {
   bool write_plots = true;
   /// Progress lines (state transitions) to stderr.
   bool verbose = false;
+
+  // Fault handling (issue 8).
+  /// Faults to inject (tests, `quatasc-bench run --inject-fault`); empty: none.
+  std::vector<FaultSpec> faults;
+  /// Sensor fault detection (stale periods, spike bounds, optional free-space states). A
+  /// detected fault stops the task (safe stop) in the sample it is detected.
+  SensorMonitorSettings sensor_monitor;
+  /// End the run at the first sample with t ≥ max_time [s] (tests that need only the
+  /// first states); the summary then says "stopped at max_time". Infinite: no limit.
+  double max_time = std::numeric_limits<double>::infinity();
+  /// Called every control sample after the controller's command, before the servo gets it
+  /// (tests assert on every command). Must not throw; empty: not called.
+  std::function<void(const SampleView&)> on_sample;
 };
 
 /// Runs one assembly to its end (success, safe stop or timeout) and returns its summary.
