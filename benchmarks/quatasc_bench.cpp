@@ -1,6 +1,7 @@
 // quatasc-bench: the main program. `run` one assembly, `compare` a sweep of solvers ×
 // weightings × representations × seeds, `merge` shards of a sweep.
 
+#include <quatasc/assembly/fault_injection.hpp>
 #include <quatasc/assembly/plots.hpp>
 #include <quatasc/assembly/runner.hpp>
 
@@ -69,6 +70,7 @@ const std::vector<std::string> kRepresentations{"quaternion", "zyz", "xyz"};
 
 void print_summary(const RunSummary& s, const std::string& out_dir) {
   std::printf("assembly: %s (%s)\n", s.success ? "SUCCESS" : "FAILED", s.reason.c_str());
+  if (!s.fault.empty()) std::printf("  %s\n", s.fault.c_str());
   std::printf("  states:");
   for (std::size_t i = 0; i < s.states.size(); ++i) std::printf(" %s(%.2fs)", s.states[i].c_str(), s.time_in_state_s[i]);
   std::printf("\n  cycle time %.2f s, peak force %.1f N, insertion depth %.2f of %.2f mm, final tilt %.2f deg\n",
@@ -84,6 +86,7 @@ void print_summary(const RunSummary& s, const std::string& out_dir) {
 int command_run(int argc, char** argv) {
   quatasc::assembly::RunOptions o;
   std::string case_offset;
+  std::vector<std::string> faults, free_space;
   po::options_description desc("quatasc-bench run: run one assembly");
   desc.add_options()("help,h", "this help")(
       "task", po::value(&o.task_file)->default_value(quatasc::assembly::default_task_file()), "task file (YAML)")(
@@ -93,6 +96,11 @@ int command_run(int argc, char** argv) {
       "seed", po::value(&o.seed)->default_value(0), "seed of the sensor noise")(
       "case-offset", po::value(&case_offset), "true case pose error DX_MM,DY_MM,DYAW_DEG, unknown to the controller")(
       "out", po::value(&o.out_dir)->default_value("results"), "output folder")(
+      "inject-fault", po::value(&faults)->composing(),
+      "inject KIND@T[,samples=N,every=N,magnitude=X,axis=I]; KIND: nan|inf|stale|spike|drift|infeasible|"
+      "iteration_limit|numerical_error (repeatable)")(
+      "free-space-state", po::value(&free_space)->composing(),
+      "a state whose true contact force is ~0 after a tare (drift check), e.g. search (repeatable)")(
       "quiet,q", "no progress lines");
   po::variables_map vm;
   po::store(po::command_line_parser(argc, argv).options(desc).run(), vm);
@@ -111,6 +119,8 @@ int command_run(int argc, char** argv) {
                                     parse_number(parts[1], "--case-offset") * 1e-3,
                                     parse_number(parts[2], "--case-offset") * M_PI / 180.0);
   }
+  for (const auto& f : faults) o.faults.push_back(quatasc::assembly::parse_fault_spec(f));
+  o.sensor_monitor.free_space_states = free_space;
   o.verbose = !vm.count("quiet");
   const RunSummary s = quatasc::assembly::run_assembly(o);
   print_summary(s, o.out_dir);

@@ -164,14 +164,14 @@ states:
       wx: {mode: torque, torque: 0.0}
       wy: {mode: torque, torque: 0.0}
     guards:
+      # Success needs the button in: there is no time-only way out of this state (a drifting
+      # sensor bias once let a time guard report success with the button out of the hole).
       - when:
-          any:
-            - all:
-                - output: {name: z, below: -0.019}   # [m] within 1 mm of the 20 mm body length: the head is on the case
-                - time_in_state: {at_least: 0.5}     # [s] let the torque loop settle
-            - time_in_state: {at_least: 3.0}         # [s] 15 torque-loop time constants
+          all:
+            - output: {name: z, below: -0.019}   # [m] within 1 mm of the 20 mm body length: the head is on the case
+            - time_in_state: {at_least: 0.5}     # [s] let the torque loop settle
         next: release
-    timeout: 5.0                     # [s] never reached (the 3 s guard fires first)
+    timeout: 5.0                     # [s] not inserted by then: safe stop
 
   - name: release
     description: (6) release the button and move away in +z
