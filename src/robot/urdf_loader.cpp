@@ -9,12 +9,14 @@
 #include <console_bridge/console.h>
 #include <urdf_parser/urdf_parser.h>
 
+#include <Eigen/Eigenvalues>
+
 #include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <map>
 #include <mutex>
-#include <regex>
+#include <set>
 #include <sstream>
 
 namespace quatasc::robot {
@@ -28,13 +30,16 @@ class CollectingHandler : public console_bridge::OutputHandler {
  public:
   void log(const std::string& text, console_bridge::LogLevel level, const char*, int) override {
     if (level < console_bridge::CONSOLE_BRIDGE_LOG_WARN) return;
+    if (level >= console_bridge::CONSOLE_BRIDGE_LOG_ERROR) error_ = true;
     if (!text_.empty()) text_ += "; ";
     text_ += text;
   }
   const std::string& text() const { return text_; }
+  bool error() const { return error_; }
 
  private:
   std::string text_;
+  bool error_ = false;
 };
 
 std::mutex g_console_mutex;
@@ -53,26 +58,81 @@ urdf::ModelInterfaceSharedPtr parse_collecting(const std::string& xml, const std
   }
   console_bridge::restorePreviousOutputHandler();
   messages = handler.text();
+  // urdfdom logs some errors (e.g. a mass that is not a number) and still returns a model
+  // with the value left at zero; an error is an error.
+  if (model && handler.error()) model.reset();
   if (!thrown.empty()) throw UrdfError(file + ": urdfdom failed: " + thrown + (messages.empty() ? "" : "; " + messages));
   return model;
 }
 
 // "file:line" of the element `<tag ... name="name"` in the source text, or "file" when it
-// cannot be found; only used to point the reader at the right place in a message.
+// cannot be found; only used to point the reader at the right place in a message. A plain
+// scan, not std::regex: libstdc++'s regex recurses per character and overflows the stack
+// on a megabyte-long attribute.
 std::string where(const std::string& file, const std::string& xml, const std::string& tag,
                   const std::string& name) {
-  // Escape the name for the regex (URDF names may hold '.', '+', ...).
-  std::string escaped;
-  for (char c : name) {
-    if (std::string("\\^$.|?*+()[]{}").find(c) != std::string::npos) escaped += '\\';
-    escaped += c;
+  const auto is_space = [](char c) { return c == ' ' || c == '\t' || c == '\n' || c == '\r'; };
+  const std::string open = "<" + tag;
+  for (std::size_t at = xml.find(open); at != std::string::npos; at = xml.find(open, at + 1)) {
+    std::size_t i = at + open.size();
+    if (i >= xml.size() || !is_space(xml[i])) continue;
+    const std::size_t end = xml.find('>', i);
+    if (end == std::string::npos) break;
+    for (std::size_t n = xml.find("name", i); n != std::string::npos && n < end; n = xml.find("name", n + 1)) {
+      if (!is_space(xml[n - 1])) continue;
+      std::size_t k = n + 4;
+      while (k < end && is_space(xml[k])) ++k;
+      if (k >= end || xml[k] != '=') continue;
+      ++k;
+      while (k < end && is_space(xml[k])) ++k;
+      if (k >= end || (xml[k] != '"' && xml[k] != '\'')) continue;
+      const char quote = xml[k];
+      if (xml.compare(k + 1, name.size(), name) != 0 || k + 1 + name.size() >= xml.size() ||
+          xml[k + 1 + name.size()] != quote)
+        continue;
+      const auto line = 1 + std::count(xml.begin(), xml.begin() + static_cast<std::ptrdiff_t>(at), '\n');
+      return file + ":" + std::to_string(line);
+    }
+    at = end;
   }
-  const std::regex re("<" + tag + "\\b[^>]*\\bname\\s*=\\s*[\"']" + escaped + "[\"']");
-  std::smatch match;
-  if (!std::regex_search(xml, match, re)) return file;
-  const auto offset = static_cast<std::size_t>(match.position(0));
-  const auto line = 1 + std::count(xml.begin(), xml.begin() + static_cast<std::ptrdiff_t>(offset), '\n');
-  return file + ":" + std::to_string(line);
+  return file;
+}
+
+// Rejects documents nested deeper than kMaxXmlDepth before urdfdom sees them: its TinyXML
+// takes time quadratic in the depth (minutes at 100 000), and no URDF nests beyond ~5.
+constexpr int kMaxXmlDepth = 1000;
+void check_xml_depth(const std::string& xml, const std::string& file) {
+  int depth = 0;
+  std::size_t line = 1;
+  for (std::size_t i = 0; i < xml.size(); ++i) {
+    if (xml[i] == '\n') ++line;
+    if (xml[i] != '<') continue;
+    const auto skip_to = [&](const char* end) {
+      const std::size_t e = xml.find(end, i);
+      const std::size_t stop = e == std::string::npos ? xml.size() : e;
+      line += static_cast<std::size_t>(std::count(xml.begin() + static_cast<std::ptrdiff_t>(i),
+                                                  xml.begin() + static_cast<std::ptrdiff_t>(stop), '\n'));
+      i = stop;
+    };
+    if (xml.compare(i, 4, "<!--") == 0) { skip_to("-->"); continue; }
+    if (xml.compare(i, 2, "<?") == 0 || xml.compare(i, 2, "<!") == 0) { skip_to(">"); continue; }
+    if (xml.compare(i, 2, "</") == 0) { --depth; skip_to(">"); continue; }
+    // An opening tag: find its '>' outside quoted attribute values.
+    char quote = 0;
+    std::size_t k = i + 1;
+    for (; k < xml.size(); ++k) {
+      const char c = xml[k];
+      if (c == '\n') ++line;
+      if (quote) { if (c == quote) quote = 0; }
+      else if (c == '"' || c == '\'') quote = c;
+      else if (c == '>') break;
+    }
+    if (k >= xml.size() || xml[k - 1] != '/') ++depth;
+    if (depth > kMaxXmlDepth)
+      throw UrdfError(file + ":" + std::to_string(line) + ": XML elements nested deeper than " +
+                      std::to_string(kMaxXmlDepth) + " levels; not a URDF");
+    i = k;
+  }
 }
 
 Eigen::Isometry3d to_isometry(const urdf::Pose& pose) {
@@ -87,6 +147,35 @@ Eigen::Isometry3d to_isometry(const urdf::Pose& pose) {
 // Adds `link`'s inertial, located by X_body_link (pose of the link frame in the body
 // frame), to `body`: masses add, the com is the mass-weighted mean, and inertias are
 // moved to the common com with the parallel-axis theorem.
+std::string num(double v) {
+  std::ostringstream text;
+  text << v;
+  return text.str();
+}
+
+// Checks a link's <inertial>: finite, non-negative mass; finite inertia that is positive
+// semi-definite and obeys the triangle inequality of principal moments (a physical body).
+void check_inertial(const urdf::Link& link, const std::string& file, const std::string& xml) {
+  if (!link.inertial) return;
+  const urdf::Inertial& in = *link.inertial;
+  const auto fail = [&](const std::string& what) {
+    throw UrdfError(where(file, xml, "link", link.name) + ": link '" + link.name + "': <inertial>: " + what);
+  };
+  if (!std::isfinite(in.mass) || in.mass < 0.0 || in.mass > 1e9)
+    fail("<mass value=" + num(in.mass) + ">: must be finite, non-negative and at most 1e9 kg");
+  Eigen::Matrix3d I;
+  I << in.ixx, in.ixy, in.ixz, in.ixy, in.iyy, in.iyz, in.ixz, in.iyz, in.izz;
+  if (!I.allFinite() || I.cwiseAbs().maxCoeff() > 1e9) fail("<inertia>: values must be finite and at most 1e9 kg m^2");
+  const Eigen::Vector3d p = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(I, Eigen::EigenvaluesOnly).eigenvalues();
+  const double tol = 1e-9 * std::max(1.0, p.cwiseAbs().maxCoeff());
+  if (p.minCoeff() < -tol || p(0) + p(1) < p(2) - tol) {
+    std::ostringstream text;
+    text << "<inertia>: principal moments (" << p(0) << ", " << p(1) << ", " << p(2)
+         << ") kg m^2 must be non-negative and each at most the sum of the other two";
+    fail(text.str());
+  }
+}
+
 void merge_inertial(Inertial& body, const urdf::Link& link, const Eigen::Isometry3d& X_body_link) {
   if (!link.inertial || link.inertial->mass <= 0.0) return;
   const urdf::Inertial& in = *link.inertial;
@@ -122,11 +211,44 @@ const char* joint_type_name(int type) {
 
 RobotModel build_model(const std::string& xml, const std::string& file, const std::string& base_link,
                        const std::string& tip_link) {
+  check_xml_depth(xml, file);
   std::string messages;
   const urdf::ModelInterfaceSharedPtr urdf_model = parse_collecting(xml, file, messages);
   if (!urdf_model)
     throw UrdfError(file + ": not a valid URDF document (urdfdom: " +
                     (messages.empty() ? std::string("no reason given") : messages) + ")");
+
+  // urdfdom keeps the last of several parent joints of a link and does not look for
+  // cycles, and it takes numbers as written; so the tree and the values are checked here,
+  // for every element (also those off the chain, whose mass is merged).
+  std::map<std::string, std::string> parent_of;  // child link -> joint
+  for (const auto& [name, uj] : urdf_model->joints_) {
+    const auto at = [&, &name = name] { return where(file, xml, "joint", name); };
+    const auto [it, fresh] = parent_of.emplace(uj->child_link_name, name);
+    if (!fresh)
+      throw UrdfError(at() + ": joint '" + name + "': link '" + uj->child_link_name +
+                      "' already has the parent joint '" + it->second + "'; a link has at most one parent");
+    const urdf::Pose& o = uj->parent_to_joint_origin_transform;
+    const Eigen::Vector3d xyz(o.position.x, o.position.y, o.position.z);
+    const Eigen::Vector4d quat(o.rotation.w, o.rotation.x, o.rotation.y, o.rotation.z);
+    if (!xyz.allFinite() || xyz.cwiseAbs().maxCoeff() > 1e6 || !quat.allFinite()) {
+      std::ostringstream text;
+      text << at() << ": joint '" << name << "': <origin xyz=\"" << xyz.x() << " " << xyz.y() << " " << xyz.z()
+           << "\">: must be finite and within 1e6 m";
+      throw UrdfError(text.str());
+    }
+    const Eigen::Vector3d axis(uj->axis.x, uj->axis.y, uj->axis.z);
+    if (!axis.allFinite() || axis.cwiseAbs().maxCoeff() > 1e6) {
+      std::ostringstream text;
+      text << at() << ": joint '" << name << "': <axis xyz=\"" << axis.x() << " " << axis.y() << " "
+           << axis.z() << "\">: components must be finite and within 1e6";
+      throw UrdfError(text.str());
+    }
+    if (uj->limits && (!(uj->limits->velocity >= 0.0) || !(uj->limits->effort >= 0.0)))
+      throw UrdfError(at() + ": joint '" + name + "': <limit velocity=" + num(uj->limits->velocity) +
+                      " effort=" + num(uj->limits->effort) + ">: must not be negative");
+  }
+  for (const auto& [name, link] : urdf_model->links_) check_inertial(*link, file, xml);
 
   const urdf::LinkConstSharedPtr base = urdf_model->getLink(base_link);
   if (!base) throw UrdfError(file + ": base link '" + base_link + "' not found (no <link name=\"" + base_link + "\">)");
@@ -136,7 +258,12 @@ RobotModel build_model(const std::string& xml, const std::string& file, const st
   // Path tip -> base through parent joints; reaching the root first means the tip is not
   // a descendant of the base, so base -> tip is not a serial chain.
   std::vector<urdf::JointConstSharedPtr> path;
+  std::set<std::string> visited;
   for (urdf::LinkConstSharedPtr link = tip; link->name != base_link;) {
+    if (!visited.insert(link->name).second)
+      throw UrdfError(where(file, xml, "link", link->name) + ": link '" + link->name +
+                      "' is its own ancestor (the parent joints form a cycle), so " + base_link + " -> " +
+                      tip_link + " is not a serial chain");
     const urdf::JointConstSharedPtr parent_joint = link->parent_joint;
     if (!parent_joint)
       throw UrdfError(file + ": link '" + tip_link + "' is not a descendant of link '" + base_link +
@@ -222,6 +349,9 @@ RobotModel build_model(const std::string& xml, const std::string& file, const st
     stack.pop_back();
     Inertial& body = item.body < 0 ? model.base_body : model.joints[static_cast<std::size_t>(item.body)].body;
     merge_inertial(body, *item.link, item.X_body_link);
+    if (!std::isfinite(body.mass) || !body.com.allFinite() || !body.inertia.allFinite())
+      throw UrdfError(where(file, xml, "link", item.link->name) + ": link '" + item.link->name +
+                      "': the mass of the rigid body it belongs to is not finite after merging its <inertial>");
     for (const urdf::JointSharedPtr& child_joint : item.link->child_joints) {
       const urdf::LinkConstSharedPtr child = urdf_model->getLink(child_joint->child_link_name);
       const auto on_path = path_body.find(child->name);

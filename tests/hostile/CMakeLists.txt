@@ -100,18 +100,6 @@ endif()
 # fixed, so that the suite stays green while ctest still lists them as "Disabled". Remove a
 # name when its fix lands; the check then guards the fix.
 set(hostile_known_findings
-  # src/robot/urdf_loader.cpp (robot engineer)
-  fk.joint_loop robot.joint_loop            # hang: the walk tip -> base never ends on a cycle
-  fk.long_attribute robot.long_attribute    # SIGSEGV: std::regex in where() overflows the stack
-  fk.deep_xml_100000 robot.deep_xml_100000  # hang: urdfdom's TinyXML is O(depth^2) on deep nesting
-  fk.two_parents robot.two_parents          # accepted: a link with two parent joints
-  fk.nan_mass robot.nan_mass                # accepted: NaN mass merged into the body
-  fk.negative_mass robot.negative_mass      # accepted: negative mass silently dropped
-  fk.huge_mass robot.huge_mass              # accepted: merged mass overflows to inf
-  fk.negative_inertia robot.negative_inertia  # accepted: non-positive-definite inertia
-  fk.negative_velocity_limit robot.negative_velocity_limit  # accepted as "unlimited"
-  fk.huge_origin robot.huge_origin          # accepted: FK overflows, quatasc-fk prints inf
-  fk.huge_axis robot.huge_axis              # accepted: axis norm overflows, axis becomes wrong
   # src/assembly (task file, runner)
   task.huge_initial_q_deg                   # runner error names no file (ServoModel::reset)
   task.huge_gain                            # accepted: a 1e308 gain; the run times out
