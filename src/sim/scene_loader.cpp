@@ -9,6 +9,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
+#include <limits>
 #include <map>
 #include <set>
 #include <sstream>
@@ -34,8 +35,13 @@ class MapReader {
   MapReader(const YAML::Node& node, std::string path, const std::string& file, LineMap& lines)
       : node_(node), path_(std::move(path)), file_(file), lines_(lines) {
     if (!node_.IsMap()) fail(node_, "expected a mapping, got " + scalar_text(node_));
+    // Keys must be plain strings (a mapping or sequence as key would make yaml-cpp throw a
+    // bare "bad conversion" later) and unique (yaml-cpp keeps both; which one counts?).
+    std::set<std::string> keys;
     for (const auto& kv : node_) {
-      const std::string key = kv.first.as<std::string>();
+      if (!kv.first.IsScalar()) fail(kv.first, "a key must be a plain string, got " + scalar_text(kv.first));
+      const std::string key = kv.first.Scalar();
+      if (!keys.insert(key).second) fail(kv.first, "duplicate key (already given above in this mapping)", key);
       lines_[full(key)] = kv.first.Mark().line + 1;
     }
   }
@@ -82,6 +88,14 @@ class MapReader {
     return v;
   }
 
+  /// An integer that fits an int (the config fields are int; narrowing would wrap).
+  int small_integer(const char* key, const char* expected = "an integer") {
+    const long long v = integer(key, expected);
+    if (v < std::numeric_limits<int>::min() || v > std::numeric_limits<int>::max())
+      fail(node_[key], std::string("expected ") + expected + " within the range of int, got " + std::to_string(v), key);
+    return static_cast<int>(v);
+  }
+
   std::uint64_t unsigned_integer(const char* key, const char* expected) {
     const YAML::Node n = get(key, expected);
     std::uint64_t v = 0;
@@ -114,7 +128,14 @@ class MapReader {
   Eigen::Isometry3d pose(const std::string& prefix) {
     const std::string xyz = prefix + "_xyz_m", rpy = prefix + "_rpy_deg";
     const Eigen::Vector3d p = vector(xyz.c_str(), 3, "[x, y, z] in metres");
-    const Eigen::Vector3d r = vector(rpy.c_str(), 3, "[roll, pitch, yaw] in degrees") * kDeg;
+    const Eigen::Vector3d deg = vector(rpy.c_str(), 3, "[roll, pitch, yaw] in degrees");
+    // Beyond ten turns an angle is a typo (or an attack: 1e308 deg loses all precision).
+    if (deg.cwiseAbs().maxCoeff() > 3600.0) {
+      std::ostringstream os;
+      os << "angles must be within +-3600 degrees, got [" << deg.x() << ", " << deg.y() << ", " << deg.z() << "]";
+      fail(node_[rpy], os.str(), rpy);
+    }
+    const Eigen::Vector3d r = deg * kDeg;
     // URDF's convention: R = Rz(yaw) Ry(pitch) Rx(roll).
     Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
     X.linear() = (Eigen::AngleAxisd(r.z(), Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(r.y(), Eigen::Vector3d::UnitY()) *
@@ -129,7 +150,7 @@ class MapReader {
   /// Every key of the mapping must have been read.
   void finish() const {
     for (const auto& kv : node_) {
-      const std::string key = kv.first.as<std::string>();
+      const std::string key = kv.first.Scalar();
       if (!seen_.count(key)) {
         std::string known;
         for (const auto& s : seen_) known += (known.empty() ? "" : ", ") + s;
@@ -158,7 +179,7 @@ void read_case(MapReader r, CaseConfig& c) {
   c.wall_thickness = r.number("wall_thickness_m");
   c.hole_center = r.vector("hole_center_m", 2, "[x, y] in metres");
   c.hole_diameter = r.number("hole_diameter_m");
-  c.hole_wedges = static_cast<int>(r.integer("hole_wedges"));
+  c.hole_wedges = r.small_integer("hole_wedges");
   c.wedge_ring_width = r.number("wedge_ring_width_m");
   c.margin = r.number("margin_m");
   c.friction = r.number("friction");
@@ -186,6 +207,8 @@ void read_gripper(MapReader r, GripperConfig& g) {
     const YAML::Node name = p.get("name", "a string");
     if (!name.IsScalar()) p.fail(name, "expected a string, got " + scalar_text(name), "name");
     part.name = name.Scalar();
+    for (const GripperPart& other : g.parts)
+      if (other.name == part.name) p.fail(name, "duplicate part name '" + part.name + "' (names must be unique)", "name");
     part.size = p.vector("size_m", 3, "[x, y, z] edge lengths in metres");
     part.center = p.vector("center_m", 3, "[x, y, z] in metres");
     part.mass = p.number("mass_kg");
@@ -226,8 +249,8 @@ void read_servo(MapReader r, ServoConfig& s) {
 void read_simulation(MapReader r, SimulationConfig& m) {
   m.gravity = r.number("gravity_m_s2");
   m.control_period = r.number("control_period_s");
-  m.substeps = static_cast<int>(r.integer("substeps_per_control_period"));
-  m.solver_iterations = static_cast<int>(r.integer("solver_iterations"));
+  m.substeps = r.small_integer("substeps_per_control_period");
+  m.solver_iterations = r.small_integer("solver_iterations");
   m.contact_erp = r.number("contact_erp");
   m.settle_time = r.number("settle_time_s");
   m.contact_breaking_threshold = r.number("contact_breaking_threshold_m");

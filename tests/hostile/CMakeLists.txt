@@ -103,12 +103,6 @@ set(hostile_known_findings
   # src/assembly (task file, runner)
   task.huge_initial_q_deg                   # runner error names no file (ServoModel::reset)
   task.huge_gain                            # accepted: a 1e308 gain; the run times out
-  # src/sim/scene_loader.cpp
-  scene.map_as_key scene.sequence_as_key    # "yaml-cpp: ... bad conversion", no file name
-  scene.substeps_int_overflow scene.wedges_int_overflow  # long long -> int wraps: accepted
-  scene.duplicate_key                       # accepted: duplicate keys are not detected
-  scene.duplicate_part_name                 # accepted: gripper part names not unique
-  scene.huge_angle                          # accepted: a 1e308 degree angle
 )
 foreach(name ${hostile_known_findings})
   if(TEST hostile.${name})
