@@ -18,6 +18,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <sstream>
 
 #ifndef QUATASC_DATA_DIR
 #define QUATASC_DATA_DIR "data"
@@ -99,6 +100,18 @@ RunSummary run_assembly(const RunOptions& o) {
   if (spec.robot.initial_q.size() != n)
     throw TaskFileError(spec.source_file, spec.robot.initial_q_line ? spec.robot.initial_q_line : spec.robot.line,
                         "robot.initial_q needs " + std::to_string(n) + " joint values");
+  // Checked here, not only by the servo, so that the message names the task file.
+  for (int j = 0; j < n; ++j) {
+    const robot::Joint& joint = model.joints[static_cast<std::size_t>(j)];
+    const double qj = spec.robot.initial_q[j];
+    if (!(std::isfinite(qj) && qj >= joint.lower && qj <= joint.upper)) {
+      std::ostringstream text;
+      text << "robot.initial_q[" << j << "] = " << qj << " (rad or m) is outside the limits [" << joint.lower << ", "
+           << joint.upper << "] of joint '" << joint.name << "'";
+      throw TaskFileError(spec.source_file, spec.robot.initial_q_line ? spec.robot.initial_q_line : spec.robot.line,
+                          text.str());
+    }
+  }
 
   sim::Uncertainty uncertainty = o.draw_uncertainty ? sim::draw_uncertainty(scene_config, o.seed) : sim::no_uncertainty(o.seed);
   if (o.case_offset) uncertainty.case_offset = {(*o.case_offset)[0], (*o.case_offset)[1], (*o.case_offset)[2]};

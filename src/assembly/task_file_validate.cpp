@@ -14,6 +14,10 @@ namespace quatasc::assembly {
 
 namespace {
 
+// Far beyond any useful gain (1/s, or m/(N s)): a 1e308 gain turns every command into
+// a saturated bang-bang that never settles, so the run only ends at its timeout.
+constexpr double kMaxGain = 1e6;
+
 using detail::list_text;
 using detail::number_text;
 
@@ -154,7 +158,8 @@ class Validator {
     const bool length = spec_.quantity(i) == OutputQuantity::kLength;
     for (const auto& [gain, name] : {std::pair{o.position_gain, "position"}, std::pair{o.force_gain, "force"},
                                      std::pair{o.torque_gain, "torque"}})
-      if (gain && !(std::isfinite(*gain) && *gain > 0.0)) fail(line, ctx + "." + name + ": must be positive");
+      if (gain && !(std::isfinite(*gain) && *gain > 0.0 && *gain <= kMaxGain))
+        fail(line, ctx + "." + name + ": must be positive and at most 1e6");
     if (o.force_gain && !length)
       fail(line, ctx + ": output '" + o.name + "' is rotational; it takes a 'torque' gain, not 'force'");
     if (o.torque_gain && length)
@@ -243,7 +248,8 @@ class Validator {
     const OutputSpec& o = spec_.outputs[static_cast<std::size_t>(output)];
     const OutputQuantity q = spec_.quantity(output);
     if (!std::isfinite(m.reference)) fail(m.line, ctx + ": the reference is not finite");
-    if (m.gain && !(std::isfinite(*m.gain) && *m.gain > 0.0)) fail(m.line, ctx + ": gain must be positive");
+    if (m.gain && !(std::isfinite(*m.gain) && *m.gain > 0.0 && *m.gain <= kMaxGain))
+      fail(m.line, ctx + ": gain must be positive and at most 1e6");
     const std::string gains = "gains." + o.name;
     switch (m.mode) {
       case OutputMode::kPosition:

@@ -100,9 +100,6 @@ endif()
 # fixed, so that the suite stays green while ctest still lists them as "Disabled". Remove a
 # name when its fix lands; the check then guards the fix.
 set(hostile_known_findings
-  # src/assembly (task file, runner)
-  task.huge_initial_q_deg                   # runner error names no file (ServoModel::reset)
-  task.huge_gain                            # accepted: a 1e308 gain; the run times out
 )
 foreach(name ${hostile_known_findings})
   if(TEST hostile.${name})
