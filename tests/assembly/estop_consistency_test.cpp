@@ -128,7 +128,11 @@ TEST(EstopConsistency, TiltedButtonStartsOverTheHoleForEveryCaseError) {
   const double hole_shift = scene.uncertainty.case_xy.norm() + scene.casing.hole_center.norm() * yaw;
   EXPECT_LT(lowest.head<2>().norm() + hole_shift, scene.casing.hole_diameter / 2 - 0.001);
   // The release guard of state 5 is within 1 mm of full insertion (the body length).
-  const qa::ConditionSpec& deep = state(t, "align").guards[0].when.children[0].children[0];
+  // The guard is all: [output z below …, time_in_state …]: success only when inserted.
+  const qa::ConditionSpec& when = state(t, "align").guards[0].when;
+  ASSERT_EQ(when.kind, qa::ConditionKind::kAll);
+  ASSERT_FALSE(when.children.empty());
+  const qa::ConditionSpec& deep = when.children[0];
   ASSERT_EQ(deep.kind, qa::ConditionKind::kOutput);
   EXPECT_LT(-deep.threshold, scene.button.body_length);
   EXPECT_GT(-deep.threshold, scene.button.body_length - 0.001 - 1e-12);
