@@ -23,30 +23,71 @@ using Ipopt::Number;
 constexpr double kIpoptInf = 1e20;
 double to_ipopt(double v) { return std::isfinite(v) ? v : (v > 0 ? kIpoptInf : -kIpoptInf); }
 
-// The QP as an Ipopt NLP; it keeps a reference to the problem for the duration of one solve.
+// The QP as an Ipopt NLP. It is bound to one problem at a time (rebind()): Ipopt's
+// ReOptimizeTNLP needs the same TNLP object for a repeated solve, so one QpNlp lives as long
+// as the sparsity structure it was built for stays the same.
 class QpNlp final : public Ipopt::TNLP {
  public:
-  QpNlp(const qp::Problem& p, std::vector<int> eq_rows) : p_(p), eq_rows_(std::move(eq_rows)) {
+  QpNlp(const qp::Problem& p, std::vector<int> eq_rows) : p_(&p), eq_rows_(std::move(eq_rows)) {
+    kept_rows_ = finite_inequality_rows(p);
+    structure(p, eq_rows_, kept_rows_, jac_row_, jac_col_, hes_row_, hes_col_);
     const int n = static_cast<int>(p.g.size());
+    x_.assign(n, 0.0);
+    z_l_.assign(n, 0.0);
+    z_u_.assign(n, 0.0);
+    lambda_.assign(rows(), 0.0);
+  }
+
+  // Rows of C with a finite side; the others constrain nothing and are left out.
+  static std::vector<int> finite_inequality_rows(const qp::Problem& p) {
+    std::vector<int> kept;
     for (Eigen::Index i = 0; i < p.C.rows(); ++i)
-      if (std::isfinite(p.l_c[i]) || std::isfinite(p.u_c[i])) kept_rows_.push_back(static_cast<int>(i));
-    const int m = rows();
+      if (std::isfinite(p.l_c[i]) || std::isfinite(p.u_c[i])) kept.push_back(static_cast<int>(i));
+    return kept;
+  }
+
+  // The non-zero patterns of the constraint Jacobian [A_eq(eq_rows); C(kept)] and of the
+  // lower triangle of H (its diagonal always, so that Ipopt's pattern never loses a row).
+  static void structure(const qp::Problem& p, const std::vector<int>& eq_rows,
+                        const std::vector<int>& kept, std::vector<Index>& jac_row,
+                        std::vector<Index>& jac_col, std::vector<Index>& hes_row,
+                        std::vector<Index>& hes_col) {
+    const int n = static_cast<int>(p.g.size());
+    const int n_eq = static_cast<int>(eq_rows.size());
+    const int m = n_eq + static_cast<int>(kept.size());
+    jac_row.clear();
+    jac_col.clear();
+    hes_row.clear();
+    hes_col.clear();
     for (int r = 0; r < m; ++r)
       for (int j = 0; j < n; ++j)
-        if (row_coeff(r, j) != 0.0) {
-          jac_row_.push_back(r);
-          jac_col_.push_back(j);
+        if ((r < n_eq ? p.A_eq(eq_rows[r], j) : p.C(kept[r - n_eq], j)) != 0.0) {
+          jac_row.push_back(r);
+          jac_col.push_back(j);
         }
     for (int i = 0; i < n; ++i)
       for (int j = 0; j <= i; ++j)
         if (p.H(i, j) != 0.0 || i == j) {
-          hes_row_.push_back(i);
-          hes_col_.push_back(j);
+          hes_row.push_back(i);
+          hes_col.push_back(j);
         }
-    x_.assign(n, 0.0);
-    z_l_.assign(n, 0.0);
-    z_u_.assign(n, 0.0);
-    lambda_.assign(m, 0.0);
+  }
+
+  // True if p with these independent equality rows has exactly the structure this NLP was
+  // built for; then rebind(p) and ReOptimizeTNLP may be used. The scratch vectors are
+  // reused between calls.
+  bool same_structure(const qp::Problem& p, const std::vector<int>& eq_rows) {
+    if (static_cast<std::size_t>(p.g.size()) != x_.size() || eq_rows != eq_rows_) return false;
+    if (finite_inequality_rows(p) != kept_rows_) return false;
+    structure(p, eq_rows_, kept_rows_, scratch_[0], scratch_[1], scratch_[2], scratch_[3]);
+    return scratch_[0] == jac_row_ && scratch_[1] == jac_col_ && scratch_[2] == hes_row_ &&
+           scratch_[3] == hes_col_;
+  }
+
+  // Binds the NLP to p for the next solve (p must outlive it) and forgets the last result.
+  void rebind(const qp::Problem& p) {
+    p_ = &p;
+    finalized_ = false;
   }
 
   int rows() const { return static_cast<int>(eq_rows_.size() + kept_rows_.size()); }
@@ -55,7 +96,7 @@ class QpNlp final : public Ipopt::TNLP {
 
   bool get_nlp_info(Index& n, Index& m, Index& nnz_jac_g, Index& nnz_h_lag,
                     IndexStyleEnum& index_style) override {
-    n = static_cast<Index>(p_.g.size());
+    n = static_cast<Index>(p_->g.size());
     m = rows();
     nnz_jac_g = static_cast<Index>(jac_row_.size());
     nnz_h_lag = static_cast<Index>(hes_row_.size());
@@ -66,14 +107,14 @@ class QpNlp final : public Ipopt::TNLP {
   bool get_bounds_info(Index n, Number* x_l, Number* x_u, Index /*m*/, Number* g_l,
                        Number* g_u) override {
     for (Index i = 0; i < n; ++i) {
-      x_l[i] = to_ipopt(p_.l[i]);
-      x_u[i] = to_ipopt(p_.u[i]);
+      x_l[i] = to_ipopt(p_->l[i]);
+      x_u[i] = to_ipopt(p_->u[i]);
     }
     const int n_eq = static_cast<int>(eq_rows_.size());
-    for (int r = 0; r < n_eq; ++r) g_l[r] = g_u[r] = p_.b_eq[eq_rows_[r]];
+    for (int r = 0; r < n_eq; ++r) g_l[r] = g_u[r] = p_->b_eq[eq_rows_[r]];
     for (std::size_t k = 0; k < kept_rows_.size(); ++k) {
-      g_l[n_eq + k] = to_ipopt(p_.l_c[kept_rows_[k]]);
-      g_u[n_eq + k] = to_ipopt(p_.u_c[kept_rows_[k]]);
+      g_l[n_eq + k] = to_ipopt(p_->l_c[kept_rows_[k]]);
+      g_u[n_eq + k] = to_ipopt(p_->u_c[kept_rows_[k]]);
     }
     return true;
   }
@@ -88,13 +129,13 @@ class QpNlp final : public Ipopt::TNLP {
 
   bool eval_f(Index n, const Number* x, bool, Number& obj) override {
     const Eigen::Map<const Eigen::VectorXd> v(x, n);
-    obj = 0.5 * v.dot(p_.H * v) + p_.g.dot(v);
+    obj = 0.5 * v.dot(p_->H * v) + p_->g.dot(v);
     return true;
   }
 
   bool eval_grad_f(Index n, const Number* x, bool, Number* grad) override {
     const Eigen::Map<const Eigen::VectorXd> v(x, n);
-    Eigen::Map<Eigen::VectorXd>(grad, n) = p_.H * v + p_.g;
+    Eigen::Map<Eigen::VectorXd>(grad, n) = p_->H * v + p_->g;
     return true;
   }
 
@@ -102,7 +143,7 @@ class QpNlp final : public Ipopt::TNLP {
     const Eigen::Map<const Eigen::VectorXd> v(x, n);
     const int n_eq = static_cast<int>(eq_rows_.size());
     for (Index r = 0; r < m; ++r)
-      g[r] = r < n_eq ? p_.A_eq.row(eq_rows_[r]).dot(v) : p_.C.row(kept_rows_[r - n_eq]).dot(v);
+      g[r] = r < n_eq ? p_->A_eq.row(eq_rows_[r]).dot(v) : p_->C.row(kept_rows_[r - n_eq]).dot(v);
     return true;
   }
 
@@ -128,7 +169,7 @@ class QpNlp final : public Ipopt::TNLP {
       }
     } else {
       // Linear constraints add nothing to the Hessian of the Lagrangian.
-      for (Index k = 0; k < nele; ++k) values[k] = obj_factor * p_.H(hes_row_[k], hes_col_[k]);
+      for (Index k = 0; k < nele; ++k) values[k] = obj_factor * p_->H(hes_row_[k], hes_col_[k]);
     }
     return true;
   }
@@ -149,13 +190,14 @@ class QpNlp final : public Ipopt::TNLP {
  private:
   double row_coeff(int r, int j) const {
     const int n_eq = static_cast<int>(eq_rows_.size());
-    return r < n_eq ? p_.A_eq(eq_rows_[r], j) : p_.C(kept_rows_[r - n_eq], j);
+    return r < n_eq ? p_->A_eq(eq_rows_[r], j) : p_->C(kept_rows_[r - n_eq], j);
   }
 
-  const qp::Problem& p_;
+  const qp::Problem* p_;  // the problem of the current solve (rebind())
   std::vector<int> eq_rows_;    // independent rows of A_eq passed to Ipopt
   std::vector<int> kept_rows_;  // rows of C with a finite side
   std::vector<Index> jac_row_, jac_col_, hes_row_, hes_col_;
+  std::vector<Index> scratch_[4];  // same_structure()'s patterns of the new problem
 };
 
 qp::Status map_status(Ipopt::ApplicationReturnStatus s) {
@@ -221,6 +263,11 @@ bool independent_equality_rows(const qp::Problem& p, std::vector<int>& kept) {
 
 struct IpoptSolver::Impl {
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app;
+  // The NLP of the last solve. A problem with the same structure is solved with
+  // ReOptimizeTNLP, which keeps Ipopt's algorithm objects and the linear solver's symbolic
+  // analysis (MUMPS) instead of building them anew: that set-up, not the iterations,
+  // is most of the time of a small QP.
+  Ipopt::SmartPtr<QpNlp> nlp;
 };
 
 IpoptSolver::IpoptSolver() : IpoptSolver(IpoptSettings{}) {}
@@ -265,6 +312,7 @@ void IpoptSolver::setup(const qp::Dimensions& dims) {
     throw std::runtime_error("ipopt: setup: Ipopt failed to initialize");
   dims_ = dims;
   impl_ = std::move(impl);
+  structure_reuses_ = 0;
 }
 
 qp::Status IpoptSolver::solve(const qp::Problem& p, const qp::Solution* /*warm_start*/,
@@ -295,8 +343,16 @@ qp::Status IpoptSolver::solve(const qp::Problem& p, const qp::Solution* /*warm_s
       s.status = qp::Status::kInfeasible;
       return s.status;
     }
-    Ipopt::SmartPtr<QpNlp> nlp = new QpNlp(p, std::move(eq_rows));
-    const Ipopt::ApplicationReturnStatus rc = impl_->app->OptimizeTNLP(Ipopt::SmartPtr<Ipopt::TNLP>(Ipopt::GetRawPtr(nlp)));
+    Ipopt::ApplicationReturnStatus rc;
+    if (settings_.reuse_structure && Ipopt::IsValid(impl_->nlp) && impl_->nlp->same_structure(p, eq_rows)) {
+      impl_->nlp->rebind(p);
+      ++structure_reuses_;
+      rc = impl_->app->ReOptimizeTNLP(Ipopt::SmartPtr<Ipopt::TNLP>(Ipopt::GetRawPtr(impl_->nlp)));
+    } else {
+      impl_->nlp = new QpNlp(p, std::move(eq_rows));
+      rc = impl_->app->OptimizeTNLP(Ipopt::SmartPtr<Ipopt::TNLP>(Ipopt::GetRawPtr(impl_->nlp)));
+    }
+    QpNlp* nlp = Ipopt::GetRawPtr(impl_->nlp);
     last_ipopt_status_ = static_cast<int>(rc);
     qp::Status status = map_status(rc);
     if (auto stats = impl_->app->Statistics(); Ipopt::IsValid(stats)) s.iterations = stats->IterationCount();
@@ -342,6 +398,7 @@ qp::Status IpoptSolver::solve(const qp::Problem& p, const qp::Solution* /*warm_s
     }
     s.status = status;
   } catch (...) {
+    impl_->nlp = nullptr;  // the next solve starts from OptimizeTNLP again
     s.x.setZero();
     s.status = qp::Status::kNumericalError;
   }

@@ -18,6 +18,8 @@
 /// Ipopt (fixed_variable_treatment make_parameter), so their multiplier z_b,i is recovered
 /// from the stationarity row i.
 ///
+/// Repeated solves: see IpoptSettings::reuse_structure.
+///
 /// Algorithm options fixed here: adaptive barrier parameter with the probing oracle
 /// (the monotone default fails two Maros–Meszaros problems), constant Hessian and
 /// Jacobians declared, no bound relaxation by default (see IpoptSettings).
@@ -67,6 +69,12 @@ struct IpoptSettings {
   /// Ipopt's default 1e-11 limits that to ~3e-6, hence a smaller value.
   double mu_min = 1e-16;
   int print_level = 0;  ///< [print_level] 0 = silent
+  /// Solve a problem whose sparsity structure (sizes, independent equality rows, finite
+  /// inequality rows, non-zero patterns) equals the previous one's with ReOptimizeTNLP,
+  /// which keeps Ipopt's algorithm objects and MUMPS' symbolic analysis. The result is the
+  /// same as a fresh solve (Ipopt starts from x = 0 either way); the time of a small QP
+  /// drops several-fold (benchmarks/README: Ipopt in the controller).
+  bool reuse_structure = true;
 };
 
 /// Ipopt backend, see the file comment.
@@ -90,6 +98,8 @@ class IpoptSolver final : public qp::Solver {
   const IpoptSettings& settings() const { return settings_; }
   /// Ipopt's ApplicationReturnStatus of the last solve (as an int, see IpReturnCodes_inc.h).
   int last_ipopt_status() const { return last_ipopt_status_; }
+  /// Solves since setup() that reused the previous structure (IpoptSettings::reuse_structure).
+  long structure_reuses() const { return structure_reuses_; }
 
  private:
   struct Impl;
@@ -97,6 +107,7 @@ class IpoptSolver final : public qp::Solver {
   qp::Dimensions dims_{};
   std::unique_ptr<Impl> impl_;
   int last_ipopt_status_ = 0;
+  long structure_reuses_ = 0;
 };
 
 }  // namespace quatasc::solvers

@@ -6,6 +6,8 @@
 #include <gtest/gtest.h>
 
 #include <limits>
+#include <string>
+#include <vector>
 
 namespace quatasc {
 namespace {
@@ -116,6 +118,78 @@ TEST(IpoptSolver, StatusMapping) {
   EXPECT_EQ(solver.capabilities().inequalities, true);
   EXPECT_EQ(solver.capabilities().warm_start, false);
   EXPECT_EQ(solver.capabilities().real_time_safe, false);
+}
+
+// One setup, a sequence of problems: the same structure with new data (solved with
+// ReOptimizeTNLP), then structural changes (a C row losing its finite sides, a sparser H,
+// a dependent equality row) that must make the solver build a new NLP. Every answer equals
+// a fresh solver's and satisfies the KKT conditions.
+TEST(IpoptSolver, RepeatedSolvesEqualFreshSolves) {
+  qp::Problem p(qp::Dimensions{4, 2, 2});
+  p.H << 4.0, 1.0, 0.0, 0.0,  //
+      1.0, 3.0, 0.5, 0.0,     //
+      0.0, 0.5, 2.0, 0.0,     //
+      0.0, 0.0, 0.0, 1.0;
+  p.g << -1.0, 2.0, -3.0, 0.5;
+  p.A_eq << 1.0, 1.0, 1.0, 1.0,  //
+      0.0, 1.0, -1.0, 0.0;
+  p.b_eq << 1.0, 0.2;
+  p.C << 1.0, 0.0, 0.0, -1.0,  //
+      0.0, 0.0, 1.0, 1.0;
+  p.l_c << -0.5, -1.0;
+  p.u_c << 0.1, 0.6;
+  p.l.setConstant(-2.0);
+  p.u.setConstant(2.0);
+
+  std::vector<qp::Problem> sequence;
+  for (int k = 0; k < 5; ++k) {  // same structure, moving data
+    qp::Problem q = p;
+    q.g += 0.4 * k * Eigen::Vector4d(1.0, -0.5, 0.25, 2.0);
+    q.b_eq[0] -= 0.1 * k;
+    q.u_c[1] -= 0.05 * k;
+    q.u[3] = 2.0 - 0.3 * k;
+    sequence.push_back(q);
+  }
+  qp::Problem no_c_row = p;  // C row 0 constrains nothing: one row fewer for Ipopt
+  no_c_row.l_c[0] = -std::numeric_limits<double>::infinity();
+  no_c_row.u_c[0] = std::numeric_limits<double>::infinity();
+  sequence.push_back(no_c_row);
+  sequence.push_back(p);  // and back
+  qp::Problem sparser_h = p;
+  sparser_h.H(1, 2) = sparser_h.H(2, 1) = 0.0;
+  sequence.push_back(sparser_h);
+  qp::Problem dependent = p;  // row 1 := 2 × row 0, consistent: removed before Ipopt
+  dependent.A_eq.row(1) = 2.0 * dependent.A_eq.row(0);
+  dependent.b_eq[1] = 2.0 * dependent.b_eq[0];
+  sequence.push_back(dependent);
+  sequence.push_back(sequence.front());
+
+  IpoptSolver reused;
+  ASSERT_TRUE(reused.settings().reuse_structure);
+  reused.setup(p.dimensions());
+  solvers::IpoptSettings fresh_settings;
+  fresh_settings.reuse_structure = false;
+  qp::Solution s_reused, s_fresh;
+  s_reused.resize(p.dimensions());
+  s_fresh.resize(p.dimensions());
+  for (std::size_t k = 0; k < sequence.size(); ++k) {
+    SCOPED_TRACE("problem " + std::to_string(k));
+    const qp::Problem& q = sequence[k];
+    ASSERT_EQ(reused.solve(q, nullptr, s_reused), qp::Status::kSolved);
+    IpoptSolver fresh(fresh_settings);
+    fresh.setup(q.dimensions());
+    ASSERT_EQ(fresh.solve(q, nullptr, s_fresh), qp::Status::kSolved);
+    EXPECT_LE((s_reused.x - s_fresh.x).lpNorm<Eigen::Infinity>(), 1e-9);
+    EXPECT_LE((s_reused.y_eq - s_fresh.y_eq).lpNorm<Eigen::Infinity>(), 1e-7);
+    EXPECT_LE((s_reused.z_c - s_fresh.z_c).lpNorm<Eigen::Infinity>(), 1e-7);
+    EXPECT_LE((s_reused.z_b - s_fresh.z_b).lpNorm<Eigen::Infinity>(), 1e-7);
+    const qp::KktResiduals kkt = qp::kkt_residuals(q, s_reused);
+    EXPECT_LE(kkt.stationarity, 1e-7);
+    EXPECT_LE(kkt.primal, 1e-9);
+    EXPECT_LE(kkt.complementarity, 1e-7);
+  }
+  // Problems 1–4 follow one of the same structure; every later one changes it.
+  EXPECT_EQ(reused.structure_reuses(), 4);
 }
 
 }  // namespace
