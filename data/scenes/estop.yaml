@@ -63,7 +63,7 @@ sensor:                                   # wrist F/T sensor and the compliance 
   lowpass_time_constant_s: 0.002          # first-order filter at the control rate (0 = off)
   bias_force_N: [0.05, -0.03, 0.08]       # offset a real tare leaves (est.)
   bias_torque_Nm: [0.001, 0.002, -0.001]
-  noise_force_stddev_N: [0.1, 0.1, 0.1]   # white noise per control sample (facts: a few tenths of a N)
+  noise_force_stddev_N: [0.2, 0.2, 0.2]   # white noise per control sample (facts: a few tenths of a N)
   noise_torque_stddev_Nm: [0.003, 0.003, 0.003]
   payload_compensation: true              # subtract the nominal payload's gravity at the current orientation
 
@@ -87,3 +87,6 @@ uncertainty:                              # true = nominal + uniform perturbatio
   case_yaw_half_range_deg: 2.0            # about z_C through C's origin
   grasp_xy_half_range_m: [0.0005, 0.0005] # in G
   grasp_yaw_half_range_deg: 1.0           # about z_G through G's origin
+  case_tilt_half_range_deg: 0.0           # roll and pitch of C (the case lies flat; --case-tilt sets one)
+  sensor_bias_force_half_range_N: [0.5, 0.5, 0.5]       # bias a real tare leaves, added to sensor.bias_force_N
+  sensor_bias_torque_half_range_Nm: [0.01, 0.01, 0.01]  # (est.)

@@ -17,6 +17,17 @@ std::string physics_engine() {
          (btIsDoublePrecision() ? "double" : "single") + " precision, sequential impulse";
 }
 
+namespace {
+
+// The sensor of one draw: the scene's bias plus the draw's.
+SensorConfig drawn_sensor(const SceneConfig& cfg, const Uncertainty& u) {
+  SensorConfig s = cfg.sensor;
+  s.bias += u.sensor_bias;
+  return s;
+}
+
+}  // namespace
+
 EstopScene::Impl::Impl(const SceneConfig& cfg, const Uncertainty& u, const Eigen::Isometry3d& X_W_F0)
     : config(cfg),
       uncertainty(u),
@@ -25,7 +36,7 @@ EstopScene::Impl::Impl(const SceneConfig& cfg, const Uncertainty& u, const Eigen
       dt(cfg.simulation.physics_step()),
       h(cfg.simulation.control_period),
       substeps(cfg.simulation.substeps),
-      sensor(cfg.sensor, cfg.simulation.control_period, cfg.simulation.gravity, tool_mass_properties(cfg, true),
+      sensor(drawn_sensor(cfg, u), cfg.simulation.control_period, cfg.simulation.gravity, tool_mass_properties(cfg, true),
              u.noise_seed),
       X_W_F(X_W_F0) {
   detail::install_physics_allocation_hook();

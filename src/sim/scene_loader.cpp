@@ -264,6 +264,9 @@ void read_uncertainty(MapReader r, UncertaintyConfig& u) {
   u.case_yaw = r.number("case_yaw_half_range_deg") * kDeg;
   u.grasp_xy = r.vector("grasp_xy_half_range_m", 2, "[x, y] in metres");
   u.grasp_yaw = r.number("grasp_yaw_half_range_deg") * kDeg;
+  u.case_tilt = r.number("case_tilt_half_range_deg") * kDeg;
+  u.sensor_bias_force = r.vector("sensor_bias_force_half_range_N", 3, "[x, y, z] in newtons");
+  u.sensor_bias_torque = r.vector("sensor_bias_torque_half_range_Nm", 3, "[x, y, z] in newton metres");
   r.finish();
 }
 

@@ -23,6 +23,11 @@ Eigen::Isometry3d PlanarOffset::pose() const {
   return X;
 }
 
+Eigen::Matrix3d Tilt::rotation() const {
+  return (Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX()) * Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()))
+      .toRotationMatrix();
+}
+
 Uncertainty draw_uncertainty(const SceneConfig& config, std::uint64_t seed) {
   const UncertaintyConfig& r = config.uncertainty;
   std::mt19937_64 g(seed);
@@ -34,6 +39,10 @@ Uncertainty draw_uncertainty(const SceneConfig& config, std::uint64_t seed) {
   u.grasp_offset.y = symmetric(g, r.grasp_xy.y());
   u.grasp_offset.yaw = symmetric(g, r.grasp_yaw);
   u.noise_seed = g();
+  for (int k = 0; k < 3; ++k) u.sensor_bias[k] = symmetric(g, r.sensor_bias_force[k]);
+  for (int k = 0; k < 3; ++k) u.sensor_bias[3 + k] = symmetric(g, r.sensor_bias_torque[k]);
+  u.case_tilt.roll = symmetric(g, r.case_tilt);
+  u.case_tilt.pitch = symmetric(g, r.case_tilt);
   return u;
 }
 
@@ -46,7 +55,9 @@ Uncertainty no_uncertainty(std::uint64_t noise_seed) {
 }
 
 Eigen::Isometry3d true_case_pose(const SceneConfig& config, const Uncertainty& u) {
-  return config.casing.X_W_C_nominal * u.case_offset.pose();
+  Eigen::Isometry3d tilt = Eigen::Isometry3d::Identity();
+  tilt.linear() = u.case_tilt.rotation();
+  return config.casing.X_W_C_nominal * u.case_offset.pose() * tilt;
 }
 
 Eigen::Isometry3d true_grasp(const SceneConfig& config, const Uncertainty& u) {

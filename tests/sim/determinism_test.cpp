@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <thread>
 #include <vector>
@@ -102,6 +104,73 @@ TEST(Determinism, UncertaintyDrawsAreSeededAndWithinRange) {
   EXPECT_GT(max_x, 0.99 * c.uncertainty.case_xy.x());
   EXPECT_GT(max_yaw, 0.99 * c.uncertainty.case_yaw);
   EXPECT_GT(max_gx, 0.99 * c.uncertainty.grasp_xy.x());
+}
+
+TEST(Determinism, SensorBiasAndCaseTiltDrawsAreWithinRangeAndKeepTheEarlierDraws) {
+  SceneConfig c = load_scene(testing::scene_file());
+  ASSERT_GT(c.uncertainty.sensor_bias_force.minCoeff(), 0.0);  // the file's ±0.5 N
+  SceneConfig flat = c;
+  flat.uncertainty.sensor_bias_force.setZero();
+  flat.uncertainty.sensor_bias_torque.setZero();
+  c.uncertainty.case_tilt = 1.0 * M_PI / 180.0;
+  Vector6d max_bias = Vector6d::Zero();
+  double max_tilt = 0;
+  for (std::uint64_t seed = 0; seed < 2000; ++seed) {
+    const Uncertainty u = draw_uncertainty(c, seed), v = draw_uncertainty(flat, seed);
+    // Later draws come after the earlier ones: a seed keeps its case, grasp and noise.
+    EXPECT_EQ(u.case_offset.x, v.case_offset.x);
+    EXPECT_EQ(u.grasp_offset.yaw, v.grasp_offset.yaw);
+    EXPECT_EQ(u.noise_seed, v.noise_seed);
+    EXPECT_TRUE(v.sensor_bias.isZero(0.0));
+    EXPECT_EQ(v.case_tilt.roll, 0.0);
+    for (int k = 0; k < 3; ++k) {
+      EXPECT_LE(std::abs(u.sensor_bias[k]), c.uncertainty.sensor_bias_force[k]);
+      EXPECT_LE(std::abs(u.sensor_bias[3 + k]), c.uncertainty.sensor_bias_torque[k]);
+    }
+    EXPECT_LE(std::abs(u.case_tilt.roll), c.uncertainty.case_tilt);
+    EXPECT_LE(std::abs(u.case_tilt.pitch), c.uncertainty.case_tilt);
+    max_bias = max_bias.cwiseMax(u.sensor_bias.cwiseAbs());
+    max_tilt = std::max({max_tilt, std::abs(u.case_tilt.roll), std::abs(u.case_tilt.pitch)});
+  }
+  EXPECT_GT(max_bias[0], 0.99 * c.uncertainty.sensor_bias_force[0]);
+  EXPECT_GT(max_bias[5], 0.99 * c.uncertainty.sensor_bias_torque[2]);
+  EXPECT_GT(max_tilt, 0.99 * c.uncertainty.case_tilt);
+}
+
+TEST(Determinism, DrawnSensorBiasShowsInTheTaredReading) {
+  // Free-hanging tool, tared: the mean reading is the scene's bias plus the draw's, to
+  // within the noise of the mean (σ 0.2 N / √250).
+  SceneConfig c = load_scene(testing::scene_file());
+  c.simulation.settle_time = 0.2;
+  const Uncertainty u = draw_uncertainty(c, 5);
+  ASSERT_GT(u.sensor_bias.head<3>().norm(), 0.1);
+  const Eigen::Isometry3d X_W_T =
+      pose(c.casing.X_W_C_nominal.linear(), c.casing.X_W_C_nominal * Eigen::Vector3d(0.0, 0.0, 0.08));
+  EstopScene s = testing::scene_with_tip_at(c, X_W_T, u);
+  Vector6d mean = Vector6d::Zero();
+  constexpr int kPeriods = 250;
+  for (int k = 0; k < kPeriods; ++k) mean += s.step_flange(s.flange_pose()).wrench / kPeriods;
+  const Vector6d expected = c.sensor.bias + u.sensor_bias;
+  for (int k = 0; k < 3; ++k) EXPECT_NEAR(mean[k], expected[k], 0.05) << "force " << k;
+  for (int k = 3; k < 6; ++k) EXPECT_NEAR(mean[k], expected[k], 0.002) << "torque " << k - 3;
+}
+
+TEST(Determinism, TiltedCaseIsTiltedInTheGroundTruthOnly) {
+  SceneConfig c = testing::clean_config();
+  c.simulation.settle_time = 0.0;
+  Uncertainty u = no_uncertainty();
+  u.case_tilt = {-1.5 * M_PI / 180.0, 0.5 * M_PI / 180.0};
+  const Eigen::Isometry3d X_W_F = testing::flange_for_tip_nominal(
+      c, pose(Eigen::Matrix3d::Identity(), c.casing.X_W_C_nominal * Eigen::Vector3d(0, 0, 0.05)), c.gripper.X_G_T_nominal);
+  EstopScene s(c, X_W_F, u);
+  EXPECT_TRUE(s.nominal_case_pose().isApprox(c.casing.X_W_C_nominal, 1e-15));
+  const Eigen::Matrix3d dR = c.casing.X_W_C_nominal.linear().transpose() * s.ground_truth().X_W_C.linear();
+  const Eigen::Matrix3d expected =
+      (Eigen::AngleAxisd(-1.5 * M_PI / 180.0, Eigen::Vector3d::UnitX()) *
+       Eigen::AngleAxisd(0.5 * M_PI / 180.0, Eigen::Vector3d::UnitY())).toRotationMatrix();
+  EXPECT_TRUE(dR.isApprox(expected, 1e-12));
+  // The top face's normal leans by the tilt: acos(cos 1.5° cos 0.5°).
+  EXPECT_NEAR(std::acos(dR(2, 2)) * 180.0 / M_PI, 1.581, 1e-3);
 }
 
 TEST(Determinism, ControllerSeesNominalGroundTruthSeesTrue) {

@@ -124,6 +124,31 @@ TEST(SceneConfig, WrongTypes) {
   }
 }
 
+TEST(SceneConfig, UncertaintyRangesAreCheckedWithTheirLine) {
+  {
+    const Edited e = edited("bad_bias_range", "sensor_bias_force_half_range_N: [0.5, 0.5, 0.5]",
+                            "sensor_bias_force_half_range_N: [0.5, -0.5, 0.5]");
+    const std::string m = load_error(e.path);
+    expect_contains(m, e.path + ":" + std::to_string(line_of(e.text, "sensor_bias_force_half_range_N")) + ":");
+    expect_contains(m, "'uncertainty.sensor_bias_force_half_range_N'");
+  }
+  {
+    const Edited e = edited("bad_tilt_range", "case_tilt_half_range_deg: 0.0", "case_tilt_half_range_deg: 45");
+    const std::string m = load_error(e.path);
+    expect_contains(m, e.path + ":" + std::to_string(line_of(e.text, "case_tilt_half_range_deg")) + ":");
+    expect_contains(m, "'uncertainty.case_tilt_half_range_deg': expected at most 10 deg");
+  }
+  {
+    const Edited e = edited("bad_tilt_missing", "  case_tilt_half_range_deg: 0.0", "");
+    expect_contains(load_error(e.path), "'uncertainty' is missing 'case_tilt_half_range_deg'");
+  }
+  const SceneConfig c = load_scene(testing::scene_file());
+  EXPECT_EQ(c.uncertainty.case_tilt, 0.0);
+  EXPECT_TRUE(c.uncertainty.sensor_bias_force.isApprox(Eigen::Vector3d::Constant(0.5)));
+  EXPECT_TRUE(c.uncertainty.sensor_bias_torque.isApprox(Eigen::Vector3d::Constant(0.01)));
+  EXPECT_TRUE(c.sensor.noise_stddev.head<3>().isApprox(Eigen::Vector3d::Constant(0.2)));
+}
+
 TEST(SceneConfig, NonFiniteAndNonPositiveValues) {
   {
     const Edited e = edited("bad_nan", "mass_kg: 0.030", "mass_kg: .nan");

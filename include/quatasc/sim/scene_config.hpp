@@ -112,6 +112,9 @@ struct UncertaintyConfig {
   double case_yaw = 0.0349;                                  ///< ± about z_C [rad]
   Eigen::Vector2d grasp_xy = Eigen::Vector2d(0.0005, 0.0005);  ///< ± x, y in G [m]
   double grasp_yaw = 0.0175;                                 ///< ± about z_G [rad]
+  double case_tilt = 0.0;                                    ///< ± roll and pitch of C [rad]
+  Eigen::Vector3d sensor_bias_force = Eigen::Vector3d::Zero();   ///< ± per axis of S [N]
+  Eigen::Vector3d sensor_bias_torque = Eigen::Vector3d::Zero();  ///< ± per axis of S [N m]
 };
 
 /// Everything the scene needs; load_scene() fills it from a file, a program may edit it.

@@ -1,8 +1,9 @@
 #pragma once
 /// \file
 /// The uncertainty the assembly strategy has to resolve: the true case pose and the true
-/// grasp differ from the nominal ones by a planar offset (x, y, yaw). The controller only
-/// ever sees the nominal values (EstopScene's nominal_* accessors); the truth is in
+/// grasp differ from the nominal ones by a planar offset (x, y, yaw), the case may also be
+/// tilted (roll, pitch), and the sensor's tare leaves a bias. The controller only ever sees
+/// the nominal values (EstopScene's nominal_* accessors); the truth is in
 /// EstopScene::ground_truth().
 
 #include <quatasc/sim/scene_config.hpp>
@@ -20,19 +21,34 @@ struct PlanarOffset {
   Eigen::Isometry3d pose() const;
 };
 
+/// A tilt of a plane: rotations about its x and then its y axis.
+struct Tilt {
+  double roll = 0.0;   ///< about x [rad]
+  double pitch = 0.0;  ///< about y [rad]
+  /// The tilt as a rotation: R_x(roll) · R_y(pitch).
+  Eigen::Matrix3d rotation() const;
+};
+
 /// One draw of the scene's uncertainty.
 struct Uncertainty {
-  /// True case: X_W_C = X_W_C_nominal · case_offset.pose() (offset in C, about C's origin).
+  /// True case: X_W_C = X_W_C_nominal · case_offset.pose() · case_tilt (offset in C, about
+  /// C's origin, the centre of the top face; then the tilt about that point).
   PlanarOffset case_offset;
+  Tilt case_tilt;
   /// True grasp: X_G_T = grasp_offset.pose() · X_G_T_nominal (offset in G, about G's origin).
   PlanarOffset grasp_offset;
   /// Seed of the sensor noise generator.
   std::uint64_t noise_seed = 0;
+  /// Sensor bias left by the tare (force; torque) [N; N m], added to the scene's
+  /// sensor.bias_* (which every run has).
+  Vector6d sensor_bias = Vector6d::Zero();
 };
 
 /// Uniform draw within config.uncertainty's half-ranges, from `seed` (deterministic:
 /// mt19937_64 and an explicit uniform mapping, the same on every platform). The noise
-/// seed is derived from `seed` as well.
+/// seed is derived from `seed` as well. Draw order: case x, y, yaw; grasp x, y, yaw; noise
+/// seed; sensor bias f_x … τ_z; case roll, pitch (later additions come last, so a seed
+/// keeps its earlier draws).
 Uncertainty draw_uncertainty(const SceneConfig& config, std::uint64_t seed);
 /// The same with config.uncertainty.seed.
 Uncertainty draw_uncertainty(const SceneConfig& config);

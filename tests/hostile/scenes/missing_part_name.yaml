@@ -88,3 +88,6 @@ uncertainty:                              # true = nominal + uniform perturbatio
   case_yaw_half_range_deg: 2.0            # about z_C through C's origin
   grasp_xy_half_range_m: [0.0005, 0.0005] # in G
   grasp_yaw_half_range_deg: 1.0           # about z_G through G's origin
+  case_tilt_half_range_deg: 0.0           # roll and pitch of C (the case lies flat; --case-tilt sets one)
+  sensor_bias_force_half_range_N: [0.5, 0.5, 0.5]       # bias a real tare leaves, added to sensor.bias_force_N
+  sensor_bias_torque_half_range_Nm: [0.01, 0.01, 0.01]  # (est.)
