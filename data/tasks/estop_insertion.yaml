@@ -160,18 +160,21 @@ states:
     outputs:
       x: {mode: force, force: 0.0}
       y: {mode: force, force: 0.0}
-      z: {mode: force, force: 10.0}  # [N]
-      wx: {mode: torque, torque: 0.0}
-      wy: {mode: torque, torque: 0.0}
+      z: {mode: force, force: 15.0}  # [N] the head on the case carries up to F r ~ 0.15 N m
+      wx: {mode: torque, torque: 0.0, gain: 0.1}  # [rad/(N m s)] loop at 10 rad/s on the 100 N m/rad grasp
+      wy: {mode: torque, torque: 0.0, gain: 0.1}
     guards:
-      # Success needs the button in: there is no time-only way out of this state (a drifting
-      # sensor bias once let a time guard report success with the button out of the hole).
+      # Success needs the button in and the head flat on the case: there is no time-only
+      # way out of this state (a drifting sensor bias once let a time guard report success
+      # with the button out of the hole).
       - when:
           all:
             - output: {name: z, below: -0.019}   # [m] within 1 mm of the 20 mm body length: the head is on the case
-            - time_in_state: {at_least: 0.5}     # [s] let the torque loop settle
+            - force: {component: z, above: 10.0} # [N] and pressing on it
+            - torque: {component: xy, below: 0.02}  # [N m] flat: no moment left (torque noise 0.003)
+            - time_in_state: {at_least: 0.5}     # [s]
         next: release
-    timeout: 5.0                     # [s] not inserted by then: safe stop
+    timeout: 8.0                     # [s] not inserted and flat by then: safe stop
 
   - name: release
     description: (6) release the button and move away in +z

@@ -115,6 +115,7 @@ RunSummary run_assembly(const RunOptions& o) {
 
   sim::Uncertainty uncertainty = o.draw_uncertainty ? sim::draw_uncertainty(scene_config, o.seed) : sim::no_uncertainty(o.seed);
   if (o.case_offset) uncertainty.case_offset = {(*o.case_offset)[0], (*o.case_offset)[1], (*o.case_offset)[2]};
+  if (o.case_tilt) uncertainty.case_tilt = {(*o.case_tilt)[0], (*o.case_tilt)[1]};
   sim::EstopScene scene(scene_config, model, spec.robot.initial_q, uncertainty);
 
   const std::string solver_name = o.solver.empty() ? spec.control.solver : o.solver;

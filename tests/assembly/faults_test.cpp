@@ -161,7 +161,11 @@ TEST(SensorFaults, SpikeAboveTheForceLimitStopsWithForceLimit) {
   EXPECT_EQ(s.reason, "force_limit in state 'search'");
   EXPECT_EQ(s.fault_sample, 750);
   EXPECT_EQ(s.samples, 750);
-  EXPECT_NE(s.fault.find("sensor fault: spike (|dF| = 500.0 N in one sample, bound 100.0;"), std::string::npos) << s.fault;
+  // |dF| is the 500 N spike plus one sample's change of the noisy reading (σ 0.2 N).
+  const std::size_t at = s.fault.find("sensor fault: spike (|dF| = ");
+  ASSERT_NE(at, std::string::npos) << s.fault;
+  EXPECT_NEAR(std::stod(s.fault.substr(at + 27)), 500.0, 1.5) << s.fault;
+  EXPECT_NE(s.fault.find(" N in one sample, bound 100.0;"), std::string::npos) << s.fault;
   EXPECT_NE(s.fault.find("above the force limit) in state 'search' at t = 3.000 s"), std::string::npos) << s.fault;
   EXPECT_LT(s.peak_force_N, 10.0);  // the spike never reached the controller's metrics
 }
@@ -243,24 +247,26 @@ TEST(SensorFaults, FreeSpaceCheckDoesNotMistakeTheRealContactForADrift) {
 TEST(SensorFaults, DriftDuringContactIsNotDetectableAndChangesTheTrueForce) {
   // The limit of a wrist sensor alone: a bias growing slowly during contact looks like a
   // contact force growing slowly. +3 N/s on the sensor's z (which reads the press as
-  // negative) from t = 5 s, in `centre`: nothing is detected, the force loop keeps the
-  // biased reading at 10 N, and the true force rises by the bias, 3 N/s.
+  // negative) from t = 5 s, in `centre` (entered at ~4.2 s, left at ~7.2 s): nothing is
+  // detected, the force loop keeps the biased reading at 10 N, and the true force rises by
+  // the bias, 3 N/s. Read in `centre`, where the press is steady (in `reorient` the button
+  // jams and slips, and the force with it).
   Watch w;
   RunOptions o;
   o.faults = {parse_fault_spec("drift@5,magnitude=3")};
-  o.max_time = 9.0;
+  o.max_time = 7.1;
   const RunSummary s = watched_run(o, w);
   EXPECT_EQ(s.fault, "");
-  EXPECT_EQ(s.reason, "stopped at max_time in state 'reorient'");
-  // The last 0.2 s (t 8.8–9.0 s, bias ≈ 11.7 N): reading ≈ 10 N, true force ≈ 10 N + bias.
+  EXPECT_EQ(s.reason, "stopped at max_time in state 'centre'");
+  // The last 0.2 s (t 6.9–7.1 s, bias ≈ 6 N): reading ≈ 10 N, true force ≈ 10 N + bias.
   double seen = 0, honest = 0;
   const std::size_t n = w.seen_force.size();
   for (std::size_t k = n - 50; k < n; ++k) {
     seen += w.seen_force[k] / 50;
     honest += w.honest_force[k] / 50;
   }
-  EXPECT_NEAR(seen, 10.0, 2.0);
-  EXPECT_NEAR(honest - seen, 3.0 * (8.9 - 5.0), 2.5);
+  EXPECT_NEAR(seen, 10.0, 1.0);
+  EXPECT_NEAR(honest - seen, 3.0 * (7.0 - 5.0), 1.5);
   EXPECT_LT(s.peak_force_N, 50.0);  // the force limit reads the biased value: no stop
 }
 

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -76,6 +77,27 @@ void expect_inserted(const RunSummary& s) {
   EXPECT_GT(s.samples, 1000);
 }
 
+// The bound on the per-sample change of the commanded q̇: the servo's smallest acceleration
+// limit times the sample period, 15 rad/s² · 4 ms = 0.06 rad/s, is the largest change per
+// sample the robot can follow at all; a command below it has no spike.
+constexpr double kQdotStepBound = 0.06;
+
+// Largest per-sample change of any commanded joint velocity within the given states. The
+// first sample of each state is excluded: there the task itself steps its reference (new
+// mode and gain).
+double max_qdot_step(const Log& log, const std::vector<std::string>& states) {
+  const int qd1 = log.column("qdot_1");
+  auto in = [&](const std::string& st) { return std::find(states.begin(), states.end(), st) != states.end(); };
+  double largest = 0;
+  for (std::size_t r = 1; r < log.rows.size(); ++r) {
+    if (!in(log.states[r]) || log.states[r - 1] != log.states[r]) continue;
+    for (int j = 0; j < 6; ++j)
+      largest = std::max(largest, std::abs(log.rows[r][static_cast<std::size_t>(qd1 + j)] -
+                                           log.rows[r - 1][static_cast<std::size_t>(qd1 + j)]));
+  }
+  return largest;
+}
+
 // One nominal run, read three ways (ctest runs every TEST in its own process, so one TEST
 // keeps it to one simulated run).
 TEST(Runner, NominalCase) {
@@ -110,31 +132,69 @@ TEST(Runner, NominalCase) {
   EXPECT_NEAR(sum / count, 10.0, 0.3);
 
   // Reorientation to upright, the ZYZ representation's singular orientation (θ = 0), with a
-  // smooth joint-velocity command. Bound: the servo's smallest acceleration limit times the
-  // sample period, 15 rad/s² · 4 ms = 0.06 rad/s, is the largest change per sample the robot
-  // can follow at all; a command below it has no spike. The first sample of the state is
-  // excluded: there the task itself steps its reference (new mode and gain).
-  const int theta = log.column("theta_deg"), qd1 = log.column("qdot_1"), phi = log.column("phi_deg");
-  double theta_start = -1, theta_end = -1, max_jump = 0;
+  // smooth joint-velocity command. Bound: see max_qdot_step.
+  const int theta = log.column("theta_deg"), phi = log.column("phi_deg");
+  double theta_start = -1, theta_end = -1;
   for (std::size_t r = 1; r < log.rows.size(); ++r) {
     if (log.states[r] != "reorient") continue;
     if (theta_start < 0) theta_start = log.rows[r][static_cast<std::size_t>(theta)];
     theta_end = log.rows[r][static_cast<std::size_t>(theta)];
-    if (log.states[r - 1] != "reorient") continue;
-    for (int j = 0; j < 6; ++j)
-      max_jump = std::max(max_jump, std::abs(log.rows[r][static_cast<std::size_t>(qd1 + j)] -
-                                             log.rows[r - 1][static_cast<std::size_t>(qd1 + j)]));
   }
   EXPECT_NEAR(theta_start, 36.0, 1.0);
   EXPECT_LT(theta_end, 1.05);  // the guard fires at 1° (measured one sample earlier)
-  EXPECT_LT(max_jump, 0.06);
-  // The read-out itself: where the orientation is at θ ≈ 0 (the upright initial pose), φ
-  // jumps by about 180° between two samples: the representation singularity of Fig. 6.
+  EXPECT_LT(max_qdot_step(log, {"reorient", "align"}), kQdotStepBound);
+  // The read-out at the upright initial pose (θ ≈ 0): φ jumps by about 180° between two
+  // samples while the robot leaves it.
   double start_phi_jump = 0;
   for (std::size_t r = 1; r < log.rows.size() && log.states[r] == "go_to_start"; ++r)
     start_phi_jump = std::max(start_phi_jump, std::abs(log.rows[r][static_cast<std::size_t>(phi)] -
                                                        log.rows[r - 1][static_cast<std::size_t>(phi)]));
   EXPECT_GE(start_phi_jump, 150.0);
+}
+
+// The paper's Fig. 6 situation (§5: "the φ- and the ψ-angles immediately changed with about
+// 180°, ... the singularity was only closely passed by"). The case is tilted by (−1.5°, 0.05°),
+// which the controller does not know: reorientation brings the tool to the nominal upright
+// within 1° from the side it started on, then the torque loop of `align` lays the head flat
+// on the true case, which lies on the other side of θ = 0. The path passes the singular
+// orientation at a few hundredths of a degree, and the ZYZ read-out of φ and ψ swings by
+// about 180° within 0.1 s, while the quaternion controller's q̇ stays smooth.
+TEST(Runner, TiltedCasePassesCloseByTheZyzSingularity) {
+  RunOptions o;
+  o.task_file = default_task_file();
+  o.case_tilt = Eigen::Vector2d(-1.5 * M_PI / 180.0, 0.05 * M_PI / 180.0);
+  o.write_plots = false;
+  o.out_dir = fresh_dir("case_tilt").string();
+  const RunSummary s = run_assembly(o);
+  expect_inserted(s);
+
+  const Log log = read_log(fs::path(o.out_dir) / "log.csv");
+  const int theta = log.column("theta_deg"), phi = log.column("phi_deg"), psi = log.column("psi_deg");
+  // φ and ψ unwrapped over the reorientation (states 4 and 5), then the largest change of
+  // each within any 25 samples (0.1 s).
+  std::vector<double> phi_path, psi_path, theta_path;
+  for (std::size_t r = 0; r < log.rows.size(); ++r) {
+    if (log.states[r] != "reorient" && log.states[r] != "align") continue;
+    auto unwrapped = [](const std::vector<double>& path, double deg) {
+      if (path.empty()) return deg;
+      return path.back() + std::remainder(deg - path.back(), 360.0);
+    };
+    phi_path.push_back(unwrapped(phi_path, log.rows[r][static_cast<std::size_t>(phi)]));
+    psi_path.push_back(unwrapped(psi_path, log.rows[r][static_cast<std::size_t>(psi)]));
+    theta_path.push_back(log.rows[r][static_cast<std::size_t>(theta)]);
+  }
+  constexpr std::size_t kWindow = 25;
+  ASSERT_GT(phi_path.size(), kWindow);
+  double phi_swing = 0, psi_swing = 0, theta_min = 180;
+  for (std::size_t r = 0; r + kWindow < phi_path.size(); ++r) {
+    phi_swing = std::max(phi_swing, std::abs(phi_path[r + kWindow] - phi_path[r]));
+    psi_swing = std::max(psi_swing, std::abs(psi_path[r + kWindow] - psi_path[r]));
+  }
+  for (double th : theta_path) theta_min = std::min(theta_min, th);
+  EXPECT_GE(phi_swing, 150.0);
+  EXPECT_GE(psi_swing, 150.0);
+  EXPECT_LT(theta_min, 0.1);  // [deg] passed close by θ = 0
+  EXPECT_LT(max_qdot_step(log, {"reorient", "align"}), kQdotStepBound);
 }
 
 TEST(Runner, CaseOffUnknownToTheControllerIsStillInserted) {

@@ -159,12 +159,23 @@ TEST(StateMachine, EstopWalksThroughTheSixStates) {
   m.orientation = Eigen::Quaterniond(Eigen::AngleAxisd(0.9 * kDeg, Eigen::Vector3d(1, 1, 0).normalized()));
   EXPECT_EQ(sm.state_name(sm.update(m).state), "align");
   EXPECT_EQ(sm.commands()[3].mode, qa::OutputMode::kTorque);
-  EXPECT_DOUBLE_EQ(sm.commands()[4].gain, 0.05);
+  EXPECT_DOUBLE_EQ(sm.commands()[4].gain, 0.1);
+  EXPECT_DOUBLE_EQ(sm.commands()[2].reference, 15.0);
   EXPECT_FALSE(sm.has_orientation_reference());
 
-  // Fully down (z = −19.5 mm) after 0.5 s: release.
+  // Fully down (z = −19.5 mm) after 0.5 s, but the head is not yet flat (|τ_xy| 0.05 N m)
+  // or not pressing (F_z 5 N): stays. Down, pressing 15 N and flat: release.
   m.outputs[2] = -0.0195;
+  m.time = 5.9;
+  m.force = Eigen::Vector3d(0.1, 0.1, 15.0);
+  m.torque = Eigen::Vector3d(0.03, -0.04, 0.0);
+  EXPECT_FALSE(sm.update(m).entered);
+  m.time = 5.95;
+  m.force.z() = 5.0;
+  m.torque = Eigen::Vector3d(0.01, 0.01, 0.0);
+  EXPECT_FALSE(sm.update(m).entered);
   m.time = 6.0;
+  m.force.z() = 15.0;
   EXPECT_EQ(sm.state_name(sm.update(m).state), "release");
   EXPECT_TRUE(sm.has_action(qa::Action::kRelease));
   EXPECT_DOUBLE_EQ(sm.commands()[2].reference, 0.02);

@@ -30,6 +30,9 @@ struct RunOptions {
   /// True case pose error (dx [m], dy [m], dyaw [rad]) unknown to the controller. When not
   /// given: drawn from the scene's ranges if draw_uncertainty, else zero.
   std::optional<Eigen::Vector3d> case_offset;
+  /// True case tilt (roll about x_C, then pitch about y_C [rad]) unknown to the controller.
+  /// When not given: drawn from the scene's range if draw_uncertainty, else zero.
+  std::optional<Eigen::Vector2d> case_tilt;
   /// Draw the case pose, grasp and sensor errors from the scene file's ranges with `seed`
   /// (what `quatasc-bench compare` does); otherwise the nominal scene plus case_offset.
   bool draw_uncertainty = false;
