@@ -11,6 +11,7 @@
 #include <boost/program_options.hpp>
 
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <iostream>
 #include <sstream>
@@ -50,6 +51,23 @@ double parse_number(const std::string& text, const std::string& option) {
   return v;
 }
 
+// A non-negative integer that fits in 64 bits (boost's lexical_cast would wrap "-3").
+std::uint64_t parse_seed(const std::string& text, const std::string& option) {
+  const bool digits = !text.empty() && text.size() <= 20 &&
+                      text.find_first_not_of("0123456789") == std::string::npos;
+  std::uint64_t v = 0;
+  bool ok = digits;
+  if (ok) {
+    try {
+      v = std::stoull(text);
+    } catch (...) {
+      ok = false;
+    }
+  }
+  if (!ok) throw std::invalid_argument(option + ": expected a non-negative integer below 2^64, got '" + text + "'");
+  return v;
+}
+
 // Checks every item of a list option against the valid names.
 void check_names(const std::vector<std::string>& items, const std::vector<std::string>& valid, const std::string& option) {
   if (items.empty()) throw std::invalid_argument(option + ": empty list");
@@ -85,7 +103,7 @@ void print_summary(const RunSummary& s, const std::string& out_dir) {
 
 int command_run(int argc, char** argv) {
   quatasc::assembly::RunOptions o;
-  std::string case_offset;
+  std::string case_offset, case_tilt, seed = "0";
   std::vector<std::string> faults, free_space;
   po::options_description desc("quatasc-bench run: run one assembly");
   desc.add_options()("help,h", "this help")(
@@ -93,8 +111,10 @@ int command_run(int argc, char** argv) {
       "solver", po::value(&o.solver), "QP backend: pinv | active_set | ipopt (default: the task file's)")(
       "weighting", po::value(&o.weighting), "redundancy weighting M: identity | paper | inertia | velocity (default: the task file's)")(
       "representation", po::value(&o.representation)->default_value("quaternion"), "orientation representation: quaternion | zyz | xyz")(
-      "seed", po::value(&o.seed)->default_value(0), "seed of the sensor noise")(
+      "seed", po::value(&seed)->default_value(seed), "seed of the sensor noise (and of the draw, with --draw-uncertainty)")(
+      "draw-uncertainty", "draw case pose, grasp and sensor bias from the scene's ranges with --seed, as compare does")(
       "case-offset", po::value(&case_offset), "true case pose error DX_MM,DY_MM,DYAW_DEG, unknown to the controller")(
+      "case-tilt", po::value(&case_tilt), "true case tilt ROLL_DEG,PITCH_DEG (about x_C, then y_C), unknown to the controller")(
       "out", po::value(&o.out_dir)->default_value("results"), "output folder")(
       "inject-fault", po::value(&faults)->composing(),
       "inject KIND@T[,samples=N,every=N,magnitude=X,axis=I]; KIND: nan|inf|stale|spike|drift|infeasible|"
@@ -112,12 +132,22 @@ int command_run(int argc, char** argv) {
   if (!o.solver.empty()) check_names({o.solver}, kSolvers, "--solver");
   if (!o.weighting.empty()) check_names({o.weighting}, kWeightings, "--weighting");
   check_names({o.representation}, kRepresentations, "--representation");
+  o.seed = parse_seed(seed, "--seed");
+  o.draw_uncertainty = vm.count("draw-uncertainty") > 0;
   if (vm.count("case-offset")) {
     const auto parts = split(case_offset, ',');
     if (parts.size() != 3) throw std::invalid_argument("--case-offset: expected DX_MM,DY_MM,DYAW_DEG, got '" + case_offset + "'");
     o.case_offset = Eigen::Vector3d(parse_number(parts[0], "--case-offset") * 1e-3,
                                     parse_number(parts[1], "--case-offset") * 1e-3,
                                     parse_number(parts[2], "--case-offset") * M_PI / 180.0);
+  }
+  if (vm.count("case-tilt")) {
+    const auto parts = split(case_tilt, ',');
+    if (parts.size() != 2) throw std::invalid_argument("--case-tilt: expected ROLL_DEG,PITCH_DEG, got '" + case_tilt + "'");
+    o.case_tilt = Eigen::Vector2d(parse_number(parts[0], "--case-tilt") * M_PI / 180.0,
+                                  parse_number(parts[1], "--case-tilt") * M_PI / 180.0);
+    if (!(std::abs((*o.case_tilt)[0]) <= 10 * M_PI / 180.0 && std::abs((*o.case_tilt)[1]) <= 10 * M_PI / 180.0))
+      throw std::invalid_argument("--case-tilt: each angle must lie within +-10 deg, got '" + case_tilt + "'");
   }
   for (const auto& f : faults) o.faults.push_back(quatasc::assembly::parse_fault_spec(f));
   o.sensor_monitor.free_space_states = free_space;

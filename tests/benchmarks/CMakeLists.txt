@@ -5,3 +5,11 @@ if(TARGET quatasc_bench_lib)
     LIBS quatasc_bench_lib
     LABELS "benchmarks;sim")
 endif()
+
+# Bad option values of `quatasc-bench run` and `compare`: one line naming the option, exit 1.
+if(TARGET quatasc-bench)
+  add_test(NAME benchmarks.cli_rejects_bad_options
+    COMMAND ${CMAKE_COMMAND} -DBENCH=$<TARGET_FILE:quatasc-bench> -DOUT=${CMAKE_CURRENT_BINARY_DIR}/cli_bad_options
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_bad_options.cmake)
+  set_tests_properties(benchmarks.cli_rejects_bad_options PROPERTIES LABELS benchmarks TIMEOUT 120)
+endif()
