@@ -264,9 +264,8 @@ bool independent_equality_rows(const qp::Problem& p, std::vector<int>& kept) {
 struct IpoptSolver::Impl {
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app;
   // The NLP of the last solve. A problem with the same structure is solved with
-  // ReOptimizeTNLP, which keeps Ipopt's algorithm objects and the linear solver's symbolic
-  // analysis (MUMPS) instead of building them anew: that set-up, not the iterations,
-  // is most of the time of a small QP.
+  // ReOptimizeTNLP, which keeps the NLP adapter and the algorithm objects instead of
+  // building them anew (on a small QP that set-up is a fifth of the time).
   Ipopt::SmartPtr<QpNlp> nlp;
 };
 

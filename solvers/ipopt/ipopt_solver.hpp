@@ -71,9 +71,10 @@ struct IpoptSettings {
   int print_level = 0;  ///< [print_level] 0 = silent
   /// Solve a problem whose sparsity structure (sizes, independent equality rows, finite
   /// inequality rows, non-zero patterns) equals the previous one's with ReOptimizeTNLP,
-  /// which keeps Ipopt's algorithm objects and MUMPS' symbolic analysis. The result is the
-  /// same as a fresh solve (Ipopt starts from x = 0 either way); the time of a small QP
-  /// drops several-fold (benchmarks/README: Ipopt in the controller).
+  /// which keeps the NLP adapter and the algorithm objects instead of building them anew.
+  /// The result equals a fresh solve's (Ipopt starts from x = 0 either way; tested). In the
+  /// e-stop run the median solve drops from 3.6 to 2.8 ms; the rest is per-solve work inside
+  /// Ipopt 3.11 and MUMPS (initialisation, getrusage timing) that no option turns off.
   bool reuse_structure = true;
 };
 
