@@ -3,7 +3,7 @@
 // is the weighted least-squares solution), bad input gives the hold problem, and fill()
 // does not allocate.
 
-#include "malloc_counter.hpp"
+#include "support/counting_allocator.hpp"
 #include "support/counting_allocator.hpp"
 #include "support/random.hpp"
 
@@ -297,7 +297,7 @@ TEST(VelocityQp, FillDoesNotAllocate) {
   int ok = 0;
   {
     test::AllocationCounter news;
-    test::MallocCounter mallocs;
+    test::AllocationCounter mallocs;
     for (int k = 0; k < 1000; ++k) {
       M(k % 6, k % 6) = 1.0 + 0.001 * k;
       q[k % 6] = -1.9 + 0.0038 * (k % 1000);

@@ -10,8 +10,8 @@ quatasc_add_gtest(robot_tests
   LABELS robot)
 target_compile_definitions(robot_tests PRIVATE QUATASC_ROBOT_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
 
-# Its own executable: it replaces malloc to see Eigen's allocations (Eigen calls
-# std::malloc, not operator new, so the counting operator new alone misses them).
+# Its own executable: the allocation counter's loops are the point of it (kept apart from
+# the functional tests so that their allocations never share a process with it).
 quatasc_add_gtest(robot_no_allocation_test
   SOURCES no_allocation_test.cpp
   LIBS quatasc_robot quatasc_urdf

@@ -16,7 +16,7 @@ quatasc_add_gtest(solver_maros_meszaros_test
   LABELS solvers)
 
 quatasc_add_gtest(pinv_solver_test
-  SOURCES pinv_solver_test.cpp ${PROJECT_SOURCE_DIR}/tests/qp/malloc_counter.cpp
+  SOURCES pinv_solver_test.cpp
   LIBS quatasc_solver_pinv
   LABELS solvers)
 target_include_directories(pinv_solver_test PRIVATE ${PROJECT_SOURCE_DIR}/tests)

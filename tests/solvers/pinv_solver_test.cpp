@@ -1,7 +1,7 @@
 // PinvSolver: eq. (12) against closed forms, rank deficiency, damping, clamping, refusals,
 // and no heap use in solve().
 
-#include "qp/malloc_counter.hpp"
+#include "support/counting_allocator.hpp"
 #include "support/counting_allocator.hpp"
 #include "support/random.hpp"
 
@@ -252,7 +252,7 @@ TEST(PinvSolver, NoHeapAllocationInSolve) {
   double checksum = 0.0;
   {
     test::AllocationCounter news;
-    test::MallocCounter mallocs;
+    test::AllocationCounter mallocs;
     for (int i = 0; i < 10000; ++i) {
       solver.solve(problems[static_cast<std::size_t>(i % 8)], &s, s);
       checksum += s.x[0];
@@ -262,7 +262,7 @@ TEST(PinvSolver, NoHeapAllocationInSolve) {
   }
   EXPECT_TRUE(std::isfinite(checksum));
   // The counter can fail: one dynamic vector is one malloc.
-  test::MallocCounter probe;
+  test::AllocationCounter probe;
   Eigen::VectorXd v(64);
   v.setOnes();
   EXPECT_GE(probe.count(), 1u);

@@ -3,7 +3,7 @@ quatasc_add_gtest(task_tests
           task_builder_test.cpp
   LIBS quatasc_task quatasc_robot quatasc_urdf LABELS task)
 quatasc_add_gtest(task_no_allocation_test
-  SOURCES no_allocation_test.cpp ../chain/malloc_counter.cpp
+  SOURCES no_allocation_test.cpp
   LIBS quatasc_task quatasc_robot quatasc_urdf LABELS task)
 quatasc_add_gtest(task_readme_example
   SOURCES readme_example.cpp

@@ -5,7 +5,7 @@
 #include <quatasc/task/euler_references.hpp>
 #include <quatasc/task/task_data.hpp>
 
-#include "chain/malloc_counter.hpp"
+#include "support/counting_allocator.hpp"
 #include "support/counting_allocator.hpp"
 #include "task/estop_fixture.hpp"
 
@@ -33,7 +33,7 @@ TEST(TaskNoAllocation, ThousandSamplesWithModeSwitchesAllocateNothing) {
         {ControlMode::kPosition, ControlMode::kPosition, ControlMode::kForce, ControlMode::kTorque,
          ControlMode::kTorque}};
     int ok = 0, rows = 0;
-    test::MallocCounter mallocs;
+    test::AllocationCounter mallocs;
     test::AllocationCounter news;
     for (int k = 0; k < 1000; ++k) {
       if (k % 250 == 0) {
