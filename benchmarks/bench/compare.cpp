@@ -55,7 +55,11 @@ std::vector<std::string> compare_header(int joints) {
   for (const char* c : {"motion_base_rad", "motion_wrist_rad", "kinetic_energy_J", "redundant_rotation_rad",
                         "max_qdot_ratio", "max_qdot_jump", "insertion_depth_mm", "final_tilt_deg",
                         "joint_limits_respected", "step_time_us_median", "step_time_us_p99", "step_time_us_max",
-                        "solve_time_us_median", "solve_time_us_p99", "solve_time_us_max", "qp_not_solved", "samples"})
+                        "solve_time_us_median", "solve_time_us_p99", "solve_time_us_max", "qp_not_solved", "samples",
+                        // The draw (the truth the controller did not know), for reading failures.
+                        "case_dx_mm", "case_dy_mm", "case_dyaw_deg", "case_roll_deg", "case_pitch_deg", "grasp_dx_mm",
+                        "grasp_dy_mm", "grasp_dyaw_deg", "bias_fx_N", "bias_fy_N", "bias_fz_N", "bias_tx_Nm",
+                        "bias_ty_Nm", "bias_tz_Nm"})
     h.push_back(c);
   return h;
 }
@@ -83,6 +87,11 @@ std::vector<std::string> summary_row(const RunSpec& spec, const assembly::RunSum
     r.push_back(num(v));
   r.push_back(std::to_string(s.qp_not_solved));
   r.push_back(std::to_string(s.samples));
+  const assembly::RunSummary::Truth& t = s.truth;
+  for (double v : {t.case_dx_mm, t.case_dy_mm, t.case_dyaw_deg, t.case_roll_deg, t.case_pitch_deg, t.grasp_dx_mm,
+                   t.grasp_dy_mm, t.grasp_dyaw_deg})
+    r.push_back(num(v));
+  for (double v : t.sensor_bias) r.push_back(num(v));
   return r;
 }
 

@@ -131,6 +131,14 @@ std::string to_json(const RunSummary& s) {
   o << "  \"weighting\": " << json_quote(s.weighting) << ",\n";
   o << "  \"representation\": " << json_quote(s.representation) << ",\n";
   o << "  \"seed\": " << s.seed << ",\n";
+  const RunSummary::Truth& t = s.truth;
+  o << "  \"truth\": {\"case_dx_mm\": " << number(t.case_dx_mm) << ", \"case_dy_mm\": " << number(t.case_dy_mm)
+    << ", \"case_dyaw_deg\": " << number(t.case_dyaw_deg) << ", \"case_roll_deg\": " << number(t.case_roll_deg)
+    << ", \"case_pitch_deg\": " << number(t.case_pitch_deg) << ", \"grasp_dx_mm\": " << number(t.grasp_dx_mm)
+    << ", \"grasp_dy_mm\": " << number(t.grasp_dy_mm) << ", \"grasp_dyaw_deg\": " << number(t.grasp_dyaw_deg)
+    << ", \"sensor_bias_N_Nm\": [";
+  for (std::size_t i = 0; i < t.sensor_bias.size(); ++i) o << (i ? ", " : "") << number(t.sensor_bias[i]);
+  o << "]},\n";
   o << "  \"success\": " << (s.success ? "true" : "false") << ",\n";
   o << "  \"reason\": " << json_quote(s.reason) << ",\n";
   o << "  \"states\": [";

@@ -6,6 +6,8 @@
 #include "bench/compare.hpp"
 #include "bench/report.hpp"
 
+#include <quatasc/assembly/runner.hpp>
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -101,6 +103,27 @@ TEST(Compare, TinyGridShardsAndMerge) {
       }
   EXPECT_TRUE(fs::exists(fs::path(merged_dir) / "compare.md"));
   EXPECT_TRUE(fs::exists(fs::path(merged_dir) / "traces" / "quaternion" / "log.csv"));
+
+  // A run of the sweep reruns on its own: `quatasc-bench run --seed 1 --draw-uncertainty`
+  // (these options) gives run 0's numbers exactly.
+  assembly::RunOptions alone;
+  alone.task_file = whole.task_file;
+  alone.solver = rows.at(0, "solver");
+  alone.weighting = rows.at(0, "weighting");
+  alone.representation = rows.at(0, "representation");
+  alone.seed = 1;
+  alone.draw_uncertainty = true;
+  RunSpec spec;
+  spec.solver = alone.solver;
+  spec.weighting = alone.weighting;
+  spec.representation = alone.representation;
+  spec.seed = alone.seed;
+  const std::vector<std::string> again = summary_row(spec, assembly::run_assembly(alone), 6);
+  ASSERT_EQ(again.size(), rows.header.size());
+  for (std::size_t c = 0; c < rows.header.size(); ++c)
+    if (!is_timing(rows.header[c])) {
+      EXPECT_EQ(again[c], rows.rows[0][c]) << "column " << rows.header[c];
+    }
 }
 
 TEST(Compare, BadShardAndDuplicateRunsAreErrors) {

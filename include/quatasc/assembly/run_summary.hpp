@@ -29,6 +29,14 @@ struct RunSummary {
   std::string weighting;
   std::string representation;
   std::uint64_t seed = 0;
+  /// The truth of the run that the controller did not know (drawn or given).
+  struct Truth {
+    double case_dx_mm = 0.0, case_dy_mm = 0.0, case_dyaw_deg = 0.0;  ///< case pose error, in C
+    double case_roll_deg = 0.0, case_pitch_deg = 0.0;                ///< case tilt
+    double grasp_dx_mm = 0.0, grasp_dy_mm = 0.0, grasp_dyaw_deg = 0.0;  ///< grasp error, in G
+    /// The drawn sensor bias (force [N]; torque [N m]), on top of the scene's fixed one.
+    std::array<double, 6> sensor_bias{};
+  } truth;
 
   bool success = false;
   std::string reason;                 ///< "inserted", "timeout in state 'search'", ...
