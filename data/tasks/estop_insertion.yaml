@@ -89,7 +89,14 @@ states:
     description: (1) position control to a start pose above the nominal hole, tilted
     outputs:
       x: {mode: position, position: 0.0}     # over the nominal hole centre in x
-      y: {mode: position, position: 0.003}   # 3 mm to +y: the tilted button's lowest rim point (8.9 mm to -y of the tip) lands 5.9 mm from the centre, inside the 11.15 mm radius also with a 2 mm case error
+      # 2 mm to +y: the tilted button's lowest rim point (8.9 mm to -y of the tip) lands 6.9 mm
+      # from the centre, in the middle of where the centring captures the hole. Nearer the
+      # centre (under ~5 mm) the high side of the tilted end face lands on the far (+y) rim and
+      # no lateral force pulls it in; nearer the edge (over ~9.5 mm, with a case error in x)
+      # it lands outside. Start 3 mm to +y: 472 of 500 draws inserted; 1.5 mm: 99 of 100;
+      # 2 mm: 100 of 100 (quatasc-bench compare --solvers active_set --weightings paper
+      # --representations quaternion).
+      y: {mode: position, position: 0.002}
       z: {mode: position, position: 0.015}   # tip 15 mm up: the lowest rim point (6.5 mm below the tip at 36 deg) clears the case by 8.5 mm
       wx: {mode: position}
       wy: {mode: position}
@@ -115,7 +122,7 @@ states:
       wy: {mode: position}
     orientation: hold
     guards:
-      - when: {force: {component: z, above: 3.0}}  # [N] ten times the sensor noise of a few tenths of a newton, below the 10 N press
+      - when: {force: {component: norm, above: 3.0}}  # [N] |F|: the rim may first meet the hole edge, which pushes sideways; 15 sigma of the 0.2 N noise, below the 10 N press
         next: centre
     timeout: 5.0                     # [s] 25 mm at 10 mm/s is 2.5 s; no contact by then means the case is not where it should be
 

@@ -176,7 +176,7 @@ TEST(EstopTask, TheSixStates) {
   const qa::StateSpec& start = t.states[0];
   EXPECT_EQ(mode(start, "x").mode, qa::OutputMode::kPosition);
   EXPECT_DOUBLE_EQ(mode(start, "x").reference, 0.0);
-  EXPECT_DOUBLE_EQ(mode(start, "y").reference, 0.003);
+  EXPECT_DOUBLE_EQ(mode(start, "y").reference, 0.002);
   EXPECT_DOUBLE_EQ(mode(start, "z").reference, 0.015);
   EXPECT_EQ(mode(start, "wx").mode, qa::OutputMode::kPosition);
   ASSERT_TRUE(start.orientation);
@@ -204,7 +204,7 @@ TEST(EstopTask, TheSixStates) {
   EXPECT_TRUE(search.orientation->hold);
   const qa::ConditionSpec& contact = search.guards[0].when;
   EXPECT_EQ(contact.kind, qa::ConditionKind::kForce);
-  EXPECT_EQ(contact.component, qa::WrenchComponent::kZ);
+  EXPECT_EQ(contact.component, qa::WrenchComponent::kNorm);
   EXPECT_EQ(contact.comparison, qa::Comparison::kAbove);
   EXPECT_DOUBLE_EQ(contact.threshold, 3.0);
 

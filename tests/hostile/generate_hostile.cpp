@@ -118,11 +118,11 @@ int main(int argc, char** argv) {
       // 100 nested `not`: past kMaxConditionDepth (16) but well within yaml-cpp's own limit.
       std::string t = set_line(base_task, "urdf:", quoted(data / "robots" / "irb140.urdf"));
       t = set_line(t, "scene:", quoted(data / "scenes" / "estop.yaml"));
-      const std::string guard = "- when: {force: {component: z, above: 3.0}}";
+      const std::string guard = "- when: {force: {component: norm, above: 3.0}}";
       const std::size_t at = t.find(guard);
       if (at == std::string::npos) throw std::runtime_error("base task has no search guard");
       t.replace(at, guard.size(),
-                "- when: " + repeat("{not: ", 100) + "{force: {component: z, above: 3.0}}" + repeat("}", 100));
+                "- when: " + repeat("{not: ", 100) + "{force: {component: norm, above: 3.0}}" + repeat("}", 100));
       write(out / "tasks" / "deep_not_100.yaml", t);
     }
     write(out / "tasks" / "states_20000.yaml", states_20000(head));
