@@ -9,7 +9,6 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
-#include <set>
 #include <sstream>
 #include <thread>
 
@@ -77,6 +76,26 @@ std::string provenance() {
          std::to_string(std::thread::hardware_concurrency()) + " cores";
 }
 
+namespace {
+
+// "5x timeout in state 'align' (seeds 215 276 ...)": how often each reason ended a run and
+// which seeds to rerun alone (`quatasc-bench run --seed N --draw-uncertainty`); at most
+// kListedSeeds seeds per reason so that a broken cell keeps a readable table.
+std::string describe_failures(const std::map<std::string, std::vector<std::string>>& failed_seeds) {
+  constexpr std::size_t kListedSeeds = 10;
+  std::string text;
+  for (const auto& [reason, seeds] : failed_seeds) {
+    if (!text.empty()) text += "; ";
+    text += std::to_string(seeds.size()) + "x " + reason + " (seed" + (seeds.size() > 1 ? "s" : "");
+    for (std::size_t i = 0; i < seeds.size() && i < kListedSeeds; ++i) text += " " + seeds[i];
+    if (seeds.size() > kListedSeeds) text += " ...";
+    text += ")";
+  }
+  return text;
+}
+
+}  // namespace
+
 Table aggregate_cells(const Table& rows) {
   Table cells;
   cells.header = {"solver", "weighting", "representation", "runs", "success_rate", "failures"};
@@ -94,16 +113,14 @@ Table aggregate_cells(const Table& rows) {
     std::vector<std::string> out{rows.at(m[0], "solver"), rows.at(m[0], "weighting"), rows.at(m[0], "representation"),
                                  std::to_string(m.size())};
     int ok = 0, not_solved = 0;
-    std::set<std::string> reasons;
+    std::map<std::string, std::vector<std::string>> failed_seeds;  // reason -> seeds, in run order
     for (const std::size_t r : m) {
       ok += rows.at(r, "success") == "true";
       not_solved += static_cast<int>(rows.number(r, "qp_not_solved"));
-      if (rows.at(r, "success") != "true") reasons.insert(rows.at(r, "reason"));
+      if (rows.at(r, "success") != "true") failed_seeds[rows.at(r, "reason")].push_back(rows.at(r, "seed"));
     }
     out.push_back(fmt(static_cast<double>(ok) / static_cast<double>(m.size()), 3));
-    std::string failures;
-    for (const auto& reason : reasons) failures += (failures.empty() ? "" : "; ") + reason;
-    out.push_back(failures);
+    out.push_back(describe_failures(failed_seeds));
     for (const auto& col : kMedians) {
       std::vector<double> v;
       for (const std::size_t r : m) v.push_back(rows.number(r, col.column));

@@ -126,6 +126,41 @@ TEST(Compare, TinyGridShardsAndMerge) {
     }
 }
 
+TEST(Compare, CellsCountEachFailureReasonAndNameItsSeeds) {
+  // 14 runs of one cell: 11 insert; 12 and 13 time out in align, 7 stops on the force limit.
+  Table rows;
+  rows.header = {"solver", "weighting", "representation", "seed", "success", "reason", "qp_not_solved",
+                 "cycle_time_s", "peak_force_N", "motion_base_rad", "motion_wrist_rad", "kinetic_energy_J",
+                 "redundant_rotation_rad", "max_qdot_ratio", "max_qdot_jump", "insertion_depth_mm",
+                 "step_time_us_median", "solve_time_us_median", "solve_time_us_p99"};
+  for (int seed = 1; seed <= 14; ++seed) {
+    const bool align = seed == 12 || seed == 13, limit = seed == 7;
+    std::vector<std::string> row{"active_set", "paper", "quaternion", std::to_string(seed),
+                                 align || limit ? "false" : "true",
+                                 align ? "timeout in state 'align'" : limit ? "force_limit in 'centre'" : "inserted",
+                                 seed == 3 ? "2" : "0"};
+    row.resize(rows.header.size(), "1.5");
+    rows.rows.push_back(row);
+  }
+  // Eleven failures of one reason list ten seeds and an ellipsis.
+  Table many = rows;
+  for (int seed = 15; seed <= 25; ++seed) {
+    std::vector<std::string> row = rows.rows[11];
+    row[3] = std::to_string(seed);
+    row[0] = "pinv";
+    many.rows.push_back(row);
+  }
+  const Table cells = aggregate_cells(rows);
+  ASSERT_EQ(cells.rows.size(), 1u);
+  EXPECT_EQ(cells.at(0, "runs"), "14");
+  EXPECT_EQ(cells.at(0, "success_rate"), "0.786");
+  EXPECT_EQ(cells.at(0, "qp_not_solved"), "2");
+  EXPECT_EQ(cells.at(0, "failures"), "1x force_limit in 'centre' (seed 7); 2x timeout in state 'align' (seeds 12 13)");
+  const Table two = aggregate_cells(many);
+  ASSERT_EQ(two.rows.size(), 2u);
+  EXPECT_EQ(two.at(1, "failures"), "11x timeout in state 'align' (seeds 15 16 17 18 19 20 21 22 23 24 ...)");
+}
+
 TEST(Compare, BadShardAndDuplicateRunsAreErrors) {
   CompareOptions o = tiny("compare_bad");
   o.shard_index = 2;
