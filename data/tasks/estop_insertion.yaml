@@ -89,14 +89,16 @@ states:
     description: (1) position control to a start pose above the nominal hole, tilted
     outputs:
       x: {mode: position, position: 0.0}     # over the nominal hole centre in x
-      # 2 mm to +y: the tilted button's lowest rim point (8.9 mm to -y of the tip) lands 6.9 mm
-      # from the centre, in the middle of where the centring captures the hole. Nearer the
-      # centre (under ~5 mm) the high side of the tilted end face lands on the far (+y) rim and
-      # no lateral force pulls it in; nearer the edge (over ~9.5 mm, with a case error in x)
-      # it lands outside. Start 3 mm to +y: 472 of 500 draws inserted; 1.5 mm: 99 of 100;
-      # 2 mm: 100 of 100 (quatasc-bench compare --solvers active_set --weightings paper
-      # --representations quaternion).
-      y: {mode: position, position: 0.002}
+      # 1.5 mm to +y: the tilted button's lowest rim point (8.9 mm to -y of the tip) lands
+      # 7.4 mm from the centre, inside the window where the centring captures the hole.
+      # Nearer the centre (under ~5 mm) the high side of the tilted end face may land on the
+      # far (+y) rim where no lateral force pulls it in (4 of 22 such draws failed); up to
+      # 10 mm, the farthest drawn, it is captured. The case error
+      # (+-2 mm, +-2 deg about C's origin, 20 mm from the hole) moves the landing by up to
+      # 2.7 mm in y. 500 draws (quatasc-bench compare --solvers active_set --weightings paper
+      # --representations quaternion --seeds 500): start 3 mm 472 inserted, 2 mm 495,
+      # 1.5 mm 497 (README, "Monte Carlo").
+      y: {mode: position, position: 0.0015}
       z: {mode: position, position: 0.015}   # tip 15 mm up: the lowest rim point (6.5 mm below the tip at 36 deg) clears the case by 8.5 mm
       wx: {mode: position}
       wy: {mode: position}

@@ -128,9 +128,9 @@ TEST(EstopConsistency, TiltedButtonStartsOverTheHoleForEveryCaseError) {
   const double hole_shift = scene.uncertainty.case_xy.norm() + scene.casing.hole_center.norm() * yaw;
   EXPECT_LT(lowest.head<2>().norm() + hole_shift, scene.casing.hole_diameter / 2);
   // Nominally it lands where the centring captures the hole (measured, see the task file):
-  // 5 to 9.5 mm from the centre, here in the middle of that window.
-  EXPECT_GT(lowest.head<2>().norm(), 0.0065);
-  EXPECT_LT(lowest.head<2>().norm(), 0.0075);
+  // 7.4 mm from the centre, 2.4 mm from where (under ~5 mm) the far rim may hold it.
+  EXPECT_GT(lowest.head<2>().norm(), 0.007);
+  EXPECT_LT(lowest.head<2>().norm(), 0.008);
   // The release guard of state 5 is within 1 mm of full insertion (the body length).
   // The guard is all: [output z below …, time_in_state …]: success only when inserted.
   const qa::ConditionSpec& when = state(t, "align").guards[0].when;
@@ -154,7 +154,7 @@ TEST(EstopConsistency, StartAndInsertedPosesAreReachable) {
     double x, y, z;
     Eigen::Quaterniond Q;
   };
-  const Pose poses[] = {{"start", 0.0, 0.002, 0.015, Q_start},
+  const Pose poses[] = {{"start", 0.0, 0.0015, 0.015, Q_start},
                         {"upright at the hole", 0.0, 0.0, 0.0, Q_up},
                         {"fully inserted", 0.0, 0.0, -0.020, Q_up},
                         {"released, 30 mm up", 0.0, 0.0, 0.030, Q_up}};
@@ -184,7 +184,7 @@ TEST(EstopConsistency, InitialConfigurationIsAboveTheStartPose) {
   const Eigen::Isometry3d X_W_f1 = t.X_W_o1.isometry() * t.chain.o1_f1[0].pose.isometry();
   const Eigen::Isometry3d X_f1_f2 = X_W_f1.inverse() * quatasc::robot::forward_kinematics(robot, q0) *
                                     t.X_F_o2.isometry() * t.chain.f2_o2[0].pose.isometry().inverse();
-  const Eigen::Vector3d p_start(0.0, 0.002, 0.015);
+  const Eigen::Vector3d p_start(0.0, 0.0015, 0.015);
   // Well above the start pose (the tilted button's lowest point, 6.5 mm below the tip,
   // stays clear of the case on the way down) and a short approach from it.
   EXPECT_GT(X_f1_f2.translation().z(), p_start.z() + 0.1);

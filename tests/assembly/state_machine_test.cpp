@@ -108,7 +108,7 @@ TEST(StateMachine, EstopWalksThroughTheSixStates) {
   EXPECT_EQ(r.previous, -1);
   EXPECT_EQ(sm.state_name(r.state), "go_to_start");
   EXPECT_EQ(sm.commands()[1].mode, qa::OutputMode::kPosition);
-  EXPECT_DOUBLE_EQ(sm.commands()[1].reference, 0.002);
+  EXPECT_DOUBLE_EQ(sm.commands()[1].reference, 0.0015);
   EXPECT_DOUBLE_EQ(sm.commands()[2].gain, 2.0);
   ASSERT_TRUE(sm.has_orientation_reference());
   EXPECT_NEAR(sm.orientation_reference().angularDistance(q36), 0.0, 1e-12);
@@ -117,7 +117,7 @@ TEST(StateMachine, EstopWalksThroughTheSixStates) {
 
   // At the start pose (within 0.5 mm and 0.5°): search, with the sensor tare and holds.
   m.time = 2.0;
-  m.outputs << 0.0004, 0.0021, 0.0152, 0, 0;
+  m.outputs << 0.0004, 0.0016, 0.0152, 0, 0;
   m.orientation = q36 * Eigen::Quaterniond(Eigen::AngleAxisd(0.4 * kDeg, Eigen::Vector3d::UnitY()));
   r = sm.update(m);
   EXPECT_TRUE(r.entered);
@@ -126,7 +126,7 @@ TEST(StateMachine, EstopWalksThroughTheSixStates) {
   EXPECT_TRUE(sm.has_action(qa::Action::kTare));
   EXPECT_FALSE(sm.has_action(qa::Action::kRelease));
   EXPECT_DOUBLE_EQ(sm.commands()[0].reference, 0.0004);  // held
-  EXPECT_DOUBLE_EQ(sm.commands()[1].reference, 0.0021);
+  EXPECT_DOUBLE_EQ(sm.commands()[1].reference, 0.0016);
   EXPECT_EQ(sm.commands()[2].mode, qa::OutputMode::kVelocity);
   EXPECT_DOUBLE_EQ(sm.commands()[2].reference, -0.01);
   EXPECT_NEAR(sm.orientation_reference().angularDistance(m.orientation), 0.0, 1e-12);
@@ -219,7 +219,7 @@ TEST(StateMachine, EstopWalksThroughTheSixStates) {
 TEST(StateMachine, TimeoutLeadsToTheSafeStopWithReason) {
   qa::StateMachine sm(estop());
   qa::Measurements m = sm.make_measurements();
-  m.outputs << 0, 0.002, 0.015, 0, 0;
+  m.outputs << 0, 0.0015, 0.015, 0, 0;
   m.orientation = Eigen::Quaterniond(Eigen::AngleAxisd(36 * kDeg, Eigen::Vector3d::UnitX()));
   m.time = 0.0;
   sm.update(m);

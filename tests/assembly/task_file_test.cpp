@@ -176,7 +176,7 @@ TEST(EstopTask, TheSixStates) {
   const qa::StateSpec& start = t.states[0];
   EXPECT_EQ(mode(start, "x").mode, qa::OutputMode::kPosition);
   EXPECT_DOUBLE_EQ(mode(start, "x").reference, 0.0);
-  EXPECT_DOUBLE_EQ(mode(start, "y").reference, 0.002);
+  EXPECT_DOUBLE_EQ(mode(start, "y").reference, 0.0015);
   EXPECT_DOUBLE_EQ(mode(start, "z").reference, 0.015);
   EXPECT_EQ(mode(start, "wx").mode, qa::OutputMode::kPosition);
   ASSERT_TRUE(start.orientation);
