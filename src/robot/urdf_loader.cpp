@@ -217,6 +217,15 @@ RobotModel build_model(const std::string& xml, const std::string& file, const st
   if (!urdf_model)
     throw UrdfError(file + ": not a valid URDF document (urdfdom: " +
                     (messages.empty() ? std::string("no reason given") : messages) + ")");
+  // urdfdom's links own their children (shared_ptr) and see their parent through a weak_ptr,
+  // so a cycle of parent joints (rejected below) is a cycle of owners that is never freed
+  // (LeakSanitizer reported it). Whatever leaves this function, the ownership is cut first.
+  struct CutLinkOwnership {
+    const urdf::ModelInterfaceSharedPtr& model;
+    ~CutLinkOwnership() {
+      for (auto& named_link : model->links_) named_link.second->child_links.clear();
+    }
+  } const cut_link_ownership{urdf_model};
 
   // urdfdom keeps the last of several parent joints of a link and does not look for
   // cycles, and it takes numbers as written; so the tree and the values are checked here,
