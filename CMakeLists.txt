@@ -22,13 +22,20 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(PkgConfig REQUIRED)
 find_package(Threads REQUIRED)
 
-# Flags shared by every target of the project (not exported to consumers).
+# Sanitizer flags, public: code that includes a sanitized build's headers must be compiled
+# sanitized too (Eigen, for one, aligns its heap blocks by hand under AddressSanitizer, so a
+# matrix allocated in the library and freed in plain code is a bad free).
+add_library(quatasc_sanitize INTERFACE)
+if(QUATASC_SANITIZE)
+  target_compile_options(quatasc_sanitize INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  target_link_options(quatasc_sanitize INTERFACE -fsanitize=address,undefined)
+endif()
+install(TARGETS quatasc_sanitize EXPORT quatascTargets)
+
+# Flags shared by every target of the project (warnings: not a consumer's business).
 add_library(quatasc_warnings INTERFACE)
 target_compile_options(quatasc_warnings INTERFACE -Wall -Wextra)
-if(QUATASC_SANITIZE)
-  target_compile_options(quatasc_warnings INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
-  target_link_options(quatasc_warnings INTERFACE -fsanitize=address,undefined)
-endif()
+target_link_libraries(quatasc_warnings INTERFACE quatasc_sanitize)
 install(TARGETS quatasc_warnings EXPORT quatascTargets)
 
 # quatasc_add_library(<name> SOURCES ... [PUBLIC_DEPS ...] [PRIVATE_DEPS ...])
@@ -42,7 +49,7 @@ function(quatasc_add_library name alias)
     $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
     $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include>
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-  target_link_libraries(${name} PUBLIC ${ARG_PUBLIC_DEPS} PRIVATE quatasc_warnings ${ARG_PRIVATE_DEPS})
+  target_link_libraries(${name} PUBLIC ${ARG_PUBLIC_DEPS} quatasc_sanitize PRIVATE quatasc_warnings ${ARG_PRIVATE_DEPS})
   set_target_properties(${name} PROPERTIES EXPORT_NAME ${alias})
   install(TARGETS ${name} EXPORT quatascTargets
     ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
