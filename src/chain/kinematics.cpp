@@ -19,6 +19,11 @@ ChainData::ChainData(const FeatureChain& chain)
       step(Eigen::VectorXd::Zero(chain.num_velocities())),
       ldlt(chain.num_velocities()),
       chi_backup(chi) {
+  // An LDLT constructed with a size leaves its status uninitialised until compute(); copying
+  // such a ChainData (a warm start, a backup) then reads an indeterminate enum (UBSan).
+  // Factorising the identity once gives it a defined state, sized, so later computes do not
+  // allocate.
+  ldlt.compute(Eigen::MatrixXd::Identity(chain.num_velocities(), chain.num_velocities()));
   update_kinematics_and_jacobian(chain, *this);
 }
 
