@@ -4,7 +4,6 @@
 // does not allocate.
 
 #include "support/counting_allocator.hpp"
-#include "support/counting_allocator.hpp"
 #include "support/random.hpp"
 
 #include <quatasc/controller/velocity_qp.hpp>
@@ -296,16 +295,14 @@ TEST(VelocityQp, FillDoesNotAllocate) {
   Eigen::VectorXd q = rng.uniform_vector(6, -1.9, 1.9);
   int ok = 0;
   {
-    test::AllocationCounter news;
-    test::AllocationCounter mallocs;
+    test::AllocationCounter counter;  // operator new and the malloc family
     for (int k = 0; k < 1000; ++k) {
       M(k % 6, k % 6) = 1.0 + 0.001 * k;
       q[k % 6] = -1.9 + 0.0038 * (k % 1000);
       ok += f.fill(A_fixed, ydot, M, true, q, p);
       ok += f.fill(A_dynamic, ydot, M, false, q, p);
     }
-    EXPECT_EQ(news.count(), 0u);
-    EXPECT_EQ(mallocs.count(), 0u);
+    EXPECT_EQ(counter.count(), 0u);
   }
   EXPECT_EQ(ok, 2000);
   EXPECT_EQ(p.A_eq.leftCols(6), A_dynamic);

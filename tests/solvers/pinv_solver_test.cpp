@@ -251,14 +251,12 @@ TEST(PinvSolver, NoHeapAllocationInSolve) {
   s.resize(problems[0].dimensions());
   double checksum = 0.0;
   {
-    test::AllocationCounter news;
-    test::AllocationCounter mallocs;
+    test::AllocationCounter counter;  // operator new and the malloc family
     for (int i = 0; i < 10000; ++i) {
       solver.solve(problems[static_cast<std::size_t>(i % 8)], &s, s);
       checksum += s.x[0];
     }
-    EXPECT_EQ(news.count(), 0u);
-    EXPECT_EQ(mallocs.count(), 0u);
+    EXPECT_EQ(counter.count(), 0u);
   }
   EXPECT_TRUE(std::isfinite(checksum));
   // The counter can fail: one dynamic vector is one malloc.

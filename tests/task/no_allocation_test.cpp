@@ -33,8 +33,7 @@ TEST(TaskNoAllocation, ThousandSamplesWithModeSwitchesAllocateNothing) {
         {ControlMode::kPosition, ControlMode::kPosition, ControlMode::kForce, ControlMode::kTorque,
          ControlMode::kTorque}};
     int ok = 0, rows = 0;
-    test::AllocationCounter mallocs;
-    test::AllocationCounter news;
+    test::AllocationCounter counter;  // operator new and the malloc family
     for (int k = 0; k < 1000; ++k) {
       if (k % 250 == 0) {
         const int state = (k / 250) % 3;
@@ -51,8 +50,7 @@ TEST(TaskNoAllocation, ThousandSamplesWithModeSwitchesAllocateNothing) {
       rows += gather_active_rows(data, A, b);
       q += 0.004 * qdot;
     }
-    EXPECT_EQ(mallocs.count(), 0u) << chain::to_string(rep);
-    EXPECT_EQ(news.count(), 0u) << chain::to_string(rep);
+    EXPECT_EQ(counter.count(), 0u) << chain::to_string(rep);
     EXPECT_EQ(ok, 1000);
     EXPECT_EQ(rows, 5000);
   }

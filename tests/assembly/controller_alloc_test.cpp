@@ -1,0 +1,139 @@
+// One controller step (Controller::update: kinematics, loop closure, constraint rows,
+// weighting, QP, fallback) does not allocate, for every real-time solver and every
+// weighting, on the e-stop task compiled from its file: 600 samples through position,
+// force and torque modes with a non-zero wrench, and one sample with a NaN joint reading
+// (the hold fallback), under a counting allocator that sees operator new and malloc.
+
+#include <quatasc/assembly/task_compiler.hpp>
+#include <quatasc/assembly/task_file.hpp>
+#include <quatasc/controller/controller.hpp>
+#include <quatasc/robot/urdf.hpp>
+#include <quatasc/sim/estop_scene.hpp>
+#include <quatasc/solvers/registry/registry.hpp>
+
+#include "support/counting_allocator.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <string>
+#include <vector>
+
+namespace quatasc {
+namespace {
+
+// The e-stop task, robot and scene (for the frames the task is compiled with), loaded once.
+struct Estop {
+  assembly::TaskSpec spec = assembly::load_task_file(std::string(QUATASC_TEST_DATA_DIR) + "/tasks/estop_insertion.yaml");
+  robot::RobotModel model = robot::load_urdf(spec.robot.urdf, spec.robot.base_link, spec.robot.tip_link);
+  sim::SceneConfig scene_config = sim::load_scene(spec.scene);
+  sim::EstopScene scene{scene_config, model, spec.robot.initial_q, sim::no_uncertainty(1)};
+
+  task::Task make_task(const char* representation) const {
+    return assembly::compile_task(spec, assembly::compile_chain(spec, assembly::parse_representation(representation)),
+                                  model.dof(), scene_config.X_W_B, scene.sensor_in_flange());
+  }
+};
+
+const Estop& estop() {
+  static const Estop e;
+  return e;
+}
+
+// Outputs x, y, z, wx, wy. Phase 0: all position-controlled at the current pose; 1: force
+// control of x, y, z (pressing 10 N, as in `centre`); 2: also torque control of wx, wy
+// (as in `align`).
+void enter_phase(controller::Controller& c, int phase) {
+  const task::Task& t = c.task();
+  task::TaskData& d = c.task_data();
+  for (int i = 0; i < t.num_outputs(); ++i) task::set_mode(t, d, i, task::ControlMode::kPosition);
+  task::hold_current(t, d);
+  if (phase >= 1) {
+    for (int i = 0; i < 3; ++i) task::set_mode(t, d, i, task::ControlMode::kForce);
+    task::set_force_reference(d, 2, 10.0);
+  }
+  if (phase >= 2) {
+    for (int i = 3; i < 5; ++i) {
+      task::set_mode(t, d, i, task::ControlMode::kTorque);
+      task::set_force_reference(d, i, 0.0);
+    }
+  }
+}
+
+struct Counted {
+  std::size_t allocations = 0;
+  int samples = 0, fallbacks = 0, non_finite = 0;
+};
+
+Counted count_steps(const std::string& solver, controller::Weighting weighting, const char* representation) {
+  const Estop& e = estop();
+  controller::Controller ctrl(e.model, e.make_task(representation), controller::WeightingMatrix(e.model, weighting),
+                              [solver] { return solvers::make(solver); });
+  const Eigen::VectorXd& q0 = e.spec.robot.initial_q;
+  // Inputs prepared before counting: a smooth path near the initial configuration, a
+  // wrench of a pressed contact, and a joint reading with a NaN.
+  std::vector<Eigen::VectorXd> path(600, q0);
+  for (std::size_t k = 0; k < path.size(); ++k)
+    for (Eigen::Index j = 0; j < q0.size(); ++j)
+      path[k][j] += 0.05 * std::sin(0.004 * static_cast<double>(k) + 0.7 * static_cast<double>(j));
+  Eigen::VectorXd q_nan = q0;
+  q_nan[2] = std::numeric_limits<double>::quiet_NaN();
+  Vector6d F_S;
+  F_S << 0.4, -0.3, 9.0, 0.01, -0.02, 0.003;
+  // Warm-up: every phase once, so that what a first solve sizes is sized.
+  for (int phase = 0; phase < 3; ++phase) {
+    ctrl.measure(q0, F_S);
+    enter_phase(ctrl, phase);
+    ctrl.command();
+  }
+
+  Counted result;
+  {
+    test::AllocationCounter counter;
+    for (std::size_t k = 0; k < path.size(); ++k) {
+      if (k % 200 == 0) {
+        ctrl.measure(path[k], F_S);
+        enter_phase(ctrl, static_cast<int>(k / 200));
+      }
+      const controller::ControlStep& step = ctrl.update(k == 300 ? q_nan : path[k], F_S);
+      ++result.samples;
+      result.fallbacks += step.fallback;
+      result.non_finite += !step.qdot.allFinite();
+    }
+    result.allocations = counter.count();
+  }
+  return result;
+}
+
+TEST(ControllerNoAllocation, EveryRealTimeSolverAndWeighting) {
+  for (const char* solver : {"pinv", "active_set"})
+    for (const controller::Weighting w : {controller::Weighting::kIdentity, controller::Weighting::kPaper,
+                                          controller::Weighting::kInertia, controller::Weighting::kVelocity}) {
+      const Counted c = count_steps(solver, w, "quaternion");
+      const std::string cell = std::string(solver) + " / " + controller::to_string(w);
+      EXPECT_EQ(c.allocations, 0u) << cell << " (" << test::AllocationCounter::mechanism() << ")";
+      EXPECT_EQ(c.samples, 600) << cell;
+      EXPECT_EQ(c.non_finite, 0) << cell;
+      EXPECT_GE(c.fallbacks, 1) << cell << ": the NaN reading must be held";
+      EXPECT_LE(c.fallbacks, 2) << cell << ": only the NaN reading (and the next, whose rate is undefined) may hold";
+    }
+}
+
+TEST(ControllerNoAllocation, EulerChainToo) {
+  const Counted c = count_steps("active_set", controller::Weighting::kPaper, "zyz");
+  EXPECT_EQ(c.allocations, 0u);
+  EXPECT_EQ(c.non_finite, 0);
+}
+
+TEST(ControllerNoAllocation, CounterSeesAnAllocationInTheLoop) {
+  // The measurement can fail: the same counter around one dynamic vector counts it.
+  test::AllocationCounter counter;
+  Eigen::VectorXd v(32);
+  v.setZero();
+  EXPECT_GE(counter.count(), 1u);
+  EXPECT_EQ(v.sum(), 0.0);
+}
+
+}  // namespace
+}  // namespace quatasc
