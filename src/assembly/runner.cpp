@@ -233,16 +233,15 @@ RunSummary run_assembly(const RunOptions& o) {
   summary.representation = representation.name;
   summary.seed = o.seed;
   {
-    constexpr double kDeg = kRadToDeg;
     RunSummary::Truth& truth = summary.truth;
     truth.case_dx_mm = uncertainty.case_offset.x * 1e3;
     truth.case_dy_mm = uncertainty.case_offset.y * 1e3;
-    truth.case_dyaw_deg = uncertainty.case_offset.yaw * kDeg;
-    truth.case_roll_deg = uncertainty.case_tilt.roll * kDeg;
-    truth.case_pitch_deg = uncertainty.case_tilt.pitch * kDeg;
+    truth.case_dyaw_deg = uncertainty.case_offset.yaw * kRadToDeg;
+    truth.case_roll_deg = uncertainty.case_tilt.roll * kRadToDeg;
+    truth.case_pitch_deg = uncertainty.case_tilt.pitch * kRadToDeg;
     truth.grasp_dx_mm = uncertainty.grasp_offset.x * 1e3;
     truth.grasp_dy_mm = uncertainty.grasp_offset.y * 1e3;
-    truth.grasp_dyaw_deg = uncertainty.grasp_offset.yaw * kDeg;
+    truth.grasp_dyaw_deg = uncertainty.grasp_offset.yaw * kRadToDeg;
     for (int i = 0; i < 6; ++i) truth.sensor_bias[static_cast<std::size_t>(i)] = uncertainty.sensor_bias[i];
   }
 
