@@ -2,7 +2,8 @@
 // weighting, QP, fallback) does not allocate, for every real-time solver and every
 // weighting, on the e-stop task compiled from its file: 600 samples through position,
 // force and torque modes with a non-zero wrench, and one sample with a NaN joint reading
-// (the hold fallback), under a counting allocator that sees operator new and malloc.
+// (the hold fallback), under a counting allocator that sees operator new and malloc (that
+// it can fail is tested in tests/support_test/allocation_counter_test.cpp).
 
 #include <quatasc/assembly/task_compiler.hpp>
 #include <quatasc/assembly/task_file.hpp>
@@ -81,13 +82,7 @@ Counted count_steps(const std::string& solver, controller::Weighting weighting, 
   q_nan[2] = std::numeric_limits<double>::quiet_NaN();
   Vector6d F_S;
   F_S << 0.4, -0.3, 9.0, 0.01, -0.02, 0.003;
-  // Warm-up: every phase once, so that what a first solve sizes is sized.
-  for (int phase = 0; phase < 3; ++phase) {
-    ctrl.measure(q0, F_S);
-    enter_phase(ctrl, phase);
-    ctrl.command();
-  }
-
+  // No warm-up: the first sample after construction must not allocate either.
   Counted result;
   {
     test::AllocationCounter counter;
@@ -115,8 +110,7 @@ TEST(ControllerNoAllocation, EveryRealTimeSolverAndWeighting) {
       EXPECT_EQ(c.allocations, 0u) << cell << " (" << test::AllocationCounter::mechanism() << ")";
       EXPECT_EQ(c.samples, 600) << cell;
       EXPECT_EQ(c.non_finite, 0) << cell;
-      EXPECT_GE(c.fallbacks, 1) << cell << ": the NaN reading must be held";
-      EXPECT_LE(c.fallbacks, 2) << cell << ": only the NaN reading (and the next, whose rate is undefined) may hold";
+      EXPECT_EQ(c.fallbacks, 1) << cell << ": the NaN reading, and only it, is held";
     }
 }
 
@@ -124,15 +118,7 @@ TEST(ControllerNoAllocation, EulerChainToo) {
   const Counted c = count_steps("active_set", controller::Weighting::kPaper, "zyz");
   EXPECT_EQ(c.allocations, 0u);
   EXPECT_EQ(c.non_finite, 0);
-}
-
-TEST(ControllerNoAllocation, CounterSeesAnAllocationInTheLoop) {
-  // The measurement can fail: the same counter around one dynamic vector counts it.
-  test::AllocationCounter counter;
-  Eigen::VectorXd v(32);
-  v.setZero();
-  EXPECT_GE(counter.count(), 1u);
-  EXPECT_EQ(v.sum(), 0.0);
+  EXPECT_EQ(c.fallbacks, 1);
 }
 
 }  // namespace
