@@ -46,7 +46,9 @@ VelocityQp::VelocityQp(int n_joints, int n_rows, const JointLimits& limits, cons
   if (settings.slack.enabled && (!(settings.slack.weight > 0.0) || !std::isfinite(settings.slack.weight)))
     throw std::invalid_argument("velocity_qp: slack.weight: expected a finite value > 0, got " +
                                 std::to_string(settings.slack.weight));
-  dims_ = qp::Dimensions{n_ + (settings.slack.enabled ? m_ : 0), m_, 0};
+  if (settings.limit_rows < 0)
+    throw std::invalid_argument("velocity_qp: limit_rows: expected >= 0, got " + std::to_string(settings.limit_rows));
+  dims_ = qp::Dimensions{n_ + (settings.slack.enabled ? m_ : 0), m_, settings.limit_rows};
 }
 
 void VelocityQp::setup(qp::Problem& problem) const {
@@ -61,7 +63,29 @@ void VelocityQp::write_hold(qp::Problem& p) const noexcept {
   p.b_eq.setZero();
   p.l.setConstant(-qp::kInf);
   p.u.setConstant(qp::kInf);
+  free_limit_rows(p);
   p.hessian_is_diagonal = true;
+}
+
+void VelocityQp::free_limit_rows(qp::Problem& p) const noexcept {
+  p.C.setZero();
+  p.l_c.setConstant(-qp::kInf);
+  p.u_c.setConstant(qp::kInf);
+}
+
+bool VelocityQp::add_limit_rows(const Eigen::Ref<const Eigen::MatrixXd>& C, const Eigen::Ref<const Eigen::VectorXd>& limits,
+                                int count, qp::Problem& p) const noexcept {
+  if (count <= 0) return true;
+  if (count > dims_.n_ineq || C.cols() != n_ || C.rows() < count || limits.size() < count || p.C.rows() != dims_.n_ineq)
+    return false;
+  for (int r = 0; r < count; ++r)
+    if (!(limits[r] > 0.0) || std::isnan(limits[r]) || !C.row(r).allFinite()) return false;
+  for (int r = 0; r < count; ++r) {
+    p.C.row(r).head(n_) = C.row(r);
+    p.l_c[r] = -limits[r];
+    p.u_c[r] = limits[r];
+  }
+  return true;
 }
 
 void VelocityQp::joint_velocity_bounds(const Eigen::Ref<const Eigen::VectorXd>& q, Eigen::Ref<Eigen::VectorXd> lo,
@@ -115,8 +139,33 @@ bool VelocityQp::fill(const Eigen::Ref<const Eigen::MatrixXd>& A, const Eigen::R
     p.l.head(n_).setConstant(-qp::kInf);
     p.u.head(n_).setConstant(qp::kInf);
   }
+  free_limit_rows(p);
   p.hessian_is_diagonal = M_is_diagonal;
   return true;
+}
+
+bool VelocityQp::add_soft_rows(const Eigen::Ref<const Eigen::MatrixXd>& A, const Eigen::Ref<const Eigen::VectorXd>& ydot_d,
+                               const Eigen::Ref<const Eigen::VectorXd>& weights, int count,
+                               qp::Problem& p) const noexcept {
+  if (count <= 0) return true;
+  if (A.cols() != n_ || A.rows() < count || ydot_d.size() < count || weights.size() < count || p.H.rows() < n_ ||
+      p.g.size() < n_)
+    return false;
+  bool all = true;
+  for (int r = 0; r < count; ++r) {
+    const double w = weights[r];
+    if (!(w > 0.0) || !std::isfinite(w) || !std::isfinite(ydot_d[r]) || !A.row(r).allFinite()) {
+      all = false;
+      continue;
+    }
+    for (int j = 0; j < n_; ++j) {
+      const double wa = w * A(r, j);
+      p.g[j] -= wa * ydot_d[r];
+      for (int k = 0; k < n_; ++k) p.H(j, k) += wa * A(r, k);
+    }
+    p.hessian_is_diagonal = false;
+  }
+  return all;
 }
 
 }  // namespace quatasc::controller

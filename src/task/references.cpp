@@ -53,6 +53,18 @@ void set_gains(TaskData& data, int output, double position_gain, double force_ga
   data.commands[static_cast<std::size_t>(output)].force_gain = force_gain;
 }
 
+bool set_weight(TaskData& data, int output, double weight) {
+  if (!valid_output(data, output) || !std::isfinite(weight) || weight < 0.0) return false;
+  data.commands[static_cast<std::size_t>(output)].weight = weight;
+  return true;
+}
+
+bool set_rate_limit(TaskData& data, int output, double limit) {
+  if (!valid_output(data, output) || !(limit > 0.0)) return false;
+  data.commands[static_cast<std::size_t>(output)].rate_limit = limit;
+  return true;
+}
+
 void set_orientation_reference(TaskData& data, int group, const Eigen::Quaterniond& Q_ref) {
   if (!valid_group(data, group)) return;
   data.Q_ref[static_cast<std::size_t>(group)] = geometry::normalized_or_identity(Q_ref);

@@ -31,6 +31,8 @@ TaskData::TaskData(const Task& task)
       orientation_error(task.groups().size(), Eigen::Vector3d::Zero()),
       Q_cur(task.groups().size(), Eigen::Quaterniond::Identity()),
       active_outputs(Eigen::VectorXi::Zero(task.num_outputs())),
+      soft_outputs(Eigen::VectorXi::Zero(task.num_outputs())),
+      limited_outputs(Eigen::VectorXi::Zero(task.num_outputs())),
       J_r(Matrix6Xd::Zero(6, task.num_joints())),
       Jf_inv_Jr(Matrix6Xd::Zero(6, task.num_joints())),
       Jf_inv(Matrix6d::Zero()),
@@ -62,6 +64,22 @@ Eigen::Vector3d euler_coordinates(const Task& task, const TaskData& data, const 
 void zero_results(TaskData& data) {
   data.A.setZero();
   data.ydot_d.setZero();
+}
+
+// The outputs that are rows of the QP: hard ones (weight 0) and soft ones, each ascending.
+void count_rows(const Task& task, TaskData& data) {
+  data.num_active = 0;
+  data.num_soft = 0;
+  data.num_limited = 0;
+  for (int i = 0; i < task.num_outputs(); ++i) {
+    const OutputCommand& c = data.commands[static_cast<std::size_t>(i)];
+    if (c.mode == ControlMode::kFree) {
+      if (c.rate_limit < std::numeric_limits<double>::infinity()) data.limited_outputs[data.num_limited++] = i;
+      continue;
+    }
+    if (c.weight > 0.0) data.soft_outputs[data.num_soft++] = i;
+    else data.active_outputs[data.num_active++] = i;
+  }
 }
 
 }  // namespace
@@ -191,7 +209,7 @@ void update_rates(const Task& task, TaskData& data, double h) {
     }
   }
 
-  data.num_active = 0;
+  count_rows(task, data);
   for (int i = 0; i < task.num_outputs(); ++i) {
     const Output& o = task.output(i);
     const OutputCommand& c = data.commands[static_cast<std::size_t>(i)];
@@ -215,7 +233,6 @@ void update_rates(const Task& task, TaskData& data, double h) {
         break;
     }
     data.ydot_d[i] = std::isfinite(rate) ? rate : 0.0;
-    if (c.mode != ControlMode::kFree) data.active_outputs[data.num_active++] = i;
   }
 
   // Eq. (9): integrate each group's reference with the angular velocity commanded on its
@@ -242,16 +259,35 @@ TaskStatus update(const Task& task, TaskData& data, const Eigen::VectorXd& q, co
     // keep their count so that the caller's problem keeps its shape.
     zero_results(data);
     data.generalized_force.setZero();
-    data.num_active = 0;
-    for (int i = 0; i < task.num_outputs(); ++i) {
-      if (data.commands[static_cast<std::size_t>(i)].mode != ControlMode::kFree) data.active_outputs[data.num_active++] = i;
-    }
+    count_rows(task, data);
     data.status = TaskStatus::kNonFiniteInput;
     return data.status;
   }
   update_wrench(task, data, F_S);
   update_rates(task, data, h);
   return data.status;
+}
+
+int gather_soft_rows(const TaskData& data, Eigen::Ref<Eigen::MatrixXd> A_out, Eigen::Ref<Eigen::VectorXd> b_out,
+                     Eigen::Ref<Eigen::VectorXd> w_out) {
+  const int m = std::min<int>(data.num_soft, static_cast<int>(std::min({A_out.rows(), b_out.size(), w_out.size()})));
+  for (int r = 0; r < m; ++r) {
+    const int i = data.soft_outputs[r];
+    A_out.row(r) = data.A.row(i);
+    b_out[r] = data.ydot_d[i];
+    w_out[r] = data.commands[static_cast<std::size_t>(i)].weight;
+  }
+  return m;
+}
+
+int gather_limit_rows(const TaskData& data, Eigen::Ref<Eigen::MatrixXd> C_out, Eigen::Ref<Eigen::VectorXd> limit_out) {
+  const int m = std::min<int>(data.num_limited, static_cast<int>(std::min(C_out.rows(), limit_out.size())));
+  for (int r = 0; r < m; ++r) {
+    const int i = data.limited_outputs[r];
+    C_out.row(r) = data.A.row(i);
+    limit_out[r] = data.commands[static_cast<std::size_t>(i)].rate_limit;
+  }
+  return m;
 }
 
 int gather_active_rows(const TaskData& data, Eigen::Ref<Eigen::MatrixXd> A_out, Eigen::Ref<Eigen::VectorXd> b_out) {

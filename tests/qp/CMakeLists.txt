@@ -11,6 +11,6 @@ quatasc_add_gtest(qp_problem_test
   LABELS qp)
 
 quatasc_add_gtest(velocity_qp_test
-  SOURCES velocity_qp_test.cpp
+  SOURCES velocity_qp_test.cpp velocity_qp_rows_test.cpp
   LIBS quatasc_controller quatasc_solvers
   LABELS qp)

@@ -8,6 +8,8 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
+
 namespace quatasc::task {
 namespace {
 
@@ -62,6 +64,52 @@ TEST(TaskBuilder, BadDataThrowsWithClearMessages) {
   EXPECT_TRUE(et.supports(0, ControlMode::kTorque));
   EXPECT_FALSE(et.supports(0, ControlMode::kForce));
   EXPECT_TRUE(et.groups()[0].euler_coordinates);
+}
+
+TEST(TaskData, SoftAndRateLimitedRowsAreGatheredApart) {
+  // z hard (position), q4 soft (velocity, weight 0.5), wy free with a rate limit: three
+  // lists, each ascending; a weight or limit on a free output without a limit is no row.
+  const robot::RobotModel robot = test::irb140();
+  TaskBuilder b(test::estop_chain_builder(test::estop_case_on_table(), test::kStartAngles).build(), 6);
+  b.grasp(test::estop_grasp()).feature_output("z", "z").joint_output("q4", 3).angular_velocity_output("wy", "Q", 1);
+  const Task task = b.build();
+  TaskData data(task);
+  robot::RobotData rd(robot);
+  const Eigen::VectorXd q = test::estop_start_q(robot, task);
+  robot::jacobian_into(robot, rd, q);
+  set_mode(task, data, 0, ControlMode::kPosition);
+  set_mode(task, data, 1, ControlMode::kVelocity);
+  set_velocity_reference(data, 1, 0.2);
+  EXPECT_TRUE(set_weight(data, 1, 0.5));
+  EXPECT_FALSE(set_weight(data, 1, -1.0));
+  EXPECT_FALSE(set_weight(data, 1, std::numeric_limits<double>::quiet_NaN()));
+  EXPECT_FALSE(set_weight(data, 7, 1.0));
+  EXPECT_TRUE(set_rate_limit(data, 2, 0.3));
+  EXPECT_FALSE(set_rate_limit(data, 2, 0.0));
+  EXPECT_FALSE(set_rate_limit(data, 2, std::numeric_limits<double>::quiet_NaN()));
+  ASSERT_EQ(update(task, data, q, rd.X_base_tip, rd.J, Vector6d::Zero(), 0.004), TaskStatus::kOk);
+  EXPECT_EQ(data.num_active, 1);
+  EXPECT_EQ(data.active_outputs[0], 0);
+  EXPECT_EQ(data.num_soft, 1);
+  EXPECT_EQ(data.soft_outputs[0], 1);
+  EXPECT_EQ(data.num_limited, 1);
+  EXPECT_EQ(data.limited_outputs[0], 2);
+  Eigen::MatrixXd A(3, 6);
+  Eigen::VectorXd r(3), w(3);
+  ASSERT_EQ(gather_soft_rows(data, A, r, w), 1);
+  EXPECT_EQ(A.row(0), data.A.row(1));
+  EXPECT_DOUBLE_EQ(r[0], 0.2);
+  EXPECT_DOUBLE_EQ(w[0], 0.5);
+  ASSERT_EQ(gather_limit_rows(data, A, r), 1);
+  EXPECT_EQ(A.row(0), data.A.row(2));
+  EXPECT_DOUBLE_EQ(r[0], 0.3);
+  // Back to hard and unlimited: the lists empty again.
+  set_weight(data, 1, 0.0);
+  set_rate_limit(data, 2, std::numeric_limits<double>::infinity());
+  ASSERT_EQ(update(task, data, q, rd.X_base_tip, rd.J, Vector6d::Zero(), 0.004), TaskStatus::kOk);
+  EXPECT_EQ(data.num_active, 2);
+  EXPECT_EQ(data.num_soft, 0);
+  EXPECT_EQ(data.num_limited, 0);
 }
 
 TEST(TaskData, JointOutputsActiveRowsAndNonFiniteFallback) {

@@ -44,6 +44,10 @@ struct ControllerSettings {
   DamperSettings damper;
   /// Slack weight ρ of the soft QP used when the hard one is infeasible.
   double slack_weight = 1e4;
+  /// How many free outputs may carry a rate limit at once (task::OutputCommand::rate_limit):
+  /// the QP holds that many inequality rows. 0: rate limits are ignored. A backend without
+  /// inequalities (pinv) gets none, as it gets no joint bounds.
+  int max_rate_limits = 0;
 };
 
 /// What one update() produced (a reference into the controller's workspace).
@@ -115,6 +119,14 @@ class Controller {
   bool last_soft_ = false;
   bool measured_ok_ = false;
   Eigen::VectorXd q_;  // of the last measure()
+  // Soft rows of the current sample (task::gather_soft_rows), at most one per output.
+  Eigen::MatrixXd soft_A_;
+  Eigen::VectorXd soft_b_, soft_w_;
+  int soft_count_ = 0;
+  // Rate-limited free outputs of the current sample (task::gather_limit_rows).
+  Eigen::MatrixXd limit_C_;
+  Eigen::VectorXd limit_value_;
+  int limit_count_ = 0;
 };
 
 }  // namespace quatasc::controller

@@ -8,6 +8,11 @@
 ///   minimize    ½ q̇ᵀ M q̇
 ///   subject to  A q̇ = ẏd                        (the m task rows, qp equality rows)
 ///               q̇_min(q) ≤ q̇ ≤ q̇_max(q)        (qp variable bounds)
+///               −L_r ≤ C_r q̇ ≤ L_r               (optional output rate limits, qp C rows)
+///
+/// Soft task rows (add_soft_rows) add ½ w_r (A_r q̇ − ẏd_r)² to the cost. Rate limits
+/// (add_limit_rows) bound outputs the task leaves free, e.g. the rotation about a
+/// redundant axis; unused limit rows are zero with infinite bounds.
 ///
 /// With slack weight ρ (variables x = (q̇, s) ∈ ℝⁿ⁺ᵐ):
 ///
@@ -65,6 +70,9 @@ struct VelocityQpSettings {
   bool joint_bounds = true;
   DamperSettings damper;
   SlackSettings slack;
+  /// Number of output rate-limit rows (qp C rows) the problem holds; 0: none. Needs a
+  /// backend with inequalities.
+  int limit_rows = 0;
 };
 
 /// Builds the controller QP, see the file comment.
@@ -74,7 +82,7 @@ class VelocityQp {
   /// NaN limits, lower > upper, negative velocity limits or invalid settings.
   VelocityQp(int n_joints, int n_rows, const JointLimits& limits, const VelocityQpSettings& settings);
 
-  /// n, plus m slack variables if slack is enabled; m equality rows; no C rows.
+  /// n, plus m slack variables if slack is enabled; m equality rows; limit_rows C rows.
   qp::Dimensions dimensions() const { return dims_; }
   int n_joints() const { return n_; }
   int n_rows() const { return m_; }
@@ -95,6 +103,21 @@ class VelocityQp {
             const Eigen::Ref<const Eigen::MatrixXd>& M, bool M_is_diagonal,
             const Eigen::Ref<const Eigen::VectorXd>& q, qp::Problem& problem) const noexcept;
 
+  /// Adds soft task rows to a problem written by fill(): for each of the first `count`
+  /// rows, ½ w_r (A_r q̇ − ẏd_r)² joins the cost, i.e. H += w_r A_rᵀ A_r and
+  /// g −= w_r ẏd_r A_rᵀ on the joint block (the constant is dropped), and the Hessian is no
+  /// longer diagonal. Rows with a non-finite entry or a weight ≤ 0 are skipped (returns
+  /// false). No allocation, no throw.
+  bool add_soft_rows(const Eigen::Ref<const Eigen::MatrixXd>& A, const Eigen::Ref<const Eigen::VectorXd>& ydot_d,
+                     const Eigen::Ref<const Eigen::VectorXd>& weights, int count, qp::Problem& problem) const noexcept;
+
+  /// Sets the first `count` rate-limit rows of a problem written by fill():
+  /// −limits_r ≤ C_r q̇ ≤ limits_r (the other limit rows stay free). Returns false, leaving
+  /// the rows free, for a count beyond limit_rows, a non-finite row or a limit ≤ 0.
+  /// No allocation, no throw.
+  bool add_limit_rows(const Eigen::Ref<const Eigen::MatrixXd>& C, const Eigen::Ref<const Eigen::VectorXd>& limits,
+                      int count, qp::Problem& problem) const noexcept;
+
   /// The joint velocity bounds at q (the formulas of the file comment), into lo and hi
   /// (n entries each, preallocated). No allocation, no throw.
   void joint_velocity_bounds(const Eigen::Ref<const Eigen::VectorXd>& q, Eigen::Ref<Eigen::VectorXd> lo,
@@ -108,6 +131,7 @@ class VelocityQp {
   }
 
  private:
+  void free_limit_rows(qp::Problem& problem) const noexcept;
   void write_hold(qp::Problem& problem) const noexcept;
 
   int n_ = 0, m_ = 0;

@@ -38,6 +38,7 @@
 
 #include <Eigen/SVD>
 
+#include <limits>
 #include <vector>
 
 namespace quatasc::task {
@@ -64,6 +65,14 @@ struct OutputCommand {
   double position_gain = 1.0;
   /// K_f of force / torque mode, ≥ 0 [m/(N s) or rad/(N m s)] (see file comment).
   double force_gain = 0.0;
+  /// 0: the output is a hard row of the QP (A_i q̇ = ẏd,i). > 0: a soft row: the QP adds
+  /// ½ · weight · (A_i q̇ − ẏd,i)² to its cost ½ q̇ᵀ M q̇ instead, in the units of M
+  /// (e.g. a soft zero angular velocity about a redundant axis damps that rotation).
+  double weight = 0.0;
+  /// kFree only: when finite, the output stays free within |A_i q̇| ≤ rate_limit
+  /// [m/s or rad/s], an inequality row of the QP (e.g. a bound on the spin about a
+  /// redundant axis); +inf: unconstrained.
+  double rate_limit = std::numeric_limits<double>::infinity();
 };
 
 /// Workspace, commands and results of a Task (allocates once in the constructor).
@@ -85,8 +94,12 @@ struct TaskData {
   Eigen::VectorXd ydot_d;             ///< m: desired output rates (0 for free outputs)
   std::vector<Eigen::Vector3d> orientation_error;  ///< per group: θ_err v_err of eq. (8), local axes [rad]
   std::vector<Eigen::Quaterniond> Q_cur;           ///< per group: current element orientation
-  int num_active = 0;                 ///< outputs not in kFree
+  int num_active = 0;                 ///< hard rows: outputs not in kFree with weight 0
   Eigen::VectorXi active_outputs;     ///< first num_active entries: their indices, ascending
+  int num_soft = 0;                   ///< soft rows: outputs not in kFree with weight > 0
+  Eigen::VectorXi soft_outputs;       ///< first num_soft entries: their indices, ascending
+  int num_limited = 0;                ///< free outputs with a finite rate_limit
+  Eigen::VectorXi limited_outputs;    ///< first num_limited entries: their indices, ascending
   double jf_sigma_min = 0.0;          ///< smallest singular value of J_f
 
   // Intermediate quantities (read-only for users) ---------------------------------------
@@ -122,6 +135,11 @@ void update_rates(const Task& task, TaskData& data, double h);
 /// Copies the rows of the active outputs (in ascending output order) into the first
 /// num_active rows of A_out (≥ num_active × n) and b_out; returns num_active. No allocation.
 int gather_active_rows(const TaskData& data, Eigen::Ref<Eigen::MatrixXd> A_out, Eigen::Ref<Eigen::VectorXd> b_out);
+/// The same for the soft rows (num_soft), with their weights in w_out. No allocation.
+int gather_soft_rows(const TaskData& data, Eigen::Ref<Eigen::MatrixXd> A_out, Eigen::Ref<Eigen::VectorXd> b_out,
+                     Eigen::Ref<Eigen::VectorXd> w_out);
+/// The rows of the rate-limited free outputs (num_limited) and their limits. No allocation.
+int gather_limit_rows(const TaskData& data, Eigen::Ref<Eigen::MatrixXd> C_out, Eigen::Ref<Eigen::VectorXd> limit_out);
 
 // Commands (no allocation, no throw) ------------------------------------------------------
 
@@ -136,6 +154,12 @@ void set_velocity_reference(TaskData& data, int output, double velocity);
 void set_force_reference(TaskData& data, int output, double force);
 /// K_p [1/s] and K_f ≥ 0 [m/(N s) or rad/(N m s)].
 void set_gains(TaskData& data, int output, double position_gain, double force_gain);
+/// Weight of a soft row (0: hard). Returns false (unchanged) for a negative or non-finite
+/// weight or an index out of range.
+bool set_weight(TaskData& data, int output, double weight);
+/// Rate limit of a free output (+inf: none). Returns false (unchanged) for a limit that is
+/// NaN or ≤ 0, or an index out of range.
+bool set_rate_limit(TaskData& data, int output, double limit);
 /// Full orientation reference of a group (normalized; the identity if not finite).
 void set_orientation_reference(TaskData& data, int group, const Eigen::Quaterniond& Q_ref);
 /// Position references := current values, orientation references := current orientations
