@@ -68,6 +68,9 @@ outputs:                             # eq. (10)
   - {name: z, coordinate: z}
   - {name: wx, angular_velocity: x}  # angular velocity of Q about its local x axis (f2)
   - {name: wy, angular_velocity: y}
+  # The rotation about the button axis (the redundant psi) is no task of its own; it is an
+  # output only so that the contact states can bound its rate (see 'centre').
+  - {name: wz, angular_velocity: z}
 
 gains:
   # position [1/s]; force [m/(N s)]; torque [rad/(N m s)].
@@ -102,6 +105,7 @@ states:
       z: {mode: position, position: 0.015}   # tip 15 mm up: the lowest rim point (6.5 mm below the tip at 36 deg) clears the case by 8.5 mm
       wx: {mode: position}
       wy: {mode: position}
+      wz: {mode: free}
     orientation: {euler: ZYZ, angles_deg: [-90, 36, 90]}  # the paper's start: 36 deg tilt about x_f1
     guards:
       - when:
@@ -122,11 +126,40 @@ states:
       z: {mode: velocity, velocity: -0.01}   # 10 mm/s down: contact at k = 1e4 N/m grows 0.4 N per 4 ms sample, so 3 N is seen within 8 samples
       wx: {mode: position}
       wy: {mode: position}
+      wz: {mode: free}
     orientation: hold
     guards:
       - when: {force: {component: norm, above: 3.0}}  # [N] |F|: the rim may first meet the hole edge, which pushes sideways; 15 sigma of the 0.2 N noise, below the 10 N press
-        next: centre
+        next: spiral
     timeout: 5.0                     # [s] 25 mm at 10 mm/s is 2.5 s; no contact by then means the case is not where it should be
+
+  - name: spiral
+    description: (2b) when the tilted rim rests on the top face beside the hole, spiral over the face while pressing lightly until it drops into the hole
+    # Where the lowest rim point lands in the hole, contact is made at z ~ 2 mm (the body
+    # meets the hole edge) and the guard fires in the next sample. Where the case is off
+    # across the tilt (x) by more than ~3 mm, the rim lands on the top face instead, at
+    # z ~ 5-6 mm, and the centring finds no lateral force to follow (README, "Known
+    # limitations"): the spiral moves the tool over the face until the rim drops in.
+    outputs:
+      x: {mode: position, position: hold}   # the spiral's centre: where contact was made
+      y: {mode: position, position: hold}
+      z: {mode: force, force: 5.0, gain: 2.0e-3}  # [N] light press; 4x the force gain, so that the rim drops at 10 mm/s once it has left the face (loop at 20 rad/s)
+      wx: {mode: position}
+      wy: {mode: position}
+      wz: {mode: free, limit: 0.3}    # [rad/s]
+    orientation: hold
+    # 1.5 mm between turns, narrower than the ~4 mm window in which the rim drops in and is
+    # centred (case errors of -4 and +3 mm in y and -4 mm in x insert without a search);
+    # out to 6 mm, twice the 2.7 mm the scene's case error moves the hole (README, "Monte
+    # Carlo"), at 4 mm/s (37 mm of path, 9 s, to the outer turn).
+    pattern: {spiral: {outputs: [x, y], pitch: 0.0015, max_radius: 0.006, speed: 0.004}}
+    guards:
+      # The rim below the height at which it rests on the face (5-6 mm): it is in the hole.
+      # Other guards were tried and dropped: a lateral force above 3 or 6 N fires on the
+      # face's friction and edge contacts; a press lost (F_z < 1 N) fires on stick-slip.
+      - when: {output: {name: z, below: 0.003}}
+        next: centre
+    timeout: 12.0                    # [s] the outer turn (6 mm) is reached after 9 s
 
   - name: centre
     description: (3) force control to the hole centre (F_x, F_y -> 0, F_z -> 10 N)
@@ -136,6 +169,12 @@ states:
       z: {mode: force, force: 10.0}  # [N] the paper's pressing force
       wx: {mode: position}
       wy: {mode: position}
+      # The spin of the part about its own axis (psi, the redundancy) is bounded while it is
+      # in contact: 1/2 q'Mq' alone leaves psi free, and the inertia weighting M(q) then spins
+      # the button in the hole with joint 6, the cheapest joint of M(q) (1.7 rad/s at the start
+      # of 'reorient', a 10 N m jam). 0.3 rad/s is above the 0.25 rad/s the paper and velocity
+      # weightings reach in the nominal run, so it binds only where the spin is excessive.
+      wz: {mode: free, limit: 0.3}    # [rad/s]
     orientation: hold                # keep the tilt while centring
     guards:
       - when:
@@ -156,6 +195,7 @@ states:
       z: {mode: force, force: 10.0}  # [N] keep pressing: the button slides down as it straightens
       wx: {mode: position, gain: 0.5}  # [1/s] slow: the rim must slide along the hole edge, not be levered against it
       wy: {mode: position, gain: 0.5}
+      wz: {mode: free, limit: 0.3}    # [rad/s]
     # Upright. In ZYZ this is theta = 0, the representation singularity; as a quaternion
     # it is the identity and perfectly regular (the point of the paper).
     orientation: {euler: ZYZ, angles_deg: [-90, 0, 90]}
@@ -172,6 +212,7 @@ states:
       z: {mode: force, force: 15.0}  # [N] the head on the case carries up to F r ~ 0.15 N m
       wx: {mode: torque, torque: 0.0, gain: 0.1}  # [rad/(N m s)] loop at 10 rad/s on the 100 N m/rad grasp
       wy: {mode: torque, torque: 0.0, gain: 0.1}
+      wz: {mode: free, limit: 0.3}    # [rad/s]
     guards:
       # Success needs the button in and the head flat on the case: there is no time-only
       # way out of this state (a drifting sensor bias once let a time guard report success
@@ -194,6 +235,7 @@ states:
       z: {mode: velocity, velocity: 0.02}  # [m/s] 20 mm/s up
       wx: {mode: position}
       wy: {mode: position}
+      wz: {mode: free}
     orientation: hold
     guards:
       - when:

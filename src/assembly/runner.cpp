@@ -80,6 +80,17 @@ void check_frames(const TaskSpec& spec, const task::Task& task, const sim::Estop
                         "frames: chain f2_o2 is not the scene's nominal grasp (scene " + scene.config().source_file + ")");
 }
 
+// The most outputs with a rate limit in one state: the inequality rows the QP must hold.
+int max_rate_limits(const TaskSpec& spec) {
+  int most = 0;
+  for (const StateSpec& s : spec.states) {
+    int count = 0;
+    for (const OutputModeSpec& m : s.outputs) count += m.limit.has_value();
+    most = std::max(most, count);
+  }
+  return most;
+}
+
 struct LogColumns {
   int t, state, state_number, q0, qdot0, F, chi0, Q, euler, omega_redundant, qp_status, qp_iterations, solve_us,
       step_us, depth_mm, tilt_deg, slack;
@@ -131,6 +142,7 @@ RunSummary run_assembly(const RunOptions& o) {
   controller::ControllerSettings settings;
   settings.sample_period = spec.control.period;
   settings.damper.margin = spec.limits.joint_margin;
+  settings.max_rate_limits = max_rate_limits(spec);
   controller::Controller ctrl(model, std::move(task), std::move(weighting), factory, settings);
   const task::Task& tk = ctrl.task();
   task::TaskData& td = ctrl.task_data();
@@ -283,10 +295,12 @@ RunSummary run_assembly(const RunOptions& o) {
         const auto& c = machine.commands()[static_cast<std::size_t>(i)];
         const task::ControlMode mode = to_control_mode(c.mode);
         task::set_mode(tk, td, i, mode);
+        task::set_weight(td, i, c.weight);
+        task::set_rate_limit(td, i, c.rate_limit);
         const task::OutputCommand& current = td.commands[static_cast<std::size_t>(i)];
         switch (mode) {
           case task::ControlMode::kPosition:
-            task::set_position_reference(td, i, c.reference);
+            task::set_position_reference(td, i, c.reference, c.velocity);
             task::set_gains(td, i, c.gain, current.force_gain);
             break;
           case task::ControlMode::kVelocity: task::set_velocity_reference(td, i, c.reference); break;
@@ -320,6 +334,12 @@ RunSummary run_assembly(const RunOptions& o) {
       if (machine.has_action(Action::kRelease)) scene.release();
     }
     if (machine.finished()) break;
+    // A search pattern moves its outputs' position references every sample.
+    if (machine.pattern_active())
+      for (const int i : machine.pattern_outputs()) {
+        const OutputCommand& c = machine.commands()[static_cast<std::size_t>(i)];
+        task::set_position_reference(td, i, c.reference, c.velocity);
+      }
 
     const controller::ControlStep& step = ctrl.command();
     const double step_us =

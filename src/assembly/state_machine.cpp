@@ -115,6 +115,8 @@ StateMachine::StateMachine(const TaskSpec& spec, std::size_t max_visits) {
       OutputCommand& c = state_commands_[i * n_out + static_cast<std::size_t>(k)];
       c.mode = m.mode;
       c.reference = m.mode == OutputMode::kFree ? 0.0 : m.reference;
+      c.weight = m.weight.value_or(0.0);
+      c.rate_limit = m.limit.value_or(std::numeric_limits<double>::infinity());
       switch (m.mode) {
         case OutputMode::kPosition: c.gain = m.gain.value_or(o.position_gain.value_or(0.0)); break;
         case OutputMode::kForce: c.gain = m.gain.value_or(o.force_gain.value_or(0.0)); break;
@@ -124,6 +126,11 @@ StateMachine::StateMachine(const TaskSpec& spec, std::size_t max_visits) {
       }
       if (m.mode == OutputMode::kPosition && o.kind == OutputKind::kAngularVelocity) c.reference = 0.0;
       hold_[i * n_out + static_cast<std::size_t>(k)] = m.hold;
+    }
+    if (s.pattern) {
+      st.has_pattern = true;
+      st.pattern_outputs = {spec.find_output(s.pattern->outputs[0]), spec.find_output(s.pattern->outputs[1])};
+      st.pattern = SpiralPath(*s.pattern);
     }
     st.first_guard = static_cast<int>(guards_.size());
     st.guard_count = static_cast<int>(s.guards.size());
@@ -203,6 +210,8 @@ void StateMachine::reset() noexcept {
   has_orientation_ = false;
   orientation_ = Eigen::Quaterniond::Identity();
   actions_ = 0;
+  pattern_active_ = false;
+  pattern_outputs_ = {-1, -1};
   entry_time_ = last_time_ = 0.0;
   stop_reason_ = StopReason::kNone;
   stop_state_ = -1;
@@ -286,6 +295,15 @@ void StateMachine::enter(int state, const Measurements& m, double time) noexcept
   orientation_ = s.orientation_hold ? m.orientation.normalized() : s.orientation;
   actions_ = s.actions;
   entry_time_ = last_time_ = time;
+  pattern_active_ = s.has_pattern && s.terminal == Terminal::kNone;
+  pattern_outputs_ = pattern_active_ ? s.pattern_outputs : std::array<int, 2>{-1, -1};
+  if (pattern_active_) {
+    for (std::size_t i = 0; i < 2; ++i)
+      pattern_origin_[i] = commands_[static_cast<std::size_t>(pattern_outputs_[i])].reference;
+    active_pattern_ = s.pattern;
+    active_pattern_.restart();
+    advance_pattern(time);
+  }
 
   result_.entered = true;
   result_.previous = previous;
@@ -296,6 +314,17 @@ void StateMachine::enter(int state, const Measurements& m, double time) noexcept
     case Terminal::kFailure:
       result_.status = state == safe_stop_state() ? MachineStatus::kSafeStop : MachineStatus::kFailed;
       break;
+  }
+}
+
+// The pattern's point at the time in state: references = entry values + offset, with the
+// path velocity as their feed-forward.
+void StateMachine::advance_pattern(double time) noexcept {
+  const PatternPoint p = active_pattern_.at(time - entry_time_);
+  for (std::size_t i = 0; i < 2; ++i) {
+    OutputCommand& c = commands_[static_cast<std::size_t>(pattern_outputs_[i])];
+    c.reference = pattern_origin_[i] + p.offset[static_cast<Eigen::Index>(i)];
+    c.velocity = p.velocity[static_cast<Eigen::Index>(i)];
   }
 }
 
@@ -351,6 +380,7 @@ const StepResult& StateMachine::update(const Measurements& m) noexcept {
     }
     return result_;
   }
+  if (pattern_active_) advance_pattern(m.time);
   if (m.time - entry_time_ >= s.timeout) stop(StopReason::kTimeout, m.time);
   return result_;
 }

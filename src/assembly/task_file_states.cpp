@@ -36,7 +36,8 @@ OutputModeSpec parse_output_mode(const Reader& r, const MapView::Entry& e, const
                                  const TaskSpec& spec) {
   const std::string ctx = state_ctx + ": output '" + e.key + "'";
   const MapView m = r.map(e.value, ctx,
-                          {"mode", "position", "position_deg", "velocity", "velocity_deg", "force", "torque", "gain"});
+                          {"mode", "position", "position_deg", "velocity", "velocity_deg", "force", "torque", "gain",
+                           "weight", "limit", "limit_deg"});
   OutputModeSpec o;
   o.output = e.key;
   o.line = e.key_line;
@@ -49,7 +50,7 @@ OutputModeSpec parse_output_mode(const Reader& r, const MapView::Entry& e, const
       {"position", "position_deg"}, {"velocity", "velocity_deg"}, {"force"}, {"torque"}, {}};
   const std::vector<std::string>& mine = kKeys[static_cast<std::size_t>(o.mode)];
   for (const MapView::Entry& k : m.entries()) {
-    if (k.key == "mode" || k.key == "gain") continue;
+    if (k.key == "mode" || k.key == "gain" || k.key == "weight" || k.key == "limit" || k.key == "limit_deg") continue;
     if (std::find(mine.begin(), mine.end(), k.key) == mine.end())
       r.fail(k.key_line, ctx + ": mode " + kModes[static_cast<std::size_t>(o.mode)] +
                              (mine.empty() ? std::string(" takes no reference") : " takes " + list_text(mine)) +
@@ -58,6 +59,22 @@ OutputModeSpec parse_output_mode(const Reader& r, const MapView::Entry& e, const
   if (o.mode == OutputMode::kFree && m.has("gain"))
     r.fail(m.key_line("gain"), ctx + ": mode free has no gain");
   if (const YAML::Node* g = m.find("gain")) o.gain = r.positive(*g, join(ctx, "gain"));
+  if (o.mode == OutputMode::kFree && m.has("weight"))
+    r.fail(m.key_line("weight"), ctx + ": mode free has no row to weight");
+  if (const YAML::Node* w = m.find("weight")) o.weight = r.positive(*w, join(ctx, "weight"));
+  if ((m.has("limit") || m.has("limit_deg")) && o.mode != OutputMode::kFree)
+    r.fail(m.key_line(m.has("limit") ? "limit" : "limit_deg"),
+           ctx + ": 'limit' bounds the rate of a free output; mode " + kModes[static_cast<std::size_t>(o.mode)] +
+               " sets the rate itself");
+  if (o.mode == OutputMode::kFree) {
+    forbid_deg_on_length(r, m, q, e.key, "limit", "m/s");
+    if (q == OutputQuantity::kLength) {
+      if (const YAML::Node* l = m.find("limit")) o.limit = r.positive(*l, join(ctx, "limit"));
+    } else {
+      o.limit = r.angle(m, "limit", 100.0 * kRadianBound, "rad/s");
+      if (o.limit && !(*o.limit > 0.0)) r.fail(m.line(), join(ctx, "limit") + ": must be positive");
+    }
+  }
 
   switch (o.mode) {
     case OutputMode::kPosition: {
@@ -198,6 +215,38 @@ ConditionSpec parse_condition(const Reader& r, const YAML::Node& node, const std
   return c;
 }
 
+// `pattern: {spiral: {outputs: [x, y], pitch: 0.0015, max_radius: 0.006, speed: 0.004}}`.
+// Cross-references (outputs, their quantity and mode) are checked by validate_task_spec.
+SearchPatternSpec parse_pattern(const Reader& r, const YAML::Node& node, const std::string& ctx) {
+  const MapView m = r.map(node, ctx, {"spiral"});
+  const std::string_view kind = r.one_of(m, {"spiral"});
+  const std::string sctx = join(ctx, kind);
+  const MapView v = r.map(*m.find(kind), sctx, {"outputs", "pitch", "max_radius", "speed"});
+  SearchPatternSpec p;
+  p.kind = SearchPatternSpec::Kind::kSpiral;
+  p.line = Reader::line_of(node);
+  const YAML::Node& outputs = r.require(v, "outputs");
+  r.require_sequence(outputs, join(sctx, "outputs"));
+  if (outputs.size() != 2)
+    r.fail(Reader::line_of(outputs), join(sctx, "outputs") + ": needs two length outputs (the plane of the pattern), got " +
+                                         std::to_string(outputs.size()));
+  for (std::size_t i = 0; i < 2; ++i)
+    p.outputs[i] = r.identifier(outputs[i], join(sctx, "outputs") + "[" + std::to_string(i) + "]");
+  // Bounds: a search pattern is a few millimetres wide and slow; a metre or a metre per
+  // second is certainly a unit mistake (mm for m).
+  const auto bounded = [&](std::string_view key, double bound, const char* unit) {
+    const double value = r.positive(r.require(v, key), join(sctx, key));
+    if (value > bound)
+      r.fail(v.key_line(key), join(sctx, key) + ": " + number_text(value) + " " + unit + " is beyond " +
+                                  number_text(bound) + " " + unit + " (SI units: m, m/s)");
+    return value;
+  };
+  p.pitch = bounded("pitch", 0.1, "m");
+  p.max_radius = bounded("max_radius", 0.5, "m");
+  p.speed = bounded("speed", 1.0, "m/s");
+  return p;
+}
+
 StateSpec parse_state(const Reader& r, const YAML::Node& node, std::size_t index, const TaskSpec& spec,
                       ConditionBudget& budget) {
   // The name first, so that every later message can say which state it is about.
@@ -209,8 +258,8 @@ StateSpec parse_state(const Reader& r, const YAML::Node& node, std::size_t index
   const YAML::Node* terminal = any.find("terminal");
   const MapView m = terminal ? r.map(node, ctx, {"name", "description", "terminal", "actions"})
                              : r.map(node, ctx,
-                                     {"name", "description", "terminal", "outputs", "orientation", "guards", "timeout",
-                                      "actions"});
+                                     {"name", "description", "terminal", "outputs", "orientation", "pattern", "guards",
+                                      "timeout", "actions"});
   if (const YAML::Node* d = m.find("description")) s.description = r.text(*d, join(ctx, "description"));
   if (const YAML::Node* a = m.find("actions")) {
     r.require_sequence(*a, join(ctx, "actions"));
@@ -234,6 +283,8 @@ StateSpec parse_state(const Reader& r, const YAML::Node& node, std::size_t index
     else ref.value = r.orientation(*o, join(ctx, "orientation"));
     s.orientation = ref;
   }
+
+  if (const YAML::Node* p = m.find("pattern")) s.pattern = parse_pattern(r, *p, join(ctx, "pattern"));
 
   s.timeout = r.positive(r.require(m, "timeout"), join(ctx, "timeout"));
 

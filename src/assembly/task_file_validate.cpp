@@ -201,8 +201,8 @@ class Validator {
   void check_state(const StateSpec& s) const {
     const std::string ctx = "state '" + s.name + "'";
     if (s.terminal != Terminal::kNone) {
-      if (!s.outputs.empty() || !s.guards.empty() || s.orientation)
-        fail(s.line, ctx + ": a terminal state has no outputs, orientation or guards");
+      if (!s.outputs.empty() || !s.guards.empty() || s.orientation || s.pattern)
+        fail(s.line, ctx + ": a terminal state has no outputs, orientation, pattern or guards");
       return;
     }
     if (!(std::isfinite(s.timeout) && s.timeout > 0.0))
@@ -232,6 +232,7 @@ class Validator {
                        "(euler + angles_deg, quaternion_wxyz, or hold)");
     if (angular_position.empty() && s.orientation)
       fail(s.orientation->line, ctx + ": orientation is given but no angular-velocity output is in position mode");
+    if (s.pattern) check_pattern(s, *s.pattern, by_output);
     if (s.guards.empty()) fail(s.line, ctx + ": no guards; only the timeout would leave this state");
     for (std::size_t g = 0; g < s.guards.size(); ++g) {
       const GuardSpec& guard = s.guards[g];
@@ -243,6 +244,25 @@ class Validator {
     }
   }
 
+  // A pattern moves the position references of two distinct length outputs of this state.
+  void check_pattern(const StateSpec& s, const SearchPatternSpec& p,
+                     const std::vector<const OutputModeSpec*>& by_output) const {
+    const std::string ctx = "state '" + s.name + "': pattern";
+    for (std::size_t i = 0; i < 2; ++i) {
+      const auto it = output_index_.find(p.outputs[i]);
+      if (it == output_index_.end())
+        fail(p.line, ctx + ": unknown output '" + p.outputs[i] + "'; outputs are " + list_text(output_names_));
+      if (spec_.quantity(it->second) != OutputQuantity::kLength)
+        fail(p.line, ctx + ": output '" + p.outputs[i] + "' is not a length; a search pattern moves two positions [m]");
+      if (by_output[static_cast<std::size_t>(it->second)]->mode != OutputMode::kPosition)
+        fail(p.line, ctx + ": output '" + p.outputs[i] + "' must be in mode position in this state (the pattern "
+                               "moves its position reference)");
+    }
+    if (p.outputs[0] == p.outputs[1]) fail(p.line, ctx + ": the two outputs must differ");
+    for (const double v : {p.pitch, p.max_radius, p.speed})
+      if (!(std::isfinite(v) && v > 0.0)) fail(p.line, ctx + ": pitch, max_radius and speed must be positive");
+  }
+
   void check_mode(const StateSpec& s, const OutputModeSpec& m, int output) const {
     const std::string ctx = "state '" + s.name + "': output '" + m.output + "'";
     const OutputSpec& o = spec_.outputs[static_cast<std::size_t>(output)];
@@ -250,6 +270,11 @@ class Validator {
     if (!std::isfinite(m.reference)) fail(m.line, ctx + ": the reference is not finite");
     if (m.gain && !(std::isfinite(*m.gain) && *m.gain > 0.0 && *m.gain <= kMaxGain))
       fail(m.line, ctx + ": gain must be positive and at most 1e6");
+    if (m.weight && m.mode == OutputMode::kFree) fail(m.line, ctx + ": mode free has no row to weight");
+    if (m.weight && !(std::isfinite(*m.weight) && *m.weight > 0.0 && *m.weight <= kMaxGain))
+      fail(m.line, ctx + ": weight must be positive and at most 1e6");
+    if (m.limit && m.mode != OutputMode::kFree) fail(m.line, ctx + ": 'limit' bounds the rate of a free output only");
+    if (m.limit && !(std::isfinite(*m.limit) && *m.limit > 0.0)) fail(m.line, ctx + ": limit must be positive and finite");
     const std::string gains = "gains." + o.name;
     switch (m.mode) {
       case OutputMode::kPosition:

@@ -5,7 +5,8 @@
 find_package(yaml-cpp REQUIRED)
 file(GLOB QUATASC_ASSEMBLY_TASK_SOURCES CONFIGURE_DEPENDS
   ${PROJECT_SOURCE_DIR}/src/assembly/task_file*.cpp
-  ${PROJECT_SOURCE_DIR}/src/assembly/state_machine*.cpp)
+  ${PROJECT_SOURCE_DIR}/src/assembly/state_machine*.cpp
+  ${PROJECT_SOURCE_DIR}/src/assembly/search_pattern.cpp)
 add_library(quatasc_assembly_task_objects OBJECT ${QUATASC_ASSEMBLY_TASK_SOURCES})
 target_link_libraries(quatasc_assembly_task_objects PUBLIC quatasc_geometry yaml-cpp PRIVATE quatasc_warnings)
 
@@ -17,7 +18,7 @@ target_compile_definitions(assembly_task_file_test PRIVATE
   QUATASC_BAD_TASKS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/bad_tasks")
 
 quatasc_add_gtest(assembly_state_machine_test
-  SOURCES state_machine_test.cpp state_machine_alloc_test.cpp
+  SOURCES state_machine_test.cpp state_machine_alloc_test.cpp search_pattern_test.cpp
   LIBS quatasc_assembly_task_objects
   LABELS assembly)
 

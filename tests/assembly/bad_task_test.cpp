@@ -23,7 +23,7 @@ struct BadTask {
 const BadTask kBadTasks[] = {
     {"unknown_key", 24,
      "state 'approach': unknown key 'timout'; valid keys are [name, description, terminal, outputs, orientation, "
-     "guards, timeout, actions]"},
+     "pattern, guards, timeout, actions]"},
     {"unknown_output", 21, "state 'approach': unknown output 'zz'; outputs are [z, wx]"},
     {"dangling_next", 22,
      "state 'approach': guards[0]: next: unknown state 'finish'; states are [approach, done, safe_stop]"},

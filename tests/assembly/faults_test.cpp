@@ -197,17 +197,17 @@ TEST(SensorFaults, SpikesUnderTheForceLimitStopAsSensorFaults) {
 TEST(SensorFaults, SpikeUnderBothBoundsIsNotDetectedAndLooksLikeContact) {
   // What the monitor cannot see: 40 N on F_x of the sensor for one sample in `search`, under
   // the 100 N spike bound and the 50 N limit. It reads as the contact the state waits for:
-  // its 3 N guard fires at once, 1.19 s before the real contact, and `centre` begins in the
-  // air (its force control then lowers the tool onto the case).
+  // its 3 N guard fires at once, 1.19 s before the real contact, and `spiral` begins in the
+  // air (its force control then lowers the tool onto the case while it circles).
   Watch w;
   RunOptions o;
   o.faults = {parse_fault_spec("spike@3,axis=0,magnitude=40")};
   o.max_time = 3.2;
   const RunSummary s = watched_run(o, w);
   EXPECT_EQ(s.fault, "");
-  EXPECT_EQ(s.reason, "stopped at max_time in state 'centre'");
+  EXPECT_EQ(s.reason, "stopped at max_time in state 'spiral'");
   EXPECT_TRUE(s.stopped_at_max_time);
-  EXPECT_EQ(s.states, states({"go_to_start", "search", "centre", "safe_stop"}));
+  EXPECT_EQ(s.states, states({"go_to_start", "search", "spiral", "safe_stop"}));
   EXPECT_NEAR(s.time_in_state_s[1], 0.28, 1e-9);  // search from 2.72 s to the spike at 3.00 s
   EXPECT_LT(w.honest_force[750], 1.0);           // no contact at the spike
 }
@@ -233,7 +233,8 @@ TEST(SensorFaults, DriftInADeclaredFreeSpaceStateIsDetected) {
 
 TEST(SensorFaults, FreeSpaceCheckDoesNotMistakeTheRealContactForADrift) {
   // The same declaration without a fault: the contact's rise (0.4 N per sample) fires the
-  // 3 N guard while the low-passed force is still far under 1.5 N, and `centre` follows.
+  // 3 N guard while the low-passed force is still far under 1.5 N, and `spiral` follows
+  // (and is left in its first sample: the rim is already in the hole) by `centre`.
   Watch w;
   RunOptions o;
   o.sensor_monitor.free_space_states = {"search"};
@@ -241,7 +242,7 @@ TEST(SensorFaults, FreeSpaceCheckDoesNotMistakeTheRealContactForADrift) {
   const RunSummary s = watched_run(o, w);
   EXPECT_EQ(s.fault, "");
   EXPECT_EQ(s.reason, "stopped at max_time in state 'centre'");
-  EXPECT_EQ(s.states, states({"go_to_start", "search", "centre", "safe_stop"}));
+  EXPECT_EQ(s.states, states({"go_to_start", "search", "spiral", "centre", "safe_stop"}));
 }
 
 TEST(SensorFaults, DriftDuringContactIsNotDetectableAndChangesTheTrueForce) {
@@ -281,7 +282,7 @@ TEST(SolverFailures, OneSampleInFiftyFailsAndTheButtonIsStillInserted) {
   o.faults = {parse_fault_spec("iteration_limit@0,every=50")};
   const RunSummary s = watched_run(o, w);
   EXPECT_TRUE(s.success) << s.reason;
-  EXPECT_EQ(s.states, states({"go_to_start", "search", "centre", "reorient", "align", "release", "done"}));
+  EXPECT_EQ(s.states, states({"go_to_start", "search", "spiral", "centre", "reorient", "align", "release", "done"}));
   EXPECT_NEAR(s.insertion_depth_mm, s.full_depth_mm, 0.5);
   EXPECT_LT(s.final_tilt_deg, 1.0);
   EXPECT_LE(s.peak_force_N, 40.0);
@@ -360,7 +361,7 @@ TEST(Limits, PressingBeyondTheForceLimitStopsTheTask) {
   const RunSummary s = watched_run(o, w);
   EXPECT_EQ(s.reason, "force_limit in state 'centre'");
   EXPECT_EQ(s.fault, "");
-  EXPECT_EQ(s.states, states({"go_to_start", "search", "centre", "safe_stop"}));
+  EXPECT_EQ(s.states, states({"go_to_start", "search", "spiral", "centre", "safe_stop"}));
   EXPECT_GT(s.peak_force_N, 40.0);  // the last commanded sample was close to the limit …
   EXPECT_LE(s.peak_force_N, 50.0);  // … and none above it
   EXPECT_GT(w.honest_force.back(), 40.0);  // a real force, not an injected one

@@ -163,7 +163,7 @@ TEST_F(MonitorFixture, ConfigurationErrorsNameTheFieldAndTheValidStates) {
     FAIL() << "an unknown state was accepted";
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("free-space state 'serch' is not a state of the task; states are [go_to_start, "
-                                         "search, centre, reorient, align, release, done]"),
+                                         "search, spiral, centre, reorient, align, release, done]"),
               std::string::npos)
         << e.what();
   }

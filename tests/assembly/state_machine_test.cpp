@@ -94,14 +94,14 @@ std::string fire(qa::StateMachine& sm, const qa::Measurements& m) {
 TEST(StateMachine, EstopWalksThroughTheSixStates) {
   const qa::TaskSpec spec = estop();
   qa::StateMachine sm(spec);
-  ASSERT_EQ(sm.state_count(), 8);  // seven states + safe_stop
+  ASSERT_EQ(sm.state_count(), 9);  // eight states + safe_stop
   qa::Measurements m = sm.make_measurements();
-  ASSERT_EQ(m.outputs.size(), 5);
+  ASSERT_EQ(m.outputs.size(), 6);
   const Eigen::Quaterniond q36(Eigen::AngleAxisd(36 * kDeg, Eigen::Vector3d::UnitX()));
 
   // Far from the start pose: go_to_start is entered and stays.
   m.time = 0.0;
-  m.outputs << 0.05, -0.02, 0.1, 0, 0;
+  m.outputs << 0.05, -0.02, 0.1, 0, 0, 0;
   m.orientation = Eigen::Quaterniond::Identity();
   qa::StepResult r = sm.update(m);
   EXPECT_TRUE(r.entered);
@@ -117,7 +117,7 @@ TEST(StateMachine, EstopWalksThroughTheSixStates) {
 
   // At the start pose (within 0.5 mm and 0.5°): search, with the sensor tare and holds.
   m.time = 2.0;
-  m.outputs << 0.0004, 0.0016, 0.0152, 0, 0;
+  m.outputs << 0.0004, 0.0016, 0.0152, 0, 0, 0;
   m.orientation = q36 * Eigen::Quaterniond(Eigen::AngleAxisd(0.4 * kDeg, Eigen::Vector3d::UnitY()));
   r = sm.update(m);
   EXPECT_TRUE(r.entered);
@@ -138,7 +138,23 @@ TEST(StateMachine, EstopWalksThroughTheSixStates) {
   EXPECT_FALSE(sm.update(m).entered);
   m.time = 3.004;
   m.force.z() = 3.1;
+  EXPECT_EQ(sm.state_name(sm.update(m).state), "spiral");
+  EXPECT_TRUE(sm.pattern_active());
+  EXPECT_EQ(sm.commands()[2].mode, qa::OutputMode::kForce);
+  EXPECT_DOUBLE_EQ(sm.commands()[2].reference, 5.0);
+  EXPECT_DOUBLE_EQ(sm.commands()[2].gain, 2e-3);
+  EXPECT_EQ(sm.commands()[5].mode, qa::OutputMode::kFree);
+  EXPECT_DOUBLE_EQ(sm.commands()[5].rate_limit, 0.3);
+
+  // The rim rests on the face (z = 15 mm): the spiral moves x and y around the contact
+  // point; below 3 mm it has dropped into the hole: centre.
+  m.time = 3.104;
+  EXPECT_FALSE(sm.update(m).entered);
+  EXPECT_GT(std::hypot(sm.commands()[0].reference - 0.0004, sm.commands()[1].reference - 0.0016), 1e-5);
+  m.time = 3.204;
+  m.outputs[2] = 0.0025;
   EXPECT_EQ(sm.state_name(sm.update(m).state), "centre");
+  EXPECT_FALSE(sm.pattern_active());
   EXPECT_EQ(sm.commands()[2].mode, qa::OutputMode::kForce);
   EXPECT_DOUBLE_EQ(sm.commands()[2].reference, 10.0);
   EXPECT_DOUBLE_EQ(sm.commands()[2].gain, 5e-4);
@@ -146,9 +162,9 @@ TEST(StateMachine, EstopWalksThroughTheSixStates) {
   // Centred (lateral 0.8 N, 3 mm deep) but only 0.4 s in the state: stays; at 0.5 s: reorient.
   m.force = Eigen::Vector3d(0.6, 0.5, 10.0);
   m.outputs[2] = -0.003;
-  m.time = 3.404;
+  m.time = 3.604;
   EXPECT_FALSE(sm.update(m).entered);
-  m.time = 3.504;
+  m.time = 3.704;
   EXPECT_EQ(sm.state_name(sm.update(m).state), "reorient");
   EXPECT_NEAR(sm.orientation_reference().angularDistance(Eigen::Quaterniond::Identity()), 0.0, 1e-12);
 
@@ -195,17 +211,17 @@ TEST(StateMachine, EstopWalksThroughTheSixStates) {
   }
 
   // The visit log and the time in each state.
-  const char* order[] = {"go_to_start", "search", "centre", "reorient", "align", "release", "done"};
-  const double enter[] = {0.0, 2.0, 3.004, 3.504, 5.5, 6.0, 8.5};
-  ASSERT_EQ(sm.visit_count(), 7);
-  for (int i = 0; i < 7; ++i) {
+  const char* order[] = {"go_to_start", "search", "spiral", "centre", "reorient", "align", "release", "done"};
+  const double enter[] = {0.0, 2.0, 3.004, 3.204, 3.704, 5.5, 6.0, 8.5};
+  ASSERT_EQ(sm.visit_count(), 8);
+  for (int i = 0; i < 8; ++i) {
     EXPECT_EQ(sm.state_name(sm.visit(i).state), order[i]);
     EXPECT_DOUBLE_EQ(sm.visit(i).enter_time, enter[i]);
-    if (i < 6) {
+    if (i < 7) {
       EXPECT_DOUBLE_EQ(sm.visit(i).exit_time, enter[i + 1]);
     }
   }
-  EXPECT_TRUE(std::isnan(sm.visit(6).exit_time));
+  EXPECT_TRUE(std::isnan(sm.visit(7).exit_time));
   EXPECT_NEAR(sm.time_in_state(sm.find_state("centre")), 0.5, 1e-12);
   EXPECT_NEAR(sm.time_in_state(sm.find_state("release")), 2.5, 1e-12);
 
@@ -219,7 +235,7 @@ TEST(StateMachine, EstopWalksThroughTheSixStates) {
 TEST(StateMachine, TimeoutLeadsToTheSafeStopWithReason) {
   qa::StateMachine sm(estop());
   qa::Measurements m = sm.make_measurements();
-  m.outputs << 0, 0.0015, 0.015, 0, 0;
+  m.outputs << 0, 0.0015, 0.015, 0, 0, 0;
   m.orientation = Eigen::Quaterniond(Eigen::AngleAxisd(36 * kDeg, Eigen::Vector3d::UnitX()));
   m.time = 0.0;
   sm.update(m);

@@ -132,8 +132,14 @@ TEST(EstopTask, FramesAndChain) {
 
 TEST(EstopTask, OutputsAndGains) {
   const qa::TaskSpec t = load_estop();
-  ASSERT_EQ(t.outputs.size(), 5u);
-  const char* names[] = {"x", "y", "z", "wx", "wy"};
+  ASSERT_EQ(t.outputs.size(), 6u);
+  const char* names[] = {"x", "y", "z", "wx", "wy", "wz"};
+  // wz, the spin about the button axis, has no gains: it is free or rate-limited only.
+  EXPECT_EQ(t.outputs[5].name, "wz");
+  EXPECT_EQ(t.outputs[5].kind, qa::OutputKind::kAngularVelocity);
+  EXPECT_EQ(t.outputs[5].component, 2);
+  EXPECT_FALSE(t.outputs[5].position_gain);
+  EXPECT_FALSE(t.outputs[5].torque_gain);
   for (int i = 0; i < 5; ++i) {
     const qa::OutputSpec& o = t.outputs[i];
     EXPECT_EQ(o.name, names[i]);
@@ -156,12 +162,12 @@ TEST(EstopTask, OutputsAndGains) {
 
 TEST(EstopTask, TheSixStates) {
   const qa::TaskSpec t = load_estop();
-  ASSERT_EQ(t.states.size(), 7u);
-  const char* names[] = {"go_to_start", "search", "centre", "reorient", "align", "release", "done"};
-  for (int i = 0; i < 7; ++i) EXPECT_EQ(t.states[i].name, names[i]);
+  ASSERT_EQ(t.states.size(), 8u);
+  const char* names[] = {"go_to_start", "search", "spiral", "centre", "reorient", "align", "release", "done"};
+  for (int i = 0; i < 8; ++i) EXPECT_EQ(t.states[i].name, names[i]);
   // Timeouts are tuned in simulation; what must hold is that a state's own time-based
   // fallback guard (any: [..., time_in_state]) fires before its timeout.
-  for (int i = 0; i < 6; ++i) {
+  for (int i = 0; i < 7; ++i) {
     EXPECT_GE(t.states[i].timeout, 5.0) << names[i];
     EXPECT_LE(t.states[i].timeout, 20.0) << names[i];
     const qa::ConditionSpec& when = t.states[i].guards[0].when;
@@ -170,7 +176,7 @@ TEST(EstopTask, TheSixStates) {
     }
   }
   EXPECT_EQ(t.initial_state, "go_to_start");
-  EXPECT_EQ(t.states[6].terminal, qa::Terminal::kSuccess);
+  EXPECT_EQ(t.states[7].terminal, qa::Terminal::kSuccess);
 
   // (1) start pose: ZYZ(−90°, 36°, 90°) is a 36° rotation about x_f1.
   const qa::StateSpec& start = t.states[0];
@@ -207,9 +213,32 @@ TEST(EstopTask, TheSixStates) {
   EXPECT_EQ(contact.component, qa::WrenchComponent::kNorm);
   EXPECT_EQ(contact.comparison, qa::Comparison::kAbove);
   EXPECT_DOUBLE_EQ(contact.threshold, 3.0);
+  EXPECT_EQ(search.guards[0].next, "spiral");
+
+  // (2b) spiral search over the face, pressing 5 N, until the rim drops below 3 mm.
+  const qa::StateSpec& spiral = t.states[2];
+  ASSERT_TRUE(spiral.pattern);
+  EXPECT_EQ(spiral.pattern->outputs[0], "x");
+  EXPECT_EQ(spiral.pattern->outputs[1], "y");
+  EXPECT_DOUBLE_EQ(spiral.pattern->pitch, 0.0015);
+  EXPECT_DOUBLE_EQ(spiral.pattern->max_radius, 0.006);
+  EXPECT_DOUBLE_EQ(spiral.pattern->speed, 0.004);
+  EXPECT_TRUE(mode(spiral, "x").hold);
+  EXPECT_EQ(mode(spiral, "z").mode, qa::OutputMode::kForce);
+  EXPECT_DOUBLE_EQ(mode(spiral, "z").reference, 5.0);
+  EXPECT_EQ(spiral.guards[0].when.kind, qa::ConditionKind::kOutput);
+  EXPECT_DOUBLE_EQ(spiral.guards[0].when.threshold, 0.003);
+  EXPECT_EQ(spiral.guards[0].next, "centre");
+  // The spin about the button axis is free but bounded in every contact state.
+  for (int i : {2, 3, 4, 5}) {
+    EXPECT_EQ(mode(t.states[i], "wz").mode, qa::OutputMode::kFree) << names[i];
+    ASSERT_TRUE(mode(t.states[i], "wz").limit) << names[i];
+    EXPECT_DOUBLE_EQ(*mode(t.states[i], "wz").limit, 0.3) << names[i];
+  }
+  for (int i : {0, 1, 6}) EXPECT_FALSE(mode(t.states[i], "wz").limit) << names[i];
 
   // (3) centre: F_x, F_y → 0, F_z → 10 N.
-  const qa::StateSpec& centre = t.states[2];
+  const qa::StateSpec& centre = t.states[3];
   EXPECT_EQ(mode(centre, "x").mode, qa::OutputMode::kForce);
   EXPECT_DOUBLE_EQ(mode(centre, "x").reference, 0.0);
   EXPECT_DOUBLE_EQ(mode(centre, "z").reference, 10.0);
@@ -222,20 +251,20 @@ TEST(EstopTask, TheSixStates) {
   EXPECT_DOUBLE_EQ(any.children[1].threshold, 3.0);
 
   // (4) reorient to upright: ZYZ(−90°, 0, 90°), the singular triple, is the identity.
-  const qa::StateSpec& reorient = t.states[3];
+  const qa::StateSpec& reorient = t.states[4];
   EXPECT_NEAR(reorient.orientation->value.quaternion.angularDistance(Eigen::Quaterniond::Identity()), 0.0, 1e-12);
   EXPECT_NEAR(reorient.guards[0].when.tolerance, 1.0 * kDeg, 1e-15);
   EXPECT_EQ(reorient.guards[0].next, "align");
 
   // (5) torques about x and y → 0.
-  const qa::StateSpec& align = t.states[4];
+  const qa::StateSpec& align = t.states[5];
   EXPECT_EQ(mode(align, "wx").mode, qa::OutputMode::kTorque);
   EXPECT_EQ(mode(align, "wy").mode, qa::OutputMode::kTorque);
   EXPECT_DOUBLE_EQ(mode(align, "wy").reference, 0.0);
   EXPECT_FALSE(align.orientation);
 
   // (6) release and move away.
-  const qa::StateSpec& release = t.states[5];
+  const qa::StateSpec& release = t.states[6];
   EXPECT_EQ(release.actions, std::vector<qa::Action>{qa::Action::kRelease});
   EXPECT_DOUBLE_EQ(mode(release, "z").reference, 0.02);
   EXPECT_EQ(release.guards[0].next, "done");

@@ -21,9 +21,12 @@
 /// (the runner should stop the robot; this is its fallback), and update() only returns
 /// the final status.
 
+#include <quatasc/assembly/search_pattern.hpp>
 #include <quatasc/assembly/task_spec.hpp>
 
+#include <array>
 #include <cstdint>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -80,6 +83,13 @@ struct OutputCommand {
   double reference = 0.0;
   /// Gain of the mode (the state's override or the output's default); 0 for velocity and free.
   double gain = 0.0;
+  /// Position mode: feed-forward velocity of the reference [m/s | rad/s] (a search
+  /// pattern's path velocity); 0 otherwise.
+  double velocity = 0.0;
+  /// Weight of a soft row (OutputModeSpec::weight); 0: a hard row.
+  double weight = 0.0;
+  /// Free mode: bound on |ẏ| (OutputModeSpec::limit); +inf: none.
+  double rate_limit = std::numeric_limits<double>::infinity();
 };
 
 /// One stay in a state.
@@ -144,6 +154,12 @@ class StateMachine {
   const Eigen::Quaterniond& orientation_reference() const { return orientation_; }
   /// Entry actions of the current state.
   bool has_action(Action action) const { return (actions_ >> static_cast<unsigned>(action)) & 1u; }
+  /// The current state runs a search pattern: the position references (and their
+  /// feed-forward velocities) of pattern_outputs() change every sample, and the runner
+  /// applies them every sample, not only at the entry.
+  bool pattern_active() const { return pattern_active_; }
+  /// The two outputs the current pattern moves (u, v); {−1, −1} without a pattern.
+  const std::array<int, 2>& pattern_outputs() const { return pattern_outputs_; }
 
   /// Time the current state was entered [s].
   double entry_time() const { return entry_time_; }
@@ -182,6 +198,9 @@ class StateMachine {
     bool orientation_hold = false;
     Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();
     std::uint32_t actions = 0;
+    bool has_pattern = false;
+    std::array<int, 2> pattern_outputs{-1, -1};
+    SpiralPath pattern;
   };
 
   void compile_condition(const TaskSpec& spec, const ConditionSpec& c, int slot);
@@ -189,6 +208,7 @@ class StateMachine {
   bool valid(const Measurements& m) const noexcept;
   void enter(int state, const Measurements& m, double time) noexcept;
   void stop(StopReason reason, double time) noexcept;
+  void advance_pattern(double time) noexcept;
 
   int output_count_ = 0;
   std::vector<char> position_level_;  // per output: has a value in Measurements::outputs
@@ -209,6 +229,10 @@ class StateMachine {
   bool has_orientation_ = false;
   Eigen::Quaterniond orientation_ = Eigen::Quaterniond::Identity();
   std::uint32_t actions_ = 0;
+  bool pattern_active_ = false;
+  SpiralPath active_pattern_;  // a copy of the current state's path (it keeps Newton's start)
+  std::array<int, 2> pattern_outputs_{-1, -1};
+  std::array<double, 2> pattern_origin_{0.0, 0.0};  // the pattern outputs' references at the entry
   double entry_time_ = 0.0;
   double last_time_ = 0.0;
   StopReason stop_reason_ = StopReason::kNone;

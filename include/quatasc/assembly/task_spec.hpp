@@ -221,6 +221,12 @@ struct OutputModeSpec {
   bool hold = false;
   /// Overrides the output's default gain for this mode in this state.
   std::optional<double> gain;
+  /// Makes the output a soft row of the QP in this state: ½ · weight · (ẏ − ẏd)² joins the
+  /// cost ½ q̇ᵀ M q̇ (in the units of M) instead of the equality ẏ = ẏd. Not given: a hard row.
+  std::optional<double> weight;
+  /// Mode free only: the output stays free within |ẏ| ≤ limit [m/s | rad/s] (an inequality
+  /// row of the QP; ignored by a backend without inequalities). Not given: unconstrained.
+  std::optional<double> limit;
   int line = 0;
 };
 
@@ -304,6 +310,29 @@ enum class Action {
   kTare,     ///< tare the force/torque sensor (the tool must hang free)
 };
 
+/// A search pattern: while the state runs, the position references of two length outputs
+/// (e.g. x and y of f1, the plane of the hole's top face) trace a path around the values
+/// they had when the state was entered, as the spiral and circle searches of industrial
+/// force-control packages do. The other outputs keep their modes (typically z in force
+/// control, pressing on the surface), and a guard sees the hole (the z output drops below
+/// a depth, or the lateral force rises).
+struct SearchPatternSpec {
+  enum class Kind {
+    /// Archimedean spiral r = pitch · φ / 2π from the entry point outwards, traced at the
+    /// constant path speed `speed`; beyond `max_radius` the path stays on that circle.
+    kSpiral,
+  };
+  Kind kind = Kind::kSpiral;
+  /// The two outputs the pattern moves: the first is the pattern's u axis, the second its
+  /// v axis (φ = 0 points along u, φ grows from u towards v). Both length outputs in
+  /// position mode in this state.
+  std::array<std::string, 2> outputs;
+  double pitch = 0.0;       ///< [m] radial distance between two turns (> 0)
+  double max_radius = 0.0;  ///< [m] largest distance from the entry point (> 0)
+  double speed = 0.0;       ///< [m/s] path speed along the spiral (> 0)
+  int line = 0;
+};
+
 /// One state of the task's state machine.
 struct StateSpec {
   std::string name;
@@ -318,6 +347,8 @@ struct StateSpec {
   /// Time [s] after which the state goes to the safe stop (ordinary states only, > 0).
   double timeout = 0.0;
   std::vector<Action> actions;
+  /// A search pattern traced by two position outputs while the state runs (optional).
+  std::optional<SearchPatternSpec> pattern;
   int line = 0;
 };
 
