@@ -53,3 +53,10 @@ quatasc_add_gtest(assembly_faults_test
   SOURCES faults_test.cpp sensor_monitor_test.cpp
   LIBS quatasc_assembly
   LABELS "assembly;sim")
+
+# The comparison statistics (Wilson, Newcombe, Wilcoxon, Hodges–Lehmann) against SciPy
+# reference values (statistics_reference.py computes them).
+quatasc_add_gtest(assembly_statistics_test
+  SOURCES statistics_test.cpp
+  LIBS quatasc_assembly
+  LABELS assembly)
