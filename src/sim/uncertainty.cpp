@@ -2,7 +2,10 @@
 
 #include <quatasc/sim/uncertainty.hpp>
 
+#include <cmath>
 #include <random>
+#include <stdexcept>
+#include <string>
 
 namespace quatasc::sim {
 namespace {
@@ -13,6 +16,10 @@ double symmetric(std::mt19937_64& g, double half_range) {
   const double u = static_cast<double>(g() >> 11) * 0x1.0p-53;  // [0, 1)
   return half_range * (2.0 * u - 1.0);
 }
+
+// A draw times the uncertainty scale; "+ 0.0" makes scale 0 give +0 rather than −0 for a
+// negative draw, so that the nominal scene prints as 0 everywhere.
+double scaled(double draw, double scale) { return scale * draw + 0.0; }
 
 }  // namespace
 
@@ -28,21 +35,25 @@ Eigen::Matrix3d Tilt::rotation() const {
       .toRotationMatrix();
 }
 
-Uncertainty draw_uncertainty(const SceneConfig& config, std::uint64_t seed) {
+Uncertainty draw_uncertainty(const SceneConfig& config, std::uint64_t seed, double scale) {
+  if (!(std::isfinite(scale) && scale >= 0.0))
+    throw std::invalid_argument("uncertainty scale: expected a finite value >= 0, got " + std::to_string(scale));
   const UncertaintyConfig& r = config.uncertainty;
   std::mt19937_64 g(seed);
+  // The same generator calls for every scale: the scale only multiplies their results.
+  const auto draw = [&](double half_range) { return scaled(symmetric(g, half_range), scale); };
   Uncertainty u;
-  u.case_offset.x = symmetric(g, r.case_xy.x());
-  u.case_offset.y = symmetric(g, r.case_xy.y());
-  u.case_offset.yaw = symmetric(g, r.case_yaw);
-  u.grasp_offset.x = symmetric(g, r.grasp_xy.x());
-  u.grasp_offset.y = symmetric(g, r.grasp_xy.y());
-  u.grasp_offset.yaw = symmetric(g, r.grasp_yaw);
+  u.case_offset.x = draw(r.case_xy.x());
+  u.case_offset.y = draw(r.case_xy.y());
+  u.case_offset.yaw = draw(r.case_yaw);
+  u.grasp_offset.x = draw(r.grasp_xy.x());
+  u.grasp_offset.y = draw(r.grasp_xy.y());
+  u.grasp_offset.yaw = draw(r.grasp_yaw);
   u.noise_seed = g();
-  for (int k = 0; k < 3; ++k) u.sensor_bias[k] = symmetric(g, r.sensor_bias_force[k]);
-  for (int k = 0; k < 3; ++k) u.sensor_bias[3 + k] = symmetric(g, r.sensor_bias_torque[k]);
-  u.case_tilt.roll = symmetric(g, r.case_tilt);
-  u.case_tilt.pitch = symmetric(g, r.case_tilt);
+  for (int k = 0; k < 3; ++k) u.sensor_bias[k] = draw(r.sensor_bias_force[k]);
+  for (int k = 0; k < 3; ++k) u.sensor_bias[3 + k] = draw(r.sensor_bias_torque[k]);
+  u.case_tilt.roll = draw(r.case_tilt);
+  u.case_tilt.pitch = draw(r.case_tilt);
   return u;
 }
 

@@ -8,6 +8,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <limits>
+#include <stdexcept>
 #include <thread>
 #include <vector>
 
@@ -135,6 +137,35 @@ TEST(Determinism, SensorBiasAndCaseTiltDrawsAreWithinRangeAndKeepTheEarlierDraws
   EXPECT_GT(max_bias[0], 0.99 * c.uncertainty.sensor_bias_force[0]);
   EXPECT_GT(max_bias[5], 0.99 * c.uncertainty.sensor_bias_torque[2]);
   EXPECT_GT(max_tilt, 0.99 * c.uncertainty.case_tilt);
+}
+
+// --uncertainty-scale K multiplies every drawn value after the same generator calls: 0 is
+// the nominal scene, 2 exactly (bit for bit) twice 1; the noise seed does not change.
+TEST(Determinism, UncertaintyScaleMultipliesEveryDrawnValue) {
+  SceneConfig c = load_scene(testing::scene_file());
+  c.uncertainty.case_tilt = 1.0 * M_PI / 180.0;  // so that every range is non-zero
+  const auto values = [](const Uncertainty& u) {
+    std::vector<double> v{u.case_offset.x,  u.case_offset.y,  u.case_offset.yaw, u.grasp_offset.x,
+                          u.grasp_offset.y, u.grasp_offset.yaw, u.case_tilt.roll, u.case_tilt.pitch};
+    for (int k = 0; k < 6; ++k) v.push_back(u.sensor_bias[k]);
+    return v;
+  };
+  for (std::uint64_t seed : {1u, 7u, 1001u}) {
+    const Uncertainty one = draw_uncertainty(c, seed), same = draw_uncertainty(c, seed, 1.0);
+    const Uncertainty two = draw_uncertainty(c, seed, 2.0), zero = draw_uncertainty(c, seed, 0.0);
+    const std::vector<double> v1 = values(one), v2 = values(two), v0 = values(zero), vs = values(same);
+    for (std::size_t i = 0; i < v1.size(); ++i) {
+      EXPECT_NE(v1[i], 0.0) << i;
+      EXPECT_EQ(vs[i], v1[i]) << i;         // the default scale is 1
+      EXPECT_EQ(v2[i], 2.0 * v1[i]) << i;   // exact: doubling is exact in floating point
+      EXPECT_EQ(v0[i], 0.0) << i;
+      EXPECT_FALSE(std::signbit(v0[i])) << i;  // +0, not -0
+    }
+    EXPECT_EQ(two.noise_seed, one.noise_seed);
+    EXPECT_EQ(zero.noise_seed, one.noise_seed);
+  }
+  for (double bad : {-0.5, std::nan(""), std::numeric_limits<double>::infinity()})
+    EXPECT_THROW(draw_uncertainty(c, 1, bad), std::invalid_argument) << bad;
 }
 
 TEST(Determinism, DrawnSensorBiasShowsInTheTaredReading) {

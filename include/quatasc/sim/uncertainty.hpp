@@ -49,7 +49,12 @@ struct Uncertainty {
 /// seed is derived from `seed` as well. Draw order: case x, y, yaw; grasp x, y, yaw; noise
 /// seed; sensor bias f_x … τ_z; case roll, pitch (later additions come last, so a seed
 /// keeps its earlier draws).
-Uncertainty draw_uncertainty(const SceneConfig& config, std::uint64_t seed);
+///
+/// `scale` (≥ 0, finite) multiplies every drawn value, i.e. every half-range, after the
+/// same uniform draws: scale 0 is the nominal scene (zero offsets, tilt and drawn bias;
+/// the noise seed is unchanged), scale 2 gives exactly twice the offsets of scale 1 for
+/// the same seed. Throws std::invalid_argument for a negative or non-finite scale.
+Uncertainty draw_uncertainty(const SceneConfig& config, std::uint64_t seed, double scale = 1.0);
 /// The same with config.uncertainty.seed.
 Uncertainty draw_uncertainty(const SceneConfig& config);
 /// No perturbation (true = nominal), with the given noise seed.
