@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 
@@ -38,13 +39,27 @@ void MetricsAccumulator::configure(const Eigen::VectorXd& lower, const Eigen::Ve
   solve_us_.reserve(static_cast<std::size_t>(max_samples));
   have_prev_ = false;
   partial_ = RunSummary{};
+  set_window(-1, -1);
 }
 
-void MetricsAccumulator::add_sample(double h, const Eigen::VectorXd& q, const Eigen::VectorXd& qdot,
+void MetricsAccumulator::set_window(int begin_state, int end_state) {
+  window_begin_ = begin_state;
+  window_end_ = end_state;
+  window_phase_ = WindowPhase::kBefore;
+  window_base_ = window_wrist_ = window_kinetic_ = 0.0;
+}
+
+void MetricsAccumulator::add_sample(double h, int state, const Eigen::VectorXd& q, const Eigen::VectorXd& qdot,
                                     double kinetic_energy, double contact_force, double redundant_omega,
                                     double step_time_us, double solve_time_us, qp::Status status) {
   RunSummary& s = partial_;
   ++s.samples;
+  if (window_begin_ >= 0 && window_end_ >= 0) {
+    if (window_phase_ == WindowPhase::kBefore && state == window_begin_) window_phase_ = WindowPhase::kInside;
+    if (window_phase_ == WindowPhase::kInside && state == window_end_) window_phase_ = WindowPhase::kAfter;
+  }
+  const bool in_window = window_phase_ == WindowPhase::kInside;
+  if (in_window) window_kinetic_ += kinetic_energy * h;
   for (Eigen::Index i = 0; i < q.size(); ++i) {
     // A small tolerance absorbs the rounding of the servo's clamping.
     if (q[i] < lower_[i] - 1e-9 || q[i] > upper_[i] + 1e-9) s.joint_limits_respected = false;
@@ -52,7 +67,9 @@ void MetricsAccumulator::add_sample(double h, const Eigen::VectorXd& q, const Ei
     if (ratio > 1.0 + 1e-9) s.velocity_limits_respected = false;
     s.max_qdot_ratio = std::max(s.max_qdot_ratio, ratio);
     if (have_prev_) {
-      motion_[i] += std::abs(q[i] - q_prev_[i]);
+      const double step = std::abs(q[i] - q_prev_[i]);
+      motion_[i] += step;
+      if (in_window) (i < 3 ? window_base_ : window_wrist_) += step;
       s.max_qdot_jump = std::max(s.max_qdot_jump, std::abs(qdot[i] - qdot_prev_[i]));
     }
   }
@@ -85,6 +102,11 @@ void MetricsAccumulator::finish(RunSummary& out) {
   out.motion_base_rad = out.motion_wrist_rad = 0.0;
   for (std::size_t i = 0; i < out.motion_joint.size(); ++i)
     (i < 3 ? out.motion_base_rad : out.motion_wrist_rad) += out.motion_joint[i];
+  const bool window_closed = window_phase_ == WindowPhase::kAfter;
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  out.window_motion_base_rad = window_closed ? window_base_ : nan;
+  out.window_motion_wrist_rad = window_closed ? window_wrist_ : nan;
+  out.window_kinetic_energy_J = window_closed ? window_kinetic_ : nan;
   out.step_time_us = timing_stats(step_us_);
   out.solve_time_us = timing_stats(solve_us_);
 }
@@ -131,6 +153,7 @@ std::string to_json(const RunSummary& s) {
   o << "  \"weighting\": " << json_quote(s.weighting) << ",\n";
   o << "  \"representation\": " << json_quote(s.representation) << ",\n";
   o << "  \"seed\": " << s.seed << ",\n";
+  o << "  \"uncertainty_scale\": " << number(s.uncertainty_scale) << ",\n";
   const RunSummary::Truth& t = s.truth;
   o << "  \"truth\": {\"case_dx_mm\": " << number(t.case_dx_mm) << ", \"case_dy_mm\": " << number(t.case_dy_mm)
     << ", \"case_dyaw_deg\": " << number(t.case_dyaw_deg) << ", \"case_roll_deg\": " << number(t.case_roll_deg)
@@ -161,6 +184,9 @@ std::string to_json(const RunSummary& s) {
   o << "  \"motion_wrist_rad\": " << number(s.motion_wrist_rad) << ",\n";
   o << "  \"kinetic_energy_J\": " << number(s.kinetic_energy_J) << ",\n";
   o << "  \"redundant_rotation_rad\": " << number(s.redundant_rotation_rad) << ",\n";
+  o << "  \"window_motion_base_rad\": " << number(s.window_motion_base_rad) << ",\n";
+  o << "  \"window_motion_wrist_rad\": " << number(s.window_motion_wrist_rad) << ",\n";
+  o << "  \"window_kinetic_energy_J\": " << number(s.window_kinetic_energy_J) << ",\n";
   o << "  \"joint_limits_respected\": " << (s.joint_limits_respected ? "true" : "false") << ",\n";
   o << "  \"velocity_limits_respected\": " << (s.velocity_limits_respected ? "true" : "false") << ",\n";
   o << "  \"step_time_us\": " << timing(s.step_time_us) << ",\n";

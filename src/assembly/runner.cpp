@@ -19,6 +19,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <sstream>
+#include <stdexcept>
 
 #ifndef QUATASC_DATA_DIR
 #define QUATASC_DATA_DIR "data"
@@ -113,7 +114,11 @@ RunSummary run_assembly(const RunOptions& o) {
     }
   }
 
-  sim::Uncertainty uncertainty = o.draw_uncertainty ? sim::draw_uncertainty(scene_config, o.seed) : sim::no_uncertainty(o.seed);
+  if (!(std::isfinite(o.uncertainty_scale) && o.uncertainty_scale >= 0.0))
+    throw std::invalid_argument("uncertainty_scale: expected a finite value >= 0, got " +
+                                std::to_string(o.uncertainty_scale));
+  sim::Uncertainty uncertainty = o.draw_uncertainty ? sim::draw_uncertainty(scene_config, o.seed, o.uncertainty_scale)
+                                                    : sim::no_uncertainty(o.seed);
   if (o.case_offset) uncertainty.case_offset = {(*o.case_offset)[0], (*o.case_offset)[1], (*o.case_offset)[2]};
   if (o.case_tilt) uncertainty.case_tilt = {(*o.case_tilt)[0], (*o.case_tilt)[1]};
   sim::EstopScene scene(scene_config, model, spec.robot.initial_q, uncertainty);
@@ -217,6 +222,7 @@ RunSummary run_assembly(const RunOptions& o) {
 
   MetricsAccumulator metrics;
   metrics.configure(model.lower_limits(), model.upper_limits(), model.velocity_limits(), max_samples);
+  metrics.set_window(machine.find_state(o.window_begin), machine.find_state(o.window_end));
   robot::RobotData metric_data(model);
   sim::GroundTruth truth;
   const Eigen::Matrix3d R_W_B = scene_config.X_W_B.linear();
@@ -232,6 +238,7 @@ RunSummary run_assembly(const RunOptions& o) {
   summary.weighting = weighting_name;
   summary.representation = representation.name;
   summary.seed = o.seed;
+  summary.uncertainty_scale = o.uncertainty_scale;
   {
     RunSummary::Truth& truth = summary.truth;
     truth.case_dx_mm = uncertainty.case_offset.x * 1e3;
@@ -341,8 +348,8 @@ RunSummary run_assembly(const RunOptions& o) {
     const double kinetic = 0.5 * qdot_meas.dot(metric_data.M * qdot_meas);
     const Eigen::Vector3d omega_W = R_W_B * (metric_data.J.bottomRows<3>() * qdot_meas);
     const double omega_redundant = X_W_f2.linear().col(2).dot(omega_W);
-    metrics.add_sample(h, q, qdot_command, kinetic, meas.force.norm(), omega_redundant, step_us, step.solve_time_us,
-                       step.qp_status);
+    metrics.add_sample(h, r.state, q, qdot_command, kinetic, meas.force.norm(), omega_redundant, step_us,
+                       step.solve_time_us, step.qp_status);
 
     if (log.begin_row()) {
       scene.ground_truth(truth);

@@ -60,3 +60,9 @@ quatasc_add_gtest(assembly_statistics_test
   SOURCES statistics_test.cpp
   LIBS quatasc_assembly
   LABELS assembly)
+
+# MetricsAccumulator's window metrics on synthetic samples (allocation-free add_sample).
+quatasc_add_gtest(assembly_run_summary_test
+  SOURCES run_summary_test.cpp
+  LIBS quatasc_assembly
+  LABELS assembly)

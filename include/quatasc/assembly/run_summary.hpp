@@ -7,6 +7,7 @@
 #include <quatasc/qp/problem.hpp>
 
 #include <array>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -29,6 +30,7 @@ struct RunSummary {
   std::string weighting;
   std::string representation;
   std::uint64_t seed = 0;
+  double uncertainty_scale = 1.0;     ///< RunOptions::uncertainty_scale of the draw
   /// The truth of the run that the controller did not know (drawn or given).
   struct Truth {
     double case_dx_mm = 0.0, case_dy_mm = 0.0, case_dyaw_deg = 0.0;  ///< case pose error, in C
@@ -54,6 +56,13 @@ struct RunSummary {
   double motion_wrist_rad = 0.0;      ///< joints 4–6 (and beyond)
   double kinetic_energy_J = 0.0;      ///< ∫ ½ q̇ᵀ M(q) q̇ dt  [J·s]
   double redundant_rotation_rad = 0.0;  ///< ∫ |ω about the button axis| dt
+  /// The same motion and ∫KE dt over the window of RunOptions::window_begin … window_end
+  /// (samples from the first one in the begin state up to, not including, the first one
+  /// in the end state). NaN when the run never reached the end state after the begin
+  /// state: the run is then missing for these metrics.
+  double window_motion_base_rad = std::numeric_limits<double>::quiet_NaN();
+  double window_motion_wrist_rad = std::numeric_limits<double>::quiet_NaN();
+  double window_kinetic_energy_J = std::numeric_limits<double>::quiet_NaN();
   bool joint_limits_respected = true;
   bool velocity_limits_respected = true;
   TimingStats step_time_us;           ///< one controller step (loop closure + rows + QP)
@@ -78,11 +87,17 @@ struct RunSummary {
 class MetricsAccumulator {
  public:
   /// `velocity_limits` and position limits per joint; storage for `max_samples` timings.
+  /// Clears the window (see set_window).
   void configure(const Eigen::VectorXd& lower, const Eigen::VectorXd& upper,
                  const Eigen::VectorXd& velocity_limits, int max_samples);
-  /// One control sample of length h [s]: measured q, commanded q̇, ½q̇ᵀM(q)q̇ [J],
-  /// |contact force| [N], ω about the redundant axis [rad/s], step and solve time [µs].
-  void add_sample(double h, const Eigen::VectorXd& q, const Eigen::VectorXd& qdot_command,
+  /// The window of the window_* metrics, by state index: it opens at the first sample in
+  /// `begin_state` and closes at the first later sample in `end_state`. −1 (a state the
+  /// task does not have) means no window: the window metrics stay NaN.
+  void set_window(int begin_state, int end_state);
+  /// One control sample of length h [s] in state `state` (index): measured q, commanded
+  /// q̇, ½q̇ᵀM(q)q̇ [J], |contact force| [N], ω about the redundant axis [rad/s], step and
+  /// solve time [µs].
+  void add_sample(double h, int state, const Eigen::VectorXd& q, const Eigen::VectorXd& qdot_command,
                   double kinetic_energy, double contact_force, double redundant_omega,
                   double step_time_us, double solve_time_us, qp::Status status);
   /// Writes the accumulated metrics into `summary` (allocates; call once at the end).
@@ -93,6 +108,11 @@ class MetricsAccumulator {
   std::vector<double> step_us_, solve_us_;
   bool have_prev_ = false;
   RunSummary partial_;
+  // The window: its states, where the run is relative to it, and its sums.
+  enum class WindowPhase { kBefore, kInside, kAfter };
+  int window_begin_ = -1, window_end_ = -1;
+  WindowPhase window_phase_ = WindowPhase::kBefore;
+  double window_base_ = 0.0, window_wrist_ = 0.0, window_kinetic_ = 0.0;
 };
 
 /// summary.json of one run.

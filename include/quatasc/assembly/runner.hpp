@@ -36,6 +36,16 @@ struct RunOptions {
   /// Draw the case pose, grasp and sensor errors from the scene file's ranges with `seed`
   /// (what `quatasc-bench compare` does); otherwise the nominal scene plus case_offset.
   bool draw_uncertainty = false;
+  /// Multiplies every drawn value of the uncertainty draw (sim::draw_uncertainty's scale):
+  /// 0 is the nominal scene, 2 doubles every range. Finite and ≥ 0, else run_assembly
+  /// throws std::invalid_argument; without draw_uncertainty it has no effect.
+  double uncertainty_scale = 1.0;
+  /// The window of the summary's window_* metrics (motion and ∫KE over a part of the task
+  /// that every weighting has, since cycle times differ): from the first sample in state
+  /// window_begin to the entry of state window_end. A task without these states (or a run
+  /// that never enters window_end after window_begin) gets NaN window metrics.
+  std::string window_begin = "reorient";
+  std::string window_end = "release";
   std::string out_dir;               ///< where log.csv, summary.json and the figures go; empty: nowhere
   bool write_log = true;
   bool write_plots = true;
