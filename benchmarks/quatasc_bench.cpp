@@ -86,6 +86,13 @@ const std::vector<std::string> kSolvers{"pinv", "active_set", "ipopt"};
 const std::vector<std::string> kWeightings{"identity", "paper", "inertia", "velocity"};
 const std::vector<std::string> kRepresentations{"quaternion", "zyz", "xyz"};
 
+// The --uncertainty-scale value: finite and >= 0.
+double parse_scale(const std::string& text) {
+  const double k = parse_number(text, "--uncertainty-scale");
+  if (k < 0) throw std::invalid_argument("--uncertainty-scale: expected a value >= 0, got '" + text + "'");
+  return k;
+}
+
 void print_summary(const RunSummary& s, const std::string& out_dir) {
   std::printf("assembly: %s (%s)\n", s.success ? "SUCCESS" : "FAILED", s.reason.c_str());
   if (!s.fault.empty()) std::printf("  %s\n", s.fault.c_str());
@@ -103,7 +110,7 @@ void print_summary(const RunSummary& s, const std::string& out_dir) {
 
 int command_run(int argc, char** argv) {
   quatasc::assembly::RunOptions o;
-  std::string case_offset, case_tilt, seed = "0";
+  std::string case_offset, case_tilt, seed = "0", scale = "1";
   std::vector<std::string> faults, free_space;
   po::options_description desc("quatasc-bench run: run one assembly");
   desc.add_options()("help,h", "this help")(
@@ -113,6 +120,8 @@ int command_run(int argc, char** argv) {
       "representation", po::value(&o.representation)->default_value("quaternion"), "orientation representation: quaternion | zyz | xyz")(
       "seed", po::value(&seed)->default_value(seed), "seed of the sensor noise (and of the draw, with --draw-uncertainty)")(
       "draw-uncertainty", "draw case pose, grasp and sensor bias from the scene's ranges with --seed, as compare does")(
+      "uncertainty-scale", po::value(&scale)->default_value(scale),
+      "K >= 0: multiply every drawn range by K (0: the nominal scene; needs --draw-uncertainty)")(
       "case-offset", po::value(&case_offset), "true case pose error DX_MM,DY_MM,DYAW_DEG, unknown to the controller")(
       "case-tilt", po::value(&case_tilt), "true case tilt ROLL_DEG,PITCH_DEG (about x_C, then y_C), unknown to the controller")(
       "out", po::value(&o.out_dir)->default_value("results"), "output folder")(
@@ -134,6 +143,9 @@ int command_run(int argc, char** argv) {
   check_names({o.representation}, kRepresentations, "--representation");
   o.seed = parse_seed(seed, "--seed");
   o.draw_uncertainty = vm.count("draw-uncertainty") > 0;
+  o.uncertainty_scale = parse_scale(scale);
+  if (!vm["uncertainty-scale"].defaulted() && !o.draw_uncertainty)
+    throw std::invalid_argument("--uncertainty-scale: needs --draw-uncertainty (it scales the drawn ranges)");
   if (vm.count("case-offset")) {
     const auto parts = split(case_offset, ',');
     if (parts.size() != 3) throw std::invalid_argument("--case-offset: expected DX_MM,DY_MM,DYAW_DEG, got '" + case_offset + "'");
@@ -162,13 +174,17 @@ int command_compare(int argc, char** argv) {
   o.task_file = quatasc::assembly::default_task_file();
   o.jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   std::string solvers = "pinv,active_set,ipopt", weightings = "identity,paper,inertia,velocity",
-              representations = "quaternion,zyz,xyz", shard = "0/1";
+              representations = "quaternion,zyz,xyz", shard = "0/1", first_seed = "1", scale = "1";
   po::options_description desc("quatasc-bench compare: sweep solvers x weightings x representations x seeds");
   desc.add_options()("help,h", "this help")("task", po::value(&o.task_file)->default_value(o.task_file), "task file (YAML)")(
       "solvers", po::value(&solvers)->default_value(solvers), "comma-separated QP backends")(
       "weightings", po::value(&weightings)->default_value(weightings), "comma-separated redundancy weightings")(
       "representations", po::value(&representations)->default_value(representations), "comma-separated orientation representations")(
-      "seeds", po::value(&o.seeds)->default_value(o.seeds), "uncertainty draws per cell (seeds 1..N)")(
+      "seeds", po::value(&o.seeds)->default_value(o.seeds), "uncertainty draws per cell (seeds S..S+N-1)")(
+      "first-seed", po::value(&first_seed)->default_value(first_seed),
+      "S: the first seed of the draws (each reruns alone with `run --seed N --draw-uncertainty`)")(
+      "uncertainty-scale", po::value(&scale)->default_value(scale),
+      "K >= 0: multiply every drawn range by K (0: the nominal scene)")(
       "jobs,j", po::value(&o.jobs)->default_value(o.jobs), "concurrent runs")(
       "shard", po::value(&shard)->default_value(shard), "run only shard I of N (I/N, 0-based)")(
       "out", po::value(&o.out_dir)->default_value("results/compare"), "output folder")("quiet,q", "no progress line");
@@ -186,6 +202,11 @@ int command_compare(int argc, char** argv) {
   check_names(o.weightings, kWeightings, "--weightings");
   check_names(o.representations, kRepresentations, "--representations");
   if (o.seeds < 1 || o.seeds > 100000) throw std::invalid_argument("--seeds: expected 1..100000, got " + std::to_string(o.seeds));
+  o.first_seed = parse_seed(first_seed, "--first-seed");
+  if (o.first_seed > UINT64_MAX - static_cast<std::uint64_t>(o.seeds - 1))
+    throw std::invalid_argument("--first-seed: the last seed " + first_seed + " + " + std::to_string(o.seeds) +
+                                " - 1 exceeds 2^64 - 1");
+  o.uncertainty_scale = parse_scale(scale);
   if (o.jobs < 1 || o.jobs > 1024) throw std::invalid_argument("--jobs: expected 1..1024, got " + std::to_string(o.jobs));
   const auto parts = split(shard, '/');
   if (parts.size() != 2) throw std::invalid_argument("--shard: expected I/N, got '" + shard + "'");

@@ -9,6 +9,7 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <limits>
 #include <map>
 #include <set>
 #include <stdexcept>
@@ -18,13 +19,16 @@ namespace quatasc::bench {
 namespace fs = std::filesystem;
 
 std::vector<RunSpec> make_grid(const CompareOptions& o) {
+  if (o.seeds > 0 && o.first_seed > std::numeric_limits<std::uint64_t>::max() - static_cast<std::uint64_t>(o.seeds - 1))
+    throw std::invalid_argument("--first-seed: the last seed first_seed + seeds - 1 exceeds 2^64 - 1");
   std::vector<RunSpec> grid;
   int index = 0;
   for (const auto& representation : o.representations)
     for (const auto& weighting : o.weightings)
       for (const auto& solver : o.solvers)
         for (int s = 1; s <= o.seeds; ++s) {
-          RunSpec spec{index++, solver, weighting, representation, static_cast<std::uint64_t>(s), ""};
+          const std::uint64_t seed = o.first_seed + static_cast<std::uint64_t>(s - 1);
+          RunSpec spec{index++, solver, weighting, representation, seed, o.uncertainty_scale, ""};
           // One time-series trace per representation (first solver, first weighting, first
           // seed) feeds the representation plots; other runs keep only their summary.
           if (weighting == o.weightings.front() && solver == o.solvers.front() && s == 1)
@@ -42,6 +46,7 @@ assembly::RunSummary run_one(const CompareOptions& o, const RunSpec& spec) {
   run.representation = spec.representation;
   run.seed = spec.seed;
   run.draw_uncertainty = true;
+  run.uncertainty_scale = spec.uncertainty_scale;
   run.out_dir = spec.trace_dir;
   run.write_log = !spec.trace_dir.empty();
   run.write_plots = false;
@@ -49,10 +54,11 @@ assembly::RunSummary run_one(const CompareOptions& o, const RunSpec& spec) {
 }
 
 std::vector<std::string> compare_header(int joints) {
-  std::vector<std::string> h{"run_index", "solver", "weighting", "representation", "seed", "success", "reason",
-                             "cycle_time_s", "peak_force_N"};
+  std::vector<std::string> h{"run_index", "solver", "weighting", "representation", "seed", "uncertainty_scale",
+                             "success", "reason", "cycle_time_s", "peak_force_N"};
   for (int i = 1; i <= joints; ++i) h.push_back("motion_joint_" + std::to_string(i));
-  for (const char* c : {"motion_base_rad", "motion_wrist_rad", "kinetic_energy_J", "redundant_rotation_rad",
+  for (const char* c : {"motion_base_rad", "motion_wrist_rad", "kinetic_energy_J", "window_motion_base_rad",
+                        "window_motion_wrist_rad", "window_kinetic_energy_J", "redundant_rotation_rad",
                         "max_qdot_ratio", "max_qdot_jump", "insertion_depth_mm", "final_tilt_deg",
                         "joint_limits_respected", "step_time_us_median", "step_time_us_p99", "step_time_us_max",
                         "solve_time_us_median", "solve_time_us_p99", "solve_time_us_max", "qp_not_solved", "samples",
@@ -74,12 +80,13 @@ std::string num(double v) {
 
 std::vector<std::string> summary_row(const RunSpec& spec, const assembly::RunSummary& s, int joints) {
   std::vector<std::string> r{std::to_string(spec.index), spec.solver, spec.weighting, spec.representation,
-                             std::to_string(spec.seed), s.success ? "true" : "false", s.reason,
-                             num(s.cycle_time_s), num(s.peak_force_N)};
+                             std::to_string(spec.seed), num(s.uncertainty_scale), s.success ? "true" : "false",
+                             s.reason, num(s.cycle_time_s), num(s.peak_force_N)};
   for (int i = 0; i < joints; ++i)
     r.push_back(num(i < static_cast<int>(s.motion_joint.size()) ? s.motion_joint[static_cast<std::size_t>(i)] : 0.0));
-  for (double v : {s.motion_base_rad, s.motion_wrist_rad, s.kinetic_energy_J, s.redundant_rotation_rad,
-                   s.max_qdot_ratio, s.max_qdot_jump, s.insertion_depth_mm, s.final_tilt_deg})
+  for (double v : {s.motion_base_rad, s.motion_wrist_rad, s.kinetic_energy_J, s.window_motion_base_rad,
+                   s.window_motion_wrist_rad, s.window_kinetic_energy_J, s.redundant_rotation_rad, s.max_qdot_ratio,
+                   s.max_qdot_jump, s.insertion_depth_mm, s.final_tilt_deg})
     r.push_back(num(v));
   r.push_back(s.joint_limits_respected ? "true" : "false");
   for (double v : {s.step_time_us.median, s.step_time_us.p99, s.step_time_us.max, s.solve_time_us.median,
@@ -112,6 +119,7 @@ std::string clock_text(double seconds) {
 std::vector<std::string> failed_row(const RunSpec& spec, const std::string& reason) {
   assembly::RunSummary s;
   s.reason = reason;
+  s.uncertainty_scale = spec.uncertainty_scale;
   return summary_row(spec, s, kJoints);
 }
 

@@ -20,7 +20,12 @@ struct CompareOptions {
   std::vector<std::string> solvers{"pinv", "active_set", "ipopt"};
   std::vector<std::string> weightings{"identity", "paper", "inertia", "velocity"};
   std::vector<std::string> representations{"quaternion", "zyz", "xyz"};
-  int seeds = 2;                  ///< uncertainty draws 1 … seeds (the same for every cell)
+  int seeds = 2;                  ///< uncertainty draws per cell (the same seeds for every cell)
+  /// The draws are seeds first_seed … first_seed + seeds − 1, so that a second sweep can
+  /// add draws that the first did not have (each reruns alone with `run --seed N
+  /// --draw-uncertainty`).
+  std::uint64_t first_seed = 1;
+  double uncertainty_scale = 1.0;  ///< RunOptions::uncertainty_scale of every run
   int jobs = 1;                   ///< concurrent runs
   int shard_index = 0;            ///< run only the runs i with i % shard_count == shard_index
   int shard_count = 1;
@@ -33,11 +38,13 @@ struct RunSpec {
   int index = 0;
   std::string solver, weighting, representation;
   std::uint64_t seed = 0;
+  double uncertainty_scale = 1.0;
   /// Where this run writes its log (one trace run per representation), or empty.
   std::string trace_dir;
 };
 
-/// The whole sweep in canonical order (representation, weighting, solver, seed), before sharding.
+/// The whole sweep in canonical order (representation, weighting, solver, seed), before
+/// sharding. Throws std::invalid_argument when first_seed + seeds − 1 exceeds 2^64 − 1.
 std::vector<RunSpec> make_grid(const CompareOptions& options);
 
 /// Runs one RunSpec; the default calls assembly::run_assembly with the uncertainty drawn.
