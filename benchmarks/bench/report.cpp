@@ -1,7 +1,10 @@
 #include "bench/report.hpp"
 
+#include "bench/paired.hpp"
+
 #include <quatasc/assembly/plots.hpp>
 #include <quatasc/assembly/run_summary.hpp>
+#include <quatasc/assembly/statistics.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -22,12 +25,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-double median(std::vector<double> v) {
-  if (v.empty()) return std::nan("");
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
+using assembly::stats::median;
 
 std::string fmt(double v, int precision = 3) {
   if (!std::isfinite(v)) return "–";
@@ -38,7 +36,8 @@ std::string fmt(double v, int precision = 3) {
   return o.str();
 }
 
-// Columns summarised by their median over a cell's runs, and how they are shown.
+// Columns summarised by their median over a cell's successful runs (a failed run's motion,
+// energy or time measures an aborted task, not the method), and how they are shown.
 struct MedianColumn {
   const char* column;
   const char* title;
@@ -50,6 +49,9 @@ constexpr MedianColumn kMedians[] = {
     {"motion_base_rad", "base motion [rad]", 3},
     {"motion_wrist_rad", "wrist motion [rad]", 3},
     {"kinetic_energy_J", "∫KE dt [J·s]", 4},
+    {"window_motion_base_rad", "window base motion [rad]", 3},
+    {"window_motion_wrist_rad", "window wrist motion [rad]", 3},
+    {"window_kinetic_energy_J", "window ∫KE dt [J·s]", 4},
     {"redundant_rotation_rad", "redundant rot. [rad]", 3},
     {"max_qdot_ratio", "max q̇/q̇max", 3},
     {"max_qdot_jump", "max Δq̇ [rad/s]", 4},
@@ -98,7 +100,8 @@ std::string describe_failures(const std::map<std::string, std::vector<std::strin
 
 Table aggregate_cells(const Table& rows) {
   Table cells;
-  cells.header = {"solver", "weighting", "representation", "runs", "success_rate", "failures"};
+  cells.header = {"solver",       "weighting",    "representation", "runs",        "successes", "success_rate",
+                  "success_ci_lo", "success_ci_hi", "metric_runs",    "window_runs", "failures"};
   for (const auto& m : kMedians) cells.header.push_back(m.column);
   cells.header.push_back("qp_not_solved");
   std::vector<std::string> order;
@@ -119,12 +122,27 @@ Table aggregate_cells(const Table& rows) {
       not_solved += static_cast<int>(rows.number(r, "qp_not_solved"));
       if (rows.at(r, "success") != "true") failed_seeds[rows.at(r, "reason")].push_back(rows.at(r, "seed"));
     }
-    out.push_back(fmt(static_cast<double>(ok) / static_cast<double>(m.size()), 3));
+    const int runs = static_cast<int>(m.size());
+    const assembly::stats::Interval ci = assembly::stats::wilson_interval(ok, runs);
+    out.push_back(std::to_string(ok));
+    out.push_back(fmt(static_cast<double>(ok) / runs, 3));
+    out.push_back(fmt(ci.lo, 3));
+    out.push_back(fmt(ci.hi, 3));
+    // Every metric is a median over the successful runs; a window metric also needs the run
+    // to have passed its window (finite value), so it counts its own runs.
+    int window_runs = 0;
+    for (const std::size_t r : m)
+      window_runs += rows.at(r, "success") == "true" && std::isfinite(rows.number(r, "window_kinetic_energy_J"));
+    out.push_back(std::to_string(ok));
+    out.push_back(std::to_string(window_runs));
     out.push_back(describe_failures(failed_seeds));
     for (const auto& col : kMedians) {
       std::vector<double> v;
-      for (const std::size_t r : m) v.push_back(rows.number(r, col.column));
-      out.push_back(fmt(median(v), col.precision));
+      for (const std::size_t r : m) {
+        const double x = rows.number(r, col.column);
+        if (rows.at(r, "success") == "true" && std::isfinite(x)) v.push_back(x);
+      }
+      out.push_back(fmt(median(v), col.precision));  // "–" for no successful run
     }
     out.push_back(std::to_string(not_solved));
     cells.rows.push_back(out);
@@ -134,29 +152,42 @@ Table aggregate_cells(const Table& rows) {
 
 namespace {
 
-void write_markdown(const Table& rows, const Table& cells, const std::string& path) {
+void write_markdown(const Table& rows, const Table& cells, const std::vector<PairedComparison>& paired,
+                    const std::string& path) {
   std::ofstream f(path);
   if (!f) throw std::runtime_error(path + ": cannot open for writing");
   f << "# quatasc-bench compare\n\n" << provenance() << "; " << rows.rows.size() << " runs.\n\n";
-  f << "Medians over each cell's runs (seeds). ∫KE dt is ∫½q̇ᵀM(q)q̇ dt; redundant rot. is ∫|ω| about "
-       "the button axis; max Δq̇ is the largest per-sample change of a commanded joint velocity.\n\n";
-  f << "| solver | weighting | repr. | runs | success |";
+  f << "## Cells\n\nOne row per cell (solver × weighting × representation) over its draws (seeds). "
+       "success is successes / runs with its Wilson 95 % interval. Every other measure is the median over the "
+       "cell's successful runs only (their number: metric runs; a failed run measures an aborted task); the window "
+       "columns cover the part of the task from the entry of 'reorient' to the entry of 'release' (the same for "
+       "every weighting, whose cycle times differ), over the successful runs that passed it (window runs); "
+       "– where no run qualifies. ∫KE dt is ∫½q̇ᵀM(q)q̇ dt; redundant rot. is ∫|ω| about the button axis; "
+       "max Δq̇ is the largest per-sample change of a commanded joint velocity. Failures are counted by "
+       "reason with their seeds (`quatasc-bench run --seed N --draw-uncertainty` reruns one).\n\n";
+  f << "| solver | weighting | repr. | runs | success [95 % CI] | metric runs | window runs |";
   for (const auto& m : kMedians) f << ' ' << m.title << " |";
-  f << " QP not solved | failures |\n|---|---|---|---|---|";
+  f << " QP not solved | failures |\n|---|---|---|---|---|---|---|";
   for (std::size_t i = 0; i < std::size(kMedians); ++i) f << "---|";
   f << "---|---|\n";
   for (std::size_t r = 0; r < cells.rows.size(); ++r) {
     f << "| " << cells.at(r, "solver") << " | " << cells.at(r, "weighting") << " | " << cells.at(r, "representation")
-      << " | " << cells.at(r, "runs") << " | " << cells.at(r, "success_rate") << " |";
+      << " | " << cells.at(r, "runs") << " | " << cells.at(r, "success_rate") << " [" << cells.at(r, "success_ci_lo")
+      << ", " << cells.at(r, "success_ci_hi") << "] | " << cells.at(r, "metric_runs") << " | "
+      << cells.at(r, "window_runs") << " |";
     for (const auto& m : kMedians) f << ' ' << cells.at(r, m.column) << " |";
     std::string failures = cells.at(r, "failures");
     std::replace(failures.begin(), failures.end(), '|', '/');
     f << ' ' << cells.at(r, "qp_not_solved") << " | " << failures << " |\n";
   }
+  f << '\n';
+  write_paired_markdown(f, paired);
 }
 
 std::string json_value(const std::string& text) {
   if (text == "true" || text == "false") return text;
+  if (text == "–") return "null";  // fmt()'s "no value"
+
   char* end = nullptr;
   const double v = std::strtod(text.c_str(), &end);
   if (!text.empty() && *end == '\0') return std::isfinite(v) ? text : "null";
@@ -167,24 +198,34 @@ void write_json_table(std::ostream& f, const Table& t) {
   f << "[\n";
   for (std::size_t r = 0; r < t.rows.size(); ++r) {
     f << "    {";
-    for (std::size_t c = 0; c < t.header.size(); ++c)
-      f << (c ? ", " : "") << assembly::json_quote(t.header[c]) << ": " << json_value(t.rows[r][c]);
+    for (std::size_t c = 0; c < t.header.size(); ++c) {
+      // A cell's Wilson interval is one value, [lo, hi], in JSON.
+      if (t.header[c] == "success_ci_hi") continue;
+      f << (c ? ", " : "");
+      if (t.header[c] == "success_ci_lo" && c + 1 < t.header.size() && t.header[c + 1] == "success_ci_hi")
+        f << "\"success_ci\": [" << json_value(t.rows[r][c]) << ", " << json_value(t.rows[r][c + 1]) << "]";
+      else
+        f << assembly::json_quote(t.header[c]) << ": " << json_value(t.rows[r][c]);
+    }
     f << (r + 1 < t.rows.size() ? "},\n" : "}\n");
   }
   f << "  ]";
 }
 
-void write_json(const Table& rows, const Table& cells, const std::string& path) {
+void write_json(const Table& rows, const Table& cells, const std::vector<PairedComparison>& paired,
+                const std::string& path) {
   std::ofstream f(path);
   if (!f) throw std::runtime_error(path + ": cannot open for writing");
   f << "{\n  \"provenance\": " << assembly::json_quote(provenance()) << ",\n  \"cells\": ";
   write_json_table(f, cells);
+  f << ",\n  \"paired\": ";
+  write_paired_json(f, paired);
   f << ",\n  \"runs\": ";
   write_json_table(f, rows);
   f << "\n}\n";
 }
 
-// Joint motion per joint, one bar per weighting (median over that weighting's runs).
+// Joint motion per joint, one bar per weighting (median over that weighting's successful runs).
 void plot_joint_motion(const Table& rows, const fs::path& dir) {
   std::vector<std::string> weightings;
   for (std::size_t r = 0; r < rows.rows.size(); ++r)
@@ -205,7 +246,8 @@ void plot_joint_motion(const Table& rows, const fs::path& dir) {
       for (const auto& w : weightings) {
         std::vector<double> v;
         for (std::size_t r = 0; r < rows.rows.size(); ++r)
-          if (rows.at(r, "weighting") == w) v.push_back(rows.number(r, "motion_joint_" + std::to_string(j)));
+          if (rows.at(r, "weighting") == w && rows.at(r, "success") == "true")
+            v.push_back(rows.number(r, "motion_joint_" + std::to_string(j)));
         f << ' ' << median(v);
       }
       f << '\n';
@@ -214,7 +256,7 @@ void plot_joint_motion(const Table& rows, const fs::path& dir) {
   const fs::path script = dir / "joint_motion.gp";
   std::ofstream f(script);
   f << "set terminal pngcairo size 1000,600 font 'Sans,11'\nset output '" << (dir / "joint_motion.png").string()
-    << "'\nset title 'Joint motion Σ|Δq_i| per joint, median over runs, per redundancy weighting'\n"
+    << "'\nset title 'Joint motion Σ|Δq_i| per joint, median over successful runs, per redundancy weighting'\n"
        "set style data histograms\nset style histogram clustered gap 1\nset style fill solid 0.8 border -1\n"
        "set xlabel 'joint'\nset ylabel 'motion [rad]'\nset grid ytics\nset key top left\n"
        "plot for [i=2:" << weightings.size() + 1 << "] '" << data.string()
@@ -256,8 +298,9 @@ void plot_representations(const fs::path& dir) {
 void write_report(const Table& rows, const std::string& out_dir) {
   const fs::path dir(out_dir);
   const Table cells = aggregate_cells(rows);
-  write_markdown(rows, cells, (dir / "compare.md").string());
-  write_json(rows, cells, (dir / "compare.json").string());
+  const std::vector<PairedComparison> paired = paired_comparisons(rows);
+  write_markdown(rows, cells, paired, (dir / "compare.md").string());
+  write_json(rows, cells, paired, (dir / "compare.json").string());
   if (!rows.rows.empty()) plot_joint_motion(rows, dir);
   plot_representations(dir);
 }

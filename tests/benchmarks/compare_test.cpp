@@ -1,9 +1,13 @@
 // `quatasc-bench compare` and `merge` on a tiny grid (2 solvers × 2 weightings × 2
 // representations × 1 seed): one row per run, one aggregated row per cell, every metric
 // present; two shards merged equal the unsharded sweep row for row, which also shows that
-// fixed seeds give identical results across runs (timing columns aside).
+// fixed seeds give identical results across runs (timing columns aside). A sweep from
+// another first seed and uncertainty scale reruns alone. On a synthetic sweep: cell
+// metrics over the successful runs only, Wilson intervals, and paired comparisons that
+// leave a failed draw out.
 
 #include "bench/compare.hpp"
+#include "bench/paired.hpp"
 #include "bench/report.hpp"
 
 #include <quatasc/assembly/runner.hpp>
@@ -12,7 +16,9 @@
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <set>
+#include <sstream>
 
 namespace quatasc::bench {
 namespace {
@@ -50,10 +56,22 @@ TEST(Compare, TinyGridShardsAndMerge) {
     EXPECT_NO_THROW(rows.column(c)) << c;
   for (std::size_t r = 0; r < rows.rows.size(); ++r) {
     EXPECT_EQ(rows.number(r, "run_index"), static_cast<double>(r));
+    const bool success = rows.at(r, "success") == "true";
     for (const auto& c : rows.header) {
       if (c == "solver" || c == "weighting" || c == "representation" || c == "reason") continue;
       const double v = rows.number(r, c);
+      // The window metrics are missing (NaN) only for a run that did not pass the window.
+      if (c.rfind("window_", 0) == 0 && !success) continue;
       EXPECT_TRUE(std::isfinite(v)) << c << " of run " << r;
+    }
+    EXPECT_EQ(rows.at(r, "uncertainty_scale"), "1");
+    if (success) {
+      // The window (reorient … release) is a part of the run.
+      EXPECT_GT(rows.number(r, "window_kinetic_energy_J"), 0.0);
+      EXPECT_LT(rows.number(r, "window_kinetic_energy_J"), rows.number(r, "kinetic_energy_J"));
+      EXPECT_GT(rows.number(r, "window_motion_wrist_rad"), 0.0);
+      EXPECT_LT(rows.number(r, "window_motion_wrist_rad"), rows.number(r, "motion_wrist_rad"));
+      EXPECT_LT(rows.number(r, "window_motion_base_rad"), rows.number(r, "motion_base_rad"));
     }
     // Every run ends (inserted or with a reason), moves the robot and takes samples.
     EXPECT_FALSE(rows.at(r, "reason").empty());
@@ -126,13 +144,215 @@ TEST(Compare, TinyGridShardsAndMerge) {
     }
 }
 
+TEST(Compare, FirstSeedAndUncertaintyScaleRerunAlone) {
+  // One cell, one draw: seed 1001 at half the scene's ranges.
+  CompareOptions o = tiny("compare_first_seed");
+  o.solvers = {"active_set"};
+  o.weightings = {"paper"};
+  o.representations = {"quaternion"};
+  o.first_seed = 1001;
+  o.uncertainty_scale = 0.5;
+  o.jobs = 1;
+  const std::vector<RunSpec> grid = make_grid(o);
+  ASSERT_EQ(grid.size(), 1u);
+  EXPECT_EQ(grid[0].seed, 1001u);
+  const Table rows = run_compare(o);
+  ASSERT_EQ(rows.rows.size(), 1u);
+  EXPECT_EQ(rows.at(0, "seed"), "1001");
+  EXPECT_EQ(rows.at(0, "uncertainty_scale"), "0.5");
+  EXPECT_NE(rows.number(0, "case_dx_mm"), 0.0);  // a draw, not the nominal scene
+
+  // `quatasc-bench run --seed 1001 --draw-uncertainty --uncertainty-scale 0.5`.
+  assembly::RunOptions alone;
+  alone.task_file = o.task_file;
+  alone.solver = "active_set";
+  alone.weighting = "paper";
+  alone.representation = "quaternion";
+  alone.seed = 1001;
+  alone.draw_uncertainty = true;
+  alone.uncertainty_scale = 0.5;
+  const std::vector<std::string> again = summary_row(grid[0], assembly::run_assembly(alone), 6);
+  ASSERT_EQ(again.size(), rows.header.size());
+  for (std::size_t c = 0; c < rows.header.size(); ++c)
+    if (!is_timing(rows.header[c])) {
+      EXPECT_EQ(again[c], rows.rows[0][c]) << "column " << rows.header[c];
+    }
+
+  // Seeds S … S+N−1; the last seed must fit in 64 bits.
+  o.seeds = 3;
+  const std::vector<RunSpec> three = make_grid(o);
+  ASSERT_EQ(three.size(), 3u);
+  EXPECT_EQ(three[2].seed, 1003u);
+  o.first_seed = ~std::uint64_t{0} - 1;
+  EXPECT_THROW(make_grid(o), std::invalid_argument);
+  EXPECT_THROW(assembly::run_assembly([] {
+                 assembly::RunOptions bad;
+                 bad.uncertainty_scale = -1.0;
+                 return bad;
+               }()),
+               std::invalid_argument);
+}
+
+// A synthetic sweep (no simulation). Cells, in the sweep's order:
+//   A = active_set/identity/quaternion: seeds 1..5 succeed, ∫KE = 1, 2, 3, 4, 10;
+//   B = active_set/inertia/quaternion:  seed 3 fails (∫KE 100, not counted), others 1.5, 2.1, 4.4, 10.2;
+//   C = active_set/identity/xyz:        every seed fails.
+Table synthetic_sweep() {
+  Table t;
+  t.header = compare_header(6);
+  const double ke_a[] = {1, 2, 3, 4, 10}, ke_b[] = {1.5, 2.1, 100, 4.4, 10.2};
+  int index = 0;
+  for (const char* cell : {"A", "B", "C"})
+    for (int seed = 1; seed <= 5; ++seed) {
+      RunSpec spec;
+      spec.index = index++;
+      spec.solver = "active_set";
+      spec.weighting = std::string(cell) == "B" ? "inertia" : "identity";
+      spec.representation = std::string(cell) == "C" ? "xyz" : "quaternion";
+      spec.seed = static_cast<std::uint64_t>(seed);
+      assembly::RunSummary s;
+      const std::size_t k = static_cast<std::size_t>(seed - 1);
+      s.success = std::string(cell) == "A" || (std::string(cell) == "B" && seed != 3);
+      s.reason = s.success ? "reached 'done'" : "timeout in state 'align'";
+      s.kinetic_energy_J = std::string(cell) == "B" ? ke_b[k] : ke_a[k];
+      s.cycle_time_s = 10.0 + seed;
+      s.motion_wrist_rad = std::string(cell) == "B" ? 0.5 * seed : 0.1 * seed;
+      if (s.success) {
+        s.window_kinetic_energy_J = 0.5 * s.kinetic_energy_J;
+        s.window_motion_wrist_rad = 0.5 * s.motion_wrist_rad;
+        s.window_motion_base_rad = 0.0;
+      }
+      t.rows.push_back(summary_row(spec, s, 6));
+    }
+  return t;
+}
+
+TEST(Compare, CellMetricsAreMediansOverTheSuccessfulRuns) {
+  const Table rows = synthetic_sweep();
+  const Table cells = aggregate_cells(rows);
+  ASSERT_EQ(cells.rows.size(), 3u);
+  // A: all five.
+  EXPECT_EQ(cells.at(0, "successes"), "5");
+  EXPECT_EQ(cells.at(0, "kinetic_energy_J"), "3.0000");
+  EXPECT_EQ(cells.at(0, "success_ci_lo"), "0.566");  // Wilson 5/5 (SciPy)
+  EXPECT_EQ(cells.at(0, "success_ci_hi"), "1.000");
+  // B: the median of 1.5, 2.1, 4.4, 10.2 (over all five runs it would be 4.4).
+  EXPECT_EQ(cells.at(1, "runs"), "5");
+  EXPECT_EQ(cells.at(1, "successes"), "4");
+  EXPECT_EQ(cells.at(1, "metric_runs"), "4");
+  EXPECT_EQ(cells.at(1, "window_runs"), "4");
+  EXPECT_EQ(cells.at(1, "success_rate"), "0.800");
+  EXPECT_EQ(cells.at(1, "success_ci_lo"), "0.376");  // Wilson 4/5 (SciPy: 0.3755, 0.9638)
+  EXPECT_EQ(cells.at(1, "success_ci_hi"), "0.964");
+  EXPECT_EQ(cells.at(1, "kinetic_energy_J"), "3.2500");
+  EXPECT_EQ(cells.at(1, "window_kinetic_energy_J"), "1.6250");
+  EXPECT_EQ(cells.at(1, "cycle_time_s"), "13.00");  // seeds 1 2 4 5: (12 + 14) / 2
+  EXPECT_EQ(cells.at(1, "failures"), "1x timeout in state 'align' (seed 3)");
+  // C: no successful run, no metric.
+  EXPECT_EQ(cells.at(2, "successes"), "0");
+  EXPECT_EQ(cells.at(2, "metric_runs"), "0");
+  EXPECT_EQ(cells.at(2, "success_ci_lo"), "0.000");
+  EXPECT_EQ(cells.at(2, "success_ci_hi"), "0.434");
+  EXPECT_EQ(cells.at(2, "kinetic_energy_J"), "–");
+  EXPECT_EQ(cells.at(2, "window_motion_wrist_rad"), "–");
+
+  // compare.json: the interval as one array, no metric as null, and the paired list.
+  const std::string dir = (fs::path(QUATASC_BINARY_DIR) / "test_runs" / "compare_synthetic").string();
+  fs::remove_all(dir);
+  write_compare_outputs(rows, dir);
+  std::ifstream f(fs::path(dir) / "compare.json");
+  std::stringstream json;
+  json << f.rdbuf();
+  EXPECT_NE(json.str().find(R"("successes": 4, "success_rate": 0.800, "success_ci": [0.376, 0.964], )"
+                            R"("metric_runs": 4)"),
+            std::string::npos);
+  EXPECT_NE(json.str().find(R"("kinetic_energy_J": null)"), std::string::npos);
+  EXPECT_NE(json.str().find(R"({"factor": "weighting", "a": "identity", "b": "inertia", "solver": "active_set", )"
+                            R"("representation": "quaternion", "metric": "kinetic_energy_J", "n": 4, )"
+                            R"("median_difference": 0.3)"),
+            std::string::npos);
+  std::ifstream md(fs::path(dir) / "compare.md");
+  std::stringstream text;
+  text << md.rdbuf();
+  EXPECT_NE(text.str().find("## Paired comparisons"), std::string::npos);
+  EXPECT_NE(text.str().find("| active_set | inertia | quaternion | 5 | 0.800 [0.376, 0.964] | 4 | 4 |"),
+            std::string::npos);
+
+  // merge writes the same statistics from the same rows.
+  const std::string merged = dir + "_merged";
+  fs::remove_all(merged);
+  merge_directories({dir}, merged);
+  std::ifstream f2(fs::path(merged) / "compare.json");
+  std::stringstream json2;
+  json2 << f2.rdbuf();
+  const auto without_provenance = [](const std::string& s) { return s.substr(s.find("\"cells\"")); };
+  EXPECT_EQ(without_provenance(json2.str()), without_provenance(json.str()));
+}
+
+TEST(Compare, PairedComparisonsLeaveFailedDrawsOut) {
+  const std::vector<PairedComparison> paired = paired_comparisons(synthetic_sweep());
+  // Two pairs differ in one factor (A–B: weighting, A–C: representation), each with the
+  // success rate and every paired metric.
+  ASSERT_EQ(paired.size(), 2 * (1 + paired_metrics().size()));
+  const PairedComparison& rate = paired[0];
+  EXPECT_EQ(rate.factor, "weighting");
+  EXPECT_EQ(rate.a, "identity");
+  EXPECT_EQ(rate.b, "inertia");
+  EXPECT_EQ(rate.solver, "active_set");
+  EXPECT_EQ(rate.weighting, "");
+  EXPECT_EQ(rate.representation, "quaternion");
+  EXPECT_EQ(rate.metric, "success_rate");
+  EXPECT_EQ(rate.n, 5);  // every common draw
+  EXPECT_DOUBLE_EQ(rate.median_difference, -0.2);
+  const assembly::stats::RateDifference expected = assembly::stats::rate_difference({4, 1, 0, 0});
+  EXPECT_DOUBLE_EQ(rate.ci.lo, expected.ci.lo);
+  EXPECT_DOUBLE_EQ(rate.ci.hi, expected.ci.hi);
+
+  const auto find = [&](const std::string& factor, const std::string& metric) {
+    for (const auto& c : paired)
+      if (c.factor == factor && c.metric == metric) return c;
+    ADD_FAILURE() << factor << " " << metric;
+    return PairedComparison{};
+  };
+  // ∫KE: seed 3 failed in B, so the differences are 0.5, 0.1, 0.4, 0.2 (by hand): median 0.3.
+  const PairedComparison ke = find("weighting", "kinetic_energy_J");
+  EXPECT_EQ(ke.n, 4);
+  EXPECT_NEAR(ke.median_difference, 0.3, 1e-12);
+  EXPECT_NEAR(ke.p_value, 0.125, 1e-12);  // exact: all four positive, 2 / 2^4
+  EXPECT_TRUE(std::isinf(ke.ci.lo));     // n = 4: no 95 % interval exists
+  const PairedComparison wrist = find("weighting", "window_motion_wrist_rad");
+  EXPECT_EQ(wrist.n, 4);
+  // Window wrist motion 0.25·seed in B, 0.05·seed in A: differences 0.2·seed on seeds 1 2 4 5.
+  EXPECT_NEAR(wrist.median_difference, (0.4 + 0.8) / 2, 1e-12);
+  // A–C: C never succeeded, so no metric has a pair; the rate difference is −1.
+  const PairedComparison repr = find("representation", "kinetic_energy_J");
+  EXPECT_EQ(repr.a, "quaternion");
+  EXPECT_EQ(repr.b, "xyz");
+  EXPECT_EQ(repr.weighting, "identity");
+  EXPECT_EQ(repr.n, 0);
+  EXPECT_TRUE(std::isnan(repr.median_difference));
+  EXPECT_DOUBLE_EQ(find("representation", "success_rate").median_difference, -1.0);
+
+  // The order of the levels is the sweep's: with the inertia cell first, a = inertia.
+  Table swapped = synthetic_sweep();
+  std::rotate(swapped.rows.begin(), swapped.rows.begin() + 5, swapped.rows.begin() + 10);
+  const std::vector<PairedComparison> other = paired_comparisons(swapped);
+  EXPECT_EQ(other[0].a, "inertia");
+  EXPECT_DOUBLE_EQ(other[0].median_difference, 0.2);
+  // A seed twice in one cell is a malformed table.
+  Table twice = synthetic_sweep();
+  twice.rows[1][twice.column("seed")] = "1";
+  EXPECT_THROW(paired_comparisons(twice), std::runtime_error);
+}
+
 TEST(Compare, CellsCountEachFailureReasonAndNameItsSeeds) {
   // 14 runs of one cell: 11 insert; 12 and 13 time out in align, 7 stops on the force limit.
   Table rows;
   rows.header = {"solver", "weighting", "representation", "seed", "success", "reason", "qp_not_solved",
                  "cycle_time_s", "peak_force_N", "motion_base_rad", "motion_wrist_rad", "kinetic_energy_J",
                  "redundant_rotation_rad", "max_qdot_ratio", "max_qdot_jump", "insertion_depth_mm",
-                 "step_time_us_median", "solve_time_us_median", "solve_time_us_p99"};
+                 "step_time_us_median", "solve_time_us_median", "solve_time_us_p99", "window_motion_base_rad",
+                 "window_motion_wrist_rad", "window_kinetic_energy_J"};
   for (int seed = 1; seed <= 14; ++seed) {
     const bool align = seed == 12 || seed == 13, limit = seed == 7;
     std::vector<std::string> row{"active_set", "paper", "quaternion", std::to_string(seed),
