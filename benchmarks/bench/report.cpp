@@ -187,7 +187,6 @@ void write_markdown(const Table& rows, const Table& cells, const std::vector<Pai
 std::string json_value(const std::string& text) {
   if (text == "true" || text == "false") return text;
   if (text == "–") return "null";  // fmt()'s "no value"
-
   char* end = nullptr;
   const double v = std::strtod(text.c_str(), &end);
   if (!text.empty() && *end == '\0') return std::isfinite(v) ? text : "null";

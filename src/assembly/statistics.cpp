@@ -5,6 +5,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -81,6 +83,51 @@ int lower_order_statistic(int n) {
   // P(T⁺ ≤ k − 1) ≈ Φ((k − 1 + ½ − μ)/σ) ≤ 0.025, continuity-corrected.
   const double k = std::floor(nn * (nn + 1.0) / 4.0 + 0.5 - kZ95 * sigma);
   return static_cast<int>(std::max(0.0, k));
+}
+
+// Doubles mapped to integers in the same order (−0 and +0 to 0), and back: a bisection over
+// these keys finds an exact double in at most 64 steps.
+std::int64_t order_key(double x) {
+  std::int64_t bits = 0;
+  std::memcpy(&bits, &x, sizeof bits);
+  const std::int64_t magnitude = bits & std::numeric_limits<std::int64_t>::max();
+  return bits < 0 ? -magnitude : magnitude;
+}
+double from_order_key(std::int64_t key) {
+  std::uint64_t bits = key < 0 ? (static_cast<std::uint64_t>(-key) | (std::uint64_t{1} << 63)) : static_cast<std::uint64_t>(key);
+  double x = 0.0;
+  std::memcpy(&x, &bits, sizeof x);
+  return x;
+}
+
+// The k-th smallest (1-based) of the Walsh averages ½(d_i + d_j), i ≤ j, of sorted `d`,
+// without forming the n(n+1)/2 of them (a sweep may have thousands of draws): bisection on
+// the value, counting the averages ≤ w in O(n) with two pointers (½(d_i + d_j) is monotone
+// in each argument under rounding, so the result is exactly the k-th computed average).
+double walsh_order_statistic(const std::vector<double>& d, std::size_t k) {
+  const std::size_t n = d.size();
+  const auto count_at_most = [&](double w) {
+    std::size_t count = 0, j = n - 1;
+    for (std::size_t i = 0; i < n; ++i) {
+      while (j >= i && 0.5 * (d[i] + d[j]) > w) {
+        if (j == 0) return count;
+        --j;
+      }
+      if (j < i) break;
+      count += j - i + 1;
+    }
+    return count;
+  };
+  // The smallest value with at least k averages at or below it is one of the averages.
+  std::int64_t lo = order_key(d.front()), hi = order_key(d.back());
+  while (lo < hi) {
+    const std::int64_t mid = (lo & hi) + ((lo ^ hi) >> 1);  // ⌊(lo + hi)/2⌋; hi − lo may overflow
+    if (count_at_most(from_order_key(mid)) >= k)
+      hi = mid;
+    else
+      lo = mid + 1;
+  }
+  return from_order_key(lo);
 }
 
 }  // namespace
@@ -161,19 +208,16 @@ PairedDifference paired_difference(const std::vector<double>& d) {
     r.ci = {-kInf, kInf};
     return r;
   }
-  std::vector<double> walsh;
-  walsh.reserve(d.size() * (d.size() + 1) / 2);
-  for (std::size_t i = 0; i < d.size(); ++i)
-    for (std::size_t j = i; j < d.size(); ++j) walsh.push_back(0.5 * (d[i] + d[j]));
-  r.hodges_lehmann = median(walsh);
-  std::sort(walsh.begin(), walsh.end());
+  std::vector<double> sorted = d;
+  std::sort(sorted.begin(), sorted.end());
+  const std::size_t m = d.size() * (d.size() + 1) / 2;
+  const auto walsh = [&](std::size_t k) { return walsh_order_statistic(sorted, k); };
+  r.hodges_lehmann = m % 2 ? walsh((m + 1) / 2) : 0.5 * (walsh(m / 2) + walsh(m / 2 + 1));
   const int k = lower_order_statistic(r.n);
-  const std::size_t m = walsh.size();
-  if (k < 1) {
+  if (k < 1)
     r.ci = {-kInf, kInf};
-  } else {
-    r.ci = {walsh[static_cast<std::size_t>(k) - 1], walsh[m - static_cast<std::size_t>(k)]};
-  }
+  else
+    r.ci = {walsh(static_cast<std::size_t>(k)), walsh(m + 1 - static_cast<std::size_t>(k))};
   return r;
 }
 

@@ -12,7 +12,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <stdexcept>
 #include <vector>
@@ -137,6 +139,39 @@ TEST(Statistics, SignedRankNormalApproximationWithTies) {
   EXPECT_NEAR(p.hodges_lehmann, 1.0, kTight);
   EXPECT_NEAR(p.ci.lo, 0.25, kTight);  // k = 264 of 820 Walsh averages
   EXPECT_NEAR(p.ci.hi, 1.5, kTight);
+}
+
+// The Walsh order statistics are found by bisection (a sweep may have thousands of draws);
+// they must be exactly those of the sorted n(n+1)/2 averages, ties and signs mixed.
+TEST(Statistics, HodgesLehmannMatchesAllWalshAveragesForLargeN) {
+  for (const std::size_t n : {std::size_t{7}, std::size_t{200}, std::size_t{1501}}) {
+    SCOPED_TRACE(n);
+    std::vector<double> d;
+    std::uint64_t state = 12345 + n;  // a fixed LCG: seeded, platform-independent
+    for (std::size_t i = 0; i < n; ++i) {
+      state = state * 6364136223846793005ULL + 1442695040888963407ULL;
+      const double u = static_cast<double>(state >> 11) * 0x1.0p-53;
+      d.push_back(i % 5 == 0 ? std::round(8 * u - 3) : 3.7 * u - 1.1);  // every fifth an integer: ties
+    }
+    std::vector<double> walsh;
+    for (std::size_t i = 0; i < n; ++i)
+      for (std::size_t j = i; j < n; ++j) walsh.push_back(0.5 * (d[i] + d[j]));
+    std::sort(walsh.begin(), walsh.end());
+    const std::size_t m = walsh.size();
+    const double hl = m % 2 ? walsh[m / 2] : 0.5 * (walsh[m / 2 - 1] + walsh[m / 2]);
+    const PairedDifference p = paired_difference(d);
+    EXPECT_EQ(p.hodges_lehmann, hl) << n;
+    // The interval is [W_(k), W_(M+1−k)]: k = 3 for n = 7 (P(T+ <= 2) = 3/128 <= 0.025 <
+    // P(T+ <= 3) = 5/128), else the continuity-corrected normal approximation.
+    const double nn = static_cast<double>(n);
+    const std::size_t k = n == 7 ? 3
+                                 : static_cast<std::size_t>(std::floor(nn * (nn + 1) / 4 + 0.5 -
+                                                                       kZ95 * std::sqrt(nn * (nn + 1) * (2 * nn + 1) / 24)));
+    EXPECT_EQ(p.ci.lo, walsh[k - 1]) << n;
+    EXPECT_EQ(p.ci.hi, walsh[m - k]) << n;
+    EXPECT_LT(p.ci.lo, p.hodges_lehmann);
+    EXPECT_GT(p.ci.hi, p.hodges_lehmann);
+  }
 }
 
 TEST(Statistics, SignedRankEdgeCases) {

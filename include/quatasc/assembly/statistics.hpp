@@ -78,8 +78,10 @@ struct PairedDifference {
 };
 
 /// Median difference, Hodges–Lehmann estimate, its 95 % interval and the Wilcoxon
-/// p-value of `differences` (see PairedDifference). Throws std::invalid_argument on a
-/// non-finite difference.
+/// p-value of `differences` (see PairedDifference). The Walsh averages are not formed (a
+/// sweep may have thousands of draws): each order statistic is found by bisection in
+/// O(n) memory and O(64 n) time after sorting, exactly equal to that of the sorted
+/// averages. Throws std::invalid_argument on a non-finite difference.
 PairedDifference paired_difference(const std::vector<double>& differences);
 
 /// Outcome of one draw in two cells: success in a, success in b.
