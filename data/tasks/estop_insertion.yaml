@@ -146,12 +146,14 @@ states:
       z: {mode: force, force: 5.0, gain: 2.0e-3}  # [N] light press; 4x the force gain, so that the rim drops at 10 mm/s once it has left the face (loop at 20 rad/s)
       wx: {mode: position}
       wy: {mode: position}
-      wz: {mode: free, limit: 0.3}    # [rad/s]
+      wz: {mode: free, limit: 0.2}    # [rad/s]
     orientation: hold
     # 1.5 mm between turns, narrower than the ~4 mm window in which the rim drops in and is
     # centred (case errors of -4 and +3 mm in y and -4 mm in x insert without a search);
-    # out to 6 mm, twice the 2.7 mm the scene's case error moves the hole (README, "Monte
-    # Carlo"), at 4 mm/s (37 mm of path, 9 s, to the outer turn).
+    # at 4 mm/s the 12 s timeout ends the search at a radius of 4.8 mm (pi r^2 / pitch of
+    # path), 1.8 times the 2.7 mm the scene's case error moves the hole (README, "Monte
+    # Carlo"); max_radius 6 mm is not reached. Measured: a case 5 mm off in x is found after
+    # 10.5 s, 4 mm after 4.9 s.
     pattern: {spiral: {outputs: [x, y], pitch: 0.0015, max_radius: 0.006, speed: 0.004}}
     guards:
       # The rim below the height at which it rests on the face (5-6 mm): it is in the hole.
@@ -159,7 +161,7 @@ states:
       # face's friction and edge contacts; a press lost (F_z < 1 N) fires on stick-slip.
       - when: {output: {name: z, below: 0.003}}
         next: centre
-    timeout: 12.0                    # [s] the outer turn (6 mm) is reached after 9 s
+    timeout: 12.0                    # [s] no drop within 4.8 mm of the contact: the case is not where the strategy can find it
 
   - name: centre
     description: (3) force control to the hole centre (F_x, F_y -> 0, F_z -> 10 N)
@@ -172,9 +174,11 @@ states:
       # The spin of the part about its own axis (psi, the redundancy) is bounded while it is
       # in contact: 1/2 q'Mq' alone leaves psi free, and the inertia weighting M(q) then spins
       # the button in the hole with joint 6, the cheapest joint of M(q) (1.7 rad/s at the start
-      # of 'reorient', a 10 N m jam). 0.3 rad/s is above the 0.25 rad/s the paper and velocity
-      # weightings reach in the nominal run, so it binds only where the spin is excessive.
-      wz: {mode: free, limit: 0.3}    # [rad/s]
+      # of 'reorient', a 10 N m jam). The paper and velocity weightings peak at 0.23-0.25 rad/s
+      # in the nominal run (median 0.1). Tuned on seeds 1-40 with the inertia weighting: a
+      # bound of 0.3 still let a button caught in the hole be twisted to the 10 N m limit
+      # (1 of 40), 0.15 left one align timeout, 0.2 inserted all 40.
+      wz: {mode: free, limit: 0.2}    # [rad/s]
     orientation: hold                # keep the tilt while centring
     guards:
       - when:
@@ -195,7 +199,7 @@ states:
       z: {mode: force, force: 10.0}  # [N] keep pressing: the button slides down as it straightens
       wx: {mode: position, gain: 0.5}  # [1/s] slow: the rim must slide along the hole edge, not be levered against it
       wy: {mode: position, gain: 0.5}
-      wz: {mode: free, limit: 0.3}    # [rad/s]
+      wz: {mode: free, limit: 0.2}    # [rad/s]
     # Upright. In ZYZ this is theta = 0, the representation singularity; as a quaternion
     # it is the identity and perfectly regular (the point of the paper).
     orientation: {euler: ZYZ, angles_deg: [-90, 0, 90]}
@@ -212,7 +216,7 @@ states:
       z: {mode: force, force: 15.0}  # [N] the head on the case carries up to F r ~ 0.15 N m
       wx: {mode: torque, torque: 0.0, gain: 0.1}  # [rad/(N m s)] loop at 10 rad/s on the 100 N m/rad grasp
       wy: {mode: torque, torque: 0.0, gain: 0.1}
-      wz: {mode: free, limit: 0.3}    # [rad/s]
+      wz: {mode: free, limit: 0.2}    # [rad/s]
     guards:
       # Success needs the button in and the head flat on the case: there is no time-only
       # way out of this state (a drifting sensor bias once let a time guard report success

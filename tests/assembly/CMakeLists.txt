@@ -40,6 +40,12 @@ quatasc_add_gtest(assembly_runner_test
   LIBS quatasc_assembly
   LABELS "assembly;sim")
 
+# The spiral search against the plain one, and the inertia weighting with the bounded spin.
+quatasc_add_gtest(assembly_search_runner_test
+  SOURCES search_runner_test.cpp
+  LIBS quatasc_assembly
+  LABELS "assembly;sim")
+
 # `quatasc-bench run` on every broken task file: one error line naming file:line, exit 1.
 if(TARGET quatasc-bench)
   add_test(NAME assembly.cli_rejects_bad_tasks

@@ -42,9 +42,9 @@ const Estop& estop() {
   return e;
 }
 
-// Outputs x, y, z, wx, wy. Phase 0: all position-controlled at the current pose; 1: force
-// control of x, y, z (pressing 10 N, as in `centre`); 2: also torque control of wx, wy
-// (as in `align`).
+// Outputs x, y, z, wx, wy, wz. Phase 0: all position-controlled at the current pose; 1: force
+// control of x, y, z (pressing 10 N, as in `centre`) and wz free with its rate bounded (an
+// inequality row); 2: also torque control of wx, wy (as in `align`), with x a soft row.
 void enter_phase(controller::Controller& c, int phase) {
   const task::Task& t = c.task();
   task::TaskData& d = c.task_data();
@@ -53,8 +53,11 @@ void enter_phase(controller::Controller& c, int phase) {
   if (phase >= 1) {
     for (int i = 0; i < 3; ++i) task::set_mode(t, d, i, task::ControlMode::kForce);
     task::set_force_reference(d, 2, 10.0);
+    task::set_mode(t, d, 5, task::ControlMode::kFree);
+    task::set_rate_limit(d, 5, 0.2);
   }
   if (phase >= 2) {
+    task::set_weight(d, 0, 0.5);
     for (int i = 3; i < 5; ++i) {
       task::set_mode(t, d, i, task::ControlMode::kTorque);
       task::set_force_reference(d, i, 0.0);
@@ -65,12 +68,15 @@ void enter_phase(controller::Controller& c, int phase) {
 struct Counted {
   std::size_t allocations = 0;
   int samples = 0, fallbacks = 0, non_finite = 0;
+  int limit_rows = 0;  // inequality rows of the last QP (the rate limit; none for pinv)
 };
 
 Counted count_steps(const std::string& solver, controller::Weighting weighting, const char* representation) {
   const Estop& e = estop();
+  controller::ControllerSettings settings;
+  settings.max_rate_limits = 1;
   controller::Controller ctrl(e.model, e.make_task(representation), controller::WeightingMatrix(e.model, weighting),
-                              [solver] { return solvers::make(solver); });
+                              [solver] { return solvers::make(solver); }, settings);
   const Eigen::VectorXd& q0 = e.spec.robot.initial_q;
   // Inputs prepared before counting: a smooth path near the initial configuration, a
   // wrench of a pressed contact, and a joint reading with a NaN.
@@ -98,6 +104,7 @@ Counted count_steps(const std::string& solver, controller::Weighting weighting, 
     }
     result.allocations = counter.count();
   }
+  result.limit_rows = ctrl.last_problem().dimensions().n_ineq;
   return result;
 }
 
@@ -111,6 +118,7 @@ TEST(ControllerNoAllocation, EveryRealTimeSolverAndWeighting) {
       EXPECT_EQ(c.samples, 600) << cell;
       EXPECT_EQ(c.non_finite, 0) << cell;
       EXPECT_EQ(c.fallbacks, 1) << cell << ": the NaN reading, and only it, is held";
+      EXPECT_EQ(c.limit_rows, std::string(solver) == "pinv" ? 0 : 1) << cell;
     }
 }
 

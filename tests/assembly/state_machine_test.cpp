@@ -144,7 +144,7 @@ TEST(StateMachine, EstopWalksThroughTheSixStates) {
   EXPECT_DOUBLE_EQ(sm.commands()[2].reference, 5.0);
   EXPECT_DOUBLE_EQ(sm.commands()[2].gain, 2e-3);
   EXPECT_EQ(sm.commands()[5].mode, qa::OutputMode::kFree);
-  EXPECT_DOUBLE_EQ(sm.commands()[5].rate_limit, 0.3);
+  EXPECT_DOUBLE_EQ(sm.commands()[5].rate_limit, 0.2);
 
   // The rim rests on the face (z = 15 mm): the spiral moves x and y around the contact
   // point; below 3 mm it has dropped into the hole: centre.

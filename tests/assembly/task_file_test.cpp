@@ -233,7 +233,7 @@ TEST(EstopTask, TheSixStates) {
   for (int i : {2, 3, 4, 5}) {
     EXPECT_EQ(mode(t.states[i], "wz").mode, qa::OutputMode::kFree) << names[i];
     ASSERT_TRUE(mode(t.states[i], "wz").limit) << names[i];
-    EXPECT_DOUBLE_EQ(*mode(t.states[i], "wz").limit, 0.3) << names[i];
+    EXPECT_DOUBLE_EQ(*mode(t.states[i], "wz").limit, 0.2) << names[i];
   }
   for (int i : {0, 1, 6}) EXPECT_FALSE(mode(t.states[i], "wz").limit) << names[i];
 
