@@ -204,22 +204,46 @@ Table run_compare(const CompareOptions& o, const RunFunction& run) {
   return table;
 }
 
+namespace {
+
+// What makes a run itself: its cell, seed and uncertainty scale (a table without those
+// columns: its run index).
+std::string run_identity(const Table& t, std::size_t r) {
+  const auto has = [&t](const char* c) { return std::find(t.header.begin(), t.header.end(), c) != t.header.end(); };
+  if (!has("seed")) return "run " + t.at(r, "run_index");
+  std::string id = t.at(r, "solver") + " / " + t.at(r, "weighting") + " / " + t.at(r, "representation") + ", seed " +
+                   t.at(r, "seed");
+  if (has("uncertainty_scale")) id += ", uncertainty scale " + t.at(r, "uncertainty_scale");
+  return id;
+}
+
+}  // namespace
+
 Table merge_tables(const std::vector<Table>& shards) {
   if (shards.empty()) throw std::invalid_argument("merge: no shard given");
   Table merged;
   merged.header = shards.front().header;
-  std::set<long> seen;
+  std::set<long> indices;
+  std::set<std::string> runs;
+  bool one_sweep = true;  // every run index once: shards of one sweep
   for (const Table& t : shards) {
     if (t.header != merged.header) throw std::runtime_error("merge: shards have different columns");
     for (std::size_t r = 0; r < t.rows.size(); ++r) {
-      const long index = static_cast<long>(t.number(r, "run_index"));
-      if (!seen.insert(index).second) throw std::runtime_error("merge: run " + std::to_string(index) + " appears twice");
+      const std::string id = run_identity(t, r);
+      if (!runs.insert(id).second) throw std::runtime_error("merge: " + id + " appears twice");
+      one_sweep &= indices.insert(static_cast<long>(t.number(r, "run_index"))).second;
       merged.rows.push_back(t.rows[r]);
     }
   }
   const std::size_t c = merged.column("run_index");
-  std::sort(merged.rows.begin(), merged.rows.end(),
-            [c](const auto& a, const auto& b) { return std::stol(a[c]) < std::stol(b[c]); });
+  if (one_sweep) {
+    std::sort(merged.rows.begin(), merged.rows.end(),
+              [c](const auto& a, const auto& b) { return std::stol(a[c]) < std::stol(b[c]); });
+  } else {
+    // Sweeps of other seeds (e.g. --first-seed 1001 and 1101): joined in the order given,
+    // renumbered so that every run keeps a distinct index.
+    for (std::size_t r = 0; r < merged.rows.size(); ++r) merged.rows[r][c] = std::to_string(r);
+  }
   return merged;
 }
 

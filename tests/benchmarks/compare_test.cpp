@@ -390,6 +390,34 @@ TEST(Compare, BadShardAndDuplicateRunsAreErrors) {
   t.header = {"run_index", "x"};
   t.rows = {{"0", "a"}};
   EXPECT_THROW(merge_tables({t, t}), std::runtime_error);
+  // The same run (cell and seed) in two sweeps is an error too, whatever its index.
+  const Table sweep = synthetic_sweep();
+  Table moved = sweep;
+  for (std::size_t r = 0; r < moved.rows.size(); ++r) moved.rows[r][moved.column("run_index")] = std::to_string(100 + r);
+  try {
+    merge_tables({sweep, moved});
+    FAIL() << "a run twice was merged";
+  } catch (const std::runtime_error& e) {
+    EXPECT_EQ(std::string(e.what()), "merge: active_set / identity / quaternion, seed 1, uncertainty scale 1 appears twice");
+  }
+}
+
+TEST(Compare, SweepsOfOtherSeedsMergeInTheOrderGiven) {
+  // Two --first-seed chunks have the same run indices but different seeds: joined chunk by
+  // chunk and renumbered, and the per-cell table counts the runs of both.
+  const Table first = synthetic_sweep();
+  Table second = synthetic_sweep();
+  const std::size_t seed = second.column("seed");
+  for (auto& row : second.rows) row[seed] = std::to_string(std::stoi(row[seed]) + 100);
+  const Table merged = merge_tables({first, second});
+  ASSERT_EQ(merged.rows.size(), first.rows.size() + second.rows.size());
+  for (std::size_t r = 0; r < merged.rows.size(); ++r) EXPECT_EQ(merged.at(r, "run_index"), std::to_string(r));
+  EXPECT_EQ(merged.at(0, "seed"), "1");
+  EXPECT_EQ(merged.at(first.rows.size(), "seed"), "101");
+  const Table cells = aggregate_cells(merged);
+  ASSERT_EQ(cells.rows.size(), 3u);
+  EXPECT_EQ(cells.at(0, "runs"), "10");
+  EXPECT_EQ(cells.at(1, "successes"), "8");  // cell B fails seed 3 and seed 103
 }
 
 }  // namespace
