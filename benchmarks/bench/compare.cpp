@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <limits>
 #include <map>
+#include <iterator>
 #include <set>
 #include <stdexcept>
 
@@ -223,6 +224,16 @@ Table merge_tables(const std::vector<Table>& shards) {
   if (shards.empty()) throw std::invalid_argument("merge: no shard given");
   Table merged;
   merged.header = shards.front().header;
+  // The report's cells are solver × weighting × representation: sweeps at different
+  // uncertainty scales are different experiments, not shards of one.
+  if (std::find(merged.header.begin(), merged.header.end(), "uncertainty_scale") != merged.header.end()) {
+    std::set<std::string> scales;
+    for (const Table& t : shards)
+      for (std::size_t r = 0; r < t.rows.size(); ++r) scales.insert(t.at(r, "uncertainty_scale"));
+    if (scales.size() > 1)
+      throw std::runtime_error("merge: the sweeps have different uncertainty scales (" + *scales.begin() + " and " +
+                               *std::next(scales.begin()) + "); merge sweeps of one scale");
+  }
   std::set<long> indices;
   std::set<std::string> runs;
   bool one_sweep = true;  // every run index once: shards of one sweep
@@ -256,7 +267,7 @@ void merge_directories(const std::vector<std::string>& shard_dirs, const std::st
     const fs::path traces = fs::path(dir) / "traces";
     if (fs::exists(traces) && fs::weakly_canonical(traces) != fs::weakly_canonical(fs::path(out_dir) / "traces"))
       fs::copy(traces, fs::path(out_dir) / "traces",
-               fs::copy_options::recursive | fs::copy_options::overwrite_existing);
+               fs::copy_options::recursive | fs::copy_options::skip_existing);  // the first shard's trace stays
   }
   write_compare_outputs(merged, out_dir);
 }

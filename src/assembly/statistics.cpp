@@ -63,18 +63,19 @@ std::vector<int> doubled_ranks(const std::vector<double>& d, std::vector<int>* t
 }
 
 // Largest k with P(T⁺ ≤ k − 1) ≤ 0.025 for the untied signed-rank statistic of n pairs.
-int lower_order_statistic(int n) {
+// 64-bit: k grows as n²/4 (past 2^31 at n ≈ 93 000 draws).
+std::int64_t lower_order_statistic(int n) {
   if (n <= kExactSignedRankMax) {
     std::vector<int> scores(static_cast<std::size_t>(n));
     for (int i = 0; i < n; ++i) scores[static_cast<std::size_t>(i)] = i + 1;
     const std::vector<double> counts = sign_pattern_counts(scores);
     const double patterns = std::ldexp(1.0, n);
-    int k = 0;
+    std::int64_t k = 0;
     double below = 0.0;  // P(T⁺ ≤ v)
     for (std::size_t v = 0; v < counts.size(); ++v) {
       below += counts[v] / patterns;
       if (below > kTailProbability) break;
-      k = static_cast<int>(v) + 1;
+      k = static_cast<std::int64_t>(v) + 1;
     }
     return k;
   }
@@ -82,7 +83,7 @@ int lower_order_statistic(int n) {
   const double sigma = std::sqrt(nn * (nn + 1.0) * (2.0 * nn + 1.0) / 24.0);
   // P(T⁺ ≤ k − 1) ≈ Φ((k − 1 + ½ − μ)/σ) ≤ 0.025, continuity-corrected.
   const double k = std::floor(nn * (nn + 1.0) / 4.0 + 0.5 - kZ95 * sigma);
-  return static_cast<int>(std::max(0.0, k));
+  return static_cast<std::int64_t>(std::max(0.0, k));
 }
 
 // Doubles mapped to integers in the same order (−0 and +0 to 0), and back: a bisection over
@@ -168,18 +169,18 @@ SignedRankTest wilcoxon_signed_rank(const std::vector<double>& differences) {
   if (t.n == 0) return t;  // p = 1
   std::vector<int> ties;
   const std::vector<int> r2 = doubled_ranks(d, &ties);
-  int w2 = 0;  // doubled W⁺
+  std::int64_t w2 = 0;  // doubled W⁺ (up to n(n + 1): 64-bit past n ≈ 46 000)
   for (std::size_t i = 0; i < d.size(); ++i)
     if (d[i] > 0) w2 += r2[i];
-  t.w_plus = 0.5 * w2;
+  t.w_plus = 0.5 * static_cast<double>(w2);
   const double nn = t.n;
   if (t.n <= kExactSignedRankMax) {
     t.exact = true;
     const std::vector<double> counts = sign_pattern_counts(r2);
     double le = 0.0, ge = 0.0;
     for (std::size_t v = 0; v < counts.size(); ++v) {
-      if (static_cast<int>(v) <= w2) le += counts[v];
-      if (static_cast<int>(v) >= w2) ge += counts[v];
+      if (static_cast<std::int64_t>(v) <= w2) le += counts[v];
+      if (static_cast<std::int64_t>(v) >= w2) ge += counts[v];
     }
     t.p_value = std::min(1.0, 2.0 * std::min(le, ge) / std::ldexp(1.0, t.n));
     return t;
@@ -202,7 +203,9 @@ PairedDifference paired_difference(const std::vector<double>& d) {
   r.median_difference = median(d);
   const SignedRankTest test = wilcoxon_signed_rank(d);
   r.p_value = test.p_value;
-  r.exact = r.n <= kExactSignedRankMax;
+  // Both exact: the test (on the non-zero differences, which may be fewer than r.n) and the
+  // interval's order statistic (from r.n).
+  r.exact = test.exact && r.n <= kExactSignedRankMax;
   if (r.n == 0) {
     r.hodges_lehmann = std::nan("");
     r.ci = {-kInf, kInf};
@@ -213,7 +216,7 @@ PairedDifference paired_difference(const std::vector<double>& d) {
   const std::size_t m = d.size() * (d.size() + 1) / 2;
   const auto walsh = [&](std::size_t k) { return walsh_order_statistic(sorted, k); };
   r.hodges_lehmann = m % 2 ? walsh((m + 1) / 2) : 0.5 * (walsh(m / 2) + walsh(m / 2 + 1));
-  const int k = lower_order_statistic(r.n);
+  const std::int64_t k = lower_order_statistic(r.n);
   if (k < 1)
     r.ci = {-kInf, kInf};
   else

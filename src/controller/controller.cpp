@@ -155,7 +155,9 @@ const ControlStep& Controller::command() noexcept {
   const VelocityQp* formulation = &slot.hard;
 
   if (status == qp::Status::kInfeasible && slot.soft_solver) {
-    // The task conflicts with the joint bounds: minimise its error instead (slack QP).
+    // The task conflicts with the joint bounds: minimise its error instead (slack QP). The
+    // rate-limit rows stay hard there; if they are what conflicts, the soft QP is infeasible
+    // too and the sample holds.
     if (slot.soft.fill(slot.A, slot.b, M, weighting_.is_diagonal(), q, slot.soft_problem) &&
         slot.soft.add_soft_rows(soft_A_, soft_b_, soft_w_, soft_count_, slot.soft_problem) &&
         slot.soft.add_limit_rows(limit_C_, limit_value_, limit_count_, slot.soft_problem)) {

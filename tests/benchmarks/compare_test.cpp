@@ -402,6 +402,18 @@ TEST(Compare, BadShardAndDuplicateRunsAreErrors) {
   }
 }
 
+TEST(Compare, SweepsAtOtherUncertaintyScalesDoNotMerge) {
+  const Table first = synthetic_sweep();
+  Table second = synthetic_sweep();
+  for (auto& row : second.rows) row[second.column("uncertainty_scale")] = "0.5";
+  try {
+    merge_tables({first, second});
+    FAIL() << "two scales were merged";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("different uncertainty scales"), std::string::npos) << e.what();
+  }
+}
+
 TEST(Compare, SweepsOfOtherSeedsMergeInTheOrderGiven) {
   // Two --first-seed chunks have the same run indices but different seeds: joined chunk by
   // chunk and renumbered, and the per-cell table counts the runs of both.
