@@ -96,6 +96,14 @@ std::string describe_failures(const std::map<std::string, std::vector<std::strin
   return text;
 }
 
+// The `--uncertainty-scale K` a rerun of these draws needs ("" at the scene's ranges).
+std::string rerun_scale(const Table& rows) {
+  if (rows.rows.empty() || std::find(rows.header.begin(), rows.header.end(), "uncertainty_scale") == rows.header.end())
+    return "";
+  const std::string k = rows.at(0, "uncertainty_scale");
+  return k == "1" ? "" : " --uncertainty-scale " + k;
+}
+
 }  // namespace
 
 Table aggregate_cells(const Table& rows) {
@@ -164,7 +172,9 @@ void write_markdown(const Table& rows, const Table& cells, const std::vector<Pai
        "every weighting, whose cycle times differ), over the successful runs that passed it (window runs); "
        "– where no run qualifies. ∫KE dt is ∫½q̇ᵀM(q)q̇ dt; redundant rot. is ∫|ω| about the button axis; "
        "max Δq̇ is the largest per-sample change of a commanded joint velocity. Failures are counted by "
-       "reason with their seeds (`quatasc-bench run --seed N --draw-uncertainty` reruns one).\n\n";
+       "reason with their seeds (`quatasc-bench run --seed N --draw-uncertainty --solver S --weighting W "
+       "--representation R"
+    << rerun_scale(rows) << "` reruns one).\n\n";
   f << "| solver | weighting | repr. | runs | success [95 % CI] | metric runs | window runs |";
   for (const auto& m : kMedians) f << ' ' << m.title << " |";
   f << " QP not solved | failures |\n|---|---|---|---|---|---|---|";

@@ -46,6 +46,7 @@ void MetricsAccumulator::set_window(int begin_state, int end_state) {
   window_begin_ = begin_state;
   window_end_ = end_state;
   window_phase_ = WindowPhase::kBefore;
+  previous_in_window_ = false;
   window_base_ = window_wrist_ = window_kinetic_ = 0.0;
 }
 
@@ -69,13 +70,14 @@ void MetricsAccumulator::add_sample(double h, int state, const Eigen::VectorXd& 
     if (have_prev_) {
       const double step = std::abs(q[i] - q_prev_[i]);
       motion_[i] += step;
-      if (in_window) (i < 3 ? window_base_ : window_wrist_) += step;
+      if (previous_in_window_) (i < 3 ? window_base_ : window_wrist_) += step;
       s.max_qdot_jump = std::max(s.max_qdot_jump, std::abs(qdot[i] - qdot_prev_[i]));
     }
   }
   q_prev_ = q;
   qdot_prev_ = qdot;
   have_prev_ = true;
+  previous_in_window_ = in_window;
   s.kinetic_energy_J += kinetic_energy * h;
   s.redundant_rotation_rad += std::abs(redundant_omega) * h;
   s.peak_force_N = std::max(s.peak_force_N, contact_force);

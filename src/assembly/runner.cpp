@@ -303,7 +303,7 @@ RunSummary run_assembly(const RunOptions& o) {
         const task::ControlMode mode = to_control_mode(c.mode);
         task::set_mode(tk, td, i, mode);
         task::set_weight(td, i, c.weight);
-        task::set_rate_limit(td, i, c.rate_limit);
+        task::set_rate_limit(td, i, c.rate_limit, mode == task::ControlMode::kFree ? c.gain : 0.0);
         const task::OutputCommand& current = td.commands[static_cast<std::size_t>(i)];
         switch (mode) {
           case task::ControlMode::kPosition:
@@ -316,7 +316,7 @@ RunSummary run_assembly(const RunOptions& o) {
             task::set_force_reference(td, i, c.reference);
             task::set_gains(td, i, current.position_gain, c.gain);
             break;
-          case task::ControlMode::kFree: break;
+          case task::ControlMode::kFree: task::set_force_reference(td, i, c.reference); break;  // the band's centre law
         }
       }
       if (group >= 0)

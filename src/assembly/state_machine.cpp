@@ -114,15 +114,15 @@ StateMachine::StateMachine(const TaskSpec& spec, std::size_t max_visits) {
       const OutputSpec& o = spec.outputs[static_cast<std::size_t>(k)];
       OutputCommand& c = state_commands_[i * n_out + static_cast<std::size_t>(k)];
       c.mode = m.mode;
-      c.reference = m.mode == OutputMode::kFree ? 0.0 : m.reference;
+      c.reference = m.reference;
       c.weight = m.weight.value_or(0.0);
       c.rate_limit = m.limit.value_or(std::numeric_limits<double>::infinity());
       switch (m.mode) {
         case OutputMode::kPosition: c.gain = m.gain.value_or(o.position_gain.value_or(0.0)); break;
         case OutputMode::kForce: c.gain = m.gain.value_or(o.force_gain.value_or(0.0)); break;
         case OutputMode::kTorque: c.gain = m.gain.value_or(o.torque_gain.value_or(0.0)); break;
-        case OutputMode::kVelocity:
-        case OutputMode::kFree: c.gain = 0.0; break;
+        case OutputMode::kVelocity: c.gain = 0.0; break;
+        case OutputMode::kFree: c.gain = m.limit ? m.gain.value_or(0.0) : 0.0; break;  // the band's compliance
       }
       if (m.mode == OutputMode::kPosition && o.kind == OutputKind::kAngularVelocity) c.reference = 0.0;
       hold_[i * n_out + static_cast<std::size_t>(k)] = m.hold;

@@ -46,9 +46,12 @@ OutputModeSpec parse_output_mode(const Reader& r, const MapView::Entry& e, const
   const std::optional<OutputQuantity> q = quantity_of(spec, e.key);
 
   // The reference key carries the unit, so it must be the one of the mode.
+  // Mode free takes the reference of its band's centre law (force or torque by quantity).
   static const std::vector<std::vector<std::string>> kKeys = {
-      {"position", "position_deg"}, {"velocity", "velocity_deg"}, {"force"}, {"torque"}, {}};
-  const std::vector<std::string>& mine = kKeys[static_cast<std::size_t>(o.mode)];
+      {"position", "position_deg"}, {"velocity", "velocity_deg"}, {"force"}, {"torque"}, {"force"}, {"torque"}};
+  const std::size_t key_set = o.mode != OutputMode::kFree ? static_cast<std::size_t>(o.mode)
+                                                          : (q == OutputQuantity::kLength ? 4 : 5);
+  const std::vector<std::string>& mine = kKeys[key_set];
   for (const MapView::Entry& k : m.entries()) {
     if (k.key == "mode" || k.key == "gain" || k.key == "weight" || k.key == "limit" || k.key == "limit_deg") continue;
     if (std::find(mine.begin(), mine.end(), k.key) == mine.end())
@@ -56,8 +59,11 @@ OutputModeSpec parse_output_mode(const Reader& r, const MapView::Entry& e, const
                              (mine.empty() ? std::string(" takes no reference") : " takes " + list_text(mine)) +
                              ", not '" + k.key + "'");
   }
-  if (o.mode == OutputMode::kFree && m.has("gain"))
-    r.fail(m.key_line("gain"), ctx + ": mode free has no gain");
+  if (o.mode == OutputMode::kFree && !m.has("limit") && !m.has("limit_deg"))
+    for (const char* key : {"gain", "force", "torque"})
+      if (m.has(key))
+        r.fail(m.key_line(key), ctx + ": mode free takes '" + key +
+                                    "' only with 'limit': they centre the rate band on a force law");
   if (const YAML::Node* g = m.find("gain")) o.gain = r.positive(*g, join(ctx, "gain"));
   if (o.mode == OutputMode::kFree && m.has("weight"))
     r.fail(m.key_line("weight"), ctx + ": mode free has no row to weight");
@@ -121,7 +127,11 @@ OutputModeSpec parse_output_mode(const Reader& r, const MapView::Entry& e, const
     case OutputMode::kTorque:
       o.reference = r.number(r.require(m, "torque"), join(ctx, "torque"));
       break;
-    case OutputMode::kFree: break;
+    case OutputMode::kFree:
+      // The band's centre law, F_d or τ_d (default 0); it acts only with a gain.
+      if (const YAML::Node* f = m.find(q == OutputQuantity::kLength ? "force" : "torque"))
+        o.reference = r.number(*f, join(ctx, q == OutputQuantity::kLength ? "force" : "torque"));
+      break;
   }
   return o;
 }

@@ -275,6 +275,8 @@ class Validator {
       fail(m.line, ctx + ": weight must be positive and at most 1e6");
     if (m.limit && m.mode != OutputMode::kFree) fail(m.line, ctx + ": 'limit' bounds the rate of a free output only");
     if (m.limit && !(std::isfinite(*m.limit) && *m.limit > 0.0)) fail(m.line, ctx + ": limit must be positive and finite");
+    if (m.mode == OutputMode::kFree && (m.gain || m.reference != 0.0) && !m.limit)
+      fail(m.line, ctx + ": mode free takes a gain or a force / torque only with 'limit' (the centre of its rate band)");
     const std::string gains = "gains." + o.name;
     switch (m.mode) {
       case OutputMode::kPosition:

@@ -56,9 +56,13 @@ Controller::Controller(const robot::RobotModel& model, task::Task task, Weightin
   hard.joint_bounds = bounds_supported_;
   hard.damper = settings.damper;
   hard.slack.enabled = false;
-  if (settings.max_rate_limits < 0)
-    throw std::invalid_argument("controller: max_rate_limits must not be negative");
-  hard.limit_rows = bounds_supported_ ? std::min(settings.max_rate_limits, task_.num_outputs()) : 0;
+  if (settings.max_rate_limits < ControllerSettings::kEveryOutput)
+    throw std::invalid_argument("controller: max_rate_limits must be >= 0, or -1 for one row per output; got " +
+                                std::to_string(settings.max_rate_limits));
+  const int limit_rows = settings.max_rate_limits == ControllerSettings::kEveryOutput
+                             ? task_.num_outputs()
+                             : std::min(settings.max_rate_limits, task_.num_outputs());
+  hard.limit_rows = bounds_supported_ ? limit_rows : 0;
   VelocityQpSettings soft = hard;
   soft.slack.enabled = true;
   soft.slack.weight = settings.slack_weight;
@@ -84,7 +88,8 @@ Controller::Controller(const robot::RobotModel& model, task::Task task, Weightin
   soft_b_.setZero(m_max);
   soft_w_.setZero(m_max);
   limit_C_.setZero(hard.limit_rows, n);
-  limit_value_.setZero(hard.limit_rows);
+  limit_lower_.setZero(hard.limit_rows);
+  limit_upper_.setZero(hard.limit_rows);
 }
 
 const qp::Problem& Controller::last_problem() const {
@@ -136,12 +141,12 @@ const ControlStep& Controller::command() noexcept {
   last_soft_ = false;
   task::gather_active_rows(task_data_, slot.A, slot.b);
   soft_count_ = task::gather_soft_rows(task_data_, soft_A_, soft_b_, soft_w_);
-  limit_count_ = task::gather_limit_rows(task_data_, limit_C_, limit_value_);  // at most limit_rows
+  limit_count_ = task::gather_limit_rows(task_data_, limit_C_, limit_lower_, limit_upper_);  // at most limit_rows
   const Eigen::MatrixXd& M = weighting_.update(q);
 
   if (!slot.hard.fill(slot.A, slot.b, M, weighting_.is_diagonal(), q, slot.hard_problem) ||
       !slot.hard.add_soft_rows(soft_A_, soft_b_, soft_w_, soft_count_, slot.hard_problem) ||
-      !slot.hard.add_limit_rows(limit_C_, limit_value_, limit_count_, slot.hard_problem)) {
+      !slot.hard.add_limit_rows(limit_C_, limit_lower_, limit_upper_, limit_count_, slot.hard_problem)) {
     out.qp_status = qp::Status::kNumericalError;
     out.fallback = true;
     return out;
@@ -160,7 +165,7 @@ const ControlStep& Controller::command() noexcept {
     // too and the sample holds.
     if (slot.soft.fill(slot.A, slot.b, M, weighting_.is_diagonal(), q, slot.soft_problem) &&
         slot.soft.add_soft_rows(soft_A_, soft_b_, soft_w_, soft_count_, slot.soft_problem) &&
-        slot.soft.add_limit_rows(limit_C_, limit_value_, limit_count_, slot.soft_problem)) {
+        slot.soft.add_limit_rows(limit_C_, limit_lower_, limit_upper_, limit_count_, slot.soft_problem)) {
       t0 = std::chrono::steady_clock::now();
       status = slot.soft_solver->solve(slot.soft_problem, &slot.soft_solution, slot.soft_solution);
       t1 = std::chrono::steady_clock::now();

@@ -73,17 +73,19 @@ void VelocityQp::free_limit_rows(qp::Problem& p) const noexcept {
   p.u_c.setConstant(qp::kInf);
 }
 
-bool VelocityQp::add_limit_rows(const Eigen::Ref<const Eigen::MatrixXd>& C, const Eigen::Ref<const Eigen::VectorXd>& limits,
-                                int count, qp::Problem& p) const noexcept {
+bool VelocityQp::add_limit_rows(const Eigen::Ref<const Eigen::MatrixXd>& C, const Eigen::Ref<const Eigen::VectorXd>& lower,
+                                const Eigen::Ref<const Eigen::VectorXd>& upper, int count, qp::Problem& p) const noexcept {
   if (count <= 0) return true;
-  if (count > dims_.n_ineq || C.cols() != n_ || C.rows() < count || limits.size() < count || p.C.rows() != dims_.n_ineq)
+  if (count > dims_.n_ineq || C.cols() != n_ || C.rows() < count || lower.size() < count || upper.size() < count ||
+      p.C.rows() != dims_.n_ineq)
     return false;
   for (int r = 0; r < count; ++r)
-    if (!(limits[r] > 0.0) || std::isnan(limits[r]) || !C.row(r).allFinite()) return false;
+    if (!std::isfinite(lower[r]) || !std::isfinite(upper[r]) || !(lower[r] < upper[r]) || !C.row(r).allFinite())
+      return false;
   for (int r = 0; r < count; ++r) {
     p.C.row(r).head(n_) = C.row(r);
-    p.l_c[r] = -limits[r];
-    p.u_c[r] = limits[r];
+    p.l_c[r] = lower[r];
+    p.u_c[r] = upper[r];
   }
   return true;
 }

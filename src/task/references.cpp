@@ -59,9 +59,11 @@ bool set_weight(TaskData& data, int output, double weight) {
   return true;
 }
 
-bool set_rate_limit(TaskData& data, int output, double limit) {
-  if (!valid_output(data, output) || !(limit > 0.0)) return false;
+bool set_rate_limit(TaskData& data, int output, double limit, double compliance) {
+  if (!valid_output(data, output) || !(limit > 0.0) || !(compliance >= 0.0) || !std::isfinite(compliance))
+    return false;
   data.commands[static_cast<std::size_t>(output)].rate_limit = limit;
+  data.commands[static_cast<std::size_t>(output)].limit_compliance = compliance;
   return true;
 }
 

@@ -8,6 +8,9 @@
 #include <quatasc/geometry/spatial.hpp>
 #include <quatasc/task/orientation_control.hpp>
 
+#include <algorithm>
+#include <cmath>
+
 namespace quatasc::task {
 
 const char* to_string(TaskStatus status) {
@@ -216,7 +219,11 @@ void update_rates(const Task& task, TaskData& data, double h) {
     double rate = 0.0;
     switch (c.mode) {
       case ControlMode::kFree:
+        // The centre of a rate-limited output's band (OutputCommand::limit_compliance):
+        // clamped so that the band always holds 0 and cannot by itself make the QP infeasible.
         rate = 0.0;
+        if (c.limit_compliance > 0.0 && std::isfinite(c.rate_limit))
+          rate = std::clamp(c.limit_compliance * (data.generalized_force[i] - c.force), -c.rate_limit, c.rate_limit);
         break;
       case ControlMode::kPosition:
         // Angular outputs were set above from eq. (8).
@@ -280,12 +287,16 @@ int gather_soft_rows(const TaskData& data, Eigen::Ref<Eigen::MatrixXd> A_out, Ei
   return m;
 }
 
-int gather_limit_rows(const TaskData& data, Eigen::Ref<Eigen::MatrixXd> C_out, Eigen::Ref<Eigen::VectorXd> limit_out) {
-  const int m = std::min<int>(data.num_limited, static_cast<int>(std::min(C_out.rows(), limit_out.size())));
+int gather_limit_rows(const TaskData& data, Eigen::Ref<Eigen::MatrixXd> C_out, Eigen::Ref<Eigen::VectorXd> lower_out,
+                      Eigen::Ref<Eigen::VectorXd> upper_out) {
+  const int m = std::min<int>(data.num_limited,
+                              static_cast<int>(std::min({C_out.rows(), lower_out.size(), upper_out.size()})));
   for (int r = 0; r < m; ++r) {
     const int i = data.limited_outputs[r];
+    const double limit = data.commands[static_cast<std::size_t>(i)].rate_limit;
     C_out.row(r) = data.A.row(i);
-    limit_out[r] = data.commands[static_cast<std::size_t>(i)].rate_limit;
+    lower_out[r] = data.ydot_d[i] - limit;
+    upper_out[r] = data.ydot_d[i] + limit;
   }
   return m;
 }

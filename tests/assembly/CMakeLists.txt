@@ -73,3 +73,10 @@ quatasc_add_gtest(assembly_run_summary_test
   SOURCES run_summary_test.cpp
   LIBS quatasc_assembly
   LABELS assembly)
+
+# A free output's rate band with a compliant centre: task-file keys, commands, and the
+# e-stop controller's spin under a torque about the button axis.
+quatasc_add_gtest(assembly_rate_band_test
+  SOURCES rate_band_test.cpp
+  LIBS quatasc_assembly
+  LABELS assembly)

@@ -54,7 +54,7 @@ void enter_phase(controller::Controller& c, int phase) {
     for (int i = 0; i < 3; ++i) task::set_mode(t, d, i, task::ControlMode::kForce);
     task::set_force_reference(d, 2, 10.0);
     task::set_mode(t, d, 5, task::ControlMode::kFree);
-    task::set_rate_limit(d, 5, 0.2);
+    task::set_rate_limit(d, 5, 0.2, 0.2);  // with a compliant centre (the wrench has a torque)
   }
   if (phase >= 2) {
     task::set_weight(d, 0, 0.5);

@@ -24,16 +24,19 @@ MetricsAccumulator configured() {
   return m;
 }
 
-// Feeds states[k] for k = 0 …: joint 1 and joint 5 move by 0.01 and 0.02 rad per sample,
-// kinetic energy k [J].
+// Feeds states[k] for k = 0 …: sample k moves joint 1 by 0.01 (k + 1) and joint 5 by
+// 0.02 (k + 1) rad (q_{k+1} − q_k, measured at the start of the next sample), kinetic
+// energy k [J].
 RunSummary feed(MetricsAccumulator& m, const std::vector<int>& states, std::size_t* allocations = nullptr) {
   Eigen::VectorXd q = Eigen::VectorXd::Zero(6);
   const Eigen::VectorXd qdot = Eigen::VectorXd::Zero(6);
   {
     test::AllocationCounter counter;
     for (std::size_t k = 0; k < states.size(); ++k) {
-      q[0] = 0.01 * static_cast<double>(k);
-      q[4] = 0.02 * static_cast<double>(k);
+      // q_k = Σ_{j<k} 0.01 (j + 1): sample j's motion.
+      const double kk = static_cast<double>(k);
+      q[0] = 0.01 * kk * (kk + 1.0) / 2.0;
+      q[4] = 0.02 * kk * (kk + 1.0) / 2.0;
       m.add_sample(kH, states[k], q, qdot, static_cast<double>(k), 0.0, 0.0, 1.0, 1.0, qp::Status::kSolved);
     }
     if (allocations) *allocations = counter.count();
@@ -51,11 +54,14 @@ TEST(MetricsWindow, SumsTheSamplesFromTheBeginStateToTheEndState) {
   std::size_t allocations = 1;
   const RunSummary s = feed(m, {0, 0, 1, 2, 2, 3, 2, 4, 4, 5}, &allocations);
   EXPECT_EQ(allocations, 0u) << test::AllocationCounter::mechanism();
-  EXPECT_NEAR(s.window_motion_base_rad, 4 * 0.01, 1e-12);
-  EXPECT_NEAR(s.window_motion_wrist_rad, 4 * 0.02, 1e-12);
+  // The motion of samples 3..6 (4 + 5 + 6 + 7 times 0.01), not that of sample 2, which
+  // q_3 − q_2 shows at sample 3.
+  EXPECT_NEAR(s.window_motion_base_rad, (4 + 5 + 6 + 7) * 0.01, 1e-12);
+  EXPECT_NEAR(s.window_motion_wrist_rad, (4 + 5 + 6 + 7) * 0.02, 1e-12);
   EXPECT_NEAR(s.window_kinetic_energy_J, (3 + 4 + 5 + 6) * kH, 1e-12);
-  // The whole-run metrics are unchanged by the window.
-  EXPECT_NEAR(s.motion_base_rad, 9 * 0.01, 1e-12);
+  // The whole-run metrics are unchanged by the window: the motion of samples 0..8 as seen
+  // at samples 1..9.
+  EXPECT_NEAR(s.motion_base_rad, 45 * 0.01, 1e-12);
   EXPECT_NEAR(s.kinetic_energy_J, 45 * kH, 1e-12);
 }
 

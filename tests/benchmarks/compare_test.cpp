@@ -14,6 +14,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -277,6 +278,23 @@ TEST(Compare, CellMetricsAreMediansOverTheSuccessfulRuns) {
   EXPECT_NE(text.str().find("## Paired comparisons"), std::string::npos);
   EXPECT_NE(text.str().find("| active_set | inertia | quaternion | 5 | 0.800 [0.376, 0.964] | 4 | 4 |"),
             std::string::npos);
+  // The rerun hint names what a rerun needs; at the scene's ranges no scale.
+  EXPECT_NE(text.str().find("--draw-uncertainty --solver S --weighting W --representation R` reruns one"),
+            std::string::npos);
+  {
+    Table scaled = rows;
+    const std::size_t c = static_cast<std::size_t>(
+        std::find(scaled.header.begin(), scaled.header.end(), "uncertainty_scale") - scaled.header.begin());
+    ASSERT_LT(c, scaled.header.size());
+    for (auto& row : scaled.rows) row[c] = "2";
+    const std::string scaled_dir = dir + "_scaled";
+    fs::remove_all(scaled_dir);
+    write_compare_outputs(scaled, scaled_dir);
+    std::ifstream smd(fs::path(scaled_dir) / "compare.md");
+    std::stringstream stext;
+    stext << smd.rdbuf();
+    EXPECT_NE(stext.str().find("--representation R --uncertainty-scale 2` reruns one"), std::string::npos);
+  }
 
   // merge writes the same statistics from the same rows.
   const std::string merged = dir + "_merged";

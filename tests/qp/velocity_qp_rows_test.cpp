@@ -127,7 +127,7 @@ TEST(VelocityQpRows, RateLimitBindsOnlyWhereTheOptimumExceedsIt) {
     for (const double factor : {0.6, 1.5}) {
       const double limit = factor * std::abs(rate);
       ASSERT_TRUE(f.fill(r.A, r.ydot, r.M, true, Eigen::VectorXd::Zero(6), p));
-      ASSERT_TRUE(f.add_limit_rows(r.C, Eigen::VectorXd::Constant(1, limit), 1, p));
+      ASSERT_TRUE(f.add_limit_rows(r.C, Eigen::VectorXd::Constant(1, -limit), Eigen::VectorXd::Constant(1, limit), 1, p));
       EXPECT_EQ(p.l_c[1], -kInf);  // the unused row stays free
       EXPECT_EQ(p.u_c[1], kInf);
       EXPECT_TRUE(p.C.row(1).isZero(0.0));
@@ -160,6 +160,35 @@ TEST(VelocityQpRows, RateLimitBindsOnlyWhereTheOptimumExceedsIt) {
   EXPECT_EQ(free_cases, 40);
 }
 
+TEST(VelocityQpRows, AnOffCentreBandBindsOnTheSideTheOptimumLeaves) {
+  // A band [c − L, c + L] that excludes the unbounded rate: the optimum lands on the edge
+  // nearest to it, on either side, with every solver.
+  for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+    const Rows r = random_rows(seed);
+    VelocityQpSettings s;
+    s.limit_rows = 1;
+    const VelocityQp f(6, 4, wide_limits(6), s);
+    qp::Problem p;
+    f.setup(p);
+    const Eigen::VectorXd unbounded = equality_qp(r.M, Eigen::VectorXd::Zero(6), r.A, r.ydot);
+    const double rate = (r.C * unbounded)[0];
+    const double L = 0.25 * std::abs(rate) + 1e-3;
+    for (const double side : {-1.0, 1.0}) {
+      // Centre 2 L beyond the unbounded rate on `side`: the edge c − side·L is the answer.
+      const double c = rate + side * 2.0 * L;
+      ASSERT_TRUE(f.fill(r.A, r.ydot, r.M, true, Eigen::VectorXd::Zero(6), p));
+      ASSERT_TRUE(f.add_limit_rows(r.C, Eigen::VectorXd::Constant(1, c - L), Eigen::VectorXd::Constant(1, c + L), 1, p));
+      for (const std::string name : {"active_set", "ipopt"}) {
+        qp::Solution sol;
+        ASSERT_EQ(solve(name, p, sol), qp::Status::kSolved) << name;
+        const double tol = name == "ipopt" ? 1e-6 : 1e-9;
+        EXPECT_NEAR((r.C * f.qdot(sol))[0], c - side * L, tol) << name << " seed " << seed;
+        EXPECT_LE((r.A * f.qdot(sol) - r.ydot).cwiseAbs().maxCoeff(), tol) << name;
+      }
+    }
+  }
+}
+
 TEST(VelocityQpRows, BadRowsAreRefusedAndNothingAllocates) {
   VelocityQpSettings s;
   s.limit_rows = 1;
@@ -169,9 +198,13 @@ TEST(VelocityQpRows, BadRowsAreRefusedAndNothingAllocates) {
   const Eigen::RowVector2d a(1.0, 2.0);
   const Eigen::VectorXd one = Eigen::VectorXd::Ones(1);
   ASSERT_TRUE(f.fill(a, one, Eigen::Matrix2d::Identity(), true, Eigen::Vector2d::Zero(), p));
-  EXPECT_FALSE(f.add_limit_rows(Eigen::MatrixXd::Ones(2, 2), Eigen::VectorXd::Ones(2), 2, p));  // beyond limit_rows
-  EXPECT_FALSE(f.add_limit_rows(a, Eigen::VectorXd::Zero(1), 1, p));                          // limit ≤ 0
-  EXPECT_FALSE(f.add_limit_rows(Eigen::RowVector2d(std::nan(""), 0), one, 1, p));
+  const Eigen::VectorXd minus_one = -one;
+  EXPECT_FALSE(f.add_limit_rows(Eigen::MatrixXd::Ones(2, 2), -Eigen::VectorXd::Ones(2), Eigen::VectorXd::Ones(2), 2,
+                                p));                                                     // beyond limit_rows
+  EXPECT_FALSE(f.add_limit_rows(a, one, one, 1, p));                                     // empty band
+  EXPECT_FALSE(f.add_limit_rows(a, one, minus_one, 1, p));                               // lower above upper
+  EXPECT_FALSE(f.add_limit_rows(a, Eigen::VectorXd::Constant(1, -kInf), one, 1, p));     // not finite
+  EXPECT_FALSE(f.add_limit_rows(Eigen::RowVector2d(std::nan(""), 0), minus_one, one, 1, p));
   EXPECT_EQ(p.u_c[0], kInf);
   EXPECT_FALSE(f.add_soft_rows(a, Eigen::VectorXd::Constant(1, std::nan("")), one, 1, p));
   EXPECT_FALSE(f.add_soft_rows(a, one, Eigen::VectorXd::Constant(1, -1.0), 1, p));
@@ -187,14 +220,15 @@ TEST(VelocityQpRows, BadRowsAreRefusedAndNothingAllocates) {
   const Eigen::Matrix2d M = Eigen::Matrix2d::Identity();
   const Eigen::Vector2d q = Eigen::Vector2d::Zero();
   const Eigen::VectorXd half = Eigen::VectorXd::Constant(1, 0.5);
-  Eigen::VectorXd limit = Eigen::VectorXd::Zero(1);
+  Eigen::VectorXd limit = Eigen::VectorXd::Zero(1), minus_limit = Eigen::VectorXd::Zero(1);
   {
     test::AllocationCounter counter;
     for (int k = 0; k < 1000; ++k) {
       limit[0] = 0.1 + 0.001 * k;
+      minus_limit[0] = -limit[0];
       ok += f.fill(a, one, M, true, q, p);
       ok += f.add_soft_rows(a, one, half, 1, p);
-      ok += f.add_limit_rows(a, limit, 1, p);
+      ok += f.add_limit_rows(a, minus_limit, limit, 1, p);
     }
     EXPECT_EQ(counter.count(), 0u);
   }

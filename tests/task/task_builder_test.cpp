@@ -8,6 +8,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <limits>
 
 namespace quatasc::task {
@@ -87,6 +88,8 @@ TEST(TaskData, SoftAndRateLimitedRowsAreGatheredApart) {
   EXPECT_TRUE(set_rate_limit(data, 2, 0.3));
   EXPECT_FALSE(set_rate_limit(data, 2, 0.0));
   EXPECT_FALSE(set_rate_limit(data, 2, std::numeric_limits<double>::quiet_NaN()));
+  EXPECT_FALSE(set_rate_limit(data, 2, 0.3, -1.0));
+  EXPECT_FALSE(set_rate_limit(data, 2, 0.3, std::numeric_limits<double>::infinity()));
   ASSERT_EQ(update(task, data, q, rd.X_base_tip, rd.J, Vector6d::Zero(), 0.004), TaskStatus::kOk);
   EXPECT_EQ(data.num_active, 1);
   EXPECT_EQ(data.active_outputs[0], 0);
@@ -100,9 +103,34 @@ TEST(TaskData, SoftAndRateLimitedRowsAreGatheredApart) {
   EXPECT_EQ(A.row(0), data.A.row(1));
   EXPECT_DOUBLE_EQ(r[0], 0.2);
   EXPECT_DOUBLE_EQ(w[0], 0.5);
-  ASSERT_EQ(gather_limit_rows(data, A, r), 1);
+  Eigen::VectorXd lo(3), hi(3);
+  ASSERT_EQ(gather_limit_rows(data, A, lo, hi), 1);
   EXPECT_EQ(A.row(0), data.A.row(2));
-  EXPECT_DOUBLE_EQ(r[0], 0.3);
+  EXPECT_DOUBLE_EQ(lo[0], -0.3);  // no compliance: centred on 0 whatever the torque
+  EXPECT_DOUBLE_EQ(hi[0], 0.3);
+
+  // With a compliance K_c the band's centre follows the torque law K_c (τ − τ_d), clamped
+  // to ±limit so that the band keeps 0. The wrench: a pure torque about the sensor axes,
+  // whose component about the output's axis is the generalized force the law reads.
+  ASSERT_TRUE(set_rate_limit(data, 2, 0.3, 0.2));
+  set_force_reference(data, 2, 0.5);
+  Vector6d F_S = Vector6d::Zero();
+  F_S.tail<3>() = Eigen::Vector3d(0.3, -0.4, 0.2);
+  ASSERT_EQ(update(task, data, q, rd.X_base_tip, rd.J, F_S, 0.004), TaskStatus::kOk);
+  const double tau = data.generalized_force[2];
+  EXPECT_GT(std::abs(tau), 0.1);  // the test torque has a component about the axis
+  const double centre = std::clamp(0.2 * (tau - 0.5), -0.3, 0.3);
+  ASSERT_EQ(gather_limit_rows(data, A, lo, hi), 1);
+  EXPECT_NEAR(lo[0], centre - 0.3, 1e-15);
+  EXPECT_NEAR(hi[0], centre + 0.3, 1e-15);
+  // A torque far beyond limit / K_c: the centre stops at the limit, 0 stays in the band.
+  F_S.tail<3>() *= 1e3;
+  ASSERT_EQ(update(task, data, q, rd.X_base_tip, rd.J, F_S, 0.004), TaskStatus::kOk);
+  ASSERT_EQ(gather_limit_rows(data, A, lo, hi), 1);
+  EXPECT_NEAR(std::abs(lo[0] + hi[0]) / 2.0, 0.3, 1e-15);
+  EXPECT_LE(lo[0], 0.0);
+  EXPECT_GE(hi[0], 0.0);
+  ASSERT_TRUE(set_rate_limit(data, 2, 0.3));  // compliance back to 0
   // Back to hard and unlimited: the lists empty again.
   set_weight(data, 1, 0.0);
   set_rate_limit(data, 2, std::numeric_limits<double>::infinity());

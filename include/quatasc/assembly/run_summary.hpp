@@ -94,9 +94,10 @@ class MetricsAccumulator {
   /// `begin_state` and closes at the first later sample in `end_state`. −1 (a state the
   /// task does not have) means no window: the window metrics stay NaN.
   void set_window(int begin_state, int end_state);
-  /// One control sample of length h [s] in state `state` (index): measured q, commanded
-  /// q̇, ½q̇ᵀM(q)q̇ [J], |contact force| [N], ω about the redundant axis [rad/s], step and
-  /// solve time [µs].
+  /// One control sample of length h [s] in state `state` (index): q measured at its start,
+  /// commanded q̇, ½q̇ᵀM(q)q̇ [J] over the sample, |contact force| [N], ω about the
+  /// redundant axis [rad/s], step and solve time [µs]. The motion q_k − q_{k−1} is the
+  /// previous sample's: it counts toward the window if that sample was inside it.
   void add_sample(double h, int state, const Eigen::VectorXd& q, const Eigen::VectorXd& qdot_command,
                   double kinetic_energy, double contact_force, double redundant_omega,
                   double step_time_us, double solve_time_us, qp::Status status);
@@ -112,6 +113,7 @@ class MetricsAccumulator {
   enum class WindowPhase { kBefore, kInside, kAfter };
   int window_begin_ = -1, window_end_ = -1;
   WindowPhase window_phase_ = WindowPhase::kBefore;
+  bool previous_in_window_ = false;  // the sample that produced the motion q_k − q_{k−1}
   double window_base_ = 0.0, window_wrist_ = 0.0, window_kinetic_ = 0.0;
 };
 

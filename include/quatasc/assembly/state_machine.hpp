@@ -78,17 +78,18 @@ const char* to_string(StopReason reason);
 struct OutputCommand {
   OutputMode mode = OutputMode::kVelocity;
   /// SI reference: position [m | rad] (hold already captured), velocity [m/s | rad/s],
-  /// force [N], torque [N·m]; 0 for free and for the position mode of an angular-velocity
-  /// output (that follows orientation_reference()).
+  /// force [N], torque [N·m] (free: of its band's centre law); 0 for the position mode of an
+  /// angular-velocity output (that follows orientation_reference()).
   double reference = 0.0;
-  /// Gain of the mode (the state's override or the output's default); 0 for velocity and free.
+  /// Gain of the mode (the state's override or the output's default); 0 for velocity; free:
+  /// the compliance of its rate band's centre (0: centred on 0).
   double gain = 0.0;
   /// Position mode: feed-forward velocity of the reference [m/s | rad/s] (a search
   /// pattern's path velocity); 0 otherwise.
   double velocity = 0.0;
   /// Weight of a soft row (OutputModeSpec::weight); 0: a hard row.
   double weight = 0.0;
-  /// Free mode: bound on |ẏ| (OutputModeSpec::limit); +inf: none.
+  /// Free mode: half-width of the rate band (OutputModeSpec::limit); +inf: none.
   double rate_limit = std::numeric_limits<double>::infinity();
 };
 

@@ -214,18 +214,23 @@ struct OutputModeSpec {
   std::string output;
   OutputMode mode = OutputMode::kFree;
   /// Reference in SI units: position [m | rad], velocity [m/s | rad/s], force [N],
-  /// torque [N·m]; unused for kFree, for `hold` and for the position mode of an
-  /// angular-velocity output (that uses the state's orientation reference).
+  /// torque [N·m]; for kFree the F_d or τ_d of its band's centre law (see `limit`); unused
+  /// for `hold` and for the position mode of an angular-velocity output (that uses the
+  /// state's orientation reference).
   double reference = 0.0;
   /// Position mode: hold the value the output has when the state is entered.
   bool hold = false;
-  /// Overrides the output's default gain for this mode in this state.
+  /// Overrides the output's default gain for this mode in this state. Mode free (with a
+  /// limit): the compliance K_c [m/(N s) | rad/(N m s)] of the band's centre; no default.
   std::optional<double> gain;
   /// Makes the output a soft row of the QP in this state: ½ · weight · (ẏ − ẏd)² joins the
   /// cost ½ q̇ᵀ M q̇ (in the units of M) instead of the equality ẏ = ẏd. Not given: a hard row.
   std::optional<double> weight;
-  /// Mode free only: the output stays free within |ẏ| ≤ limit [m/s | rad/s] (an inequality
-  /// row of the QP; ignored by a backend without inequalities). Not given: unconstrained.
+  /// Mode free only: the output stays free within |ẏ − c| ≤ limit [m/s | rad/s] (an
+  /// inequality row of the QP; ignored by a backend without inequalities), c = 0 or, with a
+  /// gain, c = clamp(K_c (F − reference), ±limit): the side of the band that would wind the
+  /// output further into its force shuts once |F − reference| ≥ limit / K_c
+  /// (task::OutputCommand::limit_compliance). Not given: unconstrained.
   std::optional<double> limit;
   int line = 0;
 };

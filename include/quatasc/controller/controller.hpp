@@ -44,10 +44,14 @@ struct ControllerSettings {
   DamperSettings damper;
   /// Slack weight ρ of the soft QP used when the hard one is infeasible.
   double slack_weight = 1e4;
+  static constexpr int kEveryOutput = -1;
   /// How many free outputs may carry a rate limit at once (task::OutputCommand::rate_limit):
-  /// the QP holds that many inequality rows. 0: rate limits are ignored. A backend without
-  /// inequalities (pinv) gets none, as it gets no joint bounds.
-  int max_rate_limits = 0;
+  /// the QP holds that many inequality rows, and limits beyond them are not applied.
+  /// kEveryOutput (the default): one row per output, so no limit is ever dropped; a smaller
+  /// count saves the unused rows (the assembly runner sets the most any state of its task
+  /// file uses); 0: rate limits are ignored. A backend without inequalities (pinv) gets
+  /// none, as it gets no joint bounds.
+  int max_rate_limits = kEveryOutput;
 };
 
 /// What one update() produced (a reference into the controller's workspace).
@@ -125,7 +129,7 @@ class Controller {
   int soft_count_ = 0;
   // Rate-limited free outputs of the current sample (task::gather_limit_rows).
   Eigen::MatrixXd limit_C_;
-  Eigen::VectorXd limit_value_;
+  Eigen::VectorXd limit_lower_, limit_upper_;
   int limit_count_ = 0;
 };
 

@@ -112,11 +112,11 @@ class VelocityQp {
                      const Eigen::Ref<const Eigen::VectorXd>& weights, int count, qp::Problem& problem) const noexcept;
 
   /// Sets the first `count` rate-limit rows of a problem written by fill():
-  /// −limits_r ≤ C_r q̇ ≤ limits_r (the other limit rows stay free). Returns false, leaving
-  /// the rows free, for a count beyond limit_rows, a non-finite row or a limit ≤ 0.
-  /// No allocation, no throw.
-  bool add_limit_rows(const Eigen::Ref<const Eigen::MatrixXd>& C, const Eigen::Ref<const Eigen::VectorXd>& limits,
-                      int count, qp::Problem& problem) const noexcept;
+  /// lower_r ≤ C_r q̇ ≤ upper_r (the other limit rows stay free). Returns false, leaving
+  /// the rows free, for a count beyond limit_rows, a non-finite row or bound, or a band with
+  /// lower_r ≥ upper_r. No allocation, no throw.
+  bool add_limit_rows(const Eigen::Ref<const Eigen::MatrixXd>& C, const Eigen::Ref<const Eigen::VectorXd>& lower,
+                      const Eigen::Ref<const Eigen::VectorXd>& upper, int count, qp::Problem& problem) const noexcept;
 
   /// The joint velocity bounds at q (the formulas of the file comment), into lo and hi
   /// (n entries each, preallocated). No allocation, no throw.

@@ -69,10 +69,19 @@ struct OutputCommand {
   /// ½ · weight · (A_i q̇ − ẏd,i)² to its cost ½ q̇ᵀ M q̇ instead, in the units of M
   /// (e.g. a soft zero angular velocity about a redundant axis damps that rotation).
   double weight = 0.0;
-  /// kFree only: when finite, the output stays free within |A_i q̇| ≤ rate_limit
-  /// [m/s or rad/s], an inequality row of the QP (e.g. a bound on the spin about a
-  /// redundant axis); +inf: unconstrained.
+  /// kFree only: when finite, the output stays free within a band of half-width
+  /// rate_limit [m/s or rad/s] about a centre c, c − rate_limit ≤ A_i q̇ ≤ c + rate_limit,
+  /// an inequality row of the QP (e.g. a bound on the spin about a redundant axis);
+  /// +inf: unconstrained.
   double rate_limit = std::numeric_limits<double>::infinity();
+  /// kFree with a finite rate_limit: K_c ≥ 0 [m/(N s) or rad/(N m s)]. The band's centre
+  /// is the force law's rate clamped to the band, c = clamp(K_c (F − force), ±rate_limit)
+  /// (`force` is the output's F_d). 0: c = 0, a plain bound |A_i q̇| ≤ rate_limit.
+  /// Why: a free spin that winds a part into friction builds a torque the redundancy
+  /// resolution cannot see; with K_c > 0 the band keeps 0 but shuts the side that winds
+  /// further once |F − force| ≥ rate_limit / K_c, so that torque stays bounded while the
+  /// output is otherwise free.
+  double limit_compliance = 0.0;
 };
 
 /// Workspace, commands and results of a Task (allocates once in the constructor).
@@ -91,7 +100,7 @@ struct TaskData {
   Eigen::VectorXd y;                  ///< per output: value [m, rad]; 0 for angular velocity outputs
   Eigen::VectorXd generalized_force;  ///< per output: F_i [N or N m]; 0 for joint outputs
   Eigen::MatrixXd A;                  ///< m × n: row i is output i (every output, also free ones)
-  Eigen::VectorXd ydot_d;             ///< m: desired output rates (0 for free outputs)
+  Eigen::VectorXd ydot_d;             ///< m: desired output rates (free outputs: the centre of their rate band, else 0)
   std::vector<Eigen::Vector3d> orientation_error;  ///< per group: θ_err v_err of eq. (8), local axes [rad]
   std::vector<Eigen::Quaterniond> Q_cur;           ///< per group: current element orientation
   int num_active = 0;                 ///< hard rows: outputs not in kFree with weight 0
@@ -138,8 +147,10 @@ int gather_active_rows(const TaskData& data, Eigen::Ref<Eigen::MatrixXd> A_out, 
 /// The same for the soft rows (num_soft), with their weights in w_out. No allocation.
 int gather_soft_rows(const TaskData& data, Eigen::Ref<Eigen::MatrixXd> A_out, Eigen::Ref<Eigen::VectorXd> b_out,
                      Eigen::Ref<Eigen::VectorXd> w_out);
-/// The rows of the rate-limited free outputs (num_limited) and their limits. No allocation.
-int gather_limit_rows(const TaskData& data, Eigen::Ref<Eigen::MatrixXd> C_out, Eigen::Ref<Eigen::VectorXd> limit_out);
+/// The rows of the rate-limited free outputs (num_limited) and their bands
+/// lower_out ≤ C_out q̇ ≤ upper_out (see OutputCommand::rate_limit). No allocation.
+int gather_limit_rows(const TaskData& data, Eigen::Ref<Eigen::MatrixXd> C_out, Eigen::Ref<Eigen::VectorXd> lower_out,
+                      Eigen::Ref<Eigen::VectorXd> upper_out);
 
 // Commands (no allocation, no throw) ------------------------------------------------------
 
@@ -157,9 +168,10 @@ void set_gains(TaskData& data, int output, double position_gain, double force_ga
 /// Weight of a soft row (0: hard). Returns false (unchanged) for a negative or non-finite
 /// weight or an index out of range.
 bool set_weight(TaskData& data, int output, double weight);
-/// Rate limit of a free output (+inf: none). Returns false (unchanged) for a limit that is
-/// NaN or ≤ 0, or an index out of range.
-bool set_rate_limit(TaskData& data, int output, double limit);
+/// Rate limit of a free output (+inf: none) and the compliance K_c of its band's centre
+/// (OutputCommand::limit_compliance). Returns false (unchanged) for a limit that is NaN or
+/// ≤ 0, a compliance that is negative or not finite, or an index out of range.
+bool set_rate_limit(TaskData& data, int output, double limit, double compliance = 0.0);
 /// Full orientation reference of a group (normalized; the identity if not finite).
 void set_orientation_reference(TaskData& data, int group, const Eigen::Quaterniond& Q_ref);
 /// Position references := current values, orientation references := current orientations
