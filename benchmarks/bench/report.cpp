@@ -211,10 +211,7 @@ void write_json_table(std::ostream& f, const Table& t) {
   f << "  ]";
 }
 
-void write_json(const Table& rows, const Table& cells, const std::vector<PairedComparison>& paired,
-                const std::string& path) {
-  std::ofstream f(path);
-  if (!f) throw std::runtime_error(path + ": cannot open for writing");
+void write_json(std::ostream& f, const Table& rows, const Table& cells, const std::vector<PairedComparison>& paired) {
   f << "{\n  \"provenance\": " << assembly::json_quote(provenance()) << ",\n  \"cells\": ";
   write_json_table(f, cells);
   f << ",\n  \"paired\": ";
@@ -299,9 +296,20 @@ void write_report(const Table& rows, const std::string& out_dir) {
   const Table cells = aggregate_cells(rows);
   const std::vector<PairedComparison> paired = paired_comparisons(rows);
   write_markdown(rows, cells, paired, (dir / "compare.md").string());
-  write_json(rows, cells, paired, (dir / "compare.json").string());
+  {
+    const std::string path = (dir / "compare.json").string();
+    std::ofstream f(path);
+    if (!f) throw std::runtime_error(path + ": cannot open for writing");
+    write_json(f, rows, cells, paired);
+  }
   if (!rows.rows.empty()) plot_joint_motion(rows, dir);
   plot_representations(dir);
+}
+
+std::string compare_json(const Table& rows) {
+  std::ostringstream f;
+  write_json(f, rows, aggregate_cells(rows), paired_comparisons(rows));
+  return f.str();
 }
 
 }  // namespace quatasc::bench

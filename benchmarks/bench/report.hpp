@@ -16,6 +16,10 @@ Table aggregate_cells(const Table& rows);
 /// Writes compare.md, compare.json and the PNG plots into out_dir.
 void write_report(const Table& rows, const std::string& out_dir);
 
+/// The text of compare.json for `rows`: provenance, cells, paired and runs (what
+/// quatasc.assembly.compare returns, parsed).
+std::string compare_json(const Table& rows);
+
 /// "2026-12-13, Release build, <cpu model>, <n> cores" — the run's provenance line.
 std::string provenance();
 

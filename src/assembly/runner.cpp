@@ -40,26 +40,6 @@ namespace {
 
 constexpr double kRadToDeg = 180.0 / M_PI;
 
-controller::WeightingMatrix make_weighting(const TaskSpec& spec, const std::string& override_name,
-                                           const robot::RobotModel& model) {
-  if (!override_name.empty()) return {model, controller::weighting_from_name(override_name)};
-  switch (spec.control.weighting.kind) {
-    case WeightingSpec::Kind::kIdentity: return {model, controller::Weighting::kIdentity};
-    case WeightingSpec::Kind::kPaper: return {model, controller::Weighting::kPaper};
-    case WeightingSpec::Kind::kInertia: return {model, controller::Weighting::kInertia};
-    case WeightingSpec::Kind::kVelocity: return {model, controller::Weighting::kVelocity};
-    case WeightingSpec::Kind::kDiagonal: {
-      const auto& d = spec.control.weighting.diagonal;
-      try {
-        return {model, Eigen::Map<const Eigen::VectorXd>(d.data(), static_cast<Eigen::Index>(d.size()))};
-      } catch (const std::invalid_argument& e) {
-        throw TaskFileError(spec.source_file, spec.control.weighting.line, e.what());
-      }
-    }
-  }
-  return {model, controller::Weighting::kIdentity};
-}
-
 // The task's model of the world must be the scene's nominal one: the controller knows
 // the nominal poses only, and a mismatch would be a silent modelling error.
 void check_frames(const TaskSpec& spec, const task::Task& task, const sim::EstopScene& scene) {
@@ -79,17 +59,6 @@ void check_frames(const TaskSpec& spec, const task::Task& task, const sim::Estop
   if (!close(X_f2_o2.inverse(), scene.nominal_grasp()))
     throw TaskFileError(spec.source_file, spec.o2_line,
                         "frames: chain f2_o2 is not the scene's nominal grasp (scene " + scene.config().source_file + ")");
-}
-
-// The most outputs with a rate limit in one state: the inequality rows the QP must hold.
-int max_rate_limits(const TaskSpec& spec) {
-  int most = 0;
-  for (const StateSpec& s : spec.states) {
-    int count = 0;
-    for (const OutputModeSpec& m : s.outputs) count += m.limit.has_value();
-    most = std::max(most, count);
-  }
-  return most;
 }
 
 struct LogColumns {
@@ -144,11 +113,7 @@ RunSummary run_assembly(const RunOptions& o) {
 
   task::Task task = compile_task(spec, compile_chain(spec, representation), n, scene_config.X_W_B, scene.sensor_in_flange());
   check_frames(spec, task, scene);
-  controller::ControllerSettings settings;
-  settings.sample_period = spec.control.period;
-  settings.damper.margin = spec.limits.joint_margin;
-  settings.max_rate_limits = max_rate_limits(spec);
-  controller::Controller ctrl(model, std::move(task), std::move(weighting), factory, settings);
+  controller::Controller ctrl(model, std::move(task), std::move(weighting), factory, controller_settings(spec));
   const task::Task& tk = ctrl.task();
   task::TaskData& td = ctrl.task_data();
 
@@ -210,7 +175,7 @@ RunSummary run_assembly(const RunOptions& o) {
   for (const char* c : {"Qw", "Qx", "Qy", "Qz", "phi_deg", "theta_deg", "psi_deg", "omega_redundant", "qp_status",
                         "qp_iterations", "solve_time_us", "step_time_us", "depth_mm", "tilt_deg", "slack"})
     columns.push_back(c);
-  RunLog log(columns, o.write_log && !o.out_dir.empty() ? max_samples : 0);
+  RunLog log(columns, o.write_log && (!o.out_dir.empty() || o.on_log) ? max_samples : 0);
   LogColumns lc{};
   {
     lc.t = log.column("t");
@@ -448,13 +413,12 @@ RunSummary run_assembly(const RunOptions& o) {
   summary.full_depth_mm = scene_config.button.body_length * 1e3;
   summary.final_tilt_deg = truth.tilt * kRadToDeg;
 
+  std::vector<std::string> state_names;
+  for (int s = 0; s < machine.state_count(); ++s) state_names.push_back(machine.state_name(s));
+  if (o.write_log && o.on_log) o.on_log(log, state_names);
   if (!o.out_dir.empty()) {
     fs::create_directories(o.out_dir);
-    if (o.write_log) {
-      std::vector<std::string> names;
-      for (int s = 0; s < machine.state_count(); ++s) names.push_back(machine.state_name(s));
-      log.write_csv((fs::path(o.out_dir) / "log.csv").string(), lc.state, names);
-    }
+    if (o.write_log) log.write_csv((fs::path(o.out_dir) / "log.csv").string(), lc.state, state_names);
     write_summary_json(summary, (fs::path(o.out_dir) / "summary.json").string());
     if (o.write_log && o.write_plots) plot_run(o.out_dir);
   }

@@ -1,5 +1,6 @@
 #include <quatasc/assembly/task_compiler.hpp>
 
+#include <algorithm>
 #include <array>
 #include <cctype>
 #include <cmath>
@@ -179,6 +180,49 @@ task::Task compile_task(const TaskSpec& spec, chain::FeatureChain chain, int num
   } catch (const std::invalid_argument& e) {
     throw TaskFileError(spec.source_file, line, std::string("task: ") + e.what());
   }
+}
+
+controller::WeightingMatrix make_weighting(const TaskSpec& spec, const std::string& override_name,
+                                           const robot::RobotModel& model) {
+  if (!override_name.empty()) return {model, controller::weighting_from_name(override_name)};
+  switch (spec.control.weighting.kind) {
+    case WeightingSpec::Kind::kIdentity: return {model, controller::Weighting::kIdentity};
+    case WeightingSpec::Kind::kPaper: return {model, controller::Weighting::kPaper};
+    case WeightingSpec::Kind::kInertia: return {model, controller::Weighting::kInertia};
+    case WeightingSpec::Kind::kVelocity: return {model, controller::Weighting::kVelocity};
+    case WeightingSpec::Kind::kDiagonal: {
+      const auto& d = spec.control.weighting.diagonal;
+      try {
+        return {model, Eigen::Map<const Eigen::VectorXd>(d.data(), static_cast<Eigen::Index>(d.size()))};
+      } catch (const std::invalid_argument& e) {
+        throw TaskFileError(spec.source_file, spec.control.weighting.line, e.what());
+      }
+    }
+  }
+  return {model, controller::Weighting::kIdentity};
+}
+
+namespace {
+
+// The most outputs with a rate limit in one state: the inequality rows the QP must hold.
+int max_rate_limits(const TaskSpec& spec) {
+  int most = 0;
+  for (const StateSpec& s : spec.states) {
+    int count = 0;
+    for (const OutputModeSpec& m : s.outputs) count += m.limit.has_value();
+    most = std::max(most, count);
+  }
+  return most;
+}
+
+}  // namespace
+
+controller::ControllerSettings controller_settings(const TaskSpec& spec) {
+  controller::ControllerSettings settings;
+  settings.sample_period = spec.control.period;
+  settings.damper.margin = spec.limits.joint_margin;
+  settings.max_rate_limits = max_rate_limits(spec);
+  return settings;
 }
 
 }  // namespace quatasc::assembly

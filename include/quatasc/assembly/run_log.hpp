@@ -20,6 +20,7 @@ class RunLog {
   void set(int c, double value) { data_(rows_ - 1, c) = value; }
   int column(const std::string& name) const;  ///< configuration time; throws if unknown
   int rows() const { return rows_; }
+  const std::vector<std::string>& columns() const { return columns_; }
   double at(int row, int c) const { return data_(row, c); }
   /// Writes the CSV; column `text_column` (e.g. the state) is written as
   /// text_values[int(value)] instead of a number. Throws std::runtime_error naming the path.

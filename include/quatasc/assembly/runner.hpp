@@ -5,6 +5,7 @@
 /// is logged and summarised. Nothing about a particular task is hard-coded here.
 
 #include <quatasc/assembly/fault_injection.hpp>
+#include <quatasc/assembly/run_log.hpp>
 #include <quatasc/assembly/run_summary.hpp>
 #include <quatasc/assembly/sample_view.hpp>
 #include <quatasc/assembly/sensor_monitor.hpp>
@@ -64,6 +65,10 @@ struct RunOptions {
   /// Called every control sample after the controller's command, before the servo gets it
   /// (tests assert on every command). Must not throw; empty: not called.
   std::function<void(const SampleView&)> on_sample;
+  /// Called once at the end of a run with write_log set, with the whole per-sample log
+  /// (log.csv's columns; its "state" column holds indices into `state_names`), whether
+  /// or not out_dir is set (the Python module returns it as arrays). Empty: not called.
+  std::function<void(const RunLog& log, const std::vector<std::string>& state_names)> on_log;
 };
 
 /// Runs one assembly to its end (success, safe stop or timeout) and returns its summary.

@@ -11,6 +11,8 @@
 
 #include <quatasc/assembly/task_spec.hpp>
 #include <quatasc/chain/feature_chain.hpp>
+#include <quatasc/controller/controller.hpp>
+#include <quatasc/controller/weighting.hpp>
 #include <quatasc/task/task.hpp>
 
 #include <string>
@@ -49,5 +51,16 @@ Eigen::Vector3d nearest_euler_angles(geometry::EulerSequence sequence, const Eig
 
 /// Maps a task-file output mode to the task layer's.
 task::ControlMode to_control_mode(OutputMode mode);
+
+/// The redundancy weighting M of `spec` (control.weighting), or the one named
+/// `override_name` ("identity", "paper", "inertia", "velocity") when that is not empty.
+/// Throws std::invalid_argument listing the valid names, or TaskFileError for a diagonal of
+/// the wrong size or sign. The model must outlive the result.
+controller::WeightingMatrix make_weighting(const TaskSpec& spec, const std::string& override_name,
+                                           const robot::RobotModel& model);
+
+/// The controller settings a task file gives: its control period, the joint margin of the
+/// position-limit dampers, and room for the most rate-limited free outputs of any state.
+controller::ControllerSettings controller_settings(const TaskSpec& spec);
 
 }  // namespace quatasc::assembly
