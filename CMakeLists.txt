@@ -9,6 +9,7 @@ project(quatasc VERSION 0.1.0 LANGUAGES CXX)
 option(QUATASC_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(QUATASC_BUILD_BENCHMARKS "Build the programs and micro-benchmarks in benchmarks/" ON)
 option(QUATASC_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
+option(QUATASC_PYTHON "Build the Python module quatasc (pybind11) into <build>/python/quatasc" ON)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -86,6 +87,9 @@ install(FILES ${PROJECT_BINARY_DIR}/quatascConfig.cmake ${PROJECT_BINARY_DIR}/qu
 
 if(QUATASC_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)
+endif()
+if(QUATASC_PYTHON)
+  add_subdirectory(src/python)
 endif()
 if(QUATASC_BUILD_TESTS)
   enable_testing()

@@ -1,0 +1,230 @@
+// quatasc.assembly: run(...) one simulated e-stop assembly (assembly/runner.hpp) and
+// compare(...) a sweep (benchmarks/bench, the code of `quatasc-bench run` and `compare`).
+//
+// The results are those of the programs, not re-derived here: `summary` is summary.json
+// (assembly::to_json, parsed), `log` holds log.csv's columns as arrays (the runner's own
+// log, at full precision), and compare's cells / paired / runs are compare.json
+// (bench::compare_json, parsed). Both calls release the GIL while they run.
+
+#include "bindings.hpp"
+#include "numpy_args.hpp"
+
+#include <quatasc/assembly/run_log.hpp>
+#include <quatasc/assembly/runner.hpp>
+#include <quatasc/assembly/task_compiler.hpp>
+#include <quatasc/controller/weighting.hpp>
+#include <quatasc/solvers/registry/registry.hpp>
+
+#include "bench/compare.hpp"
+#include "bench/report.hpp"
+
+#include <pybind11/stl.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <limits>
+#include <optional>
+#include <thread>
+
+namespace quatasc::python {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct RunResult {
+  py::dict summary;
+  py::dict log;
+};
+
+struct CompareResult {
+  py::list cells, paired, runs;
+  std::string provenance;
+};
+
+// The log as plain data, taken from the runner (which holds no Python objects).
+struct LogCopy {
+  std::vector<std::string> columns, state_names;
+  Eigen::MatrixXd values;  // rows × columns
+};
+
+py::object json_loads(const std::string& text) { return py::module_::import("json").attr("loads")(text); }
+
+double degrees(double deg) { return deg * M_PI / 180.0; }
+
+
+RunResult run(const std::optional<std::string>& task, const std::optional<std::string>& solver,
+              const std::optional<std::string>& weighting, const std::optional<std::string>& representation,
+              py::int_ seed, bool draw_uncertainty, py::handle case_offset, py::handle case_tilt,
+              double uncertainty_scale, const std::optional<std::string>& out_dir, bool write_plots,
+              std::optional<double> max_time, bool verbose) {
+  assembly::RunOptions o;
+  o.task_file = task.value_or("");
+  o.solver = solver.value_or("");
+  o.weighting = weighting.value_or("");
+  o.representation = representation.value_or("quaternion");
+  if (seed < py::int_(0)) throw py::value_error("seed: expected a non-negative integer below 2^64");
+  o.seed = seed.cast<std::uint64_t>();
+  o.draw_uncertainty = draw_uncertainty;
+  if (!(std::isfinite(uncertainty_scale) && uncertainty_scale >= 0))
+    throw py::value_error("uncertainty_scale: expected a finite value >= 0");
+  if (uncertainty_scale != 1.0 && !draw_uncertainty)
+    throw py::value_error("uncertainty_scale: needs draw_uncertainty=True (it scales the drawn ranges)");
+  o.uncertainty_scale = uncertainty_scale;
+  // As `quatasc-bench run` takes them: [dx_mm, dy_mm, dyaw_deg] and [roll_deg, pitch_deg].
+  py::array_t<double> keep;
+  if (!case_offset.is_none()) {
+    const auto v = vector_arg(case_offset, "case_offset", 3, keep);
+    o.case_offset = Eigen::Vector3d(v[0] * 1e-3, v[1] * 1e-3, degrees(v[2]));
+  }
+  if (!case_tilt.is_none()) {
+    const auto v = vector_arg(case_tilt, "case_tilt", 2, keep);
+    o.case_tilt = Eigen::Vector2d(degrees(v[0]), degrees(v[1]));
+    if (!(std::abs((*o.case_tilt)[0]) <= degrees(10) && std::abs((*o.case_tilt)[1]) <= degrees(10)))
+      throw py::value_error("case_tilt: each angle must lie within +-10 deg");
+  }
+  if (o.case_offset && !o.case_offset->allFinite()) throw py::value_error("case_offset: expected finite values");
+  o.out_dir = out_dir.value_or("");
+  o.write_plots = write_plots;
+  o.verbose = verbose;
+  if (max_time) o.max_time = *max_time;
+  LogCopy log;
+  o.on_log = [&log](const assembly::RunLog& l, const std::vector<std::string>& states) {
+    log.columns = l.columns();
+    log.state_names = states;
+    log.values.resize(l.rows(), static_cast<Eigen::Index>(log.columns.size()));
+    for (int r = 0; r < l.rows(); ++r)
+      for (Eigen::Index c = 0; c < log.values.cols(); ++c) log.values(r, c) = l.at(r, static_cast<int>(c));
+  };
+  assembly::RunSummary summary;
+  {
+    py::gil_scoped_release release;
+    summary = assembly::run_assembly(o);
+  }
+  RunResult result;
+  result.summary = json_loads(assembly::to_json(summary));
+  for (std::size_t c = 0; c < log.columns.size(); ++c) {
+    const auto column = log.values.col(static_cast<Eigen::Index>(c));
+    if (log.columns[c] == "state") {  // log.csv writes the state's name
+      py::list names;
+      for (Eigen::Index r = 0; r < column.size(); ++r) {
+        const auto k = static_cast<std::size_t>(column[r]);
+        names.append(k < log.state_names.size() ? log.state_names[k] : std::string("?"));
+      }
+      result.log[log.columns[c].c_str()] = py::module_::import("numpy").attr("array")(names, "str");
+    } else {
+      result.log[log.columns[c].c_str()] = copy_vector(column);
+    }
+  }
+  return result;
+}
+
+std::vector<std::string> name_list(const std::optional<std::vector<std::string>>& given,
+                                   const std::vector<std::string>& defaults, const char* option) {
+  const std::vector<std::string> names = given.value_or(defaults);
+  if (names.empty()) throw py::value_error(std::string(option) + ": empty list");
+  return names;
+}
+
+CompareResult compare(const std::optional<std::string>& task, const std::optional<std::vector<std::string>>& solvers_,
+                      const std::optional<std::vector<std::string>>& weightings,
+                      const std::optional<std::vector<std::string>>& representations, int seeds, py::int_ first_seed,
+                      double uncertainty_scale, std::optional<int> jobs, const std::string& shard,
+                      const std::optional<std::string>& out_dir, bool progress) {
+  bench::CompareOptions o;
+  o.task_file = task.value_or(assembly::default_task_file());
+  o.solvers = name_list(solvers_, o.solvers, "solvers");
+  o.weightings = name_list(weightings, o.weightings, "weightings");
+  o.representations = name_list(representations, o.representations, "representations");
+  // The library's own validators (each raises listing the valid names) before any run.
+  for (const auto& s : o.solvers) solvers::make(s);
+  for (const auto& w : o.weightings) controller::weighting_from_name(w);
+  for (const auto& r : o.representations) assembly::parse_representation(r);
+  if (seeds < 1 || seeds > 100000) throw py::value_error("seeds: expected 1..100000, got " + std::to_string(seeds));
+  if (first_seed < py::int_(0)) throw py::value_error("first_seed: expected a non-negative integer below 2^64");
+  o.seeds = seeds;
+  o.first_seed = first_seed.cast<std::uint64_t>();
+  if (!(std::isfinite(uncertainty_scale) && uncertainty_scale >= 0))
+    throw py::value_error("uncertainty_scale: expected a finite value >= 0");
+  o.uncertainty_scale = uncertainty_scale;
+  o.jobs = jobs.value_or(static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
+  if (o.jobs < 1 || o.jobs > 1024) throw py::value_error("jobs: expected 1..1024, got " + std::to_string(o.jobs));
+  const auto slash = shard.find('/');
+  try {
+    if (slash == std::string::npos) throw std::invalid_argument(shard);
+    std::size_t used_i = 0, used_n = 0;
+    o.shard_index = std::stoi(shard.substr(0, slash), &used_i);
+    o.shard_count = std::stoi(shard.substr(slash + 1), &used_n);
+    if (used_i != slash || used_n != shard.size() - slash - 1) throw std::invalid_argument(shard);
+  } catch (const std::exception&) {
+    throw py::value_error("shard: expected 'I/N', got '" + shard + "'");
+  }
+  if (o.shard_count < 1 || o.shard_index < 0 || o.shard_index >= o.shard_count)
+    throw py::value_error("shard: expected 0 <= I < N, got '" + shard + "'");
+  o.progress = progress;
+  // Without out_dir the sweep's scratch files (one row per run, traces) go to a temporary
+  // folder that is removed afterwards.
+  std::string scratch;
+  if (out_dir) {
+    o.out_dir = *out_dir;
+  } else {
+    std::string pattern = (fs::temp_directory_path() / "quatasc-compare-XXXXXX").string();
+    if (!mkdtemp(pattern.data())) throw py::value_error("compare: cannot create a temporary folder");
+    scratch = o.out_dir = pattern;
+  }
+  std::string json;
+  {
+    py::gil_scoped_release release;
+    try {
+      const bench::Table rows = bench::run_compare(o);
+      if (out_dir) bench::write_compare_outputs(rows, o.out_dir);
+      json = bench::compare_json(rows);
+    } catch (...) {
+      if (!scratch.empty()) fs::remove_all(scratch);
+      throw;
+    }
+    if (!scratch.empty()) fs::remove_all(scratch);
+  }
+  const py::dict parsed = json_loads(json);
+  CompareResult result;
+  result.cells = parsed["cells"];
+  result.paired = parsed["paired"];
+  result.runs = parsed["runs"];
+  result.provenance = parsed["provenance"].cast<std::string>();
+  return result;
+}
+
+}  // namespace
+
+void bind_assembly(py::module_& m) {
+  py::class_<RunResult>(m, "RunResult", "One assembly run: summary (summary.json) and log (log.csv's columns).")
+      .def_readonly("summary", &RunResult::summary, "dict with the fields of summary.json")
+      .def_readonly("log", &RunResult::log, "dict: log.csv's column name -> array (state: names)")
+      .def("__repr__", [](const RunResult& r) {
+        return "<quatasc.assembly.RunResult " + py::str(r.summary["reason"]).cast<std::string>() + ">";
+      });
+  py::class_<CompareResult>(m, "CompareResult", "A sweep: compare.json's cells, paired comparisons and runs.")
+      .def_readonly("cells", &CompareResult::cells, "one dict per solver x weighting x representation")
+      .def_readonly("paired", &CompareResult::paired, "one dict per paired comparison and measure")
+      .def_readonly("runs", &CompareResult::runs, "one dict per run (compare.csv's row)")
+      .def_readonly("provenance", &CompareResult::provenance);
+
+  m.def("run", &run, py::arg("task") = py::none(), py::arg("solver") = py::none(), py::arg("weighting") = py::none(),
+        py::arg("representation") = py::none(), py::arg("seed") = 0, py::arg("draw_uncertainty") = false,
+        py::arg("case_offset") = py::none(), py::arg("case_tilt") = py::none(), py::kw_only(),
+        py::arg("uncertainty_scale") = 1.0, py::arg("out_dir") = py::none(), py::arg("write_plots") = true,
+        py::arg("max_time") = py::none(), py::arg("verbose") = false,
+        "Runs one assembly as `quatasc-bench run` does (None: the task file's choice; task None: the default "
+        "task). case_offset [dx_mm, dy_mm, dyaw_deg], case_tilt [roll_deg, pitch_deg]: the truth, unknown to the "
+        "controller. out_dir: also write log.csv, summary.json (and the figures) there. Releases the GIL.");
+  m.def("compare", &compare, py::arg("task") = py::none(), py::arg("solvers") = py::none(),
+        py::arg("weightings") = py::none(), py::arg("representations") = py::none(), py::arg("seeds") = 2,
+        py::arg("first_seed") = 1, py::arg("uncertainty_scale") = 1.0, py::arg("jobs") = py::none(),
+        py::arg("shard") = "0/1", py::arg("out_dir") = py::none(), py::arg("progress") = false,
+        "The sweep of `quatasc-bench compare` (same options; each run in a child process, jobs at a time). "
+        "out_dir: also write compare.csv, compare.md, compare.json and the plots there. Releases the GIL.");
+  m.def("default_task_file", &assembly::default_task_file, "data/tasks/estop_insertion.yaml of the source tree.");
+}
+
+}  // namespace quatasc::python

@@ -1,0 +1,40 @@
+// The compiled extension quatasc._quatasc: submodules mirror the C++ layers (robot,
+// geometry, qp, controller, assembly); quatasc/__init__.py re-exports them.
+//
+// Errors: a configuration error of the C++ library (a std::runtime_error such as
+// TaskFileError, UrdfError or a .qp reader error, or a std::invalid_argument) reaches
+// Python as ValueError with the C++ message unchanged ("file:line: field: what").
+
+#include "bindings.hpp"
+
+#include <stdexcept>
+
+namespace py = pybind11;
+
+PYBIND11_MODULE(_quatasc, m) {
+  m.doc() = "quatasc: constraint-based robot task control (iTaSC) with quaternions; see README.md, section Python.";
+  m.attr("__version__") = QUATASC_VERSION;
+
+  // Local to this module: other pybind11 modules in the process keep their own mapping.
+  py::register_local_exception_translator([](std::exception_ptr p) {
+    try {
+      if (p) std::rethrow_exception(p);
+    } catch (const py::builtin_exception& e) {
+      e.set_error();  // py::value_error & co. derive from std::runtime_error: keep their type
+    } catch (const std::runtime_error& e) {
+      PyErr_SetString(PyExc_ValueError, e.what());
+    }
+  });
+
+  auto geometry = m.def_submodule("geometry", "Quaternions [w, x, y, z] and Euler angles of the 12 sequences (intrinsic).");
+  quatasc::python::bind_geometry(geometry);
+  auto robot = m.def_submodule("robot", "Serial robot models from URDF: forward kinematics, Jacobian, inertia.");
+  quatasc::python::bind_robot(robot);
+  auto qp = m.def_submodule("qp", "The dense QP, .qp files and the solver backends.");
+  quatasc::python::bind_qp(qp);
+  auto controller = m.def_submodule("controller", "The per-sample controller (kinematics, loop closure, rows, QP).");
+  quatasc::python::bind_chain_builders(controller);
+  quatasc::python::bind_controller(controller);
+  auto assembly = m.def_submodule("assembly", "The simulated e-stop assembly: run one, compare a sweep.");
+  quatasc::python::bind_assembly(assembly);
+}
