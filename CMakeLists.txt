@@ -88,7 +88,10 @@ install(FILES ${PROJECT_BINARY_DIR}/quatascConfig.cmake ${PROJECT_BINARY_DIR}/qu
 if(QUATASC_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)
 endif()
-if(QUATASC_PYTHON)
+if(QUATASC_PYTHON AND QUATASC_SANITIZE)
+  # python3 is not built with the sanitizers: it cannot load a sanitized extension.
+  message(STATUS "QUATASC_PYTHON: not built with QUATASC_SANITIZE")
+elseif(QUATASC_PYTHON)
   add_subdirectory(src/python)
 endif()
 if(QUATASC_BUILD_TESTS)

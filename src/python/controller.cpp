@@ -23,6 +23,7 @@
 #include <cmath>
 #include <limits>
 #include <memory>
+#include <optional>
 
 namespace quatasc::python {
 
@@ -47,7 +48,7 @@ class PyController {
   // From a task file: robot, chain, outputs, weighting, solver, period and joint margin as the
   // file says (solver / weighting overridable); robot base and sensor frame from its scene.
   PyController(const std::string& task_file, const std::string& solver, const std::string& weighting,
-               const std::string& representation) {
+               const std::string& representation, const std::optional<controller::ControllerSettings>& settings) {
     const assembly::TaskSpec spec = assembly::load_task_file(task_file);
     const assembly::Representation r = assembly::parse_representation(representation);
     model_ = std::make_shared<robot::RobotModel>(
@@ -58,7 +59,7 @@ class PyController {
     auto factory = solver_factory(solver.empty() ? spec.control.solver : solver);
     controller_ = std::make_unique<controller::Controller>(*model_, std::move(task),
                                                            assembly::make_weighting(spec, weighting, *model_), factory,
-                                                           assembly::controller_settings(spec));
+                                                           settings.value_or(assembly::controller_settings(spec)));
     initial_q_ = spec.robot.initial_q;
     finish_setup();
   }
@@ -219,10 +220,13 @@ void bind_controller(py::module_& m) {
 
   py::class_<PyController> c(m, "Controller",
                              "The per-sample controller: q, wrench -> kinematics, loop closure, rows, QP -> qdot.");
-  c.def(py::init<const std::string&, const std::string&, const std::string&, const std::string&>(), py::arg("task_file"),
-        py::kw_only(), py::arg("solver") = "", py::arg("weighting") = "", py::arg("representation") = "quaternion",
-        "From a task file (YAML): robot, chain, outputs, weighting, solver and settings as the file says ('' keeps "
-        "them). Every output starts free; set modes and references, or hold_current() after measure().")
+  c.def(py::init<const std::string&, const std::string&, const std::string&, const std::string&,
+                 const std::optional<controller::ControllerSettings>&>(),
+        py::arg("task_file"), py::kw_only(), py::arg("solver") = "", py::arg("weighting") = "",
+        py::arg("representation") = "quaternion", py::arg("settings") = py::none(),
+        "From a task file (YAML): robot, chain, outputs, weighting, solver and settings (period, joint margin, rate "
+        "limits) as the file says ('' / None keeps them). Every output starts free; set modes and references, or "
+        "hold_current() after measure().")
       .def(py::init([](std::shared_ptr<robot::RobotModel> model, const task::Task& task, py::handle weighting,
                        const std::string& solver, py::object settings) {
              return PyController(std::move(model), task, weighting, solver,

@@ -11,6 +11,9 @@ add_test(NAME install.consumer
     "-DGENERATOR=${CMAKE_GENERATOR}"
     -DDATA_DIR=${CMAKE_INSTALL_DATADIR}
     -DBUILD_TYPE=${CMAKE_BUILD_TYPE}
+    "-DPYTHON=$<$<TARGET_EXISTS:quatasc_python>:${Python3_EXECUTABLE}>"
+    "-DPYTHON_INSTALL_DIR=${QUATASC_PYTHON_INSTALL_DIR}"
     -P ${CMAKE_CURRENT_SOURCE_DIR}/run_consumer.cmake)
-# The consumer itself checks the pose it prints and exits non-zero on a mismatch.
+# The consumer itself checks the pose it prints and exits non-zero on a mismatch; with the
+# Python module built, the installed package is imported from the prefix and used.
 set_tests_properties(install.consumer PROPERTIES LABELS "install" TIMEOUT 600)

@@ -1,7 +1,7 @@
 # The Python module's tests (pytest), one ctest test per test file so that ctest runs them
 # in parallel. They import quatasc from <build>/python and find the programs they compare
 # with (quatasc-bench, quatasc-qp, the kinematics reference below) through the environment.
-if(NOT QUATASC_PYTHON)
+if(NOT TARGET quatasc_python)
   return()
 endif()
 

@@ -123,11 +123,21 @@ def test_configuration_errors_raise_value_error():
 
 
 def test_run_releases_the_gil():
-    ticks = 0
-    thread = threading.Thread(target=lambda: quatasc.assembly.run(max_time=1.0, write_plots=False))
+    span = {}
+
+    def worker():
+        span["begin"] = time.perf_counter()
+        quatasc.assembly.run(max_time=6.0, write_plots=False)  # into contact: a few hundred ms
+        span["end"] = time.perf_counter()
+
+    thread = threading.Thread(target=worker)
+    ticks = []
     thread.start()
-    time.sleep(0.05)
     while thread.is_alive():
-        ticks += 1
+        ticks.append(time.perf_counter())
+        time.sleep(0.001)  # gives the GIL away; getting it back needs the worker not to hold it
     thread.join()
-    assert ticks > 1000  # the main thread kept running Python while the run went on
+    assert span["end"] - span["begin"] > 0.05
+    inside = [t for t in ticks if span["begin"] + 0.02 < t < span["end"] - 0.02]
+    # With the GIL held through the run the main thread could not tick inside it at all.
+    assert len(inside) > 0.2 * (span["end"] - span["begin"] - 0.04) / 0.001
