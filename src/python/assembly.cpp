@@ -9,6 +9,7 @@
 #include "bindings.hpp"
 #include "numpy_args.hpp"
 
+#include <quatasc/assembly/fault_injection.hpp>
 #include <quatasc/assembly/run_log.hpp>
 #include <quatasc/assembly/runner.hpp>
 #include <quatasc/assembly/task_compiler.hpp>
@@ -58,7 +59,8 @@ RunResult run(const std::optional<std::string>& task, const std::optional<std::s
               const std::optional<std::string>& weighting, const std::optional<std::string>& representation,
               py::int_ seed, bool draw_uncertainty, py::handle case_offset, py::handle case_tilt,
               double uncertainty_scale, const std::optional<std::string>& out_dir, bool write_plots,
-              std::optional<double> max_time, bool verbose) {
+              std::optional<double> max_time, const std::vector<std::string>& inject_faults,
+              const std::vector<std::string>& free_space_states, bool verbose) {
   assembly::RunOptions o;
   o.task_file = task.value_or("");
   o.solver = solver.value_or("");
@@ -89,6 +91,8 @@ RunResult run(const std::optional<std::string>& task, const std::optional<std::s
   o.write_plots = write_plots;
   o.verbose = verbose;
   if (max_time) o.max_time = *max_time;
+  for (const auto& f : inject_faults) o.faults.push_back(assembly::parse_fault_spec(f));  // as --inject-fault
+  o.sensor_monitor.free_space_states = free_space_states;
   LogCopy log;
   o.on_log = [&log](const assembly::RunLog& l, const std::vector<std::string>& states) {
     log.columns = l.columns();
@@ -214,10 +218,13 @@ void bind_assembly(py::module_& m) {
         py::arg("representation") = py::none(), py::arg("seed") = 0, py::arg("draw_uncertainty") = false,
         py::arg("case_offset") = py::none(), py::arg("case_tilt") = py::none(), py::kw_only(),
         py::arg("uncertainty_scale") = 1.0, py::arg("out_dir") = py::none(), py::arg("write_plots") = true,
-        py::arg("max_time") = py::none(), py::arg("verbose") = false,
+        py::arg("max_time") = py::none(), py::arg("inject_faults") = std::vector<std::string>{},
+        py::arg("free_space_states") = std::vector<std::string>{}, py::arg("verbose") = false,
         "Runs one assembly as `quatasc-bench run` does (None: the task file's choice; task None: the default "
         "task). case_offset [dx_mm, dy_mm, dyaw_deg], case_tilt [roll_deg, pitch_deg]: the truth, unknown to the "
-        "controller. out_dir: also write log.csv, summary.json (and the figures) there. Releases the GIL.");
+        "controller. out_dir: also write log.csv, summary.json (and the figures) there. inject_faults: "
+        "['stale@3,samples=10', ...] as --inject-fault; free_space_states as --free-space-state; max_time [s] ends "
+        "the run early. Releases the GIL.");
   m.def("compare", &compare, py::arg("task") = py::none(), py::arg("solvers") = py::none(),
         py::arg("weightings") = py::none(), py::arg("representations") = py::none(), py::arg("seeds") = 2,
         py::arg("first_seed") = 1, py::arg("uncertainty_scale") = 1.0, py::arg("jobs") = py::none(),

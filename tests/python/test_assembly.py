@@ -105,6 +105,15 @@ def test_case_offset_and_tilt_are_given_as_the_cli_takes_them():
     assert r.summary["stopped_at_max_time"] and len(r.log["t"]) == 25
 
 
+def test_injected_fault_stops_the_run_as_in_the_program():
+    r = quatasc.assembly.run(inject_faults=["nan@1.0"], max_time=3.0)
+    s = r.summary
+    assert not s["success"] and s["fault_sample"] == 250 and s["fault_time_s"] == pytest.approx(1.0)
+    assert s["reason"].startswith("sensor fault: ") and s["injected_sensor_samples"] >= 1
+    with pytest.raises(ValueError, match="bogus"):
+        quatasc.assembly.run(inject_faults=["bogus@1"])
+
+
 def test_configuration_errors_raise_value_error():
     bad = SOURCE_DIR / "tests" / "assembly" / "bad_tasks" / "unknown_output.yaml"
     with pytest.raises(ValueError, match=rf"^{re.escape(str(bad))}:21: state 'approach': unknown output 'zz'; "

@@ -1,4 +1,5 @@
-"""examples/python run as documented (compare_weightings on a small grid: two runs)."""
+"""examples/python and the README's Python example run as documented (compare_weightings on a
+small grid: two runs)."""
 import os
 import re
 import subprocess
@@ -35,3 +36,20 @@ def test_compare_weightings():
     for row in rows.values():
         assert re.fullmatch(r"[01]/1", row[1]) and float(row[2]) > 0  # inserted k/1, wrist motion
     assert "paper - identity: motion_wrist_rad" in r.stdout
+
+
+def test_readme_python_example_runs_as_documented():
+    readme = (SOURCE_DIR / "README.md").read_text()
+    block = readme.split("## Python", 1)[1].split("```python\n", 1)[1].split("```", 1)[0]
+    scope = {}
+    cwd = os.getcwd()
+    os.chdir(SOURCE_DIR)  # the example's paths are relative to the repository root
+    try:
+        exec(compile(block, "README.md", "exec"), scope)
+    finally:
+        os.chdir(cwd)
+    assert abs(scope["X_BT"][:3, 3] - [0.515, 0, 0.712]).max() < 1e-12
+    assert scope["r"].status == "solved" and scope["r"].objective == 1.25 and scope["r"].iterations == 0
+    assert list(scope["r"].x) == [0.5, 0.5] and list(scope["r"].y_eq) == [-1.5]
+    assert abs(scope["Q"] - [0.951, 0.310, 0, 0]).max() < 1e-3
+    assert scope["run"].summary["success"] and len(scope["run"].log["Fz"]) == scope["run"].summary["samples"]
