@@ -59,7 +59,4 @@ geometry::EulerSequence sequence_arg(py::handle object);
 /// A new 1-D float64 array holding a copy of `v`.
 py::array_t<double> copy_vector(const Eigen::Ref<const Eigen::VectorXd>& v);
 
-/// Copies `view` into `out` of the same size (no allocation).
-inline void copy_into(const StridedVector& view, Eigen::VectorXd& out) { out = view; }
-
 }  // namespace quatasc::python

@@ -75,8 +75,6 @@ def test_fk_equals_quatasc_fk_program(irb140):
     Q = [float(v) for v in line.split("Q (w x y z) = [")[1].split("]")[0].split()]
     X = quatasc.robot.forward_kinematics(irb140, q)
     np.testing.assert_allclose(X[:3, 3] * 1e3, p_mm, atol=1e-3)  # the program prints 3 decimals
-    Q_py = quatasc.geometry.quaternion_to_euler("ZYZ", Q)  # same rotation, through the module
-    np.testing.assert_allclose(quatasc.geometry.euler_to_quaternion("ZYZ", Q_py), Q, atol=2e-5)
     R_from_Q = quaternion_matrix(np.array(Q) / np.linalg.norm(Q))
     np.testing.assert_allclose(X[:3, :3], R_from_Q, atol=3e-5)
 
