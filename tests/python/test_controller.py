@@ -151,3 +151,32 @@ def test_builder_and_mode_errors(irb140):
         c.set_mode("wx", "force")  # an angular-velocity output takes torque, not force
     with pytest.raises(ValueError, match=r"weighting: expected shape \(6,\), got \(5,\)"):
         Controller(irb140, readme_task(irb140), weighting=np.ones(5))
+
+
+def test_pose_task_on_the_seven_joint_robot(seven_dof):
+    """Another robot (prismatic and continuous joints, one redundant DOF): o1 = world, chi_f = tip position
+    and orientation; the tip moves 1 cm along each axis and keeps its orientation."""
+    chain = (ChainBuilder().frame_f1().translation("x", "x").translation("y", "y").translation("z", "z")
+             .quaternion("Q").frame_f2().build())
+    builder = TaskBuilder(chain, seven_dof.dof)
+    for a in "xyz":
+        builder.feature_output(a, a).angular_velocity_output("w" + a, "Q", a)
+    c = Controller(seven_dof, builder.build(), weighting="identity")
+    q = (np.clip(seven_dof.lower_limits, -1, 1) + np.clip(seven_dof.upper_limits, -1, 1)) / 2 + 0.1
+    X0 = quatasc.robot.forward_kinematics(seven_dof, q)
+    assert c.measure(q, np.zeros(6))
+    np.testing.assert_allclose(c.y[[0, 2, 4]], X0[:3, 3], atol=1e-9)  # outputs x, wx, y, wy, z, wz
+    for name in c.output_names:
+        c.set_mode(name, "position")
+        c.set_gains(name, 2.0, 0.0)
+    c.hold_current()
+    target = X0[:3, 3] + [0.01, -0.01, 0.01]
+    for i, a in enumerate("xyz"):
+        c.set_position_reference(a, target[i])
+    for _ in range(1500):
+        step = c.update(q, np.zeros(6))
+        assert step.qp_status == "solved"
+        q = q + 0.004 * step.qdot
+    X = quatasc.robot.forward_kinematics(seven_dof, q)
+    np.testing.assert_allclose(X[:3, 3], target, atol=1e-6)
+    np.testing.assert_allclose(X[:3, :3], X0[:3, :3], atol=1e-8)
