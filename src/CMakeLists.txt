@@ -47,3 +47,24 @@ quatasc_add_library(quatasc_assembly assembly
   PRIVATE_DEPS yaml-cpp)
 # The programs' default task file (data/tasks/estop_insertion.yaml) is found through this.
 target_compile_definitions(quatasc_assembly PRIVATE QUATASC_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+
+# quatasc::hardware — ABB EGM and ATI Net F/T (RDT) clients over UDP. Needs protobuf
+# (egm.proto, compiled by protoc at build time); independent of sim/ and of Bullet.
+if(QUATASC_WITH_HARDWARE)
+  find_package(Protobuf REQUIRED)
+  set(QUATASC_EGM_GEN ${CMAKE_CURRENT_BINARY_DIR}/hardware_generated)
+  file(MAKE_DIRECTORY ${QUATASC_EGM_GEN})
+  add_custom_command(
+    OUTPUT ${QUATASC_EGM_GEN}/egm.pb.cc ${QUATASC_EGM_GEN}/egm.pb.h
+    COMMAND protobuf::protoc --cpp_out=${QUATASC_EGM_GEN} -I ${CMAKE_CURRENT_SOURCE_DIR}/hardware
+            ${CMAKE_CURRENT_SOURCE_DIR}/hardware/egm.proto
+    DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/hardware/egm.proto protobuf::protoc
+    COMMENT "protoc: egm.proto"
+    VERBATIM)
+  file(GLOB QUATASC_HARDWARE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/hardware/*.cpp)
+  quatasc_add_library(quatasc_hardware hardware
+    SOURCES ${QUATASC_HARDWARE_SOURCES} ${QUATASC_EGM_GEN}/egm.pb.cc
+    PUBLIC_DEPS Eigen3::Eigen
+    PRIVATE_DEPS protobuf::libprotobuf)
+  target_include_directories(quatasc_hardware PRIVATE ${QUATASC_EGM_GEN})
+endif()
