@@ -76,13 +76,7 @@ EgmWait EgmClient::wait(std::chrono::nanoseconds timeout) {
   }
 }
 
-bool EgmClient::answer(const Eigen::VectorXd& qdot) {
-  if (!has_message_) return false;
-  const bool valid = qdot.size() == settings_.dof && qdot.allFinite();
-  if (valid)
-    qdot_sent_ = qdot;
-  else
-    qdot_sent_.setZero();
+bool EgmClient::send_current() {
   out_.seqno = ++own_seqno_;
   const Clock::time_point now = Clock::now();
   out_.tm_ms = static_cast<std::uint32_t>(std::chrono::duration_cast<std::chrono::milliseconds>(now - t_start_).count());
@@ -94,6 +88,24 @@ bool EgmClient::answer(const Eigen::VectorXd& qdot) {
     ++stats_.sent;
   else
     ++stats_.send_failures;
+  return sent;
+}
+
+bool EgmClient::hold() {
+  if (!has_message_) return false;
+  qdot_sent_.setZero();
+  ++holds_;
+  return send_current();
+}
+
+bool EgmClient::answer(const Eigen::VectorXd& qdot) {
+  if (!has_message_) return false;
+  const bool valid = qdot.size() == settings_.dof && qdot.allFinite();
+  if (valid)
+    qdot_sent_ = qdot;
+  else
+    qdot_sent_.setZero();
+  const bool sent = send_current();
   const double latency = std::chrono::duration<double>(Clock::now() - t_received_).count();
   latency_.add(latency);
   if (latency > settings_.period) ++stats_.deadline_misses;

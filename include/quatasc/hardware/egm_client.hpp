@@ -67,6 +67,17 @@ class EgmClient {
   /// no message has been accepted yet or the send failed.
   bool answer(const Eigen::VectorXd& qdot);
 
+  /// Sends zero speed (planned.joints = q()) to the robot without a message to answer: what a
+  /// loop sends when the robot has gone quiet (LinkWatchdog kHold), so that a controller that
+  /// still hears the PC stops. False when no message was ever accepted or the send failed.
+  bool hold();
+  /// Holds sent.
+  std::uint64_t holds() const { return holds_; }
+  /// Time since the last accepted message (since construction before the first) [s].
+  double since_last_message() const {
+    return std::chrono::duration<double>(Clock::now() - t_received_).count();
+  }
+
   /// True once a message has been accepted.
   bool has_message() const { return has_message_; }
   /// Measured joint positions of the last accepted message [rad].
@@ -92,6 +103,8 @@ class EgmClient {
   const UdpEndpoint& local() const { return socket_.local(); }
 
  private:
+  bool send_current();  // sends qdot_sent_ with planned = q + qdot_sent h
+
   EgmClientSettings settings_;
   UdpSocket socket_;
   EgmCodec codec_;
@@ -103,6 +116,7 @@ class EgmClient {
   bool has_message_ = false;
   std::uint32_t last_seqno_ = 0;
   std::uint32_t own_seqno_ = 0;
+  std::uint64_t holds_ = 0;
   Clock::time_point t_start_, t_received_;
   LinkStatistics stats_;
   LatencyHistogram latency_;
