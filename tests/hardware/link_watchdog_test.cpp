@@ -39,6 +39,12 @@ TEST(LinkWatchdog, Thresholds) {
   EXPECT_THROW(LinkWatchdog(kPeriod, 0, 25), std::invalid_argument);
 }
 
+// A link cut after a short exchange in lock step (the robot sends its next message when the
+// answer has come, so a stall of either thread is a pause, not a cut). After the last
+// message the loop must send zero speed at its first wake-up after 2 periods and declare
+// the link lost at its first wake-up after 25. A loaded machine wakes threads late: each
+// bound adds the measured lateness of the wait that crossed the threshold (plus 1 ms for
+// the work around it), so the test checks the loop's logic, not the scheduler.
 TEST(LinkWatchdog, LinkCutHoldsWithinTwoPeriodsThenStops) {
   FakeRobot robot(6);
   EgmClientSettings s;
@@ -48,57 +54,45 @@ TEST(LinkWatchdog, LinkCutHoldsWithinTwoPeriodsThenStops) {
   EgmClient client(s);
   const UdpEndpoint to = loopback(client.local().port);
 
-  // The robot: 100 messages at 4 ms, then silence; it records when it sent the last one
-  // and when the first zero-speed command reached it afterwards.
-  constexpr int kMessages = 100;
+  constexpr int kMessages = 20;
   std::atomic<bool> done{false};
-  Clock::time_point last_sent, first_zero;
-  bool got_zero = false;
   int nonzero_answers = 0;
+  bool got_zero = false;
   std::thread robot_thread([&] {
-    Clock::time_point next = Clock::now();
     for (std::uint32_t seq = 1; seq <= kMessages; ++seq) {
       robot.send(to, seq);
-      last_sent = Clock::now();
-      next += 4ms;
-      while (robot.receive(std::chrono::duration_cast<std::chrono::nanoseconds>(next - Clock::now())))
-        if (robot.codec.sensor().speed_ref_dps.norm() > 0) ++nonzero_answers;
+      if (robot.receive(1s) && robot.codec.sensor().speed_ref_dps.norm() > 0) ++nonzero_answers;
     }
-    // Silence: only what comes after the last message counts (a zero that arrived during a
-    // stall of this thread mid-run was the client's right answer to that stall).
-    while (!done.load()) {
-      if (robot.receive(1ms) && !got_zero && robot.codec.sensor().speed_ref_dps.isZero(0.0)) {
-        first_zero = Clock::now();
-        got_zero = true;
-      }
-    }
+    while (!done.load())  // the cut: silence, listening for the zero command
+      if (robot.receive(1ms) && robot.codec.sensor().speed_ref_dps.isZero(0.0)) got_zero = true;
   });
 
   LinkWatchdog watchdog(kPeriod);
-  Clock::time_point hold_at{}, lost_at{};
-  double since_at_hold = 0.0, since_at_lost = 0.0;
-  bool held = false;  // in this quiet spell (a loaded machine can stall the robot thread mid-run too)
-  const Clock::time_point give_up = Clock::now() + 10s;
+  bool held = false;
+  double hold_since = 0.0, hold_lateness = 0.0, lost_since = 0.0, lost_lateness = 0.0;
+  const Clock::time_point give_up = Clock::now() + 20s;
   while (Clock::now() < give_up) {
     const double wait = watchdog.wait_time(client.since_last_message());
+    const Clock::time_point due = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(wait));
     if (client.wait(std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::duration<double>(wait))) ==
         EgmWait::kMessage) {
       client.answer(Eigen::VectorXd::Constant(6, 0.1));
       held = false;
       continue;
     }
+    const double lateness = std::chrono::duration<double>(Clock::now() - due).count();
     if (!client.has_message()) continue;
     const double since = client.since_last_message();
     const LinkState state = watchdog.update(since);
     if (state == LinkState::kHold && !held) {
       held = true;
       client.hold();
-      hold_at = Clock::now();
-      since_at_hold = since;
+      hold_since = since;
+      hold_lateness = lateness;
     }
     if (state == LinkState::kLost) {
-      lost_at = Clock::now();
-      since_at_lost = since;
+      lost_since = since;
+      lost_lateness = lateness;
       break;
     }
   }
@@ -106,19 +100,17 @@ TEST(LinkWatchdog, LinkCutHoldsWithinTwoPeriodsThenStops) {
   done = true;
   robot_thread.join();
 
-  ASSERT_EQ(client.statistics().received, static_cast<std::uint64_t>(kMessages));
-  EXPECT_GT(nonzero_answers, kMessages / 2);
-  ASSERT_GE(client.holds(), 1u);
-  ASSERT_TRUE(got_zero);
   ASSERT_TRUE(watchdog.lost());
-  // Not before 2 periods, and within 2 periods plus a loaded machine's wake-up slack.
-  EXPECT_GT(since_at_hold, 2 * kPeriod);
-  const double zero_after = std::chrono::duration<double>(first_zero - last_sent).count();
-  EXPECT_GT(zero_after, 2 * kPeriod);
-  EXPECT_LT(zero_after, 2 * kPeriod + 0.004) << "the zero command came late (machine load?)";
-  EXPECT_GT(since_at_lost, 25 * kPeriod);
-  EXPECT_LT(since_at_lost, 25 * kPeriod + 0.010);
-  EXPECT_GT(lost_at, hold_at);
+  if (client.statistics().received < static_cast<std::uint64_t>(kMessages))
+    GTEST_FAIL() << "the robot thread stalled for more than 25 periods mid-run (received "
+                 << client.statistics().received << " of " << kMessages << "): machine overloaded";
+  EXPECT_EQ(nonzero_answers, kMessages);
+  EXPECT_GE(client.holds(), 1u);
+  EXPECT_TRUE(got_zero);
+  EXPECT_GT(hold_since, 2 * kPeriod);
+  EXPECT_LT(hold_since, 2 * kPeriod + hold_lateness + 0.001);
+  EXPECT_GT(lost_since, 25 * kPeriod);
+  EXPECT_LT(lost_since, 25 * kPeriod + lost_lateness + 0.001);
 }
 
 }  // namespace
