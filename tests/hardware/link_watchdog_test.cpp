@@ -56,15 +56,25 @@ TEST(LinkWatchdog, LinkCutHoldsWithinTwoPeriodsThenStops) {
 
   constexpr int kMessages = 20;
   std::atomic<bool> done{false};
-  int nonzero_answers = 0;
-  bool got_zero = false;
+  int nonzero_answers = 0, zeros = 0;
+  bool got_zero_after_cut = false;
+  // Every datagram the robot gets is either an answer (q̇ = 0.1) or a hold (q̇ = 0); a stall
+  // of the robot thread mid-run makes the client hold, and that hold may come first.
+  const auto take = [&](bool after_cut) {
+    if (robot.codec.sensor().speed_ref_dps.isZero(0.0)) {
+      ++zeros;
+      got_zero_after_cut = got_zero_after_cut || after_cut;
+    } else {
+      ++nonzero_answers;
+    }
+  };
   std::thread robot_thread([&] {
     for (std::uint32_t seq = 1; seq <= kMessages; ++seq) {
       robot.send(to, seq);
-      if (robot.receive(1s) && robot.codec.sensor().speed_ref_dps.norm() > 0) ++nonzero_answers;
+      if (robot.receive(1s)) take(false);
     }
-    while (!done.load())  // the cut: silence, listening for the zero command
-      if (robot.receive(1ms) && robot.codec.sensor().speed_ref_dps.isZero(0.0)) got_zero = true;
+    while (!done.load())  // the cut: silence, listening
+      if (robot.receive(1ms)) take(true);
   });
 
   LinkWatchdog watchdog(kPeriod);
@@ -106,7 +116,8 @@ TEST(LinkWatchdog, LinkCutHoldsWithinTwoPeriodsThenStops) {
                  << client.statistics().received << " of " << kMessages << "): machine overloaded";
   EXPECT_EQ(nonzero_answers, kMessages);
   EXPECT_GE(client.holds(), 1u);
-  EXPECT_TRUE(got_zero);
+  EXPECT_EQ(static_cast<std::uint64_t>(zeros), client.holds());
+  EXPECT_TRUE(got_zero_after_cut);
   EXPECT_GT(hold_since, 2 * kPeriod);
   EXPECT_LT(hold_since, 2 * kPeriod + hold_lateness + 0.001);
   EXPECT_GT(lost_since, 25 * kPeriod);
