@@ -23,7 +23,7 @@ function(quatasc_add_gtest name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${ARG_LABELS}")
 endfunction()
 
-foreach(layer support_test geometry robot chain task qp solvers controller sim assembly benchmarks hostile fuzz install python)
+foreach(layer support_test geometry robot chain task qp solvers controller sim assembly umbrella benchmarks hostile fuzz install python)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/CMakeLists.txt)
     add_subdirectory(${layer})
   endif()

@@ -14,6 +14,7 @@ run(${CMAKE_COMMAND} -S ${CONSUMER_SOURCE_DIR} -B ${CONSUMER_BUILD_DIR} -G "${GE
     -DCMAKE_BUILD_TYPE=${BUILD_TYPE} -DCMAKE_PREFIX_PATH=${PREFIX} -DCMAKE_FIND_USE_PACKAGE_REGISTRY=OFF)
 run(${CMAKE_COMMAND} --build ${CONSUMER_BUILD_DIR})
 run(${CONSUMER_BUILD_DIR}/consumer ${PREFIX}/${DATA_DIR}/quatasc/robots/irb140.urdf)
+run(${CONSUMER_BUILD_DIR}/consumer_umbrella ${PREFIX}/${DATA_DIR}/quatasc/tasks/estop_insertion.yaml)
 # The Python package as installed (a path relative to the prefix: the default one).
 if(PYTHON AND NOT IS_ABSOLUTE "${PYTHON_INSTALL_DIR}")
   set(site ${PREFIX}/${PYTHON_INSTALL_DIR})

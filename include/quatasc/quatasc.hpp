@@ -1,0 +1,76 @@
+#pragma once
+/// \file
+/// The whole public API of quatasc in one include:
+///
+///   #include <quatasc/quatasc.hpp>
+///   target_link_libraries(app PRIVATE quatasc::quatasc)
+///
+/// One line per public header, layer by layer in the order of DESIGN §1 (each layer needs
+/// only those above it). Research code that links a single layer can include that layer's
+/// headers instead (`quatasc::core` needs only Eigen). The headers of every layer are always
+/// installed and none of them includes a third-party header other than Eigen (Bullet,
+/// Ipopt, urdfdom and yaml-cpp stay inside the sources), so nothing here is conditional;
+/// the link line decides which layers a program uses. tests/umbrella/ checks that every
+/// public header is listed here (a backend's internal headers, such as active_set's
+/// dual_engine.hpp, are not).
+
+// geometry: conventions, quaternions, Euler sequences, twists and wrenches (quatasc::core)
+#include <quatasc/geometry/conventions.hpp>
+#include <quatasc/geometry/euler.hpp>
+#include <quatasc/geometry/quaternion.hpp>
+#include <quatasc/geometry/spatial.hpp>
+
+// robot: serial model, FK, Jacobian, inertia (quatasc::core); URDF loading (quatasc::urdf)
+#include <quatasc/robot/robot_model.hpp>
+#include <quatasc/robot/urdf.hpp>
+
+// chain: feature chains, their kinematics, loop closure (quatasc::core)
+#include <quatasc/chain/feature_chain.hpp>
+#include <quatasc/chain/kinematics.hpp>
+#include <quatasc/chain/loop_closure.hpp>
+
+// task: outputs, constraint rows, controllers, orientation and Euler references (quatasc::core)
+#include <quatasc/task/euler_references.hpp>
+#include <quatasc/task/orientation_control.hpp>
+#include <quatasc/task/pseudoinverse.hpp>
+#include <quatasc/task/task.hpp>
+#include <quatasc/task/task_data.hpp>
+
+// qp: problem, solution, status, solver interface, .qp files (quatasc::core)
+#include <quatasc/qp/problem.hpp>
+#include <quatasc/qp/qp_file.hpp>
+#include <quatasc/qp/solver.hpp>
+
+// solvers: the backends (quatasc::solver_<name>) and the registry (quatasc::solvers)
+#include <quatasc/solvers/active_set/active_set_solver.hpp>
+#include <quatasc/solvers/ipopt/ipopt_solver.hpp>
+#include <quatasc/solvers/pinv/pinv_solver.hpp>
+#include <quatasc/solvers/registry/registry.hpp>
+
+// controller: weighting, velocity QP, the per-sample pipeline (quatasc::core)
+#include <quatasc/controller/controller.hpp>
+#include <quatasc/controller/velocity_qp.hpp>
+#include <quatasc/controller/weighting.hpp>
+
+// sim: Bullet scene, servo, F/T sensor (quatasc::sim; the headers need no Bullet)
+#include <quatasc/sim/diagnostics.hpp>
+#include <quatasc/sim/estop_scene.hpp>
+#include <quatasc/sim/ft_sensor.hpp>
+#include <quatasc/sim/scene_config.hpp>
+#include <quatasc/sim/servo.hpp>
+#include <quatasc/sim/uncertainty.hpp>
+
+// assembly: task files, state machine, runner, logs, figures (quatasc::assembly)
+#include <quatasc/assembly/fault_injection.hpp>
+#include <quatasc/assembly/plots.hpp>
+#include <quatasc/assembly/run_log.hpp>
+#include <quatasc/assembly/run_summary.hpp>
+#include <quatasc/assembly/runner.hpp>
+#include <quatasc/assembly/sample_view.hpp>
+#include <quatasc/assembly/search_pattern.hpp>
+#include <quatasc/assembly/sensor_monitor.hpp>
+#include <quatasc/assembly/state_machine.hpp>
+#include <quatasc/assembly/statistics.hpp>
+#include <quatasc/assembly/task_compiler.hpp>
+#include <quatasc/assembly/task_file.hpp>
+#include <quatasc/assembly/task_spec.hpp>
