@@ -131,7 +131,7 @@ Status ActiveSetSolver::solve(const qp::Problem& p, const qp::Solution* warm_sta
     s.iterations = 0;
     s.objective = 0.0;
     s.primal_residual = s.dual_residual = qp::kInf;
-    s.status = Status::kNumericalError;
+    s.status = Status::kInvalidInput;
     return s.status;
   }
   const int n = dims_.n, n_ineq = dims_.n_ineq;

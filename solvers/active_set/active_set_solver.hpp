@@ -28,8 +28,9 @@
 ///
 /// Statuses: kSolved; kInfeasible (x is the last iterate, finite); kIterationLimit (x is
 /// the last iterate, finite); kNumericalError for non-finite data (NaN or ±inf anywhere
-/// but in the bounds, NaN in the bounds), an H that is not positive definite, or sizes
-/// that differ from setup() (x = 0 where its size allows, residuals = +inf). A lower
+/// but in the bounds, NaN in the bounds) or an H that is not positive definite;
+/// kInvalidInput for a solve() before setup() or with sizes that differ from setup()'s
+/// (x = 0 where its size allows, residuals = +inf). A lower
 /// bound of +inf or an upper bound of −inf gives kInfeasible with x = 0.
 ///
 /// Solution::iterations counts the working-set changes after the equality rows and the

@@ -320,7 +320,8 @@ qp::Status IpoptSolver::solve(const qp::Problem& p, const qp::Solution* /*warm_s
   if (!impl_ || p.dimensions() != dims_ || s.x.size() != n || s.y_eq.size() != dims_.n_eq ||
       s.z_c.size() != dims_.n_ineq || s.z_b.size() != n || s.active_b.size() != n ||
       s.active_c.size() != dims_.n_ineq) {
-    s.status = qp::Status::kNumericalError;
+    // Misuse (before setup, other sizes): a status, since solve() must not throw.
+    s.status = qp::Status::kInvalidInput;
     return s.status;
   }
   try {

@@ -36,6 +36,7 @@
 ///   Infeasible_Problem_Detected                   → kInfeasible
 ///   Maximum_Iterations_Exceeded, Maximum_CpuTime_Exceeded → kIterationLimit
 ///   every other value, and any exception         → kNumericalError
+///   solve() before setup(), or other sizes        → kInvalidInput (Ipopt is not called)
 /// scale = 1 + ‖g‖∞ + ‖Hx‖∞ + ‖b_eq‖∞. solution.primal_residual and dual_residual are
 /// recomputed from the data and say what was reached.
 /// On a status other than kSolved, x is Ipopt's last iterate if finite, else 0.

@@ -153,7 +153,7 @@ qp::Status PinvSolver::solve(const qp::Problem& p, const qp::Solution* /*warm_st
       s.z_c.size() != dims_.n_ineq || s.z_b.size() != n || s.active_b.size() != n ||
       s.active_c.size() != dims_.n_ineq) {
     // Misuse that cannot be reported by a throw here: leave the solution untouched.
-    s.status = qp::Status::kNumericalError;
+    s.status = qp::Status::kInvalidInput;
     return s.status;
   }
   auto finish = [&](qp::Status status) {

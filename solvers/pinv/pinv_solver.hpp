@@ -12,7 +12,8 @@
 ///
 /// Factorizations: H by Cholesky (or its reciprocal diagonal when
 /// Problem::hessian_is_diagonal), S by a diagonally pivoted LDLᵀ, all written here on
-/// buffers sized by setup(); solve() neither allocates nor throws.
+/// buffers sized by setup(); solve() neither allocates nor throws. A solve() before setup()
+/// or with other sizes than setup()'s answers kInvalidInput and leaves x untouched.
 ///
 /// Rank deficiency and damping. The pivoted LDLᵀ reveals the rank of S: a pivot below
 /// `PinvSettings::singular_threshold` times the largest diagonal of S marks the remaining

@@ -202,8 +202,8 @@ void bind_qp(py::module_& m) {
                        "One solve. Multipliers (one convention for every backend): H x + g + A_eq^T y_eq + C^T z_c "
                        "+ z_b = 0, z > 0 only at an upper bound, z < 0 only at a lower one.")
       .def_property_readonly("status", [](const PyResult& r) { return qp::to_string(r.solution.status); },
-                             "'solved', 'infeasible', 'iteration_limit', 'numerical_error' or 'unsupported' (as "
-                             "quatasc-qp solve prints)")
+                             "'solved', 'infeasible', 'iteration_limit', 'numerical_error', 'unsupported' or "
+                             "'invalid_input' (as quatasc-qp solve prints)")
       .def_property_readonly("x", [](PyResult& r) -> Eigen::VectorXd& { return r.solution.x; },
                              py::return_value_policy::reference_internal, "n; finite (zero unless solved)")
       .def_readonly("objective", &PyResult::objective,

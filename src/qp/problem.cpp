@@ -35,6 +35,7 @@ const char* to_string(Status status) {
     case Status::kIterationLimit: return "iteration_limit";
     case Status::kNumericalError: return "numerical_error";
     case Status::kUnsupported: return "unsupported";
+    case Status::kInvalidInput: return "invalid_input";
   }
   return "unknown";
 }

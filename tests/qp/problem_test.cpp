@@ -29,6 +29,10 @@ TEST(Problem, StatusNames) {
   EXPECT_STREQ(qp::to_string(qp::Status::kIterationLimit), "iteration_limit");
   EXPECT_STREQ(qp::to_string(qp::Status::kNumericalError), "numerical_error");
   EXPECT_STREQ(qp::to_string(qp::Status::kUnsupported), "unsupported");
+  EXPECT_STREQ(qp::to_string(qp::Status::kInvalidInput), "invalid_input");
+  // kNumStatuses counts them all: the last one is named, the one past it is not.
+  EXPECT_EQ(static_cast<int>(qp::Status::kInvalidInput), qp::kNumStatuses - 1);
+  EXPECT_STREQ(qp::to_string(static_cast<qp::Status>(qp::kNumStatuses)), "unknown");
 }
 
 // min ½x² − x subject to x ≤ 0.5: x = 0.5, z_b = +0.5 (stationarity 0.5 − 1 + 0.5 = 0).

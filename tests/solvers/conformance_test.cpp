@@ -139,6 +139,40 @@ TEST_P(Conformance, WarmStartSequences) {
   EXPECT_EQ(checked, solvers::make(name)->capabilities().inequalities ? wanted : 0);
 }
 
+// Misuse is kInvalidInput, never a numerical status: solve() before setup(), and a
+// problem or solution of other sizes than setup()'s (each dimension in turn). The same
+// solver then still solves a problem of its dimensions.
+TEST_P(Conformance, MisuseIsInvalidInput) {
+  const std::string name = GetParam();
+  qp::Problem p({3, 1, 0});
+  p.A_eq << 1.0, 1.0, 1.0;
+  p.b_eq << 1.0;
+  qp::Solution s;
+  s.resize(p.dimensions());
+  auto solver = solvers::make(name);
+  EXPECT_EQ(solver->solve(p, nullptr, s), qp::Status::kInvalidInput) << "before setup";
+  EXPECT_EQ(s.status, qp::Status::kInvalidInput);
+  EXPECT_TRUE(s.x.allFinite());
+  solver->setup(p.dimensions());
+  for (const qp::Dimensions other : {qp::Dimensions{4, 1, 0}, qp::Dimensions{3, 2, 0}, qp::Dimensions{3, 1, 1}}) {
+    SCOPED_TRACE(name + ": other dimensions " + std::to_string(other.n) + ", " + std::to_string(other.n_eq) + ", " +
+                 std::to_string(other.n_ineq));
+    qp::Problem wrong(other);
+    wrong.A_eq.setOnes();
+    wrong.b_eq.setOnes();
+    qp::Solution for_wrong;
+    for_wrong.resize(other);
+    EXPECT_EQ(solver->solve(wrong, nullptr, for_wrong), qp::Status::kInvalidInput) << "problem";
+    EXPECT_TRUE(for_wrong.x.allFinite());
+    qp::Solution wrong_solution;
+    wrong_solution.resize(other);
+    EXPECT_EQ(solver->solve(p, nullptr, wrong_solution), qp::Status::kInvalidInput) << "solution";
+  }
+  EXPECT_EQ(solver->solve(p, nullptr, s), qp::Status::kSolved);
+  EXPECT_NEAR(s.x.sum(), 1.0, 1e-8);
+  EXPECT_STREQ(qp::to_string(qp::Status::kInvalidInput), "invalid_input");
+}
+
 INSTANTIATE_TEST_SUITE_P(Backends, Conformance, ::testing::ValuesIn(solvers::available()),
                          [](const auto& info) { return info.param; });
 

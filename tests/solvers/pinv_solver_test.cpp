@@ -222,7 +222,7 @@ TEST(PinvSolver, BadDataIsAStatusNotANan) {
   solver.setup(qp::Dimensions{6, 4, 0});
   s.resize(p.dimensions());
   s.x.setConstant(7.0);
-  EXPECT_EQ(solver.solve(p, nullptr, s), qp::Status::kNumericalError);
+  EXPECT_EQ(solver.solve(p, nullptr, s), qp::Status::kInvalidInput);
   EXPECT_EQ(s.x[0], 7.0);
 }
 

@@ -67,7 +67,7 @@ struct RunSummary {
   bool velocity_limits_respected = true;
   TimingStats step_time_us;           ///< one controller step (loop closure + rows + QP)
   TimingStats solve_time_us;          ///< the QP solve alone
-  std::array<int, 5> qp_status_counts{};  ///< indexed by qp::Status
+  std::array<int, qp::kNumStatuses> qp_status_counts{};  ///< indexed by qp::Status
   int qp_not_solved = 0;
   int samples = 0;
 

@@ -67,9 +67,14 @@ enum class Status : std::uint8_t {
   kIterationLimit,  ///< the iteration limit was reached before optimality
   kNumericalError,  ///< a factorization broke down or a non-finite number appeared
   kUnsupported,     ///< the problem needs a feature the backend lacks (e.g. inequalities for pinv)
+  kInvalidInput,    ///< the call was misused: solve() before setup(), or a problem or solution
+                    ///< whose sizes differ from setup()'s; nothing was solved (never a numerical failure)
 };
 
-/// "solved", "infeasible", "iteration_limit", "numerical_error", "unsupported".
+/// Number of Status values (for tables indexed by status).
+inline constexpr int kNumStatuses = 6;
+
+/// "solved", "infeasible", "iteration_limit", "numerical_error", "unsupported", "invalid_input".
 const char* to_string(Status status);
 
 /// Which side of a constraint is active in the solution (or in a warm start).

@@ -1,9 +1,11 @@
 #pragma once
 /// \file
 /// The one interface every QP backend implements (solvers/pinv, solvers/active_set,
-/// solvers/ipopt). Two channels, as in OSQP: misuse (wrong sizes, solve before setup)
-/// is a programming error caught at setup time; "this problem has no good answer" is a
-/// Status.
+/// solvers/ipopt). Two channels, as in OSQP: misuse is a programming error, "this problem
+/// has no good answer" is a numerical status. setup() throws on bad dimensions; solve(),
+/// which must not throw, answers misuse (called before setup(), or with a problem or
+/// solution of other sizes than setup()'s) with Status::kInvalidInput, never with
+/// kNumericalError.
 
 #include <quatasc/qp/problem.hpp>
 
@@ -29,7 +31,8 @@ class Solver {
   /// the caller to the same dimensions). `warm_start` is a previous solution (it may be
   /// `&solution` itself) or nullptr for a cold start. A real-time-safe backend neither
   /// allocates nor throws here; no backend throws. On any status other than kSolved,
-  /// solution.x is finite (zero unless the backend documents otherwise).
+  /// solution.x is finite (zero unless the backend documents otherwise). Misuse returns
+  /// kInvalidInput (see the file comment) and sets solution.status to it.
   virtual Status solve(const Problem& problem, const Solution* warm_start,
                        Solution& solution) noexcept = 0;
 };

@@ -169,9 +169,9 @@ TEST(ActiveSetApi, MisuseIsAStatusNotAThrow) {
   qp::Problem p({2, 1, 0});
   qp::Solution s;
   s.resize(p.dimensions());
-  EXPECT_EQ(solver.solve(p, nullptr, s), Status::kNumericalError);  // before setup
+  EXPECT_EQ(solver.solve(p, nullptr, s), Status::kInvalidInput);  // before setup
   solver.setup({3, 1, 0});
-  EXPECT_EQ(solver.solve(p, nullptr, s), Status::kNumericalError);  // other sizes
+  EXPECT_EQ(solver.solve(p, nullptr, s), Status::kInvalidInput);  // other sizes
   EXPECT_THROW(solver.setup({-1, 0, 0}), std::invalid_argument);
   EXPECT_STREQ(solver.name(), "active_set");
   const qp::Capabilities caps = solver.capabilities();
