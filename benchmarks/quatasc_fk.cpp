@@ -96,7 +96,8 @@ int run(int argc, char** argv) {
       "urdf", po::value(&urdf)->default_value(default_urdf()), "URDF file")(
       "base", po::value(&base)->default_value("base_link"), "base link of the chain")(
       "tip", po::value(&tip)->default_value("tool0"), "tip link of the chain")(
-      "q", po::value(&q_text), "joint positions q1,...,qn [rad, m]; without it: named IRB140 configurations");
+      "q", po::value(&q_text), "joint positions q1,...,qn [rad, m]; without it: named IRB140 configurations")(
+      "strict", "refuse link inertias that break the triangle inequality (default: load them, with a warning)");
   po::variables_map vm;
   po::store(po::parse_command_line(argc, argv, options), vm);
   if (vm.count("help")) {
@@ -105,7 +106,12 @@ int run(int argc, char** argv) {
   }
   po::notify(vm);
 
-  const RobotModel model = quatasc::robot::load_urdf(urdf, base, tip);
+  std::vector<std::string> warnings;
+  quatasc::robot::UrdfOptions load_options;
+  load_options.strict = vm.count("strict") > 0;
+  load_options.warnings = &warnings;
+  const RobotModel model = quatasc::robot::load_urdf(urdf, base, tip, load_options);
+  for (const std::string& w : warnings) std::fprintf(stderr, "quatasc-fk: warning: %s\n", w.c_str());
   std::printf("%s: %s -> %s, %d joints (%s)\n", model.name.c_str(), base.c_str(), tip.c_str(), model.dof(),
               urdf.c_str());
   if (vm.count("q")) {

@@ -72,7 +72,14 @@ RunSummary run_assembly(const RunOptions& o) {
   // ---- configuration (may allocate and throw) -------------------------------------------
   const TaskSpec spec = load_task_file(o.task_file.empty() ? default_task_file() : o.task_file);
   const Representation representation = parse_representation(o.representation);
-  robot::RobotModel model = robot::load_urdf(spec.robot.urdf, spec.robot.base_link, spec.robot.tip_link);
+  // Lenient: the controller needs kinematics and M(q), which an inertia breaking the
+  // triangle inequality leaves well defined; the simulation does not use link inertias.
+  std::vector<std::string> urdf_warnings;
+  robot::UrdfOptions urdf_options;
+  urdf_options.warnings = &urdf_warnings;
+  robot::RobotModel model = robot::load_urdf(spec.robot.urdf, spec.robot.base_link, spec.robot.tip_link, urdf_options);
+  if (o.verbose)
+    for (const std::string& w : urdf_warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
   const int n = model.dof();
   const sim::SceneConfig scene_config = sim::load_scene(spec.scene);
   if (std::abs(scene_config.simulation.control_period - spec.control.period) > 1e-12)

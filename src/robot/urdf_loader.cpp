@@ -154,13 +154,14 @@ std::string num(double v) {
 }
 
 // Checks a link's <inertial>: finite, non-negative mass; finite inertia that is positive
-// semi-definite and obeys the triangle inequality of principal moments (a physical body).
-void check_inertial(const urdf::Link& link, const std::string& file, const std::string& xml) {
+// semi-definite. Principal moments that break the triangle inequality (no rigid body has
+// them) are refused with options.strict, else reported as a warning.
+void check_inertial(const urdf::Link& link, const std::string& file, const std::string& xml,
+                    const UrdfOptions& options) {
   if (!link.inertial) return;
   const urdf::Inertial& in = *link.inertial;
-  const auto fail = [&](const std::string& what) {
-    throw UrdfError(where(file, xml, "link", link.name) + ": link '" + link.name + "': <inertial>: " + what);
-  };
+  const auto prefix = [&] { return where(file, xml, "link", link.name) + ": link '" + link.name + "': <inertial>: "; };
+  const auto fail = [&](const std::string& what) { throw UrdfError(prefix() + what); };
   if (!std::isfinite(in.mass) || in.mass < 0.0 || in.mass > 1e9)
     fail("<mass value=" + num(in.mass) + ">: must be finite, non-negative and at most 1e9 kg");
   Eigen::Matrix3d I;
@@ -168,11 +169,15 @@ void check_inertial(const urdf::Link& link, const std::string& file, const std::
   if (!I.allFinite() || I.cwiseAbs().maxCoeff() > 1e9) fail("<inertia>: values must be finite and at most 1e9 kg m^2");
   const Eigen::Vector3d p = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(I, Eigen::EigenvaluesOnly).eigenvalues();
   const double tol = 1e-9 * std::max(1.0, p.cwiseAbs().maxCoeff());
-  if (p.minCoeff() < -tol || p(0) + p(1) < p(2) - tol) {
-    std::ostringstream text;
-    text << "<inertia>: principal moments (" << p(0) << ", " << p(1) << ", " << p(2)
-         << ") kg m^2 must be non-negative and each at most the sum of the other two";
-    fail(text.str());
+  std::ostringstream moments;
+  moments << "principal moments (" << p(0) << ", " << p(1) << ", " << p(2) << ") kg m^2";
+  if (p.minCoeff() < -tol) fail("<inertia>: " + moments.str() + " must be non-negative");
+  if (p(0) + p(1) < p(2) - tol) {  // ascending: the two smallest against the largest
+    std::ostringstream what;
+    what << "<inertia>: " << moments.str() << " break the triangle inequality (" << p(0) << " + " << p(1) << " < "
+         << p(2) << "), so they are not the inertia of a rigid body";
+    if (options.strict) fail(what.str() + " (refused by the strict load)");
+    if (options.warnings) options.warnings->push_back(prefix() + what.str() + "; loaded as written");
   }
 }
 
@@ -210,7 +215,7 @@ const char* joint_type_name(int type) {
 }
 
 RobotModel build_model(const std::string& xml, const std::string& file, const std::string& base_link,
-                       const std::string& tip_link) {
+                       const std::string& tip_link, const UrdfOptions& options) {
   check_xml_depth(xml, file);
   std::string messages;
   const urdf::ModelInterfaceSharedPtr urdf_model = parse_collecting(xml, file, messages);
@@ -257,7 +262,11 @@ RobotModel build_model(const std::string& xml, const std::string& file, const st
       throw UrdfError(at() + ": joint '" + name + "': <limit velocity=" + num(uj->limits->velocity) +
                       " effort=" + num(uj->limits->effort) + ">: must not be negative");
   }
-  for (const auto& [name, link] : urdf_model->links_) check_inertial(*link, file, xml);
+  // Warnings only once the whole file is accepted: a refused file reports its error alone.
+  std::vector<std::string> warnings;
+  UrdfOptions checking = options;
+  checking.warnings = &warnings;
+  for (const auto& [name, link] : urdf_model->links_) check_inertial(*link, file, xml, checking);
 
   const urdf::LinkConstSharedPtr base = urdf_model->getLink(base_link);
   if (!base) throw UrdfError(file + ": base link '" + base_link + "' not found (no <link name=\"" + base_link + "\">)");
@@ -371,22 +380,24 @@ RobotModel build_model(const std::string& xml, const std::string& file, const st
         stack.push_back({child, item.body, item.X_body_link * to_isometry(child_joint->parent_to_joint_origin_transform)});
     }
   }
+  if (options.warnings) options.warnings->insert(options.warnings->end(), warnings.begin(), warnings.end());
   return model;
 }
 
 }  // namespace
 
-RobotModel load_urdf(const std::string& file, const std::string& base_link, const std::string& tip_link) {
+RobotModel load_urdf(const std::string& file, const std::string& base_link, const std::string& tip_link,
+                     const UrdfOptions& options) {
   std::ifstream in(file);
   if (!in) throw UrdfError(file + ": cannot open the URDF file (does it exist and is it readable?)");
   std::ostringstream text;
   text << in.rdbuf();
-  return build_model(text.str(), file, base_link, tip_link);
+  return build_model(text.str(), file, base_link, tip_link, options);
 }
 
 RobotModel load_urdf_string(const std::string& xml, const std::string& base_link, const std::string& tip_link,
-                            const std::string& name_for_messages) {
-  return build_model(xml, name_for_messages, base_link, tip_link);
+                            const std::string& name_for_messages, const UrdfOptions& options) {
+  return build_model(xml, name_for_messages, base_link, tip_link, options);
 }
 
 }  // namespace quatasc::robot

@@ -4,6 +4,7 @@
 quatasc_add_gtest(robot_tests
   SOURCES
     urdf_loader_test.cpp
+    urdf_inertia_options_test.cpp
     kinematics_test.cpp
     inertia_test.cpp
   LIBS quatasc_robot quatasc_urdf
@@ -17,3 +18,11 @@ quatasc_add_gtest(robot_no_allocation_test
   LIBS quatasc_robot quatasc_urdf
   LABELS robot)
 target_compile_definitions(robot_no_allocation_test PRIVATE QUATASC_ROBOT_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+
+# quatasc-fk reports the lenient load's warning and refuses the file with --strict.
+if(TARGET quatasc-fk)
+  add_test(NAME robot.fk_inertia_warning
+    COMMAND ${CMAKE_COMMAND} -DFK=$<TARGET_FILE:quatasc-fk> -DURDF=${CMAKE_CURRENT_SOURCE_DIR}/data/panda_link6_inertia.urdf
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/fk_inertia_warning.cmake)
+  set_tests_properties(robot.fk_inertia_warning PROPERTIES LABELS robot TIMEOUT 60)
+endif()

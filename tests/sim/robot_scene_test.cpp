@@ -13,6 +13,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <limits>
 
 namespace quatasc::sim {
@@ -159,6 +160,38 @@ TEST(RobotScene, Irb140UrdfDescendsOntoTheCaseUnderJointVelocityControl) {
   EXPECT_LT(k * c.simulation.control_period, 0.43);
   EXPECT_GT(g.num_contacts, 0);
   EXPECT_LT((g.X_W_T.translation() - X_W_T.translation()).head<2>().norm(), 5e-4);
+}
+
+// The URDF's link inertias do not reach the physics (see EstopScene's constructor): a
+// model whose link inertias are unphysical (triangle inequality broken, as a lenient URDF
+// load lets through) and masses changed gives the same readings, step for step.
+TEST(RobotScene, LinkInertiasOfTheUrdfDoNotChangeTheSimulation) {
+  const robot::RobotModel model =
+      robot::load_urdf(std::string(QUATASC_TEST_DATA_DIR) + "/robots/irb140.urdf", "base_link", "tool0");
+  robot::RobotModel odd = model;
+  for (robot::Joint& j : odd.joints) {
+    j.body.mass *= 3.0;
+    j.body.inertia = Eigen::Vector3d(0.00134, 0.00430, 0.00596).asDiagonal();  // 0.00134 + 0.00430 < 0.00596
+  }
+  const SceneConfig c = config();
+  const Eigen::Isometry3d X_W_C = c.casing.X_W_C_nominal;
+  const Eigen::Isometry3d X_W_T = testing::pose(X_W_C.linear(), X_W_C * Eigen::Vector3d(-0.03, 0, 0.002));
+  const Eigen::Isometry3d X_W_F = testing::flange_for_tip_nominal(c, X_W_T, c.gripper.X_G_T_nominal);
+  const Eigen::VectorXd q0 =
+      flange_ik(model, c.X_W_B.inverse() * X_W_F, (Eigen::VectorXd(6) << 0, 0.4, 0.3, 0, 0.9, 0).finished());
+  EstopScene a(c, model, q0, no_uncertainty());
+  EstopScene b(c, odd, q0, no_uncertainty());
+  Eigen::VectorXd qdot = Eigen::VectorXd::Zero(6);
+  qdot[1] = 0.02;  // pushes the tool onto the case: the readings change
+  double largest = 0.0;
+  for (int k = 0; k < 60; ++k) {
+    const StepResult ra = a.step(qdot), rb = b.step(qdot);
+    ASSERT_TRUE(ra.physics_ok && rb.physics_ok);
+    EXPECT_EQ(ra.sensor->wrench, rb.sensor->wrench) << k;
+    largest = std::max(largest, ra.sensor->wrench.norm());
+  }
+  EXPECT_GT(largest, 0.1);  // the comparison saw a changing wrench, not only zeros
+  EXPECT_EQ(a.q(), b.q());
 }
 
 }  // namespace

@@ -112,7 +112,12 @@ std::string physics_engine();
 class EstopScene {
  public:
   /// Robot mode: the kinematic robot `model` (tip = flange, tool0) starts at rest at q0;
-  /// its base is at config.X_W_B. The model is copied. Validates the config; builds the
+  /// its base is at config.X_W_B. The model is copied. Only its kinematics and joint limits
+  /// are used: the links are not Bullet bodies (the servo and FK move the flange), and
+  /// every simulated mass (gripper, button) comes from the scene file's shapes. So the
+  /// URDF's link inertias never reach the physics, and a model loaded without
+  /// robot::UrdfOptions::strict (inertias that break the triangle inequality: a warning)
+  /// simulates exactly as a consistent one (tests/sim/robot_scene_test.cpp). Validates the config; builds the
   /// world; lets the tool settle for config.simulation.settle_time with the flange held
   /// (no contact expected there) and tares the sensor; time() is then 0.
   /// Throws std::invalid_argument on bad input.
