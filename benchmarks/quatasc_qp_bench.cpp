@@ -3,7 +3,8 @@
 //
 // Residuals are recomputed from the data with qp::kkt_residuals (not taken from the
 // backend). Success = status "solved" and relative objective error
-// |f − f*| / max(1, |f*|) ≤ tolerance. Time = median wall time of one solve() call
+// |f − f*| / max(1, |f*|) ≤ tolerance; for a file whose reference is `objective inf`
+// (infeasible), success = status "infeasible" (and "solved" is a failure). Time = median wall time of one solve() call
 // (setup excluded). Summary time: shifted geometric mean exp(mean(log(t + s))) − s with
 // s = 10 µs, (a) over the problems solved successfully by every backend that solved at
 // least one, so the backends are compared on the same problems, and (b) over all
@@ -103,11 +104,8 @@ Row run_one(const std::string& problem_name, const qp::QpFile& file, const qp::P
     row.dual = kkt.stationarity;
     row.complementarity = kkt.complementarity;
   }
-  if (row.status == qp::Status::kSolved) {
-    row.objective = problem.objective(solution.x) + file.r;
-    row.rel_error = qp::relative_objective_error(row.objective, row.reference);
-    row.success = row.rel_error <= tolerance;
-  }
+  if (row.status == qp::Status::kSolved) row.objective = problem.objective(solution.x) + file.r;
+  row.success = bench_success(file, row.status, row.objective, tolerance, &row.rel_error);
   return row;
 }
 
@@ -127,6 +125,16 @@ void write_csv(const std::string& path, const std::vector<Row>& rows) {
 
 }  // namespace
 
+bool bench_success(const qp::QpFile& file, qp::Status status, double objective, double tolerance,
+                   double* rel_error) {
+  if (rel_error) *rel_error = NAN;
+  if (file.reference_infeasible()) return status == qp::Status::kInfeasible;
+  if (status != qp::Status::kSolved) return false;
+  const double e = qp::relative_objective_error(objective, file.objective);
+  if (rel_error) *rel_error = e;
+  return e <= tolerance;
+}
+
 int run_qp_bench(const QpBenchOptions& options) {
   namespace fs = std::filesystem;
   for (const auto& s : options.solvers) solvers::make(s);  // unknown names fail before any work
@@ -142,7 +150,8 @@ int run_qp_bench(const QpBenchOptions& options) {
   std::cout << "# quatasc-qp bench: " << files.size() << " problems from " << options.directory
             << ", " << options.repeat << " cold solve(s) each, median time\n"
             << "# machine: " << machine_description() << "\n"
-            << "# success: status solved and relative objective error <= " << options.tolerance << "\n\n";
+            << "# success: status solved and relative objective error <= " << options.tolerance
+            << " (status infeasible where the file says 'objective inf')\n\n";
   std::printf("| %-9s | %4s | %4s | %-10s | %-15s | %22s | %9s | %9s | %9s | %6s | %12s |\n", "problem", "n",
               "rows", "solver", "status", "objective", "rel.err", "primal", "dual", "iter", "time [us]");
   std::printf("|%s|%s|%s|%s|%s|%s|%s|%s|%s|%s|%s|\n", std::string(11, '-').c_str(), std::string(6, '-').c_str(),

@@ -2,6 +2,8 @@
 /// \file
 /// `quatasc-qp bench`: every backend on every .qp file of a folder.
 
+#include <quatasc/qp/qp_file.hpp>
+
 #include <string>
 #include <vector>
 
@@ -15,6 +17,13 @@ struct QpBenchOptions {
   double shift_us = 10.0;             ///< shift of the shifted geometric mean [µs]
   std::string csv;                    ///< per-problem CSV (and <stem>_summary.csv); empty = none
 };
+
+/// Whether one solve counts as a success: for a file with `objective inf` the status
+/// kInfeasible (and nothing else, kSolved included); otherwise kSolved with a relative
+/// objective error |objective − f*| / max(1, |f*|) ≤ tolerance (`objective` includes r).
+/// Writes that error to *rel_error when given (NaN where no objective is compared).
+bool bench_success(const qp::QpFile& file, qp::Status status, double objective, double tolerance,
+                   double* rel_error = nullptr);
 
 /// Runs the benchmark, prints the tables to stdout; returns the process exit code.
 /// Throws std::runtime_error for an unreadable folder or file, std::invalid_argument for

@@ -182,7 +182,11 @@ QpFile parse_qp(std::istream& in, const std::string& source) {
   for (long i = 0; i < m; ++i)
     if (f.l[i] > f.u[i])
       rd.fail("u[" + std::to_string(i) + "]", "l = " + std::to_string(f.l[i]) + " > u = " + std::to_string(f.u[i]));
-  f.objective = rd.number(rd.keyword_value("objective", "<value>"), "objective", false);
+  // `objective inf`: the reference answer is "infeasible", the minimum over an empty set.
+  // Only +inf means that; -inf (an unbounded problem) is not a reference answer.
+  f.objective = rd.number(rd.keyword_value("objective", "<value>"), "objective", true);
+  if (f.objective == -kInf)
+    rd.fail("objective", "-inf is not allowed; 'objective inf' marks an infeasible problem, otherwise give a finite value");
   std::vector<std::string> rest;
   if (rd.next(rest)) rd.fail("objective", "unexpected content after the last section: " + quoted(rd.line()));
   return f;

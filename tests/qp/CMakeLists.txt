@@ -4,6 +4,7 @@ quatasc_add_gtest(qp_file_test
   SOURCES qp_file_test.cpp
   LIBS quatasc_qp
   LABELS qp)
+target_compile_definitions(qp_file_test PRIVATE QUATASC_TEST_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 
 quatasc_add_gtest(qp_problem_test
   SOURCES problem_test.cpp
@@ -14,3 +15,11 @@ quatasc_add_gtest(velocity_qp_test
   SOURCES velocity_qp_test.cpp velocity_qp_rows_test.cpp
   LIBS quatasc_controller quatasc_solvers
   LABELS qp)
+
+# `quatasc-qp bench` counts `objective inf` files right (bench_infeasible.cmake).
+if(TARGET quatasc-qp)
+  add_test(NAME qp.bench_counts_infeasible_references
+    COMMAND ${CMAKE_COMMAND} -DQP=$<TARGET_FILE:quatasc-qp> -DDIR=${CMAKE_CURRENT_SOURCE_DIR}/bench_infeasible
+            -DOUT=${CMAKE_CURRENT_BINARY_DIR}/bench_infeasible -P ${CMAKE_CURRENT_SOURCE_DIR}/bench_infeasible.cmake)
+  set_tests_properties(qp.bench_counts_infeasible_references PROPERTIES LABELS qp TIMEOUT 120)
+endif()

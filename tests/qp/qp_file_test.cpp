@@ -86,6 +86,32 @@ TEST(QpFile, ParsesTheInlineHs21) {
   EXPECT_EQ(f.objective, -99.96);
 }
 
+TEST(QpFile, ObjectiveInfMarksAnInfeasibleReference) {
+  EXPECT_FALSE(parse(kHs21).reference_infeasible());
+  for (const char* spelling : {"inf", "+inf", "INF", "infinity"}) {
+    const qp::QpFile f = parse(replace(kHs21, "objective -99.96", std::string("objective ") + spelling));
+    EXPECT_TRUE(f.reference_infeasible()) << spelling;
+    EXPECT_EQ(f.objective, qp::kInf) << spelling;
+  }
+  // The repository's test file reads too (tests/qp/bench_infeasible, used by quatasc-qp bench).
+  const qp::QpFile file = qp::read_qp_file(std::string(QUATASC_TEST_SOURCE_DIR) + "/bench_infeasible/BOUNDS_INF.qp");
+  EXPECT_TRUE(file.reference_infeasible());
+  EXPECT_EQ(file.m(), 3);
+}
+
+TEST(QpFile, MalformedObjectiveStillNamesFileLineAndField) {
+  EXPECT_EQ(error_of(replace(kHs21, "objective -99.96", "objective -inf")),
+            "HS21.qp:21: objective: -inf is not allowed; 'objective inf' marks an infeasible problem, otherwise give "
+            "a finite value");
+  EXPECT_EQ(error_of(replace(kHs21, "objective -99.96", "objective nan")), "HS21.qp:21: objective: NaN is not allowed");
+  EXPECT_EQ(error_of(replace(kHs21, "objective -99.96", "objective infeasible")),
+            "HS21.qp:21: objective: expected a number, got 'infeasible'");
+  EXPECT_EQ(error_of(replace(kHs21, "objective -99.96", "objective 1e999")),
+            "HS21.qp:21: objective: expected a finite number, got '1e999'");
+  EXPECT_EQ(error_of(replace(kHs21, "objective -99.96", "objective inf 0")),
+            "HS21.qp:21: objective: expected 'objective <value>', got 'objective inf 0'");
+}
+
 TEST(QpFile, ReadsTheRepositoryFilesAndMirrorsTheUpperTriangle) {
   const qp::QpFile f = qp::read_qp_file(data_path("HS35"));
   EXPECT_EQ(f.name, "HS35");

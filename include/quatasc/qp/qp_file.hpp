@@ -15,13 +15,16 @@
 ///     A <nnz>                  then nnz lines "i j value", 0-based
 ///     l                        then one line of m values (-inf allowed)
 ///     u                        then one line of m values (inf allowed)
-///     objective <value>        reference optimal objective, r included
+///     objective <value>        reference optimal objective, r included, or
+///     objective inf            the reference answer is "infeasible" (the minimum over an
+///                              empty set); QpFile::reference_infeasible() is then true
 ///
 /// Every malformed input throws std::runtime_error whose message names the file, the line
 /// and the field, e.g. `DUAL1.qp:12: P entry: expected 'i j value', got '0 x'`: truncated
 /// files, missing or misordered sections, bad counts, out-of-range or duplicated indices,
-/// lower-triangle P entries, non-numbers, NaN anywhere, infinite values outside l/u,
-/// l = +inf, u = −inf, l > u, and content after `objective`. P is not checked for
+/// lower-triangle P entries, non-numbers, NaN anywhere, infinite values outside l/u and
+/// `objective` (where only +inf is allowed), l = +inf, u = −inf, l > u, and content after
+/// `objective`. P is not checked for
 /// definiteness here (a backend that needs H ≻ 0 says so through its status).
 
 #include <quatasc/qp/problem.hpp>
@@ -41,8 +44,11 @@ struct QpFile {
   Eigen::MatrixXd A;         ///< m×n
   Eigen::VectorXd l;         ///< m, −inf where unbounded below
   Eigen::VectorXd u;         ///< m, +inf where unbounded above
-  double objective = 0.0;    ///< reference optimum, r included
+  double objective = 0.0;    ///< reference optimum, r included; +inf: the reference answer is "infeasible"
   int n() const { return static_cast<int>(q.size()); }
+  /// True for `objective inf`: the problem has no feasible point, so a backend's correct
+  /// answer is Status::kInfeasible.
+  bool reference_infeasible() const { return objective == kInf; }
   int m() const { return static_cast<int>(l.size()); }
 };
 
