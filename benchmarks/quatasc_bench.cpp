@@ -151,14 +151,14 @@ int command_run(int argc, char** argv) {
     if (parts.size() != 3) throw std::invalid_argument("--case-offset: expected DX_MM,DY_MM,DYAW_DEG, got '" + case_offset + "'");
     o.case_offset = Eigen::Vector3d(parse_number(parts[0], "--case-offset") * 1e-3,
                                     parse_number(parts[1], "--case-offset") * 1e-3,
-                                    parse_number(parts[2], "--case-offset") * M_PI / 180.0);
+                                    parse_number(parts[2], "--case-offset") * quatasc::kDegToRad);
   }
   if (vm.count("case-tilt")) {
     const auto parts = split(case_tilt, ',');
     if (parts.size() != 2) throw std::invalid_argument("--case-tilt: expected ROLL_DEG,PITCH_DEG, got '" + case_tilt + "'");
-    o.case_tilt = Eigen::Vector2d(parse_number(parts[0], "--case-tilt") * M_PI / 180.0,
-                                  parse_number(parts[1], "--case-tilt") * M_PI / 180.0);
-    if (!(std::abs((*o.case_tilt)[0]) <= 10 * M_PI / 180.0 && std::abs((*o.case_tilt)[1]) <= 10 * M_PI / 180.0))
+    o.case_tilt = Eigen::Vector2d(parse_number(parts[0], "--case-tilt") * quatasc::kDegToRad,
+                                  parse_number(parts[1], "--case-tilt") * quatasc::kDegToRad);
+    if (!(std::abs((*o.case_tilt)[0]) <= 10 * quatasc::kDegToRad && std::abs((*o.case_tilt)[1]) <= 10 * quatasc::kDegToRad))
       throw std::invalid_argument("--case-tilt: each angle must lie within +-10 deg, got '" + case_tilt + "'");
   }
   for (const auto& f : faults) o.faults.push_back(quatasc::assembly::parse_fault_spec(f));

@@ -26,7 +26,7 @@ namespace fs = std::filesystem;
 namespace po = boost::program_options;
 using quatasc::robot::RobotModel;
 
-constexpr double kDeg = M_PI / 180.0;
+constexpr double kDeg = quatasc::kDegToRad;
 
 // data/robots/irb140.urdf: first beside an installed executable (<prefix>/bin/../share/
 // quatasc), else in the source tree this program was built from.

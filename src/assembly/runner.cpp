@@ -38,7 +38,7 @@ std::string default_task_file() {
 
 namespace {
 
-constexpr double kRadToDeg = 180.0 / M_PI;
+constexpr double kRadToDeg = 1.0 / kDegToRad;
 
 // The task's model of the world must be the scene's nominal one: the controller knows
 // the nominal poses only, and a mismatch would be a silent modelling error.

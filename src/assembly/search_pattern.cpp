@@ -11,7 +11,7 @@ SpiralPath::SpiralPath(double pitch, double max_radius, double speed) {
   if (!(std::isfinite(pitch) && pitch > 0.0 && std::isfinite(max_radius) && max_radius > 0.0 &&
         std::isfinite(speed) && speed > 0.0))
     throw std::invalid_argument("spiral search: pitch, max_radius and speed must be positive and finite");
-  b_ = pitch / (2.0 * M_PI);
+  b_ = pitch / (2.0 * kPi);
   max_radius_ = max_radius;
   speed_ = speed;
   phi_max_ = max_radius / b_;

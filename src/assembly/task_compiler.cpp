@@ -4,6 +4,7 @@
 #include <array>
 #include <cctype>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <vector>
 
@@ -27,7 +28,7 @@ Representation parse_representation(const std::string& name) {
 Eigen::Vector3d nearest_euler_angles(geometry::EulerSequence sequence, const Eigen::Quaterniond& Q,
                                      const Eigen::Vector3d& current) {
   const auto wrap_near = [](double angle, double reference) {
-    return reference + std::remainder(angle - reference, 2.0 * M_PI);
+    return reference + std::remainder(angle - reference, 2.0 * kPi);
   };
   const geometry::EulerDecomposition d = geometry::decompose_euler(sequence, Q, 1e-6);
   const std::array<int, 3> axes = geometry::euler_axes(sequence);
@@ -45,9 +46,9 @@ Eigen::Vector3d nearest_euler_angles(geometry::EulerSequence sequence, const Eig
   // The two branches of a regular orientation: (φ, θ, ψ) and (φ + π, −θ, ψ + π) for proper
   // sequences, (φ + π, π − θ, ψ + π) for Tait–Bryan ones.
   const Eigen::Vector3d& a = d.angles;
-  const Eigen::Vector3d b(a[0] + M_PI, geometry::is_proper(sequence) ? -a[1] : M_PI - a[1], a[2] + M_PI);
+  const Eigen::Vector3d b(a[0] + kPi, geometry::is_proper(sequence) ? -a[1] : kPi - a[1], a[2] + kPi);
   Eigen::Vector3d best = a;
-  double best_distance = 1e300;
+  double best_distance = std::numeric_limits<double>::infinity();
   for (const Eigen::Vector3d& c : {a, b}) {
     Eigen::Vector3d w;
     for (int k = 0; k < 3; ++k) w[k] = wrap_near(c[k], current[k]);

@@ -212,7 +212,7 @@ void parse_robot(const Reader& r, const YAML::Node& node, const std::string& bas
       if (rad && std::abs(values[i]) > detail::kRadianBound)
         r.fail(line, key + "[" + std::to_string(i) + "]: " + detail::number_text(values[i]) +
                          " is outside [-2pi, 2pi] rad; use initial_q_deg for degrees or give radians");
-      spec.robot.initial_q[static_cast<Eigen::Index>(i)] = rad ? values[i] : values[i] * detail::kPi / 180.0;
+      spec.robot.initial_q[static_cast<Eigen::Index>(i)] = rad ? values[i] : values[i] * kDegToRad;
     }
     spec.robot.initial_q_line = line;
   }

@@ -256,7 +256,7 @@ std::optional<double> Reader::angle(const MapView& map, std::string_view key, do
   if (rad && deg)
     fail(map.key_line(deg_key), map.context() + ": give either '" + std::string(key) + "' [" + unit +
                                     "] or '" + deg_key + "', not both");
-  if (deg) return number(*deg, join(map.context(), deg_key)) * kPi / 180.0;
+  if (deg) return number(*deg, join(map.context(), deg_key)) * kDegToRad;
   if (!rad) return std::nullopt;
   const std::string ctx = join(map.context(), key);
   const double v = number(*rad, ctx);
@@ -274,7 +274,7 @@ std::optional<Eigen::Vector3d> Reader::angles3(const MapView& map, std::string_v
   if (rad && deg)
     fail(map.key_line(deg_key), map.context() + ": give either '" + std::string(key) + "' [rad] or '" +
                                     deg_key + "', not both");
-  if (deg) return vector3(*deg, join(map.context(), deg_key)) * (kPi / 180.0);
+  if (deg) return vector3(*deg, join(map.context(), deg_key)) * kDegToRad;
   if (!rad) return std::nullopt;
   const std::string ctx = join(map.context(), key);
   const Eigen::Vector3d v = vector3(*rad, ctx);

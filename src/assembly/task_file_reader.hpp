@@ -16,7 +16,6 @@
 
 namespace quatasc::assembly::detail {
 
-inline constexpr double kPi = 3.14159265358979323846;
 /// Plain (radian) angle keys must lie in [−kRadianBound, kRadianBound]: a larger value is
 /// almost certainly a degree figure written without `_deg`.
 inline constexpr double kRadianBound = 2.0 * kPi;

@@ -14,11 +14,11 @@ JointLimits joint_limits(const robot::RobotModel& model) {
   limits.lower = model.lower_limits();
   limits.upper = model.upper_limits();
   limits.velocity = model.velocity_limits();
-  // A URDF without a limit is stored as ±1e300 ("none"); the QP formulation wants ±inf.
+  // A URDF without a limit is stored as ±kNoLimit ("none"); the QP formulation wants ±inf.
   for (Eigen::Index i = 0; i < limits.lower.size(); ++i) {
-    if (limits.lower[i] <= -1e299) limits.lower[i] = -qp::kInf;
-    if (limits.upper[i] >= 1e299) limits.upper[i] = qp::kInf;
-    if (limits.velocity[i] >= 1e299) limits.velocity[i] = qp::kInf;
+    if (limits.lower[i] <= -kNoLimit) limits.lower[i] = -qp::kInf;
+    if (limits.upper[i] >= kNoLimit) limits.upper[i] = qp::kInf;
+    if (limits.velocity[i] >= kNoLimit) limits.velocity[i] = qp::kInf;
   }
   return limits;
 }

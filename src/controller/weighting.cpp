@@ -43,10 +43,12 @@ WeightingMatrix::WeightingMatrix(const robot::RobotModel& model, Weighting weigh
     case Weighting::kVelocity: {
       const Eigen::VectorXd vmax = model.velocity_limits();
       for (int i = 0; i < n; ++i) {
-        if (!(vmax[i] > 0.0) || vmax[i] > 1e100)
+        // No limit (kNoLimit), or one so large that 1/v² is not a normal number: refused.
+        const double w = 1.0 / (vmax[i] * vmax[i]);
+        if (!(vmax[i] > 0.0) || vmax[i] >= kNoLimit || !std::isnormal(w))
           throw std::invalid_argument("weighting 'velocity' needs a finite positive velocity limit for joint '" +
                                       model.joints[static_cast<std::size_t>(i)].name + "'");
-        M_(i, i) = 1.0 / (vmax[i] * vmax[i]);
+        M_(i, i) = w;
       }
       break;
     }

@@ -27,7 +27,6 @@ namespace quatasc::geometry {
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 
 struct Axes {
   int i, j, k, m;

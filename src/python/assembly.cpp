@@ -52,7 +52,7 @@ struct LogCopy {
 
 py::object json_loads(const std::string& text) { return py::module_::import("json").attr("loads")(text); }
 
-double degrees(double deg) { return deg * M_PI / 180.0; }
+double degrees(double deg) { return deg * kDegToRad; }
 
 
 RunResult run(const std::optional<std::string>& task, const std::optional<std::string>& solver,

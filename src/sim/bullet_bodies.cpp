@@ -11,7 +11,6 @@
 namespace quatasc::sim::detail {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 
 btTransform child_pose(const Eigen::Isometry3d& X) { return to_bt(X); }
 

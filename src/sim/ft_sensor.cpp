@@ -16,7 +16,7 @@ double GaussianNoise::operator()() {
   const double u1 = (static_cast<double>(engine_() >> 11) + 1.0) * 0x1.0p-53;
   const double u2 = static_cast<double>(engine_() >> 11) * 0x1.0p-53;
   const double r = std::sqrt(-2.0 * std::log(u1));
-  const double a = 2.0 * 3.14159265358979323846 * u2;
+  const double a = 2.0 * kPi * u2;
   spare_ = r * std::sin(a);
   has_spare_ = true;
   return r * std::cos(a);

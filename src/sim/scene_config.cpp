@@ -14,7 +14,6 @@
 namespace quatasc::sim {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 
 void add_body(MassProperties& acc, double m, const Eigen::Vector3d& c, const Eigen::Matrix3d& I_c) {
   // Accumulate first moments and inertia about the origin; finish() moves it to the com.
@@ -263,10 +262,10 @@ void validate_scene(const SceneConfig& c) {
   ck.non_negative_all("uncertainty.grasp_xy_half_range_m", u.grasp_xy);
   ck.non_negative("uncertainty.grasp_yaw_half_range_deg", u.grasp_yaw);
   ck.non_negative("uncertainty.case_tilt_half_range_deg", u.case_tilt);
-  if (u.case_tilt > 10.0 * kPi / 180.0)
+  if (u.case_tilt > 10.0 * kDegToRad)
     ck.fail("uncertainty.case_tilt_half_range_deg",
             "expected at most 10 deg (the strategy's search and reorientation assume a nearly level case), got " +
-                num(u.case_tilt * 180.0 / kPi));
+                num(u.case_tilt / kDegToRad));
   ck.non_negative_all("uncertainty.sensor_bias_force_half_range_N", u.sensor_bias_force);
   ck.non_negative_all("uncertainty.sensor_bias_torque_half_range_Nm", u.sensor_bias_torque);
 }

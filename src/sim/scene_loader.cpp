@@ -18,7 +18,6 @@
 namespace quatasc::sim {
 namespace {
 
-constexpr double kDeg = 3.14159265358979323846 / 180.0;
 
 // Where each key was found: "case.hole_diameter_m" → line (1-based).
 using LineMap = std::map<std::string, int>;
@@ -135,7 +134,7 @@ class MapReader {
       os << "angles must be within +-3600 degrees, got [" << deg.x() << ", " << deg.y() << ", " << deg.z() << "]";
       fail(node_[rpy], os.str(), rpy);
     }
-    const Eigen::Vector3d r = deg * kDeg;
+    const Eigen::Vector3d r = deg * kDegToRad;
     // URDF's convention: R = Rz(yaw) Ry(pitch) Rx(roll).
     Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
     X.linear() = (Eigen::AngleAxisd(r.z(), Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(r.y(), Eigen::Vector3d::UnitY()) *
@@ -261,10 +260,10 @@ void read_simulation(MapReader r, SimulationConfig& m) {
 void read_uncertainty(MapReader r, UncertaintyConfig& u) {
   u.seed = r.unsigned_integer("seed", "a non-negative integer");
   u.case_xy = r.vector("case_xy_half_range_m", 2, "[x, y] in metres");
-  u.case_yaw = r.number("case_yaw_half_range_deg") * kDeg;
+  u.case_yaw = r.number("case_yaw_half_range_deg") * kDegToRad;
   u.grasp_xy = r.vector("grasp_xy_half_range_m", 2, "[x, y] in metres");
-  u.grasp_yaw = r.number("grasp_yaw_half_range_deg") * kDeg;
-  u.case_tilt = r.number("case_tilt_half_range_deg") * kDeg;
+  u.grasp_yaw = r.number("grasp_yaw_half_range_deg") * kDegToRad;
+  u.case_tilt = r.number("case_tilt_half_range_deg") * kDegToRad;
   u.sensor_bias_force = r.vector("sensor_bias_force_half_range_N", 3, "[x, y, z] in newtons");
   u.sensor_bias_torque = r.vector("sensor_bias_torque_half_range_Nm", 3, "[x, y, z] in newton metres");
   r.finish();

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -29,7 +30,7 @@ ServoLimits limits_from_model(const robot::RobotModel& model, const Eigen::Vecto
 // position update): the joint can still stop in time braking at a. See servo.hpp.
 double braking_cap(double v, double d, double a, double dt) {
   const double disc = a * a * dt * dt + 4.0 * (2.0 * a * d - a * v * dt);
-  if (!(disc >= 0)) return -1e300;
+  if (!(disc >= 0)) return -std::numeric_limits<double>::infinity();  // cannot stop in time: brake fully
   return 0.5 * (-a * dt + std::sqrt(disc));
 }
 

@@ -235,7 +235,7 @@ void update_rates(const Task& task, TaskData& data, double h) {
         break;
       case ControlMode::kForce:
       case ControlMode::kTorque:
-        // ẏd = K_f (F − F_d), K_f ≥ 0: see the sign discussion in task_data.hpp.
+        // ẏd = K_f (F − F_d), K_f ≥ 0: the force law of geometry/conventions.hpp.
         rate = c.force_gain * (data.generalized_force[i] - c.force);
         break;
     }

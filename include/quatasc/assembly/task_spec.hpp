@@ -141,7 +141,8 @@ struct OutputSpec {
   /// Position gain K_p [1/s]: ẏd = ẏ_ref + K_p (y_ref − y); for angular-velocity
   /// outputs it is the gain of eq. (8) on that axis.
   std::optional<double> position_gain;
-  /// Force gain [m/(N·s)] of a length output: ẏd = K_f (F_ref − F).
+  /// Force gain K_f ≥ 0 [m/(N·s)] of a length output: ẏd = K_f (F − F_ref), the force law of
+  /// geometry/conventions.hpp.
   std::optional<double> force_gain;
   /// Torque gain [rad/(N·m·s)] of an angle or angular-velocity output.
   std::optional<double> torque_gain;
@@ -196,7 +197,7 @@ struct LimitsSpec {
   /// Largest |τ| [N·m] of the measured contact torque.
   double torque = 5.0;
   /// Margin [rad] before a joint limit where the velocity damper starts.
-  double joint_margin = 5.0 * 3.14159265358979323846 / 180.0;
+  double joint_margin = 5.0 * kDegToRad;
   int line = 0;
 };
 
@@ -204,8 +205,8 @@ struct LimitsSpec {
 enum class OutputMode {
   kPosition,  ///< ẏd = K_p (y_ref − y); angular-velocity outputs: eq. (8) towards the orientation reference
   kVelocity,  ///< ẏd = ẏ_ref
-  kForce,     ///< ẏd = K_f (F_ref − F), F along the f1 axes (length outputs)
-  kTorque,    ///< ẏd = K_τ (τ_ref − τ), τ about the f2 axes (angle / angular-velocity outputs); hybrid, eq. (9)
+  kForce,     ///< ẏd = K_f (F − F_ref), F along the f1 axes (length outputs); the law of geometry/conventions.hpp
+  kTorque,    ///< ẏd = K_τ (τ − τ_ref), τ about the f2 axes (angle / angular-velocity outputs); hybrid, eq. (9)
   kFree,      ///< no constraint row
 };
 

@@ -18,11 +18,30 @@
 /// Twists stack (linear; angular) = (v; ω), wrenches (force; torque) = (f; τ), both as
 /// Vector6d. A twist or wrench is "at" a reference point and "expressed in" a frame;
 /// geometry/spatial.hpp changes either.
+///
+/// Force law (the one sign of force and torque control, used by task/ and every doc that
+/// states it): F is the wrench the ENVIRONMENT EXERTS ON THE TOOL, and a force- or
+/// torque-controlled output i follows
+///     ẏd,i = K_f,i (F_i − F_d,i),   K_f,i ≥ 0 [m/(N s) or rad/(N m s)],
+/// with F_d,i its reference (the task file's `force:` / `torque:`). It is DESIGN's
+/// ẏd = K (F_d − F) with the sign of K folded in: moving a coordinate into a contact lowers
+/// it and raises F_i, so too little force (F_i < F_d,i) moves the tool in (ẏd < 0).
+/// Pressing the e-stop button down into the case (z_f1 out of the hole) reads F_z > 0 in f1.
+///
+/// Constants: kPi and kDegToRad below are the only definitions of π and of the degree in
+/// the library; kNoLimit is the stored value of a joint limit that is not given (a finite
+/// number, so that limits stay printable and comparable; code that needs ±inf, such as the
+/// QP bounds, maps |limit| ≥ kNoLimit to infinity).
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
 namespace quatasc {
+inline constexpr double kPi = 3.14159265358979323846;
+inline constexpr double kDegToRad = kPi / 180.0;
+/// A joint limit (position, velocity, effort) that is not given [SI units of the limit].
+inline constexpr double kNoLimit = 1e300;
+
 using Vector6d = Eigen::Matrix<double, 6, 1>;
 using Matrix6d = Eigen::Matrix<double, 6, 6>;
 using Matrix6Xd = Eigen::Matrix<double, 6, Eigen::Dynamic>;

@@ -45,9 +45,9 @@ struct Joint {
   Eigen::Isometry3d X_parent_joint = Eigen::Isometry3d::Identity();
   /// Unit axis in the joint frame.
   Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();
-  double lower = -1e300, upper = 1e300;  ///< position limits [rad or m] (±∞-like for continuous)
-  double velocity_limit = 1e300;         ///< [rad/s or m/s]
-  double effort_limit = 1e300;           ///< [N m or N]
+  double lower = -kNoLimit, upper = kNoLimit;  ///< position limits [rad or m] (∓kNoLimit for continuous)
+  double velocity_limit = kNoLimit;            ///< [rad/s or m/s]; kNoLimit: not given
+  double effort_limit = kNoLimit;              ///< [N m or N]; kNoLimit: not given
   /// Body moved by this joint, in the joint frame.
   Inertial body;
 };
@@ -66,12 +66,12 @@ struct RobotModel {
 
   /// Number of moving joints n.
   int dof() const { return static_cast<int>(joints.size()); }
-  /// Position limits per joint [rad or m]; ∓1e300 for continuous joints. Allocates.
+  /// Position limits per joint [rad or m]; ∓kNoLimit (conventions.hpp) for continuous joints. Allocates.
   Eigen::VectorXd lower_limits() const;
   Eigen::VectorXd upper_limits() const;
-  /// Velocity limits per joint [rad/s or m/s]; 1e300 where the URDF gives none. Allocates.
+  /// Velocity limits per joint [rad/s or m/s]; kNoLimit where the URDF gives none. Allocates.
   Eigen::VectorXd velocity_limits() const;
-  /// Effort limits per joint [N m or N]; 1e300 where the URDF gives none. Allocates.
+  /// Effort limits per joint [N m or N]; kNoLimit where the URDF gives none. Allocates.
   Eigen::VectorXd effort_limits() const;
 };
 

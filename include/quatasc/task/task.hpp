@@ -38,7 +38,7 @@ enum class ControlMode : std::uint8_t {
   kFree,      ///< not constrained: no row in the active set, ẏd = 0
   kPosition,  ///< ẏd = ẏ_ff + K_p (y_d − y); angular outputs: eq. (8) projected on this axis
   kVelocity,  ///< ẏd = ẏ_d
-  kForce,     ///< ẏd = K_f (F − F_d), F the force along a translation coordinate [N]
+  kForce,     ///< ẏd = K_f (F − F_d), F the force along a translation coordinate [N] (geometry/conventions.hpp)
   kTorque,    ///< ẏd = K_f (τ − τ_d), τ the torque about a rotation coordinate / angular axis [N m]
 };
 

@@ -22,13 +22,11 @@
 ///     integrated with the angular velocity of its velocity- and torque-controlled axes
 ///     (eq. 9), so position-controlled axes keep their reference while the others move.
 ///
-/// Wrench sign: F is the wrench the ENVIRONMENT EXERTS ON THE TOOL. Pressing the button
-/// down into the case (z_f1 out of the hole) reads F_z > 0. Force and torque control is
-///     ẏd,i = K_f,i (F_i − F_d,i),   K_f,i ≥ 0 [m/(N s) or rad/(N m s)],
-/// i.e. DESIGN's ẏd = K (F_d − F) with the sign of K folded in: moving a coordinate into a
-/// contact lowers it and raises F_i (dF_i/dt = −k ẏ_i for a stiffness k > 0), so a force
-/// below its reference must move the coordinate into the contact (ẏd < 0). With this
-/// convention positive gains are stable for every output (tests/task/force_sign_test.cpp).
+/// Wrench sign and force law: those of geometry/conventions.hpp, where they are written
+/// once: F is the wrench the environment exerts on the tool, and force and torque control
+/// is ẏd,i = K_f,i (F_i − F_d,i) with K_f,i ≥ 0. Moving a coordinate into a contact lowers
+/// it and raises F_i (dF_i/dt = −k ẏ_i for a stiffness k > 0), so with this sign positive
+/// gains are stable for every output (tests/task/force_test.cpp).
 ///
 /// Statuses: after a non-finite input A and ẏd are zero (a QP then answers q̇ = 0, the
 /// safe fallback) and the warm start is kept; after a failed loop closure or near a chain
