@@ -7,9 +7,15 @@ set(QUATASC_SHARED_DIR ${PROJECT_SOURCE_DIR}/../shared)
 
 # Shared test helpers (counting allocator, finite differences, random numbers).
 file(GLOB QUATASC_TEST_SUPPORT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/support/*.cpp)
+list(FILTER QUATASC_TEST_SUPPORT_SOURCES EXCLUDE REGEX ".*/support/pseudoinverse\\.cpp$")
 add_library(quatasc_test_support STATIC ${QUATASC_TEST_SUPPORT_SOURCES})
 target_include_directories(quatasc_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(quatasc_test_support PUBLIC quatasc_geometry GTest::gtest PRIVATE quatasc_warnings)
+# The weighted pseudoinverse of eq. (12) as a reference computation (support/pseudoinverse.hpp),
+# its own library so that only the tests that compare against it link it.
+add_library(quatasc_test_pseudoinverse STATIC ${CMAKE_CURRENT_SOURCE_DIR}/support/pseudoinverse.cpp)
+target_include_directories(quatasc_test_pseudoinverse PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(quatasc_test_pseudoinverse PUBLIC Eigen3::Eigen PRIVATE quatasc_warnings)
 
 # quatasc_add_gtest(<name> SOURCES ... [LIBS ...] [LABELS ...])
 function(quatasc_add_gtest name)

@@ -32,7 +32,6 @@
 // task: outputs, constraint rows, controllers, orientation and Euler references (quatasc::core)
 #include <quatasc/task/euler_references.hpp>
 #include <quatasc/task/orientation_control.hpp>
-#include <quatasc/task/pseudoinverse.hpp>
 #include <quatasc/task/task.hpp>
 #include <quatasc/task/task_data.hpp>
 

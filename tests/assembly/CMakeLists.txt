@@ -28,12 +28,6 @@ quatasc_add_gtest(assembly_estop_consistency_test
   LIBS quatasc_assembly_task_objects quatasc_sim quatasc_urdf
   LABELS assembly)
 
-# One controller step allocates nothing, per real-time solver and weighting.
-quatasc_add_gtest(assembly_controller_alloc_test
-  SOURCES controller_alloc_test.cpp
-  LIBS quatasc_assembly
-  LABELS assembly)
-
 # The whole assembly in the Bullet scene (a few simulated runs: label sim too).
 quatasc_add_gtest(assembly_runner_test
   SOURCES runner_test.cpp

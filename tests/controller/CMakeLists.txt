@@ -1,5 +1,18 @@
-# The per-sample pipeline (controller/controller.hpp) on the e-stop task built with
-# TaskBuilder (tests/task/estop_fixture.hpp).
+# The controller layer: its QP formulation (velocity_qp.hpp, filling a qp::Problem), the
+# per-sample pipeline (controller.hpp) on the e-stop task built with TaskBuilder
+# (tests/task/estop_fixture.hpp), and its allocation-free step.
+quatasc_add_gtest(velocity_qp_test
+  SOURCES velocity_qp_test.cpp velocity_qp_rows_test.cpp
+  LIBS quatasc_controller quatasc_solvers
+  LABELS controller)
+
+# One controller step allocates nothing, per real-time solver and weighting, on the e-stop
+# task compiled from its file (hence the assembly layer).
+quatasc_add_gtest(controller_alloc_test
+  SOURCES controller_alloc_test.cpp
+  LIBS quatasc_assembly
+  LABELS controller)
+
 quatasc_add_gtest(controller_fallback_test
   SOURCES fallback_test.cpp
   LIBS quatasc_controller quatasc_solvers quatasc_urdf

@@ -1,5 +1,5 @@
-# qp/ data types and tools: the .qp reader, kkt_residuals, and the controller's QP
-# formulation (controller/velocity_qp.hpp, which fills a qp::Problem).
+# qp/ data types and tools: the .qp reader and kkt_residuals (the controller's QP
+# formulation, controller/velocity_qp.hpp, is tested in tests/controller/).
 quatasc_add_gtest(qp_file_test
   SOURCES qp_file_test.cpp
   LIBS quatasc_qp
@@ -9,11 +9,6 @@ target_compile_definitions(qp_file_test PRIVATE QUATASC_TEST_SOURCE_DIR="${CMAKE
 quatasc_add_gtest(qp_problem_test
   SOURCES problem_test.cpp
   LIBS quatasc_qp
-  LABELS qp)
-
-quatasc_add_gtest(velocity_qp_test
-  SOURCES velocity_qp_test.cpp velocity_qp_rows_test.cpp
-  LIBS quatasc_controller quatasc_solvers
   LABELS qp)
 
 # `quatasc-qp bench` counts `objective inf` files right (bench_infeasible.cmake).

@@ -1,10 +1,10 @@
 quatasc_add_gtest(task_tests
   SOURCES estop_constraints_test.cpp orientation_control_test.cpp force_test.cpp closed_loop_test.cpp
           task_builder_test.cpp
-  LIBS quatasc_task quatasc_robot quatasc_urdf LABELS task)
+  LIBS quatasc_task quatasc_robot quatasc_urdf quatasc_test_pseudoinverse LABELS task)
 quatasc_add_gtest(task_no_allocation_test
   SOURCES no_allocation_test.cpp
-  LIBS quatasc_task quatasc_robot quatasc_urdf LABELS task)
+  LIBS quatasc_task quatasc_robot quatasc_urdf quatasc_test_pseudoinverse LABELS task)
 quatasc_add_gtest(task_readme_example
   SOURCES readme_example.cpp
   LIBS quatasc_task quatasc_robot quatasc_urdf LABELS task)

@@ -41,7 +41,7 @@ RunResult reorient(chain::Representation rep, int samples) {
     set_mode(task, data, i, ControlMode::kPosition);
     set_gains(data, i, i < 3 ? 2.0 : 1.5, 0.0);
   }
-  const Eigen::MatrixXd M = paper_weighting();
+  const Eigen::MatrixXd M = test::paper_weighting();
   const Eigen::Vector3d xyz0 = data.y.head<3>();
   RunResult r;
   r.euler_start = chain::euler_readout(task.chain(), data.chain, 4).angles;

@@ -114,11 +114,11 @@ Eigen::VectorXd weighted_solution(const task::TaskData& data, const Eigen::Matri
 
 }  // namespace quatasc::test
 
-#include <quatasc/task/pseudoinverse.hpp>
+#include "support/pseudoinverse.hpp"
 
 inline Eigen::VectorXd quatasc::test::weighted_solution(const task::TaskData& data, const Eigen::MatrixXd& M) {
   Eigen::MatrixXd A(data.num_active, data.A.cols());
   Eigen::VectorXd b(data.num_active);
   task::gather_active_rows(data, A, b);
-  return task::weighted_pseudoinverse(A, M) * b;
+  return test::weighted_pseudoinverse(A, M) * b;
 }

@@ -91,7 +91,7 @@ TEST(ForceControl, SpringContactConvergesToTheReferenceWithPositiveGain) {
   set_force_reference(s.data, z, 10.0);
   set_gains(s.data, z, 0.0, 0.002);
   const double k_contact = 5000.0, h = 0.004;
-  const Eigen::MatrixXd M = paper_weighting();
+  const Eigen::MatrixXd M = test::paper_weighting();
   double F = 0.0, first_contact = -1.0;
   for (int k = 0; k < 1500; ++k) {
     robot::jacobian_into(s.robot, s.rd, s.q);

@@ -1,9 +1,9 @@
 // TaskBuilder and command errors, joint outputs, active rows, the non-finite fallback,
 // and eq. (12) as the reference computation.
 
-#include <quatasc/task/pseudoinverse.hpp>
 #include <quatasc/task/task_data.hpp>
 
+#include "support/pseudoinverse.hpp"
 #include "task/estop_fixture.hpp"
 
 #include <gtest/gtest.h>
@@ -195,12 +195,12 @@ TEST(TaskData, JointOutputsActiveRowsAndNonFiniteFallback) {
 
 TEST(WeightedPseudoinverse, Eq12SolvesTheWeightedMinimumNormProblem) {
   test::Random rng(12);
-  const Eigen::MatrixXd M = paper_weighting();
+  const Eigen::MatrixXd M = test::paper_weighting();
   EXPECT_EQ(M.diagonal(), (Eigen::VectorXd(6) << 10, 10, 10, 1, 1, 1).finished());
   for (int trial = 0; trial < 20; ++trial) {
     const Eigen::MatrixXd A = Eigen::MatrixXd::Random(5, 6) + Eigen::MatrixXd::Identity(5, 6) * rng.uniform(0.5, 1.5);
     const Eigen::VectorXd b = rng.uniform_vector(5, -1, 1);
-    const Eigen::MatrixXd A_pinv = weighted_pseudoinverse(A, M);
+    const Eigen::MatrixXd A_pinv = test::weighted_pseudoinverse(A, M);
     EXPECT_LT((A * A_pinv - Eigen::MatrixXd::Identity(5, 5)).cwiseAbs().maxCoeff(), 1e-12);
     const Eigen::VectorXd qdot = A_pinv * b;
     // KKT of eq. (13): [M Aᵀ; A 0] [q̇; λ] = [0; b].
@@ -220,8 +220,8 @@ TEST(WeightedPseudoinverse, Eq12SolvesTheWeightedMinimumNormProblem) {
   }
   Eigen::MatrixXd rank_deficient = Eigen::MatrixXd::Zero(2, 6);
   rank_deficient(0, 0) = rank_deficient(1, 0) = 1.0;
-  expect_invalid([&] { weighted_pseudoinverse(rank_deficient, M); }, {"rank deficient"});
-  expect_invalid([&] { weighted_pseudoinverse(rank_deficient, Eigen::MatrixXd::Identity(5, 5)); }, {"expected 6x6"});
+  expect_invalid([&] { test::weighted_pseudoinverse(rank_deficient, M); }, {"rank deficient"});
+  expect_invalid([&] { test::weighted_pseudoinverse(rank_deficient, Eigen::MatrixXd::Identity(5, 5)); }, {"expected 6x6"});
 }
 
 }  // namespace

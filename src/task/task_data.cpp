@@ -1,5 +1,7 @@
 /// \file
-/// The per-sample work of a task (see quatasc/task/task_data.hpp): no allocation, no throw.
+/// quatasc/task/task_data.hpp: the workspace, the per-sample work of a task and the
+/// commands (modes, references, gains) between samples. No allocation, no throw after the
+/// TaskData constructor.
 
 #include <quatasc/task/task_data.hpp>
 
@@ -309,6 +311,74 @@ int gather_active_rows(const TaskData& data, Eigen::Ref<Eigen::MatrixXd> A_out, 
     b_out[r] = data.ydot_d[i];
   }
   return m;
+}
+
+namespace {
+bool valid_output(const TaskData& data, int output) {
+  return output >= 0 && output < static_cast<int>(data.commands.size());
+}
+bool valid_group(const TaskData& data, int group) {
+  return group >= 0 && group < static_cast<int>(data.Q_ref.size());
+}
+}  // namespace
+
+// ---------------------------------------------------------------------------------------
+// Commands
+
+bool set_mode(const Task& task, TaskData& data, int output, ControlMode mode) {
+  if (!valid_output(data, output) || !task.supports(output, mode)) return false;
+  data.commands[static_cast<std::size_t>(output)].mode = mode;
+  return true;
+}
+
+void set_position_reference(TaskData& data, int output, double position, double velocity_ff) {
+  if (!valid_output(data, output) || !std::isfinite(position) || !std::isfinite(velocity_ff)) return;
+  data.commands[static_cast<std::size_t>(output)].position = position;
+  data.commands[static_cast<std::size_t>(output)].velocity = velocity_ff;
+}
+
+void set_velocity_reference(TaskData& data, int output, double velocity) {
+  if (!valid_output(data, output) || !std::isfinite(velocity)) return;
+  data.commands[static_cast<std::size_t>(output)].velocity = velocity;
+}
+
+void set_force_reference(TaskData& data, int output, double force) {
+  if (!valid_output(data, output) || !std::isfinite(force)) return;
+  data.commands[static_cast<std::size_t>(output)].force = force;
+}
+
+void set_gains(TaskData& data, int output, double position_gain, double force_gain) {
+  if (!valid_output(data, output) || !std::isfinite(position_gain) || !std::isfinite(force_gain)) return;
+  data.commands[static_cast<std::size_t>(output)].position_gain = position_gain;
+  data.commands[static_cast<std::size_t>(output)].force_gain = force_gain;
+}
+
+bool set_weight(TaskData& data, int output, double weight) {
+  if (!valid_output(data, output) || !std::isfinite(weight) || weight < 0.0) return false;
+  data.commands[static_cast<std::size_t>(output)].weight = weight;
+  return true;
+}
+
+bool set_rate_limit(TaskData& data, int output, double limit, double compliance) {
+  if (!valid_output(data, output) || !(limit > 0.0) || !(compliance >= 0.0) || !std::isfinite(compliance))
+    return false;
+  data.commands[static_cast<std::size_t>(output)].rate_limit = limit;
+  data.commands[static_cast<std::size_t>(output)].limit_compliance = compliance;
+  return true;
+}
+
+void set_orientation_reference(TaskData& data, int group, const Eigen::Quaterniond& Q_ref) {
+  if (!valid_group(data, group)) return;
+  data.Q_ref[static_cast<std::size_t>(group)] = geometry::normalized_or_identity(Q_ref);
+}
+
+void hold_current(const Task& task, TaskData& data) {
+  for (int i = 0; i < task.num_outputs(); ++i) {
+    if (task.output(i).kind != OutputKind::kAngularVelocity) {
+      data.commands[static_cast<std::size_t>(i)].position = data.y[i];
+    }
+  }
+  for (std::size_t g = 0; g < data.Q_ref.size(); ++g) data.Q_ref[g] = data.Q_cur[g];
 }
 
 }  // namespace quatasc::task

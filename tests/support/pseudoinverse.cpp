@@ -1,14 +1,14 @@
 /// \file
-/// Eq. (12) as a reference computation (allocates, throws).
+/// Eq. (12) as a reference computation for the tests (allocates, throws).
 
-#include <quatasc/task/pseudoinverse.hpp>
+#include "support/pseudoinverse.hpp"
 
 #include <Eigen/Cholesky>
 
 #include <stdexcept>
 #include <string>
 
-namespace quatasc::task {
+namespace quatasc::test {
 
 Eigen::MatrixXd weighted_pseudoinverse(const Eigen::MatrixXd& A, const Eigen::MatrixXd& M) {
   if (M.rows() != A.cols() || M.cols() != A.cols()) {
@@ -34,4 +34,4 @@ Eigen::MatrixXd paper_weighting() {
   return d.asDiagonal();
 }
 
-}  // namespace quatasc::task
+}  // namespace quatasc::test
