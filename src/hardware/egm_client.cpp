@@ -1,5 +1,7 @@
 #include <quatasc/hardware/egm_client.hpp>
 
+#include <quatasc/geometry/conventions.hpp>
+
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -7,8 +9,8 @@
 namespace quatasc::hardware {
 
 namespace {
-constexpr double kRadToDeg = 180.0 / M_PI;
-constexpr double kDegToRad = M_PI / 180.0;
+constexpr double kRadToDeg = 180.0 / geometry::kPi;
+constexpr double kDegToRad = geometry::kDegToRad;
 // A seqno this far behind the last one is a restarted controller, not a stale datagram.
 constexpr std::int32_t kRestartJump = 1000;
 }  // namespace

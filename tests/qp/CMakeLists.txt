@@ -1,16 +1,20 @@
-# qp/ data types and tools: the .qp reader, kkt_residuals, and the controller's QP
-# formulation (controller/velocity_qp.hpp, which fills a qp::Problem).
+# qp/ data types and tools: the .qp reader and kkt_residuals (the controller's QP
+# formulation, controller/velocity_qp.hpp, is tested in tests/controller/).
 quatasc_add_gtest(qp_file_test
   SOURCES qp_file_test.cpp
   LIBS quatasc_qp
   LABELS qp)
+target_compile_definitions(qp_file_test PRIVATE QUATASC_TEST_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 
 quatasc_add_gtest(qp_problem_test
   SOURCES problem_test.cpp
   LIBS quatasc_qp
   LABELS qp)
 
-quatasc_add_gtest(velocity_qp_test
-  SOURCES velocity_qp_test.cpp velocity_qp_rows_test.cpp
-  LIBS quatasc_controller quatasc_solvers
-  LABELS qp)
+# `quatasc-qp bench` counts `objective inf` files right (bench_infeasible.cmake).
+if(TARGET quatasc-qp)
+  add_test(NAME qp.bench_counts_infeasible_references
+    COMMAND ${CMAKE_COMMAND} -DQP=$<TARGET_FILE:quatasc-qp> -DDIR=${CMAKE_CURRENT_SOURCE_DIR}/bench_infeasible
+            -DOUT=${CMAKE_CURRENT_BINARY_DIR}/bench_infeasible -P ${CMAKE_CURRENT_SOURCE_DIR}/bench_infeasible.cmake)
+  set_tests_properties(qp.bench_counts_infeasible_references PROPERTIES LABELS qp TIMEOUT 120)
+endif()
