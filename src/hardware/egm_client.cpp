@@ -9,8 +9,8 @@
 namespace quatasc::hardware {
 
 namespace {
-constexpr double kRadToDeg = 180.0 / geometry::kPi;
-constexpr double kDegToRad = geometry::kDegToRad;
+constexpr double kRadToDeg = 180.0 / kPi;
+constexpr double kDegToRad = quatasc::kDegToRad;
 // A seqno this far behind the last one is a restarted controller, not a stale datagram.
 constexpr std::int32_t kRestartJump = 1000;
 }  // namespace
