@@ -62,6 +62,8 @@ endfunction()
 # <quatasc/solvers/<name>/...>, as they are installed; a link in the build tree makes the
 # build see the same path.
 file(MAKE_DIRECTORY ${PROJECT_BINARY_DIR}/include/quatasc)
+# The one version (project() above), generated into <quatasc/version.hpp>.
+configure_file(cmake/version.hpp.in ${PROJECT_BINARY_DIR}/include/quatasc/version.hpp @ONLY)
 file(CREATE_LINK ${PROJECT_SOURCE_DIR}/solvers ${PROJECT_BINARY_DIR}/include/quatasc/solvers SYMBOLIC)
 
 add_subdirectory(src)
@@ -77,6 +79,7 @@ endif()
 install(TARGETS quatasc EXPORT quatascTargets)
 
 install(DIRECTORY include/quatasc DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(FILES ${PROJECT_BINARY_DIR}/include/quatasc/version.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/quatasc)
 install(DIRECTORY solvers/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/quatasc/solvers
         FILES_MATCHING PATTERN "*.hpp")
 install(DIRECTORY data/ DESTINATION ${CMAKE_INSTALL_DATADIR}/quatasc)

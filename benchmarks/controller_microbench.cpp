@@ -10,6 +10,7 @@
 #include <quatasc/robot/urdf.hpp>
 #include <quatasc/sim/estop_scene.hpp>
 #include <quatasc/solvers/registry/registry.hpp>
+#include "program_version.hpp"
 
 #include <benchmark/benchmark.h>
 
@@ -137,6 +138,7 @@ BENCHMARK(BM_LoopClosure);
 BENCHMARK(BM_PhysicsSubstep);
 
 int main(int argc, char** argv) {
+  if (quatasc::programs::print_version_if_asked("quatasc-controller-microbench", argc, argv)) return 0;
   benchmark::AddCustomContext("build_type", QUATASC_BUILD_TYPE);
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;

@@ -8,6 +8,7 @@
 
 #include <quatasc/hardware/egm_client.hpp>
 #include <quatasc/hardware/egm_codec.hpp>
+#include "program_version.hpp"
 
 #include <boost/program_options.hpp>
 
@@ -93,9 +94,10 @@ void robot_loop(const Options& o, hw::UdpSocket& socket, hw::UdpEndpoint pc, con
 }  // namespace
 
 int main(int argc, char** argv) try {
+  if (quatasc::programs::print_version_if_asked("quatasc-egm-link-bench", argc, argv)) return 0;
   Options o;
   po::options_description options("quatasc-egm-link-bench: EGM over loopback UDP, wall-clock paced");
-  options.add_options()("help,h", "this help")(
+  options.add_options()("help,h", "this help")("version", "print the program's name and quatasc's version, and exit")(
       "seconds", po::value(&o.seconds)->default_value(o.seconds), "run length [s]")(
       "loss", po::value(&o.loss)->default_value(o.loss), "probability a robot message is dropped, 0..1")(
       "latency-ms", po::value(&o.latency_ms)->default_value(o.latency_ms), "added one-way delay [ms]")(

@@ -20,6 +20,7 @@
 #include <quatasc/solvers/registry/registry.hpp>
 
 #include "estop_qp.hpp"
+#include "program_version.hpp"
 
 #include <benchmark/benchmark.h>
 
@@ -191,6 +192,7 @@ void register_all() {
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (quatasc::programs::print_version_if_asked("quatasc-qp-microbench", argc, argv)) return 0;
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
   benchmark::AddCustomContext("quatasc_build_type", QUATASC_BUILD_TYPE);

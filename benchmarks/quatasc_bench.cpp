@@ -7,6 +7,7 @@
 
 #include "bench/compare.hpp"
 #include "bench/report.hpp"
+#include "program_version.hpp"
 
 #include <boost/program_options.hpp>
 
@@ -28,7 +29,8 @@ constexpr const char* kUsage =
     "  run       run one assembly and write log.csv, summary.json and figures\n"
     "  compare   sweep solvers x weightings x representations x seeds\n"
     "  merge     join the outputs of compare shards\n"
-    "`quatasc-bench <command> --help` lists the command's options.\n";
+    "`quatasc-bench <command> --help` lists the command's options;\n"
+    "`quatasc-bench --version` prints the version.\n";
 
 std::vector<std::string> split(const std::string& text, char sep) {
   std::vector<std::string> out;
@@ -113,7 +115,7 @@ int command_run(int argc, char** argv) {
   std::string case_offset, case_tilt, seed = "0", scale = "1";
   std::vector<std::string> faults, free_space;
   po::options_description desc("quatasc-bench run: run one assembly");
-  desc.add_options()("help,h", "this help")(
+  desc.add_options()("help,h", "this help")("version", "print the program's name and quatasc's version, and exit")(
       "task", po::value(&o.task_file)->default_value(quatasc::assembly::default_task_file()), "task file (YAML)")(
       "solver", po::value(&o.solver), "QP backend: pinv | active_set | ipopt (default: the task file's)")(
       "weighting", po::value(&o.weighting), "redundancy weighting M: identity | paper | inertia | velocity (default: the task file's)")(
@@ -176,7 +178,7 @@ int command_compare(int argc, char** argv) {
   std::string solvers = "pinv,active_set,ipopt", weightings = "identity,paper,inertia,velocity",
               representations = "quaternion,zyz,xyz", shard = "0/1", first_seed = "1", scale = "1";
   po::options_description desc("quatasc-bench compare: sweep solvers x weightings x representations x seeds");
-  desc.add_options()("help,h", "this help")("task", po::value(&o.task_file)->default_value(o.task_file), "task file (YAML)")(
+  desc.add_options()("help,h", "this help")("version", "print the program's name and quatasc's version, and exit")("task", po::value(&o.task_file)->default_value(o.task_file), "task file (YAML)")(
       "solvers", po::value(&solvers)->default_value(solvers), "comma-separated QP backends")(
       "weightings", po::value(&weightings)->default_value(weightings), "comma-separated redundancy weightings")(
       "representations", po::value(&representations)->default_value(representations), "comma-separated orientation representations")(
@@ -235,7 +237,7 @@ int command_merge(int argc, char** argv) {
   std::vector<std::string> dirs;
   std::string out;
   po::options_description desc("quatasc-bench merge DIR... --out DIR: join compare shards");
-  desc.add_options()("help,h", "this help")("out", po::value(&out)->required(), "output folder")(
+  desc.add_options()("help,h", "this help")("version", "print the program's name and quatasc's version, and exit")("out", po::value(&out)->required(), "output folder")(
       "dirs", po::value(&dirs)->multitoken(), "shard output folders");
   po::positional_options_description pos;
   pos.add("dirs", -1);
@@ -255,6 +257,7 @@ int command_merge(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (quatasc::programs::print_version_if_asked("quatasc-bench", argc, argv)) return 0;
   if (argc < 2) {
     std::fputs(kUsage, stderr);
     return 1;

@@ -8,6 +8,7 @@
 
 #include <quatasc/robot/robot_model.hpp>
 #include <quatasc/robot/urdf.hpp>
+#include "program_version.hpp"
 
 #include <boost/program_options.hpp>
 
@@ -92,7 +93,7 @@ const Named kNamed[] = {
 int run(int argc, char** argv) {
   std::string urdf, base, tip, q_text;
   po::options_description options("quatasc-fk: tool pose of a URDF robot (position mm, quaternion w x y z)");
-  options.add_options()("help,h", "this help")(
+  options.add_options()("help,h", "this help")("version", "print the program's name and quatasc's version, and exit")(
       "urdf", po::value(&urdf)->default_value(default_urdf()), "URDF file")(
       "base", po::value(&base)->default_value("base_link"), "base link of the chain")(
       "tip", po::value(&tip)->default_value("tool0"), "tip link of the chain")(
@@ -134,6 +135,7 @@ int run(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (quatasc::programs::print_version_if_asked("quatasc-fk", argc, argv)) return 0;
   try {
     return run(argc, argv);
   } catch (const std::exception& e) {

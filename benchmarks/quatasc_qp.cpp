@@ -12,6 +12,7 @@
 
 #include <quatasc/qp/qp_file.hpp>
 #include <quatasc/solvers/registry/registry.hpp>
+#include "program_version.hpp"
 
 #include <boost/program_options.hpp>
 
@@ -75,10 +76,12 @@ std::vector<std::string> split_list(const std::string& s) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (quatasc::programs::print_version_if_asked("quatasc-qp", argc, argv)) return 0;
   try {
     po::options_description named("options");
     named.add_options()
         ("help,h", "print this help")
+        ("version", "print the program's name and quatasc's version, and exit")
         ("solver", po::value<std::string>()->default_value("active_set"), "solve: backend (pinv, active_set, ipopt)")
         ("solvers", po::value<std::string>(), "bench: comma-separated backends (default: all)")
         ("repeat", po::value<int>()->default_value(5), "bench: cold solves per problem and backend (median time)")

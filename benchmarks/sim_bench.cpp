@@ -3,6 +3,7 @@
 // (median, p99, max). A program, not a test: timings never pass or fail anything.
 
 #include <quatasc/sim/estop_scene.hpp>
+#include "program_version.hpp"
 
 #include <boost/program_options.hpp>
 
@@ -127,11 +128,12 @@ std::string cpu_model() {
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (quatasc::programs::print_version_if_asked("quatasc-sim-bench", argc, argv)) return 0;
   std::string scene_file = std::string(QUATASC_DATA_DIR) + "/scenes/estop.yaml";
   double seconds = 5.0;
   std::string only;
   po::options_description opts("quatasc-sim-bench: speed of the Bullet e-stop scene");
-  opts.add_options()("help,h", "this help")(
+  opts.add_options()("help,h", "this help")("version", "print the program's name and quatasc's version, and exit")(
       "scene", po::value(&scene_file)->default_value(scene_file), "scene file (YAML)")(
       "seconds", po::value(&seconds)->default_value(seconds), "simulated seconds measured per scenario")(
       "scenario", po::value(&only)->default_value(""), "only this scenario: free, face, rim, in_hole, inserted");

@@ -13,3 +13,15 @@ if(TARGET quatasc-bench)
             -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_bad_options.cmake)
   set_tests_properties(benchmarks.cli_rejects_bad_options PROPERTIES LABELS benchmarks TIMEOUT 120)
 endif()
+
+# Every program answers --version with its name and the project() version, exit 0, even
+# when other (here: invalid) arguments come with it.
+foreach(program quatasc-bench quatasc-qp quatasc-fk quatasc-sim-bench quatasc-egm-link-bench
+                quatasc-qp-microbench quatasc-controller-microbench)
+  if(TARGET ${program})
+    add_test(NAME benchmarks.version.${program} COMMAND ${program} --no-such-option --version)
+    string(REPLACE "." "\\." version_regex "${PROJECT_VERSION}")
+    set_tests_properties(benchmarks.version.${program} PROPERTIES LABELS benchmarks
+      PASS_REGULAR_EXPRESSION "^${program} ${version_regex}\n$")
+  endif()
+endforeach()
