@@ -92,6 +92,8 @@ write_basic_package_version_file(${PROJECT_BINARY_DIR}/quatascConfigVersion.cmak
 install(FILES ${PROJECT_BINARY_DIR}/quatascConfig.cmake ${PROJECT_BINARY_DIR}/quatascConfigVersion.cmake
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/quatasc)
 
+include(cmake/docs.cmake)
+
 if(QUATASC_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)
 endif()

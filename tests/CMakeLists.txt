@@ -34,3 +34,11 @@ foreach(layer support_test geometry robot chain task qp solvers controller sim a
     add_subdirectory(${layer})
   endif()
 endforeach()
+
+# The API reference (cmake/docs.cmake) builds from the public headers with no Doxygen warning
+# (its Doxyfile fails on any): a header comment that Doxygen misreads fails here, not later.
+if(TARGET docs)
+  add_test(NAME docs.api_reference_without_warnings COMMAND ${DOXYGEN_EXECUTABLE} ${QUATASC_DOCS_DIR}/Doxyfile
+    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(docs.api_reference_without_warnings PROPERTIES LABELS docs TIMEOUT 300)
+endif()

@@ -2,8 +2,10 @@
 /// \file
 /// The whole public API of quatasc in one include:
 ///
+/// \code
 ///   #include <quatasc/quatasc.hpp>
 ///   target_link_libraries(app PRIVATE quatasc::quatasc)
+/// \endcode
 ///
 /// One line per public header, layer by layer in the order of DESIGN §1 (each layer needs
 /// only those above it). Research code that links a single layer can include that layer's

@@ -69,7 +69,7 @@ struct FaultSpec {
   int axis = 2;
 };
 
-/// Parses the `quatasc-bench run --inject-fault` syntax KIND@T[,key=value...] with keys
+/// Parses the `quatasc-bench run --inject-fault` syntax `KIND@T[,key=value...]` with keys
 /// samples, every, magnitude, axis, e.g. "nan@3", "stale@3.0,samples=10",
 /// "spike@3,magnitude=500", "drift@2.8,magnitude=2", "iteration_limit@0,every=50".
 /// Defaults: samples = 1 (drift: 0, until the end), every = 0, magnitude = 500 N for a

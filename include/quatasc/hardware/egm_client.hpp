@@ -5,7 +5,7 @@
 /// The robot controller sends an EgmRobot every cycle (4 ms at the shortest) to the
 /// address and port configured on it; the client answers each accepted one with an
 /// EgmSensor (mtype CORRECTION) carrying speedRef.joints = q̇ and planned.joints = q + q̇ h
-/// (the measured position integrated over one period; with \PosCorrGain:=0 on the RAPID
+/// (the measured position integrated over one period; with `\PosCorrGain:=0` on the RAPID
 /// side the controller follows the speed only).
 ///
 /// Units are converted here, at the boundary: the wire carries [deg] and [deg/s], the

@@ -30,7 +30,7 @@ struct UrdfOptions {
   /// Refuse (UrdfError) an inertia that breaks the triangle inequality, instead of warning.
   bool strict = false;
   /// If not null, receives one line per warning, in link-name order, e.g.
-  /// `panda.urdf:88: link 'panda_link6': <inertial>: principal moments (…) kg m^2 break the
+  /// `panda.urdf:88: link 'panda_link6': \<inertial\>: principal moments (…) kg m^2 break the
   /// triangle inequality …`. The library prints nothing: a program prints these if it wants.
   std::vector<std::string>* warnings = nullptr;
 };
@@ -48,7 +48,7 @@ struct UrdfOptions {
 /// Throws UrdfError for a missing file, malformed XML or a document urdfdom rejects (with
 /// urdfdom's reason), a missing link, a path that is not a serial chain (tip not below the
 /// base), a zero joint axis, a planar or floating joint on the chain, lower > upper, or a
-/// broken <inertial> (see UrdfOptions; with `strict`, also an unphysical inertia).
+/// broken `<inertial>` (see UrdfOptions; with `strict`, also an unphysical inertia).
 /// Messages start with `file:` or `file:line:` (the line of the joint element) and name
 /// the element. urdfdom's console output is captured, not printed. Thread-safe.
 RobotModel load_urdf(const std::string& file, const std::string& base_link, const std::string& tip_link,
