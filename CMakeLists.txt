@@ -9,6 +9,8 @@ project(quatasc VERSION 0.1.0 LANGUAGES CXX)
 option(QUATASC_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(QUATASC_BUILD_BENCHMARKS "Build the programs and micro-benchmarks in benchmarks/" ON)
 option(QUATASC_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
+option(QUATASC_WITH_IPOPT "Build the Ipopt QP backend (the reference solver; needs coinor-libipopt-dev)" ON)
+option(QUATASC_WITH_SIM "Build quatasc::sim and quatasc::assembly (the Bullet scene, task files, the runner) and the programs on them" ON)
 option(QUATASC_WITH_HARDWARE "Build quatasc::hardware (ABB EGM, ATI Net F/T over UDP; needs protobuf)" ON)
 option(QUATASC_PYTHON "Build the Python module quatasc (pybind11) into <build>/python/quatasc" ON)
 
@@ -32,18 +34,36 @@ if(QUATASC_SANITIZE)
   target_compile_options(quatasc_sanitize INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   target_link_options(quatasc_sanitize INTERFACE -fsanitize=address,undefined)
 endif()
-install(TARGETS quatasc_sanitize EXPORT quatascTargets)
+install(TARGETS quatasc_sanitize EXPORT quatasc_coreTargets)
 
 # Flags shared by every target of the project (warnings: not a consumer's business).
 add_library(quatasc_warnings INTERFACE)
 target_compile_options(quatasc_warnings INTERFACE -Wall -Wextra)
 target_link_libraries(quatasc_warnings INTERFACE quatasc_sanitize)
-install(TARGETS quatasc_warnings EXPORT quatascTargets)
+install(TARGETS quatasc_warnings EXPORT quatasc_coreTargets)
 
-# quatasc_add_library(<name> SOURCES ... [PUBLIC_DEPS ...] [PRIVATE_DEPS ...])
-# One library per layer / backend, aliased quatasc::<alias>, installed and exported.
+# The package's components, each with its own export set (quatasc_<component>Targets.cmake),
+# so that find_package(quatasc COMPONENTS core) needs Eigen alone: core, urdf (urdfdom),
+# solvers (Ipopt when QUATASC_WITH_IPOPT), sim (Bullet, yaml-cpp), assembly, hardware (protobuf).
+set(QUATASC_COMPONENTS core urdf solvers)
+if(QUATASC_WITH_SIM)
+  list(APPEND QUATASC_COMPONENTS sim assembly)
+endif()
+if(QUATASC_WITH_HARDWARE)
+  list(APPEND QUATASC_COMPONENTS hardware)
+endif()
+
+# quatasc_add_library(<name> <alias> SOURCES ... [COMPONENT c] [PUBLIC_DEPS ...] [PRIVATE_DEPS ...])
+# One library per layer / backend, aliased quatasc::<alias>, installed and exported in the
+# export set of its package component (COMPONENT, default: the directory's QUATASC_COMPONENT).
 function(quatasc_add_library name alias)
-  cmake_parse_arguments(ARG "" "" "SOURCES;PUBLIC_DEPS;PRIVATE_DEPS" ${ARGN})
+  cmake_parse_arguments(ARG "" "COMPONENT" "SOURCES;PUBLIC_DEPS;PRIVATE_DEPS" ${ARGN})
+  if(NOT ARG_COMPONENT)
+    set(ARG_COMPONENT ${QUATASC_COMPONENT})
+  endif()
+  if(NOT ARG_COMPONENT IN_LIST QUATASC_COMPONENTS)
+    message(FATAL_ERROR "quatasc_add_library(${name}): component '${ARG_COMPONENT}' is not one of [${QUATASC_COMPONENTS}]")
+  endif()
   add_library(${name} ${ARG_SOURCES})
   add_library(quatasc::${alias} ALIAS ${name})
   target_compile_features(${name} PUBLIC cxx_std_17)
@@ -53,7 +73,7 @@ function(quatasc_add_library name alias)
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
   target_link_libraries(${name} PUBLIC ${ARG_PUBLIC_DEPS} quatasc_sanitize PRIVATE quatasc_warnings ${ARG_PRIVATE_DEPS})
   set_target_properties(${name} PROPERTIES EXPORT_NAME ${alias})
-  install(TARGETS ${name} EXPORT quatascTargets
+  install(TARGETS ${name} EXPORT quatasc_${ARG_COMPONENT}Targets
     ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
     LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 endfunction()
@@ -72,21 +92,29 @@ add_subdirectory(solvers)
 # Umbrella target: everything a research program needs.
 add_library(quatasc INTERFACE)
 add_library(quatasc::quatasc ALIAS quatasc)
-target_link_libraries(quatasc INTERFACE quatasc_core quatasc_urdf quatasc_solvers quatasc_sim quatasc_assembly)
-if(QUATASC_WITH_HARDWARE)
-  target_link_libraries(quatasc INTERFACE quatasc_hardware)
-endif()
+foreach(component IN LISTS QUATASC_COMPONENTS)
+  target_link_libraries(quatasc INTERFACE quatasc_${component})
+endforeach()
 install(TARGETS quatasc EXPORT quatascTargets)
 
 install(DIRECTORY include/quatasc DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(FILES ${PROJECT_BINARY_DIR}/include/quatasc/version.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/quatasc)
 install(DIRECTORY solvers/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/quatasc/solvers
         FILES_MATCHING PATTERN "*.hpp")
-install(DIRECTORY data/ DESTINATION ${CMAKE_INSTALL_DATADIR}/quatasc)
+# The data (robots, scenes, tasks) under <prefix>/share/quatasc; an installed program finds it
+# relative to itself (robot::data_directory()), a CMake consumer through quatasc_DATA_DIR.
+set(QUATASC_INSTALL_DATA_DIR ${CMAKE_INSTALL_DATADIR}/quatasc)
+install(DIRECTORY data/robots data/scenes data/tasks DESTINATION ${QUATASC_INSTALL_DATA_DIR})
+# One targets file per component, plus quatascTargets.cmake for the umbrella target (loaded
+# when every built component is); quatascConfig.cmake finds each component's dependencies.
+foreach(component IN LISTS QUATASC_COMPONENTS)
+  install(EXPORT quatasc_${component}Targets NAMESPACE quatasc:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/quatasc)
+endforeach()
 install(EXPORT quatascTargets NAMESPACE quatasc:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/quatasc)
 configure_package_config_file(cmake/quatascConfig.cmake.in
   ${PROJECT_BINARY_DIR}/quatascConfig.cmake
-  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/quatasc)
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/quatasc
+  PATH_VARS QUATASC_INSTALL_DATA_DIR)
 write_basic_package_version_file(${PROJECT_BINARY_DIR}/quatascConfigVersion.cmake
   COMPATIBILITY SameMinorVersion)
 install(FILES ${PROJECT_BINARY_DIR}/quatascConfig.cmake ${PROJECT_BINARY_DIR}/quatascConfigVersion.cmake
@@ -100,6 +128,8 @@ endif()
 if(QUATASC_PYTHON AND QUATASC_SANITIZE)
   # python3 is not built with the sanitizers: it cannot load a sanitized extension.
   message(STATUS "QUATASC_PYTHON: not built with QUATASC_SANITIZE")
+elseif(QUATASC_PYTHON AND NOT QUATASC_WITH_SIM)
+  message(STATUS "QUATASC_PYTHON: not built without QUATASC_WITH_SIM (the module wraps the assembly layer)")
 elseif(QUATASC_PYTHON)
   add_subdirectory(src/python)
 endif()

@@ -3,7 +3,8 @@ add_library(quatasc_bench_lib STATIC
   ${CMAKE_CURRENT_LIST_DIR}/bench/table.cpp
   ${CMAKE_CURRENT_LIST_DIR}/bench/compare.cpp
   ${CMAKE_CURRENT_LIST_DIR}/bench/report.cpp
-  ${CMAKE_CURRENT_LIST_DIR}/bench/paired.cpp)
+  ${CMAKE_CURRENT_LIST_DIR}/bench/paired.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/bench/names.cpp)
 target_include_directories(quatasc_bench_lib PUBLIC ${CMAKE_CURRENT_LIST_DIR})
 target_compile_definitions(quatasc_bench_lib PRIVATE QUATASC_BUILD_TYPE="${CMAKE_BUILD_TYPE}")
 target_link_libraries(quatasc_bench_lib PUBLIC quatasc_assembly PRIVATE quatasc_warnings)

@@ -8,5 +8,4 @@ target_include_directories(quatasc-qp-microbench PRIVATE ${PROJECT_SOURCE_DIR}/t
 target_link_libraries(quatasc-qp-microbench PRIVATE
   quatasc_solvers quatasc_robot quatasc_urdf benchmark::benchmark quatasc_warnings)
 target_compile_definitions(quatasc-qp-microbench PRIVATE
-  QUATASC_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
   QUATASC_BUILD_TYPE="${CMAKE_BUILD_TYPE}")

@@ -21,6 +21,7 @@
 
 #include "estop_qp.hpp"
 #include "program_version.hpp"
+#include <quatasc/robot/data_directory.hpp>
 
 #include <benchmark/benchmark.h>
 
@@ -81,7 +82,7 @@ const Clock& clock_calibration() {
 
 const quatasc::robot::RobotModel& irb140() {
   static const quatasc::robot::RobotModel model =
-      quatasc::robot::load_urdf(QUATASC_DATA_DIR "/robots/irb140.urdf", "base_link", "tool0");
+      quatasc::robot::load_urdf(quatasc::robot::data_directory() + "/robots/irb140.urdf", "base_link", "tool0");
   return model;
 }
 

@@ -6,6 +6,7 @@
 #include <quatasc/assembly/runner.hpp>
 
 #include "bench/compare.hpp"
+#include "bench/names.hpp"
 #include "bench/report.hpp"
 #include "program_version.hpp"
 
@@ -20,6 +21,10 @@
 
 namespace po = boost::program_options;
 using quatasc::assembly::RunSummary;
+using quatasc::bench::check_names;
+using quatasc::bench::comma_list;
+using quatasc::bench::names_help;
+using quatasc::bench::NameKind;
 
 namespace {
 
@@ -70,24 +75,6 @@ std::uint64_t parse_seed(const std::string& text, const std::string& option) {
   return v;
 }
 
-// Checks every item of a list option against the valid names.
-void check_names(const std::vector<std::string>& items, const std::vector<std::string>& valid, const std::string& option) {
-  if (items.empty()) throw std::invalid_argument(option + ": empty list");
-  for (const auto& item : items) {
-    bool ok = false;
-    for (const auto& v : valid) ok = ok || v == item;
-    if (!ok) {
-      std::string list;
-      for (const auto& v : valid) list += (list.empty() ? "" : ", ") + v;
-      throw std::invalid_argument(option + ": unknown value '" + item + "'; valid values are [" + list + "]");
-    }
-  }
-}
-
-const std::vector<std::string> kSolvers{"pinv", "active_set", "ipopt"};
-const std::vector<std::string> kWeightings{"identity", "paper", "inertia", "velocity"};
-const std::vector<std::string> kRepresentations{"quaternion", "zyz", "xyz"};
-
 // The --uncertainty-scale value: finite and >= 0.
 double parse_scale(const std::string& text) {
   const double k = parse_number(text, "--uncertainty-scale");
@@ -117,9 +104,9 @@ int command_run(int argc, char** argv) {
   po::options_description desc("quatasc-bench run: run one assembly");
   desc.add_options()("help,h", "this help")("version", "print the program's name and quatasc's version, and exit")(
       "task", po::value(&o.task_file)->default_value(quatasc::assembly::default_task_file()), "task file (YAML)")(
-      "solver", po::value(&o.solver), "QP backend: pinv | active_set | ipopt (default: the task file's)")(
-      "weighting", po::value(&o.weighting), "redundancy weighting M: identity | paper | inertia | velocity (default: the task file's)")(
-      "representation", po::value(&o.representation)->default_value("quaternion"), "orientation representation: quaternion | zyz | xyz")(
+      "solver", po::value(&o.solver), (names_help(NameKind::kSolver, "QP backend") + " (default: the task file's)").c_str())(
+      "weighting", po::value(&o.weighting), (names_help(NameKind::kWeighting, "redundancy weighting M") + " (default: the task file's)").c_str())(
+      "representation", po::value(&o.representation)->default_value("quaternion"), names_help(NameKind::kRepresentation, "orientation representation").c_str())(
       "seed", po::value(&seed)->default_value(seed), "seed of the sensor noise (and of the draw, with --draw-uncertainty)")(
       "draw-uncertainty", "draw case pose, grasp and sensor bias from the scene's ranges with --seed, as compare does")(
       "uncertainty-scale", po::value(&scale)->default_value(scale),
@@ -140,9 +127,9 @@ int command_run(int argc, char** argv) {
     return 0;
   }
   po::notify(vm);
-  if (!o.solver.empty()) check_names({o.solver}, kSolvers, "--solver");
-  if (!o.weighting.empty()) check_names({o.weighting}, kWeightings, "--weighting");
-  check_names({o.representation}, kRepresentations, "--representation");
+  if (!o.solver.empty()) check_names({o.solver}, NameKind::kSolver, "--solver");
+  if (!o.weighting.empty()) check_names({o.weighting}, NameKind::kWeighting, "--weighting");
+  check_names({o.representation}, NameKind::kRepresentation, "--representation");
   o.seed = parse_seed(seed, "--seed");
   o.draw_uncertainty = vm.count("draw-uncertainty") > 0;
   o.uncertainty_scale = parse_scale(scale);
@@ -175,13 +162,13 @@ int command_compare(int argc, char** argv) {
   quatasc::bench::CompareOptions o;
   o.task_file = quatasc::assembly::default_task_file();
   o.jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  std::string solvers = "pinv,active_set,ipopt", weightings = "identity,paper,inertia,velocity",
-              representations = "quaternion,zyz,xyz", shard = "0/1", first_seed = "1", scale = "1";
+  std::string solvers = comma_list(o.solvers), weightings = comma_list(o.weightings),
+              representations = comma_list(o.representations), shard = "0/1", first_seed = "1", scale = "1";
   po::options_description desc("quatasc-bench compare: sweep solvers x weightings x representations x seeds");
   desc.add_options()("help,h", "this help")("version", "print the program's name and quatasc's version, and exit")("task", po::value(&o.task_file)->default_value(o.task_file), "task file (YAML)")(
-      "solvers", po::value(&solvers)->default_value(solvers), "comma-separated QP backends")(
-      "weightings", po::value(&weightings)->default_value(weightings), "comma-separated redundancy weightings")(
-      "representations", po::value(&representations)->default_value(representations), "comma-separated orientation representations")(
+      "solvers", po::value(&solvers)->default_value(solvers), names_help(NameKind::kSolver, "comma-separated QP backends").c_str())(
+      "weightings", po::value(&weightings)->default_value(weightings), names_help(NameKind::kWeighting, "comma-separated redundancy weightings").c_str())(
+      "representations", po::value(&representations)->default_value(representations), names_help(NameKind::kRepresentation, "comma-separated orientation representations").c_str())(
       "seeds", po::value(&o.seeds)->default_value(o.seeds), "uncertainty draws per cell (seeds S..S+N-1)")(
       "first-seed", po::value(&first_seed)->default_value(first_seed),
       "S: the first seed of the draws (each reruns alone with `run --seed N --draw-uncertainty`)")(
@@ -200,9 +187,9 @@ int command_compare(int argc, char** argv) {
   o.solvers = split(solvers, ',');
   o.weightings = split(weightings, ',');
   o.representations = split(representations, ',');
-  check_names(o.solvers, kSolvers, "--solvers");
-  check_names(o.weightings, kWeightings, "--weightings");
-  check_names(o.representations, kRepresentations, "--representations");
+  check_names(o.solvers, NameKind::kSolver, "--solvers");
+  check_names(o.weightings, NameKind::kWeighting, "--weightings");
+  check_names(o.representations, NameKind::kRepresentation, "--representations");
   if (o.seeds < 1 || o.seeds > 100000) throw std::invalid_argument("--seeds: expected 1..100000, got " + std::to_string(o.seeds));
   o.first_seed = parse_seed(first_seed, "--first-seed");
   if (o.first_seed > UINT64_MAX - static_cast<std::uint64_t>(o.seeds - 1))

@@ -9,12 +9,12 @@
 #include <quatasc/robot/robot_model.hpp>
 #include <quatasc/robot/urdf.hpp>
 #include "program_version.hpp"
+#include <quatasc/robot/data_directory.hpp>
 
 #include <boost/program_options.hpp>
 
 #include <cmath>
 #include <cstdio>
-#include <filesystem>
 #include <iostream>
 #include <sstream>
 #include <stdexcept>
@@ -23,23 +23,13 @@
 
 namespace {
 
-namespace fs = std::filesystem;
 namespace po = boost::program_options;
 using quatasc::robot::RobotModel;
 
 constexpr double kDeg = quatasc::kDegToRad;
 
-// data/robots/irb140.urdf: first beside an installed executable (<prefix>/bin/../share/
-// quatasc), else in the source tree this program was built from.
-std::string default_urdf() {
-  std::error_code ec;
-  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-  if (!ec) {
-    const fs::path installed = exe.parent_path().parent_path() / QUATASC_INSTALL_DATA_SUBDIR / "robots/irb140.urdf";
-    if (fs::exists(installed, ec)) return installed.string();
-  }
-  return std::string(QUATASC_DATA_DIR) + "/robots/irb140.urdf";
-}
+// robots/irb140.urdf of the data folder (installed share/quatasc, else the source tree's data/).
+std::string default_urdf() { return quatasc::robot::data_directory() + "/robots/irb140.urdf"; }
 
 Eigen::VectorXd parse_q(const std::string& text, int dof) {
   std::vector<double> values;

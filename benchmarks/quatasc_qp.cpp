@@ -82,7 +82,7 @@ int main(int argc, char** argv) {
     named.add_options()
         ("help,h", "print this help")
         ("version", "print the program's name and quatasc's version, and exit")
-        ("solver", po::value<std::string>()->default_value("active_set"), "solve: backend (pinv, active_set, ipopt)")
+        ("solver", po::value<std::string>()->default_value("active_set"), ("solve: backend (" + quatasc::solvers::names_for_help() + ")").c_str())
         ("solvers", po::value<std::string>(), "bench: comma-separated backends (default: all)")
         ("repeat", po::value<int>()->default_value(5), "bench: cold solves per problem and backend (median time)")
         ("csv", po::value<std::string>(), "bench: write the per-problem table here and the summary to <stem>_summary.csv")

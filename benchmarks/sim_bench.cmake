@@ -3,6 +3,5 @@
 add_executable(quatasc-sim-bench ${CMAKE_CURRENT_LIST_DIR}/sim_bench.cpp)
 target_link_libraries(quatasc-sim-bench PRIVATE quatasc_sim Boost::program_options quatasc_warnings)
 target_compile_definitions(quatasc-sim-bench PRIVATE
-  QUATASC_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
   QUATASC_BUILD_TYPE="${CMAKE_BUILD_TYPE}")
 install(TARGETS quatasc-sim-bench RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

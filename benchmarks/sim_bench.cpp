@@ -4,6 +4,7 @@
 
 #include <quatasc/sim/estop_scene.hpp>
 #include "program_version.hpp"
+#include <quatasc/robot/data_directory.hpp>
 
 #include <boost/program_options.hpp>
 
@@ -129,7 +130,7 @@ std::string cpu_model() {
 
 int main(int argc, char** argv) {
   if (quatasc::programs::print_version_if_asked("quatasc-sim-bench", argc, argv)) return 0;
-  std::string scene_file = std::string(QUATASC_DATA_DIR) + "/scenes/estop.yaml";
+  std::string scene_file = quatasc::robot::data_directory() + "/scenes/estop.yaml";
   double seconds = 5.0;
   std::string only;
   po::options_description opts("quatasc-sim-bench: speed of the Bullet e-stop scene");

@@ -3,6 +3,7 @@
 # Each layer is its own library so that a layer links only what it stands on; the
 # interface target quatasc::core joins them. Sources are globbed per layer folder, so the
 # folder is the one place to add a file.
+set(QUATASC_COMPONENT core)
 function(quatasc_add_layer layer)
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/*.cpp)
   list(FILTER sources EXCLUDE REGEX ".*/robot/urdf_loader\\.cpp$")
@@ -15,38 +16,42 @@ quatasc_add_layer(chain quatasc_geometry)
 quatasc_add_layer(task quatasc_chain)
 quatasc_add_layer(qp Eigen3::Eigen)
 quatasc_add_layer(controller quatasc_robot quatasc_task quatasc_qp)
+# robot::data_directory(): <prefix>/<datadir>/quatasc of an installed program, else this
+# source tree's data/ (for build-tree programs).
+target_compile_definitions(quatasc_robot PRIVATE QUATASC_SOURCE_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
+  QUATASC_INSTALL_DATA_SUBDIR="${CMAKE_INSTALL_DATADIR}/quatasc")
 
 add_library(quatasc_core INTERFACE)
 add_library(quatasc::core ALIAS quatasc_core)
 set_target_properties(quatasc_core PROPERTIES EXPORT_NAME core)
 target_link_libraries(quatasc_core INTERFACE
   quatasc_geometry quatasc_robot quatasc_chain quatasc_task quatasc_qp quatasc_controller)
-install(TARGETS quatasc_core EXPORT quatascTargets)
+install(TARGETS quatasc_core EXPORT quatasc_coreTargets)
 
 # The URDF loader is the one robot/ file that needs urdfdom: it is its own target.
 pkg_check_modules(QUATASC_DEP_URDFDOM REQUIRED IMPORTED_TARGET urdfdom)
-quatasc_add_library(quatasc_urdf urdf
+quatasc_add_library(quatasc_urdf urdf COMPONENT urdf
   SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/robot/urdf_loader.cpp
   PUBLIC_DEPS quatasc_robot
   PRIVATE_DEPS PkgConfig::QUATASC_DEP_URDFDOM)
 
-# quatasc::sim — Bullet (double precision) contact scene, servo and F/T sensor models.
-find_package(yaml-cpp REQUIRED)
-pkg_check_modules(QUATASC_DEP_BULLET REQUIRED IMPORTED_TARGET bullet-float64)
-file(GLOB QUATASC_SIM_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/sim/*.cpp)
-quatasc_add_library(quatasc_sim sim
-  SOURCES ${QUATASC_SIM_SOURCES}
-  PUBLIC_DEPS quatasc_robot
-  PRIVATE_DEPS PkgConfig::QUATASC_DEP_BULLET yaml-cpp)
+if(QUATASC_WITH_SIM)
+  # quatasc::sim — Bullet (double precision) contact scene, servo and F/T sensor models.
+  find_package(yaml-cpp REQUIRED)
+  pkg_check_modules(QUATASC_DEP_BULLET REQUIRED IMPORTED_TARGET bullet-float64)
+  file(GLOB QUATASC_SIM_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/sim/*.cpp)
+  quatasc_add_library(quatasc_sim sim COMPONENT sim
+    SOURCES ${QUATASC_SIM_SOURCES}
+    PUBLIC_DEPS quatasc_robot
+    PRIVATE_DEPS PkgConfig::QUATASC_DEP_BULLET yaml-cpp)
 
-# quatasc::assembly — task files (YAML), state machine, scenario runner, logs.
-file(GLOB QUATASC_ASSEMBLY_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/assembly/*.cpp)
-quatasc_add_library(quatasc_assembly assembly
-  SOURCES ${QUATASC_ASSEMBLY_SOURCES}
-  PUBLIC_DEPS quatasc_core quatasc_urdf quatasc_solvers quatasc_sim
-  PRIVATE_DEPS yaml-cpp)
-# The programs' default task file (data/tasks/estop_insertion.yaml) is found through this.
-target_compile_definitions(quatasc_assembly PRIVATE QUATASC_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+  # quatasc::assembly — task files (YAML), state machine, scenario runner, logs.
+  file(GLOB QUATASC_ASSEMBLY_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/assembly/*.cpp)
+  quatasc_add_library(quatasc_assembly assembly COMPONENT assembly
+    SOURCES ${QUATASC_ASSEMBLY_SOURCES}
+    PUBLIC_DEPS quatasc_core quatasc_urdf quatasc_solvers quatasc_sim
+    PRIVATE_DEPS yaml-cpp)
+endif()
 
 # quatasc::hardware — ABB EGM and ATI Net F/T (RDT) clients over UDP. Needs protobuf
 # (egm.proto, compiled by protoc at build time); independent of sim/ and of Bullet.
@@ -62,7 +67,7 @@ if(QUATASC_WITH_HARDWARE)
     COMMENT "protoc: egm.proto"
     VERBATIM)
   file(GLOB QUATASC_HARDWARE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/hardware/*.cpp)
-  quatasc_add_library(quatasc_hardware hardware
+  quatasc_add_library(quatasc_hardware hardware COMPONENT hardware
     SOURCES ${QUATASC_HARDWARE_SOURCES} ${QUATASC_EGM_GEN}/egm.pb.cc
     PUBLIC_DEPS Eigen3::Eigen
     PRIVATE_DEPS protobuf::libprotobuf)

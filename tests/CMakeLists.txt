@@ -18,18 +18,30 @@ target_include_directories(quatasc_test_pseudoinverse PUBLIC ${CMAKE_CURRENT_SOU
 target_link_libraries(quatasc_test_pseudoinverse PUBLIC Eigen3::Eigen PRIVATE quatasc_warnings)
 
 # quatasc_add_gtest(<name> SOURCES ... [LIBS ...] [LABELS ...])
+# A test whose quatasc library is not built (QUATASC_WITH_SIM / _IPOPT / _HARDWARE OFF) is
+# left out, and configuration says which.
 function(quatasc_add_gtest name)
   cmake_parse_arguments(ARG "" "" "SOURCES;LIBS;LABELS" ${ARGN})
+  foreach(lib IN LISTS ARG_LIBS)
+    if(lib MATCHES "^quatasc_" AND NOT TARGET ${lib})
+      message(STATUS "test ${name} left out: ${lib} is not built")
+      return()
+    endif()
+  endforeach()
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE quatasc_test_support ${ARG_LIBS} GTest::gtest_main quatasc_warnings)
   target_compile_definitions(${name} PRIVATE
     QUATASC_TEST_DATA_DIR="${QUATASC_TEST_DATA_DIR}"
     QUATASC_SHARED_DIR="${QUATASC_SHARED_DIR}"
-    QUATASC_BINARY_DIR="${PROJECT_BINARY_DIR}")
+    QUATASC_BINARY_DIR="${PROJECT_BINARY_DIR}"
+    QUATASC_TEST_WITH_IPOPT=$<BOOL:${QUATASC_WITH_IPOPT}>)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${ARG_LABELS}")
 endfunction()
 
 foreach(layer support_test geometry robot chain task qp solvers controller sim assembly hardware umbrella benchmarks hostile fuzz install python)
+  if(NOT QUATASC_WITH_SIM AND layer MATCHES "^(sim|assembly|umbrella)$")
+    continue()  # these test the simulation and the layers on it, not built
+  endif()
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/CMakeLists.txt)
     add_subdirectory(${layer})
   endif()

@@ -5,6 +5,9 @@
 /// take the sweep with it), optionally one shard of it; and `merge`, which joins shards.
 
 #include <quatasc/assembly/runner.hpp>
+#include <quatasc/assembly/task_compiler.hpp>
+#include <quatasc/controller/weighting_registry.hpp>
+#include <quatasc/solvers/registry/registry.hpp>
 
 #include "bench/table.hpp"
 
@@ -17,9 +20,11 @@ namespace quatasc::bench {
 
 struct CompareOptions {
   std::string task_file;
-  std::vector<std::string> solvers{"pinv", "active_set", "ipopt"};
-  std::vector<std::string> weightings{"identity", "paper", "inertia", "velocity"};
-  std::vector<std::string> representations{"quaternion", "zyz", "xyz"};
+  // The defaults come from the registries (every backend, every named weighting, the standard
+  // representations), read when the options are made: a registered one is in the sweep.
+  std::vector<std::string> solvers = quatasc::solvers::available();
+  std::vector<std::string> weightings = controller::available_weightings();
+  std::vector<std::string> representations = assembly::standard_representations();
   int seeds = 2;                  ///< uncertainty draws per cell (the same seeds for every cell)
   /// The draws are seeds first_seed … first_seed + seeds − 1, so that a second sweep can
   /// add draws that the first did not have (each reruns alone with `run --seed N

@@ -5,6 +5,7 @@
 #include <quatasc/assembly/plots.hpp>
 #include <quatasc/assembly/run_summary.hpp>
 #include <quatasc/assembly/statistics.hpp>
+#include <quatasc/assembly/task_compiler.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -274,8 +275,8 @@ void plot_joint_motion(const Table& rows, const fs::path& dir) {
 // q̇ and the ZYZ read-out against time, one panel per representation that left a trace.
 void plot_representations(const fs::path& dir) {
   std::vector<std::string> reps;
-  for (const char* r : {"quaternion", "zyz", "xyz"})
-    if (fs::exists(dir / "traces" / r / "log.csv")) reps.push_back(r);
+  for (const assembly::RepresentationEntry& r : assembly::representations())
+    if (fs::exists(dir / "traces" / r.name / "log.csv")) reps.push_back(r.name);
   if (reps.empty()) return;
   const fs::path script = dir / "representations.gp";
   std::ofstream f(script);

@@ -16,6 +16,10 @@
 /// public header is listed here (a backend's internal headers, such as active_set's
 /// dual_engine.hpp, are not).
 
+// the version (generated from CMake's project()) and the table behind every registry of names
+#include <quatasc/registry.hpp>
+#include <quatasc/version.hpp>
+
 // geometry: conventions, quaternions, Euler sequences, twists and wrenches (quatasc::core)
 #include <quatasc/geometry/conventions.hpp>
 #include <quatasc/geometry/euler.hpp>
@@ -23,6 +27,7 @@
 #include <quatasc/geometry/spatial.hpp>
 
 // robot: serial model, FK, Jacobian, inertia (quatasc::core); URDF loading (quatasc::urdf)
+#include <quatasc/robot/data_directory.hpp>
 #include <quatasc/robot/robot_model.hpp>
 #include <quatasc/robot/urdf.hpp>
 
@@ -52,6 +57,7 @@
 #include <quatasc/controller/controller.hpp>
 #include <quatasc/controller/velocity_qp.hpp>
 #include <quatasc/controller/weighting.hpp>
+#include <quatasc/controller/weighting_registry.hpp>
 
 // sim: Bullet scene, servo, F/T sensor (quatasc::sim; the headers need no Bullet)
 #include <quatasc/sim/diagnostics.hpp>

@@ -9,6 +9,7 @@
 #include <quatasc/geometry/euler.hpp>
 #include <quatasc/geometry/quaternion.hpp>
 #include <quatasc/geometry/spatial.hpp>
+#include <quatasc/robot/data_directory.hpp>
 #include <quatasc/robot/urdf.hpp>
 #include <quatasc/sim/estop_scene.hpp>
 #include <quatasc/solvers/registry/registry.hpp>
@@ -21,19 +22,13 @@
 #include <sstream>
 #include <stdexcept>
 
-#ifndef QUATASC_DATA_DIR
-#define QUATASC_DATA_DIR "data"
-#endif
 
 namespace quatasc::assembly {
 
 namespace fs = std::filesystem;
 
 std::string default_task_file() {
-  // The source tree's data/ (compile definition), else data/ of the working directory.
-  const fs::path built_in = fs::path(QUATASC_DATA_DIR) / "tasks" / "estop_insertion.yaml";
-  if (fs::exists(built_in)) return built_in.string();
-  return (fs::path("data") / "tasks" / "estop_insertion.yaml").string();
+  return (fs::path(robot::data_directory()) / "tasks" / "estop_insertion.yaml").string();
 }
 
 namespace {
@@ -116,7 +111,7 @@ RunSummary run_assembly(const RunOptions& o) {
   controller::SolverFactory factory = injector.wrap([solver_name] { return solvers::make(solver_name); });
   factory();  // an unknown name throws here, at configuration
   controller::WeightingMatrix weighting = make_weighting(spec, o.weighting, model);
-  const std::string weighting_name = o.weighting.empty() ? controller::to_string(weighting.weighting()) : o.weighting;
+  const std::string weighting_name = weighting.name();
 
   task::Task task = compile_task(spec, compile_chain(spec, representation), n, scene_config.X_W_B, scene.sensor_in_flange());
   check_frames(spec, task, scene);
@@ -272,7 +267,7 @@ RunSummary run_assembly(const RunOptions& o) {
       if (o.verbose) std::fprintf(stderr, "  t = %6.3f s  state %s\n", t, machine.state_name(r.state).c_str());
       for (int i = 0; i < tk.num_outputs(); ++i) {
         const auto& c = machine.commands()[static_cast<std::size_t>(i)];
-        const task::ControlMode mode = to_control_mode(c.mode);
+        const task::ControlMode mode = c.mode;
         task::set_mode(tk, td, i, mode);
         task::set_weight(td, i, c.weight);
         task::set_rate_limit(td, i, c.rate_limit, mode == task::ControlMode::kFree ? c.gain : 0.0);

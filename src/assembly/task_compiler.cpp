@@ -1,5 +1,8 @@
 #include <quatasc/assembly/task_compiler.hpp>
 
+#include <quatasc/controller/weighting_registry.hpp>
+#include <quatasc/registry.hpp>
+
 #include <algorithm>
 #include <array>
 #include <cctype>
@@ -10,19 +13,49 @@
 
 namespace quatasc::assembly {
 
+namespace {
+
+// quaternion, then the 12 Euler sequences; quaternion, zyz and xyz are the standard comparison's.
+const Registry<RepresentationEntry>& representation_table() {
+  static const Registry<RepresentationEntry> table = [] {
+    std::vector<RepresentationEntry> t{{"quaternion", "one quaternion joint of 3 DOF (eq. 3): singularity-free", true}};
+    for (const geometry::EulerSequence sequence : geometry::kAllEulerSequences) {
+      std::string name = geometry::to_string(sequence);
+      for (char& c : name) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+      t.push_back({name, "three rotation coordinates of the " + std::string(geometry::to_string(sequence)) +
+                             " Euler sequence (singular where its middle angle aligns the outer axes)",
+                   name == "zyz" || name == "xyz"});
+    }
+    return Registry<RepresentationEntry>("orientation representation", std::move(t));
+  }();
+  return table;
+}
+
+}  // namespace
+
+const std::vector<RepresentationEntry>& representations() { return representation_table().entries(); }
+
+std::vector<std::string> standard_representations() {
+  std::vector<std::string> names;
+  for (const RepresentationEntry& e : representations())
+    if (e.standard) names.push_back(e.name);
+  return names;
+}
+
+std::string representation_names_for_help() { return representation_table().joined(" | "); }
+
 Representation parse_representation(const std::string& name) {
+  std::string lower = name;
+  for (char& c : lower) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  if (representation_table().find(lower) == nullptr) representation_table().at(name);  // throws, listing them
   Representation r;
   r.name = name;
-  if (name == "quaternion") return r;
-  std::string upper = name;
+  if (lower == "quaternion") return r;
+  std::string upper = lower;
   for (char& c : upper) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
-  if (const auto sequence = geometry::parse_euler_sequence(upper)) {
-    r.quaternion = false;
-    r.sequence = *sequence;
-    return r;
-  }
-  throw std::invalid_argument("unknown orientation representation '" + name +
-                              "'; valid are [quaternion, or an Euler sequence: zyz, xyz, zxz, ...]");
+  r.quaternion = false;
+  r.sequence = *geometry::parse_euler_sequence(upper);
+  return r;
 }
 
 Eigen::Vector3d nearest_euler_angles(geometry::EulerSequence sequence, const Eigen::Quaterniond& Q,
@@ -59,17 +92,6 @@ Eigen::Vector3d nearest_euler_angles(geometry::EulerSequence sequence, const Eig
     }
   }
   return best;
-}
-
-task::ControlMode to_control_mode(OutputMode mode) {
-  switch (mode) {
-    case OutputMode::kPosition: return task::ControlMode::kPosition;
-    case OutputMode::kVelocity: return task::ControlMode::kVelocity;
-    case OutputMode::kForce: return task::ControlMode::kForce;
-    case OutputMode::kTorque: return task::ControlMode::kTorque;
-    case OutputMode::kFree: return task::ControlMode::kFree;
-  }
-  return task::ControlMode::kFree;
 }
 
 namespace {
@@ -165,8 +187,8 @@ task::Task compile_task(const TaskSpec& spec, chain::FeatureChain chain, int num
     for (const auto& o : spec.outputs) {
       line = o.line;
       switch (o.kind) {
-        case OutputKind::kCoordinate: b.feature_output(o.name, o.coordinate); break;
-        case OutputKind::kJoint: b.joint_output(o.name, o.joint_index); break;
+        case OutputKind::kFeatureCoordinate: b.feature_output(o.name, o.coordinate); break;
+        case OutputKind::kJointCoordinate: b.joint_output(o.name, o.joint_index); break;
         case OutputKind::kAngularVelocity: {
           if (orientation == nullptr)
             throw std::invalid_argument("output '" + o.name + "' needs a quaternion or Euler element in the chain");
@@ -185,22 +207,14 @@ task::Task compile_task(const TaskSpec& spec, chain::FeatureChain chain, int num
 
 controller::WeightingMatrix make_weighting(const TaskSpec& spec, const std::string& override_name,
                                            const robot::RobotModel& model) {
-  if (!override_name.empty()) return {model, controller::weighting_from_name(override_name)};
-  switch (spec.control.weighting.kind) {
-    case WeightingSpec::Kind::kIdentity: return {model, controller::Weighting::kIdentity};
-    case WeightingSpec::Kind::kPaper: return {model, controller::Weighting::kPaper};
-    case WeightingSpec::Kind::kInertia: return {model, controller::Weighting::kInertia};
-    case WeightingSpec::Kind::kVelocity: return {model, controller::Weighting::kVelocity};
-    case WeightingSpec::Kind::kDiagonal: {
-      const auto& d = spec.control.weighting.diagonal;
-      try {
-        return {model, Eigen::Map<const Eigen::VectorXd>(d.data(), static_cast<Eigen::Index>(d.size()))};
-      } catch (const std::invalid_argument& e) {
-        throw TaskFileError(spec.source_file, spec.control.weighting.line, e.what());
-      }
-    }
+  if (!override_name.empty()) return controller::make_weighting(override_name, model);
+  const WeightingSpec& w = spec.control.weighting;
+  try {
+    if (w.name != "diagonal") return controller::make_weighting(w.name, model);
+    return {model, Eigen::Map<const Eigen::VectorXd>(w.diagonal.data(), static_cast<Eigen::Index>(w.diagonal.size()))};
+  } catch (const std::invalid_argument& e) {
+    throw TaskFileError(spec.source_file, w.line, e.what());
   }
-  return {model, controller::Weighting::kIdentity};
 }
 
 namespace {

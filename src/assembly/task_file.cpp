@@ -5,6 +5,8 @@
 
 #include <quatasc/assembly/task_file.hpp>
 
+#include <quatasc/controller/weighting_registry.hpp>
+
 #include "task_file_reader.hpp"
 
 #include <algorithm>
@@ -124,13 +126,13 @@ void parse_outputs(const Reader& r, const YAML::Node& node, TaskSpec& spec) {
     const std::string_view kind = r.one_of(m, {"coordinate", "angular_velocity", "joint_index"});
     const YAML::Node& v = *m.find(kind);
     if (kind == "coordinate") {
-      o.kind = OutputKind::kCoordinate;
+      o.kind = OutputKind::kFeatureCoordinate;
       o.coordinate = r.identifier(v, join(ctx, "coordinate"));
     } else if (kind == "angular_velocity") {
       o.kind = OutputKind::kAngularVelocity;
       o.component = r.choice(v, join(ctx, "angular_velocity"), {"x", "y", "z"});
     } else {
-      o.kind = OutputKind::kJoint;
+      o.kind = OutputKind::kJointCoordinate;
       o.joint_index = r.integer(v, join(ctx, "joint_index"));
     }
     spec.outputs.push_back(std::move(o));
@@ -166,17 +168,14 @@ void parse_control(const Reader& r, const YAML::Node& node, TaskSpec& spec) {
     WeightingSpec& ws = spec.control.weighting;
     ws.line = Reader::line_of(*w);
     if (w->IsScalar()) {
-      const std::vector<std::string> names = {"identity", "paper", "inertia", "velocity"};
-      const auto it = std::find(names.begin(), names.end(), w->Scalar());
-      if (it == names.end())
+      const std::vector<std::string> names = controller::available_weightings();
+      if (std::find(names.begin(), names.end(), w->Scalar()) == names.end())
         r.fail(ws.line, "control.weighting: unknown weighting " + Reader::describe(*w) + "; valid are " +
                             detail::list_text(names) + " or {diagonal: [m1, m2, ...]}");
-      constexpr WeightingSpec::Kind kKinds[] = {WeightingSpec::Kind::kIdentity, WeightingSpec::Kind::kPaper,
-                                                WeightingSpec::Kind::kInertia, WeightingSpec::Kind::kVelocity};
-      ws.kind = kKinds[it - names.begin()];
+      ws.name = w->Scalar();
     } else {
       const MapView d = r.map(*w, "control.weighting", {"diagonal"});
-      ws.kind = WeightingSpec::Kind::kDiagonal;
+      ws.name = "diagonal";
       ws.diagonal = r.numbers(r.require(d, "diagonal"), "control.weighting.diagonal", 0);
     }
   }

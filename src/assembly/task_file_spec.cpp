@@ -86,8 +86,8 @@ OutputQuantity TaskSpec::quantity(int output) const {
   const OutputSpec& o = outputs.at(static_cast<std::size_t>(output));
   switch (o.kind) {
     case OutputKind::kAngularVelocity: return OutputQuantity::kAngularVelocity;
-    case OutputKind::kJoint: return OutputQuantity::kAngle;
-    case OutputKind::kCoordinate: {
+    case OutputKind::kJointCoordinate: return OutputQuantity::kAngle;
+    case OutputKind::kFeatureCoordinate: {
       const PrimitiveSpec* p = find_coordinate(o.coordinate);
       return p != nullptr && p->kind == PrimitiveKind::kTranslation ? OutputQuantity::kLength
                                                                     : OutputQuantity::kAngle;
@@ -100,17 +100,6 @@ std::string TaskSpec::where(int line) const {
   std::string p = prefix(source_file, line);
   if (p.size() >= 2) p.resize(p.size() - 2);  // drop ": "
   return p;
-}
-
-const char* to_string(OutputMode mode) {
-  switch (mode) {
-    case OutputMode::kPosition: return "position";
-    case OutputMode::kVelocity: return "velocity";
-    case OutputMode::kForce: return "force";
-    case OutputMode::kTorque: return "torque";
-    case OutputMode::kFree: return "free";
-  }
-  return "?";
 }
 
 const char* to_string(Terminal terminal) {

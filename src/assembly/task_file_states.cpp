@@ -42,20 +42,22 @@ OutputModeSpec parse_output_mode(const Reader& r, const MapView::Entry& e, const
   o.output = e.key;
   o.line = e.key_line;
   static const std::vector<std::string> kModes = {"position", "velocity", "force", "torque", "free"};
-  o.mode = static_cast<OutputMode>(r.choice(r.require(m, "mode"), join(ctx, "mode"), kModes));
+  static constexpr OutputMode kModeOf[] = {OutputMode::kPosition, OutputMode::kVelocity, OutputMode::kForce,
+                                           OutputMode::kTorque, OutputMode::kFree};
+  const auto mode_index = static_cast<std::size_t>(r.choice(r.require(m, "mode"), join(ctx, "mode"), kModes));
+  o.mode = kModeOf[mode_index];
   const std::optional<OutputQuantity> q = quantity_of(spec, e.key);
 
   // The reference key carries the unit, so it must be the one of the mode.
   // Mode free takes the reference of its band's centre law (force or torque by quantity).
   static const std::vector<std::vector<std::string>> kKeys = {
       {"position", "position_deg"}, {"velocity", "velocity_deg"}, {"force"}, {"torque"}, {"force"}, {"torque"}};
-  const std::size_t key_set = o.mode != OutputMode::kFree ? static_cast<std::size_t>(o.mode)
-                                                          : (q == OutputQuantity::kLength ? 4 : 5);
+  const std::size_t key_set = o.mode != OutputMode::kFree ? mode_index : (q == OutputQuantity::kLength ? 4 : 5);
   const std::vector<std::string>& mine = kKeys[key_set];
   for (const MapView::Entry& k : m.entries()) {
     if (k.key == "mode" || k.key == "gain" || k.key == "weight" || k.key == "limit" || k.key == "limit_deg") continue;
     if (std::find(mine.begin(), mine.end(), k.key) == mine.end())
-      r.fail(k.key_line, ctx + ": mode " + kModes[static_cast<std::size_t>(o.mode)] +
+      r.fail(k.key_line, ctx + ": mode " + kModes[mode_index] +
                              (mine.empty() ? std::string(" takes no reference") : " takes " + list_text(mine)) +
                              ", not '" + k.key + "'");
   }
@@ -70,7 +72,7 @@ OutputModeSpec parse_output_mode(const Reader& r, const MapView::Entry& e, const
   if (const YAML::Node* w = m.find("weight")) o.weight = r.positive(*w, join(ctx, "weight"));
   if ((m.has("limit") || m.has("limit_deg")) && o.mode != OutputMode::kFree)
     r.fail(m.key_line(m.has("limit") ? "limit" : "limit_deg"),
-           ctx + ": 'limit' bounds the rate of a free output; mode " + kModes[static_cast<std::size_t>(o.mode)] +
+           ctx + ": 'limit' bounds the rate of a free output; mode " + kModes[mode_index] +
                " sets the rate itself");
   if (o.mode == OutputMode::kFree) {
     forbid_deg_on_length(r, m, q, e.key, "limit", "m/s");

@@ -49,7 +49,7 @@ class Validator {
       fail(c.line, "control.period: must lie in (0, 1] s, got " + number_text(c.period));
     if (c.solver.empty()) fail(c.solver_line ? c.solver_line : c.line, "control.solver: empty solver name");
     const WeightingSpec& w = c.weighting;
-    if (w.kind == WeightingSpec::Kind::kDiagonal) {
+    if (w.name == "diagonal") {
       if (w.diagonal.empty()) fail(w.line, "control.weighting.diagonal: needs one positive entry per joint");
       for (std::size_t i = 0; i < w.diagonal.size(); ++i)
         if (!(std::isfinite(w.diagonal[i]) && w.diagonal[i] > 0.0))
@@ -123,7 +123,7 @@ class Validator {
       output_names_.push_back(o.name);
       std::string what;
       switch (o.kind) {
-        case OutputKind::kCoordinate: {
+        case OutputKind::kFeatureCoordinate: {
           const PrimitiveSpec* p = spec_.find_coordinate(o.coordinate);
           if (p == nullptr)
             fail(o.line, ctx + ": unknown coordinate '" + o.coordinate + "'; scalar coordinates are " +
@@ -140,7 +140,7 @@ class Validator {
           if (o.component < 0 || o.component > 2) fail(o.line, ctx + ": angular_velocity component must be x, y or z");
           what = std::string("angular velocity ") + "xyz"[o.component];
           break;
-        case OutputKind::kJoint:
+        case OutputKind::kJointCoordinate:
           if (o.joint_index < 0) fail(o.line, ctx + ": joint_index must not be negative");
           what = "joint " + std::to_string(o.joint_index);
           break;

@@ -13,27 +13,22 @@ const char* to_string(Weighting weighting) {
     case Weighting::kInertia: return "inertia";
     case Weighting::kVelocity: return "velocity";
     case Weighting::kDiagonal: return "diagonal";
+    case Weighting::kCustom: return "custom";
   }
   return "unknown";
 }
 
-std::optional<Weighting> parse_weighting(std::string_view name) {
-  for (const Weighting w : {Weighting::kIdentity, Weighting::kPaper, Weighting::kInertia, Weighting::kVelocity})
-    if (name == to_string(w)) return w;
-  return std::nullopt;
-}
-
-Weighting weighting_from_name(const std::string& name) {
-  if (const auto w = parse_weighting(name)) return *w;
-  throw std::invalid_argument("unknown weighting '" + name + "'; valid weightings are [identity, paper, inertia, velocity]");
-}
-
 WeightingMatrix::WeightingMatrix(const robot::RobotModel& model, Weighting weighting)
-    : model_(&model), weighting_(weighting), data_(model), M_(Eigen::MatrixXd::Identity(model.dof(), model.dof())) {
+    : model_(&model),
+      weighting_(weighting),
+      name_(to_string(weighting)),
+      data_(model),
+      M_(Eigen::MatrixXd::Identity(model.dof(), model.dof())) {
   const int n = model.dof();
   switch (weighting) {
     case Weighting::kIdentity:
     case Weighting::kDiagonal:  // needs the diagonal: the other constructor
+    case Weighting::kCustom:    // needs the function: the third constructor
     case Weighting::kInertia:   // set by update(); identity until then
       break;
     case Weighting::kPaper:
@@ -58,6 +53,7 @@ WeightingMatrix::WeightingMatrix(const robot::RobotModel& model, Weighting weigh
 WeightingMatrix::WeightingMatrix(const robot::RobotModel& model, const Eigen::VectorXd& diagonal)
     : WeightingMatrix(model, Weighting::kIdentity) {
   weighting_ = Weighting::kDiagonal;
+  name_ = to_string(weighting_);
   if (diagonal.size() != model.dof())
     throw std::invalid_argument("weighting diagonal has " + std::to_string(diagonal.size()) + " entries; the robot has " +
                                 std::to_string(model.dof()) + " joints");
@@ -67,10 +63,25 @@ WeightingMatrix::WeightingMatrix(const robot::RobotModel& model, const Eigen::Ve
   M_ = diagonal.asDiagonal();
 }
 
+WeightingMatrix::WeightingMatrix(const robot::RobotModel& model, UpdateFunction update, bool constant_diagonal)
+    : WeightingMatrix(model, Weighting::kIdentity) {
+  if (!update) throw std::invalid_argument("custom weighting: no update function");
+  weighting_ = Weighting::kCustom;
+  name_ = to_string(weighting_);
+  update_ = std::move(update);
+  constant_ = constant_diagonal;
+  update_(Eigen::VectorXd::Zero(model.dof()), M_);
+  if (M_.rows() != model.dof() || M_.cols() != model.dof() || !M_.allFinite())
+    throw std::invalid_argument("custom weighting: update() must write a finite " + std::to_string(model.dof()) + "x" +
+                                std::to_string(model.dof()) + " matrix");
+}
+
 const Eigen::MatrixXd& WeightingMatrix::update(const Eigen::VectorXd& q) {
   if (weighting_ == Weighting::kInertia) {
     robot::inertia_matrix_into(*model_, data_, q);
     M_ = data_.M;
+  } else if (weighting_ == Weighting::kCustom && !constant_) {
+    update_(q, M_);
   }
   return M_;
 }

@@ -13,7 +13,7 @@
 #include <quatasc/assembly/run_log.hpp>
 #include <quatasc/assembly/runner.hpp>
 #include <quatasc/assembly/task_compiler.hpp>
-#include <quatasc/controller/weighting.hpp>
+#include <quatasc/controller/weighting_registry.hpp>
 #include <quatasc/solvers/registry/registry.hpp>
 
 #include "bench/compare.hpp"
@@ -143,7 +143,7 @@ CompareResult compare(const std::optional<std::string>& task, const std::optiona
   o.representations = name_list(representations, o.representations, "representations");
   // The library's own validators (each raises listing the valid names) before any run.
   for (const auto& s : o.solvers) solvers::make(s);
-  for (const auto& w : o.weightings) controller::weighting_from_name(w);
+  for (const auto& w : o.weightings) controller::check_weighting(w);
   for (const auto& r : o.representations) assembly::parse_representation(r);
   if (seeds < 1 || seeds > 100000) throw py::value_error("seeds: expected 1..100000, got " + std::to_string(seeds));
   if (first_seed < py::int_(0)) throw py::value_error("first_seed: expected a non-negative integer below 2^64");
@@ -231,7 +231,7 @@ void bind_assembly(py::module_& m) {
         py::arg("shard") = "0/1", py::arg("out_dir") = py::none(), py::arg("progress") = false,
         "The sweep of `quatasc-bench compare` (same options; each run in a child process, jobs at a time). "
         "out_dir: also write compare.csv, compare.md, compare.json and the plots there. Releases the GIL.");
-  m.def("default_task_file", &assembly::default_task_file, "data/tasks/estop_insertion.yaml of the source tree.");
+  m.def("default_task_file", &assembly::default_task_file, "tasks/estop_insertion.yaml of the data folder (installed share/quatasc, else the source tree's data/).");
 }
 
 }  // namespace quatasc::python

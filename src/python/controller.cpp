@@ -14,6 +14,7 @@
 #include <quatasc/assembly/task_compiler.hpp>
 #include <quatasc/assembly/task_file.hpp>
 #include <quatasc/controller/controller.hpp>
+#include <quatasc/controller/weighting_registry.hpp>
 #include <quatasc/robot/urdf.hpp>
 #include <quatasc/sim/scene_config.hpp>
 #include <quatasc/solvers/registry/registry.hpp>
@@ -71,7 +72,7 @@ class PyController {
     auto factory = solver_factory(solver);
     controller::WeightingMatrix M = [&]() -> controller::WeightingMatrix {
       if (py::isinstance<py::str>(weighting))
-        return {*model_, controller::weighting_from_name(weighting.cast<std::string>())};
+        return controller::make_weighting(weighting.cast<std::string>(), *model_);
       py::array_t<double> keep;
       return {*model_, Eigen::VectorXd(vector_arg(weighting, "weighting", model_->dof(), keep))};
     }();

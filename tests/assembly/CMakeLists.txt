@@ -1,14 +1,15 @@
 # Task file and state machine. These tests compile the assembly sources they need (task
 # files, state machine) into an object library of their own instead of linking
-# quatasc_assembly, which also pulls in the controller, solvers and simulation layers:
-# the data-and-logic layer is tested on its own.
+# quatasc_assembly, which also pulls in the solvers and simulation layers: the
+# data-and-logic layer is tested on its own (on the core layers, whose types and weighting
+# registry the task-file spec uses).
 find_package(yaml-cpp REQUIRED)
 file(GLOB QUATASC_ASSEMBLY_TASK_SOURCES CONFIGURE_DEPENDS
   ${PROJECT_SOURCE_DIR}/src/assembly/task_file*.cpp
   ${PROJECT_SOURCE_DIR}/src/assembly/state_machine*.cpp
   ${PROJECT_SOURCE_DIR}/src/assembly/search_pattern.cpp)
 add_library(quatasc_assembly_task_objects OBJECT ${QUATASC_ASSEMBLY_TASK_SOURCES})
-target_link_libraries(quatasc_assembly_task_objects PUBLIC quatasc_geometry yaml-cpp PRIVATE quatasc_warnings)
+target_link_libraries(quatasc_assembly_task_objects PUBLIC quatasc_core yaml-cpp PRIVATE quatasc_warnings)
 
 quatasc_add_gtest(assembly_task_file_test
   SOURCES task_file_test.cpp bad_task_test.cpp

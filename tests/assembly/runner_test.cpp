@@ -218,7 +218,7 @@ TEST(Runner, ConfigurationErrorsThrowWithTheFileName) {
     run_assembly(o);
     FAIL() << "an unknown solver was accepted";
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("valid solvers are [pinv, active_set, ipopt]"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("valid solvers are [pinv, active_set"), std::string::npos) << e.what();
   }
   o.solver.clear();
   o.task_file = "/nonexistent/task.yaml";

@@ -84,7 +84,7 @@ TEST(EstopTask, SettingsAndFiles) {
   EXPECT_TRUE(t.robot.initial_q.isApprox(q0_deg * kDeg, 1e-15));
   EXPECT_DOUBLE_EQ(t.control.period, 0.004);
   EXPECT_EQ(t.control.solver, "active_set");
-  ASSERT_EQ(t.control.weighting.kind, qa::WeightingSpec::Kind::kDiagonal);
+  ASSERT_EQ(t.control.weighting.name, "diagonal");
   EXPECT_EQ(t.control.weighting.diagonal, (std::vector<double>{10, 10, 10, 1, 1, 1}));
   EXPECT_DOUBLE_EQ(t.limits.force, 50.0);
   // Tuned in simulation: above the torques of a normal insertion (a few N m at the start
@@ -145,7 +145,7 @@ TEST(EstopTask, OutputsAndGains) {
     EXPECT_EQ(o.name, names[i]);
     EXPECT_DOUBLE_EQ(*o.position_gain, 2.0);
     if (i < 3) {
-      EXPECT_EQ(o.kind, qa::OutputKind::kCoordinate);
+      EXPECT_EQ(o.kind, qa::OutputKind::kFeatureCoordinate);
       EXPECT_EQ(o.coordinate, names[i]);
       EXPECT_EQ(t.quantity(i), qa::OutputQuantity::kLength);
       EXPECT_DOUBLE_EQ(*o.force_gain, 5e-4);
@@ -298,7 +298,7 @@ TEST(TaskFile, OtherForms) {
   EXPECT_EQ(t.robot.urdf, "/base/robot.urdf");
   EXPECT_DOUBLE_EQ(t.control.period, 0.002);
   EXPECT_EQ(t.control.solver, "pinv");
-  EXPECT_EQ(t.control.weighting.kind, qa::WeightingSpec::Kind::kInertia);
+  EXPECT_EQ(t.control.weighting.name, "inertia");
   EXPECT_DOUBLE_EQ(t.limits.force, 30.0);
   EXPECT_DOUBLE_EQ(t.limits.torque, 5.0);  // default
   EXPECT_DOUBLE_EQ(t.limits.joint_margin, 0.1);
@@ -313,7 +313,7 @@ TEST(TaskFile, OtherForms) {
   EXPECT_TRUE(t.chain.f1_f2[0].axis.isApprox(Eigen::Vector3d(0, 0.6, 0.8)));
   EXPECT_EQ(t.quantity(t.find_output("a")), qa::OutputQuantity::kAngle);
   const qa::OutputSpec& q6 = t.outputs[static_cast<std::size_t>(t.find_output("q6"))];
-  EXPECT_EQ(q6.kind, qa::OutputKind::kJoint);
+  EXPECT_EQ(q6.kind, qa::OutputKind::kJointCoordinate);
   EXPECT_EQ(q6.joint_index, 5);
   EXPECT_EQ(t.quantity(t.find_output("q6")), qa::OutputQuantity::kAngle);
   EXPECT_EQ(t.flags, (std::vector<std::string>{"open", "closed"}));
@@ -332,16 +332,13 @@ TEST(TaskFile, OtherForms) {
 }
 
 TEST(TaskFile, WeightingNamesAndDefaults) {
-  for (const auto& [name, kind] : {std::pair{"identity", qa::WeightingSpec::Kind::kIdentity},
-                                   std::pair{"paper", qa::WeightingSpec::Kind::kPaper},
-                                   std::pair{"inertia", qa::WeightingSpec::Kind::kInertia},
-                                   std::pair{"velocity", qa::WeightingSpec::Kind::kVelocity}}) {
+  for (const std::string name : {"identity", "paper", "inertia", "velocity"}) {
     std::string text = kMinimal;
     text.replace(text.find("{period: 0.004}"), 15, std::string("{period: 0.004, weighting: ") + name + "}");
-    EXPECT_EQ(parse(text).control.weighting.kind, kind) << name;
+    EXPECT_EQ(parse(text).control.weighting.name, name);
   }
   const qa::TaskSpec t = parse(kMinimal);
-  EXPECT_EQ(t.control.weighting.kind, qa::WeightingSpec::Kind::kPaper);
+  EXPECT_EQ(t.control.weighting.name, "paper");
   EXPECT_EQ(t.control.solver, "active_set");
   EXPECT_DOUBLE_EQ(t.limits.force, 50.0);
   EXPECT_EQ(t.robot.tip_link, "tool0");

@@ -4,6 +4,12 @@ if(TARGET quatasc_bench_lib)
     SOURCES compare_test.cpp
     LIBS quatasc_bench_lib
     LABELS "benchmarks;sim")
+  # A toy backend and weighting registered in a test binary are found everywhere names are
+  # taken (registries, task files, options, help, the sweep and one run of it).
+  quatasc_add_gtest(bench_registry_extension_test
+    SOURCES registry_extension_test.cpp
+    LIBS quatasc_bench_lib
+    LABELS "benchmarks;sim")
 endif()
 
 # Bad option values of `quatasc-bench run` and `compare`: one line naming the option, exit 1.

@@ -13,7 +13,7 @@ set(cases
   "run|--seed|--seed|1.5"
   "run|--solver|--solver|simplex"
   "run|--weighting|--weighting|heavy"
-  "run|--representation|--representation|zxy"
+  "run|--representation|--representation|zzy"
   "run|--inject-fault|--inject-fault|nan@x"
   "run|--bogus|--bogus"
   "run|--uncertainty-scale|--draw-uncertainty|--uncertainty-scale|-1"

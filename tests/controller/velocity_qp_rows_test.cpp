@@ -14,6 +14,8 @@
 #include <gtest/gtest.h>
 
 #include <limits>
+#include <string>
+#include <vector>
 
 namespace quatasc {
 namespace {
@@ -23,6 +25,16 @@ using controller::VelocityQp;
 using controller::VelocityQpSettings;
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// The backends that honour C rows, each checked against the same answer: active_set, and
+// ipopt (the reference) when it is built.
+std::vector<std::string> inequality_backends() {
+  std::vector<std::string> names{"active_set"};
+#if QUATASC_TEST_WITH_IPOPT
+  names.push_back("ipopt");
+#endif
+  return names;
+}
 
 JointLimits wide_limits(int n) {
   return {Eigen::VectorXd::Constant(n, -3.0), Eigen::VectorXd::Constant(n, 3.0), Eigen::VectorXd::Constant(n, 50.0)};
@@ -131,7 +143,7 @@ TEST(VelocityQpRows, RateLimitBindsOnlyWhereTheOptimumExceedsIt) {
       EXPECT_EQ(p.l_c[1], -kInf);  // the unused row stays free
       EXPECT_EQ(p.u_c[1], kInf);
       EXPECT_TRUE(p.C.row(1).isZero(0.0));
-      for (const std::string name : {"active_set", "ipopt"}) {
+      for (const std::string& name : inequality_backends()) {
         qp::Solution sol;
         ASSERT_EQ(solve(name, p, sol), qp::Status::kSolved) << name;
         const double tol = name == "ipopt" ? 1e-6 : 1e-9;
@@ -178,7 +190,7 @@ TEST(VelocityQpRows, AnOffCentreBandBindsOnTheSideTheOptimumLeaves) {
       const double c = rate + side * 2.0 * L;
       ASSERT_TRUE(f.fill(r.A, r.ydot, r.M, true, Eigen::VectorXd::Zero(6), p));
       ASSERT_TRUE(f.add_limit_rows(r.C, Eigen::VectorXd::Constant(1, c - L), Eigen::VectorXd::Constant(1, c + L), 1, p));
-      for (const std::string name : {"active_set", "ipopt"}) {
+      for (const std::string& name : inequality_backends()) {
         qp::Solution sol;
         ASSERT_EQ(solve(name, p, sol), qp::Status::kSolved) << name;
         const double tol = name == "ipopt" ? 1e-6 : 1e-9;

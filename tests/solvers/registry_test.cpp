@@ -11,7 +11,11 @@ namespace {
 
 TEST(Registry, MakesEveryBackendByName) {
   const std::vector<std::string> names = solvers::available();
+#if QUATASC_TEST_WITH_IPOPT
   ASSERT_EQ(names, (std::vector<std::string>{"pinv", "active_set", "ipopt"}));
+#else
+  ASSERT_EQ(names, (std::vector<std::string>{"pinv", "active_set"}));  // QUATASC_WITH_IPOPT=OFF
+#endif
   const qp::Capabilities expected[] = {{false, false, true}, {true, true, true}, {true, false, false}};
   for (std::size_t i = 0; i < names.size(); ++i) {
     auto solver = solvers::make(names[i]);
@@ -28,7 +32,11 @@ TEST(Registry, UnknownNameListsTheValidOnes) {
     solvers::make("qpoases");
     FAIL() << "no exception";
   } catch (const std::invalid_argument& e) {
+#if QUATASC_TEST_WITH_IPOPT
     EXPECT_STREQ(e.what(), "unknown solver 'qpoases'; valid solvers are [pinv, active_set, ipopt]");
+#else
+    EXPECT_STREQ(e.what(), "unknown solver 'qpoases'; valid solvers are [pinv, active_set]");
+#endif
   }
   EXPECT_THROW(solvers::make(""), std::invalid_argument);
   EXPECT_THROW(solvers::make("PINV"), std::invalid_argument);

@@ -77,8 +77,8 @@ struct RunOptions {
 /// nothing during the run throws.
 RunSummary run_assembly(const RunOptions& options);
 
-/// The task file the programs use when none is given: data/tasks/estop_insertion.yaml of
-/// the source tree (or of the installed data directory).
+/// The task file the programs use when none is given: tasks/estop_insertion.yaml of
+/// robot::data_directory() (the installed share/quatasc, the source tree's data/, ...).
 std::string default_task_file();
 
 }  // namespace quatasc::assembly

@@ -16,6 +16,7 @@
 #include <quatasc/task/task.hpp>
 
 #include <string>
+#include <vector>
 
 namespace quatasc::assembly {
 
@@ -28,8 +29,22 @@ struct Representation {
   std::string name = "quaternion";
 };
 
-/// "quaternion", or an Euler sequence name in any case ("zyz", "xyz", …: run as three
-/// coordinates of that sequence). Throws std::invalid_argument listing the valid names.
+/// One entry of the table of orientation representations, the one list of their names.
+struct RepresentationEntry {
+  std::string name;         ///< "quaternion", or an Euler sequence in lower case ("zyz", ...)
+  std::string description;  ///< one line for help texts
+  bool standard = false;    ///< in the standard comparison (quaternion, zyz, xyz)
+};
+
+/// quaternion, then the 12 Euler sequences (geometry::kAllEulerSequences' order).
+const std::vector<RepresentationEntry>& representations();
+/// The standard comparison's representations: quaternion, zyz, xyz.
+std::vector<std::string> standard_representations();
+/// "quaternion | xyx | ... | zyx" (for help texts).
+std::string representation_names_for_help();
+
+/// A name of representations(), in any case ("ZYZ" = "zyz": run as three coordinates of that
+/// sequence). Throws std::invalid_argument listing the valid names.
 Representation parse_representation(const std::string& name);
 
 /// The feature chain of `spec` (X_W_o1 included) in representation `r`.
@@ -48,9 +63,6 @@ task::Task compile_task(const TaskSpec& spec, chain::FeatureChain chain, int num
 /// coordinates that stay continuous with the chain's coordinates.
 Eigen::Vector3d nearest_euler_angles(geometry::EulerSequence sequence, const Eigen::Quaterniond& Q,
                                      const Eigen::Vector3d& current);
-
-/// Maps a task-file output mode to the task layer's.
-task::ControlMode to_control_mode(OutputMode mode);
 
 /// The redundancy weighting M of `spec` (control.weighting), or the one named
 /// `override_name` ("identity", "paper", "inertia", "velocity") when that is not empty.

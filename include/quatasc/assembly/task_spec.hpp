@@ -15,8 +15,10 @@
 /// (robot links, solver names, weighting size) can report "file:line: …" errors through
 /// TaskFileError.
 
+#include <quatasc/chain/feature_chain.hpp>
 #include <quatasc/geometry/conventions.hpp>
 #include <quatasc/geometry/euler.hpp>
+#include <quatasc/task/task.hpp>
 
 #include <array>
 #include <optional>
@@ -80,14 +82,12 @@ struct PoseSpec {
   Eigen::Isometry3d isometry() const;
 };
 
-/// One primitive transformation of the feature chain.
-enum class PrimitiveKind {
-  kFixed,        ///< constant pose `pose`
-  kTranslation,  ///< one coordinate [m] along `axis`
-  kRotation,     ///< one coordinate [rad] about `axis`
-  kQuaternion,   ///< the quaternion transformation (3 DOF, coordinate Q, eq. 3)
-  kEuler,        ///< an Euler triple, compiled to one quaternion transformation
-};
+/// One primitive transformation of the feature chain, as the user declared it: the chain
+/// layer's element kinds (chain/feature_chain.hpp): fixed (constant `pose`), translation (one
+/// coordinate [m] along `axis`), rotation (one coordinate [rad] about `axis`), quaternion (the
+/// 3-DOF quaternion transformation, eq. 3), euler (a triple, compiled to one quaternion
+/// transformation or to three rotations by the representation).
+using PrimitiveKind = chain::ElementKind;
 
 /// A primitive transformation from the previous frame to the next.
 struct PrimitiveSpec {
@@ -114,12 +114,10 @@ struct ChainSpec {
   std::vector<PrimitiveSpec> f2_o2;
 };
 
-/// What an output measures.
-enum class OutputKind {
-  kCoordinate,       ///< y = a scalar feature coordinate (translation [m] or rotation [rad])
-  kAngularVelocity,  ///< ẏ = one component of the quaternion's angular velocity in Q's local axes (eq. 10)
-  kJoint,            ///< y = q[joint_index] [rad] (via C_q)
-};
+/// What an output measures: the task layer's output kinds (task/task.hpp): a scalar feature
+/// coordinate (translation [m] or rotation [rad]), one component of a quaternion's angular
+/// velocity in Q's local axes (eq. 10), or a joint q[joint_index] [rad] (via C_q).
+using OutputKind = task::OutputKind;
 
 /// The physical quantity of an output: decides which reference keys and gains apply.
 enum class OutputQuantity {
@@ -131,12 +129,12 @@ enum class OutputQuantity {
 /// One task output (a row of A) and its default gains.
 struct OutputSpec {
   std::string name;
-  OutputKind kind = OutputKind::kCoordinate;
-  /// kCoordinate: name of a translation or rotation coordinate of the chain.
+  OutputKind kind = OutputKind::kFeatureCoordinate;
+  /// kFeatureCoordinate: name of a translation or rotation coordinate of the chain.
   std::string coordinate;
   /// kAngularVelocity: 0 = x, 1 = y, 2 = z (local axes of Q).
   int component = 0;
-  /// kJoint: 0-based index into q.
+  /// kJointCoordinate: 0-based index into q.
   int joint_index = 0;
   /// Position gain K_p [1/s]: ẏd = ẏ_ref + K_p (y_ref − y); for angular-velocity
   /// outputs it is the gain of eq. (8) on that axis.
@@ -152,15 +150,10 @@ struct OutputSpec {
 
 /// The redundancy weighting M of eqs. (12)–(13).
 struct WeightingSpec {
-  enum class Kind {
-    kIdentity,  ///< M = I
-    kPaper,     ///< M = diag(10, 10, 10, 1, 1, 1), eq. (14)
-    kInertia,   ///< M = the joint-space inertia matrix M(q)
-    kVelocity,  ///< M_ii = 1 / q̇_max,i² (joint speeds normalised by their limits)
-    kDiagonal,  ///< M = diag(diagonal)
-  };
-  Kind kind = Kind::kPaper;
-  /// kDiagonal: the positive diagonal (its size is checked against the robot by the runner).
+  /// A weighting of controller::weightings() (the registry: identity, paper, inertia, velocity,
+  /// and any registered), or "diagonal" for the task file's {diagonal: [...]}.
+  std::string name = "paper";
+  /// "diagonal": the positive diagonal (its size is checked against the robot by the runner).
   std::vector<double> diagonal;
   int line = 0;
 };
@@ -201,14 +194,10 @@ struct LimitsSpec {
   int line = 0;
 };
 
-/// Mode of one output in one state.
-enum class OutputMode {
-  kPosition,  ///< ẏd = K_p (y_ref − y); angular-velocity outputs: eq. (8) towards the orientation reference
-  kVelocity,  ///< ẏd = ẏ_ref
-  kForce,     ///< ẏd = K_f (F − F_ref), F along the f1 axes (length outputs); the law of geometry/conventions.hpp
-  kTorque,    ///< ẏd = K_τ (τ − τ_ref), τ about the f2 axes (angle / angular-velocity outputs); hybrid, eq. (9)
-  kFree,      ///< no constraint row
-};
+/// Mode of one output in one state: the task layer's control modes (task.hpp), with the laws
+/// written there and in geometry/conventions.hpp; a task file names them position, velocity,
+/// force, torque, free.
+using OutputMode = task::ControlMode;
 
 /// Mode and reference of one output in one state.
 struct OutputModeSpec {
@@ -390,7 +379,7 @@ struct TaskSpec {
   const PrimitiveSpec* find_coordinate(const std::string& name) const;
   /// The quaternion or Euler primitive that carries the orientation coordinate, or nullptr.
   const PrimitiveSpec* orientation_primitive() const;
-  /// Quantity of output i (kCoordinate outputs must name an existing coordinate).
+  /// Quantity of output i (kFeatureCoordinate outputs must name an existing coordinate).
   OutputQuantity quantity(int output) const;
   /// "file:line" prefix used in messages ("file" alone when line is 0).
   std::string where(int line) const;
@@ -401,7 +390,6 @@ struct TaskSpec {
 /// element's line. load_task_file() calls it; call it for a spec built in code.
 void validate_task_spec(const TaskSpec& spec);
 
-const char* to_string(OutputMode mode);
 const char* to_string(Terminal terminal);
 const char* to_string(Action action);
 

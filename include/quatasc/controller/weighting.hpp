@@ -11,20 +11,16 @@
 
 #include <quatasc/robot/robot_model.hpp>
 
-#include <optional>
+#include <functional>
 #include <string>
-#include <string_view>
 
 namespace quatasc::controller {
 
-enum class Weighting { kIdentity, kPaper, kInertia, kVelocity, kDiagonal };
+enum class Weighting { kIdentity, kPaper, kInertia, kVelocity, kDiagonal, kCustom };
 
-/// "identity", "paper", "inertia", "velocity", "diagonal".
+/// "identity", "paper", "inertia", "velocity", "diagonal", "custom". Names are looked up in the
+/// registry (weighting_registry.hpp), the one list of them.
 const char* to_string(Weighting weighting);
-/// Parses a name; nullopt if unknown.
-std::optional<Weighting> parse_weighting(std::string_view name);
-/// Like parse_weighting, but throws std::invalid_argument listing the valid names.
-Weighting weighting_from_name(const std::string& name);
 
 /// M for a robot and a weighting; update() recomputes it where it depends on q.
 class WeightingMatrix {
@@ -33,18 +29,31 @@ class WeightingMatrix {
   WeightingMatrix(const robot::RobotModel& model, Weighting weighting);
   /// M = diag(diagonal): one positive finite entry per joint, else std::invalid_argument.
   WeightingMatrix(const robot::RobotModel& model, const Eigen::VectorXd& diagonal);
+  /// A weighting of one's own: `update(q, M)` writes M(q) in place (dof × dof, symmetric
+  /// positive definite) at every sample and must neither allocate nor throw; it is called once
+  /// here with the robot's zero configuration. `constant_diagonal`: M never changes and is
+  /// diagonal (update() then is not called again). std::invalid_argument without a function.
+  using UpdateFunction = std::function<void(const Eigen::VectorXd& q, Eigen::MatrixXd& M)>;
+  WeightingMatrix(const robot::RobotModel& model, UpdateFunction update, bool constant_diagonal);
   /// M at configuration q (only `inertia` depends on q). No allocation, no throw.
   const Eigen::MatrixXd& update(const Eigen::VectorXd& q);
   const Eigen::MatrixXd& matrix() const { return M_; }
   /// True for the constant diagonal weightings (a QP backend may exploit it).
-  bool is_diagonal() const { return weighting_ != Weighting::kInertia; }
+  bool is_diagonal() const { return weighting_ != Weighting::kInertia && (weighting_ != Weighting::kCustom || constant_); }
   Weighting weighting() const { return weighting_; }
+  /// The registry name it was made under (weighting_registry.hpp), else to_string(weighting()).
+  const std::string& name() const { return name_; }
+  /// Sets name() (the registry does, for the weightings it makes).
+  void set_name(std::string name) { name_ = std::move(name); }
 
  private:
   const robot::RobotModel* model_;
   Weighting weighting_;
+  std::string name_;
   robot::RobotData data_;
   Eigen::MatrixXd M_;
+  UpdateFunction update_;  // kCustom
+  bool constant_ = false;  // kCustom: M is constant and diagonal
 };
 
 }  // namespace quatasc::controller

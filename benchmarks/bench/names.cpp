@@ -1,0 +1,56 @@
+#include "bench/names.hpp"
+
+#include <quatasc/assembly/task_compiler.hpp>
+#include <quatasc/controller/weighting_registry.hpp>
+#include <quatasc/solvers/registry/registry.hpp>
+
+#include <algorithm>
+#include <cctype>
+#include <stdexcept>
+
+namespace quatasc::bench {
+
+std::vector<std::string> valid_names(NameKind kind) {
+  switch (kind) {
+    case NameKind::kSolver: return solvers::available();
+    case NameKind::kWeighting: return controller::available_weightings();
+    case NameKind::kRepresentation: {
+      std::vector<std::string> names;
+      for (const assembly::RepresentationEntry& e : assembly::representations()) names.push_back(e.name);
+      return names;
+    }
+  }
+  return {};
+}
+
+void check_names(const std::vector<std::string>& items, NameKind kind, const std::string& option) {
+  if (items.empty()) throw std::invalid_argument(option + ": empty list");
+  const std::vector<std::string> valid = valid_names(kind);
+  for (const std::string& item : items) {
+    std::string key = item;
+    if (kind == NameKind::kRepresentation)
+      for (char& c : key) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    if (std::find(valid.begin(), valid.end(), key) == valid.end()) {
+      std::string list;
+      for (const auto& v : valid) list += (list.empty() ? "" : ", ") + v;
+      throw std::invalid_argument(option + ": unknown value '" + item + "'; valid values are [" + list + "]");
+    }
+  }
+}
+
+std::string names_help(NameKind kind, const std::string& what) {
+  switch (kind) {
+    case NameKind::kSolver: return what + ": " + solvers::names_for_help();
+    case NameKind::kWeighting: return what + ": " + controller::weighting_names_for_help();
+    case NameKind::kRepresentation: return what + ": " + assembly::representation_names_for_help();
+  }
+  return what;
+}
+
+std::string comma_list(const std::vector<std::string>& names) {
+  std::string out;
+  for (const std::string& n : names) out += (out.empty() ? "" : ",") + n;
+  return out;
+}
+
+}  // namespace quatasc::bench
