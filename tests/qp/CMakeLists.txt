@@ -15,6 +15,7 @@ quatasc_add_gtest(qp_problem_test
 if(TARGET quatasc-qp)
   add_test(NAME qp.bench_counts_infeasible_references
     COMMAND ${CMAKE_COMMAND} -DQP=$<TARGET_FILE:quatasc-qp> -DDIR=${CMAKE_CURRENT_SOURCE_DIR}/bench_infeasible
-            -DOUT=${CMAKE_CURRENT_BINARY_DIR}/bench_infeasible -P ${CMAKE_CURRENT_SOURCE_DIR}/bench_infeasible.cmake)
+            -DOUT=${CMAKE_CURRENT_BINARY_DIR}/bench_infeasible -DWITH_IPOPT=${QUATASC_WITH_IPOPT}
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/bench_infeasible.cmake)
   set_tests_properties(qp.bench_counts_infeasible_references PROPERTIES LABELS qp TIMEOUT 120)
 endif()

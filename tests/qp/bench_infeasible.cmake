@@ -1,7 +1,8 @@
 # `quatasc-qp bench` on tests/qp/bench_infeasible/: files whose reference is `objective inf`
 # count an "infeasible" status as a success and a "solved" one as a failure; a file with a
 # finite reference still counts "solved" within tolerance. Run as
-#   cmake -DQP=<quatasc-qp> -DDIR=<folder> -DOUT=<scratch dir> -P bench_infeasible.cmake
+#   cmake -DQP=<quatasc-qp> -DDIR=<folder> -DOUT=<scratch dir> -DWITH_IPOPT=ON|OFF -P bench_infeasible.cmake
+# (without Ipopt, the bench has two backends and the ipopt checks are left out).
 file(REMOVE_RECURSE ${OUT})
 file(MAKE_DIRECTORY ${OUT})
 execute_process(COMMAND ${QP} bench ${DIR} --repeat 1 --csv ${OUT}/bench.csv
@@ -37,8 +38,13 @@ foreach(line ${lines})
     endif()
   endif()
 endforeach()
-if(NOT rows EQUAL 12)
-  string(APPEND failures "expected 12 rows (4 files x 3 backends), got ${rows}\n")
+set(backends 3)
+if(NOT WITH_IPOPT)
+  set(backends 2)
+endif()
+math(EXPR want_rows "4 * ${backends}")
+if(NOT rows EQUAL want_rows)
+  string(APPEND failures "expected ${want_rows} rows (4 files x ${backends} backends), got ${rows}\n")
 endif()
 # What the backends answer here (so that the rule above is exercised both ways).
 foreach(check
@@ -48,6 +54,9 @@ foreach(check
     "EQ_FEAS;pinv;solved;1" "EQ_FEAS;active_set;solved;1" "EQ_FEAS;ipopt;solved;1")
   list(GET check 0 p)
   list(GET check 1 s)
+  if(s STREQUAL "ipopt" AND NOT WITH_IPOPT)
+    continue()
+  endif()
   list(GET check 2 want_status)
   list(GET check 3 want_success)
   if(NOT "${s${p}_${s}}" STREQUAL want_status OR NOT "${ok${p}_${s}}" STREQUAL want_success)

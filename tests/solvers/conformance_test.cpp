@@ -197,7 +197,11 @@ TEST(ConformanceAgreement, BackendsAgreeOnX) {
       ++compared;
     }
   }
+#if QUATASC_TEST_WITH_IPOPT
   EXPECT_GE(compared, 80);
+#else
+  EXPECT_GE(compared, 40);  // two backends (QUATASC_WITH_IPOPT=OFF): one pair per problem
+#endif
 }
 
 // pinv equals active_set within 1e-10 when no bound is active: active_set solves the problem
