@@ -5,6 +5,7 @@
 
 #include <quatasc/geometry/quaternion.hpp>
 
+#include <algorithm>
 #include <stdexcept>
 
 namespace quatasc::chain {
@@ -13,6 +14,7 @@ ChainData::ChainData(const FeatureChain& chain)
     : chi(chain.initial_coordinates()),
       X_W_frame(static_cast<std::size_t>(chain.num_frames()), Eigen::Isometry3d::Identity()),
       J_f(Matrix6Xd::Zero(6, chain.num_velocities())),
+      layout(jacobian_layout(chain)),
       J_sel(Matrix6Xd::Zero(6, chain.num_velocities())),
       normal_matrix(Eigen::MatrixXd::Zero(chain.num_velocities(), chain.num_velocities())),
       rhs(Eigen::VectorXd::Zero(chain.num_velocities())),
@@ -55,11 +57,45 @@ Eigen::Isometry3d local_transform(const Primitive& p, const FeatureCoordinates& 
 }  // namespace
 
 void update_kinematics(const FeatureChain& chain, ChainData& data) {
-  const std::vector<Primitive>& prims = chain.primitives();
   data.X_W_frame[0] = chain.X_W_o1();
-  for (std::size_t i = 0; i < prims.size(); ++i) {
-    data.X_W_frame[i + 1] = data.X_W_frame[i] * local_transform(prims[i], data.chi);
+  update_frames_from(chain, data, 0);
+  update_named_frames(chain, data);
+}
+
+void update_kinematics_from(const FeatureChain& chain, ChainData& data, int first) {
+  update_frames_from(chain, data, first);
+  update_named_frames(chain, data);
+}
+
+void update_frames_from(const FeatureChain& chain, ChainData& data, int first) {
+  const std::vector<Primitive>& prims = chain.primitives();
+  for (std::size_t i = static_cast<std::size_t>(std::max(first, 0)); i < prims.size(); ++i) {
+    const Primitive& p = prims[i];
+    const Eigen::Isometry3d& X_i = data.X_W_frame[i];
+    Eigen::Isometry3d& X_next = data.X_W_frame[i + 1];
+    switch (p.type) {
+      case PrimitiveType::kTranslation: {
+        // X_i · (I, s a): the orientation is unchanged (no 4 × 4 product).
+        const double s = p.scalar_index >= 0 ? data.chi.scalars[p.scalar_index] : p.value;
+        X_next.linear() = X_i.linear();
+        X_next.translation() = X_i.translation() + X_i.linear() * (s * p.axis);
+        break;
+      }
+      case PrimitiveType::kQuaternion: {
+        const Eigen::Quaterniond& Q = p.role == Role::kFeature ? data.chi.Q : p.Q_value;
+        X_next.linear() = X_i.linear() * Q.toRotationMatrix();
+        X_next.translation() = X_i.translation();
+        break;
+      }
+      case PrimitiveType::kFixed:
+      case PrimitiveType::kRotation:
+        X_next = X_i * local_transform(p, data.chi);
+        break;
+    }
   }
+}
+
+void update_named_frames(const FeatureChain& chain, ChainData& data) {
   data.X_W_o1 = data.X_W_frame.front();
   data.X_W_f1 = data.X_W_frame[static_cast<std::size_t>(chain.frame_f1())];
   data.X_W_f2 = data.X_W_frame[static_cast<std::size_t>(chain.frame_f2())];
@@ -68,7 +104,7 @@ void update_kinematics(const FeatureChain& chain, ChainData& data) {
 }
 
 void update_jacobian(const FeatureChain& chain, ChainData& data) {
-  const Eigen::Vector3d p_end = data.X_W_o2.translation();
+  const Eigen::Vector3d p_end = data.X_W_frame.back().translation();
   const std::vector<Primitive>& prims = chain.primitives();
   for (std::size_t i = 0; i < prims.size(); ++i) {
     const Primitive& p = prims[i];

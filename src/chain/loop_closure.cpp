@@ -3,6 +3,7 @@
 
 #include <quatasc/chain/loop_closure.hpp>
 
+#include <quatasc/chain/jacobian_structure.hpp>
 #include <quatasc/geometry/quaternion.hpp>
 
 #include <cmath>
@@ -21,9 +22,10 @@ const char* to_string(LoopClosureStatus status) {
 
 Vector6d closure_error(const ChainData& data, const Eigen::Isometry3d& X_W_o2) {
   Vector6d e;
-  e.head<3>() = X_W_o2.translation() - data.X_W_o2.translation();
+  const Eigen::Isometry3d& X_W_end = data.X_W_frame.back();  // = data.X_W_o2 after update_kinematics
+  e.head<3>() = X_W_o2.translation() - X_W_end.translation();
   // a_err: R_target = exp([a_err]×) R_chain, the world-frame rotation still missing.
-  e.tail<3>() = geometry::rotation_log(X_W_o2.linear() * data.X_W_o2.linear().transpose());
+  e.tail<3>() = geometry::rotation_log(X_W_o2.linear() * X_W_end.linear().transpose());
   return e;
 }
 
@@ -35,13 +37,32 @@ void close_orientation(const FeatureChain& chain, ChainData& data, const Eigen::
   const std::size_t i = static_cast<std::size_t>(chain.feature_quaternion());
   const Eigen::Matrix3d& R_W_before = data.X_W_frame[i].linear();
   // Rotation of the rest of the chain (after Q up to o2); it does not depend on Q.
-  const Eigen::Matrix3d R_after = data.X_W_frame[i + 1].linear().transpose() * data.X_W_o2.linear();
+  const Eigen::Matrix3d R_after = data.X_W_frame[i + 1].linear().transpose() * data.X_W_frame.back().linear();
   const Eigen::Matrix3d R_Q = R_W_before.transpose() * R_W_o2 * R_after.transpose();
   Eigen::Quaterniond Q(R_Q);
   Q.normalize();
   // Keep the sign continuous with the previous sample (Q ≡ −Q): logs stay smooth.
   if (Q.coeffs().dot(data.chi.Q.coeffs()) < 0.0) Q.coeffs() = -Q.coeffs();
   data.chi.Q = Q;
+}
+
+// The first primitive that carries a scalar coordinate (num_primitives() if none).
+int first_scalar_primitive(const FeatureChain& chain) {
+  for (int i = 0; i < chain.num_primitives(); ++i)
+    if (chain.primitives()[static_cast<std::size_t>(i)].scalar_index >= 0) return i;
+  return chain.num_primitives();
+}
+
+// Eq. (7) in general: least squares J Δ = e through the damped normal equations
+// (JᵀJ + μ I) Δ = Jᵀ e; Q's three columns are left out when zero_column ≥ 0.
+void least_squares_step(ChainData& data, const Vector6d& e, int zero_column, double damping) {
+  data.J_sel = data.J_f;
+  if (zero_column >= 0) data.J_sel.middleCols<3>(zero_column).setZero();
+  data.normal_matrix.noalias() = data.J_sel.transpose() * data.J_sel;
+  data.normal_matrix.diagonal().array() += damping;
+  data.rhs.noalias() = data.J_sel.transpose() * e;
+  data.ldlt.compute(data.normal_matrix);
+  data.step = data.ldlt.solve(data.rhs);
 }
 
 }  // namespace
@@ -65,11 +86,25 @@ LoopClosureResult close_loop(const FeatureChain& chain, ChainData& data, const E
   const int qcol = has_Q ? chain.primitives()[static_cast<std::size_t>(chain.feature_quaternion())].velocity_index : -1;
   const int n = chain.num_velocities();
 
-  update_kinematics(chain, data);
+  // Frames before these primitives do not change in the iteration: only the rest is
+  // recomputed after Q's update and after a step of the scalar coordinates.
+  const int q_primitive = has_Q ? chain.feature_quaternion() : 0;
+  const int first_scalar = first_scalar_primitive(chain);
+  // J_f is square and has the form of jacobian_structure.hpp: the Newton step is J_f⁻¹ e by
+  // blocks (the normal equations' damping μ is needed only at a singularity, which this
+  // form does not have).
+  const bool structured = data.layout.translations_and_quaternion && settings.quaternion_columns;
+  data.X_W_frame[0] = chain.X_W_o1();
+  update_frames_from(chain, data, 0);  // the named copies are made once, at the end
+  // When every scalar coordinate is a translation a step leaves all orientations as they
+  // were (bit for bit), so Q, once closed, stays closed.
+  const bool steps_keep_orientation = data.layout.translations_and_quaternion;
+  bool orientation_closed = false;
   for (;;) {
-    if (has_Q) {
+    if (has_Q && !orientation_closed) {
       close_orientation(chain, data, X_W_o2.linear());
-      update_kinematics(chain, data);
+      update_frames_from(chain, data, q_primitive);
+      orientation_closed = true;
     }
     const Vector6d e = closure_error(data, X_W_o2);
     result.residual = e.norm();
@@ -80,22 +115,23 @@ LoopClosureResult close_loop(const FeatureChain& chain, ChainData& data, const E
     }
     if (result.iterations >= settings.max_iterations || n == 0) break;
 
-    // Eq. (7): least squares J Δ = [t_err; a_err] through the damped normal equations.
-    update_jacobian(chain, data);
-    data.J_sel = data.J_f;
-    if (has_Q && !settings.quaternion_columns) data.J_sel.middleCols<3>(qcol).setZero();
-    data.normal_matrix.noalias() = data.J_sel.transpose() * data.J_sel;
-    data.normal_matrix.diagonal().array() += settings.damping;
-    data.rhs.noalias() = data.J_sel.transpose() * e;
-    data.ldlt.compute(data.normal_matrix);
-    data.step = data.ldlt.solve(data.rhs);
+    // Eq. (7): least squares J Δ = [t_err; a_err]. The structured inverse reads the frames;
+    // the normal equations need J_f.
+    StructuredInverse inverse;
+    if (structured && structured_inverse(chain, data.layout, data, inverse)) {
+      apply_structured_inverse(data.layout, inverse, e, data.step);
+    } else {
+      update_jacobian(chain, data);
+      least_squares_step(data, e, has_Q && !settings.quaternion_columns ? qcol : -1, settings.damping);
+    }
     const double length = data.step.norm();
     if (length > settings.max_step) data.step *= settings.max_step / length;
     for (const Primitive& p : chain.primitives()) {
       // Q's own step is discarded: step 1 re-closes the orientation exactly.
       if (p.scalar_index >= 0) data.chi.scalars[p.scalar_index] += data.step[p.velocity_index];
     }
-    update_kinematics(chain, data);
+    update_frames_from(chain, data, first_scalar);
+    orientation_closed = orientation_closed && steps_keep_orientation;
     ++result.iterations;
   }
 
@@ -106,6 +142,7 @@ LoopClosureResult close_loop(const FeatureChain& chain, ChainData& data, const E
     result.status = LoopClosureStatus::kIterationLimit;
     result.residual = closure_error(data, X_W_o2).norm();
   }
+  update_named_frames(chain, data);
   update_jacobian(chain, data);
   return result;
 }

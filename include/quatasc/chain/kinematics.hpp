@@ -14,6 +14,7 @@
 /// update_kinematics and update_jacobian do not allocate and do not throw.
 
 #include <quatasc/chain/feature_chain.hpp>
+#include <quatasc/chain/jacobian_structure.hpp>
 
 #include <Eigen/Cholesky>
 
@@ -39,6 +40,9 @@ struct ChainData {
   /// 6 × n_f chain Jacobian (W, reference point o2, [linear; angular]).
   Matrix6Xd J_f;
 
+  /// Where J_f has the structure of jacobian_structure.hpp (set by the constructor).
+  JacobianLayout layout;
+
   /// Loop-closure workspace (see loop_closure.hpp).
   Matrix6Xd J_sel;
   Eigen::MatrixXd normal_matrix;
@@ -52,9 +56,19 @@ struct ChainData {
 /// frames. No allocation.
 void update_kinematics(const FeatureChain& chain, ChainData& data);
 
-/// J_f from the current frame poses into data.J_f (call update_kinematics first). No
-/// allocation.
+/// J_f from the current frame poses (data.X_W_frame) into data.J_f (call update_kinematics
+/// or update_frames_from first). No allocation.
 void update_jacobian(const FeatureChain& chain, ChainData& data);
+
+/// The same for the frames after primitive `first` only (frames 0 … first must be current:
+/// the coordinates of primitives before `first` have not changed since they were computed).
+/// No allocation.
+void update_kinematics_from(const FeatureChain& chain, ChainData& data, int first);
+/// The two halves of update_kinematics_from: data.X_W_frame only (what update_jacobian and
+/// closure_error read), and the named copies X_W_o1, X_W_f1, X_W_f2, X_W_o2 and X_o1_o2 from
+/// it. An iteration that recomputes the frames many times copies them once. No allocation.
+void update_frames_from(const FeatureChain& chain, ChainData& data, int first);
+void update_named_frames(const FeatureChain& chain, ChainData& data);
 
 /// update_kinematics then update_jacobian.
 void update_kinematics_and_jacobian(const FeatureChain& chain, ChainData& data);

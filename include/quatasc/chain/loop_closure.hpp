@@ -20,6 +20,12 @@
 /// step is a Newton step of the whole loop followed by the exact Q update. Both variants
 /// are tested (tests/chain/loop_closure_test.cpp).
 ///
+/// Cost. For a chain of three translations and a quaternion (jacobian_structure.hpp) with
+/// `quaternion_columns`, J_f is square and never singular, and the least-squares step of 3.
+/// is J_f⁻¹ e through its blocks instead of the normal equations (the same step up to the
+/// damping μ, which only matters at a singularity). After Q's update and after a step only
+/// the frames that moved are recomputed (kinematics.hpp, update_kinematics_from).
+///
 /// close_loop does not allocate and does not throw; a non-finite target leaves data.chi
 /// unchanged and returns kNonFiniteInput.
 
