@@ -66,6 +66,51 @@ Eigen::Vector3d euler_coordinates(const Task& task, const TaskData& data, const 
   return angles;
 }
 
+// J_f⁻¹ and J_f⁻¹ J_r by blocks (chain/jacobian_structure.hpp), when J_f has that form and
+// σ_min is at or above the threshold (below it the damped SVD answers, as documented).
+bool invert_through_structure(const Task& task, TaskData& data) {
+  chain::StructuredInverse inv;
+  if (!chain::structured_inverse(task.chain(), data.chain.layout, data.chain, inv)) return false;
+  const double sigma_min = inv.sigma_min();
+  if (!(sigma_min >= task.settings().singular_value_threshold)) return false;
+  data.jf_sigma_min = sigma_min;
+  const chain::JacobianLayout& layout = data.chain.layout;
+  const Eigen::Matrix3d upper_right = inv.Tt * geometry::skew(inv.t_bar);
+  const int qc = layout.quaternion_column;
+  // Rows of J_f⁻¹ follow J_f's columns.
+  for (int r = 0; r < 3; ++r) {
+    const int row = layout.translation_columns[static_cast<std::size_t>(r)];
+    data.Jf_inv.row(row) << inv.Tt.row(r), upper_right.row(r);
+    data.Jf_inv.row(qc + r) << 0.0, 0.0, 0.0, inv.Wt.row(r);
+  }
+  // J_f⁻¹ J_r column by column: Tᵀ (v + t̄ × ω) and Wᵀ ω.
+  for (int j = 0; j < data.J_r.cols(); ++j) {
+    const Eigen::Vector3d v = data.J_r.col(j).head<3>(), w = data.J_r.col(j).tail<3>();
+    const Eigen::Vector3d translation = inv.Tt * (v + inv.t_bar.cross(w));
+    const Eigen::Vector3d rotation = inv.Wt * w;
+    for (int r = 0; r < 3; ++r) {
+      data.Jf_inv_Jr(layout.translation_columns[static_cast<std::size_t>(r)], j) = translation[r];
+      data.Jf_inv_Jr(qc + r, j) = rotation[r];
+    }
+  }
+  return true;
+}
+
+// J_f⁻¹ = V diag(1/σ) Uᵀ, damped (σ / (σ² + λ²)) when σ_min is below the threshold.
+void invert_through_svd(const Task& task, TaskData& data) {
+  const Matrix6d J_f = data.chain.J_f;
+  data.svd.compute(J_f, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  const Vector6d& sigma = data.svd.singularValues();
+  data.jf_sigma_min = sigma[5];
+  Vector6d inv_sigma;
+  const bool damped = !(sigma[5] >= task.settings().singular_value_threshold);
+  const double lambda2 = task.settings().damping * task.settings().damping;
+  for (int k = 0; k < 6; ++k) inv_sigma[k] = damped ? sigma[k] / (sigma[k] * sigma[k] + lambda2) : 1.0 / sigma[k];
+  if (damped && data.status == TaskStatus::kOk) data.status = TaskStatus::kChainSingular;
+  data.Jf_inv.noalias() = data.svd.matrixV() * inv_sigma.asDiagonal() * data.svd.matrixU().transpose();
+  data.Jf_inv_Jr.noalias() = data.Jf_inv * data.J_r;
+}
+
 void zero_results(TaskData& data) {
   data.A.setZero();
   data.ydot_d.setZero();
@@ -98,34 +143,33 @@ TaskStatus update_constraints(const Task& task, TaskData& data, const Eigen::Vec
     data.status = TaskStatus::kNonFiniteInput;
     return data.status;
   }
-  data.status = TaskStatus::kOk;
+  close_task_loop(task, data, X_B_flange);
+  return update_rows(task, data, q, J_B_flange);
+}
 
+void close_task_loop(const Task& task, TaskData& data, const Eigen::Isometry3d& X_B_flange) {
   // 1. Loop closure from the robot side.
+  data.status = TaskStatus::kOk;
   data.X_W_flange = task.X_W_base() * X_B_flange;
   data.X_W_o2_robot = data.X_W_flange * task.X_flange_o2();
   data.closure = chain::close_loop(task.chain(), data.chain, data.X_W_o2_robot, task.settings().loop_closure);
   if (!data.closure.converged()) data.status = TaskStatus::kLoopClosureNotConverged;
+}
 
-  // 2. J_r: robot Jacobian in W with the reference point moved from the flange to o2.
-  Matrix6d to_o2 = Matrix6d::Zero();
+TaskStatus update_rows(const Task& task, TaskData& data, const Eigen::VectorXd& q, const Matrix6Xd& J_B_flange) {
+  const int n = task.num_joints();
+  // 2. J_r: robot Jacobian in W with the reference point moved from the flange to o2:
+  //    ω_W = R_WB ω_B, v_o2 = R_WB v_B + ω_W × (p_o2 − p_flange).
   const Eigen::Matrix3d& R_WB = task.X_W_base().linear();
-  to_o2.topLeftCorner<3, 3>() = R_WB;
-  to_o2.bottomRightCorner<3, 3>() = R_WB;
-  to_o2 = geometry::twist_shift_matrix(data.X_W_o2_robot.translation() - data.X_W_flange.translation()) * to_o2;
-  data.J_r.noalias() = to_o2 * J_B_flange;
+  const Eigen::Vector3d p_flange_o2 = data.X_W_o2_robot.translation() - data.X_W_flange.translation();
+  data.J_r.bottomRows<3>().noalias() = R_WB * J_B_flange.bottomRows<3>();
+  data.J_r.topRows<3>().noalias() = R_WB * J_B_flange.topRows<3>();
+  for (int j = 0; j < n; ++j)
+    data.J_r.col(j).head<3>() += Eigen::Vector3d(data.J_r.col(j).tail<3>()).cross(p_flange_o2);
 
-  // 3. J_f⁻¹ through its SVD (6 × 6, fixed size: no allocation); damped near a singularity.
-  const Matrix6d J_f = data.chain.J_f;
-  data.svd.compute(J_f, Eigen::ComputeFullU | Eigen::ComputeFullV);
-  const Vector6d& sigma = data.svd.singularValues();
-  data.jf_sigma_min = sigma[5];
-  Vector6d inv_sigma;
-  const bool damped = !(sigma[5] >= task.settings().singular_value_threshold);
-  const double lambda2 = task.settings().damping * task.settings().damping;
-  for (int k = 0; k < 6; ++k) inv_sigma[k] = damped ? sigma[k] / (sigma[k] * sigma[k] + lambda2) : 1.0 / sigma[k];
-  if (damped && data.status == TaskStatus::kOk) data.status = TaskStatus::kChainSingular;
-  data.Jf_inv.noalias() = data.svd.matrixV() * inv_sigma.asDiagonal() * data.svd.matrixU().transpose();
-  data.Jf_inv_Jr.noalias() = data.Jf_inv * data.J_r;
+  // 3. J_f⁻¹ through its structure (feature_jacobian_inverse.hpp), else through its SVD
+  //    (6 × 6, fixed size: no allocation); damped near a singularity.
+  if (!invert_through_structure(task, data)) invert_through_svd(task, data);
 
   // A = C_q + C_f J_f⁻¹ J_r, row by row, and the position-level values y.
   for (int i = 0; i < task.num_outputs(); ++i) {

@@ -1,5 +1,5 @@
 quatasc_add_gtest(task_tests
-  SOURCES estop_constraints_test.cpp orientation_control_test.cpp force_test.cpp closed_loop_test.cpp
+  SOURCES estop_constraints_test.cpp orientation_control_test.cpp force_test.cpp closed_loop_test.cpp jf_inverse_test.cpp
           task_builder_test.cpp
   LIBS quatasc_task quatasc_robot quatasc_urdf quatasc_test_pseudoinverse LABELS task)
 quatasc_add_gtest(task_no_allocation_test

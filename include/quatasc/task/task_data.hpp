@@ -116,6 +116,7 @@ struct TaskData {
   Matrix6Xd Jf_inv_Jr; ///< 6 × n: χ̇f = J_f⁻¹ J_r q̇
   Matrix6d Jf_inv;     ///< J_f⁻¹ (damped near a singularity)
   Vector6d F_W_o2;     ///< measured wrench on the tool, W, at o2 [N, N m]
+  /// SVD of J_f: computed only on the samples that do not take the structured inverse.
   Eigen::JacobiSVD<Matrix6d> svd;
 };
 
@@ -134,6 +135,12 @@ TaskStatus update(const Task& task, TaskData& data, const Eigen::VectorXd& q, co
 /// Steps 1–3 only: loop closure, J_f, J_r, A and y. No allocation, no throw.
 TaskStatus update_constraints(const Task& task, TaskData& data, const Eigen::VectorXd& q,
                               const Eigen::Isometry3d& X_B_flange, const Matrix6Xd& J_B_flange);
+/// The two halves of update_constraints, for a caller that has checked its input (sizes
+/// and finiteness, as update_constraints does) and wants to time them apart: step 1
+/// (sets data.status to kOk or kLoopClosureNotConverged), then steps 2–3 (may raise it
+/// to kChainSingular; returns data.status). No allocation, no throw.
+void close_task_loop(const Task& task, TaskData& data, const Eigen::Isometry3d& X_B_flange);
+TaskStatus update_rows(const Task& task, TaskData& data, const Eigen::VectorXd& q, const Matrix6Xd& J_B_flange);
 /// Step 4: generalized forces from the sensor wrench (after update_constraints).
 void update_wrench(const Task& task, TaskData& data, const Vector6d& F_S);
 /// Step 5: ẏd from the modes and references, then the eq. (9) reference integration.
