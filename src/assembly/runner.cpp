@@ -336,7 +336,7 @@ RunSummary run_assembly(const RunOptions& o) {
     // Metrics (outside the timed controller step).
     const Eigen::VectorXd& qdot_meas = scene.qdot();
     robot::jacobian_into(model, metric_data, scene.q());
-    robot::inertia_matrix_into(model, metric_data, scene.q());
+    robot::inertia_matrix_from_kinematics_into(model, metric_data, metric_data.scratch_6n, metric_data.M);
     const double kinetic = 0.5 * qdot_meas.dot(metric_data.M * qdot_meas);
     const Eigen::Vector3d omega_W = R_W_B * (metric_data.J.bottomRows<3>() * qdot_meas);
     const double omega_redundant = X_W_f2.linear().col(2).dot(omega_W);

@@ -69,9 +69,15 @@ WeightingMatrix::WeightingMatrix(const robot::RobotModel& model, const Eigen::Ve
 
 const Eigen::MatrixXd& WeightingMatrix::update(const Eigen::VectorXd& q) {
   if (weighting_ == Weighting::kInertia) {
-    robot::inertia_matrix_into(*model_, data_, q);
-    M_ = data_.M;
+    robot::forward_kinematics_into(*model_, data_, q);
+    robot::inertia_matrix_from_kinematics_into(*model_, data_, data_.scratch_6n, M_);
   }
+  return M_;
+}
+
+const Eigen::MatrixXd& WeightingMatrix::update(const robot::RobotData& kinematics) {
+  if (weighting_ == Weighting::kInertia)
+    robot::inertia_matrix_from_kinematics_into(*model_, kinematics, data_.scratch_6n, M_);
   return M_;
 }
 

@@ -5,19 +5,29 @@
 #include <quatasc/robot/robot_model.hpp>
 
 #include <cassert>
+#include <cmath>
 
 namespace quatasc::robot {
 namespace {
 
-// Motion of a joint frame relative to its q = 0 pose: a rotation about, or a translation
-// along, the unit axis (given in the joint frame).
-Eigen::Isometry3d joint_motion(const Joint& joint, double q) {
-  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-  if (joint.type == JointType::kPrismatic)
-    X.translation() = q * joint.axis;
-  else
-    X.linear() = Eigen::AngleAxisd(q, joint.axis).toRotationMatrix();
-  return X;
+// R ← R · Rot(axis, q). URDF joint axes are mostly coordinate axes: for those only two
+// columns change (no 3 × 3 product, no axis–angle matrix).
+void rotate_about_axis(Eigen::Matrix3d& R, const Eigen::Vector3d& axis, double q) {
+  const double c = std::cos(q), s = std::sin(q);
+  const auto turn = [&](int a, int b) {  // columns a, b ← (c a + s b, −s a + c b)
+    const Eigen::Vector3d ra = R.col(a), rb = R.col(b);
+    R.col(a) = c * ra + s * rb;
+    R.col(b) = c * rb - s * ra;
+  };
+  if (axis == Eigen::Vector3d::UnitZ()) {
+    turn(0, 1);
+  } else if (axis == Eigen::Vector3d::UnitX()) {
+    turn(1, 2);
+  } else if (axis == Eigen::Vector3d::UnitY()) {
+    turn(2, 0);
+  } else {
+    R = R * Eigen::AngleAxisd(q, axis).toRotationMatrix();
+  }
 }
 
 template <typename Getter>
@@ -64,8 +74,20 @@ void forward_kinematics_into(const RobotModel& model, RobotData& data, const Eig
   Eigen::Isometry3d X_base_prev = Eigen::Isometry3d::Identity();
   for (std::size_t i = 0; i < model.joints.size(); ++i) {
     const Joint& joint = model.joints[i];
-    X_base_prev = X_base_prev * joint.X_parent_joint * joint_motion(joint, q[static_cast<Eigen::Index>(i)]);
-    data.X_base_joint[i] = X_base_prev;
+    const double qi = q[static_cast<Eigen::Index>(i)];
+    // X_prev · X_parent_joint · (motion of the joint frame relative to its q = 0 pose), the
+    // motion applied in place (no third product): a translation along, or a rotation
+    // about, the unit joint axis (given in the joint frame).
+    Eigen::Isometry3d& X = data.X_base_joint[i];
+    X = X_base_prev * joint.X_parent_joint;
+    if (joint.type == JointType::kPrismatic) {
+      X.translation() += X.linear() * (qi * joint.axis);
+    } else {
+      Eigen::Matrix3d R = X.linear();
+      rotate_about_axis(R, joint.axis, qi);
+      X.linear() = R;
+    }
+    X_base_prev = X;
   }
   data.X_base_tip = X_base_prev * model.X_last_tip;
 }
@@ -90,8 +112,15 @@ void jacobian_into(const RobotModel& model, RobotData& data, const Eigen::Vector
 // so M_ij = S_iᵀ I_c(j) S_j for i ≤ j, with S the motion subspace at the base origin.
 void inertia_matrix_into(const RobotModel& model, RobotData& data, const Eigen::VectorXd& q) {
   forward_kinematics_into(model, data, q);
+  inertia_matrix_from_kinematics_into(model, data, data.scratch_6n, data.M);
+}
+
+void inertia_matrix_from_kinematics_into(const RobotModel& model, const RobotData& kinematics, Matrix6Xd& scratch_6n,
+                                         Eigen::MatrixXd& M) {
+  const RobotData& data = kinematics;
   const int n = model.dof();
-  for (int i = 0; i < n; ++i) data.scratch_6n.col(i) = joint_column(model, data, i, Eigen::Vector3d::Zero());
+  assert(scratch_6n.cols() == n && M.rows() == n && M.cols() == n);
+  for (int i = 0; i < n; ++i) scratch_6n.col(i) = joint_column(model, data, i, Eigen::Vector3d::Zero());
 
   double m = 0.0;
   Eigen::Vector3d h = Eigen::Vector3d::Zero();
@@ -108,14 +137,14 @@ void inertia_matrix_into(const RobotModel& model, RobotData& data, const Eigen::
     h += body.mass * c;
     I_bar += R * body.inertia * R.transpose() - body.mass * c_cross * c_cross;
 
-    const Eigen::Vector3d v = data.scratch_6n.col(j).head<3>();
-    const Eigen::Vector3d w = data.scratch_6n.col(j).tail<3>();
+    const Eigen::Vector3d v = scratch_6n.col(j).head<3>();
+    const Eigen::Vector3d w = scratch_6n.col(j).tail<3>();
     Vector6d F;  // I_c(j) S_j: (linear momentum; angular momentum about the base origin)
     F << m * v - h.cross(w), h.cross(v) + I_bar * w;
     for (int i = 0; i <= j; ++i) {
-      const double value = data.scratch_6n.col(i).dot(F);
-      data.M(i, j) = value;
-      data.M(j, i) = value;
+      const double value = scratch_6n.col(i).dot(F);
+      M(i, j) = value;
+      M(j, i) = value;
     }
   }
 }

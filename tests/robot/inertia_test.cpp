@@ -50,6 +50,14 @@ void expect_inertia_matches_energy(const RobotModel& model, std::uint64_t seed) 
   const Eigen::VectorXd q = Eigen::VectorXd::Constant(model.dof(), 0.2);
   inertia_matrix_into(model, data, q);
   EXPECT_LT((inertia_matrix(model, q) - data.M).cwiseAbs().maxCoeff(), 1e-15);
+  // From the kinematics of a Jacobian call (the controller's path, no second FK): the
+  // same matrix bit for bit.
+  RobotData kinematics(model);
+  jacobian_into(model, kinematics, q);
+  Matrix6Xd scratch(6, model.dof());
+  Eigen::MatrixXd M(model.dof(), model.dof());
+  inertia_matrix_from_kinematics_into(model, kinematics, scratch, M);
+  EXPECT_EQ((M - data.M).cwiseAbs().maxCoeff(), 0.0);
 }
 
 TEST(InertiaMatrix, Irb140SymmetricPositiveDefiniteAndMatchesKineticEnergy) {

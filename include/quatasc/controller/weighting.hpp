@@ -35,6 +35,10 @@ class WeightingMatrix {
   WeightingMatrix(const robot::RobotModel& model, const Eigen::VectorXd& diagonal);
   /// M at configuration q (only `inertia` depends on q). No allocation, no throw.
   const Eigen::MatrixXd& update(const Eigen::VectorXd& q);
+  /// The same from kinematics already computed at q (robot::jacobian_into or
+  /// forward_kinematics_into): `inertia` then reuses them instead of a second FK. No
+  /// allocation, no throw.
+  const Eigen::MatrixXd& update(const robot::RobotData& kinematics);
   const Eigen::MatrixXd& matrix() const { return M_; }
   /// True for the constant diagonal weightings (a QP backend may exploit it).
   bool is_diagonal() const { return weighting_ != Weighting::kInertia; }

@@ -100,6 +100,12 @@ void jacobian_at_point_into(const RobotModel& model, RobotData& data, const Eige
 /// of the moving bodies is ½ q̇ᵀ M q̇ (base_body does not move and is not part of it).
 /// Also updates the kinematics. No allocation.
 void inertia_matrix_into(const RobotModel& model, RobotData& data, const Eigen::VectorXd& q);
+/// The same from the joint poses already in `kinematics` (forward_kinematics_into or
+/// jacobian*_into at q), without recomputing them: M(q) into M (n×n), joint axes into
+/// scratch_6n (6×n). For a controller that has the kinematics of the sample already. No
+/// allocation.
+void inertia_matrix_from_kinematics_into(const RobotModel& model, const RobotData& kinematics, Matrix6Xd& scratch_6n,
+                                         Eigen::MatrixXd& M);
 
 /// Tip pose in the base frame.
 Eigen::Isometry3d forward_kinematics(const RobotModel& model, const Eigen::VectorXd& q);
