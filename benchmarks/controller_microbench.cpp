@@ -1,7 +1,9 @@
 // quatasc-controller-microbench: Google Benchmark of one controller step (robot kinematics,
-// loop closure, constraint rows, weighting, QP) per solver, of the loop closure alone, and
-// of one physics sub-step of the e-stop scene. Each call is timed on its own and the
-// median, p99 and max are reported as counters (µs), with the build type in the context.
+// loop closure, constraint rows, weighting, QP) per solver, of the same step split into its
+// phases (BM_ControllerPhases: FK/Jacobian, loop closure, rows, weighting, QP fill, QP
+// solve, whole), of the loop closure alone, and of one physics sub-step of the e-stop
+// scene. Each call is timed on its own and the median, p99 and max are reported as
+// counters (µs), with the build type in the context.
 
 #include <quatasc/assembly/task_compiler.hpp>
 #include <quatasc/assembly/task_file.hpp>
@@ -14,6 +16,7 @@
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <memory>
@@ -61,14 +64,28 @@ void report(benchmark::State& state, std::vector<double>& us) {
   state.counters["max_us"] = us.back();
 }
 
-void BM_ControllerStep(benchmark::State& state, const std::string& solver) {
+double median(std::vector<double>& v) {
+  if (v.empty()) return 0.0;
+  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
+  return v[v.size() / 2];
+}
+
+// State 1 of the task: every output position-controlled at its current value.
+controller::Controller make_controller(const std::string& solver, controller::Weighting weighting, bool time_phases) {
   Setup& s = setup();
-  controller::Controller ctrl(s.model, s.make_task(), controller::WeightingMatrix(s.model, controller::Weighting::kPaper),
-                              [solver] { return solvers::make(solver); });
-  // State 1 of the task: every output position-controlled at its current value.
+  controller::ControllerSettings settings;
+  settings.time_phases = time_phases;
+  controller::Controller ctrl(s.model, s.make_task(), controller::WeightingMatrix(s.model, weighting),
+                              [solver] { return solvers::make(solver); }, settings);
   ctrl.measure(s.spec.robot.initial_q, Vector6d::Zero());
   for (int i = 0; i < ctrl.task().num_outputs(); ++i) task::set_mode(ctrl.task(), ctrl.task_data(), i, task::ControlMode::kPosition);
   task::hold_current(ctrl.task(), ctrl.task_data());
+  return ctrl;
+}
+
+void BM_ControllerStep(benchmark::State& state, const std::string& solver, controller::Weighting weighting) {
+  Setup& s = setup();
+  controller::Controller ctrl = make_controller(solver, weighting, false);
   std::vector<double> us;
   us.reserve(1 << 20);
   std::size_t k = 0;
@@ -83,6 +100,40 @@ void BM_ControllerStep(benchmark::State& state, const std::string& solver) {
     if (us.size() < us.capacity()) us.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
   }
   report(state, us);
+}
+
+// The same step with ControllerSettings::time_phases: the median of every phase
+// (FK/Jacobian, loop closure, rows, weighting, QP fill, QP solve) as counters, and the
+// median of the whole update() with the phase clocks running (whole_us; the untimed step
+// is BM_ControllerStep).
+void BM_ControllerPhases(benchmark::State& state, const std::string& solver, controller::Weighting weighting) {
+  Setup& s = setup();
+  controller::Controller ctrl = make_controller(solver, weighting, true);
+  constexpr std::size_t kPhases = 6;
+  std::array<std::vector<double>, kPhases> phase_us;
+  std::vector<double> whole_us;
+  for (auto& v : phase_us) v.reserve(1 << 18);
+  whole_us.reserve(1 << 18);
+  std::size_t k = 0;
+  for (auto _ : state) {
+    state.PauseTiming();
+    const Eigen::VectorXd q = trajectory(s.spec.robot.initial_q, k++);
+    state.ResumeTiming();
+    const auto t0 = Clock::now();
+    const controller::ControlStep& step = ctrl.update(q, Vector6d::Zero());
+    const auto t1 = Clock::now();
+    benchmark::DoNotOptimize(step.qdot.data());
+    if (whole_us.size() == whole_us.capacity()) continue;
+    whole_us.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
+    const controller::PhaseTimes& p = step.phases;
+    const std::array<double, kPhases> values{
+        {p.kinematics_us, p.loop_closure_us, p.rows_us, p.weighting_us, p.qp_fill_us, p.qp_solve_us}};
+    for (std::size_t i = 0; i < kPhases; ++i) phase_us[i].push_back(values[i]);
+  }
+  const std::array<const char*, kPhases> names{
+      {"fk_jacobian_us", "loop_closure_us", "rows_us", "weighting_us", "qp_fill_us", "qp_solve_us"}};
+  for (std::size_t i = 0; i < kPhases; ++i) state.counters[names[i]] = median(phase_us[i]);
+  state.counters["whole_us"] = median(whole_us);
 }
 
 void BM_LoopClosure(benchmark::State& state) {
@@ -130,9 +181,13 @@ void BM_PhysicsSubstep(benchmark::State& state) {
 
 }  // namespace
 
-BENCHMARK_CAPTURE(BM_ControllerStep, pinv, std::string("pinv"));
-BENCHMARK_CAPTURE(BM_ControllerStep, active_set, std::string("active_set"));
-BENCHMARK_CAPTURE(BM_ControllerStep, ipopt, std::string("ipopt"))->Iterations(300);
+BENCHMARK_CAPTURE(BM_ControllerStep, pinv, std::string("pinv"), controller::Weighting::kPaper);
+BENCHMARK_CAPTURE(BM_ControllerStep, active_set, std::string("active_set"), controller::Weighting::kPaper);
+BENCHMARK_CAPTURE(BM_ControllerStep, active_set_inertia, std::string("active_set"), controller::Weighting::kInertia);
+BENCHMARK_CAPTURE(BM_ControllerStep, ipopt, std::string("ipopt"), controller::Weighting::kPaper)->Iterations(300);
+BENCHMARK_CAPTURE(BM_ControllerPhases, active_set, std::string("active_set"), controller::Weighting::kPaper);
+BENCHMARK_CAPTURE(BM_ControllerPhases, active_set_inertia, std::string("active_set"), controller::Weighting::kInertia);
+BENCHMARK_CAPTURE(BM_ControllerPhases, pinv, std::string("pinv"), controller::Weighting::kPaper);
 BENCHMARK(BM_LoopClosure);
 BENCHMARK(BM_PhysicsSubstep);
 

@@ -15,6 +15,8 @@
 // calibrated against steady_clock, minus the median cost of an empty timed interval. The
 // Google Benchmark time column is the mean of these per-solve times (manual time).
 // Counters: median_us, p99_us, max_us, iters (mean solver iterations), solved (fraction).
+// active_set also runs every case with Problem::residuals_wanted off (`/no_residuals`), as
+// the controller solves it.
 
 #include <quatasc/robot/urdf.hpp>
 #include <quatasc/solvers/registry/registry.hpp>
@@ -107,9 +109,19 @@ const std::vector<Problem>& problems(Case c, bool drop_bounds) {
   return out;
 }
 
-void solve_benchmark(benchmark::State& state, const std::string& backend, Case c, bool warm) {
+// The same samples with Problem::residuals_wanted off (the controller's setting).
+const std::vector<Problem>& problems_without_residuals(Case c) {
+  static std::vector<Problem> cache[4];
+  std::vector<Problem>& out = cache[static_cast<int>(c)];
+  if (!out.empty()) return out;
+  out = problems(c, false);
+  for (Problem& p : out) p.residuals_wanted = false;
+  return out;
+}
+
+void solve_benchmark(benchmark::State& state, const std::string& backend, Case c, bool warm, bool residuals = true) {
   const bool drop_bounds = backend == "pinv";
-  const std::vector<Problem>& ps = problems(c, drop_bounds);
+  const std::vector<Problem>& ps = residuals ? problems(c, drop_bounds) : problems_without_residuals(c);
   std::unique_ptr<quatasc::qp::Solver> solver = quatasc::solvers::make(backend);
   solver->setup(ps.front().dimensions());
   Solution s;
@@ -175,6 +187,11 @@ void register_all() {
         });
         b->UseManualTime()->Unit(benchmark::kMicrosecond);
         if (backend == "ipopt") b->Iterations(300);
+        if (backend != "active_set") continue;
+        const std::string quiet = name + "/no_residuals";
+        benchmark::RegisterBenchmark(quiet.c_str(), [=](benchmark::State& st) {
+          solve_benchmark(st, backend, cs.c, warm, false);
+        })->UseManualTime()->Unit(benchmark::kMicrosecond);
       }
     }
   }

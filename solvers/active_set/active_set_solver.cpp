@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -238,6 +239,12 @@ void ActiveSetSolver::write_solution(const qp::Problem& p, qp::Solution& s) {
     }
   }
 
+  s.iterations = e.iterations();
+  if (!p.residuals_wanted) {
+    // Off the hot path unless asked for (qp::Problem::residuals_wanted).
+    s.objective = s.primal_residual = s.dual_residual = std::numeric_limits<double>::quiet_NaN();
+    return;
+  }
   // Objective, stationarity Hx + g + A_eqᵀy + Cᵀz_c + z_b and feasibility in one pass over
   // the columns of H, A_eq and C (column-major: contiguous inner loops), no temporaries.
   // With the hint set only H's diagonal is read, as in the solve itself.
@@ -289,7 +296,6 @@ void ActiveSetSolver::write_solution(const qp::Problem& p, qp::Solution& s) {
   s.objective = objective;
   s.primal_residual = primal;
   s.dual_residual = dual;
-  s.iterations = e.iterations();
 }
 
 }  // namespace quatasc::solvers

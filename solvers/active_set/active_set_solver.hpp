@@ -38,6 +38,9 @@
 /// dropped (including warm-start entries dropped for a negative multiplier). A cold
 /// solve whose optimum has only equalities active therefore reports 0.
 ///
+/// Residuals: with problem.residuals_wanted false the objective and the primal and dual
+/// residuals are not computed (NaN in the solution); x, multipliers and active sets are.
+///
 /// Allocation: setup() sizes every buffer; solve() allocates nothing and never throws.
 
 #include <quatasc/qp/solver.hpp>

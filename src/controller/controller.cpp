@@ -80,6 +80,9 @@ Controller::Controller(const robot::RobotModel& model, task::Task task, Weightin
       slot.soft_solution.resize(slot.soft.dimensions());
       slot.soft_solver->setup(slot.soft.dimensions());
     }
+    // The loop reads x, the status and the active sets (warm start), never the residuals.
+    slot.hard_problem.residuals_wanted = false;
+    slot.soft_problem.residuals_wanted = false;
     slots_.push_back(std::move(slot));
   }
   step_.qdot.setZero(n);
@@ -106,14 +109,34 @@ const ControlStep& Controller::update(const Eigen::VectorXd& q, const Vector6d& 
   return command();
 }
 
+void Controller::mark_phase(double PhaseTimes::*phase) noexcept {
+  if (!settings_.time_phases) return;
+  const auto now = std::chrono::steady_clock::now();
+  step_.phases.*phase += elapsed_us(phase_mark_, now);
+  phase_mark_ = now;
+}
+
 bool Controller::measure(const Eigen::VectorXd& q, const Vector6d& F_S) noexcept {
+  if (settings_.time_phases) {
+    step_.phases = PhaseTimes{};
+    phase_mark_ = std::chrono::steady_clock::now();
+  }
   measured_ok_ = q.size() == model_->dof() && q.allFinite() && F_S.allFinite();
   if (measured_ok_) {
     q_ = q;
     robot::jacobian_into(*model_, robot_data_, q);
-    step_.task_status = task::update_constraints(task_, task_data_, q, robot_data_.X_base_tip, robot_data_.J);
+    mark_phase(&PhaseTimes::kinematics_us);
+    if (robot_data_.X_base_tip.matrix().allFinite() && robot_data_.J.allFinite()) {
+      // update_constraints in its two halves (its input check is the one just made).
+      task::close_task_loop(task_, task_data_, robot_data_.X_base_tip);
+      mark_phase(&PhaseTimes::loop_closure_us);
+      step_.task_status = task::update_rows(task_, task_data_, q, robot_data_.J);
+    } else {
+      step_.task_status = task::update_constraints(task_, task_data_, q, robot_data_.X_base_tip, robot_data_.J);
+    }
     measured_ok_ = step_.task_status != task::TaskStatus::kNonFiniteInput;
     if (measured_ok_) task::update_wrench(task_, task_data_, F_S);
+    mark_phase(&PhaseTimes::rows_us);
   } else {
     step_.task_status = task::TaskStatus::kNonFiniteInput;
   }
@@ -132,6 +155,8 @@ const ControlStep& Controller::command() noexcept {
     out.fallback = true;
     return out;
   }
+  // What the caller did between measure() and command() is none of the phases.
+  if (settings_.time_phases) phase_mark_ = std::chrono::steady_clock::now();
   task::update_rates(task_, task_data_, settings_.sample_period);
   const Eigen::VectorXd& q = q_;
 
@@ -142,7 +167,9 @@ const ControlStep& Controller::command() noexcept {
   task::gather_active_rows(task_data_, slot.A, slot.b);
   soft_count_ = task::gather_soft_rows(task_data_, soft_A_, soft_b_, soft_w_);
   limit_count_ = task::gather_limit_rows(task_data_, limit_C_, limit_lower_, limit_upper_);  // at most limit_rows
-  const Eigen::MatrixXd& M = weighting_.update(q);
+  mark_phase(&PhaseTimes::rows_us);
+  const Eigen::MatrixXd& M = weighting_.update(robot_data_);  // the kinematics of measure(), at q
+  mark_phase(&PhaseTimes::weighting_us);
 
   if (!slot.hard.fill(slot.A, slot.b, M, weighting_.is_diagonal(), q, slot.hard_problem) ||
       !slot.hard.add_soft_rows(soft_A_, soft_b_, soft_w_, soft_count_, slot.hard_problem) ||
@@ -151,10 +178,15 @@ const ControlStep& Controller::command() noexcept {
     out.fallback = true;
     return out;
   }
+  mark_phase(&PhaseTimes::qp_fill_us);
   auto t0 = std::chrono::steady_clock::now();
   qp::Status status = slot.hard_solver->solve(slot.hard_problem, &slot.hard_solution, slot.hard_solution);
   auto t1 = std::chrono::steady_clock::now();
   out.solve_time_us = elapsed_us(t0, t1);
+  if (settings_.time_phases) {
+    out.phases.qp_solve_us += out.solve_time_us;
+    phase_mark_ = t1;
+  }
   out.iterations = slot.hard_solution.iterations;
   const qp::Solution* used = &slot.hard_solution;
   const VelocityQp* formulation = &slot.hard;
@@ -167,9 +199,14 @@ const ControlStep& Controller::command() noexcept {
         slot.soft.add_soft_rows(soft_A_, soft_b_, soft_w_, soft_count_, slot.soft_problem) &&
         slot.soft.add_limit_rows(limit_C_, limit_lower_, limit_upper_, limit_count_, slot.soft_problem)) {
       t0 = std::chrono::steady_clock::now();
+      if (settings_.time_phases) out.phases.qp_fill_us += elapsed_us(phase_mark_, t0);
       status = slot.soft_solver->solve(slot.soft_problem, &slot.soft_solution, slot.soft_solution);
       t1 = std::chrono::steady_clock::now();
       out.solve_time_us += elapsed_us(t0, t1);
+      if (settings_.time_phases) {
+        out.phases.qp_solve_us += elapsed_us(t0, t1);
+        phase_mark_ = t1;
+      }
       out.iterations += slot.soft_solution.iterations;
       out.used_slack = true;
       used = &slot.soft_solution;

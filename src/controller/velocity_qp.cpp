@@ -8,6 +8,32 @@
 namespace quatasc::controller {
 
 namespace {
+// v·0 is NaN exactly when v is ±inf or NaN, and a sum stays NaN: one test per matrix
+// instead of Eigen's allFinite (a compare per entry through the strided Ref).
+bool all_finite(const Eigen::Ref<const Eigen::MatrixXd>& X) noexcept {
+  double sum = 0.0;
+  for (Eigen::Index c = 0; c < X.cols(); ++c) {
+    const double* col = X.data() + c * X.outerStride();
+    for (Eigen::Index r = 0; r < X.rows(); ++r) sum += col[r] * 0.0;
+  }
+  return sum == 0.0;
+}
+bool all_finite(const Eigen::Ref<const Eigen::VectorXd>& v) noexcept {
+  double sum = 0.0;
+  for (Eigen::Index i = 0; i < v.size(); ++i) sum += v[i] * 0.0;
+  return sum == 0.0;
+}
+
+// dst's top-left block ← src, column by column (contiguous inner loops; Eigen's assignment
+// between a Block and a strided Ref is a generic coefficient loop).
+void copy_into(const Eigen::Ref<const Eigen::MatrixXd>& src, Eigen::MatrixXd& dst) noexcept {
+  for (Eigen::Index c = 0; c < src.cols(); ++c) {
+    const double* from = src.data() + c * src.outerStride();
+    double* to = dst.data() + c * dst.outerStride();
+    for (Eigen::Index r = 0; r < src.rows(); ++r) to[r] = from[r];
+  }
+}
+
 void check_vector(const Eigen::VectorXd& v, int n, const std::string& field) {
   if (v.size() != n)
     throw std::invalid_argument("velocity_qp: " + field + ": expected " + std::to_string(n) +
@@ -117,14 +143,14 @@ bool VelocityQp::fill(const Eigen::Ref<const Eigen::MatrixXd>& A, const Eigen::R
       p.C.cols() != dims_.n)
     return false;
   if (A.rows() != m_ || A.cols() != n_ || ydot_d.size() != m_ || M.rows() != n_ || M.cols() != n_ ||
-      q.size() != n_ || !A.allFinite() || !ydot_d.allFinite() || !M.allFinite() || !q.allFinite()) {
+      q.size() != n_ || !all_finite(A) || !all_finite(ydot_d) || !all_finite(M) || !all_finite(q)) {
     write_hold(p);
     return false;
   }
   const int ns = dims_.n - n_;  // slack variables (0 or m)
-  p.H.topLeftCorner(n_, n_) = M;
+  copy_into(M, p.H);  // the weighting's one write into the QP per sample
   p.g.setZero();
-  p.A_eq.leftCols(n_) = A;
+  copy_into(A, p.A_eq);
   p.b_eq = ydot_d;
   if (ns > 0) {
     p.H.topRightCorner(n_, ns).setZero();

@@ -14,6 +14,6 @@ quatasc_add_gtest(controller_alloc_test
   LABELS controller)
 
 quatasc_add_gtest(controller_fallback_test
-  SOURCES fallback_test.cpp
+  SOURCES fallback_test.cpp sample_kinematics_test.cpp
   LIBS quatasc_controller quatasc_solvers quatasc_urdf
   LABELS controller)

@@ -28,6 +28,7 @@
 #include <quatasc/robot/robot_model.hpp>
 #include <quatasc/task/task_data.hpp>
 
+#include <chrono>
 #include <functional>
 #include <memory>
 #include <vector>
@@ -52,6 +53,19 @@ struct ControllerSettings {
   /// file uses); 0: rate limits are ignored. A backend without inequalities (pinv) gets
   /// none, as it gets no joint bounds.
   int max_rate_limits = kEveryOutput;
+  /// Time every phase of a sample into ControlStep::phases (benchmarks; costs about ten
+  /// clock reads per sample). Off: the phases stay 0 and no clock is read for them.
+  bool time_phases = false;
+};
+
+/// Wall time of each phase of one sample [µs] (ControllerSettings::time_phases).
+struct PhaseTimes {
+  double kinematics_us = 0.0;    ///< robot FK and Jacobian
+  double loop_closure_us = 0.0;  ///< task::close_task_loop (χf, J_f)
+  double rows_us = 0.0;          ///< J_r, J_f⁻¹, A, forces, ẏd and gathering the rows
+  double weighting_us = 0.0;     ///< M (recomputed only for the inertia weighting)
+  double qp_fill_us = 0.0;       ///< writing the QP (hard, and soft when used)
+  double qp_solve_us = 0.0;      ///< the backend (hard, and soft when used)
 };
 
 /// What one update() produced (a reference into the controller's workspace).
@@ -64,6 +78,7 @@ struct ControlStep {
   int iterations = 0;                   ///< backend iterations (hard + soft)
   double solve_time_us = 0.0;           ///< wall time of the backend solve(s) [µs]
   int active_rows = 0;                  ///< m
+  PhaseTimes phases;                    ///< only with ControllerSettings::time_phases
 };
 
 class Controller {
@@ -95,7 +110,8 @@ class Controller {
   const Eigen::MatrixXd& weighting_matrix() const { return weighting_.matrix(); }
   const ControlStep& last_step() const { return step_; }
   const char* solver_name() const { return solver_name_; }
-  /// The QP last solved (for tests and logs).
+  /// The QP last solved (for tests and logs). Its residuals_wanted is false: a backend
+  /// may leave the solution's objective and residuals at NaN (qp/problem.hpp).
   const qp::Problem& last_problem() const;
   const qp::Solution& last_solution() const;
 
@@ -122,6 +138,9 @@ class Controller {
   int last_slot_ = 0;
   bool last_soft_ = false;
   bool measured_ok_ = false;
+  // Phase timing (settings_.time_phases): the time of the last mark.
+  std::chrono::steady_clock::time_point phase_mark_{};
+  void mark_phase(double PhaseTimes::*phase) noexcept;
   Eigen::VectorXd q_;  // of the last measure()
   // Soft rows of the current sample (task::gather_soft_rows), at most one per output.
   Eigen::MatrixXd soft_A_;

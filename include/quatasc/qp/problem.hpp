@@ -45,6 +45,11 @@ struct Problem {
   Eigen::VectorXd u;      ///< n (+inf where free)
   /// Hint set by the caller: H is diagonal (the controller's weighting usually is).
   bool hessian_is_diagonal = false;
+  /// Set by the caller: false lets a backend skip Solution::objective, primal_residual and
+  /// dual_residual (a backend that honours it writes NaN there: not computed), e.g. for a
+  /// control loop that reads only x and the active set. x, the multipliers, the active
+  /// sets and the status are always written.
+  bool residuals_wanted = true;
 
   Problem() = default;
   explicit Problem(const Dimensions& d) { resize(d); }
