@@ -28,6 +28,7 @@
 
 // chain: feature chains, their kinematics, loop closure (quatasc::core)
 #include <quatasc/chain/feature_chain.hpp>
+#include <quatasc/chain/jacobian_structure.hpp>
 #include <quatasc/chain/kinematics.hpp>
 #include <quatasc/chain/loop_closure.hpp>
 
