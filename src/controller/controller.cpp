@@ -168,7 +168,7 @@ const ControlStep& Controller::command() noexcept {
   soft_count_ = task::gather_soft_rows(task_data_, soft_A_, soft_b_, soft_w_);
   limit_count_ = task::gather_limit_rows(task_data_, limit_C_, limit_lower_, limit_upper_);  // at most limit_rows
   mark_phase(&PhaseTimes::rows_us);
-  const Eigen::MatrixXd& M = weighting_.update(robot_data_);  // the kinematics of measure(), at q
+  const Eigen::MatrixXd& M = weighting_.update(q, robot_data_);  // the kinematics of measure(), at q
   mark_phase(&PhaseTimes::weighting_us);
 
   if (!slot.hard.fill(slot.A, slot.b, M, weighting_.is_diagonal(), q, slot.hard_problem) ||

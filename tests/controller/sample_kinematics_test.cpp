@@ -1,5 +1,5 @@
 // One sample computes the robot's kinematics once: the inertia weighting M(q) is taken
-// from the controller's own FK/Jacobian (WeightingMatrix::update(RobotData)), equal bit for
+// from the controller's own FK/Jacobian (WeightingMatrix::update(q, RobotData)), equal bit for
 // bit to a fresh robot::inertia_matrix(q), and it is what the QP's Hessian holds. The QP
 // is built without residuals (Problem::residuals_wanted), and q̇ is unchanged by it.
 
