@@ -70,7 +70,7 @@ add_subdirectory(solvers)
 # Umbrella target: everything a research program needs.
 add_library(quatasc INTERFACE)
 add_library(quatasc::quatasc ALIAS quatasc)
-target_link_libraries(quatasc INTERFACE quatasc_core quatasc_urdf quatasc_solvers quatasc_sim quatasc_assembly)
+target_link_libraries(quatasc INTERFACE quatasc_core quatasc_urdf quatasc_solvers quatasc_solver_hierarchy quatasc_sim quatasc_assembly)
 if(QUATASC_WITH_HARDWARE)
   target_link_libraries(quatasc INTERFACE quatasc_hardware)
 endif()

@@ -18,3 +18,8 @@ quatasc_add_library(quatasc_solver_ipopt solver_ipopt
 quatasc_add_library(quatasc_solvers solvers
   SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/registry/registry.cpp
   PUBLIC_DEPS quatasc_solver_pinv quatasc_solver_active_set quatasc_solver_ipopt)
+
+# The hierarchical (lexicographic) QP as a cascade of QPs on a registry backend.
+quatasc_add_library(quatasc_solver_hierarchy solver_hierarchy
+  SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/hierarchy/hierarchy_solver.cpp
+  PUBLIC_DEPS quatasc_solvers)

@@ -36,12 +36,14 @@
 #include <quatasc/task/task_data.hpp>
 
 // qp: problem, solution, status, solver interface, .qp files (quatasc::core)
+#include <quatasc/qp/hierarchy.hpp>
 #include <quatasc/qp/problem.hpp>
 #include <quatasc/qp/qp_file.hpp>
 #include <quatasc/qp/solver.hpp>
 
 // solvers: the backends (quatasc::solver_<name>) and the registry (quatasc::solvers)
 #include <quatasc/solvers/active_set/active_set_solver.hpp>
+#include <quatasc/solvers/hierarchy/hierarchy_solver.hpp>
 #include <quatasc/solvers/ipopt/ipopt_solver.hpp>
 #include <quatasc/solvers/pinv/pinv_solver.hpp>
 #include <quatasc/solvers/registry/registry.hpp>

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
@@ -17,6 +18,8 @@ namespace {
 // (m×n) each hold at most kMaxDenseEntries doubles (400 MB).
 constexpr long kMaxVariables = 20000;
 constexpr long kMaxDenseEntries = 50'000'000;
+// A level number is a small integer; a huge one is a typo (and would size K arrays).
+constexpr long kMaxLevel = 1000;
 
 std::string quoted(const std::string& s) {
   constexpr std::size_t kMax = 60;
@@ -153,7 +156,31 @@ class Reader {
   int line_no_ = 0;
 };
 
+// The line of m levels after `priority`.
+void read_priority(Reader& rd, QpFile& f, long m) {
+  f.has_priority = true;
+  f.priority.assign(static_cast<std::size_t>(m), 0);
+  if (m == 0) return;
+  const auto t = rd.require("priority", "a line of " + std::to_string(m) + " levels");
+  if (static_cast<long>(t.size()) != m)
+    rd.fail("priority", "expected " + std::to_string(m) + " levels (one per row), got " + std::to_string(t.size()));
+  for (long i = 0; i < m; ++i) {
+    const std::string field = "priority[" + std::to_string(i) + "]";
+    const long level = rd.integer(t[static_cast<std::size_t>(i)], field);
+    if (level < 0 || level > kMaxLevel)
+      rd.fail(field, "level " + std::to_string(level) + " outside [0, " + std::to_string(kMaxLevel) +
+                         "] (0 hard, k >= 1 soft level k)");
+    f.priority[static_cast<std::size_t>(i)] = static_cast<int>(level);
+  }
+}
+
 }  // namespace
+
+int QpFile::levels() const {
+  int k = 0;
+  for (int level : priority) k = std::max(k, level);
+  return k;
+}
 
 QpFile parse_qp(std::istream& in, const std::string& source) {
   Reader rd(in, source);
@@ -182,13 +209,37 @@ QpFile parse_qp(std::istream& in, const std::string& source) {
   for (long i = 0; i < m; ++i)
     if (f.l[i] > f.u[i])
       rd.fail("u[" + std::to_string(i) + "]", "l = " + std::to_string(f.l[i]) + " > u = " + std::to_string(f.u[i]));
+  std::vector<std::string> t = rd.require("objective", "'priority' or 'objective <value>'");
+  if (!t.empty() && t[0] == "priority") {
+    if (t.size() != 1) rd.fail("priority", "expected 'priority' alone on its line, got " + quoted(rd.line()));
+    read_priority(rd, f, m);
+    t = rd.require("objective", "'objective <value>'");
+  }
+  if (t.size() != 2 || t[0] != "objective")
+    rd.fail("objective", std::string("expected '") + (f.has_priority ? "" : "priority' or '") +
+                             "objective <value>', got " + quoted(rd.line()));
   // `objective inf`: the reference answer is "infeasible", the minimum over an empty set.
   // Only +inf means that; -inf (an unbounded problem) is not a reference answer.
-  f.objective = rd.number(rd.keyword_value("objective", "<value>"), "objective", true);
+  f.objective = rd.number(t[1], "objective", true);
   if (f.objective == -kInf)
     rd.fail("objective", "-inf is not allowed; 'objective inf' marks an infeasible problem, otherwise give a finite value");
   std::vector<std::string> rest;
-  if (rd.next(rest)) rd.fail("objective", "unexpected content after the last section: " + quoted(rd.line()));
+  if (!rd.next(rest)) return f;
+  if (rest[0] != "level_residuals")
+    rd.fail("objective", "unexpected content after the last section: " + quoted(rd.line()));
+  if (!f.has_priority) rd.fail("level_residuals", "only allowed in a file with a 'priority' section");
+  const int K = f.levels();
+  if (static_cast<int>(rest.size()) - 1 != K)
+    rd.fail("level_residuals", "expected " + std::to_string(K) + " values (one per level 1.." + std::to_string(K) +
+                                   "), got " + std::to_string(rest.size() - 1));
+  f.level_residuals.resize(K);
+  for (int k = 0; k < K; ++k) {
+    const std::string field = "level_residuals[" + std::to_string(k) + "]";
+    const double v = rd.number(rest[static_cast<std::size_t>(k) + 1], field, false);
+    if (v < 0) rd.fail(field, "a sum of squares cannot be negative, got " + quoted(rest[static_cast<std::size_t>(k) + 1]));
+    f.level_residuals[k] = v;
+  }
+  if (rd.next(rest)) rd.fail("level_residuals", "unexpected content after the last section: " + quoted(rd.line()));
   return f;
 }
 
@@ -242,6 +293,106 @@ Problem to_problem(const QpFile& f, const QpConversion& conversion) {
   off.diagonal().setZero();
   p.hessian_is_diagonal = off.isZero(0.0);
   return p;
+}
+
+namespace {
+
+std::string number_text(double v) {
+  if (v == kInf) return "inf";
+  if (v == -kInf) return "-inf";
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  return buf;
+}
+
+void write_values(std::ostream& out, const Eigen::VectorXd& v) {
+  for (Eigen::Index i = 0; i < v.size(); ++i) out << (i ? " " : "") << number_text(v[i]);
+  out << '\n';
+}
+
+void write_triplets(std::ostream& out, const char* keyword, const Eigen::MatrixXd& M, bool upper_triangle) {
+  long nnz = 0;
+  for (Eigen::Index i = 0; i < M.rows(); ++i)
+    for (Eigen::Index j = upper_triangle ? i : 0; j < M.cols(); ++j) nnz += M(i, j) != 0.0 ? 1 : 0;
+  out << keyword << ' ' << nnz << '\n';
+  for (Eigen::Index i = 0; i < M.rows(); ++i)
+    for (Eigen::Index j = upper_triangle ? i : 0; j < M.cols(); ++j)
+      if (M(i, j) != 0.0) out << i << ' ' << j << ' ' << number_text(M(i, j)) << '\n';
+}
+
+}  // namespace
+
+void write_qp(std::ostream& out, const QpFile& f) {
+  out << "name " << f.name << "\nn " << f.n() << "\nm " << f.m() << '\n';
+  write_triplets(out, "P", f.P, true);
+  out << "q\n";
+  write_values(out, f.q);
+  out << "r " << number_text(f.r) << '\n';
+  write_triplets(out, "A", f.A, false);
+  out << "l\n";
+  if (f.m() > 0) write_values(out, f.l);
+  out << "u\n";
+  if (f.m() > 0) write_values(out, f.u);
+  if (f.has_priority) {
+    out << "priority\n";
+    for (std::size_t i = 0; i < f.priority.size(); ++i) out << (i ? " " : "") << f.priority[i];
+    if (!f.priority.empty()) out << '\n';
+  }
+  out << "objective " << number_text(f.objective) << '\n';
+  if (f.level_residuals.size() > 0) {
+    out << "level_residuals";
+    for (Eigen::Index k = 0; k < f.level_residuals.size(); ++k) out << ' ' << number_text(f.level_residuals[k]);
+    out << '\n';
+  }
+  if (!out) throw std::runtime_error(f.name + ": write: the stream failed");
+}
+
+void write_qp_file(const std::string& path, const QpFile& file) {
+  std::ofstream out(path);
+  if (!out) throw std::runtime_error(path + ":0: file: cannot open for writing");
+  write_qp(out, file);
+  out.flush();
+  if (!out) throw std::runtime_error(path + ":0: file: write failed");
+}
+
+Hierarchy to_hierarchy(const QpFile& f) {
+  const int n = f.n(), m = f.m();
+  auto level_of = [&](int i) { return f.has_priority ? f.priority[static_cast<std::size_t>(i)] : 0; };
+  Eigen::VectorXd lo = Eigen::VectorXd::Constant(n, -kInf), hi = Eigen::VectorXd::Constant(n, kInf);
+  std::vector<int> kept;
+  for (int i = 0; i < m; ++i) {
+    int nonzeros = 0, col = -1;
+    for (int j = 0; j < n; ++j)
+      if (f.A(i, j) != 0.0) {
+        ++nonzeros;
+        col = j;
+      }
+    if (level_of(i) == 0 && nonzeros == 1 && f.l[i] != f.u[i]) {
+      const double a = f.A(i, col);
+      double b_lo = f.l[i] / a, b_hi = f.u[i] / a;
+      if (a < 0) std::swap(b_lo, b_hi);
+      lo[col] = std::max(lo[col], b_lo);
+      hi[col] = std::min(hi[col], b_hi);
+      continue;
+    }
+    kept.push_back(i);
+  }
+  HierarchyDimensions d{n, {}};
+  for (int i : kept) d.row_level.push_back(level_of(i));
+  Hierarchy h(d);
+  h.H = f.P;
+  h.g = f.q;
+  for (std::size_t k = 0; k < kept.size(); ++k) {
+    h.A.row(static_cast<Eigen::Index>(k)) = f.A.row(kept[k]);
+    h.row_lower[static_cast<Eigen::Index>(k)] = f.l[kept[k]];
+    h.row_upper[static_cast<Eigen::Index>(k)] = f.u[kept[k]];
+  }
+  h.x_lower = lo;
+  h.x_upper = hi;
+  Eigen::MatrixXd off = f.P;
+  off.diagonal().setZero();
+  h.hessian_is_diagonal = off.isZero(0.0);
+  return h;
 }
 
 double relative_objective_error(double objective, double reference) {

@@ -4,6 +4,7 @@
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/active_set/CMakeLists.txt)
   add_subdirectory(active_set)
 endif()
+add_subdirectory(hierarchy)
 
 quatasc_add_gtest(solver_conformance_test
   SOURCES conformance_test.cpp conformance_problems.cpp

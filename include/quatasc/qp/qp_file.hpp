@@ -15,23 +15,33 @@
 ///     A <nnz>                  then nnz lines "i j value", 0-based
 ///     l                        then one line of m values (-inf allowed)
 ///     u                        then one line of m values (inf allowed)
+///     priority                 optional: then one line of m integers >= 0, the level of
+///                              each row (0 hard, k soft row of level k; qp/hierarchy.hpp)
 ///     objective <value>        reference optimal objective, r included, or
 ///     objective inf            the reference answer is "infeasible" (the minimum over an
 ///                              empty set); QpFile::reference_infeasible() is then true
+///     level_residuals V1 … VK  optional, only with priority: each soft level's optimal
+///                              Σ s², K = the largest level (values finite, >= 0)
+///
+/// With `priority` the file states a hierarchy (qp/hierarchy.hpp): `objective` is the
+/// optimum of ½xᵀPx + qᵀx + r over what the levels leave (to_hierarchy()).
 ///
 /// Every malformed input throws std::runtime_error whose message names the file, the line
 /// and the field, e.g. `DUAL1.qp:12: P entry: expected 'i j value', got '0 x'`: truncated
 /// files, missing or misordered sections, bad counts, out-of-range or duplicated indices,
 /// lower-triangle P entries, non-numbers, NaN anywhere, infinite values outside l/u and
-/// `objective` (where only +inf is allowed), l = +inf, u = −inf, l > u, and content after
-/// `objective`. P is not checked for
+/// `objective` (where only +inf is allowed), l = +inf, u = −inf, l > u, content after
+/// `objective` (or `level_residuals`), a priority that is not an integer >= 0 or not m of
+/// them, `level_residuals` without `priority` or with other than K values. P is not checked for
 /// definiteness here (a backend that needs H ≻ 0 says so through its status).
 
+#include <quatasc/qp/hierarchy.hpp>
 #include <quatasc/qp/problem.hpp>
 
 #include <Eigen/Core>
 #include <iosfwd>
 #include <string>
+#include <vector>
 
 namespace quatasc::qp {
 
@@ -50,6 +60,14 @@ struct QpFile {
   /// answer is Status::kInfeasible.
   bool reference_infeasible() const { return objective == kInf; }
   int m() const { return static_cast<int>(l.size()); }
+  /// The file has a `priority` section (then priority holds m levels).
+  bool has_priority = false;
+  /// The `priority` section: level of every row (0 hard, k soft level k).
+  std::vector<int> priority;
+  /// The `level_residuals` line (K values); empty when the file has none.
+  Eigen::VectorXd level_residuals;
+  /// K: the largest level of `priority` (0 without it).
+  int levels() const;
 };
 
 /// Reads a `.qp` file. Throws std::runtime_error (message "path:line: field: what") if it
@@ -73,6 +91,19 @@ struct QpConversion {
 /// is not part of qp::Problem: a file objective is problem.objective(x) + file.r.
 /// hessian_is_diagonal is set when P has no off-diagonal non-zero.
 Problem to_problem(const QpFile& file, const QpConversion& conversion = {});
+
+/// Writes `file` in the format above (values with 17 significant digits, so a read gives
+/// back the same doubles; P's upper triangle and A's non-zeros as triplets; `priority` and
+/// `level_residuals` when present). Throws std::runtime_error if the stream fails.
+void write_qp(std::ostream& out, const QpFile& file);
+/// write_qp into a file; throws std::runtime_error "path:0: file: cannot open for writing".
+void write_qp_file(const std::string& path, const QpFile& file);
+
+/// The hierarchy of a file with `priority`: H = P, g = q (r is not part of it: the file
+/// objective is hierarchy.objective(x) + r); hard single-variable rows with l ≠ u become
+/// variable bounds (as in to_problem); all other rows keep their file order and level.
+/// Without `priority` every row is hard (a hierarchy with no soft level).
+Hierarchy to_hierarchy(const QpFile& file);
 
 /// Relative objective error |f − f*| / max(1, |f*|) used by the tests and `quatasc-qp`.
 double relative_objective_error(double objective, double reference);

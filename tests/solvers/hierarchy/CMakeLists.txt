@@ -1,0 +1,13 @@
+# The hierarchical QP (solvers/hierarchy/): the cascade against independent references.
+add_library(quatasc_test_hierarchy STATIC random_hierarchy.cpp hierarchy_reference.cpp)
+target_include_directories(quatasc_test_hierarchy PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/tests)
+target_link_libraries(quatasc_test_hierarchy PUBLIC quatasc_qp quatasc_solver_ipopt PRIVATE quatasc_warnings)
+
+quatasc_add_gtest(hierarchy_solver_test
+  SOURCES hierarchy_solver_test.cpp
+  LIBS quatasc_solver_hierarchy quatasc_test_hierarchy
+  LABELS solvers)
+
+# Writes the hierarchy .qp files of data/reference/hierarchy/ (run by hand, see the README).
+add_executable(quatasc-generate-hierarchies generate_hierarchies.cpp)
+target_link_libraries(quatasc-generate-hierarchies PRIVATE quatasc_test_hierarchy quatasc_warnings)
