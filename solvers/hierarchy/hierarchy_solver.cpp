@@ -20,7 +20,6 @@ constexpr double kPinnedSlack = 1e-6;
 // Growth of the relaxations δ per retry of a failed level.
 constexpr double kRelaxationGrowth = 10.0;
 
-double max_abs(const Eigen::VectorXd& v) { return v.size() > 0 ? v.cwiseAbs().maxCoeff() : 0.0; }
 
 double finite_or_zero(double v) { return std::isfinite(v) ? std::abs(v) : 0.0; }
 

@@ -209,15 +209,14 @@ QpFile parse_qp(std::istream& in, const std::string& source) {
   for (long i = 0; i < m; ++i)
     if (f.l[i] > f.u[i])
       rd.fail("u[" + std::to_string(i) + "]", "l = " + std::to_string(f.l[i]) + " > u = " + std::to_string(f.u[i]));
-  std::vector<std::string> t = rd.require("objective", "'priority' or 'objective <value>'");
+  std::vector<std::string> t = rd.require("objective", "'objective <value>'");
   if (!t.empty() && t[0] == "priority") {
     if (t.size() != 1) rd.fail("priority", "expected 'priority' alone on its line, got " + quoted(rd.line()));
     read_priority(rd, f, m);
     t = rd.require("objective", "'objective <value>'");
   }
   if (t.size() != 2 || t[0] != "objective")
-    rd.fail("objective", std::string("expected '") + (f.has_priority ? "" : "priority' or '") +
-                             "objective <value>', got " + quoted(rd.line()));
+    rd.fail("objective", "expected 'objective <value>', got " + quoted(rd.line()));
   // `objective inf`: the reference answer is "infeasible", the minimum over an empty set.
   // Only +inf means that; -inf (an unbounded problem) is not a reference answer.
   f.objective = rd.number(t[1], "objective", true);

@@ -6,6 +6,11 @@ quatasc_add_gtest(qp_file_test
   LABELS qp)
 target_compile_definitions(qp_file_test PRIVATE QUATASC_TEST_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 
+quatasc_add_gtest(qp_file_hierarchy_test
+  SOURCES qp_file_hierarchy_test.cpp
+  LIBS quatasc_qp
+  LABELS qp)
+
 quatasc_add_gtest(qp_problem_test
   SOURCES problem_test.cpp
   LIBS quatasc_qp
