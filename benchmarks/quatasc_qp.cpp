@@ -4,6 +4,11 @@
 //   quatasc-qp solve data/reference/maros_meszaros/HS21.qp --solver active_set
 //   quatasc-qp bench data/reference/maros_meszaros --solvers active_set,ipopt --repeat 5 --csv mm.csv
 //
+// A file with a `priority` section is a hierarchy (qp/hierarchy.hpp): `solve` runs the
+// cascade of solvers/hierarchy on the backend and also prints "level_residuals"; `bench`
+// checks the objective and every level residual; pinv cannot solve one (an error for
+// `solve`, "unsupported" in `bench`).
+//
 // Errors (unreadable or malformed file, unknown solver, bad options) print one line on
 // stderr and exit with 1. A solve that ends in a status other than "solved" still
 // prints its JSON and exits with 0: the status is the answer.
@@ -11,6 +16,7 @@
 #include "quatasc_qp_bench.hpp"
 
 #include <quatasc/qp/qp_file.hpp>
+#include <quatasc/solvers/hierarchy/hierarchy_solver.hpp>
 #include <quatasc/solvers/registry/registry.hpp>
 
 #include <boost/program_options.hpp>
@@ -40,9 +46,38 @@ std::string json_number(double v, const char* format = "%.17g") {
   return buf;
 }
 
+std::string json_array(const Eigen::VectorXd& v) {
+  std::string out = "[";
+  for (Eigen::Index i = 0; i < v.size(); ++i) out += (i ? ", " : "") + json_number(v[i]);
+  return out + "]";
+}
+
+// A file with a `priority` section: the cascade of solvers/hierarchy on the backend.
+int run_solve_hierarchy(const quatasc::qp::QpFile& qp, const std::string& solver_name) {
+  quatasc::solvers::HierarchySolver solver(solver_name);
+  const quatasc::qp::Hierarchy hierarchy = quatasc::qp::to_hierarchy(qp);
+  solver.setup(hierarchy.dimensions());
+  quatasc::qp::HierarchySolution solution;
+  solution.resize(hierarchy.dimensions());
+  const auto t0 = std::chrono::steady_clock::now();
+  const quatasc::qp::Status status = solver.solve(hierarchy, solution);
+  const auto t1 = std::chrono::steady_clock::now();
+  const double time_us = std::chrono::duration<double, std::micro>(t1 - t0).count();
+  const bool solved = status == quatasc::qp::Status::kSolved;
+  std::ostringstream out;
+  out << "{\"status\": \"" << quatasc::qp::to_string(status) << "\", \"objective\": "
+      << (solved ? json_number(solution.objective + qp.r) : "null")
+      << ", \"level_residuals\": " << (solved ? json_array(solution.level_residuals) : "null")
+      << ", \"x\": " << json_array(solution.x) << ", \"qp_solves\": " << solution.qp_solves
+      << ", \"time_us\": " << json_number(time_us, "%.3f") << "}\n";
+  std::cout << out.str();
+  return 0;
+}
+
 int run_solve(const std::string& file, const std::string& solver_name) {
   auto solver = quatasc::solvers::make(solver_name);  // before reading: a bad name is the first error
   const quatasc::qp::QpFile qp = quatasc::qp::read_qp_file(file);
+  if (qp.has_priority) return run_solve_hierarchy(qp, solver_name);
   const quatasc::qp::Problem problem = quatasc::qp::to_problem(qp);
   solver->setup(problem.dimensions());
   quatasc::qp::Solution solution;

@@ -2,7 +2,10 @@
 // solves each, and prints a per-problem table and a per-backend summary.
 //
 // Residuals are recomputed from the data with qp::kkt_residuals (not taken from the
-// backend). Success = status "solved" and relative objective error
+// backend). A file with a `priority` section is solved by the cascade of solvers/hierarchy
+// on the backend (pinv: unsupported); its success also needs every level residual within
+// the tolerance of the file's `level_residuals` (same relative error), and its primal
+// column is the hard rows' violation. Success = status "solved" and relative objective error
 // |f − f*| / max(1, |f*|) ≤ tolerance; for a file whose reference is `objective inf`
 // (infeasible), success = status "infeasible" (and "solved" is a failure). Time = median wall time of one solve() call
 // (setup excluded). Summary time: shifted geometric mean exp(mean(log(t + s))) − s with
@@ -13,6 +16,7 @@
 #include "quatasc_qp_bench.hpp"
 
 #include <quatasc/qp/qp_file.hpp>
+#include <quatasc/solvers/hierarchy/hierarchy_solver.hpp>
 #include <quatasc/solvers/registry/registry.hpp>
 
 #include <algorithm>
@@ -41,6 +45,8 @@ struct Row {
   int iterations = 0;
   double time_us = NAN;
   bool success = false;
+  int levels = 0;            // soft levels of a hierarchy file (0: an ordinary QP)
+  double level_error = NAN;  // largest relative error of a level residual
 };
 
 double median(std::vector<double> v) {
@@ -73,6 +79,47 @@ std::string fmt(const char* f, double v) {
   char buf[64];
   std::snprintf(buf, sizeof buf, f, v);
   return buf;
+}
+
+// A hierarchy file: `repeat` cold cascades (a fresh HierarchySolver each, setup excluded).
+Row run_one_hierarchy(const std::string& problem_name, const qp::QpFile& file, const std::string& solver_name,
+                      int repeat, double tolerance) {
+  Row row;
+  row.problem = problem_name;
+  row.solver = solver_name;
+  const qp::Hierarchy h = qp::to_hierarchy(file);
+  row.n = h.n();
+  row.n_ineq = h.rows();
+  row.levels = h.levels();
+  row.reference = file.objective;
+  if (solver_name == "pinv") {  // no inequalities: every level has them
+    row.status = qp::Status::kUnsupported;
+    return row;
+  }
+  qp::HierarchySolution solution;
+  std::vector<double> times;
+  for (int k = 0; k < repeat; ++k) {
+    solvers::HierarchySolver solver(solver_name);
+    solver.setup(h.dimensions());
+    solution.resize(h.dimensions());
+    const auto t0 = std::chrono::steady_clock::now();
+    row.status = solver.solve(h, solution);
+    const auto t1 = std::chrono::steady_clock::now();
+    times.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
+  }
+  row.time_us = median(times);
+  row.iterations = solution.qp_solves;
+  row.primal = qp::hard_violation(h, solution.x);
+  if (row.status == qp::Status::kSolved) row.objective = solution.objective + file.r;
+  row.success = bench_success(file, row.status, row.objective, tolerance, &row.rel_error);
+  if (row.status == qp::Status::kSolved && file.level_residuals.size() == solution.level_residuals.size()) {
+    row.level_error = 0.0;
+    for (Eigen::Index k = 0; k < solution.level_residuals.size(); ++k)
+      row.level_error = std::max(row.level_error,
+                                 qp::relative_objective_error(solution.level_residuals[k], file.level_residuals[k]));
+    row.success = row.success && row.level_error <= tolerance;
+  }
+  return row;
 }
 
 Row run_one(const std::string& problem_name, const qp::QpFile& file, const qp::Problem& problem,
@@ -113,13 +160,13 @@ void write_csv(const std::string& path, const std::vector<Row>& rows) {
   std::ofstream out(path);
   if (!out) throw std::runtime_error(path + ":0: csv: cannot open for writing");
   out << "problem,n,n_eq,n_ineq,solver,status,objective,reference,rel_error,primal_residual,"
-         "dual_residual,complementarity,iterations,time_us_median,success\n";
+         "dual_residual,complementarity,iterations,time_us_median,success,levels,level_rel_error\n";
   for (const Row& r : rows) {
     out << r.problem << ',' << r.n << ',' << r.n_eq << ',' << r.n_ineq << ',' << r.solver << ','
         << qp::to_string(r.status) << ',' << fmt("%.17g", r.objective) << ',' << fmt("%.17g", r.reference)
         << ',' << fmt("%.3e", r.rel_error) << ',' << fmt("%.3e", r.primal) << ',' << fmt("%.3e", r.dual)
         << ',' << fmt("%.3e", r.complementarity) << ',' << r.iterations << ',' << fmt("%.3f", r.time_us)
-        << ',' << (r.success ? 1 : 0) << '\n';
+        << ',' << (r.success ? 1 : 0) << ',' << r.levels << ',' << fmt("%.3e", r.level_error) << '\n';
   }
 }
 
@@ -151,22 +198,25 @@ int run_qp_bench(const QpBenchOptions& options) {
             << ", " << options.repeat << " cold solve(s) each, median time\n"
             << "# machine: " << machine_description() << "\n"
             << "# success: status solved and relative objective error <= " << options.tolerance
-            << " (status infeasible where the file says 'objective inf')\n\n";
-  std::printf("| %-9s | %4s | %4s | %-10s | %-15s | %22s | %9s | %9s | %9s | %6s | %12s |\n", "problem", "n",
-              "rows", "solver", "status", "objective", "rel.err", "primal", "dual", "iter", "time [us]");
-  std::printf("|%s|%s|%s|%s|%s|%s|%s|%s|%s|%s|%s|\n", std::string(11, '-').c_str(), std::string(6, '-').c_str(),
+            << " (status infeasible where the file says 'objective inf'); for a hierarchy file (priority section)\n"
+            << "# also every level residual within it (lvl.err, the largest), primal = hard-row violation, iter = QP solves\n\n";
+  std::printf("| %-9s | %4s | %4s | %-10s | %-15s | %22s | %9s | %9s | %9s | %9s | %6s | %12s |\n", "problem", "n",
+              "rows", "solver", "status", "objective", "rel.err", "lvl.err", "primal", "dual", "iter", "time [us]");
+  std::printf("|%s|%s|%s|%s|%s|%s|%s|%s|%s|%s|%s|%s|\n", std::string(11, '-').c_str(), std::string(6, '-').c_str(),
               std::string(6, '-').c_str(), std::string(12, '-').c_str(), std::string(17, '-').c_str(),
               std::string(24, '-').c_str(), std::string(11, '-').c_str(), std::string(11, '-').c_str(),
+              std::string(11, '-').c_str(),
               std::string(11, '-').c_str(), std::string(8, '-').c_str(), std::string(14, '-').c_str());
   std::vector<Row> rows;
   for (const auto& path : files) {
     const qp::QpFile file = qp::read_qp_file(path.string());
     const qp::Problem problem = qp::to_problem(file);
     for (const auto& s : options.solvers) {
-      Row r = run_one(file.name, file, problem, s, options.repeat, options.tolerance);
-      std::printf("| %-9s | %4d | %4d | %-10s | %-15s | %22s | %9s | %9s | %9s | %6d | %12s |\n", r.problem.c_str(),
-                  r.n, r.n_eq + r.n_ineq, r.solver.c_str(), qp::to_string(r.status),
-                  fmt("%.15g", r.objective).c_str(), fmt("%.2e", r.rel_error).c_str(),
+      Row r = file.has_priority ? run_one_hierarchy(file.name, file, s, options.repeat, options.tolerance)
+                                : run_one(file.name, file, problem, s, options.repeat, options.tolerance);
+      std::printf("| %-9s | %4d | %4d | %-10s | %-15s | %22s | %9s | %9s | %9s | %9s | %6d | %12s |\n",
+                  r.problem.c_str(), r.n, r.n_eq + r.n_ineq, r.solver.c_str(), qp::to_string(r.status),
+                  fmt("%.15g", r.objective).c_str(), fmt("%.2e", r.rel_error).c_str(), fmt("%.2e", r.level_error).c_str(),
                   fmt("%.2e", r.primal).c_str(), fmt("%.2e", r.dual).c_str(), r.iterations,
                   fmt("%.1f", r.time_us).c_str());
       std::fflush(stdout);
