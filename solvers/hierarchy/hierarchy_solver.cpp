@@ -17,6 +17,8 @@ constexpr double kDefaultProximalWeight = 1e-4;
 // A slack beyond this (relative to the row's scale) is a real one, not the rounding of a row
 // that holds: the face-as-equalities form (Ipopt) pins such a row to its value.
 constexpr double kPinnedSlack = 1e-6;
+// A row holds when its violation is below this times its scale (rounding of aᵀx).
+constexpr double kMetTolerance = 1e-14;
 // Growth of the relaxations δ per retry of a failed level.
 constexpr double kRelaxationGrowth = 10.0;
 
@@ -161,9 +163,22 @@ Status HierarchySolver::solve_soft_level(const qp::Hierarchy& h, Level& level, i
     double step = 0.0;
     for (int j = 0; j < n; ++j) step = std::max(step, std::abs(level.solution.x[j] - x_[j]));
     x_ = level.solution.x.head(n);
-    if (level.rho * step <= dual_target) return Status::kSolved;
+    if (level.rho * step <= dual_target || level_met(h, level)) return Status::kSolved;
   }
   return Status::kIterationLimit;
+}
+
+// Every row of the level holds at x_ (to rounding): Σ s² = 0 is the minimum, no further
+// proximal pass can improve it.
+bool HierarchySolver::level_met(const qp::Hierarchy& h, const Level& level) const {
+  for (int i : level.own_rows) {
+    const double v = h.A.row(i).dot(x_);
+    double magnitude = 0.0;
+    for (int j = 0; j < dims_.n; ++j) magnitude += std::abs(h.A(i, j) * x_[j]);
+    const double scale = std::max({1.0, finite_or_zero(h.row_lower[i]), finite_or_zero(h.row_upper[i]), magnitude});
+    if (qp::bound_violation(v, h.row_lower[i], h.row_upper[i]) > kMetTolerance * scale) return false;
+  }
+  return true;
 }
 
 // s_i*, the value aᵀx and δ_i of the level's own rows at its solution x.

@@ -31,7 +31,8 @@
 /// curvature σ² of the level by ρ/(σ² + ρ), and directions that do not change the level's
 /// residual do not move at all (later levels pick them). With the same multipliers, the
 /// true level problem's stationarity residual after a pass is ρ‖Δx‖∞; the iteration stops
-/// when it is ≤ proximal_tolerance·max(1, max ‖a_i‖²). ρ = proximal_weight·max(1, max ‖a_i‖²)
+/// when it is ≤ proximal_tolerance·max(1, max ‖a_i‖²), or at once when every row of the
+/// level holds (to 1e-14 of its scale: Σ s² = 0 is the minimum). ρ = proximal_weight·max(1, max ‖a_i‖²)
 /// over the level's rows, 1e-4 by default: smaller ρ converges in fewer passes but makes
 /// H = diag(ρI, I) so ill-conditioned that the active-set method misjudged degenerate
 /// levels as infeasible in the random tests (at 1e-6). Ipopt does not need H ≻ 0: for it
@@ -139,6 +140,7 @@ class HierarchySolver {
   qp::Status solve_soft_level(const qp::Hierarchy& h, Level& level, int k);
   qp::Status solve_final_level(const qp::Hierarchy& h, Level& level);
   qp::Status solve_level(const qp::Hierarchy& h, int k, qp::HierarchySolution& s);
+  bool level_met(const qp::Hierarchy& h, const Level& level) const;
   void record_slacks(const qp::Hierarchy& h, const Level& level, const Eigen::VectorXd& x);
   qp::Status finish(const qp::Hierarchy& h, qp::HierarchySolution& s, qp::Status status, int failed_level);
   bool sizes_match(const qp::Hierarchy& h, const qp::HierarchySolution& s) const;

@@ -152,7 +152,12 @@ void expect_level_kkt(const HierarchySolver& solver, const qp::Hierarchy& h, con
     }
     const qp::KktResiduals r = qp::kkt_residuals(p, s);
     const double scale = 1.0 + s.x.cwiseAbs().maxCoeff() + s.z_c.cwiseAbs().maxCoeff() + s.z_b.cwiseAbs().maxCoeff();
-    EXPECT_LE(r.stationarity, 1e-7 * scale) << what << " level " << k;
+    // A level whose rows all hold stops early (Σs² = 0 is optimal whatever the
+    // multipliers say): there the proof is t = 0, not stationarity.
+    const bool met = k <= K && s.x.tail(p.g.size() - n).cwiseAbs().maxCoeff() <= 1e-12 * scale;
+    if (!met) {
+      EXPECT_LE(r.stationarity, 1e-7 * scale) << what << " level " << k;
+    }
     EXPECT_LE(r.primal, 1e-8 * scale) << what << " level " << k;
     EXPECT_LE(r.complementarity, 1e-8 * scale) << what << " level " << k;
     EXPECT_LE(r.multiplier_sign, 1e-8 * scale) << what << " level " << k;
