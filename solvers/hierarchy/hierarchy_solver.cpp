@@ -17,6 +17,8 @@ constexpr double kDefaultProximalWeight = 1e-4;
 // A slack beyond this (relative to the row's scale) is a real one, not the rounding of a row
 // that holds: the face-as-equalities form (Ipopt) pins such a row to its value.
 constexpr double kPinnedSlack = 1e-6;
+// ρ of the proximal passes after the first, relative to the first pass's ρ.
+constexpr double kFineProximal = 1e-2;
 // A row holds when its violation is below this times its scale (rounding of aᵀx).
 constexpr double kMetTolerance = 1e-14;
 // Growth of the relaxations δ per retry of a failed level.
@@ -150,20 +152,36 @@ Status HierarchySolver::solve_soft_level(const qp::Hierarchy& h, Level& level, i
   const int max_passes = level.rho > 0.0 ? std::max(1, settings_.max_proximal_iterations) : 1;
   // The true level problem's stationarity residual after a pass is ρ‖Δx‖∞.
   const double dual_target = settings_.proximal_tolerance * std::max(1.0, level.rho / std::max(proximal_weight_, 1e-300));
+  // The first pass finds the active set with ρ; later ones, warm from it, use the smaller
+  // ρ·kFineProximal and contract much faster. Should a fine pass fail (its H is worse
+  // conditioned), the iteration goes on with ρ from the last good pass.
+  double rho = level.rho;
+  bool fine_allowed = settings_.fine_passes;
   while (level.passes < max_passes) {
-    level.problem.g.head(n) = -level.rho * x_;
+    const double rho_pass = level.passes > 0 && fine_allowed ? level.rho * kFineProximal : level.rho;
+    if (rho_pass != rho) {
+      rho = rho_pass;
+      level.problem.H.diagonal().head(n).setConstant(rho);
+    }
+    level.problem.g.head(n) = -rho * x_;
     const qp::Solution* warm = settings_.warm_start && level.has_warm ? &level.solution : nullptr;
     const Status status = level.solver->solve(level.problem, warm, level.solution);
     ++level.passes;
     if (status != Status::kSolved) {
       level.has_warm = false;
+      if (rho != level.rho) {  // a fine pass failed: back to ρ from x_, the last good pass
+        fine_allowed = false;
+        continue;
+      }
       return status;
     }
     level.has_warm = true;
     double step = 0.0;
     for (int j = 0; j < n; ++j) step = std::max(step, std::abs(level.solution.x[j] - x_[j]));
     x_ = level.solution.x.head(n);
-    if (level.rho * step <= dual_target || level_met(h, level)) return Status::kSolved;
+    if (level.rho == 0.0) return Status::kSolved;  // no proximal term: one exact solve
+    if ((level.passes > 1 || !fine_allowed) && rho * step <= dual_target) return Status::kSolved;
+    if (level_met(h, level)) return Status::kSolved;
   }
   return Status::kIterationLimit;
 }

@@ -35,7 +35,9 @@
 /// level holds (to 1e-14 of its scale: Σ s² = 0 is the minimum). ρ = proximal_weight·max(1, max ‖a_i‖²)
 /// over the level's rows, 1e-4 by default: smaller ρ converges in fewer passes but makes
 /// H = diag(ρI, I) so ill-conditioned that the active-set method misjudged degenerate
-/// levels as infeasible in the random tests (at 1e-6). Ipopt does not need H ≻ 0: for it
+/// levels as infeasible in the random tests (at 1e-6). So only the first pass uses ρ (it
+/// finds the active set); the passes after it, warm-started, use ρ/100 (fine_passes), and
+/// fall back to ρ should one of them fail. Ipopt does not need H ≻ 0: for it
 /// the default is ρ = 0 and one solve per level.
 ///
 /// Why δ, and why retries: the set where every row of a level keeps its optimal slack is
@@ -81,6 +83,8 @@ struct HierarchySettings {
   /// ρ relative to the level's largest ‖a_i‖²; negative: the backend's default (0 for
   /// "ipopt", 1e-4 for the others, which need H ≻ 0).
   double proximal_weight = -1.0;
+  /// Passes after a level's first use ρ/100 (see the file comment).
+  bool fine_passes = true;
   /// Proximal passes per level before kIterationLimit.
   int max_proximal_iterations = 200;
   /// Convergence of the proximal iteration: the level's stationarity residual ρ‖Δx‖∞,
