@@ -3,7 +3,8 @@
 add_executable(quatasc-hierarchy-microbench
   ${CMAKE_CURRENT_LIST_DIR}/hierarchy_microbench.cpp
   ${PROJECT_SOURCE_DIR}/tests/solvers/active_set/estop_qp.cpp)
-target_include_directories(quatasc-hierarchy-microbench PRIVATE ${PROJECT_SOURCE_DIR}/tests/solvers/active_set)
+target_include_directories(quatasc-hierarchy-microbench PRIVATE ${PROJECT_SOURCE_DIR}/tests/solvers/active_set
+  ${CMAKE_CURRENT_LIST_DIR})
 target_link_libraries(quatasc-hierarchy-microbench PRIVATE
   quatasc_solver_hierarchy quatasc_robot quatasc_urdf quatasc_warnings)
 target_compile_definitions(quatasc-hierarchy-microbench PRIVATE

@@ -12,9 +12,10 @@
 // backend, warm, as the cascade does in its final pass), plus the mean QP solves per cascade.
 // Warm: each solve starts from the previous sample's solution. A figure, not a test.
 //
-//   quatasc-hierarchy-microbench [--backend active_set] [--repeat 5]
+//   quatasc-hierarchy-microbench [--backend active_set] [--repeat 5] [--version]
 
 #include "estop_qp.hpp"
+#include "program_version.hpp"
 
 #include <quatasc/robot/urdf.hpp>
 #include <quatasc/solvers/hierarchy/hierarchy_solver.hpp>
@@ -65,6 +66,7 @@ void to_hierarchy(const quatasc::qp::Problem& p, int k, quatasc::qp::Hierarchy& 
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (quatasc::programs::print_version_if_asked("quatasc-hierarchy-microbench", argc, argv)) return 0;
   std::string backend = "active_set";
   int repeat = 5;
   for (int i = 1; i < argc; ++i) {

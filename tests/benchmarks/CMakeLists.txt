@@ -17,7 +17,7 @@ endif()
 # Every program answers --version with its name and the project() version, exit 0, even
 # when other (here: invalid) arguments come with it.
 foreach(program quatasc-bench quatasc-qp quatasc-fk quatasc-sim-bench quatasc-egm-link-bench
-                quatasc-qp-microbench quatasc-controller-microbench)
+                quatasc-qp-microbench quatasc-controller-microbench quatasc-hierarchy-microbench)
   if(TARGET ${program})
     add_test(NAME benchmarks.version.${program} COMMAND ${program} --no-such-option --version)
     string(REPLACE "." "\\." version_regex "${PROJECT_VERSION}")

@@ -114,6 +114,23 @@ TEST(HierarchySolver, DegenerateConflictingLevelsByHand) {
   }
 }
 
+TEST(HierarchySolver, TheRelaxationOfOptimalFacesIsNeededOnDegenerateHierarchies) {
+  // The same random hierarchies (general kind: degenerate levels included) with the
+  // earlier levels' slacks fixed exactly (δ = 0) and no retry, against the defaults.
+  solvers::HierarchySettings exact;
+  exact.relaxation_tolerance = 0.0;
+  exact.relaxation_retries = 0;
+  HierarchySolver fixed("active_set", exact), relaxed("active_set");
+  int fixed_failures = 0, relaxed_failures = 0;
+  for (std::uint64_t seed = 1000; seed < 1200; ++seed) {
+    const qp::Hierarchy h = test::random_hierarchy(seed);
+    fixed_failures += solve(fixed, h).status != Status::kSolved ? 1 : 0;
+    relaxed_failures += solve(relaxed, h).status != Status::kSolved ? 1 : 0;
+  }
+  EXPECT_GT(fixed_failures, 0);
+  EXPECT_EQ(relaxed_failures, 0);
+}
+
 TEST(HierarchySolver, FeasibleLevelOneIsMetWhateverLevelTwoAsks) {
   // Level 1: 3 equality rows a point meets (n = 6); level 2: 6 random rows that would pull
   // x anywhere (alone they fix x completely), with targets up to 100.
