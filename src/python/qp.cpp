@@ -20,6 +20,7 @@
 #include <limits>
 #include <mutex>
 #include <optional>
+#include <stdexcept>
 
 namespace quatasc::python {
 
@@ -252,6 +253,10 @@ void bind_qp(py::module_& m) {
       "read_qp_file",
       [](const std::string& path) {
         const qp::QpFile file = qp::read_qp_file(path);
+        // A hierarchy read as one QP would silently drop its priorities.
+        if (file.has_priority)
+          throw std::runtime_error(path + ":0: priority: a hierarchy (priority section); the Python module reads "
+                                          "single-level .qp files only (solve it with quatasc-qp solve)");
         PyProblem p;
         p.problem = qp::to_problem(file);
         p.r = file.r;
@@ -260,7 +265,8 @@ void bind_qp(py::module_& m) {
         return p;
       },
       py::arg("path"), py::call_guard<py::gil_scoped_release>(),
-      "Reads a .qp file (Maros-Meszaros format) into a Problem; ValueError 'path:line: field: what' if malformed.");
+      "Reads a .qp file (Maros-Meszaros format) into a Problem; ValueError 'path:line: field: what' if malformed "
+      "or a hierarchy (a priority section: not bound in Python).");
   m.def("available_solvers", &solvers::available, "The backend names: ['pinv', 'active_set', 'ipopt'].");
 }
 

@@ -129,3 +129,7 @@ def test_bad_qp_files_name_file_line_and_field(tmp_path):
         quatasc.qp.read_qp_file(str(path))
     with pytest.raises(ValueError, match="cannot open"):
         quatasc.qp.read_qp_file(str(tmp_path / "missing.qp"))
+    # A hierarchy (priority section) is not read as one QP: that would drop its priorities.
+    hierarchy = SOURCE_DIR / "data" / "reference" / "hierarchy" / "HGEN1.qp"
+    with pytest.raises(ValueError, match=r"HGEN1\.qp:0: priority: a hierarchy"):
+        quatasc.qp.read_qp_file(str(hierarchy))
