@@ -6,7 +6,7 @@ add_executable(quatasc-hierarchy-microbench
 target_include_directories(quatasc-hierarchy-microbench PRIVATE ${PROJECT_SOURCE_DIR}/tests/solvers/active_set
   ${CMAKE_CURRENT_LIST_DIR})
 target_link_libraries(quatasc-hierarchy-microbench PRIVATE
-  quatasc_solver_hierarchy quatasc_robot quatasc_urdf quatasc_warnings)
+  quatasc_solvers quatasc_robot quatasc_urdf quatasc_warnings)
 target_compile_definitions(quatasc-hierarchy-microbench PRIVATE
   QUATASC_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
   QUATASC_BUILD_TYPE="${CMAKE_BUILD_TYPE}")

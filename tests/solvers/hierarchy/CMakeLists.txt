@@ -1,11 +1,15 @@
-# The hierarchical QP (solvers/hierarchy/): the cascade against independent references.
+# The hierarchical QP (solvers/hierarchy/): the cascade against independent references,
+# one of which (and the ipopt cascade) needs the Ipopt backend (QUATASC_WITH_IPOPT).
+if(NOT TARGET quatasc_solver_ipopt)
+  return()
+endif()
 add_library(quatasc_test_hierarchy STATIC random_hierarchy.cpp hierarchy_reference.cpp)
 target_include_directories(quatasc_test_hierarchy PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/tests)
 target_link_libraries(quatasc_test_hierarchy PUBLIC quatasc_qp quatasc_solver_ipopt PRIVATE quatasc_warnings)
 
 quatasc_add_gtest(hierarchy_solver_test
   SOURCES hierarchy_solver_test.cpp
-  LIBS quatasc_solver_hierarchy quatasc_test_hierarchy
+  LIBS quatasc_solvers quatasc_test_hierarchy
   LABELS solvers)
 
 # Writes the hierarchy .qp files of data/reference/hierarchy/ (run by hand, see the README).
