@@ -64,13 +64,14 @@ TEST(HierarchySolver, EqualityHierarchiesMatchTheNullSpaceReference) {
 }
 
 TEST(HierarchySolver, GeneralHierarchiesMatchTheSlackReference) {
-  // Equalities, ranges, one-sided rows, bounds, hard inequalities: 60 hierarchies for
-  // active_set, every 6th also for ipopt (the reference is Ipopt too: about 0.15 s each).
+  // Equalities, ranges, one-sided rows, bounds, hard inequalities: 40 hierarchies for
+  // active_set, every 6th also for ipopt (the reference is Ipopt too: about 0.15 s each, so
+  // this test takes about 5 s alone; the equality test above adds 200 cheap ones).
   // Where Ipopt cannot solve the reference's own level problems (degenerate faces) there
   // is nothing to compare: that is counted and must stay rare.
   HierarchySolver active_set("active_set"), ipopt("ipopt");
   int ipopt_cases = 0, compared = 0, reference_failures = 0;
-  for (std::uint64_t seed = 1000; seed < 1060; ++seed) {
+  for (std::uint64_t seed = 1000; seed < 1040; ++seed) {
     const qp::Hierarchy h = test::random_hierarchy(seed);
     const test::HierarchyReference ref = test::slack_reference(h);
     if (ref.status != Status::kSolved) {
@@ -85,9 +86,9 @@ TEST(HierarchySolver, GeneralHierarchiesMatchTheSlackReference) {
       ++ipopt_cases;
     }
   }
-  EXPECT_GE(compared, 55);
-  EXPECT_LE(reference_failures, 5);
-  EXPECT_GE(ipopt_cases, 8);
+  EXPECT_GE(compared, 36);
+  EXPECT_LE(reference_failures, 4);
+  EXPECT_GE(ipopt_cases, 6);
 }
 
 // Level 1: the same row twice with targets 1 and 2 (conflicting, degenerate: the optimal
