@@ -21,9 +21,11 @@ if(QUATASC_WITH_IPOPT)
     PRIVATE_DEPS PkgConfig::QUATASC_DEP_IPOPT)
 endif()
 
-# The registry makes a backend from its name ("pinv", "active_set", "ipopt").
+# The registry makes a backend from its name ("pinv", "active_set", "ipopt"); the
+# hierarchical (lexicographic) QP, a cascade of QPs on a registry backend, lives beside it.
 quatasc_add_library(quatasc_solvers solvers
   SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/registry/registry.cpp
+          ${CMAKE_CURRENT_SOURCE_DIR}/hierarchy/hierarchy_solver.cpp
   PUBLIC_DEPS ${QUATASC_BACKENDS})
 if(QUATASC_WITH_IPOPT)
   target_compile_definitions(quatasc_solvers PRIVATE QUATASC_WITH_IPOPT=1)
