@@ -204,7 +204,17 @@ std::string to_json(const RunSummary& s) {
   o << "  \"fault_sample\": " << s.fault_sample << ",\n";
   o << "  \"stopped_at_max_time\": " << (s.stopped_at_max_time ? "true" : "false") << ",\n";
   o << "  \"injected_sensor_samples\": " << s.injected_sensor_samples << ",\n";
-  o << "  \"injected_solver_samples\": " << s.injected_solver_samples << "\n";
+  o << "  \"injected_solver_samples\": " << s.injected_solver_samples << (s.link.present ? ",\n" : "\n");
+  if (s.link.present) {
+    const RunSummary::Link& l = s.link;
+    o << "  \"link\": {\"received\": " << l.received << ", \"lost\": " << l.lost << ", \"late\": " << l.late
+      << ", \"out_of_order\": " << l.out_of_order << ", \"rejected\": " << l.rejected << ", \"answers\": " << l.answers
+      << ", \"holds\": " << l.holds << ", \"deadline_misses\": " << l.deadline_misses
+      << ", \"loop_latency_ms\": {\"median\": " << number(l.loop_latency_median_ms)
+      << ", \"p99\": " << number(l.loop_latency_p99_ms) << ", \"worst\": " << number(l.loop_latency_worst_ms)
+      << "}, \"sensor\": {\"received\": " << l.sensor_received << ", \"lost\": " << l.sensor_lost
+      << ", \"rejected\": " << l.sensor_rejected << "}}\n";
+  }
   o << "}\n";
   return o.str();
 }

@@ -13,11 +13,14 @@
 #include <quatasc/sim/estop_scene.hpp>
 #include <quatasc/solvers/registry/registry.hpp>
 
+#include "sim_plant.hpp"
+
 #include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <memory>
 #include <sstream>
 #include <stdexcept>
 
@@ -42,23 +45,33 @@ constexpr double kRadToDeg = 1.0 / kDegToRad;
 
 // The task's model of the world must be the scene's nominal one: the controller knows
 // the nominal poses only, and a mismatch would be a silent modelling error.
-void check_frames(const TaskSpec& spec, const task::Task& task, const sim::EstopScene& scene) {
+void check_frames(const TaskSpec& spec, const task::Task& task, const sim::SceneConfig& scene) {
   const auto close = [](const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) {
     return (a.translation() - b.translation()).norm() < 1e-6 && (a.linear() - b.linear()).norm() < 1e-6;
   };
   chain::ChainData data(task.chain());
   chain::update_kinematics(task.chain(), data);
-  if (!close(data.X_W_f1, scene.nominal_hole_pose()))
+  if (!close(data.X_W_f1, sim::nominal_hole_pose(scene)))
     throw TaskFileError(spec.source_file, spec.o1_line,
                         "frames: f1 (o1 and chain o1_f1) is not the scene's nominal hole frame (scene " +
-                            scene.config().source_file + ")");
-  if (!close(task.X_flange_o2(), scene.sensor_in_flange()))
+                            scene.source_file + ")");
+  if (!close(task.X_flange_o2(), scene.sensor.X_F_S))
     throw TaskFileError(spec.source_file, spec.o2_line,
-                        "frames: o2 in the flange is not the scene's sensor frame (scene " + scene.config().source_file + ")");
+                        "frames: o2 in the flange is not the scene's sensor frame (scene " + scene.source_file + ")");
   const Eigen::Isometry3d X_f2_o2 = data.X_W_f2.inverse() * data.X_W_o2;
-  if (!close(X_f2_o2.inverse(), scene.nominal_grasp()))
+  if (!close(X_f2_o2.inverse(), scene.gripper.X_G_T_nominal))
     throw TaskFileError(spec.source_file, spec.o2_line,
-                        "frames: chain f2_o2 is not the scene's nominal grasp (scene " + scene.config().source_file + ")");
+                        "frames: chain f2_o2 is not the scene's nominal grasp (scene " + scene.source_file + ")");
+}
+
+// The scene's truth (depth, tilt) for logs and the summary; NaN for a plant without one.
+void read_truth(const Plant& plant, sim::GroundTruth& truth) {
+  if (const sim::EstopScene* scene = plant.scene()) {
+    scene->ground_truth(truth);
+  } else {
+    truth.insertion_depth = std::nan("");
+    truth.tilt = std::nan("");
+  }
 }
 
 struct LogColumns {
@@ -68,7 +81,11 @@ struct LogColumns {
 
 }  // namespace
 
-RunSummary run_assembly(const RunOptions& o) {
+namespace {
+
+// The one run of both overloads: `external` is a plant given by the caller (a robot over
+// the network), or null for the Bullet scene built here.
+RunSummary run_on_plant(const RunOptions& o, Plant* external) {
   // ---- configuration (may allocate and throw) -------------------------------------------
   const TaskSpec spec = load_task_file(o.task_file.empty() ? default_task_file() : o.task_file);
   const Representation representation = parse_representation(o.representation);
@@ -82,6 +99,7 @@ RunSummary run_assembly(const RunOptions& o) {
     for (const std::string& w : urdf_warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
   const int n = model.dof();
   const sim::SceneConfig scene_config = sim::load_scene(spec.scene);
+  const double h = spec.control.period;
   if (std::abs(scene_config.simulation.control_period - spec.control.period) > 1e-12)
     throw TaskFileError(spec.source_file, spec.control.line,
                         "control.period differs from the scene's control period (" + scene_config.source_file + ")");
@@ -108,7 +126,17 @@ RunSummary run_assembly(const RunOptions& o) {
                                                     : sim::no_uncertainty(o.seed);
   if (o.case_offset) uncertainty.case_offset = {(*o.case_offset)[0], (*o.case_offset)[1], (*o.case_offset)[2]};
   if (o.case_tilt) uncertainty.case_tilt = {(*o.case_tilt)[0], (*o.case_tilt)[1]};
-  sim::EstopScene scene(scene_config, model, spec.robot.initial_q, uncertainty);
+  // The simulation is built only when no plant is given (its settling takes a while).
+  std::unique_ptr<SimPlant> simulation;
+  if (!external) simulation = std::make_unique<SimPlant>(scene_config, model, spec.robot.initial_q, uncertainty);
+  Plant& plant = external ? *external : *simulation;
+  if (plant.dof() != n)
+    throw std::invalid_argument("the robot has " + std::to_string(plant.dof()) + " joints, the task's URDF " +
+                                std::to_string(n) + " (" + spec.robot.urdf + ")");
+  if (std::abs(plant.period() - h) > 1e-12)
+    throw TaskFileError(spec.source_file, spec.control.line,
+                        "control.period " + std::to_string(h) + " s differs from the robot link's period " +
+                            std::to_string(plant.period()) + " s");
 
   const std::string solver_name = o.solver.empty() ? spec.control.solver : o.solver;
   // Injected faults (tests, --inject-fault): forced QP failures act through the factory.
@@ -118,8 +146,8 @@ RunSummary run_assembly(const RunOptions& o) {
   controller::WeightingMatrix weighting = make_weighting(spec, o.weighting, model);
   const std::string weighting_name = o.weighting.empty() ? controller::to_string(weighting.weighting()) : o.weighting;
 
-  task::Task task = compile_task(spec, compile_chain(spec, representation), n, scene_config.X_W_B, scene.sensor_in_flange());
-  check_frames(spec, task, scene);
+  task::Task task = compile_task(spec, compile_chain(spec, representation), n, scene_config.X_W_B, scene_config.sensor.X_F_S);
+  check_frames(spec, task, scene_config);
   controller::Controller ctrl(model, std::move(task), std::move(weighting), factory, controller_settings(spec));
   const task::Task& tk = ctrl.task();
   task::TaskData& td = ctrl.task_data();
@@ -133,7 +161,7 @@ RunSummary run_assembly(const RunOptions& o) {
   // conventional branch of the true orientation (from a quaternion closure) rather than at 0.
   if (!representation.quaternion && orientation_element >= 0) {
     chain::FeatureChain twin = compile_chain(spec, parse_representation("quaternion"));
-    task::Task twin_task = compile_task(spec, std::move(twin), n, scene_config.X_W_B, scene.sensor_in_flange());
+    task::Task twin_task = compile_task(spec, std::move(twin), n, scene_config.X_W_B, scene_config.sensor.X_F_S);
     task::TaskData twin_data(twin_task);
     robot::RobotData rd(model);
     robot::jacobian_into(model, rd, spec.robot.initial_q);
@@ -169,7 +197,6 @@ RunSummary run_assembly(const RunOptions& o) {
   Measurements meas = machine.make_measurements();
   SensorMonitor monitor(o.sensor_monitor, spec.limits.force, machine);  // sensor fault detection
   bool stopped_at_max_time = false;
-  const double h = spec.control.period;
   double horizon = 1.0;
   for (const auto& s : spec.states) horizon += s.timeout;
   const int max_samples = static_cast<int>(std::ceil(horizon / h)) + 2;
@@ -238,8 +265,13 @@ RunSummary run_assembly(const RunOptions& o) {
 
   // ---- the run: one iteration per control sample ----------------------------------------
   for (int k = 0; k < max_samples; ++k) {
-    const double t = scene.time();
-    q = scene.q();
+    if (plant.next_sample() == PlantStatus::kLinkLost) {
+      if (o.verbose) std::fprintf(stderr, "  t = %6.3f s  robot link lost\n", plant.time());
+      machine.request_safe_stop(plant.time(), StopReason::kLinkLost);
+      break;
+    }
+    const double t = plant.time();
+    q = plant.q();
     if (!(t < o.max_time - 0.5 * h)) {
       stopped_at_max_time = true;
       break;
@@ -247,7 +279,7 @@ RunSummary run_assembly(const RunOptions& o) {
     // The reading as the controller sees it (injected faults applied), checked before use:
     // a fault stops the task in this sample (the machine's update below then only
     // confirms the stop and the loop ends before any command reaches the servo).
-    const sim::SensorReading& reading = injector.sensor(k, t, scene.sensor());
+    const sim::SensorReading& reading = injector.sensor(k, t, plant.sensor());
     if (monitor.check(reading, k, t, machine.state()) != SensorFault::kNone) {
       if (o.verbose) std::fprintf(stderr, "  t = %6.3f s  %s\n", t, to_string(monitor.last_fault().fault));
       machine.request_safe_stop(t, monitor.last_fault().stop_reason);
@@ -309,8 +341,8 @@ RunSummary run_assembly(const RunOptions& o) {
             task::set_position_reference(td, i, angles[static_cast<Eigen::Index>(k)]);
         }
       }
-      if (machine.has_action(Action::kTare)) scene.tare_sensor();
-      if (machine.has_action(Action::kRelease)) scene.release();
+      if (machine.has_action(Action::kTare)) plant.tare_sensor();
+      if (machine.has_action(Action::kRelease)) plant.release();
     }
     if (machine.finished()) break;
     // A search pattern moves its outputs' position references every sample.
@@ -327,16 +359,16 @@ RunSummary run_assembly(const RunOptions& o) {
       monitor.tared();  // the reading steps at a tare: not a spike
       injector.tared(t);
     }
-    if (o.on_sample) o.on_sample(SampleView{k, t, r.state, &q, &reading, &step, &scene});
+    if (o.on_sample) o.on_sample(SampleView{k, t, r.state, &q, &reading, &step, plant.scene()});
     qdot_command = step.qdot;
     // A failed QP does not stop the run: its fallback (hold, q̇ = 0) is already in
     // step.qdot, the next solvable sample resumes, and the summary counts it.
-    scene.step(qdot_command);
+    plant.command(qdot_command);
 
     // Metrics (outside the timed controller step).
-    const Eigen::VectorXd& qdot_meas = scene.qdot();
-    robot::jacobian_into(model, metric_data, scene.q());
-    robot::inertia_matrix_into(model, metric_data, scene.q());
+    const Eigen::VectorXd& qdot_meas = plant.metric_qdot();
+    robot::jacobian_into(model, metric_data, plant.metric_q());
+    robot::inertia_matrix_into(model, metric_data, plant.metric_q());
     const double kinetic = 0.5 * qdot_meas.dot(metric_data.M * qdot_meas);
     const Eigen::Vector3d omega_W = R_W_B * (metric_data.J.bottomRows<3>() * qdot_meas);
     const double omega_redundant = X_W_f2.linear().col(2).dot(omega_W);
@@ -344,7 +376,7 @@ RunSummary run_assembly(const RunOptions& o) {
                        step.solve_time_us, step.qp_status);
 
     if (log.begin_row()) {
-      scene.ground_truth(truth);
+      read_truth(plant, truth);
       log.set(lc.t, t);
       log.set(lc.state, r.state);
       log.set(lc.state_number, state_numbers[static_cast<std::size_t>(r.state)]);
@@ -375,11 +407,12 @@ RunSummary run_assembly(const RunOptions& o) {
       log.set(lc.slack, step.used_slack ? 1.0 : 0.0);
     }
   }
-  if (!machine.finished()) machine.request_safe_stop(scene.time(), StopReason::kTimeout);
+  plant.finish();
+  if (!machine.finished()) machine.request_safe_stop(plant.time(), StopReason::kTimeout);
 
   // ---- summary ---------------------------------------------------------------------------
   metrics.finish(summary);
-  scene.ground_truth(truth);
+  read_truth(plant, truth);
   summary.success = machine.status() == MachineStatus::kSucceeded;
   if (summary.success) {
     summary.reason = "reached '" + machine.state_name(machine.state()) + "'";
@@ -412,13 +445,14 @@ RunSummary run_assembly(const RunOptions& o) {
   for (int i = 0; i < machine.visit_count(); ++i) {
     const Visit& v = machine.visit(i);
     summary.states.push_back(machine.state_name(v.state));
-    const double exit = std::isfinite(v.exit_time) ? v.exit_time : scene.time();
+    const double exit = std::isfinite(v.exit_time) ? v.exit_time : plant.time();
     summary.time_in_state_s.push_back(exit - v.enter_time);
   }
-  summary.cycle_time_s = scene.time();
+  summary.cycle_time_s = plant.time();
   summary.insertion_depth_mm = truth.insertion_depth * 1e3;
   summary.full_depth_mm = scene_config.button.body_length * 1e3;
   summary.final_tilt_deg = truth.tilt * kRadToDeg;
+  plant.summarise(summary);
 
   std::vector<std::string> state_names;
   for (int s = 0; s < machine.state_count(); ++s) state_names.push_back(machine.state_name(s));
@@ -431,5 +465,11 @@ RunSummary run_assembly(const RunOptions& o) {
   }
   return summary;
 }
+
+}  // namespace
+
+RunSummary run_assembly(const RunOptions& options) { return run_on_plant(options, nullptr); }
+
+RunSummary run_assembly(const RunOptions& options, Plant& plant) { return run_on_plant(options, &plant); }
 
 }  // namespace quatasc::assembly

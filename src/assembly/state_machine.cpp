@@ -71,6 +71,7 @@ const char* to_string(StopReason reason) {
     case StopReason::kGuard: return "guard";
     case StopReason::kFailureState: return "failure_state";
     case StopReason::kRequested: return "requested";
+    case StopReason::kLinkLost: return "link_lost";
   }
   return "?";
 }

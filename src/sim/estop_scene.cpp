@@ -205,12 +205,7 @@ bool EstopScene::released() const { return impl_->released; }
 void EstopScene::tare_sensor() { impl_->sensor.tare(impl_->X_W_S().linear()); }
 
 const Eigen::Isometry3d& EstopScene::nominal_case_pose() const { return impl_->config.casing.X_W_C_nominal; }
-Eigen::Isometry3d EstopScene::nominal_hole_pose() const {
-  Eigen::Isometry3d X = impl_->config.casing.X_W_C_nominal;
-  const Eigen::Vector2d& c = impl_->config.casing.hole_center;
-  X.translation() += X.linear() * Eigen::Vector3d(c.x(), c.y(), 0);
-  return X;
-}
+Eigen::Isometry3d EstopScene::nominal_hole_pose() const { return sim::nominal_hole_pose(impl_->config); }
 const Eigen::Isometry3d& EstopScene::nominal_grasp() const { return impl_->config.gripper.X_G_T_nominal; }
 const Eigen::Isometry3d& EstopScene::sensor_in_flange() const { return impl_->config.sensor.X_F_S; }
 const Eigen::Isometry3d& EstopScene::flange_pose() const { return impl_->X_W_F; }

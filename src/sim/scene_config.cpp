@@ -126,6 +126,13 @@ MassProperties tool_mass_properties(const SceneConfig& config, bool with_button)
   return tool_mass_properties(config, with_button, config.gripper.X_G_T_nominal);
 }
 
+Eigen::Isometry3d nominal_hole_pose(const SceneConfig& config) {
+  Eigen::Isometry3d X = config.casing.X_W_C_nominal;
+  const Eigen::Vector2d& c = config.casing.hole_center;
+  X.translation() += X.linear() * Eigen::Vector3d(c.x(), c.y(), 0);
+  return X;
+}
+
 MassProperties tool_mass_properties(const SceneConfig& config, bool with_button, const Eigen::Isometry3d& X_G_T) {
   MassProperties acc;
   for (const auto& p : config.gripper.parts) add_body(acc, p.mass, p.center, box_inertia(p.mass, p.size));

@@ -81,6 +81,26 @@ struct RunSummary {
   bool stopped_at_max_time = false;    ///< the run was cut at RunOptions::max_time
   int injected_sensor_samples = 0;     ///< samples whose reading fault injection corrupted
   int injected_solver_samples = 0;     ///< samples whose QP solves fault injection forced to fail
+
+  /// The robot and sensor link of a run over the network (issue 17); summary.json's
+  /// `link`, absent for a simulated run (present false).
+  struct Link {
+    bool present = false;
+    std::uint64_t received = 0;        ///< robot messages accepted
+    std::uint64_t lost = 0;            ///< robot sequence numbers skipped
+    std::uint64_t late = 0;            ///< robot messages > 1.5 periods after the previous
+    std::uint64_t out_of_order = 0;    ///< robot messages dropped: seqno not after the last
+    std::uint64_t rejected = 0;        ///< robot datagrams dropped: wrong peer or malformed
+    std::uint64_t answers = 0;         ///< answers sent (speed references)
+    std::uint64_t holds = 0;           ///< zero-speed holds sent while the robot was silent
+    std::uint64_t deadline_misses = 0;  ///< answers sent more than one period after their message
+    double loop_latency_worst_ms = 0.0;  ///< robot message received → answer sent [ms]
+    double loop_latency_p99_ms = 0.0;
+    double loop_latency_median_ms = 0.0;
+    std::uint64_t sensor_received = 0;  ///< RDT records accepted
+    std::uint64_t sensor_lost = 0;      ///< RDT sequence numbers skipped
+    std::uint64_t sensor_rejected = 0;  ///< RDT datagrams dropped (peer, size, order)
+  } link;
 };
 
 /// Accumulates the per-sample metrics of a run. configure() allocates; add_sample() does not.

@@ -5,6 +5,7 @@
 /// is logged and summarised. Nothing about a particular task is hard-coded here.
 
 #include <quatasc/assembly/fault_injection.hpp>
+#include <quatasc/assembly/plant.hpp>
 #include <quatasc/assembly/run_log.hpp>
 #include <quatasc/assembly/run_summary.hpp>
 #include <quatasc/assembly/sample_view.hpp>
@@ -76,6 +77,14 @@ struct RunOptions {
 /// std::runtime_error / std::invalid_argument with a message naming file, line and field;
 /// nothing during the run throws.
 RunSummary run_assembly(const RunOptions& options);
+
+/// The same run against `plant` (e.g. a robot and sensor over the network) instead of the
+/// Bullet scene, paced by it: the same task file, state machine, controller and sensor
+/// checks. The scene file still gives the nominal frames the controller knows (robot base,
+/// case, grasp, sensor in the flange). A plant with another joint count or period than the
+/// task throws at configuration. PlantStatus::kLinkLost ends the task in its safe stop with
+/// the reason "link_lost". What only a simulation knows (insertion depth, tilt) is NaN.
+RunSummary run_assembly(const RunOptions& options, Plant& plant);
 
 /// The task file the programs use when none is given: data/tasks/estop_insertion.yaml of
 /// the source tree (or of the installed data directory).

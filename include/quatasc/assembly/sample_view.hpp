@@ -24,7 +24,7 @@ struct SampleView {
   const Eigen::VectorXd* q = nullptr;            ///< measured joint positions [rad]
   const sim::SensorReading* reading = nullptr;   ///< the reading the controller used (faults injected)
   const controller::ControlStep* step = nullptr;  ///< step->qdot is what the servo is sent [rad/s]
-  const sim::EstopScene* scene = nullptr;        ///< ground truth (EstopScene::ground_truth) for tests
+  const sim::EstopScene* scene = nullptr;        ///< ground truth (EstopScene::ground_truth) for tests; null for a robot over the network
 };
 
 }  // namespace quatasc::assembly

@@ -69,6 +69,7 @@ enum class StopReason {
   kGuard,               ///< a guard with `next: safe_stop` fired
   kFailureState,        ///< a `terminal: failure` state was entered
   kRequested,           ///< request_safe_stop() (e.g. the runner's QP failed)
+  kLinkLost,            ///< the robot link went silent (a plant over the network)
 };
 
 const char* to_string(MachineStatus status);

@@ -130,6 +130,9 @@ struct SceneConfig {
   UncertaintyConfig uncertainty;
 };
 
+/// The nominal hole frame H (f1) in W: the nominal case frame moved to the hole centre.
+Eigen::Isometry3d nominal_hole_pose(const SceneConfig& config);
+
 /// Mass properties of a rigid assembly, expressed in the gripper-base frame G.
 struct MassProperties {
   double mass = 0.0;                                   ///< [kg]
