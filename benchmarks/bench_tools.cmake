@@ -10,4 +10,8 @@ target_link_libraries(quatasc_bench_lib PUBLIC quatasc_assembly PRIVATE quatasc_
 
 add_executable(quatasc-bench ${CMAKE_CURRENT_LIST_DIR}/quatasc_bench.cpp)
 target_link_libraries(quatasc-bench PRIVATE quatasc_bench_lib Boost::program_options quatasc_warnings)
+if(TARGET quatasc_hardware)  # run --hardware egm (robot_link_tools.cmake)
+  target_link_libraries(quatasc-bench PRIVATE quatasc_robot_link)
+  target_compile_definitions(quatasc-bench PRIVATE QUATASC_WITH_HARDWARE=1)
+endif()
 install(TARGETS quatasc-bench RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -7,6 +7,9 @@
 
 #include "bench/compare.hpp"
 #include "bench/report.hpp"
+#ifdef QUATASC_WITH_HARDWARE
+#include "robot_link/egm_plant.hpp"
+#endif
 
 #include <boost/program_options.hpp>
 
@@ -98,14 +101,99 @@ void print_summary(const RunSummary& s, const std::string& out_dir) {
   if (!s.fault.empty()) std::printf("  %s\n", s.fault.c_str());
   std::printf("  states:");
   for (std::size_t i = 0; i < s.states.size(); ++i) std::printf(" %s(%.2fs)", s.states[i].c_str(), s.time_in_state_s[i]);
-  std::printf("\n  cycle time %.2f s, peak force %.1f N, insertion depth %.2f of %.2f mm, final tilt %.2f deg\n",
-              s.cycle_time_s, s.peak_force_N, s.insertion_depth_mm, s.full_depth_mm, s.final_tilt_deg);
+  if (std::isfinite(s.insertion_depth_mm))
+    std::printf("\n  cycle time %.2f s, peak force %.1f N, insertion depth %.2f of %.2f mm, final tilt %.2f deg\n",
+                s.cycle_time_s, s.peak_force_N, s.insertion_depth_mm, s.full_depth_mm, s.final_tilt_deg);
+  else  // a robot over the network: the depth is the robot side's to tell
+    std::printf("\n  cycle time %.2f s, peak force %.1f N (insertion depth and tilt: not known to the PC)\n",
+                s.cycle_time_s, s.peak_force_N);
   std::printf("  max |qdot|/qdot_max %.3f, QP not solved %d of %d, solve time median %.2f us (p99 %.2f, max %.2f)\n",
               s.max_qdot_ratio, s.qp_not_solved, s.samples, s.solve_time_us.median, s.solve_time_us.p99,
               s.solve_time_us.max);
+  if (s.link.present)
+    std::printf("  link: received %llu, lost %llu, late %llu, out of order %llu, rejected %llu, holds %llu; loop latency "
+                "p99 %.3f ms, worst %.3f ms; deadline misses %llu\n",
+                static_cast<unsigned long long>(s.link.received), static_cast<unsigned long long>(s.link.lost),
+                static_cast<unsigned long long>(s.link.late), static_cast<unsigned long long>(s.link.out_of_order),
+                static_cast<unsigned long long>(s.link.rejected), static_cast<unsigned long long>(s.link.holds),
+                s.link.loop_latency_p99_ms, s.link.loop_latency_worst_ms,
+                static_cast<unsigned long long>(s.link.deadline_misses));
   if (!out_dir.empty())
     std::printf("  wrote %s/{log.csv, summary.json, fig5_forces.png, fig6_euler.png, fig7_redundant.png}\n",
                 out_dir.c_str());
+}
+
+// `run --hardware egm`: the robot over EGM and the sensor over RDT instead of the scene.
+struct HardwareOptions {
+  std::string kind, netft, egm_robot = "127.0.0.1:6511", gripper;
+  int egm_port = 0;
+  double counts_per_force = 1e6, counts_per_torque = 1e6, start_timeout = 60.0;
+};
+
+void add_hardware_options(po::options_description& desc, HardwareOptions& h) {
+  desc.add_options()("hardware", po::value(&h.kind), "run against a robot instead of the simulation: egm")(
+      "egm-port", po::value(&h.egm_port), "the PC's UDP port the robot's EGM messages come to (--hardware egm)")(
+      "egm-robot", po::value(&h.egm_robot)->default_value(h.egm_robot),
+      "HOST:PORT the robot sends from; nothing else is accepted (quatasc-sim-robot's default)")(
+      "netft", po::value(&h.netft), "HOST:PORT of the Net F/T sensor's RDT stream (--hardware egm)")(
+      "counts-per-force", po::value(&h.counts_per_force)->default_value(h.counts_per_force),
+      "the sensor's counts per N (its configuration page)")(
+      "counts-per-torque", po::value(&h.counts_per_torque)->default_value(h.counts_per_torque),
+      "the sensor's counts per N m")(
+      "gripper", po::value(&h.gripper), "HOST:PORT of quatasc-sim-robot's gripper port, for the release action")(
+      "start-timeout", po::value(&h.start_timeout)->default_value(h.start_timeout),
+      "seconds to wait for the robot's first message and the sensor's first record");
+}
+
+#ifdef QUATASC_WITH_HARDWARE
+quatasc::hardware::UdpEndpoint parse_endpoint_option(const std::string& text, const char* option) {
+  try {
+    return quatasc::hardware::parse_endpoint(text);
+  } catch (const std::exception& e) {
+    throw std::invalid_argument(std::string(option) + ": " + e.what());
+  }
+}
+#endif
+
+RunSummary run_on_hardware(const quatasc::assembly::RunOptions& o, const HardwareOptions& h, const po::variables_map& vm) {
+#ifdef QUATASC_WITH_HARDWARE
+  namespace hw = quatasc::hardware;
+  if (h.kind != "egm") throw std::invalid_argument("--hardware: unknown value '" + h.kind + "'; valid values are [egm]");
+  for (const char* sim_only : {"draw-uncertainty", "case-offset", "case-tilt"})
+    if (vm.count(sim_only))
+      throw std::invalid_argument(std::string("--") + sim_only + ": the simulation's truth; not with --hardware");
+  if (!vm.count("egm-port")) throw std::invalid_argument("--hardware egm: needs --egm-port PORT");
+  if (!vm.count("netft")) throw std::invalid_argument("--hardware egm: needs --netft HOST:PORT");
+  if (h.egm_port < 1 || h.egm_port > 65535)
+    throw std::invalid_argument("--egm-port: expected a port 1..65535, got " + std::to_string(h.egm_port));
+  if (!(h.start_timeout > 0 && std::isfinite(h.start_timeout)))
+    throw std::invalid_argument("--start-timeout: expected a finite time > 0 [s]");
+  quatasc::robot_link::EgmPlantSettings s;
+  s.egm_local = hw::UdpEndpoint{0, static_cast<std::uint16_t>(h.egm_port)};
+  s.robot = parse_endpoint_option(h.egm_robot, "--egm-robot");
+  s.sensor = parse_endpoint_option(h.netft, "--netft");
+  s.counts.force = h.counts_per_force;
+  s.counts.torque = h.counts_per_torque;
+  try {
+    s.counts.validate();
+  } catch (const std::exception& e) {
+    throw std::invalid_argument(std::string("--counts-per-force / --counts-per-torque: ") + e.what());
+  }
+  if (!h.gripper.empty()) s.gripper = parse_endpoint_option(h.gripper, "--gripper");
+  s.start_timeout = h.start_timeout;
+  quatasc::robot_link::EgmPlant plant(s);
+  if (o.verbose)
+    std::fprintf(stderr, "quatasc-bench run: EGM on %s (robot %s), Net F/T %s%s; waiting for the robot\n",
+                 plant.egm_local().to_string().c_str(), s.robot.to_string().c_str(), s.sensor.to_string().c_str(),
+                 s.gripper ? "" : ", no --gripper: the release action drives nothing");
+  RunSummary summary = quatasc::assembly::run_assembly(o, plant);
+  if (plant.events().never_started)
+    summary.reason += " (no robot message and sensor record within --start-timeout)";
+  return summary;
+#else
+  (void)o, (void)vm;
+  throw std::invalid_argument("--hardware " + h.kind + ": this build has no hardware layer (QUATASC_WITH_HARDWARE=OFF)");
+#endif
 }
 
 int command_run(int argc, char** argv) {
@@ -131,6 +219,8 @@ int command_run(int argc, char** argv) {
       "free-space-state", po::value(&free_space)->composing(),
       "a state whose true contact force is ~0 after a tare (drift check), e.g. search (repeatable)")(
       "quiet,q", "no progress lines");
+  HardwareOptions hardware;
+  add_hardware_options(desc, hardware);
   po::variables_map vm;
   po::store(po::command_line_parser(argc, argv).options(desc).run(), vm);
   if (vm.count("help")) {
@@ -164,7 +254,12 @@ int command_run(int argc, char** argv) {
   for (const auto& f : faults) o.faults.push_back(quatasc::assembly::parse_fault_spec(f));
   o.sensor_monitor.free_space_states = free_space;
   o.verbose = !vm.count("quiet");
-  const RunSummary s = quatasc::assembly::run_assembly(o);
+  if (hardware.kind.empty())
+    for (const char* option : {"egm-port", "netft", "gripper", "start-timeout", "egm-robot", "counts-per-force",
+                               "counts-per-torque"})
+      if (vm.count(option) && !vm[option].defaulted())
+        throw std::invalid_argument(std::string("--") + option + ": only with --hardware egm");
+  const RunSummary s = hardware.kind.empty() ? quatasc::assembly::run_assembly(o) : run_on_hardware(o, hardware, vm);
   print_summary(s, o.out_dir);
   return s.success ? 0 : 2;
 }

@@ -1,0 +1,114 @@
+// quatasc-sim-robot: the loopback robot. The Bullet e-stop scene of a task file served as an
+// ABB EGM controller and an ATI Net F/T sensor over UDP at the control rate, paced by the
+// wall clock, with seeded loss, latency and jitter (robot_link/sim_robot.hpp). With
+// `quatasc-bench run --hardware egm` in another terminal it runs the assembly over loopback
+// UDP (README, "Real robot"). Prints the scene's truth at the end.
+
+#include "robot_link/sim_robot.hpp"
+
+#include <quatasc/assembly/runner.hpp>
+
+#include <boost/program_options.hpp>
+
+#include <atomic>
+#include <csignal>
+#include <cstdio>
+#include <iostream>
+#include <limits>
+
+namespace {
+
+namespace po = boost::program_options;
+namespace hw = quatasc::hardware;
+namespace rl = quatasc::robot_link;
+
+std::atomic<bool> g_stop{false};
+extern "C" void on_signal(int) { g_stop = true; }
+
+std::uint16_t parse_port(int value, const char* option) {
+  if (value < 1 || value > 65535)
+    throw std::invalid_argument(std::string(option) + ": expected a port 1..65535, got " + std::to_string(value));
+  return static_cast<std::uint16_t>(value);
+}
+
+void print_result(const rl::SimRobotResult& r) {
+  std::printf("quatasc-sim-robot: served %llu periods (%.3f s of scene time, %llu steps, %llu overruns)\n",
+              static_cast<unsigned long long>(r.periods), r.scene_time, static_cast<unsigned long long>(r.steps),
+              static_cast<unsigned long long>(r.overruns));
+  std::printf("  EGM: sent %llu, dropped %llu, cut %llu; answers %llu (zero speed %llu), rejected %llu\n",
+              static_cast<unsigned long long>(r.messages_sent), static_cast<unsigned long long>(r.messages_dropped),
+              static_cast<unsigned long long>(r.messages_cut), static_cast<unsigned long long>(r.answers),
+              static_cast<unsigned long long>(r.zero_answers), static_cast<unsigned long long>(r.rejected));
+  std::printf("  RDT: records %llu, bias requests %llu\n", static_cast<unsigned long long>(r.records_sent),
+              static_cast<unsigned long long>(r.bias_requests));
+  std::printf("  truth: insertion depth %.2f mm (max %.2f), final tilt %.2f deg, peak contact force %.1f N, %s\n",
+              r.insertion_depth_mm, r.max_insertion_depth_mm, r.final_tilt_deg, r.peak_contact_force_N,
+              r.released ? "released" : "not released");
+}
+
+}  // namespace
+
+int main(int argc, char** argv) try {
+  rl::SimRobotSettings s;
+  std::string egm_remote = "127.0.0.1:6510";
+  int egm_local_port = 6511, netft_port = hw::kRdtDefaultPort, gripper_port = 6512;
+  double cut_at = std::numeric_limits<double>::infinity();
+  std::string seed = "0";
+  po::options_description desc(
+      "quatasc-sim-robot: the Bullet e-stop scene served as an EGM robot controller and a Net F/T sensor over UDP");
+  desc.add_options()("help,h", "this help")("version", "print the version")(
+      "task", po::value(&s.task_file)->default_value(quatasc::assembly::default_task_file()),
+      "task file (YAML): its robot, start pose and scene")(
+      "egm-remote", po::value(&egm_remote)->default_value(egm_remote), "HOST:PORT of the PC (quatasc-bench --egm-port)")(
+      "egm-local-port", po::value(&egm_local_port)->default_value(egm_local_port),
+      "the robot's EGM source port (quatasc-bench --egm-robot)")(
+      "netft-port", po::value(&netft_port)->default_value(netft_port), "the sensor's RDT port (quatasc-bench --netft)")(
+      "gripper-port", po::value(&gripper_port)->default_value(gripper_port),
+      "where the gripper's release datagram is taken (quatasc-bench --gripper)")(
+      "loss", po::value(&s.loss)->default_value(s.loss), "probability an EGM robot message is dropped, 0..1")(
+      "latency-ms", po::value(&s.latency_ms)->default_value(s.latency_ms), "added one-way delay of both links [ms]")(
+      "jitter-ms", po::value(&s.jitter_ms)->default_value(s.jitter_ms), "uniform +- jitter on the delay [ms], <= latency-ms")(
+      "seed", po::value(&seed)->default_value(seed), "seed of the link faults and the sensor noise")(
+      "cut-at", po::value(&cut_at), "scene time [s] from which nothing is sent (a cut link)")(
+      "idle-exit", po::value(&s.idle_exit)->default_value(s.idle_exit),
+      "end when the PC has been silent this long after its first answer [s]");
+  po::variables_map vm;
+  po::store(po::command_line_parser(argc, argv).options(desc).run(), vm);
+  if (vm.count("help")) {
+    std::cout << desc;
+    return 0;
+  }
+  if (vm.count("version")) {
+    std::printf("quatasc-sim-robot %s\n", QUATASC_VERSION);
+    return 0;
+  }
+  po::notify(vm);
+  try {
+    s.egm_remote = hw::parse_endpoint(egm_remote);
+  } catch (const std::exception& e) {
+    throw std::invalid_argument(std::string("--egm-remote: ") + e.what());
+  }
+  s.egm_local = hw::UdpEndpoint{0x7f000001u, parse_port(egm_local_port, "--egm-local-port")};
+  s.netft_local = hw::UdpEndpoint{0x7f000001u, parse_port(netft_port, "--netft-port")};
+  s.gripper_local = hw::UdpEndpoint{0x7f000001u, parse_port(gripper_port, "--gripper-port")};
+  // The robot listens where it sends from: the PC's address when it is not this machine.
+  if (s.egm_remote.address != 0x7f000001u) s.egm_local.address = s.netft_local.address = s.gripper_local.address = 0;
+  s.cut_at = cut_at;
+  // A non-negative integer below 2^64 (boost would wrap "-3").
+  if (seed.empty() || seed.size() > 20 || seed.find_first_not_of("0123456789") != std::string::npos ||
+      (seed.size() == 20 && seed > "18446744073709551615"))
+    throw std::invalid_argument("--seed: expected a non-negative integer below 2^64, got '" + seed + "'");
+  s.seed = std::stoull(seed);
+  rl::SimRobot robot(s);
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+  std::fprintf(stderr, "quatasc-sim-robot: EGM %s -> %s, RDT on %s, gripper on %s, %.0f ms period; waiting for the PC\n",
+               robot.egm_local().to_string().c_str(), s.egm_remote.to_string().c_str(),
+               robot.netft_local().to_string().c_str(), robot.gripper_local().to_string().c_str(), robot.period() * 1e3);
+  const rl::SimRobotResult r = robot.serve(g_stop);
+  print_result(r);
+  return 0;
+} catch (const std::exception& e) {
+  std::fprintf(stderr, "quatasc-sim-robot: %s\n", e.what());
+  return 1;
+}

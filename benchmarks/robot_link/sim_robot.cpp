@@ -1,0 +1,238 @@
+#include "robot_link/sim_robot.hpp"
+
+#include <quatasc/assembly/runner.hpp>
+#include <quatasc/assembly/task_file.hpp>
+#include <quatasc/geometry/conventions.hpp>
+#include <quatasc/robot/urdf.hpp>
+#include <quatasc/sim/scene_config.hpp>
+
+#include "robot_link/egm_plant.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <stdexcept>
+#include <thread>
+
+namespace quatasc::robot_link {
+
+namespace {
+
+constexpr double kRadToDeg = 1.0 / kDegToRad;
+constexpr std::size_t kRingCapacity = 64;  // datagrams in flight: 2 per period, ≤ 50 periods of delay
+
+std::chrono::nanoseconds to_ns(double seconds) {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::duration<double>(seconds));
+}
+
+std::unique_ptr<sim::EstopScene> make_scene(const SimRobotSettings& s) {
+  const assembly::TaskSpec spec =
+      assembly::load_task_file(s.task_file.empty() ? assembly::default_task_file() : s.task_file);
+  robot::UrdfOptions lenient;  // as the runner: the simulation does not use link inertias
+  std::vector<std::string> warnings;
+  lenient.warnings = &warnings;
+  const robot::RobotModel model = robot::load_urdf(spec.robot.urdf, spec.robot.base_link, spec.robot.tip_link, lenient);
+  const sim::SceneConfig config = sim::load_scene(spec.scene);
+  if (spec.robot.initial_q.size() != model.dof())
+    throw assembly::TaskFileError(spec.source_file, spec.robot.line,
+                                  "robot.initial_q needs " + std::to_string(model.dof()) + " joint values");
+  return std::make_unique<sim::EstopScene>(config, model, spec.robot.initial_q, sim::no_uncertainty(s.seed));
+}
+
+}  // namespace
+
+void SimRobotSettings::validate() const {
+  if (!(loss >= 0.0 && loss <= 1.0)) throw std::invalid_argument("--loss: expected 0 <= P <= 1, got " + std::to_string(loss));
+  if (!(std::isfinite(latency_ms) && latency_ms >= 0.0 && latency_ms <= 100.0))
+    throw std::invalid_argument("--latency-ms: expected 0 <= L <= 100, got " + std::to_string(latency_ms));
+  if (!(std::isfinite(jitter_ms) && jitter_ms >= 0.0 && jitter_ms <= latency_ms))
+    throw std::invalid_argument("--jitter-ms: expected 0 <= J <= latency-ms (" + std::to_string(latency_ms) + "), got " +
+                                std::to_string(jitter_ms));
+  if (!(cut_at >= 0.0)) throw std::invalid_argument("--cut-at: expected a time >= 0 [s], got " + std::to_string(cut_at));
+  if (!(std::isfinite(idle_exit) && idle_exit > 0.0))
+    throw std::invalid_argument("--idle-exit: expected a finite time > 0 [s], got " + std::to_string(idle_exit));
+  if (egm_remote.address == 0 || egm_remote.port == 0)
+    throw std::invalid_argument("--egm-remote: expected HOST:PORT of the PC, got " + egm_remote.to_string());
+  counts.validate();
+}
+
+SimRobot::SimRobot(const SimRobotSettings& settings)
+    : settings_((settings.validate(), settings)),
+      scene_(make_scene(settings)),
+      period_(scene_->control_period()),
+      egm_socket_(settings.egm_local),
+      netft_socket_(settings.netft_local),
+      gripper_socket_(settings.gripper_local),
+      codec_(static_cast<int>(scene_->q().size())),
+      ring_(kRingCapacity),
+      rng_(settings.seed) {
+  const int n = static_cast<int>(scene_->q().size());
+  message_.feedback_deg = Eigen::VectorXd::Zero(n);
+  message_.mtype = hw::EgmMessageType::kData;
+  message_.has_feedback_time = true;
+  message_.motor = hw::MotorState::kOn;
+  message_.mci = hw::MciState::kRunning;
+  message_.rapid = hw::RapidExecState::kRunning;
+  speed_ = Eigen::VectorXd::Zero(n);
+}
+
+SimRobot::~SimRobot() = default;
+
+void SimRobot::queue(bool record, const std::uint8_t* data, std::size_t size, Clock::time_point due) {
+  if (size == 0) return;
+  if (ring_size_ == ring_.size()) flush_due(Clock::time_point::max());  // never with the validated delays
+  Delayed& d = ring_[(ring_head_ + ring_size_) % ring_.size()];
+  d.due = due;
+  d.record = record;
+  d.size = size;
+  std::memcpy(d.bytes.data(), data, size);
+  ++ring_size_;
+}
+
+void SimRobot::flush_due(Clock::time_point now) {
+  while (ring_size_ > 0 && ring_[ring_head_].due <= now) {
+    const Delayed& d = ring_[ring_head_];
+    if (d.record) {
+      if (netft_socket_.send_to(sensor_client_, d.bytes.data(), d.size)) ++result_.records_sent;
+    } else if (egm_socket_.send_to(settings_.egm_remote, d.bytes.data(), d.size)) {
+      ++result_.messages_sent;
+    }
+    ring_head_ = (ring_head_ + 1) % ring_.size();
+    --ring_size_;
+  }
+}
+
+// The period's record and message, with the seeded faults (two draws every period).
+void SimRobot::emit_period(Clock::time_point now) {
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  const bool drop = unit(rng_) < settings_.loss;
+  const double delay_ms = std::max(0.0, settings_.latency_ms + settings_.jitter_ms * (2.0 * unit(rng_) - 1.0));
+  if (scene_->time() >= settings_.cut_at - 1e-9) {
+    ++result_.messages_cut;
+    return;
+  }
+  const Clock::time_point due = now + std::chrono::duration_cast<Clock::duration>(to_ns(delay_ms * 1e-3));
+  std::array<std::uint8_t, hw::kMaxDatagramSize> bytes{};
+  if (streaming_ && (!stream_bounded_ || stream_left_ > 0)) {
+    hw::RdtRecord r;
+    r.rdt_sequence = ++rdt_sequence_;
+    r.ft_sequence = ++ft_sequence_;
+    r.status = 0;
+    r.counts = hw::to_counts(scene_->sensor().wrench, settings_.counts);
+    hw::encode_rdt_record(r, bytes.data());
+    queue(true, bytes.data(), hw::kRdtRecordSize, due);
+    if (stream_bounded_) --stream_left_;
+  }
+  message_.seqno = ++seqno_;  // a dropped message takes its seqno with it: the PC sees the gap
+  if (drop) {
+    ++result_.messages_dropped;
+    return;
+  }
+  const double t = scene_->time();
+  message_.tm_ms = static_cast<std::uint32_t>(std::llround(t * 1e3));
+  message_.feedback_sec = static_cast<std::uint64_t>(t);
+  message_.feedback_usec = static_cast<std::uint64_t>(std::llround((t - std::floor(t)) * 1e6));
+  message_.feedback_deg = scene_->q() * kRadToDeg;
+  queue(false, bytes.data(), codec_.encode_robot(message_, bytes.data(), bytes.size()), due);
+}
+
+bool SimRobot::receive_answer(std::chrono::nanoseconds timeout) {
+  std::size_t size = 0;
+  hw::UdpEndpoint from;
+  if (egm_socket_.receive(rx_.data(), rx_.size(), size, from, timeout) != hw::ReceiveStatus::kDatagram) return false;
+  if (from != settings_.egm_remote || codec_.decode_sensor(rx_.data(), size) != hw::DecodeStatus::kOk) {
+    ++result_.rejected;
+    return false;
+  }
+  speed_ = codec_.sensor().speed_ref_dps * kDegToRad;
+  ++result_.answers;
+  const bool zero = speed_.isZero(0.0);
+  if (zero) ++result_.zero_answers;
+  if (result_.messages_cut > 0) {
+    if (result_.zero_after_cut && !zero) ++result_.nonzero_after_zero_after_cut;
+    if (zero) result_.zero_after_cut = true;
+  }
+  pc_started_ = true;
+  last_answer_ = Clock::now();
+  return true;
+}
+
+// RDT requests and the gripper's release, before a step.
+void SimRobot::take_requests() {
+  std::size_t size = 0;
+  hw::UdpEndpoint from;
+  while (netft_socket_.receive(rx_.data(), rx_.size(), size, from, std::chrono::nanoseconds(0)) ==
+         hw::ReceiveStatus::kDatagram) {
+    hw::RdtCommand command = hw::RdtCommand::kStop;
+    std::uint32_t count = 0;
+    if (!hw::decode_rdt_request(rx_.data(), size, command, count)) continue;
+    switch (command) {
+      case hw::RdtCommand::kRealTime:
+      case hw::RdtCommand::kBuffered:
+        streaming_ = true;
+        sensor_client_ = from;
+        rdt_sequence_ = 0;
+        stream_bounded_ = count > 0;
+        stream_left_ = count;
+        break;
+      case hw::RdtCommand::kStop: streaming_ = false; break;
+      case hw::RdtCommand::kBias:
+        scene_->tare_sensor();
+        ++result_.bias_requests;
+        break;
+    }
+  }
+  const std::size_t release_size = std::strlen(kGripperRelease);
+  while (gripper_socket_.receive(rx_.data(), rx_.size(), size, from, std::chrono::nanoseconds(0)) ==
+         hw::ReceiveStatus::kDatagram)
+    if (size == release_size && std::memcmp(rx_.data(), kGripperRelease, size) == 0) scene_->release();
+}
+
+void SimRobot::step() {
+  take_requests();
+  scene_->step(speed_);
+  ++result_.steps;
+  scene_->ground_truth(truth_);
+  result_.max_insertion_depth_mm = std::max(result_.max_insertion_depth_mm, truth_.insertion_depth * 1e3);
+  result_.peak_contact_force_N = std::max(result_.peak_contact_force_N, truth_.contact_on_tool_W.head<3>().norm());
+}
+
+SimRobotResult SimRobot::serve(const std::atomic<bool>& stop) {
+  const auto period = std::chrono::duration_cast<Clock::duration>(to_ns(period_));
+  Clock::time_point tick = Clock::now();
+  while (!stop.load(std::memory_order_relaxed)) {
+    Clock::time_point now = Clock::now();
+    if (now - tick > period) {  // the machine was too slow: count it and start afresh
+      ++result_.overruns;
+      tick = now;
+    }
+    take_requests();  // a streaming request before the first answer
+    emit_period(now);
+    ++result_.periods;
+    const Clock::time_point next = tick + period;
+    bool stepped = false;
+    for (;;) {
+      now = Clock::now();
+      flush_due(now);
+      if (now >= next) break;
+      const Clock::time_point until = ring_size_ > 0 ? std::min(next, ring_[ring_head_].due) : next;
+      // Step as soon as the answer is in: the PC gets the whole period for its next one.
+      if (receive_answer(std::chrono::duration_cast<std::chrono::nanoseconds>(until - now)) && !stepped) {
+        step();
+        stepped = true;
+      }
+    }
+    if (!stepped && pc_started_) step();  // no answer this period: the last reference holds
+    tick = next;
+    if (pc_started_ && std::chrono::duration<double>(Clock::now() - last_answer_).count() > settings_.idle_exit) break;
+  }
+  scene_->ground_truth(truth_);
+  result_.scene_time = scene_->time();
+  result_.insertion_depth_mm = truth_.insertion_depth * 1e3;
+  result_.final_tilt_deg = truth_.tilt * kRadToDeg;
+  result_.final_speed = scene_->qdot().cwiseAbs().maxCoeff();
+  result_.released = scene_->released();
+  return result_;
+}
+
+}  // namespace quatasc::robot_link

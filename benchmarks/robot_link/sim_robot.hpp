@@ -1,0 +1,142 @@
+#pragma once
+// The loopback robot (quatasc-sim-robot): the Bullet e-stop scene of a task file served as
+// an ABB EGM controller and an ATI Net F/T sensor over UDP, paced by the wall clock.
+//
+// Every control period (the scene's, 4 ms) it sends an EgmRobot with the simulated joints
+// (feedBack.joints [deg], feedBack.time = the scene's time) to the PC and, while streaming,
+// one RDT record of the simulated wrist sensor to whoever asked for it. When the PC's answer
+// (speedRef.joints [deg/s]) comes, the scene steps one period with it as the joint velocity
+// command, as run_assembly's simulation steps with the controller's q̇ (EstopScene::step:
+// servo, physics, sensor); a period without an answer steps with the last one (what a
+// controller does with no fresh reference). Until the PC's first answer the scene is
+// frozen at its start, so that the PC's first sample is the simulation's first.
+//
+// RDT: real-time streaming (0x0002, count N, 0 = unbounded) restarts rdt_sequence at 1,
+// stop (0x0000) ends it, bias (0x0042) tares the simulated sensor. Requests and the
+// gripper's release datagram are taken before each step, so a tare or release sent with
+// an answer acts before the step that answer commands, as in the runner.
+//
+// Link faults, seeded (std::mt19937_64, two draws per period whatever happens): each
+// period's EgmRobot is dropped with probability `loss`; the period's datagrams (record and
+// message) leave after latency ± jitter (uniform) [ms]. From scene time `cut_at` on,
+// nothing leaves at all (a cut cable); the robot keeps stepping with the last reference it
+// hears.
+//
+// The constructor loads the task and its scene and binds the sockets (may throw); serve()
+// does not throw, and allocates only what Bullet allocates in new contacts.
+
+#include <quatasc/hardware/egm_codec.hpp>
+#include <quatasc/hardware/rdt.hpp>
+#include <quatasc/hardware/udp.hpp>
+#include <quatasc/sim/estop_scene.hpp>
+
+#include <array>
+#include <atomic>
+#include <chrono>
+#include <cstdint>
+#include <limits>
+#include <memory>
+#include <random>
+#include <string>
+#include <vector>
+
+namespace quatasc::robot_link {
+
+namespace hw = quatasc::hardware;
+
+struct SimRobotSettings {
+  std::string task_file;                                   ///< empty: the default task
+  hw::UdpEndpoint egm_local{0x7f000001u, 6511};            ///< the robot's EGM address and source port
+  hw::UdpEndpoint egm_remote{0x7f000001u, 6510};           ///< the PC (--egm-remote)
+  hw::UdpEndpoint netft_local{0x7f000001u, hw::kRdtDefaultPort};  ///< the sensor's RDT port (--netft-port)
+  hw::UdpEndpoint gripper_local{0x7f000001u, 6512};        ///< where the release datagram is taken (--gripper-port)
+  hw::CountsPerUnit counts;                                ///< the simulated sensor's counts per unit
+  double loss = 0.0;                                       ///< probability an EgmRobot is dropped, 0..1
+  double latency_ms = 0.0;                                 ///< added one-way delay [ms]
+  double jitter_ms = 0.0;                                  ///< uniform ± on the delay [ms], ≤ latency_ms
+  std::uint64_t seed = 0;                                  ///< link faults and sensor noise
+  double cut_at = std::numeric_limits<double>::infinity();  ///< scene time [s] from which nothing is sent
+  double idle_exit = 1.0;  ///< serve() ends when the PC has been silent this long after its first answer [s]
+  /// Throws std::invalid_argument naming the option unless the values are in range.
+  void validate() const;
+};
+
+/// What one serve() did, and the scene's truth at its end.
+struct SimRobotResult {
+  std::uint64_t periods = 0;           ///< control periods served
+  std::uint64_t steps = 0;             ///< scene steps (periods after the PC's first answer)
+  std::uint64_t overruns = 0;          ///< periods that began more than one period late (machine too slow)
+  std::uint64_t messages_sent = 0;     ///< EgmRobot datagrams sent
+  std::uint64_t messages_dropped = 0;  ///< dropped by `loss`
+  std::uint64_t messages_cut = 0;      ///< periods silent because of `cut_at`
+  std::uint64_t records_sent = 0;      ///< RDT records sent
+  std::uint64_t bias_requests = 0;
+  std::uint64_t answers = 0;           ///< EgmSensor datagrams accepted from the PC
+  std::uint64_t zero_answers = 0;      ///< of them with speedRef = 0 exactly (holds, the final stop)
+  std::uint64_t rejected = 0;          ///< datagrams on the EGM port not from the PC or malformed
+  /// After the cut: whether a zero-speed answer came, and nonzero answers after it.
+  bool zero_after_cut = false;
+  std::uint64_t nonzero_after_zero_after_cut = 0;
+  double scene_time = 0.0;             ///< [s]
+  double insertion_depth_mm = 0.0;     ///< truth at the end
+  double max_insertion_depth_mm = 0.0;
+  double final_tilt_deg = 0.0;
+  double peak_contact_force_N = 0.0;   ///< max |contact force on the tool| over the steps (truth)
+  double final_speed = 0.0;            ///< max |q̇_i| measured at the end [rad/s]
+  bool released = false;
+};
+
+class SimRobot {
+ public:
+  using Clock = std::chrono::steady_clock;
+  explicit SimRobot(const SimRobotSettings& settings);
+  ~SimRobot();
+
+  /// The bound endpoints (ports filled in when 0 was asked for).
+  const hw::UdpEndpoint& egm_local() const { return egm_socket_.local(); }
+  const hw::UdpEndpoint& netft_local() const { return netft_socket_.local(); }
+  const hw::UdpEndpoint& gripper_local() const { return gripper_socket_.local(); }
+  /// Where the EGM messages go (before serve(): e.g. once the PC's port is known).
+  void set_egm_remote(const hw::UdpEndpoint& pc) { settings_.egm_remote = pc; }
+  double period() const { return period_; }
+
+  /// Serves until `stop` is set or the PC has been silent for idle_exit after answering.
+  SimRobotResult serve(const std::atomic<bool>& stop);
+
+ private:
+  struct Delayed {
+    Clock::time_point due;
+    bool record = false;  // an RDT record (to the sensor's client) or an EgmRobot (to the PC)
+    std::size_t size = 0;
+    std::array<std::uint8_t, hw::kMaxDatagramSize> bytes{};
+  };
+  void emit_period(Clock::time_point now);
+  void queue(bool record, const std::uint8_t* data, std::size_t size, Clock::time_point due);
+  void flush_due(Clock::time_point now);
+  bool receive_answer(std::chrono::nanoseconds timeout);
+  void take_requests();
+  void step();
+
+  SimRobotSettings settings_;
+  std::unique_ptr<sim::EstopScene> scene_;
+  double period_ = 0.004;
+  hw::UdpSocket egm_socket_, netft_socket_, gripper_socket_;
+  hw::EgmCodec codec_;
+  hw::EgmRobotWire message_;
+  std::array<std::uint8_t, hw::kMaxDatagramSize + 1> rx_{};
+  std::vector<Delayed> ring_;  // fixed capacity, allocated once
+  std::size_t ring_head_ = 0, ring_size_ = 0;
+  std::mt19937_64 rng_;
+  Eigen::VectorXd speed_;  // the last reference [rad/s]
+  bool pc_started_ = false;
+  Clock::time_point last_answer_;
+  std::uint32_t seqno_ = 0;
+  bool streaming_ = false;
+  hw::UdpEndpoint sensor_client_;
+  bool stream_bounded_ = false;  // a request for N records (else until stopped)
+  std::uint32_t stream_left_ = 0, rdt_sequence_ = 0, ft_sequence_ = 0;
+  sim::GroundTruth truth_;
+  SimRobotResult result_;
+};
+
+}  // namespace quatasc::robot_link
