@@ -41,9 +41,8 @@ void print_result(const rl::SimRobotResult& r) {
               static_cast<unsigned long long>(r.zero_answers), static_cast<unsigned long long>(r.rejected));
   std::printf("  RDT: records %llu, bias requests %llu\n", static_cast<unsigned long long>(r.records_sent),
               static_cast<unsigned long long>(r.bias_requests));
-  std::printf("  truth: insertion depth %.2f mm (max %.2f), final tilt %.2f deg, peak contact force %.1f N, %s\n",
-              r.insertion_depth_mm, r.max_insertion_depth_mm, r.final_tilt_deg, r.peak_contact_force_N,
-              r.released ? "released" : "not released");
+  std::printf("  truth: insertion depth %.2f mm (max %.2f), final tilt %.2f deg, button %s\n", r.insertion_depth_mm,
+              r.max_insertion_depth_mm, r.final_tilt_deg, r.released ? "released" : "not released");
 }
 
 }  // namespace

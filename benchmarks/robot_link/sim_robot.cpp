@@ -194,7 +194,6 @@ void SimRobot::step() {
   ++result_.steps;
   scene_->ground_truth(truth_);
   result_.max_insertion_depth_mm = std::max(result_.max_insertion_depth_mm, truth_.insertion_depth * 1e3);
-  result_.peak_contact_force_N = std::max(result_.peak_contact_force_N, truth_.contact_on_tool_W.head<3>().norm());
 }
 
 SimRobotResult SimRobot::serve(const std::atomic<bool>& stop) {

@@ -81,7 +81,6 @@ struct SimRobotResult {
   double insertion_depth_mm = 0.0;     ///< truth at the end
   double max_insertion_depth_mm = 0.0;
   double final_tilt_deg = 0.0;
-  double peak_contact_force_N = 0.0;   ///< max |contact force on the tool| over the steps (truth)
   double final_speed = 0.0;            ///< max |q̇_i| measured at the end [rad/s]
   bool released = false;
 };
