@@ -4,6 +4,7 @@
 // `quatasc-bench run --hardware egm` in another terminal it runs the assembly over loopback
 // UDP (README, "Real robot"). Prints the scene's truth at the end.
 
+#include "program_version.hpp"
 #include "robot_link/sim_robot.hpp"
 
 #include <quatasc/assembly/runner.hpp>
@@ -48,6 +49,7 @@ void print_result(const rl::SimRobotResult& r) {
 }  // namespace
 
 int main(int argc, char** argv) try {
+  if (quatasc::programs::print_version_if_asked("quatasc-sim-robot", argc, argv)) return 0;
   rl::SimRobotSettings s;
   std::string egm_remote = "127.0.0.1:6510";
   int egm_local_port = 6511, netft_port = hw::kRdtDefaultPort, gripper_port = 6512;
@@ -55,7 +57,7 @@ int main(int argc, char** argv) try {
   std::string seed = "0";
   po::options_description desc(
       "quatasc-sim-robot: the Bullet e-stop scene served as an EGM robot controller and a Net F/T sensor over UDP");
-  desc.add_options()("help,h", "this help")("version", "print the version")(
+  desc.add_options()("help,h", "this help")("version", "print the program's name and quatasc's version, and exit")(
       "task", po::value(&s.task_file)->default_value(quatasc::assembly::default_task_file()),
       "task file (YAML): its robot, start pose and scene")(
       "egm-remote", po::value(&egm_remote)->default_value(egm_remote), "HOST:PORT of the PC (quatasc-bench --egm-port)")(
@@ -75,10 +77,6 @@ int main(int argc, char** argv) try {
   po::store(po::command_line_parser(argc, argv).options(desc).run(), vm);
   if (vm.count("help")) {
     std::cout << desc;
-    return 0;
-  }
-  if (vm.count("version")) {
-    std::printf("quatasc-sim-robot %s\n", QUATASC_VERSION);
     return 0;
   }
   po::notify(vm);

@@ -10,6 +10,5 @@ if(TARGET quatasc_hardware)
 
   add_executable(quatasc-sim-robot ${CMAKE_CURRENT_LIST_DIR}/quatasc_sim_robot.cpp)
   target_link_libraries(quatasc-sim-robot PRIVATE quatasc_robot_link Boost::program_options quatasc_warnings)
-  target_compile_definitions(quatasc-sim-robot PRIVATE QUATASC_VERSION="${PROJECT_VERSION}")
   install(TARGETS quatasc-sim-robot RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endif()
