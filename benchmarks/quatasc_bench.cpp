@@ -113,9 +113,10 @@ void print_summary(const RunSummary& s, const std::string& out_dir) {
               s.max_qdot_ratio, s.qp_not_solved, s.samples, s.solve_time_us.median, s.solve_time_us.p99,
               s.solve_time_us.max);
   if (s.link.present)
-    std::printf("  link: received %llu, lost %llu, late %llu, out of order %llu, rejected %llu, holds %llu; loop latency "
+    std::printf("  link: received %llu (skipped %llu), lost %llu, late %llu, out of order %llu, rejected %llu, holds %llu; loop latency "
                 "p99 %.3f ms, worst %.3f ms; deadline misses %llu\n",
-                static_cast<unsigned long long>(s.link.received), static_cast<unsigned long long>(s.link.lost),
+                static_cast<unsigned long long>(s.link.received), static_cast<unsigned long long>(s.link.skipped),
+                static_cast<unsigned long long>(s.link.lost),
                 static_cast<unsigned long long>(s.link.late), static_cast<unsigned long long>(s.link.out_of_order),
                 static_cast<unsigned long long>(s.link.rejected), static_cast<unsigned long long>(s.link.holds),
                 s.link.loop_latency_p99_ms, s.link.loop_latency_worst_ms,

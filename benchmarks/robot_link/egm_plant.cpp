@@ -80,6 +80,9 @@ assembly::PlantStatus EgmPlant::next_sample() {
     const Clock::time_point due = Clock::now() + std::chrono::duration_cast<Clock::duration>(to_ns(wait));
     if (client_.wait(to_ns(wait)) == hw::EgmWait::kMessage) {
       held_ = false;
+      // Behind (messages queued while the PC was busy or descheduled): the newest one is the
+      // sample; answering the older ones would command from stale measurements.
+      while (client_.wait(std::chrono::nanoseconds(0)) == hw::EgmWait::kMessage) ++skipped_;
       take_sample();
       return assembly::PlantStatus::kSample;
     }
@@ -99,15 +102,26 @@ assembly::PlantStatus EgmPlant::next_sample() {
       events_.lost = true;
       events_.lost_since = since;
       events_.lost_lateness = lateness;
-      time_ = seconds(Clock::now() - t0_);
+      time_ += since;  // the last sample's time plus the silence
       return assembly::PlantStatus::kLinkLost;
     }
   }
 }
 
+// The robot's clock (feedBack.time) when it sends one, so that the task's timing follows the
+// robot's motion even when the PC or the link is late; else the PC's clock.
 void EgmPlant::take_sample() {
   netft_.poll();
-  time_ = seconds(client_.last_message_time() - t0_);
+  const hw::EgmRobotWire& m = client_.wire();
+  const double robot_time = static_cast<double>(m.feedback_sec) + 1e-6 * static_cast<double>(m.feedback_usec);
+  if (time_source_ == TimeSource::kUnset) {
+    time_source_ = m.has_feedback_time ? TimeSource::kRobot : TimeSource::kPc;
+    robot_t0_ = robot_time;
+  }
+  if (time_source_ == TimeSource::kRobot && m.has_feedback_time)
+    time_ = robot_time - robot_t0_;
+  else
+    time_ = seconds(client_.last_message_time() - t0_);
   reading_.wrench = netft_.wrench();
   // The record's arrival: it stands still when the sensor stops streaming (stale).
   reading_.time = seconds(netft_.last_reading_time() - t0_);
@@ -133,6 +147,7 @@ void EgmPlant::summarise(assembly::RunSummary& summary) const {
   assembly::RunSummary::Link& l = summary.link;
   l.present = true;
   l.received = s.received;
+  l.skipped = skipped_;
   l.lost = s.lost;
   l.late = s.late;
   l.out_of_order = s.out_of_order;

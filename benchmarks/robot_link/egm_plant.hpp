@@ -4,13 +4,16 @@
 // robot's messages. It lives with the programs, not in quatasc::assembly, so that the
 // assembly library stays independent of hardware/ (DESIGN §1) and hardware/ of assembly/.
 //
-// One sample: next_sample() waits for the robot's next message, with the link watchdog's
+// One sample: next_sample() waits for the robot's next message (when several are already
+// queued, the PC having fallen behind, the newest: the older ones are counted as skipped), with the link watchdog's
 // policy while it is silent: after 2 periods it sends zero speed (EgmClient::hold) and keeps
 // waiting; after 25 it returns kLinkLost and the runner ends the task in its safe stop. The
 // wrench is the sensor's newest record; its time stamp is that record's arrival, so a
 // sensor that stops streaming reads as stale to the runner's sensor monitor. command()
-// answers the message with q̇. Before the first sample it waits (up to start_timeout) for
-// both a robot message and a sensor record, repeating the streaming request.
+// answers the message with q̇. A sample's time is the robot's feedBack.time (from the first
+// sample's) when the robot sends it, else the PC's clock at the message's arrival. Before the
+// first sample it waits (up to start_timeout) for both a robot message and a sensor record,
+// repeating the streaming request.
 //
 // The gripper is no part of EGM: release() sends the loopback robot's release datagram
 // (kGripperRelease) to `gripper` when one is configured and otherwise drives nothing (a real
@@ -93,9 +96,13 @@ class EgmPlant final : public assembly::Plant {
   std::unique_ptr<hw::UdpSocket> gripper_socket_;
   sim::SensorReading reading_;
   Clock::time_point t_created_, t0_;
+  enum class TimeSource { kUnset, kRobot, kPc };
+  TimeSource time_source_ = TimeSource::kUnset;
+  double robot_t0_ = 0.0;
   double time_ = 0.0;
   bool started_ = false;
   bool held_ = false;
+  std::uint64_t skipped_ = 0;
   EgmPlantEvents events_;
 };
 

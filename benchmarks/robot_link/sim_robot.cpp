@@ -199,8 +199,11 @@ void SimRobot::step() {
 SimRobotResult SimRobot::serve(const std::atomic<bool>& stop) {
   const auto period = std::chrono::duration_cast<Clock::duration>(to_ns(period_));
   Clock::time_point tick = Clock::now();
+  Clock::time_point previous = tick;
   while (!stop.load(std::memory_order_relaxed)) {
     Clock::time_point now = Clock::now();
+    result_.longest_gap_s = std::max(result_.longest_gap_s, std::chrono::duration<double>(now - previous).count());
+    previous = now;
     if (now - tick > period) {  // the machine was too slow: count it and start afresh
       ++result_.overruns;
       tick = now;

@@ -66,6 +66,7 @@ struct SimRobotResult {
   std::uint64_t periods = 0;           ///< control periods served
   std::uint64_t steps = 0;             ///< scene steps (periods after the PC's first answer)
   std::uint64_t overruns = 0;          ///< periods that began more than one period late (machine too slow)
+  double longest_gap_s = 0.0;          ///< longest wall-clock time between two periods' starts [s] (a stall)
   std::uint64_t messages_sent = 0;     ///< EgmRobot datagrams sent
   std::uint64_t messages_dropped = 0;  ///< dropped by `loss`
   std::uint64_t messages_cut = 0;      ///< periods silent because of `cut_at`

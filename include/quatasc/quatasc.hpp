@@ -63,6 +63,7 @@
 
 // assembly: task files, state machine, runner, logs, figures (quatasc::assembly)
 #include <quatasc/assembly/fault_injection.hpp>
+#include <quatasc/assembly/plant.hpp>
 #include <quatasc/assembly/plots.hpp>
 #include <quatasc/assembly/run_log.hpp>
 #include <quatasc/assembly/run_summary.hpp>

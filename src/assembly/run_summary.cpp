@@ -207,7 +207,7 @@ std::string to_json(const RunSummary& s) {
   o << "  \"injected_solver_samples\": " << s.injected_solver_samples << (s.link.present ? ",\n" : "\n");
   if (s.link.present) {
     const RunSummary::Link& l = s.link;
-    o << "  \"link\": {\"received\": " << l.received << ", \"lost\": " << l.lost << ", \"late\": " << l.late
+    o << "  \"link\": {\"received\": " << l.received << ", \"skipped\": " << l.skipped << ", \"lost\": " << l.lost << ", \"late\": " << l.late
       << ", \"out_of_order\": " << l.out_of_order << ", \"rejected\": " << l.rejected << ", \"answers\": " << l.answers
       << ", \"holds\": " << l.holds << ", \"deadline_misses\": " << l.deadline_misses
       << ", \"loop_latency_ms\": {\"median\": " << number(l.loop_latency_median_ms)

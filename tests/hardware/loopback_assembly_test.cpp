@@ -35,7 +35,7 @@ struct LoopbackRun {
 
 // The robot side on its own thread until the run is over (and, for a cut, until it has
 // been idle for `robot.idle_exit`); the PC side on this one.
-LoopbackRun run_loopback(SimRobotSettings robot_settings, bool stop_robot_when_done = true) {
+LoopbackRun run_once(SimRobotSettings robot_settings, bool stop_robot_when_done) {
   robot_settings.egm_local = loopback(0);
   robot_settings.netft_local = loopback(0);
   robot_settings.gripper_local = loopback(0);
@@ -61,15 +61,40 @@ LoopbackRun run_loopback(SimRobotSettings robot_settings, bool stop_robot_when_d
   robot_thread.join();
   run.events = plant.events();
   const auto& l = run.summary.link;
+  if (run.events.lost)
+    std::printf("link lost after %.1f ms of silence (the wait that saw it woke %.1f ms late); robot's longest gap %.1f ms\n",
+                run.events.lost_since * 1e3, run.events.lost_lateness * 1e3, run.robot.longest_gap_s * 1e3);
   std::printf("loopback: %s; received %llu lost %llu late %llu out of order %llu rejected %llu holds %llu; latency p99 "
-              "%.3f ms worst %.3f ms; deadline misses %llu; robot overruns %llu, depth %.2f mm, peak %.1f N\n",
+              "%.3f ms worst %.3f ms; skipped %llu; deadline misses %llu; robot overruns %llu, depth %.2f mm, peak %.1f N\n",
               run.summary.reason.c_str(), static_cast<unsigned long long>(l.received),
               static_cast<unsigned long long>(l.lost), static_cast<unsigned long long>(l.late),
               static_cast<unsigned long long>(l.out_of_order), static_cast<unsigned long long>(l.rejected),
               static_cast<unsigned long long>(l.holds), l.loop_latency_p99_ms, l.loop_latency_worst_ms,
-              static_cast<unsigned long long>(l.deadline_misses), static_cast<unsigned long long>(run.robot.overruns),
+              static_cast<unsigned long long>(l.skipped), static_cast<unsigned long long>(l.deadline_misses), static_cast<unsigned long long>(run.robot.overruns),
               run.robot.insertion_depth_mm, run.summary.peak_force_N);
   return run;
+}
+
+// A loaded machine can stall the robot double (it is a simulation that needs half a core in
+// real time) for ~100 ms: the PC then rightly declares the link lost, but that is the machine,
+// not the code under test (the double sends every period whatever the PC does, so without a
+// cut only a stall silences it). Such a run, lost with a robot-side gap of more than 10
+// periods between two of its periods (more than 25 for the cut test, whose own silence is
+// the point), is repeated once; a second one fails the test as "overloaded".
+LoopbackRun run_loopback(const SimRobotSettings& robot_settings, bool stop_robot_when_done = true) {
+  const bool cut = robot_settings.cut_at < 1e9;
+  for (int attempt = 0;; ++attempt) {
+    LoopbackRun run = run_once(robot_settings, stop_robot_when_done);
+    const bool lost = run.summary.reason.find("link_lost") != std::string::npos;
+    const bool stalled = cut ? run.robot.longest_gap_s > 25 * run.period
+                             : lost && run.robot.longest_gap_s > 10 * run.period;
+    if (!stalled) return run;
+    std::printf("the robot thread stalled for %.0f ms: machine overloaded, run repeated\n", run.robot.longest_gap_s * 1e3);
+    if (attempt == 1) {
+      ADD_FAILURE() << "the robot thread stalled twice: machine overloaded";
+      return run;
+    }
+  }
 }
 
 // What an insertion over the link must show: the task's success, the button fully in and
@@ -91,7 +116,7 @@ void expect_inserted(const LoopbackRun& run) {
   ASSERT_TRUE(s.link.present);
   // One sample per accepted message; the robot sent every accepted one.
   // The last message ends the task, unanswered; those before the first sample were stale.
-  EXPECT_EQ(static_cast<std::uint64_t>(s.samples) + 1 + run.events.start_messages, s.link.received);
+  EXPECT_EQ(static_cast<std::uint64_t>(s.samples) + 1 + run.events.start_messages + s.link.skipped, s.link.received);
   EXPECT_LE(s.link.received, run.robot.messages_sent);
   EXPECT_GT(s.link.received, static_cast<std::uint64_t>(0.9 * s.cycle_time_s / run.period));
   EXPECT_EQ(s.link.rejected, 0u);
@@ -120,6 +145,9 @@ TEST(LoopbackAssembly, InsertsWithFivePercentLossAndTwoPlusMinusOneMsLatency) {
   const LoopbackRun run = run_loopback(s);
   expect_inserted(run);
   const auto& l = run.summary.link;
+  if (run.events.lost)
+    std::printf("link lost after %.1f ms of silence (the wait that saw it woke %.1f ms late); robot's longest gap %.1f ms\n",
+                run.events.lost_since * 1e3, run.events.lost_lateness * 1e3, run.robot.longest_gap_s * 1e3);
   // Every dropped message is a gap in the seqno the PC counts (but those dropped before its
   // first message or after its last).
   EXPECT_LE(l.lost, run.robot.messages_dropped);
@@ -154,8 +182,8 @@ TEST(LoopbackAssembly, LinkCutHoldsWithinTwoPeriodsThenSafeStop) {
   EXPECT_EQ(run.robot.nonzero_after_zero_after_cut, 0u);
   EXPECT_LT(run.robot.final_speed, 1e-4);  // rad/s: the servo has followed q̇ = 0
   // The robot sent its messages up to the cut (1 s of scene time at 4 ms), one sample each.
-  EXPECT_NEAR(static_cast<double>(sum.link.received - run.events.start_messages), 1.0 / h, 3.0);
-  EXPECT_EQ(static_cast<std::uint64_t>(sum.samples) + run.events.start_messages, sum.link.received);
+  EXPECT_NEAR(static_cast<double>(sum.link.received - run.events.start_messages), 1.0 / h, 3.0);  // robot clock
+  EXPECT_EQ(static_cast<std::uint64_t>(sum.samples) + run.events.start_messages + sum.link.skipped, sum.link.received);
   EXPECT_NEAR(run.robot.scene_time, 1.0 + 0.3, 0.5);  // it kept stepping (at q̇ = 0) until idle
   EXPECT_GE(sum.link.holds, 1u);
   EXPECT_GT(sum.cycle_time_s, 1.0);

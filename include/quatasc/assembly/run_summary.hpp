@@ -87,6 +87,7 @@ struct RunSummary {
   struct Link {
     bool present = false;
     std::uint64_t received = 0;        ///< robot messages accepted
+    std::uint64_t skipped = 0;         ///< of them passed over: a newer one was already waiting (the PC was behind)
     std::uint64_t lost = 0;            ///< robot sequence numbers skipped
     std::uint64_t late = 0;            ///< robot messages > 1.5 periods after the previous
     std::uint64_t out_of_order = 0;    ///< robot messages dropped: seqno not after the last
