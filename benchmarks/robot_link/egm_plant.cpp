@@ -78,7 +78,10 @@ assembly::PlantStatus EgmPlant::next_sample() {
   for (;;) {
     const double wait = watchdog_.wait_time(client_.since_last_message());
     const Clock::time_point due = Clock::now() + std::chrono::duration_cast<Clock::duration>(to_ns(wait));
-    if (client_.wait(to_ns(wait)) == hw::EgmWait::kMessage) {
+    // A wait can time out with a message queued (the thread descheduled between its last
+    // look and its deadline): look once more before calling the robot silent.
+    if (client_.wait(to_ns(wait)) == hw::EgmWait::kMessage ||
+        client_.wait(std::chrono::nanoseconds(0)) == hw::EgmWait::kMessage) {
       held_ = false;
       // Behind (messages queued while the PC was busy or descheduled): the newest one is the
       // sample; answering the older ones would command from stale measurements.
