@@ -182,13 +182,25 @@ void BM_PhysicsSubstep(benchmark::State& state) {
 
 }  // namespace
 
-BENCHMARK_CAPTURE(BM_ControllerStep, pinv, std::string("pinv"), controller::Weighting::kPaper);
-BENCHMARK_CAPTURE(BM_ControllerStep, active_set, std::string("active_set"), controller::Weighting::kPaper);
-BENCHMARK_CAPTURE(BM_ControllerStep, active_set_inertia, std::string("active_set"), controller::Weighting::kInertia);
-BENCHMARK_CAPTURE(BM_ControllerStep, ipopt, std::string("ipopt"), controller::Weighting::kPaper)->Iterations(300);
-BENCHMARK_CAPTURE(BM_ControllerPhases, active_set, std::string("active_set"), controller::Weighting::kPaper);
-BENCHMARK_CAPTURE(BM_ControllerPhases, active_set_inertia, std::string("active_set"), controller::Weighting::kInertia);
-BENCHMARK_CAPTURE(BM_ControllerPhases, pinv, std::string("pinv"), controller::Weighting::kPaper);
+// One step per backend of the registry (paper weighting), and the real-time ones with the
+// inertia weighting too; a backend that is not real-time safe (ipopt) runs 300 iterations.
+void register_controller_benchmarks() {
+  for (const solvers::Backend& b : solvers::backends()) {
+    const bool real_time = b.make()->capabilities().real_time_safe;
+    for (const controller::Weighting w : {controller::Weighting::kPaper, controller::Weighting::kInertia}) {
+      if (w == controller::Weighting::kInertia && (!real_time || b.name == "pinv")) continue;
+      const std::string suffix = b.name + (w == controller::Weighting::kInertia ? "_inertia" : "");
+      const std::string name = b.name;
+      auto* step = benchmark::RegisterBenchmark(("BM_ControllerStep/" + suffix).c_str(),
+                                                [name, w](benchmark::State& st) { BM_ControllerStep(st, name, w); });
+      if (!real_time) step->Iterations(300);
+      if (real_time)
+        benchmark::RegisterBenchmark(("BM_ControllerPhases/" + suffix).c_str(),
+                                     [name, w](benchmark::State& st) { BM_ControllerPhases(st, name, w); });
+    }
+  }
+}
+
 BENCHMARK(BM_LoopClosure);
 BENCHMARK(BM_PhysicsSubstep);
 
@@ -197,6 +209,7 @@ int main(int argc, char** argv) {
   benchmark::AddCustomContext("build_type", QUATASC_BUILD_TYPE);
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  register_controller_benchmarks();
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();
   return 0;

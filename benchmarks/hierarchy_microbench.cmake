@@ -8,5 +8,4 @@ target_include_directories(quatasc-hierarchy-microbench PRIVATE ${PROJECT_SOURCE
 target_link_libraries(quatasc-hierarchy-microbench PRIVATE
   quatasc_solvers quatasc_robot quatasc_urdf quatasc_warnings)
 target_compile_definitions(quatasc-hierarchy-microbench PRIVATE
-  QUATASC_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
   QUATASC_BUILD_TYPE="${CMAKE_BUILD_TYPE}")

@@ -17,6 +17,7 @@
 #include "estop_qp.hpp"
 #include "program_version.hpp"
 
+#include <quatasc/robot/data_directory.hpp>
 #include <quatasc/robot/urdf.hpp>
 #include <quatasc/solvers/hierarchy/hierarchy_solver.hpp>
 #include <quatasc/solvers/registry/registry.hpp>
@@ -78,7 +79,7 @@ int main(int argc, char** argv) {
     }
   }
   try {
-    const auto model = quatasc::robot::load_urdf(QUATASC_DATA_DIR "/robots/irb140.urdf", "base_link", "tool0");
+    const auto model = quatasc::robot::load_urdf(quatasc::robot::data_directory() + "/robots/irb140.urdf", "base_link", "tool0");
     quatasc::test::EstopQp generator(model, quatasc::test::EstopRegime::kTrajectory);
     constexpr int kSamples = 1000;
     std::vector<quatasc::qp::Problem> plain(kSamples, quatasc::qp::Problem(generator.dimensions()));

@@ -179,16 +179,18 @@ void register_all() {
     const char* name;
   } cases[] = {{Case::kEqOnly, "eq_only"}, {Case::kOneActive, "one_active"},
                {Case::kTrajectory, "trajectory"}, {Case::kTwoSlack, "two_slack"}};
-  for (const std::string& backend : {std::string("active_set"), std::string("pinv"), std::string("ipopt")}) {
+  for (const quatasc::solvers::Backend& entry : quatasc::solvers::backends()) {  // every registered backend
+    const std::string backend = entry.name;
+    const quatasc::qp::Capabilities caps = entry.make()->capabilities();
     for (const auto& cs : cases) {
-      if (backend == "pinv" && cs.c != Case::kEqOnly) continue;  // bounds: unsupported
+      if (!caps.inequalities && cs.c != Case::kEqOnly) continue;  // bounds: unsupported
       for (const bool warm : {false, true}) {
         const std::string name = "solve/" + backend + "/" + cs.name + (warm ? "/warm" : "/cold");
         auto* b = benchmark::RegisterBenchmark(name.c_str(), [=](benchmark::State& st) {
           solve_benchmark(st, backend, cs.c, warm);
         });
         b->UseManualTime()->Unit(benchmark::kMicrosecond);
-        if (backend == "ipopt") b->Iterations(300);
+        if (!caps.real_time_safe) b->Iterations(300);
         if (backend != "active_set") continue;
         const std::string quiet = name + "/no_residuals";
         benchmark::RegisterBenchmark(quiet.c_str(), [=](benchmark::State& st) {

@@ -80,18 +80,22 @@ LoopbackRun run_once(SimRobotSettings robot_settings, bool stop_robot_when_done)
 // not the code under test (the double sends every period whatever the PC does, so without a
 // cut only a stall silences it). Such a run, lost with a robot-side gap of more than 10
 // periods between two of its periods (more than 25 for the cut test, whose own silence is
-// the point), is repeated once; a second one fails the test as "overloaded".
+// the point), is repeated once; a second one fails the test as "overloaded". So is a run
+// without a cut lost when the PC side's own wait woke more than 10 periods late (it was not
+// scheduled: seen once at load ≈ 6, a 94 ms late wake-up that found the link silent).
 LoopbackRun run_loopback(const SimRobotSettings& robot_settings, bool stop_robot_when_done = true) {
   const bool cut = robot_settings.cut_at < 1e9;
   for (int attempt = 0;; ++attempt) {
     LoopbackRun run = run_once(robot_settings, stop_robot_when_done);
     const bool lost = run.summary.reason.find("link_lost") != std::string::npos;
     const bool stalled = cut ? run.robot.longest_gap_s > 25 * run.period
-                             : lost && run.robot.longest_gap_s > 10 * run.period;
+                             : lost && (run.robot.longest_gap_s > 10 * run.period ||
+                                        run.events.lost_lateness > 10 * run.period);
     if (!stalled) return run;
-    std::printf("the robot thread stalled for %.0f ms: machine overloaded, run repeated\n", run.robot.longest_gap_s * 1e3);
+    std::printf("the robot thread stalled for %.0f ms or the PC side woke %.0f ms late: machine overloaded, run repeated\n",
+                run.robot.longest_gap_s * 1e3, run.events.lost_lateness * 1e3);
     if (attempt == 1) {
-      ADD_FAILURE() << "the robot thread stalled twice: machine overloaded";
+      ADD_FAILURE() << "the robot thread stalled or the PC side was not scheduled, twice: machine overloaded";
       return run;
     }
   }
