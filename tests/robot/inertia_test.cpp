@@ -63,6 +63,9 @@ void expect_inertia_matches_energy(const RobotModel& model, std::uint64_t seed) 
 TEST(InertiaMatrix, Irb140SymmetricPositiveDefiniteAndMatchesKineticEnergy) {
   expect_inertia_matches_energy(test::load_irb140(), 11);
 }
+TEST(InertiaMatrix, PandaSymmetricPositiveDefiniteAndMatchesKineticEnergy) {
+  expect_inertia_matches_energy(test::load_panda(), 13);
+}
 TEST(InertiaMatrix, SevenDofSymmetricPositiveDefiniteAndMatchesKineticEnergy) {
   expect_inertia_matches_energy(test::load_seven_dof(), 12);
 }

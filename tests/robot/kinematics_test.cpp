@@ -72,6 +72,7 @@ void expect_jacobian_matches_fd(const RobotModel& model, std::uint64_t seed, boo
 
 TEST(Jacobian, Irb140AtTipMatchesFiniteDifferences) { expect_jacobian_matches_fd(test::load_irb140(), 1, false); }
 TEST(Jacobian, Irb140AtPointMatchesFiniteDifferences) { expect_jacobian_matches_fd(test::load_irb140(), 2, true); }
+TEST(Jacobian, PandaAtTipMatchesFiniteDifferences) { expect_jacobian_matches_fd(test::load_panda(), 6, false); }
 TEST(Jacobian, SevenDofAtTipMatchesFiniteDifferences) { expect_jacobian_matches_fd(test::load_seven_dof(), 3, false); }
 TEST(Jacobian, SevenDofAtPointMatchesFiniteDifferences) { expect_jacobian_matches_fd(test::load_seven_dof(), 4, true); }
 

@@ -1,5 +1,5 @@
 #pragma once
-// Shared helpers of the robot tests: the two test robots and a finite-difference twist.
+// Shared helpers of the robot tests: the test robots and a finite-difference twist.
 
 #include <quatasc/robot/robot_model.hpp>
 #include <quatasc/robot/urdf.hpp>
@@ -9,8 +9,15 @@
 namespace quatasc::robot::test {
 
 inline std::string irb140_path() { return std::string(QUATASC_TEST_DATA_DIR) + "/robots/irb140.urdf"; }
+inline std::string panda_path() { return std::string(QUATASC_TEST_DATA_DIR) + "/robots/panda.urdf"; }
 inline std::string seven_dof_path() { return std::string(QUATASC_ROBOT_TEST_DATA_DIR) + "/seven_dof.urdf"; }
 inline RobotModel load_irb140() { return load_urdf(irb140_path(), "base_link", "tool0"); }
+/// The Panda is loaded strictly: its estimated inertias must be those of physical bodies.
+inline RobotModel load_panda() {
+  UrdfOptions strict;
+  strict.strict = true;
+  return load_urdf(panda_path(), "panda_link0", "tool0", strict);
+}
 inline RobotModel load_seven_dof() { return load_urdf(seven_dof_path(), "world", "tip"); }
 
 /// Rotation vector of R (the log map), through Eigen's angle-axis: independent of the
