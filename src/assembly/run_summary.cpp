@@ -25,6 +25,8 @@ TimingStats timing_stats(std::vector<double>& values) {
   return s;
 }
 
+Eigen::Index wrist_begin(Eigen::Index num_joints) { return num_joints > 3 ? num_joints - 3 : num_joints; }
+
 void MetricsAccumulator::configure(const Eigen::VectorXd& lower, const Eigen::VectorXd& upper,
                                    const Eigen::VectorXd& velocity_limits, int max_samples) {
   lower_ = lower;
@@ -33,6 +35,7 @@ void MetricsAccumulator::configure(const Eigen::VectorXd& lower, const Eigen::Ve
   q_prev_.setZero(lower.size());
   qdot_prev_.setZero(lower.size());
   motion_.setZero(lower.size());
+  first_wrist_joint_ = wrist_begin(lower.size());
   step_us_.clear();
   solve_us_.clear();
   step_us_.reserve(static_cast<std::size_t>(max_samples));
@@ -70,7 +73,7 @@ void MetricsAccumulator::add_sample(double h, int state, const Eigen::VectorXd& 
     if (have_prev_) {
       const double step = std::abs(q[i] - q_prev_[i]);
       motion_[i] += step;
-      if (previous_in_window_) (i < 3 ? window_base_ : window_wrist_) += step;
+      if (previous_in_window_) (i < first_wrist_joint_ ? window_base_ : window_wrist_) += step;
       s.max_qdot_jump = std::max(s.max_qdot_jump, std::abs(qdot[i] - qdot_prev_[i]));
     }
   }
@@ -102,8 +105,8 @@ void MetricsAccumulator::finish(RunSummary& out) {
   out.qp_not_solved = s.qp_not_solved;
   out.motion_joint.assign(motion_.data(), motion_.data() + motion_.size());
   out.motion_base_rad = out.motion_wrist_rad = 0.0;
-  for (std::size_t i = 0; i < out.motion_joint.size(); ++i)
-    (i < 3 ? out.motion_base_rad : out.motion_wrist_rad) += out.motion_joint[i];
+  for (Eigen::Index i = 0; i < motion_.size(); ++i)
+    (i < first_wrist_joint_ ? out.motion_base_rad : out.motion_wrist_rad) += motion_[i];
   const bool window_closed = window_phase_ == WindowPhase::kAfter;
   const double nan = std::numeric_limits<double>::quiet_NaN();
   out.window_motion_base_rad = window_closed ? window_base_ : nan;

@@ -32,8 +32,10 @@ WeightingMatrix::WeightingMatrix(const robot::RobotModel& model, Weighting weigh
     case Weighting::kInertia:   // set by update(); identity until then
       break;
     case Weighting::kPaper:
-      // Eq. (14): the base joints (1–3) cost ten times as much as the wrist joints.
-      for (int i = 0; i < n && i < 3; ++i) M_(i, i) = 10.0;
+      // Eq. (14): the base joints cost ten times as much as the wrist, the last three
+      // joints (IRB140: 1–3 against 4–6; a 7-joint arm such as the Panda: 1–4 against 5–7;
+      // an arm of three joints or fewer has no wrist and stays M = I).
+      for (int i = 0; i + 3 < n; ++i) M_(i, i) = 10.0;
       break;
     case Weighting::kVelocity: {
       const Eigen::VectorXd vmax = model.velocity_limits();

@@ -17,7 +17,7 @@ Registry<WeightingEntry>& table() {
   static Registry<WeightingEntry> t(
       "weighting", {
                        built_in(Weighting::kIdentity, "M = I: the least joint speed"),
-                       built_in(Weighting::kPaper, "M = diag(10, 10, 10, 1, ...): rather the wrist than the base (eq. 14)"),
+                       built_in(Weighting::kPaper, "M = diag(10, ..., 10, 1, 1, 1): rather the wrist (the last three joints) than the base (eq. 14)"),
                        built_in(Weighting::kInertia, "M = M(q): the least kinetic energy"),
                        built_in(Weighting::kVelocity, "M = diag(1/qdot_max^2): each joint's speed against its limit"),
                    });

@@ -90,5 +90,30 @@ TEST(MetricsWindow, NaNWhenTheEndStateIsNeverReachedOrTheStatesAreMissing) {
   EXPECT_TRUE(std::isnan(feed(reset, {0, 1, 2, 3, 4, 5}).window_kinetic_energy_J));
 }
 
+// The wrist is the last three joints whatever the arm: IRB140 joints 4–6, Panda 5–7 (its
+// joint 4 is the elbow, a base joint).
+TEST(MetricsMotion, TheWristIsTheLastThreeJoints) {
+  EXPECT_EQ(wrist_begin(6), 3);
+  EXPECT_EQ(wrist_begin(7), 4);
+  EXPECT_EQ(wrist_begin(3), 3);  // no wrist: all base
+  EXPECT_EQ(wrist_begin(0), 0);
+  MetricsAccumulator m;
+  const Eigen::VectorXd lim = Eigen::VectorXd::Constant(7, 10.0);
+  m.configure(-lim, lim, lim, 10);
+  m.set_window(0, 1);
+  // Joint k (1-based) moves by 0.01 k rad once, between sample 0 and sample 1 (in the window).
+  Eigen::VectorXd q = Eigen::VectorXd::Zero(7);
+  const Eigen::VectorXd qdot = Eigen::VectorXd::Zero(7);
+  m.add_sample(kH, 0, q, qdot, 0.0, 0.0, 0.0, 1.0, 1.0, qp::Status::kSolved);
+  for (int k = 0; k < 7; ++k) q[k] = 0.01 * (k + 1);
+  m.add_sample(kH, 1, q, qdot, 0.0, 0.0, 0.0, 1.0, 1.0, qp::Status::kSolved);
+  RunSummary s;
+  m.finish(s);
+  EXPECT_NEAR(s.motion_base_rad, (1 + 2 + 3 + 4) * 0.01, 1e-12);
+  EXPECT_NEAR(s.motion_wrist_rad, (5 + 6 + 7) * 0.01, 1e-12);
+  EXPECT_NEAR(s.window_motion_base_rad, (1 + 2 + 3 + 4) * 0.01, 1e-12);
+  EXPECT_NEAR(s.window_motion_wrist_rad, (5 + 6 + 7) * 0.01, 1e-12);
+}
+
 }  // namespace
 }  // namespace quatasc::assembly

@@ -17,3 +17,9 @@ quatasc_add_gtest(controller_fallback_test
   SOURCES fallback_test.cpp sample_kinematics_test.cpp
   LIBS quatasc_controller quatasc_solvers quatasc_urdf
   LABELS controller)
+
+# The built-in weightings on the IRB140 and the Panda (six and seven joints).
+quatasc_add_gtest(controller_weighting_test
+  SOURCES weighting_test.cpp
+  LIBS quatasc_controller quatasc_urdf
+  LABELS controller)

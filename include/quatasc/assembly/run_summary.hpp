@@ -52,8 +52,8 @@ struct RunSummary {
   double max_qdot_ratio = 0.0;        ///< max over samples and joints of |q̇_i| / q̇_max,i
   double max_qdot_jump = 0.0;         ///< max over samples of ‖q̇(k) − q̇(k−1)‖_∞ [rad/s]
   std::vector<double> motion_joint;   ///< Σ|Δq_i| per joint [rad]
-  double motion_base_rad = 0.0;       ///< joints 1–3
-  double motion_wrist_rad = 0.0;      ///< joints 4–6 (and beyond)
+  double motion_base_rad = 0.0;       ///< the joints before the wrist (IRB140: 1–3; Panda: 1–4)
+  double motion_wrist_rad = 0.0;      ///< the wrist, the last three joints (IRB140: 4–6; Panda: 5–7)
   double kinetic_energy_J = 0.0;      ///< ∫ ½ q̇ᵀ M(q) q̇ dt  [J·s]
   double redundant_rotation_rad = 0.0;  ///< ∫ |ω about the button axis| dt
   /// The same motion and ∫KE dt over the window of RunOptions::window_begin … window_end
@@ -104,6 +104,10 @@ struct RunSummary {
   } link;
 };
 
+/// Index of the first wrist joint of an arm with `num_joints` joints: the wrist is the
+/// last three joints (a robot of three joints or fewer has no wrist: all are base joints).
+Eigen::Index wrist_begin(Eigen::Index num_joints);
+
 /// Accumulates the per-sample metrics of a run. configure() allocates; add_sample() does not.
 class MetricsAccumulator {
  public:
@@ -127,6 +131,7 @@ class MetricsAccumulator {
 
  private:
   Eigen::VectorXd lower_, upper_, vmax_, q_prev_, qdot_prev_, motion_;
+  Eigen::Index first_wrist_joint_ = 0;  // joints from it on count as wrist motion
   std::vector<double> step_us_, solve_us_;
   bool have_prev_ = false;
   RunSummary partial_;

@@ -3,7 +3,8 @@
 /// The redundancy weighting M of eqs. (12)–(13): min q̇ᵀMq̇ s.t. A q̇ = ẏd.
 ///
 ///  identity  M = I
-///  paper     M = diag(10, 10, 10, 1, …, 1): rather move the wrist than the base (eq. 14)
+///  paper     M = diag(10, …, 10, 1, 1, 1): rather move the wrist (the last three joints) than
+///            the base (eq. 14); IRB140 diag(10, 10, 10, 1, 1, 1), Panda diag(10, 10, 10, 10, 1, 1, 1)
 ///  inertia   M = M(q), the joint-space inertia matrix at every sample: the solution has the
 ///            least kinetic energy ½q̇ᵀM(q)q̇ among those that satisfy the task
 ///  velocity  M = diag(1/q̇_max,i²): each joint's velocity measured against its limit
