@@ -1,7 +1,8 @@
-// The e-stop task file against the two other data files it depends on: its nominal frames
-// must be the scene's nominal ones (the controller's model of the world), its start pose
-// must put the tilted button over the hole whatever the case error the scene can draw,
-// and its start and final poses must be reachable by the IRB140 within its joint limits.
+// The e-stop task files (the IRB140's and the Panda's) against the two other data files each
+// depends on: its nominal frames must be the scene's nominal ones (the controller's model of
+// the world), its start pose must put the tilted button over the hole whatever the case
+// error the scene can draw, and its start and final poses must be reachable by its robot
+// within the joint limits. The Panda task is the IRB140 task but for the robot.
 
 #include <quatasc/assembly/task_file.hpp>
 #include <quatasc/geometry/quaternion.hpp>
@@ -22,9 +23,15 @@ namespace {
 
 constexpr double kDeg = M_PI / 180.0;
 
-qa::TaskSpec estop() {
-  return qa::load_task_file(std::string(QUATASC_TEST_DATA_DIR) + "/tasks/estop_insertion.yaml");
+qa::TaskSpec load_task(const std::string& file) {
+  return qa::load_task_file(std::string(QUATASC_TEST_DATA_DIR) + "/tasks/" + file);
 }
+
+// Every test below runs on both task files.
+class EstopConsistency : public ::testing::TestWithParam<const char*> {
+ protected:
+  qa::TaskSpec estop() const { return load_task(GetParam()); }
+};
 
 const qa::StateSpec& state(const qa::TaskSpec& t, const std::string& name) {
   return t.states.at(static_cast<std::size_t>(t.find_state(name)));
@@ -84,7 +91,7 @@ bool solve_ik(const quatasc::robot::RobotModel& robot, const Eigen::Isometry3d& 
 
 }  // namespace
 
-TEST(EstopConsistency, NominalFramesAreTheScenesNominalFrames) {
+TEST_P(EstopConsistency, NominalFramesAreTheScenesNominalFrames) {
   const qa::TaskSpec t = estop();  // also checks that the URDF and scene files exist
   const quatasc::sim::SceneConfig scene = quatasc::sim::load_scene(t.scene);
   EXPECT_TRUE(t.X_W_o1.isometry().isApprox(scene.casing.X_W_C_nominal, 1e-12));
@@ -99,7 +106,7 @@ TEST(EstopConsistency, NominalFramesAreTheScenesNominalFrames) {
   EXPECT_TRUE(scene.X_W_B.isApprox(Eigen::Isometry3d::Identity()));  // robot base = world here
 }
 
-TEST(EstopConsistency, TiltedButtonStartsOverTheHoleForEveryCaseError) {
+TEST_P(EstopConsistency, TiltedButtonStartsOverTheHoleForEveryCaseError) {
   const qa::TaskSpec t = estop();
   const quatasc::sim::SceneConfig scene = quatasc::sim::load_scene(t.scene);
   const qa::StateSpec& start = state(t, "go_to_start");
@@ -142,7 +149,7 @@ TEST(EstopConsistency, TiltedButtonStartsOverTheHoleForEveryCaseError) {
   EXPECT_GT(-deep.threshold, scene.button.body_length - 0.001 - 1e-12);
 }
 
-TEST(EstopConsistency, StartAndInsertedPosesAreReachable) {
+TEST_P(EstopConsistency, StartAndInsertedPosesAreReachable) {
   const qa::TaskSpec t = estop();
   const quatasc::robot::RobotModel robot = quatasc::robot::load_urdf(t.robot.urdf, t.robot.base_link, t.robot.tip_link);
   ASSERT_EQ(robot.dof(), static_cast<int>(t.control.weighting.diagonal.size()));
@@ -172,12 +179,11 @@ TEST(EstopConsistency, StartAndInsertedPosesAreReachable) {
   }
 }
 
-TEST(EstopConsistency, InitialConfigurationIsAboveTheStartPose) {
+TEST_P(EstopConsistency, InitialConfigurationIsAboveTheStartPose) {
   const qa::TaskSpec t = estop();
   const quatasc::robot::RobotModel robot = quatasc::robot::load_urdf(t.robot.urdf, t.robot.base_link, t.robot.tip_link);
   const Eigen::VectorXd& q0 = t.robot.initial_q;
   ASSERT_EQ(q0.size(), robot.dof());
-  EXPECT_NEAR(q0[4], 50 * kDeg, 1e-15);
   EXPECT_TRUE((q0.array() > robot.lower_limits().array() + t.limits.joint_margin).all());
   EXPECT_TRUE((q0.array() < robot.upper_limits().array() - t.limits.joint_margin).all());
   // The button tip in f1 at q0, through the nominal grasp.
@@ -191,4 +197,72 @@ TEST(EstopConsistency, InitialConfigurationIsAboveTheStartPose) {
   EXPECT_LT((X_f1_f2.translation() - p_start).norm(), 0.2);
   // Upright: the button axis is vertical at q0.
   EXPECT_NEAR(X_f1_f2.linear().col(2).z(), 1.0, 1e-9);
+}
+
+INSTANTIATE_TEST_SUITE_P(Tasks, EstopConsistency,
+                         ::testing::Values("estop_insertion.yaml", "estop_insertion_panda.yaml"),
+                         [](const ::testing::TestParamInfo<const char*>& info) {
+                           return std::string(info.param) == "estop_insertion.yaml" ? "Irb140" : "Panda";
+                         });
+
+TEST(EstopTasks, Irb140StartsWithTheToolDownByJoint5) {
+  const qa::TaskSpec t = load_task("estop_insertion.yaml");
+  ASSERT_EQ(t.robot.initial_q.size(), 6);
+  EXPECT_NEAR(t.robot.initial_q[4], 50 * kDeg, 1e-15);
+}
+
+// The Panda task differs from the IRB140's only in its robot, scene file and weighting: the
+// same frames, chain, outputs, gains, states and guards, so the two runs compare robots.
+TEST(EstopTasks, PandaTaskIsTheIrb140TaskButTheRobot) {
+  const qa::TaskSpec irb = load_task("estop_insertion.yaml");
+  const qa::TaskSpec panda = load_task("estop_insertion_panda.yaml");
+  const quatasc::robot::RobotModel robot =
+      quatasc::robot::load_urdf(panda.robot.urdf, panda.robot.base_link, panda.robot.tip_link);
+  EXPECT_EQ(robot.name, "franka_panda");
+  EXPECT_EQ(robot.dof(), 7);
+  EXPECT_EQ(panda.robot.initial_q.size(), 7);
+  EXPECT_EQ(panda.control.weighting.diagonal, (std::vector<double>{10, 10, 10, 10, 1, 1, 1}));
+  EXPECT_TRUE(panda.X_W_o1.isometry().isApprox(irb.X_W_o1.isometry(), 0.0));
+  EXPECT_TRUE(panda.X_F_o2.isometry().isApprox(irb.X_F_o2.isometry(), 0.0));
+  EXPECT_EQ(panda.control.period, irb.control.period);
+  EXPECT_EQ(panda.control.solver, irb.control.solver);
+  EXPECT_EQ(panda.limits.force, irb.limits.force);
+  EXPECT_EQ(panda.limits.torque, irb.limits.torque);
+  EXPECT_EQ(panda.limits.joint_margin, irb.limits.joint_margin);
+  ASSERT_EQ(panda.states.size(), irb.states.size());
+  for (std::size_t i = 0; i < irb.states.size(); ++i) {
+    const qa::StateSpec& a = irb.states[i];
+    const qa::StateSpec& b = panda.states[i];
+    EXPECT_EQ(b.name, a.name);
+    EXPECT_EQ(b.timeout, a.timeout) << a.name;
+    ASSERT_EQ(b.outputs.size(), a.outputs.size()) << a.name;
+    for (std::size_t k = 0; k < a.outputs.size(); ++k) {
+      const qa::OutputModeSpec& ma = a.outputs[k];
+      const qa::OutputModeSpec& mb = b.outputs[k];
+      EXPECT_EQ(mb.output, ma.output) << a.name;
+      EXPECT_EQ(mb.mode, ma.mode) << a.name << " " << ma.output;
+      EXPECT_EQ(mb.reference, ma.reference) << a.name << " " << ma.output;
+      EXPECT_EQ(mb.hold, ma.hold) << a.name << " " << ma.output;
+      EXPECT_EQ(mb.gain, ma.gain) << a.name << " " << ma.output;
+      EXPECT_EQ(mb.limit, ma.limit) << a.name << " " << ma.output;
+    }
+    ASSERT_EQ(b.guards.size(), a.guards.size()) << a.name;
+    for (std::size_t g = 0; g < a.guards.size(); ++g) {
+      EXPECT_EQ(b.guards[g].next, a.guards[g].next) << a.name;
+      EXPECT_EQ(b.guards[g].when.kind, a.guards[g].when.kind) << a.name;
+      EXPECT_EQ(b.guards[g].when.threshold, a.guards[g].when.threshold) << a.name;
+      EXPECT_EQ(b.guards[g].when.children.size(), a.guards[g].when.children.size()) << a.name;
+    }
+  }
+  // The scenes: the same case, hole, button, grasp and sensor; the servo has seven limits.
+  const quatasc::sim::SceneConfig si = quatasc::sim::load_scene(irb.scene);
+  const quatasc::sim::SceneConfig sp = quatasc::sim::load_scene(panda.scene);
+  EXPECT_TRUE(sp.casing.X_W_C_nominal.isApprox(si.casing.X_W_C_nominal, 0.0));
+  EXPECT_EQ(sp.casing.hole_center, si.casing.hole_center);
+  EXPECT_EQ(sp.casing.hole_diameter, si.casing.hole_diameter);
+  EXPECT_EQ(sp.button.body_diameter, si.button.body_diameter);
+  EXPECT_EQ(sp.button.body_length, si.button.body_length);
+  EXPECT_TRUE(sp.gripper.X_G_T_nominal.isApprox(si.gripper.X_G_T_nominal, 0.0));
+  EXPECT_TRUE(sp.sensor.X_F_S.isApprox(si.sensor.X_F_S, 0.0));
+  EXPECT_EQ(sp.servo.acceleration_limits.size(), 7);
 }
