@@ -35,6 +35,13 @@ quatasc_add_gtest(assembly_runner_test
   LIBS quatasc_assembly
   LABELS "assembly;sim")
 
+# The e-stop task on the Panda (7 joints): one nominal simulated run (18 s simulated, as long
+# as Runner.NominalCase: the one run that shows the second robot inserts).
+quatasc_add_gtest(assembly_panda_runner_test
+  SOURCES panda_runner_test.cpp
+  LIBS quatasc_assembly quatasc_urdf
+  LABELS "assembly;sim")
+
 # The spiral search against the plain one, and the inertia weighting with the bounded spin.
 quatasc_add_gtest(assembly_search_runner_test
   SOURCES search_runner_test.cpp
