@@ -1,6 +1,7 @@
 // One controller step (Controller::update: kinematics, loop closure, constraint rows,
 // weighting, QP, fallback) does not allocate, for every real-time solver and every
-// weighting, on the e-stop task compiled from its file: 600 samples through position,
+// weighting, on the e-stop task compiled from its file (on the IRB140 and on the 7-joint
+// Panda): 600 samples through position,
 // force and torque modes with a non-zero wrench, and one sample with a NaN joint reading
 // (the hold fallback), under a counting allocator that sees operator new and malloc (that
 // it can fail is tested in tests/support_test/allocation_counter_test.cpp).
@@ -26,7 +27,9 @@ namespace {
 
 // The e-stop task, robot and scene (for the frames the task is compiled with), loaded once.
 struct Estop {
-  assembly::TaskSpec spec = assembly::load_task_file(std::string(QUATASC_TEST_DATA_DIR) + "/tasks/estop_insertion.yaml");
+  explicit Estop(const char* task_file)
+      : spec(assembly::load_task_file(std::string(QUATASC_TEST_DATA_DIR) + "/tasks/" + task_file)) {}
+  assembly::TaskSpec spec;
   robot::RobotModel model = robot::load_urdf(spec.robot.urdf, spec.robot.base_link, spec.robot.tip_link);
   sim::SceneConfig scene_config = sim::load_scene(spec.scene);
   sim::EstopScene scene{scene_config, model, spec.robot.initial_q, sim::no_uncertainty(1)};
@@ -38,7 +41,11 @@ struct Estop {
 };
 
 const Estop& estop() {
-  static const Estop e;
+  static const Estop e("estop_insertion.yaml");
+  return e;
+}
+const Estop& estop_panda() {
+  static const Estop e("estop_insertion_panda.yaml");
   return e;
 }
 
@@ -71,8 +78,8 @@ struct Counted {
   int limit_rows = 0;  // inequality rows of the last QP (the rate limit; none for pinv)
 };
 
-Counted count_steps(const std::string& solver, controller::Weighting weighting, const char* representation) {
-  const Estop& e = estop();
+Counted count_steps(const std::string& solver, controller::Weighting weighting, const char* representation,
+                    const Estop& e = estop()) {
   controller::ControllerSettings settings;
   settings.max_rate_limits = 1;
   controller::Controller ctrl(e.model, e.make_task(representation), controller::WeightingMatrix(e.model, weighting),
@@ -114,6 +121,21 @@ TEST(ControllerNoAllocation, EveryRealTimeSolverAndWeighting) {
                                           controller::Weighting::kInertia, controller::Weighting::kVelocity}) {
       const Counted c = count_steps(solver, w, "quaternion");
       const std::string cell = std::string(solver) + " / " + controller::to_string(w);
+      EXPECT_EQ(c.allocations, 0u) << cell << " (" << test::AllocationCounter::mechanism() << ")";
+      EXPECT_EQ(c.samples, 600) << cell;
+      EXPECT_EQ(c.non_finite, 0) << cell;
+      EXPECT_EQ(c.fallbacks, 1) << cell << ": the NaN reading, and only it, is held";
+      EXPECT_EQ(c.limit_rows, std::string(solver) == "pinv" ? 0 : 1) << cell;
+    }
+}
+
+TEST(ControllerNoAllocation, PandaEveryRealTimeSolverAndWeighting) {
+  ASSERT_EQ(estop_panda().model.dof(), 7);
+  for (const char* solver : {"pinv", "active_set"})
+    for (const controller::Weighting w : {controller::Weighting::kIdentity, controller::Weighting::kPaper,
+                                          controller::Weighting::kInertia, controller::Weighting::kVelocity}) {
+      const Counted c = count_steps(solver, w, "quaternion", estop_panda());
+      const std::string cell = std::string("Panda ") + solver + " / " + controller::to_string(w);
       EXPECT_EQ(c.allocations, 0u) << cell << " (" << test::AllocationCounter::mechanism() << ")";
       EXPECT_EQ(c.samples, 600) << cell;
       EXPECT_EQ(c.non_finite, 0) << cell;
