@@ -2,6 +2,9 @@
 
 #include "bench/report.hpp"
 
+#include <quatasc/assembly/task_file.hpp>
+#include <quatasc/robot/urdf.hpp>
+
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -105,9 +108,13 @@ std::vector<std::string> summary_row(const RunSpec& spec, const assembly::RunSum
 
 namespace {
 
-// The robot of every task in this project has six joints; a row of another length would
-// still be written correctly, the header is fixed per sweep from the first run.
-constexpr int kJoints = 6;
+// The joints of the sweep's robot (the task file's URDF chain: IRB140 6, Panda 7), the width
+// of the motion_joint_* columns. A task file or URDF that does not load is the sweep's error
+// (its message names the file and line), before any run starts.
+int task_joint_count(const std::string& task_file) {
+  const assembly::TaskSpec spec = assembly::load_task_file(task_file);
+  return robot::load_urdf(spec.robot.urdf, spec.robot.base_link, spec.robot.tip_link).dof();
+}
 
 std::string clock_text(double seconds) {
   const int s = static_cast<int>(seconds + 0.5);
@@ -117,11 +124,11 @@ std::string clock_text(double seconds) {
 }
 
 // A row for a run that ended without a summary (a crash or a configuration error).
-std::vector<std::string> failed_row(const RunSpec& spec, const std::string& reason) {
+std::vector<std::string> failed_row(const RunSpec& spec, const std::string& reason, int joints) {
   assembly::RunSummary s;
   s.reason = reason;
   s.uncertainty_scale = spec.uncertainty_scale;
-  return summary_row(spec, s, kJoints);
+  return summary_row(spec, s, joints);
 }
 
 }  // namespace
@@ -129,6 +136,7 @@ std::vector<std::string> failed_row(const RunSpec& spec, const std::string& reas
 Table run_compare(const CompareOptions& o, const RunFunction& run) {
   if (o.shard_count < 1 || o.shard_index < 0 || o.shard_index >= o.shard_count)
     throw std::invalid_argument("--shard I/N needs 0 <= I < N");
+  const int joints = task_joint_count(o.task_file);
   std::vector<RunSpec> mine;
   for (const RunSpec& spec : make_grid(o))
     if (spec.index % o.shard_count == o.shard_index) mine.push_back(spec);
@@ -152,13 +160,13 @@ Table run_compare(const CompareOptions& o, const RunFunction& run) {
         int code = 0;
         try {
           Table t;
-          t.header = compare_header(kJoints);
-          t.rows.push_back(summary_row(mine[next], run(o, mine[next]), kJoints));
+          t.header = compare_header(joints);
+          t.rows.push_back(summary_row(mine[next], run(o, mine[next]), joints));
           write_csv(t, row_file(mine[next]));
         } catch (const std::exception& e) {
           Table t;
-          t.header = compare_header(kJoints);
-          t.rows.push_back(failed_row(mine[next], std::string("error: ") + e.what()));
+          t.header = compare_header(joints);
+          t.rows.push_back(failed_row(mine[next], std::string("error: ") + e.what(), joints));
           try { write_csv(t, row_file(mine[next])); } catch (...) { code = 3; }
         }
         std::fflush(nullptr);
@@ -190,10 +198,10 @@ Table run_compare(const CompareOptions& o, const RunFunction& run) {
   if (o.progress) std::fprintf(stderr, "\n");
 
   Table table;
-  table.header = compare_header(kJoints);
+  table.header = compare_header(joints);
   for (std::size_t k = 0; k < mine.size(); ++k) {
     if (!crash_reason[k].empty()) {
-      table.rows.push_back(failed_row(mine[k], crash_reason[k]));
+      table.rows.push_back(failed_row(mine[k], crash_reason[k], joints));
       continue;
     }
     const Table one = read_csv(row_file(mine[k]));

@@ -420,6 +420,39 @@ TEST(Compare, BadShardAndDuplicateRunsAreErrors) {
   }
 }
 
+// The motion_joint_* columns are as many as the task's robot has joints (the Panda: 7), and
+// a task file that does not load stops the sweep before any run. The runs here are stubs
+// (no simulation): each reports joint i moving by i/10 rad.
+TEST(Compare, JointColumnsFollowTheTasksRobot) {
+  CompareOptions o = tiny("compare_panda_columns");
+  o.task_file = std::string(QUATASC_TEST_DATA_DIR) + "/tasks/estop_insertion_panda.yaml";
+  o.solvers = {"active_set"};
+  o.weightings = {"paper"};
+  o.representations = {"quaternion"};
+  const RunFunction stub = [](const CompareOptions&, const RunSpec&) {
+    assembly::RunSummary s;
+    s.success = true;
+    s.reason = "inserted";
+    for (int i = 1; i <= 7; ++i) s.motion_joint.push_back(0.1 * i);
+    return s;
+  };
+  const Table rows = run_compare(o, stub);
+  ASSERT_EQ(rows.rows.size(), 1u);
+  EXPECT_DOUBLE_EQ(rows.number(0, "motion_joint_7"), 0.7);
+  EXPECT_DOUBLE_EQ(rows.number(0, "motion_joint_4"), 0.4);
+  EXPECT_THROW(rows.column("motion_joint_8"), std::exception);
+  // The IRB140 task: six columns.
+  o.task_file = assembly::default_task_file();
+  EXPECT_THROW(run_compare(o, stub).column("motion_joint_7"), std::exception);
+  o.task_file = std::string(QUATASC_TEST_DATA_DIR) + "/tasks/no_such_task.yaml";
+  try {
+    run_compare(o, stub);
+    FAIL() << "a sweep of a missing task file ran";
+  } catch (const std::exception& e) {
+    EXPECT_NE(std::string(e.what()).find("no_such_task.yaml"), std::string::npos) << e.what();
+  }
+}
+
 TEST(Compare, SweepsAtOtherUncertaintyScalesDoNotMerge) {
   const Table first = synthetic_sweep();
   Table second = synthetic_sweep();
