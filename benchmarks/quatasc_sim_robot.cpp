@@ -40,8 +40,8 @@ void print_result(const rl::SimRobotResult& r) {
               static_cast<unsigned long long>(r.messages_sent), static_cast<unsigned long long>(r.messages_dropped),
               static_cast<unsigned long long>(r.messages_cut), static_cast<unsigned long long>(r.answers),
               static_cast<unsigned long long>(r.zero_answers), static_cast<unsigned long long>(r.rejected));
-  std::printf("  RDT: records %llu, bias requests %llu\n", static_cast<unsigned long long>(r.records_sent),
-              static_cast<unsigned long long>(r.bias_requests));
+  std::printf("  RDT: records %llu (cut %llu), bias requests %llu\n", static_cast<unsigned long long>(r.records_sent),
+              static_cast<unsigned long long>(r.records_cut), static_cast<unsigned long long>(r.bias_requests));
   std::printf("  truth: insertion depth %.2f mm (max %.2f), final tilt %.2f deg, button %s\n", r.insertion_depth_mm,
               r.max_insertion_depth_mm, r.final_tilt_deg, r.released ? "released" : "not released");
 }
@@ -54,6 +54,7 @@ int main(int argc, char** argv) try {
   std::string egm_remote = "127.0.0.1:6510";
   int egm_local_port = 6511, netft_port = hw::kRdtDefaultPort, gripper_port = 6512;
   double cut_at = std::numeric_limits<double>::infinity();
+  double sensor_cut_at = std::numeric_limits<double>::infinity();
   std::string seed = "0";
   po::options_description desc(
       "quatasc-sim-robot: the Bullet e-stop scene served as an EGM robot controller and a Net F/T sensor over UDP");
@@ -71,6 +72,8 @@ int main(int argc, char** argv) try {
       "jitter-ms", po::value(&s.jitter_ms)->default_value(s.jitter_ms), "uniform +- jitter on the delay [ms], <= latency-ms")(
       "seed", po::value(&seed)->default_value(seed), "seed of the link faults and the sensor noise")(
       "cut-at", po::value(&cut_at), "scene time [s] from which nothing is sent (a cut link)")(
+      "sensor-cut-at", po::value(&sensor_cut_at),
+      "scene time [s] from which the sensor sends no record (a silent sensor; EGM goes on)")(
       "idle-exit", po::value(&s.idle_exit)->default_value(s.idle_exit),
       "end when the PC has been silent this long after its first answer [s]");
   po::variables_map vm;
@@ -91,6 +94,7 @@ int main(int argc, char** argv) try {
   // The robot listens where it sends from: the PC's address when it is not this machine.
   if (s.egm_remote.address != 0x7f000001u) s.egm_local.address = s.netft_local.address = s.gripper_local.address = 0;
   s.cut_at = cut_at;
+  s.sensor_cut_at = sensor_cut_at;
   // A non-negative integer below 2^64 (boost would wrap "-3").
   if (seed.empty() || seed.size() > 20 || seed.find_first_not_of("0123456789") != std::string::npos ||
       (seed.size() == 20 && seed > "18446744073709551615"))

@@ -49,6 +49,8 @@ void SimRobotSettings::validate() const {
     throw std::invalid_argument("--jitter-ms: expected 0 <= J <= latency-ms (" + std::to_string(latency_ms) + "), got " +
                                 std::to_string(jitter_ms));
   if (!(cut_at >= 0.0)) throw std::invalid_argument("--cut-at: expected a time >= 0 [s], got " + std::to_string(cut_at));
+  if (!(sensor_cut_at >= 0.0))
+    throw std::invalid_argument("--sensor-cut-at: expected a time >= 0 [s], got " + std::to_string(sensor_cut_at));
   if (!(std::isfinite(idle_exit) && idle_exit > 0.0))
     throw std::invalid_argument("--idle-exit: expected a finite time > 0 [s], got " + std::to_string(idle_exit));
   if (egm_remote.address == 0 || egm_remote.port == 0)
@@ -113,7 +115,10 @@ void SimRobot::emit_period(Clock::time_point now) {
   }
   const Clock::time_point due = now + std::chrono::duration_cast<Clock::duration>(to_ns(delay_ms * 1e-3));
   std::array<std::uint8_t, hw::kMaxDatagramSize> bytes{};
-  if (streaming_ && (!stream_bounded_ || stream_left_ > 0)) {
+  const bool sensor_silent = scene_->time() >= settings_.sensor_cut_at - 1e-9;
+  if (streaming_ && (!stream_bounded_ || stream_left_ > 0) && sensor_silent) {
+    ++result_.records_cut;
+  } else if (streaming_ && (!stream_bounded_ || stream_left_ > 0)) {
     hw::RdtRecord r;
     r.rdt_sequence = ++rdt_sequence_;
     r.ft_sequence = ++ft_sequence_;

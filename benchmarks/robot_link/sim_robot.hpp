@@ -20,7 +20,8 @@
 // period's EgmRobot is dropped with probability `loss`; the period's datagrams (record and
 // message) leave after latency ± jitter (uniform) [ms]. From scene time `cut_at` on,
 // nothing leaves at all (a cut cable); the robot keeps stepping with the last reference it
-// hears.
+// hears. From scene time `sensor_cut_at` on, the sensor alone falls silent (its cable cut,
+// or its box hung) while EGM goes on: the PC must see the reading go stale.
 //
 // The constructor loads the task and its scene and binds the sockets (may throw); serve()
 // does not throw, and allocates only what Bullet allocates in new contacts.
@@ -56,6 +57,7 @@ struct SimRobotSettings {
   double jitter_ms = 0.0;                                  ///< uniform ± on the delay [ms], ≤ latency_ms
   std::uint64_t seed = 0;                                  ///< link faults and sensor noise
   double cut_at = std::numeric_limits<double>::infinity();  ///< scene time [s] from which nothing is sent
+  double sensor_cut_at = std::numeric_limits<double>::infinity();  ///< scene time [s] from which no RDT record is sent
   double idle_exit = 1.0;  ///< serve() ends when the PC has been silent this long after its first answer [s]
   /// Throws std::invalid_argument naming the option unless the values are in range.
   void validate() const;
@@ -71,6 +73,7 @@ struct SimRobotResult {
   std::uint64_t messages_dropped = 0;  ///< dropped by `loss`
   std::uint64_t messages_cut = 0;      ///< periods silent because of `cut_at`
   std::uint64_t records_sent = 0;      ///< RDT records sent
+  std::uint64_t records_cut = 0;       ///< records not sent because of `sensor_cut_at`
   std::uint64_t bias_requests = 0;
   std::uint64_t answers = 0;           ///< EgmSensor datagrams accepted from the PC
   std::uint64_t zero_answers = 0;      ///< of them with speedRef = 0 exactly (holds, the final stop)

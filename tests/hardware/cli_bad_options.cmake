@@ -15,6 +15,7 @@ set(cases
   "sim|--egm-remote|--egm-remote|127.0.0.1"
   "sim|--egm-remote|--egm-remote|no.such:12"
   "sim|--cut-at|--cut-at|-1"
+  "sim|--sensor-cut-at|--sensor-cut-at|-1"
   "sim|--idle-exit|--idle-exit|0"
   "sim|--bogus|--bogus"
   "run|--hardware|--hardware|abb"

@@ -6,7 +6,7 @@
 // machine's fixed ports, nothing outlives a failed test, and the robot side's truth
 // (insertion depth, what it was commanded) is read directly. The CPU load is the same as
 // two processes'. Each run is paced by the wall clock: the insertions take the task's
-// cycle time (~18 s) each, the link cut ~1.5 s; RUN_SERIAL keeps other tests off the cores.
+// cycle time (~18 s) each, the link and sensor cuts ~1.5 s; RUN_SERIAL keeps other tests off the cores.
 
 #include "fake_peers.hpp"
 
@@ -191,6 +191,42 @@ TEST(LoopbackAssembly, LinkCutHoldsWithinTwoPeriodsThenSafeStop) {
   EXPECT_NEAR(run.robot.scene_time, 1.0 + 0.3, 0.5);  // it kept stepping (at q̇ = 0) until idle
   EXPECT_GE(sum.link.holds, 1u);
   EXPECT_GT(sum.cycle_time_s, 1.0);
+}
+
+// The sensor alone falls silent at t = 1 s (its cable cut) while EGM goes on: the reading's
+// time stamp (the newest record's arrival) stops, and the sensor monitor, the same one as in
+// simulation, must end the task in its safe stop for a stale reading within its
+// stale_periods (3) samples, not as a lost link; the robot is then commanded to stand still.
+TEST(LoopbackAssembly, SilentSensorEndsInTheStaleReadingSafeStop) {
+  SimRobotSettings s;
+  s.sensor_cut_at = 1.0;
+  s.idle_exit = 0.3;  // the robot keeps stepping after the PC's last word: it must stand still
+  const LoopbackRun run = run_loopback(s, /*stop_robot_when_done=*/false);
+  const assembly::RunSummary& sum = run.summary;
+  const double h = run.period;
+  EXPECT_FALSE(sum.success);
+  EXPECT_NE(sum.reason.find("sensor fault: stale reading"), std::string::npos) << sum.reason;
+  EXPECT_EQ(sum.reason.find("link_lost"), std::string::npos) << sum.reason;
+  EXPECT_EQ(sum.states.back(), "safe_stop");
+  // Records flowed until the cut (and while the scene waited for the PC), none after it;
+  // EGM never stopped.
+  EXPECT_GT(run.robot.records_cut, 0u);
+  EXPECT_GE(static_cast<double>(run.robot.records_sent), 1.0 / h - 3.0);
+  EXPECT_LE(sum.link.sensor_received, run.robot.records_sent);
+  EXPECT_GT(sum.link.sensor_received, run.robot.records_sent / 2);
+  EXPECT_EQ(run.robot.messages_cut, 0u);
+  EXPECT_EQ(sum.link.lost, 0u);
+  EXPECT_FALSE(run.events.lost);
+  // The last record left at t = 1 - h; the monitor stops at the third sample without a newer
+  // one, t = 1 + 2h, plus the samples a late record can add (the stop is counted in
+  // samples, paced by EGM, so a late PC does not move it).
+  EXPECT_GT(sum.cycle_time_s, 1.0 + 1.5 * h);
+  EXPECT_LT(sum.cycle_time_s, 1.0 + 10 * h);
+  // One sample per accepted message; the one whose sample stopped the task is unanswered.
+  EXPECT_EQ(static_cast<std::uint64_t>(sum.samples) + 1 + run.events.start_messages + sum.link.skipped, sum.link.received);
+  EXPECT_GE(run.robot.zero_answers, 1u);        // the safe stop's q̇ = 0
+  EXPECT_LT(run.robot.final_speed, 1e-4);       // rad/s: the servo has followed it
+  EXPECT_LT(run.robot.max_insertion_depth_mm, 1.0);  // stopped in the approach, far from the hole
 }
 
 }  // namespace
