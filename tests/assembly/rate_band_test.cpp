@@ -12,6 +12,8 @@
 #include <quatasc/sim/estop_scene.hpp>
 #include <quatasc/solvers/registry/registry.hpp>
 
+#include "support/text_inputs.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -57,12 +59,7 @@ states:
 }
 
 std::string error_of(const std::string& text) {
-  try {
-    parse(text);
-  } catch (const qa::TaskFileError& e) {
-    return e.what();
-  }
-  return "no error";
+  return quatasc::test::error_of<qa::TaskFileError>([&] { parse(text); });
 }
 
 TEST(RateBand, TaskFileKeysReachTheCommands) {

@@ -8,6 +8,7 @@
 #include <quatasc/assembly/task_file.hpp>
 
 #include "support/counting_allocator.hpp"
+#include "support/text_inputs.hpp"
 
 #include <gtest/gtest.h>
 
@@ -78,12 +79,7 @@ const std::string kSpiral =
     "    pattern: {spiral: {outputs: [x, y], pitch: 0.0015, max_radius: 0.006, speed: 0.005}}\n";
 
 std::string error_of(const std::string& text) {
-  try {
-    parse(text);
-  } catch (const qa::TaskFileError& e) {
-    return e.what();
-  }
-  return "no error";
+  return quatasc::test::error_of<qa::TaskFileError>([&] { parse(text); });
 }
 
 }  // namespace

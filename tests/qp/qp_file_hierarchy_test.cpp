@@ -3,6 +3,8 @@
 
 #include <quatasc/qp/qp_file.hpp>
 
+#include "support/text_inputs.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -47,19 +49,10 @@ qp::QpFile parse(const std::string& text) {
   return qp::parse_qp(in, "H1.qp");
 }
 
-std::string replace(std::string text, const std::string& from, const std::string& to) {
-  const auto at = text.find(from);
-  EXPECT_NE(at, std::string::npos) << from;
-  return text.replace(at, from.size(), to);
-}
+using test::replace_first;
 
 std::string error_of(const std::string& text) {
-  try {
-    parse(text);
-  } catch (const std::runtime_error& e) {
-    return e.what();
-  }
-  return "no error";
+  return test::error_of<std::runtime_error>([&] { parse(text); });
 }
 
 TEST(QpFileHierarchy, ParsesPriorityAndLevelResiduals) {
@@ -72,10 +65,10 @@ TEST(QpFileHierarchy, ParsesPriorityAndLevelResiduals) {
   EXPECT_EQ(f.level_residuals[1], 0.0);
   EXPECT_EQ(f.objective, 4.25);
   // Both optional: a file without them is an ordinary QP, with priority but no residuals too.
-  const qp::QpFile plain = parse(replace(replace(kHier, "priority\n0 0 1 2 2\n", ""), "level_residuals 1 0\n", ""));
+  const qp::QpFile plain = parse(replace_first(replace_first(kHier, "priority\n0 0 1 2 2\n", ""), "level_residuals 1 0\n", ""));
   EXPECT_FALSE(plain.has_priority);
   EXPECT_EQ(plain.level_residuals.size(), 0);
-  const qp::QpFile no_residuals = parse(replace(kHier, "level_residuals 1 0\n", ""));
+  const qp::QpFile no_residuals = parse(replace_first(kHier, "level_residuals 1 0\n", ""));
   EXPECT_TRUE(no_residuals.has_priority);
   EXPECT_EQ(no_residuals.level_residuals.size(), 0);
 }
@@ -143,30 +136,30 @@ TEST(QpFileHierarchy, MalformedPrioritySectionsNameFileLineAndField) {
     std::string text, message;
   };
   const std::vector<Case> cases = {
-      {"too few levels", replace(kHier, "0 0 1 2 2\n", "0 0 1 2\n"), "H1.qp:23: priority: expected 5 levels (one per row), got 4"},
-      {"negative level", replace(kHier, "0 0 1 2 2\n", "0 0 -1 2 2\n"),
+      {"too few levels", replace_first(kHier, "0 0 1 2 2\n", "0 0 1 2\n"), "H1.qp:23: priority: expected 5 levels (one per row), got 4"},
+      {"negative level", replace_first(kHier, "0 0 1 2 2\n", "0 0 -1 2 2\n"),
        "H1.qp:23: priority[2]: level -1 outside [0, 1000] (0 hard, k >= 1 soft level k)"},
-      {"not an integer", replace(kHier, "0 0 1 2 2\n", "0 0 1.5 2 2\n"), "H1.qp:23: priority[2]: expected an integer, got '1.5'"},
-      {"huge level", replace(kHier, "0 0 1 2 2\n", "0 0 1 2 99999\n"),
+      {"not an integer", replace_first(kHier, "0 0 1 2 2\n", "0 0 1.5 2 2\n"), "H1.qp:23: priority[2]: expected an integer, got '1.5'"},
+      {"huge level", replace_first(kHier, "0 0 1 2 2\n", "0 0 1 2 99999\n"),
        "H1.qp:23: priority[4]: level 99999 outside [0, 1000] (0 hard, k >= 1 soft level k)"},
-      {"priority with a value", replace(kHier, "priority\n", "priority 2\n"),
+      {"priority with a value", replace_first(kHier, "priority\n", "priority 2\n"),
        "H1.qp:22: priority: expected 'priority' alone on its line, got 'priority 2'"},
       {"truncated after priority", kHier.substr(0, kHier.find("0 0 1 2 2")),
        "H1.qp:23: priority: unexpected end of file, expected a line of 5 levels"},
-      {"priority before u", replace(replace(kHier, "priority\n0 0 1 2 2\n", ""), "u\n", "priority\n0 0 1 2 2\nu\n"),
+      {"priority before u", replace_first(replace_first(kHier, "priority\n0 0 1 2 2\n", ""), "u\n", "priority\n0 0 1 2 2\nu\n"),
        "H1.qp:20: u: expected 'u', got 'priority'"},
-      {"residuals without priority", replace(kHier, "priority\n0 0 1 2 2\n", ""),
+      {"residuals without priority", replace_first(kHier, "priority\n0 0 1 2 2\n", ""),
        "H1.qp:23: level_residuals: only allowed in a file with a 'priority' section"},
-      {"too few residuals", replace(kHier, "level_residuals 1 0", "level_residuals 1"),
+      {"too few residuals", replace_first(kHier, "level_residuals 1 0", "level_residuals 1"),
        "H1.qp:25: level_residuals: expected 2 values (one per level 1..2), got 1"},
-      {"negative residual", replace(kHier, "level_residuals 1 0", "level_residuals 1 -0.5"),
+      {"negative residual", replace_first(kHier, "level_residuals 1 0", "level_residuals 1 -0.5"),
        "H1.qp:25: level_residuals[1]: a sum of squares cannot be negative, got '-0.5'"},
-      {"inf residual", replace(kHier, "level_residuals 1 0", "level_residuals inf 0"),
+      {"inf residual", replace_first(kHier, "level_residuals 1 0", "level_residuals inf 0"),
        "H1.qp:25: level_residuals[0]: expected a finite number, got 'inf'"},
-      {"NaN residual", replace(kHier, "level_residuals 1 0", "level_residuals 1 nan"),
+      {"NaN residual", replace_first(kHier, "level_residuals 1 0", "level_residuals 1 nan"),
        "H1.qp:25: level_residuals[1]: NaN is not allowed"},
       {"content after residuals", kHier + "x\n", "H1.qp:26: level_residuals: unexpected content after the last section: 'x'"},
-      {"residuals before objective", replace(replace(kHier, "level_residuals 1 0\n", ""), "objective 4.25\n",
+      {"residuals before objective", replace_first(replace_first(kHier, "level_residuals 1 0\n", ""), "objective 4.25\n",
                                              "level_residuals 1 0\nobjective 4.25\n"),
        "H1.qp:24: objective: expected 'objective <value>', got 'level_residuals 1 0'"},
   };

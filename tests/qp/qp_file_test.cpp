@@ -3,6 +3,8 @@
 
 #include <quatasc/qp/qp_file.hpp>
 
+#include "support/text_inputs.hpp"
+
 #include <gtest/gtest.h>
 
 #include <fstream>
@@ -53,19 +55,10 @@ qp::QpFile parse(const std::string& text) {
   return qp::parse_qp(in, "HS21.qp");
 }
 
-std::string replace(std::string text, const std::string& from, const std::string& to) {
-  const auto at = text.find(from);
-  EXPECT_NE(at, std::string::npos) << from;
-  return text.replace(at, from.size(), to);
-}
+using test::replace_first;
 
 std::string error_of(const std::string& text) {
-  try {
-    parse(text);
-  } catch (const std::runtime_error& e) {
-    return e.what();
-  }
-  return "no error";
+  return test::error_of<std::runtime_error>([&] { parse(text); });
 }
 
 TEST(QpFile, ParsesTheInlineHs21) {
@@ -89,7 +82,7 @@ TEST(QpFile, ParsesTheInlineHs21) {
 TEST(QpFile, ObjectiveInfMarksAnInfeasibleReference) {
   EXPECT_FALSE(parse(kHs21).reference_infeasible());
   for (const char* spelling : {"inf", "+inf", "INF", "infinity"}) {
-    const qp::QpFile f = parse(replace(kHs21, "objective -99.96", std::string("objective ") + spelling));
+    const qp::QpFile f = parse(replace_first(kHs21, "objective -99.96", std::string("objective ") + spelling));
     EXPECT_TRUE(f.reference_infeasible()) << spelling;
     EXPECT_EQ(f.objective, qp::kInf) << spelling;
   }
@@ -100,15 +93,15 @@ TEST(QpFile, ObjectiveInfMarksAnInfeasibleReference) {
 }
 
 TEST(QpFile, MalformedObjectiveStillNamesFileLineAndField) {
-  EXPECT_EQ(error_of(replace(kHs21, "objective -99.96", "objective -inf")),
+  EXPECT_EQ(error_of(replace_first(kHs21, "objective -99.96", "objective -inf")),
             "HS21.qp:21: objective: -inf is not allowed; 'objective inf' marks an infeasible problem, otherwise give "
             "a finite value");
-  EXPECT_EQ(error_of(replace(kHs21, "objective -99.96", "objective nan")), "HS21.qp:21: objective: NaN is not allowed");
-  EXPECT_EQ(error_of(replace(kHs21, "objective -99.96", "objective infeasible")),
+  EXPECT_EQ(error_of(replace_first(kHs21, "objective -99.96", "objective nan")), "HS21.qp:21: objective: NaN is not allowed");
+  EXPECT_EQ(error_of(replace_first(kHs21, "objective -99.96", "objective infeasible")),
             "HS21.qp:21: objective: expected a number, got 'infeasible'");
-  EXPECT_EQ(error_of(replace(kHs21, "objective -99.96", "objective 1e999")),
+  EXPECT_EQ(error_of(replace_first(kHs21, "objective -99.96", "objective 1e999")),
             "HS21.qp:21: objective: expected a finite number, got '1e999'");
-  EXPECT_EQ(error_of(replace(kHs21, "objective -99.96", "objective inf 0")),
+  EXPECT_EQ(error_of(replace_first(kHs21, "objective -99.96", "objective inf 0")),
             "HS21.qp:21: objective: expected 'objective <value>', got 'objective inf 0'");
 }
 
@@ -142,7 +135,7 @@ TEST(QpFile, ConversionSplitsEqualitiesBoundsAndRows) {
   EXPECT_EQ(rows.dimensions(), (qp::Dimensions{2, 0, 3}));
   EXPECT_EQ(rows.l[0], -qp::kInf);
   // A negative single coefficient swaps the sides: −2 x₁ ∈ [−4, 6] → x₁ ∈ [−3, 2].
-  const qp::Problem neg = qp::to_problem(parse(replace(replace(replace(kHs21, "2 1 1.0", "2 1 -2.0"),
+  const qp::Problem neg = qp::to_problem(parse(replace_first(replace_first(replace_first(kHs21, "2 1 1.0", "2 1 -2.0"),
                                                                   "10.0 2.0 -50.0", "10.0 2.0 -4.0"),
                                                           "inf 50.0 50.0", "inf 50.0 6.0")));
   EXPECT_EQ(neg.l[1], -3.0);
@@ -170,26 +163,26 @@ struct Malformed {
 
 TEST(QpFile, MalformedFilesNameFileLineAndField) {
   const std::vector<Malformed> cases = {
-      {"wrong token count", replace(kHs21, "0 0 0.02", "0 0"), "HS21.qp:7: P entry: expected 'i j value', got '0 0'"},
-      {"bad integer", replace(kHs21, "0 0 0.02", "0 x 0.02"), "HS21.qp:7: P entry column: expected an integer, got 'x'"},
-      {"bad number", replace(kHs21, "1 1 2.0", "1 1 2.0.1"), "HS21.qp:8: P entry value: expected a number, got '2.0.1'"},
-      {"count too large", replace(kHs21, "P 2", "P 3"), "HS21.qp:9: P entry: expected 'i j value', got 'q'"},
-      {"count impossible", replace(kHs21, "P 2", "P 4"), "HS21.qp:6: P: entry count 4 outside [0, 3]"},
-      {"negative count", replace(kHs21, "A 4", "A -1"), "HS21.qp:12: A: entry count -1 outside [0, 6]"},
-      {"column out of range", replace(kHs21, "1 1 2.0", "1 2 2.0"), "HS21.qp:8: P entry: column index 2 outside [0, 2)"},
-      {"row out of range", replace(kHs21, "2 1 1.0", "3 1 1.0"), "HS21.qp:16: A entry: row index 3 outside [0, 3)"},
-      {"lower triangle", replace(kHs21, "1 1 2.0", "1 0 2.0"),
+      {"wrong token count", replace_first(kHs21, "0 0 0.02", "0 0"), "HS21.qp:7: P entry: expected 'i j value', got '0 0'"},
+      {"bad integer", replace_first(kHs21, "0 0 0.02", "0 x 0.02"), "HS21.qp:7: P entry column: expected an integer, got 'x'"},
+      {"bad number", replace_first(kHs21, "1 1 2.0", "1 1 2.0.1"), "HS21.qp:8: P entry value: expected a number, got '2.0.1'"},
+      {"count too large", replace_first(kHs21, "P 2", "P 3"), "HS21.qp:9: P entry: expected 'i j value', got 'q'"},
+      {"count impossible", replace_first(kHs21, "P 2", "P 4"), "HS21.qp:6: P: entry count 4 outside [0, 3]"},
+      {"negative count", replace_first(kHs21, "A 4", "A -1"), "HS21.qp:12: A: entry count -1 outside [0, 6]"},
+      {"column out of range", replace_first(kHs21, "1 1 2.0", "1 2 2.0"), "HS21.qp:8: P entry: column index 2 outside [0, 2)"},
+      {"row out of range", replace_first(kHs21, "2 1 1.0", "3 1 1.0"), "HS21.qp:16: A entry: row index 3 outside [0, 3)"},
+      {"lower triangle", replace_first(kHs21, "1 1 2.0", "1 0 2.0"),
        "HS21.qp:8: P entry: (1, 0) is below the diagonal; the upper triangle (i <= j) is expected"},
-      {"duplicate", replace(kHs21, "1 0 1.0", "0 0 1.0"), "HS21.qp:14: A entry: duplicate entry (0, 0)"},
-      {"NaN", replace(kHs21, "0.0 0.0\n", "0.0 nan\n"), "HS21.qp:10: q[1]: NaN is not allowed"},
-      {"inf in q", replace(kHs21, "0.0 0.0\n", "inf 0.0\n"), "HS21.qp:10: q[0]: expected a finite number, got 'inf'"},
-      {"NaN in P", replace(kHs21, "0 0 0.02", "0 0 NaN"), "HS21.qp:7: P entry value: NaN is not allowed"},
-      {"too few values", replace(kHs21, "0.0 0.0\n", "0.0\n"), "HS21.qp:10: q: expected 2 values, got 1"},
-      {"+inf lower", replace(kHs21, "10.0 2.0 -50.0", "inf 2.0 -50.0"), "HS21.qp:18: l[0]: +inf is not allowed here"},
-      {"l > u", replace(kHs21, "inf 50.0 50.0", "inf 1.0 50.0"), "HS21.qp:20: u[1]: l = 2.000000 > u = 1.000000"},
-      {"missing section", replace(kHs21, "r -100.0\n", ""), "HS21.qp:11: r: expected 'r <value>', got 'A 4'"},
-      {"misspelt key", replace(kHs21, "name HS21", "nom HS21"), "HS21.qp:3: name: expected 'name NAME', got 'nom HS21'"},
-      {"bad n", replace(kHs21, "n 2", "n 0"), "HS21.qp:4: n: variable count 0 outside [1, 20000]"},
+      {"duplicate", replace_first(kHs21, "1 0 1.0", "0 0 1.0"), "HS21.qp:14: A entry: duplicate entry (0, 0)"},
+      {"NaN", replace_first(kHs21, "0.0 0.0\n", "0.0 nan\n"), "HS21.qp:10: q[1]: NaN is not allowed"},
+      {"inf in q", replace_first(kHs21, "0.0 0.0\n", "inf 0.0\n"), "HS21.qp:10: q[0]: expected a finite number, got 'inf'"},
+      {"NaN in P", replace_first(kHs21, "0 0 0.02", "0 0 NaN"), "HS21.qp:7: P entry value: NaN is not allowed"},
+      {"too few values", replace_first(kHs21, "0.0 0.0\n", "0.0\n"), "HS21.qp:10: q: expected 2 values, got 1"},
+      {"+inf lower", replace_first(kHs21, "10.0 2.0 -50.0", "inf 2.0 -50.0"), "HS21.qp:18: l[0]: +inf is not allowed here"},
+      {"l > u", replace_first(kHs21, "inf 50.0 50.0", "inf 1.0 50.0"), "HS21.qp:20: u[1]: l = 2.000000 > u = 1.000000"},
+      {"missing section", replace_first(kHs21, "r -100.0\n", ""), "HS21.qp:11: r: expected 'r <value>', got 'A 4'"},
+      {"misspelt key", replace_first(kHs21, "name HS21", "nom HS21"), "HS21.qp:3: name: expected 'name NAME', got 'nom HS21'"},
+      {"bad n", replace_first(kHs21, "n 2", "n 0"), "HS21.qp:4: n: variable count 0 outside [1, 20000]"},
       {"truncated in A", kHs21.substr(0, kHs21.find("0 1 -1.0")),
        "HS21.qp:15: A entry: unexpected end of file, expected 'i j value' (entry 3 of 4)"},
       {"truncated before objective", kHs21.substr(0, kHs21.find("objective")),
@@ -199,7 +192,7 @@ TEST(QpFile, MalformedFilesNameFileLineAndField) {
   };
   for (const auto& c : cases) EXPECT_EQ(error_of(c.text), c.message) << c.what;
   // Comments and blank lines anywhere are fine.
-  EXPECT_NO_THROW(parse(replace(kHs21, "q\n", "\n# about q\nq\n")));
+  EXPECT_NO_THROW(parse(replace_first(kHs21, "q\n", "\n# about q\nq\n")));
 }
 
 TEST(QpFile, UnreadableFileNamesThePath) {
