@@ -25,6 +25,24 @@ Eigen::VectorXd joint_vector(const RobotModel& model, py::handle q) {
   return vector_arg(q, "q", model.dof(), keep);
 }
 
+// Loads without the GIL, then issues one UserWarning per warning of the load (with the GIL:
+// a warning filter set to "error" raises here, as Python code expects).
+template <class Load>
+std::shared_ptr<RobotModel> load_and_warn(bool strict, const Load& load) {
+  std::vector<std::string> warnings;
+  robot::UrdfOptions options;
+  options.strict = strict;
+  options.warnings = &warnings;
+  std::shared_ptr<RobotModel> model;
+  {
+    py::gil_scoped_release unlocked;
+    model = std::make_shared<RobotModel>(load(options));
+  }
+  for (const std::string& w : warnings)
+    if (PyErr_WarnEx(PyExc_UserWarning, w.c_str(), 1) != 0) throw py::error_already_set();
+  return model;
+}
+
 }  // namespace
 
 void bind_robot(py::module_& m) {
@@ -62,18 +80,24 @@ void bind_robot(py::module_& m) {
 
   m.def(
       "load_urdf",
-      [](const std::string& file, const std::string& base_link, const std::string& tip_link) {
-        return std::make_shared<RobotModel>(robot::load_urdf(file, base_link, tip_link));
+      [](const std::string& file, const std::string& base_link, const std::string& tip_link, bool strict) {
+        return load_and_warn(strict, [&](const robot::UrdfOptions& options) {
+          return robot::load_urdf(file, base_link, tip_link, options);
+        });
       },
-      py::arg("file"), py::arg("base_link"), py::arg("tip_link"), py::call_guard<py::gil_scoped_release>(),
+      py::arg("file"), py::arg("base_link"), py::arg("tip_link"), py::kw_only(), py::arg("strict") = false,
       "Loads the serial chain base_link -> tip_link of a URDF file (revolute, continuous, prismatic, fixed "
-      "joints). ValueError 'file:line: ...' for a file that cannot be used.");
+      "joints). An inertia that breaks the triangle inequality (as published robot descriptions often carry) "
+      "loads with a UserWarning 'file:line: link ...' naming the link; strict=True refuses it. ValueError "
+      "'file:line: ...' for a file that cannot be used (a negative mass or NaN always).");
   m.def(
       "load_urdf_string",
-      [](const std::string& xml, const std::string& base_link, const std::string& tip_link) {
-        return std::make_shared<RobotModel>(robot::load_urdf_string(xml, base_link, tip_link));
+      [](const std::string& xml, const std::string& base_link, const std::string& tip_link, bool strict) {
+        return load_and_warn(strict, [&](const robot::UrdfOptions& options) {
+          return robot::load_urdf_string(xml, base_link, tip_link, "<string>", options);
+        });
       },
-      py::arg("xml"), py::arg("base_link"), py::arg("tip_link"), py::call_guard<py::gil_scoped_release>(),
+      py::arg("xml"), py::arg("base_link"), py::arg("tip_link"), py::kw_only(), py::arg("strict") = false,
       "The same from URDF text.");
   m.def(
       "forward_kinematics",
