@@ -60,7 +60,7 @@ EstopScene prepare(const SceneConfig& c, const Eigen::Isometry3d& X_W_T, double 
     for (int k = 0; k < 2500; ++k) {
       Eigen::Isometry3d X = s.flange_pose();
       X.translation().z() -= 0.005 * s.control_period();
-      const SensorReading& r = s.step_flange(X);
+      const quatasc::task::WrenchReading& r = s.step_flange(X);
       const Eigen::Vector3d f_W = (s.flange_pose() * s.sensor_in_flange()).linear() * r.wrench.head<3>();
       if (f_W.z() >= press) break;
     }

@@ -70,7 +70,7 @@ class EgmPlant final : public assembly::Plant {
   assembly::PlantStatus next_sample() override;
   double time() const override { return time_; }
   const Eigen::VectorXd& q() const override { return client_.q(); }
-  const sim::SensorReading& sensor() const override { return reading_; }
+  const task::WrenchReading& sensor() const override { return reading_; }
   void command(const Eigen::VectorXd& qdot) override;
   const Eigen::VectorXd& metric_q() const override { return client_.q(); }
   const Eigen::VectorXd& metric_qdot() const override { return client_.qdot_sent(); }
@@ -94,7 +94,7 @@ class EgmPlant final : public assembly::Plant {
   hw::NetFtClient netft_;
   hw::LinkWatchdog watchdog_;
   std::unique_ptr<hw::UdpSocket> gripper_socket_;
-  sim::SensorReading reading_;
+  task::WrenchReading reading_;
   Clock::time_point t_created_, t0_;
   enum class TimeSource { kUnset, kRobot, kPc };
   TimeSource time_source_ = TimeSource::kUnset;

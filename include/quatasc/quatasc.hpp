@@ -42,6 +42,7 @@
 #include <quatasc/task/orientation_control.hpp>
 #include <quatasc/task/task.hpp>
 #include <quatasc/task/task_data.hpp>
+#include <quatasc/task/wrench_reading.hpp>
 
 // qp: problem, solution, status, solver interface, .qp files (quatasc::core)
 #include <quatasc/qp/hierarchy.hpp>

@@ -186,7 +186,7 @@ bool FaultInjector::active(std::size_t i, int k, double t) noexcept {
 
 void FaultInjector::tared(double t) noexcept { tare_time_ = t; }
 
-const sim::SensorReading& FaultInjector::sensor(int k, double t, const sim::SensorReading& in) noexcept {
+const task::WrenchReading& FaultInjector::sensor(int k, double t, const task::WrenchReading& in) noexcept {
   out_ = in;
   forced_ = qp::Status::kSolved;
   bool corrupted = false;

@@ -274,7 +274,7 @@ RunSummary run_on_plant(const RunOptions& o, Plant* external) {
     // The reading as the controller sees it (injected faults applied), checked before use:
     // a fault stops the task in this sample (the machine's update below then only
     // confirms the stop and the loop ends before any command reaches the servo).
-    const sim::SensorReading& reading = injector.sensor(k, t, plant.sensor());
+    const task::WrenchReading& reading = injector.sensor(k, t, plant.sensor());
     if (monitor.check(reading, k, t, machine.state()) != SensorFault::kNone) {
       if (o.verbose) std::fprintf(stderr, "  t = %6.3f s  %s\n", t, to_string(monitor.last_fault().fault));
       machine.request_safe_stop(t, monitor.last_fault().stop_reason);

@@ -58,7 +58,7 @@ SensorFault SensorMonitor::fail(SensorFault fault, int k, double t, int state, d
   return fault;
 }
 
-SensorFault SensorMonitor::check(const sim::SensorReading& reading, int k, double t, int state) noexcept {
+SensorFault SensorMonitor::check(const task::WrenchReading& reading, int k, double t, int state) noexcept {
   const Vector6d& w = reading.wrench;
   const double force = w.head<3>().norm();
   if (!w.allFinite() || !std::isfinite(reading.time))

@@ -19,7 +19,7 @@ class SimPlant final : public Plant {
   PlantStatus next_sample() override { return PlantStatus::kSample; }
   double time() const override { return scene_.time(); }
   const Eigen::VectorXd& q() const override { return scene_.q(); }
-  const sim::SensorReading& sensor() const override { return scene_.sensor(); }
+  const task::WrenchReading& sensor() const override { return scene_.sensor(); }
   void command(const Eigen::VectorXd& qdot) override { scene_.step(qdot); }
   const Eigen::VectorXd& metric_q() const override { return scene_.q(); }
   const Eigen::VectorXd& metric_qdot() const override { return scene_.qdot(); }

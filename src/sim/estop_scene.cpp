@@ -181,7 +181,7 @@ EstopScene::~EstopScene() = default;
 EstopScene::EstopScene(EstopScene&&) noexcept = default;
 EstopScene& EstopScene::operator=(EstopScene&&) noexcept = default;
 
-const SensorReading& EstopScene::step_flange(const Eigen::Isometry3d& X_W_F_end) {
+const task::WrenchReading& EstopScene::step_flange(const Eigen::Isometry3d& X_W_F_end) {
   Impl& m = *impl_;
   if (m.servo) {  // robot mode: the robot holds its last command
     step(m.servo->command());
@@ -209,7 +209,7 @@ Eigen::Isometry3d EstopScene::nominal_hole_pose() const { return sim::nominal_ho
 const Eigen::Isometry3d& EstopScene::nominal_grasp() const { return impl_->config.gripper.X_G_T_nominal; }
 const Eigen::Isometry3d& EstopScene::sensor_in_flange() const { return impl_->config.sensor.X_F_S; }
 const Eigen::Isometry3d& EstopScene::flange_pose() const { return impl_->X_W_F; }
-const SensorReading& EstopScene::sensor() const { return impl_->sensor.reading(); }
+const task::WrenchReading& EstopScene::sensor() const { return impl_->sensor.reading(); }
 const Eigen::VectorXd& EstopScene::q() const { return impl_->servo ? impl_->servo->q() : impl_->empty; }
 const Eigen::VectorXd& EstopScene::qdot() const { return impl_->servo ? impl_->servo->qdot() : impl_->empty; }
 const ServoModel* EstopScene::servo() const { return impl_->servo ? &*impl_->servo : nullptr; }

@@ -114,7 +114,7 @@ struct EstopScene::Impl {
   /// Run one control period: the flange pose for physics step s (1..substeps) comes from
   /// `flange_at(s)`.
   template <class FlangeAt>
-  const SensorReading& control_period(FlangeAt&& flange_at) {
+  const task::WrenchReading& control_period(FlangeAt&& flange_at) {
     sensor.begin_period();
     for (int s = 1; s <= substeps; ++s) physics_step(flange_at(s));
     return sensor.end_period(X_W_S().linear(), time);

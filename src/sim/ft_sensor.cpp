@@ -54,7 +54,7 @@ void ForceTorqueSensor::reset_filter(const Vector6d& raw_S) {
   filter_initialized_ = true;
 }
 
-const SensorReading& ForceTorqueSensor::end_period(const Eigen::Matrix3d& R_WS, double time) {
+const task::WrenchReading& ForceTorqueSensor::end_period(const Eigen::Matrix3d& R_WS, double time) {
   out_.time = time;
   if (count_ == 0) return out_;
   const Vector6d raw = sum_ / static_cast<double>(count_);

@@ -26,8 +26,8 @@ const TaskSpec& estop_spec() {
   return spec;
 }
 
-sim::SensorReading reading(double time, double fz = 0.0) {
-  sim::SensorReading r;
+task::WrenchReading reading(double time, double fz = 0.0) {
+  task::WrenchReading r;
   r.time = time;
   r.wrench << 0.1, -0.2, fz, 0.01, 0.02, -0.01;
   return r;
@@ -53,7 +53,7 @@ TEST_F(MonitorFixture, NonFiniteAndInvalidReadingsAreFaultsAtOnce) {
     for (int component = 0; component < 6; ++component) {
       SensorMonitor m({}, 50.0, machine);
       EXPECT_EQ(m.check(reading(0.0), 0, 0.0, search), SensorFault::kNone);
-      sim::SensorReading r = reading(kH);
+      task::WrenchReading r = reading(kH);
       r.wrench[component] = bad;
       EXPECT_EQ(m.check(r, 1, kH, search), SensorFault::kNonFinite) << component;
       EXPECT_EQ(m.first_fault().sample, 1);
@@ -61,7 +61,7 @@ TEST_F(MonitorFixture, NonFiniteAndInvalidReadingsAreFaultsAtOnce) {
     }
   }
   SensorMonitor m({}, 50.0, machine);
-  sim::SensorReading r = reading(std::nan(""));
+  task::WrenchReading r = reading(std::nan(""));
   EXPECT_EQ(m.check(r, 0, 0.0, search), SensorFault::kNonFinite);
   SensorMonitor m2({}, 50.0, machine);
   r = reading(0.0);
@@ -111,7 +111,7 @@ TEST_F(MonitorFixture, SpikesAgainstTheBoundsAndTheForceLimit) {
   EXPECT_EQ(big.first_fault().stop_reason, StopReason::kForceLimit);
 
   SensorMonitor torque({}, 50.0, machine);
-  sim::SensorReading r = reading(0.0);
+  task::WrenchReading r = reading(0.0);
   EXPECT_EQ(torque.check(r, 0, 0.0, centre), SensorFault::kNone);
   r.time = kH;
   r.wrench[4] += 10.5;
@@ -219,16 +219,16 @@ TEST(FaultInjection, EachSensorKindOnTheSamplesItCovers) {
                      parse_fault_spec("spike@0.012,magnitude=7,axis=4"), parse_fault_spec("stale@0.016,samples=2")},
                     kH);
   EXPECT_FALSE(inj.has_solver_faults());
-  const sim::SensorReading r0 = reading(0.0, 1.0);
+  const task::WrenchReading r0 = reading(0.0, 1.0);
   EXPECT_EQ(inj.sensor(0, 0.0, r0).wrench, r0.wrench);
   EXPECT_TRUE(inj.sensor(1, kH, reading(kH)).wrench.array().isNaN().all());
-  const sim::SensorReading& inf = inj.sensor(2, 2 * kH, reading(2 * kH));
+  const task::WrenchReading& inf = inj.sensor(2, 2 * kH, reading(2 * kH));
   EXPECT_TRUE(std::isinf(inf.wrench[2]));
   EXPECT_TRUE(std::isfinite(inf.wrench[0]));
   EXPECT_NEAR(inj.sensor(3, 3 * kH, reading(3 * kH)).wrench[4], 0.02 + 7.0, 1e-12);
   // Stale: samples 4 and 5 repeat sample 3's reading (stamp included), sample 6 is fresh.
   EXPECT_EQ(inj.sensor(4, 4 * kH, reading(4 * kH, 9.0)).time, 3 * kH);
-  const sim::SensorReading& stale = inj.sensor(5, 5 * kH, reading(5 * kH, 9.0));
+  const task::WrenchReading& stale = inj.sensor(5, 5 * kH, reading(5 * kH, 9.0));
   EXPECT_EQ(stale.time, 3 * kH);
   EXPECT_NEAR(stale.wrench[4], 7.02, 1e-12);
   EXPECT_EQ(inj.sensor(6, 6 * kH, reading(6 * kH, 9.0)).time, 6 * kH);
@@ -305,7 +305,7 @@ TEST(FaultInjection, PerSampleCallsDoNotAllocate) {
   int faults = 0;
   test::AllocationCounter counter;
   for (int k = 0; k < 1000; ++k) {
-    const sim::SensorReading& r = inj.sensor(k, k * kH, reading(k * kH));
+    const task::WrenchReading& r = inj.sensor(k, k * kH, reading(k * kH));
     if (monitor.check(r, k, k * kH, search) != SensorFault::kNone) ++faults;
     if (k == 500) {
       monitor.tared();

@@ -20,7 +20,7 @@ TEST(Allocation, SteadyContactPeriodsDoNotAllocate) {
   EstopScene s(c, testing::flange_for_tip_nominal(c, X_W_T, c.gripper.X_G_T_nominal), no_uncertainty(3));
   Eigen::Isometry3d down = s.flange_pose();
   down.translation().z() -= 0.003;
-  testing::move_flange(s, down, 0.01, [](const SensorReading&) { return true; });
+  testing::move_flange(s, down, 0.01, [](const task::WrenchReading&) { return true; });
   testing::hold(s, 0.1);  // warm-up in contact
   GroundTruth g;
   s.ground_truth(g);

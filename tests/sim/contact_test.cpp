@@ -28,7 +28,7 @@ Eigen::Vector3d mean_force_W(EstopScene& s, double seconds, Eigen::Vector3d* tor
   Eigen::Vector3d f = Eigen::Vector3d::Zero(), t = Eigen::Vector3d::Zero();
   const Eigen::Isometry3d X = s.flange_pose();
   for (int k = 0; k < n; ++k) {
-    const SensorReading& r = s.step_flange(X);
+    const task::WrenchReading& r = s.step_flange(X);
     f += force_W(s, r);
     t += torque_W(s, r);
   }
@@ -56,7 +56,7 @@ PressResult static_press(const SceneConfig& c, double delta) {
   Eigen::Isometry3d contact = flange_for_tip(s, upright_tip(X_W_C, spot));
   Eigen::Isometry3d target = contact;
   target.translation().z() -= delta;
-  EXPECT_TRUE(move_flange(s, target, 0.005, [](const SensorReading&) { return true; }));
+  EXPECT_TRUE(move_flange(s, target, 0.005, [](const task::WrenchReading&) { return true; }));
   hold(s, 0.3);
   PressResult r;
   r.f_W = mean_force_W(s, 0.1);
@@ -130,7 +130,7 @@ InsertionLog aligned_insertion(const SceneConfig& c, double stop_force) {
   bool head_touched = false;
   Eigen::Isometry3d target = s.flange_pose();
   target.translation().z() -= 0.030;
-  auto watch = [&](const SensorReading& r) {
+  auto watch = [&](const task::WrenchReading& r) {
     const Eigen::Vector3d f = force_W(s, r);
     const double lateral = f.head<2>().norm();
     const GroundTruth g = s.ground_truth();
@@ -191,7 +191,7 @@ TEST(Contact, TiltedApproachSingleRimContactNormalAndFrictionCone) {
 
   Eigen::Isometry3d target = s.flange_pose();
   target.translation() -= 0.015 * zH;
-  EXPECT_FALSE(move_flange(s, target, 0.005, [&](const SensorReading& rd) { return force_W(s, rd).dot(zH) < 10.0; }))
+  EXPECT_FALSE(move_flange(s, target, 0.005, [&](const task::WrenchReading& rd) { return force_W(s, rd).dot(zH) < 10.0; }))
       << "never reached 10 N";
   hold(s, 0.1);
   const GroundTruth g = s.ground_truth();
@@ -239,9 +239,9 @@ TEST(Contact, ReleasedButtonStaysPut) {
   // Quickly most of the way in (no contact: aligned within the clearance), then 10 mm/s.
   Eigen::Isometry3d target = s.flange_pose();
   target.translation().z() -= 0.018;
-  ASSERT_TRUE(move_flange(s, target, 0.020, [](const SensorReading&) { return true; }));
+  ASSERT_TRUE(move_flange(s, target, 0.020, [](const task::WrenchReading&) { return true; }));
   target.translation().z() -= 0.012;
-  move_flange(s, target, 0.010, [&](const SensorReading& r) { return force_W(s, r).z() < 2.0; });
+  move_flange(s, target, 0.010, [&](const task::WrenchReading& r) { return force_W(s, r).z() < 2.0; });
   hold(s, 0.2);
   ASSERT_NEAR(s.ground_truth().insertion_depth, c.button.body_length, 2e-4);
 
@@ -251,7 +251,7 @@ TEST(Contact, ReleasedButtonStaysPut) {
   const GroundTruth g0 = s.ground_truth();
   const Eigen::Vector3d head_point(0.5 * c.button.head_diameter, 0, c.button.body_length + c.button.head_length);
   double drift = 0.0;
-  auto track = [&](const SensorReading&) {
+  auto track = [&](const task::WrenchReading&) {
     const GroundTruth g = s.ground_truth();
     drift = std::max(drift, (g.X_W_T.translation() - g0.X_W_T.translation()).norm());
     drift = std::max(drift, (g.X_W_T * head_point - g0.X_W_T * head_point).norm());

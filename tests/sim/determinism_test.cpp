@@ -33,7 +33,7 @@ Log run(std::uint64_t seed) {
   const Eigen::Isometry3d X_W_T = pose(X_W_C.linear(), X_W_C * Eigen::Vector3d(-0.03, 0.0, 0.002));
   EstopScene s(c, testing::flange_for_tip_nominal(c, X_W_T, c.gripper.X_G_T_nominal), u);
   Log log;
-  auto record = [&](const SensorReading& r) {
+  auto record = [&](const task::WrenchReading& r) {
     log.values.push_back(r.time);
     for (int i = 0; i < 6; ++i) log.values.push_back(r.wrench[i]);
     log.values.push_back(r.valid ? 1.0 : 0.0);

@@ -26,7 +26,7 @@ Vector6d v6(double a, double b, double c, double d, double e, double f) {
   return v;
 }
 
-const SensorReading& period(ForceTorqueSensor& s, const Vector6d& raw, int substeps = 8,
+const task::WrenchReading& period(ForceTorqueSensor& s, const Vector6d& raw, int substeps = 8,
                             const Eigen::Matrix3d& R = Eigen::Matrix3d::Identity()) {
   s.begin_period();
   for (int i = 0; i < substeps; ++i) s.accumulate(raw);
@@ -53,7 +53,7 @@ TEST(FtSensor, FirstOrderLowPassAndBias) {
   s.tare(Eigen::Matrix3d::Identity());
   EXPECT_TRUE(period(s, Vector6d::Zero()).wrench.isApprox(c.bias, 1e-15));  // bias survives the tare
   const Vector6d step = v6(10, 0, 0, 0, 0, 1);
-  SensorReading r;
+  task::WrenchReading r;
   for (int k = 0; k < 5; ++k) r = period(s, step);  // 5 periods = 20 ms = τ
   const double expect = 1 - std::pow(std::exp(-kH / 0.02), 5);  // = 1 − e^(−1)
   EXPECT_NEAR(expect, 1 - std::exp(-1.0), 1e-12);
@@ -128,7 +128,7 @@ TEST(FtSensor, NonFiniteInputKeepsTheLastValidReading) {
   EXPECT_TRUE(period(s, good).valid);
   Vector6d bad = good;
   bad[2] = std::numeric_limits<double>::quiet_NaN();
-  const SensorReading& r = period(s, bad);
+  const task::WrenchReading& r = period(s, bad);
   EXPECT_FALSE(r.valid);
   EXPECT_EQ(r.wrench, good);
   EXPECT_TRUE(period(s, good).valid);

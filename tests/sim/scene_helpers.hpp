@@ -114,7 +114,7 @@ bool move_flange(EstopScene& s, const Eigen::Isometry3d& target, double speed, F
   const Eigen::Quaterniond q0(X0.linear()), q1(target.linear());
   for (int k = 1; k <= n; ++k) {
     const double f = static_cast<double>(k) / n;
-    const SensorReading& r =
+    const task::WrenchReading& r =
         s.step_flange(pose(q0.slerp(f, q1).toRotationMatrix(), (1 - f) * X0.translation() + f * target.translation()));
     if (!per_period(r)) return false;
   }
@@ -122,10 +122,10 @@ bool move_flange(EstopScene& s, const Eigen::Isometry3d& target, double speed, F
 }
 
 /// The reading's force / torque expressed in the world.
-inline Eigen::Vector3d force_W(const EstopScene& s, const SensorReading& r) {
+inline Eigen::Vector3d force_W(const EstopScene& s, const task::WrenchReading& r) {
   return (s.flange_pose() * s.sensor_in_flange()).linear() * r.wrench.head<3>();
 }
-inline Eigen::Vector3d torque_W(const EstopScene& s, const SensorReading& r) {
+inline Eigen::Vector3d torque_W(const EstopScene& s, const task::WrenchReading& r) {
   return (s.flange_pose() * s.sensor_in_flange()).linear() * r.wrench.tail<3>();
 }
 

@@ -29,7 +29,7 @@
 
 #include <quatasc/controller/controller.hpp>
 #include <quatasc/qp/solver.hpp>
-#include <quatasc/sim/ft_sensor.hpp>
+#include <quatasc/task/wrench_reading.hpp>
 
 #include <string>
 #include <vector>
@@ -94,7 +94,7 @@ class FaultInjector {
   /// sees: `in` with this sample's sensor faults applied (a reference into the injector,
   /// valid until the next call). Also fixes this sample's forced solver status. Call once
   /// per sample, k = 0, 1, 2, …
-  const sim::SensorReading& sensor(int k, double t, const sim::SensorReading& in) noexcept;
+  const task::WrenchReading& sensor(int k, double t, const task::WrenchReading& in) noexcept;
   /// The task tared the sensor at time `t` [s]: a drift restarts from zero.
   void tared(double t) noexcept;
 
@@ -121,8 +121,8 @@ class FaultInjector {
   int forced_samples_ = 0;
   int corrupted_samples_ = 0;
   double tare_time_ = -1.0;  // last tare [s]; −1: none
-  sim::SensorReading last_out_;   // the reading delivered at the previous sample
-  sim::SensorReading out_;
+  task::WrenchReading last_out_;   // the reading delivered at the previous sample
+  task::WrenchReading out_;
   bool have_last_ = false;
 };
 

@@ -10,7 +10,7 @@
 /// then the runner reads time(), q(), sensor(), then command(q̇) (a simulation advances one
 /// control period). Every call after configuration is allocation-free and does not throw.
 
-#include <quatasc/sim/ft_sensor.hpp>
+#include <quatasc/task/wrench_reading.hpp>
 
 #include <Eigen/Core>
 
@@ -43,7 +43,7 @@ class Plant {
   /// The sample's time since the start [s], measured joint positions [rad] and wrench reading.
   virtual double time() const = 0;
   virtual const Eigen::VectorXd& q() const = 0;
-  virtual const sim::SensorReading& sensor() const = 0;
+  virtual const task::WrenchReading& sensor() const = 0;
   /// Sends the sample's joint velocity command [rad/s] (a simulation advances one period).
   virtual void command(const Eigen::VectorXd& qdot) = 0;
   /// The joint positions and velocities the run's motion and energy metrics take after

@@ -5,7 +5,7 @@
 /// tools may record extra signals. The references are valid only during the call.
 
 #include <quatasc/controller/controller.hpp>
-#include <quatasc/sim/ft_sensor.hpp>
+#include <quatasc/task/wrench_reading.hpp>
 
 #include <Eigen/Core>
 
@@ -22,7 +22,7 @@ struct SampleView {
   double time = 0.0;                             ///< t [s] at the start of the sample
   int state = -1;                                ///< state machine state of the sample
   const Eigen::VectorXd* q = nullptr;            ///< measured joint positions [rad]
-  const sim::SensorReading* reading = nullptr;   ///< the reading the controller used (faults injected)
+  const task::WrenchReading* reading = nullptr;  ///< the reading the controller used (faults injected)
   const controller::ControlStep* step = nullptr;  ///< step->qdot is what the servo is sent [rad/s]
   const sim::EstopScene* scene = nullptr;        ///< ground truth (EstopScene::ground_truth) for tests; null for a robot over the network
 };

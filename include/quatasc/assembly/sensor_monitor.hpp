@@ -43,7 +43,7 @@
 /// Configuration (constructor) may allocate and throw; check() neither allocates nor throws.
 
 #include <quatasc/assembly/state_machine.hpp>
-#include <quatasc/sim/ft_sensor.hpp>
+#include <quatasc/task/wrench_reading.hpp>
 
 #include <string>
 #include <vector>
@@ -103,7 +103,7 @@ class SensorMonitor {
   /// One sample: `reading` as the controller will see it, sample index `k`, time `t` [s],
   /// the machine's current state. Returns this sample's fault (kNone if usable); the first
   /// fault of the run is kept in first_fault().
-  SensorFault check(const sim::SensorReading& reading, int k, double t, int state) noexcept;
+  SensorFault check(const task::WrenchReading& reading, int k, double t, int state) noexcept;
   /// The task tared the sensor: the next reading is not compared with the previous one.
   void tared() noexcept;
 

@@ -98,7 +98,7 @@ struct GroundTruth {
 
 /// Result of one control period in robot mode (references into the scene's workspace).
 struct StepResult {
-  const SensorReading* sensor = nullptr;   ///< the period's sensor reading
+  const task::WrenchReading* sensor = nullptr;   ///< the period's sensor reading
   const Eigen::VectorXd* q = nullptr;      ///< measured joint positions at the end [rad]
   const Eigen::VectorXd* qdot = nullptr;   ///< measured joint velocities at the end [rad/s]
   CommandStatus command_status = CommandStatus::kAccepted;
@@ -137,7 +137,7 @@ class EstopScene {
   /// Flange mode: one control period moving the flange from its current pose to X_W_F_end
   /// (position linear, orientation slerp, per physics step). In robot mode it is ignored
   /// and the robot holds its command. Returns the period's sensor reading.
-  const SensorReading& step_flange(const Eigen::Isometry3d& X_W_F_end);
+  const task::WrenchReading& step_flange(const Eigen::Isometry3d& X_W_F_end);
 
   /// State 6: the gripper lets the button go; it stays where it is. Idempotent.
   void release();
@@ -157,7 +157,7 @@ class EstopScene {
   /// Current flange pose in W (the robot's own kinematics).
   const Eigen::Isometry3d& flange_pose() const;
   /// Last sensor reading.
-  const SensorReading& sensor() const;
+  const task::WrenchReading& sensor() const;
   /// Measured q, q̇ (robot mode; empty in flange mode).
   const Eigen::VectorXd& q() const;
   const Eigen::VectorXd& qdot() const;

@@ -21,23 +21,12 @@
 /// Allocation-free after construction; never throws after construction.
 
 #include <quatasc/sim/scene_config.hpp>
+#include <quatasc/task/wrench_reading.hpp>
 
 #include <cstdint>
 #include <random>
 
 namespace quatasc::sim {
-
-/// One control-period output of the sensor.
-struct SensorReading {
-  /// Wrench the environment exerts on the tool: (force; torque about S's origin), in S
-  /// [N; N m]; tared, filtered, compensated, with bias and noise.
-  Vector6d wrench = Vector6d::Zero();
-  /// Time at the end of the averaging window [s].
-  double time = 0.0;
-  /// False when the physics delivered a non-finite wrench this period; `wrench` then
-  /// repeats the last valid output.
-  bool valid = true;
-};
 
 /// Deterministic normal variates: std::mt19937_64 (bit-exact by the standard) and a
 /// Box–Muller transform written here, because std::normal_distribution's algorithm is
@@ -65,7 +54,7 @@ class ForceTorqueSensor {
   void accumulate(const Vector6d& raw_S);
   /// Close the period: average, filter, compensate, add bias and noise. R_WS is the
   /// sensor's orientation at the end of the period.
-  const SensorReading& end_period(const Eigen::Matrix3d& R_WS, double time);
+  const task::WrenchReading& end_period(const Eigen::Matrix3d& R_WS, double time);
 
   /// Tare at the current filtered value and orientation (see the file comment).
   void tare(const Eigen::Matrix3d& R_WS);
@@ -74,7 +63,7 @@ class ForceTorqueSensor {
   /// Reset the filter state to `raw_S` (used after settling, before the first tare).
   void reset_filter(const Vector6d& raw_S);
 
-  const SensorReading& reading() const { return out_; }
+  const task::WrenchReading& reading() const { return out_; }
   /// The noise-free filtered raw value (tool on sensor, untared) [N; N m].
   const Vector6d& filtered_raw() const { return lp_; }
   /// The last period's average of the raw value, before the filter [N; N m].
@@ -94,7 +83,7 @@ class ForceTorqueSensor {
   Vector6d raw_mean_ = Vector6d::Zero();
   Vector6d offset_ = Vector6d::Zero();
   bool filter_initialized_ = false;
-  SensorReading out_;
+  task::WrenchReading out_;
 };
 
 }  // namespace quatasc::sim
