@@ -154,7 +154,7 @@ RunSummary run_on_plant(const RunOptions& o, Plant* external) {
 
   // An Euler chain's first loop closure starts at its coordinates; start them on the
   // conventional branch of the true orientation (from a quaternion closure) rather than at 0.
-  if (!representation.quaternion && orientation_element >= 0) {
+  if (!representation.is_quaternion() && orientation_element >= 0) {
     chain::FeatureChain twin = compile_chain(spec, parse_representation("quaternion"));
     task::Task twin_task = compile_task(spec, std::move(twin), n, scene_config.X_W_B, scene_config.sensor.X_F_S);
     task::TaskData twin_data(twin_task);
@@ -177,7 +177,7 @@ RunSummary run_on_plant(const RunOptions& o, Plant* external) {
   // scalar indices of the three Euler coordinates.
   std::vector<int> euler_outputs;
   std::array<int, 3> euler_scalars{-1, -1, -1};
-  if (!representation.quaternion && orientation_element >= 0) {
+  if (!representation.is_quaternion() && orientation_element >= 0) {
     for (int i = 0; i < tk.num_outputs(); ++i)
       if (spec.outputs[static_cast<std::size_t>(i)].kind == OutputKind::kAngularVelocity &&
           tk.output(i).kind == task::OutputKind::kFeatureCoordinate)

@@ -53,7 +53,7 @@ Representation parse_representation(const std::string& name) {
   if (lower == "quaternion") return r;
   std::string upper = lower;
   for (char& c : upper) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
-  r.quaternion = false;
+  r.kind = chain::Representation::kEuler;
   r.sequence = *geometry::parse_euler_sequence(upper);
   return r;
 }
@@ -114,7 +114,7 @@ void add_primitive(const TaskSpec& spec, const PrimitiveSpec& p, int index, cons
         // The one orientation element: declared as a quaternion or an Euler triple, it runs
         // in the representation asked for. Euler coordinates keep the declared names when
         // the declared sequence is the one run.
-        if (r.quaternion) {
+        if (r.is_quaternion()) {
           b.quaternion(p.name);
         } else {
           std::array<std::string, 3> names{};
@@ -141,7 +141,7 @@ chain::FeatureChain compile_chain(const TaskSpec& spec, const Representation& r)
   b.frame_f2();
   for (const auto& p : spec.chain.f2_o2) add_primitive(spec, p, index++, r, b);
   try {
-    return b.build(r.quaternion ? chain::Representation::kQuaternion : chain::Representation::kEuler);
+    return b.build(r.kind);
   } catch (const std::invalid_argument& e) {
     throw TaskFileError(spec.source_file, 0, std::string("chain: ") + e.what());
   }

@@ -20,13 +20,14 @@
 
 namespace quatasc::assembly {
 
-/// How the orientation element of a task is run.
+/// How the orientation element of a task is run: the chain layer's kind (one
+/// QuaternionJoint, the paper's method, or three rotation coordinates) and the sequence.
 struct Representation {
-  /// True: one QuaternionJoint (the paper's method). False: three rotation coordinates.
-  bool quaternion = true;
-  /// The Euler sequence of the three coordinates (quaternion == false), or of the read-out.
+  chain::Representation kind = chain::Representation::kQuaternion;
+  /// The Euler sequence of the three coordinates (kind kEuler), or of the read-out.
   geometry::EulerSequence sequence = geometry::EulerSequence::ZYZ;
   std::string name = "quaternion";
+  bool is_quaternion() const { return kind == chain::Representation::kQuaternion; }
 };
 
 /// One entry of the table of orientation representations, the one list of their names.
