@@ -44,6 +44,9 @@ if(QUATASC_WITH_SIM)
     SOURCES ${QUATASC_SIM_SOURCES}
     PUBLIC_DEPS quatasc_robot
     PRIVATE_DEPS PkgConfig::QUATASC_DEP_BULLET yaml-cpp)
+  # src/yaml/yaml_values.hpp: the YAML value rules shared (internal, header only) by the
+  # scene loader and the task-file loader.
+  target_include_directories(quatasc_sim PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 
   # quatasc::assembly — task files (YAML), state machine, scenario runner, logs.
   file(GLOB QUATASC_ASSEMBLY_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/assembly/*.cpp)
@@ -51,6 +54,7 @@ if(QUATASC_WITH_SIM)
     SOURCES ${QUATASC_ASSEMBLY_SOURCES}
     PUBLIC_DEPS quatasc_core quatasc_urdf quatasc_solvers quatasc_sim
     PRIVATE_DEPS yaml-cpp)
+  target_include_directories(quatasc_assembly PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 endif()
 
 # quatasc::hardware — ABB EGM and ATI Net F/T (RDT) clients over UDP. Needs protobuf

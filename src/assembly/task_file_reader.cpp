@@ -2,6 +2,8 @@
 
 #include <quatasc/geometry/euler.hpp>
 
+#include "yaml/yaml_values.hpp"
+
 #include <algorithm>
 #include <cctype>
 #include <charconv>
@@ -12,13 +14,7 @@ namespace quatasc::assembly::detail {
 
 namespace {
 
-std::string lower(std::string s) {
-  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return s;
-}
-
-// Quoted scalars carry the non-specific tag "!" in yaml-cpp; plain ones "?".
-bool quoted(const YAML::Node& node) { return node.Tag() == "!"; }
+using yaml_values::lower;
 
 std::vector<std::string> sequence_names() {
   std::vector<std::string> names;
@@ -68,20 +64,9 @@ int MapView::key_line(std::string_view key) const {
 
 void Reader::fail(int line, const std::string& message) const { throw TaskFileError(file_, line, message); }
 
-int Reader::line_of(const YAML::Node& node) {
-  if (!node.IsDefined()) return 0;
-  const YAML::Mark mark = node.Mark();
-  return mark.line >= 0 ? mark.line + 1 : 0;
-}
+int Reader::line_of(const YAML::Node& node) { return yaml_values::line_of(node); }
 
-std::string Reader::describe(const YAML::Node& node) {
-  if (!node.IsDefined() || node.IsNull()) return "nothing";
-  if (node.IsMap()) return "a map";
-  if (node.IsSequence()) return "a sequence";
-  std::string s = node.Scalar();
-  if (s.size() > 40) s = s.substr(0, 40) + "...";
-  return "'" + s + "'";
-}
+std::string Reader::describe(const YAML::Node& node) { return yaml_values::describe(node); }
 
 MapView Reader::map(const YAML::Node& node, const std::string& context,
                     std::initializer_list<std::string_view> allowed) const {
@@ -96,16 +81,16 @@ MapView Reader::map(const YAML::Node& node, const std::string& context,
   MapView view;
   view.line_ = line_of(node);
   view.context_ = context;
-  for (auto it = node.begin(); it != node.end(); ++it) {
-    const YAML::Node key = it->first;
-    const int key_line = line_of(key);
-    if (!key.IsScalar() || key.Scalar().empty())
-      fail(key_line, context + ": keys must be plain names, got " + describe(key));
-    const std::string& name = key.Scalar();
-    if (view.find(name) != nullptr) fail(key_line, join(context, name) + ": duplicate key");
-    if (!allowed.empty() && std::find(allowed.begin(), allowed.end(), name) == allowed.end())
-      fail(key_line, context + ": unknown key '" + name + "'; valid keys are " + list_text(allowed));
-    view.entries_.push_back({name, key_line, it->second});
+  const yaml_values::KeyProblem problem = yaml_values::read_entries(node, view.entries_);
+  // Key by key, in file order, as a reader would meet them: the first bad key is named.
+  for (std::size_t i = 0; i < view.entries_.size(); ++i) {
+    const MapView::Entry& e = view.entries_[i];
+    if (i + 1 == view.entries_.size() && problem == yaml_values::KeyProblem::kNotPlain)
+      fail(e.key_line, context + ": keys must be plain names, got " + describe(e.key_node));
+    if (i + 1 == view.entries_.size() && problem == yaml_values::KeyProblem::kDuplicate)
+      fail(e.key_line, join(context, e.key) + ": duplicate key");
+    if (!allowed.empty() && std::find(allowed.begin(), allowed.end(), e.key) == allowed.end())
+      fail(e.key_line, context + ": unknown key '" + e.key + "'; valid keys are " + list_text(allowed));
   }
   return view;
 }
@@ -138,24 +123,19 @@ void Reader::require_sequence(const YAML::Node& node, const std::string& context
 }
 
 double Reader::number(const YAML::Node& node, const std::string& context) const {
-  if (!node.IsScalar()) fail(line_of(node), context + ": expected a number, got " + describe(node));
-  const std::string& s = node.Scalar();
-  if (quoted(node)) fail(line_of(node), context + ": expected a number, got the quoted string \"" + s + "\"");
-  const std::string l = lower(s);
-  if (l == ".nan" || l == ".inf" || l == "+.inf" || l == "-.inf" || l == "nan" || l == "inf" ||
-      l == "-inf" || l == "+inf")
-    fail(line_of(node), context + ": '" + s + "' is not a finite number");
-  const char* begin = s.data();
-  const char* end = s.data() + s.size();
-  if (begin != end && *begin == '+') ++begin;
   double value = 0.0;
-  const auto [ptr, ec] = std::from_chars(begin, end, value);
-  if (ec == std::errc::result_out_of_range)
-    fail(line_of(node), context + ": '" + s + "' is out of the range of a double");
-  if (ec != std::errc() || ptr != end || begin == end)
-    fail(line_of(node), context + ": expected a number, got " + describe(node));
-  if (!std::isfinite(value)) fail(line_of(node), context + ": '" + s + "' is not a finite number");
-  return value;
+  switch (yaml_values::read_number(node, value)) {
+    case yaml_values::NumberProblem::kNone: return value;
+    case yaml_values::NumberProblem::kQuoted:
+      fail(line_of(node), context + ": expected a number, got the quoted string \"" + node.Scalar() + "\"");
+    case yaml_values::NumberProblem::kNotFinite:
+      fail(line_of(node), context + ": '" + node.Scalar() + "' is not a finite number");
+    case yaml_values::NumberProblem::kOutOfRange:
+      fail(line_of(node), context + ": '" + node.Scalar() + "' is out of the range of a double");
+    case yaml_values::NumberProblem::kNotAScalar:
+    case yaml_values::NumberProblem::kNotANumber: break;
+  }
+  fail(line_of(node), context + ": expected a number, got " + describe(node));
 }
 
 double Reader::positive(const YAML::Node& node, const std::string& context) const {
@@ -165,23 +145,17 @@ double Reader::positive(const YAML::Node& node, const std::string& context) cons
 }
 
 int Reader::integer(const YAML::Node& node, const std::string& context) const {
-  if (!node.IsScalar() || quoted(node))
-    fail(line_of(node), context + ": expected an integer, got " + describe(node));
-  const std::string& s = node.Scalar();
   int value = 0;
-  const auto [ptr, ec] = std::from_chars(s.data(), s.data() + s.size(), value);
-  if (ec != std::errc() || ptr != s.data() + s.size() || s.empty())
+  if (!yaml_values::read_integer(node, value))
     fail(line_of(node), context + ": expected an integer, got " + describe(node));
   return value;
 }
 
 bool Reader::boolean(const YAML::Node& node, const std::string& context) const {
-  if (node.IsScalar() && !quoted(node)) {
-    const std::string l = lower(node.Scalar());
-    if (l == "true") return true;
-    if (l == "false") return false;
-  }
-  fail(line_of(node), context + ": expected true or false, got " + describe(node));
+  bool value = false;
+  if (!yaml_values::read_boolean(node, value))
+    fail(line_of(node), context + ": expected true or false, got " + describe(node));
+  return value;
 }
 
 std::string Reader::text(const YAML::Node& node, const std::string& context) const {

@@ -6,6 +6,8 @@
 
 #include <quatasc/assembly/task_spec.hpp>
 
+#include "yaml/yaml_values.hpp"
+
 #include <yaml-cpp/yaml.h>
 
 #include <initializer_list>
@@ -30,11 +32,8 @@ std::string number_text(double value);
 /// each one of the allowed keys.
 class MapView {
  public:
-  struct Entry {
-    std::string key;
-    int key_line = 0;
-    YAML::Node value;
-  };
+  /// key, key_line, key_node, value.
+  using Entry = yaml_values::MapEntry;
   /// The value of `key`, or nullptr.
   const YAML::Node* find(std::string_view key) const;
   /// Line of the key, 0 if absent.

@@ -5,6 +5,7 @@
 #include <quatasc/sim/scene_config.hpp>
 
 #include "scene_errors.hpp"
+#include "yaml/yaml_values.hpp"
 
 #include <yaml-cpp/yaml.h>
 
@@ -22,27 +23,22 @@ namespace {
 // Where each key was found: "case.hole_diameter_m" → line (1-based).
 using LineMap = std::map<std::string, int>;
 
-std::string scalar_text(const YAML::Node& n) {
-  if (n.IsScalar()) return "'" + n.Scalar() + "'";
-  if (n.IsSequence()) return "a sequence";
-  if (n.IsMap()) return "a mapping";
-  return "nothing";
-}
+// The value rules (what a number, an integer, a boolean, a key is) are the task file's:
+// src/yaml/yaml_values.hpp. The messages are this file's: "file:line: key 'a.b': why".
+using yaml_values::describe;
 
 class MapReader {
  public:
   MapReader(const YAML::Node& node, std::string path, const std::string& file, LineMap& lines)
       : node_(node), path_(std::move(path)), file_(file), lines_(lines) {
-    if (!node_.IsMap()) fail(node_, "expected a mapping, got " + scalar_text(node_));
-    // Keys must be plain strings (a mapping or sequence as key would make yaml-cpp throw a
-    // bare "bad conversion" later) and unique (yaml-cpp keeps both; which one counts?).
-    std::set<std::string> keys;
-    for (const auto& kv : node_) {
-      if (!kv.first.IsScalar()) fail(kv.first, "a key must be a plain string, got " + scalar_text(kv.first));
-      const std::string key = kv.first.Scalar();
-      if (!keys.insert(key).second) fail(kv.first, "duplicate key (already given above in this mapping)", key);
-      lines_[full(key)] = kv.first.Mark().line + 1;
-    }
+    if (!node_.IsMap()) fail(node_, "expected a mapping, got " + describe(node_));
+    std::vector<yaml_values::MapEntry> entries;
+    const yaml_values::KeyProblem problem = yaml_values::read_entries(node_, entries);
+    if (problem == yaml_values::KeyProblem::kNotPlain)
+      fail(entries.back().key_node, "a key must be a plain string, got " + describe(entries.back().key_node));
+    if (problem == yaml_values::KeyProblem::kDuplicate)
+      fail(entries.back().key_node, "duplicate key (already given above in this mapping)", entries.back().key);
+    for (const yaml_values::MapEntry& e : entries) lines_[full(e.key)] = e.key_line;
   }
 
   [[noreturn]] void fail(const YAML::Node& at, const std::string& why, const std::string& key = "") const {
@@ -74,16 +70,20 @@ class MapReader {
 
   double as_number(const YAML::Node& n, const std::string& key, const char* expected) const {
     double v = 0;
-    if (!n.IsScalar() || !YAML::convert<double>::decode(n, v)) fail(n, std::string("expected ") + expected + ", got " + scalar_text(n), key);
-    if (!std::isfinite(v)) fail(n, std::string("expected ") + expected + " (finite), got " + scalar_text(n), key);
+    const yaml_values::NumberProblem problem = yaml_values::read_number(n, v);
+    if (problem == yaml_values::NumberProblem::kNotFinite || problem == yaml_values::NumberProblem::kOutOfRange)
+      fail(n, std::string("expected ") + expected + ", got " + describe(n) + ", which is not finite", key);
+    if (problem == yaml_values::NumberProblem::kQuoted)
+      fail(n, std::string("expected ") + expected + ", got the quoted string " + describe(n), key);
+    if (problem != yaml_values::NumberProblem::kNone)
+      fail(n, std::string("expected ") + expected + ", got " + describe(n), key);
     return v;
   }
 
   long long integer(const char* key, const char* expected = "an integer") {
     const YAML::Node n = get(key, expected);
     long long v = 0;
-    if (!n.IsScalar() || !YAML::convert<long long>::decode(n, v))
-      fail(n, std::string("expected ") + expected + ", got " + scalar_text(n), key);
+    if (!yaml_values::read_integer(n, v)) fail(n, std::string("expected ") + expected + ", got " + describe(n), key);
     return v;
   }
 
@@ -98,15 +98,14 @@ class MapReader {
   std::uint64_t unsigned_integer(const char* key, const char* expected) {
     const YAML::Node n = get(key, expected);
     std::uint64_t v = 0;
-    if (!n.IsScalar() || n.Scalar().empty() || n.Scalar()[0] == '-' || !YAML::convert<std::uint64_t>::decode(n, v))
-      fail(n, std::string("expected ") + expected + ", got " + scalar_text(n), key);
+    if (!yaml_values::read_integer(n, v)) fail(n, std::string("expected ") + expected + ", got " + describe(n), key);
     return v;
   }
 
   bool boolean(const char* key) {
     const YAML::Node n = get(key, "true or false");
     bool v = false;
-    if (!n.IsScalar() || !YAML::convert<bool>::decode(n, v)) fail(n, "expected true or false, got " + scalar_text(n), key);
+    if (!yaml_values::read_boolean(n, v)) fail(n, "expected true or false, got " + describe(n), key);
     return v;
   }
 
@@ -117,7 +116,7 @@ class MapReader {
 
   Eigen::VectorXd as_vector(const YAML::Node& n, const std::string& key, int size, const char* expected) const {
     if (!n.IsSequence() || (size > 0 && static_cast<int>(n.size()) != size))
-      fail(n, std::string("expected ") + expected + ", got " + scalar_text(n) +
+      fail(n, std::string("expected ") + expected + ", got " + describe(n) +
                   (n.IsSequence() ? " of " + std::to_string(n.size()) + " entries" : ""), key);
     Eigen::VectorXd v(static_cast<int>(n.size()));
     for (std::size_t i = 0; i < n.size(); ++i) v[static_cast<int>(i)] = as_number(n[i], key, expected);
@@ -198,13 +197,13 @@ void read_button(MapReader r, ButtonConfig& b) {
 
 void read_gripper(MapReader r, GripperConfig& g) {
   const YAML::Node parts = r.get("parts", "a sequence of {name, size_m, center_m, mass_kg}");
-  if (!parts.IsSequence()) r.fail(parts, "expected a sequence of {name, size_m, center_m, mass_kg}, got " + scalar_text(parts), "parts");
+  if (!parts.IsSequence()) r.fail(parts, "expected a sequence of {name, size_m, center_m, mass_kg}, got " + describe(parts), "parts");
   g.parts.clear();
   for (std::size_t i = 0; i < parts.size(); ++i) {
     MapReader p(parts[i], r.full("parts[" + std::to_string(i) + "]"), r.file(), r.lines());
     GripperPart part;
     const YAML::Node name = p.get("name", "a string");
-    if (!name.IsScalar()) p.fail(name, "expected a string, got " + scalar_text(name), "name");
+    if (!name.IsScalar()) p.fail(name, "expected a string, got " + describe(name), "name");
     part.name = name.Scalar();
     for (const GripperPart& other : g.parts)
       if (other.name == part.name) p.fail(name, "duplicate part name '" + part.name + "' (names must be unique)", "name");

@@ -10,6 +10,7 @@ file(GLOB QUATASC_ASSEMBLY_TASK_SOURCES CONFIGURE_DEPENDS
   ${PROJECT_SOURCE_DIR}/src/assembly/search_pattern.cpp)
 add_library(quatasc_assembly_task_objects OBJECT ${QUATASC_ASSEMBLY_TASK_SOURCES})
 target_link_libraries(quatasc_assembly_task_objects PUBLIC quatasc_core yaml-cpp PRIVATE quatasc_warnings)
+target_include_directories(quatasc_assembly_task_objects PRIVATE ${PROJECT_SOURCE_DIR}/src)
 
 quatasc_add_gtest(assembly_task_file_test
   SOURCES task_file_test.cpp bad_task_test.cpp

@@ -124,6 +124,29 @@ TEST(SceneConfig, WrongTypes) {
   }
 }
 
+// The scene file reads values by the task file's rules (src/yaml/yaml_values.hpp): a quoted
+// number is a string, an integer is plain decimal, a boolean is true or false.
+TEST(SceneConfig, ValuesFollowTheTaskFileRules) {
+  {
+    const Edited e = edited("quoted_number", "hole_diameter_m: 0.0223", "hole_diameter_m: \"0.0223\"");
+    const std::string m = load_error(e.path);
+    expect_contains(m, e.path + ":" + std::to_string(line_of(e.text, "hole_diameter_m")) + ":");
+    expect_contains(m, "'case.hole_diameter_m': expected a finite number, got the quoted string '0.0223'");
+  }
+  {
+    const Edited e = edited("hex_integer", "hole_wedges: 64", "hole_wedges: 0x40");
+    expect_contains(load_error(e.path), "'case.hole_wedges': expected an integer, got '0x40'");
+  }
+  {
+    const Edited e = edited("yes_boolean", "payload_compensation: true", "payload_compensation: yes");
+    expect_contains(load_error(e.path), "'sensor.payload_compensation': expected true or false, got 'yes'");
+  }
+  {
+    const Edited e = edited("inf_number", "hole_diameter_m: 0.0223", "hole_diameter_m: .inf");
+    expect_contains(load_error(e.path), "'case.hole_diameter_m': expected a finite number, got '.inf', which is not finite");
+  }
+}
+
 TEST(SceneConfig, UncertaintyRangesAreCheckedWithTheirLine) {
   {
     const Edited e = edited("bad_bias_range", "sensor_bias_force_half_range_N: [0.5, 0.5, 0.5]",
