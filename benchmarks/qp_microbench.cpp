@@ -143,7 +143,7 @@ void solve_benchmark(benchmark::State& state, const std::string& backend, Case c
     const double ns = std::max(0.0, (static_cast<double>(t1 - t0) - clk.overhead_ticks) * clk.ns_per_tick);
     state.SetIterationTime(ns * 1e-9);
     if (times.size() < times.capacity()) times.push_back(ns);
-    iterations += s.iterations;
+    iterations += s.info.iterations;
     solved += status == quatasc::qp::Status::kSolved;
   }
   if (times.empty()) return;

@@ -83,7 +83,7 @@ std::string fmt(const char* f, double v) {
 
 // A hierarchy file: `repeat` cold cascades (a fresh HierarchySolver each, setup excluded).
 Row run_one_hierarchy(const std::string& problem_name, const qp::QpFile& file, const std::string& solver_name,
-                      int repeat, double tolerance) {
+                      const qp::SolverSettings& settings, int repeat, double tolerance) {
   Row row;
   row.problem = problem_name;
   row.solver = solver_name;
@@ -99,7 +99,9 @@ Row run_one_hierarchy(const std::string& problem_name, const qp::QpFile& file, c
   qp::HierarchySolution solution;
   std::vector<double> times;
   for (int k = 0; k < repeat; ++k) {
-    solvers::HierarchySolver solver(solver_name);
+    solvers::HierarchySettings hierarchy_settings;
+    hierarchy_settings.backend_settings = settings;
+    solvers::HierarchySolver solver(solver_name, hierarchy_settings);
     solver.setup(h.dimensions());
     solution.resize(h.dimensions());
     const auto t0 = std::chrono::steady_clock::now();
@@ -123,7 +125,7 @@ Row run_one_hierarchy(const std::string& problem_name, const qp::QpFile& file, c
 }
 
 Row run_one(const std::string& problem_name, const qp::QpFile& file, const qp::Problem& problem,
-            const std::string& solver_name, int repeat, double tolerance) {
+            const std::string& solver_name, const qp::SolverSettings& settings, int repeat, double tolerance) {
   Row row;
   row.problem = problem_name;
   row.solver = solver_name;
@@ -132,7 +134,7 @@ Row run_one(const std::string& problem_name, const qp::QpFile& file, const qp::P
   row.n_eq = d.n_eq;
   row.n_ineq = d.n_ineq;
   row.reference = file.objective;
-  auto solver = solvers::make(solver_name);
+  auto solver = solvers::make(solver_name, settings);
   solver->setup(d);
   qp::Solution solution;
   std::vector<double> times;
@@ -144,7 +146,7 @@ Row run_one(const std::string& problem_name, const qp::QpFile& file, const qp::P
     times.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
   }
   row.time_us = median(times);
-  row.iterations = solution.iterations;
+  row.iterations = solution.info.iterations;
   if (row.status != qp::Status::kUnsupported) {
     const qp::KktResiduals kkt = qp::kkt_residuals(problem, solution);
     row.primal = kkt.primal;
@@ -170,6 +172,13 @@ void write_csv(const std::string& path, const std::vector<Row>& rows) {
   }
 }
 
+// "max_iterations=50, warm_start=0" or "defaults" (the bench header says what ran).
+std::string settings_text(const qp::SolverSettings& settings) {
+  std::string out;
+  for (const auto& [name, value] : settings.values()) out += (out.empty() ? "" : ", ") + name + "=" + qp::format_setting(value);
+  return out.empty() ? "defaults" : out;
+}
+
 }  // namespace
 
 bool bench_success(const qp::QpFile& file, qp::Status status, double objective, double tolerance,
@@ -184,7 +193,8 @@ bool bench_success(const qp::QpFile& file, qp::Status status, double objective, 
 
 int run_qp_bench(const QpBenchOptions& options) {
   namespace fs = std::filesystem;
-  for (const auto& s : options.solvers) solvers::make(s);  // unknown names fail before any work
+  // Unknown names and refused settings fail before any work.
+  for (const auto& s : options.solvers) solvers::make(s, options.solver_settings);
   std::error_code ec;
   if (!fs::is_directory(options.directory, ec))
     throw std::runtime_error(options.directory + ":0: directory: not a readable directory");
@@ -197,6 +207,7 @@ int run_qp_bench(const QpBenchOptions& options) {
   std::cout << "# quatasc-qp bench: " << files.size() << " problems from " << options.directory
             << ", " << options.repeat << " cold solve(s) each, median time\n"
             << "# machine: " << machine_description() << "\n"
+            << "# solver settings: " << settings_text(options.solver_settings) << "\n"
             << "# success: status solved and relative objective error <= " << options.tolerance
             << " (status infeasible where the file says 'objective inf'); for a hierarchy file (priority section)\n"
             << "# also every level residual within it (lvl.err, the largest), primal = hard-row violation, iter = QP solves\n\n";
@@ -212,8 +223,9 @@ int run_qp_bench(const QpBenchOptions& options) {
     const qp::QpFile file = qp::read_qp_file(path.string());
     const qp::Problem problem = qp::to_problem(file);
     for (const auto& s : options.solvers) {
-      Row r = file.has_priority ? run_one_hierarchy(file.name, file, s, options.repeat, options.tolerance)
-                                : run_one(file.name, file, problem, s, options.repeat, options.tolerance);
+      Row r = file.has_priority
+                  ? run_one_hierarchy(file.name, file, s, options.solver_settings, options.repeat, options.tolerance)
+                  : run_one(file.name, file, problem, s, options.solver_settings, options.repeat, options.tolerance);
       std::printf("| %-9s | %4d | %4d | %-10s | %-15s | %22s | %9s | %9s | %9s | %9s | %6d | %12s |\n",
                   r.problem.c_str(), r.n, r.n_eq + r.n_ineq, r.solver.c_str(), qp::to_string(r.status),
                   fmt("%.15g", r.objective).c_str(), fmt("%.2e", r.rel_error).c_str(), fmt("%.2e", r.level_error).c_str(),

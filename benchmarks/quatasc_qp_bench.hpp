@@ -3,6 +3,7 @@
 /// `quatasc-qp bench`: every backend on every .qp file of a folder.
 
 #include <quatasc/qp/qp_file.hpp>
+#include <quatasc/qp/solver_settings.hpp>
 
 #include <string>
 #include <vector>
@@ -12,6 +13,7 @@ namespace quatasc::programs {
 struct QpBenchOptions {
   std::string directory;              ///< folder of .qp files (not recursive)
   std::vector<std::string> solvers;   ///< registry names
+  qp::SolverSettings solver_settings; ///< given to every backend (solvers::make(name, settings))
   int repeat = 5;                     ///< cold solves per problem and backend; the median time is reported
   double tolerance = 1e-6;            ///< success: status solved and relative objective error ≤ this
   double shift_us = 10.0;             ///< shift of the shifted geometric mean [µs]
@@ -27,7 +29,7 @@ bool bench_success(const qp::QpFile& file, qp::Status status, double objective, 
 
 /// Runs the benchmark, prints the tables to stdout; returns the process exit code.
 /// Throws std::runtime_error for an unreadable folder or file, std::invalid_argument for
-/// an unknown solver.
+/// an unknown solver or a setting one of them refuses.
 int run_qp_bench(const QpBenchOptions& options);
 
 }  // namespace quatasc::programs

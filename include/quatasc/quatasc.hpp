@@ -48,6 +48,7 @@
 #include <quatasc/qp/problem.hpp>
 #include <quatasc/qp/qp_file.hpp>
 #include <quatasc/qp/solver.hpp>
+#include <quatasc/qp/solver_settings.hpp>
 
 // solvers: the backends (quatasc::solver_<name>) and the registry (quatasc::solvers)
 #include <quatasc/solvers/active_set/active_set_solver.hpp>

@@ -96,11 +96,11 @@ Status ActiveSetSolver::fail(qp::Solution& s, Status status) const {
   s.z_b.setZero();
   s.active_c.setConstant(Active::kInactive);
   s.active_b.setConstant(Active::kInactive);
-  s.iterations = 0;
-  s.objective = 0.0;
-  s.primal_residual = qp::kInf;
-  s.dual_residual = qp::kInf;
-  s.status = status;
+  s.info.iterations = 0;
+  s.info.objective = 0.0;
+  s.info.primal_residual = qp::kInf;
+  s.info.dual_residual = qp::kInf;
+  s.info.status = status;
   return status;
 }
 
@@ -113,15 +113,15 @@ Status ActiveSetSolver::solve_empty(const qp::Problem& p, qp::Solution& s) const
   s.y_eq.setZero();
   s.z_c.setZero();
   s.active_c.setConstant(Active::kInactive);
-  s.iterations = 0;
-  s.objective = 0.0;
+  s.info.iterations = 0;
+  s.info.objective = 0.0;
   double primal = 0.0;
   for (int i = 0; i < dims_.n_eq; ++i) primal = std::max(primal, std::abs(p.b_eq[i]));
   for (int i = 0; i < dims_.n_ineq; ++i) primal = std::max({primal, p.l_c[i], -p.u_c[i]});
-  s.primal_residual = primal;
-  s.dual_residual = 0.0;
-  s.status = feasible ? Status::kSolved : Status::kInfeasible;
-  return s.status;
+  s.info.primal_residual = primal;
+  s.info.dual_residual = 0.0;
+  s.info.status = feasible ? Status::kSolved : Status::kInfeasible;
+  return s.info.status;
 }
 
 Status ActiveSetSolver::solve(const qp::Problem& p, const qp::Solution* warm_start,
@@ -129,11 +129,11 @@ Status ActiveSetSolver::solve(const qp::Problem& p, const qp::Solution* warm_sta
   if (!is_setup_ || !sizes_match(p, s)) {
     // Nothing can be trusted about the sizes: touch only what fits.
     if (s.x.size() == dims_.n) s.x.setZero();
-    s.iterations = 0;
-    s.objective = 0.0;
-    s.primal_residual = s.dual_residual = qp::kInf;
-    s.status = Status::kInvalidInput;
-    return s.status;
+    s.info.iterations = 0;
+    s.info.objective = 0.0;
+    s.info.primal_residual = s.info.dual_residual = qp::kInf;
+    s.info.status = Status::kInvalidInput;
+    return s.info.status;
   }
   const int n = dims_.n, n_ineq = dims_.n_ineq;
 
@@ -195,15 +195,26 @@ Status ActiveSetSolver::solve(const qp::Problem& p, const qp::Solution* warm_sta
     result = e.iterate();
   }
   switch (result) {
-    case detail::DualResult::kOptimal: s.status = Status::kSolved; break;
-    case detail::DualResult::kInfeasible: s.status = Status::kInfeasible; break;
-    case detail::DualResult::kIterationLimit: s.status = Status::kIterationLimit; break;
+    case detail::DualResult::kOptimal: s.info.status = Status::kSolved; break;
+    case detail::DualResult::kInfeasible: s.info.status = Status::kInfeasible; break;
+    case detail::DualResult::kIterationLimit: s.info.status = Status::kIterationLimit; break;
   }
   write_solution(p, s);
-  return s.status;
+  return s.info.status;
 }
 
 void ActiveSetSolver::write_solution(const qp::Problem& p, qp::Solution& s) {
+  write_point(p, s);
+  s.info.iterations = engine_->iterations();
+  if (!p.residuals_wanted) {
+    // Off the hot path unless asked for (qp::Problem::residuals_wanted).
+    s.info.objective = s.info.primal_residual = s.info.dual_residual = std::numeric_limits<double>::quiet_NaN();
+    return;
+  }
+  write_residuals(p, s);
+}
+
+void ActiveSetSolver::write_point(const qp::Problem& p, qp::Solution& s) const {
   const detail::DualEngine& e = *engine_;
   const int n = dims_.n, n_eq = dims_.n_eq, n_ineq = dims_.n_ineq;
   const double* x = e.x();
@@ -239,12 +250,14 @@ void ActiveSetSolver::write_solution(const qp::Problem& p, qp::Solution& s) {
     }
   }
 
-  s.iterations = e.iterations();
-  if (!p.residuals_wanted) {
-    // Off the hot path unless asked for (qp::Problem::residuals_wanted).
-    s.objective = s.primal_residual = s.dual_residual = std::numeric_limits<double>::quiet_NaN();
-    return;
-  }
+}
+
+void ActiveSetSolver::write_residuals(const qp::Problem& p, qp::Solution& s) {
+  const int n = dims_.n, n_eq = dims_.n_eq, n_ineq = dims_.n_ineq;
+  const double* sx = s.x.data();
+  const double* y = s.y_eq.data();
+  const double* zc = s.z_c.data();
+  const double* zb = s.z_b.data();
   // Objective, stationarity Hx + g + A_eqᵀy + Cᵀz_c + z_b and feasibility in one pass over
   // the columns of H, A_eq and C (column-major: contiguous inner loops), no temporaries.
   // With the hint set only H's diagonal is read, as in the solve itself.
@@ -293,9 +306,40 @@ void ActiveSetSolver::write_solution(const qp::Problem& p, qp::Solution& s) {
   }
   for (int r = 0; r < n_eq; ++r) primal = std::max(primal, std::abs(ax[r] - p.b_eq[r]));
   for (int r = 0; r < n_ineq; ++r) primal = std::max(primal, std::max(p.l_c[r] - cx[r], cx[r] - p.u_c[r]));
-  s.objective = objective;
-  s.primal_residual = primal;
-  s.dual_residual = dual;
+  s.info.objective = objective;
+  s.info.primal_residual = primal;
+  s.info.dual_residual = dual;
+}
+
+}  // namespace quatasc::solvers
+
+namespace quatasc::solvers {
+
+const std::vector<qp::SettingSpec>& ActiveSetSolver::setting_specs() {
+  using qp::SettingType;
+  static const ActiveSetSettings d{};
+  static const std::vector<qp::SettingSpec> specs = {
+      {"max_iterations", "limit on working-set changes per solve; 0 selects 5(n_eq + n_ineq + n) + 50",
+       SettingType::kInteger, static_cast<double>(d.max_iterations), 0.0, 1e9},
+      {"feasibility_tolerance", "violation (relative to max(1, |b|, |x|)) above which a row is violated",
+       SettingType::kReal, d.feasibility_tolerance, 0.0, qp::kInf, true},
+      {"dependence_tolerance", "relative pivot below which a constraint depends on the working set",
+       SettingType::kReal, d.dependence_tolerance, 0.0, 1.0, true},
+      {"dual_tolerance", "negative multiplier (relative) below which an active inequality is dropped",
+       SettingType::kReal, d.dual_tolerance, 0.0, qp::kInf},
+      {"warm_start", "use the warm-start argument of solve()", SettingType::kBool, d.warm_start ? 1.0 : 0.0},
+  };
+  return specs;
+}
+
+ActiveSetSettings ActiveSetSolver::settings_from(const qp::SolverSettings& resolved) {
+  ActiveSetSettings s;
+  s.max_iterations = static_cast<int>(resolved.at("max_iterations"));
+  s.feasibility_tolerance = resolved.at("feasibility_tolerance");
+  s.dependence_tolerance = resolved.at("dependence_tolerance");
+  s.dual_tolerance = resolved.at("dual_tolerance");
+  s.warm_start = resolved.at("warm_start") != 0.0;
+  return s;
 }
 
 }  // namespace quatasc::solvers

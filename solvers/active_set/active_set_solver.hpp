@@ -33,7 +33,7 @@
 /// (x = 0 where its size allows, residuals = +inf). A lower
 /// bound of +inf or an upper bound of −inf gives kInfeasible with x = 0.
 ///
-/// Solution::iterations counts the working-set changes after the equality rows and the
+/// SolveInfo::iterations counts the working-set changes after the equality rows and the
 /// warm-start set were installed: each violated constraint added and each constraint
 /// dropped (including warm-start entries dropped for a negative multiplier). A cold
 /// solve whose optimum has only equalities active therefore reports 0.
@@ -44,6 +44,7 @@
 /// Allocation: setup() sizes every buffer; solve() allocates nothing and never throws.
 
 #include <quatasc/qp/solver.hpp>
+#include <quatasc/qp/solver_settings.hpp>
 
 #include <cstdint>
 #include <memory>
@@ -93,12 +94,21 @@ class ActiveSetSolver final : public qp::Solver {
                    qp::Solution& solution) noexcept override;
 
   const ActiveSetSettings& settings() const { return settings_; }
+  /// The settings solvers::make("active_set", settings) takes: the members of ActiveSetSettings, same
+  /// names, defaults from ActiveSetSettings{} (the registry's one declaration of them).
+  static const std::vector<qp::SettingSpec>& setting_specs();
+  /// ActiveSetSettings from named values resolved against setting_specs() (every one present).
+  static ActiveSetSettings settings_from(const qp::SolverSettings& resolved);
 
  private:
   bool sizes_match(const qp::Problem& problem, const qp::Solution& solution) const;
   qp::Status fail(qp::Solution& solution, qp::Status status) const;
   qp::Status solve_empty(const qp::Problem& problem, qp::Solution& solution) const;
   void write_solution(const qp::Problem& problem, qp::Solution& solution);
+  /// x, the multipliers and the active sets from the engine's working set.
+  void write_point(const qp::Problem& problem, qp::Solution& solution) const;
+  /// Objective, primal and dual residuals of solution (one pass over H, A_eq and C).
+  void write_residuals(const qp::Problem& problem, qp::Solution& solution);
 
   ActiveSetSettings settings_;
   qp::Dimensions dims_{};

@@ -34,7 +34,7 @@ HierarchySolver::HierarchySolver(const std::string& backend, const HierarchySett
   if (backend == "pinv")
     throw std::invalid_argument("hierarchy solver: backend 'pinv' has no inequality rows, which every level needs; "
                                 "valid backends are [active_set, ipopt]");
-  make(backend);  // an unknown name fails here, with the registry's list
+  make(backend, settings.backend_settings);  // an unknown name or bad setting fails here, with the registry's list
   proximal_weight_ = settings.proximal_weight >= 0.0 ? settings.proximal_weight
                      : backend == "ipopt"            ? 0.0
                                                      : kDefaultProximalWeight;
@@ -62,7 +62,7 @@ void HierarchySolver::build_level(Level& level, int k) {
   level.solution.resize(d);
   for (int r = 0; r < own; ++r) level.problem.C(fixed + r, n + r) = -1.0;  // aᵀx − t
   level.problem.hessian_is_diagonal = !final_level;
-  level.solver = make(backend_);
+  level.solver = make(backend_, settings_.backend_settings);
   level.solver->setup(d);
   level.has_warm = false;
   level.rho = 0.0;

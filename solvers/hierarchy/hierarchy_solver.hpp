@@ -69,6 +69,7 @@
 
 #include <quatasc/qp/hierarchy.hpp>
 #include <quatasc/qp/solver.hpp>
+#include <quatasc/qp/solver_settings.hpp>
 
 #include <memory>
 #include <string>
@@ -95,6 +96,9 @@ struct HierarchySettings {
   int relaxation_retries = 2;
   /// Pass each level's previous solve to the backend as its warm start.
   bool warm_start = true;
+  /// Settings of every level's backend (solvers::make(backend, backend_settings)), checked by
+  /// the constructor.
+  qp::SolverSettings backend_settings;
 };
 
 /// Cascade solver of a qp::Hierarchy on one backend (see the file comment).

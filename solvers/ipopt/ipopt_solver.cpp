@@ -321,8 +321,8 @@ qp::Status IpoptSolver::solve(const qp::Problem& p, const qp::Solution* /*warm_s
       s.z_c.size() != dims_.n_ineq || s.z_b.size() != n || s.active_b.size() != n ||
       s.active_c.size() != dims_.n_ineq) {
     // Misuse (before setup, other sizes): a status, since solve() must not throw.
-    s.status = qp::Status::kInvalidInput;
-    return s.status;
+    s.info.status = qp::Status::kInvalidInput;
+    return s.info.status;
   }
   try {
     s.x.setZero();
@@ -331,17 +331,17 @@ qp::Status IpoptSolver::solve(const qp::Problem& p, const qp::Solution* /*warm_s
     s.z_b.setZero();
     s.active_c.setConstant(qp::Active::kInactive);
     s.active_b.setConstant(qp::Active::kInactive);
-    s.iterations = 0;
-    s.objective = s.primal_residual = s.dual_residual = 0.0;
+    s.info.iterations = 0;
+    s.info.objective = s.info.primal_residual = s.info.dual_residual = 0.0;
     if (!p.H.allFinite() || !p.g.allFinite() || !p.A_eq.allFinite() || !p.b_eq.allFinite() ||
         !p.C.allFinite() || p.l.hasNaN() || p.u.hasNaN() || p.l_c.hasNaN() || p.u_c.hasNaN()) {
-      s.status = qp::Status::kNumericalError;
-      return s.status;
+      s.info.status = qp::Status::kNumericalError;
+      return s.info.status;
     }
     std::vector<int> eq_rows;
     if (!independent_equality_rows(p, eq_rows)) {
-      s.status = qp::Status::kInfeasible;
-      return s.status;
+      s.info.status = qp::Status::kInfeasible;
+      return s.info.status;
     }
     Ipopt::ApplicationReturnStatus rc;
     if (settings_.reuse_structure && Ipopt::IsValid(impl_->nlp) && impl_->nlp->same_structure(p, eq_rows)) {
@@ -355,7 +355,7 @@ qp::Status IpoptSolver::solve(const qp::Problem& p, const qp::Solution* /*warm_s
     QpNlp* nlp = Ipopt::GetRawPtr(impl_->nlp);
     last_ipopt_status_ = static_cast<int>(rc);
     qp::Status status = map_status(rc);
-    if (auto stats = impl_->app->Statistics(); Ipopt::IsValid(stats)) s.iterations = stats->IterationCount();
+    if (auto stats = impl_->app->Statistics(); Ipopt::IsValid(stats)) s.info.iterations = stats->IterationCount();
 
     bool finite = nlp->finalized_;
     for (int i = 0; finite && i < n; ++i) finite = std::isfinite(nlp->x_[i]);
@@ -384,9 +384,9 @@ qp::Status IpoptSolver::solve(const qp::Problem& p, const qp::Solution* /*warm_s
         if (status == qp::Status::kSolved) status = qp::Status::kNumericalError;
       }
       const qp::KktResiduals kkt = qp::kkt_residuals(p, s);
-      s.objective = p.objective(s.x);
-      s.primal_residual = kkt.primal;
-      s.dual_residual = kkt.stationarity;
+      s.info.objective = p.objective(s.x);
+      s.info.primal_residual = kkt.primal;
+      s.info.dual_residual = kkt.stationarity;
       if (rc == Ipopt::Solved_To_Acceptable_Level || rc == Ipopt::Search_Direction_Becomes_Too_Small) {
         const double scale = 1.0 + p.g.lpNorm<Eigen::Infinity>() + (p.H * s.x).lpNorm<Eigen::Infinity>() +
                              (dims_.n_eq > 0 ? p.b_eq.lpNorm<Eigen::Infinity>() : 0.0);
@@ -396,13 +396,62 @@ qp::Status IpoptSolver::solve(const qp::Problem& p, const qp::Solution* /*warm_s
     } else if (status == qp::Status::kSolved) {
       status = qp::Status::kNumericalError;
     }
-    s.status = status;
+    s.info.status = status;
   } catch (...) {
     impl_->nlp = nullptr;  // the next solve starts from OptimizeTNLP again
     s.x.setZero();
-    s.status = qp::Status::kNumericalError;
+    s.info.status = qp::Status::kNumericalError;
   }
-  return s.status;
+  return s.info.status;
+}
+
+}  // namespace quatasc::solvers
+
+namespace quatasc::solvers {
+
+const std::vector<qp::SettingSpec>& IpoptSolver::setting_specs() {
+  using qp::SettingType;
+  static const IpoptSettings d{};
+  const auto positive = [](const char* name, const char* description, double value) {
+    return qp::SettingSpec{name, description, SettingType::kReal, value, 0.0, qp::kInf, true};
+  };
+  static const std::vector<qp::SettingSpec> specs = {
+      positive("tolerance", "[tol] scaled KKT error for convergence", d.tolerance),
+      positive("constraint_tolerance", "[constr_viol_tol] absolute", d.constraint_tolerance),
+      positive("dual_tolerance", "[dual_inf_tol] absolute", d.dual_tolerance),
+      positive("complementarity_tolerance", "[compl_inf_tol] absolute", d.complementarity_tolerance),
+      positive("acceptable_tolerance", "[acceptable_tol] and the acceptable absolute tolerances",
+               d.acceptable_tolerance),
+      {"max_iterations", "[max_iter]", SettingType::kInteger, static_cast<double>(d.max_iterations), 0.0, 1e9},
+      positive("verify_tolerance", "relative KKT tolerance that turns acceptable / tiny-step ends into solved",
+               d.verify_tolerance),
+      {"max_cpu_time", "[max_cpu_time] seconds", SettingType::kReal, d.max_cpu_time, 0.0, 1e20, true},
+      {"bound_relax_factor", "[bound_relax_factor] relative; 0 keeps bounds exact", SettingType::kReal,
+       d.bound_relax_factor, 0.0, qp::kInf},
+      positive("mu_min", "[mu_min] lower bound of the barrier parameter", d.mu_min),
+      {"print_level", "[print_level] 0 = silent", SettingType::kInteger, static_cast<double>(d.print_level), 0.0,
+       12.0},
+      {"reuse_structure", "re-optimize a problem of the previous one's structure", SettingType::kBool,
+       d.reuse_structure ? 1.0 : 0.0},
+  };
+  return specs;
+}
+
+IpoptSettings IpoptSolver::settings_from(const qp::SolverSettings& resolved) {
+  IpoptSettings s;
+  s.tolerance = resolved.at("tolerance");
+  s.constraint_tolerance = resolved.at("constraint_tolerance");
+  s.dual_tolerance = resolved.at("dual_tolerance");
+  s.complementarity_tolerance = resolved.at("complementarity_tolerance");
+  s.acceptable_tolerance = resolved.at("acceptable_tolerance");
+  s.max_iterations = static_cast<int>(resolved.at("max_iterations"));
+  s.verify_tolerance = resolved.at("verify_tolerance");
+  s.max_cpu_time = resolved.at("max_cpu_time");
+  s.bound_relax_factor = resolved.at("bound_relax_factor");
+  s.mu_min = resolved.at("mu_min");
+  s.print_level = static_cast<int>(resolved.at("print_level"));
+  s.reuse_structure = resolved.at("reuse_structure") != 0.0;
+  return s;
 }
 
 }  // namespace quatasc::solvers

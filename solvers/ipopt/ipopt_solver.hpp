@@ -37,15 +37,17 @@
 ///   Maximum_Iterations_Exceeded, Maximum_CpuTime_Exceeded → kIterationLimit
 ///   every other value, and any exception         → kNumericalError
 ///   solve() before setup(), or other sizes        → kInvalidInput (Ipopt is not called)
-/// scale = 1 + ‖g‖∞ + ‖Hx‖∞ + ‖b_eq‖∞. solution.primal_residual and dual_residual are
+/// scale = 1 + ‖g‖∞ + ‖Hx‖∞ + ‖b_eq‖∞. solution.info.primal_residual and dual_residual are
 /// recomputed from the data and say what was reached.
 /// On a status other than kSolved, x is Ipopt's last iterate if finite, else 0.
 /// solve() never throws; nothing is printed (print_level 0, banner suppressed, no
 /// options file read).
 
 #include <quatasc/qp/solver.hpp>
+#include <quatasc/qp/solver_settings.hpp>
 
 #include <memory>
+#include <vector>
 
 namespace quatasc::solvers {
 
@@ -98,6 +100,11 @@ class IpoptSolver final : public qp::Solver {
                    qp::Solution& solution) noexcept override;
 
   const IpoptSettings& settings() const { return settings_; }
+  /// The settings solvers::make("ipopt", settings) takes: the members of IpoptSettings, same
+  /// names, defaults from IpoptSettings{} (the registry's one declaration of them).
+  static const std::vector<qp::SettingSpec>& setting_specs();
+  /// IpoptSettings from named values resolved against setting_specs() (every one present).
+  static IpoptSettings settings_from(const qp::SolverSettings& resolved);
   /// Ipopt's ApplicationReturnStatus of the last solve (as an int, see IpReturnCodes_inc.h).
   int last_ipopt_status() const { return last_ipopt_status_; }
   /// Solves since setup() that reused the previous structure (IpoptSettings::reuse_structure).

@@ -153,17 +153,17 @@ qp::Status PinvSolver::solve(const qp::Problem& p, const qp::Solution* /*warm_st
       s.z_c.size() != dims_.n_ineq || s.z_b.size() != n || s.active_b.size() != n ||
       s.active_c.size() != dims_.n_ineq) {
     // Misuse that cannot be reported by a throw here: leave the solution untouched.
-    s.status = qp::Status::kInvalidInput;
-    return s.status;
+    s.info.status = qp::Status::kInvalidInput;
+    return s.info.status;
   }
   auto finish = [&](qp::Status status) {
-    s.status = status;
-    s.iterations = status == qp::Status::kSolved ? 1 : 0;
+    s.info.status = status;
+    s.info.iterations = status == qp::Status::kSolved ? 1 : 0;
     if (status != qp::Status::kSolved) {
       s.x.setZero();
       s.y_eq.setZero();
-      s.objective = 0.0;
-      s.primal_residual = s.dual_residual = 0.0;
+      s.info.objective = 0.0;
+      s.info.primal_residual = s.info.dual_residual = 0.0;
       s.active_b.setConstant(qp::Active::kInactive);
     }
     return status;
@@ -247,12 +247,44 @@ qp::Status PinvSolver::solve(const qp::Problem& p, const qp::Solution* /*warm_st
     r_ = p.H.diagonal().cwiseProduct(s.x);
   else
     r_.noalias() = p.H.lazyProduct(s.x);
-  s.objective = 0.5 * s.x.dot(r_) + p.g.dot(s.x);
+  s.info.objective = 0.5 * s.x.dot(r_) + p.g.dot(s.x);
   r_ += p.g;
   for (int i = 0; i < m; ++i) r_ += s.y_eq[i] * At_.col(i);
-  s.dual_residual = n > 0 ? r_.cwiseAbs().maxCoeff() : 0.0;
-  s.primal_residual = eq_residual;
+  s.info.dual_residual = n > 0 ? r_.cwiseAbs().maxCoeff() : 0.0;
+  s.info.primal_residual = eq_residual;
   return finish(qp::Status::kSolved);
+}
+
+}  // namespace quatasc::solvers
+
+namespace quatasc::solvers {
+
+const std::vector<qp::SettingSpec>& PinvSolver::setting_specs() {
+  using qp::SettingType;
+  static const PinvSettings d{};
+  static const std::vector<qp::SettingSpec> specs = {
+      {"damping", "damping lambda of S + lambda^2 I near singularity; 0 drops dependent rows", SettingType::kReal,
+       d.damping, 0.0, qp::kInf},
+      {"damping_threshold", "relative pivot of S below which damping switches on", SettingType::kReal,
+       d.damping_threshold, 0.0, 1.0, true},
+      {"singular_threshold", "relative pivot of S below which a row counts as dependent", SettingType::kReal,
+       d.singular_threshold, 0.0, 1.0, true},
+      {"clamp", "saturate x to finite variable bounds instead of answering unsupported", SettingType::kBool,
+       d.clamp ? 1.0 : 0.0},
+      {"feasibility_tolerance", "relative equality violation that makes dependent rows infeasible",
+       SettingType::kReal, d.feasibility_tolerance, 0.0, qp::kInf, true},
+  };
+  return specs;
+}
+
+PinvSettings PinvSolver::settings_from(const qp::SolverSettings& resolved) {
+  PinvSettings s;
+  s.damping = resolved.at("damping");
+  s.damping_threshold = resolved.at("damping_threshold");
+  s.singular_threshold = resolved.at("singular_threshold");
+  s.clamp = resolved.at("clamp") != 0.0;
+  s.feasibility_tolerance = resolved.at("feasibility_tolerance");
+  return s;
 }
 
 }  // namespace quatasc::solvers

@@ -34,13 +34,15 @@
 /// `PinvSettings::clamp` is set, in which case finite *variable bounds* are honoured by
 /// saturation: the equality solution is computed ignoring them and then clipped into
 /// [l, u]; clamped() says whether any variable was clipped, solution.active_b marks which,
-/// and solution.primal_residual shows the equality violation the clipping caused (the
+/// and solution.info.primal_residual shows the equality violation the clipping caused (the
 /// clipped x is not the QP optimum, z_b stays 0). Finite C rows are unsupported even with
 /// clamping.
 
 #include <quatasc/qp/solver.hpp>
+#include <quatasc/qp/solver_settings.hpp>
 
 #include <Eigen/Core>
+#include <vector>
 
 namespace quatasc::solvers {
 
@@ -75,6 +77,11 @@ class PinvSolver final : public qp::Solver {
                    qp::Solution& solution) noexcept override;
 
   const PinvSettings& settings() const { return settings_; }
+  /// The settings solvers::make("pinv", settings) takes: the members of PinvSettings, same
+  /// names, defaults from PinvSettings{} (the registry's one declaration of them).
+  static const std::vector<qp::SettingSpec>& setting_specs();
+  /// PinvSettings from named values resolved against setting_specs() (every one present).
+  static PinvSettings settings_from(const qp::SolverSettings& resolved);
   /// True if the last solve clipped at least one variable to its bounds (clamp mode).
   bool clamped() const { return clamped_; }
   /// True if the last solve factored S + λ²I (near singular, damping > 0).

@@ -46,9 +46,9 @@ class FaultySolver final : public qp::Solver {
     // The qp::Solver contract on failure: x finite, zero. The active sets stay as they
     // were, a valid warm start for the next sample.
     solution.x.setZero();
-    solution.status = forced;
-    solution.iterations = 0;
-    solution.primal_residual = solution.dual_residual = std::numeric_limits<double>::infinity();
+    solution.info.status = forced;
+    solution.info.iterations = 0;
+    solution.info.primal_residual = solution.info.dual_residual = std::numeric_limits<double>::infinity();
     return forced;
   }
 

@@ -187,7 +187,7 @@ const ControlStep& Controller::command() noexcept {
     out.phases.qp_solve_us += out.solve_time_us;
     phase_mark_ = t1;
   }
-  out.iterations = slot.hard_solution.iterations;
+  out.iterations = slot.hard_solution.info.iterations;
   const qp::Solution* used = &slot.hard_solution;
   const VelocityQp* formulation = &slot.hard;
 
@@ -207,7 +207,7 @@ const ControlStep& Controller::command() noexcept {
         out.phases.qp_solve_us += elapsed_us(t0, t1);
         phase_mark_ = t1;
       }
-      out.iterations += slot.soft_solution.iterations;
+      out.iterations += slot.soft_solution.info.iterations;
       out.used_slack = true;
       used = &slot.soft_solution;
       formulation = &slot.soft;

@@ -12,6 +12,7 @@
 
 #include <quatasc/qp/problem.hpp>
 #include <quatasc/qp/qp_file.hpp>
+#include <quatasc/qp/solver_settings.hpp>
 #include <quatasc/solvers/registry/registry.hpp>
 
 #include <pybind11/stl.h>
@@ -103,8 +104,24 @@ PyProblem problem_from_arrays(py::handle H, py::handle g, py::handle A_eq, py::h
   return p;
 }
 
-PyResult solve_problem(const PyProblem& p, const std::string& solver_name) {
-  auto solver = solvers::make(solver_name);  // ValueError listing the valid names
+// {"max_iterations": 50, "warm_start": False} as named values (a bool is 1 or 0).
+qp::SolverSettings settings_arg(py::handle settings) {
+  qp::SolverSettings out;
+  if (settings.is_none()) return out;
+  if (!py::isinstance<py::dict>(settings)) throw py::value_error("settings: expected a dict of name: value");
+  for (const auto& item : settings.cast<py::dict>()) {
+    if (!py::isinstance<py::str>(item.first)) throw py::value_error("settings: names must be strings");
+    const std::string name = item.first.cast<std::string>();
+    if (!py::isinstance<py::bool_>(item.second) && !py::isinstance<py::int_>(item.second) &&
+        !py::isinstance<py::float_>(item.second))
+      throw py::value_error("settings: '" + name + "' must be a number or a bool");
+    out.set(name, item.second.cast<double>());
+  }
+  return out;
+}
+
+PyResult solve_problem(const PyProblem& p, const std::string& solver_name, const qp::SolverSettings& settings) {
+  auto solver = solvers::make(solver_name, settings);  // ValueError naming the solver, setting and value
   const qp::Dimensions d = p.problem.dimensions();
   const auto& q = p.problem;
   // The fields are views users may have reshaped only through the checked setters, but
@@ -122,7 +139,7 @@ PyResult solve_problem(const PyProblem& p, const std::string& solver_name) {
   const auto t0 = std::chrono::steady_clock::now();
   solver->solve(q, nullptr, result.solution);
   result.solve_time_us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
-  if (result.solution.status == qp::Status::kSolved) result.objective = q.objective(result.solution.x) + p.r;
+  if (result.solution.info.status == qp::Status::kSolved) result.objective = q.objective(result.solution.x) + p.r;
   return result;
 }
 
@@ -202,14 +219,14 @@ void bind_qp(py::module_& m) {
   py::class_<PyResult>(m, "Result",
                        "One solve. Multipliers (one convention for every backend): H x + g + A_eq^T y_eq + C^T z_c "
                        "+ z_b = 0, z > 0 only at an upper bound, z < 0 only at a lower one.")
-      .def_property_readonly("status", [](const PyResult& r) { return qp::to_string(r.solution.status); },
+      .def_property_readonly("status", [](const PyResult& r) { return qp::to_string(r.solution.info.status); },
                              "'solved', 'infeasible', 'iteration_limit', 'numerical_error', 'unsupported' or "
                              "'invalid_input' (as quatasc-qp solve prints)")
       .def_property_readonly("x", [](PyResult& r) -> Eigen::VectorXd& { return r.solution.x; },
                              py::return_value_policy::reference_internal, "n; finite (zero unless solved)")
       .def_readonly("objective", &PyResult::objective,
                     "1/2 x^T H x + g^T x + r when solved, else None (quatasc-qp prints null)")
-      .def_property_readonly("iterations", [](const PyResult& r) { return r.solution.iterations; })
+      .def_property_readonly("iterations", [](const PyResult& r) { return r.solution.info.iterations; })
       .def_property_readonly("y_eq", [](PyResult& r) -> Eigen::VectorXd& { return r.solution.y_eq; },
                              py::return_value_policy::reference_internal, "n_eq multipliers of A_eq x = b_eq")
       .def_property_readonly("z_c", [](PyResult& r) -> Eigen::VectorXd& { return r.solution.z_c; },
@@ -224,31 +241,33 @@ void bind_qp(py::module_& m) {
             return d;
           },
           "{'y_eq': ..., 'z_c': ..., 'z_b': ...}")
-      .def_property_readonly("primal_residual", [](const PyResult& r) { return r.solution.primal_residual; })
-      .def_property_readonly("dual_residual", [](const PyResult& r) { return r.solution.dual_residual; })
+      .def_property_readonly("primal_residual", [](const PyResult& r) { return r.solution.info.primal_residual; })
+      .def_property_readonly("dual_residual", [](const PyResult& r) { return r.solution.info.dual_residual; })
       .def_readonly("solver", &PyResult::solver)
       .def_readonly("solve_time_us", &PyResult::solve_time_us, "Wall time of the backend's solve() [us]")
       .def("__repr__", [](const PyResult& r) {
-        return "<quatasc.qp.Result " + std::string(qp::to_string(r.solution.status)) + ", " +
-               std::to_string(r.solution.iterations) + " iterations>";
+        return "<quatasc.qp.Result " + std::string(qp::to_string(r.solution.info.status)) + ", " +
+               std::to_string(r.solution.info.iterations) + " iterations>";
       });
 
   m.def(
       "solve",
       [](py::handle H, py::handle g, py::handle A_eq, py::handle b_eq, py::handle C, py::handle l_c, py::handle u_c,
-         py::handle l, py::handle u, const std::string& solver) {
+         py::handle l, py::handle u, const std::string& solver, py::handle settings) {
+        const qp::SolverSettings solver_settings = settings_arg(settings);
         if (py::isinstance<PyProblem>(H)) {
           for (py::handle other : {g, A_eq, b_eq, C, l_c, u_c, l, u})
             if (!other.is_none()) throw py::value_error("solve: give either a Problem or the arrays H, g, ..., not both");
-          return solve_problem(H.cast<const PyProblem&>(), solver);
+          return solve_problem(H.cast<const PyProblem&>(), solver, solver_settings);
         }
-        return solve_problem(problem_from_arrays(H, g, A_eq, b_eq, C, l_c, u_c, l, u), solver);
+        return solve_problem(problem_from_arrays(H, g, A_eq, b_eq, C, l_c, u_c, l, u), solver, solver_settings);
       },
       py::arg("H"), py::arg("g") = py::none(), py::arg("A_eq") = py::none(), py::arg("b_eq") = py::none(),
       py::arg("C") = py::none(), py::arg("l_c") = py::none(), py::arg("u_c") = py::none(), py::arg("l") = py::none(),
-      py::arg("u") = py::none(), py::arg("solver") = "active_set",
+      py::arg("u") = py::none(), py::arg("solver") = "active_set", py::arg("settings") = py::none(),
       "Solves a QP given as arrays (copied into a qp::Problem) or as a Problem (not copied) with one backend "
-      "(available_solvers()); releases the GIL while solving.");
+      "(available_solvers()) and its settings (a dict, e.g. {'max_iterations': 50}; validated, ValueError "
+      "naming the setting); releases the GIL while solving.");
   m.def(
       "read_qp_file",
       [](const std::string& path) {

@@ -47,9 +47,7 @@ void Solution::resize(const Dimensions& d) {
   z_b.setZero(d.n);
   active_c.setConstant(d.n_ineq, Active::kInactive);
   active_b.setConstant(d.n, Active::kInactive);
-  status = Status::kNumericalError;
-  iterations = 0;
-  objective = primal_residual = dual_residual = 0.0;
+  info = SolveInfo{};
 }
 
 namespace {

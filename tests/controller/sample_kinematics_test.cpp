@@ -33,7 +33,7 @@ TEST(SampleKinematics, InertiaWeightingComesFromTheSampleKinematics) {
     EXPECT_EQ((ctrl.weighting_matrix() - M).cwiseAbs().maxCoeff(), 0.0) << "sample " << k;
     EXPECT_EQ((ctrl.last_problem().H - M).cwiseAbs().maxCoeff(), 0.0) << "sample " << k;
     EXPECT_FALSE(ctrl.last_problem().residuals_wanted);
-    EXPECT_TRUE(std::isnan(ctrl.last_solution().primal_residual));  // not computed
+    EXPECT_TRUE(std::isnan(ctrl.last_solution().info.primal_residual));  // not computed
     // The same QP with residuals asked for: the same q̇, and a residual near 0.
     qp::Problem p = ctrl.last_problem();
     p.residuals_wanted = true;
@@ -43,7 +43,7 @@ TEST(SampleKinematics, InertiaWeightingComesFromTheSampleKinematics) {
     s.resize(p.dimensions());
     ASSERT_EQ(solver->solve(p, nullptr, s), qp::Status::kSolved);
     EXPECT_LT((s.x - step.qdot).cwiseAbs().maxCoeff(), 1e-12);
-    EXPECT_LT(s.primal_residual, 1e-10);
+    EXPECT_LT(s.info.primal_residual, 1e-10);
   }
 }
 

@@ -84,6 +84,24 @@ def test_inequality_rows_and_infeasible_status():
     assert bad.status == "infeasible" and bad.objective is None and np.all(np.isfinite(bad.x))
 
 
+def test_solver_settings_change_the_backend_and_are_validated():
+    # min ½|x − 2·1|² with x ≤ 0: the cold active-set method adds the four bounds one by one.
+    H, g, u = np.eye(4), np.full(4, -2.0), np.zeros(4)
+    assert quatasc.qp.solve(H, g, u=u).status == "solved"
+    limited = quatasc.qp.solve(H, g, u=u, settings={"max_iterations": 1})
+    assert limited.status == "iteration_limit" and limited.iterations == 1 and np.all(np.isfinite(limited.x))
+    clamped = quatasc.qp.solve(np.eye(2), np.zeros(2), A_eq=[[1.0, 1.0]], b_eq=[4.0], u=[1.5, 1.5],
+                               solver="pinv", settings={"clamp": True})
+    assert clamped.status == "solved"
+    np.testing.assert_allclose(clamped.x, [1.5, 1.5])
+    with pytest.raises(ValueError, match=r"solver 'active_set': setting max_iterations = -1 is out of range"):
+        quatasc.qp.solve(H, g, u=u, settings={"max_iterations": -1})
+    with pytest.raises(ValueError, match=r"unknown setting 'max_iter'; valid settings are \[max_iterations, "):
+        quatasc.qp.solve(H, g, u=u, settings={"max_iter": 5})
+    with pytest.raises(ValueError, match=r"settings: 'max_iterations' must be a number or a bool"):
+        quatasc.qp.solve(H, g, u=u, settings={"max_iterations": "5"})
+
+
 def test_problem_object_and_keyword_form_agree():
     p = quatasc.qp.read_qp_file(str(MM_DIR / "HS76.qp"))
     a = quatasc.qp.solve(p)

@@ -23,4 +23,9 @@ if(TARGET quatasc-qp)
             -DOUT=${CMAKE_CURRENT_BINARY_DIR}/bench_infeasible -DWITH_IPOPT=${QUATASC_WITH_IPOPT}
             -P ${CMAKE_CURRENT_SOURCE_DIR}/bench_infeasible.cmake)
   set_tests_properties(qp.bench_counts_infeasible_references PROPERTIES LABELS qp TIMEOUT 120)
+  # --solver-setting reaches the backend, is listed by --help and refused when bad (solver_settings_cli.cmake).
+  add_test(NAME qp.cli_solver_settings
+    COMMAND ${CMAKE_COMMAND} -DQP=$<TARGET_FILE:quatasc-qp> -DFILE=${PROJECT_SOURCE_DIR}/data/reference/maros_meszaros/HS118.qp
+            -DDIR=${CMAKE_CURRENT_SOURCE_DIR}/bench_infeasible -P ${CMAKE_CURRENT_SOURCE_DIR}/solver_settings_cli.cmake)
+  set_tests_properties(qp.cli_solver_settings PROPERTIES LABELS qp TIMEOUT 120)
 endif()

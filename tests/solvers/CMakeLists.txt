@@ -31,3 +31,8 @@ quatasc_add_gtest(solver_registry_test
   SOURCES registry_test.cpp
   LIBS quatasc_solvers
   LABELS solvers)
+
+quatasc_add_gtest(solver_settings_test
+  SOURCES solver_settings_test.cpp
+  LIBS quatasc_solvers
+  LABELS solvers)

@@ -48,7 +48,7 @@ TEST_P(Conformance, RandomProblems) {
     s.resize(d);
     qp::Status status = qp::Status::kNumericalError;
     EXPECT_NO_THROW(status = solver->solve(c.problem, nullptr, s));
-    EXPECT_EQ(status, s.status);
+    EXPECT_EQ(status, s.info.status);
     ASSERT_TRUE(solution_finite(s)) << qp::to_string(status);
     const std::string kind = test::to_string(c.kind);
     if (!solver->capabilities().inequalities && c.problem.has_inequalities()) {
@@ -73,10 +73,10 @@ TEST_P(Conformance, RandomProblems) {
     EXPECT_LE(r.complementarity, tol);
     EXPECT_LE(r.multiplier_sign, tol);
     EXPECT_LE((s.x - c.x_star).cwiseAbs().maxCoeff(), 1e-6);
-    EXPECT_NEAR(s.objective, c.problem.objective(s.x), 1e-9 * (1.0 + std::abs(s.objective)));
+    EXPECT_NEAR(s.info.objective, c.problem.objective(s.x), 1e-9 * (1.0 + std::abs(s.info.objective)));
     // The backend's own residuals are those of its answer.
-    EXPECT_LE(s.primal_residual, tol);
-    EXPECT_LE(s.dual_residual, tol);
+    EXPECT_LE(s.info.primal_residual, tol);
+    EXPECT_LE(s.info.dual_residual, tol);
   }
   // The set is what it claims: each backend faced the number of problems expected of it.
   const int per_kind = kProblemCount / 6;
@@ -151,7 +151,7 @@ TEST_P(Conformance, MisuseIsInvalidInput) {
   s.resize(p.dimensions());
   auto solver = solvers::make(name);
   EXPECT_EQ(solver->solve(p, nullptr, s), qp::Status::kInvalidInput) << "before setup";
-  EXPECT_EQ(s.status, qp::Status::kInvalidInput);
+  EXPECT_EQ(s.info.status, qp::Status::kInvalidInput);
   EXPECT_TRUE(s.x.allFinite());
   solver->setup(p.dimensions());
   for (const qp::Dimensions other : {qp::Dimensions{4, 1, 0}, qp::Dimensions{3, 2, 0}, qp::Dimensions{3, 1, 1}}) {

@@ -45,7 +45,7 @@ TEST_P(MarosMeszaros, SolvesToReferenceObjective) {
     EXPECT_EQ(status, qp::Status::kUnsupported);
     return;
   }
-  ASSERT_EQ(status, qp::Status::kSolved) << "iterations " << s.iterations;
+  ASSERT_EQ(status, qp::Status::kSolved) << "iterations " << s.info.iterations;
   const double objective = problem.objective(s.x) + file.r;
   const double rel = qp::relative_objective_error(objective, file.objective);
   const qp::KktResiduals kkt = qp::kkt_residuals(problem, s);

@@ -55,9 +55,9 @@ TEST(PinvSolver, MatchesEquation12OnThePaperWeighting) {
     EXPECT_LE((s.x - expected).cwiseAbs().maxCoeff(), 1e-12);
     EXPECT_EQ(solver.rank(), 5);
     EXPECT_FALSE(solver.damped());
-    EXPECT_LE(s.primal_residual, 1e-12);
-    EXPECT_LE(s.dual_residual, 1e-12);
-    EXPECT_EQ(s.iterations, 1);
+    EXPECT_LE(s.info.primal_residual, 1e-12);
+    EXPECT_LE(s.info.dual_residual, 1e-12);
+    EXPECT_EQ(s.info.iterations, 1);
     // The dense path (no diagonal hint) gives the same answer.
     qp::Problem dense = p;
     dense.hessian_is_diagonal = false;
@@ -93,7 +93,7 @@ TEST(PinvSolver, GeneralGradientMatchesTheKktSystem) {
     if (m > 0) {
       EXPECT_LE((s.y_eq - xy.tail(m)).cwiseAbs().maxCoeff(), 1e-9);
     }
-    EXPECT_NEAR(s.objective, p.objective(s.x), 1e-12);
+    EXPECT_NEAR(s.info.objective, p.objective(s.x), 1e-12);
     const qp::KktResiduals r = qp::kkt_residuals(p, s);
     EXPECT_LE(r.stationarity, 1e-10);
     EXPECT_LE(r.primal, 1e-10);
@@ -154,7 +154,7 @@ TEST(PinvSolver, DampingActsOnlyNearSingularity) {
   const Eigen::VectorXd expected =
       Hinv * q.A_eq.transpose() * (S + 0.05 * 0.05 * Eigen::MatrixXd::Identity(5, 5)).ldlt().solve(q.b_eq);
   EXPECT_LE((s.x - expected).cwiseAbs().maxCoeff(), 1e-10);
-  EXPECT_GT(s.primal_residual, 1e-4);  // damping trades task accuracy for bounded velocity
+  EXPECT_GT(s.info.primal_residual, 1e-4);  // damping trades task accuracy for bounded velocity
   ASSERT_EQ(solve(plain, q, exact), qp::Status::kSolved);
   EXPECT_EQ(plain.rank(), 5);
   EXPECT_GT(exact.x.norm(), 20.0 * s.x.norm());
@@ -183,8 +183,8 @@ TEST(PinvSolver, RefusesInequalitiesUnlessClamping) {
     EXPECT_EQ(s.x[i], free_solution.x[i]);
     EXPECT_EQ(s.active_b[i], qp::Active::kInactive);
   }
-  EXPECT_NEAR(s.primal_residual, (p.A_eq * s.x - p.b_eq).cwiseAbs().maxCoeff(), 1e-15);
-  EXPECT_GT(s.primal_residual, 1e-3);
+  EXPECT_NEAR(s.info.primal_residual, (p.A_eq * s.x - p.b_eq).cwiseAbs().maxCoeff(), 1e-15);
+  EXPECT_GT(s.info.primal_residual, 1e-3);
   // Inside the bounds nothing is clamped.
   p.u[j] = qp::kInf;
   p.l.setConstant(-100.0);

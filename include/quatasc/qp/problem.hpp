@@ -45,7 +45,7 @@ struct Problem {
   Eigen::VectorXd u;      ///< n (+inf where free)
   /// Hint set by the caller: H is diagonal (the controller's weighting usually is).
   bool hessian_is_diagonal = false;
-  /// Set by the caller: false lets a backend skip Solution::objective, primal_residual and
+  /// Set by the caller: false lets a backend skip SolveInfo::objective, primal_residual and
   /// dual_residual (a backend that honours it writes NaN there: not computed), e.g. for a
   /// control loop that reads only x and the active set. x, the multipliers, the active
   /// sets and the status are always written.
@@ -85,7 +85,18 @@ const char* to_string(Status status);
 /// Which side of a constraint is active in the solution (or in a warm start).
 enum class Active : std::int8_t { kLower = -1, kInactive = 0, kUpper = 1, kEquality = 2 };
 
-/// Everything a solve returns. Sized by resize(); a solve writes into it in place.
+/// What a solve reports about itself (OSQP's info): its status and how far it got. Part of
+/// Solution as `Solution::info`, see qp/solver.hpp for why it is not returned separately.
+struct SolveInfo {
+  Status status = Status::kNumericalError;  ///< also solve()'s return value
+  int iterations = 0;            ///< backend-defined (each backend's file comment says what it counts)
+  double objective = 0.0;        ///< ½xᵀHx + gᵀx at x (NaN: not computed, Problem::residuals_wanted)
+  double primal_residual = 0.0;  ///< max violation of equalities, inequalities and bounds (NaN: not computed)
+  double dual_residual = 0.0;    ///< ‖H x + g + A_eqᵀ y + Cᵀ z_c + z_b‖_∞ (NaN: not computed)
+};
+
+/// Everything a solve returns: the primal-dual point and active sets, plus its SolveInfo.
+/// Sized by resize(); a solve writes into it in place.
 struct Solution {
   Eigen::VectorXd x;         ///< n
   Eigen::VectorXd y_eq;      ///< n_eq multipliers of A_eq x = b_eq
@@ -93,11 +104,7 @@ struct Solution {
   Eigen::VectorXd z_b;       ///< n multipliers of the bounds
   Eigen::Matrix<Active, Eigen::Dynamic, 1> active_c;  ///< n_ineq
   Eigen::Matrix<Active, Eigen::Dynamic, 1> active_b;  ///< n
-  Status status = Status::kNumericalError;
-  int iterations = 0;
-  double objective = 0.0;
-  double primal_residual = 0.0;  ///< max violation of equalities, inequalities and bounds
-  double dual_residual = 0.0;    ///< ‖H x + g + A_eqᵀ y + Cᵀ z_c + z_b‖_∞
+  SolveInfo info;            ///< status, iterations, objective and residuals of the solve
 
   void resize(const Dimensions& d);
 };

@@ -6,6 +6,17 @@
 /// which must not throw, answers misuse (called before setup(), or with a problem or
 /// solution of other sizes than setup()'s) with Status::kInvalidInput, never with
 /// kNumericalError.
+///
+/// Settings, solution and info are separate types, as in OSQP: a backend's settings are its
+/// own struct, given at construction (or by name through solvers::make(name, settings),
+/// qp/solver_settings.hpp) and fixed thereafter; qp::Solution holds the primal-dual point
+/// and the active sets; qp::SolveInfo (status, iterations, objective, residuals) says how the
+/// solve went. The info is a member of the solution (`solution.info`) rather than a second
+/// output argument or a return value: solve() writes both in place into one caller-owned,
+/// preallocated object, so the loop stays allocation-free and a warm start (which may alias
+/// the solution) and the result it produced travel together; the status is also returned,
+/// for the common `if (solve(...) != kSolved)`. Backend-specific diagnostics (pinv's rank,
+/// Ipopt's own return code) stay accessors of the backend.
 
 #include <quatasc/qp/problem.hpp>
 
@@ -32,7 +43,7 @@ class Solver {
   /// `&solution` itself) or nullptr for a cold start. A real-time-safe backend neither
   /// allocates nor throws here; no backend throws. On any status other than kSolved,
   /// solution.x is finite (zero unless the backend documents otherwise). Misuse returns
-  /// kInvalidInput (see the file comment) and sets solution.status to it.
+  /// kInvalidInput (see the file comment) and sets solution.info.status to it.
   virtual Status solve(const Problem& problem, const Solution* warm_start,
                        Solution& solution) noexcept = 0;
 };

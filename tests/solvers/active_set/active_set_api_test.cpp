@@ -31,11 +31,11 @@ TEST(ActiveSetApi, MultiplierSignsFollowProblemHpp) {
   p.H(0, 0) = 1.0;
   p.l[0] = 1.0;  // x ≥ 1 binds: Hx + z_b = 0 → z_b = −1 (< 0 at the lower side)
   qp::Solution s = solve(p);
-  ASSERT_EQ(s.status, Status::kSolved);
+  ASSERT_EQ(s.info.status, Status::kSolved);
   EXPECT_DOUBLE_EQ(s.x[0], 1.0);
   EXPECT_DOUBLE_EQ(s.z_b[0], -1.0);
   EXPECT_EQ(s.active_b[0], Active::kLower);
-  EXPECT_EQ(s.iterations, 1);  // one violated constraint added
+  EXPECT_EQ(s.info.iterations, 1);  // one violated constraint added
 
   p.l[0] = -qp::kInf;
   p.u[0] = -2.0;  // x ≤ −2 binds: z_b = +2
@@ -64,7 +64,7 @@ TEST(ActiveSetApi, MultiplierSignsFollowProblemHpp) {
   s = solve(e);
   EXPECT_DOUBLE_EQ(s.x[0], 2.0);
   EXPECT_DOUBLE_EQ(s.y_eq[0], -2.0);
-  EXPECT_EQ(s.iterations, 0);  // equality rows are not counted
+  EXPECT_EQ(s.info.iterations, 0);  // equality rows are not counted
 }
 
 TEST(ActiveSetApi, WarmStartCountsOnlyChangesBeyondTheWarmSet) {
@@ -73,10 +73,10 @@ TEST(ActiveSetApi, WarmStartCountsOnlyChangesBeyondTheWarmSet) {
   p.g << -3.0, -3.0;  // unconstrained optimum (3, 3)
   p.u << 1.0, 1.0;    // both upper bounds bind
   const qp::Solution cold = solve(p);
-  ASSERT_EQ(cold.status, Status::kSolved);
-  EXPECT_EQ(cold.iterations, 2);
+  ASSERT_EQ(cold.info.status, Status::kSolved);
+  EXPECT_EQ(cold.info.iterations, 2);
   const qp::Solution warm = solve(p, {}, &cold);
-  EXPECT_EQ(warm.iterations, 0);
+  EXPECT_EQ(warm.info.iterations, 0);
   EXPECT_EQ(warm.x, cold.x);
   // A warm set with one wrong entry (lower bound of x0, infinite here: ignored) and one
   // bound that must leave: drop counts.
@@ -84,14 +84,14 @@ TEST(ActiveSetApi, WarmStartCountsOnlyChangesBeyondTheWarmSet) {
   guess.active_b << Active::kLower, Active::kUpper;
   p.g << -3.0, 0.5;  // now x1 wants to be −0.5: its upper bound leaves
   const qp::Solution w2 = solve(p, {}, &guess);
-  ASSERT_EQ(w2.status, Status::kSolved);
+  ASSERT_EQ(w2.info.status, Status::kSolved);
   EXPECT_NEAR(w2.x[0], 1.0, 1e-15);
   EXPECT_NEAR(w2.x[1], -0.5, 1e-15);
   EXPECT_EQ(w2.active_b[1], Active::kInactive);
-  EXPECT_EQ(w2.iterations, 2);  // x1's bound dropped, x0's bound added
+  EXPECT_EQ(w2.info.iterations, 2);  // x1's bound dropped, x0's bound added
   ActiveSetSettings no_warm;
   no_warm.warm_start = false;
-  EXPECT_EQ(solve(p, no_warm, &guess).iterations, solve(p).iterations);
+  EXPECT_EQ(solve(p, no_warm, &guess).info.iterations, solve(p).info.iterations);
 }
 
 TEST(ActiveSetApi, NonFiniteDataIsANumericalErrorWithZeroX) {
@@ -116,32 +116,32 @@ TEST(ActiveSetApi, NonFiniteDataIsANumericalErrorWithZeroX) {
       default: p.u_c[0] = nan; break;
     }
     const qp::Solution s = solve(p);
-    EXPECT_EQ(s.status, Status::kNumericalError) << which;
+    EXPECT_EQ(s.info.status, Status::kNumericalError) << which;
     EXPECT_TRUE((s.x.array() == 0.0).all()) << which;
-    EXPECT_TRUE(std::isinf(s.primal_residual)) << which;
+    EXPECT_TRUE(std::isinf(s.info.primal_residual)) << which;
   }
   // A NaN off the diagonal is not read when the caller says H is diagonal.
   qp::Problem p = base;
   p.H(1, 0) = nan;
   p.hessian_is_diagonal = true;
-  EXPECT_EQ(solve(p).status, Status::kSolved);
+  EXPECT_EQ(solve(p).info.status, Status::kSolved);
 }
 
 TEST(ActiveSetApi, HessianNotPositiveDefiniteIsANumericalError) {
   qp::Problem p({2, 0, 0});
   p.H << 1.0, 0.0, 0.0, -1.0;  // diagonal, indefinite
-  EXPECT_EQ(solve(p).status, Status::kNumericalError);
+  EXPECT_EQ(solve(p).info.status, Status::kNumericalError);
   p.H << 1.0, 2.0, 2.0, 1.0;   // dense, indefinite
-  EXPECT_EQ(solve(p).status, Status::kNumericalError);
+  EXPECT_EQ(solve(p).info.status, Status::kNumericalError);
   p.H << 1.0, 1.0, 1.0, 1.0;   // singular
-  EXPECT_EQ(solve(p).status, Status::kNumericalError);
+  EXPECT_EQ(solve(p).info.status, Status::kNumericalError);
 }
 
 TEST(ActiveSetApi, UnsatisfiableBoundValueIsInfeasible) {
   qp::Problem p({2, 0, 0});
   p.l[1] = qp::kInf;
   const qp::Solution s = solve(p);
-  EXPECT_EQ(s.status, Status::kInfeasible);
+  EXPECT_EQ(s.info.status, Status::kInfeasible);
   EXPECT_TRUE(s.x.allFinite());
 }
 
@@ -154,13 +154,13 @@ TEST(ActiveSetApi, IterationLimitLeavesAFiniteIterate) {
   ActiveSetSettings limited;
   limited.max_iterations = 2;
   const qp::Solution s = solve(p, limited);
-  EXPECT_EQ(s.status, Status::kIterationLimit);
-  EXPECT_EQ(s.iterations, 2);
+  EXPECT_EQ(s.info.status, Status::kIterationLimit);
+  EXPECT_EQ(s.info.iterations, 2);
   EXPECT_TRUE(s.x.allFinite());
-  EXPECT_GT(s.primal_residual, 1.0);
+  EXPECT_GT(s.info.primal_residual, 1.0);
   const qp::Solution full = solve(p);
-  EXPECT_EQ(full.status, Status::kSolved);
-  EXPECT_EQ(full.iterations, 4);
+  EXPECT_EQ(full.info.status, Status::kSolved);
+  EXPECT_EQ(full.info.iterations, 4);
   EXPECT_TRUE((full.x.array() == 1.0).all());
 }
 
@@ -191,12 +191,12 @@ TEST(ActiveSetApi, MoreEqualityRowsThanVariables) {
     const Eigen::Vector2d x(0.75, 0.25);
     p.b_eq = p.A_eq * x;
     qp::Solution s = solve(p);
-    ASSERT_EQ(s.status, Status::kSolved) << dense;
+    ASSERT_EQ(s.info.status, Status::kSolved) << dense;
     EXPECT_LE((s.x - x).cwiseAbs().maxCoeff(), 1e-14) << dense;
     EXPECT_LE(qp::kkt_residuals(p, s).stationarity, 1e-14) << dense;
     p.b_eq[3] += 1e-6;  // no longer row 0 + 2 × row 1
     s = solve(p);
-    EXPECT_EQ(s.status, Status::kInfeasible) << dense;
+    EXPECT_EQ(s.info.status, Status::kInfeasible) << dense;
     EXPECT_TRUE(s.x.allFinite());
   }
 }
@@ -204,9 +204,9 @@ TEST(ActiveSetApi, MoreEqualityRowsThanVariables) {
 TEST(ActiveSetApi, ProblemWithoutVariables) {
   qp::Problem p({0, 1, 1});
   p.l_c[0] = -1.0;
-  EXPECT_EQ(solve(p).status, Status::kSolved);  // 0 = 0 and −1 ≤ 0
+  EXPECT_EQ(solve(p).info.status, Status::kSolved);  // 0 = 0 and −1 ≤ 0
   p.b_eq[0] = 1.0;
-  EXPECT_EQ(solve(p).status, Status::kInfeasible);  // 0 = 1
+  EXPECT_EQ(solve(p).info.status, Status::kInfeasible);  // 0 = 1
 }
 
 }  // namespace

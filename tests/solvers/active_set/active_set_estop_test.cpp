@@ -63,8 +63,8 @@ SequenceStats run_sequence(EstopRegime regime, bool slack, int samples) {
         << "sample " << k;
     ++stats.samples;
     stats.with_active_bound += active_bounds(cold) > 0;
-    stats.cold_iterations += cold.iterations;
-    stats.warm_iterations += warm.iterations;
+    stats.cold_iterations += cold.info.iterations;
+    stats.warm_iterations += warm.info.iterations;
   }
   return stats;
 }
@@ -119,7 +119,7 @@ TEST(ActiveSetEstop, EqualsWeightedPseudoinverseWhenNoBoundIsActive) {
     // And its multipliers: y = −(AM⁻¹Aᵀ)⁻¹ ẏd.
     const Eigen::VectorXd y = -(A * Minv * A.transpose()).ldlt().solve(problem.b_eq);
     EXPECT_LE((s.y_eq - y).cwiseAbs().maxCoeff(), 1e-9) << "sample " << k;
-    EXPECT_EQ(s.iterations, 0);
+    EXPECT_EQ(s.info.iterations, 0);
   }
 }
 

@@ -37,8 +37,8 @@ TEST(ActiveSetMarosMeszaros, AllEighteenSolveColdAndWarm) {
     solver.setup(problem.dimensions());
     qp::Solution s;
     s.resize(problem.dimensions());
-    ASSERT_EQ(solver.solve(problem, nullptr, s), qp::Status::kSolved) << qp::to_string(s.status);
-    const double error = qp::relative_objective_error(s.objective + file.r, file.objective);
+    ASSERT_EQ(solver.solve(problem, nullptr, s), qp::Status::kSolved) << qp::to_string(s.info.status);
+    const double error = qp::relative_objective_error(s.info.objective + file.r, file.objective);
     EXPECT_LE(error, 1e-6);
     // Residuals relative to the data's scale (these problems are badly scaled).
     const qp::KktResiduals kkt = qp::kkt_residuals(problem, s);
@@ -53,7 +53,7 @@ TEST(ActiveSetMarosMeszaros, AllEighteenSolveColdAndWarm) {
     const Eigen::VectorXd cold = s.x;
     ASSERT_EQ(solver.solve(problem, &s, s), qp::Status::kSolved);
     EXPECT_LE((s.x - cold).cwiseAbs().maxCoeff(), 1e-9 * scale);
-    EXPECT_EQ(s.iterations, 0);
+    EXPECT_EQ(s.info.iterations, 0);
   }
   EXPECT_EQ(solved, 18);
 }

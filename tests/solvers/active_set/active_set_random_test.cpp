@@ -36,16 +36,16 @@ Outcome solve(const qp::Problem& problem, const qp::Solution* warm = nullptr) {
 void expect_optimal(const test::GeneratedQp& q, const Outcome& o, int index) {
   const qp::Solution& s = o.solution;
   SCOPED_TRACE("problem " + std::to_string(index) + ": " + q.description);
-  ASSERT_EQ(s.status, Status::kSolved) << qp::to_string(s.status);
+  ASSERT_EQ(s.info.status, Status::kSolved) << qp::to_string(s.info.status);
   EXPECT_LE(o.kkt.stationarity, kKktTolerance);
   EXPECT_LE(o.kkt.primal, kKktTolerance);
   EXPECT_LE(o.kkt.complementarity, kKktTolerance);
   EXPECT_LE(o.kkt.multiplier_sign, kKktTolerance);
   EXPECT_LE((s.x - q.x_star).cwiseAbs().maxCoeff(), 1e-7);
   // The solution's own residual fields agree with the independent computation.
-  EXPECT_NEAR(s.primal_residual, o.kkt.primal, 1e-12);
-  EXPECT_NEAR(s.dual_residual, o.kkt.stationarity, 1e-12);
-  EXPECT_NEAR(s.objective, q.problem.objective(s.x), 1e-9 * (1 + std::abs(s.objective)));
+  EXPECT_NEAR(s.info.primal_residual, o.kkt.primal, 1e-12);
+  EXPECT_NEAR(s.info.dual_residual, o.kkt.stationarity, 1e-12);
+  EXPECT_NEAR(s.info.objective, q.problem.objective(s.x), 1e-9 * (1 + std::abs(s.info.objective)));
   // Reported active rows carry the side their multiplier says.
   for (Eigen::Index i = 0; i < s.z_b.size(); ++i) {
     if (s.z_b[i] > 0) {
@@ -83,7 +83,7 @@ TEST_P(RandomQp, WarmStartFromOwnSolutionGivesSameAnswerWithoutIterations) {
     // warm_start aliases the solution it will overwrite.
     ASSERT_EQ(solver.solve(q.problem, &s, s), Status::kSolved) << q.description;
     EXPECT_LE((s.x - cold).cwiseAbs().maxCoeff(), 1e-9) << q.description;
-    EXPECT_EQ(s.iterations, 0) << q.description;
+    EXPECT_EQ(s.info.iterations, 0) << q.description;
   }
 }
 
@@ -123,9 +123,9 @@ TEST(ActiveSetInfeasible, DetectedWithFiniteX) {
   for (int k = 0; k < 50; ++k) {
     const test::GeneratedQp q = test::random_infeasible_qp(rng, k);
     const Outcome o = solve(q.problem);
-    EXPECT_EQ(o.solution.status, Status::kInfeasible) << k << ": " << q.description;
+    EXPECT_EQ(o.solution.info.status, Status::kInfeasible) << k << ": " << q.description;
     EXPECT_TRUE(o.solution.x.allFinite()) << q.description;
-    EXPECT_GT(o.solution.primal_residual, 1e-6) << q.description;
+    EXPECT_GT(o.solution.info.primal_residual, 1e-6) << q.description;
   }
 }
 
@@ -149,7 +149,7 @@ TEST(ActiveSetAllocation, NoAllocationOnGeneralProblems) {
     solver.solve(q.problem, &warm, warm);
     allocations += counter.count();
     solves += 3;
-    EXPECT_EQ(s.status, Status::kSolved) << q.description;
+    EXPECT_EQ(s.info.status, Status::kSolved) << q.description;
   }
   EXPECT_EQ(solves, 300);
   EXPECT_EQ(allocations, 0u);
