@@ -14,8 +14,8 @@ namespace quatasc::solvers {
 
 namespace {
 
-// A built-in backend: its settings are those its class declares (Backend::setting_specs(),
-// Backend::settings_from()), next to the settings struct they mirror.
+// A built-in backend: its settings are those its class declares (Solver::setting_specs(),
+// Solver::settings_from()), next to the settings struct they mirror.
 template <class Solver>
 Backend built_in(std::string name, std::string description) {
   return {std::move(name), std::move(description), nullptr, Solver::setting_specs(),

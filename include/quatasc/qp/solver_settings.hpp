@@ -39,7 +39,7 @@ struct SettingSpec {
   double max = kInf;              ///< largest valid value (inclusive); values are always finite
   bool min_exclusive = false;     ///< the valid range is (min, max] instead of [min, max]
 
-  /// "a real in (0, inf)", "an integer in [0, 1000000000]", "true or false".
+  /// "a real in (0, inf)", "an integer in [0, 1e+09]", "true or false" (bounds as format_setting writes them).
   std::string range_text() const;
   /// True if `value` is of this setting's type and in its range (NaN never is).
   bool accepts(double value) const;
@@ -71,16 +71,17 @@ class SolverSettings {
 /// Checks `given` against the declared `specs` of backend `backend` and returns every
 /// declared setting, in declaration order, with its given value or its default. Throws
 /// std::invalid_argument naming the backend, the setting and the value:
-///   "solver 'active_set': setting max_iterations = -1 is out of range; expected an integer in [0, 1000000000]"
+///   "solver 'active_set': setting max_iterations = -1 is out of range; expected an integer in [0, 1e+09]"
 ///   "solver 'active_set': unknown setting 'max_iter'; valid settings are [max_iterations, ...]"
 ///   "solver 'toy': unknown setting 'x'; the backend takes no settings"
 SolverSettings resolve_settings(const std::string& backend, const std::vector<SettingSpec>& specs,
                                 const SolverSettings& given);
 
-/// Help text: one line per setting, "<indent>name = default  (range) description\n".
+/// Help text: one line per setting, `indent` then "name = default  (range) description".
 std::string describe_settings(const std::vector<SettingSpec>& specs, const std::string& indent);
 
-/// The shortest text that reads back as `value` ("50", "1e-09", "inf", "true" for a bool).
+/// `value` as text: an integer below 1e6 in full ("50"), else the shortest form that reads back
+/// exactly ("1e-09", "1e+09"); "inf", "nan"; "true" or "false" for a bool.
 std::string format_setting(double value, SettingType type = SettingType::kReal);
 
 }  // namespace quatasc::qp
