@@ -70,7 +70,8 @@
 #include <quatasc/sim/servo.hpp>
 #include <quatasc/sim/uncertainty.hpp>
 
-// assembly: task files, state machine, runner, logs, figures (quatasc::assembly)
+// assembly: task files, state machine, the Assembly object, runner, logs, figures (quatasc::assembly)
+#include <quatasc/assembly/assembly.hpp>
 #include <quatasc/assembly/fault_injection.hpp>
 #include <quatasc/assembly/plant.hpp>
 #include <quatasc/assembly/plots.hpp>

@@ -15,7 +15,8 @@ constexpr double kRadToDeg = 1.0 / kDegToRad;
 
 }  // namespace
 
-SummaryMetrics::SummaryMetrics(const Assembly& assembly) : data_(assembly.model()) {
+SummaryMetrics::SummaryMetrics(const Assembly& assembly)
+    : data_(assembly.model()), M_qdot_(Eigen::VectorXd::Zero(assembly.model().dof())) {
   const robot::RobotModel& model = assembly.model();
   metrics_.configure(model.lower_limits(), model.upper_limits(), model.velocity_limits(), assembly.max_samples());
   metrics_.set_window(assembly.machine().find_state(assembly.options().window_begin),
@@ -30,7 +31,8 @@ void SummaryMetrics::completed(const Assembly& assembly, const StepRecord& r) no
   const Eigen::VectorXd& qdot_meas = plant.metric_qdot();
   robot::jacobian_into(model, data_, plant.metric_q());
   robot::inertia_matrix_from_kinematics_into(model, data_, data_.scratch_6n, data_.M);
-  const double kinetic = 0.5 * qdot_meas.dot(data_.M * qdot_meas);
+  M_qdot_.noalias() = data_.M * qdot_meas;  // into storage: the product's temporary would allocate
+  const double kinetic = 0.5 * qdot_meas.dot(M_qdot_);
   const Eigen::Vector3d omega_W = assembly.scene_config().X_W_B.linear() * (data_.J.bottomRows<3>() * qdot_meas);
   omega_redundant_ = assembly.task_data().chain.X_W_f2.linear().col(2).dot(omega_W);
   metrics_.add_sample(assembly.period(), r.state, *r.q, *r.qdot_command, kinetic, r.guards->force.norm(),

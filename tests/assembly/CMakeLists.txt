@@ -75,3 +75,10 @@ quatasc_add_gtest(assembly_rate_band_test
   SOURCES rate_band_test.cpp
   LIBS quatasc_assembly
   LABELS assembly)
+
+# assembly::Assembly: step() allocation-free through a nominal run (observers included),
+# the README's library-use loop against run_assembly (two simulated runs: label sim).
+quatasc_add_gtest(assembly_assembly_test
+  SOURCES assembly_test.cpp
+  LIBS quatasc_assembly quatasc_sim
+  LABELS "assembly;sim")

@@ -184,6 +184,7 @@ class SummaryMetrics final : public StepObserver {
  private:
   MetricsAccumulator metrics_;
   robot::RobotData data_;
+  Eigen::VectorXd M_qdot_;  // M(q) q̇
   double omega_redundant_ = 0.0;
 };
 
