@@ -214,29 +214,11 @@ const char* joint_type_name(int type) {
   }
 }
 
-RobotModel build_model(const std::string& xml, const std::string& file, const std::string& base_link,
-                       const std::string& tip_link, const UrdfOptions& options) {
-  check_xml_depth(xml, file);
-  std::string messages;
-  const urdf::ModelInterfaceSharedPtr urdf_model = parse_collecting(xml, file, messages);
-  if (!urdf_model)
-    throw UrdfError(file + ": not a valid URDF document (urdfdom: " +
-                    (messages.empty() ? std::string("no reason given") : messages) + ")");
-  // urdfdom's links own their children (shared_ptr) and see their parent through a weak_ptr,
-  // so a cycle of parent joints (rejected below) is a cycle of owners that is never freed
-  // (LeakSanitizer reported it). Whatever leaves this function, the ownership is cut first.
-  struct CutLinkOwnership {
-    const urdf::ModelInterfaceSharedPtr& model;
-    ~CutLinkOwnership() {
-      for (auto& named_link : model->links_) named_link.second->child_links.clear();
-    }
-  } const cut_link_ownership{urdf_model};
-
-  // urdfdom keeps the last of several parent joints of a link and does not look for
-  // cycles, and it takes numbers as written; so the tree and the values are checked here,
-  // for every element (also those off the chain, whose mass is merged).
+// The values of every joint (also those off the chain) and the tree: urdfdom keeps the
+// last of several parent joints of a link and takes numbers as written.
+void check_joints(const urdf::ModelInterface& urdf_model, const std::string& file, const std::string& xml) {
   std::map<std::string, std::string> parent_of;  // child link -> joint
-  for (const auto& [name, uj] : urdf_model->joints_) {
+  for (const auto& [name, uj] : urdf_model.joints_) {
     const auto at = [&, &name = name] { return where(file, xml, "joint", name); };
     const auto [it, fresh] = parent_of.emplace(uj->child_link_name, name);
     if (!fresh)
@@ -262,17 +244,12 @@ RobotModel build_model(const std::string& xml, const std::string& file, const st
       throw UrdfError(at() + ": joint '" + name + "': <limit velocity=" + num(uj->limits->velocity) +
                       " effort=" + num(uj->limits->effort) + ">: must not be negative");
   }
-  // Warnings only once the whole file is accepted: a refused file reports its error alone.
-  std::vector<std::string> warnings;
-  UrdfOptions checking = options;
-  checking.warnings = &warnings;
-  for (const auto& [name, link] : urdf_model->links_) check_inertial(*link, file, xml, checking);
+}
 
-  const urdf::LinkConstSharedPtr base = urdf_model->getLink(base_link);
-  if (!base) throw UrdfError(file + ": base link '" + base_link + "' not found (no <link name=\"" + base_link + "\">)");
-  const urdf::LinkConstSharedPtr tip = urdf_model->getLink(tip_link);
-  if (!tip) throw UrdfError(file + ": tip link '" + tip_link + "' not found (no <link name=\"" + tip_link + "\">)");
-
+// The joints from base to tip: the path tip -> base through parent joints, reversed.
+std::vector<urdf::JointConstSharedPtr> chain_path(const urdf::ModelInterface& urdf_model, const urdf::LinkConstSharedPtr& tip,
+                                                  const std::string& file, const std::string& xml,
+                                                  const std::string& base_link, const std::string& tip_link) {
   // Path tip -> base through parent joints; reaching the root first means the tip is not
   // a descendant of the base, so base -> tip is not a serial chain.
   std::vector<urdf::JointConstSharedPtr> path;
@@ -288,74 +265,86 @@ RobotModel build_model(const std::string& xml, const std::string& file, const st
                       "' (walking up from '" + tip_link + "' ends at the root link '" + link->name +
                       "'), so " + base_link + " -> " + tip_link + " is not a serial chain");
     path.push_back(parent_joint);
-    link = urdf_model->getLink(parent_joint->parent_link_name);
+    link = urdf_model.getLink(parent_joint->parent_link_name);
   }
   std::reverse(path.begin(), path.end());
+  return path;
+}
 
-  RobotModel model;
-  model.name = urdf_model->getName();
-  model.base_link = base_link;
-  model.tip_link = tip_link;
-  model.source_file = file;
+// A moving joint of the chain (revolute, continuous, prismatic) as the model's Joint.
+Joint moving_joint(const urdf::Joint& uj, const Eigen::Isometry3d& X_parent_joint, const std::string& file,
+                   const std::string& xml, const std::string& base_link, const std::string& tip_link) {
+  // Only built for a message: the regex search is far slower than the rest of loading.
+  const auto at = [&] { return where(file, xml, "joint", uj.name); };
+  Joint joint;
+  joint.name = uj.name;
+  switch (uj.type) {
+    case urdf::Joint::REVOLUTE: joint.type = JointType::kRevolute; break;
+    case urdf::Joint::CONTINUOUS: joint.type = JointType::kContinuous; break;
+    case urdf::Joint::PRISMATIC: joint.type = JointType::kPrismatic; break;
+    default:
+      throw UrdfError(at() + ": joint '" + uj.name + "': type '" + joint_type_name(uj.type) +
+                      "' is not supported on the chain " + base_link + " -> " + tip_link +
+                      " (supported: revolute, continuous, prismatic, fixed)");
+  }
+  const Eigen::Vector3d axis(uj.axis.x, uj.axis.y, uj.axis.z);
+  // urdfdom 3 keeps the axis as written: it neither normalises nor rejects a zero axis,
+  // and an <axis/> without xyz reads as (0, 0, 0). So the check is here.
+  if (!axis.allFinite() || axis.norm() < 1e-9) {
+    std::ostringstream text;
+    text << at() << ": joint '" << uj.name << "': <axis xyz=\"" << axis.x() << " " << axis.y() << " "
+         << axis.z() << "\"> has zero length (an <axis> without xyz reads as zero too); "
+         << "a moving joint needs a non-zero axis";
+    throw UrdfError(text.str());
+  }
+  joint.axis = axis.normalized();
+  joint.X_parent_joint = X_parent_joint;
+  if (uj.limits) {
+    if (joint.type != JointType::kContinuous) {
+      joint.lower = uj.limits->lower;
+      joint.upper = uj.limits->upper;
+      if (!(joint.lower <= joint.upper))
+        throw UrdfError(at() + ": joint '" + uj.name + "': <limit lower=" + std::to_string(joint.lower) +
+                        " upper=" + std::to_string(joint.upper) + ">: lower must not exceed upper");
+    }
+    // URDF requires velocity and effort; 0 is read as "not given" (unlimited), since a
+    // zero limit would lock the joint, which no robot description means.
+    if (uj.limits->velocity > 0.0) joint.velocity_limit = uj.limits->velocity;
+    if (uj.limits->effort > 0.0) joint.effort_limit = uj.limits->effort;
+  }
+  return joint;
+}
 
-  // Which moving body (joint index, -1 = base) each path link belongs to.
+// The chain's joints into `model`, and which moving body (joint index, -1 = base) each
+// link of the path belongs to.
+std::map<std::string, int> add_chain_joints(const std::vector<urdf::JointConstSharedPtr>& path, const std::string& file,
+                                            const std::string& xml, RobotModel& model) {
+  const std::string& base_link = model.base_link;
+  const std::string& tip_link = model.tip_link;
   std::map<std::string, int> path_body;
   path_body[base_link] = -1;
   Eigen::Isometry3d X_acc = Eigen::Isometry3d::Identity();  // fixed joints since the last moving one
   for (const urdf::JointConstSharedPtr& uj : path) {
-    // Only built for a message: the regex search is far slower than the rest of loading.
-    const auto at = [&] { return where(file, xml, "joint", uj->name); };
     const Eigen::Isometry3d X_origin = to_isometry(uj->parent_to_joint_origin_transform);
     if (uj->type == urdf::Joint::FIXED) {
       X_acc = X_acc * X_origin;
       path_body[uj->child_link_name] = model.dof() - 1;
       continue;
     }
-    Joint joint;
-    joint.name = uj->name;
-    switch (uj->type) {
-      case urdf::Joint::REVOLUTE: joint.type = JointType::kRevolute; break;
-      case urdf::Joint::CONTINUOUS: joint.type = JointType::kContinuous; break;
-      case urdf::Joint::PRISMATIC: joint.type = JointType::kPrismatic; break;
-      default:
-        throw UrdfError(at() + ": joint '" + uj->name + "': type '" + joint_type_name(uj->type) +
-                        "' is not supported on the chain " + base_link + " -> " + tip_link +
-                        " (supported: revolute, continuous, prismatic, fixed)");
-    }
-    const Eigen::Vector3d axis(uj->axis.x, uj->axis.y, uj->axis.z);
-    // urdfdom 3 keeps the axis as written: it neither normalises nor rejects a zero axis,
-    // and an <axis/> without xyz reads as (0, 0, 0). So the check is here.
-    if (!axis.allFinite() || axis.norm() < 1e-9) {
-      std::ostringstream text;
-      text << at() << ": joint '" << uj->name << "': <axis xyz=\"" << axis.x() << " " << axis.y() << " "
-           << axis.z() << "\"> has zero length (an <axis> without xyz reads as zero too); "
-           << "a moving joint needs a non-zero axis";
-      throw UrdfError(text.str());
-    }
-    joint.axis = axis.normalized();
-    joint.X_parent_joint = X_acc * X_origin;
+    model.joints.push_back(moving_joint(*uj, X_acc * X_origin, file, xml, base_link, tip_link));
     X_acc.setIdentity();
-    if (uj->limits) {
-      if (joint.type != JointType::kContinuous) {
-        joint.lower = uj->limits->lower;
-        joint.upper = uj->limits->upper;
-        if (!(joint.lower <= joint.upper))
-          throw UrdfError(at() + ": joint '" + uj->name + "': <limit lower=" + std::to_string(joint.lower) +
-                          " upper=" + std::to_string(joint.upper) + ">: lower must not exceed upper");
-      }
-      // URDF requires velocity and effort; 0 is read as "not given" (unlimited), since a
-      // zero limit would lock the joint, which no robot description means.
-      if (uj->limits->velocity > 0.0) joint.velocity_limit = uj->limits->velocity;
-      if (uj->limits->effort > 0.0) joint.effort_limit = uj->limits->effort;
-    }
-    model.joints.push_back(joint);
     path_body[uj->child_link_name] = model.dof() - 1;
   }
   model.X_last_tip = X_acc;
+  return path_body;
+}
 
-  // Mass: every link in the base's subtree joins the body of its nearest path ancestor.
-  // Branches off the chain (tool changers, sensors, fingers) are rigid at their zero
-  // position: their joints are not part of the model.
+// Mass: every link in the base's subtree joins the body of its nearest path ancestor.
+// Branches off the chain (tool changers, sensors, fingers) are rigid at their zero
+// position: their joints are not part of the model.
+void merge_masses(const urdf::ModelInterface& urdf_model, const urdf::LinkConstSharedPtr& base,
+                  const std::map<std::string, int>& path_body, const std::string& file, const std::string& xml,
+                  RobotModel& model) {
   struct Item {
     urdf::LinkConstSharedPtr link;
     int body;
@@ -371,7 +360,7 @@ RobotModel build_model(const std::string& xml, const std::string& file, const st
       throw UrdfError(where(file, xml, "link", item.link->name) + ": link '" + item.link->name +
                       "': the mass of the rigid body it belongs to is not finite after merging its <inertial>");
     for (const urdf::JointSharedPtr& child_joint : item.link->child_joints) {
-      const urdf::LinkConstSharedPtr child = urdf_model->getLink(child_joint->child_link_name);
+      const urdf::LinkConstSharedPtr child = urdf_model.getLink(child_joint->child_link_name);
       const auto on_path = path_body.find(child->name);
       const bool moving_on_path = on_path != path_body.end() && child_joint->type != urdf::Joint::FIXED;
       if (moving_on_path)
@@ -380,6 +369,46 @@ RobotModel build_model(const std::string& xml, const std::string& file, const st
         stack.push_back({child, item.body, item.X_body_link * to_isometry(child_joint->parent_to_joint_origin_transform)});
     }
   }
+}
+
+RobotModel build_model(const std::string& xml, const std::string& file, const std::string& base_link,
+                       const std::string& tip_link, const UrdfOptions& options) {
+  check_xml_depth(xml, file);
+  std::string messages;
+  const urdf::ModelInterfaceSharedPtr urdf_model = parse_collecting(xml, file, messages);
+  if (!urdf_model)
+    throw UrdfError(file + ": not a valid URDF document (urdfdom: " +
+                    (messages.empty() ? std::string("no reason given") : messages) + ")");
+  // urdfdom's links own their children (shared_ptr) and see their parent through a weak_ptr,
+  // so a cycle of parent joints (rejected below) is a cycle of owners that is never freed
+  // (LeakSanitizer reported it). Whatever leaves this function, the ownership is cut first.
+  struct CutLinkOwnership {
+    const urdf::ModelInterfaceSharedPtr& model;
+    ~CutLinkOwnership() {
+      for (auto& named_link : model->links_) named_link.second->child_links.clear();
+    }
+  } const cut_link_ownership{urdf_model};
+
+  check_joints(*urdf_model, file, xml);
+  // Warnings only once the whole file is accepted: a refused file reports its error alone.
+  std::vector<std::string> warnings;
+  UrdfOptions checking = options;
+  checking.warnings = &warnings;
+  for (const auto& [name, link] : urdf_model->links_) check_inertial(*link, file, xml, checking);
+
+  const urdf::LinkConstSharedPtr base = urdf_model->getLink(base_link);
+  if (!base) throw UrdfError(file + ": base link '" + base_link + "' not found (no <link name=\"" + base_link + "\">)");
+  const urdf::LinkConstSharedPtr tip = urdf_model->getLink(tip_link);
+  if (!tip) throw UrdfError(file + ": tip link '" + tip_link + "' not found (no <link name=\"" + tip_link + "\">)");
+
+  const std::vector<urdf::JointConstSharedPtr> path = chain_path(*urdf_model, tip, file, xml, base_link, tip_link);
+  RobotModel model;
+  model.name = urdf_model->getName();
+  model.base_link = base_link;
+  model.tip_link = tip_link;
+  model.source_file = file;
+  const std::map<std::string, int> path_body = add_chain_joints(path, file, xml, model);
+  merge_masses(*urdf_model, base, path_body, file, xml, model);
   if (options.warnings) options.warnings->insert(options.warnings->end(), warnings.begin(), warnings.end());
   return model;
 }

@@ -123,6 +123,9 @@ struct EstopScene::Impl {
   void settle_and_tare();
   void release();
   void fill_ground_truth(GroundTruth& out) const;
+  /// The contact points of the last physics step and their wrench on the tool (part of
+  /// fill_ground_truth).
+  void fill_contacts(GroundTruth& out) const;
 };
 
 }  // namespace quatasc::sim

@@ -36,7 +36,34 @@ void EstopScene::Impl::fill_ground_truth(GroundTruth& g) const {
   g.lateral_offset = g.X_H_T.translation().head<2>();
   const double c = std::clamp(g.X_H_T.linear()(2, 2), -1.0, 1.0);  // z_T · z_H
   g.tilt = std::acos(c);
+  fill_contacts(g);
+}
 
+namespace {
+
+// The contact pair of a manifold and its "moving" side (the tool / empty gripper, else the
+// free button); null for a pair the ground truth does not report.
+const btCollisionObject* moving_side(const btPersistentManifold& man, const detail::Body& tool,
+                                     const detail::Body& gripper, const detail::Body& button,
+                                     const detail::Body& case_body, ContactPair& pair) {
+  auto is = [](const btCollisionObject* o, const detail::Body& b) { return b.body && o == b.body.get(); };
+  for (int side = 0; side < 2; ++side) {
+    const btCollisionObject* a = side == 0 ? man.getBody0() : man.getBody1();
+    const btCollisionObject* b = side == 0 ? man.getBody1() : man.getBody0();
+    if (is(a, tool) && is(b, case_body)) pair = ContactPair::kToolCase;
+    else if (is(a, gripper) && is(b, case_body)) pair = ContactPair::kGripperCase;
+    else if (is(a, gripper) && is(b, button)) pair = ContactPair::kGripperButton;
+    else if (is(a, button) && is(b, case_body)) pair = ContactPair::kButtonCase;
+    else continue;
+    return a;
+  }
+  return nullptr;
+}
+
+}  // namespace
+
+void EstopScene::Impl::fill_contacts(GroundTruth& g) const {
+  const detail::Body& on_spring = carried();
   // Contacts of the last step: impulses / dt are the step's mean forces.
   g.num_contacts = 0;
   g.contact_on_tool_W.setZero();
@@ -45,24 +72,10 @@ void EstopScene::Impl::fill_ground_truth(GroundTruth& g) const {
   const int nm = dispatcher->getNumManifolds();
   for (int i = 0; i < nm; ++i) {
     const btPersistentManifold* man = dispatcher->getManifoldByIndexInternal(i);
-    const btCollisionObject* b0 = man->getBody0();
-    const btCollisionObject* b1 = man->getBody1();
-    // The "moving" side: the tool / empty gripper, else the free button.
-    const btCollisionObject* mover = nullptr;
     ContactPair pair = ContactPair::kToolCase;
-    auto is = [](const btCollisionObject* o, const detail::Body& b) { return b.body && o == b.body.get(); };
-    for (int side = 0; side < 2 && !mover; ++side) {
-      const btCollisionObject* a = side == 0 ? b0 : b1;
-      const btCollisionObject* b = side == 0 ? b1 : b0;
-      if (is(a, tool) && is(b, case_body)) pair = ContactPair::kToolCase;
-      else if (is(a, gripper) && is(b, case_body)) pair = ContactPair::kGripperCase;
-      else if (is(a, gripper) && is(b, button)) pair = ContactPair::kGripperButton;
-      else if (is(a, button) && is(b, case_body)) pair = ContactPair::kButtonCase;
-      else continue;
-      mover = a;
-    }
+    const btCollisionObject* mover = moving_side(*man, tool, gripper, button, case_body, pair);
     if (!mover) continue;
-    const bool mover_is_0 = mover == b0;
+    const bool mover_is_0 = mover == man->getBody0();
     for (int j = 0; j < man->getNumContacts(); ++j) {
       const btManifoldPoint& pt = man->getContactPoint(j);
       if (pt.getAppliedImpulse() <= 0) continue;  // not pressing this step

@@ -160,10 +160,11 @@ Vector6d sensor_damping(const SceneConfig& config, bool with_button) {
   return c;
 }
 
-void validate_scene(const SceneConfig& c) {
-  const Checker ck(c);
-  ck.pose("world.robot_base", c.X_W_B);
+namespace {
 
+// The case and the button, each on its own and against each other (the button must fit
+// the hole, its head rest on the case, the hole and its wedges stay inside the top face).
+void validate_case_and_button(const Checker& ck, const SceneConfig& c) {
   const CaseConfig& k = c.casing;
   ck.pose("case.nominal", k.X_W_C_nominal);
   ck.positive_all("case.outer_size_m", k.outer_size);
@@ -208,7 +209,10 @@ void validate_scene(const SceneConfig& c) {
     ck.fail("case.top_thickness_m", "must be smaller than outer z - wall_thickness_m");
   if (!(2 * k.wall_thickness < std::min(k.outer_size.x(), k.outer_size.y())))
     ck.fail("case.wall_thickness_m", "two walls must fit in the case's outer x and y");
+}
 
+// The gripper's parts, the grasp, the sensor's mounting, spring, filter, bias and noise.
+void validate_gripper_and_sensor(const Checker& ck, const SceneConfig& c) {
   const GripperConfig& g = c.gripper;
   if (g.parts.empty()) ck.fail("gripper.parts", "expected at least one part");
   for (std::size_t i = 0; i < g.parts.size(); ++i) {
@@ -231,7 +235,11 @@ void validate_scene(const SceneConfig& c) {
   ck.finite_all("sensor.bias_torque_Nm", s.bias.tail<3>());
   ck.non_negative_all("sensor.noise_force_stddev_N", s.noise_stddev.head<3>());
   ck.non_negative_all("sensor.noise_torque_stddev_Nm", s.noise_stddev.tail<3>());
+}
 
+// The servo and the physics: step counts, contact parameters, and the stability bound of
+// the explicit sensor spring.
+void validate_servo_and_simulation(const Checker& ck, const SceneConfig& c) {
   ck.non_negative("servo.time_constant_s", c.servo.time_constant);
   if (c.servo.acceleration_limits.size() == 0) ck.fail("servo.acceleration_limit_rad_s2", "expected at least one value");
   ck.positive_all("servo.acceleration_limit_rad_s2", c.servo.acceleration_limits);
@@ -262,7 +270,10 @@ void validate_scene(const SceneConfig& c) {
                   num(w) + " rad/s " + (with_button ? "with" : "without") +
                   " the button, from sensor.*_stiffness and the gripper's inertia); use more substeps or a softer sensor");
   }
+}
 
+// The ranges of the uncertainty draw.
+void validate_uncertainty(const Checker& ck, const SceneConfig& c) {
   const UncertaintyConfig& u = c.uncertainty;
   ck.non_negative_all("uncertainty.case_xy_half_range_m", u.case_xy);
   ck.non_negative("uncertainty.case_yaw_half_range_deg", u.case_yaw);
@@ -275,6 +286,17 @@ void validate_scene(const SceneConfig& c) {
                 num(u.case_tilt / kDegToRad));
   ck.non_negative_all("uncertainty.sensor_bias_force_half_range_N", u.sensor_bias_force);
   ck.non_negative_all("uncertainty.sensor_bias_torque_half_range_Nm", u.sensor_bias_torque);
+}
+
+}  // namespace
+
+void validate_scene(const SceneConfig& c) {
+  const Checker ck(c);
+  ck.pose("world.robot_base", c.X_W_B);
+  validate_case_and_button(ck, c);
+  validate_gripper_and_sensor(ck, c);
+  validate_servo_and_simulation(ck, c);
+  validate_uncertainty(ck, c);
 }
 
 }  // namespace quatasc::sim
