@@ -26,6 +26,7 @@
 #include <chrono>
 #include <cstdio>
 #include <cstring>
+#include <memory>
 #include <string>
 #include <thread>
 #include <vector>
@@ -64,6 +65,108 @@ void to_hierarchy(const quatasc::qp::Problem& p, int k, quatasc::qp::Hierarchy& 
   }
 }
 
+constexpr int kSamples = 1000;
+const quatasc::qp::HierarchyDimensions kDims{6, {1, 1, 1, 1, 1, 2, 2, 2, 2, 2, 2}};
+
+// The 1000 samples, as single-level problems and as hierarchies.
+struct Samples {
+  std::vector<quatasc::qp::Problem> plain;
+  std::vector<quatasc::qp::Hierarchy> hier;
+};
+
+Samples make_samples() {
+  const auto model = quatasc::robot::load_urdf(quatasc::robot::data_directory() + "/robots/irb140.urdf", "base_link", "tool0");
+  quatasc::test::EstopQp generator(model, quatasc::test::EstopRegime::kTrajectory);
+  Samples samples;
+  samples.plain.assign(kSamples, quatasc::qp::Problem(generator.dimensions()));
+  for (int k = 0; k < kSamples; ++k) {
+    generator.fill(k, samples.plain[k]);
+    samples.plain[k].hessian_is_diagonal = true;
+  }
+  samples.hier.assign(kSamples, quatasc::qp::Hierarchy(kDims));
+  for (int k = 0; k < kSamples; ++k) to_hierarchy(samples.plain[k], k, samples.hier[k]);
+  return samples;
+}
+
+// What the timed loop measured.
+struct Measured {
+  std::vector<double> t_single, t_cascade, t_level[3];
+  long qp_solves = 0, solved = 0, cascades = 0, level2_residual_positive = 0, retries = 0;
+  long passes[3] = {0, 0, 0};
+};
+
+Measured measure(const std::string& backend, int repeat, const Samples& samples) {
+  const std::vector<quatasc::qp::Problem>& plain = samples.plain;
+  auto single = quatasc::solvers::make(backend);
+  single->setup(plain[0].dimensions());
+  quatasc::qp::Solution s;
+  s.resize(plain[0].dimensions());
+  quatasc::solvers::HierarchySolver cascade(backend);
+  cascade.setup(kDims);
+  quatasc::qp::HierarchySolution hs;
+  hs.resize(kDims);
+  // One backend per level for the per-level timing, set up like the cascade's.
+  std::vector<std::unique_ptr<quatasc::qp::Solver>> level_solvers;
+  std::vector<quatasc::qp::Solution> level_solutions(3);
+  for (int l = 1; l <= 3; ++l) {
+    level_solvers.push_back(quatasc::solvers::make(backend));
+    level_solvers.back()->setup(cascade.level_problem(l).dimensions());
+    level_solutions[l - 1].resize(cascade.level_problem(l).dimensions());
+  }
+  Measured m;
+  for (int r = 0; r < repeat; ++r)
+    for (int k = 0; k < kSamples; ++k) {
+      auto t0 = Clock::now();
+      single->solve(plain[k], &s, s);
+      auto t1 = Clock::now();
+      m.t_single.push_back(micros(t0, t1));
+      t0 = Clock::now();
+      cascade.solve(samples.hier[k], hs);
+      t1 = Clock::now();
+      m.t_cascade.push_back(micros(t0, t1));
+      ++m.cascades;
+      m.qp_solves += hs.qp_solves;
+      m.solved += hs.status == quatasc::qp::Status::kSolved ? 1 : 0;
+      m.level2_residual_positive += hs.level_residuals[1] > 1e-12 ? 1 : 0;
+      for (int l = 1; l <= 3; ++l) m.passes[l - 1] += cascade.level_passes(l);
+      m.retries += hs.relaxation_retries;
+      for (int l = 1; l <= 3; ++l) {
+        auto& sol = level_solutions[l - 1];
+        t0 = Clock::now();
+        level_solvers[l - 1]->solve(cascade.level_problem(l), &sol, sol);
+        t1 = Clock::now();
+        m.t_level[l - 1].push_back(micros(t0, t1));
+      }
+    }
+  return m;
+}
+
+void report(const std::string& backend, int repeat, const Measured& m) {
+  std::printf("# quatasc-hierarchy-microbench: backend %s, n = 6, 2 levels (5 task rows, 6 posture rows), "
+              "12 bounds, %d samples x %d, warm; %u hardware threads, build %s\n",
+              backend.c_str(), kSamples, repeat, std::thread::hardware_concurrency(), QUATASC_BUILD_TYPE);
+  std::printf("# cascades solved %ld / %ld, mean QP solves per cascade %.2f, level 2 in conflict (residual > 0) "
+              "in %ld\n",
+              m.solved, m.cascades, static_cast<double>(m.qp_solves) / static_cast<double>(m.cascades),
+              m.level2_residual_positive);
+  std::printf("# mean QP solves per level: level 1 %.2f, level 2 %.2f, final %.2f; relaxation retries %ld\n\n",
+              static_cast<double>(m.passes[0]) / static_cast<double>(m.cascades),
+              static_cast<double>(m.passes[1]) / static_cast<double>(m.cascades),
+              static_cast<double>(m.passes[2]) / static_cast<double>(m.cascades), m.retries);
+  std::printf("| %-36s | %10s | %10s | %10s |\n", "what", "median us", "p99 us", "max us");
+  std::printf("|%s|%s|%s|%s|\n", std::string(38, '-').c_str(), std::string(12, '-').c_str(),
+              std::string(12, '-').c_str(), std::string(12, '-').c_str());
+  const auto row = [](const char* what, const std::vector<double>& t) {
+    const Stats st = stats(t);
+    std::printf("| %-36s | %10.2f | %10.2f | %10.2f |\n", what, st.median, st.p99, st.max);
+  };
+  row("single level (today's QP)", m.t_single);
+  row("cascade, whole (2 levels + final)", m.t_cascade);
+  row("level 1 QP alone (n 6+5, 11 rows)", m.t_level[0]);
+  row("level 2 QP alone (n 6+6, 11+6 rows)", m.t_level[1]);
+  row("final QP alone (n 6, 11 rows)", m.t_level[2]);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -79,84 +182,8 @@ int main(int argc, char** argv) {
     }
   }
   try {
-    const auto model = quatasc::robot::load_urdf(quatasc::robot::data_directory() + "/robots/irb140.urdf", "base_link", "tool0");
-    quatasc::test::EstopQp generator(model, quatasc::test::EstopRegime::kTrajectory);
-    constexpr int kSamples = 1000;
-    std::vector<quatasc::qp::Problem> plain(kSamples, quatasc::qp::Problem(generator.dimensions()));
-    for (int k = 0; k < kSamples; ++k) {
-      generator.fill(k, plain[k]);
-      plain[k].hessian_is_diagonal = true;
-    }
-    const quatasc::qp::HierarchyDimensions dims{6, {1, 1, 1, 1, 1, 2, 2, 2, 2, 2, 2}};
-    std::vector<quatasc::qp::Hierarchy> hier(kSamples, quatasc::qp::Hierarchy(dims));
-    for (int k = 0; k < kSamples; ++k) to_hierarchy(plain[k], k, hier[k]);
-
-    auto single = quatasc::solvers::make(backend);
-    single->setup(plain[0].dimensions());
-    quatasc::qp::Solution s;
-    s.resize(plain[0].dimensions());
-    quatasc::solvers::HierarchySolver cascade(backend);
-    cascade.setup(dims);
-    quatasc::qp::HierarchySolution hs;
-    hs.resize(dims);
-    // One backend per level for the per-level timing, set up like the cascade's.
-    std::vector<std::unique_ptr<quatasc::qp::Solver>> level_solvers;
-    std::vector<quatasc::qp::Solution> level_solutions(3);
-    for (int l = 1; l <= 3; ++l) {
-      level_solvers.push_back(quatasc::solvers::make(backend));
-      level_solvers.back()->setup(cascade.level_problem(l).dimensions());
-      level_solutions[l - 1].resize(cascade.level_problem(l).dimensions());
-    }
-    std::vector<double> t_single, t_cascade, t_level[3];
-    long qp_solves = 0, solved = 0, cascades = 0, level2_residual_positive = 0, retries = 0;
-    long passes[3] = {0, 0, 0};
-    for (int r = 0; r < repeat; ++r)
-      for (int k = 0; k < kSamples; ++k) {
-        auto t0 = Clock::now();
-        single->solve(plain[k], &s, s);
-        auto t1 = Clock::now();
-        t_single.push_back(micros(t0, t1));
-        t0 = Clock::now();
-        cascade.solve(hier[k], hs);
-        t1 = Clock::now();
-        t_cascade.push_back(micros(t0, t1));
-        ++cascades;
-        qp_solves += hs.qp_solves;
-        solved += hs.status == quatasc::qp::Status::kSolved ? 1 : 0;
-        level2_residual_positive += hs.level_residuals[1] > 1e-12 ? 1 : 0;
-        for (int l = 1; l <= 3; ++l) passes[l - 1] += cascade.level_passes(l);
-        retries += hs.relaxation_retries;
-        for (int l = 1; l <= 3; ++l) {
-          auto& sol = level_solutions[l - 1];
-          t0 = Clock::now();
-          level_solvers[l - 1]->solve(cascade.level_problem(l), &sol, sol);
-          t1 = Clock::now();
-          t_level[l - 1].push_back(micros(t0, t1));
-        }
-      }
-    std::printf("# quatasc-hierarchy-microbench: backend %s, n = 6, 2 levels (5 task rows, 6 posture rows), "
-                "12 bounds, %d samples x %d, warm; %u hardware threads, build %s\n",
-                backend.c_str(), kSamples, repeat, std::thread::hardware_concurrency(), QUATASC_BUILD_TYPE);
-    std::printf("# cascades solved %ld / %ld, mean QP solves per cascade %.2f, level 2 in conflict (residual > 0) "
-                "in %ld\n",
-                solved, cascades, static_cast<double>(qp_solves) / static_cast<double>(cascades),
-                level2_residual_positive);
-    std::printf("# mean QP solves per level: level 1 %.2f, level 2 %.2f, final %.2f; relaxation retries %ld\n\n",
-                static_cast<double>(passes[0]) / static_cast<double>(cascades),
-                static_cast<double>(passes[1]) / static_cast<double>(cascades),
-                static_cast<double>(passes[2]) / static_cast<double>(cascades), retries);
-    std::printf("| %-36s | %10s | %10s | %10s |\n", "what", "median us", "p99 us", "max us");
-    std::printf("|%s|%s|%s|%s|\n", std::string(38, '-').c_str(), std::string(12, '-').c_str(),
-                std::string(12, '-').c_str(), std::string(12, '-').c_str());
-    const auto row = [](const char* what, const std::vector<double>& t) {
-      const Stats st = stats(t);
-      std::printf("| %-36s | %10.2f | %10.2f | %10.2f |\n", what, st.median, st.p99, st.max);
-    };
-    row("single level (today's QP)", t_single);
-    row("cascade, whole (2 levels + final)", t_cascade);
-    row("level 1 QP alone (n 6+5, 11 rows)", t_level[0]);
-    row("level 2 QP alone (n 6+6, 11+6 rows)", t_level[1]);
-    row("final QP alone (n 6, 11 rows)", t_level[2]);
+    const Samples samples = make_samples();
+    report(backend, repeat, measure(backend, repeat, samples));
   } catch (const std::exception& e) {
     std::fprintf(stderr, "quatasc-hierarchy-microbench: %s\n", e.what());
     return 1;

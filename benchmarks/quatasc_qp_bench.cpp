@@ -182,9 +182,11 @@ bool bench_success(const qp::QpFile& file, qp::Status status, double objective, 
   return e <= tolerance;
 }
 
-int run_qp_bench(const QpBenchOptions& options) {
+namespace {
+
+// The .qp files of the directory, sorted by name.
+std::vector<std::filesystem::path> list_qp_files(const QpBenchOptions& options) {
   namespace fs = std::filesystem;
-  for (const auto& s : options.solvers) solvers::make(s);  // unknown names fail before any work
   std::error_code ec;
   if (!fs::is_directory(options.directory, ec))
     throw std::runtime_error(options.directory + ":0: directory: not a readable directory");
@@ -193,8 +195,11 @@ int run_qp_bench(const QpBenchOptions& options) {
     if (entry.is_regular_file() && entry.path().extension() == ".qp") files.push_back(entry.path());
   std::sort(files.begin(), files.end());
   if (files.empty()) throw std::runtime_error(options.directory + ":0: directory: no .qp files");
+  return files;
+}
 
-  std::cout << "# quatasc-qp bench: " << files.size() << " problems from " << options.directory
+void print_table_head(const QpBenchOptions& options, std::size_t file_count) {
+  std::cout << "# quatasc-qp bench: " << file_count << " problems from " << options.directory
             << ", " << options.repeat << " cold solve(s) each, median time\n"
             << "# machine: " << machine_description() << "\n"
             << "# success: status solved and relative objective error <= " << options.tolerance
@@ -207,6 +212,10 @@ int run_qp_bench(const QpBenchOptions& options) {
               std::string(24, '-').c_str(), std::string(11, '-').c_str(), std::string(11, '-').c_str(),
               std::string(11, '-').c_str(),
               std::string(11, '-').c_str(), std::string(8, '-').c_str(), std::string(14, '-').c_str());
+}
+
+// Every file with every backend, one table row each as it is solved.
+std::vector<Row> solve_all(const QpBenchOptions& options, const std::vector<std::filesystem::path>& files) {
   std::vector<Row> rows;
   for (const auto& path : files) {
     const qp::QpFile file = qp::read_qp_file(path.string());
@@ -223,7 +232,12 @@ int run_qp_bench(const QpBenchOptions& options) {
       rows.push_back(std::move(r));
     }
   }
+  return rows;
+}
 
+// The success rates and shifted geometric means per backend (and their CSV files).
+void summarise_backends(const QpBenchOptions& options, const std::vector<Row>& rows) {
+  namespace fs = std::filesystem;
   // Problems every backend with at least one success solved (the common set).
   std::map<std::string, int> successes;
   for (const Row& r : rows) successes[r.solver] += r.success ? 1 : 0;
@@ -270,6 +284,16 @@ int run_qp_bench(const QpBenchOptions& options) {
   std::printf("\n# sgm = shifted geometric mean, shift %.0f us; 'common' = the %d problems solved by every "
               "backend with at least one success\n",
               options.shift_us, common_problems);
+}
+
+}  // namespace
+
+int run_qp_bench(const QpBenchOptions& options) {
+  for (const auto& s : options.solvers) solvers::make(s);  // unknown names fail before any work
+  const std::vector<std::filesystem::path> files = list_qp_files(options);
+  print_table_head(options, files.size());
+  const std::vector<Row> rows = solve_all(options, files);
+  summarise_backends(options, rows);
   return 0;
 }
 

@@ -32,23 +32,12 @@ void forbid_deg_on_length(const Reader& r, const MapView& m, std::optional<Outpu
                                 "' is a length, give '" + std::string(key) + "' [" + unit + "]");
 }
 
-OutputModeSpec parse_output_mode(const Reader& r, const MapView::Entry& e, const std::string& state_ctx,
-                                 const TaskSpec& spec) {
-  const std::string ctx = state_ctx + ": output '" + e.key + "'";
-  const MapView m = r.map(e.value, ctx,
-                          {"mode", "position", "position_deg", "velocity", "velocity_deg", "force", "torque", "gain",
-                           "weight", "limit", "limit_deg"});
-  OutputModeSpec o;
-  o.output = e.key;
-  o.line = e.key_line;
-  static const std::vector<std::string> kModes = {"position", "velocity", "force", "torque", "free"};
-  static constexpr OutputMode kModeOf[] = {OutputMode::kPosition, OutputMode::kVelocity, OutputMode::kForce,
-                                           OutputMode::kTorque, OutputMode::kFree};
-  const auto mode_index = static_cast<std::size_t>(r.choice(r.require(m, "mode"), join(ctx, "mode"), kModes));
-  o.mode = kModeOf[mode_index];
-  const std::optional<OutputQuantity> q = quantity_of(spec, e.key);
+const std::vector<std::string> kModes = {"position", "velocity", "force", "torque", "free"};
 
-  // The reference key carries the unit, so it must be the one of the mode.
+// The keys of an output's mode: the reference key carries the unit, so it must be the one
+// of the mode; the band's options (gain, force, torque) only with a limit.
+void check_mode_keys(const Reader& r, const MapView& m, const std::string& ctx, const OutputModeSpec& o,
+                     std::size_t mode_index, std::optional<OutputQuantity> q) {
   // Mode free takes the reference of its band's centre law (force or torque by quantity).
   static const std::vector<std::vector<std::string>> kKeys = {
       {"position", "position_deg"}, {"velocity", "velocity_deg"}, {"force"}, {"torque"}, {"force"}, {"torque"}};
@@ -66,6 +55,11 @@ OutputModeSpec parse_output_mode(const Reader& r, const MapView::Entry& e, const
       if (m.has(key))
         r.fail(m.key_line(key), ctx + ": mode free takes '" + key +
                                     "' only with 'limit': they centre the rate band on a force law");
+}
+
+// gain, weight and (mode free) the rate limit.
+void parse_mode_options(const Reader& r, const MapView& m, const std::string& ctx, const std::string& output,
+                        std::size_t mode_index, std::optional<OutputQuantity> q, OutputModeSpec& o) {
   if (const YAML::Node* g = m.find("gain")) o.gain = r.positive(*g, join(ctx, "gain"));
   if (o.mode == OutputMode::kFree && m.has("weight"))
     r.fail(m.key_line("weight"), ctx + ": mode free has no row to weight");
@@ -75,7 +69,7 @@ OutputModeSpec parse_output_mode(const Reader& r, const MapView::Entry& e, const
            ctx + ": 'limit' bounds the rate of a free output; mode " + kModes[mode_index] +
                " sets the rate itself");
   if (o.mode == OutputMode::kFree) {
-    forbid_deg_on_length(r, m, q, e.key, "limit", "m/s");
+    forbid_deg_on_length(r, m, q, output, "limit", "m/s");
     if (q == OutputQuantity::kLength) {
       if (const YAML::Node* l = m.find("limit")) o.limit = r.positive(*l, join(ctx, "limit"));
     } else {
@@ -83,12 +77,16 @@ OutputModeSpec parse_output_mode(const Reader& r, const MapView::Entry& e, const
       if (o.limit && !(*o.limit > 0.0)) r.fail(m.line(), join(ctx, "limit") + ": must be positive");
     }
   }
+}
 
+// The mode's reference (a position may be `hold`).
+void parse_mode_reference(const Reader& r, const MapView& m, const std::string& ctx, const std::string& output,
+                          std::optional<OutputQuantity> q, OutputModeSpec& o) {
   switch (o.mode) {
     case OutputMode::kPosition: {
       if (q == OutputQuantity::kAngularVelocity) {
         if (m.has("position") || m.has("position_deg"))
-          r.fail(m.line(), ctx + ": output '" + e.key + "' is an angular velocity of the quaternion; its position "
+          r.fail(m.line(), ctx + ": output '" + output + "' is an angular velocity of the quaternion; its position "
                                  "reference is the state's orientation, remove the scalar position");
         break;
       }
@@ -96,7 +94,7 @@ OutputModeSpec parse_output_mode(const Reader& r, const MapView::Entry& e, const
         o.hold = true;
         break;
       }
-      forbid_deg_on_length(r, m, q, e.key, "position");
+      forbid_deg_on_length(r, m, q, output, "position");
       std::optional<double> v;
       if (q == OutputQuantity::kLength) {
         if (const YAML::Node* p = m.find("position")) v = r.number(*p, join(ctx, "position"));
@@ -110,7 +108,7 @@ OutputModeSpec parse_output_mode(const Reader& r, const MapView::Entry& e, const
       break;
     }
     case OutputMode::kVelocity: {
-      forbid_deg_on_length(r, m, q, e.key, "velocity", "m/s");
+      forbid_deg_on_length(r, m, q, output, "velocity", "m/s");
       std::optional<double> v;
       if (q == OutputQuantity::kLength) {
         if (const YAML::Node* p = m.find("velocity")) v = r.number(*p, join(ctx, "velocity"));
@@ -135,6 +133,25 @@ OutputModeSpec parse_output_mode(const Reader& r, const MapView::Entry& e, const
         o.reference = r.number(*f, join(ctx, q == OutputQuantity::kLength ? "force" : "torque"));
       break;
   }
+}
+
+OutputModeSpec parse_output_mode(const Reader& r, const MapView::Entry& e, const std::string& state_ctx,
+                                 const TaskSpec& spec) {
+  const std::string ctx = state_ctx + ": output '" + e.key + "'";
+  const MapView m = r.map(e.value, ctx,
+                          {"mode", "position", "position_deg", "velocity", "velocity_deg", "force", "torque", "gain",
+                           "weight", "limit", "limit_deg"});
+  OutputModeSpec o;
+  o.output = e.key;
+  o.line = e.key_line;
+  static constexpr OutputMode kModeOf[] = {OutputMode::kPosition, OutputMode::kVelocity, OutputMode::kForce,
+                                           OutputMode::kTorque, OutputMode::kFree};
+  const auto mode_index = static_cast<std::size_t>(r.choice(r.require(m, "mode"), join(ctx, "mode"), kModes));
+  o.mode = kModeOf[mode_index];
+  const std::optional<OutputQuantity> q = quantity_of(spec, e.key);
+  check_mode_keys(r, m, ctx, o, mode_index, q);
+  parse_mode_options(r, m, ctx, e.key, mode_index, q, o);
+  parse_mode_reference(r, m, ctx, e.key, q, o);
   return o;
 }
 
@@ -142,24 +159,9 @@ struct ConditionBudget {
   int nodes = 0;
 };
 
-ConditionSpec parse_condition(const Reader& r, const YAML::Node& node, const std::string& ctx, const TaskSpec& spec,
-                              int depth, ConditionBudget& budget) {
-  if (depth > kMaxConditionDepth)
-    r.fail(Reader::line_of(node), ctx + ": conditions are nested deeper than " + std::to_string(kMaxConditionDepth) +
-                                      " levels");
-  if (++budget.nodes > kMaxConditionNodes)
-    r.fail(Reader::line_of(node), ctx + ": more than " + std::to_string(kMaxConditionNodes) +
-                                      " condition nodes in the task");
-  const MapView m = r.map(node, ctx,
-                          {"force", "torque", "output", "reached", "orientation_reached", "time_in_state", "flag",
-                           "all", "any", "not"});
-  const std::string_view kind = r.one_of(
-      m, {"force", "torque", "output", "reached", "orientation_reached", "time_in_state", "flag", "all", "any", "not"});
-  const YAML::Node& value = *m.find(kind);
-  const std::string vctx = join(ctx, kind);
-  ConditionSpec c;
-  c.line = Reader::line_of(node);
-
+// A force, torque or output threshold (kind "force", "torque", "output").
+void parse_threshold_condition(const Reader& r, std::string_view kind, const YAML::Node& value,
+                               const std::string& vctx, const TaskSpec& spec, ConditionSpec& c) {
   if (kind == "force" || kind == "torque") {
     c.kind = kind == "force" ? ConditionKind::kForce : ConditionKind::kTorque;
     const MapView v = r.map(value, vctx, {"component", "above", "below", "abs"});
@@ -180,7 +182,13 @@ ConditionSpec parse_condition(const Reader& r, const YAML::Node& node, const std
     c.comparison = cmp.substr(0, 5) == "above" ? Comparison::kAbove : Comparison::kBelow;
     const std::string base(cmp.substr(0, 5));
     c.threshold = q == OutputQuantity::kLength ? r.number(*v.find(base), join(vctx, base)) : *r.angle(v, base);
-  } else if (kind == "reached") {
+  }
+}
+
+// reached, orientation_reached, time_in_state, flag.
+void parse_state_condition(const Reader& r, std::string_view kind, const YAML::Node& value, const std::string& vctx,
+                           const TaskSpec& spec, ConditionSpec& c) {
+  if (kind == "reached") {
     c.kind = ConditionKind::kReached;
     const MapView v = r.map(value, vctx, {"output", "tolerance", "tolerance_deg"});
     c.name = r.identifier(r.require(v, "output"), join(vctx, "output"));
@@ -214,6 +222,31 @@ ConditionSpec parse_condition(const Reader& r, const YAML::Node& node, const std
     const MapView v = r.map(value, vctx, {"name", "value"});
     c.name = r.identifier(r.require(v, "name"), join(vctx, "name"));
     if (const YAML::Node* b = v.find("value")) c.flag_value = r.boolean(*b, join(vctx, "value"));
+  }
+}
+
+ConditionSpec parse_condition(const Reader& r, const YAML::Node& node, const std::string& ctx, const TaskSpec& spec,
+                              int depth, ConditionBudget& budget) {
+  if (depth > kMaxConditionDepth)
+    r.fail(Reader::line_of(node), ctx + ": conditions are nested deeper than " + std::to_string(kMaxConditionDepth) +
+                                      " levels");
+  if (++budget.nodes > kMaxConditionNodes)
+    r.fail(Reader::line_of(node), ctx + ": more than " + std::to_string(kMaxConditionNodes) +
+                                      " condition nodes in the task");
+  const MapView m = r.map(node, ctx,
+                          {"force", "torque", "output", "reached", "orientation_reached", "time_in_state", "flag",
+                           "all", "any", "not"});
+  const std::string_view kind = r.one_of(
+      m, {"force", "torque", "output", "reached", "orientation_reached", "time_in_state", "flag", "all", "any", "not"});
+  const YAML::Node& value = *m.find(kind);
+  const std::string vctx = join(ctx, kind);
+  ConditionSpec c;
+  c.line = Reader::line_of(node);
+
+  if (kind == "force" || kind == "torque" || kind == "output") {
+    parse_threshold_condition(r, kind, value, vctx, spec, c);
+  } else if (kind == "reached" || kind == "orientation_reached" || kind == "time_in_state" || kind == "flag") {
+    parse_state_condition(r, kind, value, vctx, spec, c);
   } else if (kind == "not") {
     c.kind = ConditionKind::kNot;
     c.children.push_back(parse_condition(r, value, vctx, spec, depth + 1, budget));

@@ -43,9 +43,8 @@ chain::Representation representation_arg(const std::string& r) {
 // A builder method returns the builder itself: pybind11 hands back the same Python object.
 constexpr py::return_value_policy kReturnsBuilder = py::return_value_policy::reference_internal;
 
-}  // namespace
-
-void bind_chain_builders(py::module_& m) {
+// FeatureChain and ChainBuilder (chain/feature_chain.hpp).
+void bind_chain(py::module_& m) {
   using chain::ChainBuilder;
   using chain::FeatureChain;
   py::class_<FeatureChain>(m, "FeatureChain", "A compiled feature chain o1 -> f1 -> f2 -> o2 (ChainBuilder.build()).")
@@ -103,7 +102,10 @@ void bind_chain_builders(py::module_& m) {
       .def(
           "build", [](const ChainBuilder& b, const std::string& r) { return b.build(representation_arg(r)); },
           py::arg("representation") = "quaternion", "Compiles the chain ('quaternion' or 'euler').");
+}
 
+// Task and TaskBuilder (task/task.hpp).
+void bind_task(py::module_& m) {
   using task::Task;
   using task::TaskBuilder;
   py::class_<Task>(m, "Task", "A compiled task: chain, outputs, robot base, grasp, sensor (TaskBuilder.build()).")
@@ -138,6 +140,13 @@ void bind_chain_builders(py::module_& m) {
           py::arg("name"), py::arg("element"), py::arg("axis"), kReturnsBuilder,
           "An output ydot = omega_axis ('x' | 'y' | 'z') of an orientation element, in its local axes (eq. 10).")
       .def("build", &TaskBuilder::build, "Compiles the task.");
+}
+
+}  // namespace
+
+void bind_chain_builders(py::module_& m) {
+  bind_chain(m);
+  bind_task(m);
 }
 
 }  // namespace quatasc::python

@@ -191,9 +191,8 @@ void bind_task_commands(py::class_<PyController>& c) {
           "Every reference to the last measured value (call after measure()).");
 }
 
-}  // namespace
-
-void bind_controller(py::module_& m) {
+// ControlStep and ControllerSettings: what a sample produced, and how the controller is set.
+void bind_step_and_settings(py::module_& m) {
   py::class_<ControlStep>(m, "ControlStep", "What one update produced (a copy; qdot is a view of it).")
       .def_property_readonly("qdot", [](ControlStep& s) -> Eigen::VectorXd& { return s.qdot; },
                              py::return_value_policy::reference_internal, "Commanded joint velocities [rad/s]; 0 on fallback.")
@@ -218,7 +217,12 @@ void bind_controller(py::module_& m) {
           [](controller::ControllerSettings& s, double v) { s.damper.margin = v; }, "Position-limit damper margin [rad]")
       .def_readwrite("slack_weight", &controller::ControllerSettings::slack_weight)
       .def_readwrite("max_rate_limits", &controller::ControllerSettings::max_rate_limits);
+}
 
+}  // namespace
+
+void bind_controller(py::module_& m) {
+  bind_step_and_settings(m);
   py::class_<PyController> c(m, "Controller",
                              "The per-sample controller: q, wrench -> kinematics, loop closure, rows, QP -> qdot.");
   c.def(py::init<const std::string&, const std::string&, const std::string&, const std::string&,

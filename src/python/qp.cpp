@@ -152,9 +152,8 @@ void matrix_field(py::class_<PyProblem>& c, const char* name, Member member, con
       py::return_value_policy::reference_internal, doc);
 }
 
-}  // namespace
-
-void bind_qp(py::module_& m) {
+// qp.Problem: the arrays of a qp::Problem as numpy views.
+void bind_problem(py::module_& m) {
   py::class_<PyProblem> problem(m, "Problem",
                                 "min 1/2 x^T H x + g^T x (+ r) s.t. A_eq x = b_eq, l_c <= C x <= u_c, l <= x <= u. "
                                 "The fields are numpy views of the C++ qp::Problem (writing into them changes the "
@@ -198,7 +197,10 @@ void bind_qp(py::module_& m) {
   vector_field(problem, "u_c", &qp::Problem::u_c, "n_ineq (+inf: unbounded above)");
   vector_field(problem, "l", &qp::Problem::l, "n (-inf: free)");
   vector_field(problem, "u", &qp::Problem::u, "n (+inf: free)");
+}
 
+// qp.Result: one solve's status, solution, multipliers and residuals.
+void bind_result(py::module_& m) {
   py::class_<PyResult>(m, "Result",
                        "One solve. Multipliers (one convention for every backend): H x + g + A_eq^T y_eq + C^T z_c "
                        "+ z_b = 0, z > 0 only at an upper bound, z < 0 only at a lower one.")
@@ -232,7 +234,10 @@ void bind_qp(py::module_& m) {
         return "<quatasc.qp.Result " + std::string(qp::to_string(r.solution.status)) + ", " +
                std::to_string(r.solution.iterations) + " iterations>";
       });
+}
 
+// solve(), read_qp_file(), available_solvers().
+void bind_qp_functions(py::module_& m) {
   m.def(
       "solve",
       [](py::handle H, py::handle g, py::handle A_eq, py::handle b_eq, py::handle C, py::handle l_c, py::handle u_c,
@@ -268,6 +273,14 @@ void bind_qp(py::module_& m) {
       "Reads a .qp file (Maros-Meszaros format) into a Problem; ValueError 'path:line: field: what' if malformed "
       "or a hierarchy (a priority section: not bound in Python).");
   m.def("available_solvers", &solvers::available, "The backend names: ['pinv', 'active_set', 'ipopt'].");
+}
+
+}  // namespace
+
+void bind_qp(py::module_& m) {
+  bind_problem(m);
+  bind_result(m);
+  bind_qp_functions(m);
 }
 
 }  // namespace quatasc::python
