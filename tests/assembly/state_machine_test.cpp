@@ -91,12 +91,13 @@ std::string fire(qa::StateMachine& sm, const qa::Measurements& m) {
 
 }  // namespace
 
-TEST(StateMachine, EstopWalksThroughTheSixStates) {
-  const qa::TaskSpec spec = estop();
-  qa::StateMachine sm(spec);
-  ASSERT_EQ(sm.state_count(), 9);  // eight states + safe_stop
-  qa::Measurements m = sm.make_measurements();
-  ASSERT_EQ(m.outputs.size(), 6);
+namespace {
+
+// The walk of EstopWalksThroughTheSixStates, one stretch per function (each continues
+// from the measurements the previous one left).
+
+// go_to_start, then search at the start pose.
+void walk_to_search(qa::StateMachine& sm, qa::Measurements& m) {
   const Eigen::Quaterniond q36(Eigen::AngleAxisd(36 * kDeg, Eigen::Vector3d::UnitX()));
 
   // Far from the start pose: go_to_start is entered and stays.
@@ -130,7 +131,10 @@ TEST(StateMachine, EstopWalksThroughTheSixStates) {
   EXPECT_EQ(sm.commands()[2].mode, qa::OutputMode::kVelocity);
   EXPECT_DOUBLE_EQ(sm.commands()[2].reference, -0.01);
   EXPECT_NEAR(sm.orientation_reference().angularDistance(m.orientation), 0.0, 1e-12);
+}
 
+// Contact, the spiral on the face, centre once the rim dropped into the hole.
+void walk_to_centre(qa::StateMachine& sm, qa::Measurements& m) {
   // Contact: the guard reads |F| (the rim may first meet the hole edge sideways):
   // |F| = 2.8 N is not enough, 3.3 N is.
   m.time = 3.0;
@@ -158,7 +162,10 @@ TEST(StateMachine, EstopWalksThroughTheSixStates) {
   EXPECT_EQ(sm.commands()[2].mode, qa::OutputMode::kForce);
   EXPECT_DOUBLE_EQ(sm.commands()[2].reference, 10.0);
   EXPECT_DOUBLE_EQ(sm.commands()[2].gain, 5e-4);
+}
 
+// reorient once centred, align once upright, release once down, pressing and flat.
+void walk_to_release(qa::StateMachine& sm, qa::Measurements& m) {
   // Centred (lateral 0.8 N, 3 mm deep) but only 0.4 s in the state: stays; at 0.5 s: reorient.
   m.force = Eigen::Vector3d(0.6, 0.5, 10.0);
   m.outputs[2] = -0.003;
@@ -196,12 +203,14 @@ TEST(StateMachine, EstopWalksThroughTheSixStates) {
   EXPECT_EQ(sm.state_name(sm.update(m).state), "release");
   EXPECT_TRUE(sm.has_action(qa::Action::kRelease));
   EXPECT_DOUBLE_EQ(sm.commands()[2].reference, 0.02);
+}
 
+void walk_to_done(qa::StateMachine& sm, qa::Measurements& m) {
   // 30 mm above the hole: done.
   m.force.setZero();
   m.outputs[2] = 0.031;
   m.time = 8.5;
-  r = sm.update(m);
+  const qa::StepResult r = sm.update(m);
   EXPECT_EQ(sm.state_name(r.state), "done");
   EXPECT_EQ(r.status, qa::MachineStatus::kSucceeded);
   EXPECT_EQ(sm.stop_reason(), qa::StopReason::kNone);
@@ -209,7 +218,9 @@ TEST(StateMachine, EstopWalksThroughTheSixStates) {
     EXPECT_EQ(c.mode, qa::OutputMode::kVelocity);
     EXPECT_EQ(c.reference, 0.0);
   }
+}
 
+void expect_visit_log(const qa::StateMachine& sm) {
   // The visit log and the time in each state.
   const char* order[] = {"go_to_start", "search", "spiral", "centre", "reorient", "align", "release", "done"};
   const double enter[] = {0.0, 2.0, 3.004, 3.204, 3.704, 5.5, 6.0, 8.5};
@@ -224,10 +235,25 @@ TEST(StateMachine, EstopWalksThroughTheSixStates) {
   EXPECT_TRUE(std::isnan(sm.visit(7).exit_time));
   EXPECT_NEAR(sm.time_in_state(sm.find_state("centre")), 0.5, 1e-12);
   EXPECT_NEAR(sm.time_in_state(sm.find_state("release")), 2.5, 1e-12);
+}
+
+}  // namespace
+
+TEST(StateMachine, EstopWalksThroughTheSixStates) {
+  const qa::TaskSpec spec = estop();
+  qa::StateMachine sm(spec);
+  ASSERT_EQ(sm.state_count(), 9);  // eight states + safe_stop
+  qa::Measurements m = sm.make_measurements();
+  ASSERT_EQ(m.outputs.size(), 6);
+  ASSERT_NO_FATAL_FAILURE(walk_to_search(sm, m));
+  ASSERT_NO_FATAL_FAILURE(walk_to_centre(sm, m));
+  ASSERT_NO_FATAL_FAILURE(walk_to_release(sm, m));
+  ASSERT_NO_FATAL_FAILURE(walk_to_done(sm, m));
+  ASSERT_NO_FATAL_FAILURE(expect_visit_log(sm));
 
   // Finished: further updates change nothing.
   m.time = 9.0;
-  r = sm.update(m);
+  const qa::StepResult r = sm.update(m);
   EXPECT_FALSE(r.entered);
   EXPECT_EQ(sm.state_name(r.state), "done");
 }

@@ -160,24 +160,31 @@ TEST(EstopTask, OutputsAndGains) {
   }
 }
 
-TEST(EstopTask, TheSixStates) {
-  const qa::TaskSpec t = load_estop();
+namespace {
+
+// TheSixStates, state by state.
+
+const char* const kStateNames[] = {"go_to_start", "search", "spiral", "centre", "reorient", "align", "release", "done"};
+
+// The list of states, their timeouts and fallback guards, the initial and the terminal one.
+void expect_state_list(const qa::TaskSpec& t) {
   ASSERT_EQ(t.states.size(), 8u);
-  const char* names[] = {"go_to_start", "search", "spiral", "centre", "reorient", "align", "release", "done"};
-  for (int i = 0; i < 8; ++i) EXPECT_EQ(t.states[i].name, names[i]);
+  for (int i = 0; i < 8; ++i) EXPECT_EQ(t.states[i].name, kStateNames[i]);
   // Timeouts are tuned in simulation; what must hold is that a state's own time-based
   // fallback guard (any: [..., time_in_state]) fires before its timeout.
   for (int i = 0; i < 7; ++i) {
-    EXPECT_GE(t.states[i].timeout, 5.0) << names[i];
-    EXPECT_LE(t.states[i].timeout, 20.0) << names[i];
+    EXPECT_GE(t.states[i].timeout, 5.0) << kStateNames[i];
+    EXPECT_LE(t.states[i].timeout, 20.0) << kStateNames[i];
     const qa::ConditionSpec& when = t.states[i].guards[0].when;
     if (when.kind == qa::ConditionKind::kAny && when.children.back().kind == qa::ConditionKind::kTimeInState) {
-      EXPECT_LT(when.children.back().threshold, t.states[i].timeout) << names[i];
+      EXPECT_LT(when.children.back().threshold, t.states[i].timeout) << kStateNames[i];
     }
   }
   EXPECT_EQ(t.initial_state, "go_to_start");
   EXPECT_EQ(t.states[7].terminal, qa::Terminal::kSuccess);
+}
 
+void expect_start_state(const qa::TaskSpec& t) {
   // (1) start pose: ZYZ(−90°, 36°, 90°) is a 36° rotation about x_f1.
   const qa::StateSpec& start = t.states[0];
   EXPECT_EQ(mode(start, "x").mode, qa::OutputMode::kPosition);
@@ -200,7 +207,10 @@ TEST(EstopTask, TheSixStates) {
   EXPECT_EQ(all.children[3].kind, qa::ConditionKind::kOrientationReached);
   EXPECT_NEAR(all.children[3].tolerance, 0.5 * kDeg, 1e-15);
   EXPECT_EQ(start.guards[0].next, "search");
+}
 
+// search, the spiral, and the bounded spin of the contact states.
+void expect_search_states(const qa::TaskSpec& t) {
   // (2) search: velocity on z, contact when F_z > 3 N.
   const qa::StateSpec& search = t.states[1];
   EXPECT_EQ(search.actions, std::vector<qa::Action>{qa::Action::kTare});
@@ -231,12 +241,15 @@ TEST(EstopTask, TheSixStates) {
   EXPECT_EQ(spiral.guards[0].next, "centre");
   // The spin about the button axis is free but bounded in every contact state.
   for (int i : {2, 3, 4, 5}) {
-    EXPECT_EQ(mode(t.states[i], "wz").mode, qa::OutputMode::kFree) << names[i];
-    ASSERT_TRUE(mode(t.states[i], "wz").limit) << names[i];
-    EXPECT_DOUBLE_EQ(*mode(t.states[i], "wz").limit, 0.2) << names[i];
+    EXPECT_EQ(mode(t.states[i], "wz").mode, qa::OutputMode::kFree) << kStateNames[i];
+    ASSERT_TRUE(mode(t.states[i], "wz").limit) << kStateNames[i];
+    EXPECT_DOUBLE_EQ(*mode(t.states[i], "wz").limit, 0.2) << kStateNames[i];
   }
-  for (int i : {0, 1, 6}) EXPECT_FALSE(mode(t.states[i], "wz").limit) << names[i];
+  for (int i : {0, 1, 6}) EXPECT_FALSE(mode(t.states[i], "wz").limit) << kStateNames[i];
+}
 
+// centre, reorient, align, release.
+void expect_insertion_states(const qa::TaskSpec& t) {
   // (3) centre: F_x, F_y → 0, F_z → 10 N.
   const qa::StateSpec& centre = t.states[3];
   EXPECT_EQ(mode(centre, "x").mode, qa::OutputMode::kForce);
@@ -268,6 +281,16 @@ TEST(EstopTask, TheSixStates) {
   EXPECT_EQ(release.actions, std::vector<qa::Action>{qa::Action::kRelease});
   EXPECT_DOUBLE_EQ(mode(release, "z").reference, 0.02);
   EXPECT_EQ(release.guards[0].next, "done");
+}
+
+}  // namespace
+
+TEST(EstopTask, TheSixStates) {
+  const qa::TaskSpec t = load_estop();
+  ASSERT_NO_FATAL_FAILURE(expect_state_list(t));
+  ASSERT_NO_FATAL_FAILURE(expect_start_state(t));
+  ASSERT_NO_FATAL_FAILURE(expect_search_states(t));
+  ASSERT_NO_FATAL_FAILURE(expect_insertion_states(t));
 }
 
 TEST(TaskFile, OtherForms) {

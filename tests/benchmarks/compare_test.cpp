@@ -42,11 +42,10 @@ CompareOptions tiny(const std::string& out) {
 
 bool is_timing(const std::string& column) { return column.find("_us") != std::string::npos; }
 
-TEST(Compare, TinyGridShardsAndMerge) {
-  const CompareOptions whole = tiny("compare_whole");
-  const Table rows = run_compare(whole);
-  write_compare_outputs(rows, whole.out_dir);
+// TinyGridShardsAndMerge, part by part.
 
+// The rows of the sweep: one per run, every column filled.
+void expect_run_rows(const Table& rows) {
   // One row per run, in run order, each with every column filled.
   ASSERT_EQ(rows.rows.size(), 8u);
   for (const char* c : {"solver", "weighting", "representation", "seed", "success", "reason", "cycle_time_s",
@@ -84,7 +83,10 @@ TEST(Compare, TinyGridShardsAndMerge) {
     if (rows.at(r, "representation") == "quaternion") {
       EXPECT_EQ(rows.at(r, "success"), "true") << r;
     }
+}
 
+// The cells and the files of the sweep.
+void expect_cells_and_files(const Table& rows, const CompareOptions& whole) {
   const Table cells = aggregate_cells(rows);
   ASSERT_EQ(cells.rows.size(), 8u);
   std::set<std::string> keys;
@@ -96,7 +98,9 @@ TEST(Compare, TinyGridShardsAndMerge) {
   for (const char* f : {"compare.csv", "compare.md", "compare.json", "joint_motion.png", "representations_qdot.png",
                         "representations_euler.png"})
     EXPECT_TRUE(fs::exists(fs::path(whole.out_dir) / f)) << f;
+}
 
+void expect_shards_merge_to_the_whole(const Table& rows) {
   // Shards 0/2 and 1/2, merged, equal the unsharded sweep (timing columns aside).
   std::vector<std::string> dirs;
   for (int i = 0; i < 2; ++i) {
@@ -122,7 +126,9 @@ TEST(Compare, TinyGridShardsAndMerge) {
       }
   EXPECT_TRUE(fs::exists(fs::path(merged_dir) / "compare.md"));
   EXPECT_TRUE(fs::exists(fs::path(merged_dir) / "traces" / "quaternion" / "log.csv"));
+}
 
+void expect_run_zero_reruns_alone(const Table& rows, const CompareOptions& whole) {
   // A run of the sweep reruns on its own: `quatasc-bench run --seed 1 --draw-uncertainty`
   // (these options) gives run 0's numbers exactly.
   assembly::RunOptions alone;
@@ -143,6 +149,16 @@ TEST(Compare, TinyGridShardsAndMerge) {
     if (!is_timing(rows.header[c])) {
       EXPECT_EQ(again[c], rows.rows[0][c]) << "column " << rows.header[c];
     }
+}
+
+TEST(Compare, TinyGridShardsAndMerge) {
+  const CompareOptions whole = tiny("compare_whole");
+  const Table rows = run_compare(whole);
+  write_compare_outputs(rows, whole.out_dir);
+  ASSERT_NO_FATAL_FAILURE(expect_run_rows(rows));
+  ASSERT_NO_FATAL_FAILURE(expect_cells_and_files(rows, whole));
+  ASSERT_NO_FATAL_FAILURE(expect_shards_merge_to_the_whole(rows));
+  ASSERT_NO_FATAL_FAILURE(expect_run_zero_reruns_alone(rows, whole));
 }
 
 TEST(Compare, FirstSeedAndUncertaintyScaleRerunAlone) {

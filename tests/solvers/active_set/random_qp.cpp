@@ -28,22 +28,10 @@ Eigen::RowVectorXd random_row(Random& rng, int n) {
 // Multiplier magnitude of an active row: zero with probability p_zero.
 double magnitude(Random& rng, double p_zero) { return rng.uniform(0, 1) < p_zero ? 0.0 : rng.uniform(0.1, 2.0); }
 
-}  // namespace
-
-GeneratedQp random_feasible_qp(Random& rng, QpKind kind) {
-  const int n = rng.integer(2, 12);
-  const int n_eq = rng.integer(0, std::min(4, n - 1));
-  const int n_ineq = rng.integer(kind == QpKind::kManyBounds ? 0 : 1, 2 * n);
-  GeneratedQp out;
-  qp::Problem& p = out.problem;
-  p.resize({n, n_eq, n_ineq});
-  const bool diagonal = rng.uniform(0, 1) < 0.4;
-  p.H = random_spd(rng, n, diagonal);
-  p.hessian_is_diagonal = diagonal && rng.uniform(0, 1) < 0.5;
-  const Eigen::VectorXd x = rng.uniform_vector(n, -1.0, 1.0);
-  const double p_zero = kind == QpKind::kZeroMultiplier ? 0.5 : 0.1;
-
-  Eigen::VectorXd y(n_eq), z_c = Eigen::VectorXd::Zero(n_ineq), z_b = Eigen::VectorXd::Zero(n);
+// The equality rows (duplicated or dependent ones for those kinds) through x, and their
+// multipliers y.
+void fill_equalities(Random& rng, QpKind kind, const Eigen::VectorXd& x, qp::Problem& p, Eigen::VectorXd& y) {
+  const int n = static_cast<int>(x.size()), n_eq = static_cast<int>(p.b_eq.size());
   for (int i = 0; i < n_eq; ++i) {
     if (i >= 2 && kind == QpKind::kDuplicated) {
       p.A_eq.row(i) = p.A_eq.row(rng.integer(0, i - 1));
@@ -55,8 +43,13 @@ GeneratedQp random_feasible_qp(Random& rng, QpKind kind) {
     p.b_eq[i] = p.A_eq.row(i).dot(x);
     y[i] = rng.normal();
   }
+}
 
-  std::string roles;
+// The C rows, each active at one side, an equality, or inactive (its role letter in
+// `roles`), with their multipliers z_c.
+void fill_inequalities(Random& rng, QpKind kind, const Eigen::VectorXd& x, double p_zero, qp::Problem& p,
+                       Eigen::VectorXd& z_c, std::string& roles) {
+  const int n = static_cast<int>(x.size()), n_ineq = static_cast<int>(p.l_c.size());
   for (int i = 0; i < n_ineq; ++i) {
     // Degenerate rows repeat or combine earlier active rows, and are active where they are.
     const bool copy = i >= 2 && (kind == QpKind::kDuplicated || kind == QpKind::kDependent) && rng.uniform(0, 1) < 0.5;
@@ -93,7 +86,12 @@ GeneratedQp random_feasible_qp(Random& rng, QpKind kind) {
         break;
     }
   }
-  roles += '|';
+}
+
+// The bounds: fixed, active at one side, inactive or free (role letters), multipliers z_b.
+void fill_bounds(Random& rng, QpKind kind, const Eigen::VectorXd& x, double p_zero, qp::Problem& p,
+                 Eigen::VectorXd& z_b, std::string& roles) {
+  const int n = static_cast<int>(x.size());
   const double p_active_bound = kind == QpKind::kManyBounds ? 0.85 : 0.3;
   for (int i = 0; i < n; ++i) {
     const double r = rng.uniform(0, 1);
@@ -122,6 +120,29 @@ GeneratedQp random_feasible_qp(Random& rng, QpKind kind) {
       roles += '-';  // free
     }
   }
+}
+
+}  // namespace
+
+GeneratedQp random_feasible_qp(Random& rng, QpKind kind) {
+  const int n = rng.integer(2, 12);
+  const int n_eq = rng.integer(0, std::min(4, n - 1));
+  const int n_ineq = rng.integer(kind == QpKind::kManyBounds ? 0 : 1, 2 * n);
+  GeneratedQp out;
+  qp::Problem& p = out.problem;
+  p.resize({n, n_eq, n_ineq});
+  const bool diagonal = rng.uniform(0, 1) < 0.4;
+  p.H = random_spd(rng, n, diagonal);
+  p.hessian_is_diagonal = diagonal && rng.uniform(0, 1) < 0.5;
+  const Eigen::VectorXd x = rng.uniform_vector(n, -1.0, 1.0);
+  const double p_zero = kind == QpKind::kZeroMultiplier ? 0.5 : 0.1;
+
+  Eigen::VectorXd y(n_eq), z_c = Eigen::VectorXd::Zero(n_ineq), z_b = Eigen::VectorXd::Zero(n);
+  fill_equalities(rng, kind, x, p, y);
+  std::string roles;
+  fill_inequalities(rng, kind, x, p_zero, p, z_c, roles);
+  roles += '|';
+  fill_bounds(rng, kind, x, p_zero, p, z_b, roles);
   p.g = -(p.H * x + p.A_eq.transpose() * y + p.C.transpose() * z_c + z_b);
   out.x_star = x;
   out.description = "n=" + std::to_string(n) + " n_eq=" + std::to_string(n_eq) + " n_ineq=" +
