@@ -244,7 +244,7 @@ void Assembly::configure_controller() {
   controller_ = std::make_unique<controller::Controller>(model_, std::move(task), std::move(weighting), factory,
                                                          controller_settings(spec_));
   orientation_element_ = find_orientation_element(controller_->task());
-  if (!representation_.quaternion && orientation_element_ >= 0) {
+  if (!representation_.is_quaternion() && orientation_element_ >= 0) {
     start_euler_coordinates(spec_, representation_, model_, scene_config_, orientation_element_, controller_->task(),
                             controller_->task_data());
     euler_ = find_euler_outputs(spec_, controller_->task(), orientation_element_);
@@ -287,7 +287,7 @@ StepOutcome Assembly::step() noexcept {
   // The reading as the controller sees it (injected faults applied), checked before use:
   // a fault stops the task in this sample (the machine's update below then only confirms
   // the stop and the run ends before any command reaches the plant).
-  const sim::SensorReading& reading = injector_.sensor(k, t, plant.sensor());
+  const task::WrenchReading& reading = injector_.sensor(k, t, plant.sensor());
   if (monitor_->check(reading, k, t, machine.state()) != SensorFault::kNone) {
     if (options_.verbose) std::fprintf(stderr, "  t = %6.3f s  %s\n", t, to_string(monitor_->last_fault().fault));
     machine.request_safe_stop(t, monitor_->last_fault().stop_reason);

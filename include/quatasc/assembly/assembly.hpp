@@ -36,6 +36,7 @@
 #include <quatasc/sim/estop_scene.hpp>
 #include <quatasc/sim/scene_config.hpp>
 #include <quatasc/sim/uncertainty.hpp>
+#include <quatasc/task/wrench_reading.hpp>
 
 #include <Eigen/Core>
 
@@ -64,7 +65,7 @@ struct StepRecord {
   int state = -1;                                  ///< state machine state of the sample
   bool entered = false;                            ///< the state was entered in this sample
   const Eigen::VectorXd* q = nullptr;              ///< measured joint positions [rad]
-  const sim::SensorReading* reading = nullptr;     ///< the reading the controller used (faults injected)
+  const task::WrenchReading* reading = nullptr;     ///< the reading the controller used (faults injected)
   const Measurements* guards = nullptr;            ///< what the state machine read (force at f1, torque at f2, ...)
   const controller::ControlStep* control = nullptr;  ///< control->qdot is what the plant is sent [rad/s]
   const Eigen::VectorXd* qdot_command = nullptr;   ///< the command sent to the plant [rad/s]
