@@ -143,7 +143,8 @@ RunSummary run_on_plant(const RunOptions& o, Plant* external) {
 
   task::Task task = compile_task(spec, compile_chain(spec, representation), n, scene_config.X_W_B, scene_config.sensor.X_F_S);
   check_frames(spec, task, scene_config);
-  controller::Controller ctrl(model, std::move(task), std::move(weighting), factory, controller_settings(spec));
+  controller::Controller ctrl(model, std::move(task), std::move(weighting), factory,
+                              controller_settings(spec, solver_name));
   const task::Task& tk = ctrl.task();
   task::TaskData& td = ctrl.task_data();
 
@@ -302,6 +303,7 @@ RunSummary run_on_plant(const RunOptions& o, Plant* external) {
         const task::ControlMode mode = c.mode;
         task::set_mode(tk, td, i, mode);
         task::set_weight(td, i, c.weight);
+        task::set_priority(td, i, c.priority);
         task::set_rate_limit(td, i, c.rate_limit, mode == task::ControlMode::kFree ? c.gain : 0.0);
         const task::OutputCommand& current = td.commands[static_cast<std::size_t>(i)];
         switch (mode) {

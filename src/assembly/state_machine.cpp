@@ -117,6 +117,7 @@ StateMachine::StateMachine(const TaskSpec& spec, std::size_t max_visits) {
       c.mode = m.mode;
       c.reference = m.reference;
       c.weight = m.weight.value_or(0.0);
+      c.priority = m.priority.value_or(o.priority.value_or(1));
       c.rate_limit = m.limit.value_or(std::numeric_limits<double>::infinity());
       switch (m.mode) {
         case OutputMode::kPosition: c.gain = m.gain.value_or(o.position_gain.value_or(0.0)); break;

@@ -1,5 +1,7 @@
 #include <quatasc/assembly/task_compiler.hpp>
 
+#include <quatasc/solvers/hierarchy/hierarchy_solver.hpp>
+
 #include <quatasc/controller/weighting_registry.hpp>
 #include <quatasc/registry.hpp>
 
@@ -232,11 +234,42 @@ int max_rate_limits(const TaskSpec& spec) {
 
 }  // namespace
 
-controller::ControllerSettings controller_settings(const TaskSpec& spec) {
+int priority_levels(const TaskSpec& spec) {
+  int most = 0;
+  for (const OutputSpec& o : spec.outputs) most = std::max(most, o.priority.value_or(0));
+  for (const StateSpec& s : spec.states)
+    for (const OutputModeSpec& m : s.outputs) most = std::max(most, m.priority.value_or(0));
+  return most;
+}
+
+controller::HierarchyFactory hierarchy_factory(const std::string& backend) {
+  return [backend]() -> std::unique_ptr<controller::HierarchyBackend> {
+    return std::make_unique<controller::HierarchyBackendOf<solvers::HierarchySolver>>(backend);
+  };
+}
+
+controller::ControllerSettings controller_settings(const TaskSpec& spec, const std::string& solver) {
   controller::ControllerSettings settings;
   settings.sample_period = spec.control.period;
   settings.damper.margin = spec.limits.joint_margin;
   settings.max_rate_limits = max_rate_limits(spec);
+  settings.priority_levels = priority_levels(spec);
+  for (const RedundancySpec& r : spec.control.redundancy) {
+    // robot.initial_q has one value per joint (the runner checks it against the URDF).
+    if (r.target && spec.robot.initial_q.size() > 0 && r.target->size() != spec.robot.initial_q.size())
+      throw TaskFileError(spec.source_file, r.line,
+                          "control.redundancy: posture q has " + std::to_string(r.target->size()) +
+                              " values; the robot has " + std::to_string(spec.robot.initial_q.size()) +
+                              " joints (robot.initial_q)");
+    controller::RedundancyTerm term;
+    term.criterion = r.criterion;
+    term.weight = r.weight;
+    term.settings.gain = r.gain.value_or(1.0);
+    if (r.criterion == "posture") term.settings.target = r.target.value_or(spec.robot.initial_q);
+    settings.redundancy.push_back(std::move(term));
+  }
+  if (settings.priority_levels > 0 || !settings.redundancy.empty())
+    settings.make_hierarchy = hierarchy_factory(solver.empty() ? spec.control.solver : solver);
   return settings;
 }
 

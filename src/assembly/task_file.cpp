@@ -5,6 +5,7 @@
 
 #include <quatasc/assembly/task_file.hpp>
 
+#include <quatasc/controller/redundancy_registry.hpp>
 #include <quatasc/controller/weighting_registry.hpp>
 
 #include "task_file_reader.hpp"
@@ -119,7 +120,7 @@ void parse_outputs(const Reader& r, const YAML::Node& node, TaskSpec& spec) {
   r.require_sequence(node, "outputs");
   for (std::size_t i = 0; i < node.size(); ++i) {
     const std::string ctx = "outputs[" + std::to_string(i) + "]";
-    const MapView m = r.map(node[i], ctx, {"name", "coordinate", "angular_velocity", "joint_index"});
+    const MapView m = r.map(node[i], ctx, {"name", "coordinate", "angular_velocity", "joint_index", "priority"});
     OutputSpec o;
     o.line = Reader::line_of(node[i]);
     o.name = r.identifier(r.require(m, "name"), join(ctx, "name"));
@@ -135,6 +136,7 @@ void parse_outputs(const Reader& r, const YAML::Node& node, TaskSpec& spec) {
       o.kind = OutputKind::kJointCoordinate;
       o.joint_index = r.integer(v, join(ctx, "joint_index"));
     }
+    if (const YAML::Node* p = m.find("priority")) o.priority = detail::priority(r, *p, join(ctx, "priority"));
     spec.outputs.push_back(std::move(o));
   }
 }
@@ -156,8 +158,40 @@ void parse_gains(const Reader& r, const YAML::Node& node, TaskSpec& spec) {
   }
 }
 
+// control.redundancy: [{criterion: NAME, weight: W, gain: K, q | q_deg: [...]}, ...].
+void parse_redundancy(const Reader& r, const YAML::Node& node, TaskSpec& spec) {
+  r.require_sequence(node, "control.redundancy");
+  const std::vector<std::string> names = controller::available_criteria();
+  for (std::size_t i = 0; i < node.size(); ++i) {
+    const std::string ctx = "control.redundancy[" + std::to_string(i) + "]";
+    const MapView m = r.map(node[i], ctx, {"criterion", "weight", "gain", "q", "q_deg"});
+    RedundancySpec c;
+    c.line = Reader::line_of(node[i]);
+    const YAML::Node& name = r.require(m, "criterion");
+    c.criterion = r.identifier(name, join(ctx, "criterion"));
+    if (std::find(names.begin(), names.end(), c.criterion) == names.end())
+      r.fail(Reader::line_of(name), join(ctx, "criterion") + ": unknown criterion '" + c.criterion +
+                                        "'; valid criteria are " + detail::list_text(names));
+    c.weight = r.positive(r.require(m, "weight"), join(ctx, "weight"));
+    if (const YAML::Node* g = m.find("gain")) c.gain = r.positive(*g, join(ctx, "gain"));
+    if (m.has("q") && m.has("q_deg")) r.fail(m.key_line("q_deg"), ctx + ": give q [rad] or q_deg, not both");
+    for (const char* key : {"q", "q_deg"}) {
+      const YAML::Node* v = m.find(key);
+      if (v == nullptr) continue;
+      if (c.criterion != "posture")
+        r.fail(m.key_line(key), ctx + ": '" + key + "' is the target of criterion posture, not of " + c.criterion);
+      const std::vector<double> q = r.numbers(*v, join(ctx, key), 0);
+      Eigen::VectorXd target(static_cast<Eigen::Index>(q.size()));
+      const double scale = std::string(key) == "q_deg" ? kDegToRad : 1.0;
+      for (std::size_t j = 0; j < q.size(); ++j) target[static_cast<Eigen::Index>(j)] = scale * q[j];
+      c.target = target;
+    }
+    spec.control.redundancy.push_back(std::move(c));
+  }
+}
+
 void parse_control(const Reader& r, const YAML::Node& node, TaskSpec& spec) {
-  const MapView m = r.map(node, "control", {"period", "solver", "weighting"});
+  const MapView m = r.map(node, "control", {"period", "solver", "weighting", "redundancy"});
   spec.control.line = m.line();
   spec.control.period = r.positive(r.require(m, "period"), "control.period");
   if (const YAML::Node* s = m.find("solver")) {
@@ -179,6 +213,7 @@ void parse_control(const Reader& r, const YAML::Node& node, TaskSpec& spec) {
       ws.diagonal = r.numbers(r.require(d, "diagonal"), "control.weighting.diagonal", 0);
     }
   }
+  if (const YAML::Node* c = m.find("redundancy")) parse_redundancy(r, *c, spec);
 }
 
 void parse_limits(const Reader& r, const YAML::Node& node, TaskSpec& spec) {

@@ -330,4 +330,12 @@ PoseSpec Reader::pose(const YAML::Node& node, const std::string& context, bool a
   return pose;
 }
 
+int priority(const Reader& reader, const YAML::Node& node, const std::string& context) {
+  const int p = reader.integer(node, context);
+  if (p < 1 || p > kMaxPriority)
+    reader.fail(Reader::line_of(node), context + ": expected a priority level from 1 (the most important) to " +
+                                           std::to_string(kMaxPriority) + ", got " + std::to_string(p));
+  return p;
+}
+
 }  // namespace quatasc::assembly::detail

@@ -112,6 +112,9 @@ class Reader {
 
 namespace quatasc::assembly::detail {
 
+/// A priority level: an integer in [1, kMaxPriority].
+int priority(const Reader& reader, const YAML::Node& node, const std::string& context);
+
 /// Parses the top-level `states` sequence into spec.states; the chain and the outputs must
 /// already be in `spec` (the units of a reference depend on its output).
 void parse_states(const Reader& reader, const YAML::Node& node, TaskSpec& spec);

@@ -37,7 +37,7 @@ OutputModeSpec parse_output_mode(const Reader& r, const MapView::Entry& e, const
   const std::string ctx = state_ctx + ": output '" + e.key + "'";
   const MapView m = r.map(e.value, ctx,
                           {"mode", "position", "position_deg", "velocity", "velocity_deg", "force", "torque", "gain",
-                           "weight", "limit", "limit_deg"});
+                           "weight", "limit", "limit_deg", "priority"});
   OutputModeSpec o;
   o.output = e.key;
   o.line = e.key_line;
@@ -55,7 +55,9 @@ OutputModeSpec parse_output_mode(const Reader& r, const MapView::Entry& e, const
   const std::size_t key_set = o.mode != OutputMode::kFree ? mode_index : (q == OutputQuantity::kLength ? 4 : 5);
   const std::vector<std::string>& mine = kKeys[key_set];
   for (const MapView::Entry& k : m.entries()) {
-    if (k.key == "mode" || k.key == "gain" || k.key == "weight" || k.key == "limit" || k.key == "limit_deg") continue;
+    if (k.key == "mode" || k.key == "gain" || k.key == "weight" || k.key == "limit" || k.key == "limit_deg" ||
+        k.key == "priority")
+      continue;
     if (std::find(mine.begin(), mine.end(), k.key) == mine.end())
       r.fail(k.key_line, ctx + ": mode " + kModes[mode_index] +
                              (mine.empty() ? std::string(" takes no reference") : " takes " + list_text(mine)) +
@@ -70,6 +72,7 @@ OutputModeSpec parse_output_mode(const Reader& r, const MapView::Entry& e, const
   if (o.mode == OutputMode::kFree && m.has("weight"))
     r.fail(m.key_line("weight"), ctx + ": mode free has no row to weight");
   if (const YAML::Node* w = m.find("weight")) o.weight = r.positive(*w, join(ctx, "weight"));
+  if (const YAML::Node* p = m.find("priority")) o.priority = priority(r, *p, join(ctx, "priority"));
   if ((m.has("limit") || m.has("limit_deg")) && o.mode != OutputMode::kFree)
     r.fail(m.key_line(m.has("limit") ? "limit" : "limit_deg"),
            ctx + ": 'limit' bounds the rate of a free output; mode " + kModes[mode_index] +

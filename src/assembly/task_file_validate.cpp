@@ -5,6 +5,8 @@
 
 #include <quatasc/assembly/task_file.hpp>
 
+#include <quatasc/controller/redundancy_registry.hpp>
+
 #include "task_file_reader.hpp"
 
 #include <cmath>
@@ -64,6 +66,29 @@ class Validator {
     if (spec_.robot.urdf.empty()) fail(spec_.robot.line, "robot.urdf: missing");
     check_pose(spec_.X_W_o1, spec_.o1_line, "frames.o1");
     check_pose(spec_.X_F_o2, spec_.o2_line, "frames.o2");
+    check_redundancy();
+  }
+
+  void check_redundancy() const {
+    const std::vector<std::string> names = controller::available_criteria();
+    for (std::size_t i = 0; i < spec_.control.redundancy.size(); ++i) {
+      const RedundancySpec& r = spec_.control.redundancy[i];
+      const std::string ctx = "control.redundancy[" + std::to_string(i) + "]";
+      if (!controller::has_criterion(r.criterion))
+        fail(r.line, ctx + ": unknown criterion '" + r.criterion + "'; valid criteria are " + list_text(names));
+      if (!(std::isfinite(r.weight) && r.weight > 0.0 && r.weight <= kMaxGain))
+        fail(r.line, ctx + ": weight must be positive and at most 1e6, got " + number_text(r.weight));
+      if (r.gain && !(std::isfinite(*r.gain) && *r.gain > 0.0 && *r.gain <= kMaxGain))
+        fail(r.line, ctx + ": gain must be positive and at most 1e6, got " + number_text(*r.gain));
+      if (r.target && r.criterion != "posture") fail(r.line, ctx + ": only criterion posture takes a target q");
+      if (r.target && !r.target->allFinite()) fail(r.line, ctx + ": the target q is not finite");
+    }
+  }
+
+  void check_priority(const std::optional<int>& p, int line, const std::string& ctx) const {
+    if (p && (*p < 1 || *p > kMaxPriority))
+      fail(line, ctx + ": priority must be a level from 1 to " + std::to_string(kMaxPriority) + ", got " +
+                     std::to_string(*p));
   }
 
   void check_pose(const PoseSpec& p, int line, const std::string& field) const {
@@ -148,6 +173,7 @@ class Validator {
       const auto [it, inserted] = measured.emplace(what, o.name);
       if (!inserted) fail(o.line, ctx + ": output '" + it->second + "' already measures " + what);
       check_gains(static_cast<int>(i));
+      check_priority(o.priority, o.line, ctx);
     }
   }
 
@@ -274,6 +300,11 @@ class Validator {
     if (m.weight && !(std::isfinite(*m.weight) && *m.weight > 0.0 && *m.weight <= kMaxGain))
       fail(m.line, ctx + ": weight must be positive and at most 1e6");
     if (m.limit && m.mode != OutputMode::kFree) fail(m.line, ctx + ": 'limit' bounds the rate of a free output only");
+    check_priority(m.priority, m.line, ctx);
+    if (m.priority && m.mode == OutputMode::kFree) fail(m.line, ctx + ": mode free has no row to give a priority");
+    if (m.priority && m.weight)
+      fail(m.line, ctx + ": a weighted (soft) row is part of the final cost, not of a priority level; give "
+                         "'weight' or 'priority', not both");
     if (m.limit && !(std::isfinite(*m.limit) && *m.limit > 0.0)) fail(m.line, ctx + ": limit must be positive and finite");
     if (m.mode == OutputMode::kFree && (m.gain || m.reference != 0.0) && !m.limit)
       fail(m.line, ctx + ": mode free takes a gain or a force / torque only with 'limit' (the centre of its rate band)");

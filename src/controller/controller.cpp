@@ -93,6 +93,9 @@ Controller::Controller(const robot::RobotModel& model, task::Task task, Weightin
   limit_C_.setZero(hard.limit_rows, n);
   limit_lower_.setZero(hard.limit_rows);
   limit_upper_.setZero(hard.limit_rows);
+  if (settings.priority_levels < 0)
+    throw std::invalid_argument("controller: priority_levels must be >= 0; got " + std::to_string(settings.priority_levels));
+  if (settings.priority_levels > 0 || !settings.redundancy.empty()) build_hierarchy(settings, hard.limit_rows);
 }
 
 const qp::Problem& Controller::last_problem() const {
@@ -143,6 +146,24 @@ bool Controller::measure(const Eigen::VectorXd& q, const Vector6d& F_S) noexcept
   return measured_ok_;
 }
 
+// The backend's wall time since t0 [µs], also booked as the solve phase.
+double Controller::timed_solve_us(std::chrono::steady_clock::time_point t0) noexcept {
+  const auto t1 = std::chrono::steady_clock::now();
+  const double us = elapsed_us(t0, t1);
+  if (settings_.time_phases) {
+    step_.phases.qp_solve_us += us;
+    phase_mark_ = t1;
+  }
+  return us;
+}
+
+const ControlStep& Controller::hold(qp::Status status) noexcept {
+  step_.qdot.setZero();
+  step_.qp_status = status;
+  step_.fallback = true;
+  return step_;
+}
+
 const ControlStep& Controller::command() noexcept {
   ControlStep& out = step_;
   out.used_slack = false;
@@ -150,83 +171,62 @@ const ControlStep& Controller::command() noexcept {
   out.iterations = 0;
   out.solve_time_us = 0.0;
   out.qdot.setZero();
-  if (!measured_ok_) {
-    out.qp_status = qp::Status::kNumericalError;
-    out.fallback = true;
-    return out;
-  }
+  if (!measured_ok_) return hold(qp::Status::kNumericalError);
   // What the caller did between measure() and command() is none of the phases.
   if (settings_.time_phases) phase_mark_ = std::chrono::steady_clock::now();
   task::update_rates(task_, task_data_, settings_.sample_period);
-  const Eigen::VectorXd& q = q_;
 
   const int m = task_data_.num_active;
   QpSlot& slot = slots_[static_cast<std::size_t>(m)];
   last_slot_ = m;
   last_soft_ = false;
+  out.active_rows = m;
   task::gather_active_rows(task_data_, slot.A, slot.b);
   soft_count_ = task::gather_soft_rows(task_data_, soft_A_, soft_b_, soft_w_);
   limit_count_ = task::gather_limit_rows(task_data_, limit_C_, limit_lower_, limit_upper_);  // at most limit_rows
   mark_phase(&PhaseTimes::rows_us);
-  const Eigen::MatrixXd& M = weighting_.update(q, robot_data_);  // the kinematics of measure(), at q
+  const Eigen::MatrixXd& M = weighting_.update(q_, robot_data_);  // the kinematics of measure(), at q
   mark_phase(&PhaseTimes::weighting_us);
+  return hierarchy_ ? solve_hierarchy(M) : solve_single(M);
+}
 
-  if (!slot.hard.fill(slot.A, slot.b, M, weighting_.is_diagonal(), q, slot.hard_problem) ||
+// The hard QP, and the soft one when the hard one is infeasible (see the header).
+const ControlStep& Controller::solve_single(const Eigen::MatrixXd& M) noexcept {
+  ControlStep& out = step_;
+  QpSlot& slot = slots_[static_cast<std::size_t>(last_slot_)];
+  if (!slot.hard.fill(slot.A, slot.b, M, weighting_.is_diagonal(), q_, slot.hard_problem) ||
       !slot.hard.add_soft_rows(soft_A_, soft_b_, soft_w_, soft_count_, slot.hard_problem) ||
-      !slot.hard.add_limit_rows(limit_C_, limit_lower_, limit_upper_, limit_count_, slot.hard_problem)) {
-    out.qp_status = qp::Status::kNumericalError;
-    out.fallback = true;
-    return out;
-  }
+      !slot.hard.add_limit_rows(limit_C_, limit_lower_, limit_upper_, limit_count_, slot.hard_problem))
+    return hold(qp::Status::kNumericalError);
   mark_phase(&PhaseTimes::qp_fill_us);
-  auto t0 = std::chrono::steady_clock::now();
+  const auto t0 = std::chrono::steady_clock::now();
   qp::Status status = slot.hard_solver->solve(slot.hard_problem, &slot.hard_solution, slot.hard_solution);
-  auto t1 = std::chrono::steady_clock::now();
-  out.solve_time_us = elapsed_us(t0, t1);
-  if (settings_.time_phases) {
-    out.phases.qp_solve_us += out.solve_time_us;
-    phase_mark_ = t1;
-  }
+  out.solve_time_us = timed_solve_us(t0);
   out.iterations = slot.hard_solution.iterations;
-  const qp::Solution* used = &slot.hard_solution;
-  const VelocityQp* formulation = &slot.hard;
-
-  if (status == qp::Status::kInfeasible && slot.soft_solver) {
-    // The task conflicts with the joint bounds: minimise its error instead (slack QP). The
-    // rate-limit rows stay hard there; if they are what conflicts, the soft QP is infeasible
-    // too and the sample holds.
-    if (slot.soft.fill(slot.A, slot.b, M, weighting_.is_diagonal(), q, slot.soft_problem) &&
-        slot.soft.add_soft_rows(soft_A_, soft_b_, soft_w_, soft_count_, slot.soft_problem) &&
-        slot.soft.add_limit_rows(limit_C_, limit_lower_, limit_upper_, limit_count_, slot.soft_problem)) {
-      t0 = std::chrono::steady_clock::now();
-      if (settings_.time_phases) out.phases.qp_fill_us += elapsed_us(phase_mark_, t0);
-      status = slot.soft_solver->solve(slot.soft_problem, &slot.soft_solution, slot.soft_solution);
-      t1 = std::chrono::steady_clock::now();
-      out.solve_time_us += elapsed_us(t0, t1);
-      if (settings_.time_phases) {
-        out.phases.qp_solve_us += elapsed_us(t0, t1);
-        phase_mark_ = t1;
-      }
-      out.iterations += slot.soft_solution.iterations;
-      out.used_slack = true;
-      used = &slot.soft_solution;
-      formulation = &slot.soft;
-      last_soft_ = true;
-    }
-  }
+  if (status == qp::Status::kInfeasible && slot.soft_solver) status = solve_soft(slot, M);
   out.qp_status = status;
-  out.active_rows = m;
-  if (status != qp::Status::kSolved) {
-    out.fallback = true;
-    return out;
-  }
-  out.qdot = formulation->qdot(*used);
-  if (!out.qdot.allFinite()) {
-    out.qdot.setZero();
-    out.qp_status = qp::Status::kNumericalError;
-    out.fallback = true;
-  }
+  if (status != qp::Status::kSolved) return hold(status);
+  out.qdot = last_soft_ ? slot.soft.qdot(slot.soft_solution) : slot.hard.qdot(slot.hard_solution);
+  if (!out.qdot.allFinite()) return hold(qp::Status::kNumericalError);
   return out;
+}
+
+// The task conflicts with the joint bounds: minimise its error instead (slack QP). The
+// rate-limit rows stay hard there; if they are what conflicts, the soft QP is infeasible
+// too and the sample holds. Returns the status of the QP whose answer is used.
+qp::Status Controller::solve_soft(QpSlot& slot, const Eigen::MatrixXd& M) noexcept {
+  if (!slot.soft.fill(slot.A, slot.b, M, weighting_.is_diagonal(), q_, slot.soft_problem) ||
+      !slot.soft.add_soft_rows(soft_A_, soft_b_, soft_w_, soft_count_, slot.soft_problem) ||
+      !slot.soft.add_limit_rows(limit_C_, limit_lower_, limit_upper_, limit_count_, slot.soft_problem))
+    return qp::Status::kInfeasible;  // the hard QP's answer stands
+  const auto t0 = std::chrono::steady_clock::now();
+  if (settings_.time_phases) step_.phases.qp_fill_us += elapsed_us(phase_mark_, t0);
+  const qp::Status status = slot.soft_solver->solve(slot.soft_problem, &slot.soft_solution, slot.soft_solution);
+  step_.solve_time_us += timed_solve_us(t0);
+  step_.iterations += slot.soft_solution.iterations;
+  step_.used_slack = true;
+  last_soft_ = true;
+  return status;
 }
 
 }  // namespace quatasc::controller

@@ -403,6 +403,12 @@ bool set_weight(TaskData& data, int output, double weight) {
   return true;
 }
 
+bool set_priority(TaskData& data, int output, int priority) {
+  if (!valid_output(data, output) || priority < 1) return false;
+  data.commands[static_cast<std::size_t>(output)].priority = priority;
+  return true;
+}
+
 bool set_rate_limit(TaskData& data, int output, double limit, double compliance) {
   if (!valid_output(data, output) || !(limit > 0.0) || !(compliance >= 0.0) || !std::isfinite(compliance))
     return false;

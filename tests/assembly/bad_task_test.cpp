@@ -74,6 +74,19 @@ const BadTask kBadTasks[] = {
     {"duplicate_key", 3, "task.scene: duplicate key"},
     {"initial_q_degrees", 1,
      "robot.initial_q[1]: 20 is outside [-2pi, 2pi] rad; use initial_q_deg for degrees or give radians"},
+    {"priority_zero", 11, "outputs[0].priority: expected a priority level from 1 (the most important) to 16, got 0"},
+    {"priority_text", 11, "outputs[0].priority: expected an integer, got 'high'"},
+    {"priority_on_free", 20, "state 'approach': output 'wx': mode free has no row to give a priority"},
+    {"priority_and_weight", 19,
+     "state 'approach': output 'z': a weighted (soft) row is part of the final cost, not of a priority level; give "
+     "'weight' or 'priority', not both"},
+    {"unknown_criterion", 6,
+     "control.redundancy[0].criterion: unknown criterion 'joint_limit'; valid criteria are [joint_limits, "
+     "manipulability, posture, kinetic_energy]"},
+    {"criterion_without_weight", 6, "control.redundancy[0]: missing field 'weight'"},
+    {"target_on_joint_limits", 6, "control.redundancy[0]: 'q' is the target of criterion posture, not of joint_limits"},
+    {"redundancy_not_a_list", 5, "control.redundancy: expected a sequence, got 'joint_limits'"},
+    {"negative_criterion_weight", 6, "control.redundancy[0].weight: must be positive, got -2"},
     {"top_level_list", 1,
      "task: expected a map of sections (robot, scene, ...) at the top level, got a sequence"},
 };

@@ -17,3 +17,10 @@ quatasc_add_gtest(controller_fallback_test
   SOURCES fallback_test.cpp sample_kinematics_test.cpp
   LIBS quatasc_controller quatasc_solvers quatasc_urdf
   LABELS controller)
+
+# Priorities and redundancy criteria (the hierarchical controller) on the e-stop task:
+# gradients against finite differences, level-1 exactness, the effect of each criterion.
+quatasc_add_gtest(controller_redundancy_test
+  SOURCES redundancy_test.cpp
+  LIBS quatasc_assembly
+  LABELS controller)

@@ -90,6 +90,9 @@ struct OutputCommand {
   double velocity = 0.0;
   /// Weight of a soft row (OutputModeSpec::weight); 0: a hard row.
   double weight = 0.0;
+  /// Priority level of a hard row: the state's, else the output's, else 1
+  /// (task::OutputCommand::priority).
+  int priority = 1;
   /// Free mode: half-width of the rate band (OutputModeSpec::limit); +inf: none.
   double rate_limit = std::numeric_limits<double>::infinity();
 };

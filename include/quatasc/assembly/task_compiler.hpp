@@ -72,7 +72,18 @@ controller::WeightingMatrix make_weighting(const TaskSpec& spec, const std::stri
                                            const robot::RobotModel& model);
 
 /// The controller settings a task file gives: its control period, the joint margin of the
-/// position-limit dampers, and room for the most rate-limited free outputs of any state.
-controller::ControllerSettings controller_settings(const TaskSpec& spec);
+/// position-limit dampers, room for the most rate-limited free outputs of any state, and,
+/// when the task gives a priority anywhere or control.redundancy, the hierarchy: K = the
+/// largest priority given (1 with criteria alone), the criteria (posture's target defaults
+/// to robot.initial_q), and a cascade solver on `solver` (a registry backend; empty: the
+/// task's control.solver).
+controller::ControllerSettings controller_settings(const TaskSpec& spec, const std::string& solver = "");
+
+/// The largest priority level the task gives an output or a state's output, 0 if none.
+int priority_levels(const TaskSpec& spec);
+
+/// A factory of solvers::HierarchySolver cascades on the registry backend `backend`
+/// (active_set or ipopt); the name is checked when the factory is called.
+controller::HierarchyFactory hierarchy_factory(const std::string& backend);
 
 }  // namespace quatasc::assembly

@@ -144,8 +144,27 @@ struct OutputSpec {
   std::optional<double> force_gain;
   /// Torque gain [rad/(N·m·s)] of an angle or angular-velocity output.
   std::optional<double> torque_gain;
+  /// Priority level of the output's hard row, 1 (the most important) … kMaxPriority, in
+  /// every state that does not give its own. Not given anywhere in a task: the single QP.
+  std::optional<int> priority;
   int line = 0;
   int gains_line = 0;
+};
+
+/// The largest priority level a task file may give.
+inline constexpr int kMaxPriority = 16;
+
+/// One redundancy criterion of `control.redundancy` (controller/redundancy.hpp).
+struct RedundancySpec {
+  /// A name of controller::criteria() (joint_limits, manipulability, posture, kinetic_energy).
+  std::string criterion;
+  /// w > 0, in the units of the weighting M.
+  double weight = 1.0;
+  /// k of q̇_c = −k ∇φ; not given: 1.
+  std::optional<double> gain;
+  /// posture: q_ref [rad] (`q` or `q_deg`); not given: robot.initial_q.
+  std::optional<Eigen::VectorXd> target;
+  int line = 0;
 };
 
 /// The redundancy weighting M of eqs. (12)–(13).
@@ -180,6 +199,8 @@ struct ControlSpec {
   std::string solver = "active_set";
   int solver_line = 0;
   WeightingSpec weighting;
+  /// Redundancy criteria below every task level (the final regularisation, with M).
+  std::vector<RedundancySpec> redundancy;
   int line = 0;
 };
 
@@ -222,6 +243,8 @@ struct OutputModeSpec {
   /// output further into its force shuts once |F − reference| ≥ limit / K_c
   /// (task::OutputCommand::limit_compliance). Not given: unconstrained.
   std::optional<double> limit;
+  /// Priority level of the hard row in this state (overrides OutputSpec::priority).
+  std::optional<int> priority;
   int line = 0;
 };
 

@@ -18,10 +18,25 @@
 /// then minimized in the weighted least-squares sense. A backend without inequalities
 /// (pinv) gets no joint bounds at all (the servo saturates), so it cannot be infeasible.
 ///
+/// Priorities and redundancy criteria. With ControllerSettings::priority_levels > 0 or any
+/// ControllerSettings::redundancy criterion, every sample is a hierarchy (qp/hierarchy.hpp)
+/// solved by the backend of ControllerSettings::make_hierarchy instead of the QP above:
+///   level 0 (hard)   the joint bounds and the rate-limit rows (as in the hard QP)
+///   level k = 1…K    the hard task rows (weight 0) whose task::OutputCommand::priority is k
+///                    (a priority above K counts as K), each an equality A_i q̇ = ẏd,i
+///                    relaxed by a slack of least squares, without disturbing levels < k
+///   final            ½ q̇ᵀ(M + Σ w_r A_rᵀA_r)q̇ − Σ w_r ẏd,r A_r q̇ (the soft rows, as in the
+///                    hard QP) plus each criterion's term (redundancy.hpp)
+/// so a level-1 task that the bounds allow is met exactly whatever the criteria ask, and a
+/// conflicting one is met in least squares (no slack weight ρ: the slack QP is not needed).
+/// Without priorities and criteria the controller is the single QP, bit for bit.
+///
 /// Fallback. Any other failure (iteration limit, numerical error, unsupported, a
 /// non-finite input, a non-finite q̇) answers q̇ = 0 (hold) and says so in the status; a
 /// NaN never leaves update().
 
+#include <quatasc/controller/hierarchy_backend.hpp>
+#include <quatasc/controller/redundancy.hpp>
 #include <quatasc/controller/velocity_qp.hpp>
 #include <quatasc/controller/weighting.hpp>
 #include <quatasc/qp/solver.hpp>
@@ -31,12 +46,20 @@
 #include <chrono>
 #include <functional>
 #include <memory>
+#include <string>
 #include <vector>
 
 namespace quatasc::controller {
 
 /// Makes a QP backend (one per QP the controller prepares), e.g. `[] { return solvers::make("active_set"); }`.
 using SolverFactory = std::function<std::unique_ptr<qp::Solver>()>;
+
+/// One redundancy criterion of the final regularisation (redundancy.hpp).
+struct RedundancyTerm {
+  std::string criterion;       ///< a name of criteria() (redundancy_registry.hpp)
+  double weight = 1.0;         ///< w > 0, in the units of the weighting M
+  CriterionSettings settings;  ///< its gain k (and posture's target)
+};
 
 struct ControllerSettings {
   /// Sample period h [s].
@@ -56,6 +79,15 @@ struct ControllerSettings {
   /// Time every phase of a sample into ControlStep::phases (benchmarks; costs about ten
   /// clock reads per sample). Off: the phases stay 0 and no clock is read for them.
   bool time_phases = false;
+  /// K, the number of priority levels of the hierarchy (see the file comment); 0 (the
+  /// default) and no redundancy criteria: the single weighted QP, priorities ignored.
+  int priority_levels = 0;
+  /// Redundancy criteria below every task level (see the file comment); made by name at
+  /// construction (std::invalid_argument for an unknown one or a weight that is not > 0).
+  std::vector<RedundancyTerm> redundancy;
+  /// Makes the hierarchical solver; needed when priority_levels > 0 or redundancy is not
+  /// empty (assembly::hierarchy_factory gives one for a registry backend name).
+  HierarchyFactory make_hierarchy;
 };
 
 /// Wall time of each phase of one sample [µs] (ControllerSettings::time_phases).
@@ -75,16 +107,21 @@ struct ControlStep {
   task::TaskStatus task_status = task::TaskStatus::kOk;
   bool used_slack = false;              ///< the hard QP was infeasible; the soft one answered
   bool fallback = false;                ///< q̇ = 0 was commanded because of a failure
-  int iterations = 0;                   ///< backend iterations (hard + soft)
+  int iterations = 0;                   ///< backend iterations (hard + soft); hierarchy: level QP solves
   double solve_time_us = 0.0;           ///< wall time of the backend solve(s) [µs]
   int active_rows = 0;                  ///< m
+  /// Hierarchy only (else empty): Σ s² of each priority level 1…K [(m/s)², (rad/s)²]; 0 where
+  /// the level is met. used_slack is then true when one is above 1e-12.
+  Eigen::VectorXd level_residuals;
   PhaseTimes phases;                    ///< only with ControllerSettings::time_phases
 };
 
 class Controller {
  public:
   /// `model` must outlive the controller; `task` is the compiled task (its num_joints()
-  /// must equal model.dof()). Throws std::invalid_argument on mismatched sizes.
+  /// must equal model.dof()). Throws std::invalid_argument on mismatched sizes, and for
+  /// priorities or criteria without settings.make_hierarchy, with a backend without
+  /// inequalities (pinv), or naming an unknown criterion.
   Controller(const robot::RobotModel& model, task::Task task, WeightingMatrix weighting, const SolverFactory& make_solver,
              const ControllerSettings& settings = {});
 
@@ -114,6 +151,11 @@ class Controller {
   /// may leave the solution's objective and residuals at NaN (qp/problem.hpp).
   const qp::Problem& last_problem() const;
   const qp::Solution& last_solution() const;
+  /// True when every sample is a hierarchy (priorities or criteria; see the file comment).
+  bool hierarchical() const { return hierarchy_ != nullptr; }
+  /// The hierarchy last solved and its solution (hierarchical() only, else nullptr).
+  const qp::Hierarchy* last_hierarchy() const;
+  const qp::HierarchySolution* last_hierarchy_solution() const;
 
  private:
   struct QpSlot {
@@ -124,6 +166,26 @@ class Controller {
     Eigen::MatrixXd A;    // m × n active rows
     Eigen::VectorXd b;    // m
   };
+
+  // The hierarchical path (settings.priority_levels, settings.redundancy).
+  struct HierarchyPath {
+    int levels = 0;      // K
+    int limit_rows = 0;  // level-0 rows: the rate limits
+    qp::Hierarchy problem;
+    qp::HierarchySolution solution;
+    std::unique_ptr<HierarchyBackend> solver;
+    std::vector<std::unique_ptr<Criterion>> criteria;
+    std::vector<double> weights;
+    bool criteria_keep_diagonal = true;
+  };
+  void build_hierarchy(const ControllerSettings& settings, int limit_rows);
+  bool fill_hierarchy(const Eigen::MatrixXd& M) noexcept;
+  bool fill_hierarchy_rows() noexcept;
+  const ControlStep& solve_hierarchy(const Eigen::MatrixXd& M) noexcept;
+  const ControlStep& solve_single(const Eigen::MatrixXd& M) noexcept;
+  qp::Status solve_soft(QpSlot& slot, const Eigen::MatrixXd& M) noexcept;
+  const ControlStep& hold(qp::Status status) noexcept;
+  double timed_solve_us(std::chrono::steady_clock::time_point t0) noexcept;
 
   const robot::RobotModel* model_;
   task::Task task_;
@@ -150,6 +212,7 @@ class Controller {
   Eigen::MatrixXd limit_C_;
   Eigen::VectorXd limit_lower_, limit_upper_;
   int limit_count_ = 0;
+  std::unique_ptr<HierarchyPath> hierarchy_;
 };
 
 }  // namespace quatasc::controller

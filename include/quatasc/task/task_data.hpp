@@ -67,6 +67,11 @@ struct OutputCommand {
   /// ½ · weight · (A_i q̇ − ẏd,i)² to its cost ½ q̇ᵀ M q̇ instead, in the units of M
   /// (e.g. a soft zero angular velocity about a redundant axis damps that rotation).
   double weight = 0.0;
+  /// Priority level of a hard row (weight 0): 1 is the most important, then 2, … Read only
+  /// by a controller that solves a hierarchy (ControllerSettings::priority_levels > 0, or
+  /// redundancy criteria): level k is met as well as it can be without disturbing the
+  /// levels before it. The single-QP controller ignores it (every hard row is one equality).
+  int priority = 1;
   /// kFree only: when finite, the output stays free within a band of half-width
   /// rate_limit [m/s or rad/s] about a centre c, c − rate_limit ≤ A_i q̇ ≤ c + rate_limit,
   /// an inequality row of the QP (e.g. a bound on the spin about a redundant axis);
@@ -173,6 +178,9 @@ void set_gains(TaskData& data, int output, double position_gain, double force_ga
 /// Weight of a soft row (0: hard). Returns false (unchanged) for a negative or non-finite
 /// weight or an index out of range.
 bool set_weight(TaskData& data, int output, double weight);
+/// Priority level of a hard row (OutputCommand::priority). Returns false (unchanged) for a
+/// level < 1 or an index out of range.
+bool set_priority(TaskData& data, int output, int priority);
 /// Rate limit of a free output (+inf: none) and the compliance K_c of its band's centre
 /// (OutputCommand::limit_compliance). Returns false (unchanged) for a limit that is NaN or
 /// ≤ 0, a compliance that is negative or not finite, or an index out of range.
