@@ -35,6 +35,12 @@ quatasc_add_gtest(assembly_runner_test
   LIBS quatasc_assembly
   LABELS "assembly;sim")
 
+# The e-stop with priorities and redundancy criteria in its task file inserts (one run).
+quatasc_add_gtest(assembly_priorities_runner_test
+  SOURCES priorities_runner_test.cpp
+  LIBS quatasc_assembly
+  LABELS "assembly;sim")
+
 # The spiral search against the plain one, and the inertia weighting with the bounded spin.
 quatasc_add_gtest(assembly_search_runner_test
   SOURCES search_runner_test.cpp

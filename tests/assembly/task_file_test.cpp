@@ -2,6 +2,7 @@
 // (quaternions, inverse poses, joint outputs, flags, degree keys), large tasks, and specs
 // built in code.
 
+#include <quatasc/assembly/state_machine.hpp>
 #include <quatasc/assembly/task_file.hpp>
 
 #include <gtest/gtest.h>
@@ -393,4 +394,54 @@ TEST(TaskFile, MissingFilesAreReportedWhenChecked) {
   } catch (const qa::TaskFileError& e) {
     EXPECT_EQ(std::string(e.what()), "/nonexistent-folder/task.yaml: cannot open the task file");
   }
+}
+
+namespace {
+
+// kMinimal with wx in position mode (so that it has a row to prioritise) and the given
+// lines added to control.
+std::string with_priorities(const std::string& control_extra) {
+  std::string text = kMinimal;
+  const auto replace = [&text](const std::string& from, const std::string& to) {
+    const std::size_t at = text.find(from);
+    EXPECT_NE(at, std::string::npos) << from;
+    if (at != std::string::npos) text.replace(at, from.size(), to);
+  };
+  replace("control: {period: 0.004}", "control:\n  period: 0.004\n" + control_extra);
+  replace("- {name: z, coordinate: z}", "- {name: z, coordinate: z, priority: 2}");
+  replace("wx: {mode: free}", "wx: {mode: torque, torque: 0, priority: 3}");
+  return text;
+}
+
+}  // namespace
+
+TEST(TaskFile, PrioritiesAndRedundancyCriteria) {
+  const qa::TaskSpec t = parse(with_priorities("  redundancy:\n"
+                                               "    - {criterion: joint_limits, weight: 2.5}\n"
+                                               "    - {criterion: posture, weight: 1, gain: 0.5, q_deg: [90, 0]}\n"));
+  ASSERT_EQ(t.outputs.size(), 2u);
+  EXPECT_EQ(t.outputs[0].priority, 2);
+  EXPECT_FALSE(t.outputs[1].priority.has_value());
+  EXPECT_EQ(mode(t.states[0], "wx").priority, 3);
+  EXPECT_FALSE(mode(t.states[0], "z").priority.has_value());
+  ASSERT_EQ(t.control.redundancy.size(), 2u);
+  EXPECT_EQ(t.control.redundancy[0].criterion, "joint_limits");
+  EXPECT_EQ(t.control.redundancy[0].weight, 2.5);
+  EXPECT_FALSE(t.control.redundancy[0].gain.has_value());
+  EXPECT_FALSE(t.control.redundancy[0].target.has_value());
+  EXPECT_EQ(t.control.redundancy[0].line, 6);
+  EXPECT_EQ(t.control.redundancy[1].criterion, "posture");
+  EXPECT_EQ(t.control.redundancy[1].gain, 0.5);
+  ASSERT_TRUE(t.control.redundancy[1].target.has_value());
+  ASSERT_EQ(t.control.redundancy[1].target->size(), 2);
+  EXPECT_NEAR((*t.control.redundancy[1].target)[0], M_PI / 2, 1e-15);
+  // The state machine resolves a row's level: the state's, else the output's, else 1.
+  qa::StateMachine machine(t);
+  machine.update(machine.make_measurements());  // enters 'approach'
+  EXPECT_EQ(machine.commands()[0].priority, 2);
+  EXPECT_EQ(machine.commands()[1].priority, 3);
+  // Without any priority the default is 1.
+  qa::StateMachine plain(parse(kMinimal));
+  plain.update(plain.make_measurements());
+  EXPECT_EQ(plain.commands()[0].priority, 1);
 }

@@ -3,11 +3,13 @@
 // weighting, on the e-stop task compiled from its file: 600 samples through position,
 // force and torque modes with a non-zero wrench, and one sample with a NaN joint reading
 // (the hold fallback), under a counting allocator that sees operator new and malloc (that
-// it can fail is tested in tests/support_test/allocation_counter_test.cpp).
+// it can fail is tested in tests/support_test/allocation_counter_test.cpp). The hierarchical
+// controller (priorities and every redundancy criterion) is counted the same way.
 
 #include <quatasc/assembly/task_compiler.hpp>
 #include <quatasc/assembly/task_file.hpp>
 #include <quatasc/controller/controller.hpp>
+#include <quatasc/controller/redundancy_registry.hpp>
 #include <quatasc/robot/urdf.hpp>
 #include <quatasc/sim/estop_scene.hpp>
 #include <quatasc/solvers/registry/registry.hpp>
@@ -71,9 +73,9 @@ struct Counted {
   int limit_rows = 0;  // inequality rows of the last QP (the rate limit; none for pinv)
 };
 
-Counted count_steps(const std::string& solver, controller::Weighting weighting, const char* representation) {
+Counted count_steps(const std::string& solver, controller::Weighting weighting, const char* representation,
+                    controller::ControllerSettings settings = {}) {
   const Estop& e = estop();
-  controller::ControllerSettings settings;
   settings.max_rate_limits = 1;
   controller::Controller ctrl(e.model, e.make_task(representation), controller::WeightingMatrix(e.model, weighting),
                               [solver] { return solvers::make(solver); }, settings);
@@ -96,6 +98,9 @@ Counted count_steps(const std::string& solver, controller::Weighting weighting, 
       if (k % 200 == 0) {
         ctrl.measure(path[k], F_S);
         enter_phase(ctrl, static_cast<int>(k / 200));
+        // Priorities (read by the hierarchical controller only): the orientation below the
+        // position from phase 1 on.
+        for (int i = 3; i < 5; ++i) task::set_priority(ctrl.task_data(), i, k >= 200 ? 2 : 1);
       }
       const controller::ControlStep& step = ctrl.update(k == 300 ? q_nan : path[k], F_S);
       ++result.samples;
@@ -120,6 +125,29 @@ TEST(ControllerNoAllocation, EveryRealTimeSolverAndWeighting) {
       EXPECT_EQ(c.fallbacks, 1) << cell << ": the NaN reading, and only it, is held";
       EXPECT_EQ(c.limit_rows, std::string(solver) == "pinv" ? 0 : 1) << cell;
     }
+}
+
+// The hierarchical controller (two priority levels and every criterion of the registry,
+// through the cascade solver on active_set): the same 600 samples allocate nothing either.
+TEST(ControllerNoAllocation, HierarchyWithEveryCriterion) {
+  for (const controller::Weighting w : {controller::Weighting::kPaper, controller::Weighting::kInertia}) {
+    controller::ControllerSettings settings;
+    settings.priority_levels = 2;
+    settings.make_hierarchy = assembly::hierarchy_factory("active_set");
+    for (const std::string& name : controller::available_criteria()) {
+      controller::RedundancyTerm term;
+      term.criterion = name;
+      term.weight = 0.5;
+      term.settings.target = estop().spec.robot.initial_q;
+      settings.redundancy.push_back(term);
+    }
+    const Counted c = count_steps("active_set", w, "quaternion", settings);
+    const std::string cell = std::string("hierarchy / ") + controller::to_string(w);
+    EXPECT_EQ(c.allocations, 0u) << cell << " (" << test::AllocationCounter::mechanism() << ")";
+    EXPECT_EQ(c.samples, 600) << cell;
+    EXPECT_EQ(c.non_finite, 0) << cell;
+    EXPECT_EQ(c.fallbacks, 1) << cell << ": the NaN reading, and only it, is held";
+  }
 }
 
 TEST(ControllerNoAllocation, EulerChainToo) {
