@@ -12,14 +12,16 @@
 /// name: text                      # optional; also description: text
 /// robot: {urdf: PATH, base_link: base_link, tip_link: tool0, initial_q: [rad] | initial_q_deg: [deg]}
 /// scene: PATH                     # PATHs relative to the task file's folder
-/// control: {period: S, solver: NAME, weighting: identity|paper|inertia|velocity|{diagonal: [..]}}
+/// control: {period: S, solver: NAME, weighting: identity|paper|inertia|velocity|{diagonal: [..]},
+///           redundancy: [{criterion: joint_limits|manipulability|posture|kinetic_energy,
+///                         weight: W, gain: K, q: [rad] | q_deg: [deg] (posture)}]}
 /// limits: {force: N, torque: NM, joint_margin: RAD | joint_margin_deg: DEG}   # optional
 /// frames: {o1: POSE (in the world), o2: POSE (in the tip link)}
 /// chain: {o1_f1: [PRIM..], f1_f2: [PRIM..], f2_o2: [PRIM..]}
 ///   PRIM: {fixed: POSE + inverse: bool} | {translation: {name, axis}} | {rotation: {name, axis}}
 ///       | {quaternion: {name}} | {euler: {name, sequence: ZYZ, coordinates: [a, b, c]}}
 ///   axis: x | y | z | [ax, ay, az] (unit within 1e-3, normalised; zero is an error)
-/// outputs: [{name, coordinate: NAME | angular_velocity: x|y|z | joint_index: I}]
+/// outputs: [{name, coordinate: NAME | angular_velocity: x|y|z | joint_index: I, priority: 1..16}]
 /// gains: {OUTPUT: {position: 1/s, force: m/(N s), torque: rad/(N m s)}}
 /// flags: [NAME..]                 # bits of Measurements::flags guards may read
 /// initial: STATE                  # default: the first state
@@ -30,6 +32,7 @@
 ///     outputs: {OUTPUT: {mode: position|velocity|force|torque|free, <reference>, gain: G}}
 ///       position: M | position: hold | position_deg (angles) ; velocity: M/S | velocity_deg
 ///       force: N ; torque: NM ; angular-velocity outputs in position mode take no scalar
+///       weight: W (a soft row) | priority: 1..16 (the hard row's level) ; free: limit: L
 ///     orientation: ORIENTATION | hold   # iff an angular-velocity output is in position mode
 ///     guards: [{when: COND, next: STATE | safe_stop}]
 ///     timeout: S                  # > 0, leads to the safe stop
