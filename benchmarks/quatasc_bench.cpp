@@ -263,7 +263,7 @@ int command_compare(int argc, char** argv) {
   po::options_description desc("quatasc-bench compare: sweep solvers x weightings x representations x seeds");
   desc.add_options()("help,h", "this help")("version", "print the program's name and quatasc's version, and exit")("task", po::value(&o.task_file)->default_value(o.task_file), "task file (YAML)")(
       "solvers", po::value(&solvers)->default_value(solvers), names_help(NameKind::kSolver, "comma-separated QP backends").c_str())(
-      "weightings", po::value(&weightings)->default_value(weightings), names_help(NameKind::kWeighting, "comma-separated redundancy weightings").c_str())(
+      "weightings", po::value(&weightings)->default_value(weightings), names_help(NameKind::kRedundancy, "comma-separated redundancy resolutions").c_str())(
       "representations", po::value(&representations)->default_value(representations), names_help(NameKind::kRepresentation, "comma-separated orientation representations").c_str())(
       "seeds", po::value(&o.seeds)->default_value(o.seeds), "uncertainty draws per cell (seeds S..S+N-1)")(
       "first-seed", po::value(&first_seed)->default_value(first_seed),
@@ -284,7 +284,7 @@ int command_compare(int argc, char** argv) {
   o.weightings = split(weightings, ',');
   o.representations = split(representations, ',');
   check_names(o.solvers, NameKind::kSolver, "--solvers");
-  check_names(o.weightings, NameKind::kWeighting, "--weightings");
+  check_names(o.weightings, NameKind::kRedundancy, "--weightings");
   check_names(o.representations, NameKind::kRepresentation, "--representations");
   if (o.seeds < 1 || o.seeds > 100000) throw std::invalid_argument("--seeds: expected 1..100000, got " + std::to_string(o.seeds));
   o.first_seed = parse_seed(first_seed, "--first-seed");

@@ -1,5 +1,7 @@
 #include "bench/compare.hpp"
 
+#include <quatasc/controller/redundancy_registry.hpp>
+
 #include "bench/report.hpp"
 
 #include <sys/wait.h>
@@ -43,7 +45,9 @@ assembly::RunSummary run_one(const CompareOptions& o, const RunSpec& spec) {
   assembly::RunOptions run;
   run.task_file = o.task_file;
   run.solver = spec.solver;
-  run.weighting = spec.weighting;
+  // The redundancy axis: a weighting M, or a criterion with the task file's M.
+  if (controller::has_criterion(spec.weighting)) run.redundancy = {spec.weighting};
+  else run.weighting = spec.weighting;
   run.representation = spec.representation;
   run.seed = spec.seed;
   run.draw_uncertainty = true;
@@ -66,7 +70,7 @@ std::vector<std::string> compare_header(int joints) {
                         // The draw (the truth the controller did not know), for reading failures.
                         "case_dx_mm", "case_dy_mm", "case_dyaw_deg", "case_roll_deg", "case_pitch_deg", "grasp_dx_mm",
                         "grasp_dy_mm", "grasp_dyaw_deg", "bias_fx_N", "bias_fy_N", "bias_fz_N", "bias_tx_Nm",
-                        "bias_ty_Nm", "bias_tz_Nm"})
+                        "bias_ty_Nm", "bias_tz_Nm", "min_joint_limit_distance_rad", "min_manipulability"})
     h.push_back(c);
   return h;
 }
@@ -100,6 +104,8 @@ std::vector<std::string> summary_row(const RunSpec& spec, const assembly::RunSum
                    t.grasp_dy_mm, t.grasp_dyaw_deg})
     r.push_back(num(v));
   for (double v : t.sensor_bias) r.push_back(num(v));
+  r.push_back(num(s.min_joint_limit_distance_rad));
+  r.push_back(num(s.min_manipulability));
   return r;
 }
 

@@ -23,6 +23,8 @@ struct CompareOptions {
   // The defaults come from the registries (every backend, every named weighting, the standard
   // representations), read when the options are made: a registered one is in the sweep.
   std::vector<std::string> solvers = quatasc::solvers::available();
+  /// The redundancy axis: weightings M, or redundancy criteria (joint_limits, ...), each of
+  /// which runs with the task file's M (RunOptions::redundancy).
   std::vector<std::string> weightings = controller::available_weightings();
   std::vector<std::string> representations = assembly::standard_representations();
   int seeds = 2;                  ///< uncertainty draws per cell (the same seeds for every cell)

@@ -1,6 +1,7 @@
 #include "bench/names.hpp"
 
 #include <quatasc/assembly/task_compiler.hpp>
+#include <quatasc/controller/redundancy_registry.hpp>
 #include <quatasc/controller/weighting_registry.hpp>
 #include <quatasc/solvers/registry/registry.hpp>
 
@@ -14,6 +15,11 @@ std::vector<std::string> valid_names(NameKind kind) {
   switch (kind) {
     case NameKind::kSolver: return solvers::available();
     case NameKind::kWeighting: return controller::available_weightings();
+    case NameKind::kRedundancy: {
+      std::vector<std::string> names = controller::available_weightings();
+      for (const std::string& c : controller::available_criteria()) names.push_back(c);
+      return names;
+    }
     case NameKind::kRepresentation: {
       std::vector<std::string> names;
       for (const assembly::RepresentationEntry& e : assembly::representations()) names.push_back(e.name);
@@ -42,6 +48,9 @@ std::string names_help(NameKind kind, const std::string& what) {
   switch (kind) {
     case NameKind::kSolver: return what + ": " + solvers::names_for_help();
     case NameKind::kWeighting: return what + ": " + controller::weighting_names_for_help();
+    case NameKind::kRedundancy:
+      return what + ": " + controller::weighting_names_for_help() + " | " + controller::criterion_names_for_help() +
+             " (a criterion runs with the task file's M)";
     case NameKind::kRepresentation: return what + ": " + assembly::representation_names_for_help();
   }
   return what;

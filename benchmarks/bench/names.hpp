@@ -10,7 +10,9 @@
 
 namespace quatasc::bench {
 
-enum class NameKind { kSolver, kWeighting, kRepresentation };
+/// kRedundancy: compare's redundancy axis, a weighting or a redundancy criterion
+/// (controller/redundancy_registry.hpp), which runs with the task file's M.
+enum class NameKind { kSolver, kWeighting, kRepresentation, kRedundancy };
 
 /// The valid names of one kind, in registry order.
 std::vector<std::string> valid_names(NameKind kind);

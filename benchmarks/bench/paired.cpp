@@ -17,7 +17,7 @@ const std::vector<std::string>& paired_metrics() {
   static const std::vector<std::string> metrics{
       "motion_wrist_rad",        "motion_base_rad",         "kinetic_energy_J",       "cycle_time_s",
       "max_qdot_jump",           "peak_force_N",            "window_motion_wrist_rad", "window_motion_base_rad",
-      "window_kinetic_energy_J"};
+      "window_kinetic_energy_J", "min_joint_limit_distance_rad", "min_manipulability"};
   return metrics;
 }
 

@@ -57,6 +57,8 @@ constexpr MedianColumn kMedians[] = {
     {"max_qdot_ratio", "max q̇/q̇max", 3},
     {"max_qdot_jump", "max Δq̇ [rad/s]", 4},
     {"insertion_depth_mm", "depth [mm]", 2},
+    {"min_joint_limit_distance_rad", "min dist. to joint limit [rad]", 3},
+    {"min_manipulability", "min manipulability", 4},
     {"step_time_us_median", "step [µs] median", 1},
     {"solve_time_us_median", "QP [µs] median", 2},
     {"solve_time_us_p99", "QP [µs] p99", 2},

@@ -1,5 +1,7 @@
 #include <quatasc/assembly/run_summary.hpp>
 
+#include <quatasc/geometry/conventions.hpp>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -64,6 +66,8 @@ void MetricsAccumulator::add_sample(double h, int state, const Eigen::VectorXd& 
   for (Eigen::Index i = 0; i < q.size(); ++i) {
     // A small tolerance absorbs the rounding of the servo's clamping.
     if (q[i] < lower_[i] - 1e-9 || q[i] > upper_[i] + 1e-9) s.joint_limits_respected = false;
+    if (lower_[i] > -kNoLimit && upper_[i] < kNoLimit)
+      s.min_joint_limit_distance_rad = std::min({s.min_joint_limit_distance_rad, q[i] - lower_[i], upper_[i] - q[i]});
     const double ratio = std::abs(qdot[i]) / vmax_[i];
     if (ratio > 1.0 + 1e-9) s.velocity_limits_respected = false;
     s.max_qdot_ratio = std::max(s.max_qdot_ratio, ratio);
@@ -88,12 +92,19 @@ void MetricsAccumulator::add_sample(double h, int state, const Eigen::VectorXd& 
   if (status != qp::Status::kSolved) ++s.qp_not_solved;
 }
 
+void MetricsAccumulator::add_manipulability(double manipulability) {
+  double& m = partial_.min_manipulability;
+  if (std::isfinite(manipulability) && !(m <= manipulability)) m = manipulability;  // NaN: the first
+}
+
 void MetricsAccumulator::finish(RunSummary& out) {
   const RunSummary& s = partial_;
   out.samples = s.samples;
   out.peak_force_N = s.peak_force_N;
   out.max_qdot_ratio = s.max_qdot_ratio;
   out.max_qdot_jump = s.max_qdot_jump;
+  out.min_joint_limit_distance_rad = s.min_joint_limit_distance_rad;
+  out.min_manipulability = s.min_manipulability;
   out.kinetic_energy_J = s.kinetic_energy_J;
   out.redundant_rotation_rad = s.redundant_rotation_rad;
   out.joint_limits_respected = s.joint_limits_respected;
@@ -179,6 +190,8 @@ std::string to_json(const RunSummary& s) {
   o << "  \"final_tilt_deg\": " << number(s.final_tilt_deg) << ",\n";
   o << "  \"max_qdot_ratio\": " << number(s.max_qdot_ratio) << ",\n";
   o << "  \"max_qdot_jump\": " << number(s.max_qdot_jump) << ",\n";
+  o << "  \"min_joint_limit_distance_rad\": " << number(s.min_joint_limit_distance_rad) << ",\n";
+  o << "  \"min_manipulability\": " << number(s.min_manipulability) << ",\n";
   o << "  \"motion_joint_rad\": [";
   for (std::size_t i = 0; i < s.motion_joint.size(); ++i) o << (i ? ", " : "") << number(s.motion_joint[i]);
   o << "],\n";

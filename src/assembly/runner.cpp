@@ -82,7 +82,8 @@ namespace {
 // the network), or null for the Bullet scene built here.
 RunSummary run_on_plant(const RunOptions& o, Plant* external) {
   // ---- configuration (may allocate and throw) -------------------------------------------
-  const TaskSpec spec = load_task_file(o.task_file.empty() ? default_task_file() : o.task_file);
+  const TaskSpec spec =
+      with_redundancy(load_task_file(o.task_file.empty() ? default_task_file() : o.task_file), o.redundancy);
   const Representation representation = parse_representation(o.representation);
   // Lenient: the controller needs kinematics and M(q), which an inertia breaking the
   // triangle inequality leaves well defined; the simulation does not use link inertias.
@@ -371,6 +372,7 @@ RunSummary run_on_plant(const RunOptions& o, Plant* external) {
     const double omega_redundant = X_W_f2.linear().col(2).dot(omega_W);
     metrics.add_sample(h, r.state, q, qdot_command, kinetic, meas.force.norm(), omega_redundant, step_us,
                        step.solve_time_us, step.qp_status);
+    metrics.add_manipulability(controller::task_manipulability(td));
 
     if (log.begin_row()) {
       read_truth(plant, truth);

@@ -2,6 +2,7 @@
 
 #include <quatasc/solvers/hierarchy/hierarchy_solver.hpp>
 
+#include <quatasc/controller/redundancy_registry.hpp>
 #include <quatasc/controller/weighting_registry.hpp>
 #include <quatasc/registry.hpp>
 
@@ -233,6 +234,24 @@ int max_rate_limits(const TaskSpec& spec) {
 }
 
 }  // namespace
+
+TaskSpec with_redundancy(TaskSpec spec, const std::vector<std::string>& criteria) {
+  if (criteria.empty()) return spec;
+  spec.control.redundancy.clear();
+  for (const std::string& name : criteria) {
+    if (!controller::has_criterion(name)) {
+      std::string valid;
+      for (const std::string& c : controller::available_criteria()) valid += (valid.empty() ? "" : ", ") + c;
+      throw TaskFileError(spec.source_file, spec.control.line,
+                          "unknown redundancy criterion '" + name + "'; valid criteria are [" + valid + "]");
+    }
+    RedundancySpec r;
+    r.criterion = name;
+    r.line = spec.control.line;
+    spec.control.redundancy.push_back(std::move(r));
+  }
+  return spec;
+}
 
 int priority_levels(const TaskSpec& spec) {
   int most = 0;

@@ -4,6 +4,11 @@ if(TARGET quatasc_bench_lib)
     SOURCES compare_test.cpp
     LIBS quatasc_bench_lib
     LABELS "benchmarks;sim")
+  # compare's redundancy axis with the criteria (two simulated runs).
+  quatasc_add_gtest(bench_redundancy_axis_test
+    SOURCES redundancy_axis_test.cpp
+    LIBS quatasc_bench_lib
+    LABELS "benchmarks;sim")
   # A toy backend and weighting registered in a test binary are found everywhere names are
   # taken (registries, task files, options, help, the sweep and one run of it).
   quatasc_add_gtest(bench_registry_extension_test

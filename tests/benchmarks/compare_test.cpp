@@ -370,7 +370,8 @@ TEST(Compare, CellsCountEachFailureReasonAndNameItsSeeds) {
                  "cycle_time_s", "peak_force_N", "motion_base_rad", "motion_wrist_rad", "kinetic_energy_J",
                  "redundant_rotation_rad", "max_qdot_ratio", "max_qdot_jump", "insertion_depth_mm",
                  "step_time_us_median", "solve_time_us_median", "solve_time_us_p99", "window_motion_base_rad",
-                 "window_motion_wrist_rad", "window_kinetic_energy_J"};
+                 "window_motion_wrist_rad", "window_kinetic_energy_J", "min_joint_limit_distance_rad",
+                 "min_manipulability"};
   for (int seed = 1; seed <= 14; ++seed) {
     const bool align = seed == 12 || seed == 13, limit = seed == 7;
     std::vector<std::string> row{"active_set", "paper", "quaternion", std::to_string(seed),

@@ -51,6 +51,12 @@ struct RunSummary {
   double final_tilt_deg = 0.0;        ///< ground truth: angle between button and hole axes
   double max_qdot_ratio = 0.0;        ///< max over samples and joints of |q̇_i| / q̇_max,i
   double max_qdot_jump = 0.0;         ///< max over samples of ‖q̇(k) − q̇(k−1)‖_∞ [rad/s]
+  /// min over samples and joints with finite limits of min(q_i − lower_i, upper_i − q_i)
+  /// [rad]: how near the run came to a joint limit (+inf for a robot without limits).
+  double min_joint_limit_distance_rad = std::numeric_limits<double>::infinity();
+  /// min over samples of √det(A Aᵀ) of the active task rows (controller::task_manipulability);
+  /// NaN if no sample reported one.
+  double min_manipulability = std::numeric_limits<double>::quiet_NaN();
   std::vector<double> motion_joint;   ///< Σ|Δq_i| per joint [rad]
   double motion_base_rad = 0.0;       ///< joints 1–3
   double motion_wrist_rad = 0.0;      ///< joints 4–6 (and beyond)
@@ -122,6 +128,8 @@ class MetricsAccumulator {
   void add_sample(double h, int state, const Eigen::VectorXd& q, const Eigen::VectorXd& qdot_command,
                   double kinetic_energy, double contact_force, double redundant_omega,
                   double step_time_us, double solve_time_us, qp::Status status);
+  /// The manipulability of the active task rows at the sample just added (no allocation).
+  void add_manipulability(double manipulability);
   /// Writes the accumulated metrics into `summary` (allocates; call once at the end).
   void finish(RunSummary& summary);
 

@@ -27,6 +27,9 @@ struct RunOptions {
   std::string task_file;             ///< YAML task file
   std::string solver;                ///< "pinv", "active_set", "ipopt"
   std::string weighting;             ///< "identity", "paper", "inertia", "velocity"
+  /// Redundancy criteria (controller/redundancy_registry.hpp) that replace the task file's
+  /// control.redundancy, each with weight 1 (compare's redundancy axis); empty: the file's.
+  std::vector<std::string> redundancy;
   std::string representation = "quaternion";  ///< "quaternion", "zyz", "xyz"
   std::uint64_t seed = 0;            ///< sensor noise and (if draw_uncertainty) the pose draws
   /// True case pose error (dx [m], dy [m], dyaw [rad]) unknown to the controller. When not

@@ -79,6 +79,11 @@ controller::WeightingMatrix make_weighting(const TaskSpec& spec, const std::stri
 /// task's control.solver).
 controller::ControllerSettings controller_settings(const TaskSpec& spec, const std::string& solver = "");
 
+/// `spec` with control.redundancy replaced by `criteria` (each with weight 1 and gain 1),
+/// or unchanged when `criteria` is empty. Throws TaskFileError (naming control) for a name
+/// that is not a criterion, listing the valid ones.
+TaskSpec with_redundancy(TaskSpec spec, const std::vector<std::string>& criteria);
+
 /// The largest priority level the task gives an output or a state's output, 0 if none.
 int priority_levels(const TaskSpec& spec);
 

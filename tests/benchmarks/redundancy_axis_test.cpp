@@ -1,0 +1,68 @@
+// compare's redundancy axis takes the redundancy criteria beside the weightings (a criterion
+// runs with the task file's M), and every run reports how near it came to a joint limit and
+// its least manipulability. Two simulated runs of the e-stop (the same draw, seed 1): the
+// paper's weighting alone and joint_limits with it. The criterion reaches the controller of
+// the run (the wrist moves differently); it does not keep this task farther from the limits
+// (README, "Redundancy criteria on the e-stop"): the run's nearest approach is joint 3's,
+// the elbow, 0.19 s into go_to_start, the same with and without the criterion.
+
+#include "bench/compare.hpp"
+#include "bench/names.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <stdexcept>
+
+namespace quatasc::bench {
+namespace {
+
+TEST(RedundancyAxis, AcceptsCriteriaWhereWeightingsAreSwept) {
+  EXPECT_NO_THROW(check_names({"paper", "joint_limits", "manipulability", "posture"}, NameKind::kRedundancy,
+                              "--weightings"));
+  EXPECT_THROW(check_names({"joint_limits"}, NameKind::kWeighting, "--weighting"), std::invalid_argument);
+  try {
+    check_names({"joint_limit"}, NameKind::kRedundancy, "--weightings");
+    FAIL() << "accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "--weightings: unknown value 'joint_limit'; valid values are [identity, paper, inertia, velocity, "
+              "joint_limits, manipulability, posture, kinetic_energy]");
+  }
+}
+
+TEST(RedundancyAxis, ACriterionRunsWithTheTaskFilesWeighting) {
+  CompareOptions o;
+  o.task_file = assembly::default_task_file();
+  RunSpec spec;
+  spec.solver = "active_set";
+  spec.representation = "quaternion";
+  spec.seed = 1;
+  spec.weighting = "paper";
+  const assembly::RunSummary paper = run_one(o, spec);
+  spec.weighting = "joint_limits";
+  const assembly::RunSummary limits = run_one(o, spec);
+  EXPECT_TRUE(paper.success) << paper.reason;
+  EXPECT_TRUE(limits.success) << limits.reason;
+  EXPECT_EQ(limits.weighting, "diagonal");  // the task file's M, with the criterion
+  for (const assembly::RunSummary* s : {&paper, &limits}) {
+    EXPECT_TRUE(std::isfinite(s->min_joint_limit_distance_rad));
+    EXPECT_GT(s->min_joint_limit_distance_rad, 0.0);
+    EXPECT_TRUE(std::isfinite(s->min_manipulability));
+    EXPECT_GT(s->min_manipulability, 0.0);
+  }
+  EXPECT_GT(std::abs(limits.motion_wrist_rad - paper.motion_wrist_rad), 0.05)
+      << paper.motion_wrist_rad << " -> " << limits.motion_wrist_rad;
+  // Both stay about 0.51 rad from the nearest limit (measured 0.5149 and 0.5146 rad).
+  EXPECT_NEAR(limits.min_joint_limit_distance_rad, paper.min_joint_limit_distance_rad, 0.01);
+  // The two columns of compare.csv.
+  const std::vector<std::string> header = compare_header(6);
+  const std::vector<std::string> row = summary_row(spec, limits, 6);
+  ASSERT_EQ(header.size(), row.size());
+  EXPECT_EQ(header[header.size() - 2], "min_joint_limit_distance_rad");
+  EXPECT_EQ(header.back(), "min_manipulability");
+  EXPECT_NEAR(std::stod(row[row.size() - 2]), limits.min_joint_limit_distance_rad, 1e-8);
+}
+
+}  // namespace
+}  // namespace quatasc::bench
