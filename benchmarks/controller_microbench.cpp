@@ -2,7 +2,8 @@
 // loop closure, constraint rows, weighting, QP) per solver, of the same step split into its
 // phases (BM_ControllerPhases: FK/Jacobian, loop closure, rows, weighting, QP fill, QP
 // solve, whole), of the loop closure alone, and of one physics sub-step of the e-stop
-// scene. Each call is timed on its own and the median, p99 and max are reported as
+// scene; the hierarchical controller (priorities, issue 15) with one and two levels. Each
+// call is timed on its own and the median, p99 and max are reported as
 // counters (µs), with the build type in the context.
 
 #include <quatasc/assembly/task_compiler.hpp>
@@ -71,22 +72,30 @@ double median(std::vector<double>& v) {
   return v[v.size() / 2];
 }
 
-// State 1 of the task: every output position-controlled at its current value.
-controller::Controller make_controller(const std::string& solver, controller::Weighting weighting, bool time_phases) {
+// State 1 of the task: every output position-controlled at its current value. levels > 0:
+// the hierarchical controller (issue 15) on the cascade of `solver`, with every output on
+// level 1, or with levels = 2 the orientation outputs wx, wy on level 2.
+controller::Controller make_controller(const std::string& solver, controller::Weighting weighting, bool time_phases,
+                                       int levels = 0) {
   Setup& s = setup();
   controller::ControllerSettings settings;
   settings.time_phases = time_phases;
+  settings.priority_levels = levels;
+  if (levels > 0) settings.make_hierarchy = assembly::hierarchy_factory(solver);
   controller::Controller ctrl(s.model, s.make_task(), controller::WeightingMatrix(s.model, weighting),
                               [solver] { return solvers::make(solver); }, settings);
   ctrl.measure(s.spec.robot.initial_q, Vector6d::Zero());
   for (int i = 0; i < ctrl.task().num_outputs(); ++i) task::set_mode(ctrl.task(), ctrl.task_data(), i, task::ControlMode::kPosition);
   task::hold_current(ctrl.task(), ctrl.task_data());
+  if (levels >= 2)
+    for (int i = 3; i < 5 && i < ctrl.task().num_outputs(); ++i) task::set_priority(ctrl.task_data(), i, 2);
   return ctrl;
 }
 
-void BM_ControllerStep(benchmark::State& state, const std::string& solver, controller::Weighting weighting) {
+void BM_ControllerStep(benchmark::State& state, const std::string& solver, controller::Weighting weighting,
+                       int levels = 0) {
   Setup& s = setup();
-  controller::Controller ctrl = make_controller(solver, weighting, false);
+  controller::Controller ctrl = make_controller(solver, weighting, false, levels);
   std::vector<double> us;
   us.reserve(1 << 20);
   std::size_t k = 0;
@@ -107,9 +116,10 @@ void BM_ControllerStep(benchmark::State& state, const std::string& solver, contr
 // (FK/Jacobian, loop closure, rows, weighting, QP fill, QP solve) as counters, and the
 // median of the whole update() with the phase clocks running (whole_us; the untimed step
 // is BM_ControllerStep).
-void BM_ControllerPhases(benchmark::State& state, const std::string& solver, controller::Weighting weighting) {
+void BM_ControllerPhases(benchmark::State& state, const std::string& solver, controller::Weighting weighting,
+                         int levels = 0) {
   Setup& s = setup();
-  controller::Controller ctrl = make_controller(solver, weighting, true);
+  controller::Controller ctrl = make_controller(solver, weighting, true, levels);
   constexpr std::size_t kPhases = 6;
   std::array<std::vector<double>, kPhases> phase_us;
   std::vector<double> whole_us;
@@ -201,6 +211,19 @@ void register_controller_benchmarks() {
   }
 }
 
+// The hierarchical controller on active_set (the real-time cascade): one and two levels.
+void register_hierarchy_benchmarks() {
+  for (const int levels : {1, 2}) {
+    const std::string suffix = "active_set_levels" + std::to_string(levels);
+    benchmark::RegisterBenchmark(("BM_ControllerStep/" + suffix).c_str(), [levels](benchmark::State& st) {
+      BM_ControllerStep(st, "active_set", controller::Weighting::kPaper, levels);
+    });
+    benchmark::RegisterBenchmark(("BM_ControllerPhases/" + suffix).c_str(), [levels](benchmark::State& st) {
+      BM_ControllerPhases(st, "active_set", controller::Weighting::kPaper, levels);
+    });
+  }
+}
+
 BENCHMARK(BM_LoopClosure);
 BENCHMARK(BM_PhysicsSubstep);
 
@@ -210,6 +233,7 @@ int main(int argc, char** argv) {
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
   register_controller_benchmarks();
+  register_hierarchy_benchmarks();
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();
   return 0;

@@ -148,7 +148,8 @@ class Controller {
   const ControlStep& last_step() const { return step_; }
   const char* solver_name() const { return solver_name_; }
   /// The QP last solved (for tests and logs). Its residuals_wanted is false: a backend
-  /// may leave the solution's objective and residuals at NaN (qp/problem.hpp).
+  /// may leave the solution's objective and residuals at NaN (qp/problem.hpp). A
+  /// hierarchical controller does not fill it (see last_hierarchy()).
   const qp::Problem& last_problem() const;
   const qp::Solution& last_solution() const;
   /// True when every sample is a hierarchy (priorities or criteria; see the file comment).
