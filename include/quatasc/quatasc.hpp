@@ -59,6 +59,9 @@
 
 // controller: weighting, velocity QP, the per-sample pipeline (quatasc::core)
 #include <quatasc/controller/controller.hpp>
+#include <quatasc/controller/hierarchy_backend.hpp>
+#include <quatasc/controller/redundancy.hpp>
+#include <quatasc/controller/redundancy_registry.hpp>
 #include <quatasc/controller/velocity_qp.hpp>
 #include <quatasc/controller/weighting.hpp>
 #include <quatasc/controller/weighting_registry.hpp>
