@@ -202,7 +202,7 @@ const ControlStep& Controller::solve_single(const Eigen::MatrixXd& M) noexcept {
   const auto t0 = std::chrono::steady_clock::now();
   qp::Status status = slot.hard_solver->solve(slot.hard_problem, &slot.hard_solution, slot.hard_solution);
   out.solve_time_us = timed_solve_us(t0);
-  out.iterations = slot.hard_solution.iterations;
+  out.iterations = slot.hard_solution.info.iterations;
   if (status == qp::Status::kInfeasible && slot.soft_solver) status = solve_soft(slot, M);
   out.qp_status = status;
   if (status != qp::Status::kSolved) return hold(status);
@@ -223,7 +223,7 @@ qp::Status Controller::solve_soft(QpSlot& slot, const Eigen::MatrixXd& M) noexce
   if (settings_.time_phases) step_.phases.qp_fill_us += elapsed_us(phase_mark_, t0);
   const qp::Status status = slot.soft_solver->solve(slot.soft_problem, &slot.soft_solution, slot.soft_solution);
   step_.solve_time_us += timed_solve_us(t0);
-  step_.iterations += slot.soft_solution.iterations;
+  step_.iterations += slot.soft_solution.info.iterations;
   step_.used_slack = true;
   last_soft_ = true;
   return status;
