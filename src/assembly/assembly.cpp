@@ -197,7 +197,8 @@ int sample_budget(const TaskSpec& spec) {
 
 Assembly::Assembly(const RunOptions& options, Plant* plant)
     : options_(options),
-      spec_(load_task_file(options.task_file.empty() ? default_task_file() : options.task_file)),
+      spec_(with_redundancy(load_task_file(options.task_file.empty() ? default_task_file() : options.task_file),
+                            options.redundancy)),
       representation_(parse_representation(options.representation)),
       model_(load_robot(spec_, options.verbose)),
       scene_config_(load_checked_scene(spec_, model_)),
@@ -242,7 +243,7 @@ void Assembly::configure_controller() {
       compile_task(spec_, compile_chain(spec_, representation_), model_.dof(), scene_config_.X_W_B, scene_config_.sensor.X_F_S);
   check_frames(spec_, task, scene_config_);
   controller_ = std::make_unique<controller::Controller>(model_, std::move(task), std::move(weighting), factory,
-                                                         controller_settings(spec_));
+                                                         controller_settings(spec_, solver_name_));
   orientation_element_ = find_orientation_element(controller_->task());
   if (!representation_.is_quaternion() && orientation_element_ >= 0) {
     start_euler_coordinates(spec_, representation_, model_, scene_config_, orientation_element_, controller_->task(),

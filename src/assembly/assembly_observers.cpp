@@ -1,6 +1,7 @@
 // The summary metrics and the per-sample log: the two observers every run_assembly has.
 
 #include <quatasc/assembly/assembly.hpp>
+#include <quatasc/controller/redundancy.hpp>
 
 #include <quatasc/geometry/euler.hpp>
 
@@ -37,6 +38,7 @@ void SummaryMetrics::completed(const Assembly& assembly, const StepRecord& r) no
   omega_redundant_ = assembly.task_data().chain.X_W_f2.linear().col(2).dot(omega_W);
   metrics_.add_sample(assembly.period(), r.state, *r.q, *r.qdot_command, kinetic, r.guards->force.norm(),
                       omega_redundant_, r.step_time_us, r.control->solve_time_us, r.control->qp_status);
+  metrics_.add_manipulability(controller::task_manipulability(assembly.task_data()));
 }
 
 void SummaryMetrics::summarise(RunSummary& summary) { metrics_.finish(summary); }

@@ -26,6 +26,7 @@ void apply_output_command(const OutputCommand& c, int i, const task::Task& task,
   const task::ControlMode mode = c.mode;
   task::set_mode(task, data, i, mode);
   task::set_weight(data, i, c.weight);
+  task::set_priority(data, i, c.priority);
   task::set_rate_limit(data, i, c.rate_limit, mode == task::ControlMode::kFree ? c.gain : 0.0);
   const task::OutputCommand& current = data.commands[static_cast<std::size_t>(i)];
   switch (mode) {
