@@ -4,6 +4,7 @@
 #include <quatasc/assembly/fault_injection.hpp>
 #include <quatasc/assembly/plots.hpp>
 #include <quatasc/assembly/runner.hpp>
+#include <quatasc/solvers/registry/registry.hpp>
 
 #include "bench/compare.hpp"
 #include "bench/names.hpp"
@@ -189,11 +190,13 @@ RunSummary run_on_hardware(const quatasc::assembly::RunOptions& o, const Hardwar
 int command_run(int argc, char** argv) {
   quatasc::assembly::RunOptions o;
   std::string case_offset, case_tilt, seed = "0", scale = "1";
-  std::vector<std::string> faults, free_space;
+  std::vector<std::string> faults, free_space, solver_settings;
   po::options_description desc("quatasc-bench run: run one assembly");
   desc.add_options()("help,h", "this help")("version", "print the program's name and quatasc's version, and exit")(
       "task", po::value(&o.task_file)->default_value(quatasc::assembly::default_task_file()), "task file (YAML)")(
       "solver", po::value(&o.solver), (names_help(NameKind::kSolver, "QP backend") + " (default: the task file's)").c_str())(
+      "solver-setting", po::value(&solver_settings)->composing(),
+      "NAME=VALUE: a setting of the QP backend (repeatable; quatasc-qp --help lists each backend's)")(
       "weighting", po::value(&o.weighting), (names_help(NameKind::kWeighting, "redundancy weighting M") + " (default: the task file's)").c_str())(
       "representation", po::value(&o.representation)->default_value("quaternion"), names_help(NameKind::kRepresentation, "orientation representation").c_str())(
       "seed", po::value(&seed)->default_value(seed), "seed of the sensor noise (and of the draw, with --draw-uncertainty)")(
@@ -221,6 +224,14 @@ int command_run(int argc, char** argv) {
   if (!o.solver.empty()) check_names({o.solver}, NameKind::kSolver, "--solver");
   if (!o.weighting.empty()) check_names({o.weighting}, NameKind::kWeighting, "--weighting");
   check_names({o.representation}, NameKind::kRepresentation, "--representation");
+  if (!solver_settings.empty() && o.solver.empty())
+    throw std::invalid_argument("--solver-setting: needs --solver NAME (a setting is one backend's)");
+  try {
+    for (const std::string& text : solver_settings) o.solver_settings.parse(text);
+    if (!o.solver_settings.empty()) quatasc::solvers::make(o.solver, o.solver_settings);  // checked before any run
+  } catch (const std::exception& e) {
+    throw std::invalid_argument(std::string("--solver-setting: ") + e.what());
+  }
   o.seed = parse_seed(seed, "--seed");
   o.draw_uncertainty = vm.count("draw-uncertainty") > 0;
   o.uncertainty_scale = parse_scale(scale);

@@ -235,15 +235,20 @@ void Assembly::configure_plant(Plant* external) {
 void Assembly::configure_controller() {
   // Injected faults (tests, --inject-fault): forced QP failures act through the factory.
   const std::string name = solver_name_;
-  controller::SolverFactory factory = injector_.wrap([name] { return solvers::make(name); });
-  factory();  // an unknown name throws here, at configuration
+  const qp::SolverSettings settings = options_.solver_settings;
+  controller::SolverFactory factory = injector_.wrap([name, settings] { return solvers::make(name, settings); });
+  factory();  // an unknown name or a bad setting throws here, at configuration
   controller::WeightingMatrix weighting = make_weighting(spec_, options_.weighting, model_);
   weighting_name_ = weighting.name();
   task::Task task =
       compile_task(spec_, compile_chain(spec_, representation_), model_.dof(), scene_config_.X_W_B, scene_config_.sensor.X_F_S);
   check_frames(spec_, task, scene_config_);
+  controller::ControllerSettings settings_of_task = controller_settings(spec_, solver_name_);
+  if (settings_of_task.make_hierarchy && !settings.empty())
+    throw std::invalid_argument("solver settings apply to the single QP; this task's priorities or redundancy "
+                                "criteria run the hierarchy's cascade, which takes the backend's defaults");
   controller_ = std::make_unique<controller::Controller>(model_, std::move(task), std::move(weighting), factory,
-                                                         controller_settings(spec_, solver_name_));
+                                                         settings_of_task);
   orientation_element_ = find_orientation_element(controller_->task());
   if (!representation_.is_quaternion() && orientation_element_ >= 0) {
     start_euler_coordinates(spec_, representation_, model_, scene_config_, orientation_element_, controller_->task(),

@@ -32,7 +32,7 @@ quatasc_add_gtest(assembly_estop_consistency_test
 
 # The whole assembly in the Bullet scene (a few simulated runs: label sim too).
 quatasc_add_gtest(assembly_runner_test
-  SOURCES runner_test.cpp
+  SOURCES runner_test.cpp solver_settings_run_test.cpp
   LIBS quatasc_assembly
   LABELS "assembly;sim")
 

@@ -10,6 +10,7 @@
 #include <quatasc/assembly/run_summary.hpp>
 #include <quatasc/assembly/sample_view.hpp>
 #include <quatasc/assembly/sensor_monitor.hpp>
+#include <quatasc/qp/solver_settings.hpp>
 
 #include <Eigen/Core>
 
@@ -26,6 +27,11 @@ namespace quatasc::assembly {
 struct RunOptions {
   std::string task_file;             ///< YAML task file
   std::string solver;                ///< "pinv", "active_set", "ipopt"
+  /// Settings of that backend (solvers::make(name, settings): validated at configuration,
+  /// std::invalid_argument naming the backend and setting). The single-QP path only: a
+  /// hierarchical controller (priorities or redundancy criteria) runs its cascade with the
+  /// backend's defaults, and non-empty settings there are refused.
+  qp::SolverSettings solver_settings;
   std::string weighting;             ///< "identity", "paper", "inertia", "velocity"
   /// Redundancy criteria (controller/redundancy_registry.hpp) that replace the task file's
   /// control.redundancy, each with weight 1 (compare's redundancy axis); empty: the file's.
