@@ -144,48 +144,28 @@ void PinvSolver::solve_schur(int rank, Eigen::Ref<Eigen::VectorXd> rhs) noexcept
   for (int i = 0; i < m; ++i) rhs[perm_[i]] = t_[i];
 }
 
-qp::Status PinvSolver::solve(const qp::Problem& p, const qp::Solution* /*warm_start*/,
-                             qp::Solution& s) noexcept {
-  clamped_ = damped_ = false;
-  rank_ = 0;
-  const int n = dims_.n, m = dims_.n_eq;
-  if (!is_setup_ || p.dimensions() != dims_ || s.x.size() != n || s.y_eq.size() != m ||
-      s.z_c.size() != dims_.n_ineq || s.z_b.size() != n || s.active_b.size() != n ||
-      s.active_c.size() != dims_.n_ineq) {
-    // Misuse that cannot be reported by a throw here: leave the solution untouched.
-    s.info.status = qp::Status::kInvalidInput;
-    return s.info.status;
-  }
-  auto finish = [&](qp::Status status) {
-    s.info.status = status;
-    s.info.iterations = status == qp::Status::kSolved ? 1 : 0;
-    if (status != qp::Status::kSolved) {
-      s.x.setZero();
-      s.y_eq.setZero();
-      s.info.objective = 0.0;
-      s.info.primal_residual = s.info.dual_residual = 0.0;
-      s.active_b.setConstant(qp::Active::kInactive);
-    }
-    return status;
-  };
-  s.z_c.setZero();
-  s.z_b.setZero();
-  s.active_c.setConstant(qp::Active::kInactive);
-  s.active_b.setConstant(qp::Active::kInactive);
+bool PinvSolver::sizes_match(const qp::Problem& p, const qp::Solution& s) const noexcept {
+  const int n = dims_.n;
+  return is_setup_ && p.dimensions() == dims_ && s.x.size() == n && s.y_eq.size() == dims_.n_eq &&
+         s.z_c.size() == dims_.n_ineq && s.z_b.size() == n && s.active_b.size() == n &&
+         s.active_c.size() == dims_.n_ineq;
+}
 
+qp::Status PinvSolver::admissible(const qp::Problem& p) const noexcept {
   // Inequalities are not honoured; bounds only by saturation in clamp mode.
   for (int i = 0; i < dims_.n_ineq; ++i)
-    if (std::isfinite(p.l_c[i]) || std::isfinite(p.u_c[i])) return finish(qp::Status::kUnsupported);
+    if (std::isfinite(p.l_c[i]) || std::isfinite(p.u_c[i])) return qp::Status::kUnsupported;
   if (!settings_.clamp)
-    for (int i = 0; i < n; ++i)
-      if (std::isfinite(p.l[i]) || std::isfinite(p.u[i])) return finish(qp::Status::kUnsupported);
-
+    for (int i = 0; i < dims_.n; ++i)
+      if (std::isfinite(p.l[i]) || std::isfinite(p.u[i])) return qp::Status::kUnsupported;
   // With the diagonal hint only H's diagonal is read, so only it is checked.
   const bool h_finite = p.hessian_is_diagonal ? p.H.diagonal().allFinite() : p.H.allFinite();
-  if (!h_finite || !p.g.allFinite() || !p.A_eq.allFinite() || !p.b_eq.allFinite())
-    return finish(qp::Status::kNumericalError);
-  if (!factor_hessian(p)) return finish(qp::Status::kNumericalError);
+  if (!h_finite || !p.g.allFinite() || !p.A_eq.allFinite() || !p.b_eq.allFinite()) return qp::Status::kNumericalError;
+  return qp::Status::kSolved;
+}
 
+void PinvSolver::solve_equalities(const qp::Problem& p, qp::Solution& s) noexcept {
+  const int m = dims_.n_eq;
   // Aᵀ once, so that every row product below is a contiguous dot; H⁻¹g and H⁻¹Aᵀ.
   At_ = p.A_eq.transpose();
   hg_ = p.g;
@@ -208,49 +188,89 @@ qp::Status PinvSolver::solve(const qp::Problem& p, const qp::Solution* /*warm_st
   s.x = -hg_;
   for (int i = 0; i < m; ++i) s.x += w_[i] * HinvAt_.col(i);
   s.y_eq = -w_;
+}
 
-  // Residuals of the equality solution (before any clipping).
-  // The tolerance scales with the terms of A x − b: round-off in an ill-conditioned but
-  // consistent S grows with |A||x|, an inconsistency does not.
-  double eq_residual = 0.0, scale = 1.0;
-  const double x_max = n > 0 ? s.x.cwiseAbs().maxCoeff() : 0.0;
-  for (int i = 0; i < m; ++i) {
-    eq_residual = std::max(eq_residual, std::abs(At_.col(i).dot(s.x) - p.b_eq[i]));
-    scale = std::max({scale, std::abs(p.b_eq[i]), At_.col(i).cwiseAbs().sum() * x_max});
-  }
-  if (!s.x.allFinite() || !s.y_eq.allFinite() || !std::isfinite(eq_residual))
-    return finish(qp::Status::kNumericalError);
-  if (!damped_ && !(eq_residual <= settings_.feasibility_tolerance * scale))
-    return finish(qp::Status::kInfeasible);
+double PinvSolver::equality_residual(const qp::Problem& p, const Eigen::VectorXd& x) const noexcept {
+  double residual = 0.0;
+  for (int i = 0; i < dims_.n_eq; ++i) residual = std::max(residual, std::abs(At_.col(i).dot(x) - p.b_eq[i]));
+  return residual;
+}
 
-  if (settings_.clamp) {
-    for (int i = 0; i < n; ++i) {
-      if (s.x[i] < p.l[i]) {
-        s.x[i] = p.l[i];
-        s.active_b[i] = qp::Active::kLower;
-        clamped_ = true;
-      } else if (s.x[i] > p.u[i]) {
-        s.x[i] = p.u[i];
-        s.active_b[i] = qp::Active::kUpper;
-        clamped_ = true;
-      }
-    }
-    if (clamped_) {
-      eq_residual = 0.0;
-      for (int i = 0; i < m; ++i)
-        eq_residual = std::max(eq_residual, std::abs(At_.col(i).dot(s.x) - p.b_eq[i]));
+bool PinvSolver::clamp_to_bounds(const qp::Problem& p, qp::Solution& s) noexcept {
+  bool clipped = false;
+  for (int i = 0; i < dims_.n; ++i) {
+    if (s.x[i] < p.l[i]) {
+      s.x[i] = p.l[i];
+      s.active_b[i] = qp::Active::kLower;
+      clipped = true;
+    } else if (s.x[i] > p.u[i]) {
+      s.x[i] = p.u[i];
+      s.active_b[i] = qp::Active::kUpper;
+      clipped = true;
     }
   }
+  return clipped;
+}
 
-  // Objective and dual residual ‖Hx + g + Aᵀy‖∞ with the H the factorization used.
+void PinvSolver::write_objective_and_dual(const qp::Problem& p, qp::Solution& s) noexcept {
+  // With the H the factorization used.
   if (diagonal_)
     r_ = p.H.diagonal().cwiseProduct(s.x);
   else
     r_.noalias() = p.H.lazyProduct(s.x);
   s.info.objective = 0.5 * s.x.dot(r_) + p.g.dot(s.x);
   r_ += p.g;
-  for (int i = 0; i < m; ++i) r_ += s.y_eq[i] * At_.col(i);
-  s.info.dual_residual = n > 0 ? r_.cwiseAbs().maxCoeff() : 0.0;
+  for (int i = 0; i < dims_.n_eq; ++i) r_ += s.y_eq[i] * At_.col(i);
+  s.info.dual_residual = dims_.n > 0 ? r_.cwiseAbs().maxCoeff() : 0.0;
+}
+
+qp::Status PinvSolver::solve(const qp::Problem& p, const qp::Solution* /*warm_start*/,
+                             qp::Solution& s) noexcept {
+  clamped_ = damped_ = false;
+  rank_ = 0;
+  if (!sizes_match(p, s)) {
+    // Misuse that cannot be reported by a throw here: leave the solution untouched.
+    s.info.status = qp::Status::kInvalidInput;
+    return s.info.status;
+  }
+  auto finish = [&](qp::Status status) {
+    s.info.status = status;
+    s.info.iterations = status == qp::Status::kSolved ? 1 : 0;
+    if (status != qp::Status::kSolved) {
+      s.x.setZero();
+      s.y_eq.setZero();
+      s.info.objective = 0.0;
+      s.info.primal_residual = s.info.dual_residual = 0.0;
+      s.active_b.setConstant(qp::Active::kInactive);
+    }
+    return status;
+  };
+  s.z_c.setZero();
+  s.z_b.setZero();
+  s.active_c.setConstant(qp::Active::kInactive);
+  s.active_b.setConstant(qp::Active::kInactive);
+
+  if (const qp::Status refused = admissible(p); refused != qp::Status::kSolved) return finish(refused);
+  if (!factor_hessian(p)) return finish(qp::Status::kNumericalError);
+  solve_equalities(p, s);
+
+  // Residual of the equality solution (before any clipping). The tolerance scales with the
+  // terms of A x − b: round-off in an ill-conditioned but consistent S grows with |A||x|,
+  // an inconsistency does not.
+  double eq_residual = equality_residual(p, s.x), scale = 1.0;
+  const double x_max = dims_.n > 0 ? s.x.cwiseAbs().maxCoeff() : 0.0;
+  for (int i = 0; i < dims_.n_eq; ++i)
+    scale = std::max({scale, std::abs(p.b_eq[i]), At_.col(i).cwiseAbs().sum() * x_max});
+  if (!s.x.allFinite() || !s.y_eq.allFinite() || !std::isfinite(eq_residual))
+    return finish(qp::Status::kNumericalError);
+  if (!damped_ && !(eq_residual <= settings_.feasibility_tolerance * scale))
+    return finish(qp::Status::kInfeasible);
+
+  if (settings_.clamp && clamp_to_bounds(p, s)) {
+    clamped_ = true;
+    eq_residual = equality_residual(p, s.x);
+  }
+  write_objective_and_dual(p, s);
   s.info.primal_residual = eq_residual;
   return finish(qp::Status::kSolved);
 }

@@ -94,6 +94,17 @@ class PinvSolver final : public qp::Solver {
   void apply_hessian_inverse(Eigen::Ref<Eigen::VectorXd> v) const noexcept;
   int factor_schur(double shift) noexcept;
   void solve_schur(int rank, Eigen::Ref<Eigen::VectorXd> rhs) noexcept;
+  bool sizes_match(const qp::Problem& problem, const qp::Solution& solution) const noexcept;
+  /// kSolved if the problem is one this backend takes, else the status that refuses it.
+  qp::Status admissible(const qp::Problem& problem) const noexcept;
+  /// x and y_eq of the equality-constrained minimum (S factored, damped when near singular).
+  void solve_equalities(const qp::Problem& problem, qp::Solution& solution) noexcept;
+  /// Clips x to the bounds (clamp mode); true if any variable was clipped.
+  bool clamp_to_bounds(const qp::Problem& problem, qp::Solution& solution) noexcept;
+  /// max_i |a_iᵀx − b_i|.
+  double equality_residual(const qp::Problem& problem, const Eigen::VectorXd& x) const noexcept;
+  /// The objective and the dual residual ‖Hx + g + Aᵀy‖∞ into solution.info.
+  void write_objective_and_dual(const qp::Problem& problem, qp::Solution& solution) noexcept;
 
   PinvSettings settings_{};
   qp::Dimensions dims_{};

@@ -247,6 +247,10 @@ void Assembly::configure_controller() {
   if (settings_of_task.make_hierarchy && !settings.empty())
     throw std::invalid_argument("solver settings apply to the single QP; this task's priorities or redundancy "
                                 "criteria run the hierarchy's cascade, which takes the backend's defaults");
+  if (settings_of_task.make_hierarchy && injector_.has_solver_faults())
+    throw std::invalid_argument("injected solver faults (infeasible, iteration_limit, numerical_error) act on the "
+                                "single QP; this task's priorities or redundancy criteria run the hierarchy's "
+                                "cascade, which they cannot reach");
   controller_ = std::make_unique<controller::Controller>(model_, std::move(task), std::move(weighting), factory,
                                                          settings_of_task);
   orientation_element_ = find_orientation_element(controller_->task());

@@ -305,6 +305,9 @@ class Validator {
     if (m.priority && m.weight)
       fail(m.line, ctx + ": a weighted (soft) row is part of the final cost, not of a priority level; give "
                          "'weight' or 'priority', not both");
+    if (o.priority && m.weight && !m.priority)
+      fail(m.line, ctx + ": a weighted (soft) row is part of the final cost, but output '" + o.name +
+                         "' has a priority level; give the state 'weight' or the output 'priority', not both");
     if (m.limit && !(std::isfinite(*m.limit) && *m.limit > 0.0)) fail(m.line, ctx + ": limit must be positive and finite");
     if (m.mode == OutputMode::kFree && (m.gain || m.reference != 0.0) && !m.limit)
       fail(m.line, ctx + ": mode free takes a gain or a force / torque only with 'limit' (the centre of its rate band)");

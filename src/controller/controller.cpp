@@ -159,6 +159,7 @@ double Controller::timed_solve_us(std::chrono::steady_clock::time_point t0) noex
 
 const ControlStep& Controller::hold(qp::Status status) noexcept {
   step_.qdot.setZero();
+  step_.level_residuals.setZero();  // no level was solved this sample
   step_.qp_status = status;
   step_.fallback = true;
   return step_;

@@ -80,6 +80,9 @@ const BadTask kBadTasks[] = {
     {"priority_and_weight", 19,
      "state 'approach': output 'z': a weighted (soft) row is part of the final cost, not of a priority level; give "
      "'weight' or 'priority', not both"},
+    {"output_priority_and_state_weight", 19,
+     "state 'approach': output 'z': a weighted (soft) row is part of the final cost, but output 'z' has a priority "
+     "level; give the state 'weight' or the output 'priority', not both"},
     {"unknown_criterion", 6,
      "control.redundancy[0].criterion: unknown criterion 'joint_limit'; valid criteria are [joint_limits, "
      "manipulability, posture, kinetic_energy]"},

@@ -6,6 +6,7 @@
 // (about 4 s of wall time on an idle machine): the only end-to-end check that these keys
 // reach the controller of a real run.
 
+#include <quatasc/assembly/fault_injection.hpp>
 #include <quatasc/assembly/runner.hpp>
 
 #include <gtest/gtest.h>
@@ -22,6 +23,7 @@ using quatasc::assembly::default_task_file;
 using quatasc::assembly::run_assembly;
 using quatasc::assembly::RunOptions;
 using quatasc::assembly::RunSummary;
+using quatasc::assembly::SampleView;
 
 // The default task with wx, wy at priority 2, two criteria, and absolute robot and scene paths.
 std::string task_with_priorities(const fs::path& dir) {
@@ -55,13 +57,41 @@ TEST(PrioritiesInTheTaskFile, TheEstopStillInserts) {
   o.task_file = task_with_priorities(dir);
   o.write_plots = false;
   o.out_dir = dir.string();
+  // Every sample went through the hierarchy: two priority levels, each with its residual.
+  int hierarchical_samples = 0;
+  o.on_sample = [&](const SampleView& v) {
+    if (v.step->level_residuals.size() == 2 && v.step->level_residuals.allFinite()) ++hierarchical_samples;
+  };
   const RunSummary s = run_assembly(o);
+  EXPECT_EQ(hierarchical_samples, s.samples);
   EXPECT_TRUE(s.success) << s.reason;
   EXPECT_NEAR(s.insertion_depth_mm, s.full_depth_mm, 0.5);
   EXPECT_LT(s.final_tilt_deg, 1.0);
   EXPECT_EQ(s.qp_not_solved, 0);
   EXPECT_TRUE(s.joint_limits_respected);
   EXPECT_TRUE(s.velocity_limits_respected);
+}
+
+// The QP faults of fault injection act on the single QP's solver only: with the hierarchy's
+// cascade they would be counted but change nothing, so the run is refused at configuration.
+TEST(PrioritiesInTheTaskFile, SolverFaultsAreRefusedForAHierarchy) {
+  const fs::path dir = fs::path(QUATASC_BINARY_DIR) / "test_runs" / "priorities_faults";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  RunOptions o;
+  o.task_file = task_with_priorities(dir);
+  o.write_log = false;
+  o.out_dir = dir.string();
+  o.faults = {quatasc::assembly::parse_fault_spec("iteration_limit@0,every=50")};
+  try {
+    run_assembly(o);
+    FAIL() << "no error";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("injected solver faults"), std::string::npos) << e.what();
+  }
+  o.faults = {quatasc::assembly::parse_fault_spec("stale@1,samples=10")};  // a sensor fault is fine
+  o.max_time = 0.1;
+  EXPECT_NO_THROW(run_assembly(o));
 }
 
 }  // namespace

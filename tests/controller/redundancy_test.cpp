@@ -196,6 +196,7 @@ TEST(Priorities, OneLevelWithoutCriteriaIsTheSingleQp) {
   qc::Controller one = make_controller(single);
   qc::Controller levels = make_controller(settings_with({}, 1));
   EXPECT_FALSE(one.hierarchical());
+  EXPECT_TRUE(levels.hierarchical());
   for (qc::Controller* c : {&one, &levels}) {
     hold_pose(*c, q);
     task::set_mode(c->task(), c->task_data(), 0, task::ControlMode::kVelocity);
