@@ -49,14 +49,21 @@ std::string task_with_priorities(const fs::path& dir) {
   return path.string();
 }
 
-TEST(PrioritiesInTheTaskFile, TheEstopStillInserts) {
-  const fs::path dir = fs::path(QUATASC_BINARY_DIR) / "test_runs" / "priorities";
+// A fresh output folder test_runs/NAME holding the task with priorities, and options that
+// run it there.
+RunOptions options_in(const std::string& name) {
+  const fs::path dir = fs::path(QUATASC_BINARY_DIR) / "test_runs" / name;
   fs::remove_all(dir);
   fs::create_directories(dir);
   RunOptions o;
   o.task_file = task_with_priorities(dir);
-  o.write_plots = false;
   o.out_dir = dir.string();
+  return o;
+}
+
+TEST(PrioritiesInTheTaskFile, TheEstopStillInserts) {
+  RunOptions o = options_in("priorities");
+  o.write_plots = false;
   // Every sample went through the hierarchy: two priority levels, each with its residual.
   int hierarchical_samples = 0;
   o.on_sample = [&](const SampleView& v) {
@@ -75,13 +82,8 @@ TEST(PrioritiesInTheTaskFile, TheEstopStillInserts) {
 // The QP faults of fault injection act on the single QP's solver only: with the hierarchy's
 // cascade they would be counted but change nothing, so the run is refused at configuration.
 TEST(PrioritiesInTheTaskFile, SolverFaultsAreRefusedForAHierarchy) {
-  const fs::path dir = fs::path(QUATASC_BINARY_DIR) / "test_runs" / "priorities_faults";
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  RunOptions o;
-  o.task_file = task_with_priorities(dir);
+  RunOptions o = options_in("priorities_faults");
   o.write_log = false;
-  o.out_dir = dir.string();
   o.faults = {quatasc::assembly::parse_fault_spec("iteration_limit@0,every=50")};
   try {
     run_assembly(o);
