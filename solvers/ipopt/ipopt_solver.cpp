@@ -259,6 +259,79 @@ bool independent_equality_rows(const qp::Problem& p, std::vector<int>& kept) {
   return true;
 }
 
+bool sizes_match(const qp::Dimensions& dims, const qp::Problem& p, const qp::Solution& s) {
+  return p.dimensions() == dims && s.x.size() == dims.n && s.y_eq.size() == dims.n_eq &&
+         s.z_c.size() == dims.n_ineq && s.z_b.size() == dims.n && s.active_b.size() == dims.n &&
+         s.active_c.size() == dims.n_ineq;
+}
+
+void clear(qp::Solution& s) {
+  s.x.setZero();
+  s.y_eq.setZero();
+  s.z_c.setZero();
+  s.z_b.setZero();
+  s.active_c.setConstant(qp::Active::kInactive);
+  s.active_b.setConstant(qp::Active::kInactive);
+  s.info.iterations = 0;
+  s.info.objective = s.info.primal_residual = s.info.dual_residual = 0.0;
+}
+
+bool finite_data(const qp::Problem& p) {
+  return p.H.allFinite() && p.g.allFinite() && p.A_eq.allFinite() && p.b_eq.allFinite() && p.C.allFinite() &&
+         !p.l.hasNaN() && !p.u.hasNaN() && !p.l_c.hasNaN() && !p.u_c.hasNaN();
+}
+
+// Ipopt's final point into s: x, bound multipliers z_b = z_u − z_l, the kept rows'
+// multipliers (dropped dependent rows keep y = 0) and the activities. Fixed variables are
+// parameters inside Ipopt, so their multiplier comes from stationarity row i,
+// H x + g + A_eqᵀy + Cᵀz_c + z_b = 0. Returns false (multipliers zeroed) if one is not finite.
+bool copy_point(const QpNlp& nlp, const qp::Problem& p, qp::Solution& s) {
+  const int n = static_cast<int>(s.x.size());
+  for (int i = 0; i < n; ++i) {
+    s.x[i] = nlp.x_[i];
+    s.z_b[i] = nlp.z_u_[i] - nlp.z_l_[i];
+    s.active_b[i] = activity(s.x[i], p.l[i], p.u[i]);
+  }
+  const auto& eq = nlp.eq_rows();
+  for (std::size_t r = 0; r < eq.size(); ++r) s.y_eq[eq[r]] = nlp.lambda_[r];
+  const auto& kept = nlp.kept_rows();
+  for (std::size_t k = 0; k < kept.size(); ++k) s.z_c[kept[k]] = nlp.lambda_[eq.size() + k];
+  const Eigen::VectorXd Cx = p.C * s.x;
+  for (std::size_t k = 0; k < kept.size(); ++k)
+    s.active_c[kept[k]] = activity(Cx[kept[k]], p.l_c[kept[k]], p.u_c[kept[k]]);
+  const Eigen::VectorXd grad = p.H * s.x + p.g + p.A_eq.transpose() * s.y_eq + p.C.transpose() * s.z_c;
+  for (int i = 0; i < n; ++i)
+    if (p.l[i] == p.u[i]) s.z_b[i] = -grad[i];
+  if (s.z_b.allFinite() && s.y_eq.allFinite() && s.z_c.allFinite()) return true;
+  s.y_eq.setZero();
+  s.z_c.setZero();
+  s.z_b.setZero();
+  return false;
+}
+
+// The status of a finished Ipopt run, with its point copied into s. An answer Ipopt calls
+// only "acceptable" (or a search direction that became too small) counts as solved when the
+// KKT residuals are within verify_tolerance of the problem's scale.
+qp::Status finished_status(const QpNlp& nlp, const qp::Problem& p, Ipopt::ApplicationReturnStatus rc,
+                           double verify_tolerance, qp::Solution& s) {
+  qp::Status status = map_status(rc);
+  bool finite = nlp.finalized_;
+  for (std::size_t i = 0; finite && i < nlp.x_.size(); ++i) finite = std::isfinite(nlp.x_[i]);
+  if (!finite) return status == qp::Status::kSolved ? qp::Status::kNumericalError : status;
+  if (!copy_point(nlp, p, s) && status == qp::Status::kSolved) status = qp::Status::kNumericalError;
+  const qp::KktResiduals kkt = qp::kkt_residuals(p, s);
+  s.info.objective = p.objective(s.x);
+  s.info.primal_residual = kkt.primal;
+  s.info.dual_residual = kkt.stationarity;
+  if (rc == Ipopt::Solved_To_Acceptable_Level || rc == Ipopt::Search_Direction_Becomes_Too_Small) {
+    const double scale = 1.0 + p.g.lpNorm<Eigen::Infinity>() + (p.H * s.x).lpNorm<Eigen::Infinity>() +
+                         (p.b_eq.size() > 0 ? p.b_eq.lpNorm<Eigen::Infinity>() : 0.0);
+    const double worst = std::max({kkt.stationarity, kkt.primal, kkt.complementarity, kkt.multiplier_sign});
+    status = worst <= verify_tolerance * scale ? qp::Status::kSolved : qp::Status::kNumericalError;
+  }
+  return status;
+}
+
 }  // namespace
 
 struct IpoptSolver::Impl {
@@ -316,25 +389,14 @@ void IpoptSolver::setup(const qp::Dimensions& dims) {
 
 qp::Status IpoptSolver::solve(const qp::Problem& p, const qp::Solution* /*warm_start*/,
                               qp::Solution& s) noexcept {
-  const int n = dims_.n;
-  if (!impl_ || p.dimensions() != dims_ || s.x.size() != n || s.y_eq.size() != dims_.n_eq ||
-      s.z_c.size() != dims_.n_ineq || s.z_b.size() != n || s.active_b.size() != n ||
-      s.active_c.size() != dims_.n_ineq) {
+  if (!impl_ || !sizes_match(dims_, p, s)) {
     // Misuse (before setup, other sizes): a status, since solve() must not throw.
     s.info.status = qp::Status::kInvalidInput;
     return s.info.status;
   }
   try {
-    s.x.setZero();
-    s.y_eq.setZero();
-    s.z_c.setZero();
-    s.z_b.setZero();
-    s.active_c.setConstant(qp::Active::kInactive);
-    s.active_b.setConstant(qp::Active::kInactive);
-    s.info.iterations = 0;
-    s.info.objective = s.info.primal_residual = s.info.dual_residual = 0.0;
-    if (!p.H.allFinite() || !p.g.allFinite() || !p.A_eq.allFinite() || !p.b_eq.allFinite() ||
-        !p.C.allFinite() || p.l.hasNaN() || p.u.hasNaN() || p.l_c.hasNaN() || p.u_c.hasNaN()) {
+    clear(s);
+    if (!finite_data(p)) {
       s.info.status = qp::Status::kNumericalError;
       return s.info.status;
     }
@@ -352,51 +414,9 @@ qp::Status IpoptSolver::solve(const qp::Problem& p, const qp::Solution* /*warm_s
       impl_->nlp = new QpNlp(p, std::move(eq_rows));
       rc = impl_->app->OptimizeTNLP(Ipopt::SmartPtr<Ipopt::TNLP>(Ipopt::GetRawPtr(impl_->nlp)));
     }
-    QpNlp* nlp = Ipopt::GetRawPtr(impl_->nlp);
     last_ipopt_status_ = static_cast<int>(rc);
-    qp::Status status = map_status(rc);
     if (auto stats = impl_->app->Statistics(); Ipopt::IsValid(stats)) s.info.iterations = stats->IterationCount();
-
-    bool finite = nlp->finalized_;
-    for (int i = 0; finite && i < n; ++i) finite = std::isfinite(nlp->x_[i]);
-    if (finite) {
-      for (int i = 0; i < n; ++i) {
-        s.x[i] = nlp->x_[i];
-        s.z_b[i] = nlp->z_u_[i] - nlp->z_l_[i];
-        s.active_b[i] = activity(s.x[i], p.l[i], p.u[i]);
-      }
-      const auto& eq = nlp->eq_rows();  // dropped dependent rows keep y = 0
-      for (std::size_t r = 0; r < eq.size(); ++r) s.y_eq[eq[r]] = nlp->lambda_[r];
-      const auto& kept = nlp->kept_rows();
-      for (std::size_t k = 0; k < kept.size(); ++k) s.z_c[kept[k]] = nlp->lambda_[eq.size() + k];
-      const Eigen::VectorXd Cx = p.C * s.x;
-      for (std::size_t k = 0; k < kept.size(); ++k)
-        s.active_c[kept[k]] = activity(Cx[kept[k]], p.l_c[kept[k]], p.u_c[kept[k]]);
-      // Fixed variables are parameters inside Ipopt: recover their multiplier from
-      // stationarity row i, H x + g + A_eqᵀy + Cᵀz_c + z_b = 0.
-      Eigen::VectorXd grad = p.H * s.x + p.g + p.A_eq.transpose() * s.y_eq + p.C.transpose() * s.z_c;
-      for (int i = 0; i < n; ++i)
-        if (p.l[i] == p.u[i]) s.z_b[i] = -grad[i];
-      if (!s.z_b.allFinite() || !s.y_eq.allFinite() || !s.z_c.allFinite()) {
-        s.y_eq.setZero();
-        s.z_c.setZero();
-        s.z_b.setZero();
-        if (status == qp::Status::kSolved) status = qp::Status::kNumericalError;
-      }
-      const qp::KktResiduals kkt = qp::kkt_residuals(p, s);
-      s.info.objective = p.objective(s.x);
-      s.info.primal_residual = kkt.primal;
-      s.info.dual_residual = kkt.stationarity;
-      if (rc == Ipopt::Solved_To_Acceptable_Level || rc == Ipopt::Search_Direction_Becomes_Too_Small) {
-        const double scale = 1.0 + p.g.lpNorm<Eigen::Infinity>() + (p.H * s.x).lpNorm<Eigen::Infinity>() +
-                             (dims_.n_eq > 0 ? p.b_eq.lpNorm<Eigen::Infinity>() : 0.0);
-        const double worst = std::max({kkt.stationarity, kkt.primal, kkt.complementarity, kkt.multiplier_sign});
-        status = worst <= settings_.verify_tolerance * scale ? qp::Status::kSolved : qp::Status::kNumericalError;
-      }
-    } else if (status == qp::Status::kSolved) {
-      status = qp::Status::kNumericalError;
-    }
-    s.info.status = status;
+    s.info.status = finished_status(*impl_->nlp, p, rc, settings_.verify_tolerance, s);
   } catch (...) {
     impl_->nlp = nullptr;  // the next solve starts from OptimizeTNLP again
     s.x.setZero();

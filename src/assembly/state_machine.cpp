@@ -95,7 +95,7 @@ StateMachine::StateMachine(const TaskSpec& spec, std::size_t max_visits) {
 
   const std::size_t n_out = spec.outputs.size();
   states_.resize(spec.states.size() + 1);
-  state_commands_.assign(states_.size() * n_out, OutputCommand{});
+  state_commands_.assign(states_.size() * n_out, OutputCommand::zero_velocity());
   hold_.assign(states_.size() * n_out, 0);
   for (std::size_t i = 0; i < spec.states.size(); ++i) {
     const StateSpec& s = spec.states[i];
@@ -115,18 +115,17 @@ StateMachine::StateMachine(const TaskSpec& spec, std::size_t max_visits) {
       const OutputSpec& o = spec.outputs[static_cast<std::size_t>(k)];
       OutputCommand& c = state_commands_[i * n_out + static_cast<std::size_t>(k)];
       c.mode = m.mode;
-      c.reference = m.reference;
+      c.reference() = m.mode == OutputMode::kPosition && o.kind == OutputKind::kAngularVelocity ? 0.0 : m.reference;
       c.weight = m.weight.value_or(0.0);
       c.priority = m.priority.value_or(o.priority.value_or(1));
       c.rate_limit = m.limit.value_or(std::numeric_limits<double>::infinity());
       switch (m.mode) {
-        case OutputMode::kPosition: c.gain = m.gain.value_or(o.position_gain.value_or(0.0)); break;
-        case OutputMode::kForce: c.gain = m.gain.value_or(o.force_gain.value_or(0.0)); break;
-        case OutputMode::kTorque: c.gain = m.gain.value_or(o.torque_gain.value_or(0.0)); break;
-        case OutputMode::kVelocity: c.gain = 0.0; break;
-        case OutputMode::kFree: c.gain = m.limit ? m.gain.value_or(0.0) : 0.0; break;  // the band's compliance
+        case OutputMode::kPosition: c.position_gain = m.gain.value_or(o.position_gain.value_or(0.0)); break;
+        case OutputMode::kForce: c.force_gain = m.gain.value_or(o.force_gain.value_or(0.0)); break;
+        case OutputMode::kTorque: c.force_gain = m.gain.value_or(o.torque_gain.value_or(0.0)); break;
+        case OutputMode::kVelocity: break;
+        case OutputMode::kFree: c.limit_compliance = m.limit ? m.gain.value_or(0.0) : 0.0; break;  // the band's compliance
       }
-      if (m.mode == OutputMode::kPosition && o.kind == OutputKind::kAngularVelocity) c.reference = 0.0;
       hold_[i * n_out + static_cast<std::size_t>(k)] = m.hold;
     }
     if (s.pattern) {
@@ -151,7 +150,7 @@ StateMachine::StateMachine(const TaskSpec& spec, std::size_t max_visits) {
   stop_state.terminal = Terminal::kFailure;
   stop_state.first_command = static_cast<int>(spec.states.size() * n_out);
 
-  commands_.assign(n_out, OutputCommand{});
+  commands_.assign(n_out, OutputCommand::zero_velocity());
   accumulated_.assign(states_.size(), 0.0);
   visits_.assign(max_visits, Visit{});
   reset();
@@ -208,7 +207,7 @@ int StateMachine::find_state(const std::string& name) const {
 
 void StateMachine::reset() noexcept {
   result_ = StepResult{};
-  for (OutputCommand& c : commands_) c = OutputCommand{};
+  for (OutputCommand& c : commands_) c = OutputCommand::zero_velocity();
   has_orientation_ = false;
   orientation_ = Eigen::Quaterniond::Identity();
   actions_ = 0;
@@ -241,7 +240,7 @@ bool StateMachine::evaluate(int index, const Measurements& m) const noexcept {
     case ConditionKind::kTorque: return compare(wrench_component(m.torque, n.index, n.absolute));
     case ConditionKind::kOutput: return compare(m.outputs[n.index]);
     case ConditionKind::kReached:
-      return std::abs(m.outputs[n.index] - commands_[static_cast<std::size_t>(n.index)].reference) <= n.tolerance;
+      return std::abs(m.outputs[n.index] - commands_[static_cast<std::size_t>(n.index)].reference()) <= n.tolerance;
     case ConditionKind::kOrientationReached: {
       const Eigen::Quaterniond& target = n.index >= 0 ? targets_[static_cast<std::size_t>(n.index)] : orientation_;
       return controlled_angle(m.orientation, target, free_axis_) <= n.tolerance;
@@ -275,8 +274,8 @@ void StateMachine::enter(int state, const Measurements& m, double time) noexcept
   const std::size_t first = static_cast<std::size_t>(s.first_command);
   for (int k = 0; k < output_count_; ++k) {
     OutputCommand c = state_commands_[first + static_cast<std::size_t>(k)];
-    if (s.terminal != Terminal::kNone) c = OutputCommand{};  // zero velocity
-    else if (hold_[first + static_cast<std::size_t>(k)]) c.reference = m.outputs[k];
+    if (s.terminal != Terminal::kNone) c = OutputCommand::zero_velocity();
+    else if (hold_[first + static_cast<std::size_t>(k)]) c.reference() = m.outputs[k];
     commands_[static_cast<std::size_t>(k)] = c;
   }
   // The orientation axes this state controls: angular-velocity outputs in position mode.
@@ -301,7 +300,7 @@ void StateMachine::enter(int state, const Measurements& m, double time) noexcept
   pattern_outputs_ = pattern_active_ ? s.pattern_outputs : std::array<int, 2>{-1, -1};
   if (pattern_active_) {
     for (std::size_t i = 0; i < 2; ++i)
-      pattern_origin_[i] = commands_[static_cast<std::size_t>(pattern_outputs_[i])].reference;
+      pattern_origin_[i] = commands_[static_cast<std::size_t>(pattern_outputs_[i])].reference();
     active_pattern_ = s.pattern;
     active_pattern_.restart();
     advance_pattern(time);
@@ -325,7 +324,7 @@ void StateMachine::advance_pattern(double time) noexcept {
   const PatternPoint p = active_pattern_.at(time - entry_time_);
   for (std::size_t i = 0; i < 2; ++i) {
     OutputCommand& c = commands_[static_cast<std::size_t>(pattern_outputs_[i])];
-    c.reference = pattern_origin_[i] + p.offset[static_cast<Eigen::Index>(i)];
+    c.position = pattern_origin_[i] + p.offset[static_cast<Eigen::Index>(i)];
     c.velocity = p.velocity[static_cast<Eigen::Index>(i)];
   }
 }

@@ -1,48 +1,21 @@
 #include "task_io.hpp"
 
 #include <quatasc/assembly/task_compiler.hpp>
-#include <quatasc/geometry/spatial.hpp>
 
 #include <cmath>
 
 namespace quatasc::assembly {
 
 void guard_measurements(const task::TaskData& data, double t, bool measured, Measurements& out) noexcept {
-  const Eigen::Isometry3d& X_W_f1 = data.chain.X_W_f1;
-  const Eigen::Isometry3d& X_W_f2 = data.chain.X_W_f2;
-  const Vector6d F_W_f2 = geometry::shift_wrench(data.F_W_o2, X_W_f2.translation() - data.chain.X_W_o2.translation());
   out.time = t;
-  out.force = X_W_f1.linear().transpose() * F_W_f2.head<3>();
-  out.torque = X_W_f2.linear().transpose() * F_W_f2.tail<3>();
+  out.force = data.force_f1;
+  out.torque = data.torque_f2;
   out.outputs = data.y;
-  out.orientation = Eigen::Quaterniond(X_W_f1.linear().transpose() * X_W_f2.linear());
+  out.orientation = Eigen::Quaterniond(data.chain.X_W_f1.linear().transpose() * data.chain.X_W_f2.linear());
   if (!measured) out.force.setConstant(std::nan(""));
 }
 
 namespace {
-
-// One output's command at a state entry.
-void apply_output_command(const OutputCommand& c, int i, const task::Task& task, task::TaskData& data) noexcept {
-  const task::ControlMode mode = c.mode;
-  task::set_mode(task, data, i, mode);
-  task::set_weight(data, i, c.weight);
-  task::set_priority(data, i, c.priority);
-  task::set_rate_limit(data, i, c.rate_limit, mode == task::ControlMode::kFree ? c.gain : 0.0);
-  const task::OutputCommand& current = data.commands[static_cast<std::size_t>(i)];
-  switch (mode) {
-    case task::ControlMode::kPosition:
-      task::set_position_reference(data, i, c.reference, c.velocity);
-      task::set_gains(data, i, c.gain, current.force_gain);
-      break;
-    case task::ControlMode::kVelocity: task::set_velocity_reference(data, i, c.reference); break;
-    case task::ControlMode::kForce:
-    case task::ControlMode::kTorque:
-      task::set_force_reference(data, i, c.reference);
-      task::set_gains(data, i, current.position_gain, c.gain);
-      break;
-    case task::ControlMode::kFree: task::set_force_reference(data, i, c.reference); break;  // the band's centre law
-  }
-}
 
 // Euler representation: the orientation reference as position references of the Euler
 // coordinates, on the branch nearest to the chain's current angles.
@@ -68,7 +41,7 @@ void apply_commands(const StateMachine& machine, bool entered, const Assembly::E
                     task::TaskData& data) noexcept {
   if (entered) {
     for (int i = 0; i < task.num_outputs(); ++i)
-      apply_output_command(machine.commands()[static_cast<std::size_t>(i)], i, task, data);
+      task::set_command(task, data, i, machine.commands()[static_cast<std::size_t>(i)]);
     const int group = task.groups().empty() ? -1 : 0;
     if (group >= 0)
       task::set_orientation_reference(data, group,
@@ -80,7 +53,7 @@ void apply_commands(const StateMachine& machine, bool entered, const Assembly::E
   if (machine.pattern_active())
     for (const int i : machine.pattern_outputs()) {
       const OutputCommand& c = machine.commands()[static_cast<std::size_t>(i)];
-      task::set_position_reference(data, i, c.reference, c.velocity);
+      task::set_position_reference(data, i, c.position, c.velocity);
     }
 }
 

@@ -12,7 +12,7 @@ namespace quatasc::assembly {
 
 /// The guards' view of the sample at time t, from the task data of the controller's
 /// measure(): the contact force along the f1 axes and the torque about the f2 axes at f2's
-/// origin (the measured wrench F_W_o2 moved to f2), the outputs' values and the orientation
+/// origin (TaskData::force_f1 and torque_f2, from task::update_wrench), the outputs' values and the orientation
 /// of f2 in f1. `measured` false (non-finite input): the force is NaN, and the machine
 /// answers with its safe stop.
 void guard_measurements(const task::TaskData& data, double t, bool measured, Measurements& out) noexcept;

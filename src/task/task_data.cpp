@@ -234,6 +234,10 @@ void update_wrench(const Task& task, TaskData& data, const Vector6d& F_S) {
       }
     }
   }
+  const Eigen::Isometry3d& X_W_f2 = data.chain.X_W_f2;
+  const Vector6d F_W_f2 = geometry::shift_wrench(data.F_W_o2, X_W_f2.translation() - p_o2);
+  data.force_f1 = data.chain.X_W_f1.linear().transpose() * F_W_f2.head<3>();
+  data.torque_f2 = X_W_f2.linear().transpose() * F_W_f2.tail<3>();
 }
 
 void update_rates(const Task& task, TaskData& data, double h) {
@@ -368,6 +372,57 @@ bool valid_group(const TaskData& data, int group) {
 
 // ---------------------------------------------------------------------------------------
 // Commands
+
+double OutputCommand::reference() const noexcept {
+  switch (mode) {
+    case ControlMode::kPosition: return position;
+    case ControlMode::kVelocity: return velocity;
+    case ControlMode::kForce:
+    case ControlMode::kTorque:
+    case ControlMode::kFree: return force;
+  }
+  return force;
+}
+
+double& OutputCommand::reference() noexcept {
+  switch (mode) {
+    case ControlMode::kPosition: return position;
+    case ControlMode::kVelocity: return velocity;
+    case ControlMode::kForce:
+    case ControlMode::kTorque:
+    case ControlMode::kFree: return force;
+  }
+  return force;
+}
+
+double OutputCommand::gain() const noexcept {
+  switch (mode) {
+    case ControlMode::kPosition: return position_gain;
+    case ControlMode::kForce:
+    case ControlMode::kTorque: return force_gain;
+    case ControlMode::kFree: return limit_compliance;
+    case ControlMode::kVelocity: return 0.0;
+  }
+  return 0.0;
+}
+
+OutputCommand OutputCommand::zero_velocity() noexcept {
+  OutputCommand c;
+  c.mode = ControlMode::kVelocity;
+  return c;
+}
+
+bool set_command(const Task& task, TaskData& data, int output, const OutputCommand& c) {
+  if (!valid_output(data, output) || !task.supports(output, c.mode)) return false;
+  const bool finite = std::isfinite(c.position) && std::isfinite(c.velocity) && std::isfinite(c.force) &&
+                      std::isfinite(c.position_gain) && std::isfinite(c.force_gain) && std::isfinite(c.weight) &&
+                      std::isfinite(c.limit_compliance);
+  if (!finite || c.force_gain < 0.0 || c.weight < 0.0 || c.priority < 1 || !(c.rate_limit > 0.0) ||
+      c.limit_compliance < 0.0)
+    return false;
+  data.commands[static_cast<std::size_t>(output)] = c;
+  return true;
+}
 
 bool set_mode(const Task& task, TaskData& data, int output, ControlMode mode) {
   if (!valid_output(data, output) || !task.supports(output, mode)) return false;

@@ -80,15 +80,15 @@ TEST(RateBand, TaskFileKeysReachTheCommands) {
   m.outputs = Eigen::VectorXd::Zero(2);
   sm.update(m);
   EXPECT_EQ(sm.commands()[1].mode, qa::OutputMode::kFree);
-  EXPECT_DOUBLE_EQ(sm.commands()[1].gain, 0.2);
-  EXPECT_DOUBLE_EQ(sm.commands()[1].reference, 0.5);
+  EXPECT_DOUBLE_EQ(sm.commands()[1].gain(), 0.2);
+  EXPECT_DOUBLE_EQ(sm.commands()[1].reference(), 0.5);
   EXPECT_NEAR(sm.commands()[1].rate_limit, 10.0 * M_PI / 180.0, 1e-15);
 
   // Without a gain the band is centred on 0, as before.
   const qa::TaskSpec plain = parse(band_task("      z: {mode: free}\n      wz: {mode: free, limit: 0.2}\n"));
   qa::StateMachine sm2(plain);
   sm2.update(m);
-  EXPECT_DOUBLE_EQ(sm2.commands()[1].gain, 0.0);
+  EXPECT_DOUBLE_EQ(sm2.commands()[1].gain(), 0.0);
   EXPECT_DOUBLE_EQ(sm2.commands()[1].rate_limit, 0.2);
 }
 

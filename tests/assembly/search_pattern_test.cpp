@@ -162,12 +162,12 @@ TEST(SearchPattern, StateMovesItsReferencesAroundTheEntryPoint) {
     sm.update(m);
     const qa::PatternPoint p = reference.at(k * kH);
     const auto& c = sm.commands();
-    EXPECT_NEAR(c[0].reference, 0.0012 + p.offset.x(), 1e-15);
-    EXPECT_NEAR(c[1].reference, 0.004 + p.offset.y(), 1e-15);
+    EXPECT_NEAR(c[0].reference(), 0.0012 + p.offset.x(), 1e-15);
+    EXPECT_NEAR(c[1].reference(), 0.004 + p.offset.y(), 1e-15);
     EXPECT_NEAR(c[0].velocity, p.velocity.x(), 1e-15);
     EXPECT_NEAR(c[1].velocity, p.velocity.y(), 1e-15);
     EXPECT_EQ(c[2].mode, qa::OutputMode::kForce);
-    EXPECT_EQ(c[2].reference, 5.0);
+    EXPECT_EQ(c[2].reference(), 5.0);
   }
   // The drop below −2 mm ends the search; the next state holds still.
   m.time += kH;
@@ -177,13 +177,13 @@ TEST(SearchPattern, StateMovesItsReferencesAroundTheEntryPoint) {
   EXPECT_FALSE(sm.pattern_active());
   EXPECT_EQ(sm.pattern_outputs()[0], -1);
   EXPECT_EQ(sm.commands()[0].velocity, 0.0);
-  EXPECT_EQ(sm.commands()[0].reference, 0.0012);  // hold: the measured x at the entry
+  EXPECT_EQ(sm.commands()[0].reference(), 0.0012);  // hold: the measured x at the entry
   // A new run starts the spiral again at its centre.
   sm.reset();
   m.outputs[2] = 0.005;
   m.time = 0.0;
   sm.update(m);
-  EXPECT_NEAR(sm.commands()[0].reference, 0.0012, 1e-15);
+  EXPECT_NEAR(sm.commands()[0].reference(), 0.0012, 1e-15);
   EXPECT_NEAR(sm.commands()[0].velocity, 0.005, 1e-15);
 }
 
@@ -199,7 +199,7 @@ TEST(SearchPattern, UpdateDoesNotAllocate) {
     for (int k = 0; k < 4000; ++k) {
       m.time = k * kH;
       sm.update(m);
-      last = sm.commands()[0].reference;
+      last = sm.commands()[0].reference();
     }
     allocations = counter.count();
   }

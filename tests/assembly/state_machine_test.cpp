@@ -109,8 +109,8 @@ void walk_to_search(qa::StateMachine& sm, qa::Measurements& m) {
   EXPECT_EQ(r.previous, -1);
   EXPECT_EQ(sm.state_name(r.state), "go_to_start");
   EXPECT_EQ(sm.commands()[1].mode, qa::OutputMode::kPosition);
-  EXPECT_DOUBLE_EQ(sm.commands()[1].reference, 0.0015);
-  EXPECT_DOUBLE_EQ(sm.commands()[2].gain, 2.0);
+  EXPECT_DOUBLE_EQ(sm.commands()[1].reference(), 0.0015);
+  EXPECT_DOUBLE_EQ(sm.commands()[2].gain(), 2.0);
   ASSERT_TRUE(sm.has_orientation_reference());
   EXPECT_NEAR(sm.orientation_reference().angularDistance(q36), 0.0, 1e-12);
   m.time = kH;
@@ -126,10 +126,10 @@ void walk_to_search(qa::StateMachine& sm, qa::Measurements& m) {
   EXPECT_EQ(sm.state_name(r.state), "search");
   EXPECT_TRUE(sm.has_action(qa::Action::kTare));
   EXPECT_FALSE(sm.has_action(qa::Action::kRelease));
-  EXPECT_DOUBLE_EQ(sm.commands()[0].reference, 0.0004);  // held
-  EXPECT_DOUBLE_EQ(sm.commands()[1].reference, 0.0016);
+  EXPECT_DOUBLE_EQ(sm.commands()[0].reference(), 0.0004);  // held
+  EXPECT_DOUBLE_EQ(sm.commands()[1].reference(), 0.0016);
   EXPECT_EQ(sm.commands()[2].mode, qa::OutputMode::kVelocity);
-  EXPECT_DOUBLE_EQ(sm.commands()[2].reference, -0.01);
+  EXPECT_DOUBLE_EQ(sm.commands()[2].reference(), -0.01);
   EXPECT_NEAR(sm.orientation_reference().angularDistance(m.orientation), 0.0, 1e-12);
 }
 
@@ -145,8 +145,8 @@ void walk_to_centre(qa::StateMachine& sm, qa::Measurements& m) {
   EXPECT_EQ(sm.state_name(sm.update(m).state), "spiral");
   EXPECT_TRUE(sm.pattern_active());
   EXPECT_EQ(sm.commands()[2].mode, qa::OutputMode::kForce);
-  EXPECT_DOUBLE_EQ(sm.commands()[2].reference, 5.0);
-  EXPECT_DOUBLE_EQ(sm.commands()[2].gain, 2e-3);
+  EXPECT_DOUBLE_EQ(sm.commands()[2].reference(), 5.0);
+  EXPECT_DOUBLE_EQ(sm.commands()[2].gain(), 2e-3);
   EXPECT_EQ(sm.commands()[5].mode, qa::OutputMode::kFree);
   EXPECT_DOUBLE_EQ(sm.commands()[5].rate_limit, 0.2);
 
@@ -154,14 +154,14 @@ void walk_to_centre(qa::StateMachine& sm, qa::Measurements& m) {
   // point; below 3 mm it has dropped into the hole: centre.
   m.time = 3.104;
   EXPECT_FALSE(sm.update(m).entered);
-  EXPECT_GT(std::hypot(sm.commands()[0].reference - 0.0004, sm.commands()[1].reference - 0.0016), 1e-5);
+  EXPECT_GT(std::hypot(sm.commands()[0].reference() - 0.0004, sm.commands()[1].reference() - 0.0016), 1e-5);
   m.time = 3.204;
   m.outputs[2] = 0.0025;
   EXPECT_EQ(sm.state_name(sm.update(m).state), "centre");
   EXPECT_FALSE(sm.pattern_active());
   EXPECT_EQ(sm.commands()[2].mode, qa::OutputMode::kForce);
-  EXPECT_DOUBLE_EQ(sm.commands()[2].reference, 10.0);
-  EXPECT_DOUBLE_EQ(sm.commands()[2].gain, 5e-4);
+  EXPECT_DOUBLE_EQ(sm.commands()[2].reference(), 10.0);
+  EXPECT_DOUBLE_EQ(sm.commands()[2].gain(), 5e-4);
 }
 
 // reorient once centred, align once upright, release once down, pressing and flat.
@@ -183,8 +183,8 @@ void walk_to_release(qa::StateMachine& sm, qa::Measurements& m) {
   m.orientation = Eigen::Quaterniond(Eigen::AngleAxisd(0.9 * kDeg, Eigen::Vector3d(1, 1, 0).normalized()));
   EXPECT_EQ(sm.state_name(sm.update(m).state), "align");
   EXPECT_EQ(sm.commands()[3].mode, qa::OutputMode::kTorque);
-  EXPECT_DOUBLE_EQ(sm.commands()[4].gain, 0.1);
-  EXPECT_DOUBLE_EQ(sm.commands()[2].reference, 15.0);
+  EXPECT_DOUBLE_EQ(sm.commands()[4].gain(), 0.1);
+  EXPECT_DOUBLE_EQ(sm.commands()[2].reference(), 15.0);
   EXPECT_FALSE(sm.has_orientation_reference());
 
   // Fully down (z = −19.5 mm) after 0.5 s, but the head is not yet flat (|τ_xy| 0.05 N m)
@@ -202,7 +202,7 @@ void walk_to_release(qa::StateMachine& sm, qa::Measurements& m) {
   m.force.z() = 15.0;
   EXPECT_EQ(sm.state_name(sm.update(m).state), "release");
   EXPECT_TRUE(sm.has_action(qa::Action::kRelease));
-  EXPECT_DOUBLE_EQ(sm.commands()[2].reference, 0.02);
+  EXPECT_DOUBLE_EQ(sm.commands()[2].reference(), 0.02);
 }
 
 void walk_to_done(qa::StateMachine& sm, qa::Measurements& m) {
@@ -216,7 +216,7 @@ void walk_to_done(qa::StateMachine& sm, qa::Measurements& m) {
   EXPECT_EQ(sm.stop_reason(), qa::StopReason::kNone);
   for (const qa::OutputCommand& c : sm.commands()) {
     EXPECT_EQ(c.mode, qa::OutputMode::kVelocity);
-    EXPECT_EQ(c.reference, 0.0);
+    EXPECT_EQ(c.reference(), 0.0);
   }
 }
 
@@ -281,7 +281,7 @@ TEST(StateMachine, TimeoutLeadsToTheSafeStopWithReason) {
   EXPECT_DOUBLE_EQ(sm.stop_time(), 5.004);
   for (const qa::OutputCommand& c : sm.commands()) {
     EXPECT_EQ(c.mode, qa::OutputMode::kVelocity);
-    EXPECT_EQ(c.reference, 0.0);
+    EXPECT_EQ(c.reference(), 0.0);
   }
   EXPECT_EQ(sm.visit_count(), 3);
   EXPECT_NEAR(sm.time_in_state(sm.find_state("search")), 5.0, 1e-12);
@@ -355,8 +355,8 @@ TEST(StateMachine, LeafConditions) {
   m.force = Eigen::Vector3d(0, -2.1, 0);  // |F_y| > 2
   EXPECT_EQ(fire(sm, m), "two");
   EXPECT_EQ(sm.commands()[2].mode, qa::OutputMode::kTorque);
-  EXPECT_DOUBLE_EQ(sm.commands()[2].reference, 0.2);
-  EXPECT_DOUBLE_EQ(sm.commands()[2].gain, 0.01);
+  EXPECT_DOUBLE_EQ(sm.commands()[2].reference(), 0.2);
+  EXPECT_DOUBLE_EQ(sm.commands()[2].gain(), 0.01);
   m.force = Eigen::Vector3d(-3, 3, 0);  // both hold: the first listed fires
   EXPECT_EQ(fire(sm, m), "one");
 
@@ -393,8 +393,8 @@ TEST(StateMachine, OutputReachedOrientationTimeAndFlags) {
   m = sm.make_measurements();
   m.outputs << 0.0, 0.25, 0.0;
   sm.update(m);
-  EXPECT_DOUBLE_EQ(sm.commands()[1].reference, 0.25);
-  EXPECT_DOUBLE_EQ(sm.commands()[1].gain, 3.0);
+  EXPECT_DOUBLE_EQ(sm.commands()[1].reference(), 0.25);
+  EXPECT_DOUBLE_EQ(sm.commands()[1].gain(), 3.0);
 
   qa::StateMachine orient(parse(guard_task(
       "      - {when: {orientation_reached: {tolerance_deg: 2}}, next: one}\n"

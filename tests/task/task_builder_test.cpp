@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 
 namespace quatasc::task {
@@ -138,6 +139,76 @@ TEST(TaskData, SoftAndRateLimitedRowsAreGatheredApart) {
   EXPECT_EQ(data.num_active, 2);
   EXPECT_EQ(data.num_soft, 0);
   EXPECT_EQ(data.num_limited, 0);
+}
+
+TEST(TaskData, SetCommandAppliesAWholeCommandOrNothing) {
+  TaskBuilder b(test::estop_chain_builder(test::estop_case_on_table(), test::kStartAngles).build(), 6);
+  b.grasp(test::estop_grasp()).feature_output("z", "z").joint_output("q4", 3);
+  const Task task = b.build();
+  TaskData data(task);
+
+  OutputCommand force;
+  force.mode = ControlMode::kForce;
+  force.force = 5.0;
+  force.force_gain = 2e-3;
+  force.priority = 2;
+  EXPECT_EQ(force.reference(), 5.0);
+  EXPECT_EQ(force.gain(), 2e-3);
+  ASSERT_TRUE(set_command(task, data, 0, force));
+  const OutputCommand& z = data.commands[0];
+  EXPECT_EQ(z.mode, ControlMode::kForce);
+  EXPECT_EQ(z.force, 5.0);
+  EXPECT_EQ(z.force_gain, 2e-3);
+  EXPECT_EQ(z.priority, 2);
+
+  // Each broken rule leaves the command as it was.
+  auto rejected = [&](int output, OutputCommand c) {
+    const OutputCommand before = data.commands[static_cast<std::size_t>(output)];
+    EXPECT_FALSE(set_command(task, data, output, c));
+    const OutputCommand& after = data.commands[static_cast<std::size_t>(output)];
+    EXPECT_EQ(after.mode, before.mode);
+    EXPECT_EQ(after.force, before.force);
+    EXPECT_EQ(after.priority, before.priority);
+  };
+  OutputCommand bad = force;
+  bad.force = std::numeric_limits<double>::quiet_NaN();
+  rejected(0, bad);
+  bad = force;
+  bad.priority = 0;
+  rejected(0, bad);
+  bad = force;
+  bad.weight = -1.0;
+  rejected(0, bad);
+  bad = force;
+  bad.rate_limit = 0.0;
+  rejected(0, bad);
+  bad = force;
+  bad.force_gain = -1.0;
+  rejected(0, bad);
+  ASSERT_FALSE(task.supports(1, ControlMode::kForce));  // a joint output has no force mode
+  rejected(1, force);
+  EXPECT_FALSE(set_command(task, data, 7, force));
+
+  // The mode's reference and gain, and the terminal command.
+  OutputCommand c;
+  c.mode = ControlMode::kPosition;
+  c.reference() = 0.25;
+  c.position_gain = 3.0;
+  EXPECT_EQ(c.position, 0.25);
+  EXPECT_EQ(c.gain(), 3.0);
+  c.mode = ControlMode::kFree;
+  c.limit_compliance = 0.2;
+  c.reference() = 0.5;
+  EXPECT_EQ(c.force, 0.5);
+  EXPECT_EQ(c.gain(), 0.2);
+  const OutputCommand stop = OutputCommand::zero_velocity();
+  EXPECT_EQ(stop.mode, ControlMode::kVelocity);
+  EXPECT_EQ(stop.reference(), 0.0);
+  EXPECT_EQ(stop.gain(), 0.0);
+  EXPECT_EQ(stop.weight, 0.0);
+  EXPECT_TRUE(std::isinf(stop.rate_limit));
+  ASSERT_TRUE(set_command(task, data, 1, stop));
+  EXPECT_EQ(data.commands[1].mode, ControlMode::kVelocity);
 }
 
 TEST(TaskData, JointOutputsActiveRowsAndNonFiniteFallback) {

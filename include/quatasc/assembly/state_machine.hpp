@@ -23,6 +23,7 @@
 
 #include <quatasc/assembly/search_pattern.hpp>
 #include <quatasc/assembly/task_spec.hpp>
+#include <quatasc/task/task_data.hpp>
 
 #include <array>
 #include <cstdint>
@@ -75,27 +76,13 @@ enum class StopReason {
 const char* to_string(MachineStatus status);
 const char* to_string(StopReason reason);
 
-/// The command of one output in the current state, resolved to numbers.
-struct OutputCommand {
-  OutputMode mode = OutputMode::kVelocity;
-  /// SI reference: position [m | rad] (hold already captured), velocity [m/s | rad/s],
-  /// force [N], torque [N·m] (free: of its band's centre law); 0 for the position mode of an
-  /// angular-velocity output (that follows orientation_reference()).
-  double reference = 0.0;
-  /// Gain of the mode (the state's override or the output's default); 0 for velocity; free:
-  /// the compliance of its rate band's centre (0: centred on 0).
-  double gain = 0.0;
-  /// Position mode: feed-forward velocity of the reference [m/s | rad/s] (a search
-  /// pattern's path velocity); 0 otherwise.
-  double velocity = 0.0;
-  /// Weight of a soft row (OutputModeSpec::weight); 0: a hard row.
-  double weight = 0.0;
-  /// Priority level of a hard row: the state's, else the output's, else 1
-  /// (task::OutputCommand::priority).
-  int priority = 1;
-  /// Free mode: half-width of the rate band (OutputModeSpec::limit); +inf: none.
-  double rate_limit = std::numeric_limits<double>::infinity();
-};
+/// The command of one output in the current state, resolved to numbers: the task layer's
+/// type, which the assembly applies with task::set_command at a state change. Its mode's
+/// reference (OutputCommand::reference()) is in SI units, a held one already captured; an
+/// angular-velocity output in position mode has reference 0 (it follows
+/// orientation_reference()); a search pattern's outputs carry its path velocity as their
+/// position-mode feed-forward.
+using OutputCommand = task::OutputCommand;
 
 /// One stay in a state.
 struct Visit {

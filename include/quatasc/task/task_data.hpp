@@ -85,6 +85,16 @@ struct OutputCommand {
   /// further once |F − force| ≥ rate_limit / K_c, so that torque stays bounded while the
   /// output is otherwise free.
   double limit_compliance = 0.0;
+
+  /// The reference of the current mode: `position` (kPosition), `velocity` (kVelocity),
+  /// `force` (kForce, kTorque, and kFree, where it is the F_d of the band's centre law).
+  double reference() const noexcept;
+  double& reference() noexcept;
+  /// The gain of the current mode: `position_gain` (kPosition), `force_gain` (kForce,
+  /// kTorque), `limit_compliance` (kFree); 0 for kVelocity, which has none.
+  double gain() const noexcept;
+  /// The command ẏd = 0 (velocity mode, hard row of level 1, no band): a terminal state's.
+  static OutputCommand zero_velocity() noexcept;
 };
 
 /// Workspace, commands and results of a Task (allocates once in the constructor).
@@ -121,6 +131,11 @@ struct TaskData {
   Matrix6Xd Jf_inv_Jr; ///< 6 × n: χ̇f = J_f⁻¹ J_r q̇
   Matrix6d Jf_inv;     ///< J_f⁻¹ (damped near a singularity)
   Vector6d F_W_o2;     ///< measured wrench on the tool, W, at o2 [N, N m]
+  /// The same wrench as the assembly's guards read it: the force in f1's axes [N] and the
+  /// torque about f2's origin in f2's axes [N m] (for the e-stop: the hole's and the
+  /// button tip's frames).
+  Eigen::Vector3d force_f1 = Eigen::Vector3d::Zero();
+  Eigen::Vector3d torque_f2 = Eigen::Vector3d::Zero();
   /// SVD of J_f: computed only on the samples that do not take the structured inverse.
   Eigen::JacobiSVD<Matrix6d> svd;
 };
@@ -167,6 +182,11 @@ int gather_limit_rows(const TaskData& data, Eigen::Ref<Eigen::MatrixXd> C_out, E
 /// Sets an output's mode; returns false (mode unchanged) if the output does not support it
 /// or the index is out of range. Validate task files with Task::check_mode instead.
 bool set_mode(const Task& task, TaskData& data, int output, ControlMode mode);
+/// Sets an output's whole command (mode, references, gains, weight, priority, band) at
+/// once, e.g. at a state change. Returns false (command unchanged) if the output does not
+/// support the mode, the index is out of range, or a field breaks its rule above (a value
+/// not finite, a gain or compliance < 0, a weight < 0, a priority < 1, a band limit ≤ 0 or NaN).
+bool set_command(const Task& task, TaskData& data, int output, const OutputCommand& command);
 /// y_d and feed-forward ẏ_ff of position mode (scalar outputs).
 void set_position_reference(TaskData& data, int output, double position, double velocity_ff = 0.0);
 /// ẏ_d of velocity mode (also the feed-forward of angular outputs in position mode).
