@@ -373,16 +373,8 @@ bool valid_group(const TaskData& data, int group) {
 // ---------------------------------------------------------------------------------------
 // Commands
 
-double OutputCommand::reference() const noexcept {
-  switch (mode) {
-    case ControlMode::kPosition: return position;
-    case ControlMode::kVelocity: return velocity;
-    case ControlMode::kForce:
-    case ControlMode::kTorque:
-    case ControlMode::kFree: return force;
-  }
-  return force;
-}
+// One mapping from mode to field for both overloads: reading does not modify.
+double OutputCommand::reference() const noexcept { return const_cast<OutputCommand*>(this)->reference(); }
 
 double& OutputCommand::reference() noexcept {
   switch (mode) {
