@@ -9,3 +9,10 @@ target_link_libraries(quatasc-qp-microbench PRIVATE
   quatasc_solvers quatasc_robot quatasc_urdf benchmark::benchmark quatasc_warnings)
 target_compile_definitions(quatasc-qp-microbench PRIVATE
   QUATASC_BUILD_TYPE="${CMAKE_BUILD_TYPE}")
+
+# quatasc-qp-count: the same cases with no timer, for valgrind's instruction counts.
+add_executable(quatasc-qp-count
+  ${CMAKE_CURRENT_LIST_DIR}/qp_instruction_count.cpp
+  ${PROJECT_SOURCE_DIR}/tests/solvers/active_set/estop_qp.cpp)
+target_include_directories(quatasc-qp-count PRIVATE ${PROJECT_SOURCE_DIR}/tests/solvers/active_set)
+target_link_libraries(quatasc-qp-count PRIVATE quatasc_solvers quatasc_robot quatasc_urdf quatasc_warnings)

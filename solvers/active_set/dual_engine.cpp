@@ -12,10 +12,15 @@ namespace {
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
 }  // namespace
 
-void DualEngine::add_combination(const double* c, double* __restrict v) const {
+void DualEngine::add_combination(const double* c, double* v) const {
+  with_fixed_n(n_, [&](auto N) { add_combination_n<decltype(N)::value>(c, v); });
+}
+
+template <int kN>
+void DualEngine::add_combination_n(const double* c, double* __restrict v) const {
   // v += Σ_j c_j h_j, four rows per pass so that v is loaded and stored k/4 times.
   const int k = factor_.size();
-  const auto n = static_cast<std::size_t>(n_);
+  const auto n = static_cast<std::size_t>(kN > 0 ? kN : n_);
   const double* __restrict h = hs_.data();
   int j = 0;
   for (; j + 4 <= k; j += 4) {
@@ -95,7 +100,12 @@ double DualEngine::tol_feas(double b) const {
 }
 
 Violation DualEngine::most_violated(int* g_out, int* sigma_out) {
-  const int n = n_;
+  return with_fixed_n(n_, [&](auto N) { return most_violated_n<decltype(N)::value>(g_out, sigma_out); });
+}
+
+template <int kN>
+Violation DualEngine::most_violated_n(int* g_out, int* sigma_out) {
+  const int n = kN > 0 ? kN : n_;
   // Rounding in x grows with its size, so tolerances are relative to ‖x‖∞ above 1.
   x_scale_ = 0.0;
   for (int i = 0; i < n; ++i) x_scale_ = std::max(x_scale_, std::abs(x_[i]));
@@ -148,7 +158,12 @@ Violation DualEngine::most_violated(int* g_out, int* sigma_out) {
 }
 
 bool DualEngine::add_violated(int g, int sigma, bool small, bool* limit) {
-  const int n = n_;
+  return with_fixed_n(n_, [&](auto N) { return add_violated_n<decltype(N)::value>(g, sigma, small, limit); });
+}
+
+template <int kN>
+bool DualEngine::add_violated_n(int g, int sigma, bool small, bool* limit) {
+  const int n = kN > 0 ? kN : n_;
   const bool bound = is_bound(g);
   if (!bound) gather(g, sigma);
   const double b = rhs(g, sigma);
@@ -191,7 +206,7 @@ bool DualEngine::add_violated(int g, int sigma, bool small, bool* limit) {
     const double t = full ? t_full : t_partial;
     if (!dependent && t > 0.0) {
       // z = H⁻¹(n_p − N_Wᵀ r): the primal step direction.
-      std::copy(hp_.begin(), hp_.end(), z_.begin());
+      std::copy(hp_.begin(), hp_.begin() + n, z_.begin());
       for (int j = 0; j < k; ++j) w_[j] = -r_[j];
       add_combination(w_.data(), z_.data());
       for (int i = 0; i < n; ++i) x_[i] += t * z_[i];
@@ -204,7 +219,7 @@ bool DualEngine::add_violated(int g, int sigma, bool small, bool* limit) {
     if (full) {
       factor_.append(l_.data(), pivot);
       min_pivot_ratio_ = std::min(min_pivot_ratio_, pivot / nphp);
-      std::copy(hp_.begin(), hp_.end(), &hs_[static_cast<std::size_t>(k) * n]);
+      std::copy(hp_.begin(), hp_.begin() + n, &hs_[static_cast<std::size_t>(k) * n]);
       act_idx_[k] = g;
       act_side_[k] = static_cast<std::int8_t>(sigma);
       u_[k] = u_p;

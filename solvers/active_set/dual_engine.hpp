@@ -15,22 +15,41 @@
 #include "gram_factor.hpp"
 
 #include <cstdint>
+#include <type_traits>
 #include <vector>
 
 namespace quatasc::solvers::detail {
 
 // Two partial sums halve the dependency chain of the short dot products that dominate
 // at the controller's sizes.
-inline double dot(const double* a, const double* b, int n) {
+/// a·b of length kN when kN > 0 (fixed at compile time: the loop unrolls), else n. The
+/// order of the additions, and so the result, is the same either way.
+template <int kN>
+inline double dot_n(const double* a, const double* b, int n) {
+  const int len = kN > 0 ? kN : n;
   double s0 = 0.0, s1 = 0.0;
   int i = 0;
-  for (; i + 2 <= n; i += 2) {
+  for (; i + 2 <= len; i += 2) {
     s0 += a[i] * b[i];
     s1 += a[i + 1] * b[i + 1];
   }
-  if (i < n) s0 += a[i] * b[i];
+  if (i < len) s0 += a[i] * b[i];
   return s0 + s1;
 }
+
+/// Calls f(std::integral_constant<int, N>) with N = n for the robots' sizes (6 and 7
+/// joints), else N = 0 (dynamic): the engine's hot loops are compiled for those sizes.
+template <class F>
+inline decltype(auto) with_fixed_n(int n, F&& f) {
+  switch (n) {
+    case 6: return f(std::integral_constant<int, 6>{});
+    case 7: return f(std::integral_constant<int, 7>{});
+    default: return f(std::integral_constant<int, 0>{});
+  }
+}
+
+/// a·b of length n.
+inline double dot(const double* a, const double* b, int n) { return dot_n<0>(a, b, n); }
 
 /// Result of the dual iteration.
 enum class DualResult : std::uint8_t { kOptimal, kInfeasible, kIterationLimit };
@@ -148,6 +167,9 @@ class DualEngine {
   /// add_equalities() for a diagonal H with n_eq ≤ n: the Gram matrix in one pass over A,
   /// then its LDLᵀ. Returns true if a dependent row was skipped.
   bool add_equalities_diagonal();
+  /// Its body, with n fixed at compile time when kN > 0 (the robots' 6 and 7 joints).
+  template <int kN>
+  bool add_equalities_diagonal_n();
   /// Appends (g, σ) to the factor without a step if independent. Returns false if dependent.
   bool append_no_step(int g, int sigma);
   /// v ← H⁻¹ v with the Cholesky factor; v[0..start) must be zero.
@@ -156,6 +178,8 @@ class DualEngine {
   int most_negative_multiplier() const;
   /// v += Σ_j c_j h_j over the working set.
   void add_combination(const double* c, double* v) const;
+  template <int kN>
+  void add_combination_n(const double* c, double* v) const;
   /// Multipliers of the working set from the factor and x = x₀ + Σ u_j h_j.
   void solve_multipliers();
   /// One step of iterative refinement with the true residuals of the working set.
@@ -164,10 +188,14 @@ class DualEngine {
   /// Most violated inactive inequality side: beyond the tolerance if any, else the most
   /// violated beyond kTightFactor × tolerance (not marked in skip_).
   Violation most_violated(int* g, int* sigma);
+  template <int kN>
+  Violation most_violated_n(int* g, int* sigma);
   /// The GI inner loop for violated constraint (g, σ): partial steps (drops) until the
   /// full step adds it. Returns false if the problem is infeasible. With `small` (a
   /// violation below the tolerance), a dependent row is marked in skip_ and left out.
   bool add_violated(int g, int sigma, bool small, bool* limit);
+  template <int kN>
+  bool add_violated_n(int g, int sigma, bool small, bool* limit);
   /// Violation tolerance of a (normalised) row with right-hand side b.
   double tol_feas(double b) const;
 

@@ -154,7 +154,16 @@ bool DualEngine::append_no_step(int g, int sigma) {
 }
 
 bool DualEngine::add_equalities_diagonal() {
-  const int n = n_, m = n_eq_;
+  switch (n_) {
+    case 6: return add_equalities_diagonal_n<6>();
+    case 7: return add_equalities_diagonal_n<7>();
+    default: return add_equalities_diagonal_n<0>();
+  }
+}
+
+template <int kN>
+bool DualEngine::add_equalities_diagonal_n() {
+  const int n = kN > 0 ? kN : n_, m = n_eq_;
   const auto un = static_cast<std::size_t>(n);
   const auto um = static_cast<std::size_t>(m);
   double* G = gram_.data();  // m×m row-major, lower triangle
@@ -162,18 +171,21 @@ bool DualEngine::add_equalities_diagonal() {
   // then G = A D⁻¹ Aᵀ as independent dot products held in registers.
   double* __restrict arow = arow_.data();
   double* __restrict hs = hs_.data();
-  for (int c = 0; c < n; ++c) {
-    const double* Ac = A_ + static_cast<std::size_t>(c) * um;
-    const double dc = inv_d_[c];
-    for (int i = 0; i < m; ++i) {
-      arow[static_cast<std::size_t>(i) * un + static_cast<std::size_t>(c)] = Ac[i];
-      hs[static_cast<std::size_t>(i) * un + static_cast<std::size_t>(c)] = Ac[i] * dc;
+  // Row by row, so that the inner loop has the (fixed) length n and unrolls.
+  const double* __restrict inv_d = inv_d_.data();
+  for (int i = 0; i < m; ++i) {
+    double* __restrict ai = arow + static_cast<std::size_t>(i) * un;
+    double* __restrict hi = hs + static_cast<std::size_t>(i) * un;
+    for (int c = 0; c < n; ++c) {
+      const double a = A_[static_cast<std::size_t>(c) * um + static_cast<std::size_t>(i)];
+      ai[c] = a;
+      hi[c] = a * inv_d[c];
     }
   }
   for (int i = 0; i < m; ++i) {
     const double* hi = hs + static_cast<std::size_t>(i) * un;
     double* Gi = G + static_cast<std::size_t>(i) * um;
-    for (int j = 0; j <= i; ++j) Gi[j] = dot(hi, arow + static_cast<std::size_t>(j) * un, n);
+    for (int j = 0; j <= i; ++j) Gi[j] = dot_n<kN>(hi, arow + static_cast<std::size_t>(j) * un, n);
   }
   // Factor row by row; a row whose pivot vanishes depends on the rows before it and is
   // left out (its h row is overwritten by the next accepted one).
