@@ -17,7 +17,9 @@ namespace {
 
 // v·0 is NaN exactly when v is ±inf or NaN, and a sum stays NaN: one branch for a whole
 // array instead of one per entry (four sums, so the adds do not wait on each other).
-inline bool all_finite(const double* v, Eigen::Index size) {
+// Σ vᵢ·0: 0 if every entry is finite, NaN otherwise (±inf·0 = NaN), with no branch per
+// entry; four partial sums in registers.
+inline double finite_test(const double* v, Eigen::Index size) {
   double a0 = 0.0, a1 = 0.0, a2 = 0.0, a3 = 0.0;
   Eigen::Index i = 0;
   for (; i + 4 <= size; i += 4) {
@@ -27,17 +29,20 @@ inline bool all_finite(const double* v, Eigen::Index size) {
     a3 += v[i + 3] * 0.0;
   }
   for (; i < size; ++i) a0 += v[i] * 0.0;
-  return (a0 + a1) + (a2 + a3) == 0.0;
+  return (a0 + a1) + (a2 + a3);
 }
 
 // Bounds may be infinite but not NaN; a lower bound of +inf or an upper bound of −inf
 // can never hold.
 enum class BoundCheck { kOk, kNaN, kImpossible };
-inline BoundCheck check_bounds(const double* lo, const double* hi, Eigen::Index size) {
+template <int kN = 0>
+inline BoundCheck check_bounds(const double* lo, const double* hi, Eigen::Index n) {
   // Branch-free pass first (the common case is that all is well), details only if not.
+  // kN > 0: the size fixed at compile time (the bounds of x, n = 6 or 7).
+  const Eigen::Index size = kN > 0 ? kN : n;
+  // A usable side is below +inf (lower) or above −inf (upper); NaN fails both tests.
   bool bad = false;
-  for (Eigen::Index i = 0; i < size; ++i)
-    bad |= (lo[i] != lo[i]) | (hi[i] != hi[i]) | (lo[i] == qp::kInf) | (hi[i] == -qp::kInf);
+  for (Eigen::Index i = 0; i < size; ++i) bad |= !(lo[i] < qp::kInf) | !(hi[i] > -qp::kInf);
   if (!bad) return BoundCheck::kOk;
   for (Eigen::Index i = 0; i < size; ++i)
     if (std::isnan(lo[i]) || std::isnan(hi[i])) return BoundCheck::kNaN;
@@ -161,15 +166,18 @@ Status ActiveSetSolver::solve(const qp::Problem& p, const qp::Solution* warm_sta
   }
 
   const bool diagonal_hint = p.hessian_is_diagonal;
-  bool finite = all_finite(p.g.data(), n) && all_finite(p.A_eq.data(), p.A_eq.size()) &&
-                all_finite(p.b_eq.data(), p.b_eq.size()) && all_finite(p.C.data(), p.C.size());
+  double test = finite_test(p.g.data(), n) + finite_test(p.A_eq.data(), p.A_eq.size()) +
+                finite_test(p.b_eq.data(), p.b_eq.size()) + finite_test(p.C.data(), p.C.size());
   if (diagonal_hint) {
-    for (int i = 0; i < n; ++i) finite = finite && std::isfinite(p.H(i, i));
+    const double* H = p.H.data();
+    for (int i = 0; i < n; ++i) test += H[static_cast<std::size_t>(i) * static_cast<std::size_t>(n + 1)] * 0.0;
   } else {
-    finite = finite && all_finite(p.H.data(), p.H.size());
+    test += finite_test(p.H.data(), p.H.size());
   }
+  const bool finite = test == 0.0;
   const BoundCheck bc = check_bounds(p.l_c.data(), p.u_c.data(), n_ineq);
-  const BoundCheck bb = check_bounds(p.l.data(), p.u.data(), n);
+  const BoundCheck bb =
+      detail::with_fixed_n(n, [&](auto N) { return check_bounds<decltype(N)::value>(p.l.data(), p.u.data(), n); });
   if (!finite || bc == BoundCheck::kNaN || bb == BoundCheck::kNaN) return fail(s, Status::kNumericalError);
   if (bc == BoundCheck::kImpossible || bb == BoundCheck::kImpossible) return fail(s, Status::kInfeasible);
 
@@ -215,8 +223,13 @@ void ActiveSetSolver::write_solution(const qp::Problem& p, qp::Solution& s) {
 }
 
 void ActiveSetSolver::write_point(const qp::Problem& p, qp::Solution& s) const {
+  detail::with_fixed_n(dims_.n, [&](auto N) { write_point_n<decltype(N)::value>(p, s); });
+}
+
+template <int kN>
+void ActiveSetSolver::write_point_n(const qp::Problem& p, qp::Solution& s) const {
   const detail::DualEngine& e = *engine_;
-  const int n = dims_.n, n_eq = dims_.n_eq, n_ineq = dims_.n_ineq;
+  const int n = kN > 0 ? kN : dims_.n, n_eq = dims_.n_eq, n_ineq = dims_.n_ineq;
   const double* x = e.x();
   double* sx = s.x.data();
   double* y = s.y_eq.data();

@@ -107,6 +107,8 @@ class ActiveSetSolver final : public qp::Solver {
   void write_solution(const qp::Problem& problem, qp::Solution& solution);
   /// x, the multipliers and the active sets from the engine's working set.
   void write_point(const qp::Problem& problem, qp::Solution& solution) const;
+  template <int kN>
+  void write_point_n(const qp::Problem& problem, qp::Solution& solution) const;
   /// Objective, primal and dual residuals of solution (one pass over H, A_eq and C).
   void write_residuals(const qp::Problem& problem, qp::Solution& solution);
 

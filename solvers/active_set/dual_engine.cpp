@@ -39,15 +39,20 @@ void DualEngine::add_combination_n(const double* c, double* __restrict v) const 
 }
 
 void DualEngine::solve_multipliers() {
+  with_fixed_n(n_, [&](auto N) { solve_multipliers_n<decltype(N)::value>(); });
+}
+
+template <int kN>
+void DualEngine::solve_multipliers_n() {
   const int k = factor_.size();
-  const int n = n_;
+  const int n = kN > 0 ? kN : n_;
   // b_j − n_jᵀx₀ = b_j + h_jᵀg, which needs no access to the (strided) normal.
   for (int j = 0; j < k; ++j) u_[j] = rhs(act_idx_[j], act_side_[j]);
   if (!g_zero_)
-    for (int j = 0; j < k; ++j) u_[j] += dot(&hs_[static_cast<std::size_t>(j) * n], g_, n);
+    for (int j = 0; j < k; ++j) u_[j] += dot_n<kN>(&hs_[static_cast<std::size_t>(j) * n], g_, n);
   factor_.solve(u_.data());
-  std::copy(x0_.begin(), x0_.end(), x_.begin());
-  add_combination(u_.data(), x_.data());
+  std::copy(x0_.begin(), x0_.begin() + n, x_.begin());
+  add_combination_n<kN>(u_.data(), x_.data());
   exact_ = true;
   steps_since_exact_ = 0;
 }
@@ -106,14 +111,19 @@ Violation DualEngine::most_violated(int* g_out, int* sigma_out) {
 template <int kN>
 Violation DualEngine::most_violated_n(int* g_out, int* sigma_out) {
   const int n = kN > 0 ? kN : n_;
-  // Rounding in x grows with its size, so tolerances are relative to ‖x‖∞ above 1.
-  x_scale_ = 0.0;
-  for (int i = 0; i < n; ++i) x_scale_ = std::max(x_scale_, std::abs(x_[i]));
   double best = 0.0, best_tight = 0.0;
   int g_tight = -1, sigma_tight = 0;
   bool found = false;
+  bool scaled = false;
   auto consider = [&](double violation, double bound, int g, int sigma) {
     if (!(violation > 0.0)) return;  // the common case, and NaN-safe
+    if (!scaled) {
+      // Rounding in x grows with its size, so tolerances are relative to ‖x‖∞ above 1
+      // (needed only once some row is violated at all).
+      x_scale_ = 0.0;
+      for (int i = 0; i < n; ++i) x_scale_ = std::max(x_scale_, std::abs(x_[i]));
+      scaled = true;
+    }
     const double tol = tol_feas(bound);
     if (violation > tol) {
       if (violation > best) {
@@ -208,7 +218,7 @@ bool DualEngine::add_violated_n(int g, int sigma, bool small, bool* limit) {
       // z = H⁻¹(n_p − N_Wᵀ r): the primal step direction.
       std::copy(hp_.begin(), hp_.begin() + n, z_.begin());
       for (int j = 0; j < k; ++j) w_[j] = -r_[j];
-      add_combination(w_.data(), z_.data());
+      add_combination_n<kN>(w_.data(), z_.data());
       for (int i = 0; i < n; ++i) x_[i] += t * z_[i];
     }
     for (int j = 0; j < k; ++j) u_[j] -= t * r_[j];

@@ -77,6 +77,8 @@ class DualEngine {
   /// Loads the problem's data (pointers only) and factors H. Returns false if H is not
   /// positive definite (pivot ≤ 0). `diagonal`: use only H's diagonal.
   bool load(const qp::Problem& problem, bool diagonal);
+  template <int kN>
+  bool load_n(const qp::Problem& problem, bool diagonal);
 
   /// Adds the equality rows, skipping rows dependent on the previous ones, and (if
   /// `solve_now`) solves for x. Returns false if a skipped row is inconsistent with the
@@ -182,6 +184,8 @@ class DualEngine {
   void add_combination_n(const double* c, double* v) const;
   /// Multipliers of the working set from the factor and x = x₀ + Σ u_j h_j.
   void solve_multipliers();
+  template <int kN>
+  void solve_multipliers_n();
   /// One step of iterative refinement with the true residuals of the working set.
   void refine();
   void drop(int j);
@@ -228,7 +232,7 @@ class DualEngine {
   std::vector<double> gram_;   ///< A_eq D⁻¹ A_eqᵀ (n_eq × n_eq, diagonal-H equality phase)
   std::vector<double> cx_;     ///< C x (n_ineq)
   std::vector<double> cnorm_;  ///< 1/‖c_i‖ of the C rows (1 for a zero row)
-  double x_scale_ = 1.0;       ///< ‖x‖∞ at the last violation check
+  double x_scale_ = 1.0;       ///< ‖x‖∞ for tol_feas(), set where a violation is judged
   GramFactor factor_;
   int iterations_ = 0;
   int max_iterations_ = 0;

@@ -40,6 +40,11 @@ void DualEngine::set_tolerances(const DualTolerances& t) {
 }
 
 bool DualEngine::load(const qp::Problem& p, bool diagonal) {
+  return with_fixed_n(n_, [&](auto N) { return load_n<decltype(N)::value>(p, diagonal); });
+}
+
+template <int kN>
+bool DualEngine::load_n(const qp::Problem& p, bool diagonal) {
   H_ = p.H.data();
   g_ = p.g.data();
   A_ = p.A_eq.data();
@@ -50,7 +55,7 @@ bool DualEngine::load(const qp::Problem& p, bool diagonal) {
   lb_ = p.l.data();
   ub_ = p.u.data();
   diagonal_ = diagonal;
-  const int n = n_;
+  const int n = kN > 0 ? kN : n_;
   if (diagonal) {
     // The weighting rarely changes between samples: reuse 1/H_ii when the diagonal is
     // bit-for-bit the previous one (saves n divisions).
@@ -106,7 +111,7 @@ bool DualEngine::load(const qp::Problem& p, bool diagonal) {
   factor_.clear();
   std::fill(state_.begin(), state_.end(), std::int8_t{0});
   std::fill(skip_.begin(), skip_.end(), std::int8_t{0});
-  std::copy(x0_.begin(), x0_.end(), x_.begin());
+  std::copy(x0_.begin(), x0_.begin() + n, x_.begin());
   iterations_ = 0;
   exact_ = true;  // x = x₀ is the optimum of the empty working set
   steps_since_exact_ = 0;
@@ -193,9 +198,15 @@ bool DualEngine::add_equalities_diagonal_n() {
   for (int i = 0; i < m; ++i) {
     const int k = factor_.size();
     double* Gi = G + static_cast<std::size_t>(i) * um;
-    for (int j = 0; j < k; ++j) w_[j] = Gi[act_idx_[j]];
+    // The cross products with the accepted rows; while none was skipped (k == i) they are
+    // Gi[0..k) itself, which forward() may overwrite (Gi[i] is read first, G not again).
+    double* w = Gi;
+    if (k != i) {
+      for (int j = 0; j < k; ++j) w_[j] = Gi[act_idx_[j]];
+      w = w_.data();
+    }
     const double nphp = Gi[i];
-    const double pivot = nphp - factor_.forward(w_.data(), factor_.next_row());
+    const double pivot = nphp - factor_.forward(w, factor_.next_row());
     if (!(pivot > tol_.dependence * nphp)) {
       any_skipped = true;
       continue;
