@@ -2,16 +2,20 @@
 // loop closure, constraint rows, weighting, QP) per solver, of the same step split into its
 // phases (BM_ControllerPhases: FK/Jacobian, loop closure, rows, weighting, QP fill, QP
 // solve, whole), of the loop closure alone, and of one physics sub-step of the e-stop
-// scene; the hierarchical controller (priorities, issue 15) with one and two levels. Each
-// call is timed on its own and the median, p99 and max are reported as
-// counters (µs), with the build type in the context.
+// scene; the hierarchical controller (priorities, issue 15) with one and two levels, with
+// the null-space path (as assembly::hierarchy_factory makes it) and as the plain cascade,
+// its phases with the time of every level (HierarchySolution::level_solve_us). Each call is
+// timed on its own and the median, p99 and max are reported as counters (µs), with the
+// build type in the context.
 
 #include <quatasc/assembly/task_compiler.hpp>
 #include <quatasc/assembly/task_file.hpp>
 #include <quatasc/assembly/runner.hpp>
 #include <quatasc/controller/controller.hpp>
+#include <quatasc/controller/hierarchy_backend.hpp>
 #include <quatasc/robot/urdf.hpp>
 #include <quatasc/sim/estop_scene.hpp>
+#include <quatasc/solvers/hierarchy/hierarchy_solver.hpp>
 #include <quatasc/solvers/registry/registry.hpp>
 #include "program_version.hpp"
 
@@ -72,16 +76,24 @@ double median(std::vector<double>& v) {
   return v[v.size() / 2];
 }
 
+// How a hierarchical controller solves: as the task files' controllers do (the null-space
+// path first, assembly::hierarchy_factory), or always by the cascade of QPs.
+enum class Path { kNullSpace, kCascade };
+
 // State 1 of the task: every output position-controlled at its current value. levels > 0:
 // the hierarchical controller (issue 15) on the cascade of `solver`, with every output on
 // level 1, or with levels = 2 the orientation outputs wx, wy on level 2.
 controller::Controller make_controller(const std::string& solver, controller::Weighting weighting, bool time_phases,
-                                       int levels = 0) {
+                                       int levels = 0, Path path = Path::kNullSpace) {
   Setup& s = setup();
   controller::ControllerSettings settings;
   settings.time_phases = time_phases;
   settings.priority_levels = levels;
-  if (levels > 0) settings.make_hierarchy = assembly::hierarchy_factory(solver);
+  if (levels > 0 && path == Path::kNullSpace) settings.make_hierarchy = assembly::hierarchy_factory(solver);
+  if (levels > 0 && path == Path::kCascade)
+    settings.make_hierarchy = [solver]() -> std::unique_ptr<controller::HierarchyBackend> {
+      return std::make_unique<controller::HierarchyBackendOf<solvers::HierarchySolver>>(solver);
+    };
   controller::Controller ctrl(s.model, s.make_task(), controller::WeightingMatrix(s.model, weighting),
                               [solver] { return solvers::make(solver); }, settings);
   ctrl.measure(s.spec.robot.initial_q, Vector6d::Zero());
@@ -93,9 +105,9 @@ controller::Controller make_controller(const std::string& solver, controller::We
 }
 
 void BM_ControllerStep(benchmark::State& state, const std::string& solver, controller::Weighting weighting,
-                       int levels = 0) {
+                       int levels = 0, Path path = Path::kNullSpace) {
   Setup& s = setup();
-  controller::Controller ctrl = make_controller(solver, weighting, false, levels);
+  controller::Controller ctrl = make_controller(solver, weighting, false, levels, path);
   std::vector<double> us;
   us.reserve(1 << 20);
   std::size_t k = 0;
@@ -115,17 +127,23 @@ void BM_ControllerStep(benchmark::State& state, const std::string& solver, contr
 // The same step with ControllerSettings::time_phases: the median of every phase
 // (FK/Jacobian, loop closure, rows, weighting, QP fill, QP solve) as counters, and the
 // median of the whole update() with the phase clocks running (whole_us; the untimed step
-// is BM_ControllerStep).
+// is BM_ControllerStep). A hierarchical controller adds the median time of each level
+// (level1_us, level2_us, …, final_us: HierarchySolution::level_solve_us, over the samples
+// that reached it), of the null-space path's attempt (null_space_us), the share of samples
+// it answered (null_space_share) and the mean QP solves per sample (qp_solves).
 void BM_ControllerPhases(benchmark::State& state, const std::string& solver, controller::Weighting weighting,
-                         int levels = 0) {
+                         int levels = 0, Path path = Path::kNullSpace) {
   Setup& s = setup();
-  controller::Controller ctrl = make_controller(solver, weighting, true, levels);
+  controller::Controller ctrl = make_controller(solver, weighting, true, levels, path);
   constexpr std::size_t kPhases = 6;
   std::array<std::vector<double>, kPhases> phase_us;
-  std::vector<double> whole_us;
+  std::vector<std::vector<double>> level_us(static_cast<std::size_t>(levels > 0 ? levels + 1 : 0));
+  std::vector<double> whole_us, null_space_us;
   for (auto& v : phase_us) v.reserve(1 << 18);
+  for (auto& v : level_us) v.reserve(1 << 18);
   whole_us.reserve(1 << 18);
-  std::size_t k = 0;
+  null_space_us.reserve(1 << 18);
+  std::size_t k = 0, answered = 0, samples = 0, qp_solves = 0;
   for (auto _ : state) {
     state.PauseTiming();
     const Eigen::VectorXd q = trajectory(s.spec.robot.initial_q, k++);
@@ -140,11 +158,27 @@ void BM_ControllerPhases(benchmark::State& state, const std::string& solver, con
     const std::array<double, kPhases> values{
         {p.kinematics_us, p.loop_closure_us, p.rows_us, p.weighting_us, p.qp_fill_us, p.qp_solve_us}};
     for (std::size_t i = 0; i < kPhases; ++i) phase_us[i].push_back(values[i]);
+    if (const qp::HierarchySolution* h = ctrl.last_hierarchy_solution()) {
+      ++samples;
+      answered += h->null_space_path ? 1 : 0;
+      qp_solves += static_cast<std::size_t>(h->qp_solves);
+      if (path == Path::kNullSpace) null_space_us.push_back(h->null_space_us);
+      for (std::size_t l = 0; l < level_us.size() && static_cast<Eigen::Index>(l) < h->level_solve_us.size(); ++l)
+        if (h->level_solve_us[static_cast<Eigen::Index>(l)] > 0.0) level_us[l].push_back(h->level_solve_us[static_cast<Eigen::Index>(l)]);
+    }
   }
   const std::array<const char*, kPhases> names{
       {"fk_jacobian_us", "loop_closure_us", "rows_us", "weighting_us", "qp_fill_us", "qp_solve_us"}};
   for (std::size_t i = 0; i < kPhases; ++i) state.counters[names[i]] = median(phase_us[i]);
   state.counters["whole_us"] = median(whole_us);
+  for (std::size_t l = 0; l < level_us.size(); ++l)
+    state.counters[l + 1 == level_us.size() ? std::string("final_us") : "level" + std::to_string(l + 1) + "_us"] =
+        median(level_us[l]);
+  if (samples > 0) {
+    if (path == Path::kNullSpace) state.counters["null_space_us"] = median(null_space_us);
+    state.counters["null_space_share"] = static_cast<double>(answered) / static_cast<double>(samples);
+    state.counters["qp_solves"] = static_cast<double>(qp_solves) / static_cast<double>(samples);
+  }
 }
 
 void BM_LoopClosure(benchmark::State& state) {
@@ -196,7 +230,7 @@ void BM_PhysicsSubstep(benchmark::State& state) {
 // inertia weighting too; a backend that is not real-time safe (ipopt) runs 300 iterations.
 void register_controller_benchmarks() {
   for (const solvers::Backend& b : solvers::backends()) {
-    const bool real_time = b.make()->capabilities().real_time_safe;
+    const bool real_time = solvers::make(b.name)->capabilities().real_time_safe;
     for (const controller::Weighting w : {controller::Weighting::kPaper, controller::Weighting::kInertia}) {
       if (w == controller::Weighting::kInertia && (!real_time || b.name == "pinv")) continue;
       const std::string suffix = b.name + (w == controller::Weighting::kInertia ? "_inertia" : "");
@@ -211,17 +245,20 @@ void register_controller_benchmarks() {
   }
 }
 
-// The hierarchical controller on active_set (the real-time cascade): one and two levels.
+// The hierarchical controller on active_set (the real-time cascade): one and two levels,
+// with the null-space path (the default of task files) and without it (`_cascade`).
 void register_hierarchy_benchmarks() {
-  for (const int levels : {1, 2}) {
-    const std::string suffix = "active_set_levels" + std::to_string(levels);
-    benchmark::RegisterBenchmark(("BM_ControllerStep/" + suffix).c_str(), [levels](benchmark::State& st) {
-      BM_ControllerStep(st, "active_set", controller::Weighting::kPaper, levels);
-    });
-    benchmark::RegisterBenchmark(("BM_ControllerPhases/" + suffix).c_str(), [levels](benchmark::State& st) {
-      BM_ControllerPhases(st, "active_set", controller::Weighting::kPaper, levels);
-    });
-  }
+  for (const Path path : {Path::kNullSpace, Path::kCascade})
+    for (const int levels : {1, 2}) {
+      const std::string suffix =
+          "active_set_levels" + std::to_string(levels) + (path == Path::kCascade ? "_cascade" : "");
+      benchmark::RegisterBenchmark(("BM_ControllerStep/" + suffix).c_str(), [levels, path](benchmark::State& st) {
+        BM_ControllerStep(st, "active_set", controller::Weighting::kPaper, levels, path);
+      });
+      benchmark::RegisterBenchmark(("BM_ControllerPhases/" + suffix).c_str(), [levels, path](benchmark::State& st) {
+        BM_ControllerPhases(st, "active_set", controller::Weighting::kPaper, levels, path);
+      });
+    }
 }
 
 BENCHMARK(BM_LoopClosure);

@@ -26,6 +26,7 @@ endif()
 quatasc_add_library(quatasc_solvers solvers
   SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/registry/registry.cpp
           ${CMAKE_CURRENT_SOURCE_DIR}/hierarchy/hierarchy_solver.cpp
+          ${CMAKE_CURRENT_SOURCE_DIR}/hierarchy/null_space_path.cpp
   PUBLIC_DEPS ${QUATASC_BACKENDS})
 if(QUATASC_WITH_IPOPT)
   target_compile_definitions(quatasc_solvers PRIVATE QUATASC_WITH_IPOPT=1)

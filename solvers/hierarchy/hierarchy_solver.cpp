@@ -1,8 +1,10 @@
 #include <quatasc/solvers/hierarchy/hierarchy_solver.hpp>
 
+#include <quatasc/solvers/hierarchy/null_space_path.hpp>
 #include <quatasc/solvers/registry/registry.hpp>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <stdexcept>
 
@@ -39,6 +41,7 @@ HierarchySolver::HierarchySolver(const std::string& backend, const HierarchySett
                      : backend == "ipopt"            ? 0.0
                                                      : kDefaultProximalWeight;
   face_as_equalities_ = backend == "ipopt";
+  if (settings.null_space_path) null_space_ = std::make_unique<detail::NullSpacePath>();
 }
 
 HierarchySolver::~HierarchySolver() = default;
@@ -84,6 +87,7 @@ void HierarchySolver::setup(const qp::HierarchyDimensions& dims) {
   x_.setZero(dims.n);
   x_start_.setZero(dims.n);
   Hx_.setZero(dims.n);
+  if (null_space_) null_space_->setup(dims);
   is_setup_ = true;
 }
 
@@ -273,18 +277,34 @@ Status HierarchySolver::solve_level(const qp::Hierarchy& h, int k, qp::Hierarchy
 Status HierarchySolver::solve(const qp::Hierarchy& h, qp::HierarchySolution& s) noexcept {
   s.qp_solves = 0;
   s.relaxation_retries = 0;
+  s.null_space_path = false;
+  s.null_space_us = 0.0;
+  s.level_solve_us.setZero();
   if (!is_setup_ || !sizes_match(h, s)) {
     if (s.x.size() == dims_.n) s.x.setZero();
     s.level_residuals.setZero();
     return finish(h, s, Status::kInvalidInput, -1);
   }
   const int K = levels();
+  const bool timed = settings_.time_levels && s.level_solve_us.size() == K + 1;
+  if (null_space_) {
+    const auto t0 = std::chrono::steady_clock::now();
+    s.null_space_path = null_space_->solve(h, s.x, timed ? &s.level_solve_us : nullptr);
+    if (timed) s.null_space_us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
+    if (s.null_space_path) {
+      x_ = s.x;  // the next cascade's first proximal centre
+      return finish(h, s, Status::kSolved, -1);
+    }
+    if (timed) s.level_solve_us.setZero();
+  }
   // The centre of the first proximal iteration: the last answer (warm) or 0.
   if (!settings_.warm_start) x_.setZero();
   Status overall = Status::kSolved;
   int failed = -1;
   for (int k = 1; k <= K + 1; ++k) {
+    const auto t0 = timed ? std::chrono::steady_clock::now() : std::chrono::steady_clock::time_point{};
     const Status status = solve_level(h, k, s);
+    if (timed) s.level_solve_us[k - 1] = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
     if (status == Status::kIterationLimit) {
       if (failed < 0) failed = k;
       overall = Status::kIterationLimit;

@@ -64,6 +64,15 @@
 /// the level (K + 1 = the final regularisation). Except for kIterationLimit, a failure
 /// returns x = 0 (the controller's hold) with the level residuals of x = 0.
 ///
+/// The null-space path (HierarchySettings::null_space_path, off by default; the controller
+/// turns it on): before the cascade, the lexicographic optimum of the equality rows alone is
+/// computed by a null-space method (null_space_path.hpp) and returned when every inequality
+/// part holds at it, which makes it the exact optimum of the whole hierarchy (the proof is in
+/// that header); otherwise the cascade solves as above. The e-stop's priority levels are
+/// equalities with the bounds inactive in almost every sample, so it answers them without a
+/// QP. HierarchySolution::null_space_path says which answered; level_problem() and
+/// level_solution() then still hold the cascade's last solve, not this one.
+///
 /// Allocation: the constructor and setup() allocate (backends, level problems); solve()
 /// allocates nothing when the backend's solve() does not (active_set) and never throws.
 
@@ -76,6 +85,10 @@
 #include <vector>
 
 namespace quatasc::solvers {
+
+namespace detail {
+class NullSpacePath;
+}  // namespace detail
 
 /// Settings of the cascade.
 struct HierarchySettings {
@@ -96,6 +109,11 @@ struct HierarchySettings {
   int relaxation_retries = 2;
   /// Pass each level's previous solve to the backend as its warm start.
   bool warm_start = true;
+  /// Try the null-space path first (see the file comment). Off by default so that the
+  /// cascade's own tests and level_problem() describe every solve.
+  bool null_space_path = false;
+  /// Record HierarchySolution::level_solve_us (two clock reads per level).
+  bool time_levels = true;
   /// Settings of every level's backend (solvers::make(backend, backend_settings)), checked by
   /// the constructor.
   qp::SolverSettings backend_settings;
@@ -161,6 +179,7 @@ class HierarchySolver {
   qp::HierarchyDimensions dims_;
   bool is_setup_ = false;
   std::vector<Level> levels_;  // K soft levels, then the final regularisation
+  std::unique_ptr<detail::NullSpacePath> null_space_;  // with settings_.null_space_path
   Eigen::VectorXd slack_;      // m: s_i* of the levels solved so far
   Eigen::VectorXd relax_;      // m: δ_i
   Eigen::VectorXd value_;      // m: a_iᵀx at the solution of the row's level

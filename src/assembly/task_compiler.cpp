@@ -262,8 +262,12 @@ int priority_levels(const TaskSpec& spec) {
 }
 
 controller::HierarchyFactory hierarchy_factory(const std::string& backend) {
-  return [backend]() -> std::unique_ptr<controller::HierarchyBackend> {
-    return std::make_unique<controller::HierarchyBackendOf<solvers::HierarchySolver>>(backend);
+  // The null-space path answers the samples whose priority levels are equalities with the
+  // limits inactive without a QP, exactly (solvers/hierarchy/hierarchy_solver.hpp).
+  solvers::HierarchySettings settings;
+  settings.null_space_path = true;
+  return [backend, settings]() -> std::unique_ptr<controller::HierarchyBackend> {
+    return std::make_unique<controller::HierarchyBackendOf<solvers::HierarchySolver>>(backend, settings);
   };
 }
 

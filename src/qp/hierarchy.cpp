@@ -56,6 +56,9 @@ void HierarchySolution::resize(const HierarchyDimensions& d) {
   qp_solves = 0;
   relaxation_retries = 0;
   objective = 0.0;
+  null_space_path = false;
+  level_solve_us.setZero(d.levels() + 1);
+  null_space_us = 0.0;
 }
 
 }  // namespace quatasc::qp

@@ -89,7 +89,8 @@ TaskSpec with_redundancy(TaskSpec spec, const std::vector<std::string>& criteria
 int priority_levels(const TaskSpec& spec);
 
 /// A factory of solvers::HierarchySolver cascades on the registry backend `backend`
-/// (active_set or ipopt); the name is checked when the factory is called.
+/// (active_set or ipopt), with the null-space path on (HierarchySettings::null_space_path);
+/// the name is checked when the factory is called.
 controller::HierarchyFactory hierarchy_factory(const std::string& backend);
 
 }  // namespace quatasc::assembly

@@ -90,6 +90,17 @@ struct HierarchySolution {
   int qp_solves = 0;   ///< backend solves of this call (levels × proximal passes + 1, + retries)
   int relaxation_retries = 0;  ///< levels solved again with wider relaxations (see the solver)
   double objective = 0.0;  ///< ½xᵀHx + gᵀx (0 unless solved)
+  /// The null-space path of the solver answered (HierarchySettings::null_space_path): no QP
+  /// was solved (qp_solves = 0).
+  bool null_space_path = false;
+  /// Wall time of each level in this call [µs], K + 1 entries: level k = 1 … K at k − 1,
+  /// the final regularisation at K. With the cascade a level's time is its QPs (proximal
+  /// passes and retries included); with the null-space path its step (level 1 includes the
+  /// hard equalities, the final entry the checks). Zero where not measured (a level the
+  /// cascade did not reach, or HierarchySettings::time_levels off).
+  Eigen::VectorXd level_solve_us;
+  /// Time spent in the null-space path in this call, whether it answered or declined [µs].
+  double null_space_us = 0.0;
 
   void resize(const HierarchyDimensions& d);
 };

@@ -11,6 +11,10 @@ quatasc_add_gtest(hierarchy_solver_test
   SOURCES hierarchy_solver_test.cpp
   LIBS quatasc_solvers quatasc_test_hierarchy
   LABELS solvers)
+quatasc_add_gtest(hierarchy_null_space_path_test
+  SOURCES null_space_path_test.cpp
+  LIBS quatasc_solvers quatasc_test_hierarchy
+  LABELS solvers)
 
 # Writes the hierarchy .qp files of data/reference/hierarchy/ (run by hand, see the README).
 add_executable(quatasc-generate-hierarchies generate_hierarchies.cpp)
