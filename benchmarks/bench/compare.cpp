@@ -27,12 +27,18 @@ namespace fs = std::filesystem;
 std::vector<RunSpec> make_grid(const CompareOptions& o) {
   if (o.seeds > 0 && o.first_seed > std::numeric_limits<std::uint64_t>::max() - static_cast<std::uint64_t>(o.seeds - 1))
     throw std::invalid_argument("--first-seed: the last seed first_seed + seeds - 1 exceeds 2^64 - 1");
+  std::set<std::string> equalities_only;
+  for (const auto& solver : o.solvers)
+    if (!quatasc::solvers::make(solver)->capabilities().inequalities) equalities_only.insert(solver);
+  const auto runnable = [&](const std::string& weighting, const std::string& solver) {
+    return !(controller::has_criterion(weighting) && equalities_only.count(solver) > 0);
+  };
   std::vector<RunSpec> grid;
   int index = 0;
   for (const auto& representation : o.representations)
     for (const auto& weighting : o.weightings)
       for (const auto& solver : o.solvers)
-        for (int s = 1; s <= o.seeds; ++s) {
+        for (int s = 1; s <= o.seeds && runnable(weighting, solver); ++s) {
           const std::uint64_t seed = o.first_seed + static_cast<std::uint64_t>(s - 1);
           RunSpec spec{index++, solver, weighting, representation, seed, o.uncertainty_scale, ""};
           // One time-series trace per representation (first solver, first weighting, first
@@ -41,6 +47,9 @@ std::vector<RunSpec> make_grid(const CompareOptions& o) {
             spec.trace_dir = (fs::path(o.out_dir) / "traces" / representation).string();
           grid.push_back(spec);
         }
+  if (grid.empty() && o.seeds > 0)
+    throw std::invalid_argument("compare: no runnable cell: a redundancy criterion needs a backend with inequalities "
+                                "(not " + comma_list(o.solvers) + ")");
   return grid;
 }
 

@@ -9,6 +9,7 @@
 #include <quatasc/controller/weighting_registry.hpp>
 #include <quatasc/solvers/registry/registry.hpp>
 
+#include "bench/names.hpp"
 #include "bench/table.hpp"
 
 #include <cstdint>
@@ -24,8 +25,9 @@ struct CompareOptions {
   // representations), read when the options are made: a registered one is in the sweep.
   std::vector<std::string> solvers = quatasc::solvers::available();
   /// The redundancy axis: weightings M, or redundancy criteria (joint_limits, ...), each of
-  /// which runs with the task file's M (RunOptions::redundancy).
-  std::vector<std::string> weightings = controller::available_weightings();
+  /// which runs with the task file's M (RunOptions::redundancy). By default the weightings
+  /// and the criteria (default_redundancy_resolutions()).
+  std::vector<std::string> weightings = default_redundancy_resolutions();
   std::vector<std::string> representations = assembly::standard_representations();
   int seeds = 2;                  ///< uncertainty draws per cell (the same seeds for every cell)
   /// The draws are seeds first_seed … first_seed + seeds − 1, so that a second sweep can
@@ -51,7 +53,9 @@ struct RunSpec {
 };
 
 /// The whole sweep in canonical order (representation, weighting, solver, seed), before
-/// sharding. Throws std::invalid_argument when first_seed + seeds − 1 exceeds 2^64 − 1.
+/// sharding. A criterion needs a backend with inequalities (the controller's hierarchy), so
+/// the cells of a criterion and such a backend (pinv) are left out. Throws
+/// std::invalid_argument when first_seed + seeds − 1 exceeds 2^64 − 1, or when no cell is left.
 std::vector<RunSpec> make_grid(const CompareOptions& options);
 
 /// Runs one RunSpec; the default calls assembly::run_assembly with the uncertainty drawn.

@@ -56,6 +56,13 @@ std::string names_help(NameKind kind, const std::string& what) {
   return what;
 }
 
+std::vector<std::string> default_redundancy_resolutions() {
+  std::vector<std::string> names = controller::available_weightings();
+  for (const std::string& c : controller::available_criteria())
+    if (c != "kinetic_energy") names.push_back(c);
+  return names;
+}
+
 std::string comma_list(const std::vector<std::string>& names) {
   std::string out;
   for (const std::string& n : names) out += (out.empty() ? "" : ",") + n;

@@ -25,6 +25,12 @@ void check_names(const std::vector<std::string>& items, NameKind kind, const std
 /// "QP backend: pinv | active_set | ipopt" and the like: `what` followed by the names.
 std::string names_help(NameKind kind, const std::string& what);
 
+/// compare's default redundancy axis: every weighting, then every redundancy criterion but
+/// kinetic_energy (½q̇ᵀM(q)q̇ as a criterion is the inertia weighting again, already swept):
+/// identity, paper, inertia, velocity, joint_limits, manipulability, posture, and any
+/// weighting or criterion registered before it is called.
+std::vector<std::string> default_redundancy_resolutions();
+
 /// "a,b,c": the default of a list option.
 std::string comma_list(const std::vector<std::string>& names);
 

@@ -143,7 +143,8 @@ CompareResult compare(const std::optional<std::string>& task, const std::optiona
   o.representations = name_list(representations, o.representations, "representations");
   // The library's own validators (each raises listing the valid names) before any run.
   for (const auto& s : o.solvers) solvers::make(s);
-  for (const auto& w : o.weightings) controller::check_weighting(w);
+  // The redundancy axis, as --weightings: weightings and criteria (a criterion runs with M).
+  bench::check_names(o.weightings, bench::NameKind::kRedundancy, "weightings");
   for (const auto& r : o.representations) assembly::parse_representation(r);
   if (seeds < 1 || seeds > 100000) throw py::value_error("seeds: expected 1..100000, got " + std::to_string(seeds));
   if (first_seed < py::int_(0)) throw py::value_error("first_seed: expected a non-negative integer below 2^64");

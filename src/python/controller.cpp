@@ -14,6 +14,7 @@
 #include <quatasc/assembly/task_compiler.hpp>
 #include <quatasc/assembly/task_file.hpp>
 #include <quatasc/controller/controller.hpp>
+#include <quatasc/controller/redundancy_registry.hpp>
 #include <quatasc/controller/weighting_registry.hpp>
 #include <quatasc/robot/urdf.hpp>
 #include <quatasc/sim/scene_config.hpp>
@@ -44,6 +45,64 @@ controller::SolverFactory solver_factory(const std::string& name) {
   return factory;
 }
 
+// Priorities or criteria need the hierarchical solver: the cascade on the controller's own
+// backend, as a task file's controller gets it (assembly::controller_settings).
+controller::ControllerSettings with_hierarchy(controller::ControllerSettings settings, const std::string& solver) {
+  if ((settings.priority_levels > 0 || !settings.redundancy.empty()) && !settings.make_hierarchy)
+    settings.make_hierarchy = assembly::hierarchy_factory(solver);
+  return settings;
+}
+
+// ControllerSettings.redundancy as Python sees it: a list of dicts, the task file's
+// control.redundancy entries ({criterion, weight, gain, target}).
+py::list redundancy_to_list(const controller::ControllerSettings& s) {
+  py::list out;
+  for (const controller::RedundancyTerm& t : s.redundancy) {
+    py::dict d;
+    d["criterion"] = t.criterion;
+    d["weight"] = t.weight;
+    d["gain"] = t.settings.gain;
+    if (t.settings.target.size() > 0) d["target"] = copy_vector(t.settings.target);
+    out.append(d);
+  }
+  return out;
+}
+
+void redundancy_from_list(controller::ControllerSettings& s, const py::list& terms) {
+  std::vector<controller::RedundancyTerm> out;
+  for (const py::handle item : terms) {
+    if (!py::isinstance<py::dict>(item))
+      throw py::type_error("redundancy: expected a list of dicts {criterion, weight, gain, target}");
+    const auto d = item.cast<py::dict>();
+    for (const auto& kv : d) {
+      const std::string key = py::str(kv.first);
+      if (key != "criterion" && key != "weight" && key != "gain" && key != "target")
+        throw py::value_error("redundancy: unknown key '" + key + "'; keys are [criterion, weight, gain, target]");
+    }
+    if (!d.contains("criterion")) throw py::value_error("redundancy: an entry has no 'criterion'");
+    controller::RedundancyTerm t;
+    t.criterion = d["criterion"].cast<std::string>();
+    if (!controller::has_criterion(t.criterion)) {
+      std::string names;
+      for (const std::string& c : controller::available_criteria()) names += (names.empty() ? "" : ", ") + c;
+      throw py::value_error("redundancy: unknown criterion '" + t.criterion + "'; criteria are [" + names + "]");
+    }
+    t.weight = d.contains("weight") ? d["weight"].cast<double>() : 1.0;
+    t.settings.gain = d.contains("gain") ? d["gain"].cast<double>() : 1.0;
+    if (!(t.weight > 0.0) || !std::isfinite(t.weight))
+      throw py::value_error("redundancy: criterion '" + t.criterion + "': weight must be positive and finite");
+    if (!(t.settings.gain > 0.0) || !std::isfinite(t.settings.gain))
+      throw py::value_error("redundancy: criterion '" + t.criterion + "': gain must be positive and finite");
+    if (d.contains("target") && !d["target"].is_none()) {
+      const py::array_t<double> a = as_float_array(d["target"], "target");
+      if (a.ndim() != 1) throw py::value_error("redundancy: target: expected a 1-d array (one value per joint)");
+      t.settings.target = Eigen::Map<const Eigen::VectorXd>(a.data(), a.shape(0));
+    }
+    out.push_back(std::move(t));
+  }
+  s.redundancy = std::move(out);
+}
+
 class PyController {
  public:
   // From a task file: robot, chain, outputs, weighting, solver, period and joint margin as the
@@ -57,10 +116,11 @@ class PyController {
     const sim::SceneConfig scene = sim::load_scene(spec.scene);
     task::Task task = assembly::compile_task(spec, assembly::compile_chain(spec, r), model_->dof(), scene.X_W_B,
                                              scene.sensor.X_F_S);
-    auto factory = solver_factory(solver.empty() ? spec.control.solver : solver);
-    controller_ = std::make_unique<controller::Controller>(*model_, std::move(task),
-                                                           assembly::make_weighting(spec, weighting, *model_), factory,
-                                                           settings.value_or(assembly::controller_settings(spec)));
+    const std::string backend = solver.empty() ? spec.control.solver : solver;
+    auto factory = solver_factory(backend);
+    controller_ = std::make_unique<controller::Controller>(
+        *model_, std::move(task), assembly::make_weighting(spec, weighting, *model_), factory,
+        with_hierarchy(settings.value_or(assembly::controller_settings(spec, backend)), backend));
     initial_q_ = spec.robot.initial_q;
     finish_setup();
   }
@@ -76,7 +136,8 @@ class PyController {
       py::array_t<double> keep;
       return {*model_, Eigen::VectorXd(vector_arg(weighting, "weighting", model_->dof(), keep))};
     }();
-    controller_ = std::make_unique<controller::Controller>(*model_, std::move(task), std::move(M), factory, settings);
+    controller_ = std::make_unique<controller::Controller>(*model_, std::move(task), std::move(M), factory,
+                                                           with_hierarchy(settings, solver));
     initial_q_ = Eigen::VectorXd::Zero(model_->dof());
     finish_setup();
   }
@@ -188,7 +249,29 @@ void bind_task_commands(py::class_<PyController>& c) {
           py::arg("quaternion"), py::arg("group") = 0, "The full orientation reference [w, x, y, z] of an orientation group.")
       .def(
           "hold_current", [](PyController& p) { task::hold_current(p.ctrl().task(), p.ctrl().task_data()); },
-          "Every reference to the last measured value (call after measure()).");
+          "Every reference to the last measured value (call after measure()).")
+      .def(
+          "set_priority",
+          [](PyController& p, py::handle output, int level) {
+            const int i = p.output(output);
+            const qp::Hierarchy* h = p.ctrl().last_hierarchy();
+            if (!h)
+              throw py::value_error("priority: the controller has no priority levels (set ControllerSettings."
+                                    "priority_levels or redundancy)");
+            if (level < 1 || level > h->levels())
+              throw py::value_error("priority: level " + std::to_string(level) + " out of range [1, " +
+                                    std::to_string(h->levels()) + "]");
+            task::set_priority(p.ctrl().task_data(), i, level);
+          },
+          py::arg("output"), py::arg("level"),
+          "Priority level of a hard output (1 = most important ... K): each level is met as well as it can be "
+          "without disturbing the ones above; the weighting and the criteria act on what the levels leave free.")
+      .def(
+          "priority",
+          [](const PyController& p, py::handle output) {
+            return p.ctrl().task_data().commands[static_cast<std::size_t>(p.output(output))].priority;
+          },
+          py::arg("output"));
 }
 
 // ControlStep and ControllerSettings: what a sample produced, and how the controller is set.
@@ -204,6 +287,9 @@ void bind_step_and_settings(py::module_& m) {
       .def_readonly("iterations", &ControlStep::iterations)
       .def_readonly("solve_time_us", &ControlStep::solve_time_us)
       .def_readonly("active_rows", &ControlStep::active_rows)
+      .def_property_readonly("level_residuals", [](const ControlStep& s) { return copy_vector(s.level_residuals); },
+                             "Hierarchy only (else empty): sum of squared slacks of each priority level 1..K; 0 where "
+                             "the level is met.")
       .def("__repr__", [](const ControlStep& s) {
         return std::string("<quatasc.controller.ControlStep ") + qp::to_string(s.qp_status) +
                (s.fallback ? ", fallback" : "") + ">";
@@ -216,7 +302,15 @@ void bind_step_and_settings(py::module_& m) {
           "joint_margin", [](const controller::ControllerSettings& s) { return s.damper.margin; },
           [](controller::ControllerSettings& s, double v) { s.damper.margin = v; }, "Position-limit damper margin [rad]")
       .def_readwrite("slack_weight", &controller::ControllerSettings::slack_weight)
-      .def_readwrite("max_rate_limits", &controller::ControllerSettings::max_rate_limits);
+      .def_readwrite("max_rate_limits", &controller::ControllerSettings::max_rate_limits)
+      .def_readwrite("priority_levels", &controller::ControllerSettings::priority_levels,
+                     "K, the priority levels of the hierarchy (0 and no criteria: the single weighted QP). An output "
+                     "starts on level 1; Controller.set_priority moves it.")
+      .def_property("redundancy", &redundancy_to_list, &redundancy_from_list,
+                    "Redundancy criteria below every task level, as the task file's control.redundancy: a list of "
+                    "dicts {'criterion': 'joint_limits' | 'manipulability' | 'posture' | 'kinetic_energy', 'weight': "
+                    "w > 0 (1), 'gain': k > 0 (1), 'target': q_ref (n,) for posture (default: the task file's "
+                    "initial_q, else zeros)}. Assigning replaces the list (a copy: edit and assign back).");
 }
 
 }  // namespace
@@ -269,6 +363,21 @@ void bind_controller(py::module_& m) {
                              "Constraint rows (one per output) of the last sample.")
       .def_property_readonly("ydot_d", [](const PyController& p) { return copy_vector(p.ctrl().task_data().ydot_d); })
       .def_property_readonly("weighting_matrix", [](const PyController& p) { return p.ctrl().weighting_matrix(); })
+      .def_property_readonly(
+          "hierarchy",
+          [](const PyController& p) -> py::object {
+            const qp::HierarchySolution* s = p.ctrl().last_hierarchy_solution();
+            if (!s) return py::none();
+            py::dict d;
+            d["levels"] = static_cast<int>(s->level_residuals.size());
+            d["level_residuals"] = copy_vector(s->level_residuals);
+            d["level_solve_us"] = copy_vector(s->level_solve_us);
+            d["null_space_path"] = s->null_space_path;
+            d["qp_solves"] = s->qp_solves;
+            return std::move(d);
+          },
+          "The hierarchy's last solve (None without priorities or criteria): levels K, level_residuals (K,), "
+          "level_solve_us (K + 1,: each level and the final one), null_space_path (answered without a QP), qp_solves.")
       .def_property_readonly("orientation",
                              [](const PyController& p) -> py::object {
                                const auto& Q = p.ctrl().task_data().Q_cur;

@@ -31,6 +31,28 @@ TEST(RedundancyAxis, AcceptsCriteriaWhereWeightingsAreSwept) {
   }
 }
 
+TEST(RedundancyAxis, TheDefaultSweepIsTheWeightingsAndTheCriteria) {
+  const CompareOptions defaults;
+  EXPECT_EQ(defaults.weightings, (std::vector<std::string>{"identity", "paper", "inertia", "velocity", "joint_limits",
+                                                           "manipulability", "posture"}));
+  EXPECT_EQ(default_redundancy_resolutions(), defaults.weightings);
+  // A criterion needs inequalities: pinv's criterion cells are left out, its weightings kept.
+  CompareOptions o;
+  o.solvers = {"pinv", "active_set"};
+  o.weightings = {"paper", "joint_limits"};
+  o.representations = {"quaternion"};
+  o.seeds = 2;
+  const std::vector<RunSpec> grid = make_grid(o);
+  ASSERT_EQ(grid.size(), 6u);
+  for (const RunSpec& r : grid) EXPECT_FALSE(r.solver == "pinv" && r.weighting == "joint_limits") << r.index;
+  EXPECT_EQ(grid.back().solver, "active_set");
+  EXPECT_EQ(grid.back().weighting, "joint_limits");
+  EXPECT_EQ(grid.back().index, 5);
+  o.solvers = {"pinv"};
+  o.weightings = {"posture"};
+  EXPECT_THROW(make_grid(o), std::invalid_argument);
+}
+
 TEST(RedundancyAxis, ACriterionRunsWithTheTaskFilesWeighting) {
   CompareOptions o;
   o.task_file = assembly::default_task_file();
