@@ -52,6 +52,7 @@ class NullSpacePath {
 
  private:
   bool solve_level(const qp::Hierarchy& h, int level, Eigen::VectorXd& x) noexcept;
+  void project_out() noexcept;
   void orthogonalise(int row_of_level) noexcept;
   bool solve_final(const qp::Hierarchy& h, Eigen::VectorXd& x) noexcept;
   bool holds(const qp::Hierarchy& h, const Eigen::VectorXd& x) const noexcept;
