@@ -9,7 +9,10 @@
 // against the single-level problem of today (min ½ q̇ᵀMq̇ s.t. A q̇ = ẏd, bounds) on the
 // same samples. Reports median, p99 and max [µs] of: one single-level solve, one whole
 // cascade, and each level's QP of the cascade alone (its last problem re-solved by the
-// backend, warm, as the cascade does in its final pass), plus the mean QP solves per cascade.
+// backend, warm, as the cascade does in its final pass), plus the mean QP solves per cascade;
+// the per-level times the cascade records itself (HierarchySolution::level_solve_us); and the
+// same hierarchy with the null-space path first (HierarchySettings::null_space_path, as the
+// controller runs it): its whole solve and the share of samples it answered without a QP.
 // Warm: each solve starts from the previous sample's solution. A figure, not a test.
 //
 //   quatasc-hierarchy-microbench [--backend active_set] [--repeat 5] [--version]
@@ -24,6 +27,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <memory>
@@ -90,8 +94,9 @@ Samples make_samples() {
 
 // What the timed loop measured.
 struct Measured {
-  std::vector<double> t_single, t_cascade, t_level[3];
+  std::vector<double> t_single, t_cascade, t_level[3], t_recorded[3], t_path;
   long qp_solves = 0, solved = 0, cascades = 0, level2_residual_positive = 0, retries = 0;
+  long path_answered = 0, path_solved = 0, bound_active = 0;
   long passes[3] = {0, 0, 0};
 };
 
@@ -103,8 +108,13 @@ Measured measure(const std::string& backend, int repeat, const Samples& samples)
   s.resize(plain[0].dimensions());
   quatasc::solvers::HierarchySolver cascade(backend);
   cascade.setup(kDims);
-  quatasc::qp::HierarchySolution hs;
+  quatasc::qp::HierarchySolution hs, hp;
   hs.resize(kDims);
+  hp.resize(kDims);
+  quatasc::solvers::HierarchySettings path_settings;
+  path_settings.null_space_path = true;
+  quatasc::solvers::HierarchySolver path(backend, path_settings);
+  path.setup(kDims);
   // One backend per level for the per-level timing, set up like the cascade's.
   std::vector<std::unique_ptr<quatasc::qp::Solver>> level_solvers;
   std::vector<quatasc::qp::Solution> level_solutions(3);
@@ -130,6 +140,19 @@ Measured measure(const std::string& backend, int repeat, const Samples& samples)
       m.level2_residual_positive += hs.level_residuals[1] > 1e-12 ? 1 : 0;
       for (int l = 1; l <= 3; ++l) m.passes[l - 1] += cascade.level_passes(l);
       m.retries += hs.relaxation_retries;
+      for (int l = 0; l < 3; ++l) m.t_recorded[l].push_back(hs.level_solve_us[l]);
+      bool active = false;  // a bound within 1e-9 of the cascade's answer: the path cannot answer
+      for (int j = 0; j < 6; ++j) {
+        const double tol = 1e-9 * std::max(1.0, std::abs(hs.x[j]));
+        active = active || hs.x[j] - samples.hier[k].x_lower[j] <= tol || samples.hier[k].x_upper[j] - hs.x[j] <= tol;
+      }
+      m.bound_active += active ? 1 : 0;
+      t0 = Clock::now();
+      path.solve(samples.hier[k], hp);
+      t1 = Clock::now();
+      m.t_path.push_back(micros(t0, t1));
+      m.path_answered += hp.null_space_path ? 1 : 0;
+      m.path_solved += hp.status == quatasc::qp::Status::kSolved ? 1 : 0;
       for (int l = 1; l <= 3; ++l) {
         auto& sol = level_solutions[l - 1];
         t0 = Clock::now();
@@ -165,6 +188,13 @@ void report(const std::string& backend, int repeat, const Measured& m) {
   row("level 1 QP alone (n 6+5, 11 rows)", m.t_level[0]);
   row("level 2 QP alone (n 6+6, 11+6 rows)", m.t_level[1]);
   row("final QP alone (n 6, 11 rows)", m.t_level[2]);
+  row("level 1 in the cascade (recorded)", m.t_recorded[0]);
+  row("level 2 in the cascade (recorded)", m.t_recorded[1]);
+  row("final in the cascade (recorded)", m.t_recorded[2]);
+  row("null-space path first, whole", m.t_path);
+  std::printf("\n# null-space path first: answered %ld / %ld without a QP, solved %ld; a bound active at the "
+              "cascade's answer in %ld\n",
+              m.path_answered, m.cascades, m.path_solved, m.bound_active);
 }
 
 }  // namespace
