@@ -54,6 +54,7 @@
 // solvers: the backends (quatasc::solver_<name>) and the registry (quatasc::solvers)
 #include <quatasc/solvers/active_set/active_set_solver.hpp>
 #include <quatasc/solvers/hierarchy/hierarchy_solver.hpp>
+#include <quatasc/solvers/hierarchy/null_space_path.hpp>
 #include <quatasc/solvers/ipopt/ipopt_solver.hpp>
 #include <quatasc/solvers/pinv/pinv_solver.hpp>
 #include <quatasc/solvers/registry/registry.hpp>

@@ -2,8 +2,9 @@
 /// \file
 /// The null-space path of HierarchySolver (HierarchySettings::null_space_path): the
 /// lexicographic optimum of a hierarchy's equality rows alone, by a null-space method,
-/// accepted only where it is provably the whole hierarchy's optimum. Internal to the
-/// solver (namespace detail); the tests reach it through HierarchySolver.
+/// accepted only where it is provably the whole hierarchy's optimum. HierarchySolver's
+/// building block (namespace detail: its interface may change with the solver's); the
+/// tests reach it through HierarchySolver.
 ///
 /// Why it is exact when accepted. Let P' be the hierarchy without its inequality parts: the
 /// variable bounds, the hard rows that are not equalities, and the soft rows that are ranges
