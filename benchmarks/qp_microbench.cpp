@@ -181,7 +181,7 @@ void register_all() {
                {Case::kTrajectory, "trajectory"}, {Case::kTwoSlack, "two_slack"}};
   for (const quatasc::solvers::Backend& entry : quatasc::solvers::backends()) {  // every registered backend
     const std::string backend = entry.name;
-    const quatasc::qp::Capabilities caps = entry.make()->capabilities();
+    const quatasc::qp::Capabilities caps = quatasc::solvers::make(entry.name)->capabilities();
     for (const auto& cs : cases) {
       if (!caps.inequalities && cs.c != Case::kEqOnly) continue;  // bounds: unsupported
       for (const bool warm : {false, true}) {

@@ -28,7 +28,7 @@ endif()
 # Every program answers --version with its name and the project() version, exit 0, even
 # when other (here: invalid) arguments come with it.
 foreach(program quatasc-bench quatasc-qp quatasc-fk quatasc-sim-bench quatasc-egm-link-bench quatasc-sim-robot
-                quatasc-qp-microbench quatasc-controller-microbench quatasc-hierarchy-microbench)
+                quatasc-qp-microbench quatasc-controller-microbench quatasc-hierarchy-microbench quatasc-qp-count)
   if(TARGET ${program})
     add_test(NAME benchmarks.version.${program} COMMAND ${program} --no-such-option --version)
     string(REPLACE "." "\\." version_regex "${PROJECT_VERSION}")
@@ -36,3 +36,22 @@ foreach(program quatasc-bench quatasc-qp quatasc-fk quatasc-sim-bench quatasc-eg
       PASS_REGULAR_EXPRESSION "^${program} ${version_regex}\n$")
   endif()
 endforeach()
+
+# The Google Benchmark programs register their cases at start-up (from the registries):
+# listing them runs that code, which once aborted on an empty registry entry unnoticed.
+foreach(program quatasc-qp-microbench quatasc-controller-microbench)
+  if(TARGET ${program})
+    add_test(NAME benchmarks.lists_its_cases.${program} COMMAND ${program} --benchmark_list_tests)
+    set_tests_properties(benchmarks.lists_its_cases.${program} PROPERTIES LABELS benchmarks
+      PASS_REGULAR_EXPRESSION "active_set" FAIL_REGULAR_EXPRESSION "terminate called|bad_function_call")
+  endif()
+endforeach()
+
+# quatasc-qp-count solves every e-stop case (exit 0 only if every solve succeeded).
+if(TARGET quatasc-qp-count)
+  foreach(case eq_only one_active trajectory)
+    add_test(NAME benchmarks.qp_count.${case} COMMAND quatasc-qp-count --case ${case} --warm --repeat 1)
+    set_tests_properties(benchmarks.qp_count.${case} PROPERTIES LABELS benchmarks
+      PASS_REGULAR_EXPRESSION "1000 solves, 1000 solved")
+  endforeach()
+endif()
