@@ -15,10 +15,9 @@ using qp::Status;
 
 namespace {
 
-// v·0 is NaN exactly when v is ±inf or NaN, and a sum stays NaN: one branch for a whole
-// array instead of one per entry (four sums, so the adds do not wait on each other).
-// Σ vᵢ·0: 0 if every entry is finite, NaN otherwise (±inf·0 = NaN), with no branch per
-// entry; four partial sums in registers.
+// Σ vᵢ·0: 0 if every entry is finite, NaN otherwise (v·0 is NaN exactly when v is ±inf or
+// NaN, and a sum stays NaN): one test for all of a problem's data instead of one branch per
+// entry (four partial sums, so the adds do not wait on each other).
 inline double finite_test(const double* v, Eigen::Index size) {
   double a0 = 0.0, a1 = 0.0, a2 = 0.0, a3 = 0.0;
   Eigen::Index i = 0;
