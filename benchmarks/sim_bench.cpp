@@ -1,7 +1,10 @@
 // quatasc-sim-bench: speed of the e-stop contact scene — physics sub-steps per second and
-// the real-time factor, per contact situation, with the wall time of one control period
-// (median, p99, max). A program, not a test: timings never pass or fail anything.
+// the real-time factor (simulated seconds per wall second), per contact situation and for
+// the whole default assembly, for each hole model (case.hole_model), with the wall time of
+// one control period (median, p99, max). A program, not a test: timings never pass or fail
+// anything.
 
+#include <quatasc/assembly/runner.hpp>
 #include <quatasc/sim/estop_scene.hpp>
 #include "program_version.hpp"
 #include <quatasc/robot/data_directory.hpp>
@@ -13,7 +16,9 @@
 #include <cmath>
 #include <cstdio>
 #include <ctime>
+#include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <functional>
 #include <iostream>
 #include <string>
@@ -126,18 +131,64 @@ std::string cpu_model() {
   return "unknown CPU";
 }
 
+
+// The whole default assembly with the scene's hole model set to `model`: the data folder's
+// tasks/, scenes/ and robots/ are copied to a temporary folder (the task file finds its
+// scene and URDF relative to itself), the scene's `hole_model:` line rewritten there.
+// Returns the real-time factor (cycle time / wall time); no logs, no plots.
+double whole_assembly(const std::string& data_dir, HoleModel model, double& cycle_s, double& wall_s, double& cpu_s,
+                      bool& success) {
+  namespace fs = std::filesystem;
+  const fs::path tmp = fs::temp_directory_path() / ("quatasc_sim_bench_" + std::string(hole_model_name(model)));
+  fs::remove_all(tmp);
+  fs::create_directories(tmp);
+  for (const char* sub : {"tasks", "scenes", "robots"})
+    fs::copy(fs::path(data_dir) / sub, tmp / sub, fs::copy_options::recursive);
+  const fs::path scene = tmp / "scenes" / "estop.yaml";
+  std::ifstream in(scene);
+  std::stringstream text;
+  std::string line;
+  bool replaced = false;
+  while (std::getline(in, line)) {
+    if (line.rfind("  hole_model:", 0) == 0) {
+      line = std::string("  hole_model: ") + hole_model_name(model);
+      replaced = true;
+    }
+    text << line << "\n";
+  }
+  in.close();
+  if (!replaced) throw std::runtime_error(scene.string() + ": no 'hole_model:' line to set");
+  std::ofstream(scene) << text.str();
+  quatasc::assembly::RunOptions o;
+  o.task_file = (tmp / "tasks" / "estop_insertion.yaml").string();
+  o.out_dir.clear();
+  o.write_log = false;
+  o.write_plots = false;
+  const std::clock_t c0 = std::clock();
+  const auto t0 = std::chrono::steady_clock::now();
+  const quatasc::assembly::RunSummary summary = quatasc::assembly::run_assembly(o);
+  wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  cpu_s = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
+  cycle_s = summary.cycle_time_s;
+  success = summary.success;
+  fs::remove_all(tmp);
+  return cycle_s / wall_s;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   if (quatasc::programs::print_version_if_asked("quatasc-sim-bench", argc, argv)) return 0;
   std::string scene_file = quatasc::robot::data_directory() + "/scenes/estop.yaml";
   double seconds = 5.0;
-  std::string only;
+  std::string only, hole_models = "wedges,analytic";
   po::options_description opts("quatasc-sim-bench: speed of the Bullet e-stop scene");
   opts.add_options()("help,h", "this help")("version", "print the program's name and quatasc's version, and exit")(
       "scene", po::value(&scene_file)->default_value(scene_file), "scene file (YAML)")(
       "seconds", po::value(&seconds)->default_value(seconds), "simulated seconds measured per scenario")(
-      "scenario", po::value(&only)->default_value(""), "only this scenario: free, face, rim, in_hole, inserted");
+      "scenario", po::value(&only)->default_value(""), "only this scenario: free, face, rim, in_hole, inserted, assembly")(
+      "hole-model", po::value(&hole_models)->default_value(hole_models),
+      "comma-separated hole models to measure (case.hole_model): wedges, analytic");
   try {
     po::variables_map vm;
     po::store(po::parse_command_line(argc, argv, opts), vm);
@@ -147,7 +198,20 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (!(seconds > 0)) throw std::invalid_argument("--seconds must be positive");
-    const SceneConfig config = load_scene(scene_file);
+    const SceneConfig loaded = load_scene(scene_file);
+    std::vector<HoleModel> models;
+    {
+      std::stringstream list(hole_models);
+      std::string name;
+      while (std::getline(list, name, ',')) {
+        HoleModel m;
+        if (!parse_hole_model(name, m))
+          throw std::invalid_argument("--hole-model: unknown hole model '" + name + "'; hole models are [wedges, analytic]");
+        models.push_back(m);
+      }
+      if (models.empty()) throw std::invalid_argument("--hole-model: give at least one of [wedges, analytic]");
+    }
+    const SceneConfig& config = loaded;
 
     std::printf("quatasc-sim-bench — build type %s, %s\n", QUATASC_BUILD_TYPE, physics_engine().c_str());
     std::printf("machine: %s, %u hardware threads (this program uses one)\n", cpu_model().c_str(),
@@ -155,13 +219,16 @@ int main(int argc, char** argv) {
     std::printf("scene: %s; dt = %.3g ms, %d sub-steps per %.3g ms control period, %d solver iterations\n\n",
                 scene_file.c_str(), 1e3 * config.simulation.physics_step(), config.simulation.substeps,
                 1e3 * config.simulation.control_period, config.simulation.solver_iterations);
-    std::printf("| scenario | contacts | sub-steps/s (wall) | sub-steps/s (CPU) | real-time factor | period median [us] | p99 [us] | max [us] |\n");
-    std::printf("|---|---:|---:|---:|---:|---:|---:|---:|\n");
+    std::printf("| hole model | scenario | contacts | sub-steps/s (wall) | sub-steps/s (CPU) | real-time factor (wall) | real-time factor (CPU) | period median [us] | p99 [us] | max [us] |\n");
+    std::printf("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|\n");
     bool any = false;
+    for (const HoleModel model : models)
     for (const Scenario& sc : scenarios()) {
       if (!only.empty() && sc.name != only) continue;
       any = true;
-      EstopScene s = sc.make(config);
+      SceneConfig model_config = config;
+      model_config.casing.hole_model = model;
+      EstopScene s = sc.make(model_config);
       const int periods = std::max(1, static_cast<int>(seconds / s.control_period() + 0.5));
       std::vector<double> wall(static_cast<std::size_t>(periods));
       const Eigen::Isometry3d X = s.flange_pose();
@@ -176,11 +243,25 @@ int main(int argc, char** argv) {
       const double cpu = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
       const GroundTruth g = s.ground_truth();
       const double steps = static_cast<double>(periods) * config.simulation.substeps;
-      std::printf("| %s (%s) | %d | %.0f | %.0f | %.2f | %.1f | %.1f | %.1f |\n", sc.name.c_str(), sc.what.c_str(),
-                  g.num_contacts, steps / total, steps / cpu, periods * s.control_period() / total, 1e6 * percentile(wall, 0.5),
+      std::printf("| %s | %s (%s) | %d | %.0f | %.0f | %.2f | %.2f | %.1f | %.1f | %.1f |\n", hole_model_name(model), sc.name.c_str(),
+                  sc.what.c_str(), g.num_contacts, steps / total, steps / cpu, periods * s.control_period() / total,
+                  periods * s.control_period() / cpu, 1e6 * percentile(wall, 0.5),
                   1e6 * percentile(wall, 0.99), 1e6 * *std::max_element(wall.begin(), wall.end()));
     }
-    if (!any) throw std::invalid_argument("unknown --scenario '" + only + "'; scenarios are free, face, rim, in_hole, inserted");
+    if (only.empty() || only == "assembly") {
+      any = true;
+      std::printf("\n| hole model | whole default assembly (default task, the data folder's scene; no logs or plots) | cycle [s] | wall [s] | CPU [s] | real-time factor (wall) | real-time factor (CPU) |\n");
+      std::printf("|---|---|---:|---:|---:|---:|---:|\n");
+      for (const HoleModel model : models) {
+        double cycle = 0, wall = 0, cpu = 0;
+        bool success = false;
+        const double rtf = whole_assembly(quatasc::robot::data_directory(), model, cycle, wall, cpu, success);
+        std::printf("| %s | %s | %.2f | %.3f | %.3f | %.1f | %.1f |\n", hole_model_name(model), success ? "inserted" : "FAILED",
+                    cycle, wall, cpu, rtf, cycle / cpu);
+      }
+    }
+    if (!any)
+      throw std::invalid_argument("unknown --scenario '" + only + "'; scenarios are free, face, rim, in_hole, inserted, assembly");
   } catch (const std::exception& e) {
     std::cerr << "quatasc-sim-bench: " << e.what() << "\n";
     return 1;

@@ -21,8 +21,12 @@ case:                                     # the yellow case: hollow box, hole in
   wall_thickness_m: 0.004                 # side walls and bottom (est.)
   hole_center_m: [0.02, 0.0]              # hole centre in C: off-centre, so case yaw moves it
   hole_diameter_m: 0.0223                 # standard mounting hole of a 22 mm device
-  hole_wedges: 64                         # convex wedges around the hole (recipe: 64)
-  wedge_ring_width_m: 0.008               # radial extent of the wedge ring beyond the hole
+  # How the plate around the hole collides with the button: analytic (one plate-with-bore
+  # shape, its own contact algorithm: the button's few true contacts) or wedges (the reference:
+  # hole_wedges convex prisms, Bullet's GJK per wedge).
+  hole_model: wedges
+  hole_wedges: 64                         # convex wedges around the hole (recipe: 64; wedges model only)
+  wedge_ring_width_m: 0.008               # radial extent of the ring (wedges or analytic plate) beyond the hole
   margin_m: 0.0001                        # Bullet collision margin, compensated in the geometry
   friction: 0.3                           # Coulomb coefficient button/case (est., PBT plastics)
 

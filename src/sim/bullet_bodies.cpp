@@ -1,8 +1,9 @@
-// Bullet bodies of the e-stop scene: the wedge-compound case, the tool, the empty gripper,
+// Bullet bodies of the e-stop scene: the case (wedge compound or analytic plate), the tool, the empty gripper,
 // the free button, the kinematic flange and the sensor spring (recipe:
 // ../shared/notes/bullet_contact.md).
 
 #include "estop_scene_impl.hpp"
+#include "hole_contact.hpp"
 
 #include <Eigen/Eigenvalues>
 
@@ -131,7 +132,12 @@ void build_case(const SceneConfig& config, const Eigen::Isometry3d& X_W_C, Body&
   const double rho = (R + m) / std::cos(kPi / N);
   const double as = a - m;
   const Eigen::Vector2d hc = c.hole_center;
-  for (int i = 0; i < N; ++i) {
+  if (c.hole_model == HoleModel::kAnalytic) {  // the same square as one shape (hole_contact.hpp)
+    auto plate = std::make_unique<HolePlateShape>(R, a, t, m);
+    out.shape->addChildShape(child_pose(translation({hc.x(), hc.y(), 0.0})), plate.get());
+    out.children.push_back(std::move(plate));
+  }
+  for (int i = 0; c.hole_model == HoleModel::kWedges && i < N; ++i) {
     const double t0 = 2 * kPi * i / N, t1 = 2 * kPi * (i + 1) / N;
     std::vector<Eigen::Vector2d> ring;
     ring.emplace_back(rho * std::cos(t0), rho * std::sin(t0));

@@ -20,6 +20,8 @@
 
 namespace quatasc::sim::detail {
 
+class HoleContactAlgorithms;  // hole_contact.hpp
+
 inline btVector3 to_bt(const Eigen::Vector3d& v) { return btVector3(v.x(), v.y(), v.z()); }
 inline Eigen::Vector3d to_eigen(const btVector3& v) { return Eigen::Vector3d(v.x(), v.y(), v.z()); }
 btTransform to_bt(const Eigen::Isometry3d& X);
@@ -53,7 +55,8 @@ struct Body {
 /// Counts Bullet's allocations from now on (diagnostics.hpp); idempotent, thread-safe.
 void install_physics_allocation_hook();
 
-/// The static case: wedge compound around the hole, plate boxes, walls and bottom.
+/// The static case: around the hole the wedge compound or the analytic plate shape
+/// (config.casing.hole_model), then plate boxes, walls and bottom.
 void build_case(const SceneConfig& config, const Eigen::Isometry3d& X_W_C, Body& out);
 /// The tool (gripper parts + button at the true grasp), the empty gripper, the button.
 void build_tool(const SceneConfig& config, const Eigen::Isometry3d& X_G_T, Body& out);
@@ -82,7 +85,9 @@ struct EstopScene::Impl {
   double dt, h;
   int substeps;
 
-  // Bullet (declaration order = construction order; ~Impl tears down explicitly).
+  // Bullet (declaration order = construction order; ~Impl tears down explicitly). The
+  // analytic hole model's create functions outlive the dispatcher that calls them.
+  std::unique_ptr<detail::HoleContactAlgorithms> hole_algorithms;
   std::unique_ptr<btDefaultCollisionConfiguration> collision_config;
   std::unique_ptr<btCollisionDispatcher> dispatcher;
   std::unique_ptr<btDbvtBroadphase> broadphase;

@@ -110,6 +110,17 @@ class Checker {
 
 }  // namespace
 
+const char* hole_model_name(HoleModel model) { return model == HoleModel::kAnalytic ? "analytic" : "wedges"; }
+
+bool parse_hole_model(const std::string& name, HoleModel& model) {
+  for (HoleModel m : {HoleModel::kWedges, HoleModel::kAnalytic})
+    if (name == hole_model_name(m)) {
+      model = m;
+      return true;
+    }
+  return false;
+}
+
 MassProperties button_mass_properties(const ButtonConfig& b) {
   const double rb = 0.5 * b.body_diameter, rh = 0.5 * b.head_diameter;
   const double vb = kPi * rb * rb * b.body_length, vh = kPi * rh * rh * b.head_length;
@@ -172,6 +183,8 @@ void validate_case_and_button(const Checker& ck, const SceneConfig& c) {
   ck.positive("case.wall_thickness_m", k.wall_thickness);
   ck.finite_all("case.hole_center_m", k.hole_center);
   ck.positive("case.hole_diameter_m", k.hole_diameter);
+  if (k.hole_model != HoleModel::kWedges && k.hole_model != HoleModel::kAnalytic)
+    ck.fail("case.hole_model", "unknown hole model; hole models are [wedges, analytic]");
   if (k.hole_wedges < 8 || k.hole_wedges > 1024)
     ck.fail("case.hole_wedges", "expected an integer in [8, 1024], got " + std::to_string(k.hole_wedges));
   ck.positive("case.wedge_ring_width_m", k.wedge_ring_width);

@@ -177,6 +177,11 @@ void read_case(MapReader r, CaseConfig& c) {
   c.wall_thickness = r.number("wall_thickness_m");
   c.hole_center = r.vector("hole_center_m", 2, "[x, y] in metres");
   c.hole_diameter = r.number("hole_diameter_m");
+  {
+    const YAML::Node n = r.get("hole_model", "wedges or analytic");
+    if (!n.IsScalar() || !parse_hole_model(n.Scalar(), c.hole_model))
+      r.fail(n, "unknown hole model " + describe(n) + "; hole models are [wedges, analytic]", "hole_model");
+  }
   c.hole_wedges = r.small_integer("hole_wedges");
   c.wedge_ring_width = r.number("wedge_ring_width_m");
   c.margin = r.number("margin_m");

@@ -43,6 +43,50 @@ TEST(Allocation, SteadyContactPeriodsDoNotAllocate) {
   EXPECT_GT(g.num_contacts, 0);
 }
 
+// The analytic hole model (case.hole_model: analytic) in its contact phases: the tilted
+// body's side on the hole's edge, then the body in the hole with the head pressed on the
+// case, each with a little sliding. Its algorithms come from Bullet's pool, its contacts
+// from fixed-size arrays.
+TEST(Allocation, AnalyticHoleContactPeriodsDoNotAllocate) {
+  SceneConfig c = load_scene(testing::scene_file());
+  c.casing.hole_model = HoleModel::kAnalytic;
+  c.simulation.settle_time = 0.1;
+  const Eigen::Isometry3d X_W_H = nominal_hole_pose(c);
+  const double R = 0.5 * c.casing.hole_diameter, r = 0.5 * c.button.body_diameter;
+  const Eigen::Matrix3d R_W_T = X_W_H.linear() * Eigen::AngleAxisd(0.6, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  const Eigen::Vector3d u = R_W_T.col(2), zH = X_W_H.linear().col(2);
+  const Eigen::Vector3d e = -(zH - zH.dot(u) * u).normalized();
+  const Eigen::Isometry3d tilted = testing::pose(R_W_T, X_W_H * Eigen::Vector3d(R - 0.002, 0, 0.001) - r * e);
+  const Eigen::Isometry3d upright = testing::pose(X_W_H.linear(), X_W_H * Eigen::Vector3d(0, 0, -(c.button.body_length - 0.001)));
+  for (const bool is_tilted : {true, false}) {
+    const Eigen::Isometry3d& X_W_T = is_tilted ? tilted : upright;
+    EstopScene s(c, testing::flange_for_tip_nominal(c, X_W_T, c.gripper.X_G_T_nominal), no_uncertainty(3));
+    Eigen::Isometry3d down = s.flange_pose();
+    down.translation().z() -= is_tilted ? 0.005 : 0.003;  // to ~10 N past the sag of the hanging tool
+    testing::move_flange(s, down, 0.01, [](const task::WrenchReading&) { return true; });
+    testing::hold(s, 0.1);  // warm-up in contact
+    GroundTruth g;
+    s.ground_truth(g);
+    ASSERT_GT(g.num_contacts, 0);
+    const Eigen::Isometry3d X = s.flange_pose();
+    std::size_t count = 0;
+    const std::uint64_t bullet_before = physics_allocations();
+    {
+      test::AllocationCounter counter;
+      for (int k = 0; k < 100; ++k) {
+        Eigen::Isometry3d Xk = X;
+        Xk.translation().x() += 1e-5 * (k % 10);
+        s.step_flange(Xk);
+        s.ground_truth(g);
+      }
+      count = counter.count();
+    }
+    EXPECT_EQ(count, 0u);
+    EXPECT_EQ(physics_allocations() - bullet_before, 0u);
+    EXPECT_GT(g.num_contacts, 0);
+  }
+}
+
 TEST(Allocation, RobotModePeriodsDoNotAllocate) {
   const robot::RobotModel model = testing::irb140_like();
   SceneConfig c = load_scene(testing::scene_file());

@@ -247,5 +247,35 @@ TEST(SceneConfig, ProgrammaticConfigIsValidatedByField) {
   EXPECT_THROW(validate_scene(c), std::invalid_argument);
 }
 
+TEST(SceneConfig, HoleModelKey) {
+  const std::string shipped = std::string("hole_model: ") + hole_model_name(load_scene(testing::scene_file()).casing.hole_model);
+  // Both values load; the names round-trip.
+  for (const char* name : {"wedges", "analytic"}) {
+    const Edited e = edited(std::string("hole_model_") + name, shipped, std::string("hole_model: ") + name);
+    HoleModel parsed = HoleModel::kWedges;
+    ASSERT_TRUE(parse_hole_model(name, parsed));
+    EXPECT_EQ(load_scene(e.path).casing.hole_model, parsed);
+    EXPECT_STREQ(hole_model_name(parsed), name);
+  }
+  // An unknown value names file, line, field and the valid names.
+  {
+    const Edited e = edited("bad_hole_model", shipped, "hole_model: mesh");
+    const std::string m = load_error(e.path);
+    expect_contains(m, e.path + ":" + std::to_string(line_of(e.text, "hole_model: mesh")) + ":");
+    expect_contains(m, "'case.hole_model': unknown hole model 'mesh'; hole models are [wedges, analytic]");
+  }
+  {
+    const Edited e = edited("bad_hole_model_seq", shipped, "hole_model: [wedges]");
+    expect_contains(load_error(e.path), "'case.hole_model': unknown hole model a sequence; hole models are [wedges, analytic]");
+  }
+  {  // required like every key
+    const Edited e = edited("missing_hole_model", "  " + shipped + "\n", "");
+    expect_contains(load_error(e.path), "is missing 'hole_model' (wedges or analytic)");
+  }
+  HoleModel unchanged = HoleModel::kAnalytic;
+  EXPECT_FALSE(parse_hole_model("Wedges", unchanged));
+  EXPECT_EQ(unchanged, HoleModel::kAnalytic);
+}
+
 }  // namespace
 }  // namespace quatasc::sim

@@ -25,6 +25,18 @@
 
 namespace quatasc::sim {
 
+/// How the part of the top plate around the hole (a square of half-size
+/// hole radius + wedge_ring_width) meets the button (scene key `case.hole_model`).
+enum class HoleModel {
+  kWedges,    ///< `wedges`: hole_wedges convex wedge prisms, Bullet's GJK/EPA per wedge (the reference)
+  kAnalytic,  ///< `analytic`: one plate-with-bore shape and a collision algorithm of its own (src/sim/hole_contact.hpp)
+};
+
+/// The scene-file name of a hole model ("wedges", "analytic").
+const char* hole_model_name(HoleModel model);
+/// The hole model named `name`; false if there is none (`model` unchanged).
+bool parse_hole_model(const std::string& name, HoleModel& model);
+
 /// The yellow case: a hollow box whose top plate carries the round hole.
 struct CaseConfig {
   Eigen::Isometry3d X_W_C_nominal = Eigen::Isometry3d::Identity();  ///< nominal pose of C in W
@@ -33,8 +45,11 @@ struct CaseConfig {
   double wall_thickness = 0.004;        ///< side walls and bottom of the hollow box [m]
   Eigen::Vector2d hole_center = Eigen::Vector2d::Zero();  ///< hole centre (x, y) in C [m]
   double hole_diameter = 0.0223;        ///< [m]
-  int hole_wedges = 64;                 ///< number of convex wedges around the hole
-  double wedge_ring_width = 0.008;      ///< radial width of the wedge ring beyond the hole radius [m]
+  HoleModel hole_model = HoleModel::kWedges;  ///< how the plate around the hole collides
+  int hole_wedges = 64;                 ///< number of convex wedges around the hole (wedges model)
+  /// Radial width of the ring beyond the hole radius that the wedges (or the analytic
+  /// plate shape) fill: the square of half-size R + this around the hole [m].
+  double wedge_ring_width = 0.008;
   double margin = 1e-4;                 ///< Bullet collision margin (compensated in the geometry) [m]
   double friction = 0.3;                ///< Coulomb coefficient of the case (combined by product) [-]
 };

@@ -1,0 +1,389 @@
+// The analytic button–hole contact model (see hole_contact.hpp).
+//
+// Geometry as Bullet sees it: every shape is a sharp "core" grown by its margin, so faces
+// sit at their true places and edges are rounded by the margin. A cylinder's rim is then a
+// tube of radius m_cyl about the core rim circle, the bore's edges tubes of radius m about
+// the plate core's edge circles. The contacts are found from two families of circles:
+//   1. each core rim of the cylinder, sampled at kRimSamples angles fixed in the cylinder,
+//      against the plate core's exact signed distance (top face, bore, bottom face and the
+//      rounded edges between them): rim on the top face, tip in the bore, edge on edge;
+//   2. each core edge circle of the bore, sampled at kEdgeSamples angles fixed in the
+//      plate, against the cylinder core's exact signed distance: the hole's edge on the
+//      button's side (rim contact, side in the bore) or on its end face.
+// Per circle, the samples at 0°, 90°, 180°, 270° of a rim (stable places: a flat face
+// rests on them step after step) and the two deepest local minima of the distance,
+// refined by a parabola through the neighbouring samples (exact places for a tilted rim or
+// a side on an edge). The minima of a rim join only when deeper than its fixed samples by
+// kRefineGain, so a flat face keeps its four anchors instead of a fifth one that wanders.
+// All candidates closer than the manifold's breaking threshold go to Bullet's persistent
+// manifold deepest-first; it keeps four, the deepest and the widest spread.
+
+#include "hole_contact.hpp"
+
+#include <BulletCollision/CollisionDispatch/btActivatingCollisionAlgorithm.h>
+#include <BulletCollision/CollisionDispatch/btCollisionObjectWrapper.h>
+#include <BulletCollision/CollisionDispatch/btManifoldResult.h>
+#include <BulletCollision/CollisionShapes/btCylinderShape.h>
+#include <BulletCollision/NarrowPhaseCollision/btPersistentManifold.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <new>
+#include <stdexcept>
+
+namespace quatasc::sim::detail {
+namespace {
+
+constexpr double kTwoPi = 6.283185307179586476925286766559;
+constexpr double kInf = std::numeric_limits<double>::infinity();
+// A rim's refined minimum joins its fixed samples only when deeper by this [m]: below it
+// the face is flat to within a micrometre and the four fixed anchors carry it.
+constexpr double kRefineGain = 2e-6;
+constexpr int kMaxCandidates = 16;  // 2 rims × (4 fixed + 2 minima) + 2 edges × 2 minima
+constexpr int kReported = 6;        // deepest candidates handed to the manifold per step
+
+// Signed distance of point q (plate frame) to the plate's core (shrunk by m), its outward
+// normal n and whether q lies over the plate's square. Exact for the core: a rectangle
+// ρ >= Rc, z_bot <= z <= z_top in the (ρ, z) half-plane, rotated about z.
+bool plate_core_distance(const HolePlateShape& p, const btVector3& q, double& d, btVector3& n) {
+  const double a = p.half_size();
+  if (std::abs(q.x()) > a || std::abs(q.y()) > a) return false;  // the plate boxes beyond carry it
+  const double m = p.margin(), Rc = p.bore_radius() + m, z_top = -m, z_bot = -p.thickness() + m;
+  const double rho = std::sqrt(q.x() * q.x() + q.y() * q.y());
+  const btVector3 radial = rho > 1e-12 ? btVector3(q.x() / rho, q.y() / rho, 0) : btVector3(1, 0, 0);
+  const double d_bore = Rc - rho, d_top = q.z() - z_top, d_bot = z_bot - q.z();
+  if (d_bore <= 0 && d_top <= 0 && d_bot <= 0) {  // inside: leave by the nearest face
+    d = std::max({d_bore, d_top, d_bot});
+    n = d == d_bore ? -radial : (d == d_top ? btVector3(0, 0, 1) : btVector3(0, 0, -1));
+    return true;
+  }
+  const double ex = std::max(d_bore, 0.0);
+  const double ez = d_top > 0 ? d_top : std::max(d_bot, 0.0), sz = d_top > 0 ? 1.0 : -1.0;
+  d = std::sqrt(ex * ex + ez * ez);
+  n = (-ex * radial + btVector3(0, 0, sz * ez)) / d;
+  return true;
+}
+
+// The cylinder in the plate frame: centre c, unit axis u, radial axes e1, e2; core radius
+// rc and half-length hc; margin m.
+struct Cylinder {
+  btVector3 c, u, e1, e2;
+  double rc, hc, m;
+};
+
+// Signed distance of point P to the cylinder's core and its outward normal there.
+void cylinder_core_distance(const Cylinder& cy, const btVector3& P, double& d, btVector3& n, bool& via_face, double& side) {
+  const btVector3 w = P - cy.c;
+  const double s = w.dot(cy.u);
+  const btVector3 v = w - s * cy.u;
+  const double rho = v.length();
+  const btVector3 radial = rho > 1e-12 ? v / rho : cy.e1;
+  side = s >= 0 ? 1.0 : -1.0;
+  const double dx = rho - cy.rc, dz = std::abs(s) - cy.hc;
+  if (dx <= 0 && dz <= 0) {
+    via_face = dz > dx;
+    d = std::max(dx, dz);
+    n = via_face ? side * cy.u : radial;
+    return;
+  }
+  const double ex = std::max(dx, 0.0), ez = std::max(dz, 0.0);
+  via_face = ex == 0.0;
+  d = std::sqrt(ex * ex + ez * ez);
+  n = (ex * radial + (side * ez) * cy.u) / d;
+}
+
+// Contact of the rim sample at angle (cos, sin) of rim k (±1) with the plate.
+bool rim_contact(const HolePlateShape& p, const Cylinder& cy, double k, double cs, double sn, PlateContact& out) {
+  const btVector3 q = cy.c + (k * cy.hc) * cy.u + cy.rc * (cs * cy.e1 + sn * cy.e2);
+  double d;
+  btVector3 n;
+  if (!plate_core_distance(p, q, d, n)) return false;
+  out.normal = n;
+  out.on_plate = q - (d - p.margin()) * n;
+  out.distance = d - p.margin() - cy.m;
+  return true;
+}
+
+// Contact of the plate's edge sample at angle (cos, sin) on the circle at height z_e.
+// An edge point under an end face whose disk covers the whole hole is left out: that face
+// rests on the plate around the hole, and its rim (family 1) already carries it.
+bool edge_contact(const HolePlateShape& p, const Cylinder& cy, double z_e, double cs, double sn, PlateContact& out) {
+  const double Rc = p.bore_radius() + p.margin();
+  const btVector3 P(Rc * cs, Rc * sn, z_e);
+  double d, side;
+  btVector3 n_cyl;
+  bool via_face;
+  cylinder_core_distance(cy, P, d, n_cyl, via_face, side);
+  if (via_face) {
+    const btVector3 f = cy.c + (side * cy.hc) * cy.u;
+    if (cy.rc >= Rc + std::sqrt(f.x() * f.x() + f.y() * f.y())) return false;
+  }
+  out.normal = -n_cyl;
+  out.on_plate = P - p.margin() * n_cyl;
+  out.distance = d - p.margin() - cy.m;
+  return true;
+}
+
+struct Candidates {
+  PlateContact c[kMaxCandidates];
+  int n = 0;
+  void add(const PlateContact& pc) {
+    if (n < kMaxCandidates) c[n++] = pc;
+  }
+};
+
+// One circle of N samples: eval(cos, sin, contact) -> valid. Adds the fixed samples (if
+// `fixed`), then up to two local minima of the distance, refined; all below threshold.
+template <int N, class Eval>
+void scan_circle(const std::array<double, N>& cs, const std::array<double, N>& sn, bool fixed, double threshold,
+                 Eval&& eval, Candidates& out) {
+  double D[N];
+  PlateContact pc[N];
+  for (int i = 0; i < N; ++i) D[i] = eval(cs[i], sn[i], pc[i]) ? pc[i].distance : kInf;
+  double best_fixed = kInf;
+  if (fixed)
+    for (int i = 0; i < N; i += N / 4)
+      if (D[i] < threshold) {
+        out.add(pc[i]);
+        best_fixed = std::min(best_fixed, D[i]);
+      }
+  int minima[2] = {-1, -1};
+  for (int i = 0; i < N; ++i) {
+    const double prev = D[(i + N - 1) % N], next = D[(i + 1) % N];
+    if (!(D[i] < threshold && D[i] < prev && D[i] <= next)) continue;
+    if (minima[0] < 0 || D[i] < D[minima[0]]) {
+      minima[1] = minima[0];
+      minima[0] = i;
+    } else if (minima[1] < 0 || D[i] < D[minima[1]]) {
+      minima[1] = i;
+    }
+  }
+  for (int i : minima) {
+    if (i < 0) continue;
+    const double prev = D[(i + N - 1) % N], next = D[(i + 1) % N];
+    PlateContact best = pc[i];
+    const double curvature = prev - 2 * D[i] + next;
+    if (std::isfinite(curvature) && curvature > 0) {
+      const double delta = std::clamp(0.5 * (prev - next) / curvature, -0.5, 0.5);
+      const double angle = kTwoPi * (i + delta) / N;
+      PlateContact refined;
+      if (eval(std::cos(angle), std::sin(angle), refined) && refined.distance < best.distance) best = refined;
+    }
+    if (fixed && !(best.distance < best_fixed - kRefineGain)) continue;
+    out.add(best);
+  }
+}
+
+}  // namespace
+
+HolePlateShape::HolePlateShape(double bore_radius, double half_size, double thickness, double margin)
+    : R_(bore_radius), a_(half_size), t_(thickness), box_(btVector3(half_size, half_size, 0.5 * thickness)) {
+  if (!(R_ > 0 && a_ > R_ && t_ > 2 * margin && margin > 0)) throw std::invalid_argument("HolePlateShape: bad geometry");
+  m_shapeType = CUSTOM_CONCAVE_SHAPE_TYPE;
+  setMargin(margin);
+  box_.setMargin(margin);  // btBoxShape keeps its outer size whatever the margin
+  X_box_.setIdentity();
+  X_box_.setOrigin(btVector3(0, 0, -0.5 * thickness));
+  for (int i = 0; i < kRimSamples; ++i) {
+    rim_cos_[i] = std::cos(kTwoPi * i / kRimSamples);
+    rim_sin_[i] = std::sin(kTwoPi * i / kRimSamples);
+  }
+  for (int i = 0; i < kEdgeSamples; ++i) {
+    edge_cos_[i] = std::cos(kTwoPi * i / kEdgeSamples);
+    edge_sin_[i] = std::sin(kTwoPi * i / kEdgeSamples);
+  }
+}
+
+void HolePlateShape::getAabb(const btTransform& t, btVector3& aabb_min, btVector3& aabb_max) const {
+  box_.getAabb(t * X_box_, aabb_min, aabb_max);
+}
+
+void HolePlateShape::setLocalScaling(const btVector3& scaling) {
+  if (scaling != btVector3(1, 1, 1)) throw std::invalid_argument("HolePlateShape: scaling is not supported");
+}
+
+void HolePlateShape::calculateLocalInertia(btScalar, btVector3& inertia) const { inertia.setValue(0, 0, 0); }
+
+int cylinder_plate_contacts(const HolePlateShape& plate, const btTransform& X_P_cyl, double r, double h, double m_cyl,
+                            double threshold, PlateContact* out, int capacity) {
+  const btMatrix3x3& B = X_P_cyl.getBasis();
+  const Cylinder cy{X_P_cyl.getOrigin(), B.getColumn(2), B.getColumn(0), B.getColumn(1), r - m_cyl, h - m_cyl, m_cyl};
+  Candidates cand;
+  for (double k : {-1.0, 1.0})
+    scan_circle<kRimSamples>(plate.rim_cos(), plate.rim_sin(), true, threshold,
+                             [&](double cs, double sn, PlateContact& pc) { return rim_contact(plate, cy, k, cs, sn, pc); },
+                             cand);
+  for (double z_e : {-plate.margin(), -plate.thickness() + plate.margin()})
+    scan_circle<kEdgeSamples>(plate.edge_cos(), plate.edge_sin(), false, threshold,
+                              [&](double cs, double sn, PlateContact& pc) { return edge_contact(plate, cy, z_e, cs, sn, pc); },
+                              cand);
+  // Deepest first (insertion sort: at most kMaxCandidates).
+  for (int i = 1; i < cand.n; ++i)
+    for (int j = i; j > 0 && cand.c[j].distance < cand.c[j - 1].distance; --j) std::swap(cand.c[j], cand.c[j - 1]);
+  const int n = std::min(cand.n, capacity);
+  std::copy(cand.c, cand.c + n, out);
+  return n;
+}
+
+namespace {
+
+// A cylinder (body 0 unless swapped) against the plate: contacts from
+// cylinder_plate_contacts, into a persistent manifold of its own.
+class CylinderPlateAlgorithm : public btActivatingCollisionAlgorithm {
+ public:
+  CylinderPlateAlgorithm(const btCollisionAlgorithmConstructionInfo& ci, const btCollisionObjectWrapper* w0,
+                         const btCollisionObjectWrapper* w1, bool swapped)
+      : btActivatingCollisionAlgorithm(ci, w0, w1), swapped_(swapped) {
+    // In the pair's order: btManifoldResult then stores the points as given (no swap of its own).
+    manifold_ = m_dispatcher->getNewManifold(w0->getCollisionObject(), w1->getCollisionObject());
+  }
+  ~CylinderPlateAlgorithm() override {
+    if (manifold_) m_dispatcher->releaseManifold(manifold_);
+  }
+
+  void processCollision(const btCollisionObjectWrapper* w0, const btCollisionObjectWrapper* w1, const btDispatcherInfo&,
+                        btManifoldResult* result) override {
+    const btCollisionObjectWrapper* cyl_w = swapped_ ? w1 : w0;
+    const btCollisionObjectWrapper* plate_w = swapped_ ? w0 : w1;
+    const auto& cyl = *static_cast<const btCylinderShape*>(cyl_w->getCollisionShape());
+    const auto& plate = *static_cast<const HolePlateShape*>(plate_w->getCollisionShape());
+    result->setPersistentManifold(manifold_);
+    const int up = cyl.getUpAxis();
+    const btVector3 he = cyl.getHalfExtentsWithMargin();  // the true outer size
+    const btTransform& X_W_P = plate_w->getWorldTransform();
+    btTransform X_P_cyl = X_W_P.inverseTimes(cyl_w->getWorldTransform());
+    if (up != 2) {  // express the cylinder with its axis as the third column
+      const btMatrix3x3& B = X_P_cyl.getBasis();
+      const btVector3 a0 = B.getColumn((up + 1) % 3), a1 = B.getColumn((up + 2) % 3), a2 = B.getColumn(up);
+      X_P_cyl.setBasis(btMatrix3x3(a0.x(), a1.x(), a2.x(), a0.y(), a1.y(), a2.y(), a0.z(), a1.z(), a2.z()));
+    }
+    PlateContact contacts[kReported];
+    const int n = cylinder_plate_contacts(plate, X_P_cyl, he[(up + 1) % 3], he[up], cyl.getMargin(),
+                                          manifold_->getContactBreakingThreshold(), contacts, kReported);
+    const btMatrix3x3& R = X_W_P.getBasis();
+    for (int i = 0; i < n; ++i) {
+      const btVector3 normal = R * contacts[i].normal, on_plate = X_W_P * contacts[i].on_plate;
+      const double d = contacts[i].distance;
+      // addContactPoint wants the normal on body 1 towards body 0 and the point on body 1.
+      if (!swapped_)
+        result->addContactPoint(normal, on_plate, d);
+      else
+        result->addContactPoint(-normal, on_plate + normal * d, d);
+    }
+    result->refreshContactPoints();
+  }
+
+  btScalar calculateTimeOfImpact(btCollisionObject*, btCollisionObject*, const btDispatcherInfo&, btManifoldResult*) override {
+    return 1.0;  // no continuous collision detection (the recipe needs none)
+  }
+  void getAllContactManifolds(btManifoldArray& manifolds) override {
+    if (manifold_) manifolds.push_back(manifold_);
+  }
+
+ private:
+  btPersistentManifold* manifold_ = nullptr;
+  bool swapped_;
+};
+
+// Any other convex shape against the plate taken as its full square box (bore filled):
+// Bullet's own algorithm for that shape and a box does the work.
+class PlateAsBoxAlgorithm : public btActivatingCollisionAlgorithm {
+ public:
+  PlateAsBoxAlgorithm(const btCollisionAlgorithmConstructionInfo& ci, const btCollisionObjectWrapper* w0,
+                      const btCollisionObjectWrapper* w1, bool swapped)
+      : btActivatingCollisionAlgorithm(ci, w0, w1), swapped_(swapped) {
+    with_box(swapped ? w0 : w1, [&](const btCollisionObjectWrapper& box_w) {
+      child_ = swapped ? m_dispatcher->findAlgorithm(&box_w, w1, nullptr, BT_CONTACT_POINT_ALGORITHMS)
+                       : m_dispatcher->findAlgorithm(w0, &box_w, nullptr, BT_CONTACT_POINT_ALGORITHMS);
+    });
+  }
+  ~PlateAsBoxAlgorithm() override {
+    if (child_) {
+      child_->~btCollisionAlgorithm();
+      m_dispatcher->freeCollisionAlgorithm(child_);
+    }
+  }
+
+  void processCollision(const btCollisionObjectWrapper* w0, const btCollisionObjectWrapper* w1, const btDispatcherInfo& info,
+                        btManifoldResult* result) override {
+    if (!child_) return;
+    with_box(swapped_ ? w0 : w1, [&](const btCollisionObjectWrapper& box_w) {
+      if (swapped_) {
+        const btCollisionObjectWrapper* saved = result->getBody0Wrap();
+        result->setBody0Wrap(&box_w);
+        child_->processCollision(&box_w, w1, info, result);
+        result->setBody0Wrap(saved);
+      } else {
+        const btCollisionObjectWrapper* saved = result->getBody1Wrap();
+        result->setBody1Wrap(&box_w);
+        child_->processCollision(w0, &box_w, info, result);
+        result->setBody1Wrap(saved);
+      }
+    });
+  }
+
+  btScalar calculateTimeOfImpact(btCollisionObject*, btCollisionObject*, const btDispatcherInfo&, btManifoldResult*) override {
+    return 1.0;
+  }
+  void getAllContactManifolds(btManifoldArray& manifolds) override {
+    if (child_) child_->getAllContactManifolds(manifolds);
+  }
+
+ private:
+  // The plate's wrapper with its box in place of the plate shape (same object, part, index).
+  template <class F>
+  static void with_box(const btCollisionObjectWrapper* plate_w, F&& f) {
+    const auto& plate = *static_cast<const HolePlateShape*>(plate_w->getCollisionShape());
+    const btTransform X = plate_w->getWorldTransform() * plate.box_pose();
+    const btCollisionObjectWrapper box_w(plate_w->m_parent, &plate.box(), plate_w->getCollisionObject(), X,
+                                         plate_w->m_partId, plate_w->m_index);
+    f(box_w);
+  }
+
+  btCollisionAlgorithm* child_ = nullptr;
+  bool swapped_;
+};
+
+template <class Algorithm>
+struct CreateFor : btCollisionAlgorithmCreateFunc {
+  explicit CreateFor(bool swapped) { m_swapped = swapped; }
+  btCollisionAlgorithm* CreateCollisionAlgorithm(btCollisionAlgorithmConstructionInfo& ci, const btCollisionObjectWrapper* w0,
+                                                 const btCollisionObjectWrapper* w1) override {
+    void* mem = ci.m_dispatcher1->allocateCollisionAlgorithm(sizeof(Algorithm));
+    return new (mem) Algorithm(ci, w0, w1, m_swapped);
+  }
+};
+
+}  // namespace
+
+struct HoleContactAlgorithms::CylinderCreate : CreateFor<CylinderPlateAlgorithm> {
+  using CreateFor::CreateFor;
+};
+struct HoleContactAlgorithms::BoxCreate : CreateFor<PlateAsBoxAlgorithm> {
+  using CreateFor::CreateFor;
+};
+
+HoleContactAlgorithms::HoleContactAlgorithms()
+    : create_{new CylinderCreate(false), new CylinderCreate(true), new BoxCreate(false), new BoxCreate(true)} {}
+
+HoleContactAlgorithms::~HoleContactAlgorithms() {
+  for (btCollisionAlgorithmCreateFunc* f : create_) delete f;
+}
+
+int HoleContactAlgorithms::max_algorithm_size() {
+  return static_cast<int>(std::max(sizeof(CylinderPlateAlgorithm), sizeof(PlateAsBoxAlgorithm)));
+}
+
+void HoleContactAlgorithms::register_with(btCollisionDispatcher& dispatcher) {
+  // Every convex shape type but the cylinder meets the plate as a box; the cylinder analytically.
+  for (int type = 0; type < CONCAVE_SHAPES_START_HERE; ++type) {
+    if (type == CYLINDER_SHAPE_PROXYTYPE) continue;
+    dispatcher.registerCollisionCreateFunc(type, CUSTOM_CONCAVE_SHAPE_TYPE, create_[2]);
+    dispatcher.registerCollisionCreateFunc(CUSTOM_CONCAVE_SHAPE_TYPE, type, create_[3]);
+  }
+  dispatcher.registerCollisionCreateFunc(CYLINDER_SHAPE_PROXYTYPE, CUSTOM_CONCAVE_SHAPE_TYPE, create_[0]);
+  dispatcher.registerCollisionCreateFunc(CUSTOM_CONCAVE_SHAPE_TYPE, CYLINDER_SHAPE_PROXYTYPE, create_[1]);
+}
+
+}  // namespace quatasc::sim::detail

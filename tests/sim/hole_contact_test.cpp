@@ -1,0 +1,124 @@
+// The analytic plate-with-bore contacts (src/sim/hole_contact.hpp) against closed-form
+// geometry: a cylinder's face over the top face, its side on the bore, its side on the
+// hole's edge, a face over the hole, and nothing where there is no plate. Distances are
+// those of the true (margin-rounded) surfaces.
+
+#include "sim/hole_contact.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace quatasc::sim::detail {
+namespace {
+
+constexpr double kR = 0.01115, kA = 0.01915, kT = 0.004, kM = 1e-4;  // the e-stop's plate
+constexpr double kr = 0.011, kh = 0.010;                            // the button's body (half-length)
+constexpr double kThreshold = 5e-4;
+
+btTransform cylinder_at(const btVector3& centre, double tilt_about_y = 0.0) {
+  btTransform X;
+  X.setIdentity();
+  X.setBasis(btMatrix3x3(btQuaternion(btVector3(0, 1, 0), tilt_about_y)));
+  X.setOrigin(centre);
+  return X;
+}
+
+struct Found {
+  PlateContact c[8];
+  int n = 0;
+};
+
+Found contacts(const HolePlateShape& plate, const btTransform& X, double r = kr, double h = kh) {
+  Found f;
+  f.n = cylinder_plate_contacts(plate, X, r, h, kM, kThreshold, f.c, 8);
+  for (int i = 1; i < f.n; ++i) EXPECT_LE(f.c[i - 1].distance, f.c[i].distance) << "not deepest first";
+  for (int i = 0; i < f.n; ++i) {
+    EXPECT_NEAR(f.c[i].normal.length(), 1.0, 1e-12);
+    EXPECT_LT(f.c[i].distance, kThreshold);
+  }
+  return f;
+}
+
+TEST(HoleContact, FlatFaceOverThePlateRestsOnFourFixedRimPoints) {
+  const HolePlateShape plate(kR, kA, kT, kM);
+  // A wide face (the head, r = 15 mm) 0.05 mm above the top face, centred on the hole.
+  const Found f = contacts(plate, cylinder_at(btVector3(0, 0, 0.006 + 5e-5)), 0.015, 0.006);
+  ASSERT_EQ(f.n, 4);
+  for (int i = 0; i < f.n; ++i) {
+    EXPECT_NEAR(f.c[i].distance, 5e-5, 1e-12);
+    EXPECT_NEAR(f.c[i].normal.z(), 1.0, 1e-12);
+    EXPECT_NEAR(f.c[i].on_plate.z(), 0.0, 1e-12);
+    EXPECT_NEAR(std::hypot(f.c[i].on_plate.x(), f.c[i].on_plate.y()), 0.015 - kM, 1e-12);
+  }
+}
+
+TEST(HoleContact, SideOnTheBoreTouchesTopAndBottomEdges) {
+  const HolePlateShape plate(kR, kA, kT, kM);
+  // The body through the bore, 0.2 mm off the axis along +x: 0.05 mm into the bore wall.
+  const double e = 2e-4;
+  const Found f = contacts(plate, cylinder_at(btVector3(e, 0, 0.002)));
+  ASSERT_GE(f.n, 2);
+  for (int i = 0; i < 2; ++i) {
+    EXPECT_NEAR(f.c[i].distance, (kR - kr) - e, 1e-9);
+    EXPECT_NEAR(f.c[i].normal.x(), -1.0, 1e-9);  // the bore pushes the button back to the axis
+    EXPECT_NEAR(f.c[i].on_plate.x(), kR, 1e-6);
+  }
+  EXPECT_NE(f.c[0].on_plate.z() < -kT / 2, f.c[1].on_plate.z() < -kT / 2) << "one at each edge";
+}
+
+TEST(HoleContact, TiltedSideOnTheEdgeHasTheCylindersNormal) {
+  const HolePlateShape plate(kR, kA, kT, kM);
+  // Axis tilted 36 deg about y, its side 1 mm above the tip through the edge point
+  // (R, 0, 0), 0.1 mm deep (the tip's rim then hangs in the bore, as in the rim scene).
+  const double tilt = 36 * M_PI / 180;
+  const btVector3 u(std::sin(tilt), 0, std::cos(tilt));
+  const btVector3 radial(std::cos(tilt), 0, -std::sin(tilt));  // from the axis to the edge point
+  const double depth = 1e-4;
+  const btVector3 centre = btVector3(kR, 0, 0) - (kr - depth) * radial + (kh - 0.001) * u;
+  const Found f = contacts(plate, cylinder_at(centre, tilt));
+  ASSERT_GE(f.n, 1);
+  // The edge is rounded by the margin about the core corner (R + m, 0, -m), which lies
+  // m (cos t + sin t) further out along the side's normal than the sharp corner.
+  EXPECT_NEAR(f.c[0].distance, -(depth + kM - kM * (std::cos(tilt) + std::sin(tilt))), 2e-6);
+  EXPECT_GT(f.c[0].normal.dot(-radial), std::cos(1 * M_PI / 180));
+  EXPECT_NEAR(std::hypot(f.c[0].on_plate.x(), f.c[0].on_plate.y()), kR, 2e-4);
+}
+
+TEST(HoleContact, FaceOverTheHoleAndOutsideTheSquareFindNothing) {
+  const HolePlateShape plate(kR, kA, kT, kM);
+  // The body's face 0.1 mm above the top face, centred: it spans less than the hole, so
+  // its rounded rim is only near the rounded edge: speculative contacts at the distance
+  // between the two tubes' centres less both margins.
+  const Found over = contacts(plate, cylinder_at(btVector3(0, 0, kh + 1e-4)));
+  EXPECT_GT(over.n, 0);
+  const double expected = std::hypot((kR + kM) - (kr - kM), 1e-4 + 2 * kM) - 2 * kM;
+  for (int i = 0; i < over.n; ++i) EXPECT_NEAR(over.c[i].distance, expected, 1e-9);
+  // Aligned in the bore, in the clearance: the speculative side contacts are 0.15 mm away.
+  const Found in_bore = contacts(plate, cylinder_at(btVector3(0, 0, 0)));
+  for (int i = 0; i < in_bore.n; ++i) EXPECT_NEAR(in_bore.c[i].distance, kR - kr, 1e-9);
+  // Beyond the square the plate boxes carry the contact, not this shape.
+  EXPECT_EQ(contacts(plate, cylinder_at(btVector3(kA + kr + 1e-3, 0, kh - 1e-5))).n, 0);
+}
+
+TEST(HoleContact, RimLowestPointIsRefinedBetweenSamples) {
+  const HolePlateShape plate(kR, kA, kT, kM);
+  // Tilt about an axis between the fixed samples: the lowest rim point sits between them;
+  // its refined depth must match the closed form within a micrometre.
+  const double tilt = 10 * M_PI / 180, yaw = 0.3;
+  btTransform X;
+  X.setIdentity();
+  X.setBasis(btMatrix3x3(btQuaternion(btVector3(std::cos(yaw), std::sin(yaw), 0).cross(btVector3(0, 0, 1)).normalized(), tilt)));
+  // Put the lowest point of the core rim (radius r - m) over the plate at height 0.05 mm.
+  const btVector3 u = X.getBasis().getColumn(2);
+  const btVector3 down = (btVector3(0, 0, -1) - btVector3(0, 0, -1).dot(u) * u).normalized();
+  const btVector3 low_target(0.015 * std::cos(yaw + M_PI), 0.015 * std::sin(yaw + M_PI), 5e-5 + kM);
+  X.setOrigin(low_target - (kr - kM) * down + (kh - kM) * u);
+  const Found f = contacts(plate, X);
+  ASSERT_GE(f.n, 1);
+  EXPECT_NEAR(f.c[0].distance, 5e-5, 1e-6);
+  EXPECT_NEAR(f.c[0].normal.z(), 1.0, 1e-9);
+}
+
+}  // namespace
+}  // namespace quatasc::sim::detail
