@@ -16,6 +16,7 @@
 
 #include <boost/program_options.hpp>
 
+#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -260,8 +261,14 @@ int command_run(int argc, char** argv) {
                                "counts-per-torque"})
       if (vm.count(option) && !vm[option].defaulted())
         throw std::invalid_argument(std::string("--") + option + ": only with --hardware egm");
+  const auto t0 = std::chrono::steady_clock::now();
   const RunSummary s = hardware.kind.empty() ? quatasc::assembly::run_assembly(o) : run_on_hardware(o, hardware, vm);
+  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   print_summary(s, o.out_dir);
+  // Configuration, the settling before the tare, the run and (with --out) logs and plots.
+  std::printf("  wall time %.3f s (%s), %.1fx real time for the %.2f s cycle\n", wall_s,
+              o.out_dir.empty() ? "no logs or plots: --out ''" : "with logs and plots", s.cycle_time_s / wall_s,
+              s.cycle_time_s);
   return s.success ? 0 : 2;
 }
 

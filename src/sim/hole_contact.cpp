@@ -210,14 +210,24 @@ int cylinder_plate_contacts(const HolePlateShape& plate, const btTransform& X_P_
   const btMatrix3x3& B = X_P_cyl.getBasis();
   const Cylinder cy{X_P_cyl.getOrigin(), B.getColumn(2), B.getColumn(0), B.getColumn(1), r - m_cyl, h - m_cyl, m_cyl};
   Candidates cand;
-  for (double k : {-1.0, 1.0})
+  // A circle whose height range cannot come within reach of the other body is skipped:
+  // the inserted button's tip far below the plate, the bottom edge under the head.
+  const double reach = threshold + plate.margin() + m_cyl;
+  const double rim_half_z = cy.rc * std::sqrt(std::max(0.0, 1.0 - cy.u.z() * cy.u.z()));
+  for (double k : {-1.0, 1.0}) {
+    const double z = cy.c.z() + k * cy.hc * cy.u.z();
+    if (z - rim_half_z > reach - plate.margin() || z + rim_half_z < -plate.thickness() + plate.margin() - reach) continue;
     scan_circle<kRimSamples>(plate.rim_cos(), plate.rim_sin(), true, threshold,
                              [&](double cs, double sn, PlateContact& pc) { return rim_contact(plate, cy, k, cs, sn, pc); },
                              cand);
-  for (double z_e : {-plate.margin(), -plate.thickness() + plate.margin()})
+  }
+  const double cyl_half_z = cy.hc * std::abs(cy.u.z()) + rim_half_z;
+  for (double z_e : {-plate.margin(), -plate.thickness() + plate.margin()}) {
+    if (std::abs(z_e - cy.c.z()) > cyl_half_z + reach) continue;
     scan_circle<kEdgeSamples>(plate.edge_cos(), plate.edge_sin(), false, threshold,
                               [&](double cs, double sn, PlateContact& pc) { return edge_contact(plate, cy, z_e, cs, sn, pc); },
                               cand);
+  }
   // Deepest first (insertion sort: at most kMaxCandidates).
   for (int i = 1; i < cand.n; ++i)
     for (int j = i; j > 0 && cand.c[j].distance < cand.c[j - 1].distance; --j) std::swap(cand.c[j], cand.c[j - 1]);
