@@ -11,12 +11,15 @@
 //      plate, against the cylinder core's exact signed distance: the hole's edge on the
 //      button's side (rim contact, side in the bore) or on its end face.
 // Per circle, the samples at 0°, 90°, 180°, 270° of a rim (stable places: a flat face
-// rests on them step after step) and the two deepest local minima of the distance,
+// rests on them step after step) and the three deepest local minima of the distance,
 // refined by a parabola through the neighbouring samples (exact places for a tilted rim or
-// a side on an edge). The minima of a rim join only when deeper than its fixed samples by
-// kRefineGain, so a flat face keeps its four anchors instead of a fifth one that wanders.
-// All candidates closer than the manifold's breaking threshold go to Bullet's persistent
-// manifold deepest-first; it keeps four, the deepest and the widest spread.
+// a side on an edge). A rim's minimum joins only when deeper by kRefineGain than the fixed
+// sample of its quarter of the rim (when that one touches), so a flat face keeps its four
+// anchors instead of a fifth one that wanders, while a second contact elsewhere on the rim
+// (the tip on the far side of the bore) is kept. The candidates closer than the manifold's
+// processing threshold (those the solver will see) go to Bullet's persistent manifold
+// deepest-first, at most four per step; it keeps four, the deepest and the widest spread.
+// (Farther ones would only push real contacts of earlier steps out of its four places.)
 
 #include "hole_contact.hpp"
 
@@ -40,8 +43,11 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 // A rim's refined minimum joins its fixed samples only when deeper by this [m]: below it
 // the face is flat to within a micrometre and the four fixed anchors carry it.
 constexpr double kRefineGain = 2e-6;
-constexpr int kMaxCandidates = 16;  // 2 rims × (4 fixed + 2 minima) + 2 edges × 2 minima
-constexpr int kReported = 6;        // deepest candidates handed to the manifold per step
+// Local minima kept per circle: three, for a tilted tip bridging the hole (its side on the
+// edge at one place and its rim's two ends on the edge across) needs all three.
+constexpr int kMinimaPerCircle = 3;
+constexpr int kMaxCandidates = 2 * (4 + kMinimaPerCircle) + 2 * kMinimaPerCircle;
+constexpr int kReported = 4;        // deepest candidates handed to the manifold per step (its size)
 
 // Signed distance of point q (plate frame) to the plate's core (shrunk by m), its outward
 // normal n and whether q lies over the plate's square. Exact for the core: a rectangle
@@ -141,23 +147,18 @@ void scan_circle(const std::array<double, N>& cs, const std::array<double, N>& s
   double D[N];
   PlateContact pc[N];
   for (int i = 0; i < N; ++i) D[i] = eval(cs[i], sn[i], pc[i]) ? pc[i].distance : kInf;
-  double best_fixed = kInf;
   if (fixed)
     for (int i = 0; i < N; i += N / 4)
-      if (D[i] < threshold) {
-        out.add(pc[i]);
-        best_fixed = std::min(best_fixed, D[i]);
-      }
-  int minima[2] = {-1, -1};
-  for (int i = 0; i < N; ++i) {
+      if (D[i] < threshold) out.add(pc[i]);
+  int minima[kMinimaPerCircle];
+  std::fill(minima, minima + kMinimaPerCircle, -1);
+  for (int i = 0; i < N; ++i) {  // the deepest kMinimaPerCircle local minima, deepest first
     const double prev = D[(i + N - 1) % N], next = D[(i + 1) % N];
     if (!(D[i] < threshold && D[i] < prev && D[i] <= next)) continue;
-    if (minima[0] < 0 || D[i] < D[minima[0]]) {
-      minima[1] = minima[0];
-      minima[0] = i;
-    } else if (minima[1] < 0 || D[i] < D[minima[1]]) {
-      minima[1] = i;
-    }
+    int k = kMinimaPerCircle - 1;
+    if (minima[k] >= 0 && !(D[i] < D[minima[k]])) continue;
+    for (; k > 0 && (minima[k - 1] < 0 || D[i] < D[minima[k - 1]]); --k) minima[k] = minima[k - 1];
+    minima[k] = i;
   }
   for (int i : minima) {
     if (i < 0) continue;
@@ -170,7 +171,10 @@ void scan_circle(const std::array<double, N>& cs, const std::array<double, N>& s
       PlateContact refined;
       if (eval(std::cos(angle), std::sin(angle), refined) && refined.distance < best.distance) best = refined;
     }
-    if (fixed && !(best.distance < best_fixed - kRefineGain)) continue;
+    if (fixed) {  // the fixed sample of this quarter of the rim, if it touches, may stand for it
+      const int j = ((i + N / 8) / (N / 4)) * (N / 4) % N;
+      if (D[j] < threshold && !(best.distance < D[j] - kRefineGain)) continue;
+    }
     out.add(best);
   }
 }
@@ -270,7 +274,7 @@ class CylinderPlateAlgorithm : public btActivatingCollisionAlgorithm {
     }
     PlateContact contacts[kReported];
     const int n = cylinder_plate_contacts(plate, X_P_cyl, he[(up + 1) % 3], he[up], cyl.getMargin(),
-                                          manifold_->getContactBreakingThreshold(), contacts, kReported);
+                                          manifold_->getContactProcessingThreshold(), contacts, kReported);
     const btMatrix3x3& R = X_W_P.getBasis();
     for (int i = 0; i < n; ++i) {
       const btVector3 normal = R * contacts[i].normal, on_plate = X_W_P * contacts[i].on_plate;
