@@ -175,6 +175,58 @@ double whole_assembly(const std::string& data_dir, HoleModel model, double& cycl
   return cycle_s / wall_s;
 }
 
+// --hole-model's comma-separated names.
+std::vector<HoleModel> parse_hole_models(const std::string& list_text) {
+  std::vector<HoleModel> models;
+  std::stringstream list(list_text);
+  std::string name;
+  while (std::getline(list, name, ',')) {
+    HoleModel m;
+    if (!parse_hole_model(name, m))
+      throw std::invalid_argument("--hole-model: unknown hole model '" + name + "'; hole models are [wedges, analytic]");
+    models.push_back(m);
+  }
+  if (models.empty()) throw std::invalid_argument("--hole-model: give at least one of [wedges, analytic]");
+  return models;
+}
+
+// One row of the phase table: `seconds` of simulated time with the flange held.
+void measure_phase(const SceneConfig& config, HoleModel model, const Scenario& sc, double seconds) {
+  SceneConfig model_config = config;
+  model_config.casing.hole_model = model;
+  EstopScene s = sc.make(model_config);
+  const int periods = std::max(1, static_cast<int>(seconds / s.control_period() + 0.5));
+  std::vector<double> wall(static_cast<std::size_t>(periods));
+  const Eigen::Isometry3d X = s.flange_pose();
+  const std::clock_t c0 = std::clock();
+  const auto t0 = std::chrono::steady_clock::now();
+  for (int k = 0; k < periods; ++k) {
+    const auto a = std::chrono::steady_clock::now();
+    s.step_flange(X);
+    wall[static_cast<std::size_t>(k)] = std::chrono::duration<double>(std::chrono::steady_clock::now() - a).count();
+  }
+  const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double cpu = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
+  const GroundTruth g = s.ground_truth();
+  const double steps = static_cast<double>(periods) * config.simulation.substeps;
+  std::printf("| %s | %s (%s) | %d | %.0f | %.0f | %.2f | %.2f | %.1f | %.1f | %.1f |\n", hole_model_name(model), sc.name.c_str(),
+              sc.what.c_str(), g.num_contacts, steps / total, steps / cpu, periods * s.control_period() / total,
+              periods * s.control_period() / cpu, 1e6 * percentile(wall, 0.5), 1e6 * percentile(wall, 0.99),
+              1e6 * *std::max_element(wall.begin(), wall.end()));
+}
+
+void measure_assembly(const std::vector<HoleModel>& models) {
+  std::printf("\n| hole model | whole default assembly (default task, the data folder's scene; no logs or plots) | cycle [s] | wall [s] | CPU [s] | real-time factor (wall) | real-time factor (CPU) |\n");
+  std::printf("|---|---|---:|---:|---:|---:|---:|\n");
+  for (const HoleModel model : models) {
+    double cycle = 0, wall = 0, cpu = 0;
+    bool success = false;
+    const double rtf = whole_assembly(quatasc::robot::data_directory(), model, cycle, wall, cpu, success);
+    std::printf("| %s | %s | %.2f | %.3f | %.3f | %.1f | %.1f |\n", hole_model_name(model), success ? "inserted" : "FAILED",
+                cycle, wall, cpu, rtf, cycle / cpu);
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -184,9 +236,10 @@ int main(int argc, char** argv) {
   std::string only, hole_models = "wedges,analytic";
   po::options_description opts("quatasc-sim-bench: speed of the Bullet e-stop scene");
   opts.add_options()("help,h", "this help")("version", "print the program's name and quatasc's version, and exit")(
-      "scene", po::value(&scene_file)->default_value(scene_file), "scene file (YAML)")(
+      "scene", po::value(&scene_file)->default_value(scene_file), "scene file (YAML) of the contact phases")(
       "seconds", po::value(&seconds)->default_value(seconds), "simulated seconds measured per scenario")(
-      "scenario", po::value(&only)->default_value(""), "only this scenario: free, face, rim, in_hole, inserted, assembly")(
+      "scenario", po::value(&only)->default_value(""),
+      "only this scenario: free, face, rim, in_hole, inserted, assembly (the default task with the data folder's scene)")(
       "hole-model", po::value(&hole_models)->default_value(hole_models),
       "comma-separated hole models to measure (case.hole_model): wedges, analytic");
   try {
@@ -198,20 +251,8 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (!(seconds > 0)) throw std::invalid_argument("--seconds must be positive");
-    const SceneConfig loaded = load_scene(scene_file);
-    std::vector<HoleModel> models;
-    {
-      std::stringstream list(hole_models);
-      std::string name;
-      while (std::getline(list, name, ',')) {
-        HoleModel m;
-        if (!parse_hole_model(name, m))
-          throw std::invalid_argument("--hole-model: unknown hole model '" + name + "'; hole models are [wedges, analytic]");
-        models.push_back(m);
-      }
-      if (models.empty()) throw std::invalid_argument("--hole-model: give at least one of [wedges, analytic]");
-    }
-    const SceneConfig& config = loaded;
+    const SceneConfig config = load_scene(scene_file);
+    const std::vector<HoleModel> models = parse_hole_models(hole_models);
 
     std::printf("quatasc-sim-bench — build type %s, %s\n", QUATASC_BUILD_TYPE, physics_engine().c_str());
     std::printf("machine: %s, %u hardware threads (this program uses one)\n", cpu_model().c_str(),
@@ -222,43 +263,16 @@ int main(int argc, char** argv) {
     std::printf("| hole model | scenario | contacts | sub-steps/s (wall) | sub-steps/s (CPU) | real-time factor (wall) | real-time factor (CPU) | period median [us] | p99 [us] | max [us] |\n");
     std::printf("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|\n");
     bool any = false;
-    for (const HoleModel model : models)
-    for (const Scenario& sc : scenarios()) {
-      if (!only.empty() && sc.name != only) continue;
-      any = true;
-      SceneConfig model_config = config;
-      model_config.casing.hole_model = model;
-      EstopScene s = sc.make(model_config);
-      const int periods = std::max(1, static_cast<int>(seconds / s.control_period() + 0.5));
-      std::vector<double> wall(static_cast<std::size_t>(periods));
-      const Eigen::Isometry3d X = s.flange_pose();
-      const std::clock_t c0 = std::clock();
-      const auto t0 = std::chrono::steady_clock::now();
-      for (int k = 0; k < periods; ++k) {
-        const auto a = std::chrono::steady_clock::now();
-        s.step_flange(X);
-        wall[static_cast<std::size_t>(k)] = std::chrono::duration<double>(std::chrono::steady_clock::now() - a).count();
+    for (const HoleModel model : models) {
+      for (const Scenario& sc : scenarios()) {
+        if (!only.empty() && sc.name != only) continue;
+        any = true;
+        measure_phase(config, model, sc, seconds);
       }
-      const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      const double cpu = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
-      const GroundTruth g = s.ground_truth();
-      const double steps = static_cast<double>(periods) * config.simulation.substeps;
-      std::printf("| %s | %s (%s) | %d | %.0f | %.0f | %.2f | %.2f | %.1f | %.1f | %.1f |\n", hole_model_name(model), sc.name.c_str(),
-                  sc.what.c_str(), g.num_contacts, steps / total, steps / cpu, periods * s.control_period() / total,
-                  periods * s.control_period() / cpu, 1e6 * percentile(wall, 0.5),
-                  1e6 * percentile(wall, 0.99), 1e6 * *std::max_element(wall.begin(), wall.end()));
     }
     if (only.empty() || only == "assembly") {
       any = true;
-      std::printf("\n| hole model | whole default assembly (default task, the data folder's scene; no logs or plots) | cycle [s] | wall [s] | CPU [s] | real-time factor (wall) | real-time factor (CPU) |\n");
-      std::printf("|---|---|---:|---:|---:|---:|---:|\n");
-      for (const HoleModel model : models) {
-        double cycle = 0, wall = 0, cpu = 0;
-        bool success = false;
-        const double rtf = whole_assembly(quatasc::robot::data_directory(), model, cycle, wall, cpu, success);
-        std::printf("| %s | %s | %.2f | %.3f | %.3f | %.1f | %.1f |\n", hole_model_name(model), success ? "inserted" : "FAILED",
-                    cycle, wall, cpu, rtf, cycle / cpu);
-      }
+      measure_assembly(models);
     }
     if (!any)
       throw std::invalid_argument("unknown --scenario '" + only + "'; scenarios are free, face, rim, in_hole, inserted, assembly");

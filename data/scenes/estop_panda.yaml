@@ -30,7 +30,7 @@ case:                                     # the yellow case: hollow box, hole in
   hole_diameter_m: 0.0223                 # standard mounting hole of a 22 mm device
   # How the plate around the hole collides with the button: analytic (one plate-with-bore
   # shape, its own contact algorithm: the button's few true contacts) or wedges (the reference:
-  # hole_wedges convex prisms, Bullet's GJK per wedge).
+  # convex prisms, as many as the next key says, Bullet's GJK per wedge).
   hole_model: wedges
   hole_wedges: 64                         # convex wedges around the hole (recipe: 64; wedges model only)
   wedge_ring_width_m: 0.008               # radial extent of the ring (wedges or analytic plate) beyond the hole
