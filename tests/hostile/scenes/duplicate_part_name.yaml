@@ -22,6 +22,7 @@ case:                                     # the yellow case: hollow box, hole in
   wall_thickness_m: 0.004                 # side walls and bottom (est.)
   hole_center_m: [0.02, 0.0]              # hole centre in C: off-centre, so case yaw moves it
   hole_diameter_m: 0.0223                 # standard mounting hole of a 22 mm device
+  hole_model: wedges
   hole_wedges: 64                         # convex wedges around the hole (recipe: 64)
   wedge_ring_width_m: 0.008               # radial extent of the wedge ring beyond the hole
   margin_m: 0.0001                        # Bullet collision margin, compensated in the geometry
