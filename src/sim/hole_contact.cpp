@@ -19,7 +19,8 @@
 // (the tip on the far side of the bore) is kept. The candidates closer than the manifold's
 // processing threshold (those the solver will see) go to Bullet's persistent manifold
 // deepest-first, at most four per step; it keeps four, the deepest and the widest spread.
-// (Farther ones would only push real contacts of earlier steps out of its four places.)
+// (Farther ones would only push real contacts of earlier steps out of its four places.) A
+// contact seen from both circles (an edge on a rim) is reported once, the deeper.
 
 #include "hole_contact.hpp"
 
@@ -47,6 +48,7 @@ constexpr double kRefineGain = 2e-6;
 // edge at one place and its rim's two ends on the edge across) needs all three.
 constexpr int kMinimaPerCircle = 3;
 constexpr int kMaxCandidates = 2 * (4 + kMinimaPerCircle) + 2 * kMinimaPerCircle;
+constexpr double kSameContact = 3e-4;  // [m]: closer candidates are one contact
 constexpr int kReported = 4;        // deepest candidates handed to the manifold per step (its size)
 
 // Signed distance of point q (plate frame) to the plate's core (shrunk by m), its outward
@@ -235,8 +237,14 @@ int cylinder_plate_contacts(const HolePlateShape& plate, const btTransform& X_P_
   // Deepest first (insertion sort: at most kMaxCandidates).
   for (int i = 1; i < cand.n; ++i)
     for (int j = i; j > 0 && cand.c[j].distance < cand.c[j - 1].distance; --j) std::swap(cand.c[j], cand.c[j - 1]);
-  const int n = std::min(cand.n, capacity);
-  std::copy(cand.c, cand.c + n, out);
+  // One contact once: the rim's minimum and the edge's minimum at an edge-on-rim touch are
+  // the same contact seen from either circle; the deeper stands (kSameContact apart or less).
+  int n = 0;
+  for (int i = 0; i < cand.n && n < capacity; ++i) {
+    bool duplicate = false;
+    for (int j = 0; j < n && !duplicate; ++j) duplicate = (cand.c[i].on_plate - out[j].on_plate).length2() < kSameContact * kSameContact;
+    if (!duplicate) out[n++] = cand.c[i];
+  }
   return n;
 }
 
