@@ -318,11 +318,14 @@ int command_compare(int argc, char** argv) {
   if (o.shard_count < 1 || o.shard_index < 0 || o.shard_index >= o.shard_count)
     throw std::invalid_argument("--shard: expected 0 <= I < N, got '" + shard + "'");
   o.progress = !vm.count("quiet");
+  const auto t0 = std::chrono::steady_clock::now();
   const quatasc::bench::Table rows = quatasc::bench::run_compare(o);
+  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   quatasc::bench::write_compare_outputs(rows, o.out_dir);
   const quatasc::bench::Table cells = quatasc::bench::aggregate_cells(rows);
   std::printf("compare: %zu runs in %zu cells -> %s/{compare.csv, compare.md, compare.json, *.png}\n", rows.rows.size(),
               cells.rows.size(), o.out_dir.c_str());
+  std::printf("  wall time of the runs %.1f s (%d job%s)\n", wall_s, o.jobs, o.jobs == 1 ? "" : "s");
   std::printf("%-11s %-9s %-11s %7s %9s %10s %10s %12s %9s\n", "solver", "weighting", "repr", "success", "cycle_s",
               "base_rad", "wrist_rad", "KE_Js", "QP_us");
   for (std::size_t r = 0; r < cells.rows.size(); ++r)
