@@ -159,11 +159,7 @@ bool DualEngine::append_no_step(int g, int sigma) {
 }
 
 bool DualEngine::add_equalities_diagonal() {
-  switch (n_) {
-    case 6: return add_equalities_diagonal_n<6>();
-    case 7: return add_equalities_diagonal_n<7>();
-    default: return add_equalities_diagonal_n<0>();
-  }
+  return with_fixed_n(n_, [&](auto N) { return add_equalities_diagonal_n<decltype(N)::value>(); });
 }
 
 template <int kN>

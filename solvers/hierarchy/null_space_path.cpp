@@ -167,6 +167,9 @@ bool NullSpacePath::holds(const qp::Hierarchy& h, const Eigen::VectorXd& x) cons
   if (!x.allFinite()) return false;
   for (int i = 0; i < h.rows(); ++i) {
     const double lo = h.row_lower[i], hi = h.row_upper[i];
+    // NaN anywhere in a row's data is the cascade's to report (bound_violation would read a
+    // NaN bound or product as "holds"), also in rows that are no constraint here.
+    if (std::isnan(lo) || std::isnan(hi) || !h.A.row(i).allFinite()) return false;
     const bool hard = h.row_level[static_cast<std::size_t>(i)] == 0;
     if (!hard && (lo == hi || (!std::isfinite(lo) && !std::isfinite(hi)))) continue;
     double magnitude = 0.0;
@@ -175,6 +178,7 @@ bool NullSpacePath::holds(const qp::Hierarchy& h, const Eigen::VectorXd& x) cons
     if (!(qp::bound_violation(h.A.row(i).dot(x), lo, hi) <= kHolds * scale)) return false;
   }
   for (int j = 0; j < n_; ++j) {
+    if (std::isnan(h.x_lower[j]) || std::isnan(h.x_upper[j])) return false;
     const double scale = std::max({1.0, finite_or_zero(h.x_lower[j]), finite_or_zero(h.x_upper[j]), std::abs(x[j])});
     if (!(qp::bound_violation(x[j], h.x_lower[j], h.x_upper[j]) <= kHolds * scale)) return false;
   }

@@ -142,7 +142,8 @@ struct Candidates {
 };
 
 // One circle of N samples: eval(cos, sin, contact) -> valid. Adds the fixed samples (if
-// `fixed`), then up to two local minima of the distance, refined; all below threshold.
+// `fixed`), then up to kMinimaPerCircle (3) local minima of the distance, refined; all below
+// threshold.
 template <int N, class Eval>
 void scan_circle(const std::array<double, N>& cs, const std::array<double, N>& sn, bool fixed, double threshold,
                  Eval&& eval, Candidates& out) {

@@ -409,8 +409,8 @@ bool set_command(const Task& task, TaskData& data, int output, const OutputComma
   const bool finite = std::isfinite(c.position) && std::isfinite(c.velocity) && std::isfinite(c.force) &&
                       std::isfinite(c.position_gain) && std::isfinite(c.force_gain) && std::isfinite(c.weight) &&
                       std::isfinite(c.limit_compliance);
-  if (!finite || c.force_gain < 0.0 || c.weight < 0.0 || c.priority < 1 || !(c.rate_limit > 0.0) ||
-      c.limit_compliance < 0.0)
+  if (!finite || c.position_gain < 0.0 || c.force_gain < 0.0 || c.weight < 0.0 || c.priority < 1 ||
+      !(c.rate_limit > 0.0) || c.limit_compliance < 0.0)
     return false;
   data.commands[static_cast<std::size_t>(output)] = c;
   return true;

@@ -185,6 +185,9 @@ TEST(TaskData, SetCommandAppliesAWholeCommandOrNothing) {
   bad = force;
   bad.force_gain = -1.0;
   rejected(0, bad);
+  bad = force;
+  bad.position_gain = -1.0;
+  rejected(0, bad);
   ASSERT_FALSE(task.supports(1, ControlMode::kForce));  // a joint output has no force mode
   rejected(1, force);
   EXPECT_FALSE(set_command(task, data, 7, force));

@@ -204,6 +204,25 @@ TEST(HierarchyNullSpacePath, NonFiniteDataAndInconsistentHardRowsAreLeftToTheCas
   EXPECT_FALSE(s.null_space_path);
   EXPECT_EQ(s.status, Status::kNumericalError);
   EXPECT_TRUE(s.x.allFinite());
+
+  // NaN in the parts the path only checks (an inequality row's bound or coefficient, a
+  // variable bound) leaves x finite: the path must decline there too.
+  Eigen::VectorXd x_star;
+  const qp::Hierarchy general = with_inequalities(0, false, x_star);
+  ASSERT_TRUE(solve(path, general).null_space_path);  // clean, the path answers it
+  int inequality = -1;
+  for (int i = 0; i < general.rows() && inequality < 0; ++i)
+    if (general.row_lower[i] != general.row_upper[i]) inequality = i;
+  ASSERT_GE(inequality, 0);
+  for (int which = 0; which < 3; ++which) {
+    qp::Hierarchy h = general;
+    if (which == 0) h.row_lower[inequality] = std::nan("");
+    if (which == 1) h.A(inequality, 0) = std::nan("");
+    if (which == 2) h.x_lower[0] = std::nan("");
+    const qp::HierarchySolution r = solve(path, h);
+    EXPECT_FALSE(r.null_space_path) << "case " << which;
+    EXPECT_EQ(r.status, Status::kNumericalError) << "case " << which;
+  }
 }
 
 TEST(HierarchyNullSpacePath, SolvesWithoutAllocationAndRecordsLevelTimes) {
