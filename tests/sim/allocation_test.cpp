@@ -12,14 +12,12 @@
 namespace quatasc::sim {
 namespace {
 
-TEST(Allocation, SteadyContactPeriodsDoNotAllocate) {
-  SceneConfig c = load_scene(testing::scene_file());  // with noise, filter, bias
-  c.simulation.settle_time = 0.1;
-  const Eigen::Isometry3d X_W_T =
-      testing::pose(c.casing.X_W_C_nominal.linear(), c.casing.X_W_C_nominal * Eigen::Vector3d(-0.03, 0, 0.001));
-  EstopScene s(c, testing::flange_for_tip_nominal(c, X_W_T, c.gripper.X_G_T_nominal), no_uncertainty(3));
+// Presses the flange `depth` [m] down from where it hangs, warms up in contact, then runs 100
+// control periods with a little sliding (which keeps the contact changing): no allocation,
+// neither ours nor Bullet's, and the contact holds throughout.
+void expect_contact_periods_do_not_allocate(EstopScene& s, double depth) {
   Eigen::Isometry3d down = s.flange_pose();
-  down.translation().z() -= 0.003;
+  down.translation().z() -= depth;
   testing::move_flange(s, down, 0.01, [](const task::WrenchReading&) { return true; });
   testing::hold(s, 0.1);  // warm-up in contact
   GroundTruth g;
@@ -32,7 +30,7 @@ TEST(Allocation, SteadyContactPeriodsDoNotAllocate) {
     test::AllocationCounter counter;
     for (int k = 0; k < 100; ++k) {
       Eigen::Isometry3d Xk = X;
-      Xk.translation().x() += 1e-5 * (k % 10);  // a little sliding keeps the contact changing
+      Xk.translation().x() += 1e-5 * (k % 10);
       s.step_flange(Xk);
       s.ground_truth(g);
     }
@@ -41,6 +39,15 @@ TEST(Allocation, SteadyContactPeriodsDoNotAllocate) {
   EXPECT_EQ(count, 0u);
   EXPECT_EQ(physics_allocations() - bullet_before, 0u);
   EXPECT_GT(g.num_contacts, 0);
+}
+
+TEST(Allocation, SteadyContactPeriodsDoNotAllocate) {
+  SceneConfig c = load_scene(testing::scene_file());  // with noise, filter, bias
+  c.simulation.settle_time = 0.1;
+  const Eigen::Isometry3d X_W_T =
+      testing::pose(c.casing.X_W_C_nominal.linear(), c.casing.X_W_C_nominal * Eigen::Vector3d(-0.03, 0, 0.001));
+  EstopScene s(c, testing::flange_for_tip_nominal(c, X_W_T, c.gripper.X_G_T_nominal), no_uncertainty(3));
+  expect_contact_periods_do_not_allocate(s, 0.003);
 }
 
 // The analytic hole model (case.hole_model: analytic) in its contact phases: the tilted
@@ -61,29 +68,8 @@ TEST(Allocation, AnalyticHoleContactPeriodsDoNotAllocate) {
   for (const bool is_tilted : {true, false}) {
     const Eigen::Isometry3d& X_W_T = is_tilted ? tilted : upright;
     EstopScene s(c, testing::flange_for_tip_nominal(c, X_W_T, c.gripper.X_G_T_nominal), no_uncertainty(3));
-    Eigen::Isometry3d down = s.flange_pose();
-    down.translation().z() -= is_tilted ? 0.005 : 0.003;  // to ~10 N past the sag of the hanging tool
-    testing::move_flange(s, down, 0.01, [](const task::WrenchReading&) { return true; });
-    testing::hold(s, 0.1);  // warm-up in contact
-    GroundTruth g;
-    s.ground_truth(g);
-    ASSERT_GT(g.num_contacts, 0);
-    const Eigen::Isometry3d X = s.flange_pose();
-    std::size_t count = 0;
-    const std::uint64_t bullet_before = physics_allocations();
-    {
-      test::AllocationCounter counter;
-      for (int k = 0; k < 100; ++k) {
-        Eigen::Isometry3d Xk = X;
-        Xk.translation().x() += 1e-5 * (k % 10);
-        s.step_flange(Xk);
-        s.ground_truth(g);
-      }
-      count = counter.count();
-    }
-    EXPECT_EQ(count, 0u);
-    EXPECT_EQ(physics_allocations() - bullet_before, 0u);
-    EXPECT_GT(g.num_contacts, 0);
+    // Down to ~10 N past the sag of the hanging tool.
+    expect_contact_periods_do_not_allocate(s, is_tilted ? 0.005 : 0.003);
   }
 }
 

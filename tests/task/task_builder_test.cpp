@@ -170,24 +170,17 @@ TEST(TaskData, SetCommandAppliesAWholeCommandOrNothing) {
     EXPECT_EQ(after.force, before.force);
     EXPECT_EQ(after.priority, before.priority);
   };
-  OutputCommand bad = force;
-  bad.force = std::numeric_limits<double>::quiet_NaN();
-  rejected(0, bad);
-  bad = force;
-  bad.priority = 0;
-  rejected(0, bad);
-  bad = force;
-  bad.weight = -1.0;
-  rejected(0, bad);
-  bad = force;
-  bad.rate_limit = 0.0;
-  rejected(0, bad);
-  bad = force;
-  bad.force_gain = -1.0;
-  rejected(0, bad);
-  bad = force;
-  bad.position_gain = -1.0;
-  rejected(0, bad);
+  auto rejected_with = [&](auto change) {
+    OutputCommand bad = force;
+    change(bad);
+    rejected(0, bad);
+  };
+  rejected_with([](OutputCommand& c) { c.force = std::numeric_limits<double>::quiet_NaN(); });
+  rejected_with([](OutputCommand& c) { c.priority = 0; });
+  rejected_with([](OutputCommand& c) { c.weight = -1.0; });
+  rejected_with([](OutputCommand& c) { c.rate_limit = 0.0; });
+  rejected_with([](OutputCommand& c) { c.force_gain = -1.0; });
+  rejected_with([](OutputCommand& c) { c.position_gain = -1.0; });
   ASSERT_FALSE(task.supports(1, ControlMode::kForce));  // a joint output has no force mode
   rejected(1, force);
   EXPECT_FALSE(set_command(task, data, 7, force));

@@ -3,6 +3,7 @@
 // level, the real-time contract (no allocation, statuses) and misuse.
 
 #include "hierarchy_reference.hpp"
+#include "hierarchy_test_support.hpp"
 #include "random_hierarchy.hpp"
 
 #include <quatasc/solvers/hierarchy/hierarchy_solver.hpp>
@@ -23,18 +24,9 @@ namespace {
 using qp::Status;
 using solvers::HierarchySolver;
 
-// Agreement asked by issue 15: 1e-6 relative, |v − v*| / max(1, |v*|).
-constexpr double kAgreement = 1e-6;
-
-double relative(double v, double ref) { return std::abs(v - ref) / std::max(1.0, std::abs(ref)); }
-
-qp::HierarchySolution solve(HierarchySolver& solver, const qp::Hierarchy& h) {
-  solver.setup(h.dimensions());
-  qp::HierarchySolution s;
-  s.resize(h.dimensions());
-  solver.solve(h, s);
-  return s;
-}
+using test::kAgreement;
+using test::relative;
+using test::solve;
 
 // Objective and every level residual within kAgreement of the reference.
 void expect_agreement(const qp::HierarchySolution& s, const test::HierarchyReference& ref, const std::string& what) {

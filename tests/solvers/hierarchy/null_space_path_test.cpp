@@ -4,6 +4,7 @@
 // cascade answers; no allocation.
 
 #include "hierarchy_reference.hpp"
+#include "hierarchy_test_support.hpp"
 #include "random_hierarchy.hpp"
 
 #include <quatasc/solvers/hierarchy/hierarchy_solver.hpp>
@@ -22,21 +23,13 @@ namespace {
 using qp::Status;
 using solvers::HierarchySolver;
 
-constexpr double kAgreement = 1e-6;  // issue 15: 1e-6 relative
-
-double relative(double v, double ref) { return std::abs(v - ref) / std::max(1.0, std::abs(ref)); }
+using test::kAgreement;
+using test::relative;
+using test::solve;
 
 solvers::HierarchySettings with_path() {
   solvers::HierarchySettings s;
   s.null_space_path = true;
-  return s;
-}
-
-qp::HierarchySolution solve(HierarchySolver& solver, const qp::Hierarchy& h) {
-  solver.setup(h.dimensions());
-  qp::HierarchySolution s;
-  s.resize(h.dimensions());
-  solver.solve(h, s);
   return s;
 }
 
