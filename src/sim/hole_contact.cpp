@@ -48,7 +48,6 @@ constexpr double kRefineGain = 2e-6;
 // edge at one place and its rim's two ends on the edge across) needs all three.
 constexpr int kMinimaPerCircle = 3;
 constexpr int kMaxCandidates = 2 * (4 + kMinimaPerCircle) + 2 * kMinimaPerCircle;
-constexpr double kSameContact = 3e-4;  // [m]: closer candidates are one contact
 constexpr int kReported = 4;        // deepest candidates handed to the manifold per step (its size)
 
 // Signed distance of point q (plate frame) to the plate's core (shrunk by m), its outward
@@ -213,7 +212,7 @@ void HolePlateShape::setLocalScaling(const btVector3& scaling) {
 void HolePlateShape::calculateLocalInertia(btScalar, btVector3& inertia) const { inertia.setValue(0, 0, 0); }
 
 int cylinder_plate_contacts(const HolePlateShape& plate, const btTransform& X_P_cyl, double r, double h, double m_cyl,
-                            double threshold, PlateContact* out, int capacity) {
+                            double threshold, double merge_radius, PlateContact* out, int capacity) {
   const btMatrix3x3& B = X_P_cyl.getBasis();
   const Cylinder cy{X_P_cyl.getOrigin(), B.getColumn(2), B.getColumn(0), B.getColumn(1), r - m_cyl, h - m_cyl, m_cyl};
   Candidates cand;
@@ -238,13 +237,23 @@ int cylinder_plate_contacts(const HolePlateShape& plate, const btTransform& X_P_
   // Deepest first (insertion sort: at most kMaxCandidates).
   for (int i = 1; i < cand.n; ++i)
     for (int j = i; j > 0 && cand.c[j].distance < cand.c[j - 1].distance; --j) std::swap(cand.c[j], cand.c[j - 1]);
-  // One contact once: the rim's minimum and the edge's minimum at an edge-on-rim touch are
-  // the same contact seen from either circle; the deeper stands (kSameContact apart or less).
+  // One contact once, the deepest of those within merge_radius of each other: the rim's
+  // and the edge's minimum at an edge-on-rim touch are one contact seen from either circle,
+  // and Bullet's manifold would merge two such points anyway (getCacheEntry: a new point
+  // within the breaking threshold of another replaces it), the later, shallower one
+  // overwriting the deeper one. Compared on both bodies' points, since the manifold compares
+  // those of body 0, the plate or the cylinder depending on the pair's order.
+  const double r2 = merge_radius * merge_radius;
   int n = 0;
   for (int i = 0; i < cand.n && n < capacity; ++i) {
+    const PlateContact& a = cand.c[i];
     bool duplicate = false;
-    for (int j = 0; j < n && !duplicate; ++j) duplicate = (cand.c[i].on_plate - out[j].on_plate).length2() < kSameContact * kSameContact;
-    if (!duplicate) out[n++] = cand.c[i];
+    for (int j = 0; j < n && !duplicate; ++j) {
+      const PlateContact& b = out[j];
+      const btVector3 on_cyl_a = a.on_plate + a.normal * a.distance, on_cyl_b = b.on_plate + b.normal * b.distance;
+      duplicate = (a.on_plate - b.on_plate).length2() < r2 || (on_cyl_a - on_cyl_b).length2() < r2;
+    }
+    if (!duplicate) out[n++] = a;
   }
   return n;
 }
@@ -283,7 +292,8 @@ class CylinderPlateAlgorithm : public btActivatingCollisionAlgorithm {
     }
     PlateContact contacts[kReported];
     const int n = cylinder_plate_contacts(plate, X_P_cyl, he[(up + 1) % 3], he[up], cyl.getMargin(),
-                                          manifold_->getContactProcessingThreshold(), contacts, kReported);
+                                          manifold_->getContactProcessingThreshold(),
+                                          manifold_->getContactBreakingThreshold(), contacts, kReported);
     const btMatrix3x3& R = X_W_P.getBasis();
     for (int i = 0; i < n; ++i) {
       const btVector3 normal = R * contacts[i].normal, on_plate = X_W_P * contacts[i].on_plate;

@@ -79,10 +79,12 @@ struct PlateContact {
 };
 
 /// The contacts of a cylinder (radius r, half-length h along z of X_P_cyl, margin m_cyl:
-/// its true, outer size) with the plate closer than `threshold`, deepest first; at most
-/// `capacity` of them. No allocation.
+/// its true, outer size) with the plate closer than `threshold`, deepest first, no two
+/// within `merge_radius` of each other (the deepest of such a group stands: Bullet's
+/// manifold merges points closer than its breaking threshold); at most `capacity` of them.
+/// No allocation.
 int cylinder_plate_contacts(const HolePlateShape& plate, const btTransform& X_P_cyl, double r, double h, double m_cyl,
-                            double threshold, PlateContact* out, int capacity);
+                            double threshold, double merge_radius, PlateContact* out, int capacity);
 
 /// The create functions of the analytic model; register_with() installs them on a
 /// dispatcher for (cylinder, plate), (any other convex shape, plate) and both orders.

@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
 
 namespace quatasc::sim::detail {
 namespace {
@@ -15,6 +16,7 @@ namespace {
 constexpr double kR = 0.01115, kA = 0.01915, kT = 0.004, kM = 1e-4;  // the e-stop's plate
 constexpr double kr = 0.011, kh = 0.010;                            // the button's body (half-length)
 constexpr double kThreshold = 5e-4;
+constexpr double kMergeRadius = 5e-4;  // the scene's contact_breaking_threshold_m: the manifold's merge radius
 
 btTransform cylinder_at(const btVector3& centre, double tilt_about_y = 0.0) {
   btTransform X;
@@ -31,7 +33,7 @@ struct Found {
 
 Found contacts(const HolePlateShape& plate, const btTransform& X, double r = kr, double h = kh) {
   Found f;
-  f.n = cylinder_plate_contacts(plate, X, r, h, kM, kThreshold, f.c, 8);
+  f.n = cylinder_plate_contacts(plate, X, r, h, kM, kThreshold, kMergeRadius, f.c, 8);
   for (int i = 1; i < f.n; ++i) EXPECT_LE(f.c[i - 1].distance, f.c[i].distance) << "not deepest first";
   for (int i = 0; i < f.n; ++i) {
     EXPECT_NEAR(f.c[i].normal.length(), 1.0, 1e-12);
@@ -118,6 +120,53 @@ TEST(HoleContact, RimLowestPointIsRefinedBetweenSamples) {
   ASSERT_GE(f.n, 1);
   EXPECT_NEAR(f.c[0].distance, 5e-5, 1e-6);
   EXPECT_NEAR(f.c[0].normal.z(), 1.0, 1e-9);
+}
+
+// Bullet's manifold merges a new point into any within its breaking threshold, so the
+// contacts handed to it must be at least that far apart on both bodies, and a merge must
+// keep the deepest: over random tilted poses about the hole's edge (seeded), every contact
+// found without merging lies within the radius of a merged one at least as deep, and the
+// deepest contact survives.
+TEST(HoleContact, ContactsCloserThanTheMergeRadiusAreOneTheDeepest) {
+  const HolePlateShape plate(kR, kA, kT, kM);
+  std::mt19937 rng(20261222);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  int merged_groups = 0;
+  for (int trial = 0; trial < 400; ++trial) {
+    const double tilt = 0.7 * unit(rng), yaw = 2 * M_PI * unit(rng), along = 2 * M_PI * unit(rng);
+    btTransform X;
+    X.setIdentity();
+    X.setBasis(btMatrix3x3(btQuaternion(btVector3(std::cos(yaw), std::sin(yaw), 0), tilt)));
+    const btVector3 u = X.getBasis().getColumn(2);
+    // The tip's centre near the edge circle, up to 0.6 mm below or above the top face.
+    const btVector3 tip(kR * 0.3 * std::cos(along), kR * 0.3 * std::sin(along), -6e-4 + 1.2e-3 * unit(rng));
+    X.setOrigin(tip + kh * u);
+    Found all, merged;
+    all.n = cylinder_plate_contacts(plate, X, kr, kh, kM, kThreshold, 0.0, all.c, 8);
+    merged.n = cylinder_plate_contacts(plate, X, kr, kh, kM, kThreshold, kMergeRadius, merged.c, 8);
+    if (all.n == 0) continue;
+    ASSERT_GE(merged.n, 1);
+    EXPECT_EQ(merged.c[0].distance, all.c[0].distance) << "trial " << trial << ": the deepest contact was lost";
+    const auto on_cyl = [](const PlateContact& c) { return c.on_plate + c.normal * c.distance; };
+    for (int i = 0; i < merged.n; ++i)
+      for (int j = i + 1; j < merged.n; ++j) {
+        EXPECT_GE((merged.c[i].on_plate - merged.c[j].on_plate).length(), kMergeRadius) << "trial " << trial;
+        EXPECT_GE((on_cyl(merged.c[i]) - on_cyl(merged.c[j])).length(), kMergeRadius) << "trial " << trial;
+      }
+    for (int i = 0; i < all.n; ++i) {
+      bool covered = false;
+      for (int j = 0; j < merged.n && !covered; ++j)
+        covered = merged.c[j].distance <= all.c[i].distance &&
+                  ((merged.c[j].on_plate - all.c[i].on_plate).length() < kMergeRadius ||
+                   (on_cyl(merged.c[j]) - on_cyl(all.c[i])).length() < kMergeRadius);
+      // A contact beyond the capacity of 8 may be neither kept nor covered; all found fit here.
+      if (all.n < 8) {
+        EXPECT_TRUE(covered) << "trial " << trial << ": contact " << i << " dropped, not merged";
+      }
+    }
+    if (merged.n < all.n) ++merged_groups;
+  }
+  EXPECT_GT(merged_groups, 10) << "the poses never produced nearby candidates: the test shows nothing";
 }
 
 }  // namespace
