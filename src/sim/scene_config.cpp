@@ -121,6 +121,19 @@ bool parse_hole_model(const std::string& name, HoleModel& model) {
   return false;
 }
 
+const char* penetration_recovery_name(PenetrationRecovery recovery) {
+  return recovery == PenetrationRecovery::kSplitImpulse ? "split_impulse" : "baumgarte";
+}
+
+bool parse_penetration_recovery(const std::string& name, PenetrationRecovery& recovery) {
+  for (PenetrationRecovery r : {PenetrationRecovery::kBaumgarte, PenetrationRecovery::kSplitImpulse})
+    if (name == penetration_recovery_name(r)) {
+      recovery = r;
+      return true;
+    }
+  return false;
+}
+
 MassProperties button_mass_properties(const ButtonConfig& b) {
   const double rb = 0.5 * b.body_diameter, rh = 0.5 * b.head_diameter;
   const double vb = kPi * rb * rb * b.body_length, vh = kPi * rh * rh * b.head_length;
@@ -266,6 +279,8 @@ void validate_servo_and_simulation(const Checker& ck, const SceneConfig& c) {
     ck.fail("simulation.solver_iterations", "expected an integer in [1, 10000], got " + std::to_string(m.solver_iterations));
   ck.positive("simulation.contact_erp", m.contact_erp);
   if (m.contact_erp > 1) ck.fail("simulation.contact_erp", "expected a number in (0, 1], got " + num(m.contact_erp));
+  if (m.penetration_recovery != PenetrationRecovery::kBaumgarte && m.penetration_recovery != PenetrationRecovery::kSplitImpulse)
+    ck.fail("simulation.penetration_recovery", "unknown penetration recovery; recoveries are [baumgarte, split_impulse]");
   ck.non_negative("simulation.settle_time_s", m.settle_time);
   ck.positive("simulation.contact_breaking_threshold_m", m.contact_breaking_threshold);
   ck.non_negative("simulation.contact_processing_threshold_m", m.contact_processing_threshold);

@@ -255,6 +255,12 @@ void read_simulation(MapReader r, SimulationConfig& m) {
   m.substeps = r.small_integer("substeps_per_control_period");
   m.solver_iterations = r.small_integer("solver_iterations");
   m.contact_erp = r.number("contact_erp");
+  {
+    const YAML::Node n = r.get("penetration_recovery", "baumgarte or split_impulse");
+    if (!n.IsScalar() || !parse_penetration_recovery(n.Scalar(), m.penetration_recovery))
+      r.fail(n, "unknown penetration recovery " + describe(n) + "; recoveries are [baumgarte, split_impulse]",
+             "penetration_recovery");
+  }
   m.settle_time = r.number("settle_time_s");
   m.contact_breaking_threshold = r.number("contact_breaking_threshold_m");
   m.contact_processing_threshold = r.number("contact_processing_threshold_m");

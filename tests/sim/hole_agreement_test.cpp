@@ -25,9 +25,16 @@ using testing::scene_with_tip_at;
 
 constexpr double kDeg = M_PI / 180.0;
 
+// The reference is the shipped physics, which every stored study ran: the wedges with
+// Baumgarte recovery. The candidate is the analytic model with the split impulse it needs
+// (scene_config.hpp, PenetrationRecovery; README, "Penetration recovery"). In these four
+// scenes the analytic forces with split impulse equal those it gave with Baumgarte to the
+// README table's digits (2026-12-22).
 SceneConfig config_for(HoleModel model) {
   SceneConfig c = clean_config();
   c.casing.hole_model = model;
+  c.simulation.penetration_recovery =
+      model == HoleModel::kWedges ? PenetrationRecovery::kBaumgarte : PenetrationRecovery::kSplitImpulse;
   return c;
 }
 

@@ -277,5 +277,31 @@ TEST(SceneConfig, HoleModelKey) {
   EXPECT_EQ(unchanged, HoleModel::kAnalytic);
 }
 
+TEST(SceneConfig, PenetrationRecoveryKey) {
+  const std::string shipped =
+      std::string("penetration_recovery: ") +
+      penetration_recovery_name(load_scene(testing::scene_file()).simulation.penetration_recovery);
+  for (const char* name : {"baumgarte", "split_impulse"}) {
+    const Edited e = edited(std::string("recovery_") + name, shipped, std::string("penetration_recovery: ") + name);
+    PenetrationRecovery parsed = PenetrationRecovery::kBaumgarte;
+    ASSERT_TRUE(parse_penetration_recovery(name, parsed));
+    EXPECT_EQ(load_scene(e.path).simulation.penetration_recovery, parsed);
+    EXPECT_STREQ(penetration_recovery_name(parsed), name);
+  }
+  {
+    const Edited e = edited("bad_recovery", shipped, "penetration_recovery: erp");
+    const std::string m = load_error(e.path);
+    expect_contains(m, e.path + ":" + std::to_string(line_of(e.text, "penetration_recovery: erp")) + ":");
+    expect_contains(m, "'simulation.penetration_recovery': unknown penetration recovery 'erp'; recoveries are [baumgarte, split_impulse]");
+  }
+  {  // required like every key
+    const Edited e = edited("missing_recovery", "  " + shipped, "");
+    expect_contains(load_error(e.path), "is missing 'penetration_recovery' (baumgarte or split_impulse)");
+  }
+  PenetrationRecovery unchanged = PenetrationRecovery::kSplitImpulse;
+  EXPECT_FALSE(parse_penetration_recovery("Baumgarte", unchanged));
+  EXPECT_EQ(unchanged, PenetrationRecovery::kSplitImpulse);
+}
+
 }  // namespace
 }  // namespace quatasc::sim

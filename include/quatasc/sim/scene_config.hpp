@@ -37,6 +37,27 @@ const char* hole_model_name(HoleModel model);
 /// The hole model named `name`; false if there is none (`model` unchanged).
 bool parse_hole_model(const std::string& name, HoleModel& model);
 
+/// How Bullet's contact solver removes a penetration (scene key
+/// `simulation.penetration_recovery`).
+enum class PenetrationRecovery {
+  /// `baumgarte`: the correction contact_erp · depth / dt is part of the contact's velocity
+  /// impulse (Bullet's behaviour at this scale: its split-impulse threshold is −4 cm). It
+  /// adds momentum, and it counts towards the friction bound μ·λ.
+  kBaumgarte,
+  /// `split_impulse`: every penetrating contact is corrected in a separate positional pass
+  /// (Bullet's split impulse, threshold 0) that changes positions only: no momentum, no
+  /// friction from it. Why it matters: in a jam (a tilted rim wedged between two walls of
+  /// the bore, which no motion can free) the Baumgarte correction grows the opposed normal
+  /// impulses without bound, to ~1400 N at 10 N of push, and their friction locks the
+  /// button (README, "Penetration recovery").
+  kSplitImpulse,
+};
+
+/// The scene-file name of a recovery ("baumgarte", "split_impulse").
+const char* penetration_recovery_name(PenetrationRecovery recovery);
+/// The recovery named `name`; false if there is none (`recovery` unchanged).
+bool parse_penetration_recovery(const std::string& name, PenetrationRecovery& recovery);
+
 /// The yellow case: a hollow box whose top plate carries the round hole.
 struct CaseConfig {
   Eigen::Isometry3d X_W_C_nominal = Eigen::Isometry3d::Identity();  ///< nominal pose of C in W
@@ -111,6 +132,7 @@ struct SimulationConfig {
   int substeps = 8;                   ///< physics steps per control period (dt = h / substeps)
   int solver_iterations = 50;         ///< sequential-impulse iterations per step
   double contact_erp = 0.2;           ///< contact error reduction parameter [-]
+  PenetrationRecovery penetration_recovery = PenetrationRecovery::kBaumgarte;  ///< how penetration is removed
   double settle_time = 0.3;           ///< free-hanging settling before the tare [s]
   /// Pairs closer than this (beyond their margins) get contact points: Bullet's default
   /// (2 % of a shape's size, ~2 mm here) makes every wedge of the ring a pair [m].
