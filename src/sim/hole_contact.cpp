@@ -294,6 +294,7 @@ class CylinderPlateAlgorithm : public btActivatingCollisionAlgorithm {
     const int n = cylinder_plate_contacts(plate, X_P_cyl, he[(up + 1) % 3], he[up], cyl.getMargin(),
                                           manifold_->getContactProcessingThreshold(),
                                           manifold_->getContactBreakingThreshold(), contacts, kReported);
+    forget_stale_points(X_W_P, contacts, n);
     const btMatrix3x3& R = X_W_P.getBasis();
     for (int i = 0; i < n; ++i) {
       const btVector3 normal = R * contacts[i].normal, on_plate = X_W_P * contacts[i].on_plate;
@@ -310,6 +311,29 @@ class CylinderPlateAlgorithm : public btActivatingCollisionAlgorithm {
   btScalar calculateTimeOfImpact(btCollisionObject*, btCollisionObject*, const btDispatcherInfo&, btManifoldResult*) override {
     return 1.0;  // no continuous collision detection (the recipe needs none)
   }
+
+ private:
+  // Removes the manifold's points that no contact of this step stands for (none within the
+  // merge radius on the plate). Bullet's manifold keeps a point while its anchors, carried
+  // by the bodies, stay within the breaking threshold along its old normal, and Bullet's
+  // own algorithms refresh such points each step by reporting every pair within that
+  // threshold. This one reports only the contacts within the processing threshold, so a
+  // point whose contact has moved on would otherwise stay, with its old normal and a
+  // distance that may still read as touching: a phantom contact that the solver pushes on
+  // (measured: draw 3028 held its tilted tip out of the hole so, 0.1 mm from the true
+  // surfaces). A point that a contact does stand for is kept, with its warm start.
+  void forget_stale_points(const btTransform& X_W_P, const PlateContact* contacts, int n) {
+    const double r2 = manifold_->getContactBreakingThreshold() * manifold_->getContactBreakingThreshold();
+    for (int j = manifold_->getNumContacts() - 1; j >= 0; --j) {
+      const btManifoldPoint& pt = manifold_->getContactPoint(j);
+      const btVector3 on_plate = X_W_P.invXform(swapped_ ? pt.getPositionWorldOnA() : pt.getPositionWorldOnB());
+      bool current = false;
+      for (int i = 0; i < n && !current; ++i) current = (contacts[i].on_plate - on_plate).length2() < r2;
+      if (!current) manifold_->removeContactPoint(j);
+    }
+  }
+
+ public:
   void getAllContactManifolds(btManifoldArray& manifolds) override {
     if (manifold_) manifolds.push_back(manifold_);
   }

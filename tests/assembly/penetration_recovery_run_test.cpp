@@ -3,8 +3,8 @@
 // than the button, and the rim ends up wedged between two walls of the bore. With Baumgarte
 // recovery the opposed normal impulses grow without bound (to ~1400 N at 10 N of push,
 // measured on draw 1014), their friction locks the button's spin, and the torque about the
-// button axis winds up until the 10 N·m guard stops the task in `reorient` (9.6 N·m
-// measured). With split impulse the penetration is removed without feeding the friction
+// button axis winds up until the 10 N·m guard stops the task (in `centre` since the stale
+// points are removed, in `reorient` before). With split impulse the penetration is removed without feeding the friction
 // bound, and the same draw inserts with that torque under 0.2 N·m (README, "Penetration
 // recovery").
 
@@ -102,7 +102,7 @@ RecoveryRun run_draw_2025(const std::string& recovery) {
 TEST(PenetrationRecovery, BaumgarteJamsTheTiltedTipWhereSplitImpulseInserts) {
   const RecoveryRun baumgarte = run_draw_2025("baumgarte");
   EXPECT_FALSE(baumgarte.summary.success);
-  EXPECT_EQ(baumgarte.summary.reason, "torque_limit in state 'reorient'");
+  EXPECT_EQ(baumgarte.summary.reason.rfind("torque_limit in state ", 0), 0u) << baumgarte.summary.reason;
   EXPECT_GT(baumgarte.max_abs_tz, 8.0) << "the jam's friction should wind the spin up towards the 10 N m guard";
   EXPECT_LT(baumgarte.summary.insertion_depth_mm, 1.0);
 

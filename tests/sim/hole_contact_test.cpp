@@ -5,6 +5,11 @@
 
 #include "sim/hole_contact.hpp"
 
+#include <BulletCollision/BroadphaseCollision/btDbvtBroadphase.h>
+#include <BulletCollision/CollisionDispatch/btCollisionWorld.h>
+#include <BulletCollision/CollisionDispatch/btDefaultCollisionConfiguration.h>
+#include <BulletCollision/CollisionShapes/btCylinderShape.h>
+#include <BulletCollision/NarrowPhaseCollision/btPersistentManifold.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -167,6 +172,53 @@ TEST(HoleContact, ContactsCloserThanTheMergeRadiusAreOneTheDeepest) {
     if (merged.n < all.n) ++merged_groups;
   }
   EXPECT_GT(merged_groups, 10) << "the poses never produced nearby candidates: the test shows nothing";
+}
+
+// The manifold holds the contacts of the current step only. A cylinder pressed 20 µm into
+// the top face, then lifted to 0.3 mm above it (past the processing threshold, within the
+// breaking threshold): Bullet would keep the old points, carried by the bodies along their
+// old normals, and once such a point read as touching 0.1 mm from the true surfaces (draw
+// 3028, README "Scene files"); the algorithm removes every point no current contact stands
+// for. Back in contact, the points come back.
+TEST(HoleContact, TheManifoldKeepsOnlyTheCurrentContacts) {
+  HoleContactAlgorithms algorithms;
+  btDefaultCollisionConstructionInfo info;
+  info.m_customCollisionAlgorithmMaxElementSize = HoleContactAlgorithms::max_algorithm_size();
+  btDefaultCollisionConfiguration config(info);
+  btCollisionDispatcher dispatcher(&config);
+  algorithms.register_with(dispatcher);
+  btDbvtBroadphase broadphase;
+  btCollisionWorld world(&dispatcher, &broadphase, &config);
+
+  HolePlateShape plate(kR, kA, kT, kM);
+  btCylinderShapeZ cylinder(btVector3(0.015, 0.015, kh));  // a face wider than the hole (the head)
+  cylinder.setMargin(kM);
+  btCollisionObject plate_object, cylinder_object;
+  plate_object.setCollisionShape(&plate);
+  cylinder_object.setCollisionShape(&cylinder);
+  for (btCollisionObject* o : {&plate_object, &cylinder_object}) {
+    o->setContactProcessingThreshold(1e-4);
+    world.addCollisionObject(o);
+  }
+  // The breaking threshold the scene sets (the compound's; here the shapes' own 2 % of size
+  // would do too): 0.5 mm.
+  const auto points = [&]() {
+    world.performDiscreteCollisionDetection();
+    int n = 0;
+    for (int i = 0; i < dispatcher.getNumManifolds(); ++i) {
+      btPersistentManifold* m = dispatcher.getManifoldByIndexInternal(i);
+      m->setContactBreakingThreshold(kMergeRadius);
+      n += m->getNumContacts();
+    }
+    return n;
+  };
+  cylinder_object.setWorldTransform(cylinder_at(btVector3(0, 0, kh - 2e-5)));
+  EXPECT_EQ(points(), 4);  // the face on its four fixed rim points
+  cylinder_object.setWorldTransform(cylinder_at(btVector3(0, 0, kh + 3e-4)));
+  EXPECT_EQ(points(), 0) << "points left behind by the surfaces";
+  cylinder_object.setWorldTransform(cylinder_at(btVector3(0, 0, kh - 2e-5)));
+  EXPECT_EQ(points(), 4);
+  for (btCollisionObject* o : {&plate_object, &cylinder_object}) world.removeCollisionObject(o);
 }
 
 }  // namespace
