@@ -188,6 +188,38 @@ RunSummary run_on_hardware(const quatasc::assembly::RunOptions& o, const Hardwar
 #endif
 }
 
+// --solver-setting NAME=VALUE: parsed into o, and checked against o.solver's backend before any run.
+void parse_solver_settings(const std::vector<std::string>& solver_settings, quatasc::assembly::RunOptions& o) {
+  if (!solver_settings.empty() && o.solver.empty())
+    throw std::invalid_argument("--solver-setting: needs --solver NAME (a setting is one backend's)");
+  try {
+    for (const std::string& text : solver_settings) o.solver_settings.parse(text);
+    if (!o.solver_settings.empty()) quatasc::solvers::make(o.solver, o.solver_settings);  // checked before any run
+  } catch (const std::exception& e) {
+    throw std::invalid_argument(std::string("--solver-setting: ") + e.what());
+  }
+}
+
+// --case-offset / --case-tilt: the case's true pose error, unknown to the controller.
+void parse_case_truth(const po::variables_map& vm, const std::string& case_offset, const std::string& case_tilt,
+                      quatasc::assembly::RunOptions& o) {
+  if (vm.count("case-offset")) {
+    const auto parts = split(case_offset, ',');
+    if (parts.size() != 3) throw std::invalid_argument("--case-offset: expected DX_MM,DY_MM,DYAW_DEG, got '" + case_offset + "'");
+    o.case_offset = Eigen::Vector3d(parse_number(parts[0], "--case-offset") * 1e-3,
+                                    parse_number(parts[1], "--case-offset") * 1e-3,
+                                    parse_number(parts[2], "--case-offset") * quatasc::kDegToRad);
+  }
+  if (vm.count("case-tilt")) {
+    const auto parts = split(case_tilt, ',');
+    if (parts.size() != 2) throw std::invalid_argument("--case-tilt: expected ROLL_DEG,PITCH_DEG, got '" + case_tilt + "'");
+    o.case_tilt = Eigen::Vector2d(parse_number(parts[0], "--case-tilt") * quatasc::kDegToRad,
+                                  parse_number(parts[1], "--case-tilt") * quatasc::kDegToRad);
+    if (!(std::abs((*o.case_tilt)[0]) <= 10 * quatasc::kDegToRad && std::abs((*o.case_tilt)[1]) <= 10 * quatasc::kDegToRad))
+      throw std::invalid_argument("--case-tilt: each angle must lie within +-10 deg, got '" + case_tilt + "'");
+  }
+}
+
 int command_run(int argc, char** argv) {
   quatasc::assembly::RunOptions o;
   std::string case_offset, case_tilt, seed = "0", scale = "1";
@@ -225,34 +257,13 @@ int command_run(int argc, char** argv) {
   if (!o.solver.empty()) check_names({o.solver}, NameKind::kSolver, "--solver");
   if (!o.weighting.empty()) check_names({o.weighting}, NameKind::kWeighting, "--weighting");
   check_names({o.representation}, NameKind::kRepresentation, "--representation");
-  if (!solver_settings.empty() && o.solver.empty())
-    throw std::invalid_argument("--solver-setting: needs --solver NAME (a setting is one backend's)");
-  try {
-    for (const std::string& text : solver_settings) o.solver_settings.parse(text);
-    if (!o.solver_settings.empty()) quatasc::solvers::make(o.solver, o.solver_settings);  // checked before any run
-  } catch (const std::exception& e) {
-    throw std::invalid_argument(std::string("--solver-setting: ") + e.what());
-  }
+  parse_solver_settings(solver_settings, o);
   o.seed = parse_seed(seed, "--seed");
   o.draw_uncertainty = vm.count("draw-uncertainty") > 0;
   o.uncertainty_scale = parse_scale(scale);
   if (!vm["uncertainty-scale"].defaulted() && !o.draw_uncertainty)
     throw std::invalid_argument("--uncertainty-scale: needs --draw-uncertainty (it scales the drawn ranges)");
-  if (vm.count("case-offset")) {
-    const auto parts = split(case_offset, ',');
-    if (parts.size() != 3) throw std::invalid_argument("--case-offset: expected DX_MM,DY_MM,DYAW_DEG, got '" + case_offset + "'");
-    o.case_offset = Eigen::Vector3d(parse_number(parts[0], "--case-offset") * 1e-3,
-                                    parse_number(parts[1], "--case-offset") * 1e-3,
-                                    parse_number(parts[2], "--case-offset") * quatasc::kDegToRad);
-  }
-  if (vm.count("case-tilt")) {
-    const auto parts = split(case_tilt, ',');
-    if (parts.size() != 2) throw std::invalid_argument("--case-tilt: expected ROLL_DEG,PITCH_DEG, got '" + case_tilt + "'");
-    o.case_tilt = Eigen::Vector2d(parse_number(parts[0], "--case-tilt") * quatasc::kDegToRad,
-                                  parse_number(parts[1], "--case-tilt") * quatasc::kDegToRad);
-    if (!(std::abs((*o.case_tilt)[0]) <= 10 * quatasc::kDegToRad && std::abs((*o.case_tilt)[1]) <= 10 * quatasc::kDegToRad))
-      throw std::invalid_argument("--case-tilt: each angle must lie within +-10 deg, got '" + case_tilt + "'");
-  }
+  parse_case_truth(vm, case_offset, case_tilt, o);
   for (const auto& f : faults) o.faults.push_back(quatasc::assembly::parse_fault_spec(f));
   o.sensor_monitor.free_space_states = free_space;
   o.verbose = !vm.count("quiet");
