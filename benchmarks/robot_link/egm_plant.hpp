@@ -72,7 +72,6 @@ class EgmPlant final : public assembly::Plant {
   const Eigen::VectorXd& q() const override { return client_.q(); }
   const task::WrenchReading& sensor() const override { return reading_; }
   void command(const Eigen::VectorXd& qdot) override;
-  const Eigen::VectorXd& metric_q() const override { return client_.q(); }
   const Eigen::VectorXd& metric_qdot() const override { return client_.qdot_sent(); }
   void tare_sensor() override { netft_.bias(); }
   void release() override;

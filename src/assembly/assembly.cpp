@@ -331,6 +331,7 @@ StepOutcome Assembly::step() noexcept {
 }
 
 RunSummary Assembly::finish() {
+  for (StepObserver* o : observers_) o->ended(*this);
   plant_->finish();
   if (!machine_->finished()) machine_->request_safe_stop(plant_->time(), StopReason::kTimeout);
   RunSummary summary;

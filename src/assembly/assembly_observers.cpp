@@ -17,29 +17,41 @@ constexpr double kRadToDeg = 1.0 / kDegToRad;
 }  // namespace
 
 SummaryMetrics::SummaryMetrics(const Assembly& assembly)
-    : data_(assembly.model()), M_qdot_(Eigen::VectorXd::Zero(assembly.model().dof())) {
+    : M_(Eigen::MatrixXd::Zero(assembly.model().dof(), assembly.model().dof())),
+      scratch_6n_(Matrix6Xd::Zero(6, assembly.model().dof())),
+      M_qdot_(Eigen::VectorXd::Zero(assembly.model().dof())) {
   const robot::RobotModel& model = assembly.model();
   metrics_.configure(model.lower_limits(), model.upper_limits(), model.velocity_limits(), assembly.max_samples());
   metrics_.set_window(assembly.machine().find_state(assembly.options().window_begin),
                       assembly.machine().find_state(assembly.options().window_end));
 }
 
-// Outside the timed controller step: the kinetic energy and the rotation about the
-// redundant axis at the plant's metric configuration after the command.
-void SummaryMetrics::completed(const Assembly& assembly, const StepRecord& r) noexcept {
-  const robot::RobotModel& model = assembly.model();
-  const Plant& plant = assembly.plant();
-  const Eigen::VectorXd& qdot_meas = plant.metric_qdot();
-  robot::jacobian_into(model, data_, plant.metric_q());
-  robot::inertia_matrix_from_kinematics_into(model, data_, data_.scratch_6n, data_.M);
-  M_qdot_.noalias() = data_.M * qdot_meas;  // into storage: the product's temporary would allocate
+// Outside the timed controller step, before the plant moves: the kinetic energy and the
+// rotation about the redundant axis at the sample's measured state, from the kinematics
+// the controller computed for it (a sample that reaches the observers was measured: one
+// that was not stops the task before any command).
+void SummaryMetrics::commanded(const Assembly& assembly, const StepRecord& r) noexcept {
+  const controller::Controller& control = assembly.controller();
+  const robot::RobotData& kinematics = control.robot_data();  // at q_k = *r.q
+  const Eigen::VectorXd& qdot_meas = assembly.plant().metric_qdot();
+  const Eigen::MatrixXd* M = &control.weighting_matrix();
+  if (control.weighting().weighting() != controller::Weighting::kInertia) {
+    robot::inertia_matrix_from_kinematics_into(assembly.model(), kinematics, scratch_6n_, M_);
+    M = &M_;
+  }
+  M_qdot_.noalias() = *M * qdot_meas;  // into storage: the product's temporary would allocate
   const double kinetic = 0.5 * qdot_meas.dot(M_qdot_);
-  const Eigen::Vector3d omega_W = assembly.scene_config().X_W_B.linear() * (data_.J.bottomRows<3>() * qdot_meas);
+  const Eigen::Vector3d omega_W =
+      assembly.scene_config().X_W_B.linear() * (kinematics.J.bottomRows<3>() * qdot_meas);
   omega_redundant_ = assembly.task_data().chain.X_W_f2.linear().col(2).dot(omega_W);
   metrics_.add_sample(assembly.period(), r.state, *r.q, *r.qdot_command, kinetic, r.guards->force.norm(),
                       omega_redundant_, r.step_time_us, r.control->solve_time_us, r.control->qp_status);
   metrics_.add_manipulability(controller::task_manipulability(assembly.task_data()));
 }
+
+// The state after the last command: the plant's q now (the run's last measured sample, or
+// the state a final step() read before it stopped).
+void SummaryMetrics::ended(const Assembly& assembly) { metrics_.add_final_state(assembly.plant().q()); }
 
 void SummaryMetrics::summarise(RunSummary& summary) { metrics_.finish(summary); }
 

@@ -100,6 +100,16 @@ void MetricsAccumulator::add_manipulability(double manipulability) {
   if (std::isfinite(manipulability) && !(m <= manipulability)) m = manipulability;  // NaN: the first
 }
 
+void MetricsAccumulator::add_final_state(const Eigen::VectorXd& q) {
+  if (!have_prev_ || q.size() != q_prev_.size() || !q.allFinite()) return;
+  for (Eigen::Index i = 0; i < q.size(); ++i) {
+    const double step = std::abs(q[i] - q_prev_[i]);
+    motion_[i] += step;
+    if (previous_in_window_) (i < first_wrist_joint_ ? window_base_ : window_wrist_) += step;
+  }
+  have_prev_ = false;
+}
+
 void MetricsAccumulator::finish(RunSummary& out) {
   const RunSummary& s = partial_;
   out.samples = s.samples;

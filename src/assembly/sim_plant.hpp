@@ -21,7 +21,6 @@ class SimPlant final : public Plant {
   const Eigen::VectorXd& q() const override { return scene_.q(); }
   const task::WrenchReading& sensor() const override { return scene_.sensor(); }
   void command(const Eigen::VectorXd& qdot) override { scene_.step(qdot); }
-  const Eigen::VectorXd& metric_q() const override { return scene_.q(); }
   const Eigen::VectorXd& metric_qdot() const override { return scene_.qdot(); }
   void tare_sensor() override { scene_.tare_sensor(); }
   void release() override { scene_.release(); }

@@ -71,6 +71,7 @@ RobotData::RobotData(const RobotModel& model)
 
 void forward_kinematics_into(const RobotModel& model, RobotData& data, const Eigen::VectorXd& q) {
   assert(q.size() == model.dof() && data.X_base_joint.size() == model.joints.size());
+  model.kinematics_evaluations.add();
   Eigen::Isometry3d X_base_prev = Eigen::Isometry3d::Identity();
   for (std::size_t i = 0; i < model.joints.size(); ++i) {
     const Joint& joint = model.joints[i];

@@ -1,6 +1,7 @@
 // assembly::Assembly on its own: step() does not allocate through a whole nominal run
 // (every state of the e-stop task, with the summary metrics and the log as observers),
-// and the loop of the README's library-use example gives run_assembly's summary.
+// the loop of the README's library-use example gives run_assembly's summary, and a sample
+// computes forward kinematics once.
 
 #include <quatasc/assembly/assembly.hpp>
 #include <quatasc/sim/diagnostics.hpp>
@@ -128,6 +129,60 @@ TEST(Assembly, ReadmeLoopGivesRunAssemblysSummary) {
   EXPECT_EQ(summary.motion_joint, reference.motion_joint);
   EXPECT_EQ(summary.redundant_rotation_rad, reference.redundant_rotation_rad);
   EXPECT_GT(summary.peak_force_N, 1.0);  // the search found the case
+}
+
+// The kinetic energy of sample k as the metrics define it (run_summary.hpp), recomputed
+// here with a copy of the model (its own counter): ½ q̇_kᵀ M(q_k) q̇_k at the state measured
+// at the start of the sample, before its command, summed as a left Riemann sum.
+class KineticEnergyByHand final : public StepObserver {
+ public:
+  explicit KineticEnergyByHand(const robot::RobotModel& model) : model_(model), data_(model_) {}
+  void commanded(const Assembly& a, const StepRecord& r) noexcept override {
+    robot::inertia_matrix_into(model_, data_, *r.q);
+    const Eigen::VectorXd& qdot = a.plant().metric_qdot();
+    integral_ += 0.5 * qdot.dot(data_.M * qdot) * a.period();
+  }
+  double integral() const { return integral_; }
+
+ private:
+  const robot::RobotModel model_;
+  robot::RobotData data_;
+  double integral_ = 0.0;
+};
+
+// One forward kinematics per control sample: the controller's measure() computes it, and
+// the weighting, the summary metrics and the log read that one RobotData. Counted on the
+// assembly's model (the Bullet scene has its own copy of it, so the plant's FK is not
+// counted), with the paper weighting (the metrics run the inertia step from the shared
+// kinematics) and the inertia weighting (they reuse its M).
+TEST(Assembly, OneForwardKinematicsPerSample) {
+  for (const char* weighting : {"paper", "inertia"}) {
+    RunOptions options;
+    options.weighting = weighting;
+    options.max_time = 3.0;  // the approach and the search: contact included
+    Assembly assembly(options);
+    SummaryMetrics metrics(assembly);
+    SampleLog log(assembly, metrics, assembly.max_samples());
+    KineticEnergyByHand by_hand(assembly.model());
+    assembly.add_observer(metrics);
+    assembly.add_observer(log);
+    assembly.add_observer(by_hand);
+    const robot::CallCounter& fk = assembly.model().kinematics_evaluations;
+    int samples = 0, other = 0;
+    for (;;) {
+      const std::uint64_t before = fk.count();
+      if (assembly.step() != StepOutcome::kRunning) break;
+      ++samples;
+      if (fk.count() - before != 1) ++other;
+    }
+    const RunSummary summary = assembly.finish();
+    EXPECT_GT(samples, 700) << weighting;
+    EXPECT_EQ(other, 0) << weighting << ": samples with another number of FK evaluations than 1";
+    EXPECT_EQ(summary.samples, samples);
+    // The metrics' ∫KE is that left sum at the samples' measured states.
+    EXPECT_GT(summary.kinetic_energy_J, 0.0);
+    EXPECT_NEAR(summary.kinetic_energy_J, by_hand.integral(), 1e-12 * by_hand.integral()) << weighting;
+  }
 }
 
 // Configuration errors throw at construction, naming the field.

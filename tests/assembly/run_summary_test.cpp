@@ -90,6 +90,38 @@ TEST(MetricsWindow, NaNWhenTheEndStateIsNeverReachedOrTheStatesAreMissing) {
   EXPECT_TRUE(std::isnan(feed(reset, {0, 1, 2, 3, 4, 5}).window_kinetic_energy_J));
 }
 
+// The state measured after the last command closes that sample's motion, once; the
+// energy, a left sum over the samples' own states, does not change.
+TEST(MetricsMotion, TheFinalStateClosesTheLastPeriod) {
+  MetricsAccumulator m = configured();
+  m.set_window(2, 4);
+  RunSummary unclosed = feed(m, {0, 0, 1, 2, 2, 3, 2, 4, 4, 5});
+  Eigen::VectorXd q_end = Eigen::VectorXd::Zero(6);
+  q_end[0] = 0.01 * 10 * 11 / 2.0;  // sample 9 moved joint 1 by 0.10 and joint 5 by 0.20
+  q_end[4] = 0.02 * 10 * 11 / 2.0;
+  std::size_t allocations = 1;
+  {
+    test::AllocationCounter counter;
+    m.add_final_state(q_end);
+    m.add_final_state(q_end);  // again: nothing more
+    allocations = counter.count();
+  }
+  EXPECT_EQ(allocations, 0u) << test::AllocationCounter::mechanism();
+  RunSummary s;
+  m.finish(s);
+  EXPECT_NEAR(s.motion_base_rad, (45 + 10) * 0.01, 1e-12);
+  EXPECT_NEAR(s.motion_wrist_rad, (45 + 10) * 0.02, 1e-12);
+  EXPECT_NEAR(s.motion_joint[0], unclosed.motion_joint[0] + 0.10, 1e-12);
+  EXPECT_EQ(s.kinetic_energy_J, unclosed.kinetic_energy_J);
+  EXPECT_EQ(s.window_motion_base_rad, unclosed.window_motion_base_rad);  // sample 9 is after the window
+  // Before any sample there is no period to close.
+  MetricsAccumulator empty = configured();
+  empty.add_final_state(q_end);
+  RunSummary none;
+  empty.finish(none);
+  EXPECT_EQ(none.motion_base_rad, 0.0);
+}
+
 // The wrist is the last three joints whatever the arm: IRB140 joints 4–6, Panda 5–7 (its
 // joint 4 is the elbow, a base joint).
 TEST(MetricsMotion, TheWristIsTheLastThreeJoints) {

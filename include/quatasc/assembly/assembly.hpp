@@ -80,6 +80,10 @@ class StepObserver {
   virtual void commanded(const Assembly& /*assembly*/, const StepRecord& /*record*/) noexcept {}
   /// After the plant received the command (a simulation has advanced one period).
   virtual void completed(const Assembly& /*assembly*/, const StepRecord& /*record*/) noexcept {}
+  /// Once, from Assembly::finish(), after the last step() and before the plant stops: the
+  /// plant's state after the last command, which no sample saw (the observer's place to
+  /// close what it integrates over the sample periods). Configuration time again: may allocate.
+  virtual void ended(const Assembly& /*assembly*/) {}
   /// Once, from Assembly::finish(), to add what the observer measured to the summary.
   virtual void summarise(RunSummary& /*summary*/) {}
 };
@@ -171,26 +175,39 @@ class Assembly {
 };
 
 /// The summary's motion, energy, force and timing metrics, as an observer (the
-/// accumulation is MetricsAccumulator's; the kinetic energy and the rotation about the
-/// redundant axis are taken at the plant's metric_q/metric_qdot after each command).
+/// accumulation is MetricsAccumulator's).
+///
+/// Sample k is taken at the state measured at its start, before its command: q_k (the
+/// controller's), q̇_k = Plant::metric_qdot(), and the controller's kinematics of the
+/// sample (Controller::robot_data(), computed once by measure() at q_k). So the kinetic
+/// energy ½ q̇_kᵀ M(q_k) q̇_k and ω about the redundant axis (f2's z at q_k) cost no second
+/// forward kinematics: M(q_k) is the inertia weighting's own matrix when that is the
+/// weighting, else the composite-rigid-body step alone from those kinematics. ∫KE and
+/// ∫|ω| are then left Riemann sums over the sample periods (run_summary.hpp). The state
+/// after the last command, which no sample sees, is read once in ended(): it closes the
+/// last period's motion.
 class SummaryMetrics final : public StepObserver {
  public:
   /// Sized for `assembly` (allocates); the window of RunOptions::window_begin … window_end.
   explicit SummaryMetrics(const Assembly& assembly);
-  void completed(const Assembly& assembly, const StepRecord& record) noexcept override;
+  void commanded(const Assembly& assembly, const StepRecord& record) noexcept override;
+  void ended(const Assembly& assembly) override;
   void summarise(RunSummary& summary) override;
-  /// ω about the redundant axis (f2's z) of the last completed sample [rad/s].
+  /// ω about the redundant axis (f2's z) at the start of the last commanded sample [rad/s].
   double last_redundant_omega() const { return omega_redundant_; }
 
  private:
   MetricsAccumulator metrics_;
-  robot::RobotData data_;
+  Eigen::MatrixXd M_;       // M(q_k), when the weighting is not the inertia
+  Matrix6Xd scratch_6n_;    // the CRBA's joint axes
   Eigen::VectorXd M_qdot_;  // M(q) q̇
   double omega_redundant_ = 0.0;
 };
 
-/// The per-sample log (log.csv's columns) as an observer. `metrics` gives the log its
-/// omega_redundant column and must be added to the assembly before the log.
+/// The per-sample log (log.csv's columns) as an observer: row k is sample k (q_k, its
+/// command, the wrench it read; depth and tilt after the command). `metrics` gives the log
+/// its omega_redundant column (ω at q_k, q̇_k, taken in SummaryMetrics::commanded, so before
+/// this observer's completed() whatever the order they were added in).
 class SampleLog final : public StepObserver {
  public:
   /// Room for `max_rows` samples (0: a log that records nothing). Allocates.

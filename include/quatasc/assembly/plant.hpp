@@ -46,10 +46,9 @@ class Plant {
   virtual const task::WrenchReading& sensor() const = 0;
   /// Sends the sample's joint velocity command [rad/s] (a simulation advances one period).
   virtual void command(const Eigen::VectorXd& qdot) = 0;
-  /// The joint positions and velocities the run's motion and energy metrics take after
-  /// command(): the simulation's measured values at the end of the period; a remote robot's
-  /// are q() and the command.
-  virtual const Eigen::VectorXd& metric_q() const = 0;
+  /// The joint velocities the run's energy metrics take with q() at the start of a sample
+  /// (before its command): the simulation's measured velocities at the end of the previous
+  /// period; a remote robot's last command.
   virtual const Eigen::VectorXd& metric_qdot() const = 0;
 
   /// The task's tare and release actions.

@@ -57,11 +57,16 @@ struct RunSummary {
   /// min over samples of √det(A Aᵀ) of the active task rows (controller::task_manipulability);
   /// NaN if no sample reported one.
   double min_manipulability = std::numeric_limits<double>::quiet_NaN();
+  // The integrals below (motion, ∫KE, ∫|ω|) cover the run's commanded periods
+  // [t_k, t_k + h], k = 0 … K−1, one per sample: the motion q_{k+1} − q_k of each (the last
+  // one closed by the state measured after the loop), and KE and ω as left Riemann sums,
+  // each period at the state (q_k, q̇_k) measured at its start, where the controller's
+  // kinematics of the sample already are (assembly.hpp, SummaryMetrics).
   std::vector<double> motion_joint;   ///< Σ|Δq_i| per joint [rad]
   double motion_base_rad = 0.0;       ///< the joints before the wrist (IRB140: 1–3; Panda: 1–4)
   double motion_wrist_rad = 0.0;      ///< the wrist, the last three joints (IRB140: 4–6; Panda: 5–7)
-  double kinetic_energy_J = 0.0;      ///< ∫ ½ q̇ᵀ M(q) q̇ dt  [J·s]
-  double redundant_rotation_rad = 0.0;  ///< ∫ |ω about the button axis| dt
+  double kinetic_energy_J = 0.0;      ///< ∫ ½ q̇ᵀ M(q) q̇ dt  [J·s] ≈ Σ_k ½ q̇_kᵀ M(q_k) q̇_k h
+  double redundant_rotation_rad = 0.0;  ///< ∫ |ω about the button axis| dt ≈ Σ_k |ω_k| h
   /// The same motion and ∫KE dt over the window of RunOptions::window_begin … window_end
   /// (samples from the first one in the begin state up to, not including, the first one
   /// in the end state). NaN when the run never reached the end state after the begin
@@ -134,6 +139,10 @@ class MetricsAccumulator {
                   double step_time_us, double solve_time_us, qp::Status status);
   /// The manipulability of the active task rows at the sample just added (no allocation).
   void add_manipulability(double manipulability);
+  /// q measured after the last sample's command (once, after the run's last add_sample):
+  /// closes that sample's motion q_K − q_{K−1}, which no later sample shows. A no-op before
+  /// any sample or when called again. No allocation.
+  void add_final_state(const Eigen::VectorXd& q);
   /// Writes the accumulated metrics into `summary` (allocates; call once at the end).
   void finish(RunSummary& summary);
 

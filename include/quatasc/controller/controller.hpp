@@ -143,8 +143,11 @@ class Controller {
   const task::Task& task() const { return task_; }
   task::TaskData& task_data() { return task_data_; }
   const task::TaskData& task_data() const { return task_data_; }
+  /// The sample's kinematics (FK per joint, tip pose, J at the tip), computed once by
+  /// measure() at its q: what the weighting, the criteria and a run's metrics all read.
   const robot::RobotData& robot_data() const { return robot_data_; }
   const Eigen::MatrixXd& weighting_matrix() const { return weighting_.matrix(); }
+  const WeightingMatrix& weighting() const { return weighting_; }
   const ControlStep& last_step() const { return step_; }
   const char* solver_name() const { return solver_name_; }
   /// The QP last solved (for tests and logs). Its residuals_wanted is false: a backend

@@ -17,6 +17,8 @@
 
 #include <quatasc/geometry/conventions.hpp>
 
+#include <atomic>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -53,6 +55,26 @@ struct Joint {
 };
 
 /// A serial chain of moving joints from a base link to a tip link. Constant after loading.
+/// Counts calls made through a const object (robot::RobotModel::kinematics_evaluations).
+/// Relaxed atomic: one model may be read by several threads. A copy starts at the count of
+/// the original. Counting neither allocates nor throws.
+class CallCounter {
+ public:
+  CallCounter() = default;
+  CallCounter(const CallCounter& other) noexcept : count_(other.count()) {}
+  CallCounter& operator=(const CallCounter& other) noexcept {
+    count_.store(other.count(), std::memory_order_relaxed);
+    return *this;
+  }
+  /// One more call.
+  void add() const noexcept { count_.fetch_add(1, std::memory_order_relaxed); }
+  /// The calls counted so far.
+  std::uint64_t count() const noexcept { return count_.load(std::memory_order_relaxed); }
+
+ private:
+  mutable std::atomic<std::uint64_t> count_{0};
+};
+
 struct RobotModel {
   std::string name;       ///< robot name from the URDF
   std::string base_link;  ///< frame B of all base-frame quantities
@@ -63,6 +85,10 @@ struct RobotModel {
   Eigen::Isometry3d X_last_tip = Eigen::Isometry3d::Identity();
   /// Mass of bodies rigidly attached to the base (not moved by any joint).
   Inertial base_body;
+  /// Forward kinematics evaluated with this model (every forward_kinematics_into, including
+  /// those inside jacobian*_into and inertia_matrix_into): how tests show that a control
+  /// sample computes FK once.
+  CallCounter kinematics_evaluations;
 
   /// Number of moving joints n.
   int dof() const { return static_cast<int>(joints.size()); }
