@@ -64,11 +64,22 @@ ActiveSetSolver::ActiveSetSolver(const ActiveSetSettings& settings)
 ActiveSetSolver::~ActiveSetSolver() = default;
 
 void ActiveSetSolver::setup(const qp::Dimensions& dims) {
+  size_workspace(dims);
+  any_size_ = false;
+}
+
+bool ActiveSetSolver::setup_capacity(const qp::Dimensions& capacity) {
+  size_workspace(capacity);
+  any_size_ = true;
+  return true;
+}
+
+void ActiveSetSolver::size_workspace(const qp::Dimensions& dims) {
   if (dims.n < 0 || dims.n_eq < 0 || dims.n_ineq < 0)
     throw std::invalid_argument("ActiveSetSolver::setup: negative dimension (n = " + std::to_string(dims.n) +
                                 ", n_eq = " + std::to_string(dims.n_eq) +
                                 ", n_ineq = " + std::to_string(dims.n_ineq) + ")");
-  dims_ = dims;
+  dims_ = capacity_ = dims;
   engine_->reserve(dims);
   detail::DualTolerances tol;
   tol.feasibility = settings_.feasibility_tolerance;
@@ -128,20 +139,19 @@ Status ActiveSetSolver::solve_empty(const qp::Problem& p, qp::Solution& s) const
   return s.info.status;
 }
 
-Status ActiveSetSolver::solve(const qp::Problem& p, const qp::Solution* warm_start,
-                              qp::Solution& s) noexcept {
-  if (!is_setup_ || !sizes_match(p, s)) {
-    // Nothing can be trusted about the sizes: touch only what fits.
-    if (s.x.size() == dims_.n) s.x.setZero();
-    s.info.iterations = 0;
-    s.info.objective = 0.0;
-    s.info.primal_residual = s.info.dual_residual = qp::kInf;
-    s.info.status = Status::kInvalidInput;
-    return s.info.status;
+// setup_capacity(): the workspace follows a problem of other sizes that fits in it.
+void ActiveSetSolver::follow_size(const qp::Problem& p) noexcept {
+  if (!is_setup_ || !any_size_) return;
+  const qp::Dimensions d = p.dimensions();
+  if (d != dims_ && d.fits(capacity_)) {
+    dims_ = d;
+    engine_->set_dimensions(d);
   }
-  const int n = dims_.n, n_ineq = dims_.n_ineq;
+}
 
-  // Copy the warm-start set before anything writes into `s` (warm_start may be &s).
+// The warm start's active set into warm_index_ / warm_side_; returns its size.
+int ActiveSetSolver::copy_warm_set(const qp::Solution* warm_start) noexcept {
+  const int n = dims_.n, n_ineq = dims_.n_ineq;
   int n_warm = 0;
   if (settings_.warm_start && warm_start != nullptr && warm_start->active_c.size() == n_ineq &&
       warm_start->active_b.size() == n) {
@@ -163,6 +173,25 @@ Status ActiveSetSolver::solve(const qp::Problem& p, const qp::Solution* warm_sta
       ++n_warm;
     }
   }
+  return n_warm;
+}
+
+Status ActiveSetSolver::solve(const qp::Problem& p, const qp::Solution* warm_start,
+                              qp::Solution& s) noexcept {
+  follow_size(p);
+  if (!is_setup_ || !sizes_match(p, s)) {
+    // Nothing can be trusted about the sizes: touch only what fits.
+    if (s.x.size() == dims_.n) s.x.setZero();
+    s.info.iterations = 0;
+    s.info.objective = 0.0;
+    s.info.primal_residual = s.info.dual_residual = qp::kInf;
+    s.info.status = Status::kInvalidInput;
+    return s.info.status;
+  }
+  const int n = dims_.n, n_ineq = dims_.n_ineq;
+
+  // Copied before anything writes into `s` (warm_start may be &s).
+  const int n_warm = copy_warm_set(warm_start);
 
   const bool diagonal_hint = p.hessian_is_diagonal;
   double test = finite_test(p.g.data(), n) + finite_test(p.A_eq.data(), p.A_eq.size()) +

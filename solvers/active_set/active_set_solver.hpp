@@ -88,6 +88,9 @@ class ActiveSetSolver final : public qp::Solver {
   /// Sizes the workspace (O(n² + n_ineq) doubles). Throws std::invalid_argument for
   /// negative sizes.
   void setup(const qp::Dimensions& dims) override;
+  /// The same for every problem up to `capacity` (qp::Solver::setup_capacity): a solve of
+  /// other sizes than the last lays the workspace out for them, without allocating.
+  bool setup_capacity(const qp::Dimensions& capacity) override;
   /// Solves `problem` (dimensions as given to setup()); `warm_start` (may be &solution)
   /// supplies the previous active set. A warm start changes the work, never the answer.
   qp::Status solve(const qp::Problem& problem, const qp::Solution* warm_start,
@@ -112,8 +115,14 @@ class ActiveSetSolver final : public qp::Solver {
   /// Objective, primal and dual residuals of solution (one pass over H, A_eq and C).
   void write_residuals(const qp::Problem& problem, qp::Solution& solution);
 
+  void size_workspace(const qp::Dimensions& dims);
+  void follow_size(const qp::Problem& problem) noexcept;
+  int copy_warm_set(const qp::Solution* warm_start) noexcept;
+
   ActiveSetSettings settings_;
-  qp::Dimensions dims_{};
+  qp::Dimensions dims_{};      // of the problem being solved (the layout of the workspace)
+  qp::Dimensions capacity_{};  // what setup() or setup_capacity() sized for
+  bool any_size_ = false;      // setup_capacity(): dims_ follows each problem that fits
   bool is_setup_ = false;
   std::unique_ptr<detail::DualEngine> engine_;
   // The warm-start set is copied out first because warm_start may alias the solution.

@@ -139,7 +139,7 @@ Violation DualEngine::most_violated_n(int* g_out, int* sigma_out) {
     }
   };
   if (n_ineq_ > 0) {
-    std::fill(cx_.begin(), cx_.end(), 0.0);
+    std::fill(cx_.begin(), cx_.begin() + n_ineq_, 0.0);
     for (int k = 0; k < n; ++k) {
       const double* Ck = C_ + static_cast<std::size_t>(k) * n_ineq_;
       const double xk = x_[k];

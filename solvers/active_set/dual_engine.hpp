@@ -73,6 +73,9 @@ struct DualTolerances {
 class DualEngine {
  public:
   void reserve(const qp::Dimensions& dims);
+  // The dimensions of the problems load() takes next, each at most reserve()'s: the buffers
+  // are laid out for them as a fresh reserve() would (same strides), without allocating.
+  void set_dimensions(const qp::Dimensions& dims);
 
   /// Loads the problem's data (pointers only) and factors H. Returns false if H is not
   /// positive definite (pivot ≤ 0). `diagonal`: use only H's diagonal.

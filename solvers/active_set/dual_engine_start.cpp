@@ -34,6 +34,14 @@ void DualEngine::reserve(const qp::Dimensions& dims) {
   set_tolerances(tol_);
 }
 
+void DualEngine::set_dimensions(const qp::Dimensions& dims) {
+  if (dims.n == n_ && dims.n_eq == n_eq_ && dims.n_ineq == n_ineq_) return;
+  n_ = dims.n;
+  n_eq_ = dims.n_eq;
+  n_ineq_ = dims.n_ineq;
+  set_tolerances(tol_);  // the default iteration limit depends on the sizes
+}
+
 void DualEngine::set_tolerances(const DualTolerances& t) {
   tol_ = t;
   max_iterations_ = t.max_iterations > 0 ? t.max_iterations : 5 * (n_eq_ + n_ineq_ + n_) + 50;
@@ -96,7 +104,7 @@ bool DualEngine::load_n(const qp::Problem& p, bool diagonal) {
     chol_solve(x0_.data(), 0);
   }
   if (n_ineq_ > 0) {
-    std::fill(cnorm_.begin(), cnorm_.end(), 0.0);
+    std::fill(cnorm_.begin(), cnorm_.begin() + n_ineq_, 0.0);
     for (int k = 0; k < n; ++k) {
       const double* Ck = C_ + static_cast<std::size_t>(k) * n_ineq_;
       for (int i = 0; i < n_ineq_; ++i) cnorm_[i] += Ck[i] * Ck[i];
@@ -109,8 +117,10 @@ bool DualEngine::load_n(const qp::Problem& p, bool diagonal) {
   g_zero_ = true;
   for (int i = 0; i < n; ++i) g_zero_ = g_zero_ && g_[i] == 0.0;
   factor_.clear();
-  std::fill(state_.begin(), state_.end(), std::int8_t{0});
-  std::fill(skip_.begin(), skip_.end(), std::int8_t{0});
+  // The constraints of this problem (the buffers may be sized for a larger one).
+  const auto constraints = static_cast<std::ptrdiff_t>(n_eq_ + n_ineq_ + n);
+  std::fill(state_.begin(), state_.begin() + constraints, std::int8_t{0});
+  std::fill(skip_.begin(), skip_.begin() + constraints, std::int8_t{0});
   std::copy(x0_.begin(), x0_.begin() + n, x_.begin());
   iterations_ = 0;
   exact_ = true;  // x = x₀ is the optimum of the empty working set
@@ -221,7 +231,8 @@ bool DualEngine::add_equalities_diagonal_n() {
 
 bool DualEngine::add_equalities(bool solve_now) {
   bool any_skipped = false;
-  if (diagonal_ && n_eq_ <= factor_.capacity()) {
+  // At most n rows are independent (the factor's room in an engine reserved for exactly n).
+  if (diagonal_ && n_eq_ <= n_) {
     any_skipped = add_equalities_diagonal();
   } else {
     for (int g = 0; g < n_eq_; ++g) any_skipped |= !append_no_step(g, 1);

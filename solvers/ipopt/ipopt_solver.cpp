@@ -259,8 +259,11 @@ bool independent_equality_rows(const qp::Problem& p, std::vector<int>& kept) {
   return true;
 }
 
-bool sizes_match(const qp::Dimensions& dims, const qp::Problem& p, const qp::Solution& s) {
-  return p.dimensions() == dims && s.x.size() == dims.n && s.y_eq.size() == dims.n_eq &&
+// `any_size`: a problem of any dimensions that fit in `setup` (setup_capacity), else exactly them.
+bool sizes_match(const qp::Dimensions& setup, bool any_size, const qp::Problem& p, const qp::Solution& s) {
+  const qp::Dimensions dims = p.dimensions();
+  if (any_size ? !dims.fits(setup) : dims != setup) return false;
+  return s.x.size() == dims.n && s.y_eq.size() == dims.n_eq &&
          s.z_c.size() == dims.n_ineq && s.z_b.size() == dims.n && s.active_b.size() == dims.n &&
          s.active_c.size() == dims.n_ineq;
 }
@@ -383,13 +386,20 @@ void IpoptSolver::setup(const qp::Dimensions& dims) {
   if (impl->app->Initialize(std::string()) != Ipopt::Solve_Succeeded)
     throw std::runtime_error("ipopt: setup: Ipopt failed to initialize");
   dims_ = dims;
+  any_size_ = false;
   impl_ = std::move(impl);
   structure_reuses_ = 0;
 }
 
+bool IpoptSolver::setup_capacity(const qp::Dimensions& capacity) {
+  setup(capacity);
+  any_size_ = true;
+  return true;
+}
+
 qp::Status IpoptSolver::solve(const qp::Problem& p, const qp::Solution* /*warm_start*/,
                               qp::Solution& s) noexcept {
-  if (!impl_ || !sizes_match(dims_, p, s)) {
+  if (!impl_ || !sizes_match(dims_, any_size_, p, s)) {
     // Misuse (before setup, other sizes): a status, since solve() must not throw.
     s.info.status = qp::Status::kInvalidInput;
     return s.info.status;

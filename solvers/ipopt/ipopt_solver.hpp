@@ -95,6 +95,10 @@ class IpoptSolver final : public qp::Solver {
   /// Creates and initializes the Ipopt application. Throws std::invalid_argument for
   /// negative sizes, std::runtime_error if Ipopt rejects the options.
   void setup(const qp::Dimensions& dims) override;
+  /// The same for every problem up to `capacity` (qp::Solver::setup_capacity): one Ipopt
+  /// application for them all (the NLP is built from each problem; a problem of another
+  /// structure than the last is optimized anew rather than re-optimized).
+  bool setup_capacity(const qp::Dimensions& capacity) override;
   /// See the file comment. Allocates; never throws.
   qp::Status solve(const qp::Problem& problem, const qp::Solution* warm_start,
                    qp::Solution& solution) noexcept override;
@@ -114,6 +118,7 @@ class IpoptSolver final : public qp::Solver {
   struct Impl;
   IpoptSettings settings_{};
   qp::Dimensions dims_{};
+  bool any_size_ = false;  // setup_capacity(): every problem that fits in dims_
   std::unique_ptr<Impl> impl_;
   int last_ipopt_status_ = 0;
   long structure_reuses_ = 0;

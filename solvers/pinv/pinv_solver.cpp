@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <new>
 #include <stdexcept>
 #include <string>
 
@@ -10,6 +11,17 @@ namespace quatasc::solvers {
 PinvSolver::PinvSolver(const PinvSettings& settings) : settings_(settings) {}
 
 void PinvSolver::setup(const qp::Dimensions& dims) {
+  size_workspace(dims);
+  any_size_ = false;
+}
+
+bool PinvSolver::setup_capacity(const qp::Dimensions& capacity) {
+  size_workspace(capacity);
+  any_size_ = true;
+  return true;
+}
+
+void PinvSolver::size_workspace(const qp::Dimensions& dims) {
   if (dims.n < 0 || dims.n_eq < 0 || dims.n_ineq < 0)
     throw std::invalid_argument("pinv: setup: negative dimensions (n " + std::to_string(dims.n) +
                                 ", n_eq " + std::to_string(dims.n_eq) + ", n_ineq " +
@@ -21,20 +33,40 @@ void PinvSolver::setup(const qp::Dimensions& dims) {
       !(settings_.feasibility_tolerance > 0.0))
     throw std::invalid_argument(
         "pinv: settings: singular_threshold, damping_threshold and feasibility_tolerance must be > 0");
-  dims_ = dims;
-  const int n = dims.n, m = dims.n_eq;
-  L_h_.setZero(n, n);
-  h_inv_.setZero(n);
-  At_.setZero(n, m);
-  HinvAt_.setZero(n, m);
-  S_.setZero(m, m);
-  L_s_.setZero(m, m);
-  perm_.setZero(m);
-  w_.setZero(m);
-  t_.setZero(m);
-  hg_.setZero(n);
-  r_.setZero(n);
+  const Eigen::Index n = dims.n, m = dims.n_eq;
+  Storage& st = storage_;
+  st.L_h.setZero(n * n);
+  st.h_inv.setZero(n);
+  st.At.setZero(n * m);
+  st.HinvAt.setZero(n * m);
+  st.S.setZero(m * m);
+  st.L_s.setZero(m * m);
+  st.perm.setZero(m);
+  st.w.setZero(m);
+  st.t.setZero(m);
+  st.hg.setZero(n);
+  st.r.setZero(n);
+  capacity_ = dims;
+  lay_out(dims);
   is_setup_ = true;
+}
+
+// Placement new is how an Eigen::Map is pointed elsewhere (Eigen's documentation).
+void PinvSolver::lay_out(const qp::Dimensions& dims) noexcept {
+  const Eigen::Index n = dims.n, m = dims.n_eq;
+  Storage& st = storage_;
+  new (&L_h_) MatrixMap(st.L_h.data(), n, n);
+  new (&h_inv_) VectorMap(st.h_inv.data(), n);
+  new (&At_) MatrixMap(st.At.data(), n, m);
+  new (&HinvAt_) MatrixMap(st.HinvAt.data(), n, m);
+  new (&S_) MatrixMap(st.S.data(), m, m);
+  new (&L_s_) MatrixMap(st.L_s.data(), m, m);
+  new (&perm_) Eigen::Map<Eigen::VectorXi, Eigen::AlignedMax>(st.perm.data(), m);
+  new (&w_) VectorMap(st.w.data(), m);
+  new (&t_) VectorMap(st.t.data(), m);
+  new (&hg_) VectorMap(st.hg.data(), n);
+  new (&r_) VectorMap(st.r.data(), n);
+  dims_ = dims;
 }
 
 bool PinvSolver::factor_hessian(const qp::Problem& p) noexcept {
@@ -228,6 +260,10 @@ qp::Status PinvSolver::solve(const qp::Problem& p, const qp::Solution* /*warm_st
                              qp::Solution& s) noexcept {
   clamped_ = damped_ = false;
   rank_ = 0;
+  if (is_setup_ && any_size_) {
+    const qp::Dimensions d = p.dimensions();
+    if (d != dims_ && d.fits(capacity_)) lay_out(d);
+  }
   if (!sizes_match(p, s)) {
     // Misuse that cannot be reported by a throw here: leave the solution untouched.
     s.info.status = qp::Status::kInvalidInput;

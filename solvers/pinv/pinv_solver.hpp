@@ -67,11 +67,18 @@ class PinvSolver final : public qp::Solver {
  public:
   PinvSolver() = default;
   explicit PinvSolver(const PinvSettings& settings);
+  // The workspace maps point into this object's storage.
+  PinvSolver(const PinvSolver&) = delete;
+  PinvSolver& operator=(const PinvSolver&) = delete;
 
   const char* name() const override { return "pinv"; }
   qp::Capabilities capabilities() const override { return {false, false, true}; }
   /// Sizes the workspace. Throws std::invalid_argument for negative sizes or invalid settings.
   void setup(const qp::Dimensions& dims) override;
+  /// The same for every problem up to `capacity` (qp::Solver::setup_capacity): a solve of
+  /// other sizes than the last lays the workspace out for them (each matrix contiguous, as
+  /// setup() for those sizes would), without allocating.
+  bool setup_capacity(const qp::Dimensions& capacity) override;
   /// See the file comment. `warm_start` is ignored. Never allocates or throws.
   qp::Status solve(const qp::Problem& problem, const qp::Solution* warm_start,
                    qp::Solution& solution) noexcept override;
@@ -106,8 +113,14 @@ class PinvSolver final : public qp::Solver {
   /// The objective and the dual residual ‖Hx + g + Aᵀy‖∞ into solution.info.
   void write_objective_and_dual(const qp::Problem& problem, qp::Solution& solution) noexcept;
 
+  void size_workspace(const qp::Dimensions& dims);
+  /// Points the workspace's matrices at the storage with the sizes of `dims`. No allocation.
+  void lay_out(const qp::Dimensions& dims) noexcept;
+
   PinvSettings settings_{};
-  qp::Dimensions dims_{};
+  qp::Dimensions dims_{};      ///< of the problem being solved (the workspace's layout)
+  qp::Dimensions capacity_{};  ///< what the storage was sized for
+  bool any_size_ = false;      ///< setup_capacity(): dims_ follows each problem that fits
   bool is_setup_ = false;
   bool clamped_ = false;
   bool damped_ = false;
@@ -115,17 +128,26 @@ class PinvSolver final : public qp::Solver {
   double min_pivot_ratio_ = 1.0;  ///< smallest pivot / largest diagonal of S, last factorization
   bool diagonal_ = false;
 
-  Eigen::MatrixXd L_h_;     ///< Cholesky factor of H (lower), dense case
-  Eigen::VectorXd h_inv_;   ///< 1/H_ii, diagonal case
-  Eigen::MatrixXd At_;      ///< A_eqᵀ, n×m (contiguous rows of A)
-  Eigen::MatrixXd HinvAt_;  ///< H⁻¹Aᵀ, n×m
-  Eigen::MatrixXd S_;       ///< A H⁻¹ Aᵀ, m×m
-  Eigen::MatrixXd L_s_;     ///< pivoted LDLᵀ of S: unit lower L below the diagonal, D on it
-  Eigen::VectorXi perm_;    ///< row i of the factorization is row perm_[i] of S
-  Eigen::VectorXd w_;       ///< m
-  Eigen::VectorXd t_;       ///< m, permuted right-hand side
-  Eigen::VectorXd hg_;      ///< n, H⁻¹g
-  Eigen::VectorXd r_;       ///< n, residual buffer
+  // The workspace: maps over storage sized for capacity_, laid out for dims_ (lay_out), each
+  // aligned and contiguous as an Eigen matrix of those sizes, so that every operation is
+  // the one a workspace of exactly dims_ runs.
+  using MatrixMap = Eigen::Map<Eigen::MatrixXd, Eigen::AlignedMax>;
+  using VectorMap = Eigen::Map<Eigen::VectorXd, Eigen::AlignedMax>;
+  struct Storage {
+    Eigen::VectorXd L_h, h_inv, At, HinvAt, S, L_s, w, t, hg, r;
+    Eigen::VectorXi perm;
+  } storage_;
+  MatrixMap L_h_{nullptr, 0, 0};     ///< Cholesky factor of H (lower), dense case
+  VectorMap h_inv_{nullptr, 0};      ///< 1/H_ii, diagonal case
+  MatrixMap At_{nullptr, 0, 0};      ///< A_eqᵀ, n×m (contiguous rows of A)
+  MatrixMap HinvAt_{nullptr, 0, 0};  ///< H⁻¹Aᵀ, n×m
+  MatrixMap S_{nullptr, 0, 0};       ///< A H⁻¹ Aᵀ, m×m
+  MatrixMap L_s_{nullptr, 0, 0};     ///< pivoted LDLᵀ of S: unit lower L below the diagonal, D on it
+  Eigen::Map<Eigen::VectorXi, Eigen::AlignedMax> perm_{nullptr, 0};  ///< row i of the factorization is row perm_[i] of S
+  VectorMap w_{nullptr, 0};          ///< m
+  VectorMap t_{nullptr, 0};          ///< m, permuted right-hand side
+  VectorMap hg_{nullptr, 0};         ///< n, H⁻¹g
+  VectorMap r_{nullptr, 0};          ///< n, residual buffer
 };
 
 }  // namespace quatasc::solvers

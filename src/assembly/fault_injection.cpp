@@ -39,6 +39,7 @@ class FaultySolver final : public qp::Solver {
   const char* name() const override { return inner_->name(); }
   qp::Capabilities capabilities() const override { return inner_->capabilities(); }
   void setup(const qp::Dimensions& dims) override { inner_->setup(dims); }
+  bool setup_capacity(const qp::Dimensions& capacity) override { return inner_->setup_capacity(capacity); }
   qp::Status solve(const qp::Problem& problem, const qp::Solution* warm_start,
                    qp::Solution& solution) noexcept override {
     const qp::Status forced = injector_->forced_status();

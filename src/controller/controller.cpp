@@ -44,12 +44,10 @@ Controller::Controller(const robot::RobotModel& model, task::Task task, Weightin
     throw std::invalid_argument("controller: sample_period must be positive and finite");
   if (!make_solver) throw std::invalid_argument("controller: no solver factory");
   const int n = model.dof();
-  {
-    auto probe = make_solver();
-    if (!probe) throw std::invalid_argument("controller: the solver factory returned no solver");
-    solver_name_ = probe->name();
-    bounds_supported_ = probe->capabilities().inequalities;
-  }
+  std::unique_ptr<qp::Solver> first = make_solver();
+  if (!first) throw std::invalid_argument("controller: the solver factory returned no solver");
+  solver_name_ = first->name();
+  bounds_supported_ = first->capabilities().inequalities;
   const JointLimits limits = joint_limits(model);
   VelocityQpSettings hard;
   hard.sample_period = settings.sample_period;
@@ -68,23 +66,7 @@ Controller::Controller(const robot::RobotModel& model, task::Task task, Weightin
   soft.slack.weight = settings.slack_weight;
 
   const int m_max = task_.num_outputs();
-  slots_.reserve(static_cast<std::size_t>(m_max + 1));
-  for (int m = 0; m <= m_max; ++m) {
-    QpSlot slot{VelocityQp(n, m, limits, hard), VelocityQp(n, m, limits, soft), {}, {}, {}, {}, make_solver(),
-                bounds_supported_ ? make_solver() : nullptr, Eigen::MatrixXd::Zero(m, n), Eigen::VectorXd::Zero(m)};
-    slot.hard.setup(slot.hard_problem);
-    slot.hard_solution.resize(slot.hard.dimensions());
-    slot.hard_solver->setup(slot.hard.dimensions());
-    if (slot.soft_solver) {
-      slot.soft.setup(slot.soft_problem);
-      slot.soft_solution.resize(slot.soft.dimensions());
-      slot.soft_solver->setup(slot.soft.dimensions());
-    }
-    // The loop reads x, the status and the active sets (warm start), never the residuals.
-    slot.hard_problem.residuals_wanted = false;
-    slot.soft_problem.residuals_wanted = false;
-    slots_.push_back(std::move(slot));
-  }
+  build_slots(limits, hard, soft, std::move(first), make_solver);
   step_.qdot.setZero(n);
   q_.setZero(n);
   soft_A_.setZero(m_max, n);
@@ -96,6 +78,49 @@ Controller::Controller(const robot::RobotModel& model, task::Task task, Weightin
   if (settings.priority_levels < 0)
     throw std::invalid_argument("controller: priority_levels must be >= 0; got " + std::to_string(settings.priority_levels));
   if (settings.priority_levels > 0 || !settings.redundancy.empty()) build_hierarchy(settings, hard.limit_rows);
+}
+
+// The QP data of every m = 0 … num_outputs, and their backend: `first` set up once for the
+// largest of them when it takes setup_capacity, else an instance per QP.
+void Controller::build_slots(const JointLimits& limits, const VelocityQpSettings& hard, const VelocityQpSettings& soft,
+                             std::unique_ptr<qp::Solver> first, const SolverFactory& make_solver) {
+  const int n = model_->dof(), m_max = task_.num_outputs();
+  qp::Dimensions capacity{};
+  slots_.reserve(static_cast<std::size_t>(m_max + 1));
+  for (int m = 0; m <= m_max; ++m) {
+    QpSlot slot{VelocityQp(n, m, limits, hard), VelocityQp(n, m, limits, soft), {}, {}, {}, {}, nullptr, nullptr,
+                nullptr, nullptr, Eigen::MatrixXd::Zero(m, n), Eigen::VectorXd::Zero(m)};
+    slot.hard.setup(slot.hard_problem);
+    slot.hard_solution.resize(slot.hard.dimensions());
+    if (bounds_supported_) {
+      slot.soft.setup(slot.soft_problem);
+      slot.soft_solution.resize(slot.soft.dimensions());
+    }
+    for (const qp::Dimensions& d : {slot.hard.dimensions(), bounds_supported_ ? slot.soft.dimensions() : qp::Dimensions{}})
+      capacity = {std::max(capacity.n, d.n), std::max(capacity.n_eq, d.n_eq), std::max(capacity.n_ineq, d.n_ineq)};
+    // The loop reads x, the status and the active sets (warm start), never the residuals.
+    slot.hard_problem.residuals_wanted = false;
+    slot.soft_problem.residuals_wanted = false;
+    slots_.push_back(std::move(slot));
+  }
+  if (first->setup_capacity(capacity)) {
+    solver_ = std::move(first);
+    for (QpSlot& slot : slots_) {
+      slot.hard_solver = solver_.get();
+      slot.soft_solver = bounds_supported_ ? solver_.get() : nullptr;
+    }
+    return;
+  }
+  for (QpSlot& slot : slots_) {
+    slot.own_hard_solver = first ? std::move(first) : make_solver();
+    slot.own_hard_solver->setup(slot.hard.dimensions());
+    slot.hard_solver = slot.own_hard_solver.get();
+    if (bounds_supported_) {
+      slot.own_soft_solver = make_solver();
+      slot.own_soft_solver->setup(slot.soft.dimensions());
+      slot.soft_solver = slot.own_soft_solver.get();
+    }
+  }
 }
 
 const qp::Problem& Controller::last_problem() const {

@@ -14,7 +14,7 @@ quatasc_add_gtest(controller_alloc_test
   LABELS controller)
 
 quatasc_add_gtest(controller_fallback_test
-  SOURCES fallback_test.cpp sample_kinematics_test.cpp
+  SOURCES fallback_test.cpp sample_kinematics_test.cpp one_solver_test.cpp
   LIBS quatasc_controller quatasc_solvers quatasc_urdf
   LABELS controller)
 

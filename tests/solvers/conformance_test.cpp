@@ -13,6 +13,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <map>
 
 namespace quatasc {
@@ -137,6 +139,48 @@ TEST_P(Conformance, WarmStartSequences) {
     }
   }
   EXPECT_EQ(checked, solvers::make(name)->capabilities().inequalities ? wanted : 0);
+}
+
+// One set-up for every size (qp::Solver::setup_capacity, the controller's one backend):
+// every problem of the set, cold and then warm-started from its own answer, solved in turn
+// by one instance set up for the largest of them, gets the answer of an instance set up for
+// exactly its sizes, to the bit. A problem beyond the capacity is misuse.
+TEST_P(Conformance, CapacitySetupAnswersAsAnExactSetup) {
+  const std::string name = GetParam();
+  auto shared = solvers::make(name);
+  qp::Dimensions capacity{};
+  for (const auto& c : problems()) {
+    const qp::Dimensions d = c.problem.dimensions();
+    capacity = {std::max(capacity.n, d.n), std::max(capacity.n_eq, d.n_eq), std::max(capacity.n_ineq, d.n_ineq)};
+  }
+  ASSERT_TRUE(shared->setup_capacity(capacity)) << name << " declines setup_capacity";
+  const int count = name == "ipopt" ? 40 : kProblemCount;  // Ipopt: milliseconds a solve
+  std::map<std::string, int> sizes;
+  for (int i = 0; i < count; ++i) {
+    const auto& c = problems()[static_cast<std::size_t>(i)];
+    SCOPED_TRACE(name + ": " + c.label);
+    const qp::Dimensions d = c.problem.dimensions();
+    sizes[std::to_string(d.n) + "/" + std::to_string(d.n_eq) + "/" + std::to_string(d.n_ineq)] += 1;
+    auto exact = solvers::make(name);
+    exact->setup(d);
+    qp::Solution a, b;
+    a.resize(d);
+    b.resize(d);
+    for (const bool warm : {false, true}) {
+      const qp::Status sa = exact->solve(c.problem, warm ? &a : nullptr, a);
+      const qp::Status sb = shared->solve(c.problem, warm ? &b : nullptr, b);
+      ASSERT_EQ(sa, sb) << (warm ? "warm" : "cold");
+      EXPECT_EQ(a.info.iterations, b.info.iterations);
+      EXPECT_TRUE(a.x == b.x && a.y_eq == b.y_eq && a.z_c == b.z_c && a.z_b == b.z_b) << (warm ? "warm" : "cold");
+      EXPECT_TRUE(a.active_c == b.active_c && a.active_b == b.active_b);
+      EXPECT_TRUE(a.info.objective == b.info.objective || (std::isnan(a.info.objective) && std::isnan(b.info.objective)));
+    }
+  }
+  EXPECT_GE(sizes.size(), 3u) << "the set has problems of several sizes";
+  qp::Problem larger({capacity.n + 1, capacity.n_eq, capacity.n_ineq});
+  qp::Solution for_larger;
+  for_larger.resize(larger.dimensions());
+  EXPECT_EQ(shared->solve(larger, nullptr, for_larger), qp::Status::kInvalidInput);
 }
 
 // Misuse is kInvalidInput, never a numerical status: solve() before setup(), and a

@@ -9,8 +9,11 @@
 /// Configuration (the constructor) allocates and may throw; update() does neither.
 ///
 /// Active rows. Only the outputs not in ControlMode::kFree give rows; their number m may
-/// change at a state change. One QP (problem, solution, backend) is prepared for every
-/// m = 0 … num_outputs, so a change of m costs nothing at run time.
+/// change at a state change. The QP data (problem and solution, hard and soft) are prepared
+/// for every m = 0 … num_outputs, so a change of m costs nothing at run time and each m
+/// warm-starts from its own last answer. One backend solves them all: set up once with
+/// qp::Solver::setup_capacity for the largest of them (every built-in backend takes it); a
+/// backend that declines it gets one instance per QP, as before.
 ///
 /// Infeasibility. The hard QP (task rows as equalities) is solved first. If the backend
 /// reports kInfeasible — the task conflicts with the joint bounds — the soft QP with slack
@@ -51,7 +54,8 @@
 
 namespace quatasc::controller {
 
-/// Makes a QP backend (one per QP the controller prepares), e.g. `[] { return solvers::make("active_set"); }`.
+/// Makes a QP backend, e.g. `[] { return solvers::make("active_set"); }`: one for the whole
+/// controller (a backend that takes qp::Solver::setup_capacity), else one per QP it prepares.
 using SolverFactory = std::function<std::unique_ptr<qp::Solver>()>;
 
 /// One redundancy criterion of the final regularisation (redundancy.hpp).
@@ -166,10 +170,15 @@ class Controller {
     VelocityQp hard, soft;
     qp::Problem hard_problem, soft_problem;
     qp::Solution hard_solution, soft_solution;
-    std::unique_ptr<qp::Solver> hard_solver, soft_solver;
+    // A backend that declines setup_capacity only: this slot's own instances.
+    std::unique_ptr<qp::Solver> own_hard_solver, own_soft_solver;
+    qp::Solver* hard_solver = nullptr;  // the shared solver_, or own_hard_solver
+    qp::Solver* soft_solver = nullptr;  // null for a backend without inequalities
     Eigen::MatrixXd A;    // m × n active rows
     Eigen::VectorXd b;    // m
   };
+  void build_slots(const JointLimits& limits, const VelocityQpSettings& hard, const VelocityQpSettings& soft,
+                   std::unique_ptr<qp::Solver> first, const SolverFactory& make_solver);
 
   // The hierarchical path (settings.priority_levels, settings.redundancy).
   struct HierarchyPath {
@@ -198,6 +207,7 @@ class Controller {
   WeightingMatrix weighting_;
   ControllerSettings settings_;
   std::vector<QpSlot> slots_;  // index m
+  std::unique_ptr<qp::Solver> solver_;  // every slot's QPs (it took setup_capacity)
   const char* solver_name_ = "";
   bool bounds_supported_ = true;
   ControlStep step_;

@@ -28,6 +28,10 @@ struct Dimensions {
     return a.n == b.n && a.n_eq == b.n_eq && a.n_ineq == b.n_ineq;
   }
   friend bool operator!=(const Dimensions& a, const Dimensions& b) { return !(a == b); }
+  /// True if each size is at least 0 and at most `capacity`'s (Solver::setup_capacity).
+  bool fits(const Dimensions& capacity) const {
+    return n >= 0 && n_eq >= 0 && n_ineq >= 0 && n <= capacity.n && n_eq <= capacity.n_eq && n_ineq <= capacity.n_ineq;
+  }
 };
 
 inline constexpr double kInf = std::numeric_limits<double>::infinity();

@@ -38,6 +38,18 @@ class Solver {
   /// Sizes all workspaces for problems of these dimensions. May allocate and throw
   /// (std::invalid_argument for negative sizes).
   virtual void setup(const Dimensions& dims) = 0;
+  /// Sizes all workspaces for every problem whose n, n_eq and n_ineq are each at most
+  /// `capacity`'s (e.g. a controller whose number of task rows, and of slack variables,
+  /// changes with the state): solve() then takes any such problem, with a solution of the
+  /// problem's own sizes, as a backend set up for exactly its dimensions would, to the bit.
+  /// Returns true when done; false, having done nothing, for a backend that sizes for one
+  /// problem only (the default: a third-party backend, or a wrapper that does not pass the
+  /// call on, then gets one instance per size). May allocate and throw
+  /// (std::invalid_argument for negative sizes).
+  virtual bool setup_capacity(const Dimensions& capacity) {
+    (void)capacity;
+    return false;
+  }
   /// Solves `problem` (of the dimensions given to setup()) into `solution` (resized by
   /// the caller to the same dimensions). `warm_start` is a previous solution (it may be
   /// `&solution` itself) or nullptr for a cold start. A real-time-safe backend neither
