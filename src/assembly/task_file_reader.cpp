@@ -2,7 +2,7 @@
 
 #include <quatasc/geometry/euler.hpp>
 
-#include "yaml/yaml_values.hpp"
+#include "yaml/map_reader.hpp"
 
 #include <algorithm>
 #include <cctype>
@@ -50,19 +50,33 @@ std::string number_text(double value) {
   return s.str();
 }
 
-const YAML::Node* MapView::find(std::string_view key) const {
-  for (const Entry& e : entries_)
-    if (e.key == key) return &e.value;
-  return nullptr;
+void TaskFileStyle::fail(const yaml_values::ReadError& e) const {
+  using yaml_values::describe;
+  using yaml_values::ReadProblem;
+  const std::string& ctx = e.where;
+  std::string message;
+  switch (e.problem) {
+    case ReadProblem::kNotAMap: message = ctx + ": expected a map, got " + describe(e.node); break;
+    case ReadProblem::kKeyNotPlain: message = ctx + ": keys must be plain names, got " + describe(e.node); break;
+    case ReadProblem::kDuplicateKey: message = join(ctx, e.key) + ": duplicate key"; break;
+    case ReadProblem::kUnknownKey:
+      message = ctx + ": unknown key '" + e.key + "'; valid keys are " + list_text(e.keys);
+      break;
+    case ReadProblem::kMissingKey: message = ctx + ": missing field '" + e.key + "'"; break;
+    case ReadProblem::kQuotedNumber:
+      message = ctx + ": expected a number, got the quoted string \"" + e.node.Scalar() + "\"";
+      break;
+    case ReadProblem::kNotFinite: message = ctx + ": '" + e.node.Scalar() + "' is not a finite number"; break;
+    case ReadProblem::kOutOfRange: message = ctx + ": '" + e.node.Scalar() + "' is out of the range of a double"; break;
+    case ReadProblem::kNotANumber: message = ctx + ": expected a number, got " + describe(e.node); break;
+    case ReadProblem::kNotAnInteger: message = ctx + ": expected an integer, got " + describe(e.node); break;
+    case ReadProblem::kNotABoolean: message = ctx + ": expected true or false, got " + describe(e.node); break;
+    case ReadProblem::kInvalid: message = (e.key.empty() ? ctx : join(ctx, e.key)) + ": " + e.why; break;
+  }
+  throw TaskFileError(file, e.line, message);
 }
 
-int MapView::key_line(std::string_view key) const {
-  for (const Entry& e : entries_)
-    if (e.key == key) return e.key_line;
-  return 0;
-}
-
-void Reader::fail(int line, const std::string& message) const { throw TaskFileError(file_, line, message); }
+void Reader::fail(int line, const std::string& message) const { throw TaskFileError(style_.file, line, message); }
 
 int Reader::line_of(const YAML::Node& node) { return yaml_values::line_of(node); }
 
@@ -75,31 +89,13 @@ MapView Reader::map(const YAML::Node& node, const std::string& context,
   return map(node, context, list);
 }
 
+// Key by key, in file order, as a reader would meet them: the first bad key is named.
 MapView Reader::map(const YAML::Node& node, const std::string& context,
                     const std::vector<std::string>& allowed) const {
-  if (!node.IsMap()) fail(line_of(node), context + ": expected a map, got " + describe(node));
-  MapView view;
-  view.line_ = line_of(node);
-  view.context_ = context;
-  const yaml_values::KeyProblem problem = yaml_values::read_entries(node, view.entries_);
-  // Key by key, in file order, as a reader would meet them: the first bad key is named.
-  for (std::size_t i = 0; i < view.entries_.size(); ++i) {
-    const MapView::Entry& e = view.entries_[i];
-    if (i + 1 == view.entries_.size() && problem == yaml_values::KeyProblem::kNotPlain)
-      fail(e.key_line, context + ": keys must be plain names, got " + describe(e.key_node));
-    if (i + 1 == view.entries_.size() && problem == yaml_values::KeyProblem::kDuplicate)
-      fail(e.key_line, join(context, e.key) + ": duplicate key");
-    if (!allowed.empty() && std::find(allowed.begin(), allowed.end(), e.key) == allowed.end())
-      fail(e.key_line, context + ": unknown key '" + e.key + "'; valid keys are " + list_text(allowed));
-  }
-  return view;
+  return MapView(style_, node, context, allowed.empty() ? nullptr : &allowed);
 }
 
-const YAML::Node& Reader::require(const MapView& map, std::string_view key) const {
-  const YAML::Node* value = map.find(key);
-  if (value == nullptr) fail(map.line(), map.context() + ": missing field '" + std::string(key) + "'");
-  return *value;
-}
+const YAML::Node& Reader::require(const MapView& map, std::string_view key) const { return map.require(key); }
 
 std::string_view Reader::one_of(const MapView& map, std::initializer_list<std::string_view> keys) const {
   std::vector<std::string> names;
@@ -123,19 +119,7 @@ void Reader::require_sequence(const YAML::Node& node, const std::string& context
 }
 
 double Reader::number(const YAML::Node& node, const std::string& context) const {
-  double value = 0.0;
-  switch (yaml_values::read_number(node, value)) {
-    case yaml_values::NumberProblem::kNone: return value;
-    case yaml_values::NumberProblem::kQuoted:
-      fail(line_of(node), context + ": expected a number, got the quoted string \"" + node.Scalar() + "\"");
-    case yaml_values::NumberProblem::kNotFinite:
-      fail(line_of(node), context + ": '" + node.Scalar() + "' is not a finite number");
-    case yaml_values::NumberProblem::kOutOfRange:
-      fail(line_of(node), context + ": '" + node.Scalar() + "' is out of the range of a double");
-    case yaml_values::NumberProblem::kNotAScalar:
-    case yaml_values::NumberProblem::kNotANumber: break;
-  }
-  fail(line_of(node), context + ": expected a number, got " + describe(node));
+  return yaml_values::read_number(style_, node, context, "a number");
 }
 
 double Reader::positive(const YAML::Node& node, const std::string& context) const {
@@ -145,17 +129,11 @@ double Reader::positive(const YAML::Node& node, const std::string& context) cons
 }
 
 int Reader::integer(const YAML::Node& node, const std::string& context) const {
-  int value = 0;
-  if (!yaml_values::read_integer(node, value))
-    fail(line_of(node), context + ": expected an integer, got " + describe(node));
-  return value;
+  return yaml_values::read_integer<int>(style_, node, context, "an integer");
 }
 
 bool Reader::boolean(const YAML::Node& node, const std::string& context) const {
-  bool value = false;
-  if (!yaml_values::read_boolean(node, value))
-    fail(line_of(node), context + ": expected true or false, got " + describe(node));
-  return value;
+  return yaml_values::read_boolean(style_, node, context);
 }
 
 std::string Reader::text(const YAML::Node& node, const std::string& context) const {

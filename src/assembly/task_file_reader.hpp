@@ -6,7 +6,7 @@
 
 #include <quatasc/assembly/task_spec.hpp>
 
-#include "yaml/yaml_values.hpp"
+#include "yaml/map_reader.hpp"
 
 #include <yaml-cpp/yaml.h>
 
@@ -28,33 +28,21 @@ std::string join(const std::string& context, std::string_view key);
 std::string list_text(const std::vector<std::string>& items);
 std::string number_text(double value);
 
-/// A YAML map whose keys have been checked: every key a plain string, none repeated,
-/// each one of the allowed keys.
-class MapView {
- public:
-  /// key, key_line, key_node, value.
-  using Entry = yaml_values::MapEntry;
-  /// The value of `key`, or nullptr.
-  const YAML::Node* find(std::string_view key) const;
-  /// Line of the key, 0 if absent.
-  int key_line(std::string_view key) const;
-  bool has(std::string_view key) const { return find(key) != nullptr; }
-  const std::vector<Entry>& entries() const { return entries_; }
-  /// Line of the map itself.
-  int line() const { return line_; }
-  const std::string& context() const { return context_; }
-
- private:
-  friend class Reader;
-  std::vector<Entry> entries_;
-  int line_ = 0;
-  std::string context_;
+/// How a task file words and raises a reading error of the shared reader
+/// (yaml/map_reader.hpp): TaskFileError(file, line, "context: why").
+struct TaskFileStyle {
+  std::string file;
+  [[noreturn]] void fail(const yaml_values::ReadError& error) const;
 };
+
+/// A YAML map whose keys have been checked: every key a plain string, none repeated,
+/// each one of the allowed keys (find, key_line, has, entries, line, context).
+using MapView = yaml_values::MapReader<TaskFileStyle>;
 
 class Reader {
  public:
-  explicit Reader(std::string file) : file_(std::move(file)) {}
-  const std::string& file() const { return file_; }
+  explicit Reader(std::string file) : style_{std::move(file)} {}
+  const std::string& file() const { return style_.file; }
 
   [[noreturn]] void fail(int line, const std::string& message) const;
   /// 1-based line of a node, 0 if it has none.
@@ -104,7 +92,7 @@ class Reader {
   PoseSpec pose(const YAML::Node& node, const std::string& context, bool allow_inverse = false) const;
 
  private:
-  std::string file_;
+  TaskFileStyle style_;
 };
 
 }  // namespace quatasc::assembly::detail

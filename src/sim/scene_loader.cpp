@@ -5,14 +5,13 @@
 #include <quatasc/sim/scene_config.hpp>
 
 #include "scene_errors.hpp"
-#include "yaml/yaml_values.hpp"
+#include "yaml/map_reader.hpp"
 
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
 #include <limits>
 #include <map>
-#include <set>
 #include <sstream>
 #include <stdexcept>
 
@@ -23,45 +22,65 @@ namespace {
 // Where each key was found: "case.hole_diameter_m" → line (1-based).
 using LineMap = std::map<std::string, int>;
 
-// The value rules (what a number, an integer, a boolean, a key is) are the task file's:
-// src/yaml/yaml_values.hpp. The messages are this file's: "file:line: key 'a.b': why".
+// The value rules (what a number, an integer, a boolean, a key is) and the checked map are
+// the task file's: src/yaml/map_reader.hpp. The messages are this file's, SceneStyle's:
+// "file:line: key 'a.b': why".
 using yaml_values::describe;
+using yaml_values::ReadProblem;
+
+struct SceneStyle {
+  std::string file;
+
+  [[noreturn]] void fail(const yaml_values::ReadError& e) const {
+    const std::string map = e.where.empty() ? std::string("<root>") : e.where;
+    const std::string key = e.key.empty() ? map : (e.where.empty() ? e.key : e.where + "." + e.key);
+    std::ostringstream os;
+    os << file;
+    if (e.line > 0) os << ":" << e.line;
+    if (e.problem == ReadProblem::kMissingKey) {
+      os << ": key '" << map << "' is missing '" << e.key << "' (" << e.expected << ")";
+      throw std::runtime_error(os.str());
+    }
+    os << ": key '" << key << "': " << why(e, map);
+    throw std::runtime_error(os.str());
+  }
+
+  static std::string why(const yaml_values::ReadError& e, const std::string& map) {
+    switch (e.problem) {
+      case ReadProblem::kNotAMap: return "expected a mapping, got " + describe(e.node);
+      case ReadProblem::kKeyNotPlain: return "a key must be a plain string, got " + describe(e.node);
+      case ReadProblem::kDuplicateKey: return "duplicate key (already given above in this mapping)";
+      case ReadProblem::kUnknownKey: {
+        std::string known;
+        for (const auto& k : e.keys) known += (known.empty() ? "" : ", ") + k;
+        return "unknown key; keys of '" + map + "' are [" + known + "]";
+      }
+      case ReadProblem::kNotFinite:
+      case ReadProblem::kOutOfRange: return "expected " + e.expected + ", got " + describe(e.node) + ", which is not finite";
+      case ReadProblem::kQuotedNumber: return "expected " + e.expected + ", got the quoted string " + describe(e.node);
+      case ReadProblem::kNotABoolean: return "expected true or false, got " + describe(e.node);
+      case ReadProblem::kNotANumber:
+      case ReadProblem::kNotAnInteger: return "expected " + e.expected + ", got " + describe(e.node);
+      case ReadProblem::kMissingKey:
+      case ReadProblem::kInvalid: break;
+    }
+    return e.why;
+  }
+};
 
 class MapReader {
  public:
   MapReader(const YAML::Node& node, std::string path, const std::string& file, LineMap& lines)
-      : node_(node), path_(std::move(path)), file_(file), lines_(lines) {
-    if (!node_.IsMap()) fail(node_, "expected a mapping, got " + describe(node_));
-    std::vector<yaml_values::MapEntry> entries;
-    const yaml_values::KeyProblem problem = yaml_values::read_entries(node_, entries);
-    if (problem == yaml_values::KeyProblem::kNotPlain)
-      fail(entries.back().key_node, "a key must be a plain string, got " + describe(entries.back().key_node));
-    if (problem == yaml_values::KeyProblem::kDuplicate)
-      fail(entries.back().key_node, "duplicate key (already given above in this mapping)", entries.back().key);
-    for (const yaml_values::MapEntry& e : entries) lines_[full(e.key)] = e.key_line;
+      : map_(SceneStyle{file}, node, path), path_(std::move(path)), file_(file), lines_(lines) {
+    for (const yaml_values::MapEntry& e : map_.entries()) lines_[full(e.key)] = e.key_line;
   }
 
   [[noreturn]] void fail(const YAML::Node& at, const std::string& why, const std::string& key = "") const {
-    std::ostringstream os;
-    os << file_;
-    if (!at.Mark().is_null()) os << ":" << at.Mark().line + 1;
-    os << ": key '" << (key.empty() ? (path_.empty() ? std::string("<root>") : path_) : full(key)) << "': " << why;
-    throw std::runtime_error(os.str());
+    map_.style().fail({ReadProblem::kInvalid, yaml_values::line_of(at), path_, key, at, "", why, {}});
   }
 
-  YAML::Node get(const char* key, const char* expected) {
-    seen_.insert(key);
-    const YAML::Node n = node_[key];
-    if (!n.IsDefined() || n.IsNull()) {
-      std::ostringstream os;
-      os << file_;
-      if (!node_.Mark().is_null()) os << ":" << node_.Mark().line + 1;
-      os << ": key '" << (path_.empty() ? std::string("<root>") : path_) << "' is missing '" << key << "' ("
-         << expected << ")";
-      throw std::runtime_error(os.str());
-    }
-    return n;
-  }
+  // A key given as null counts as missing.
+  YAML::Node get(const char* key, const char* expected) { return map_.require(key, expected, true); }
 
   double number(const char* key, const char* expected = "a finite number") {
     const YAML::Node n = get(key, expected);
@@ -69,45 +88,26 @@ class MapReader {
   }
 
   double as_number(const YAML::Node& n, const std::string& key, const char* expected) const {
-    double v = 0;
-    const yaml_values::NumberProblem problem = yaml_values::read_number(n, v);
-    if (problem == yaml_values::NumberProblem::kNotFinite || problem == yaml_values::NumberProblem::kOutOfRange)
-      fail(n, std::string("expected ") + expected + ", got " + describe(n) + ", which is not finite", key);
-    if (problem == yaml_values::NumberProblem::kQuoted)
-      fail(n, std::string("expected ") + expected + ", got the quoted string " + describe(n), key);
-    if (problem != yaml_values::NumberProblem::kNone)
-      fail(n, std::string("expected ") + expected + ", got " + describe(n), key);
-    return v;
+    return yaml_values::read_number(map_.style(), n, full(key), expected);
   }
 
   long long integer(const char* key, const char* expected = "an integer") {
-    const YAML::Node n = get(key, expected);
-    long long v = 0;
-    if (!yaml_values::read_integer(n, v)) fail(n, std::string("expected ") + expected + ", got " + describe(n), key);
-    return v;
+    return yaml_values::read_integer<long long>(map_.style(), get(key, expected), full(key), expected);
   }
 
   /// An integer that fits an int (the config fields are int; narrowing would wrap).
   int small_integer(const char* key, const char* expected = "an integer") {
     const long long v = integer(key, expected);
     if (v < std::numeric_limits<int>::min() || v > std::numeric_limits<int>::max())
-      fail(node_[key], std::string("expected ") + expected + " within the range of int, got " + std::to_string(v), key);
+      fail(map_.node()[key], std::string("expected ") + expected + " within the range of int, got " + std::to_string(v), key);
     return static_cast<int>(v);
   }
 
   std::uint64_t unsigned_integer(const char* key, const char* expected) {
-    const YAML::Node n = get(key, expected);
-    std::uint64_t v = 0;
-    if (!yaml_values::read_integer(n, v)) fail(n, std::string("expected ") + expected + ", got " + describe(n), key);
-    return v;
+    return yaml_values::read_integer<std::uint64_t>(map_.style(), get(key, expected), full(key), expected);
   }
 
-  bool boolean(const char* key) {
-    const YAML::Node n = get(key, "true or false");
-    bool v = false;
-    if (!yaml_values::read_boolean(n, v)) fail(n, "expected true or false, got " + describe(n), key);
-    return v;
-  }
+  bool boolean(const char* key) { return yaml_values::read_boolean(map_.style(), get(key, "true or false"), full(key)); }
 
   Eigen::VectorXd vector(const char* key, int size, const char* expected) {
     const YAML::Node n = get(key, expected);
@@ -131,7 +131,7 @@ class MapReader {
     if (deg.cwiseAbs().maxCoeff() > 3600.0) {
       std::ostringstream os;
       os << "angles must be within +-3600 degrees, got [" << deg.x() << ", " << deg.y() << ", " << deg.z() << "]";
-      fail(node_[rpy], os.str(), rpy);
+      fail(map_.node()[rpy], os.str(), rpy);
     }
     const Eigen::Vector3d r = deg * kDegToRad;
     // URDF's convention: R = Rz(yaw) Ry(pitch) Rx(roll).
@@ -146,28 +146,18 @@ class MapReader {
   MapReader map(const char* key) { return MapReader(get(key, "a mapping"), full(key), file_, lines_); }
 
   /// Every key of the mapping must have been read.
-  void finish() const {
-    for (const auto& kv : node_) {
-      const std::string key = kv.first.Scalar();
-      if (!seen_.count(key)) {
-        std::string known;
-        for (const auto& s : seen_) known += (known.empty() ? "" : ", ") + s;
-        fail(kv.first, "unknown key; keys of '" + (path_.empty() ? std::string("<root>") : path_) + "' are [" + known + "]", key);
-      }
-    }
-  }
+  void finish() const { map_.expect_all_read(); }
 
   std::string full(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
-  const YAML::Node& node() const { return node_; }
+  const YAML::Node& node() const { return map_.node(); }
   const std::string& file() const { return file_; }
   LineMap& lines() { return lines_; }
 
  private:
-  YAML::Node node_;
+  yaml_values::MapReader<SceneStyle> map_;
   std::string path_;
   std::string file_;
   LineMap& lines_;
-  std::set<std::string> seen_;
 };
 
 void read_case(MapReader r, CaseConfig& c) {

@@ -2,11 +2,12 @@
 /// \file
 /// Internal (not installed): the one set of rules by which quatasc reads YAML values, shared
 /// by the task-file loader (src/assembly/task_file_reader) and the scene loader
-/// (src/sim/scene_loader). Each loader words its own messages (a task file names fields by
-/// path and state, a scene file by dotted key); what counts as a number, an integer, a
-/// boolean or a valid map key, and how a node is described in a message, is decided here
-/// once, so the two files cannot drift apart again (they did: the scene loader took quoted
-/// numbers and hex integers that the task loader refused).
+/// (src/sim/scene_loader) through the one reading helper on top of it (map_reader.hpp).
+/// Each loader words its own messages (a task file names fields by path and state, a scene
+/// file by dotted key); what counts as a number, an integer, a boolean or a valid map key,
+/// and how a node is described in a message, is decided here once, so the two files cannot
+/// drift apart again (they did: the scene loader took quoted numbers and hex integers that
+/// the task loader refused).
 ///
 /// The rules: a number is an unquoted decimal scalar that std::from_chars reads whole and
 /// finite (".inf", "nan", "1e999" are refused, each with its own problem); an integer is an
