@@ -91,7 +91,8 @@ class ActiveSetSolver final : public qp::Solver {
   /// The same for every problem up to `capacity` (qp::Solver::setup_capacity): a solve of
   /// other sizes than the last lays the workspace out for them, without allocating.
   bool setup_capacity(const qp::Dimensions& capacity) override;
-  /// Solves `problem` (dimensions as given to setup()); `warm_start` (may be &solution)
+  /// Solves `problem` (dimensions as given to setup(), or fitting setup_capacity()'s);
+  /// `warm_start` (may be &solution)
   /// supplies the previous active set. A warm start changes the work, never the answer.
   qp::Status solve(const qp::Problem& problem, const qp::Solution* warm_start,
                    qp::Solution& solution) noexcept override;

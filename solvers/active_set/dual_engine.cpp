@@ -184,8 +184,9 @@ bool DualEngine::add_violated_n(int g, int sigma, bool small, bool* limit) {
     const double nphp = normal_dot(g, sigma, hp_.data());
     for (int j = 0; j < k; ++j) w_[j] = normal_dot(g, sigma, &hs_[static_cast<std::size_t>(j) * n]);
     const double pivot = nphp - factor_.forward(w_.data(), l_.data());
-    // With n rows active any further normal is dependent, whatever rounding says.
-    const bool dependent = k >= factor_.capacity() || !(pivot > tol_.dependence * nphp);
+    // With n rows active any further normal is dependent, whatever rounding says. (The
+    // problem's n, not the factor's capacity: set up for a larger capacity, the two differ.)
+    const bool dependent = k >= n || !(pivot > tol_.dependence * nphp);
     if (small && dependent && u_p == 0.0) {
       // A violation below the tolerance by a row that depends on the working set is the
       // working set's own rounding: leave it out of the final pass.

@@ -150,7 +150,7 @@ void DualEngine::chol_solve(double* v, int start) const {
 
 bool DualEngine::append_no_step(int g, int sigma) {
   const int k = factor_.size();
-  if (k >= factor_.capacity()) return false;
+  if (k >= n_) return false;  // n rows active: any further one is dependent (n_, not the capacity)
   if (!is_bound(g)) gather(g, sigma);
   double* hk = &hs_[static_cast<std::size_t>(k) * n_];
   compute_h(g, sigma, hk);

@@ -111,12 +111,17 @@ void Controller::build_slots(const JointLimits& limits, const VelocityQpSettings
     }
     return;
   }
+  const auto another = [&make_solver] {
+    std::unique_ptr<qp::Solver> s = make_solver();
+    if (!s) throw std::invalid_argument("controller: the solver factory returned no solver");
+    return s;
+  };
   for (QpSlot& slot : slots_) {
-    slot.own_hard_solver = first ? std::move(first) : make_solver();
+    slot.own_hard_solver = first ? std::move(first) : another();
     slot.own_hard_solver->setup(slot.hard.dimensions());
     slot.hard_solver = slot.own_hard_solver.get();
     if (bounds_supported_) {
-      slot.own_soft_solver = make_solver();
+      slot.own_soft_solver = another();
       slot.own_soft_solver->setup(slot.soft.dimensions());
       slot.soft_solver = slot.own_soft_solver.get();
     }

@@ -64,13 +64,13 @@ EstopScene::Impl::Impl(const SceneConfig& cfg, const Uncertainty& u, const Eigen
   info.m_numIterations = cfg.simulation.solver_iterations;
   info.m_erp = cfg.simulation.contact_erp;
   info.m_erp2 = cfg.simulation.contact_erp;
-  // Two friction directions (a cone, not a single tangent); no randomized order, so
-  // runs are deterministic.
   // Penetration recovery (scene_config.hpp, PenetrationRecovery). Bullet splits only
   // penetrations deeper than the threshold; 0 takes every penetrating contact, and the
   // split pass runs at m_erp2 (its turn rate at Bullet's m_splitImpulseTurnErp).
   info.m_splitImpulse = cfg.simulation.penetration_recovery == PenetrationRecovery::kSplitImpulse;
   info.m_splitImpulsePenetrationThreshold = 0;
+  // Two friction directions (a cone, not a single tangent); no randomized order, so
+  // runs are deterministic.
   info.m_solverMode = SOLVER_USE_WARMSTARTING | SOLVER_USE_2_FRICTION_DIRECTIONS | SOLVER_SIMD;
 
   detail::build_case(cfg, X_W_C_true, case_body);

@@ -294,8 +294,17 @@ class CylinderPlateAlgorithm : public btActivatingCollisionAlgorithm {
     const int n = cylinder_plate_contacts(plate, X_P_cyl, he[(up + 1) % 3], he[up], cyl.getMargin(),
                                           manifold_->getContactProcessingThreshold(),
                                           manifold_->getContactBreakingThreshold(), contacts, kReported);
-    forget_stale_points(X_W_P, contacts, n);
     const btMatrix3x3& R = X_W_P.getBasis();
+    // body 0's point of each contact, in body 0's frame: where the manifold keeps it.
+    const btTransform& X_W_0 = manifold_->getBody0()->getWorldTransform();
+    btVector3 local0[kReported];
+    for (int i = 0; i < n; ++i) {
+      const btVector3 on_plate = X_W_P * contacts[i].on_plate, on_cyl = on_plate + R * contacts[i].normal * contacts[i].distance;
+      local0[i] = X_W_0.invXform(swapped_ ? on_plate : on_cyl);
+    }
+    WarmStart warm[kReported];
+    inherit_warm_starts(local0, n, warm);
+    manifold_->clearManifold();
     for (int i = 0; i < n; ++i) {
       const btVector3 normal = R * contacts[i].normal, on_plate = X_W_P * contacts[i].on_plate;
       const double d = contacts[i].distance;
@@ -305,6 +314,9 @@ class CylinderPlateAlgorithm : public btActivatingCollisionAlgorithm {
       else
         result->addContactPoint(-normal, on_plate + normal * d, d);
     }
+    // The contacts are merge_radius apart on both bodies, so none replaced another: point i
+    // is contact i.
+    for (int i = 0; i < manifold_->getNumContacts() && i < n; ++i) warm[i].apply(manifold_->getContactPoint(i));
     result->refreshContactPoints();
   }
 
@@ -313,23 +325,40 @@ class CylinderPlateAlgorithm : public btActivatingCollisionAlgorithm {
   }
 
  private:
-  // Removes the manifold's points that no contact of this step stands for (none within the
-  // merge radius on the plate). Bullet's manifold keeps a point while its anchors, carried
-  // by the bodies, stay within the breaking threshold along its old normal, and Bullet's
-  // own algorithms refresh such points each step by reporting every pair within that
-  // threshold. This one reports only the contacts within the processing threshold, so a
-  // point whose contact has moved on would otherwise stay, with its old normal and a
-  // distance that may still read as touching: a phantom contact that the solver pushes on
-  // (measured: draw 3028 held its tilted tip out of the hole so, 0.1 mm from the true
-  // surfaces). A point that a contact does stand for is kept, with its warm start.
-  void forget_stale_points(const btTransform& X_W_P, const PlateContact* contacts, int n) {
-    const double r2 = manifold_->getContactBreakingThreshold() * manifold_->getContactBreakingThreshold();
-    for (int j = manifold_->getNumContacts() - 1; j >= 0; --j) {
-      const btManifoldPoint& pt = manifold_->getContactPoint(j);
-      const btVector3 on_plate = X_W_P.invXform(swapped_ ? pt.getPositionWorldOnA() : pt.getPositionWorldOnB());
-      bool current = false;
-      for (int i = 0; i < n && !current; ++i) current = (contacts[i].on_plate - on_plate).length2() < r2;
-      if (!current) manifold_->removeContactPoint(j);
+  // The manifold holds exactly this step's contacts. Bullet's manifold would keep a point
+  // while its anchors, carried by the bodies, stay within the breaking threshold along its
+  // old normal, and Bullet's own algorithms refresh such points each step by reporting every
+  // pair within that threshold. This one reports only the contacts within the processing
+  // threshold, so a point whose contact has moved on would otherwise stay, with its old
+  // normal and a distance that may still read as touching: a phantom contact that the
+  // solver pushes on (measured: draw 3028 held its tilted tip out of the hole so, 0.1 mm
+  // from the true surfaces). Each new point takes the warm start (impulses, age) of the old
+  // point Bullet would have replaced with it: the nearest within the breaking threshold,
+  // compared on body 0's anchors as btPersistentManifold::getCacheEntry does.
+  struct WarmStart {
+    double normal = 0, lateral1 = 0, lateral2 = 0, prev_rhs = 0;
+    int life = 0;
+    void apply(btManifoldPoint& p) const {
+      p.m_appliedImpulse = normal;
+      p.m_appliedImpulseLateral1 = lateral1;
+      p.m_appliedImpulseLateral2 = lateral2;
+      p.m_prevRHS = prev_rhs;
+      p.m_lifeTime = life;
+    }
+  };
+  void inherit_warm_starts(const btVector3* local0, int n, WarmStart* warm) const {
+    const double r = manifold_->getContactBreakingThreshold();
+    for (int i = 0; i < n; ++i) {
+      double best = r * r;
+      for (int j = 0; j < manifold_->getNumContacts(); ++j) {
+        const btManifoldPoint& p = manifold_->getContactPoint(j);
+        const double d2 = (p.m_localPointA - local0[i]).length2();
+        if (d2 < best) {
+          best = d2;
+          warm[i] = WarmStart{p.m_appliedImpulse, p.m_appliedImpulseLateral1, p.m_appliedImpulseLateral2, p.m_prevRHS,
+                              p.getLifeTime()};
+        }
+      }
     }
   }
 

@@ -9,10 +9,22 @@
 #include <Eigen/Eigenvalues>
 
 #include <cmath>
+#include <initializer_list>
 #include <sstream>
 
 namespace quatasc::sim {
 namespace {
+
+// The one of `values` whose scene-file name is `name`; false (`out` unchanged) if none.
+template <class E>
+bool parse_by_name(const std::string& name, std::initializer_list<E> values, const char* (*name_of)(E), E& out) {
+  for (E v : values)
+    if (name == name_of(v)) {
+      out = v;
+      return true;
+    }
+  return false;
+}
 
 
 void add_body(MassProperties& acc, double m, const Eigen::Vector3d& c, const Eigen::Matrix3d& I_c) {
@@ -113,12 +125,7 @@ class Checker {
 const char* hole_model_name(HoleModel model) { return model == HoleModel::kAnalytic ? "analytic" : "wedges"; }
 
 bool parse_hole_model(const std::string& name, HoleModel& model) {
-  for (HoleModel m : {HoleModel::kWedges, HoleModel::kAnalytic})
-    if (name == hole_model_name(m)) {
-      model = m;
-      return true;
-    }
-  return false;
+  return parse_by_name(name, {HoleModel::kWedges, HoleModel::kAnalytic}, hole_model_name, model);
 }
 
 const char* penetration_recovery_name(PenetrationRecovery recovery) {
@@ -126,12 +133,8 @@ const char* penetration_recovery_name(PenetrationRecovery recovery) {
 }
 
 bool parse_penetration_recovery(const std::string& name, PenetrationRecovery& recovery) {
-  for (PenetrationRecovery r : {PenetrationRecovery::kBaumgarte, PenetrationRecovery::kSplitImpulse})
-    if (name == penetration_recovery_name(r)) {
-      recovery = r;
-      return true;
-    }
-  return false;
+  return parse_by_name(name, {PenetrationRecovery::kBaumgarte, PenetrationRecovery::kSplitImpulse},
+                       penetration_recovery_name, recovery);
 }
 
 MassProperties button_mass_properties(const ButtonConfig& b) {

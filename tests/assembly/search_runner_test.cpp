@@ -6,6 +6,8 @@
 
 #include <quatasc/assembly/runner.hpp>
 
+#include "support/run_files.hpp"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -24,12 +26,7 @@ using quatasc::assembly::run_assembly;
 using quatasc::assembly::RunOptions;
 using quatasc::assembly::RunSummary;
 
-fs::path fresh_dir(const std::string& name) {
-  const fs::path dir = fs::path(QUATASC_BINARY_DIR) / "test_runs" / name;
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
+fs::path fresh_dir(const std::string& name) { return quatasc::test::fresh_run_dir(name); }
 
 // The default task with its spiral state cut out (search leads straight to centre), the
 // robot and scene paths made absolute: the paper's strategy as it was.

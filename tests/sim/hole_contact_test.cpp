@@ -216,6 +216,7 @@ TEST(HoleContact, TheManifoldKeepsOnlyTheCurrentContacts) {
   EXPECT_EQ(points(), 4);  // the face on its four fixed rim points
   cylinder_object.setWorldTransform(cylinder_at(btVector3(0, 0, kh + 3e-4)));
   EXPECT_EQ(points(), 0) << "points left behind by the surfaces";
+  EXPECT_EQ(dispatcher.getNumManifolds(), 1) << "the pair itself must stay (its AABBs still overlap)";
   cylinder_object.setWorldTransform(cylinder_at(btVector3(0, 0, kh - 2e-5)));
   EXPECT_EQ(points(), 4);
   for (btCollisionObject* o : {&plate_object, &cylinder_object}) world.removeCollisionObject(o);

@@ -4,8 +4,8 @@
 /// solvers/ipopt). Two channels, as in OSQP: misuse is a programming error, "this problem
 /// has no good answer" is a numerical status. setup() throws on bad dimensions; solve(),
 /// which must not throw, answers misuse (called before setup(), or with a problem or
-/// solution of other sizes than setup()'s) with Status::kInvalidInput, never with
-/// kNumericalError.
+/// solution of other sizes than setup()'s, or than fit setup_capacity()'s) with
+/// Status::kInvalidInput, never with kNumericalError.
 ///
 /// Settings, solution and info are separate types, as in OSQP: a backend's settings are its
 /// own struct, given at construction (or by name through solvers::make(name, settings),
@@ -50,7 +50,8 @@ class Solver {
     (void)capacity;
     return false;
   }
-  /// Solves `problem` (of the dimensions given to setup()) into `solution` (resized by
+  /// Solves `problem` (of the dimensions given to setup(), or any that fit
+  /// setup_capacity()'s) into `solution` (resized by
   /// the caller to the same dimensions). `warm_start` is a previous solution (it may be
   /// `&solution` itself) or nullptr for a cold start. A real-time-safe backend neither
   /// allocates nor throws here; no backend throws. On any status other than kSolved,

@@ -54,7 +54,6 @@ struct Joint {
   Inertial body;
 };
 
-/// A serial chain of moving joints from a base link to a tip link. Constant after loading.
 /// Counts calls made through a const object (robot::RobotModel::kinematics_evaluations).
 /// Relaxed atomic: one model may be read by several threads. A copy starts at the count of
 /// the original. Counting neither allocates nor throws.
@@ -75,6 +74,7 @@ class CallCounter {
   mutable std::atomic<std::uint64_t> count_{0};
 };
 
+/// A serial chain of moving joints from a base link to a tip link. Constant after loading.
 struct RobotModel {
   std::string name;       ///< robot name from the URDF
   std::string base_link;  ///< frame B of all base-frame quantities
