@@ -16,11 +16,12 @@
 // a side on an edge). A rim's minimum joins only when deeper by kRefineGain than the fixed
 // sample of its quarter of the rim (when that one touches), so a flat face keeps its four
 // anchors instead of a fifth one that wanders, while a second contact elsewhere on the rim
-// (the tip on the far side of the bore) is kept. The candidates closer than the manifold's
-// processing threshold (those the solver will see) go to Bullet's persistent manifold
-// deepest-first, at most four per step; it keeps four, the deepest and the widest spread.
-// (Farther ones would only push real contacts of earlier steps out of its four places.) A
-// contact seen from both circles (an edge on a rim) is reported once, the deeper.
+// (the tip on the far side of the bore) is kept. Candidates closer to each other than the
+// manifold's merge radius (its breaking threshold) are one contact, the deepest (an edge on
+// a rim is seen from both circles). Those closer than the manifold's processing threshold
+// (the ones the solver will see), at most four, deepest first, then make up Bullet's
+// manifold for the step, each with the warm start of the old point it replaces
+// (CylinderPlateAlgorithm says why no old point is kept otherwise).
 
 #include "hole_contact.hpp"
 
