@@ -26,6 +26,9 @@ ChainData::ChainData(const FeatureChain& chain)
   // Factorising the identity once gives it a defined state, sized, so later computes do not
   // allocate.
   ldlt.compute(Eigen::MatrixXd::Identity(chain.num_velocities(), chain.num_velocities()));
+  translation_scalars_only = std::all_of(chain.primitives().begin(), chain.primitives().end(), [](const Primitive& p) {
+    return p.scalar_index < 0 || p.type == PrimitiveType::kTranslation;
+  });
   update_kinematics_and_jacobian(chain, *this);
 }
 
@@ -88,8 +91,37 @@ void update_frames_from(const FeatureChain& chain, ChainData& data, int first) {
         break;
       }
       case PrimitiveType::kFixed:
+        // Eigen's Isometry product, written out: no copy of the constant pose.
+        X_next.linear() = X_i.linear() * p.X_fixed.linear();
+        X_next.translation() = X_i.linear() * p.X_fixed.translation() + X_i.translation();
+        break;
       case PrimitiveType::kRotation:
         X_next = X_i * local_transform(p, data.chi);
+        break;
+    }
+  }
+}
+
+void update_translations_from(const FeatureChain& chain, ChainData& data, int first) {
+  // The translation lines of update_frames_from, term for term, so that the frames come
+  // out as a full recomputation would give them; the rotations are those already stored.
+  const std::vector<Primitive>& prims = chain.primitives();
+  for (std::size_t i = static_cast<std::size_t>(std::max(first, 0)); i < prims.size(); ++i) {
+    const Primitive& p = prims[i];
+    const Eigen::Isometry3d& X_i = data.X_W_frame[i];
+    Eigen::Isometry3d& X_next = data.X_W_frame[i + 1];
+    switch (p.type) {
+      case PrimitiveType::kTranslation: {
+        const double s = p.scalar_index >= 0 ? data.chi.scalars[p.scalar_index] : p.value;
+        X_next.translation() = X_i.translation() + X_i.linear() * (s * p.axis);
+        break;
+      }
+      case PrimitiveType::kFixed:
+        X_next.translation() = X_i.linear() * p.X_fixed.translation() + X_i.translation();
+        break;
+      case PrimitiveType::kQuaternion:
+      case PrimitiveType::kRotation:  // a rotation about frame i's origin keeps it
+        X_next.translation() = X_i.translation();
         break;
     }
   }

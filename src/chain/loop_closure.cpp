@@ -20,12 +20,20 @@ const char* to_string(LoopClosureStatus status) {
   return "?";
 }
 
+namespace {
+
+// a_err of eq. (6): R_target = exp([a_err]×) R_chain, the world-frame rotation still missing.
+Eigen::Vector3d rotation_error(const ChainData& data, const Eigen::Matrix3d& R_W_o2) {
+  return geometry::rotation_log(R_W_o2 * data.X_W_frame.back().linear().transpose());
+}
+
+}  // namespace
+
 Vector6d closure_error(const ChainData& data, const Eigen::Isometry3d& X_W_o2) {
   Vector6d e;
   const Eigen::Isometry3d& X_W_end = data.X_W_frame.back();  // = data.X_W_o2 after update_kinematics
   e.head<3>() = X_W_o2.translation() - X_W_end.translation();
-  // a_err: R_target = exp([a_err]×) R_chain, the world-frame rotation still missing.
-  e.tail<3>() = geometry::rotation_log(X_W_o2.linear() * X_W_end.linear().transpose());
+  e.tail<3>() = rotation_error(data, X_W_o2.linear());
   return e;
 }
 
@@ -36,7 +44,9 @@ namespace {
 void close_orientation(const FeatureChain& chain, ChainData& data, const Eigen::Matrix3d& R_W_o2) {
   const std::size_t i = static_cast<std::size_t>(chain.feature_quaternion());
   const Eigen::Matrix3d& R_W_before = data.X_W_frame[i].linear();
-  // Rotation of the rest of the chain (after Q up to o2); it does not depend on Q.
+  // Rotation of the rest of the chain (after Q up to o2); it does not depend on Q. (From the
+  // primitives alone it would spare the frames after Q before Q is known, but it differs
+  // from this product in the last bits, and the contact simulation's figures with it.)
   const Eigen::Matrix3d R_after = data.X_W_frame[i + 1].linear().transpose() * data.X_W_frame.back().linear();
   const Eigen::Matrix3d R_Q = R_W_before.transpose() * R_W_o2 * R_after.transpose();
   Eigen::Quaterniond Q(R_Q);
@@ -63,6 +73,26 @@ void least_squares_step(ChainData& data, const Vector6d& e, int zero_column, dou
   data.rhs.noalias() = data.J_sel.transpose() * e;
   data.ldlt.compute(data.normal_matrix);
   data.step = data.ldlt.solve(data.rhs);
+}
+
+// Eq. (7): least squares J Δ = [t_err; a_err] (the structured inverse reads the frames, the
+// normal equations need J_f), Δ limited to max_step, added to the scalar coordinates. The
+// frames are left for the caller to update.
+void step_scalars(const FeatureChain& chain, ChainData& data, const Vector6d& e, const LoopClosureSettings& settings,
+                  bool structured, int zero_column) {
+  StructuredInverse inverse;
+  if (structured && structured_inverse(chain, data.layout, data, inverse)) {
+    apply_structured_inverse(data.layout, inverse, e, data.step);
+  } else {
+    update_jacobian(chain, data);
+    least_squares_step(data, e, zero_column, settings.damping);
+  }
+  const double length = data.step.norm();
+  if (length > settings.max_step) data.step *= settings.max_step / length;
+  for (const Primitive& p : chain.primitives()) {
+    // Q's own step is discarded: step 1 re-closes the orientation exactly.
+    if (p.scalar_index >= 0) data.chi.scalars[p.scalar_index] += data.step[p.velocity_index];
+  }
 }
 
 }  // namespace
@@ -96,17 +126,23 @@ LoopClosureResult close_loop(const FeatureChain& chain, ChainData& data, const E
   const bool structured = data.layout.translations_and_quaternion && settings.quaternion_columns;
   data.X_W_frame[0] = chain.X_W_o1();
   update_frames_from(chain, data, 0);  // the named copies are made once, at the end
-  // When every scalar coordinate is a translation a step leaves all orientations as they
-  // were (bit for bit), so Q, once closed, stays closed.
-  const bool steps_keep_orientation = data.layout.translations_and_quaternion;
+  // When every scalar coordinate is a translation a step leaves all rotations as they were
+  // (bit for bit), so Q, once closed, stays closed, and so does a_err (its inputs are the
+  // target's and the chain end's rotations).
+  const bool translations_only = data.translation_scalars_only;
+  const bool translation_steps = translations_only && settings.translation_steps;
   bool orientation_closed = false;
+  bool rotation_error_current = false;
+  Vector6d e;
   for (;;) {
     if (has_Q && !orientation_closed) {
       close_orientation(chain, data, X_W_o2.linear());
       update_frames_from(chain, data, q_primitive);
       orientation_closed = true;
+      rotation_error_current = false;
     }
-    const Vector6d e = closure_error(data, X_W_o2);
+    e.head<3>() = X_W_o2.translation() - data.X_W_frame.back().translation();
+    if (!rotation_error_current) e.tail<3>() = rotation_error(data, X_W_o2.linear());
     result.residual = e.norm();
     if (!std::isfinite(result.residual)) break;
     if (result.residual <= settings.tolerance) {
@@ -115,23 +151,14 @@ LoopClosureResult close_loop(const FeatureChain& chain, ChainData& data, const E
     }
     if (result.iterations >= settings.max_iterations || n == 0) break;
 
-    // Eq. (7): least squares J Δ = [t_err; a_err]. The structured inverse reads the frames;
-    // the normal equations need J_f.
-    StructuredInverse inverse;
-    if (structured && structured_inverse(chain, data.layout, data, inverse)) {
-      apply_structured_inverse(data.layout, inverse, e, data.step);
+    step_scalars(chain, data, e, settings, structured, has_Q && !settings.quaternion_columns ? qcol : -1);
+    if (translation_steps) {
+      update_translations_from(chain, data, first_scalar);
     } else {
-      update_jacobian(chain, data);
-      least_squares_step(data, e, has_Q && !settings.quaternion_columns ? qcol : -1, settings.damping);
+      update_frames_from(chain, data, first_scalar);
     }
-    const double length = data.step.norm();
-    if (length > settings.max_step) data.step *= settings.max_step / length;
-    for (const Primitive& p : chain.primitives()) {
-      // Q's own step is discarded: step 1 re-closes the orientation exactly.
-      if (p.scalar_index >= 0) data.chi.scalars[p.scalar_index] += data.step[p.velocity_index];
-    }
-    update_frames_from(chain, data, first_scalar);
-    orientation_closed = orientation_closed && steps_keep_orientation;
+    orientation_closed = orientation_closed && translations_only;
+    rotation_error_current = translation_steps;
     ++result.iterations;
   }
 

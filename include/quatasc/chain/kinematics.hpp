@@ -42,6 +42,10 @@ struct ChainData {
 
   /// Where J_f has the structure of jacobian_structure.hpp (set by the constructor).
   JacobianLayout layout;
+  /// Every scalar feature coordinate is a translation (set by the constructor): changing
+  /// the scalars moves frames but turns none, so the loop closure's steps keep every
+  /// rotation as it was, bit for bit.
+  bool translation_scalars_only = false;
 
   /// Loop-closure workspace (see loop_closure.hpp).
   Matrix6Xd J_sel;
@@ -69,6 +73,13 @@ void update_kinematics_from(const FeatureChain& chain, ChainData& data, int firs
 /// it. An iteration that recomputes the frames many times copies them once. No allocation.
 void update_frames_from(const FeatureChain& chain, ChainData& data, int first);
 void update_named_frames(const FeatureChain& chain, ChainData& data);
+/// Only the translations of the frames after primitive `first`, with every stored rotation
+/// kept: valid when nothing but translation coordinates (of primitives ≥ first) changed
+/// since the frames were computed, as in a loop-closure step of a chain whose scalar
+/// coordinates are all translations. It evaluates update_frames_from's translation
+/// expressions term for term, so the frames are those a full recomputation gives, without
+/// the rotation products. No allocation.
+void update_translations_from(const FeatureChain& chain, ChainData& data, int first);
 
 /// update_kinematics then update_jacobian.
 void update_kinematics_and_jacobian(const FeatureChain& chain, ChainData& data);

@@ -24,7 +24,11 @@
 /// `quaternion_columns`, J_f is square and never singular, and the least-squares step of 3.
 /// is J_f⁻¹ e through its blocks instead of the normal equations (the same step up to the
 /// damping μ, which only matters at a singularity). After Q's update and after a step only
-/// the frames that moved are recomputed (kinematics.hpp, update_kinematics_from).
+/// the frames that moved are recomputed (kinematics.hpp, update_kinematics_from). When every
+/// scalar coordinate is a translation a step turns no frame: then only the translations are
+/// updated (update_translations_from), and a_err, whose inputs are all rotations, is kept
+/// from before the step; both are what the full recomputation gives, bit for bit
+/// (`translation_steps`; tests/chain/loop_closure_fast_test.cpp).
 ///
 /// close_loop does not allocate and does not throw; a non-finite target leaves data.chi
 /// unchanged and returns kNonFiniteInput.
@@ -45,6 +49,11 @@ struct LoopClosureSettings {
   double max_step = 0.5;
   /// Keep Q's columns in the least-squares problem (see file comment).
   bool quaternion_columns = true;
+  /// For a chain whose scalar coordinates are all translations (ChainData::
+  /// translation_scalars_only), let a step update only the frames' translations and keep
+  /// a_err, since no rotation changes (see file comment). false recomputes every frame
+  /// after Q's and the whole error, as for any chain: the tests compare the two.
+  bool translation_steps = true;
 };
 
 enum class LoopClosureStatus {
