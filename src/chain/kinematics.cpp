@@ -132,7 +132,12 @@ void update_named_frames(const FeatureChain& chain, ChainData& data) {
   data.X_W_f1 = data.X_W_frame[static_cast<std::size_t>(chain.frame_f1())];
   data.X_W_f2 = data.X_W_frame[static_cast<std::size_t>(chain.frame_f2())];
   data.X_W_o2 = data.X_W_frame.back();
-  data.X_o1_o2 = data.X_W_o1.inverse(Eigen::Isometry) * data.X_W_o2;
+  // X_W_o1⁻¹ X_W_o2 as Eigen's inverse(Isometry) and product evaluate it, term for term,
+  // without the two 4 × 4 temporaries.
+  const Eigen::Matrix3d R_o1_W = data.X_W_o1.linear().transpose();
+  const Eigen::Vector3d p_o1_W = -R_o1_W * data.X_W_o1.translation();
+  data.X_o1_o2.linear() = R_o1_W * data.X_W_o2.linear();
+  data.X_o1_o2.translation() = R_o1_W * data.X_W_o2.translation() + p_o1_W;
 }
 
 void update_jacobian(const FeatureChain& chain, ChainData& data) {

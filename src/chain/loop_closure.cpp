@@ -56,6 +56,14 @@ void close_orientation(const FeatureChain& chain, ChainData& data, const Eigen::
   data.chi.Q = Q;
 }
 
+// allFinite() in one vectorised pass: x − x is 0 for every finite x and NaN for ±∞ and NaN,
+// so the sum is 0 exactly when all entries are finite (Eigen's allFinite tests entry by
+// entry, four instructions each: 64 for the target pose).
+template <typename Derived>
+bool all_finite(const Eigen::DenseBase<Derived>& m) {
+  return (m.derived().array() - m.derived().array()).sum() == 0.0;
+}
+
 // The first primitive that carries a scalar coordinate (num_primitives() if none).
 int first_scalar_primitive(const FeatureChain& chain) {
   for (int i = 0; i < chain.num_primitives(); ++i)
@@ -100,14 +108,14 @@ void step_scalars(const FeatureChain& chain, ChainData& data, const Vector6d& e,
 LoopClosureResult close_loop(const FeatureChain& chain, ChainData& data, const Eigen::Isometry3d& X_W_o2,
                              const LoopClosureSettings& settings) {
   LoopClosureResult result;
-  if (!X_W_o2.matrix().allFinite()) {
+  if (!all_finite(X_W_o2.matrix())) {
     result.status = LoopClosureStatus::kNonFiniteInput;
     result.residual = std::numeric_limits<double>::infinity();
     return result;
   }
   data.chi_backup.scalars = data.chi.scalars;
   data.chi_backup.Q = data.chi.Q;
-  if (!data.chi.scalars.allFinite() || !data.chi.Q.coeffs().allFinite()) {
+  if (!all_finite(data.chi.scalars) || !all_finite(data.chi.Q.coeffs())) {
     // A corrupted warm start (should not happen): restart from the declared values.
     data.chi.scalars.setZero();
     data.chi.Q = Eigen::Quaterniond::Identity();
@@ -162,7 +170,7 @@ LoopClosureResult close_loop(const FeatureChain& chain, ChainData& data, const E
     ++result.iterations;
   }
 
-  if (!data.chi.scalars.allFinite() || !data.chi.Q.coeffs().allFinite() || !std::isfinite(result.residual)) {
+  if (!all_finite(data.chi.scalars) || !all_finite(data.chi.Q.coeffs()) || !std::isfinite(result.residual)) {
     data.chi.scalars = data.chi_backup.scalars;
     data.chi.Q = data.chi_backup.Q;
     update_kinematics(chain, data);

@@ -13,6 +13,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace quatasc::chain {
 namespace {
@@ -187,6 +188,37 @@ TEST(LoopClosureFast, TranslationChainsAgreeWithTheGeneralPath) {
     EXPECT_LE(agreement.chi, 1e-15) << with_quaternion;
     EXPECT_LE(agreement.frames, 1e-15) << with_quaternion;
     EXPECT_LE(agreement.jacobian, 1e-15) << with_quaternion;
+  }
+}
+
+TEST(LoopClosureFast, InfiniteTargetOrWarmStartIsCaught) {
+  // close_loop's finiteness checks sum x − x: ±∞ must count as non-finite, as NaN does.
+  const FeatureChain chain = test::estop_chain_builder(test::estop_case_pose(), Eigen::Vector3d(-1.5, 0.6, 1.5)).build();
+  for (double bad : {std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity()}) {
+    ChainData data(chain);
+    Eigen::Isometry3d target = data.X_W_o2;
+    target.linear()(1, 2) = bad;
+    EXPECT_EQ(close_loop(chain, data, target).status, LoopClosureStatus::kNonFiniteInput);
+    const Eigen::Isometry3d reachable = chain_pose(chain, chain.initial_coordinates());
+    data.chi.scalars[1] = bad;  // a corrupted warm start restarts from zero
+    const LoopClosureResult r = close_loop(chain, data, reachable);
+    EXPECT_TRUE(r.converged());
+    EXPECT_TRUE(data.chi.scalars.allFinite());
+  }
+}
+
+TEST(LoopClosureFast, PoseInO1IsEigensProduct) {
+  // update_named_frames writes X_o1_o2 out term for term instead of through Eigen's
+  // Isometry inverse and product.
+  Random rng(1506);
+  for (int trial = 0; trial < 100; ++trial) {
+    const FeatureChain chain = test::random_chain_builder(rng, rng.integer(1, 9)).build();
+    ChainData data(chain);
+    data.chi.scalars = rng.uniform_vector(chain.num_scalars(), -1, 1);
+    data.chi.Q = rng.unit_quaternion();
+    update_kinematics(chain, data);
+    const Eigen::Isometry3d eigen = data.X_W_o1.inverse(Eigen::Isometry) * data.X_W_o2;
+    EXPECT_LE((data.X_o1_o2.matrix() - eigen.matrix()).cwiseAbs().maxCoeff(), 1e-15) << "trial " << trial;
   }
 }
 
