@@ -207,9 +207,9 @@ TEST(LoopClosureFast, InfiniteTargetOrWarmStartIsCaught) {
   }
 }
 
-TEST(LoopClosureFast, PoseInO1IsEigensProduct) {
-  // update_named_frames writes X_o1_o2 out term for term instead of through Eigen's
-  // Isometry inverse and product.
+TEST(LoopClosureFast, WrittenOutProductsAreEigens) {
+  // update_named_frames writes X_o1_o2, and update_frames_from a fixed primitive's frame,
+  // out term for term instead of through Eigen's Isometry inverse and product.
   Random rng(1506);
   for (int trial = 0; trial < 100; ++trial) {
     const FeatureChain chain = test::random_chain_builder(rng, rng.integer(1, 9)).build();
@@ -219,6 +219,11 @@ TEST(LoopClosureFast, PoseInO1IsEigensProduct) {
     update_kinematics(chain, data);
     const Eigen::Isometry3d eigen = data.X_W_o1.inverse(Eigen::Isometry) * data.X_W_o2;
     EXPECT_LE((data.X_o1_o2.matrix() - eigen.matrix()).cwiseAbs().maxCoeff(), 1e-15) << "trial " << trial;
+    for (std::size_t i = 0; i < chain.primitives().size(); ++i) {
+      if (chain.primitives()[i].type != PrimitiveType::kFixed) continue;
+      const Eigen::Isometry3d product = data.X_W_frame[i] * chain.primitives()[i].X_fixed;
+      EXPECT_LE((data.X_W_frame[i + 1].matrix() - product.matrix()).cwiseAbs().maxCoeff(), 1e-15) << "trial " << trial;
+    }
   }
 }
 
