@@ -34,7 +34,7 @@ qp::Status status_of(FaultKind kind) {
 // The decorator: forwards to the backend except on the samples the injector marks faulty.
 class FaultySolver final : public qp::Solver {
  public:
-  FaultySolver(std::unique_ptr<qp::Solver> inner, const FaultInjector* injector)
+  FaultySolver(std::unique_ptr<qp::Solver> inner, FaultInjector* injector)
       : inner_(std::move(inner)), injector_(injector) {}
   const char* name() const override { return inner_->name(); }
   qp::Capabilities capabilities() const override { return inner_->capabilities(); }
@@ -44,6 +44,7 @@ class FaultySolver final : public qp::Solver {
                    qp::Solution& solution) noexcept override {
     const qp::Status forced = injector_->forced_status();
     if (forced == qp::Status::kSolved) return inner_->solve(problem, warm_start, solution);
+    injector_->forced_a_solve();
     // The qp::Solver contract on failure: x finite, zero. The active sets stay as they
     // were, a valid warm start for the next sample.
     solution.x.setZero();
@@ -55,7 +56,7 @@ class FaultySolver final : public qp::Solver {
 
  private:
   std::unique_ptr<qp::Solver> inner_;
-  const FaultInjector* injector_;
+  FaultInjector* injector_;
 };
 
 double parse_number(const std::string& text, const std::string& field, const std::string& value) {
@@ -163,7 +164,7 @@ FaultInjector::FaultInjector(std::vector<FaultSpec> faults, double sample_period
   }
 }
 
-controller::SolverFactory FaultInjector::wrap(controller::SolverFactory factory) const {
+controller::SolverFactory FaultInjector::wrap(controller::SolverFactory factory) {
   if (!has_solver_faults_) return factory;
   return [this, inner = std::move(factory)]() -> std::unique_ptr<qp::Solver> {
     std::unique_ptr<qp::Solver> s = inner();
@@ -190,6 +191,7 @@ void FaultInjector::tared(double t) noexcept { tare_time_ = t; }
 const task::WrenchReading& FaultInjector::sensor(int k, double t, const task::WrenchReading& in) noexcept {
   out_ = in;
   forced_ = qp::Status::kSolved;
+  forced_counted_ = false;
   bool corrupted = false;
   for (std::size_t i = 0; i < faults_.size(); ++i) {
     if (!active(i, k, t)) continue;
@@ -228,7 +230,6 @@ const task::WrenchReading& FaultInjector::sensor(int k, double t, const task::Wr
     }
   }
   if (corrupted) ++corrupted_samples_;
-  if (forced_ != qp::Status::kSolved) ++forced_samples_;
   last_out_ = out_;
   have_last_ = true;
   return out_;

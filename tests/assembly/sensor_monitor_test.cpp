@@ -287,6 +287,10 @@ TEST(FaultInjection, SolverDecoratorFailsTheChosenSamplesAndForwardsTheOthers) {
   EXPECT_EQ(pattern, "..xx...xx...");
   EXPECT_EQ(calls, 2 * 8);  // forced samples never reach the backend
   EXPECT_EQ(inj.forced_solver_samples(), 4);
+  // A forced sample in which nothing is solved (the one that ends a run) does not count.
+  inj.sensor(12, 12 * kH, reading(12 * kH));
+  EXPECT_NE(inj.forced_status(), qp::Status::kSolved);
+  EXPECT_EQ(inj.forced_solver_samples(), 4);
 
   // Without solver faults the factory is returned as it was (no decorator).
   FaultInjector none({parse_fault_spec("nan@1")}, kH);

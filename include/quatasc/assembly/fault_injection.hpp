@@ -88,7 +88,7 @@ class FaultInjector {
 
   /// Wraps `factory` so that every solver it makes consults this injector (the injector
   /// must outlive the solvers). Without solver faults, returns `factory` unchanged.
-  controller::SolverFactory wrap(controller::SolverFactory factory) const;
+  controller::SolverFactory wrap(controller::SolverFactory factory);
 
   /// Starts control sample `k` at time `t` [s] and returns the reading the controller
   /// sees: `in` with this sample's sensor faults applied (a reference into the injector,
@@ -100,8 +100,14 @@ class FaultInjector {
 
   /// kSolved, or the status every solve() of the current sample must return.
   qp::Status forced_status() const noexcept { return forced_; }
-  /// Samples so far whose solves were forced to fail.
+  /// Samples so far whose solves were forced to fail: those in which a solve was made. (The
+  /// sample that ends a run reads the sensor but solves nothing: it does not count.)
   int forced_solver_samples() const noexcept { return forced_samples_; }
+  /// The decorator forced a solve of the current sample to fail: counts the sample, once.
+  void forced_a_solve() noexcept {
+    if (!forced_counted_) ++forced_samples_;
+    forced_counted_ = true;
+  }
   /// Samples so far whose reading was corrupted.
   int corrupted_sensor_samples() const noexcept { return corrupted_samples_; }
   bool has_solver_faults() const noexcept { return has_solver_faults_; }
@@ -119,6 +125,7 @@ class FaultInjector {
   bool has_solver_faults_ = false;
   qp::Status forced_ = qp::Status::kSolved;
   int forced_samples_ = 0;
+  bool forced_counted_ = false;  // the current sample is in forced_samples_
   int corrupted_samples_ = 0;
   double tare_time_ = -1.0;  // last tare [s]; −1: none
   task::WrenchReading last_out_;   // the reading delivered at the previous sample
