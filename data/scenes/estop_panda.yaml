@@ -29,9 +29,10 @@ case:                                     # the yellow case: hollow box, hole in
   hole_center_m: [0.02, 0.0]              # hole centre in C: off-centre, so case yaw moves it
   hole_diameter_m: 0.0223                 # standard mounting hole of a 22 mm device
   # How the plate around the hole collides with the button: analytic (one plate-with-bore
-  # shape, its own contact algorithm: the button's few true contacts) or wedges (the reference:
-  # convex prisms, as many as the next key says, Bullet's GJK per wedge).
-  hole_model: wedges
+  # shape, its own contact algorithm: the button's few true contacts; ~20x real time) or
+  # wedges (the reference: convex prisms, as many as the next key says, Bullet's GJK per
+  # wedge; ~3x real time; the studies stored before 2026-12-22 ran it with baumgarte recovery).
+  hole_model: analytic
   hole_wedges: 64                         # convex wedges around the hole (recipe: 64; wedges model only)
   wedge_ring_width_m: 0.008               # radial extent of the ring (wedges or analytic plate) beyond the hole
   margin_m: 0.0001                        # Bullet collision margin, compensated in the geometry
@@ -89,7 +90,7 @@ simulation:
   substeps_per_control_period: 8          # physics step 0.5 ms; must be <= 0.25/omega of the sensor spring
   solver_iterations: 50                   # recipe: 10 gave 0.3 N spread in edge contact
   contact_erp: 0.2
-  penetration_recovery: baumgarte         # or split_impulse, which the analytic hole model needs (README: "Penetration recovery")
+  penetration_recovery: split_impulse     # the analytic hole model needs it; baumgarte for the wedges (README: "Penetration recovery")
   settle_time_s: 0.3                      # free-hanging settling before the tare
   contact_breaking_threshold_m: 0.0005    # pairs within this get contact points (Bullet's default ~2 mm here)
   contact_processing_threshold_m: 0.0001  # points within this reach the solver (speculative contacts)

@@ -61,6 +61,12 @@ quatasc_add_gtest(assembly_penetration_recovery_test
   LIBS quatasc_assembly
   LABELS "assembly;sim")
 
+# One draw run with and without reorient's lean (two short runs).
+quatasc_add_gtest(assembly_reorient_lean_test
+  SOURCES reorient_lean_run_test.cpp
+  LIBS quatasc_assembly
+  LABELS "assembly;sim")
+
 # `quatasc-bench run` on every broken task file: one error line naming file:line, exit 1.
 if(TARGET quatasc-bench)
   add_test(NAME assembly.cli_rejects_bad_tasks

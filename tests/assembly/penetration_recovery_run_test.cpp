@@ -39,14 +39,14 @@ void replace(std::string& s, const std::string& from, const std::string& to) {
   s.replace(at, from.size(), to);
 }
 
-// The shipped task on a copy of the shipped scene with the analytic hole model and the
-// given recovery.
+// The shipped task on a copy of the shipped scene (the analytic hole model, split impulse)
+// with the given recovery.
 std::string task_with(const std::string& recovery) {
   const fs::path data = fs::path(default_task_file()).parent_path().parent_path();
   const fs::path dir = fresh_dir("recovery_" + recovery);
   std::string scene = read_text(data / "scenes" / "estop.yaml");
-  replace(scene, "hole_model: wedges", "hole_model: analytic");  // the shipped values
-  replace(scene, "penetration_recovery: baumgarte", "penetration_recovery: " + recovery);
+  EXPECT_NE(scene.find("hole_model: analytic"), std::string::npos) << "the shipped scene's hole model changed";
+  replace(scene, "penetration_recovery: split_impulse", "penetration_recovery: " + recovery);
   std::ofstream(dir / "estop.yaml") << scene;
   std::string task = read_text(default_task_file());
   replace(task, "urdf: ../robots/", "urdf: " + (data / "robots").string() + "/");

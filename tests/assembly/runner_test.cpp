@@ -156,7 +156,7 @@ TEST(Runner, NominalCase) {
 }
 
 // The paper's Fig. 6 situation (§5: "the φ- and the ψ-angles immediately changed with about
-// 180°, ... the singularity was only closely passed by"). The case is tilted by (−1.5°, 0.05°),
+// 180°, ... the singularity was only closely passed by"). The case is tilted by (−1.5°, 0.03°),
 // which the controller does not know: reorientation brings the tool to the nominal upright
 // within 1° from the side it started on, then the torque loop of `align` lays the head flat
 // on the true case, which lies on the other side of θ = 0. The path passes the singular
@@ -165,7 +165,10 @@ TEST(Runner, NominalCase) {
 TEST(Runner, TiltedCasePassesCloseByTheZyzSingularity) {
   RunOptions o;
   o.task_file = default_task_file();
-  o.case_tilt = Eigen::Vector2d(-1.5 * M_PI / 180.0, 0.05 * M_PI / 180.0);
+  // The second angle sets how close the path passes θ = 0. With the wedge hole model
+  // 0.05° gave a 170° swing; with the analytic model (shipped since 2026-12-22) 0.05° passes
+  // at 0.025° and swings 131°, 0.03° at 0.007° and 169°.
+  o.case_tilt = Eigen::Vector2d(-1.5 * M_PI / 180.0, 0.03 * M_PI / 180.0);
   o.write_plots = false;
   o.out_dir = fresh_dir("case_tilt").string();
   const RunSummary s = run_assembly(o);

@@ -1,8 +1,8 @@
 // Simulated runs of issue 12's two additions to the e-stop strategy: the spiral search finds
 // a hole 4 mm off across the tilt (x), unknown to the controller, where the paper's plain
-// search (the same task without the spiral state) leaves the button on the case; and the
-// inertia weighting, whose spin about the button axis is bounded in the contact states,
-// inserts the nominal case within that bound.
+// search (the same task without the spiral state and reorient's lean) leaves the button on
+// the case; and the inertia weighting, whose spin about the button axis is bounded in the
+// contact states, inserts the nominal case within that bound.
 
 #include <quatasc/assembly/runner.hpp>
 
@@ -28,8 +28,11 @@ using quatasc::assembly::RunSummary;
 
 fs::path fresh_dir(const std::string& name) { return quatasc::test::fresh_run_dir(name); }
 
-// The default task with its spiral state cut out (search leads straight to centre), the
-// robot and scene paths made absolute: the paper's strategy as it was.
+// The default task with its two additions to the paper's strategy taken out: the spiral
+// state (search leads straight to centre) and reorient's lean (F_y = 0, as the paper
+// regulates it); the robot and scene paths made absolute. The paper's strategy as it was.
+// (The lean alone draws a case 4 mm off in x in, though not one 5 mm off: measured with the
+// analytic hole model, 2026-12-22.)
 std::string task_without_spiral() {
   std::ifstream in(default_task_file());
   std::stringstream text;
@@ -45,6 +48,7 @@ std::string task_without_spiral() {
     if (at != std::string::npos) s.replace(at, from.size(), to);
   };
   replace("next: spiral", "next: centre");
+  replace("      y: {mode: force, force: 2.0}\n", "      y: {mode: force, force: 0.0}\n");  // reorient's lean
   const fs::path data = fs::path(default_task_file()).parent_path().parent_path();
   replace("urdf: ../robots/", "urdf: " + (data / "robots").string() + "/");
   replace("scene: ../scenes/", "scene: " + (data / "scenes").string() + "/");
