@@ -235,11 +235,15 @@ void write_json(std::ostream& f, const Table& rows, const Table& cells, const st
 }
 
 // Joint motion per joint, one bar per weighting (median over that weighting's successful runs).
+// A weighting without a successful run has no bar (gnuplot refuses a column of NaN), and a
+// sweep in which no run succeeded has no plot: compare.md says so by its empty cells.
 void plot_joint_motion(const Table& rows, const fs::path& dir) {
   std::vector<std::string> weightings;
   for (std::size_t r = 0; r < rows.rows.size(); ++r)
-    if (std::find(weightings.begin(), weightings.end(), rows.at(r, "weighting")) == weightings.end())
+    if (rows.at(r, "success") == "true" &&
+        std::find(weightings.begin(), weightings.end(), rows.at(r, "weighting")) == weightings.end())
       weightings.push_back(rows.at(r, "weighting"));
+  if (weightings.empty()) return;
   int joints = 0;
   while (std::find(rows.header.begin(), rows.header.end(), "motion_joint_" + std::to_string(joints + 1)) !=
          rows.header.end())

@@ -323,6 +323,22 @@ TEST(Compare, CellMetricsAreMediansOverTheSuccessfulRuns) {
   EXPECT_EQ(without_provenance(json2.str()), without_provenance(json.str()));
 }
 
+// A sweep in which no run succeeded (the ZYZ chain's documented failure) still writes its
+// report: no joint-motion plot (it has no bar to draw), no error.
+TEST(Compare, ASweepWithoutASuccessWritesItsReport) {
+  Table rows = synthetic_sweep();
+  const std::size_t c = static_cast<std::size_t>(std::find(rows.header.begin(), rows.header.end(), "success") -
+                                                 rows.header.begin());
+  ASSERT_LT(c, rows.header.size());
+  for (auto& row : rows.rows) row[c] = "false";
+  const std::string dir = (fs::path(QUATASC_BINARY_DIR) / "test_runs" / "compare_no_success").string();
+  fs::remove_all(dir);
+  EXPECT_NO_THROW(write_compare_outputs(rows, dir));
+  EXPECT_TRUE(fs::exists(fs::path(dir) / "compare.md"));
+  EXPECT_TRUE(fs::exists(fs::path(dir) / "compare.json"));
+  EXPECT_FALSE(fs::exists(fs::path(dir) / "joint_motion.png"));
+}
+
 TEST(Compare, PairedComparisonsLeaveFailedDrawsOut) {
   const std::vector<PairedComparison> paired = paired_comparisons(synthetic_sweep());
   // Two pairs differ in one factor (A–B: weighting, A–C: representation), each with the
