@@ -29,7 +29,7 @@ case:                                     # the yellow case: hollow box, hole in
   hole_center_m: [0.02, 0.0]              # hole centre in C: off-centre, so case yaw moves it
   hole_diameter_m: 0.0223                 # standard mounting hole of a 22 mm device
   # How the plate around the hole collides with the button: analytic (one plate-with-bore
-  # shape, its own contact algorithm: the button's few true contacts; ~20x real time) or
+  # shape, its own contact algorithm: the button's few true contacts; ~40x real time) or
   # wedges (the reference: convex prisms, as many as the next key says, Bullet's GJK per
   # wedge; ~3x real time; the studies stored before 2026-12-22 ran it with baumgarte recovery).
   hole_model: analytic

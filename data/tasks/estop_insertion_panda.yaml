@@ -207,13 +207,14 @@ states:
       # [N] a lean: the case pushes back on the tool along +y, so the tool presses 2 N (a
       # fifth of the press) towards -y, the low side of the tilt (the tip's lowest rim point).
       # Where 'centre' ends with the tip a few mm off the hole's axis towards +y, the hole's
-      # chord along x under the tip is narrower than the 22 mm button (draw 1007: 3.4 mm
-      # off, a 21.2 mm chord): the rim's two ends across the tilt rest on the edge either
+      # chord along x under the tip is narrower than the 22 mm button (draw 1007: 3.1 mm
+      # off along +y, 0.6 mm in x, a 21.4 mm chord): the rim's ends across the tilt rest on the edge either
       # side, and straightening the button about its tip leaves it there, upright on the
       # face (an 'align' timeout). The lean draws it towards -y, over the centre: it drops in.
       # Seeds 2001-2500 (analytic hole model, paper weighting): 493 of 500 inserted with
       # 0 N, 500 with 1 N and with 2 N; seeds 2001-2200 with the inertia weighting: 199
-      # with 1 N, 200 with 2 N. Fresh draws: README, "The shipped physics".
+      # with 1 N, 200 with 2 N (data/reference/lean_tuning_2001_2500). Other draws: README,
+      # "The shipped physics".
       y: {mode: force, force: 2.0}
       z: {mode: force, force: 10.0}  # [N] keep pressing: the button slides down as it straightens
       wx: {mode: position, gain: 0.5}  # [1/s] slow: the rim must slide along the hole edge, not be levered against it

@@ -56,6 +56,10 @@ void close_orientation(const FeatureChain& chain, ChainData& data, const Eigen::
   data.chi.Q = Q;
 }
 
+#if defined(__FAST_MATH__) || defined(__FINITE_MATH_ONLY__) && __FINITE_MATH_ONLY__
+#error "all_finite below relies on IEEE arithmetic (inf - inf is NaN): build without -ffast-math / -ffinite-math-only"
+#endif
+
 // allFinite() in one vectorised pass: x − x is 0 for every finite x and NaN for ±∞ and NaN,
 // so the sum is 0 exactly when all entries are finite (Eigen's allFinite tests entry by
 // entry, four instructions each: 64 for the target pose).

@@ -1,4 +1,5 @@
-// The loop closure's shortcuts (loop_closure.hpp, "Cost") against the general path:
+// The loop closure's shortcuts (loop_closure.hpp, "Cost") against the general path, bit for
+// bit (every difference exactly 0; the products written out against Eigen's to 1e-15):
 // update_translations_from against full frame recomputation on random chains of every
 // primitive; close_loop with `translation_steps` (translations only, a_err
 // kept) against the same chain without it, on the e-stop chain along random motions with
@@ -74,7 +75,7 @@ TEST(LoopClosureFast, TranslationUpdateEqualsFullRecomputation) {
     update_frames_from(chain, full, first);
     update_translations_from(chain, fast, first);
     worst = std::max(worst, frame_difference(full, fast));
-    EXPECT_LE(frame_difference(full, fast), 1e-15) << "trial " << trial;
+    EXPECT_EQ(frame_difference(full, fast), 0.0) << "trial " << trial;
   }
   EXPECT_GE(chains_with_translations, 100);
   RecordProperty("frame_difference", test::sci(worst));
@@ -110,10 +111,10 @@ TEST(LoopClosureFast, EstopChainAgreesWithTheGeneralPath) {
   }
   EXPECT_EQ(converged, samples);
   EXPECT_TRUE(agreement.same_outcome);
-  EXPECT_LE(agreement.chi, 1e-15);
-  EXPECT_LE(agreement.frames, 1e-15);
-  EXPECT_LE(agreement.jacobian, 1e-15);
-  EXPECT_LE(agreement.residual, 1e-15);
+  EXPECT_EQ(agreement.chi, 0.0);
+  EXPECT_EQ(agreement.frames, 0.0);
+  EXPECT_EQ(agreement.jacobian, 0.0);
+  EXPECT_EQ(agreement.residual, 0.0);
   RecordProperty("chi_difference", test::sci(agreement.chi));
   RecordProperty("frame_difference", test::sci(agreement.frames));
 }
@@ -142,10 +143,10 @@ TEST(LoopClosureFast, IterationLimitAgreesWithTheGeneralPath) {
   }
   EXPECT_GE(limited, 30);
   EXPECT_TRUE(agreement.same_outcome);
-  EXPECT_LE(agreement.chi, 1e-15);
-  EXPECT_LE(agreement.frames, 1e-15);
-  EXPECT_LE(agreement.jacobian, 1e-15);
-  EXPECT_LE(agreement.residual, 1e-15);
+  EXPECT_EQ(agreement.chi, 0.0);
+  EXPECT_EQ(agreement.frames, 0.0);
+  EXPECT_EQ(agreement.jacobian, 0.0);
+  EXPECT_EQ(agreement.residual, 0.0);
 }
 
 // Translations along skewed axes (no structured inverse: the normal equations), with and
@@ -185,9 +186,9 @@ TEST(LoopClosureFast, TranslationChainsAgreeWithTheGeneralPath) {
     }
     EXPECT_EQ(converged, 300) << with_quaternion;
     EXPECT_TRUE(agreement.same_outcome) << with_quaternion;
-    EXPECT_LE(agreement.chi, 1e-15) << with_quaternion;
-    EXPECT_LE(agreement.frames, 1e-15) << with_quaternion;
-    EXPECT_LE(agreement.jacobian, 1e-15) << with_quaternion;
+    EXPECT_EQ(agreement.chi, 0.0) << with_quaternion;
+    EXPECT_EQ(agreement.frames, 0.0) << with_quaternion;
+    EXPECT_EQ(agreement.jacobian, 0.0) << with_quaternion;
   }
 }
 
