@@ -94,10 +94,12 @@ controller::Controller make_controller(const std::string& solver, controller::We
     settings.make_hierarchy = [solver]() -> std::unique_ptr<controller::HierarchyBackend> {
       return std::make_unique<controller::HierarchyBackendOf<solvers::HierarchySolver>>(solver);
     };
-  controller::Controller ctrl(s.model, s.make_task(), controller::WeightingMatrix(s.model, weighting),
-                              [solver] { return solvers::make(solver); }, settings);
+  controller::Controller ctrl(
+      s.model, s.make_task(), controller::WeightingMatrix(s.model, weighting),
+      [solver] { return solvers::make(solver); }, settings);
   ctrl.measure(s.spec.robot.initial_q, Vector6d::Zero());
-  for (int i = 0; i < ctrl.task().num_outputs(); ++i) task::set_mode(ctrl.task(), ctrl.task_data(), i, task::ControlMode::kPosition);
+  for (int i = 0; i < ctrl.task().num_outputs(); ++i)
+    task::set_mode(ctrl.task(), ctrl.task_data(), i, task::ControlMode::kPosition);
   task::hold_current(ctrl.task(), ctrl.task_data());
   if (levels >= 2)
     for (int i = 3; i < 5 && i < ctrl.task().num_outputs(); ++i) task::set_priority(ctrl.task_data(), i, 2);
@@ -164,7 +166,8 @@ void BM_ControllerPhases(benchmark::State& state, const std::string& solver, con
       qp_solves += static_cast<std::size_t>(h->qp_solves);
       if (path == Path::kNullSpace) null_space_us.push_back(h->null_space_us);
       for (std::size_t l = 0; l < level_us.size() && static_cast<Eigen::Index>(l) < h->level_solve_us.size(); ++l)
-        if (h->level_solve_us[static_cast<Eigen::Index>(l)] > 0.0) level_us[l].push_back(h->level_solve_us[static_cast<Eigen::Index>(l)]);
+        if (h->level_solve_us[static_cast<Eigen::Index>(l)] > 0.0)
+          level_us[l].push_back(h->level_solve_us[static_cast<Eigen::Index>(l)]);
     }
   }
   const std::array<const char*, kPhases> names{

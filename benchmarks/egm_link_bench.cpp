@@ -63,7 +63,8 @@ void robot_loop(const Options& o, hw::UdpSocket& socket, hw::UdpEndpoint pc, con
   while (!stop.load()) {
     std::size_t size = 0;
     hw::UdpEndpoint from;
-    while (socket.receive(rx.data(), rx.size(), size, from, std::chrono::nanoseconds(0)) == hw::ReceiveStatus::kDatagram)
+    while (socket.receive(rx.data(), rx.size(), size, from, std::chrono::nanoseconds(0)) ==
+           hw::ReceiveStatus::kDatagram)
       if (from == pc && codec.decode_sensor(rx.data(), size) == hw::DecodeStatus::kOk)
         speed_dps = codec.sensor().speed_ref_dps;
     m.feedback_deg += speed_dps * o.period;
@@ -74,7 +75,8 @@ void robot_loop(const Options& o, hw::UdpSocket& socket, hw::UdpEndpoint pc, con
     } else {
       Delayed d;
       const double delay_ms = std::max(0.0, o.latency_ms + o.jitter_ms * (2.0 * unit(rng) - 1.0));
-      d.due = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double, std::milli>(delay_ms));
+      d.due = Clock::now() +
+              std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double, std::milli>(delay_ms));
       d.size = codec.encode_robot(m, d.bytes.data(), d.bytes.size());
       queue.push_back(d);
     }
@@ -123,12 +125,13 @@ int main(int argc, char** argv) try {
   hw::EgmClient client(s);
   std::atomic<bool> stop{false};
   std::uint64_t robot_sent = 0, robot_dropped = 0;
-  std::thread robot(robot_loop, std::cref(o), std::ref(robot_socket),
-                    hw::UdpEndpoint{kLoopback, client.local().port}, std::cref(stop), std::ref(robot_sent),
-                    std::ref(robot_dropped));
+  std::thread robot(robot_loop, std::cref(o), std::ref(robot_socket), hw::UdpEndpoint{kLoopback, client.local().port},
+                    std::cref(stop), std::ref(robot_sent), std::ref(robot_dropped));
 
-  const auto timeout = std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::duration<double>(25 * o.period));
-  const Clock::time_point end = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(o.seconds));
+  const auto timeout =
+      std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::duration<double>(25 * o.period));
+  const Clock::time_point end =
+      Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(o.seconds));
   Eigen::VectorXd qdot = Eigen::VectorXd::Zero(kDof);
   int timeouts = 0;
   while (Clock::now() < end) {
@@ -137,8 +140,7 @@ int main(int argc, char** argv) try {
       continue;
     }
     const double t = std::chrono::duration<double>(client.last_message_time() - end).count();
-    for (int j = 0; j < kDof; ++j)
-      qdot[j] = std::clamp(2.0 * (0.3 * std::sin(0.5 * t + j) - client.q()[j]), -0.5, 0.5);
+    for (int j = 0; j < kDof; ++j) qdot[j] = std::clamp(2.0 * (0.3 * std::sin(0.5 * t + j) - client.q()[j]), -0.5, 0.5);
     client.answer(qdot);
   }
   stop = true;
@@ -153,11 +155,13 @@ int main(int argc, char** argv) try {
   std::printf("received %llu, lost %llu, late %llu, out of order %llu, rejected (peer %llu, malformed %llu)\n",
               static_cast<unsigned long long>(st.received), static_cast<unsigned long long>(st.lost),
               static_cast<unsigned long long>(st.late), static_cast<unsigned long long>(st.out_of_order),
-              static_cast<unsigned long long>(st.rejected_peer), static_cast<unsigned long long>(st.rejected_malformed));
-  std::printf("answers %llu, loop latency median %.3f ms, p99 %.3f ms, worst %.3f ms, deadline misses %llu, waits "
-              "timed out %d\n",
-              static_cast<unsigned long long>(st.sent), lat.quantile(0.5) * 1e3, lat.quantile(0.99) * 1e3,
-              lat.worst() * 1e3, static_cast<unsigned long long>(st.deadline_misses), timeouts);
+              static_cast<unsigned long long>(st.rejected_peer),
+              static_cast<unsigned long long>(st.rejected_malformed));
+  std::printf(
+      "answers %llu, loop latency median %.3f ms, p99 %.3f ms, worst %.3f ms, deadline misses %llu, waits "
+      "timed out %d\n",
+      static_cast<unsigned long long>(st.sent), lat.quantile(0.5) * 1e3, lat.quantile(0.99) * 1e3, lat.worst() * 1e3,
+      static_cast<unsigned long long>(st.deadline_misses), timeouts);
   return 0;
 } catch (const std::exception& e) {
   std::fprintf(stderr, "quatasc-egm-link-bench: %s\n", e.what());

@@ -49,7 +49,9 @@ Stats stats(std::vector<double> t) {
   return {at(0.5), at(0.99), t.back()};
 }
 
-double micros(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double, std::micro>(b - a).count(); }
+double micros(Clock::time_point a, Clock::time_point b) {
+  return std::chrono::duration<double, std::micro>(b - a).count();
+}
 
 // The two-level hierarchy of one sample from the single-level problem p.
 void to_hierarchy(const quatasc::qp::Problem& p, int k, quatasc::qp::Hierarchy& h) {
@@ -79,7 +81,8 @@ struct Samples {
 };
 
 Samples make_samples() {
-  const auto model = quatasc::robot::load_urdf(quatasc::robot::data_directory() + "/robots/irb140.urdf", "base_link", "tool0");
+  const auto model =
+      quatasc::robot::load_urdf(quatasc::robot::data_directory() + "/robots/irb140.urdf", "base_link", "tool0");
   quatasc::test::EstopQp generator(model, quatasc::test::EstopRegime::kTrajectory);
   Samples samples;
   samples.plain.assign(kSamples, quatasc::qp::Problem(generator.dimensions()));
@@ -165,13 +168,15 @@ Measured measure(const std::string& backend, int repeat, const Samples& samples)
 }
 
 void report(const std::string& backend, int repeat, const Measured& m) {
-  std::printf("# quatasc-hierarchy-microbench: backend %s, n = 6, 2 levels (5 task rows, 6 posture rows), "
-              "12 bounds, %d samples x %d, warm; %u hardware threads, build %s\n",
-              backend.c_str(), kSamples, repeat, std::thread::hardware_concurrency(), QUATASC_BUILD_TYPE);
-  std::printf("# cascades solved %ld / %ld, mean QP solves per cascade %.2f, level 2 in conflict (residual > 0) "
-              "in %ld\n",
-              m.solved, m.cascades, static_cast<double>(m.qp_solves) / static_cast<double>(m.cascades),
-              m.level2_residual_positive);
+  std::printf(
+      "# quatasc-hierarchy-microbench: backend %s, n = 6, 2 levels (5 task rows, 6 posture rows), "
+      "12 bounds, %d samples x %d, warm; %u hardware threads, build %s\n",
+      backend.c_str(), kSamples, repeat, std::thread::hardware_concurrency(), QUATASC_BUILD_TYPE);
+  std::printf(
+      "# cascades solved %ld / %ld, mean QP solves per cascade %.2f, level 2 in conflict (residual > 0) "
+      "in %ld\n",
+      m.solved, m.cascades, static_cast<double>(m.qp_solves) / static_cast<double>(m.cascades),
+      m.level2_residual_positive);
   std::printf("# mean QP solves per level: level 1 %.2f, level 2 %.2f, final %.2f; relaxation retries %ld\n\n",
               static_cast<double>(m.passes[0]) / static_cast<double>(m.cascades),
               static_cast<double>(m.passes[1]) / static_cast<double>(m.cascades),
@@ -192,9 +197,10 @@ void report(const std::string& backend, int repeat, const Measured& m) {
   row("level 2 in the cascade (recorded)", m.t_recorded[1]);
   row("final in the cascade (recorded)", m.t_recorded[2]);
   row("null-space path first, whole", m.t_path);
-  std::printf("\n# null-space path first: answered %ld / %ld without a QP, solved %ld; a bound active at the "
-              "cascade's answer in %ld\n",
-              m.path_answered, m.cascades, m.path_solved, m.bound_active);
+  std::printf(
+      "\n# null-space path first: answered %ld / %ld without a QP, solved %ld; a bound active at the "
+      "cascade's answer in %ld\n",
+      m.path_answered, m.cascades, m.path_solved, m.bound_active);
 }
 
 }  // namespace
@@ -204,8 +210,10 @@ int main(int argc, char** argv) {
   std::string backend = "active_set";
   int repeat = 5;
   for (int i = 1; i < argc; ++i) {
-    if (!std::strcmp(argv[i], "--backend") && i + 1 < argc) backend = argv[++i];
-    else if (!std::strcmp(argv[i], "--repeat") && i + 1 < argc) repeat = std::max(1, std::atoi(argv[++i]));
+    if (!std::strcmp(argv[i], "--backend") && i + 1 < argc)
+      backend = argv[++i];
+    else if (!std::strcmp(argv[i], "--repeat") && i + 1 < argc)
+      repeat = std::max(1, std::atoi(argv[++i]));
     else {
       std::fprintf(stderr, "usage: quatasc-hierarchy-microbench [--backend NAME] [--repeat K]\n");
       return 1;

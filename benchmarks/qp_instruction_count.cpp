@@ -51,9 +51,12 @@ Options parse(int argc, char** argv) {
       if (i + 1 >= argc) usage(a + ": needs a value");
       return argv[++i];
     };
-    if (a == "--warm") o.warm = true;
-    else if (a == "--residuals") o.residuals = true;
-    else if (a == "--backend") o.backend = value();
+    if (a == "--warm")
+      o.warm = true;
+    else if (a == "--residuals")
+      o.residuals = true;
+    else if (a == "--backend")
+      o.backend = value();
     else if (a == "--repeat") {
       const std::string v = value();
       char* end = nullptr;
@@ -62,11 +65,16 @@ Options parse(int argc, char** argv) {
       o.repeat = static_cast<int>(n);
     } else if (a == "--case") {
       o.case_name = value();
-      if (o.case_name == "eq_only") o.regime = EstopRegime::kFree;
-      else if (o.case_name == "one_active") o.regime = EstopRegime::kOneActive;
-      else if (o.case_name == "trajectory") o.regime = EstopRegime::kTrajectory;
-      else usage("--case: expected eq_only, one_active or trajectory, got '" + o.case_name + "'");
-    } else usage("unknown argument '" + a + "'");
+      if (o.case_name == "eq_only")
+        o.regime = EstopRegime::kFree;
+      else if (o.case_name == "one_active")
+        o.regime = EstopRegime::kOneActive;
+      else if (o.case_name == "trajectory")
+        o.regime = EstopRegime::kTrajectory;
+      else
+        usage("--case: expected eq_only, one_active or trajectory, got '" + o.case_name + "'");
+    } else
+      usage("unknown argument '" + a + "'");
   }
   return o;
 }
@@ -77,8 +85,8 @@ int main(int argc, char** argv) {
   if (quatasc::programs::print_version_if_asked("quatasc-qp-count", argc, argv)) return 0;
   const Options o = parse(argc, argv);
   try {
-    const quatasc::robot::RobotModel model = quatasc::robot::load_urdf(
-        quatasc::robot::data_directory() + "/robots/irb140.urdf", "base_link", "tool0");
+    const quatasc::robot::RobotModel model =
+        quatasc::robot::load_urdf(quatasc::robot::data_directory() + "/robots/irb140.urdf", "base_link", "tool0");
     quatasc::test::EstopQp generator(model, o.regime);
     std::vector<quatasc::qp::Problem> problems(1000, quatasc::qp::Problem(generator.dimensions()));
     for (int k = 0; k < 1000; ++k) {

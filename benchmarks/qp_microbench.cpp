@@ -65,8 +65,7 @@ const Clock& clock_calibration() {
     Clock k;
     const auto w0 = std::chrono::steady_clock::now();
     const std::uint64_t t0 = ticks();
-    while (std::chrono::steady_clock::now() - w0 < std::chrono::milliseconds(50)) {
-    }
+    while (std::chrono::steady_clock::now() - w0 < std::chrono::milliseconds(50)) {}
     const std::uint64_t t1 = ticks();
     const auto w1 = std::chrono::steady_clock::now();
     k.ns_per_tick = std::chrono::duration<double, std::nano>(w1 - w0).count() / static_cast<double>(t1 - t0);
@@ -95,10 +94,10 @@ const std::vector<Problem>& problems(Case c, bool drop_bounds) {
   static std::vector<Problem> cache[4][2];
   std::vector<Problem>& out = cache[static_cast<int>(c)][drop_bounds ? 1 : 0];
   if (!out.empty()) return out;
-  const EstopRegime regime = c == Case::kEqOnly      ? EstopRegime::kFree
-                             : c == Case::kOneActive ? EstopRegime::kOneActive
+  const EstopRegime regime = c == Case::kEqOnly       ? EstopRegime::kFree
+                             : c == Case::kOneActive  ? EstopRegime::kOneActive
                              : c == Case::kTrajectory ? EstopRegime::kTrajectory
-                                                       : EstopRegime::kTwoBinding;
+                                                      : EstopRegime::kTwoBinding;
   EstopQp generator(irb140(), regime, c == Case::kTwoSlack);
   out.assign(1000, Problem(generator.dimensions()));
   for (int k = 0; k < 1000; ++k) {
@@ -148,7 +147,9 @@ void solve_benchmark(benchmark::State& state, const std::string& backend, Case c
   }
   if (times.empty()) return;
   std::sort(times.begin(), times.end());
-  const auto at = [&](double q) { return times[std::min(times.size() - 1, static_cast<std::size_t>(q * times.size()))]; };
+  const auto at = [&](double q) {
+    return times[std::min(times.size() - 1, static_cast<std::size_t>(q * times.size()))];
+  };
   state.counters["median_us"] = at(0.5) * 1e-3;
   state.counters["p99_us"] = at(0.99) * 1e-3;
   state.counters["max_us"] = times.back() * 1e-3;
@@ -177,8 +178,10 @@ void register_all() {
   const struct {
     Case c;
     const char* name;
-  } cases[] = {{Case::kEqOnly, "eq_only"}, {Case::kOneActive, "one_active"},
-               {Case::kTrajectory, "trajectory"}, {Case::kTwoSlack, "two_slack"}};
+  } cases[] = {{Case::kEqOnly, "eq_only"},
+               {Case::kOneActive, "one_active"},
+               {Case::kTrajectory, "trajectory"},
+               {Case::kTwoSlack, "two_slack"}};
   for (const quatasc::solvers::Backend& entry : quatasc::solvers::backends()) {  // every registered backend
     const std::string backend = entry.name;
     const quatasc::qp::Capabilities caps = quatasc::solvers::make(entry.name)->capabilities();
@@ -186,16 +189,16 @@ void register_all() {
       if (!caps.inequalities && cs.c != Case::kEqOnly) continue;  // bounds: unsupported
       for (const bool warm : {false, true}) {
         const std::string name = "solve/" + backend + "/" + cs.name + (warm ? "/warm" : "/cold");
-        auto* b = benchmark::RegisterBenchmark(name.c_str(), [=](benchmark::State& st) {
-          solve_benchmark(st, backend, cs.c, warm);
-        });
+        auto* b = benchmark::RegisterBenchmark(name.c_str(),
+                                               [=](benchmark::State& st) { solve_benchmark(st, backend, cs.c, warm); });
         b->UseManualTime()->Unit(benchmark::kMicrosecond);
         if (!caps.real_time_safe) b->Iterations(300);
         if (backend != "active_set") continue;
         const std::string quiet = name + "/no_residuals";
-        benchmark::RegisterBenchmark(quiet.c_str(), [=](benchmark::State& st) {
-          solve_benchmark(st, backend, cs.c, warm, false);
-        })->UseManualTime()->Unit(benchmark::kMicrosecond);
+        benchmark::RegisterBenchmark(quiet.c_str(),
+                                     [=](benchmark::State& st) { solve_benchmark(st, backend, cs.c, warm, false); })
+            ->UseManualTime()
+            ->Unit(benchmark::kMicrosecond);
       }
     }
   }

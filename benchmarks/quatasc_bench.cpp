@@ -28,8 +28,8 @@ namespace po = boost::program_options;
 using quatasc::assembly::RunSummary;
 using quatasc::bench::check_names;
 using quatasc::bench::comma_list;
-using quatasc::bench::names_help;
 using quatasc::bench::NameKind;
+using quatasc::bench::names_help;
 
 namespace {
 
@@ -65,8 +65,7 @@ double parse_number(const std::string& text, const std::string& option) {
 
 // A non-negative integer that fits in 64 bits (boost's lexical_cast would wrap "-3").
 std::uint64_t parse_seed(const std::string& text, const std::string& option) {
-  const bool digits = !text.empty() && text.size() <= 20 &&
-                      text.find_first_not_of("0123456789") == std::string::npos;
+  const bool digits = !text.empty() && text.size() <= 20 && text.find_first_not_of("0123456789") == std::string::npos;
   std::uint64_t v = 0;
   bool ok = digits;
   if (ok) {
@@ -91,7 +90,8 @@ void print_summary(const RunSummary& s, const std::string& out_dir) {
   std::printf("assembly: %s (%s)\n", s.success ? "SUCCESS" : "FAILED", s.reason.c_str());
   if (!s.fault.empty()) std::printf("  %s\n", s.fault.c_str());
   std::printf("  states:");
-  for (std::size_t i = 0; i < s.states.size(); ++i) std::printf(" %s(%.2fs)", s.states[i].c_str(), s.time_in_state_s[i]);
+  for (std::size_t i = 0; i < s.states.size(); ++i)
+    std::printf(" %s(%.2fs)", s.states[i].c_str(), s.time_in_state_s[i]);
   if (std::isfinite(s.insertion_depth_mm))
     std::printf("\n  cycle time %.2f s, peak force %.1f N, insertion depth %.2f of %.2f mm, final tilt %.2f deg\n",
                 s.cycle_time_s, s.peak_force_N, s.insertion_depth_mm, s.full_depth_mm, s.final_tilt_deg);
@@ -102,14 +102,15 @@ void print_summary(const RunSummary& s, const std::string& out_dir) {
               s.max_qdot_ratio, s.qp_not_solved, s.samples, s.solve_time_us.median, s.solve_time_us.p99,
               s.solve_time_us.max);
   if (s.link.present)
-    std::printf("  link: received %llu (skipped %llu), lost %llu, late %llu, out of order %llu, rejected %llu, holds %llu; loop latency "
-                "p99 %.3f ms, worst %.3f ms; deadline misses %llu\n",
-                static_cast<unsigned long long>(s.link.received), static_cast<unsigned long long>(s.link.skipped),
-                static_cast<unsigned long long>(s.link.lost),
-                static_cast<unsigned long long>(s.link.late), static_cast<unsigned long long>(s.link.out_of_order),
-                static_cast<unsigned long long>(s.link.rejected), static_cast<unsigned long long>(s.link.holds),
-                s.link.loop_latency_p99_ms, s.link.loop_latency_worst_ms,
-                static_cast<unsigned long long>(s.link.deadline_misses));
+    std::printf(
+        "  link: received %llu (skipped %llu), lost %llu, late %llu, out of order %llu, rejected %llu, holds %llu; "
+        "loop latency "
+        "p99 %.3f ms, worst %.3f ms; deadline misses %llu\n",
+        static_cast<unsigned long long>(s.link.received), static_cast<unsigned long long>(s.link.skipped),
+        static_cast<unsigned long long>(s.link.lost), static_cast<unsigned long long>(s.link.late),
+        static_cast<unsigned long long>(s.link.out_of_order), static_cast<unsigned long long>(s.link.rejected),
+        static_cast<unsigned long long>(s.link.holds), s.link.loop_latency_p99_ms, s.link.loop_latency_worst_ms,
+        static_cast<unsigned long long>(s.link.deadline_misses));
   if (!out_dir.empty())
     std::printf("  wrote %s/{log.csv, summary.json, fig5_forces.png, fig6_euler.png, fig7_redundant.png}\n",
                 out_dir.c_str());
@@ -131,8 +132,8 @@ void add_hardware_options(po::options_description& desc, HardwareOptions& h) {
       "counts-per-force", po::value(&h.counts_per_force)->default_value(h.counts_per_force),
       "the sensor's counts per N (its configuration page)")(
       "counts-per-torque", po::value(&h.counts_per_torque)->default_value(h.counts_per_torque),
-      "the sensor's counts per N m")(
-      "gripper", po::value(&h.gripper), "HOST:PORT of quatasc-sim-robot's gripper port, for the release action")(
+      "the sensor's counts per N m")("gripper", po::value(&h.gripper),
+                                     "HOST:PORT of quatasc-sim-robot's gripper port, for the release action")(
       "start-timeout", po::value(&h.start_timeout)->default_value(h.start_timeout),
       "seconds to wait for the robot's first message and the sensor's first record");
 }
@@ -147,10 +148,12 @@ quatasc::hardware::UdpEndpoint parse_endpoint_option(const std::string& text, co
 }
 #endif
 
-RunSummary run_on_hardware(const quatasc::assembly::RunOptions& o, const HardwareOptions& h, const po::variables_map& vm) {
+RunSummary run_on_hardware(const quatasc::assembly::RunOptions& o, const HardwareOptions& h,
+                           const po::variables_map& vm) {
 #ifdef QUATASC_WITH_HARDWARE
   namespace hw = quatasc::hardware;
-  if (h.kind != "egm") throw std::invalid_argument("--hardware: unknown value '" + h.kind + "'; valid values are [egm]");
+  if (h.kind != "egm")
+    throw std::invalid_argument("--hardware: unknown value '" + h.kind + "'; valid values are [egm]");
   for (const char* sim_only : {"draw-uncertainty", "case-offset", "case-tilt"})
     if (vm.count(sim_only))
       throw std::invalid_argument(std::string("--") + sim_only + ": the simulation's truth; not with --hardware");
@@ -179,12 +182,12 @@ RunSummary run_on_hardware(const quatasc::assembly::RunOptions& o, const Hardwar
                  plant.egm_local().to_string().c_str(), s.robot.to_string().c_str(), s.sensor.to_string().c_str(),
                  s.gripper ? "" : ", no --gripper: the release action drives nothing");
   RunSummary summary = quatasc::assembly::run_assembly(o, plant);
-  if (plant.events().never_started)
-    summary.reason += " (no robot message and sensor record within --start-timeout)";
+  if (plant.events().never_started) summary.reason += " (no robot message and sensor record within --start-timeout)";
   return summary;
 #else
   (void)o, (void)vm;
-  throw std::invalid_argument("--hardware " + h.kind + ": this build has no hardware layer (QUATASC_WITH_HARDWARE=OFF)");
+  throw std::invalid_argument("--hardware " + h.kind +
+                              ": this build has no hardware layer (QUATASC_WITH_HARDWARE=OFF)");
 #endif
 }
 
@@ -205,17 +208,20 @@ void parse_case_truth(const po::variables_map& vm, const std::string& case_offse
                       quatasc::assembly::RunOptions& o) {
   if (vm.count("case-offset")) {
     const auto parts = split(case_offset, ',');
-    if (parts.size() != 3) throw std::invalid_argument("--case-offset: expected DX_MM,DY_MM,DYAW_DEG, got '" + case_offset + "'");
-    o.case_offset = Eigen::Vector3d(parse_number(parts[0], "--case-offset") * 1e-3,
-                                    parse_number(parts[1], "--case-offset") * 1e-3,
-                                    parse_number(parts[2], "--case-offset") * quatasc::kDegToRad);
+    if (parts.size() != 3)
+      throw std::invalid_argument("--case-offset: expected DX_MM,DY_MM,DYAW_DEG, got '" + case_offset + "'");
+    o.case_offset =
+        Eigen::Vector3d(parse_number(parts[0], "--case-offset") * 1e-3, parse_number(parts[1], "--case-offset") * 1e-3,
+                        parse_number(parts[2], "--case-offset") * quatasc::kDegToRad);
   }
   if (vm.count("case-tilt")) {
     const auto parts = split(case_tilt, ',');
-    if (parts.size() != 2) throw std::invalid_argument("--case-tilt: expected ROLL_DEG,PITCH_DEG, got '" + case_tilt + "'");
+    if (parts.size() != 2)
+      throw std::invalid_argument("--case-tilt: expected ROLL_DEG,PITCH_DEG, got '" + case_tilt + "'");
     o.case_tilt = Eigen::Vector2d(parse_number(parts[0], "--case-tilt") * quatasc::kDegToRad,
                                   parse_number(parts[1], "--case-tilt") * quatasc::kDegToRad);
-    if (!(std::abs((*o.case_tilt)[0]) <= 10 * quatasc::kDegToRad && std::abs((*o.case_tilt)[1]) <= 10 * quatasc::kDegToRad))
+    if (!(std::abs((*o.case_tilt)[0]) <= 10 * quatasc::kDegToRad &&
+          std::abs((*o.case_tilt)[1]) <= 10 * quatasc::kDegToRad))
       throw std::invalid_argument("--case-tilt: each angle must lie within +-10 deg, got '" + case_tilt + "'");
   }
 }
@@ -227,17 +233,22 @@ int command_run(int argc, char** argv) {
   po::options_description desc("quatasc-bench run: run one assembly");
   desc.add_options()("help,h", "this help")("version", "print the program's name and quatasc's version, and exit")(
       "task", po::value(&o.task_file)->default_value(quatasc::assembly::default_task_file()), "task file (YAML)")(
-      "solver", po::value(&o.solver), (names_help(NameKind::kSolver, "QP backend") + " (default: the task file's)").c_str())(
+      "solver", po::value(&o.solver),
+      (names_help(NameKind::kSolver, "QP backend") + " (default: the task file's)").c_str())(
       "solver-setting", po::value(&solver_settings)->composing(),
       "NAME=VALUE: a setting of the QP backend (repeatable; quatasc-qp --help lists each backend's)")(
-      "weighting", po::value(&o.weighting), (names_help(NameKind::kWeighting, "redundancy weighting M") + " (default: the task file's)").c_str())(
-      "representation", po::value(&o.representation)->default_value("quaternion"), names_help(NameKind::kRepresentation, "orientation representation").c_str())(
-      "seed", po::value(&seed)->default_value(seed), "seed of the sensor noise (and of the draw, with --draw-uncertainty)")(
+      "weighting", po::value(&o.weighting),
+      (names_help(NameKind::kWeighting, "redundancy weighting M") + " (default: the task file's)").c_str())(
+      "representation", po::value(&o.representation)->default_value("quaternion"),
+      names_help(NameKind::kRepresentation, "orientation representation").c_str())(
+      "seed", po::value(&seed)->default_value(seed),
+      "seed of the sensor noise (and of the draw, with --draw-uncertainty)")(
       "draw-uncertainty", "draw case pose, grasp and sensor bias from the scene's ranges with --seed, as compare does")(
       "uncertainty-scale", po::value(&scale)->default_value(scale),
       "K >= 0: multiply every drawn range by K (0: the nominal scene; needs --draw-uncertainty)")(
       "case-offset", po::value(&case_offset), "true case pose error DX_MM,DY_MM,DYAW_DEG, unknown to the controller")(
-      "case-tilt", po::value(&case_tilt), "true case tilt ROLL_DEG,PITCH_DEG (about x_C, then y_C), unknown to the controller")(
+      "case-tilt", po::value(&case_tilt),
+      "true case tilt ROLL_DEG,PITCH_DEG (about x_C, then y_C), unknown to the controller")(
       "out", po::value(&o.out_dir)->default_value("results"), "output folder")(
       "inject-fault", po::value(&faults)->composing(),
       "inject KIND@T[,samples=N,every=N,magnitude=X,axis=I]; KIND: nan|inf|stale|spike|drift|infeasible|"
@@ -268,8 +279,8 @@ int command_run(int argc, char** argv) {
   o.sensor_monitor.free_space_states = free_space;
   o.verbose = !vm.count("quiet");
   if (hardware.kind.empty())
-    for (const char* option : {"egm-port", "netft", "gripper", "start-timeout", "egm-robot", "counts-per-force",
-                               "counts-per-torque"})
+    for (const char* option :
+         {"egm-port", "netft", "gripper", "start-timeout", "egm-robot", "counts-per-force", "counts-per-torque"})
       if (vm.count(option) && !vm[option].defaulted())
         throw std::invalid_argument(std::string("--") + option + ": only with --hardware egm");
   const auto t0 = std::chrono::steady_clock::now();
@@ -290,10 +301,14 @@ int command_compare(int argc, char** argv) {
   std::string solvers = comma_list(o.solvers), weightings = comma_list(o.weightings),
               representations = comma_list(o.representations), shard = "0/1", first_seed = "1", scale = "1";
   po::options_description desc("quatasc-bench compare: sweep solvers x weightings x representations x seeds");
-  desc.add_options()("help,h", "this help")("version", "print the program's name and quatasc's version, and exit")("task", po::value(&o.task_file)->default_value(o.task_file), "task file (YAML)")(
-      "solvers", po::value(&solvers)->default_value(solvers), names_help(NameKind::kSolver, "comma-separated QP backends").c_str())(
-      "weightings", po::value(&weightings)->default_value(weightings), names_help(NameKind::kRedundancy, "comma-separated redundancy resolutions").c_str())(
-      "representations", po::value(&representations)->default_value(representations), names_help(NameKind::kRepresentation, "comma-separated orientation representations").c_str())(
+  desc.add_options()("help,h", "this help")("version", "print the program's name and quatasc's version, and exit")(
+      "task", po::value(&o.task_file)->default_value(o.task_file), "task file (YAML)")(
+      "solvers", po::value(&solvers)->default_value(solvers),
+      names_help(NameKind::kSolver, "comma-separated QP backends").c_str())(
+      "weightings", po::value(&weightings)->default_value(weightings),
+      names_help(NameKind::kRedundancy, "comma-separated redundancy resolutions").c_str())(
+      "representations", po::value(&representations)->default_value(representations),
+      names_help(NameKind::kRepresentation, "comma-separated orientation representations").c_str())(
       "seeds", po::value(&o.seeds)->default_value(o.seeds), "uncertainty draws per cell (seeds S..S+N-1)")(
       "first-seed", po::value(&first_seed)->default_value(first_seed),
       "S: the first seed of the draws (each reruns alone with `run --seed N --draw-uncertainty`)")(
@@ -315,13 +330,15 @@ int command_compare(int argc, char** argv) {
   check_names(o.solvers, NameKind::kSolver, "--solvers");
   check_names(o.weightings, NameKind::kRedundancy, "--weightings");
   check_names(o.representations, NameKind::kRepresentation, "--representations");
-  if (o.seeds < 1 || o.seeds > 100000) throw std::invalid_argument("--seeds: expected 1..100000, got " + std::to_string(o.seeds));
+  if (o.seeds < 1 || o.seeds > 100000)
+    throw std::invalid_argument("--seeds: expected 1..100000, got " + std::to_string(o.seeds));
   o.first_seed = parse_seed(first_seed, "--first-seed");
   if (o.first_seed > UINT64_MAX - static_cast<std::uint64_t>(o.seeds - 1))
     throw std::invalid_argument("--first-seed: the last seed " + first_seed + " + " + std::to_string(o.seeds) +
                                 " - 1 exceeds 2^64 - 1");
   o.uncertainty_scale = parse_scale(scale);
-  if (o.jobs < 1 || o.jobs > 1024) throw std::invalid_argument("--jobs: expected 1..1024, got " + std::to_string(o.jobs));
+  if (o.jobs < 1 || o.jobs > 1024)
+    throw std::invalid_argument("--jobs: expected 1..1024, got " + std::to_string(o.jobs));
   const auto parts = split(shard, '/');
   if (parts.size() != 2) throw std::invalid_argument("--shard: expected I/N, got '" + shard + "'");
   o.shard_index = static_cast<int>(parse_number(parts[0], "--shard"));
@@ -352,8 +369,9 @@ int command_merge(int argc, char** argv) {
   std::vector<std::string> dirs;
   std::string out;
   po::options_description desc("quatasc-bench merge DIR... --out DIR: join compare shards");
-  desc.add_options()("help,h", "this help")("version", "print the program's name and quatasc's version, and exit")("out", po::value(&out)->required(), "output folder")(
-      "dirs", po::value(&dirs)->multitoken(), "shard output folders");
+  desc.add_options()("help,h", "this help")("version", "print the program's name and quatasc's version, and exit")(
+      "out", po::value(&out)->required(), "output folder")("dirs", po::value(&dirs)->multitoken(),
+                                                           "shard output folders");
   po::positional_options_description pos;
   pos.add("dirs", -1);
   po::variables_map vm;

@@ -61,8 +61,8 @@ void print_pose(const std::string& name, const RobotModel& model, const Eigen::V
   const auto clean = [](double v) { return std::abs(v) < 1e-12 ? 0.0 : v; };
   Q.coeffs() = Q.coeffs().unaryExpr(clean);
   const Eigen::Vector3d p_mm = (1000.0 * X.translation()).unaryExpr(clean);
-  std::printf("%-12s p = [%9.3f %9.3f %9.3f] mm   Q (w x y z) = [%8.5f %8.5f %8.5f %8.5f]\n", name.c_str(),
-              p_mm.x(), p_mm.y(), p_mm.z(), Q.w(), Q.x(), Q.y(), Q.z());
+  std::printf("%-12s p = [%9.3f %9.3f %9.3f] mm   Q (w x y z) = [%8.5f %8.5f %8.5f %8.5f]\n", name.c_str(), p_mm.x(),
+              p_mm.y(), p_mm.z(), Q.w(), Q.x(), Q.y(), Q.z());
 }
 
 struct Named {

@@ -75,8 +75,8 @@ int run_solve_hierarchy(const quatasc::qp::QpFile& qp, const std::string& solver
   const double time_us = std::chrono::duration<double, std::micro>(t1 - t0).count();
   const bool solved = status == quatasc::qp::Status::kSolved;
   std::ostringstream out;
-  out << "{\"status\": \"" << quatasc::qp::to_string(status) << "\", \"objective\": "
-      << (solved ? json_number(solution.objective + qp.r) : "null")
+  out << "{\"status\": \"" << quatasc::qp::to_string(status)
+      << "\", \"objective\": " << (solved ? json_number(solution.objective + qp.r) : "null")
       << ", \"level_residuals\": " << (solved ? json_array(solution.level_residuals) : "null")
       << ", \"x\": " << json_array(solution.x) << ", \"qp_solves\": " << solution.qp_solves
       << ", \"time_us\": " << json_number(time_us, "%.3f") << "}\n";
@@ -100,11 +100,11 @@ int run_solve(const std::string& file, const std::string& solver_name, const qua
   const bool solved = status == quatasc::qp::Status::kSolved;
 
   std::ostringstream out;
-  out << "{\"status\": \"" << quatasc::qp::to_string(status) << "\", \"objective\": "
-      << (solved ? json_number(problem.objective(solution.x) + qp.r) : "null") << ", \"x\": [";
-  for (Eigen::Index i = 0; i < solution.x.size(); ++i)
-    out << (i ? ", " : "") << json_number(solution.x[i]);
-  out << "], \"iterations\": " << solution.info.iterations << ", \"time_us\": " << json_number(time_us, "%.3f") << "}\n";
+  out << "{\"status\": \"" << quatasc::qp::to_string(status)
+      << "\", \"objective\": " << (solved ? json_number(problem.objective(solution.x) + qp.r) : "null") << ", \"x\": [";
+  for (Eigen::Index i = 0; i < solution.x.size(); ++i) out << (i ? ", " : "") << json_number(solution.x[i]);
+  out << "], \"iterations\": " << solution.info.iterations << ", \"time_us\": " << json_number(time_us, "%.3f")
+      << "}\n";
   std::cout << out.str();
   return 0;
 }
@@ -131,16 +131,18 @@ int main(int argc, char** argv) {
   if (quatasc::programs::print_version_if_asked("quatasc-qp", argc, argv)) return 0;
   try {
     po::options_description named("options");
-    named.add_options()
-        ("help,h", "print this help")
-        ("version", "print the program's name and quatasc's version, and exit")
-        ("solver", po::value<std::string>()->default_value("active_set"), ("solve: backend (" + quatasc::solvers::names_for_help() + ")").c_str())
-        ("solvers", po::value<std::string>(), "bench: comma-separated backends (default: all)")
-        ("solver-setting", po::value<std::vector<std::string>>()->composing(),
-         "NAME=VALUE: a backend setting, repeatable (listed below); bench: given to every backend")
-        ("repeat", po::value<int>()->default_value(5), "bench: cold solves per problem and backend (median time)")
-        ("csv", po::value<std::string>(), "bench: write the per-problem table here and the summary to <stem>_summary.csv")
-        ("tolerance", po::value<double>()->default_value(1e-6, "1e-6"), "bench: success = solved and relative objective error <= this");
+    named.add_options()("help,h", "print this help")("version",
+                                                     "print the program's name and quatasc's version, and exit")(
+        "solver", po::value<std::string>()->default_value("active_set"),
+        ("solve: backend (" + quatasc::solvers::names_for_help() + ")").c_str())(
+        "solvers", po::value<std::string>(), "bench: comma-separated backends (default: all)")(
+        "solver-setting", po::value<std::vector<std::string>>()->composing(),
+        "NAME=VALUE: a backend setting, repeatable (listed below); bench: given to every backend")(
+        "repeat", po::value<int>()->default_value(5), "bench: cold solves per problem and backend (median time)")(
+        "csv", po::value<std::string>(),
+        "bench: write the per-problem table here and the summary to <stem>_summary.csv")(
+        "tolerance", po::value<double>()->default_value(1e-6, "1e-6"),
+        "bench: success = solved and relative objective error <= this");
     po::options_description hidden;
     hidden.add_options()("command", po::value<std::string>())("path", po::value<std::string>());
     po::options_description all;
@@ -155,7 +157,7 @@ int main(int argc, char** argv) {
                 << quatasc::solvers::settings_for_help();
       return 0;
     }
-    if (!vm.count("command") || !vm.count("path")) 
+    if (!vm.count("command") || !vm.count("path"))
       throw std::invalid_argument("missing command or path; usage: quatasc-qp solve FILE | bench DIR (see --help)");
     const std::string command = vm["command"].as<std::string>();
     const std::string path = vm["path"].as<std::string>();
@@ -164,10 +166,11 @@ int main(int argc, char** argv) {
     if (command == "bench") {
       quatasc::programs::QpBenchOptions options;
       options.directory = path;
-      options.solvers = vm.count("solvers") ? split_list(vm["solvers"].as<std::string>())
-                                            : quatasc::solvers::available();
+      options.solvers =
+          vm.count("solvers") ? split_list(vm["solvers"].as<std::string>()) : quatasc::solvers::available();
       options.repeat = vm["repeat"].as<int>();
-      if (options.repeat < 1) throw std::invalid_argument("--repeat: expected an integer >= 1, got " + std::to_string(options.repeat));
+      if (options.repeat < 1)
+        throw std::invalid_argument("--repeat: expected an integer >= 1, got " + std::to_string(options.repeat));
       options.tolerance = vm["tolerance"].as<double>();
       options.solver_settings = settings;
       if (vm.count("csv")) options.csv = vm["csv"].as<std::string>();

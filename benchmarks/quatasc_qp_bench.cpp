@@ -117,8 +117,8 @@ Row run_one_hierarchy(const std::string& problem_name, const qp::QpFile& file, c
   if (row.status == qp::Status::kSolved && file.level_residuals.size() == solution.level_residuals.size()) {
     row.level_error = 0.0;
     for (Eigen::Index k = 0; k < solution.level_residuals.size(); ++k)
-      row.level_error = std::max(row.level_error,
-                                 qp::relative_objective_error(solution.level_residuals[k], file.level_residuals[k]));
+      row.level_error =
+          std::max(row.level_error, qp::relative_objective_error(solution.level_residuals[k], file.level_residuals[k]));
     row.success = row.success && row.level_error <= tolerance;
   }
   return row;
@@ -165,24 +165,24 @@ void write_csv(const std::string& path, const std::vector<Row>& rows) {
          "dual_residual,complementarity,iterations,time_us_median,success,levels,level_rel_error\n";
   for (const Row& r : rows) {
     out << r.problem << ',' << r.n << ',' << r.n_eq << ',' << r.n_ineq << ',' << r.solver << ','
-        << qp::to_string(r.status) << ',' << fmt("%.17g", r.objective) << ',' << fmt("%.17g", r.reference)
-        << ',' << fmt("%.3e", r.rel_error) << ',' << fmt("%.3e", r.primal) << ',' << fmt("%.3e", r.dual)
-        << ',' << fmt("%.3e", r.complementarity) << ',' << r.iterations << ',' << fmt("%.3f", r.time_us)
-        << ',' << (r.success ? 1 : 0) << ',' << r.levels << ',' << fmt("%.3e", r.level_error) << '\n';
+        << qp::to_string(r.status) << ',' << fmt("%.17g", r.objective) << ',' << fmt("%.17g", r.reference) << ','
+        << fmt("%.3e", r.rel_error) << ',' << fmt("%.3e", r.primal) << ',' << fmt("%.3e", r.dual) << ','
+        << fmt("%.3e", r.complementarity) << ',' << r.iterations << ',' << fmt("%.3f", r.time_us) << ','
+        << (r.success ? 1 : 0) << ',' << r.levels << ',' << fmt("%.3e", r.level_error) << '\n';
   }
 }
 
 // "max_iterations=50, warm_start=0" or "defaults" (the bench header says what ran).
 std::string settings_text(const qp::SolverSettings& settings) {
   std::string out;
-  for (const auto& [name, value] : settings.values()) out += (out.empty() ? "" : ", ") + name + "=" + qp::format_setting(value);
+  for (const auto& [name, value] : settings.values())
+    out += (out.empty() ? "" : ", ") + name + "=" + qp::format_setting(value);
   return out.empty() ? "defaults" : out;
 }
 
 }  // namespace
 
-bool bench_success(const qp::QpFile& file, qp::Status status, double objective, double tolerance,
-                   double* rel_error) {
+bool bench_success(const qp::QpFile& file, qp::Status status, double objective, double tolerance, double* rel_error) {
   if (rel_error) *rel_error = NAN;
   if (file.reference_infeasible()) return status == qp::Status::kInfeasible;
   if (status != qp::Status::kSolved) return false;
@@ -208,20 +208,21 @@ std::vector<std::filesystem::path> list_qp_files(const QpBenchOptions& options) 
 }
 
 void print_table_head(const QpBenchOptions& options, std::size_t file_count) {
-  std::cout << "# quatasc-qp bench: " << file_count << " problems from " << options.directory
-            << ", " << options.repeat << " cold solve(s) each, median time\n"
+  std::cout << "# quatasc-qp bench: " << file_count << " problems from " << options.directory << ", " << options.repeat
+            << " cold solve(s) each, median time\n"
             << "# machine: " << machine_description() << "\n"
             << "# solver settings: " << settings_text(options.solver_settings) << "\n"
             << "# success: status solved and relative objective error <= " << options.tolerance
             << " (status infeasible where the file says 'objective inf'); for a hierarchy file (priority section)\n"
-            << "# also every level residual within it (lvl.err, the largest), primal = hard-row violation, iter = QP solves\n\n";
+            << "# also every level residual within it (lvl.err, the largest), primal = hard-row violation, iter = QP "
+               "solves\n\n";
   std::printf("| %-9s | %4s | %4s | %-10s | %-15s | %22s | %9s | %9s | %9s | %9s | %6s | %12s |\n", "problem", "n",
               "rows", "solver", "status", "objective", "rel.err", "lvl.err", "primal", "dual", "iter", "time [us]");
   std::printf("|%s|%s|%s|%s|%s|%s|%s|%s|%s|%s|%s|%s|\n", std::string(11, '-').c_str(), std::string(6, '-').c_str(),
               std::string(6, '-').c_str(), std::string(12, '-').c_str(), std::string(17, '-').c_str(),
               std::string(24, '-').c_str(), std::string(11, '-').c_str(), std::string(11, '-').c_str(),
-              std::string(11, '-').c_str(),
-              std::string(11, '-').c_str(), std::string(8, '-').c_str(), std::string(14, '-').c_str());
+              std::string(11, '-').c_str(), std::string(11, '-').c_str(), std::string(8, '-').c_str(),
+              std::string(14, '-').c_str());
 }
 
 // Every file with every backend, one table row each as it is solved.
@@ -236,9 +237,9 @@ std::vector<Row> solve_all(const QpBenchOptions& options, const std::vector<std:
                   : run_one(file.name, file, problem, s, options.solver_settings, options.repeat, options.tolerance);
       std::printf("| %-9s | %4d | %4d | %-10s | %-15s | %22s | %9s | %9s | %9s | %9s | %6d | %12s |\n",
                   r.problem.c_str(), r.n, r.n_eq + r.n_ineq, r.solver.c_str(), qp::to_string(r.status),
-                  fmt("%.15g", r.objective).c_str(), fmt("%.2e", r.rel_error).c_str(), fmt("%.2e", r.level_error).c_str(),
-                  fmt("%.2e", r.primal).c_str(), fmt("%.2e", r.dual).c_str(), r.iterations,
-                  fmt("%.1f", r.time_us).c_str());
+                  fmt("%.15g", r.objective).c_str(), fmt("%.2e", r.rel_error).c_str(),
+                  fmt("%.2e", r.level_error).c_str(), fmt("%.2e", r.primal).c_str(), fmt("%.2e", r.dual).c_str(),
+                  r.iterations, fmt("%.1f", r.time_us).c_str());
       std::fflush(stdout);
       rows.push_back(std::move(r));
     }
@@ -271,7 +272,8 @@ void summarise_backends(const QpBenchOptions& options, const std::vector<Row>& r
     const std::string summary_path = (p.parent_path() / (p.stem().string() + "_summary.csv")).string();
     summary_csv.open(summary_path);
     if (!summary_csv) throw std::runtime_error(summary_path + ":0: csv: cannot open for writing");
-    summary_csv << "solver,problems,successes,success_rate,sgm_time_us_common,common_problems,sgm_time_us_all,shift_us\n";
+    summary_csv
+        << "solver,problems,successes,success_rate,sgm_time_us_common,common_problems,sgm_time_us_all,shift_us\n";
   }
   for (const auto& s : options.solvers) {
     std::vector<double> common, all;
@@ -288,13 +290,13 @@ void summarise_backends(const QpBenchOptions& options, const std::vector<Row>& r
     std::printf("| %-10s | %3d / %2d | %7.1f%% | %20s | %20s |\n", s.c_str(), successes[s], total, rate,
                 fmt("%.1f", sgm_common).c_str(), fmt("%.1f", sgm_all).c_str());
     if (summary_csv.is_open())
-      summary_csv << s << ',' << total << ',' << successes[s] << ',' << rate / 100.0 << ','
-                  << fmt("%.3f", sgm_common) << ',' << common_problems << ',' << fmt("%.3f", sgm_all) << ','
-                  << options.shift_us << '\n';
+      summary_csv << s << ',' << total << ',' << successes[s] << ',' << rate / 100.0 << ',' << fmt("%.3f", sgm_common)
+                  << ',' << common_problems << ',' << fmt("%.3f", sgm_all) << ',' << options.shift_us << '\n';
   }
-  std::printf("\n# sgm = shifted geometric mean, shift %.0f us; 'common' = the %d problems solved by every "
-              "backend with at least one success\n",
-              options.shift_us, common_problems);
+  std::printf(
+      "\n# sgm = shifted geometric mean, shift %.0f us; 'common' = the %d problems solved by every "
+      "backend with at least one success\n",
+      options.shift_us, common_problems);
 }
 
 }  // namespace

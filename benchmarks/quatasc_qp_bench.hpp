@@ -11,13 +11,13 @@
 namespace quatasc::programs {
 
 struct QpBenchOptions {
-  std::string directory;              ///< folder of .qp files (not recursive)
-  std::vector<std::string> solvers;   ///< registry names
-  qp::SolverSettings solver_settings; ///< given to every backend (solvers::make(name, settings))
-  int repeat = 5;                     ///< cold solves per problem and backend; the median time is reported
-  double tolerance = 1e-6;            ///< success: status solved and relative objective error ≤ this
-  double shift_us = 10.0;             ///< shift of the shifted geometric mean [µs]
-  std::string csv;                    ///< per-problem CSV (and <stem>_summary.csv); empty = none
+  std::string directory;               ///< folder of .qp files (not recursive)
+  std::vector<std::string> solvers;    ///< registry names
+  qp::SolverSettings solver_settings;  ///< given to every backend (solvers::make(name, settings))
+  int repeat = 5;                      ///< cold solves per problem and backend; the median time is reported
+  double tolerance = 1e-6;             ///< success: status solved and relative objective error ≤ this
+  double shift_us = 10.0;              ///< shift of the shifted geometric mean [µs]
+  std::string csv;                     ///< per-problem CSV (and <stem>_summary.csv); empty = none
 };
 
 /// Whether one solve counts as a success: for a file with `objective inf` the status

@@ -60,8 +60,9 @@ int main(int argc, char** argv) try {
       "quatasc-sim-robot: the Bullet e-stop scene served as an EGM robot controller and a Net F/T sensor over UDP");
   desc.add_options()("help,h", "this help")("version", "print the program's name and quatasc's version, and exit")(
       "task", po::value(&s.task_file)->default_value(quatasc::assembly::default_task_file()),
-      "task file (YAML): its robot, start pose and scene")(
-      "egm-remote", po::value(&egm_remote)->default_value(egm_remote), "HOST:PORT of the PC (quatasc-bench --egm-port)")(
+      "task file (YAML): its robot, start pose and scene")("egm-remote",
+                                                           po::value(&egm_remote)->default_value(egm_remote),
+                                                           "HOST:PORT of the PC (quatasc-bench --egm-port)")(
       "egm-local-port", po::value(&egm_local_port)->default_value(egm_local_port),
       "the robot's EGM source port (quatasc-bench --egm-robot)")(
       "netft-port", po::value(&netft_port)->default_value(netft_port), "the sensor's RDT port (quatasc-bench --netft)")(
@@ -69,8 +70,9 @@ int main(int argc, char** argv) try {
       "where the gripper's release datagram is taken (quatasc-bench --gripper)")(
       "loss", po::value(&s.loss)->default_value(s.loss), "probability an EGM robot message is dropped, 0..1")(
       "latency-ms", po::value(&s.latency_ms)->default_value(s.latency_ms), "added one-way delay of both links [ms]")(
-      "jitter-ms", po::value(&s.jitter_ms)->default_value(s.jitter_ms), "uniform +- jitter on the delay [ms], <= latency-ms")(
-      "seed", po::value(&seed)->default_value(seed), "seed of the link faults and the sensor noise")(
+      "jitter-ms", po::value(&s.jitter_ms)->default_value(s.jitter_ms),
+      "uniform +- jitter on the delay [ms], <= latency-ms")("seed", po::value(&seed)->default_value(seed),
+                                                            "seed of the link faults and the sensor noise")(
       "cut-at", po::value(&cut_at), "scene time [s] from which nothing is sent (a cut link)")(
       "sensor-cut-at", po::value(&sensor_cut_at),
       "scene time [s] from which the sensor sends no record (a silent sensor; EGM goes on)")(
@@ -103,9 +105,10 @@ int main(int argc, char** argv) try {
   rl::SimRobot robot(s);
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
-  std::fprintf(stderr, "quatasc-sim-robot: EGM %s -> %s, RDT on %s, gripper on %s, %.0f ms period; waiting for the PC\n",
-               robot.egm_local().to_string().c_str(), s.egm_remote.to_string().c_str(),
-               robot.netft_local().to_string().c_str(), robot.gripper_local().to_string().c_str(), robot.period() * 1e3);
+  std::fprintf(
+      stderr, "quatasc-sim-robot: EGM %s -> %s, RDT on %s, gripper on %s, %.0f ms period; waiting for the PC\n",
+      robot.egm_local().to_string().c_str(), s.egm_remote.to_string().c_str(), robot.netft_local().to_string().c_str(),
+      robot.gripper_local().to_string().c_str(), robot.period() * 1e3);
   const rl::SimRobotResult r = robot.serve(g_stop);
   print_result(r);
   return 0;

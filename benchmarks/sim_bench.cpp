@@ -88,17 +88,19 @@ std::vector<Scenario> scenarios() {
   return {
       {"free", "tool hanging, no contact",
        [](const SceneConfig& c) {
-         return prepare(c, pose(c.casing.X_W_C_nominal.linear(), c.casing.X_W_C_nominal * Eigen::Vector3d(0, 0, 0.05)), 0);
+         return prepare(c, pose(c.casing.X_W_C_nominal.linear(), c.casing.X_W_C_nominal * Eigen::Vector3d(0, 0, 0.05)),
+                        0);
        }},
       {"face", "button end face pressed on the case top at 10 N",
        [](const SceneConfig& c) {
-         return prepare(c, pose(c.casing.X_W_C_nominal.linear(), c.casing.X_W_C_nominal * Eigen::Vector3d(-0.03, 0, 0.001)),
-                        10.0);
+         return prepare(
+             c, pose(c.casing.X_W_C_nominal.linear(), c.casing.X_W_C_nominal * Eigen::Vector3d(-0.03, 0, 0.001)), 10.0);
        }},
       {"rim", "36 deg tilted, body side on the hole's rim at 10 N",
        [hole](const SceneConfig& c) {
          const Eigen::Isometry3d X_W_H = hole(c);
-         const Eigen::Matrix3d R = X_W_H.linear() * Eigen::AngleAxisd(36 * M_PI / 180, Eigen::Vector3d::UnitY()).toRotationMatrix();
+         const Eigen::Matrix3d R =
+             X_W_H.linear() * Eigen::AngleAxisd(36 * M_PI / 180, Eigen::Vector3d::UnitY()).toRotationMatrix();
          const Eigen::Vector3d u = R.col(2), z = X_W_H.linear().col(2);
          const Eigen::Vector3d e = -(z - z.dot(u) * u).normalized();
          const Eigen::Vector3d P = X_W_H * Eigen::Vector3d(0.5 * c.casing.hole_diameter - 0.002, 0, 0.001);
@@ -130,7 +132,6 @@ std::string cpu_model() {
     if (line.rfind("model name", 0) == 0) return line.substr(line.find(':') + 2);
   return "unknown CPU";
 }
-
 
 // The whole default assembly with the scene's hole model set to `model`: the data folder's
 // tasks/, scenes/ and robots/ are copied to a temporary folder (the task file finds its
@@ -183,7 +184,8 @@ std::vector<HoleModel> parse_hole_models(const std::string& list_text) {
   while (std::getline(list, name, ',')) {
     HoleModel m;
     if (!parse_hole_model(name, m))
-      throw std::invalid_argument("--hole-model: unknown hole model '" + name + "'; hole models are [wedges, analytic]");
+      throw std::invalid_argument("--hole-model: unknown hole model '" + name +
+                                  "'; hole models are [wedges, analytic]");
     models.push_back(m);
   }
   if (models.empty()) throw std::invalid_argument("--hole-model: give at least one of [wedges, analytic]");
@@ -209,21 +211,23 @@ void measure_phase(const SceneConfig& config, HoleModel model, const Scenario& s
   const double cpu = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
   const GroundTruth g = s.ground_truth();
   const double steps = static_cast<double>(periods) * config.simulation.substeps;
-  std::printf("| %s | %s (%s) | %d | %.0f | %.0f | %.2f | %.2f | %.1f | %.1f | %.1f |\n", hole_model_name(model), sc.name.c_str(),
-              sc.what.c_str(), g.num_contacts, steps / total, steps / cpu, periods * s.control_period() / total,
-              periods * s.control_period() / cpu, 1e6 * percentile(wall, 0.5), 1e6 * percentile(wall, 0.99),
-              1e6 * *std::max_element(wall.begin(), wall.end()));
+  std::printf("| %s | %s (%s) | %d | %.0f | %.0f | %.2f | %.2f | %.1f | %.1f | %.1f |\n", hole_model_name(model),
+              sc.name.c_str(), sc.what.c_str(), g.num_contacts, steps / total, steps / cpu,
+              periods * s.control_period() / total, periods * s.control_period() / cpu, 1e6 * percentile(wall, 0.5),
+              1e6 * percentile(wall, 0.99), 1e6 * *std::max_element(wall.begin(), wall.end()));
 }
 
 void measure_assembly(const std::vector<HoleModel>& models) {
-  std::printf("\n| hole model | whole default assembly (default task, the data folder's scene; no logs or plots) | cycle [s] | wall [s] | CPU [s] | real-time factor (wall) | real-time factor (CPU) |\n");
+  std::printf(
+      "\n| hole model | whole default assembly (default task, the data folder's scene; no logs or plots) | cycle [s] | "
+      "wall [s] | CPU [s] | real-time factor (wall) | real-time factor (CPU) |\n");
   std::printf("|---|---|---:|---:|---:|---:|---:|\n");
   for (const HoleModel model : models) {
     double cycle = 0, wall = 0, cpu = 0;
     bool success = false;
     const double rtf = whole_assembly(quatasc::robot::data_directory(), model, cycle, wall, cpu, success);
-    std::printf("| %s | %s | %.2f | %.3f | %.3f | %.1f | %.1f |\n", hole_model_name(model), success ? "inserted" : "FAILED",
-                cycle, wall, cpu, rtf, cycle / cpu);
+    std::printf("| %s | %s | %.2f | %.3f | %.3f | %.1f | %.1f |\n", hole_model_name(model),
+                success ? "inserted" : "FAILED", cycle, wall, cpu, rtf, cycle / cpu);
   }
 }
 
@@ -239,9 +243,9 @@ int main(int argc, char** argv) {
       "scene", po::value(&scene_file)->default_value(scene_file), "scene file (YAML) of the contact phases")(
       "seconds", po::value(&seconds)->default_value(seconds), "simulated seconds measured per scenario")(
       "scenario", po::value(&only)->default_value(""),
-      "only this scenario: free, face, rim, in_hole, inserted, assembly (the default task with the data folder's scene)")(
-      "hole-model", po::value(&hole_models)->default_value(hole_models),
-      "comma-separated hole models to measure (case.hole_model): wedges, analytic");
+      "only this scenario: free, face, rim, in_hole, inserted, assembly (the default task with the data folder's "
+      "scene)")("hole-model", po::value(&hole_models)->default_value(hole_models),
+                "comma-separated hole models to measure (case.hole_model): wedges, analytic");
   try {
     po::variables_map vm;
     po::store(po::parse_command_line(argc, argv, opts), vm);
@@ -260,7 +264,9 @@ int main(int argc, char** argv) {
     std::printf("scene: %s; dt = %.3g ms, %d sub-steps per %.3g ms control period, %d solver iterations\n\n",
                 scene_file.c_str(), 1e3 * config.simulation.physics_step(), config.simulation.substeps,
                 1e3 * config.simulation.control_period, config.simulation.solver_iterations);
-    std::printf("| hole model | scenario | contacts | sub-steps/s (wall) | sub-steps/s (CPU) | real-time factor (wall) | real-time factor (CPU) | period median [us] | p99 [us] | max [us] |\n");
+    std::printf(
+        "| hole model | scenario | contacts | sub-steps/s (wall) | sub-steps/s (CPU) | real-time factor (wall) | "
+        "real-time factor (CPU) | period median [us] | p99 [us] | max [us] |\n");
     std::printf("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|\n");
     bool any = false;
     for (const HoleModel model : models) {
@@ -275,7 +281,8 @@ int main(int argc, char** argv) {
       measure_assembly(models);
     }
     if (!any)
-      throw std::invalid_argument("unknown --scenario '" + only + "'; scenarios are free, face, rim, in_hole, inserted, assembly");
+      throw std::invalid_argument("unknown --scenario '" + only +
+                                  "'; scenarios are free, face, rim, in_hole, inserted, assembly");
   } catch (const std::exception& e) {
     std::cerr << "quatasc-sim-bench: " << e.what() << "\n";
     return 1;

@@ -48,8 +48,10 @@ std::vector<RunSpec> make_grid(const CompareOptions& o) {
           grid.push_back(spec);
         }
   if (grid.empty() && o.seeds > 0)
-    throw std::invalid_argument("compare: no runnable cell: a redundancy criterion needs a backend with inequalities "
-                                "(not " + comma_list(o.solvers) + ")");
+    throw std::invalid_argument(
+        "compare: no runnable cell: a redundancy criterion needs a backend with inequalities "
+        "(not " +
+        comma_list(o.solvers) + ")");
   return grid;
 }
 
@@ -58,8 +60,10 @@ assembly::RunSummary run_one(const CompareOptions& o, const RunSpec& spec) {
   run.task_file = o.task_file;
   run.solver = spec.solver;
   // The redundancy axis: a weighting M, or a criterion with the task file's M.
-  if (controller::has_criterion(spec.weighting)) run.redundancy = {spec.weighting};
-  else run.weighting = spec.weighting;
+  if (controller::has_criterion(spec.weighting))
+    run.redundancy = {spec.weighting};
+  else
+    run.weighting = spec.weighting;
   run.representation = spec.representation;
   run.seed = spec.seed;
   run.draw_uncertainty = true;
@@ -71,18 +75,18 @@ assembly::RunSummary run_one(const CompareOptions& o, const RunSpec& spec) {
 }
 
 std::vector<std::string> compare_header(int joints) {
-  std::vector<std::string> h{"run_index", "solver", "weighting", "representation", "seed", "uncertainty_scale",
-                             "success", "reason", "cycle_time_s", "peak_force_N"};
+  std::vector<std::string> h{"run_index",         "solver",  "weighting", "representation", "seed",
+                             "uncertainty_scale", "success", "reason",    "cycle_time_s",   "peak_force_N"};
   for (int i = 1; i <= joints; ++i) h.push_back("motion_joint_" + std::to_string(i));
-  for (const char* c : {"motion_base_rad", "motion_wrist_rad", "kinetic_energy_J", "window_motion_base_rad",
-                        "window_motion_wrist_rad", "window_kinetic_energy_J", "redundant_rotation_rad",
-                        "max_qdot_ratio", "max_qdot_jump", "insertion_depth_mm", "final_tilt_deg",
-                        "joint_limits_respected", "step_time_us_median", "step_time_us_p99", "step_time_us_max",
-                        "solve_time_us_median", "solve_time_us_p99", "solve_time_us_max", "qp_not_solved", "samples",
-                        // The draw (the truth the controller did not know), for reading failures.
-                        "case_dx_mm", "case_dy_mm", "case_dyaw_deg", "case_roll_deg", "case_pitch_deg", "grasp_dx_mm",
-                        "grasp_dy_mm", "grasp_dyaw_deg", "bias_fx_N", "bias_fy_N", "bias_fz_N", "bias_tx_Nm",
-                        "bias_ty_Nm", "bias_tz_Nm", "min_joint_limit_distance_rad", "min_manipulability"})
+  for (const char* c :
+       {"motion_base_rad", "motion_wrist_rad", "kinetic_energy_J", "window_motion_base_rad", "window_motion_wrist_rad",
+        "window_kinetic_energy_J", "redundant_rotation_rad", "max_qdot_ratio", "max_qdot_jump", "insertion_depth_mm",
+        "final_tilt_deg", "joint_limits_respected", "step_time_us_median", "step_time_us_p99", "step_time_us_max",
+        "solve_time_us_median", "solve_time_us_p99", "solve_time_us_max", "qp_not_solved", "samples",
+        // The draw (the truth the controller did not know), for reading failures.
+        "case_dx_mm", "case_dy_mm", "case_dyaw_deg", "case_roll_deg", "case_pitch_deg", "grasp_dx_mm", "grasp_dy_mm",
+        "grasp_dyaw_deg", "bias_fx_N", "bias_fy_N", "bias_fz_N", "bias_tx_Nm", "bias_ty_Nm", "bias_tz_Nm",
+        "min_joint_limit_distance_rad", "min_manipulability"})
     h.push_back(c);
   return h;
 }
@@ -96,9 +100,16 @@ std::string num(double v) {
 }  // namespace
 
 std::vector<std::string> summary_row(const RunSpec& spec, const assembly::RunSummary& s, int joints) {
-  std::vector<std::string> r{std::to_string(spec.index), spec.solver, spec.weighting, spec.representation,
-                             std::to_string(spec.seed), num(s.uncertainty_scale), s.success ? "true" : "false",
-                             s.reason, num(s.cycle_time_s), num(s.peak_force_N)};
+  std::vector<std::string> r{std::to_string(spec.index),
+                             spec.solver,
+                             spec.weighting,
+                             spec.representation,
+                             std::to_string(spec.seed),
+                             num(s.uncertainty_scale),
+                             s.success ? "true" : "false",
+                             s.reason,
+                             num(s.cycle_time_s),
+                             num(s.peak_force_N)};
   for (int i = 0; i < joints; ++i)
     r.push_back(num(i < static_cast<int>(s.motion_joint.size()) ? s.motion_joint[static_cast<std::size_t>(i)] : 0.0));
   for (double v : {s.motion_base_rad, s.motion_wrist_rad, s.kinetic_energy_J, s.window_motion_base_rad,
@@ -158,7 +169,9 @@ Table run_compare(const CompareOptions& o, const RunFunction& run) {
 
   const fs::path rows_dir = fs::path(o.out_dir) / ".rows";
   fs::create_directories(rows_dir);
-  const auto row_file = [&](const RunSpec& spec) { return (rows_dir / (std::to_string(spec.index) + ".csv")).string(); };
+  const auto row_file = [&](const RunSpec& spec) {
+    return (rows_dir / (std::to_string(spec.index) + ".csv")).string();
+  };
 
   std::map<pid_t, std::size_t> running;
   std::size_t next = 0, done = 0;
@@ -182,7 +195,11 @@ Table run_compare(const CompareOptions& o, const RunFunction& run) {
           Table t;
           t.header = compare_header(joints);
           t.rows.push_back(failed_row(mine[next], std::string("error: ") + e.what(), joints));
-          try { write_csv(t, row_file(mine[next])); } catch (...) { code = 3; }
+          try {
+            write_csv(t, row_file(mine[next]));
+          } catch (...) {
+            code = 3;
+          }
         }
         std::fflush(nullptr);
         _exit(code);

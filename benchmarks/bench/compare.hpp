@@ -29,17 +29,17 @@ struct CompareOptions {
   /// and the criteria (default_redundancy_resolutions()).
   std::vector<std::string> weightings = default_redundancy_resolutions();
   std::vector<std::string> representations = assembly::standard_representations();
-  int seeds = 2;                  ///< uncertainty draws per cell (the same seeds for every cell)
+  int seeds = 2;  ///< uncertainty draws per cell (the same seeds for every cell)
   /// The draws are seeds first_seed … first_seed + seeds − 1, so that a second sweep can
   /// add draws that the first did not have (each reruns alone with `run --seed N
   /// --draw-uncertainty`).
   std::uint64_t first_seed = 1;
   double uncertainty_scale = 1.0;  ///< RunOptions::uncertainty_scale of every run
-  int jobs = 1;                   ///< concurrent runs
-  int shard_index = 0;            ///< run only the runs i with i % shard_count == shard_index
+  int jobs = 1;                    ///< concurrent runs
+  int shard_index = 0;             ///< run only the runs i with i % shard_count == shard_index
   int shard_count = 1;
   std::string out_dir = "results/compare";
-  bool progress = true;           ///< progress line with ETA on stderr
+  bool progress = true;  ///< progress line with ETA on stderr
 };
 
 /// One cell and seed of the sweep; `index` is its place in the canonical order.

@@ -14,10 +14,12 @@ namespace quatasc::bench {
 namespace stats = assembly::stats;
 
 const std::vector<std::string>& paired_metrics() {
-  static const std::vector<std::string> metrics{
-      "motion_wrist_rad",        "motion_base_rad",         "kinetic_energy_J",       "cycle_time_s",
-      "max_qdot_jump",           "peak_force_N",            "window_motion_wrist_rad", "window_motion_base_rad",
-      "window_kinetic_energy_J", "min_joint_limit_distance_rad", "min_manipulability"};
+  static const std::vector<std::string> metrics{"motion_wrist_rad",        "motion_base_rad",
+                                                "kinetic_energy_J",        "cycle_time_s",
+                                                "max_qdot_jump",           "peak_force_N",
+                                                "window_motion_wrist_rad", "window_motion_base_rad",
+                                                "window_kinetic_energy_J", "min_joint_limit_distance_rad",
+                                                "min_manipulability"};
   return metrics;
 }
 
@@ -30,15 +32,14 @@ using Levels = std::array<std::string, 3>;  // solver, weighting, representation
 std::string key(const Levels& l) { return l[0] + "\t" + l[1] + "\t" + l[2]; }
 
 struct Cell {
-  std::vector<std::string> seeds;           // in row order
+  std::vector<std::string> seeds;          // in row order
   std::map<std::string, std::size_t> row;  // seed -> row
 };
 
 // The pairs of one factor with the other two fixed, in the sweep's order: the fixed
 // factors nest as the grid does (representation outermost, then weighting, then solver).
 void compare_factor(std::size_t factor, const std::array<std::vector<std::string>, 3>& levels,
-                    const std::map<std::string, Cell>& cells, const Table& rows,
-                    std::vector<PairedComparison>& out) {
+                    const std::map<std::string, Cell>& cells, const Table& rows, std::vector<PairedComparison>& out) {
   std::vector<std::size_t> fixed;
   for (std::size_t f : {std::size_t{2}, std::size_t{1}, std::size_t{0}})
     if (f != factor) fixed.push_back(f);
@@ -163,8 +164,8 @@ void write_paired_markdown(std::ostream& f, const std::vector<PairedComparison>&
     for (const std::string* s : {&c.solver, &c.weighting, &c.representation})
       if (!s->empty()) fixed += (fixed.empty() ? "" : ", ") + *s;
     f << "| " << c.factor << " | " << c.a << " | " << c.b << " | " << fixed << " | " << c.metric << " | " << c.n
-      << " | " << g(c.median_difference) << " | " << g(c.hodges_lehmann) << " | [" << g(c.ci.lo) << ", "
-      << g(c.ci.hi) << "] | " << g(c.p_value, "%.3g") << " |\n";
+      << " | " << g(c.median_difference) << " | " << g(c.hodges_lehmann) << " | [" << g(c.ci.lo) << ", " << g(c.ci.hi)
+      << "] | " << g(c.p_value, "%.3g") << " |\n";
   }
 }
 

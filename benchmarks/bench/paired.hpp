@@ -20,8 +20,8 @@ const std::vector<std::string>& paired_metrics();
 
 /// One comparison b − a of two cells that differ in `factor` only.
 struct PairedComparison {
-  std::string factor;                       ///< "solver", "weighting" or "representation"
-  std::string a, b;                         ///< its two levels, a before b in the sweep's order
+  std::string factor;                             ///< "solver", "weighting" or "representation"
+  std::string a, b;                               ///< its two levels, a before b in the sweep's order
   std::string solver, weighting, representation;  ///< the two fixed factors (the varied one empty)
   /// A paired_metrics() column, or "success_rate".
   std::string metric;
@@ -31,7 +31,7 @@ struct PairedComparison {
   /// Metric: median of the paired differences b − a (stats::PairedDifference); success_rate:
   /// p_b − p_a (stats::RateDifference).
   double median_difference = 0.0;
-  double hodges_lehmann = 0.0;              ///< metric only (NaN for success_rate)
+  double hodges_lehmann = 0.0;  ///< metric only (NaN for success_rate)
   /// 95 %: Hodges–Lehmann's distribution-free interval (metric) or Newcombe's paired
   /// interval (success_rate).
   assembly::stats::Interval ci{};

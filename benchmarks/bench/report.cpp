@@ -111,7 +111,7 @@ std::string rerun_scale(const Table& rows) {
 
 Table aggregate_cells(const Table& rows) {
   Table cells;
-  cells.header = {"solver",       "weighting",    "representation", "runs",        "successes", "success_rate",
+  cells.header = {"solver",        "weighting",     "representation", "runs",        "successes", "success_rate",
                   "success_ci_lo", "success_ci_hi", "metric_runs",    "window_runs", "failures"};
   for (const auto& m : kMedians) cells.header.push_back(m.column);
   cells.header.push_back("qp_not_solved");
@@ -272,8 +272,8 @@ void plot_joint_motion(const Table& rows, const fs::path& dir) {
     << "'\nset title 'Joint motion Σ|Δq_i| per joint, median over successful runs, per redundancy weighting'\n"
        "set style data histograms\nset style histogram clustered gap 1\nset style fill solid 0.8 border -1\n"
        "set xlabel 'joint'\nset ylabel 'motion [rad]'\nset grid ytics\nset key top left\n"
-       "plot for [i=2:" << weightings.size() + 1 << "] '" << data.string()
-    << "' using i:xtic(1) title columnheader(i)\n";
+       "plot for [i=2:"
+    << weightings.size() + 1 << "] '" << data.string() << "' using i:xtic(1) title columnheader(i)\n";
   f.close();
   assembly::run_gnuplot(script.string());
 }

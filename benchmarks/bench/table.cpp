@@ -71,9 +71,15 @@ Table read_csv(const std::string& path) {
   for (std::size_t i = 0; i < text.size(); ++i) {
     const char c = text[i];
     if (quoted) {
-      if (c == '"' && i + 1 < text.size() && text[i + 1] == '"') { field += '"'; ++i; }
-      else if (c == '"') quoted = false;
-      else { if (c == '\n') ++line; field += c; }
+      if (c == '"' && i + 1 < text.size() && text[i + 1] == '"') {
+        field += '"';
+        ++i;
+      } else if (c == '"')
+        quoted = false;
+      else {
+        if (c == '\n') ++line;
+        field += c;
+      }
     } else if (c == '"') {
       quoted = true;
     } else if (c == ',') {

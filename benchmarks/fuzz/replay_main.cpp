@@ -32,11 +32,51 @@ namespace {
 
 using Bytes = std::string;
 
-const std::string kTokens[] = {"nan", "NaN", ".nan", ".inf", "-.inf", "inf", "-inf", "1e308", "-1e308", "1e400",
-                               "-1e400", "4.9e-324", "0", "-1", "-0", "2147483648", "9223372036854775808",
-                               "99999999999999999999", "[", "]", "{", "}", ": ", "- ", "\n", "\r\n", "\t", "&a ",
-                               "*a", "!!str ", "\"", "'", "#", "\xEF\xBB\xBF", std::string("\0", 1), "~",
-                               "null", "true", "x", "all: [", "not: {", "name: ", "states:\n", "P 1\n", "A 2\n"};
+const std::string kTokens[] = {"nan",
+                               "NaN",
+                               ".nan",
+                               ".inf",
+                               "-.inf",
+                               "inf",
+                               "-inf",
+                               "1e308",
+                               "-1e308",
+                               "1e400",
+                               "-1e400",
+                               "4.9e-324",
+                               "0",
+                               "-1",
+                               "-0",
+                               "2147483648",
+                               "9223372036854775808",
+                               "99999999999999999999",
+                               "[",
+                               "]",
+                               "{",
+                               "}",
+                               ": ",
+                               "- ",
+                               "\n",
+                               "\r\n",
+                               "\t",
+                               "&a ",
+                               "*a",
+                               "!!str ",
+                               "\"",
+                               "'",
+                               "#",
+                               "\xEF\xBB\xBF",
+                               std::string("\0", 1),
+                               "~",
+                               "null",
+                               "true",
+                               "x",
+                               "all: [",
+                               "not: {",
+                               "name: ",
+                               "states:\n",
+                               "P 1\n",
+                               "A 2\n"};
 
 Bytes mutate(const Bytes& input, const std::vector<Bytes>& corpus, std::mt19937_64& rng) {
   Bytes b = input;
@@ -120,7 +160,10 @@ int main(int argc, char** argv) {
         std::cerr << "fuzz_replay: " << a << ": expected a non-negative integer, got '" << v << "'\n";
         return 2;
       }
-      if (a == "--mutations") mutations = static_cast<long>(n); else seed = n;
+      if (a == "--mutations")
+        mutations = static_cast<long>(n);
+      else
+        seed = n;
     } else if (!a.empty() && a[0] == '-') {
       std::cerr << "usage: fuzz_replay_" << quatasc::fuzz::kTargetName << " [--mutations N] [--seed S] PATH...\n";
       return 2;

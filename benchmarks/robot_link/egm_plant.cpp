@@ -38,7 +38,8 @@ EgmPlant::EgmPlant(const EgmPlantSettings& settings)
       client_(egm_settings(settings)),
       netft_(netft_settings(settings)),
       watchdog_(settings.period) {
-  if (settings.gripper) gripper_socket_ = std::make_unique<hw::UdpSocket>(hw::UdpEndpoint{settings.egm_local.address, 0});
+  if (settings.gripper)
+    gripper_socket_ = std::make_unique<hw::UdpSocket>(hw::UdpEndpoint{settings.egm_local.address, 0});
   t_created_ = Clock::now();
   netft_.start_streaming();
 }
@@ -50,8 +51,7 @@ assembly::PlantStatus EgmPlant::wait_for_start() {
     netft_.poll();
     if (client_.has_message() && netft_.has_reading()) {
       // Messages queued while the program configured are old: the first sample is the newest.
-      while (client_.wait(std::chrono::nanoseconds(0)) == hw::EgmWait::kMessage) {
-      }
+      while (client_.wait(std::chrono::nanoseconds(0)) == hw::EgmWait::kMessage) {}
       events_.start_messages = client_.statistics().received - 1;
       started_ = true;
       t0_ = client_.last_message_time();

@@ -39,14 +39,14 @@ namespace hw = quatasc::hardware;
 inline constexpr char kGripperRelease[] = "quatasc-gripper release";
 
 struct EgmPlantSettings {
-  hw::UdpEndpoint egm_local{0, 6510};           ///< where the robot sends (--egm-port)
-  hw::UdpEndpoint robot{0x7f000001u, 6511};     ///< the robot's address and source port (--egm-robot)
+  hw::UdpEndpoint egm_local{0, 6510};                        ///< where the robot sends (--egm-port)
+  hw::UdpEndpoint robot{0x7f000001u, 6511};                  ///< the robot's address and source port (--egm-robot)
   hw::UdpEndpoint sensor{0x7f000001u, hw::kRdtDefaultPort};  ///< the sensor (--netft)
-  hw::CountsPerUnit counts;                     ///< --counts-per-force, --counts-per-torque
-  std::optional<hw::UdpEndpoint> gripper;       ///< where release() sends (--gripper); none: nothing
+  hw::CountsPerUnit counts;                                  ///< --counts-per-force, --counts-per-torque
+  std::optional<hw::UdpEndpoint> gripper;                    ///< where release() sends (--gripper); none: nothing
   int dof = 6;
-  double period = 0.004;                        ///< EGM cycle [s]
-  double start_timeout = 60.0;                  ///< [s] to wait for the first message and record
+  double period = 0.004;        ///< EGM cycle [s]
+  double start_timeout = 60.0;  ///< [s] to wait for the first message and record
 };
 
 /// The watchdog's first hold and the loss: how long the robot had been silent, and how late
@@ -56,7 +56,7 @@ struct EgmPlantEvents {
   double hold_since = 0.0, hold_lateness = 0.0;
   bool lost = false;
   double lost_since = 0.0, lost_lateness = 0.0;
-  bool never_started = false;  ///< kLinkLost because nothing came within start_timeout
+  bool never_started = false;        ///< kLinkLost because nothing came within start_timeout
   std::uint64_t start_messages = 0;  ///< robot messages accepted before the first sample (dropped as stale)
 };
 

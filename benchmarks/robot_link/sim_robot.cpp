@@ -42,13 +42,15 @@ std::unique_ptr<sim::EstopScene> make_scene(const SimRobotSettings& s) {
 }  // namespace
 
 void SimRobotSettings::validate() const {
-  if (!(loss >= 0.0 && loss <= 1.0)) throw std::invalid_argument("--loss: expected 0 <= P <= 1, got " + std::to_string(loss));
+  if (!(loss >= 0.0 && loss <= 1.0))
+    throw std::invalid_argument("--loss: expected 0 <= P <= 1, got " + std::to_string(loss));
   if (!(std::isfinite(latency_ms) && latency_ms >= 0.0 && latency_ms <= 100.0))
     throw std::invalid_argument("--latency-ms: expected 0 <= L <= 100, got " + std::to_string(latency_ms));
   if (!(std::isfinite(jitter_ms) && jitter_ms >= 0.0 && jitter_ms <= latency_ms))
-    throw std::invalid_argument("--jitter-ms: expected 0 <= J <= latency-ms (" + std::to_string(latency_ms) + "), got " +
-                                std::to_string(jitter_ms));
-  if (!(cut_at >= 0.0)) throw std::invalid_argument("--cut-at: expected a time >= 0 [s], got " + std::to_string(cut_at));
+    throw std::invalid_argument("--jitter-ms: expected 0 <= J <= latency-ms (" + std::to_string(latency_ms) +
+                                "), got " + std::to_string(jitter_ms));
+  if (!(cut_at >= 0.0))
+    throw std::invalid_argument("--cut-at: expected a time >= 0 [s], got " + std::to_string(cut_at));
   if (!(sensor_cut_at >= 0.0))
     throw std::invalid_argument("--sensor-cut-at: expected a time >= 0 [s], got " + std::to_string(sensor_cut_at));
   if (!(std::isfinite(idle_exit) && idle_exit > 0.0))

@@ -46,16 +46,16 @@ namespace quatasc::robot_link {
 namespace hw = quatasc::hardware;
 
 struct SimRobotSettings {
-  std::string task_file;                                   ///< empty: the default task
-  hw::UdpEndpoint egm_local{0x7f000001u, 6511};            ///< the robot's EGM address and source port
-  hw::UdpEndpoint egm_remote{0x7f000001u, 6510};           ///< the PC (--egm-remote)
+  std::string task_file;                                          ///< empty: the default task
+  hw::UdpEndpoint egm_local{0x7f000001u, 6511};                   ///< the robot's EGM address and source port
+  hw::UdpEndpoint egm_remote{0x7f000001u, 6510};                  ///< the PC (--egm-remote)
   hw::UdpEndpoint netft_local{0x7f000001u, hw::kRdtDefaultPort};  ///< the sensor's RDT port (--netft-port)
-  hw::UdpEndpoint gripper_local{0x7f000001u, 6512};        ///< where the release datagram is taken (--gripper-port)
-  hw::CountsPerUnit counts;                                ///< the simulated sensor's counts per unit
-  double loss = 0.0;                                       ///< probability an EgmRobot is dropped, 0..1
-  double latency_ms = 0.0;                                 ///< added one-way delay [ms]
-  double jitter_ms = 0.0;                                  ///< uniform ± on the delay [ms], ≤ latency_ms
-  std::uint64_t seed = 0;                                  ///< link faults and sensor noise
+  hw::UdpEndpoint gripper_local{0x7f000001u, 6512};         ///< where the release datagram is taken (--gripper-port)
+  hw::CountsPerUnit counts;                                 ///< the simulated sensor's counts per unit
+  double loss = 0.0;                                        ///< probability an EgmRobot is dropped, 0..1
+  double latency_ms = 0.0;                                  ///< added one-way delay [ms]
+  double jitter_ms = 0.0;                                   ///< uniform ± on the delay [ms], ≤ latency_ms
+  std::uint64_t seed = 0;                                   ///< link faults and sensor noise
   double cut_at = std::numeric_limits<double>::infinity();  ///< scene time [s] from which nothing is sent
   double sensor_cut_at = std::numeric_limits<double>::infinity();  ///< scene time [s] from which no RDT record is sent
   double idle_exit = 1.0;  ///< serve() ends when the PC has been silent this long after its first answer [s]
@@ -75,17 +75,17 @@ struct SimRobotResult {
   std::uint64_t records_sent = 0;      ///< RDT records sent
   std::uint64_t records_cut = 0;       ///< records not sent because of `sensor_cut_at`
   std::uint64_t bias_requests = 0;
-  std::uint64_t answers = 0;           ///< EgmSensor datagrams accepted from the PC
-  std::uint64_t zero_answers = 0;      ///< of them with speedRef = 0 exactly (holds, the final stop)
-  std::uint64_t rejected = 0;          ///< datagrams on the EGM port not from the PC or malformed
+  std::uint64_t answers = 0;       ///< EgmSensor datagrams accepted from the PC
+  std::uint64_t zero_answers = 0;  ///< of them with speedRef = 0 exactly (holds, the final stop)
+  std::uint64_t rejected = 0;      ///< datagrams on the EGM port not from the PC or malformed
   /// After the cut: whether a zero-speed answer came, and nonzero answers after it.
   bool zero_after_cut = false;
   std::uint64_t nonzero_after_zero_after_cut = 0;
-  double scene_time = 0.0;             ///< [s]
-  double insertion_depth_mm = 0.0;     ///< truth at the end
+  double scene_time = 0.0;          ///< [s]
+  double insertion_depth_mm = 0.0;  ///< truth at the end
   double max_insertion_depth_mm = 0.0;
   double final_tilt_deg = 0.0;
-  double final_speed = 0.0;            ///< max |q̇_i| measured at the end [rad/s]
+  double final_speed = 0.0;  ///< max |q̇_i| measured at the end [rad/s]
   bool released = false;
 };
 

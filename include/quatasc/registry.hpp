@@ -41,7 +41,8 @@ class Registry {
   /// "unknown <what> 'x'; valid <what>s are [a, b, c]".
   const Entry& at(const std::string& name) const {
     if (const Entry* e = find(name)) return *e;
-    throw std::invalid_argument("unknown " + what_ + " '" + name + "'; valid " + what_ + "s are [" + joined(", ") + "]");
+    throw std::invalid_argument("unknown " + what_ + " '" + name + "'; valid " + what_ + "s are [" + joined(", ") +
+                                "]");
   }
 
   std::vector<std::string> names() const {

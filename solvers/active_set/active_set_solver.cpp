@@ -77,8 +77,8 @@ bool ActiveSetSolver::setup_capacity(const qp::Dimensions& capacity) {
 void ActiveSetSolver::size_workspace(const qp::Dimensions& dims) {
   if (dims.n < 0 || dims.n_eq < 0 || dims.n_ineq < 0)
     throw std::invalid_argument("ActiveSetSolver::setup: negative dimension (n = " + std::to_string(dims.n) +
-                                ", n_eq = " + std::to_string(dims.n_eq) +
-                                ", n_ineq = " + std::to_string(dims.n_ineq) + ")");
+                                ", n_eq = " + std::to_string(dims.n_eq) + ", n_ineq = " + std::to_string(dims.n_ineq) +
+                                ")");
   dims_ = capacity_ = dims;
   engine_->reserve(dims);
   detail::DualTolerances tol;
@@ -97,8 +97,8 @@ bool ActiveSetSolver::sizes_match(const qp::Problem& p, const qp::Solution& s) c
   const Eigen::Index n = dims_.n, m = dims_.n_eq, c = dims_.n_ineq;
   const bool problem_ok = p.H.rows() == n && p.H.cols() == n && p.g.size() == n && p.A_eq.rows() == m &&
                           (m == 0 || p.A_eq.cols() == n) && p.b_eq.size() == m && p.C.rows() == c &&
-                          (c == 0 || p.C.cols() == n) && p.l_c.size() == c && p.u_c.size() == c &&
-                          p.l.size() == n && p.u.size() == n;
+                          (c == 0 || p.C.cols() == n) && p.l_c.size() == c && p.u_c.size() == c && p.l.size() == n &&
+                          p.u.size() == n;
   const bool solution_ok = s.x.size() == n && s.y_eq.size() == m && s.z_c.size() == c && s.z_b.size() == n &&
                            s.active_c.size() == c && s.active_b.size() == n;
   return problem_ok && solution_ok;
@@ -164,8 +164,7 @@ int ActiveSetSolver::copy_warm_set(const qp::Solution* warm_start) noexcept {
       int side = a == Active::kUpper ? -1 : 1;
       if (a == Active::kEquality) {
         // Both sides coincide; the multiplier's sign says which one held (z > 0: upper).
-        const double z = bound ? (have_zb ? warm_start->z_b[i - n_ineq] : 0.0)
-                               : (have_zc ? warm_start->z_c[i] : 0.0);
+        const double z = bound ? (have_zb ? warm_start->z_b[i - n_ineq] : 0.0) : (have_zc ? warm_start->z_c[i] : 0.0);
         side = z > 0.0 ? -1 : 1;
       }
       warm_index_[n_warm] = i;
@@ -176,8 +175,7 @@ int ActiveSetSolver::copy_warm_set(const qp::Solution* warm_start) noexcept {
   return n_warm;
 }
 
-Status ActiveSetSolver::solve(const qp::Problem& p, const qp::Solution* warm_start,
-                              qp::Solution& s) noexcept {
+Status ActiveSetSolver::solve(const qp::Problem& p, const qp::Solution* warm_start, qp::Solution& s) noexcept {
   follow_size(p);
   if (!is_setup_ || !sizes_match(p, s)) {
     // Nothing can be trusted about the sizes: touch only what fits.
@@ -290,7 +288,6 @@ void ActiveSetSolver::write_point_n(const qp::Problem& p, qp::Solution& s) const
       s.active_b[i] = p.l[i] == p.u[i] ? Active::kEquality : (side > 0 ? Active::kLower : Active::kUpper);
     }
   }
-
 }
 
 void ActiveSetSolver::write_residuals(const qp::Problem& p, qp::Solution& s) {
@@ -309,7 +306,7 @@ void ActiveSetSolver::write_residuals(const qp::Problem& p, qp::Solution& s) {
   const double* g = p.g.data();
   const double* lb = p.l.data();
   const double* ub = p.u.data();
-  double* ax = row_values_.data();           // A_eq x, then C x
+  double* ax = row_values_.data();  // A_eq x, then C x
   double* cx = row_values_.data() + n_eq;
   for (int r = 0; r < n_eq + n_ineq; ++r) row_values_[r] = 0.0;
   double objective = 0.0, dual = 0.0, primal = 0.0;
@@ -364,8 +361,8 @@ const std::vector<qp::SettingSpec>& ActiveSetSolver::setting_specs() {
        SettingType::kInteger, static_cast<double>(d.max_iterations), 0.0, 1e9},
       {"feasibility_tolerance", "violation (relative to max(1, |b|, |x|)) above which a row is violated",
        SettingType::kReal, d.feasibility_tolerance, 0.0, qp::kInf, true},
-      {"dependence_tolerance", "relative pivot below which a constraint depends on the working set",
-       SettingType::kReal, d.dependence_tolerance, 0.0, 1.0, true},
+      {"dependence_tolerance", "relative pivot below which a constraint depends on the working set", SettingType::kReal,
+       d.dependence_tolerance, 0.0, 1.0, true},
       {"dual_tolerance", "negative multiplier (relative) below which an active inequality is dropped",
        SettingType::kReal, d.dual_tolerance, 0.0, qp::kInf},
       {"warm_start", "use the warm-start argument of solve()", SettingType::kBool, d.warm_start ? 1.0 : 0.0},

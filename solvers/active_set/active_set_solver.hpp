@@ -130,7 +130,6 @@ class ActiveSetSolver final : public qp::Solver {
   std::vector<int> warm_index_;
   std::vector<std::int8_t> warm_side_;
   std::vector<double> row_values_;  // A_eq x and C x for the residuals
-
 };
 
 }  // namespace quatasc::solvers

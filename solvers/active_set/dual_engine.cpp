@@ -75,8 +75,7 @@ void DualEngine::drop(int j) {
   exact_ = false;
   factor_.remove(j);
   const auto n = static_cast<std::size_t>(n_);
-  if (j + 1 < k)
-    std::memmove(&hs_[j * n], &hs_[(j + 1) * n], (k - 1 - j) * n * sizeof(double));
+  if (j + 1 < k) std::memmove(&hs_[j * n], &hs_[(j + 1) * n], (k - 1 - j) * n * sizeof(double));
   for (int i = j; i + 1 < k; ++i) {
     act_idx_[i] = act_idx_[i + 1];
     act_side_[i] = act_side_[i + 1];
@@ -100,9 +99,7 @@ int DualEngine::most_negative_multiplier() const {
   return worst;
 }
 
-double DualEngine::tol_feas(double b) const {
-  return tol_.feasibility * std::max({1.0, std::abs(b), x_scale_});
-}
+double DualEngine::tol_feas(double b) const { return tol_.feasibility * std::max({1.0, std::abs(b), x_scale_}); }
 
 Violation DualEngine::most_violated(int* g_out, int* sigma_out) {
   return with_fixed_n(n_, [&](auto N) { return most_violated_n<decltype(N)::value>(g_out, sigma_out); });

@@ -220,30 +220,30 @@ class DualEngine {
   const double* lb_ = nullptr;
   const double* ub_ = nullptr;
 
-  std::vector<double> inv_d_;  ///< 1 / H_ii (diagonal H)
+  std::vector<double> inv_d_;          ///< 1 / H_ii (diagonal H)
   std::vector<double> last_diagonal_;  ///< the H_ii that inv_d_ belongs to
   bool have_diagonal_ = false;
-  std::vector<double> arow_;   ///< A_eq's rows, contiguous (diagonal-H equality phase)
-  std::vector<double> Lh_;     ///< Cholesky factor of H, row-major lower (general H)
+  std::vector<double> arow_;                  ///< A_eq's rows, contiguous (diagonal-H equality phase)
+  std::vector<double> Lh_;                    ///< Cholesky factor of H, row-major lower (general H)
   std::vector<double> x0_, x_, z_, np_, hp_;  ///< n
-  std::vector<double> hs_;     ///< h_j of the working set, row j contiguous (capacity × n)
-  std::vector<double> u_, r_, w_, l_;  ///< capacity
+  std::vector<double> hs_;                    ///< h_j of the working set, row j contiguous (capacity × n)
+  std::vector<double> u_, r_, w_, l_;         ///< capacity
   std::vector<int> act_idx_;
   std::vector<std::int8_t> act_side_;
   std::vector<std::int8_t> skip_;   ///< per global index: dependent row left out of the final pass
   std::vector<std::int8_t> state_;  ///< per global index: 0 inactive, else side in W (eq: 1)
-  std::vector<double> gram_;   ///< A_eq D⁻¹ A_eqᵀ (n_eq × n_eq, diagonal-H equality phase)
-  std::vector<double> cx_;     ///< C x (n_ineq)
-  std::vector<double> cnorm_;  ///< 1/‖c_i‖ of the C rows (1 for a zero row)
-  double x_scale_ = 1.0;       ///< ‖x‖∞ for tol_feas(), set where a violation is judged
+  std::vector<double> gram_;        ///< A_eq D⁻¹ A_eqᵀ (n_eq × n_eq, diagonal-H equality phase)
+  std::vector<double> cx_;          ///< C x (n_ineq)
+  std::vector<double> cnorm_;       ///< 1/‖c_i‖ of the C rows (1 for a zero row)
+  double x_scale_ = 1.0;            ///< ‖x‖∞ for tol_feas(), set where a violation is judged
   GramFactor factor_;
   int iterations_ = 0;
   int max_iterations_ = 0;
-  bool g_zero_ = true;           ///< g = 0 (the controller's problems): skip its terms
-  bool exact_ = true;            ///< x and u were last computed from the factor
-  bool refined_ = false;         ///< refine() ran since the last change of the working set
-  int steps_since_exact_ = 0;    ///< incremental GI steps since then
-  double min_pivot_ratio_ = 1.0; ///< smallest pivot / nᵀH⁻¹n accepted (conditioning)
+  bool g_zero_ = true;            ///< g = 0 (the controller's problems): skip its terms
+  bool exact_ = true;             ///< x and u were last computed from the factor
+  bool refined_ = false;          ///< refine() ran since the last change of the working set
+  int steps_since_exact_ = 0;     ///< incremental GI steps since then
+  double min_pivot_ratio_ = 1.0;  ///< smallest pivot / nᵀH⁻¹n accepted (conditioning)
   /// A candidate optimum reached by more incremental steps than this is recomputed.
   static constexpr int kPolishAfterSteps = 4;
   /// Working sets with a pivot ratio below this (conditioning of N_W H⁻¹ N_Wᵀ roughly

@@ -219,7 +219,8 @@ bool DualEngine::add_equalities_diagonal_n() {
     }
     factor_.append_next_row(pivot);
     min_pivot_ratio_ = std::min(min_pivot_ratio_, pivot / nphp);
-    if (k != i) std::memcpy(&hs_[static_cast<std::size_t>(k) * un], &hs_[static_cast<std::size_t>(i) * un], un * sizeof(double));
+    if (k != i)
+      std::memcpy(&hs_[static_cast<std::size_t>(k) * un], &hs_[static_cast<std::size_t>(i) * un], un * sizeof(double));
     act_idx_[k] = i;
     act_side_[k] = 1;
     u_[k] = 0.0;

@@ -16,7 +16,9 @@ void GramFactor::reserve(int capacity) {
 void GramFactor::remove(int j) {
   const int k = k_;
   const auto cap = static_cast<std::size_t>(cap_);
-  auto at = [&](int r, int c) -> double& { return L_[static_cast<std::size_t>(r) * cap + static_cast<std::size_t>(c)]; };
+  auto at = [&](int r, int c) -> double& {
+    return L_[static_cast<std::size_t>(r) * cap + static_cast<std::size_t>(c)];
+  };
   // Column j below the diagonal, then close the gap left by row and column j.
   for (int r = j + 1; r < k; ++r) v_[r - 1] = at(r, j);
   const double alpha0 = d_[j];

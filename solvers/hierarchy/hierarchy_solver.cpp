@@ -26,7 +26,6 @@ constexpr double kMetTolerance = 1e-14;
 // Growth of the relaxations δ per retry of a failed level.
 constexpr double kRelaxationGrowth = 10.0;
 
-
 double finite_or_zero(double v) { return std::isfinite(v) ? std::abs(v) : 0.0; }
 
 }  // namespace
@@ -34,8 +33,9 @@ double finite_or_zero(double v) { return std::isfinite(v) ? std::abs(v) : 0.0; }
 HierarchySolver::HierarchySolver(const std::string& backend, const HierarchySettings& settings)
     : backend_(backend), settings_(settings) {
   if (backend == "pinv")
-    throw std::invalid_argument("hierarchy solver: backend 'pinv' has no inequality rows, which every level needs; "
-                                "valid backends are [active_set, ipopt]");
+    throw std::invalid_argument(
+        "hierarchy solver: backend 'pinv' has no inequality rows, which every level needs; "
+        "valid backends are [active_set, ipopt]");
   make(backend, settings.backend_settings);  // an unknown name or bad setting fails here, with the registry's list
   proximal_weight_ = settings.proximal_weight >= 0.0 ? settings.proximal_weight
                      : backend == "ipopt"            ? 0.0
@@ -155,7 +155,8 @@ Status HierarchySolver::solve_soft_level(const qp::Hierarchy& h, Level& level, i
   level.passes = 0;
   const int max_passes = level.rho > 0.0 ? std::max(1, settings_.max_proximal_iterations) : 1;
   // The true level problem's stationarity residual after a pass is ρ‖Δx‖∞.
-  const double dual_target = settings_.proximal_tolerance * std::max(1.0, level.rho / std::max(proximal_weight_, 1e-300));
+  const double dual_target =
+      settings_.proximal_tolerance * std::max(1.0, level.rho / std::max(proximal_weight_, 1e-300));
   // The first pass finds the active set with ρ; later ones, warm from it, use the smaller
   // ρ·kFineProximal and contract much faster. Should a fine pass fail (its H is worse
   // conditioned), the iteration goes on with ρ from the last good pass.
@@ -290,7 +291,8 @@ Status HierarchySolver::solve(const qp::Hierarchy& h, qp::HierarchySolution& s) 
   if (null_space_) {
     const auto t0 = std::chrono::steady_clock::now();
     s.null_space_path = null_space_->solve(h, s.x, timed ? &s.level_solve_us : nullptr);
-    if (timed) s.null_space_us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
+    if (timed)
+      s.null_space_us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
     if (s.null_space_path) {
       x_ = s.x;  // the next cascade's first proximal centre
       return finish(h, s, Status::kSolved, -1);
@@ -304,7 +306,9 @@ Status HierarchySolver::solve(const qp::Hierarchy& h, qp::HierarchySolution& s) 
   for (int k = 1; k <= K + 1; ++k) {
     const auto t0 = timed ? std::chrono::steady_clock::now() : std::chrono::steady_clock::time_point{};
     const Status status = solve_level(h, k, s);
-    if (timed) s.level_solve_us[k - 1] = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
+    if (timed)
+      s.level_solve_us[k - 1] =
+          std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
     if (status == Status::kIterationLimit) {
       if (failed < 0) failed = k;
       overall = Status::kIterationLimit;

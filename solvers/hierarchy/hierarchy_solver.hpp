@@ -178,15 +178,15 @@ class HierarchySolver {
   bool exact_held_equalities_ = true;
   qp::HierarchyDimensions dims_;
   bool is_setup_ = false;
-  std::vector<Level> levels_;  // K soft levels, then the final regularisation
+  std::vector<Level> levels_;                          // K soft levels, then the final regularisation
   std::unique_ptr<detail::NullSpacePath> null_space_;  // with settings_.null_space_path
-  Eigen::VectorXd slack_;      // m: s_i* of the levels solved so far
-  Eigen::VectorXd relax_;      // m: δ_i
-  Eigen::VectorXd value_;      // m: a_iᵀx at the solution of the row's level
-  Eigen::VectorXd row_scale_;  // m: max(1, |lo|, |hi|, Σ|a_ij x_j|) there
-  Eigen::VectorXd x_;          // n: the current x (previous level's, then the proximal centre)
-  Eigen::VectorXd x_start_;    // n: x_ when the current level began (for a retry)
-  Eigen::VectorXd Hx_;         // n: workspace for the objective
+  Eigen::VectorXd slack_;                              // m: s_i* of the levels solved so far
+  Eigen::VectorXd relax_;                              // m: δ_i
+  Eigen::VectorXd value_;                              // m: a_iᵀx at the solution of the row's level
+  Eigen::VectorXd row_scale_;                          // m: max(1, |lo|, |hi|, Σ|a_ij x_j|) there
+  Eigen::VectorXd x_;                                  // n: the current x (previous level's, then the proximal centre)
+  Eigen::VectorXd x_start_;                            // n: x_ when the current level began (for a retry)
+  Eigen::VectorXd Hx_;                                 // n: workspace for the objective
 };
 
 }  // namespace quatasc::solvers

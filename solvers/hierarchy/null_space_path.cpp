@@ -61,7 +61,8 @@ void NullSpacePath::setup(const qp::HierarchyDimensions& dims) {
   n_ = dims.n;
   const int K = dims.levels();
   level_rows_.assign(static_cast<std::size_t>(K + 1), {});
-  for (int i = 0; i < dims.rows(); ++i) level_rows_[static_cast<std::size_t>(dims.row_level[static_cast<std::size_t>(i)])].push_back(i);
+  for (int i = 0; i < dims.rows(); ++i)
+    level_rows_[static_cast<std::size_t>(dims.row_level[static_cast<std::size_t>(i)])].push_back(i);
   std::size_t largest = 0;
   for (const std::vector<int>& rows : level_rows_) largest = std::max(largest, rows.size());
   equalities_.reserve(largest);

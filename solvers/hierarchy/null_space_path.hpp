@@ -61,13 +61,13 @@ class NullSpacePath {
   int n_ = 0;
   std::vector<std::vector<int>> level_rows_;  // rows of level 0 … K
   std::vector<int> equalities_;               // the current level's equality rows (reserved)
-  Eigen::MatrixXd U_;   // n×n: orthonormal basis of the rows so far, in its first c_ columns
-  int c_ = 0;           // its rank
-  int c0_ = 0;          // c_ when the current level began
-  Eigen::MatrixXd L_;   // rows of the largest level × n: coefficients in the level's new directions
-  Eigen::VectorXd r_;   // rows of the largest level: b − A x
-  Eigen::MatrixXd G_;   // n×n: normal equations or ZᵀHZ, factorised in place
-  Eigen::MatrixXd HZ_;  // n×n: H Z
+  Eigen::MatrixXd U_;                         // n×n: orthonormal basis of the rows so far, in its first c_ columns
+  int c_ = 0;                                 // its rank
+  int c0_ = 0;                                // c_ when the current level began
+  Eigen::MatrixXd L_;                     // rows of the largest level × n: coefficients in the level's new directions
+  Eigen::VectorXd r_;                     // rows of the largest level: b − A x
+  Eigen::MatrixXd G_;                     // n×n: normal equations or ZᵀHZ, factorised in place
+  Eigen::MatrixXd HZ_;                    // n×n: H Z
   Eigen::VectorXd v_, coeff_, y_, grad_;  // n each
 };
 

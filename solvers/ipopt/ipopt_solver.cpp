@@ -48,9 +48,8 @@ class QpNlp final : public Ipopt::TNLP {
 
   // The non-zero patterns of the constraint Jacobian [A_eq(eq_rows); C(kept)] and of the
   // lower triangle of H (its diagonal always, so that Ipopt's pattern never loses a row).
-  static void structure(const qp::Problem& p, const std::vector<int>& eq_rows,
-                        const std::vector<int>& kept, std::vector<Index>& jac_row,
-                        std::vector<Index>& jac_col, std::vector<Index>& hes_row,
+  static void structure(const qp::Problem& p, const std::vector<int>& eq_rows, const std::vector<int>& kept,
+                        std::vector<Index>& jac_row, std::vector<Index>& jac_col, std::vector<Index>& hes_row,
                         std::vector<Index>& hes_col) {
     const int n = static_cast<int>(p.g.size());
     const int n_eq = static_cast<int>(eq_rows.size());
@@ -80,8 +79,7 @@ class QpNlp final : public Ipopt::TNLP {
     if (static_cast<std::size_t>(p.g.size()) != x_.size() || eq_rows != eq_rows_) return false;
     if (finite_inequality_rows(p) != kept_rows_) return false;
     structure(p, eq_rows_, kept_rows_, scratch_[0], scratch_[1], scratch_[2], scratch_[3]);
-    return scratch_[0] == jac_row_ && scratch_[1] == jac_col_ && scratch_[2] == hes_row_ &&
-           scratch_[3] == hes_col_;
+    return scratch_[0] == jac_row_ && scratch_[1] == jac_col_ && scratch_[2] == hes_row_ && scratch_[3] == hes_col_;
   }
 
   // Binds the NLP to p for the next solve (p must outlive it) and forgets the last result.
@@ -94,8 +92,7 @@ class QpNlp final : public Ipopt::TNLP {
   const std::vector<int>& eq_rows() const { return eq_rows_; }
   const std::vector<int>& kept_rows() const { return kept_rows_; }
 
-  bool get_nlp_info(Index& n, Index& m, Index& nnz_jac_g, Index& nnz_h_lag,
-                    IndexStyleEnum& index_style) override {
+  bool get_nlp_info(Index& n, Index& m, Index& nnz_jac_g, Index& nnz_h_lag, IndexStyleEnum& index_style) override {
     n = static_cast<Index>(p_->g.size());
     m = rows();
     nnz_jac_g = static_cast<Index>(jac_row_.size());
@@ -104,8 +101,7 @@ class QpNlp final : public Ipopt::TNLP {
     return true;
   }
 
-  bool get_bounds_info(Index n, Number* x_l, Number* x_u, Index /*m*/, Number* g_l,
-                       Number* g_u) override {
+  bool get_bounds_info(Index n, Number* x_l, Number* x_u, Index /*m*/, Number* g_l, Number* g_u) override {
     for (Index i = 0; i < n; ++i) {
       x_l[i] = to_ipopt(p_->l[i]);
       x_u[i] = to_ipopt(p_->u[i]);
@@ -119,8 +115,8 @@ class QpNlp final : public Ipopt::TNLP {
     return true;
   }
 
-  bool get_starting_point(Index n, bool init_x, Number* x, bool init_z, Number*, Number*, Index,
-                          bool init_lambda, Number*) override {
+  bool get_starting_point(Index n, bool init_x, Number* x, bool init_z, Number*, Number*, Index, bool init_lambda,
+                          Number*) override {
     if (init_z || init_lambda) return false;  // only a primal start is provided
     if (init_x)
       for (Index i = 0; i < n; ++i) x[i] = 0.0;
@@ -147,8 +143,7 @@ class QpNlp final : public Ipopt::TNLP {
     return true;
   }
 
-  bool eval_jac_g(Index, const Number*, bool, Index, Index nele, Index* i_row, Index* j_col,
-                  Number* values) override {
+  bool eval_jac_g(Index, const Number*, bool, Index, Index nele, Index* i_row, Index* j_col, Number* values) override {
     if (values == nullptr) {
       for (Index k = 0; k < nele; ++k) {
         i_row[k] = jac_row_[k];
@@ -160,8 +155,8 @@ class QpNlp final : public Ipopt::TNLP {
     return true;
   }
 
-  bool eval_h(Index, const Number*, bool, Number obj_factor, Index, const Number*, bool,
-              Index nele, Index* i_row, Index* j_col, Number* values) override {
+  bool eval_h(Index, const Number*, bool, Number obj_factor, Index, const Number*, bool, Index nele, Index* i_row,
+              Index* j_col, Number* values) override {
     if (values == nullptr) {
       for (Index k = 0; k < nele; ++k) {
         i_row[k] = hes_row_[k];
@@ -174,9 +169,9 @@ class QpNlp final : public Ipopt::TNLP {
     return true;
   }
 
-  void finalize_solution(Ipopt::SolverReturn, Index n, const Number* x, const Number* z_l,
-                         const Number* z_u, Index m, const Number*, const Number* lambda, Number,
-                         const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
+  void finalize_solution(Ipopt::SolverReturn, Index n, const Number* x, const Number* z_l, const Number* z_u, Index m,
+                         const Number*, const Number* lambda, Number, const Ipopt::IpoptData*,
+                         Ipopt::IpoptCalculatedQuantities*) override {
     finalized_ = true;
     std::copy(x, x + n, x_.begin());
     if (z_l) std::copy(z_l, z_l + n, z_l_.begin());
@@ -193,7 +188,7 @@ class QpNlp final : public Ipopt::TNLP {
     return r < n_eq ? p_->A_eq(eq_rows_[r], j) : p_->C(kept_rows_[r - n_eq], j);
   }
 
-  const qp::Problem* p_;  // the problem of the current solve (rebind())
+  const qp::Problem* p_;        // the problem of the current solve (rebind())
   std::vector<int> eq_rows_;    // independent rows of A_eq passed to Ipopt
   std::vector<int> kept_rows_;  // rows of C with a finite side
   std::vector<Index> jac_row_, jac_col_, hes_row_, hes_col_;
@@ -263,9 +258,8 @@ bool independent_equality_rows(const qp::Problem& p, std::vector<int>& kept) {
 bool sizes_match(const qp::Dimensions& setup, bool any_size, const qp::Problem& p, const qp::Solution& s) {
   const qp::Dimensions dims = p.dimensions();
   if (any_size ? !dims.fits(setup) : dims != setup) return false;
-  return s.x.size() == dims.n && s.y_eq.size() == dims.n_eq &&
-         s.z_c.size() == dims.n_ineq && s.z_b.size() == dims.n && s.active_b.size() == dims.n &&
-         s.active_c.size() == dims.n_ineq;
+  return s.x.size() == dims.n && s.y_eq.size() == dims.n_eq && s.z_c.size() == dims.n_ineq && s.z_b.size() == dims.n &&
+         s.active_b.size() == dims.n && s.active_c.size() == dims.n_ineq;
 }
 
 void clear(qp::Solution& s) {
@@ -351,9 +345,8 @@ IpoptSolver::~IpoptSolver() = default;
 
 void IpoptSolver::setup(const qp::Dimensions& dims) {
   if (dims.n < 0 || dims.n_eq < 0 || dims.n_ineq < 0)
-    throw std::invalid_argument("ipopt: setup: negative dimensions (n " + std::to_string(dims.n) +
-                                ", n_eq " + std::to_string(dims.n_eq) + ", n_ineq " +
-                                std::to_string(dims.n_ineq) + ")");
+    throw std::invalid_argument("ipopt: setup: negative dimensions (n " + std::to_string(dims.n) + ", n_eq " +
+                                std::to_string(dims.n_eq) + ", n_ineq " + std::to_string(dims.n_ineq) + ")");
   auto impl = std::make_unique<Impl>();
   impl->app = IpoptApplicationFactory();
   auto opts = impl->app->Options();
@@ -397,8 +390,7 @@ bool IpoptSolver::setup_capacity(const qp::Dimensions& capacity) {
   return true;
 }
 
-qp::Status IpoptSolver::solve(const qp::Problem& p, const qp::Solution* /*warm_start*/,
-                              qp::Solution& s) noexcept {
+qp::Status IpoptSolver::solve(const qp::Problem& p, const qp::Solution* /*warm_start*/, qp::Solution& s) noexcept {
   if (!impl_ || !sizes_match(dims_, any_size_, p, s)) {
     // Misuse (before setup, other sizes): a status, since solve() must not throw.
     s.info.status = qp::Status::kInvalidInput;
@@ -459,8 +451,7 @@ const std::vector<qp::SettingSpec>& IpoptSolver::setting_specs() {
       {"bound_relax_factor", "[bound_relax_factor] relative; 0 keeps bounds exact", SettingType::kReal,
        d.bound_relax_factor, 0.0, qp::kInf},
       positive("mu_min", "[mu_min] lower bound of the barrier parameter", d.mu_min),
-      {"print_level", "[print_level] 0 = silent", SettingType::kInteger, static_cast<double>(d.print_level), 0.0,
-       12.0},
+      {"print_level", "[print_level] 0 = silent", SettingType::kInteger, static_cast<double>(d.print_level), 0.0, 12.0},
       {"reuse_structure", "re-optimize a problem of the previous one's structure", SettingType::kBool,
        d.reuse_structure ? 1.0 : 0.0},
   };

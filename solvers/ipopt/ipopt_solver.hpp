@@ -59,11 +59,11 @@ struct IpoptSettings {
   /// [compl_inf_tol] absolute. Tight on purpose: at a constraint active with zero multiplier
   /// both the multiplier and the slack are ~√(this), and so is the error of x.
   double complementarity_tolerance = 1e-14;
-  double acceptable_tolerance = 1e-8;   ///< [acceptable_tol] and the acceptable absolute tolerances
-  int max_iterations = 1000;            ///< [max_iter]
+  double acceptable_tolerance = 1e-8;  ///< [acceptable_tol] and the acceptable absolute tolerances
+  int max_iterations = 1000;           ///< [max_iter]
   /// Relative KKT tolerance that turns Ipopt's "acceptable" and "tiny step" ends into kSolved.
   double verify_tolerance = 1e-8;
-  double max_cpu_time = 1e6;            ///< [max_cpu_time] seconds
+  double max_cpu_time = 1e6;  ///< [max_cpu_time] seconds
   /// [bound_relax_factor]: Ipopt relaxes bounds by this relative amount internally; 0 keeps
   /// them exact (primal residuals at round-off level).
   double bound_relax_factor = 0.0;

@@ -23,9 +23,8 @@ bool PinvSolver::setup_capacity(const qp::Dimensions& capacity) {
 
 void PinvSolver::size_workspace(const qp::Dimensions& dims) {
   if (dims.n < 0 || dims.n_eq < 0 || dims.n_ineq < 0)
-    throw std::invalid_argument("pinv: setup: negative dimensions (n " + std::to_string(dims.n) +
-                                ", n_eq " + std::to_string(dims.n_eq) + ", n_ineq " +
-                                std::to_string(dims.n_ineq) + ")");
+    throw std::invalid_argument("pinv: setup: negative dimensions (n " + std::to_string(dims.n) + ", n_eq " +
+                                std::to_string(dims.n_eq) + ", n_ineq " + std::to_string(dims.n_ineq) + ")");
   if (!(settings_.damping >= 0.0) || !std::isfinite(settings_.damping))
     throw std::invalid_argument("pinv: settings: damping must be finite and >= 0, got " +
                                 std::to_string(settings_.damping));
@@ -256,8 +255,7 @@ void PinvSolver::write_objective_and_dual(const qp::Problem& p, qp::Solution& s)
   s.info.dual_residual = dims_.n > 0 ? r_.cwiseAbs().maxCoeff() : 0.0;
 }
 
-qp::Status PinvSolver::solve(const qp::Problem& p, const qp::Solution* /*warm_start*/,
-                             qp::Solution& s) noexcept {
+qp::Status PinvSolver::solve(const qp::Problem& p, const qp::Solution* /*warm_start*/, qp::Solution& s) noexcept {
   clamped_ = damped_ = false;
   rank_ = 0;
   if (is_setup_ && any_size_) {
@@ -299,8 +297,7 @@ qp::Status PinvSolver::solve(const qp::Problem& p, const qp::Solution* /*warm_st
     scale = std::max({scale, std::abs(p.b_eq[i]), At_.col(i).cwiseAbs().sum() * x_max});
   if (!s.x.allFinite() || !s.y_eq.allFinite() || !std::isfinite(eq_residual))
     return finish(qp::Status::kNumericalError);
-  if (!damped_ && !(eq_residual <= settings_.feasibility_tolerance * scale))
-    return finish(qp::Status::kInfeasible);
+  if (!damped_ && !(eq_residual <= settings_.feasibility_tolerance * scale)) return finish(qp::Status::kInfeasible);
 
   if (settings_.clamp && clamp_to_bounds(p, s)) {
     clamped_ = true;
@@ -327,8 +324,8 @@ const std::vector<qp::SettingSpec>& PinvSolver::setting_specs() {
        d.singular_threshold, 0.0, 1.0, true},
       {"clamp", "saturate x to finite variable bounds instead of answering unsupported", SettingType::kBool,
        d.clamp ? 1.0 : 0.0},
-      {"feasibility_tolerance", "relative equality violation that makes dependent rows infeasible",
-       SettingType::kReal, d.feasibility_tolerance, 0.0, qp::kInf, true},
+      {"feasibility_tolerance", "relative equality violation that makes dependent rows infeasible", SettingType::kReal,
+       d.feasibility_tolerance, 0.0, qp::kInf, true},
   };
   return specs;
 }

@@ -143,11 +143,12 @@ class PinvSolver final : public qp::Solver {
   MatrixMap HinvAt_{nullptr, 0, 0};  ///< H⁻¹Aᵀ, n×m
   MatrixMap S_{nullptr, 0, 0};       ///< A H⁻¹ Aᵀ, m×m
   MatrixMap L_s_{nullptr, 0, 0};     ///< pivoted LDLᵀ of S: unit lower L below the diagonal, D on it
-  Eigen::Map<Eigen::VectorXi, Eigen::AlignedMax> perm_{nullptr, 0};  ///< row i of the factorization is row perm_[i] of S
-  VectorMap w_{nullptr, 0};          ///< m
-  VectorMap t_{nullptr, 0};          ///< m, permuted right-hand side
-  VectorMap hg_{nullptr, 0};         ///< n, H⁻¹g
-  VectorMap r_{nullptr, 0};          ///< n, residual buffer
+  Eigen::Map<Eigen::VectorXi, Eigen::AlignedMax> perm_{nullptr,
+                                                       0};  ///< row i of the factorization is row perm_[i] of S
+  VectorMap w_{nullptr, 0};                                 ///< m
+  VectorMap t_{nullptr, 0};                                 ///< m, permuted right-hand side
+  VectorMap hg_{nullptr, 0};                                ///< n, H⁻¹g
+  VectorMap r_{nullptr, 0};                                 ///< n, residual buffer
 };
 
 }  // namespace quatasc::solvers

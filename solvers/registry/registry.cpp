@@ -25,13 +25,15 @@ Backend built_in(std::string name, std::string description) {
 void check_entry(const Backend& b) {
   const std::string who = "register solver: '" + b.name + "'";
   if (!b.make && !b.configure) throw std::invalid_argument(who + " has no factory");
-  if (!b.settings.empty() && !b.configure) throw std::invalid_argument(who + " declares settings but no configure factory");
+  if (!b.settings.empty() && !b.configure)
+    throw std::invalid_argument(who + " declares settings but no configure factory");
   for (std::size_t i = 0; i < b.settings.size(); ++i) {
     const qp::SettingSpec& s = b.settings[i];
     if (!Registry<Backend>::valid_name(s.name))
       throw std::invalid_argument(who + ": setting name '" + s.name + "' is not [a-z0-9_]+");
     for (std::size_t j = 0; j < i; ++j)
-      if (b.settings[j].name == s.name) throw std::invalid_argument(who + ": setting '" + s.name + "' is declared twice");
+      if (b.settings[j].name == s.name)
+        throw std::invalid_argument(who + ": setting '" + s.name + "' is declared twice");
     if (!s.accepts(s.default_value))
       throw std::invalid_argument(who + ": setting " + s.name + " has default " + qp::format_setting(s.default_value) +
                                   ", outside its range (" + s.range_text() + ")");
@@ -42,9 +44,9 @@ void check_entry(const Backend& b) {
 Registry<Backend>& table() {
   static Registry<Backend> t("solver", {
     built_in<PinvSolver>("pinv", "weighted pseudoinverse of eq. (12) (the paper's baseline; equalities only)"),
-    built_in<ActiveSetSolver>("active_set", "dense dual active-set QP (real-time: allocation-free, warm-started)"),
+        built_in<ActiveSetSolver>("active_set", "dense dual active-set QP (real-time: allocation-free, warm-started)"),
 #if QUATASC_WITH_IPOPT
-    built_in<IpoptSolver>("ipopt", "Ipopt interior point (the reference; not real-time)"),
+        built_in<IpoptSolver>("ipopt", "Ipopt interior point (the reference; not real-time)"),
 #endif
   });
   static const bool checked = [] {

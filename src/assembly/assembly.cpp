@@ -63,8 +63,8 @@ sim::Uncertainty make_uncertainty(const RunOptions& o, const sim::SceneConfig& s
   if (!(std::isfinite(o.uncertainty_scale) && o.uncertainty_scale >= 0.0))
     throw std::invalid_argument("uncertainty_scale: expected a finite value >= 0, got " +
                                 std::to_string(o.uncertainty_scale));
-  sim::Uncertainty u = o.draw_uncertainty ? sim::draw_uncertainty(scene, o.seed, o.uncertainty_scale)
-                                          : sim::no_uncertainty(o.seed);
+  sim::Uncertainty u =
+      o.draw_uncertainty ? sim::draw_uncertainty(scene, o.seed, o.uncertainty_scale) : sim::no_uncertainty(o.seed);
   if (o.case_offset) u.case_offset = {(*o.case_offset)[0], (*o.case_offset)[1], (*o.case_offset)[2]};
   if (o.case_tilt) u.case_tilt = {(*o.case_tilt)[0], (*o.case_tilt)[1]};
   return u;
@@ -79,9 +79,9 @@ void check_frames(const TaskSpec& spec, const task::Task& task, const sim::Scene
   chain::ChainData data(task.chain());
   chain::update_kinematics(task.chain(), data);
   if (!close(data.X_W_f1, sim::nominal_hole_pose(scene)))
-    throw TaskFileError(spec.source_file, spec.o1_line,
-                        "frames: f1 (o1 and chain o1_f1) is not the scene's nominal hole frame (scene " +
-                            scene.source_file + ")");
+    throw TaskFileError(
+        spec.source_file, spec.o1_line,
+        "frames: f1 (o1 and chain o1_f1) is not the scene's nominal hole frame (scene " + scene.source_file + ")");
   if (!close(task.X_flange_o2(), scene.sensor.X_F_S))
     throw TaskFileError(spec.source_file, spec.o2_line,
                         "frames: o2 in the flange is not the scene's sensor frame (scene " + scene.source_file + ")");
@@ -240,17 +240,19 @@ void Assembly::configure_controller() {
   factory();  // an unknown name or a bad setting throws here, at configuration
   controller::WeightingMatrix weighting = make_weighting(spec_, options_.weighting, model_);
   weighting_name_ = weighting.name();
-  task::Task task =
-      compile_task(spec_, compile_chain(spec_, representation_), model_.dof(), scene_config_.X_W_B, scene_config_.sensor.X_F_S);
+  task::Task task = compile_task(spec_, compile_chain(spec_, representation_), model_.dof(), scene_config_.X_W_B,
+                                 scene_config_.sensor.X_F_S);
   check_frames(spec_, task, scene_config_);
   controller::ControllerSettings settings_of_task = controller_settings(spec_, solver_name_);
   if (settings_of_task.make_hierarchy && !settings.empty())
-    throw std::invalid_argument("solver settings apply to the single QP; this task's priorities or redundancy "
-                                "criteria run the hierarchy's cascade, which takes the backend's defaults");
+    throw std::invalid_argument(
+        "solver settings apply to the single QP; this task's priorities or redundancy "
+        "criteria run the hierarchy's cascade, which takes the backend's defaults");
   if (settings_of_task.make_hierarchy && injector_.has_solver_faults())
-    throw std::invalid_argument("injected solver faults (infeasible, iteration_limit, numerical_error) act on the "
-                                "single QP; this task's priorities or redundancy criteria run the hierarchy's "
-                                "cascade, which they cannot reach");
+    throw std::invalid_argument(
+        "injected solver faults (infeasible, iteration_limit, numerical_error) act on the "
+        "single QP; this task's priorities or redundancy criteria run the hierarchy's "
+        "cascade, which they cannot reach");
   controller_ = std::make_unique<controller::Controller>(model_, std::move(task), std::move(weighting), factory,
                                                          settings_of_task);
   orientation_element_ = find_orientation_element(controller_->task());

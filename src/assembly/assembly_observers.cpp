@@ -41,8 +41,7 @@ void SummaryMetrics::commanded(const Assembly& assembly, const StepRecord& r) no
   }
   M_qdot_.noalias() = *M * qdot_meas;  // into storage: the product's temporary would allocate
   const double kinetic = 0.5 * qdot_meas.dot(M_qdot_);
-  const Eigen::Vector3d omega_W =
-      assembly.scene_config().X_W_B.linear() * (kinematics.J.bottomRows<3>() * qdot_meas);
+  const Eigen::Vector3d omega_W = assembly.scene_config().X_W_B.linear() * (kinematics.J.bottomRows<3>() * qdot_meas);
   omega_redundant_ = assembly.task_data().chain.X_W_f2.linear().col(2).dot(omega_W);
   metrics_.add_sample(assembly.period(), r.state, *r.q, *r.qdot_command, kinetic, r.guards->force.norm(),
                       omega_redundant_, r.step_time_us, r.control->solve_time_us, r.control->qp_status);

@@ -11,10 +11,14 @@ namespace quatasc::assembly {
 
 namespace {
 
-constexpr FaultKind kAllKinds[] = {FaultKind::kNanWrench,         FaultKind::kInfWrench,
-                                   FaultKind::kStale,             FaultKind::kSpike,
-                                   FaultKind::kBiasDrift,         FaultKind::kSolverInfeasible,
-                                   FaultKind::kSolverIterationLimit, FaultKind::kSolverNumericalError};
+constexpr FaultKind kAllKinds[] = {FaultKind::kNanWrench,
+                                   FaultKind::kInfWrench,
+                                   FaultKind::kStale,
+                                   FaultKind::kSpike,
+                                   FaultKind::kBiasDrift,
+                                   FaultKind::kSolverInfeasible,
+                                   FaultKind::kSolverIterationLimit,
+                                   FaultKind::kSolverNumericalError};
 
 std::string kind_list() {
   std::string s = "[";
@@ -68,8 +72,7 @@ double parse_number(const std::string& text, const std::string& field, const std
     used = 0;
   }
   if (used == 0 || used != value.size() || !std::isfinite(v))
-    throw std::invalid_argument("--inject-fault '" + text + "': " + field + " '" + value +
-                                "' is not a finite number");
+    throw std::invalid_argument("--inject-fault '" + text + "': " + field + " '" + value + "' is not a finite number");
   return v;
 }
 
@@ -153,7 +156,8 @@ FaultInjector::FaultInjector(std::vector<FaultSpec> faults, double sample_period
   for (std::size_t i = 0; i < faults_.size(); ++i) {
     const FaultSpec& f = faults_[i];
     const std::string where = "fault injection: fault " + std::to_string(i) + " (" + to_string(f.kind) + "): ";
-    if (!(f.start >= 0.0) || !std::isfinite(f.start)) throw std::invalid_argument(where + "start must be finite and ≥ 0");
+    if (!(f.start >= 0.0) || !std::isfinite(f.start))
+      throw std::invalid_argument(where + "start must be finite and ≥ 0");
     if (f.samples < 0) throw std::invalid_argument(where + "samples must be ≥ 0");
     if (f.every < 0) throw std::invalid_argument(where + "every must be ≥ 0");
     if (f.every > 0 && (f.samples == 0 || f.samples > f.every))

@@ -15,8 +15,7 @@ void run_gnuplot(const std::string& script_path) {
   char buffer[512];
   while (std::fgets(buffer, sizeof buffer, pipe) != nullptr) output += buffer;
   const int status = pclose(pipe);
-  if (status != 0)
-    throw std::runtime_error("gnuplot failed on " + script_path + " (is gnuplot installed?): " + output);
+  if (status != 0) throw std::runtime_error("gnuplot failed on " + script_path + " (is gnuplot installed?): " + output);
 }
 
 void plot_run(const std::string& dir) {
@@ -31,9 +30,13 @@ void plot_run(const std::string& dir) {
          "set grid\n"
          "set key outside right top\n"
          "set xlabel 't [s]'\n"
-         "log = '" << dir << "/log.csv'\n"
+         "log = '"
+      << dir
+      << "/log.csv'\n"
          "\n"
-         "set output '" << dir << "/fig5_forces.png'\n"
+         "set output '"
+      << dir
+      << "/fig5_forces.png'\n"
          "set multiplot layout 2,1 title 'Forces in the task frame f1 and assembly state (cf. Fig. 5)'\n"
          "set ylabel 'force [N]'\n"
          "plot log using 't':'Fx' with lines lw 1.5 title 'F_x', \\\n"
@@ -47,14 +50,18 @@ void plot_run(const std::string& dir) {
          "set autoscale y\n"
          "set ytics autofreq\n"
          "\n"
-         "set output '" << dir << "/fig6_euler.png'\n"
+         "set output '"
+      << dir
+      << "/fig6_euler.png'\n"
          "set title 'ZYZ read-out of the feature quaternion Q (cf. Fig. 6)'\n"
          "set ylabel 'angle [deg]'\n"
          "plot log using 't':'phi_deg' with lines lw 1.5 title 'phi', \\\n"
          "     '' using 't':'theta_deg' with lines lw 1.5 title 'theta', \\\n"
          "     '' using 't':'psi_deg' with lines lw 1.5 title 'psi'\n"
          "\n"
-         "set output '" << dir << "/fig7_redundant.png'\n"
+         "set output '"
+      << dir
+      << "/fig7_redundant.png'\n"
          "set title 'Angular velocity about the button axis, the redundant direction (cf. Fig. 7)'\n"
          "set ylabel 'omega_z [rad/s]'\n"
          "plot log using 't':'omega_redundant' with lines lw 1.5 title 'omega about button axis'\n"

@@ -8,7 +8,8 @@
 namespace quatasc::assembly {
 
 RunLog::RunLog(std::vector<std::string> columns, int max_rows)
-    : columns_(std::move(columns)), data_(Eigen::MatrixXd::Zero(max_rows, static_cast<Eigen::Index>(columns_.size()))) {}
+    : columns_(std::move(columns)),
+      data_(Eigen::MatrixXd::Zero(max_rows, static_cast<Eigen::Index>(columns_.size()))) {}
 
 bool RunLog::begin_row() {
   if (rows_ >= data_.rows()) return false;

@@ -194,7 +194,8 @@ std::string to_json(const RunSummary& s) {
   for (std::size_t i = 0; i < s.states.size(); ++i) o << (i ? ", " : "") << json_quote(s.states[i]);
   o << "],\n  \"time_in_state_s\": [";
   for (std::size_t i = 0; i < s.time_in_state_s.size(); ++i)
-    o << (i ? ", " : "") << "{\"state\": " << json_quote(s.states[i]) << ", \"s\": " << number(s.time_in_state_s[i]) << "}";
+    o << (i ? ", " : "") << "{\"state\": " << json_quote(s.states[i]) << ", \"s\": " << number(s.time_in_state_s[i])
+      << "}";
   o << "],\n";
   o << "  \"cycle_time_s\": " << number(s.cycle_time_s) << ",\n";
   o << "  \"peak_force_N\": " << number(s.peak_force_N) << ",\n";
@@ -233,9 +234,9 @@ std::string to_json(const RunSummary& s) {
   o << "  \"injected_solver_samples\": " << s.injected_solver_samples << (s.link.present ? ",\n" : "\n");
   if (s.link.present) {
     const RunSummary::Link& l = s.link;
-    o << "  \"link\": {\"received\": " << l.received << ", \"skipped\": " << l.skipped << ", \"lost\": " << l.lost << ", \"late\": " << l.late
-      << ", \"out_of_order\": " << l.out_of_order << ", \"rejected\": " << l.rejected << ", \"answers\": " << l.answers
-      << ", \"holds\": " << l.holds << ", \"deadline_misses\": " << l.deadline_misses
+    o << "  \"link\": {\"received\": " << l.received << ", \"skipped\": " << l.skipped << ", \"lost\": " << l.lost
+      << ", \"late\": " << l.late << ", \"out_of_order\": " << l.out_of_order << ", \"rejected\": " << l.rejected
+      << ", \"answers\": " << l.answers << ", \"holds\": " << l.holds << ", \"deadline_misses\": " << l.deadline_misses
       << ", \"loop_latency_ms\": {\"median\": " << number(l.loop_latency_median_ms)
       << ", \"p99\": " << number(l.loop_latency_p99_ms) << ", \"worst\": " << number(l.loop_latency_worst_ms)
       << "}, \"sensor\": {\"received\": " << l.sensor_received << ", \"lost\": " << l.sensor_lost

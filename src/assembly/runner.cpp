@@ -52,8 +52,7 @@ RunSummary run_on_plant(const RunOptions& o, Plant* external) {
   assembly.add_observer(metrics);
   assembly.add_observer(log);
   if (o.on_sample) assembly.add_observer(callback);
-  while (assembly.step() == StepOutcome::kRunning) {
-  }
+  while (assembly.step() == StepOutcome::kRunning) {}
   const RunSummary summary = assembly.finish();
   write_outputs(o, assembly, log, summary);
   return summary;

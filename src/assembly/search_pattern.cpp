@@ -8,8 +8,8 @@
 namespace quatasc::assembly {
 
 SpiralPath::SpiralPath(double pitch, double max_radius, double speed) {
-  if (!(std::isfinite(pitch) && pitch > 0.0 && std::isfinite(max_radius) && max_radius > 0.0 &&
-        std::isfinite(speed) && speed > 0.0))
+  if (!(std::isfinite(pitch) && pitch > 0.0 && std::isfinite(max_radius) && max_radius > 0.0 && std::isfinite(speed) &&
+        speed > 0.0))
     throw std::invalid_argument("spiral search: pitch, max_radius and speed must be positive and finite");
   b_ = pitch / (2.0 * kPi);
   max_radius_ = max_radius;

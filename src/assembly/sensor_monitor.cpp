@@ -34,8 +34,8 @@ SensorMonitor::SensorMonitor(const SensorMonitorSettings& settings, double force
     if (s < 0) {
       std::string valid;
       for (int i = 0; i + 1 < machine.state_count(); ++i) valid += (i ? ", " : "") + machine.state_name(i);
-      throw std::invalid_argument("sensor monitor: free-space state '" + name + "' is not a state of the task; states are [" +
-                                  valid + "]");
+      throw std::invalid_argument("sensor monitor: free-space state '" + name +
+                                  "' is not a state of the task; states are [" + valid + "]");
     }
     free_space_[static_cast<std::size_t>(s)] = 1;
   }
@@ -53,7 +53,8 @@ SensorFault SensorMonitor::fail(SensorFault fault, int k, double t, int state, d
   last_.bound = bound;
   last_.force = force;
   last_.torque = torque;
-  last_.stop_reason = std::isfinite(force) && force > force_limit_ ? StopReason::kForceLimit : StopReason::kInvalidMeasurement;
+  last_.stop_reason =
+      std::isfinite(force) && force > force_limit_ ? StopReason::kForceLimit : StopReason::kInvalidMeasurement;
   if (first_.fault == SensorFault::kNone) first_ = last_;
   return fault;
 }
@@ -82,11 +83,14 @@ SensorFault SensorMonitor::check(const task::WrenchReading& reading, int k, doub
   if (compare) {
     const double dF = (w.head<3>() - previous.head<3>()).norm();
     const double dT = (w.tail<3>() - previous.tail<3>()).norm();
-    if (dF > settings_.spike_force) return fail(SensorFault::kSpike, k, t, state, dF, settings_.spike_force, force, false);
-    if (dT > settings_.spike_torque) return fail(SensorFault::kSpike, k, t, state, dT, settings_.spike_torque, force, true);
+    if (dF > settings_.spike_force)
+      return fail(SensorFault::kSpike, k, t, state, dF, settings_.spike_force, force, false);
+    if (dT > settings_.spike_torque)
+      return fail(SensorFault::kSpike, k, t, state, dT, settings_.spike_torque, force, true);
   }
 
-  if (state >= 0 && static_cast<std::size_t>(state) < free_space_.size() && free_space_[static_cast<std::size_t>(state)]) {
+  if (state >= 0 && static_cast<std::size_t>(state) < free_space_.size() &&
+      free_space_[static_cast<std::size_t>(state)]) {
     // A new free-space stay starts from the expectation, zero force.
     if (state != lp_state_) {
       lp_force_.setZero();
@@ -122,7 +126,8 @@ std::string SensorMonitor::describe(const SensorFaultRecord& r, const StateMachi
   }
   char when[48];
   std::snprintf(when, sizeof when, " at t = %.3f s (sample %d)", r.time, r.sample);
-  const std::string state = r.state >= 0 ? " in state '" + machine.state_name(r.state) + "'" : std::string(" before the first state");
+  const std::string state =
+      r.state >= 0 ? " in state '" + machine.state_name(r.state) + "'" : std::string(" before the first state");
   return std::string("sensor fault: ") + to_string(r.fault) + detail + state + when;
 }
 

@@ -124,7 +124,9 @@ StateMachine::StateMachine(const TaskSpec& spec, std::size_t max_visits) {
         case OutputMode::kForce: c.force_gain = m.gain.value_or(o.force_gain.value_or(0.0)); break;
         case OutputMode::kTorque: c.force_gain = m.gain.value_or(o.torque_gain.value_or(0.0)); break;
         case OutputMode::kVelocity: break;
-        case OutputMode::kFree: c.limit_compliance = m.limit ? m.gain.value_or(0.0) : 0.0; break;  // the band's compliance
+        case OutputMode::kFree:
+          c.limit_compliance = m.limit ? m.gain.value_or(0.0) : 0.0;
+          break;  // the band's compliance
       }
       hold_[i * n_out + static_cast<std::size_t>(k)] = m.hold;
     }
@@ -274,8 +276,10 @@ void StateMachine::enter(int state, const Measurements& m, double time) noexcept
   const std::size_t first = static_cast<std::size_t>(s.first_command);
   for (int k = 0; k < output_count_; ++k) {
     OutputCommand c = state_commands_[first + static_cast<std::size_t>(k)];
-    if (s.terminal != Terminal::kNone) c = OutputCommand::zero_velocity();
-    else if (hold_[first + static_cast<std::size_t>(k)]) c.reference() = m.outputs[k];
+    if (s.terminal != Terminal::kNone)
+      c = OutputCommand::zero_velocity();
+    else if (hold_[first + static_cast<std::size_t>(k)])
+      c.reference() = m.outputs[k];
     commands_[static_cast<std::size_t>(k)] = c;
   }
   // The orientation axes this state controls: angular-velocity outputs in position mode.
@@ -289,8 +293,7 @@ void StateMachine::enter(int state, const Measurements& m, double time) noexcept
       if (axis >= 0 && commands_[static_cast<std::size_t>(k)].mode == OutputMode::kPosition)
         controlled[static_cast<std::size_t>(axis)] = true;
     }
-    if (controlled[0] + controlled[1] + controlled[2] == 2)
-      free_axis_ = !controlled[0] ? 0 : (!controlled[1] ? 1 : 2);
+    if (controlled[0] + controlled[1] + controlled[2] == 2) free_axis_ = !controlled[0] ? 0 : (!controlled[1] ? 1 : 2);
   }
   has_orientation_ = s.has_orientation;
   orientation_ = s.orientation_hold ? m.orientation.normalized() : s.orientation;

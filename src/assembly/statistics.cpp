@@ -95,7 +95,8 @@ std::int64_t order_key(double x) {
   return bits < 0 ? -magnitude : magnitude;
 }
 double from_order_key(std::int64_t key) {
-  std::uint64_t bits = key < 0 ? (static_cast<std::uint64_t>(-key) | (std::uint64_t{1} << 63)) : static_cast<std::uint64_t>(key);
+  std::uint64_t bits =
+      key < 0 ? (static_cast<std::uint64_t>(-key) | (std::uint64_t{1} << 63)) : static_cast<std::uint64_t>(key);
   double x = 0.0;
   std::memcpy(&x, &bits, sizeof x);
   return x;
@@ -241,10 +242,10 @@ namespace {
 
 // Newcombe's method 10 for p1 − p2 from the two Wilson intervals and a correlation phi.
 Interval newcombe(double p1, Interval w1, double p2, Interval w2, double phi) {
-  const double delta = std::sqrt(std::max(0.0, (p1 - w1.lo) * (p1 - w1.lo) - 2.0 * phi * (p1 - w1.lo) * (w2.hi - p2) +
-                                                   (w2.hi - p2) * (w2.hi - p2)));
-  const double epsilon = std::sqrt(std::max(0.0, (w1.hi - p1) * (w1.hi - p1) - 2.0 * phi * (w1.hi - p1) * (p2 - w2.lo) +
-                                                     (p2 - w2.lo) * (p2 - w2.lo)));
+  const double delta = std::sqrt(std::max(
+      0.0, (p1 - w1.lo) * (p1 - w1.lo) - 2.0 * phi * (p1 - w1.lo) * (w2.hi - p2) + (w2.hi - p2) * (w2.hi - p2)));
+  const double epsilon = std::sqrt(std::max(
+      0.0, (w1.hi - p1) * (w1.hi - p1) - 2.0 * phi * (w1.hi - p1) * (p2 - w2.lo) + (p2 - w2.lo) * (p2 - w2.lo)));
   const double diff = p1 - p2;
   return {std::max(-1.0, diff - delta), std::min(1.0, diff + epsilon)};
 }

@@ -25,8 +25,9 @@ const Registry<RepresentationEntry>& representation_table() {
     for (const geometry::EulerSequence sequence : geometry::kAllEulerSequences) {
       std::string name = geometry::to_string(sequence);
       for (char& c : name) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-      t.push_back({name, "three rotation coordinates of the " + std::string(geometry::to_string(sequence)) +
-                             " Euler sequence (singular where its middle angle aligns the outer axes)",
+      t.push_back({name,
+                   "three rotation coordinates of the " + std::string(geometry::to_string(sequence)) +
+                       " Euler sequence (singular where its middle angle aligns the outer axes)",
                    name == "zyz" || name == "xyz"});
     }
     return Registry<RepresentationEntry>("orientation representation", std::move(t));
@@ -103,15 +104,9 @@ void add_primitive(const TaskSpec& spec, const PrimitiveSpec& p, int index, cons
                    chain::ChainBuilder& b) {
   try {
     switch (p.kind) {
-      case PrimitiveKind::kFixed:
-        b.fixed("fixed_" + std::to_string(index), p.pose.isometry());
-        break;
-      case PrimitiveKind::kTranslation:
-        b.translation(p.name, p.axis);
-        break;
-      case PrimitiveKind::kRotation:
-        b.rotation(p.name, p.axis);
-        break;
+      case PrimitiveKind::kFixed: b.fixed("fixed_" + std::to_string(index), p.pose.isometry()); break;
+      case PrimitiveKind::kTranslation: b.translation(p.name, p.axis); break;
+      case PrimitiveKind::kRotation: b.rotation(p.name, p.axis); break;
       case PrimitiveKind::kQuaternion:
       case PrimitiveKind::kEuler: {
         // The one orientation element: declared as a quaternion or an Euler triple, it runs
@@ -196,8 +191,10 @@ task::Task compile_task(const TaskSpec& spec, chain::FeatureChain chain, int num
           if (orientation == nullptr)
             throw std::invalid_argument("output '" + o.name + "' needs a quaternion or Euler element in the chain");
           const std::string& coordinate = euler_coordinate[static_cast<std::size_t>(&o - spec.outputs.data())];
-          if (!coordinate.empty()) b.feature_output(o.name, coordinate);
-          else b.angular_velocity_output(o.name, orientation->name, o.component);
+          if (!coordinate.empty())
+            b.feature_output(o.name, coordinate);
+          else
+            b.angular_velocity_output(o.name, orientation->name, o.component);
           break;
         }
       }

@@ -37,8 +37,9 @@ int line_at(const std::string& text, std::size_t offset) {
 // precise message beats whatever the parser would make of it.
 void check_text(const std::string& text, const std::string& source) {
   if (text.size() > kMaxTaskFileBytes)
-    throw TaskFileError(source, 0, "the file has " + std::to_string(text.size()) + " bytes; a task file has at most " +
-                                       std::to_string(kMaxTaskFileBytes));
+    throw TaskFileError(source, 0,
+                        "the file has " + std::to_string(text.size()) + " bytes; a task file has at most " +
+                            std::to_string(kMaxTaskFileBytes));
   if (const std::size_t nul = text.find('\0'); nul != std::string::npos)
     throw TaskFileError(source, line_at(text, nul), "not a text file (NUL byte at offset " + std::to_string(nul) + ")");
   const auto* s = reinterpret_cast<const unsigned char*>(text.data());
@@ -46,18 +47,22 @@ void check_text(const std::string& text, const std::string& source) {
   for (std::size_t i = 0; i < n;) {
     const unsigned char c = s[i];
     int extra = 0;
-    if (c < 0x80) extra = 0;
-    else if ((c & 0xE0) == 0xC0 && c >= 0xC2) extra = 1;
-    else if ((c & 0xF0) == 0xE0) extra = 2;
-    else if ((c & 0xF8) == 0xF0 && c <= 0xF4) extra = 3;
-    else extra = -1;
+    if (c < 0x80)
+      extra = 0;
+    else if ((c & 0xE0) == 0xC0 && c >= 0xC2)
+      extra = 1;
+    else if ((c & 0xF0) == 0xE0)
+      extra = 2;
+    else if ((c & 0xF8) == 0xF0 && c <= 0xF4)
+      extra = 3;
+    else
+      extra = -1;
     bool ok = extra >= 0;
     for (int k = 1; ok && k <= extra; ++k) ok = i + k < n && (s[i + k] & 0xC0) == 0x80;
     if (!ok)
       throw TaskFileError(source, line_at(text, i),
-                          "not a UTF-8 text file (invalid byte 0x" +
-                              std::string(1, "0123456789abcdef"[c >> 4]) + std::string(1, "0123456789abcdef"[c & 15]) +
-                              " at offset " + std::to_string(i) + ")");
+                          "not a UTF-8 text file (invalid byte 0x" + std::string(1, "0123456789abcdef"[c >> 4]) +
+                              std::string(1, "0123456789abcdef"[c & 15]) + " at offset " + std::to_string(i) + ")");
     i += 1 + static_cast<std::size_t>(extra);
   }
 }
@@ -234,7 +239,8 @@ void parse_robot(const Reader& r, const YAML::Node& node, const std::string& bas
   // Optional start configuration of the robot; its size is checked against the robot by the runner.
   const YAML::Node* rad = m.find("initial_q");
   const YAML::Node* deg = m.find("initial_q_deg");
-  if (rad && deg) r.fail(m.key_line("initial_q_deg"), "robot: give either 'initial_q' [rad] or 'initial_q_deg', not both");
+  if (rad && deg)
+    r.fail(m.key_line("initial_q_deg"), "robot: give either 'initial_q' [rad] or 'initial_q_deg', not both");
   if (const YAML::Node* v = rad ? rad : deg) {
     const int line = Reader::line_of(*v);
     const std::string key = rad ? "robot.initial_q" : "robot.initial_q_deg";
@@ -260,8 +266,8 @@ void check_file(const TaskSpec& spec, const std::string& path, int line, const s
 
 }  // namespace
 
-TaskSpec parse_task(const std::string& text, const std::string& source_name,
-                    const std::string& base_directory, const LoadOptions& options) {
+TaskSpec parse_task(const std::string& text, const std::string& source_name, const std::string& base_directory,
+                    const LoadOptions& options) {
   check_text(text, source_name);
   YAML::Node root;
   try {
@@ -276,8 +282,8 @@ TaskSpec parse_task(const std::string& text, const std::string& source_name,
                         "outputs and states");
   const Reader r(source_name);
   if (!root.IsMap())
-    r.fail(Reader::line_of(root), "task: expected a map of sections (robot, scene, ...) at the top level, got " +
-                                      Reader::describe(root));
+    r.fail(Reader::line_of(root),
+           "task: expected a map of sections (robot, scene, ...) at the top level, got " + Reader::describe(root));
   TaskSpec spec;
   spec.source_file = source_name;
   try {

@@ -90,8 +90,7 @@ MapView Reader::map(const YAML::Node& node, const std::string& context,
 }
 
 // Key by key, in file order, as a reader would meet them: the first bad key is named.
-MapView Reader::map(const YAML::Node& node, const std::string& context,
-                    const std::vector<std::string>& allowed) const {
+MapView Reader::map(const YAML::Node& node, const std::string& context, const std::vector<std::string>& allowed) const {
   return MapView(style_, node, context, allowed.empty() ? nullptr : &allowed);
 }
 
@@ -145,8 +144,7 @@ std::string Reader::text(const YAML::Node& node, const std::string& context) con
 std::string Reader::identifier(const YAML::Node& node, const std::string& context) const {
   if (!node.IsScalar()) fail(line_of(node), context + ": expected a name, got " + describe(node));
   const std::string& s = node.Scalar();
-  bool ok = !s.empty() && s.size() <= 64 &&
-            (std::isalpha(static_cast<unsigned char>(s[0])) || s[0] == '_');
+  bool ok = !s.empty() && s.size() <= 64 && (std::isalpha(static_cast<unsigned char>(s[0])) || s[0] == '_');
   for (char c : s) ok = ok && (std::isalnum(static_cast<unsigned char>(c)) || c == '_');
   if (!ok)
     fail(line_of(node), context + ": " + describe(node) +
@@ -154,8 +152,7 @@ std::string Reader::identifier(const YAML::Node& node, const std::string& contex
   return s;
 }
 
-int Reader::choice(const YAML::Node& node, const std::string& context,
-                   const std::vector<std::string>& choices) const {
+int Reader::choice(const YAML::Node& node, const std::string& context, const std::vector<std::string>& choices) const {
   if (node.IsScalar()) {
     for (std::size_t i = 0; i < choices.size(); ++i)
       if (node.Scalar() == choices[i]) return static_cast<int>(i);
@@ -163,15 +160,14 @@ int Reader::choice(const YAML::Node& node, const std::string& context,
   fail(line_of(node), context + ": unknown value " + describe(node) + "; valid values are " + list_text(choices));
 }
 
-std::vector<double> Reader::numbers(const YAML::Node& node, const std::string& context,
-                                    std::size_t count) const {
+std::vector<double> Reader::numbers(const YAML::Node& node, const std::string& context, std::size_t count) const {
   if (!node.IsSequence() || (count != 0 && node.size() != count))
     fail(line_of(node), context + ": expected a sequence of " + (count ? std::to_string(count) + " " : "") +
-                            "numbers, got " + (node.IsSequence() ? std::to_string(node.size()) + " values" : describe(node)));
+                            "numbers, got " +
+                            (node.IsSequence() ? std::to_string(node.size()) + " values" : describe(node)));
   std::vector<double> out;
   out.reserve(node.size());
-  for (std::size_t i = 0; i < node.size(); ++i)
-    out.push_back(number(node[i], context + "[" + std::to_string(i) + "]"));
+  for (std::size_t i = 0; i < node.size(); ++i) out.push_back(number(node[i], context + "[" + std::to_string(i) + "]"));
   return out;
 }
 
@@ -193,29 +189,26 @@ Eigen::Vector3d Reader::axis(const YAML::Node& node, const std::string& context)
   // Written unit vectors are rounded (0.7071); 1e-3 accepts that and rejects real mistakes.
   if (std::abs(n - 1.0) > 1e-3) {
     const Eigen::Vector3d u = a / n;
-    fail(line_of(node), context + ": the axis has length " + number_text(n) +
-                            ", not 1; give a unit vector, e.g. [" + number_text(u.x()) + ", " +
-                            number_text(u.y()) + ", " + number_text(u.z()) + "]");
+    fail(line_of(node), context + ": the axis has length " + number_text(n) + ", not 1; give a unit vector, e.g. [" +
+                            number_text(u.x()) + ", " + number_text(u.y()) + ", " + number_text(u.z()) + "]");
   }
   return a / n;
 }
 
-std::optional<double> Reader::angle(const MapView& map, std::string_view key, double bound,
-                                    const char* unit) const {
+std::optional<double> Reader::angle(const MapView& map, std::string_view key, double bound, const char* unit) const {
   const std::string deg_key = std::string(key) + "_deg";
   const YAML::Node* rad = map.find(key);
   const YAML::Node* deg = map.find(deg_key);
   if (rad && deg)
-    fail(map.key_line(deg_key), map.context() + ": give either '" + std::string(key) + "' [" + unit +
-                                    "] or '" + deg_key + "', not both");
+    fail(map.key_line(deg_key),
+         map.context() + ": give either '" + std::string(key) + "' [" + unit + "] or '" + deg_key + "', not both");
   if (deg) return number(*deg, join(map.context(), deg_key)) * kDegToRad;
   if (!rad) return std::nullopt;
   const std::string ctx = join(map.context(), key);
   const double v = number(*rad, ctx);
   if (std::abs(v) > bound)
     fail(line_of(*rad), ctx + ": " + number_text(v) + " is outside [-" + number_text(bound) + ", " +
-                            number_text(bound) + "] " + unit + "; use " + deg_key +
-                            " for degrees or give radians");
+                            number_text(bound) + "] " + unit + "; use " + deg_key + " for degrees or give radians");
   return v;
 }
 
@@ -224,8 +217,8 @@ std::optional<Eigen::Vector3d> Reader::angles3(const MapView& map, std::string_v
   const YAML::Node* rad = map.find(key);
   const YAML::Node* deg = map.find(deg_key);
   if (rad && deg)
-    fail(map.key_line(deg_key), map.context() + ": give either '" + std::string(key) + "' [rad] or '" +
-                                    deg_key + "', not both");
+    fail(map.key_line(deg_key),
+         map.context() + ": give either '" + std::string(key) + "' [rad] or '" + deg_key + "', not both");
   if (deg) return vector3(*deg, join(map.context(), deg_key)) * kDegToRad;
   if (!rad) return std::nullopt;
   const std::string ctx = join(map.context(), key);
@@ -240,8 +233,8 @@ std::optional<Eigen::Vector3d> Reader::angles3(const MapView& map, std::string_v
 geometry::EulerSequence Reader::euler_sequence(const YAML::Node& node, const std::string& context) const {
   if (node.IsScalar())
     if (auto seq = geometry::parse_euler_sequence(node.Scalar())) return *seq;
-  fail(line_of(node), context + ": unknown Euler sequence " + describe(node) + "; valid sequences are " +
-                          list_text(sequence_names()));
+  fail(line_of(node),
+       context + ": unknown Euler sequence " + describe(node) + "; valid sequences are " + list_text(sequence_names()));
 }
 
 OrientationSpec Reader::orientation(const YAML::Node& node, const std::string& context) const {

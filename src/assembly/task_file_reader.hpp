@@ -54,8 +54,7 @@ class Reader {
   MapView map(const YAML::Node& node, const std::string& context,
               std::initializer_list<std::string_view> allowed) const;
   /// The same with a runtime list of allowed keys.
-  MapView map(const YAML::Node& node, const std::string& context,
-              const std::vector<std::string>& allowed) const;
+  MapView map(const YAML::Node& node, const std::string& context, const std::vector<std::string>& allowed) const;
   /// The value of a required key; "context: missing field 'key'" otherwise.
   const YAML::Node& require(const MapView& map, std::string_view key) const;
   /// Exactly one of `keys` present: its name; an error naming them otherwise.
@@ -72,10 +71,8 @@ class Reader {
   /// [A-Za-z_][A-Za-z0-9_]*, at most 64 characters.
   std::string identifier(const YAML::Node& node, const std::string& context) const;
   /// A scalar that must be one of `choices`; returns its index.
-  int choice(const YAML::Node& node, const std::string& context,
-             const std::vector<std::string>& choices) const;
-  std::vector<double> numbers(const YAML::Node& node, const std::string& context,
-                              std::size_t count) const;
+  int choice(const YAML::Node& node, const std::string& context, const std::vector<std::string>& choices) const;
+  std::vector<double> numbers(const YAML::Node& node, const std::string& context, std::size_t count) const;
   Eigen::Vector3d vector3(const YAML::Node& node, const std::string& context) const;
   /// `x`, `y`, `z` or a vector of length 1 ± 1e-3 (normalised); zero is an error.
   Eigen::Vector3d axis(const YAML::Node& node, const std::string& context) const;

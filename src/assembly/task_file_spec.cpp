@@ -89,8 +89,7 @@ OutputQuantity TaskSpec::quantity(int output) const {
     case OutputKind::kJointCoordinate: return OutputQuantity::kAngle;
     case OutputKind::kFeatureCoordinate: {
       const PrimitiveSpec* p = find_coordinate(o.coordinate);
-      return p != nullptr && p->kind == PrimitiveKind::kTranslation ? OutputQuantity::kLength
-                                                                    : OutputQuantity::kAngle;
+      return p != nullptr && p->kind == PrimitiveKind::kTranslation ? OutputQuantity::kLength : OutputQuantity::kAngle;
     }
   }
   return OutputQuantity::kLength;

@@ -24,8 +24,8 @@ const char* length_or_angle_unit(std::optional<OutputQuantity> q, const char* le
 }
 
 // A `<key>_deg` on a length output is a unit mistake; say so before reading it.
-void forbid_deg_on_length(const Reader& r, const MapView& m, std::optional<OutputQuantity> q,
-                          const std::string& output, std::string_view key, const char* unit = "m") {
+void forbid_deg_on_length(const Reader& r, const MapView& m, std::optional<OutputQuantity> q, const std::string& output,
+                          std::string_view key, const char* unit = "m") {
   const std::string deg = std::string(key) + "_deg";
   if (q == OutputQuantity::kLength && m.has(deg))
     r.fail(m.key_line(deg), m.context() + ": '" + deg + "' applies to angles only; output '" + output +
@@ -55,8 +55,8 @@ void check_mode_keys(const Reader& r, const MapView& m, const std::string& ctx, 
   if (o.mode == OutputMode::kFree && !m.has("limit") && !m.has("limit_deg"))
     for (const char* key : {"gain", "force", "torque"})
       if (m.has(key))
-        r.fail(m.key_line(key), ctx + ": mode free takes '" + key +
-                                    "' only with 'limit': they centre the rate band on a force law");
+        r.fail(m.key_line(key),
+               ctx + ": mode free takes '" + key + "' only with 'limit': they centre the rate band on a force law");
 }
 
 // gain, weight, priority and (mode free) the rate limit.
@@ -69,8 +69,7 @@ void parse_mode_options(const Reader& r, const MapView& m, const std::string& ct
   if (const YAML::Node* p = m.find("priority")) o.priority = priority(r, *p, join(ctx, "priority"));
   if ((m.has("limit") || m.has("limit_deg")) && o.mode != OutputMode::kFree)
     r.fail(m.key_line(m.has("limit") ? "limit" : "limit_deg"),
-           ctx + ": 'limit' bounds the rate of a free output; mode " + kModes[mode_index] +
-               " sets the rate itself");
+           ctx + ": 'limit' bounds the rate of a free output; mode " + kModes[mode_index] + " sets the rate itself");
   if (o.mode == OutputMode::kFree) {
     forbid_deg_on_length(r, m, q, output, "limit", "m/s");
     if (q == OutputQuantity::kLength) {
@@ -89,8 +88,9 @@ void parse_mode_reference(const Reader& r, const MapView& m, const std::string& 
     case OutputMode::kPosition: {
       if (q == OutputQuantity::kAngularVelocity) {
         if (m.has("position") || m.has("position_deg"))
-          r.fail(m.line(), ctx + ": output '" + output + "' is an angular velocity of the quaternion; its position "
-                                 "reference is the state's orientation, remove the scalar position");
+          r.fail(m.line(), ctx + ": output '" + output +
+                               "' is an angular velocity of the quaternion; its position "
+                               "reference is the state's orientation, remove the scalar position");
         break;
       }
       if (const YAML::Node* p = m.find("position"); p && p->IsScalar() && p->Scalar() == "hold") {
@@ -124,12 +124,8 @@ void parse_mode_reference(const Reader& r, const MapView& m, const std::string& 
       o.reference = *v;
       break;
     }
-    case OutputMode::kForce:
-      o.reference = r.number(r.require(m, "force"), join(ctx, "force"));
-      break;
-    case OutputMode::kTorque:
-      o.reference = r.number(r.require(m, "torque"), join(ctx, "torque"));
-      break;
+    case OutputMode::kForce: o.reference = r.number(r.require(m, "force"), join(ctx, "force")); break;
+    case OutputMode::kTorque: o.reference = r.number(r.require(m, "torque"), join(ctx, "torque")); break;
     case OutputMode::kFree:
       // The band's centre law, F_d or τ_d (default 0); it acts only with a gain.
       if (const YAML::Node* f = m.find(q == OutputQuantity::kLength ? "force" : "torque"))
@@ -163,8 +159,8 @@ struct ConditionBudget {
 };
 
 // A force, torque or output threshold (kind "force", "torque", "output").
-void parse_threshold_condition(const Reader& r, std::string_view kind, const YAML::Node& value,
-                               const std::string& vctx, const TaskSpec& spec, ConditionSpec& c) {
+void parse_threshold_condition(const Reader& r, std::string_view kind, const YAML::Node& value, const std::string& vctx,
+                               const TaskSpec& spec, ConditionSpec& c) {
   if (kind == "force" || kind == "torque") {
     c.kind = kind == "force" ? ConditionKind::kForce : ConditionKind::kTorque;
     const MapView v = r.map(value, vctx, {"component", "above", "below", "abs"});
@@ -231,14 +227,14 @@ void parse_state_condition(const Reader& r, std::string_view kind, const YAML::N
 ConditionSpec parse_condition(const Reader& r, const YAML::Node& node, const std::string& ctx, const TaskSpec& spec,
                               int depth, ConditionBudget& budget) {
   if (depth > kMaxConditionDepth)
-    r.fail(Reader::line_of(node), ctx + ": conditions are nested deeper than " + std::to_string(kMaxConditionDepth) +
-                                      " levels");
+    r.fail(Reader::line_of(node),
+           ctx + ": conditions are nested deeper than " + std::to_string(kMaxConditionDepth) + " levels");
   if (++budget.nodes > kMaxConditionNodes)
-    r.fail(Reader::line_of(node), ctx + ": more than " + std::to_string(kMaxConditionNodes) +
-                                      " condition nodes in the task");
-  const MapView m = r.map(node, ctx,
-                          {"force", "torque", "output", "reached", "orientation_reached", "time_in_state", "flag",
-                           "all", "any", "not"});
+    r.fail(Reader::line_of(node),
+           ctx + ": more than " + std::to_string(kMaxConditionNodes) + " condition nodes in the task");
+  const MapView m = r.map(
+      node, ctx,
+      {"force", "torque", "output", "reached", "orientation_reached", "time_in_state", "flag", "all", "any", "not"});
   const std::string_view kind = r.one_of(
       m, {"force", "torque", "output", "reached", "orientation_reached", "time_in_state", "flag", "all", "any", "not"});
   const YAML::Node& value = *m.find(kind);
@@ -276,7 +272,8 @@ SearchPatternSpec parse_pattern(const Reader& r, const YAML::Node& node, const s
   const YAML::Node& outputs = r.require(v, "outputs");
   r.require_sequence(outputs, join(sctx, "outputs"));
   if (outputs.size() != 2)
-    r.fail(Reader::line_of(outputs), join(sctx, "outputs") + ": needs two length outputs (the plane of the pattern), got " +
+    r.fail(Reader::line_of(outputs), join(sctx, "outputs") +
+                                         ": needs two length outputs (the plane of the pattern), got " +
                                          std::to_string(outputs.size()));
   for (std::size_t i = 0; i < 2; ++i)
     p.outputs[i] = r.identifier(outputs[i], join(sctx, "outputs") + "[" + std::to_string(i) + "]");
@@ -327,8 +324,10 @@ StateSpec parse_state(const Reader& r, const YAML::Node& node, std::size_t index
   if (const YAML::Node* o = m.find("orientation")) {
     OrientationReferenceSpec ref;
     ref.line = Reader::line_of(*o);
-    if (o->IsScalar() && o->Scalar() == "hold") ref.hold = true;
-    else ref.value = r.orientation(*o, join(ctx, "orientation"));
+    if (o->IsScalar() && o->Scalar() == "hold")
+      ref.hold = true;
+    else
+      ref.value = r.orientation(*o, join(ctx, "orientation"));
     s.orientation = ref;
   }
 

@@ -133,7 +133,8 @@ class Validator {
     if (name.empty()) fail(line, ctx + ": missing coordinate name");
     const auto [it, inserted] = coordinates_.emplace(name, line);
     if (!inserted)
-      fail(line, ctx + ": coordinate '" + name + "' is defined twice (first at line " + std::to_string(it->second) + ")");
+      fail(line,
+           ctx + ": coordinate '" + name + "' is defined twice (first at line " + std::to_string(it->second) + ")");
   }
 
   void check_outputs() {
@@ -151,8 +152,8 @@ class Validator {
         case OutputKind::kFeatureCoordinate: {
           const PrimitiveSpec* p = spec_.find_coordinate(o.coordinate);
           if (p == nullptr)
-            fail(o.line, ctx + ": unknown coordinate '" + o.coordinate + "'; scalar coordinates are " +
-                             list_text(scalars_));
+            fail(o.line,
+                 ctx + ": unknown coordinate '" + o.coordinate + "'; scalar coordinates are " + list_text(scalars_));
           if (p->kind == PrimitiveKind::kEuler || p->kind == PrimitiveKind::kQuaternion)
             fail(o.line, ctx + ": '" + o.coordinate + "' belongs to the orientation '" + p->name +
                              "', which runs as a quaternion; use angular_velocity: x, y or z");
@@ -182,8 +183,8 @@ class Validator {
     const int line = o.gains_line ? o.gains_line : o.line;
     const std::string ctx = "gains." + o.name;
     const bool length = spec_.quantity(i) == OutputQuantity::kLength;
-    for (const auto& [gain, name] : {std::pair{o.position_gain, "position"}, std::pair{o.force_gain, "force"},
-                                     std::pair{o.torque_gain, "torque"}})
+    for (const auto& [gain, name] :
+         {std::pair{o.position_gain, "position"}, std::pair{o.force_gain, "force"}, std::pair{o.torque_gain, "torque"}})
       if (gain && !(std::isfinite(*gain) && *gain > 0.0 && *gain <= kMaxGain))
         fail(line, ctx + "." + name + ": must be positive and at most 1e6");
     if (o.force_gain && !length)
@@ -202,8 +203,7 @@ class Validator {
     if (spec_.states.empty()) fail(0, "states: the task has no states");
     for (std::size_t i = 0; i < spec_.states.size(); ++i) {
       const StateSpec& s = spec_.states[i];
-      if (s.name == kSafeStopState)
-        fail(s.line, "state 'safe_stop': the name is reserved for the implicit safe stop");
+      if (s.name == kSafeStopState) fail(s.line, "state 'safe_stop': the name is reserved for the implicit safe stop");
       const auto [it, inserted] = state_index_.emplace(s.name, static_cast<int>(i));
       if (!inserted)
         fail(s.line, "state '" + s.name + "' is defined twice (first at line " +
@@ -220,7 +220,8 @@ class Validator {
     }
     if (spec_.states[static_cast<std::size_t>(initial_)].terminal != Terminal::kNone)
       fail(spec_.states[static_cast<std::size_t>(initial_)].line,
-           "state '" + spec_.states[static_cast<std::size_t>(initial_)].name + "': the initial state cannot be terminal");
+           "state '" + spec_.states[static_cast<std::size_t>(initial_)].name +
+               "': the initial state cannot be terminal");
     for (const StateSpec& s : spec_.states) check_state(s);
   }
 
@@ -281,8 +282,9 @@ class Validator {
       if (spec_.quantity(it->second) != OutputQuantity::kLength)
         fail(p.line, ctx + ": output '" + p.outputs[i] + "' is not a length; a search pattern moves two positions [m]");
       if (by_output[static_cast<std::size_t>(it->second)]->mode != OutputMode::kPosition)
-        fail(p.line, ctx + ": output '" + p.outputs[i] + "' must be in mode position in this state (the pattern "
-                               "moves its position reference)");
+        fail(p.line, ctx + ": output '" + p.outputs[i] +
+                         "' must be in mode position in this state (the pattern "
+                         "moves its position reference)");
     }
     if (p.outputs[0] == p.outputs[1]) fail(p.line, ctx + ": the two outputs must differ");
     for (const double v : {p.pitch, p.max_radius, p.speed})
@@ -303,14 +305,17 @@ class Validator {
     check_priority(m.priority, m.line, ctx);
     if (m.priority && m.mode == OutputMode::kFree) fail(m.line, ctx + ": mode free has no row to give a priority");
     if (m.priority && m.weight)
-      fail(m.line, ctx + ": a weighted (soft) row is part of the final cost, not of a priority level; give "
-                         "'weight' or 'priority', not both");
+      fail(m.line, ctx +
+                       ": a weighted (soft) row is part of the final cost, not of a priority level; give "
+                       "'weight' or 'priority', not both");
     if (o.priority && m.weight && !m.priority)
       fail(m.line, ctx + ": a weighted (soft) row is part of the final cost, but output '" + o.name +
-                         "' has a priority level; give the state 'weight' or the output 'priority', not both");
-    if (m.limit && !(std::isfinite(*m.limit) && *m.limit > 0.0)) fail(m.line, ctx + ": limit must be positive and finite");
+                       "' has a priority level; give the state 'weight' or the output 'priority', not both");
+    if (m.limit && !(std::isfinite(*m.limit) && *m.limit > 0.0))
+      fail(m.line, ctx + ": limit must be positive and finite");
     if (m.mode == OutputMode::kFree && (m.gain || m.reference != 0.0) && !m.limit)
-      fail(m.line, ctx + ": mode free takes a gain or a force / torque only with 'limit' (the centre of its rate band)");
+      fail(m.line,
+           ctx + ": mode free takes a gain or a force / torque only with 'limit' (the centre of its rate band)");
     const std::string gains = "gains." + o.name;
     switch (m.mode) {
       case OutputMode::kPosition:
@@ -346,7 +351,8 @@ class Validator {
         const char* what = c.kind == ConditionKind::kOutput ? "output" : "reached";
         const auto it = output_index_.find(c.name);
         if (it == output_index_.end())
-          fail(c.line, ctx + ": " + what + ": unknown output '" + c.name + "'; outputs are " + list_text(output_names_));
+          fail(c.line,
+               ctx + ": " + what + ": unknown output '" + c.name + "'; outputs are " + list_text(output_names_));
         if (spec_.quantity(it->second) == OutputQuantity::kAngularVelocity)
           fail(c.line, ctx + ": " + what + ": output '" + c.name +
                            "' is an angular velocity and has no position value; use orientation_reached");
@@ -375,7 +381,9 @@ class Validator {
       case ConditionKind::kAny:
       case ConditionKind::kNot:
         if (c.children.empty() || (c.kind == ConditionKind::kNot && c.children.size() != 1))
-          fail(c.line, ctx + ": " + (c.kind == ConditionKind::kNot ? "not takes one condition" : "needs at least one condition"));
+          fail(c.line,
+               ctx + ": " +
+                   (c.kind == ConditionKind::kNot ? "not takes one condition" : "needs at least one condition"));
         for (std::size_t i = 0; i < c.children.size(); ++i)
           check_condition(s, modes, c.children[i], ctx + "[" + std::to_string(i) + "]", depth + 1);
         break;
@@ -406,8 +414,8 @@ class Validator {
     const std::string& initial = spec_.states[static_cast<std::size_t>(initial_)].name;
     for (std::size_t i = 0; i < n; ++i)
       if (!seen[i])
-        fail(spec_.states[i].line, "state '" + spec_.states[i].name + "' is unreachable: no guard leads to it from '" +
-                                       initial + "'");
+        fail(spec_.states[i].line,
+             "state '" + spec_.states[i].name + "' is unreachable: no guard leads to it from '" + initial + "'");
     if (!success) fail(0, "states: no state with 'terminal: success' is reachable from '" + initial + "'");
 
     // Dangling states: from every state some chain of guards must end in a terminal state
@@ -419,8 +427,10 @@ class Validator {
       if (s.terminal != Terminal::kNone) ends[i] = 1;
       for (const GuardSpec& g : s.guards) {
         const auto it = state_index_.find(g.next);
-        if (it == state_index_.end()) ends[i] = 1;  // a guard to safe_stop ends the run
-        else into[static_cast<std::size_t>(it->second)].push_back(static_cast<int>(i));
+        if (it == state_index_.end())
+          ends[i] = 1;  // a guard to safe_stop ends the run
+        else
+          into[static_cast<std::size_t>(it->second)].push_back(static_cast<int>(i));
       }
     }
     for (std::size_t i = 0; i < n; ++i)

@@ -45,8 +45,9 @@ void apply_commands(const StateMachine& machine, bool entered, const Assembly::E
     const int group = task.groups().empty() ? -1 : 0;
     if (group >= 0)
       task::set_orientation_reference(data, group,
-                                      machine.has_orientation_reference() ? machine.orientation_reference()
-                                                                          : data.Q_cur[static_cast<std::size_t>(group)]);
+                                      machine.has_orientation_reference()
+                                          ? machine.orientation_reference()
+                                          : data.Q_cur[static_cast<std::size_t>(group)]);
     if (!euler.outputs.empty()) apply_euler_references(machine, euler, sequence, guards, data);
   }
   // A search pattern moves its outputs' position references every sample.

@@ -295,7 +295,8 @@ ChainBuilder& ChainBuilder::quaternion(std::string name, Role role, const Eigen:
                                 ") is not unit; expected ‖Q‖ = 1");
   }
   if (role == Role::kFeature && has_feature_orientation_) {
-    throw std::invalid_argument(what + ": a second feature quaternion; only one quaternion transformation may carry "
+    throw std::invalid_argument(what +
+                                ": a second feature quaternion; only one quaternion transformation may carry "
                                 "feature coordinates (paper §3.1), make the others constant");
   }
   Primitive p;
@@ -320,7 +321,8 @@ ChainBuilder& ChainBuilder::euler(std::string name, geometry::EulerSequence sequ
   const std::string what = describe(elements_.size(), name);
   if (!angles.allFinite()) throw std::invalid_argument(what + ": Euler angles are not finite");
   if (role == Role::kFeature && has_feature_orientation_) {
-    throw std::invalid_argument(what + ": a second feature quaternion (an Euler triple compiles to one); only one "
+    throw std::invalid_argument(what +
+                                ": a second feature quaternion (an Euler triple compiles to one); only one "
                                 "quaternion transformation may carry feature coordinates (paper §3.1)");
   }
   Primitive p;

@@ -49,7 +49,8 @@ bool structured_inverse(const FeatureChain& chain, const JacobianLayout& layout,
   if (!((T.transpose() * T - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() <= 1e-9)) return false;
   out.Tt = T.transpose();
   out.Wt = data.X_W_frame[static_cast<std::size_t>(layout.quaternion_frame + 1)].linear().transpose();
-  out.t_bar = data.X_W_frame.back().translation() - data.X_W_frame[static_cast<std::size_t>(layout.quaternion_frame)].translation();
+  out.t_bar = data.X_W_frame.back().translation() -
+              data.X_W_frame[static_cast<std::size_t>(layout.quaternion_frame)].translation();
   return true;
 }
 

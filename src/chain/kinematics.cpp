@@ -38,8 +38,7 @@ namespace {
 Eigen::Isometry3d local_transform(const Primitive& p, const FeatureCoordinates& chi) {
   Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
   switch (p.type) {
-    case PrimitiveType::kFixed:
-      return p.X_fixed;
+    case PrimitiveType::kFixed: return p.X_fixed;
     case PrimitiveType::kTranslation: {
       const double s = p.scalar_index >= 0 ? chi.scalars[p.scalar_index] : p.value;
       X.translation() = s * p.axis;
@@ -95,9 +94,7 @@ void update_frames_from(const FeatureChain& chain, ChainData& data, int first) {
         X_next.linear() = X_i.linear() * p.X_fixed.linear();
         X_next.translation() = X_i.linear() * p.X_fixed.translation() + X_i.translation();
         break;
-      case PrimitiveType::kRotation:
-        X_next = X_i * local_transform(p, data.chi);
-        break;
+      case PrimitiveType::kRotation: X_next = X_i * local_transform(p, data.chi); break;
     }
   }
 }
@@ -174,8 +171,7 @@ void update_jacobian(const FeatureChain& chain, ChainData& data) {
         }
         break;
       }
-      case PrimitiveType::kFixed:
-        break;
+      case PrimitiveType::kFixed: break;
     }
   }
 }
@@ -197,13 +193,12 @@ void integrate(const FeatureChain& chain, FeatureCoordinates& chi, const Eigen::
 }
 
 Eigen::Quaterniond element_rotation(const FeatureChain& chain, const ChainData& data, int element) {
-  const Eigen::Matrix3d R = data.X_W_frame[static_cast<std::size_t>(chain.element_frame_before(element))]
-                                .linear()
-                                .transpose() *
-                            data.X_W_frame[static_cast<std::size_t>(chain.element_frame_after(element))].linear();
+  const Eigen::Matrix3d R =
+      data.X_W_frame[static_cast<std::size_t>(chain.element_frame_before(element))].linear().transpose() *
+      data.X_W_frame[static_cast<std::size_t>(chain.element_frame_after(element))].linear();
   const Element& e = chain.elements()[static_cast<std::size_t>(element)];
-  if (e.num_primitives == 1 && chain.primitives()[static_cast<std::size_t>(e.first_primitive)].type ==
-                                   PrimitiveType::kQuaternion) {
+  if (e.num_primitives == 1 &&
+      chain.primitives()[static_cast<std::size_t>(e.first_primitive)].type == PrimitiveType::kQuaternion) {
     // Return the coordinate itself (not a re-extraction) so that its sign is preserved.
     const Primitive& p = chain.primitives()[static_cast<std::size_t>(e.first_primitive)];
     return p.role == Role::kFeature ? data.chi.Q : p.Q_value;
@@ -221,7 +216,8 @@ geometry::EulerDecomposition euler_readout(const FeatureChain& chain, const Chai
   if (e.num_primitives == 3) {
     geometry::EulerDecomposition out;
     for (int k = 0; k < 3; ++k) {
-      out.angles[k] = data.chi.scalars[chain.primitives()[static_cast<std::size_t>(e.first_primitive + k)].scalar_index];
+      out.angles[k] =
+          data.chi.scalars[chain.primitives()[static_cast<std::size_t>(e.first_primitive + k)].scalar_index];
     }
     out.distance_to_singularity = geometry::euler_singularity_distance(e.sequence, out.angles);
     out.singular = out.distance_to_singularity <= 1e-9;

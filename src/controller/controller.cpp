@@ -76,7 +76,8 @@ Controller::Controller(const robot::RobotModel& model, task::Task task, Weightin
   limit_lower_.setZero(hard.limit_rows);
   limit_upper_.setZero(hard.limit_rows);
   if (settings.priority_levels < 0)
-    throw std::invalid_argument("controller: priority_levels must be >= 0; got " + std::to_string(settings.priority_levels));
+    throw std::invalid_argument("controller: priority_levels must be >= 0; got " +
+                                std::to_string(settings.priority_levels));
   if (settings.priority_levels > 0 || !settings.redundancy.empty()) build_hierarchy(settings, hard.limit_rows);
 }
 
@@ -88,15 +89,26 @@ void Controller::build_slots(const JointLimits& limits, const VelocityQpSettings
   qp::Dimensions capacity{};
   slots_.reserve(static_cast<std::size_t>(m_max + 1));
   for (int m = 0; m <= m_max; ++m) {
-    QpSlot slot{VelocityQp(n, m, limits, hard), VelocityQp(n, m, limits, soft), {}, {}, {}, {}, nullptr, nullptr,
-                nullptr, nullptr, Eigen::MatrixXd::Zero(m, n), Eigen::VectorXd::Zero(m)};
+    QpSlot slot{VelocityQp(n, m, limits, hard),
+                VelocityQp(n, m, limits, soft),
+                {},
+                {},
+                {},
+                {},
+                nullptr,
+                nullptr,
+                nullptr,
+                nullptr,
+                Eigen::MatrixXd::Zero(m, n),
+                Eigen::VectorXd::Zero(m)};
     slot.hard.setup(slot.hard_problem);
     slot.hard_solution.resize(slot.hard.dimensions());
     if (bounds_supported_) {
       slot.soft.setup(slot.soft_problem);
       slot.soft_solution.resize(slot.soft.dimensions());
     }
-    for (const qp::Dimensions& d : {slot.hard.dimensions(), bounds_supported_ ? slot.soft.dimensions() : qp::Dimensions{}})
+    for (const qp::Dimensions& d :
+         {slot.hard.dimensions(), bounds_supported_ ? slot.soft.dimensions() : qp::Dimensions{}})
       capacity = {std::max(capacity.n, d.n), std::max(capacity.n_eq, d.n_eq), std::max(capacity.n_ineq, d.n_ineq)};
     // The loop reads x, the status and the active sets (warm start), never the residuals.
     slot.hard_problem.residuals_wanted = false;

@@ -40,8 +40,8 @@ void Controller::build_hierarchy(const ControllerSettings& settings, int limit_r
     path->criteria.push_back(make_criterion(term.criterion, term.settings, *model_, task_));
     path->weights.push_back(term.weight);
     // A potential criterion adds w I; any other (kinetic_energy's M(q)) may fill H.
-    path->criteria_keep_diagonal = path->criteria_keep_diagonal &&
-                                   dynamic_cast<const PotentialCriterion*>(path->criteria.back().get()) != nullptr;
+    path->criteria_keep_diagonal =
+        path->criteria_keep_diagonal && dynamic_cast<const PotentialCriterion*>(path->criteria.back().get()) != nullptr;
   }
   path->solver = settings.make_hierarchy();
   if (!path->solver) throw std::invalid_argument("controller: settings.make_hierarchy returned no solver");

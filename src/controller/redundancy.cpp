@@ -100,8 +100,8 @@ class PostureCriterion final : public PotentialCriterion {
   PostureCriterion(const CriterionSettings& s, const robot::RobotModel& model)
       : PotentialCriterion(s.gain), target_(s.target) {
     if (target_.size() != model.dof())
-      throw std::invalid_argument("posture: the target has " + std::to_string(target_.size()) + " values; the robot has " +
-                                  std::to_string(model.dof()) + " joints");
+      throw std::invalid_argument("posture: the target has " + std::to_string(target_.size()) +
+                                  " values; the robot has " + std::to_string(model.dof()) + " joints");
     if (!target_.allFinite()) throw std::invalid_argument("posture: the target is not finite");
     qdot_c_.setZero(model.dof());
   }

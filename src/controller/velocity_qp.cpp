@@ -36,8 +36,8 @@ void copy_into(const Eigen::Ref<const Eigen::MatrixXd>& src, Eigen::MatrixXd& ds
 
 void check_vector(const Eigen::VectorXd& v, int n, const std::string& field) {
   if (v.size() != n)
-    throw std::invalid_argument("velocity_qp: " + field + ": expected " + std::to_string(n) +
-                                " entries, got " + std::to_string(v.size()));
+    throw std::invalid_argument("velocity_qp: " + field + ": expected " + std::to_string(n) + " entries, got " +
+                                std::to_string(v.size()));
   for (int i = 0; i < n; ++i)
     if (std::isnan(v[i])) throw std::invalid_argument("velocity_qp: " + field + "[" + std::to_string(i) + "]: NaN");
 }
@@ -45,7 +45,8 @@ void check_vector(const Eigen::VectorXd& v, int n, const std::string& field) {
 
 VelocityQp::VelocityQp(int n_joints, int n_rows, const JointLimits& limits, const VelocityQpSettings& settings)
     : n_(n_joints), m_(n_rows), limits_(limits), settings_(settings) {
-  if (n_joints < 1) throw std::invalid_argument("velocity_qp: n_joints: expected >= 1, got " + std::to_string(n_joints));
+  if (n_joints < 1)
+    throw std::invalid_argument("velocity_qp: n_joints: expected >= 1, got " + std::to_string(n_joints));
   if (n_rows < 0) throw std::invalid_argument("velocity_qp: n_rows: expected >= 0, got " + std::to_string(n_rows));
   check_vector(limits.lower, n_, "limits.lower");
   check_vector(limits.upper, n_, "limits.upper");
@@ -99,8 +100,10 @@ void VelocityQp::free_limit_rows(qp::Problem& p) const noexcept {
   p.u_c.setConstant(qp::kInf);
 }
 
-bool VelocityQp::add_limit_rows(const Eigen::Ref<const Eigen::MatrixXd>& C, const Eigen::Ref<const Eigen::VectorXd>& lower,
-                                const Eigen::Ref<const Eigen::VectorXd>& upper, int count, qp::Problem& p) const noexcept {
+bool VelocityQp::add_limit_rows(const Eigen::Ref<const Eigen::MatrixXd>& C,
+                                const Eigen::Ref<const Eigen::VectorXd>& lower,
+                                const Eigen::Ref<const Eigen::VectorXd>& upper, int count,
+                                qp::Problem& p) const noexcept {
   if (count <= 0) return true;
   if (count > dims_.n_ineq || C.cols() != n_ || C.rows() < count || lower.size() < count || upper.size() < count ||
       p.C.rows() != dims_.n_ineq)
@@ -142,13 +145,13 @@ bool VelocityQp::fill(const Eigen::Ref<const Eigen::MatrixXd>& A, const Eigen::R
   if (p.dimensions() != dims_ || p.H.rows() != dims_.n || p.H.cols() != dims_.n || p.A_eq.cols() != dims_.n ||
       p.C.cols() != dims_.n)
     return false;
-  if (A.rows() != m_ || A.cols() != n_ || ydot_d.size() != m_ || M.rows() != n_ || M.cols() != n_ ||
-      q.size() != n_ || !all_finite(A) || !all_finite(ydot_d) || !all_finite(M) || !all_finite(q)) {
+  if (A.rows() != m_ || A.cols() != n_ || ydot_d.size() != m_ || M.rows() != n_ || M.cols() != n_ || q.size() != n_ ||
+      !all_finite(A) || !all_finite(ydot_d) || !all_finite(M) || !all_finite(q)) {
     write_hold(p);
     return false;
   }
   const int ns = dims_.n - n_;  // slack variables (0 or m)
-  copy_into(M, p.H);  // the weighting's one write into the QP per sample
+  copy_into(M, p.H);            // the weighting's one write into the QP per sample
   p.g.setZero();
   copy_into(A, p.A_eq);
   p.b_eq = ydot_d;
@@ -172,7 +175,8 @@ bool VelocityQp::fill(const Eigen::Ref<const Eigen::MatrixXd>& A, const Eigen::R
   return true;
 }
 
-bool VelocityQp::add_soft_rows(const Eigen::Ref<const Eigen::MatrixXd>& A, const Eigen::Ref<const Eigen::VectorXd>& ydot_d,
+bool VelocityQp::add_soft_rows(const Eigen::Ref<const Eigen::MatrixXd>& A,
+                               const Eigen::Ref<const Eigen::VectorXd>& ydot_d,
                                const Eigen::Ref<const Eigen::VectorXd>& weights, int count,
                                qp::Problem& p) const noexcept {
   if (count <= 0) return true;

@@ -57,8 +57,8 @@ WeightingMatrix::WeightingMatrix(const robot::RobotModel& model, const Eigen::Ve
   weighting_ = Weighting::kDiagonal;
   name_ = to_string(weighting_);
   if (diagonal.size() != model.dof())
-    throw std::invalid_argument("weighting diagonal has " + std::to_string(diagonal.size()) + " entries; the robot has " +
-                                std::to_string(model.dof()) + " joints");
+    throw std::invalid_argument("weighting diagonal has " + std::to_string(diagonal.size()) +
+                                " entries; the robot has " + std::to_string(model.dof()) + " joints");
   for (Eigen::Index i = 0; i < diagonal.size(); ++i)
     if (!(diagonal[i] > 0.0) || !std::isfinite(diagonal[i]))
       throw std::invalid_argument("weighting diagonal entry " + std::to_string(i + 1) + " must be positive and finite");

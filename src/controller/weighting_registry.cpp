@@ -15,12 +15,14 @@ WeightingEntry built_in(Weighting w, const char* description) {
 // The built-in weightings: one line each.
 Registry<WeightingEntry>& table() {
   static Registry<WeightingEntry> t(
-      "weighting", {
-                       built_in(Weighting::kIdentity, "M = I: the least joint speed"),
-                       built_in(Weighting::kPaper, "M = diag(10, ..., 10, 1, 1, 1): rather the wrist (the last three joints) than the base (eq. 14)"),
-                       built_in(Weighting::kInertia, "M = M(q): the least kinetic energy"),
-                       built_in(Weighting::kVelocity, "M = diag(1/qdot_max^2): each joint's speed against its limit"),
-                   });
+      "weighting",
+      {
+          built_in(Weighting::kIdentity, "M = I: the least joint speed"),
+          built_in(Weighting::kPaper,
+                   "M = diag(10, ..., 10, 1, 1, 1): rather the wrist (the last three joints) than the base (eq. 14)"),
+          built_in(Weighting::kInertia, "M = M(q): the least kinetic energy"),
+          built_in(Weighting::kVelocity, "M = diag(1/qdot_max^2): each joint's speed against its limit"),
+      });
   return t;
 }
 

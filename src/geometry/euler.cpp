@@ -27,7 +27,6 @@ namespace quatasc::geometry {
 
 namespace {
 
-
 struct Axes {
   int i, j, k, m;
   double eps;
@@ -120,21 +119,23 @@ Eigen::Quaterniond euler_to_quaternion(EulerSequence sequence, const Eigen::Vect
   return shortest_path(q);
 }
 
-EulerDecomposition decompose_euler(EulerSequence sequence, const Eigen::Quaterniond& q_in,
-                                   double singular_tolerance) {
+EulerDecomposition decompose_euler(EulerSequence sequence, const Eigen::Quaterniond& q_in, double singular_tolerance) {
   const Axes ax = axes_of(sequence);
   const Eigen::Quaterniond q = normalized_or_identity(q_in);
-  const double w = q.w(), qi = q.vec()[ax.i], qj = q.vec()[ax.j], qk = q.vec()[ax.k],
-               qm = q.vec()[ax.m];
+  const double w = q.w(), qi = q.vec()[ax.i], qj = q.vec()[ax.j], qk = q.vec()[ax.k], qm = q.vec()[ax.m];
 
   // The two pairs of the file comment: "sum" pair → a = (φ + ψ)/2, "difference" → d.
   double sx, sy, dx, dy;
   if (ax.proper) {
-    sx = w;  sy = qi;
-    dx = qj; dy = ax.eps * qm;
+    sx = w;
+    sy = qi;
+    dx = qj;
+    dy = ax.eps * qm;
   } else {
-    sx = w + ax.eps * qj; sy = qi + qk;
-    dx = w - ax.eps * qj; dy = qi - qk;
+    sx = w + ax.eps * qj;
+    sy = qi + qk;
+    dx = w - ax.eps * qj;
+    dy = qi - qk;
   }
   const double sum_len = std::hypot(sx, sy), diff_len = std::hypot(dx, dy);
   const double a = std::atan2(sy, sx), d = std::atan2(dy, dx);
@@ -188,8 +189,8 @@ Eigen::Matrix3d euler_rate_matrix_fixed(EulerSequence sequence, const Eigen::Vec
   return E;
 }
 
-bool euler_rate_matrix_local_inverse(EulerSequence sequence, const Eigen::Vector3d& angles,
-                                     Eigen::Matrix3d& inverse, double tolerance) {
+bool euler_rate_matrix_local_inverse(EulerSequence sequence, const Eigen::Vector3d& angles, Eigen::Matrix3d& inverse,
+                                     double tolerance) {
   if (!(euler_singularity_distance(sequence, angles) >= tolerance)) return false;
   const Axes ax = axes_of(sequence);
   const double c = std::cos(angles[1]), s = std::sin(angles[1]);

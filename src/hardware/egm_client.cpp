@@ -81,7 +81,8 @@ EgmWait EgmClient::wait(std::chrono::nanoseconds timeout) {
 bool EgmClient::send_current() {
   out_.seqno = ++own_seqno_;
   const Clock::time_point now = Clock::now();
-  out_.tm_ms = static_cast<std::uint32_t>(std::chrono::duration_cast<std::chrono::milliseconds>(now - t_start_).count());
+  out_.tm_ms =
+      static_cast<std::uint32_t>(std::chrono::duration_cast<std::chrono::milliseconds>(now - t_start_).count());
   out_.speed_ref_dps = qdot_sent_ * kRadToDeg;
   out_.planned_deg = (q_ + qdot_sent_ * settings_.period) * kRadToDeg;
   const std::size_t size = codec_.encode_sensor(out_, tx_.data(), tx_.size());

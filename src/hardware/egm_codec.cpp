@@ -147,8 +147,8 @@ DecodeStatus EgmCodec::decode_robot(const std::uint8_t* data, std::size_t size) 
   r.mci = m.has_mcistate() ? static_cast<MciState>(m.mcistate().state()) : MciState::kUndefined;
   r.has_mci_convergence_met = m.has_mciconvergencemet();
   r.mci_convergence_met = m.mciconvergencemet();
-  r.rapid = m.has_rapidexecstate() ? static_cast<RapidExecState>(m.rapidexecstate().state())
-                                   : RapidExecState::kUndefined;
+  r.rapid =
+      m.has_rapidexecstate() ? static_cast<RapidExecState>(m.rapidexecstate().state()) : RapidExecState::kUndefined;
   r.utilization_rate = m.has_utilizationrate() ? m.utilizationrate() : std::numeric_limits<double>::quiet_NaN();
   return DecodeStatus::kOk;
 }

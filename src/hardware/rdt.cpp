@@ -49,8 +49,7 @@ void encode_rdt_request(RdtCommand command, std::uint32_t sample_count, std::uin
   put_u32(out + 4, sample_count);
 }
 
-bool decode_rdt_request(const std::uint8_t* data, std::size_t size, RdtCommand& command,
-                        std::uint32_t& sample_count) {
+bool decode_rdt_request(const std::uint8_t* data, std::size_t size, RdtCommand& command, std::uint32_t& sample_count) {
   if (size != kRdtRequestSize || get_u16(data) != kRdtHeader) return false;
   const std::uint16_t c = get_u16(data + 2);
   switch (c) {

@@ -93,7 +93,8 @@ ReceiveStatus UdpSocket::receive(std::uint8_t* buffer, std::size_t capacity, std
       if (errno == ECONNREFUSED) continue;
       return ReceiveStatus::kError;
     }
-    const auto left = std::chrono::duration_cast<std::chrono::microseconds>(deadline - std::chrono::steady_clock::now());
+    const auto left =
+        std::chrono::duration_cast<std::chrono::microseconds>(deadline - std::chrono::steady_clock::now());
     if (left.count() <= 0) return ReceiveStatus::kTimeout;
     // ppoll: sub-millisecond timeouts (a 4 ms period needs them).
     pollfd p{fd_, POLLIN, 0};

@@ -54,7 +54,6 @@ py::object json_loads(const std::string& text) { return py::module_::import("jso
 
 double degrees(double deg) { return deg * kDegToRad; }
 
-
 RunResult run(const std::optional<std::string>& task, const std::optional<std::string>& solver,
               const std::optional<std::string>& weighting, const std::optional<std::string>& representation,
               py::int_ seed, bool draw_uncertainty, py::handle case_offset, py::handle case_tilt,
@@ -232,7 +231,8 @@ void bind_assembly(py::module_& m) {
         py::arg("shard") = "0/1", py::arg("out_dir") = py::none(), py::arg("progress") = false,
         "The sweep of `quatasc-bench compare` (same options; each run in a child process, jobs at a time). "
         "out_dir: also write compare.csv, compare.md, compare.json and the plots there. Releases the GIL.");
-  m.def("default_task_file", &assembly::default_task_file, "tasks/estop_insertion.yaml of the data folder (installed share/quatasc, else the source tree's data/).");
+  m.def("default_task_file", &assembly::default_task_file,
+        "tasks/estop_insertion.yaml of the data folder (installed share/quatasc, else the source tree's data/).");
 }
 
 }  // namespace quatasc::python

@@ -58,23 +58,25 @@ void bind_chain(py::module_& m) {
                            "role 'feature' (a coordinate of chi_f) or 'constant'.")
       .def(py::init<>())
       .def(
-          "world_to_o1", [](ChainBuilder& b, py::handle X) -> ChainBuilder& { return b.world_to_o1(pose_arg(X, "X_W_o1")); },
+          "world_to_o1",
+          [](ChainBuilder& b, py::handle X) -> ChainBuilder& { return b.world_to_o1(pose_arg(X, "X_W_o1")); },
           py::arg("X_W_o1"), kReturnsBuilder, "Pose of o1 in the world (default identity).")
       .def(
-          "fixed", [](ChainBuilder& b, std::string name, py::handle X) -> ChainBuilder& { return b.fixed(std::move(name), pose_arg(X, "X")); },
+          "fixed",
+          [](ChainBuilder& b, std::string name, py::handle X) -> ChainBuilder& {
+            return b.fixed(std::move(name), pose_arg(X, "X"));
+          },
           py::arg("name"), py::arg("X"), kReturnsBuilder, "A fixed transformation (pose of the next frame).")
       .def(
           "translation",
-          [](ChainBuilder& b, std::string name, py::handle axis, const std::string& role, double value) -> ChainBuilder& {
-            return b.translation(std::move(name), axis_arg(axis), role_arg(role), value);
-          },
+          [](ChainBuilder& b, std::string name, py::handle axis, const std::string& role, double value)
+              -> ChainBuilder& { return b.translation(std::move(name), axis_arg(axis), role_arg(role), value); },
           py::arg("name"), py::arg("axis"), py::arg("role") = "feature", py::arg("value") = 0.0, kReturnsBuilder,
           "Translation along an axis of the current frame; value [m].")
       .def(
           "rotation",
-          [](ChainBuilder& b, std::string name, py::handle axis, const std::string& role, double value) -> ChainBuilder& {
-            return b.rotation(std::move(name), axis_arg(axis), role_arg(role), value);
-          },
+          [](ChainBuilder& b, std::string name, py::handle axis, const std::string& role, double value)
+              -> ChainBuilder& { return b.rotation(std::move(name), axis_arg(axis), role_arg(role), value); },
           py::arg("name"), py::arg("axis"), py::arg("role") = "feature", py::arg("value") = 0.0, kReturnsBuilder,
           "Rotation about an axis through the current origin; value [rad].")
       .def(
@@ -90,8 +92,8 @@ void bind_chain(py::module_& m) {
           [](ChainBuilder& b, std::string name, py::handle sequence, py::handle angles, const std::string& role,
              std::array<std::string, 3> angle_names) -> ChainBuilder& {
             py::array_t<double> keep;
-            return b.euler(std::move(name), sequence_arg(sequence), vector_arg(angles, "angles", 3, keep), role_arg(role),
-                           std::move(angle_names));
+            return b.euler(std::move(name), sequence_arg(sequence), vector_arg(angles, "angles", 3, keep),
+                           role_arg(role), std::move(angle_names));
           },
           py::arg("name"), py::arg("sequence"), py::arg("angles"), py::arg("role") = "feature",
           py::arg("angle_names") = std::array<std::string, 3>{}, kReturnsBuilder,
@@ -117,19 +119,22 @@ void bind_task(py::module_& m) {
         return names;
       });
 
-  py::class_<TaskBuilder>(m, "TaskBuilder", "Outputs on a feature chain for a robot of num_joints joints (task/task.hpp).")
+  py::class_<TaskBuilder>(m, "TaskBuilder",
+                          "Outputs on a feature chain for a robot of num_joints joints (task/task.hpp).")
       .def(py::init<chain::FeatureChain, int>(), py::arg("chain"), py::arg("num_joints"))
       .def(
-          "robot_base", [](TaskBuilder& b, py::handle X) -> TaskBuilder& { return b.robot_base(pose_arg(X, "X_W_base")); },
+          "robot_base",
+          [](TaskBuilder& b, py::handle X) -> TaskBuilder& { return b.robot_base(pose_arg(X, "X_W_base")); },
           py::arg("X_W_base"), kReturnsBuilder, "Pose of the robot base in the world.")
       .def(
           "grasp", [](TaskBuilder& b, py::handle X) -> TaskBuilder& { return b.grasp(pose_arg(X, "X_flange_o2")); },
           py::arg("X_flange_o2"), kReturnsBuilder, "Pose of o2 in the robot's tip (flange) frame.")
       .def(
-          "sensor", [](TaskBuilder& b, py::handle X) -> TaskBuilder& { return b.sensor(pose_arg(X, "X_flange_sensor")); },
+          "sensor",
+          [](TaskBuilder& b, py::handle X) -> TaskBuilder& { return b.sensor(pose_arg(X, "X_flange_sensor")); },
           py::arg("X_flange_sensor"), kReturnsBuilder, "Pose of the F/T sensor frame in the flange frame.")
-      .def("feature_output", &TaskBuilder::feature_output, py::arg("name"), py::arg("coordinate"),
-           kReturnsBuilder, "An output y = a scalar feature coordinate of the chain.")
+      .def("feature_output", &TaskBuilder::feature_output, py::arg("name"), py::arg("coordinate"), kReturnsBuilder,
+           "An output y = a scalar feature coordinate of the chain.")
       .def("joint_output", &TaskBuilder::joint_output, py::arg("name"), py::arg("joint"), kReturnsBuilder,
            "An output y = q[joint].")
       .def(

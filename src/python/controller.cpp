@@ -114,8 +114,8 @@ class PyController {
     model_ = std::make_shared<robot::RobotModel>(
         robot::load_urdf(spec.robot.urdf, spec.robot.base_link, spec.robot.tip_link));
     const sim::SceneConfig scene = sim::load_scene(spec.scene);
-    task::Task task = assembly::compile_task(spec, assembly::compile_chain(spec, r), model_->dof(), scene.X_W_B,
-                                             scene.sensor.X_F_S);
+    task::Task task =
+        assembly::compile_task(spec, assembly::compile_chain(spec, r), model_->dof(), scene.X_W_B, scene.sensor.X_F_S);
     const std::string backend = solver.empty() ? spec.control.solver : solver;
     auto factory = solver_factory(backend);
     controller_ = std::make_unique<controller::Controller>(
@@ -131,8 +131,7 @@ class PyController {
       : model_(std::move(model)) {
     auto factory = solver_factory(solver);
     controller::WeightingMatrix M = [&]() -> controller::WeightingMatrix {
-      if (py::isinstance<py::str>(weighting))
-        return controller::make_weighting(weighting.cast<std::string>(), *model_);
+      if (py::isinstance<py::str>(weighting)) return controller::make_weighting(weighting.cast<std::string>(), *model_);
       py::array_t<double> keep;
       return {*model_, Eigen::VectorXd(vector_arg(weighting, "weighting", model_->dof(), keep))};
     }();
@@ -204,7 +203,8 @@ void bind_task_commands(py::class_<PyController>& c) {
          p.ctrl().task().check_mode(i, m);  // ValueError naming the output's modes
          task::set_mode(p.ctrl().task(), p.ctrl().task_data(), i, m);
        },
-       py::arg("output"), py::arg("mode"), "Output (name or index) to 'free', 'position', 'velocity', 'force', 'torque'.")
+       py::arg("output"), py::arg("mode"),
+       "Output (name or index) to 'free', 'position', 'velocity', 'force', 'torque'.")
       .def(
           "set_position_reference",
           [](PyController& p, py::handle output, double position, double velocity) {
@@ -214,15 +214,21 @@ void bind_task_commands(py::class_<PyController>& c) {
           "y_d [m or rad] and its feed-forward rate [m/s or rad/s] (non-finite values are ignored, as in C++).")
       .def(
           "set_velocity_reference",
-          [](PyController& p, py::handle output, double v) { task::set_velocity_reference(p.ctrl().task_data(), p.output(output), v); },
+          [](PyController& p, py::handle output, double v) {
+            task::set_velocity_reference(p.ctrl().task_data(), p.output(output), v);
+          },
           py::arg("output"), py::arg("velocity"))
       .def(
           "set_force_reference",
-          [](PyController& p, py::handle output, double f) { task::set_force_reference(p.ctrl().task_data(), p.output(output), f); },
+          [](PyController& p, py::handle output, double f) {
+            task::set_force_reference(p.ctrl().task_data(), p.output(output), f);
+          },
           py::arg("output"), py::arg("force"), "F_d [N] or tau_d [N m] of force / torque mode.")
       .def(
           "set_gains",
-          [](PyController& p, py::handle output, double kp, double kf) { task::set_gains(p.ctrl().task_data(), p.output(output), kp, kf); },
+          [](PyController& p, py::handle output, double kp, double kf) {
+            task::set_gains(p.ctrl().task_data(), p.output(output), kp, kf);
+          },
           py::arg("output"), py::arg("position_gain"), py::arg("force_gain"), "K_p [1/s] and K_f >= 0.")
       .def(
           "set_weight",
@@ -243,10 +249,12 @@ void bind_task_commands(py::class_<PyController>& c) {
           [](PyController& p, py::handle Q, int group) {
             const int groups = static_cast<int>(p.ctrl().task().groups().size());
             if (group < 0 || group >= groups)
-              throw py::value_error("group: index " + std::to_string(group) + " out of range [0, " + std::to_string(groups) + ")");
+              throw py::value_error("group: index " + std::to_string(group) + " out of range [0, " +
+                                    std::to_string(groups) + ")");
             task::set_orientation_reference(p.ctrl().task_data(), group, quaternion_arg(Q, "quaternion"));
           },
-          py::arg("quaternion"), py::arg("group") = 0, "The full orientation reference [w, x, y, z] of an orientation group.")
+          py::arg("quaternion"), py::arg("group") = 0,
+          "The full orientation reference [w, x, y, z] of an orientation group.")
       .def(
           "hold_current", [](PyController& p) { task::hold_current(p.ctrl().task(), p.ctrl().task_data()); },
           "Every reference to the last measured value (call after measure()).")
@@ -256,8 +264,9 @@ void bind_task_commands(py::class_<PyController>& c) {
             const int i = p.output(output);
             const qp::Hierarchy* h = p.ctrl().last_hierarchy();
             if (!h)
-              throw py::value_error("priority: the controller has no priority levels (set ControllerSettings."
-                                    "priority_levels or redundancy)");
+              throw py::value_error(
+                  "priority: the controller has no priority levels (set ControllerSettings."
+                  "priority_levels or redundancy)");
             if (level < 1 || level > h->levels())
               throw py::value_error("priority: level " + std::to_string(level) + " out of range [1, " +
                                     std::to_string(h->levels()) + "]");
@@ -277,19 +286,22 @@ void bind_task_commands(py::class_<PyController>& c) {
 // ControlStep and ControllerSettings: what a sample produced, and how the controller is set.
 void bind_step_and_settings(py::module_& m) {
   py::class_<ControlStep>(m, "ControlStep", "What one update produced (a copy; qdot is a view of it).")
-      .def_property_readonly("qdot", [](ControlStep& s) -> Eigen::VectorXd& { return s.qdot; },
-                             py::return_value_policy::reference_internal, "Commanded joint velocities [rad/s]; 0 on fallback.")
-      .def_property_readonly("qp_status", [](const ControlStep& s) { return qp::to_string(s.qp_status); },
-                             "Status of the QP whose answer was used (or that failed), as quatasc-qp prints it.")
+      .def_property_readonly(
+          "qdot", [](ControlStep& s) -> Eigen::VectorXd& { return s.qdot; },
+          py::return_value_policy::reference_internal, "Commanded joint velocities [rad/s]; 0 on fallback.")
+      .def_property_readonly(
+          "qp_status", [](const ControlStep& s) { return qp::to_string(s.qp_status); },
+          "Status of the QP whose answer was used (or that failed), as quatasc-qp prints it.")
       .def_property_readonly("task_status", [](const ControlStep& s) { return task::to_string(s.task_status); })
       .def_readonly("fallback", &ControlStep::fallback, "qdot = 0 was commanded because of a failure.")
       .def_readonly("used_slack", &ControlStep::used_slack, "The hard QP was infeasible; the soft one answered.")
       .def_readonly("iterations", &ControlStep::iterations)
       .def_readonly("solve_time_us", &ControlStep::solve_time_us)
       .def_readonly("active_rows", &ControlStep::active_rows)
-      .def_property_readonly("level_residuals", [](const ControlStep& s) { return copy_vector(s.level_residuals); },
-                             "Hierarchy only (else empty): sum of squared slacks of each priority level 1..K; 0 where "
-                             "the level is met.")
+      .def_property_readonly(
+          "level_residuals", [](const ControlStep& s) { return copy_vector(s.level_residuals); },
+          "Hierarchy only (else empty): sum of squared slacks of each priority level 1..K; 0 where "
+          "the level is met.")
       .def("__repr__", [](const ControlStep& s) {
         return std::string("<quatasc.controller.ControlStep ") + qp::to_string(s.qp_status) +
                (s.fallback ? ", fallback" : "") + ">";
@@ -300,7 +312,8 @@ void bind_step_and_settings(py::module_& m) {
       .def_readwrite("sample_period", &controller::ControllerSettings::sample_period, "h [s]")
       .def_property(
           "joint_margin", [](const controller::ControllerSettings& s) { return s.damper.margin; },
-          [](controller::ControllerSettings& s, double v) { s.damper.margin = v; }, "Position-limit damper margin [rad]")
+          [](controller::ControllerSettings& s, double v) { s.damper.margin = v; },
+          "Position-limit damper margin [rad]")
       .def_readwrite("slack_weight", &controller::ControllerSettings::slack_weight)
       .def_readwrite("max_rate_limits", &controller::ControllerSettings::max_rate_limits)
       .def_readwrite("priority_levels", &controller::ControllerSettings::priority_levels,
@@ -345,8 +358,9 @@ void bind_controller(py::module_& m) {
       .def_property_readonly("last_step", [](const PyController& p) { return p.ctrl().last_step(); })
       .def_property_readonly("model", &PyController::model)
       .def_property_readonly("dof", [](const PyController& p) { return p.model()->dof(); })
-      .def_property_readonly("initial_q", [](const PyController& p) { return copy_vector(p.initial_q()); },
-                             "The task file's robot.initial_q (zeros when built from a Task).")
+      .def_property_readonly(
+          "initial_q", [](const PyController& p) { return copy_vector(p.initial_q()); },
+          "The task file's robot.initial_q (zeros when built from a Task).")
       .def_property_readonly("solver", [](const PyController& p) { return std::string(p.ctrl().solver_name()); })
       .def_property_readonly("output_names",
                              [](const PyController& p) {
@@ -354,13 +368,16 @@ void bind_controller(py::module_& m) {
                                for (const auto& o : p.ctrl().task().outputs()) names.push_back(o.name);
                                return names;
                              })
-      .def_property_readonly("y", [](const PyController& p) { return copy_vector(p.ctrl().task_data().y); },
-                             "Outputs at the last measure [m, rad]; 0 for angular-velocity outputs.")
-      .def_property_readonly("generalized_force",
-                             [](const PyController& p) { return copy_vector(p.ctrl().task_data().generalized_force); },
-                             "Per output the measured F_i [N or N m].")
-      .def_property_readonly("A", [](const PyController& p) { return Eigen::MatrixXd(p.ctrl().task_data().A); },
-                             "Constraint rows (one per output) of the last sample.")
+      .def_property_readonly(
+          "y", [](const PyController& p) { return copy_vector(p.ctrl().task_data().y); },
+          "Outputs at the last measure [m, rad]; 0 for angular-velocity outputs.")
+      .def_property_readonly(
+          "generalized_force",
+          [](const PyController& p) { return copy_vector(p.ctrl().task_data().generalized_force); },
+          "Per output the measured F_i [N or N m].")
+      .def_property_readonly(
+          "A", [](const PyController& p) { return Eigen::MatrixXd(p.ctrl().task_data().A); },
+          "Constraint rows (one per output) of the last sample.")
       .def_property_readonly("ydot_d", [](const PyController& p) { return copy_vector(p.ctrl().task_data().ydot_d); })
       .def_property_readonly("weighting_matrix", [](const PyController& p) { return p.ctrl().weighting_matrix(); })
       .def_property_readonly(
@@ -378,13 +395,14 @@ void bind_controller(py::module_& m) {
           },
           "The hierarchy's last solve (None without priorities or criteria): levels K, level_residuals (K,), "
           "level_solve_us (K + 1,: each level and the final one), null_space_path (answered without a QP), qp_solves.")
-      .def_property_readonly("orientation",
-                             [](const PyController& p) -> py::object {
-                               const auto& Q = p.ctrl().task_data().Q_cur;
-                               if (Q.empty()) return py::none();
-                               return quaternion_to_array(Q.front());
-                             },
-                             "Current orientation [w, x, y, z] of the first orientation group (None if none).");
+      .def_property_readonly(
+          "orientation",
+          [](const PyController& p) -> py::object {
+            const auto& Q = p.ctrl().task_data().Q_cur;
+            if (Q.empty()) return py::none();
+            return quaternion_to_array(Q.front());
+          },
+          "Current orientation [w, x, y, z] of the first orientation group (None if none).");
   bind_task_commands(c);
 }
 

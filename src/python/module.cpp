@@ -26,7 +26,8 @@ PYBIND11_MODULE(_quatasc, m) {
     }
   });
 
-  auto geometry = m.def_submodule("geometry", "Quaternions [w, x, y, z] and Euler angles of the 12 sequences (intrinsic).");
+  auto geometry =
+      m.def_submodule("geometry", "Quaternions [w, x, y, z] and Euler angles of the 12 sequences (intrinsic).");
   quatasc::python::bind_geometry(geometry);
   auto robot = m.def_submodule("robot", "Serial robot models from URDF: forward kinematics, Jacobian, inertia.");
   quatasc::python::bind_robot(robot);

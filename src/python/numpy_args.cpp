@@ -44,7 +44,10 @@ std::string shape_text(std::initializer_list<Eigen::Index> sizes, const char* sy
   int i = 0;
   for (const Eigen::Index n : sizes) {
     s << (i++ ? ", " : "");
-    if (n < 0) s << symbol; else s << n;
+    if (n < 0)
+      s << symbol;
+    else
+      s << n;
   }
   s << (sizes.size() == 1 ? ",)" : ")");
   return s.str();

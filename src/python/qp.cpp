@@ -177,19 +177,19 @@ void bind_problem(py::module_& m) {
                                 "problem; assigning copies and keeps the shape).");
   problem
       .def(py::init([](py::handle H, py::handle g, py::handle A_eq, py::handle b_eq, py::handle C, py::handle l_c,
-                       py::handle u_c, py::handle l, py::handle u) {
-             return problem_from_arrays(H, g, A_eq, b_eq, C, l_c, u_c, l, u);
-           }),
+                       py::handle u_c, py::handle l,
+                       py::handle u) { return problem_from_arrays(H, g, A_eq, b_eq, C, l_c, u_c, l, u); }),
            py::arg("H"), py::arg("g"), py::arg("A_eq") = py::none(), py::arg("b_eq") = py::none(),
            py::arg("C") = py::none(), py::arg("l_c") = py::none(), py::arg("u_c") = py::none(),
            py::arg("l") = py::none(), py::arg("u") = py::none(),
            "Copies the arrays; missing rows are absent, missing bounds infinite.")
-      .def_property_readonly("dimensions",
-                             [](const PyProblem& p) {
-                               const auto d = p.problem.dimensions();
-                               return py::make_tuple(d.n, d.n_eq, d.n_ineq);
-                             },
-                             "(n, n_eq, n_ineq)")
+      .def_property_readonly(
+          "dimensions",
+          [](const PyProblem& p) {
+            const auto d = p.problem.dimensions();
+            return py::make_tuple(d.n, d.n_eq, d.n_ineq);
+          },
+          "(n, n_eq, n_ineq)")
       .def_readwrite("r", &PyProblem::r, "Constant term of the objective (0 unless read from a .qp file).")
       .def_readonly("name", &PyProblem::name, "The .qp file's name ('' otherwise).")
       .def_readonly("reference_objective", &PyProblem::reference_objective,
@@ -221,20 +221,25 @@ void bind_result(py::module_& m) {
   py::class_<PyResult>(m, "Result",
                        "One solve. Multipliers (one convention for every backend): H x + g + A_eq^T y_eq + C^T z_c "
                        "+ z_b = 0, z > 0 only at an upper bound, z < 0 only at a lower one.")
-      .def_property_readonly("status", [](const PyResult& r) { return qp::to_string(r.solution.info.status); },
-                             "'solved', 'infeasible', 'iteration_limit', 'numerical_error', 'unsupported' or "
-                             "'invalid_input' (as quatasc-qp solve prints)")
-      .def_property_readonly("x", [](PyResult& r) -> Eigen::VectorXd& { return r.solution.x; },
-                             py::return_value_policy::reference_internal, "n; finite (zero unless solved)")
+      .def_property_readonly(
+          "status", [](const PyResult& r) { return qp::to_string(r.solution.info.status); },
+          "'solved', 'infeasible', 'iteration_limit', 'numerical_error', 'unsupported' or "
+          "'invalid_input' (as quatasc-qp solve prints)")
+      .def_property_readonly(
+          "x", [](PyResult& r) -> Eigen::VectorXd& { return r.solution.x; },
+          py::return_value_policy::reference_internal, "n; finite (zero unless solved)")
       .def_readonly("objective", &PyResult::objective,
                     "1/2 x^T H x + g^T x + r when solved, else None (quatasc-qp prints null)")
       .def_property_readonly("iterations", [](const PyResult& r) { return r.solution.info.iterations; })
-      .def_property_readonly("y_eq", [](PyResult& r) -> Eigen::VectorXd& { return r.solution.y_eq; },
-                             py::return_value_policy::reference_internal, "n_eq multipliers of A_eq x = b_eq")
-      .def_property_readonly("z_c", [](PyResult& r) -> Eigen::VectorXd& { return r.solution.z_c; },
-                             py::return_value_policy::reference_internal, "n_ineq multipliers of the C rows")
-      .def_property_readonly("z_b", [](PyResult& r) -> Eigen::VectorXd& { return r.solution.z_b; },
-                             py::return_value_policy::reference_internal, "n multipliers of the bounds")
+      .def_property_readonly(
+          "y_eq", [](PyResult& r) -> Eigen::VectorXd& { return r.solution.y_eq; },
+          py::return_value_policy::reference_internal, "n_eq multipliers of A_eq x = b_eq")
+      .def_property_readonly(
+          "z_c", [](PyResult& r) -> Eigen::VectorXd& { return r.solution.z_c; },
+          py::return_value_policy::reference_internal, "n_ineq multipliers of the C rows")
+      .def_property_readonly(
+          "z_b", [](PyResult& r) -> Eigen::VectorXd& { return r.solution.z_b; },
+          py::return_value_policy::reference_internal, "n multipliers of the bounds")
       .def_property_readonly(
           "multipliers",
           [](py::object self) {
@@ -262,7 +267,8 @@ void bind_qp_functions(py::module_& m) {
         const qp::SolverSettings solver_settings = settings_arg(settings);
         if (py::isinstance<PyProblem>(H)) {
           for (py::handle other : {g, A_eq, b_eq, C, l_c, u_c, l, u})
-            if (!other.is_none()) throw py::value_error("solve: give either a Problem or the arrays H, g, ..., not both");
+            if (!other.is_none())
+              throw py::value_error("solve: give either a Problem or the arrays H, g, ..., not both");
           return solve_problem(H.cast<const PyProblem&>(), solver, solver_settings);
         }
         return solve_problem(problem_from_arrays(H, g, A_eq, b_eq, C, l_c, u_c, l, u), solver, solver_settings);
@@ -279,8 +285,9 @@ void bind_qp_functions(py::module_& m) {
         const qp::QpFile file = qp::read_qp_file(path);
         // A hierarchy read as one QP would silently drop its priorities.
         if (file.has_priority)
-          throw std::runtime_error(path + ":0: priority: a hierarchy (priority section); the Python module reads "
-                                          "single-level .qp files only (solve it with quatasc-qp solve)");
+          throw std::runtime_error(path +
+                                   ":0: priority: a hierarchy (priority section); the Python module reads "
+                                   "single-level .qp files only (solve it with quatasc-qp solve)");
         PyProblem p;
         p.problem = qp::to_problem(file);
         p.r = file.r;

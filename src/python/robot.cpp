@@ -106,8 +106,7 @@ void bind_robot(py::module_& m) {
       },
       py::arg("model"), py::arg("q"), "Tip pose X_BT in the base frame as a 4x4 homogeneous matrix [m].");
   m.def(
-      "jacobian",
-      [](const RobotModel& model, py::handle q) { return robot::jacobian(model, joint_vector(model, q)); },
+      "jacobian", [](const RobotModel& model, py::handle q) { return robot::jacobian(model, joint_vector(model, q)); },
       py::arg("model"), py::arg("q"),
       "6 x n geometric Jacobian [linear; angular] in the base frame, reference point at the tip: "
       "(v_tip; omega) = J qdot.");

@@ -72,8 +72,7 @@ class Reader {
     const double v = std::strtod(begin, &end);
     if (end == begin || *end != '\0') fail(field, "expected a number, got " + quoted(token));
     if (std::isnan(v)) fail(field, "NaN is not allowed");
-    if (std::isinf(v) && (!allow_inf || errno == ERANGE))
-      fail(field, "expected a finite number, got " + quoted(token));
+    if (std::isinf(v) && (!allow_inf || errno == ERANGE)) fail(field, "expected a finite number, got " + quoted(token));
     return v;
   }
 
@@ -82,8 +81,7 @@ class Reader {
     char* end = nullptr;
     errno = 0;
     const long v = std::strtol(begin, &end, 10);
-    if (end == begin || *end != '\0' || errno == ERANGE)
-      fail(field, "expected an integer, got " + quoted(token));
+    if (end == begin || *end != '\0' || errno == ERANGE) fail(field, "expected an integer, got " + quoted(token));
     return v;
   }
 
@@ -101,8 +99,7 @@ class Reader {
   }
 
   // One line of exactly `count` values.
-  void values(const std::string& field, Eigen::VectorXd& out, long count, bool allow_neg_inf,
-              bool allow_pos_inf) {
+  void values(const std::string& field, Eigen::VectorXd& out, long count, bool allow_neg_inf, bool allow_pos_inf) {
     out.resize(count);
     if (count == 0) return;
     const auto t = require(field, "a line of " + std::to_string(count) + " values");
@@ -118,8 +115,7 @@ class Reader {
   }
 
   // "X <nnz>" then nnz lines "i j value" into a dense rows×cols matrix.
-  void triplets(const std::string& keyword, Eigen::MatrixXd& out, long rows, long cols,
-                bool upper_triangle) {
+  void triplets(const std::string& keyword, Eigen::MatrixXd& out, long rows, long cols, bool upper_triangle) {
     const long max_nnz = upper_triangle ? rows * (rows + 1) / 2 : rows * cols;
     const long nnz = integer(keyword_value(keyword, "<nnz>"), keyword);
     if (nnz < 0 || nnz > max_nnz)
@@ -128,8 +124,7 @@ class Reader {
     std::vector<bool> seen(static_cast<std::size_t>(rows * cols), false);
     const std::string field = keyword + " entry";
     for (long k = 0; k < nnz; ++k) {
-      const auto t = require(field, "'i j value' (entry " + std::to_string(k + 1) + " of " +
-                                        std::to_string(nnz) + ")");
+      const auto t = require(field, "'i j value' (entry " + std::to_string(k + 1) + " of " + std::to_string(nnz) + ")");
       if (t.size() != 3) fail(field, "expected 'i j value', got " + quoted(line()));
       const long i = integer(t[0], field + " row");
       const long j = integer(t[1], field + " column");
@@ -195,8 +190,8 @@ QpFile parse_qp(std::istream& in, const std::string& source) {
   const long m = rd.integer(rd.keyword_value("m", "<constraints>"), "m");
   // m > limit / n, not m * n > limit: the product of two file integers may overflow.
   if (m < 0 || m > kMaxDenseEntries / n)
-    rd.fail("m", "constraint count " + std::to_string(m) + " outside [0, " +
-                     std::to_string(kMaxDenseEntries / n) + "] for n = " + std::to_string(n));
+    rd.fail("m", "constraint count " + std::to_string(m) + " outside [0, " + std::to_string(kMaxDenseEntries / n) +
+                     "] for n = " + std::to_string(n));
   rd.triplets("P", f.P, n, n, true);
   rd.keyword_alone("q");
   rd.values("q", f.q, n, false, false);
@@ -221,7 +216,8 @@ QpFile parse_qp(std::istream& in, const std::string& source) {
   // Only +inf means that; -inf (an unbounded problem) is not a reference answer.
   f.objective = rd.number(t[1], "objective", true);
   if (f.objective == -kInf)
-    rd.fail("objective", "-inf is not allowed; 'objective inf' marks an infeasible problem, otherwise give a finite value");
+    rd.fail("objective",
+            "-inf is not allowed; 'objective inf' marks an infeasible problem, otherwise give a finite value");
   std::vector<std::string> rest;
   if (!rd.next(rest)) return f;
   if (rest[0] != "level_residuals")
@@ -235,7 +231,8 @@ QpFile parse_qp(std::istream& in, const std::string& source) {
   for (int k = 0; k < K; ++k) {
     const std::string field = "level_residuals[" + std::to_string(k) + "]";
     const double v = rd.number(rest[static_cast<std::size_t>(k) + 1], field, false);
-    if (v < 0) rd.fail(field, "a sum of squares cannot be negative, got " + quoted(rest[static_cast<std::size_t>(k) + 1]));
+    if (v < 0)
+      rd.fail(field, "a sum of squares cannot be negative, got " + quoted(rest[static_cast<std::size_t>(k) + 1]));
     f.level_residuals[k] = v;
   }
   if (rd.next(rest)) rd.fail("level_residuals", "unexpected content after the last section: " + quoted(rd.line()));

@@ -39,8 +39,7 @@ std::string format_setting(double value, SettingType type) {
 std::string SettingSpec::range_text() const {
   if (type == SettingType::kBool) return "true or false";
   const std::string kind = type == SettingType::kInteger ? "an integer in " : "a real in ";
-  return kind + (min_exclusive ? "(" : "[") + bound_text(min) + ", " + bound_text(max) +
-         (std::isinf(max) ? ")" : "]");
+  return kind + (min_exclusive ? "(" : "[") + bound_text(min) + ", " + bound_text(max) + (std::isinf(max) ? ")" : "]");
 }
 
 bool SettingSpec::accepts(double value) const {
@@ -101,9 +100,9 @@ SolverSettings resolve_settings(const std::string& backend, const std::vector<Se
     for (const SettingSpec& s : specs)
       if (s.name == name) spec = &s;
     if (spec == nullptr)
-      throw std::invalid_argument(who + "unknown setting '" + name + "'; " +
-                                  (specs.empty() ? "the backend takes no settings"
-                                                 : "valid settings are [" + valid_names(specs) + "]"));
+      throw std::invalid_argument(
+          who + "unknown setting '" + name + "'; " +
+          (specs.empty() ? "the backend takes no settings" : "valid settings are [" + valid_names(specs) + "]"));
     if (!spec->accepts(value))
       throw std::invalid_argument(who + "setting " + name + " = " + format_setting(value) +
                                   " is out of range; expected " + spec->range_text());

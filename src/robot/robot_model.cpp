@@ -54,8 +54,12 @@ Vector6d joint_column(const RobotModel& model, const RobotData& data, int i, con
 
 }  // namespace
 
-Eigen::VectorXd RobotModel::lower_limits() const { return collect(*this, [](const Joint& j) { return j.lower; }); }
-Eigen::VectorXd RobotModel::upper_limits() const { return collect(*this, [](const Joint& j) { return j.upper; }); }
+Eigen::VectorXd RobotModel::lower_limits() const {
+  return collect(*this, [](const Joint& j) { return j.lower; });
+}
+Eigen::VectorXd RobotModel::upper_limits() const {
+  return collect(*this, [](const Joint& j) { return j.upper; });
+}
 Eigen::VectorXd RobotModel::velocity_limits() const {
   return collect(*this, [](const Joint& j) { return j.velocity_limit; });
 }

@@ -44,8 +44,7 @@ class CollectingHandler : public console_bridge::OutputHandler {
 
 std::mutex g_console_mutex;
 
-urdf::ModelInterfaceSharedPtr parse_collecting(const std::string& xml, const std::string& file,
-                                               std::string& messages) {
+urdf::ModelInterfaceSharedPtr parse_collecting(const std::string& xml, const std::string& file, std::string& messages) {
   std::lock_guard<std::mutex> lock(g_console_mutex);
   CollectingHandler handler;
   console_bridge::useOutputHandler(&handler);
@@ -61,7 +60,8 @@ urdf::ModelInterfaceSharedPtr parse_collecting(const std::string& xml, const std
   // urdfdom logs some errors (e.g. a mass that is not a number) and still returns a model
   // with the value left at zero; an error is an error.
   if (model && handler.error()) model.reset();
-  if (!thrown.empty()) throw UrdfError(file + ": urdfdom failed: " + thrown + (messages.empty() ? "" : "; " + messages));
+  if (!thrown.empty())
+    throw UrdfError(file + ": urdfdom failed: " + thrown + (messages.empty() ? "" : "; " + messages));
   return model;
 }
 
@@ -69,8 +69,7 @@ urdf::ModelInterfaceSharedPtr parse_collecting(const std::string& xml, const std
 // cannot be found; only used to point the reader at the right place in a message. A plain
 // scan, not std::regex: libstdc++'s regex recurses per character and overflows the stack
 // on a megabyte-long attribute.
-std::string where(const std::string& file, const std::string& xml, const std::string& tag,
-                  const std::string& name) {
+std::string where(const std::string& file, const std::string& xml, const std::string& tag, const std::string& name) {
   const auto is_space = [](char c) { return c == ' ' || c == '\t' || c == '\n' || c == '\r'; };
   const std::string open = "<" + tag;
   for (std::size_t at = xml.find(open); at != std::string::npos; at = xml.find(open, at + 1)) {
@@ -114,18 +113,31 @@ void check_xml_depth(const std::string& xml, const std::string& file) {
                                                   xml.begin() + static_cast<std::ptrdiff_t>(stop), '\n'));
       i = stop;
     };
-    if (xml.compare(i, 4, "<!--") == 0) { skip_to("-->"); continue; }
-    if (xml.compare(i, 2, "<?") == 0 || xml.compare(i, 2, "<!") == 0) { skip_to(">"); continue; }
-    if (xml.compare(i, 2, "</") == 0) { --depth; skip_to(">"); continue; }
+    if (xml.compare(i, 4, "<!--") == 0) {
+      skip_to("-->");
+      continue;
+    }
+    if (xml.compare(i, 2, "<?") == 0 || xml.compare(i, 2, "<!") == 0) {
+      skip_to(">");
+      continue;
+    }
+    if (xml.compare(i, 2, "</") == 0) {
+      --depth;
+      skip_to(">");
+      continue;
+    }
     // An opening tag: find its '>' outside quoted attribute values.
     char quote = 0;
     std::size_t k = i + 1;
     for (; k < xml.size(); ++k) {
       const char c = xml[k];
       if (c == '\n') ++line;
-      if (quote) { if (c == quote) quote = 0; }
-      else if (c == '"' || c == '\'') quote = c;
-      else if (c == '>') break;
+      if (quote) {
+        if (c == quote) quote = 0;
+      } else if (c == '"' || c == '\'')
+        quote = c;
+      else if (c == '>')
+        break;
     }
     if (k >= xml.size() || xml[k - 1] != '/') ++depth;
     if (depth > kMaxXmlDepth)
@@ -236,8 +248,8 @@ void check_joints(const urdf::ModelInterface& urdf_model, const std::string& fil
     const Eigen::Vector3d axis(uj->axis.x, uj->axis.y, uj->axis.z);
     if (!axis.allFinite() || axis.cwiseAbs().maxCoeff() > 1e6) {
       std::ostringstream text;
-      text << at() << ": joint '" << name << "': <axis xyz=\"" << axis.x() << " " << axis.y() << " "
-           << axis.z() << "\">: components must be finite and within 1e6";
+      text << at() << ": joint '" << name << "': <axis xyz=\"" << axis.x() << " " << axis.y() << " " << axis.z()
+           << "\">: components must be finite and within 1e6";
       throw UrdfError(text.str());
     }
     if (uj->limits && (!(uj->limits->velocity >= 0.0) || !(uj->limits->effort >= 0.0)))
@@ -247,9 +259,10 @@ void check_joints(const urdf::ModelInterface& urdf_model, const std::string& fil
 }
 
 // The joints from base to tip: the path tip -> base through parent joints, reversed.
-std::vector<urdf::JointConstSharedPtr> chain_path(const urdf::ModelInterface& urdf_model, const urdf::LinkConstSharedPtr& tip,
-                                                  const std::string& file, const std::string& xml,
-                                                  const std::string& base_link, const std::string& tip_link) {
+std::vector<urdf::JointConstSharedPtr> chain_path(const urdf::ModelInterface& urdf_model,
+                                                  const urdf::LinkConstSharedPtr& tip, const std::string& file,
+                                                  const std::string& xml, const std::string& base_link,
+                                                  const std::string& tip_link) {
   // Path tip -> base through parent joints; reaching the root first means the tip is not
   // a descendant of the base, so base -> tip is not a serial chain.
   std::vector<urdf::JointConstSharedPtr> path;
@@ -257,13 +270,13 @@ std::vector<urdf::JointConstSharedPtr> chain_path(const urdf::ModelInterface& ur
   for (urdf::LinkConstSharedPtr link = tip; link->name != base_link;) {
     if (!visited.insert(link->name).second)
       throw UrdfError(where(file, xml, "link", link->name) + ": link '" + link->name +
-                      "' is its own ancestor (the parent joints form a cycle), so " + base_link + " -> " +
-                      tip_link + " is not a serial chain");
+                      "' is its own ancestor (the parent joints form a cycle), so " + base_link + " -> " + tip_link +
+                      " is not a serial chain");
     const urdf::JointConstSharedPtr parent_joint = link->parent_joint;
     if (!parent_joint)
       throw UrdfError(file + ": link '" + tip_link + "' is not a descendant of link '" + base_link +
-                      "' (walking up from '" + tip_link + "' ends at the root link '" + link->name +
-                      "'), so " + base_link + " -> " + tip_link + " is not a serial chain");
+                      "' (walking up from '" + tip_link + "' ends at the root link '" + link->name + "'), so " +
+                      base_link + " -> " + tip_link + " is not a serial chain");
     path.push_back(parent_joint);
     link = urdf_model.getLink(parent_joint->parent_link_name);
   }
@@ -292,8 +305,8 @@ Joint moving_joint(const urdf::Joint& uj, const Eigen::Isometry3d& X_parent_join
   // and an <axis/> without xyz reads as (0, 0, 0). So the check is here.
   if (!axis.allFinite() || axis.norm() < 1e-9) {
     std::ostringstream text;
-    text << at() << ": joint '" << uj.name << "': <axis xyz=\"" << axis.x() << " " << axis.y() << " "
-         << axis.z() << "\"> has zero length (an <axis> without xyz reads as zero too); "
+    text << at() << ": joint '" << uj.name << "': <axis xyz=\"" << axis.x() << " " << axis.y() << " " << axis.z()
+         << "\"> has zero length (an <axis> without xyz reads as zero too); "
          << "a moving joint needs a non-zero axis";
     throw UrdfError(text.str());
   }
@@ -366,7 +379,8 @@ void merge_masses(const urdf::ModelInterface& urdf_model, const urdf::LinkConstS
       if (moving_on_path)
         stack.push_back({child, on_path->second, Eigen::Isometry3d::Identity()});
       else
-        stack.push_back({child, item.body, item.X_body_link * to_isometry(child_joint->parent_to_joint_origin_transform)});
+        stack.push_back(
+            {child, item.body, item.X_body_link * to_isometry(child_joint->parent_to_joint_origin_transform)});
     }
   }
 }

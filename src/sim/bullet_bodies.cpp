@@ -12,7 +12,6 @@
 namespace quatasc::sim::detail {
 namespace {
 
-
 btTransform child_pose(const Eigen::Isometry3d& X) { return to_bt(X); }
 
 // A compound with a fixed contact-breaking threshold. Bullet's default scales with the
@@ -85,7 +84,8 @@ void make_dynamic(Body& b, const MassProperties& mp, double friction, double pro
   b.body->setContactProcessingThreshold(processing_threshold);
 }
 
-void add_button_shapes(Body& b, const ButtonConfig& cfg, const Eigen::Isometry3d& X_ref_T, const Eigen::Isometry3d& X_P_ref) {
+void add_button_shapes(Body& b, const ButtonConfig& cfg, const Eigen::Isometry3d& X_ref_T,
+                       const Eigen::Isometry3d& X_P_ref) {
   add_cylinder(b, 0.5 * cfg.body_diameter, cfg.body_length, X_ref_T * translation({0, 0, 0.5 * cfg.body_length}),
                cfg.margin, X_P_ref);
   add_cylinder(b, 0.5 * cfg.head_diameter, cfg.head_length,
@@ -234,8 +234,8 @@ void build_flange(Body& out, btMotionState* motion_state) {
 }
 
 std::unique_ptr<btGeneric6DofSpring2Constraint> make_sensor_spring(const SceneConfig& config, btRigidBody& flange,
-                                                                    const Body& carried, bool with_button,
-                                                                    btJointFeedback* feedback) {
+                                                                   const Body& carried, bool with_button,
+                                                                   btJointFeedback* feedback) {
   // Frame A: S in the flange body (whose Bullet frame is F). Frame B: G in the carried
   // body's principal frame. Undeflected when they coincide.
   const btTransform frame_a = to_bt(config.sensor.X_F_S);

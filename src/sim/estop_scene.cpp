@@ -37,12 +37,13 @@ EstopScene::Impl::Impl(const SceneConfig& cfg, const Uncertainty& u, const Eigen
       dt(cfg.simulation.physics_step()),
       h(cfg.simulation.control_period),
       substeps(cfg.simulation.substeps),
-      sensor(drawn_sensor(cfg, u), cfg.simulation.control_period, cfg.simulation.gravity, tool_mass_properties(cfg, true),
-             u.noise_seed),
+      sensor(drawn_sensor(cfg, u), cfg.simulation.control_period, cfg.simulation.gravity,
+             tool_mass_properties(cfg, true), u.noise_seed),
       X_W_F(X_W_F0) {
   detail::install_physics_allocation_hook();
   X_W_H_true = X_W_C_true;
-  X_W_H_true.translation() += X_W_C_true.linear() * Eigen::Vector3d(cfg.casing.hole_center.x(), cfg.casing.hole_center.y(), 0);
+  X_W_H_true.translation() +=
+      X_W_C_true.linear() * Eigen::Vector3d(cfg.casing.hole_center.x(), cfg.casing.hole_center.y(), 0);
 
   if (cfg.casing.hole_model == HoleModel::kAnalytic) {
     hole_algorithms = std::make_unique<detail::HoleContactAlgorithms>();
@@ -121,7 +122,7 @@ void EstopScene::Impl::physics_step(const Eigen::Isometry3d& X_W_F_new) {
   time += dt;
 
   const btJointFeedback& fb = feedback();
-  const Eigen::Vector3d f_W = to_eigen(fb.m_appliedForceBodyB);     // flange on tool, through the spring
+  const Eigen::Vector3d f_W = to_eigen(fb.m_appliedForceBodyB);  // flange on tool, through the spring
   const Eigen::Vector3d tau_com_W = to_eigen(fb.m_appliedTorqueBodyB);
   const Eigen::Isometry3d X_W_Sn = X_W_S();
   const Eigen::Vector3d tau_S_W = tau_com_W + (p_W_com - X_W_Sn.translation()).cross(f_W);

@@ -67,8 +67,8 @@ void build_flange(Body& out, btMotionState* motion_state);
 /// The sensor spring between the flange (frame S at X_F_S) and a body whose reference
 /// frame is G, undeflected when G = S.
 std::unique_ptr<btGeneric6DofSpring2Constraint> make_sensor_spring(const SceneConfig& config, btRigidBody& flange,
-                                                                    const Body& carried, bool with_button,
-                                                                    btJointFeedback* feedback);
+                                                                   const Body& carried, bool with_button,
+                                                                   btJointFeedback* feedback);
 
 }  // namespace quatasc::sim::detail
 

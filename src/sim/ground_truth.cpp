@@ -50,11 +50,16 @@ const btCollisionObject* moving_side(const btPersistentManifold& man, const deta
   for (int side = 0; side < 2; ++side) {
     const btCollisionObject* a = side == 0 ? man.getBody0() : man.getBody1();
     const btCollisionObject* b = side == 0 ? man.getBody1() : man.getBody0();
-    if (is(a, tool) && is(b, case_body)) pair = ContactPair::kToolCase;
-    else if (is(a, gripper) && is(b, case_body)) pair = ContactPair::kGripperCase;
-    else if (is(a, gripper) && is(b, button)) pair = ContactPair::kGripperButton;
-    else if (is(a, button) && is(b, case_body)) pair = ContactPair::kButtonCase;
-    else continue;
+    if (is(a, tool) && is(b, case_body))
+      pair = ContactPair::kToolCase;
+    else if (is(a, gripper) && is(b, case_body))
+      pair = ContactPair::kGripperCase;
+    else if (is(a, gripper) && is(b, button))
+      pair = ContactPair::kGripperButton;
+    else if (is(a, button) && is(b, case_body))
+      pair = ContactPair::kButtonCase;
+    else
+      continue;
     return a;
   }
   return nullptr;
@@ -83,8 +88,10 @@ void EstopScene::Impl::fill_contacts(GroundTruth& g) const {
       const double sgn = mover_is_0 ? 1.0 : -1.0;
       const Eigen::Vector3d n = sgn * to_eigen(pt.m_normalWorldOnB);
       const double fn = pt.getAppliedImpulse() / dt;
-      const Eigen::Vector3d ft = sgn * (to_eigen(pt.m_lateralFrictionDir1) * pt.m_appliedImpulseLateral1 +
-                                        to_eigen(pt.m_lateralFrictionDir2) * pt.m_appliedImpulseLateral2) / dt;
+      const Eigen::Vector3d ft = sgn *
+                                 (to_eigen(pt.m_lateralFrictionDir1) * pt.m_appliedImpulseLateral1 +
+                                  to_eigen(pt.m_lateralFrictionDir2) * pt.m_appliedImpulseLateral2) /
+                                 dt;
       const Eigen::Vector3d p = to_eigen(mover_is_0 ? pt.getPositionWorldOnA() : pt.getPositionWorldOnB());
       if (mover == sensor_body) {
         const Eigen::Vector3d f = fn * n + ft;

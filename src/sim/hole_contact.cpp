@@ -49,7 +49,7 @@ constexpr double kRefineGain = 2e-6;
 // edge at one place and its rim's two ends on the edge across) needs all three.
 constexpr int kMinimaPerCircle = 3;
 constexpr int kMaxCandidates = 2 * (4 + kMinimaPerCircle) + 2 * kMinimaPerCircle;
-constexpr int kReported = 4;        // deepest candidates handed to the manifold per step (its size)
+constexpr int kReported = 4;  // deepest candidates handed to the manifold per step (its size)
 
 // Signed distance of point q (plate frame) to the plate's core (shrunk by m), its outward
 // normal n and whether q lies over the plate's square. Exact for the core: a rectangle
@@ -81,7 +81,8 @@ struct Cylinder {
 };
 
 // Signed distance of point P to the cylinder's core and its outward normal there.
-void cylinder_core_distance(const Cylinder& cy, const btVector3& P, double& d, btVector3& n, bool& via_face, double& side) {
+void cylinder_core_distance(const Cylinder& cy, const btVector3& P, double& d, btVector3& n, bool& via_face,
+                            double& side) {
   const btVector3 w = P - cy.c;
   const double s = w.dot(cy.u);
   const btVector3 v = w - s * cy.u;
@@ -186,7 +187,8 @@ void scan_circle(const std::array<double, N>& cs, const std::array<double, N>& s
 
 HolePlateShape::HolePlateShape(double bore_radius, double half_size, double thickness, double margin)
     : R_(bore_radius), a_(half_size), t_(thickness), box_(btVector3(half_size, half_size, 0.5 * thickness)) {
-  if (!(R_ > 0 && a_ > R_ && t_ > 2 * margin && margin > 0)) throw std::invalid_argument("HolePlateShape: bad geometry");
+  if (!(R_ > 0 && a_ > R_ && t_ > 2 * margin && margin > 0))
+    throw std::invalid_argument("HolePlateShape: bad geometry");
   m_shapeType = CUSTOM_CONCAVE_SHAPE_TYPE;
   setMargin(margin);
   box_.setMargin(margin);  // btBoxShape keeps its outer size whatever the margin
@@ -223,17 +225,18 @@ int cylinder_plate_contacts(const HolePlateShape& plate, const btTransform& X_P_
   const double rim_half_z = cy.rc * std::sqrt(std::max(0.0, 1.0 - cy.u.z() * cy.u.z()));
   for (double k : {-1.0, 1.0}) {
     const double z = cy.c.z() + k * cy.hc * cy.u.z();
-    if (z - rim_half_z > reach - plate.margin() || z + rim_half_z < -plate.thickness() + plate.margin() - reach) continue;
-    scan_circle<kRimSamples>(plate.rim_cos(), plate.rim_sin(), true, threshold,
-                             [&](double cs, double sn, PlateContact& pc) { return rim_contact(plate, cy, k, cs, sn, pc); },
-                             cand);
+    if (z - rim_half_z > reach - plate.margin() || z + rim_half_z < -plate.thickness() + plate.margin() - reach)
+      continue;
+    scan_circle<kRimSamples>(
+        plate.rim_cos(), plate.rim_sin(), true, threshold,
+        [&](double cs, double sn, PlateContact& pc) { return rim_contact(plate, cy, k, cs, sn, pc); }, cand);
   }
   const double cyl_half_z = cy.hc * std::abs(cy.u.z()) + rim_half_z;
   for (double z_e : {-plate.margin(), -plate.thickness() + plate.margin()}) {
     if (std::abs(z_e - cy.c.z()) > cyl_half_z + reach) continue;
-    scan_circle<kEdgeSamples>(plate.edge_cos(), plate.edge_sin(), false, threshold,
-                              [&](double cs, double sn, PlateContact& pc) { return edge_contact(plate, cy, z_e, cs, sn, pc); },
-                              cand);
+    scan_circle<kEdgeSamples>(
+        plate.edge_cos(), plate.edge_sin(), false, threshold,
+        [&](double cs, double sn, PlateContact& pc) { return edge_contact(plate, cy, z_e, cs, sn, pc); }, cand);
   }
   // Deepest first (insertion sort: at most kMaxCandidates).
   for (int i = 1; i < cand.n; ++i)
@@ -300,7 +303,8 @@ class CylinderPlateAlgorithm : public btActivatingCollisionAlgorithm {
     const btTransform& X_W_0 = manifold_->getBody0()->getWorldTransform();
     btVector3 local0[kReported];
     for (int i = 0; i < n; ++i) {
-      const btVector3 on_plate = X_W_P * contacts[i].on_plate, on_cyl = on_plate + R * contacts[i].normal * contacts[i].distance;
+      const btVector3 on_plate = X_W_P * contacts[i].on_plate,
+                      on_cyl = on_plate + R * contacts[i].normal * contacts[i].distance;
       local0[i] = X_W_0.invXform(swapped_ ? on_plate : on_cyl);
     }
     WarmStart warm[kReported];
@@ -321,7 +325,8 @@ class CylinderPlateAlgorithm : public btActivatingCollisionAlgorithm {
     result->refreshContactPoints();
   }
 
-  btScalar calculateTimeOfImpact(btCollisionObject*, btCollisionObject*, const btDispatcherInfo&, btManifoldResult*) override {
+  btScalar calculateTimeOfImpact(btCollisionObject*, btCollisionObject*, const btDispatcherInfo&,
+                                 btManifoldResult*) override {
     return 1.0;  // no continuous collision detection (the recipe needs none)
   }
 
@@ -392,8 +397,8 @@ class PlateAsBoxAlgorithm : public btActivatingCollisionAlgorithm {
     }
   }
 
-  void processCollision(const btCollisionObjectWrapper* w0, const btCollisionObjectWrapper* w1, const btDispatcherInfo& info,
-                        btManifoldResult* result) override {
+  void processCollision(const btCollisionObjectWrapper* w0, const btCollisionObjectWrapper* w1,
+                        const btDispatcherInfo& info, btManifoldResult* result) override {
     if (!child_) return;
     with_box(swapped_ ? w0 : w1, [&](const btCollisionObjectWrapper& box_w) {
       if (swapped_) {
@@ -410,7 +415,8 @@ class PlateAsBoxAlgorithm : public btActivatingCollisionAlgorithm {
     });
   }
 
-  btScalar calculateTimeOfImpact(btCollisionObject*, btCollisionObject*, const btDispatcherInfo&, btManifoldResult*) override {
+  btScalar calculateTimeOfImpact(btCollisionObject*, btCollisionObject*, const btDispatcherInfo&,
+                                 btManifoldResult*) override {
     return 1.0;
   }
   void getAllContactManifolds(btManifoldArray& manifolds) override {
@@ -435,7 +441,8 @@ class PlateAsBoxAlgorithm : public btActivatingCollisionAlgorithm {
 template <class Algorithm>
 struct CreateFor : btCollisionAlgorithmCreateFunc {
   explicit CreateFor(bool swapped) { m_swapped = swapped; }
-  btCollisionAlgorithm* CreateCollisionAlgorithm(btCollisionAlgorithmConstructionInfo& ci, const btCollisionObjectWrapper* w0,
+  btCollisionAlgorithm* CreateCollisionAlgorithm(btCollisionAlgorithmConstructionInfo& ci,
+                                                 const btCollisionObjectWrapper* w0,
                                                  const btCollisionObjectWrapper* w1) override {
     void* mem = ci.m_dispatcher1->allocateCollisionAlgorithm(sizeof(Algorithm));
     return new (mem) Algorithm(ci, w0, w1, m_swapped);

@@ -26,7 +26,6 @@ bool parse_by_name(const std::string& name, std::initializer_list<E> values, con
   return false;
 }
 
-
 void add_body(MassProperties& acc, double m, const Eigen::Vector3d& c, const Eigen::Matrix3d& I_c) {
   // Accumulate first moments and inertia about the origin; finish() moves it to the com.
   acc.mass += m;
@@ -43,8 +42,7 @@ void finish(MassProperties& acc) {
 
 Eigen::Matrix3d box_inertia(double m, const Eigen::Vector3d& s) {
   return (m / 12.0) *
-         Eigen::Vector3d(s.y() * s.y() + s.z() * s.z(), s.x() * s.x() + s.z() * s.z(),
-                         s.x() * s.x() + s.y() * s.y())
+         Eigen::Vector3d(s.y() * s.y() + s.z() * s.z(), s.x() * s.x() + s.z() * s.z(), s.x() * s.x() + s.y() * s.y())
              .asDiagonal();
 }
 
@@ -81,7 +79,9 @@ std::string num(double v) {
 class Checker {
  public:
   explicit Checker(const SceneConfig& c) : src_(c.source_file.empty() ? "<programmatic>" : c.source_file) {}
-  [[noreturn]] void fail(const std::string& key, const std::string& why) const { throw detail::FieldError(src_, key, why); }
+  [[noreturn]] void fail(const std::string& key, const std::string& why) const {
+    throw detail::FieldError(src_, key, why);
+  }
   void finite(const std::string& key, double v) const {
     if (!std::isfinite(v)) fail(key, "expected a finite number, got " + num(v));
   }
@@ -113,7 +113,9 @@ class Checker {
   }
   void margin(const std::string& key, double v) const {
     positive(key, v);
-    if (v > 1e-3) fail(key, "expected a margin in (0, 0.001] m (margins larger than the clearance break the contact), got " + num(v));
+    if (v > 1e-3)
+      fail(key,
+           "expected a margin in (0, 0.001] m (margins larger than the clearance break the contact), got " + num(v));
   }
 
  private:
@@ -218,7 +220,8 @@ void validate_case_and_button(const Checker& ck, const SceneConfig& c) {
 
   // Cross-field geometry.
   if (!(k.hole_diameter > b.body_diameter))
-    ck.fail("case.hole_diameter_m", "must exceed button.body_diameter_m (" + num(b.body_diameter) + "), got " + num(k.hole_diameter));
+    ck.fail("case.hole_diameter_m",
+            "must exceed button.body_diameter_m (" + num(b.body_diameter) + "), got " + num(k.hole_diameter));
   if (!(b.head_diameter > k.hole_diameter))
     ck.fail("button.head_diameter_m", "must exceed case.hole_diameter_m (" + num(k.hole_diameter) +
                                           ") so that the head rests on the case, got " + num(b.head_diameter));
@@ -232,8 +235,9 @@ void validate_case_and_button(const Checker& ck, const SceneConfig& c) {
                                         " m) must stay 1 mm inside the case's top face on every side");
   }
   if (!(k.outer_size.z() - k.wall_thickness > b.body_length + 1e-3))
-    ck.fail("case.outer_size_m", "the case interior depth (outer z - wall_thickness_m) must exceed "
-                                 "button.body_length_m by 1 mm, so that the head, not the tip, rests on the case");
+    ck.fail("case.outer_size_m",
+            "the case interior depth (outer z - wall_thickness_m) must exceed "
+            "button.body_length_m by 1 mm, so that the head, not the tip, rests on the case");
   if (!(k.top_thickness < k.outer_size.z() - k.wall_thickness))
     ck.fail("case.top_thickness_m", "must be smaller than outer z - wall_thickness_m");
   if (!(2 * k.wall_thickness < std::min(k.outer_size.x(), k.outer_size.y())))
@@ -270,20 +274,25 @@ void validate_gripper_and_sensor(const Checker& ck, const SceneConfig& c) {
 // the explicit sensor spring.
 void validate_servo_and_simulation(const Checker& ck, const SceneConfig& c) {
   ck.non_negative("servo.time_constant_s", c.servo.time_constant);
-  if (c.servo.acceleration_limits.size() == 0) ck.fail("servo.acceleration_limit_rad_s2", "expected at least one value");
+  if (c.servo.acceleration_limits.size() == 0)
+    ck.fail("servo.acceleration_limit_rad_s2", "expected at least one value");
   ck.positive_all("servo.acceleration_limit_rad_s2", c.servo.acceleration_limits);
 
   const SimulationConfig& m = c.simulation;
   ck.non_negative("simulation.gravity_m_s2", m.gravity);
   ck.positive("simulation.control_period_s", m.control_period);
   if (m.substeps < 1 || m.substeps > 1000)
-    ck.fail("simulation.substeps_per_control_period", "expected an integer in [1, 1000], got " + std::to_string(m.substeps));
+    ck.fail("simulation.substeps_per_control_period",
+            "expected an integer in [1, 1000], got " + std::to_string(m.substeps));
   if (m.solver_iterations < 1 || m.solver_iterations > 10000)
-    ck.fail("simulation.solver_iterations", "expected an integer in [1, 10000], got " + std::to_string(m.solver_iterations));
+    ck.fail("simulation.solver_iterations",
+            "expected an integer in [1, 10000], got " + std::to_string(m.solver_iterations));
   ck.positive("simulation.contact_erp", m.contact_erp);
   if (m.contact_erp > 1) ck.fail("simulation.contact_erp", "expected a number in (0, 1], got " + num(m.contact_erp));
-  if (m.penetration_recovery != PenetrationRecovery::kBaumgarte && m.penetration_recovery != PenetrationRecovery::kSplitImpulse)
-    ck.fail("simulation.penetration_recovery", "unknown penetration recovery; recoveries are [baumgarte, split_impulse]");
+  if (m.penetration_recovery != PenetrationRecovery::kBaumgarte &&
+      m.penetration_recovery != PenetrationRecovery::kSplitImpulse)
+    ck.fail("simulation.penetration_recovery",
+            "unknown penetration recovery; recoveries are [baumgarte, split_impulse]");
   ck.non_negative("simulation.settle_time_s", m.settle_time);
   ck.positive("simulation.contact_breaking_threshold_m", m.contact_breaking_threshold);
   ck.non_negative("simulation.contact_processing_threshold_m", m.contact_processing_threshold);
@@ -296,10 +305,11 @@ void validate_servo_and_simulation(const Checker& ck, const SceneConfig& c) {
     const double w = sensor_max_frequency(c, with_button);
     const double dt = m.physics_step();
     if (!(dt * w <= 0.25))
-      ck.fail("simulation.substeps_per_control_period",
-              "physics step " + num(dt) + " s exceeds 0.25/omega = " + num(0.25 / w) + " s of the sensor spring (omega = " +
-                  num(w) + " rad/s " + (with_button ? "with" : "without") +
-                  " the button, from sensor.*_stiffness and the gripper's inertia); use more substeps or a softer sensor");
+      ck.fail(
+          "simulation.substeps_per_control_period",
+          "physics step " + num(dt) + " s exceeds 0.25/omega = " + num(0.25 / w) +
+              " s of the sensor spring (omega = " + num(w) + " rad/s " + (with_button ? "with" : "without") +
+              " the button, from sensor.*_stiffness and the gripper's inertia); use more substeps or a softer sensor");
   }
 }
 

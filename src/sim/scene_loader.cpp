@@ -18,7 +18,6 @@
 namespace quatasc::sim {
 namespace {
 
-
 // Where each key was found: "case.hole_diameter_m" → line (1-based).
 using LineMap = std::map<std::string, int>;
 
@@ -56,7 +55,8 @@ struct SceneStyle {
         return "unknown key; keys of '" + map + "' are [" + known + "]";
       }
       case ReadProblem::kNotFinite:
-      case ReadProblem::kOutOfRange: return "expected " + e.expected + ", got " + describe(e.node) + ", which is not finite";
+      case ReadProblem::kOutOfRange:
+        return "expected " + e.expected + ", got " + describe(e.node) + ", which is not finite";
       case ReadProblem::kQuotedNumber: return "expected " + e.expected + ", got the quoted string " + describe(e.node);
       case ReadProblem::kNotABoolean: return "expected true or false, got " + describe(e.node);
       case ReadProblem::kNotANumber:
@@ -99,7 +99,8 @@ class MapReader {
   int small_integer(const char* key, const char* expected = "an integer") {
     const long long v = integer(key, expected);
     if (v < std::numeric_limits<int>::min() || v > std::numeric_limits<int>::max())
-      fail(map_.node()[key], std::string("expected ") + expected + " within the range of int, got " + std::to_string(v), key);
+      fail(map_.node()[key], std::string("expected ") + expected + " within the range of int, got " + std::to_string(v),
+           key);
     return static_cast<int>(v);
   }
 
@@ -107,7 +108,9 @@ class MapReader {
     return yaml_values::read_integer<std::uint64_t>(map_.style(), get(key, expected), full(key), expected);
   }
 
-  bool boolean(const char* key) { return yaml_values::read_boolean(map_.style(), get(key, "true or false"), full(key)); }
+  bool boolean(const char* key) {
+    return yaml_values::read_boolean(map_.style(), get(key, "true or false"), full(key));
+  }
 
   Eigen::VectorXd vector(const char* key, int size, const char* expected) {
     const YAML::Node n = get(key, expected);
@@ -116,8 +119,10 @@ class MapReader {
 
   Eigen::VectorXd as_vector(const YAML::Node& n, const std::string& key, int size, const char* expected) const {
     if (!n.IsSequence() || (size > 0 && static_cast<int>(n.size()) != size))
-      fail(n, std::string("expected ") + expected + ", got " + describe(n) +
-                  (n.IsSequence() ? " of " + std::to_string(n.size()) + " entries" : ""), key);
+      fail(n,
+           std::string("expected ") + expected + ", got " + describe(n) +
+               (n.IsSequence() ? " of " + std::to_string(n.size()) + " entries" : ""),
+           key);
     Eigen::VectorXd v(static_cast<int>(n.size()));
     for (std::size_t i = 0; i < n.size(); ++i) v[static_cast<int>(i)] = as_number(n[i], key, expected);
     return v;
@@ -136,9 +141,10 @@ class MapReader {
     const Eigen::Vector3d r = deg * kDegToRad;
     // URDF's convention: R = Rz(yaw) Ry(pitch) Rx(roll).
     Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-    X.linear() = (Eigen::AngleAxisd(r.z(), Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(r.y(), Eigen::Vector3d::UnitY()) *
-                  Eigen::AngleAxisd(r.x(), Eigen::Vector3d::UnitX()))
-                     .toRotationMatrix();
+    X.linear() =
+        (Eigen::AngleAxisd(r.z(), Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(r.y(), Eigen::Vector3d::UnitY()) *
+         Eigen::AngleAxisd(r.x(), Eigen::Vector3d::UnitX()))
+            .toRotationMatrix();
     X.translation() = p;
     return X;
   }
@@ -192,7 +198,8 @@ void read_button(MapReader r, ButtonConfig& b) {
 
 void read_gripper(MapReader r, GripperConfig& g) {
   const YAML::Node parts = r.get("parts", "a sequence of {name, size_m, center_m, mass_kg}");
-  if (!parts.IsSequence()) r.fail(parts, "expected a sequence of {name, size_m, center_m, mass_kg}, got " + describe(parts), "parts");
+  if (!parts.IsSequence())
+    r.fail(parts, "expected a sequence of {name, size_m, center_m, mass_kg}, got " + describe(parts), "parts");
   g.parts.clear();
   for (std::size_t i = 0; i < parts.size(); ++i) {
     MapReader p(parts[i], r.full("parts[" + std::to_string(i) + "]"), r.file(), r.lines());
@@ -201,7 +208,8 @@ void read_gripper(MapReader r, GripperConfig& g) {
     if (!name.IsScalar()) p.fail(name, "expected a string, got " + describe(name), "name");
     part.name = name.Scalar();
     for (const GripperPart& other : g.parts)
-      if (other.name == part.name) p.fail(name, "duplicate part name '" + part.name + "' (names must be unique)", "name");
+      if (other.name == part.name)
+        p.fail(name, "duplicate part name '" + part.name + "' (names must be unique)", "name");
     part.size = p.vector("size_m", 3, "[x, y, z] edge lengths in metres");
     part.center = p.vector("center_m", 3, "[x, y, z] in metres");
     part.mass = p.number("mass_kg");

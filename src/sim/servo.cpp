@@ -43,7 +43,8 @@ ServoModel::ServoModel(ServoLimits limits, double time_constant) : limits_(std::
   const auto n = limits_.lower.size();
   if (limits_.upper.size() != n || limits_.velocity.size() != n || limits_.acceleration.size() != n || n == 0)
     throw std::invalid_argument("ServoModel: limit vectors must be non-empty and of equal size");
-  if (!std::isfinite(tau_) || tau_ < 0) throw std::invalid_argument("ServoModel: time constant must be >= 0 and finite");
+  if (!std::isfinite(tau_) || tau_ < 0)
+    throw std::invalid_argument("ServoModel: time constant must be >= 0 and finite");
   for (Eigen::Index i = 0; i < n; ++i) {
     const std::string j = "ServoModel: joint " + std::to_string(i) + ": ";
     if (!(limits_.velocity[i] > 0) || !std::isfinite(limits_.velocity[i]))
@@ -63,7 +64,8 @@ void ServoModel::reset(const Eigen::VectorXd& q0) {
     throw std::invalid_argument("ServoModel::reset: q0 has " + std::to_string(q0.size()) + " entries, expected " +
                                 std::to_string(q_.size()));
   for (Eigen::Index i = 0; i < q0.size(); ++i) {
-    if (!std::isfinite(q0[i])) throw std::invalid_argument("ServoModel::reset: q0[" + std::to_string(i) + "] is not finite");
+    if (!std::isfinite(q0[i]))
+      throw std::invalid_argument("ServoModel::reset: q0[" + std::to_string(i) + "] is not finite");
     if (q0[i] < limits_.lower[i] || q0[i] > limits_.upper[i])
       throw std::invalid_argument("ServoModel::reset: q0[" + std::to_string(i) + "] = " + std::to_string(q0[i]) +
                                   " lies outside the joint's limits [" + std::to_string(limits_.lower[i]) + ", " +

@@ -11,9 +11,7 @@
 namespace quatasc::task {
 
 namespace {
-bool valid_group(const TaskData& data, int group) {
-  return group >= 0 && group < static_cast<int>(data.Q_ref.size());
-}
+bool valid_group(const TaskData& data, int group) { return group >= 0 && group < static_cast<int>(data.Q_ref.size()); }
 }  // namespace
 
 Eigen::Quaterniond euler_reference(geometry::EulerSequence sequence, const Eigen::Vector3d& angles) {

@@ -17,8 +17,10 @@ Eigen::Vector3d orientation_control(const Eigen::Quaterniond& Q_cur, const Eigen
   Eigen::Vector3d error = geometry::orientation_error(Q_cur, Q_des);
   int free_axis = -1, position_count = 0;
   for (int k = 0; k < 3; ++k) {
-    if (position_axes[static_cast<std::size_t>(k)]) ++position_count;
-    else free_axis = k;
+    if (position_axes[static_cast<std::size_t>(k)])
+      ++position_count;
+    else
+      free_axis = k;
   }
   if (position_count == 2) {
     // One axis k is left to the redundancy (or to velocity/torque control): every

@@ -20,8 +20,8 @@ std::string join(const std::vector<std::string>& names) {
 
 bool is_rigid(const Eigen::Isometry3d& X) {
   const Eigen::Matrix3d& R = X.linear();
-  return X.matrix().allFinite() &&
-         (R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() < 1e-6 && R.determinant() > 0.0;
+  return X.matrix().allFinite() && (R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() < 1e-6 &&
+         R.determinant() > 0.0;
 }
 
 }  // namespace
@@ -82,10 +82,8 @@ bool Task::supports(int output, ControlMode mode) const {
   switch (mode) {
     case ControlMode::kFree:
     case ControlMode::kPosition:
-    case ControlMode::kVelocity:
-      return true;
-    case ControlMode::kForce:
-      return o.kind == OutputKind::kFeatureCoordinate && o.translational;
+    case ControlMode::kVelocity: return true;
+    case ControlMode::kForce: return o.kind == OutputKind::kFeatureCoordinate && o.translational;
     case ControlMode::kTorque:
       return o.kind == OutputKind::kAngularVelocity || (o.kind == OutputKind::kFeatureCoordinate && !o.translational);
   }
@@ -104,8 +102,8 @@ void Task::check_mode(int output, ControlMode mode) const {
     if (supports(output, m)) modes.push_back(to_string(m));
   }
   const Output& o = outputs_[static_cast<std::size_t>(output)];
-  throw std::invalid_argument("task: output '" + o.name + "' (" + to_string(o.kind) + ") cannot be " +
-                              to_string(mode) + " controlled; its modes are " + join(modes));
+  throw std::invalid_argument("task: output '" + o.name + "' (" + to_string(o.kind) + ") cannot be " + to_string(mode) +
+                              " controlled; its modes are " + join(modes));
 }
 
 // ---------------------------------------------------------------------------------------
@@ -144,8 +142,9 @@ TaskBuilder& TaskBuilder::sensor(const Eigen::Isometry3d& X_flange_sensor) {
 TaskBuilder& TaskBuilder::settings(const TaskSettings& settings) {
   if (!(settings.singular_value_threshold >= 0.0) || !(settings.damping >= 0.0) ||
       !(settings.loop_closure.tolerance > 0.0) || settings.loop_closure.max_iterations < 1) {
-    throw std::invalid_argument("task: settings: thresholds and damping must be >= 0, tolerance > 0, "
-                                "max_iterations >= 1");
+    throw std::invalid_argument(
+        "task: settings: thresholds and damping must be >= 0, tolerance > 0, "
+        "max_iterations >= 1");
   }
   task_.settings_ = settings;
   return *this;
@@ -228,9 +227,9 @@ TaskBuilder& TaskBuilder::angular_velocity_output(std::string name, std::string_
   }
   OrientationGroup& group = task_.groups_[static_cast<std::size_t>(g)];
   if (group.output_of_axis[static_cast<std::size_t>(axis)] >= 0) {
-    throw std::invalid_argument(describe(name) + ": axis " + "xyz"[axis] + " of '" + group.element_name +
-                                "' is already output '" +
-                                task_.outputs_[static_cast<std::size_t>(group.output_of_axis[static_cast<std::size_t>(axis)])].name + "'");
+    throw std::invalid_argument(
+        describe(name) + ": axis " + "xyz"[axis] + " of '" + group.element_name + "' is already output '" +
+        task_.outputs_[static_cast<std::size_t>(group.output_of_axis[static_cast<std::size_t>(axis)])].name + "'");
   }
   group.output_of_axis[static_cast<std::size_t>(axis)] = task_.num_outputs();
   Output o;

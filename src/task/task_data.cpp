@@ -127,8 +127,10 @@ void count_rows(const Task& task, TaskData& data) {
       if (c.rate_limit < std::numeric_limits<double>::infinity()) data.limited_outputs[data.num_limited++] = i;
       continue;
     }
-    if (c.weight > 0.0) data.soft_outputs[data.num_soft++] = i;
-    else data.active_outputs[data.num_active++] = i;
+    if (c.weight > 0.0)
+      data.soft_outputs[data.num_soft++] = i;
+    else
+      data.active_outputs[data.num_active++] = i;
   }
 }
 
@@ -219,9 +221,7 @@ void update_wrench(const Task& task, TaskData& data, const Vector6d& F_S) {
         // The dual of χf,i: J_f,iᵀ F (power ⟨J_f,i χ̇, F⟩ = χ̇ F_i).
         data.generalized_force[i] = data.chain.J_f.col(o.velocity_index).dot(data.F_W_o2);
         break;
-      case OutputKind::kJointCoordinate:
-        data.generalized_force[i] = 0.0;
-        break;
+      case OutputKind::kJointCoordinate: data.generalized_force[i] = 0.0; break;
       case OutputKind::kAngularVelocity: {
         // Torque about the element's local axis at its rotation point (the frame after it
         // shares the origin of the frame before it).
@@ -278,11 +278,9 @@ void update_rates(const Task& task, TaskData& data, double h) {
       case ControlMode::kPosition:
         // Angular outputs were set above from eq. (8).
         rate = o.kind == OutputKind::kAngularVelocity ? data.ydot_d[i]
-                                                       : c.velocity + c.position_gain * (c.position - data.y[i]);
+                                                      : c.velocity + c.position_gain * (c.position - data.y[i]);
         break;
-      case ControlMode::kVelocity:
-        rate = c.velocity;
-        break;
+      case ControlMode::kVelocity: rate = c.velocity; break;
       case ControlMode::kForce:
       case ControlMode::kTorque:
         // ẏd = K_f (F − F_d), K_f ≥ 0: the force law of geometry/conventions.hpp.
@@ -339,8 +337,8 @@ int gather_soft_rows(const TaskData& data, Eigen::Ref<Eigen::MatrixXd> A_out, Ei
 
 int gather_limit_rows(const TaskData& data, Eigen::Ref<Eigen::MatrixXd> C_out, Eigen::Ref<Eigen::VectorXd> lower_out,
                       Eigen::Ref<Eigen::VectorXd> upper_out) {
-  const int m = std::min<int>(data.num_limited,
-                              static_cast<int>(std::min({C_out.rows(), lower_out.size(), upper_out.size()})));
+  const int m =
+      std::min<int>(data.num_limited, static_cast<int>(std::min({C_out.rows(), lower_out.size(), upper_out.size()})));
   for (int r = 0; r < m; ++r) {
     const int i = data.limited_outputs[r];
     const double limit = data.commands[static_cast<std::size_t>(i)].rate_limit;
@@ -365,9 +363,7 @@ namespace {
 bool valid_output(const TaskData& data, int output) {
   return output >= 0 && output < static_cast<int>(data.commands.size());
 }
-bool valid_group(const TaskData& data, int group) {
-  return group >= 0 && group < static_cast<int>(data.Q_ref.size());
-}
+bool valid_group(const TaskData& data, int group) { return group >= 0 && group < static_cast<int>(data.Q_ref.size()); }
 }  // namespace
 
 // ---------------------------------------------------------------------------------------
@@ -457,8 +453,7 @@ bool set_priority(TaskData& data, int output, int priority) {
 }
 
 bool set_rate_limit(TaskData& data, int output, double limit, double compliance) {
-  if (!valid_output(data, output) || !(limit > 0.0) || !(compliance >= 0.0) || !std::isfinite(compliance))
-    return false;
+  if (!valid_output(data, output) || !(limit > 0.0) || !(compliance >= 0.0) || !std::isfinite(compliance)) return false;
   data.commands[static_cast<std::size_t>(output)].rate_limit = limit;
   data.commands[static_cast<std::size_t>(output)].limit_compliance = compliance;
   return true;

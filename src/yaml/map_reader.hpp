@@ -26,30 +26,30 @@
 namespace quatasc::yaml_values {
 
 enum class ReadProblem {
-  kNotAMap,        ///< node: the value that should have been a map
-  kKeyNotPlain,    ///< node: the key (a map, a sequence or empty)
-  kDuplicateKey,   ///< key, node: the second occurrence's key
-  kUnknownKey,     ///< key, node: the key; keys: the valid (or the read) ones
-  kMissingKey,     ///< key: the one required; node: the map; expected: what it should hold
-  kNotANumber,     ///< node; expected
-  kQuotedNumber,   ///< node: a quoted scalar where a number belongs; expected
-  kNotFinite,      ///< node: inf, nan or an overflow to inf; expected
-  kOutOfRange,     ///< node: beyond a double's range (1e999); expected
-  kNotAnInteger,   ///< node; expected
-  kNotABoolean,    ///< node
-  kInvalid,        ///< node (may be null); why: the loader's own check
+  kNotAMap,       ///< node: the value that should have been a map
+  kKeyNotPlain,   ///< node: the key (a map, a sequence or empty)
+  kDuplicateKey,  ///< key, node: the second occurrence's key
+  kUnknownKey,    ///< key, node: the key; keys: the valid (or the read) ones
+  kMissingKey,    ///< key: the one required; node: the map; expected: what it should hold
+  kNotANumber,    ///< node; expected
+  kQuotedNumber,  ///< node: a quoted scalar where a number belongs; expected
+  kNotFinite,     ///< node: inf, nan or an overflow to inf; expected
+  kOutOfRange,    ///< node: beyond a double's range (1e999); expected
+  kNotAnInteger,  ///< node; expected
+  kNotABoolean,   ///< node
+  kInvalid,       ///< node (may be null); why: the loader's own check
 };
 
 /// One reading error, for the Style to word. `where` is the location the caller gave (a
 /// task file's context "frames.o1", a scene file's key path "case.margin_m"; "" at the root).
 struct ReadError {
   ReadProblem problem;
-  int line = 0;            ///< 1-based line of `node` (0: none)
-  std::string where;       ///< the map's context, or the value's
-  std::string key;         ///< the key concerned, when the error is about one key of the map
-  YAML::Node node;         ///< the node the error is about (undefined when none)
-  std::string expected;    ///< what a value should be ("a finite number", "[x, y, z] in metres")
-  std::string why;         ///< kInvalid: the message's reason
+  int line = 0;                   ///< 1-based line of `node` (0: none)
+  std::string where;              ///< the map's context, or the value's
+  std::string key;                ///< the key concerned, when the error is about one key of the map
+  YAML::Node node;                ///< the node the error is about (undefined when none)
+  std::string expected;           ///< what a value should be ("a finite number", "[x, y, z] in metres")
+  std::string why;                ///< kInvalid: the message's reason
   std::vector<std::string> keys;  ///< kUnknownKey: the valid or read keys
 };
 
@@ -70,7 +70,8 @@ double read_number(const Style& style, const YAML::Node& node, const std::string
 }
 
 template <class Integer, class Style>
-Integer read_integer(const Style& style, const YAML::Node& node, const std::string& where, const std::string& expected) {
+Integer read_integer(const Style& style, const YAML::Node& node, const std::string& where,
+                     const std::string& expected) {
   Integer value{};
   if (!yaml_values::read_integer(node, value))
     style.fail({ReadProblem::kNotAnInteger, line_of(node), where, "", node, expected, "", {}});
@@ -125,7 +126,8 @@ class MapReader {
   bool has(std::string_view key) const { return find(key) != nullptr; }
   /// The value of a required key (kMissingKey otherwise, `expected` saying what it holds);
   /// with `null_is_missing`, a key given no value counts as missing too.
-  const YAML::Node& require(std::string_view key, const std::string& expected = "", bool null_is_missing = false) const {
+  const YAML::Node& require(std::string_view key, const std::string& expected = "",
+                            bool null_is_missing = false) const {
     const YAML::Node* value = find(key);
     if (value == nullptr || (null_is_missing && value->IsNull()))
       style_.fail({ReadProblem::kMissingKey, line_, where_, std::string(key), node_, expected, "", {}});

@@ -53,11 +53,11 @@ inline std::string lower(std::string s) {
 
 enum class NumberProblem {
   kNone,
-  kNotAScalar,   ///< a map, a sequence or nothing
-  kQuoted,       ///< "0.5": a string, not a number
-  kNotFinite,    ///< inf, nan, or a finite-looking text that overflows to inf
-  kOutOfRange,   ///< beyond a double's range (1e999)
-  kNotANumber,   ///< anything else
+  kNotAScalar,  ///< a map, a sequence or nothing
+  kQuoted,      ///< "0.5": a string, not a number
+  kNotFinite,   ///< inf, nan, or a finite-looking text that overflows to inf
+  kOutOfRange,  ///< beyond a double's range (1e999)
+  kNotANumber,  ///< anything else
 };
 
 /// Reads a finite double (the rules in the file comment) into `value`.

@@ -113,8 +113,7 @@ TEST(Assembly, ReadmeLoopGivesRunAssemblysSummary) {
   Assembly assembly(options);
   SummaryMetrics metrics(assembly);
   assembly.add_observer(metrics);
-  while (assembly.step() == StepOutcome::kRunning) {
-  }
+  while (assembly.step() == StepOutcome::kRunning) {}
   const RunSummary summary = assembly.finish();
 
   options.write_log = false;

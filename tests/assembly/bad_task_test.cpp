@@ -49,7 +49,8 @@ const BadTask kBadTasks[] = {
     {"deep_conditions", 22,
      "state 'approach': guards[0].when.not.not.not.not.not.not.not.not.not.not.not.not.not.not.not.not: conditions "
      "are nested deeper than 16 levels"},
-    {"mode_key_mismatch", 19, "state 'approach': output 'z': mode velocity takes [velocity, velocity_deg], not 'force'"},
+    {"mode_key_mismatch", 19,
+     "state 'approach': output 'z': mode velocity takes [velocity, velocity_deg], not 'force'"},
     {"deg_on_length", 19,
      "state 'approach': output 'z': 'velocity_deg' applies to angles only; output 'z' is a length, give 'velocity' "
      "[m/s]"},
@@ -67,8 +68,7 @@ const BadTask kBadTasks[] = {
     {"reached_needs_position", 22,
      "state 'approach': guards[0].when: reached: output 'z' is in velocity mode in state 'approach'; reached needs "
      "position mode"},
-    {"missing_gain", 19,
-     "state 'approach': output 'z': mode force needs a gain; give gains.z.force or 'gain' here"},
+    {"missing_gain", 19, "state 'approach': output 'z': mode force needs a gain; give gains.z.force or 'gain' here"},
     {"no_success_reachable", 0, "states: no state with 'terminal: success' is reachable from 'approach'"},
     {"negative_timeout", 24, "state 'approach': timeout: must be positive, got -1"},
     {"duplicate_key", 3, "task.scene: duplicate key"},
@@ -90,8 +90,7 @@ const BadTask kBadTasks[] = {
     {"target_on_joint_limits", 6, "control.redundancy[0]: 'q' is the target of criterion posture, not of joint_limits"},
     {"redundancy_not_a_list", 5, "control.redundancy: expected a sequence, got 'joint_limits'"},
     {"negative_criterion_weight", 6, "control.redundancy[0].weight: must be positive, got -2"},
-    {"top_level_list", 1,
-     "task: expected a map of sections (robot, scene, ...) at the top level, got a sequence"},
+    {"top_level_list", 1, "task: expected a map of sections (robot, scene, ...) at the top level, got a sequence"},
 };
 
 class BadTaskFile : public ::testing::TestWithParam<BadTask> {};

@@ -31,13 +31,13 @@ struct Watch {
   int over_velocity_limit = 0;
   int outside_position_limits = 0;
   int first_sample = -1, last_sample = -1;
-  std::vector<int> fallback_samples;     // samples whose QP failed
-  int nonzero_fallback_commands = 0;     // fallback samples with any q̇_i ≠ 0
-  std::vector<double> reading_time;      // time stamp the controller saw, per sample
-  std::vector<double> honest_force;      // |F| of the scene's own (uninjected) reading, per sample
-  std::vector<double> seen_force;        // |F| the controller saw, per sample
-  std::vector<qp::Status> status;        // per sample
-  std::vector<bool> solved_nonzero;      // per sample: solved with q̇ ≠ 0
+  std::vector<int> fallback_samples;  // samples whose QP failed
+  int nonzero_fallback_commands = 0;  // fallback samples with any q̇_i ≠ 0
+  std::vector<double> reading_time;   // time stamp the controller saw, per sample
+  std::vector<double> honest_force;   // |F| of the scene's own (uninjected) reading, per sample
+  std::vector<double> seen_force;     // |F| the controller saw, per sample
+  std::vector<qp::Status> status;     // per sample
+  std::vector<bool> solved_nonzero;   // per sample: solved with q̇ ≠ 0
 };
 
 struct Limits {
@@ -209,7 +209,7 @@ TEST(SensorFaults, SpikeUnderBothBoundsIsNotDetectedAndLooksLikeContact) {
   EXPECT_TRUE(s.stopped_at_max_time);
   EXPECT_EQ(s.states, states({"go_to_start", "search", "spiral", "safe_stop"}));
   EXPECT_NEAR(s.time_in_state_s[1], 0.28, 1e-9);  // search from 2.72 s to the spike at 3.00 s
-  EXPECT_LT(w.honest_force[750], 1.0);           // no contact at the spike
+  EXPECT_LT(w.honest_force[750], 1.0);            // no contact at the spike
 }
 
 TEST(SensorFaults, DriftInADeclaredFreeSpaceStateIsDetected) {
@@ -291,7 +291,8 @@ TEST(SolverFailures, OneSampleInFiftyFailsAndTheButtonIsStillInserted) {
   EXPECT_EQ(s.qp_status_counts[static_cast<std::size_t>(qp::Status::kIterationLimit)], expected);
   EXPECT_EQ(s.qp_not_solved, expected);
   ASSERT_EQ(static_cast<int>(w.fallback_samples.size()), expected);
-  for (std::size_t i = 0; i < w.fallback_samples.size(); ++i) EXPECT_EQ(w.fallback_samples[i], static_cast<int>(50 * i));
+  for (std::size_t i = 0; i < w.fallback_samples.size(); ++i)
+    EXPECT_EQ(w.fallback_samples[i], static_cast<int>(50 * i));
   // Recovery: the sample after every failure is solved and moves the robot.
   for (const int k : w.fallback_samples) {
     if (k + 1 < s.samples) {
@@ -362,8 +363,8 @@ TEST(Limits, PressingBeyondTheForceLimitStopsTheTask) {
   EXPECT_EQ(s.reason, "force_limit in state 'centre'");
   EXPECT_EQ(s.fault, "");
   EXPECT_EQ(s.states, states({"go_to_start", "search", "spiral", "centre", "safe_stop"}));
-  EXPECT_GT(s.peak_force_N, 40.0);  // the last commanded sample was close to the limit …
-  EXPECT_LE(s.peak_force_N, 50.0);  // … and none above it
+  EXPECT_GT(s.peak_force_N, 40.0);         // the last commanded sample was close to the limit …
+  EXPECT_LE(s.peak_force_N, 50.0);         // … and none above it
   EXPECT_GT(w.honest_force.back(), 40.0);  // a real force, not an injected one
 }
 

@@ -38,9 +38,10 @@ std::string task_with_priorities(const fs::path& dir) {
   };
   replace("{name: wx, angular_velocity: x}", "{name: wx, angular_velocity: x, priority: 2}");
   replace("{name: wy, angular_velocity: y}", "{name: wy, angular_velocity: y, priority: 2}");
-  replace("    diagonal: [10, 10, 10, 1, 1, 1]", "    diagonal: [10, 10, 10, 1, 1, 1]\n  redundancy:\n"
-                                                 "    - {criterion: joint_limits, weight: 1}\n"
-                                                 "    - {criterion: manipulability, weight: 0.5}");
+  replace("    diagonal: [10, 10, 10, 1, 1, 1]",
+          "    diagonal: [10, 10, 10, 1, 1, 1]\n  redundancy:\n"
+          "    - {criterion: joint_limits, weight: 1}\n"
+          "    - {criterion: manipulability, weight: 0.5}");
   const fs::path data = fs::path(default_task_file()).parent_path().parent_path();
   replace("urdf: ../robots/", "urdf: " + (data / "robots").string() + "/");
   replace("scene: ../scenes/", "scene: " + (data / "scenes").string() + "/");

@@ -51,7 +51,8 @@ gains:
 states:
   - name: press
     outputs:
-)" + modes + R"(    guards: [{when: {time_in_state: {at_least: 1.0}}, next: done}]
+)" + modes +
+         R"(    guards: [{when: {time_in_state: {at_least: 1.0}}, next: done}]
     timeout: 2.0
   - name: done
     terminal: success
@@ -63,8 +64,9 @@ std::string error_of(const std::string& text) {
 }
 
 TEST(RateBand, TaskFileKeysReachTheCommands) {
-  const qa::TaskSpec spec = parse(band_task("      z: {mode: free, limit: 0.01, gain: 0.002, force: 3.0}\n"
-                                            "      wz: {mode: free, limit_deg: 10, gain: 0.2, torque: 0.5}\n"));
+  const qa::TaskSpec spec =
+      parse(band_task("      z: {mode: free, limit: 0.01, gain: 0.002, force: 3.0}\n"
+                      "      wz: {mode: free, limit_deg: 10, gain: 0.2, torque: 0.5}\n"));
   const qa::OutputModeSpec& z = spec.states[0].outputs[0];
   const qa::OutputModeSpec& wz = spec.states[0].outputs[1];
   ASSERT_TRUE(z.limit && z.gain && wz.limit && wz.gain);
@@ -151,9 +153,10 @@ Spin spin_under_torque(controller::Weighting weighting, double compliance, doubl
   for (int i = 3; i < 5; ++i) task::set_mode(t, d, i, task::ControlMode::kPosition);
   // Straightening the tilt, as `reorient` does: 10 deg about the button's local x axis.
   const int group = t.group_index("Q");
-  task::set_orientation_reference(d, group, d.Q_cur[static_cast<std::size_t>(group)] *
-                                                Eigen::Quaterniond(Eigen::AngleAxisd(10.0 * M_PI / 180.0,
-                                                                                     Eigen::Vector3d::UnitX())));
+  task::set_orientation_reference(
+      d, group,
+      d.Q_cur[static_cast<std::size_t>(group)] *
+          Eigen::Quaterniond(Eigen::AngleAxisd(10.0 * M_PI / 180.0, Eigen::Vector3d::UnitX())));
   const int wz = t.output_index("wz");
   task::set_mode(t, d, wz, task::ControlMode::kFree);
   task::set_force_reference(d, wz, 0.0);
@@ -168,8 +171,7 @@ Spin spin_under_torque(controller::Weighting weighting, double compliance, doubl
 
 TEST(RateBand, ACompliantBandStopsTheSpinWindingIntoATorque) {
   // The sensor torque about z maps to ±τ about the button axis.
-  const double sensor_to_button =
-      std::copysign(1.0, spin_under_torque(controller::Weighting::kIdentity, 0.0, 1.0).tau);
+  const double sensor_to_button = std::copysign(1.0, spin_under_torque(controller::Weighting::kIdentity, 0.0, 1.0).tau);
   for (const controller::Weighting w : {controller::Weighting::kIdentity, controller::Weighting::kPaper,
                                         controller::Weighting::kInertia, controller::Weighting::kVelocity}) {
     const std::string name = controller::to_string(w);
@@ -209,11 +211,12 @@ TEST(RateBand, ControllerSettingsRefuseANegativeRowCount) {
   const Estop& e = estop();
   controller::ControllerSettings settings;
   settings.max_rate_limits = -2;
-  EXPECT_THROW(controller::Controller(e.model,
-                                      qa::compile_task(e.spec, qa::compile_chain(e.spec, qa::parse_representation("quaternion")),
-                                                       e.model.dof(), e.scene_config.X_W_B, e.scene.sensor_in_flange()),
-                                      controller::WeightingMatrix(e.model, controller::Weighting::kPaper),
-                                      [] { return solvers::make("active_set"); }, settings),
+  EXPECT_THROW(controller::Controller(
+                   e.model,
+                   qa::compile_task(e.spec, qa::compile_chain(e.spec, qa::parse_representation("quaternion")),
+                                    e.model.dof(), e.scene_config.X_W_B, e.scene.sensor_in_flange()),
+                   controller::WeightingMatrix(e.model, controller::Weighting::kPaper),
+                   [] { return solvers::make("active_set"); }, settings),
                std::invalid_argument);
 }
 

@@ -40,9 +40,11 @@ std::string task_with_lean(const std::string& name, const std::string& fy) {
   EXPECT_NE(reorient, std::string::npos);
   EXPECT_NE(at, std::string::npos) << "the shipped task's reorient has no 2 N lean";
   EXPECT_LT(at, task.find("  - name: align")) << "the lean found is not reorient's";
-  if (at != std::string::npos) task.replace(at, std::string(kLean).size(), "      y: {mode: force, force: " + fy + "}\n");
-  for (const auto& [from, to] : {std::pair<std::string, std::string>{"urdf: ../robots/", "urdf: " + (data / "robots").string() + "/"},
-                                 {"scene: ../scenes/", "scene: " + (data / "scenes").string() + "/"}}) {
+  if (at != std::string::npos)
+    task.replace(at, std::string(kLean).size(), "      y: {mode: force, force: " + fy + "}\n");
+  for (const auto& [from, to] :
+       {std::pair<std::string, std::string>{"urdf: ../robots/", "urdf: " + (data / "robots").string() + "/"},
+        {"scene: ../scenes/", "scene: " + (data / "scenes").string() + "/"}}) {
     const std::size_t p = task.find(from);
     EXPECT_NE(p, std::string::npos) << from;
     if (p != std::string::npos) task.replace(p, from.size(), to);

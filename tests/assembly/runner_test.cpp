@@ -20,8 +20,8 @@ namespace fs = std::filesystem;
 
 // The paper's six states, with the spiral search (2b) between search and centre; where the
 // rim lands in the hole the spiral is left in its first sample.
-const std::vector<std::string> kPaperStates{"go_to_start", "search", "spiral", "centre", "reorient",
-                                            "align",       "release", "done"};
+const std::vector<std::string> kPaperStates{"go_to_start", "search", "spiral",  "centre",
+                                            "reorient",    "align",  "release", "done"};
 
 // log.csv as columns of numbers (the text column `state` is kept separately).
 struct Log {

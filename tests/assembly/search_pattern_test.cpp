@@ -58,7 +58,8 @@ states:
       y: {mode: position, position: 0.004}
       z: {mode: force, force: 5.0}
       wx: {mode: free}
-)" + pattern_text + R"(    guards:
+)" + pattern_text +
+         R"(    guards:
       - when: {output: {name: z, below: -0.002}}
         next: centre
     timeout: 20.0
@@ -208,22 +209,30 @@ TEST(SearchPattern, UpdateDoesNotAllocate) {
 }
 
 TEST(SearchPattern, TaskFileErrorsNameTheLineAndField) {
-  EXPECT_EQ(error_of(spiral_task("    pattern: {spiral: {outputs: [x, wx], pitch: 0.0015, max_radius: 0.006, speed: 0.005}}\n")),
-            "spiral.yaml:29: state 'search': pattern: output 'wx' is not a length; a search pattern moves two positions [m]");
-  EXPECT_EQ(error_of(spiral_task("    pattern: {spiral: {outputs: [x, z], pitch: 0.0015, max_radius: 0.006, speed: 0.005}}\n")),
+  EXPECT_EQ(
+      error_of(
+          spiral_task("    pattern: {spiral: {outputs: [x, wx], pitch: 0.0015, max_radius: 0.006, speed: 0.005}}\n")),
+      "spiral.yaml:29: state 'search': pattern: output 'wx' is not a length; a search pattern moves two positions [m]");
+  EXPECT_EQ(error_of(spiral_task(
+                "    pattern: {spiral: {outputs: [x, z], pitch: 0.0015, max_radius: 0.006, speed: 0.005}}\n")),
             "spiral.yaml:29: state 'search': pattern: output 'z' must be in mode position in this state (the pattern "
             "moves its position reference)");
-  EXPECT_EQ(error_of(spiral_task("    pattern: {spiral: {outputs: [x, x], pitch: 0.0015, max_radius: 0.006, speed: 0.005}}\n")),
+  EXPECT_EQ(error_of(spiral_task(
+                "    pattern: {spiral: {outputs: [x, x], pitch: 0.0015, max_radius: 0.006, speed: 0.005}}\n")),
             "spiral.yaml:29: state 'search': pattern: the two outputs must differ");
-  EXPECT_EQ(error_of(spiral_task("    pattern: {spiral: {outputs: [x, q], pitch: 0.0015, max_radius: 0.006, speed: 0.005}}\n")),
+  EXPECT_EQ(error_of(spiral_task(
+                "    pattern: {spiral: {outputs: [x, q], pitch: 0.0015, max_radius: 0.006, speed: 0.005}}\n")),
             "spiral.yaml:29: state 'search': pattern: unknown output 'q'; outputs are [x, y, z, wx]");
-  EXPECT_EQ(error_of(spiral_task("    pattern: {spiral: {outputs: [x], pitch: 0.0015, max_radius: 0.006, speed: 0.005}}\n")),
-            "spiral.yaml:29: state 'search': pattern.spiral.outputs: needs two length outputs (the plane of the "
-            "pattern), got 1");
-  EXPECT_EQ(error_of(spiral_task("    pattern: {spiral: {outputs: [x, y], pitch: 1.5, max_radius: 0.006, speed: 0.005}}\n")),
-            "spiral.yaml:29: state 'search': pattern.spiral.pitch: 1.5 m is beyond 0.1 m (SI units: m, m/s)");
-  EXPECT_EQ(error_of(spiral_task("    pattern: {spiral: {outputs: [x, y], pitch: 0.0015, max_radius: -1, speed: 0.005}}\n")),
-            "spiral.yaml:29: state 'search': pattern.spiral.max_radius: must be positive, got -1");
+  EXPECT_EQ(
+      error_of(spiral_task("    pattern: {spiral: {outputs: [x], pitch: 0.0015, max_radius: 0.006, speed: 0.005}}\n")),
+      "spiral.yaml:29: state 'search': pattern.spiral.outputs: needs two length outputs (the plane of the "
+      "pattern), got 1");
+  EXPECT_EQ(
+      error_of(spiral_task("    pattern: {spiral: {outputs: [x, y], pitch: 1.5, max_radius: 0.006, speed: 0.005}}\n")),
+      "spiral.yaml:29: state 'search': pattern.spiral.pitch: 1.5 m is beyond 0.1 m (SI units: m, m/s)");
+  EXPECT_EQ(
+      error_of(spiral_task("    pattern: {spiral: {outputs: [x, y], pitch: 0.0015, max_radius: -1, speed: 0.005}}\n")),
+      "spiral.yaml:29: state 'search': pattern.spiral.max_radius: must be positive, got -1");
   EXPECT_EQ(error_of(spiral_task("    pattern: {spiral: {outputs: [x, y], pitch: 0.0015, max_radius: 0.006}}\n")),
             "spiral.yaml:29: state 'search': pattern.spiral: missing field 'speed'");
   EXPECT_EQ(error_of(spiral_task("    pattern: {zigzag: {outputs: [x, y]}}\n")),

@@ -43,7 +43,8 @@ struct MonitorFixture : ::testing::Test {
 
 TEST_F(MonitorFixture, CleanReadingsAreAccepted) {
   SensorMonitor m({}, 50.0, machine);
-  for (int k = 0; k < 100; ++k) EXPECT_EQ(m.check(reading(k * kH, 5.0 * std::sin(0.1 * k)), k, k * kH, search), SensorFault::kNone);
+  for (int k = 0; k < 100; ++k)
+    EXPECT_EQ(m.check(reading(k * kH, 5.0 * std::sin(0.1 * k)), k, k * kH, search), SensorFault::kNone);
   EXPECT_EQ(m.first_fault().fault, SensorFault::kNone);
   EXPECT_EQ(m.describe(m.first_fault(), machine), "");
 }
@@ -97,13 +98,14 @@ TEST_F(MonitorFixture, StaleAfterExactlyTheConfiguredNumberOfSamples) {
 TEST_F(MonitorFixture, SpikesAgainstTheBoundsAndTheForceLimit) {
   SensorMonitor m({}, 50.0, machine);
   EXPECT_EQ(m.check(reading(0.0, 0.0), 0, 0.0, search), SensorFault::kNone);
-  EXPECT_EQ(m.check(reading(kH, 99.0), 1, kH, search), SensorFault::kNone);  // under the 100 N bound
+  EXPECT_EQ(m.check(reading(kH, 99.0), 1, kH, search), SensorFault::kNone);           // under the 100 N bound
   EXPECT_EQ(m.check(reading(2 * kH, -2.0), 2, 2 * kH, search), SensorFault::kSpike);  // 101 N change
   EXPECT_NEAR(m.first_fault().value, 101.0, 1e-9);
   EXPECT_EQ(m.first_fault().stop_reason, StopReason::kInvalidMeasurement);  // |F| = 2 N
   const std::string text = m.describe(m.first_fault(), machine);
-  EXPECT_EQ(text, "sensor fault: spike (|dF| = 101.0 N in one sample, bound 100.0; |F| = 2.0 N) in state 'search' at "
-                  "t = 0.008 s (sample 2)");
+  EXPECT_EQ(text,
+            "sensor fault: spike (|dF| = 101.0 N in one sample, bound 100.0; |F| = 2.0 N) in state 'search' at "
+            "t = 0.008 s (sample 2)");
 
   SensorMonitor big({}, 50.0, machine);
   EXPECT_EQ(big.check(reading(0.0), 0, 0.0, centre), SensorFault::kNone);
@@ -135,7 +137,8 @@ TEST_F(MonitorFixture, FreeSpaceLowPassSeesASlowDriftButNotAFastContact) {
     SensorMonitor m(s, 50.0, machine);
     int k = 0;
     for (; k < 100; ++k) ASSERT_EQ(m.check(reading(k * kH), k, k * kH, search), SensorFault::kNone);
-    for (int j = 1; j <= 8; ++j, ++k) ASSERT_EQ(m.check(reading(k * kH, 0.4 * j), k, k * kH, search), SensorFault::kNone);
+    for (int j = 1; j <= 8; ++j, ++k)
+      ASSERT_EQ(m.check(reading(k * kH, 0.4 * j), k, k * kH, search), SensorFault::kNone);
     // The same readings in a state not declared free space are never checked.
     for (int j = 0; j < 500; ++j, ++k) ASSERT_EQ(m.check(reading(k * kH, 20.0), k, k * kH, centre), SensorFault::kNone);
   }
@@ -162,9 +165,10 @@ TEST_F(MonitorFixture, ConfigurationErrorsNameTheFieldAndTheValidStates) {
     SensorMonitor m(s, 50.0, machine);
     FAIL() << "an unknown state was accepted";
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("free-space state 'serch' is not a state of the task; states are [go_to_start, "
-                                         "search, spiral, centre, reorient, align, release, done]"),
-              std::string::npos)
+    EXPECT_NE(
+        std::string(e.what()).find("free-space state 'serch' is not a state of the task; states are [go_to_start, "
+                                   "search, spiral, centre, reorient, align, release, done]"),
+        std::string::npos)
         << e.what();
   }
   SensorMonitorSettings zero;
@@ -207,9 +211,11 @@ TEST(FaultInjection, ParsesTheCommandLineSyntax) {
   EXPECT_NE(error("nan").find("expected KIND@T"), std::string::npos);
   EXPECT_EQ(error("nan@x"), "--inject-fault 'nan@x': time 'x' is not a finite number");
   EXPECT_EQ(error("nan@-1"), "--inject-fault 'nan@-1': time must be ≥ 0");
-  EXPECT_EQ(error("stale@1,samples=2.5"), "--inject-fault 'stale@1,samples=2.5': samples '2.5' is not a non-negative integer");
+  EXPECT_EQ(error("stale@1,samples=2.5"),
+            "--inject-fault 'stale@1,samples=2.5': samples '2.5' is not a non-negative integer");
   EXPECT_NE(error("spike@1,axis=6").find("axis must be 0-5"), std::string::npos);
-  EXPECT_NE(error("spike@1,size=3").find("unknown key 'size'; keys are [samples, every, magnitude, axis]"), std::string::npos);
+  EXPECT_NE(error("spike@1,size=3").find("unknown key 'size'; keys are [samples, every, magnitude, axis]"),
+            std::string::npos);
   EXPECT_NE(error("spike@1,magnitude=nan").find("not a finite number"), std::string::npos);
   EXPECT_THROW(FaultInjector({parse_fault_spec("infeasible@0,every=5,samples=6")}, kH), std::invalid_argument);
 }

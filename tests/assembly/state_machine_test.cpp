@@ -62,7 +62,8 @@ states:
     orientation: {euler: XYZ, angles_deg: [30, 0, 0]}
     timeout: 2.0
     guards:
-)" + guards + R"(      - {when: {time_in_state: {at_least: 100}}, next: one}
+)" + guards +
+         R"(      - {when: {time_in_state: {at_least: 100}}, next: one}
       - {when: {time_in_state: {at_least: 100}}, next: two}
   - name: one
     outputs: {z: {mode: free}, a: {mode: free}, wx: {mode: free}}
@@ -72,7 +73,8 @@ states:
     outputs: {z: {mode: velocity, velocity: 0.01}, a: {mode: free}, wx: {mode: torque, torque: 0.2}}
     timeout: 1
     guards: [{when: {time_in_state: {at_least: 0.5}}, next: done}]
-)" + extra_states + R"(  - name: done
+)" + extra_states +
+         R"(  - name: done
     terminal: success
 )";
 }
@@ -297,9 +299,11 @@ TEST(StateMachine, LimitsAndInvalidMeasurementsStop) {
     qa::StopReason reason;  // kNone: must keep running
   };
   const Case cases[] = {
-      {"|F| just above the limit", [f](qa::Measurements& m) { m.force = Eigen::Vector3d(1, 1, 1).normalized() * f * 1.001; },
+      {"|F| just above the limit",
+       [f](qa::Measurements& m) { m.force = Eigen::Vector3d(1, 1, 1).normalized() * f * 1.001; },
        qa::StopReason::kForceLimit},
-      {"|F| just below the limit", [f](qa::Measurements& m) { m.force = Eigen::Vector3d(1, 1, 1).normalized() * f * 0.999; },
+      {"|F| just below the limit",
+       [f](qa::Measurements& m) { m.force = Eigen::Vector3d(1, 1, 1).normalized() * f * 0.999; },
        qa::StopReason::kNone},
       {"|tau| just above the limit", [tau](qa::Measurements& m) { m.torque = Eigen::Vector3d(0, tau * 1.001, 0); },
        qa::StopReason::kTorqueLimit},
@@ -342,9 +346,9 @@ TEST(StateMachine, LimitsAndInvalidMeasurementsStop) {
 }
 
 TEST(StateMachine, LeafConditions) {
-  qa::StateMachine sm(parse(guard_task(
-      "      - {when: {force: {component: x, below: -2.0}}, next: one}\n"
-      "      - {when: {force: {component: y, above: 2.0, abs: true}}, next: two}\n")));
+  qa::StateMachine sm(
+      parse(guard_task("      - {when: {force: {component: x, below: -2.0}}, next: one}\n"
+                       "      - {when: {force: {component: y, above: 2.0, abs: true}}, next: two}\n")));
   qa::Measurements m = sm.make_measurements();
   m.time = 1.0;
   EXPECT_EQ(fire(sm, m), "test");
@@ -360,9 +364,9 @@ TEST(StateMachine, LeafConditions) {
   m.force = Eigen::Vector3d(-3, 3, 0);  // both hold: the first listed fires
   EXPECT_EQ(fire(sm, m), "one");
 
-  qa::StateMachine norms(parse(guard_task(
-      "      - {when: {force: {component: xy, above: 5.0}}, next: one}\n"
-      "      - {when: {torque: {component: norm, above: 1.0}}, next: two}\n")));
+  qa::StateMachine norms(
+      parse(guard_task("      - {when: {force: {component: xy, above: 5.0}}, next: one}\n"
+                       "      - {when: {torque: {component: norm, above: 1.0}}, next: two}\n")));
   m = norms.make_measurements();
   m.time = 1.0;
   m.force = Eigen::Vector3d(3, 3.9, 100);  // |F_xy| = 4.92
@@ -376,9 +380,9 @@ TEST(StateMachine, LeafConditions) {
 }
 
 TEST(StateMachine, OutputReachedOrientationTimeAndFlags) {
-  qa::StateMachine sm(parse(guard_task(
-      "      - {when: {reached: {output: z, tolerance: 0.001}}, next: one}\n"
-      "      - {when: {output: {name: a, above_deg: 20}}, next: two}\n")));
+  qa::StateMachine sm(
+      parse(guard_task("      - {when: {reached: {output: z, tolerance: 0.001}}, next: one}\n"
+                       "      - {when: {output: {name: a, above_deg: 20}}, next: two}\n")));
   qa::Measurements m = sm.make_measurements();
   m.time = 1.0;
   m.outputs << 0.1011, 0.0, 0.0;
@@ -396,9 +400,10 @@ TEST(StateMachine, OutputReachedOrientationTimeAndFlags) {
   EXPECT_DOUBLE_EQ(sm.commands()[1].reference(), 0.25);
   EXPECT_DOUBLE_EQ(sm.commands()[1].gain(), 3.0);
 
-  qa::StateMachine orient(parse(guard_task(
-      "      - {when: {orientation_reached: {tolerance_deg: 2}}, next: one}\n"
-      "      - {when: {orientation_reached: {tolerance_deg: 1, target: {quaternion_wxyz: [1, 0, 0, 0]}}}, next: two}\n")));
+  qa::StateMachine orient(
+      parse(guard_task("      - {when: {orientation_reached: {tolerance_deg: 2}}, next: one}\n"
+                       "      - {when: {orientation_reached: {tolerance_deg: 1, target: {quaternion_wxyz: [1, 0, 0, "
+                       "0]}}}, next: two}\n")));
   m = orient.make_measurements();
   m.time = 1.0;
   m.orientation = Eigen::Quaterniond(Eigen::AngleAxisd(27.5 * kDeg, Eigen::Vector3d::UnitX()));
@@ -410,8 +415,7 @@ TEST(StateMachine, OutputReachedOrientationTimeAndFlags) {
   m.orientation = Eigen::Quaterniond(Eigen::AngleAxisd(0.9 * kDeg, Eigen::Vector3d::UnitZ()));
   EXPECT_EQ(fire(orient, m), "two");
 
-  qa::StateMachine timed(parse(guard_task(
-      "      - {when: {time_in_state: {at_least: 0.5}}, next: one}\n")));
+  qa::StateMachine timed(parse(guard_task("      - {when: {time_in_state: {at_least: 0.5}}, next: one}\n")));
   m = timed.make_measurements();
   m.time = 0.0;
   timed.update(m);
@@ -422,9 +426,9 @@ TEST(StateMachine, OutputReachedOrientationTimeAndFlags) {
   timed.update(m);
   EXPECT_EQ(timed.state_name(timed.state()), "one");
 
-  qa::StateMachine flags(parse(guard_task(
-      "      - {when: {flag: {name: closed}}, next: one}\n"
-      "      - {when: {flag: {name: open, value: false}}, next: two}\n")));
+  qa::StateMachine flags(
+      parse(guard_task("      - {when: {flag: {name: closed}}, next: one}\n"
+                       "      - {when: {flag: {name: open, value: false}}, next: two}\n")));
   m = flags.make_measurements();
   m.time = 1.0;
   m.flags = 0b01;  // open
@@ -437,15 +441,15 @@ TEST(StateMachine, OutputReachedOrientationTimeAndFlags) {
 
 TEST(StateMachine, Combinations) {
   // one: F_z > 5 and not closed; two: (open or |τ_x| > 1) and any nested all.
-  qa::StateMachine sm(parse(guard_task(
-      "      - when: {all: [{force: {component: z, above: 5}}, {not: {flag: {name: closed}}}]}\n"
-      "        next: one\n"
-      "      - when:\n"
-      "          all:\n"
-      "            - any: [{flag: {name: open}}, {torque: {component: x, above: 1, abs: true}}]\n"
-      "            - any: [{all: [{output: {name: z, below: 0}}, {time_in_state: {at_least: 0.1}}]},\n"
-      "                    {force: {component: norm, above: 40}}]\n"
-      "        next: two\n")));
+  qa::StateMachine sm(
+      parse(guard_task("      - when: {all: [{force: {component: z, above: 5}}, {not: {flag: {name: closed}}}]}\n"
+                       "        next: one\n"
+                       "      - when:\n"
+                       "          all:\n"
+                       "            - any: [{flag: {name: open}}, {torque: {component: x, above: 1, abs: true}}]\n"
+                       "            - any: [{all: [{output: {name: z, below: 0}}, {time_in_state: {at_least: 0.1}}]},\n"
+                       "                    {force: {component: norm, above: 40}}]\n"
+                       "        next: two\n")));
   struct Row {
     double fz;
     std::uint32_t flags;
@@ -453,11 +457,11 @@ TEST(StateMachine, Combinations) {
     const char* expected;
   };
   const Row rows[] = {
-      {6, 0b00, 0, 1, 0.004, "one"},    {6, 0b10, 0, 1, 0.004, "test"},   // closed blocks `one`
-      {0, 0b01, 0, -1, 0.2, "two"},     {0, 0b01, 0, -1, 0.05, "test"},   // nested time too short
-      {0, 0b00, -1.5, -1, 0.2, "two"},  {0, 0b00, 0.5, -1, 0.2, "test"},  // |τ_x| 0.5 too small
-      {45, 0b11, 0, 1, 0.004, "two"},   {45, 0b00, 0, 1, 0.004, "one"},   // closed; one listed first
-      {0, 0b11, 0, 1, 0.2, "test"},                                       // z not below 0
+      {6, 0b00, 0, 1, 0.004, "one"},   {6, 0b10, 0, 1, 0.004, "test"},   // closed blocks `one`
+      {0, 0b01, 0, -1, 0.2, "two"},    {0, 0b01, 0, -1, 0.05, "test"},   // nested time too short
+      {0, 0b00, -1.5, -1, 0.2, "two"}, {0, 0b00, 0.5, -1, 0.2, "test"},  // |τ_x| 0.5 too small
+      {45, 0b11, 0, 1, 0.004, "two"},  {45, 0b00, 0, 1, 0.004, "one"},   // closed; one listed first
+      {0, 0b11, 0, 1, 0.2, "test"},                                      // z not below 0
   };
   for (const Row& r : rows) {
     qa::Measurements m = sm.make_measurements();
@@ -477,10 +481,10 @@ TEST(StateMachine, Combinations) {
 }
 
 TEST(StateMachine, GuardToSafeStopAndFailureStates) {
-  qa::StateMachine sm(parse(guard_task(
-      "      - {when: {force: {component: z, above: 20}}, next: safe_stop}\n"
-      "      - {when: {force: {component: z, above: 10}}, next: jammed}\n",
-      "  - {name: jammed, terminal: failure}\n")));
+  qa::StateMachine sm(
+      parse(guard_task("      - {when: {force: {component: z, above: 20}}, next: safe_stop}\n"
+                       "      - {when: {force: {component: z, above: 10}}, next: jammed}\n",
+                       "  - {name: jammed, terminal: failure}\n")));
   qa::Measurements m = sm.make_measurements();
   m.time = 1.0;
   m.force.z() = 25;

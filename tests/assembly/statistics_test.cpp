@@ -165,8 +165,8 @@ TEST(Statistics, HodgesLehmannMatchesAllWalshAveragesForLargeN) {
     // P(T+ <= 3) = 5/128), else the continuity-corrected normal approximation.
     const double nn = static_cast<double>(n);
     const std::size_t k = n == 7 ? 3
-                                 : static_cast<std::size_t>(std::floor(nn * (nn + 1) / 4 + 0.5 -
-                                                                       kZ95 * std::sqrt(nn * (nn + 1) * (2 * nn + 1) / 24)));
+                                 : static_cast<std::size_t>(std::floor(
+                                       nn * (nn + 1) / 4 + 0.5 - kZ95 * std::sqrt(nn * (nn + 1) * (2 * nn + 1) / 24)));
     EXPECT_EQ(p.ci.lo, walsh[k - 1]) << n;
     EXPECT_EQ(p.ci.hi, walsh[m - k]) << n;
     EXPECT_LT(p.ci.lo, p.hodges_lehmann);

@@ -379,8 +379,8 @@ TEST(TaskFile, ManyStatesLoadAndChain) {
   s << text << "states:\n";
   for (int i = 0; i < kStates; ++i)
     s << "  - {name: s" << i << ", timeout: 1, outputs: {z: {mode: velocity, velocity: 0}, wx: {mode: free}},"
-      << " guards: [{when: {time_in_state: {at_least: 0.1}}, next: " << (i + 1 < kStates ? "s" + std::to_string(i + 1) : "done")
-      << "}]}\n";
+      << " guards: [{when: {time_in_state: {at_least: 0.1}}, next: "
+      << (i + 1 < kStates ? "s" + std::to_string(i + 1) : "done") << "}]}\n";
   s << "  - {name: done, terminal: success}\n";
   const qa::TaskSpec t = parse(s.str());
   ASSERT_EQ(t.states.size(), static_cast<std::size_t>(kStates + 1));
@@ -399,8 +399,9 @@ TEST(TaskFile, SpecBuiltInCodeIsValidatedWithoutFileName) {
   } catch (const qa::TaskFileError& e) {
     EXPECT_EQ(e.file(), "");
     EXPECT_EQ(e.line(), 22);  // the guard's line, kept from the parse
-    EXPECT_EQ(std::string(e.what()),
-              "line 22: state 'approach': guards[0]: next: unknown state 'nowhere'; states are [approach, done, safe_stop]");
+    EXPECT_EQ(
+        std::string(e.what()),
+        "line 22: state 'approach': guards[0]: next: unknown state 'nowhere'; states are [approach, done, safe_stop]");
   }
 }
 
@@ -439,9 +440,10 @@ std::string with_priorities(const std::string& control_extra) {
 }  // namespace
 
 TEST(TaskFile, PrioritiesAndRedundancyCriteria) {
-  const qa::TaskSpec t = parse(with_priorities("  redundancy:\n"
-                                               "    - {criterion: joint_limits, weight: 2.5}\n"
-                                               "    - {criterion: posture, weight: 1, gain: 0.5, q_deg: [90, 0]}\n"));
+  const qa::TaskSpec t =
+      parse(with_priorities("  redundancy:\n"
+                            "    - {criterion: joint_limits, weight: 2.5}\n"
+                            "    - {criterion: posture, weight: 1, gain: 0.5, q_deg: [90, 0]}\n"));
   ASSERT_EQ(t.outputs.size(), 2u);
   EXPECT_EQ(t.outputs[0].priority, 2);
   EXPECT_FALSE(t.outputs[1].priority.has_value());

@@ -48,11 +48,29 @@ bool is_timing(const std::string& column) { return column.find("_us") != std::st
 void expect_run_rows(const Table& rows) {
   // One row per run, in run order, each with every column filled.
   ASSERT_EQ(rows.rows.size(), 8u);
-  for (const char* c : {"solver", "weighting", "representation", "seed", "success", "reason", "cycle_time_s",
-                        "peak_force_N", "motion_joint_1", "motion_joint_6", "motion_base_rad", "motion_wrist_rad",
-                        "kinetic_energy_J", "redundant_rotation_rad", "max_qdot_ratio", "max_qdot_jump",
-                        "step_time_us_median", "step_time_us_p99", "step_time_us_max", "solve_time_us_median",
-                        "solve_time_us_p99", "solve_time_us_max", "qp_not_solved"})
+  for (const char* c : {"solver",
+                        "weighting",
+                        "representation",
+                        "seed",
+                        "success",
+                        "reason",
+                        "cycle_time_s",
+                        "peak_force_N",
+                        "motion_joint_1",
+                        "motion_joint_6",
+                        "motion_base_rad",
+                        "motion_wrist_rad",
+                        "kinetic_energy_J",
+                        "redundant_rotation_rad",
+                        "max_qdot_ratio",
+                        "max_qdot_jump",
+                        "step_time_us_median",
+                        "step_time_us_p99",
+                        "step_time_us_max",
+                        "solve_time_us_median",
+                        "solve_time_us_p99",
+                        "solve_time_us_max",
+                        "qp_not_solved"})
     EXPECT_NO_THROW(rows.column(c)) << c;
   for (std::size_t r = 0; r < rows.rows.size(); ++r) {
     EXPECT_EQ(rows.number(r, "run_index"), static_cast<double>(r));
@@ -327,8 +345,8 @@ TEST(Compare, CellMetricsAreMediansOverTheSuccessfulRuns) {
 // report: no joint-motion plot (it has no bar to draw), no error.
 TEST(Compare, ASweepWithoutASuccessWritesItsReport) {
   Table rows = synthetic_sweep();
-  const std::size_t c = static_cast<std::size_t>(std::find(rows.header.begin(), rows.header.end(), "success") -
-                                                 rows.header.begin());
+  const std::size_t c =
+      static_cast<std::size_t>(std::find(rows.header.begin(), rows.header.end(), "success") - rows.header.begin());
   ASSERT_LT(c, rows.header.size());
   for (auto& row : rows.rows) row[c] = "false";
   const std::string dir = (fs::path(QUATASC_BINARY_DIR) / "test_runs" / "compare_no_success").string();
@@ -369,7 +387,7 @@ TEST(Compare, PairedComparisonsLeaveFailedDrawsOut) {
   EXPECT_EQ(ke.n, 4);
   EXPECT_NEAR(ke.median_difference, 0.3, 1e-12);
   EXPECT_NEAR(ke.p_value, 0.125, 1e-12);  // exact: all four positive, 2 / 2^4
-  EXPECT_TRUE(std::isinf(ke.ci.lo));     // n = 4: no 95 % interval exists
+  EXPECT_TRUE(std::isinf(ke.ci.lo));      // n = 4: no 95 % interval exists
   const PairedComparison wrist = find("weighting", "window_motion_wrist_rad");
   EXPECT_EQ(wrist.n, 4);
   // Window wrist motion 0.25·seed in B, 0.05·seed in A: differences 0.2·seed on seeds 1 2 4 5.
@@ -398,17 +416,40 @@ TEST(Compare, PairedComparisonsLeaveFailedDrawsOut) {
 TEST(Compare, CellsCountEachFailureReasonAndNameItsSeeds) {
   // 14 runs of one cell: 11 insert; 12 and 13 time out in align, 7 stops on the force limit.
   Table rows;
-  rows.header = {"solver", "weighting", "representation", "seed", "success", "reason", "qp_not_solved",
-                 "cycle_time_s", "peak_force_N", "motion_base_rad", "motion_wrist_rad", "kinetic_energy_J",
-                 "redundant_rotation_rad", "max_qdot_ratio", "max_qdot_jump", "insertion_depth_mm",
-                 "step_time_us_median", "solve_time_us_median", "solve_time_us_p99", "window_motion_base_rad",
-                 "window_motion_wrist_rad", "window_kinetic_energy_J", "min_joint_limit_distance_rad",
+  rows.header = {"solver",
+                 "weighting",
+                 "representation",
+                 "seed",
+                 "success",
+                 "reason",
+                 "qp_not_solved",
+                 "cycle_time_s",
+                 "peak_force_N",
+                 "motion_base_rad",
+                 "motion_wrist_rad",
+                 "kinetic_energy_J",
+                 "redundant_rotation_rad",
+                 "max_qdot_ratio",
+                 "max_qdot_jump",
+                 "insertion_depth_mm",
+                 "step_time_us_median",
+                 "solve_time_us_median",
+                 "solve_time_us_p99",
+                 "window_motion_base_rad",
+                 "window_motion_wrist_rad",
+                 "window_kinetic_energy_J",
+                 "min_joint_limit_distance_rad",
                  "min_manipulability"};
   for (int seed = 1; seed <= 14; ++seed) {
     const bool align = seed == 12 || seed == 13, limit = seed == 7;
-    std::vector<std::string> row{"active_set", "paper", "quaternion", std::to_string(seed),
+    std::vector<std::string> row{"active_set",
+                                 "paper",
+                                 "quaternion",
+                                 std::to_string(seed),
                                  align || limit ? "false" : "true",
-                                 align ? "timeout in state 'align'" : limit ? "force_limit in 'centre'" : "inserted",
+                                 align   ? "timeout in state 'align'"
+                                 : limit ? "force_limit in 'centre'"
+                                         : "inserted",
                                  seed == 3 ? "2" : "0"};
     row.resize(rows.header.size(), "1.5");
     rows.rows.push_back(row);
@@ -444,12 +485,14 @@ TEST(Compare, BadShardAndDuplicateRunsAreErrors) {
   // The same run (cell and seed) in two sweeps is an error too, whatever its index.
   const Table sweep = synthetic_sweep();
   Table moved = sweep;
-  for (std::size_t r = 0; r < moved.rows.size(); ++r) moved.rows[r][moved.column("run_index")] = std::to_string(100 + r);
+  for (std::size_t r = 0; r < moved.rows.size(); ++r)
+    moved.rows[r][moved.column("run_index")] = std::to_string(100 + r);
   try {
     merge_tables({sweep, moved});
     FAIL() << "a run twice was merged";
   } catch (const std::runtime_error& e) {
-    EXPECT_EQ(std::string(e.what()), "merge: active_set / identity / quaternion, seed 1, uncertainty scale 1 appears twice");
+    EXPECT_EQ(std::string(e.what()),
+              "merge: active_set / identity / quaternion, seed 1, uncertainty scale 1 appears twice");
   }
 }
 

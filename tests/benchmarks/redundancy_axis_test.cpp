@@ -18,8 +18,8 @@ namespace quatasc::bench {
 namespace {
 
 TEST(RedundancyAxis, AcceptsCriteriaWhereWeightingsAreSwept) {
-  EXPECT_NO_THROW(check_names({"paper", "joint_limits", "manipulability", "posture"}, NameKind::kRedundancy,
-                              "--weightings"));
+  EXPECT_NO_THROW(
+      check_names({"paper", "joint_limits", "manipulability", "posture"}, NameKind::kRedundancy, "--weightings"));
   EXPECT_THROW(check_names({"joint_limits"}, NameKind::kWeighting, "--weighting"), std::invalid_argument);
   try {
     check_names({"joint_limit"}, NameKind::kRedundancy, "--weightings");

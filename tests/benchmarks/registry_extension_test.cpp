@@ -53,7 +53,8 @@ const Eigen::VectorXd& toy_diagonal() {
 void register_toys() {
   static std::once_flag once;
   std::call_once(once, [] {
-    solvers::register_backend({"toy_qp", "a toy backend (active_set renamed)", [] { return std::make_unique<ToySolver>(); }});
+    solvers::register_backend(
+        {"toy_qp", "a toy backend (active_set renamed)", [] { return std::make_unique<ToySolver>(); }});
     controller::register_weighting(
         {"toy_wrist", "a toy weighting: M = (1 + |q|^2) diag(20, 20, 20, 2, 2, 2)", [](const robot::RobotModel& model) {
            return controller::WeightingMatrix(
@@ -83,7 +84,8 @@ TEST(RegistryExtension, TheRegistriesMakeThem) {
   EXPECT_EQ(solvers::available().back(), "toy_qp");
   EXPECT_STREQ(solvers::make("toy_qp")->name(), "toy_qp");
   EXPECT_NE(solvers::names_for_help().find("| toy_qp"), std::string::npos);
-  const robot::RobotModel model = robot::load_urdf(std::string(QUATASC_TEST_DATA_DIR) + "/robots/irb140.urdf", "base_link", "tool0");
+  const robot::RobotModel model =
+      robot::load_urdf(std::string(QUATASC_TEST_DATA_DIR) + "/robots/irb140.urdf", "base_link", "tool0");
   const controller::WeightingMatrix M = controller::make_weighting("toy_wrist", model);
   EXPECT_TRUE(M.matrix().isApprox(Eigen::MatrixXd(toy_diagonal().asDiagonal())));
   EXPECT_EQ(M.name(), "toy_wrist");
@@ -98,10 +100,14 @@ TEST(RegistryExtension, TheRegistriesMakeThem) {
   }
   EXPECT_EQ(controller::available_weightings().back(), "toy_wrist");
   // Registering twice, or a malformed name, is refused with the name in the message.
-  EXPECT_THROW(solvers::register_backend({"toy_qp", "", [] { return std::make_unique<ToySolver>(); }}), std::invalid_argument);
-  EXPECT_THROW(solvers::register_backend({"Toy QP", "", [] { return std::make_unique<ToySolver>(); }}), std::invalid_argument);
-  EXPECT_THROW(controller::register_weighting({"diagonal", "", [](const robot::RobotModel& m) { return controller::WeightingMatrix(m, toy_diagonal()); }}),
+  EXPECT_THROW(solvers::register_backend({"toy_qp", "", [] { return std::make_unique<ToySolver>(); }}),
                std::invalid_argument);
+  EXPECT_THROW(solvers::register_backend({"Toy QP", "", [] { return std::make_unique<ToySolver>(); }}),
+               std::invalid_argument);
+  EXPECT_THROW(
+      controller::register_weighting(
+          {"diagonal", "", [](const robot::RobotModel& m) { return controller::WeightingMatrix(m, toy_diagonal()); }}),
+      std::invalid_argument);
   EXPECT_THROW(controller::register_weighting({"toy_wrist", "", nullptr}), std::invalid_argument);
 }
 
@@ -114,11 +120,13 @@ TEST(RegistryExtension, TaskFilesNameThem) {
   const std::size_t solver_at = text.find("solver: active_set");
   ASSERT_NE(solver_at, std::string::npos);
   text.replace(solver_at, std::string("solver: active_set").size(), "solver: toy_qp");
-  const assembly::TaskSpec spec = assembly::parse_task(text, "toy.yaml", fs::path(assembly::default_task_file()).parent_path().string());
+  const assembly::TaskSpec spec =
+      assembly::parse_task(text, "toy.yaml", fs::path(assembly::default_task_file()).parent_path().string());
   EXPECT_EQ(spec.control.weighting.name, "toy_wrist");
   EXPECT_EQ(spec.control.solver, "toy_qp");
   const robot::RobotModel model = robot::load_urdf(spec.robot.urdf, spec.robot.base_link, spec.robot.tip_link);
-  EXPECT_TRUE(assembly::make_weighting(spec, "", model).matrix().isApprox(Eigen::MatrixXd(toy_diagonal().asDiagonal())));
+  EXPECT_TRUE(
+      assembly::make_weighting(spec, "", model).matrix().isApprox(Eigen::MatrixXd(toy_diagonal().asDiagonal())));
   // An unknown name still fails at its line, and the message lists the toy with the rest.
   std::string bad = text;
   bad.replace(bad.find("weighting: toy_wrist"), std::string("weighting: toy_wrist").size(), "weighting: toy_elbow");

@@ -81,10 +81,8 @@ TEST(ChainBuilder, BadDataThrowsWithClearMessages) {
   expect_invalid([&] { b.translation("y", Eigen::Vector3d::Zero()); },
                  {"element #1", "'y'", "translation axis", "zero length"});
   expect_invalid([&] { b.rotation("r", Eigen::Vector3d(0, 0, 1e-12)); }, {"'r'", "rotation axis", "zero length"});
-  expect_invalid([&] { b.quaternion("q", Role::kFeature, Eigen::Quaterniond(1, 1, 0, 0)); },
-                 {"'q'", "not unit"});
-  expect_invalid([&] { b.fixed("f", Eigen::Vector3d::Zero(), Eigen::Quaterniond(0.5, 0, 0, 0)); },
-                 {"'f'", "not unit"});
+  expect_invalid([&] { b.quaternion("q", Role::kFeature, Eigen::Quaterniond(1, 1, 0, 0)); }, {"'q'", "not unit"});
+  expect_invalid([&] { b.fixed("f", Eigen::Vector3d::Zero(), Eigen::Quaterniond(0.5, 0, 0, 0)); }, {"'f'", "not unit"});
   Eigen::Isometry3d sheared = Eigen::Isometry3d::Identity();
   sheared.linear()(0, 1) = 0.3;
   expect_invalid([&] { b.fixed("g", sheared); }, {"'g'", "not a rotation"});
@@ -95,9 +93,11 @@ TEST(ChainBuilder, BadDataThrowsWithClearMessages) {
   expect_invalid([&] { b.euler("E", geometry::EulerSequence::ZYZ, Eigen::Vector3d::Zero()); },
                  {"'E'", "second feature quaternion"});
   b.quaternion("Q3", Role::kConstant, Eigen::Quaterniond(0, 0, 1, 0));  // constant ones are fine
-  expect_invalid([&] { b.euler("E", geometry::EulerSequence::ZYZ, Eigen::Vector3d::Zero(), Role::kConstant,
-                               {"a", "x", "c"}); },
-                 {"'x'", "already used"});
+  expect_invalid(
+      [&] {
+        b.euler("E", geometry::EulerSequence::ZYZ, Eigen::Vector3d::Zero(), Role::kConstant, {"a", "x", "c"});
+      },
+      {"'x'", "already used"});
   expect_invalid([&] { b.build(); }, {"f1 is not marked"});
   expect_invalid([&] { ChainBuilder().frame_f2(); }, {"f2 marked before f1"});
   expect_invalid([&] { ChainBuilder().frame_f1().frame_f1(); }, {"f1 is marked twice"});

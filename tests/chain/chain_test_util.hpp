@@ -98,8 +98,9 @@ inline chain::ChainBuilder estop_chain_builder(const Eigen::Isometry3d& X_W_case
   X_case_hole.translation() = Eigen::Vector3d(0.04, 0.03, 0.05);  // hole centre on the case's top face
   Eigen::Isometry3d X_f2_o2 = Eigen::Isometry3d::Identity();
   X_f2_o2.translation() = Eigen::Vector3d(0.02, 0.04, 0.13);
-  X_f2_o2.linear() = (Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX()) *
-                      Eigen::AngleAxisd(0.4, Eigen::Vector3d::UnitY())).toRotationMatrix();
+  X_f2_o2.linear() =
+      (Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX()) * Eigen::AngleAxisd(0.4, Eigen::Vector3d::UnitY()))
+          .toRotationMatrix();
   chain::ChainBuilder b;
   b.world_to_o1(X_W_case)
       .fixed("case_to_hole", X_case_hole)

@@ -37,7 +37,8 @@ Matrix6d inverse_from_blocks(const JacobianLayout& layout, const StructuredInver
 }
 
 TEST(JacobianStructure, EstopChainInverseAndSigmaMinMatchTheSvd) {
-  const FeatureChain chain = test::estop_chain_builder(test::estop_case_pose(), Eigen::Vector3d(-1.5, 0.6, 1.5)).build();
+  const FeatureChain chain =
+      test::estop_chain_builder(test::estop_case_pose(), Eigen::Vector3d(-1.5, 0.6, 1.5)).build();
   ChainData data(chain);
   ASSERT_TRUE(data.layout.translations_and_quaternion);
   Random rng(1401);
@@ -131,7 +132,8 @@ TEST(JacobianStructure, TranslationAfterQuaternionKeepsTheStructure) {
 TEST(JacobianStructure, StructuredLoopClosureAgreesWithTheNormalEquations) {
   // The default (Q's columns kept) takes the structured Newton step; without Q's columns
   // the normal equations answer. Both must reach the same coordinates.
-  const FeatureChain chain = test::estop_chain_builder(test::estop_case_pose(), Eigen::Vector3d(-1.5, 0.6, 1.5)).build();
+  const FeatureChain chain =
+      test::estop_chain_builder(test::estop_case_pose(), Eigen::Vector3d(-1.5, 0.6, 1.5)).build();
   Random rng(1403);
   LoopClosureSettings normal;
   normal.quaternion_columns = false;

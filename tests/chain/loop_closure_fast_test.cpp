@@ -35,7 +35,8 @@ struct Agreement {
   void add(const ChainData& a, const ChainData& b, const LoopClosureResult& ra, const LoopClosureResult& rb) {
     chi = std::max({chi, (a.chi.scalars - b.chi.scalars).cwiseAbs().maxCoeff(),
                     (a.chi.Q.coeffs() - b.chi.Q.coeffs()).cwiseAbs().maxCoeff()});
-    frames = std::max({frames, frame_difference(a, b), (a.X_o1_o2.matrix() - b.X_o1_o2.matrix()).cwiseAbs().maxCoeff()});
+    frames =
+        std::max({frames, frame_difference(a, b), (a.X_o1_o2.matrix() - b.X_o1_o2.matrix()).cwiseAbs().maxCoeff()});
     jacobian = std::max(jacobian, (a.J_f - b.J_f).cwiseAbs().maxCoeff());
     residual = std::max(residual, std::abs(ra.residual - rb.residual));
     same_outcome = same_outcome && ra.status == rb.status && ra.iterations == rb.iterations;
@@ -88,12 +89,14 @@ Eigen::Isometry3d estop_target(const FeatureChain& chain, Random& rng, int k, do
   const double t = 0.004 * k;
   chi.scalars = Eigen::Vector3d(0.01 * std::sin(t), -0.02 * std::cos(0.7 * t), 0.05 - 0.01 * t);
   if (k % 97 == 0) chi.scalars += rng.uniform_vector(3, -0.2, 0.2);
-  chi.Q = geometry::euler_to_quaternion(geometry::EulerSequence::ZYZ, Eigen::Vector3d(0.3 * t - 1.5, theta, 1.5 - 0.2 * t));
+  chi.Q =
+      geometry::euler_to_quaternion(geometry::EulerSequence::ZYZ, Eigen::Vector3d(0.3 * t - 1.5, theta, 1.5 - 0.2 * t));
   return chain_pose(chain, chi);
 }
 
 TEST(LoopClosureFast, EstopChainAgreesWithTheGeneralPath) {
-  const FeatureChain chain = test::estop_chain_builder(test::estop_case_pose(), Eigen::Vector3d(-1.5, 0.6, 1.5)).build();
+  const FeatureChain chain =
+      test::estop_chain_builder(test::estop_case_pose(), Eigen::Vector3d(-1.5, 0.6, 1.5)).build();
   ASSERT_TRUE(ChainData(chain).translation_scalars_only);
   Random rng(1503);
   ChainData a(chain), b(chain);
@@ -102,7 +105,9 @@ TEST(LoopClosureFast, EstopChainAgreesWithTheGeneralPath) {
   const int samples = 3000;
   for (int k = 0; k < samples; ++k) {
     // θ: 0.6 → exactly 0 (the Euler singularity) → 1e-9 → up to π − 1e-9 (the other one).
-    const double theta = k < 1000 ? 0.6 * (1.0 - k / 999.0) : k < 1010 ? 1e-9 * (k - 1000) : (M_PI - 1e-9) * (k - 1009) / 1990.0;
+    const double theta = k < 1000   ? 0.6 * (1.0 - k / 999.0)
+                         : k < 1010 ? 1e-9 * (k - 1000)
+                                    : (M_PI - 1e-9) * (k - 1009) / 1990.0;
     const Eigen::Isometry3d target = estop_target(chain, rng, k, theta);
     const LoopClosureResult ra = close_loop(chain, a, target);
     const LoopClosureResult rb = close_loop(chain, b, target, general());
@@ -122,7 +127,8 @@ TEST(LoopClosureFast, EstopChainAgreesWithTheGeneralPath) {
 TEST(LoopClosureFast, IterationLimitAgreesWithTheGeneralPath) {
   // Far starts stopped after 0, 1 and 2 steps, with the step length limit active, and the
   // paper-literal variant (no Q columns: the normal equations, several steps).
-  const FeatureChain chain = test::estop_chain_builder(test::estop_case_pose(), Eigen::Vector3d(-1.5, 0.6, 1.5)).build();
+  const FeatureChain chain =
+      test::estop_chain_builder(test::estop_case_pose(), Eigen::Vector3d(-1.5, 0.6, 1.5)).build();
   Random rng(1504);
   Agreement agreement;
   int limited = 0;
@@ -160,7 +166,8 @@ ChainBuilder translations_builder(bool with_quaternion) {
       .translation("b", Eigen::Vector3d(0, 1, 0.3), Role::kFeature, 0.0)
       .translation("c", Eigen::Vector3d(0.1, 0, 1), Role::kFeature, 0.0)
       .frame_f2()
-      .fixed("tool", Eigen::Vector3d(0.0, 0.05, 0.1), Eigen::Quaterniond(Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitX())));
+      .fixed("tool", Eigen::Vector3d(0.0, 0.05, 0.1),
+             Eigen::Quaterniond(Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitX())));
   return b;
 }
 
@@ -176,7 +183,8 @@ TEST(LoopClosureFast, TranslationChainsAgreeWithTheGeneralPath) {
       FeatureCoordinates truth = chain.initial_coordinates();
       truth.scalars = Eigen::Vector3d(0.1 + 0.001 * k, 0.05 * std::sin(0.01 * k), -0.0005 * k);
       if (k % 50 == 0) truth.scalars += rng.uniform_vector(3, -0.3, 0.3);
-      if (with_quaternion) truth.Q = Eigen::AngleAxisd(0.004 * k, Eigen::Vector3d(0.3, -0.2, 0.5).normalized()) * truth.Q;
+      if (with_quaternion)
+        truth.Q = Eigen::AngleAxisd(0.004 * k, Eigen::Vector3d(0.3, -0.2, 0.5).normalized()) * truth.Q;
       if (with_quaternion && k % 50 == 0) truth.Q = rng.unit_quaternion();
       const Eigen::Isometry3d target = chain_pose(chain, truth);
       const LoopClosureResult ra = close_loop(chain, a, target);
@@ -194,7 +202,8 @@ TEST(LoopClosureFast, TranslationChainsAgreeWithTheGeneralPath) {
 
 TEST(LoopClosureFast, InfiniteTargetOrWarmStartIsCaught) {
   // close_loop's finiteness checks sum x − x: ±∞ must count as non-finite, as NaN does.
-  const FeatureChain chain = test::estop_chain_builder(test::estop_case_pose(), Eigen::Vector3d(-1.5, 0.6, 1.5)).build();
+  const FeatureChain chain =
+      test::estop_chain_builder(test::estop_case_pose(), Eigen::Vector3d(-1.5, 0.6, 1.5)).build();
   for (double bad : {std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity()}) {
     ChainData data(chain);
     Eigen::Isometry3d target = data.X_W_o2;

@@ -41,7 +41,8 @@ FeatureCoordinates cylindrical_coordinates(double theta, double r, double h, con
 }
 
 double pose_distance(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) {
-  return (a.translation() - b.translation()).norm() + geometry::rotation_log(a.linear() * b.linear().transpose()).norm();
+  return (a.translation() - b.translation()).norm() +
+         geometry::rotation_log(a.linear() * b.linear().transpose()).norm();
 }
 
 TEST(LoopClosure, FarStartNeedsAndFindsTheIteration) {
@@ -50,7 +51,7 @@ TEST(LoopClosure, FarStartNeedsAndFindsTheIteration) {
   int max_iterations = 0, min_iterations = 1000;
   for (int trial = 0; trial < 50; ++trial) {
     const FeatureCoordinates truth = cylindrical_coordinates(rng.uniform(-3, 3), rng.uniform(0.2, 0.7),
-                                                            rng.uniform(-0.3, 0.3), rng.unit_quaternion());
+                                                             rng.uniform(-0.3, 0.3), rng.unit_quaternion());
     const Eigen::Isometry3d target = chain_pose(chain, truth);
     ChainData data(chain);  // starts at θ = 0, r = 0.3, h = 0, Q = I: far away
     const LoopClosureResult result = close_loop(chain, data, target);
@@ -80,8 +81,9 @@ TEST(LoopClosure, SmoothMotionTakesAtMostTwoIterationsWarmStarted) {
   for (int k = 0; k <= samples; ++k) {
     const double t = k * h;
     // Up to 0.5 rad/s about z, 0.05 m/s, and an orientation turning at up to ~0.6 rad/s.
-    const Eigen::Quaterniond Q(Eigen::AngleAxisd(0.6 * std::sin(0.8 * t), Eigen::Vector3d(0.3, -0.5, 0.8).normalized()) *
-                               Eigen::AngleAxisd(0.3 * t, Eigen::Vector3d::UnitX()));
+    const Eigen::Quaterniond Q(
+        Eigen::AngleAxisd(0.6 * std::sin(0.8 * t), Eigen::Vector3d(0.3, -0.5, 0.8).normalized()) *
+        Eigen::AngleAxisd(0.3 * t, Eigen::Vector3d::UnitX()));
     const FeatureCoordinates truth =
         cylindrical_coordinates(0.2 + std::sin(0.5 * t), 0.4 + 0.05 * std::sin(t), 0.1 * std::cos(0.5 * t), Q);
     const Eigen::Isometry3d target = chain_pose(chain, truth);
@@ -110,7 +112,7 @@ TEST(LoopClosure, PaperLiteralVariantConvergesMoreSlowly) {
   int newton = 0, literal_iterations = 0;
   for (int trial = 0; trial < 10; ++trial) {
     const FeatureCoordinates truth = cylindrical_coordinates(rng.uniform(-1, 1), rng.uniform(0.2, 0.7),
-                                                            rng.uniform(-0.3, 0.3), rng.unit_quaternion());
+                                                             rng.uniform(-0.3, 0.3), rng.unit_quaternion());
     const Eigen::Isometry3d target = chain_pose(chain, truth);
     ChainData a(chain), b(chain);
     const LoopClosureResult ra = close_loop(chain, a, target);
@@ -201,8 +203,8 @@ TEST(LoopClosure, UnreachableTargetReportsIterationLimitWithFiniteResidual) {
   const LoopClosureResult result = close_loop(chain, data, target, s);
   EXPECT_EQ(result.status, LoopClosureStatus::kIterationLimit);
   EXPECT_EQ(result.iterations, 5);
-  EXPECT_NEAR(result.residual, 0.2, 1e-9);          // the y offset stays
-  EXPECT_NEAR(data.chi.scalars[0], 0.3, 1e-9);     // least squares found the x part
+  EXPECT_NEAR(result.residual, 0.2, 1e-9);      // the y offset stays
+  EXPECT_NEAR(data.chi.scalars[0], 0.3, 1e-9);  // least squares found the x part
 }
 
 }  // namespace

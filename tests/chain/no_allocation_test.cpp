@@ -25,7 +25,8 @@ TEST(ChainNoAllocation, PerSampleWorkIsAllocationFree) {
       if (rep == Representation::kEuler) {
         chi.scalars[4] = 0.6 - 0.001 * k;
       } else {
-        chi.Q = geometry::euler_to_quaternion(geometry::EulerSequence::ZYZ, Eigen::Vector3d(-1.5, 0.6 - 0.001 * k, 1.5));
+        chi.Q =
+            geometry::euler_to_quaternion(geometry::EulerSequence::ZYZ, Eigen::Vector3d(-1.5, 0.6 - 0.001 * k, 1.5));
       }
       targets.push_back(chain_pose(chain, chi));
     }

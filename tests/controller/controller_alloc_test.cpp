@@ -83,8 +83,9 @@ struct Counted {
 Counted count_steps(const std::string& solver, controller::Weighting weighting, const char* representation,
                     const Estop& e = estop(), controller::ControllerSettings settings = {}) {
   settings.max_rate_limits = 1;
-  controller::Controller ctrl(e.model, e.make_task(representation), controller::WeightingMatrix(e.model, weighting),
-                              [solver] { return solvers::make(solver); }, settings);
+  controller::Controller ctrl(
+      e.model, e.make_task(representation), controller::WeightingMatrix(e.model, weighting),
+      [solver] { return solvers::make(solver); }, settings);
   const Eigen::VectorXd& q0 = e.spec.robot.initial_q;
   // Inputs prepared before counting: a smooth path near the initial configuration, a
   // wrench of a pressed contact, and a joint reading with a NaN.

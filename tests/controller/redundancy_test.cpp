@@ -24,7 +24,8 @@ namespace {
 namespace qc = controller;
 
 struct Estop {
-  assembly::TaskSpec spec = assembly::load_task_file(std::string(QUATASC_TEST_DATA_DIR) + "/tasks/estop_insertion.yaml");
+  assembly::TaskSpec spec =
+      assembly::load_task_file(std::string(QUATASC_TEST_DATA_DIR) + "/tasks/estop_insertion.yaml");
   robot::RobotModel model = robot::load_urdf(spec.robot.urdf, spec.robot.base_link, spec.robot.tip_link);
   sim::SceneConfig scene_config = sim::load_scene(spec.scene);
 
@@ -59,8 +60,9 @@ qc::ControllerSettings settings_with(std::vector<qc::RedundancyTerm> terms, int 
 qc::Controller make_controller(const qc::ControllerSettings& settings,
                                qc::Weighting weighting = qc::Weighting::kPaper) {
   const Estop& e = estop();
-  return qc::Controller(e.model, e.make_task(), qc::WeightingMatrix(e.model, weighting),
-                        [] { return solvers::make("active_set"); }, settings);
+  return qc::Controller(
+      e.model, e.make_task(), qc::WeightingMatrix(e.model, weighting), [] { return solvers::make("active_set"); },
+      settings);
 }
 
 // The first `held` outputs hold the pose reached at q (ẏd = 0), the others are free. 5:
@@ -69,7 +71,8 @@ void hold_pose(qc::Controller& c, const Eigen::VectorXd& q, int held = 5) {
   c.measure(q, Vector6d::Zero());
   const task::Task& t = c.task();
   task::TaskData& d = c.task_data();
-  for (int i = 0; i < 6; ++i) task::set_mode(t, d, i, i < held ? task::ControlMode::kPosition : task::ControlMode::kFree);
+  for (int i = 0; i < 6; ++i)
+    task::set_mode(t, d, i, i < held ? task::ControlMode::kPosition : task::ControlMode::kFree);
   task::hold_current(t, d);
 }
 
@@ -134,8 +137,9 @@ TEST(RedundancyCriteria, GradientsMatchFiniteDifferences) {
       fd[j] = (vp - vm) / (2 * h);
     }
     EXPECT_GT(grad.norm(), 1e-3) << name << ": a gradient that vanishes tests nothing";
-    EXPECT_LT((grad - fd).norm(), 1e-5 * std::max(1.0, fd.norm())) << name << "\n" << grad.transpose() << "\n"
-                                                                    << fd.transpose();
+    EXPECT_LT((grad - fd).norm(), 1e-5 * std::max(1.0, fd.norm())) << name << "\n"
+                                                                   << grad.transpose() << "\n"
+                                                                   << fd.transpose();
   }
 }
 
@@ -333,8 +337,9 @@ TEST(Priorities, ConfigurationErrors) {
   EXPECT_THROW(make_controller(settings_with({term("joint_limits", -1.0)})), std::invalid_argument);
   EXPECT_THROW(make_controller(settings_with({term("nonsense", 1.0)})), std::invalid_argument);
   try {
-    qc::Controller c(e.model, e.make_task(), qc::WeightingMatrix(e.model, qc::Weighting::kPaper),
-                     [] { return solvers::make("pinv"); }, settings_with({}, 2));
+    qc::Controller c(
+        e.model, e.make_task(), qc::WeightingMatrix(e.model, qc::Weighting::kPaper),
+        [] { return solvers::make("pinv"); }, settings_with({}, 2));
     FAIL() << "pinv accepted";
   } catch (const std::invalid_argument& ex) {
     EXPECT_NE(std::string(ex.what()).find("'pinv' has none"), std::string::npos) << ex.what();

@@ -139,7 +139,8 @@ TEST(VelocityQpRows, RateLimitBindsOnlyWhereTheOptimumExceedsIt) {
     for (const double factor : {0.6, 1.5}) {
       const double limit = factor * std::abs(rate);
       ASSERT_TRUE(f.fill(r.A, r.ydot, r.M, true, Eigen::VectorXd::Zero(6), p));
-      ASSERT_TRUE(f.add_limit_rows(r.C, Eigen::VectorXd::Constant(1, -limit), Eigen::VectorXd::Constant(1, limit), 1, p));
+      ASSERT_TRUE(
+          f.add_limit_rows(r.C, Eigen::VectorXd::Constant(1, -limit), Eigen::VectorXd::Constant(1, limit), 1, p));
       EXPECT_EQ(p.l_c[1], -kInf);  // the unused row stays free
       EXPECT_EQ(p.u_c[1], kInf);
       EXPECT_TRUE(p.C.row(1).isZero(0.0));
@@ -189,7 +190,8 @@ TEST(VelocityQpRows, AnOffCentreBandBindsOnTheSideTheOptimumLeaves) {
       // Centre 2 L beyond the unbounded rate on `side`: the edge c − side·L is the answer.
       const double c = rate + side * 2.0 * L;
       ASSERT_TRUE(f.fill(r.A, r.ydot, r.M, true, Eigen::VectorXd::Zero(6), p));
-      ASSERT_TRUE(f.add_limit_rows(r.C, Eigen::VectorXd::Constant(1, c - L), Eigen::VectorXd::Constant(1, c + L), 1, p));
+      ASSERT_TRUE(
+          f.add_limit_rows(r.C, Eigen::VectorXd::Constant(1, c - L), Eigen::VectorXd::Constant(1, c + L), 1, p));
       for (const std::string& name : inequality_backends()) {
         qp::Solution sol;
         ASSERT_EQ(solve(name, p, sol), qp::Status::kSolved) << name;
@@ -212,20 +214,21 @@ TEST(VelocityQpRows, BadRowsAreRefusedAndNothingAllocates) {
   ASSERT_TRUE(f.fill(a, one, Eigen::Matrix2d::Identity(), true, Eigen::Vector2d::Zero(), p));
   const Eigen::VectorXd minus_one = -one;
   EXPECT_FALSE(f.add_limit_rows(Eigen::MatrixXd::Ones(2, 2), -Eigen::VectorXd::Ones(2), Eigen::VectorXd::Ones(2), 2,
-                                p));                                                     // beyond limit_rows
-  EXPECT_FALSE(f.add_limit_rows(a, one, one, 1, p));                                     // empty band
-  EXPECT_FALSE(f.add_limit_rows(a, one, minus_one, 1, p));                               // lower above upper
-  EXPECT_FALSE(f.add_limit_rows(a, Eigen::VectorXd::Constant(1, -kInf), one, 1, p));     // not finite
+                                p));                                                  // beyond limit_rows
+  EXPECT_FALSE(f.add_limit_rows(a, one, one, 1, p));                                  // empty band
+  EXPECT_FALSE(f.add_limit_rows(a, one, minus_one, 1, p));                            // lower above upper
+  EXPECT_FALSE(f.add_limit_rows(a, Eigen::VectorXd::Constant(1, -kInf), one, 1, p));  // not finite
   EXPECT_FALSE(f.add_limit_rows(Eigen::RowVector2d(std::nan(""), 0), minus_one, one, 1, p));
   EXPECT_EQ(p.u_c[0], kInf);
   EXPECT_FALSE(f.add_soft_rows(a, Eigen::VectorXd::Constant(1, std::nan("")), one, 1, p));
   EXPECT_FALSE(f.add_soft_rows(a, one, Eigen::VectorXd::Constant(1, -1.0), 1, p));
   EXPECT_TRUE(p.hessian_is_diagonal);  // skipped rows changed nothing
-  EXPECT_THROW(VelocityQp(2, 1, wide_limits(2), [] {
-                 VelocityQpSettings bad;
-                 bad.limit_rows = -1;
-                 return bad;
-               }()),
+  EXPECT_THROW(VelocityQp(2, 1, wide_limits(2),
+                          [] {
+                            VelocityQpSettings bad;
+                            bad.limit_rows = -1;
+                            return bad;
+                          }()),
                std::invalid_argument);
 
   int ok = 0;

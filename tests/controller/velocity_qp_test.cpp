@@ -48,17 +48,17 @@ TEST(VelocityQp, DamperBoundsByHand) {
   Eigen::VectorXd hi;
   auto at = [&](double q) { return bounds_at(f, Eigen::VectorXd::Constant(1, q), hi)[0]; };
   double lo = at(0.8);
-  EXPECT_DOUBLE_EQ(hi[0], 5.0 * 0.1);   // damper: 5·(0.9 − 0.8)
-  EXPECT_DOUBLE_EQ(lo, -2.0);           // velocity limit: 5·1.7 > 2
+  EXPECT_DOUBLE_EQ(hi[0], 5.0 * 0.1);  // damper: 5·(0.9 − 0.8)
+  EXPECT_DOUBLE_EQ(lo, -2.0);          // velocity limit: 5·1.7 > 2
   lo = at(0.0);
-  EXPECT_DOUBLE_EQ(hi[0], 2.0);         // 5·0.9 = 4.5 > 2
+  EXPECT_DOUBLE_EQ(hi[0], 2.0);  // 5·0.9 = 4.5 > 2
   EXPECT_DOUBLE_EQ(lo, -2.0);
   lo = at(-0.85);
   EXPECT_DOUBLE_EQ(lo, -5.0 * 0.05);
-  lo = at(0.95);                        // outside the window: pushed back
+  lo = at(0.95);  // outside the window: pushed back
   EXPECT_DOUBLE_EQ(hi[0], 5.0 * (0.9 - 0.95));
   EXPECT_DOUBLE_EQ(lo, -2.0);
-  lo = at(1.5);                         // far outside: pushed back no faster than the limit
+  lo = at(1.5);  // far outside: pushed back no faster than the limit
   EXPECT_DOUBLE_EQ(hi[0], -2.0);
   EXPECT_DOUBLE_EQ(lo, -2.0);
   // The gain is capped at 1/h: 1000/s with h = 4 ms acts as 250/s.

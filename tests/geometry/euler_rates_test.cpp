@@ -58,8 +58,8 @@ TEST(EulerRates, ClosedFormInverseAwayFromSingularity) {
 
 TEST(EulerRates, InverseRefusedAtSingularity) {
   for (EulerSequence s : kAllEulerSequences) {
-    const std::array<double, 2> thetas = is_proper(s) ? std::array<double, 2>{0.0, M_PI}
-                                                      : std::array<double, 2>{-M_PI / 2, M_PI / 2};
+    const std::array<double, 2> thetas =
+        is_proper(s) ? std::array<double, 2>{0.0, M_PI} : std::array<double, 2>{-M_PI / 2, M_PI / 2};
     for (double theta_s : thetas) {
       const Vector3d at(0.4, theta_s, -1.2);
       EXPECT_NEAR(euler_singularity_distance(s, at), 0.0, 1e-15);
@@ -80,9 +80,8 @@ TEST(EulerRates, ZyzKnownForm) {
   // ZYZ: ω_fixed = ẑ φ̇ + R_z(φ) ŷ θ̇ + R_z(φ) R_y(θ) ẑ ψ̇ — the textbook matrix.
   const double phi = 0.3, theta = 1.1, psi = -0.5;
   Matrix3d expected;
-  expected << 0, -std::sin(phi), std::cos(phi) * std::sin(theta),
-              0, std::cos(phi), std::sin(phi) * std::sin(theta),
-              1, 0, std::cos(theta);
+  expected << 0, -std::sin(phi), std::cos(phi) * std::sin(theta), 0, std::cos(phi), std::sin(phi) * std::sin(theta), 1,
+      0, std::cos(theta);
   EXPECT_LT((euler_rate_matrix_fixed(EulerSequence::ZYZ, Vector3d(phi, theta, psi)) - expected).norm(), 1e-15);
 }
 

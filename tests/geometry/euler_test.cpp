@@ -59,8 +59,7 @@ TEST(Euler, ToQuaternionMatchesAngleAxisProduct) {
     const std::array<int, 3> a = euler_axes(s);
     for (int n = 0; n < 200; ++n) {
       const Vector3d ang = rng.uniform_vector(3, -2 * M_PI, 2 * M_PI);
-      const Quaterniond expected = AngleAxisd(ang[0], Vector3d::Unit(a[0])) *
-                                   AngleAxisd(ang[1], Vector3d::Unit(a[1])) *
+      const Quaterniond expected = AngleAxisd(ang[0], Vector3d::Unit(a[0])) * AngleAxisd(ang[1], Vector3d::Unit(a[1])) *
                                    AngleAxisd(ang[2], Vector3d::Unit(a[2]));
       const Quaterniond q = euler_to_quaternion(s, ang);
       EXPECT_GE(q.w(), 0.0);
@@ -153,8 +152,8 @@ TEST(Euler, NearAndAtEverySingularity) {
           const Vector3d ang(rng.uniform(-M_PI, M_PI), theta_s + sign * offset, rng.uniform(-M_PI, M_PI));
           const Quaterniond q = euler_to_quaternion(s, ang);
           const EulerDecomposition d = decompose_euler(s, q, tol);
-          const std::string where = std::string(to_string(s)) + " θs=" + std::to_string(theta_s) +
-                                    " offset=" + std::to_string(sign * offset);
+          const std::string where =
+              std::string(to_string(s)) + " θs=" + std::to_string(theta_s) + " offset=" + std::to_string(sign * offset);
           EXPECT_EQ(d.singular, offset < tol) << where;
           EXPECT_LT(sign_free_distance(euler_to_quaternion(s, d.angles), q), 1e-9) << where;
           // The middle angle is recovered to absolute precision, folded onto the branch.

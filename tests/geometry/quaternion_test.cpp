@@ -107,8 +107,8 @@ TEST(Quaternion, ShortestPathAndNormalization) {
   EXPECT_EQ(n.coeffs(), Quaterniond::Identity().coeffs());
   const double inf = std::numeric_limits<double>::infinity();
   const double nan = std::numeric_limits<double>::quiet_NaN();
-  for (const Quaterniond& bad : {Quaterniond(0, 0, 0, 0), Quaterniond(nan, 0, 0, 0),
-                                 Quaterniond(1, inf, 0, 0), Quaterniond(0, 0, -inf, nan)}) {
+  for (const Quaterniond& bad :
+       {Quaterniond(0, 0, 0, 0), Quaterniond(nan, 0, 0, 0), Quaterniond(1, inf, 0, 0), Quaterniond(0, 0, -inf, nan)}) {
     EXPECT_EQ(normalized_or_identity(bad).coeffs(), Quaterniond::Identity().coeffs());
   }
   // Huge and tiny but finite coefficients normalize without overflow or underflow.

@@ -206,8 +206,7 @@ TEST(EgmClient, LoopDoesNotAllocate) {
         if (link.client.answer(qdot)) ++answered;
       if (seq > 1) allocations += counter.count();
     }
-    while (link.robot.receive(0ns)) {
-    }
+    while (link.robot.receive(0ns)) {}
   }
   EXPECT_EQ(allocations, 0u) << quatasc::test::AllocationCounter::mechanism();
   EXPECT_EQ(answered, 1000);

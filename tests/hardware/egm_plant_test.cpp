@@ -84,8 +84,7 @@ TEST(EgmPlant, SamplesAnswersAndDoesNotAllocate) {
     }
     EXPECT_NEAR(rig.plant->q()[5], 0.01 * k * kDegToRad, 1e-12);
     EXPECT_NEAR(rig.plant->sensor().wrench[2], 3.0 + 0.001 * k, 1e-12);
-    while (rig.robot.receive(0ns)) {
-    }
+    while (rig.robot.receive(0ns)) {}
   }
   EXPECT_EQ(allocations, 0u) << quatasc::test::AllocationCounter::mechanism();
   int biases = 0;

@@ -62,7 +62,8 @@ Bytes mutate(quatasc::test::Random& rng, Bytes b) {
       break;
     case 2:  // insert random bytes
       for (int k = rng.integer(1, 8); k > 0; --k)
-        b.insert(b.begin() + rng.integer(0, static_cast<int>(b.size())), static_cast<std::uint8_t>(rng.integer(0, 255)));
+        b.insert(b.begin() + rng.integer(0, static_cast<int>(b.size())),
+                 static_cast<std::uint8_t>(rng.integer(0, 255)));
       break;
     case 3:  // delete a run
       if (b.size() > 2) {

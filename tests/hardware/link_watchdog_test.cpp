@@ -83,7 +83,8 @@ TEST(LinkWatchdog, LinkCutHoldsWithinTwoPeriodsThenStops) {
   const Clock::time_point give_up = Clock::now() + 20s;
   while (Clock::now() < give_up) {
     const double wait = watchdog.wait_time(client.since_last_message());
-    const Clock::time_point due = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(wait));
+    const Clock::time_point due =
+        Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(wait));
     if (client.wait(std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::duration<double>(wait))) ==
         EgmWait::kMessage) {
       client.answer(Eigen::VectorXd::Constant(6, 0.1));

@@ -62,16 +62,18 @@ LoopbackRun run_once(SimRobotSettings robot_settings, bool stop_robot_when_done)
   run.events = plant.events();
   const auto& l = run.summary.link;
   if (run.events.lost)
-    std::printf("link lost after %.1f ms of silence (the wait that saw it woke %.1f ms late); robot's longest gap %.1f ms\n",
-                run.events.lost_since * 1e3, run.events.lost_lateness * 1e3, run.robot.longest_gap_s * 1e3);
-  std::printf("loopback: %s; received %llu lost %llu late %llu out of order %llu rejected %llu holds %llu; latency p99 "
-              "%.3f ms worst %.3f ms; skipped %llu; deadline misses %llu; robot overruns %llu, depth %.2f mm, peak %.1f N\n",
-              run.summary.reason.c_str(), static_cast<unsigned long long>(l.received),
-              static_cast<unsigned long long>(l.lost), static_cast<unsigned long long>(l.late),
-              static_cast<unsigned long long>(l.out_of_order), static_cast<unsigned long long>(l.rejected),
-              static_cast<unsigned long long>(l.holds), l.loop_latency_p99_ms, l.loop_latency_worst_ms,
-              static_cast<unsigned long long>(l.skipped), static_cast<unsigned long long>(l.deadline_misses), static_cast<unsigned long long>(run.robot.overruns),
-              run.robot.insertion_depth_mm, run.summary.peak_force_N);
+    std::printf(
+        "link lost after %.1f ms of silence (the wait that saw it woke %.1f ms late); robot's longest gap %.1f ms\n",
+        run.events.lost_since * 1e3, run.events.lost_lateness * 1e3, run.robot.longest_gap_s * 1e3);
+  std::printf(
+      "loopback: %s; received %llu lost %llu late %llu out of order %llu rejected %llu holds %llu; latency p99 "
+      "%.3f ms worst %.3f ms; skipped %llu; deadline misses %llu; robot overruns %llu, depth %.2f mm, peak %.1f N\n",
+      run.summary.reason.c_str(), static_cast<unsigned long long>(l.received), static_cast<unsigned long long>(l.lost),
+      static_cast<unsigned long long>(l.late), static_cast<unsigned long long>(l.out_of_order),
+      static_cast<unsigned long long>(l.rejected), static_cast<unsigned long long>(l.holds), l.loop_latency_p99_ms,
+      l.loop_latency_worst_ms, static_cast<unsigned long long>(l.skipped),
+      static_cast<unsigned long long>(l.deadline_misses), static_cast<unsigned long long>(run.robot.overruns),
+      run.robot.insertion_depth_mm, run.summary.peak_force_N);
   return run;
 }
 
@@ -88,12 +90,13 @@ LoopbackRun run_loopback(const SimRobotSettings& robot_settings, bool stop_robot
   for (int attempt = 0;; ++attempt) {
     LoopbackRun run = run_once(robot_settings, stop_robot_when_done);
     const bool lost = run.summary.reason.find("link_lost") != std::string::npos;
-    const bool stalled = cut ? run.robot.longest_gap_s > 25 * run.period
-                             : lost && (run.robot.longest_gap_s > 10 * run.period ||
-                                        run.events.lost_lateness > 10 * run.period);
+    const bool stalled =
+        cut ? run.robot.longest_gap_s > 25 * run.period
+            : lost && (run.robot.longest_gap_s > 10 * run.period || run.events.lost_lateness > 10 * run.period);
     if (!stalled) return run;
-    std::printf("the robot thread stalled for %.0f ms or the PC side woke %.0f ms late: machine overloaded, run repeated\n",
-                run.robot.longest_gap_s * 1e3, run.events.lost_lateness * 1e3);
+    std::printf(
+        "the robot thread stalled for %.0f ms or the PC side woke %.0f ms late: machine overloaded, run repeated\n",
+        run.robot.longest_gap_s * 1e3, run.events.lost_lateness * 1e3);
     if (attempt == 1) {
       ADD_FAILURE() << "the robot thread stalled or the PC side was not scheduled, twice: machine overloaded";
       return run;
@@ -150,8 +153,9 @@ TEST(LoopbackAssembly, InsertsWithFivePercentLossAndTwoPlusMinusOneMsLatency) {
   expect_inserted(run);
   const auto& l = run.summary.link;
   if (run.events.lost)
-    std::printf("link lost after %.1f ms of silence (the wait that saw it woke %.1f ms late); robot's longest gap %.1f ms\n",
-                run.events.lost_since * 1e3, run.events.lost_lateness * 1e3, run.robot.longest_gap_s * 1e3);
+    std::printf(
+        "link lost after %.1f ms of silence (the wait that saw it woke %.1f ms late); robot's longest gap %.1f ms\n",
+        run.events.lost_since * 1e3, run.events.lost_lateness * 1e3, run.robot.longest_gap_s * 1e3);
   // Every dropped message is a gap in the seqno the PC counts (but those dropped before its
   // first message or after its last).
   EXPECT_LE(l.lost, run.robot.messages_dropped);
@@ -223,9 +227,10 @@ TEST(LoopbackAssembly, SilentSensorEndsInTheStaleReadingSafeStop) {
   EXPECT_GT(sum.cycle_time_s, 1.0 + 1.5 * h);
   EXPECT_LT(sum.cycle_time_s, 1.0 + 10 * h);
   // One sample per accepted message; the one whose sample stopped the task is unanswered.
-  EXPECT_EQ(static_cast<std::uint64_t>(sum.samples) + 1 + run.events.start_messages + sum.link.skipped, sum.link.received);
-  EXPECT_GE(run.robot.zero_answers, 1u);        // the safe stop's q̇ = 0
-  EXPECT_LT(run.robot.final_speed, 1e-4);       // rad/s: the servo has followed it
+  EXPECT_EQ(static_cast<std::uint64_t>(sum.samples) + 1 + run.events.start_messages + sum.link.skipped,
+            sum.link.received);
+  EXPECT_GE(run.robot.zero_answers, 1u);             // the safe stop's q̇ = 0
+  EXPECT_LT(run.robot.final_speed, 1e-4);            // rad/s: the servo has followed it
   EXPECT_LT(run.robot.max_insertion_depth_mm, 1.0);  // stopped in the approach, far from the hole
 }
 

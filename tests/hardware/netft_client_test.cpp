@@ -68,8 +68,7 @@ TEST(NetFtClient, KeepsTheNewestAndCountsGapsAndOutOfOrder) {
   for (const std::uint32_t seq : {3u, 4u, 4u, 7u, 6u, 8u})
     ASSERT_TRUE(link.sensor.send(link.to(), record(seq, {static_cast<std::int32_t>(seq), 0, 0, 0, 0, 0})));
   ASSERT_TRUE(link.client.poll(200ms));
-  while (link.client.poll(20ms)) {
-  }
+  while (link.client.poll(20ms)) {}
   const LinkStatistics& st = link.client.statistics();
   EXPECT_EQ(link.client.record().rdt_sequence, 8u);
   EXPECT_EQ(link.client.wrench()[0], 8e-6);

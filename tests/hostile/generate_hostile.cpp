@@ -126,8 +126,10 @@ int main(int argc, char** argv) {
       write(out / "tasks" / "deep_not_100.yaml", t);
     }
     write(out / "tasks" / "states_20000.yaml", states_20000(head));
-    write(out / "tasks" / "oversize.yaml", repeat("# padding padding padding padding padding padding padding\n", 90000) + base_task);
-    write(out / "tasks" / "long_name.yaml", head + "states:\n  - {name: " + std::string(1u << 20, 'n') + ", terminal: success}\n");
+    write(out / "tasks" / "oversize.yaml",
+          repeat("# padding padding padding padding padding padding padding\n", 90000) + base_task);
+    write(out / "tasks" / "long_name.yaml",
+          head + "states:\n  - {name: " + std::string(1u << 20, 'n') + ", terminal: success}\n");
     fs::create_directories(out / "tasks" / "folder.yaml");
 
     // scene files
@@ -137,8 +139,8 @@ int main(int argc, char** argv) {
 
     // URDFs
     write(out / "urdf" / "binary.urdf", garbage(804, 4096));
-    write(out / "urdf" / "deep_xml_100000.urdf",
-          "<?xml version=\"1.0\"?>\n<robot name=\"deep\">" + repeat("<a>", 100000) + repeat("</a>", 100000) + "</robot>\n");
+    write(out / "urdf" / "deep_xml_100000.urdf", "<?xml version=\"1.0\"?>\n<robot name=\"deep\">" +
+                                                     repeat("<a>", 100000) + repeat("</a>", 100000) + "</robot>\n");
     {
       // A joint the loader rejects (floating) carrying a 4 MB attribute: the message's
       // element-line lookup must cope with it.
@@ -146,7 +148,8 @@ int main(int argc, char** argv) {
       const std::string joint = "<joint name=\"joint_3\" type=\"revolute\">";
       const std::size_t at = urdf.find(joint);
       if (at == std::string::npos) throw std::runtime_error("URDF has no joint_3");
-      urdf.replace(at, joint.size(), "<joint name=\"joint_3\" type=\"floating\" pad=\"" + std::string(4u << 20, 'p') + "\">");
+      urdf.replace(at, joint.size(),
+                   "<joint name=\"joint_3\" type=\"floating\" pad=\"" + std::string(4u << 20, 'p') + "\">");
       write(out / "urdf" / "long_attribute.urdf", urdf);
     }
     fs::create_directories(out / "urdf" / "folder.urdf");
@@ -158,14 +161,16 @@ int main(int argc, char** argv) {
         for (const auto& e : fs::directory_iterator(dir))
           if (e.path().extension() == ext) files.push_back(e.path());
       files.push_back(out / kind / ("missing" + ext));
-      for (const fs::path& f : files) make(f, out / (kind == "scenes" ? "scene_tasks" : "urdf_tasks") /
-                                                  ("task_for_" + f.stem().string() + ".yaml"));
+      for (const fs::path& f : files)
+        make(f, out / (kind == "scenes" ? "scene_tasks" : "urdf_tasks") / ("task_for_" + f.stem().string() + ".yaml"));
     };
     each("scenes", ".yaml", [&](const fs::path& scene, const fs::path& task) {
-      write(task, set_line(set_line(base_task, "urdf:", quoted(data / "robots" / "irb140.urdf")), "scene:", quoted(scene)));
+      write(task,
+            set_line(set_line(base_task, "urdf:", quoted(data / "robots" / "irb140.urdf")), "scene:", quoted(scene)));
     });
     each("urdf", ".urdf", [&](const fs::path& urdf, const fs::path& task) {
-      write(task, set_line(set_line(base_task, "urdf:", quoted(urdf)), "scene:", quoted(data / "scenes" / "estop.yaml")));
+      write(task,
+            set_line(set_line(base_task, "urdf:", quoted(urdf)), "scene:", quoted(data / "scenes" / "estop.yaml")));
     });
     return 0;
   } catch (const std::exception& e) {

@@ -86,8 +86,8 @@ TEST(TextConventions, TaskFileWithCrlfAndBom) {
 TEST(TextConventions, SceneFileWithCrlfAndBom) {
   const std::string text = read(kData + "/scenes/estop.yaml");
   const quatasc::sim::SceneConfig plain = quatasc::sim::load_scene(kData + "/scenes/estop.yaml");
-  for (const auto& [name, variant] : {std::pair{std::string("scene_crlf.yaml"), crlf(text)},
-                                      std::pair{std::string("scene_bom.yaml"), kBom + text}}) {
+  for (const auto& [name, variant] :
+       {std::pair{std::string("scene_crlf.yaml"), crlf(text)}, std::pair{std::string("scene_bom.yaml"), kBom + text}}) {
     const quatasc::sim::SceneConfig other = quatasc::sim::load_scene(write_temp(name, variant));
     EXPECT_EQ(other.casing.hole_diameter, plain.casing.hole_diameter) << name;
     EXPECT_EQ(other.sensor.linear_stiffness, plain.sensor.linear_stiffness) << name;

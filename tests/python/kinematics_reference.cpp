@@ -30,7 +30,8 @@ int main(int argc, char** argv) {
   try {
     if (argc < 4) throw std::invalid_argument("usage: quatasc-python-kinematics-reference URDF BASE TIP q1 ... qn");
     const auto model = quatasc::robot::load_urdf(argv[1], argv[2], argv[3]);
-    if (argc - 4 != model.dof()) throw std::invalid_argument("expected " + std::to_string(model.dof()) + " joint values");
+    if (argc - 4 != model.dof())
+      throw std::invalid_argument("expected " + std::to_string(model.dof()) + " joint values");
     Eigen::VectorXd q(model.dof());
     for (int i = 0; i < model.dof(); ++i) q[i] = std::strtod(argv[4 + i], nullptr);
     std::printf("{\n");

@@ -18,30 +18,30 @@ namespace {
 
 // Two variables, a hard bound row, a hard equality, a level-1 and two level-2 rows.
 const std::string kHier =
-    "name H1\n"            // 1
-    "n 2\n"                // 2
-    "m 5\n"                // 3
-    "P 2\n"                // 4
-    "0 0 1\n"              // 5
-    "1 1 2\n"              // 6
-    "q\n"                  // 7
-    "0.5 -1\n"             // 8
-    "r 3\n"                // 9
-    "A 7\n"                // 10
-    "0 0 1\n"              // 11
-    "1 0 1\n"              // 12
-    "1 1 1\n"              // 13
-    "2 0 1\n"              // 14
-    "3 1 1\n"              // 15
-    "4 0 2\n"              // 16
-    "4 1 -1\n"             // 17
-    "l\n"                  // 18
-    "-1 1 2 -inf 0\n"      // 19
-    "u\n"                  // 20
-    "1 1 2 0.5 inf\n"      // 21
-    "priority\n"           // 22
-    "0 0 1 2 2\n"          // 23
-    "objective 4.25\n"     // 24
+    "name H1\n"               // 1
+    "n 2\n"                   // 2
+    "m 5\n"                   // 3
+    "P 2\n"                   // 4
+    "0 0 1\n"                 // 5
+    "1 1 2\n"                 // 6
+    "q\n"                     // 7
+    "0.5 -1\n"                // 8
+    "r 3\n"                   // 9
+    "A 7\n"                   // 10
+    "0 0 1\n"                 // 11
+    "1 0 1\n"                 // 12
+    "1 1 1\n"                 // 13
+    "2 0 1\n"                 // 14
+    "3 1 1\n"                 // 15
+    "4 0 2\n"                 // 16
+    "4 1 -1\n"                // 17
+    "l\n"                     // 18
+    "-1 1 2 -inf 0\n"         // 19
+    "u\n"                     // 20
+    "1 1 2 0.5 inf\n"         // 21
+    "priority\n"              // 22
+    "0 0 1 2 2\n"             // 23
+    "objective 4.25\n"        // 24
     "level_residuals 1 0\n";  // 25
 
 qp::QpFile parse(const std::string& text) {
@@ -65,7 +65,8 @@ TEST(QpFileHierarchy, ParsesPriorityAndLevelResiduals) {
   EXPECT_EQ(f.level_residuals[1], 0.0);
   EXPECT_EQ(f.objective, 4.25);
   // Both optional: a file without them is an ordinary QP, with priority but no residuals too.
-  const qp::QpFile plain = parse(replace_first(replace_first(kHier, "priority\n0 0 1 2 2\n", ""), "level_residuals 1 0\n", ""));
+  const qp::QpFile plain =
+      parse(replace_first(replace_first(kHier, "priority\n0 0 1 2 2\n", ""), "level_residuals 1 0\n", ""));
   EXPECT_FALSE(plain.has_priority);
   EXPECT_EQ(plain.level_residuals.size(), 0);
   const qp::QpFile no_residuals = parse(replace_first(kHier, "level_residuals 1 0\n", ""));
@@ -136,17 +137,20 @@ TEST(QpFileHierarchy, MalformedPrioritySectionsNameFileLineAndField) {
     std::string text, message;
   };
   const std::vector<Case> cases = {
-      {"too few levels", replace_first(kHier, "0 0 1 2 2\n", "0 0 1 2\n"), "H1.qp:23: priority: expected 5 levels (one per row), got 4"},
+      {"too few levels", replace_first(kHier, "0 0 1 2 2\n", "0 0 1 2\n"),
+       "H1.qp:23: priority: expected 5 levels (one per row), got 4"},
       {"negative level", replace_first(kHier, "0 0 1 2 2\n", "0 0 -1 2 2\n"),
        "H1.qp:23: priority[2]: level -1 outside [0, 1000] (0 hard, k >= 1 soft level k)"},
-      {"not an integer", replace_first(kHier, "0 0 1 2 2\n", "0 0 1.5 2 2\n"), "H1.qp:23: priority[2]: expected an integer, got '1.5'"},
+      {"not an integer", replace_first(kHier, "0 0 1 2 2\n", "0 0 1.5 2 2\n"),
+       "H1.qp:23: priority[2]: expected an integer, got '1.5'"},
       {"huge level", replace_first(kHier, "0 0 1 2 2\n", "0 0 1 2 99999\n"),
        "H1.qp:23: priority[4]: level 99999 outside [0, 1000] (0 hard, k >= 1 soft level k)"},
       {"priority with a value", replace_first(kHier, "priority\n", "priority 2\n"),
        "H1.qp:22: priority: expected 'priority' alone on its line, got 'priority 2'"},
       {"truncated after priority", kHier.substr(0, kHier.find("0 0 1 2 2")),
        "H1.qp:23: priority: unexpected end of file, expected a line of 5 levels"},
-      {"priority before u", replace_first(replace_first(kHier, "priority\n0 0 1 2 2\n", ""), "u\n", "priority\n0 0 1 2 2\nu\n"),
+      {"priority before u",
+       replace_first(replace_first(kHier, "priority\n0 0 1 2 2\n", ""), "u\n", "priority\n0 0 1 2 2\nu\n"),
        "H1.qp:20: u: expected 'u', got 'priority'"},
       {"residuals without priority", replace_first(kHier, "priority\n0 0 1 2 2\n", ""),
        "H1.qp:23: level_residuals: only allowed in a file with a 'priority' section"},
@@ -158,9 +162,11 @@ TEST(QpFileHierarchy, MalformedPrioritySectionsNameFileLineAndField) {
        "H1.qp:25: level_residuals[0]: expected a finite number, got 'inf'"},
       {"NaN residual", replace_first(kHier, "level_residuals 1 0", "level_residuals 1 nan"),
        "H1.qp:25: level_residuals[1]: NaN is not allowed"},
-      {"content after residuals", kHier + "x\n", "H1.qp:26: level_residuals: unexpected content after the last section: 'x'"},
-      {"residuals before objective", replace_first(replace_first(kHier, "level_residuals 1 0\n", ""), "objective 4.25\n",
-                                             "level_residuals 1 0\nobjective 4.25\n"),
+      {"content after residuals", kHier + "x\n",
+       "H1.qp:26: level_residuals: unexpected content after the last section: 'x'"},
+      {"residuals before objective",
+       replace_first(replace_first(kHier, "level_residuals 1 0\n", ""), "objective 4.25\n",
+                     "level_residuals 1 0\nobjective 4.25\n"),
        "H1.qp:24: objective: expected 'objective <value>', got 'level_residuals 1 0'"},
   };
   for (const auto& c : cases) EXPECT_EQ(error_of(c.text), c.message) << c.what;

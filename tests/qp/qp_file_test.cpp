@@ -96,7 +96,8 @@ TEST(QpFile, MalformedObjectiveStillNamesFileLineAndField) {
   EXPECT_EQ(error_of(replace_first(kHs21, "objective -99.96", "objective -inf")),
             "HS21.qp:21: objective: -inf is not allowed; 'objective inf' marks an infeasible problem, otherwise give "
             "a finite value");
-  EXPECT_EQ(error_of(replace_first(kHs21, "objective -99.96", "objective nan")), "HS21.qp:21: objective: NaN is not allowed");
+  EXPECT_EQ(error_of(replace_first(kHs21, "objective -99.96", "objective nan")),
+            "HS21.qp:21: objective: NaN is not allowed");
   EXPECT_EQ(error_of(replace_first(kHs21, "objective -99.96", "objective infeasible")),
             "HS21.qp:21: objective: expected a number, got 'infeasible'");
   EXPECT_EQ(error_of(replace_first(kHs21, "objective -99.96", "objective 1e999")),
@@ -135,9 +136,9 @@ TEST(QpFile, ConversionSplitsEqualitiesBoundsAndRows) {
   EXPECT_EQ(rows.dimensions(), (qp::Dimensions{2, 0, 3}));
   EXPECT_EQ(rows.l[0], -qp::kInf);
   // A negative single coefficient swaps the sides: −2 x₁ ∈ [−4, 6] → x₁ ∈ [−3, 2].
-  const qp::Problem neg = qp::to_problem(parse(replace_first(replace_first(replace_first(kHs21, "2 1 1.0", "2 1 -2.0"),
-                                                                  "10.0 2.0 -50.0", "10.0 2.0 -4.0"),
-                                                          "inf 50.0 50.0", "inf 50.0 6.0")));
+  const qp::Problem neg = qp::to_problem(
+      parse(replace_first(replace_first(replace_first(kHs21, "2 1 1.0", "2 1 -2.0"), "10.0 2.0 -50.0", "10.0 2.0 -4.0"),
+                          "inf 50.0 50.0", "inf 50.0 6.0")));
   EXPECT_EQ(neg.l[1], -3.0);
   EXPECT_EQ(neg.u[1], 2.0);
   // DUAL1: its one l = u row is the equality row; the others are bounds.
@@ -163,25 +164,33 @@ struct Malformed {
 
 TEST(QpFile, MalformedFilesNameFileLineAndField) {
   const std::vector<Malformed> cases = {
-      {"wrong token count", replace_first(kHs21, "0 0 0.02", "0 0"), "HS21.qp:7: P entry: expected 'i j value', got '0 0'"},
-      {"bad integer", replace_first(kHs21, "0 0 0.02", "0 x 0.02"), "HS21.qp:7: P entry column: expected an integer, got 'x'"},
-      {"bad number", replace_first(kHs21, "1 1 2.0", "1 1 2.0.1"), "HS21.qp:8: P entry value: expected a number, got '2.0.1'"},
+      {"wrong token count", replace_first(kHs21, "0 0 0.02", "0 0"),
+       "HS21.qp:7: P entry: expected 'i j value', got '0 0'"},
+      {"bad integer", replace_first(kHs21, "0 0 0.02", "0 x 0.02"),
+       "HS21.qp:7: P entry column: expected an integer, got 'x'"},
+      {"bad number", replace_first(kHs21, "1 1 2.0", "1 1 2.0.1"),
+       "HS21.qp:8: P entry value: expected a number, got '2.0.1'"},
       {"count too large", replace_first(kHs21, "P 2", "P 3"), "HS21.qp:9: P entry: expected 'i j value', got 'q'"},
       {"count impossible", replace_first(kHs21, "P 2", "P 4"), "HS21.qp:6: P: entry count 4 outside [0, 3]"},
       {"negative count", replace_first(kHs21, "A 4", "A -1"), "HS21.qp:12: A: entry count -1 outside [0, 6]"},
-      {"column out of range", replace_first(kHs21, "1 1 2.0", "1 2 2.0"), "HS21.qp:8: P entry: column index 2 outside [0, 2)"},
-      {"row out of range", replace_first(kHs21, "2 1 1.0", "3 1 1.0"), "HS21.qp:16: A entry: row index 3 outside [0, 3)"},
+      {"column out of range", replace_first(kHs21, "1 1 2.0", "1 2 2.0"),
+       "HS21.qp:8: P entry: column index 2 outside [0, 2)"},
+      {"row out of range", replace_first(kHs21, "2 1 1.0", "3 1 1.0"),
+       "HS21.qp:16: A entry: row index 3 outside [0, 3)"},
       {"lower triangle", replace_first(kHs21, "1 1 2.0", "1 0 2.0"),
        "HS21.qp:8: P entry: (1, 0) is below the diagonal; the upper triangle (i <= j) is expected"},
       {"duplicate", replace_first(kHs21, "1 0 1.0", "0 0 1.0"), "HS21.qp:14: A entry: duplicate entry (0, 0)"},
       {"NaN", replace_first(kHs21, "0.0 0.0\n", "0.0 nan\n"), "HS21.qp:10: q[1]: NaN is not allowed"},
-      {"inf in q", replace_first(kHs21, "0.0 0.0\n", "inf 0.0\n"), "HS21.qp:10: q[0]: expected a finite number, got 'inf'"},
+      {"inf in q", replace_first(kHs21, "0.0 0.0\n", "inf 0.0\n"),
+       "HS21.qp:10: q[0]: expected a finite number, got 'inf'"},
       {"NaN in P", replace_first(kHs21, "0 0 0.02", "0 0 NaN"), "HS21.qp:7: P entry value: NaN is not allowed"},
       {"too few values", replace_first(kHs21, "0.0 0.0\n", "0.0\n"), "HS21.qp:10: q: expected 2 values, got 1"},
-      {"+inf lower", replace_first(kHs21, "10.0 2.0 -50.0", "inf 2.0 -50.0"), "HS21.qp:18: l[0]: +inf is not allowed here"},
+      {"+inf lower", replace_first(kHs21, "10.0 2.0 -50.0", "inf 2.0 -50.0"),
+       "HS21.qp:18: l[0]: +inf is not allowed here"},
       {"l > u", replace_first(kHs21, "inf 50.0 50.0", "inf 1.0 50.0"), "HS21.qp:20: u[1]: l = 2.000000 > u = 1.000000"},
       {"missing section", replace_first(kHs21, "r -100.0\n", ""), "HS21.qp:11: r: expected 'r <value>', got 'A 4'"},
-      {"misspelt key", replace_first(kHs21, "name HS21", "nom HS21"), "HS21.qp:3: name: expected 'name NAME', got 'nom HS21'"},
+      {"misspelt key", replace_first(kHs21, "name HS21", "nom HS21"),
+       "HS21.qp:3: name: expected 'name NAME', got 'nom HS21'"},
       {"bad n", replace_first(kHs21, "n 2", "n 0"), "HS21.qp:4: n: variable count 0 outside [1, 20000]"},
       {"truncated in A", kHs21.substr(0, kHs21.find("0 1 -1.0")),
        "HS21.qp:15: A entry: unexpected end of file, expected 'i j value' (entry 3 of 4)"},

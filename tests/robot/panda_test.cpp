@@ -61,7 +61,8 @@ TEST(Panda, ForwardKinematicsMatchesTheModifiedDhTable) {
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
   for (int i = 0; i < 7; ++i) {
     T = T * modified_dh(kA[i], kD[i], kAlpha[i], q[i]);
-    EXPECT_LT((links[static_cast<std::size_t>(i)].matrix() - T.matrix()).cwiseAbs().maxCoeff(), 1e-12) << "link " << i + 1;
+    EXPECT_LT((links[static_cast<std::size_t>(i)].matrix() - T.matrix()).cwiseAbs().maxCoeff(), 1e-12)
+        << "link " << i + 1;
   }
 }
 

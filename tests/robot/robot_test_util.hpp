@@ -29,8 +29,7 @@ inline Eigen::Vector3d log_map(const Eigen::Matrix3d& R) {
 
 /// Twist (v; ω) in the base frame of a frame moving as X(t), by central differences
 /// X(−h), X(+h): v of the frame origin, ω = log(R(+h) R(−h)ᵀ) / 2h.
-inline Vector6d central_difference_twist(const Eigen::Isometry3d& X_minus, const Eigen::Isometry3d& X_plus,
-                                         double h) {
+inline Vector6d central_difference_twist(const Eigen::Isometry3d& X_minus, const Eigen::Isometry3d& X_plus, double h) {
   Vector6d V;
   V.head<3>() = (X_plus.translation() - X_minus.translation()) / (2 * h);
   V.tail<3>() = log_map(X_plus.linear() * X_minus.linear().transpose()) / (2 * h);

@@ -107,7 +107,8 @@ TEST(UrdfInertia, TrulyBrokenInertialsAreRefusedEvenWhenLenient) {
        "non-negative"},
   };
   for (const Case& c : cases) {
-    const std::string msg = message_of([&] { load_urdf_string(c.xml, "panda_link0", "panda_link8", "p.urdf", lenient); });
+    const std::string msg =
+        message_of([&] { load_urdf_string(c.xml, "panda_link0", "panda_link8", "p.urdf", lenient); });
     EXPECT_EQ(msg.rfind(c.message_start, 0), 0u) << c.what << ": " << msg;
     // The file is refused, so link 6's warning is not reported either.
     EXPECT_TRUE(warnings.empty()) << c.what;

@@ -54,9 +54,8 @@ TEST(UrdfLoader, Irb140StructureAndLimits) {
 TEST(UrdfLoader, SevenDofJointTypesAxesAndFolding) {
   const RobotModel model = test::load_seven_dof();
   ASSERT_EQ(model.dof(), 7);
-  const JointType types[7] = {JointType::kRevolute,   JointType::kRevolute, JointType::kPrismatic,
-                              JointType::kContinuous, JointType::kRevolute, JointType::kRevolute,
-                              JointType::kRevolute};
+  const JointType types[7] = {JointType::kRevolute, JointType::kRevolute, JointType::kPrismatic, JointType::kContinuous,
+                              JointType::kRevolute, JointType::kRevolute, JointType::kRevolute};
   for (int i = 0; i < 7; ++i) {
     EXPECT_EQ(model.joints[static_cast<std::size_t>(i)].name, "j" + std::to_string(i + 1));
     EXPECT_EQ(model.joints[static_cast<std::size_t>(i)].type, types[i]);
@@ -86,10 +85,9 @@ TEST(UrdfLoader, SevenDofJointTypesAxesAndFolding) {
   Eigen::Isometry3d X_pedestal_l1 = Eigen::Isometry3d::Identity();
   X_pedestal_l1.linear() = rpy(0, 0, 0.3);
   X_pedestal_l1.translation() = Eigen::Vector3d(0, 0, 0.2);
-  EXPECT_LT(((X_world_pedestal * X_pedestal_l1).matrix() - model.joints[0].X_parent_joint.matrix())
-                .cwiseAbs()
-                .maxCoeff(),
-            1e-15);
+  EXPECT_LT(
+      ((X_world_pedestal * X_pedestal_l1).matrix() - model.joints[0].X_parent_joint.matrix()).cwiseAbs().maxCoeff(),
+      1e-15);
 
   // Mass: every link's mass lands in some body; the finger (moving, off the chain) and the
   // sensor (fixed to l7) join j7's body; l2_bracket joins j2's body.
@@ -160,7 +158,8 @@ TEST(UrdfErrors, MissingFile) {
 }
 
 TEST(UrdfErrors, MalformedXml) {
-  const std::string msg = message_of([] { load_urdf_string("<robot name=\"r\"><link name=\"a\"/><link ", "a", "a", "bad.urdf"); });
+  const std::string msg =
+      message_of([] { load_urdf_string("<robot name=\"r\"><link name=\"a\"/><link ", "a", "a", "bad.urdf"); });
   EXPECT_EQ(msg.rfind("bad.urdf: not a valid URDF document", 0), 0u) << msg;
   EXPECT_NE(msg.find("urdfdom:"), std::string::npos) << msg;
 }
@@ -177,7 +176,8 @@ TEST(UrdfErrors, InvalidUrdfElementIsReportedWithUrdfdomsReason) {
 TEST(UrdfErrors, UrdfdomConsoleOutputIsCapturedNotPrinted) {
   ::testing::internal::CaptureStderr();
   ::testing::internal::CaptureStdout();
-  const std::string msg = message_of([] { load_urdf_string("<robot name=\"r\"><link name=\"a\"/><link ", "a", "a", "q.urdf"); });
+  const std::string msg =
+      message_of([] { load_urdf_string("<robot name=\"r\"><link name=\"a\"/><link ", "a", "a", "q.urdf"); });
   const std::string out = ::testing::internal::GetCapturedStdout();
   const std::string err = ::testing::internal::GetCapturedStderr();
   EXPECT_EQ(out, "");

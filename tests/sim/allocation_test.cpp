@@ -64,7 +64,8 @@ TEST(Allocation, AnalyticHoleContactPeriodsDoNotAllocate) {
   const Eigen::Vector3d u = R_W_T.col(2), zH = X_W_H.linear().col(2);
   const Eigen::Vector3d e = -(zH - zH.dot(u) * u).normalized();
   const Eigen::Isometry3d tilted = testing::pose(R_W_T, X_W_H * Eigen::Vector3d(R - 0.002, 0, 0.001) - r * e);
-  const Eigen::Isometry3d upright = testing::pose(X_W_H.linear(), X_W_H * Eigen::Vector3d(0, 0, -(c.button.body_length - 0.001)));
+  const Eigen::Isometry3d upright =
+      testing::pose(X_W_H.linear(), X_W_H * Eigen::Vector3d(0, 0, -(c.button.body_length - 0.001)));
   for (const bool is_tilted : {true, false}) {
     const Eigen::Isometry3d& X_W_T = is_tilted ? tilted : upright;
     EstopScene s(c, testing::flange_for_tip_nominal(c, X_W_T, c.gripper.X_G_T_nominal), no_uncertainty(3));
@@ -103,7 +104,11 @@ TEST(Allocation, BulletAllocationsAreCounted) {
   const std::uint64_t before = physics_allocations();
   SceneConfig c = load_scene(testing::scene_file());
   c.simulation.settle_time = 0.0;
-  EstopScene s(c, testing::flange_for_tip_nominal(c, testing::pose(Eigen::Matrix3d::Identity(), c.casing.X_W_C_nominal * Eigen::Vector3d(0, 0, 0.05)), c.gripper.X_G_T_nominal), no_uncertainty());
+  EstopScene s(c,
+               testing::flange_for_tip_nominal(
+                   c, testing::pose(Eigen::Matrix3d::Identity(), c.casing.X_W_C_nominal * Eigen::Vector3d(0, 0, 0.05)),
+                   c.gripper.X_G_T_nominal),
+               no_uncertainty());
   EXPECT_GT(physics_allocations() - before, 50u);
   const std::uint64_t at_release = physics_allocations();
   s.release();

@@ -42,9 +42,9 @@ Eigen::Isometry3d upright_tip(const Eigen::Isometry3d& X_W_C, const Eigen::Vecto
 }
 
 struct PressResult {
-  Eigen::Vector3d f_W;   // mean sensor force, world
-  GroundTruth truth;     // at the end
-  double k_delta;        // expected spring force
+  Eigen::Vector3d f_W;  // mean sensor force, world
+  GroundTruth truth;    // at the end
+  double k_delta;       // expected spring force
 };
 
 // Press the flat case top with the tip, δ past contact, and settle.
@@ -82,7 +82,8 @@ TEST(Contact, StaticPressReadsSpringForceAndBalances) {
   const Eigen::Vector3d flange_on_tool = -(R_WS * g.sensor_raw_S.head<3>());
   const Eigen::Vector3d weight(0, 0, -g.sensor_payload_mass * c.simulation.gravity);
   const Eigen::Vector3d contact = g.contact_on_tool_W.head<3>();
-  std::printf("static press: contact = %.5f N, residual = %.2e N\n", contact.z(), (contact + flange_on_tool + weight).norm());
+  std::printf("static press: contact = %.5f N, residual = %.2e N\n", contact.z(),
+              (contact + flange_on_tool + weight).norm());
   EXPECT_LT((contact + flange_on_tool + weight).norm(), 0.05);
   // The tared reading is the environment's force on the tool.
   EXPECT_LT((contact - r.f_W).norm(), 0.05);
@@ -122,9 +123,9 @@ struct InsertionLog {
 // Upright tip 2 mm above the true hole centre, down at 10 mm/s until the sensor reads
 // `stop_force` upwards, then hold.
 InsertionLog aligned_insertion(const SceneConfig& c, double stop_force) {
-  const Eigen::Isometry3d X_W_H = true_case_pose(c, no_uncertainty()) *
-                                  pose(Eigen::Matrix3d::Identity(), Eigen::Vector3d(c.casing.hole_center.x(),
-                                                                                    c.casing.hole_center.y(), 0));
+  const Eigen::Isometry3d X_W_H =
+      true_case_pose(c, no_uncertainty()) *
+      pose(Eigen::Matrix3d::Identity(), Eigen::Vector3d(c.casing.hole_center.x(), c.casing.hole_center.y(), 0));
   EstopScene s = scene_with_tip_at(c, pose(X_W_H.linear(), X_W_H * Eigen::Vector3d(0, 0, 0.002)));
   InsertionLog log;
   bool head_touched = false;
@@ -177,13 +178,14 @@ TEST(Contact, AlignedInsertionOffsetGraspSlidesInFreely) {
 
 TEST(Contact, TiltedApproachSingleRimContactNormalAndFrictionCone) {
   const SceneConfig c = clean_config();
-  const Eigen::Isometry3d X_W_H = c.casing.X_W_C_nominal *
-                                  pose(Eigen::Matrix3d::Identity(), Eigen::Vector3d(c.casing.hole_center.x(),
-                                                                                    c.casing.hole_center.y(), 0));
+  const Eigen::Isometry3d X_W_H =
+      c.casing.X_W_C_nominal *
+      pose(Eigen::Matrix3d::Identity(), Eigen::Vector3d(c.casing.hole_center.x(), c.casing.hole_center.y(), 0));
   const double R = 0.5 * c.casing.hole_diameter, r = 0.5 * c.button.body_diameter;
   // Button axis tilted 36° about y_H (leaning towards +x_H); the lowest point of the tip
   // circle 2 mm inside the rim on +x_H, 2 mm above the top face.
-  const Eigen::Matrix3d R_W_T = X_W_H.linear() * Eigen::AngleAxisd(36 * kDeg, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  const Eigen::Matrix3d R_W_T =
+      X_W_H.linear() * Eigen::AngleAxisd(36 * kDeg, Eigen::Vector3d::UnitY()).toRotationMatrix();
   const Eigen::Vector3d u = R_W_T.col(2), zH = X_W_H.linear().col(2);
   const Eigen::Vector3d e = -(zH - zH.dot(u) * u).normalized();  // towards the lowest point
   const Eigen::Vector3d P = X_W_H * Eigen::Vector3d(R - 0.002, 0, 0.002);
@@ -191,8 +193,9 @@ TEST(Contact, TiltedApproachSingleRimContactNormalAndFrictionCone) {
 
   Eigen::Isometry3d target = s.flange_pose();
   target.translation() -= 0.015 * zH;
-  EXPECT_FALSE(move_flange(s, target, 0.005, [&](const task::WrenchReading& rd) { return force_W(s, rd).dot(zH) < 10.0; }))
-      << "never reached 10 N";
+  EXPECT_FALSE(move_flange(s, target, 0.005, [&](const task::WrenchReading& rd) {
+    return force_W(s, rd).dot(zH) < 10.0;
+  })) << "never reached 10 N";
   hold(s, 0.1);
   const GroundTruth g = s.ground_truth();
   const double fz = force_W(s, s.sensor()).dot(zH);
@@ -232,9 +235,9 @@ TEST(Contact, TiltedApproachSingleRimContactNormalAndFrictionCone) {
 
 TEST(Contact, ReleasedButtonStaysPut) {
   const SceneConfig c = clean_config();
-  const Eigen::Isometry3d X_W_H = c.casing.X_W_C_nominal *
-                                  pose(Eigen::Matrix3d::Identity(), Eigen::Vector3d(c.casing.hole_center.x(),
-                                                                                    c.casing.hole_center.y(), 0));
+  const Eigen::Isometry3d X_W_H =
+      c.casing.X_W_C_nominal *
+      pose(Eigen::Matrix3d::Identity(), Eigen::Vector3d(c.casing.hole_center.x(), c.casing.hole_center.y(), 0));
   EstopScene s = scene_with_tip_at(c, pose(X_W_H.linear(), X_W_H * Eigen::Vector3d(0, 0, 0.002)));
   // Quickly most of the way in (no contact: aligned within the clearance), then 10 mm/s.
   Eigen::Isometry3d target = s.flange_pose();

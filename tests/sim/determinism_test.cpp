@@ -145,8 +145,8 @@ TEST(Determinism, UncertaintyScaleMultipliesEveryDrawnValue) {
   SceneConfig c = load_scene(testing::scene_file());
   c.uncertainty.case_tilt = 1.0 * M_PI / 180.0;  // so that every range is non-zero
   const auto values = [](const Uncertainty& u) {
-    std::vector<double> v{u.case_offset.x,  u.case_offset.y,  u.case_offset.yaw, u.grasp_offset.x,
-                          u.grasp_offset.y, u.grasp_offset.yaw, u.case_tilt.roll, u.case_tilt.pitch};
+    std::vector<double> v{u.case_offset.x,  u.case_offset.y,    u.case_offset.yaw, u.grasp_offset.x,
+                          u.grasp_offset.y, u.grasp_offset.yaw, u.case_tilt.roll,  u.case_tilt.pitch};
     for (int k = 0; k < 6; ++k) v.push_back(u.sensor_bias[k]);
     return v;
   };
@@ -156,8 +156,8 @@ TEST(Determinism, UncertaintyScaleMultipliesEveryDrawnValue) {
     const std::vector<double> v1 = values(one), v2 = values(two), v0 = values(zero), vs = values(same);
     for (std::size_t i = 0; i < v1.size(); ++i) {
       EXPECT_NE(v1[i], 0.0) << i;
-      EXPECT_EQ(vs[i], v1[i]) << i;         // the default scale is 1
-      EXPECT_EQ(v2[i], 2.0 * v1[i]) << i;   // exact: doubling is exact in floating point
+      EXPECT_EQ(vs[i], v1[i]) << i;        // the default scale is 1
+      EXPECT_EQ(v2[i], 2.0 * v1[i]) << i;  // exact: doubling is exact in floating point
       EXPECT_EQ(v0[i], 0.0) << i;
       EXPECT_FALSE(std::signbit(v0[i])) << i;  // +0, not -0
     }
@@ -192,13 +192,14 @@ TEST(Determinism, TiltedCaseIsTiltedInTheGroundTruthOnly) {
   Uncertainty u = no_uncertainty();
   u.case_tilt = {-1.5 * M_PI / 180.0, 0.5 * M_PI / 180.0};
   const Eigen::Isometry3d X_W_F = testing::flange_for_tip_nominal(
-      c, pose(Eigen::Matrix3d::Identity(), c.casing.X_W_C_nominal * Eigen::Vector3d(0, 0, 0.05)), c.gripper.X_G_T_nominal);
+      c, pose(Eigen::Matrix3d::Identity(), c.casing.X_W_C_nominal * Eigen::Vector3d(0, 0, 0.05)),
+      c.gripper.X_G_T_nominal);
   EstopScene s(c, X_W_F, u);
   EXPECT_TRUE(s.nominal_case_pose().isApprox(c.casing.X_W_C_nominal, 1e-15));
   const Eigen::Matrix3d dR = c.casing.X_W_C_nominal.linear().transpose() * s.ground_truth().X_W_C.linear();
-  const Eigen::Matrix3d expected =
-      (Eigen::AngleAxisd(-1.5 * M_PI / 180.0, Eigen::Vector3d::UnitX()) *
-       Eigen::AngleAxisd(0.5 * M_PI / 180.0, Eigen::Vector3d::UnitY())).toRotationMatrix();
+  const Eigen::Matrix3d expected = (Eigen::AngleAxisd(-1.5 * M_PI / 180.0, Eigen::Vector3d::UnitX()) *
+                                    Eigen::AngleAxisd(0.5 * M_PI / 180.0, Eigen::Vector3d::UnitY()))
+                                       .toRotationMatrix();
   EXPECT_TRUE(dR.isApprox(expected, 1e-12));
   // The top face's normal leans by the tilt: acos(cos 1.5° cos 0.5°).
   EXPECT_NEAR(std::acos(dR(2, 2)) * 180.0 / M_PI, 1.581, 1e-3);
@@ -211,7 +212,8 @@ TEST(Determinism, ControllerSeesNominalGroundTruthSeesTrue) {
   u.case_offset = {0.0015, -0.001, 0.02};
   u.grasp_offset = {0.0004, 0.0002, 0.01};
   const Eigen::Isometry3d X_W_F = testing::flange_for_tip_nominal(
-      c, pose(Eigen::Matrix3d::Identity(), c.casing.X_W_C_nominal * Eigen::Vector3d(0, 0, 0.05)), c.gripper.X_G_T_nominal);
+      c, pose(Eigen::Matrix3d::Identity(), c.casing.X_W_C_nominal * Eigen::Vector3d(0, 0, 0.05)),
+      c.gripper.X_G_T_nominal);
   EstopScene s(c, X_W_F, u);
   EXPECT_TRUE(s.nominal_case_pose().isApprox(c.casing.X_W_C_nominal, 1e-15));
   EXPECT_TRUE(s.nominal_grasp().isApprox(c.gripper.X_G_T_nominal, 1e-15));
@@ -223,10 +225,10 @@ TEST(Determinism, ControllerSeesNominalGroundTruthSeesTrue) {
   // The hole moves with the case's yaw about C's origin (the hole is off-centre).
   const Eigen::Vector3d hole_nominal = s.nominal_hole_pose().translation();
   const Eigen::Vector3d hole_true = g.X_W_H.translation();
-  const Eigen::Vector3d expect = c.casing.X_W_C_nominal *
-                                 (Eigen::Vector3d(0.0015, -0.001, 0) +
-                                  Eigen::AngleAxisd(0.02, Eigen::Vector3d::UnitZ()) *
-                                      Eigen::Vector3d(c.casing.hole_center.x(), c.casing.hole_center.y(), 0));
+  const Eigen::Vector3d expect =
+      c.casing.X_W_C_nominal *
+      (Eigen::Vector3d(0.0015, -0.001, 0) + Eigen::AngleAxisd(0.02, Eigen::Vector3d::UnitZ()) *
+                                                Eigen::Vector3d(c.casing.hole_center.x(), c.casing.hole_center.y(), 0));
   EXPECT_LT((hole_true - expect).norm(), 1e-12);
   EXPECT_GT((hole_true - hole_nominal).norm(), 1e-3);
   const Eigen::Isometry3d dG = g.X_G_T * c.gripper.X_G_T_nominal.inverse();

@@ -27,7 +27,7 @@ Vector6d v6(double a, double b, double c, double d, double e, double f) {
 }
 
 const task::WrenchReading& period(ForceTorqueSensor& s, const Vector6d& raw, int substeps = 8,
-                            const Eigen::Matrix3d& R = Eigen::Matrix3d::Identity()) {
+                                  const Eigen::Matrix3d& R = Eigen::Matrix3d::Identity()) {
   s.begin_period();
   for (int i = 0; i < substeps; ++i) s.accumulate(raw);
   return s.end_period(R, 0.0);
@@ -54,7 +54,7 @@ TEST(FtSensor, FirstOrderLowPassAndBias) {
   EXPECT_TRUE(period(s, Vector6d::Zero()).wrench.isApprox(c.bias, 1e-15));  // bias survives the tare
   const Vector6d step = v6(10, 0, 0, 0, 0, 1);
   task::WrenchReading r;
-  for (int k = 0; k < 5; ++k) r = period(s, step);  // 5 periods = 20 ms = τ
+  for (int k = 0; k < 5; ++k) r = period(s, step);              // 5 periods = 20 ms = τ
   const double expect = 1 - std::pow(std::exp(-kH / 0.02), 5);  // = 1 − e^(−1)
   EXPECT_NEAR(expect, 1 - std::exp(-1.0), 1e-12);
   EXPECT_NEAR(r.wrench[0], 10 * expect + 0.1, 1e-12);
@@ -83,7 +83,8 @@ TEST(FtSensor, PayloadCompensationRemovesGravityAtAnyOrientation) {
   s.tare(R0);
   period(t, hanging(R0), 8, R0);
   t.tare(R0);
-  const Eigen::Matrix3d R1 = R0 * Eigen::AngleAxisd(36 * M_PI / 180, Eigen::Vector3d(0.3, 1, 0).normalized()).toRotationMatrix();
+  const Eigen::Matrix3d R1 =
+      R0 * Eigen::AngleAxisd(36 * M_PI / 180, Eigen::Vector3d(0.3, 1, 0).normalized()).toRotationMatrix();
   EXPECT_LT(period(s, hanging(R1), 8, R1).wrench.norm(), 1e-12);
   const double uncompensated = period(t, hanging(R1), 8, R1).wrench.head<3>().norm();
   EXPECT_GT(uncompensated, 5.0);  // a 36° tilt moves ~0.6 of the 8.8 N weight sideways

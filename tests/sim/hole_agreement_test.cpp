@@ -55,7 +55,8 @@ Eigen::Vector3d mean_force_H(EstopScene& s, const Eigen::Isometry3d& X_W_H, doub
 void press_down(EstopScene& s, const Eigen::Isometry3d& X_W_H, double travel, double speed, double stop) {
   Eigen::Isometry3d target = s.flange_pose();
   target.translation() -= travel * X_W_H.linear().col(2);
-  move_flange(s, target, speed, [&](const task::WrenchReading& r) { return force_W(s, r).dot(X_W_H.linear().col(2)) < stop; });
+  move_flange(s, target, speed,
+              [&](const task::WrenchReading& r) { return force_W(s, r).dot(X_W_H.linear().col(2)) < stop; });
 }
 
 // 1. The rim landing on the edge: 36° tilt about y_H (the task's start tilt), the lowest
@@ -64,7 +65,8 @@ Eigen::Vector3d rim_on_edge(HoleModel model) {
   const SceneConfig c = config_for(model);
   const Eigen::Isometry3d X_W_H = hole_pose(c);
   const double R = 0.5 * c.casing.hole_diameter, r = 0.5 * c.button.body_diameter;
-  const Eigen::Matrix3d R_W_T = X_W_H.linear() * Eigen::AngleAxisd(36 * kDeg, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  const Eigen::Matrix3d R_W_T =
+      X_W_H.linear() * Eigen::AngleAxisd(36 * kDeg, Eigen::Vector3d::UnitY()).toRotationMatrix();
   const Eigen::Vector3d u = R_W_T.col(2), zH = X_W_H.linear().col(2);
   const Eigen::Vector3d e = -(zH - zH.dot(u) * u).normalized();  // towards the lowest rim point
   const Eigen::Vector3d P = X_W_H * Eigen::Vector3d(R, 0, 0.002);
@@ -117,8 +119,8 @@ Eigen::Vector3d sliding_in(HoleModel model) {
     return true;
   });
   EXPECT_GT(n, 50) << "the button did not slide in";
-  std::printf("sliding in (%s): while sliding 5-10 mm deep, F_x mean %.4f N, range %.4f .. %.4f N\n", hole_model_name(model),
-              sum.x() / std::max(n, 1), lo, hi);
+  std::printf("sliding in (%s): while sliding 5-10 mm deep, F_x mean %.4f N, range %.4f .. %.4f N\n",
+              hole_model_name(model), sum.x() / std::max(n, 1), lo, hi);
   EXPECT_GT(s.ground_truth().insertion_depth, 0.0095);
   hold(s, 0.2);
   return mean_force_H(s, X_W_H, 0.1);
@@ -147,14 +149,17 @@ Eigen::Vector3d head_on_case(HoleModel model, double& contact_radius) {
 
 // Normal along `normal_axis` of H within 5 %, the other two components (as a vector)
 // within 10 % of the reference's lateral magnitude.
-void expect_agreement(const char* name, const Eigen::Vector3d& wedges, const Eigen::Vector3d& analytic, int normal_axis) {
+void expect_agreement(const char* name, const Eigen::Vector3d& wedges, const Eigen::Vector3d& analytic,
+                      int normal_axis) {
   Eigen::Vector3d lat_w = wedges, lat_a = analytic;
   lat_w[normal_axis] = 0;
   lat_a[normal_axis] = 0;
   const double fn_w = wedges[normal_axis], fn_a = analytic[normal_axis];
-  std::printf("%s: wedges F_H = (%.4f, %.4f, %.4f) N, analytic (%.4f, %.4f, %.4f) N; normal %+.2f %%, lateral |diff| %.2f %% of %.4f N\n",
-              name, wedges.x(), wedges.y(), wedges.z(), analytic.x(), analytic.y(), analytic.z(),
-              100 * (fn_a - fn_w) / std::abs(fn_w), 100 * (lat_a - lat_w).norm() / lat_w.norm(), lat_w.norm());
+  std::printf(
+      "%s: wedges F_H = (%.4f, %.4f, %.4f) N, analytic (%.4f, %.4f, %.4f) N; normal %+.2f %%, lateral |diff| %.2f %% "
+      "of %.4f N\n",
+      name, wedges.x(), wedges.y(), wedges.z(), analytic.x(), analytic.y(), analytic.z(),
+      100 * (fn_a - fn_w) / std::abs(fn_w), 100 * (lat_a - lat_w).norm() / lat_w.norm(), lat_w.norm());
   EXPECT_GT(std::abs(fn_w), 0.1) << "the reference scene has no normal force";
   EXPECT_LE(std::abs(fn_a - fn_w), 0.05 * std::abs(fn_w)) << name << ": normal force";
   EXPECT_LE((lat_a - lat_w).norm(), 0.10 * lat_w.norm()) << name << ": lateral force";
@@ -189,12 +194,14 @@ TEST(HoleAgreement, HeadFlatOnTheCase) {
   double r_wedges = 0, r_analytic = 0;
   const Eigen::Vector3d wedges = head_on_case(HoleModel::kWedges, r_wedges);
   const Eigen::Vector3d analytic = head_on_case(HoleModel::kAnalytic, r_analytic);
-  std::printf("head on case: contacts at %.3f mm (wedges) and %.3f mm (analytic) from the button axis\n", 1e3 * r_wedges,
-              1e3 * r_analytic);
+  std::printf("head on case: contacts at %.3f mm (wedges) and %.3f mm (analytic) from the button axis\n",
+              1e3 * r_wedges, 1e3 * r_analytic);
   const double lateral_w = wedges.head<2>().norm(), lateral_a = analytic.head<2>().norm();
-  std::printf("head on case: wedges F_H = (%.4f, %.4f, %.4f) N, analytic (%.4f, %.4f, %.4f) N; normal %+.2f %%, lateral %+.2f %%\n",
-              wedges.x(), wedges.y(), wedges.z(), analytic.x(), analytic.y(), analytic.z(),
-              100 * (analytic.z() - wedges.z()) / wedges.z(), 100 * (lateral_a - lateral_w) / lateral_w);
+  std::printf(
+      "head on case: wedges F_H = (%.4f, %.4f, %.4f) N, analytic (%.4f, %.4f, %.4f) N; normal %+.2f %%, lateral %+.2f "
+      "%%\n",
+      wedges.x(), wedges.y(), wedges.z(), analytic.x(), analytic.y(), analytic.z(),
+      100 * (analytic.z() - wedges.z()) / wedges.z(), 100 * (lateral_a - lateral_w) / lateral_w);
   EXPECT_GT(wedges.z(), 5.0);
   EXPECT_LE(std::abs(analytic.z() - wedges.z()), 0.05 * wedges.z()) << "normal force";
   // Where each model puts the head's contact: the rim (the true support of a leaning

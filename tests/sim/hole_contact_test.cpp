@@ -19,7 +19,7 @@ namespace quatasc::sim::detail {
 namespace {
 
 constexpr double kR = 0.01115, kA = 0.01915, kT = 0.004, kM = 1e-4;  // the e-stop's plate
-constexpr double kr = 0.011, kh = 0.010;                            // the button's body (half-length)
+constexpr double kr = 0.011, kh = 0.010;                             // the button's body (half-length)
 constexpr double kThreshold = 5e-4;
 constexpr double kMergeRadius = 5e-4;  // the scene's contact_breaking_threshold_m: the manifold's merge radius
 
@@ -115,7 +115,8 @@ TEST(HoleContact, RimLowestPointIsRefinedBetweenSamples) {
   const double tilt = 10 * M_PI / 180, yaw = 0.3;
   btTransform X;
   X.setIdentity();
-  X.setBasis(btMatrix3x3(btQuaternion(btVector3(std::cos(yaw), std::sin(yaw), 0).cross(btVector3(0, 0, 1)).normalized(), tilt)));
+  X.setBasis(btMatrix3x3(
+      btQuaternion(btVector3(std::cos(yaw), std::sin(yaw), 0).cross(btVector3(0, 0, 1)).normalized(), tilt)));
   // Put the lowest point of the core rim (radius r - m) over the plate at height 0.05 mm.
   const btVector3 u = X.getBasis().getColumn(2);
   const btVector3 down = (btVector3(0, 0, -1) - btVector3(0, 0, -1).dot(u) * u).normalized();

@@ -151,8 +151,8 @@ TEST(RobotScene, Irb140UrdfDescendsOntoTheCaseUnderJointVelocityControl) {
     fz = (scene.flange_pose() * scene.sensor_in_flange()).linear().row(2).dot(r.sensor->wrench.head<3>());
   }
   const GroundTruth g = scene.ground_truth();
-  std::printf("IRB140 descent: contact force %.3f N after %.3f s, tip drift across %.3f mm\n", fz, k * c.simulation.control_period,
-              1e3 * (g.X_W_T.translation() - X_W_T.translation()).head<2>().norm());
+  std::printf("IRB140 descent: contact force %.3f N after %.3f s, tip drift across %.3f mm\n", fz,
+              k * c.simulation.control_period, 1e3 * (g.X_W_T.translation() - X_W_T.translation()).head<2>().norm());
   EXPECT_GE(fz, 5.0);
   // 4 mm less the ~0.9 mm sag of the hanging tool at 10 mm/s, the 20 ms servo lag, then
   // 0.5 mm of spring for 5 N: ≈ 0.38 s.

@@ -71,7 +71,8 @@ TEST(SceneConfig, DefaultSceneLoads) {
   // The grasp: 180° about x, so the button axis points back at the flange.
   EXPECT_NEAR(c.gripper.X_G_T_nominal.linear()(2, 2), -1.0, 1e-15);
   // dt ≤ 0.25/ω for the tool with and without the button (the recipe's bound).
-  for (bool with_button : {true, false}) EXPECT_LE(c.simulation.physics_step() * sensor_max_frequency(c, with_button), 0.25);
+  for (bool with_button : {true, false})
+    EXPECT_LE(c.simulation.physics_step() * sensor_max_frequency(c, with_button), 0.25);
   const MassProperties tool = tool_mass_properties(c, true);
   EXPECT_NEAR(tool.mass, 0.93, 1e-12);
   EXPECT_NEAR(button_mass_properties(c.button).mass, 0.03, 1e-15);
@@ -143,7 +144,8 @@ TEST(SceneConfig, ValuesFollowTheTaskFileRules) {
   }
   {
     const Edited e = edited("inf_number", "hole_diameter_m: 0.0223", "hole_diameter_m: .inf");
-    expect_contains(load_error(e.path), "'case.hole_diameter_m': expected a finite number, got '.inf', which is not finite");
+    expect_contains(load_error(e.path),
+                    "'case.hole_diameter_m': expected a finite number, got '.inf', which is not finite");
   }
 }
 
@@ -248,7 +250,8 @@ TEST(SceneConfig, ProgrammaticConfigIsValidatedByField) {
 }
 
 TEST(SceneConfig, HoleModelKey) {
-  const std::string shipped = std::string("hole_model: ") + hole_model_name(load_scene(testing::scene_file()).casing.hole_model);
+  const std::string shipped =
+      std::string("hole_model: ") + hole_model_name(load_scene(testing::scene_file()).casing.hole_model);
   // Both values load; the names round-trip.
   for (const char* name : {"wedges", "analytic"}) {
     const Edited e = edited(std::string("hole_model_") + name, shipped, std::string("hole_model: ") + name);
@@ -266,7 +269,8 @@ TEST(SceneConfig, HoleModelKey) {
   }
   {
     const Edited e = edited("bad_hole_model_seq", shipped, "hole_model: [wedges]");
-    expect_contains(load_error(e.path), "'case.hole_model': unknown hole model a sequence; hole models are [wedges, analytic]");
+    expect_contains(load_error(e.path),
+                    "'case.hole_model': unknown hole model a sequence; hole models are [wedges, analytic]");
   }
   {  // required like every key
     const Edited e = edited("missing_hole_model", "  " + shipped + "\n", "");
@@ -292,7 +296,9 @@ TEST(SceneConfig, PenetrationRecoveryKey) {
     const Edited e = edited("bad_recovery", shipped, "penetration_recovery: erp");
     const std::string m = load_error(e.path);
     expect_contains(m, e.path + ":" + std::to_string(line_of(e.text, "penetration_recovery: erp")) + ":");
-    expect_contains(m, "'simulation.penetration_recovery': unknown penetration recovery 'erp'; recoveries are [baumgarte, split_impulse]");
+    expect_contains(m,
+                    "'simulation.penetration_recovery': unknown penetration recovery 'erp'; recoveries are [baumgarte, "
+                    "split_impulse]");
   }
   {  // required like every key
     const Edited e = edited("missing_recovery", "  " + shipped, "");

@@ -62,10 +62,12 @@ inline robot::RobotModel irb140_like() {
     Eigen::Vector3d origin, axis;
     double lo, hi, vmax;
   };
-  const Row rows[6] = {
-      {{0, 0, 0.104}, Eigen::Vector3d::UnitZ(), -180, 180, 200}, {{0.070, 0, 0.248}, Eigen::Vector3d::UnitY(), -90, 110, 200},
-      {{0, 0, 0.360}, Eigen::Vector3d::UnitY(), -230, 50, 260},  {{0.380, 0, 0}, Eigen::Vector3d::UnitX(), -200, 200, 360},
-      {{0, 0, 0}, Eigen::Vector3d::UnitY(), -115, 115, 360},     {{0.065, 0, 0}, Eigen::Vector3d::UnitX(), -400, 400, 450}};
+  const Row rows[6] = {{{0, 0, 0.104}, Eigen::Vector3d::UnitZ(), -180, 180, 200},
+                       {{0.070, 0, 0.248}, Eigen::Vector3d::UnitY(), -90, 110, 200},
+                       {{0, 0, 0.360}, Eigen::Vector3d::UnitY(), -230, 50, 260},
+                       {{0.380, 0, 0}, Eigen::Vector3d::UnitX(), -200, 200, 360},
+                       {{0, 0, 0}, Eigen::Vector3d::UnitY(), -115, 115, 360},
+                       {{0.065, 0, 0}, Eigen::Vector3d::UnitX(), -400, 400, 450}};
   robot::RobotModel m;
   m.name = "irb140_like";
   m.base_link = "base_link";

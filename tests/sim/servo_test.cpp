@@ -37,13 +37,22 @@ TEST(Servo, NeverExceedsVelocityAccelerationOrPositionLimits) {
     // A new command every 1–100 periods, so velocities build up to the limits.
     const int kind = hold_periods-- > 0 ? -1 : rng.integer(0, 9);
     if (kind >= 0) hold_periods = rng.integer(0, 99);
-    if (kind < 0) {}                                               // keep the command
-    else if (kind <= 3) cmd = rng.uniform_vector(6, -100, 100);    // far beyond the limits
-    else if (kind <= 5) cmd = rng.uniform_vector(6, -3, 3);        // within
-    else if (kind == 6) cmd = -cmd;                                // reversal
-    else if (kind == 7) cmd = Eigen::VectorXd::Constant(6, 1e300);  // absurd
-    else if (kind == 8) { cmd = rng.uniform_vector(6, -3, 3); cmd[rng.integer(0, 5)] = nan; }
-    else if (kind == 9) { cmd.setConstant(std::numeric_limits<double>::infinity()); }
+    if (kind < 0) {
+    }  // keep the command
+    else if (kind <= 3)
+      cmd = rng.uniform_vector(6, -100, 100);  // far beyond the limits
+    else if (kind <= 5)
+      cmd = rng.uniform_vector(6, -3, 3);  // within
+    else if (kind == 6)
+      cmd = -cmd;  // reversal
+    else if (kind == 7)
+      cmd = Eigen::VectorXd::Constant(6, 1e300);  // absurd
+    else if (kind == 8) {
+      cmd = rng.uniform_vector(6, -3, 3);
+      cmd[rng.integer(0, 5)] = nan;
+    } else if (kind == 9) {
+      cmd.setConstant(std::numeric_limits<double>::infinity());
+    }
     const CommandStatus st = servo.command(cmd);
     if (!cmd.allFinite()) {
       EXPECT_EQ(st, CommandStatus::kRejectedNonFinite);

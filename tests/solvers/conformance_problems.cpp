@@ -105,7 +105,11 @@ class Builder {
         u_[i] = rng_.uniform(0, 1) < 0.5 ? kInf : v + rng_.uniform(0.5, 2.0);
         zb_[i] = -multiplier(zero_probability);
         break;
-      case 3: l_[i] = -kInf; u_[i] = kInf; zb_[i] = 0; break;
+      case 3:
+        l_[i] = -kInf;
+        u_[i] = kInf;
+        zb_[i] = 0;
+        break;
       case 4:
         l_[i] = u_[i] = v;
         zb_[i] = rng_.normal();
@@ -123,7 +127,8 @@ class Builder {
     std::vector<int> r;
     for (std::size_t k = 0; k < C_.size(); ++k) {
       const double v = C_[k].dot(x_);
-      if (lc_[k] != uc_[k] && ((side > 0 && uc_[k] == v) || (side < 0 && lc_[k] == v))) r.push_back(static_cast<int>(k));
+      if (lc_[k] != uc_[k] && ((side > 0 && uc_[k] == v) || (side < 0 && lc_[k] == v)))
+        r.push_back(static_cast<int>(k));
     }
     return r;
   }
@@ -267,8 +272,7 @@ ConformanceQp many_bounds(Random& rng) {
   const int n = rng.integer(4, 12);
   Builder b(rng, n, rng.uniform(0, 1) < 0.5);
   add_equalities(b, rng.integer(0, 2), false);
-  for (int i = 0; i < n; ++i)
-    b.bound(i, rng.uniform(0, 1) < 0.8 ? (rng.uniform(0, 1) < 0.5 ? 1 : -1) : 0, 0.3);
+  for (int i = 0; i < n; ++i) b.bound(i, rng.uniform(0, 1) < 0.8 ? (rng.uniform(0, 1) < 0.5 ? 1 : -1) : 0, 0.3);
   // Active rows on top of the active bounds: more active constraints than variables.
   const int n_ineq = rng.integer(1, n / 2 + 1);
   for (int k = 0; k < n_ineq; ++k) b.row(b.random_row(), rng.uniform(0, 1) < 0.5 ? 1 : -1, 0.3);

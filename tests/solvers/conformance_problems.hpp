@@ -15,18 +15,18 @@
 namespace quatasc::test {
 
 enum class ConformanceKind {
-  kEqualityOnly,   ///< equality rows only (some duplicated or dependent); what pinv accepts
-  kMixed,          ///< equalities, two-sided C rows, bounds; random activity
-  kDegenerate,     ///< duplicated and dependent active rows, active rows with zero multiplier
-  kManyBounds,     ///< most variables at a bound, more active constraints than variables
-  kInactiveBounds, ///< finite rows and bounds, none active at x* (pinv on the stripped problem = optimum)
-  kInfeasible,     ///< no feasible point
+  kEqualityOnly,    ///< equality rows only (some duplicated or dependent); what pinv accepts
+  kMixed,           ///< equalities, two-sided C rows, bounds; random activity
+  kDegenerate,      ///< duplicated and dependent active rows, active rows with zero multiplier
+  kManyBounds,      ///< most variables at a bound, more active constraints than variables
+  kInactiveBounds,  ///< finite rows and bounds, none active at x* (pinv on the stripped problem = optimum)
+  kInfeasible,      ///< no feasible point
 };
 
 const char* to_string(ConformanceKind kind);
 
 struct ConformanceQp {
-  std::string label;       ///< "seed 17 (degenerate)"
+  std::string label;  ///< "seed 17 (degenerate)"
   ConformanceKind kind;
   qp::Problem problem;
   Eigen::VectorXd x_star;  ///< the optimum (empty for infeasible problems)

@@ -173,7 +173,8 @@ TEST_P(Conformance, CapacitySetupAnswersAsAnExactSetup) {
       EXPECT_EQ(a.info.iterations, b.info.iterations);
       EXPECT_TRUE(a.x == b.x && a.y_eq == b.y_eq && a.z_c == b.z_c && a.z_b == b.z_b) << (warm ? "warm" : "cold");
       EXPECT_TRUE(a.active_c == b.active_c && a.active_b == b.active_b);
-      EXPECT_TRUE(a.info.objective == b.info.objective || (std::isnan(a.info.objective) && std::isnan(b.info.objective)));
+      EXPECT_TRUE(a.info.objective == b.info.objective ||
+                  (std::isnan(a.info.objective) && std::isnan(b.info.objective)));
     }
   }
   EXPECT_GE(sizes.size(), 3u) << "the set has problems of several sizes";

@@ -17,9 +17,9 @@
 namespace quatasc {
 namespace {
 
-const char* const kProblems[] = {"DUAL1",   "DUAL2",  "DUAL3", "DUAL4",    "DUALC1",   "DUALC5",
-                                 "HS118",   "HS21",   "HS268", "HS35",     "HS35MOD",  "HS76",
-                                 "QPCBLEND", "QPCBOEI1", "QPCBOEI2", "QPCSTAIR", "QPTEST", "S268"};
+const char* const kProblems[] = {"DUAL1",    "DUAL2",    "DUAL3",    "DUAL4",    "DUALC1",  "DUALC5",
+                                 "HS118",    "HS21",     "HS268",    "HS35",     "HS35MOD", "HS76",
+                                 "QPCBLEND", "QPCBOEI1", "QPCBOEI2", "QPCSTAIR", "QPTEST",  "S268"};
 
 std::string path_of(const std::string& name) {
   return std::string(QUATASC_TEST_DATA_DIR) + "/reference/maros_meszaros/" + name + ".qp";
@@ -65,9 +65,8 @@ std::vector<std::tuple<std::string, std::string>> cases() {
   return v;
 }
 
-INSTANTIATE_TEST_SUITE_P(Backends, MarosMeszaros, ::testing::ValuesIn(cases()), [](const auto& info) {
-  return std::get<0>(info.param) + "_" + std::get<1>(info.param);
-});
+INSTANTIATE_TEST_SUITE_P(Backends, MarosMeszaros, ::testing::ValuesIn(cases()),
+                         [](const auto& info) { return std::get<0>(info.param) + "_" + std::get<1>(info.param); });
 
 // The copy in data/ is the whole set: 18 files, each one readable.
 TEST(MarosMeszarosData, AllEighteenFilesParse) {

@@ -131,8 +131,10 @@ TEST(SolverSettings, IpoptMaxIterationsLimitsTheWork) {
 // Every declared setting reaches its member of the settings struct (and nothing else moves).
 TEST(SolverSettings, EveryDeclaredSettingReachesTheBackend) {
   ASSERT_EQ(solvers::settings_of("pinv").size(), 5u) << "a new pinv setting: add it here";
-  const auto pinv_solver = solvers::make("pinv", {{"damping", 0.5}, {"damping_threshold", 1e-3},
-                                                  {"singular_threshold", 1e-10}, {"clamp", 1},
+  const auto pinv_solver = solvers::make("pinv", {{"damping", 0.5},
+                                                  {"damping_threshold", 1e-3},
+                                                  {"singular_threshold", 1e-10},
+                                                  {"clamp", 1},
                                                   {"feasibility_tolerance", 1e-7}});
   const auto& pinv = dynamic_cast<const solvers::PinvSolver&>(*pinv_solver);
   EXPECT_EQ(pinv.settings().damping, 0.5);
@@ -142,8 +144,10 @@ TEST(SolverSettings, EveryDeclaredSettingReachesTheBackend) {
   EXPECT_EQ(pinv.settings().feasibility_tolerance, 1e-7);
 
   ASSERT_EQ(solvers::settings_of("active_set").size(), 5u) << "a new active_set setting: add it here";
-  const auto as_solver = solvers::make("active_set", {{"max_iterations", 7}, {"feasibility_tolerance", 2e-9},
-                                                      {"dependence_tolerance", 3e-11}, {"dual_tolerance", 4e-12},
+  const auto as_solver = solvers::make("active_set", {{"max_iterations", 7},
+                                                      {"feasibility_tolerance", 2e-9},
+                                                      {"dependence_tolerance", 3e-11},
+                                                      {"dual_tolerance", 4e-12},
                                                       {"warm_start", 0}});
   const auto& as = dynamic_cast<const solvers::ActiveSetSolver&>(*as_solver);
   EXPECT_EQ(as.settings().max_iterations, 7);
@@ -160,11 +164,18 @@ TEST(SolverSettings, EveryDeclaredSettingReachesTheBackend) {
 
 #if QUATASC_TEST_WITH_IPOPT
   ASSERT_EQ(solvers::settings_of("ipopt").size(), 12u) << "a new ipopt setting: add it here";
-  const auto ip = solvers::make(
-      "ipopt", {{"tolerance", 1e-11}, {"constraint_tolerance", 2e-10}, {"dual_tolerance", 3e-10},
-                {"complementarity_tolerance", 4e-14}, {"acceptable_tolerance", 5e-8}, {"max_iterations", 60},
-                {"verify_tolerance", 6e-8}, {"max_cpu_time", 7}, {"bound_relax_factor", 1e-9}, {"mu_min", 1e-15},
-                {"print_level", 0}, {"reuse_structure", 0}});
+  const auto ip = solvers::make("ipopt", {{"tolerance", 1e-11},
+                                          {"constraint_tolerance", 2e-10},
+                                          {"dual_tolerance", 3e-10},
+                                          {"complementarity_tolerance", 4e-14},
+                                          {"acceptable_tolerance", 5e-8},
+                                          {"max_iterations", 60},
+                                          {"verify_tolerance", 6e-8},
+                                          {"max_cpu_time", 7},
+                                          {"bound_relax_factor", 1e-9},
+                                          {"mu_min", 1e-15},
+                                          {"print_level", 0},
+                                          {"reuse_structure", 0}});
   const solvers::IpoptSettings& is = dynamic_cast<const solvers::IpoptSolver&>(*ip).settings();
   EXPECT_EQ(is.tolerance, 1e-11);
   EXPECT_EQ(is.constraint_tolerance, 2e-10);
@@ -192,26 +203,42 @@ TEST(SolverSettings, DeclaredDefaultsAreTheStructDefaults) {
 }
 
 TEST(SolverSettings, BadValuesAreRefusedWithBackendSettingAndValue) {
-  EXPECT_EQ(message_of([] { solvers::make("active_set", {{"max_iterations", -1}}); }),
+  EXPECT_EQ(message_of([] {
+              solvers::make("active_set", {{"max_iterations", -1}});
+            }),
             "solver 'active_set': setting max_iterations = -1 is out of range; expected an integer in [0, 1e+09]");
-  EXPECT_EQ(message_of([] { solvers::make("active_set", {{"max_iterations", 2.5}}); }),
+  EXPECT_EQ(message_of([] {
+              solvers::make("active_set", {{"max_iterations", 2.5}});
+            }),
             "solver 'active_set': setting max_iterations = 2.5 is out of range; expected an integer in [0, 1e+09]");
-  EXPECT_EQ(message_of([] { solvers::make("pinv", {{"damping_threshold", 0}}); }),
+  EXPECT_EQ(message_of([] {
+              solvers::make("pinv", {{"damping_threshold", 0}});
+            }),
             "solver 'pinv': setting damping_threshold = 0 is out of range; expected a real in (0, 1]");
-  EXPECT_EQ(message_of([] { solvers::make("pinv", {{"clamp", 2}}); }),
+  EXPECT_EQ(message_of([] {
+              solvers::make("pinv", {{"clamp", 2}});
+            }),
             "solver 'pinv': setting clamp = 2 is out of range; expected true or false");
-  EXPECT_EQ(message_of([] { solvers::make("pinv", {{"damping", qp::kInf}}); }),
+  EXPECT_EQ(message_of([] {
+              solvers::make("pinv", {{"damping", qp::kInf}});
+            }),
             "solver 'pinv': setting damping = inf is out of range; expected a real in [0, inf)");
-  EXPECT_EQ(message_of([] { solvers::make("pinv", {{"damping", std::nan("")}}); }),
+  EXPECT_EQ(message_of([] {
+              solvers::make("pinv", {{"damping", std::nan("")}});
+            }),
             "solver 'pinv': setting damping = nan is out of range; expected a real in [0, inf)");
   EXPECT_EQ(message_of([] { solvers::make("pinv", {{"damping", 1e-300}}); }), "(no exception)");
 }
 
 TEST(SolverSettings, UnknownSettingListsTheValidOnes) {
-  EXPECT_EQ(message_of([] { solvers::make("active_set", {{"max_iter", 5}}); }),
+  EXPECT_EQ(message_of([] {
+              solvers::make("active_set", {{"max_iter", 5}});
+            }),
             "solver 'active_set': unknown setting 'max_iter'; valid settings are [max_iterations, "
             "feasibility_tolerance, dependence_tolerance, dual_tolerance, warm_start]");
-  EXPECT_EQ(message_of([] { solvers::make("pinv", {{"max_iterations", 5}}); }),
+  EXPECT_EQ(message_of([] {
+              solvers::make("pinv", {{"max_iterations", 5}});
+            }),
             "solver 'pinv': unknown setting 'max_iterations'; valid settings are [damping, damping_threshold, "
             "singular_threshold, clamp, feasibility_tolerance]");
   // The solver name is checked first.
@@ -257,16 +284,23 @@ TEST(SolverSettings, RegistrationChecksTheDeclarations) {
             }),
             "register solver: 'toy_settings_b': setting gain has default -1, outside its range (a real in [0, 10])");
   EXPECT_EQ(message_of([&] {
-              solvers::register_backend({"toy_settings_c", "", nullptr,
+              solvers::register_backend({"toy_settings_c",
+                                         "",
+                                         nullptr,
                                          {{"gain", "", SettingType::kReal, 1.0}, {"gain", "", SettingType::kBool, 0.0}},
                                          configure});
             }),
             "register solver: 'toy_settings_c': setting 'gain' is declared twice");
-  EXPECT_EQ(message_of([&] { solvers::register_backend({"toy_settings_d", "", nullptr}); }),
+  EXPECT_EQ(message_of([&] {
+              solvers::register_backend({"toy_settings_d", "", nullptr});
+            }),
             "register solver: 'toy_settings_d' has no factory");
   // A backend that declares a setting gets it resolved (given or default) in configure().
   static double seen = 0.0;
-  solvers::register_backend({"toy_settings_ok", "", nullptr, {{"gain", "", SettingType::kReal, 3.0, 0.0, 10.0}},
+  solvers::register_backend({"toy_settings_ok",
+                             "",
+                             nullptr,
+                             {{"gain", "", SettingType::kReal, 3.0, 0.0, 10.0}},
                              [](const qp::SolverSettings& s) {
                                seen = s.at("gain");
                                return solvers::make("active_set");
@@ -275,11 +309,15 @@ TEST(SolverSettings, RegistrationChecksTheDeclarations) {
   EXPECT_EQ(seen, 3.0);
   solvers::make("toy_settings_ok", {{"gain", 7.5}});
   EXPECT_EQ(seen, 7.5);
-  EXPECT_EQ(message_of([] { solvers::make("toy_settings_ok", {{"gain", 11}}); }),
+  EXPECT_EQ(message_of([] {
+              solvers::make("toy_settings_ok", {{"gain", 11}});
+            }),
             "solver 'toy_settings_ok': setting gain = 11 is out of range; expected a real in [0, 10]");
   // One without settings refuses any.
   solvers::register_backend({"toy_settings_none", "", factory});
-  EXPECT_EQ(message_of([] { solvers::make("toy_settings_none", {{"gain", 1}}); }),
+  EXPECT_EQ(message_of([] {
+              solvers::make("toy_settings_none", {{"gain", 1}});
+            }),
             "solver 'toy_settings_none': unknown setting 'gain'; the backend takes no settings");
 }
 

@@ -21,7 +21,9 @@ class Random {
   }
   Eigen::Vector3d unit_vector() {
     Eigen::Vector3d v;
-    do { v = Eigen::Vector3d(normal(), normal(), normal()); } while (v.norm() < 1e-6);
+    do {
+      v = Eigen::Vector3d(normal(), normal(), normal());
+    } while (v.norm() < 1e-6);
     return v.normalized();
   }
   /// Uniformly distributed unit quaternion (Shoemake).

@@ -19,7 +19,7 @@ struct RunResult {
   double max_position_error = 0.0;
   double max_redundant_rate = 0.0;  // |ω_z| of the button [rad/s] (Fig. 7)
   double max_tilt_increase = 0.0;
-  double max_rate_mismatch = 0.0;   // |A q̇ − ẏd| of the active rows
+  double max_rate_mismatch = 0.0;  // |A q̇ − ẏd| of the active rows
   int singular_samples = 0;
   int not_converged_samples = 0;
   Eigen::Vector3d euler_start, euler_end;
@@ -34,8 +34,8 @@ RunResult reorient(chain::Representation rep, int samples) {
   robot::jacobian_into(robot, rd, q);
   update_constraints(task, data, q, rd.X_base_tip, rd.J);
   hold_current(task, data);
-  const Eigen::Quaterniond upright = geometry::euler_to_quaternion(geometry::EulerSequence::ZYZ,
-                                                                   Eigen::Vector3d(-M_PI / 2, 0.0, M_PI / 2));
+  const Eigen::Quaterniond upright =
+      geometry::euler_to_quaternion(geometry::EulerSequence::ZYZ, Eigen::Vector3d(-M_PI / 2, 0.0, M_PI / 2));
   set_orientation_reference(data, task.group_index("Q"), upright);
   for (int i = 0; i < 5; ++i) {
     set_mode(task, data, i, ControlMode::kPosition);
@@ -72,19 +72,19 @@ RunResult reorient(chain::Representation rep, int samples) {
 TEST(ClosedLoop, QuaternionChainReorientsToUprightUsingTheRedundancy) {
   const RunResult r = reorient(chain::Representation::kQuaternion, 2500);
   EXPECT_LT(r.final_tilt, 1e-4);
-  EXPECT_LT(r.max_tilt_increase, 1e-9);     // monotone
-  EXPECT_LT(r.max_position_error, 2e-4);    // (x, y, z) held while turning [m]
-  EXPECT_LT(r.max_rate_mismatch, 1e-9);     // A q̇ = ẏd exactly (eq. 12)
+  EXPECT_LT(r.max_tilt_increase, 1e-9);   // monotone
+  EXPECT_LT(r.max_position_error, 2e-4);  // (x, y, z) held while turning [m]
+  EXPECT_LT(r.max_rate_mismatch, 1e-9);   // A q̇ = ẏd exactly (eq. 12)
   EXPECT_EQ(r.singular_samples, 0);
   EXPECT_EQ(r.not_converged_samples, 0);
-  EXPECT_GT(r.max_redundant_rate, 1e-3);    // the redundancy is used (weighting M)
+  EXPECT_GT(r.max_redundant_rate, 1e-3);  // the redundancy is used (weighting M)
   // The read-out goes to the singular branch of ZYZ (only φ + ψ defined): θ → 0.
   EXPECT_NEAR(r.euler_start[1], 36 * M_PI / 180, 1e-9);
   EXPECT_LT(r.euler_end[1], 1e-4);
   RecordProperty("max_redundant_rate", test::sci(r.max_redundant_rate));
   RecordProperty("max_position_error", test::sci(r.max_position_error));
-  RecordProperty("euler_end", test::sci(r.euler_end[0]) + " " + test::sci(r.euler_end[1]) + " " +
-                                  test::sci(r.euler_end[2]));
+  RecordProperty("euler_end",
+                 test::sci(r.euler_end[0]) + " " + test::sci(r.euler_end[1]) + " " + test::sci(r.euler_end[2]));
 }
 
 TEST(ClosedLoop, EulerChainReachesItsSingularity) {

@@ -22,7 +22,8 @@ Matrix6d reference_inverse(const Matrix6d& J_f, const TaskSettings& s) {
   const Vector6d sigma = svd.singularValues();
   const bool damped = !(sigma[5] >= s.singular_value_threshold);
   Vector6d inv;
-  for (int k = 0; k < 6; ++k) inv[k] = damped ? sigma[k] / (sigma[k] * sigma[k] + s.damping * s.damping) : 1.0 / sigma[k];
+  for (int k = 0; k < 6; ++k)
+    inv[k] = damped ? sigma[k] / (sigma[k] * sigma[k] + s.damping * s.damping) : 1.0 / sigma[k];
   return svd.matrixV() * inv.asDiagonal() * svd.matrixU().transpose();
 }
 

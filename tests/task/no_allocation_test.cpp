@@ -41,8 +41,8 @@ TEST(TaskNoAllocation, ThousandSamplesWithModeSwitchesAllocateNothing) {
         set_force_reference(data, 2, 10.0);
         set_gains(data, 2, 1.0, 0.002);
         set_orientation_reference_euler(data, 0, geometry::EulerSequence::ZYZ, Eigen::Vector3d(-1.57, 0.3, 1.57));
-        set_velocity_reference_euler_rates(task, data, 0, geometry::EulerSequence::ZYZ, Eigen::Vector3d(-1.57, 0.3, 1.57),
-                                           Eigen::Vector3d(0.0, -0.1, 0.0));
+        set_velocity_reference_euler_rates(task, data, 0, geometry::EulerSequence::ZYZ,
+                                           Eigen::Vector3d(-1.57, 0.3, 1.57), Eigen::Vector3d(0.0, -0.1, 0.0));
         hold_current(task, data);
       }
       robot::jacobian_into(robot, rd, q);

@@ -60,7 +60,7 @@ TEST(OrientationControl, Eq8ReachesUprightWithRedundantAxisFree) {
       ASSERT_LE(tilt, previous_tilt + 1e-13) << "twist " << twist << " sample " << k;
       previous_tilt = tilt;
     }
-    EXPECT_EQ(max_wz, 0.0);        // nothing about the axis that is not position-controlled
+    EXPECT_EQ(max_wz, 0.0);          // nothing about the axis that is not position-controlled
     EXPECT_LT(previous_tilt, 1e-6);  // upright
     // The twist about z is what it was, not the reference's: the redundancy is left free.
     const Eigen::Vector3d remaining = geometry::orientation_error(data.Q_cur[0], upright);
@@ -203,15 +203,15 @@ TEST(EulerReferences, RatesAndTorquesMapThroughTheRateMatrix) {
   const Task task = orientation_task(true);
   test::Random rng(13);
   for (EulerSequence s : geometry::kAllEulerSequences) {
-    const Eigen::Vector3d angles(rng.uniform(-3, 3), geometry::is_proper(s) ? rng.uniform(0.3, 2.8) : rng.uniform(-1.2, 1.2),
+    const Eigen::Vector3d angles(rng.uniform(-3, 3),
+                                 geometry::is_proper(s) ? rng.uniform(0.3, 2.8) : rng.uniform(-1.2, 1.2),
                                  rng.uniform(-3, 3));
     const Eigen::Vector3d rates = rng.uniform_vector(3, -1, 1);
     // ω = E θ̇ equals the finite-difference local angular velocity of the Euler quaternion.
     const double eps = 1e-6;
-    const Eigen::Vector3d omega_fd =
-        geometry::quaternion_log(euler_reference(s, angles - eps * rates).conjugate() *
-                                 euler_reference(s, angles + eps * rates)) /
-        (2 * eps);
+    const Eigen::Vector3d omega_fd = geometry::quaternion_log(euler_reference(s, angles - eps * rates).conjugate() *
+                                                              euler_reference(s, angles + eps * rates)) /
+                                     (2 * eps);
     const Eigen::Vector3d omega = euler_rates_to_angular_velocity(s, angles, rates);
     EXPECT_LT((omega - omega_fd).norm(), 1e-7) << geometry::to_string(s);
     TaskData data(task);

@@ -19,19 +19,29 @@ TEST(ReadmeExample, BuildsTheEstopChainAndComputesOneSample) {
   // Feature chain (§4.1): o1 = case → f1 = hole centre → x, y, z along f1 and ZYZ(φ, θ, ψ),
   // run as one quaternion Q → f2 = button tip → o2 = gripper base (grasp not along joint 6).
   chain::ChainBuilder chain;
-  chain.world_to_o1(Eigen::Isometry3d(T(0.42, 0.08, 0.05))).fixed("case_to_hole", Eigen::Isometry3d(T(0.04, 0.03, 0.05)))
-      .frame_f1().translation("x", Vector3d::UnitX()).translation("y", Vector3d::UnitY()).translation("z", Vector3d::UnitZ())
-      .euler("Q", geometry::EulerSequence::ZYZ, Vector3d(-M_PI / 2, 36 * M_PI / 180, M_PI / 2)).frame_f2()
+  chain.world_to_o1(Eigen::Isometry3d(T(0.42, 0.08, 0.05)))
+      .fixed("case_to_hole", Eigen::Isometry3d(T(0.04, 0.03, 0.05)))
+      .frame_f1()
+      .translation("x", Vector3d::UnitX())
+      .translation("y", Vector3d::UnitY())
+      .translation("z", Vector3d::UnitZ())
+      .euler("Q", geometry::EulerSequence::ZYZ, Vector3d(-M_PI / 2, 36 * M_PI / 180, M_PI / 2))
+      .frame_f2()
       .fixed("tip_to_gripper", Eigen::Isometry3d(T(0.02, 0.04, 0.13) * Eigen::AngleAxisd(M_PI, Vector3d::UnitX()) *
                                                  Eigen::AngleAxisd(0.4, Vector3d::UnitY())));
   // Outputs of eq. (10): y1..3 = x, y, z; ẏ4 = ωx, ẏ5 = ωy of Q (ωz, the button axis, stays free).
   task::TaskBuilder builder(chain.build(chain::Representation::kQuaternion), robot.dof());
-  builder.grasp(Eigen::Isometry3d(T(0, 0, 0.025))).feature_output("x", "x").feature_output("y", "y")
-      .feature_output("z", "z").angular_velocity_output("wx", "Q", "x").angular_velocity_output("wy", "Q", "y");
+  builder.grasp(Eigen::Isometry3d(T(0, 0, 0.025)))
+      .feature_output("x", "x")
+      .feature_output("y", "y")
+      .feature_output("z", "z")
+      .angular_velocity_output("wx", "Q", "x")
+      .angular_velocity_output("wy", "Q", "y");
   const task::Task task = builder.build();
   task::TaskData data(task);  // the workspace: every allocation happens here
   // State 3 of the assembly: F_x, F_y → 0 and F_z → 10 N; orientation held by eq. (8).
-  for (int i = 0; i < 3; ++i) task::set_mode(task, data, i, task::ControlMode::kForce), task::set_gains(data, i, 0, 0.002);
+  for (int i = 0; i < 3; ++i)
+    task::set_mode(task, data, i, task::ControlMode::kForce), task::set_gains(data, i, 0, 0.002);
   task::set_force_reference(data, 2, 10.0);
   for (int i = 3; i < 5; ++i) task::set_mode(task, data, i, task::ControlMode::kPosition);
   // One control sample (no allocation, no throw): measured q and wrench → A (5×6) and ẏd (5).

@@ -288,7 +288,8 @@ TEST(WeightedPseudoinverse, Eq12SolvesTheWeightedMinimumNormProblem) {
   Eigen::MatrixXd rank_deficient = Eigen::MatrixXd::Zero(2, 6);
   rank_deficient(0, 0) = rank_deficient(1, 0) = 1.0;
   expect_invalid([&] { test::weighted_pseudoinverse(rank_deficient, M); }, {"rank deficient"});
-  expect_invalid([&] { test::weighted_pseudoinverse(rank_deficient, Eigen::MatrixXd::Identity(5, 5)); }, {"expected 6x6"});
+  expect_invalid([&] { test::weighted_pseudoinverse(rank_deficient, Eigen::MatrixXd::Identity(5, 5)); },
+                 {"expected 6x6"});
 }
 
 }  // namespace

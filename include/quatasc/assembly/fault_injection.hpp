@@ -127,8 +127,8 @@ class FaultInjector {
   int forced_samples_ = 0;
   bool forced_counted_ = false;  // the current sample is in forced_samples_
   int corrupted_samples_ = 0;
-  double tare_time_ = -1.0;  // last tare [s]; −1: none
-  task::WrenchReading last_out_;   // the reading delivered at the previous sample
+  double tare_time_ = -1.0;       // last tare [s]; −1: none
+  task::WrenchReading last_out_;  // the reading delivered at the previous sample
   task::WrenchReading out_;
   bool have_last_ = false;
 };

@@ -25,19 +25,19 @@ namespace quatasc::assembly {
 
 /// How to run one assembly. Empty strings mean "as the task file says".
 struct RunOptions {
-  std::string task_file;             ///< YAML task file
-  std::string solver;                ///< "pinv", "active_set", "ipopt"
+  std::string task_file;  ///< YAML task file
+  std::string solver;     ///< "pinv", "active_set", "ipopt"
   /// Settings of that backend (solvers::make(name, settings): validated at configuration,
   /// std::invalid_argument naming the backend and setting). The single-QP path only: a
   /// hierarchical controller (priorities or redundancy criteria) runs its cascade with the
   /// backend's defaults, and non-empty settings there are refused.
   qp::SolverSettings solver_settings;
-  std::string weighting;             ///< "identity", "paper", "inertia", "velocity"
+  std::string weighting;  ///< "identity", "paper", "inertia", "velocity"
   /// Redundancy criteria (controller/redundancy_registry.hpp) that replace the task file's
   /// control.redundancy, each with weight 1 (compare's redundancy axis); empty: the file's.
   std::vector<std::string> redundancy;
   std::string representation = "quaternion";  ///< "quaternion", "zyz", "xyz"
-  std::uint64_t seed = 0;            ///< sensor noise and (if draw_uncertainty) the pose draws
+  std::uint64_t seed = 0;                     ///< sensor noise and (if draw_uncertainty) the pose draws
   /// True case pose error (dx [m], dy [m], dyaw [rad]) unknown to the controller. When not
   /// given: drawn from the scene's ranges if draw_uncertainty, else zero.
   std::optional<Eigen::Vector3d> case_offset;
@@ -57,7 +57,7 @@ struct RunOptions {
   /// that never enters window_end after window_begin) gets NaN window metrics.
   std::string window_begin = "reorient";
   std::string window_end = "release";
-  std::string out_dir;               ///< where log.csv, summary.json and the figures go; empty: nowhere
+  std::string out_dir;  ///< where log.csv, summary.json and the figures go; empty: nowhere
   bool write_log = true;
   bool write_plots = true;
   /// Progress lines (state transitions) to stderr.

@@ -18,13 +18,14 @@ namespace quatasc::assembly {
 /// One control sample, seen right after the controller's command and before the servo
 /// receives it.
 struct SampleView {
-  int sample = 0;                                ///< control sample index k
-  double time = 0.0;                             ///< t [s] at the start of the sample
-  int state = -1;                                ///< state machine state of the sample
-  const Eigen::VectorXd* q = nullptr;            ///< measured joint positions [rad]
-  const task::WrenchReading* reading = nullptr;  ///< the reading the controller used (faults injected)
+  int sample = 0;                                 ///< control sample index k
+  double time = 0.0;                              ///< t [s] at the start of the sample
+  int state = -1;                                 ///< state machine state of the sample
+  const Eigen::VectorXd* q = nullptr;             ///< measured joint positions [rad]
+  const task::WrenchReading* reading = nullptr;   ///< the reading the controller used (faults injected)
   const controller::ControlStep* step = nullptr;  ///< step->qdot is what the servo is sent [rad/s]
-  const sim::EstopScene* scene = nullptr;        ///< ground truth (EstopScene::ground_truth) for tests; null for a robot over the network
+  const sim::EstopScene* scene =
+      nullptr;  ///< ground truth (EstopScene::ground_truth) for tests; null for a robot over the network
 };
 
 }  // namespace quatasc::assembly

@@ -82,14 +82,14 @@ struct SensorMonitorSettings {
 /// The first fault of a run, with what was seen.
 struct SensorFaultRecord {
   SensorFault fault = SensorFault::kNone;
-  int sample = -1;           ///< control sample index
-  double time = 0.0;         ///< [s] of the sample
-  int state = -1;            ///< state machine state at the sample
-  double value = 0.0;        ///< stale: samples without a new stamp; spike: ‖ΔF‖ [N] (or ‖Δτ‖);
-                             ///< free space: low-passed |F| [N]
-  double bound = 0.0;        ///< the bound it broke (same unit)
-  double force = 0.0;        ///< |F| of the reading [N] (NaN when non-finite)
-  bool torque = false;       ///< spike: the torque's change, not the force's
+  int sample = -1;      ///< control sample index
+  double time = 0.0;    ///< [s] of the sample
+  int state = -1;       ///< state machine state at the sample
+  double value = 0.0;   ///< stale: samples without a new stamp; spike: ‖ΔF‖ [N] (or ‖Δτ‖);
+                        ///< free space: low-passed |F| [N]
+  double bound = 0.0;   ///< the bound it broke (same unit)
+  double force = 0.0;   ///< |F| of the reading [N] (NaN when non-finite)
+  bool torque = false;  ///< spike: the torque's change, not the force's
   StopReason stop_reason = StopReason::kNone;  ///< what the runner stops with
 };
 
@@ -125,12 +125,12 @@ class SensorMonitor {
   double force_limit_;
   std::vector<char> free_space_;  // per state index
   bool have_prev_ = false;
-  bool compare_prev_ = false;     // false right after a tare
-  double prev_time_ = 0.0;       // last time stamp seen [s]
-  double prev_t_ = 0.0;          // sample time of the previous check [s]
+  bool compare_prev_ = false;  // false right after a tare
+  double prev_time_ = 0.0;     // last time stamp seen [s]
+  double prev_t_ = 0.0;        // sample time of the previous check [s]
   Vector6d prev_wrench_ = Vector6d::Zero();
   int not_advanced_ = 0;
-  int lp_state_ = -1;             // state the low-pass belongs to
+  int lp_state_ = -1;  // state the low-pass belongs to
   Eigen::Vector3d lp_force_ = Eigen::Vector3d::Zero();
   SensorFaultRecord first_, last_;
 };

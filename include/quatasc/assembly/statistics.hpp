@@ -34,11 +34,11 @@ Interval wilson_interval(int successes, int n, double z = kZ95);
 
 /// Wilcoxon signed-rank test of "the differences are symmetric about 0".
 struct SignedRankTest {
-  int n = 0;              ///< non-zero differences used (zeros are dropped)
-  int zeros = 0;          ///< differences exactly 0 (dropped)
-  double w_plus = 0.0;    ///< sum of the (average) ranks of |d| over the positive d
-  double p_value = 1.0;   ///< two-sided
-  bool exact = true;      ///< exact permutation distribution (else normal approximation)
+  int n = 0;             ///< non-zero differences used (zeros are dropped)
+  int zeros = 0;         ///< differences exactly 0 (dropped)
+  double w_plus = 0.0;   ///< sum of the (average) ranks of |d| over the positive d
+  double p_value = 1.0;  ///< two-sided
+  bool exact = true;     ///< exact permutation distribution (else normal approximation)
 };
 
 /// Largest number of non-zero differences for which wilcoxon_signed_rank() and
@@ -73,8 +73,8 @@ struct PairedDifference {
   /// Nonparametric Statistical Methods, §3.2); with tied data it is approximate. For n ≤ 5
   /// no such interval exists (P(T⁺ = 0) = 2⁻ⁿ > 0.025): it is (−∞, ∞).
   Interval ci{};
-  double p_value = 1.0;            ///< wilcoxon_signed_rank(d).p_value
-  bool exact = true;               ///< p-value and interval from exact distributions
+  double p_value = 1.0;  ///< wilcoxon_signed_rank(d).p_value
+  bool exact = true;     ///< p-value and interval from exact distributions
 };
 
 /// Median difference, Hodges–Lehmann estimate, its 95 % interval and the Wilcoxon
@@ -95,8 +95,8 @@ struct PairedOutcomes {
 
 /// Difference of success rates p_b − p_a on paired draws, with a 95 % interval.
 struct RateDifference {
-  int n = 0;                 ///< common draws
-  double difference = 0.0;   ///< (b_only − a_only) / n; NaN for n = 0
+  int n = 0;                ///< common draws
+  double difference = 0.0;  ///< (b_only − a_only) / n; NaN for n = 0
   /// Newcombe's hybrid score interval for paired data without continuity correction
   /// (Newcombe 1998, Stat. Med. 17:2635, method 10): the two Wilson intervals combined
   /// with the phi correlation of the 2×2 table (φ = 0 when a margin is empty, which makes

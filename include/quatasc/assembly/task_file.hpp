@@ -74,7 +74,7 @@ TaskSpec load_task_file(const std::string& path, const LoadOptions& options = {}
 
 /// The same from text in memory: `source_name` is used in messages, relative paths are
 /// resolved against `base_directory`.
-TaskSpec parse_task(const std::string& text, const std::string& source_name,
-                    const std::string& base_directory, const LoadOptions& options = {});
+TaskSpec parse_task(const std::string& text, const std::string& source_name, const std::string& base_directory,
+                    const LoadOptions& options = {});
 
 }  // namespace quatasc::assembly

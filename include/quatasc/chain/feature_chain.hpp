@@ -212,11 +212,10 @@ class ChainBuilder {
   ChainBuilder& fixed(std::string name, const Eigen::Vector3d& p, const Eigen::Quaterniond& R);
   /// Translation along `axis` (current frame). `value` is the initial (feature) or
   /// constant value [m].
-  ChainBuilder& translation(std::string name, const Eigen::Vector3d& axis,
-                            Role role = Role::kFeature, double value = 0.0);
+  ChainBuilder& translation(std::string name, const Eigen::Vector3d& axis, Role role = Role::kFeature,
+                            double value = 0.0);
   /// Rotation about `axis` through the current frame's origin; `value` [rad].
-  ChainBuilder& rotation(std::string name, const Eigen::Vector3d& axis,
-                         Role role = Role::kFeature, double value = 0.0);
+  ChainBuilder& rotation(std::string name, const Eigen::Vector3d& axis, Role role = Role::kFeature, double value = 0.0);
   /// A QuaternionJoint with initial (feature) or constant value Q (must be unit).
   ChainBuilder& quaternion(std::string name, Role role = Role::kFeature,
                            const Eigen::Quaterniond& Q = Eigen::Quaterniond::Identity());

@@ -106,18 +106,18 @@ struct PhaseTimes {
 
 /// What one update() produced (a reference into the controller's workspace).
 struct ControlStep {
-  Eigen::VectorXd qdot;                 ///< commanded joint velocities [rad/s]; 0 on fallback
+  Eigen::VectorXd qdot;                        ///< commanded joint velocities [rad/s]; 0 on fallback
   qp::Status qp_status = qp::Status::kSolved;  ///< of the QP whose answer was used (or that failed)
   task::TaskStatus task_status = task::TaskStatus::kOk;
-  bool used_slack = false;              ///< the hard QP was infeasible; the soft one answered
-  bool fallback = false;                ///< q̇ = 0 was commanded because of a failure
-  int iterations = 0;                   ///< backend iterations (hard + soft); hierarchy: level QP solves
-  double solve_time_us = 0.0;           ///< wall time of the backend solve(s) [µs]
-  int active_rows = 0;                  ///< m
+  bool used_slack = false;     ///< the hard QP was infeasible; the soft one answered
+  bool fallback = false;       ///< q̇ = 0 was commanded because of a failure
+  int iterations = 0;          ///< backend iterations (hard + soft); hierarchy: level QP solves
+  double solve_time_us = 0.0;  ///< wall time of the backend solve(s) [µs]
+  int active_rows = 0;         ///< m
   /// Hierarchy only (else empty): Σ s² of each priority level 1…K [(m/s)², (rad/s)²]; 0 where
   /// the level is met. used_slack is then true when one is above 1e-12.
   Eigen::VectorXd level_residuals;
-  PhaseTimes phases;                    ///< only with ControllerSettings::time_phases
+  PhaseTimes phases;  ///< only with ControllerSettings::time_phases
 };
 
 class Controller {
@@ -126,8 +126,8 @@ class Controller {
   /// must equal model.dof()). Throws std::invalid_argument on mismatched sizes, and for
   /// priorities or criteria without settings.make_hierarchy, with a backend without
   /// inequalities (pinv), or naming an unknown criterion.
-  Controller(const robot::RobotModel& model, task::Task task, WeightingMatrix weighting, const SolverFactory& make_solver,
-             const ControllerSettings& settings = {});
+  Controller(const robot::RobotModel& model, task::Task task, WeightingMatrix weighting,
+             const SolverFactory& make_solver, const ControllerSettings& settings = {});
 
   /// One sample: measured q [rad] and the sensor wrench F_S (what the environment exerts
   /// on the tool, sensor frame, at its origin [N; N m]). measure() then command().
@@ -174,8 +174,8 @@ class Controller {
     std::unique_ptr<qp::Solver> own_hard_solver, own_soft_solver;
     qp::Solver* hard_solver = nullptr;  // the shared solver_, or own_hard_solver
     qp::Solver* soft_solver = nullptr;  // null for a backend without inequalities
-    Eigen::MatrixXd A;    // m × n active rows
-    Eigen::VectorXd b;    // m
+    Eigen::MatrixXd A;                  // m × n active rows
+    Eigen::VectorXd b;                  // m
   };
   void build_slots(const JointLimits& limits, const VelocityQpSettings& hard, const VelocityQpSettings& soft,
                    std::unique_ptr<qp::Solver> first, const SolverFactory& make_solver);
@@ -206,7 +206,7 @@ class Controller {
   robot::RobotData robot_data_;
   WeightingMatrix weighting_;
   ControllerSettings settings_;
-  std::vector<QpSlot> slots_;  // index m
+  std::vector<QpSlot> slots_;           // index m
   std::unique_ptr<qp::Solver> solver_;  // every slot's QPs (it took setup_capacity)
   const char* solver_name_ = "";
   bool bounds_supported_ = true;

@@ -63,7 +63,8 @@ class Criterion {
   /// Adds its term, scaled by weight w > 0, to the final regularisation ½ q̇ᵀHq̇ + gᵀq̇
   /// (H n×n, g n). Returns false (H and g untouched) on a non-finite result. No allocation,
   /// no throw.
-  virtual bool add_cost(const CriterionInput& input, double weight, Eigen::MatrixXd& H, Eigen::VectorXd& g) noexcept = 0;
+  virtual bool add_cost(const CriterionInput& input, double weight, Eigen::MatrixXd& H,
+                        Eigen::VectorXd& g) noexcept = 0;
 };
 
 /// A criterion of the form q̇_c = −k ∇φ(q) (all built-ins but kinetic_energy).

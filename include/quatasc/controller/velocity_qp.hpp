@@ -100,8 +100,8 @@ class VelocityQp {
   /// not finite or has the wrong size; if `problem` itself has the wrong size it is left
   /// untouched. No allocation, no throw.
   bool fill(const Eigen::Ref<const Eigen::MatrixXd>& A, const Eigen::Ref<const Eigen::VectorXd>& ydot_d,
-            const Eigen::Ref<const Eigen::MatrixXd>& M, bool M_is_diagonal,
-            const Eigen::Ref<const Eigen::VectorXd>& q, qp::Problem& problem) const noexcept;
+            const Eigen::Ref<const Eigen::MatrixXd>& M, bool M_is_diagonal, const Eigen::Ref<const Eigen::VectorXd>& q,
+            qp::Problem& problem) const noexcept;
 
   /// Adds soft task rows to a problem written by fill(): for each of the first `count`
   /// rows, ½ w_r (A_r q̇ − ẏd_r)² joins the cost, i.e. H += w_r A_rᵀ A_r and

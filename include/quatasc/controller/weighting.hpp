@@ -44,7 +44,9 @@ class WeightingMatrix {
   const Eigen::MatrixXd& update(const Eigen::VectorXd& q, const robot::RobotData& kinematics);
   const Eigen::MatrixXd& matrix() const { return M_; }
   /// True for the constant diagonal weightings (a QP backend may exploit it).
-  bool is_diagonal() const { return weighting_ != Weighting::kInertia && (weighting_ != Weighting::kCustom || constant_); }
+  bool is_diagonal() const {
+    return weighting_ != Weighting::kInertia && (weighting_ != Weighting::kCustom || constant_);
+  }
   Weighting weighting() const { return weighting_; }
   /// The registry name it was made under (weighting_registry.hpp), else to_string(weighting()).
   const std::string& name() const { return name_; }

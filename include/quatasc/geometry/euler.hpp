@@ -60,8 +60,8 @@ Eigen::Matrix3d euler_rate_matrix_local(EulerSequence sequence, const Eigen::Vec
 Eigen::Matrix3d euler_rate_matrix_fixed(EulerSequence sequence, const Eigen::Vector3d& angles);
 /// E_local⁻¹ in closed form, written into `inverse`; returns false (and leaves `inverse`
 /// untouched) where the distance to the singularity is below `tolerance`.
-bool euler_rate_matrix_local_inverse(EulerSequence sequence, const Eigen::Vector3d& angles,
-                                     Eigen::Matrix3d& inverse, double tolerance = 1e-9);
+bool euler_rate_matrix_local_inverse(EulerSequence sequence, const Eigen::Vector3d& angles, Eigen::Matrix3d& inverse,
+                                     double tolerance = 1e-9);
 /// |det E| — |sin θ| for proper sequences, |cos θ| for Tait–Bryan ones (θ the middle
 /// angle): 1 far from the singularity, 0 at it.
 double euler_singularity_distance(EulerSequence sequence, const Eigen::Vector3d& angles);

@@ -74,9 +74,7 @@ class EgmClient {
   /// Holds sent.
   std::uint64_t holds() const { return holds_; }
   /// Time since the last accepted message (since construction before the first) [s].
-  double since_last_message() const {
-    return std::chrono::duration<double>(Clock::now() - t_received_).count();
-  }
+  double since_last_message() const { return std::chrono::duration<double>(Clock::now() - t_received_).count(); }
 
   /// True once a message has been accepted.
   bool has_message() const { return has_message_; }

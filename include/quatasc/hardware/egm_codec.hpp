@@ -84,7 +84,7 @@ struct EgmRobotWire {
 /// One EgmSensor message in wire units (what the PC answers).
 struct EgmSensorWire {
   std::uint32_t seqno = 0;
-  std::uint32_t tm_ms = 0;                                   ///< [ms]
+  std::uint32_t tm_ms = 0;  ///< [ms]
   EgmMessageType mtype = EgmMessageType::kCorrection;
   Eigen::VectorXd planned_deg;    ///< planned.joints [deg]
   Eigen::VectorXd speed_ref_dps;  ///< speedRef.joints [deg/s]
@@ -92,12 +92,12 @@ struct EgmSensorWire {
 
 /// Why a datagram was not accepted.
 enum class DecodeStatus {
-  kOk = 0,               ///< accepted; the decoded struct holds it
-  kTooLarge,             ///< larger than kMaxDatagramSize
-  kNotProtobuf,          ///< not a well-formed protobuf message of the expected type
-  kMissingRequired,      ///< a required field (or header.seqno) is missing
-  kWrongJointCount,      ///< joints present, but not the configured number
-  kNonFinite,            ///< a joint value is NaN or infinite
+  kOk = 0,           ///< accepted; the decoded struct holds it
+  kTooLarge,         ///< larger than kMaxDatagramSize
+  kNotProtobuf,      ///< not a well-formed protobuf message of the expected type
+  kMissingRequired,  ///< a required field (or header.seqno) is missing
+  kWrongJointCount,  ///< joints present, but not the configured number
+  kNonFinite,        ///< a joint value is NaN or infinite
 };
 
 const char* to_string(DecodeStatus s);

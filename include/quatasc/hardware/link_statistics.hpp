@@ -30,15 +30,15 @@ class LatencyHistogram {
 
 /// What a client has seen on its link since configuration.
 struct LinkStatistics {
-  std::uint64_t received = 0;       ///< datagrams accepted (right peer, well-formed, in order)
-  std::uint64_t lost = 0;           ///< sequence numbers skipped between accepted datagrams
-  std::uint64_t late = 0;           ///< accepted datagrams that came more than 1.5 periods after the previous one
-  std::uint64_t out_of_order = 0;   ///< dropped: sequence number not after the last accepted (duplicates too)
-  std::uint64_t rejected_peer = 0;  ///< dropped: not from the configured peer address and port
+  std::uint64_t received = 0;            ///< datagrams accepted (right peer, well-formed, in order)
+  std::uint64_t lost = 0;                ///< sequence numbers skipped between accepted datagrams
+  std::uint64_t late = 0;                ///< accepted datagrams that came more than 1.5 periods after the previous one
+  std::uint64_t out_of_order = 0;        ///< dropped: sequence number not after the last accepted (duplicates too)
+  std::uint64_t rejected_peer = 0;       ///< dropped: not from the configured peer address and port
   std::uint64_t rejected_malformed = 0;  ///< dropped: wrong size, not parseable, wrong joint count, non-finite
-  std::uint64_t sent = 0;           ///< datagrams sent (answers, requests)
-  std::uint64_t send_failures = 0;  ///< sends the system did not take
-  std::uint64_t deadline_misses = 0;  ///< answers sent more than one period after their message arrived
+  std::uint64_t sent = 0;                ///< datagrams sent (answers, requests)
+  std::uint64_t send_failures = 0;       ///< sends the system did not take
+  std::uint64_t deadline_misses = 0;     ///< answers sent more than one period after their message arrived
 };
 
 }  // namespace quatasc::hardware

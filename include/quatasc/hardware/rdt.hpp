@@ -27,17 +27,17 @@ inline constexpr std::size_t kRdtRecordSize = 36;
 
 /// RDT request commands.
 enum class RdtCommand : std::uint16_t {
-  kStop = 0x0000,       ///< stop streaming
-  kRealTime = 0x0002,   ///< start real-time streaming
-  kBuffered = 0x0003,   ///< start buffered streaming
-  kBias = 0x0042,       ///< set the software bias (tare) to the current reading
+  kStop = 0x0000,      ///< stop streaming
+  kRealTime = 0x0002,  ///< start real-time streaming
+  kBuffered = 0x0003,  ///< start buffered streaming
+  kBias = 0x0042,      ///< set the software bias (tare) to the current reading
 };
 
 /// One RDT record, counts as sent.
 struct RdtRecord {
   std::uint32_t rdt_sequence = 0;
   std::uint32_t ft_sequence = 0;
-  std::uint32_t status = 0;  ///< 0: healthy; bits set: the sensor's error flags
+  std::uint32_t status = 0;              ///< 0: healthy; bits set: the sensor's error flags
   std::array<std::int32_t, 6> counts{};  ///< Fx Fy Fz Tx Ty Tz [counts]
 };
 

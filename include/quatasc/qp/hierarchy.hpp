@@ -43,14 +43,14 @@ struct HierarchyDimensions {
 
 /// The data of a hierarchy. Sized once by resize() (allocates); filled in place.
 struct Hierarchy {
-  Eigen::MatrixXd H;           ///< n×n final regularisation, symmetric (≻ 0 for active_set)
-  Eigen::VectorXd g;           ///< n
-  Eigen::MatrixXd A;           ///< m×n rows of every level
-  Eigen::VectorXd row_lower;   ///< m, lo_i (−inf where unbounded below)
-  Eigen::VectorXd row_upper;   ///< m, hi_i (+inf where unbounded above; lo = hi: equality)
-  Eigen::VectorXd x_lower;     ///< n hard variable bounds l (−inf where free)
-  Eigen::VectorXd x_upper;     ///< n hard variable bounds u (+inf where free)
-  std::vector<int> row_level;  ///< m, see HierarchyDimensions
+  Eigen::MatrixXd H;                 ///< n×n final regularisation, symmetric (≻ 0 for active_set)
+  Eigen::VectorXd g;                 ///< n
+  Eigen::MatrixXd A;                 ///< m×n rows of every level
+  Eigen::VectorXd row_lower;         ///< m, lo_i (−inf where unbounded below)
+  Eigen::VectorXd row_upper;         ///< m, hi_i (+inf where unbounded above; lo = hi: equality)
+  Eigen::VectorXd x_lower;           ///< n hard variable bounds l (−inf where free)
+  Eigen::VectorXd x_upper;           ///< n hard variable bounds u (+inf where free)
+  std::vector<int> row_level;        ///< m, see HierarchyDimensions
   bool hessian_is_diagonal = false;  ///< hint: H is diagonal
 
   Hierarchy() = default;
@@ -68,9 +68,7 @@ struct Hierarchy {
 
 /// How far v lies outside [lo, hi]: v − hi above, lo − v below (as a positive number), 0
 /// inside. It is the optimal slack s of the row for this value of aᵀx.
-inline double bound_violation(double v, double lo, double hi) {
-  return v > hi ? v - hi : (v < lo ? lo - v : 0.0);
-}
+inline double bound_violation(double v, double lo, double hi) { return v > hi ? v - hi : (v < lo ? lo - v : 0.0); }
 
 /// Σ over the rows of `level` of bound_violation(a_iᵀx)², level ≥ 0 (level 0: the hard
 /// rows' violation, 0 at a feasible x). Allocation-free.
@@ -87,9 +85,9 @@ struct HierarchySolution {
   /// The level whose QP ended the cascade with a status other than kSolved (K + 1 = the
   /// final regularisation), or −1.
   int failed_level = -1;
-  int qp_solves = 0;   ///< backend solves of this call (levels × proximal passes + 1, + retries)
+  int qp_solves = 0;           ///< backend solves of this call (levels × proximal passes + 1, + retries)
   int relaxation_retries = 0;  ///< levels solved again with wider relaxations (see the solver)
-  double objective = 0.0;  ///< ½xᵀHx + gᵀx (0 unless solved)
+  double objective = 0.0;      ///< ½xᵀHx + gᵀx (0 unless solved)
   /// The null-space path of the solver answered (HierarchySettings::null_space_path): no QP
   /// was solved (qp_solves = 0).
   bool null_space_path = false;

@@ -38,15 +38,15 @@ inline constexpr double kInf = std::numeric_limits<double>::infinity();
 
 /// The problem data. Sized once by resize() (allocates); filled in place every sample.
 struct Problem {
-  Eigen::MatrixXd H;      ///< n×n, symmetric positive definite for the dual active-set method
-  Eigen::VectorXd g;      ///< n
-  Eigen::MatrixXd A_eq;   ///< n_eq×n
-  Eigen::VectorXd b_eq;   ///< n_eq
-  Eigen::MatrixXd C;      ///< n_ineq×n
-  Eigen::VectorXd l_c;    ///< n_ineq (−inf where unbounded below)
-  Eigen::VectorXd u_c;    ///< n_ineq (+inf where unbounded above)
-  Eigen::VectorXd l;      ///< n (−inf where free)
-  Eigen::VectorXd u;      ///< n (+inf where free)
+  Eigen::MatrixXd H;     ///< n×n, symmetric positive definite for the dual active-set method
+  Eigen::VectorXd g;     ///< n
+  Eigen::MatrixXd A_eq;  ///< n_eq×n
+  Eigen::VectorXd b_eq;  ///< n_eq
+  Eigen::MatrixXd C;     ///< n_ineq×n
+  Eigen::VectorXd l_c;   ///< n_ineq (−inf where unbounded below)
+  Eigen::VectorXd u_c;   ///< n_ineq (+inf where unbounded above)
+  Eigen::VectorXd l;     ///< n (−inf where free)
+  Eigen::VectorXd u;     ///< n (+inf where free)
   /// Hint set by the caller: H is diagonal (the controller's weighting usually is).
   bool hessian_is_diagonal = false;
   /// Set by the caller: false lets a backend skip SolveInfo::objective, primal_residual and
@@ -93,8 +93,8 @@ enum class Active : std::int8_t { kLower = -1, kInactive = 0, kUpper = 1, kEqual
 /// Solution as `Solution::info`, see qp/solver.hpp for why it is not returned separately.
 struct SolveInfo {
   Status status = Status::kNumericalError;  ///< also solve()'s return value
-  int iterations = 0;            ///< backend-defined (each backend's file comment says what it counts)
-  double objective = 0.0;        ///< ½xᵀHx + gᵀx at x (NaN: not computed, Problem::residuals_wanted)
+  int iterations = 0;                       ///< backend-defined (each backend's file comment says what it counts)
+  double objective = 0.0;                   ///< ½xᵀHx + gᵀx at x (NaN: not computed, Problem::residuals_wanted)
   double primal_residual = 0.0;  ///< max violation of equalities, inequalities and bounds (NaN: not computed)
   double dual_residual = 0.0;    ///< ‖H x + g + A_eqᵀ y + Cᵀ z_c + z_b‖_∞ (NaN: not computed)
 };
@@ -102,23 +102,23 @@ struct SolveInfo {
 /// Everything a solve returns: the primal-dual point and active sets, plus its SolveInfo.
 /// Sized by resize(); a solve writes into it in place.
 struct Solution {
-  Eigen::VectorXd x;         ///< n
-  Eigen::VectorXd y_eq;      ///< n_eq multipliers of A_eq x = b_eq
-  Eigen::VectorXd z_c;       ///< n_ineq multipliers of the C rows (sign: see file comment)
-  Eigen::VectorXd z_b;       ///< n multipliers of the bounds
+  Eigen::VectorXd x;                                  ///< n
+  Eigen::VectorXd y_eq;                               ///< n_eq multipliers of A_eq x = b_eq
+  Eigen::VectorXd z_c;                                ///< n_ineq multipliers of the C rows (sign: see file comment)
+  Eigen::VectorXd z_b;                                ///< n multipliers of the bounds
   Eigen::Matrix<Active, Eigen::Dynamic, 1> active_c;  ///< n_ineq
   Eigen::Matrix<Active, Eigen::Dynamic, 1> active_b;  ///< n
-  SolveInfo info;            ///< status, iterations, objective and residuals of the solve
+  SolveInfo info;                                     ///< status, iterations, objective and residuals of the solve
 
   void resize(const Dimensions& d);
 };
 
 /// KKT residuals of (x, y_eq, z_c, z_b) for a problem, used by tests and `quatasc-qp bench`.
 struct KktResiduals {
-  double stationarity = 0.0;      ///< ‖H x + g + A_eqᵀ y + Cᵀ z_c + z_b‖_∞
-  double primal = 0.0;            ///< max constraint violation
-  double complementarity = 0.0;   ///< max |z_i|·distance of row i to the bound its sign selects
-  double multiplier_sign = 0.0;   ///< max wrong-sign part of a multiplier on a one-sided-inactive side
+  double stationarity = 0.0;     ///< ‖H x + g + A_eqᵀ y + Cᵀ z_c + z_b‖_∞
+  double primal = 0.0;           ///< max constraint violation
+  double complementarity = 0.0;  ///< max |z_i|·distance of row i to the bound its sign selects
+  double multiplier_sign = 0.0;  ///< max wrong-sign part of a multiplier on a one-sided-inactive side
 };
 KktResiduals kkt_residuals(const Problem& problem, const Solution& solution);
 

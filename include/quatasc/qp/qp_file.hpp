@@ -47,14 +47,14 @@ namespace quatasc::qp {
 
 /// The content of one `.qp` file, dense.
 struct QpFile {
-  std::string name;          ///< the `name` section
-  Eigen::MatrixXd P;         ///< n×n, symmetric (the file's upper triangle mirrored)
-  Eigen::VectorXd q;         ///< n
-  double r = 0.0;            ///< constant term of the objective
-  Eigen::MatrixXd A;         ///< m×n
-  Eigen::VectorXd l;         ///< m, −inf where unbounded below
-  Eigen::VectorXd u;         ///< m, +inf where unbounded above
-  double objective = 0.0;    ///< reference optimum, r included; +inf: the reference answer is "infeasible"
+  std::string name;        ///< the `name` section
+  Eigen::MatrixXd P;       ///< n×n, symmetric (the file's upper triangle mirrored)
+  Eigen::VectorXd q;       ///< n
+  double r = 0.0;          ///< constant term of the objective
+  Eigen::MatrixXd A;       ///< m×n
+  Eigen::VectorXd l;       ///< m, −inf where unbounded below
+  Eigen::VectorXd u;       ///< m, +inf where unbounded above
+  double objective = 0.0;  ///< reference optimum, r included; +inf: the reference answer is "infeasible"
   int n() const { return static_cast<int>(q.size()); }
   /// True for `objective inf`: the problem has no feasible point, so a backend's correct
   /// answer is Status::kInfeasible.

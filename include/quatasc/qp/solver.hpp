@@ -24,8 +24,8 @@ namespace quatasc::qp {
 
 /// What a backend can do.
 struct Capabilities {
-  bool inequalities = false;  ///< honours C rows and bounds
-  bool warm_start = false;    ///< uses the warm_start argument of solve()
+  bool inequalities = false;    ///< honours C rows and bounds
+  bool warm_start = false;      ///< uses the warm_start argument of solve()
   bool real_time_safe = false;  ///< solve() neither allocates nor blocks
 };
 
@@ -57,8 +57,7 @@ class Solver {
   /// allocates nor throws here; no backend throws. On any status other than kSolved,
   /// solution.x is finite (zero unless the backend documents otherwise). Misuse returns
   /// kInvalidInput (see the file comment) and sets solution.info.status to it.
-  virtual Status solve(const Problem& problem, const Solution* warm_start,
-                       Solution& solution) noexcept = 0;
+  virtual Status solve(const Problem& problem, const Solution* warm_start, Solution& solution) noexcept = 0;
 };
 
 }  // namespace quatasc::qp

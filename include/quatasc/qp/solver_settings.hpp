@@ -35,9 +35,9 @@ struct SettingSpec {
   std::string description;  ///< one line for help texts
   SettingType type = SettingType::kReal;
   double default_value = 0.0;
-  double min = -kInf;             ///< smallest valid value (see min_exclusive)
-  double max = kInf;              ///< largest valid value (inclusive); values are always finite
-  bool min_exclusive = false;     ///< the valid range is (min, max] instead of [min, max]
+  double min = -kInf;          ///< smallest valid value (see min_exclusive)
+  double max = kInf;           ///< largest valid value (inclusive); values are always finite
+  bool min_exclusive = false;  ///< the valid range is (min, max] instead of [min, max]
 
   /// "a real in (0, inf)", "an integer in [0, 1e+09]", "true or false" (bounds as format_setting writes them).
   std::string range_text() const;

@@ -34,9 +34,9 @@ enum class JointType {
 
 /// Mass properties of the rigid body that a joint moves (all fixed children merged).
 struct Inertial {
-  double mass = 0.0;                                        ///< [kg]
-  Eigen::Vector3d com = Eigen::Vector3d::Zero();            ///< centre of mass in the body frame [m]
-  Eigen::Matrix3d inertia = Eigen::Matrix3d::Zero();        ///< about the com, body axes [kg m²]
+  double mass = 0.0;                                  ///< [kg]
+  Eigen::Vector3d com = Eigen::Vector3d::Zero();      ///< centre of mass in the body frame [m]
+  Eigen::Matrix3d inertia = Eigen::Matrix3d::Zero();  ///< about the com, body axes [kg m²]
 };
 
 /// One moving joint of the chain. Fixed joints of the URDF are folded into `X_parent_joint`.
@@ -76,9 +76,9 @@ class CallCounter {
 
 /// A serial chain of moving joints from a base link to a tip link. Constant after loading.
 struct RobotModel {
-  std::string name;       ///< robot name from the URDF
-  std::string base_link;  ///< frame B of all base-frame quantities
-  std::string tip_link;   ///< frame T of forward_kinematics() and jacobian()
+  std::string name;         ///< robot name from the URDF
+  std::string base_link;    ///< frame B of all base-frame quantities
+  std::string tip_link;     ///< frame T of forward_kinematics() and jacobian()
   std::string source_file;  ///< where it was loaded from (for messages)
   std::vector<Joint> joints;
   /// Pose of the tip link in the last joint's frame (fixed joints folded in).
@@ -109,8 +109,8 @@ struct RobotData {
   /// 6×n geometric Jacobian [linear; angular], expressed in the base frame, at the reference
   /// point of the last jacobian*_into call: V = J q̇ with V = (v of that point; ω) [m/s; rad/s].
   Matrix6Xd J;
-  Eigen::MatrixXd M;                            ///< n×n joint-space inertia [kg m², kg m, kg]
-  Matrix6Xd scratch_6n;                         ///< internal (joint motion axes of the CRBA)
+  Eigen::MatrixXd M;     ///< n×n joint-space inertia [kg m², kg m, kg]
+  Matrix6Xd scratch_6n;  ///< internal (joint motion axes of the CRBA)
 };
 
 /// Forward kinematics into data.X_base_joint and data.X_base_tip. No allocation.

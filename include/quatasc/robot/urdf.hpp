@@ -54,8 +54,7 @@ struct UrdfOptions {
 RobotModel load_urdf(const std::string& file, const std::string& base_link, const std::string& tip_link,
                      const UrdfOptions& options = {});
 /// The same from a URDF held in a string (`name_for_messages` stands for the file name).
-RobotModel load_urdf_string(const std::string& xml, const std::string& base_link,
-                            const std::string& tip_link, const std::string& name_for_messages = "<string>",
-                            const UrdfOptions& options = {});
+RobotModel load_urdf_string(const std::string& xml, const std::string& base_link, const std::string& tip_link,
+                            const std::string& name_for_messages = "<string>", const UrdfOptions& options = {});
 
 }  // namespace quatasc::robot

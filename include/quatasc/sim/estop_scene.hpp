@@ -51,26 +51,26 @@ enum class ContactPair {
 /// One contact point of the last physics step.
 struct ContactPoint {
   ContactPair pair = ContactPair::kToolCase;
-  bool on_button = false;                           ///< the moving side's point lies on the button
-  Eigen::Vector3d p_W = Eigen::Vector3d::Zero();    ///< point on the moving body [m]
-  Eigen::Vector3d n_W = Eigen::Vector3d::UnitZ();   ///< unit normal, direction of the normal force on the moving body
-  double normal_force = 0.0;                        ///< ≥ 0 [N]
+  bool on_button = false;                          ///< the moving side's point lies on the button
+  Eigen::Vector3d p_W = Eigen::Vector3d::Zero();   ///< point on the moving body [m]
+  Eigen::Vector3d n_W = Eigen::Vector3d::UnitZ();  ///< unit normal, direction of the normal force on the moving body
+  double normal_force = 0.0;                       ///< ≥ 0 [N]
   Eigen::Vector3d friction_W = Eigen::Vector3d::Zero();  ///< friction force on the moving body [N]
-  double distance = 0.0;                            ///< signed separation (< 0: penetration) [m]
+  double distance = 0.0;                                 ///< signed separation (< 0: penetration) [m]
 };
 
 /// The truth about the scene, for tests and logs (never for the controller).
 struct GroundTruth {
   static constexpr int kMaxContacts = 64;
 
-  double time = 0.0;                                           ///< [s]
-  Eigen::Isometry3d X_W_C = Eigen::Isometry3d::Identity();     ///< true case
-  Eigen::Isometry3d X_W_H = Eigen::Isometry3d::Identity();     ///< true hole frame (f1)
-  Eigen::Isometry3d X_W_F = Eigen::Isometry3d::Identity();     ///< flange
-  Eigen::Isometry3d X_W_G = Eigen::Isometry3d::Identity();     ///< gripper base (o2)
-  Eigen::Isometry3d X_W_T = Eigen::Isometry3d::Identity();     ///< button tip (f2)
-  Eigen::Isometry3d X_H_T = Eigen::Isometry3d::Identity();     ///< button tip in the true hole frame
-  Eigen::Isometry3d X_G_T = Eigen::Isometry3d::Identity();     ///< true grasp (while grasped)
+  double time = 0.0;                                        ///< [s]
+  Eigen::Isometry3d X_W_C = Eigen::Isometry3d::Identity();  ///< true case
+  Eigen::Isometry3d X_W_H = Eigen::Isometry3d::Identity();  ///< true hole frame (f1)
+  Eigen::Isometry3d X_W_F = Eigen::Isometry3d::Identity();  ///< flange
+  Eigen::Isometry3d X_W_G = Eigen::Isometry3d::Identity();  ///< gripper base (o2)
+  Eigen::Isometry3d X_W_T = Eigen::Isometry3d::Identity();  ///< button tip (f2)
+  Eigen::Isometry3d X_H_T = Eigen::Isometry3d::Identity();  ///< button tip in the true hole frame
+  Eigen::Isometry3d X_G_T = Eigen::Isometry3d::Identity();  ///< true grasp (while grasped)
   /// Depth of the button tip below the case's top face, along the hole axis: −z of T in H
   /// [m]; 0 at the rim, button.body_length when the head rests on the case.
   double insertion_depth = 0.0;
@@ -98,11 +98,11 @@ struct GroundTruth {
 
 /// Result of one control period in robot mode (references into the scene's workspace).
 struct StepResult {
-  const task::WrenchReading* sensor = nullptr;   ///< the period's sensor reading
-  const Eigen::VectorXd* q = nullptr;      ///< measured joint positions at the end [rad]
-  const Eigen::VectorXd* qdot = nullptr;   ///< measured joint velocities at the end [rad/s]
+  const task::WrenchReading* sensor = nullptr;  ///< the period's sensor reading
+  const Eigen::VectorXd* q = nullptr;           ///< measured joint positions at the end [rad]
+  const Eigen::VectorXd* qdot = nullptr;        ///< measured joint velocities at the end [rad/s]
   CommandStatus command_status = CommandStatus::kAccepted;
-  bool physics_ok = true;                  ///< false if Bullet produced a non-finite state
+  bool physics_ok = true;  ///< false if Bullet produced a non-finite state
 };
 
 /// The physics engine behind the scene, e.g. "Bullet 3.24, double precision,

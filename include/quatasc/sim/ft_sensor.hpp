@@ -45,8 +45,8 @@ class ForceTorqueSensor {
  public:
   /// `control_period` h [s]; `payload`: gravity model of what hangs on the sensor (mass
   /// and com in S; its inertia is unused).
-  ForceTorqueSensor(const SensorConfig& config, double control_period, double gravity,
-                    const MassProperties& payload, std::uint64_t noise_seed);
+  ForceTorqueSensor(const SensorConfig& config, double control_period, double gravity, const MassProperties& payload,
+                    std::uint64_t noise_seed);
 
   /// Start a control period (clears the accumulator).
   void begin_period();

@@ -62,28 +62,28 @@ bool parse_penetration_recovery(const std::string& name, PenetrationRecovery& re
 struct CaseConfig {
   Eigen::Isometry3d X_W_C_nominal = Eigen::Isometry3d::Identity();  ///< nominal pose of C in W
   Eigen::Vector3d outer_size = Eigen::Vector3d(0.12, 0.12, 0.06);   ///< box outer size x, y, z [m]
-  double top_thickness = 0.004;         ///< thickness of the top plate (length of the hole) [m]
-  double wall_thickness = 0.004;        ///< side walls and bottom of the hollow box [m]
+  double top_thickness = 0.004;                           ///< thickness of the top plate (length of the hole) [m]
+  double wall_thickness = 0.004;                          ///< side walls and bottom of the hollow box [m]
   Eigen::Vector2d hole_center = Eigen::Vector2d::Zero();  ///< hole centre (x, y) in C [m]
-  double hole_diameter = 0.0223;        ///< [m]
-  HoleModel hole_model = HoleModel::kWedges;  ///< how the plate around the hole collides
-  int hole_wedges = 64;                 ///< number of convex wedges around the hole (wedges model)
+  double hole_diameter = 0.0223;                          ///< [m]
+  HoleModel hole_model = HoleModel::kWedges;              ///< how the plate around the hole collides
+  int hole_wedges = 64;                                   ///< number of convex wedges around the hole (wedges model)
   /// Radial width of the ring beyond the hole radius that the wedges (or the analytic
   /// plate shape) fill: the square of half-size R + this around the hole [m].
   double wedge_ring_width = 0.008;
-  double margin = 1e-4;                 ///< Bullet collision margin (compensated in the geometry) [m]
-  double friction = 0.3;                ///< Coulomb coefficient of the case (combined by product) [-]
+  double margin = 1e-4;   ///< Bullet collision margin (compensated in the geometry) [m]
+  double friction = 0.3;  ///< Coulomb coefficient of the case (combined by product) [-]
 };
 
 /// The red button: a cylindrical body (inserted into the hole) under a wider head.
 struct ButtonConfig {
-  double body_diameter = 0.022;   ///< [m]
-  double body_length = 0.020;     ///< tip face to the underside of the head [m]
-  double head_diameter = 0.030;   ///< must exceed the hole diameter: the head rests on the case [m]
-  double head_length = 0.012;     ///< [m]
-  double mass = 0.030;            ///< whole button (uniform density) [kg]
-  double margin = 1e-4;           ///< Bullet collision margin (inside the nominal surface) [m]
-  double friction = 1.0;          ///< combined by product with the case's / gripper's [-]
+  double body_diameter = 0.022;  ///< [m]
+  double body_length = 0.020;    ///< tip face to the underside of the head [m]
+  double head_diameter = 0.030;  ///< must exceed the hole diameter: the head rests on the case [m]
+  double head_length = 0.012;    ///< [m]
+  double mass = 0.030;           ///< whole button (uniform density) [kg]
+  double margin = 1e-4;          ///< Bullet collision margin (inside the nominal surface) [m]
+  double friction = 1.0;         ///< combined by product with the case's / gripper's [-]
 };
 
 /// One box of the gripper, in the gripper-base frame G.
@@ -97,8 +97,8 @@ struct GripperPart {
 /// The gripper (the tool side of the sensor included) and the grasp.
 struct GripperConfig {
   std::vector<GripperPart> parts;
-  double margin = 1e-4;      ///< Bullet collision margin [m]
-  double friction = 0.5;     ///< combined by product with the other body's coefficient [-]
+  double margin = 1e-4;   ///< Bullet collision margin [m]
+  double friction = 0.5;  ///< combined by product with the other body's coefficient [-]
   /// Nominal grasp: pose of the button tip frame T in the gripper base G.
   Eigen::Isometry3d X_G_T_nominal = Eigen::Isometry3d::Identity();
 };
@@ -106,12 +106,12 @@ struct GripperConfig {
 /// The wrist force/torque sensor: its compliance (the series stiffness of sensor, gripper
 /// and grasp) and its signal chain.
 struct SensorConfig {
-  Eigen::Isometry3d X_F_S = Eigen::Isometry3d::Identity();  ///< sensor frame in the flange
+  Eigen::Isometry3d X_F_S = Eigen::Isometry3d::Identity();             ///< sensor frame in the flange
   Eigen::Vector3d linear_stiffness = Eigen::Vector3d::Constant(1e4);   ///< along x_S, y_S, z_S [N/m]
   Eigen::Vector3d angular_stiffness = Eigen::Vector3d::Constant(200);  ///< about x_S, y_S, z_S [N m/rad]
-  double damping_ratio = 0.7;            ///< per axis, from the diagonal of the tool's inertia at S [-]
-  double lowpass_time_constant = 0.0;    ///< first-order low-pass at the control rate; 0 = off [s]
-  Vector6d bias = Vector6d::Zero();      ///< offset left after taring (force; torque) [N, N m]
+  double damping_ratio = 0.7;                ///< per axis, from the diagonal of the tool's inertia at S [-]
+  double lowpass_time_constant = 0.0;        ///< first-order low-pass at the control rate; 0 = off [s]
+  Vector6d bias = Vector6d::Zero();          ///< offset left after taring (force; torque) [N, N m]
   Vector6d noise_stddev = Vector6d::Zero();  ///< white Gaussian noise per control sample [N, N m]
   /// Subtract the gravity wrench of the (nominal) payload at the current orientation, as
   /// a robot controller's load compensation does; otherwise only the tare is subtracted.
@@ -120,20 +120,20 @@ struct SensorConfig {
 
 /// The kinematic robot's servo: velocity limits come from the robot model.
 struct ServoConfig {
-  double time_constant = 0.01;              ///< first-order lag of the joint velocity [s]
+  double time_constant = 0.01;  ///< first-order lag of the joint velocity [s]
   /// Per joint [rad/s²]; one value applies to every joint.
   Eigen::VectorXd acceleration_limits = Eigen::VectorXd::Constant(1, 20.0);
 };
 
 /// Time stepping and Bullet's solver.
 struct SimulationConfig {
-  double gravity = 9.81;              ///< magnitude, along −z_W [m/s²]
-  double control_period = 0.004;      ///< h [s]
-  int substeps = 8;                   ///< physics steps per control period (dt = h / substeps)
-  int solver_iterations = 50;         ///< sequential-impulse iterations per step
-  double contact_erp = 0.2;           ///< contact error reduction parameter [-]
+  double gravity = 9.81;          ///< magnitude, along −z_W [m/s²]
+  double control_period = 0.004;  ///< h [s]
+  int substeps = 8;               ///< physics steps per control period (dt = h / substeps)
+  int solver_iterations = 50;     ///< sequential-impulse iterations per step
+  double contact_erp = 0.2;       ///< contact error reduction parameter [-]
   PenetrationRecovery penetration_recovery = PenetrationRecovery::kBaumgarte;  ///< how penetration is removed
-  double settle_time = 0.3;           ///< free-hanging settling before the tare [s]
+  double settle_time = 0.3;  ///< free-hanging settling before the tare [s]
   /// Pairs closer than this (beyond their margins) get contact points: Bullet's default
   /// (2 % of a shape's size, ~2 mm here) makes every wedge of the ring a pair [m].
   double contact_breaking_threshold = 5e-4;
@@ -145,20 +145,20 @@ struct SimulationConfig {
 /// Half-ranges of the uniform perturbations of the true case pose and grasp.
 struct UncertaintyConfig {
   std::uint64_t seed = 1;
-  Eigen::Vector2d case_xy = Eigen::Vector2d(0.002, 0.002);   ///< ± x, y in C [m]
-  double case_yaw = 0.0349;                                  ///< ± about z_C [rad]
-  Eigen::Vector2d grasp_xy = Eigen::Vector2d(0.0005, 0.0005);  ///< ± x, y in G [m]
-  double grasp_yaw = 0.0175;                                 ///< ± about z_G [rad]
-  double case_tilt = 0.0;                                    ///< ± roll and pitch of C [rad]
+  Eigen::Vector2d case_xy = Eigen::Vector2d(0.002, 0.002);       ///< ± x, y in C [m]
+  double case_yaw = 0.0349;                                      ///< ± about z_C [rad]
+  Eigen::Vector2d grasp_xy = Eigen::Vector2d(0.0005, 0.0005);    ///< ± x, y in G [m]
+  double grasp_yaw = 0.0175;                                     ///< ± about z_G [rad]
+  double case_tilt = 0.0;                                        ///< ± roll and pitch of C [rad]
   Eigen::Vector3d sensor_bias_force = Eigen::Vector3d::Zero();   ///< ± per axis of S [N]
   Eigen::Vector3d sensor_bias_torque = Eigen::Vector3d::Zero();  ///< ± per axis of S [N m]
 };
 
 /// Everything the scene needs; load_scene() fills it from a file, a program may edit it.
 struct SceneConfig {
-  std::string source_file;  ///< for messages ("<programmatic>" when built in code)
+  std::string source_file;                                  ///< for messages ("<programmatic>" when built in code)
   Eigen::Isometry3d X_W_B = Eigen::Isometry3d::Identity();  ///< robot base in the world
-  CaseConfig casing;        ///< the yellow case (`case` is a C++ keyword)
+  CaseConfig casing;                                        ///< the yellow case (`case` is a C++ keyword)
   ButtonConfig button;
   GripperConfig gripper;
   SensorConfig sensor;
@@ -172,16 +172,15 @@ Eigen::Isometry3d nominal_hole_pose(const SceneConfig& config);
 
 /// Mass properties of a rigid assembly, expressed in the gripper-base frame G.
 struct MassProperties {
-  double mass = 0.0;                                   ///< [kg]
-  Eigen::Vector3d com = Eigen::Vector3d::Zero();       ///< centre of mass in G [m]
-  Eigen::Matrix3d inertia = Eigen::Matrix3d::Zero();   ///< about the com, axes of G [kg m²]
+  double mass = 0.0;                                  ///< [kg]
+  Eigen::Vector3d com = Eigen::Vector3d::Zero();      ///< centre of mass in G [m]
+  Eigen::Matrix3d inertia = Eigen::Matrix3d::Zero();  ///< about the com, axes of G [kg m²]
 };
 
 /// Mass properties of the compliant tool: the gripper parts plus, if `with_button`, the
 /// button at grasp X_G_T (default: the nominal grasp).
 MassProperties tool_mass_properties(const SceneConfig& config, bool with_button);
-MassProperties tool_mass_properties(const SceneConfig& config, bool with_button,
-                                    const Eigen::Isometry3d& X_G_T);
+MassProperties tool_mass_properties(const SceneConfig& config, bool with_button, const Eigen::Isometry3d& X_G_T);
 /// Mass properties of the button alone, in its tip frame T.
 MassProperties button_mass_properties(const ButtonConfig& button);
 

@@ -46,8 +46,7 @@ class ServoModel {
   /// Limits from the robot model (position and velocity, as URDF gives them) and
   /// `acceleration_limits` (one entry per joint, or a single entry for all). Throws
   /// std::invalid_argument on sizes or non-positive values.
-  ServoModel(const robot::RobotModel& model, const Eigen::VectorXd& acceleration_limits,
-             double time_constant);
+  ServoModel(const robot::RobotModel& model, const Eigen::VectorXd& acceleration_limits, double time_constant);
   ServoModel(ServoLimits limits, double time_constant);
 
   /// Start at rest at q0. Throws std::invalid_argument if q0 has the wrong size, is not

@@ -104,8 +104,8 @@ struct TaskData {
   chain::ChainData chain;  ///< coordinates χf (warm start), frames, J_f
 
   // Commands -------------------------------------------------------------------------
-  std::vector<OutputCommand> commands;   ///< per output (use set_mode to change a mode)
-  std::vector<Eigen::Quaterniond> Q_ref; ///< per orientation group: full orientation reference
+  std::vector<OutputCommand> commands;    ///< per output (use set_mode to change a mode)
+  std::vector<Eigen::Quaterniond> Q_ref;  ///< per orientation group: full orientation reference
 
   // Results of the last update ----------------------------------------------------------
   TaskStatus status = TaskStatus::kOk;
@@ -116,21 +116,21 @@ struct TaskData {
   Eigen::VectorXd ydot_d;             ///< m: desired output rates (free outputs: the centre of their rate band, else 0)
   std::vector<Eigen::Vector3d> orientation_error;  ///< per group: θ_err v_err of eq. (8), local axes [rad]
   std::vector<Eigen::Quaterniond> Q_cur;           ///< per group: current element orientation
-  int num_active = 0;                 ///< hard rows: outputs not in kFree with weight 0
-  Eigen::VectorXi active_outputs;     ///< first num_active entries: their indices, ascending
-  int num_soft = 0;                   ///< soft rows: outputs not in kFree with weight > 0
-  Eigen::VectorXi soft_outputs;       ///< first num_soft entries: their indices, ascending
-  int num_limited = 0;                ///< free outputs with a finite rate_limit
-  Eigen::VectorXi limited_outputs;    ///< first num_limited entries: their indices, ascending
-  double jf_sigma_min = 0.0;          ///< smallest singular value of J_f
+  int num_active = 0;                              ///< hard rows: outputs not in kFree with weight 0
+  Eigen::VectorXi active_outputs;                  ///< first num_active entries: their indices, ascending
+  int num_soft = 0;                                ///< soft rows: outputs not in kFree with weight > 0
+  Eigen::VectorXi soft_outputs;                    ///< first num_soft entries: their indices, ascending
+  int num_limited = 0;                             ///< free outputs with a finite rate_limit
+  Eigen::VectorXi limited_outputs;                 ///< first num_limited entries: their indices, ascending
+  double jf_sigma_min = 0.0;                       ///< smallest singular value of J_f
 
   // Intermediate quantities (read-only for users) ---------------------------------------
   Eigen::Isometry3d X_W_flange = Eigen::Isometry3d::Identity();
   Eigen::Isometry3d X_W_o2_robot = Eigen::Isometry3d::Identity();  ///< o2 reached through the robot
-  Matrix6Xd J_r;       ///< 6 × n robot Jacobian, W, reference point o2
-  Matrix6Xd Jf_inv_Jr; ///< 6 × n: χ̇f = J_f⁻¹ J_r q̇
-  Matrix6d Jf_inv;     ///< J_f⁻¹ (damped near a singularity)
-  Vector6d F_W_o2;     ///< measured wrench on the tool, W, at o2 [N, N m]
+  Matrix6Xd J_r;                                                   ///< 6 × n robot Jacobian, W, reference point o2
+  Matrix6Xd Jf_inv_Jr;                                             ///< 6 × n: χ̇f = J_f⁻¹ J_r q̇
+  Matrix6d Jf_inv;                                                 ///< J_f⁻¹ (damped near a singularity)
+  Vector6d F_W_o2;                                                 ///< measured wrench on the tool, W, at o2 [N, N m]
   /// The same wrench as the assembly's guards read it: the force in f1's axes [N] and the
   /// torque about f2's origin in f2's axes [N m] (for the e-stop: the hole's and the
   /// button tip's frames).

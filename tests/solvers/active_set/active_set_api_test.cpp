@@ -131,9 +131,9 @@ TEST(ActiveSetApi, HessianNotPositiveDefiniteIsANumericalError) {
   qp::Problem p({2, 0, 0});
   p.H << 1.0, 0.0, 0.0, -1.0;  // diagonal, indefinite
   EXPECT_EQ(solve(p).info.status, Status::kNumericalError);
-  p.H << 1.0, 2.0, 2.0, 1.0;   // dense, indefinite
+  p.H << 1.0, 2.0, 2.0, 1.0;  // dense, indefinite
   EXPECT_EQ(solve(p).info.status, Status::kNumericalError);
-  p.H << 1.0, 1.0, 1.0, 1.0;   // singular
+  p.H << 1.0, 1.0, 1.0, 1.0;  // singular
   EXPECT_EQ(solve(p).info.status, Status::kNumericalError);
 }
 
@@ -184,10 +184,10 @@ TEST(ActiveSetApi, MoreEqualityRowsThanVariables) {
   for (const bool dense : {false, true}) {
     qp::Problem p({2, 4, 0});
     p.H << 2.0, dense ? 0.5 : 0.0, dense ? 0.5 : 0.0, 1.0;
-    p.A_eq << 1.0, 1.0,   //
-        1.0, -1.0,        //
-        2.0, 2.0,         // = 2 × row 0
-        3.0, -1.0;        // = row 0 + 2 × row 1
+    p.A_eq << 1.0, 1.0,  //
+        1.0, -1.0,       //
+        2.0, 2.0,        // = 2 × row 0
+        3.0, -1.0;       // = row 0 + 2 × row 1
     const Eigen::Vector2d x(0.75, 0.25);
     p.b_eq = p.A_eq * x;
     qp::Solution s = solve(p);

@@ -130,8 +130,10 @@ TEST(ActiveSetEstop, SolveDoesNotAllocate) {
     EstopRegime regime;
     bool slack;
   };
-  const Case cases[] = {{EstopRegime::kFree, false}, {EstopRegime::kTrajectory, false},
-                        {EstopRegime::kOneActive, false}, {EstopRegime::kTwoBinding, true},
+  const Case cases[] = {{EstopRegime::kFree, false},
+                        {EstopRegime::kTrajectory, false},
+                        {EstopRegime::kOneActive, false},
+                        {EstopRegime::kTwoBinding, true},
                         {EstopRegime::kTwoBinding, false}};
   std::size_t allocations = 0;
   int solves = 0;

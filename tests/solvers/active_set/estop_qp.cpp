@@ -11,7 +11,8 @@ const double kQ0[6] = {0.1, 0.35, -0.45, 0.3, 0.9, 0.2};
 // button axes tilted against the flange so that no task row is aligned with joint 6.
 const Eigen::Vector3d kTipInFlange(0.06, 0.03, 0.14);
 const Eigen::Matrix3d kRotFlangeButton =
-    (Eigen::AngleAxisd(0.5, Eigen::Vector3d::UnitX()) * Eigen::AngleAxisd(-0.3, Eigen::Vector3d::UnitY())).toRotationMatrix();
+    (Eigen::AngleAxisd(0.5, Eigen::Vector3d::UnitX()) * Eigen::AngleAxisd(-0.3, Eigen::Vector3d::UnitY()))
+        .toRotationMatrix();
 }  // namespace
 
 EstopQp::EstopQp(const robot::RobotModel& model, EstopRegime regime, bool slack, double rho)
@@ -43,9 +44,7 @@ void EstopQp::fill(int k, qp::Problem& p) {
     case EstopRegime::kTrajectory:
       v_lim[5] = 0.2;  // joint 6 saturates on part of the trajectory
       break;
-    case EstopRegime::kOneActive:
-      v_lim[5] = 0.01;
-      break;
+    case EstopRegime::kOneActive: v_lim[5] = 0.01; break;
     case EstopRegime::kTwoBinding:
       v_lim[3] = 0.01;
       v_lim[5] = 0.01;

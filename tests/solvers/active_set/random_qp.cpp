@@ -55,7 +55,9 @@ void fill_inequalities(Random& rng, QpKind kind, const Eigen::VectorXd& x, doubl
     const bool copy = i >= 2 && (kind == QpKind::kDuplicated || kind == QpKind::kDependent) && rng.uniform(0, 1) < 0.5;
     if (copy) {
       const int a = rng.integer(0, i - 1), b = rng.integer(0, i - 1);
-      p.C.row(i) = kind == QpKind::kDuplicated ? p.C.row(a) : Eigen::RowVectorXd(rng.normal() * p.C.row(a) + rng.normal() * p.C.row(b));
+      p.C.row(i) = kind == QpKind::kDuplicated
+                       ? p.C.row(a)
+                       : Eigen::RowVectorXd(rng.normal() * p.C.row(a) + rng.normal() * p.C.row(b));
     } else {
       p.C.row(i) = random_row(rng, n);
     }
@@ -145,8 +147,8 @@ GeneratedQp random_feasible_qp(Random& rng, QpKind kind) {
   fill_bounds(rng, kind, x, p_zero, p, z_b, roles);
   p.g = -(p.H * x + p.A_eq.transpose() * y + p.C.transpose() * z_c + z_b);
   out.x_star = x;
-  out.description = "n=" + std::to_string(n) + " n_eq=" + std::to_string(n_eq) + " n_ineq=" +
-                    std::to_string(n_ineq) + " roles " + roles;
+  out.description = "n=" + std::to_string(n) + " n_eq=" + std::to_string(n_eq) + " n_ineq=" + std::to_string(n_ineq) +
+                    " roles " + roles;
   return out;
 }
 

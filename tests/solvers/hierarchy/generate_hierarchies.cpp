@@ -70,9 +70,8 @@ int main(int argc, char** argv) {
     };
     for (const Case& c : cases) {
       const Hierarchy h = quatasc::test::random_hierarchy(c.seed, c.options);
-      const quatasc::test::HierarchyReference ref = c.options.equalities_only
-                                                        ? quatasc::test::null_space_reference(h)
-                                                        : quatasc::test::slack_reference(h);
+      const quatasc::test::HierarchyReference ref =
+          c.options.equalities_only ? quatasc::test::null_space_reference(h) : quatasc::test::slack_reference(h);
       QpFile f = to_file(h, c.name);
       if (ref.status == quatasc::qp::Status::kSolved) {
         f.objective = ref.objective;

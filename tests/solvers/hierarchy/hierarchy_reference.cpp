@@ -166,9 +166,11 @@ HierarchyReference slack_reference(const qp::Hierarchy& h) {
       Eigen::VectorXd a = Eigen::VectorXd::Zero(n + ns);
       a.head(n) = h.A.row(i).transpose();
       a[n + r] = 1.0;  // lo ≤ aᵀx + s
-      if (std::isfinite(h.row_lower[i])) b.c_a.push_back(a), b.c_lo.push_back(h.row_lower[i]), b.c_hi.push_back(qp::kInf);
+      if (std::isfinite(h.row_lower[i]))
+        b.c_a.push_back(a), b.c_lo.push_back(h.row_lower[i]), b.c_hi.push_back(qp::kInf);
       a[n + r] = -1.0;  // aᵀx − s ≤ hi
-      if (std::isfinite(h.row_upper[i])) b.c_a.push_back(a), b.c_lo.push_back(-qp::kInf), b.c_hi.push_back(h.row_upper[i]);
+      if (std::isfinite(h.row_upper[i]))
+        b.c_a.push_back(a), b.c_lo.push_back(-qp::kInf), b.c_hi.push_back(h.row_upper[i]);
     }
     qp::Problem p = b.build(n + ns);
     p.l.head(n) = h.x_lower;

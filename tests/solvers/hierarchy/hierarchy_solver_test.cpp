@@ -142,7 +142,8 @@ TEST(HierarchySolver, FeasibleLevelOneIsMetWhateverLevelTwoAsks) {
       for (int i = 0; i < 3; ++i) {
         // within the documented relaxation δ = 1e-8·max(1, |b|, Σ|a_j x_j|)
         const double scale = std::max({1.0, std::abs(h.row_lower[i]), (h.A.row(i).cwiseAbs() * s.x.cwiseAbs())(0)});
-        EXPECT_LE(std::abs(h.A.row(i).dot(s.x) - h.row_lower[i]), 2e-8 * scale) << solver->backend() << " trial " << trial;
+        EXPECT_LE(std::abs(h.A.row(i).dot(s.x) - h.row_lower[i]), 2e-8 * scale)
+            << solver->backend() << " trial " << trial;
       }
       EXPECT_GT(s.level_residuals[1], 1.0);  // level 2 really conflicts
     }
