@@ -39,7 +39,7 @@ void write_outputs(const RunOptions& o, const Assembly& assembly, const SampleLo
   fs::create_directories(o.out_dir);
   if (o.write_log) log.log().write_csv((fs::path(o.out_dir) / "log.csv").string(), log.state_column(), state_names);
   write_summary_json(summary, (fs::path(o.out_dir) / "summary.json").string());
-  if (o.write_log && o.write_plots) plot_run(o.out_dir);
+  if (o.write_log && o.write_plots) plot_run(o.out_dir, state_names);
 }
 
 // The one run of both overloads: `external` is a plant given by the caller (a robot over

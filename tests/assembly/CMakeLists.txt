@@ -36,6 +36,12 @@ quatasc_add_gtest(assembly_runner_test
   LIBS quatasc_assembly
   LABELS "assembly;sim")
 
+# Fig. 5-7's gnuplot script for a task's own states, rendered by gnuplot.
+quatasc_add_gtest(assembly_plots_test
+  SOURCES plots_test.cpp
+  LIBS quatasc_assembly
+  LABELS assembly)
+
 # The e-stop task on the Panda (7 joints): one nominal simulated run (18 s simulated, as long
 # as Runner.NominalCase: the one run that shows the second robot inserts).
 quatasc_add_gtest(assembly_panda_runner_test
