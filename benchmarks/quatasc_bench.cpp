@@ -354,14 +354,9 @@ int command_compare(int argc, char** argv) {
   std::printf("compare: %zu runs in %zu cells -> %s/{compare.csv, compare.md, compare.json, *.png}\n", rows.rows.size(),
               cells.rows.size(), o.out_dir.c_str());
   std::printf("  wall time of the runs %.1f s (%d job%s)\n", wall_s, o.jobs, o.jobs == 1 ? "" : "s");
-  std::printf("%-11s %-9s %-11s %7s %9s %10s %10s %12s %9s\n", "solver", "weighting", "repr", "success", "cycle_s",
-              "base_rad", "wrist_rad", "KE_Js", "QP_us");
-  for (std::size_t r = 0; r < cells.rows.size(); ++r)
-    std::printf("%-11s %-9s %-11s %7s %9s %10s %10s %12s %9s\n", cells.at(r, "solver").c_str(),
-                cells.at(r, "weighting").c_str(), cells.at(r, "representation").c_str(),
-                cells.at(r, "success_rate").c_str(), cells.at(r, "cycle_time_s").c_str(),
-                cells.at(r, "motion_base_rad").c_str(), cells.at(r, "motion_wrist_rad").c_str(),
-                cells.at(r, "kinetic_energy_J").c_str(), cells.at(r, "solve_time_us_median").c_str());
+  std::fputs(quatasc::bench::console_table(cells).c_str(), stdout);
+  const std::string note = quatasc::bench::demonstration_note(rows);
+  if (!note.empty()) std::printf("%s\n", note.c_str());
   return 0;
 }
 

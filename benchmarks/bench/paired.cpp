@@ -156,7 +156,10 @@ void write_paired_markdown(std::ostream& f, const std::vector<PairedComparison>&
     << ", normal approximation with tie and continuity correction above; ±∞: no 95 % interval exists for n ≤ 5). "
        "For the success rate, n counts the common draws, the difference is p_b − p_a with Newcombe's paired "
        "score interval (method 10) and the exact McNemar p-value. No correction for multiple comparisons is "
-       "applied: read a p-value as one of many.\n\n";
+       "applied: read a p-value as one of many. A test of fewer than "
+    << kMinPairsForVerdict
+    << " pairs gives no verdict: its p column says so beside the p-value and its n (a demonstration's 2 draws "
+       "decide nothing).\n\n";
   f << "| factor | a | b | fixed | metric | n | median b − a | HL | 95 % CI | p |\n"
        "|---|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& c : paired) {
@@ -165,7 +168,9 @@ void write_paired_markdown(std::ostream& f, const std::vector<PairedComparison>&
       if (!s->empty()) fixed += (fixed.empty() ? "" : ", ") + *s;
     f << "| " << c.factor << " | " << c.a << " | " << c.b << " | " << fixed << " | " << c.metric << " | " << c.n
       << " | " << g(c.median_difference) << " | " << g(c.hodges_lehmann) << " | [" << g(c.ci.lo) << ", " << g(c.ci.hi)
-      << "] | " << g(c.p_value, "%.3g") << " |\n";
+      << "] | " << g(c.p_value, "%.3g");
+    if (c.n < kMinPairsForVerdict) f << " (n = " << c.n << " < " << kMinPairsForVerdict << ": no verdict)";
+    f << " |\n";
   }
 }
 

@@ -15,6 +15,10 @@
 
 namespace quatasc::bench {
 
+/// A paired test of fewer pairs gives no verdict: compare.md prints its n beside its p-value
+/// instead, and a sweep with fewer draws per cell is called a demonstration.
+constexpr int kMinPairsForVerdict = 10;
+
 /// Metrics compared pair by pair (compare.csv columns), in output order.
 const std::vector<std::string>& paired_metrics();
 

@@ -9,9 +9,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <ctime>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <map>
 #include <sstream>
 #include <thread>
@@ -168,6 +170,8 @@ void write_markdown(const Table& rows, const Table& cells, const std::vector<Pai
   std::ofstream f(path);
   if (!f) throw std::runtime_error(path + ": cannot open for writing");
   f << "# quatasc-bench compare\n\n" << provenance() << "; " << rows.rows.size() << " runs.\n\n";
+  const std::string note = demonstration_note(rows);
+  if (!note.empty()) f << "**" << note << "**\n\n";
   f << "## Cells\n\nOne row per cell (solver × weighting × representation) over its draws (seeds). "
        "success is successes / runs with its Wilson 95 % interval. Every other measure is the median over the "
        "cell's successful runs only (their number: metric runs; a failed run measures an aborted task); the window "
@@ -321,6 +325,83 @@ void write_report(const Table& rows, const std::string& out_dir) {
   }
   if (!rows.rows.empty()) plot_joint_motion(rows, dir);
   plot_representations(dir);
+}
+
+namespace {
+
+// Displayed characters of a UTF-8 string ("–", "µ" are one each).
+std::size_t display_width(const std::string& text) {
+  std::size_t n = 0;
+  for (const char c : text) n += (static_cast<unsigned char>(c) & 0xC0) != 0x80;
+  return n;
+}
+
+}  // namespace
+
+std::string console_table(const Table& cells) {
+  struct Column {
+    const char* title;
+    const char* cell;
+    bool left;  // names left-aligned, numbers right-aligned
+  };
+  constexpr Column kColumns[] = {{"solver", "solver", true},
+                                 {"weighting", "weighting", true},
+                                 {"repr", "representation", true},
+                                 {"success", "success_rate", false},
+                                 {"cycle_s", "cycle_time_s", false},
+                                 {"base_rad", "motion_base_rad", false},
+                                 {"wrist_rad", "motion_wrist_rad", false},
+                                 {"KE_Js", "kinetic_energy_J", false},
+                                 {"QP_us", "solve_time_us_median", false}};
+  std::vector<std::size_t> width;
+  for (const Column& c : kColumns) {
+    std::size_t w = display_width(c.title);
+    for (std::size_t r = 0; r < cells.rows.size(); ++r) w = std::max(w, display_width(cells.at(r, c.cell)));
+    width.push_back(w);
+  }
+  std::string out;
+  const auto line = [&](const std::function<std::string(const Column&)>& text) {
+    std::string l;
+    for (std::size_t i = 0; i < std::size(kColumns); ++i) {
+      const std::string t = text(kColumns[i]);
+      const std::string pad(width[i] - display_width(t), ' ');
+      l += (i ? " " : "") + (kColumns[i].left ? t + pad : pad + t);
+    }
+    while (!l.empty() && l.back() == ' ') l.pop_back();
+    out += l + "\n";
+  };
+  line([](const Column& c) { return std::string(c.title); });
+  for (std::size_t r = 0; r < cells.rows.size(); ++r) line([&](const Column& c) { return cells.at(r, c.cell); });
+  return out;
+}
+
+std::string demonstration_note(const Table& rows) {
+  const Table cells = aggregate_cells(rows);
+  if (cells.rows.empty()) return "";
+  long fewest = -1, most = 0;
+  for (std::size_t r = 0; r < cells.rows.size(); ++r) {
+    const long runs = std::stol(cells.at(r, "runs"));
+    fewest = fewest < 0 ? runs : std::min(fewest, runs);
+    most = std::max(most, runs);
+  }
+  if (fewest >= kMinPairsForVerdict) return "";
+  std::uint64_t first = UINT64_MAX, last = 0;
+  for (std::size_t r = 0; r < rows.rows.size(); ++r) {
+    const std::uint64_t seed = std::stoull(rows.at(r, "seed"));
+    first = std::min(first, seed);
+    last = std::max(last, seed);
+  }
+  const std::string draws =
+      fewest == most ? std::to_string(fewest) : std::to_string(fewest) + "–" + std::to_string(most);
+  const std::string seeds =
+      first == last ? "seed " + std::to_string(first) : "seeds " + std::to_string(first) + "–" + std::to_string(last);
+  return draws + (most == 1 ? " draw per cell (" : " draws per cell (") + seeds + (most == 1 ? ") is" : ") are") +
+         " a demonstration of the sweep, not a study: the intervals are wide, and a paired test of fewer "
+         "than " +
+         std::to_string(kMinPairsForVerdict) +
+         " pairs gives no verdict.\nFor a study: `quatasc-bench compare --seeds 500 --first-seed S" +
+         rerun_scale(rows) + "` with a fresh S, one whose draws no earlier sweep has run (above " +
+         std::to_string(last) + " here).";
 }
 
 std::string compare_json(const Table& rows) {

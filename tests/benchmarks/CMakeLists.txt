@@ -15,6 +15,12 @@ if(TARGET quatasc_bench_lib)
     SOURCES registry_extension_test.cpp
     LIBS quatasc_bench_lib
     LABELS "benchmarks;sim")
+  # compare's console table for the longest registered names, and a sweep of few draws
+  # called a demonstration, with no verdict below 10 pairs (no simulation).
+  quatasc_add_gtest(bench_console_report_test
+    SOURCES console_report_test.cpp
+    LIBS quatasc_bench_lib
+    LABELS benchmarks)
 endif()
 
 # Bad option values of `quatasc-bench run` and `compare`: one line naming the option, exit 1.
@@ -23,6 +29,11 @@ if(TARGET quatasc-bench)
     COMMAND ${CMAKE_COMMAND} -DBENCH=$<TARGET_FILE:quatasc-bench> -DOUT=${CMAKE_CURRENT_BINARY_DIR}/cli_bad_options
             -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_bad_options.cmake)
   set_tests_properties(benchmarks.cli_rejects_bad_options PROPERTIES LABELS benchmarks TIMEOUT 120)
+  # The printed summary of a 2-draw sweep says it is a demonstration (two simulated runs).
+  add_test(NAME benchmarks.compare_summary_of_few_draws
+    COMMAND ${CMAKE_COMMAND} -DBENCH=$<TARGET_FILE:quatasc-bench> -DOUT=${CMAKE_CURRENT_BINARY_DIR}/compare_summary
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_compare_summary.cmake)
+  set_tests_properties(benchmarks.compare_summary_of_few_draws PROPERTIES LABELS "benchmarks;sim" TIMEOUT 300)
 endif()
 
 # Every program answers --version with its name and the project() version, exit 0, even
