@@ -14,15 +14,19 @@
 #include "estop_qp.hpp"
 #include "program_version.hpp"
 
+#include <boost/program_options.hpp>
+
 #include <cstdio>
-#include <cstdlib>
-#include <cstring>
+#include <iostream>
 #include <memory>
+#include <optional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
 namespace {
 
+namespace po = boost::program_options;
 using quatasc::test::EstopRegime;
 
 struct Options {
@@ -34,48 +38,38 @@ struct Options {
   int repeat = 3;
 };
 
-[[noreturn]] void usage(const std::string& error) {
-  std::fprintf(stderr,
-               "quatasc-qp-count: %s\n"
-               "usage: quatasc-qp-count [--case eq_only|one_active|trajectory] [--warm] [--residuals]\n"
-               "                        [--backend NAME] [--repeat N]\n",
-               error.c_str());
-  std::exit(2);
-}
-
-Options parse(int argc, char** argv) {
+// The options, parsed as every quatasc program parses them (Boost.Program_options);
+// std::invalid_argument / boost's errors name the option. Empty when --help was answered.
+std::optional<Options> parse(int argc, char** argv) {
   Options o;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= argc) usage(a + ": needs a value");
-      return argv[++i];
-    };
-    if (a == "--warm")
-      o.warm = true;
-    else if (a == "--residuals")
-      o.residuals = true;
-    else if (a == "--backend")
-      o.backend = value();
-    else if (a == "--repeat") {
-      const std::string v = value();
-      char* end = nullptr;
-      const long n = std::strtol(v.c_str(), &end, 10);
-      if (end == v.c_str() || *end != '\0' || n < 1 || n > 1000) usage("--repeat: expected 1..1000, got '" + v + "'");
-      o.repeat = static_cast<int>(n);
-    } else if (a == "--case") {
-      o.case_name = value();
-      if (o.case_name == "eq_only")
-        o.regime = EstopRegime::kFree;
-      else if (o.case_name == "one_active")
-        o.regime = EstopRegime::kOneActive;
-      else if (o.case_name == "trajectory")
-        o.regime = EstopRegime::kTrajectory;
-      else
-        usage("--case: expected eq_only, one_active or trajectory, got '" + o.case_name + "'");
-    } else
-      usage("unknown argument '" + a + "'");
+  po::options_description desc(
+      "quatasc-qp-count: the QP micro-benchmark's e-stop cases solved back to back with no timer, for valgrind's "
+      "instruction counts");
+  desc.add_options()("help,h", "this help")("version", "print the program's name and quatasc's version, and exit")(
+      "case", po::value(&o.case_name)->default_value(o.case_name), "e-stop case: eq_only | one_active | trajectory")(
+      "warm", po::bool_switch(&o.warm), "warm-start each solve from the last one")(
+      "residuals", po::bool_switch(&o.residuals), "ask for the KKT residuals, as the controller does")(
+      "backend", po::value(&o.backend)->default_value(o.backend),
+      ("QP backend: " + quatasc::solvers::names_for_help()).c_str())(
+      "repeat", po::value(&o.repeat)->default_value(o.repeat), "solves of the 1000 problems: 1..1000");
+  po::variables_map vm;
+  po::store(po::command_line_parser(argc, argv).options(desc).run(), vm);
+  if (vm.count("help")) {
+    std::cout << desc;
+    return std::nullopt;
   }
+  po::notify(vm);
+  if (o.case_name == "eq_only")
+    o.regime = EstopRegime::kFree;
+  else if (o.case_name == "one_active")
+    o.regime = EstopRegime::kOneActive;
+  else if (o.case_name == "trajectory")
+    o.regime = EstopRegime::kTrajectory;
+  else
+    throw std::invalid_argument("--case: unknown value '" + o.case_name +
+                                "'; valid values are [eq_only, one_active, trajectory]");
+  if (o.repeat < 1 || o.repeat > 1000)
+    throw std::invalid_argument("--repeat: expected 1..1000, got " + std::to_string(o.repeat));
   return o;
 }
 
@@ -83,8 +77,10 @@ Options parse(int argc, char** argv) {
 
 int main(int argc, char** argv) {
   if (quatasc::programs::print_version_if_asked("quatasc-qp-count", argc, argv)) return 0;
-  const Options o = parse(argc, argv);
   try {
+    const std::optional<Options> parsed = parse(argc, argv);
+    if (!parsed) return 0;
+    const Options& o = *parsed;
     const quatasc::robot::RobotModel model =
         quatasc::robot::load_urdf(quatasc::robot::data_directory() + "/robots/irb140.urdf", "base_link", "tool0");
     quatasc::test::EstopQp generator(model, o.regime);

@@ -15,4 +15,4 @@ add_executable(quatasc-qp-count
   ${CMAKE_CURRENT_LIST_DIR}/qp_instruction_count.cpp
   ${PROJECT_SOURCE_DIR}/tests/solvers/active_set/estop_qp.cpp)
 target_include_directories(quatasc-qp-count PRIVATE ${PROJECT_SOURCE_DIR}/tests/solvers/active_set)
-target_link_libraries(quatasc-qp-count PRIVATE quatasc_solvers quatasc_robot quatasc_urdf quatasc_warnings)
+target_link_libraries(quatasc-qp-count PRIVATE quatasc_solvers quatasc_robot quatasc_urdf Boost::program_options quatasc_warnings)

@@ -48,6 +48,16 @@ foreach(program quatasc-bench quatasc-qp quatasc-fk quatasc-sim-bench quatasc-eg
   endif()
 endforeach()
 
+# quatasc-qp-count answers --help and --version as the other programs do (Boost.Program_options),
+# and names an unknown option in one line.
+if(TARGET quatasc-qp-count)
+  add_test(NAME benchmarks.help.quatasc-qp-count
+    COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:quatasc-qp-count> -DNAME=quatasc-qp-count
+            "-DOPTIONS=--case;--warm;--residuals;--backend;--repeat;eq_only;one_active;trajectory"
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_help.cmake)
+  set_tests_properties(benchmarks.help.quatasc-qp-count PROPERTIES LABELS benchmarks TIMEOUT 120)
+endif()
+
 # The Google Benchmark programs register their cases at start-up (from the registries):
 # listing them runs that code, which once aborted on an empty registry entry unnoticed.
 foreach(program quatasc-qp-microbench quatasc-controller-microbench)
