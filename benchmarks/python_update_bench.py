@@ -1,6 +1,6 @@
 """Cost of quatasc.controller.Controller.update called from Python, against the C++ step.
 
-    PYTHONPATH=build/python python3 benchmarks/python_update_bench.py [--samples N] [--microbench PATH]
+    build/python/python benchmarks/python_update_bench.py [--samples N] [--microbench PATH]
 
 The same controller as quatasc-controller-microbench's BM_ControllerStep (the e-stop task
 compiled in the quaternion representation, weighting paper, default ControllerSettings,

@@ -1,5 +1,7 @@
 """Redundancy weightings compared on the simulated e-stop insertion (the same draws for each).
-Usage: compare_weightings.py [SEEDS] [WEIGHTING,...]   (default: 2 seeds, all four weightings)"""
+Usage, from the repository root after the build (build/python/python: the interpreter the module is built for):
+    build/python/python examples/python/compare_weightings.py [SEEDS] [WEIGHTING,...]
+(default: 2 seeds, all four weightings)"""
 import statistics
 import sys
 

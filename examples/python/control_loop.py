@@ -1,12 +1,14 @@
 """A custom control loop around quatasc.controller.Controller.update: the e-stop task's
 controller drives a simple simulated servo (first-order lag, velocity limits) to a pose
 5 mm off the start along f1's axes, holding the orientation; no contact, zero wrench.
-Exits 1 if the tool does not get there. Usage: control_loop.py [SECONDS]"""
+Exits 1 if the tool does not get there. Usage, from the repository root after the build
+(build/python/python: the interpreter the module is built for):
+    build/python/python examples/python/control_loop.py [SECONDS]"""
 import sys
 
-import numpy as np
+import quatasc  # first: under an interpreter that cannot run it, its error names the one that can
 
-import quatasc
+import numpy as np
 
 controller = quatasc.controller.Controller(quatasc.assembly.default_task_file())
 h = 0.004                                    # the task's control period [s]

@@ -1,7 +1,7 @@
 # The Python module `quatasc` (pybind11): one compiled extension, quatasc/_quatasc*.so, whose
 # submodules robot, geometry, qp, controller and assembly mirror the C++ layers, and the
 # package's __init__.py. Built into <build>/python/quatasc/ so that
-# `PYTHONPATH=<build>/python python3 -c "import quatasc"` works from the build tree;
+# `<build>/python/python -c "import quatasc"` works from the build tree;
 # `cmake --install` puts the package into the system python3's dist-packages.
 
 # The interpreter the module is built for: Debian's /usr/bin/python3 (the one python3-numpy,
@@ -37,6 +37,12 @@ set_target_properties(quatasc_python PROPERTIES
   OUTPUT_NAME _quatasc
   LIBRARY_OUTPUT_DIRECTORY ${QUATASC_PYTHON_PACKAGE_DIR})
 
+# <build>/python/python: the interpreter above with this build's package on PYTHONPATH (the
+# commands of examples/ and the README run it). __init__.py names both when another
+# interpreter imports the package.
+set(QUATASC_PYTHON_BUILD_DIR ${PROJECT_BINARY_DIR}/python)
+configure_file(${CMAKE_CURRENT_SOURCE_DIR}/python.in ${QUATASC_PYTHON_BUILD_DIR}/python @ONLY
+  FILE_PERMISSIONS OWNER_READ OWNER_WRITE OWNER_EXECUTE GROUP_READ GROUP_EXECUTE WORLD_READ WORLD_EXECUTE)
 configure_file(${CMAKE_CURRENT_SOURCE_DIR}/quatasc/__init__.py.in ${QUATASC_PYTHON_PACKAGE_DIR}/__init__.py @ONLY)
 
 # Where the system's python3 finds packages installed under CMAKE_INSTALL_PREFIX

@@ -1,8 +1,9 @@
 """Shared fixtures of the Python module's tests.
 
 ctest sets the environment (tests/python/CMakeLists.txt); run by hand from the repository
-root with `PYTHONPATH=build/python python3 -m pytest tests/python` (the build dir defaults
-to build/, the shared data to ../shared)."""
+root with `build/python/python -m pytest tests/python` (the launcher: the interpreter the
+module is built for, with build/python on PYTHONPATH; the build dir defaults to build/, the
+shared data to ../shared)."""
 import os
 import pathlib
 

@@ -1,18 +1,22 @@
 """examples/python and the README's Python example run as documented (compare_weightings on a
-small grid: two runs)."""
+small grid: two runs), the examples by the command their usage gives: build/python/python,
+the launcher of the interpreter the module is built for, without PYTHONPATH."""
 import os
 import re
 import subprocess
-import sys
 
-from conftest import SOURCE_DIR
+from conftest import BUILD_DIR, SOURCE_DIR
 
 EXAMPLES = SOURCE_DIR / "examples" / "python"
+LAUNCHER = BUILD_DIR / "python" / "python"
 
 
 def run_example(name, *args):
-    return subprocess.run([sys.executable, str(EXAMPLES / name), *args], capture_output=True, text=True,
-                          env=dict(os.environ), timeout=300)
+    usage = (EXAMPLES / name).read_text().split('"""', 2)[1]
+    assert f"build/python/python examples/python/{name}" in usage  # the command the example documents
+    env = {k: v for k, v in os.environ.items() if k != "PYTHONPATH"}  # the launcher sets it
+    return subprocess.run([str(LAUNCHER), str(EXAMPLES / name), *args], capture_output=True, text=True, env=env,
+                          cwd=SOURCE_DIR, timeout=300)
 
 
 def test_control_loop_reaches_its_target():
