@@ -48,15 +48,18 @@ foreach(program quatasc-bench quatasc-qp quatasc-fk quatasc-sim-bench quatasc-eg
   endif()
 endforeach()
 
-# quatasc-qp-count answers --help and --version as the other programs do (Boost.Program_options),
-# and names an unknown option in one line.
-if(TARGET quatasc-qp-count)
-  add_test(NAME benchmarks.help.quatasc-qp-count
-    COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:quatasc-qp-count> -DNAME=quatasc-qp-count
-            "-DOPTIONS=--case;--warm;--residuals;--backend;--repeat;eq_only;one_active;trajectory"
-            -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_help.cmake)
-  set_tests_properties(benchmarks.help.quatasc-qp-count PROPERTIES LABELS benchmarks TIMEOUT 120)
-endif()
+# --help and --version as every program answers them (Boost.Program_options; cli_help.cmake),
+# and an unknown option named in one line; quatasc-qp-count's own options listed (it once
+# answered --help with "unknown argument '--help'").
+set(help_options_quatasc-qp-count "--case;--warm;--residuals;--backend;--repeat;eq_only;one_active;trajectory")
+foreach(program quatasc-qp quatasc-fk quatasc-sim-bench quatasc-qp-count)
+  if(TARGET ${program})
+    add_test(NAME benchmarks.help.${program}
+      COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:${program}> -DNAME=${program}
+              "-DOPTIONS=${help_options_${program}}" -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_help.cmake)
+    set_tests_properties(benchmarks.help.${program} PROPERTIES LABELS benchmarks TIMEOUT 120)
+  endif()
+endforeach()
 
 # The Google Benchmark programs register their cases at start-up (from the registries):
 # listing them runs that code, which once aborted on an empty registry entry unnoticed.
