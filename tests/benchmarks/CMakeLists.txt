@@ -15,6 +15,12 @@ if(TARGET quatasc_bench_lib)
     SOURCES registry_extension_test.cpp
     LIBS quatasc_bench_lib
     LABELS "benchmarks;sim")
+  # compare's console table for the longest registered names, and a sweep of few draws
+  # called a demonstration, with no verdict below 10 pairs (no simulation).
+  quatasc_add_gtest(bench_console_report_test
+    SOURCES console_report_test.cpp
+    LIBS quatasc_bench_lib
+    LABELS benchmarks)
 endif()
 
 # Bad option values of `quatasc-bench run` and `compare`: one line naming the option, exit 1.
@@ -23,6 +29,11 @@ if(TARGET quatasc-bench)
     COMMAND ${CMAKE_COMMAND} -DBENCH=$<TARGET_FILE:quatasc-bench> -DOUT=${CMAKE_CURRENT_BINARY_DIR}/cli_bad_options
             -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_bad_options.cmake)
   set_tests_properties(benchmarks.cli_rejects_bad_options PROPERTIES LABELS benchmarks TIMEOUT 120)
+  # The printed summary of a 2-draw sweep says it is a demonstration (two simulated runs).
+  add_test(NAME benchmarks.compare_summary_of_few_draws
+    COMMAND ${CMAKE_COMMAND} -DBENCH=$<TARGET_FILE:quatasc-bench> -DOUT=${CMAKE_CURRENT_BINARY_DIR}/compare_summary
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_compare_summary.cmake)
+  set_tests_properties(benchmarks.compare_summary_of_few_draws PROPERTIES LABELS "benchmarks;sim" TIMEOUT 300)
 endif()
 
 # Every program answers --version with its name and the project() version, exit 0, even
@@ -34,6 +45,19 @@ foreach(program quatasc-bench quatasc-qp quatasc-fk quatasc-sim-bench quatasc-eg
     string(REPLACE "." "\\." version_regex "${PROJECT_VERSION}")
     set_tests_properties(benchmarks.version.${program} PROPERTIES LABELS benchmarks
       PASS_REGULAR_EXPRESSION "^${program} ${version_regex}\n$")
+  endif()
+endforeach()
+
+# --help and --version as every program answers them (Boost.Program_options; cli_help.cmake),
+# and an unknown option named in one line; quatasc-qp-count's own options listed (it once
+# answered --help with "unknown argument '--help'").
+set(help_options_quatasc-qp-count "--case;--warm;--residuals;--backend;--repeat;eq_only;one_active;trajectory")
+foreach(program quatasc-qp quatasc-fk quatasc-sim-bench quatasc-qp-count)
+  if(TARGET ${program})
+    add_test(NAME benchmarks.help.${program}
+      COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:${program}> -DNAME=${program}
+              "-DOPTIONS=${help_options_${program}}" -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_help.cmake)
+    set_tests_properties(benchmarks.help.${program} PROPERTIES LABELS benchmarks TIMEOUT 120)
   endif()
 endforeach()
 
