@@ -3,7 +3,7 @@ project(quatasc VERSION 0.1.0 LANGUAGES CXX)
 
 # quatasc: constraint-based (iTaSC) robot task control with a quaternion orientation
 # representation, per-sample QP solvers, and a Bullet contact simulation.
-# Layers and targets are described in README.md ("Layout"); each layer depends only on
+# Layers and targets are described in `docs/architecture.md#layers`; each layer depends only on
 # the layers before it, and quatasc::core needs nothing but Eigen.
 
 option(QUATASC_BUILD_TESTS "Build the GoogleTest suite" ON)

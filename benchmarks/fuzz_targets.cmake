@@ -7,7 +7,7 @@
 # With -DQUATASC_FUZZ=ON (clang only): quatasc-fuzz-task-file, quatasc-fuzz-qp-file, real
 # libFuzzer binaries (-fsanitize=fuzzer,address,undefined), and the parser libraries they
 # use compiled with -fsanitize=fuzzer-no-link so that libFuzzer sees their coverage.
-# See the README's "Fuzzing" section for the commands.
+# The commands: `docs/testing.md#fuzzing`.
 option(QUATASC_FUZZ "Build the libFuzzer targets (clang only)" OFF)
 
 set(QUATASC_FUZZ_TARGETS task_file qp_file)

@@ -1,6 +1,6 @@
 // quatasc-qp-count: the QP micro-benchmark's e-stop cases solved back to back with no timer,
 // so that valgrind can count the instructions of each solve (the micro-benchmark's TSC timer
-// is an instruction valgrind refuses). The README's instruction figures come from
+// is an instruction valgrind refuses). The instruction figures of `docs/results.md#results-qp` come from
 //
 //   valgrind --tool=callgrind --toggle-collect='*ActiveSetSolver::solve*'
 //            build/benchmarks/quatasc-qp-count --case eq_only --warm

@@ -2,7 +2,7 @@
 // ABB EGM controller and an ATI Net F/T sensor over UDP at the control rate, paced by the
 // wall clock, with seeded loss, latency and jitter (robot_link/sim_robot.hpp). With
 // `quatasc-bench run --hardware egm` in another terminal it runs the assembly over loopback
-// UDP (README, "Real robot"). Prints the scene's truth at the end.
+// UDP (docs/real_robot.md). Prints the scene's truth at the end.
 
 #include "program_version.hpp"
 #include "robot_link/sim_robot.hpp"

@@ -2,7 +2,7 @@
 // The assembly's plant over the network (quatasc-bench run --hardware egm): an ABB robot
 // through EGM (EgmClient) and an ATI Net F/T sensor through RDT (NetFtClient), paced by the
 // robot's messages. It lives with the programs, not in quatasc::assembly, so that the
-// assembly library stays independent of hardware/ (DESIGN §1) and hardware/ of assembly/.
+// assembly library stays independent of hardware/ (`docs/architecture.md#layers`) and hardware/ of assembly/.
 //
 // One sample: next_sample() waits for the robot's next message (when several are already
 // queued, the PC having fallen behind, the newest: the older ones are counted as skipped), with the link watchdog's

@@ -90,7 +90,7 @@ simulation:
   substeps_per_control_period: 8          # physics step 0.5 ms; must be <= 0.25/omega of the sensor spring
   solver_iterations: 50                   # recipe: 10 gave 0.3 N spread in edge contact
   contact_erp: 0.2
-  penetration_recovery: split_impulse     # the analytic hole model needs it; baumgarte for the wedges (README: "Penetration recovery")
+  penetration_recovery: split_impulse     # the analytic hole model needs it; baumgarte for the wedges (`docs/task_files.md#penetration-recovery`)
   settle_time_s: 0.3                      # free-hanging settling before the tare
   contact_breaking_threshold_m: 0.0005    # pairs within this get contact points (Bullet's default ~2 mm here)
   contact_processing_threshold_m: 0.0001  # points within this reach the solver (speculative contacts)

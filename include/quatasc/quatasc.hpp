@@ -7,7 +7,7 @@
 ///   target_link_libraries(app PRIVATE quatasc::quatasc)
 /// \endcode
 ///
-/// One line per public header, layer by layer in the order of DESIGN §1 (each layer needs
+/// One line per public header, layer by layer in the order of `docs/architecture.md#layers` (each layer needs
 /// only those above it). Research code that links a single layer can include that layer's
 /// headers instead (`quatasc::core` needs only Eigen). The headers of every layer are always
 /// installed and none of them includes a third-party header other than Eigen (Bullet,

@@ -12,7 +12,7 @@
 namespace py = pybind11;
 
 PYBIND11_MODULE(_quatasc, m) {
-  m.doc() = "quatasc: constraint-based robot task control (iTaSC) with quaternions; see README.md, section Python.";
+  m.doc() = "quatasc: constraint-based robot task control (iTaSC) with quaternions; see docs/python_guide.md.";
   m.attr("__version__") = QUATASC_VERSION;
 
   // Local to this module: other pybind11 modules in the process keep their own mapping.

@@ -6,7 +6,7 @@
 // Copies. An argument that is already a float64 array is read in place (a strided view,
 // any memory order); anything else (a list, an int array) is converted once. Where a C++
 // function takes an Eigen::VectorXd / MatrixXd, the values are then copied into one: the
-// README's "Python" section lists which calls do.
+// `docs/python_guide.md#python-copies` lists which calls do.
 
 #include <quatasc/geometry/euler.hpp>
 

@@ -5,8 +5,7 @@
 // at 10 N of push, measured on draw 1014), their friction locks the button, and the torque
 // on the sensor winds up until the 10 N·m guard stops the task (9.5 N·m logged, in
 // `centre`). With split impulse the penetration is removed without feeding the friction
-// bound, and the same draw inserts with the torque under 0.5 N·m (README, "Penetration
-// recovery").
+// bound, and the same draw inserts with the torque under 0.5 N·m (`docs/task_files.md#penetration-recovery`).
 
 #include <quatasc/assembly/runner.hpp>
 

@@ -5,7 +5,7 @@
 // chord along x under the tip is narrower than the button: the rim's two ends across the
 // tilt rest on the edge either side, and straightening the button about its tip leaves it
 // upright on the face. The lean draws it towards -y, over the centre, and it drops in
-// (README, "The shipped physics").
+// (`docs/results.md#shipped-physics`).
 
 #include <quatasc/assembly/runner.hpp>
 

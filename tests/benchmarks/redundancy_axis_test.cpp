@@ -3,7 +3,7 @@
 // its least manipulability. Two simulated runs of the e-stop (the same draw, seed 1): the
 // paper's weighting alone and joint_limits with it. The criterion reaches the controller of
 // the run (the wrist moves differently); it does not keep this task farther from the limits
-// (README, "Redundancy criteria on the e-stop"): the run's nearest approach is joint 3's,
+// (data/reference/criteria_seeds_1_4/README.md): the run's nearest approach is joint 3's,
 // the elbow, 0.19 s into go_to_start, the same with and without the criterion.
 
 #include "bench/compare.hpp"

@@ -3,7 +3,7 @@
 # number of seeded byte-level mutations (deterministic: a failure names the mutation and
 # `--seed 1 --mutations <index+1>` reproduces it). Only the exception types a parser
 # documents may escape it; a crash, sanitizer report or other exception fails the test.
-# Real libFuzzer runs use the same targets and corpora (README, "Fuzzing").
+# Real libFuzzer runs use the same targets and corpora (`docs/testing.md#fuzzing`).
 set(fuzz_mutations_task_file 3000)
 set(fuzz_mutations_qp_file 20000)
 if(QUATASC_SANITIZE)

@@ -105,7 +105,7 @@ LoopbackRun run_loopback(const SimRobotSettings& robot_settings, bool stop_robot
 }
 
 // What an insertion over the link must show: the task's success, the button fully in and
-// left there, forces as in the simulated run (peak 15.1 N, README), the tare and release
+// left there, forces as in the simulated run (peak 15.1 N, docs/real_robot.md), the tare and release
 // carried over the link, every answer accounted for.
 void expect_inserted(const LoopbackRun& run) {
   const assembly::RunSummary& s = run.summary;

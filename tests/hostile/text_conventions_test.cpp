@@ -1,6 +1,5 @@
 // Text conventions the hostile corpus does not reject: a UTF-8 byte-order mark and CRLF
-// line endings are what a Windows editor writes. Decision (documented in the README's
-// reliability section): every reader accepts both, and a file with them means exactly what
+// line endings are what a Windows editor writes. Decision (documented in `docs/testing.md#bad-input`): every reader accepts both, and a file with them means exactly what
 // it means without them. Each test parses the repo's valid file three ways and compares.
 
 #include <quatasc/assembly/task_file.hpp>

@@ -1,4 +1,4 @@
-"""No needless copies, and no aliasing where a copy is documented (README, section Python):
+"""No needless copies, and no aliasing where a copy is documented (`docs/python_guide.md#python-copies`):
 a Problem's fields are views of the C++ problem that solve() uses as it is; inputs copied
 into stored state do not follow later changes of the caller's arrays."""
 import numpy as np

@@ -27,9 +27,9 @@ constexpr double kDeg = M_PI / 180.0;
 
 // The reference is the shipped physics, which every stored study ran: the wedges with
 // Baumgarte recovery. The candidate is the analytic model with the split impulse it needs
-// (scene_config.hpp, PenetrationRecovery; README, "Penetration recovery"). In these four
+// (scene_config.hpp, PenetrationRecovery; `docs/task_files.md#penetration-recovery`). In these four
 // scenes the analytic forces with split impulse equal those it gave with Baumgarte to the
-// README table's digits (2026-12-22).
+// digits of the table in CHANGELOG.md, "Hole models against each other" (2026-12-22).
 SceneConfig config_for(HoleModel model) {
   SceneConfig c = clean_config();
   c.casing.hole_model = model;
@@ -171,7 +171,7 @@ TEST(HoleAgreement, RimLandingOnTheEdge) {
 }
 
 // At the task's 36 deg. (At 15 deg the normal agrees by 1.8 % but the small lateral force,
-// 0.19 N of the wedges' against 0.23 N, does not within 10 %: README, hole model.)
+// 0.19 N of the wedges' against 0.23 N, does not within 10 %: `docs/task_files.md#scene-files`.)
 TEST(HoleAgreement, TiltedInTheHoleWhilePressing) {
   const Eigen::Vector3d wedges = tilted_in_hole(HoleModel::kWedges, 36 * kDeg);
   expect_agreement("tilted 36 deg in hole", wedges, tilted_in_hole(HoleModel::kAnalytic, 36 * kDeg), 2);

@@ -179,7 +179,7 @@ TEST(HoleContact, ContactsCloserThanTheMergeRadiusAreOneTheDeepest) {
 // the top face, then lifted to 0.3 mm above it (past the processing threshold, within the
 // breaking threshold): Bullet would keep the old points, carried by the bodies along their
 // old normals, and once such a point read as touching 0.1 mm from the true surfaces (draw
-// 3028, README "Scene files"); the algorithm removes every point no current contact stands
+// 3028, `docs/task_files.md#scene-files`); the algorithm removes every point no current contact stands
 // for. Back in contact, the points come back.
 TEST(HoleContact, TheManifoldKeepsOnlyTheCurrentContacts) {
   HoleContactAlgorithms algorithms;

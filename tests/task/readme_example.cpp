@@ -1,5 +1,5 @@
-// The README's research-code example, compiled and run so that it cannot rot. The lines
-// between the BEGIN/END markers are what the README shows; the checks after them make the
+// The task-rows example of `docs/cpp_guide.md#cpp-task-rows`, compiled and run so that it cannot rot. The
+// lines between the BEGIN/END markers are what the guide shows; the checks after them make the
 // example a test that can fail.
 
 #include <quatasc/robot/urdf.hpp>

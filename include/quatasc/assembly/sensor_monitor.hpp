@@ -32,7 +32,7 @@
 /// A drifting bias during contact is not detectable from the wrist sensor alone: a bias
 /// that grows slowly is indistinguishable from a contact force that grows slowly. The force
 /// controller then regulates the biased reading, and the true force differs from the
-/// reference by the bias (see the README's fault table for what happens in the e-stop task).
+/// reference by the bias (`docs/testing.md#faults` says what happens in the e-stop task).
 ///
 /// The spike and the task's force limit: a spike whose |F| is above the task's
 /// limits.force is reported with the stop reason kForceLimit (the safety limit governs;

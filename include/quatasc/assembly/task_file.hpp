@@ -1,7 +1,7 @@
 #pragma once
 /// \file
 /// Reading a task file (YAML) into a TaskSpec. data/tasks/estop_insertion.yaml is the
-/// worked example; the README's "Task files" section is the user's description. Everything
+/// worked example; docs/task_files.md is the user's description. Everything
 /// here may allocate and throws TaskFileError (assembly/task_spec.hpp) whose message names
 /// the file, the 1-based line and the field, and lists the valid choices where there is a
 /// list, e.g. `estop.yaml:42: state 'search': unknown output 'zz'; outputs are [x, y, z, wx, wy]`.

@@ -3,7 +3,7 @@
 /// Pose T(χf) and Jacobian J_f of a feature chain, written into a preallocated workspace.
 ///
 /// J_f is 6 × n_f, expressed in the world W, with the reference point at the chain's end
-/// frame o2 (DESIGN §3): J_f χ̇f = V_W_o2 = (v of o2's origin; ω of o2), both in W, relative
+/// frame o2 (`docs/architecture.md#conventions`): J_f χ̇f = V_W_o2 = (v of o2's origin; ω of o2), both in W, relative
 /// to o1 (fixed in W). Columns:
 ///   translation along a (frame i):  [a_W; 0]
 ///   rotation about a (frame i):     [a_W × t̄; a_W]

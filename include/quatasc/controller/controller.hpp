@@ -1,6 +1,6 @@
 #pragma once
 /// \file
-/// The per-sample pipeline of DESIGN §2, in one object:
+/// The per-sample pipeline (`docs/architecture.md#the-walk-of-one-sample`), in one object:
 ///
 ///   q, F_S ──► robot FK + Jacobian ──► task: loop closure, J_f, A, ẏd (controllers)
 ///          ──► M (weighting) ──► QP  min ½q̇ᵀMq̇  s.t. A q̇ = ẏd, joint bounds

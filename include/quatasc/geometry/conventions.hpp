@@ -23,8 +23,8 @@
 /// states it): F is the wrench the ENVIRONMENT EXERTS ON THE TOOL, and a force- or
 /// torque-controlled output i follows
 ///     ẏd,i = K_f,i (F_i − F_d,i),   K_f,i ≥ 0 [m/(N s) or rad/(N m s)],
-/// with F_d,i its reference (the task file's `force:` / `torque:`). It is DESIGN's
-/// ẏd = K (F_d − F) with the sign of K folded in: moving a coordinate into a contact lowers
+/// with F_d,i its reference (the task file's `force:` / `torque:`). It is the textbook
+/// ẏd = K (F_d − F) with the sign of K folded in (`docs/architecture.md#conventions`): moving a coordinate into a contact lowers
 /// it and raises F_i, so too little force (F_i < F_d,i) moves the tool in (ẏd < 0).
 /// Pressing the e-stop button down into the case (z_f1 out of the hole) reads F_z > 0 in f1.
 ///

@@ -1,6 +1,6 @@
 #pragma once
 /// \file
-/// The Bullet contact scene of the e-stop button insertion (DESIGN §5–6), behind a pimpl
+/// The Bullet contact scene of the e-stop button insertion (`docs/architecture.md#the-estop-scenario`, `docs/architecture.md#contact-simulation`), behind a pimpl
 /// so that this header needs neither Bullet nor its BT_USE_DOUBLE_PRECISION definition.
 ///
 /// Physics (double precision, single-threaded, deterministic for a given Uncertainty):

@@ -3,7 +3,7 @@
 /// Signal chain of the wrist force/torque sensor (no physics here: EstopScene feeds it the
 /// wrench Bullet's btJointFeedback reports for the sensor's spring joint).
 ///
-/// Sign and frame of what comes out (DESIGN §3): the wrench the ENVIRONMENT exerts on the
+/// Sign and frame of what comes out (`docs/architecture.md#conventions`): the wrench the ENVIRONMENT exerts on the
 /// tool, (f; τ) [N; N m], expressed in the sensor frame S, with the moment about S's
 /// origin. Pressing the button down onto the case, with z_S pointing towards the tool
 /// (down), reads f_z < 0 in S; rotated into the hole frame H (z_H out of the hole) it is

@@ -49,7 +49,7 @@ enum class PenetrationRecovery {
   /// friction from it. Why it matters: in a jam (a tilted rim wedged between two walls of
   /// the bore, which no motion can free) the Baumgarte correction grows the opposed normal
   /// impulses without bound, to ~1400 N at 10 N of push, and their friction locks the
-  /// button (README, "Penetration recovery").
+  /// button (`docs/task_files.md#penetration-recovery`).
   kSplitImpulse,
 };
 

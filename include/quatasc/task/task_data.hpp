@@ -8,7 +8,7 @@
 ///  1. X_W_o2 = X_W_base · X_base_flange(q) · X_flange_o2; loop closure gives χf (warm
 ///     started) and J_f (chain/).
 ///  2. J_r: the robot's geometric Jacobian moved to W and to the reference point o2
-///     (geometry::twist_shift_matrix), so that J_f χ̇f = J_r q̇ (DESIGN §3; iTaSC's
+///     (geometry::twist_shift_matrix), so that J_f χ̇f = J_r q̇ (`docs/architecture.md#conventions`; iTaSC's
 ///     J_q = −J_r).
 ///  3. A = C_q − C_f J_f⁻¹ J_q = C_q + C_f J_f⁻¹ J_r, one row per output. For an angular
 ///     velocity output of an Euler-coordinate element, C_f's row is the row of the rate

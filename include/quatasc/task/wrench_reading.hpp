@@ -6,7 +6,7 @@
 /// It lives with the task layer, whose force outputs consume the wrench, so that the layers
 /// above need not know where a reading came from.
 ///
-/// Sign and frame (DESIGN §3): the wrench the ENVIRONMENT exerts on the tool, (f; τ)
+/// Sign and frame (`docs/architecture.md#conventions`): the wrench the ENVIRONMENT exerts on the tool, (f; τ)
 /// [N; N m], expressed in the sensor frame S, with the moment about S's origin.
 
 #include <quatasc/geometry/conventions.hpp>

@@ -16,6 +16,6 @@ quatasc_add_gtest(hierarchy_null_space_path_test
   LIBS quatasc_solvers quatasc_test_hierarchy
   LABELS solvers)
 
-# Writes the hierarchy .qp files of data/reference/hierarchy/ (run by hand, see the README).
+# Writes the hierarchy .qp files of data/reference/hierarchy/ (run by hand, see data/reference/hierarchy/README.md).
 add_executable(quatasc-generate-hierarchies generate_hierarchies.cpp)
 target_link_libraries(quatasc-generate-hierarchies PRIVATE quatasc_test_hierarchy quatasc_warnings)
