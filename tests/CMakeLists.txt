@@ -38,7 +38,7 @@ function(quatasc_add_gtest name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${ARG_LABELS}")
 endfunction()
 
-foreach(layer style support_test geometry robot chain task qp solvers controller sim assembly hardware umbrella benchmarks hostile fuzz install python)
+foreach(layer style support_test geometry robot chain task qp solvers controller sim assembly hardware umbrella benchmarks hostile fuzz install python docs)
   if(NOT QUATASC_WITH_SIM AND layer MATCHES "^(sim|assembly|umbrella)$")
     continue()  # these test the simulation and the layers on it, not built
   endif()
