@@ -44,10 +44,11 @@ install(TARGETS quatasc_warnings EXPORT quatasc_coreTargets)
 
 # The package's components, each with its own export set (quatasc_<component>Targets.cmake),
 # so that find_package(quatasc COMPONENTS core) needs Eigen alone: core, urdf (urdfdom),
-# solvers (Ipopt when QUATASC_WITH_IPOPT), sim (Bullet, yaml-cpp), assembly, hardware (protobuf).
+# solvers (Ipopt when QUATASC_WITH_IPOPT), sim (Bullet, yaml-cpp), assembly, study (sweeps,
+# statistics, reports; on assembly), hardware (protobuf).
 set(QUATASC_COMPONENTS core urdf solvers)
 if(QUATASC_WITH_SIM)
-  list(APPEND QUATASC_COMPONENTS sim assembly)
+  list(APPEND QUATASC_COMPONENTS sim assembly study)
 endif()
 if(QUATASC_WITH_HARDWARE)
   list(APPEND QUATASC_COMPONENTS hardware)

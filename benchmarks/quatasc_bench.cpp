@@ -6,9 +6,9 @@
 #include <quatasc/assembly/runner.hpp>
 #include <quatasc/solvers/registry/registry.hpp>
 
-#include "bench/compare.hpp"
-#include "bench/names.hpp"
-#include "bench/report.hpp"
+#include <quatasc/study/run.hpp>
+#include <quatasc/study/names.hpp>
+#include <quatasc/study/report.hpp>
 #include "program_version.hpp"
 #ifdef QUATASC_WITH_HARDWARE
 #include "robot_link/egm_plant.hpp"

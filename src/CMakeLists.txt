@@ -55,6 +55,14 @@ if(QUATASC_WITH_SIM)
     PUBLIC_DEPS quatasc_core quatasc_urdf quatasc_solvers quatasc_sim
     PRIVATE_DEPS yaml-cpp)
   target_include_directories(quatasc_assembly PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+
+  # quatasc::study — sweeps of solvers x redundancy resolutions x representations x seeds,
+  # their statistics and reports (compare.csv / .md / .json, plots); above assembly.
+  file(GLOB QUATASC_STUDY_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/study/*.cpp)
+  quatasc_add_library(quatasc_study study COMPONENT study
+    SOURCES ${QUATASC_STUDY_SOURCES}
+    PUBLIC_DEPS quatasc_assembly Threads::Threads)
+  target_compile_definitions(quatasc_study PRIVATE QUATASC_BUILD_TYPE="${CMAKE_BUILD_TYPE}")
 endif()
 
 # quatasc::hardware — ABB EGM and ATI Net F/T (RDT) clients over UDP. Needs protobuf

@@ -88,7 +88,7 @@
 #include <quatasc/assembly/search_pattern.hpp>
 #include <quatasc/assembly/sensor_monitor.hpp>
 #include <quatasc/assembly/state_machine.hpp>
-#include <quatasc/assembly/statistics.hpp>
+#include <quatasc/study/statistics.hpp>
 #include <quatasc/assembly/task_compiler.hpp>
 #include <quatasc/assembly/task_file.hpp>
 #include <quatasc/assembly/task_spec.hpp>

@@ -14,11 +14,6 @@ find_package(Python3 3.8 REQUIRED COMPONENTS Interpreter Development.Module)
 set(PYBIND11_FINDPYTHON ON)
 find_package(pybind11 2.6 CONFIG REQUIRED)
 
-if(NOT TARGET quatasc_bench_lib)
-  message(FATAL_ERROR "QUATASC_PYTHON needs QUATASC_BUILD_BENCHMARKS=ON: quatasc.assembly.compare links "
-                      "benchmarks/bench (the sweep of `quatasc-bench compare`)")
-endif()
-
 set(QUATASC_PYTHON_PACKAGE_DIR ${PROJECT_BINARY_DIR}/python/quatasc)
 
 pybind11_add_module(quatasc_python MODULE
@@ -31,7 +26,7 @@ pybind11_add_module(quatasc_python MODULE
   ${CMAKE_CURRENT_SOURCE_DIR}/chain_builders.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/assembly.cpp)
 target_link_libraries(quatasc_python PRIVATE quatasc_core quatasc_urdf quatasc_solvers quatasc_sim quatasc_assembly
-                                             quatasc_bench_lib quatasc_warnings)
+                                             quatasc_study quatasc_warnings)
 target_compile_definitions(quatasc_python PRIVATE QUATASC_VERSION="${PROJECT_VERSION}")
 set_target_properties(quatasc_python PROPERTIES
   OUTPUT_NAME _quatasc

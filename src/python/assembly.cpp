@@ -16,8 +16,8 @@
 #include <quatasc/controller/weighting_registry.hpp>
 #include <quatasc/solvers/registry/registry.hpp>
 
-#include "bench/compare.hpp"
-#include "bench/report.hpp"
+#include <quatasc/study/run.hpp>
+#include <quatasc/study/report.hpp>
 
 #include <pybind11/stl.h>
 

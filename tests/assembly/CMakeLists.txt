@@ -82,13 +82,6 @@ quatasc_add_gtest(assembly_faults_test
   LIBS quatasc_assembly
   LABELS "assembly;sim")
 
-# The comparison statistics (Wilson, Newcombe, Wilcoxon, Hodges–Lehmann) against SciPy
-# reference values (statistics_reference.py computes them).
-quatasc_add_gtest(assembly_statistics_test
-  SOURCES statistics_test.cpp
-  LIBS quatasc_assembly
-  LABELS assembly)
-
 # MetricsAccumulator's window metrics on synthetic samples (allocation-free add_sample).
 quatasc_add_gtest(assembly_run_summary_test
   SOURCES run_summary_test.cpp

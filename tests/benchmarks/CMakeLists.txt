@@ -1,19 +1,9 @@
-# quatasc-bench compare / merge on a tiny grid (simulated runs: label sim too).
-if(TARGET quatasc_bench_lib)
-  quatasc_add_gtest(bench_compare_test
-    SOURCES compare_test.cpp
-    LIBS quatasc_bench_lib
-    LABELS "benchmarks;sim")
-  # compare's redundancy axis with the criteria (two simulated runs).
-  quatasc_add_gtest(bench_redundancy_axis_test
-    SOURCES redundancy_axis_test.cpp
-    LIBS quatasc_bench_lib
-    LABELS "benchmarks;sim")
+if(TARGET quatasc_study)
   # A toy backend and weighting registered in a test binary are found everywhere names are
   # taken (registries, task files, options, help, the sweep and one run of it).
   quatasc_add_gtest(bench_registry_extension_test
     SOURCES registry_extension_test.cpp
-    LIBS quatasc_bench_lib
+    LIBS quatasc_study
     LABELS "benchmarks;sim")
 endif()
 

@@ -4,8 +4,8 @@
 // defaults, and one run of the sweep itself (its children are forked, so they see what this
 // process registered).
 
-#include "bench/compare.hpp"
-#include "bench/names.hpp"
+#include <quatasc/study/run.hpp>
+#include <quatasc/study/names.hpp>
 #include "support/counting_allocator.hpp"
 
 #include <quatasc/assembly/task_compiler.hpp>

@@ -1,5 +1,5 @@
 // The comparison statistics against reference values computed elsewhere: SciPy 1.10.1 /
-// NumPy 1.24.2 (Debian bookworm's python3-scipy) by tests/assembly/statistics_reference.py,
+// NumPy 1.24.2 (Debian bookworm's python3-scipy) by tests/study/statistics_reference.py,
 // which uses scipy.stats.wilcoxon (method "exact" without ties, "approx" with
 // correction=True), binomtest(...).proportion_ci(method="wilson") and binomtest(...).pvalue,
 // and brute force where SciPy has no exact routine (the signed-rank distribution with tied
@@ -8,7 +8,7 @@
 // HL 0.46, 95 % interval [0.010, 0.786], as R's wilcox.test reports it) and Newcombe's
 // 56/70 − 48/80 (method 10: [0.0524, 0.3339], Stat. Med. 17:873, Table II).
 
-#include <quatasc/assembly/statistics.hpp>
+#include <quatasc/study/statistics.hpp>
 
 #include <gtest/gtest.h>
 

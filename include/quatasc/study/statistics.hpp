@@ -8,7 +8,7 @@
 ///
 /// Every function is deterministic (no resampling), so a merge of shards reproduces the
 /// numbers of an unsharded sweep exactly. Reference values for the tests were computed
-/// with SciPy (tests/assembly/statistics_test.cpp says how).
+/// with SciPy (tests/study/statistics_test.cpp says how).
 
 #include <vector>
 

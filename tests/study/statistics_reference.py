@@ -5,7 +5,7 @@ not (the exact signed-rank distribution with tied ranks: all 2^n sign patterns; 
 Hodges-Lehmann estimate: every Walsh average). Not part of the build; run it by hand
 (Debian: apt-get install python3-scipy) and paste its output into the test.
 
-    /usr/bin/python3 tests/assembly/statistics_reference.py
+    /usr/bin/python3 tests/study/statistics_reference.py
 """
 import itertools
 

@@ -1,8 +1,8 @@
-#include "bench/compare.hpp"
+#include <quatasc/study/run.hpp>
 
 #include <quatasc/controller/redundancy_registry.hpp>
 
-#include "bench/report.hpp"
+#include <quatasc/study/report.hpp>
 
 #include <quatasc/assembly/task_file.hpp>
 #include <quatasc/robot/urdf.hpp>

@@ -1,4 +1,4 @@
-#include "bench/table.hpp"
+#include <quatasc/study/table.hpp>
 
 #include <cstdlib>
 #include <fstream>

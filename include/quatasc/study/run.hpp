@@ -9,8 +9,8 @@
 #include <quatasc/controller/weighting_registry.hpp>
 #include <quatasc/solvers/registry/registry.hpp>
 
-#include "bench/names.hpp"
-#include "bench/table.hpp"
+#include <quatasc/study/names.hpp>
+#include <quatasc/study/table.hpp>
 
 #include <cstdint>
 #include <functional>

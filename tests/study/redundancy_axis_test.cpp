@@ -6,8 +6,8 @@
 // (README, "Redundancy criteria on the e-stop"): the run's nearest approach is joint 3's,
 // the elbow, 0.19 s into go_to_start, the same with and without the criterion.
 
-#include "bench/compare.hpp"
-#include "bench/names.hpp"
+#include <quatasc/study/run.hpp>
+#include <quatasc/study/names.hpp>
 
 #include <gtest/gtest.h>
 

@@ -4,7 +4,7 @@
 /// cells) and the plots (joint motion per weighting; q̇ and the ZYZ read-out per
 /// representation), all computed from the rows alone so a merge reproduces them.
 
-#include "bench/table.hpp"
+#include <quatasc/study/table.hpp>
 
 #include <string>
 

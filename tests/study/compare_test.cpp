@@ -6,9 +6,9 @@
 // metrics over the successful runs only, Wilson intervals, and paired comparisons that
 // leave a failed draw out.
 
-#include "bench/compare.hpp"
-#include "bench/paired.hpp"
-#include "bench/report.hpp"
+#include <quatasc/study/run.hpp>
+#include <quatasc/study/paired.hpp>
+#include <quatasc/study/report.hpp>
 
 #include <quatasc/assembly/runner.hpp>
 

@@ -1,7 +1,7 @@
 // Statistics for comparing benchmark cells (see the header for the definitions and
 // conventions; the tests hold them against SciPy).
 
-#include <quatasc/assembly/statistics.hpp>
+#include <quatasc/study/statistics.hpp>
 
 #include <algorithm>
 #include <cmath>

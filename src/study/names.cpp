@@ -1,4 +1,4 @@
-#include "bench/names.hpp"
+#include <quatasc/study/names.hpp>
 
 #include <quatasc/assembly/task_compiler.hpp>
 #include <quatasc/controller/redundancy_registry.hpp>

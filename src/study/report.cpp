@@ -1,10 +1,10 @@
-#include "bench/report.hpp"
+#include <quatasc/study/report.hpp>
 
-#include "bench/paired.hpp"
+#include <quatasc/study/paired.hpp>
 
 #include <quatasc/assembly/plots.hpp>
 #include <quatasc/assembly/run_summary.hpp>
-#include <quatasc/assembly/statistics.hpp>
+#include <quatasc/study/statistics.hpp>
 #include <quatasc/assembly/task_compiler.hpp>
 
 #include <algorithm>

@@ -5,9 +5,9 @@
 /// share, since a seed is the same case pose, grasp and sensor bias in every cell. Computed
 /// from compare.csv's rows alone, so a merge of shards reproduces them.
 
-#include "bench/table.hpp"
+#include <quatasc/study/table.hpp>
 
-#include <quatasc/assembly/statistics.hpp>
+#include <quatasc/study/statistics.hpp>
 
 #include <ostream>
 #include <string>

@@ -1,4 +1,4 @@
-#include "bench/paired.hpp"
+#include <quatasc/study/paired.hpp>
 
 #include <quatasc/assembly/run_summary.hpp>
 

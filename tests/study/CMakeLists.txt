@@ -1,0 +1,20 @@
+# quatasc::study: the statistics against SciPy, and sweeps with their reports, shards and
+# merges on tiny grids (simulated runs: label sim too).
+
+# The comparison statistics (Wilson, Newcombe, Wilcoxon, Hodges–Lehmann) against SciPy
+# reference values (statistics_reference.py computes them).
+quatasc_add_gtest(study_statistics_test
+  SOURCES statistics_test.cpp
+  LIBS quatasc_study
+  LABELS study)
+
+quatasc_add_gtest(study_compare_test
+  SOURCES compare_test.cpp
+  LIBS quatasc_study
+  LABELS "study;sim")
+
+# The redundancy axis with the criteria (two simulated runs).
+quatasc_add_gtest(study_redundancy_axis_test
+  SOURCES redundancy_axis_test.cpp
+  LIBS quatasc_study
+  LABELS "study;sim")
