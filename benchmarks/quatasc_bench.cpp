@@ -6,9 +6,7 @@
 #include <quatasc/assembly/runner.hpp>
 #include <quatasc/solvers/registry/registry.hpp>
 
-#include <quatasc/study/run.hpp>
-#include <quatasc/study/names.hpp>
-#include <quatasc/study/report.hpp>
+#include <quatasc/study/study.hpp>
 #include "program_version.hpp"
 #ifdef QUATASC_WITH_HARDWARE
 #include "robot_link/egm_plant.hpp"
@@ -20,16 +18,18 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
+#include <map>
 #include <sstream>
 #include <thread>
 
 namespace po = boost::program_options;
 using quatasc::assembly::RunSummary;
-using quatasc::bench::check_names;
-using quatasc::bench::comma_list;
-using quatasc::bench::NameKind;
-using quatasc::bench::names_help;
+using quatasc::study::check_names;
+using quatasc::study::comma_list;
+using quatasc::study::NameKind;
+using quatasc::study::names_help;
 
 namespace {
 
@@ -294,29 +294,65 @@ int command_run(int argc, char** argv) {
   return s.success ? 0 : 2;
 }
 
+// A Sweep or RunPolicy field's error as the option that set it (the checks are the
+// library's, written once in Sweep::validate() and RunPolicy::validate()).
+[[noreturn]] void rethrow_as_option(const quatasc::study::FieldError& e) {
+  static const std::map<std::string, std::string> kOption{{"task_file", "--task"},
+                                                          {"solvers", "--solvers"},
+                                                          {"resolutions", "--weightings"},
+                                                          {"representations", "--representations"},
+                                                          {"seeds", "--seeds"},
+                                                          {"first_seed", "--first-seed"},
+                                                          {"uncertainty_scale", "--uncertainty-scale"},
+                                                          {"jobs", "--jobs"},
+                                                          {"shard", "--shard"}};
+  const auto it = kOption.find(e.field());
+  throw std::invalid_argument((it == kOption.end() ? e.field() : it->second) + ": " + e.detail());
+}
+
+// compare's console table: one line per cell.
+void print_cells(const quatasc::study::Results& r) {
+  const auto fmt = [](double v, int decimals) {
+    if (!std::isfinite(v)) return std::string("–");
+    char buf[40];
+    std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
+    return std::string(buf);
+  };
+  std::printf("%-11s %-9s %-11s %7s %9s %10s %10s %12s %9s\n", "solver", "weighting", "repr", "success", "cycle_s",
+              "base_rad", "wrist_rad", "KE_Js", "QP_us");
+  for (const quatasc::study::Cell& c : r.cells)
+    std::printf("%-11s %-9s %-11s %7s %9s %10s %10s %12s %9s\n", c.solver.c_str(), c.resolution.c_str(),
+                c.representation.c_str(), fmt(c.success_rate, 3).c_str(), fmt(c.metric("cycle_time_s"), 2).c_str(),
+                fmt(c.metric("motion_base_rad"), 3).c_str(), fmt(c.metric("motion_wrist_rad"), 3).c_str(),
+                fmt(c.metric("kinetic_energy_J"), 4).c_str(), fmt(c.metric("solve_time_us_median"), 2).c_str());
+}
+
 int command_compare(int argc, char** argv) {
-  quatasc::bench::CompareOptions o;
-  o.task_file = quatasc::assembly::default_task_file();
-  o.jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  std::string solvers = comma_list(o.solvers), weightings = comma_list(o.weightings),
-              representations = comma_list(o.representations), shard = "0/1", first_seed = "1", scale = "1";
+  quatasc::study::Sweep sweep = quatasc::study::Sweep::standard();
+  // Child processes: a crashing run is that run's failure, not the sweep's.
+  quatasc::study::RunPolicy policy;
+  policy.execution = quatasc::study::Execution::kProcesses;
+  policy.jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  std::string solvers = comma_list(sweep.solvers), weightings = comma_list(sweep.resolutions),
+              representations = comma_list(sweep.representations), shard = "0/1", first_seed = "1", scale = "1",
+              out_dir = "results/compare";
   po::options_description desc("quatasc-bench compare: sweep solvers x weightings x representations x seeds");
   desc.add_options()("help,h", "this help")("version", "print the program's name and quatasc's version, and exit")(
-      "task", po::value(&o.task_file)->default_value(o.task_file), "task file (YAML)")(
+      "task", po::value(&sweep.task_file)->default_value(sweep.task_file), "task file (YAML)")(
       "solvers", po::value(&solvers)->default_value(solvers),
       names_help(NameKind::kSolver, "comma-separated QP backends").c_str())(
       "weightings", po::value(&weightings)->default_value(weightings),
       names_help(NameKind::kRedundancy, "comma-separated redundancy resolutions").c_str())(
       "representations", po::value(&representations)->default_value(representations),
       names_help(NameKind::kRepresentation, "comma-separated orientation representations").c_str())(
-      "seeds", po::value(&o.seeds)->default_value(o.seeds), "uncertainty draws per cell (seeds S..S+N-1)")(
+      "seeds", po::value(&sweep.seeds)->default_value(sweep.seeds), "uncertainty draws per cell (seeds S..S+N-1)")(
       "first-seed", po::value(&first_seed)->default_value(first_seed),
       "S: the first seed of the draws (each reruns alone with `run --seed N --draw-uncertainty`)")(
       "uncertainty-scale", po::value(&scale)->default_value(scale),
       "K >= 0: multiply every drawn range by K (0: the nominal scene)")(
-      "jobs,j", po::value(&o.jobs)->default_value(o.jobs), "concurrent runs")(
+      "jobs,j", po::value(&policy.jobs)->default_value(policy.jobs), "concurrent runs")(
       "shard", po::value(&shard)->default_value(shard), "run only shard I of N (I/N, 0-based)")(
-      "out", po::value(&o.out_dir)->default_value("results/compare"), "output folder")("quiet,q", "no progress line");
+      "out", po::value(&out_dir)->default_value(out_dir), "output folder")("quiet,q", "no progress line");
   po::variables_map vm;
   po::store(po::command_line_parser(argc, argv).options(desc).run(), vm);
   if (vm.count("help")) {
@@ -324,44 +360,32 @@ int command_compare(int argc, char** argv) {
     return 0;
   }
   po::notify(vm);
-  o.solvers = split(solvers, ',');
-  o.weightings = split(weightings, ',');
-  o.representations = split(representations, ',');
-  check_names(o.solvers, NameKind::kSolver, "--solvers");
-  check_names(o.weightings, NameKind::kRedundancy, "--weightings");
-  check_names(o.representations, NameKind::kRepresentation, "--representations");
-  if (o.seeds < 1 || o.seeds > 100000)
-    throw std::invalid_argument("--seeds: expected 1..100000, got " + std::to_string(o.seeds));
-  o.first_seed = parse_seed(first_seed, "--first-seed");
-  if (o.first_seed > UINT64_MAX - static_cast<std::uint64_t>(o.seeds - 1))
-    throw std::invalid_argument("--first-seed: the last seed " + first_seed + " + " + std::to_string(o.seeds) +
-                                " - 1 exceeds 2^64 - 1");
-  o.uncertainty_scale = parse_scale(scale);
-  if (o.jobs < 1 || o.jobs > 1024)
-    throw std::invalid_argument("--jobs: expected 1..1024, got " + std::to_string(o.jobs));
+  sweep.solvers = split(solvers, ',');
+  sweep.resolutions = split(weightings, ',');
+  sweep.representations = split(representations, ',');
+  sweep.first_seed = parse_seed(first_seed, "--first-seed");
+  sweep.uncertainty_scale = parse_number(scale, "--uncertainty-scale");
   const auto parts = split(shard, '/');
   if (parts.size() != 2) throw std::invalid_argument("--shard: expected I/N, got '" + shard + "'");
-  o.shard_index = static_cast<int>(parse_number(parts[0], "--shard"));
-  o.shard_count = static_cast<int>(parse_number(parts[1], "--shard"));
-  if (o.shard_count < 1 || o.shard_index < 0 || o.shard_index >= o.shard_count)
-    throw std::invalid_argument("--shard: expected 0 <= I < N, got '" + shard + "'");
-  o.progress = !vm.count("quiet");
+  policy.shard_index = static_cast<int>(parse_number(parts[0], "--shard"));
+  policy.shard_count = static_cast<int>(parse_number(parts[1], "--shard"));
+  if (policy.jobs == 0) throw std::invalid_argument("--jobs: expected 1..1024, got 0");
+  policy.progress = !vm.count("quiet");
+  policy.trace_dir = (std::filesystem::path(out_dir) / "traces").string();
+  try {
+    sweep.validate();
+    policy.validate();
+  } catch (const quatasc::study::FieldError& e) {
+    rethrow_as_option(e);
+  }
   const auto t0 = std::chrono::steady_clock::now();
-  const quatasc::bench::Table rows = quatasc::bench::run_compare(o);
+  const quatasc::study::Results results = quatasc::study::run(sweep, policy);
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  quatasc::bench::write_compare_outputs(rows, o.out_dir);
-  const quatasc::bench::Table cells = quatasc::bench::aggregate_cells(rows);
-  std::printf("compare: %zu runs in %zu cells -> %s/{compare.csv, compare.md, compare.json, *.png}\n", rows.rows.size(),
-              cells.rows.size(), o.out_dir.c_str());
-  std::printf("  wall time of the runs %.1f s (%d job%s)\n", wall_s, o.jobs, o.jobs == 1 ? "" : "s");
-  std::printf("%-11s %-9s %-11s %7s %9s %10s %10s %12s %9s\n", "solver", "weighting", "repr", "success", "cycle_s",
-              "base_rad", "wrist_rad", "KE_Js", "QP_us");
-  for (std::size_t r = 0; r < cells.rows.size(); ++r)
-    std::printf("%-11s %-9s %-11s %7s %9s %10s %10s %12s %9s\n", cells.at(r, "solver").c_str(),
-                cells.at(r, "weighting").c_str(), cells.at(r, "representation").c_str(),
-                cells.at(r, "success_rate").c_str(), cells.at(r, "cycle_time_s").c_str(),
-                cells.at(r, "motion_base_rad").c_str(), cells.at(r, "motion_wrist_rad").c_str(),
-                cells.at(r, "kinetic_energy_J").c_str(), cells.at(r, "solve_time_us_median").c_str());
+  quatasc::study::write_report(results, out_dir);
+  std::printf("compare: %zu runs in %zu cells -> %s/{compare.csv, compare.md, compare.json, *.png}\n",
+              results.runs.size(), results.cells.size(), out_dir.c_str());
+  std::printf("  wall time of the runs %.1f s (%d job%s)\n", wall_s, policy.jobs, policy.jobs == 1 ? "" : "s");
+  print_cells(results);
   return 0;
 }
 
@@ -382,7 +406,7 @@ int command_merge(int argc, char** argv) {
   }
   po::notify(vm);
   if (dirs.empty()) throw std::invalid_argument("merge: give at least one shard folder");
-  quatasc::bench::merge_directories(dirs, out);
+  quatasc::study::merge_directories(dirs, out);
   std::printf("merge: %zu shards -> %s/compare.csv\n", dirs.size(), out.c_str());
   return 0;
 }

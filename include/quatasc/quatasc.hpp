@@ -88,10 +88,13 @@
 #include <quatasc/assembly/search_pattern.hpp>
 #include <quatasc/assembly/sensor_monitor.hpp>
 #include <quatasc/assembly/state_machine.hpp>
-#include <quatasc/study/statistics.hpp>
 #include <quatasc/assembly/task_compiler.hpp>
 #include <quatasc/assembly/task_file.hpp>
 #include <quatasc/assembly/task_spec.hpp>
+
+// study: sweeps of solvers x redundancy resolutions x representations x seeds, their
+// statistics and reports (quatasc::study)
+#include <quatasc/study/study.hpp>
 
 // hardware: ABB EGM and ATI Net F/T (RDT) over UDP (quatasc::hardware; built with
 // QUATASC_WITH_HARDWARE, which needs protobuf only inside the library)

@@ -24,7 +24,8 @@ pybind11_add_module(quatasc_python MODULE
   ${CMAKE_CURRENT_SOURCE_DIR}/qp.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/controller.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/chain_builders.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/assembly.cpp)
+  ${CMAKE_CURRENT_SOURCE_DIR}/assembly.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/study.cpp)
 target_link_libraries(quatasc_python PRIVATE quatasc_core quatasc_urdf quatasc_solvers quatasc_sim quatasc_assembly
                                              quatasc_study quatasc_warnings)
 target_compile_definitions(quatasc_python PRIVATE QUATASC_VERSION="${PROJECT_VERSION}")

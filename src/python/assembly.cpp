@@ -1,10 +1,10 @@
 // quatasc.assembly: run(...) one simulated e-stop assembly (assembly/runner.hpp) and
-// compare(...) a sweep (benchmarks/bench, the code of `quatasc-bench run` and `compare`).
+// compare(...) a sweep (a thin wrapper over quatasc.study, the code of `quatasc-bench compare`).
 //
 // The results are those of the programs, not re-derived here: `summary` is summary.json
 // (assembly::to_json, parsed), `log` holds log.csv's columns as arrays (the runner's own
-// log, at full precision), and compare's cells / paired / runs are compare.json
-// (bench::compare_json, parsed). Both calls release the GIL while they run.
+// log, at full precision), and compare's cells / paired / runs are compare.json's objects
+// (study::Record, the records the JSON writer prints). Both calls release the GIL while they run.
 
 #include "bindings.hpp"
 #include "numpy_args.hpp"
@@ -16,8 +16,7 @@
 #include <quatasc/controller/weighting_registry.hpp>
 #include <quatasc/solvers/registry/registry.hpp>
 
-#include <quatasc/study/run.hpp>
-#include <quatasc/study/report.hpp>
+#include <quatasc/study/study.hpp>
 
 #include <pybind11/stl.h>
 
@@ -123,79 +122,58 @@ RunResult run(const std::optional<std::string>& task, const std::optional<std::s
   return result;
 }
 
-std::vector<std::string> name_list(const std::optional<std::vector<std::string>>& given,
-                                   const std::vector<std::string>& defaults, const char* option) {
-  const std::vector<std::string> names = given.value_or(defaults);
-  if (names.empty()) throw py::value_error(std::string(option) + ": empty list");
-  return names;
+// The Python name of a Sweep / RunPolicy field (compare's keyword: weightings).
+[[noreturn]] void rethrow_as_keyword(const study::FieldError& e) {
+  throw py::value_error((e.field() == "resolutions" ? std::string("weightings") : e.field()) + ": " + e.detail());
 }
 
+// A thin wrapper over quatasc.study: the same sweep and report as `quatasc-bench compare`,
+// run in threads of this process.
 CompareResult compare(const std::optional<std::string>& task, const std::optional<std::vector<std::string>>& solvers_,
                       const std::optional<std::vector<std::string>>& weightings,
                       const std::optional<std::vector<std::string>>& representations, int seeds, py::int_ first_seed,
                       double uncertainty_scale, std::optional<int> jobs, const std::string& shard,
                       const std::optional<std::string>& out_dir, bool progress) {
-  bench::CompareOptions o;
-  o.task_file = task.value_or(assembly::default_task_file());
-  o.solvers = name_list(solvers_, o.solvers, "solvers");
-  o.weightings = name_list(weightings, o.weightings, "weightings");
-  o.representations = name_list(representations, o.representations, "representations");
-  // The library's own validators (each raises listing the valid names) before any run.
-  for (const auto& s : o.solvers) solvers::make(s);
-  // The redundancy axis, as --weightings: weightings and criteria (a criterion runs with M).
-  bench::check_names(o.weightings, bench::NameKind::kRedundancy, "weightings");
-  for (const auto& r : o.representations) assembly::parse_representation(r);
-  if (seeds < 1 || seeds > 100000) throw py::value_error("seeds: expected 1..100000, got " + std::to_string(seeds));
+  study::Sweep s = study::Sweep::standard();
+  if (task) s.task_file = *task;
+  if (solvers_) s.solvers = *solvers_;
+  if (weightings) s.resolutions = *weightings;
+  if (representations) s.representations = *representations;
+  s.seeds = seeds;
   if (first_seed < py::int_(0)) throw py::value_error("first_seed: expected a non-negative integer below 2^64");
-  o.seeds = seeds;
-  o.first_seed = first_seed.cast<std::uint64_t>();
-  if (!(std::isfinite(uncertainty_scale) && uncertainty_scale >= 0))
-    throw py::value_error("uncertainty_scale: expected a finite value >= 0");
-  o.uncertainty_scale = uncertainty_scale;
-  o.jobs = jobs.value_or(static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
-  if (o.jobs < 1 || o.jobs > 1024) throw py::value_error("jobs: expected 1..1024, got " + std::to_string(o.jobs));
+  s.first_seed = first_seed.cast<std::uint64_t>();
+  s.uncertainty_scale = uncertainty_scale;
+  study::RunPolicy policy;
+  policy.jobs = jobs.value_or(0);
   const auto slash = shard.find('/');
   try {
     if (slash == std::string::npos) throw std::invalid_argument(shard);
     std::size_t used_i = 0, used_n = 0;
-    o.shard_index = std::stoi(shard.substr(0, slash), &used_i);
-    o.shard_count = std::stoi(shard.substr(slash + 1), &used_n);
+    policy.shard_index = std::stoi(shard.substr(0, slash), &used_i);
+    policy.shard_count = std::stoi(shard.substr(slash + 1), &used_n);
     if (used_i != slash || used_n != shard.size() - slash - 1) throw std::invalid_argument(shard);
   } catch (const std::exception&) {
     throw py::value_error("shard: expected 'I/N', got '" + shard + "'");
   }
-  if (o.shard_count < 1 || o.shard_index < 0 || o.shard_index >= o.shard_count)
-    throw py::value_error("shard: expected 0 <= I < N, got '" + shard + "'");
-  o.progress = progress;
-  // Without out_dir the sweep's scratch files (one row per run, traces) go to a temporary
-  // folder that is removed afterwards.
-  std::string scratch;
+  policy.progress = progress;
+  if (out_dir) policy.trace_dir = (fs::path(*out_dir) / "traces").string();
+  try {
+    s.validate();
+    policy.validate();
+  } catch (const study::FieldError& e) {
+    rethrow_as_keyword(e);
+  }
+  const study::Results results = run_study(s, policy);
   if (out_dir) {
-    o.out_dir = *out_dir;
-  } else {
-    std::string pattern = (fs::temp_directory_path() / "quatasc-compare-XXXXXX").string();
-    if (!mkdtemp(pattern.data())) throw py::value_error("compare: cannot create a temporary folder");
-    scratch = o.out_dir = pattern;
-  }
-  std::string json;
-  {
     py::gil_scoped_release release;
-    try {
-      const bench::Table rows = bench::run_compare(o);
-      if (out_dir) bench::write_compare_outputs(rows, o.out_dir);
-      json = bench::compare_json(rows);
-    } catch (...) {
-      if (!scratch.empty()) fs::remove_all(scratch);
-      throw;
-    }
-    if (!scratch.empty()) fs::remove_all(scratch);
+    study::write_report(results, *out_dir);
   }
-  const py::dict parsed = json_loads(json);
+  const StudyRecords records = study_records(results);
   CompareResult result;
-  result.cells = parsed["cells"];
-  result.paired = parsed["paired"];
-  result.runs = parsed["runs"];
-  result.provenance = parsed["provenance"].cast<std::string>();
+  result.cells = records.cells;
+  result.paired = records.paired;
+  result.runs = records.runs;
+  result.provenance = results.provenance;
   return result;
 }
 
@@ -229,7 +207,8 @@ void bind_assembly(py::module_& m) {
         py::arg("weightings") = py::none(), py::arg("representations") = py::none(), py::arg("seeds") = 2,
         py::arg("first_seed") = 1, py::arg("uncertainty_scale") = 1.0, py::arg("jobs") = py::none(),
         py::arg("shard") = "0/1", py::arg("out_dir") = py::none(), py::arg("progress") = false,
-        "The sweep of `quatasc-bench compare` (same options; each run in a child process, jobs at a time). "
+        "The sweep of `quatasc-bench compare` (same options; quatasc.study in threads of this process, jobs at a "
+        "time; jobs None: one per core). "
         "out_dir: also write compare.csv, compare.md, compare.json and the plots there. Releases the GIL.");
   m.def("default_task_file", &assembly::default_task_file,
         "tasks/estop_insertion.yaml of the data folder (installed share/quatasc, else the source tree's data/).");

@@ -1,5 +1,5 @@
 // The compiled extension quatasc._quatasc: submodules mirror the C++ layers (robot,
-// geometry, qp, controller, assembly); quatasc/__init__.py re-exports them.
+// geometry, qp, controller, assembly, study); quatasc/__init__.py re-exports them.
 //
 // Errors: a configuration error of the C++ library (a std::runtime_error such as
 // TaskFileError, UrdfError or a .qp reader error, or a std::invalid_argument) reaches
@@ -38,4 +38,8 @@ PYBIND11_MODULE(_quatasc, m) {
   quatasc::python::bind_controller(controller);
   auto assembly = m.def_submodule("assembly", "The simulated e-stop assembly: run one, compare a sweep.");
   quatasc::python::bind_assembly(assembly);
+  auto study = m.def_submodule("study",
+                               "Sweeps of solvers x resolutions x representations x seeds, their statistics "
+                               "and reports: Sweep, RunPolicy, run, write_report.");
+  quatasc::python::bind_study(study);
 }

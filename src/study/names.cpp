@@ -9,7 +9,7 @@
 #include <cctype>
 #include <stdexcept>
 
-namespace quatasc::bench {
+namespace quatasc::study {
 
 std::vector<std::string> valid_names(NameKind kind) {
   switch (kind) {
@@ -29,8 +29,8 @@ std::vector<std::string> valid_names(NameKind kind) {
   return {};
 }
 
-void check_names(const std::vector<std::string>& items, NameKind kind, const std::string& option) {
-  if (items.empty()) throw std::invalid_argument(option + ": empty list");
+void check_names(const std::vector<std::string>& items, NameKind kind, const std::string& field) {
+  if (items.empty()) throw FieldError(field, "empty list");
   const std::vector<std::string> valid = valid_names(kind);
   for (const std::string& item : items) {
     std::string key = item;
@@ -39,7 +39,7 @@ void check_names(const std::vector<std::string>& items, NameKind kind, const std
     if (std::find(valid.begin(), valid.end(), key) == valid.end()) {
       std::string list;
       for (const auto& v : valid) list += (list.empty() ? "" : ", ") + v;
-      throw std::invalid_argument(option + ": unknown value '" + item + "'; valid values are [" + list + "]");
+      throw FieldError(field, "unknown value '" + item + "'; valid values are [" + list + "]");
     }
   }
 }
@@ -69,4 +69,4 @@ std::string comma_list(const std::vector<std::string>& names) {
   return out;
 }
 
-}  // namespace quatasc::bench
+}  // namespace quatasc::study

@@ -1,69 +1,47 @@
 #include <quatasc/study/run.hpp>
 
-#include <quatasc/controller/redundancy_registry.hpp>
-
-#include <quatasc/study/report.hpp>
-
+#include <quatasc/assembly/runner.hpp>
 #include <quatasc/assembly/task_file.hpp>
+#include <quatasc/controller/redundancy_registry.hpp>
 #include <quatasc/robot/urdf.hpp>
+#include <quatasc/solvers/registry/registry.hpp>
 
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
-#include <limits>
 #include <map>
-#include <iterator>
+#include <mutex>
 #include <set>
 #include <stdexcept>
+#include <thread>
 
-namespace quatasc::bench {
+namespace quatasc::study {
 
 namespace fs = std::filesystem;
 
-std::vector<RunSpec> make_grid(const CompareOptions& o) {
-  if (o.seeds > 0 && o.first_seed > std::numeric_limits<std::uint64_t>::max() - static_cast<std::uint64_t>(o.seeds - 1))
-    throw std::invalid_argument("--first-seed: the last seed first_seed + seeds - 1 exceeds 2^64 - 1");
-  std::set<std::string> equalities_only;
-  for (const auto& solver : o.solvers)
-    if (!quatasc::solvers::make(solver)->capabilities().inequalities) equalities_only.insert(solver);
-  const auto runnable = [&](const std::string& weighting, const std::string& solver) {
-    return !(controller::has_criterion(weighting) && equalities_only.count(solver) > 0);
-  };
-  std::vector<RunSpec> grid;
-  int index = 0;
-  for (const auto& representation : o.representations)
-    for (const auto& weighting : o.weightings)
-      for (const auto& solver : o.solvers)
-        for (int s = 1; s <= o.seeds && runnable(weighting, solver); ++s) {
-          const std::uint64_t seed = o.first_seed + static_cast<std::uint64_t>(s - 1);
-          RunSpec spec{index++, solver, weighting, representation, seed, o.uncertainty_scale, ""};
-          // One time-series trace per representation (first solver, first weighting, first
-          // seed) feeds the representation plots; other runs keep only their summary.
-          if (weighting == o.weightings.front() && solver == o.solvers.front() && s == 1)
-            spec.trace_dir = (fs::path(o.out_dir) / "traces" / representation).string();
-          grid.push_back(spec);
-        }
-  if (grid.empty() && o.seeds > 0)
-    throw std::invalid_argument(
-        "compare: no runnable cell: a redundancy criterion needs a backend with inequalities "
-        "(not " +
-        comma_list(o.solvers) + ")");
-  return grid;
+void RunPolicy::validate() const {
+  if (jobs < 0 || jobs > 1024)
+    throw FieldError("jobs", "expected 1..1024 (0: one per core), got " + std::to_string(jobs));
+  if (shard_count < 1 || shard_index < 0 || shard_index >= shard_count)
+    throw FieldError(
+        "shard", "expected 0 <= I < N, got '" + std::to_string(shard_index) + "/" + std::to_string(shard_count) + "'");
 }
 
-assembly::RunSummary run_one(const CompareOptions& o, const RunSpec& spec) {
+assembly::RunSummary run_one(const Sweep& sweep, const RunSpec& spec) {
   assembly::RunOptions run;
-  run.task_file = o.task_file;
+  run.task_file = sweep.task_file;
   run.solver = spec.solver;
   // The redundancy axis: a weighting M, or a criterion with the task file's M.
-  if (controller::has_criterion(spec.weighting))
-    run.redundancy = {spec.weighting};
+  if (controller::has_criterion(spec.resolution))
+    run.redundancy = {spec.resolution};
   else
-    run.weighting = spec.weighting;
+    run.weighting = spec.resolution;
   run.representation = spec.representation;
   run.seed = spec.seed;
   run.draw_uncertainty = true;
@@ -72,64 +50,6 @@ assembly::RunSummary run_one(const CompareOptions& o, const RunSpec& spec) {
   run.write_log = !spec.trace_dir.empty();
   run.write_plots = false;
   return assembly::run_assembly(run);
-}
-
-std::vector<std::string> compare_header(int joints) {
-  std::vector<std::string> h{"run_index",         "solver",  "weighting", "representation", "seed",
-                             "uncertainty_scale", "success", "reason",    "cycle_time_s",   "peak_force_N"};
-  for (int i = 1; i <= joints; ++i) h.push_back("motion_joint_" + std::to_string(i));
-  for (const char* c :
-       {"motion_base_rad", "motion_wrist_rad", "kinetic_energy_J", "window_motion_base_rad", "window_motion_wrist_rad",
-        "window_kinetic_energy_J", "redundant_rotation_rad", "max_qdot_ratio", "max_qdot_jump", "insertion_depth_mm",
-        "final_tilt_deg", "joint_limits_respected", "step_time_us_median", "step_time_us_p99", "step_time_us_max",
-        "solve_time_us_median", "solve_time_us_p99", "solve_time_us_max", "qp_not_solved", "samples",
-        // The draw (the truth the controller did not know), for reading failures.
-        "case_dx_mm", "case_dy_mm", "case_dyaw_deg", "case_roll_deg", "case_pitch_deg", "grasp_dx_mm", "grasp_dy_mm",
-        "grasp_dyaw_deg", "bias_fx_N", "bias_fy_N", "bias_fz_N", "bias_tx_Nm", "bias_ty_Nm", "bias_tz_Nm",
-        "min_joint_limit_distance_rad", "min_manipulability"})
-    h.push_back(c);
-  return h;
-}
-
-namespace {
-std::string num(double v) {
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.9g", v);
-  return buf;
-}
-}  // namespace
-
-std::vector<std::string> summary_row(const RunSpec& spec, const assembly::RunSummary& s, int joints) {
-  std::vector<std::string> r{std::to_string(spec.index),
-                             spec.solver,
-                             spec.weighting,
-                             spec.representation,
-                             std::to_string(spec.seed),
-                             num(s.uncertainty_scale),
-                             s.success ? "true" : "false",
-                             s.reason,
-                             num(s.cycle_time_s),
-                             num(s.peak_force_N)};
-  for (int i = 0; i < joints; ++i)
-    r.push_back(num(i < static_cast<int>(s.motion_joint.size()) ? s.motion_joint[static_cast<std::size_t>(i)] : 0.0));
-  for (double v : {s.motion_base_rad, s.motion_wrist_rad, s.kinetic_energy_J, s.window_motion_base_rad,
-                   s.window_motion_wrist_rad, s.window_kinetic_energy_J, s.redundant_rotation_rad, s.max_qdot_ratio,
-                   s.max_qdot_jump, s.insertion_depth_mm, s.final_tilt_deg})
-    r.push_back(num(v));
-  r.push_back(s.joint_limits_respected ? "true" : "false");
-  for (double v : {s.step_time_us.median, s.step_time_us.p99, s.step_time_us.max, s.solve_time_us.median,
-                   s.solve_time_us.p99, s.solve_time_us.max})
-    r.push_back(num(v));
-  r.push_back(std::to_string(s.qp_not_solved));
-  r.push_back(std::to_string(s.samples));
-  const assembly::RunSummary::Truth& t = s.truth;
-  for (double v : {t.case_dx_mm, t.case_dy_mm, t.case_dyaw_deg, t.case_roll_deg, t.case_pitch_deg, t.grasp_dx_mm,
-                   t.grasp_dy_mm, t.grasp_dyaw_deg})
-    r.push_back(num(v));
-  for (double v : t.sensor_bias) r.push_back(num(v));
-  r.push_back(num(s.min_joint_limit_distance_rad));
-  r.push_back(num(s.min_manipulability));
-  return r;
 }
 
 namespace {
@@ -149,57 +69,105 @@ std::string clock_text(double seconds) {
   return buf;
 }
 
-// A row for a run that ended without a summary (a crash or a configuration error).
-std::vector<std::string> failed_row(const RunSpec& spec, const std::string& reason, int joints) {
-  assembly::RunSummary s;
-  s.reason = reason;
-  s.uncertainty_scale = spec.uncertainty_scale;
-  return summary_row(spec, s, joints);
+class Progress {
+ public:
+  Progress(bool on, std::size_t total) : on_(on), total_(total), start_(std::chrono::steady_clock::now()) {}
+  void one_done() {
+    ++done_;
+    if (!on_) return;
+    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+    const double eta = elapsed / static_cast<double>(done_) * static_cast<double>(total_ - done_);
+    std::fprintf(stderr, "\rcompare: %zu/%zu runs (%3.0f%%)  elapsed %s  eta %s ", done_, total_,
+                 100.0 * static_cast<double>(done_) / static_cast<double>(total_), clock_text(elapsed).c_str(),
+                 clock_text(eta).c_str());
+    std::fflush(stderr);
+  }
+  ~Progress() {
+    if (on_) std::fprintf(stderr, "\n");
+  }
+
+ private:
+  bool on_;
+  std::size_t total_, done_ = 0;
+  std::chrono::steady_clock::time_point start_;
+};
+
+// kThreads: `jobs` workers take the next run in order. A backend that is not real-time
+// safe (Ipopt: MUMPS keeps process-wide state) runs one at a time.
+std::vector<Run> run_in_threads(const Sweep& sweep, const std::vector<RunSpec>& mine, int jobs, int joints,
+                                const RunFunction& runner, Progress& progress) {
+  std::set<std::string> serial;
+  for (const auto& solver : sweep.solvers)
+    if (!quatasc::solvers::make(solver)->capabilities().real_time_safe) serial.insert(solver);
+  std::vector<Run> out(mine.size());
+  std::atomic<std::size_t> next{0};
+  std::mutex serial_mutex, progress_mutex;
+  const auto work = [&] {
+    for (std::size_t k = next++; k < mine.size(); k = next++) {
+      const RunSpec& spec = mine[k];
+      try {
+        std::unique_lock<std::mutex> lock(serial_mutex, std::defer_lock);
+        if (serial.count(spec.solver)) lock.lock();
+        out[k] = make_run(spec, runner(sweep, spec), joints);
+      } catch (const std::exception& e) {
+        out[k] = failed_run(spec, std::string("error: ") + e.what(), joints);
+      }
+      const std::lock_guard<std::mutex> lock(progress_mutex);
+      progress.one_done();
+    }
+  };
+  const int workers = std::max(1, std::min(jobs, static_cast<int>(mine.size())));
+  std::vector<std::thread> threads;
+  for (int i = 1; i < workers; ++i) threads.emplace_back(work);
+  work();
+  for (std::thread& t : threads) t.join();
+  return out;
 }
 
-}  // namespace
+// A scratch folder for the children's rows, removed with this object.
+struct ScratchDir {
+  std::string path;
+  ScratchDir() {
+    std::string pattern = (fs::temp_directory_path() / "quatasc-study-XXXXXX").string();
+    if (!mkdtemp(pattern.data())) throw std::runtime_error("study: cannot create a temporary folder");
+    path = pattern;
+  }
+  ~ScratchDir() {
+    std::error_code ignored;
+    fs::remove_all(path, ignored);
+  }
+};
 
-Table run_compare(const CompareOptions& o, const RunFunction& run) {
-  if (o.shard_count < 1 || o.shard_index < 0 || o.shard_index >= o.shard_count)
-    throw std::invalid_argument("--shard I/N needs 0 <= I < N");
-  const int joints = task_joint_count(o.task_file);
-  std::vector<RunSpec> mine;
-  for (const RunSpec& spec : make_grid(o))
-    if (spec.index % o.shard_count == o.shard_index) mine.push_back(spec);
-
-  const fs::path rows_dir = fs::path(o.out_dir) / ".rows";
-  fs::create_directories(rows_dir);
+// kProcesses: one child per run, at most `jobs` at a time; a child writes its row as
+// compare.csv's row (the numbers a Run holds), read back when it exits.
+std::vector<Run> run_in_processes(const Sweep& sweep, const std::vector<RunSpec>& mine, int jobs, int joints,
+                                  const RunFunction& runner, Progress& progress) {
+  const ScratchDir rows_dir;
   const auto row_file = [&](const RunSpec& spec) {
-    return (rows_dir / (std::to_string(spec.index) + ".csv")).string();
+    return (fs::path(rows_dir.path) / (std::to_string(spec.index) + ".csv")).string();
   };
-
   std::map<pid_t, std::size_t> running;
   std::size_t next = 0, done = 0;
-  const auto start = std::chrono::steady_clock::now();
   std::vector<std::string> crash_reason(mine.size());
-  const int jobs = std::max(1, o.jobs);
   while (done < mine.size()) {
     while (next < mine.size() && static_cast<int>(running.size()) < jobs) {
       std::fflush(nullptr);
       const pid_t pid = fork();
-      if (pid < 0) throw std::runtime_error("compare: fork failed");
+      if (pid < 0) throw std::runtime_error("study: fork failed");
       if (pid == 0) {
         // Child: one run, its row written to a file; the exit code says if it got that far.
         int code = 0;
+        const RunSpec& spec = mine[next];
+        Run row;
         try {
-          Table t;
-          t.header = compare_header(joints);
-          t.rows.push_back(summary_row(mine[next], run(o, mine[next]), joints));
-          write_csv(t, row_file(mine[next]));
+          row = make_run(spec, runner(sweep, spec), joints);
         } catch (const std::exception& e) {
-          Table t;
-          t.header = compare_header(joints);
-          t.rows.push_back(failed_row(mine[next], std::string("error: ") + e.what(), joints));
-          try {
-            write_csv(t, row_file(mine[next]));
-          } catch (...) {
-            code = 3;
-          }
+          row = failed_run(spec, std::string("error: ") + e.what(), joints);
+        }
+        try {
+          write_csv(runs_table({row}, joints), row_file(spec));
+        } catch (...) {
+          code = 3;
         }
         std::fflush(nullptr);
         _exit(code);
@@ -208,7 +176,7 @@ Table run_compare(const CompareOptions& o, const RunFunction& run) {
     }
     int status = 0;
     const pid_t pid = waitpid(-1, &status, 0);
-    if (pid < 0) throw std::runtime_error("compare: waitpid failed");
+    if (pid < 0) throw std::runtime_error("study: waitpid failed");
     const auto it = running.find(pid);
     if (it == running.end()) continue;
     const std::size_t k = it->second;
@@ -218,104 +186,45 @@ Table run_compare(const CompareOptions& o, const RunFunction& run) {
     else if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
       crash_reason[k] = "run process failed (exit " + std::to_string(WEXITSTATUS(status)) + ")";
     ++done;
-    if (o.progress) {
-      const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-      const double eta = elapsed / static_cast<double>(done) * static_cast<double>(mine.size() - done);
-      std::fprintf(stderr, "\rcompare: %zu/%zu runs (%3.0f%%)  elapsed %s  eta %s ", done, mine.size(),
-                   100.0 * static_cast<double>(done) / static_cast<double>(mine.size()), clock_text(elapsed).c_str(),
-                   clock_text(eta).c_str());
-      std::fflush(stderr);
-    }
+    progress.one_done();
   }
-  if (o.progress) std::fprintf(stderr, "\n");
-
-  Table table;
-  table.header = compare_header(joints);
+  std::vector<Run> out;
   for (std::size_t k = 0; k < mine.size(); ++k) {
     if (!crash_reason[k].empty()) {
-      table.rows.push_back(failed_row(mine[k], crash_reason[k], joints));
+      out.push_back(failed_run(mine[k], crash_reason[k], joints));
       continue;
     }
-    const Table one = read_csv(row_file(mine[k]));
-    if (one.rows.size() != 1 || one.header != table.header)
-      throw std::runtime_error(row_file(mine[k]) + ": malformed run row");
-    table.rows.push_back(one.rows.front());
+    int file_joints = 0;
+    std::vector<Run> one = runs_of_table(read_csv(row_file(mine[k])), &file_joints);
+    if (one.size() != 1 || file_joints != joints) throw std::runtime_error(row_file(mine[k]) + ": malformed run row");
+    out.push_back(std::move(one.front()));
   }
-  fs::remove_all(rows_dir);
-  return table;
-}
-
-namespace {
-
-// What makes a run itself: its cell, seed and uncertainty scale (a table without those
-// columns: its run index).
-std::string run_identity(const Table& t, std::size_t r) {
-  const auto has = [&t](const char* c) { return std::find(t.header.begin(), t.header.end(), c) != t.header.end(); };
-  if (!has("seed")) return "run " + t.at(r, "run_index");
-  std::string id = t.at(r, "solver") + " / " + t.at(r, "weighting") + " / " + t.at(r, "representation") + ", seed " +
-                   t.at(r, "seed");
-  if (has("uncertainty_scale")) id += ", uncertainty scale " + t.at(r, "uncertainty_scale");
-  return id;
+  return out;
 }
 
 }  // namespace
 
-Table merge_tables(const std::vector<Table>& shards) {
-  if (shards.empty()) throw std::invalid_argument("merge: no shard given");
-  Table merged;
-  merged.header = shards.front().header;
-  // The report's cells are solver × weighting × representation: sweeps at different
-  // uncertainty scales are different experiments, not shards of one.
-  if (std::find(merged.header.begin(), merged.header.end(), "uncertainty_scale") != merged.header.end()) {
-    std::set<std::string> scales;
-    for (const Table& t : shards)
-      for (std::size_t r = 0; r < t.rows.size(); ++r) scales.insert(t.at(r, "uncertainty_scale"));
-    if (scales.size() > 1)
-      throw std::runtime_error("merge: the sweeps have different uncertainty scales (" + *scales.begin() + " and " +
-                               *std::next(scales.begin()) + "); merge sweeps of one scale");
+Results run(const Sweep& sweep, const RunPolicy& policy, const RunFunction& runner) {
+  policy.validate();
+  std::vector<RunSpec> mine;
+  for (RunSpec& spec : sweep.grid()) {
+    if (spec.index % policy.shard_count != policy.shard_index) continue;
+    // One time-series trace per representation (first solver, first resolution, first
+    // seed) feeds the representation plots; other runs keep only their summary.
+    if (!policy.trace_dir.empty() && spec.resolution == sweep.resolutions.front() &&
+        spec.solver == sweep.solvers.front() && spec.seed == sweep.first_seed)
+      spec.trace_dir = (fs::path(policy.trace_dir) / spec.representation).string();
+    mine.push_back(spec);
   }
-  std::set<long> indices;
-  std::set<std::string> runs;
-  bool one_sweep = true;  // every run index once: shards of one sweep
-  for (const Table& t : shards) {
-    if (t.header != merged.header) throw std::runtime_error("merge: shards have different columns");
-    for (std::size_t r = 0; r < t.rows.size(); ++r) {
-      const std::string id = run_identity(t, r);
-      if (!runs.insert(id).second) throw std::runtime_error("merge: " + id + " appears twice");
-      one_sweep &= indices.insert(static_cast<long>(t.number(r, "run_index"))).second;
-      merged.rows.push_back(t.rows[r]);
-    }
+  const int joints = task_joint_count(sweep.task_file);
+  const int jobs = policy.jobs > 0 ? policy.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  std::vector<Run> runs;
+  {
+    Progress progress(policy.progress && !mine.empty(), mine.size());
+    runs = policy.execution == Execution::kThreads ? run_in_threads(sweep, mine, jobs, joints, runner, progress)
+                                                   : run_in_processes(sweep, mine, jobs, joints, runner, progress);
   }
-  const std::size_t c = merged.column("run_index");
-  if (one_sweep) {
-    std::sort(merged.rows.begin(), merged.rows.end(),
-              [c](const auto& a, const auto& b) { return std::stol(a[c]) < std::stol(b[c]); });
-  } else {
-    // Sweeps of other seeds (e.g. --first-seed 1001 and 1101): joined in the order given,
-    // renumbered so that every run keeps a distinct index.
-    for (std::size_t r = 0; r < merged.rows.size(); ++r) merged.rows[r][c] = std::to_string(r);
-  }
-  return merged;
+  return summarize(std::move(runs), joints, policy.trace_dir);
 }
 
-void merge_directories(const std::vector<std::string>& shard_dirs, const std::string& out_dir) {
-  std::vector<Table> shards;
-  for (const auto& dir : shard_dirs) shards.push_back(read_csv((fs::path(dir) / "compare.csv").string()));
-  const Table merged = merge_tables(shards);
-  fs::create_directories(out_dir);
-  for (const auto& dir : shard_dirs) {
-    const fs::path traces = fs::path(dir) / "traces";
-    if (fs::exists(traces) && fs::weakly_canonical(traces) != fs::weakly_canonical(fs::path(out_dir) / "traces"))
-      fs::copy(traces, fs::path(out_dir) / "traces",
-               fs::copy_options::recursive | fs::copy_options::skip_existing);  // the first shard's trace stays
-  }
-  write_compare_outputs(merged, out_dir);
-}
-
-void write_compare_outputs(const Table& rows, const std::string& out_dir) {
-  fs::create_directories(out_dir);
-  write_csv(rows, (fs::path(out_dir) / "compare.csv").string());
-  write_report(rows, out_dir);
-}
-
-}  // namespace quatasc::bench
+}  // namespace quatasc::study

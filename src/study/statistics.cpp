@@ -11,7 +11,7 @@
 #include <stdexcept>
 #include <string>
 
-namespace quatasc::assembly::stats {
+namespace quatasc::study::stats {
 
 namespace {
 
@@ -279,4 +279,4 @@ RateDifference rate_difference(const PairedOutcomes& o, double z) {
   return r;
 }
 
-}  // namespace quatasc::assembly::stats
+}  // namespace quatasc::study::stats

@@ -5,7 +5,7 @@
 #include <sstream>
 #include <stdexcept>
 
-namespace quatasc::bench {
+namespace quatasc::study {
 
 std::size_t Table::column(const std::string& name) const {
   for (std::size_t i = 0; i < header.size(); ++i)
@@ -98,4 +98,4 @@ Table read_csv(const std::string& path) {
   return table;
 }
 
-}  // namespace quatasc::bench
+}  // namespace quatasc::study

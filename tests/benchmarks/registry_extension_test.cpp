@@ -4,8 +4,8 @@
 // defaults, and one run of the sweep itself (its children are forked, so they see what this
 // process registered).
 
-#include <quatasc/study/run.hpp>
-#include <quatasc/study/names.hpp>
+#include <quatasc/assembly/runner.hpp>
+#include <quatasc/study/study.hpp>
 #include "support/counting_allocator.hpp"
 
 #include <quatasc/assembly/task_compiler.hpp>
@@ -141,36 +141,34 @@ TEST(RegistryExtension, TaskFilesNameThem) {
 
 TEST(RegistryExtension, TheBenchOptionsAndHelpListThem) {
   register_toys();
-  EXPECT_NO_THROW(bench::check_names({"toy_qp", "active_set"}, bench::NameKind::kSolver, "--solvers"));
-  EXPECT_NO_THROW(bench::check_names({"toy_wrist"}, bench::NameKind::kWeighting, "--weighting"));
-  EXPECT_THROW(bench::check_names({"toy_elbow"}, bench::NameKind::kWeighting, "--weighting"), std::invalid_argument);
-  EXPECT_NE(bench::names_help(bench::NameKind::kSolver, "QP backend").find("toy_qp"), std::string::npos);
-  EXPECT_NE(bench::names_help(bench::NameKind::kWeighting, "weighting").find("toy_wrist"), std::string::npos);
-  const bench::CompareOptions defaults;
+  EXPECT_NO_THROW(study::check_names({"toy_qp", "active_set"}, study::NameKind::kSolver, "--solvers"));
+  EXPECT_NO_THROW(study::check_names({"toy_wrist"}, study::NameKind::kWeighting, "--weighting"));
+  EXPECT_THROW(study::check_names({"toy_elbow"}, study::NameKind::kWeighting, "--weighting"), std::invalid_argument);
+  EXPECT_NE(study::names_help(study::NameKind::kSolver, "QP backend").find("toy_qp"), std::string::npos);
+  EXPECT_NE(study::names_help(study::NameKind::kWeighting, "weighting").find("toy_wrist"), std::string::npos);
+  const study::Sweep defaults = study::Sweep::standard();
   EXPECT_TRUE(contains(defaults.solvers, "toy_qp"));
-  EXPECT_TRUE(contains(defaults.weightings, "toy_wrist"));
+  EXPECT_TRUE(contains(defaults.resolutions, "toy_wrist"));
   EXPECT_EQ(defaults.representations, (std::vector<std::string>{"quaternion", "zyz", "xyz"}));
 }
 
 TEST(RegistryExtension, TheSweepRunsThem) {
   register_toys();
-  bench::CompareOptions o;
-  o.task_file = assembly::default_task_file();
+  study::Sweep o = study::Sweep::standard();
   o.solvers = {"toy_qp"};
-  o.weightings = {"toy_wrist"};
+  o.resolutions = {"toy_wrist"};
   o.representations = {"quaternion"};
   o.seeds = 1;
-  o.jobs = 1;
-  o.progress = false;
-  o.out_dir = (fs::path(QUATASC_BINARY_DIR) / "test_runs" / "registry_extension").string();
-  fs::remove_all(o.out_dir);
-  const bench::Table rows = bench::run_compare(o);
-  ASSERT_EQ(rows.rows.size(), 1u);
-  EXPECT_EQ(rows.at(0, "solver"), "toy_qp");
-  EXPECT_EQ(rows.at(0, "weighting"), "toy_wrist");
-  EXPECT_EQ(rows.at(0, "success"), "true") << rows.at(0, "reason");
-  EXPECT_EQ(rows.number(0, "qp_not_solved"), 0.0);
-  EXPECT_GT(rows.number(0, "peak_force_N"), 5.0);  // it pressed the button in
+  study::RunPolicy policy;
+  policy.execution = study::Execution::kProcesses;
+  policy.jobs = 1;
+  const study::Results r = study::run(o, policy);
+  ASSERT_EQ(r.runs.size(), 1u);
+  EXPECT_EQ(r.runs[0].solver, "toy_qp");
+  EXPECT_EQ(r.runs[0].resolution, "toy_wrist");
+  EXPECT_TRUE(r.runs[0].success) << r.runs[0].reason;
+  EXPECT_EQ(r.runs[0].metric("qp_not_solved"), 0.0);
+  EXPECT_GT(r.runs[0].metric("peak_force_N"), 5.0);  // it pressed the button in
 }
 
 }  // namespace

@@ -18,3 +18,15 @@ quatasc_add_gtest(study_redundancy_axis_test
   SOURCES redundancy_axis_test.cpp
   LIBS quatasc_study
   LABELS "study;sim")
+
+# The study API: validate()'s messages, threads = processes, library = `quatasc-bench compare`.
+if(TARGET quatasc-bench)
+  quatasc_add_gtest(study_api_test
+    SOURCES study_api_test.cpp
+    LIBS quatasc_study
+    LABELS "study;sim")
+  if(TARGET study_api_test)
+    target_compile_definitions(study_api_test PRIVATE QUATASC_BENCH_PROGRAM="$<TARGET_FILE:quatasc-bench>")
+    add_dependencies(study_api_test quatasc-bench)
+  endif()
+endif()

@@ -6,15 +6,14 @@
 // (README, "Redundancy criteria on the e-stop"): the run's nearest approach is joint 3's,
 // the elbow, 0.19 s into go_to_start, the same with and without the criterion.
 
-#include <quatasc/study/run.hpp>
-#include <quatasc/study/names.hpp>
+#include <quatasc/study/study.hpp>
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <stdexcept>
 
-namespace quatasc::bench {
+namespace quatasc::study {
 namespace {
 
 TEST(RedundancyAxis, AcceptsCriteriaWhereWeightingsAreSwept) {
@@ -32,37 +31,36 @@ TEST(RedundancyAxis, AcceptsCriteriaWhereWeightingsAreSwept) {
 }
 
 TEST(RedundancyAxis, TheDefaultSweepIsTheWeightingsAndTheCriteria) {
-  const CompareOptions defaults;
-  EXPECT_EQ(defaults.weightings, (std::vector<std::string>{"identity", "paper", "inertia", "velocity", "joint_limits",
-                                                           "manipulability", "posture"}));
-  EXPECT_EQ(default_redundancy_resolutions(), defaults.weightings);
+  const Sweep defaults = Sweep::standard();
+  EXPECT_EQ(defaults.resolutions, (std::vector<std::string>{"identity", "paper", "inertia", "velocity", "joint_limits",
+                                                            "manipulability", "posture"}));
+  EXPECT_EQ(default_redundancy_resolutions(), defaults.resolutions);
   // A criterion needs inequalities: pinv's criterion cells are left out, its weightings kept.
-  CompareOptions o;
+  Sweep o = Sweep::standard();
   o.solvers = {"pinv", "active_set"};
-  o.weightings = {"paper", "joint_limits"};
+  o.resolutions = {"paper", "joint_limits"};
   o.representations = {"quaternion"};
   o.seeds = 2;
-  const std::vector<RunSpec> grid = make_grid(o);
+  const std::vector<RunSpec> grid = o.grid();
   ASSERT_EQ(grid.size(), 6u);
-  for (const RunSpec& r : grid) EXPECT_FALSE(r.solver == "pinv" && r.weighting == "joint_limits") << r.index;
+  for (const RunSpec& r : grid) EXPECT_FALSE(r.solver == "pinv" && r.resolution == "joint_limits") << r.index;
   EXPECT_EQ(grid.back().solver, "active_set");
-  EXPECT_EQ(grid.back().weighting, "joint_limits");
+  EXPECT_EQ(grid.back().resolution, "joint_limits");
   EXPECT_EQ(grid.back().index, 5);
   o.solvers = {"pinv"};
-  o.weightings = {"posture"};
-  EXPECT_THROW(make_grid(o), std::invalid_argument);
+  o.resolutions = {"posture"};
+  EXPECT_THROW(o.grid(), std::invalid_argument);
 }
 
 TEST(RedundancyAxis, ACriterionRunsWithTheTaskFilesWeighting) {
-  CompareOptions o;
-  o.task_file = assembly::default_task_file();
+  const Sweep o = Sweep::standard();
   RunSpec spec;
   spec.solver = "active_set";
   spec.representation = "quaternion";
   spec.seed = 1;
-  spec.weighting = "paper";
+  spec.resolution = "paper";
   const assembly::RunSummary paper = run_one(o, spec);
-  spec.weighting = "joint_limits";
+  spec.resolution = "joint_limits";
   const assembly::RunSummary limits = run_one(o, spec);
   EXPECT_TRUE(paper.success) << paper.reason;
   EXPECT_TRUE(limits.success) << limits.reason;
@@ -78,8 +76,8 @@ TEST(RedundancyAxis, ACriterionRunsWithTheTaskFilesWeighting) {
   // Both stay about 0.51 rad from the nearest limit (measured 0.5149 and 0.5146 rad).
   EXPECT_NEAR(limits.min_joint_limit_distance_rad, paper.min_joint_limit_distance_rad, 0.01);
   // The two columns of compare.csv.
-  const std::vector<std::string> header = compare_header(6);
-  const std::vector<std::string> row = summary_row(spec, limits, 6);
+  const std::vector<std::string> header = csv_header(6);
+  const std::vector<std::string> row = csv_row(make_run(spec, limits, 6), 6);
   ASSERT_EQ(header.size(), row.size());
   EXPECT_EQ(header[header.size() - 2], "min_joint_limit_distance_rad");
   EXPECT_EQ(header.back(), "min_manipulability");
@@ -87,4 +85,4 @@ TEST(RedundancyAxis, ACriterionRunsWithTheTaskFilesWeighting) {
 }
 
 }  // namespace
-}  // namespace quatasc::bench
+}  // namespace quatasc::study

@@ -19,7 +19,7 @@
 #include <stdexcept>
 #include <vector>
 
-namespace quatasc::assembly::stats {
+namespace quatasc::study::stats {
 namespace {
 
 constexpr double kTight = 1e-12;
@@ -253,4 +253,4 @@ TEST(Statistics, NewcombePairedRateDifference) {
 }
 
 }  // namespace
-}  // namespace quatasc::assembly::stats
+}  // namespace quatasc::study::stats

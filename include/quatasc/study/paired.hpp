@@ -1,29 +1,25 @@
 #pragma once
 /// \file
 /// Paired comparisons of the sweep's cells: every two cells that differ in exactly one
-/// factor (solver, weighting or representation) are compared over the draws (seeds) they
+/// factor (solver, resolution or representation) are compared over the draws (seeds) they
 /// share, since a seed is the same case pose, grasp and sensor bias in every cell. Computed
-/// from compare.csv's rows alone, so a merge of shards reproduces them.
-
-#include <quatasc/study/table.hpp>
+/// from the runs alone, so a merge of shards reproduces them.
 
 #include <quatasc/study/statistics.hpp>
 
-#include <ostream>
 #include <string>
 #include <vector>
 
-namespace quatasc::bench {
+namespace quatasc::study {
 
-/// Metrics compared pair by pair (compare.csv columns), in output order.
-const std::vector<std::string>& paired_metrics();
+struct Run;
 
 /// One comparison b − a of two cells that differ in `factor` only.
 struct PairedComparison {
-  std::string factor;                             ///< "solver", "weighting" or "representation"
-  std::string a, b;                               ///< its two levels, a before b in the sweep's order
-  std::string solver, weighting, representation;  ///< the two fixed factors (the varied one empty)
-  /// A paired_metrics() column, or "success_rate".
+  std::string factor;                              ///< "solver", "weighting" or "representation"
+  std::string a, b;                                ///< its two levels, a before b in the sweep's order
+  std::string solver, resolution, representation;  ///< the two fixed factors (the varied one empty)
+  /// A paired_metrics() metric's name, or "success_rate".
   std::string metric;
   /// Metric: draws on which both cells succeeded with a finite value; success_rate: the
   /// draws both cells ran.
@@ -34,21 +30,16 @@ struct PairedComparison {
   double hodges_lehmann = 0.0;  ///< metric only (NaN for success_rate)
   /// 95 %: Hodges–Lehmann's distribution-free interval (metric) or Newcombe's paired
   /// interval (success_rate).
-  assembly::stats::Interval ci{};
+  stats::Interval ci{};
   /// Two-sided: Wilcoxon signed-rank (metric) or exact McNemar (success_rate).
   double p_value = 1.0;
 };
 
-/// All comparisons of `rows` (compare.csv, in run order): factors in the order solver,
-/// weighting, representation; the fixed factors and each pair (a, b) in the order their
-/// levels first appear in the rows (the order of the sweep's option lists); per pair
-/// success_rate first, then paired_metrics(). A pair of which one cell has no rows is left
-/// out. Throws std::runtime_error when a cell holds a seed twice.
-std::vector<PairedComparison> paired_comparisons(const Table& rows);
+/// All comparisons of `runs` (in run order): factors in the order solver, resolution,
+/// representation; the fixed factors and each pair (a, b) in the order their levels first
+/// appear in the runs (the order of the sweep's lists); per pair success_rate first, then
+/// paired_metrics(). A pair of which one cell has no runs is left out. Throws
+/// std::runtime_error when a cell holds a seed twice.
+std::vector<PairedComparison> paired_comparisons(const std::vector<Run>& runs);
 
-/// The "Paired comparisons" section of compare.md.
-void write_paired_markdown(std::ostream& out, const std::vector<PairedComparison>& paired);
-/// compare.json's "paired" list (an array of objects; ±∞ and NaN as null).
-void write_paired_json(std::ostream& out, const std::vector<PairedComparison>& paired);
-
-}  // namespace quatasc::bench
+}  // namespace quatasc::study

@@ -1,26 +1,29 @@
 #pragma once
 /// \file
-/// The comparison report: compare.md (one aggregated row per cell), compare.json (rows and
-/// cells) and the plots (joint motion per weighting; q̇ and the ZYZ read-out per
-/// representation), all computed from the rows alone so a merge reproduces them.
+/// The report of a study: compare.csv (one row per run), compare.md (one aggregated row per
+/// cell, and the paired comparisons), compare.json (provenance, cells, paired and runs) and
+/// the plots (joint motion per resolution; q̇ and the ZYZ read-out per representation), all
+/// from the results alone so that a merge reproduces them.
 
-#include <quatasc/study/table.hpp>
-
+#include <ostream>
 #include <string>
 
-namespace quatasc::bench {
+namespace quatasc::study {
 
-/// One aggregated row per (solver, weighting, representation), in order of appearance.
-Table aggregate_cells(const Table& rows);
+struct Results;
 
-/// Writes compare.md, compare.json and the PNG plots into out_dir.
-void write_report(const Table& rows, const std::string& out_dir);
+/// Writes compare.csv, compare.md, compare.json and the PNG plots into `out_dir` (created).
+/// The representation plots need the trace runs' logs: Results::trace_dir's are copied to
+/// <out_dir>/traces first (unless they are there already). Throws std::runtime_error
+/// naming a file that cannot be written.
+void write_report(const Results& results, const std::string& out_dir);
 
-/// The text of compare.json for `rows`: provenance, cells, paired and runs (what
-/// quatasc.assembly.compare returns, parsed).
-std::string compare_json(const Table& rows);
+/// compare.json of `results`.
+void write_json(std::ostream& out, const Results& results);
+/// compare.md of `results`.
+void write_markdown(std::ostream& out, const Results& results);
 
 /// "2026-12-13, Release build, <cpu model>, <n> cores" — the run's provenance line.
 std::string provenance();
 
-}  // namespace quatasc::bench
+}  // namespace quatasc::study

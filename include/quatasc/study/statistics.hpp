@@ -12,7 +12,7 @@
 
 #include <vector>
 
-namespace quatasc::assembly::stats {
+namespace quatasc::study::stats {
 
 /// A closed interval [lo, hi]; ±infinity where no finite bound exists.
 struct Interval {
@@ -116,4 +116,4 @@ Interval newcombe_unpaired(int x1, int n1, int x2, int n2, double z = kZ95);
 /// min(1, 2 · P(X ≤ min(k, n−k))). n = 0 gives 1.
 double binomial_test_half(int k, int n);
 
-}  // namespace quatasc::assembly::stats
+}  // namespace quatasc::study::stats

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-namespace quatasc::bench {
+namespace quatasc::study {
 
 struct Table {
   std::vector<std::string> header;
@@ -25,4 +25,4 @@ void write_csv(const Table& table, const std::string& path);
 /// malformed file (unbalanced quotes, a row whose field count differs from the header).
 Table read_csv(const std::string& path);
 
-}  // namespace quatasc::bench
+}  // namespace quatasc::study

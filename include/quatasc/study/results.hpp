@@ -1,0 +1,101 @@
+#pragma once
+/// \file
+/// A study's results, typed: one Run per run (compare.csv's row), one Cell per solver ×
+/// resolution × representation, and the paired comparisons; and compare.csv itself, the one
+/// format rows travel in between processes and between a sweep and a later merge.
+
+#include <quatasc/study/paired.hpp>
+#include <quatasc/study/statistics.hpp>
+#include <quatasc/study/sweep.hpp>
+#include <quatasc/study/table.hpp>
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace quatasc::assembly {
+struct RunSummary;
+}
+
+namespace quatasc::study {
+
+/// One run of a sweep: compare.csv's row. Every number is the value compare.csv holds (9
+/// significant digits), so that a run read back from the file is the same Run and a merge
+/// of shards reproduces the report of an unsharded sweep exactly.
+struct Run {
+  int index = 0;  ///< place in the sweep's canonical order (RunSpec::index)
+  std::string solver, resolution, representation;
+  std::uint64_t seed = 0;
+  double uncertainty_scale = 1.0;
+  bool success = false;
+  std::string reason;  ///< "inserted", "timeout in state 'search'", "crashed (signal 11)", ...
+  /// One value per metrics() entry (kFlag: 1 or 0; kPerJoint: NaN, see motion_joint).
+  std::vector<double> values;
+  std::vector<double> motion_joint;  ///< Σ|Δq_i| per joint [rad], one per joint of the task's robot
+
+  /// The value of metric `name` (metrics()); throws std::invalid_argument for an unknown name.
+  double metric(const std::string& name) const;
+};
+
+/// The Run of `spec` from its summary, for a robot of `joints` joints.
+Run make_run(const RunSpec& spec, const assembly::RunSummary& summary, int joints);
+/// The Run of a run that ended without a summary (a crash, a configuration error).
+Run failed_run(const RunSpec& spec, const std::string& reason, int joints);
+
+/// One cell: solver × resolution × representation over its draws.
+struct Cell {
+  std::string solver, resolution, representation;
+  int runs = 0;
+  int successes = 0;           ///< also the metric runs: every median is over them
+  double success_rate = 0.0;   ///< successes / runs
+  stats::Interval success_ci;  ///< Wilson 95 %
+  int window_runs = 0;         ///< successful runs that passed the task's window
+  std::string failures;        ///< "2x timeout in state 'align' (seeds 12 13)"; "" without one
+  int qp_not_solved = 0;       ///< summed over the runs
+  /// Per metrics() entry: the median over the successful runs with a finite value; NaN
+  /// when there is none (and for kPerJoint).
+  std::vector<double> medians;
+
+  /// The median of metric `name` over the successful runs (NaN: no such run); throws
+  /// std::invalid_argument for an unknown name.
+  double metric(const std::string& name) const;
+};
+
+/// What run() returns and write_report() writes.
+struct Results {
+  std::string provenance;                ///< "2026-12-13, Release build, <cpu model>, <n> cores"
+  int joints = 0;                        ///< the task's robot's joints (the motion_joint_* columns)
+  std::vector<Run> runs;                 ///< in run order
+  std::vector<Cell> cells;               ///< in order of appearance in the runs
+  std::vector<PairedComparison> paired;  ///< paired_comparisons(runs)
+  /// Where the trace runs wrote their logs (<trace_dir>/<representation>/log.csv), or empty.
+  std::string trace_dir;
+};
+
+/// The cells of `runs`, in order of appearance.
+std::vector<Cell> aggregate_cells(const std::vector<Run>& runs);
+/// Results of `runs` (cells, paired comparisons, this machine's provenance).
+Results summarize(std::vector<Run> runs, int joints, const std::string& trace_dir = "");
+
+/// compare.csv's header for a robot of `joints` joints.
+std::vector<std::string> csv_header(int joints);
+/// compare.csv's row of `run` (csv_header(joints)'s columns).
+std::vector<std::string> csv_row(const Run& run, int joints);
+/// compare.csv's table of `runs`.
+Table runs_table(const std::vector<Run>& runs, int joints);
+/// The runs of compare.csv's table; its joints are its motion_joint_* columns. Throws
+/// std::runtime_error naming a missing column or a value that is not a number.
+std::vector<Run> runs_of_table(const Table& table, int* joints = nullptr);
+
+/// Joins the runs of several sweeps (shards of one, or sweeps of other seeds) of one
+/// uncertainty scale and one robot. Shards of one sweep (every run index once) are ordered
+/// by run index; other sweeps are joined in the order given and renumbered. Throws
+/// std::runtime_error for a run (cell, seed, scale) present twice, or different scales.
+std::vector<Run> merge_runs(const std::vector<std::vector<Run>>& sweeps);
+
+/// Reads DIR/compare.csv of each directory, joins them (merge_runs), copies their traces
+/// (the first one's where several have one representation) and writes the report into
+/// `out_dir` (write_report). Returns the merged results.
+Results merge_directories(const std::vector<std::string>& dirs, const std::string& out_dir);
+
+}  // namespace quatasc::study

@@ -1,0 +1,281 @@
+#include <quatasc/study/results.hpp>
+
+#include <quatasc/assembly/run_summary.hpp>
+#include <quatasc/study/metrics.hpp>
+#include <quatasc/study/report.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <map>
+#include <set>
+#include <stdexcept>
+
+namespace quatasc::study {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+std::string num(double v) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.9g", v);
+  return buf;
+}
+
+// The value compare.csv holds for v: what a run read back from the file has.
+double as_stored(double v) { return std::strtod(num(v).c_str(), nullptr); }
+
+std::string joint_column(int j) {
+  return std::string(metrics()[metric_index("motion_joint")].name) + "_" + std::to_string(j);
+}
+
+}  // namespace
+
+double Run::metric(const std::string& name) const { return values.at(metric_index(name)); }
+
+double Cell::metric(const std::string& name) const { return medians.at(metric_index(name)); }
+
+Run make_run(const RunSpec& spec, const assembly::RunSummary& s, int joints) {
+  Run r;
+  r.index = spec.index;
+  r.solver = spec.solver;
+  r.resolution = spec.resolution;
+  r.representation = spec.representation;
+  r.seed = spec.seed;
+  r.uncertainty_scale = as_stored(s.uncertainty_scale);
+  r.success = s.success;
+  r.reason = s.reason;
+  for (const Metric& m : metrics()) r.values.push_back(m.kind == MetricKind::kPerJoint ? kNaN : as_stored(m.of(s)));
+  for (int i = 0; i < joints; ++i)
+    r.motion_joint.push_back(
+        as_stored(i < static_cast<int>(s.motion_joint.size()) ? s.motion_joint[static_cast<std::size_t>(i)] : 0.0));
+  return r;
+}
+
+Run failed_run(const RunSpec& spec, const std::string& reason, int joints) {
+  assembly::RunSummary s;
+  s.reason = reason;
+  s.uncertainty_scale = spec.uncertainty_scale;
+  return make_run(spec, s, joints);
+}
+
+std::vector<std::string> csv_header(int joints) {
+  std::vector<std::string> h{"run_index",         "solver",  "weighting", "representation", "seed",
+                             "uncertainty_scale", "success", "reason"};
+  for (const Metric& m : metrics()) {
+    if (m.kind != MetricKind::kPerJoint) {
+      h.push_back(m.name);
+      continue;
+    }
+    for (int j = 1; j <= joints; ++j) h.push_back(std::string(m.name) + "_" + std::to_string(j));
+  }
+  return h;
+}
+
+std::vector<std::string> csv_row(const Run& run, int joints) {
+  std::vector<std::string> row{std::to_string(run.index),
+                               run.solver,
+                               run.resolution,
+                               run.representation,
+                               std::to_string(run.seed),
+                               num(run.uncertainty_scale),
+                               run.success ? "true" : "false",
+                               run.reason};
+  for (std::size_t i = 0; i < metrics().size(); ++i) {
+    const double v = run.values.at(i);
+    switch (metrics()[i].kind) {
+      case MetricKind::kReal: row.push_back(num(v)); break;
+      case MetricKind::kFlag: row.push_back(v != 0.0 ? "true" : "false"); break;
+      case MetricKind::kCount: row.push_back(std::to_string(static_cast<long long>(v))); break;
+      case MetricKind::kPerJoint:
+        for (int j = 0; j < joints; ++j)
+          row.push_back(
+              num(j < static_cast<int>(run.motion_joint.size()) ? run.motion_joint[static_cast<std::size_t>(j)] : 0.0));
+        break;
+    }
+  }
+  return row;
+}
+
+Table runs_table(const std::vector<Run>& runs, int joints) {
+  Table t;
+  t.header = csv_header(joints);
+  for (const Run& r : runs) t.rows.push_back(csv_row(r, joints));
+  return t;
+}
+
+std::vector<Run> runs_of_table(const Table& t, int* joints_out) {
+  int joints = 0;
+  while (std::find(t.header.begin(), t.header.end(), joint_column(joints + 1)) != t.header.end()) ++joints;
+  if (joints_out) *joints_out = joints;
+  const auto unsigned_of = [&t](std::size_t r, const char* column) {
+    const std::string& text = t.at(r, column);
+    if (text.empty() || text.find_first_not_of("0123456789") != std::string::npos || text.size() > 20)
+      throw std::runtime_error(std::string("column '") + column + "': '" + text + "' is not a non-negative integer");
+    return std::stoull(text);
+  };
+  std::vector<Run> runs;
+  for (std::size_t r = 0; r < t.rows.size(); ++r) {
+    Run run;
+    run.index = static_cast<int>(unsigned_of(r, "run_index"));
+    run.solver = t.at(r, "solver");
+    run.resolution = t.at(r, "weighting");
+    run.representation = t.at(r, "representation");
+    run.seed = unsigned_of(r, "seed");
+    run.uncertainty_scale = t.number(r, "uncertainty_scale");
+    run.success = t.number(r, "success") != 0.0;
+    run.reason = t.at(r, "reason");
+    for (const Metric& m : metrics())
+      run.values.push_back(m.kind == MetricKind::kPerJoint ? kNaN : t.number(r, m.name));
+    for (int j = 1; j <= joints; ++j) run.motion_joint.push_back(t.number(r, joint_column(j)));
+    runs.push_back(std::move(run));
+  }
+  return runs;
+}
+
+namespace {
+
+// "5x timeout in state 'align' (seeds 215 276 ...)": how often each reason ended a run and
+// which seeds to rerun alone (`quatasc-bench run --seed N --draw-uncertainty`); at most
+// kListedSeeds seeds per reason so that a broken cell keeps a readable table.
+std::string describe_failures(const std::map<std::string, std::vector<std::uint64_t>>& failed_seeds) {
+  constexpr std::size_t kListedSeeds = 10;
+  std::string text;
+  for (const auto& [reason, seeds] : failed_seeds) {
+    if (!text.empty()) text += "; ";
+    text += std::to_string(seeds.size()) + "x " + reason + " (seed" + (seeds.size() > 1 ? "s" : "");
+    for (std::size_t i = 0; i < seeds.size() && i < kListedSeeds; ++i) text += " " + std::to_string(seeds[i]);
+    if (seeds.size() > kListedSeeds) text += " ...";
+    text += ")";
+  }
+  return text;
+}
+
+}  // namespace
+
+std::vector<Cell> aggregate_cells(const std::vector<Run>& runs) {
+  std::vector<std::string> order;
+  std::map<std::string, std::vector<const Run*>> members;
+  for (const Run& r : runs) {
+    const std::string key = r.solver + "\t" + r.resolution + "\t" + r.representation;
+    if (!members.count(key)) order.push_back(key);
+    members[key].push_back(&r);
+  }
+  std::vector<Cell> cells;
+  for (const auto& key : order) {
+    const std::vector<const Run*>& m = members[key];
+    Cell c;
+    c.solver = m[0]->solver;
+    c.resolution = m[0]->resolution;
+    c.representation = m[0]->representation;
+    c.runs = static_cast<int>(m.size());
+    std::map<std::string, std::vector<std::uint64_t>> failed_seeds;  // reason -> seeds, in run order
+    const std::size_t not_solved = metric_index("qp_not_solved");
+    for (const Run* r : m) {
+      c.successes += r->success;
+      c.qp_not_solved += static_cast<int>(r->values[not_solved]);
+      if (!r->success) failed_seeds[r->reason].push_back(r->seed);
+      // A window metric also needs the run to have passed its window (a finite value).
+      c.window_runs += r->success && std::isfinite(r->values[window_metric()]);
+    }
+    c.success_rate = static_cast<double>(c.successes) / c.runs;
+    c.success_ci = stats::wilson_interval(c.successes, c.runs);
+    c.failures = describe_failures(failed_seeds);
+    // Every metric is a median over the successful runs (a failed run's motion, energy or
+    // time measures an aborted task, not the method).
+    for (std::size_t i = 0; i < metrics().size(); ++i) {
+      std::vector<double> v;
+      if (metrics()[i].kind != MetricKind::kPerJoint)
+        for (const Run* r : m)
+          if (r->success && std::isfinite(r->values[i])) v.push_back(r->values[i]);
+      c.medians.push_back(stats::median(v));  // NaN for no successful run
+    }
+    cells.push_back(std::move(c));
+  }
+  return cells;
+}
+
+Results summarize(std::vector<Run> runs, int joints, const std::string& trace_dir) {
+  Results r;
+  r.provenance = provenance();
+  r.joints = joints;
+  r.cells = aggregate_cells(runs);
+  r.paired = paired_comparisons(runs);
+  r.runs = std::move(runs);
+  r.trace_dir = trace_dir;
+  return r;
+}
+
+namespace {
+
+std::string identity(const Run& r) {
+  return r.solver + " / " + r.resolution + " / " + r.representation + ", seed " + std::to_string(r.seed) +
+         ", uncertainty scale " + num(r.uncertainty_scale);
+}
+
+}  // namespace
+
+std::vector<Run> merge_runs(const std::vector<std::vector<Run>>& sweeps) {
+  if (sweeps.empty()) throw std::invalid_argument("merge: no shard given");
+  // The report's cells are solver × resolution × representation: sweeps at different
+  // uncertainty scales are different experiments, not shards of one.
+  std::set<std::string> scales;
+  for (const auto& sweep : sweeps)
+    for (const Run& r : sweep) scales.insert(num(r.uncertainty_scale));
+  if (scales.size() > 1)
+    throw std::runtime_error("merge: the sweeps have different uncertainty scales (" + *scales.begin() + " and " +
+                             *std::next(scales.begin()) + "); merge sweeps of one scale");
+  std::set<int> indices;
+  std::set<std::string> seen;
+  bool one_sweep = true;  // every run index once: shards of one sweep
+  std::vector<Run> merged;
+  for (const auto& sweep : sweeps)
+    for (const Run& r : sweep) {
+      const std::string id = identity(r);
+      if (!seen.insert(id).second) throw std::runtime_error("merge: " + id + " appears twice");
+      one_sweep &= indices.insert(r.index).second;
+      merged.push_back(r);
+    }
+  if (one_sweep) {
+    std::stable_sort(merged.begin(), merged.end(), [](const Run& a, const Run& b) { return a.index < b.index; });
+  } else {
+    // Sweeps of other seeds (e.g. first seeds 1001 and 1101): joined in the order given,
+    // renumbered so that every run keeps a distinct index.
+    for (std::size_t i = 0; i < merged.size(); ++i) merged[i].index = static_cast<int>(i);
+  }
+  return merged;
+}
+
+Results merge_directories(const std::vector<std::string>& dirs, const std::string& out_dir) {
+  std::vector<std::vector<Run>> sweeps;
+  int joints = -1;
+  for (const auto& dir : dirs) {
+    const std::string path = (fs::path(dir) / "compare.csv").string();
+    int j = 0;
+    try {
+      sweeps.push_back(runs_of_table(read_csv(path), &j));
+    } catch (const std::runtime_error& e) {
+      const std::string what = e.what();
+      throw std::runtime_error(what.rfind(path, 0) == 0 ? what : path + ": " + what);
+    }
+    if (joints >= 0 && j != joints) throw std::runtime_error("merge: shards have different columns");
+    joints = j;
+  }
+  Results merged = summarize(merge_runs(sweeps), std::max(joints, 0));
+  fs::create_directories(out_dir);
+  for (const auto& dir : dirs) {
+    const fs::path traces = fs::path(dir) / "traces";
+    if (fs::exists(traces) && fs::weakly_canonical(traces) != fs::weakly_canonical(fs::path(out_dir) / "traces"))
+      fs::copy(traces, fs::path(out_dir) / "traces",
+               fs::copy_options::recursive | fs::copy_options::skip_existing);  // the first shard's trace stays
+  }
+  write_report(merged, out_dir);
+  return merged;
+}
+
+}  // namespace quatasc::study
