@@ -94,7 +94,17 @@
 
 // study: sweeps of solvers x redundancy resolutions x representations x seeds, their
 // statistics and reports (quatasc::study)
+#include <quatasc/study/metrics.hpp>
+#include <quatasc/study/names.hpp>
+#include <quatasc/study/paired.hpp>
+#include <quatasc/study/record.hpp>
+#include <quatasc/study/report.hpp>
+#include <quatasc/study/results.hpp>
+#include <quatasc/study/run.hpp>
+#include <quatasc/study/statistics.hpp>
 #include <quatasc/study/study.hpp>
+#include <quatasc/study/sweep.hpp>
+#include <quatasc/study/table.hpp>
 
 // hardware: ABB EGM and ATI Net F/T (RDT) over UDP (quatasc::hardware; built with
 // QUATASC_WITH_HARDWARE, which needs protobuf only inside the library)

@@ -26,6 +26,16 @@ run(${CMAKE_COMMAND} -S ${CONSUMER_SOURCE_DIR} -B ${build} -G "${GENERATOR}" -DC
     -DCMAKE_DISABLE_FIND_PACKAGE_yaml-cpp=ON -DCMAKE_DISABLE_FIND_PACKAGE_Protobuf=ON)
 run(${CMAKE_COMMAND} --build ${build})
 run(${build}/consumer ${PREFIX}/${DATA_DIR}/quatasc/robots/irb140.urdf)
+# COMPONENTS study (built with the simulation): a two-seed sweep of the installed task and
+# its report, through the installed headers and libraries alone.
+if(EXISTS ${PREFIX}/${LIB_DIR}/cmake/quatasc/quatasc_studyTargets.cmake)
+  set(build ${CONSUMER_BUILD_DIR}/study)
+  run(${CMAKE_COMMAND} -S ${CONSUMER_SOURCE_DIR} -B ${build} -G "${GENERATOR}" -DCONSUMER_SET=study
+      -DCMAKE_BUILD_TYPE=${BUILD_TYPE} -DCMAKE_PREFIX_PATH=${PREFIX} -DCMAKE_FIND_USE_PACKAGE_REGISTRY=OFF
+      -DCMAKE_DISABLE_FIND_PACKAGE_Protobuf=ON)
+  run(${CMAKE_COMMAND} --build ${build})
+  run(${build}/consumer_study ${PREFIX}/${DATA_DIR}/quatasc/tasks/estop_insertion.yaml ${build}/report)
+endif()
 # Every built component and the umbrella header.
 set(build ${CONSUMER_BUILD_DIR}/all)
 run(${CMAKE_COMMAND} -S ${CONSUMER_SOURCE_DIR} -B ${build} -G "${GENERATOR}" -DCONSUMER_SET=all

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Reference values of tests/assembly/statistics_test.cpp, computed independently of the
+"""Reference values of tests/study/statistics_test.cpp, computed independently of the
 C++ code: SciPy where SciPy implements the statistic, brute force in NumPy where it does
 not (the exact signed-rank distribution with tied ranks: all 2^n sign patterns; the
 Hodges-Lehmann estimate: every Walsh average). Not part of the build; run it by hand

@@ -1,5 +1,5 @@
 // A consumer of the documented API: only <quatasc/quatasc.hpp> is included, and one call
-// per layer (geometry, robot, chain, task, qp, solvers, controller, sim, assembly) is made
+// per layer (geometry, robot, chain, task, qp, solvers, controller, sim, assembly, study) is made
 // and checked. A second test reads the umbrella header and checks that it includes every
 // public header (include/quatasc/**.hpp and solvers/*/*.hpp, except a backend's
 // internal ones), so a new header cannot be forgotten.
@@ -72,8 +72,8 @@ TEST(Umbrella, EveryLayerIsUsableThroughTheOneHeader) {
   EXPECT_FALSE(step.fallback);
   EXPECT_TRUE(step.qdot.allFinite());
 
-  // assembly statistics (plain C++)
-  const assembly::stats::Interval w = assembly::stats::wilson_interval(5, 10);
+  // study statistics (plain C++)
+  const study::stats::Interval w = study::stats::wilson_interval(5, 10);
   EXPECT_LT(w.lo, 0.5);
   EXPECT_GT(w.hi, 0.5);
 }

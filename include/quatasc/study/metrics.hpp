@@ -18,7 +18,7 @@ enum class MetricKind {
   kReal,      ///< a number, printed with 9 significant digits ("nan" and "inf" as such)
   kFlag,      ///< "true" / "false"
   kCount,     ///< an integer
-  kPerJoint,  ///< one column per joint of the task's robot: <name>_1 … <name>_n (Run::motion_joint)
+  kPerJoint,  ///< one column per joint of the task's robot: NAME_1 … NAME_n (Run::motion_joint)
 };
 
 /// One metric of a run.

@@ -12,7 +12,7 @@
 
 namespace quatasc::study {
 
-/// An error of one field (Sweep, RunPolicy) or option: what() is "<field>: <detail>". A
+/// An error of one field (Sweep, RunPolicy) or option: what() is "FIELD: DETAIL". A
 /// program that takes the field as an option (`quatasc-bench compare`) names its option
 /// with the same detail, so each check is written once.
 class FieldError : public std::invalid_argument {

@@ -14,7 +14,7 @@ struct Results;
 
 /// Writes compare.csv, compare.md, compare.json and the PNG plots into `out_dir` (created).
 /// The representation plots need the trace runs' logs: Results::trace_dir's are copied to
-/// <out_dir>/traces first (unless they are there already). Throws std::runtime_error
+/// OUT_DIR/traces first (unless they are there already). Throws std::runtime_error
 /// naming a file that cannot be written.
 void write_report(const Results& results, const std::string& out_dir);
 
@@ -23,7 +23,7 @@ void write_json(std::ostream& out, const Results& results);
 /// compare.md of `results`.
 void write_markdown(std::ostream& out, const Results& results);
 
-/// "2026-12-13, Release build, <cpu model>, <n> cores" — the run's provenance line.
+/// "2026-12-13, Release build, CPU model, N cores" — the run's provenance line.
 std::string provenance();
 
 }  // namespace quatasc::study

@@ -63,12 +63,12 @@ struct Cell {
 
 /// What run() returns and write_report() writes.
 struct Results {
-  std::string provenance;                ///< "2026-12-13, Release build, <cpu model>, <n> cores"
+  std::string provenance;                ///< "2026-12-13, Release build, CPU model, N cores"
   int joints = 0;                        ///< the task's robot's joints (the motion_joint_* columns)
   std::vector<Run> runs;                 ///< in run order
   std::vector<Cell> cells;               ///< in order of appearance in the runs
   std::vector<PairedComparison> paired;  ///< paired_comparisons(runs)
-  /// Where the trace runs wrote their logs (<trace_dir>/<representation>/log.csv), or empty.
+  /// Where the trace runs wrote their logs (TRACE_DIR/REPRESENTATION/log.csv), or empty.
   std::string trace_dir;
 };
 

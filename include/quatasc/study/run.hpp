@@ -27,7 +27,7 @@ struct RunPolicy {
   int shard_index = 0;  ///< run only the runs i with i % shard_count == shard_index
   int shard_count = 1;
   /// Where the trace runs (the first solver and resolution's first seed of each
-  /// representation) write their log, <trace_dir>/<representation>/log.csv, for the
+  /// representation) write their log, TRACE_DIR/REPRESENTATION/log.csv, for the
   /// report's representation plots; empty: no traces.
   std::string trace_dir;
   bool progress = false;  ///< a progress line with ETA on stderr
