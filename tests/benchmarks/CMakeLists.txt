@@ -9,7 +9,7 @@ if(TARGET quatasc_study)
   # called a demonstration, with no verdict below 10 pairs (no simulation).
   quatasc_add_gtest(bench_console_report_test
     SOURCES console_report_test.cpp
-    LIBS quatasc_bench_lib
+    LIBS quatasc_study
     LABELS benchmarks)
 endif()
 

@@ -2,10 +2,11 @@
 // longest registered names, and a sweep of few draws says it is a demonstration (compare.md
 // and the console) and gives no verdict for a paired test of fewer than 10 pairs.
 
-#include "bench/compare.hpp"
-#include "bench/names.hpp"
-#include "bench/paired.hpp"
-#include "bench/report.hpp"
+#include <quatasc/study/names.hpp>
+#include <quatasc/study/paired.hpp>
+#include <quatasc/study/report.hpp>
+#include <quatasc/study/results.hpp>
+#include <quatasc/study/sweep.hpp>
 
 #include <quatasc/assembly/run_summary.hpp>
 
@@ -19,7 +20,7 @@
 #include <string>
 #include <vector>
 
-namespace quatasc::bench {
+namespace quatasc::study {
 namespace {
 
 namespace fs = std::filesystem;
@@ -33,13 +34,12 @@ std::string shortest(const std::vector<std::string>& names) {
                            [](const std::string& a, const std::string& b) { return a.size() < b.size(); });
 }
 
-// Rows of a synthetic sweep (no simulation): every cell of solvers × weightings ×
+// Runs of a synthetic sweep (no simulation): every cell of solvers × weightings ×
 // representations on seeds first_seed …, all successful, metrics growing with the seed.
-Table sweep(const std::vector<std::string>& solvers, const std::vector<std::string>& weightings,
-            const std::vector<std::string>& representations, int seeds, std::uint64_t first_seed = 1,
-            double scale = 1.0) {
-  Table t;
-  t.header = compare_header(6);
+std::vector<Run> sweep_runs(const std::vector<std::string>& solvers, const std::vector<std::string>& weightings,
+                            const std::vector<std::string>& representations, int seeds, std::uint64_t first_seed = 1,
+                            double scale = 1.0) {
+  std::vector<Run> runs;
   int index = 0;
   for (const auto& representation : representations)
     for (const auto& weighting : weightings)
@@ -48,7 +48,7 @@ Table sweep(const std::vector<std::string>& solvers, const std::vector<std::stri
           RunSpec spec;
           spec.index = index;
           spec.solver = solver;
-          spec.weighting = weighting;
+          spec.resolution = weighting;
           spec.representation = representation;
           spec.seed = first_seed + static_cast<std::uint64_t>(s);
           spec.uncertainty_scale = scale;
@@ -61,10 +61,16 @@ Table sweep(const std::vector<std::string>& solvers, const std::vector<std::stri
           r.motion_base_rad = 0.1 * (s + 1) + 0.001 * index;
           r.motion_wrist_rad = 0.2 * (s + 1);
           r.solve_time_us.median = 0.3;
-          t.rows.push_back(summary_row(spec, r, 6));
+          runs.push_back(make_run(spec, r, 6));
           ++index;
         }
-  return t;
+  return runs;
+}
+
+Results sweep(const std::vector<std::string>& solvers, const std::vector<std::string>& weightings,
+              const std::vector<std::string>& representations, int seeds, std::uint64_t first_seed = 1,
+              double scale = 1.0) {
+  return summarize(sweep_runs(solvers, weightings, representations, seeds, first_seed, scale), 6);
 }
 
 // Start (left) or end (right) of each whitespace-separated field, in displayed characters.
@@ -99,16 +105,17 @@ TEST(ConsoleTable, KeepsItsColumnsForTheLongestRegisteredNames) {
                                             shortest(valid_names(NameKind::kRedundancy))};
   const std::vector<std::string> representations{longest(valid_names(NameKind::kRepresentation)),
                                                  shortest(valid_names(NameKind::kRepresentation))};
-  const Table cells = aggregate_cells(sweep(solvers, redundancy, representations, 1));
-  ASSERT_EQ(cells.rows.size(), 8u);
-  const std::string table = console_table(cells);
+  const Results results = sweep(solvers, redundancy, representations, 1);
+  const std::vector<Cell>& cells = results.cells;
+  ASSERT_EQ(cells.size(), 8u);
+  const std::string table = console_table(results);
   std::vector<std::string> lines;
   std::istringstream in(table);
   for (std::string l; std::getline(in, l);) lines.push_back(l);
-  ASSERT_EQ(lines.size(), 1 + cells.rows.size()) << table;
+  ASSERT_EQ(lines.size(), 1 + cells.size()) << table;
   const std::vector<Field> header = fields(lines[0]);
   ASSERT_EQ(header.size(), 9u) << lines[0];
-  for (std::size_t r = 0; r < cells.rows.size(); ++r) {
+  for (std::size_t r = 0; r < cells.size(); ++r) {
     const std::vector<Field> row = fields(lines[r + 1]);
     ASSERT_EQ(row.size(), 9u) << "the columns ran together:\n" << table;
     // Names start where their title starts; numbers end where their title ends.
@@ -117,9 +124,9 @@ TEST(ConsoleTable, KeepsItsColumnsForTheLongestRegisteredNames) {
     std::istringstream words(lines[r + 1]);
     std::string solver, weighting, representation;
     words >> solver >> weighting >> representation;
-    EXPECT_EQ(solver, cells.at(r, "solver"));
-    EXPECT_EQ(weighting, cells.at(r, "weighting"));
-    EXPECT_EQ(representation, cells.at(r, "representation"));
+    EXPECT_EQ(solver, cells[r].solver);
+    EXPECT_EQ(weighting, cells[r].resolution);
+    EXPECT_EQ(representation, cells[r].representation);
   }
   // No column wider than it needs: the longest name is followed by the one separating space.
   const std::string& name = redundancy.front();
@@ -135,7 +142,7 @@ std::string read(const fs::path& path) {
 }
 
 TEST(SmallSweep, TwoDrawsAreADemonstrationWithoutVerdicts) {
-  const Table rows = sweep({"active_set"}, {"identity", "paper"}, {"quaternion"}, 2);
+  const Results rows = sweep({"active_set"}, {"identity", "paper"}, {"quaternion"}, 2);
   const std::string note = demonstration_note(rows);
   EXPECT_NE(note.find("2 draws per cell (seeds 1–2) are a demonstration of the sweep, not a study"), std::string::npos)
       << note;
@@ -145,12 +152,12 @@ TEST(SmallSweep, TwoDrawsAreADemonstrationWithoutVerdicts) {
 
   const fs::path dir = fs::path(testing::TempDir()) / "quatasc_small_sweep";
   fs::remove_all(dir);
-  write_compare_outputs(rows, dir.string());
+  write_report(rows, dir.string());
   const std::string md = read(dir / "compare.md");
   EXPECT_NE(md.find("**" + note + "**"), std::string::npos) << md;
   // Every paired row has its n (2, or 0 for a metric these runs leave NaN) beside its
   // p-value and no verdict.
-  const std::vector<PairedComparison> paired = paired_comparisons(rows);
+  const std::vector<PairedComparison>& paired = rows.paired;
   ASSERT_FALSE(paired.empty());
   std::size_t k = 0;
   for (std::size_t at = md.find("| weighting | identity | paper |"); at != std::string::npos;
@@ -172,11 +179,11 @@ TEST(SmallSweep, TwoDrawsAreADemonstrationWithoutVerdicts) {
 }
 
 TEST(SmallSweep, TenDrawsAreNoDemonstrationAndGetTheirTests) {
-  const Table rows = sweep({"active_set"}, {"identity", "paper"}, {"quaternion"}, 10, 1001);
+  const Results rows = sweep({"active_set"}, {"identity", "paper"}, {"quaternion"}, 10, 1001);
   EXPECT_EQ(demonstration_note(rows), "");
   const fs::path dir = fs::path(testing::TempDir()) / "quatasc_ten_draws";
   fs::remove_all(dir);
-  write_compare_outputs(rows, dir.string());
+  write_report(rows, dir.string());
   const std::string md = read(dir / "compare.md");
   EXPECT_EQ(md.find("demonstration of the sweep"), std::string::npos) << md;
   // Base motion differs by 0.01 rad on every draw: a test of 10 pairs prints its p-value alone.
@@ -186,12 +193,13 @@ TEST(SmallSweep, TenDrawsAreNoDemonstrationAndGetTheirTests) {
   const std::string line = md.substr(at, md.find('\n', at) - at);
   EXPECT_EQ(line.find("no verdict"), std::string::npos) << line;
   // Mixed: a cell with 9 draws beside cells with 10 is still a demonstration.
-  Table fewer = rows;
-  fewer.rows.pop_back();
+  std::vector<Run> runs = sweep_runs({"active_set"}, {"identity", "paper"}, {"quaternion"}, 10, 1001);
+  runs.pop_back();
+  const Results fewer = summarize(runs, 6);
   EXPECT_NE(demonstration_note(fewer).find("9–10 draws per cell (seeds 1001–1010) are a demonstration"),
             std::string::npos)
       << demonstration_note(fewer);
 }
 
 }  // namespace
-}  // namespace quatasc::bench
+}  // namespace quatasc::study
