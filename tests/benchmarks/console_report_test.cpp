@@ -2,6 +2,7 @@
 // longest registered names, and a sweep of few draws says it is a demonstration (compare.md
 // and the console) and gives no verdict for a paired test of fewer than 10 pairs.
 
+#include <quatasc/solvers/registry/registry.hpp>
 #include <quatasc/study/names.hpp>
 #include <quatasc/study/paired.hpp>
 #include <quatasc/study/report.hpp>
@@ -193,7 +194,7 @@ TEST(SmallSweep, TenDrawsAreNoDemonstrationAndGetTheirTests) {
   const std::string line = md.substr(at, md.find('\n', at) - at);
   EXPECT_EQ(line.find("no verdict"), std::string::npos) << line;
   // Mixed: a cell with 9 draws beside cells with 10 is still a demonstration.
-  std::vector<Run> runs = sweep_runs({"active_set"}, {"identity", "paper"}, {"quaternion"}, 10, 1001);
+  std::vector<study::Run> runs = sweep_runs({"active_set"}, {"identity", "paper"}, {"quaternion"}, 10, 1001);
   runs.pop_back();
   const Results fewer = summarize(runs, 6);
   EXPECT_NE(demonstration_note(fewer).find("9–10 draws per cell (seeds 1001–1010) are a demonstration"),
