@@ -6,7 +6,7 @@
 set(QUATASC_COMPONENT core)
 function(quatasc_add_layer layer)
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/*.cpp)
-  list(FILTER sources EXCLUDE REGEX ".*/robot/urdf_loader\\.cpp$")
+  list(FILTER sources EXCLUDE REGEX ".*/robot/urdf\\.cpp$")
   quatasc_add_library(quatasc_${layer} ${layer} SOURCES ${sources} PUBLIC_DEPS ${ARGN})
 endfunction()
 
@@ -31,7 +31,7 @@ install(TARGETS quatasc_core EXPORT quatasc_coreTargets)
 # The URDF loader is the one robot/ file that needs urdfdom: it is its own target.
 pkg_check_modules(QUATASC_DEP_URDFDOM REQUIRED IMPORTED_TARGET urdfdom)
 quatasc_add_library(quatasc_urdf urdf COMPONENT urdf
-  SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/robot/urdf_loader.cpp
+  SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/robot/urdf.cpp
   PUBLIC_DEPS quatasc_robot
   PRIVATE_DEPS PkgConfig::QUATASC_DEP_URDFDOM)
 

@@ -1,6 +1,6 @@
 // EstopScene: world construction, the physics step and sensor read-out, release, and
 // flange-mode stepping. Robot mode is in estop_scene_robot.cpp, ground truth in
-// ground_truth.cpp.
+// estop_scene_ground_truth.cpp, the Bullet bodies in estop_scene_bodies.cpp.
 
 #include "estop_scene_impl.hpp"
 #include "hole_contact.hpp"

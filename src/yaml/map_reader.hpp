@@ -1,7 +1,7 @@
 #pragma once
 /// \file
 /// Internal (not installed): the one reading helper of quatasc's YAML files, below both
-/// loaders (task files: src/assembly/task_file_reader, scene files: src/sim/scene_loader).
+/// loaders (task files: src/assembly/task_file_reader, scene files: src/sim/scene_config_loader).
 /// A checked map (every key a plain string, none repeated, each allowed or each read) and
 /// typed reads of values, by the rules of yaml_values.hpp. What the two file formats do not
 /// share is how an error is located, worded and raised (a task file: "file:line: context:

@@ -2,7 +2,7 @@
 /// \file
 /// Internal (not installed): the one set of rules by which quatasc reads YAML values, shared
 /// by the task-file loader (src/assembly/task_file_reader) and the scene loader
-/// (src/sim/scene_loader) through the one reading helper on top of it (map_reader.hpp).
+/// (src/sim/scene_config_loader) through the one reading helper on top of it (map_reader.hpp).
 /// Each loader words its own messages (a task file names fields by path and state, a scene
 /// file by dotted key); what counts as a number, an integer, a boolean or a valid map key,
 /// and how a node is described in a message, is decided here once, so the two files cannot

@@ -6,6 +6,7 @@
 find_package(yaml-cpp REQUIRED)
 file(GLOB QUATASC_ASSEMBLY_TASK_SOURCES CONFIGURE_DEPENDS
   ${PROJECT_SOURCE_DIR}/src/assembly/task_file*.cpp
+  ${PROJECT_SOURCE_DIR}/src/assembly/task_spec.cpp
   ${PROJECT_SOURCE_DIR}/src/assembly/state_machine*.cpp
   ${PROJECT_SOURCE_DIR}/src/assembly/search_pattern.cpp)
 add_library(quatasc_assembly_task_objects OBJECT ${QUATASC_ASSEMBLY_TASK_SOURCES})

@@ -3,7 +3,7 @@
 # *_into functions.
 quatasc_add_gtest(robot_tests
   SOURCES
-    urdf_loader_test.cpp
+    urdf_test.cpp
     urdf_inertia_options_test.cpp
     kinematics_test.cpp
     inertia_test.cpp
