@@ -122,6 +122,9 @@ install(FILES ${PROJECT_BINARY_DIR}/quatascConfig.cmake ${PROJECT_BINARY_DIR}/qu
 
 include(cmake/docs.cmake)
 
+if(QUATASC_BUILD_TESTS OR QUATASC_BUILD_BENCHMARKS)
+  add_subdirectory(tests/fixtures)  # shared by the tests and the micro-benchmarks
+endif()
 if(QUATASC_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)
 endif()

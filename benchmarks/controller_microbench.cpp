@@ -3,7 +3,7 @@
 // phases (BM_ControllerPhases: FK/Jacobian, loop closure, rows, weighting, QP fill, QP
 // solve, whole), of the loop closure alone, and of one physics sub-step of the e-stop
 // scene; the hierarchical controller (priorities, issue 15) with one and two levels, with
-// the null-space path (as assembly::hierarchy_factory makes it) and as the plain cascade,
+// the null-space path (as solvers::make_hierarchy makes it) and as the plain cascade,
 // its phases with the time of every level (HierarchySolution::level_solve_us). Each call is
 // timed on its own and the median, p99 and max are reported as counters (µs), with the
 // build type in the context.
@@ -12,7 +12,6 @@
 #include <quatasc/assembly/task_file.hpp>
 #include <quatasc/assembly/runner.hpp>
 #include <quatasc/controller/controller.hpp>
-#include <quatasc/controller/hierarchy_backend.hpp>
 #include <quatasc/robot/urdf.hpp>
 #include <quatasc/sim/estop_scene.hpp>
 #include <quatasc/solvers/hierarchy/hierarchy_solver.hpp>
@@ -77,7 +76,7 @@ double median(std::vector<double>& v) {
 }
 
 // How a hierarchical controller solves: as the task files' controllers do (the null-space
-// path first, assembly::hierarchy_factory), or always by the cascade of QPs.
+// path first, solvers::make_hierarchy), or always by the cascade of QPs.
 enum class Path { kNullSpace, kCascade };
 
 // State 1 of the task: every output position-controlled at its current value. levels > 0:
@@ -89,11 +88,10 @@ controller::Controller make_controller(const std::string& solver, controller::We
   controller::ControllerSettings settings;
   settings.time_phases = time_phases;
   settings.priority_levels = levels;
-  if (levels > 0 && path == Path::kNullSpace) settings.make_hierarchy = assembly::hierarchy_factory(solver);
+  if (levels > 0 && path == Path::kNullSpace)
+    settings.make_hierarchy = [solver] { return solvers::make_hierarchy(solver); };
   if (levels > 0 && path == Path::kCascade)
-    settings.make_hierarchy = [solver]() -> std::unique_ptr<controller::HierarchyBackend> {
-      return std::make_unique<controller::HierarchyBackendOf<solvers::HierarchySolver>>(solver);
-    };
+    settings.make_hierarchy = [solver] { return solvers::make_hierarchy(solver, solvers::HierarchySettings{}); };
   controller::Controller ctrl(
       s.model, s.make_task(), controller::WeightingMatrix(s.model, weighting),
       [solver] { return solvers::make(solver); }, settings);
@@ -233,9 +231,10 @@ void BM_PhysicsSubstep(benchmark::State& state) {
 // inertia weighting too; a backend that is not real-time safe (ipopt) runs 300 iterations.
 void register_controller_benchmarks() {
   for (const solvers::Backend& b : solvers::backends()) {
-    const bool real_time = solvers::make(b.name)->capabilities().real_time_safe;
+    const qp::Capabilities caps = solvers::make(b.name)->capabilities();
+    const bool real_time = caps.real_time_safe;
     for (const controller::Weighting w : {controller::Weighting::kPaper, controller::Weighting::kInertia}) {
-      if (w == controller::Weighting::kInertia && (!real_time || b.name == "pinv")) continue;
+      if (w == controller::Weighting::kInertia && (!real_time || !caps.inequalities)) continue;
       const std::string suffix = b.name + (w == controller::Weighting::kInertia ? "_inertia" : "");
       const std::string name = b.name;
       auto* step = benchmark::RegisterBenchmark(("BM_ControllerStep/" + suffix).c_str(),

@@ -1,6 +1,6 @@
 // quatasc-hierarchy-microbench: the hierarchical QP (solvers/hierarchy/) at the size of the
 // e-stop controller, n = 6 joints, on 1000 consecutive samples of the IRB140 trajectory of
-// tests/solvers/active_set/estop_qp.hpp (regime "trajectory": a wrist limit binds on part
+// tests/fixtures/estop_qp.hpp (regime "trajectory": a wrist limit binds on part
 // of it). Two levels:
 //   hard     the 12 joint-velocity bounds
 //   level 1  the 5 task rows A q̇ = ẏd (equalities)
@@ -17,7 +17,7 @@
 //
 //   quatasc-hierarchy-microbench [--backend active_set] [--repeat 5] [--version]
 
-#include "estop_qp.hpp"
+#include "fixtures/estop_qp.hpp"
 #include "program_version.hpp"
 
 #include <quatasc/robot/data_directory.hpp>

@@ -11,7 +11,7 @@
 #include <quatasc/robot/urdf.hpp>
 #include <quatasc/solvers/registry/registry.hpp>
 
-#include "estop_qp.hpp"
+#include "fixtures/estop_qp.hpp"
 #include "program_version.hpp"
 
 #include <cstdio>

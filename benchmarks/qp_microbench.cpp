@@ -2,7 +2,7 @@
 // cold (warm_start = nullptr) and warm (warm_start = the previous sample's solution, as
 // the controller passes it), reporting the per-solve median, p99 and max.
 //
-// Cases (tests/solvers/active_set/estop_qp.hpp; 1000 consecutive samples of a smooth
+// Cases (tests/fixtures/estop_qp.hpp; 1000 consecutive samples of a smooth
 // IRB140 trajectory, M = diag(10, 10, 10, 1, 1, 1), hessian_is_diagonal set):
 //   eq_only     5 equality rows, 12 bounds none active
 //   one_active  the same with a joint-6 limit active at ~99 % of the samples
@@ -21,7 +21,7 @@
 #include <quatasc/robot/urdf.hpp>
 #include <quatasc/solvers/registry/registry.hpp>
 
-#include "estop_qp.hpp"
+#include "fixtures/estop_qp.hpp"
 #include "program_version.hpp"
 #include <quatasc/robot/data_directory.hpp>
 
@@ -121,7 +121,7 @@ const std::vector<Problem>& problems_without_residuals(Case c) {
 }
 
 void solve_benchmark(benchmark::State& state, const std::string& backend, Case c, bool warm, bool residuals = true) {
-  const bool drop_bounds = backend == "pinv";
+  const bool drop_bounds = !quatasc::solvers::make(backend)->capabilities().inequalities;
   const std::vector<Problem>& ps = residuals ? problems(c, drop_bounds) : problems_without_residuals(c);
   std::unique_ptr<quatasc::qp::Solver> solver = quatasc::solvers::make(backend);
   solver->setup(ps.front().dimensions());

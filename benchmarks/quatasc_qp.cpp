@@ -134,7 +134,7 @@ int main(int argc, char** argv) {
     named.add_options()("help,h", "print this help")("version",
                                                      "print the program's name and quatasc's version, and exit")(
         "solver", po::value<std::string>()->default_value("active_set"),
-        ("solve: backend (" + quatasc::solvers::names_for_help() + ")").c_str())(
+        ("solve: backend (" + quatasc::solvers::backend_names_for_help() + ")").c_str())(
         "solvers", po::value<std::string>(), "bench: comma-separated backends (default: all)")(
         "solver-setting", po::value<std::vector<std::string>>()->composing(),
         "NAME=VALUE: a backend setting, repeatable (listed below); bench: given to every backend")(
@@ -167,7 +167,7 @@ int main(int argc, char** argv) {
       quatasc::programs::QpBenchOptions options;
       options.directory = path;
       options.solvers =
-          vm.count("solvers") ? split_list(vm["solvers"].as<std::string>()) : quatasc::solvers::available();
+          vm.count("solvers") ? split_list(vm["solvers"].as<std::string>()) : quatasc::solvers::backend_names();
       options.repeat = vm["repeat"].as<int>();
       if (options.repeat < 1)
         throw std::invalid_argument("--repeat: expected an integer >= 1, got " + std::to_string(options.repeat));

@@ -92,7 +92,7 @@ Row run_one_hierarchy(const std::string& problem_name, const qp::QpFile& file, c
   row.n_ineq = h.rows();
   row.levels = h.levels();
   row.reference = file.objective;
-  if (solver_name == "pinv") {  // no inequalities: every level has them
+  if (!solvers::make(solver_name, settings)->capabilities().inequalities) {  // every level has them
     row.status = qp::Status::kUnsupported;
     return row;
   }

@@ -23,7 +23,7 @@ struct CompareOptions {
   std::string task_file;
   // The defaults come from the registries (every backend, every named weighting, the standard
   // representations), read when the options are made: a registered one is in the sweep.
-  std::vector<std::string> solvers = quatasc::solvers::available();
+  std::vector<std::string> solvers = quatasc::solvers::backend_names();
   /// The redundancy axis: weightings M, or redundancy criteria (joint_limits, ...), each of
   /// which runs with the task file's M (RunOptions::redundancy). By default the weightings
   /// and the criteria (default_redundancy_resolutions()).

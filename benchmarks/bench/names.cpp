@@ -13,11 +13,11 @@ namespace quatasc::bench {
 
 std::vector<std::string> valid_names(NameKind kind) {
   switch (kind) {
-    case NameKind::kSolver: return solvers::available();
-    case NameKind::kWeighting: return controller::available_weightings();
+    case NameKind::kSolver: return solvers::backend_names();
+    case NameKind::kWeighting: return controller::weighting_names();
     case NameKind::kRedundancy: {
-      std::vector<std::string> names = controller::available_weightings();
-      for (const std::string& c : controller::available_criteria()) names.push_back(c);
+      std::vector<std::string> names = controller::weighting_names();
+      for (const std::string& c : controller::criterion_names()) names.push_back(c);
       return names;
     }
     case NameKind::kRepresentation: {
@@ -46,7 +46,7 @@ void check_names(const std::vector<std::string>& items, NameKind kind, const std
 
 std::string names_help(NameKind kind, const std::string& what) {
   switch (kind) {
-    case NameKind::kSolver: return what + ": " + solvers::names_for_help();
+    case NameKind::kSolver: return what + ": " + solvers::backend_names_for_help();
     case NameKind::kWeighting: return what + ": " + controller::weighting_names_for_help();
     case NameKind::kRedundancy:
       return what + ": " + controller::weighting_names_for_help() + " | " + controller::criterion_names_for_help() +
@@ -57,8 +57,8 @@ std::string names_help(NameKind kind, const std::string& what) {
 }
 
 std::vector<std::string> default_redundancy_resolutions() {
-  std::vector<std::string> names = controller::available_weightings();
-  for (const std::string& c : controller::available_criteria())
+  std::vector<std::string> names = controller::weighting_names();
+  for (const std::string& c : controller::criterion_names())
     if (c != "kinetic_energy") names.push_back(c);
   return names;
 }

@@ -40,12 +40,14 @@
 // task: outputs, constraint rows, controllers, orientation and Euler references (quatasc::core)
 #include <quatasc/task/euler_references.hpp>
 #include <quatasc/task/orientation_control.hpp>
+#include <quatasc/task/output_modes.hpp>
 #include <quatasc/task/task.hpp>
 #include <quatasc/task/task_data.hpp>
 #include <quatasc/task/wrench_reading.hpp>
 
 // qp: problem, solution, status, solver interface, .qp files (quatasc::core)
 #include <quatasc/qp/hierarchy.hpp>
+#include <quatasc/qp/hierarchy_solver.hpp>
 #include <quatasc/qp/problem.hpp>
 #include <quatasc/qp/qp_file.hpp>
 #include <quatasc/qp/solver.hpp>
@@ -61,7 +63,6 @@
 
 // controller: weighting, velocity QP, the per-sample pipeline (quatasc::core)
 #include <quatasc/controller/controller.hpp>
-#include <quatasc/controller/hierarchy_backend.hpp>
 #include <quatasc/controller/redundancy.hpp>
 #include <quatasc/controller/redundancy_registry.hpp>
 #include <quatasc/controller/velocity_qp.hpp>
@@ -84,7 +85,7 @@
 #include <quatasc/assembly/run_log.hpp>
 #include <quatasc/assembly/run_summary.hpp>
 #include <quatasc/assembly/runner.hpp>
-#include <quatasc/assembly/sample_view.hpp>
+#include <quatasc/assembly/step_record.hpp>
 #include <quatasc/assembly/search_pattern.hpp>
 #include <quatasc/assembly/sensor_monitor.hpp>
 #include <quatasc/assembly/state_machine.hpp>

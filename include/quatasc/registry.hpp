@@ -1,8 +1,20 @@
 #pragma once
 /// \file
 /// The table behind each registry of names (solvers::backends(), controller::weightings(),
-/// assembly::representations()): entries with a `name`, kept in registration order, looked
-/// up at configuration time only. Header-only; no layer of its own.
+/// controller::criteria(), assembly::representations()): entries with a `name`, kept in
+/// registration order, looked up at configuration time only. Header-only; no layer of its own.
+///
+/// Every registry exposes the same functions for its kind KIND (backend, weighting,
+/// criterion, output_mode, representation), free functions of its layer's namespace:
+///
+///   KINDs()                  the entries, in registration order
+///   KIND_names()             their names
+///   KIND_names_for_help()    "a | b | c"
+///   has_KIND(name)           whether one is registered
+///   register_KIND(entry)     adds one (not for representations: quaternion + the 12 Euler sequences)
+///   make(...) / make_KIND(name, ...) / parse_KIND(name): the instance or value; an unknown
+///                            name throws "unknown KIND 'x'; valid KINDs are [a, b, c]"
+/// (docs/extending.md has the table of what to add where).
 
 #include <algorithm>
 #include <stdexcept>

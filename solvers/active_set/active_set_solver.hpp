@@ -84,7 +84,18 @@ class ActiveSetSolver final : public qp::Solver {
   ActiveSetSolver& operator=(const ActiveSetSolver&) = delete;
 
   const char* name() const override { return "active_set"; }
-  qp::Capabilities capabilities() const override { return {true, true, true}; }
+  qp::Capabilities capabilities() const override {
+    qp::Capabilities c;
+    c.inequalities = true;
+    c.warm_start = true;
+    c.real_time_safe = true;
+    c.thread_safe = true;                      // no state outside the instance
+    c.needs_positive_definite_hessian = true;  // Goldfarb-Idnani starts from the Cholesky of H
+    c.accuracy = 1e-8;
+    c.hierarchy.proximal_weight = 1e-4;  // a level's H is only semidefinite without ρ
+    c.hierarchy.faces_as_equalities = false;
+    return c;
+  }
   /// Sizes the workspace (O(n² + n_ineq) doubles). Throws std::invalid_argument for
   /// negative sizes.
   void setup(const qp::Dimensions& dims) override;

@@ -14,8 +14,6 @@ using qp::Status;
 
 namespace {
 
-// ρ relative to the level's row scale for a backend that needs H ≻ 0 (see the header).
-constexpr double kDefaultProximalWeight = 1e-4;
 // A slack beyond this (relative to the row's scale) is a real one, not the rounding of a row
 // that holds: the face-as-equalities form (Ipopt) pins such a row to its value.
 constexpr double kPinnedSlack = 1e-6;
@@ -32,16 +30,30 @@ double finite_or_zero(double v) { return std::isfinite(v) ? std::abs(v) : 0.0; }
 
 HierarchySolver::HierarchySolver(const std::string& backend, const HierarchySettings& settings)
     : backend_(backend), settings_(settings) {
-  if (backend == "pinv")
-    throw std::invalid_argument(
-        "hierarchy solver: backend 'pinv' has no inequality rows, which every level needs; "
-        "valid backends are [active_set, ipopt]");
-  make(backend, settings.backend_settings);  // an unknown name or bad setting fails here, with the registry's list
-  proximal_weight_ = settings.proximal_weight >= 0.0 ? settings.proximal_weight
-                     : backend == "ipopt"            ? 0.0
-                                                     : kDefaultProximalWeight;
-  face_as_equalities_ = backend == "ipopt";
+  // An unknown name or bad setting fails here, with the registry's list.
+  const qp::Capabilities caps = make(backend, settings.backend_settings)->capabilities();
+  if (!caps.inequalities) {
+    std::string able;
+    for (const Backend& b : backends())
+      if (b.name != backend && make(b.name)->capabilities().inequalities) able += (able.empty() ? "" : ", ") + b.name;
+    throw std::invalid_argument("hierarchy solver: backend '" + backend +
+                                "' does not declare qp::Capabilities::inequalities, which every level needs; "
+                                "backends that do are [" +
+                                able + "]");
+  }
+  proximal_weight_ = settings.proximal_weight >= 0.0 ? settings.proximal_weight : caps.hierarchy.proximal_weight;
+  face_as_equalities_ = caps.hierarchy.faces_as_equalities;
   if (settings.null_space_path) null_space_ = std::make_unique<detail::NullSpacePath>();
+}
+
+std::unique_ptr<qp::HierarchySolver> make_hierarchy(const std::string& backend) {
+  HierarchySettings settings;
+  settings.null_space_path = true;
+  return make_hierarchy(backend, settings);
+}
+
+std::unique_ptr<qp::HierarchySolver> make_hierarchy(const std::string& backend, const HierarchySettings& settings) {
+  return std::make_unique<HierarchySolver>(backend, settings);
 }
 
 HierarchySolver::~HierarchySolver() = default;

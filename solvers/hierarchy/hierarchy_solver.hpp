@@ -1,8 +1,8 @@
 #pragma once
 /// \file
 /// The hierarchical (lexicographic) QP of qp/hierarchy.hpp solved as a cascade of ordinary
-/// QPs on one of the registry's backends ("active_set", the real-time path, or "ipopt", the
-/// reference), one backend object per level so each level warm-starts from its own last
+/// QPs on one of the registry's backends with inequalities (active_set, the real-time path, or
+/// ipopt, the reference), one backend object per level so each level warm-starts from its own last
 /// solve.
 ///
 /// Level k (1 … K) is the QP in z = (x, t), t ∈ R^{m_k} free:
@@ -13,7 +13,8 @@
 ///              lo_i − s_i* − δ_i ≤ a_iᵀx ≤ hi_i + s_i* + δ_i   (rows of levels j < k)
 ///
 /// with two exceptions on the first attempt: an earlier equality row that holds (s* ≤ δ)
-/// stays the exact equality aᵀx = lo, and with Ipopt an earlier row with a real slack
+/// stays the exact equality aᵀx = lo, and on a backend that asks for faces as equalities
+/// (qp::Capabilities::hierarchy.faces_as_equalities: Ipopt) an earlier row with a real slack
 /// (s* > 1e-6·scale) is pinned as the equality aᵀx = v, its value at level j's solution
 /// (= hi + s* or lo − s*). The final level is min ½xᵀHx + gᵀx subject to the hard rows and
 /// every soft row so relaxed. Each hard and earlier row has one A_eq and one C row in
@@ -77,6 +78,7 @@
 /// allocates nothing when the backend's solve() does not (active_set) and never throws.
 
 #include <quatasc/qp/hierarchy.hpp>
+#include <quatasc/qp/hierarchy_solver.hpp>
 #include <quatasc/qp/solver.hpp>
 #include <quatasc/qp/solver_settings.hpp>
 
@@ -94,8 +96,9 @@ class NullSpacePath;
 struct HierarchySettings {
   /// τ of the relaxation δ_i of earlier levels' rows (see the file comment).
   double relaxation_tolerance = 1e-10;
-  /// ρ relative to the level's largest ‖a_i‖²; negative: the backend's default (0 for
-  /// "ipopt", 1e-4 for the others, which need H ≻ 0).
+  /// ρ relative to the level's largest ‖a_i‖²; negative: the backend's default,
+  /// qp::Capabilities::hierarchy.proximal_weight (0 for Ipopt, which takes H ⪰ 0; 1e-4 for
+  /// active_set, which needs H ≻ 0).
   double proximal_weight = -1.0;
   /// Passes after a level's first use ρ/100 (see the file comment).
   bool fine_passes = true;
@@ -120,10 +123,12 @@ struct HierarchySettings {
 };
 
 /// Cascade solver of a qp::Hierarchy on one backend (see the file comment).
-class HierarchySolver {
+class HierarchySolver final : public qp::HierarchySolver {
  public:
   /// `backend` is a registry name (solvers::make); throws std::invalid_argument for an
-  /// unknown one, and for "pinv" (it has no inequalities, and every level has them).
+  /// unknown one, and for one without qp::Capabilities::inequalities (every level has
+  /// inequality rows), naming the capability and the backends that have it. The levels are
+  /// posed as the backend's qp::Capabilities::hierarchy asks.
   explicit HierarchySolver(const std::string& backend, const HierarchySettings& settings = {});
   ~HierarchySolver();
   HierarchySolver(const HierarchySolver&) = delete;
@@ -131,10 +136,10 @@ class HierarchySolver {
 
   /// Builds one backend and one level problem per level. Allocates; throws
   /// std::invalid_argument for n < 0 or a negative level.
-  void setup(const qp::HierarchyDimensions& dims);
+  void setup(const qp::HierarchyDimensions& dims) override;
   /// Solves `hierarchy` (the dimensions of setup()) into `solution` (resized by the caller
   /// to them). Never throws; allocation-free on a real-time backend.
-  qp::Status solve(const qp::Hierarchy& hierarchy, qp::HierarchySolution& solution) noexcept;
+  qp::Status solve(const qp::Hierarchy& hierarchy, qp::HierarchySolution& solution) noexcept override;
 
   const std::string& backend() const { return backend_; }
   const HierarchySettings& settings() const { return settings_; }
@@ -188,5 +193,14 @@ class HierarchySolver {
   Eigen::VectorXd x_start_;                            // n: x_ when the current level began (for a retry)
   Eigen::VectorXd Hx_;                                 // n: workspace for the objective
 };
+
+/// The controller's hierarchical solver on the registry backend `backend`: a cascade with
+/// the null-space path on (HierarchySettings::null_space_path), which answers the samples
+/// whose levels are equalities with the limits inactive without a QP, exactly. Throws
+/// std::invalid_argument as HierarchySolver's constructor does.
+std::unique_ptr<qp::HierarchySolver> make_hierarchy(const std::string& backend);
+
+/// A cascade on `backend` with exactly these settings.
+std::unique_ptr<qp::HierarchySolver> make_hierarchy(const std::string& backend, const HierarchySettings& settings);
 
 }  // namespace quatasc::solvers

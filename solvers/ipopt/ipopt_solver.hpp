@@ -4,7 +4,8 @@
 /// 3.11) through its TNLP C++ interface, with the exact (constant) Hessian H and the
 /// constant constraint Jacobian [A_eq; C] passed as sparse patterns of their non-zeros.
 /// An independent reference for the other backends, not real-time: solve() allocates
-/// (Ipopt does), takes milliseconds, and ignores warm starts. capabilities() = {true, false, false}.
+/// (Ipopt does), takes milliseconds, and ignores warm starts. capabilities(): inequalities, no warm start, not real-time, not thread safe (the
+/// library keeps process-wide state), H ⪰ 0 suffices, accuracy 1e-6.
 ///
 /// Presolve: linearly dependent rows of A_eq are removed before Ipopt sees them (Ipopt 3.11
 /// without HSL has no dependency detector and cycles on them); an inconsistent dependent
@@ -91,7 +92,18 @@ class IpoptSolver final : public qp::Solver {
   IpoptSolver& operator=(const IpoptSolver&) = delete;
 
   const char* name() const override { return "ipopt"; }
-  qp::Capabilities capabilities() const override { return {true, false, false}; }
+  qp::Capabilities capabilities() const override {
+    qp::Capabilities c;
+    c.inequalities = true;
+    c.warm_start = false;
+    c.real_time_safe = false;
+    c.thread_safe = false;                      // Ipopt's library state (its linear solvers') is process-wide
+    c.needs_positive_definite_hessian = false;  // the barrier term regularises H ⪰ 0
+    c.accuracy = 1e-6;
+    c.hierarchy.proximal_weight = 0.0;       // H ⪰ 0 suffices: no proximal term
+    c.hierarchy.faces_as_equalities = true;  // an interior point only approaches a face
+    return c;
+  }
   /// Creates and initializes the Ipopt application. Throws std::invalid_argument for
   /// negative sizes, std::runtime_error if Ipopt rejects the options.
   void setup(const qp::Dimensions& dims) override;

@@ -62,7 +62,8 @@ struct PinvSettings {
   double feasibility_tolerance = 1e-9;
 };
 
-/// Weighted pseudoinverse backend, see the file comment. capabilities() = {false, false, true}.
+/// Weighted pseudoinverse backend, see the file comment. capabilities(): equalities only,
+/// no warm start, real-time safe and thread safe, H ≻ 0 (Cholesky of H), accuracy 1e-8.
 class PinvSolver final : public qp::Solver {
  public:
   PinvSolver() = default;
@@ -72,7 +73,16 @@ class PinvSolver final : public qp::Solver {
   PinvSolver& operator=(const PinvSolver&) = delete;
 
   const char* name() const override { return "pinv"; }
-  qp::Capabilities capabilities() const override { return {false, false, true}; }
+  qp::Capabilities capabilities() const override {
+    qp::Capabilities c;
+    c.inequalities = false;
+    c.warm_start = false;
+    c.real_time_safe = true;
+    c.thread_safe = true;  // no state outside the instance
+    c.needs_positive_definite_hessian = true;
+    c.accuracy = 1e-8;
+    return c;  // no inequalities: a cascade of QPs refuses it (its preferences are never read)
+  }
   /// Sizes the workspace. Throws std::invalid_argument for negative sizes or invalid settings.
   void setup(const qp::Dimensions& dims) override;
   /// The same for every problem up to `capacity` (qp::Solver::setup_capacity): a solve of

@@ -76,9 +76,11 @@ std::unique_ptr<qp::Solver> make(const std::string& name, const qp::SolverSettin
 
 const std::vector<qp::SettingSpec>& settings_of(const std::string& name) { return table().at(name).settings; }
 
-std::vector<std::string> available() { return table().names(); }
+bool has_backend(const std::string& name) { return table().find(name) != nullptr; }
 
-std::string names_for_help() { return table().joined(" | "); }
+std::vector<std::string> backend_names() { return table().names(); }
+
+std::string backend_names_for_help() { return table().joined(" | "); }
 
 std::string settings_for_help() {
   std::string out;

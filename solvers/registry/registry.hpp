@@ -6,7 +6,9 @@
 /// register_backend() call in a program of its own). Each entry also declares the settings
 /// its backend takes (qp/solver_settings.hpp): make(name, settings) validates against that
 /// declaration, and `--help` texts list it. Used at configuration time: the control loop
-/// never looks names up.
+/// never looks names up. The API has the shape of every registry of names (registry.hpp):
+/// backends(), backend_names(), backend_names_for_help(), has_backend(), register_backend(),
+/// and make().
 ///
 ///   auto solver = quatasc::solvers::make("active_set", {{"max_iterations", 50}});
 ///   solver->setup(problem.dimensions());
@@ -61,11 +63,14 @@ std::unique_ptr<qp::Solver> make(const std::string& name, const qp::SolverSettin
 /// The declared settings of a backend (std::invalid_argument for an unknown name).
 const std::vector<qp::SettingSpec>& settings_of(const std::string& name);
 
+/// Whether a backend of that name is registered.
+bool has_backend(const std::string& name);
+
 /// The names, in table order.
-std::vector<std::string> available();
+std::vector<std::string> backend_names();
 
 /// "pinv | active_set | ipopt" (for help texts).
-std::string names_for_help();
+std::string backend_names_for_help();
 
 /// Every backend's settings, for `--help`: a line "pinv:", then one line per setting
 /// ("  damping = 0  (a real in [0, inf)) damping lambda ..."), and so on for each backend.

@@ -127,7 +127,7 @@ void start_euler_coordinates(const TaskSpec& spec, const Representation& represe
 Assembly::EulerOutputs find_euler_outputs(const TaskSpec& spec, const task::Task& task, int orientation_element) {
   Assembly::EulerOutputs euler;
   for (int i = 0; i < task.num_outputs(); ++i)
-    if (spec.outputs[static_cast<std::size_t>(i)].kind == OutputKind::kAngularVelocity &&
+    if (spec.outputs[static_cast<std::size_t>(i)].kind == task::OutputKind::kAngularVelocity &&
         task.output(i).kind == task::OutputKind::kFeatureCoordinate)
       euler.outputs.push_back(i);
   const chain::Element& e = task.chain().elements()[static_cast<std::size_t>(orientation_element)];
@@ -325,7 +325,8 @@ StepOutcome Assembly::step() noexcept {
   // A failed QP does not stop the run: its fallback (hold, q̇ = 0) is already in
   // control.qdot, the next solvable sample resumes, and the summary counts it.
   qdot_command_ = control.qdot;
-  const StepRecord record{k, t, r.state, r.entered, &q_, &reading, &guards_, &control, &qdot_command_, step_us};
+  const StepRecord record{k,        t,        r.state,        r.entered, &q_,          &reading,
+                          &guards_, &control, &qdot_command_, step_us,   plant.scene()};
   notify_commanded(record);
   plant.command(qdot_command_);
   notify_completed(record);

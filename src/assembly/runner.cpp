@@ -21,13 +21,11 @@ namespace {
 // RunOptions::on_sample as an observer: the sample right before the plant gets its command.
 class SampleCallback final : public StepObserver {
  public:
-  explicit SampleCallback(const std::function<void(const SampleView&)>& callback) : callback_(&callback) {}
-  void commanded(const Assembly& assembly, const StepRecord& r) noexcept override {
-    (*callback_)(SampleView{r.sample, r.time, r.state, r.q, r.reading, r.control, assembly.plant().scene()});
-  }
+  explicit SampleCallback(const std::function<void(const StepRecord&)>& callback) : callback_(&callback) {}
+  void commanded(const Assembly&, const StepRecord& r) noexcept override { (*callback_)(r); }
 
  private:
-  const std::function<void(const SampleView&)>* callback_;
+  const std::function<void(const StepRecord&)>* callback_;
 };
 
 // log.csv, summary.json and the figures into RunOptions::out_dir, and the log to on_log.

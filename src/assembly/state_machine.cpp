@@ -89,8 +89,8 @@ StateMachine::StateMachine(const TaskSpec& spec, std::size_t max_visits) {
   position_level_.resize(spec.outputs.size());
   angular_axis_.resize(spec.outputs.size());
   for (std::size_t k = 0; k < spec.outputs.size(); ++k) {
-    position_level_[k] = spec.outputs[k].kind != OutputKind::kAngularVelocity;
-    angular_axis_[k] = spec.outputs[k].kind == OutputKind::kAngularVelocity ? spec.outputs[k].component : -1;
+    position_level_[k] = spec.outputs[k].kind != task::OutputKind::kAngularVelocity;
+    angular_axis_[k] = spec.outputs[k].kind == task::OutputKind::kAngularVelocity ? spec.outputs[k].component : -1;
   }
 
   const std::size_t n_out = spec.outputs.size();
@@ -115,18 +115,20 @@ StateMachine::StateMachine(const TaskSpec& spec, std::size_t max_visits) {
       const OutputSpec& o = spec.outputs[static_cast<std::size_t>(k)];
       OutputCommand& c = state_commands_[i * n_out + static_cast<std::size_t>(k)];
       c.mode = m.mode;
-      c.reference() = m.mode == OutputMode::kPosition && o.kind == OutputKind::kAngularVelocity ? 0.0 : m.reference;
+      c.reference() =
+          m.mode == task::ControlMode::kPosition && o.kind == task::OutputKind::kAngularVelocity ? 0.0 : m.reference;
       c.weight = m.weight.value_or(0.0);
       c.priority = m.priority.value_or(o.priority.value_or(1));
       c.rate_limit = m.limit.value_or(std::numeric_limits<double>::infinity());
       switch (m.mode) {
-        case OutputMode::kPosition: c.position_gain = m.gain.value_or(o.position_gain.value_or(0.0)); break;
-        case OutputMode::kForce: c.force_gain = m.gain.value_or(o.force_gain.value_or(0.0)); break;
-        case OutputMode::kTorque: c.force_gain = m.gain.value_or(o.torque_gain.value_or(0.0)); break;
-        case OutputMode::kVelocity: break;
-        case OutputMode::kFree:
+        case task::ControlMode::kPosition: c.position_gain = m.gain.value_or(o.position_gain.value_or(0.0)); break;
+        case task::ControlMode::kForce: c.force_gain = m.gain.value_or(o.force_gain.value_or(0.0)); break;
+        case task::ControlMode::kTorque: c.force_gain = m.gain.value_or(o.torque_gain.value_or(0.0)); break;
+        case task::ControlMode::kVelocity: break;
+        case task::ControlMode::kFree:
           c.limit_compliance = m.limit ? m.gain.value_or(0.0) : 0.0;
-          break;  // the band's compliance
+          break;                                                 // the band's compliance
+        default: c.position_gain = m.gain.value_or(0.0); break;  // a registered mode's gain (output_modes.hpp)
       }
       hold_[i * n_out + static_cast<std::size_t>(k)] = m.hold;
     }
@@ -290,7 +292,7 @@ void StateMachine::enter(int state, const Measurements& m, double time) noexcept
     std::array<bool, 3> controlled{false, false, false};
     for (int k = 0; k < output_count_; ++k) {
       const int axis = angular_axis_[static_cast<std::size_t>(k)];
-      if (axis >= 0 && commands_[static_cast<std::size_t>(k)].mode == OutputMode::kPosition)
+      if (axis >= 0 && commands_[static_cast<std::size_t>(k)].mode == task::ControlMode::kPosition)
         controlled[static_cast<std::size_t>(axis)] = true;
     }
     if (controlled[0] + controlled[1] + controlled[2] == 2) free_axis_ = !controlled[0] ? 0 : (!controlled[1] ? 1 : 2);

@@ -39,6 +39,10 @@ const Registry<RepresentationEntry>& representation_table() {
 
 const std::vector<RepresentationEntry>& representations() { return representation_table().entries(); }
 
+std::vector<std::string> representation_names() { return representation_table().names(); }
+
+bool has_representation(const std::string& name) { return representation_table().find(name) != nullptr; }
+
 std::vector<std::string> standard_representations() {
   std::vector<std::string> names;
   for (const RepresentationEntry& e : representations())
@@ -104,11 +108,11 @@ void add_primitive(const TaskSpec& spec, const PrimitiveSpec& p, int index, cons
                    chain::ChainBuilder& b) {
   try {
     switch (p.kind) {
-      case PrimitiveKind::kFixed: b.fixed("fixed_" + std::to_string(index), p.pose.isometry()); break;
-      case PrimitiveKind::kTranslation: b.translation(p.name, p.axis); break;
-      case PrimitiveKind::kRotation: b.rotation(p.name, p.axis); break;
-      case PrimitiveKind::kQuaternion:
-      case PrimitiveKind::kEuler: {
+      case chain::ElementKind::kFixed: b.fixed("fixed_" + std::to_string(index), p.pose.isometry()); break;
+      case chain::ElementKind::kTranslation: b.translation(p.name, p.axis); break;
+      case chain::ElementKind::kRotation: b.rotation(p.name, p.axis); break;
+      case chain::ElementKind::kQuaternion:
+      case chain::ElementKind::kEuler: {
         // The one orientation element: declared as a quaternion or an Euler triple, it runs
         // in the representation asked for. Euler coordinates keep the declared names when
         // the declared sequence is the one run.
@@ -116,7 +120,7 @@ void add_primitive(const TaskSpec& spec, const PrimitiveSpec& p, int index, cons
           b.quaternion(p.name);
         } else {
           std::array<std::string, 3> names{};
-          if (p.kind == PrimitiveKind::kEuler && p.sequence == r.sequence) names = p.coordinates;
+          if (p.kind == chain::ElementKind::kEuler && p.sequence == r.sequence) names = p.coordinates;
           b.euler(p.name, r.sequence, Eigen::Vector3d::Zero(), chain::Role::kFeature, names);
         }
         break;
@@ -160,7 +164,7 @@ std::vector<std::string> euler_output_coordinates(const TaskSpec& spec, const ch
   const int last_axis = geometry::euler_axes(e.sequence)[2];
   std::vector<int> angular;
   for (std::size_t i = 0; i < spec.outputs.size(); ++i)
-    if (spec.outputs[i].kind == OutputKind::kAngularVelocity) angular.push_back(static_cast<int>(i));
+    if (spec.outputs[i].kind == task::OutputKind::kAngularVelocity) angular.push_back(static_cast<int>(i));
   for (std::size_t k = 0; k < angular.size(); ++k) {
     const OutputSpec& o = spec.outputs[static_cast<std::size_t>(angular[k])];
     if (angular.size() < 3 && o.component == last_axis)
@@ -185,9 +189,9 @@ task::Task compile_task(const TaskSpec& spec, chain::FeatureChain chain, int num
     for (const auto& o : spec.outputs) {
       line = o.line;
       switch (o.kind) {
-        case OutputKind::kFeatureCoordinate: b.feature_output(o.name, o.coordinate); break;
-        case OutputKind::kJointCoordinate: b.joint_output(o.name, o.joint_index); break;
-        case OutputKind::kAngularVelocity: {
+        case task::OutputKind::kFeatureCoordinate: b.feature_output(o.name, o.coordinate); break;
+        case task::OutputKind::kJointCoordinate: b.joint_output(o.name, o.joint_index); break;
+        case task::OutputKind::kAngularVelocity: {
           if (orientation == nullptr)
             throw std::invalid_argument("output '" + o.name + "' needs a quaternion or Euler element in the chain");
           const std::string& coordinate = euler_coordinate[static_cast<std::size_t>(&o - spec.outputs.data())];
@@ -238,7 +242,7 @@ TaskSpec with_redundancy(TaskSpec spec, const std::vector<std::string>& criteria
   for (const std::string& name : criteria) {
     if (!controller::has_criterion(name)) {
       std::string valid;
-      for (const std::string& c : controller::available_criteria()) valid += (valid.empty() ? "" : ", ") + c;
+      for (const std::string& c : controller::criterion_names()) valid += (valid.empty() ? "" : ", ") + c;
       throw TaskFileError(spec.source_file, spec.control.line,
                           "unknown redundancy criterion '" + name + "'; valid criteria are [" + valid + "]");
     }
@@ -256,16 +260,6 @@ int priority_levels(const TaskSpec& spec) {
   for (const StateSpec& s : spec.states)
     for (const OutputModeSpec& m : s.outputs) most = std::max(most, m.priority.value_or(0));
   return most;
-}
-
-controller::HierarchyFactory hierarchy_factory(const std::string& backend) {
-  // The null-space path answers the samples whose priority levels are equalities with the
-  // limits inactive without a QP, exactly (solvers/hierarchy/hierarchy_solver.hpp).
-  solvers::HierarchySettings settings;
-  settings.null_space_path = true;
-  return [backend, settings]() -> std::unique_ptr<controller::HierarchyBackend> {
-    return std::make_unique<controller::HierarchyBackendOf<solvers::HierarchySolver>>(backend, settings);
-  };
 }
 
 controller::ControllerSettings controller_settings(const TaskSpec& spec, const std::string& solver) {
@@ -289,7 +283,9 @@ controller::ControllerSettings controller_settings(const TaskSpec& spec, const s
     settings.redundancy.push_back(std::move(term));
   }
   if (settings.priority_levels > 0 || !settings.redundancy.empty())
-    settings.make_hierarchy = hierarchy_factory(solver.empty() ? spec.control.solver : solver);
+    settings.make_hierarchy = [backend = solver.empty() ? spec.control.solver : solver] {
+      return solvers::make_hierarchy(backend);  // the name is checked when the controller is made
+    };
   return settings;
 }
 

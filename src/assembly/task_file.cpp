@@ -86,19 +86,19 @@ std::vector<PrimitiveSpec> parse_segment(const Reader& r, const YAML::Node& node
     PrimitiveSpec p;
     p.line = Reader::line_of(item);
     if (kind == "fixed") {
-      p.kind = PrimitiveKind::kFixed;
+      p.kind = chain::ElementKind::kFixed;
       p.pose = r.pose(value, c, /*allow_inverse=*/true);
     } else if (kind == "translation" || kind == "rotation") {
-      p.kind = kind == "translation" ? PrimitiveKind::kTranslation : PrimitiveKind::kRotation;
+      p.kind = kind == "translation" ? chain::ElementKind::kTranslation : chain::ElementKind::kRotation;
       const MapView v = r.map(value, c, {"name", "axis"});
       p.name = r.identifier(r.require(v, "name"), join(c, "name"));
       p.axis = r.axis(r.require(v, "axis"), join(c, "axis"));
     } else if (kind == "quaternion") {
-      p.kind = PrimitiveKind::kQuaternion;
+      p.kind = chain::ElementKind::kQuaternion;
       const MapView v = r.map(value, c, {"name"});
       p.name = r.identifier(r.require(v, "name"), join(c, "name"));
     } else {
-      p.kind = PrimitiveKind::kEuler;
+      p.kind = chain::ElementKind::kEuler;
       const MapView v = r.map(value, c, {"name", "sequence", "coordinates"});
       p.name = r.identifier(r.require(v, "name"), join(c, "name"));
       p.sequence = r.euler_sequence(r.require(v, "sequence"), join(c, "sequence"));
@@ -132,13 +132,13 @@ void parse_outputs(const Reader& r, const YAML::Node& node, TaskSpec& spec) {
     const std::string_view kind = r.one_of(m, {"coordinate", "angular_velocity", "joint_index"});
     const YAML::Node& v = *m.find(kind);
     if (kind == "coordinate") {
-      o.kind = OutputKind::kFeatureCoordinate;
+      o.kind = task::OutputKind::kFeatureCoordinate;
       o.coordinate = r.identifier(v, join(ctx, "coordinate"));
     } else if (kind == "angular_velocity") {
-      o.kind = OutputKind::kAngularVelocity;
+      o.kind = task::OutputKind::kAngularVelocity;
       o.component = r.choice(v, join(ctx, "angular_velocity"), {"x", "y", "z"});
     } else {
-      o.kind = OutputKind::kJointCoordinate;
+      o.kind = task::OutputKind::kJointCoordinate;
       o.joint_index = r.integer(v, join(ctx, "joint_index"));
     }
     if (const YAML::Node* p = m.find("priority")) o.priority = detail::priority(r, *p, join(ctx, "priority"));
@@ -166,7 +166,7 @@ void parse_gains(const Reader& r, const YAML::Node& node, TaskSpec& spec) {
 // control.redundancy: [{criterion: NAME, weight: W, gain: K, q | q_deg: [...]}, ...].
 void parse_redundancy(const Reader& r, const YAML::Node& node, TaskSpec& spec) {
   r.require_sequence(node, "control.redundancy");
-  const std::vector<std::string> names = controller::available_criteria();
+  const std::vector<std::string> names = controller::criterion_names();
   for (std::size_t i = 0; i < node.size(); ++i) {
     const std::string ctx = "control.redundancy[" + std::to_string(i) + "]";
     const MapView m = r.map(node[i], ctx, {"criterion", "weight", "gain", "q", "q_deg"});
@@ -207,7 +207,7 @@ void parse_control(const Reader& r, const YAML::Node& node, TaskSpec& spec) {
     WeightingSpec& ws = spec.control.weighting;
     ws.line = Reader::line_of(*w);
     if (w->IsScalar()) {
-      const std::vector<std::string> names = controller::available_weightings();
+      const std::vector<std::string> names = controller::weighting_names();
       if (std::find(names.begin(), names.end(), w->Scalar()) == names.end())
         r.fail(ws.line, "control.weighting: unknown weighting " + Reader::describe(*w) + "; valid are " +
                             detail::list_text(names) + " or {diagonal: [m1, m2, ...]}");

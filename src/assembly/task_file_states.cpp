@@ -3,6 +3,8 @@
 
 #include <quatasc/assembly/task_file.hpp>
 
+#include <quatasc/task/output_modes.hpp>
+
 #include "task_file_reader.hpp"
 
 #include <algorithm>
@@ -32,27 +34,40 @@ void forbid_deg_on_length(const Reader& r, const MapView& m, std::optional<Outpu
                                 "' is a length, give '" + std::string(key) + "' [" + unit + "]");
 }
 
-const std::vector<std::string> kModes = {"position", "velocity", "force", "torque", "free"};
+// The output options every mode takes besides its reference keys.
+const std::vector<std::string> kModeOptions = {"mode", "gain", "weight", "limit", "limit_deg", "priority"};
+
+// Every key an output's entry in a state may have: the options and each mode's reference
+// keys (the table of output modes, task/output_modes.hpp).
+// In the order messages list them: mode, the reference keys in the table's order, the options.
+std::vector<std::string> output_mode_keys() {
+  std::vector<std::string> keys = {"mode"};
+  const auto add = [&keys](const std::string& k) {
+    if (std::find(keys.begin(), keys.end(), k) == keys.end()) keys.push_back(k);
+  };
+  for (int i = 0; i < task::output_mode_count(); ++i)
+    for (const std::string& k : task::output_mode(static_cast<task::ControlMode>(i)).reference_keys) add(k);
+  for (const char* k : {"force", "torque"}) add(k);  // mode free's band centre
+  for (const std::string& k : kModeOptions) add(k);
+  return keys;
+}
 
 // The keys of an output's mode: the reference key carries the unit, so it must be the one
 // of the mode; the band's options (gain, force, torque) only with a limit.
 void check_mode_keys(const Reader& r, const MapView& m, const std::string& ctx, const OutputModeSpec& o,
-                     std::size_t mode_index, std::optional<OutputQuantity> q) {
+                     std::optional<OutputQuantity> q) {
   // Mode free takes the reference of its band's centre law (force or torque by quantity).
-  static const std::vector<std::vector<std::string>> kKeys = {
-      {"position", "position_deg"}, {"velocity", "velocity_deg"}, {"force"}, {"torque"}, {"force"}, {"torque"}};
-  const std::size_t key_set = o.mode != OutputMode::kFree ? mode_index : (q == OutputQuantity::kLength ? 4 : 5);
-  const std::vector<std::string>& mine = kKeys[key_set];
+  const std::vector<std::string> mine =
+      o.mode != task::ControlMode::kFree ? task::output_mode(o.mode).reference_keys
+                                         : std::vector<std::string>{q == OutputQuantity::kLength ? "force" : "torque"};
   for (const MapView::Entry& k : m.entries()) {
-    if (k.key == "mode" || k.key == "gain" || k.key == "weight" || k.key == "limit" || k.key == "limit_deg" ||
-        k.key == "priority")
-      continue;
+    if (std::find(kModeOptions.begin(), kModeOptions.end(), k.key) != kModeOptions.end()) continue;
     if (std::find(mine.begin(), mine.end(), k.key) == mine.end())
-      r.fail(k.key_line, ctx + ": mode " + kModes[mode_index] +
+      r.fail(k.key_line, ctx + ": mode " + task::to_string(o.mode) +
                              (mine.empty() ? std::string(" takes no reference") : " takes " + list_text(mine)) +
                              ", not '" + k.key + "'");
   }
-  if (o.mode == OutputMode::kFree && !m.has("limit") && !m.has("limit_deg"))
+  if (o.mode == task::ControlMode::kFree && !m.has("limit") && !m.has("limit_deg"))
     for (const char* key : {"gain", "force", "torque"})
       if (m.has(key))
         r.fail(m.key_line(key),
@@ -61,16 +76,17 @@ void check_mode_keys(const Reader& r, const MapView& m, const std::string& ctx, 
 
 // gain, weight, priority and (mode free) the rate limit.
 void parse_mode_options(const Reader& r, const MapView& m, const std::string& ctx, const std::string& output,
-                        std::size_t mode_index, std::optional<OutputQuantity> q, OutputModeSpec& o) {
+                        std::optional<OutputQuantity> q, OutputModeSpec& o) {
   if (const YAML::Node* g = m.find("gain")) o.gain = r.positive(*g, join(ctx, "gain"));
-  if (o.mode == OutputMode::kFree && m.has("weight"))
+  if (o.mode == task::ControlMode::kFree && m.has("weight"))
     r.fail(m.key_line("weight"), ctx + ": mode free has no row to weight");
   if (const YAML::Node* w = m.find("weight")) o.weight = r.positive(*w, join(ctx, "weight"));
   if (const YAML::Node* p = m.find("priority")) o.priority = priority(r, *p, join(ctx, "priority"));
-  if ((m.has("limit") || m.has("limit_deg")) && o.mode != OutputMode::kFree)
-    r.fail(m.key_line(m.has("limit") ? "limit" : "limit_deg"),
-           ctx + ": 'limit' bounds the rate of a free output; mode " + kModes[mode_index] + " sets the rate itself");
-  if (o.mode == OutputMode::kFree) {
+  if ((m.has("limit") || m.has("limit_deg")) && o.mode != task::ControlMode::kFree)
+    r.fail(
+        m.key_line(m.has("limit") ? "limit" : "limit_deg"),
+        ctx + ": 'limit' bounds the rate of a free output; mode " + task::to_string(o.mode) + " sets the rate itself");
+  if (o.mode == task::ControlMode::kFree) {
     forbid_deg_on_length(r, m, q, output, "limit", "m/s");
     if (q == OutputQuantity::kLength) {
       if (const YAML::Node* l = m.find("limit")) o.limit = r.positive(*l, join(ctx, "limit"));
@@ -85,7 +101,7 @@ void parse_mode_options(const Reader& r, const MapView& m, const std::string& ct
 void parse_mode_reference(const Reader& r, const MapView& m, const std::string& ctx, const std::string& output,
                           std::optional<OutputQuantity> q, OutputModeSpec& o) {
   switch (o.mode) {
-    case OutputMode::kPosition: {
+    case task::ControlMode::kPosition: {
       if (q == OutputQuantity::kAngularVelocity) {
         if (m.has("position") || m.has("position_deg"))
           r.fail(m.line(), ctx + ": output '" + output +
@@ -110,7 +126,7 @@ void parse_mode_reference(const Reader& r, const MapView& m, const std::string& 
       o.reference = *v;
       break;
     }
-    case OutputMode::kVelocity: {
+    case task::ControlMode::kVelocity: {
       forbid_deg_on_length(r, m, q, output, "velocity", "m/s");
       std::optional<double> v;
       if (q == OutputQuantity::kLength) {
@@ -124,32 +140,33 @@ void parse_mode_reference(const Reader& r, const MapView& m, const std::string& 
       o.reference = *v;
       break;
     }
-    case OutputMode::kForce: o.reference = r.number(r.require(m, "force"), join(ctx, "force")); break;
-    case OutputMode::kTorque: o.reference = r.number(r.require(m, "torque"), join(ctx, "torque")); break;
-    case OutputMode::kFree:
+    case task::ControlMode::kForce: o.reference = r.number(r.require(m, "force"), join(ctx, "force")); break;
+    case task::ControlMode::kTorque: o.reference = r.number(r.require(m, "torque"), join(ctx, "torque")); break;
+    case task::ControlMode::kFree:
       // The band's centre law, F_d or τ_d (default 0); it acts only with a gain.
       if (const YAML::Node* f = m.find(q == OutputQuantity::kLength ? "force" : "torque"))
         o.reference = r.number(*f, join(ctx, q == OutputQuantity::kLength ? "force" : "torque"));
       break;
+    default: {  // a registered mode: its one reference key, a number in the output's unit
+      const std::string& key = task::output_mode(o.mode).reference_keys.front();
+      o.reference = r.number(r.require(m, key.c_str()), join(ctx, key));
+      break;
+    }
   }
 }
 
 OutputModeSpec parse_output_mode(const Reader& r, const MapView::Entry& e, const std::string& state_ctx,
                                  const TaskSpec& spec) {
   const std::string ctx = state_ctx + ": output '" + e.key + "'";
-  const MapView m = r.map(e.value, ctx,
-                          {"mode", "position", "position_deg", "velocity", "velocity_deg", "force", "torque", "gain",
-                           "weight", "limit", "limit_deg", "priority"});
+  const MapView m = r.map(e.value, ctx, output_mode_keys());
   OutputModeSpec o;
   o.output = e.key;
   o.line = e.key_line;
-  static constexpr OutputMode kModeOf[] = {OutputMode::kPosition, OutputMode::kVelocity, OutputMode::kForce,
-                                           OutputMode::kTorque, OutputMode::kFree};
-  const auto mode_index = static_cast<std::size_t>(r.choice(r.require(m, "mode"), join(ctx, "mode"), kModes));
-  o.mode = kModeOf[mode_index];
+  // The mode's index in the table is its ControlMode value.
+  o.mode = static_cast<task::ControlMode>(r.choice(r.require(m, "mode"), join(ctx, "mode"), task::output_mode_names()));
   const std::optional<OutputQuantity> q = quantity_of(spec, e.key);
-  check_mode_keys(r, m, ctx, o, mode_index, q);
-  parse_mode_options(r, m, ctx, e.key, mode_index, q, o);
+  check_mode_keys(r, m, ctx, o, q);
+  parse_mode_options(r, m, ctx, e.key, q, o);
   parse_mode_reference(r, m, ctx, e.key, q, o);
   return o;
 }

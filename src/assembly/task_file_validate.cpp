@@ -6,6 +6,7 @@
 #include <quatasc/assembly/task_file.hpp>
 
 #include <quatasc/controller/redundancy_registry.hpp>
+#include <quatasc/task/output_modes.hpp>
 
 #include "task_file_reader.hpp"
 
@@ -70,7 +71,7 @@ class Validator {
   }
 
   void check_redundancy() const {
-    const std::vector<std::string> names = controller::available_criteria();
+    const std::vector<std::string> names = controller::criterion_names();
     for (std::size_t i = 0; i < spec_.control.redundancy.size(); ++i) {
       const RedundancySpec& r = spec_.control.redundancy[i];
       const std::string ctx = "control.redundancy[" + std::to_string(i) + "]";
@@ -107,14 +108,14 @@ class Validator {
         const PrimitiveSpec& p = (*segment)[i];
         const std::string ctx = std::string(name) + "[" + std::to_string(i) + "]";
         switch (p.kind) {
-          case PrimitiveKind::kFixed: check_pose(p.pose, p.line, ctx); continue;
-          case PrimitiveKind::kTranslation:
-          case PrimitiveKind::kRotation:
+          case chain::ElementKind::kFixed: check_pose(p.pose, p.line, ctx); continue;
+          case chain::ElementKind::kTranslation:
+          case chain::ElementKind::kRotation:
             if (!p.axis.allFinite() || std::abs(p.axis.norm() - 1.0) > 1e-9)
               fail(p.line, ctx + ": the axis must be a unit vector");
             break;
-          case PrimitiveKind::kQuaternion:
-          case PrimitiveKind::kEuler:
+          case chain::ElementKind::kQuaternion:
+          case chain::ElementKind::kEuler:
             if (orientation != nullptr)
               fail(p.line, ctx + ": only one quaternion or Euler primitive may carry feature coordinates; '" +
                                orientation->name + "' (line " + std::to_string(orientation->line) + ") already does");
@@ -122,9 +123,10 @@ class Validator {
             break;
         }
         add_coordinate(p.name, p.line, ctx);
-        if (p.kind == PrimitiveKind::kEuler)
+        if (p.kind == chain::ElementKind::kEuler)
           for (const std::string& c : p.coordinates) add_coordinate(c, p.line, ctx);
-        if (p.kind == PrimitiveKind::kTranslation || p.kind == PrimitiveKind::kRotation) scalars_.push_back(p.name);
+        if (p.kind == chain::ElementKind::kTranslation || p.kind == chain::ElementKind::kRotation)
+          scalars_.push_back(p.name);
       }
     }
   }
@@ -149,24 +151,24 @@ class Validator {
       output_names_.push_back(o.name);
       std::string what;
       switch (o.kind) {
-        case OutputKind::kFeatureCoordinate: {
+        case task::OutputKind::kFeatureCoordinate: {
           const PrimitiveSpec* p = spec_.find_coordinate(o.coordinate);
           if (p == nullptr)
             fail(o.line,
                  ctx + ": unknown coordinate '" + o.coordinate + "'; scalar coordinates are " + list_text(scalars_));
-          if (p->kind == PrimitiveKind::kEuler || p->kind == PrimitiveKind::kQuaternion)
+          if (p->kind == chain::ElementKind::kEuler || p->kind == chain::ElementKind::kQuaternion)
             fail(o.line, ctx + ": '" + o.coordinate + "' belongs to the orientation '" + p->name +
                              "', which runs as a quaternion; use angular_velocity: x, y or z");
           what = "coordinate '" + o.coordinate + "'";
           break;
         }
-        case OutputKind::kAngularVelocity:
+        case task::OutputKind::kAngularVelocity:
           if (spec_.orientation_primitive() == nullptr)
             fail(o.line, ctx + ": angular_velocity needs a quaternion or Euler primitive in the chain");
           if (o.component < 0 || o.component > 2) fail(o.line, ctx + ": angular_velocity component must be x, y or z");
           what = std::string("angular velocity ") + "xyz"[o.component];
           break;
-        case OutputKind::kJointCoordinate:
+        case task::OutputKind::kJointCoordinate:
           if (o.joint_index < 0) fail(o.line, ctx + ": joint_index must not be negative");
           what = "joint " + std::to_string(o.joint_index);
           break;
@@ -249,7 +251,7 @@ class Validator {
       if (by_output[k] == nullptr)
         fail(s.line, ctx + ": no mode for output '" + spec_.outputs[k].name +
                          "'; give every output a mode (free leaves it unconstrained)");
-      if (by_output[k]->mode == OutputMode::kPosition &&
+      if (by_output[k]->mode == task::ControlMode::kPosition &&
           spec_.quantity(static_cast<int>(k)) == OutputQuantity::kAngularVelocity)
         angular_position.push_back(spec_.outputs[k].name);
     }
@@ -281,7 +283,7 @@ class Validator {
         fail(p.line, ctx + ": unknown output '" + p.outputs[i] + "'; outputs are " + list_text(output_names_));
       if (spec_.quantity(it->second) != OutputQuantity::kLength)
         fail(p.line, ctx + ": output '" + p.outputs[i] + "' is not a length; a search pattern moves two positions [m]");
-      if (by_output[static_cast<std::size_t>(it->second)]->mode != OutputMode::kPosition)
+      if (by_output[static_cast<std::size_t>(it->second)]->mode != task::ControlMode::kPosition)
         fail(p.line, ctx + ": output '" + p.outputs[i] +
                          "' must be in mode position in this state (the pattern "
                          "moves its position reference)");
@@ -298,12 +300,14 @@ class Validator {
     if (!std::isfinite(m.reference)) fail(m.line, ctx + ": the reference is not finite");
     if (m.gain && !(std::isfinite(*m.gain) && *m.gain > 0.0 && *m.gain <= kMaxGain))
       fail(m.line, ctx + ": gain must be positive and at most 1e6");
-    if (m.weight && m.mode == OutputMode::kFree) fail(m.line, ctx + ": mode free has no row to weight");
+    if (m.weight && m.mode == task::ControlMode::kFree) fail(m.line, ctx + ": mode free has no row to weight");
     if (m.weight && !(std::isfinite(*m.weight) && *m.weight > 0.0 && *m.weight <= kMaxGain))
       fail(m.line, ctx + ": weight must be positive and at most 1e6");
-    if (m.limit && m.mode != OutputMode::kFree) fail(m.line, ctx + ": 'limit' bounds the rate of a free output only");
+    if (m.limit && m.mode != task::ControlMode::kFree)
+      fail(m.line, ctx + ": 'limit' bounds the rate of a free output only");
     check_priority(m.priority, m.line, ctx);
-    if (m.priority && m.mode == OutputMode::kFree) fail(m.line, ctx + ": mode free has no row to give a priority");
+    if (m.priority && m.mode == task::ControlMode::kFree)
+      fail(m.line, ctx + ": mode free has no row to give a priority");
     if (m.priority && m.weight)
       fail(m.line, ctx +
                        ": a weighted (soft) row is part of the final cost, not of a priority level; give "
@@ -313,29 +317,40 @@ class Validator {
                        "' has a priority level; give the state 'weight' or the output 'priority', not both");
     if (m.limit && !(std::isfinite(*m.limit) && *m.limit > 0.0))
       fail(m.line, ctx + ": limit must be positive and finite");
-    if (m.mode == OutputMode::kFree && (m.gain || m.reference != 0.0) && !m.limit)
+    if (m.mode == task::ControlMode::kFree && (m.gain || m.reference != 0.0) && !m.limit)
       fail(m.line,
            ctx + ": mode free takes a gain or a force / torque only with 'limit' (the centre of its rate band)");
     const std::string gains = "gains." + o.name;
     switch (m.mode) {
-      case OutputMode::kPosition:
+      case task::ControlMode::kPosition:
         if (!m.gain && !o.position_gain)
           fail(m.line, ctx + ": mode position needs a gain; give " + gains + ".position or 'gain' here");
         break;
-      case OutputMode::kForce:
+      case task::ControlMode::kForce:
         if (q != OutputQuantity::kLength)
           fail(m.line, ctx + ": mode force applies to length outputs; '" + o.name + "' is rotational, use torque");
         if (!m.gain && !o.force_gain)
           fail(m.line, ctx + ": mode force needs a gain; give " + gains + ".force or 'gain' here");
         break;
-      case OutputMode::kTorque:
+      case task::ControlMode::kTorque:
         if (q == OutputQuantity::kLength)
           fail(m.line, ctx + ": mode torque applies to rotational outputs; '" + o.name + "' is a length, use force");
         if (!m.gain && !o.torque_gain)
           fail(m.line, ctx + ": mode torque needs a gain; give " + gains + ".torque or 'gain' here");
         break;
-      case OutputMode::kVelocity:
-      case OutputMode::kFree: break;
+      case task::ControlMode::kVelocity:
+      case task::ControlMode::kFree: break;
+      default: {  // a registered mode: the outputs its table row names
+        const task::ModeOutputs& applies = task::output_mode(m.mode).outputs;
+        const bool ok = o.kind == task::OutputKind::kJointCoordinate   ? applies.joint
+                        : o.kind == task::OutputKind::kAngularVelocity ? applies.angular_velocity
+                        : q == OutputQuantity::kLength                 ? applies.translation
+                                                                       : applies.rotation;
+        if (!ok)
+          fail(m.line, ctx + ": mode " + task::to_string(m.mode) + " does not apply to output '" + o.name + "' (" +
+                           task::to_string(o.kind) + ")");
+        break;
+      }
     }
   }
 
@@ -359,7 +374,7 @@ class Validator {
         if (c.kind == ConditionKind::kReached) {
           if (!(c.tolerance > 0.0)) fail(c.line, ctx + ": reached: the tolerance must be positive");
           const OutputModeSpec* m = modes[static_cast<std::size_t>(it->second)];
-          if (m->mode != OutputMode::kPosition)
+          if (m->mode != task::ControlMode::kPosition)
             fail(c.line, ctx + ": reached: output '" + c.name + "' is in " + to_string(m->mode) + " mode in state '" +
                              s.name + "'; reached needs position mode");
         }

@@ -29,7 +29,7 @@ void apply_euler_references(const StateMachine& machine, const Assembly::EulerOu
   const Eigen::Vector3d angles = nearest_euler_angles(sequence, Q_ref, current);
   for (std::size_t k = 0; k < euler.outputs.size(); ++k) {
     const int i = euler.outputs[k];
-    if (machine.commands()[static_cast<std::size_t>(i)].mode == OutputMode::kPosition)
+    if (machine.commands()[static_cast<std::size_t>(i)].mode == task::ControlMode::kPosition)
       task::set_position_reference(data, i, angles[static_cast<Eigen::Index>(k)]);
   }
 }

@@ -65,9 +65,9 @@ int TaskSpec::find_flag(const std::string& n) const {
 const PrimitiveSpec* TaskSpec::find_coordinate(const std::string& n) const {
   for (const auto* segment : {&chain.o1_f1, &chain.f1_f2, &chain.f2_o2}) {
     for (const PrimitiveSpec& p : *segment) {
-      if (p.kind == PrimitiveKind::kFixed) continue;
+      if (p.kind == chain::ElementKind::kFixed) continue;
       if (p.name == n) return &p;
-      if (p.kind == PrimitiveKind::kEuler)
+      if (p.kind == chain::ElementKind::kEuler)
         for (const std::string& c : p.coordinates)
           if (c == n) return &p;
     }
@@ -78,18 +78,19 @@ const PrimitiveSpec* TaskSpec::find_coordinate(const std::string& n) const {
 const PrimitiveSpec* TaskSpec::orientation_primitive() const {
   for (const auto* segment : {&chain.o1_f1, &chain.f1_f2, &chain.f2_o2})
     for (const PrimitiveSpec& p : *segment)
-      if (p.kind == PrimitiveKind::kQuaternion || p.kind == PrimitiveKind::kEuler) return &p;
+      if (p.kind == chain::ElementKind::kQuaternion || p.kind == chain::ElementKind::kEuler) return &p;
   return nullptr;
 }
 
 OutputQuantity TaskSpec::quantity(int output) const {
   const OutputSpec& o = outputs.at(static_cast<std::size_t>(output));
   switch (o.kind) {
-    case OutputKind::kAngularVelocity: return OutputQuantity::kAngularVelocity;
-    case OutputKind::kJointCoordinate: return OutputQuantity::kAngle;
-    case OutputKind::kFeatureCoordinate: {
+    case task::OutputKind::kAngularVelocity: return OutputQuantity::kAngularVelocity;
+    case task::OutputKind::kJointCoordinate: return OutputQuantity::kAngle;
+    case task::OutputKind::kFeatureCoordinate: {
       const PrimitiveSpec* p = find_coordinate(o.coordinate);
-      return p != nullptr && p->kind == PrimitiveKind::kTranslation ? OutputQuantity::kLength : OutputQuantity::kAngle;
+      return p != nullptr && p->kind == chain::ElementKind::kTranslation ? OutputQuantity::kLength
+                                                                         : OutputQuantity::kAngle;
     }
   }
   return OutputQuantity::kLength;

@@ -38,16 +38,6 @@ bool is_rotation(const Eigen::Matrix3d& R) {
 
 }  // namespace
 
-const char* to_string(PrimitiveType type) {
-  switch (type) {
-    case PrimitiveType::kFixed: return "fixed";
-    case PrimitiveType::kTranslation: return "translation";
-    case PrimitiveType::kRotation: return "rotation";
-    case PrimitiveType::kQuaternion: return "quaternion";
-  }
-  return "?";
-}
-
 const char* to_string(Representation representation) {
   switch (representation) {
     case Representation::kQuaternion: return "quaternion";
@@ -80,7 +70,7 @@ void FeatureChain::set_X_W_o1(const Eigen::Isometry3d& X_W_o1) {
 void FeatureChain::set_constant_value(std::string_view name, double value) {
   for (Primitive& p : primitives_) {
     if (p.name != name) continue;
-    if (p.role != Role::kConstant || (p.type != PrimitiveType::kTranslation && p.type != PrimitiveType::kRotation)) {
+    if (p.role != Role::kConstant || (p.type != ElementKind::kTranslation && p.type != ElementKind::kRotation)) {
       throw std::invalid_argument("feature chain: '" + std::string(name) +
                                   "' is not a constant translation or rotation");
     }
@@ -96,7 +86,7 @@ void FeatureChain::set_constant_value(std::string_view name, double value) {
 void FeatureChain::set_constant_rotation(std::string_view name, const Eigen::Quaterniond& Q) {
   for (Primitive& p : primitives_) {
     if (p.name != name) continue;
-    if (p.role != Role::kConstant || p.type != PrimitiveType::kQuaternion) {
+    if (p.role != Role::kConstant || p.type != ElementKind::kQuaternion) {
       throw std::invalid_argument("feature chain: '" + std::string(name) + "' is not a constant quaternion");
     }
     if (!Q.coeffs().allFinite() || std::abs(Q.norm() - 1.0) > kUnitTolerance) {
@@ -163,7 +153,7 @@ std::vector<std::string> FeatureChain::velocity_names() const {
   std::vector<std::string> names;
   for (const Primitive& p : primitives_) {
     if (p.role != Role::kFeature) continue;
-    if (p.type == PrimitiveType::kQuaternion) {
+    if (p.type == ElementKind::kQuaternion) {
       for (const char* axis : {".wx", ".wy", ".wz"}) names.push_back(p.name + axis);
     } else {
       names.push_back(p.name);
@@ -223,7 +213,7 @@ ChainBuilder& ChainBuilder::fixed(std::string name, const Eigen::Isometry3d& X) 
   e.kind = ElementKind::kFixed;
   e.name = std::move(name);
   Primitive p;
-  p.type = PrimitiveType::kFixed;
+  p.type = ElementKind::kFixed;
   p.X_fixed = X;
   add(std::move(e), p);
   return *this;
@@ -256,7 +246,7 @@ ChainBuilder& ChainBuilder::translation(std::string name, const Eigen::Vector3d&
   check_name(name, nullptr);
   const std::string what = describe(elements_.size(), name);
   Primitive p;
-  p.type = PrimitiveType::kTranslation;
+  p.type = ElementKind::kTranslation;
   p.axis = checked_axis(what, "translation", axis);
   if (!std::isfinite(value)) throw std::invalid_argument(what + ": value is not finite");
   p.value = value;
@@ -273,7 +263,7 @@ ChainBuilder& ChainBuilder::rotation(std::string name, const Eigen::Vector3d& ax
   check_name(name, nullptr);
   const std::string what = describe(elements_.size(), name);
   Primitive p;
-  p.type = PrimitiveType::kRotation;
+  p.type = ElementKind::kRotation;
   p.axis = checked_axis(what, "rotation", axis);
   if (!std::isfinite(value)) throw std::invalid_argument(what + ": value is not finite");
   p.value = value;
@@ -300,7 +290,7 @@ ChainBuilder& ChainBuilder::quaternion(std::string name, Role role, const Eigen:
                                 "feature coordinates (paper §3.1), make the others constant");
   }
   Primitive p;
-  p.type = PrimitiveType::kQuaternion;
+  p.type = ElementKind::kQuaternion;
   p.Q_value = Q.normalized();
   p.role = role;
   Element e;
@@ -326,7 +316,7 @@ ChainBuilder& ChainBuilder::euler(std::string name, geometry::EulerSequence sequ
                                 "quaternion transformation may carry feature coordinates (paper §3.1)");
   }
   Primitive p;
-  p.type = PrimitiveType::kQuaternion;
+  p.type = ElementKind::kQuaternion;
   p.Q_value = geometry::euler_to_quaternion(sequence, angles);
   p.role = role;
   Element e;
@@ -371,7 +361,7 @@ FeatureChain ChainBuilder::build(Representation representation) const {
       p.element = static_cast<int>(i);
       if (p.role == Role::kFeature) {
         p.velocity_index = chain.num_velocities_;
-        if (p.type == PrimitiveType::kQuaternion) {
+        if (p.type == ElementKind::kQuaternion) {
           chain.feature_quaternion_ = chain.num_primitives();
           chain.num_velocities_ += 3;
         } else {
@@ -386,7 +376,7 @@ FeatureChain ChainBuilder::build(Representation representation) const {
       const std::array<int, 3> axes = geometry::euler_axes(e.sequence);
       for (int k = 0; k < 3; ++k) {
         Primitive p;
-        p.type = PrimitiveType::kRotation;
+        p.type = ElementKind::kRotation;
         p.role = Role::kFeature;
         p.name = e.angle_names[k];
         p.axis = Eigen::Vector3d::Unit(axes[k]);

@@ -16,11 +16,11 @@ JacobianLayout jacobian_layout(const FeatureChain& chain) {
   for (std::size_t i = 0; i < chain.primitives().size(); ++i) {
     const Primitive& p = chain.primitives()[i];
     if (p.role != Role::kFeature) continue;
-    if (p.type == PrimitiveType::kTranslation) {
+    if (p.type == ElementKind::kTranslation) {
       if (translations == 3) return JacobianLayout{};
       layout.translation_primitives[static_cast<std::size_t>(translations)] = static_cast<int>(i);
       layout.translation_columns[static_cast<std::size_t>(translations++)] = p.velocity_index;
-    } else if (p.type == PrimitiveType::kQuaternion) {
+    } else if (p.type == ElementKind::kQuaternion) {
       layout.quaternion_column = p.velocity_index;
       layout.quaternion_frame = static_cast<int>(i);
     } else {

@@ -27,7 +27,7 @@ ChainData::ChainData(const FeatureChain& chain)
   // allocate.
   ldlt.compute(Eigen::MatrixXd::Identity(chain.num_velocities(), chain.num_velocities()));
   translation_scalars_only = std::all_of(chain.primitives().begin(), chain.primitives().end(), [](const Primitive& p) {
-    return p.scalar_index < 0 || p.type == PrimitiveType::kTranslation;
+    return p.scalar_index < 0 || p.type == ElementKind::kTranslation;
   });
   update_kinematics_and_jacobian(chain, *this);
 }
@@ -38,20 +38,21 @@ namespace {
 Eigen::Isometry3d local_transform(const Primitive& p, const FeatureCoordinates& chi) {
   Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
   switch (p.type) {
-    case PrimitiveType::kFixed: return p.X_fixed;
-    case PrimitiveType::kTranslation: {
+    case ElementKind::kFixed: return p.X_fixed;
+    case ElementKind::kTranslation: {
       const double s = p.scalar_index >= 0 ? chi.scalars[p.scalar_index] : p.value;
       X.translation() = s * p.axis;
       return X;
     }
-    case PrimitiveType::kRotation: {
+    case ElementKind::kRotation: {
       const double theta = p.scalar_index >= 0 ? chi.scalars[p.scalar_index] : p.value;
       X.linear() = Eigen::AngleAxisd(theta, p.axis).toRotationMatrix();
       return X;
     }
-    case PrimitiveType::kQuaternion:
+    case ElementKind::kQuaternion:
       X.linear() = (p.role == Role::kFeature ? chi.Q : p.Q_value).toRotationMatrix();
       return X;
+    case ElementKind::kEuler: break;  // never in a compiled chain (ElementKind)
   }
   return X;
 }
@@ -76,25 +77,26 @@ void update_frames_from(const FeatureChain& chain, ChainData& data, int first) {
     const Eigen::Isometry3d& X_i = data.X_W_frame[i];
     Eigen::Isometry3d& X_next = data.X_W_frame[i + 1];
     switch (p.type) {
-      case PrimitiveType::kTranslation: {
+      case ElementKind::kTranslation: {
         // X_i · (I, s a): the orientation is unchanged (no 4 × 4 product).
         const double s = p.scalar_index >= 0 ? data.chi.scalars[p.scalar_index] : p.value;
         X_next.linear() = X_i.linear();
         X_next.translation() = X_i.translation() + X_i.linear() * (s * p.axis);
         break;
       }
-      case PrimitiveType::kQuaternion: {
+      case ElementKind::kQuaternion: {
         const Eigen::Quaterniond& Q = p.role == Role::kFeature ? data.chi.Q : p.Q_value;
         X_next.linear() = X_i.linear() * Q.toRotationMatrix();
         X_next.translation() = X_i.translation();
         break;
       }
-      case PrimitiveType::kFixed:
+      case ElementKind::kFixed:
         // Eigen's Isometry product, written out: no copy of the constant pose.
         X_next.linear() = X_i.linear() * p.X_fixed.linear();
         X_next.translation() = X_i.linear() * p.X_fixed.translation() + X_i.translation();
         break;
-      case PrimitiveType::kRotation: X_next = X_i * local_transform(p, data.chi); break;
+      case ElementKind::kRotation: X_next = X_i * local_transform(p, data.chi); break;
+      case ElementKind::kEuler: break;  // never in a compiled chain (ElementKind)
     }
   }
 }
@@ -108,18 +110,19 @@ void update_translations_from(const FeatureChain& chain, ChainData& data, int fi
     const Eigen::Isometry3d& X_i = data.X_W_frame[i];
     Eigen::Isometry3d& X_next = data.X_W_frame[i + 1];
     switch (p.type) {
-      case PrimitiveType::kTranslation: {
+      case ElementKind::kTranslation: {
         const double s = p.scalar_index >= 0 ? data.chi.scalars[p.scalar_index] : p.value;
         X_next.translation() = X_i.translation() + X_i.linear() * (s * p.axis);
         break;
       }
-      case PrimitiveType::kFixed:
+      case ElementKind::kFixed:
         X_next.translation() = X_i.linear() * p.X_fixed.translation() + X_i.translation();
         break;
-      case PrimitiveType::kQuaternion:
-      case PrimitiveType::kRotation:  // a rotation about frame i's origin keeps it
+      case ElementKind::kQuaternion:
+      case ElementKind::kRotation:  // a rotation about frame i's origin keeps it
         X_next.translation() = X_i.translation();
         break;
+      case ElementKind::kEuler: break;  // never in a compiled chain (ElementKind)
     }
   }
 }
@@ -149,18 +152,18 @@ void update_jacobian(const FeatureChain& chain, ChainData& data) {
     const Eigen::Vector3d t_bar = p_end - X_before.translation();
     const int c = p.velocity_index;
     switch (p.type) {
-      case PrimitiveType::kTranslation: {
+      case ElementKind::kTranslation: {
         data.J_f.col(c).head<3>() = X_before.linear() * p.axis;
         data.J_f.col(c).tail<3>().setZero();
         break;
       }
-      case PrimitiveType::kRotation: {
+      case ElementKind::kRotation: {
         const Eigen::Vector3d a = X_before.linear() * p.axis;
         data.J_f.col(c).head<3>() = a.cross(t_bar);
         data.J_f.col(c).tail<3>() = a;
         break;
       }
-      case PrimitiveType::kQuaternion: {
+      case ElementKind::kQuaternion: {
         // Eq. (3): J_Q = [x×t̄ y×t̄ z×t̄; x y z] with x, y, z the axes of the frame that the
         // quaternion describes (the frame after it), because its velocity coordinates are
         // the angular velocity in Q's local axes.
@@ -171,7 +174,8 @@ void update_jacobian(const FeatureChain& chain, ChainData& data) {
         }
         break;
       }
-      case PrimitiveType::kFixed: break;
+      case ElementKind::kFixed:
+      case ElementKind::kEuler: break;  // no column (kEuler is never in a compiled chain)
     }
   }
 }
@@ -184,7 +188,7 @@ void update_kinematics_and_jacobian(const FeatureChain& chain, ChainData& data) 
 void integrate(const FeatureChain& chain, FeatureCoordinates& chi, const Eigen::VectorXd& chidot, double h) {
   for (const Primitive& p : chain.primitives()) {
     if (p.role != Role::kFeature) continue;
-    if (p.type == PrimitiveType::kQuaternion) {
+    if (p.type == ElementKind::kQuaternion) {
       chi.Q = geometry::integrate_local(chi.Q, chidot.segment<3>(p.velocity_index), h);
     } else {
       chi.scalars[p.scalar_index] += h * chidot[p.velocity_index];
@@ -198,7 +202,7 @@ Eigen::Quaterniond element_rotation(const FeatureChain& chain, const ChainData& 
       data.X_W_frame[static_cast<std::size_t>(chain.element_frame_after(element))].linear();
   const Element& e = chain.elements()[static_cast<std::size_t>(element)];
   if (e.num_primitives == 1 &&
-      chain.primitives()[static_cast<std::size_t>(e.first_primitive)].type == PrimitiveType::kQuaternion) {
+      chain.primitives()[static_cast<std::size_t>(e.first_primitive)].type == ElementKind::kQuaternion) {
     // Return the coordinate itself (not a re-extraction) so that its sign is preserved.
     const Primitive& p = chain.primitives()[static_cast<std::size_t>(e.first_primitive)];
     return p.role == Role::kFeature ? data.chi.Q : p.Q_value;

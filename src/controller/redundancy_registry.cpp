@@ -67,7 +67,7 @@ std::unique_ptr<Criterion> make_criterion(const std::string& name, const Criteri
   return c;
 }
 
-std::vector<std::string> available_criteria() { return table().names(); }
+std::vector<std::string> criterion_names() { return table().names(); }
 
 std::string criterion_names_for_help() { return table().joined(" | "); }
 

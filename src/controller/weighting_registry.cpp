@@ -48,7 +48,7 @@ WeightingMatrix make_weighting(const std::string& name, const robot::RobotModel&
   return M;
 }
 
-std::vector<std::string> available_weightings() { return table().names(); }
+std::vector<std::string> weighting_names() { return table().names(); }
 
 std::string weighting_names_for_help() { return table().joined(" | "); }
 

@@ -17,7 +17,9 @@
 #include <quatasc/controller/redundancy_registry.hpp>
 #include <quatasc/controller/weighting_registry.hpp>
 #include <quatasc/robot/urdf.hpp>
+#include <quatasc/task/output_modes.hpp>
 #include <quatasc/sim/scene_config.hpp>
+#include <quatasc/solvers/hierarchy/hierarchy_solver.hpp>
 #include <quatasc/solvers/registry/registry.hpp>
 
 #include <pybind11/stl.h>
@@ -33,10 +35,13 @@ namespace {
 
 using controller::ControlStep;
 
+// A mode by name from the one table (task/output_modes.hpp), registered ones included.
 task::ControlMode mode_arg(const std::string& name) {
-  for (int m = 0; m <= static_cast<int>(task::ControlMode::kTorque); ++m)
-    if (name == task::to_string(static_cast<task::ControlMode>(m))) return static_cast<task::ControlMode>(m);
-  throw py::value_error("mode: unknown mode '" + name + "'; modes are [free, position, velocity, force, torque]");
+  try {
+    return task::parse_output_mode(name);
+  } catch (const std::invalid_argument& e) {
+    throw py::value_error(std::string("mode: ") + e.what());
+  }
 }
 
 controller::SolverFactory solver_factory(const std::string& name) {
@@ -49,7 +54,7 @@ controller::SolverFactory solver_factory(const std::string& name) {
 // backend, as a task file's controller gets it (assembly::controller_settings).
 controller::ControllerSettings with_hierarchy(controller::ControllerSettings settings, const std::string& solver) {
   if ((settings.priority_levels > 0 || !settings.redundancy.empty()) && !settings.make_hierarchy)
-    settings.make_hierarchy = assembly::hierarchy_factory(solver);
+    settings.make_hierarchy = [solver] { return solvers::make_hierarchy(solver); };
   return settings;
 }
 
@@ -84,7 +89,7 @@ void redundancy_from_list(controller::ControllerSettings& s, const py::list& ter
     t.criterion = d["criterion"].cast<std::string>();
     if (!controller::has_criterion(t.criterion)) {
       std::string names;
-      for (const std::string& c : controller::available_criteria()) names += (names.empty() ? "" : ", ") + c;
+      for (const std::string& c : controller::criterion_names()) names += (names.empty() ? "" : ", ") + c;
       throw py::value_error("redundancy: unknown criterion '" + t.criterion + "'; criteria are [" + names + "]");
     }
     t.weight = d.contains("weight") ? d["weight"].cast<double>() : 1.0;
@@ -330,6 +335,11 @@ void bind_step_and_settings(py::module_& m) {
 
 void bind_controller(py::module_& m) {
   bind_step_and_settings(m);
+  // The registries' names, as C++ lists them (registered ones included).
+  m.def("output_mode_names", &task::output_mode_names,
+        "The output modes, in their table's order (free, position, ...).");
+  m.def("weighting_names", &controller::weighting_names, "The weightings of the registry (identity, paper, ...).");
+  m.def("criterion_names", &controller::criterion_names, "The redundancy criteria of the registry.");
   py::class_<PyController> c(m, "Controller",
                              "The per-sample controller: q, wrench -> kinematics, loop closure, rows, QP -> qdot.");
   c.def(py::init<const std::string&, const std::string&, const std::string&, const std::string&,

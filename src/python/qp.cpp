@@ -43,8 +43,9 @@ struct PyResult {
   double solve_time_us = 0.0;
 };
 
-// Ipopt's MUMPS is not thread-safe; every other backend solves concurrently.
-std::mutex& ipopt_mutex() {
+// Backends that do not declare qp::Capabilities::thread_safe (Ipopt: its MUMPS keeps
+// process-wide state) solve one at a time; the others concurrently.
+std::mutex& serial_mutex() {
   static std::mutex m;
   return m;
 }
@@ -132,8 +133,8 @@ PyResult solve_problem(const PyProblem& p, const std::string& solver_name, const
   PyResult result;
   result.solver = solver_name;
   py::gil_scoped_release release;
-  std::unique_lock<std::mutex> lock(ipopt_mutex(), std::defer_lock);
-  if (solver_name == "ipopt") lock.lock();
+  std::unique_lock<std::mutex> lock(serial_mutex(), std::defer_lock);
+  if (!solver->capabilities().thread_safe) lock.lock();
   solver->setup(d);
   result.solution.resize(d);
   const auto t0 = std::chrono::steady_clock::now();
@@ -258,7 +259,7 @@ void bind_result(py::module_& m) {
       });
 }
 
-// solve(), read_qp_file(), available_solvers().
+// solve(), read_qp_file(), backend_names(), capabilities().
 void bind_qp_functions(py::module_& m) {
   m.def(
       "solve",
@@ -277,7 +278,7 @@ void bind_qp_functions(py::module_& m) {
       py::arg("C") = py::none(), py::arg("l_c") = py::none(), py::arg("u_c") = py::none(), py::arg("l") = py::none(),
       py::arg("u") = py::none(), py::arg("solver") = "active_set", py::arg("settings") = py::none(),
       "Solves a QP given as arrays (copied into a qp::Problem) or as a Problem (not copied) with one backend "
-      "(available_solvers()) and its settings (a dict, e.g. {'max_iterations': 50}; validated, ValueError "
+      "(backend_names()) and its settings (a dict, e.g. {'max_iterations': 50}; validated, ValueError "
       "naming the setting); releases the GIL while solving.");
   m.def(
       "read_qp_file",
@@ -298,7 +299,29 @@ void bind_qp_functions(py::module_& m) {
       py::arg("path"), py::call_guard<py::gil_scoped_release>(),
       "Reads a .qp file (Maros-Meszaros format) into a Problem; ValueError 'path:line: field: what' if malformed "
       "or a hierarchy (a priority section: not bound in Python).");
-  m.def("available_solvers", &solvers::available, "The backend names: ['pinv', 'active_set', 'ipopt'].");
+  m.def("backend_names", &solvers::backend_names,
+        "The backend names of the registry, in its order (e.g. ['pinv', 'active_set', 'ipopt']).");
+  m.def(
+      "capabilities",
+      [](const std::string& name) {
+        const qp::Capabilities c = solvers::make(name)->capabilities();  // ValueError for an unknown name
+        py::dict hierarchy;
+        hierarchy["proximal_weight"] = c.hierarchy.proximal_weight;
+        hierarchy["faces_as_equalities"] = c.hierarchy.faces_as_equalities;
+        py::dict d;
+        d["inequalities"] = c.inequalities;
+        d["warm_start"] = c.warm_start;
+        d["real_time_safe"] = c.real_time_safe;
+        d["thread_safe"] = c.thread_safe;
+        d["needs_positive_definite_hessian"] = c.needs_positive_definite_hessian;
+        d["accuracy"] = c.accuracy;
+        d["hierarchy"] = hierarchy;
+        return d;
+      },
+      py::arg("solver"),
+      "What a backend declares (qp::Capabilities): inequalities, warm_start, real_time_safe, thread_safe, "
+      "needs_positive_definite_hessian, accuracy (the KKT residual of its solved answers) and hierarchy "
+      "{proximal_weight, faces_as_equalities}.");
 }
 
 }  // namespace

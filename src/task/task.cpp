@@ -1,6 +1,7 @@
 /// \file
 /// Task model and TaskBuilder (configuration time: may allocate, throws on bad data).
 
+#include <quatasc/task/output_modes.hpp>
 #include <quatasc/task/task.hpp>
 
 #include <stdexcept>
@@ -36,14 +37,7 @@ const char* to_string(OutputKind kind) {
 }
 
 const char* to_string(ControlMode mode) {
-  switch (mode) {
-    case ControlMode::kFree: return "free";
-    case ControlMode::kPosition: return "position";
-    case ControlMode::kVelocity: return "velocity";
-    case ControlMode::kForce: return "force";
-    case ControlMode::kTorque: return "torque";
-  }
-  return "?";
+  return static_cast<int>(mode) < output_mode_count() ? output_mode(mode).name.c_str() : "?";
 }
 
 // ---------------------------------------------------------------------------------------
@@ -78,16 +72,7 @@ int Task::group_index(std::string_view element_name) const {
 
 bool Task::supports(int output, ControlMode mode) const {
   if (output < 0 || output >= num_outputs()) return false;
-  const Output& o = outputs_[static_cast<std::size_t>(output)];
-  switch (mode) {
-    case ControlMode::kFree:
-    case ControlMode::kPosition:
-    case ControlMode::kVelocity: return true;
-    case ControlMode::kForce: return o.kind == OutputKind::kFeatureCoordinate && o.translational;
-    case ControlMode::kTorque:
-      return o.kind == OutputKind::kAngularVelocity || (o.kind == OutputKind::kFeatureCoordinate && !o.translational);
-  }
-  return false;
+  return mode_applies(mode, outputs_[static_cast<std::size_t>(output)]);
 }
 
 void Task::check_mode(int output, ControlMode mode) const {
@@ -97,10 +82,8 @@ void Task::check_mode(int output, ControlMode mode) const {
   }
   if (supports(output, mode)) return;
   std::vector<std::string> modes;
-  for (ControlMode m : {ControlMode::kFree, ControlMode::kPosition, ControlMode::kVelocity, ControlMode::kForce,
-                        ControlMode::kTorque}) {
-    if (supports(output, m)) modes.push_back(to_string(m));
-  }
+  for (int m = 0; m < output_mode_count(); ++m)
+    if (supports(output, static_cast<ControlMode>(m))) modes.push_back(to_string(static_cast<ControlMode>(m)));
   const Output& o = outputs_[static_cast<std::size_t>(output)];
   throw std::invalid_argument("task: output '" + o.name + "' (" + to_string(o.kind) + ") cannot be " + to_string(mode) +
                               " controlled; its modes are " + join(modes));
@@ -174,7 +157,7 @@ TaskBuilder& TaskBuilder::feature_output(std::string name, std::string_view coor
   o.kind = OutputKind::kFeatureCoordinate;
   o.index = s;
   o.velocity_index = p.velocity_index;
-  o.translational = p.type == chain::PrimitiveType::kTranslation;
+  o.translational = p.type == chain::ElementKind::kTranslation;
   task_.outputs_.push_back(std::move(o));
   return *this;
 }
@@ -255,6 +238,9 @@ TaskBuilder& TaskBuilder::angular_velocity_output(std::string name, std::string_
 
 Task TaskBuilder::build() const {
   if (task_.outputs_.empty()) throw std::invalid_argument("task: no outputs declared");
+  // The table of output modes is made on first use: here, at configuration, so that the
+  // loop's set_mode() and update_rates() only read it.
+  (void)output_mode_count();
   return task_;
 }
 

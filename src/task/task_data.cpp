@@ -9,6 +9,7 @@
 #include <quatasc/geometry/quaternion.hpp>
 #include <quatasc/geometry/spatial.hpp>
 #include <quatasc/task/orientation_control.hpp>
+#include <quatasc/task/output_modes.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -286,6 +287,11 @@ void update_rates(const Task& task, TaskData& data, double h) {
         // ẏd = K_f (F − F_d), K_f ≥ 0: the force law of geometry/conventions.hpp.
         rate = c.force_gain * (data.generalized_force[i] - c.force);
         break;
+      default: {  // a registered mode (output_modes.hpp): its own law, on a scalar output
+        const ModeLaw law = output_mode_law(c.mode);
+        rate = law ? law({data.y[i], c.position, c.position_gain, data.generalized_force[i]}) : 0.0;
+        break;
+      }
     }
     data.ydot_d[i] = std::isfinite(rate) ? rate : 0.0;
   }
@@ -380,7 +386,7 @@ double& OutputCommand::reference() noexcept {
     case ControlMode::kTorque:
     case ControlMode::kFree: return force;
   }
-  return force;
+  return position;  // a registered mode keeps its reference in `position`
 }
 
 double OutputCommand::gain() const noexcept {
@@ -391,7 +397,7 @@ double OutputCommand::gain() const noexcept {
     case ControlMode::kFree: return limit_compliance;
     case ControlMode::kVelocity: return 0.0;
   }
-  return 0.0;
+  return position_gain;  // a registered mode's gain
 }
 
 OutputCommand OutputCommand::zero_velocity() noexcept {

@@ -83,9 +83,11 @@ const BadTask kBadTasks[] = {
     {"output_priority_and_state_weight", 19,
      "state 'approach': output 'z': a weighted (soft) row is part of the final cost, but output 'z' has a priority "
      "level; give the state 'weight' or the output 'priority', not both"},
+    // The start of the list only: a criterion registered later is listed after these.
     {"unknown_criterion", 6,
      "control.redundancy[0].criterion: unknown criterion 'joint_limit'; valid criteria are [joint_limits, "
-     "manipulability, posture, kinetic_energy]"},
+     "manipulability, posture, kinetic_energy",
+     true},
     {"criterion_without_weight", 6, "control.redundancy[0]: missing field 'weight'"},
     {"target_on_joint_limits", 6, "control.redundancy[0]: 'q' is the target of criterion posture, not of joint_limits"},
     {"redundancy_not_a_list", 5, "control.redundancy: expected a sequence, got 'joint_limits'"},

@@ -45,11 +45,11 @@ Eigen::Isometry3d chain_pose(const qa::TaskSpec& t, const std::map<std::string, 
   for (const auto* segment : {&t.chain.o1_f1, &t.chain.f1_f2, &t.chain.f2_o2}) {
     for (const qa::PrimitiveSpec& p : *segment) {
       switch (p.kind) {
-        case qa::PrimitiveKind::kFixed: X = X * p.pose.isometry(); break;
-        case qa::PrimitiveKind::kTranslation: X.translate(values.at(p.name) * p.axis); break;
-        case qa::PrimitiveKind::kRotation: X.rotate(Eigen::AngleAxisd(values.at(p.name), p.axis)); break;
-        case qa::PrimitiveKind::kQuaternion:
-        case qa::PrimitiveKind::kEuler: X.rotate(Q); break;
+        case quatasc::chain::ElementKind::kFixed: X = X * p.pose.isometry(); break;
+        case quatasc::chain::ElementKind::kTranslation: X.translate(values.at(p.name) * p.axis); break;
+        case quatasc::chain::ElementKind::kRotation: X.rotate(Eigen::AngleAxisd(values.at(p.name), p.axis)); break;
+        case quatasc::chain::ElementKind::kQuaternion:
+        case quatasc::chain::ElementKind::kEuler: X.rotate(Q); break;
       }
     }
   }

@@ -57,8 +57,8 @@ const Limits& robot_limits() {
 RunSummary watched_run(RunOptions o, Watch& w) {
   if (o.task_file.empty()) o.task_file = default_task_file();
   const Limits& lim = robot_limits();
-  o.on_sample = [&w, &lim](const SampleView& v) {
-    const Eigen::VectorXd& qdot = v.step->qdot;
+  o.on_sample = [&w, &lim](const StepRecord& v) {
+    const Eigen::VectorXd& qdot = v.control->qdot;
     if (w.first_sample < 0) w.first_sample = v.sample;
     w.last_sample = v.sample;
     ++w.samples;
@@ -67,15 +67,15 @@ RunSummary watched_run(RunOptions o, Watch& w) {
       if (!(std::abs(qdot[i]) <= lim.vmax[i])) ++w.over_velocity_limit;
       if (!((*v.q)[i] >= lim.lower[i] - 1e-9 && (*v.q)[i] <= lim.upper[i] + 1e-9)) ++w.outside_position_limits;
     }
-    if (v.step->fallback) {
+    if (v.control->fallback) {
       w.fallback_samples.push_back(v.sample);
       if (!qdot.isZero(0.0)) ++w.nonzero_fallback_commands;
     }
     w.reading_time.push_back(v.reading->time);
     w.honest_force.push_back(v.scene->sensor().wrench.head<3>().norm());
     w.seen_force.push_back(v.reading->wrench.head<3>().norm());
-    w.status.push_back(v.step->qp_status);
-    w.solved_nonzero.push_back(v.step->qp_status == qp::Status::kSolved && !qdot.isZero(0.0));
+    w.status.push_back(v.control->qp_status);
+    w.solved_nonzero.push_back(v.control->qp_status == qp::Status::kSolved && !qdot.isZero(0.0));
   };
   o.write_plots = false;
   const RunSummary s = run_assembly(o);

@@ -31,7 +31,7 @@ TEST(PandaRunner, NominalCaseInserts) {
   o.task_file = task_file;
   o.write_log = false;
   o.write_plots = false;
-  o.on_sample = [&](const SampleView& v) {
+  o.on_sample = [&](const StepRecord& v) {
     ++samples_seen;
     closest = std::min(closest, std::min((*v.q - lower).minCoeff(), (upper - *v.q).minCoeff()));
   };

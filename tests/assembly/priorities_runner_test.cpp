@@ -23,7 +23,7 @@ using quatasc::assembly::default_task_file;
 using quatasc::assembly::run_assembly;
 using quatasc::assembly::RunOptions;
 using quatasc::assembly::RunSummary;
-using quatasc::assembly::SampleView;
+using quatasc::assembly::StepRecord;
 
 // The default task with wx, wy at priority 2, two criteria, and absolute robot and scene paths.
 std::string task_with_priorities(const fs::path& dir) {
@@ -67,8 +67,8 @@ TEST(PrioritiesInTheTaskFile, TheEstopStillInserts) {
   o.write_plots = false;
   // Every sample went through the hierarchy: two priority levels, each with its residual.
   int hierarchical_samples = 0;
-  o.on_sample = [&](const SampleView& v) {
-    if (v.step->level_residuals.size() == 2 && v.step->level_residuals.allFinite()) ++hierarchical_samples;
+  o.on_sample = [&](const StepRecord& v) {
+    if (v.control->level_residuals.size() == 2 && v.control->level_residuals.allFinite()) ++hierarchical_samples;
   };
   const RunSummary s = run_assembly(o);
   EXPECT_EQ(hierarchical_samples, s.samples);

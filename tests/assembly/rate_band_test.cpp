@@ -81,7 +81,7 @@ TEST(RateBand, TaskFileKeysReachTheCommands) {
   qa::Measurements m;
   m.outputs = Eigen::VectorXd::Zero(2);
   sm.update(m);
-  EXPECT_EQ(sm.commands()[1].mode, qa::OutputMode::kFree);
+  EXPECT_EQ(sm.commands()[1].mode, task::ControlMode::kFree);
   EXPECT_DOUBLE_EQ(sm.commands()[1].gain(), 0.2);
   EXPECT_DOUBLE_EQ(sm.commands()[1].reference(), 0.5);
   EXPECT_NEAR(sm.commands()[1].rate_limit, 10.0 * M_PI / 180.0, 1e-15);

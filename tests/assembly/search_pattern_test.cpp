@@ -167,7 +167,7 @@ TEST(SearchPattern, StateMovesItsReferencesAroundTheEntryPoint) {
     EXPECT_NEAR(c[1].reference(), 0.004 + p.offset.y(), 1e-15);
     EXPECT_NEAR(c[0].velocity, p.velocity.x(), 1e-15);
     EXPECT_NEAR(c[1].velocity, p.velocity.y(), 1e-15);
-    EXPECT_EQ(c[2].mode, qa::OutputMode::kForce);
+    EXPECT_EQ(c[2].mode, quatasc::task::ControlMode::kForce);
     EXPECT_EQ(c[2].reference(), 5.0);
   }
   // The drop below −2 mm ends the search; the next state holds still.

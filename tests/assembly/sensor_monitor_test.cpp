@@ -256,7 +256,11 @@ class StubSolver final : public qp::Solver {
  public:
   explicit StubSolver(int* calls) : calls_(calls) {}
   const char* name() const override { return "stub"; }
-  qp::Capabilities capabilities() const override { return {true, true, true}; }
+  qp::Capabilities capabilities() const override {
+    qp::Capabilities c;
+    c.inequalities = c.warm_start = c.real_time_safe = true;
+    return c;
+  }
   void setup(const qp::Dimensions&) override {}
   qp::Status solve(const qp::Problem&, const qp::Solution*, qp::Solution& s) noexcept override {
     ++*calls_;

@@ -110,7 +110,7 @@ void walk_to_search(qa::StateMachine& sm, qa::Measurements& m) {
   EXPECT_TRUE(r.entered);
   EXPECT_EQ(r.previous, -1);
   EXPECT_EQ(sm.state_name(r.state), "go_to_start");
-  EXPECT_EQ(sm.commands()[1].mode, qa::OutputMode::kPosition);
+  EXPECT_EQ(sm.commands()[1].mode, quatasc::task::ControlMode::kPosition);
   EXPECT_DOUBLE_EQ(sm.commands()[1].reference(), 0.0015);
   EXPECT_DOUBLE_EQ(sm.commands()[2].gain(), 2.0);
   ASSERT_TRUE(sm.has_orientation_reference());
@@ -130,7 +130,7 @@ void walk_to_search(qa::StateMachine& sm, qa::Measurements& m) {
   EXPECT_FALSE(sm.has_action(qa::Action::kRelease));
   EXPECT_DOUBLE_EQ(sm.commands()[0].reference(), 0.0004);  // held
   EXPECT_DOUBLE_EQ(sm.commands()[1].reference(), 0.0016);
-  EXPECT_EQ(sm.commands()[2].mode, qa::OutputMode::kVelocity);
+  EXPECT_EQ(sm.commands()[2].mode, quatasc::task::ControlMode::kVelocity);
   EXPECT_DOUBLE_EQ(sm.commands()[2].reference(), -0.01);
   EXPECT_NEAR(sm.orientation_reference().angularDistance(m.orientation), 0.0, 1e-12);
 }
@@ -146,10 +146,10 @@ void walk_to_centre(qa::StateMachine& sm, qa::Measurements& m) {
   m.force.z() = 3.1;
   EXPECT_EQ(sm.state_name(sm.update(m).state), "spiral");
   EXPECT_TRUE(sm.pattern_active());
-  EXPECT_EQ(sm.commands()[2].mode, qa::OutputMode::kForce);
+  EXPECT_EQ(sm.commands()[2].mode, quatasc::task::ControlMode::kForce);
   EXPECT_DOUBLE_EQ(sm.commands()[2].reference(), 5.0);
   EXPECT_DOUBLE_EQ(sm.commands()[2].gain(), 2e-3);
-  EXPECT_EQ(sm.commands()[5].mode, qa::OutputMode::kFree);
+  EXPECT_EQ(sm.commands()[5].mode, quatasc::task::ControlMode::kFree);
   EXPECT_DOUBLE_EQ(sm.commands()[5].rate_limit, 0.2);
 
   // The rim rests on the face (z = 15 mm): the spiral moves x and y around the contact
@@ -161,7 +161,7 @@ void walk_to_centre(qa::StateMachine& sm, qa::Measurements& m) {
   m.outputs[2] = 0.0025;
   EXPECT_EQ(sm.state_name(sm.update(m).state), "centre");
   EXPECT_FALSE(sm.pattern_active());
-  EXPECT_EQ(sm.commands()[2].mode, qa::OutputMode::kForce);
+  EXPECT_EQ(sm.commands()[2].mode, quatasc::task::ControlMode::kForce);
   EXPECT_DOUBLE_EQ(sm.commands()[2].reference(), 10.0);
   EXPECT_DOUBLE_EQ(sm.commands()[2].gain(), 5e-4);
 }
@@ -184,7 +184,7 @@ void walk_to_release(qa::StateMachine& sm, qa::Measurements& m) {
   m.time = 5.5;
   m.orientation = Eigen::Quaterniond(Eigen::AngleAxisd(0.9 * kDeg, Eigen::Vector3d(1, 1, 0).normalized()));
   EXPECT_EQ(sm.state_name(sm.update(m).state), "align");
-  EXPECT_EQ(sm.commands()[3].mode, qa::OutputMode::kTorque);
+  EXPECT_EQ(sm.commands()[3].mode, quatasc::task::ControlMode::kTorque);
   EXPECT_DOUBLE_EQ(sm.commands()[4].gain(), 0.1);
   EXPECT_DOUBLE_EQ(sm.commands()[2].reference(), 15.0);
   EXPECT_FALSE(sm.has_orientation_reference());
@@ -217,7 +217,7 @@ void walk_to_done(qa::StateMachine& sm, qa::Measurements& m) {
   EXPECT_EQ(r.status, qa::MachineStatus::kSucceeded);
   EXPECT_EQ(sm.stop_reason(), qa::StopReason::kNone);
   for (const qa::OutputCommand& c : sm.commands()) {
-    EXPECT_EQ(c.mode, qa::OutputMode::kVelocity);
+    EXPECT_EQ(c.mode, quatasc::task::ControlMode::kVelocity);
     EXPECT_EQ(c.reference(), 0.0);
   }
 }
@@ -282,7 +282,7 @@ TEST(StateMachine, TimeoutLeadsToTheSafeStopWithReason) {
   EXPECT_EQ(sm.state_name(sm.stop_state()), "search");
   EXPECT_DOUBLE_EQ(sm.stop_time(), 5.004);
   for (const qa::OutputCommand& c : sm.commands()) {
-    EXPECT_EQ(c.mode, qa::OutputMode::kVelocity);
+    EXPECT_EQ(c.mode, quatasc::task::ControlMode::kVelocity);
     EXPECT_EQ(c.reference(), 0.0);
   }
   EXPECT_EQ(sm.visit_count(), 3);
@@ -358,7 +358,7 @@ TEST(StateMachine, LeafConditions) {
   EXPECT_EQ(fire(sm, m), "one");
   m.force = Eigen::Vector3d(0, -2.1, 0);  // |F_y| > 2
   EXPECT_EQ(fire(sm, m), "two");
-  EXPECT_EQ(sm.commands()[2].mode, qa::OutputMode::kTorque);
+  EXPECT_EQ(sm.commands()[2].mode, quatasc::task::ControlMode::kTorque);
   EXPECT_DOUBLE_EQ(sm.commands()[2].reference(), 0.2);
   EXPECT_DOUBLE_EQ(sm.commands()[2].gain(), 0.01);
   m.force = Eigen::Vector3d(-3, 3, 0);  // both hold: the first listed fires

@@ -103,17 +103,17 @@ TEST(EstopTask, FramesAndChain) {
   EXPECT_EQ(t.X_F_o2.orientation.form, qa::OrientationSpec::Form::kIdentity);
 
   ASSERT_EQ(t.chain.o1_f1.size(), 1u);
-  EXPECT_EQ(t.chain.o1_f1[0].kind, qa::PrimitiveKind::kFixed);
+  EXPECT_EQ(t.chain.o1_f1[0].kind, quatasc::chain::ElementKind::kFixed);
   EXPECT_TRUE(t.chain.o1_f1[0].pose.position.isApprox(Eigen::Vector3d(0.02, 0, 0)));
   ASSERT_EQ(t.chain.f1_f2.size(), 4u);
   const char* names[] = {"x", "y", "z"};
   for (int i = 0; i < 3; ++i) {
-    EXPECT_EQ(t.chain.f1_f2[i].kind, qa::PrimitiveKind::kTranslation);
+    EXPECT_EQ(t.chain.f1_f2[i].kind, quatasc::chain::ElementKind::kTranslation);
     EXPECT_EQ(t.chain.f1_f2[i].name, names[i]);
     EXPECT_TRUE(t.chain.f1_f2[i].axis.isApprox(Eigen::Vector3d::Unit(i)));
   }
   const qa::PrimitiveSpec& euler = t.chain.f1_f2[3];
-  EXPECT_EQ(euler.kind, qa::PrimitiveKind::kEuler);
+  EXPECT_EQ(euler.kind, quatasc::chain::ElementKind::kEuler);
   EXPECT_EQ(euler.name, "Q");
   EXPECT_EQ(euler.sequence, EulerSequence::ZYZ);
   EXPECT_EQ(euler.coordinates, (std::array<std::string, 3>{"phi", "theta", "psi"}));
@@ -137,7 +137,7 @@ TEST(EstopTask, OutputsAndGains) {
   const char* names[] = {"x", "y", "z", "wx", "wy", "wz"};
   // wz, the spin about the button axis, has no gains: it is free or rate-limited only.
   EXPECT_EQ(t.outputs[5].name, "wz");
-  EXPECT_EQ(t.outputs[5].kind, qa::OutputKind::kAngularVelocity);
+  EXPECT_EQ(t.outputs[5].kind, quatasc::task::OutputKind::kAngularVelocity);
   EXPECT_EQ(t.outputs[5].component, 2);
   EXPECT_FALSE(t.outputs[5].position_gain);
   EXPECT_FALSE(t.outputs[5].torque_gain);
@@ -146,13 +146,13 @@ TEST(EstopTask, OutputsAndGains) {
     EXPECT_EQ(o.name, names[i]);
     EXPECT_DOUBLE_EQ(*o.position_gain, 2.0);
     if (i < 3) {
-      EXPECT_EQ(o.kind, qa::OutputKind::kFeatureCoordinate);
+      EXPECT_EQ(o.kind, quatasc::task::OutputKind::kFeatureCoordinate);
       EXPECT_EQ(o.coordinate, names[i]);
       EXPECT_EQ(t.quantity(i), qa::OutputQuantity::kLength);
       EXPECT_DOUBLE_EQ(*o.force_gain, 5e-4);
       EXPECT_FALSE(o.torque_gain);
     } else {
-      EXPECT_EQ(o.kind, qa::OutputKind::kAngularVelocity);
+      EXPECT_EQ(o.kind, quatasc::task::OutputKind::kAngularVelocity);
       EXPECT_EQ(o.component, i - 3);
       EXPECT_EQ(t.quantity(i), qa::OutputQuantity::kAngularVelocity);
       EXPECT_DOUBLE_EQ(*o.torque_gain, 0.05);
@@ -188,11 +188,11 @@ void expect_state_list(const qa::TaskSpec& t) {
 void expect_start_state(const qa::TaskSpec& t) {
   // (1) start pose: ZYZ(−90°, 36°, 90°) is a 36° rotation about x_f1.
   const qa::StateSpec& start = t.states[0];
-  EXPECT_EQ(mode(start, "x").mode, qa::OutputMode::kPosition);
+  EXPECT_EQ(mode(start, "x").mode, quatasc::task::ControlMode::kPosition);
   EXPECT_DOUBLE_EQ(mode(start, "x").reference, 0.0);
   EXPECT_DOUBLE_EQ(mode(start, "y").reference, 0.0015);
   EXPECT_DOUBLE_EQ(mode(start, "z").reference, 0.015);
-  EXPECT_EQ(mode(start, "wx").mode, qa::OutputMode::kPosition);
+  EXPECT_EQ(mode(start, "wx").mode, quatasc::task::ControlMode::kPosition);
   ASSERT_TRUE(start.orientation);
   EXPECT_EQ(start.orientation->value.form, qa::OrientationSpec::Form::kEuler);
   EXPECT_TRUE(start.orientation->value.angles.isApprox(Eigen::Vector3d(-90, 36, 90) * kDeg));
@@ -216,7 +216,7 @@ void expect_search_states(const qa::TaskSpec& t) {
   const qa::StateSpec& search = t.states[1];
   EXPECT_EQ(search.actions, std::vector<qa::Action>{qa::Action::kTare});
   EXPECT_TRUE(mode(search, "x").hold);
-  EXPECT_EQ(mode(search, "z").mode, qa::OutputMode::kVelocity);
+  EXPECT_EQ(mode(search, "z").mode, quatasc::task::ControlMode::kVelocity);
   EXPECT_DOUBLE_EQ(mode(search, "z").reference, -0.01);
   EXPECT_TRUE(search.orientation->hold);
   const qa::ConditionSpec& contact = search.guards[0].when;
@@ -235,14 +235,14 @@ void expect_search_states(const qa::TaskSpec& t) {
   EXPECT_DOUBLE_EQ(spiral.pattern->max_radius, 0.006);
   EXPECT_DOUBLE_EQ(spiral.pattern->speed, 0.004);
   EXPECT_TRUE(mode(spiral, "x").hold);
-  EXPECT_EQ(mode(spiral, "z").mode, qa::OutputMode::kForce);
+  EXPECT_EQ(mode(spiral, "z").mode, quatasc::task::ControlMode::kForce);
   EXPECT_DOUBLE_EQ(mode(spiral, "z").reference, 5.0);
   EXPECT_EQ(spiral.guards[0].when.kind, qa::ConditionKind::kOutput);
   EXPECT_DOUBLE_EQ(spiral.guards[0].when.threshold, 0.003);
   EXPECT_EQ(spiral.guards[0].next, "centre");
   // The spin about the button axis is free but bounded in every contact state.
   for (int i : {2, 3, 4, 5}) {
-    EXPECT_EQ(mode(t.states[i], "wz").mode, qa::OutputMode::kFree) << kStateNames[i];
+    EXPECT_EQ(mode(t.states[i], "wz").mode, quatasc::task::ControlMode::kFree) << kStateNames[i];
     ASSERT_TRUE(mode(t.states[i], "wz").limit) << kStateNames[i];
     EXPECT_DOUBLE_EQ(*mode(t.states[i], "wz").limit, 0.2) << kStateNames[i];
   }
@@ -253,7 +253,7 @@ void expect_search_states(const qa::TaskSpec& t) {
 void expect_insertion_states(const qa::TaskSpec& t) {
   // (3) centre: F_x, F_y → 0, F_z → 10 N.
   const qa::StateSpec& centre = t.states[3];
-  EXPECT_EQ(mode(centre, "x").mode, qa::OutputMode::kForce);
+  EXPECT_EQ(mode(centre, "x").mode, quatasc::task::ControlMode::kForce);
   EXPECT_DOUBLE_EQ(mode(centre, "x").reference, 0.0);
   EXPECT_DOUBLE_EQ(mode(centre, "z").reference, 10.0);
   const qa::ConditionSpec& any = centre.guards[0].when;
@@ -272,8 +272,8 @@ void expect_insertion_states(const qa::TaskSpec& t) {
 
   // (5) torques about x and y → 0.
   const qa::StateSpec& align = t.states[5];
-  EXPECT_EQ(mode(align, "wx").mode, qa::OutputMode::kTorque);
-  EXPECT_EQ(mode(align, "wy").mode, qa::OutputMode::kTorque);
+  EXPECT_EQ(mode(align, "wx").mode, quatasc::task::ControlMode::kTorque);
+  EXPECT_EQ(mode(align, "wy").mode, quatasc::task::ControlMode::kTorque);
   EXPECT_DOUBLE_EQ(mode(align, "wy").reference, 0.0);
   EXPECT_FALSE(align.orientation);
 
@@ -337,7 +337,7 @@ TEST(TaskFile, OtherForms) {
   EXPECT_TRUE(t.chain.f1_f2[0].axis.isApprox(Eigen::Vector3d(0, 0.6, 0.8)));
   EXPECT_EQ(t.quantity(t.find_output("a")), qa::OutputQuantity::kAngle);
   const qa::OutputSpec& q6 = t.outputs[static_cast<std::size_t>(t.find_output("q6"))];
-  EXPECT_EQ(q6.kind, qa::OutputKind::kJointCoordinate);
+  EXPECT_EQ(q6.kind, quatasc::task::OutputKind::kJointCoordinate);
   EXPECT_EQ(q6.joint_index, 5);
   EXPECT_EQ(t.quantity(t.find_output("q6")), qa::OutputQuantity::kAngle);
   EXPECT_EQ(t.flags, (std::vector<std::string>{"open", "closed"}));

@@ -9,6 +9,9 @@
 #include "bench/compare.hpp"
 #include "bench/names.hpp"
 
+#include <quatasc/controller/redundancy_registry.hpp>
+#include <quatasc/controller/weighting_registry.hpp>
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -25,16 +28,19 @@ TEST(RedundancyAxis, AcceptsCriteriaWhereWeightingsAreSwept) {
     check_names({"joint_limit"}, NameKind::kRedundancy, "--weightings");
     FAIL() << "accepted";
   } catch (const std::invalid_argument& e) {
-    EXPECT_EQ(std::string(e.what()),
-              "--weightings: unknown value 'joint_limit'; valid values are [identity, paper, inertia, velocity, "
-              "joint_limits, manipulability, posture, kinetic_energy]");
+    std::string listed;  // every weighting, then every criterion, as the registries hold them
+    for (const std::string& n : valid_names(NameKind::kRedundancy)) listed += (listed.empty() ? "" : ", ") + n;
+    EXPECT_EQ(std::string(e.what()), "--weightings: unknown value 'joint_limit'; valid values are [" + listed + "]");
   }
 }
 
 TEST(RedundancyAxis, TheDefaultSweepIsTheWeightingsAndTheCriteria) {
   const CompareOptions defaults;
-  EXPECT_EQ(defaults.weightings, (std::vector<std::string>{"identity", "paper", "inertia", "velocity", "joint_limits",
-                                                           "manipulability", "posture"}));
+  // Every weighting, then every criterion but kinetic_energy (not pinned: a new one is swept too).
+  std::vector<std::string> expected = controller::weighting_names();
+  for (const std::string& c : controller::criterion_names())
+    if (c != "kinetic_energy") expected.push_back(c);
+  EXPECT_EQ(defaults.weightings, expected);
   EXPECT_EQ(default_redundancy_resolutions(), defaults.weightings);
   // A criterion needs inequalities: pinv's criterion cells are left out, its weightings kept.
   CompareOptions o;

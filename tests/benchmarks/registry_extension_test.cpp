@@ -1,8 +1,10 @@
-// A toy QP backend and a toy redundancy weighting, registered in this test binary and edited
-// nowhere else, are found wherever quatasc takes names: solvers::make and the weighting
-// registry, task-file parsing, quatasc-bench's option checks and help lines, the sweep's
-// defaults, and one run of the sweep itself (its children are forked, so they see what this
-// process registered).
+// A toy QP backend, a toy redundancy weighting, a toy redundancy criterion and a toy output
+// mode, registered in this test binary and edited nowhere else, are found wherever quatasc
+// takes names (docs/extending.md): their registries, task-file parsing and its messages,
+// quatasc-bench's option checks and help lines, the sweep's valid names and defaults, and one
+// run of the sweep itself on a task file that uses all four (its children are forked, so they
+// see what this process registered). A backend is treated as its capabilities say: a toy
+// without inequalities is refused by the hierarchy with the missing capability named.
 
 #include "bench/compare.hpp"
 #include "bench/names.hpp"
@@ -10,9 +12,14 @@
 
 #include <quatasc/assembly/task_compiler.hpp>
 #include <quatasc/assembly/task_file.hpp>
+#include <quatasc/controller/redundancy_registry.hpp>
 #include <quatasc/controller/weighting_registry.hpp>
 #include <quatasc/robot/urdf.hpp>
+#include <quatasc/sim/scene_config.hpp>
+#include <quatasc/solvers/hierarchy/hierarchy_solver.hpp>
 #include <quatasc/solvers/registry/registry.hpp>
+#include <quatasc/task/output_modes.hpp>
+#include <quatasc/task/task_data.hpp>
 
 #include <gtest/gtest.h>
 
@@ -42,6 +49,58 @@ class ToySolver final : public qp::Solver {
   std::unique_ptr<qp::Solver> inner_ = solvers::make("active_set");
 };
 
+// A toy backend of equalities only (pinv renamed, declaring what pinv declares): a cascade of
+// QPs must refuse it by its capabilities, not by its name.
+class ToyEqualitySolver final : public qp::Solver {
+ public:
+  const char* name() const override { return "toy_eq_qp"; }
+  qp::Capabilities capabilities() const override { return inner_->capabilities(); }
+  void setup(const qp::Dimensions& dims) override { inner_->setup(dims); }
+  qp::Status solve(const qp::Problem& problem, const qp::Solution* warm_start,
+                   qp::Solution& solution) noexcept override {
+    return inner_->solve(problem, warm_start, solution);
+  }
+
+ private:
+  std::unique_ptr<qp::Solver> inner_ = solvers::make("pinv");
+};
+
+// The toy criterion: φ = ½ (q − q₀)ᵀ(q − q₀) / 100 with q₀ the task's start, a weak pull
+// towards the start (so that a run with it still inserts).
+class ToyCentre final : public controller::PotentialCriterion {
+ public:
+  ToyCentre(const controller::CriterionSettings& s, const robot::RobotModel& model)
+      : PotentialCriterion(s.gain),
+        centre_(s.target.size() == model.dof() ? s.target : Eigen::VectorXd::Zero(model.dof())) {
+    qdot_c_.setZero(model.dof());
+  }
+  double value(const controller::CriterionInput& in) noexcept override {
+    return 0.005 * (*in.q - centre_).squaredNorm();
+  }
+  bool gradient(const controller::CriterionInput& in, Eigen::VectorXd& grad) noexcept override {
+    grad = 0.01 * (*in.q - centre_);
+    return grad.allFinite();
+  }
+
+ private:
+  Eigen::VectorXd centre_;
+};
+
+// The toy output mode's law: a spring to its rest value that gives way to the measured force,
+// ẏd = K (rest − y) − 1e-4 F.
+double toy_spring(const task::ModeLawInput& in) noexcept {
+  return in.gain * (in.reference - in.y) - 1e-4 * in.generalized_force;
+}
+
+task::ControlMode toy_spring_mode() {
+  static const task::ControlMode mode = task::register_output_mode({"toy_spring",
+                                                                    "a toy mode: ydot_d = K (rest - y) - 1e-4 F",
+                                                                    {"spring_rest"},
+                                                                    {true, true, true, false},
+                                                                    &toy_spring});
+  return mode;
+}
+
 // The toy weighting: twice the paper's M at q = 0, scaled by 1 + |q|² elsewhere (a uniform
 // scale: the same hard-row solution, so a run with it inserts; equal to no built-in, so a
 // silent fallback would show; q-dependent, so the custom update path runs every sample).
@@ -55,6 +114,12 @@ void register_toys() {
   std::call_once(once, [] {
     solvers::register_backend(
         {"toy_qp", "a toy backend (active_set renamed)", [] { return std::make_unique<ToySolver>(); }});
+    solvers::register_backend({"toy_eq_qp", "a toy backend of equalities only (pinv renamed)",
+                               [] { return std::make_unique<ToyEqualitySolver>(); }});
+    controller::register_criterion({"toy_centre", "a toy criterion: a weak pull towards the target q",
+                                    [](const controller::CriterionSettings& s, const robot::RobotModel& model,
+                                       const task::Task&) { return std::make_unique<ToyCentre>(s, model); }});
+    toy_spring_mode();
     controller::register_weighting(
         {"toy_wrist", "a toy weighting: M = (1 + |q|^2) diag(20, 20, 20, 2, 2, 2)", [](const robot::RobotModel& model) {
            return controller::WeightingMatrix(
@@ -79,11 +144,35 @@ std::string read_file(const std::string& path) {
   return s.str();
 }
 
+// `text` with `from` replaced by `to` (once; the test fails when the default task changed).
+std::string replaced(std::string text, const std::string& from, const std::string& to) {
+  const std::size_t at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << "the default task no longer has: " << from;
+  if (at != std::string::npos) text.replace(at, from.size(), to);
+  return text;
+}
+
+// The default task with all four toys: solver toy_qp, weighting toy_wrist, the criterion
+// toy_centre, and output z of the first state (the approach) in mode toy_spring (its
+// `reached` guard dropped: that guard is for position-controlled outputs).
+std::string toy_task_text() {
+  std::string text = read_file(assembly::default_task_file());
+  text = replaced(text, "  weighting:\n    diagonal: [10, 10, 10, 1, 1, 1]",
+                  "  weighting: toy_wrist\n  redundancy: [{criterion: toy_centre, weight: 0.001}]");
+  text = replaced(text, "solver: active_set", "solver: toy_qp");
+  text = replaced(text, "z: {mode: position, position: 0.015}", "z: {mode: toy_spring, spring_rest: 0.015, gain: 2.0}");
+  text = replaced(text, "            - reached: {output: z, tolerance: 0.0005}\n", "");
+  return text;
+}
+
+std::string default_task_dir() { return fs::path(assembly::default_task_file()).parent_path().string(); }
+
 TEST(RegistryExtension, TheRegistriesMakeThem) {
   register_toys();
-  EXPECT_EQ(solvers::available().back(), "toy_qp");
+  EXPECT_TRUE(contains(solvers::backend_names(), "toy_qp"));
+  EXPECT_EQ(solvers::backend_names().back(), "toy_eq_qp");  // registration order
   EXPECT_STREQ(solvers::make("toy_qp")->name(), "toy_qp");
-  EXPECT_NE(solvers::names_for_help().find("| toy_qp"), std::string::npos);
+  EXPECT_NE(solvers::backend_names_for_help().find("| toy_qp"), std::string::npos);
   const robot::RobotModel model =
       robot::load_urdf(std::string(QUATASC_TEST_DATA_DIR) + "/robots/irb140.urdf", "base_link", "tool0");
   const controller::WeightingMatrix M = controller::make_weighting("toy_wrist", model);
@@ -98,7 +187,29 @@ TEST(RegistryExtension, TheRegistriesMakeThem) {
     for (int i = 0; i < 100; ++i) M_q.update(q);
     EXPECT_EQ(counter.count(), 0u);
   }
-  EXPECT_EQ(controller::available_weightings().back(), "toy_wrist");
+  EXPECT_EQ(controller::weighting_names().back(), "toy_wrist");
+  EXPECT_EQ(controller::criterion_names().back(), "toy_centre");
+  EXPECT_TRUE(controller::has_criterion("toy_centre"));
+  EXPECT_NE(controller::criterion_names_for_help().find("toy_centre"), std::string::npos);
+  EXPECT_EQ(task::output_mode_names().back(), "toy_spring");
+  EXPECT_EQ(task::parse_output_mode("toy_spring"), toy_spring_mode());
+  EXPECT_STREQ(task::to_string(toy_spring_mode()), "toy_spring");
+  EXPECT_NE(task::output_mode_names_for_help().find("| toy_spring"), std::string::npos);
+  try {
+    task::parse_output_mode("toy_hover");
+    FAIL() << "no error";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("toy_spring]"), std::string::npos) << e.what();
+  }
+  // A mode needs a law, one reference key that is not an option, and scalar outputs.
+  EXPECT_THROW(task::register_output_mode({"toy_bad", "", {"x"}, {true, false, false, false}, nullptr}),
+               std::invalid_argument);
+  EXPECT_THROW(task::register_output_mode({"toy_bad", "", {"gain"}, {true, false, false, false}, &toy_spring}),
+               std::invalid_argument);
+  EXPECT_THROW(task::register_output_mode({"toy_bad", "", {"x"}, {false, false, false, true}, &toy_spring}),
+               std::invalid_argument);
+  EXPECT_THROW(task::register_output_mode({"toy_spring", "", {"x"}, {true, false, false, false}, &toy_spring}),
+               std::invalid_argument);
   // Registering twice, or a malformed name, is refused with the name in the message.
   EXPECT_THROW(solvers::register_backend({"toy_qp", "", [] { return std::make_unique<ToySolver>(); }}),
                std::invalid_argument);
@@ -111,19 +222,92 @@ TEST(RegistryExtension, TheRegistriesMakeThem) {
   EXPECT_THROW(controller::register_weighting({"toy_wrist", "", nullptr}), std::invalid_argument);
 }
 
+// A backend gets the treatment its capabilities ask for, whatever its name: the cascade of
+// QPs runs on the toy that has inequalities, and refuses the one without, naming what is missing.
+TEST(RegistryExtension, BackendsAreTreatedByTheirCapabilities) {
+  register_toys();
+  EXPECT_TRUE(solvers::make("toy_qp")->capabilities().inequalities);
+  EXPECT_NE(solvers::make_hierarchy("toy_qp"), nullptr);
+  try {
+    solvers::make_hierarchy("toy_eq_qp");
+    FAIL() << "no error";
+  } catch (const std::invalid_argument& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("'toy_eq_qp' does not declare qp::Capabilities::inequalities"), std::string::npos) << what;
+    EXPECT_NE(what.find("toy_qp"), std::string::npos) << what;  // listed among the backends that do
+    EXPECT_EQ(what.find("pinv,"), std::string::npos) << what;
+  }
+}
+
+// The toy mode's law runs in the task layer's per-sample rates, allocation-free, on the
+// outputs its row names, and Task::check_mode lists it.
+TEST(RegistryExtension, TheToyModeRunsItsLaw) {
+  register_toys();
+  const assembly::TaskSpec spec = assembly::load_task_file(assembly::default_task_file());
+  const robot::RobotModel model = robot::load_urdf(spec.robot.urdf, spec.robot.base_link, spec.robot.tip_link);
+  const sim::SceneConfig scene = sim::load_scene(spec.scene);
+  const task::Task task =
+      assembly::compile_task(spec, assembly::compile_chain(spec, assembly::parse_representation("quaternion")),
+                             model.dof(), scene.X_W_B, scene.sensor.X_F_S);
+  const int z = task.find_output("z"), wx = task.find_output("wx");
+  ASSERT_GE(z, 0);
+  ASSERT_GE(wx, 0);
+  EXPECT_TRUE(task.supports(z, toy_spring_mode()));
+  EXPECT_FALSE(task.supports(wx, toy_spring_mode()));  // an angular velocity: built-in modes only
+  try {
+    task.check_mode(z, task::ControlMode::kTorque);
+    FAIL() << "no error";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("toy_spring"), std::string::npos) << e.what();
+  }
+  task::TaskData data(task);
+  ASSERT_TRUE(task::set_mode(task, data, z, toy_spring_mode()));
+  data.commands[static_cast<std::size_t>(z)].position = 0.015;
+  data.commands[static_cast<std::size_t>(z)].position_gain = 2.0;
+  data.y[z] = 0.010;
+  data.generalized_force[z] = 3.0;
+  {
+    const test::AllocationCounter counter;
+    for (int i = 0; i < 100; ++i) task::update_rates(task, data, 0.004);
+    EXPECT_EQ(counter.count(), 0u);
+  }
+  EXPECT_DOUBLE_EQ(data.ydot_d[z], 2.0 * (0.015 - 0.010) - 1e-4 * 3.0);
+}
+
 TEST(RegistryExtension, TaskFilesNameThem) {
   register_toys();
-  std::string text = read_file(assembly::default_task_file());
-  const std::size_t at = text.find("  weighting:\n    diagonal: [10, 10, 10, 1, 1, 1]");
-  ASSERT_NE(at, std::string::npos) << "the default task's weighting lines moved";
-  text.replace(at, std::string("  weighting:\n    diagonal: [10, 10, 10, 1, 1, 1]").size(), "  weighting: toy_wrist");
-  const std::size_t solver_at = text.find("solver: active_set");
-  ASSERT_NE(solver_at, std::string::npos);
-  text.replace(solver_at, std::string("solver: active_set").size(), "solver: toy_qp");
-  const assembly::TaskSpec spec =
-      assembly::parse_task(text, "toy.yaml", fs::path(assembly::default_task_file()).parent_path().string());
+  const std::string text = toy_task_text();
+  const assembly::TaskSpec spec = assembly::parse_task(text, "toy.yaml", default_task_dir());
   EXPECT_EQ(spec.control.weighting.name, "toy_wrist");
   EXPECT_EQ(spec.control.solver, "toy_qp");
+  ASSERT_EQ(spec.control.redundancy.size(), 1u);
+  EXPECT_EQ(spec.control.redundancy[0].criterion, "toy_centre");
+  const auto z = std::find_if(spec.states[0].outputs.begin(), spec.states[0].outputs.end(),
+                              [](const assembly::OutputModeSpec& m) { return m.output == "z"; });
+  ASSERT_NE(z, spec.states[0].outputs.end());
+  EXPECT_EQ(z->mode, toy_spring_mode());
+  EXPECT_EQ(z->reference, 0.015);
+  EXPECT_EQ(z->gain.value_or(0.0), 2.0);
+  // Its messages name the toys too: a wrong key lists the mode's reference key, an unknown
+  // mode or criterion lists the toy with the built-ins, a toy mode on an angular output is refused.
+  const auto message_of = [](const std::string& bad) -> std::string {
+    try {
+      assembly::parse_task(bad, "toy.yaml", default_task_dir());
+    } catch (const assembly::TaskFileError& e) {
+      return e.what();
+    }
+    return "(no error)";
+  };
+  const std::string wrong_key = message_of(replaced(text, "spring_rest: 0.015", "position: 0.015"));
+  EXPECT_NE(wrong_key.find("mode toy_spring takes [spring_rest]"), std::string::npos) << wrong_key;
+  const std::string unknown_mode = message_of(replaced(text, "mode: toy_spring", "mode: toy_hover"));
+  EXPECT_NE(unknown_mode.find("toy_spring"), std::string::npos) << unknown_mode;
+  EXPECT_NE(unknown_mode.find("toy.yaml:"), std::string::npos) << unknown_mode;
+  const std::string unknown_criterion = message_of(replaced(text, "criterion: toy_centre", "criterion: toy_edge"));
+  EXPECT_NE(unknown_criterion.find("toy_centre"), std::string::npos) << unknown_criterion;
+  const std::string angular =
+      message_of(replaced(text, "wx: {mode: position}", "wx: {mode: toy_spring, spring_rest: 0}"));
+  EXPECT_NE(angular.find("mode toy_spring does not apply to output 'wx'"), std::string::npos) << angular;
   const robot::RobotModel model = robot::load_urdf(spec.robot.urdf, spec.robot.base_link, spec.robot.tip_link);
   EXPECT_TRUE(
       assembly::make_weighting(spec, "", model).matrix().isApprox(Eigen::MatrixXd(toy_diagonal().asDiagonal())));
@@ -144,18 +328,40 @@ TEST(RegistryExtension, TheBenchOptionsAndHelpListThem) {
   EXPECT_NO_THROW(bench::check_names({"toy_qp", "active_set"}, bench::NameKind::kSolver, "--solvers"));
   EXPECT_NO_THROW(bench::check_names({"toy_wrist"}, bench::NameKind::kWeighting, "--weighting"));
   EXPECT_THROW(bench::check_names({"toy_elbow"}, bench::NameKind::kWeighting, "--weighting"), std::invalid_argument);
+  EXPECT_NO_THROW(bench::check_names({"toy_wrist", "toy_centre"}, bench::NameKind::kRedundancy, "--weightings"));
+  EXPECT_TRUE(contains(bench::valid_names(bench::NameKind::kSolver), "toy_qp"));
+  EXPECT_TRUE(contains(bench::valid_names(bench::NameKind::kRedundancy), "toy_centre"));
+  EXPECT_NE(bench::names_help(bench::NameKind::kRedundancy, "resolution").find("toy_centre"), std::string::npos);
+  try {
+    bench::check_names({"toy_edge"}, bench::NameKind::kRedundancy, "--weightings");
+    FAIL() << "accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("toy_wrist, "), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("toy_centre]"), std::string::npos) << e.what();
+  }
   EXPECT_NE(bench::names_help(bench::NameKind::kSolver, "QP backend").find("toy_qp"), std::string::npos);
   EXPECT_NE(bench::names_help(bench::NameKind::kWeighting, "weighting").find("toy_wrist"), std::string::npos);
   const bench::CompareOptions defaults;
   EXPECT_TRUE(contains(defaults.solvers, "toy_qp"));
   EXPECT_TRUE(contains(defaults.weightings, "toy_wrist"));
+  EXPECT_TRUE(contains(defaults.weightings, "toy_centre"));  // the redundancy axis: weightings and criteria
   EXPECT_EQ(defaults.representations, (std::vector<std::string>{"quaternion", "zyz", "xyz"}));
 }
 
 TEST(RegistryExtension, TheSweepRunsThem) {
   register_toys();
+  // The toy task file beside the shipped ones (its robot and scene paths are relative).
+  const std::string toy_file = (fs::path(QUATASC_BINARY_DIR) / "test_runs" / "registry_extension_task.yaml").string();
+  fs::create_directories(fs::path(toy_file).parent_path());
+  {
+    std::string text = toy_task_text();
+    const std::string dir = fs::absolute(default_task_dir()).string();
+    text = replaced(text, "urdf: ../robots/irb140.urdf", "urdf: " + dir + "/../robots/irb140.urdf");
+    text = replaced(text, "scene: ../scenes/estop.yaml", "scene: " + dir + "/../scenes/estop.yaml");
+    std::ofstream(toy_file) << text;
+  }
   bench::CompareOptions o;
-  o.task_file = assembly::default_task_file();
+  o.task_file = toy_file;
   o.solvers = {"toy_qp"};
   o.weightings = {"toy_wrist"};
   o.representations = {"quaternion"};

@@ -65,7 +65,7 @@ TEST(LoopClosureFast, TranslationUpdateEqualsFullRecomputation) {
     int first = chain.num_primitives();
     for (int i = 0; i < chain.num_primitives(); ++i) {
       const Primitive& p = chain.primitives()[static_cast<std::size_t>(i)];
-      if (p.scalar_index < 0 || p.type != PrimitiveType::kTranslation) continue;
+      if (p.scalar_index < 0 || p.type != ElementKind::kTranslation) continue;
       const double delta = rng.uniform(-0.2, 0.2);
       full.chi.scalars[p.scalar_index] += delta;
       fast.chi.scalars[p.scalar_index] += delta;
@@ -230,7 +230,7 @@ TEST(LoopClosureFast, WrittenOutProductsAreEigens) {
     const Eigen::Isometry3d eigen = data.X_W_o1.inverse(Eigen::Isometry) * data.X_W_o2;
     EXPECT_LE((data.X_o1_o2.matrix() - eigen.matrix()).cwiseAbs().maxCoeff(), 1e-15) << "trial " << trial;
     for (std::size_t i = 0; i < chain.primitives().size(); ++i) {
-      if (chain.primitives()[i].type != PrimitiveType::kFixed) continue;
+      if (chain.primitives()[i].type != ElementKind::kFixed) continue;
       const Eigen::Isometry3d product = data.X_W_frame[i] * chain.primitives()[i].X_fixed;
       EXPECT_LE((data.X_W_frame[i + 1].matrix() - product.matrix()).cwiseAbs().maxCoeff(), 1e-15) << "trial " << trial;
     }

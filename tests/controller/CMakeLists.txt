@@ -7,11 +7,13 @@ quatasc_add_gtest(velocity_qp_test
   LABELS controller)
 
 # One controller step allocates nothing, per real-time solver and weighting, on the e-stop
-# task compiled from its file (hence the assembly layer).
-quatasc_add_gtest(controller_alloc_test
-  SOURCES controller_alloc_test.cpp
-  LIBS quatasc_assembly
-  LABELS controller)
+# task compiled from its file (the fixture tests/fixtures/estop_task_file.hpp).
+if(TARGET quatasc_test_fixture_task_file)
+  quatasc_add_gtest(controller_alloc_test
+    SOURCES controller_alloc_test.cpp
+    LIBS quatasc_controller quatasc_solvers quatasc_test_fixture_task_file
+    LABELS controller)
+endif()
 
 quatasc_add_gtest(controller_fallback_test
   SOURCES fallback_test.cpp sample_kinematics_test.cpp one_solver_test.cpp
@@ -26,7 +28,9 @@ quatasc_add_gtest(controller_weighting_test
 
 # Priorities and redundancy criteria (the hierarchical controller) on the e-stop task:
 # gradients against finite differences, level-1 exactness, the effect of each criterion.
-quatasc_add_gtest(controller_redundancy_test
-  SOURCES redundancy_test.cpp
-  LIBS quatasc_assembly
-  LABELS controller)
+if(TARGET quatasc_test_fixture_task_file)
+  quatasc_add_gtest(controller_redundancy_test
+    SOURCES redundancy_test.cpp
+    LIBS quatasc_controller quatasc_solvers quatasc_test_fixture_task_file
+    LABELS controller)
+endif()

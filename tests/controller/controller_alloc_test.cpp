@@ -7,14 +7,12 @@
 // it can fail is tested in tests/support_test/allocation_counter_test.cpp). The hierarchical
 // controller (priorities and every redundancy criterion) is counted the same way.
 
-#include <quatasc/assembly/task_compiler.hpp>
-#include <quatasc/assembly/task_file.hpp>
 #include <quatasc/controller/controller.hpp>
 #include <quatasc/controller/redundancy_registry.hpp>
-#include <quatasc/robot/urdf.hpp>
-#include <quatasc/sim/estop_scene.hpp>
+#include <quatasc/solvers/hierarchy/hierarchy_solver.hpp>
 #include <quatasc/solvers/registry/registry.hpp>
 
+#include "fixtures/estop_task_file.hpp"
 #include "support/counting_allocator.hpp"
 
 #include <gtest/gtest.h>
@@ -28,19 +26,7 @@ namespace quatasc {
 namespace {
 
 // The e-stop task, robot and scene (for the frames the task is compiled with), loaded once.
-struct Estop {
-  explicit Estop(const char* task_file)
-      : spec(assembly::load_task_file(std::string(QUATASC_TEST_DATA_DIR) + "/tasks/" + task_file)) {}
-  assembly::TaskSpec spec;
-  robot::RobotModel model = robot::load_urdf(spec.robot.urdf, spec.robot.base_link, spec.robot.tip_link);
-  sim::SceneConfig scene_config = sim::load_scene(spec.scene);
-  sim::EstopScene scene{scene_config, model, spec.robot.initial_q, sim::no_uncertainty(1)};
-
-  task::Task make_task(const char* representation) const {
-    return assembly::compile_task(spec, assembly::compile_chain(spec, assembly::parse_representation(representation)),
-                                  model.dof(), scene_config.X_W_B, scene.sensor_in_flange());
-  }
-};
+using Estop = test::EstopTaskFile;
 
 const Estop& estop() {
   static const Estop e("estop_insertion.yaml");
@@ -84,9 +70,9 @@ Counted count_steps(const std::string& solver, controller::Weighting weighting, 
                     const Estop& e = estop(), controller::ControllerSettings settings = {}) {
   settings.max_rate_limits = 1;
   controller::Controller ctrl(
-      e.model, e.make_task(representation), controller::WeightingMatrix(e.model, weighting),
+      e.model(), e.make_task(representation), controller::WeightingMatrix(e.model(), weighting),
       [solver] { return solvers::make(solver); }, settings);
-  const Eigen::VectorXd& q0 = e.spec.robot.initial_q;
+  const Eigen::VectorXd& q0 = e.initial_q();
   // Inputs prepared before counting: a smooth path near the initial configuration, a
   // wrench of a pressed contact, and a joint reading with a NaN.
   std::vector<Eigen::VectorXd> path(600, q0);
@@ -130,12 +116,12 @@ TEST(ControllerNoAllocation, EveryRealTimeSolverAndWeighting) {
       EXPECT_EQ(c.samples, 600) << cell;
       EXPECT_EQ(c.non_finite, 0) << cell;
       EXPECT_EQ(c.fallbacks, 1) << cell << ": the NaN reading, and only it, is held";
-      EXPECT_EQ(c.limit_rows, std::string(solver) == "pinv" ? 0 : 1) << cell;
+      EXPECT_EQ(c.limit_rows, solvers::make(solver)->capabilities().inequalities ? 1 : 0) << cell;
     }
 }
 
 TEST(ControllerNoAllocation, PandaEveryRealTimeSolverAndWeighting) {
-  ASSERT_EQ(estop_panda().model.dof(), 7);
+  ASSERT_EQ(estop_panda().model().dof(), 7);
   for (const char* solver : {"pinv", "active_set"})
     for (const controller::Weighting w : {controller::Weighting::kIdentity, controller::Weighting::kPaper,
                                           controller::Weighting::kInertia, controller::Weighting::kVelocity}) {
@@ -145,7 +131,7 @@ TEST(ControllerNoAllocation, PandaEveryRealTimeSolverAndWeighting) {
       EXPECT_EQ(c.samples, 600) << cell;
       EXPECT_EQ(c.non_finite, 0) << cell;
       EXPECT_EQ(c.fallbacks, 1) << cell << ": the NaN reading, and only it, is held";
-      EXPECT_EQ(c.limit_rows, std::string(solver) == "pinv" ? 0 : 1) << cell;
+      EXPECT_EQ(c.limit_rows, solvers::make(solver)->capabilities().inequalities ? 1 : 0) << cell;
     }
 }
 
@@ -155,12 +141,12 @@ TEST(ControllerNoAllocation, HierarchyWithEveryCriterion) {
   for (const controller::Weighting w : {controller::Weighting::kPaper, controller::Weighting::kInertia}) {
     controller::ControllerSettings settings;
     settings.priority_levels = 2;
-    settings.make_hierarchy = assembly::hierarchy_factory("active_set");
-    for (const std::string& name : controller::available_criteria()) {
+    settings.make_hierarchy = [] { return solvers::make_hierarchy("active_set"); };
+    for (const std::string& name : controller::criterion_names()) {
       controller::RedundancyTerm term;
       term.criterion = name;
       term.weight = 0.5;
-      term.settings.target = estop().spec.robot.initial_q;
+      term.settings.target = estop().initial_q();
       settings.redundancy.push_back(term);
     }
     const Counted c = count_steps("active_set", w, "quaternion", estop(), settings);

@@ -66,7 +66,7 @@ TEST_P(ControllerFallback, InvalidInputFromTheBackendHoldsTheRobot) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Backends, ControllerFallback, ::testing::ValuesIn(solvers::available()),
+INSTANTIATE_TEST_SUITE_P(Backends, ControllerFallback, ::testing::ValuesIn(solvers::backend_names()),
                          [](const auto& info) { return info.param; });
 
 }  // namespace

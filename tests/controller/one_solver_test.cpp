@@ -68,7 +68,7 @@ TEST_P(ControllerBackend, OneInstanceForEveryRowCountWithThePerQpAnswers) {
   EXPECT_EQ(made_per_qp, (bounds ? 2 : 1) * (m_max + 1));
 
   Eigen::VectorXd q = test::estop_start_q(robot, task);
-  const int samples = name == "ipopt" ? 2 * (m_max + 1) : 10 * (m_max + 1);
+  const int samples = (solvers::make(name)->capabilities().real_time_safe ? 10 : 2) * (m_max + 1);  // Ipopt: ms a solve
   int moving = 0;
   for (int k = 0; k < samples; ++k) {
     SCOPED_TRACE(name + ", sample " + std::to_string(k));
@@ -85,7 +85,7 @@ TEST_P(ControllerBackend, OneInstanceForEveryRowCountWithThePerQpAnswers) {
   EXPECT_GT(moving, samples / 3);
 }
 
-INSTANTIATE_TEST_SUITE_P(Backends, ControllerBackend, ::testing::ValuesIn(solvers::available()),
+INSTANTIATE_TEST_SUITE_P(Backends, ControllerBackend, ::testing::ValuesIn(solvers::backend_names()),
                          [](const auto& info) { return info.param; });
 
 }  // namespace

@@ -4,13 +4,13 @@
 // conflicting level 2 that gives way to level 1, and each criterion moving the robot the
 // way it should over a kinematic run (q += h q̇) that holds the task's pose.
 
-#include <quatasc/assembly/task_compiler.hpp>
-#include <quatasc/assembly/task_file.hpp>
 #include <quatasc/controller/controller.hpp>
 #include <quatasc/controller/redundancy_registry.hpp>
-#include <quatasc/robot/urdf.hpp>
-#include <quatasc/sim/estop_scene.hpp>
+#include <quatasc/robot/robot_model.hpp>
+#include <quatasc/solvers/hierarchy/hierarchy_solver.hpp>
 #include <quatasc/solvers/registry/registry.hpp>
+
+#include "fixtures/estop_task_file.hpp"
 
 #include <gtest/gtest.h>
 
@@ -23,37 +23,27 @@ namespace {
 
 namespace qc = controller;
 
-struct Estop {
-  assembly::TaskSpec spec =
-      assembly::load_task_file(std::string(QUATASC_TEST_DATA_DIR) + "/tasks/estop_insertion.yaml");
-  robot::RobotModel model = robot::load_urdf(spec.robot.urdf, spec.robot.base_link, spec.robot.tip_link);
-  sim::SceneConfig scene_config = sim::load_scene(spec.scene);
-
-  task::Task make_task() const {
-    return assembly::compile_task(spec, assembly::compile_chain(spec, assembly::parse_representation("quaternion")),
-                                  model.dof(), scene_config.X_W_B, scene_config.sensor.X_F_S);
-  }
-};
+using Estop = test::EstopTaskFile;
 
 const Estop& estop() {
-  static const Estop e;
+  static const Estop e("estop_insertion.yaml");
   return e;
 }
 
 // A configuration near the start with every joint off its initial value (so that no
 // gradient vanishes by symmetry).
 Eigen::VectorXd test_q() {
-  Eigen::VectorXd q = estop().spec.robot.initial_q;
+  Eigen::VectorXd q = estop().initial_q();
   for (Eigen::Index j = 0; j < q.size(); ++j) q[j] += 0.05 * static_cast<double>(j + 1);
   return q;
 }
 
 qc::ControllerSettings settings_with(std::vector<qc::RedundancyTerm> terms, int levels = 0) {
   qc::ControllerSettings s;
-  s.sample_period = estop().spec.control.period;
+  s.sample_period = estop().sample_period();
   s.priority_levels = levels;
   s.redundancy = std::move(terms);
-  s.make_hierarchy = assembly::hierarchy_factory("active_set");
+  s.make_hierarchy = [] { return solvers::make_hierarchy("active_set"); };
   return s;
 }
 
@@ -61,7 +51,7 @@ qc::Controller make_controller(const qc::ControllerSettings& settings,
                                qc::Weighting weighting = qc::Weighting::kPaper) {
   const Estop& e = estop();
   return qc::Controller(
-      e.model, e.make_task(), qc::WeightingMatrix(e.model, weighting), [] { return solvers::make("active_set"); },
+      e.model(), e.make_task(), qc::WeightingMatrix(e.model(), weighting), [] { return solvers::make("active_set"); },
       settings);
 }
 
@@ -81,7 +71,7 @@ qc::CriterionInput input_at(qc::Controller& c, const Eigen::VectorXd& q, Eigen::
   c.measure(q, Vector6d::Zero());
   q_store = q;
   qc::CriterionInput in;
-  in.model = &estop().model;
+  in.model = &estop().model();
   in.task = &c.task();
   in.task_data = &c.task_data();
   in.kinematics = &c.robot_data();
@@ -90,20 +80,22 @@ qc::CriterionInput input_at(qc::Controller& c, const Eigen::VectorXd& q, Eigen::
 }
 
 TEST(RedundancyCriteria, RegistryListsTheFourAndRejectsUnknownNames) {
-  EXPECT_EQ(qc::available_criteria(),
+  const std::vector<std::string> names = qc::criterion_names();  // the built-ins first, then any registered
+  ASSERT_GE(names.size(), 4u);
+  EXPECT_EQ(std::vector<std::string>(names.begin(), names.begin() + 4),
             (std::vector<std::string>{"joint_limits", "manipulability", "posture", "kinetic_energy"}));
+  std::string listed;
+  for (const std::string& n : names) listed += (listed.empty() ? "" : ", ") + n;
   const task::Task t = estop().make_task();
   try {
-    qc::make_criterion("joint_limit", {}, estop().model, t);
+    qc::make_criterion("joint_limit", {}, estop().model(), t);
     FAIL() << "accepted";
   } catch (const std::invalid_argument& e) {
-    EXPECT_EQ(std::string(e.what()),
-              "unknown redundancy criterion 'joint_limit'; valid criteria are [joint_limits, manipulability, posture, "
-              "kinetic_energy]");
+    EXPECT_EQ(std::string(e.what()), "unknown redundancy criterion 'joint_limit'; valid criteria are [" + listed + "]");
   }
   qc::CriterionSettings short_target;
   short_target.target = Eigen::VectorXd::Zero(2);
-  EXPECT_THROW(qc::make_criterion("posture", short_target, estop().model, t), std::invalid_argument);
+  EXPECT_THROW(qc::make_criterion("posture", short_target, estop().model(), t), std::invalid_argument);
 }
 
 // ∇φ of every potential criterion against central differences of φ, taken through the
@@ -114,8 +106,8 @@ TEST(RedundancyCriteria, GradientsMatchFiniteDifferences) {
   const task::Task task = e.make_task();
   for (const char* name : {"joint_limits", "posture", "manipulability"}) {
     qc::CriterionSettings s;
-    s.target = e.spec.robot.initial_q;
-    auto criterion = qc::make_criterion(name, s, e.model, task);
+    s.target = e.initial_q();
+    auto criterion = qc::make_criterion(name, s, e.model(), task);
     auto* potential = dynamic_cast<qc::PotentialCriterion*>(criterion.get());
     ASSERT_NE(potential, nullptr) << name;
     qc::Controller c = make_controller(settings_with({}, 1));
@@ -159,7 +151,7 @@ TEST(RedundancyCriteria, ManipulabilityIsThatOfTheActiveRows) {
 // tolerance; and the criteria do change q̇ (in the null space).
 TEST(Priorities, LevelOneIsMetExactlyWhateverTheCriteriaAsk) {
   const Eigen::VectorXd q = test_q();
-  Eigen::VectorXd far = estop().spec.robot.initial_q;
+  Eigen::VectorXd far = estop().initial_q();
   far.array() += 0.8;
   std::vector<qc::RedundancyTerm> terms(3);
   terms[0].criterion = "joint_limits";
@@ -196,7 +188,7 @@ TEST(Priorities, LevelOneIsMetExactlyWhateverTheCriteriaAsk) {
 TEST(Priorities, OneLevelWithoutCriteriaIsTheSingleQp) {
   const Eigen::VectorXd q = test_q();
   qc::ControllerSettings single;
-  single.sample_period = estop().spec.control.period;
+  single.sample_period = estop().sample_period();
   qc::Controller one = make_controller(single);
   qc::Controller levels = make_controller(settings_with({}, 1));
   EXPECT_FALSE(one.hierarchical());
@@ -230,7 +222,7 @@ TEST(Priorities, AConflictingLevelTwoGivesWay) {
   EXPECT_GT(s.level_residuals[1], 1.0);  // (5 m/s minus what the joints reach)²
   EXPECT_TRUE(s.used_slack);
   for (int i = 3; i < 5; ++i) EXPECT_NEAR(d.A.row(i).dot(s.qdot), d.ydot_d[i], 1e-9) << "output " << i;
-  const Eigen::VectorXd vmax = estop().model.velocity_limits();
+  const Eigen::VectorXd vmax = estop().model().velocity_limits();
   for (Eigen::Index j = 0; j < s.qdot.size(); ++j) EXPECT_LE(std::abs(s.qdot[j]), vmax[j] * (1 + 1e-9));
 }
 
@@ -251,7 +243,7 @@ RunResult run_holding(const std::vector<qc::RedundancyTerm>& terms, Measure meas
   const Eigen::Vector3d y0 = c.task_data().y.head<3>();
   RunResult r;
   r.start = measure(c, q);
-  const double h = estop().spec.control.period;
+  const double h = estop().sample_period();
   for (int k = 0; k < 500; ++k) {
     const qc::ControlStep& s = c.update(q, Vector6d::Zero());
     r.fallbacks += s.fallback;
@@ -272,7 +264,7 @@ qc::RedundancyTerm term(const char* name, double weight) {
 
 TEST(RedundancyCriteria, JointLimitsMovesAwayFromTheNearestLimit) {
   const auto distance = [](const qc::Controller&, const Eigen::VectorXd& q) {
-    return qc::joint_limit_distance(estop().model, q);
+    return qc::joint_limit_distance(estop().model(), q);
   };
   const RunResult none = run_holding({}, distance);
   const RunResult jl = run_holding({term("joint_limits", 1.0)}, distance);
@@ -323,7 +315,7 @@ TEST(RedundancyCriteria, KineticEnergyLowersTheKineticEnergy) {
     task::set_mode(c.task(), c.task_data(), 4, task::ControlMode::kFree);  // two free directions
     const qc::ControlStep& s = c.update(q, Vector6d::Zero());
     ASSERT_EQ(s.qp_status, qp::Status::kSolved);
-    const Eigen::MatrixXd M = robot::inertia_matrix(estop().model, q);
+    const Eigen::MatrixXd M = robot::inertia_matrix(estop().model(), q);
     energy[with] = 0.5 * s.qdot.dot(M * s.qdot);
   }
   EXPECT_LT(energy[1], 0.99 * energy[0]) << energy[0] << " -> " << energy[1];
@@ -338,7 +330,7 @@ TEST(Priorities, ConfigurationErrors) {
   EXPECT_THROW(make_controller(settings_with({term("nonsense", 1.0)})), std::invalid_argument);
   try {
     qc::Controller c(
-        e.model, e.make_task(), qc::WeightingMatrix(e.model, qc::Weighting::kPaper),
+        e.model(), e.make_task(), qc::WeightingMatrix(e.model(), qc::Weighting::kPaper),
         [] { return solvers::make("pinv"); }, settings_with({}, 2));
     FAIL() << "pinv accepted";
   } catch (const std::invalid_argument& ex) {

@@ -102,10 +102,10 @@ TEST(VelocityQpRows, SoftRowIsWeightedLeastSquaresOnEveryBackend) {
     EXPECT_LE((p.H - H).cwiseAbs().maxCoeff(), 1e-14);
     EXPECT_LE((p.g - g).cwiseAbs().maxCoeff(), 1e-14);
     const Eigen::VectorXd expected = equality_qp(H, g, r.A, r.ydot);
-    for (const auto& name : solvers::available()) {
+    for (const auto& name : solvers::backend_names()) {
       qp::Solution sol;
       ASSERT_EQ(solve(name, p, sol), qp::Status::kSolved) << name;
-      const double tol = name == "ipopt" ? 1e-6 : 1e-9;
+      const double tol = solvers::make(name)->capabilities().accuracy;
       EXPECT_LE((f.qdot(sol) - expected).cwiseAbs().maxCoeff(), tol) << name << " seed " << seed;
       EXPECT_LE((r.A * f.qdot(sol) - r.ydot).cwiseAbs().maxCoeff(), tol) << name;  // hard rows still hold
     }
@@ -147,7 +147,7 @@ TEST(VelocityQpRows, RateLimitBindsOnlyWhereTheOptimumExceedsIt) {
       for (const std::string& name : inequality_backends()) {
         qp::Solution sol;
         ASSERT_EQ(solve(name, p, sol), qp::Status::kSolved) << name;
-        const double tol = name == "ipopt" ? 1e-6 : 1e-9;
+        const double tol = solvers::make(name)->capabilities().accuracy;
         const Eigen::VectorXd qdot = f.qdot(sol);
         const double c = (r.C * qdot)[0];
         EXPECT_LE(std::abs(c), limit + tol) << name;
@@ -195,7 +195,7 @@ TEST(VelocityQpRows, AnOffCentreBandBindsOnTheSideTheOptimumLeaves) {
       for (const std::string& name : inequality_backends()) {
         qp::Solution sol;
         ASSERT_EQ(solve(name, p, sol), qp::Status::kSolved) << name;
-        const double tol = name == "ipopt" ? 1e-6 : 1e-9;
+        const double tol = solvers::make(name)->capabilities().accuracy;
         EXPECT_NEAR((r.C * f.qdot(sol))[0], c - side * L, tol) << name << " seed " << seed;
         EXPECT_LE((r.A * f.qdot(sol) - r.ydot).cwiseAbs().maxCoeff(), tol) << name;
       }

@@ -169,7 +169,7 @@ TEST(VelocityQp, SlackMakesAConflictingTaskFeasible) {
   soft.slack.enabled = true;
   soft.slack.weight = 1e3;
   int backends = 0;
-  for (const auto& name : solvers::available()) {
+  for (const auto& name : solvers::backend_names()) {
     auto solver = solvers::make(name);
     if (!solver->capabilities().inequalities) continue;
     SCOPED_TRACE(name);
@@ -242,7 +242,7 @@ TEST(VelocityQp, BadInputWritesTheHoldProblem) {
   EXPECT_TRUE(p.A_eq.isZero(0.0));
   EXPECT_FALSE(p.has_inequalities());
   // Its solution is q̇ = 0 with every backend, pinv included.
-  for (const auto& name : solvers::available()) {
+  for (const auto& name : solvers::backend_names()) {
     auto solver = solvers::make(name);
     solver->setup(p.dimensions());
     qp::Solution s;

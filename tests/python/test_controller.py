@@ -1,5 +1,7 @@
 """quatasc.controller: Controller from the task file and from ChainBuilder / TaskBuilder;
 update never raises; A against finite differences of the outputs; a closed loop converges."""
+import re
+
 import numpy as np
 import pytest
 
@@ -67,7 +69,8 @@ def test_from_the_task_file(task_controller):
 def test_overrides_from_python():
     c = Controller(str(TASK), solver="pinv", weighting="inertia", representation="zyz")
     assert c.solver == "pinv"
-    with pytest.raises(ValueError, match=r"unknown solver 'qpoases'; valid solvers are \[pinv, active_set, ipopt\]"):
+    valid = re.escape(", ".join(quatasc.qp.backend_names()))
+    with pytest.raises(ValueError, match=r"unknown solver 'qpoases'; valid solvers are \[" + valid + r"\]"):
         Controller(str(TASK), solver="qpoases")
     with pytest.raises(ValueError, match="weighting"):
         Controller(str(TASK), weighting="heavy")
@@ -145,7 +148,7 @@ def test_builder_and_mode_errors(irb140):
     c = Controller(irb140, readme_task(irb140))
     with pytest.raises(ValueError, match="unknown output 'zz'"):
         c.set_mode("zz", "position")
-    with pytest.raises(ValueError, match=r"mode: unknown mode 'hover'"):
+    with pytest.raises(ValueError, match=r"mode: unknown output mode 'hover'"):
         c.set_mode("x", "hover")
     with pytest.raises(ValueError, match=r"force"):
         c.set_mode("wx", "force")  # an angular-velocity output takes torque, not force

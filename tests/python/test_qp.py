@@ -22,8 +22,22 @@ def test_the_set_is_there():
     assert len(MM_FILES) == 18, MM_DIR
 
 
-def test_available_solvers():
-    assert quatasc.qp.available_solvers() == ["pinv", "active_set", "ipopt"]
+def test_backend_names_and_capabilities():
+    names = quatasc.qp.backend_names()
+    assert {"pinv", "active_set"} <= set(names)  # not pinned: a new backend is listed too
+    for name in names:
+        c = quatasc.qp.capabilities(name)
+        assert 0 < c["accuracy"] < 1e-3 and c["hierarchy"]["proximal_weight"] >= 0
+    assert not quatasc.qp.capabilities("pinv")["inequalities"]
+    assert quatasc.qp.capabilities("active_set")["thread_safe"]
+    with pytest.raises(ValueError, match=r"unknown solver 'qpoases'"):
+        quatasc.qp.capabilities("qpoases")
+
+
+def test_registry_names_from_python():
+    assert quatasc.controller.output_mode_names()[:5] == ["free", "position", "velocity", "force", "torque"]
+    assert {"identity", "paper"} <= set(quatasc.controller.weighting_names())
+    assert "posture" in quatasc.controller.criterion_names()
 
 
 @pytest.mark.parametrize("path", MM_FILES, ids=lambda p: p.stem)
@@ -65,7 +79,7 @@ def test_keyword_form_bounds_and_equalities(solver):
     l, u = np.array([0.0, 0.0, 0.0]), np.array([1.0, 1.0, 0.5])
     r = quatasc.qp.solve(H, g, A_eq=A_eq, b_eq=b_eq, l=l, u=u, solver=solver)
     assert r.status == "solved"
-    tol = 1e-6 if solver == "ipopt" else 1e-12
+    tol = quatasc.qp.capabilities(solver)["accuracy"]  # what the backend declares
     np.testing.assert_allclose(A_eq @ r.x, b_eq, atol=tol)
     np.testing.assert_allclose(H @ r.x + g + A_eq.T @ r.y_eq + r.z_b, 0, atol=tol * 10)
     assert r.x[2] == pytest.approx(0.5, abs=tol)  # the cheap variable sits on its upper bound
@@ -125,7 +139,8 @@ def test_shapes_and_names_raise_value_error():
         (dict(H=H, g=g, l_c=np.ones(1)), r"C: required with l_c"),
         (dict(H=H, g=g, u=np.ones((3, 1))), r"u: expected shape \(3,\), got \(3, 1\)"),
         (dict(H=H, g=g, l="abc"), r"l: expected a float64 array, got str"),
-        (dict(H=H, g=g, solver="cplex"), r"unknown solver 'cplex'; valid solvers are \[pinv, active_set, ipopt\]"),
+        (dict(H=H, g=g, solver="cplex"), r"unknown solver 'cplex'; valid solvers are \["
+         + re.escape(", ".join(quatasc.qp.backend_names())) + r"\]"),
     ]
     for kwargs, message in cases:
         with pytest.raises(ValueError, match=message):

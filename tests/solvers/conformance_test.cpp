@@ -27,7 +27,8 @@ const std::vector<test::ConformanceQp>& problems() {
   return set;
 }
 
-double kkt_tolerance(const std::string& backend) { return backend == "ipopt" ? 1e-6 : 1e-8; }
+// The KKT residuals a backend declares for its kSolved answers (qp::Capabilities::accuracy).
+double kkt_tolerance(const std::string& backend) { return solvers::make(backend)->capabilities().accuracy; }
 
 bool solution_finite(const qp::Solution& s) {
   return s.x.allFinite() && s.y_eq.allFinite() && s.z_c.allFinite() && s.z_b.allFinite();
@@ -154,7 +155,8 @@ TEST_P(Conformance, CapacitySetupAnswersAsAnExactSetup) {
     capacity = {std::max(capacity.n, d.n), std::max(capacity.n_eq, d.n_eq), std::max(capacity.n_ineq, d.n_ineq)};
   }
   ASSERT_TRUE(shared->setup_capacity(capacity)) << name << " declines setup_capacity";
-  const int count = name == "ipopt" ? 40 : kProblemCount;  // Ipopt: milliseconds a solve
+  // A backend that is not real-time (Ipopt: milliseconds a solve) takes the first 40.
+  const int count = solvers::make(name)->capabilities().real_time_safe ? kProblemCount : 40;
   std::map<std::string, int> sizes;
   for (int i = 0; i < count; ++i) {
     const auto& c = problems()[static_cast<std::size_t>(i)];
@@ -218,12 +220,12 @@ TEST_P(Conformance, MisuseIsInvalidInput) {
   EXPECT_STREQ(qp::to_string(qp::Status::kInvalidInput), "invalid_input");
 }
 
-INSTANTIATE_TEST_SUITE_P(Backends, Conformance, ::testing::ValuesIn(solvers::available()),
+INSTANTIATE_TEST_SUITE_P(Backends, Conformance, ::testing::ValuesIn(solvers::backend_names()),
                          [](const auto& info) { return info.param; });
 
 // Every pair of backends that accepts a problem gives the same x (1e-6), checked directly.
 TEST(ConformanceAgreement, BackendsAgreeOnX) {
-  const auto names = solvers::available();
+  const auto names = solvers::backend_names();
   int compared = 0;
   for (std::size_t k = 0; k < problems().size(); k += 3) {
     const auto& c = problems()[k];

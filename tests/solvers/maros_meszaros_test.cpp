@@ -60,7 +60,7 @@ TEST_P(MarosMeszaros, SolvesToReferenceObjective) {
 
 std::vector<std::tuple<std::string, std::string>> cases() {
   std::vector<std::tuple<std::string, std::string>> v;
-  for (const auto& backend : solvers::available())
+  for (const auto& backend : solvers::backend_names())
     for (const char* p : kProblems) v.emplace_back(backend, p);
   return v;
 }

@@ -46,7 +46,7 @@ TEST(Umbrella, EveryLayerIsUsableThroughTheOneHeader) {
   ASSERT_GT(task.num_outputs(), 0);
 
   // qp and solvers: a 2-variable problem, solved by every backend of the registry
-  const std::vector<std::string> names = solvers::available();
+  const std::vector<std::string> names = solvers::backend_names();
   EXPECT_EQ(names.size(), 3u);
   qp::Problem problem({2, 1, 0});
   problem.H = Eigen::Matrix2d::Identity();

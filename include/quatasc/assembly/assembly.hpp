@@ -28,6 +28,7 @@
 #include <quatasc/assembly/run_summary.hpp>
 #include <quatasc/assembly/runner.hpp>
 #include <quatasc/assembly/sensor_monitor.hpp>
+#include <quatasc/assembly/step_record.hpp>
 #include <quatasc/assembly/state_machine.hpp>
 #include <quatasc/assembly/task_compiler.hpp>
 #include <quatasc/assembly/task_spec.hpp>
@@ -56,20 +57,6 @@ enum class StepOutcome {
   kLinkLost,  ///< the plant lost the robot: the task is in its safe stop
   kMaxTime,   ///< RunOptions::max_time was reached
   kHorizon,   ///< the sample budget (every state's timeout, plus 1 s) is used up
-};
-
-/// One control sample as the observers see it. The pointers are valid during the call.
-struct StepRecord {
-  int sample = 0;                                    ///< control sample index k
-  double time = 0.0;                                 ///< t [s] at the start of the sample
-  int state = -1;                                    ///< state machine state of the sample
-  bool entered = false;                              ///< the state was entered in this sample
-  const Eigen::VectorXd* q = nullptr;                ///< measured joint positions [rad]
-  const task::WrenchReading* reading = nullptr;      ///< the reading the controller used (faults injected)
-  const Measurements* guards = nullptr;              ///< what the state machine read (force at f1, torque at f2, ...)
-  const controller::ControlStep* control = nullptr;  ///< control->qdot is what the plant is sent [rad/s]
-  const Eigen::VectorXd* qdot_command = nullptr;     ///< the command sent to the plant [rad/s]
-  double step_time_us = 0.0;                         ///< wall time of the sample's control (measure … command)
 };
 
 /// An observer of Assembly::step(). The two per-sample calls must not allocate or throw.

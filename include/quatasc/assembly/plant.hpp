@@ -57,7 +57,7 @@ class Plant {
   /// The run has ended (the robot must stand still from now on).
   virtual void finish() {}
 
-  /// The simulated scene, when there is one (ground truth for logs, tests' SampleView).
+  /// The simulated scene, when there is one (ground truth for logs, StepRecord::scene).
   virtual const sim::EstopScene* scene() const { return nullptr; }
   /// Adds what the plant knows about the run to the summary (the link statistics of a
   /// remote robot); called once at the end.

@@ -8,7 +8,7 @@
 #include <quatasc/assembly/plant.hpp>
 #include <quatasc/assembly/run_log.hpp>
 #include <quatasc/assembly/run_summary.hpp>
-#include <quatasc/assembly/sample_view.hpp>
+#include <quatasc/assembly/step_record.hpp>
 #include <quatasc/assembly/sensor_monitor.hpp>
 #include <quatasc/qp/solver_settings.hpp>
 
@@ -74,7 +74,7 @@ struct RunOptions {
   double max_time = std::numeric_limits<double>::infinity();
   /// Called every control sample after the controller's command, before the servo gets it
   /// (tests assert on every command). Must not throw; empty: not called.
-  std::function<void(const SampleView&)> on_sample;
+  std::function<void(const StepRecord&)> on_sample;
   /// Called once at the end of a run with write_log set, with the whole per-sample log
   /// (log.csv's columns; its "state" column holds indices into `state_names`), whether
   /// or not out_dir is set (the Python module returns it as arrays). Empty: not called.

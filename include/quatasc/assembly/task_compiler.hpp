@@ -39,7 +39,11 @@ struct RepresentationEntry {
 
 /// quaternion, then the 12 Euler sequences (geometry::kAllEulerSequences' order).
 const std::vector<RepresentationEntry>& representations();
-/// The standard comparison's representations: quaternion, zyz, xyz.
+/// The names of representations(), in table order.
+std::vector<std::string> representation_names();
+/// Whether `name` (lower case) is one of representations().
+bool has_representation(const std::string& name);
+/// The standard comparison's representations (a subset): quaternion, zyz, xyz.
 std::vector<std::string> standard_representations();
 /// "quaternion | xyx | ... | zyx" (for help texts).
 std::string representation_names_for_help();
@@ -87,10 +91,5 @@ TaskSpec with_redundancy(TaskSpec spec, const std::vector<std::string>& criteria
 
 /// The largest priority level the task gives an output or a state's output, 0 if none.
 int priority_levels(const TaskSpec& spec);
-
-/// A factory of solvers::HierarchySolver cascades on the registry backend `backend`
-/// (active_set or ipopt), with the null-space path on (HierarchySettings::null_space_path);
-/// the name is checked when the factory is called.
-controller::HierarchyFactory hierarchy_factory(const std::string& backend);
 
 }  // namespace quatasc::assembly

@@ -82,16 +82,13 @@ struct PoseSpec {
   Eigen::Isometry3d isometry() const;
 };
 
-/// One primitive transformation of the feature chain, as the user declared it: the chain
-/// layer's element kinds (chain/feature_chain.hpp): fixed (constant `pose`), translation (one
-/// coordinate [m] along `axis`), rotation (one coordinate [rad] about `axis`), quaternion (the
-/// 3-DOF quaternion transformation, eq. 3), euler (a triple, compiled to one quaternion
-/// transformation or to three rotations by the representation).
-using PrimitiveKind = chain::ElementKind;
-
-/// A primitive transformation from the previous frame to the next.
+/// A primitive transformation from the previous frame to the next, as the user declared it.
+/// Its kind is the chain layer's chain::ElementKind (chain/feature_chain.hpp): fixed (constant
+/// `pose`), translation (one coordinate [m] along `axis`), rotation (one coordinate [rad]
+/// about `axis`), quaternion (the 3-DOF quaternion transformation, eq. 3), euler (a triple,
+/// compiled to one quaternion transformation or to three rotations by the representation).
 struct PrimitiveSpec {
-  PrimitiveKind kind = PrimitiveKind::kFixed;
+  chain::ElementKind kind = chain::ElementKind::kFixed;
   /// Name of its feature coordinate (translation, rotation, quaternion) or of the
   /// quaternion an Euler triple runs as; empty for kFixed.
   std::string name;
@@ -114,11 +111,6 @@ struct ChainSpec {
   std::vector<PrimitiveSpec> f2_o2;
 };
 
-/// What an output measures: the task layer's output kinds (task/task.hpp): a scalar feature
-/// coordinate (translation [m] or rotation [rad]), one component of a quaternion's angular
-/// velocity in Q's local axes (eq. 10), or a joint q[joint_index] [rad] (via C_q).
-using OutputKind = task::OutputKind;
-
 /// The physical quantity of an output: decides which reference keys and gains apply.
 enum class OutputQuantity {
   kLength,           ///< position [m], velocity [m/s], force [N]
@@ -126,10 +118,13 @@ enum class OutputQuantity {
   kAngularVelocity,  ///< velocity [rad/s], torque [N·m]; position means the orientation reference
 };
 
-/// One task output (a row of A) and its default gains.
+/// One task output (a row of A) and its default gains. What it measures is the task layer's
+/// task::OutputKind (task/task.hpp): a scalar feature coordinate (translation [m] or rotation
+/// [rad]), one component of a quaternion's angular velocity in Q's local axes (eq. 10), or a
+/// joint q[joint_index] [rad] (via C_q).
 struct OutputSpec {
   std::string name;
-  OutputKind kind = OutputKind::kFeatureCoordinate;
+  task::OutputKind kind = task::OutputKind::kFeatureCoordinate;
   /// kFeatureCoordinate: name of a translation or rotation coordinate of the chain.
   std::string coordinate;
   /// kAngularVelocity: 0 = x, 1 = y, 2 = z (local axes of Q).
@@ -215,15 +210,13 @@ struct LimitsSpec {
   int line = 0;
 };
 
-/// Mode of one output in one state: the task layer's control modes (task.hpp), with the laws
-/// written there and in geometry/conventions.hpp; a task file names them position, velocity,
-/// force, torque, free.
-using OutputMode = task::ControlMode;
-
-/// Mode and reference of one output in one state.
+/// Mode and reference of one output in one state. The mode is the task layer's
+/// task::ControlMode, named in task files as its table says (task/output_modes.hpp: free,
+/// position, velocity, force, torque, then any registered mode), with the laws written there
+/// and in geometry/conventions.hpp.
 struct OutputModeSpec {
   std::string output;
-  OutputMode mode = OutputMode::kFree;
+  task::ControlMode mode = task::ControlMode::kFree;
   /// Reference in SI units: position [m | rad], velocity [m/s | rad/s], force [N],
   /// torque [N·m]; for kFree the F_d or τ_d of its band's centre law (see `limit`); unused
   /// for `hold` and for the position mode of an angular-velocity output (that uses the

@@ -42,14 +42,6 @@
 
 namespace quatasc::chain {
 
-/// The four primitive transformations of a feature chain.
-enum class PrimitiveType {
-  kFixed,        ///< constant pose
-  kTranslation,  ///< translation along a unit axis of the frame before it
-  kRotation,     ///< rotation about a unit axis through the origin of the frame before it
-  kQuaternion,   ///< general rotation valued by a unit quaternion (eq. 3)
-};
-
 /// Whether a primitive carries feature coordinates or is a constant of the model.
 enum class Role {
   kFeature,   ///< part of χf: solved by loop closure, a column (or three) of J_f
@@ -62,17 +54,24 @@ enum class Representation {
   kEuler,       ///< as three rotation coordinates (the baseline of the benchmarks)
 };
 
-/// What the user declared; one element compiles to one primitive, or to three rotations
-/// (an Euler triple in the Euler representation).
-enum class ElementKind { kFixed, kTranslation, kRotation, kQuaternion, kEuler };
+/// The kinds of primitive transformation: what the user declares (an element) and what a
+/// compiled chain holds (a Primitive). One element compiles to one primitive of its kind,
+/// except kEuler: a declared Euler triple compiles to one kQuaternion primitive, or to three
+/// kRotation primitives in the Euler representation, so a compiled chain never holds kEuler.
+enum class ElementKind {
+  kFixed,        ///< constant pose
+  kTranslation,  ///< translation along a unit axis of the frame before it
+  kRotation,     ///< rotation about a unit axis through the origin of the frame before it
+  kQuaternion,   ///< general rotation valued by a unit quaternion (eq. 3)
+  kEuler,        ///< declared only: an Euler triple (compiled as above)
+};
 
-const char* to_string(PrimitiveType type);
 const char* to_string(Representation representation);
 const char* to_string(ElementKind kind);
 
 /// One primitive transformation of the compiled chain.
 struct Primitive {
-  PrimitiveType type = PrimitiveType::kFixed;
+  ElementKind type = ElementKind::kFixed;  ///< never kEuler (see ElementKind)
   Role role = Role::kConstant;
   /// Unique in the chain: the element's name, or an Euler angle's name.
   std::string name;

@@ -38,7 +38,7 @@
 /// non-finite input, a non-finite q̇) answers q̇ = 0 (hold) and says so in the status; a
 /// NaN never leaves update().
 
-#include <quatasc/controller/hierarchy_backend.hpp>
+#include <quatasc/qp/hierarchy_solver.hpp>
 #include <quatasc/controller/redundancy.hpp>
 #include <quatasc/controller/velocity_qp.hpp>
 #include <quatasc/controller/weighting.hpp>
@@ -90,8 +90,8 @@ struct ControllerSettings {
   /// construction (std::invalid_argument for an unknown one or a weight that is not > 0).
   std::vector<RedundancyTerm> redundancy;
   /// Makes the hierarchical solver; needed when priority_levels > 0 or redundancy is not
-  /// empty (assembly::hierarchy_factory gives one for a registry backend name).
-  HierarchyFactory make_hierarchy;
+  /// empty (e.g. `[] { return solvers::make_hierarchy("active_set"); }`).
+  qp::HierarchyFactory make_hierarchy;
 };
 
 /// Wall time of each phase of one sample [µs] (ControllerSettings::time_phases).
@@ -186,7 +186,7 @@ class Controller {
     int limit_rows = 0;  // level-0 rows: the rate limits
     qp::Hierarchy problem;
     qp::HierarchySolution solution;
-    std::unique_ptr<HierarchyBackend> solver;
+    std::unique_ptr<qp::HierarchySolver> solver;
     std::vector<std::unique_ptr<Criterion>> criteria;
     std::vector<double> weights;
     bool criteria_keep_diagonal = true;

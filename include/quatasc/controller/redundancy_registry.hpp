@@ -40,7 +40,7 @@ std::unique_ptr<Criterion> make_criterion(const std::string& name, const Criteri
                                           const robot::RobotModel& model, const task::Task& task);
 
 /// The names, in table order.
-std::vector<std::string> available_criteria();
+std::vector<std::string> criterion_names();
 
 /// "joint_limits | manipulability | posture | kinetic_energy" (for help texts).
 std::string criterion_names_for_help();

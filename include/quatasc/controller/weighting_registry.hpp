@@ -40,7 +40,7 @@ void check_weighting(const std::string& name);
 WeightingMatrix make_weighting(const std::string& name, const robot::RobotModel& model);
 
 /// The names, in table order.
-std::vector<std::string> available_weightings();
+std::vector<std::string> weighting_names();
 
 /// "identity | paper | inertia | velocity" (for help texts).
 std::string weighting_names_for_help();

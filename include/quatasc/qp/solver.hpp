@@ -22,11 +22,41 @@
 
 namespace quatasc::qp {
 
-/// What a backend can do.
+/// How a cascade of QPs (solvers::HierarchySolver, qp/hierarchy_solver.hpp) poses each
+/// priority level for a backend. Only read for a backend with Capabilities::inequalities
+/// (every level has inequality rows; the cascade refuses one without, saying so).
+struct HierarchyPreferences {
+  /// Default proximal weight ρ of a level's QP, relative to the level's largest ‖a_i‖²
+  /// (used when HierarchySettings::proximal_weight < 0). A backend that needs H ≻ 0 wants
+  /// ρ > 0 (a level's Hessian in its slack-free variables is only semidefinite); one that
+  /// takes H ⪰ 0 may say 0.
+  double proximal_weight = 1e-4;
+  /// Pose the earlier levels' rows that ended on their face (a real slack) as equalities
+  /// pinned to their value, rather than as inequalities with a relaxation: an interior-point
+  /// backend converges badly on rows it can only approach, an active-set one does not care.
+  bool faces_as_equalities = false;
+};
+
+/// What a backend can do and what it needs. Callers branch on these, never on name(): a new
+/// backend gets the treatment its declaration asks for. The defaults are the cautious
+/// answers for a backend that declares nothing.
 struct Capabilities {
   bool inequalities = false;    ///< honours C rows and bounds
   bool warm_start = false;      ///< uses the warm_start argument of solve()
   bool real_time_safe = false;  ///< solve() neither allocates nor blocks
+  /// Two instances may setup() and solve() at the same time on different threads. False
+  /// (e.g. Ipopt, whose library keeps process-wide state): callers serialise its solves.
+  bool thread_safe = false;
+  /// The backend needs H ≻ 0 (its factorisation breaks down on a semidefinite H); false:
+  /// H ⪰ 0 suffices.
+  bool needs_positive_definite_hessian = true;
+  /// The KKT residuals (stationarity, primal feasibility and complementarity, ∞-norm) that a
+  /// kSolved answer meets on a well-scaled problem at the default settings: 1e-8 for the
+  /// direct backends, 1e-6 for Ipopt's default tolerance. Tests and comparisons take their
+  /// tolerance from it.
+  double accuracy = 1e-6;
+  /// How a cascade of QPs poses its levels on this backend.
+  HierarchyPreferences hierarchy = {};
 };
 
 class Solver {

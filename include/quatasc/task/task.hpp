@@ -34,6 +34,8 @@ enum class OutputKind {
 };
 
 /// How an output is controlled in the current state (switchable per sample, no allocation).
+/// The named values are the built-in modes; a mode added with register_output_mode()
+/// (output_modes.hpp, the one table of names, reference keys and laws) takes the next value.
 enum class ControlMode : std::uint8_t {
   kFree,      ///< not constrained: no row in the active set, ẏd = 0
   kPosition,  ///< ẏd = ẏ_ff + K_p (y_d − y); angular outputs: eq. (8) projected on this axis

@@ -32,7 +32,7 @@ int main(int argc, char** argv) {
     const Eigen::Quaterniond Q =
         geometry::euler_to_quaternion(geometry::EulerSequence::ZYZ, Eigen::Vector3d(0.1, 0.2, 0.3));
     std::printf("%s: %d joints, %d outputs, %zu solvers, QP %s, |Q| = %.12f\n", model.name.c_str(), model.dof(),
-                ctrl.task().num_outputs(), solvers::available().size(), qp::to_string(step.qp_status), Q.norm());
+                ctrl.task().num_outputs(), solvers::backend_names().size(), qp::to_string(step.qp_status), Q.norm());
     if (step.qp_status != qp::Status::kSolved || step.fallback || !step.qdot.allFinite()) {
       std::fprintf(stderr, "consumer_umbrella: the controller sample was not solved\n");
       return 1;

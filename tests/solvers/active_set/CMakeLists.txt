@@ -10,6 +10,6 @@ quatasc_add_gtest(active_set_maros_meszaros_test
   LABELS solvers)
 
 quatasc_add_gtest(active_set_estop_test
-  SOURCES active_set_estop_test.cpp estop_qp.cpp
-  LIBS quatasc_solver_active_set quatasc_robot quatasc_urdf
+  SOURCES active_set_estop_test.cpp
+  LIBS quatasc_solver_active_set quatasc_test_fixtures
   LABELS solvers)

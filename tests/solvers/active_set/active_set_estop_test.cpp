@@ -5,7 +5,7 @@
 #include <quatasc/robot/urdf.hpp>
 #include <quatasc/solvers/active_set/active_set_solver.hpp>
 
-#include "estop_qp.hpp"
+#include "fixtures/estop_qp.hpp"
 #include "support/counting_allocator.hpp"
 
 #include <gtest/gtest.h>
