@@ -11,7 +11,7 @@
 #include <quatasc/robot/urdf.hpp>
 #include <quatasc/solvers/registry/registry.hpp>
 
-#include "estop_qp.hpp"
+#include "fixtures/estop_qp.hpp"
 #include "program_version.hpp"
 
 #include <boost/program_options.hpp>
@@ -50,7 +50,7 @@ std::optional<Options> parse(int argc, char** argv) {
       "warm", po::bool_switch(&o.warm), "warm-start each solve from the last one")(
       "residuals", po::bool_switch(&o.residuals), "ask for the KKT residuals, as the controller does")(
       "backend", po::value(&o.backend)->default_value(o.backend),
-      ("QP backend: " + quatasc::solvers::names_for_help()).c_str())(
+      ("QP backend: " + quatasc::solvers::backend_names_for_help()).c_str())(
       "repeat", po::value(&o.repeat)->default_value(o.repeat), "solves of the 1000 problems: 1..1000");
   po::variables_map vm;
   po::store(po::command_line_parser(argc, argv).options(desc).run(), vm);

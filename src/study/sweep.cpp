@@ -43,7 +43,7 @@ std::set<std::string> equalities_only(const std::vector<std::string>& solvers) {
 Sweep Sweep::standard() {
   Sweep s;
   s.task_file = assembly::default_task_file();
-  s.solvers = quatasc::solvers::available();
+  s.solvers = quatasc::solvers::backend_names();
   s.resolutions = default_redundancy_resolutions();
   s.representations = assembly::standard_representations();
   return s;

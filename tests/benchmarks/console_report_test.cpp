@@ -100,8 +100,8 @@ std::vector<Field> fields(const std::string& line) {
 TEST(ConsoleTable, KeepsItsColumnsForTheLongestRegisteredNames) {
   // The longest names from the registries (today active_set, manipulability, quaternion),
   // next to the shortest, so that a column sized for either would be seen.
-  const std::vector<std::string> solvers{longest(quatasc::solvers::available()),
-                                         shortest(quatasc::solvers::available())};
+  const std::vector<std::string> solvers{longest(quatasc::solvers::backend_names()),
+                                         shortest(quatasc::solvers::backend_names())};
   const std::vector<std::string> redundancy{longest(valid_names(NameKind::kRedundancy)),
                                             shortest(valid_names(NameKind::kRedundancy))};
   const std::vector<std::string> representations{longest(valid_names(NameKind::kRepresentation)),

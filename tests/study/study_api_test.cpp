@@ -42,7 +42,7 @@ TEST(StudyApi, ValidateNamesTheFieldAndTheValidChoices) {
   Sweep s = standard;
   s.solvers = {"active_set", "simplex"};
   EXPECT_EQ(message_of(s),
-            "solvers: unknown value 'simplex'; valid values are [" + joined(quatasc::solvers::available()) + "]");
+            "solvers: unknown value 'simplex'; valid values are [" + joined(quatasc::solvers::backend_names()) + "]");
   s = standard;
   s.resolutions = {"heavy"};
   EXPECT_EQ(message_of(s),

@@ -1,8 +1,8 @@
 #pragma once
 /// \file
 /// The names a study takes for solvers, resolutions and representations, and the help lines
-/// that list them: all read from the registries (solvers::available(),
-/// controller::available_weightings() and available_criteria(), assembly::representations())
+/// that list them: all read from the registries (solvers::backend_names(),
+/// controller::weighting_names() and criterion_names(), assembly::representations())
 /// when called, so that a backend or a weighting registered before a sweep is validated is
 /// accepted and listed.
 

@@ -26,7 +26,7 @@ struct RunSpec {
 struct Sweep {
   /// The task file (YAML); Sweep::standard(): the shipped e-stop task.
   std::string task_file;
-  /// QP backends (solvers::available() names).
+  /// QP backends (solvers::backend_names()).
   std::vector<std::string> solvers;
   /// The redundancy axis: weightings M, or redundancy criteria (joint_limits, ...), each of
   /// which runs with the task file's M.
