@@ -11,7 +11,7 @@
 #include "bench/report.hpp"
 #include "program_version.hpp"
 #ifdef QUATASC_WITH_HARDWARE
-#include "robot_link/egm_plant.hpp"
+#include <quatasc/robot_link/egm_plant.hpp>
 #endif
 
 #include <boost/program_options.hpp>

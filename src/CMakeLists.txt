@@ -77,3 +77,16 @@ if(QUATASC_WITH_HARDWARE)
     PRIVATE_DEPS protobuf::libprotobuf)
   target_include_directories(quatasc_hardware PRIVATE ${QUATASC_EGM_GEN})
 endif()
+
+# quatasc::robot_link — the assembly over the network: the EGM + RDT plant of `quatasc-bench
+# run --hardware egm` and the loopback robot (quatasc-sim-robot's server). A layer of its own
+# on assembly/ and hardware/, so that each of those stays independent of the other. Built
+# for the programs and tests; not installed (no package component yet).
+if(QUATASC_WITH_SIM AND QUATASC_WITH_HARDWARE)
+  file(GLOB QUATASC_ROBOT_LINK_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/robot_link/*.cpp)
+  add_library(quatasc_robot_link STATIC ${QUATASC_ROBOT_LINK_SOURCES})
+  target_compile_features(quatasc_robot_link PUBLIC cxx_std_17)
+  target_include_directories(quatasc_robot_link PUBLIC ${PROJECT_SOURCE_DIR}/include ${PROJECT_BINARY_DIR}/include)
+  target_link_libraries(quatasc_robot_link PUBLIC quatasc_assembly quatasc_hardware quatasc_sanitize
+                        PRIVATE quatasc_warnings)
+endif()

@@ -5,7 +5,7 @@
 
 #include "fake_peers.hpp"
 
-#include "robot_link/egm_plant.hpp"
+#include <quatasc/robot_link/egm_plant.hpp>
 
 #include <quatasc/assembly/run_summary.hpp>
 #include <quatasc/geometry/conventions.hpp>

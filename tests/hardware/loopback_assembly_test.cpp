@@ -10,8 +10,8 @@
 
 #include "fake_peers.hpp"
 
-#include "robot_link/egm_plant.hpp"
-#include "robot_link/sim_robot.hpp"
+#include <quatasc/robot_link/egm_plant.hpp>
+#include <quatasc/robot_link/sim_robot.hpp>
 
 #include <quatasc/assembly/runner.hpp>
 
