@@ -5,7 +5,7 @@
 // UDP (README, "Real robot"). Prints the scene's truth at the end.
 
 #include "program_version.hpp"
-#include "robot_link/sim_robot.hpp"
+#include <quatasc/robot_link/sim_robot.hpp>
 
 #include <quatasc/assembly/runner.hpp>
 
@@ -40,6 +40,10 @@ void print_result(const rl::SimRobotResult& r) {
               static_cast<unsigned long long>(r.messages_sent), static_cast<unsigned long long>(r.messages_dropped),
               static_cast<unsigned long long>(r.messages_cut), static_cast<unsigned long long>(r.answers),
               static_cast<unsigned long long>(r.zero_answers), static_cast<unsigned long long>(r.rejected));
+  std::printf("  answers with planned.joints %llu, with speedRef.joints %llu; sent converged %llu\n",
+              static_cast<unsigned long long>(r.answers_with_planned),
+              static_cast<unsigned long long>(r.answers_with_speed_ref),
+              static_cast<unsigned long long>(r.converged_messages));
   std::printf("  RDT: records %llu (cut %llu), bias requests %llu\n", static_cast<unsigned long long>(r.records_sent),
               static_cast<unsigned long long>(r.records_cut), static_cast<unsigned long long>(r.bias_requests));
   std::printf("  truth: insertion depth %.2f mm (max %.2f), final tilt %.2f deg, button %s\n", r.insertion_depth_mm,
@@ -77,7 +81,11 @@ int main(int argc, char** argv) try {
       "sensor-cut-at", po::value(&sensor_cut_at),
       "scene time [s] from which the sensor sends no record (a silent sensor; EGM goes on)")(
       "idle-exit", po::value(&s.idle_exit)->default_value(s.idle_exit),
-      "end when the PC has been silent this long after its first answer [s]");
+      "end when the PC has been silent this long after its first answer [s]")(
+      "pos-corr-gain", po::value(&s.pos_corr_gain)->default_value(s.pos_corr_gain),
+      "EGMActJoint \\PosCorrGain, 0..1: 0 follows speedRef only, 1 corrects to planned.joints (speedRef feed-forward)")(
+      "convergence-band-deg", po::value(&s.convergence_band_deg)->default_value(s.convergence_band_deg),
+      "mciConvergenceMet: every joint within this of planned.joints [deg] (the RAPID module's egm_minmax)");
   po::variables_map vm;
   po::store(po::command_line_parser(argc, argv).options(desc).run(), vm);
   if (vm.count("help")) {

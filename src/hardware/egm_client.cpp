@@ -3,6 +3,7 @@
 #include <quatasc/geometry/conventions.hpp>
 
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -14,6 +15,31 @@ constexpr double kDegToRad = quatasc::kDegToRad;
 // A seqno this far behind the last one is a restarted controller, not a stale datagram.
 constexpr std::int32_t kRestartJump = 1000;
 }  // namespace
+
+const char* to_string(EgmReference r) {
+  switch (r) {
+    case EgmReference::kSpeedAndPosition: return "speed_and_position";
+    case EgmReference::kPositionOnly: return "position_only";
+  }
+  return "unknown";
+}
+
+namespace {
+// The wire's pose [mm, quaternion] as an isometry [m]; a zero quaternion (never sent by a
+// controller) leaves the rotation as it was.
+void to_isometry(const EgmPoseWire& p, Eigen::Isometry3d& X) {
+  X.translation() = p.position_mm * 1e-3;
+  const double norm = p.quaternion.norm();
+  if (norm > 0.0)
+    X.linear() =
+        Eigen::Quaterniond(p.quaternion[0], p.quaternion[1], p.quaternion[2], p.quaternion[3]).normalized().matrix();
+}
+}  // namespace
+
+double EgmClient::feedback_time() const {
+  if (!accepted_.has_feedback_time) return std::numeric_limits<double>::quiet_NaN();
+  return static_cast<double>(accepted_.feedback_sec) + 1e-6 * static_cast<double>(accepted_.feedback_usec);
+}
 
 void EgmClientSettings::validate() const {
   if (robot.address == 0 || robot.port == 0)
@@ -33,6 +59,8 @@ EgmClient::EgmClient(const EgmClientSettings& settings)
   out_.planned_deg = Eigen::VectorXd::Zero(n);
   out_.speed_ref_dps = Eigen::VectorXd::Zero(n);
   out_.mtype = EgmMessageType::kCorrection;
+  out_.has_planned = true;
+  out_.has_speed_ref = settings.reference == EgmReference::kSpeedAndPosition;
   accepted_.feedback_deg = Eigen::VectorXd::Zero(n);
   accepted_.planned_deg = Eigen::VectorXd::Zero(n);
   t_start_ = t_received_ = Clock::now();
@@ -74,6 +102,8 @@ EgmWait EgmClient::wait(std::chrono::nanoseconds timeout) {
     ++stats_.received;
     q_ = m.feedback_deg * kDegToRad;
     if (m.has_planned) q_planned_ = m.planned_deg * kDegToRad;
+    if (m.feedback_cartesian.present) to_isometry(m.feedback_cartesian, tool_pose_);
+    if (m.planned_cartesian.present) to_isometry(m.planned_cartesian, planned_tool_pose_);
     return EgmWait::kMessage;
   }
 }

@@ -77,6 +77,29 @@ void set_joints(const Eigen::VectorXd& v, google::protobuf::RepeatedField<double
 
 bool finite_of_size(const Eigen::VectorXd& v, int dof) { return v.size() == dof && v.allFinite(); }
 
+bool finite_pose(const EgmPoseWire& p) { return !p.present || (p.position_mm.allFinite() && p.quaternion.allFinite()); }
+
+// A pose is read when it has both its position and its quaternion (a controller sends both;
+// Euler angles, which the proto also allows, are not read).
+DecodeStatus read_pose(const abb::egm::EgmPose& from, EgmPoseWire& to) {
+  to.present = from.has_pos() && from.has_orient();
+  if (!to.present) return DecodeStatus::kOk;
+  to.position_mm = Eigen::Vector3d(from.pos().x(), from.pos().y(), from.pos().z());
+  to.quaternion = Eigen::Vector4d(from.orient().u0(), from.orient().u1(), from.orient().u2(), from.orient().u3());
+  if (!to.position_mm.allFinite() || !to.quaternion.allFinite()) return DecodeStatus::kNonFinite;
+  return DecodeStatus::kOk;
+}
+
+void write_pose(const EgmPoseWire& from, abb::egm::EgmPose* to) {
+  to->mutable_pos()->set_x(from.position_mm.x());
+  to->mutable_pos()->set_y(from.position_mm.y());
+  to->mutable_pos()->set_z(from.position_mm.z());
+  to->mutable_orient()->set_u0(from.quaternion[0]);
+  to->mutable_orient()->set_u1(from.quaternion[1]);
+  to->mutable_orient()->set_u2(from.quaternion[2]);
+  to->mutable_orient()->set_u3(from.quaternion[3]);
+}
+
 // Parses without protobuf's own "missing required fields" log line (which would print
 // from the loop); required fields are then checked here.
 template <class Message>
@@ -115,6 +138,11 @@ EgmCodec::EgmCodec(int dof) : dof_(dof) {
     f->Reserve(dof);
   m_->robot.mutable_header();
   m_->robot.mutable_feedback()->mutable_time();
+  m_->robot.mutable_feedback()->mutable_cartesian()->mutable_pos();
+  m_->robot.mutable_feedback()->mutable_cartesian()->mutable_orient();
+  m_->robot.mutable_planned()->mutable_time();
+  m_->robot.mutable_planned()->mutable_cartesian()->mutable_pos();
+  m_->robot.mutable_planned()->mutable_cartesian()->mutable_orient();
   m_->robot.mutable_motorstate();
   m_->robot.mutable_mcistate();
   m_->robot.mutable_rapidexecstate();
@@ -133,7 +161,18 @@ DecodeStatus EgmCodec::decode_robot(const std::uint8_t* data, std::size_t size) 
   if (has_planned)
     if (const DecodeStatus s = check_joints(m.planned().joints().joints(), dof_); s != DecodeStatus::kOk) return s;
 
+  // Decoded into scratch first, so that a rejected pose leaves robot() unchanged.
+  if (const DecodeStatus s = read_pose(m.feedback().cartesian(), scratch_feedback_pose_); s != DecodeStatus::kOk)
+    return s;
+  if (const DecodeStatus s = read_pose(m.planned().cartesian(), scratch_planned_pose_); s != DecodeStatus::kOk)
+    return s;
+
   EgmRobotWire& r = robot_;
+  r.feedback_cartesian = scratch_feedback_pose_;
+  r.planned_cartesian = scratch_planned_pose_;
+  r.has_planned_time = m.has_planned() && m.planned().has_time();
+  r.planned_sec = r.has_planned_time ? m.planned().time().sec() : 0;
+  r.planned_usec = r.has_planned_time ? m.planned().time().usec() : 0;
   r.seqno = m.header().seqno();
   r.tm_ms = m.header().tm();
   r.mtype = static_cast<EgmMessageType>(m.header().mtype());
@@ -154,19 +193,30 @@ DecodeStatus EgmCodec::decode_robot(const std::uint8_t* data, std::size_t size) 
 }
 
 std::size_t EgmCodec::encode_sensor(const EgmSensorWire& in, std::uint8_t* buffer, std::size_t capacity) {
-  if (!finite_of_size(in.planned_deg, dof_) || !finite_of_size(in.speed_ref_dps, dof_)) return 0;
+  if (!in.has_planned && !in.has_speed_ref) return 0;
+  if ((in.has_planned && !finite_of_size(in.planned_deg, dof_)) ||
+      (in.has_speed_ref && !finite_of_size(in.speed_ref_dps, dof_)))
+    return 0;
   abb::egm::EgmSensor& m = m_->sensor;
   abb::egm::EgmHeader* h = m.mutable_header();
   h->set_seqno(in.seqno);
   h->set_tm(in.tm_ms);
   h->set_mtype(static_cast<abb::egm::EgmHeader::MessageType>(in.mtype));
-  set_joints(in.planned_deg, m.mutable_planned()->mutable_joints()->mutable_joints());
-  set_joints(in.speed_ref_dps, m.mutable_speedref()->mutable_joints()->mutable_joints());
+  // clear_*() would free the sub-message; Clear() on it keeps it (and its capacity).
+  if (in.has_planned)
+    set_joints(in.planned_deg, m.mutable_planned()->mutable_joints()->mutable_joints());
+  else if (m.has_planned())
+    m.mutable_planned()->Clear();
+  if (in.has_speed_ref)
+    set_joints(in.speed_ref_dps, m.mutable_speedref()->mutable_joints()->mutable_joints());
+  else if (m.has_speedref())
+    m.mutable_speedref()->Clear();
   return serialize(m, buffer, capacity);
 }
 
 std::size_t EgmCodec::encode_robot(const EgmRobotWire& in, std::uint8_t* buffer, std::size_t capacity) {
   if (!finite_of_size(in.feedback_deg, dof_) || (in.has_planned && !finite_of_size(in.planned_deg, dof_))) return 0;
+  if (!finite_pose(in.feedback_cartesian) || !finite_pose(in.planned_cartesian)) return 0;
   abb::egm::EgmRobot& m = m_->robot;
   m.Clear();  // keeps sub-messages and capacity for reuse
   abb::egm::EgmHeader* h = m.mutable_header();
@@ -179,7 +229,13 @@ std::size_t EgmCodec::encode_robot(const EgmRobotWire& in, std::uint8_t* buffer,
     fb->mutable_time()->set_sec(in.feedback_sec);
     fb->mutable_time()->set_usec(in.feedback_usec);
   }
+  if (in.feedback_cartesian.present) write_pose(in.feedback_cartesian, fb->mutable_cartesian());
   if (in.has_planned) set_joints(in.planned_deg, m.mutable_planned()->mutable_joints()->mutable_joints());
+  if (in.planned_cartesian.present) write_pose(in.planned_cartesian, m.mutable_planned()->mutable_cartesian());
+  if (in.has_planned_time) {
+    m.mutable_planned()->mutable_time()->set_sec(in.planned_sec);
+    m.mutable_planned()->mutable_time()->set_usec(in.planned_usec);
+  }
   if (in.motor != MotorState::kUndefined)
     m.mutable_motorstate()->set_state(static_cast<abb::egm::EgmMotorState::MotorStateType>(in.motor));
   if (in.mci != MciState::kUndefined)
@@ -196,15 +252,19 @@ DecodeStatus EgmCodec::decode_sensor(const std::uint8_t* data, std::size_t size)
   abb::egm::EgmSensor& m = m_->sensor;
   const DecodeStatus parsed = parse(m, data, size);
   if (parsed != DecodeStatus::kOk) return parsed;
-  if (!m.has_speedref() || !m.speedref().has_joints()) return DecodeStatus::kMissingRequired;
-  if (const DecodeStatus s = check_joints(m.speedref().joints().joints(), dof_); s != DecodeStatus::kOk) return s;
+  const bool has_speed = m.has_speedref() && m.speedref().has_joints();
   const bool has_planned = m.has_planned() && m.planned().has_joints();
+  if (!has_speed && !has_planned) return DecodeStatus::kMissingRequired;
+  if (has_speed)
+    if (const DecodeStatus s = check_joints(m.speedref().joints().joints(), dof_); s != DecodeStatus::kOk) return s;
   if (has_planned)
     if (const DecodeStatus s = check_joints(m.planned().joints().joints(), dof_); s != DecodeStatus::kOk) return s;
   sensor_.seqno = m.header().seqno();
   sensor_.tm_ms = m.header().tm();
   sensor_.mtype = static_cast<EgmMessageType>(m.header().mtype());
-  copy_joints(m.speedref().joints().joints(), sensor_.speed_ref_dps);
+  sensor_.has_speed_ref = has_speed;
+  sensor_.has_planned = has_planned;
+  if (has_speed) copy_joints(m.speedref().joints().joints(), sensor_.speed_ref_dps);
   if (has_planned) copy_joints(m.planned().joints().joints(), sensor_.planned_deg);
   return DecodeStatus::kOk;
 }

@@ -1,4 +1,4 @@
-#include "robot_link/egm_plant.hpp"
+#include <quatasc/robot_link/egm_plant.hpp>
 
 #include <quatasc/assembly/run_summary.hpp>
 
@@ -14,6 +14,7 @@ hw::EgmClientSettings egm_settings(const EgmPlantSettings& s) {
   e.robot = s.robot;
   e.dof = s.dof;
   e.period = s.period;
+  e.reference = s.reference;
   return e;
 }
 

@@ -1,4 +1,4 @@
-#include "robot_link/sim_robot.hpp"
+#include <quatasc/robot_link/sim_robot.hpp>
 
 #include <quatasc/assembly/runner.hpp>
 #include <quatasc/assembly/task_file.hpp>
@@ -6,7 +6,7 @@
 #include <quatasc/robot/urdf.hpp>
 #include <quatasc/sim/scene_config.hpp>
 
-#include "robot_link/egm_plant.hpp"
+#include <quatasc/robot_link/egm_plant.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -25,18 +25,43 @@ std::chrono::nanoseconds to_ns(double seconds) {
   return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::duration<double>(seconds));
 }
 
-std::unique_ptr<sim::EstopScene> make_scene(const SimRobotSettings& s) {
+struct LoadedScene {
+  std::unique_ptr<robot::RobotModel> model;
+  std::unique_ptr<sim::EstopScene> scene;
+};
+
+LoadedScene make_scene(const SimRobotSettings& s) {
   const assembly::TaskSpec spec =
       assembly::load_task_file(s.task_file.empty() ? assembly::default_task_file() : s.task_file);
   robot::UrdfOptions lenient;  // as the runner: the simulation does not use link inertias
   std::vector<std::string> warnings;
   lenient.warnings = &warnings;
-  const robot::RobotModel model = robot::load_urdf(spec.robot.urdf, spec.robot.base_link, spec.robot.tip_link, lenient);
+  LoadedScene loaded;
+  loaded.model = std::make_unique<robot::RobotModel>(
+      robot::load_urdf(spec.robot.urdf, spec.robot.base_link, spec.robot.tip_link, lenient));
   const sim::SceneConfig config = sim::load_scene(spec.scene);
-  if (spec.robot.initial_q.size() != model.dof())
+  if (spec.robot.initial_q.size() != loaded.model->dof())
     throw assembly::TaskFileError(spec.source_file, spec.robot.line,
-                                  "robot.initial_q needs " + std::to_string(model.dof()) + " joint values");
-  return std::make_unique<sim::EstopScene>(config, model, spec.robot.initial_q, sim::no_uncertainty(s.seed));
+                                  "robot.initial_q needs " + std::to_string(loaded.model->dof()) + " joint values");
+  loaded.scene =
+      std::make_unique<sim::EstopScene>(config, *loaded.model, spec.robot.initial_q, sim::no_uncertainty(s.seed));
+  return loaded;
+}
+
+// The tool pose of joints q as EGM reports it: position [mm], unit quaternion (u0 scalar).
+void tool_pose(const robot::RobotModel& model, robot::RobotData& data, const Eigen::VectorXd& q,
+               hw::EgmPoseWire& pose) {
+  robot::forward_kinematics_into(model, data, q);
+  pose.present = true;
+  pose.position_mm = data.X_base_tip.translation() * 1e3;
+  const Eigen::Quaterniond r(data.X_base_tip.linear());
+  pose.quaternion = Eigen::Vector4d(r.w(), r.x(), r.y(), r.z());
+}
+
+// µs since 1970 as EgmClock's sec and usec (usec < 1 000 000).
+void split_clock(std::uint64_t us, std::uint64_t& sec, std::uint64_t& usec) {
+  sec = us / 1000000u;
+  usec = us % 1000000u;
 }
 
 }  // namespace
@@ -55,14 +80,29 @@ void SimRobotSettings::validate() const {
     throw std::invalid_argument("--sensor-cut-at: expected a time >= 0 [s], got " + std::to_string(sensor_cut_at));
   if (!(std::isfinite(idle_exit) && idle_exit > 0.0))
     throw std::invalid_argument("--idle-exit: expected a finite time > 0 [s], got " + std::to_string(idle_exit));
+  if (!(pos_corr_gain >= 0.0 && pos_corr_gain <= 1.0))
+    throw std::invalid_argument("--pos-corr-gain: expected 0 <= G <= 1 (EGMActJoint \\PosCorrGain), got " +
+                                std::to_string(pos_corr_gain));
+  if (!(std::isfinite(convergence_band_deg) && convergence_band_deg > 0.0))
+    throw std::invalid_argument("--convergence-band-deg: expected a finite band > 0 [deg], got " +
+                                std::to_string(convergence_band_deg));
   if (egm_remote.address == 0 || egm_remote.port == 0)
     throw std::invalid_argument("--egm-remote: expected HOST:PORT of the PC, got " + egm_remote.to_string());
   counts.validate();
 }
 
 SimRobot::SimRobot(const SimRobotSettings& settings)
-    : settings_((settings.validate(), settings)),
-      scene_(make_scene(settings)),
+    : SimRobot(settings, [&settings] {
+        settings.validate();
+        LoadedScene loaded = make_scene(settings);
+        return LoadedSceneParts{std::move(loaded.model), std::move(loaded.scene)};
+      }()) {}
+
+SimRobot::SimRobot(const SimRobotSettings& settings, LoadedSceneParts parts)
+    : settings_(settings),
+      model_(std::move(parts.model)),
+      fk_(std::make_unique<robot::RobotData>(*model_)),
+      scene_(std::move(parts.scene)),
       period_(scene_->control_period()),
       egm_socket_(settings.egm_local),
       netft_socket_(settings.netft_local),
@@ -72,12 +112,23 @@ SimRobot::SimRobot(const SimRobotSettings& settings)
       rng_(settings.seed) {
   const int n = static_cast<int>(scene_->q().size());
   message_.feedback_deg = Eigen::VectorXd::Zero(n);
+  message_.planned_deg = Eigen::VectorXd::Zero(n);
   message_.mtype = hw::EgmMessageType::kData;
   message_.has_feedback_time = true;
+  message_.has_planned = true;
+  message_.has_planned_time = true;
   message_.motor = hw::MotorState::kOn;
   message_.mci = hw::MciState::kRunning;
   message_.rapid = hw::RapidExecState::kRunning;
+  message_.has_mci_convergence_met = true;
+  message_.utilization_rate = 0.0;
   speed_ = Eigen::VectorXd::Zero(n);
+  q_reference_ = Eigen::VectorXd::Zero(n);
+  scratch_ = Eigen::VectorXd::Zero(n);
+  t_started_ = Clock::now();
+  epoch_start_us_ = static_cast<std::uint64_t>(
+      std::chrono::duration_cast<std::chrono::microseconds>(std::chrono::system_clock::now().time_since_epoch())
+          .count());
 }
 
 SimRobot::~SimRobot() = default;
@@ -135,12 +186,32 @@ void SimRobot::emit_period(Clock::time_point now) {
     ++result_.messages_dropped;
     return;
   }
-  const double t = scene_->time();
-  message_.tm_ms = static_cast<std::uint32_t>(std::llround(t * 1e3));
-  message_.feedback_sec = static_cast<std::uint64_t>(t);
-  message_.feedback_usec = static_cast<std::uint64_t>(std::llround((t - std::floor(t)) * 1e6));
-  message_.feedback_deg = scene_->q() * kRadToDeg;
+  fill_message(now);
   queue(false, bytes.data(), codec_.encode_robot(message_, bytes.data(), bytes.size()), due);
+}
+
+// Every field a controller sends (docs/real_robot_interop.md says which document each follows).
+void SimRobot::fill_message(Clock::time_point now) {
+  // header.tm: the controller's send time, ms since it started (wall clock).
+  message_.tm_ms =
+      static_cast<std::uint32_t>(std::chrono::duration_cast<std::chrono::milliseconds>(now - t_started_).count());
+  // feedBack.time: epoch-based, advancing one period per period served.
+  const std::uint64_t t_us =
+      epoch_start_us_ + static_cast<std::uint64_t>(std::llround(static_cast<double>(result_.periods) * period_ * 1e6));
+  split_clock(t_us, message_.feedback_sec, message_.feedback_usec);
+  // planned: where the current command takes the joints at the next sample.
+  const std::uint64_t planned_us = t_us + static_cast<std::uint64_t>(std::llround(period_ * 1e6));
+  split_clock(planned_us, message_.planned_sec, message_.planned_usec);
+  const Eigen::VectorXd& q = scene_->q();
+  message_.feedback_deg = q * kRadToDeg;
+  tool_pose(*model_, *fk_, q, message_.feedback_cartesian);
+  scratch_ = q + speed_ * period_;
+  message_.planned_deg = scratch_ * kRadToDeg;
+  tool_pose(*model_, *fk_, scratch_, message_.planned_cartesian);
+  const double band = settings_.convergence_band_deg * kDegToRad;
+  message_.mci_convergence_met = !has_reference_ || ((q_reference_ - q).cwiseAbs().maxCoeff() <= band);
+  if (message_.mci_convergence_met) ++result_.converged_messages;
+  message_.utilization_rate = 100.0 * busy_s_ / period_;
 }
 
 bool SimRobot::receive_answer(std::chrono::nanoseconds timeout) {
@@ -151,7 +222,22 @@ bool SimRobot::receive_answer(std::chrono::nanoseconds timeout) {
     ++result_.rejected;
     return false;
   }
-  speed_ = codec_.sensor().speed_ref_dps * kDegToRad;
+  // The joint-mode law (sim_robot.hpp): speedRef as feed-forward, planned.joints corrected
+  // towards with \PosCorrGain.
+  const hw::EgmSensorWire& a = codec_.sensor();
+  if (a.has_speed_ref) {
+    speed_ = a.speed_ref_dps * kDegToRad;
+    ++result_.answers_with_speed_ref;
+  } else {
+    speed_.setZero();
+  }
+  if (a.has_planned) {
+    ++result_.answers_with_planned;
+    q_reference_ = a.planned_deg * kDegToRad;
+    has_reference_ = true;
+    if (settings_.pos_corr_gain > 0.0)
+      speed_ += settings_.pos_corr_gain / period_ * (q_reference_ - scene_->q() - speed_ * period_);
+  }
   ++result_.answers;
   const bool zero = speed_.isZero(0.0);
   if (zero) ++result_.zero_answers;
@@ -196,8 +282,10 @@ void SimRobot::take_requests() {
 }
 
 void SimRobot::step() {
+  const Clock::time_point t0 = Clock::now();
   take_requests();
   scene_->step(speed_);
+  busy_s_ = std::chrono::duration<double>(Clock::now() - t0).count();
   ++result_.steps;
   scene_->ground_truth(truth_);
   result_.max_insertion_depth_mm = std::max(result_.max_insertion_depth_mm, truth_.insertion_depth * 1e3);

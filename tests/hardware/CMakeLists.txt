@@ -27,3 +27,6 @@ if(TARGET quatasc-sim-robot AND TARGET quatasc-bench)
             -DOUT=${CMAKE_CURRENT_BINARY_DIR}/cli_bad_options -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_bad_options.cmake)
   set_tests_properties(hardware.cli_rejects_bad_options PROPERTIES LABELS hardware TIMEOUT 120)
 endif()
+
+# ABB's abb_libegm against the loopback robot (only with QUATASC_ABB_LIBEGM_DIR).
+include(${CMAKE_CURRENT_SOURCE_DIR}/libegm_interop.cmake)

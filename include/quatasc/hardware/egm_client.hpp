@@ -1,12 +1,19 @@
 #pragma once
 /// \file
-/// The PC side of ABB Externally Guided Motion in joint velocity mode.
+/// The PC side of ABB Externally Guided Motion in joint mode.
 ///
 /// The robot controller sends an EgmRobot every cycle (4 ms at the shortest) to the
 /// address and port configured on it; the client answers each accepted one with an
-/// EgmSensor (mtype CORRECTION) carrying speedRef.joints = q̇ and planned.joints = q + q̇ h
-/// (the measured position integrated over one period; with `\PosCorrGain:=0` on the RAPID
-/// side the controller follows the speed only).
+/// EgmSensor (mtype CORRECTION) carrying planned.joints = q + q̇ h (the measured position
+/// integrated over one period) and, unless settings().reference is kPositionOnly,
+/// speedRef.joints = q̇ (with `\PosCorrGain:=0` on the RAPID side the controller follows
+/// the speed only; with 1 the position, the speed being its feed-forward).
+///
+/// Besides the joints, the client exposes what a controller sends along (when it does): the
+/// measured and planned tool pose (feedBack.cartesian, planned.cartesian, converted to m),
+/// feedBack.time, the motor / MCI / RAPID states, mciConvergenceMet and utilizationRate.
+/// Only header.seqno and feedBack.joints are required: a robot that sends nothing else is
+/// followed as well.
 ///
 /// Units are converted here, at the boundary: the wire carries [deg] and [deg/s], the
 /// client's interface [rad] and [rad/s].
@@ -26,6 +33,7 @@
 #include <quatasc/hardware/udp.hpp>
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 
 #include <array>
 #include <chrono>
@@ -33,12 +41,25 @@
 
 namespace quatasc::hardware {
 
+/// What the answers carry (the guidance mode; the RAPID side's EGMActJoint \PosCorrGain
+/// decides what the controller follows).
+enum class EgmReference {
+  /// speedRef.joints = q̇ and planned.joints = q + q̇ h: for \PosCorrGain:=0 (speed only)
+  /// and for \PosCorrGain:=1 (the position reference agrees with the speed's feed-forward).
+  kSpeedAndPosition,
+  /// planned.joints = q + q̇ h alone, no speedRef: for \PosCorrGain:=1 (position guidance).
+  kPositionOnly,
+};
+
+const char* to_string(EgmReference r);
+
 /// EgmClient configuration.
 struct EgmClientSettings {
   UdpEndpoint local{0, 6510};  ///< where the robot sends (address 0: any interface)
   UdpEndpoint robot;           ///< the robot controller's address and source port; nothing else is accepted
   int dof = 6;                 ///< joints of the robot
   double period = 0.004;       ///< EGM cycle [s]
+  EgmReference reference = EgmReference::kSpeedAndPosition;  ///< what the answers carry
   /// Throws std::invalid_argument naming the field unless robot has an address and a
   /// port, dof is 1..32 and period is finite and > 0.
   void validate() const;
@@ -84,6 +105,25 @@ class EgmClient {
   const Eigen::VectorXd& q_planned() const { return q_planned_; }
   /// The last commanded speed [rad/s] (what the last answer carried).
   const Eigen::VectorXd& qdot_sent() const { return qdot_sent_; }
+  /// True when the last accepted message carried feedBack.cartesian (a real controller
+  /// always does; a robot that sends only joints does not).
+  bool has_tool_pose() const { return accepted_.feedback_cartesian.present; }
+  /// The measured tool pose of the last message that carried one, in the controller's
+  /// reporting frame (tool0 in the base frame for EGMActJoint's defaults) [m]; identity
+  /// before the first. The wire's quaternion is normalised here.
+  const Eigen::Isometry3d& tool_pose() const { return tool_pose_; }
+  /// True when the last accepted message carried planned.cartesian.
+  bool has_planned_tool_pose() const { return accepted_.planned_cartesian.present; }
+  /// The controller's planned tool pose of the last message that carried one [m].
+  const Eigen::Isometry3d& planned_tool_pose() const { return planned_tool_pose_; }
+  /// feedBack.time of the last accepted message [s since 1 Jan 1970]; NaN when it had none.
+  double feedback_time() const;
+  /// mciConvergenceMet of the last message: +1 met, 0 not met, -1 not sent.
+  int mci_convergence_met() const {
+    return accepted_.has_mci_convergence_met ? (accepted_.mci_convergence_met ? 1 : 0) : -1;
+  }
+  /// utilizationRate of the last message [%]; NaN when it had none.
+  double utilization_rate() const { return accepted_.utilization_rate; }
   std::uint32_t seqno() const { return accepted_.seqno; }
   MotorState motor_state() const { return accepted_.motor; }
   MciState mci_state() const { return accepted_.mci; }
@@ -111,6 +151,7 @@ class EgmClient {
   std::array<std::uint8_t, kMaxDatagramSize + 1> rx_{};
   std::array<std::uint8_t, kMaxDatagramSize> tx_{};
   Eigen::VectorXd q_, q_planned_, qdot_sent_;
+  Eigen::Isometry3d tool_pose_ = Eigen::Isometry3d::Identity(), planned_tool_pose_ = Eigen::Isometry3d::Identity();
   bool has_message_ = false;
   std::uint32_t last_seqno_ = 0;
   std::uint32_t own_seqno_ = 0;

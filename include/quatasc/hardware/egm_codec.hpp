@@ -61,18 +61,32 @@ const char* to_string(MotorState s);
 const char* to_string(MciState s);
 const char* to_string(RapidExecState s);
 
+/// An EgmPose in wire units: the position [mm] and the orientation as a unit quaternion
+/// (u0 the scalar part, u1..u3 the vector part), in the frame the controller reports in
+/// (for EGMActJoint with its defaults: tool0 in the robot's base frame, wobj0).
+struct EgmPoseWire {
+  bool present = false;                                   ///< pos and orient both sent
+  Eigen::Vector3d position_mm = Eigen::Vector3d::Zero();  ///< pos.x, pos.y, pos.z [mm]
+  Eigen::Vector4d quaternion = Eigen::Vector4d::UnitX();  ///< orient.u0 .. orient.u3 [-]
+};
+
 /// One EgmRobot message in wire units. Fields a message does not carry keep their "not
-/// reported" value (has_* false, states kUndefined, utilization NaN).
+/// reported" value (has_* / present false, states kUndefined, utilization NaN).
 struct EgmRobotWire {
   std::uint32_t seqno = 0;
-  std::uint32_t tm_ms = 0;  ///< header time stamp [ms]
+  std::uint32_t tm_ms = 0;  ///< header time stamp: the controller's send time [ms since it started]
   EgmMessageType mtype = EgmMessageType::kUndefined;
-  Eigen::VectorXd feedback_deg;  ///< feedBack.joints [deg]; always present in an accepted message
+  Eigen::VectorXd feedback_deg;    ///< feedBack.joints [deg]; always present in an accepted message
+  EgmPoseWire feedback_cartesian;  ///< feedBack.cartesian: the measured tool pose
   bool has_feedback_time = false;
-  std::uint64_t feedback_sec = 0;   ///< feedBack.time.sec [s]
-  std::uint64_t feedback_usec = 0;  ///< feedBack.time.usec [µs]
+  std::uint64_t feedback_sec = 0;   ///< feedBack.time.sec [s since 1 Jan 1970]
+  std::uint64_t feedback_usec = 0;  ///< feedBack.time.usec [µs], < 1 000 000
   bool has_planned = false;
-  Eigen::VectorXd planned_deg;  ///< planned.joints [deg], if has_planned
+  Eigen::VectorXd planned_deg;    ///< planned.joints [deg], if has_planned
+  EgmPoseWire planned_cartesian;  ///< planned.cartesian: the planned tool pose
+  bool has_planned_time = false;
+  std::uint64_t planned_sec = 0;   ///< planned.time.sec [s since 1 Jan 1970]
+  std::uint64_t planned_usec = 0;  ///< planned.time.usec [µs], < 1 000 000
   MotorState motor = MotorState::kUndefined;
   MciState mci = MciState::kUndefined;
   bool has_mci_convergence_met = false;
@@ -81,13 +95,17 @@ struct EgmRobotWire {
   double utilization_rate = std::numeric_limits<double>::quiet_NaN();  ///< [%], NaN if not sent
 };
 
-/// One EgmSensor message in wire units (what the PC answers).
+/// One EgmSensor message in wire units (what the PC answers). A controller in joint mode
+/// takes planned.joints (the position reference) and speedRef.joints (the speed reference,
+/// a feed-forward); either may be left out, not both.
 struct EgmSensorWire {
   std::uint32_t seqno = 0;
   std::uint32_t tm_ms = 0;  ///< [ms]
   EgmMessageType mtype = EgmMessageType::kCorrection;
-  Eigen::VectorXd planned_deg;    ///< planned.joints [deg]
-  Eigen::VectorXd speed_ref_dps;  ///< speedRef.joints [deg/s]
+  bool has_planned = true;
+  Eigen::VectorXd planned_deg;  ///< planned.joints [deg], if has_planned
+  bool has_speed_ref = true;
+  Eigen::VectorXd speed_ref_dps;  ///< speedRef.joints [deg/s], if has_speed_ref
 };
 
 /// Why a datagram was not accepted.
@@ -117,17 +135,19 @@ class EgmCodec {
   DecodeStatus decode_robot(const std::uint8_t* data, std::size_t size);
   /// The last accepted EgmRobot.
   const EgmRobotWire& robot() const { return robot_; }
-  /// Serialises `m` (vectors of dof() entries) into `buffer`; returns the byte count, or 0
-  /// when the vectors have the wrong size, hold a non-finite value, or `capacity` is short.
+  /// Serialises `m` (the vectors it carries, of dof() entries) into `buffer`; returns the
+  /// byte count, or 0 when it carries neither planned nor speedRef, a vector has the wrong
+  /// size or a non-finite value, or `capacity` is short.
   std::size_t encode_sensor(const EgmSensorWire& m, std::uint8_t* buffer, std::size_t capacity);
 
   // ---- robot side (loopback robot, tests) ----
-  /// Serialises `m` (feedback_deg, and planned_deg if has_planned, of dof() entries);
-  /// fields in their "not reported" value are left out. Returns the byte count or 0.
+  /// Serialises `m` (feedback_deg, and planned_deg if has_planned, of dof() entries; poses
+  /// finite); fields in their "not reported" value are left out. Returns the byte count or 0.
   std::size_t encode_robot(const EgmRobotWire& m, std::uint8_t* buffer, std::size_t capacity);
-  /// Parses an EgmSensor datagram into sensor(); it must carry header.seqno and
-  /// speedRef.joints of dof() finite entries; planned.joints, when present, must have dof()
-  /// finite entries too (when absent, sensor().planned_deg keeps its previous value).
+  /// Parses an EgmSensor datagram into sensor(); it must carry header.seqno and at least one
+  /// of planned.joints and speedRef.joints, each present one of dof() finite entries
+  /// (has_planned / has_speed_ref say which; an absent vector keeps its previous value).
+  /// planned.cartesian, which a PC library may send along, is not read (joint mode).
   DecodeStatus decode_sensor(const std::uint8_t* data, std::size_t size);
   /// The last accepted EgmSensor.
   const EgmSensorWire& sensor() const { return sensor_; }
@@ -137,6 +157,7 @@ class EgmCodec {
   int dof_;
   std::unique_ptr<Messages> m_;
   EgmRobotWire robot_;
+  EgmPoseWire scratch_feedback_pose_, scratch_planned_pose_;
   EgmSensorWire sensor_;
 };
 

@@ -1,7 +1,7 @@
 #pragma once
 // The assembly's plant over the network (quatasc-bench run --hardware egm): an ABB robot
 // through EGM (EgmClient) and an ATI Net F/T sensor through RDT (NetFtClient), paced by the
-// robot's messages. It lives with the programs, not in quatasc::assembly, so that the
+// robot's messages. It lives in quatasc::robot_link, not in quatasc::assembly, so that the
 // assembly library stays independent of hardware/ (DESIGN §1) and hardware/ of assembly/.
 //
 // One sample: next_sample() waits for the robot's next message (when several are already
@@ -45,7 +45,9 @@ struct EgmPlantSettings {
   hw::CountsPerUnit counts;                                  ///< --counts-per-force, --counts-per-torque
   std::optional<hw::UdpEndpoint> gripper;                    ///< where release() sends (--gripper); none: nothing
   int dof = 6;
-  double period = 0.004;        ///< EGM cycle [s]
+  double period = 0.004;  ///< EGM cycle [s]
+  /// What the answers carry: speed and position (for \PosCorrGain 0 or 1) or position only (1).
+  hw::EgmReference reference = hw::EgmReference::kSpeedAndPosition;
   double start_timeout = 60.0;  ///< [s] to wait for the first message and record
 };
 

@@ -1,34 +1,48 @@
 #pragma once
-// The loopback robot (quatasc-sim-robot): the Bullet e-stop scene of a task file served as
-// an ABB EGM controller and an ATI Net F/T sensor over UDP, paced by the wall clock.
-//
-// Every control period (the scene's, 4 ms) it sends an EgmRobot with the simulated joints
-// (feedBack.joints [deg], feedBack.time = the scene's time) to the PC and, while streaming,
-// one RDT record of the simulated wrist sensor to whoever asked for it. When the PC's answer
-// (speedRef.joints [deg/s]) comes, the scene steps one period with it as the joint velocity
-// command, as run_assembly's simulation steps with the controller's q̇ (EstopScene::step:
-// servo, physics, sensor); a period without an answer steps with the last one (what a
-// controller does with no fresh reference). Until the PC's first answer the scene is
-// frozen at its start, so that the PC's first sample is the simulation's first.
-//
-// RDT: real-time streaming (0x0002, count N, 0 = unbounded) restarts rdt_sequence at 1,
-// stop (0x0000) ends it, bias (0x0042) tares the simulated sensor. Requests and the
-// gripper's release datagram are taken before each step, so a tare or release sent with
-// an answer acts before the step that answer commands, as in the runner.
-//
-// Link faults, seeded (std::mt19937_64, two draws per period whatever happens): each
-// period's EgmRobot is dropped with probability `loss`; the period's datagrams (record and
-// message) leave after latency ± jitter (uniform) [ms]. From scene time `cut_at` on,
-// nothing leaves at all (a cut cable); the robot keeps stepping with the last reference it
-// hears. From scene time `sensor_cut_at` on, the sensor alone falls silent (its cable cut,
-// or its box hung) while EGM goes on: the PC must see the reading go stale.
-//
-// The constructor loads the task and its scene and binds the sockets (may throw); serve()
-// does not throw, and allocates only what Bullet allocates in new contacts.
+/// \file
+/// The loopback robot (quatasc-sim-robot): the Bullet e-stop scene of a task file served as
+/// an ABB EGM controller and an ATI Net F/T sensor over UDP, paced by the wall clock.
+///
+/// Every control period (the scene's, 4 ms) it sends the PC an EgmRobot with what a real
+/// controller sends (the field-by-field account, and which public document each follows, is
+/// docs/real_robot_interop.md): feedBack (joints, the tool pose from the robot model's
+/// forward kinematics, time), planned (joints, tool pose, time), motor / MCI / RAPID states,
+/// mciConvergenceMet, utilizationRate, and a header whose seqno and tm increase from the
+/// first message. Clocks: header.tm is the wall clock in ms since the robot started;
+/// feedBack.time is the epoch time at the start plus the periods served (the robot's
+/// sample clock, so that it advances with the scene once the PC answers).
+///
+/// It follows the PC's answers as a controller in joint mode does with EGMActJoint's
+/// \PosCorrGain = g (pos_corr_gain): per answer, the joint velocity command is
+///   v = v_ff + g · (q_planned − q − v_ff h) / h,   v_ff = speedRef (0 when absent),
+/// i.e. speedRef is a feed-forward and the position correction brings the robot to
+/// planned.joints at the next sample; g = 0 follows speedRef only; an answer with planned
+/// and no speedRef is valid (at g = 0 it commands zero speed). The scene steps one period
+/// with v (EstopScene::step: servo, physics, sensor); a period without an answer steps with
+/// the last v (what a controller does with no fresh reference). Until the PC's first
+/// answer the scene is frozen at its start, so that the PC's first sample is the
+/// simulation's first. mciConvergenceMet: every joint within convergence_band_deg of the
+/// last planned.joints received (met while none was).
+///
+/// RDT: real-time streaming (0x0002, count N, 0 = unbounded) restarts rdt_sequence at 1,
+/// stop (0x0000) ends it, bias (0x0042) tares the simulated sensor. Requests and the
+/// gripper's release datagram are taken before each step, so a tare or release sent with
+/// an answer acts before the step that answer commands, as in the runner.
+///
+/// Link faults, seeded (std::mt19937_64, two draws per period whatever happens): each
+/// period's EgmRobot is dropped with probability `loss`; the period's datagrams (record and
+/// message) leave after latency ± jitter (uniform) [ms]. From scene time `cut_at` on,
+/// nothing leaves at all (a cut cable); the robot keeps stepping with the last reference it
+/// hears. From scene time `sensor_cut_at` on, the sensor alone falls silent (its cable cut,
+/// or its box hung) while EGM goes on: the PC must see the reading go stale.
+///
+/// The constructor loads the task and its scene and binds the sockets (may throw); serve()
+/// does not throw, and allocates only what Bullet allocates in new contacts.
 
 #include <quatasc/hardware/egm_codec.hpp>
 #include <quatasc/hardware/rdt.hpp>
 #include <quatasc/hardware/udp.hpp>
+#include <quatasc/robot/robot_model.hpp>
 #include <quatasc/sim/estop_scene.hpp>
 
 #include <array>
@@ -58,7 +72,9 @@ struct SimRobotSettings {
   std::uint64_t seed = 0;                                   ///< link faults and sensor noise
   double cut_at = std::numeric_limits<double>::infinity();  ///< scene time [s] from which nothing is sent
   double sensor_cut_at = std::numeric_limits<double>::infinity();  ///< scene time [s] from which no RDT record is sent
-  double idle_exit = 1.0;  ///< serve() ends when the PC has been silent this long after its first answer [s]
+  double idle_exit = 1.0;             ///< serve() ends when the PC has been silent this long after its first answer [s]
+  double pos_corr_gain = 1.0;         ///< EGMActJoint \PosCorrGain, 0..1 (--pos-corr-gain)
+  double convergence_band_deg = 0.1;  ///< EGMActJoint \J1..\J6 band of mciConvergenceMet [deg], > 0
   /// Throws std::invalid_argument naming the option unless the values are in range.
   void validate() const;
 };
@@ -75,9 +91,12 @@ struct SimRobotResult {
   std::uint64_t records_sent = 0;      ///< RDT records sent
   std::uint64_t records_cut = 0;       ///< records not sent because of `sensor_cut_at`
   std::uint64_t bias_requests = 0;
-  std::uint64_t answers = 0;       ///< EgmSensor datagrams accepted from the PC
-  std::uint64_t zero_answers = 0;  ///< of them with speedRef = 0 exactly (holds, the final stop)
-  std::uint64_t rejected = 0;      ///< datagrams on the EGM port not from the PC or malformed
+  std::uint64_t answers = 0;                 ///< EgmSensor datagrams accepted from the PC
+  std::uint64_t zero_answers = 0;            ///< of them with speedRef = 0 exactly (holds, the final stop)
+  std::uint64_t rejected = 0;                ///< datagrams on the EGM port not from the PC or malformed
+  std::uint64_t answers_with_planned = 0;    ///< answers that carried planned.joints
+  std::uint64_t answers_with_speed_ref = 0;  ///< answers that carried speedRef.joints
+  std::uint64_t converged_messages = 0;      ///< EgmRobot sent with mciConvergenceMet true
   /// After the cut: whether a zero-speed answer came, and nonzero answers after it.
   bool zero_after_cut = false;
   std::uint64_t nonzero_after_zero_after_cut = 0;
@@ -94,6 +113,8 @@ class SimRobot {
   using Clock = std::chrono::steady_clock;
   explicit SimRobot(const SimRobotSettings& settings);
   ~SimRobot();
+  SimRobot(const SimRobot&) = delete;
+  SimRobot& operator=(const SimRobot&) = delete;
 
   /// The bound endpoints (ports filled in when 0 was asked for).
   const hw::UdpEndpoint& egm_local() const { return egm_socket_.local(); }
@@ -113,7 +134,13 @@ class SimRobot {
     std::size_t size = 0;
     std::array<std::uint8_t, hw::kMaxDatagramSize> bytes{};
   };
+  struct LoadedSceneParts {
+    std::unique_ptr<robot::RobotModel> model;
+    std::unique_ptr<sim::EstopScene> scene;
+  };
+  SimRobot(const SimRobotSettings& settings, LoadedSceneParts parts);
   void emit_period(Clock::time_point now);
+  void fill_message(Clock::time_point now);
   void queue(bool record, const std::uint8_t* data, std::size_t size, Clock::time_point due);
   void flush_due(Clock::time_point now);
   bool receive_answer(std::chrono::nanoseconds timeout);
@@ -121,6 +148,8 @@ class SimRobot {
   void step();
 
   SimRobotSettings settings_;
+  std::unique_ptr<robot::RobotModel> model_;  // the scene's robot, for the reported tool pose
+  std::unique_ptr<robot::RobotData> fk_;
   std::unique_ptr<sim::EstopScene> scene_;
   double period_ = 0.004;
   hw::UdpSocket egm_socket_, netft_socket_, gripper_socket_;
@@ -130,7 +159,13 @@ class SimRobot {
   std::vector<Delayed> ring_;  // fixed capacity, allocated once
   std::size_t ring_head_ = 0, ring_size_ = 0;
   std::mt19937_64 rng_;
-  Eigen::VectorXd speed_;  // the last reference [rad/s]
+  Eigen::VectorXd speed_;        // the joint velocity command of the last answer [rad/s]
+  Eigen::VectorXd q_reference_;  // the last planned.joints received [rad]
+  Eigen::VectorXd scratch_;
+  bool has_reference_ = false;
+  Clock::time_point t_started_;       // the controller's start (header.tm counts from it)
+  std::uint64_t epoch_start_us_ = 0;  // feedBack.time at the first period [µs since 1970]
+  double busy_s_ = 0.0;               // computing time of the last period (utilizationRate) [s]
   bool pc_started_ = false;
   Clock::time_point last_answer_;
   std::uint32_t seqno_ = 0;
