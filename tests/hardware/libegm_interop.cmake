@@ -15,8 +15,9 @@ if(QUATASC_ABB_LIBEGM_DIR STREQUAL "")
   return()
 endif()
 if(NOT EXISTS ${QUATASC_ABB_LIBEGM_DIR}/include/abb_libegm/egm_controller_interface.h)
-  message(FATAL_ERROR "QUATASC_ABB_LIBEGM_DIR=${QUATASC_ABB_LIBEGM_DIR}: no abb_libegm source there "
-                      "(include/abb_libegm/egm_controller_interface.h is missing)")
+  message(WARNING "libegm interop test left out: QUATASC_ABB_LIBEGM_DIR=${QUATASC_ABB_LIBEGM_DIR} holds no "
+                  "abb_libegm source (include/abb_libegm/egm_controller_interface.h is missing)")
+  return()
 endif()
 if(NOT TARGET quatasc-sim-robot)
   message(STATUS "libegm interop test left out: quatasc-sim-robot is not built")
