@@ -35,7 +35,7 @@ struct LoopbackRun {
 
 // The robot side on its own thread until the run is over (and, for a cut, until it has
 // been idle for `robot.idle_exit`); the PC side on this one.
-LoopbackRun run_once(SimRobotSettings robot_settings, bool stop_robot_when_done) {
+LoopbackRun run_once(SimRobotSettings robot_settings, bool stop_robot_when_done, hw::EgmReference reference) {
   robot_settings.egm_local = loopback(0);
   robot_settings.netft_local = loopback(0);
   robot_settings.gripper_local = loopback(0);
@@ -47,6 +47,7 @@ LoopbackRun run_once(SimRobotSettings robot_settings, bool stop_robot_when_done)
   plant_settings.sensor = robot.netft_local();
   plant_settings.gripper = robot.gripper_local();
   plant_settings.start_timeout = 10.0;
+  plant_settings.reference = reference;
   EgmPlant plant(plant_settings);
   robot.set_egm_remote(plant.egm_local());
 
@@ -85,10 +86,11 @@ LoopbackRun run_once(SimRobotSettings robot_settings, bool stop_robot_when_done)
 // the point), is repeated once; a second one fails the test as "overloaded". So is a run
 // without a cut lost when the PC side's own wait woke more than 10 periods late (it was not
 // scheduled: seen once at load ≈ 6, a 94 ms late wake-up that found the link silent).
-LoopbackRun run_loopback(const SimRobotSettings& robot_settings, bool stop_robot_when_done = true) {
+LoopbackRun run_loopback(const SimRobotSettings& robot_settings, bool stop_robot_when_done = true,
+                         hw::EgmReference reference = hw::EgmReference::kSpeedAndPosition) {
   const bool cut = robot_settings.cut_at < 1e9;
   for (int attempt = 0;; ++attempt) {
-    LoopbackRun run = run_once(robot_settings, stop_robot_when_done);
+    LoopbackRun run = run_once(robot_settings, stop_robot_when_done, reference);
     const bool lost = run.summary.reason.find("link_lost") != std::string::npos;
     const bool stalled =
         cut ? run.robot.longest_gap_s > 25 * run.period
@@ -141,6 +143,27 @@ TEST(LoopbackAssembly, DefaultInsertsWithLinkStatistics) {
   expect_inserted(run);
   EXPECT_EQ(run.robot.messages_dropped, 0u);
   EXPECT_EQ(run.summary.link.lost, 0u);
+}
+
+// The two guidance modes of a controller in joint mode. \PosCorrGain:=0 (the README's RAPID
+// module): the robot follows speedRef alone. \PosCorrGain:=1 with answers that carry
+// planned.joints alone (EgmReference::kPositionOnly): the robot follows the position.
+TEST(LoopbackAssembly, InsertsFollowingSpeedRefAloneAtPosCorrGainZero) {
+  SimRobotSettings s;
+  s.pos_corr_gain = 0.0;
+  const LoopbackRun run = run_loopback(s);
+  expect_inserted(run);
+  EXPECT_EQ(run.robot.answers_with_speed_ref, run.robot.answers);
+}
+
+TEST(LoopbackAssembly, InsertsFollowingPlannedJointsAloneAtPosCorrGainOne) {
+  SimRobotSettings s;
+  s.pos_corr_gain = 1.0;
+  const LoopbackRun run = run_loopback(s, true, hw::EgmReference::kPositionOnly);
+  expect_inserted(run);
+  EXPECT_EQ(run.robot.answers_with_speed_ref, 0u);
+  EXPECT_EQ(run.robot.answers_with_planned, run.robot.answers);
+  EXPECT_GT(run.robot.converged_messages, run.robot.messages_sent / 2);
 }
 
 TEST(LoopbackAssembly, InsertsWithFivePercentLossAndTwoPlusMinusOneMsLatency) {
