@@ -11,6 +11,7 @@
 #include "bench/report.hpp"
 #include "program_version.hpp"
 #ifdef QUATASC_WITH_HARDWARE
+#include <quatasc/hardware/netft_calibration.hpp>
 #include <quatasc/robot_link/egm_plant.hpp>
 #endif
 
@@ -21,6 +22,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <iostream>
+#include <memory>
 #include <sstream>
 #include <thread>
 
@@ -118,8 +120,8 @@ void print_summary(const RunSummary& s, const std::string& out_dir) {
 
 // `run --hardware egm`: the robot over EGM and the sensor over RDT instead of the scene.
 struct HardwareOptions {
-  std::string kind, netft, egm_robot = "127.0.0.1:6511", gripper;
-  int egm_port = 0;
+  std::string kind, netft, egm_robot = "127.0.0.1:6511", gripper, counts;
+  int egm_port = 0, netft_http_port = 80;
   double counts_per_force = 1e6, counts_per_torque = 1e6, start_timeout = 60.0;
 };
 
@@ -132,8 +134,12 @@ void add_hardware_options(po::options_description& desc, HardwareOptions& h) {
       "counts-per-force", po::value(&h.counts_per_force)->default_value(h.counts_per_force),
       "the sensor's counts per N (its configuration page)")(
       "counts-per-torque", po::value(&h.counts_per_torque)->default_value(h.counts_per_torque),
-      "the sensor's counts per N m")("gripper", po::value(&h.gripper),
-                                     "HOST:PORT of quatasc-sim-robot's gripper port, for the release action")(
+      "the sensor's counts per N m")(
+      "counts", po::value(&h.counts),
+      "auto: read the counts per N and per N m from the sensor's /netftapi2.xml (instead of --counts-per-*)")(
+      "netft-http-port", po::value(&h.netft_http_port)->default_value(h.netft_http_port),
+      "the sensor's web server port (--counts auto)")(
+      "gripper", po::value(&h.gripper), "HOST:PORT of quatasc-sim-robot's gripper port, for the release action")(
       "start-timeout", po::value(&h.start_timeout)->default_value(h.start_timeout),
       "seconds to wait for the robot's first message and the sensor's first record");
 }
@@ -169,18 +175,36 @@ RunSummary run_on_hardware(const quatasc::assembly::RunOptions& o, const Hardwar
   s.sensor = parse_endpoint_option(h.netft, "--netft");
   s.counts.force = h.counts_per_force;
   s.counts.torque = h.counts_per_torque;
+  if (!h.counts.empty() && h.counts != "auto")
+    throw std::invalid_argument("--counts: unknown value '" + h.counts + "'; valid values are [auto]");
+  s.counts_auto = h.counts == "auto";
+  if (s.counts_auto && (!vm["counts-per-force"].defaulted() || !vm["counts-per-torque"].defaulted()))
+    throw std::invalid_argument("--counts auto: the sensor gives the counts; not with --counts-per-force/-torque");
+  if (h.netft_http_port < 1 || h.netft_http_port > 65535)
+    throw std::invalid_argument("--netft-http-port: expected a port 1..65535, got " +
+                                std::to_string(h.netft_http_port));
+  s.netft_http_port = static_cast<std::uint16_t>(h.netft_http_port);
   try {
-    s.counts.validate();
+    if (!s.counts_auto) s.counts.validate();
   } catch (const std::exception& e) {
     throw std::invalid_argument(std::string("--counts-per-force / --counts-per-torque: ") + e.what());
   }
   if (!h.gripper.empty()) s.gripper = parse_endpoint_option(h.gripper, "--gripper");
   s.start_timeout = h.start_timeout;
-  quatasc::robot_link::EgmPlant plant(s);
+  std::unique_ptr<quatasc::robot_link::EgmPlant> made;
+  try {
+    made = std::make_unique<quatasc::robot_link::EgmPlant>(s);
+  } catch (const quatasc::hardware::NetFtCalibrationError& e) {
+    throw std::invalid_argument(std::string("--counts auto: ") + e.what());
+  }
+  quatasc::robot_link::EgmPlant& plant = *made;
   if (o.verbose)
     std::fprintf(stderr, "quatasc-bench run: EGM on %s (robot %s), Net F/T %s%s; waiting for the robot\n",
                  plant.egm_local().to_string().c_str(), s.robot.to_string().c_str(), s.sensor.to_string().c_str(),
                  s.gripper ? "" : ", no --gripper: the release action drives nothing");
+  if (o.verbose && s.counts_auto)
+    std::fprintf(stderr, "quatasc-bench run: the sensor's calibration: %.17g counts per N, %.17g per N m\n",
+                 plant.netft().counts().force, plant.netft().counts().torque);
   RunSummary summary = quatasc::assembly::run_assembly(o, plant);
   if (plant.events().never_started) summary.reason += " (no robot message and sensor record within --start-timeout)";
   return summary;
@@ -279,8 +303,8 @@ int command_run(int argc, char** argv) {
   o.sensor_monitor.free_space_states = free_space;
   o.verbose = !vm.count("quiet");
   if (hardware.kind.empty())
-    for (const char* option :
-         {"egm-port", "netft", "gripper", "start-timeout", "egm-robot", "counts-per-force", "counts-per-torque"})
+    for (const char* option : {"egm-port", "netft", "gripper", "start-timeout", "egm-robot", "counts-per-force",
+                               "counts-per-torque", "counts", "netft-http-port"})
       if (vm.count(option) && !vm[option].defaulted())
         throw std::invalid_argument(std::string("--") + option + ": only with --hardware egm");
   const auto t0 = std::chrono::steady_clock::now();

@@ -56,7 +56,7 @@ int main(int argc, char** argv) try {
   if (quatasc::programs::print_version_if_asked("quatasc-sim-robot", argc, argv)) return 0;
   rl::SimRobotSettings s;
   std::string egm_remote = "127.0.0.1:6510";
-  int egm_local_port = 6511, netft_port = hw::kRdtDefaultPort, gripper_port = 6512;
+  int egm_local_port = 6511, netft_port = hw::kRdtDefaultPort, gripper_port = 6512, netft_http_port = 8080;
   double cut_at = std::numeric_limits<double>::infinity();
   double sensor_cut_at = std::numeric_limits<double>::infinity();
   std::string seed = "0";
@@ -70,6 +70,8 @@ int main(int argc, char** argv) try {
       "egm-local-port", po::value(&egm_local_port)->default_value(egm_local_port),
       "the robot's EGM source port (quatasc-bench --egm-robot)")(
       "netft-port", po::value(&netft_port)->default_value(netft_port), "the sensor's RDT port (quatasc-bench --netft)")(
+      "netft-http-port", po::value(&netft_http_port)->default_value(netft_http_port),
+      "the sensor's web server (TCP): /netftapi2.xml with its calibration (quatasc-bench --counts auto)")(
       "gripper-port", po::value(&gripper_port)->default_value(gripper_port),
       "where the gripper's release datagram is taken (quatasc-bench --gripper)")(
       "loss", po::value(&s.loss)->default_value(s.loss), "probability an EGM robot message is dropped, 0..1")(
@@ -101,8 +103,10 @@ int main(int argc, char** argv) try {
   s.egm_local = hw::UdpEndpoint{0x7f000001u, parse_port(egm_local_port, "--egm-local-port")};
   s.netft_local = hw::UdpEndpoint{0x7f000001u, parse_port(netft_port, "--netft-port")};
   s.gripper_local = hw::UdpEndpoint{0x7f000001u, parse_port(gripper_port, "--gripper-port")};
+  s.netft_http_local = hw::UdpEndpoint{0x7f000001u, parse_port(netft_http_port, "--netft-http-port")};
   // The robot listens where it sends from: the PC's address when it is not this machine.
-  if (s.egm_remote.address != 0x7f000001u) s.egm_local.address = s.netft_local.address = s.gripper_local.address = 0;
+  if (s.egm_remote.address != 0x7f000001u)
+    s.egm_local.address = s.netft_local.address = s.gripper_local.address = s.netft_http_local.address = 0;
   s.cut_at = cut_at;
   s.sensor_cut_at = sensor_cut_at;
   // A non-negative integer below 2^64 (boost would wrap "-3").
@@ -114,9 +118,11 @@ int main(int argc, char** argv) try {
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
   std::fprintf(
-      stderr, "quatasc-sim-robot: EGM %s -> %s, RDT on %s, gripper on %s, %.0f ms period; waiting for the PC\n",
+      stderr,
+      "quatasc-sim-robot: EGM %s -> %s, RDT on %s (calibration: http://%s/netftapi2.xml), gripper on %s, %.0f ms "
+      "period; waiting for the PC\n",
       robot.egm_local().to_string().c_str(), s.egm_remote.to_string().c_str(), robot.netft_local().to_string().c_str(),
-      robot.gripper_local().to_string().c_str(), robot.period() * 1e3);
+      robot.netft_http_local().to_string().c_str(), robot.gripper_local().to_string().c_str(), robot.period() * 1e3);
   const rl::SimRobotResult r = robot.serve(g_stop);
   print_result(r);
   return 0;

@@ -76,6 +76,10 @@ if(QUATASC_WITH_HARDWARE)
     PUBLIC_DEPS Eigen3::Eigen
     PRIVATE_DEPS protobuf::libprotobuf)
   target_include_directories(quatasc_hardware PRIVATE ${QUATASC_EGM_GEN})
+  # Boost.Beast, Asio and PropertyTree (header-only, Debian's libboost-dev): the Net F/T
+  # calibration read over HTTP. Headers only, so that the installed package needs no Boost target.
+  find_package(Boost 1.74 REQUIRED)
+  target_include_directories(quatasc_hardware SYSTEM PRIVATE ${Boost_INCLUDE_DIRS})
 endif()
 
 # quatasc::robot_link — the assembly over the network: the EGM + RDT plant of `quatasc-bench

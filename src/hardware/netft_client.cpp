@@ -1,5 +1,8 @@
 #include <quatasc/hardware/netft_client.hpp>
 
+#include <quatasc/hardware/netft_calibration.hpp>
+
+#include <cmath>
 #include <limits>
 #include <stdexcept>
 
@@ -9,11 +12,26 @@ void NetFtSettings::validate() const {
   if (sensor.address == 0 || sensor.port == 0)
     throw std::invalid_argument("Net F/T: the sensor's address and port must be given (HOST:PORT), got " +
                                 sensor.to_string());
+  if (counts_auto) {
+    if (http_port == 0) throw std::invalid_argument("Net F/T: counts auto needs the sensor's HTTP port, got 0");
+    if (!(std::isfinite(http_timeout) && http_timeout > 0.0))
+      throw std::invalid_argument("Net F/T: the HTTP timeout must be finite and > 0 [s]");
+    return;
+  }
   counts.validate();
 }
 
+namespace {
+NetFtSettings with_calibration(const NetFtSettings& settings) {
+  settings.validate();
+  NetFtSettings s = settings;
+  if (s.counts_auto) s.counts = fetch_netft_calibration(s.sensor.address, s.http_port, s.http_timeout).counts();
+  return s;
+}
+}  // namespace
+
 NetFtClient::NetFtClient(const NetFtSettings& settings)
-    : settings_((settings.validate(), settings)), socket_(settings.local), t_reading_(Clock::now()) {}
+    : settings_(with_calibration(settings)), socket_(settings.local), t_reading_(Clock::now()) {}
 
 bool NetFtClient::request(RdtCommand command, std::uint32_t count) {
   std::array<std::uint8_t, kRdtRequestSize> out{};

@@ -23,6 +23,8 @@ hw::NetFtSettings netft_settings(const EgmPlantSettings& s) {
   n.sensor = s.sensor;
   n.local = hw::UdpEndpoint{s.egm_local.address, 0};
   n.counts = s.counts;
+  n.counts_auto = s.counts_auto;
+  n.http_port = s.netft_http_port;
   return n;
 }
 

@@ -107,6 +107,8 @@ SimRobot::SimRobot(const SimRobotSettings& settings, LoadedSceneParts parts)
       egm_socket_(settings.egm_local),
       netft_socket_(settings.netft_local),
       gripper_socket_(settings.gripper_local),
+      http_(std::make_unique<hw::NetFtCalibrationServer>(settings.netft_http_local,
+                                                         hw::netft_calibration_xml(settings.counts))),
       codec_(static_cast<int>(scene_->q().size())),
       ring_(kRingCapacity),
       rng_(settings.seed) {

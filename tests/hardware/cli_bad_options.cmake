@@ -17,6 +17,10 @@ set(cases
   "sim|--cut-at|--cut-at|-1"
   "sim|--sensor-cut-at|--sensor-cut-at|-1"
   "sim|--idle-exit|--idle-exit|0"
+  "sim|--pos-corr-gain|--pos-corr-gain|1.5"
+  "sim|--pos-corr-gain|--pos-corr-gain|-0.5"
+  "sim|--convergence-band-deg|--convergence-band-deg|0"
+  "sim|--netft-http-port|--netft-http-port|0"
   "sim|--bogus|--bogus"
   "run|--hardware|--hardware|abb"
   "run|--egm-port|--egm-port|6510"
@@ -29,7 +33,10 @@ set(cases
   "run|--counts-per-force|${egm}|--counts-per-force|0"
   "run|--case-offset|${egm}|--case-offset|1,0,0"
   "run|--draw-uncertainty|${egm}|--draw-uncertainty"
-  "run|--start-timeout|${egm}|--start-timeout|-1")
+  "run|--start-timeout|${egm}|--start-timeout|-1"
+  "run|--counts|${egm}|--counts|manual"
+  "run|--counts auto|${egm}|--counts|auto|--counts-per-force|1000"
+  "run|--netft-http-port|${egm}|--counts|auto|--netft-http-port|0")
 set(count 0)
 foreach(c ${cases})
   string(REPLACE "|" ";" parts "${c}")

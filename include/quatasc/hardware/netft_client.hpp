@@ -27,9 +27,14 @@ namespace quatasc::hardware {
 struct NetFtSettings {
   UdpEndpoint sensor{0, kRdtDefaultPort};  ///< the sensor's address and port; nothing else is accepted
   UdpEndpoint local{0, 0};                 ///< local address (port 0: ephemeral)
-  CountsPerUnit counts;                    ///< from the sensor's configuration
+  CountsPerUnit counts;                    ///< from the sensor's configuration (unless counts_auto)
+  /// `counts: auto`: read the counts per N and per N·m from the sensor's /netftapi2.xml over
+  /// HTTP at construction (netft_calibration.hpp), replacing `counts`.
+  bool counts_auto = false;
+  std::uint16_t http_port = 80;  ///< the sensor's web server (counts_auto)
+  double http_timeout = 2.0;     ///< [s] (counts_auto)
   /// Throws std::invalid_argument unless the sensor has an address and a port and the
-  /// counts per unit are valid.
+  /// counts per unit are valid (or counts_auto, with an HTTP port and a timeout > 0).
   void validate() const;
 };
 
@@ -38,7 +43,14 @@ class NetFtClient {
   using Clock = std::chrono::steady_clock;
   using Vector6d = Eigen::Matrix<double, 6, 1>;
 
+  /// Binds the socket; with counts_auto, first reads the sensor's calibration (throws
+  /// NetFtCalibrationError when it is unreachable or refused).
   explicit NetFtClient(const NetFtSettings& settings);
+
+  /// The counts per unit in use (typed in, or read from the sensor).
+  const CountsPerUnit& counts() const { return settings_.counts; }
+  /// True when counts() came from the sensor's /netftapi2.xml.
+  bool counts_from_sensor() const { return settings_.counts_auto; }
 
   /// Requests real-time streaming (count 0 = until stopped); the next record is expected
   /// to have rdt_sequence 1.

@@ -43,7 +43,9 @@ struct EgmPlantSettings {
   hw::UdpEndpoint robot{0x7f000001u, 6511};                  ///< the robot's address and source port (--egm-robot)
   hw::UdpEndpoint sensor{0x7f000001u, hw::kRdtDefaultPort};  ///< the sensor (--netft)
   hw::CountsPerUnit counts;                                  ///< --counts-per-force, --counts-per-torque
-  std::optional<hw::UdpEndpoint> gripper;                    ///< where release() sends (--gripper); none: nothing
+  bool counts_auto = false;                ///< --counts auto: read them from the sensor's /netftapi2.xml
+  std::uint16_t netft_http_port = 80;      ///< the sensor's web server (--netft-http-port)
+  std::optional<hw::UdpEndpoint> gripper;  ///< where release() sends (--gripper); none: nothing
   int dof = 6;
   double period = 0.004;  ///< EGM cycle [s]
   /// What the answers carry: speed and position (for \PosCorrGain 0 or 1) or position only (1).

@@ -24,6 +24,9 @@
 /// simulation's first. mciConvergenceMet: every joint within convergence_band_deg of the
 /// last planned.joints received (met while none was).
 ///
+/// The sensor's web server serves /netftapi2.xml with the simulated sensor's counts per N
+/// and per N·m (units N and N-m), on its own thread (NetFtCalibrationServer).
+///
 /// RDT: real-time streaming (0x0002, count N, 0 = unbounded) restarts rdt_sequence at 1,
 /// stop (0x0000) ends it, bias (0x0042) tares the simulated sensor. Requests and the
 /// gripper's release datagram are taken before each step, so a tare or release sent with
@@ -40,6 +43,7 @@
 /// does not throw, and allocates only what Bullet allocates in new contacts.
 
 #include <quatasc/hardware/egm_codec.hpp>
+#include <quatasc/hardware/netft_calibration.hpp>
 #include <quatasc/hardware/rdt.hpp>
 #include <quatasc/hardware/udp.hpp>
 #include <quatasc/robot/robot_model.hpp>
@@ -64,13 +68,15 @@ struct SimRobotSettings {
   hw::UdpEndpoint egm_local{0x7f000001u, 6511};                   ///< the robot's EGM address and source port
   hw::UdpEndpoint egm_remote{0x7f000001u, 6510};                  ///< the PC (--egm-remote)
   hw::UdpEndpoint netft_local{0x7f000001u, hw::kRdtDefaultPort};  ///< the sensor's RDT port (--netft-port)
-  hw::UdpEndpoint gripper_local{0x7f000001u, 6512};         ///< where the release datagram is taken (--gripper-port)
-  hw::CountsPerUnit counts;                                 ///< the simulated sensor's counts per unit
-  double loss = 0.0;                                        ///< probability an EgmRobot is dropped, 0..1
-  double latency_ms = 0.0;                                  ///< added one-way delay [ms]
-  double jitter_ms = 0.0;                                   ///< uniform ± on the delay [ms], ≤ latency_ms
-  std::uint64_t seed = 0;                                   ///< link faults and sensor noise
-  double cut_at = std::numeric_limits<double>::infinity();  ///< scene time [s] from which nothing is sent
+  hw::UdpEndpoint gripper_local{0x7f000001u, 6512};  ///< where the release datagram is taken (--gripper-port)
+  /// The sensor's web server, serving /netftapi2.xml with `counts` (TCP; port 0: ephemeral; --netft-http-port).
+  hw::UdpEndpoint netft_http_local{0x7f000001u, 0};
+  hw::CountsPerUnit counts;                                        ///< the simulated sensor's counts per unit
+  double loss = 0.0;                                               ///< probability an EgmRobot is dropped, 0..1
+  double latency_ms = 0.0;                                         ///< added one-way delay [ms]
+  double jitter_ms = 0.0;                                          ///< uniform ± on the delay [ms], ≤ latency_ms
+  std::uint64_t seed = 0;                                          ///< link faults and sensor noise
+  double cut_at = std::numeric_limits<double>::infinity();         ///< scene time [s] from which nothing is sent
   double sensor_cut_at = std::numeric_limits<double>::infinity();  ///< scene time [s] from which no RDT record is sent
   double idle_exit = 1.0;             ///< serve() ends when the PC has been silent this long after its first answer [s]
   double pos_corr_gain = 1.0;         ///< EGMActJoint \PosCorrGain, 0..1 (--pos-corr-gain)
@@ -120,6 +126,8 @@ class SimRobot {
   const hw::UdpEndpoint& egm_local() const { return egm_socket_.local(); }
   const hw::UdpEndpoint& netft_local() const { return netft_socket_.local(); }
   const hw::UdpEndpoint& gripper_local() const { return gripper_socket_.local(); }
+  /// The sensor's web server (TCP): GET /netftapi2.xml gives its calibration.
+  const hw::UdpEndpoint& netft_http_local() const { return http_->local(); }
   /// Where the EGM messages go (before serve(): e.g. once the PC's port is known).
   void set_egm_remote(const hw::UdpEndpoint& pc) { settings_.egm_remote = pc; }
   double period() const { return period_; }
@@ -153,6 +161,7 @@ class SimRobot {
   std::unique_ptr<sim::EstopScene> scene_;
   double period_ = 0.004;
   hw::UdpSocket egm_socket_, netft_socket_, gripper_socket_;
+  std::unique_ptr<hw::NetFtCalibrationServer> http_;
   hw::EgmCodec codec_;
   hw::EgmRobotWire message_;
   std::array<std::uint8_t, hw::kMaxDatagramSize + 1> rx_{};
