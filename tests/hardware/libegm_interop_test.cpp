@@ -36,10 +36,10 @@
 
 namespace {
 
-// A UDP port free now on 127.0.0.1 (the kernel's choice; a race with another process binding
+// A UDP (or TCP) port free now on 127.0.0.1 (the kernel's choice; a race with another process binding
 // it in between would fail the test loudly, not silently).
-unsigned short free_udp_port() {
-  const int fd = ::socket(AF_INET, SOCK_DGRAM, 0);
+unsigned short free_port(int type = SOCK_DGRAM) {
+  const int fd = ::socket(AF_INET, type, 0);
   sockaddr_in a{};
   a.sin_family = AF_INET;
   a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
@@ -62,15 +62,15 @@ struct Robot {
 
   Robot(unsigned short pc_port, const std::string& out) : out_file(out) {
     const std::string remote = "127.0.0.1:" + std::to_string(pc_port);
-    const std::string egm = std::to_string(free_udp_port()), netft = std::to_string(free_udp_port()),
-                      gripper = std::to_string(free_udp_port());
+    const std::string egm = std::to_string(free_port()), netft = std::to_string(free_port()),
+                      gripper = std::to_string(free_port()), http = std::to_string(free_port(SOCK_STREAM));
     pid = ::fork();
     if (pid == 0) {
       std::FILE* f = std::freopen(out_file.c_str(), "w", stdout);
       (void)f;
       ::execl(QUATASC_SIM_ROBOT, QUATASC_SIM_ROBOT, "--egm-remote", remote.c_str(), "--egm-local-port", egm.c_str(),
-              "--netft-port", netft.c_str(), "--gripper-port", gripper.c_str(), "--idle-exit", "0.3", "--pos-corr-gain",
-              "1", static_cast<char*>(nullptr));
+              "--netft-port", netft.c_str(), "--gripper-port", gripper.c_str(), "--netft-http-port", http.c_str(),
+              "--idle-exit", "0.3", "--pos-corr-gain", "1", static_cast<char*>(nullptr));
       std::_Exit(127);
     }
   }
@@ -116,7 +116,7 @@ constexpr double kRampS = 1.5, kHoldS = 0.5;
 
 LibegmRun drive(bool velocity_outputs, const std::string& out) {
   LibegmRun run;
-  const unsigned short port = free_udp_port();
+  const unsigned short port = free_port();
   boost::asio::io_service io;
   abb::egm::BaseConfiguration config;  // libegm's defaults: six axes, position outputs only
   config.use_velocity_outputs = velocity_outputs;
