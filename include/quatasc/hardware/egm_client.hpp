@@ -41,13 +41,13 @@
 
 namespace quatasc::hardware {
 
-/// What the answers carry (the guidance mode; the RAPID side's EGMActJoint \PosCorrGain
+/// What the answers carry (the guidance mode; the RAPID side's EGMActJoint `\PosCorrGain`
 /// decides what the controller follows).
 enum class EgmReference {
-  /// speedRef.joints = q̇ and planned.joints = q + q̇ h: for \PosCorrGain:=0 (speed only)
-  /// and for \PosCorrGain:=1 (the position reference agrees with the speed's feed-forward).
+  /// speedRef.joints = q̇ and planned.joints = q + q̇ h: for `\PosCorrGain:=0` (speed only)
+  /// and for `\PosCorrGain:=1` (the position reference agrees with the speed's feed-forward).
   kSpeedAndPosition,
-  /// planned.joints = q + q̇ h alone, no speedRef: for \PosCorrGain:=1 (position guidance).
+  /// planned.joints = q + q̇ h alone, no speedRef: for `\PosCorrGain:=1` (position guidance).
   kPositionOnly,
 };
 

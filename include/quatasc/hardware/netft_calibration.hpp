@@ -7,7 +7,7 @@
 /// NetFtClient read them at construction instead of taking typed-in values.
 ///
 /// What is refused, with an error that names the source (URL or file), the line and the
-/// field, and never read as a scale: a file that is not XML or has no <netft> root; a
+/// field, and never read as a scale: a file that is not XML or has no `<netft>` root; a
 /// missing, repeated, non-numeric, non-finite or non-positive cfgcpf or cfgcpt; a missing or
 /// unknown unit code; units other than N and N-m (the controller works in N and N·m; a sensor
 /// set to lbf would scale every force by 4.45); a text unit (scfgfu, scfgtu) that disagrees
@@ -48,7 +48,7 @@ struct NetFtCalibration {
 /// Parses the text of a netftapi2.xml; `source` names it in errors.
 NetFtCalibration parse_netft_calibration(const std::string& xml, const std::string& source);
 
-/// Fetches http://<address>:<port>/netftapi2.xml (HTTP/1.1 GET, Boost.Beast) and parses it;
+/// Fetches `http://ADDRESS:PORT/netftapi2.xml` (HTTP/1.1 GET, Boost.Beast) and parses it;
 /// gives up after `timeout_s` [s].
 NetFtCalibration fetch_netft_calibration(std::uint32_t address, std::uint16_t port, double timeout_s);
 

@@ -48,7 +48,7 @@ struct EgmPlantSettings {
   std::optional<hw::UdpEndpoint> gripper;  ///< where release() sends (--gripper); none: nothing
   int dof = 6;
   double period = 0.004;  ///< EGM cycle [s]
-  /// What the answers carry: speed and position (for \PosCorrGain 0 or 1) or position only (1).
+  /// What the answers carry: speed and position (for `\PosCorrGain` 0 or 1) or position only (1).
   hw::EgmReference reference = hw::EgmReference::kSpeedAndPosition;
   double start_timeout = 60.0;  ///< [s] to wait for the first message and record
 };

@@ -13,7 +13,7 @@
 /// sample clock, so that it advances with the scene once the PC answers).
 ///
 /// It follows the PC's answers as a controller in joint mode does with EGMActJoint's
-/// \PosCorrGain = g (pos_corr_gain): per answer, the joint velocity command is
+/// `\PosCorrGain` = g (pos_corr_gain): per answer, the joint velocity command is
 ///   v = v_ff + g · (q_planned − q − v_ff h) / h,   v_ff = speedRef (0 when absent),
 /// i.e. speedRef is a feed-forward and the position correction brings the robot to
 /// planned.joints at the next sample; g = 0 follows speedRef only; an answer with planned
@@ -79,8 +79,8 @@ struct SimRobotSettings {
   double cut_at = std::numeric_limits<double>::infinity();         ///< scene time [s] from which nothing is sent
   double sensor_cut_at = std::numeric_limits<double>::infinity();  ///< scene time [s] from which no RDT record is sent
   double idle_exit = 1.0;             ///< serve() ends when the PC has been silent this long after its first answer [s]
-  double pos_corr_gain = 1.0;         ///< EGMActJoint \PosCorrGain, 0..1 (--pos-corr-gain)
-  double convergence_band_deg = 0.1;  ///< EGMActJoint \J1..\J6 band of mciConvergenceMet [deg], > 0
+  double pos_corr_gain = 1.0;         ///< EGMActJoint `\PosCorrGain`, 0..1 (--pos-corr-gain)
+  double convergence_band_deg = 0.1;  ///< EGMActJoint `\J1`..`\J6` band of mciConvergenceMet [deg], > 0
   /// Throws std::invalid_argument naming the option unless the values are in range.
   void validate() const;
 };
