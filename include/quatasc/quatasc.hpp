@@ -99,6 +99,12 @@
 #include <quatasc/hardware/egm_codec.hpp>
 #include <quatasc/hardware/link_statistics.hpp>
 #include <quatasc/hardware/link_watchdog.hpp>
+#include <quatasc/hardware/netft_calibration.hpp>
 #include <quatasc/hardware/netft_client.hpp>
 #include <quatasc/hardware/rdt.hpp>
 #include <quatasc/hardware/udp.hpp>
+
+// robot_link: the assembly over EGM + RDT and the loopback robot (quatasc_robot_link, on
+// assembly and hardware; built with both, not yet a package component)
+#include <quatasc/robot_link/egm_plant.hpp>
+#include <quatasc/robot_link/sim_robot.hpp>

@@ -126,6 +126,8 @@ SimRobot::SimRobot(const SimRobotSettings& settings, LoadedSceneParts parts)
   message_.utilization_rate = 0.0;
   speed_ = Eigen::VectorXd::Zero(n);
   q_reference_ = Eigen::VectorXd::Zero(n);
+  q_target_ = Eigen::VectorXd::Zero(n);
+  speed_ff_ = Eigen::VectorXd::Zero(n);
   scratch_ = Eigen::VectorXd::Zero(n);
   t_started_ = Clock::now();
   epoch_start_us_ = static_cast<std::uint64_t>(
@@ -211,7 +213,7 @@ void SimRobot::fill_message(Clock::time_point now) {
   message_.planned_deg = scratch_ * kRadToDeg;
   tool_pose(*model_, *fk_, scratch_, message_.planned_cartesian);
   const double band = settings_.convergence_band_deg * kDegToRad;
-  message_.mci_convergence_met = !has_reference_ || ((q_reference_ - q).cwiseAbs().maxCoeff() <= band);
+  message_.mci_convergence_met = !has_reference_ || ((q_target_ - q).cwiseAbs().maxCoeff() <= band);
   if (message_.mci_convergence_met) ++result_.converged_messages;
   message_.utilization_rate = 100.0 * busy_s_ / period_;
 }
@@ -224,24 +226,23 @@ bool SimRobot::receive_answer(std::chrono::nanoseconds timeout) {
     ++result_.rejected;
     return false;
   }
-  // The joint-mode law (sim_robot.hpp): speedRef as feed-forward, planned.joints corrected
-  // towards with \PosCorrGain.
+  // The references of the joint-mode law (sim_robot.hpp; update_command() applies it).
   const hw::EgmSensorWire& a = codec_.sensor();
   if (a.has_speed_ref) {
-    speed_ = a.speed_ref_dps * kDegToRad;
+    speed_ff_ = a.speed_ref_dps * kDegToRad;
     ++result_.answers_with_speed_ref;
   } else {
-    speed_.setZero();
+    speed_ff_.setZero();
   }
+  has_reference_ = a.has_planned;
   if (a.has_planned) {
     ++result_.answers_with_planned;
     q_reference_ = a.planned_deg * kDegToRad;
-    has_reference_ = true;
-    if (settings_.pos_corr_gain > 0.0)
-      speed_ += settings_.pos_corr_gain / period_ * (q_reference_ - scene_->q() - speed_ * period_);
+    q_target_ = q_reference_;
   }
   ++result_.answers;
-  const bool zero = speed_.isZero(0.0);
+  // A stop: an answer whose speed reference is zero (or, without one, that plans no move).
+  const bool zero = a.has_speed_ref ? speed_ff_.isZero(0.0) : (q_reference_ - scene_->q()).isZero(1e-12);
   if (zero) ++result_.zero_answers;
   if (result_.messages_cut > 0) {
     if (result_.zero_after_cut && !zero) ++result_.nonzero_after_zero_after_cut;
@@ -283,9 +284,20 @@ void SimRobot::take_requests() {
     if (size == release_size && std::memcmp(rx_.data(), kGripperRelease, size) == 0) scene_->release();
 }
 
+// v = v_ff + g (q_ref − q − v_ff h) / h; the reference then advances with v_ff, so that a
+// period without an answer goes on along the feed-forward and holds the position.
+void SimRobot::update_command() {
+  speed_ = speed_ff_;
+  if (has_reference_ && settings_.pos_corr_gain > 0.0) {
+    speed_ += settings_.pos_corr_gain / period_ * (q_target_ - scene_->q() - speed_ff_ * period_);
+    q_target_ += speed_ff_ * period_;
+  }
+}
+
 void SimRobot::step() {
   const Clock::time_point t0 = Clock::now();
   take_requests();
+  update_command();
   scene_->step(speed_);
   busy_s_ = std::chrono::duration<double>(Clock::now() - t0).count();
   ++result_.steps;

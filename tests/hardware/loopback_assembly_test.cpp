@@ -196,7 +196,11 @@ TEST(LoopbackAssembly, InsertsWithFivePercentLossAndTwoPlusMinusOneMsLatency) {
 TEST(LoopbackAssembly, LinkCutHoldsWithinTwoPeriodsThenSafeStop) {
   SimRobotSettings s;
   s.cut_at = 1.0;
-  s.idle_exit = 0.3;  // the robot keeps stepping 0.3 s after the PC's last word: it must stand still
+  // The robot keeps stepping 0.8 s after the PC's last word: it must stand still. At the
+  // default \PosCorrGain:=1 it goes back to the hold's planned position (the PC's last
+  // measurement, a few periods old) and rings down (deadbeat correction on the servo's 20 ms
+  // lag): 1.7e-3 and 4.3e-3 rad/s were left after 0.3 s in two runs; under 1e-4 after 0.8 s.
+  s.idle_exit = 0.8;
   const LoopbackRun run = run_loopback(s, /*stop_robot_when_done=*/false);
   const assembly::RunSummary& sum = run.summary;
   const double h = run.period;
@@ -215,7 +219,7 @@ TEST(LoopbackAssembly, LinkCutHoldsWithinTwoPeriodsThenSafeStop) {
   // The robot sent its messages up to the cut (1 s of scene time at 4 ms), one sample each.
   EXPECT_NEAR(static_cast<double>(sum.link.received - run.events.start_messages), 1.0 / h, 3.0);  // robot clock
   EXPECT_EQ(static_cast<std::uint64_t>(sum.samples) + run.events.start_messages + sum.link.skipped, sum.link.received);
-  EXPECT_NEAR(run.robot.scene_time, 1.0 + 0.3, 0.5);  // it kept stepping (at q̇ = 0) until idle
+  EXPECT_NEAR(run.robot.scene_time, 1.0 + 0.8, 0.5);  // it kept stepping (holding) until idle
   EXPECT_GE(sum.link.holds, 1u);
   EXPECT_GT(sum.cycle_time_s, 1.0);
 }
@@ -227,7 +231,7 @@ TEST(LoopbackAssembly, LinkCutHoldsWithinTwoPeriodsThenSafeStop) {
 TEST(LoopbackAssembly, SilentSensorEndsInTheStaleReadingSafeStop) {
   SimRobotSettings s;
   s.sensor_cut_at = 1.0;
-  s.idle_exit = 0.3;  // the robot keeps stepping after the PC's last word: it must stand still
+  s.idle_exit = 0.8;  // the robot keeps stepping after the PC's last word: it must stand still (above)
   const LoopbackRun run = run_loopback(s, /*stop_robot_when_done=*/false);
   const assembly::RunSummary& sum = run.summary;
   const double h = run.period;

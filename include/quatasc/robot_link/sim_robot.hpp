@@ -13,13 +13,15 @@
 /// sample clock, so that it advances with the scene once the PC answers).
 ///
 /// It follows the PC's answers as a controller in joint mode does with EGMActJoint's
-/// `\PosCorrGain` = g (pos_corr_gain): per answer, the joint velocity command is
-///   v = v_ff + g · (q_planned − q − v_ff h) / h,   v_ff = speedRef (0 when absent),
-/// i.e. speedRef is a feed-forward and the position correction brings the robot to
-/// planned.joints at the next sample; g = 0 follows speedRef only; an answer with planned
-/// and no speedRef is valid (at g = 0 it commands zero speed). The scene steps one period
-/// with v (EstopScene::step: servo, physics, sensor); a period without an answer steps with
-/// the last v (what a controller does with no fresh reference). Until the PC's first
+/// `\PosCorrGain` = g (pos_corr_gain): every period the joint velocity command is
+///   v = v_ff + g · (q_ref − q − v_ff h) / h,   v_ff = speedRef (0 when absent),
+/// with q_ref the last planned.joints, advanced by v_ff h per period since it came: speedRef
+/// is a feed-forward and the position correction brings the robot to the reference at the
+/// next sample; g = 0 follows speedRef only; an answer with planned and no speedRef is valid
+/// (at g = 0 it commands zero speed), one with speedRef alone drops the position reference.
+/// The scene steps one period with v (EstopScene::step: servo, physics, sensor); a period
+/// without an answer keeps the last reference (what a controller does with no fresh one:
+/// the speed goes on, the position is held). Until the PC's first
 /// answer the scene is frozen at its start, so that the PC's first sample is the
 /// simulation's first. mciConvergenceMet: every joint within convergence_band_deg of the
 /// last planned.joints received (met while none was).
@@ -154,6 +156,7 @@ class SimRobot {
   bool receive_answer(std::chrono::nanoseconds timeout);
   void take_requests();
   void step();
+  void update_command();
 
   SimRobotSettings settings_;
   std::unique_ptr<robot::RobotModel> model_;  // the scene's robot, for the reported tool pose
@@ -168,8 +171,10 @@ class SimRobot {
   std::vector<Delayed> ring_;  // fixed capacity, allocated once
   std::size_t ring_head_ = 0, ring_size_ = 0;
   std::mt19937_64 rng_;
-  Eigen::VectorXd speed_;        // the joint velocity command of the last answer [rad/s]
+  Eigen::VectorXd speed_;        // the joint velocity command of the current period [rad/s]
+  Eigen::VectorXd speed_ff_;     // the last speedRef.joints received (0 when absent) [rad/s]
   Eigen::VectorXd q_reference_;  // the last planned.joints received [rad]
+  Eigen::VectorXd q_target_;     // the position reference now: planned.joints advanced by speed_ff_ [rad]
   Eigen::VectorXd scratch_;
   bool has_reference_ = false;
   Clock::time_point t_started_;       // the controller's start (header.tm counts from it)
