@@ -5,7 +5,7 @@
 // UDP (docs/real_robot.md). Prints the scene's truth at the end.
 
 #include "program_version.hpp"
-#include "robot_link/sim_robot.hpp"
+#include <quatasc/robot_link/sim_robot.hpp>
 
 #include <quatasc/assembly/runner.hpp>
 
@@ -40,6 +40,10 @@ void print_result(const rl::SimRobotResult& r) {
               static_cast<unsigned long long>(r.messages_sent), static_cast<unsigned long long>(r.messages_dropped),
               static_cast<unsigned long long>(r.messages_cut), static_cast<unsigned long long>(r.answers),
               static_cast<unsigned long long>(r.zero_answers), static_cast<unsigned long long>(r.rejected));
+  std::printf("  answers with planned.joints %llu, with speedRef.joints %llu; sent converged %llu\n",
+              static_cast<unsigned long long>(r.answers_with_planned),
+              static_cast<unsigned long long>(r.answers_with_speed_ref),
+              static_cast<unsigned long long>(r.converged_messages));
   std::printf("  RDT: records %llu (cut %llu), bias requests %llu\n", static_cast<unsigned long long>(r.records_sent),
               static_cast<unsigned long long>(r.records_cut), static_cast<unsigned long long>(r.bias_requests));
   std::printf("  truth: insertion depth %.2f mm (max %.2f), final tilt %.2f deg, button %s\n", r.insertion_depth_mm,
@@ -52,7 +56,7 @@ int main(int argc, char** argv) try {
   if (quatasc::programs::print_version_if_asked("quatasc-sim-robot", argc, argv)) return 0;
   rl::SimRobotSettings s;
   std::string egm_remote = "127.0.0.1:6510";
-  int egm_local_port = 6511, netft_port = hw::kRdtDefaultPort, gripper_port = 6512;
+  int egm_local_port = 6511, netft_port = hw::kRdtDefaultPort, gripper_port = 6512, netft_http_port = 8080;
   double cut_at = std::numeric_limits<double>::infinity();
   double sensor_cut_at = std::numeric_limits<double>::infinity();
   std::string seed = "0";
@@ -66,6 +70,8 @@ int main(int argc, char** argv) try {
       "egm-local-port", po::value(&egm_local_port)->default_value(egm_local_port),
       "the robot's EGM source port (quatasc-bench --egm-robot)")(
       "netft-port", po::value(&netft_port)->default_value(netft_port), "the sensor's RDT port (quatasc-bench --netft)")(
+      "netft-http-port", po::value(&netft_http_port)->default_value(netft_http_port),
+      "the sensor's web server (TCP): /netftapi2.xml with its calibration (quatasc-bench --counts auto)")(
       "gripper-port", po::value(&gripper_port)->default_value(gripper_port),
       "where the gripper's release datagram is taken (quatasc-bench --gripper)")(
       "loss", po::value(&s.loss)->default_value(s.loss), "probability an EGM robot message is dropped, 0..1")(
@@ -77,7 +83,11 @@ int main(int argc, char** argv) try {
       "sensor-cut-at", po::value(&sensor_cut_at),
       "scene time [s] from which the sensor sends no record (a silent sensor; EGM goes on)")(
       "idle-exit", po::value(&s.idle_exit)->default_value(s.idle_exit),
-      "end when the PC has been silent this long after its first answer [s]");
+      "end when the PC has been silent this long after its first answer [s]")(
+      "pos-corr-gain", po::value(&s.pos_corr_gain)->default_value(s.pos_corr_gain),
+      "EGMActJoint \\PosCorrGain, 0..1: 0 follows speedRef only, 1 corrects to planned.joints (speedRef feed-forward)")(
+      "convergence-band-deg", po::value(&s.convergence_band_deg)->default_value(s.convergence_band_deg),
+      "mciConvergenceMet: every joint within this of planned.joints [deg] (the RAPID module's egm_minmax)");
   po::variables_map vm;
   po::store(po::command_line_parser(argc, argv).options(desc).run(), vm);
   if (vm.count("help")) {
@@ -93,8 +103,10 @@ int main(int argc, char** argv) try {
   s.egm_local = hw::UdpEndpoint{0x7f000001u, parse_port(egm_local_port, "--egm-local-port")};
   s.netft_local = hw::UdpEndpoint{0x7f000001u, parse_port(netft_port, "--netft-port")};
   s.gripper_local = hw::UdpEndpoint{0x7f000001u, parse_port(gripper_port, "--gripper-port")};
+  s.netft_http_local = hw::UdpEndpoint{0x7f000001u, parse_port(netft_http_port, "--netft-http-port")};
   // The robot listens where it sends from: the PC's address when it is not this machine.
-  if (s.egm_remote.address != 0x7f000001u) s.egm_local.address = s.netft_local.address = s.gripper_local.address = 0;
+  if (s.egm_remote.address != 0x7f000001u)
+    s.egm_local.address = s.netft_local.address = s.gripper_local.address = s.netft_http_local.address = 0;
   s.cut_at = cut_at;
   s.sensor_cut_at = sensor_cut_at;
   // A non-negative integer below 2^64 (boost would wrap "-3").
@@ -106,9 +118,11 @@ int main(int argc, char** argv) try {
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
   std::fprintf(
-      stderr, "quatasc-sim-robot: EGM %s -> %s, RDT on %s, gripper on %s, %.0f ms period; waiting for the PC\n",
+      stderr,
+      "quatasc-sim-robot: EGM %s -> %s, RDT on %s (calibration: http://%s/netftapi2.xml), gripper on %s, %.0f ms "
+      "period; waiting for the PC\n",
       robot.egm_local().to_string().c_str(), s.egm_remote.to_string().c_str(), robot.netft_local().to_string().c_str(),
-      robot.gripper_local().to_string().c_str(), robot.period() * 1e3);
+      robot.netft_http_local().to_string().c_str(), robot.gripper_local().to_string().c_str(), robot.period() * 1e3);
   const rl::SimRobotResult r = robot.serve(g_stop);
   print_result(r);
   return 0;

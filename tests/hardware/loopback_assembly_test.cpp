@@ -10,8 +10,8 @@
 
 #include "fake_peers.hpp"
 
-#include "robot_link/egm_plant.hpp"
-#include "robot_link/sim_robot.hpp"
+#include <quatasc/robot_link/egm_plant.hpp>
+#include <quatasc/robot_link/sim_robot.hpp>
 
 #include <quatasc/assembly/runner.hpp>
 
@@ -35,7 +35,7 @@ struct LoopbackRun {
 
 // The robot side on its own thread until the run is over (and, for a cut, until it has
 // been idle for `robot.idle_exit`); the PC side on this one.
-LoopbackRun run_once(SimRobotSettings robot_settings, bool stop_robot_when_done) {
+LoopbackRun run_once(SimRobotSettings robot_settings, bool stop_robot_when_done, hw::EgmReference reference) {
   robot_settings.egm_local = loopback(0);
   robot_settings.netft_local = loopback(0);
   robot_settings.gripper_local = loopback(0);
@@ -47,6 +47,7 @@ LoopbackRun run_once(SimRobotSettings robot_settings, bool stop_robot_when_done)
   plant_settings.sensor = robot.netft_local();
   plant_settings.gripper = robot.gripper_local();
   plant_settings.start_timeout = 10.0;
+  plant_settings.reference = reference;
   EgmPlant plant(plant_settings);
   robot.set_egm_remote(plant.egm_local());
 
@@ -85,10 +86,11 @@ LoopbackRun run_once(SimRobotSettings robot_settings, bool stop_robot_when_done)
 // the point), is repeated once; a second one fails the test as "overloaded". So is a run
 // without a cut lost when the PC side's own wait woke more than 10 periods late (it was not
 // scheduled: seen once at load ≈ 6, a 94 ms late wake-up that found the link silent).
-LoopbackRun run_loopback(const SimRobotSettings& robot_settings, bool stop_robot_when_done = true) {
+LoopbackRun run_loopback(const SimRobotSettings& robot_settings, bool stop_robot_when_done = true,
+                         hw::EgmReference reference = hw::EgmReference::kSpeedAndPosition) {
   const bool cut = robot_settings.cut_at < 1e9;
   for (int attempt = 0;; ++attempt) {
-    LoopbackRun run = run_once(robot_settings, stop_robot_when_done);
+    LoopbackRun run = run_once(robot_settings, stop_robot_when_done, reference);
     const bool lost = run.summary.reason.find("link_lost") != std::string::npos;
     const bool stalled =
         cut ? run.robot.longest_gap_s > 25 * run.period
@@ -143,6 +145,27 @@ TEST(LoopbackAssembly, DefaultInsertsWithLinkStatistics) {
   EXPECT_EQ(run.summary.link.lost, 0u);
 }
 
+// The two guidance modes of a controller in joint mode. \PosCorrGain:=0 (the README's RAPID
+// module): the robot follows speedRef alone. \PosCorrGain:=1 with answers that carry
+// planned.joints alone (EgmReference::kPositionOnly): the robot follows the position.
+TEST(LoopbackAssembly, InsertsFollowingSpeedRefAloneAtPosCorrGainZero) {
+  SimRobotSettings s;
+  s.pos_corr_gain = 0.0;
+  const LoopbackRun run = run_loopback(s);
+  expect_inserted(run);
+  EXPECT_EQ(run.robot.answers_with_speed_ref, run.robot.answers);
+}
+
+TEST(LoopbackAssembly, InsertsFollowingPlannedJointsAloneAtPosCorrGainOne) {
+  SimRobotSettings s;
+  s.pos_corr_gain = 1.0;
+  const LoopbackRun run = run_loopback(s, true, hw::EgmReference::kPositionOnly);
+  expect_inserted(run);
+  EXPECT_EQ(run.robot.answers_with_speed_ref, 0u);
+  EXPECT_EQ(run.robot.answers_with_planned, run.robot.answers);
+  EXPECT_GT(run.robot.converged_messages, run.robot.messages_sent / 2);
+}
+
 TEST(LoopbackAssembly, InsertsWithFivePercentLossAndTwoPlusMinusOneMsLatency) {
   SimRobotSettings s;
   s.loss = 0.05;
@@ -173,7 +196,11 @@ TEST(LoopbackAssembly, InsertsWithFivePercentLossAndTwoPlusMinusOneMsLatency) {
 TEST(LoopbackAssembly, LinkCutHoldsWithinTwoPeriodsThenSafeStop) {
   SimRobotSettings s;
   s.cut_at = 1.0;
-  s.idle_exit = 0.3;  // the robot keeps stepping 0.3 s after the PC's last word: it must stand still
+  // The robot keeps stepping 0.8 s after the PC's last word: it must stand still. At the
+  // default \PosCorrGain:=1 it goes back to the hold's planned position (the PC's last
+  // measurement, a few periods old) and rings down (deadbeat correction on the servo's 20 ms
+  // lag): 1.7e-3 and 4.3e-3 rad/s were left after 0.3 s in two runs; under 1e-4 after 0.8 s.
+  s.idle_exit = 0.8;
   const LoopbackRun run = run_loopback(s, /*stop_robot_when_done=*/false);
   const assembly::RunSummary& sum = run.summary;
   const double h = run.period;
@@ -192,7 +219,7 @@ TEST(LoopbackAssembly, LinkCutHoldsWithinTwoPeriodsThenSafeStop) {
   // The robot sent its messages up to the cut (1 s of scene time at 4 ms), one sample each.
   EXPECT_NEAR(static_cast<double>(sum.link.received - run.events.start_messages), 1.0 / h, 3.0);  // robot clock
   EXPECT_EQ(static_cast<std::uint64_t>(sum.samples) + run.events.start_messages + sum.link.skipped, sum.link.received);
-  EXPECT_NEAR(run.robot.scene_time, 1.0 + 0.3, 0.5);  // it kept stepping (at q̇ = 0) until idle
+  EXPECT_NEAR(run.robot.scene_time, 1.0 + 0.8, 0.5);  // it kept stepping (holding) until idle
   EXPECT_GE(sum.link.holds, 1u);
   EXPECT_GT(sum.cycle_time_s, 1.0);
 }
@@ -204,7 +231,7 @@ TEST(LoopbackAssembly, LinkCutHoldsWithinTwoPeriodsThenSafeStop) {
 TEST(LoopbackAssembly, SilentSensorEndsInTheStaleReadingSafeStop) {
   SimRobotSettings s;
   s.sensor_cut_at = 1.0;
-  s.idle_exit = 0.3;  // the robot keeps stepping after the PC's last word: it must stand still
+  s.idle_exit = 0.8;  // the robot keeps stepping after the PC's last word: it must stand still (above)
   const LoopbackRun run = run_loopback(s, /*stop_robot_when_done=*/false);
   const assembly::RunSummary& sum = run.summary;
   const double h = run.period;

@@ -1,4 +1,4 @@
-#include "robot_link/egm_plant.hpp"
+#include <quatasc/robot_link/egm_plant.hpp>
 
 #include <quatasc/assembly/run_summary.hpp>
 
@@ -14,6 +14,7 @@ hw::EgmClientSettings egm_settings(const EgmPlantSettings& s) {
   e.robot = s.robot;
   e.dof = s.dof;
   e.period = s.period;
+  e.reference = s.reference;
   return e;
 }
 
@@ -22,6 +23,8 @@ hw::NetFtSettings netft_settings(const EgmPlantSettings& s) {
   n.sensor = s.sensor;
   n.local = hw::UdpEndpoint{s.egm_local.address, 0};
   n.counts = s.counts;
+  n.counts_auto = s.counts_auto;
+  n.http_port = s.netft_http_port;
   return n;
 }
 
