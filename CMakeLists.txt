@@ -86,6 +86,7 @@ file(MAKE_DIRECTORY ${PROJECT_BINARY_DIR}/include/quatasc)
 configure_file(cmake/version.hpp.in ${PROJECT_BINARY_DIR}/include/quatasc/version.hpp @ONLY)
 file(CREATE_LINK ${PROJECT_SOURCE_DIR}/solvers ${PROJECT_BINARY_DIR}/include/quatasc/solvers SYMBOLIC)
 
+include(cmake/viewer.cmake)
 add_subdirectory(src)
 add_subdirectory(solvers)
 

@@ -1,8 +1,10 @@
 // quatasc-bench: the main program. `run` one assembly, `compare` a sweep of solvers ×
-// weightings × representations × seeds, `merge` shards of a sweep.
+// weightings × representations × seeds, `merge` shards of a sweep, `replay` two runs side
+// by side in one page.
 
 #include <quatasc/assembly/fault_injection.hpp>
 #include <quatasc/assembly/plots.hpp>
+#include <quatasc/assembly/replay_page.hpp>
 #include <quatasc/assembly/runner.hpp>
 #include <quatasc/solvers/registry/registry.hpp>
 
@@ -20,6 +22,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <sstream>
 #include <thread>
@@ -39,6 +42,7 @@ constexpr const char* kUsage =
     "  run       run one assembly and write log.csv, summary.json and figures\n"
     "  compare   sweep solvers x weightings x representations x seeds\n"
     "  merge     join the outputs of compare shards\n"
+    "  replay    one or two runs' folders in one replay page (side by side)\n"
     "`quatasc-bench <command> --help` lists the command's options;\n"
     "`quatasc-bench --version` prints the version.\n";
 
@@ -112,8 +116,8 @@ void print_summary(const RunSummary& s, const std::string& out_dir) {
         static_cast<unsigned long long>(s.link.holds), s.link.loop_latency_p99_ms, s.link.loop_latency_worst_ms,
         static_cast<unsigned long long>(s.link.deadline_misses));
   if (!out_dir.empty())
-    std::printf("  wrote %s/{log.csv, summary.json, fig5_forces.png, fig6_euler.png, fig7_redundant.png}\n",
-                out_dir.c_str());
+    std::printf("  wrote %s/{log.csv, summary.json, fig5_forces.png, fig6_euler.png, fig7_redundant.png%s}\n",
+                out_dir.c_str(), std::filesystem::exists(out_dir + "/replay.html") ? ", replay.html" : "");
 }
 
 // `run --hardware egm`: the robot over EGM and the sensor over RDT instead of the scene.
@@ -387,6 +391,37 @@ int command_merge(int argc, char** argv) {
   return 0;
 }
 
+int command_replay(int argc, char** argv) {
+  std::vector<std::string> dirs;
+  std::string out;
+  po::options_description desc(
+      "quatasc-bench replay RUN_DIR [RUN_DIR] --out PAGE.html: one or two runs (folders written by `run --out`) in "
+      "one page, on one timeline, each robot in its own view, the plots overlaid");
+  desc.add_options()("help,h", "this help")("version", "print the program's name and quatasc's version, and exit")(
+      "out", po::value(&out)->required(), "the page to write")(
+      "dirs", po::value(&dirs)->multitoken(), "run folders (each holding log.csv and replay_scene.json)");
+  po::positional_options_description pos;
+  pos.add("dirs", -1);
+  po::variables_map vm;
+  po::store(po::command_line_parser(argc, argv).options(desc).positional(pos).run(), vm);
+  if (vm.count("help")) {
+    std::cout << desc;
+    return 0;
+  }
+  po::notify(vm);
+  if (dirs.empty() || dirs.size() > 2)
+    throw std::invalid_argument("replay: give one or two run folders, not " + std::to_string(dirs.size()));
+  std::vector<quatasc::assembly::ReplayRun> runs;
+  for (const std::string& dir : dirs) runs.push_back({dir, dir});
+  const std::string error = quatasc::assembly::write_replay_page(runs, out);
+  if (!error.empty()) {
+    std::fprintf(stderr, "quatasc-bench replay: %s (%s shows this message and no robot)\n", error.c_str(), out.c_str());
+    return 1;
+  }
+  std::printf("replay: %zu run%s -> %s\n", runs.size(), runs.size() == 1 ? "" : "s", out.c_str());
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -404,6 +439,7 @@ int main(int argc, char** argv) {
     if (command == "run") return command_run(argc - 1, argv + 1);
     if (command == "compare") return command_compare(argc - 1, argv + 1);
     if (command == "merge") return command_merge(argc - 1, argv + 1);
+    if (command == "replay") return command_replay(argc - 1, argv + 1);
     std::fprintf(stderr, "quatasc-bench: unknown command '%s'\n%s", command.c_str(), kUsage);
     return 1;
   } catch (const std::exception& e) {

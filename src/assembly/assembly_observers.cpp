@@ -5,6 +5,7 @@
 
 #include <quatasc/geometry/euler.hpp>
 
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -66,6 +67,10 @@ std::vector<std::string> log_column_names(const Assembly& assembly) {
   for (const char* c : {"Qw", "Qx", "Qy", "Qz", "phi_deg", "theta_deg", "psi_deg", "omega_redundant", "qp_status",
                         "qp_iterations", "solve_time_us", "step_time_us", "depth_mm", "tilt_deg", "slack"})
     columns.push_back(c);
+  // The button tip frame T in the world (the replay page draws the button from it); NaN
+  // for a plant without a scene (a robot over the network).
+  for (const char* c : {"button_x", "button_y", "button_z", "button_qw", "button_qx", "button_qy", "button_qz"})
+    columns.push_back(c);
   return columns;
 }
 
@@ -92,6 +97,7 @@ SampleLog::SampleLog(const Assembly& assembly, const SummaryMetrics& metrics, in
   c.depth_mm = log_.column("depth_mm");
   c.tilt_deg = log_.column("tilt_deg");
   c.slack = log_.column("slack");
+  c.button = log_.column("button_x");
 }
 
 void SampleLog::completed(const Assembly& assembly, const StepRecord& r) noexcept {
@@ -127,6 +133,11 @@ void SampleLog::completed(const Assembly& assembly, const StepRecord& r) noexcep
   log_.set(c.depth_mm, truth_.insertion_depth * 1e3);
   log_.set(c.tilt_deg, truth_.tilt * kRadToDeg);
   log_.set(c.slack, r.control->used_slack ? 1.0 : 0.0);
+  const bool has_scene = assembly.plant().scene() != nullptr;
+  const Eigen::Vector3d p = truth_.X_W_T.translation();
+  const Eigen::Quaterniond q_T(truth_.X_W_T.linear());
+  const double button[7] = {p.x(), p.y(), p.z(), q_T.w(), q_T.x(), q_T.y(), q_T.z()};
+  for (int j = 0; j < 7; ++j) log_.set(c.button + j, has_scene ? button[j] : std::nan(""));
 }
 
 }  // namespace quatasc::assembly

@@ -2,6 +2,7 @@
 
 #include <quatasc/assembly/assembly.hpp>
 #include <quatasc/assembly/plots.hpp>
+#include <quatasc/assembly/replay_page.hpp>
 #include <quatasc/robot/data_directory.hpp>
 
 #include <filesystem>
@@ -30,7 +31,7 @@ class SampleCallback final : public StepObserver {
   const std::function<void(const SampleView&)>* callback_;
 };
 
-// log.csv, summary.json and the figures into RunOptions::out_dir, and the log to on_log.
+// log.csv, replay.html, summary.json and the figures into RunOptions::out_dir, and the log to on_log.
 void write_outputs(const RunOptions& o, const Assembly& assembly, const SampleLog& log, const RunSummary& summary) {
   std::vector<std::string> state_names;
   for (int s = 0; s < assembly.machine().state_count(); ++s) state_names.push_back(assembly.machine().state_name(s));
@@ -38,6 +39,7 @@ void write_outputs(const RunOptions& o, const Assembly& assembly, const SampleLo
   if (o.out_dir.empty()) return;
   fs::create_directories(o.out_dir);
   if (o.write_log) log.log().write_csv((fs::path(o.out_dir) / "log.csv").string(), log.state_column(), state_names);
+  if (o.write_log) write_run_replay(assembly, o.out_dir);  // reads the log.csv just written
   write_summary_json(summary, (fs::path(o.out_dir) / "summary.json").string());
   if (o.write_log && o.write_plots) plot_run(o.out_dir);
 }

@@ -205,7 +205,7 @@ class SummaryMetrics final : public StepObserver {
 };
 
 /// The per-sample log (log.csv's columns) as an observer: row k is sample k (q_k, its
-/// command, the wrench it read; depth and tilt after the command). `metrics` gives the log
+/// command, the wrench it read; depth, tilt and the button's pose after the command). `metrics` gives the log
 /// its omega_redundant column (ω at q_k, q̇_k, taken in SummaryMetrics::commanded, so before
 /// this observer's completed() whatever the order they were added in).
 class SampleLog final : public StepObserver {
@@ -220,7 +220,7 @@ class SampleLog final : public StepObserver {
  private:
   struct Columns {
     int t, state, state_number, q0, qdot0, F, chi0, Q, euler, omega_redundant, qp_status, qp_iterations, solve_us,
-        step_us, depth_mm, tilt_deg, slack;
+        step_us, depth_mm, tilt_deg, slack, button;
   };
   const SummaryMetrics* metrics_;
   RunLog log_;

@@ -1,0 +1,276 @@
+// replay.html: the viewer template with the runs' logs and scenes inlined (replay_page.hpp).
+
+#include <quatasc/assembly/assembly.hpp>
+#include <quatasc/assembly/replay_page.hpp>
+
+#include "replay_json.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+#include <system_error>
+
+#ifndef QUATASC_BUILD_VIEWER_DIR
+#define QUATASC_BUILD_VIEWER_DIR ""
+#endif
+#ifndef QUATASC_INSTALL_VIEWER_SUBDIR
+#define QUATASC_INSTALL_VIEWER_SUBDIR "share/quatasc/viewer"
+#endif
+
+namespace quatasc::assembly {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr const char* kTemplateName = "replay_template.html";
+// Where the template takes the page's data (inside <script type="application/json">).
+constexpr const char* kDataMarker = "/*QUATASC_REPLAY_DATA*/";
+
+bool read_file(const std::string& path, std::string& text) {
+  std::ifstream f(path, std::ios::binary);
+  if (!f) return false;
+  std::ostringstream s;
+  s << f.rdbuf();
+  text = s.str();
+  return true;
+}
+
+std::vector<std::string> split_fields(const std::string& line) {
+  std::vector<std::string> fields;
+  std::size_t begin = 0;
+  for (;;) {
+    const std::size_t comma = line.find(',', begin);
+    fields.push_back(line.substr(begin, comma == std::string::npos ? std::string::npos : comma - begin));
+    if (comma == std::string::npos) return fields;
+    begin = comma + 1;
+  }
+}
+
+bool finite_number(const std::string& text, double& value) {
+  if (text.empty()) return false;
+  char* end = nullptr;
+  errno = 0;
+  value = std::strtod(text.c_str(), &end);
+  return end == text.c_str() + text.size() && std::isfinite(value);
+}
+
+// The number of joints the run's robot has: the "joints" list of replay_scene.json (written
+// on one line by replay_scene_json); -1 if it cannot be read.
+int scene_joint_count(const std::string& scene) {
+  const std::size_t begin = scene.find("\"joints\": [");
+  if (begin == std::string::npos) return -1;
+  const std::size_t end = scene.find(']', begin);
+  if (end == std::string::npos) return -1;
+  int quotes = 0;
+  for (std::size_t i = begin + 11; i < end; ++i) quotes += scene[i] == '"';
+  return quotes / 2;
+}
+
+// The columns of log.csv the page uses: `required` must hold finite numbers in every row
+// (the robot, the wrench and the plots stand on them); the others may be NaN (what a robot
+// over the network does not know: the button's pose, the depth, the tilt) or be absent.
+struct PageColumns {
+  std::vector<std::string> required, optional;
+};
+
+PageColumns page_columns(int joints) {
+  PageColumns c;
+  c.required = {"t", "state_number"};
+  for (int j = 1; j <= joints; ++j) c.required.push_back("q_" + std::to_string(j));
+  for (const char* name : {"Fx", "Fy", "Fz", "Tx", "Ty", "Tz", "phi_deg", "theta_deg", "psi_deg", "omega_redundant"})
+    c.required.push_back(name);
+  c.optional = {"depth_mm",  "tilt_deg",  "button_x",  "button_y", "button_z",
+                "button_qw", "button_qx", "button_qy", "button_qz"};
+  return c;
+}
+
+// Checks `dir`/log.csv against the run's robot and returns the columns the page uses as CSV
+// ("" and `error` set when it is no replay: missing, truncated, a non-finite value, ...).
+std::string page_log(const std::string& dir, int joints, std::string& error) {
+  const std::string path = (fs::path(dir) / "log.csv").string();
+  std::string text;
+  if (!read_file(path, text)) {
+    error = path + ": missing (no log, no replay)";
+    return "";
+  }
+  if (text.empty() || text.back() != '\n') {
+    const long lines = static_cast<long>(std::count(text.begin(), text.end(), '\n')) + 1;
+    error = path + ":" + std::to_string(lines) + ": the file ends inside a line: it is truncated";
+    return "";
+  }
+  std::istringstream in(text);
+  std::string line;
+  std::getline(in, line);
+  const std::vector<std::string> header = split_fields(line);
+  const auto find = [&](const std::string& name) {
+    for (std::size_t i = 0; i < header.size(); ++i)
+      if (header[i] == name) return static_cast<int>(i);
+    return -1;
+  };
+  if (find("q_" + std::to_string(joints + 1)) >= 0) {
+    error = path + ":1: column 'q_" + std::to_string(joints + 1) + "': the log has more joints than the robot's " +
+            std::to_string(joints);
+    return "";
+  }
+  const PageColumns columns = page_columns(joints);
+  std::vector<int> index;
+  std::vector<bool> must_be_finite;
+  std::string out = "state";
+  const int state = find("state");
+  if (state < 0) {
+    error = path + ":1: no column 'state'";
+    return "";
+  }
+  for (const std::string& name : columns.required) {
+    index.push_back(find(name));
+    must_be_finite.push_back(true);
+    if (index.back() < 0) {
+      error = path + ":1: no column '" + name + "' (the robot has " + std::to_string(joints) + " joints)";
+      return "";
+    }
+    out += "," + name;
+  }
+  for (const std::string& name : columns.optional)
+    if (const int i = find(name); i >= 0) {
+      index.push_back(i);
+      must_be_finite.push_back(false);
+      out += "," + name;
+    }
+  out += '\n';
+  long line_number = 1;
+  double previous_t = -INFINITY;
+  while (std::getline(in, line)) {
+    ++line_number;
+    const std::vector<std::string> fields = split_fields(line);
+    if (fields.size() != header.size()) {
+      error = path + ":" + std::to_string(line_number) + ": " + std::to_string(fields.size()) +
+              " fields where the header has " + std::to_string(header.size()) + " (a truncated or damaged log)";
+      return "";
+    }
+    if (fields[static_cast<std::size_t>(state)].empty()) {
+      error = path + ":" + std::to_string(line_number) + ": column 'state' is empty";
+      return "";
+    }
+    out += fields[static_cast<std::size_t>(state)];
+    for (std::size_t k = 0; k < index.size(); ++k) {
+      const std::string& field = fields[static_cast<std::size_t>(index[k])];
+      double v = 0;
+      const bool finite = finite_number(field, v);
+      const std::string& name = header[static_cast<std::size_t>(index[k])];
+      if (must_be_finite[k] && !finite) {
+        error = path + ":" + std::to_string(line_number) + ": column '" + name + "' is '" + field +
+                "', not a finite number";
+        return "";
+      }
+      if (name == "t") {
+        if (!(v > previous_t)) {
+          error = path + ":" + std::to_string(line_number) + ": column 't' does not increase";
+          return "";
+        }
+        previous_t = v;
+      }
+      out += "," + (finite ? field : std::string("nan"));
+    }
+    out += '\n';
+  }
+  if (line_number < 2) {
+    error = path + ": no samples after the header";
+    return "";
+  }
+  return out;
+}
+
+std::string read_template() {
+  const std::string path = replay_template_file();
+  std::string text;
+  if (path.empty() || !read_file(path, text))
+    throw std::runtime_error("the replay page needs the viewer's " + std::string(kTemplateName) +
+                             ", and this build has none (QUATASC_WITH_VIEWER=OFF, or set QUATASC_VIEWER_DIR)");
+  if (text.find(kDataMarker) == std::string::npos)
+    throw std::runtime_error(path + ": not a replay template (no data marker)");
+  return text;
+}
+
+}  // namespace
+
+std::string replay_template_file() {
+  std::vector<fs::path> candidates;
+  if (const char* env = std::getenv("QUATASC_VIEWER_DIR"); env != nullptr && *env != '\0') candidates.push_back(env);
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (!ec && !exe.empty()) candidates.push_back(exe.parent_path().parent_path() / QUATASC_INSTALL_VIEWER_SUBDIR);
+  if (*QUATASC_BUILD_VIEWER_DIR != '\0') candidates.push_back(QUATASC_BUILD_VIEWER_DIR);
+  for (const fs::path& dir : candidates)
+    if (fs::is_regular_file(dir / kTemplateName, ec)) return (dir / kTemplateName).string();
+  return "";
+}
+
+std::string write_replay_page(const std::vector<ReplayRun>& runs, const std::string& out_html) {
+  using replay_json::quote;
+  std::string page = read_template();
+  std::string error, data;
+  if (runs.empty() || runs.size() > 2)
+    error = "a replay page shows one or two runs, not " + std::to_string(runs.size());
+  for (const ReplayRun& run : runs) {
+    if (!error.empty()) break;
+    const std::string scene_path = (fs::path(run.dir) / "replay_scene.json").string();
+    std::string scene;
+    if (!read_file(scene_path, scene) || scene.find("\"format\": \"quatasc replay scene 1\"") == std::string::npos) {
+      error = scene_path + ": missing or not a replay scene (written by a run beside its log.csv)";
+      break;
+    }
+    const int joints = scene_joint_count(scene);
+    if (joints < 1) {
+      error = scene_path + ": no \"joints\" list";
+      break;
+    }
+    const std::string log = page_log(run.dir, joints, error);
+    if (!error.empty()) break;
+    data += std::string(data.empty() ? "" : ",\n") + "{\"label\": " + quote(run.label) +
+            ", \"dir\": " + quote(run.dir) + ",\n\"scene\": " + scene + ",\n\"log\": " + quote(log) + "}";
+  }
+  // A bad run: the page carries the message and no run at all, so nothing can draw a robot
+  // from a log that does not stand for it.
+  const std::string json = error.empty() ? "{\"error\": null, \"runs\": [\n" + data + "]}"
+                                         : "{\"error\": " + quote(error) + ", \"runs\": []}";
+  page.replace(page.find(kDataMarker), std::string(kDataMarker).size(), json);
+  std::ofstream f(out_html, std::ios::binary);
+  if (!f) throw std::runtime_error(out_html + ": cannot open for writing");
+  f << page;
+  if (!f.flush()) throw std::runtime_error(out_html + ": write failed");
+  return error;
+}
+
+void write_run_replay(const Assembly& assembly, const std::string& dir) {
+  static std::atomic<bool> said_no_viewer{false};
+  if (replay_template_file().empty()) {
+    if (!said_no_viewer.exchange(true))
+      std::fprintf(stderr,
+                   "quatasc: no replay.html beside the logs: this build has no viewer (QUATASC_WITH_VIEWER=OFF); "
+                   "everything else is written\n");
+    return;
+  }
+  try {
+    {
+      const std::string path = (fs::path(dir) / "replay_scene.json").string();
+      std::ofstream f(path, std::ios::binary);
+      f << replay_scene_json(assembly);
+      if (!f.flush()) throw std::runtime_error(path + ": write failed");
+    }
+    const std::string error =
+        write_replay_page({{dir, assembly.spec().name}}, (fs::path(dir) / "replay.html").string());
+    if (!error.empty()) std::fprintf(stderr, "quatasc: %s/replay.html shows no run: %s\n", dir.c_str(), error.c_str());
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "quatasc: no replay.html in %s: %s\n", dir.c_str(), e.what());
+  }
+}
+
+}  // namespace quatasc::assembly

@@ -1,0 +1,146 @@
+// The plots of the paper's Figs. 5-7 against time, one cursor at the timeline's time;
+// clicking a plot seeks. Two runs are overlaid (the second dashed).
+
+const PANELS = [
+  { title: 'Force in f1 [N] (thin: reference)', series: [['Fx', '#d32f2f', 'F_x'], ['Fy', '#388e3c', 'F_y'],
+    ['Fz', '#1565c0', 'F_z']], references: true },
+  { title: 'Tilt of the button axis [deg]', series: [['tilt_deg', '#6d4c41', 'tilt']] },
+  { title: 'ZYZ read-out of Q [deg]', series: [['phi_deg', '#d32f2f', 'φ'], ['theta_deg', '#388e3c', 'θ'],
+    ['psi_deg', '#1565c0', 'ψ']] },
+  { title: 'Angular velocity about the button axis (redundant) [rad/s]',
+    series: [['omega_redundant', '#8e24aa', 'ω']] },
+];
+const DASH = [[], [6, 4]];
+const MARGIN = { left: 48, right: 10, top: 16, bottom: 14 };
+
+export class Plots {
+  constructor(runs, container, duration, onSeek) {
+    this.runs = runs;
+    this.duration = duration;
+    this.panels = PANELS.map((panel) => {
+      const cell = document.createElement('div');  // sized by the grid; the canvas fills it
+      cell.className = 'plot-cell';
+      const canvas = document.createElement('canvas');
+      canvas.className = 'plot';
+      cell.appendChild(canvas);
+      container.appendChild(cell);
+      canvas.addEventListener('click', (e) => {
+        const r = canvas.getBoundingClientRect();
+        onSeek(this.timeAt((e.clientX - r.left) * canvas.width / r.width));
+      });
+      return { ...panel, canvas, background: null };
+    });
+    this.time = 0;
+  }
+
+  x(t) { return MARGIN.left + (t / this.duration) * (this.width - MARGIN.left - MARGIN.right); }
+  timeAt(px) {
+    return Math.min(this.duration, Math.max(0, (px - MARGIN.left) / (this.width - MARGIN.left - MARGIN.right)
+      * this.duration));
+  }
+
+  resize() {
+    for (const p of this.panels) {
+      p.canvas.width = Math.max(100, p.canvas.clientWidth);
+      p.canvas.height = Math.max(60, p.canvas.clientHeight);
+      this.width = p.canvas.width;
+      p.background = this.drawBackground(p);
+    }
+    this.draw(this.time);
+  }
+
+  // The panel's curves, drawn once into an offscreen canvas (the cursor moves over it).
+  drawBackground(panel) {
+    const { width, height } = panel.canvas;
+    const off = document.createElement('canvas');
+    off.width = width;
+    off.height = height;
+    const g = off.getContext('2d');
+    let lo = Infinity, hi = -Infinity;
+    const curves = [];
+    this.runs.forEach((run, k) => {
+      for (const [name, color, label] of panel.series) {
+        const y = run.values[name];
+        if (!y) continue;
+        curves.push({ run, k, y, color, label });
+        for (let i = 0; i < run.rows; ++i) if (Number.isFinite(y[i])) { lo = Math.min(lo, y[i]); hi = Math.max(hi, y[i]); }
+      }
+      if (panel.references) curves.push(...this.referenceCurves(run, k));
+    });
+    for (const c of curves) if (c.reference) for (const v of c.y) if (Number.isFinite(v)) { lo = Math.min(lo, v); hi = Math.max(hi, v); }
+    if (!(hi >= lo)) { lo = -1; hi = 1; }
+    if (hi - lo < 1e-9) { lo -= 1; hi += 1; }
+    const pad = 0.06 * (hi - lo);
+    lo -= pad; hi += pad;
+    const Y = (v) => MARGIN.top + (hi - v) / (hi - lo) * (height - MARGIN.top - MARGIN.bottom);
+    g.fillStyle = '#fff';
+    g.fillRect(0, 0, width, height);
+    g.strokeStyle = '#e3e5e8';
+    g.fillStyle = '#555';
+    g.font = '10px sans-serif';
+    g.lineWidth = 1;
+    for (let k = 0; k <= 4; ++k) {
+      const v = lo + (hi - lo) * k / 4, yy = Y(v);
+      g.beginPath(); g.moveTo(MARGIN.left, yy); g.lineTo(width - MARGIN.right, yy); g.stroke();
+      g.fillText(v.toFixed(Math.abs(hi - lo) < 1 ? 3 : 1), 2, yy + 3);
+    }
+    for (const c of curves) {
+      g.strokeStyle = c.color;
+      g.lineWidth = c.reference ? 1 : 1.4;
+      g.setLineDash(c.reference ? [2, 3] : DASH[c.k]);
+      g.globalAlpha = c.k ? 0.75 : 1;
+      g.beginPath();
+      let pen = false;
+      for (let i = 0; i < c.run.rows; ++i) {
+        const v = c.y[i];
+        if (!Number.isFinite(v)) { pen = false; continue; }
+        const px = this.x(c.run.t[i]), py = Y(v);
+        if (pen) g.lineTo(px, py); else g.moveTo(px, py);
+        pen = true;
+      }
+      g.stroke();
+    }
+    g.setLineDash([]);
+    g.globalAlpha = 1;
+    g.fillStyle = '#222';
+    g.font = '11px sans-serif';
+    g.fillText(panel.title, MARGIN.left, 11);
+    let lx = width - MARGIN.right;
+    for (const [, color, label] of [...panel.series].reverse()) {
+      lx -= g.measureText(label).width + 22;
+      g.fillStyle = color;
+      g.fillRect(lx, 5, 12, 3);
+      g.fillStyle = '#222';
+      g.fillText(label, lx + 15, 11);
+    }
+    return off;
+  }
+
+  // Per state, the task's force reference of the force-controlled directions (null: none).
+  referenceCurves(run, k) {
+    const refs = run.scene.force_references, states = run.scene.states;
+    const index = new Map(states.map((s, i) => [s, i]));
+    return PANELS[0].series.map(([, color], axis) => {
+      const y = new Float64Array(run.rows);
+      for (let i = 0; i < run.rows; ++i) {
+        const s = index.get(run.state[i]);
+        const r = s === undefined ? null : refs[s][axis];
+        y[i] = r === null ? NaN : r;
+      }
+      return { run, k, y, color, reference: true };
+    });
+  }
+
+  draw(t) {
+    this.time = t;
+    for (const p of this.panels) {
+      if (!p.background) continue;
+      const g = p.canvas.getContext('2d');
+      g.drawImage(p.background, 0, 0);
+      const x = this.x(t);
+      g.strokeStyle = '#000';
+      g.lineWidth = 1;
+      g.beginPath(); g.moveTo(x, MARGIN.top); g.lineTo(x, p.canvas.height - MARGIN.bottom); g.stroke();
+    }
+  }
+}

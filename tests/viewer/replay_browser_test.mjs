@@ -1,0 +1,212 @@
+// The replay page in a real browser (headless Chromium, src/viewer/headless.mjs). One case
+// per ctest test (tests/viewer/CMakeLists.txt):
+//
+//   node replay_browser_test.mjs page  --viewer DIR --fk FK --task TASK --run RUN_DIR [--screenshot PNG]
+//   node replay_browser_test.mjs side  --viewer DIR --fk FK --task TASK --run A --task2 TASK_B --run2 B --bench BENCH --work DIR
+//   node replay_browser_test.mjs bad   --viewer DIR --run RUN_DIR --bench BENCH --work DIR
+//
+// `page`: no console error and no request; ready; at five times toolPose() equals the tip
+// pose by quatasc's C++ kinematics (FK, the quatasc-viewer-fk-reference program) within
+// 1e-6 m and 1e-6 rad, jointValues() the log's q, state() the log's state, force() the
+// logged force rotated into the world; state() at every state change; the canvas not
+// blank; a screenshot at the start of reorient. `side`: `quatasc-bench replay A B` shows
+// both robots, each at its own log. `bad`: a missing, truncated and NaN-holding log give a
+// page with the message and no robot, and `quatasc-bench replay` says so (exit 1).
+
+import { execFileSync, spawnSync } from 'node:child_process';
+import { copyFileSync, cpSync, mkdirSync, readFileSync, rmSync, statSync, writeFileSync } from 'node:fs';
+import { join } from 'node:path';
+
+const [kind, ...rest] = process.argv.slice(2);
+const arg = {};
+for (let i = 0; i < rest.length; i += 2) arg[rest[i].replace(/^--/, '')] = rest[i + 1];
+const { launch, open } = await import(`${arg.viewer}/headless.mjs`);
+
+let failures = 0;
+function check(ok, what) {
+  if (!ok) {
+    failures += 1;
+    console.log(`FAIL: ${what}`);
+  }
+}
+
+// Rows (1 = the first sample) of log.csv at which to compare: the first, the first of each
+// state (its transitions), and five spread over the run, one the start of reorient.
+function readLog(dir) {
+  const lines = readFileSync(join(dir, 'log.csv'), 'utf8').trimEnd().split('\n');
+  const header = lines[0].split(',');
+  const rows = lines.slice(1).map((l) => l.split(','));
+  const col = (name) => header.indexOf(name);
+  return { header, rows, col };
+}
+
+function fkReference(task, dir, rows) {
+  return JSON.parse(execFileSync(arg.fk, [task, join(dir, 'log.csv'), ...rows.map(String)], { encoding: 'utf8' }));
+}
+
+// The angle between two unit quaternions [w, x, y, z] [rad], from the vector part of
+// conj(a) b (acos of the dot product would lose the digits near 1e-6).
+function angleBetween(a, b) {
+  const [aw, ax, ay, az] = a, [bw, bx, by, bz] = b;
+  const w = aw * bw + ax * bx + ay * by + az * bz;
+  const x = aw * bx - ax * bw - ay * bz + az * by;
+  const y = aw * by + ax * bz - ay * bw - az * bx;
+  const z = aw * bz - ax * by + ay * bx - az * bw;
+  return 2 * Math.atan2(Math.hypot(x, y, z), Math.abs(w));
+}
+
+const distance = (a, b) => Math.hypot(...a.map((v, i) => v - b[i]));
+
+async function compareAt(page, run, reference, label) {
+  for (const ref of reference) {
+    const drawn = await page.evaluate((t, run) => {
+      const api = window.quatascReplay;
+      api.seek(t);
+      return { time: api.time(), pose: api.toolPose(run), q: api.jointValues(run), state: api.state(run),
+        force: api.force(run) };
+    }, ref.t, run);
+    const where = `${label} row ${ref.row} (t = ${ref.t} s)`;
+    const dp = distance(drawn.pose.position, ref.position), dr = angleBetween(drawn.pose.quaternion, ref.quaternion);
+    check(dp <= 1e-6, `${where}: toolPose position is ${dp} m from the C++ FK`);
+    check(dr <= 1e-6, `${where}: toolPose orientation is ${dr} rad from the C++ FK`);
+    check(drawn.q.length === ref.q.length && drawn.q.every((v, i) => v === ref.q[i]),
+      `${where}: jointValues ${drawn.q} are not the log's ${ref.q}`);
+    check(drawn.state === ref.state, `${where}: state() '${drawn.state}', the log '${ref.state}'`);
+    check(distance(drawn.force, ref.force) <= 1e-9, `${where}: force() ${drawn.force}, the log in W ${ref.force}`);
+    console.log(`${where}: |dp| ${dp.toExponential(2)} m, angle ${dr.toExponential(2)} rad, state ${drawn.state}`);
+  }
+}
+
+// The luminance variance of each 3D view's canvas (0 for a blank one).
+const canvasVariance = (page) => page.evaluate(() => [...document.querySelectorAll('.view canvas')].map((c) => {
+  const copy = document.createElement('canvas');
+  copy.width = c.width;
+  copy.height = c.height;
+  const g = copy.getContext('2d');
+  g.drawImage(c, 0, 0);
+  const d = g.getImageData(0, 0, c.width, c.height).data;
+  let sum = 0, sum2 = 0;
+  const n = d.length / 4;
+  for (let i = 0; i < d.length; i += 4) {
+    const y = 0.2126 * d[i] + 0.7152 * d[i + 1] + 0.0722 * d[i + 2];
+    sum += y;
+    sum2 += y * y;
+  }
+  return sum2 / n - (sum / n) ** 2;
+}));
+
+async function casePage(browser) {
+  const file = join(arg.run, 'replay.html');
+  const size = statSync(file).size;
+  console.log(`${file}: ${(size / 1e6).toFixed(2)} MB`);
+  check(size <= 3e6, `the page is ${size} bytes, more than 3 MB`);
+  const { page, problems, readyMs } = await open(browser, file);
+  const readyTime = await page.evaluate(() => window.quatascReplay.readyTime);
+  console.log(`ready ${readyTime.toFixed(0)} ms after the navigation started (the page's clock), ` +
+    `${readyMs.toFixed(0)} ms for puppeteer (headless Chromium, software WebGL; a figure, not a check)`);
+  const api = await page.evaluate(() => ({ error: window.quatascReplay.error, duration: window.quatascReplay.duration,
+    robots: window.quatascReplay.robots() }));
+  check(api.error === null, `the page shows an error: ${api.error}`);
+  check(api.robots === 1, `${api.robots} robots drawn`);
+  const log = readLog(arg.run);
+  const t = log.col('t'), state = log.col('state');
+  check(Math.abs(api.duration - Number(log.rows[log.rows.length - 1][t])) < 1e-12, `duration ${api.duration}`);
+  const reorient = log.rows.findIndex((r) => r[state] === 'reorient') + 1;
+  check(reorient > 0, 'the run has a reorient state');
+  const n = log.rows.length;
+  const rows = [...new Set([1, Math.round(n * 0.3), reorient, Math.round(n * 0.7), n])];
+  await compareAt(page, 0, fkReference(arg.task, arg.run, rows), 'run');
+  // state() follows the state column at every change of state.
+  const changes = [];
+  log.rows.forEach((r, i) => { if (i === 0 || r[state] !== log.rows[i - 1][state]) changes.push(i); });
+  for (const i of changes) {
+    const drawn = await page.evaluate((t) => { window.quatascReplay.seek(t); return window.quatascReplay.state(); },
+      Number(log.rows[i][t]));
+    check(drawn === log.rows[i][state], `state() at the change to ${log.rows[i][state]} (row ${i + 1}): ${drawn}`);
+    if (i > 0) {
+      const before = await page.evaluate((t) => { window.quatascReplay.seek(t); return window.quatascReplay.state(); },
+        Number(log.rows[i - 1][t]));
+      check(before === log.rows[i - 1][state], `state() just before row ${i + 1}: ${before}`);
+    }
+  }
+  console.log(`state() at ${changes.length} state changes: ${changes.map((i) => log.rows[i][state]).join(' -> ')}`);
+  // The start of reorient, looking at the hole: the docs' screenshot.
+  await page.evaluate((t) => { window.quatascReplay.seek(t); window.quatascReplay.preset('hole'); },
+    Number(log.rows[reorient - 1][t]));
+  const variance = await canvasVariance(page);
+  console.log(`canvas luminance variance ${variance.map((v) => v.toFixed(0))}`);
+  check(variance.length === 1 && variance[0] > 100, 'the 3D view is blank');
+  if (arg.screenshot) {
+    await page.screenshot({ path: arg.screenshot });
+    console.log(`screenshot: ${arg.screenshot}`);
+  }
+  check(problems.length === 0, problems.join('\n'));
+}
+
+async function caseSide(browser) {
+  mkdirSync(arg.work, { recursive: true });
+  const file = join(arg.work, 'side_by_side.html');
+  execFileSync(arg.bench, ['replay', arg.run, arg.run2, '--out', file], { stdio: 'inherit' });
+  const { page, problems } = await open(browser, file);
+  const robots = await page.evaluate(() => [window.quatascReplay.runs, window.quatascReplay.robots()]);
+  check(robots[0] === 2 && robots[1] === 2, `runs, robots: ${robots}`);
+  for (const [k, dir, task] of [[0, arg.run, arg.task], [1, arg.run2, arg.task2]]) {
+    const n = readLog(dir).rows.length;
+    await compareAt(page, k, fkReference(task, dir, [1, Math.round(n / 2), n]), `view ${k}`);
+  }
+  const variance = await canvasVariance(page);
+  console.log(`canvas luminance variance ${variance.map((v) => v.toFixed(0))}`);
+  check(variance.length === 2 && variance.every((v) => v > 100), 'a 3D view is blank');
+  check(problems.length === 0, problems.join('\n'));
+}
+
+async function caseBad(browser) {
+  rmSync(arg.work, { recursive: true, force: true });
+  const log = readFileSync(join(arg.run, 'log.csv'), 'utf8');
+  const lines = log.split('\n');
+  const header = lines[0].split(',');
+  const fz = header.indexOf('Fz');
+  const nan = lines.map((l, i) => (i === 3 ? l.split(',').map((v, c) => (c === fz ? 'nan' : v)).join(',') : l));
+  const cases = [
+    ['missing', null, 'log.csv: missing'],
+    ['truncated', log.slice(0, Math.floor(log.length / 2)), 'truncated'],
+    ['nan', nan.join('\n'), "log.csv:4: column 'Fz' is 'nan'"],
+  ];
+  for (const [name, text, message] of cases) {
+    const dir = join(arg.work, name);
+    mkdirSync(dir, { recursive: true });
+    copyFileSync(join(arg.run, 'replay_scene.json'), join(dir, 'replay_scene.json'));
+    if (text !== null) writeFileSync(join(dir, 'log.csv'), text);
+    const file = join(dir, 'replay.html');
+    const r = spawnSync(arg.bench, ['replay', dir, '--out', file], { encoding: 'utf8' });
+    check(r.status === 1, `${name}: quatasc-bench replay exits ${r.status}`);
+    check(r.stderr.includes(message), `${name}: stderr '${r.stderr.trim()}' lacks '${message}'`);
+    const { page, problems } = await open(browser, file);
+    const shown = await page.evaluate(() => ({ error: window.quatascReplay.error, robots: window.quatascReplay.robots(),
+      canvases: document.querySelectorAll('canvas').length, text: document.body.innerText }));
+    check(shown.error && shown.error.includes(message), `${name}: the page's error '${shown.error}'`);
+    check(shown.text.includes(message), `${name}: the message is not shown in the page`);
+    check(shown.robots === 0 && shown.canvases === 0, `${name}: ${shown.robots} robots, ${shown.canvases} canvases`);
+    check(problems.length === 0, problems.join('\n'));
+    console.log(`${name}: the page says "${shown.error}"`);
+    await page.close();
+  }
+  cpSync(arg.run, join(arg.work, 'good'), { recursive: true });  // the good run still replays
+  const r = spawnSync(arg.bench, ['replay', join(arg.work, 'good'), '--out', join(arg.work, 'good.html')]);
+  check(r.status === 0, `a good run: quatasc-bench replay exits ${r.status}`);
+}
+
+const browser = await launch();
+try {
+  if (kind === 'page') await casePage(browser);
+  else if (kind === 'side') await caseSide(browser);
+  else if (kind === 'bad') await caseBad(browser);
+  else throw new Error(`unknown case '${kind}'`);
+} finally {
+  await browser.close();
+}
+if (failures) {
+  console.log(`${failures} check(s) failed`);
+  process.exit(1);
+}
+console.log('all checks passed');
