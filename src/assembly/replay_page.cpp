@@ -202,9 +202,13 @@ std::string read_template() {
 }  // namespace
 
 std::string replay_template_file() {
-  std::vector<fs::path> candidates;
-  if (const char* env = std::getenv("QUATASC_VIEWER_DIR"); env != nullptr && *env != '\0') candidates.push_back(env);
   std::error_code ec;
+  // QUATASC_VIEWER_DIR replaces the search (empty of a template: a run without a page).
+  if (const char* env = std::getenv("QUATASC_VIEWER_DIR"); env != nullptr && *env != '\0') {
+    const fs::path file = fs::path(env) / kTemplateName;
+    return fs::is_regular_file(file, ec) ? file.string() : "";
+  }
+  std::vector<fs::path> candidates;
   const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
   if (!ec && !exe.empty()) candidates.push_back(exe.parent_path().parent_path() / QUATASC_INSTALL_VIEWER_SUBDIR);
   if (*QUATASC_BUILD_VIEWER_DIR != '\0') candidates.push_back(QUATASC_BUILD_VIEWER_DIR);
@@ -254,7 +258,8 @@ void write_run_replay(const Assembly& assembly, const std::string& dir) {
   if (replay_template_file().empty()) {
     if (!said_no_viewer.exchange(true))
       std::fprintf(stderr,
-                   "quatasc: no replay.html beside the logs: this build has no viewer (QUATASC_WITH_VIEWER=OFF); "
+                   "quatasc: no replay.html beside the logs: this build has no viewer (QUATASC_WITH_VIEWER=OFF, or "
+                   "$QUATASC_VIEWER_DIR holds no replay_template.html); "
                    "everything else is written\n");
     return;
   }

@@ -222,7 +222,7 @@ void bind_assembly(py::module_& m) {
         py::arg("free_space_states") = std::vector<std::string>{}, py::arg("verbose") = false,
         "Runs one assembly as `quatasc-bench run` does (None: the task file's choice; task None: the default "
         "task). case_offset [dx_mm, dy_mm, dyaw_deg], case_tilt [roll_deg, pitch_deg]: the truth, unknown to the "
-        "controller. out_dir: also write log.csv, summary.json (and the figures) there. inject_faults: "
+        "controller. out_dir: also write log.csv, summary.json, replay.html (and the figures) there. inject_faults: "
         "['stale@3,samples=10', ...] as --inject-fault; free_space_states as --free-space-state; max_time [s] ends "
         "the run early. Releases the GIL.");
   m.def("compare", &compare, py::arg("task") = py::none(), py::arg("solvers") = py::none(),

@@ -24,9 +24,10 @@ export async function launch(executablePath = process.env.QUATASC_CHROMIUM || '/
   return puppeteer.launch({ executablePath, headless: true, args: CHROMIUM_ARGS });
 }
 
-// Opens `file` (a path) and waits for window.quatascReplay.ready. Records console errors,
+// Opens `file` (a path) and waits for window.quatascReplay.ready (the timeout guards against
+// a page that never gets ready, on a loaded machine too; it is no speed check). Records console errors,
 // page errors and every request but the page's own (a replay page makes none).
-export async function open(browser, file, { width = 1280, height = 800, timeout = 10000 } = {}) {
+export async function open(browser, file, { width = 1280, height = 800, timeout = 60000 } = {}) {
   const page = await browser.newPage();
   await page.setViewport({ width, height });
   const problems = [];

@@ -50,4 +50,7 @@ set_tests_properties(viewer.bad_logs PROPERTIES FIXTURES_REQUIRED viewer_default
 
 set(viewer_tests viewer.run_default viewer.run_identity viewer.run_panda viewer.default_page viewer.panda_page
     viewer.side_by_side viewer.bad_logs)
-set_tests_properties(${viewer_tests} PROPERTIES LABELS "viewer;sim" TIMEOUT 120 ENVIRONMENT "${viewer_env}")
+set_tests_properties(${viewer_tests} PROPERTIES LABELS "viewer;sim" TIMEOUT 180 ENVIRONMENT "${viewer_env}")
+# One browser at a time: software WebGL takes every core it gets.
+set_tests_properties(viewer.default_page viewer.panda_page viewer.side_by_side viewer.bad_logs PROPERTIES
+                     RESOURCE_LOCK viewer_browser)

@@ -205,5 +205,32 @@ TEST_F(ReplayPage, AFileWithoutTheDataMarkerIsNoTemplate) {
         "<html><script type=\"application/json\" id=\"quatasc-replay-data\">/*QUATASC_REPLAY_DATA*/</script></html>\n");
 }
 
+// Without a viewer a run writes everything but the page and says so once per process (a
+// Python sweep of many runs gets one line).
+TEST_F(ReplayPage, WithoutAViewerARunWritesAllButThePageAndSaysSoOnce) {
+  fs::create_directories(root_ / "no_viewer");
+  setenv("QUATASC_VIEWER_DIR", (root_ / "no_viewer").c_str(), 1);
+  EXPECT_EQ(replay_template_file(), "");
+  RunOptions o;
+  o.task_file = std::string(QUATASC_TEST_DATA_DIR) + "/tasks/estop_insertion.yaml";
+  o.max_time = 0.2;
+  o.write_plots = false;
+  ::testing::internal::CaptureStderr();
+  for (const char* name : {"first", "second"}) {
+    o.out_dir = (root_ / "no_viewer" / name).string();
+    run_assembly(o);
+  }
+  const std::string said = ::testing::internal::GetCapturedStderr();
+  setenv("QUATASC_VIEWER_DIR", (root_ / "template").c_str(), 1);
+  const std::string line = "no replay.html beside the logs: this build has no viewer";
+  EXPECT_NE(said.find(line), std::string::npos) << said;
+  EXPECT_EQ(said.find(line, said.find(line) + 1), std::string::npos) << "said more than once: " << said;
+  for (const char* name : {"first", "second"}) {
+    EXPECT_TRUE(fs::exists(root_ / "no_viewer" / name / "log.csv"));
+    EXPECT_TRUE(fs::exists(root_ / "no_viewer" / name / "summary.json"));
+    EXPECT_FALSE(fs::exists(root_ / "no_viewer" / name / "replay.html"));
+  }
+}
+
 }  // namespace
 }  // namespace quatasc::assembly

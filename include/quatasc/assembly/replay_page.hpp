@@ -13,9 +13,10 @@ namespace quatasc::assembly {
 
 class Assembly;
 
-/// The viewer's page template (replay_template.html), searched in $QUATASC_VIEWER_DIR, then
-/// <prefix>/share/quatasc/viewer of an installed program, then the build tree's viewer/.
-/// Empty when there is none (a build without QUATASC_WITH_VIEWER).
+/// The viewer's page template (replay_template.html): in $QUATASC_VIEWER_DIR when that is
+/// set (and nowhere else), else in <prefix>/share/quatasc/viewer of an installed program,
+/// else in the build tree's viewer/. Empty when there is none (a build without
+/// QUATASC_WITH_VIEWER).
 std::string replay_template_file();
 
 /// What the page needs of a run besides its log, as JSON (replay_scene.json beside the

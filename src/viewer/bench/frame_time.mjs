@@ -36,7 +36,9 @@ try {
   }), Number(seconds) * 1000);
   const mean = stats.frames.reduce((a, b) => a + b, 0) / stats.frames.length;
   const worst = Math.max(...stats.frames);
-  console.log(`page ${file}: ${(statSync(file).size / 1e6).toFixed(2)} MB, ready in ${readyMs.toFixed(0)} ms`);
+  const readyTime = await page.evaluate(() => window.quatascReplay.readyTime);
+  console.log(`page ${file}: ${(statSync(file).size / 1e6).toFixed(2)} MB, ready ${readyTime.toFixed(0)} ms after the ` +
+    `navigation started (${readyMs.toFixed(0)} ms for puppeteer)`);
   console.log(`playback ${seconds} s at 1x (${stats.played.toFixed(2)} s of the run): ${stats.frames.length} frames, ` +
     `mean frame time ${mean.toFixed(1)} ms (${(1000 / mean).toFixed(1)} fps), worst ${worst.toFixed(1)} ms`);
 } finally {

@@ -115,7 +115,8 @@ function start() {
       const run = view.run, i = sampleAt(run, time);
       view.show(i);
       view.render();
-      labels[k].textContent = `state ${run.values.state_number[i]}: ${run.state[i]}`;
+      labels[k].textContent = `state ${run.values.state_number[i]}: ${run.state[i]}` +
+        (run.hasButton ? '' : ' (button pose not logged: drawn at the nominal grasp)');
     });
     scrubber.value = String(time);
     clock.textContent = `${time.toFixed(3)} / ${duration.toFixed(3)} s`;

@@ -68,7 +68,8 @@ export class Plots {
       if (panel.references) curves.push(...this.referenceCurves(run, k));
     });
     for (const c of curves) if (c.reference) for (const v of c.y) if (Number.isFinite(v)) { lo = Math.min(lo, v); hi = Math.max(hi, v); }
-    if (!(hi >= lo)) { lo = -1; hi = 1; }
+    const empty = !(hi >= lo);  // e.g. the tilt of a run on a robot: only a simulation knows it
+    if (empty) { lo = -1; hi = 1; }
     if (hi - lo < 1e-9) { lo -= 1; hi += 1; }
     const pad = 0.06 * (hi - lo);
     lo -= pad; hi += pad;
@@ -105,6 +106,7 @@ export class Plots {
     g.fillStyle = '#222';
     g.font = '11px sans-serif';
     g.fillText(panel.title, MARGIN.left, 11);
+    if (empty) g.fillText('not in the log (a run on a robot: only a simulation knows it)', MARGIN.left + 10, height / 2);
     let lx = width - MARGIN.right;
     for (const [, color, label] of [...panel.series].reverse()) {
       lx -= g.measureText(label).width + 22;

@@ -36,8 +36,8 @@ function segment(a, b, r, material) {
 // URDF's joints: a rod from the link's origin to each child joint and a drum along each
 // moving joint's axis. Links with primitive visuals are drawn as urdf-loader builds them.
 function drawBareLinks(robot) {
-  const rod = new THREE.MeshStandardMaterial({ color: 0xc9ced6, metalness: 0.1, roughness: 0.6 });
-  const drum = new THREE.MeshStandardMaterial({ color: 0x5f6873, metalness: 0.2, roughness: 0.5 });
+  const rod = new THREE.MeshLambertMaterial({ color: 0xc9ced6 });
+  const drum = new THREE.MeshLambertMaterial({ color: 0x5f6873 });
   for (const link of Object.values(robot.links)) {
     if (link.children.some((c) => c.isURDFVisual)) continue;
     for (const joint of link.children.filter((c) => c.isURDFJoint)) {
@@ -53,7 +53,7 @@ function drawBareLinks(robot) {
 
 function drawCase(c) {
   const group = new THREE.Group();
-  const material = new THREE.MeshStandardMaterial({ color: 0xf2c200, roughness: 0.7, side: THREE.DoubleSide });
+  const material = new THREE.MeshLambertMaterial({ color: 0xf2c200, side: THREE.DoubleSide });
   const [sx, sy, sz] = c.outer_size;
   const plate = new THREE.Shape();
   plate.moveTo(-sx / 2, -sy / 2).lineTo(sx / 2, -sy / 2).lineTo(sx / 2, sy / 2).lineTo(-sx / 2, sy / 2);
@@ -85,7 +85,7 @@ function drawCase(c) {
 // The button in its tip frame T: body from z = 0, the head above it.
 function drawButton(b) {
   const group = new THREE.Group();
-  const red = new THREE.MeshStandardMaterial({ color: 0xd01818, roughness: 0.5 });
+  const red = new THREE.MeshLambertMaterial({ color: 0xd01818 });
   const body = segment(new THREE.Vector3(0, 0, 0), new THREE.Vector3(0, 0, b.body_length), b.body_diameter / 2, red);
   const head = segment(new THREE.Vector3(0, 0, b.body_length),
     new THREE.Vector3(0, 0, b.body_length + b.head_length), b.head_diameter / 2, red);
@@ -99,13 +99,13 @@ function drawTool(g) {
   const X_F_S = poseMatrix(g.X_F_S);
   const s = new THREE.Vector3().setFromMatrixPosition(X_F_S);
   const sensor = segment(new THREE.Vector3(), s, 0.036,
-    new THREE.MeshStandardMaterial({ color: 0x30343a, metalness: 0.4, roughness: 0.4 }));
+    new THREE.MeshLambertMaterial({ color: 0x30343a }));
   if (sensor) group.add(sensor);
   const atS = new THREE.Group();
   setMatrix(atS, X_F_S);
   const frame = new THREE.AxesHelper(0.06);  // the F/T sensor frame S
   atS.add(frame);
-  const material = new THREE.MeshStandardMaterial({ color: 0x6d89a8, roughness: 0.6, transparent: true,
+  const material = new THREE.MeshLambertMaterial({ color: 0x6d89a8, transparent: true,
     opacity: 0.45, depthWrite: false });
   for (const part of g.parts) {
     const mesh = new THREE.Mesh(new THREE.BoxGeometry(...part.size), material);
@@ -121,7 +121,7 @@ class MeshArrow extends THREE.Group {
   constructor(color) {
     super();
     // Drawn over everything: the force acts at the button's tip, inside the hole.
-    const material = new THREE.MeshStandardMaterial({ color, roughness: 0.4, depthTest: false });
+    const material = new THREE.MeshLambertMaterial({ color, depthTest: false });
     this.renderOrder = 10;
     this.shaft = new THREE.Mesh(new THREE.CylinderGeometry(0.0022, 0.0022, 1, 12), material);
     this.head = new THREE.Mesh(new THREE.ConeGeometry(0.006, 1, 16), material);
@@ -163,7 +163,7 @@ export class RunView {
   constructor(run, container) {
     this.run = run;
     const scene = run.scene;
-    this.renderer = new THREE.WebGLRenderer({ antialias: true, preserveDrawingBuffer: true });
+    this.renderer = new THREE.WebGLRenderer({ antialias: false, preserveDrawingBuffer: true });
     this.renderer.setPixelRatio(1);
     this.renderer.setClearColor(0xf4f5f7);
     container.appendChild(this.renderer.domElement);
