@@ -9,6 +9,14 @@ if(NOT QUATASC_WITH_VIEWER OR NOT TARGET quatasc-bench)
   message(STATUS "browser tests of the replay page left out: QUATASC_WITH_VIEWER is OFF")
   return()
 endif()
+# Python's assembly.run(out_dir=...) writes the page too (label python: it needs the module).
+if(TARGET quatasc_python)
+  add_test(NAME viewer.python_run_page COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/python_run_page.py
+           ${CMAKE_CURRENT_BINARY_DIR}/runs/python)
+  set_tests_properties(viewer.python_run_page PROPERTIES LABELS "viewer;sim;python" TIMEOUT 120
+                       ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python")
+endif()
+
 find_program(QUATASC_CHROMIUM chromium)
 if(NOT QUATASC_CHROMIUM)
   message(STATUS "browser tests of the replay page left out: no chromium (apt-get install chromium)")
@@ -54,3 +62,4 @@ set_tests_properties(${viewer_tests} PROPERTIES LABELS "viewer;sim" TIMEOUT 180 
 # One browser at a time: software WebGL takes every core it gets.
 set_tests_properties(viewer.default_page viewer.panda_page viewer.side_by_side viewer.bad_logs PROPERTIES
                      RESOURCE_LOCK viewer_browser)
+

@@ -57,24 +57,28 @@ function angleBetween(a, b) {
 
 const distance = (a, b) => Math.hypot(...a.map((v, i) => v - b[i]));
 
+// What the page draws at each time (one evaluate for all: a seek each).
+const drawnAt = (page, run, times) => page.evaluate((times, run) => times.map((t) => {
+  const api = window.quatascReplay;
+  api.seek(t);
+  return { time: api.time(), pose: api.toolPose(run), q: api.jointValues(run), state: api.state(run),
+    force: api.force(run) };
+}), times, run);
+
 async function compareAt(page, run, reference, label) {
-  for (const ref of reference) {
-    const drawn = await page.evaluate((t, run) => {
-      const api = window.quatascReplay;
-      api.seek(t);
-      return { time: api.time(), pose: api.toolPose(run), q: api.jointValues(run), state: api.state(run),
-        force: api.force(run) };
-    }, ref.t, run);
+  const drawn = await drawnAt(page, run, reference.map((r) => r.t));
+  reference.forEach((ref, k) => {
+    const d = drawn[k];
     const where = `${label} row ${ref.row} (t = ${ref.t} s)`;
-    const dp = distance(drawn.pose.position, ref.position), dr = angleBetween(drawn.pose.quaternion, ref.quaternion);
+    const dp = distance(d.pose.position, ref.position), dr = angleBetween(d.pose.quaternion, ref.quaternion);
     check(dp <= 1e-6, `${where}: toolPose position is ${dp} m from the C++ FK`);
     check(dr <= 1e-6, `${where}: toolPose orientation is ${dr} rad from the C++ FK`);
-    check(drawn.q.length === ref.q.length && drawn.q.every((v, i) => v === ref.q[i]),
-      `${where}: jointValues ${drawn.q} are not the log's ${ref.q}`);
-    check(drawn.state === ref.state, `${where}: state() '${drawn.state}', the log '${ref.state}'`);
-    check(distance(drawn.force, ref.force) <= 1e-9, `${where}: force() ${drawn.force}, the log in W ${ref.force}`);
-    console.log(`${where}: |dp| ${dp.toExponential(2)} m, angle ${dr.toExponential(2)} rad, state ${drawn.state}`);
-  }
+    check(d.q.length === ref.q.length && d.q.every((v, i) => v === ref.q[i]),
+      `${where}: jointValues ${d.q} are not the log's ${ref.q}`);
+    check(d.state === ref.state, `${where}: state() '${d.state}', the log '${ref.state}'`);
+    check(distance(d.force, ref.force) <= 1e-9, `${where}: force() ${d.force}, the log in W ${ref.force}`);
+    console.log(`${where}: |dp| ${dp.toExponential(2)} m, angle ${dr.toExponential(2)} rad, state ${d.state}`);
+  });
 }
 
 // The luminance variance of each 3D view's canvas (0 for a blank one).
@@ -116,20 +120,15 @@ async function casePage(browser) {
   const n = log.rows.length;
   const rows = [...new Set([1, Math.round(n * 0.3), reorient, Math.round(n * 0.7), n])];
   await compareAt(page, 0, fkReference(arg.task, arg.run, rows), 'run');
-  // state() follows the state column at every change of state.
+  // state() follows the state column at every change of state, and just before it.
   const changes = [];
   log.rows.forEach((r, i) => { if (i === 0 || r[state] !== log.rows[i - 1][state]) changes.push(i); });
-  for (const i of changes) {
-    const drawn = await page.evaluate((t) => { window.quatascReplay.seek(t); return window.quatascReplay.state(); },
-      Number(log.rows[i][t]));
-    check(drawn === log.rows[i][state], `state() at the change to ${log.rows[i][state]} (row ${i + 1}): ${drawn}`);
-    if (i > 0) {
-      const before = await page.evaluate((t) => { window.quatascReplay.seek(t); return window.quatascReplay.state(); },
-        Number(log.rows[i - 1][t]));
-      check(before === log.rows[i - 1][state], `state() just before row ${i + 1}: ${before}`);
-    }
-  }
-  console.log(`state() at ${changes.length} state changes: ${changes.map((i) => log.rows[i][state]).join(' -> ')}`);
+  const probe = changes.flatMap((i) => (i > 0 ? [i - 1, i] : [i]));
+  const states = await drawnAt(page, 0, probe.map((i) => Number(log.rows[i][t])));
+  probe.forEach((i, k) => check(states[k].state === log.rows[i][state],
+    `state() at row ${i + 1}: '${states[k].state}', the log '${log.rows[i][state]}'`));
+  console.log(`state() at ${changes.length} state changes and before each: ` +
+    changes.map((i) => log.rows[i][state]).join(' -> '));
   // The start of reorient, looking at the hole: the docs' screenshot.
   await page.evaluate((t) => { window.quatascReplay.seek(t); window.quatascReplay.preset('hole'); },
     Number(log.rows[reorient - 1][t]));
