@@ -56,10 +56,15 @@ add_test(NAME viewer.bad_logs COMMAND ${viewer_test} bad ${viewer_args} --run ${
          --work ${viewer_work}/bad)
 set_tests_properties(viewer.bad_logs PROPERTIES FIXTURES_REQUIRED viewer_default)
 
+# Any URDF with primitive visuals: the default run's URDF given a box, a cylinder and a sphere.
+add_test(NAME viewer.primitive_visuals COMMAND ${viewer_test} visuals ${viewer_args} --task ${irb140_task}
+         --run ${viewer_work}/default --work ${viewer_work}/visuals)
+set_tests_properties(viewer.primitive_visuals PROPERTIES FIXTURES_REQUIRED viewer_default)
+
 set(viewer_tests viewer.run_default viewer.run_identity viewer.run_panda viewer.default_page viewer.panda_page
-    viewer.side_by_side viewer.bad_logs)
+    viewer.side_by_side viewer.bad_logs viewer.primitive_visuals)
 set_tests_properties(${viewer_tests} PROPERTIES LABELS "viewer;sim" TIMEOUT 180 ENVIRONMENT "${viewer_env}")
 # One browser at a time: software WebGL takes every core it gets.
-set_tests_properties(viewer.default_page viewer.panda_page viewer.side_by_side viewer.bad_logs PROPERTIES
+set_tests_properties(viewer.default_page viewer.panda_page viewer.side_by_side viewer.bad_logs viewer.primitive_visuals PROPERTIES
                      RESOURCE_LOCK viewer_browser)
 

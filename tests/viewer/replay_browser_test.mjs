@@ -4,6 +4,7 @@
 //   node replay_browser_test.mjs page  --viewer DIR --fk FK --task TASK --run RUN_DIR [--screenshot PNG]
 //   node replay_browser_test.mjs side  --viewer DIR --fk FK --task TASK --run A --task2 TASK_B --run2 B --bench BENCH --work DIR
 //   node replay_browser_test.mjs bad   --viewer DIR --run RUN_DIR --bench BENCH --work DIR
+//   node replay_browser_test.mjs visuals --viewer DIR --fk FK --task TASK --run RUN_DIR --bench BENCH --work DIR
 //
 // `page`: no console error and no request; ready; at five times toolPose() equals the tip
 // pose by quatasc's C++ kinematics (FK, the quatasc-viewer-fk-reference program) within
@@ -12,6 +13,10 @@
 // blank; a screenshot at the start of reorient. `side`: `quatasc-bench replay A B` shows
 // both robots, each at its own log. `bad`: a missing, truncated and NaN-holding log give a
 // page with the message and no robot, and `quatasc-bench replay` says so (exit 1).
+// `visuals`: the run's URDF given primitive visuals (box, cylinder, sphere): urdf-loader
+// draws them, the other links are drawn from the joints, and the pose is still the FK's.
+// `page` also clicks a plot (it seeks) and presses the keys (space plays and pauses, the
+// arrows step one sample).
 
 import { execFileSync, spawnSync } from 'node:child_process';
 import { copyFileSync, cpSync, mkdirSync, readFileSync, rmSync, statSync, writeFileSync } from 'node:fs';
@@ -139,6 +144,54 @@ async function casePage(browser) {
     await page.screenshot({ path: arg.screenshot });
     console.log(`screenshot: ${arg.screenshot}`);
   }
+  // Clicking a plot seeks; space plays and pauses; the right arrow steps one sample.
+  const plot = await page.$('.plot');
+  const box = await plot.boundingBox();
+  await plot.click({ offset: { x: box.width * 0.5, y: box.height * 0.5 } });
+  const clicked = await page.evaluate(() => window.quatascReplay.time() / window.quatascReplay.duration);
+  check(clicked > 0.4 && clicked < 0.6, `a click in the middle of a plot seeks to ${clicked} of the run`);
+  const t0 = await page.evaluate(() => window.quatascReplay.time());
+  await page.keyboard.press('ArrowRight');
+  const t1 = await page.evaluate(() => window.quatascReplay.time());
+  check(Math.abs(t1 - t0 - 0.004) < 1e-9, `the right arrow stepped ${t1 - t0} s, not one sample (0.004 s)`);
+  await page.keyboard.press('Space');
+  const playing = await page.evaluate(() => window.quatascReplay.playing());
+  await page.keyboard.press('Space');
+  const paused = await page.evaluate(() => !window.quatascReplay.playing());
+  check(playing && paused, `space: playing ${playing}, then paused ${paused}`);
+  console.log(`a click seeks to ${(clicked * 100).toFixed(1)} % of the run; keys step and play`);
+  check(problems.length === 0, problems.join('\n'));
+}
+
+async function caseVisuals(browser) {
+  rmSync(arg.work, { recursive: true, force: true });
+  mkdirSync(arg.work, { recursive: true });
+  cpSync(join(arg.run, 'log.csv'), join(arg.work, 'log.csv'));
+  const scene = JSON.parse(readFileSync(join(arg.run, 'replay_scene.json'), 'utf8'));
+  const visuals = {
+    link_1: '<box size="0.2 0.2 0.3"/>', link_2: '<cylinder radius="0.06" length="0.36"/>',
+    link_3: '<sphere radius="0.08"/>',
+  };
+  for (const [link, geometry] of Object.entries(visuals)) {
+    const pattern = new RegExp(`<link name="${link}"\\s*>`);
+    check(pattern.test(scene.robot.urdf), `the URDF has no <link name="${link}">`);
+    scene.robot.urdf = scene.robot.urdf.replace(pattern, (m) =>
+      `${m}<visual><origin xyz="0 0 0.1" rpy="0 0 0"/><geometry>${geometry}</geometry>` +
+      '<material name="blue"><color rgba="0.2 0.3 0.8 1"/></material></visual>');
+  }
+  // As the writer does: '<' escaped, so that the JSON can sit in the page's <script>.
+  writeFileSync(join(arg.work, 'replay_scene.json'), JSON.stringify(scene, null, 1).replaceAll('<', '\\u003c'));
+  const file = join(arg.work, 'replay.html');
+  execFileSync(arg.bench, ['replay', arg.work, '--out', file], { stdio: 'inherit' });
+  const { page, problems } = await open(browser, file);
+  const links = await page.evaluate(() => window.quatascReplay.links());
+  for (const link of Object.keys(visuals)) check(links[link] === 'visual', `${link} drawn from ${links[link]}`);
+  check(links.link_4 === 'joints', `link_4 drawn from ${links.link_4}`);
+  console.log(`links: ${JSON.stringify(links)}`);
+  const n = readLog(arg.work).rows.length;
+  await compareAt(page, 0, fkReference(arg.task, arg.work, [1, Math.round(n / 2), n]), 'with visuals');
+  const variance = await canvasVariance(page);
+  check(variance[0] > 100, 'the 3D view is blank');
   check(problems.length === 0, problems.join('\n'));
 }
 
@@ -200,6 +253,7 @@ try {
   if (kind === 'page') await casePage(browser);
   else if (kind === 'side') await caseSide(browser);
   else if (kind === 'bad') await caseBad(browser);
+  else if (kind === 'visuals') await caseVisuals(browser);
   else throw new Error(`unknown case '${kind}'`);
 } finally {
   await browser.close();

@@ -16,6 +16,7 @@
 //                    as drawn, in the scene's world frame W (z up)
 //   state(run)       the state's name at the current time
 //   force(run)       the drawn force [N], in W
+//   links(run)       {link name: 'visual' (the URDF's own) | 'joints' (drawn from its joints)}
 
 import { loadRuns, sampleAt, ReplayError } from './data.js';
 import { Plots } from './plots.js';
@@ -176,6 +177,7 @@ function start() {
     toolPose: (run) => view(run).toolPose(),
     state: (run) => view(run).run.state[view(run).index],
     force: (run) => view(run).forceWorld.toArray(),
+    links: (run) => ({ ...view(run).linksDrawnFrom }),
     preset: (name) => views.forEach((v) => v.preset(name)),
   });
   api.timings.plots = performance.now();

@@ -36,10 +36,12 @@ function segment(a, b, r, material) {
 // URDF's joints: a rod from the link's origin to each child joint and a drum along each
 // moving joint's axis. Links with primitive visuals are drawn as urdf-loader builds them.
 function drawBareLinks(robot) {
+  const drawnFrom = {};
   const rod = new THREE.MeshLambertMaterial({ color: 0xc9ced6 });
   const drum = new THREE.MeshLambertMaterial({ color: 0x5f6873 });
   for (const link of Object.values(robot.links)) {
-    if (link.children.some((c) => c.isURDFVisual)) continue;
+    drawnFrom[link.name] = link.children.some((c) => c.isURDFVisual) ? 'visual' : 'joints';
+    if (drawnFrom[link.name] === 'visual') continue;
     for (const joint of link.children.filter((c) => c.isURDFJoint)) {
       const rodMesh = segment(new THREE.Vector3(), joint.position.clone(), 0.02, rod);
       if (rodMesh) link.add(rodMesh);
@@ -49,6 +51,7 @@ function drawBareLinks(robot) {
       joint.add(drumMesh);
     }
   }
+  return drawnFrom;
 }
 
 function drawCase(c) {
@@ -192,7 +195,7 @@ export class RunView {
     this.tip = this.robot.links[scene.robot.tip_link];
     const base = this.robot.links[scene.robot.base_link];
     if (!this.tip || !base) throw new Error('the URDF lacks the base or tip link');
-    drawBareLinks(this.robot);
+    this.linksDrawnFrom = drawBareLinks(this.robot);
     this.robot.updateMatrixWorld(true);
     const X_root_base = new THREE.Matrix4().copy(this.robot.matrixWorld).invert().multiply(base.matrixWorld);
     const placed = new THREE.Group();
