@@ -81,6 +81,7 @@
 #include <quatasc/assembly/fault_injection.hpp>
 #include <quatasc/assembly/plant.hpp>
 #include <quatasc/assembly/plots.hpp>
+#include <quatasc/assembly/replay_page.hpp>
 #include <quatasc/assembly/run_log.hpp>
 #include <quatasc/assembly/run_summary.hpp>
 #include <quatasc/assembly/runner.hpp>

@@ -14,7 +14,7 @@ namespace quatasc::assembly {
 class Assembly;
 
 /// The viewer's page template (replay_template.html): in $QUATASC_VIEWER_DIR when that is
-/// set (and nowhere else), else in <prefix>/share/quatasc/viewer of an installed program,
+/// set (and nowhere else), else in PREFIX/share/quatasc/viewer of an installed program,
 /// else in the build tree's viewer/. Empty when there is none (a build without
 /// QUATASC_WITH_VIEWER).
 std::string replay_template_file();
