@@ -61,6 +61,18 @@ add_test(NAME viewer.primitive_visuals COMMAND ${viewer_test} visuals ${viewer_a
          --run ${viewer_work}/default --work ${viewer_work}/visuals)
 set_tests_properties(viewer.primitive_visuals PROPERTIES FIXTURES_REQUIRED viewer_default)
 
+# A run against a robot over EGM (the loopback robot, link cut at 4 s) writes its page too.
+if(TARGET quatasc-sim-robot)
+  add_test(NAME viewer.run_egm COMMAND ${CMAKE_COMMAND} -DROBOT=$<TARGET_FILE:quatasc-sim-robot>
+           -DBENCH=$<TARGET_FILE:quatasc-bench> -DOUT=${viewer_work}/egm -DPORT=17510
+           -P ${CMAKE_CURRENT_SOURCE_DIR}/egm_run.cmake)
+  set_tests_properties(viewer.run_egm PROPERTIES FIXTURES_SETUP viewer_egm LABELS "viewer;hardware" TIMEOUT 180)
+  add_test(NAME viewer.egm_page COMMAND ${viewer_test} robot ${viewer_args} --task ${irb140_task}
+           --run ${viewer_work}/egm)
+  set_tests_properties(viewer.egm_page PROPERTIES FIXTURES_REQUIRED viewer_egm LABELS "viewer;hardware" TIMEOUT 180
+                       ENVIRONMENT "${viewer_env}" RESOURCE_LOCK viewer_browser)
+endif()
+
 set(viewer_tests viewer.run_default viewer.run_identity viewer.run_panda viewer.default_page viewer.panda_page
     viewer.side_by_side viewer.bad_logs viewer.primitive_visuals)
 set_tests_properties(${viewer_tests} PROPERTIES LABELS "viewer;sim" TIMEOUT 180 ENVIRONMENT "${viewer_env}")

@@ -4,6 +4,7 @@
 //   node replay_browser_test.mjs page  --viewer DIR --fk FK --task TASK --run RUN_DIR [--screenshot PNG]
 //   node replay_browser_test.mjs side  --viewer DIR --fk FK --task TASK --run A --task2 TASK_B --run2 B --bench BENCH --work DIR
 //   node replay_browser_test.mjs bad   --viewer DIR --run RUN_DIR --bench BENCH --work DIR
+//   node replay_browser_test.mjs robot --viewer DIR --fk FK --task TASK --run RUN_DIR
 //   node replay_browser_test.mjs visuals --viewer DIR --fk FK --task TASK --run RUN_DIR --bench BENCH --work DIR
 //
 // `page`: no console error and no request; ready; at five times toolPose() equals the tip
@@ -13,6 +14,8 @@
 // blank; a screenshot at the start of reorient. `side`: `quatasc-bench replay A B` shows
 // both robots, each at its own log. `bad`: a missing, truncated and NaN-holding log give a
 // page with the message and no robot, and `quatasc-bench replay` says so (exit 1).
+// `robot`: the page of a run against a robot over EGM (tests/viewer/egm_run.cmake): the
+// robot at the FK of its log, the button (its pose not logged) at the nominal grasp, said so.
 // `visuals`: the run's URDF given primitive visuals (box, cylinder, sphere): urdf-loader
 // draws them, the other links are drawn from the joints, and the pose is still the FK's.
 // `page` also clicks a plot (it seeks) and presses the keys (space plays and pauses, the
@@ -163,6 +166,20 @@ async function casePage(browser) {
   check(problems.length === 0, problems.join('\n'));
 }
 
+async function caseRobot(browser) {
+  const { page, problems } = await open(browser, join(arg.run, 'replay.html'));
+  const shown = await page.evaluate(() => ({ error: window.quatascReplay.error, robots: window.quatascReplay.robots(),
+    status: document.querySelector('.status').textContent }));
+  check(shown.error === null && shown.robots === 1, `error ${shown.error}, ${shown.robots} robots`);
+  const n = readLog(arg.run).rows.length;
+  await compareAt(page, 0, fkReference(arg.task, arg.run, [1, Math.round(n / 2), n]), 'EGM run');
+  check(shown.status.includes('button pose not logged: drawn at the nominal grasp'), `status: ${shown.status}`);
+  console.log(`status: ${shown.status}`);
+  const variance = await canvasVariance(page);
+  check(variance[0] > 100, 'the 3D view is blank');
+  check(problems.length === 0, problems.join('\n'));
+}
+
 async function caseVisuals(browser) {
   rmSync(arg.work, { recursive: true, force: true });
   mkdirSync(arg.work, { recursive: true });
@@ -254,6 +271,7 @@ try {
   else if (kind === 'side') await caseSide(browser);
   else if (kind === 'bad') await caseBad(browser);
   else if (kind === 'visuals') await caseVisuals(browser);
+  else if (kind === 'robot') await caseRobot(browser);
   else throw new Error(`unknown case '${kind}'`);
 } finally {
   await browser.close();
