@@ -8,3 +8,7 @@ quatasc_add_gtest(task_no_allocation_test
 quatasc_add_gtest(task_readme_example
   SOURCES readme_example.cpp
   LIBS quatasc_task quatasc_robot quatasc_urdf LABELS task)
+# The adaptive force gain's estimator on a sampled spring loop (no simulation).
+quatasc_add_gtest(task_adaptive_force_gain_test
+  SOURCES adaptive_force_gain_test.cpp
+  LIBS quatasc_task LABELS task)
