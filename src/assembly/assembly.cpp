@@ -208,6 +208,7 @@ Assembly::Assembly(const RunOptions& options, Plant* plant)
   configure_plant(plant);
   configure_controller();
   machine_ = std::make_unique<StateMachine>(spec_);
+  adaptive_ = std::make_unique<AdaptiveGains>(spec_, model_.dof());
   guards_ = machine_->make_measurements();
   monitor_ = std::make_unique<SensorMonitor>(options_.sensor_monitor, spec_.limits.force, *machine_);
   max_samples_ = sample_budget(spec_);
@@ -312,6 +313,7 @@ StepOutcome Assembly::step() noexcept {
     std::fprintf(stderr, "  t = %6.3f s  state %s\n", t, machine.state_name(r.state).c_str());
   apply_commands(machine, r.entered, euler_, representation_.sequence, guards_, controller_->task(),
                  controller_->task_data());
+  if (measured) adaptive_->update(r.state, r.entered, q_, controller_->task_data());
   if (r.entered && machine.has_action(Action::kTare)) plant.tare_sensor();
   if (r.entered && machine.has_action(Action::kRelease)) plant.release();
   if (machine.finished()) return outcome_ = StepOutcome::kFinished;

@@ -154,12 +154,14 @@ void parse_gains(const Reader& r, const YAML::Node& node, TaskSpec& spec) {
     const int i = spec.find_output(e.key);
     if (i < 0) r.fail(e.key_line, "gains: unknown output '" + e.key + "'; outputs are " + detail::list_text(names));
     const std::string ctx = join("gains", e.key);
-    const MapView g = r.map(e.value, ctx, {"position", "force", "torque"});
+    const MapView g = r.map(e.value, ctx, {"position", "force", "torque", "adaptive"});
     OutputSpec& o = spec.outputs[static_cast<std::size_t>(i)];
     o.gains_line = e.key_line;
     if (const YAML::Node* v = g.find("position")) o.position_gain = r.positive(*v, join(ctx, "position"));
     if (const YAML::Node* v = g.find("force")) o.force_gain = r.positive(*v, join(ctx, "force"));
     if (const YAML::Node* v = g.find("torque")) o.torque_gain = r.positive(*v, join(ctx, "torque"));
+    if (const YAML::Node* v = g.find("adaptive"))
+      o.adaptive = detail::parse_adaptive(r, *v, join(ctx, "adaptive"), spec.quantity(i) == OutputQuantity::kLength);
   }
 }
 

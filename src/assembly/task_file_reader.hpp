@@ -99,6 +99,10 @@ namespace quatasc::assembly::detail {
 /// A priority level: an integer in [1, kMaxPriority].
 int priority(const Reader& reader, const YAML::Node& node, const std::string& context);
 
+/// An output's `adaptive` map (task_spec.hpp, AdaptiveGainSpec): `context` ends in
+/// "adaptive"; `length` selects the units (N, m) or (N m, rad) in messages.
+AdaptiveGainSpec parse_adaptive(const Reader& reader, const YAML::Node& node, const std::string& context, bool length);
+
 /// Parses the top-level `states` sequence into spec.states; the chain and the outputs must
 /// already be in `spec` (the units of a reference depend on its output).
 void parse_states(const Reader& reader, const YAML::Node& node, TaskSpec& spec);

@@ -45,7 +45,7 @@ void check_mode_keys(const Reader& r, const MapView& m, const std::string& ctx, 
   const std::vector<std::string>& mine = kKeys[key_set];
   for (const MapView::Entry& k : m.entries()) {
     if (k.key == "mode" || k.key == "gain" || k.key == "weight" || k.key == "limit" || k.key == "limit_deg" ||
-        k.key == "priority")
+        k.key == "priority" || k.key == "adaptive")
       continue;
     if (std::find(mine.begin(), mine.end(), k.key) == mine.end())
       r.fail(k.key_line, ctx + ": mode " + kModes[mode_index] +
@@ -59,10 +59,24 @@ void check_mode_keys(const Reader& r, const MapView& m, const std::string& ctx, 
                ctx + ": mode free takes '" + key + "' only with 'limit': they centre the rate band on a force law");
 }
 
-// gain, weight, priority and (mode free) the rate limit.
+// gain, adaptive, weight, priority and (mode free) the rate limit.
 void parse_mode_options(const Reader& r, const MapView& m, const std::string& ctx, const std::string& output,
                         std::size_t mode_index, std::optional<OutputQuantity> q, OutputModeSpec& o) {
   if (const YAML::Node* g = m.find("gain")) o.gain = r.positive(*g, join(ctx, "gain"));
+  if (const YAML::Node* a = m.find("adaptive")) {
+    if (o.mode != OutputMode::kForce && o.mode != OutputMode::kTorque)
+      r.fail(m.key_line("adaptive"),
+             ctx + ": 'adaptive' is a force or torque gain; mode " + kModes[mode_index] + " has none");
+    if (a->IsScalar()) {
+      if (r.boolean(*a, join(ctx, "adaptive")))
+        r.fail(m.key_line("adaptive"), join(ctx, "adaptive") +
+                                           ": 'true' says nothing; give the settings {bandwidth_hz, k_min, k_max, "
+                                           "min_step, contact, ...}, or 'false' to turn the output's off here");
+      o.adaptive_off = true;
+    } else {
+      o.adaptive = parse_adaptive(r, *a, join(ctx, "adaptive"), q == OutputQuantity::kLength);
+    }
+  }
   if (o.mode == OutputMode::kFree && m.has("weight"))
     r.fail(m.key_line("weight"), ctx + ": mode free has no row to weight");
   if (const YAML::Node* w = m.find("weight")) o.weight = r.positive(*w, join(ctx, "weight"));
@@ -139,7 +153,7 @@ OutputModeSpec parse_output_mode(const Reader& r, const MapView::Entry& e, const
   const std::string ctx = state_ctx + ": output '" + e.key + "'";
   const MapView m = r.map(e.value, ctx,
                           {"mode", "position", "position_deg", "velocity", "velocity_deg", "force", "torque", "gain",
-                           "weight", "limit", "limit_deg", "priority"});
+                           "adaptive", "weight", "limit", "limit_deg", "priority"});
   OutputModeSpec o;
   o.output = e.key;
   o.line = e.key_line;

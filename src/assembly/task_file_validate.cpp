@@ -191,6 +191,26 @@ class Validator {
       fail(line, ctx + ": output '" + o.name + "' is rotational; it takes a 'torque' gain, not 'force'");
     if (o.torque_gain && length)
       fail(line, ctx + ": output '" + o.name + "' is a length; it takes a 'force' gain, not 'torque'");
+    if (o.adaptive) check_adaptive(*o.adaptive, ctx + ".adaptive", length);
+  }
+
+  // The settings' ranges (a spec built in code has not been through the reader) and the
+  // sampled force loop's stability bound: its pole 1 − K k h stays in (−1, 1) for every
+  // gain up to gain_max and every stiffness up to k_max when gain_max k_max h < 2.
+  void check_adaptive(const AdaptiveGainSpec& a, const std::string& ctx, bool length) const {
+    const task::AdaptiveGainSettings& s = a.settings;
+    if (!task::valid_settings(s))
+      fail(a.line, ctx +
+                       ": expected bandwidth > 0, 0 < k_min < k_max, min_step > 0, contact >= 0, forgetting in (0, "
+                       "1], 0 <= gain_min <= gain_max and tolerance > 0, all finite");
+    const double h = spec_.control.period;
+    const double product = s.gain_max * s.stiffness_max * h;
+    if (!(product < 2.0))
+      fail(a.line, ctx + ": gain_max x k_max x control.period = " + detail::number_text(s.gain_max) + " x " +
+                       detail::number_text(s.stiffness_max) + (length ? " N/m" : " N m/rad") + " x " +
+                       detail::number_text(h) + " s = " + detail::number_text(product) +
+                       " is not below 2: the sampled force loop (pole 1 - K k h) would be unstable at the stiffest "
+                       "contact; lower gain_max (default bandwidth / k_min), bandwidth_hz or k_max");
   }
 
   void check_flags() {
@@ -317,6 +337,11 @@ class Validator {
       fail(m.line,
            ctx + ": mode free takes a gain or a force / torque only with 'limit' (the centre of its rate band)");
     const std::string gains = "gains." + o.name;
+    if ((m.adaptive || m.adaptive_off) && m.mode != OutputMode::kForce && m.mode != OutputMode::kTorque)
+      fail(m.line, ctx + ": 'adaptive' is a force or torque gain; mode " + task::to_string(m.mode) + " has none");
+    if (m.adaptive) check_adaptive(*m.adaptive, ctx + ": adaptive", q == OutputQuantity::kLength);
+    if (m.adaptive_off && !o.adaptive)
+      fail(m.line, ctx + ": 'adaptive: false' turns off " + gains + ".adaptive, which the task does not give");
     switch (m.mode) {
       case OutputMode::kPosition:
         if (!m.gain && !o.position_gain)

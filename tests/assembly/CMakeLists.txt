@@ -108,3 +108,12 @@ quatasc_add_gtest(assembly_assembly_test
   SOURCES assembly_test.cpp
   LIBS quatasc_assembly quatasc_sim
   LABELS "assembly;sim")
+
+# The adaptive force gain in the scripted press at three sensor stiffnesses (six short
+# simulated runs), and the task-file keys' errors are in bad_tasks/.
+quatasc_add_gtest(assembly_adaptive_press_test
+  SOURCES adaptive_press_test.cpp
+  LIBS quatasc_assembly quatasc_sim
+  LABELS "assembly;sim")
+target_compile_definitions(assembly_adaptive_press_test PRIVATE
+  QUATASC_SOURCE_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}")

@@ -91,6 +91,28 @@ const BadTask kBadTasks[] = {
     {"redundancy_not_a_list", 5, "control.redundancy: expected a sequence, got 'joint_limits'"},
     {"negative_criterion_weight", 6, "control.redundancy[0].weight: must be positive, got -2"},
     {"top_level_list", 1, "task: expected a map of sections (robot, scene, ...) at the top level, got a sequence"},
+    {"adaptive_unknown_key", 14,
+     "gains.z.adaptive: unknown key 'bandwith_hz'; valid keys are [bandwidth_hz, k_min, k_max, min_step, contact, "
+     "forgetting, gain_min, gain_max, tolerance]"},
+    {"adaptive_missing_field", 14, "gains.z.adaptive: missing field 'k_max'"},
+    {"adaptive_stiffness_range", 14, "gains.z.adaptive.k_max: must be greater than k_min (10000 N/m), got 1000"},
+    {"adaptive_unstable", 14,
+     "gains.z.adaptive: gain_max x k_max x control.period = 0.628319 x 100000 N/m x 0.004 s = 251.327 is not below 2: "
+     "the sampled force loop (pole 1 - K k h) would be unstable at the stiffest contact; lower gain_max (default "
+     "bandwidth / k_min), bandwidth_hz or k_max"},
+    {"adaptive_forgetting", 14, "gains.z.adaptive.forgetting: expected a factor in (0, 1] (1: no forgetting), got 1.5"},
+    {"adaptive_negative_contact", 14,
+     "gains.z.adaptive.contact: must be at least 0 N (0: every sample counts as contact), got -1"},
+    {"adaptive_zero_bandwidth", 14, "gains.z.adaptive.bandwidth_hz: must be positive, got 0"},
+    {"adaptive_gain_bounds", 14, "gains.z.adaptive: gain_max (0.0001) must not be below gain_min (0.001)"},
+    {"adaptive_on_position_mode", 19,
+     "state 'approach': output 'z': 'adaptive' is a force or torque gain; mode position has none"},
+    {"adaptive_off_without_default", 19,
+     "state 'approach': output 'z': 'adaptive: false' turns off gains.z.adaptive, which the task does not give"},
+    {"adaptive_true", 19,
+     "state 'approach': output 'z': adaptive: 'true' says nothing; give the settings {bandwidth_hz, k_min, k_max, "
+     "min_step, contact, ...}, or 'false' to turn the output's off here"},
+    {"adaptive_not_a_map", 14, "gains.z.adaptive: expected a map, got a sequence"},
 };
 
 class BadTaskFile : public ::testing::TestWithParam<BadTask> {};

@@ -22,6 +22,7 @@
 ///   const quatasc::assembly::RunSummary summary = assembly.finish();
 /// \endcode
 
+#include <quatasc/assembly/adaptive_gains.hpp>
 #include <quatasc/assembly/fault_injection.hpp>
 #include <quatasc/assembly/plant.hpp>
 #include <quatasc/assembly/run_log.hpp>
@@ -121,6 +122,8 @@ class Assembly {
   const task::Task& task() const { return controller_->task(); }
   const task::TaskData& task_data() const { return controller_->task_data(); }
   const StateMachine& machine() const { return *machine_; }
+  /// The adaptive force and torque gains (empty() when the task has none).
+  const AdaptiveGains& adaptive_gains() const { return *adaptive_; }
   const Plant& plant() const { return *plant_; }
   const Representation& representation() const { return representation_; }
   const std::string& solver_name() const { return solver_name_; }
@@ -162,6 +165,7 @@ class Assembly {
   int orientation_element_ = -1;
   EulerOutputs euler_;
   std::unique_ptr<StateMachine> machine_;
+  std::unique_ptr<AdaptiveGains> adaptive_;
   std::unique_ptr<SensorMonitor> monitor_;
   Measurements guards_;
   int max_samples_ = 0;

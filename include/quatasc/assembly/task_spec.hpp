@@ -18,6 +18,7 @@
 #include <quatasc/chain/feature_chain.hpp>
 #include <quatasc/geometry/conventions.hpp>
 #include <quatasc/geometry/euler.hpp>
+#include <quatasc/task/adaptive_force_gain.hpp>
 #include <quatasc/task/task.hpp>
 
 #include <array>
@@ -126,6 +127,21 @@ enum class OutputQuantity {
   kAngularVelocity,  ///< velocity [rad/s], torque [N·m]; position means the orientation reference
 };
 
+/// An adaptive force or torque gain (task/adaptive_force_gain.hpp): the stiffness along
+/// the output identified online, the gain K = ω_d / k̂ so that the force loop keeps the
+/// bandwidth ω_d. A task file's `adaptive: {bandwidth_hz, k_min, k_max, min_step, contact,
+/// forgetting, gain_min, gain_max, tolerance}`, in `gains.<output>` (every force or torque
+/// state of the output) or in a state's output (that state; `adaptive: false` turns the
+/// output's off there). The output's fixed force or torque gain (or the state's `gain`)
+/// acts until k̂ is identified. docs/adaptive_force.md.
+struct AdaptiveGainSpec {
+  /// SI: bandwidth [rad/s] (the file gives Hz), stiffness [N/m | N m/rad], min_step
+  /// [m | rad], contact_force [N | N m], gains [m/(N s) | rad/(N m s)]. gain_min and
+  /// gain_max not given: ω_d / k_max and ω_d / k_min.
+  task::AdaptiveGainSettings settings;
+  int line = 0;
+};
+
 /// One task output (a row of A) and its default gains.
 struct OutputSpec {
   std::string name;
@@ -144,6 +160,9 @@ struct OutputSpec {
   std::optional<double> force_gain;
   /// Torque gain [rad/(N·m·s)] of an angle or angular-velocity output.
   std::optional<double> torque_gain;
+  /// The force or torque gain adapts to the contact stiffness in every force / torque state
+  /// (`gains.<output>.adaptive`); the fixed gain above acts until the stiffness is known.
+  std::optional<AdaptiveGainSpec> adaptive;
   /// Priority level of the output's hard row, 1 (the most important) … kMaxPriority, in
   /// every state that does not give its own. Not given anywhere in a task: the single QP.
   std::optional<int> priority;
@@ -234,6 +253,11 @@ struct OutputModeSpec {
   /// Overrides the output's default gain for this mode in this state. Mode free (with a
   /// limit): the compliance K_c [m/(N s) | rad/(N m s)] of the band's centre; no default.
   std::optional<double> gain;
+  /// Force / torque mode: this state's adaptive gain (overrides OutputSpec::adaptive);
+  /// `gain` or the output's fixed gain then acts until the stiffness is known.
+  std::optional<AdaptiveGainSpec> adaptive;
+  /// `adaptive: false`: the output's adaptive gain is off in this state (the fixed gain acts).
+  bool adaptive_off = false;
   /// Makes the output a soft row of the QP in this state: ½ · weight · (ẏ − ẏd)² joins the
   /// cost ½ q̇ᵀ M q̇ (in the units of M) instead of the equality ẏ = ẏd. Not given: a hard row.
   std::optional<double> weight;
