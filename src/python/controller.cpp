@@ -19,6 +19,7 @@
 #include <quatasc/robot/urdf.hpp>
 #include <quatasc/sim/scene_config.hpp>
 #include <quatasc/solvers/registry/registry.hpp>
+#include <quatasc/task/adaptive_force_gain.hpp>
 
 #include <pybind11/stl.h>
 
@@ -404,6 +405,47 @@ void bind_controller(py::module_& m) {
           },
           "Current orientation [w, x, y, z] of the first orientation group (None if none).");
   bind_task_commands(c);
+
+  // The adaptive force gain on its own (task/adaptive_force_gain.hpp), for a loop written
+  // in Python; an assembly runs it from its task file's `adaptive` keys.
+  py::class_<task::AdaptiveForceGain>(
+      m, "AdaptiveForceGain",
+      "The force gain K = bandwidth / k_hat from an online stiffness estimate (RLS on F = b - k s); "
+      "docs/adaptive_force.md. Units: N, m (a force output) or N m, rad (a torque output).")
+      .def(py::init([](double bandwidth, double k_min, double k_max, double min_step, double contact, double forgetting,
+                       std::optional<double> gain_min, std::optional<double> gain_max, double tolerance) {
+             task::AdaptiveGainSettings s;
+             s.bandwidth = bandwidth;
+             s.stiffness_min = k_min;
+             s.stiffness_max = k_max;
+             s.min_step = min_step;
+             s.contact_force = contact;
+             s.forgetting = forgetting;
+             s.gain_min = gain_min.value_or(k_max > 0.0 ? bandwidth / k_max : 0.0);
+             s.gain_max = gain_max.value_or(k_min > 0.0 ? bandwidth / k_min : 0.0);
+             s.tolerance = tolerance;
+             if (!task::valid_settings(s))
+               throw py::value_error(
+                   "AdaptiveForceGain: expected bandwidth > 0 [rad/s], 0 < k_min < k_max, min_step > 0, contact >= 0, "
+                   "forgetting in (0, 1], 0 <= gain_min <= gain_max and tolerance > 0, all finite");
+             return task::AdaptiveForceGain(s);
+           }),
+           py::arg("bandwidth"), py::arg("k_min"), py::arg("k_max"), py::arg("min_step"), py::arg("contact"),
+           py::arg("forgetting") = 0.98, py::arg("gain_min") = py::none(), py::arg("gain_max") = py::none(),
+           py::arg("tolerance") = 0.2,
+           "bandwidth [rad/s]; k_min, k_max [N/m | N m/rad]; min_step [m | rad]; contact [N | N m]; gain_min, "
+           "gain_max default bandwidth / k_max and bandwidth / k_min.")
+      .def("update", &task::AdaptiveForceGain::update, py::arg("force"), py::arg("displacement"), py::arg("fixed_gain"),
+           "One sample: the measured force, the displacement along the output, the fixed gain used until k_hat is "
+           "known. Returns the gain for this sample; a non-finite input changes nothing and returns the last gain.")
+      .def("gain", &task::AdaptiveForceGain::gain, py::arg("fixed_gain"), "The gain now.")
+      .def("reset", &task::AdaptiveForceGain::reset, "Forget everything learned.")
+      .def_property_readonly("stiffness", &task::AdaptiveForceGain::stiffness,
+                             "k_hat clamped to [k_min, k_max] (NaN before contact).")
+      .def_property_readonly("relative_error", &task::AdaptiveForceGain::relative_error,
+                             "Relative standard error of k_hat (inf before 10 updates).")
+      .def_property_readonly("identified", &task::AdaptiveForceGain::identified, "k_hat sets the gain.")
+      .def_property_readonly("updates", &task::AdaptiveForceGain::updates, "RLS updates since reset.");
 }
 
 }  // namespace quatasc::python
