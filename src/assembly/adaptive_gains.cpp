@@ -43,10 +43,25 @@ void AdaptiveGains::reset() noexcept {
   have_previous_ = false;
 }
 
-void AdaptiveGains::update(int state, bool entered, const Eigen::VectorXd& q, task::TaskData& data) noexcept {
-  if (!any_ || q.size() != q_previous_.size() || !q.allFinite() || data.A.rows() != outputs_ ||
-      data.A.cols() != q.size())
-    return;
+void AdaptiveGains::update(int state, bool entered, bool measured, const Eigen::VectorXd& q,
+                           task::TaskData& data) noexcept {
+  if (!any_ || data.A.rows() != outputs_ || static_cast<int>(data.commands.size()) != outputs_) return;
+  // A state entry is booked whatever the sample measured: which outputs adapt, and the
+  // state's fixed gain (apply_commands has just written it) as their fallback.
+  if (entered) {
+    const int states = static_cast<int>(has_settings_.size()) / (outputs_ > 0 ? outputs_ : 1);
+    for (int i = 0; i < outputs_; ++i) {
+      const auto k = static_cast<std::size_t>(i);
+      const task::OutputCommand& c = data.commands[k];
+      const bool force_mode = c.mode == task::ControlMode::kForce || c.mode == task::ControlMode::kTorque;
+      const bool in_table = state >= 0 && state < states;
+      const std::size_t slot = in_table ? static_cast<std::size_t>(state) * static_cast<std::size_t>(outputs_) + k : 0;
+      active_[k] = in_table && force_mode && has_settings_[slot];
+      fixed_gain_[k] = c.force_gain;
+      if (active_[k]) estimators_[k].set_settings(settings_[slot]);
+    }
+  }
+  if (!measured || q.size() != q_previous_.size() || !q.allFinite() || data.A.cols() != q.size()) return;
   // The displacement along every output: A_i Δq (first order in the sample's motion).
   if (have_previous_) {
     dq_ = q - q_previous_;
@@ -56,22 +71,11 @@ void AdaptiveGains::update(int state, bool entered, const Eigen::VectorXd& q, ta
   }
   q_previous_ = q;
   have_previous_ = true;
-
-  const int states = static_cast<int>(has_settings_.size()) / (outputs_ > 0 ? outputs_ : 1);
   for (int i = 0; i < outputs_; ++i) {
     const auto k = static_cast<std::size_t>(i);
-    task::OutputCommand& c = data.commands[k];
-    if (entered) {
-      const bool force_mode = c.mode == task::ControlMode::kForce || c.mode == task::ControlMode::kTorque;
-      const std::size_t slot = static_cast<std::size_t>(state) * static_cast<std::size_t>(outputs_) + k;
-      active_[k] = state >= 0 && state < states && force_mode && has_settings_[slot];
-      // apply_commands wrote the state's fixed gain at the entry: keep it as the fallback.
-      fixed_gain_[k] = c.force_gain;
-      if (active_[k]) estimators_[k].set_settings(settings_[slot]);
-    }
     if (!active_[k]) continue;
     const double gain = estimators_[k].update(data.generalized_force[i], displacement_[k], fixed_gain_[k]);
-    if (std::isfinite(gain) && gain >= 0.0) c.force_gain = gain;
+    if (std::isfinite(gain) && gain >= 0.0) data.commands[k].force_gain = gain;
   }
 }
 

@@ -313,7 +313,7 @@ StepOutcome Assembly::step() noexcept {
     std::fprintf(stderr, "  t = %6.3f s  state %s\n", t, machine.state_name(r.state).c_str());
   apply_commands(machine, r.entered, euler_, representation_.sequence, guards_, controller_->task(),
                  controller_->task_data());
-  if (measured) adaptive_->update(r.state, r.entered, q_, controller_->task_data());
+  adaptive_->update(r.state, r.entered, measured, q_, controller_->task_data());
   if (r.entered && machine.has_action(Action::kTare)) plant.tare_sensor();
   if (r.entered && machine.has_action(Action::kRelease)) plant.release();
   if (machine.finished()) return outcome_ = StepOutcome::kFinished;

@@ -110,7 +110,7 @@ quatasc_add_gtest(assembly_assembly_test
   LABELS "assembly;sim")
 
 # The adaptive force gain in the scripted press at three sensor stiffnesses (six short
-# simulated runs), and the task-file keys' errors are in bad_tasks/.
+# simulated runs) and the example task with the adaptive press (one nominal run).
 quatasc_add_gtest(assembly_adaptive_press_test
   SOURCES adaptive_press_test.cpp
   LIBS quatasc_assembly quatasc_sim

@@ -152,6 +152,22 @@ struct PressResult {
   int updates_at_entry = 0;
 };
 
+// One step(), adding the allocations that are not Bullet's to `allocations` (as
+// tests/assembly/assembly_test.cpp counts them: the scene may allocate at a new contact pair,
+// the assembly layer never does).
+StepOutcome counted_step(Assembly& assembly, long long& allocations) {
+  const std::uint64_t physics_before = sim::physics_allocations();
+  std::size_t all = 0;
+  StepOutcome outcome;
+  {
+    test::AllocationCounter counter;
+    outcome = assembly.step();
+    all = counter.count();
+  }
+  allocations += static_cast<long long>(all) - static_cast<long long>(sim::physics_allocations() - physics_before);
+  return outcome;
+}
+
 PressResult run_press(double scale, bool adaptive) {
   static std::map<std::pair<double, bool>, PressResult> cache;  // the table reuses the runs
   if (const auto it = cache.find({scale, adaptive}); it != cache.end()) return it->second;
@@ -164,19 +180,7 @@ PressResult run_press(double scale, bool adaptive) {
   PressObserver press(assembly.machine().find_state("press"), assembly.task().find_output("z"));
   assembly.add_observer(press);
   PressResult r;
-  for (;;) {
-    const std::uint64_t physics_before = sim::physics_allocations();
-    std::size_t all = 0;
-    StepOutcome outcome;
-    {
-      test::AllocationCounter counter;
-      outcome = assembly.step();
-      all = counter.count();
-    }
-    r.assembly_allocations +=
-        static_cast<long long>(all) - static_cast<long long>(sim::physics_allocations() - physics_before);
-    if (outcome != StepOutcome::kRunning) break;
-  }
+  while (counted_step(assembly, r.assembly_allocations) == StepOutcome::kRunning) {}
   const RunSummary summary = assembly.finish();
   r.succeeded = summary.success;
   r.settling = press.settling();
@@ -252,6 +256,55 @@ TEST(AdaptivePress, Table) {
   std::printf("adaptive settling: %.3f .. %.3f s (%.1f %% about the mean)\n", shortest, longest,
               100.0 * (longest - shortest) / (longest + shortest));
   EXPECT_LE((longest - shortest) / (longest + shortest), 0.15);
+}
+
+// The example task (data/tasks/estop_insertion_adaptive.yaml) inserts in the nominal scene;
+// 'spiral' (adaptive: false) keeps its fixed gain. Along z the insertion is no spring: in
+// 'centre' the tilted button slides into the hole while the press holds 10 N, so the slope
+// of F against z the estimator finds is well below the sensor spring's, and by the end
+// (the slide down the hole in 'reorient' and 'align') it is at k_min: the gain then sits at
+// its bound gain_max = bandwidth / k_min and never beyond (docs/adaptive_force.md). No
+// step() allocates in the assembly layer.
+TEST(AdaptiveInsertion, ExampleTaskInserts) {
+  RunOptions options;
+  options.task_file = std::string(QUATASC_TEST_DATA_DIR) + "/tasks/estop_insertion_adaptive.yaml";
+  options.seed = 1;
+  options.write_log = false;
+  options.write_plots = false;
+  Assembly assembly(options);
+  SummaryMetrics metrics(assembly);
+  assembly.add_observer(metrics);
+  const int z = assembly.task().find_output("z");
+  const int spiral = assembly.machine().find_state("spiral"), centre = assembly.machine().find_state("centre");
+  bool spiral_adaptive = false, centre_adaptive = false;
+  double k_centre = NAN, gain_max_seen = 0.0;
+  long long allocations = 0;
+  const task::AdaptiveForceGain& e = assembly.adaptive_gains().estimator(z);
+  while (counted_step(assembly, allocations) == StepOutcome::kRunning) {
+    const int state = assembly.machine().state();
+    if (state == spiral) spiral_adaptive = spiral_adaptive || assembly.adaptive_gains().active(z);
+    if (state == centre) {
+      centre_adaptive = centre_adaptive || assembly.adaptive_gains().active(z);
+      k_centre = e.stiffness();
+    }
+    if (assembly.adaptive_gains().active(z))
+      gain_max_seen = std::max(gain_max_seen, assembly.task_data().commands[static_cast<std::size_t>(z)].force_gain);
+  }
+  const RunSummary summary = assembly.finish();
+  std::printf(
+      "example task: %s, cycle %.2f s, peak %.1f N; k_hat %.0f N/m at the end of centre, %.0f N/m at the end "
+      "(%d updates), largest adaptive gain %.3g m/(N s)\n",
+      summary.success ? "inserted" : "not inserted", summary.cycle_time_s, summary.peak_force_N, k_centre,
+      e.stiffness(), e.updates(), gain_max_seen);
+  EXPECT_TRUE(summary.success);
+  EXPECT_LT(summary.peak_force_N, 20.0);
+  EXPECT_FALSE(spiral_adaptive);
+  EXPECT_TRUE(centre_adaptive);
+  EXPECT_TRUE(e.identified());
+  EXPECT_LT(k_centre, 0.8 * kNominalStiffness);  // the slide, not the spring
+  EXPECT_GE(k_centre, 2.0e3);
+  EXPECT_NEAR(gain_max_seen, kBandwidth / 2.0e3, 1e-9);  // reaches gain_max = bandwidth / k_min, never more
+  EXPECT_EQ(allocations, 0);
 }
 
 }  // namespace

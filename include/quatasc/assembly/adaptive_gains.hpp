@@ -37,9 +37,10 @@ class AdaptiveGains {
   /// One sample, after the state machine's commands were applied to `data` and before
   /// the controller computes ẏd. `state` is the machine's current state (its index in the
   /// spec; the safe stop and −1 have no adaptive gain), `entered` whether it was entered
-  /// in this sample, `q` the measured joints of the sample (the controller's measure()).
-  /// A non-finite q changes nothing.
-  void update(int state, bool entered, const Eigen::VectorXd& q, task::TaskData& data) noexcept;
+  /// in this sample, `measured` whether the controller's measure() succeeded (the task
+  /// data's forces and rows are this sample's), `q` the sample's measured joints. Without
+  /// a measurement (or with a non-finite q) only a state entry is booked.
+  void update(int state, bool entered, bool measured, const Eigen::VectorXd& q, task::TaskData& data) noexcept;
 
   /// Back to the start of a run.
   void reset() noexcept;
