@@ -90,6 +90,9 @@ gains:
   # a stiffness anywhere in [2e3, 1e5] N/m (the shipped sensor spring x0.2 to x10); the
   # default gain_max = omega_d / k_min = 2.5e-3 keeps gain_max k_max h = 1.0 below 2. The
   # fixed 5e-4 acts until k_hat is known to 20 %; 1 um of motion per update, 1 N of contact.
+  # Where the button slides into and down the hole (centre, reorient, align) z moves with
+  # no force change: k_hat falls towards k_min and the gain rises to gain_max (nominal run:
+  # 3.8e3 N/m at the end of centre, k_min by the end; docs/adaptive_force.md).
   z: {position: 2.0, force: 5.0e-4,
       adaptive: {bandwidth_hz: 0.8, k_min: 2.0e3, k_max: 1.0e5, min_step: 1.0e-6, contact: 1.0}}
   wx: {position: 2.0, torque: 0.05}  # position: the eq. (8) gain about x_Q
