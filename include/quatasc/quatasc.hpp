@@ -38,6 +38,7 @@
 #include <quatasc/chain/loop_closure.hpp>
 
 // task: outputs, constraint rows, controllers, orientation and Euler references (quatasc::core)
+#include <quatasc/task/adaptive_force_gain.hpp>
 #include <quatasc/task/euler_references.hpp>
 #include <quatasc/task/orientation_control.hpp>
 #include <quatasc/task/task.hpp>
@@ -77,6 +78,7 @@
 #include <quatasc/sim/uncertainty.hpp>
 
 // assembly: task files, state machine, the Assembly object, runner, logs, figures (quatasc::assembly)
+#include <quatasc/assembly/adaptive_gains.hpp>
 #include <quatasc/assembly/assembly.hpp>
 #include <quatasc/assembly/fault_injection.hpp>
 #include <quatasc/assembly/plant.hpp>
