@@ -38,7 +38,7 @@ int force_axis(const TaskSpec& spec, const std::string& output) {
   const OutputSpec& o = spec.outputs[static_cast<std::size_t>(i)];
   if (o.kind != OutputKind::kFeatureCoordinate) return -1;
   const PrimitiveSpec* p = spec.find_coordinate(o.coordinate);
-  if (p == nullptr || p->kind != PrimitiveKind::kTranslation) return -1;
+  if (p == nullptr || p->kind != chain::ElementKind::kTranslation) return -1;
   for (int a = 0; a < 3; ++a)
     if (std::abs(std::abs(p->axis[a]) - 1.0) < 1e-12) return p->axis[a] > 0 ? a : -1;
   return -1;
@@ -54,7 +54,7 @@ std::string force_references_json(const Assembly& assembly) {
     const int k = spec.find_state(assembly.machine().state_name(s));
     if (k >= 0)
       for (const OutputModeSpec& m : spec.states[static_cast<std::size_t>(k)].outputs) {
-        const int a = m.mode == OutputMode::kForce ? force_axis(spec, m.output) : -1;
+        const int a = m.mode == task::ControlMode::kForce ? force_axis(spec, m.output) : -1;
         if (a >= 0) ref[a] = replay_json::number(m.reference);
       }
     out += std::string(s ? ", " : "") + "[" + ref[0] + ", " + ref[1] + ", " + ref[2] + "]";

@@ -35,7 +35,7 @@ void forbid_deg_on_length(const Reader& r, const MapView& m, std::optional<Outpu
 }
 
 // The output options every mode takes besides its reference keys.
-const std::vector<std::string> kModeOptions = {"mode", "gain", "weight", "limit", "limit_deg", "priority"};
+const std::vector<std::string> kModeOptions = {"mode", "gain", "adaptive", "weight", "limit", "limit_deg", "priority"};
 
 // Every key an output's entry in a state may have: the options and each mode's reference
 // keys (the table of output modes, task/output_modes.hpp).
@@ -74,10 +74,24 @@ void check_mode_keys(const Reader& r, const MapView& m, const std::string& ctx, 
                ctx + ": mode free takes '" + key + "' only with 'limit': they centre the rate band on a force law");
 }
 
-// gain, weight, priority and (mode free) the rate limit.
+// gain, adaptive, weight, priority and (mode free) the rate limit.
 void parse_mode_options(const Reader& r, const MapView& m, const std::string& ctx, const std::string& output,
                         std::optional<OutputQuantity> q, OutputModeSpec& o) {
   if (const YAML::Node* g = m.find("gain")) o.gain = r.positive(*g, join(ctx, "gain"));
+  if (const YAML::Node* a = m.find("adaptive")) {
+    if (o.mode != task::ControlMode::kForce && o.mode != task::ControlMode::kTorque)
+      r.fail(m.key_line("adaptive"),
+             ctx + ": 'adaptive' is a force or torque gain; mode " + task::to_string(o.mode) + " has none");
+    if (a->IsScalar()) {
+      if (r.boolean(*a, join(ctx, "adaptive")))
+        r.fail(m.key_line("adaptive"), join(ctx, "adaptive") +
+                                           ": 'true' says nothing; give the settings {bandwidth_hz, k_min, k_max, "
+                                           "min_step, contact, ...}, or 'false' to turn the output's off here");
+      o.adaptive_off = true;
+    } else {
+      o.adaptive = parse_adaptive(r, *a, join(ctx, "adaptive"), q == OutputQuantity::kLength);
+    }
+  }
   if (o.mode == task::ControlMode::kFree && m.has("weight"))
     r.fail(m.key_line("weight"), ctx + ": mode free has no row to weight");
   if (const YAML::Node* w = m.find("weight")) o.weight = r.positive(*w, join(ctx, "weight"));
