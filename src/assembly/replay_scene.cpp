@@ -36,7 +36,7 @@ int force_axis(const TaskSpec& spec, const std::string& output) {
   const int i = spec.find_output(output);
   if (i < 0) return -1;
   const OutputSpec& o = spec.outputs[static_cast<std::size_t>(i)];
-  if (o.kind != OutputKind::kFeatureCoordinate) return -1;
+  if (o.kind != task::OutputKind::kFeatureCoordinate) return -1;
   const PrimitiveSpec* p = spec.find_coordinate(o.coordinate);
   if (p == nullptr || p->kind != chain::ElementKind::kTranslation) return -1;
   for (int a = 0; a < 3; ++a)
