@@ -9,6 +9,7 @@
 #include "bench/compare.hpp"
 #include "bench/names.hpp"
 #include "bench/report.hpp"
+#include "bench_tune_command.hpp"
 #include "program_version.hpp"
 #ifdef QUATASC_WITH_HARDWARE
 #include "robot_link/egm_plant.hpp"
@@ -39,6 +40,7 @@ constexpr const char* kUsage =
     "  run       run one assembly and write log.csv, summary.json and figures\n"
     "  compare   sweep solvers x weightings x representations x seeds\n"
     "  merge     join the outputs of compare shards\n"
+    "  tune      tune a task file's parameters from a tuning file (NLopt)\n"
     "`quatasc-bench <command> --help` lists the command's options;\n"
     "`quatasc-bench --version` prints the version.\n";
 
@@ -404,6 +406,7 @@ int main(int argc, char** argv) {
     if (command == "run") return command_run(argc - 1, argv + 1);
     if (command == "compare") return command_compare(argc - 1, argv + 1);
     if (command == "merge") return command_merge(argc - 1, argv + 1);
+    if (command == "tune") return quatasc::programs::command_tune(argc - 1, argv + 1);
     std::fprintf(stderr, "quatasc-bench: unknown command '%s'\n%s", command.c_str(), kUsage);
     return 1;
   } catch (const std::exception& e) {

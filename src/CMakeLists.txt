@@ -55,6 +55,17 @@ if(QUATASC_WITH_SIM)
     PUBLIC_DEPS quatasc_core quatasc_urdf quatasc_solvers quatasc_sim
     PRIVATE_DEPS yaml-cpp)
   target_include_directories(quatasc_assembly PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+
+  # The tuner (issue 28): tuning files, NLopt's derivative-free search, tunes of task files
+  # with assembly runs. Part of the study layer's component.
+  # NLopt's C library (libnlopt-dev) under its C++ header nlopt.hpp (libnlopt-cxx-dev).
+  find_package(NLopt REQUIRED)
+  file(GLOB QUATASC_TUNE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/study/*.cpp)
+  quatasc_add_library(quatasc_tune tune COMPONENT assembly
+    SOURCES ${QUATASC_TUNE_SOURCES}
+    PUBLIC_DEPS quatasc_assembly
+    PRIVATE_DEPS yaml-cpp NLopt::nlopt)
+  target_include_directories(quatasc_tune PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 endif()
 
 # quatasc::hardware — ABB EGM and ATI Net F/T (RDT) clients over UDP. Needs protobuf

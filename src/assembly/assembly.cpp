@@ -10,6 +10,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <sstream>
 #include <stdexcept>
 
@@ -187,6 +188,14 @@ void explain_end(const StateMachine& machine, const SensorMonitor& monitor, bool
 }
 
 // Every state's timeout plus a second: no run is longer.
+// The task file, or RunOptions::task_text standing in for its contents.
+TaskSpec load_task(const RunOptions& options) {
+  const std::string file = options.task_file.empty() ? default_task_file() : options.task_file;
+  if (options.task_text.empty()) return load_task_file(file);
+  std::string base = std::filesystem::path(file).parent_path().string();
+  return parse_task(options.task_text, file, base.empty() ? "." : base);
+}
+
 int sample_budget(const TaskSpec& spec) {
   double horizon = 1.0;
   for (const auto& s : spec.states) horizon += s.timeout;
@@ -197,8 +206,7 @@ int sample_budget(const TaskSpec& spec) {
 
 Assembly::Assembly(const RunOptions& options, Plant* plant)
     : options_(options),
-      spec_(with_redundancy(load_task_file(options.task_file.empty() ? default_task_file() : options.task_file),
-                            options.redundancy)),
+      spec_(with_redundancy(load_task(options), options.redundancy)),
       representation_(parse_representation(options.representation)),
       model_(load_robot(spec_, options.verbose)),
       scene_config_(load_checked_scene(spec_, model_)),

@@ -5,6 +5,7 @@
 #include <quatasc/sim/scene_config.hpp>
 
 #include "scene_errors.hpp"
+#include "yaml/key_path_style.hpp"
 #include "yaml/map_reader.hpp"
 
 #include <yaml-cpp/yaml.h>
@@ -22,51 +23,12 @@ namespace {
 using LineMap = std::map<std::string, int>;
 
 // The value rules (what a number, an integer, a boolean, a key is) and the checked map are
-// the task file's: src/yaml/map_reader.hpp. The messages are this file's, SceneStyle's:
-// "file:line: key 'a.b': why".
+// the task file's: src/yaml/map_reader.hpp. The messages are KeyPathStyle's (shared with the
+// tuning file): "file:line: key 'a.b': why".
 using yaml_values::describe;
 using yaml_values::ReadProblem;
 
-struct SceneStyle {
-  std::string file;
-
-  [[noreturn]] void fail(const yaml_values::ReadError& e) const {
-    const std::string map = e.where.empty() ? std::string("<root>") : e.where;
-    const std::string key = e.key.empty() ? map : (e.where.empty() ? e.key : e.where + "." + e.key);
-    std::ostringstream os;
-    os << file;
-    if (e.line > 0) os << ":" << e.line;
-    if (e.problem == ReadProblem::kMissingKey) {
-      os << ": key '" << map << "' is missing '" << e.key << "' (" << e.expected << ")";
-      throw std::runtime_error(os.str());
-    }
-    os << ": key '" << key << "': " << why(e, map);
-    throw std::runtime_error(os.str());
-  }
-
-  static std::string why(const yaml_values::ReadError& e, const std::string& map) {
-    switch (e.problem) {
-      case ReadProblem::kNotAMap: return "expected a mapping, got " + describe(e.node);
-      case ReadProblem::kKeyNotPlain: return "a key must be a plain string, got " + describe(e.node);
-      case ReadProblem::kDuplicateKey: return "duplicate key (already given above in this mapping)";
-      case ReadProblem::kUnknownKey: {
-        std::string known;
-        for (const auto& k : e.keys) known += (known.empty() ? "" : ", ") + k;
-        return "unknown key; keys of '" + map + "' are [" + known + "]";
-      }
-      case ReadProblem::kNotFinite:
-      case ReadProblem::kOutOfRange:
-        return "expected " + e.expected + ", got " + describe(e.node) + ", which is not finite";
-      case ReadProblem::kQuotedNumber: return "expected " + e.expected + ", got the quoted string " + describe(e.node);
-      case ReadProblem::kNotABoolean: return "expected true or false, got " + describe(e.node);
-      case ReadProblem::kNotANumber:
-      case ReadProblem::kNotAnInteger: return "expected " + e.expected + ", got " + describe(e.node);
-      case ReadProblem::kMissingKey:
-      case ReadProblem::kInvalid: break;
-    }
-    return e.why;
-  }
-};
+using SceneStyle = yaml_values::KeyPathStyle;
 
 class MapReader {
  public:

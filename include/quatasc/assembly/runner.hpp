@@ -26,7 +26,10 @@ namespace quatasc::assembly {
 /// How to run one assembly. Empty strings mean "as the task file says".
 struct RunOptions {
   std::string task_file;  ///< YAML task file
-  std::string solver;     ///< "pinv", "active_set", "ipopt"
+  /// When non-empty, the task file's text, used instead of reading task_file (which still
+  /// names it in messages and resolves its relative paths): the tuner's edited candidates.
+  std::string task_text;
+  std::string solver;  ///< "pinv", "active_set", "ipopt"
   /// Settings of that backend (solvers::make(name, settings): validated at configuration,
   /// std::invalid_argument naming the backend and setting). The single-QP path only: a
   /// hierarchical controller (priorities or redundancy criteria) runs its cascade with the

@@ -1,0 +1,200 @@
+// Numbers of a task text by key path: found through yaml-cpp's node marks, replaced in the
+// text itself so that comments and layout survive (yaml-cpp's emitter would drop them).
+
+#include <quatasc/study/task_values.hpp>
+
+#include "yaml/yaml_values.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <set>
+#include <stdexcept>
+
+namespace quatasc::study {
+namespace {
+
+std::vector<std::string> split_path(const std::string& key_path) {
+  std::vector<std::string> segments;
+  std::size_t begin = 0;
+  while (true) {
+    const std::size_t dot = key_path.find('.', begin);
+    segments.push_back(key_path.substr(begin, dot == std::string::npos ? std::string::npos : dot - begin));
+    if (dot == std::string::npos) break;
+    begin = dot + 1;
+  }
+  for (const std::string& s : segments)
+    if (s.empty()) throw std::invalid_argument("key path '" + key_path + "': an empty segment");
+  return segments;
+}
+
+bool whole_number(const std::string& s, std::size_t& index) {
+  if (s.empty() || !std::all_of(s.begin(), s.end(), [](char c) { return c >= '0' && c <= '9'; })) return false;
+  const auto [ptr, ec] = std::from_chars(s.data(), s.data() + s.size(), index);
+  return ec == std::errc() && ptr == s.data() + s.size();
+}
+
+std::string join(const std::vector<std::string>& names) {
+  std::string out;
+  for (const std::string& n : names) out += (out.empty() ? "" : ", ") + n;
+  return out;
+}
+
+// The element of `sequence` that `segment` selects (by name, else by index); throws naming
+// what the sequence holds.
+YAML::Node select_element(const YAML::Node& sequence, const std::string& segment, const std::string& where) {
+  std::vector<std::string> names;
+  for (const YAML::Node& element : sequence) {
+    const YAML::Node name = element.IsMap() ? element["name"] : YAML::Node();
+    if (name && name.IsScalar()) {
+      if (name.Scalar() == segment) return element;
+      names.push_back(name.Scalar());
+    }
+  }
+  std::size_t index = 0;
+  if (whole_number(segment, index)) {
+    if (index < sequence.size()) return sequence[index];
+    throw std::invalid_argument("'" + where + "' has " + std::to_string(sequence.size()) + " elements, no element " +
+                                segment);
+  }
+  throw std::invalid_argument("'" + where + "' has no element named '" + segment + "'" +
+                              (names.empty() ? std::string(" (its elements have no names: use an index)")
+                                             : "; its elements are [" + join(names) + "]"));
+}
+
+// A plain scalar ends at the first character that cannot be part of a number in flow or
+// block style.
+std::size_t scalar_length(const std::string& text, std::size_t offset) {
+  std::size_t end = offset;
+  while (end < text.size()) {
+    const char c = text[end];
+    if (c == ',' || c == ']' || c == '}' || c == '#' || c == ' ' || c == '\t' || c == '\n' || c == '\r') break;
+    ++end;
+  }
+  return end - offset;
+}
+
+}  // namespace
+
+std::string shortest_decimal(double value) {
+  if (!std::isfinite(value)) throw std::invalid_argument("shortest_decimal: not a finite number");
+  char buffer[64];
+  const auto [ptr, ec] = std::to_chars(buffer, buffer + sizeof buffer, value);
+  if (ec != std::errc()) throw std::invalid_argument("shortest_decimal: cannot write the number");
+  std::string s(buffer, ptr);
+  // YAML 1.2's core schema reads "1e-05" as a number, but a bare "1" inside a key that a
+  // reader takes as a float stays a number too: nothing more to do.
+  return s;
+}
+
+namespace {
+
+// The node at `key_path` and where its plain scalar text stands.
+struct Located {
+  YAML::Node node;
+  int line = 0;
+  std::size_t offset = 0, length = 0;
+};
+
+Located locate(const std::string& task_text, const std::string& key_path) {
+  const std::vector<std::string> segments = split_path(key_path);
+  YAML::Node node;
+  try {
+    node = YAML::Load(task_text);
+  } catch (const YAML::Exception& e) {
+    throw std::invalid_argument("the task file is not valid YAML: " + e.msg);
+  }
+  std::string where;
+  for (const std::string& segment : segments) {
+    const std::string here = where.empty() ? std::string("<root>") : where;
+    if (node.IsMap()) {
+      const YAML::Node child = node[segment];
+      if (!child) {
+        std::vector<std::string> keys;
+        for (const auto& entry : node) keys.push_back(entry.first.Scalar());
+        throw std::invalid_argument("'" + here + "' has no key '" + segment + "'; its keys are [" + join(keys) + "]");
+      }
+      node = child;
+    } else if (node.IsSequence()) {
+      node = select_element(node, segment, here);
+    } else {
+      throw std::invalid_argument("'" + here + "' is " + yaml_values::describe(node) + ", not a map or a list: '" +
+                                  segment + "' cannot be looked up in it");
+    }
+    where += (where.empty() ? "" : ".") + segment;
+  }
+  if (!node.IsScalar() || yaml_values::is_quoted(node))
+    throw std::invalid_argument("'" + key_path + "' is " + yaml_values::describe(node) + ", not a plain scalar");
+  Located at;
+  at.node = node;
+  const YAML::Mark mark = node.Mark();
+  if (mark.pos < 0) throw std::invalid_argument("'" + key_path + "': the value has no place in the text");
+  at.offset = static_cast<std::size_t>(mark.pos);
+  at.line = mark.line + 1;
+  at.length = scalar_length(task_text, at.offset);
+  // The text at the mark must be the scalar itself (a plain scalar without spaces).
+  if (task_text.compare(at.offset, at.length, node.Scalar()) != 0)
+    throw std::invalid_argument("'" + key_path + "': the value '" + node.Scalar() +
+                                "' is not one word at its place in the text");
+  return at;
+}
+
+std::string apply_edits(const std::string& task_text, std::vector<std::pair<Located, std::string>> edits) {
+  // From the end of the text, so that earlier offsets stay valid.
+  std::sort(edits.begin(), edits.end(), [](const auto& a, const auto& b) { return a.first.offset > b.first.offset; });
+  for (std::size_t i = 1; i < edits.size(); ++i)
+    if (edits[i].first.offset == edits[i - 1].first.offset)
+      throw std::invalid_argument("two key paths name the same value (line " + std::to_string(edits[i].first.line) +
+                                  ")");
+  std::string out = task_text;
+  for (const auto& [where, text] : edits) out.replace(where.offset, where.length, text);
+  return out;
+}
+
+}  // namespace
+
+TaskValue find_task_value(const std::string& task_text, const std::string& key_path) {
+  const Located at = locate(task_text, key_path);
+  TaskValue v;
+  v.key_path = key_path;
+  if (yaml_values::read_number(at.node, v.value) != yaml_values::NumberProblem::kNone)
+    throw std::invalid_argument("'" + key_path + "' is " + yaml_values::describe(at.node) + ", not a plain number");
+  v.line = at.line;
+  v.offset = at.offset;
+  v.length = at.length;
+  return v;
+}
+
+std::string replace_task_values(const std::string& task_text,
+                                const std::vector<std::pair<std::string, double>>& values) {
+  std::vector<std::pair<Located, std::string>> edits;
+  std::set<std::string> seen;
+  for (const auto& [key_path, value] : values) {
+    if (!seen.insert(key_path).second) throw std::invalid_argument("key path '" + key_path + "' is given twice");
+    if (!std::isfinite(value)) throw std::invalid_argument("'" + key_path + "': the new value is not finite");
+    find_task_value(task_text, key_path);  // a number is what is replaced
+    edits.emplace_back(locate(task_text, key_path), shortest_decimal(value));
+  }
+  return apply_edits(task_text, std::move(edits));
+}
+
+std::string find_task_word(const std::string& task_text, const std::string& key_path) {
+  return locate(task_text, key_path).node.Scalar();
+}
+
+std::string replace_task_words(const std::string& task_text,
+                               const std::vector<std::pair<std::string, std::string>>& words) {
+  std::vector<std::pair<Located, std::string>> edits;
+  std::set<std::string> seen;
+  for (const auto& [key_path, word] : words) {
+    if (!seen.insert(key_path).second) throw std::invalid_argument("key path '" + key_path + "' is given twice");
+    if (word.empty() || word.find_first_of(" \t\n\r,[]{}#:\"'") != std::string::npos)
+      throw std::invalid_argument("'" + key_path + "': '" + word + "' is not one plain word");
+    edits.emplace_back(locate(task_text, key_path), word);
+  }
+  return apply_edits(task_text, std::move(edits));
+}
+
+}  // namespace quatasc::study

@@ -1,0 +1,275 @@
+// load_tuning_file(): the YAML tuning file → TuningFile, with every check a tune needs made
+// before the first run (tuning_file.hpp lists them).
+
+#include <quatasc/study/tuning_file.hpp>
+
+#include <quatasc/assembly/task_file.hpp>
+#include <quatasc/study/task_values.hpp>
+
+#include "yaml/key_path_style.hpp"
+#include "yaml/map_reader.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+namespace quatasc::study {
+namespace {
+
+namespace fs = std::filesystem;
+using yaml_values::KeyPathStyle;
+using Map = yaml_values::MapReader<KeyPathStyle>;
+
+constexpr std::size_t kMaxTuningFileBytes = 1u << 20;
+
+std::string read_file(const std::string& path, const std::string& what, std::size_t limit) {
+  std::error_code ec;
+  if (fs::is_directory(path, ec)) throw std::runtime_error(path + ": is a folder, not a " + what);
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error(path + ": cannot open the " + what);
+  std::string text(limit + 1, '\0');
+  in.read(text.data(), static_cast<std::streamsize>(text.size()));
+  text.resize(static_cast<std::size_t>(in.gcount()));
+  if (text.size() > limit)
+    throw std::runtime_error(path + ": the " + what + " is larger than " + std::to_string(limit) + " bytes");
+  return text;
+}
+
+std::string child(const std::string& where, const std::string& key) { return where.empty() ? key : where + "." + key; }
+
+class Reader {
+ public:
+  Reader(std::string source, std::string base) : style_{source}, source_(std::move(source)), base_(std::move(base)) {}
+
+  TuningFile read(const std::string& text) {
+    YAML::Node root;
+    try {
+      root = YAML::Load(text);
+    } catch (const YAML::Exception& e) {
+      std::ostringstream os;
+      os << source_ << ":" << e.mark.line + 1 << ": not valid YAML: " << e.msg;
+      throw std::runtime_error(os.str());
+    }
+    if (!root.IsMap()) throw std::runtime_error(source_ + ": a tuning file is a map (version, task, parameters, ...)");
+    static const std::vector<std::string> keys{"version",     "task",  "runs",      "parameters", "objective",
+                                               "constraints", "seeds", "optimizer", "description"};
+    Map top(style_, root, "", &keys);
+    TuningFile f;
+    f.path = source_;
+    f.text = text;
+    const YAML::Node& version = top.require("version", "1");
+    if (yaml_values::read_integer<int>(top.style(), version, "version", "1") != 1)
+      top.fail(&version, "version", "only version 1 exists");
+    read_task(top, f);
+    if (const YAML::Node* runs = top.find("runs")) read_runs(*runs, f);
+    read_parameters(top.require("parameters", "a list of {key, min, max[, scale]}"), f);
+    if (const YAML::Node* o = top.find("objective")) read_objective(*o, f.objective);
+    if (const YAML::Node* c = top.find("constraints")) read_constraints(*c, f.constraints);
+    read_seeds(top.require("seeds", "{tuning: {first, count}, confirmation: {first, count}}"), f);
+    if (const YAML::Node* o = top.find("optimizer")) read_optimizer(*o, f);
+    top.find("description");
+    return f;
+  }
+
+ private:
+  double number(const Map& m, const char* key, const std::string& expected) const {
+    return yaml_values::read_number(style_, m.require(key, expected), child(m.context(), key), expected);
+  }
+  double number_or(const Map& m, const char* key, double fallback, const std::string& expected) const {
+    const YAML::Node* n = m.find(key);
+    return n ? yaml_values::read_number(style_, *n, child(m.context(), key), expected) : fallback;
+  }
+  bool boolean_or(const Map& m, const char* key, bool fallback) const {
+    const YAML::Node* n = m.find(key);
+    return n ? yaml_values::read_boolean(style_, *n, child(m.context(), key)) : fallback;
+  }
+  std::string text_or(const Map& m, const char* key, const std::string& fallback) const {
+    const YAML::Node* n = m.find(key);
+    if (!n) return fallback;
+    if (!n->IsScalar() || n->Scalar().empty()) m.fail(n, key, "expected a name, got " + yaml_values::describe(*n));
+    return n->Scalar();
+  }
+  [[noreturn]] void fail_at(const Map& m, const YAML::Node& at, const std::string& key, const std::string& why) const {
+    m.fail(&at, key, why);
+  }
+
+  void read_task(const Map& top, TuningFile& f) const {
+    const YAML::Node& task = top.require("task", "the task file to tune, relative to this file");
+    if (!task.IsScalar() || task.Scalar().empty())
+      top.fail(&task, "task", "expected a file name, got " + yaml_values::describe(task));
+    fs::path p(task.Scalar());
+    if (p.is_relative()) p = fs::path(base_) / p;
+    f.task_file = p.lexically_normal().string();
+    try {
+      f.task_text = read_file(f.task_file, "task file", assembly::kMaxTaskFileBytes);
+      // The task as it is must load: a tune of a broken task would fail in every run.
+      std::string base = fs::path(f.task_file).parent_path().string();
+      assembly::parse_task(f.task_text, f.task_file, base.empty() ? "." : base);
+    } catch (const std::exception& e) {
+      top.fail(&task, "task", std::string("the task file does not load: ") + e.what());
+    }
+  }
+
+  void read_runs(const YAML::Node& node, TuningFile& f) const {
+    static const std::vector<std::string> keys{"solver", "weighting", "representation", "uncertainty_scale"};
+    Map m(style_, node, "runs", &keys);
+    f.solver = text_or(m, "solver", f.solver);
+    f.weighting = text_or(m, "weighting", f.weighting);
+    f.representation = text_or(m, "representation", f.representation);
+    f.uncertainty_scale = number_or(m, "uncertainty_scale", f.uncertainty_scale, "a scale >= 0");
+    if (!(f.uncertainty_scale >= 0.0))
+      m.fail(m.find("uncertainty_scale"), "uncertainty_scale", "must be >= 0 (0: the nominal scene)");
+  }
+
+  void read_parameters(const YAML::Node& list, TuningFile& f) const {
+    if (!list.IsSequence() || list.size() == 0)
+      throw std::runtime_error(source_ + ":" + std::to_string(yaml_values::line_of(list)) +
+                               ": key 'parameters': expected a non-empty list of {key, min, max[, scale]}, got " +
+                               yaml_values::describe(list));
+    static const std::vector<std::string> keys{"key", "min", "max", "scale"};
+    const std::string base = fs::path(f.task_file).parent_path().string();
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      const std::string where = "parameters." + std::to_string(i);
+      Map m(style_, list[i], where, &keys);
+      const YAML::Node& key = m.require("key", "a key path of the task file, e.g. states.reorient.outputs.wx.gain");
+      if (!key.IsScalar() || key.Scalar().empty())
+        fail_at(m, key, "key", "expected a key path, got " + yaml_values::describe(key));
+      TunedParameter p;
+      p.key_path = key.Scalar();
+      for (const TunedParameter& q : f.parameters)
+        if (q.key_path == p.key_path) fail_at(m, key, "key", "'" + p.key_path + "' is tuned twice");
+      p.min = number(m, "min", "the range's lower end");
+      p.max = number(m, "max", "the range's upper end");
+      const std::string scale = text_or(m, "scale", "linear");
+      if (scale == "log")
+        p.scale = ParameterScale::kLog;
+      else if (scale != "linear")
+        m.fail(m.find("scale"), "scale", "unknown scale '" + scale + "'; scales are [linear, log]");
+      if (!(p.min < p.max)) m.fail(m.find("max"), "max", "the range needs min < max");
+      if (p.scale == ParameterScale::kLog && !(p.min > 0.0))
+        m.fail(m.find("min"), "min", "a log scale needs min > 0 (for a negative quantity tune it on a linear scale)");
+      TaskValue v;
+      try {
+        v = find_task_value(f.task_text, p.key_path);
+      } catch (const std::invalid_argument& e) {
+        fail_at(m, key, "key", std::string("not a number of the task file ") + f.task_file + ": " + e.what());
+      }
+      if (!(v.value >= p.min && v.value <= p.max))
+        m.fail(m.find("min"), "min",
+               "the task's own value " + shortest_decimal(v.value) + " (" + f.task_file + ":" + std::to_string(v.line) +
+                   ") is outside [" + shortest_decimal(p.min) + ", " + shortest_decimal(p.max) +
+                   "]: the tune starts from it");
+      // Both ends of the range must be values the task file accepts.
+      for (const char* end : {"min", "max"}) {
+        const double value = std::string(end) == "min" ? p.min : p.max;
+        try {
+          assembly::parse_task(replace_task_values(f.task_text, {{p.key_path, value}}), f.task_file,
+                               base.empty() ? "." : base);
+        } catch (const std::exception& e) {
+          m.fail(m.find(end), end,
+                 "the task file refuses " + shortest_decimal(value) + " for '" + p.key_path + "': " + e.what());
+        }
+      }
+      f.parameters.push_back(p);
+      f.start.push_back(v.value);
+      f.parameter_lines.push_back(yaml_values::line_of(list[i]));
+    }
+  }
+
+  void read_objective(const YAML::Node& node, TuningObjective& o) const {
+    static const std::vector<std::string> keys{"sigma_weight", "failure_penalty_s"};
+    Map m(style_, node, "objective", &keys);
+    o.sigma_weight = number_or(m, "sigma_weight", o.sigma_weight, "a weight >= 0");
+    if (!(o.sigma_weight >= 0.0)) m.fail(m.find("sigma_weight"), "sigma_weight", "must be >= 0");
+    o.failure_penalty_s = number_or(m, "failure_penalty_s", o.failure_penalty_s, "a time [s] >= 0");
+    if (!(o.failure_penalty_s >= 0.0)) m.fail(m.find("failure_penalty_s"), "failure_penalty_s", "must be >= 0");
+  }
+
+  void read_constraints(const YAML::Node& node, TuningConstraints& c) const {
+    static const std::vector<std::string> keys{"min_success_rate", "wilson_lower_bound", "max_peak_force_N",
+                                               "no_qp_failure", "joint_limits_respected"};
+    Map m(style_, node, "constraints", &keys);
+    c.min_success_rate = number_or(m, "min_success_rate", c.min_success_rate, "a rate in [0, 1]");
+    if (!(c.min_success_rate >= 0.0 && c.min_success_rate <= 1.0))
+      m.fail(m.find("min_success_rate"), "min_success_rate", "must be in [0, 1]");
+    c.wilson_lower_bound = boolean_or(m, "wilson_lower_bound", c.wilson_lower_bound);
+    c.max_peak_force_N = number_or(m, "max_peak_force_N", c.max_peak_force_N, "a force [N] > 0");
+    if (!(c.max_peak_force_N > 0.0)) m.fail(m.find("max_peak_force_N"), "max_peak_force_N", "must be > 0");
+    c.no_qp_failure = boolean_or(m, "no_qp_failure", c.no_qp_failure);
+    c.joint_limits_respected = boolean_or(m, "joint_limits_respected", c.joint_limits_respected);
+  }
+
+  SeedRange seed_range(const YAML::Node& node, const std::string& where) const {
+    static const std::vector<std::string> keys{"first", "count"};
+    Map m(style_, node, where, &keys);
+    SeedRange r;
+    r.first = yaml_values::read_integer<std::uint64_t>(style_, m.require("first", "the first seed"),
+                                                       child(where, "first"), "a seed >= 0");
+    r.count = yaml_values::read_integer<int>(style_, m.require("count", "how many seeds"), child(where, "count"),
+                                             "a count >= 1");
+    if (r.count < 1) m.fail(m.find("count"), "count", "must be >= 1");
+    if (r.first > UINT64_MAX - static_cast<std::uint64_t>(r.count))
+      m.fail(m.find("first"), "first", "the range runs past the largest seed");
+    return r;
+  }
+
+  void read_seeds(const YAML::Node& node, TuningFile& f) const {
+    static const std::vector<std::string> keys{"tuning", "confirmation"};
+    Map m(style_, node, "seeds", &keys);
+    f.tuning_seeds = seed_range(m.require("tuning", "{first, count}"), "seeds.tuning");
+    f.confirmation_seeds = seed_range(m.require("confirmation", "{first, count}"), "seeds.confirmation");
+    if (f.tuning_seeds.overlaps(f.confirmation_seeds))
+      m.fail(m.find("confirmation"), "confirmation",
+             "seeds " + std::to_string(f.confirmation_seeds.first) + "-" + std::to_string(f.confirmation_seeds.last()) +
+                 " overlap the tuning seeds " + std::to_string(f.tuning_seeds.first) + "-" +
+                 std::to_string(f.tuning_seeds.last()) + ": the confirmation must use draws the tune never saw");
+  }
+
+  void read_optimizer(const YAML::Node& node, TuningFile& f) const {
+    static const std::vector<std::string> keys{"method", "max_evaluations", "global_evaluations", "initial_step",
+                                               "relative_tolerance"};
+    Map m(style_, node, "optimizer", &keys);
+    TuningOptimizer& o = f.optimizer;
+    const std::string method = text_or(m, "method", to_string(o.method));
+    try {
+      o.method = parse_tuning_method(method);
+    } catch (const std::invalid_argument& e) {
+      m.fail(m.find("method"), "method", e.what());
+    }
+    if (o.method == TuningMethod::kBobyqa && f.parameters.size() < 2)
+      m.fail(m.find("method"), "method", "bobyqa needs two or more parameters (use subplex or cobyla for one)");
+    if (const YAML::Node* n = m.find("max_evaluations"))
+      o.max_evaluations = yaml_values::read_integer<int>(style_, *n, "optimizer.max_evaluations", "a count >= 1");
+    if (o.max_evaluations < 1) m.fail(m.find("max_evaluations"), "max_evaluations", "must be >= 1");
+    if (const YAML::Node* n = m.find("global_evaluations"))
+      o.global_evaluations = yaml_values::read_integer<int>(style_, *n, "optimizer.global_evaluations", "a count >= 0");
+    if (o.global_evaluations < 0) m.fail(m.find("global_evaluations"), "global_evaluations", "must be >= 0");
+    o.initial_step = number_or(m, "initial_step", o.initial_step, "a step in (0, 1] of each range");
+    if (!(o.initial_step > 0.0 && o.initial_step <= 1.0))
+      m.fail(m.find("initial_step"), "initial_step", "must be in (0, 1] (a fraction of each range)");
+    o.relative_tolerance = number_or(m, "relative_tolerance", o.relative_tolerance, "a tolerance > 0");
+    if (!(o.relative_tolerance > 0.0)) m.fail(m.find("relative_tolerance"), "relative_tolerance", "must be > 0");
+  }
+
+  KeyPathStyle style_;
+  std::string source_;
+  std::string base_;
+};
+
+}  // namespace
+
+TuningFile parse_tuning_file(const std::string& text, const std::string& source_name,
+                             const std::string& base_directory) {
+  return Reader(source_name, base_directory).read(text);
+}
+
+TuningFile load_tuning_file(const std::string& path) {
+  const std::string text = read_file(path, "tuning file", kMaxTuningFileBytes);
+  std::string base = fs::path(path).parent_path().string();
+  return parse_tuning_file(text, path, base.empty() ? "." : base);
+}
+
+}  // namespace quatasc::study

@@ -1,0 +1,87 @@
+// Task-file numbers by key path: found by name, index and key; replaced with every other
+// byte kept; and each wrong path answered with what is there instead.
+
+#include <quatasc/study/task_values.hpp>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace quatasc::study {
+namespace {
+
+const std::string kText =
+    "# a comment that must survive\n"
+    "gains:\n"
+    "  z: {position: 2.0, force: 5.0e-4}   # force gain\n"
+    "states:\n"
+    "  - name: search\n"
+    "    outputs:\n"
+    "      z: {mode: velocity, velocity: -0.01}\n"
+    "    guards:\n"
+    "      - when: {force: {component: norm, above: 3.0}}\n"
+    "        next: centre\n"
+    "    timeout: 5.0\n"
+    "  - name: centre\n"
+    "    outputs:\n"
+    "      z: {mode: force, force: 10.0}\n"
+    "    timeout: 6\n";
+
+std::string error_of(const std::string& path) {
+  try {
+    find_task_value(kText, path);
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(TaskValues, FindsNumbersByKeyNameAndIndex) {
+  EXPECT_DOUBLE_EQ(find_task_value(kText, "gains.z.force").value, 5.0e-4);
+  EXPECT_EQ(find_task_value(kText, "gains.z.force").line, 3);
+  EXPECT_DOUBLE_EQ(find_task_value(kText, "states.search.outputs.z.velocity").value, -0.01);
+  EXPECT_DOUBLE_EQ(find_task_value(kText, "states.search.guards.0.when.force.above").value, 3.0);
+  EXPECT_DOUBLE_EQ(find_task_value(kText, "states.1.timeout").value, 6.0);
+  EXPECT_DOUBLE_EQ(find_task_value(kText, "states.centre.outputs.z.force").value, 10.0);
+}
+
+TEST(TaskValues, ReplacesOnlyTheNumbers) {
+  const std::string out = replace_task_values(
+      kText, {{"gains.z.force", 1.25e-3}, {"states.search.outputs.z.velocity", -0.02}, {"states.1.timeout", 4.5}});
+  std::string expected = kText;
+  expected.replace(expected.find("5.0e-4"), 6, "0.00125");
+  expected.replace(expected.find("-0.01"), 5, "-0.02");
+  expected.replace(expected.rfind("timeout: 6"), 10, "timeout: 4.5");
+  EXPECT_EQ(out, expected);
+  EXPECT_DOUBLE_EQ(find_task_value(out, "gains.z.force").value, 1.25e-3);
+  // A value that needs 17 digits reads back bit for bit.
+  const double awkward = 0.1 + 0.2;
+  EXPECT_EQ(find_task_value(replace_task_values(kText, {{"gains.z.force", awkward}}), "gains.z.force").value, awkward);
+}
+
+TEST(TaskValues, WrongPathsSayWhatIsThere) {
+  EXPECT_NE(error_of("gains.q.force").find("'gains' has no key 'q'; its keys are [z]"), std::string::npos);
+  EXPECT_NE(error_of("states.serch.timeout").find("no element named 'serch'; its elements are [search, centre]"),
+            std::string::npos);
+  EXPECT_NE(error_of("states.7.timeout").find("has 2 elements, no element 7"), std::string::npos);
+  EXPECT_NE(error_of("states.search.outputs.z.mode").find("not a plain number"), std::string::npos);
+  EXPECT_NE(error_of("states.search.outputs").find("not a plain scalar"), std::string::npos);
+  EXPECT_NE(error_of("gains..force").find("empty segment"), std::string::npos);
+  EXPECT_NE(error_of("gains.z.force.x").find("not a map or a list"), std::string::npos);
+  EXPECT_THROW(replace_task_values(kText, {{"gains.z.force", 1.0}, {"gains.z.force", 2.0}}), std::invalid_argument);
+  EXPECT_THROW(replace_task_values(kText, {{"states.search.timeout", 1.0}, {"states.0.timeout", 2.0}}),
+               std::invalid_argument);
+  EXPECT_THROW(replace_task_values(kText, {{"gains.z.force", std::nan("")}}), std::invalid_argument);
+  EXPECT_THROW(find_task_value("a: [1, 2", "a.0"), std::invalid_argument);
+}
+
+TEST(TaskValues, WordsAreReplacedToo) {
+  const std::string out = replace_task_words(kText, {{"states.search.guards.0.next", "spiral"}});
+  EXPECT_EQ(find_task_word(out, "states.search.guards.0.next"), "spiral");
+  EXPECT_THROW(replace_task_words(kText, {{"states.search.guards.0.next", "two words"}}), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace quatasc::study

@@ -1,0 +1,138 @@
+// The tuning file: the shipped one loads; every error names the file, the line and the
+// field, for each kind of mistake a user can make.
+
+#include <quatasc/study/task_values.hpp>
+#include <quatasc/study/tuning_file.hpp>
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <stdexcept>
+#include <string>
+
+namespace quatasc::study {
+namespace {
+
+namespace fs = std::filesystem;
+
+const std::string kTask = std::string(QUATASC_TEST_DATA_DIR) + "/tasks/estop_insertion.yaml";
+
+// A valid tuning file of the shipped task; each test breaks one line of it.
+std::string valid_text() {
+  return "version: 1\n"  // 1
+         "task: " +
+         kTask +
+         "\n"                                                                      // 2
+         "runs: {solver: active_set, weighting: paper}\n"                          // 3
+         "parameters:\n"                                                           // 4
+         "  - {key: states.search.outputs.z.velocity, min: -0.03, max: -0.005}\n"  // 5
+         "  - {key: gains.z.force, min: 2.0e-4, max: 2.0e-3, scale: log}\n"        // 6
+         "constraints: {min_success_rate: 0.99, max_peak_force_N: 30}\n"           // 7
+         "seeds:\n"                                                                // 8
+         "  tuning: {first: 2001, count: 4}\n"                                     // 9
+         "  confirmation: {first: 7001, count: 10}\n"                              // 10
+         "optimizer: {method: subplex, max_evaluations: 20}\n";                    // 11
+}
+
+std::string replaced(std::string text, const std::string& from, const std::string& to) {
+  const std::size_t at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  return text.replace(at, from.size(), to);
+}
+
+std::string error_of(const std::string& text) {
+  try {
+    parse_tuning_file(text, "t.yaml", ".");
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+TEST(TuningFile, TheValidFileLoadsWithTheTasksOwnValues) {
+  const TuningFile f = parse_tuning_file(valid_text(), "t.yaml", ".");
+  ASSERT_EQ(f.parameters.size(), 2u);
+  EXPECT_EQ(f.parameters[1].scale, ParameterScale::kLog);
+  EXPECT_DOUBLE_EQ(f.start[0], -0.01);
+  EXPECT_DOUBLE_EQ(f.start[1], 5.0e-4);
+  EXPECT_EQ(f.parameter_lines[0], 5);
+  EXPECT_EQ(f.tuning_seeds.first, 2001u);
+  EXPECT_EQ(f.confirmation_seeds.last(), 7010u);
+  EXPECT_EQ(f.optimizer.max_evaluations, 20);
+}
+
+TEST(TuningFile, TheShippedTuningFileLoads) {
+  const TuningFile f = load_tuning_file(std::string(QUATASC_TEST_DATA_DIR) + "/tuning/estop_fast.yaml");
+  EXPECT_GE(f.parameters.size(), 4u);
+  EXPECT_FALSE(f.tuning_seeds.overlaps(f.confirmation_seeds));
+  EXPECT_EQ(f.confirmation_seeds.count, 500);
+  EXPECT_EQ(fs::path(f.task_file).filename(), "estop_insertion.yaml");
+}
+
+struct BadCase {
+  const char* name;
+  std::string from, to;
+  std::string expected;  // a part of the message, after "t.yaml:<line>: key '<field>'"
+};
+
+class TuningFileErrors : public ::testing::TestWithParam<BadCase> {};
+
+TEST_P(TuningFileErrors, NameFileLineAndField) {
+  const BadCase& c = GetParam();
+  const std::string message = error_of(replaced(valid_text(), c.from, c.to));
+  EXPECT_NE(message.find(c.expected), std::string::npos) << message;
+  EXPECT_EQ(message.rfind("t.yaml:", 0), 0u) << message;
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Each, TuningFileErrors,
+    ::testing::Values(
+        BadCase{"UnknownKeyPath", "states.search.outputs.z.velocity", "states.serch.outputs.z.velocity",
+                "t.yaml:5: key 'parameters.0.key': not a number of the task file"},
+        BadCase{"KeyPathOfAWord", "states.search.outputs.z.velocity", "states.search.outputs.z.mode",
+                "t.yaml:5: key 'parameters.0.key'"},
+        BadCase{"RangeTheTaskRefuses", "min: 2.0e-4, max: 2.0e-3, scale: log", "min: 2.0e-4, max: 2.0e7, scale: log",
+                "t.yaml:6: key 'parameters.1.max': the task file refuses 2e+07 for 'gains.z.force'"},
+        BadCase{"StartOutsideTheRange", "min: -0.03, max: -0.005", "min: -0.03, max: -0.02",
+                "t.yaml:5: key 'parameters.0.min': the task's own value -0.01"},
+        BadCase{"MinNotBelowMax", "min: -0.03, max: -0.005", "min: -0.005, max: -0.03",
+                "t.yaml:5: key 'parameters.0.max': the range needs min < max"},
+        BadCase{"LogScaleOfANegativeRange", "max: -0.005}", "max: -0.005, scale: log}",
+                "t.yaml:5: key 'parameters.0.min': a log scale needs min > 0"},
+        BadCase{"UnknownScale", "scale: log", "scale: exp", "t.yaml:6: key 'parameters.1.scale': unknown scale 'exp'"},
+        BadCase{"OverlappingSeeds", "{first: 7001, count: 10}", "{first: 2003, count: 10}",
+                "t.yaml:10: key 'seeds.confirmation': seeds 2003-2012 overlap the tuning seeds 2001-2004"},
+        BadCase{"UnknownKey", "optimizer: {method", "optimiser: {method", "t.yaml:11: key 'optimiser': unknown key"},
+        BadCase{"UnknownMethod", "method: subplex", "method: simplex",
+                "t.yaml:11: key 'optimizer.method': unknown tuning method 'simplex'"},
+        BadCase{"NotANumber", "max_peak_force_N: 30", "max_peak_force_N: thirty",
+                "t.yaml:7: key 'constraints.max_peak_force_N': expected a force"},
+        BadCase{"RateOutOfRange", "min_success_rate: 0.99", "min_success_rate: 99",
+                "t.yaml:7: key 'constraints.min_success_rate': must be in [0, 1]"},
+        BadCase{"ZeroSeeds", "{first: 2001, count: 4}", "{first: 2001, count: 0}",
+                "t.yaml:9: key 'seeds.tuning.count': must be >= 1"},
+        BadCase{"TuningTwice", "key: gains.z.force", "key: states.search.outputs.z.velocity",
+                "t.yaml:6: key 'parameters.1.key': 'states.search.outputs.z.velocity' is tuned twice"},
+        BadCase{"MissingTask", "task: " + kTask, "task: no_such_task.yaml",
+                "t.yaml:2: key 'task': the task file does not load"},
+        BadCase{"MissingSeeds", "seeds:\n", "seedz:\n", "t.yaml:8: key 'seedz': unknown key"},
+        BadCase{"WrongVersion", "version: 1", "version: 2", "t.yaml:1: key 'version': only version 1 exists"}),
+    [](const auto& info) { return std::string(info.param.name); });
+
+TEST(TuningFile, BobyqaNeedsTwoParameters) {
+  std::string text = replaced(valid_text(), "  - {key: gains.z.force, min: 2.0e-4, max: 2.0e-3, scale: log}\n", "");
+  text = replaced(text, "method: subplex", "method: bobyqa");
+  EXPECT_NE(error_of(text).find("t.yaml:10: key 'optimizer.method': bobyqa needs two or more parameters"),
+            std::string::npos)
+      << error_of(text);
+}
+
+TEST(TuningFile, MissingAndMalformedFiles) {
+  EXPECT_THROW(load_tuning_file("/no/such/tuning.yaml"), std::runtime_error);
+  EXPECT_NE(error_of("version: 1\nparameters: [").find("t.yaml:"), std::string::npos);
+  EXPECT_NE(error_of("- a list").find("a tuning file is a map"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace quatasc::study
