@@ -233,7 +233,7 @@ states:
     outputs:
       x: {mode: force, force: 0.0}
       y: {mode: force, force: 0.0}
-      z: {mode: force, force: 15.0}  # [N] the head on the case carries up to F r ~ 0.15 N m
+      z: {mode: force, force: 15.0, gain: 5.0e-4}  # [N]; the gains' force gain, written out for the tuner. The head on the case carries up to F r ~ 0.15 N m
       wx: {mode: torque, torque: 0.0, gain: 0.1}  # [rad/(N m s)] loop at 10 rad/s on the 100 N m/rad grasp
       wy: {mode: torque, torque: 0.0, gain: 0.1}
       wz: {mode: free, limit: 0.2}    # [rad/s]

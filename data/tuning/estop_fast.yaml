@@ -1,28 +1,32 @@
 # Tune the paper's e-stop insertion for speed (quatasc-bench tune, docs/tuning.md).
 #
 # The score is the cycle time's mean + 3 sigma over the inserted runs, with failures
-# penalised; a point counts only if it inserts at least 99 % of the tuning draws, with a peak
-# force of at most 30 N in every run, no QP unsolved and no joint limit exceeded. Every
-# point is run on the same tuning draws; the result is confirmed on 500 other draws.
+# penalised; a point counts only if it inserts at least 99 % of the tuning draws (all 20),
+# with a peak force of at most 30 N in every run, no QP unsolved and no joint limit
+# exceeded. Every point runs on the same tuning draws; the tuned task is confirmed on 500
+# other draws that the tune never saw.
 version: 1
 description: the shipped e-stop task, faster (issue 28's fast task)
 task: ../tasks/estop_insertion.yaml
 runs: {solver: active_set, weighting: paper, representation: quaternion, uncertainty_scale: 1.0}
 
 parameters:
-  # State 1: the approach's position gain (settling to 0.5 mm takes ln(200)/K s).
-  - {key: gains.x.position, min: 1.0, max: 8.0, scale: log}
-  - {key: gains.y.position, min: 1.0, max: 8.0, scale: log}
-  - {key: gains.z.position, min: 1.0, max: 8.0, scale: log}
-  # State 2: the guarded descent [m/s].
+  # State 1, go to start: the position gains [1/s] (settling to 0.5 mm takes ln(200)/K s)
+  # and the orientation gains of eq. (8) [1/s] (36 deg to 0.5 deg takes ln(72)/K s), each
+  # tied across its axes: the state ends when the slowest axis has arrived.
+  - {keys: [gains.x.position, gains.y.position, gains.z.position], min: 1.0, max: 10.0, scale: log}
+  - {keys: [gains.wx.position, gains.wy.position], min: 1.0, max: 10.0, scale: log}
+  # State 2, search: the guarded descent [m/s].
   - {key: states.search.outputs.z.velocity, min: -0.03, max: -0.005}
-  # State 3: how long the centring must hold, and its time-out guard [s].
+  # State 3, centre: how long the centring must hold, and its time-out guard [s].
   - {key: states.centre.guards.0.when.any.0.all.2.time_in_state.at_least, min: 0.1, max: 1.0}
   - {key: states.centre.guards.0.when.any.1.time_in_state.at_least, min: 0.5, max: 3.0}
-  # State 4: the rate of straightening [1/s].
-  - {key: states.reorient.outputs.wx.gain, min: 0.2, max: 3.0, scale: log}
-  - {key: states.reorient.outputs.wy.gain, min: 0.2, max: 3.0, scale: log}
-  # State 6: the retreat [m/s].
+  # State 4, reorient: the rate of straightening [1/s], both tilt axes.
+  - {keys: [states.reorient.outputs.wx.gain, states.reorient.outputs.wy.gain], min: 0.2, max: 4.0, scale: log}
+  # State 5, align: the press's force gain [m/(N s)]: with nothing below the button yet, the
+  # descent is this gain x 15 N.
+  - {key: states.align.outputs.z.gain, min: 2.0e-4, max: 4.0e-3, scale: log}
+  # State 6, release: the retreat [m/s].
   - {key: states.release.outputs.z.velocity, min: 0.01, max: 0.1, scale: log}
 
 objective: {sigma_weight: 3, failure_penalty_s: 30}
@@ -33,6 +37,6 @@ constraints:
   no_qp_failure: true
   joint_limits_respected: true
 seeds:
-  tuning: {first: 8001, count: 40}
+  tuning: {first: 8001, count: 20}
   confirmation: {first: 9001, count: 500}
-optimizer: {method: subplex, max_evaluations: 120, global_evaluations: 0, initial_step: 0.15}
+optimizer: {method: subplex, max_evaluations: 100, global_evaluations: 0, initial_step: 0.3}

@@ -58,7 +58,10 @@ std::string range_text(const SeedRange& r) { return std::to_string(r.first) + "-
 
 std::vector<std::pair<std::string, double>> edits(const TuningFile& file, const std::vector<double>& values) {
   std::vector<std::pair<std::string, double>> out;
-  for (std::size_t i = 0; i < file.parameters.size(); ++i) out.emplace_back(file.parameters[i].key_path, values[i]);
+  for (std::size_t i = 0; i < file.parameters.size(); ++i) {
+    out.emplace_back(file.parameters[i].key_path, values[i]);
+    for (const std::string& tied : file.parameters[i].tied) out.emplace_back(tied, values[i]);
+  }
   return out;
 }
 
@@ -259,9 +262,11 @@ std::string tuned_task_text(const TuningFile& file, const std::vector<double>& v
          << range_text(file.confirmation_seeds) << " (" << file.solver << ", " << file.weighting << ", "
          << file.representation << ", uncertainty scale " << shortest_decimal(file.uncertainty_scale) << ")\n"
          << "# Tuned values:\n";
-  for (std::size_t i = 0; i < file.parameters.size(); ++i)
-    header << "#   " << file.parameters[i].key_path << ": " << shortest_decimal(file.start[i]) << " -> "
-           << shortest_decimal(values[i]) << "\n";
+  for (std::size_t i = 0; i < file.parameters.size(); ++i) {
+    header << "#   " << file.parameters[i].key_path;
+    for (const std::string& tied : file.parameters[i].tied) header << ", " << tied;
+    header << ": " << shortest_decimal(file.start[i]) << " -> " << shortest_decimal(values[i]) << "\n";
+  }
   header << "#\n";
   std::string text = replace_task_values(file.task_text, edits(file, values));
   // The task's files (URDF, scene), when relative, are relative to its folder: written

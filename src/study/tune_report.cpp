@@ -152,9 +152,10 @@ void write_tune_report(const TuneReport& r, const std::string& out_dir, bool plo
      << "\n\n## Parameters\n\n| key path | range | scale | before | after |\n|---|---|---|---|---|\n";
   for (std::size_t i = 0; i < f.parameters.size(); ++i) {
     const TunedParameter& p = f.parameters[i];
-    md << "| `" << p.key_path << "` | [" << g(p.min) << ", " << g(p.max) << "] | "
-       << (p.scale == ParameterScale::kLog ? "log" : "linear") << " | " << g(start.values[i]) << " | "
-       << g(best.values[i]) << " |\n";
+    md << "| `" << p.key_path << "`";
+    for (const std::string& tied : p.tied) md << ", `" << tied << "`";
+    md << " | [" << g(p.min) << ", " << g(p.max) << "] | " << (p.scale == ParameterScale::kLog ? "log" : "linear")
+       << " | " << g(start.values[i]) << " | " << g(best.values[i]) << " |\n";
   }
   const std::string header =
       "| point | inserted | success rate, 95 % lower | cycle median [s] | mean [s] | mean + 3 sigma [s] | peak force "
@@ -186,7 +187,13 @@ void write_tune_report(const TuneReport& r, const std::string& out_dir, bool plo
      << "},\n  \"method\": " << json_string(to_string(f.optimizer.method))
      << ",\n  \"stop_reason\": " << json_string(r.result.stop_reason) << ",\n  \"parameters\": [";
   for (std::size_t i = 0; i < f.parameters.size(); ++i)
-    js << (i ? ", " : "") << "{\"key\": " << json_string(f.parameters[i].key_path)
+    js << (i ? ", " : "") << "{\"key\": " << json_string(f.parameters[i].key_path) << ", \"tied\": [" <<
+        [&] {
+          std::string t;
+          for (const std::string& k : f.parameters[i].tied) t += (t.empty() ? "" : ", ") + json_string(k);
+          return t;
+        }()
+       << "]"
        << ", \"min\": " << json_number(f.parameters[i].min) << ", \"max\": " << json_number(f.parameters[i].max)
        << ", \"before\": " << json_number(start.values[i]) << ", \"after\": " << json_number(best.values[i]) << "}";
   js << "],\n  \"start\": " << score_json(start.score) << ",\n  \"best\": " << score_json(best.score);

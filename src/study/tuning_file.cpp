@@ -11,6 +11,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -129,18 +130,42 @@ class Reader {
       throw std::runtime_error(source_ + ":" + std::to_string(yaml_values::line_of(list)) +
                                ": key 'parameters': expected a non-empty list of {key, min, max[, scale]}, got " +
                                yaml_values::describe(list));
-    static const std::vector<std::string> keys{"key", "min", "max", "scale"};
+    static const std::vector<std::string> keys{"key", "keys", "min", "max", "scale"};
     const std::string base = fs::path(f.task_file).parent_path().string();
     for (std::size_t i = 0; i < list.size(); ++i) {
       const std::string where = "parameters." + std::to_string(i);
       Map m(style_, list[i], where, &keys);
-      const YAML::Node& key = m.require("key", "a key path of the task file, e.g. states.reorient.outputs.wx.gain");
-      if (!key.IsScalar() || key.Scalar().empty())
-        fail_at(m, key, "key", "expected a key path, got " + yaml_values::describe(key));
+      // `key: path`, or `keys: [path, ...]` for tied numbers that take one value.
+      const YAML::Node* one = m.find("key");
+      const YAML::Node* many = m.find("keys");
+      if ((one != nullptr) == (many != nullptr))
+        m.fail(one ? one : many, one ? "key" : "keys",
+               "give either key (one key path) or keys (a list of key paths that take one value)");
+      // Each key path with its node (held by value: yaml-cpp's iterators give temporaries).
+      std::vector<std::pair<std::string, YAML::Node>> paths;
+      const char* field = one ? "key" : "keys";
+      if (one) {
+        paths.emplace_back(one->IsScalar() ? one->Scalar() : std::string(), *one);
+      } else {
+        if (!many->IsSequence() || many->size() == 0)
+          m.fail(many, "keys", "expected a non-empty list of key paths, got " + yaml_values::describe(*many));
+        for (const YAML::Node& at : *many) paths.emplace_back(at.IsScalar() ? at.Scalar() : std::string(), at);
+      }
       TunedParameter p;
-      p.key_path = key.Scalar();
-      for (const TunedParameter& q : f.parameters)
-        if (q.key_path == p.key_path) fail_at(m, key, "key", "'" + p.key_path + "' is tuned twice");
+      for (const auto& [path, node] : paths) {
+        if (path.empty()) fail_at(m, node, field, "expected a key path, got " + yaml_values::describe(node));
+        for (const TunedParameter& q : f.parameters) {
+          bool taken = q.key_path == path;
+          for (const std::string& t : q.tied) taken = taken || t == path;
+          if (taken) fail_at(m, node, field, "'" + path + "' is tuned twice");
+        }
+        if (path == p.key_path || std::find(p.tied.begin(), p.tied.end(), path) != p.tied.end())
+          fail_at(m, node, field, "'" + path + "' is tuned twice");
+        if (p.key_path.empty())
+          p.key_path = path;
+        else
+          p.tied.push_back(path);
+      }
       p.min = number(m, "min", "the range's lower end");
       p.max = number(m, "max", "the range's upper end");
       const std::string scale = text_or(m, "scale", "linear");
@@ -152,10 +177,20 @@ class Reader {
       if (p.scale == ParameterScale::kLog && !(p.min > 0.0))
         m.fail(m.find("min"), "min", "a log scale needs min > 0 (for a negative quantity tune it on a linear scale)");
       TaskValue v;
-      try {
-        v = find_task_value(f.task_text, p.key_path);
-      } catch (const std::invalid_argument& e) {
-        fail_at(m, key, "key", std::string("not a number of the task file ") + f.task_file + ": " + e.what());
+      for (std::size_t k = 0; k < paths.size(); ++k) {
+        TaskValue here;
+        try {
+          here = find_task_value(f.task_text, paths[k].first);
+        } catch (const std::invalid_argument& e) {
+          fail_at(m, paths[k].second, field,
+                  std::string("not a number of the task file ") + f.task_file + ": " + e.what());
+        }
+        if (k == 0)
+          v = here;
+        else if (here.value != v.value)
+          fail_at(m, paths[k].second, field,
+                  "'" + paths[k].first + "' starts at " + shortest_decimal(here.value) + " where '" + p.key_path +
+                      "' starts at " + shortest_decimal(v.value) + ": tied numbers must start equal");
       }
       if (!(v.value >= p.min && v.value <= p.max))
         m.fail(m.find("min"), "min",
@@ -166,8 +201,9 @@ class Reader {
       for (const char* end : {"min", "max"}) {
         const double value = std::string(end) == "min" ? p.min : p.max;
         try {
-          assembly::parse_task(replace_task_values(f.task_text, {{p.key_path, value}}), f.task_file,
-                               base.empty() ? "." : base);
+          std::vector<std::pair<std::string, double>> ends{{p.key_path, value}};
+          for (const std::string& t : p.tied) ends.emplace_back(t, value);
+          assembly::parse_task(replace_task_values(f.task_text, ends), f.task_file, base.empty() ? "." : base);
         } catch (const std::exception& e) {
           m.fail(m.find(end), end,
                  "the task file refuses " + shortest_decimal(value) + " for '" + p.key_path + "': " + e.what());

@@ -29,7 +29,7 @@ std::vector<RunOutcome> bowl(const std::vector<double>& v) {
 }
 
 std::vector<TunedParameter> bowl_parameters() {
-  return {{"a.x", 0.0, 1.0, ParameterScale::kLinear}, {"a.y", 1e-4, 1.0, ParameterScale::kLog}};
+  return {{"a.x", 0.0, 1.0, ParameterScale::kLinear, {}}, {"a.y", 1e-4, 1.0, ParameterScale::kLog, {}}};
 }
 
 class TuneMethods : public ::testing::TestWithParam<TuningMethod> {};
@@ -88,7 +88,7 @@ TEST(Tune, KeepsOutOfTheInfeasibleRegion) {
   TuningOptimizer o;
   o.max_evaluations = 200;
   o.relative_tolerance = 1e-8;
-  const TuneResult r = tune({{"x", 0.0, 1.0, ParameterScale::kLinear}}, {0.1}, e, {}, {}, o);
+  const TuneResult r = tune({{"x", 0.0, 1.0, ParameterScale::kLinear, {}}}, {0.1}, e, {}, {}, o);
   EXPECT_TRUE(r.best.score.feasible);
   EXPECT_LE(r.best.score.peak_force_max_N, 30.0);
   EXPECT_NEAR(r.best.values[0], 0.8, 0.01);  // 20 + 50 (x - 0.6) = 30 at x = 0.8
@@ -167,11 +167,11 @@ TEST(Tune, RefusesInconsistentProblems) {
   EXPECT_THROW(tune({}, {}, bowl, {}, {}, {}), std::invalid_argument);
   EXPECT_THROW(tune(params, {0.5}, bowl, {}, {}, {}), std::invalid_argument);
   EXPECT_THROW(tune(params, {1.5, 0.5}, bowl, {}, {}, {}), std::invalid_argument);
-  EXPECT_THROW(tune({{"x", 1.0, 1.0, ParameterScale::kLinear}}, {1.0}, bowl, {}, {}, {}), std::invalid_argument);
-  EXPECT_THROW(tune({{"x", 0.0, 1.0, ParameterScale::kLog}}, {0.5}, bowl, {}, {}, {}), std::invalid_argument);
+  EXPECT_THROW(tune({{"x", 1.0, 1.0, ParameterScale::kLinear, {}}}, {1.0}, bowl, {}, {}, {}), std::invalid_argument);
+  EXPECT_THROW(tune({{"x", 0.0, 1.0, ParameterScale::kLog, {}}}, {0.5}, bowl, {}, {}, {}), std::invalid_argument);
   TuningOptimizer bobyqa;
   bobyqa.method = TuningMethod::kBobyqa;
-  EXPECT_THROW(tune({{"x", 0.0, 1.0, ParameterScale::kLinear}}, {0.5}, bowl, {}, {}, bobyqa), std::invalid_argument);
+  EXPECT_THROW(tune({{"x", 0.0, 1.0, ParameterScale::kLinear, {}}}, {0.5}, bowl, {}, {}, bobyqa), std::invalid_argument);
   TuningOptimizer none;
   none.max_evaluations = 0;
   EXPECT_THROW(tune(params, {0.5, 0.5}, bowl, {}, {}, none), std::invalid_argument);

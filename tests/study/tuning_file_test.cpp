@@ -65,6 +65,7 @@ TEST(TuningFile, TheValidFileLoadsWithTheTasksOwnValues) {
 TEST(TuningFile, TheShippedTuningFileLoads) {
   const TuningFile f = load_tuning_file(std::string(QUATASC_TEST_DATA_DIR) + "/tuning/estop_fast.yaml");
   EXPECT_GE(f.parameters.size(), 4u);
+  EXPECT_FALSE(f.parameters[0].tied.empty());
   EXPECT_FALSE(f.tuning_seeds.overlaps(f.confirmation_seeds));
   EXPECT_EQ(f.confirmation_seeds.count, 500);
   EXPECT_EQ(fs::path(f.task_file).filename(), "estop_insertion.yaml");
@@ -119,6 +120,29 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"MissingSeeds", "seeds:\n", "seedz:\n", "t.yaml:8: key 'seedz': unknown key"},
         BadCase{"WrongVersion", "version: 1", "version: 2", "t.yaml:1: key 'version': only version 1 exists"}),
     [](const auto& info) { return std::string(info.param.name); });
+
+TEST(TuningFile, TiedKeysTakeOneValue) {
+  const std::string text =
+      replaced(valid_text(), "{key: gains.z.force,", "{keys: [gains.z.force, gains.x.force, gains.y.force],");
+  const TuningFile f = parse_tuning_file(text, "t.yaml", ".");
+  ASSERT_EQ(f.parameters.size(), 2u);
+  EXPECT_EQ(f.parameters[1].key_path, "gains.z.force");
+  EXPECT_EQ(f.parameters[1].tied, (std::vector<std::string>{"gains.x.force", "gains.y.force"}));
+  // Tied numbers must start equal; a key path is tuned once; key or keys, not both.
+  EXPECT_NE(error_of(replaced(valid_text(), "{key: gains.z.force,", "{keys: [gains.z.force, gains.z.position],"))
+                .find("t.yaml:6: key 'parameters.1.keys': 'gains.z.position' starts at 2 where 'gains.z.force' starts "
+                      "at 5e-04: tied numbers must start equal"),
+            std::string::npos);
+  EXPECT_NE(error_of(replaced(valid_text(), "{key: gains.z.force,",
+                              "{keys: [gains.z.force, states.search.outputs.z.velocity],"))
+                .find("is tuned twice"),
+            std::string::npos);
+  EXPECT_NE(error_of(replaced(valid_text(), "{key: gains.z.force,", "{key: gains.z.force, keys: [gains.x.force],"))
+                .find("give either key"),
+            std::string::npos);
+  EXPECT_NE(error_of(replaced(valid_text(), "{key: gains.z.force,", "{keys: [],")).find("non-empty list"),
+            std::string::npos);
+}
 
 TEST(TuningFile, BobyqaNeedsTwoParameters) {
   std::string text = replaced(valid_text(), "  - {key: gains.z.force, min: 2.0e-4, max: 2.0e-3, scale: log}\n", "");

@@ -35,6 +35,9 @@ struct TunedParameter {
   double min = 0.0;
   double max = 0.0;
   ParameterScale scale = ParameterScale::kLinear;
+  /// Further key paths that take the same value (tied numbers: the x, y and z position
+  /// gains, say); the parameter is named by key_path.
+  std::vector<std::string> tied;
 };
 
 /// A range of uncertainty-draw seeds: first, first + 1, ..., first + count − 1.
