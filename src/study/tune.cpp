@@ -34,6 +34,14 @@ bool same_values(const std::vector<double>& a, const std::vector<double>& b) {
   return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0);
 }
 
+// Equal to within round-off of the unit-cube mapping (a few ulps).
+bool near_values(const std::vector<double>& a, const std::vector<double>& b) {
+  if (a.size() != b.size()) return false;
+  for (std::size_t i = 0; i < a.size(); ++i)
+    if (std::abs(a[i] - b[i]) > 1e-12 * std::max(1.0, std::max(std::abs(a[i]), std::abs(b[i])))) return false;
+  return true;
+}
+
 std::string nlopt_result_words(nlopt::result r) {
   switch (r) {
     case nlopt::SUCCESS: return "converged";
@@ -77,8 +85,15 @@ class Search {
     e.values = values;
     const auto cached = std::find_if(options_.cache.begin(), options_.cache.end(),
                                      [&](const Evaluation& c) { return same_values(c.values, values); });
+    // NLopt's first point is the start mapped to the unit cube and back, equal to it but for
+    // round-off: a point that near one already evaluated in this tune is not run again.
+    const auto repeated = std::find_if(result_.history.begin(), result_.history.end(),
+                                       [&](const Evaluation& h) { return near_values(h.values, values); });
     if (cached != options_.cache.end()) {
       e.runs = cached->runs;
+      e.from_cache = true;
+    } else if (repeated != result_.history.end()) {
+      e.runs = repeated->runs;
       e.from_cache = true;
     } else {
       const auto t0 = std::chrono::steady_clock::now();

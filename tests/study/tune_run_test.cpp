@@ -47,7 +47,9 @@ TEST(TuneRun, ATinyRealTuneWritesItsTaskAndReportAndResumes) {
   const TuneReport r = run_tune(file, options);
 
   EXPECT_EQ(r.result.history.size(), 5u);  // the start and four local points
-  EXPECT_EQ(r.result.computed, 5);
+  // The first local point is the start again (through the unit cube): run once.
+  EXPECT_TRUE(r.result.history[1].from_cache);
+  EXPECT_EQ(r.result.computed, 4);
   ASSERT_EQ(r.result.start.runs.size(), 2u);
   // The shipped task inserts the two draws at its own values, in its 18 s (Figs. 5-7).
   EXPECT_EQ(r.result.start.score.successes, 2);

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -47,6 +48,14 @@ TEST_P(TuneMethods, FindsTheKnownOptimumOfAToyObjective) {
   EXPECT_NEAR(r.best.score.objective, 2.4, 1e-3);
   EXPECT_LT(r.best.score.penalised, r.start.score.penalised);
   EXPECT_EQ(r.history.front().stage, "start");
+  // A point is run once: NLopt's return to a point (the start through the unit cube, say)
+  // is answered from the earlier evaluation.
+  EXPECT_EQ(r.computed, static_cast<int>(std::count_if(r.history.begin(), r.history.end(),
+                                                       [](const Evaluation& e) { return !e.from_cache; })));
+  for (std::size_t i = 0; i < r.history.size(); ++i) {
+    if (r.history[i].from_cache) continue;
+    for (std::size_t j = 0; j < i; ++j) EXPECT_NE(r.history[i].values, r.history[j].values);
+  }
   EXPECT_LE(static_cast<int>(r.history.size()), 1 + o.max_evaluations);
   for (const Evaluation& e : r.history) {
     EXPECT_GE(e.values[0], 0.0);
@@ -158,7 +167,10 @@ TEST(Tune, ACacheReplaysTheSameSearchWithoutEvaluating) {
   options.cache.resize(first.history.size() / 2);
   calls = 0;
   const TuneResult resumed = tune(bowl_parameters(), {0.8, 0.5}, counting, {}, {}, o, options);
-  EXPECT_EQ(calls, static_cast<int>(first.history.size() - first.history.size() / 2));
+  int computed_in_second_half = 0;
+  for (std::size_t i = first.history.size() / 2; i < first.history.size(); ++i)
+    computed_in_second_half += !first.history[i].from_cache;
+  EXPECT_EQ(calls, computed_in_second_half);
   EXPECT_EQ(resumed.best.values, first.best.values);
 }
 
@@ -171,7 +183,8 @@ TEST(Tune, RefusesInconsistentProblems) {
   EXPECT_THROW(tune({{"x", 0.0, 1.0, ParameterScale::kLog, {}}}, {0.5}, bowl, {}, {}, {}), std::invalid_argument);
   TuningOptimizer bobyqa;
   bobyqa.method = TuningMethod::kBobyqa;
-  EXPECT_THROW(tune({{"x", 0.0, 1.0, ParameterScale::kLinear, {}}}, {0.5}, bowl, {}, {}, bobyqa), std::invalid_argument);
+  EXPECT_THROW(tune({{"x", 0.0, 1.0, ParameterScale::kLinear, {}}}, {0.5}, bowl, {}, {}, bobyqa),
+               std::invalid_argument);
   TuningOptimizer none;
   none.max_evaluations = 0;
   EXPECT_THROW(tune(params, {0.5, 0.5}, bowl, {}, {}, none), std::invalid_argument);

@@ -126,7 +126,7 @@ struct Evaluation {
   std::vector<double> values;  ///< in the parameters' own units
   std::vector<RunOutcome> runs;
   Score score;
-  bool from_cache = false;
+  bool from_cache = false;  ///< from TuneOptions::cache, or a repeat of an earlier point (within round-off)
 };
 
 /// A progress report after each evaluation (the CLI prints it as one line).
