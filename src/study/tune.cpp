@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <exception>
 #include <limits>
@@ -21,8 +22,17 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 double to_value(const TunedParameter& p, double u) {
   u = std::clamp(u, 0.0, 1.0);
-  if (p.scale == ParameterScale::kLog) return std::exp(std::log(p.min) + u * (std::log(p.max) - std::log(p.min)));
-  return p.min + u * (p.max - p.min);
+  // Clamped again: exp(log max) may round to just above max (10.000000000000002).
+  if (p.scale == ParameterScale::kLog)
+    return std::clamp(std::exp(std::log(p.min) + u * (std::log(p.max) - std::log(p.min))), p.min, p.max);
+  return std::clamp(p.min + u * (p.max - p.min), p.min, p.max);
+}
+
+// A figure of a violation message: 3 significant digits.
+std::string figure(double v) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.3g", v);
+  return buffer;
 }
 
 double to_unit(const TunedParameter& p, double x) {
@@ -235,12 +245,11 @@ Score score(const std::vector<RunOutcome>& runs, const TuningObjective& objectiv
   const double rate = constraints.wilson_lower_bound ? s.success_rate_lower : s.success_rate;
   if (s.runs == 0) add("no run", 1.0);
   if (rate < constraints.min_success_rate)
-    add(std::string(constraints.wilson_lower_bound ? "success rate's lower bound " : "success rate ") +
-            std::to_string(rate) + " < " + std::to_string(constraints.min_success_rate),
+    add(std::string(constraints.wilson_lower_bound ? "success rate's lower bound " : "success rate ") + figure(rate) +
+            " < " + figure(constraints.min_success_rate),
         100.0 * (constraints.min_success_rate - rate));
   if (s.peak_force_max_N > constraints.max_peak_force_N)
-    add("peak force " + std::to_string(s.peak_force_max_N) + " N > " + std::to_string(constraints.max_peak_force_N) +
-            " N",
+    add("peak force " + figure(s.peak_force_max_N) + " N > " + figure(constraints.max_peak_force_N) + " N",
         s.peak_force_max_N - constraints.max_peak_force_N);
   if (constraints.no_qp_failure && s.qp_not_solved > 0)
     add(std::to_string(s.qp_not_solved) + " QPs not solved", static_cast<double>(s.qp_not_solved));
