@@ -9,6 +9,7 @@
 #include <quatasc/solvers/registry/registry.hpp>
 
 #include <quatasc/study/study.hpp>
+#include "bench_tune_command.hpp"
 #include "program_version.hpp"
 #ifdef QUATASC_WITH_HARDWARE
 #include <quatasc/hardware/netft_calibration.hpp>
@@ -44,6 +45,7 @@ constexpr const char* kUsage =
     "  compare   sweep solvers x weightings x representations x seeds\n"
     "  merge     join the outputs of compare shards\n"
     "  replay    one or two runs' folders in one replay page (side by side)\n"
+    "  tune      tune a task file's parameters from a tuning file (NLopt)\n"
     "`quatasc-bench <command> --help` lists the command's options;\n"
     "`quatasc-bench --version` prints the version.\n";
 
@@ -474,6 +476,7 @@ int main(int argc, char** argv) {
     if (command == "compare") return command_compare(argc - 1, argv + 1);
     if (command == "merge") return command_merge(argc - 1, argv + 1);
     if (command == "replay") return command_replay(argc - 1, argv + 1);
+    if (command == "tune") return quatasc::programs::command_tune(argc - 1, argv + 1);
     std::fprintf(stderr, "quatasc-bench: unknown command '%s'\n%s", command.c_str(), kUsage);
     return 1;
   } catch (const std::exception& e) {

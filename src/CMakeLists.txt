@@ -60,11 +60,16 @@ if(QUATASC_WITH_SIM)
     QUATASC_INSTALL_VIEWER_SUBDIR="${CMAKE_INSTALL_DATADIR}/quatasc/viewer")
 
   # quatasc::study — sweeps of solvers x redundancy resolutions x representations x seeds,
-  # their statistics and reports (compare.csv / .md / .json, plots); above assembly.
+  # their statistics and reports (compare.csv / .md / .json, plots), and the tuner (tuning
+  # files, NLopt's derivative-free search, tunes of task files); above assembly.
+  # NLopt's C library (libnlopt-dev) under its C++ header nlopt.hpp (libnlopt-cxx-dev).
+  find_package(NLopt REQUIRED)
   file(GLOB QUATASC_STUDY_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/study/*.cpp)
   quatasc_add_library(quatasc_study study COMPONENT study
     SOURCES ${QUATASC_STUDY_SOURCES}
-    PUBLIC_DEPS quatasc_assembly Threads::Threads)
+    PUBLIC_DEPS quatasc_assembly Threads::Threads
+    PRIVATE_DEPS yaml-cpp NLopt::nlopt)
+  target_include_directories(quatasc_study PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(quatasc_study PRIVATE QUATASC_BUILD_TYPE="${CMAKE_BUILD_TYPE}")
 endif()
 
