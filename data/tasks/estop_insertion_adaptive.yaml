@@ -113,7 +113,7 @@ states:
       # (+-2 mm, +-2 deg about C's origin, 20 mm from the hole) moves the landing by up to
       # 2.7 mm in y. 500 draws (quatasc-bench compare --solvers active_set --weightings paper
       # --representations quaternion --seeds 500): start 3 mm 472 inserted, 2 mm 495,
-      # 1.5 mm 497 (README, "Monte Carlo").
+      # 1.5 mm 497 (data/reference/monte_carlo/README.md).
       y: {mode: position, position: 0.0015}
       z: {mode: position, position: 0.015}   # tip 15 mm up: the lowest rim point (6.5 mm below the tip at 36 deg) clears the case by 8.5 mm
       wx: {mode: position}

@@ -97,7 +97,7 @@
 #include <quatasc/assembly/task_spec.hpp>
 
 // study: sweeps of solvers x redundancy resolutions x representations x seeds, their
-// statistics and reports (quatasc::study)
+// statistics and reports; the tuner (tuning files, the derivative-free search) (quatasc::study)
 #include <quatasc/study/metrics.hpp>
 #include <quatasc/study/names.hpp>
 #include <quatasc/study/paired.hpp>
@@ -109,6 +109,10 @@
 #include <quatasc/study/study.hpp>
 #include <quatasc/study/sweep.hpp>
 #include <quatasc/study/table.hpp>
+#include <quatasc/study/task_values.hpp>
+#include <quatasc/study/tune.hpp>
+#include <quatasc/study/tune_assembly.hpp>
+#include <quatasc/study/tuning_file.hpp>
 
 // hardware: ABB EGM and ATI Net F/T (RDT) over UDP (quatasc::hardware; built with
 // QUATASC_WITH_HARDWARE, which needs protobuf only inside the library)

@@ -3,10 +3,15 @@
 // with the set-up a block leaves out between them and the checks after them that make each a test
 // that can fail. Run from the source tree (the blocks' paths are relative to it).
 #include <quatasc/quatasc.hpp>
+#include <quatasc/study/tune.hpp>
+#include <quatasc/study/tune_assembly.hpp>
+#include <quatasc/study/tuning_file.hpp>
 
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <memory>
+#include <string>
 #include <utility>
 
 using namespace quatasc;
@@ -134,4 +139,87 @@ TEST(CppGuide, SimulatedScene) {
   EXPECT_LT((*r.q - q0).norm(), 1e-9);  // commanded to stand still
   EXPECT_TRUE(r.sensor->wrench.allFinite());
   EXPECT_LT(r.sensor->wrench.head<3>().norm(), 2.0);  // tared, hanging free: bias and noise only [N]
+}
+
+TEST(Extending, AHierarchyFactoryInTheControllerSettings) {
+  // docs/extending.md: the cascade of QPs on a registry backend, as task files' controllers get it
+  quatasc::controller::ControllerSettings settings;
+  settings.priority_levels = 2;
+  settings.make_hierarchy = [] { return quatasc::solvers::make_hierarchy("active_set"); };
+
+  // The factory's solver meets level 1 (x0 = 0.3) exactly and level 2 (x0 + x1 = 1) where level 1 leaves room.
+  std::unique_ptr<qp::HierarchySolver> solver = settings.make_hierarchy();
+  ASSERT_NE(solver, nullptr);
+  qp::Hierarchy h({2, {1, 2}});
+  h.A.setZero();
+  h.A(0, 0) = 1.0, h.row_lower(0) = h.row_upper(0) = 0.3;
+  h.A(1, 0) = 1.0, h.A(1, 1) = 1.0, h.row_lower(1) = h.row_upper(1) = 1.0;
+  h.x_lower.setConstant(-1.0);
+  h.x_upper.setConstant(1.0);
+  solver->setup(h.dimensions());
+  qp::HierarchySolution s;
+  s.resize(h.dimensions());
+  ASSERT_EQ(solver->solve(h, s), qp::Status::kSolved);
+  EXPECT_NEAR(s.x(0), 0.3, 1e-8);
+  EXPECT_NEAR(s.x(1), 0.7, 1e-8);
+}
+
+namespace {
+
+// docs/tuning.md#tuning-library, the whole tune: compiled here, not run (the shipped tuning file
+// takes tens of minutes; tests/study/tune_run_test.cpp runs a tiny real tune through run_tune).
+[[maybe_unused]] quatasc::study::TuneReport tune_the_shipped_file() {
+  // A tune of a task file with assembly runs, as the program does it.
+  quatasc::study::TuningFile file = quatasc::study::load_tuning_file("data/tuning/estop_fast.yaml");
+  quatasc::study::TuneRunOptions options;
+  options.out_dir = "results/tune";
+  options.jobs = 2;
+  quatasc::study::TuneReport report = quatasc::study::run_tune(file, options);
+  return report;
+}
+
+}  // namespace
+
+TEST(Tuning, TheEngineAloneFindsTheBowlsMinimum) {
+  // docs/tuning.md#tuning-library, the engine on its own evaluator
+  // Or the engine alone, on any evaluator (here a toy bowl with its minimum at x = 0.3).
+  quatasc::study::Evaluator bowl = [](const std::vector<double>& v) {
+    quatasc::study::RunOutcome r;
+    r.success = true;
+    r.cycle_time_s = 2.0 + (v[0] - 0.3) * (v[0] - 0.3);
+    return std::vector<quatasc::study::RunOutcome>{r};
+  };
+  quatasc::study::TuneResult best =
+      quatasc::study::tune({{"x", 0.0, 1.0, quatasc::study::ParameterScale::kLinear, {}}}, {0.9}, bowl, {}, {}, {});
+
+  ASSERT_TRUE(best.best.score.feasible);
+  EXPECT_NEAR(best.best.values[0], 0.3, 1e-2);
+  EXPECT_NEAR(best.start.values[0], 0.9, 1e-12);
+  EXPECT_LT(best.best.score.penalised, best.start.score.penalised);
+}
+
+TEST(Tuning, TheDocumentedTuningFileIsValid) {
+  // docs/tuning.md: the example tuning file, read as if it were data/tuning/example.yaml
+  const std::string text = R"yaml(
+version: 1
+task: ../tasks/estop_insertion.yaml        # relative to the tuning file
+runs: {solver: active_set, weighting: paper, representation: quaternion, uncertainty_scale: 1.0}
+parameters:
+  - {key: states.search.outputs.z.velocity, min: -0.03, max: -0.005}     # linear scale
+  - {key: states.reorient.outputs.wx.gain, min: 0.2, max: 4.0, scale: log}
+objective: {sigma_weight: 3, failure_penalty_s: 30}
+constraints: {min_success_rate: 0.99, wilson_lower_bound: false, max_peak_force_N: 30,
+              no_qp_failure: true, joint_limits_respected: true}
+seeds: {tuning: {first: 8001, count: 20}, confirmation: {first: 9001, count: 500}}
+optimizer: {method: subplex, max_evaluations: 150, global_evaluations: 0, initial_step: 0.3}
+)yaml";
+  const quatasc::study::TuningFile file =
+      quatasc::study::parse_tuning_file(text, "data/tuning/example.yaml", "data/tuning");
+  ASSERT_EQ(file.parameters.size(), 2u);
+  EXPECT_EQ(file.parameters[0].key_path, "states.search.outputs.z.velocity");
+  EXPECT_EQ(file.parameters[1].scale, quatasc::study::ParameterScale::kLog);
+  EXPECT_DOUBLE_EQ(file.start[0], -0.01);  // the shipped task's 10 mm/s down in search
+  EXPECT_EQ(file.tuning_seeds.first, 8001);
+  EXPECT_EQ(file.confirmation_seeds.count, 500);
+  EXPECT_EQ(file.optimizer.max_evaluations, 150);
 }

@@ -34,10 +34,12 @@ std::vector<Evaluation> read_cache(const std::string& path, const std::string& f
 void append_cache(const std::string& path, const std::string& fingerprint, const Evaluation& evaluation);
 
 struct TuneRunOptions {
-  std::string out_dir;          ///< tune.md, tune.json, the plot, the cache, the tuned task
-  std::string tuned_task_path;  ///< where the tuned task file goes; empty: <out_dir>/<task>_tuned.yaml
+  std::string out_dir;  ///< tune.md, tune.json, the plot, the cache, the tuned task
+  /// Where the tuned task file goes; empty: `out_dir/TASK_tuned.yaml`, TASK the stem of the
+  /// tuning file's task file.
+  std::string tuned_task_path;
   int jobs = 1;
-  bool resume = true;        ///< replay <out_dir>/tune_cache.tsv when it matches
+  bool resume = true;        ///< replay `out_dir/tune_cache.tsv` when it matches
   bool confirm = true;       ///< run the confirmation study (tuned and untuned task)
   bool progress = true;      ///< a progress line per evaluation on stderr
   bool write_plot = true;    ///< the convergence plot (gnuplot)
