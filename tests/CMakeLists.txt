@@ -3,7 +3,17 @@ include(GoogleTest)
 
 # Tests find data through this definition, so they run from any working directory.
 set(QUATASC_TEST_DATA_DIR ${PROJECT_SOURCE_DIR}/data)
-set(QUATASC_SHARED_DIR ${PROJECT_SOURCE_DIR}/../shared)
+# A folder outside the repository whose data/maros_meszaros_pd/ the Python QP tests read
+# (tests/python/test_qp.py), when given: from the environment variable of the same name
+# (.ci/run exports it), which sets the cache variable at every configure, or -D. Empty: they
+# read the repository's copy of the set, data/reference/maros_meszaros.
+set(QUATASC_SHARED_DIR "" CACHE PATH "folder with data/maros_meszaros_pd/ for the QP tests (empty: the repository's copy)")
+if(DEFINED ENV{QUATASC_SHARED_DIR})
+  set(QUATASC_SHARED_DIR "$ENV{QUATASC_SHARED_DIR}" CACHE PATH "folder with data/maros_meszaros_pd/ for the QP tests (empty: the repository's copy)" FORCE)
+endif()
+if(QUATASC_SHARED_DIR AND NOT IS_DIRECTORY "${QUATASC_SHARED_DIR}/data/maros_meszaros_pd")
+  message(STATUS "QUATASC_SHARED_DIR=${QUATASC_SHARED_DIR} has no data/maros_meszaros_pd: the QP tests read the repository's copy")
+endif()
 
 # Shared test helpers (counting allocator, finite differences, random numbers).
 file(GLOB QUATASC_TEST_SUPPORT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/support/*.cpp)
@@ -32,7 +42,6 @@ function(quatasc_add_gtest name)
   target_link_libraries(${name} PRIVATE quatasc_test_support ${ARG_LIBS} GTest::gtest_main quatasc_warnings)
   target_compile_definitions(${name} PRIVATE
     QUATASC_TEST_DATA_DIR="${QUATASC_TEST_DATA_DIR}"
-    QUATASC_SHARED_DIR="${QUATASC_SHARED_DIR}"
     QUATASC_BINARY_DIR="${PROJECT_BINARY_DIR}"
     QUATASC_TEST_WITH_IPOPT=$<BOOL:${QUATASC_WITH_IPOPT}>)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${ARG_LABELS}")

@@ -2,7 +2,7 @@
 <!--
   Franka Emika Panda, serial chain panda_link0 -> panda_link1 ... panda_link7 -> tool0 (flange).
 
-  Kinematics: from Franka's public modified (Craig) DH table (../shared/notes/facts.md):
+  Kinematics: from Franka's public modified (Craig) DH table (docs/robots.md#robots-panda):
   row i is T_(i-1),i = Rx(alpha) Tx(a) Rz(q_i) Tz(d), so joint i's origin in its parent link is
   xyz = (a, -d sin(alpha), d cos(alpha)), rpy = (alpha, 0, 0), axis z; the flange row is
   Tz(0.107). Every link frame is the DH frame of its joint (checked against the DH chain in
@@ -13,7 +13,7 @@
   z, is not part of this description: the project's gripper is in the scene file.
 
   Limits: position and velocity from the same table (rad, rad/s). Effort: 87 N m on joints 1-4
-  and 12 N m on joints 5-7, Franka's published torque limits (not in facts.md); only for
+  and 12 N m on joints 5-7, Franka's published torque limits (docs/robots.md#robots-panda); only for
   plausibility checks, the controller of this project does not use torques.
 
   ESTIMATES (published Panda inertias disagree between sources and several break the

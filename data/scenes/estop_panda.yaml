@@ -81,7 +81,7 @@ sensor:                                   # wrist F/T sensor and the compliance 
 
 servo:                                    # kinematic Panda: velocity limits come from the URDF
   time_constant_s: 0.02                   # first-order lag of the joint velocity (est.)
-  # Franka's published joint acceleration limits (not in facts.md: treat as est.)
+  # Franka's published joint acceleration limits (docs/robots.md#robots-panda: treat as est.)
   acceleration_limit_rad_s2: [15.0, 7.5, 10.0, 12.5, 15.0, 20.0, 20.0]
 
 simulation:

@@ -1,6 +1,6 @@
 // Bullet bodies of the e-stop scene: the case (wedge compound or analytic plate), the tool, the empty gripper,
 // the free button, the kinematic flange and the sensor spring (recipe:
-// ../shared/notes/bullet_contact.md).
+// docs/architecture.md#bullet-recipe).
 
 #include "estop_scene_impl.hpp"
 #include "hole_contact.hpp"

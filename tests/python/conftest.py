@@ -2,8 +2,9 @@
 
 ctest sets the environment (tests/python/CMakeLists.txt); run by hand from the repository
 root with `build/python/python -m pytest tests/python` (the launcher: the interpreter the
-module is built for, with build/python on PYTHONPATH; the build dir defaults to build/, the
-shared data to ../shared)."""
+module is built for, with build/python on PYTHONPATH; the build dir defaults to build/;
+QUATASC_SHARED_DIR, when set, names a folder whose data/maros_meszaros_pd/ test_qp.py reads
+instead of the repository's copy)."""
 import os
 import pathlib
 
@@ -11,7 +12,7 @@ import pytest
 
 SOURCE_DIR = pathlib.Path(os.environ.get("QUATASC_SOURCE_DIR", pathlib.Path(__file__).resolve().parents[2]))
 BUILD_DIR = pathlib.Path(os.environ.get("QUATASC_BUILD_DIR", SOURCE_DIR / "build"))
-SHARED_DIR = pathlib.Path(os.environ.get("QUATASC_SHARED_DIR", SOURCE_DIR.parent / "shared"))
+SHARED_DIR = pathlib.Path(os.environ["QUATASC_SHARED_DIR"]) if os.environ.get("QUATASC_SHARED_DIR") else None
 IRB140 = SOURCE_DIR / "data" / "robots" / "irb140.urdf"
 SEVEN_DOF = SOURCE_DIR / "tests" / "robot" / "data" / "seven_dof.urdf"
 TASK = SOURCE_DIR / "data" / "tasks" / "estop_insertion.yaml"

@@ -10,11 +10,11 @@ import pytest
 import quatasc
 from conftest import SHARED_DIR, SOURCE_DIR, program
 
-# The shared set (../shared/data/maros_meszaros_pd); the repository holds the same files in
-# data/reference/maros_meszaros for a clone without the shared folder.
-MM_DIR = SHARED_DIR / "data" / "maros_meszaros_pd"
-if not MM_DIR.is_dir():
-    MM_DIR = SOURCE_DIR / "data" / "reference" / "maros_meszaros"
+# The set in $QUATASC_SHARED_DIR/data/maros_meszaros_pd when that is given (CI); otherwise
+# the repository's copy of the same files, data/reference/maros_meszaros.
+MM_DIR = SOURCE_DIR / "data" / "reference" / "maros_meszaros"
+if SHARED_DIR is not None and (SHARED_DIR / "data" / "maros_meszaros_pd").is_dir():
+    MM_DIR = SHARED_DIR / "data" / "maros_meszaros_pd"
 MM_FILES = sorted(MM_DIR.glob("*.qp"))
 
 

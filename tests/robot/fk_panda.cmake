@@ -1,5 +1,5 @@
 # quatasc-fk on data/robots/panda.urdf (strict load) at two configurations whose flange pose
-# follows by hand from Franka's modified DH table (facts.md):
+# follows by hand from Franka's modified DH table (docs/robots.md#robots-panda):
 #   q = 0: the arm upright, flange at (a4 + a5 + a7, 0, d1 + d3 + d5 - d_flange)
 #          = (88, 0, 926) mm, z down: Q = Rx(180 deg) = (0, 1, 0, 0).
 #   q4 = -90 deg (the elbow, axis -y at (82.5, 0, 649) mm): the forearm vector (5.5, 0, 277)

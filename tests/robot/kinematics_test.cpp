@@ -1,4 +1,4 @@
-// Forward kinematics against the DH table of facts.md, and the geometric Jacobian against
+// Forward kinematics against the DH table of docs/robots.md#robots-irb140, and the geometric Jacobian against
 // central finite differences of the forward kinematics (rotations through the log map).
 
 #include "robot_test_util.hpp"
@@ -97,7 +97,7 @@ Eigen::Isometry3d dh(double theta, double d, double a, double alpha) {
   return T;
 }
 
-// The DH table of facts.md with the joint offsets that make it agree with the URDF:
+// The DH table of docs/robots.md#robots-irb140 with the joint offsets that make it agree with the URDF:
 // θ = q + (0, −π/2, π, 0, 0, 0) — at q = 0 the URDF's upper arm stands vertical, the DH
 // zero has it along x1; θ3 = q3 + π because DH z3 points along the forearm (+x0) — and
 // every joint turns the same way (no sign flips). The DH frame 6 differs from tool0 by

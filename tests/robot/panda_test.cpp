@@ -1,5 +1,5 @@
 // The Panda of data/robots/panda.urdf against Franka's public kinematic parameters
-// (../shared/notes/facts.md): forward kinematics against the modified (Craig) DH chain
+// (docs/robots.md#robots-panda): forward kinematics against the modified (Craig) DH chain
 // composed here from the table, the limits, and the estimated inertials (physical bodies:
 // the strict load refuses any that breaks the triangle inequality).
 

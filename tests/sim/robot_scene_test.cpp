@@ -1,6 +1,6 @@
 // Robot mode: the servo integrates the joint-velocity command each physics step and the
 // flange follows forward kinematics of the interpolated q. The robot is a hand-built
-// IRB140-like model (joint layout from ../shared/notes/facts.md), so this test does not
+// IRB140-like model (joint layout from docs/robots.md#robots-irb140), so this test does not
 // depend on the URDF loader.
 
 #include <quatasc/geometry/quaternion.hpp>

@@ -54,7 +54,7 @@ inline Eigen::Isometry3d flange_for_tip_nominal(const SceneConfig& c, const Eige
   return X_W_T * X_G_T.inverse() * c.sensor.X_F_S.inverse();
 }
 
-/// A hand-built IRB140-like model (joint layout and limits of ../shared/notes/facts.md),
+/// A hand-built IRB140-like model (joint layout and limits of docs/robots.md#robots-irb140),
 /// so the sim tests do not depend on the URDF loader.
 inline robot::RobotModel irb140_like() {
   constexpr double kDeg = M_PI / 180.0;

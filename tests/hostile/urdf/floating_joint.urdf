@@ -4,13 +4,13 @@
   ABB IRB140, serial chain base_link -> link_1 ... link_6 -> tool0 (flange).
 
   Kinematics: from the public parameters (the ROS-Industrial description of the IRB140,
-  see ../shared/notes/facts.md). Joint origins are given in the parent link frame, at
+  see docs/robots.md#robots-irb140). Joint origins are given in the parent link frame, at
   q = 0 every link frame is parallel to base_link; the arm then stands with the upper arm
   vertical and the forearm horizontal along +x. tool0 = link_6 rotated +90 deg about y,
   so tool0's z axis (the tool approach direction) is link_6's x axis.
   Position limits and maximum speeds are the IRB140 data-sheet values (the IRB140T is
   faster on axes 1-2: 250 deg/s); all in SI (rad, rad/s).
-  Against the standard DH table of facts.md, (theta, d, a, alpha) = (q1, 0.352, 0.070, -pi/2),
+  Against the standard DH table of docs/robots.md, (theta, d, a, alpha) = (q1, 0.352, 0.070, -pi/2),
   (q2, 0, 0.360, 0), (q3, 0, 0, pi/2), (q4, 0.380, 0, -pi/2), (q5, 0, 0, pi/2), (q6, 0.065, 0,
   pi/2): theta = q + (0, -pi/2, pi, 0, 0, 0), same joint directions, and tool0 = DH frame 6
   rotated -pi/2 about its x (checked in tests/robot/kinematics_test.cpp).
