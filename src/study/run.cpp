@@ -36,6 +36,7 @@ void RunPolicy::validate() const {
 assembly::RunSummary run_one(const Sweep& sweep, const RunSpec& spec) {
   assembly::RunOptions run;
   run.task_file = sweep.task_file;
+  run.task_text = sweep.task_text;
   run.solver = spec.solver;
   // The redundancy axis: a weighting M, or a criterion with the task file's M.
   if (controller::has_criterion(spec.resolution))
@@ -57,8 +58,11 @@ namespace {
 // The joints of the sweep's robot (the task file's URDF chain: IRB140 6, Panda 7), the width
 // of the motion_joint_* columns. A task file or URDF that does not load is the sweep's error
 // (its message names the file and line), before any run starts.
-int task_joint_count(const std::string& task_file) {
-  const assembly::TaskSpec spec = assembly::load_task_file(task_file);
+int task_joint_count(const Sweep& sweep) {
+  std::string base = std::filesystem::path(sweep.task_file).parent_path().string();
+  const assembly::TaskSpec spec =
+      sweep.task_text.empty() ? assembly::load_task_file(sweep.task_file)
+                              : assembly::parse_task(sweep.task_text, sweep.task_file, base.empty() ? "." : base);
   return robot::load_urdf(spec.robot.urdf, spec.robot.base_link, spec.robot.tip_link).dof();
 }
 
@@ -216,7 +220,7 @@ Results run(const Sweep& sweep, const RunPolicy& policy, const RunFunction& runn
       spec.trace_dir = (fs::path(policy.trace_dir) / spec.representation).string();
     mine.push_back(spec);
   }
-  const int joints = task_joint_count(sweep.task_file);
+  const int joints = task_joint_count(sweep);
   const int jobs = policy.jobs > 0 ? policy.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   std::vector<Run> runs;
   {

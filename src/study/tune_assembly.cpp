@@ -3,27 +3,23 @@
 
 #include <quatasc/study/tune_assembly.hpp>
 
-#include <quatasc/assembly/runner.hpp>
+#include <quatasc/study/results.hpp>
+#include <quatasc/study/run.hpp>
 #include <quatasc/study/statistics.hpp>
-#include <quatasc/controller/redundancy_registry.hpp>
+#include <quatasc/study/sweep.hpp>
 #include <quatasc/study/task_values.hpp>
 #include <quatasc/version.hpp>
 
-#include <atomic>
 #include <charconv>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <ctime>
-#include <exception>
 #include <filesystem>
 #include <fstream>
-#include <functional>
 #include <iostream>
-#include <mutex>
 #include <sstream>
 #include <stdexcept>
-#include <thread>
 
 namespace quatasc::study {
 namespace {
@@ -155,51 +151,31 @@ void print_progress(const TuneProgress& p) {
 
 std::vector<RunOutcome> run_task_text(const TuningFile& file, const std::string& task_text, const SeedRange& seeds,
                                       int jobs) {
-  std::vector<RunOutcome> out(static_cast<std::size_t>(seeds.count));
-  std::atomic<int> next{0};
-  std::exception_ptr error;
-  std::mutex error_mutex;
-  const auto worker = [&] {
-    while (true) {
-      const int i = next.fetch_add(1);
-      if (i >= seeds.count) return;
-      try {
-        assembly::RunOptions run;
-        run.task_file = file.task_file;
-        run.task_text = task_text;
-        run.solver = file.solver;
-        // The redundancy axis as compare reads it: a weighting M, or a criterion with the task's M.
-        if (controller::has_criterion(file.weighting))
-          run.redundancy = {file.weighting};
-        else
-          run.weighting = file.weighting;
-        run.representation = file.representation;
-        run.seed = seeds.first + static_cast<std::uint64_t>(i);
-        run.draw_uncertainty = true;
-        run.uncertainty_scale = file.uncertainty_scale;
-        run.write_log = false;
-        run.write_plots = false;
-        const assembly::RunSummary s = assembly::run_assembly(run);
-        RunOutcome& r = out[static_cast<std::size_t>(i)];
-        r.seed = run.seed;
-        r.success = s.success;
-        r.cycle_time_s = s.cycle_time_s;
-        r.peak_force_N = s.peak_force_N;
-        r.qp_not_solved = s.qp_not_solved;
-        r.joint_limits_respected = s.joint_limits_respected;
-        r.reason = s.reason;
-      } catch (...) {
-        std::lock_guard<std::mutex> lock(error_mutex);
-        if (!error) error = std::current_exception();
-        next.store(seeds.count);
-      }
-    }
-  };
-  std::vector<std::thread> threads;
-  for (int t = 1; t < std::max(1, std::min(jobs, seeds.count)); ++t) threads.emplace_back(worker);
-  worker();
-  for (std::thread& t : threads) t.join();
-  if (error) std::rethrow_exception(error);
+  // One cell of a study (study::run, in threads): the tuning file's runs on these seeds.
+  Sweep sweep;
+  sweep.task_file = file.task_file;
+  sweep.task_text = task_text;
+  sweep.solvers = {file.solver};
+  sweep.resolutions = {file.weighting};
+  sweep.representations = {file.representation};
+  sweep.seeds = seeds.count;
+  sweep.first_seed = seeds.first;
+  sweep.uncertainty_scale = file.uncertainty_scale;
+  RunPolicy policy;
+  policy.jobs = jobs;
+  const Results results = run(sweep, policy);
+  std::vector<RunOutcome> out;
+  for (const Run& r : results.runs) {
+    RunOutcome o;
+    o.seed = r.seed;
+    o.success = r.success;
+    o.cycle_time_s = r.metric("cycle_time_s");
+    o.peak_force_N = r.metric("peak_force_N");
+    o.qp_not_solved = static_cast<int>(r.metric("qp_not_solved"));
+    o.joint_limits_respected = r.metric("joint_limits_respected") == 1.0;
+    o.reason = r.reason;
+    out.push_back(o);
+  }
   return out;
 }
 

@@ -26,6 +26,9 @@ struct RunSpec {
 struct Sweep {
   /// The task file (YAML); Sweep::standard(): the shipped e-stop task.
   std::string task_file;
+  /// When non-empty, the task file's text, used instead of reading task_file (which still
+  /// names it in messages and resolves its relative paths): the tuner's edited candidates.
+  std::string task_text;
   /// QP backends (solvers::backend_names()).
   std::vector<std::string> solvers;
   /// The redundancy axis: weightings M, or redundancy criteria (joint_limits, ...), each of

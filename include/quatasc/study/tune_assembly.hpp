@@ -14,9 +14,11 @@
 
 namespace quatasc::study {
 
-/// Runs `task_text` (the tuning file's task, edited) once per seed of `seeds`, the
-/// uncertainty drawn from each seed as `quatasc-bench compare` draws it, on `jobs` threads
-/// (each run its own scene). Outcomes in seed order; configuration errors throw.
+/// Runs `task_text` (the tuning file's task, edited) once per seed of `seeds`: one cell of a
+/// study (study::run on `jobs` threads), the uncertainty drawn from each seed as
+/// `quatasc-bench compare` draws it. Outcomes in seed order, each figure as compare.csv
+/// holds it (9 significant digits); a task that does not load throws (run() loads it
+/// first), a run that throws is a failed run whose reason says so.
 std::vector<RunOutcome> run_task_text(const TuningFile& file, const std::string& task_text, const SeedRange& seeds,
                                       int jobs);
 
