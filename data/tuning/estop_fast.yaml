@@ -1,16 +1,17 @@
 # Tune the paper's e-stop insertion for speed (quatasc-bench tune, docs/tuning.md).
 #
 # The score is the cycle time's mean + 3 sigma over the inserted runs, with failures
-# penalised; a point counts only if it inserts at least 99 % of the tuning draws (all 40),
+# penalised; a point counts only if it inserts at least 99 % of the tuning draws (all 30),
 # with a peak force of at most 30 N in every run, no QP unsolved and no joint limit
 # exceeded. Every point runs on the same tuning draws; the tuned task is confirmed on 500
-# other draws that the tune never saw. The tuning draws are 1.5 times the scene's ranges:
+# other draws that the tune never saw. The tuning draws are 1.25 times the scene's ranges:
 # a first tune on 20 draws at the scene's ranges inserted all 20 but 482 of the 500
-# confirmation draws (align timeouts), a point pushed to the edge of what those 20 allow.
+# confirmation draws (align timeouts), a point pushed to the edge of what those 20 allow;
+# one on 40 draws at 1.5 times was still at a mean + 3 sigma of 11.2 s after 72 evaluations.
 version: 1
 description: the shipped e-stop task, faster (issue 28's fast task)
 task: ../tasks/estop_insertion.yaml
-runs: {solver: active_set, weighting: paper, representation: quaternion, uncertainty_scale: 1.5}
+runs: {solver: active_set, weighting: paper, representation: quaternion, uncertainty_scale: 1.25}
 
 parameters:
   # State 1, go to start: the position gains [1/s] (settling to 0.5 mm takes ln(200)/K s)
@@ -39,6 +40,6 @@ constraints:
   no_qp_failure: true
   joint_limits_respected: true
 seeds:
-  tuning: {first: 8001, count: 40}
+  tuning: {first: 8001, count: 30}
   confirmation: {first: 9001, count: 500}
-optimizer: {method: subplex, max_evaluations: 80, global_evaluations: 0, initial_step: 0.3}
+optimizer: {method: subplex, max_evaluations: 150, global_evaluations: 0, initial_step: 0.4}
