@@ -96,13 +96,13 @@ class Progress {
   std::chrono::steady_clock::time_point start_;
 };
 
-// kThreads: `jobs` workers take the next run in order. A backend that is not real-time
-// safe (Ipopt: MUMPS keeps process-wide state) runs one at a time.
+// kThreads: `jobs` workers take the next run in order. A backend that does not declare
+// qp::Capabilities::thread_safe (Ipopt: MUMPS keeps process-wide state) runs one at a time.
 std::vector<Run> run_in_threads(const Sweep& sweep, const std::vector<RunSpec>& mine, int jobs, int joints,
                                 const RunFunction& runner, Progress& progress) {
   std::set<std::string> serial;
   for (const auto& solver : sweep.solvers)
-    if (!quatasc::solvers::make(solver)->capabilities().real_time_safe) serial.insert(solver);
+    if (!quatasc::solvers::make(solver)->capabilities().thread_safe) serial.insert(solver);
   std::vector<Run> out(mine.size());
   std::atomic<std::size_t> next{0};
   std::mutex serial_mutex, progress_mutex;
