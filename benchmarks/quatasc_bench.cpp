@@ -9,6 +9,8 @@
 #include <quatasc/solvers/registry/registry.hpp>
 
 #include <quatasc/study/study.hpp>
+#include "bench_compare_command.hpp"
+#include "bench_options.hpp"
 #include "bench_tune_command.hpp"
 #include "program_version.hpp"
 #ifdef QUATASC_WITH_HARDWARE
@@ -24,13 +26,13 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
-#include <map>
 #include <memory>
-#include <sstream>
-#include <thread>
 
 namespace po = boost::program_options;
 using quatasc::assembly::RunSummary;
+using quatasc::programs::parse_number;
+using quatasc::programs::parse_seed;
+using quatasc::programs::split;
 using quatasc::study::check_names;
 using quatasc::study::comma_list;
 using quatasc::study::NameKind;
@@ -48,43 +50,6 @@ constexpr const char* kUsage =
     "  tune      tune a task file's parameters from a tuning file (NLopt)\n"
     "`quatasc-bench <command> --help` lists the command's options;\n"
     "`quatasc-bench --version` prints the version.\n";
-
-std::vector<std::string> split(const std::string& text, char sep) {
-  std::vector<std::string> out;
-  std::stringstream s(text);
-  for (std::string item; std::getline(s, item, sep);)
-    if (!item.empty()) out.push_back(item);
-  return out;
-}
-
-double parse_number(const std::string& text, const std::string& option) {
-  std::size_t used = 0;
-  double v = 0;
-  try {
-    v = std::stod(text, &used);
-  } catch (...) {
-    used = 0;
-  }
-  if (used != text.size() || !std::isfinite(v))
-    throw std::invalid_argument(option + ": '" + text + "' is not a finite number");
-  return v;
-}
-
-// A non-negative integer that fits in 64 bits (boost's lexical_cast would wrap "-3").
-std::uint64_t parse_seed(const std::string& text, const std::string& option) {
-  const bool digits = !text.empty() && text.size() <= 20 && text.find_first_not_of("0123456789") == std::string::npos;
-  std::uint64_t v = 0;
-  bool ok = digits;
-  if (ok) {
-    try {
-      v = std::stoull(text);
-    } catch (...) {
-      ok = false;
-    }
-  }
-  if (!ok) throw std::invalid_argument(option + ": expected a non-negative integer below 2^64, got '" + text + "'");
-  return v;
-}
 
 // The --uncertainty-scale value: finite and >= 0.
 double parse_scale(const std::string& text) {
@@ -281,7 +246,7 @@ int command_run(int argc, char** argv) {
       "out", po::value(&o.out_dir)->default_value("results"), "output folder")(
       "inject-fault", po::value(&faults)->composing(),
       "inject KIND@T[,samples=N,every=N,magnitude=X,axis=I]; KIND: nan|inf|stale|spike|drift|infeasible|"
-      "iteration_limit|numerical_error (repeatable)")(
+      "iteration_limit|numerical_error|segfault (repeatable)")(
       "free-space-state", po::value(&free_space)->composing(),
       "a state whose true contact force is ~0 after a tare (drift check), e.g. search (repeatable)")(
       "quiet,q", "no progress lines");
@@ -321,110 +286,6 @@ int command_run(int argc, char** argv) {
               o.out_dir.empty() ? "no logs or plots: --out ''" : "with logs and plots", s.cycle_time_s / wall_s,
               s.cycle_time_s);
   return s.success ? 0 : 2;
-}
-
-// A Sweep or RunPolicy field's error as the option that set it (the checks are the
-// library's, written once in Sweep::validate() and RunPolicy::validate()).
-[[noreturn]] void rethrow_as_option(const quatasc::study::FieldError& e) {
-  static const std::map<std::string, std::string> kOption{{"task_file", "--task"},
-                                                          {"solvers", "--solvers"},
-                                                          {"resolutions", "--weightings"},
-                                                          {"representations", "--representations"},
-                                                          {"seeds", "--seeds"},
-                                                          {"first_seed", "--first-seed"},
-                                                          {"uncertainty_scale", "--uncertainty-scale"},
-                                                          {"jobs", "--jobs"},
-                                                          {"shard", "--shard"}};
-  const auto it = kOption.find(e.field());
-  throw std::invalid_argument((it == kOption.end() ? e.field() : it->second) + ": " + e.detail());
-}
-
-// compare's console table: one line per cell.
-
-int command_compare(int argc, char** argv) {
-  quatasc::study::Sweep sweep = quatasc::study::Sweep::standard();
-  // Child processes: a crashing run is that run's failure, not the sweep's.
-  quatasc::study::RunPolicy policy;
-  policy.execution = quatasc::study::Execution::kProcesses;
-  policy.jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  std::string solvers = comma_list(sweep.solvers), weightings = comma_list(sweep.resolutions),
-              representations = comma_list(sweep.representations), shard = "0/1", first_seed = "1", scale = "1",
-              out_dir = "results/compare";
-  po::options_description desc("quatasc-bench compare: sweep solvers x weightings x representations x seeds");
-  desc.add_options()("help,h", "this help")("version", "print the program's name and quatasc's version, and exit")(
-      "task", po::value(&sweep.task_file)->default_value(sweep.task_file), "task file (YAML)")(
-      "solvers", po::value(&solvers)->default_value(solvers),
-      names_help(NameKind::kSolver, "comma-separated QP backends").c_str())(
-      "weightings", po::value(&weightings)->default_value(weightings),
-      names_help(NameKind::kRedundancy, "comma-separated redundancy resolutions").c_str())(
-      "representations", po::value(&representations)->default_value(representations),
-      names_help(NameKind::kRepresentation, "comma-separated orientation representations").c_str())(
-      "seeds", po::value(&sweep.seeds)->default_value(sweep.seeds), "uncertainty draws per cell (seeds S..S+N-1)")(
-      "first-seed", po::value(&first_seed)->default_value(first_seed),
-      "S: the first seed of the draws (each reruns alone with `run --seed N --draw-uncertainty`)")(
-      "uncertainty-scale", po::value(&scale)->default_value(scale),
-      "K >= 0: multiply every drawn range by K (0: the nominal scene)")(
-      "jobs,j", po::value(&policy.jobs)->default_value(policy.jobs), "concurrent runs")(
-      "shard", po::value(&shard)->default_value(shard), "run only shard I of N (I/N, 0-based)")(
-      "out", po::value(&out_dir)->default_value(out_dir), "output folder")("quiet,q", "no progress line");
-  po::variables_map vm;
-  po::store(po::command_line_parser(argc, argv).options(desc).run(), vm);
-  if (vm.count("help")) {
-    std::cout << desc;
-    return 0;
-  }
-  po::notify(vm);
-  sweep.solvers = split(solvers, ',');
-  sweep.resolutions = split(weightings, ',');
-  sweep.representations = split(representations, ',');
-  sweep.first_seed = parse_seed(first_seed, "--first-seed");
-  sweep.uncertainty_scale = parse_number(scale, "--uncertainty-scale");
-  const auto parts = split(shard, '/');
-  if (parts.size() != 2) throw std::invalid_argument("--shard: expected I/N, got '" + shard + "'");
-  policy.shard_index = static_cast<int>(parse_number(parts[0], "--shard"));
-  policy.shard_count = static_cast<int>(parse_number(parts[1], "--shard"));
-  if (policy.jobs == 0) throw std::invalid_argument("--jobs: expected 1..1024, got 0");
-  policy.progress = !vm.count("quiet");
-  policy.trace_dir = (std::filesystem::path(out_dir) / "traces").string();
-  try {
-    sweep.validate();
-    policy.validate();
-  } catch (const quatasc::study::FieldError& e) {
-    rethrow_as_option(e);
-  }
-  const auto t0 = std::chrono::steady_clock::now();
-  const quatasc::study::Results results = quatasc::study::run(sweep, policy);
-  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  quatasc::study::write_report(results, out_dir);
-  std::printf("compare: %zu runs in %zu cells -> %s/{compare.csv, compare.md, compare.json, *.png}\n",
-              results.runs.size(), results.cells.size(), out_dir.c_str());
-  std::printf("  wall time of the runs %.1f s (%d job%s)\n", wall_s, policy.jobs, policy.jobs == 1 ? "" : "s");
-  std::fputs(quatasc::study::console_table(results).c_str(), stdout);
-  const std::string note = quatasc::study::demonstration_note(results);
-  if (!note.empty()) std::printf("%s\n", note.c_str());
-  return 0;
-}
-
-int command_merge(int argc, char** argv) {
-  std::vector<std::string> dirs;
-  std::string out;
-  po::options_description desc("quatasc-bench merge DIR... --out DIR: join compare shards");
-  desc.add_options()("help,h", "this help")("version", "print the program's name and quatasc's version, and exit")(
-      "out", po::value(&out)->required(), "output folder")("dirs", po::value(&dirs)->multitoken(),
-                                                           "shard output folders");
-  po::positional_options_description pos;
-  pos.add("dirs", -1);
-  po::variables_map vm;
-  po::store(po::command_line_parser(argc, argv).options(desc).positional(pos).run(), vm);
-  if (vm.count("help")) {
-    std::cout << desc;
-    return 0;
-  }
-  po::notify(vm);
-  if (dirs.empty()) throw std::invalid_argument("merge: give at least one shard folder");
-  quatasc::study::merge_directories(dirs, out);
-  std::printf("merge: %zu shards -> %s/compare.csv\n", dirs.size(), out.c_str());
-  return 0;
 }
 
 int command_replay(int argc, char** argv) {
@@ -473,8 +334,8 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (command == "run") return command_run(argc - 1, argv + 1);
-    if (command == "compare") return command_compare(argc - 1, argv + 1);
-    if (command == "merge") return command_merge(argc - 1, argv + 1);
+    if (command == "compare") return quatasc::programs::command_compare(argc - 1, argv + 1);
+    if (command == "merge") return quatasc::programs::command_merge(argc - 1, argv + 1);
     if (command == "replay") return command_replay(argc - 1, argv + 1);
     if (command == "tune") return quatasc::programs::command_tune(argc - 1, argv + 1);
     std::fprintf(stderr, "quatasc-bench: unknown command '%s'\n%s", command.c_str(), kUsage);

@@ -70,7 +70,20 @@ if(QUATASC_WITH_SIM)
     PUBLIC_DEPS quatasc_assembly Threads::Threads
     PRIVATE_DEPS yaml-cpp NLopt::nlopt)
   target_include_directories(quatasc_study PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  target_compile_definitions(quatasc_study PRIVATE QUATASC_BUILD_TYPE="${CMAKE_BUILD_TYPE}")
+  # The build's git commit for compare.json's origin (at configure time; "unknown" outside a
+  # git checkout or without git).
+  set(QUATASC_GIT_COMMIT unknown)
+  find_package(Git QUIET)
+  if(GIT_FOUND)
+    execute_process(COMMAND ${GIT_EXECUTABLE} rev-parse HEAD WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+                    OUTPUT_VARIABLE quatasc_git_head OUTPUT_STRIP_TRAILING_WHITESPACE RESULT_VARIABLE quatasc_git_rc
+                    ERROR_QUIET)
+    if(quatasc_git_rc EQUAL 0 AND quatasc_git_head MATCHES "^[0-9a-f]+$")
+      set(QUATASC_GIT_COMMIT ${quatasc_git_head})
+    endif()
+  endif()
+  target_compile_definitions(quatasc_study PRIVATE QUATASC_BUILD_TYPE="${CMAKE_BUILD_TYPE}"
+                                                   QUATASC_GIT_COMMIT="${QUATASC_GIT_COMMIT}")
 endif()
 
 # quatasc::hardware — ABB EGM and ATI Net F/T (RDT) clients over UDP. Needs protobuf

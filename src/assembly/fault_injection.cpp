@@ -1,6 +1,7 @@
 #include <quatasc/assembly/fault_injection.hpp>
 
 #include <cmath>
+#include <csignal>
 #include <limits>
 #include <memory>
 #include <sstream>
@@ -18,7 +19,8 @@ constexpr FaultKind kAllKinds[] = {FaultKind::kNanWrench,
                                    FaultKind::kBiasDrift,
                                    FaultKind::kSolverInfeasible,
                                    FaultKind::kSolverIterationLimit,
-                                   FaultKind::kSolverNumericalError};
+                                   FaultKind::kSolverNumericalError,
+                                   FaultKind::kSegfault};
 
 std::string kind_list() {
   std::string s = "[";
@@ -96,6 +98,7 @@ const char* to_string(FaultKind kind) {
     case FaultKind::kSolverInfeasible: return "infeasible";
     case FaultKind::kSolverIterationLimit: return "iteration_limit";
     case FaultKind::kSolverNumericalError: return "numerical_error";
+    case FaultKind::kSegfault: return "segfault";
   }
   return "?";
 }
@@ -230,6 +233,11 @@ const task::WrenchReading& FaultInjector::sensor(int k, double t, const task::Wr
       case FaultKind::kSolverNumericalError:
         // The first solver fault listed wins when several are active at once.
         if (forced_ == qp::Status::kSolved) forced_ = status_of(f.kind);
+        break;
+      case FaultKind::kSegfault:
+        // A crash of the process running the control loop, as a bug would crash it
+        // (SIGSEGV): what a sweep's child-process policy must survive.
+        std::raise(SIGSEGV);
         break;
     }
   }

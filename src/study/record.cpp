@@ -52,7 +52,8 @@ Record run_record(const Run& run, int joints) {
            {"seed", run.seed},
            {"uncertainty_scale", Number{run.uncertainty_scale}},
            {"success", run.success},
-           {"reason", run.reason}};
+           {"reason", run.reason},
+           {"crashed", run.crashed}};
   for (std::size_t i = 0; i < metrics().size(); ++i) {
     const Metric& m = metrics()[i];
     const double v = run.values.at(i);
@@ -77,6 +78,7 @@ Record cell_record(const Cell& c) {
            {"weighting", c.resolution},
            {"representation", c.representation},
            {"runs", std::int64_t{c.runs}},
+           {"crashes", std::int64_t{c.crashes}},
            {"successes", std::int64_t{c.successes}},
            {"success_rate", Number{c.success_rate, 3}},
            {"success_ci", std::pair<Number, Number>{Number{c.success_ci.lo, 3}, Number{c.success_ci.hi, 3}}},

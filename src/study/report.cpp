@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <cstdio>
 #include <ctime>
 #include <filesystem>
@@ -17,6 +18,8 @@
 #include <functional>
 #include <sstream>
 #include <thread>
+
+#include <unistd.h>
 
 #ifndef QUATASC_BUILD_TYPE
 #define QUATASC_BUILD_TYPE "unknown"
@@ -190,8 +193,53 @@ std::string provenance() {
          std::to_string(std::thread::hardware_concurrency()) + " cores";
 }
 
+Origin Origin::here() {
+  Origin o;
+  o.commit = QUATASC_GIT_COMMIT;
+  o.build_type = QUATASC_BUILD_TYPE;
+  char host[256] = {};
+  o.host = gethostname(host, sizeof host - 1) == 0 ? host : "unknown";
+  const std::time_t now = std::time(nullptr);
+  char date[32];
+  std::strftime(date, sizeof date, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
+  o.date = date;
+  const auto env = [](const char* name) {
+    const char* v = std::getenv(name);
+    return std::string(v ? v : "");
+  };
+  o.slurm_job_id = env("SLURM_JOB_ID");
+  o.slurm_array_job_id = env("SLURM_ARRAY_JOB_ID");
+  o.slurm_array_task_id = env("SLURM_ARRAY_TASK_ID");
+  return o;
+}
+
+namespace {
+
+int crash_count(const Results& results) {
+  return static_cast<int>(
+      std::count_if(results.runs.begin(), results.runs.end(), [](const Run& r) { return r.crashed; }));
+}
+
+// compare.md's crashes: each crashed run with its cell, seed and exit status (the reason).
+void write_crashes_markdown(std::ostream& f, const Results& results) {
+  if (crash_count(results) == 0) return;
+  f << "## Crashes\n\nRuns whose process crashed (a signal, or no row) on their try and their retry: they have no "
+       "result and count in no cell's runs or success rate.\n\n| solver | weighting | repr. | seed | status |\n"
+       "|---|---|---|---|---|\n";
+  for (const Run& r : results.runs)
+    if (r.crashed)
+      f << "| " << r.solver << " | " << r.resolution << " | " << r.representation << " | " << r.seed << " | "
+        << r.reason << " |\n";
+  f << '\n';
+}
+
+}  // namespace
+
 void write_markdown(std::ostream& f, const Results& results) {
-  f << "# quatasc-bench compare\n\n" << results.provenance << "; " << results.runs.size() << " runs.\n\n";
+  const int crashes = crash_count(results);
+  f << "# quatasc-bench compare\n\n"
+    << results.provenance << "; " << results.runs.size() - static_cast<std::size_t>(crashes) << " runs"
+    << (crashes ? ", " + std::to_string(crashes) + " crashed (see Crashes)" : std::string()) << ".\n\n";
   const std::string note = demonstration_note(results);
   if (!note.empty()) f << "**" << note << "**\n\n";
   f << "## Cells\n\nOne row per cell (solver × weighting × representation) over its draws (seeds). "
@@ -219,6 +267,7 @@ void write_markdown(std::ostream& f, const Results& results) {
     f << ' ' << c.qp_not_solved << " | " << failures << " |\n";
   }
   f << '\n';
+  write_crashes_markdown(f, results);
   write_paired_markdown(f, results.paired);
 }
 
@@ -227,7 +276,22 @@ void write_json(std::ostream& f, const Results& results) {
   for (const Cell& c : results.cells) cells.push_back(cell_record(c));
   for (const PairedComparison& p : results.paired) paired.push_back(paired_record(p));
   for (const Run& r : results.runs) runs.push_back(run_record(r, results.joints));
-  f << "{\n  \"provenance\": " << assembly::json_quote(results.provenance) << ",\n  \"cells\": ";
+  const Origin& o = results.origin;
+  f << "{\n  \"provenance\": " << assembly::json_quote(results.provenance) << ",\n  \"origin\": ";
+  const Record origin{{"commit", o.commit},
+                      {"build_type", o.build_type},
+                      {"host", o.host},
+                      {"date", o.date},
+                      {"command_line", o.command_line},
+                      {"slurm_job_id", o.slurm_job_id},
+                      {"slurm_array_job_id", o.slurm_array_job_id},
+                      {"slurm_array_task_id", o.slurm_array_task_id}};
+  f << "{";
+  for (std::size_t i = 0; i < origin.size(); ++i)
+    f << (i ? ", " : "") << assembly::json_quote(origin[i].key) << ": " << json_text(origin[i].value);
+  f << "}";
+  f << ",\n  \"crashes\": " << crash_count(results) << ",\n  \"resumed_runs\": " << results.resumed_runs
+    << ",\n  \"truncated_rows\": " << results.truncated_rows << ",\n  \"cells\": ";
   write_records(f, cells);
   f << ",\n  \"paired\": ";
   write_records(f, paired);

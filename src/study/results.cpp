@@ -1,6 +1,7 @@
 #include <quatasc/study/results.hpp>
 
 #include <quatasc/assembly/run_summary.hpp>
+#include <quatasc/study/journal.hpp>
 #include <quatasc/study/metrics.hpp>
 #include <quatasc/study/report.hpp>
 
@@ -66,7 +67,7 @@ Run failed_run(const RunSpec& spec, const std::string& reason, int joints) {
 
 std::vector<std::string> csv_header(int joints) {
   std::vector<std::string> h{"run_index",         "solver",  "weighting", "representation", "seed",
-                             "uncertainty_scale", "success", "reason"};
+                             "uncertainty_scale", "success", "reason",    "crashed"};
   for (const Metric& m : metrics()) {
     if (m.kind != MetricKind::kPerJoint) {
       h.push_back(m.name);
@@ -85,7 +86,8 @@ std::vector<std::string> csv_row(const Run& run, int joints) {
                                std::to_string(run.seed),
                                num(run.uncertainty_scale),
                                run.success ? "true" : "false",
-                               run.reason};
+                               run.reason,
+                               run.crashed ? "true" : "false"};
   for (std::size_t i = 0; i < metrics().size(); ++i) {
     const double v = run.values.at(i);
     switch (metrics()[i].kind) {
@@ -119,6 +121,7 @@ std::vector<Run> runs_of_table(const Table& t, int* joints_out) {
       throw std::runtime_error(std::string("column '") + column + "': '" + text + "' is not a non-negative integer");
     return std::stoull(text);
   };
+  const bool has_crashed_column = std::find(t.header.begin(), t.header.end(), "crashed") != t.header.end();
   std::vector<Run> runs;
   for (std::size_t r = 0; r < t.rows.size(); ++r) {
     Run run;
@@ -130,6 +133,8 @@ std::vector<Run> runs_of_table(const Table& t, int* joints_out) {
     run.uncertainty_scale = t.number(r, "uncertainty_scale");
     run.success = t.number(r, "success") != 0.0;
     run.reason = t.at(r, "reason");
+    // compare.csv before crashes were told apart has no such column: no crash.
+    run.crashed = has_crashed_column && t.number(r, "crashed") != 0.0;
     for (const Metric& m : metrics())
       run.values.push_back(m.kind == MetricKind::kPerJoint ? kNaN : t.number(r, m.name));
     for (int j = 1; j <= joints; ++j) run.motion_joint.push_back(t.number(r, joint_column(j)));
@@ -173,18 +178,23 @@ std::vector<Cell> aggregate_cells(const std::vector<Run>& runs) {
     c.solver = m[0]->solver;
     c.resolution = m[0]->resolution;
     c.representation = m[0]->representation;
-    c.runs = static_cast<int>(m.size());
     std::map<std::string, std::vector<std::uint64_t>> failed_seeds;  // reason -> seeds, in run order
     const std::size_t not_solved = metric_index("qp_not_solved");
     for (const Run* r : m) {
+      // A crashed run has no result: it is neither a success nor a failed insertion.
+      if (r->crashed) {
+        ++c.crashes;
+        continue;
+      }
+      ++c.runs;
       c.successes += r->success;
       c.qp_not_solved += static_cast<int>(r->values[not_solved]);
       if (!r->success) failed_seeds[r->reason].push_back(r->seed);
       // A window metric also needs the run to have passed its window (a finite value).
       c.window_runs += r->success && std::isfinite(r->values[window_metric()]);
     }
-    c.success_rate = static_cast<double>(c.successes) / c.runs;
-    c.success_ci = stats::wilson_interval(c.successes, c.runs);
+    c.success_rate = c.runs > 0 ? static_cast<double>(c.successes) / c.runs : kNaN;
+    c.success_ci = c.runs > 0 ? stats::wilson_interval(c.successes, c.runs) : stats::Interval{kNaN, kNaN};
     c.failures = describe_failures(failed_seeds);
     // Every metric is a median over the successful runs (a failed run's motion, energy or
     // time measures an aborted task, not the method).
@@ -192,7 +202,7 @@ std::vector<Cell> aggregate_cells(const std::vector<Run>& runs) {
       std::vector<double> v;
       if (metrics()[i].kind != MetricKind::kPerJoint)
         for (const Run* r : m)
-          if (r->success && std::isfinite(r->values[i])) v.push_back(r->values[i]);
+          if (r->success && !r->crashed && std::isfinite(r->values[i])) v.push_back(r->values[i]);
       c.medians.push_back(stats::median(v));  // NaN for no successful run
     }
     cells.push_back(std::move(c));
@@ -203,9 +213,14 @@ std::vector<Cell> aggregate_cells(const std::vector<Run>& runs) {
 Results summarize(std::vector<Run> runs, int joints, const std::string& trace_dir) {
   Results r;
   r.provenance = provenance();
+  r.origin = Origin::here();
   r.joints = joints;
   r.cells = aggregate_cells(runs);
-  r.paired = paired_comparisons(runs);
+  // The pairs are draws with a result in both cells: a crashed run has none.
+  std::vector<Run> with_result;
+  for (const Run& run : runs)
+    if (!run.crashed) with_result.push_back(run);
+  r.paired = paired_comparisons(with_result);
   r.runs = std::move(runs);
   r.trace_dir = trace_dir;
   return r;
@@ -251,6 +266,40 @@ std::vector<Run> merge_runs(const std::vector<std::vector<Run>>& sweeps) {
   return merged;
 }
 
+namespace {
+
+// Refuses shards of different sweeps (task, axes, scale, commit in their sweep.csv) and
+// shards that hold the same run twice, naming both folders' files.
+void check_shards(const std::vector<std::string>& dirs, const std::vector<std::vector<Run>>& sweeps) {
+  std::vector<std::string> with_file, without_file;
+  for (const auto& dir : dirs) (fs::exists(fs::path(dir) / "sweep.csv") ? with_file : without_file).push_back(dir);
+  if (!with_file.empty() && !without_file.empty())
+    throw std::runtime_error("merge: " + (fs::path(without_file.front()) / "sweep.csv").string() + " is missing (" +
+                             (fs::path(with_file.front()) / "sweep.csv").string() +
+                             " is there): these folders are not shards of one sweep");
+  if (without_file.empty()) {
+    const std::string first_path = (fs::path(dirs.front()) / "sweep.csv").string();
+    const SweepFile first = read_sweep_file(first_path);
+    for (std::size_t i = 1; i < dirs.size(); ++i) {
+      const std::string path = (fs::path(dirs[i]) / "sweep.csv").string();
+      const std::string difference = sweep_difference(first, read_sweep_file(path));
+      if (!difference.empty())
+        throw std::runtime_error("merge: " + first_path + " and " + path + " are of different sweeps (" + difference +
+                                 ")");
+    }
+  }
+  std::map<std::string, std::size_t> holder;  // run identity -> the folder that holds it
+  for (std::size_t i = 0; i < sweeps.size(); ++i)
+    for (const Run& r : sweeps[i]) {
+      const auto [it, fresh] = holder.emplace(identity(r), i);
+      if (!fresh)
+        throw std::runtime_error("merge: " + (fs::path(dirs[it->second]) / "compare.csv").string() + " and " +
+                                 (fs::path(dirs[i]) / "compare.csv").string() + " overlap: both hold " + identity(r));
+    }
+}
+
+}  // namespace
+
 Results merge_directories(const std::vector<std::string>& dirs, const std::string& out_dir) {
   std::vector<std::vector<Run>> sweeps;
   int joints = -1;
@@ -266,6 +315,7 @@ Results merge_directories(const std::vector<std::string>& dirs, const std::strin
     if (joints >= 0 && j != joints) throw std::runtime_error("merge: shards have different columns");
     joints = j;
   }
+  check_shards(dirs, sweeps);
   Results merged = summarize(merge_runs(sweeps), std::max(joints, 0));
   fs::create_directories(out_dir);
   for (const auto& dir : dirs) {

@@ -5,6 +5,12 @@
 #include <quatasc/controller/redundancy_registry.hpp>
 #include <quatasc/robot/urdf.hpp>
 #include <quatasc/solvers/registry/registry.hpp>
+#include <quatasc/study/journal.hpp>
+
+#ifdef __linux__
+#include <sys/prctl.h>
+#endif
+#include <csignal>
 
 #include <sys/wait.h>
 #include <unistd.h>
@@ -16,6 +22,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <map>
+#include <memory>
 #include <mutex>
 #include <set>
 #include <stdexcept>
@@ -28,6 +35,9 @@ namespace fs = std::filesystem;
 void RunPolicy::validate() const {
   if (jobs < 0 || jobs > 1024)
     throw FieldError("jobs", "expected 1..1024 (0: one per core), got " + std::to_string(jobs));
+  if (crash_retries < 0 || crash_retries > 10)
+    throw FieldError("crash_retries", "expected 0..10, got " + std::to_string(crash_retries));
+  if (resume && rows_file.empty()) throw FieldError("resume", "needs a rows_file to resume from");
   if (shard_count < 1 || shard_index < 0 || shard_index >= shard_count)
     throw FieldError(
         "shard", "expected 0 <= I < N, got '" + std::to_string(shard_index) + "/" + std::to_string(shard_count) + "'");
@@ -95,7 +105,7 @@ class Progress {
 // kThreads: `jobs` workers take the next run in order. A backend that is not real-time
 // safe (Ipopt: MUMPS keeps process-wide state) runs one at a time.
 std::vector<Run> run_in_threads(const Sweep& sweep, const std::vector<RunSpec>& mine, int jobs, int joints,
-                                const RunFunction& runner, Progress& progress) {
+                                const RunFunction& runner, Progress& progress, RowJournal* journal) {
   std::set<std::string> serial;
   for (const auto& solver : sweep.solvers)
     if (!quatasc::solvers::make(solver)->capabilities().real_time_safe) serial.insert(solver);
@@ -112,6 +122,7 @@ std::vector<Run> run_in_threads(const Sweep& sweep, const std::vector<RunSpec>& 
       } catch (const std::exception& e) {
         out[k] = failed_run(spec, std::string("error: ") + e.what(), joints);
       }
+      if (journal) journal->append(out[k]);
       const std::lock_guard<std::mutex> lock(progress_mutex);
       progress.one_done();
     }
@@ -138,26 +149,52 @@ struct ScratchDir {
   }
 };
 
+// What ended a child that left no usable row, or "" for a clean exit.
+std::string crash_status(int status) {
+  if (WIFSIGNALED(status)) {
+    const int sig = WTERMSIG(status);
+    const char* name = sigabbrev_np(sig);
+    return "signal " + std::to_string(sig) + (name ? std::string(" (SIG") + name + ")" : std::string());
+  }
+  if (!WIFEXITED(status)) return "stopped";
+  if (WEXITSTATUS(status) != 0) return "exit status " + std::to_string(WEXITSTATUS(status));
+  return "";
+}
+
 // kProcesses: one child per run, at most `jobs` at a time; a child writes its row as
-// compare.csv's row (the numbers a Run holds), read back when it exits.
+// compare.csv's row (the numbers a Run holds), read back as soon as it exits and appended
+// to the rows file. A child that crashes or leaves no row runs again (`retries` times);
+// then its run is a crashed run.
 std::vector<Run> run_in_processes(const Sweep& sweep, const std::vector<RunSpec>& mine, int jobs, int joints,
-                                  const RunFunction& runner, Progress& progress) {
+                                  const RunFunction& runner, Progress& progress, RowJournal* journal, int retries) {
   const ScratchDir rows_dir;
-  const auto row_file = [&](const RunSpec& spec) {
-    return (fs::path(rows_dir.path) / (std::to_string(spec.index) + ".csv")).string();
+  const auto row_file = [&](std::size_t k, int attempt) {
+    return (fs::path(rows_dir.path) / (std::to_string(mine[k].index) + "_" + std::to_string(attempt) + ".csv"))
+        .string();
   };
+  std::vector<Run> out(mine.size());
+  std::vector<int> attempts(mine.size(), 0);
+  std::vector<std::size_t> queue;  // runs to start, next one last
+  for (std::size_t k = mine.size(); k-- > 0;) queue.push_back(k);
   std::map<pid_t, std::size_t> running;
-  std::size_t next = 0, done = 0;
-  std::vector<std::string> crash_reason(mine.size());
+  std::size_t done = 0;
   while (done < mine.size()) {
-    while (next < mine.size() && static_cast<int>(running.size()) < jobs) {
+    while (!queue.empty() && static_cast<int>(running.size()) < jobs) {
+      const std::size_t k = queue.back();
+      queue.pop_back();
+      const int attempt = attempts[k]++;
       std::fflush(nullptr);
       const pid_t pid = fork();
       if (pid < 0) throw std::runtime_error("study: fork failed");
       if (pid == 0) {
+#ifdef __linux__
+        // A sweep killed (SIGKILL, a scheduler's time limit) takes its runs with it: no
+        // orphan keeps computing a row nobody reads.
+        prctl(PR_SET_PDEATHSIG, SIGKILL);
+#endif
         // Child: one run, its row written to a file; the exit code says if it got that far.
         int code = 0;
-        const RunSpec& spec = mine[next];
+        const RunSpec& spec = mine[k];
         Run row;
         try {
           row = make_run(spec, runner(sweep, spec), joints);
@@ -165,14 +202,14 @@ std::vector<Run> run_in_processes(const Sweep& sweep, const std::vector<RunSpec>
           row = failed_run(spec, std::string("error: ") + e.what(), joints);
         }
         try {
-          write_csv(runs_table({row}, joints), row_file(spec));
+          write_csv(runs_table({row}, joints), row_file(k, attempt));
         } catch (...) {
           code = 3;
         }
         std::fflush(nullptr);
         _exit(code);
       }
-      running[pid] = next++;
+      running[pid] = k;
     }
     int status = 0;
     const pid_t pid = waitpid(-1, &status, 0);
@@ -181,25 +218,58 @@ std::vector<Run> run_in_processes(const Sweep& sweep, const std::vector<RunSpec>
     if (it == running.end()) continue;
     const std::size_t k = it->second;
     running.erase(it);
-    if (WIFSIGNALED(status))
-      crash_reason[k] = "crashed (signal " + std::to_string(WTERMSIG(status)) + ")";
-    else if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
-      crash_reason[k] = "run process failed (exit " + std::to_string(WEXITSTATUS(status)) + ")";
+    std::string crash = crash_status(status);
+    if (crash.empty()) {
+      try {
+        int file_joints = 0;
+        std::vector<Run> one = runs_of_table(read_csv(row_file(k, attempts[k] - 1)), &file_joints);
+        if (one.size() != 1 || file_joints != joints || one.front().index != mine[k].index)
+          crash = "a malformed row";
+        else
+          out[k] = std::move(one.front());
+      } catch (const std::runtime_error&) {
+        crash = "no row";
+      }
+    }
+    if (!crash.empty()) {
+      if (attempts[k] <= retries) {
+        queue.push_back(k);  // the retry starts next
+        continue;
+      }
+      out[k] = failed_run(mine[k], "crashed (" + crash + ") on " + std::to_string(attempts[k]) + " tries", joints);
+      out[k].crashed = true;
+    }
+    if (journal) journal->append(out[k]);
     ++done;
     progress.one_done();
   }
-  std::vector<Run> out;
-  for (std::size_t k = 0; k < mine.size(); ++k) {
-    if (!crash_reason[k].empty()) {
-      out.push_back(failed_run(mine[k], crash_reason[k], joints));
-      continue;
-    }
-    int file_joints = 0;
-    std::vector<Run> one = runs_of_table(read_csv(row_file(mine[k])), &file_joints);
-    if (one.size() != 1 || file_joints != joints) throw std::runtime_error(row_file(mine[k]) + ": malformed run row");
-    out.push_back(std::move(one.front()));
-  }
   return out;
+}
+
+}  // namespace
+
+namespace {
+
+// The runs an earlier attempt of this shard finished (its rows file), checked against the
+// grid: a row of a run this sweep does not have belongs to another sweep.
+std::map<int, Run> finished_runs(const std::string& rows_file, const std::vector<RunSpec>& mine, int joints,
+                                 int* truncated) {
+  std::map<int, Run> done;
+  if (!fs::exists(rows_file)) return done;
+  JournalRows rows = read_journal(rows_file, joints);
+  *truncated = rows.truncated;
+  std::map<int, const RunSpec*> by_index;
+  for (const RunSpec& spec : mine) by_index[spec.index] = &spec;
+  for (Run& r : rows.runs) {
+    const auto it = by_index.find(r.index);
+    if (it == by_index.end() || it->second->solver != r.solver || it->second->resolution != r.resolution ||
+        it->second->representation != r.representation || it->second->seed != r.seed)
+      throw std::runtime_error(rows_file + ": run " + std::to_string(r.index) + " (" + r.solver + " / " + r.resolution +
+                               " / " + r.representation + ", seed " + std::to_string(r.seed) +
+                               ") is not a run of this sweep's shard; resume the sweep that wrote it");
+    done.emplace(r.index, std::move(r));  // a row twice (it cannot be, but) counts once
+  }
+  return done;
 }
 
 }  // namespace
@@ -218,13 +288,29 @@ Results run(const Sweep& sweep, const RunPolicy& policy, const RunFunction& runn
   }
   const int joints = task_joint_count(sweep.task_file);
   const int jobs = policy.jobs > 0 ? policy.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  std::vector<Run> runs;
+  int truncated = 0;
+  std::map<int, Run> done;
+  if (policy.resume) done = finished_runs(policy.rows_file, mine, joints, &truncated);
+  std::vector<RunSpec> todo;
+  for (const RunSpec& spec : mine)
+    if (!done.count(spec.index)) todo.push_back(spec);
+  std::unique_ptr<RowJournal> journal;
+  if (!policy.rows_file.empty()) journal = std::make_unique<RowJournal>(policy.rows_file, joints);
+  std::vector<Run> ran;
   {
-    Progress progress(policy.progress && !mine.empty(), mine.size());
-    runs = policy.execution == Execution::kThreads ? run_in_threads(sweep, mine, jobs, joints, runner, progress)
-                                                   : run_in_processes(sweep, mine, jobs, joints, runner, progress);
+    Progress progress(policy.progress && !todo.empty(), todo.size());
+    ran = policy.execution == Execution::kThreads
+              ? run_in_threads(sweep, todo, jobs, joints, runner, progress, journal.get())
+              : run_in_processes(sweep, todo, jobs, joints, runner, progress, journal.get(), policy.crash_retries);
   }
-  return summarize(std::move(runs), joints, policy.trace_dir);
+  const int resumed = static_cast<int>(done.size());
+  for (Run& r : ran) done.emplace(r.index, std::move(r));
+  std::vector<Run> runs;  // in the shard's canonical order, however the runs ended
+  for (const RunSpec& spec : mine) runs.push_back(std::move(done.at(spec.index)));
+  Results results = summarize(std::move(runs), joints, policy.trace_dir);
+  results.resumed_runs = resumed;
+  results.truncated_rows = truncated;
+  return results;
 }
 
 }  // namespace quatasc::study

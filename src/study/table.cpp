@@ -36,6 +36,12 @@ void write_row(std::ostream& o, const std::vector<std::string>& row) {
 }
 }  // namespace
 
+std::string csv_line(const std::vector<std::string>& row) {
+  std::ostringstream o;
+  write_row(o, row);
+  return o.str();
+}
+
 void write_csv(const Table& table, const std::string& path) {
   std::ofstream f(path);
   if (!f) throw std::runtime_error(path + ": cannot open for writing");

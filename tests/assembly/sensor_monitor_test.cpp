@@ -207,7 +207,7 @@ TEST(FaultInjection, ParsesTheCommandLineSyntax) {
   };
   EXPECT_EQ(error("nann@1"),
             "--inject-fault 'nann@1': unknown kind 'nann'; kinds are [nan, inf, stale, spike, drift, infeasible, "
-            "iteration_limit, numerical_error]");
+            "iteration_limit, numerical_error, segfault]");
   EXPECT_NE(error("nan").find("expected KIND@T"), std::string::npos);
   EXPECT_EQ(error("nan@x"), "--inject-fault 'nan@x': time 'x' is not a finite number");
   EXPECT_EQ(error("nan@-1"), "--inject-fault 'nan@-1': time must be ≥ 0");

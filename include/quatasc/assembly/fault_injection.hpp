@@ -46,9 +46,11 @@ enum class FaultKind {
   kSolverInfeasible,      ///< "infeasible": every solve() of the sample returns kInfeasible
   kSolverIterationLimit,  ///< "iteration_limit": … kIterationLimit
   kSolverNumericalError,  ///< "numerical_error": … kNumericalError
+  kSegfault,              ///< "segfault": raise(SIGSEGV) on the faulty sample: the whole process dies (a crash test)
 };
 
-/// "nan", "inf", "stale", "spike", "drift", "infeasible", "iteration_limit", "numerical_error".
+/// "nan", "inf", "stale", "spike", "drift", "infeasible", "iteration_limit", "numerical_error",
+/// "segfault".
 const char* to_string(FaultKind kind);
 /// True for the three solver kinds.
 bool is_solver_fault(FaultKind kind);

@@ -28,7 +28,10 @@ struct Run {
   std::uint64_t seed = 0;
   double uncertainty_scale = 1.0;
   bool success = false;
-  std::string reason;  ///< "inserted", "timeout in state 'search'", "crashed (signal 11)", ...
+  std::string reason;  ///< "inserted", "timeout in state 'search'", "crashed twice (signal 11)", ...
+  /// The run's process crashed (a signal, or no row) on its try and its retry: no result,
+  /// counted apart from the runs (Cell::crashes), never as a failed insertion.
+  bool crashed = false;
   /// One value per metrics() entry (kFlag: 1 or 0; kPerJoint: NaN, see motion_joint).
   std::vector<double> values;
   std::vector<double> motion_joint;  ///< Σ|Δq_i| per joint [rad], one per joint of the task's robot
@@ -45,7 +48,8 @@ Run failed_run(const RunSpec& spec, const std::string& reason, int joints);
 /// One cell: solver × resolution × representation over its draws.
 struct Cell {
   std::string solver, resolution, representation;
-  int runs = 0;
+  int runs = 0;                ///< runs with a result (crashed runs are not among them)
+  int crashes = 0;             ///< runs whose process crashed twice (Run::crashed), apart from `runs`
   int successes = 0;           ///< also the metric runs: every median is over them
   double success_rate = 0.0;   ///< successes / runs
   stats::Interval success_ci;  ///< Wilson 95 %
@@ -61,15 +65,32 @@ struct Cell {
   double metric(const std::string& name) const;
 };
 
+/// Where and from what a study's results come: compare.json's "origin".
+struct Origin {
+  std::string commit;        ///< the build's git commit (at configure time), or "unknown"
+  std::string build_type;    ///< CMAKE_BUILD_TYPE
+  std::string host;          ///< this machine's host name
+  std::string date;          ///< UTC, ISO 8601 ("2026-12-24T09:01:02Z")
+  std::string command_line;  ///< the program's arguments (set by the CLI); "" for a library call
+  /// SLURM_JOB_ID, SLURM_ARRAY_JOB_ID, SLURM_ARRAY_TASK_ID of the environment, "" where unset.
+  std::string slurm_job_id, slurm_array_job_id, slurm_array_task_id;
+
+  /// This process's origin (command_line empty).
+  static Origin here();
+};
+
 /// What run() returns and write_report() writes.
 struct Results {
   std::string provenance;                ///< "2026-12-13, Release build, CPU model, N cores"
+  Origin origin;                         ///< commit, build, host, date, command line, Slurm ids
   int joints = 0;                        ///< the task's robot's joints (the motion_joint_* columns)
   std::vector<Run> runs;                 ///< in run order
   std::vector<Cell> cells;               ///< in order of appearance in the runs
   std::vector<PairedComparison> paired;  ///< paired_comparisons(runs)
   /// Where the trace runs wrote their logs (TRACE_DIR/REPRESENTATION/log.csv), or empty.
   std::string trace_dir;
+  int resumed_runs = 0;    ///< runs read back from an earlier, interrupted sweep's rows (RunPolicy::resume)
+  int truncated_rows = 0;  ///< rows cut short by a kill, found in those rows and rerun
 };
 
 /// The cells of `runs`, in order of appearance.
@@ -95,7 +116,10 @@ std::vector<Run> merge_runs(const std::vector<std::vector<Run>>& sweeps);
 
 /// Reads DIR/compare.csv of each directory, joins them (merge_runs), copies their traces
 /// (the first one's where several have one representation) and writes the report into
-/// `out_dir` (write_report). Returns the merged results.
+/// `out_dir` (write_report). Returns the merged results. Where the folders hold a
+/// sweep.csv (write_sweep_file), refuses shards of different sweeps (task, axes, scale,
+/// commit), and every folder must have one; refuses folders that hold the same run
+/// (overlapping shards). Each error names the files.
 Results merge_directories(const std::vector<std::string>& dirs, const std::string& out_dir);
 
 }  // namespace quatasc::study

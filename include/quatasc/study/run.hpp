@@ -31,6 +31,18 @@ struct RunPolicy {
   /// report's representation plots; empty: no traces.
   std::string trace_dir;
   bool progress = false;  ///< a progress line with ETA on stderr
+  /// The rows file (RowJournal): each run's compare.csv row is appended and flushed to
+  /// disk as soon as the run ends, so that a killed sweep keeps every finished run; empty:
+  /// no rows file.
+  std::string rows_file;
+  /// Read rows_file's rows first (read_journal: a last row cut short is dropped) and run
+  /// only the runs of this shard without a row; the results are those of an uninterrupted
+  /// sweep (timings aside). A row of a run this sweep does not have is an error.
+  bool resume = false;
+  /// kProcesses: a run whose process crashes (a signal, an exit status other than 0, or no
+  /// row) runs again this many times (0 … 10); then it is a crashed run (Run::crashed)
+  /// whose reason gives its exit status.
+  int crash_retries = 1;
 
   /// Throws FieldError naming jobs or shard (shard: "expected 0 <= I < N, got 'I/N'").
   void validate() const;
@@ -42,8 +54,10 @@ using RunFunction = std::function<assembly::RunSummary(const Sweep&, const RunSp
 assembly::RunSummary run_one(const Sweep& sweep, const RunSpec& spec);
 
 /// Runs this shard of the sweep and summarizes it. Validates both arguments, and loads the
-/// task file and its robot (an error names the file) before any run. A run that throws,
-/// or (kProcesses) crashes, is a failed run whose reason says so.
+/// task file and its robot (an error names the file) before any run. A run that throws
+/// is a failed run whose reason says so; a run whose process crashes (kProcesses) is
+/// retried (RunPolicy::crash_retries), then recorded as a crashed run, not a failed one.
+/// Throws std::runtime_error naming rows_file when it cannot be read or written.
 Results run(const Sweep& sweep, const RunPolicy& policy = {}, const RunFunction& runner = run_one);
 
 }  // namespace quatasc::study

@@ -16,6 +16,7 @@
 /// quatasc::study::write_report(r, "results/compare");            // compare.csv, .md, .json and the plots
 /// \endcode
 
+#include <quatasc/study/journal.hpp>
 #include <quatasc/study/metrics.hpp>
 #include <quatasc/study/names.hpp>
 #include <quatasc/study/paired.hpp>

@@ -21,6 +21,8 @@ struct Table {
 
 /// Writes `table` as CSV; throws std::runtime_error naming the path on failure.
 void write_csv(const Table& table, const std::string& path);
+/// One CSV line of `row` (quoted as write_csv quotes), with its newline.
+std::string csv_line(const std::vector<std::string>& row);
 /// Reads a CSV written by write_csv; throws std::runtime_error "path:line: ..." for a
 /// malformed file (unbalanced quotes, a row whose field count differs from the header).
 Table read_csv(const std::string& path);
