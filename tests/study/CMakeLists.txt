@@ -41,3 +41,16 @@ quatasc_add_gtest(study_tune_run_test
   SOURCES tune_run_test.cpp
   LIBS quatasc_study
   LABELS "study;sim")
+
+# Sweeps that lose nothing: kill (SIGKILL) and resume, a cut-short row, a segfaulting child
+# retried then reported as a crash, merge refusing mismatched shards (issue 31).
+if(TARGET quatasc-bench)
+  quatasc_add_gtest(study_resume_test
+    SOURCES resume_test.cpp
+    LIBS quatasc_study
+    LABELS "study;sim")
+  if(TARGET study_resume_test)
+    target_compile_definitions(study_resume_test PRIVATE QUATASC_BENCH_PROGRAM="$<TARGET_FILE:quatasc-bench>")
+    add_dependencies(study_resume_test quatasc-bench)
+  endif()
+endif()
