@@ -38,8 +38,8 @@ function(quatasc_add_gtest name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${ARG_LABELS}")
 endfunction()
 
-foreach(layer style support_test geometry robot chain task qp solvers controller sim assembly study hardware umbrella benchmarks hostile fuzz install python docs viewer)
-  if(NOT QUATASC_WITH_SIM AND layer MATCHES "^(sim|assembly|study|umbrella|viewer)$")
+foreach(layer style support_test geometry robot chain task qp solvers controller sim assembly study hardware umbrella benchmarks hostile fuzz install python docs viewer slurm)
+  if(NOT QUATASC_WITH_SIM AND layer MATCHES "^(sim|assembly|study|umbrella|viewer|slurm)$")
     continue()  # these test the simulation and the layers on it, not built
   endif()
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/CMakeLists.txt)
