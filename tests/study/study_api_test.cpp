@@ -113,7 +113,8 @@ std::string read_text(const fs::path& path) {
 // between two runs of one sweep).
 std::string without_timings(const std::string& json) {
   static const std::regex timing(R"re("(step|solve)_time_us_[a-z0-9]+": [^,}]+(, )?)re");
-  static const std::regex provenance(R"re(  "provenance": [^\n]*\n)re");
+  // The provenance line and the origin (date, command line) say where and when, not what.
+  static const std::regex provenance(R"re(  "(provenance|origin)": [^\n]*\n)re");
   return std::regex_replace(std::regex_replace(json, provenance, ""), timing, "");
 }
 
