@@ -54,6 +54,31 @@ std::string number_text(double v) {
 
 fs::path slurm_dir(const std::string& out_dir) { return fs::path(out_dir) / "slurm"; }
 
+// sbatch --parsable [--wait] SCRIPT: the job id (printed as soon as the job is queued) and
+// sbatch's exit status (with --wait: the highest exit status of the job's tasks).
+std::pair<std::string, int> submit(const std::string& script_path, bool wait) {
+  const std::string command =
+      std::string("sbatch --parsable") + (wait ? " --wait " : " ") + shell_word(script_path) + " < /dev/null";
+  std::fflush(nullptr);
+  FILE* pipe = popen(command.c_str(), "r");
+  if (!pipe) throw std::runtime_error("--slurm: cannot run sbatch");
+  std::string job;
+  char buf[256];
+  while (std::fgets(buf, sizeof buf, pipe)) job += buf;
+  const int status = pclose(pipe);
+  job = job.substr(0, job.find_first_of(";\n"));
+  const int code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  if (job.empty())
+    throw std::runtime_error("--slurm: `" + command + "` submitted nothing (exit status " + std::to_string(code) +
+                             (code == 127 ? ": sbatch not found; is Slurm installed?" : "") + ")");
+  return {job, code};
+}
+
+void write_script(const std::string& script, const std::string& path) {
+  std::ofstream f(path);
+  if (!f || !(f << script)) throw std::runtime_error(path + ": cannot write");
+}
+
 }  // namespace
 
 std::string slurm_script(const study::Sweep& sweep, const SlurmOptions& o, const std::string& program,
@@ -101,27 +126,9 @@ int run_on_slurm(const study::Sweep& sweep, const SlurmOptions& o, const std::st
   const fs::path logs = slurm_dir(out_dir);
   fs::create_directories(logs);
   const std::string script_path = (logs / "compare.sbatch").string();
-  {
-    std::ofstream f(script_path);
-    if (!f || !(f << script)) throw std::runtime_error(script_path + ": cannot write");
-  }
+  write_script(script, script_path);
   for (int i = 0; i < o.shards; ++i) fs::remove(logs / ("shard_" + std::to_string(i) + ".status"));
-  // --parsable: the job id alone on stdout as soon as the array is queued.
-  const std::string command =
-      std::string("sbatch --parsable") + (o.wait ? " --wait " : " ") + shell_word(script_path) + " < /dev/null";
-  std::fflush(nullptr);
-  FILE* pipe = popen(command.c_str(), "r");
-  if (!pipe) throw std::runtime_error("compare --slurm: cannot run sbatch");
-  std::string job;
-  char buf[256];
-  while (std::fgets(buf, sizeof buf, pipe)) job += buf;
-  const int status = pclose(pipe);
-  job = job.substr(0, job.find_first_of(";\n"));
-  const int code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  if (job.empty())
-    throw std::runtime_error("compare --slurm: `" + command + "` submitted nothing (exit status " +
-                             std::to_string(code) + (code == 127 ? ": sbatch not found; is Slurm installed?" : "") +
-                             ")");
+  const auto [job, code] = submit(script_path, o.wait);
   std::printf("compare --slurm: job array %s, %d shards; script %s, logs %s/shard_I.log\n", job.c_str(), o.shards,
               script_path.c_str(), logs.string().c_str());
   std::vector<std::string> shard_dirs;
@@ -159,6 +166,61 @@ int run_on_slurm(const study::Sweep& sweep, const SlurmOptions& o, const std::st
   std::printf("compare --slurm: %d shards merged -> %s/{compare.csv, compare.md, compare.json, *.png}\n", o.shards,
               out_dir.c_str());
   std::fputs(study::console_table(merged).c_str(), stdout);
+  return 0;
+}
+
+std::string tune_slurm_script(const std::vector<std::string>& tune_args, const SlurmOptions& o,
+                              const std::string& program, const std::string& out_dir) {
+  const std::string logs = slurm_dir(out_dir).string();
+  std::ostringstream s;
+  s << "#!/bin/bash\n"
+    << "# quatasc-bench tune --slurm: the tune as one job (its evaluations follow each other; each one's runs\n"
+    << "# use the job's CPUs). A job that runs again (a requeue) resumes from the output folder's cache.\n"
+    << "#SBATCH --job-name=quatasc-tune\n"
+    << "#SBATCH --cpus-per-task=" << o.cpus_per_task << "\n"
+    << "#SBATCH --time=" << o.time << "\n";
+  if (!o.partition.empty()) s << "#SBATCH --partition=" << o.partition << "\n";
+  s << "#SBATCH --output=" << shell_word(logs + "/tune.log") << "\n"
+    << "set -u\n"
+    << shell_word(program) << " tune";
+  for (const std::string& a : tune_args) s << " " << shell_word(a);
+  s << " --jobs " << o.cpus_per_task << " --quiet\n"
+    << "status=$?\n"
+    << "echo \"$status\" > " << shell_word(logs + "/tune.status") << "\n"
+    << "exit \"$status\"\n";
+  return s.str();
+}
+
+int run_tune_on_slurm(const std::vector<std::string>& tune_args, const SlurmOptions& o, const std::string& out_dir) {
+  o.validate();
+  if (o.shards != 1 || o.max_running != 0)
+    throw std::invalid_argument(
+        "tune --slurm: one job (the evaluations follow each other): no --shards or --max-running");
+  const std::string program = fs::canonical("/proc/self/exe").string();
+  const std::string script = tune_slurm_script(tune_args, o, program, out_dir);
+  if (o.dry_run) {
+    std::fputs(script.c_str(), stdout);
+    return 0;
+  }
+  const fs::path logs = slurm_dir(out_dir);
+  fs::create_directories(logs);
+  const std::string script_path = (logs / "tune.sbatch").string();
+  write_script(script, script_path);
+  fs::remove(logs / "tune.status");
+  const auto [job, code] = submit(script_path, o.wait);
+  std::printf("tune --slurm: job %s; script %s, log %s/tune.log\n", job.c_str(), script_path.c_str(),
+              logs.string().c_str());
+  if (!o.wait) return 0;
+  std::ifstream f(logs / "tune.status");
+  std::string text;
+  std::getline(f, text);
+  if (text != "0") {
+    std::fprintf(stderr, "tune --slurm: job %s failed (%s); its log: %s/tune.log\n", job.c_str(),
+                 text.empty() ? "no exit status: the job did not end" : ("exit status " + text).c_str(),
+                 logs.string().c_str());
+    return 1;
+  }
+  std::printf("tune --slurm: done; report %s/tune.md (sbatch exit status %d)\n", out_dir.c_str(), code);
   return 0;
 }
 

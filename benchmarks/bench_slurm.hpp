@@ -38,4 +38,15 @@ std::string slurm_script(const study::Sweep& sweep, const SlurmOptions& options,
 int run_on_slurm(const study::Sweep& sweep, const SlurmOptions& options, const std::string& out_dir,
                  const std::string& command_line);
 
+/// `tune --slurm`: the sbatch script of one job running `program tune TUNE_ARGS --jobs C
+/// --quiet` (TUNE_ARGS: the tuning file and options with absolute paths), logging to
+/// OUT/slurm/tune.log and leaving its exit status in OUT/slurm/tune.status.
+std::string tune_slurm_script(const std::vector<std::string>& tune_args, const SlurmOptions& options,
+                              const std::string& program, const std::string& out_dir);
+
+/// Writes OUT/slurm/tune.sbatch (or prints it: dry_run) and submits it; with `wait`, waits
+/// for the job and names its log when it failed. Returns the exit code.
+int run_tune_on_slurm(const std::vector<std::string>& tune_args, const SlurmOptions& options,
+                      const std::string& out_dir);
+
 }  // namespace quatasc::programs

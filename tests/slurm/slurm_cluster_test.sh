@@ -127,4 +127,33 @@ for i in range(4):
 assert len(tasks) == 1, tasks  # one array
 print(f"merged 4 shards of job array {tasks.pop()}: {len(merged['runs'])} runs equal the one-process sweep")
 PY
+# A failed array task is named with its shard and its log: shard 2's folder is a file here.
+mkdir -p "$D/failing"
+touch "$D/failing/shard_2"
+if "$bench" compare --slurm --wait "${axes[@]}" --shards 4 --partition ci --time 00:10:00 --out "$D/failing" \
+  >"$D/failing.out" 2>&1; then
+  fail "compare --slurm --wait succeeded with a failed task"
+fi
+grep -q "shard 2/4 (array task [0-9]*_2) failed (exit status 1); its log: $D/failing/slurm/shard_2.log" "$D/failing.out" ||
+  fail "the failed task is not named: $(cat "$D/failing.out")"
+[ "$(grep -c "failed (" "$D/failing.out")" -eq 1 ] || fail "other shards named as failed: $(cat "$D/failing.out")"
+[ ! -f "$D/failing/compare.json" ] || fail "a sweep with a failed shard was merged"
+
+# tune --slurm: a tiny tune (2 evaluations on one tuning seed) as one job.
+source_dir="$(cd "$(dirname "$0")/../.." && pwd)"
+cat > "$D/tiny_tuning.yaml" <<YAML
+version: 1
+task: $source_dir/data/tasks/estop_insertion.yaml
+parameters:
+  - {key: states.release.outputs.z.velocity, min: 0.01, max: 0.08, scale: log}
+seeds: {tuning: {first: 8001, count: 1}, confirmation: {first: 9001, count: 1}}
+optimizer: {method: subplex, max_evaluations: 2, initial_step: 0.5}
+YAML
+tune_args=("$D/tiny_tuning.yaml" --out "$D/tune" --no-confirm --no-plot --slurm --partition ci --time 00:10:00
+  --cpus-per-task 1)
+"$bench" tune "${tune_args[@]}" --dry-run >"$D/tune_dry_run.sbatch" || fail "tune --slurm --dry-run"
+"$bench" tune "${tune_args[@]}" --wait || fail "tune --slurm --wait (log: $D/tune/slurm/tune.log)"
+cmp "$D/tune_dry_run.sbatch" "$D/tune/slurm/tune.sbatch" || fail "the submitted tune script is not the dry run's"
+grep -q "evaluations" "$D/tune/slurm/tune.log" || fail "the tune job printed no summary: $(tail -n 5 "$D/tune/slurm/tune.log")"
+[ -f "$D/tune/tune.md" ] || fail "the tune job wrote no tune.md"
 echo "PASSED"
