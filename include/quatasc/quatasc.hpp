@@ -98,6 +98,7 @@
 
 // study: sweeps of solvers x redundancy resolutions x representations x seeds, their
 // statistics and reports (quatasc::study)
+#include <quatasc/study/journal.hpp>
 #include <quatasc/study/metrics.hpp>
 #include <quatasc/study/names.hpp>
 #include <quatasc/study/paired.hpp>
@@ -109,6 +110,10 @@
 #include <quatasc/study/study.hpp>
 #include <quatasc/study/sweep.hpp>
 #include <quatasc/study/table.hpp>
+#include <quatasc/study/task_values.hpp>
+#include <quatasc/study/tune.hpp>
+#include <quatasc/study/tune_assembly.hpp>
+#include <quatasc/study/tuning_file.hpp>
 
 // hardware: ABB EGM and ATI Net F/T (RDT) over UDP (quatasc::hardware; built with
 // QUATASC_WITH_HARDWARE, which needs protobuf only inside the library)
