@@ -184,6 +184,7 @@ std::vector<Run> run_in_processes(const Sweep& sweep, const std::vector<RunSpec>
       queue.pop_back();
       const int attempt = attempts[k]++;
       std::fflush(nullptr);
+      const pid_t parent = getpid();
       const pid_t pid = fork();
       if (pid < 0) throw std::runtime_error("study: fork failed");
       if (pid == 0) {
@@ -191,6 +192,7 @@ std::vector<Run> run_in_processes(const Sweep& sweep, const std::vector<RunSpec>
         // A sweep killed (SIGKILL, a scheduler's time limit) takes its runs with it: no
         // orphan keeps computing a row nobody reads.
         prctl(PR_SET_PDEATHSIG, SIGKILL);
+        if (getppid() != parent) _exit(1);  // the sweep died before prctl took effect
 #endif
         // Child: one run, its row written to a file; the exit code says if it got that far.
         int code = 0;
