@@ -66,16 +66,16 @@ if(TARGET quatasc-sim-robot)
   add_test(NAME viewer.run_egm COMMAND ${CMAKE_COMMAND} -DROBOT=$<TARGET_FILE:quatasc-sim-robot>
            -DBENCH=$<TARGET_FILE:quatasc-bench> -DOUT=${viewer_work}/egm -DPORT=17510
            -P ${CMAKE_CURRENT_SOURCE_DIR}/egm_run.cmake)
-  set_tests_properties(viewer.run_egm PROPERTIES FIXTURES_SETUP viewer_egm LABELS "viewer;hardware" TIMEOUT 180)
+  set_tests_properties(viewer.run_egm PROPERTIES FIXTURES_SETUP viewer_egm LABELS "viewer;browser;hardware" TIMEOUT 180)
   add_test(NAME viewer.egm_page COMMAND ${viewer_test} robot ${viewer_args} --task ${irb140_task}
            --run ${viewer_work}/egm)
-  set_tests_properties(viewer.egm_page PROPERTIES FIXTURES_REQUIRED viewer_egm LABELS "viewer;hardware" TIMEOUT 180
+  set_tests_properties(viewer.egm_page PROPERTIES FIXTURES_REQUIRED viewer_egm LABELS "viewer;browser;hardware" TIMEOUT 180
                        ENVIRONMENT "${viewer_env}" RESOURCE_LOCK viewer_browser)
 endif()
 
 set(viewer_tests viewer.run_default viewer.run_identity viewer.run_panda viewer.default_page viewer.panda_page
     viewer.side_by_side viewer.bad_logs viewer.primitive_visuals)
-set_tests_properties(${viewer_tests} PROPERTIES LABELS "viewer;sim" TIMEOUT 180 ENVIRONMENT "${viewer_env}")
+set_tests_properties(${viewer_tests} PROPERTIES LABELS "viewer;browser;sim" TIMEOUT 180 ENVIRONMENT "${viewer_env}")
 # One browser at a time: software WebGL takes every core it gets.
 set_tests_properties(viewer.default_page viewer.panda_page viewer.side_by_side viewer.bad_logs viewer.primitive_visuals PROPERTIES
                      RESOURCE_LOCK viewer_browser)
