@@ -11,6 +11,9 @@
 #   states.reorient.outputs.wx.gain, states.reorient.outputs.wy.gain: 0.5 -> 1.5607876182140175
 #   states.align.outputs.z.gain: 5e-04 -> 0.004
 #   states.release.outputs.z.velocity: 0.02 -> 0.1
+# The comments below are the source's: beside a tuned number they describe its old value.
+# Four comments' citations were repointed at the docs as they were in the source after this
+# tune (no number changed).
 #
 # The emergency-stop button insertion of Stolt et al., §4 (the paper's experiment).
 #
@@ -114,7 +117,7 @@ states:
       # (+-2 mm, +-2 deg about C's origin, 20 mm from the hole) moves the landing by up to
       # 2.7 mm in y. 500 draws (quatasc-bench compare --solvers active_set --weightings paper
       # --representations quaternion --seeds 500): start 3 mm 472 inserted, 2 mm 495,
-      # 1.5 mm 497 (README, "Monte Carlo").
+      # 1.5 mm 497 (data/reference/monte_carlo/README.md).
       y: {mode: position, position: 0.0015}
       z: {mode: position, position: 0.015}   # tip 15 mm up: the lowest rim point (6.5 mm below the tip at 36 deg) clears the case by 8.5 mm
       wx: {mode: position}
@@ -152,8 +155,8 @@ states:
     # Where the lowest rim point lands in the hole, contact is made at z ~ 2 mm (the body
     # meets the hole edge) and the guard fires in the next sample. Where the case is off
     # across the tilt (x) by more than ~3 mm, the rim lands on the top face instead, at
-    # z ~ 5-6 mm, and the centring finds no lateral force to follow (README, "Known
-    # limitations"): the spiral moves the tool over the face until the rim drops in.
+    # z ~ 5-6 mm, and the centring finds no lateral force to follow (docs/limitations.md):
+    # the spiral moves the tool over the face until the rim drops in.
     outputs:
       x: {mode: position, position: hold}   # the spiral's centre: where contact was made
       y: {mode: position, position: hold}
@@ -165,8 +168,8 @@ states:
     # 1.5 mm between turns, narrower than the ~4 mm window in which the rim drops in and is
     # centred (case errors of -4 and +3 mm in y and -4 mm in x insert without a search);
     # at 4 mm/s the 12 s timeout ends the search at a radius of 4.8 mm (pi r^2 / pitch of
-    # path), 1.8 times the 2.7 mm the scene's case error moves the hole (README, "Monte
-    # Carlo"); max_radius 6 mm is not reached. Measured: a case 5 mm off in x is found after
+    # path), 1.8 times the 2.7 mm the scene's case error moves the hole (data/reference/
+    # monte_carlo/README.md); max_radius 6 mm is not reached. Measured: a case 5 mm off in x is found after
     # 10.5 s, 4 mm after 4.9 s.
     pattern: {spiral: {outputs: [x, y], pitch: 0.0015, max_radius: 0.006, speed: 0.004}}
     guards:
@@ -218,8 +221,8 @@ states:
       # face (an 'align' timeout). The lean draws it towards -y, over the centre: it drops in.
       # Seeds 2001-2500 (analytic hole model, paper weighting): 493 of 500 inserted with
       # 0 N, 500 with 1 N and with 2 N; seeds 2001-2200 with the inertia weighting: 199
-      # with 1 N, 200 with 2 N (data/reference/lean_tuning_2001_2500). Other draws: README,
-      # "The shipped physics".
+      # with 1 N, 200 with 2 N (data/reference/lean_tuning_2001_2500). Other draws:
+      # `docs/results.md#shipped-physics`.
       y: {mode: force, force: 2.0}
       z: {mode: force, force: 10.0}  # [N] keep pressing: the button slides down as it straightens
       wx: {mode: position, gain: 1.5607876182140175}  # [1/s] slow: the rim must slide along the hole edge, not be levered against it
