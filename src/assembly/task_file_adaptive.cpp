@@ -34,9 +34,11 @@ AdaptiveGainSpec parse_adaptive(const Reader& r, const YAML::Node& node, const s
                                          " (0: every sample counts as contact), got " + number_text(s.contact_force));
   if (const YAML::Node* f = m.find("forgetting")) {
     s.forgetting = r.number(*f, join(ctx, "forgetting"));
-    if (!(s.forgetting > 0.0 && s.forgetting <= 1.0))
-      r.fail(Reader::line_of(*f), join(ctx, "forgetting") + ": expected a factor in (0, 1] (1: no forgetting), got " +
-                                      number_text(s.forgetting));
+    if (!(s.forgetting >= task::kMinForgetting && s.forgetting <= 1.0))
+      r.fail(Reader::line_of(*f),
+             join(ctx, "forgetting") +
+                 ": expected a factor in [0.75, 1] (1: no forgetting; below 0.75 the memory is under 4 updates), got " +
+                 number_text(s.forgetting));
   }
   if (const YAML::Node* t = m.find("tolerance")) {
     s.tolerance = r.positive(*t, join(ctx, "tolerance"));

@@ -437,7 +437,7 @@ void bind_controller(py::module_& m) {
              if (!task::valid_settings(s))
                throw py::value_error(
                    "AdaptiveForceGain: expected bandwidth > 0 [rad/s], 0 < k_min < k_max, min_step > 0, contact >= 0, "
-                   "forgetting in (0, 1], 0 <= gain_min <= gain_max and tolerance > 0, all finite");
+                   "forgetting in [0.75, 1], 0 <= gain_min <= gain_max and tolerance > 0, all finite");
              return task::AdaptiveForceGain(s);
            }),
            py::arg("bandwidth"), py::arg("k_min"), py::arg("k_max"), py::arg("min_step"), py::arg("contact"),

@@ -27,10 +27,11 @@ bool finite(double v) { return std::isfinite(v); }
 
 bool valid_settings(const AdaptiveGainSettings& s) noexcept {
   return finite(s.bandwidth) && s.bandwidth > 0.0 && finite(s.stiffness_min) && s.stiffness_min > 0.0 &&
-         finite(s.stiffness_max) && s.stiffness_max > s.stiffness_min && finite(s.forgetting) && s.forgetting > 0.0 &&
-         s.forgetting <= 1.0 && finite(s.gain_min) && s.gain_min >= 0.0 && !std::isnan(s.gain_max) &&
-         s.gain_max >= s.gain_min && s.gain_max > 0.0 && finite(s.min_step) && s.min_step > 0.0 &&
-         finite(s.contact_force) && s.contact_force >= 0.0 && finite(s.tolerance) && s.tolerance > 0.0;
+         finite(s.stiffness_max) && s.stiffness_max > s.stiffness_min && finite(s.forgetting) &&
+         s.forgetting >= kMinForgetting && s.forgetting <= 1.0 && finite(s.gain_min) && s.gain_min >= 0.0 &&
+         !std::isnan(s.gain_max) && s.gain_max >= s.gain_min && s.gain_max > 0.0 && finite(s.min_step) &&
+         s.min_step > 0.0 && finite(s.contact_force) && s.contact_force >= 0.0 && finite(s.tolerance) &&
+         s.tolerance > 0.0;
 }
 
 AdaptiveForceGain::AdaptiveForceGain(const AdaptiveGainSettings& settings) noexcept {
@@ -176,6 +177,8 @@ double AdaptiveForceGain::stiffness() const noexcept {
 double AdaptiveForceGain::relative_error() const noexcept {
   if (updates_ < kMinUpdatesForError || !(theta_k_ > 0.0)) return std::numeric_limits<double>::infinity();
   const double n = updates_, dof = std::min(n, 1.0 / (1.0 - settings_.forgetting + 1e-12));
+  // dof ≥ 4 for every valid λ (kMinForgetting); the guard keeps a NaN out all the same.
+  if (!(dof > 2.0)) return std::numeric_limits<double>::infinity();
   return std::sqrt(residual_variance_ * dof / (dof - 2.0) * p00_) / theta_k_;
 }
 

@@ -102,7 +102,9 @@ const BadTask kBadTasks[] = {
      "gains.z.adaptive: gain_max x k_max x control.period = 0.628319 x 100000 N/m x 0.004 s = 251.327 is not below 2: "
      "the sampled force loop (pole 1 - K k h) would be unstable at the stiffest contact; lower gain_max (default "
      "bandwidth / k_min), bandwidth_hz or k_max"},
-    {"adaptive_forgetting", 14, "gains.z.adaptive.forgetting: expected a factor in (0, 1] (1: no forgetting), got 1.5"},
+    {"adaptive_forgetting", 14,
+     "gains.z.adaptive.forgetting: expected a factor in [0.75, 1] (1: no forgetting; below 0.75 the memory is under 4 "
+     "updates), got 1.5"},
     {"adaptive_negative_contact", 14,
      "gains.z.adaptive.contact: must be at least 0 N (0: every sample counts as contact), got -1"},
     {"adaptive_zero_bandwidth", 14, "gains.z.adaptive.bandwidth_hz: must be positive, got 0"},

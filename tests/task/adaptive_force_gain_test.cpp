@@ -146,6 +146,12 @@ TEST(AdaptiveForceGain, InvalidSettingsNeverAdapt) {
   s = press_settings();
   s.forgetting = std::numeric_limits<double>::quiet_NaN();
   EXPECT_FALSE(valid_settings(s));
+  // A memory under 4 updates leaves the estimate's error undefined (it needs more than 2
+  // degrees of freedom): refused, where it once made the error NaN and the gain never adapt.
+  s.forgetting = 0.5;
+  EXPECT_FALSE(valid_settings(s));
+  s.forgetting = kMinForgetting;
+  EXPECT_TRUE(valid_settings(s));
 }
 
 TEST(AdaptiveForceGain, TrackingAStiffnessChangeThroughForgetting) {

@@ -37,6 +37,10 @@
 
 namespace quatasc::task {
 
+/// The smallest forgetting factor: a memory 1/(1 − λ) of at least 4 updates, so that the
+/// estimate's error, which needs more than 2 degrees of freedom, is defined.
+inline constexpr double kMinForgetting = 0.75;
+
 /// Settings of an adaptive gain. Units: [m, N] for a force-controlled (translation)
 /// output, [rad, N m] for a torque-controlled one.
 struct AdaptiveGainSettings {
@@ -45,8 +49,8 @@ struct AdaptiveGainSettings {
   /// 0 < k_min < k_max: the stiffness the contact may have [N/m | N m/rad].
   double stiffness_min = 1.0;
   double stiffness_max = 1.0;
-  /// λ ∈ (0, 1] per update (not per sample): past updates weigh λ^age; 1/(1 − λ) is the
-  /// memory in updates.
+  /// λ ∈ [kMinForgetting, 1] per update (not per sample): past updates weigh λ^age;
+  /// 1/(1 − λ) is the memory in updates.
   double forgetting = 0.98;
   /// 0 ≤ K_min ≤ K_max: bounds of the gain [m/(N s) | rad/(N m s)].
   double gain_min = 0.0;
