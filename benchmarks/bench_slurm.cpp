@@ -1,5 +1,6 @@
 #include "bench_slurm.hpp"
 
+#include <quatasc/study/journal.hpp>
 #include <quatasc/study/study.hpp>
 
 #include <sys/wait.h>
@@ -122,6 +123,24 @@ int run_on_slurm(const study::Sweep& sweep, const SlurmOptions& o, const std::st
   if (o.dry_run) {
     std::fputs(script.c_str(), stdout);
     return 0;
+  }
+  // A shard folder left by an earlier submission is resumed by its array task (a requeue,
+  // or the same command again): that is right only for the same sweep, split the same way.
+  const std::string commit = study::Origin::here().commit;
+  for (int i = 0; i < o.shards; ++i) {
+    const fs::path earlier = fs::path(out_dir) / ("shard_" + std::to_string(i)) / "sweep.csv";
+    if (!fs::exists(earlier)) continue;
+    const study::SweepFile was = study::read_sweep_file(earlier.string());
+    std::string difference = study::sweep_difference(was, {sweep, i, o.shards, commit});
+    if (difference.empty() && (was.shard_count != o.shards || was.shard_index != i))
+      difference = "shard: '" + std::to_string(was.shard_index) + "/" + std::to_string(was.shard_count) + "' vs '" +
+                   std::to_string(i) + "/" + std::to_string(o.shards) + "'";
+    if (difference.empty() && (was.sweep.seeds != sweep.seeds || was.sweep.first_seed != sweep.first_seed))
+      difference = "seeds: " + std::to_string(was.sweep.seeds) + " from " + std::to_string(was.sweep.first_seed) +
+                   " vs " + std::to_string(sweep.seeds) + " from " + std::to_string(sweep.first_seed);
+    if (!difference.empty())
+      throw std::invalid_argument("--slurm: " + earlier.string() + " is of another sweep (" + difference +
+                                  "): its array task would resume that one; give another --out, or remove it");
   }
   const fs::path logs = slurm_dir(out_dir);
   fs::create_directories(logs);

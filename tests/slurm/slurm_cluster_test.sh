@@ -127,6 +127,14 @@ for i in range(4):
 assert len(tasks) == 1, tasks  # one array
 print(f"merged 4 shards of job array {tasks.pop()}: {len(merged['runs'])} runs equal the one-process sweep")
 PY
+# Another sweep into the folder of this one is refused before anything is submitted (its
+# array tasks would resume the shards there).
+if "$bench" compare --slurm --wait --solvers active_set --weightings paper --representations quaternion --seeds 2 \
+  --shards 4 --partition ci --time 00:10:00 --out "$D/sweep" 2>"$D/other_sweep.err"; then
+  fail "a sweep with other axes into $D/sweep was submitted"
+fi
+grep -q "shard_0/sweep.csv is of another sweep (resolutions: 'identity,paper' vs 'paper')" "$D/other_sweep.err" ||
+  fail "the refusal does not name the folder and the difference: $(cat "$D/other_sweep.err")"
 # A failed array task is named with its shard and its log: shard 2's folder is a file here.
 mkdir -p "$D/failing"
 touch "$D/failing/shard_2"
