@@ -166,6 +166,10 @@ std::vector<RunOutcome> run_task_text(const TuningFile& file, const std::string&
   const Results results = run(sweep, policy);
   std::vector<RunOutcome> out;
   for (const Run& r : results.runs) {
+    // A run that could not start (the task with these values refused at configuration, say)
+    // is no failed insertion: the tune stops with its message instead of scoring it.
+    if (r.reason.rfind("error: ", 0) == 0)
+      throw std::runtime_error("tune: seed " + std::to_string(r.seed) + " did not run: " + r.reason.substr(7));
     RunOutcome o;
     o.seed = r.seed;
     o.success = r.success;

@@ -100,5 +100,30 @@ TEST(TuneRun, ATinyRealTuneWritesItsTaskAndReportAndResumes) {
   fs::remove_all(dir);
 }
 
+TEST(TuneRun, ARunThatCannotStartStopsTheTuneWithItsMessage) {
+  const std::string task = std::string(QUATASC_TEST_DATA_DIR) + "/tasks/estop_insertion.yaml";
+  const std::string text = "version: 1\ntask: " + task +
+                           "\n"
+                           "parameters:\n"
+                           "  - {key: states.release.outputs.z.velocity, min: 0.01, max: 0.08, scale: log}\n"
+                           "seeds: {tuning: {first: 8001, count: 1}, confirmation: {first: 9001, count: 1}}\n";
+  const TuningFile file = parse_tuning_file(text, "tiny.yaml", ".");
+  // A task refused as it loads (a gain of 0) stops the evaluation with the task file's message.
+  try {
+    run_task_text(file, replace_task_values(file.task_text, {{"gains.z.force", 0.0}}), file.tuning_seeds, 1);
+    FAIL() << "a refused task ran";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("gains.z.force: must be positive, got 0"), std::string::npos) << e.what();
+  }
+  // A task that loads but whose run cannot start (its scene file is a task file) stops it too,
+  // with the run's message: it is not scored as a failed insertion.
+  try {
+    run_task_text(file, replace_task_words(file.task_text, {{"scene", "estop_insertion.yaml"}}), file.tuning_seeds, 1);
+    FAIL() << "a run that cannot start was scored";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("tune: seed 8001 did not run: "), std::string::npos) << e.what();
+  }
+}
+
 }  // namespace
 }  // namespace quatasc::study

@@ -17,8 +17,9 @@ namespace quatasc::study {
 /// Runs `task_text` (the tuning file's task, edited) once per seed of `seeds`: one cell of a
 /// study (study::run on `jobs` threads), the uncertainty drawn from each seed as
 /// `quatasc-bench compare` draws it. Outcomes in seed order, each figure as compare.csv
-/// holds it (9 significant digits); a task that does not load throws (run() loads it
-/// first), a run that throws is a failed run whose reason says so.
+/// holds it (9 significant digits). A task that does not load, or a run that throws at
+/// configuration, throws std::runtime_error with its message (the tune stops with it: a
+/// run that never started is no failed insertion).
 std::vector<RunOutcome> run_task_text(const TuningFile& file, const std::string& task_text, const SeedRange& seeds,
                                       int jobs);
 
