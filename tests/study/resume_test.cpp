@@ -163,6 +163,14 @@ TEST(Resume, ResumeRefusesOptionsOfAnotherSweep) {
 
 // A runner like run_one whose seed-2 run segfaults on every try and whose seed-1 run
 // segfaults on its first try only (the child counts its tries in a file).
+// What the segfault injector's crash reads as: the signal, or, under AddressSanitizer, ASan's
+// handler of it, which reports and exits with status 1 (either way a crash, not a failed run).
+#if defined(__SANITIZE_ADDRESS__)
+const std::string kSegfaultCrash = "exit status 1";
+#else
+const std::string kSegfaultCrash = "signal 11 (SIGSEGV)";
+#endif
+
 RunFunction crashing_runner(const std::string& tries_dir) {
   return [tries_dir](const Sweep& sweep, const RunSpec& spec) {
     const fs::path tries = fs::path(tries_dir) / ("seed_" + std::to_string(spec.seed));
@@ -209,7 +217,7 @@ TEST(Resume, AChildThatSegfaultsIsRetriedOnceThenReportedAsACrash) {
   const study::Run& crash = r.runs[1];
   EXPECT_TRUE(crash.crashed);
   EXPECT_EQ(crash.seed, 2u);
-  EXPECT_EQ(crash.reason, "crashed (signal 11 (SIGSEGV)) on 2 tries");
+  EXPECT_EQ(crash.reason, "crashed (" + kSegfaultCrash + ") on 2 tries");
   ASSERT_EQ(r.cells.size(), 1u);
   EXPECT_EQ(r.cells[0].runs, 2);     // the crash is not a run with a result
   EXPECT_EQ(r.cells[0].crashes, 1);  // but counted apart
@@ -219,7 +227,7 @@ TEST(Resume, AChildThatSegfaultsIsRetriedOnceThenReportedAsACrash) {
   write_report(r, dir);
   const std::string md = read_text(fs::path(dir) / "compare.md");
   EXPECT_NE(md.find("2 runs, 1 crashed (see Crashes)"), std::string::npos);
-  EXPECT_NE(md.find("| active_set | paper | quaternion | 2 | crashed (signal 11 (SIGSEGV)) on 2 tries |"),
+  EXPECT_NE(md.find("| active_set | paper | quaternion | 2 | crashed (" + kSegfaultCrash + ") on 2 tries |"),
             std::string::npos)
       << md;
   const std::string json = read_text(fs::path(dir) / "compare.json");
