@@ -151,34 +151,38 @@ void print_progress(const TuneProgress& p) {
 
 std::vector<RunOutcome> run_task_text(const TuningFile& file, const std::string& task_text, const SeedRange& seeds,
                                       int jobs) {
-  // One cell of a study (study::run, in threads): the tuning file's runs on these seeds.
-  Sweep sweep;
-  sweep.task_file = file.task_file;
-  sweep.task_text = task_text;
-  sweep.solvers = {file.solver};
-  sweep.resolutions = {file.weighting};
-  sweep.representations = {file.representation};
-  sweep.seeds = seeds.count;
-  sweep.first_seed = seeds.first;
-  sweep.uncertainty_scale = file.uncertainty_scale;
-  RunPolicy policy;
-  policy.jobs = jobs;
-  const Results results = run(sweep, policy);
+  // One cell of a study (study::run, in threads) per set of runs, each on these seeds; the
+  // outcomes in the file's order of sets, then of seeds (the confirmation pairs them by index).
   std::vector<RunOutcome> out;
-  for (const Run& r : results.runs) {
-    // A run that could not start (the task with these values refused at configuration, say)
-    // is no failed insertion: the tune stops with its message instead of scoring it.
-    if (r.reason.rfind("error: ", 0) == 0)
-      throw std::runtime_error("tune: seed " + std::to_string(r.seed) + " did not run: " + r.reason.substr(7));
-    RunOutcome o;
-    o.seed = r.seed;
-    o.success = r.success;
-    o.cycle_time_s = r.metric("cycle_time_s");
-    o.peak_force_N = r.metric("peak_force_N");
-    o.qp_not_solved = static_cast<int>(r.metric("qp_not_solved"));
-    o.joint_limits_respected = r.metric("joint_limits_respected") == 1.0;
-    o.reason = r.reason;
-    out.push_back(o);
+  for (const TuningRuns& set : file.runs) {
+    Sweep sweep;
+    sweep.task_file = file.task_file;
+    sweep.task_text = task_text;
+    sweep.solvers = {set.solver};
+    sweep.resolutions = {set.weighting};
+    sweep.representations = {set.representation};
+    sweep.seeds = seeds.count;
+    sweep.first_seed = seeds.first;
+    sweep.uncertainty_scale = set.uncertainty_scale;
+    RunPolicy policy;
+    policy.jobs = jobs;
+    const Results results = run(sweep, policy);
+    for (const Run& r : results.runs) {
+      // A run that could not start (the task with these values refused at configuration, say)
+      // is no failed insertion: the tune stops with its message instead of scoring it.
+      if (r.reason.rfind("error: ", 0) == 0)
+        throw std::runtime_error("tune: seed " + std::to_string(r.seed) + " (" + describe(set) +
+                                 ") did not run: " + r.reason.substr(7));
+      RunOutcome o;
+      o.seed = r.seed;
+      o.success = r.success;
+      o.cycle_time_s = r.metric("cycle_time_s");
+      o.peak_force_N = r.metric("peak_force_N");
+      o.qp_not_solved = static_cast<int>(r.metric("qp_not_solved"));
+      o.joint_limits_respected = r.metric("joint_limits_respected") == 1.0;
+      o.reason = r.reason;
+      out.push_back(o);
+    }
   }
   return out;
 }
@@ -192,9 +196,8 @@ Evaluator make_assembly_evaluator(const TuningFile& file, const SeedRange& seeds
 std::string cache_fingerprint(const TuningFile& file) {
   std::uint64_t h = fnv1a(file.text);
   h = fnv1a(file.task_text, h);
-  h = fnv1a(file.solver + "|" + file.weighting + "|" + file.representation + "|" +
-                shortest_decimal(file.uncertainty_scale) + "|" + range_text(file.tuning_seeds),
-            h);
+  for (const TuningRuns& set : file.runs) h = fnv1a(describe(set) + "|", h);
+  h = fnv1a(range_text(file.tuning_seeds), h);
   return "quatasc-tune-cache v1 " + hex(h);
 }
 
@@ -239,9 +242,9 @@ std::string tuned_task_text(const TuningFile& file, const std::vector<double>& v
          << "#   task file   " << file.task_file << "\n"
          << "#   tuning file " << file.path << "\n"
          << "#   tuning seeds " << range_text(file.tuning_seeds) << ", confirmation seeds "
-         << range_text(file.confirmation_seeds) << " (" << file.solver << ", " << file.weighting << ", "
-         << file.representation << ", uncertainty scale " << shortest_decimal(file.uncertainty_scale) << ")\n"
-         << "# Tuned values:\n";
+         << range_text(file.confirmation_seeds) << "\n";
+  for (const TuningRuns& set : file.runs) header << "#   runs " << describe(set) << "\n";
+  header << "# Tuned values:\n";
   for (std::size_t i = 0; i < file.parameters.size(); ++i) {
     header << "#   " << file.parameters[i].key_path;
     for (const std::string& tied : file.parameters[i].tied) header << ", " << tied;

@@ -119,6 +119,12 @@ void write_plot(const TuneReport& r, const fs::path& dir) {
 
 }  // namespace
 
+static std::string runs_text(const TuningFile& f) {
+  std::string text;
+  for (const TuningRuns& set : f.runs) text += (text.empty() ? "" : "; ") + describe(set);
+  return text;
+}
+
 void write_tune_report(const TuneReport& r, const std::string& out_dir, bool plot, const std::string& command_line) {
   const fs::path dir(out_dir);
   fs::create_directories(dir);
@@ -130,8 +136,7 @@ void write_tune_report(const TuneReport& r, const std::string& out_dir, bool plo
   md << "# Tune of " << fs::path(f.task_file).filename().string() << "\n\n"
      << "- Task file: `" << f.task_file << "`; tuning file: `" << f.path << "`; tuned task: `" << r.tuned_task_path
      << "`\n"
-     << "- Runs: " << f.solver << ", " << f.weighting << ", " << f.representation << ", uncertainty scale "
-     << g(f.uncertainty_scale) << "\n"
+     << "- Runs, on every seed: " << runs_text(f) << "\n"
      << "- **Tuning seeds " << range_text(f.tuning_seeds) << "; confirmation seeds " << range_text(f.confirmation_seeds)
      << "** (disjoint: the confirmation draws were never used for tuning)\n"
      << "- Optimiser: " << to_string(f.optimizer.method) << ", " << f.optimizer.max_evaluations

@@ -4,6 +4,7 @@
 #include <quatasc/study/tuning_file.hpp>
 
 #include <quatasc/assembly/task_file.hpp>
+#include <quatasc/study/sweep.hpp>
 #include <quatasc/study/task_values.hpp>
 
 #include "yaml/key_path_style.hpp"
@@ -115,14 +116,46 @@ class Reader {
   }
 
   void read_runs(const YAML::Node& node, TuningFile& f) const {
+    f.runs.clear();
+    if (node.IsSequence()) {
+      if (node.size() == 0)
+        throw std::runtime_error(source_ + ":" + std::to_string(yaml_values::line_of(node)) +
+                                 ": key 'runs': expected a map {solver, weighting, representation, "
+                                 "uncertainty_scale} or a non-empty list of them");
+      for (std::size_t i = 0; i < node.size(); ++i)
+        f.runs.push_back(read_run_set(node[i], "runs[" + std::to_string(i) + "]"));
+    } else {
+      f.runs.push_back(read_run_set(node, "runs"));
+    }
+  }
+
+  TuningRuns read_run_set(const YAML::Node& node, const std::string& where) const {
     static const std::vector<std::string> keys{"solver", "weighting", "representation", "uncertainty_scale"};
-    Map m(style_, node, "runs", &keys);
-    f.solver = text_or(m, "solver", f.solver);
-    f.weighting = text_or(m, "weighting", f.weighting);
-    f.representation = text_or(m, "representation", f.representation);
-    f.uncertainty_scale = number_or(m, "uncertainty_scale", f.uncertainty_scale, "a scale >= 0");
-    if (!(f.uncertainty_scale >= 0.0))
+    Map m(style_, node, where, &keys);
+    TuningRuns r;
+    r.solver = text_or(m, "solver", r.solver);
+    r.weighting = text_or(m, "weighting", r.weighting);
+    r.representation = text_or(m, "representation", r.representation);
+    r.uncertainty_scale = number_or(m, "uncertainty_scale", r.uncertainty_scale, "a scale >= 0");
+    if (!(r.uncertainty_scale >= 0.0))
       m.fail(m.find("uncertainty_scale"), "uncertainty_scale", "must be >= 0 (0: the nominal scene)");
+    // The names as a study checks them, here so that a typo stops the tune before its first
+    // run and names its line.
+    Sweep check;
+    check.task_file = "-";
+    check.solvers = {r.solver};
+    check.resolutions = {r.weighting};
+    check.representations = {r.representation};
+    try {
+      check.validate();
+    } catch (const FieldError& e) {
+      const char* key = e.field() == "solvers"           ? "solver"
+                        : e.field() == "representations" ? "representation"
+                                                         : "weighting";
+      const YAML::Node* at = m.find(key);
+      m.fail(at ? at : &node, key, e.detail());
+    }
+    return r;
   }
 
   void read_parameters(const YAML::Node& list, TuningFile& f) const {
@@ -296,6 +329,13 @@ class Reader {
 };
 
 }  // namespace
+
+std::string describe(const TuningRuns& runs) {
+  std::ostringstream os;
+  os << runs.solver << ", " << runs.weighting << ", " << runs.representation << ", uncertainty scale "
+     << shortest_decimal(runs.uncertainty_scale);
+  return os.str();
+}
 
 TuningFile parse_tuning_file(const std::string& text, const std::string& source_name,
                              const std::string& base_directory) {

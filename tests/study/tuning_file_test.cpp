@@ -118,8 +118,28 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"MissingTask", "task: " + kTask, "task: no_such_task.yaml",
                 "t.yaml:2: key 'task': the task file does not load"},
         BadCase{"MissingSeeds", "seeds:\n", "seedz:\n", "t.yaml:8: key 'seedz': unknown key"},
+        BadCase{"UnknownWeighting", "weighting: paper}", "weighting: papr}",
+                "t.yaml:3: key 'runs.weighting': unknown value 'papr'; valid values are ["},
+        BadCase{"UnknownWeightingInAList", "runs: {solver: active_set, weighting: paper}",
+                "runs: [{weighting: paper}, {weighting: inertia, uncertainty_scale: -1}]",
+                "t.yaml:3: key 'runs[1].uncertainty_scale': must be >= 0"},
+        BadCase{"EmptyListOfRuns", "runs: {solver: active_set, weighting: paper}", "runs: []",
+                "t.yaml:3: key 'runs': expected a map"},
         BadCase{"WrongVersion", "version: 1", "version: 2", "t.yaml:1: key 'version': only version 1 exists"}),
     [](const auto& info) { return std::string(info.param.name); });
+
+TEST(TuningFile, SeveralSetsOfRuns) {
+  const TuningFile one = parse_tuning_file(valid_text(), "t.yaml", ".");
+  ASSERT_EQ(one.runs.size(), 1u);
+  EXPECT_EQ(describe(one.runs[0]), "active_set, paper, quaternion, uncertainty scale 1");
+  const TuningFile two = parse_tuning_file(
+      replaced(valid_text(), "runs: {solver: active_set, weighting: paper}",
+               "runs: [{weighting: paper, uncertainty_scale: 2}, {weighting: inertia, representation: zyz}]"),
+      "t.yaml", ".");
+  ASSERT_EQ(two.runs.size(), 2u);
+  EXPECT_EQ(describe(two.runs[0]), "active_set, paper, quaternion, uncertainty scale 2");
+  EXPECT_EQ(describe(two.runs[1]), "active_set, inertia, zyz, uncertainty scale 1");
+}
 
 TEST(TuningFile, TiedKeysTakeOneValue) {
   const std::string text =

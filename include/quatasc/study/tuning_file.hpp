@@ -7,6 +7,8 @@
 /// version: 1
 /// task: ../tasks/estop_insertion.yaml      # relative to this file
 /// runs: {solver: active_set, weighting: paper, representation: quaternion, uncertainty_scale: 1.0}
+/// # or several sets, each run on every tuning seed (one score over all their runs):
+/// # runs: [{weighting: paper, uncertainty_scale: 2.0}, {weighting: inertia}]
 /// parameters:
 ///   - {key: states.search.outputs.z.velocity, min: -0.03, max: -0.005}
 ///   - {key: gains.z.force, min: 2.0e-4, max: 2.0e-3, scale: log}
@@ -30,6 +32,17 @@
 
 namespace quatasc::study {
 
+/// One set of runs of a tune: every point runs it on each tuning (and confirmation) seed.
+struct TuningRuns {
+  std::string solver = "active_set";
+  std::string weighting = "paper";
+  std::string representation = "quaternion";
+  double uncertainty_scale = 1.0;
+};
+
+/// "active_set, paper, quaternion, uncertainty scale 1.25"
+std::string describe(const TuningRuns& runs);
+
 struct TuningFile {
   std::string path;       ///< the tuning file, as given
   std::string text;       ///< its text (for the cache's fingerprint)
@@ -38,10 +51,10 @@ struct TuningFile {
   std::vector<TunedParameter> parameters;
   std::vector<double> start;         ///< the task's own value of each parameter
   std::vector<int> parameter_lines;  ///< each parameter's line in the tuning file
-  std::string solver = "active_set";
-  std::string weighting = "paper";
-  std::string representation = "quaternion";
-  double uncertainty_scale = 1.0;
+  /// The sets of runs (at least one). A point's score is over all their runs together:
+  /// several sets keep a tune from buying speed on one weighting or one case error with
+  /// failures on another.
+  std::vector<TuningRuns> runs{TuningRuns{}};
   TuningObjective objective;
   TuningConstraints constraints;
   SeedRange tuning_seeds;
