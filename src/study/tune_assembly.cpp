@@ -248,7 +248,9 @@ std::string tuned_task_text(const TuningFile& file, const std::vector<double>& v
   for (std::size_t i = 0; i < file.parameters.size(); ++i) {
     header << "#   " << file.parameters[i].key_path;
     for (const std::string& tied : file.parameters[i].tied) header << ", " << tied;
-    header << ": " << shortest_decimal(file.start[i]) << " -> " << shortest_decimal(values[i]) << "\n";
+    header << ": " << shortest_decimal(file.task_values[i]) << " -> " << shortest_decimal(values[i])
+           << (file.start[i] != file.task_values[i] ? " (started from " + shortest_decimal(file.start[i]) + ")" : "")
+           << "\n";
   }
   header << "#\n";
   std::string text = replace_task_values(file.task_text, edits(file, values));

@@ -154,13 +154,15 @@ void write_tune_report(const TuneReport& r, const std::string& out_dir, bool plo
      << " N in every run" << (f.constraints.no_qp_failure ? ", no QP unsolved" : "")
      << (f.constraints.joint_limits_respected ? ", no joint limit exceeded" : "") << "\n"
      << "- quatasc " << kVersion << (command_line.empty() ? std::string() : "; command: `" + command_line + "`")
-     << "\n\n## Parameters\n\n| key path | range | scale | before | after |\n|---|---|---|---|---|\n";
+     << "\n\n## Parameters\n\nBefore: the task file's own value; start: where the tune started (the same, unless "
+        "the tuning file gives `start`).\n\n| key path | range | scale | before | start | after "
+        "|\n|---|---|---|---|---|---|\n";
   for (std::size_t i = 0; i < f.parameters.size(); ++i) {
     const TunedParameter& p = f.parameters[i];
     md << "| `" << p.key_path << "`";
     for (const std::string& tied : p.tied) md << ", `" << tied << "`";
     md << " | [" << g(p.min) << ", " << g(p.max) << "] | " << (p.scale == ParameterScale::kLog ? "log" : "linear")
-       << " | " << g(start.values[i]) << " | " << g(best.values[i]) << " |\n";
+       << " | " << g(f.task_values[i]) << " | " << g(start.values[i]) << " | " << g(best.values[i]) << " |\n";
   }
   const std::string header =
       "| point | inserted | success rate, 95 % lower | cycle median [s] | mean [s] | mean + 3 sigma [s] | peak force "
@@ -200,7 +202,8 @@ void write_tune_report(const TuneReport& r, const std::string& out_dir, bool plo
         }()
        << "]"
        << ", \"min\": " << json_number(f.parameters[i].min) << ", \"max\": " << json_number(f.parameters[i].max)
-       << ", \"before\": " << json_number(start.values[i]) << ", \"after\": " << json_number(best.values[i]) << "}";
+       << ", \"before\": " << json_number(f.task_values[i]) << ", \"start\": " << json_number(start.values[i])
+       << ", \"after\": " << json_number(best.values[i]) << "}";
   js << "],\n  \"start\": " << score_json(start.score) << ",\n  \"best\": " << score_json(best.score);
   if (r.confirmed) {
     const Confirmation& c = r.confirmation;

@@ -163,7 +163,7 @@ class Reader {
       throw std::runtime_error(source_ + ":" + std::to_string(yaml_values::line_of(list)) +
                                ": key 'parameters': expected a non-empty list of {key, min, max[, scale]}, got " +
                                yaml_values::describe(list));
-    static const std::vector<std::string> keys{"key", "keys", "min", "max", "scale"};
+    static const std::vector<std::string> keys{"key", "keys", "min", "max", "scale", "start"};
     const std::string base = fs::path(f.task_file).parent_path().string();
     for (std::size_t i = 0; i < list.size(); ++i) {
       const std::string where = "parameters." + std::to_string(i);
@@ -225,11 +225,19 @@ class Reader {
                   "'" + paths[k].first + "' starts at " + shortest_decimal(here.value) + " where '" + p.key_path +
                       "' starts at " + shortest_decimal(v.value) + ": tied numbers must start equal");
       }
-      if (!(v.value >= p.min && v.value <= p.max))
+      // The tune starts from the task's own value, or from `start` (a point a study found,
+      // say); the report and the tuned file's header still give the task's value as "before".
+      const YAML::Node* start_node = m.find("start");
+      const double start = start_node ? number(m, "start", "the value the tune starts from") : v.value;
+      if (start_node && !(start >= p.min && start <= p.max))
+        m.fail(
+            start_node, "start",
+            shortest_decimal(start) + " is outside [" + shortest_decimal(p.min) + ", " + shortest_decimal(p.max) + "]");
+      if (!start_node && !(v.value >= p.min && v.value <= p.max))
         m.fail(m.find("min"), "min",
                "the task's own value " + shortest_decimal(v.value) + " (" + f.task_file + ":" + std::to_string(v.line) +
                    ") is outside [" + shortest_decimal(p.min) + ", " + shortest_decimal(p.max) +
-                   "]: the tune starts from it");
+                   "]: the tune starts from it (or give start)");
       // Both ends of the range must be values the task file accepts.
       for (const char* end : {"min", "max"}) {
         const double value = std::string(end) == "min" ? p.min : p.max;
@@ -243,7 +251,8 @@ class Reader {
         }
       }
       f.parameters.push_back(p);
-      f.start.push_back(v.value);
+      f.start.push_back(start);
+      f.task_values.push_back(v.value);
       f.parameter_lines.push_back(yaml_values::line_of(list[i]));
     }
   }

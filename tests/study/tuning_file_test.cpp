@@ -71,6 +71,19 @@ TEST(TuningFile, TheShippedTuningFileLoads) {
   EXPECT_EQ(fs::path(f.task_file).filename(), "estop_insertion.yaml");
 }
 
+TEST(TuningFile, EveryShippedTuningFileLoadsWithDisjointSeeds) {
+  int files = 0;
+  for (const auto& entry : fs::directory_iterator(std::string(QUATASC_TEST_DATA_DIR) + "/tuning")) {
+    if (entry.path().extension() != ".yaml") continue;
+    SCOPED_TRACE(entry.path().string());
+    const TuningFile f = load_tuning_file(entry.path().string());
+    EXPECT_FALSE(f.runs.empty());
+    EXPECT_FALSE(f.tuning_seeds.overlaps(f.confirmation_seeds));
+    ++files;
+  }
+  EXPECT_GE(files, 3);  // stage 1 and 2 of the fast task, and the Panda's
+}
+
 struct BadCase {
   const char* name;
   std::string from, to;
@@ -125,6 +138,8 @@ INSTANTIATE_TEST_SUITE_P(
                 "t.yaml:3: key 'runs[1].uncertainty_scale': must be >= 0"},
         BadCase{"EmptyListOfRuns", "runs: {solver: active_set, weighting: paper}", "runs: []",
                 "t.yaml:3: key 'runs': expected a map"},
+        BadCase{"StartOutsideItsRange", "scale: log}", "scale: log, start: 0.1}",
+                "t.yaml:6: key 'parameters.1.start': 0.1 is outside [2e-04, 0.002]"},
         BadCase{"WrongVersion", "version: 1", "version: 2", "t.yaml:1: key 'version': only version 1 exists"}),
     [](const auto& info) { return std::string(info.param.name); });
 
@@ -139,6 +154,18 @@ TEST(TuningFile, SeveralSetsOfRuns) {
   ASSERT_EQ(two.runs.size(), 2u);
   EXPECT_EQ(describe(two.runs[0]), "active_set, paper, quaternion, uncertainty scale 2");
   EXPECT_EQ(describe(two.runs[1]), "active_set, inertia, zyz, uncertainty scale 1");
+}
+
+TEST(TuningFile, AStartOtherThanTheTasksValue) {
+  const TuningFile f =
+      parse_tuning_file(replaced(valid_text(), "scale: log}", "scale: log, start: 1.0e-3}"), "t.yaml", ".");
+  EXPECT_DOUBLE_EQ(f.start[1], 1.0e-3);
+  EXPECT_DOUBLE_EQ(f.task_values[1], 5.0e-4);
+  EXPECT_DOUBLE_EQ(f.start[0], f.task_values[0]);
+  // With a start inside the range, the task's own value may lie outside it.
+  const TuningFile g = parse_tuning_file(
+      replaced(valid_text(), "min: -0.03, max: -0.005}", "min: -0.03, max: -0.02, start: -0.025}"), "t.yaml", ".");
+  EXPECT_DOUBLE_EQ(g.start[0], -0.025);
 }
 
 TEST(TuningFile, TiedKeysTakeOneValue) {

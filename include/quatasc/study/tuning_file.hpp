@@ -11,7 +11,7 @@
 /// # runs: [{weighting: paper, uncertainty_scale: 2.0}, {weighting: inertia}]
 /// parameters:
 ///   - {key: states.search.outputs.z.velocity, min: -0.03, max: -0.005}
-///   - {key: gains.z.force, min: 2.0e-4, max: 2.0e-3, scale: log}
+///   - {key: gains.z.force, min: 2.0e-4, max: 2.0e-3, scale: log, start: 1.0e-3}  # start: optional
 /// objective: {sigma_weight: 3, failure_penalty_s: 30}
 /// constraints: {min_success_rate: 0.99, wilson_lower_bound: false, max_peak_force_N: 30,
 ///               no_qp_failure: true, joint_limits_respected: true}
@@ -49,7 +49,8 @@ struct TuningFile {
   std::string task_file;  ///< the task file, resolved against the tuning file's folder
   std::string task_text;  ///< the task file's text, as read
   std::vector<TunedParameter> parameters;
-  std::vector<double> start;         ///< the task's own value of each parameter
+  std::vector<double> start;         ///< where the tune starts: `start`, or the task's own value
+  std::vector<double> task_values;   ///< the task's own value of each parameter
   std::vector<int> parameter_lines;  ///< each parameter's line in the tuning file
   /// The sets of runs (at least one). A point's score is over all their runs together:
   /// several sets keep a tune from buying speed on one weighting or one case error with

@@ -1,0 +1,61 @@
+# Stage 2 of the fast task (quatasc-bench tune, docs/tuning.md): the stage-1 task, which
+# data/tuning/estop_fast.yaml made from the paper's task, with a recovery added by hand
+# (data/tasks/estop_insertion_fast_retry.yaml), tuned again on three sets of runs at once, so
+# that no weighting and no case error pays for another's speed.
+#
+# Stage 1 tuned on the paper weighting alone. On 500 held-out draws it inserted 495 (paper),
+# 294 (inertia) and, at twice the case error, 398 with 36 runs over 30 N: the tuner had
+# bought speed where it did not look. Studied on draws 7001-7040 and 8101-8120 (never
+# confirmation draws): the failures are 'align' timeouts with the button upright on the face
+# beside the hole. The lean of 'reorient' (2 N), which draws the button over the hole at the
+# paper's speed, is too weak at stage 1's: on 7001-7040 the inertia weighting inserted 24/40
+# with 2 N, 39/40 with 4 N and 40/40 with 6 N; the spin about the button axis helps (a bound
+# of 0.01 rad/s instead of 0.2: 11/40 paper). A stronger lean alone was not enough on
+# 8101-8120 (4 N: 18/20 paper, 15/20 inertia, 14/20 paper at x2; 6 N: 18, 19, 16), and at
+# twice the case error the spiral can drag the rim along the hole's wall (38.9 N, seed 7033).
+# With the recovery and 4 N, 20, 20 and 19 of 20. The tune starts there (`start`).
+version: 1
+description: the fast task, robust across weightings and at twice the case error
+task: ../tasks/estop_insertion_fast_retry.yaml
+runs:
+  - {solver: active_set, weighting: paper, representation: quaternion, uncertainty_scale: 1.25}
+  - {solver: active_set, weighting: inertia, representation: quaternion, uncertainty_scale: 1.25}
+  - {solver: active_set, weighting: paper, representation: quaternion, uncertainty_scale: 2.0}
+
+parameters:
+  # go to start: position gains [1/s] and the orientation gains of eq. (8) [1/s]
+  - {keys: [gains.x.position, gains.y.position, gains.z.position], min: 2.0, max: 20.0, scale: log}
+  - {keys: [gains.wx.position, gains.wy.position], min: 2.0, max: 20.0, scale: log}
+  # search: the guarded descent [m/s]
+  - {key: states.search.outputs.z.velocity, min: -0.05, max: -0.005}
+  # spiral: the tip height below which the rim is in the hole [m] (it rests on the face at 5-6 mm)
+  - {key: states.spiral.guards.0.when.output.below, min: 0.002, max: 0.0045}
+  # centre (and its retry): how long the centring must hold, and its time-out guard [s]
+  - {keys: [states.centre.guards.0.when.any.0.all.2.time_in_state.at_least,
+            states.retry_centre.guards.0.when.any.0.all.2.time_in_state.at_least], min: 0.1, max: 1.5}
+  - {keys: [states.centre.guards.0.when.any.1.time_in_state.at_least,
+            states.retry_centre.guards.0.when.any.1.time_in_state.at_least], min: 0.3, max: 3.0}
+  # reorient (and its retry): the lean towards the tilt's low side [N], the straightening
+  # rate [1/s], the bound of the spin about the button axis [rad/s]
+  - {keys: [states.reorient.outputs.y.force, states.retry_reorient.outputs.y.force], min: 0.0, max: 8.0, start: 4.0}
+  - {keys: [states.reorient.outputs.wx.gain, states.reorient.outputs.wy.gain,
+            states.retry_reorient.outputs.wx.gain, states.retry_reorient.outputs.wy.gain], min: 0.3, max: 4.0, scale: log}
+  - {keys: [states.reorient.outputs.wz.limit, states.retry_reorient.outputs.wz.limit], min: 0.05, max: 0.6, scale: log}
+  # align (and its retry): the press's force gain [m/(N s)]; how long a press that has not
+  # gone in waits before the retry [s]
+  - {keys: [states.align.outputs.z.gain, states.retry_align.outputs.z.gain], min: 1.0e-3, max: 8.0e-3, scale: log}
+  - {key: states.align.guards.1.when.all.0.time_in_state.at_least, min: 0.4, max: 3.0}
+  # release: the retreat [m/s]
+  - {key: states.release.outputs.z.velocity, min: 0.02, max: 0.2, scale: log}
+
+objective: {sigma_weight: 3, failure_penalty_s: 30}
+constraints:
+  min_success_rate: 0.99
+  wilson_lower_bound: false
+  max_peak_force_N: 30
+  no_qp_failure: true
+  joint_limits_respected: true
+seeds:
+  tuning: {first: 8101, count: 20}
+  confirmation: {first: 10001, count: 500}
+optimizer: {method: subplex, max_evaluations: 80, global_evaluations: 0, initial_step: 0.3}
