@@ -17,7 +17,8 @@
 #
 # Then, by hand (issue 28's stage 2, data/tuning/estop_fast_robust.yaml tunes this file): a
 # recovery after 'align' (retry_tilt, then retry_centre, retry_reorient and retry_align, copies
-# of centre, reorient and align) for a button that stands on the face beside the hole.
+# of centre, reorient and align) for a button that stands on the face beside the hole, and a
+# guard that leaves the spiral for the centring when the rim is caught on the hole's wall.
 #
 # The emergency-stop button insertion of Stolt et al., §4 (the paper's experiment).
 #
@@ -181,6 +182,11 @@ states:
       # Other guards were tried and dropped: a lateral force above 3 or 6 N fires on the
       # face's friction and edge contacts; a press lost (F_z < 1 N) fires on stick-slip.
       - when: {output: {name: z, below: 0.003}}
+        next: centre
+      # Added with the recovery: a rim caught on the hole's wall, the spiral dragging it (the
+      # case off by twice the scene's range: 38.9 N on seed 7033, 30.3 N on 8119). The rim is
+      # then partly in the hole: centre on it. Draws 7001-7040 at x2: peak 18.0 N instead of 38.9.
+      - when: {force: {component: xy, above: 15.0}}   # [N] 3x the 5 N press: no friction of the face
         next: centre
     timeout: 12.0                    # [s] no drop within 4.8 mm of the contact: the case is not where the strategy can find it
 

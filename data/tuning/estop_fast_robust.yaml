@@ -13,7 +13,10 @@
 # of 0.01 rad/s instead of 0.2: 11/40 paper). A stronger lean alone was not enough on
 # 8101-8120 (4 N: 18/20 paper, 15/20 inertia, 14/20 paper at x2; 6 N: 18, 19, 16), and at
 # twice the case error the spiral can drag the rim along the hole's wall (38.9 N, seed 7033).
-# With the recovery and 4 N, 20, 20 and 19 of 20. The tune starts there (`start`).
+# With the recovery and 4 N, 20, 20 and 19 of 20 (the 19th a spiral timeout at 30.3 N);
+# with the spiral's lateral-force guard too, 19/20 at x2 with 18.9 N at most, and on
+# 7001-7040 39/40 at x2 (18.0 N at most; 40/40 but 38.9 N without it) and 38/40 inertia at
+# 1.25x. The tune starts there (`start`).
 version: 1
 description: the fast task, robust across weightings and at twice the case error
 task: ../tasks/estop_insertion_fast_retry.yaml
@@ -30,6 +33,8 @@ parameters:
   - {key: states.search.outputs.z.velocity, min: -0.05, max: -0.005}
   # spiral: the tip height below which the rim is in the hole [m] (it rests on the face at 5-6 mm)
   - {key: states.spiral.guards.0.when.output.below, min: 0.002, max: 0.0045}
+  # ... and the lateral force at which the rim is caught on the hole's wall [N]
+  - {key: states.spiral.guards.1.when.force.above, min: 8.0, max: 25.0}
   # centre (and its retry): how long the centring must hold, and its time-out guard [s]
   - {keys: [states.centre.guards.0.when.any.0.all.2.time_in_state.at_least,
             states.retry_centre.guards.0.when.any.0.all.2.time_in_state.at_least], min: 0.1, max: 1.5}
