@@ -9,7 +9,9 @@ export class ReplayError extends Error {}
 const REQUIRED = ['t', 'state_number', 'Fx', 'Fy', 'Fz', 'Tx', 'Ty', 'Tz', 'phi_deg', 'theta_deg', 'psi_deg',
   'omega_redundant'];
 
-export function loadRuns(document) {
+// The page's runs as the writer inlined them, their logs not parsed yet (parseRun): the
+// scenes are enough to build the views while the logs are decoded.
+export function readRuns(document) {
   const element = document.getElementById('quatasc-replay-data');
   if (!element) throw new ReplayError('This page holds no run data.');
   let data;
@@ -21,10 +23,11 @@ export function loadRuns(document) {
   if (data.error) throw new ReplayError(data.error);
   if (!Array.isArray(data.runs) || data.runs.length < 1 || data.runs.length > 2)
     throw new ReplayError('The page holds no run.');
-  return data.runs.map(parseRun);
+  return data.runs;
 }
 
-function parseRun(run) {
+// A run of readRuns with its log parsed and checked (ReplayError naming the sample and column).
+export function parseRun(run) {
   const where = `${run.dir}/log.csv`;
   const joints = run.scene.robot.joints;
   const lines = run.log.split('\n');

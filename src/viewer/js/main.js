@@ -18,11 +18,19 @@
 //   force(run)       the drawn force [N], in W
 //   links(run)       {link name: 'visual' (the URDF's own) | 'joints' (drawn from its joints)}
 
-import { loadRuns, sampleAt, ReplayError } from './data.js';
+import { parseRun, readRuns, sampleAt, ReplayError } from './data.js';
 import { Plots } from './plots.js';
 import { FORCE_SCALE, RunView, TORQUE_SCALE } from './view.js';
 
+// The page's own clock of its phases (performance.mark, read by src/viewer/bench): the
+// HTML parsed up to the bundle (template.html), the bundle evaluated (three.js's modules
+// first, then this one), then start()'s phases.
+performance.mark('quatasc:bundle');
 const api = { ready: false, readyTime: null, timings: {}, error: null, duration: 0, runs: 0, robots: () => 0 };
+function mark(phase) {
+  performance.mark(`quatasc:${phase}`);
+  api.timings[phase] = performance.now();
+}
 function setReady() {
   api.readyTime = performance.now();
   api.ready = true;
@@ -50,16 +58,12 @@ function showError(message) {
 function start() {
   let runs;
   try {
-    runs = loadRuns(document);
+    runs = readRuns(document);
   } catch (e) {
     showError(e instanceof ReplayError ? e.message : `The page's data cannot be read: ${e.message}`);
     return;
   }
-  api.timings.data = performance.now();
   const app = document.getElementById('app');
-  const duration = Math.max(...runs.map((r) => r.t[r.rows - 1]));
-  const start = Math.min(...runs.map((r) => r.t[0]));
-
   const viewsRow = element('div', 'views');
   app.appendChild(viewsRow);
   const views = [];
@@ -71,14 +75,27 @@ function start() {
       const title = element('div', 'label', run.label);
       const status = element('div', 'status');
       box.append(title, status);
-      views.push(new RunView(run, box));
+      views.push(new RunView(run.scene, box));
       labels.push(status);
     }
   } catch (e) {
     showError(`The run's robot cannot be drawn: ${e.message}`);
     return;
   }
-  api.timings.views = performance.now();
+  views.forEach((v) => v.compile());
+  mark('views');
+  // The logs, while the GPU process compiles the shaders. A log that is no replay leaves
+  // the error page: the views built so far are dropped undrawn.
+  try {
+    runs = runs.map(parseRun);
+  } catch (e) {
+    showError(e instanceof ReplayError ? e.message : `The page's data cannot be read: ${e.message}`);
+    return;
+  }
+  views.forEach((v, k) => { v.run = runs[k]; });
+  mark('data');
+  const duration = Math.max(...runs.map((r) => r.t[r.rows - 1]));
+  const start = Math.min(...runs.map((r) => r.t[0]));
   const legend = element('div', 'legend');
   legend.innerHTML = `<span class="swatch force"></span>force at the tool (1 cm = ${(0.01 / FORCE_SCALE).toFixed(1)} N)
     <span class="swatch torque"></span>torque, with its ring (1 cm = ${(0.01 / TORQUE_SCALE).toFixed(2)} N m)
@@ -111,7 +128,7 @@ function start() {
   let time = start, playing = false, last = 0;
   const plots = new Plots(runs, plotBox, duration, (t) => seek(t));
 
-  function update() {
+  function showViews() {
     views.forEach((view, k) => {
       const run = view.run, i = sampleAt(run, time);
       view.show(i);
@@ -121,6 +138,9 @@ function start() {
     });
     scrubber.value = String(time);
     clock.textContent = `${time.toFixed(3)} / ${duration.toFixed(3)} s`;
+  }
+  function update() {
+    showViews();
     plots.draw(time);
   }
   function seek(t) {
@@ -158,7 +178,6 @@ function start() {
   });
   const resize = () => { views.forEach((v) => v.resize()); plots.resize(); update(); };
   window.addEventListener('resize', resize);
-  resize();
 
   const view = (run = 0) => {
     if (!views[run]) throw new RangeError(`no run ${run}: the page shows ${views.length}`);
@@ -180,7 +199,13 @@ function start() {
     links: (run) => ({ ...view(run).linksDrawnFrom }),
     preset: (name) => views.forEach((v) => v.preset(name)),
   });
-  api.timings.plots = performance.now();
+  // The plots first (the shaders are still compiling), then the views' first frame.
+  plots.resize();
+  plots.draw(time);
+  mark('plots');
+  views.forEach((v) => v.resize());
+  showViews();
+  mark('render');
   setReady();
 }
 

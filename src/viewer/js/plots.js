@@ -22,13 +22,19 @@ export class Plots {
       cell.className = 'plot-cell';
       const canvas = document.createElement('canvas');
       canvas.className = 'plot';
-      cell.appendChild(canvas);
+      // The cursor: an element over the canvas, moved by a transform, so that a frame of
+      // the playback redraws no plot (and lays nothing out).
+      const cursor = document.createElement('div');
+      cursor.className = 'plot-cursor';
+      cursor.style.top = `${MARGIN.top}px`;
+      cursor.style.bottom = `${MARGIN.bottom}px`;
+      cell.append(canvas, cursor);
       container.appendChild(cell);
       canvas.addEventListener('click', (e) => {
         const r = canvas.getBoundingClientRect();
         onSeek(this.timeAt((e.clientX - r.left) * canvas.width / r.width));
       });
-      return { ...panel, canvas, background: null };
+      return { ...panel, canvas, cursor, drawn: false };
     });
     this.time = 0;
   }
@@ -44,18 +50,16 @@ export class Plots {
       p.canvas.width = Math.max(100, p.canvas.clientWidth);
       p.canvas.height = Math.max(60, p.canvas.clientHeight);
       this.width = p.canvas.width;
-      p.background = this.drawBackground(p);
+      this.drawCurves(p);
+      p.drawn = true;
     }
     this.draw(this.time);
   }
 
-  // The panel's curves, drawn once into an offscreen canvas (the cursor moves over it).
-  drawBackground(panel) {
+  // The panel's curves, drawn once per size (the cursor moves over them).
+  drawCurves(panel) {
     const { width, height } = panel.canvas;
-    const off = document.createElement('canvas');
-    off.width = width;
-    off.height = height;
-    const g = off.getContext('2d');
+    const g = panel.canvas.getContext('2d', { willReadFrequently: true });
     let lo = Infinity, hi = -Infinity;
     const curves = [];
     this.runs.forEach((run, k) => {
@@ -91,14 +95,7 @@ export class Plots {
       g.setLineDash(c.reference ? [2, 3] : DASH[c.k]);
       g.globalAlpha = c.k ? 0.75 : 1;
       g.beginPath();
-      let pen = false;
-      for (let i = 0; i < c.run.rows; ++i) {
-        const v = c.y[i];
-        if (!Number.isFinite(v)) { pen = false; continue; }
-        const px = this.x(c.run.t[i]), py = Y(v);
-        if (pen) g.lineTo(px, py); else g.moveTo(px, py);
-        pen = true;
-      }
+      this.trace(g, c.run.t, c.y, c.run.rows, Y);
       g.stroke();
     }
     g.setLineDash([]);
@@ -115,7 +112,41 @@ export class Plots {
       g.fillStyle = '#222';
       g.fillText(label, lx + 15, 11);
     }
-    return off;
+  }
+
+  // The curve y(t) as a path, a few points per pixel column: the column's first, lowest,
+  // highest and last sample (the line drawn through all of them covers the same pixels, and
+  // a 250 Hz log has several samples per column). A NaN lifts the pen.
+  trace(g, t, y, rows, Y) {
+    let pen = false, column = NaN, lo = 0, hi = 0, iLo = 0, iHi = 0, last = 0;
+    const flush = () => {  // the column's extremes in the order they came, then its last sample
+      if (!pen) return;
+      if (iLo < iHi) { g.lineTo(column, Y(lo)); g.lineTo(column, Y(hi)); }
+      else if (iHi < iLo) { g.lineTo(column, Y(hi)); g.lineTo(column, Y(lo)); }
+      g.lineTo(column, Y(last));
+    };
+    for (let i = 0; i < rows; ++i) {
+      const v = y[i];
+      if (!Number.isFinite(v)) {
+        flush();
+        pen = false;
+        continue;
+      }
+      const px = Math.round(this.x(t[i]));
+      if (!pen || px !== column) {
+        flush();
+        if (pen) g.lineTo(px, Y(v)); else g.moveTo(px, Y(v));
+        pen = true;
+        column = px;
+        lo = hi = last = v;
+        iLo = iHi = i;
+        continue;
+      }
+      if (v < lo) { lo = v; iLo = i; }
+      if (v > hi) { hi = v; iHi = i; }
+      last = v;
+    }
+    flush();
   }
 
   // Per state, the task's force reference of the force-controlled directions (null: none).
@@ -135,14 +166,7 @@ export class Plots {
 
   draw(t) {
     this.time = t;
-    for (const p of this.panels) {
-      if (!p.background) continue;
-      const g = p.canvas.getContext('2d');
-      g.drawImage(p.background, 0, 0);
-      const x = this.x(t);
-      g.strokeStyle = '#000';
-      g.lineWidth = 1;
-      g.beginPath(); g.moveTo(x, MARGIN.top); g.lineTo(x, p.canvas.height - MARGIN.bottom); g.stroke();
-    }
+    const x = `translateX(${this.x(t) - 0.5}px)`;
+    for (const p of this.panels) if (p.drawn) p.cursor.style.transform = x;
   }
 }

@@ -56,7 +56,9 @@ function drawBareLinks(robot) {
 
 function drawCase(c) {
   const group = new THREE.Group();
-  const material = new THREE.MeshLambertMaterial({ color: 0xf2c200, side: THREE.DoubleSide });
+  // Front faces only (the extruded plate and the walls are closed solids): a double-sided
+  // material would be one more shader program to compile before the first frame.
+  const material = new THREE.MeshLambertMaterial({ color: 0xf2c200 });
   const [sx, sy, sz] = c.outer_size;
   const plate = new THREE.Shape();
   plate.moveTo(-sx / 2, -sy / 2).lineTo(sx / 2, -sy / 2).lineTo(sx / 2, sy / 2).lineTo(-sx / 2, sy / 2);
@@ -150,7 +152,7 @@ class MeshArrow extends THREE.Group {
 
 function torqueRing(color) {
   const ring = new THREE.Group();
-  const material = new THREE.MeshBasicMaterial({ color, depthTest: false });
+  const material = new THREE.MeshLambertMaterial({ color, depthTest: false });  // the arrows' shader program
   const arc = new THREE.Mesh(new THREE.TorusGeometry(0.018, 0.0015, 8, 48, 1.6 * Math.PI), material);
   const tip = new THREE.Mesh(new THREE.ConeGeometry(0.004, 0.01, 12), material);
   arc.renderOrder = tip.renderOrder = 10;
@@ -163,13 +165,14 @@ function torqueRing(color) {
 }
 
 export class RunView {
-  constructor(run, container) {
-    this.run = run;
-    const scene = run.scene;
+  // Built from the run's scene alone; `run` (parseRun's, with the log) is set before show().
+  constructor(scene, container) {
+    this.run = null;
     this.renderer = new THREE.WebGLRenderer({ antialias: false, preserveDrawingBuffer: true });
     this.renderer.setPixelRatio(1);
     this.renderer.setClearColor(0xf4f5f7);
     container.appendChild(this.renderer.domElement);
+    performance.mark('quatasc:view:renderer');
     this.container = container;
     this.scene = new THREE.Scene();
     this.scene.add(new THREE.HemisphereLight(0xffffff, 0x8a8f99, 2.0));
@@ -186,6 +189,7 @@ export class RunView {
     // The robot: base_link at X_W_B, whatever the URDF's root is.
     const loader = new URDFLoader();
     this.robot = loader.parse(scene.robot.urdf);
+    performance.mark('quatasc:view:urdf');
     for (const joint of Object.values(this.robot.joints)) joint.ignoreLimits = true;  // draw q as logged
     this.joints = scene.robot.joints.map((name) => {
       const joint = this.robot.joints[name];
@@ -196,6 +200,7 @@ export class RunView {
     const base = this.robot.links[scene.robot.base_link];
     if (!this.tip || !base) throw new Error('the URDF lacks the base or tip link');
     this.linksDrawnFrom = drawBareLinks(this.robot);
+    performance.mark('quatasc:view:links');
     this.robot.updateMatrixWorld(true);
     const X_root_base = new THREE.Matrix4().copy(this.robot.matrixWorld).invert().multiply(base.matrixWorld);
     const placed = new THREE.Group();
@@ -206,6 +211,7 @@ export class RunView {
     const casing = drawCase(scene.case);
     setMatrix(casing, poseMatrix(scene.case.X_W_C));
     this.world.add(casing);
+    performance.mark('quatasc:view:case');
     this.tool = drawTool(scene.gripper);
     this.tip.add(this.tool);
     this.X_F_T = poseMatrix(scene.gripper.X_F_S).multiply(poseMatrix(scene.gripper.X_G_T));  // nominal grasp
@@ -223,8 +229,10 @@ export class RunView {
     this.hole = hole;
     this.camera = new THREE.PerspectiveCamera(40, 1, 0.01, 20);
     this.controls = new OrbitControls(this.camera, this.renderer.domElement);
-    this.controls.addEventListener('change', () => this.render());
     this.preset('robot', false);
+    // After the preset: its change event would draw a first frame before the page's own
+    // (WebGL compiles every shader program in the first frame, the costliest step here).
+    this.controls.addEventListener('change', () => this.render());
     this.index = -1;
     this.forceWorld = new THREE.Vector3();
   }
@@ -296,6 +304,14 @@ export class RunView {
   }
 
   jointValues() { return this.joints.map((joint) => joint.angle); }
+
+  // Hands the scene's shader programs to WebGL to compile: Chromium compiles them in its
+  // GPU process while this page goes on (decoding the log, drawing the plots), and the
+  // first render waits only for what is left.
+  compile() {
+    this.renderer.compile(this.scene, this.camera);
+    this.renderer.getContext().flush();
+  }
 
   render() { this.renderer.render(this.scene, this.camera); }
 }
