@@ -12,8 +12,11 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <map>
+#include <optional>
+#include <stdexcept>
 #include <thread>
 
 namespace quatasc::programs {
@@ -72,6 +75,25 @@ void resume_from(const std::string& dir, const po::variables_map& vm, study::Swe
   policy.resume = true;
 }
 
+// The side-by-side replay of the sweep's most different pair, and its section at the end of
+// compare.md (docs/replay.md#replay-compare).
+void write_most_different_pair(const study::Sweep& sweep, const study::Results& results, const std::string& out_dir) {
+  const std::optional<study::RunPair> pair = study::most_different_pair(results.runs);
+  if (!pair) return;  // no draw run by two cells
+  const study::PairReplay replay = study::write_pair_replay(sweep, *pair, out_dir);
+  const std::string md = (fs::path(out_dir) / "compare.md").string();
+  std::ofstream f(md, std::ios::app);
+  f << "\n" << study::pair_replay_markdown(replay, out_dir);
+  if (!f.flush()) throw std::runtime_error(md + ": write failed");
+  if (replay.page.empty())
+    std::printf("  most different pair: %s, seed %llu vs %s: %s\n", pair->a.resolution.c_str(),
+                static_cast<unsigned long long>(pair->a.seed), pair->b.resolution.c_str(), replay.note.c_str());
+  else
+    std::printf("  most different pair (%s) side by side -> %s%s%s\n",
+                pair->outcomes_differ ? "one inserted, one failed" : "largest cycle-time difference",
+                replay.page.c_str(), replay.note.empty() ? "" : "; ", replay.note.c_str());
+}
+
 }  // namespace
 
 int command_compare(int argc, char** argv) {
@@ -114,7 +136,10 @@ int command_compare(int argc, char** argv) {
       "max-running", po::value(&slurm.max_running)->default_value(slurm.max_running),
       "--slurm: at most M tasks at once (--array=0-N%M); 0: no limit")(
       "dry-run", "--slurm: print the sbatch script, submit nothing")(
-      "wait", "--slurm: wait for the array to end, then merge its shards into --out")("quiet,q", "no progress line");
+      "wait", "--slurm: wait for the array to end, then merge its shards into --out")(
+      "no-replay",
+      "write no side-by-side replay of the most different pair (OUT/most_different/replay.html; it runs that "
+      "pair's two runs again with their logs)")("quiet,q", "no progress line");
   po::variables_map vm;
   po::store(po::command_line_parser(argc, argv).options(desc).run(), vm);
   if (vm.count("help")) {
@@ -172,6 +197,7 @@ int command_compare(int argc, char** argv) {
                 results.truncated_rows ? " (its last row was cut short: rerun)" : "",
                 results.runs.size() - static_cast<std::size_t>(results.resumed_runs));
   std::printf("  wall time of the runs %.1f s (%d job%s)\n", wall_s, policy.jobs, policy.jobs == 1 ? "" : "s");
+  if (!vm.count("no-replay")) write_most_different_pair(sweep, results, out_dir);
   std::fputs(study::console_table(results).c_str(), stdout);
   const std::string note = study::demonstration_note(results);
   if (!note.empty()) std::printf("%s\n", note.c_str());

@@ -4,6 +4,10 @@ quatasc_add_gtest(viewer_page_test
   SOURCES replay_page_test.cpp
   LIBS quatasc_assembly
   LABELS "viewer;sim")
+quatasc_add_gtest(viewer_pair_replay_test
+  SOURCES pair_replay_test.cpp
+  LIBS quatasc_study
+  LABELS "viewer")
 
 if(NOT QUATASC_WITH_VIEWER OR NOT TARGET quatasc-bench)
   message(STATUS "browser tests of the replay page left out: QUATASC_WITH_VIEWER is OFF")
@@ -60,6 +64,8 @@ set_tests_properties(viewer.bad_logs PROPERTIES FIXTURES_REQUIRED viewer_default
 add_test(NAME viewer.primitive_visuals COMMAND ${viewer_test} visuals ${viewer_args} --task ${irb140_task}
          --run ${viewer_work}/default --work ${viewer_work}/visuals)
 set_tests_properties(viewer.primitive_visuals PROPERTIES FIXTURES_REQUIRED viewer_default)
+add_test(NAME viewer.compare_pair COMMAND ${viewer_test} compare ${viewer_args} --task ${irb140_task}
+         --work ${viewer_work}/compare)
 
 # A run against a robot over EGM (the loopback robot, link cut at 4 s) writes its page too.
 if(TARGET quatasc-sim-robot)
@@ -74,9 +80,10 @@ if(TARGET quatasc-sim-robot)
 endif()
 
 set(viewer_tests viewer.run_default viewer.run_identity viewer.run_panda viewer.default_page viewer.panda_page
-    viewer.side_by_side viewer.bad_logs viewer.primitive_visuals)
+    viewer.side_by_side viewer.bad_logs viewer.primitive_visuals viewer.compare_pair)
 set_tests_properties(${viewer_tests} PROPERTIES LABELS "viewer;browser;sim" TIMEOUT 180 ENVIRONMENT "${viewer_env}")
 # One browser at a time: software WebGL takes every core it gets.
-set_tests_properties(viewer.default_page viewer.panda_page viewer.side_by_side viewer.bad_logs viewer.primitive_visuals PROPERTIES
+set_tests_properties(viewer.default_page viewer.panda_page viewer.side_by_side viewer.bad_logs viewer.primitive_visuals
+                     viewer.compare_pair PROPERTIES
                      RESOURCE_LOCK viewer_browser)
 

@@ -6,6 +6,7 @@
 //   node replay_browser_test.mjs bad   --viewer DIR --run RUN_DIR --bench BENCH --work DIR
 //   node replay_browser_test.mjs robot --viewer DIR --fk FK --task TASK --run RUN_DIR
 //   node replay_browser_test.mjs visuals --viewer DIR --fk FK --task TASK --run RUN_DIR --bench BENCH --work DIR
+//   node replay_browser_test.mjs compare --viewer DIR --fk FK --task TASK --bench BENCH --work DIR
 //
 // `page`: no console error and no request; ready; at five times toolPose() equals the tip
 // pose by quatasc's C++ kinematics (FK, the quatasc-viewer-fk-reference program) within
@@ -18,6 +19,8 @@
 // robot at the FK of its log, the button (its pose not logged) at the nominal grasp, said so.
 // `visuals`: the run's URDF given primitive visuals (box, cylinder, sphere): urdf-loader
 // draws them, the other links are drawn from the joints, and the pose is still the FK's.
+// `compare`: `quatasc-bench compare` writes the side-by-side page of its most different
+// pair, both runs named in it and in compare.md, both robots drawn; not with --no-replay.
 // `page` also clicks a plot (it seeks) and presses the keys (space plays and pauses, the
 // arrows step one sample).
 
@@ -229,6 +232,50 @@ async function caseSide(browser) {
   check(problems.length === 0, problems.join('\n'));
 }
 
+// `quatasc-bench compare` of two weightings on one draw writes the side-by-side page of its
+// most different pair (the only pair here), names both runs in it and in compare.md, and
+// the page draws both robots, each at its own log; with --no-replay it writes none.
+async function caseCompare(browser) {
+  const sweep = ['--task', arg.task, '--solvers', 'active_set', '--weightings', 'paper,identity',
+    '--representations', 'quaternion', '--seeds', '1', '--jobs', '2', '-q'];
+  const out = join(arg.work, 'compare');
+  rmSync(out, { recursive: true, force: true });
+  execFileSync(arg.bench, ['compare', ...sweep, '--out', out], { stdio: 'inherit' });
+  const file = join(out, 'most_different', 'replay.html');
+  const labels = ['active_set / paper / quaternion, seed 1', 'active_set / identity / quaternion, seed 1'];
+  let html = '';
+  try { html = readFileSync(file, 'utf8'); } catch { check(false, `${file}: not written`); return; }
+  const md = readFileSync(join(out, 'compare.md'), 'utf8');
+  for (const label of labels) {
+    check(html.includes(label), `the page does not name '${label}'`);
+    check(md.includes(`| ${label} |`), `compare.md does not name '${label}'`);
+  }
+  check(md.includes('**`most_different/replay.html`**'), 'compare.md does not say where the page is');
+  check(md.includes("The reruns reproduced the sweep's rows"), "compare.md: the reruns did not reproduce the rows");
+  const { page, problems } = await open(browser, file);
+  const shown = await page.evaluate(() => [window.quatascReplay.runs, window.quatascReplay.robots(),
+    [...document.querySelectorAll('.view .label')].map((e) => e.textContent)]);
+  check(shown[0] === 2 && shown[1] === 2, `runs, robots: ${shown.slice(0, 2)}`);
+  check(labels.every((l, k) => (shown[2][k] || '').startsWith(l)), `the views' labels: ${shown[2]}`);
+  const dirs = ['active_set_paper_quaternion_seed1', 'active_set_identity_quaternion_seed1'].map((d) =>
+    join(out, 'most_different', d));
+  for (const [k, dir] of dirs.entries()) {
+    const n = readLog(dir).rows.length;
+    await compareAt(page, k, fkReference(arg.task, dir, [1, Math.round(n / 2), n]), `view ${k}`);
+  }
+  const variance = await canvasVariance(page);
+  check(variance.length === 2 && variance.every((v) => v > 100), `a 3D view is blank: ${variance}`);
+  check(problems.length === 0, problems.join('\n'));
+  const off = join(arg.work, 'compare_no_replay');
+  rmSync(off, { recursive: true, force: true });
+  execFileSync(arg.bench, ['compare', ...sweep, '--out', off, '--no-replay'], { stdio: 'inherit' });
+  let exists = true;
+  try { statSync(join(off, 'most_different')); } catch { exists = false; }
+  check(!exists, '--no-replay: most_different/ written');
+  check(!readFileSync(join(off, 'compare.md'), 'utf8').includes('most different pair'),
+    '--no-replay: compare.md has the pair');
+}
+
 async function caseBad(browser) {
   rmSync(arg.work, { recursive: true, force: true });
   const log = readFileSync(join(arg.run, 'log.csv'), 'utf8');
@@ -272,6 +319,7 @@ try {
   else if (kind === 'bad') await caseBad(browser);
   else if (kind === 'visuals') await caseVisuals(browser);
   else if (kind === 'robot') await caseRobot(browser);
+  else if (kind === 'compare') await caseCompare(browser);
   else throw new Error(`unknown case '${kind}'`);
 } finally {
   await browser.close();
