@@ -85,13 +85,15 @@ void write_most_different_pair(const study::Sweep& sweep, const study::Results& 
   std::ofstream f(md, std::ios::app);
   f << "\n" << study::pair_replay_markdown(replay, out_dir);
   if (!f.flush()) throw std::runtime_error(md + ": write failed");
-  if (replay.page.empty())
-    std::printf("  most different pair: %s, seed %llu vs %s: %s\n", pair->a.resolution.c_str(),
-                static_cast<unsigned long long>(pair->a.seed), pair->b.resolution.c_str(), replay.note.c_str());
-  else
-    std::printf("  most different pair (%s) side by side -> %s%s%s\n",
-                pair->outcomes_differ ? "one inserted, one failed" : "largest cycle-time difference",
-                replay.page.c_str(), replay.note.empty() ? "" : "; ", replay.note.c_str());
+  const auto cell = [](const study::Run& r) { return r.solver + " / " + r.resolution + " / " + r.representation; };
+  const char* kind = pair->outcomes_differ ? "one inserted, one failed"
+                     : pair->a.success     ? "both inserted"
+                                           : "both failed";
+  std::printf("  most different pair: %s vs %s, seed %llu (%s; cycle times %.2f s apart)", cell(pair->a).c_str(),
+              cell(pair->b).c_str(), static_cast<unsigned long long>(pair->a.seed), kind,
+              pair->cycle_time_difference_s);
+  if (!replay.page.empty()) std::printf(" -> %s", replay.page.c_str());
+  std::printf("%s%s\n", replay.note.empty() ? "" : "; ", replay.note.c_str());
 }
 
 }  // namespace

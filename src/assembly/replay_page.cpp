@@ -9,13 +9,16 @@
 #include <atomic>
 #include <cerrno>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
 #include <system_error>
+#include <utility>
 
 #ifndef QUATASC_BUILD_VIEWER_DIR
 #define QUATASC_BUILD_VIEWER_DIR ""
@@ -92,19 +95,28 @@ PageColumns page_columns(int joints) {
   return c;
 }
 
-// Checks `dir`/log.csv against the run's robot and returns the columns the page uses as CSV
-// ("" and `error` set when it is no replay: missing, truncated, a non-finite value, ...).
-std::string page_log(const std::string& dir, int joints, std::string& error) {
+// The columns of log.csv the page uses, as numbers, and its states as runs of samples.
+struct PageLog {
+  long rows = 0;
+  std::vector<std::string> names;
+  std::vector<std::vector<double>> columns;          // NaN where an optional column is not finite
+  std::vector<std::pair<long, std::string>> states;  // (first sample, 0-based; state name)
+};
+
+// Checks `dir`/log.csv against the run's robot and returns the columns the page uses
+// (`error` set when it is no replay: missing, truncated, a non-finite value, ...).
+PageLog page_log(const std::string& dir, int joints, std::string& error) {
+  PageLog out;
   const std::string path = (fs::path(dir) / "log.csv").string();
   std::string text;
   if (!read_file(path, text)) {
     error = path + ": missing (no log, no replay)";
-    return "";
+    return out;
   }
   if (text.empty() || text.back() != '\n') {
     const long lines = static_cast<long>(std::count(text.begin(), text.end(), '\n')) + 1;
     error = path + ":" + std::to_string(lines) + ": the file ends inside a line: it is truncated";
-    return "";
+    return out;
   }
   std::istringstream in(text);
   std::string line;
@@ -118,33 +130,32 @@ std::string page_log(const std::string& dir, int joints, std::string& error) {
   if (find("q_" + std::to_string(joints + 1)) >= 0) {
     error = path + ":1: column 'q_" + std::to_string(joints + 1) + "': the log has more joints than the robot's " +
             std::to_string(joints);
-    return "";
+    return out;
   }
   const PageColumns columns = page_columns(joints);
   std::vector<int> index;
   std::vector<bool> must_be_finite;
-  std::string out = "state";
   const int state = find("state");
   if (state < 0) {
     error = path + ":1: no column 'state'";
-    return "";
+    return out;
   }
   for (const std::string& name : columns.required) {
     index.push_back(find(name));
     must_be_finite.push_back(true);
     if (index.back() < 0) {
       error = path + ":1: no column '" + name + "' (the robot has " + std::to_string(joints) + " joints)";
-      return "";
+      return out;
     }
-    out += "," + name;
+    out.names.push_back(name);
   }
   for (const std::string& name : columns.optional)
     if (const int i = find(name); i >= 0) {
       index.push_back(i);
       must_be_finite.push_back(false);
-      out += "," + name;
+      out.names.push_back(name);
     }
-  out += '\n';
+  out.columns.resize(index.size());
   long line_number = 1;
   double previous_t = -INFINITY;
   while (std::getline(in, line)) {
@@ -153,13 +164,14 @@ std::string page_log(const std::string& dir, int joints, std::string& error) {
     if (fields.size() != header.size()) {
       error = path + ":" + std::to_string(line_number) + ": " + std::to_string(fields.size()) +
               " fields where the header has " + std::to_string(header.size()) + " (a truncated or damaged log)";
-      return "";
+      return out;
     }
     if (fields[static_cast<std::size_t>(state)].empty()) {
       error = path + ":" + std::to_string(line_number) + ": column 'state' is empty";
-      return "";
+      return out;
     }
-    out += fields[static_cast<std::size_t>(state)];
+    const std::string& state_name = fields[static_cast<std::size_t>(state)];
+    if (out.states.empty() || out.states.back().second != state_name) out.states.emplace_back(out.rows, state_name);
     for (std::size_t k = 0; k < index.size(); ++k) {
       const std::string& field = fields[static_cast<std::size_t>(index[k])];
       double v = 0;
@@ -168,24 +180,62 @@ std::string page_log(const std::string& dir, int joints, std::string& error) {
       if (must_be_finite[k] && !finite) {
         error = path + ":" + std::to_string(line_number) + ": column '" + name + "' is '" + field +
                 "', not a finite number";
-        return "";
+        return out;
       }
       if (name == "t") {
         if (!(v > previous_t)) {
           error = path + ":" + std::to_string(line_number) + ": column 't' does not increase";
-          return "";
+          return out;
         }
         previous_t = v;
       }
-      out += "," + (finite ? field : std::string("nan"));
+      out.columns[k].push_back(finite ? v : NAN);
     }
-    out += '\n';
+    ++out.rows;
   }
   if (line_number < 2) {
     error = path + ": no samples after the header";
-    return "";
+    return out;
   }
   return out;
+}
+
+// The bytes of `values` as little-endian IEEE 754 doubles, in base64: the page decodes a
+// column into a Float64Array holding exactly the doubles read here (no decimal text to
+// parse, at 10.7 characters a value about as long as the log's 9 digits and a comma).
+std::string base64_doubles(const std::vector<double>& values) {
+  static constexpr char kDigits[] = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::vector<unsigned char> bytes;
+  bytes.reserve(values.size() * 8);
+  for (const double v : values) {
+    std::uint64_t bits = 0;
+    std::memcpy(&bits, &v, sizeof bits);
+    for (int b = 0; b < 8; ++b) bytes.push_back(static_cast<unsigned char>(bits >> (8 * b)));
+  }
+  std::string out;
+  out.reserve((bytes.size() + 2) / 3 * 4);
+  for (std::size_t i = 0; i < bytes.size(); i += 3) {
+    const std::size_t n = std::min<std::size_t>(3, bytes.size() - i);
+    const std::uint32_t word = (std::uint32_t{bytes[i]} << 16) | (n > 1 ? std::uint32_t{bytes[i + 1]} << 8 : 0u) |
+                               (n > 2 ? std::uint32_t{bytes[i + 2]} : 0u);
+    out += kDigits[(word >> 18) & 63];
+    out += kDigits[(word >> 12) & 63];
+    out += n > 1 ? kDigits[(word >> 6) & 63] : '=';
+    out += n > 2 ? kDigits[word & 63] : '=';
+  }
+  return out;
+}
+
+// The page's log: {"rows": N, "states": [[first sample, name], ...], "columns": {name: base64}}.
+std::string log_json(const PageLog& log) {
+  using replay_json::quote;
+  std::string out = "{\"rows\": " + std::to_string(log.rows) + ", \"states\": [";
+  for (std::size_t i = 0; i < log.states.size(); ++i)
+    out += (i ? ", [" : "[") + std::to_string(log.states[i].first) + ", " + quote(log.states[i].second) + "]";
+  out += "],\n\"columns\": {";
+  for (std::size_t k = 0; k < log.names.size(); ++k)
+    out += (k ? ",\n" : "") + quote(log.names[k]) + ": \"" + base64_doubles(log.columns[k]) + "\"";
+  return out + "}}";
 }
 
 std::string read_template() {
@@ -236,10 +286,10 @@ std::string write_replay_page(const std::vector<ReplayRun>& runs, const std::str
       error = scene_path + ": no \"joints\" list";
       break;
     }
-    const std::string log = page_log(run.dir, joints, error);
+    const PageLog log = page_log(run.dir, joints, error);
     if (!error.empty()) break;
     data += std::string(data.empty() ? "" : ",\n") + "{\"label\": " + quote(run.label) +
-            ", \"dir\": " + quote(run.dir) + ",\n\"scene\": " + scene + ",\n\"log\": " + quote(log) + "}";
+            ", \"dir\": " + quote(run.dir) + ",\n\"scene\": " + scene + ",\n\"log\": " + log_json(log) + "}";
   }
   // A bad run: the page carries the message and no run at all, so nothing can draw a robot
   // from a log that does not stand for it.

@@ -13,7 +13,9 @@
 #include <unistd.h>
 
 #include <cmath>
+#include <cstdint>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -33,6 +35,30 @@ std::string read(const fs::path& path) {
 }
 
 void write(const fs::path& path, const std::string& text) { std::ofstream(path, std::ios::binary) << text; }
+
+// The page's column: base64 of little-endian doubles.
+std::vector<double> decode_doubles(const std::string& text) {
+  const std::string digits = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::vector<unsigned char> bytes;
+  std::uint32_t word = 0;
+  int bits = 0;
+  for (const char c : text) {
+    if (c == '=') break;
+    word = (word << 6) | static_cast<std::uint32_t>(digits.find(c));
+    bits += 6;
+    if (bits >= 8) {
+      bits -= 8;
+      bytes.push_back(static_cast<unsigned char>(word >> bits));
+    }
+  }
+  std::vector<double> values(bytes.size() / 8);
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    std::uint64_t v = 0;
+    for (int b = 7; b >= 0; --b) v = (v << 8) | bytes[8 * i + static_cast<std::size_t>(b)];
+    std::memcpy(&values[i], &v, sizeof v);
+  }
+  return values;
+}
 
 std::vector<std::string> split(const std::string& line) {
   std::vector<std::string> fields;
@@ -84,15 +110,25 @@ TEST_F(ReplayPage, ARunWritesItsSceneAndAPageThatHoldsItsLog) {
   const std::string page = read(root_ / "run" / "replay.html");
   EXPECT_NE(page.find("{\"error\": null, \"runs\": ["), std::string::npos);
   EXPECT_EQ(page.find("/*QUATASC_REPLAY_DATA*/"), std::string::npos);
-  // The log's first sample, as log.csv has it (the page parses the same digits).
+  // Every sample of q_1 as log.csv has it: the page's column is the doubles the digits read
+  // as, bit for bit (base64 of little-endian doubles).
   std::istringstream log(read(root_ / "run" / "log.csv"));
-  std::string header, first;
-  std::getline(log, header);
-  std::getline(log, first);
-  const std::vector<std::string> names = split(header), values = split(first);
+  std::string line;
+  std::getline(log, line);
+  const std::vector<std::string> names = split(line);
   std::size_t q1 = 0;
   while (names[q1] != "q_1") ++q1;
-  EXPECT_NE(page.find("," + values[q1] + ","), std::string::npos) << "q_1 of the first sample: " << values[q1];
+  std::vector<double> logged;
+  while (std::getline(log, line)) logged.push_back(std::strtod(split(line)[q1].c_str(), nullptr));
+  const std::string key = "\"q_1\": \"";
+  const std::size_t begin = page.find(key);
+  ASSERT_NE(begin, std::string::npos);
+  const std::size_t end = page.find('"', begin + key.size());
+  const std::vector<double> paged = decode_doubles(page.substr(begin + key.size(), end - begin - key.size()));
+  ASSERT_EQ(paged.size(), logged.size());
+  for (std::size_t i = 0; i < logged.size(); ++i)
+    ASSERT_EQ(std::memcmp(&paged[i], &logged[i], sizeof(double)), 0) << "sample " << i + 1;
+  EXPECT_NE(page.find("\"states\": [[0, \"go_to_start\"]"), std::string::npos);
 }
 
 // The logged button pose (the page draws the button from it) is the button held in the

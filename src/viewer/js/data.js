@@ -1,6 +1,6 @@
 // The page's runs: the JSON the writer (src/assembly/replay_page.cpp) inlines, each run's
-// log parsed and checked again here, so that a page never draws a robot from a log that
-// does not stand for it.
+// log (its columns as base64 doubles, its states as runs of samples) decoded and checked
+// again here, so that a page never draws a robot from a log that does not stand for it.
 
 export class ReplayError extends Error {}
 
@@ -26,45 +26,63 @@ export function readRuns(document) {
   return data.runs;
 }
 
-// A run of readRuns with its log parsed and checked (ReplayError naming the sample and column).
+// A column of the page's log: base64 of little-endian doubles (the writer's
+// base64_doubles), decoded into a Float64Array of `rows` values.
+function decodeColumn(text, rows, where, name) {
+  let binary;
+  try {
+    binary = atob(text);
+  } catch (e) {
+    throw new ReplayError(`${where}: column '${name}' of the page is not base64: the page is damaged.`);
+  }
+  if (binary.length !== rows * 8)
+    throw new ReplayError(`${where}: column '${name}' of the page holds ${binary.length / 8} samples, not ${rows}: ` +
+      'the page is damaged.');
+  const bytes = new Uint8Array(binary.length);
+  for (let i = 0; i < binary.length; ++i) bytes[i] = binary.charCodeAt(i);
+  return new Float64Array(bytes.buffer);
+}
+
+// Typed arrays are in the machine's byte order; the page's doubles are little-endian.
+const LITTLE_ENDIAN = new Uint8Array(new Float64Array([1]).buffer)[7] === 0x3f;
+
+// A run of readRuns with its log decoded and checked (ReplayError naming the sample and column).
 export function parseRun(run) {
   const where = `${run.dir}/log.csv`;
   const joints = run.scene.robot.joints;
-  const lines = run.log.split('\n');
-  if (lines[lines.length - 1] === '') lines.pop();
-  const header = lines[0].split(',');
-  const column = {};
-  header.forEach((name, i) => { column[name] = i; });
-  if (column[`q_${joints.length + 1}`] !== undefined)
+  const log = run.log;
+  if (!LITTLE_ENDIAN) throw new ReplayError('This browser stores numbers big-endian: the page cannot read its log.');
+  if (!log || !Number.isInteger(log.rows) || !log.columns || !Array.isArray(log.states))
+    throw new ReplayError(`${where}: the page holds no log: the page is damaged.`);
+  const rows = log.rows;
+  if (rows < 1) throw new ReplayError(`${where}: no samples.`);
+  if (log.columns[`q_${joints.length + 1}`] !== undefined)
     throw new ReplayError(`${where}: the log has more joints than the robot's ${joints.length}.`);
   const required = [...REQUIRED];
   for (let j = 1; j <= joints.length; ++j) required.push(`q_${j}`);
-  for (const name of ['state', ...required])
-    if (column[name] === undefined) throw new ReplayError(`${where}: no column '${name}'.`);
-  const rows = lines.length - 1;
-  if (rows < 1) throw new ReplayError(`${where}: no samples.`);
+  for (const name of required)
+    if (log.columns[name] === undefined) throw new ReplayError(`${where}: no column '${name}'.`);
   const values = {};
-  for (const name of header) if (name !== 'state') values[name] = new Float64Array(rows);
-  const state = new Array(rows);
-  const isRequired = new Set(required);
-  for (let r = 0; r < rows; ++r) {
-    const fields = lines[r + 1].split(',');
-    if (fields.length !== header.length)
-      throw new ReplayError(`${where}, sample ${r + 1}: ${fields.length} fields where the header has ${header.length}.`);
-    for (let c = 0; c < header.length; ++c) {
-      const name = header[c];
-      if (name === 'state') {
-        state[r] = fields[c];
-        continue;
-      }
-      const v = fields[c] === 'nan' ? NaN : Number(fields[c]);
-      if (isRequired.has(name) && !Number.isFinite(v))
-        throw new ReplayError(`${where}, sample ${r + 1}: column '${name}' is '${fields[c]}', not a finite number.`);
-      values[name][r] = v;
-    }
-    if (r > 0 && !(values.t[r] > values.t[r - 1]))
-      throw new ReplayError(`${where}, sample ${r + 1}: the time does not increase.`);
+  for (const [name, text] of Object.entries(log.columns)) values[name] = decodeColumn(text, rows, where, name);
+  for (const name of required) {
+    const v = values[name];
+    for (let r = 0; r < rows; ++r)
+      if (!Number.isFinite(v[r]))
+        throw new ReplayError(`${where}, sample ${r + 1}: column '${name}' is '${v[r]}', not a finite number.`);
   }
+  for (let r = 1; r < rows; ++r)
+    if (!(values.t[r] > values.t[r - 1]))
+      throw new ReplayError(`${where}, sample ${r + 1}: the time does not increase.`);
+  // The states: runs of samples [first sample, name], from sample 0 on.
+  const state = new Array(rows);
+  log.states.forEach(([first, name], k) => {
+    const end = k + 1 < log.states.length ? log.states[k + 1][0] : rows;
+    if (!Number.isInteger(first) || (k === 0) !== (first === 0) || !(end > first) || end > rows ||
+      typeof name !== 'string')
+      throw new ReplayError(`${where}: the page's states are damaged (entry ${k + 1}).`);
+    state.fill(name, first, end);
+  });
+  if (log.states.length === 0) throw new ReplayError(`${where}: the page's states are damaged (none).`);
   const q = [];
   for (let j = 1; j <= joints.length; ++j) q.push(values[`q_${j}`]);
   const hasButton = values.button_x !== undefined && Number.isFinite(values.button_x[0]);

@@ -110,12 +110,20 @@ function drawTool(g) {
   setMatrix(atS, X_F_S);
   const frame = new THREE.AxesHelper(0.06);  // the F/T sensor frame S
   atS.add(frame);
-  const material = new THREE.MeshLambertMaterial({ color: 0x6d89a8, transparent: true,
-    opacity: 0.45, depthWrite: false });
+  // The parts as outlines, so that the grasp shows. Lines with vertex colours are drawn by
+  // the shader program of the grid and the axes: a translucent solid would be one more
+  // program (and pipeline) for software WebGL to compile before the first frame, the
+  // costliest step of the page here (docs/replay.md#replay-speed).
+  const material = new THREE.LineBasicMaterial({ vertexColors: true, toneMapped: false });
+  const colour = new THREE.Color(0x3f6186);
   for (const part of g.parts) {
-    const mesh = new THREE.Mesh(new THREE.BoxGeometry(...part.size), material);
-    mesh.position.set(...part.center);
-    atS.add(mesh);
+    const edges = new THREE.EdgesGeometry(new THREE.BoxGeometry(...part.size));
+    const count = edges.getAttribute('position').count;
+    edges.setAttribute('color', new THREE.Float32BufferAttribute(
+      Array.from({ length: count }, () => [colour.r, colour.g, colour.b]).flat(), 3));
+    const outline = new THREE.LineSegments(edges, material);
+    outline.position.set(...part.center);
+    atS.add(outline);
   }
   group.add(atS);
   return group;
