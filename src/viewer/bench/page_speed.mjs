@@ -8,7 +8,7 @@
 // other (the first is the first page of a fresh browser; the others open in a running
 // one), and plays the last one for S seconds at 1x.
 
-import { statSync } from 'node:fs';
+import { readdirSync, readFileSync, statSync } from 'node:fs';
 import { loadavg } from 'node:os';
 import { launch, open } from '../headless.mjs';
 
@@ -61,6 +61,28 @@ function describe(t) {
     `Chromium: script ${t.script.toFixed(0)}, layout ${t.layout.toFixed(0)} in ${t.layouts}, style ${t.style.toFixed(0)})`;
 }
 
+// The CPU time [ms] Chromium's processes (the browser, its renderers, its GPU process with
+// SwiftShader's threads) have used so far, from /proc (Linux): what a page costs the
+// machine whatever else runs on it, where the wall-clock times above grow with the load.
+function chromiumCpuMs(rootPid) {
+  const parent = new Map(), ticks = new Map();
+  for (const name of readdirSync('/proc')) {
+    if (!/^[0-9]+$/.test(name)) continue;
+    let stat;
+    try { stat = readFileSync(`/proc/${name}/stat`, 'utf8'); } catch { continue; }  // ended meanwhile
+    const fields = stat.slice(stat.lastIndexOf(')') + 2).split(' ');  // after "pid (comm)"
+    parent.set(Number(name), Number(fields[1]));
+    ticks.set(Number(name), Number(fields[11]) + Number(fields[12]));  // utime + stime
+  }
+  let sum = 0;
+  for (const [pid, t] of ticks) {
+    let p = pid;
+    while (p > 1 && p !== rootPid) p = parent.get(p) ?? 0;
+    if (p === rootPid) sum += t;
+  }
+  return sum * 10;  // USER_HZ = 100 on Linux
+}
+
 console.log(`page ${file}: ${(statSync(file).size / 1e6).toFixed(2)} MB; load average ${load()}`);
 const launched = performance.now();
 const browser = await launch();
@@ -70,19 +92,22 @@ try {
   let page;
   for (let k = 0; k < opens; ++k) {
     if (page) await page.close();
+    const cpu0 = chromiumCpuMs(browser.process().pid);
     const opened = await open(browser, file);
+    const cpuMs = chromiumCpuMs(browser.process().pid) - cpu0;
     if (opened.problems.length) throw new Error(opened.problems.join('\n'));
     page = opened.page;
     const t = await timingsOf(page);
-    results.push(t);
-    console.log(`open ${k + 1}${k ? '' : ' (fresh browser)'}: ${describe(t)}; puppeteer ${opened.readyMs.toFixed(0)} ms` +
+    results.push({ ...t, cpuMs });
+    console.log(`open ${k + 1}${k ? '' : ' (fresh browser)'}: ${describe(t)}; Chromium's CPU time ${cpuMs.toFixed(0)} ms; ` +
+      `puppeteer ${opened.readyMs.toFixed(0)} ms` +
       (k ? '' : `, after a launch of ${launchMs.toFixed(0)} ms`));
   }
   if (opens > 1) {
-    const warm = results.slice(1).map((t) => t.ready);
+    const warm = results.slice(1).map((t) => t.ready), cpu = results.slice(1).map((t) => t.cpuMs);
     console.log(`ready: first page ${results[0].ready.toFixed(0)} ms (+ launch ${launchMs.toFixed(0)} ms), in a running ` +
       `browser median ${median(warm).toFixed(0)} ms (${Math.min(...warm).toFixed(0)}-${Math.max(...warm).toFixed(0)}, ` +
-      `${warm.length} opens); load average ${load()}`);
+      `${warm.length} opens), Chromium's CPU time per open median ${median(cpu).toFixed(0)} ms; load average ${load()}`);
   }
   const stats = await page.evaluate((ms) => new Promise((resolve) => {
     const api = window.quatascReplay;

@@ -2,9 +2,10 @@
 // page shows comes from the JSON the writer inlined; it makes no request to any server.
 //
 // window.quatascReplay, for tests and scripts (run: 0 or 1, the view; default 0):
-//   ready            true once every view is drawn (or the error message is shown)
+//   ready            true once every view and plot is drawn (or the error message is shown)
 //   readyTime        [ms] since the navigation started, when ready was set
-//   timings          [ms] since the navigation started: data parsed, views built, plots drawn
+//   timings          [ms] since the navigation started: views built (views), logs decoded
+//                    (data), plots drawn (plots), the views' first frame drawn (render)
 //   error            null, or the message the page shows instead of a robot
 //   duration         [s], the longest run's
 //   runs             the number of runs shown
