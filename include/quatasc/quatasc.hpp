@@ -101,6 +101,7 @@
 #include <quatasc/study/journal.hpp>
 #include <quatasc/study/metrics.hpp>
 #include <quatasc/study/names.hpp>
+#include <quatasc/study/pair_replay.hpp>
 #include <quatasc/study/paired.hpp>
 #include <quatasc/study/record.hpp>
 #include <quatasc/study/report.hpp>

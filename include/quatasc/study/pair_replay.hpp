@@ -2,7 +2,7 @@
 /// \file
 /// The most different pair of a sweep, side by side in one replay page: the two runs of one
 /// draw (seed) whose outcomes differ most, run again with their logs and written as
-/// `quatasc-bench replay A B` writes them (docs/replay.md#replay-compare).
+/// `quatasc-bench replay A B` writes them (`docs/replay.md#replay-compare`).
 
 #include <quatasc/study/results.hpp>
 #include <quatasc/study/sweep.hpp>
@@ -38,7 +38,7 @@ struct PairReplay {
 };
 
 /// Runs the pair's two runs again (the same task, cell and seed: the runs are
-/// deterministic) with their logs into OUT_DIR/most_different/<cell and seed>/, and writes
+/// deterministic) with their logs into `OUT_DIR/most_different/<solver>_<resolution>_<representation>_seed<N>/`, and writes
 /// OUT_DIR/most_different/replay.html showing both. Without a viewer (no replay template)
 /// it runs nothing and says so in the note. Never throws for a run that fails or throws:
 /// the note says what happened.
