@@ -227,14 +227,21 @@ std::string base64_doubles(const std::vector<double>& values) {
 }
 
 // The page's log: {"rows": N, "states": [[first sample, name], ...], "columns": {name: base64}}.
+// A column that is NaN throughout (the button pose, depth and tilt of a run on a robot) is
+// left out: the page treats it as not logged, and its base64 would be 10.7 characters a NaN.
 std::string log_json(const PageLog& log) {
   using replay_json::quote;
   std::string out = "{\"rows\": " + std::to_string(log.rows) + ", \"states\": [";
   for (std::size_t i = 0; i < log.states.size(); ++i)
     out += (i ? ", [" : "[") + std::to_string(log.states[i].first) + ", " + quote(log.states[i].second) + "]";
   out += "],\n\"columns\": {";
-  for (std::size_t k = 0; k < log.names.size(); ++k)
-    out += (k ? ",\n" : "") + quote(log.names[k]) + ": \"" + base64_doubles(log.columns[k]) + "\"";
+  bool first = true;
+  for (std::size_t k = 0; k < log.names.size(); ++k) {
+    const std::vector<double>& c = log.columns[k];
+    if (std::none_of(c.begin(), c.end(), [](double v) { return std::isfinite(v); })) continue;
+    out += (first ? "" : ",\n") + quote(log.names[k]) + ": \"" + base64_doubles(c) + "\"";
+    first = false;
+  }
   return out + "}}";
 }
 
