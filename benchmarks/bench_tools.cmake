@@ -1,6 +1,7 @@
 # quatasc-bench: the main program (run, replay, and compare / merge / tune over quatasc::study).
 add_executable(quatasc-bench ${CMAKE_CURRENT_LIST_DIR}/quatasc_bench.cpp ${CMAKE_CURRENT_LIST_DIR}/bench_tune_command.cpp
-               ${CMAKE_CURRENT_LIST_DIR}/bench_compare_command.cpp ${CMAKE_CURRENT_LIST_DIR}/bench_slurm.cpp)
+               ${CMAKE_CURRENT_LIST_DIR}/bench_compare_command.cpp ${CMAKE_CURRENT_LIST_DIR}/bench_slurm.cpp
+               ${CMAKE_CURRENT_LIST_DIR}/bench_repeat_command.cpp)
 target_link_libraries(quatasc-bench PRIVATE quatasc_study Boost::program_options quatasc_warnings)
 if(TARGET quatasc_hardware)  # run --hardware egm (robot_link_tools.cmake)
   target_link_libraries(quatasc-bench PRIVATE quatasc_robot_link)

@@ -11,6 +11,7 @@
 #include <quatasc/study/study.hpp>
 #include "bench_compare_command.hpp"
 #include "bench_options.hpp"
+#include "bench_repeat_command.hpp"
 #include "bench_tune_command.hpp"
 #include "program_version.hpp"
 #ifdef QUATASC_WITH_HARDWARE
@@ -222,7 +223,8 @@ void parse_case_truth(const po::variables_map& vm, const std::string& case_offse
 
 int command_run(int argc, char** argv) {
   quatasc::assembly::RunOptions o;
-  std::string case_offset, case_tilt, seed = "0", scale = "1";
+  std::string case_offset, case_tilt, seed = "0", scale = "1", first_seed, learning_gain = "0.5", forgetting = "0.95";
+  int repeat = 0, poses = 1, jobs = 2;
   std::vector<std::string> faults, free_space, solver_settings;
   po::options_description desc("quatasc-bench run: run one assembly");
   desc.add_options()("help,h", "this help")("version", "print the program's name and quatasc's version, and exit")(
@@ -249,7 +251,21 @@ int command_run(int argc, char** argv) {
       "iteration_limit|numerical_error|segfault (repeatable)")(
       "free-space-state", po::value(&free_space)->composing(),
       "a state whose true contact force is ~0 after a tare (drift check), e.g. search (repeatable)")(
-      "quiet,q", "no progress lines");
+      "quiet,q", "no progress lines")(
+      "repeat", po::value(&repeat),
+      "N >= 1: assemble the same case pose N times (a new sensor noise stream each time); writes "
+      "repetitions.{csv,md} and cycle_time.png instead of one run's logs")(
+      "learn",
+      "with --repeat: each repetition uses what the earlier successful ones learned (the located hole, "
+      "the start height, the force-loop feed-forward; docs/learning.md)")(
+      "poses", po::value(&poses)->default_value(poses),
+      "with --repeat: this many case poses, seeds --first-seed ... (with --draw-uncertainty: each drawn)")(
+      "first-seed", po::value(&first_seed), "with --repeat: the first pose's seed (default: --seed)")(
+      "jobs", po::value(&jobs)->default_value(jobs), "with --repeat: poses run on this many threads")(
+      "learning-gain", po::value(&learning_gain)->default_value(learning_gain),
+      "with --learn: the feed-forward's learning gain, (0, 1]")(
+      "forgetting", po::value(&forgetting)->default_value(forgetting),
+      "with --learn: the Q-filter's gain (forgetting factor), (0, 1]");
   HardwareOptions hardware;
   add_hardware_options(desc, hardware);
   po::variables_map vm;
@@ -277,6 +293,42 @@ int command_run(int argc, char** argv) {
                                "counts-per-torque", "counts", "netft-http-port"})
       if (vm.count(option) && !vm[option].defaulted())
         throw std::invalid_argument(std::string("--") + option + ": only with --hardware egm");
+  const bool repeated = vm.count("repeat") > 0;
+  if (vm.count("learn") && !repeated)
+    throw std::invalid_argument("--learn: needs --repeat N (it learns from repetitions)");
+  if (!repeated)
+    for (const char* option : {"poses", "first-seed", "jobs", "learning-gain", "forgetting"})
+      if (vm.count(option) && !vm[option].defaulted())
+        throw std::invalid_argument(std::string("--") + option + ": only with --repeat N");
+  if (repeated) {
+    if (!hardware.kind.empty()) throw std::invalid_argument("--repeat: the simulation's; not with --hardware");
+    if (!o.faults.empty()) throw std::invalid_argument("--repeat: not with --inject-fault");
+    if (repeat < 1) throw std::invalid_argument("--repeat: expected N >= 1 repetitions, got " + std::to_string(repeat));
+    if (poses < 1) throw std::invalid_argument("--poses: expected P >= 1 poses, got " + std::to_string(poses));
+    if (jobs < 1) throw std::invalid_argument("--jobs: expected >= 1 threads, got " + std::to_string(jobs));
+    if (poses > 1 && !o.draw_uncertainty && !vm.count("case-offset") && !vm.count("case-tilt"))
+      throw std::invalid_argument("--poses " + std::to_string(poses) +
+                                  ": the poses would all be the nominal one; add --draw-uncertainty");
+    if (vm.count("first-seed") && !vm["seed"].defaulted())
+      throw std::invalid_argument("--first-seed: the first pose's seed; give it or --seed, not both");
+    quatasc::programs::RepeatOptions r;
+    r.repeat = repeat;
+    r.learn = vm.count("learn") > 0;
+    r.poses = poses;
+    r.jobs = jobs;
+    r.first_seed = vm.count("first-seed") ? parse_seed(first_seed, "--first-seed") : o.seed;
+    r.settings.learning_gain = parse_number(learning_gain, "--learning-gain");
+    r.settings.forgetting = parse_number(forgetting, "--forgetting");
+    try {
+      quatasc::assembly::validate(r.settings);
+    } catch (const std::exception& e) {
+      throw std::invalid_argument(std::string(!(r.settings.learning_gain > 0 && r.settings.learning_gain <= 1)
+                                                  ? "--learning-gain: "
+                                                  : "--forgetting: ") +
+                                  e.what());
+    }
+    return quatasc::programs::run_repeated(o, r);
+  }
   const auto t0 = std::chrono::steady_clock::now();
   const RunSummary s = hardware.kind.empty() ? quatasc::assembly::run_assembly(o) : run_on_hardware(o, hardware, vm);
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

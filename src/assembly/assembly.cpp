@@ -1,5 +1,6 @@
 #include <quatasc/assembly/assembly.hpp>
 
+#include <quatasc/assembly/repetition_learning.hpp>
 #include <quatasc/assembly/task_file.hpp>
 #include <quatasc/geometry/euler.hpp>
 #include <quatasc/robot/urdf.hpp>
@@ -68,18 +69,23 @@ sim::Uncertainty make_uncertainty(const RunOptions& o, const sim::SceneConfig& s
       o.draw_uncertainty ? sim::draw_uncertainty(scene, o.seed, o.uncertainty_scale) : sim::no_uncertainty(o.seed);
   if (o.case_offset) u.case_offset = {(*o.case_offset)[0], (*o.case_offset)[1], (*o.case_offset)[2]};
   if (o.case_tilt) u.case_tilt = {(*o.case_tilt)[0], (*o.case_tilt)[1]};
+  u.noise_seed = repetition_noise_seed(u.noise_seed, o.repetition);
   return u;
 }
 
 // The task's model of the world must be the scene's nominal one: the controller knows
 // the nominal poses only, and a mismatch would be a silent modelling error.
-void check_frames(const TaskSpec& spec, const task::Task& task, const sim::SceneConfig& scene) {
+// A learned o1 correction (repetition_learning.hpp) moves f1 by o1_shift_W from the nominal hole.
+void check_frames(const TaskSpec& spec, const task::Task& task, const sim::SceneConfig& scene,
+                  const Eigen::Vector3d& o1_shift_W) {
   const auto close = [](const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) {
     return (a.translation() - b.translation()).norm() < 1e-6 && (a.linear() - b.linear()).norm() < 1e-6;
   };
   chain::ChainData data(task.chain());
   chain::update_kinematics(task.chain(), data);
-  if (!close(data.X_W_f1, sim::nominal_hole_pose(scene)))
+  Eigen::Isometry3d X_W_f1_expected = sim::nominal_hole_pose(scene);
+  X_W_f1_expected.translation() += o1_shift_W;
+  if (!close(data.X_W_f1, X_W_f1_expected))
     throw TaskFileError(
         spec.source_file, spec.o1_line,
         "frames: f1 (o1 and chain o1_f1) is not the scene's nominal hole frame (scene " + scene.source_file + ")");
@@ -189,11 +195,17 @@ void explain_end(const StateMachine& machine, const SensorMonitor& monitor, bool
 
 // Every state's timeout plus a second: no run is longer.
 // The task file, or RunOptions::task_text standing in for its contents.
-TaskSpec load_task(const RunOptions& options) {
+TaskSpec load_file(const RunOptions& options) {
   const std::string file = options.task_file.empty() ? default_task_file() : options.task_file;
   if (options.task_text.empty()) return load_task_file(file);
   std::string base = std::filesystem::path(file).parent_path().string();
   return parse_task(options.task_text, file, base.empty() ? "." : base);
+}
+
+// The task with what earlier repetitions learned (o1 correction, start height), if any.
+TaskSpec load_task(const RunOptions& options) {
+  TaskSpec spec = with_redundancy(load_file(options), options.redundancy);
+  return options.learned ? options.learned->corrected(spec) : spec;
 }
 
 int sample_budget(const TaskSpec& spec) {
@@ -206,7 +218,7 @@ int sample_budget(const TaskSpec& spec) {
 
 Assembly::Assembly(const RunOptions& options, Plant* plant)
     : options_(options),
-      spec_(with_redundancy(load_task(options), options.redundancy)),
+      spec_(load_task(options)),
       representation_(parse_representation(options.representation)),
       model_(load_robot(spec_, options.verbose)),
       scene_config_(load_checked_scene(spec_, model_)),
@@ -219,6 +231,7 @@ Assembly::Assembly(const RunOptions& options, Plant* plant)
   adaptive_ = std::make_unique<AdaptiveGains>(spec_, model_.dof());
   guards_ = machine_->make_measurements();
   monitor_ = std::make_unique<SensorMonitor>(options_.sensor_monitor, spec_.limits.force, *machine_);
+  learned_ = options_.learned;
   max_samples_ = sample_budget(spec_);
   q_ = spec_.robot.initial_q;
   qdot_command_ = Eigen::VectorXd::Zero(model_.dof());
@@ -251,7 +264,8 @@ void Assembly::configure_controller() {
   weighting_name_ = weighting.name();
   task::Task task = compile_task(spec_, compile_chain(spec_, representation_), model_.dof(), scene_config_.X_W_B,
                                  scene_config_.sensor.X_F_S);
-  check_frames(spec_, task, scene_config_);
+  check_frames(spec_, task, scene_config_,
+               options_.learned ? options_.learned->o1_shift_W(spec_) : Eigen::Vector3d::Zero());
   controller::ControllerSettings settings_of_task = controller_settings(spec_, solver_name_);
   if (settings_of_task.make_hierarchy && !settings.empty())
     throw std::invalid_argument(
@@ -270,6 +284,24 @@ void Assembly::configure_controller() {
                             controller_->task_data());
     euler_ = find_euler_outputs(spec_, controller_->task(), orientation_element_);
   }
+}
+
+// The learned feed-forward of the force- and torque-controlled outputs: the force law adds
+// it (ẏd = u + K (F − F_d)), so the loop only corrects what the last repetitions did not.
+void Assembly::apply_feedforward(int state, int k_in_state) noexcept {
+  task::TaskData& data = controller_->task_data();
+  for (int i = 0; i < controller_->task().num_outputs(); ++i) {
+    task::OutputCommand& c = data.commands[static_cast<std::size_t>(i)];
+    if (c.mode == task::ControlMode::kForce || c.mode == task::ControlMode::kTorque)
+      c.velocity = learned_->feedforward(state, i, k_in_state);
+  }
+}
+
+Eigen::Vector2d Assembly::true_hole_in_f1() const {
+  const Eigen::Vector2d& c = scene_config_.casing.hole_center;
+  const Eigen::Vector3d p_W = sim::true_case_pose(scene_config_, uncertainty_) * Eigen::Vector3d(c.x(), c.y(), 0.0);
+  const Eigen::Vector3d p_f1 = sim::nominal_hole_pose(scene_config_).inverse() * p_W;
+  return {p_f1.x(), p_f1.y()};
 }
 
 void Assembly::ground_truth(sim::GroundTruth& truth) const noexcept {
@@ -322,6 +354,8 @@ StepOutcome Assembly::step() noexcept {
   apply_commands(machine, r.entered, euler_, representation_.sequence, guards_, controller_->task(),
                  controller_->task_data());
   adaptive_->update(r.state, r.entered, measured, q_, controller_->task_data());
+  if (r.entered) entry_sample_ = k;
+  if (learned_) apply_feedforward(r.state, k - entry_sample_);
   if (r.entered && machine.has_action(Action::kTare)) plant.tare_sensor();
   if (r.entered && machine.has_action(Action::kRelease)) plant.release();
   if (machine.finished()) return outcome_ = StepOutcome::kFinished;

@@ -10,6 +10,7 @@
 #include "numpy_args.hpp"
 
 #include <quatasc/assembly/fault_injection.hpp>
+#include <quatasc/assembly/repetition_report.hpp>
 #include <quatasc/assembly/run_log.hpp>
 #include <quatasc/assembly/runner.hpp>
 #include <quatasc/assembly/task_compiler.hpp>
@@ -53,12 +54,49 @@ py::object json_loads(const std::string& text) { return py::module_::import("jso
 
 double degrees(double deg) { return deg * kDegToRad; }
 
-RunResult run(const std::optional<std::string>& task, const std::optional<std::string>& solver,
-              const std::optional<std::string>& weighting, const std::optional<std::string>& representation,
-              py::int_ seed, bool draw_uncertainty, py::handle case_offset, py::handle case_tilt,
-              double uncertainty_scale, const std::optional<std::string>& out_dir, bool write_plots,
-              std::optional<double> max_time, const std::vector<std::string>& inject_faults,
-              const std::vector<std::string>& free_space_states, bool verbose) {
+struct RepeatResult {
+  py::list repetitions;
+  std::string table;
+};
+
+// run(..., repeat=N, learn=...): the series of `quatasc-bench run --repeat N [--learn]` at one pose.
+RepeatResult run_series(const assembly::RunOptions& o, int repeat, bool learn) {
+  if (repeat < 1) throw py::value_error("repeat: expected N >= 1 repetitions, got " + std::to_string(repeat));
+  if (!o.faults.empty()) throw py::value_error("repeat: not with inject_faults");
+  std::vector<assembly::PoseSeries> series(1);
+  series[0].seed = o.seed;
+  {
+    py::gil_scoped_release release;
+    series[0].repetitions = assembly::run_repetitions(o, repeat, learn);
+    if (!o.out_dir.empty())
+      assembly::write_repetition_report(series, o.out_dir,
+                                        std::string(learn ? "learning" : "baseline") + ": seed " +
+                                            std::to_string(o.seed) + ", " + std::to_string(repeat) + " repetitions");
+  }
+  RepeatResult result;
+  result.table = assembly::repetition_table(series);
+  for (const assembly::RepetitionResult& r : series[0].repetitions) {
+    py::dict d;
+    d["repetition"] = r.repetition;
+    d["summary"] = json_loads(assembly::to_json(r.summary));
+    d["used_learning"] = r.used_learning;
+    d["hole_offset_mm"] = py::make_tuple(r.hole_offset.x() * 1e3, r.hole_offset.y() * 1e3);
+    d["true_hole_mm"] = py::make_tuple(r.true_hole.x() * 1e3, r.true_hole.y() * 1e3);
+    d["hole_error_mm"] = r.hole_error * 1e3;
+    d["start_height_mm"] = r.start_height * 1e3;
+    d["max_feedforward"] = r.max_feedforward;
+    result.repetitions.append(d);
+  }
+  return result;
+}
+
+py::object run(const std::optional<std::string>& task, const std::optional<std::string>& solver,
+               const std::optional<std::string>& weighting, const std::optional<std::string>& representation,
+               py::int_ seed, bool draw_uncertainty, py::handle case_offset, py::handle case_tilt,
+               double uncertainty_scale, const std::optional<std::string>& out_dir, bool write_plots,
+               std::optional<double> max_time, const std::vector<std::string>& inject_faults,
+               const std::vector<std::string>& free_space_states, bool verbose, std::optional<int> repeat, bool learn) {
+  if (learn && !repeat) throw py::value_error("learn: needs repeat=N (it learns from repetitions)");
   assembly::RunOptions o;
   o.task_file = task.value_or("");
   o.solver = solver.value_or("");
@@ -91,6 +129,7 @@ RunResult run(const std::optional<std::string>& task, const std::optional<std::s
   if (max_time) o.max_time = *max_time;
   for (const auto& f : inject_faults) o.faults.push_back(assembly::parse_fault_spec(f));  // as --inject-fault
   o.sensor_monitor.free_space_states = free_space_states;
+  if (repeat) return py::cast(run_series(o, *repeat, learn));
   LogCopy log;
   o.on_log = [&log](const assembly::RunLog& l, const std::vector<std::string>& states) {
     log.columns = l.columns();
@@ -119,7 +158,7 @@ RunResult run(const std::optional<std::string>& task, const std::optional<std::s
       result.log[log.columns[c].c_str()] = copy_vector(column);
     }
   }
-  return result;
+  return py::cast(std::move(result));
 }
 
 // The Python name of a Sweep / RunPolicy field (compare's keyword: weightings).
@@ -186,6 +225,12 @@ void bind_assembly(py::module_& m) {
       .def("__repr__", [](const RunResult& r) {
         return "<quatasc.assembly.RunResult " + py::str(r.summary["reason"]).cast<std::string>() + ">";
       });
+  py::class_<RepeatResult>(m, "RepeatResult",
+                           "run(..., repeat=N): one dict per repetition and the per-repetition Markdown table.")
+      .def_readonly("repetitions", &RepeatResult::repetitions,
+                    "dicts: repetition, summary (summary.json), used_learning, hole_offset_mm, true_hole_mm, "
+                    "hole_error_mm, start_height_mm, max_feedforward")
+      .def_readonly("table", &RepeatResult::table);
   py::class_<CompareResult>(m, "CompareResult", "A sweep: compare.json's cells, paired comparisons and runs.")
       .def_readonly("cells", &CompareResult::cells, "one dict per solver x weighting x representation")
       .def_readonly("paired", &CompareResult::paired, "one dict per paired comparison and measure")
@@ -198,11 +243,13 @@ void bind_assembly(py::module_& m) {
         py::arg("uncertainty_scale") = 1.0, py::arg("out_dir") = py::none(), py::arg("write_plots") = true,
         py::arg("max_time") = py::none(), py::arg("inject_faults") = std::vector<std::string>{},
         py::arg("free_space_states") = std::vector<std::string>{}, py::arg("verbose") = false,
+        py::arg("repeat") = py::none(), py::arg("learn") = false,
         "Runs one assembly as `quatasc-bench run` does (None: the task file's choice; task None: the default "
         "task). case_offset [dx_mm, dy_mm, dyaw_deg], case_tilt [roll_deg, pitch_deg]: the truth, unknown to the "
         "controller. out_dir: also write log.csv, summary.json, replay.html (and the figures) there. inject_faults: "
         "['stale@3,samples=10', ...] as --inject-fault; free_space_states as --free-space-state; max_time [s] ends "
-        "the run early. Releases the GIL.");
+        "the run early. repeat=N: N repetitions at the pose (a RepeatResult, as `run --repeat N`); learn=True: each "
+        "uses what the successful ones before it learned (docs/learning.md). Releases the GIL.");
   m.def("compare", &compare, py::arg("task") = py::none(), py::arg("solvers") = py::none(),
         py::arg("weightings") = py::none(), py::arg("representations") = py::none(), py::arg("seeds") = 2,
         py::arg("first_seed") = 1, py::arg("uncertainty_scale") = 1.0, py::arg("jobs") = py::none(),

@@ -284,8 +284,9 @@ void update_rates(const Task& task, TaskData& data, double h) {
       case ControlMode::kVelocity: rate = c.velocity; break;
       case ControlMode::kForce:
       case ControlMode::kTorque:
-        // ẏd = K_f (F − F_d), K_f ≥ 0: the force law of geometry/conventions.hpp.
-        rate = c.force_gain * (data.generalized_force[i] - c.force);
+        // ẏd = ẏ_ff + K_f (F − F_d), K_f ≥ 0: the force law of geometry/conventions.hpp,
+        // with a feed-forward (0 unless set: a learned one, repetition_learning.hpp).
+        rate = c.velocity + c.force_gain * (data.generalized_force[i] - c.force);
         break;
       default: {  // a registered mode (output_modes.hpp): its own law, on a scalar output
         const ModeLaw law = output_mode_law(c.mode);

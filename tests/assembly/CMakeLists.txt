@@ -117,3 +117,18 @@ quatasc_add_gtest(assembly_adaptive_press_test
   LABELS "assembly;sim")
 target_compile_definitions(assembly_adaptive_press_test PRIVATE
   QUATASC_SOURCE_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+
+# Learning from repetition: 3 repetitions at 2 case poses of the paper task, the baseline,
+# the bounds, and a run with a learned feed-forward counted for allocations (docs/learning.md).
+quatasc_add_gtest(assembly_repetition_learning_test
+  SOURCES repetition_learning_test.cpp
+  LIBS quatasc_assembly quatasc_sim
+  LABELS "assembly;sim")
+if(TARGET quatasc-bench)
+  add_test(NAME assembly.cli_learn_needs_repeat COMMAND quatasc-bench run --learn --out "")
+  set_tests_properties(assembly.cli_learn_needs_repeat PROPERTIES LABELS assembly
+    PASS_REGULAR_EXPRESSION "quatasc-bench run: --learn: needs --repeat N")
+  add_test(NAME assembly.cli_repeat_needs_one COMMAND quatasc-bench run --repeat 0 --out "")
+  set_tests_properties(assembly.cli_repeat_needs_one PROPERTIES LABELS assembly
+    PASS_REGULAR_EXPRESSION "quatasc-bench run: --repeat: expected N >= 1 repetitions, got 0")
+endif()

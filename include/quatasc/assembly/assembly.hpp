@@ -115,6 +115,9 @@ class Assembly {
   const Representation& representation() const { return representation_; }
   const std::string& solver_name() const { return solver_name_; }
   const std::string& weighting_name() const { return weighting_name_; }
+  /// The true hole centre (the drawn or given case pose) in the nominal f1 axes, x and y
+  /// [m]: what a located hole should converge to (repetition_learning.hpp).
+  Eigen::Vector2d true_hole_in_f1() const;
   /// The scene's truth (insertion depth, tilt) now; NaN for a plant without a scene.
   void ground_truth(sim::GroundTruth& truth) const noexcept;
   double period() const { return spec_.control.period; }
@@ -133,6 +136,7 @@ class Assembly {
  private:
   void configure_plant(Plant* external);
   void configure_controller();
+  void apply_feedforward(int state, int k_in_state) noexcept;
   void notify_commanded(const StepRecord& record) noexcept;
   void notify_completed(const StepRecord& record) noexcept;
   void fill_summary(RunSummary& summary) const;
@@ -155,6 +159,8 @@ class Assembly {
   std::unique_ptr<AdaptiveGains> adaptive_;
   std::unique_ptr<SensorMonitor> monitor_;
   Measurements guards_;
+  const RepetitionMemory* learned_ = nullptr;  // the force feed-forward, or none
+  int entry_sample_ = 0;                       // the sample the current state was entered
   int max_samples_ = 0;
   std::vector<StepObserver*> observers_;
 

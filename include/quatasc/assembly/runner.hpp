@@ -23,6 +23,8 @@
 
 namespace quatasc::assembly {
 
+class RepetitionMemory;
+
 /// How to run one assembly. Empty strings mean "as the task file says".
 struct RunOptions {
   std::string task_file;  ///< YAML task file
@@ -41,6 +43,13 @@ struct RunOptions {
   std::vector<std::string> redundancy;
   std::string representation = "quaternion";  ///< "quaternion", "zyz", "xyz"
   std::uint64_t seed = 0;                     ///< sensor noise and (if draw_uncertainty) the pose draws
+  /// Repetition index of a series at one pose (repetition_learning.hpp): 0 is the plain
+  /// run; r > 0 keeps the pose and draws, and mixes r into the sensor noise seed.
+  int repetition = 0;
+  /// What earlier repetitions learned (repetition_learning.hpp), applied at configuration
+  /// (o1 correction, start height) and read each sample (the force feed-forward); null:
+  /// none. Must outlive the run and stay unchanged during it.
+  const RepetitionMemory* learned = nullptr;
   /// True case pose error (dx [m], dy [m], dyaw [rad]) unknown to the controller. When not
   /// given: drawn from the scene's ranges if draw_uncertainty, else zero.
   std::optional<Eigen::Vector3d> case_offset;

@@ -55,7 +55,8 @@ struct OutputCommand {
   ControlMode mode = ControlMode::kFree;
   /// y_d for position mode [m or rad] (scalar outputs; angular outputs use the group's Q_ref).
   double position = 0.0;
-  /// ẏ_d in velocity mode, feed-forward in position mode [m/s or rad/s].
+  /// ẏ_d in velocity mode, feed-forward ẏ_ff in position, force and torque mode [m/s or
+  /// rad/s] (force law ẏd = ẏ_ff + K_f (F − F_d); a task file's force states leave it 0).
   double velocity = 0.0;
   /// F_d in force / torque mode [N or N m].
   double force = 0.0;
