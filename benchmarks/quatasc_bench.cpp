@@ -223,7 +223,7 @@ void parse_case_truth(const po::variables_map& vm, const std::string& case_offse
 
 int command_run(int argc, char** argv) {
   quatasc::assembly::RunOptions o;
-  std::string case_offset, case_tilt, seed = "0", scale = "1", first_seed, learning_gain = "0.5", forgetting = "0.95";
+  std::string case_offset, case_tilt, seed = "0", scale = "1", first_seed, learning_gain = "0.25", forgetting = "0.95";
   int repeat = 0, poses = 1, jobs = 2;
   std::vector<std::string> faults, free_space, solver_settings;
   po::options_description desc("quatasc-bench run: run one assembly");
@@ -265,7 +265,9 @@ int command_run(int argc, char** argv) {
       "learning-gain", po::value(&learning_gain)->default_value(learning_gain),
       "with --learn: the feed-forward's learning gain, (0, 1]")(
       "forgetting", po::value(&forgetting)->default_value(forgetting),
-      "with --learn: the Q-filter's gain (forgetting factor), (0, 1]");
+      "with --learn: the Q-filter's gain (forgetting factor), (0, 1]")(
+      "no-feedforward", "with --learn: learn the hole only (no force feed-forward)")(
+      "no-hole", "with --learn: learn the force feed-forward only (nominal o1 and start pose)");
   HardwareOptions hardware;
   add_hardware_options(desc, hardware);
   po::variables_map vm;
@@ -297,7 +299,8 @@ int command_run(int argc, char** argv) {
   if (vm.count("learn") && !repeated)
     throw std::invalid_argument("--learn: needs --repeat N (it learns from repetitions)");
   if (!repeated)
-    for (const char* option : {"poses", "first-seed", "jobs", "learning-gain", "forgetting"})
+    for (const char* option :
+         {"poses", "first-seed", "jobs", "learning-gain", "forgetting", "no-feedforward", "no-hole"})
       if (vm.count(option) && !vm[option].defaulted())
         throw std::invalid_argument(std::string("--") + option + ": only with --repeat N");
   if (repeated) {
@@ -319,6 +322,13 @@ int command_run(int argc, char** argv) {
     r.first_seed = vm.count("first-seed") ? parse_seed(first_seed, "--first-seed") : o.seed;
     r.settings.learning_gain = parse_number(learning_gain, "--learning-gain");
     r.settings.forgetting = parse_number(forgetting, "--forgetting");
+    r.settings.learn_feedforward = !vm.count("no-feedforward");
+    r.settings.learn_hole = !vm.count("no-hole");
+    if (!r.learn && (vm.count("no-feedforward") || vm.count("no-hole") || !vm["learning-gain"].defaulted() ||
+                     !vm["forgetting"].defaulted()))
+      throw std::invalid_argument("--learning-gain, --forgetting, --no-feedforward, --no-hole: only with --learn");
+    if (!r.settings.learn_feedforward && !r.settings.learn_hole)
+      throw std::invalid_argument("--no-feedforward --no-hole: nothing left to learn; drop --learn for the baseline");
     try {
       quatasc::assembly::validate(r.settings);
     } catch (const std::exception& e) {

@@ -110,6 +110,7 @@ std::string write_repetition_report(const std::vector<PoseSeries>& series, const
   {
     std::ofstream f(csv);
     if (!f) throw std::runtime_error(csv + ": cannot open for writing");
+    f.precision(17);  // every double as it is: two series of one seed compare bit for bit
     f << "seed,repetition,learned,success,reason,cycle_time_s,peak_force_N,hole_offset_x_mm,hole_offset_y_mm,"
          "start_height_mm,true_hole_x_mm,true_hole_y_mm,hole_error_mm,max_feedforward";
     std::vector<std::string> states;

@@ -51,12 +51,12 @@ TEST(RepetitionLearning, HoleConvergesAndThirdRepetitionIsFaster) {
     const Eigen::Vector2d expected(s.options.case_offset->x() + 0.02 * (std::cos(yaw) - 1.0),
                                    s.options.case_offset->y() + 0.02 * std::sin(yaw));
     EXPECT_LT((r[2].true_hole - expected).norm(), 1e-9);
-    // The estimate after three successes: within 0.5 mm of the true hole (measured 0.26 and
-    // 0.28 mm; the button's radial play in the hole is 0.15 mm).
+    // The estimate after three successes: within 0.5 mm of the true hole (measured 0.25 and
+    // 0.24 mm; the button's radial play in the hole is 0.15 mm).
     EXPECT_LT(r[2].hole_error, 0.5e-3) << r[2].hole_error * 1e3 << " mm";
     // The third repetition starts over the found hole, lower, with a feed-forward: at least
-    // 1 s faster than the first (measured: near 17.95 -> 16.72 s, search 1.27 -> 0.58 s and
-    // align 1.29 -> 0.70 s; across 20.07 -> 16.64 s, the 2.37 s spiral gone).
+    // 1 s faster than the first (measured: near 17.95 -> 16.61 s, search 1.27 -> 0.57 s and
+    // align 1.29 -> 0.61 s; across 20.07 -> 16.64 s, the 2.37 s spiral gone).
     EXPECT_LT(r[2].summary.cycle_time_s, r[0].summary.cycle_time_s - 1.0)
         << r[0].summary.cycle_time_s << " -> " << r[2].summary.cycle_time_s;
     EXPECT_GT(r[2].start_height, 0.0);
@@ -79,6 +79,18 @@ TEST(RepetitionLearning, BaselineRepeatsThePoseWithNewNoise) {
   const RunSummary plain = run_assembly(poses()[0].options);
   EXPECT_EQ(plain.cycle_time_s, r[0].summary.cycle_time_s);
   EXPECT_EQ(plain.peak_force_N, r[0].summary.peak_force_N);
+}
+
+TEST(RepetitionLearning, SeriesIsReproducible) {
+  const std::vector<RepetitionResult> a = run_repetitions(poses()[0].options, 2, true);
+  const std::vector<RepetitionResult> b = run_repetitions(poses()[0].options, 2, true);
+  for (std::size_t k = 0; k < 2; ++k) {
+    EXPECT_EQ(a[k].summary.cycle_time_s, b[k].summary.cycle_time_s);
+    EXPECT_EQ(a[k].summary.peak_force_N, b[k].summary.peak_force_N);
+    EXPECT_EQ(a[k].summary.insertion_depth_mm, b[k].summary.insertion_depth_mm);
+    EXPECT_EQ(a[k].hole_offset, b[k].hole_offset);
+    EXPECT_EQ(a[k].max_feedforward, b[k].max_feedforward);
+  }
 }
 
 TEST(RepetitionLearning, FailedRepetitionsLearnNothing) {

@@ -43,8 +43,10 @@ namespace quatasc::assembly {
 
 /// What the learning keeps and how fast it moves. Defaults fit the shipped e-stop tasks.
 struct LearningSettings {
-  /// γ: the share of the last repetition's force-loop velocity added to the feed-forward, (0, 1].
-  double learning_gain = 0.5;
+  /// γ: the share of the last repetition's force-loop velocity added to the feed-forward,
+  /// (0, 1]. 0.25 was tuned on the paper task's drawn poses 1–20 (of 0.25, 0.5, 1: the
+  /// shortest repetition 5 and the lowest peak force; docs/learning.md).
+  double learning_gain = 0.25;
   /// α: the Q-filter's gain, (0, 1]; below 1 old feed-forward decays (forgetting).
   double forgetting = 0.95;
   /// Half-width of the Q-filter's moving average [samples], ≥ 0 (0: no smoothing).
