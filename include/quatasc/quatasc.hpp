@@ -84,6 +84,8 @@
 #include <quatasc/assembly/fault_injection.hpp>
 #include <quatasc/assembly/plant.hpp>
 #include <quatasc/assembly/plots.hpp>
+#include <quatasc/assembly/repetition_learning.hpp>
+#include <quatasc/assembly/repetition_report.hpp>
 #include <quatasc/assembly/replay_page.hpp>
 #include <quatasc/assembly/run_log.hpp>
 #include <quatasc/assembly/run_summary.hpp>

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <stdexcept>
 
 namespace quatasc::assembly {
@@ -234,7 +235,6 @@ std::vector<RepetitionResult> run_repetitions(const RunOptions& options, int rep
   validate(settings);
   RunOptions o = options;
   o.out_dir.clear();
-  // The memory is sized from the task as given; a first run (no learning) checks the files.
   std::unique_ptr<RepetitionMemory> memory;
   std::vector<RepetitionResult> results;
   for (int r = 0; r < repeats; ++r) {
@@ -249,15 +249,19 @@ std::vector<RepetitionResult> run_repetitions(const RunOptions& options, int rep
     result.max_feedforward = run.learned ? run.learned->max_abs_feedforward() : 0.0;
     {
       Assembly assembly(run);
-      if (!memory) memory = std::make_unique<RepetitionMemory>(assembly.spec(), settings);
-      RepetitionRecorder recorder(*memory);
+      // Sized from the task as given (the first run learned nothing); the baseline needs none.
+      if (learn && !memory) memory = std::make_unique<RepetitionMemory>(assembly.spec(), settings);
       SummaryMetrics metrics(assembly);
       assembly.add_observer(metrics);
-      if (learn) assembly.add_observer(recorder);
+      std::unique_ptr<RepetitionRecorder> recorder;
+      if (learn) {
+        recorder = std::make_unique<RepetitionRecorder>(*memory);
+        assembly.add_observer(*recorder);
+      }
       while (assembly.step() == StepOutcome::kRunning) {}
       result.summary = assembly.finish();
       result.true_hole = assembly.true_hole_in_f1();
-      if (learn) memory->learn(recorder, result.summary.success);
+      if (learn) memory->learn(*recorder, result.summary.success);
     }
     result.hole_error = learn && memory->has_hole() ? (memory->hole_offset() - result.true_hole).norm() : std::nan("");
     results.push_back(std::move(result));
