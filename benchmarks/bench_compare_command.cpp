@@ -184,7 +184,10 @@ int command_merge(int argc, char** argv) {
   po::options_description desc("quatasc-bench merge DIR... --out DIR: join compare shards");
   desc.add_options()("help,h", "this help")("version", "print the program's name and quatasc's version, and exit")(
       "out", po::value(&out)->required(), "output folder")("dirs", po::value(&dirs)->multitoken(),
-                                                           "shard output folders");
+                                                           "shard output folders")(
+      "allow-partial",
+      "merge shards that are not the whole sweep (a shard missing, a shard short of runs): warn, and say so in "
+      "compare.md and compare.json, instead of refusing");
   po::positional_options_description pos;
   pos.add("dirs", -1);
   po::variables_map vm;
@@ -195,10 +198,15 @@ int command_merge(int argc, char** argv) {
   }
   po::notify(vm);
   if (dirs.empty()) throw std::invalid_argument("merge: give at least one shard folder");
-  study::Results merged = study::merge_directories(dirs, out);
+  study::MergeOptions options;
+  options.allow_partial = vm.count("allow-partial") > 0;
+  study::Results merged = study::merge_directories(dirs, out, options);
   merged.origin.command_line = command_line_of(argc, argv);
   study::write_report(merged, out);
-  std::printf("merge: %zu shards -> %s/compare.csv\n", dirs.size(), out.c_str());
+  if (!merged.missing.empty())
+    std::fprintf(stderr, "merge: warning: a partial merge, not the whole sweep: %s\n", merged.missing.c_str());
+  std::printf("merge: %zu shards -> %s/compare.csv%s\n", dirs.size(), out.c_str(),
+              merged.missing.empty() ? "" : " (partial)");
   return 0;
 }
 

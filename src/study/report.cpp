@@ -240,6 +240,8 @@ void write_markdown(std::ostream& f, const Results& results) {
   f << "# quatasc-bench compare\n\n"
     << results.provenance << "; " << results.runs.size() - static_cast<std::size_t>(crashes) << " runs"
     << (crashes ? ", " + std::to_string(crashes) + " crashed (see Crashes)" : std::string()) << ".\n\n";
+  if (!results.missing.empty())
+    f << "**A partial merge (merge --allow-partial): not the whole sweep. Missing: " << results.missing << ".**\n\n";
   const std::string note = demonstration_note(results);
   if (!note.empty()) f << "**" << note << "**\n\n";
   f << "## Cells\n\nOne row per cell (solver × weighting × representation) over its draws (seeds). "
@@ -291,7 +293,8 @@ void write_json(std::ostream& f, const Results& results) {
     f << (i ? ", " : "") << assembly::json_quote(origin[i].key) << ": " << json_text(origin[i].value);
   f << "}";
   f << ",\n  \"crashes\": " << crash_count(results) << ",\n  \"resumed_runs\": " << results.resumed_runs
-    << ",\n  \"truncated_rows\": " << results.truncated_rows << ",\n  \"cells\": ";
+    << ",\n  \"truncated_rows\": " << results.truncated_rows
+    << ",\n  \"missing\": " << assembly::json_quote(results.missing) << ",\n  \"cells\": ";
   write_records(f, cells);
   f << ",\n  \"paired\": ";
   write_records(f, paired);

@@ -241,7 +241,7 @@ TEST(Resume, AChildThatSegfaultsIsRetriedOnceThenReportedAsACrash) {
 
 // A shard folder of synthetic runs (no simulation): compare.csv and sweep.csv.
 void write_shard(const fs::path& dir, int index, int count, const std::string& solvers = "active_set",
-                 const std::string& commit = "abc") {
+                 const std::string& commit = "abc", std::size_t drop_last_runs = 0) {
   fs::create_directories(dir);
   Sweep sweep = Sweep::standard();
   sweep.solvers = {solvers};
@@ -251,13 +251,15 @@ void write_shard(const fs::path& dir, int index, int count, const std::string& s
   std::vector<Run> runs;
   for (const RunSpec& spec : sweep.grid())
     if (spec.index % count == index) runs.push_back(failed_run(spec, "timeout in state 'search'", 6));
+  runs.resize(runs.size() - drop_last_runs);
   write_csv(runs_table(runs, 6), (dir / "compare.csv").string());
   write_sweep_file({sweep, index, count, commit}, (dir / "sweep.csv").string());
 }
 
-std::string merge_error(const std::vector<std::string>& dirs, const std::string& out) {
+std::string merge_error(const std::vector<std::string>& dirs, const std::string& out,
+                        const MergeOptions& options = {}) {
   try {
-    merge_directories(dirs, out);
+    merge_directories(dirs, out, options);
   } catch (const std::exception& e) {
     return e.what();
   }
@@ -288,6 +290,71 @@ TEST(Resume, MergeRefusesShardsOfDifferentSweepsAndOverlappingShards) {
   EXPECT_EQ(merge_error({d("a0"), d("a1")}, d("out")),
             "merge: " + d("a1") + "/sweep.csv is missing (" + d("a0") +
                 "/sweep.csv is there): these folders are not shards of one sweep");
+}
+
+// The command's output (stdout and stderr) and its exit status.
+std::pair<std::string, int> run_command(const std::string& command) {
+  FILE* p = popen((command + " 2>&1").c_str(), "r");
+  std::string out;
+  char buf[512];
+  while (fgets(buf, sizeof buf, p)) out += buf;
+  const int status = pclose(p);
+  return {out, WIFEXITED(status) ? WEXITSTATUS(status) : -1};
+}
+
+TEST(Resume, MergeRefusesAnIncompleteSetOfShardsNamingWhatIsMissingUnlessAllowedPartial) {
+  const fs::path root = fresh_dir("merge_incomplete");
+  // 4 seeds in 4 shards: one run each; b1 is short of its one run, shard 2/4 is not given.
+  write_shard(root / "b0", 0, 4);
+  write_shard(root / "b1", 1, 4, "active_set", "abc", 1);
+  write_shard(root / "b3", 3, 4);
+  const auto d = [&root](const char* name) { return (root / name).string(); };
+  const std::string missing = d("b1") +
+                              "/compare.csv holds 0 of shard 1/4's 1 run, without active_set / paper / quaternion, "
+                              "seed 2; shard 2/4 of seeds 1-4 (1 run) is not given";
+  EXPECT_EQ(merge_error({d("b0"), d("b1"), d("b3")}, d("out")),
+            "merge: the shards are not the whole sweep: " + missing +
+                " (merge with --allow-partial, MergeOptions::allow_partial, to report what there is)");
+  EXPECT_FALSE(fs::exists(root / "out" / "compare.csv"));  // nothing merged
+
+  MergeOptions partial;
+  partial.allow_partial = true;
+  EXPECT_EQ(merge_error({d("b0"), d("b1"), d("b3")}, d("out"), partial), "merged");
+  const Results r = merge_directories({d("b0"), d("b1"), d("b3")}, d("out"), partial);
+  EXPECT_EQ(r.runs.size(), 2u);
+  EXPECT_EQ(r.missing, missing);
+  EXPECT_NE(read_text(root / "out" / "compare.md").find("A partial merge (merge --allow-partial)"), std::string::npos);
+  EXPECT_NE(read_text(root / "out" / "compare.json").find("\"missing\": \"" + missing + "\""), std::string::npos);
+
+  // A row that is no run of its shard (a compare.csv of shard 0/4 filed as shard 1/4's).
+  write_shard(root / "b2", 2, 4);
+  fs::copy_file(root / "b0" / "compare.csv", root / "b1" / "compare.csv", fs::copy_options::overwrite_existing);
+  EXPECT_EQ(merge_error({d("b1"), d("b2"), d("b3")}, d("out"), partial),
+            "merge: " + d("b1") + "/compare.csv: run 0 (active_set / paper / quaternion, seed 1) is not a run of " +
+                "shard 1/4 of " + d("b1") + "/sweep.csv");
+
+  // The program: refuses (non-zero, the missing shard named), or warns with --allow-partial.
+  fs::remove_all(root / "out");
+  const std::string merge =
+      std::string(QUATASC_BENCH_PROGRAM) + " merge " + d("b0") + " " + d("b3") + " --out " + d("out");
+  const auto [refused, refused_status] = run_command(merge);
+  EXPECT_NE(refused_status, 0);
+  EXPECT_NE(refused.find("shard 1/4 of seeds 1-4 (1 run) is not given; shard 2/4 of seeds 1-4 (1 run) is not given"),
+            std::string::npos)
+      << refused;
+  EXPECT_FALSE(fs::exists(root / "out" / "compare.csv"));
+  const auto [warned, warned_status] = run_command(merge + " --allow-partial");
+  EXPECT_EQ(warned_status, 0) << warned;
+  EXPECT_NE(warned.find("merge: warning: a partial merge, not the whole sweep: shard 1/4"), std::string::npos)
+      << warned;
+  EXPECT_TRUE(fs::exists(root / "out" / "compare.csv"));
+
+  // A shard that did not finish (rows.csv, no compare.csv): named, with the way to finish it.
+  fs::remove(root / "b3" / "compare.csv");
+  std::ofstream(root / "b3" / "rows.csv") << "run_index\n";
+  EXPECT_EQ(merge_error({d("b0"), d("b3")}, d("out"), partial),
+            "merge: " + d("b3") + "/compare.csv is missing: the sweep in " + d("b3") +
+                " did not finish (finish it with `quatasc-bench compare --resume " + d("b3") + "`)");
 }
 
 TEST(Resume, TheRowsFileKeepsCompleteRowsAndDropsACutOne) {

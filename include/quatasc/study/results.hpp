@@ -91,6 +91,9 @@ struct Results {
   std::string trace_dir;
   int resumed_runs = 0;    ///< runs read back from an earlier, interrupted sweep's rows (RunPolicy::resume)
   int truncated_rows = 0;  ///< rows cut short by a kill, found in those rows and rerun
+  /// A partial merge (MergeOptions::allow_partial): the shards and runs its sweep files
+  /// promise that are not in it, in words; "" for a complete one.
+  std::string missing;
 };
 
 /// The cells of `runs`, in order of appearance.
@@ -107,19 +110,5 @@ Table runs_table(const std::vector<Run>& runs, int joints);
 /// The runs of compare.csv's table; its joints are its motion_joint_* columns. Throws
 /// std::runtime_error naming a missing column or a value that is not a number.
 std::vector<Run> runs_of_table(const Table& table, int* joints = nullptr);
-
-/// Joins the runs of several sweeps (shards of one, or sweeps of other seeds) of one
-/// uncertainty scale and one robot. Shards of one sweep (every run index once) are ordered
-/// by run index; other sweeps are joined in the order given and renumbered. Throws
-/// std::runtime_error for a run (cell, seed, scale) present twice, or different scales.
-std::vector<Run> merge_runs(const std::vector<std::vector<Run>>& sweeps);
-
-/// Reads DIR/compare.csv of each directory, joins them (merge_runs), copies their traces
-/// (the first one's where several have one representation) and writes the report into
-/// `out_dir` (write_report). Returns the merged results. Where the folders hold a
-/// sweep.csv (write_sweep_file), refuses shards of different sweeps (task, axes, scale,
-/// commit), and every folder must have one; refuses folders that hold the same run
-/// (overlapping shards). Each error names the files.
-Results merge_directories(const std::vector<std::string>& dirs, const std::string& out_dir);
 
 }  // namespace quatasc::study

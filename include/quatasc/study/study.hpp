@@ -17,6 +17,7 @@
 /// \endcode
 
 #include <quatasc/study/journal.hpp>
+#include <quatasc/study/merge.hpp>
 #include <quatasc/study/metrics.hpp>
 #include <quatasc/study/names.hpp>
 #include <quatasc/study/paired.hpp>
