@@ -70,20 +70,19 @@ if(QUATASC_WITH_SIM)
     PUBLIC_DEPS quatasc_assembly Threads::Threads
     PRIVATE_DEPS yaml-cpp NLopt::nlopt)
   target_include_directories(quatasc_study PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  # The build's git commit for compare.json's origin (at configure time; "unknown" outside a
-  # git checkout or without git).
-  set(QUATASC_GIT_COMMIT unknown)
+  # The build's git commit for compare.json's origin and sweep.csv, read at every build
+  # (cmake/build_commit.cmake; "unknown (not a git checkout)" outside one): a generated
+  # source, rewritten only when the commit or the changes since it change.
   find_package(Git QUIET)
-  if(GIT_FOUND)
-    execute_process(COMMAND ${GIT_EXECUTABLE} rev-parse HEAD WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
-                    OUTPUT_VARIABLE quatasc_git_head OUTPUT_STRIP_TRAILING_WHITESPACE RESULT_VARIABLE quatasc_git_rc
-                    ERROR_QUIET)
-    if(quatasc_git_rc EQUAL 0 AND quatasc_git_head MATCHES "^[0-9a-f]+$")
-      set(QUATASC_GIT_COMMIT ${quatasc_git_head})
-    endif()
-  endif()
-  target_compile_definitions(quatasc_study PRIVATE QUATASC_BUILD_TYPE="${CMAKE_BUILD_TYPE}"
-                                                   QUATASC_GIT_COMMIT="${QUATASC_GIT_COMMIT}")
+  set(QUATASC_BUILD_COMMIT_SOURCE ${CMAKE_CURRENT_BINARY_DIR}/study_generated/build_commit.cpp)
+  set(QUATASC_BUILD_COMMIT_COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+      -DOUTPUT=${QUATASC_BUILD_COMMIT_SOURCE} -DGIT=${GIT_EXECUTABLE} -P ${PROJECT_SOURCE_DIR}/cmake/build_commit.cmake)
+  execute_process(COMMAND ${QUATASC_BUILD_COMMIT_COMMAND})  # so that the source exists before the first build
+  add_custom_target(quatasc_build_commit COMMAND ${QUATASC_BUILD_COMMIT_COMMAND}
+                    BYPRODUCTS ${QUATASC_BUILD_COMMIT_SOURCE} VERBATIM)
+  target_sources(quatasc_study PRIVATE ${QUATASC_BUILD_COMMIT_SOURCE})
+  add_dependencies(quatasc_study quatasc_build_commit)
+  target_compile_definitions(quatasc_study PRIVATE QUATASC_BUILD_TYPE="${CMAKE_BUILD_TYPE}")
 endif()
 
 # quatasc::hardware — ABB EGM and ATI Net F/T (RDT) clients over UDP. Needs protobuf

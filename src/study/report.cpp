@@ -8,6 +8,8 @@
 #include <quatasc/study/record.hpp>
 #include <quatasc/study/results.hpp>
 
+#include "study/build_commit.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
@@ -195,7 +197,7 @@ std::string provenance() {
 
 Origin Origin::here() {
   Origin o;
-  o.commit = QUATASC_GIT_COMMIT;
+  o.commit = detail::build_commit();
   o.build_type = QUATASC_BUILD_TYPE;
   char host[256] = {};
   o.host = gethostname(host, sizeof host - 1) == 0 ? host : "unknown";

@@ -54,3 +54,12 @@ if(TARGET quatasc-bench)
     add_dependencies(study_resume_test quatasc-bench)
   endif()
 endif()
+
+# The build's commit, read at every build (cmake/build_commit.cmake): new commits, edits,
+# outside git, and the built program's sweep.csv / compare.json (one simulated run).
+if(TARGET quatasc-bench)
+  add_test(NAME study.build_commit
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/build_commit_test.sh ${PROJECT_SOURCE_DIR}/cmake/build_commit.cmake
+                   $<TARGET_FILE:quatasc-bench> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(study.build_commit PROPERTIES LABELS "study;sim" TIMEOUT 120)
+endif()

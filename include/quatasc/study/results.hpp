@@ -67,7 +67,10 @@ struct Cell {
 
 /// Where and from what a study's results come: compare.json's "origin".
 struct Origin {
-  std::string commit;        ///< the build's git commit (at configure time), or "unknown"
+  /// The git commit of the source tree when the library was last built (read at every
+  /// build): `git rev-parse HEAD`, with "-dirty-" and 8 hex digits of the SHA-1 of `git diff
+  /// HEAD` when tracked files had changed; "unknown (not a git checkout)" outside one.
+  std::string commit;
   std::string build_type;    ///< CMAKE_BUILD_TYPE
   std::string host;          ///< this machine's host name
   std::string date;          ///< UTC, ISO 8601 ("2026-12-24T09:01:02Z")
