@@ -10,7 +10,6 @@
 
 #include <cmath>
 #include <cstdio>
-#include <filesystem>
 #include <sstream>
 #include <stdexcept>
 
@@ -191,9 +190,7 @@ void explain_end(const StateMachine& machine, const SensorMonitor& monitor, bool
 // The task file, or RunOptions::task_text standing in for its contents.
 TaskSpec load_task(const RunOptions& options) {
   const std::string file = options.task_file.empty() ? default_task_file() : options.task_file;
-  if (options.task_text.empty()) return load_task_file(file);
-  std::string base = std::filesystem::path(file).parent_path().string();
-  return parse_task(options.task_text, file, base.empty() ? "." : base);
+  return options.task_text.empty() ? load_task_file(file) : parse_task_as_file(options.task_text, file);
 }
 
 int sample_budget(const TaskSpec& spec) {

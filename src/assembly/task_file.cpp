@@ -342,9 +342,12 @@ TaskSpec load_task_file(const std::string& path, const LoadOptions& options) {
   text.resize(kMaxTaskFileBytes + 1);
   in.read(text.data(), static_cast<std::streamsize>(text.size()));
   text.resize(static_cast<std::size_t>(in.gcount()));
-  std::string base = fs::path(path).parent_path().string();
-  if (base.empty()) base = ".";
-  return parse_task(text, path, base, options);
+  return parse_task_as_file(text, path, options);
+}
+
+TaskSpec parse_task_as_file(const std::string& text, const std::string& path, const LoadOptions& options) {
+  const std::string base = fs::path(path).parent_path().string();
+  return parse_task(text, path, base.empty() ? "." : base, options);
 }
 
 }  // namespace quatasc::assembly

@@ -69,10 +69,9 @@ namespace {
 // of the motion_joint_* columns. A task file or URDF that does not load is the sweep's error
 // (its message names the file and line), before any run starts.
 int task_joint_count(const Sweep& sweep) {
-  std::string base = std::filesystem::path(sweep.task_file).parent_path().string();
-  const assembly::TaskSpec spec =
-      sweep.task_text.empty() ? assembly::load_task_file(sweep.task_file)
-                              : assembly::parse_task(sweep.task_text, sweep.task_file, base.empty() ? "." : base);
+  const assembly::TaskSpec spec = sweep.task_text.empty()
+                                      ? assembly::load_task_file(sweep.task_file)
+                                      : assembly::parse_task_as_file(sweep.task_text, sweep.task_file);
   return robot::load_urdf(spec.robot.urdf, spec.robot.base_link, spec.robot.tip_link).dof();
 }
 

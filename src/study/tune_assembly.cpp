@@ -10,6 +10,10 @@
 #include <quatasc/study/task_values.hpp>
 #include <quatasc/version.hpp>
 
+#include <quatasc/assembly/task_file.hpp>
+
+#include "study/build_commit.hpp"
+
 #include <charconv>
 #include <chrono>
 #include <cmath>
@@ -48,6 +52,13 @@ std::string utc_date() {
   char buffer[32];
   std::strftime(buffer, sizeof buffer, "%Y-%m-%d %H:%M UTC", &tm);
   return buffer;
+}
+
+// The bytes of a file the task names (its URDF, its scene); throws naming it.
+std::string file_contents(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error(path + ": cannot read it for the tune cache's fingerprint");
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
 }
 
 std::string range_text(const SeedRange& r) { return std::to_string(r.first) + "-" + std::to_string(r.last()); }
@@ -190,12 +201,18 @@ Evaluator make_assembly_evaluator(const TuningFile& file, const SeedRange& seeds
 }
 
 std::string cache_fingerprint(const TuningFile& file) {
+  // Everything a run's numbers depend on: the tuning file, the task, the robot and the scene
+  // (their contents: an edited URDF or scene file is another problem), the runs' setup, and
+  // the build that runs them (its version and commit).
+  const assembly::TaskSpec task = assembly::parse_task_as_file(file.task_text, file.task_file);
   std::uint64_t h = fnv1a(file.text);
   h = fnv1a(file.task_text, h);
+  for (const std::string& path : {task.robot.urdf, task.scene}) h = fnv1a(path + "\n" + file_contents(path), h);
   h = fnv1a(file.solver + "|" + file.weighting + "|" + file.representation + "|" +
                 shortest_decimal(file.uncertainty_scale) + "|" + range_text(file.tuning_seeds),
             h);
-  return "quatasc-tune-cache v1 " + hex(h);
+  h = fnv1a(std::string(kVersion) + "|" + detail::build_commit(), h);
+  return "quatasc-tune-cache v2 " + hex(h);
 }
 
 std::vector<Evaluation> read_cache(const std::string& path, const std::string& fingerprint) {

@@ -107,8 +107,7 @@ class Reader {
     try {
       f.task_text = read_file(f.task_file, "task file", assembly::kMaxTaskFileBytes);
       // The task as it is must load: a tune of a broken task would fail in every run.
-      std::string base = fs::path(f.task_file).parent_path().string();
-      assembly::parse_task(f.task_text, f.task_file, base.empty() ? "." : base);
+      assembly::parse_task_as_file(f.task_text, f.task_file);
     } catch (const std::exception& e) {
       top.fail(&task, "task", std::string("the task file does not load: ") + e.what());
     }
@@ -131,7 +130,6 @@ class Reader {
                                ": key 'parameters': expected a non-empty list of {key, min, max[, scale]}, got " +
                                yaml_values::describe(list));
     static const std::vector<std::string> keys{"key", "keys", "min", "max", "scale"};
-    const std::string base = fs::path(f.task_file).parent_path().string();
     for (std::size_t i = 0; i < list.size(); ++i) {
       const std::string where = "parameters." + std::to_string(i);
       Map m(style_, list[i], where, &keys);
@@ -203,7 +201,7 @@ class Reader {
         try {
           std::vector<std::pair<std::string, double>> ends{{p.key_path, value}};
           for (const std::string& t : p.tied) ends.emplace_back(t, value);
-          assembly::parse_task(replace_task_values(f.task_text, ends), f.task_file, base.empty() ? "." : base);
+          assembly::parse_task_as_file(replace_task_values(f.task_text, ends), f.task_file);
         } catch (const std::exception& e) {
           m.fail(m.find(end), end,
                  "the task file refuses " + shortest_decimal(value) + " for '" + p.key_path + "': " + e.what());

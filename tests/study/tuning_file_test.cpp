@@ -1,7 +1,9 @@
 // The tuning file: the shipped one loads; every error names the file, the line and the
-// field, for each kind of mistake a user can make.
+// field, for each kind of mistake a user can make. The tune cache's fingerprint follows the
+// robot and scene files the task names.
 
 #include <quatasc/study/task_values.hpp>
+#include <quatasc/study/tune_assembly.hpp>
 #include <quatasc/study/tuning_file.hpp>
 
 #include <gtest/gtest.h>
@@ -156,6 +158,51 @@ TEST(TuningFile, MissingAndMalformedFiles) {
   EXPECT_THROW(load_tuning_file("/no/such/tuning.yaml"), std::runtime_error);
   EXPECT_NE(error_of("version: 1\nparameters: [").find("t.yaml:"), std::string::npos);
   EXPECT_NE(error_of("- a list").find("a tuning file is a map"), std::string::npos);
+}
+
+// A copy of the shipped task, its URDF and its scene in a folder of the test's own, as the
+// task names them (../robots, ../scenes), so that the test can edit the robot and the scene.
+fs::path task_tree(const std::string& name) {
+  const fs::path root = fs::temp_directory_path() / name;
+  fs::remove_all(root);
+  for (const char* dir : {"tasks", "robots", "scenes", "out"}) fs::create_directories(root / dir);
+  const fs::path data(QUATASC_TEST_DATA_DIR);
+  fs::copy_file(data / "tasks" / "estop_insertion.yaml", root / "tasks" / "estop_insertion.yaml");
+  fs::copy_file(data / "robots" / "irb140.urdf", root / "robots" / "irb140.urdf");
+  fs::copy_file(data / "scenes" / "estop.yaml", root / "scenes" / "estop.yaml");
+  return root;
+}
+
+TEST(TuneCache, AnEditedSceneOrRobotFileIsAnotherProblemWhoseCacheIsRefused) {
+  const fs::path root = task_tree("quatasc_tune_cache_test");
+  const std::string text = replaced(valid_text(), kTask, "tasks/estop_insertion.yaml");
+  const auto fingerprint = [&] { return cache_fingerprint(parse_tuning_file(text, "t.yaml", root.string())); };
+  const std::string before = fingerprint();
+  EXPECT_EQ(fingerprint(), before);  // the same files, the same problem
+  const std::string cache = (root / "out" / "tune_cache.tsv").string();
+  Evaluation e;
+  e.values = {-0.01, 5.0e-4};
+  e.runs.push_back(RunOutcome{2001, true, 18.0, 12.5, 0, true, "inserted"});
+  append_cache(cache, before, e);
+  ASSERT_EQ(read_cache(cache, before).size(), 1u);
+
+  // The scene file edited (a comment here; a moved case in earnest): the task text is the
+  // same, the problem is not.
+  std::ofstream(root / "scenes" / "estop.yaml", std::ios::app) << "# edited\n";
+  const std::string edited_scene = fingerprint();
+  EXPECT_NE(edited_scene, before);
+  try {
+    read_cache(cache, edited_scene);
+    FAIL() << "a cache of the scene before its edit was replayed";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find(cache + ":1: this cache is of another tuning problem"), std::string::npos)
+        << e.what();
+  }
+  std::ofstream(root / "robots" / "irb140.urdf", std::ios::app) << "<!-- edited -->\n";
+  const std::string edited_robot = fingerprint();
+  EXPECT_NE(edited_robot, before);
+  EXPECT_NE(edited_robot, edited_scene);
+  fs::remove_all(root);
 }
 
 }  // namespace

@@ -77,4 +77,9 @@ TaskSpec load_task_file(const std::string& path, const LoadOptions& options = {}
 TaskSpec parse_task(const std::string& text, const std::string& source_name, const std::string& base_directory,
                     const LoadOptions& options = {});
 
+/// `text` standing in for the contents of the task file at `path` (an edited copy, say):
+/// messages name `path`, and relative paths inside it resolve against the folder of `path`
+/// ("." for a bare file name), as load_task_file() would resolve them. `path` is not read.
+TaskSpec parse_task_as_file(const std::string& text, const std::string& path, const LoadOptions& options = {});
+
 }  // namespace quatasc::assembly

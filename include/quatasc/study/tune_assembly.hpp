@@ -27,7 +27,8 @@ std::vector<RunOutcome> run_task_text(const TuningFile& file, const std::string&
 Evaluator make_assembly_evaluator(const TuningFile& file, const SeedRange& seeds, int jobs);
 
 /// The evaluations cache: one line per evaluation, after a first line that fingerprints the
-/// problem (tuning file, task file, seeds, runs), so that a cache of another problem is
+/// problem (tuning file, task file, the contents of the URDF and scene file the task names,
+/// seeds, runs, quatasc's version and build commit), so that a cache of another problem is
 /// refused instead of replayed. read_cache returns the evaluations of a matching file (none
 /// when it does not exist) and throws std::runtime_error for another problem's cache or a
 /// corrupt line (a last line cut by a kill is dropped: it is evaluated again).
