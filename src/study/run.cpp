@@ -105,6 +105,13 @@ class Progress {
   std::chrono::steady_clock::time_point start_;
 };
 
+// What a sweep stopped by its rows file says: the write error (it names the file), and how
+// far the sweep got.
+std::string stopped_sweep_message(const std::string& error, int recorded, std::size_t runs) {
+  return error + "; the sweep stopped with " + std::to_string(recorded) + " of its " + std::to_string(runs) +
+         " runs recorded there";
+}
+
 // kThreads: `jobs` workers take the next run in order. A backend that does not declare
 // qp::Capabilities::thread_safe (Ipopt: MUMPS keeps process-wide state) runs one at a time.
 std::vector<Run> run_in_threads(const Sweep& sweep, const std::vector<RunSpec>& mine, int jobs, int joints,
@@ -115,8 +122,14 @@ std::vector<Run> run_in_threads(const Sweep& sweep, const std::vector<RunSpec>& 
   std::vector<Run> out(mine.size());
   std::atomic<std::size_t> next{0};
   std::mutex serial_mutex, progress_mutex;
+  // A rows file that cannot be written stops the sweep: no worker starts another run, and the
+  // error leaves run() once every worker has returned (an exception escaping a std::thread
+  // would end the process).
+  std::atomic<bool> stop{false};
+  std::atomic<int> recorded{0};
+  std::string journal_error;  // the first one, under progress_mutex
   const auto work = [&] {
-    for (std::size_t k = next++; k < mine.size(); k = next++) {
+    for (std::size_t k = next++; k < mine.size() && !stop; k = next++) {
       const RunSpec& spec = mine[k];
       try {
         std::unique_lock<std::mutex> lock(serial_mutex, std::defer_lock);
@@ -125,7 +138,16 @@ std::vector<Run> run_in_threads(const Sweep& sweep, const std::vector<RunSpec>& 
       } catch (const std::exception& e) {
         out[k] = failed_run(spec, std::string("error: ") + e.what(), joints);
       }
-      if (journal) journal->append(out[k]);
+      if (journal) {
+        try {
+          journal->append(out[k]);
+          ++recorded;
+        } catch (const std::exception& e) {
+          const std::lock_guard<std::mutex> lock(progress_mutex);
+          if (!stop.exchange(true)) journal_error = e.what();
+          return;
+        }
+      }
       const std::lock_guard<std::mutex> lock(progress_mutex);
       progress.one_done();
     }
@@ -135,6 +157,7 @@ std::vector<Run> run_in_threads(const Sweep& sweep, const std::vector<RunSpec>& 
   for (int i = 1; i < workers; ++i) threads.emplace_back(work);
   work();
   for (std::thread& t : threads) t.join();
+  if (stop) throw std::runtime_error(stopped_sweep_message(journal_error, recorded, mine.size()));
   return out;
 }
 
@@ -180,7 +203,14 @@ std::vector<Run> run_in_processes(const Sweep& sweep, const std::vector<RunSpec>
   std::vector<std::size_t> queue;  // runs to start, next one last
   for (std::size_t k = mine.size(); k-- > 0;) queue.push_back(k);
   std::map<pid_t, std::size_t> running;
+  // Ends the children still running (their rows could not be kept) before an error leaves.
+  const auto stop_children = [&running] {
+    for (const auto& child : running) kill(child.first, SIGKILL);
+    for (const auto& child : running) waitpid(child.first, nullptr, 0);
+    running.clear();
+  };
   std::size_t done = 0;
+  int recorded = 0;
   while (done < mine.size()) {
     while (!queue.empty() && static_cast<int>(running.size()) < jobs) {
       const std::size_t k = queue.back();
@@ -189,7 +219,10 @@ std::vector<Run> run_in_processes(const Sweep& sweep, const std::vector<RunSpec>
       std::fflush(nullptr);
       const pid_t parent = getpid();
       const pid_t pid = fork();
-      if (pid < 0) throw std::runtime_error("study: fork failed");
+      if (pid < 0) {
+        stop_children();
+        throw std::runtime_error("study: fork failed");
+      }
       if (pid == 0) {
 #ifdef __linux__
         // A sweep killed (SIGKILL, a scheduler's time limit) takes its runs with it: no
@@ -218,7 +251,10 @@ std::vector<Run> run_in_processes(const Sweep& sweep, const std::vector<RunSpec>
     }
     int status = 0;
     const pid_t pid = waitpid(-1, &status, 0);
-    if (pid < 0) throw std::runtime_error("study: waitpid failed");
+    if (pid < 0) {
+      stop_children();
+      throw std::runtime_error("study: waitpid failed");
+    }
     const auto it = running.find(pid);
     if (it == running.end()) continue;
     const std::size_t k = it->second;
@@ -244,7 +280,15 @@ std::vector<Run> run_in_processes(const Sweep& sweep, const std::vector<RunSpec>
       out[k] = failed_run(mine[k], "crashed (" + crash + ") on " + std::to_string(attempts[k]) + " tries", joints);
       out[k].crashed = true;
     }
-    if (journal) journal->append(out[k]);
+    if (journal) {
+      try {
+        journal->append(out[k]);
+        ++recorded;
+      } catch (const std::exception& e) {
+        stop_children();
+        throw std::runtime_error(stopped_sweep_message(e.what(), recorded, mine.size()));
+      }
+    }
     ++done;
     progress.one_done();
   }

@@ -11,6 +11,7 @@
 #include <gtest/gtest.h>
 
 #include <signal.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -355,6 +356,73 @@ TEST(Resume, MergeRefusesAnIncompleteSetOfShardsNamingWhatIsMissingUnlessAllowed
   EXPECT_EQ(merge_error({d("b0"), d("b3")}, d("out"), partial),
             "merge: " + d("b3") + "/compare.csv is missing: the sweep in " + d("b3") +
                 " did not finish (finish it with `quatasc-bench compare --resume " + d("b3") + "`)");
+}
+
+// A run without simulation: an inserted run of the spec's cell, at once.
+assembly::RunSummary instant_run(const Sweep&, const RunSpec& spec) {
+  assembly::RunSummary s;
+  s.solver = spec.solver;
+  s.weighting = spec.resolution;
+  s.representation = spec.representation;
+  s.seed = spec.seed;
+  s.success = true;
+  s.reason = "inserted";
+  return s;
+}
+
+// While alive, files of this process (and its children) cannot grow past `bytes` (root is no
+// exception: chmod would not stop it): a write beyond fails with EFBIG, "File too large".
+class FileSizeLimit {
+ public:
+  explicit FileSizeLimit(rlim_t bytes) {
+    getrlimit(RLIMIT_FSIZE, &before_);
+    signal(SIGXFSZ, SIG_IGN);  // else the write past the limit kills the process
+    rlimit limit = before_;
+    limit.rlim_cur = bytes;
+    setrlimit(RLIMIT_FSIZE, &limit);
+  }
+  ~FileSizeLimit() {
+    setrlimit(RLIMIT_FSIZE, &before_);
+    signal(SIGXFSZ, SIG_DFL);
+  }
+
+ private:
+  rlimit before_{};
+};
+
+TEST(Resume, ARowsFileThatCannotBeWrittenStopsTheSweepWithAnErrorNamingIt) {
+  Sweep sweep = Sweep::standard();
+  sweep.solvers = {"active_set"};
+  sweep.resolutions = {"paper"};
+  sweep.representations = {"quaternion"};
+  sweep.seeds = 8;
+  const RunSpec first = sweep.grid().front();
+  const std::size_t header = csv_line(csv_header(6)).size();
+  const std::size_t row = csv_line(csv_row(make_run(first, instant_run(sweep, first), 6), 6)).size();
+  for (const Execution execution : {Execution::kThreads, Execution::kProcesses}) {
+    const bool threads = execution == Execution::kThreads;
+    const std::string dir = fresh_dir(threads ? "unwritable_threads" : "unwritable_processes");
+    fs::create_directories(dir);
+    RunPolicy policy;
+    policy.execution = execution;
+    policy.jobs = 2;
+    policy.rows_file = (fs::path(dir) / "rows.csv").string();
+    std::string error = "(the sweep ran to its end)";
+    {
+      // Room for the header and two rows (a child's own row file is one): the third fails.
+      const FileSizeLimit limit(header + 2 * row + row / 2);
+      try {
+        run(sweep, policy, instant_run);  // before the fix: std::terminate from a worker thread
+      } catch (const std::runtime_error& e) {
+        error = e.what();
+      }
+    }
+    EXPECT_EQ(error, policy.rows_file +
+                         ": write failed (File too large); the sweep stopped with 2 of its 8 runs "
+                         "recorded there")
+        << (threads ? "threads" : "processes");
+    EXPECT_EQ(complete_rows(policy.rows_file), 2);
+  }
 }
 
 TEST(Resume, TheRowsFileKeepsCompleteRowsAndDropsACutOne) {

@@ -57,7 +57,12 @@ assembly::RunSummary run_one(const Sweep& sweep, const RunSpec& spec);
 /// task file and its robot (an error names the file) before any run. A run that throws
 /// is a failed run whose reason says so; a run whose process crashes (kProcesses) is
 /// retried (RunPolicy::crash_retries), then recorded as a crashed run, not a failed one.
-/// Throws std::runtime_error naming rows_file when it cannot be read or written.
+/// Throws std::runtime_error naming rows_file when it cannot be read or written; a write
+/// that fails during the sweep (a full disk, a file size limit) stops it: no run starts
+/// after it, the worker threads are joined (the child processes killed and reaped) first,
+/// and the message gives the write error and how many runs the file holds,
+/// "rows.csv: write failed (No space left on device); the sweep stopped with 3 of its 12
+/// runs recorded there".
 Results run(const Sweep& sweep, const RunPolicy& policy = {}, const RunFunction& runner = run_one);
 
 }  // namespace quatasc::study
