@@ -91,14 +91,35 @@ std::string shortest_decimal(double value) {
 
 namespace {
 
-// The node at `key_path` and where its plain scalar text stands.
+// The node at `key_path` and where its scalar text stands (with its quotes, if any).
 struct Located {
   YAML::Node node;
   int line = 0;
   std::size_t offset = 0, length = 0;
+  char quote = 0;  ///< '\'' or '"' for a quoted scalar, 0 for a plain one
 };
 
-Located locate(const std::string& task_text, const std::string& key_path) {
+// The length of the quoted scalar that opens at `offset` (its quotes included), or 0 when it
+// does not close: in '...' a quote is written '', in "..." a backslash escapes.
+std::size_t quoted_length(const std::string& text, std::size_t offset) {
+  const char quote = text[offset];
+  for (std::size_t i = offset + 1; i < text.size(); ++i) {
+    if (quote == '"' && text[i] == '\\') {
+      ++i;
+    } else if (text[i] == quote) {
+      if (quote == '\'' && i + 1 < text.size() && text[i + 1] == '\'') {
+        ++i;
+        continue;
+      }
+      return i + 1 - offset;
+    }
+  }
+  return 0;
+}
+
+enum class Quoting { kPlainOnly, kPlainOrQuoted };
+
+Located locate(const std::string& task_text, const std::string& key_path, Quoting quoting = Quoting::kPlainOnly) {
   const std::vector<std::string> segments = split_path(key_path);
   YAML::Node node;
   try {
@@ -125,14 +146,25 @@ Located locate(const std::string& task_text, const std::string& key_path) {
     }
     where += (where.empty() ? "" : ".") + segment;
   }
-  if (!node.IsScalar() || yaml_values::is_quoted(node))
+  const bool quoted = node.IsScalar() && yaml_values::is_quoted(node);
+  if (!node.IsScalar() || (quoted && quoting == Quoting::kPlainOnly))
     throw std::invalid_argument("'" + key_path + "' is " + yaml_values::describe(node) + ", not a plain scalar");
   Located at;
   at.node = node;
   const YAML::Mark mark = node.Mark();
-  if (mark.pos < 0) throw std::invalid_argument("'" + key_path + "': the value has no place in the text");
+  if (mark.pos < 0 || static_cast<std::size_t>(mark.pos) >= task_text.size())
+    throw std::invalid_argument("'" + key_path + "': the value has no place in the text");
   at.offset = static_cast<std::size_t>(mark.pos);
   at.line = mark.line + 1;
+  if (quoted) {
+    // "a b" or 'a b', in block or flow style: the whole token with its quotes is the value.
+    at.quote = task_text[at.offset];
+    at.length = at.quote == '"' || at.quote == '\'' ? quoted_length(task_text, at.offset) : 0;
+    if (at.length == 0)
+      throw std::invalid_argument("'" + key_path + "': the quoted value '" + node.Scalar() +
+                                  "' is not a quoted string at its place in the text");
+    return at;
+  }
   at.length = scalar_length(task_text, at.offset);
   // The text at the mark must be the scalar itself (a plain scalar without spaces).
   if (task_text.compare(at.offset, at.length, node.Scalar()) != 0)
@@ -181,8 +213,23 @@ std::string replace_task_values(const std::string& task_text,
 }
 
 std::string find_task_word(const std::string& task_text, const std::string& key_path) {
-  return locate(task_text, key_path).node.Scalar();
+  return locate(task_text, key_path, Quoting::kPlainOrQuoted).node.Scalar();
 }
+
+namespace {
+
+// `word` as a scalar quoted with `quote`, which reads back as `word`.
+std::string quoted(const std::string& word, char quote) {
+  std::string out(1, quote);
+  for (const char c : word) {
+    if (quote == '\'' && c == '\'') out += '\'';
+    if (quote == '"' && (c == '"' || c == '\\')) out += '\\';
+    out += c;
+  }
+  return out + quote;
+}
+
+}  // namespace
 
 std::string replace_task_words(const std::string& task_text,
                                const std::vector<std::pair<std::string, std::string>>& words) {
@@ -190,9 +237,17 @@ std::string replace_task_words(const std::string& task_text,
   std::set<std::string> seen;
   for (const auto& [key_path, word] : words) {
     if (!seen.insert(key_path).second) throw std::invalid_argument("key path '" + key_path + "' is given twice");
+    const Located at = locate(task_text, key_path, Quoting::kPlainOrQuoted);
+    if (at.quote != 0) {
+      // Quoted stays quoted, in the same style: a file name with a space keeps working.
+      if (word.empty() || word.find_first_of("\n\r") != std::string::npos)
+        throw std::invalid_argument("'" + key_path + "': '" + word + "' is not one line of text");
+      edits.emplace_back(at, quoted(word, at.quote));
+      continue;
+    }
     if (word.empty() || word.find_first_of(" \t\n\r,[]{}#:\"'") != std::string::npos)
       throw std::invalid_argument("'" + key_path + "': '" + word + "' is not one plain word");
-    edits.emplace_back(locate(task_text, key_path), word);
+    edits.emplace_back(at, word);
   }
   return apply_edits(task_text, std::move(edits));
 }

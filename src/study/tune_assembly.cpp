@@ -272,17 +272,18 @@ std::string tuned_task_text(const TuningFile& file, const std::vector<double>& v
   const fs::path to = fs::absolute(fs::path(destination)).parent_path();
   if (!destination.empty() && from.lexically_normal() != to.lexically_normal()) {
     std::vector<std::pair<std::string, std::string>> moved;
-    for (const char* key : {"robot.urdf", "scene"}) {
-      std::string name;
-      try {
-        name = find_task_word(text, key);
-      } catch (const std::invalid_argument&) {
-        continue;  // the task has no such key (a scene given by the program, say)
+    try {
+      // Both keys are the task's (it loads); plain, quoted or in a flow map.
+      for (const char* key : {"robot.urdf", "scene"}) {
+        const std::string name = find_task_word(text, key);
+        if (fs::path(name).is_absolute()) continue;
+        moved.emplace_back(key, (from / name).lexically_normal().lexically_relative(to.lexically_normal()).string());
       }
-      if (fs::path(name).is_absolute()) continue;
-      moved.emplace_back(key, (from / name).lexically_normal().lexically_relative(to.lexically_normal()).string());
+      text = replace_task_words(text, moved);
+    } catch (const std::invalid_argument& e) {
+      throw std::runtime_error(file.task_file + ": its file names cannot be rewritten for " + destination + " (" +
+                               e.what() + ")");
     }
-    text = replace_task_words(text, moved);
   }
   return header.str() + text;
 }
@@ -304,13 +305,15 @@ TuneReport run_tune(const TuningFile& file, const TuneRunOptions& options) {
 
   TuneReport report;
   report.file = file;
-  report.result = tune(file.parameters, file.start, make_assembly_evaluator(file, file.tuning_seeds, options.jobs),
-                       file.objective, file.constraints, file.optimizer, tune_options);
-  const std::string date = utc_date();
   report.tuned_task_path = options.tuned_task_path;
   if (report.tuned_task_path.empty())
     report.tuned_task_path =
         (fs::path(options.out_dir) / (fs::path(file.task_file).stem().string() + "_tuned.yaml")).string();
+  // The tuned task is written after the tune: a task it cannot be written from is refused now.
+  tuned_task_text(file, file.start, utc_date(), report.tuned_task_path);
+  report.result = tune(file.parameters, file.start, make_assembly_evaluator(file, file.tuning_seeds, options.jobs),
+                       file.objective, file.constraints, file.optimizer, tune_options);
+  const std::string date = utc_date();
   report.tuned_task_text = tuned_task_text(file, report.result.best.values, date, report.tuned_task_path);
   {
     std::ofstream out(report.tuned_task_path, std::ios::binary);

@@ -83,5 +83,28 @@ TEST(TaskValues, WordsAreReplacedToo) {
   EXPECT_THROW(replace_task_words(kText, {{"states.search.guards.0.next", "two words"}}), std::invalid_argument);
 }
 
+TEST(TaskValues, QuotedWordsInBlockAndFlowStyleAreFoundAndReplacedInTheirQuotes) {
+  const std::string text =
+      "robot: {urdf: \"../robots/my robot.urdf\", base_link: base}  # flow, double quotes\n"
+      "scene: '../scenes/it''s.yaml'\n"
+      "name: \"a \\\"b\\\"\"\n"
+      "plain: {file: ../x.yaml, other: 1}\n";
+  EXPECT_EQ(find_task_word(text, "robot.urdf"), "../robots/my robot.urdf");
+  EXPECT_EQ(find_task_word(text, "scene"), "../scenes/it's.yaml");
+  EXPECT_EQ(find_task_word(text, "name"), "a \"b\"");
+  EXPECT_EQ(find_task_word(text, "plain.file"), "../x.yaml");
+  const std::string out = replace_task_words(
+      text, {{"robot.urdf", "../../robots/my robot.urdf"}, {"scene", "../../it's.yaml"}, {"plain.file", "y.yaml"}});
+  EXPECT_EQ(out,
+            "robot: {urdf: \"../../robots/my robot.urdf\", base_link: base}  # flow, double quotes\n"
+            "scene: '../../it''s.yaml'\n"
+            "name: \"a \\\"b\\\"\"\n"
+            "plain: {file: y.yaml, other: 1}\n");
+  EXPECT_EQ(find_task_word(replace_task_words(text, {{"name", "c\\\"d"}}), "name"), "c\\\"d");
+  EXPECT_THROW(replace_task_words(text, {{"scene", "two\nlines"}}), std::invalid_argument);
+  // A number stays plain-only: a quoted "0.5" is a string.
+  EXPECT_THROW(find_task_value("k: \"0.5\"\n", "k"), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace quatasc::study

@@ -6,10 +6,13 @@
 #include <quatasc/study/tune_assembly.hpp>
 #include <quatasc/study/tuning_file.hpp>
 
+#include <quatasc/assembly/task_file.hpp>
+
 #include <gtest/gtest.h>
 
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <stdexcept>
 #include <string>
 
@@ -202,6 +205,40 @@ TEST(TuneCache, AnEditedSceneOrRobotFileIsAnotherProblemWhoseCacheIsRefused) {
   const std::string edited_robot = fingerprint();
   EXPECT_NE(edited_robot, before);
   EXPECT_NE(edited_robot, edited_scene);
+  fs::remove_all(root);
+}
+
+std::string read_file(const fs::path& path) {
+  std::ifstream in(path);
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+TEST(TunedTask, QuotedAndFlowStyleFileNamesAreRewrittenForTheTunedTasksFolder) {
+  const fs::path root = task_tree("quatasc_tuned_task_paths_test");
+  const std::string shipped = read_file(root / "tasks" / "estop_insertion.yaml");
+  const std::string block_urdf = "  urdf: ../robots/irb140.urdf\n";
+  const std::string robot_lines = block_urdf +
+                                  "  base_link: base_link\n"
+                                  "  tip_link: tool0                    # the flange; o2 is fixed to it\n";
+  const std::vector<std::pair<std::string, std::string>> forms{
+      {"quoted", replaced(replaced(shipped, block_urdf, "  urdf: \"../robots/irb140.urdf\"\n"),
+                          "scene: ../scenes/estop.yaml", "scene: '../scenes/estop.yaml'")},
+      {"flow", replaced(replaced(shipped, robot_lines,
+                                 "  {urdf: '../robots/irb140.urdf', base_link: base_link, tip_link: tool0,\n"),
+                        "  initial_q_deg: [0, 20, 20, 0, 50, 0]", "   initial_q_deg: [0, 20, 20, 0, 50, 0]}")}};
+  for (const auto& [form, task_text] : forms) {
+    std::ofstream(root / "tasks" / (form + ".yaml")) << task_text;
+    const std::string text = replaced(valid_text(), kTask, "tasks/" + form + ".yaml");
+    const TuningFile file = parse_tuning_file(text, "t.yaml", root.string());
+    // Two folders deeper than the task's: each name gains a "../".
+    const fs::path destination = root / "out" / form / "tuned.yaml";
+    fs::create_directories(destination.parent_path());
+    const std::string tuned = tuned_task_text(file, file.start, "today", destination.string());
+    EXPECT_EQ(find_task_word(tuned, "robot.urdf"), "../../robots/irb140.urdf") << form;
+    EXPECT_EQ(find_task_word(tuned, "scene"), "../../scenes/estop.yaml") << form;
+    std::ofstream(destination) << tuned;
+    EXPECT_NO_THROW(assembly::load_task_file(destination.string())) << form;
+  }
   fs::remove_all(root);
 }
 

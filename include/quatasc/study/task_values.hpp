@@ -35,13 +35,15 @@ TaskValue find_task_value(const std::string& task_text, const std::string& key_p
 std::string replace_task_values(const std::string& task_text,
                                 const std::vector<std::pair<std::string, double>>& values);
 
-/// The plain one-word scalar at `key_path` (a file name, a state name). Throws as
-/// find_task_value does.
+/// The scalar at `key_path` (a file name, a state name): a plain one-word scalar, or a
+/// quoted one ('...' or "...", in block or flow style), as YAML reads it. Throws as
+/// find_task_value does (but for quoting).
 std::string find_task_word(const std::string& task_text, const std::string& key_path);
 
-/// A copy of `task_text` with the plain one-word scalar at each key path (a file name, a
-/// state name) replaced by `word` (itself one plain word: no space, quote, comma, bracket,
-/// colon or '#'). Throws as find_task_value does.
+/// A copy of `task_text` with the scalar at each key path (a file name, a state name)
+/// replaced by `word`. A plain scalar's `word` must be one plain word (no space, quote,
+/// comma, bracket, colon or '#'); a quoted scalar stays quoted in its style, `word` escaped
+/// for it (one line of text). Throws as find_task_word does.
 std::string replace_task_words(const std::string& task_text,
                                const std::vector<std::pair<std::string, std::string>>& words);
 

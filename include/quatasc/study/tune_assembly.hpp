@@ -78,7 +78,9 @@ TuneReport run_tune(const TuningFile& file, const TuneRunOptions& options);
 /// The tuned task file's text: the task with the best values written in, after a header
 /// comment saying how it was made (tuning file, seed ranges, version, date). For a
 /// `destination` in another folder than the task's, its relative file names (robot.urdf,
-/// scene) are rewritten relative to the destination's folder.
+/// scene; plain or quoted, block or flow style) are rewritten relative to the destination's
+/// folder. Throws std::runtime_error naming the task file when they cannot be (run_tune
+/// calls it once before tuning, so that such a task is refused before the runs).
 std::string tuned_task_text(const TuningFile& file, const std::vector<double>& values, const std::string& date,
                             const std::string& destination);
 
