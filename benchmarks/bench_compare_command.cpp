@@ -6,6 +6,7 @@
 #include "bench_slurm.hpp"
 
 #include <quatasc/study/study.hpp>
+#include <quatasc/study/task_values.hpp>
 
 #include <boost/program_options.hpp>
 
@@ -50,17 +51,67 @@ std::string command_line_of(int argc, char** argv) {
   return out;
 }
 
-// --resume DIR: the sweep and shard are DIR/sweep.csv's, run by this build's commit.
+// The first sweep option given with --resume whose value is not the resumed sweep's, as
+// "--seeds 5 is not DIR/sweep.csv's seeds 3", or "" when every option given agrees (the
+// command of the sweep with --resume added stays valid).
+std::string resume_difference(const study::SweepFile& file, const std::string& path, const po::variables_map& vm,
+                              const study::Sweep& given, const study::RunPolicy& given_policy) {
+  const auto same_file = [](const std::string& a, const std::string& b) {
+    std::error_code ec_a, ec_b;
+    const fs::path ca = fs::weakly_canonical(a, ec_a), cb = fs::weakly_canonical(b, ec_b);
+    return a == b || (!ec_a && !ec_b && ca == cb);
+  };
+  struct Option {
+    const char* name;
+    const char* field;  // sweep.csv's key
+    std::string value, resumed;
+    bool same;
+  };
+  const std::string shard = std::to_string(given_policy.shard_index) + "/" + std::to_string(given_policy.shard_count);
+  const std::string resumed_shard = std::to_string(file.shard_index) + "/" + std::to_string(file.shard_count);
+  const std::vector<Option> options{
+      {"task", "task_file", given.task_file, file.sweep.task_file, same_file(given.task_file, file.sweep.task_file)},
+      {"solvers", "solvers", comma_list(given.solvers), comma_list(file.sweep.solvers),
+       given.solvers == file.sweep.solvers},
+      {"weightings", "resolutions", comma_list(given.resolutions), comma_list(file.sweep.resolutions),
+       given.resolutions == file.sweep.resolutions},
+      {"representations", "representations", comma_list(given.representations), comma_list(file.sweep.representations),
+       given.representations == file.sweep.representations},
+      {"seeds", "seeds", std::to_string(given.seeds), std::to_string(file.sweep.seeds),
+       given.seeds == file.sweep.seeds},
+      {"first-seed", "first_seed", std::to_string(given.first_seed), std::to_string(file.sweep.first_seed),
+       given.first_seed == file.sweep.first_seed},
+      {"uncertainty-scale", "uncertainty_scale", study::shortest_decimal(given.uncertainty_scale),
+       study::shortest_decimal(file.sweep.uncertainty_scale), given.uncertainty_scale == file.sweep.uncertainty_scale},
+      {"shard", "shard", shard, resumed_shard, shard == resumed_shard}};
+  for (const Option& o : options)
+    if (vm.count(o.name) && !vm[o.name].defaulted() && !o.same)
+      return std::string("--") + o.name + " " + o.value + " is not " + path + "'s " + o.field + " " + o.resumed;
+  return "";
+}
+
+// --resume DIR: the sweep and shard are DIR/sweep.csv's, run by this build's commit. A sweep
+// option may be given too (the sweep's own command with --resume added), but only with the
+// value sweep.csv holds.
 void resume_from(const std::string& dir, const po::variables_map& vm, study::Sweep& sweep, study::RunPolicy& policy,
                  std::string& out_dir) {
-  for (const char* option : {"task", "solvers", "weightings", "representations", "seeds", "first-seed",
-                             "uncertainty-scale", "shard", "out", "slurm"})
-    if (vm.count(option) && !vm[option].defaulted())
-      throw std::invalid_argument(std::string("--resume: the sweep is ") + dir + "/sweep.csv's; not with --" + option);
+  if (vm.count("slurm"))
+    throw std::invalid_argument("--resume: the sweep is " + dir + "/sweep.csv's; not with --slurm");
   const std::string path = (fs::path(dir) / "sweep.csv").string();
   if (!fs::exists(path))
     throw std::invalid_argument("--resume " + dir + ": " + path + " is missing (not a compare folder)");
   const study::SweepFile file = study::read_sweep_file(path);
+  const std::string difference = resume_difference(file, path, vm, sweep, policy);
+  if (!difference.empty())
+    throw std::invalid_argument("--resume " + dir + ": " + difference +
+                                "; a resumed sweep is the one its sweep.csv names (give no sweep option, or its own)");
+  if (vm.count("out") && !vm["out"].defaulted()) {
+    std::error_code ec;
+    if (fs::weakly_canonical(out_dir, ec) != fs::weakly_canonical(dir, ec))
+      throw std::invalid_argument("--resume " + dir + ": --out " + out_dir +
+                                  " is another folder; a resumed sweep "
+                                  "writes into its own folder");
+  }
   const std::string commit = study::Origin::here().commit;
   if (file.commit != commit)
     throw std::invalid_argument("--resume " + dir + ": its runs are of commit " + file.commit + ", this build is " +

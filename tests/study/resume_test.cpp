@@ -150,16 +150,54 @@ TEST(Resume, ALastRowCutShortIsDetectedAndRerun) {
   EXPECT_EQ(read_csv(rows.string()).rows.size(), 6u);  // the cut row is gone, not left mid-file
 }
 
-TEST(Resume, ResumeRefusesOptionsOfAnotherSweep) {
-  const std::string dir = fresh_dir("refuse");
-  const std::string command =
-      std::string(QUATASC_BENCH_PROGRAM) + " compare --resume " + dir + " 2>&1";  // no sweep.csv there
-  FILE* p = popen(command.c_str(), "r");
+// The command's output (stdout and stderr) and its exit status.
+std::pair<std::string, int> run_command(const std::string& command) {
+  FILE* p = popen((command + " 2>&1").c_str(), "r");
   std::string out;
   char buf[512];
   while (fgets(buf, sizeof buf, p)) out += buf;
-  EXPECT_NE(pclose(p), 0);
-  EXPECT_NE(out.find(dir + "/sweep.csv is missing"), std::string::npos) << out;
+  const int status = pclose(p);
+  return {out, WIFEXITED(status) ? WEXITSTATUS(status) : -1};
+}
+
+TEST(Resume, ResumeRefusesOptionsOfAnotherSweep) {
+  const std::string dir = fresh_dir("refuse");
+  const std::string resume = std::string(QUATASC_BENCH_PROGRAM) + " compare -q --resume " + dir;
+  const auto [missing, missing_status] = run_command(resume);  // no sweep.csv there
+  EXPECT_NE(missing_status, 0);
+  EXPECT_NE(missing.find(dir + "/sweep.csv is missing"), std::string::npos) << missing;
+
+  // A finished sweep of sweep_args()'s options (synthetic rows, every run there): resuming it
+  // runs nothing.
+  fs::create_directories(dir);
+  Sweep sweep = Sweep::standard();
+  sweep.solvers = {"active_set"};
+  sweep.resolutions = {"identity", "paper"};
+  sweep.representations = {"quaternion"};
+  sweep.seeds = 3;
+  write_sweep_file({sweep, 0, 1, Origin::here().commit}, (fs::path(dir) / "sweep.csv").string());
+  {
+    RowJournal rows((fs::path(dir) / "rows.csv").string(), 6);
+    for (const RunSpec& spec : sweep.grid()) rows.append(failed_run(spec, "timeout in state 'search'", 6));
+  }
+  const std::string path = dir + "/sweep.csv";
+  const std::string rule = "; a resumed sweep is the one its sweep.csv names (give no sweep option, or its own)";
+  for (const auto& [options, error] : std::vector<std::pair<std::string, std::string>>{
+           {" --seeds 5", "--seeds 5 is not " + path + "'s seeds 3"},
+           {" --weightings paper", "--weightings paper is not " + path + "'s resolutions identity,paper"},
+           {" --seeds 3 --first-seed 101", "--first-seed 101 is not " + path + "'s first_seed 1"},
+           {" --solvers pinv", "--solvers pinv is not " + path + "'s solvers active_set"},
+           {" --uncertainty-scale 0.5", "--uncertainty-scale 0.5 is not " + path + "'s uncertainty_scale 1"},
+           {" --shard 1/2", "--shard 1/2 is not " + path + "'s shard 0/1"}}) {
+    const auto [out, status] = run_command(resume + options);
+    EXPECT_NE(status, 0) << options;
+    EXPECT_NE(out.find("--resume " + dir + ": " + error + rule), std::string::npos) << options << ": " << out;
+  }
+  // The sweep's own options with --resume: accepted, and nothing runs again.
+  const auto [same, same_status] =
+      run_command(resume + " --solvers active_set --weightings identity,paper --representations quaternion --seeds 3");
+  EXPECT_EQ(same_status, 0) << same;
+  EXPECT_NE(same.find("resumed: 6 runs from rows.csv, 0 run now"), std::string::npos) << same;
 }
 
 // A runner like run_one whose seed-2 run segfaults on every try and whose seed-1 run
@@ -291,16 +329,6 @@ TEST(Resume, MergeRefusesShardsOfDifferentSweepsAndOverlappingShards) {
   EXPECT_EQ(merge_error({d("a0"), d("a1")}, d("out")),
             "merge: " + d("a1") + "/sweep.csv is missing (" + d("a0") +
                 "/sweep.csv is there): these folders are not shards of one sweep");
-}
-
-// The command's output (stdout and stderr) and its exit status.
-std::pair<std::string, int> run_command(const std::string& command) {
-  FILE* p = popen((command + " 2>&1").c_str(), "r");
-  std::string out;
-  char buf[512];
-  while (fgets(buf, sizeof buf, p)) out += buf;
-  const int status = pclose(p);
-  return {out, WIFEXITED(status) ? WEXITSTATUS(status) : -1};
 }
 
 TEST(Resume, MergeRefusesAnIncompleteSetOfShardsNamingWhatIsMissingUnlessAllowedPartial) {
