@@ -2,6 +2,7 @@
 
 #include <quatasc/study/journal.hpp>
 #include <quatasc/study/study.hpp>
+#include <quatasc/study/task_values.hpp>
 
 #include <sys/wait.h>
 
@@ -39,18 +40,6 @@ std::string shell_word(const std::string& text) {
   std::string out = "'";
   for (const char c : text) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
   return out + "'";
-}
-
-std::string joined(const std::vector<std::string>& items) {
-  std::string out;
-  for (const auto& item : items) out += (out.empty() ? "" : ",") + item;
-  return out;
-}
-
-std::string number_text(double v) {
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
 }
 
 fs::path slurm_dir(const std::string& out_dir) { return fs::path(out_dir) / "slurm"; }
@@ -102,11 +91,11 @@ std::string slurm_script(const study::Sweep& sweep, const SlurmOptions& o, const
     << "  " << shell_word(program) << " compare --resume \"$dir\" --jobs " << o.cpus_per_task << " --quiet\n"
     << "else\n"
     << "  " << shell_word(program) << " compare --task " << shell_word(fs::absolute(sweep.task_file).string())
-    << " \\\n    --solvers " << shell_word(joined(sweep.solvers)) << " --weightings "
-    << shell_word(joined(sweep.resolutions)) << " --representations " << shell_word(joined(sweep.representations))
-    << " \\\n    --seeds " << sweep.seeds << " --first-seed " << sweep.first_seed << " --uncertainty-scale "
-    << number_text(sweep.uncertainty_scale) << " \\\n    --shard \"$shard/" << o.shards << "\" --out \"$dir\" --jobs "
-    << o.cpus_per_task << " --quiet\n"
+    << " \\\n    --solvers " << shell_word(study::comma_list(sweep.solvers)) << " --weightings "
+    << shell_word(study::comma_list(sweep.resolutions)) << " --representations "
+    << shell_word(study::comma_list(sweep.representations)) << " \\\n    --seeds " << sweep.seeds << " --first-seed "
+    << sweep.first_seed << " --uncertainty-scale " << study::shortest_decimal(sweep.uncertainty_scale)
+    << " \\\n    --shard \"$shard/" << o.shards << "\" --out \"$dir\" --jobs " << o.cpus_per_task << " --quiet\n"
     << "fi\n"
     << "status=$?\n"
     << "echo \"$status\" > " << shell_word(logs) << "/shard_\"$shard\".status\n"

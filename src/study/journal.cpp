@@ -3,6 +3,8 @@
 #include <quatasc/study/names.hpp>
 #include <quatasc/study/table.hpp>
 
+#include "study/text.hpp"
+
 #include <fcntl.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -79,40 +81,17 @@ JournalRows read_journal(const std::string& path, int joints) {
   return out;
 }
 
-namespace {
-
-std::string join(const std::vector<std::string>& items) {
-  std::string out;
-  for (const auto& item : items) out += (out.empty() ? "" : ",") + item;
-  return out;
-}
-
-std::vector<std::string> split_commas(const std::string& text) {
-  std::vector<std::string> out;
-  std::stringstream s(text);
-  for (std::string item; std::getline(s, item, ',');) out.push_back(item);
-  return out;
-}
-
-std::string number_text(double v) {
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
-}
-
-}  // namespace
-
 void write_sweep_file(const SweepFile& file, const std::string& path) {
   const Sweep& s = file.sweep;
   Table t;
   t.header = {"key", "value"};
   t.rows = {{"task_file", s.task_file},
-            {"solvers", join(s.solvers)},
-            {"resolutions", join(s.resolutions)},
-            {"representations", join(s.representations)},
+            {"solvers", text::join(s.solvers, ",")},
+            {"resolutions", text::join(s.resolutions, ",")},
+            {"representations", text::join(s.representations, ",")},
             {"seeds", std::to_string(s.seeds)},
             {"first_seed", std::to_string(s.first_seed)},
-            {"uncertainty_scale", number_text(s.uncertainty_scale)},
+            {"uncertainty_scale", text::exact_number_text(s.uncertainty_scale)},
             {"shard", std::to_string(file.shard_index) + "/" + std::to_string(file.shard_count)},
             {"commit", file.commit}};
   write_csv(t, path);
@@ -130,9 +109,9 @@ SweepFile read_sweep_file(const std::string& path) {
   SweepFile f;
   try {
     f.sweep.task_file = get("task_file");
-    f.sweep.solvers = split_commas(get("solvers"));
-    f.sweep.resolutions = split_commas(get("resolutions"));
-    f.sweep.representations = split_commas(get("representations"));
+    f.sweep.solvers = text::split(get("solvers"), ',');
+    f.sweep.resolutions = text::split(get("resolutions"), ',');
+    f.sweep.representations = text::split(get("representations"), ',');
     f.sweep.seeds = std::stoi(get("seeds"));
     f.sweep.first_seed = std::stoull(get("first_seed"));
     f.sweep.uncertainty_scale = std::stod(get("uncertainty_scale"));
@@ -154,10 +133,11 @@ std::string sweep_difference(const SweepFile& a, const SweepFile& b) {
   };
   for (const std::string& d :
        {differ("task_file", a.sweep.task_file, b.sweep.task_file),
-        differ("solvers", join(a.sweep.solvers), join(b.sweep.solvers)),
-        differ("resolutions", join(a.sweep.resolutions), join(b.sweep.resolutions)),
-        differ("representations", join(a.sweep.representations), join(b.sweep.representations)),
-        differ("uncertainty_scale", number_text(a.sweep.uncertainty_scale), number_text(b.sweep.uncertainty_scale)),
+        differ("solvers", text::join(a.sweep.solvers, ","), text::join(b.sweep.solvers, ",")),
+        differ("resolutions", text::join(a.sweep.resolutions, ","), text::join(b.sweep.resolutions, ",")),
+        differ("representations", text::join(a.sweep.representations, ","), text::join(b.sweep.representations, ",")),
+        differ("uncertainty_scale", text::exact_number_text(a.sweep.uncertainty_scale),
+               text::exact_number_text(b.sweep.uncertainty_scale)),
         differ("commit", a.commit, b.commit)})
     if (!d.empty()) return d;
   return "";

@@ -5,6 +5,8 @@
 #include <quatasc/controller/weighting_registry.hpp>
 #include <quatasc/solvers/registry/registry.hpp>
 
+#include "study/text.hpp"
+
 #include <algorithm>
 #include <cctype>
 #include <stdexcept>
@@ -63,10 +65,6 @@ std::vector<std::string> default_redundancy_resolutions() {
   return names;
 }
 
-std::string comma_list(const std::vector<std::string>& names) {
-  std::string out;
-  for (const std::string& n : names) out += (out.empty() ? "" : ",") + n;
-  return out;
-}
+std::string comma_list(const std::vector<std::string>& names) { return text::join(names, ","); }
 
 }  // namespace quatasc::study

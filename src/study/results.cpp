@@ -5,6 +5,8 @@
 #include <quatasc/study/metrics.hpp>
 #include <quatasc/study/report.hpp>
 
+#include "study/text.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -22,14 +24,8 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-std::string num(double v) {
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.9g", v);
-  return buf;
-}
-
 // The value compare.csv holds for v: what a run read back from the file has.
-double as_stored(double v) { return std::strtod(num(v).c_str(), nullptr); }
+double as_stored(double v) { return std::strtod(text::stored_number_text(v).c_str(), nullptr); }
 
 std::string joint_column(int j) {
   return std::string(metrics()[metric_index("motion_joint")].name) + "_" + std::to_string(j);
@@ -84,20 +80,20 @@ std::vector<std::string> csv_row(const Run& run, int joints) {
                                run.resolution,
                                run.representation,
                                std::to_string(run.seed),
-                               num(run.uncertainty_scale),
+                               text::stored_number_text(run.uncertainty_scale),
                                run.success ? "true" : "false",
                                run.reason,
                                run.crashed ? "true" : "false"};
   for (std::size_t i = 0; i < metrics().size(); ++i) {
     const double v = run.values.at(i);
     switch (metrics()[i].kind) {
-      case MetricKind::kReal: row.push_back(num(v)); break;
+      case MetricKind::kReal: row.push_back(text::stored_number_text(v)); break;
       case MetricKind::kFlag: row.push_back(v != 0.0 ? "true" : "false"); break;
       case MetricKind::kCount: row.push_back(std::to_string(static_cast<long long>(v))); break;
       case MetricKind::kPerJoint:
         for (int j = 0; j < joints; ++j)
-          row.push_back(
-              num(j < static_cast<int>(run.motion_joint.size()) ? run.motion_joint[static_cast<std::size_t>(j)] : 0.0));
+          row.push_back(text::stored_number_text(
+              j < static_cast<int>(run.motion_joint.size()) ? run.motion_joint[static_cast<std::size_t>(j)] : 0.0));
         break;
     }
   }

@@ -3,6 +3,7 @@
 
 #include <quatasc/study/task_values.hpp>
 
+#include "study/text.hpp"
 #include "yaml/yaml_values.hpp"
 
 #include <yaml-cpp/yaml.h>
@@ -17,14 +18,9 @@ namespace quatasc::study {
 namespace {
 
 std::vector<std::string> split_path(const std::string& key_path) {
-  std::vector<std::string> segments;
-  std::size_t begin = 0;
-  while (true) {
-    const std::size_t dot = key_path.find('.', begin);
-    segments.push_back(key_path.substr(begin, dot == std::string::npos ? std::string::npos : dot - begin));
-    if (dot == std::string::npos) break;
-    begin = dot + 1;
-  }
+  std::vector<std::string> segments = text::split(key_path, '.');
+  // split() ends the last segment at a final '.': "a." has an empty segment all the same.
+  if (key_path.empty() || key_path.back() == '.') segments.emplace_back();
   for (const std::string& s : segments)
     if (s.empty()) throw std::invalid_argument("key path '" + key_path + "': an empty segment");
   return segments;
@@ -34,12 +30,6 @@ bool whole_number(const std::string& s, std::size_t& index) {
   if (s.empty() || !std::all_of(s.begin(), s.end(), [](char c) { return c >= '0' && c <= '9'; })) return false;
   const auto [ptr, ec] = std::from_chars(s.data(), s.data() + s.size(), index);
   return ec == std::errc() && ptr == s.data() + s.size();
-}
-
-std::string join(const std::vector<std::string>& names) {
-  std::string out;
-  for (const std::string& n : names) out += (out.empty() ? "" : ", ") + n;
-  return out;
 }
 
 // The element of `sequence` that `segment` selects (by name, else by index); throws naming
@@ -61,7 +51,7 @@ YAML::Node select_element(const YAML::Node& sequence, const std::string& segment
   }
   throw std::invalid_argument("'" + where + "' has no element named '" + segment + "'" +
                               (names.empty() ? std::string(" (its elements have no names: use an index)")
-                                             : "; its elements are [" + join(names) + "]"));
+                                             : "; its elements are [" + text::join(names, ", ") + "]"));
 }
 
 // A plain scalar ends at the first character that cannot be part of a number in flow or
@@ -135,7 +125,8 @@ Located locate(const std::string& task_text, const std::string& key_path, Quotin
       if (!child) {
         std::vector<std::string> keys;
         for (const auto& entry : node) keys.push_back(entry.first.Scalar());
-        throw std::invalid_argument("'" + here + "' has no key '" + segment + "'; its keys are [" + join(keys) + "]");
+        throw std::invalid_argument("'" + here + "' has no key '" + segment + "'; its keys are [" +
+                                    text::join(keys, ", ") + "]");
       }
       node = child;
     } else if (node.IsSequence()) {

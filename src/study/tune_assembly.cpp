@@ -13,6 +13,7 @@
 #include <quatasc/assembly/task_file.hpp>
 
 #include "study/build_commit.hpp"
+#include "study/text.hpp"
 
 #include <charconv>
 #include <chrono>
@@ -94,21 +95,13 @@ double parse_double(const std::string& s, bool& ok) {
   return v;
 }
 
-std::vector<std::string> split(const std::string& s, char sep) {
-  std::vector<std::string> out;
-  std::string field;
-  std::istringstream in(s);
-  while (std::getline(in, field, sep)) out.push_back(field);
-  return out;
-}
-
 bool parse_cache_line(const std::string& line, Evaluation& e) {
   const std::size_t tab = line.find('\t');
   if (tab == std::string::npos) return false;
   bool ok = true;
-  for (const std::string& v : split(line.substr(0, tab), ',')) e.values.push_back(parse_double(v, ok));
-  for (const std::string& run : split(line.substr(tab + 1), ' ')) {
-    const std::vector<std::string> f = split(run, ':');
+  for (const std::string& v : text::split(line.substr(0, tab), ',')) e.values.push_back(parse_double(v, ok));
+  for (const std::string& run : text::split(line.substr(tab + 1), ' ')) {
+    const std::vector<std::string> f = text::split(run, ':');
     if (f.size() != 6) return false;
     RunOutcome r;
     double seed = parse_double(f[0], ok);
@@ -219,11 +212,11 @@ std::vector<Evaluation> read_cache(const std::string& path, const std::string& f
   std::vector<Evaluation> out;
   std::ifstream in(path);
   if (!in) return out;
-  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (text.empty()) return out;
-  std::vector<std::string> lines = split(text, '\n');
+  const std::string content((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (content.empty()) return out;
+  std::vector<std::string> lines = text::split(content, '\n');
   // A last line without its newline was cut by a kill: drop it (it is evaluated again).
-  if (text.back() != '\n' && !lines.empty()) lines.pop_back();
+  if (content.back() != '\n' && !lines.empty()) lines.pop_back();
   if (lines.empty()) return out;
   if (lines.front() != fingerprint)
     throw std::runtime_error(path + ":1: this cache is of another tuning problem ('" + lines.front() + "', expected '" +
