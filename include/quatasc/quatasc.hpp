@@ -99,6 +99,7 @@
 // study: sweeps of solvers x redundancy resolutions x representations x seeds, their
 // statistics and reports; the tuner (tuning files, the derivative-free search) (quatasc::study)
 #include <quatasc/study/journal.hpp>
+#include <quatasc/study/merge.hpp>
 #include <quatasc/study/metrics.hpp>
 #include <quatasc/study/names.hpp>
 #include <quatasc/study/paired.hpp>
