@@ -8,6 +8,8 @@
 #include <quatasc/study/record.hpp>
 #include <quatasc/study/results.hpp>
 
+#include "study/build_commit.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
@@ -195,7 +197,7 @@ std::string provenance() {
 
 Origin Origin::here() {
   Origin o;
-  o.commit = QUATASC_GIT_COMMIT;
+  o.commit = detail::build_commit();
   o.build_type = QUATASC_BUILD_TYPE;
   char host[256] = {};
   o.host = gethostname(host, sizeof host - 1) == 0 ? host : "unknown";
@@ -240,6 +242,8 @@ void write_markdown(std::ostream& f, const Results& results) {
   f << "# quatasc-bench compare\n\n"
     << results.provenance << "; " << results.runs.size() - static_cast<std::size_t>(crashes) << " runs"
     << (crashes ? ", " + std::to_string(crashes) + " crashed (see Crashes)" : std::string()) << ".\n\n";
+  if (!results.missing.empty())
+    f << "**A partial merge (merge --allow-partial): not the whole sweep. Missing: " << results.missing << ".**\n\n";
   const std::string note = demonstration_note(results);
   if (!note.empty()) f << "**" << note << "**\n\n";
   f << "## Cells\n\nOne row per cell (solver × weighting × representation) over its draws (seeds). "
@@ -291,7 +295,8 @@ void write_json(std::ostream& f, const Results& results) {
     f << (i ? ", " : "") << assembly::json_quote(origin[i].key) << ": " << json_text(origin[i].value);
   f << "}";
   f << ",\n  \"crashes\": " << crash_count(results) << ",\n  \"resumed_runs\": " << results.resumed_runs
-    << ",\n  \"truncated_rows\": " << results.truncated_rows << ",\n  \"cells\": ";
+    << ",\n  \"truncated_rows\": " << results.truncated_rows
+    << ",\n  \"missing\": " << assembly::json_quote(results.missing) << ",\n  \"cells\": ";
   write_records(f, cells);
   f << ",\n  \"paired\": ";
   write_records(f, paired);

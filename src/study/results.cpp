@@ -5,6 +5,8 @@
 #include <quatasc/study/metrics.hpp>
 #include <quatasc/study/report.hpp>
 
+#include "study/text.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -22,14 +24,8 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-std::string num(double v) {
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.9g", v);
-  return buf;
-}
-
 // The value compare.csv holds for v: what a run read back from the file has.
-double as_stored(double v) { return std::strtod(num(v).c_str(), nullptr); }
+double as_stored(double v) { return std::strtod(text::stored_number_text(v).c_str(), nullptr); }
 
 std::string joint_column(int j) {
   return std::string(metrics()[metric_index("motion_joint")].name) + "_" + std::to_string(j);
@@ -84,20 +80,20 @@ std::vector<std::string> csv_row(const Run& run, int joints) {
                                run.resolution,
                                run.representation,
                                std::to_string(run.seed),
-                               num(run.uncertainty_scale),
+                               text::stored_number_text(run.uncertainty_scale),
                                run.success ? "true" : "false",
                                run.reason,
                                run.crashed ? "true" : "false"};
   for (std::size_t i = 0; i < metrics().size(); ++i) {
     const double v = run.values.at(i);
     switch (metrics()[i].kind) {
-      case MetricKind::kReal: row.push_back(num(v)); break;
+      case MetricKind::kReal: row.push_back(text::stored_number_text(v)); break;
       case MetricKind::kFlag: row.push_back(v != 0.0 ? "true" : "false"); break;
       case MetricKind::kCount: row.push_back(std::to_string(static_cast<long long>(v))); break;
       case MetricKind::kPerJoint:
         for (int j = 0; j < joints; ++j)
-          row.push_back(
-              num(j < static_cast<int>(run.motion_joint.size()) ? run.motion_joint[static_cast<std::size_t>(j)] : 0.0));
+          row.push_back(text::stored_number_text(
+              j < static_cast<int>(run.motion_joint.size()) ? run.motion_joint[static_cast<std::size_t>(j)] : 0.0));
         break;
     }
   }
@@ -224,108 +220,6 @@ Results summarize(std::vector<Run> runs, int joints, const std::string& trace_di
   r.runs = std::move(runs);
   r.trace_dir = trace_dir;
   return r;
-}
-
-namespace {
-
-std::string identity(const Run& r) {
-  return r.solver + " / " + r.resolution + " / " + r.representation + ", seed " + std::to_string(r.seed) +
-         ", uncertainty scale " + num(r.uncertainty_scale);
-}
-
-}  // namespace
-
-std::vector<Run> merge_runs(const std::vector<std::vector<Run>>& sweeps) {
-  if (sweeps.empty()) throw std::invalid_argument("merge: no shard given");
-  // The report's cells are solver × resolution × representation: sweeps at different
-  // uncertainty scales are different experiments, not shards of one.
-  std::set<std::string> scales;
-  for (const auto& sweep : sweeps)
-    for (const Run& r : sweep) scales.insert(num(r.uncertainty_scale));
-  if (scales.size() > 1)
-    throw std::runtime_error("merge: the sweeps have different uncertainty scales (" + *scales.begin() + " and " +
-                             *std::next(scales.begin()) + "); merge sweeps of one scale");
-  std::set<int> indices;
-  std::set<std::string> seen;
-  bool one_sweep = true;  // every run index once: shards of one sweep
-  std::vector<Run> merged;
-  for (const auto& sweep : sweeps)
-    for (const Run& r : sweep) {
-      const std::string id = identity(r);
-      if (!seen.insert(id).second) throw std::runtime_error("merge: " + id + " appears twice");
-      one_sweep &= indices.insert(r.index).second;
-      merged.push_back(r);
-    }
-  if (one_sweep) {
-    std::stable_sort(merged.begin(), merged.end(), [](const Run& a, const Run& b) { return a.index < b.index; });
-  } else {
-    // Sweeps of other seeds (e.g. first seeds 1001 and 1101): joined in the order given,
-    // renumbered so that every run keeps a distinct index.
-    for (std::size_t i = 0; i < merged.size(); ++i) merged[i].index = static_cast<int>(i);
-  }
-  return merged;
-}
-
-namespace {
-
-// Refuses shards of different sweeps (task, axes, scale, commit in their sweep.csv) and
-// shards that hold the same run twice, naming both folders' files.
-void check_shards(const std::vector<std::string>& dirs, const std::vector<std::vector<Run>>& sweeps) {
-  std::vector<std::string> with_file, without_file;
-  for (const auto& dir : dirs) (fs::exists(fs::path(dir) / "sweep.csv") ? with_file : without_file).push_back(dir);
-  if (!with_file.empty() && !without_file.empty())
-    throw std::runtime_error("merge: " + (fs::path(without_file.front()) / "sweep.csv").string() + " is missing (" +
-                             (fs::path(with_file.front()) / "sweep.csv").string() +
-                             " is there): these folders are not shards of one sweep");
-  if (without_file.empty()) {
-    const std::string first_path = (fs::path(dirs.front()) / "sweep.csv").string();
-    const SweepFile first = read_sweep_file(first_path);
-    for (std::size_t i = 1; i < dirs.size(); ++i) {
-      const std::string path = (fs::path(dirs[i]) / "sweep.csv").string();
-      const std::string difference = sweep_difference(first, read_sweep_file(path));
-      if (!difference.empty())
-        throw std::runtime_error("merge: " + first_path + " and " + path + " are of different sweeps (" + difference +
-                                 ")");
-    }
-  }
-  std::map<std::string, std::size_t> holder;  // run identity -> the folder that holds it
-  for (std::size_t i = 0; i < sweeps.size(); ++i)
-    for (const Run& r : sweeps[i]) {
-      const auto [it, fresh] = holder.emplace(identity(r), i);
-      if (!fresh)
-        throw std::runtime_error("merge: " + (fs::path(dirs[it->second]) / "compare.csv").string() + " and " +
-                                 (fs::path(dirs[i]) / "compare.csv").string() + " overlap: both hold " + identity(r));
-    }
-}
-
-}  // namespace
-
-Results merge_directories(const std::vector<std::string>& dirs, const std::string& out_dir) {
-  std::vector<std::vector<Run>> sweeps;
-  int joints = -1;
-  for (const auto& dir : dirs) {
-    const std::string path = (fs::path(dir) / "compare.csv").string();
-    int j = 0;
-    try {
-      sweeps.push_back(runs_of_table(read_csv(path), &j));
-    } catch (const std::runtime_error& e) {
-      const std::string what = e.what();
-      throw std::runtime_error(what.rfind(path, 0) == 0 ? what : path + ": " + what);
-    }
-    if (joints >= 0 && j != joints) throw std::runtime_error("merge: shards have different columns");
-    joints = j;
-  }
-  check_shards(dirs, sweeps);
-  Results merged = summarize(merge_runs(sweeps), std::max(joints, 0));
-  fs::create_directories(out_dir);
-  for (const auto& dir : dirs) {
-    const fs::path traces = fs::path(dir) / "traces";
-    if (fs::exists(traces) && fs::weakly_canonical(traces) != fs::weakly_canonical(fs::path(out_dir) / "traces"))
-      fs::copy(traces, fs::path(out_dir) / "traces",
-               fs::copy_options::recursive | fs::copy_options::skip_existing);  // the first shard's trace stays
-  }
-  write_report(merged, out_dir);
-  return merged;
 }
 
 }  // namespace quatasc::study

@@ -10,6 +10,11 @@
 #include <quatasc/study/task_values.hpp>
 #include <quatasc/version.hpp>
 
+#include <quatasc/assembly/task_file.hpp>
+
+#include "study/build_commit.hpp"
+#include "study/text.hpp"
+
 #include <charconv>
 #include <chrono>
 #include <cmath>
@@ -50,6 +55,13 @@ std::string utc_date() {
   return buffer;
 }
 
+// The bytes of a file the task names (its URDF, its scene); throws naming it.
+std::string file_contents(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error(path + ": cannot read it for the tune cache's fingerprint");
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
 std::string range_text(const SeedRange& r) { return std::to_string(r.first) + "-" + std::to_string(r.last()); }
 
 std::vector<std::pair<std::string, double>> edits(const TuningFile& file, const std::vector<double>& values) {
@@ -83,21 +95,13 @@ double parse_double(const std::string& s, bool& ok) {
   return v;
 }
 
-std::vector<std::string> split(const std::string& s, char sep) {
-  std::vector<std::string> out;
-  std::string field;
-  std::istringstream in(s);
-  while (std::getline(in, field, sep)) out.push_back(field);
-  return out;
-}
-
 bool parse_cache_line(const std::string& line, Evaluation& e) {
   const std::size_t tab = line.find('\t');
   if (tab == std::string::npos) return false;
   bool ok = true;
-  for (const std::string& v : split(line.substr(0, tab), ',')) e.values.push_back(parse_double(v, ok));
-  for (const std::string& run : split(line.substr(tab + 1), ' ')) {
-    const std::vector<std::string> f = split(run, ':');
+  for (const std::string& v : text::split(line.substr(0, tab), ',')) e.values.push_back(parse_double(v, ok));
+  for (const std::string& run : text::split(line.substr(tab + 1), ' ')) {
+    const std::vector<std::string> f = text::split(run, ':');
     if (f.size() != 6) return false;
     RunOutcome r;
     double seed = parse_double(f[0], ok);
@@ -194,22 +198,28 @@ Evaluator make_assembly_evaluator(const TuningFile& file, const SeedRange& seeds
 }
 
 std::string cache_fingerprint(const TuningFile& file) {
+  // Everything a run's numbers depend on: the tuning file, the task, the robot and the scene
+  // (their contents: an edited URDF or scene file is another problem), the runs' setup, and
+  // the build that runs them (its version and commit).
+  const assembly::TaskSpec task = assembly::parse_task_as_file(file.task_text, file.task_file);
   std::uint64_t h = fnv1a(file.text);
   h = fnv1a(file.task_text, h);
+  for (const std::string& path : {task.robot.urdf, task.scene}) h = fnv1a(path + "\n" + file_contents(path), h);
   for (const TuningRuns& set : file.runs) h = fnv1a(describe(set) + "|", h);
   h = fnv1a(range_text(file.tuning_seeds), h);
-  return "quatasc-tune-cache v1 " + hex(h);
+  h = fnv1a(std::string(kVersion) + "|" + detail::build_commit(), h);
+  return "quatasc-tune-cache v2 " + hex(h);
 }
 
 std::vector<Evaluation> read_cache(const std::string& path, const std::string& fingerprint) {
   std::vector<Evaluation> out;
   std::ifstream in(path);
   if (!in) return out;
-  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (text.empty()) return out;
-  std::vector<std::string> lines = split(text, '\n');
+  const std::string content((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (content.empty()) return out;
+  std::vector<std::string> lines = text::split(content, '\n');
   // A last line without its newline was cut by a kill: drop it (it is evaluated again).
-  if (text.back() != '\n' && !lines.empty()) lines.pop_back();
+  if (content.back() != '\n' && !lines.empty()) lines.pop_back();
   if (lines.empty()) return out;
   if (lines.front() != fingerprint)
     throw std::runtime_error(path + ":1: this cache is of another tuning problem ('" + lines.front() + "', expected '" +
@@ -260,17 +270,18 @@ std::string tuned_task_text(const TuningFile& file, const std::vector<double>& v
   const fs::path to = fs::absolute(fs::path(destination)).parent_path();
   if (!destination.empty() && from.lexically_normal() != to.lexically_normal()) {
     std::vector<std::pair<std::string, std::string>> moved;
-    for (const char* key : {"robot.urdf", "scene"}) {
-      std::string name;
-      try {
-        name = find_task_word(text, key);
-      } catch (const std::invalid_argument&) {
-        continue;  // the task has no such key (a scene given by the program, say)
+    try {
+      // Both keys are the task's (it loads); plain, quoted or in a flow map.
+      for (const char* key : {"robot.urdf", "scene"}) {
+        const std::string name = find_task_word(text, key);
+        if (fs::path(name).is_absolute()) continue;
+        moved.emplace_back(key, (from / name).lexically_normal().lexically_relative(to.lexically_normal()).string());
       }
-      if (fs::path(name).is_absolute()) continue;
-      moved.emplace_back(key, (from / name).lexically_normal().lexically_relative(to.lexically_normal()).string());
+      text = replace_task_words(text, moved);
+    } catch (const std::invalid_argument& e) {
+      throw std::runtime_error(file.task_file + ": its file names cannot be rewritten for " + destination + " (" +
+                               e.what() + ")");
     }
-    text = replace_task_words(text, moved);
   }
   return header.str() + text;
 }
@@ -292,13 +303,15 @@ TuneReport run_tune(const TuningFile& file, const TuneRunOptions& options) {
 
   TuneReport report;
   report.file = file;
-  report.result = tune(file.parameters, file.start, make_assembly_evaluator(file, file.tuning_seeds, options.jobs),
-                       file.objective, file.constraints, file.optimizer, tune_options);
-  const std::string date = utc_date();
   report.tuned_task_path = options.tuned_task_path;
   if (report.tuned_task_path.empty())
     report.tuned_task_path =
         (fs::path(options.out_dir) / (fs::path(file.task_file).stem().string() + "_tuned.yaml")).string();
+  // The tuned task is written after the tune: a task it cannot be written from is refused now.
+  tuned_task_text(file, file.start, utc_date(), report.tuned_task_path);
+  report.result = tune(file.parameters, file.start, make_assembly_evaluator(file, file.tuning_seeds, options.jobs),
+                       file.objective, file.constraints, file.optimizer, tune_options);
+  const std::string date = utc_date();
   report.tuned_task_text = tuned_task_text(file, report.result.best.values, date, report.tuned_task_path);
   {
     std::ofstream out(report.tuned_task_path, std::ios::binary);

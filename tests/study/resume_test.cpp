@@ -11,6 +11,7 @@
 #include <gtest/gtest.h>
 
 #include <signal.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -149,16 +150,54 @@ TEST(Resume, ALastRowCutShortIsDetectedAndRerun) {
   EXPECT_EQ(read_csv(rows.string()).rows.size(), 6u);  // the cut row is gone, not left mid-file
 }
 
-TEST(Resume, ResumeRefusesOptionsOfAnotherSweep) {
-  const std::string dir = fresh_dir("refuse");
-  const std::string command =
-      std::string(QUATASC_BENCH_PROGRAM) + " compare --resume " + dir + " 2>&1";  // no sweep.csv there
-  FILE* p = popen(command.c_str(), "r");
+// The command's output (stdout and stderr) and its exit status.
+std::pair<std::string, int> run_command(const std::string& command) {
+  FILE* p = popen((command + " 2>&1").c_str(), "r");
   std::string out;
   char buf[512];
   while (fgets(buf, sizeof buf, p)) out += buf;
-  EXPECT_NE(pclose(p), 0);
-  EXPECT_NE(out.find(dir + "/sweep.csv is missing"), std::string::npos) << out;
+  const int status = pclose(p);
+  return {out, WIFEXITED(status) ? WEXITSTATUS(status) : -1};
+}
+
+TEST(Resume, ResumeRefusesOptionsOfAnotherSweep) {
+  const std::string dir = fresh_dir("refuse");
+  const std::string resume = std::string(QUATASC_BENCH_PROGRAM) + " compare -q --resume " + dir;
+  const auto [missing, missing_status] = run_command(resume);  // no sweep.csv there
+  EXPECT_NE(missing_status, 0);
+  EXPECT_NE(missing.find(dir + "/sweep.csv is missing"), std::string::npos) << missing;
+
+  // A finished sweep of sweep_args()'s options (synthetic rows, every run there): resuming it
+  // runs nothing.
+  fs::create_directories(dir);
+  Sweep sweep = Sweep::standard();
+  sweep.solvers = {"active_set"};
+  sweep.resolutions = {"identity", "paper"};
+  sweep.representations = {"quaternion"};
+  sweep.seeds = 3;
+  write_sweep_file({sweep, 0, 1, Origin::here().commit}, (fs::path(dir) / "sweep.csv").string());
+  {
+    RowJournal rows((fs::path(dir) / "rows.csv").string(), 6);
+    for (const RunSpec& spec : sweep.grid()) rows.append(failed_run(spec, "timeout in state 'search'", 6));
+  }
+  const std::string path = dir + "/sweep.csv";
+  const std::string rule = "; a resumed sweep is the one its sweep.csv names (give no sweep option, or its own)";
+  for (const auto& [options, error] : std::vector<std::pair<std::string, std::string>>{
+           {" --seeds 5", "--seeds 5 is not " + path + "'s seeds 3"},
+           {" --weightings paper", "--weightings paper is not " + path + "'s resolutions identity,paper"},
+           {" --seeds 3 --first-seed 101", "--first-seed 101 is not " + path + "'s first_seed 1"},
+           {" --solvers pinv", "--solvers pinv is not " + path + "'s solvers active_set"},
+           {" --uncertainty-scale 0.5", "--uncertainty-scale 0.5 is not " + path + "'s uncertainty_scale 1"},
+           {" --shard 1/2", "--shard 1/2 is not " + path + "'s shard 0/1"}}) {
+    const auto [out, status] = run_command(resume + options);
+    EXPECT_NE(status, 0) << options;
+    EXPECT_NE(out.find("--resume " + dir + ": " + error + rule), std::string::npos) << options << ": " << out;
+  }
+  // The sweep's own options with --resume: accepted, and nothing runs again.
+  const auto [same, same_status] =
+      run_command(resume + " --solvers active_set --weightings identity,paper --representations quaternion --seeds 3");
+  EXPECT_EQ(same_status, 0) << same;
+  EXPECT_NE(same.find("resumed: 6 runs from rows.csv, 0 run now"), std::string::npos) << same;
 }
 
 // A runner like run_one whose seed-2 run segfaults on every try and whose seed-1 run
@@ -241,7 +280,7 @@ TEST(Resume, AChildThatSegfaultsIsRetriedOnceThenReportedAsACrash) {
 
 // A shard folder of synthetic runs (no simulation): compare.csv and sweep.csv.
 void write_shard(const fs::path& dir, int index, int count, const std::string& solvers = "active_set",
-                 const std::string& commit = "abc") {
+                 const std::string& commit = "abc", std::size_t drop_last_runs = 0) {
   fs::create_directories(dir);
   Sweep sweep = Sweep::standard();
   sweep.solvers = {solvers};
@@ -251,13 +290,15 @@ void write_shard(const fs::path& dir, int index, int count, const std::string& s
   std::vector<Run> runs;
   for (const RunSpec& spec : sweep.grid())
     if (spec.index % count == index) runs.push_back(failed_run(spec, "timeout in state 'search'", 6));
+  runs.resize(runs.size() - drop_last_runs);
   write_csv(runs_table(runs, 6), (dir / "compare.csv").string());
   write_sweep_file({sweep, index, count, commit}, (dir / "sweep.csv").string());
 }
 
-std::string merge_error(const std::vector<std::string>& dirs, const std::string& out) {
+std::string merge_error(const std::vector<std::string>& dirs, const std::string& out,
+                        const MergeOptions& options = {}) {
   try {
-    merge_directories(dirs, out);
+    merge_directories(dirs, out, options);
   } catch (const std::exception& e) {
     return e.what();
   }
@@ -288,6 +329,128 @@ TEST(Resume, MergeRefusesShardsOfDifferentSweepsAndOverlappingShards) {
   EXPECT_EQ(merge_error({d("a0"), d("a1")}, d("out")),
             "merge: " + d("a1") + "/sweep.csv is missing (" + d("a0") +
                 "/sweep.csv is there): these folders are not shards of one sweep");
+}
+
+TEST(Resume, MergeRefusesAnIncompleteSetOfShardsNamingWhatIsMissingUnlessAllowedPartial) {
+  const fs::path root = fresh_dir("merge_incomplete");
+  // 4 seeds in 4 shards: one run each; b1 is short of its one run, shard 2/4 is not given.
+  write_shard(root / "b0", 0, 4);
+  write_shard(root / "b1", 1, 4, "active_set", "abc", 1);
+  write_shard(root / "b3", 3, 4);
+  const auto d = [&root](const char* name) { return (root / name).string(); };
+  const std::string missing = d("b1") +
+                              "/compare.csv holds 0 of shard 1/4's 1 run, without active_set / paper / quaternion, "
+                              "seed 2; shard 2/4 of seeds 1-4 (1 run) is not given";
+  EXPECT_EQ(merge_error({d("b0"), d("b1"), d("b3")}, d("out")),
+            "merge: the shards are not the whole sweep: " + missing +
+                " (merge with --allow-partial, MergeOptions::allow_partial, to report what there is)");
+  EXPECT_FALSE(fs::exists(root / "out" / "compare.csv"));  // nothing merged
+
+  MergeOptions partial;
+  partial.allow_partial = true;
+  EXPECT_EQ(merge_error({d("b0"), d("b1"), d("b3")}, d("out"), partial), "merged");
+  const Results r = merge_directories({d("b0"), d("b1"), d("b3")}, d("out"), partial);
+  EXPECT_EQ(r.runs.size(), 2u);
+  EXPECT_EQ(r.missing, missing);
+  EXPECT_NE(read_text(root / "out" / "compare.md").find("A partial merge (merge --allow-partial)"), std::string::npos);
+  EXPECT_NE(read_text(root / "out" / "compare.json").find("\"missing\": \"" + missing + "\""), std::string::npos);
+
+  // A row that is no run of its shard (a compare.csv of shard 0/4 filed as shard 1/4's).
+  write_shard(root / "b2", 2, 4);
+  fs::copy_file(root / "b0" / "compare.csv", root / "b1" / "compare.csv", fs::copy_options::overwrite_existing);
+  EXPECT_EQ(merge_error({d("b1"), d("b2"), d("b3")}, d("out"), partial),
+            "merge: " + d("b1") + "/compare.csv: run 0 (active_set / paper / quaternion, seed 1) is not a run of " +
+                "shard 1/4 of " + d("b1") + "/sweep.csv");
+
+  // The program: refuses (non-zero, the missing shard named), or warns with --allow-partial.
+  fs::remove_all(root / "out");
+  const std::string merge =
+      std::string(QUATASC_BENCH_PROGRAM) + " merge " + d("b0") + " " + d("b3") + " --out " + d("out");
+  const auto [refused, refused_status] = run_command(merge);
+  EXPECT_NE(refused_status, 0);
+  EXPECT_NE(refused.find("shard 1/4 of seeds 1-4 (1 run) is not given; shard 2/4 of seeds 1-4 (1 run) is not given"),
+            std::string::npos)
+      << refused;
+  EXPECT_FALSE(fs::exists(root / "out" / "compare.csv"));
+  const auto [warned, warned_status] = run_command(merge + " --allow-partial");
+  EXPECT_EQ(warned_status, 0) << warned;
+  EXPECT_NE(warned.find("merge: warning: a partial merge, not the whole sweep: shard 1/4"), std::string::npos)
+      << warned;
+  EXPECT_TRUE(fs::exists(root / "out" / "compare.csv"));
+
+  // A shard that did not finish (rows.csv, no compare.csv): named, with the way to finish it.
+  fs::remove(root / "b3" / "compare.csv");
+  std::ofstream(root / "b3" / "rows.csv") << "run_index\n";
+  EXPECT_EQ(merge_error({d("b0"), d("b3")}, d("out"), partial),
+            "merge: " + d("b3") + "/compare.csv is missing: the sweep in " + d("b3") +
+                " did not finish (finish it with `quatasc-bench compare --resume " + d("b3") + "`)");
+}
+
+// A run without simulation: an inserted run of the spec's cell, at once.
+assembly::RunSummary instant_run(const Sweep&, const RunSpec& spec) {
+  assembly::RunSummary s;
+  s.solver = spec.solver;
+  s.weighting = spec.resolution;
+  s.representation = spec.representation;
+  s.seed = spec.seed;
+  s.success = true;
+  s.reason = "inserted";
+  return s;
+}
+
+// While alive, files of this process (and its children) cannot grow past `bytes` (root is no
+// exception: chmod would not stop it): a write beyond fails with EFBIG, "File too large".
+class FileSizeLimit {
+ public:
+  explicit FileSizeLimit(rlim_t bytes) {
+    getrlimit(RLIMIT_FSIZE, &before_);
+    signal(SIGXFSZ, SIG_IGN);  // else the write past the limit kills the process
+    rlimit limit = before_;
+    limit.rlim_cur = bytes;
+    setrlimit(RLIMIT_FSIZE, &limit);
+  }
+  ~FileSizeLimit() {
+    setrlimit(RLIMIT_FSIZE, &before_);
+    signal(SIGXFSZ, SIG_DFL);
+  }
+
+ private:
+  rlimit before_{};
+};
+
+TEST(Resume, ARowsFileThatCannotBeWrittenStopsTheSweepWithAnErrorNamingIt) {
+  Sweep sweep = Sweep::standard();
+  sweep.solvers = {"active_set"};
+  sweep.resolutions = {"paper"};
+  sweep.representations = {"quaternion"};
+  sweep.seeds = 8;
+  const RunSpec first = sweep.grid().front();
+  const std::size_t header = csv_line(csv_header(6)).size();
+  const std::size_t row = csv_line(csv_row(make_run(first, instant_run(sweep, first), 6), 6)).size();
+  for (const Execution execution : {Execution::kThreads, Execution::kProcesses}) {
+    const bool threads = execution == Execution::kThreads;
+    const std::string dir = fresh_dir(threads ? "unwritable_threads" : "unwritable_processes");
+    fs::create_directories(dir);
+    RunPolicy policy;
+    policy.execution = execution;
+    policy.jobs = 2;
+    policy.rows_file = (fs::path(dir) / "rows.csv").string();
+    std::string error = "(the sweep ran to its end)";
+    {
+      // Room for the header and two rows (a child's own row file is one): the third fails.
+      const FileSizeLimit limit(header + 2 * row + row / 2);
+      try {
+        run(sweep, policy, instant_run);  // before the fix: std::terminate from a worker thread
+      } catch (const std::runtime_error& e) {
+        error = e.what();
+      }
+    }
+    EXPECT_EQ(error, policy.rows_file +
+                         ": write failed (File too large); the sweep stopped with 2 of its 8 runs "
+                         "recorded there")
+        << (threads ? "threads" : "processes");
+    EXPECT_EQ(complete_rows(policy.rows_file), 2);
+  }
 }
 
 TEST(Resume, TheRowsFileKeepsCompleteRowsAndDropsACutOne) {

@@ -27,7 +27,8 @@ std::vector<RunOutcome> run_task_text(const TuningFile& file, const std::string&
 Evaluator make_assembly_evaluator(const TuningFile& file, const SeedRange& seeds, int jobs);
 
 /// The evaluations cache: one line per evaluation, after a first line that fingerprints the
-/// problem (tuning file, task file, seeds, runs), so that a cache of another problem is
+/// problem (tuning file, task file, the contents of the URDF and scene file the task names,
+/// seeds, runs, quatasc's version and build commit), so that a cache of another problem is
 /// refused instead of replayed. read_cache returns the evaluations of a matching file (none
 /// when it does not exist) and throws std::runtime_error for another problem's cache or a
 /// corrupt line (a last line cut by a kill is dropped: it is evaluated again).
@@ -77,7 +78,9 @@ TuneReport run_tune(const TuningFile& file, const TuneRunOptions& options);
 /// The tuned task file's text: the task with the best values written in, after a header
 /// comment saying how it was made (tuning file, seed ranges, version, date). For a
 /// `destination` in another folder than the task's, its relative file names (robot.urdf,
-/// scene) are rewritten relative to the destination's folder.
+/// scene; plain or quoted, block or flow style) are rewritten relative to the destination's
+/// folder. Throws std::runtime_error naming the task file when they cannot be (run_tune
+/// calls it once before tuning, so that such a task is refused before the runs).
 std::string tuned_task_text(const TuningFile& file, const std::vector<double>& values, const std::string& date,
                             const std::string& destination);
 
