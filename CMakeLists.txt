@@ -88,6 +88,7 @@ configure_file(cmake/version.hpp.in ${PROJECT_BINARY_DIR}/include/quatasc/versio
 file(CREATE_LINK ${PROJECT_SOURCE_DIR}/solvers ${PROJECT_BINARY_DIR}/include/quatasc/solvers SYMBOLIC)
 
 include(cmake/viewer.cmake)
+include(cmake/quatascExtension.cmake)  # quatasc_add_extension()
 add_subdirectory(src)
 add_subdirectory(solvers)
 
@@ -120,6 +121,7 @@ configure_package_config_file(cmake/quatascConfig.cmake.in
 write_basic_package_version_file(${PROJECT_BINARY_DIR}/quatascConfigVersion.cmake
   COMPATIBILITY SameMinorVersion)
 install(FILES ${PROJECT_BINARY_DIR}/quatascConfig.cmake ${PROJECT_BINARY_DIR}/quatascConfigVersion.cmake
+              ${PROJECT_SOURCE_DIR}/cmake/quatascExtension.cmake
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/quatasc)
 
 include(cmake/docs.cmake)

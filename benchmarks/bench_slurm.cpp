@@ -1,4 +1,5 @@
 #include "bench_slurm.hpp"
+#include <quatasc/assembly/extension.hpp>
 
 #include <quatasc/study/journal.hpp>
 #include <quatasc/study/study.hpp>
@@ -80,6 +81,13 @@ void write_script(const std::string& script, const std::string& path) {
   if (!f || !(f << script)) throw std::runtime_error(path + ": cannot write");
 }
 
+// The extensions this program loaded (--extension), for the array tasks' own command lines.
+std::string extension_words() {
+  std::string out;
+  for (const assembly::Extension& e : assembly::loaded_extensions()) out += " --extension " + shell_word(e.path);
+  return out;
+}
+
 }  // namespace
 
 std::string slurm_script(const study::Sweep& sweep, const SlurmOptions& o, const std::string& program,
@@ -99,14 +107,15 @@ std::string slurm_script(const study::Sweep& sweep, const SlurmOptions& o, const
     << "shard=\"$SLURM_ARRAY_TASK_ID\"\n"
     << "dir=" << shell_word(out_dir) << "/shard_\"$shard\"\n"
     << "if [ -f \"$dir/sweep.csv\" ]; then\n"
-    << "  " << shell_word(program) << " compare --resume \"$dir\" --jobs " << o.cpus_per_task << " --quiet\n"
+    << "  " << shell_word(program) << " compare" << extension_words() << " --resume \"$dir\" --jobs " << o.cpus_per_task
+    << " --quiet\n"
     << "else\n"
-    << "  " << shell_word(program) << " compare --task " << shell_word(fs::absolute(sweep.task_file).string())
-    << " \\\n    --solvers " << shell_word(joined(sweep.solvers)) << " --weightings "
-    << shell_word(joined(sweep.resolutions)) << " --representations " << shell_word(joined(sweep.representations))
-    << " \\\n    --seeds " << sweep.seeds << " --first-seed " << sweep.first_seed << " --uncertainty-scale "
-    << number_text(sweep.uncertainty_scale) << " \\\n    --shard \"$shard/" << o.shards << "\" --out \"$dir\" --jobs "
-    << o.cpus_per_task << " --quiet\n"
+    << "  " << shell_word(program) << " compare" << extension_words() << " --task "
+    << shell_word(fs::absolute(sweep.task_file).string()) << " \\\n    --solvers " << shell_word(joined(sweep.solvers))
+    << " --weightings " << shell_word(joined(sweep.resolutions)) << " --representations "
+    << shell_word(joined(sweep.representations)) << " \\\n    --seeds " << sweep.seeds << " --first-seed "
+    << sweep.first_seed << " --uncertainty-scale " << number_text(sweep.uncertainty_scale)
+    << " \\\n    --shard \"$shard/" << o.shards << "\" --out \"$dir\" --jobs " << o.cpus_per_task << " --quiet\n"
     << "fi\n"
     << "status=$?\n"
     << "echo \"$status\" > " << shell_word(logs) << "/shard_\"$shard\".status\n"

@@ -2,6 +2,7 @@
 // weightings × representations × seeds, `merge` shards of a sweep, `replay` two runs side
 // by side in one page.
 
+#include <quatasc/assembly/extension.hpp>
 #include <quatasc/assembly/fault_injection.hpp>
 #include <quatasc/assembly/plots.hpp>
 #include <quatasc/assembly/replay_page.hpp>
@@ -48,6 +49,8 @@ constexpr const char* kUsage =
     "  merge     join the outputs of compare shards\n"
     "  replay    one or two runs' folders in one replay page (side by side)\n"
     "  tune      tune a task file's parameters from a tuning file (NLopt)\n"
+    "every command takes --extension PATH (repeatable): load a quatasc extension (its backends,\n"
+    "  weightings, criteria and output modes; docs/extending.md#extensions) before the rest;\n"
     "`quatasc-bench <command> --help` lists the command's options;\n"
     "`quatasc-bench --version` prints the version.\n";
 
@@ -319,6 +322,26 @@ int command_replay(int argc, char** argv) {
   return 0;
 }
 
+// Loads the extensions of `--extension PATH` / `--extension=PATH` anywhere after the command,
+// and takes them out of argv, so that every command's options, defaults, help texts and checks
+// see their names (and Boost.Program_options never sees the option). Returns the new argc.
+int load_extensions(int argc, char** argv) {
+  int kept = 2;
+  for (int i = 2; i < argc; ++i) {
+    const std::string arg = argv[i];
+    if (arg == "--extension") {
+      if (i + 1 >= argc) throw std::invalid_argument("--extension: expected a PATH");
+      quatasc::assembly::load_extension(argv[++i]);
+    } else if (arg.rfind("--extension=", 0) == 0) {
+      quatasc::assembly::load_extension(arg.substr(std::string("--extension=").size()));
+    } else {
+      argv[kept++] = argv[i];
+    }
+  }
+  argv[kept] = nullptr;
+  return kept;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -333,6 +356,7 @@ int main(int argc, char** argv) {
       std::fputs(kUsage, stdout);
       return 0;
     }
+    argc = load_extensions(argc, argv);
     if (command == "run") return command_run(argc - 1, argv + 1);
     if (command == "compare") return quatasc::programs::command_compare(argc - 1, argv + 1);
     if (command == "merge") return quatasc::programs::command_merge(argc - 1, argv + 1);

@@ -55,6 +55,8 @@ if(QUATASC_WITH_SIM)
     PUBLIC_DEPS quatasc_core quatasc_urdf quatasc_solvers quatasc_sim
     PRIVATE_DEPS yaml-cpp)
   target_include_directories(quatasc_assembly PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  # assembly::load_extension() (dlopen; docs/extending.md#extensions).
+  target_link_libraries(quatasc_assembly PRIVATE ${CMAKE_DL_LIBS})
   # The replay page's template (cmake/viewer.cmake): installed, else the build tree's.
   target_compile_definitions(quatasc_assembly PRIVATE QUATASC_BUILD_VIEWER_DIR="${QUATASC_VIEWER_BUILD_DIR}"
     QUATASC_INSTALL_VIEWER_SUBDIR="${CMAKE_INSTALL_DATADIR}/quatasc/viewer")

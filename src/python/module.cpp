@@ -7,6 +7,10 @@
 
 #include "bindings.hpp"
 
+#include <quatasc/assembly/extension.hpp>
+
+#include <pybind11/stl.h>
+
 #include <stdexcept>
 
 namespace py = pybind11;
@@ -38,6 +42,37 @@ PYBIND11_MODULE(_quatasc, m) {
   quatasc::python::bind_controller(controller);
   auto assembly = m.def_submodule("assembly", "The simulated e-stop assembly: run one, compare a sweep.");
   quatasc::python::bind_assembly(assembly);
+  // Extensions (docs/extending.md#extensions): loaded into this module's registries, so that
+  // every submodule's name lists, checks and messages see them.
+  m.def(
+      "load_extension",
+      [](const std::string& path) {
+        const quatasc::assembly::Extension e = quatasc::assembly::load_extension(path);
+        py::dict added;
+        added["path"] = e.path;
+        added["backends"] = e.backends;
+        added["weightings"] = e.weightings;
+        added["criteria"] = e.criteria;
+        added["output_modes"] = e.output_modes;
+        return added;
+      },
+      py::arg("path"),
+      "Loads a quatasc extension (a shared library built with CMake's quatasc_add_extension()) and "
+      "returns what it added: {'path', 'backends', 'weightings', 'criteria', 'output_modes'} (lists of "
+      "names). Its names are then found by qp.backend_names(), controller.weighting_names(), "
+      "criterion_names(), output_mode_names(), task files, study.Sweep and every message. Loading the "
+      "same file again returns the same. ValueError naming the file when it cannot be loaded, is no "
+      "extension, is of another quatasc version, or registers nothing or a name already taken. Call "
+      "it before runs start (not while study.run() runs on other threads).");
+  m.def(
+      "loaded_extensions",
+      [] {
+        py::list out;
+        for (const quatasc::assembly::Extension& e : quatasc::assembly::loaded_extensions()) out.append(e.path);
+        return out;
+      },
+      "The paths of the extensions loaded so far, in load order.");
+
   auto study = m.def_submodule("study",
                                "Sweeps of solvers x resolutions x representations x seeds, their statistics "
                                "and reports: Sweep, RunPolicy, run, write_report.");

@@ -1,10 +1,26 @@
 if(TARGET quatasc_study)
-  # A toy backend and weighting registered in a test binary are found everywhere names are
-  # taken (registries, task files, options, help, the sweep and one run of it).
+  # The toys (a backend, a weighting, a criterion, an output mode) as an extension, loaded by the
+  # test below, by tests/python/test_extension.py and by quatasc-bench --extension.
+  quatasc_add_extension(quatasc_toy_extension SOURCES toy_extension.cpp)
+  # The same toys built the wrong way: linked against quatasc's static libraries with their
+  # symbols kept inside (--exclude-libs), so that its calls bind to registries of its own, which
+  # the program never reads. load_extension() must refuse it, and say why.
+  add_library(quatasc_toy_extension_own_copy MODULE toy_extension.cpp)
+  set_target_properties(quatasc_toy_extension_own_copy PROPERTIES PREFIX "")
+  target_link_libraries(quatasc_toy_extension_own_copy PRIVATE quatasc_solvers quatasc_core quatasc_warnings)
+  target_link_options(quatasc_toy_extension_own_copy PRIVATE -Wl,--exclude-libs,ALL)
+  # The toys, loaded by a test binary, are found everywhere names are taken (registries, task
+  # files, options, help, the sweep and one run of it). The binary exports quatasc's symbols
+  # (ENABLE_EXPORTS), which the extension's calls bind to.
   quatasc_add_gtest(bench_registry_extension_test
     SOURCES registry_extension_test.cpp
     LIBS quatasc_study
     LABELS "benchmarks;sim")
+  set_target_properties(bench_registry_extension_test PROPERTIES ENABLE_EXPORTS ON)
+  target_compile_definitions(bench_registry_extension_test PRIVATE
+    QUATASC_TOY_EXTENSION="$<TARGET_FILE:quatasc_toy_extension>"
+    QUATASC_TOY_EXTENSION_OWN_COPY="$<TARGET_FILE:quatasc_toy_extension_own_copy>")
+  add_dependencies(bench_registry_extension_test quatasc_toy_extension quatasc_toy_extension_own_copy)
   # compare's console table for the longest registered names, and a sweep of few draws
   # called a demonstration, with no verdict below 10 pairs (no simulation).
   quatasc_add_gtest(bench_console_report_test
@@ -24,6 +40,14 @@ if(TARGET quatasc-bench)
     COMMAND ${CMAKE_COMMAND} -DBENCH=$<TARGET_FILE:quatasc-bench> -DOUT=${CMAKE_CURRENT_BINARY_DIR}/compare_summary
             -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_compare_summary.cmake)
   set_tests_properties(benchmarks.compare_summary_of_few_draws PROPERTIES LABELS "benchmarks;sim" TIMEOUT 300)
+endif()
+
+# quatasc-bench --extension: the toys in its help, options and one run (cli_extension.cmake).
+if(TARGET quatasc-bench AND TARGET quatasc_toy_extension)
+  add_test(NAME benchmarks.cli_loads_an_extension
+    COMMAND ${CMAKE_COMMAND} -DBENCH=$<TARGET_FILE:quatasc-bench> -DEXTENSION=$<TARGET_FILE:quatasc_toy_extension>
+            -DOUT=${CMAKE_CURRENT_BINARY_DIR}/cli_extension -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_extension.cmake)
+  set_tests_properties(benchmarks.cli_loads_an_extension PROPERTIES LABELS "benchmarks;sim" TIMEOUT 300)
 endif()
 
 # Every program answers --version with its name and the project() version, exit 0, even

@@ -1,11 +1,12 @@
 // A toy QP backend, a toy redundancy weighting, a toy redundancy criterion and a toy output
-// mode, registered in this test binary and edited nowhere else, are found wherever quatasc
-// takes names (docs/extending.md): their registries, task-file parsing and its messages,
+// mode, an extension (toy_extension.cpp) loaded by this test binary and edited nowhere else,
+// are found wherever quatasc takes names (docs/extending.md): their registries, task-file parsing and its messages,
 // quatasc-bench's option checks and help lines, the sweep's valid names and defaults, and one
 // run of the sweep itself on a task file that uses all four (its children are forked, so they
 // see what this process registered). A backend is treated as its capabilities say: a toy
 // without inequalities is refused by the hierarchy with the missing capability named.
 
+#include <quatasc/assembly/extension.hpp>
 #include <quatasc/assembly/runner.hpp>
 #include <quatasc/study/study.hpp>
 #include "support/counting_allocator.hpp"
@@ -26,7 +27,6 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
-#include <mutex>
 #include <sstream>
 
 namespace quatasc {
@@ -34,104 +34,26 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// The toy backend: active_set under another name, so that a run with it can insert.
-class ToySolver final : public qp::Solver {
- public:
-  const char* name() const override { return "toy_qp"; }
-  qp::Capabilities capabilities() const override { return inner_->capabilities(); }
-  void setup(const qp::Dimensions& dims) override { inner_->setup(dims); }
-  qp::Status solve(const qp::Problem& problem, const qp::Solution* warm_start,
-                   qp::Solution& solution) noexcept override {
-    return inner_->solve(problem, warm_start, solution);
-  }
-
- private:
-  std::unique_ptr<qp::Solver> inner_ = solvers::make("active_set");
-};
-
-// A toy backend of equalities only (pinv renamed, declaring what pinv declares): a cascade of
-// QPs must refuse it by its capabilities, not by its name.
-class ToyEqualitySolver final : public qp::Solver {
- public:
-  const char* name() const override { return "toy_eq_qp"; }
-  qp::Capabilities capabilities() const override { return inner_->capabilities(); }
-  void setup(const qp::Dimensions& dims) override { inner_->setup(dims); }
-  qp::Status solve(const qp::Problem& problem, const qp::Solution* warm_start,
-                   qp::Solution& solution) noexcept override {
-    return inner_->solve(problem, warm_start, solution);
-  }
-
- private:
-  std::unique_ptr<qp::Solver> inner_ = solvers::make("pinv");
-};
-
-// The toy criterion: φ = ½ (q − q₀)ᵀ(q − q₀) / 100 with q₀ the task's start, a weak pull
-// towards the start (so that a run with it still inserts).
-class ToyCentre final : public controller::PotentialCriterion {
- public:
-  ToyCentre(const controller::CriterionSettings& s, const robot::RobotModel& model)
-      : PotentialCriterion(s.gain),
-        centre_(s.target.size() == model.dof() ? s.target : Eigen::VectorXd::Zero(model.dof())) {
-    qdot_c_.setZero(model.dof());
-  }
-  double value(const controller::CriterionInput& in) noexcept override {
-    return 0.005 * (*in.q - centre_).squaredNorm();
-  }
-  bool gradient(const controller::CriterionInput& in, Eigen::VectorXd& grad) noexcept override {
-    grad = 0.01 * (*in.q - centre_);
-    return grad.allFinite();
-  }
-
- private:
-  Eigen::VectorXd centre_;
-};
-
-// The toy output mode's law: a spring to its rest value that gives way to the measured force,
-// ẏd = K (rest − y) − 1e-4 F.
-double toy_spring(const task::ModeLawInput& in) noexcept {
-  return in.gain * (in.reference - in.y) - 1e-4 * in.generalized_force;
+// The toys are an extension (toy_extension.cpp, built with quatasc_add_extension()), loaded
+// here as a researcher's program loads one: this binary registers nothing itself.
+void register_toys() {
+  static const assembly::Extension toys = assembly::load_extension(QUATASC_TOY_EXTENSION);
+  ASSERT_EQ(toys.backends, (std::vector<std::string>{"toy_qp", "toy_eq_qp"}));
+  ASSERT_EQ(toys.weightings, (std::vector<std::string>{"toy_wrist"}));
+  ASSERT_EQ(toys.criteria, (std::vector<std::string>{"toy_centre"}));
+  ASSERT_EQ(toys.output_modes, (std::vector<std::string>{"toy_spring"}));
 }
 
-task::ControlMode toy_spring_mode() {
-  static const task::ControlMode mode = task::register_output_mode({"toy_spring",
-                                                                    "a toy mode: ydot_d = K (rest - y) - 1e-4 F",
-                                                                    {"spring_rest"},
-                                                                    {true, true, true, false},
-                                                                    &toy_spring});
-  return mode;
-}
+task::ControlMode toy_spring_mode() { return task::parse_output_mode("toy_spring"); }
 
-// The toy weighting: twice the paper's M at q = 0, scaled by 1 + |q|² elsewhere (a uniform
-// scale: the same hard-row solution, so a run with it inserts; equal to no built-in, so a
-// silent fallback would show; q-dependent, so the custom update path runs every sample).
+// The toy weighting's diagonal at q = 0 (toy_extension.cpp): twice the paper's.
 const Eigen::VectorXd& toy_diagonal() {
   static const Eigen::VectorXd d = (Eigen::VectorXd(6) << 20, 20, 20, 2, 2, 2).finished();
   return d;
 }
 
-void register_toys() {
-  static std::once_flag once;
-  std::call_once(once, [] {
-    solvers::register_backend(
-        {"toy_qp", "a toy backend (active_set renamed)", [] { return std::make_unique<ToySolver>(); }});
-    solvers::register_backend({"toy_eq_qp", "a toy backend of equalities only (pinv renamed)",
-                               [] { return std::make_unique<ToyEqualitySolver>(); }});
-    controller::register_criterion({"toy_centre", "a toy criterion: a weak pull towards the target q",
-                                    [](const controller::CriterionSettings& s, const robot::RobotModel& model,
-                                       const task::Task&) { return std::make_unique<ToyCentre>(s, model); }});
-    toy_spring_mode();
-    controller::register_weighting(
-        {"toy_wrist", "a toy weighting: M = (1 + |q|^2) diag(20, 20, 20, 2, 2, 2)", [](const robot::RobotModel& model) {
-           return controller::WeightingMatrix(
-               model,
-               [](const Eigen::VectorXd& q, Eigen::MatrixXd& M) {
-                 M.setZero();
-                 M.diagonal() = toy_diagonal() * (1.0 + q.squaredNorm());
-               },
-               false);
-         }});
-  });
-}
+// A law for the refused registrations below.
+double some_law(const task::ModeLawInput& in) noexcept { return in.gain * (in.reference - in.y); }
 
 bool contains(const std::vector<std::string>& names, const std::string& name) {
   return std::find(names.begin(), names.end(), name) != names.end();
@@ -204,22 +126,53 @@ TEST(RegistryExtension, TheRegistriesMakeThem) {
   // A mode needs a law, one reference key that is not an option, and scalar outputs.
   EXPECT_THROW(task::register_output_mode({"toy_bad", "", {"x"}, {true, false, false, false}, nullptr}),
                std::invalid_argument);
-  EXPECT_THROW(task::register_output_mode({"toy_bad", "", {"gain"}, {true, false, false, false}, &toy_spring}),
+  EXPECT_THROW(task::register_output_mode({"toy_bad", "", {"gain"}, {true, false, false, false}, &some_law}),
                std::invalid_argument);
-  EXPECT_THROW(task::register_output_mode({"toy_bad", "", {"x"}, {false, false, false, true}, &toy_spring}),
+  EXPECT_THROW(task::register_output_mode({"toy_bad", "", {"x"}, {false, false, false, true}, &some_law}),
                std::invalid_argument);
-  EXPECT_THROW(task::register_output_mode({"toy_spring", "", {"x"}, {true, false, false, false}, &toy_spring}),
+  EXPECT_THROW(task::register_output_mode({"toy_spring", "", {"x"}, {true, false, false, false}, &some_law}),
                std::invalid_argument);
   // Registering twice, or a malformed name, is refused with the name in the message.
-  EXPECT_THROW(solvers::register_backend({"toy_qp", "", [] { return std::make_unique<ToySolver>(); }}),
+  EXPECT_THROW(solvers::register_backend({"toy_qp", "", [] { return solvers::make("active_set"); }}),
                std::invalid_argument);
-  EXPECT_THROW(solvers::register_backend({"Toy QP", "", [] { return std::make_unique<ToySolver>(); }}),
+  EXPECT_THROW(solvers::register_backend({"Toy QP", "", [] { return solvers::make("active_set"); }}),
                std::invalid_argument);
   EXPECT_THROW(
       controller::register_weighting(
           {"diagonal", "", [](const robot::RobotModel& m) { return controller::WeightingMatrix(m, toy_diagonal()); }}),
       std::invalid_argument);
   EXPECT_THROW(controller::register_weighting({"toy_wrist", "", nullptr}), std::invalid_argument);
+}
+
+// An extension that cannot register into this program's registries is refused with the reason,
+// and the registries are unchanged: one linked against its own copy of quatasc's libraries (its
+// calls bound inside it), and a file that is not there. Loading the right one twice registers once.
+TEST(RegistryExtension, AnExtensionWithItsOwnRegistriesIsRefused) {
+  const std::vector<std::string> backends = solvers::backend_names();
+  try {
+    assembly::load_extension(QUATASC_TOY_EXTENSION_OWN_COPY);
+    FAIL() << "no error";
+  } catch (const std::runtime_error& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("quatasc_toy_extension_own_copy.so: registered nothing into this program's registries"),
+              std::string::npos)
+        << what;
+    EXPECT_NE(what.find("quatasc_add_extension()"), std::string::npos) << what;
+  }
+  EXPECT_EQ(solvers::backend_names(), backends);
+  try {
+    assembly::load_extension("no_such_extension.so");
+    FAIL() << "no error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_STREQ(e.what(), "extension no_such_extension.so: no such file");
+  }
+  register_toys();
+  const std::size_t count = solvers::backend_names().size();
+  EXPECT_EQ(assembly::load_extension(QUATASC_TOY_EXTENSION).backends,
+            (std::vector<std::string>{"toy_qp", "toy_eq_qp"}));
+  EXPECT_EQ(solvers::backend_names().size(), count);
+  ASSERT_EQ(assembly::loaded_extensions().size(), 1u);
+  EXPECT_EQ(assembly::loaded_extensions()[0].path, fs::canonical(QUATASC_TOY_EXTENSION).string());
 }
 
 // A backend gets the treatment its capabilities ask for, whatever its name: the cascade of
