@@ -81,6 +81,7 @@
 // assembly: task files, state machine, the Assembly object, runner, logs, figures (quatasc::assembly)
 #include <quatasc/assembly/adaptive_gains.hpp>
 #include <quatasc/assembly/assembly.hpp>
+#include <quatasc/assembly/extension.hpp>
 #include <quatasc/assembly/fault_injection.hpp>
 #include <quatasc/assembly/plant.hpp>
 #include <quatasc/assembly/plots.hpp>

@@ -5,7 +5,7 @@
 /// (`quatasc-bench --extension PATH`, Python's `quatasc.load_extension(path)`, a program of
 /// one's own) so that its names are found wherever quatasc takes names: task files, option
 /// checks, help texts, the sweep's names and defaults, and every message
-/// (docs/extending.md#extensions).
+/// (`docs/extending.md#extensions`).
 ///
 /// An extension is built with the CMake function quatasc_add_extension() against quatasc's
 /// headers only: quatasc's functions (register_backend() and the rest) stay undefined in it and
@@ -41,7 +41,7 @@ struct Extension {
 /// Loads the extension at `path` (dlopen) and runs its registration function. Loading the same
 /// file again returns what it added the first time and registers nothing. Throws
 /// std::runtime_error naming the file: not found; not loadable (the loader's message, e.g. an
-/// undefined symbol when the program does not export quatasc's functions: docs/extending.md);
+/// undefined symbol when the program does not export quatasc's functions: `docs/extending.md#extensions`);
 /// not an extension (no QUATASC_EXTENSION); built for another quatasc version; its registration
 /// threw (the registry's message; what it registered before stays); or it registered nothing
 /// (the sign of an extension linked against its own copy of quatasc's libraries).
