@@ -121,7 +121,10 @@ TEST(TuneRun, ARunThatCannotStartStopsTheTuneWithItsMessage) {
     run_task_text(file, replace_task_words(file.task_text, {{"scene", "estop_insertion.yaml"}}), file.tuning_seeds, 1);
     FAIL() << "a run that cannot start was scored";
   } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find("tune: seed 8001 did not run: "), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find(
+                  "tune: seed 8001 (active_set, paper, quaternion, uncertainty scale 1) did not run: "),
+              std::string::npos)
+        << e.what();
   }
 }
 
