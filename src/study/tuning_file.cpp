@@ -122,7 +122,7 @@ class Reader {
                                  ": key 'runs': expected a map {solver, weighting, representation, "
                                  "uncertainty_scale} or a non-empty list of them");
       for (std::size_t i = 0; i < node.size(); ++i)
-        f.runs.push_back(read_run_set(node[i], "runs[" + std::to_string(i) + "]"));
+        f.runs.push_back(read_run_set(node[i], "runs." + std::to_string(i)));
     } else {
       f.runs.push_back(read_run_set(node, "runs"));
     }

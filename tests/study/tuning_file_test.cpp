@@ -140,7 +140,7 @@ INSTANTIATE_TEST_SUITE_P(
                 "t.yaml:3: key 'runs.weighting': unknown value 'papr'; valid values are ["},
         BadCase{"UnknownWeightingInAList", "runs: {solver: active_set, weighting: paper}",
                 "runs: [{weighting: paper}, {weighting: inertia, uncertainty_scale: -1}]",
-                "t.yaml:3: key 'runs[1].uncertainty_scale': must be >= 0"},
+                "t.yaml:3: key 'runs.1.uncertainty_scale': must be >= 0"},
         BadCase{"EmptyListOfRuns", "runs: {solver: active_set, weighting: paper}", "runs: []",
                 "t.yaml:3: key 'runs': expected a map"},
         BadCase{"StartOutsideItsRange", "scale: log}", "scale: log, start: 0.1}",
