@@ -270,7 +270,7 @@ states:
 
   - name: retry_tilt
     description: (5b) the button stands on the face, tilt it again about its tip while pressing lightly; then centre and straighten once more
-    # Measured on draws 8101-8120 (tuning draws of data/tuning/estop_fast_robust.yaml), 4 N lean:
+    # Measured with the IRB140 on draws 8101-8120 (data/tuning/estop_fast_robust.yaml), 4 N lean:
     # without this recovery 18/20 (paper), 15/20 (inertia) and 14/20 (paper, case error x2)
     # inserted, all failures 'align' timeouts with the button upright on the face; with it 20,
     # 20 and 19 (a spiral timeout). The second attempt ends in a safe stop if it fails too.
