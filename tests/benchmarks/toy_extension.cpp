@@ -17,10 +17,13 @@ namespace {
 
 using namespace quatasc;
 
-// The toy backend: active_set under another name, so that a run with it can insert.
-class ToySolver final : public qp::Solver {
+// A toy backend: a built-in under another name, declaring what the built-in declares. As
+// "toy_qp" it is active_set (a run with it can insert); as "toy_eq_qp" it is pinv, of
+// equalities only (a cascade of QPs must refuse it by its capabilities, not by its name).
+class RenamedSolver final : public qp::Solver {
  public:
-  const char* name() const override { return "toy_qp"; }
+  RenamedSolver(const char* name, const char* inner) : name_(name), inner_(solvers::make(inner)) {}
+  const char* name() const override { return name_; }
   qp::Capabilities capabilities() const override { return inner_->capabilities(); }
   void setup(const qp::Dimensions& dims) override { inner_->setup(dims); }
   qp::Status solve(const qp::Problem& problem, const qp::Solution* warm_start,
@@ -29,23 +32,8 @@ class ToySolver final : public qp::Solver {
   }
 
  private:
-  std::unique_ptr<qp::Solver> inner_ = solvers::make("active_set");
-};
-
-// A toy backend of equalities only (pinv renamed, declaring what pinv declares): a cascade of
-// QPs must refuse it by its capabilities, not by its name.
-class ToyEqualitySolver final : public qp::Solver {
- public:
-  const char* name() const override { return "toy_eq_qp"; }
-  qp::Capabilities capabilities() const override { return inner_->capabilities(); }
-  void setup(const qp::Dimensions& dims) override { inner_->setup(dims); }
-  qp::Status solve(const qp::Problem& problem, const qp::Solution* warm_start,
-                   qp::Solution& solution) noexcept override {
-    return inner_->solve(problem, warm_start, solution);
-  }
-
- private:
-  std::unique_ptr<qp::Solver> inner_ = solvers::make("pinv");
+  const char* name_;
+  std::unique_ptr<qp::Solver> inner_;
 };
 
 // The toy criterion: φ = ½ (q − q₀)ᵀ(q − q₀) / 100 with q₀ the task's start, a weak pull
@@ -90,10 +78,10 @@ controller::WeightingMatrix toy_wrist(const robot::RobotModel& model) {
 }
 
 void register_toys() {
-  solvers::register_backend(
-      {"toy_qp", "a toy backend (active_set renamed)", [] { return std::make_unique<ToySolver>(); }});
+  solvers::register_backend({"toy_qp", "a toy backend (active_set renamed)",
+                             [] { return std::make_unique<RenamedSolver>("toy_qp", "active_set"); }});
   solvers::register_backend({"toy_eq_qp", "a toy backend of equalities only (pinv renamed)",
-                             [] { return std::make_unique<ToyEqualitySolver>(); }});
+                             [] { return std::make_unique<RenamedSolver>("toy_eq_qp", "pinv"); }});
   controller::register_criterion({"toy_centre", "a toy criterion: a weak pull towards the target q",
                                   [](const controller::CriterionSettings& s, const robot::RobotModel& model,
                                      const task::Task&) { return std::make_unique<ToyCentre>(s, model); }});
