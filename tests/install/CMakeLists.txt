@@ -14,6 +14,7 @@ add_test(NAME install.consumer
     -DBUILD_TYPE=${CMAKE_BUILD_TYPE}
     "-DPYTHON=$<$<TARGET_EXISTS:quatasc_python>:${Python3_EXECUTABLE}>"
     "-DPYTHON_INSTALL_DIR=${QUATASC_PYTHON_INSTALL_DIR}"
+    "-DVIEWER_TEMPLATE=$<$<BOOL:${QUATASC_WITH_VIEWER}>:${QUATASC_VIEWER_BUILD_DIR}/replay_template.html>"
     -P ${CMAKE_CURRENT_SOURCE_DIR}/run_consumer.cmake)
 # The consumer itself checks the pose it prints and exits non-zero on a mismatch; with the
 # Python module built, the installed package is imported from the prefix and used.

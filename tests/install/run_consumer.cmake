@@ -60,3 +60,16 @@ if(PYTHON AND NOT IS_ABSOLUTE "${PYTHON_INSTALL_DIR}")
   run(${CMAKE_COMMAND} -E env PYTHONPATH=${site} ${PYTHON} ${CMAKE_CURRENT_LIST_DIR}/check_python_package.py ${site}
       ${PREFIX}/${DATA_DIR}/quatasc/robots/irb140.urdf)
 endif()
+# With the viewer built, its bundle is installed where an installed program looks first
+# (<prefix>/share/quatasc/viewer, beside its bin/), byte for byte the build's.
+if(VIEWER_TEMPLATE)
+  set(installed ${PREFIX}/${DATA_DIR}/quatasc/viewer/replay_template.html)
+  if(NOT EXISTS ${installed})
+    message(FATAL_ERROR "install.consumer: the viewer is built but ${installed} was not installed")
+  endif()
+  file(SHA256 ${installed} installed_hash)
+  file(SHA256 ${VIEWER_TEMPLATE} built_hash)
+  if(NOT installed_hash STREQUAL built_hash)
+    message(FATAL_ERROR "install.consumer: ${installed} differs from the build's ${VIEWER_TEMPLATE}")
+  endif()
+endif()
