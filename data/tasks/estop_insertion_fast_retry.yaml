@@ -19,6 +19,15 @@
 # recovery after 'align' (retry_tilt, then retry_centre, retry_reorient and retry_align, copies
 # of centre, reorient and align) for a button that stands on the face beside the hole, and a
 # guard that leaves the spiral for the centring when the rim is caught on the hole's wall.
+# Its numbers are those of the first tune of this structure (2026-12-24 12:36 UTC, commit
+# 0ee46b0's data/tasks/estop_insertion_fast.yaml), which the tune now starts from. Two changes
+# by hand since, from a study of the failures at twice the case error (draws 8201-8400):
+#  - 'centre' and 'retry_centre' write their x force gain out, for the tuner: at 5e-4 m/(N s)
+#    a rim 2-4 mm off the hole centre in x is not centred within the 0.5 s dwell, and the
+#    button then slides past the hole while it straightens;
+#  - the recovery tilts the rim towards +y and leans it that way: a button that missed the
+#    hole has slid past its -y wall under the lean of 'reorient', so the hole lies at +y of
+#    where it stands (17 of 17 recoveries failed when they tilted towards -y again).
 #
 # The emergency-stop button insertion of Stolt et al., §4 (the paper's experiment).
 #
@@ -101,11 +110,11 @@ gains:
   # loop closes at 5 rad/s, far below the 2/h = 500 rad/s stability bound of the sampled loop.
   # Torque 0.05: with the 100 N m/rad grasp and sensor spring (the softest link) the
   # torque loop also closes at 5 rad/s.
-  x: {position: 10, force: 5.0e-4}
-  y: {position: 10, force: 5.0e-4}
-  z: {position: 10, force: 5.0e-4}
-  wx: {position: 10, torque: 0.05}  # position: the eq. (8) gain about x_Q
-  wy: {position: 10, torque: 0.05}
+  x: {position: 5.463865498818545, force: 5.0e-4}
+  y: {position: 5.463865498818545, force: 5.0e-4}
+  z: {position: 5.463865498818545, force: 5.0e-4}
+  wx: {position: 15.408398395016189, torque: 0.05}  # position: the eq. (8) gain about x_Q
+  wy: {position: 15.408398395016189, torque: 0.05}
 
 initial: go_to_start
 
@@ -181,19 +190,19 @@ states:
       # The rim below the height at which it rests on the face (5-6 mm): it is in the hole.
       # Other guards were tried and dropped: a lateral force above 3 or 6 N fires on the
       # face's friction and edge contacts; a press lost (F_z < 1 N) fires on stick-slip.
-      - when: {output: {name: z, below: 0.003}}
+      - when: {output: {name: z, below: 0.00375}}
         next: centre
       # Added with the recovery: a rim caught on the hole's wall, the spiral dragging it (the
       # case off by twice the scene's range: 38.9 N on seed 7033, 30.3 N on 8119). The rim is
       # then partly in the hole: centre on it. Draws 7001-7040 at x2: peak 18.0 N instead of 38.9.
-      - when: {force: {component: xy, above: 15.0}}   # [N] 3x the 5 N press: no friction of the face
+      - when: {force: {component: xy, above: 11.175000000000002}}   # [N] 3x the 5 N press: no friction of the face
         next: centre
     timeout: 12.0                    # [s] no drop within 4.8 mm of the contact: the case is not where the strategy can find it
 
   - name: centre
     description: (3) force control to the hole centre (F_x, F_y -> 0, F_z -> 10 N)
     outputs:
-      x: {mode: force, force: 0.0}
+      x: {mode: force, force: 0.0, gain: 5.0e-4}  # [m/(N s)] the gains' force gain, written out for the tuner
       y: {mode: force, force: 0.0}
       z: {mode: force, force: 10.0}  # [N] the paper's pressing force
       wx: {mode: position}
@@ -213,7 +222,7 @@ states:
             - all:
                 - force: {component: xy, below: 1.0}   # [N] lateral force 10 % of the press: centred
                 - output: {name: z, below: -0.002}     # [m] tip 2 mm below the top face: the tilted button is in the hole
-                - time_in_state: {at_least: 0.8104430334828713}       # [s] 2.5 force-loop time constants: not a transient
+                - time_in_state: {at_least: 1.0729430334828713}       # [s] 2.5 force-loop time constants: not a transient
             - time_in_state: {at_least: 0.5}           # [s] 15 time constants: centred as well as it will be
         next: reorient
     timeout: 6.0                     # [s] never reached (the 3 s guard fires first); kept because every state has one
@@ -233,11 +242,11 @@ states:
       # 0 N, 500 with 1 N and with 2 N; seeds 2001-2200 with the inertia weighting: 199
       # with 1 N, 200 with 2 N (data/reference/lean_tuning_2001_2500). Other draws:
       # `docs/results.md#shipped-physics`.
-      y: {mode: force, force: 2.0}
+      y: {mode: force, force: 6.4}
       z: {mode: force, force: 10.0}  # [N] keep pressing: the button slides down as it straightens
-      wx: {mode: position, gain: 1.5607876182140175}  # [1/s] slow: the rim must slide along the hole edge, not be levered against it
-      wy: {mode: position, gain: 1.5607876182140175}
-      wz: {mode: free, limit: 0.2}    # [rad/s]
+      wx: {mode: position, gain: 1.2430031879319146}  # [1/s] slow: the rim must slide along the hole edge, not be levered against it
+      wy: {mode: position, gain: 1.2430031879319146}
+      wz: {mode: free, limit: 0.5999999999999999}    # [rad/s]
     # Upright. In ZYZ this is theta = 0, the representation singularity; as a quaternion
     # it is the identity and perfectly regular (the point of the paper).
     orientation: {euler: ZYZ, angles_deg: [-90, 0, 90]}
@@ -251,7 +260,7 @@ states:
     outputs:
       x: {mode: force, force: 0.0}
       y: {mode: force, force: 0.0}
-      z: {mode: force, force: 15.0, gain: 0.004}  # [N]; the gains' force gain, written out for the tuner. The head on the case carries up to F r ~ 0.15 N m
+      z: {mode: force, force: 15.0, gain: 0.007464263932294463}  # [N]; the gains' force gain, written out for the tuner. The head on the case carries up to F r ~ 0.15 N m
       wx: {mode: torque, torque: 0.0, gain: 0.1}  # [rad/(N m s)] loop at 10 rad/s on the 100 N m/rad grasp
       wy: {mode: torque, torque: 0.0, gain: 0.1}
       wz: {mode: free, limit: 0.2}    # [rad/s]
@@ -270,7 +279,7 @@ states:
       # hole is 10 mm deep within 0.3 s): it stands on the face beside the hole. Try once more.
       - when:
           all:
-            - time_in_state: {at_least: 1.0}          # [s]
+            - time_in_state: {at_least: 1}          # [s]
             - output: {name: z, above: -0.010}        # [m] less than half the body in
         next: retry_tilt
     timeout: 8.0                     # [s] not inserted and flat by then: safe stop
@@ -288,7 +297,7 @@ states:
       wx: {mode: position, gain: 3.0}  # [1/s] 20 deg in about 1 s
       wy: {mode: position, gain: 3.0}
       wz: {mode: free, limit: 0.2}    # [rad/s]
-    orientation: {euler: ZYZ, angles_deg: [-90, 20, 90]}  # the start's tilt about x_f1, less of it
+    orientation: {euler: ZYZ, angles_deg: [-90, -20, 90]}  # 20 deg about -x_f1: the rim goes down at +y, where the hole is
     guards:
       - when: {orientation_reached: {tolerance_deg: 1.0}}
         next: retry_centre
@@ -297,7 +306,7 @@ states:
   - name: retry_centre
     description: (5c) as (3), force control to the hole centre (F_x, F_y -> 0, F_z -> 10 N)
     outputs:
-      x: {mode: force, force: 0.0}
+      x: {mode: force, force: 0.0, gain: 5.0e-4}  # [m/(N s)] the gains' force gain, written out for the tuner
       y: {mode: force, force: 0.0}
       z: {mode: force, force: 10.0}  # [N] the paper's pressing force
       wx: {mode: position}
@@ -317,7 +326,7 @@ states:
             - all:
                 - force: {component: xy, below: 1.0}   # [N] lateral force 10 % of the press: centred
                 - output: {name: z, below: -0.002}     # [m] tip 2 mm below the top face: the tilted button is in the hole
-                - time_in_state: {at_least: 0.8104430334828713}       # [s] 2.5 force-loop time constants: not a transient
+                - time_in_state: {at_least: 1.0729430334828713}       # [s] 2.5 force-loop time constants: not a transient
             - time_in_state: {at_least: 0.5}           # [s] 15 time constants: centred as well as it will be
         next: retry_reorient
     timeout: 6.0                     # [s] never reached (the 3 s guard fires first); kept because every state has one
@@ -337,11 +346,11 @@ states:
       # 0 N, 500 with 1 N and with 2 N; seeds 2001-2200 with the inertia weighting: 199
       # with 1 N, 200 with 2 N (data/reference/lean_tuning_2001_2500). Other draws:
       # `docs/results.md#shipped-physics`.
-      y: {mode: force, force: 2.0}
+      y: {mode: force, force: -6.4}  # [N] the lean of reorient, towards +y as the tilt
       z: {mode: force, force: 10.0}  # [N] keep pressing: the button slides down as it straightens
-      wx: {mode: position, gain: 1.5607876182140175}  # [1/s] slow: the rim must slide along the hole edge, not be levered against it
-      wy: {mode: position, gain: 1.5607876182140175}
-      wz: {mode: free, limit: 0.2}    # [rad/s]
+      wx: {mode: position, gain: 1.2430031879319146}  # [1/s] slow: the rim must slide along the hole edge, not be levered against it
+      wy: {mode: position, gain: 1.2430031879319146}
+      wz: {mode: free, limit: 0.5999999999999999}    # [rad/s]
     # Upright. In ZYZ this is theta = 0, the representation singularity; as a quaternion
     # it is the identity and perfectly regular (the point of the paper).
     orientation: {euler: ZYZ, angles_deg: [-90, 0, 90]}
@@ -355,7 +364,7 @@ states:
     outputs:
       x: {mode: force, force: 0.0}
       y: {mode: force, force: 0.0}
-      z: {mode: force, force: 15.0, gain: 0.004}  # [N]; the gains' force gain, written out for the tuner. The head on the case carries up to F r ~ 0.15 N m
+      z: {mode: force, force: 15.0, gain: 0.007464263932294463}  # [N]; the gains' force gain, written out for the tuner. The head on the case carries up to F r ~ 0.15 N m
       wx: {mode: torque, torque: 0.0, gain: 0.1}  # [rad/(N m s)] loop at 10 rad/s on the 100 N m/rad grasp
       wy: {mode: torque, torque: 0.0, gain: 0.1}
       wz: {mode: free, limit: 0.2}    # [rad/s]
@@ -378,7 +387,7 @@ states:
     outputs:
       x: {mode: position, position: hold}
       y: {mode: position, position: hold}
-      z: {mode: velocity, velocity: 0.1}  # [m/s] 20 mm/s up
+      z: {mode: velocity, velocity: 0.09999999999999998}  # [m/s] 20 mm/s up
       wx: {mode: position}
       wy: {mode: position}
       wz: {mode: free}

@@ -16,7 +16,18 @@
 # With the recovery and 4 N, 20, 20 and 19 of 20 (the 19th a spiral timeout at 30.3 N);
 # with the spiral's lateral-force guard too, 19/20 at x2 with 18.9 N at most, and on
 # 7001-7040 39/40 at x2 (18.0 N at most; 40/40 but 38.9 N without it) and 38/40 inertia at
-# 1.25x. The tune starts there (`start`).
+# 1.25x. The first tune of this structure started there (commit 0ee46b0's files).
+#
+# On held-out draws 10001-10500 that tune inserted 500/500 under each weighting but 459/500 at
+# twice the case error. Studied on draws 8201-8400 and 8401-8600 at x2 (never tuning nor
+# confirmation draws): every recovery failed (17/17 on 8201-8400), because it tilted the rim
+# towards -y again, where the button had slid past the hole; and the first attempts that
+# failed had their rim 2-4 mm off the hole centre in x, which the centring's x force gain of
+# 5e-4 m/(N s) does not take out within its 0.5 s. With the recovery towards +y and the
+# centring's x gain at 1e-2, x2 went from 183/200 to 199/200 on 8201-8400 and from 181/200 to
+# 198/200 on 8401-8600, and 1x stayed at 200/200 (paper and inertia). The tune starts from the
+# first tune's values with those two changes in the task file, the x gain at 5e-4 and the
+# recovery's lean mirrored (-6.4 N); it tunes the two new numbers as well, on 30 draws.
 version: 1
 description: the fast task, robust across weightings and at twice the case error
 task: ../tasks/estop_insertion_fast_retry.yaml
@@ -40,18 +51,23 @@ parameters:
             states.retry_centre.guards.0.when.any.0.all.2.time_in_state.at_least], min: 0.1, max: 1.5}
   - {keys: [states.centre.guards.0.when.any.1.time_in_state.at_least,
             states.retry_centre.guards.0.when.any.1.time_in_state.at_least], min: 0.3, max: 3.0}
-  # reorient (and its retry): the lean towards the tilt's low side [N], the straightening
-  # rate [1/s], the bound of the spin about the button axis [rad/s]
-  - {keys: [states.reorient.outputs.y.force, states.retry_reorient.outputs.y.force], min: 0.0, max: 8.0, start: 4.0}
+  # ... and its x force gain [m/(N s)]: how fast a rim pressed on the curved wall moves to
+  # the hole's centre line (on the 1e4 N/m series stiffness of sensor and grasp the loop at 250 Hz
+  # stays stable below 2/(0.004 s * 1e4 N/m) = 0.05)
+  - {keys: [states.centre.outputs.x.gain, states.retry_centre.outputs.x.gain], min: 5.0e-4, max: 3.0e-2, scale: log}
+  # reorient (and its retry): the lean towards the tilt's low side [N] (the retry's low side
+  # is +y), the straightening rate [1/s], the bound of the spin about the button axis [rad/s]
+  - {key: states.reorient.outputs.y.force, min: 0.0, max: 8.0}
+  - {key: states.retry_reorient.outputs.y.force, min: -8.0, max: 0.0}
   - {keys: [states.reorient.outputs.wx.gain, states.reorient.outputs.wy.gain,
             states.retry_reorient.outputs.wx.gain, states.retry_reorient.outputs.wy.gain], min: 0.3, max: 4.0, scale: log}
-  - {keys: [states.reorient.outputs.wz.limit, states.retry_reorient.outputs.wz.limit], min: 0.05, max: 0.6, scale: log}
+  - {keys: [states.reorient.outputs.wz.limit, states.retry_reorient.outputs.wz.limit], min: 0.05, max: 1.0, scale: log}
   # align (and its retry): the press's force gain [m/(N s)]; how long a press that has not
   # gone in waits before the retry [s]
   - {keys: [states.align.outputs.z.gain, states.retry_align.outputs.z.gain], min: 1.0e-3, max: 8.0e-3, scale: log}
   - {key: states.align.guards.1.when.all.0.time_in_state.at_least, min: 0.4, max: 3.0}
   # release: the retreat [m/s]
-  - {key: states.release.outputs.z.velocity, min: 0.02, max: 0.2, scale: log}
+  - {key: states.release.outputs.z.velocity, min: 0.02, max: 0.3, scale: log}
 
 objective: {sigma_weight: 3, failure_penalty_s: 30}
 constraints:
@@ -61,6 +77,6 @@ constraints:
   no_qp_failure: true
   joint_limits_respected: true
 seeds:
-  tuning: {first: 8101, count: 20}
-  confirmation: {first: 10001, count: 500}
-optimizer: {method: subplex, max_evaluations: 80, global_evaluations: 0, initial_step: 0.3}
+  tuning: {first: 8101, count: 30}
+  confirmation: {first: 11001, count: 500}
+optimizer: {method: subplex, max_evaluations: 100, global_evaluations: 0, initial_step: 0.2}
