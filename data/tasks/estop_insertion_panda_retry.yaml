@@ -1,8 +1,10 @@
 # The Panda's e-stop task (data/tasks/estop_insertion_panda.yaml) with the IRB140 fast task's
 # stage-2 structure, by hand: the recovery after 'align' (retry_tilt, retry_centre,
 # retry_reorient, retry_align) and the spiral's guard for a rim caught on the hole's wall
-# (data/tasks/estop_insertion_fast_retry.yaml says why). data/tuning/estop_fast_panda.yaml
-# tunes it into data/tasks/estop_insertion_panda_fast.yaml.
+# (data/tasks/estop_insertion_fast_retry.yaml says why), with its two later changes: the
+# centring's x force gain written out for the tuner, and a recovery that tilts and leans
+# towards +y. data/tuning/estop_fast_panda.yaml tunes it into
+# data/tasks/estop_insertion_panda_fast.yaml.
 #
 # The emergency-stop button insertion of Stolt et al., §4, on a second robot: the 7-joint
 # Franka Emika Panda (data/robots/panda.urdf) instead of the paper's IRB140. Everything but
@@ -186,7 +188,7 @@ states:
   - name: centre
     description: (3) force control to the hole centre (F_x, F_y -> 0, F_z -> 10 N)
     outputs:
-      x: {mode: force, force: 0.0}
+      x: {mode: force, force: 0.0, gain: 5.0e-4}  # [m/(N s)] the gains' force gain, written out for the tuner
       y: {mode: force, force: 0.0}
       z: {mode: force, force: 10.0}  # [N] the paper's pressing force
       wx: {mode: position}
@@ -281,7 +283,7 @@ states:
       wx: {mode: position, gain: 3.0}  # [1/s] 20 deg in about 1 s
       wy: {mode: position, gain: 3.0}
       wz: {mode: free, limit: 0.2}    # [rad/s]
-    orientation: {euler: ZYZ, angles_deg: [-90, 20, 90]}  # the start's tilt about x_f1, less of it
+    orientation: {euler: ZYZ, angles_deg: [-90, -20, 90]}  # 20 deg about -x_f1: the rim goes down at +y, where the hole is
     guards:
       - when: {orientation_reached: {tolerance_deg: 1.0}}
         next: retry_centre
@@ -290,7 +292,7 @@ states:
   - name: retry_centre
     description: (5c) as (3), force control to the hole centre (F_x, F_y -> 0, F_z -> 10 N)
     outputs:
-      x: {mode: force, force: 0.0}
+      x: {mode: force, force: 0.0, gain: 5.0e-4}  # [m/(N s)] the gains' force gain, written out for the tuner
       y: {mode: force, force: 0.0}
       z: {mode: force, force: 10.0}  # [N] the paper's pressing force
       wx: {mode: position}
@@ -330,7 +332,7 @@ states:
       # 0 N, 500 with 1 N and with 2 N; seeds 2001-2200 with the inertia weighting: 199
       # with 1 N, 200 with 2 N (data/reference/lean_tuning_2001_2500). Other draws:
       # `docs/results.md#shipped-physics`.
-      y: {mode: force, force: 2.0}
+      y: {mode: force, force: -2.0}  # [N] the lean of reorient, towards +y as the tilt
       z: {mode: force, force: 10.0}  # [N] keep pressing: the button slides down as it straightens
       wx: {mode: position, gain: 0.5}  # [1/s] slow: the rim must slide along the hole edge, not be levered against it
       wy: {mode: position, gain: 0.5}

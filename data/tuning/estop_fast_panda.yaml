@@ -8,6 +8,15 @@
 # exceeded. Every point runs on the same tuning draws; the tuned task is confirmed on 100
 # other draws that the tune never saw. Tuned from the Panda's own slow values instead (the
 # IRB140's stage 1 took 151 evaluations from there), a tune here costs hours on 2 cores.
+#
+# A first tune from the IRB140's values (40 evaluations, 15 draws per set) stayed infeasible:
+# peaks of 35.8 N on its tuning draws, 38.2 N on 9601-9700. Where they come from (draws
+# 8601-8630, never tuning nor confirmation draws, at the first tune's best): every peak is at
+# the start of `align`, up to 37.4 N with F = (11.3, 11.4, 33.8) N. The press descends at the
+# IRB140's force gain x 15 N = 112 mm/s and hits the bottom harder than the Panda's servos
+# can take up: with the gain at 2e-3 (30 mm/s) the largest peak on the same 30 draws was
+# 15.7 N, all inserted, at a median of 7.73 s instead of 7.69 s. The tune starts there, with
+# the IRB140's two later changes (the centring's x force gain, the recovery towards +y).
 version: 1
 description: the Panda e-stop task, faster (the fast task's Panda counterpart)
 task: ../tasks/estop_insertion_panda_retry.yaml
@@ -25,11 +34,13 @@ parameters:
             states.retry_centre.guards.0.when.any.0.all.2.time_in_state.at_least], min: 0.1, max: 1.5, start: 1.0729430334828713}
   - {keys: [states.centre.guards.0.when.any.1.time_in_state.at_least,
             states.retry_centre.guards.0.when.any.1.time_in_state.at_least], min: 0.3, max: 3.0, start: 0.5}
-  - {keys: [states.reorient.outputs.y.force, states.retry_reorient.outputs.y.force], min: 0.0, max: 8.0, start: 6.4}
+  - {keys: [states.centre.outputs.x.gain, states.retry_centre.outputs.x.gain], min: 5.0e-4, max: 3.0e-2, scale: log, start: 1.0e-2}
+  - {key: states.reorient.outputs.y.force, min: 0.0, max: 8.0, start: 6.4}
+  - {key: states.retry_reorient.outputs.y.force, min: -8.0, max: 0.0, start: -6.4}
   - {keys: [states.reorient.outputs.wx.gain, states.reorient.outputs.wy.gain,
             states.retry_reorient.outputs.wx.gain, states.retry_reorient.outputs.wy.gain], min: 0.2, max: 4.0, scale: log, start: 1.2430031879319146}
   - {keys: [states.reorient.outputs.wz.limit, states.retry_reorient.outputs.wz.limit], min: 0.05, max: 0.8, scale: log, start: 0.6}
-  - {keys: [states.align.outputs.z.gain, states.retry_align.outputs.z.gain], min: 2.0e-4, max: 8.0e-3, scale: log, start: 0.007464263932294463}
+  - {keys: [states.align.outputs.z.gain, states.retry_align.outputs.z.gain], min: 2.0e-4, max: 8.0e-3, scale: log, start: 2.0e-3}
   - {key: states.align.guards.1.when.all.0.time_in_state.at_least, min: 0.4, max: 3.0, start: 1.0}
   - {key: states.release.outputs.z.velocity, min: 0.01, max: 0.2, scale: log, start: 0.1}
 
@@ -41,6 +52,6 @@ constraints:
   no_qp_failure: true
   joint_limits_respected: true
 seeds:
-  tuning: {first: 8501, count: 15}
-  confirmation: {first: 9601, count: 100}
-optimizer: {method: subplex, max_evaluations: 40, global_evaluations: 0, initial_step: 0.15}
+  tuning: {first: 8501, count: 20}
+  confirmation: {first: 9701, count: 100}   # 9601-9700 confirmed the first tune
+optimizer: {method: subplex, max_evaluations: 60, global_evaluations: 0, initial_step: 0.15}

@@ -27,24 +27,26 @@
 # centring's x gain at 1e-2, x2 went from 183/200 to 199/200 on 8201-8400 and from 181/200 to
 # 198/200 on 8401-8600, and 1x stayed at 200/200 (paper and inertia). The tune starts from the
 # first tune's values with those two changes in the task file, the x gain at 5e-4 and the
-# recovery's lean mirrored (-6.4 N); it tunes the two new numbers as well, on 30 draws.
+# recovery's lean mirrored (-6.4 N); it tunes the two new numbers as well, the x gain from
+# 1e-2. A first such tune on 30 draws per set (8101-8130) found every point near the start
+# inserting 90 of 90 runs, so it could not tell 99 % at x2 from 96 %: it shortened the
+# centring's dwell to 0.3 s and x2 fell to 192/200 on 8201-8400. So the x2 set now runs on 80
+# draws of its own (8121-8200), the x1.25 sets on 20; and the search's speed and the spiral's
+# drop height, which no tune has moved, are left as they are.
 version: 1
 description: the fast task, robust across weightings and at twice the case error
 task: ../tasks/estop_insertion_fast_retry.yaml
 runs:
   - {solver: active_set, weighting: paper, representation: quaternion, uncertainty_scale: 1.25}
   - {solver: active_set, weighting: inertia, representation: quaternion, uncertainty_scale: 1.25}
-  - {solver: active_set, weighting: paper, representation: quaternion, uncertainty_scale: 2.0}
+  - {solver: active_set, weighting: paper, representation: quaternion, uncertainty_scale: 2.0,
+     tuning_seeds: {first: 8121, count: 80}}
 
 parameters:
   # go to start: position gains [1/s] and the orientation gains of eq. (8) [1/s]
   - {keys: [gains.x.position, gains.y.position, gains.z.position], min: 2.0, max: 20.0, scale: log}
   - {keys: [gains.wx.position, gains.wy.position], min: 2.0, max: 20.0, scale: log}
-  # search: the guarded descent [m/s]
-  - {key: states.search.outputs.z.velocity, min: -0.05, max: -0.005}
-  # spiral: the tip height below which the rim is in the hole [m] (it rests on the face at 5-6 mm)
-  - {key: states.spiral.guards.0.when.output.below, min: 0.002, max: 0.0045}
-  # ... and the lateral force at which the rim is caught on the hole's wall [N]
+  # spiral: the lateral force at which the rim is caught on the hole's wall [N]
   - {key: states.spiral.guards.1.when.force.above, min: 8.0, max: 25.0}
   # centre (and its retry): how long the centring must hold, and its time-out guard [s]
   - {keys: [states.centre.guards.0.when.any.0.all.2.time_in_state.at_least,
@@ -54,7 +56,7 @@ parameters:
   # ... and its x force gain [m/(N s)]: how fast a rim pressed on the curved wall moves to
   # the hole's centre line (on the 1e4 N/m series stiffness of sensor and grasp the loop at 250 Hz
   # stays stable below 2/(0.004 s * 1e4 N/m) = 0.05)
-  - {keys: [states.centre.outputs.x.gain, states.retry_centre.outputs.x.gain], min: 5.0e-4, max: 3.0e-2, scale: log}
+  - {keys: [states.centre.outputs.x.gain, states.retry_centre.outputs.x.gain], min: 5.0e-4, max: 3.0e-2, scale: log, start: 1.0e-2}
   # reorient (and its retry): the lean towards the tilt's low side [N] (the retry's low side
   # is +y), the straightening rate [1/s], the bound of the spin about the button axis [rad/s]
   - {key: states.reorient.outputs.y.force, min: 0.0, max: 8.0}
@@ -77,6 +79,6 @@ constraints:
   no_qp_failure: true
   joint_limits_respected: true
 seeds:
-  tuning: {first: 8101, count: 30}
+  tuning: {first: 8101, count: 20}
   confirmation: {first: 11001, count: 500}
 optimizer: {method: subplex, max_evaluations: 100, global_evaluations: 0, initial_step: 0.2}

@@ -153,12 +153,16 @@ void print_progress(const TuneProgress& p) {
 
 }  // namespace
 
-std::vector<RunOutcome> run_task_text(const TuningFile& file, const std::string& task_text, const SeedRange& seeds,
-                                      int jobs) {
-  // One cell of a study (study::run, in threads) per set of runs, each on these seeds; the
-  // outcomes in the file's order of sets, then of seeds (the confirmation pairs them by index).
+namespace {
+
+// One cell of a study (study::run, in threads) per set of runs, each on the seeds `seeds_of`
+// gives it; the outcomes in the file's order of sets, then of seeds (the confirmation pairs
+// them by index).
+template <class SeedsOf>
+std::vector<RunOutcome> run_sets(const TuningFile& file, const std::string& task_text, SeedsOf seeds_of, int jobs) {
   std::vector<RunOutcome> out;
   for (const TuningRuns& set : file.runs) {
+    const SeedRange seeds = seeds_of(set);
     Sweep sweep;
     sweep.task_file = file.task_file;
     sweep.task_text = task_text;
@@ -191,9 +195,28 @@ std::vector<RunOutcome> run_task_text(const TuningFile& file, const std::string&
   return out;
 }
 
+}  // namespace
+
+std::vector<RunOutcome> run_task_text(const TuningFile& file, const std::string& task_text, const SeedRange& seeds,
+                                      int jobs) {
+  return run_sets(
+      file, task_text, [&seeds](const TuningRuns&) { return seeds; }, jobs);
+}
+
+std::vector<RunOutcome> run_task_text_on_tuning_seeds(const TuningFile& file, const std::string& task_text, int jobs) {
+  return run_sets(
+      file, task_text, [&file](const TuningRuns& set) { return tuning_seeds_of(file, set); }, jobs);
+}
+
 Evaluator make_assembly_evaluator(const TuningFile& file, const SeedRange& seeds, int jobs) {
   return [&file, seeds, jobs](const std::vector<double>& values) {
     return run_task_text(file, replace_task_values(file.task_text, edits(file, values)), seeds, jobs);
+  };
+}
+
+Evaluator make_tuning_evaluator(const TuningFile& file, int jobs) {
+  return [&file, jobs](const std::vector<double>& values) {
+    return run_task_text_on_tuning_seeds(file, replace_task_values(file.task_text, edits(file, values)), jobs);
   };
 }
 
@@ -251,7 +274,7 @@ std::string tuned_task_text(const TuningFile& file, const std::vector<double>& v
   header << "# Tuned by quatasc " << kVersion << " (quatasc-bench tune) on " << date << " from\n"
          << "#   task file   " << file.task_file << "\n"
          << "#   tuning file " << file.path << "\n"
-         << "#   tuning seeds " << range_text(file.tuning_seeds) << ", confirmation seeds "
+         << "#   tuning seeds " << tuning_seeds_text(file) << ", confirmation seeds "
          << range_text(file.confirmation_seeds) << "\n";
   for (const TuningRuns& set : file.runs) header << "#   runs " << describe(set) << "\n";
   header << "# Tuned values:\n";
@@ -309,8 +332,8 @@ TuneReport run_tune(const TuningFile& file, const TuneRunOptions& options) {
         (fs::path(options.out_dir) / (fs::path(file.task_file).stem().string() + "_tuned.yaml")).string();
   // The tuned task is written after the tune: a task it cannot be written from is refused now.
   tuned_task_text(file, file.start, utc_date(), report.tuned_task_path);
-  report.result = tune(file.parameters, file.start, make_assembly_evaluator(file, file.tuning_seeds, options.jobs),
-                       file.objective, file.constraints, file.optimizer, tune_options);
+  report.result = tune(file.parameters, file.start, make_tuning_evaluator(file, options.jobs), file.objective,
+                       file.constraints, file.optimizer, tune_options);
   const std::string date = utc_date();
   report.tuned_task_text = tuned_task_text(file, report.result.best.values, date, report.tuned_task_path);
   {

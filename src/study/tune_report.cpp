@@ -102,7 +102,7 @@ void write_plot(const TuneReport& r, const fs::path& dir) {
   gp << "set terminal pngcairo size 900,500\n"
      << "set output '" << (dir / "tune_convergence.png").string() << "'\n"
      << "set title 'Tune of " << fs::path(r.file.task_file).filename().string() << " (seeds "
-     << range_text(r.file.tuning_seeds) << "): score per evaluation'\n"
+     << tuning_seeds_text(r.file) << "): score per evaluation'\n"
      << "set xlabel 'evaluation'\nset ylabel 'score [s] (mean + " << g(r.file.objective.sigma_weight)
      << " sigma of the cycle time + failure penalty)'\n"
      << "set grid\nset key top right\n"
@@ -136,8 +136,9 @@ void write_tune_report(const TuneReport& r, const std::string& out_dir, bool plo
   md << "# Tune of " << fs::path(f.task_file).filename().string() << "\n\n"
      << "- Task file: `" << f.task_file << "`; tuning file: `" << f.path << "`; tuned task: `" << r.tuned_task_path
      << "`\n"
-     << "- Runs, on every seed: " << runs_text(f) << "\n"
-     << "- **Tuning seeds " << range_text(f.tuning_seeds) << "; confirmation seeds " << range_text(f.confirmation_seeds)
+     << "- Runs (each set on every tuning seed, its own when it names them, and every confirmation seed): "
+     << runs_text(f) << "\n"
+     << "- **Tuning seeds " << tuning_seeds_text(f) << "; confirmation seeds " << range_text(f.confirmation_seeds)
      << "** (disjoint: the confirmation draws were never used for tuning)\n"
      << "- Optimiser: " << to_string(f.optimizer.method) << ", " << f.optimizer.max_evaluations
      << " local evaluations at most"
@@ -169,7 +170,7 @@ void write_tune_report(const TuneReport& r, const std::string& out_dir, bool plo
       "max "
       "[N] | QPs unsolved | runs past a joint limit | score | feasible |\n|---|---|---|---|---|---|---|---|---|---|---|"
       "\n";
-  md << "\n## On the tuning seeds (" << range_text(f.tuning_seeds) << ")\n\n"
+  md << "\n## On the tuning seeds (" << tuning_seeds_text(f) << ")\n\n"
      << header << score_row("untuned (the task's values)", start.score) << score_row("tuned", best.score);
   if (r.confirmed) {
     const Confirmation& c = r.confirmation;

@@ -121,15 +121,19 @@ class Reader {
         throw std::runtime_error(source_ + ":" + std::to_string(yaml_values::line_of(node)) +
                                  ": key 'runs': expected a map {solver, weighting, representation, "
                                  "uncertainty_scale} or a non-empty list of them");
-      for (std::size_t i = 0; i < node.size(); ++i)
+      for (std::size_t i = 0; i < node.size(); ++i) {
         f.runs.push_back(read_run_set(node[i], "runs." + std::to_string(i)));
+        run_set_nodes_.push_back({node[i], "runs." + std::to_string(i)});
+      }
     } else {
       f.runs.push_back(read_run_set(node, "runs"));
+      run_set_nodes_.push_back({node, "runs"});
     }
   }
 
   TuningRuns read_run_set(const YAML::Node& node, const std::string& where) const {
-    static const std::vector<std::string> keys{"solver", "weighting", "representation", "uncertainty_scale"};
+    static const std::vector<std::string> keys{"solver", "weighting", "representation", "uncertainty_scale",
+                                               "tuning_seeds"};
     Map m(style_, node, where, &keys);
     TuningRuns r;
     r.solver = text_or(m, "solver", r.solver);
@@ -138,6 +142,7 @@ class Reader {
     r.uncertainty_scale = number_or(m, "uncertainty_scale", r.uncertainty_scale, "a scale >= 0");
     if (!(r.uncertainty_scale >= 0.0))
       m.fail(m.find("uncertainty_scale"), "uncertainty_scale", "must be >= 0 (0: the nominal scene)");
+    if (const YAML::Node* seeds = m.find("tuning_seeds")) r.tuning_seeds = seed_range(*seeds, where + ".tuning_seeds");
     // The names as a study checks them, here so that a typo stops the tune before its first
     // run and names its line.
     Sweep check;
@@ -302,6 +307,18 @@ class Reader {
              "seeds " + std::to_string(f.confirmation_seeds.first) + "-" + std::to_string(f.confirmation_seeds.last()) +
                  " overlap the tuning seeds " + std::to_string(f.tuning_seeds.first) + "-" +
                  std::to_string(f.tuning_seeds.last()) + ": the confirmation must use draws the tune never saw");
+    // A set's own tuning seeds (read before the confirmation's range was known).
+    for (std::size_t i = 0; i < f.runs.size() && i < run_set_nodes_.size(); ++i) {
+      const SeedRange& own = f.runs[i].tuning_seeds;
+      if (!own.overlaps(f.confirmation_seeds)) continue;
+      const auto& [set_node, where] = run_set_nodes_[i];
+      Map set(style_, set_node, where, nullptr);
+      set.fail(set.find("tuning_seeds"), "tuning_seeds",
+               "seeds " + std::to_string(own.first) + "-" + std::to_string(own.last()) +
+                   " overlap the confirmation seeds " + std::to_string(f.confirmation_seeds.first) + "-" +
+                   std::to_string(f.confirmation_seeds.last()) +
+                   ": the confirmation must use draws the tune never saw");
+    }
   }
 
   void read_optimizer(const YAML::Node& node, TuningFile& f) const {
@@ -333,6 +350,8 @@ class Reader {
   KeyPathStyle style_;
   std::string source_;
   std::string base_;
+  /// Each set of runs' node and its name in messages, for checks that need the seeds section.
+  mutable std::vector<std::pair<YAML::Node, std::string>> run_set_nodes_;
 };
 
 }  // namespace
@@ -341,7 +360,23 @@ std::string describe(const TuningRuns& runs) {
   std::ostringstream os;
   os << runs.solver << ", " << runs.weighting << ", " << runs.representation << ", uncertainty scale "
      << shortest_decimal(runs.uncertainty_scale);
+  if (runs.tuning_seeds.count > 0)
+    os << ", tuning seeds " << runs.tuning_seeds.first << "-" << runs.tuning_seeds.last();
   return os.str();
+}
+
+SeedRange tuning_seeds_of(const TuningFile& file, const TuningRuns& set) {
+  return set.tuning_seeds.count > 0 ? set.tuning_seeds : file.tuning_seeds;
+}
+
+std::string tuning_seeds_text(const TuningFile& file) {
+  const auto range = [](const SeedRange& r) { return std::to_string(r.first) + "-" + std::to_string(r.last()); };
+  std::string own;
+  for (std::size_t i = 0; i < file.runs.size(); ++i)
+    if (file.runs[i].tuning_seeds.count > 0)
+      own += (own.empty() ? "" : ", ") + (file.runs.size() > 1 ? "runs." + std::to_string(i) : std::string("runs")) +
+             ": " + range(file.runs[i].tuning_seeds);
+  return range(file.tuning_seeds) + (own.empty() ? "" : " (" + own + ")");
 }
 
 TuningFile parse_tuning_file(const std::string& text, const std::string& source_name,

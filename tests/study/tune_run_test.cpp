@@ -100,6 +100,33 @@ TEST(TuneRun, ATinyRealTuneWritesItsTaskAndReportAndResumes) {
   fs::remove_all(dir);
 }
 
+TEST(TuneRun, ASetWithTuningSeedsOfItsOwnRunsOnThemAndTheConfirmationOnTheFilesOwn) {
+  const std::string task = std::string(QUATASC_TEST_DATA_DIR) + "/tasks/estop_insertion.yaml";
+  const std::string text =
+      "version: 1\ntask: " + task +
+      "\n"
+      "runs: [{weighting: paper}, {weighting: paper, uncertainty_scale: 2, tuning_seeds: {first: 3001, count: 2}}]\n"
+      "parameters:\n"
+      "  - {key: states.release.outputs.z.velocity, min: 0.01, max: 0.08, scale: log}\n"
+      "seeds: {tuning: {first: 8001, count: 1}, confirmation: {first: 9001, count: 1}}\n";
+  const TuningFile file = parse_tuning_file(text, "tiny.yaml", ".");
+  const std::vector<RunOutcome> tuning = run_task_text_on_tuning_seeds(file, file.task_text, 2);
+  ASSERT_EQ(tuning.size(), 3u);
+  EXPECT_EQ(tuning[0].seed, 8001u);
+  EXPECT_EQ(tuning[1].seed, 3001u);
+  EXPECT_EQ(tuning[2].seed, 3002u);
+  for (const RunOutcome& o : tuning) {
+    EXPECT_TRUE(o.success) << o.seed << ": " << o.reason;
+    EXPECT_GT(o.cycle_time_s, 15.0);  // the paper's task: 18 s
+    EXPECT_LT(o.peak_force_N, 40.0);
+  }
+  // The confirmation runs every set on the file's confirmation seeds.
+  const std::vector<RunOutcome> confirmation = run_task_text(file, file.task_text, file.confirmation_seeds, 2);
+  ASSERT_EQ(confirmation.size(), 2u);
+  EXPECT_EQ(confirmation[0].seed, 9001u);
+  EXPECT_EQ(confirmation[1].seed, 9001u);
+}
+
 TEST(TuneRun, ARunThatCannotStartStopsTheTuneWithItsMessage) {
   const std::string task = std::string(QUATASC_TEST_DATA_DIR) + "/tasks/estop_insertion.yaml";
   const std::string text = "version: 1\ntask: " + task +

@@ -84,6 +84,7 @@ TEST(TuningFile, EveryShippedTuningFileLoadsWithDisjointSeeds) {
     const TuningFile f = load_tuning_file(entry.path().string());
     EXPECT_FALSE(f.runs.empty());
     EXPECT_FALSE(f.tuning_seeds.overlaps(f.confirmation_seeds));
+    for (const TuningRuns& set : f.runs) EXPECT_FALSE(tuning_seeds_of(f, set).overlaps(f.confirmation_seeds));
     ++files;
   }
   EXPECT_GE(files, 3);  // stage 1 and 2 of the fast task, and the Panda's
@@ -141,6 +142,12 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"UnknownWeightingInAList", "runs: {solver: active_set, weighting: paper}",
                 "runs: [{weighting: paper}, {weighting: inertia, uncertainty_scale: -1}]",
                 "t.yaml:3: key 'runs.1.uncertainty_scale': must be >= 0"},
+        BadCase{"SetSeedsOverlapTheConfirmation", "runs: {solver: active_set, weighting: paper}",
+                "runs: [{weighting: paper}, {weighting: inertia, tuning_seeds: {first: 7005, count: 20}}]",
+                "t.yaml:3: key 'runs.1.tuning_seeds': seeds 7005-7024 overlap the confirmation seeds 7001-7010"},
+        BadCase{"SetSeedsWithoutCount", "runs: {solver: active_set, weighting: paper}",
+                "runs: {weighting: paper, tuning_seeds: {first: 3001, count: 0}}",
+                "t.yaml:3: key 'runs.tuning_seeds.count': must be >= 1"},
         BadCase{"EmptyListOfRuns", "runs: {solver: active_set, weighting: paper}", "runs: []",
                 "t.yaml:3: key 'runs': expected a map"},
         BadCase{"StartOutsideItsRange", "scale: log}", "scale: log, start: 0.1}",
@@ -159,6 +166,27 @@ TEST(TuningFile, SeveralSetsOfRuns) {
   ASSERT_EQ(two.runs.size(), 2u);
   EXPECT_EQ(describe(two.runs[0]), "active_set, paper, quaternion, uncertainty scale 2");
   EXPECT_EQ(describe(two.runs[1]), "active_set, inertia, zyz, uncertainty scale 1");
+  EXPECT_EQ(tuning_seeds_text(two), "2001-2004");
+}
+
+TEST(TuningFile, ASetOfRunsWithTuningSeedsOfItsOwn) {
+  const TuningFile f = parse_tuning_file(replaced(valid_text(), "runs: {solver: active_set, weighting: paper}",
+                                                  "runs: [{weighting: paper}, {weighting: paper, uncertainty_scale: 2, "
+                                                  "tuning_seeds: {first: 3001, count: 50}}]"),
+                                         "t.yaml", ".");
+  ASSERT_EQ(f.runs.size(), 2u);
+  EXPECT_EQ(tuning_seeds_of(f, f.runs[0]).first, 2001u);
+  EXPECT_EQ(tuning_seeds_of(f, f.runs[0]).count, 4);
+  EXPECT_EQ(tuning_seeds_of(f, f.runs[1]).first, 3001u);
+  EXPECT_EQ(tuning_seeds_of(f, f.runs[1]).count, 50);
+  // The set's seeds are part of its description, so of the cache's fingerprint and the reports.
+  EXPECT_EQ(describe(f.runs[1]), "active_set, paper, quaternion, uncertainty scale 2, tuning seeds 3001-3050");
+  EXPECT_EQ(tuning_seeds_text(f), "2001-2004 (runs.1: 3001-3050)");
+  const TuningFile same_but_seeds =
+      parse_tuning_file(replaced(valid_text(), "runs: {solver: active_set, weighting: paper}",
+                                 "runs: [{weighting: paper}, {weighting: paper, uncertainty_scale: 2}]"),
+                        "t.yaml", ".");
+  EXPECT_NE(cache_fingerprint(f), cache_fingerprint(same_but_seeds));
 }
 
 TEST(TuningFile, AStartOtherThanTheTasksValue) {

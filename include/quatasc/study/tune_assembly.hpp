@@ -26,6 +26,10 @@ std::vector<RunOutcome> run_task_text(const TuningFile& file, const std::string&
 /// The evaluator of `file`'s parameters on `seeds` (run_task_text of the edited task).
 Evaluator make_assembly_evaluator(const TuningFile& file, const SeedRange& seeds, int jobs);
 
+/// The same on the tuning seeds: each set of runs on its own (`tuning_seeds`) or the file's.
+std::vector<RunOutcome> run_task_text_on_tuning_seeds(const TuningFile& file, const std::string& task_text, int jobs);
+Evaluator make_tuning_evaluator(const TuningFile& file, int jobs);
+
 /// The evaluations cache: one line per evaluation, after a first line that fingerprints the
 /// problem (tuning file, task file, the contents of the URDF and scene file the task names,
 /// seeds, runs, quatasc's version and build commit), so that a cache of another problem is

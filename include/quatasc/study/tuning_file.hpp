@@ -7,8 +7,10 @@
 /// version: 1
 /// task: ../tasks/estop_insertion.yaml      # relative to this file
 /// runs: {solver: active_set, weighting: paper, representation: quaternion, uncertainty_scale: 1.0}
-/// # or several sets, each run on every tuning seed (one score over all their runs):
-/// # runs: [{weighting: paper, uncertainty_scale: 2.0}, {weighting: inertia}]
+/// # or several sets, each run on every tuning seed (one score over all their runs); a set
+/// # may run on tuning seeds of its own, to spend draws where failures are rare but costly:
+/// # runs: [{weighting: paper, uncertainty_scale: 2.0, tuning_seeds: {first: 3001, count: 100}},
+/// #        {weighting: inertia}]
 /// parameters:
 ///   - {key: states.search.outputs.z.velocity, min: -0.03, max: -0.005}
 ///   - {key: gains.z.force, min: 2.0e-4, max: 2.0e-3, scale: log, start: 1.0e-3}  # start: optional
@@ -32,15 +34,20 @@
 
 namespace quatasc::study {
 
-/// One set of runs of a tune: every point runs it on each tuning (and confirmation) seed.
+/// One set of runs of a tune: every point runs it on each tuning seed (the set's own, when
+/// it gives them, else the file's) and on each confirmation seed.
 struct TuningRuns {
   std::string solver = "active_set";
   std::string weighting = "paper";
   std::string representation = "quaternion";
   double uncertainty_scale = 1.0;
+  /// The set's own tuning seeds (`tuning_seeds: {first, count}`); count 0: the file's
+  /// `seeds.tuning`. Never overlapping the confirmation seeds (checked at load).
+  SeedRange tuning_seeds{1, 0};
 };
 
-/// "active_set, paper, quaternion, uncertainty scale 1.25"
+/// "active_set, paper, quaternion, uncertainty scale 1.25" (", tuning seeds 3001-3100" when
+/// the set has its own)
 std::string describe(const TuningRuns& runs);
 
 struct TuningFile {
@@ -62,6 +69,13 @@ struct TuningFile {
   SeedRange confirmation_seeds;
   TuningOptimizer optimizer;
 };
+
+/// The tuning seeds `set` runs on: its own, or the file's.
+SeedRange tuning_seeds_of(const TuningFile& file, const TuningRuns& set);
+
+/// The tuning seeds as a report names them: "8101-8130", or "8101-8130 (runs.2: 8131-8230)"
+/// when sets have their own.
+std::string tuning_seeds_text(const TuningFile& file);
 
 /// Reads and checks a tuning file (and the task file it names).
 TuningFile load_tuning_file(const std::string& path);
