@@ -226,7 +226,8 @@ void parse_case_truth(const po::variables_map& vm, const std::string& case_offse
 
 int command_run(int argc, char** argv) {
   quatasc::assembly::RunOptions o;
-  std::string case_offset, case_tilt, seed = "0", scale = "1", first_seed, learning_gain = "0.25", forgetting = "0.95";
+  std::string case_offset, case_tilt, seed = "0", scale = "1", first_seed, learning_gain = "0.25", forgetting = "0.95",
+                                      speed_growth = "1.25", max_speed = "3";
   int repeat = 0, poses = 1, jobs = 2;
   std::vector<std::string> faults, free_space, solver_settings;
   po::options_description desc("quatasc-bench run: run one assembly");
@@ -270,7 +271,13 @@ int command_run(int argc, char** argv) {
       "forgetting", po::value(&forgetting)->default_value(forgetting),
       "with --learn: the Q-filter's gain (forgetting factor), (0, 1]")(
       "no-feedforward", "with --learn: learn the hole only (no force feed-forward)")(
-      "no-hole", "with --learn: learn the force feed-forward only (nominal o1 and start pose)");
+      "no-hole", "with --learn: learn the force feed-forward only (nominal o1 and start pose)")(
+      "no-speedup", "with --learn: no speed adaptation (every state at the task's own speed)")(
+      "no-dwell", "with --learn: keep the task's own pure-timer exits (e.g. centre's 3 s)")(
+      "speed-growth", po::value(&speed_growth)->default_value(speed_growth),
+      "with --learn: a state's speed factor grows by this after each success within its force margin, (1, 2]")(
+      "max-speed", po::value(&max_speed)->default_value(max_speed),
+      "with --learn: the largest speed factor s_max, [1, 5]");
   HardwareOptions hardware;
   add_hardware_options(desc, hardware);
   po::variables_map vm;
@@ -302,8 +309,8 @@ int command_run(int argc, char** argv) {
   if (vm.count("learn") && !repeated)
     throw std::invalid_argument("--learn: needs --repeat N (it learns from repetitions)");
   if (!repeated)
-    for (const char* option :
-         {"poses", "first-seed", "jobs", "learning-gain", "forgetting", "no-feedforward", "no-hole"})
+    for (const char* option : {"poses", "first-seed", "jobs", "learning-gain", "forgetting", "no-feedforward",
+                               "no-hole", "no-speedup", "no-dwell", "speed-growth", "max-speed"})
       if (vm.count(option) && !vm[option].defaulted())
         throw std::invalid_argument(std::string("--") + option + ": only with --repeat N");
   if (repeated) {
@@ -327,18 +334,29 @@ int command_run(int argc, char** argv) {
     r.settings.forgetting = parse_number(forgetting, "--forgetting");
     r.settings.learn_feedforward = !vm.count("no-feedforward");
     r.settings.learn_hole = !vm.count("no-hole");
-    if (!r.learn && (vm.count("no-feedforward") || vm.count("no-hole") || !vm["learning-gain"].defaulted() ||
-                     !vm["forgetting"].defaulted()))
-      throw std::invalid_argument("--learning-gain, --forgetting, --no-feedforward, --no-hole: only with --learn");
-    if (!r.settings.learn_feedforward && !r.settings.learn_hole)
-      throw std::invalid_argument("--no-feedforward --no-hole: nothing left to learn; drop --learn for the baseline");
+    r.settings.learn_speed = !vm.count("no-speedup");
+    r.settings.learn_dwell = !vm.count("no-dwell");
+    r.settings.speed_growth = parse_number(speed_growth, "--speed-growth");
+    r.settings.max_speed = parse_number(max_speed, "--max-speed");
+    if (!r.learn)
+      for (const char* option : {"no-feedforward", "no-hole", "no-speedup", "no-dwell", "learning-gain", "forgetting",
+                                 "speed-growth", "max-speed"})
+        if (vm.count(option) && !vm[option].defaulted())
+          throw std::invalid_argument(std::string("--") + option + ": only with --learn");
+    if (!r.settings.learn_feedforward && !r.settings.learn_hole && !r.settings.learn_speed && !r.settings.learn_dwell)
+      throw std::invalid_argument(
+          "--no-feedforward --no-hole --no-speedup --no-dwell: nothing left to learn; drop --learn for the baseline");
     try {
       quatasc::assembly::validate(r.settings);
     } catch (const std::exception& e) {
-      throw std::invalid_argument(std::string(!(r.settings.learning_gain > 0 && r.settings.learning_gain <= 1)
-                                                  ? "--learning-gain: "
-                                                  : "--forgetting: ") +
-                                  e.what());
+      // The field the message names, as the option that set it.
+      const std::string what = e.what();
+      std::string option = "--learn";
+      for (const auto& [field, name] :
+           {std::pair{"learning_gain", "--learning-gain"}, std::pair{"forgetting", "--forgetting"},
+            std::pair{"speed_growth", "--speed-growth"}, std::pair{"max_speed", "--max-speed"}})
+        if (what.find(std::string("setting ") + field + ":") != std::string::npos) option = name;
+      throw std::invalid_argument(option + ": " + what);
     }
     return quatasc::programs::run_repeated(o, r);
   }

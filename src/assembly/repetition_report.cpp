@@ -59,6 +59,11 @@ std::vector<RepetitionRow> tabulate(const std::vector<PoseSeries>& series, std::
       ++row.runs;
       row.max_peak_force_N = std::max(row.max_peak_force_N, r.summary.peak_force_N);
       if (std::isfinite(r.hole_error)) errors.push_back(r.hole_error * 1e3);
+      for (const auto& f : r.speed_factors) {
+        row.min_speed = std::min(row.min_speed, f.second);
+        row.max_speed = std::max(row.max_speed, f.second);
+      }
+      row.margin_violations += static_cast<int>(r.margin_violations.size());
       if (!r.summary.success) continue;
       ++row.inserted;
       cycles.push_back(r.summary.cycle_time_s);
@@ -88,16 +93,19 @@ std::string repetition_table(const std::vector<PoseSeries>& series) {
   std::ostringstream t;
   t << "| rep | inserted | cycle mean [s] | median | max | vs rep 1 |";
   for (const std::string& s : states) t << ' ' << s << " [s] |";
-  t << " hole error median / max [mm] | peak force max [N] |\n|---|---|---|---|---|---|";
+  t << " hole error median / max [mm] | peak force max [N] | speed factor min / max | margin left |\n"
+       "|---|---|---|---|---|---|";
   for (std::size_t s = 0; s < states.size(); ++s) t << "---|";
-  t << "---|---|\n";
+  t << "---|---|---|---|\n";
   for (const RepetitionRow& r : rows) {
     t << "| " << r.repetition << " | " << r.inserted << "/" << r.runs << " | " << fixed(r.mean_cycle_s, 2) << " | "
       << fixed(r.median_cycle_s, 2) << " | " << fixed(r.max_cycle_s, 2) << " | " << fixed(r.mean_ratio_to_first, 3)
       << " |";
     for (const double v : r.mean_state_s) t << ' ' << fixed(v, 2) << " |";
     t << ' ' << fixed(r.median_hole_error_mm, 2) << " / " << fixed(r.max_hole_error_mm, 2) << " | "
-      << fixed(r.max_peak_force_N, 1) << " |\n";
+      << fixed(r.max_peak_force_N, 1) << " | "
+      << (r.max_speed > 0 ? fixed(r.min_speed, 2) + " / " + fixed(r.max_speed, 2) : std::string("-")) << " | "
+      << r.margin_violations << " |\n";
   }
   return t.str();
 }
@@ -116,7 +124,7 @@ std::string write_repetition_report(const std::vector<PoseSeries>& series, const
     std::vector<std::string> states;
     tabulate(series, states);
     for (const std::string& s : states) f << ",t_" << s << "_s";
-    f << "\n";
+    f << ",speed_factors,dwells_s,margin_violations\n";
     for (const PoseSeries& p : series)
       for (const RepetitionResult& r : p.repetitions) {
         f << p.seed << ',' << r.repetition << ',' << (r.used_learning ? 1 : 0) << ',' << (r.summary.success ? 1 : 0)
@@ -125,7 +133,15 @@ std::string write_repetition_report(const std::vector<PoseSeries>& series, const
           << r.true_hole.x() * 1e3 << ',' << r.true_hole.y() * 1e3 << ',' << r.hole_error * 1e3 << ','
           << r.max_feedforward;
         for (const std::string& s : states) f << ',' << time_in(r.summary, s);
-        f << "\n";
+        f << ",\"";
+        for (std::size_t i = 0; i < r.speed_factors.size(); ++i)
+          f << (i ? ";" : "") << r.speed_factors[i].first << '=' << r.speed_factors[i].second;
+        f << "\",\"";
+        for (std::size_t i = 0; i < r.dwells.size(); ++i)
+          f << (i ? ";" : "") << r.dwells[i].first << '=' << r.dwells[i].second;
+        f << "\",\"";
+        for (std::size_t i = 0; i < r.margin_violations.size(); ++i) f << (i ? ";" : "") << r.margin_violations[i];
+        f << "\"\n";
       }
     if (!f) throw std::runtime_error(csv + ": write failed");
   }

@@ -60,14 +60,15 @@ struct RepeatResult {
 };
 
 // run(..., repeat=N, learn=...): the series of `quatasc-bench run --repeat N [--learn]` at one pose.
-RepeatResult run_series(const assembly::RunOptions& o, int repeat, bool learn) {
+RepeatResult run_series(const assembly::RunOptions& o, int repeat, bool learn,
+                        const assembly::LearningSettings& settings) {
   if (repeat < 1) throw py::value_error("repeat: expected N >= 1 repetitions, got " + std::to_string(repeat));
   if (!o.faults.empty()) throw py::value_error("repeat: not with inject_faults");
   std::vector<assembly::PoseSeries> series(1);
   series[0].seed = o.seed;
   {
     py::gil_scoped_release release;
-    series[0].repetitions = assembly::run_repetitions(o, repeat, learn);
+    series[0].repetitions = assembly::run_repetitions(o, repeat, learn, settings);
     if (!o.out_dir.empty())
       assembly::write_repetition_report(series, o.out_dir,
                                         std::string(learn ? "learning" : "baseline") + ": seed " +
@@ -85,6 +86,12 @@ RepeatResult run_series(const assembly::RunOptions& o, int repeat, bool learn) {
     d["hole_error_mm"] = r.hole_error * 1e3;
     d["start_height_mm"] = r.start_height * 1e3;
     d["max_feedforward"] = r.max_feedforward;
+    py::dict speed, dwell;
+    for (const auto& [state, factor] : r.speed_factors) speed[py::str(state)] = factor;
+    for (const auto& [state, time] : r.dwells) dwell[py::str(state)] = time;
+    d["speed_factors"] = speed;
+    d["dwells_s"] = dwell;
+    d["margin_violations"] = py::cast(r.margin_violations);
     result.repetitions.append(d);
   }
   return result;
@@ -95,8 +102,14 @@ py::object run(const std::optional<std::string>& task, const std::optional<std::
                py::int_ seed, bool draw_uncertainty, py::handle case_offset, py::handle case_tilt,
                double uncertainty_scale, const std::optional<std::string>& out_dir, bool write_plots,
                std::optional<double> max_time, const std::vector<std::string>& inject_faults,
-               const std::vector<std::string>& free_space_states, bool verbose, std::optional<int> repeat, bool learn) {
+               const std::vector<std::string>& free_space_states, bool verbose, std::optional<int> repeat, bool learn,
+               bool speedup, bool dwell) {
   if (learn && !repeat) throw py::value_error("learn: needs repeat=N (it learns from repetitions)");
+  if (!learn && !speedup) throw py::value_error("speedup: only with learn=True");
+  if (!learn && !dwell) throw py::value_error("dwell: only with learn=True");
+  assembly::LearningSettings settings;
+  settings.learn_speed = speedup;
+  settings.learn_dwell = dwell;
   assembly::RunOptions o;
   o.task_file = task.value_or("");
   o.solver = solver.value_or("");
@@ -129,7 +142,7 @@ py::object run(const std::optional<std::string>& task, const std::optional<std::
   if (max_time) o.max_time = *max_time;
   for (const auto& f : inject_faults) o.faults.push_back(assembly::parse_fault_spec(f));  // as --inject-fault
   o.sensor_monitor.free_space_states = free_space_states;
-  if (repeat) return py::cast(run_series(o, *repeat, learn));
+  if (repeat) return py::cast(run_series(o, *repeat, learn, settings));
   LogCopy log;
   o.on_log = [&log](const assembly::RunLog& l, const std::vector<std::string>& states) {
     log.columns = l.columns();
@@ -229,7 +242,9 @@ void bind_assembly(py::module_& m) {
                            "run(..., repeat=N): one dict per repetition and the per-repetition Markdown table.")
       .def_readonly("repetitions", &RepeatResult::repetitions,
                     "dicts: repetition, summary (summary.json), used_learning, hole_offset_mm, true_hole_mm, "
-                    "hole_error_mm, start_height_mm, max_feedforward")
+                    "hole_error_mm, start_height_mm, max_feedforward, speed_factors (state: factor), dwells_s "
+                    "(state: learned dwell, NaN: the task's own), margin_violations (speed states that left "
+                    "the force margin)")
       .def_readonly("table", &RepeatResult::table);
   py::class_<CompareResult>(m, "CompareResult", "A sweep: compare.json's cells, paired comparisons and runs.")
       .def_readonly("cells", &CompareResult::cells, "one dict per solver x weighting x representation")
@@ -243,13 +258,14 @@ void bind_assembly(py::module_& m) {
         py::arg("uncertainty_scale") = 1.0, py::arg("out_dir") = py::none(), py::arg("write_plots") = true,
         py::arg("max_time") = py::none(), py::arg("inject_faults") = std::vector<std::string>{},
         py::arg("free_space_states") = std::vector<std::string>{}, py::arg("verbose") = false,
-        py::arg("repeat") = py::none(), py::arg("learn") = false,
+        py::arg("repeat") = py::none(), py::arg("learn") = false, py::arg("speedup") = true, py::arg("dwell") = true,
         "Runs one assembly as `quatasc-bench run` does (None: the task file's choice; task None: the default "
         "task). case_offset [dx_mm, dy_mm, dyaw_deg], case_tilt [roll_deg, pitch_deg]: the truth, unknown to the "
         "controller. out_dir: also write log.csv, summary.json, replay.html (and the figures) there. inject_faults: "
         "['stale@3,samples=10', ...] as --inject-fault; free_space_states as --free-space-state; max_time [s] ends "
         "the run early. repeat=N: N repetitions at the pose (a RepeatResult, as `run --repeat N`); learn=True: each "
-        "uses what the successful ones before it learned (docs/learning.md). Releases the GIL.");
+        "uses what the successful ones before it learned (docs/learning.md); speedup=False, dwell=False: without "
+        "the speed adaptation or the learned dwell (as --no-speedup, --no-dwell). Releases the GIL.");
   m.def("compare", &compare, py::arg("task") = py::none(), py::arg("solvers") = py::none(),
         py::arg("weightings") = py::none(), py::arg("representations") = py::none(), py::arg("seeds") = 2,
         py::arg("first_seed") = 1, py::arg("uncertainty_scale") = 1.0, py::arg("jobs") = py::none(),

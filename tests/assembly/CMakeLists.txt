@@ -119,7 +119,8 @@ target_compile_definitions(assembly_adaptive_press_test PRIVATE
   QUATASC_SOURCE_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 
 # Learning from repetition: 3 repetitions at 2 case poses of the paper task, the baseline,
-# the bounds, and a run with a learned feed-forward counted for allocations (docs/learning.md).
+# the bounds, the speed factors' growth and back-off, the learned dwell, and a time-scaled
+# run with a learned feed-forward counted for allocations (docs/learning.md).
 quatasc_add_gtest(assembly_repetition_learning_test
   SOURCES repetition_learning_test.cpp
   LIBS quatasc_assembly quatasc_sim
@@ -131,4 +132,10 @@ if(TARGET quatasc-bench)
   add_test(NAME assembly.cli_repeat_needs_one COMMAND quatasc-bench run --repeat 0 --out "")
   set_tests_properties(assembly.cli_repeat_needs_one PROPERTIES LABELS assembly
     PASS_REGULAR_EXPRESSION "quatasc-bench run: --repeat: expected N >= 1 repetitions, got 0")
+  add_test(NAME assembly.cli_speed_growth_range COMMAND quatasc-bench run --repeat 2 --learn --speed-growth 3 --out "")
+  set_tests_properties(assembly.cli_speed_growth_range PROPERTIES LABELS assembly
+    PASS_REGULAR_EXPRESSION "quatasc-bench run: --speed-growth: learning setting speed_growth: expected a factor in \\(1, 2\\]")
+  add_test(NAME assembly.cli_no_speedup_needs_learn COMMAND quatasc-bench run --repeat 2 --no-speedup --out "")
+  set_tests_properties(assembly.cli_no_speedup_needs_learn PROPERTIES LABELS assembly
+    PASS_REGULAR_EXPRESSION "quatasc-bench run: --no-speedup: only with --learn")
 endif()

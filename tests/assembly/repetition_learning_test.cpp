@@ -2,7 +2,10 @@
 // at each of two case poses the controller does not know. The located hole converges to
 // the true hole, the third repetition is faster than the first, nothing is learned from a
 // failed repetition, the learned correction respects its bound, a series is reproducible,
-// and a run with a learned feed-forward allocates nothing in the assembly layer.
+// the speed factors grow after safe successes and go back after a failure or a margin
+// violation, the feed-forward is read by phase in a time-scaled state, centre's timer is
+// shortened to the learned dwell, and a run with a learned feed-forward, speed factors and
+// dwell allocates nothing in the assembly layer.
 
 #include <quatasc/assembly/assembly.hpp>
 #include <quatasc/assembly/repetition_learning.hpp>
@@ -14,6 +17,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -35,6 +40,13 @@ struct Series {
   const char* name;
   RunOptions options;
 };
+
+double time_in(const RunSummary& s, const std::string& state) {
+  double t = 0.0;
+  for (std::size_t i = 0; i < s.states.size(); ++i)
+    if (s.states[i] == state) t += s.time_in_state_s[i];
+  return t;
+}
 
 std::vector<Series> poses() { return {{"near", pose(1.0, -1.5, 1.0)}, {"across", pose(-3.0, 1.0, -1.0)}}; }
 
@@ -64,6 +76,23 @@ TEST(RepetitionLearning, HoleConvergesAndThirdRepetitionIsFaster) {
     EXPECT_GT(r[2].max_feedforward, 0.0);
     EXPECT_LE(r[2].max_feedforward, LearningSettings{}.max_feedforward_rate);
     EXPECT_LT(r[2].summary.peak_force_N, 30.0);
+    // Speed adaptation: every speed state stayed within its force margin, so each factor
+    // grew by 1.25 per success; centre's 3 s timer became the learned dwell.
+    for (int k = 0; k < 3; ++k) {
+      SCOPED_TRACE(k + 1);
+      EXPECT_TRUE(r[k].margin_violations.empty());
+      for (const auto& f : r[k].speed_factors) EXPECT_DOUBLE_EQ(f.second, std::pow(1.25, k)) << f.first;
+      EXPECT_LT(r[k].summary.peak_force_N, 30.0);
+    }
+    ASSERT_EQ(r[2].dwells.size(), 1u);
+    EXPECT_TRUE(std::isnan(r[0].dwells[0].second));
+    EXPECT_GT(r[2].dwells[0].second, 0.2);
+    EXPECT_LT(r[2].dwells[0].second, 3.0);
+    EXPECT_LT(time_in(r[2].summary, "centre"), 2.7);
+    // Reorientation at 1.5625 times the orientation gain: 7.11 s at 0.5/s becomes 4.5 s.
+    EXPECT_LT(time_in(r[2].summary, "reorient"), 0.7 * time_in(r[0].summary, "reorient"));
+    // The cycle: repetition 3 at most 0.7 x repetition 1.
+    EXPECT_LT(r[2].summary.cycle_time_s, 0.7 * r[0].summary.cycle_time_s);
   }
 }
 
@@ -137,6 +166,24 @@ TEST(RepetitionLearning, BadSettingsAreRefused) {
   s = {};
   s.filter_half_width = -1;
   refuses(s, "filter_half_width");
+  s = {};
+  s.speed_growth = 1.0;
+  refuses(s, "speed_growth");
+  s = {};
+  s.max_speed = 6.0;
+  refuses(s, "max_speed");
+  s = {};
+  s.margin_force = -1.0;
+  refuses(s, "margin_force");
+  s = {};
+  s.margin_saturated_share = 1.5;
+  refuses(s, "margin_saturated_share");
+  s = {};
+  s.dwell_margin = 0.5;
+  refuses(s, "dwell_margin");
+  s = {};
+  s.dwell_states = {"reorient"};
+  refuses(s, "dwell_states");
   EXPECT_THROW(run_repetitions(poses()[0].options, 0, true), std::invalid_argument);
   const TaskSpec spec = load_task_file(default_task_file());
   s = {};
@@ -148,6 +195,93 @@ TEST(RepetitionLearning, BadSettingsAreRefused) {
     EXPECT_NE(std::string(e.what()).find("'inserted'; its states are [go_to_start, search"), std::string::npos)
         << e.what();
   }
+}
+
+TEST(RepetitionLearning, UnknownSpeedStateIsRefused) {
+  const TaskSpec spec = load_task_file(default_task_file());
+  LearningSettings s;
+  s.speed_states = {"go_to_start", "approach"};
+  try {
+    RepetitionMemory memory(spec, s);
+    ADD_FAILURE() << "unknown speed state accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("speed_states: task 'estop_insertion' has no state 'approach'"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
+// One successful repetition, learned from: the next run's memory.
+RunSummary learn_one(const RunOptions& o, RepetitionMemory& memory) {
+  Assembly run(o);
+  RepetitionRecorder recorder(memory, run.model().velocity_limits());
+  run.add_observer(recorder);
+  while (run.step() == StepOutcome::kRunning) {}
+  const RunSummary summary = run.finish();
+  memory.learn(recorder, summary.success);
+  return summary;
+}
+
+TEST(RepetitionLearning, FailureBacksOffTheSpeedAndTheDwell) {
+  RunOptions o = poses()[0].options;
+  const TaskSpec spec = load_task_file(default_task_file());
+  RepetitionMemory memory(spec, {});
+  const int reorient = memory.state_index("reorient"), centre = memory.state_index("centre");
+  const RunSummary first = learn_one(o, memory);
+  ASSERT_TRUE(first.success) << first.reason;
+  EXPECT_LT(first.peak_force_N, 30.0);
+  EXPECT_DOUBLE_EQ(memory.speed_factor(reorient), 1.25);
+  EXPECT_DOUBLE_EQ(memory.safe_speed_factor(reorient), 1.0);
+  // The settle time of centre in the nominal-speed run: well before its 3 s timer.
+  EXPECT_GT(memory.settle_time(centre), 0.1);
+  EXPECT_LT(memory.settle_time(centre), 2.0);
+  EXPECT_NEAR(memory.dwell(centre), 1.5 * memory.settle_time(centre) + 0.2, 1e-12);
+  const Eigen::Vector2d hole = memory.hole_offset();
+  // A failed repetition (stopped in go_to_start): the factors and the dwell go back to
+  // those that last succeeded (the task's own) and stop moving; the hole stays.
+  o.repetition = 1;
+  o.learned = &memory;
+  o.max_time = 2.0;
+  EXPECT_FALSE(learn_one(o, memory).success);
+  EXPECT_EQ(memory.updates(), 1);
+  EXPECT_EQ(memory.hole_offset(), hole);
+  for (const char* name : {"go_to_start", "search", "reorient", "release"}) {
+    EXPECT_EQ(memory.speed_factor(memory.state_index(name)), 1.0) << name;
+    EXPECT_TRUE(memory.speed_frozen(memory.state_index(name))) << name;
+  }
+  EXPECT_TRUE(std::isnan(memory.dwell(centre)));
+  // A success after it keeps the factors where they are (frozen).
+  o.max_time = std::numeric_limits<double>::infinity();
+  o.repetition = 2;
+  const RunSummary third = learn_one(o, memory);
+  EXPECT_TRUE(third.success) << third.reason;
+  EXPECT_EQ(memory.speed_factor(reorient), 1.0);
+  EXPECT_TRUE(std::isnan(memory.dwell(centre)));
+}
+
+TEST(RepetitionLearning, JointsAtTheirVelocityLimitStopTheSpeedUp) {
+  // The fast task's go_to_start runs joints at their velocity limit (about 14 % of its
+  // samples): its factor stays 1 and stops growing; the other states speed up.
+  RunOptions o = poses()[0].options;
+  o.task_file = (std::filesystem::path(default_task_file()).parent_path() / "estop_insertion_fast.yaml").string();
+  const TaskSpec spec = load_task_file(o.task_file);
+  RepetitionMemory memory(spec, {});
+  Assembly run(o);
+  RepetitionRecorder recorder(memory, run.model().velocity_limits());
+  run.add_observer(recorder);
+  while (run.step() == StepOutcome::kRunning) {}
+  const RunSummary summary = run.finish();
+  ASSERT_TRUE(summary.success) << summary.reason;
+  EXPECT_LT(summary.peak_force_N, 30.0);
+  const int start = memory.state_index("go_to_start"), reorient = memory.state_index("reorient");
+  const RepetitionRecorder::StateMargin& m = recorder.margin(start);
+  EXPECT_GT(m.saturated, 0.05 * m.samples) << m.saturated << " of " << m.samples;
+  EXPECT_FALSE(recorder.within_margin(start));
+  EXPECT_TRUE(recorder.within_margin(reorient));
+  memory.learn(recorder, true);
+  EXPECT_EQ(memory.speed_factor(start), 1.0);
+  EXPECT_TRUE(memory.speed_frozen(start));
+  EXPECT_DOUBLE_EQ(memory.speed_factor(reorient), 1.25);
 }
 
 // One step(), adding the allocations that are not Bullet's (tests/assembly/adaptive_press_test.cpp).
@@ -176,17 +310,46 @@ TEST(RepetitionLearning, RunWithFeedForwardDoesNotAllocate) {
     ASSERT_TRUE(memory.learn(recorder, first.finish().success));
   }
   ASSERT_GT(memory.max_abs_feedforward(), 0.0);
+  // The next run is time-scaled (reorient at 1.25) and leaves centre at its learned dwell.
+  const int reorient = memory.state_index("reorient");
+  ASSERT_DOUBLE_EQ(memory.speed_factor(reorient), 1.25);
+  ASSERT_TRUE(std::isfinite(memory.dwell(memory.state_index("centre"))));
+  // The feed-forward of a time-scaled state is read by phase: at s, sample k is the
+  // table's phase k s, at s times its rate, so the displacement it commands is the same.
+  const int z = spec.find_output("z");
+  const std::vector<double>& u = memory.feedforward_table(reorient, z);
+  EXPECT_DOUBLE_EQ(memory.feedforward(reorient, z, 4), 1.25 * u[5]);
+  EXPECT_DOUBLE_EQ(memory.feedforward(reorient, z, 2), 1.25 * (u[2] + 0.5 * (u[3] - u[2])));
+  double travel_table = 0.0, travel_scaled = 0.0;
+  for (const double v : u) travel_table += v * spec.control.period;
+  const std::vector<double> u_first = u;
+  for (int k = 0; k < static_cast<int>(u.size()); ++k)
+    travel_scaled += memory.feedforward(reorient, z, k) * spec.control.period;
+  EXPECT_GT(std::abs(travel_table), 1e-4);  // [m] the button sinks as it straightens
+  EXPECT_NEAR(travel_scaled, travel_table, 0.01 * std::abs(travel_table));
   o.repetition = 1;
   o.learned = &memory;
   Assembly second(o);
-  RepetitionRecorder recorder(memory);  // recording the next update costs nothing either
+  RepetitionRecorder recorder(memory, second.model().velocity_limits());  // recording costs nothing either
   second.add_observer(recorder);
   long long allocations = 0;
   int samples = 0;
   while (counted_step(second, allocations) == StepOutcome::kRunning) ++samples;
-  EXPECT_TRUE(second.finish().success);
-  EXPECT_GT(samples, 3000);
+  const RunSummary summary = second.finish();
+  EXPECT_TRUE(summary.success) << summary.reason;
+  EXPECT_LT(summary.peak_force_N, 30.0);
+  EXPECT_GT(samples, 2500);
   EXPECT_EQ(allocations, 0);
+  // What the scaled run recorded, learned onto the phase grid: the table of the next run
+  // is as long (in phase) as the first run's stay, not 1/1.25 of it.
+  EXPECT_TRUE(memory.learn(recorder, true));
+  const std::vector<double>& after = memory.feedforward_table(reorient, z);
+  int last_before = 0, last_after = 0;
+  for (int k = 0; k < static_cast<int>(u.size()); ++k) {
+    if (u_first[static_cast<std::size_t>(k)] != 0.0) last_before = k;
+    if (after[static_cast<std::size_t>(k)] != 0.0) last_after = k;
+  }
+  EXPECT_NEAR(last_after, last_before, 0.05 * last_before) << last_before << " vs " << last_after;
 }
 
 }  // namespace

@@ -31,6 +31,10 @@ struct RepetitionRow {
   /// Median and largest distance of the hole estimate from the true hole [mm] (NaN: none).
   double median_hole_error_mm = 0, max_hole_error_mm = 0;
   double max_peak_force_N = 0;
+  /// Smallest and largest speed factor the runs used (over poses and speed states; 0 / 0: none).
+  double min_speed = 1e9, max_speed = 0;
+  /// How many (run, speed state) pairs left the force margin.
+  int margin_violations = 0;
 };
 
 /// The table's rows (one per repetition) and the state names of its columns.
