@@ -63,12 +63,13 @@ TEST(RepetitionLearning, HoleConvergesAndThirdRepetitionIsFaster) {
     const Eigen::Vector2d expected(s.options.case_offset->x() + 0.02 * (std::cos(yaw) - 1.0),
                                    s.options.case_offset->y() + 0.02 * std::sin(yaw));
     EXPECT_LT((r[2].true_hole - expected).norm(), 1e-9);
-    // The estimate after three successes: within 0.5 mm of the true hole (measured 0.25 and
-    // 0.24 mm; the button's radial play in the hole is 0.15 mm).
+    // The estimate after three successes: within 0.5 mm of the true hole (measured 0.19 and
+    // 0.21 mm; the button's radial play in the hole is 0.15 mm).
     EXPECT_LT(r[2].hole_error, 0.5e-3) << r[2].hole_error * 1e3 << " mm";
-    // The third repetition starts over the found hole, lower, with a feed-forward: at least
-    // 1 s faster than the first (measured: near 17.95 -> 16.61 s, search 1.27 -> 0.57 s and
-    // align 1.29 -> 0.61 s; across 20.07 -> 16.64 s, the 2.37 s spiral gone).
+    // The third repetition starts over the found hole, lower, with a feed-forward, faster
+    // and with a shorter centre (measured: near 17.95 -> 10.21 s, search 1.27 -> 0.37 s,
+    // centre 3.00 -> 0.82 s, reorient 7.11 -> 4.53 s; across 20.07 -> 10.90 s, the 2.37 s
+    // spiral gone).
     EXPECT_LT(r[2].summary.cycle_time_s, r[0].summary.cycle_time_s - 1.0)
         << r[0].summary.cycle_time_s << " -> " << r[2].summary.cycle_time_s;
     EXPECT_GT(r[2].start_height, 0.0);
@@ -91,7 +92,7 @@ TEST(RepetitionLearning, HoleConvergesAndThirdRepetitionIsFaster) {
     EXPECT_LT(time_in(r[2].summary, "centre"), 2.7);
     // Reorientation at 1.5625 times the orientation gain: 7.11 s at 0.5/s becomes 4.5 s.
     EXPECT_LT(time_in(r[2].summary, "reorient"), 0.7 * time_in(r[0].summary, "reorient"));
-    // The cycle: repetition 3 at most 0.7 x repetition 1.
+    // The cycle: repetition 3 at most 0.7 x repetition 1 (measured 0.569 and 0.543).
     EXPECT_LT(r[2].summary.cycle_time_s, 0.7 * r[0].summary.cycle_time_s);
   }
 }
