@@ -63,12 +63,12 @@ TEST(RepetitionLearning, HoleConvergesAndThirdRepetitionIsFaster) {
     const Eigen::Vector2d expected(s.options.case_offset->x() + 0.02 * (std::cos(yaw) - 1.0),
                                    s.options.case_offset->y() + 0.02 * std::sin(yaw));
     EXPECT_LT((r[2].true_hole - expected).norm(), 1e-9);
-    // The estimate after three successes: within 0.5 mm of the true hole (measured 0.19 and
+    // The estimate after three successes: within 0.5 mm of the true hole (measured 0.20 and
     // 0.21 mm; the button's radial play in the hole is 0.15 mm).
     EXPECT_LT(r[2].hole_error, 0.5e-3) << r[2].hole_error * 1e3 << " mm";
     // The third repetition starts over the found hole, lower, with a feed-forward, faster
     // and with a shorter centre (measured: near 17.95 -> 10.21 s, search 1.27 -> 0.37 s,
-    // centre 3.00 -> 0.82 s, reorient 7.11 -> 4.53 s; across 20.07 -> 10.90 s, the 2.37 s
+    // centre 3.00 -> 0.87 s, reorient 7.11 -> 4.53 s; across 20.07 -> 10.90 s, the 2.37 s
     // spiral gone).
     EXPECT_LT(r[2].summary.cycle_time_s, r[0].summary.cycle_time_s - 1.0)
         << r[0].summary.cycle_time_s << " -> " << r[2].summary.cycle_time_s;
