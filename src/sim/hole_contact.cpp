@@ -53,23 +53,31 @@ constexpr int kReported = 4;  // deepest candidates handed to the manifold per s
 
 // Signed distance of point q (plate frame) to the plate's core (shrunk by m), its outward
 // normal n and whether q lies over the plate's square. Exact for the core: a rectangle
-// ρ >= Rc, z_bot <= z <= z_top in the (ρ, z) half-plane, rotated about z.
+// ρ >= Rc, z_bot <= z <= z_top in the (ρ, z) half-plane, rotated about z. With kNormal
+// false only d is computed (the sample scans need no more), by the same arithmetic, so it
+// is the same number to the last bit.
+template <bool kNormal>
 bool plate_core_distance(const HolePlateShape& p, const btVector3& q, double& d, btVector3& n) {
   const double a = p.half_size();
   if (std::abs(q.x()) > a || std::abs(q.y()) > a) return false;  // the plate boxes beyond carry it
   const double m = p.margin(), Rc = p.bore_radius() + m, z_top = -m, z_bot = -p.thickness() + m;
   const double rho = std::sqrt(q.x() * q.x() + q.y() * q.y());
-  const btVector3 radial = rho > 1e-12 ? btVector3(q.x() / rho, q.y() / rho, 0) : btVector3(1, 0, 0);
   const double d_bore = Rc - rho, d_top = q.z() - z_top, d_bot = z_bot - q.z();
   if (d_bore <= 0 && d_top <= 0 && d_bot <= 0) {  // inside: leave by the nearest face
     d = std::max({d_bore, d_top, d_bot});
-    n = d == d_bore ? -radial : (d == d_top ? btVector3(0, 0, 1) : btVector3(0, 0, -1));
+    if constexpr (kNormal) {
+      const btVector3 radial = rho > 1e-12 ? btVector3(q.x() / rho, q.y() / rho, 0) : btVector3(1, 0, 0);
+      n = d == d_bore ? -radial : (d == d_top ? btVector3(0, 0, 1) : btVector3(0, 0, -1));
+    }
     return true;
   }
   const double ex = std::max(d_bore, 0.0);
   const double ez = d_top > 0 ? d_top : std::max(d_bot, 0.0), sz = d_top > 0 ? 1.0 : -1.0;
   d = std::sqrt(ex * ex + ez * ez);
-  n = (-ex * radial + btVector3(0, 0, sz * ez)) / d;
+  if constexpr (kNormal) {
+    const btVector3 radial = rho > 1e-12 ? btVector3(q.x() / rho, q.y() / rho, 0) : btVector3(1, 0, 0);
+    n = (-ex * radial + btVector3(0, 0, sz * ez)) / d;
+  }
   return true;
 }
 
@@ -80,26 +88,27 @@ struct Cylinder {
   double rc, hc, m;
 };
 
-// Signed distance of point P to the cylinder's core and its outward normal there.
+// Signed distance of point P to the cylinder's core and its outward normal there (kNormal
+// false: d, via_face and side only, by the same arithmetic).
+template <bool kNormal>
 void cylinder_core_distance(const Cylinder& cy, const btVector3& P, double& d, btVector3& n, bool& via_face,
                             double& side) {
   const btVector3 w = P - cy.c;
   const double s = w.dot(cy.u);
   const btVector3 v = w - s * cy.u;
   const double rho = v.length();
-  const btVector3 radial = rho > 1e-12 ? v / rho : cy.e1;
   side = s >= 0 ? 1.0 : -1.0;
   const double dx = rho - cy.rc, dz = std::abs(s) - cy.hc;
   if (dx <= 0 && dz <= 0) {
     via_face = dz > dx;
     d = std::max(dx, dz);
-    n = via_face ? side * cy.u : radial;
+    if constexpr (kNormal) n = via_face ? side * cy.u : (rho > 1e-12 ? v / rho : cy.e1);
     return;
   }
   const double ex = std::max(dx, 0.0), ez = std::max(dz, 0.0);
   via_face = ex == 0.0;
   d = std::sqrt(ex * ex + ez * ez);
-  n = (ex * radial + (side * ez) * cy.u) / d;
+  if constexpr (kNormal) n = (ex * (rho > 1e-12 ? v / rho : cy.e1) + (side * ez) * cy.u) / d;
 }
 
 // Contact of the rim sample at angle (cos, sin) of rim k (±1) with the plate.
@@ -107,31 +116,59 @@ bool rim_contact(const HolePlateShape& p, const Cylinder& cy, double k, double c
   const btVector3 q = cy.c + (k * cy.hc) * cy.u + cy.rc * (cs * cy.e1 + sn * cy.e2);
   double d;
   btVector3 n;
-  if (!plate_core_distance(p, q, d, n)) return false;
+  if (!plate_core_distance<true>(p, q, d, n)) return false;
   out.normal = n;
   out.on_plate = q - (d - p.margin()) * n;
   out.distance = d - p.margin() - cy.m;
   return true;
 }
 
+// rim_contact's distance alone (+inf where it finds no contact).
+double rim_distance(const HolePlateShape& p, const Cylinder& cy, double k, double cs, double sn) {
+  const btVector3 q = cy.c + (k * cy.hc) * cy.u + cy.rc * (cs * cy.e1 + sn * cy.e2);
+  double d;
+  btVector3 unused;
+  if (!plate_core_distance<false>(p, q, d, unused)) return kInf;
+  return d - p.margin() - cy.m;
+}
+
+// Whether the end face on `side` (±1) of the cylinder covers the whole hole (edge circle
+// radius Rc): edge points that meet that face are then left out (edge_contact).
+bool face_covers_hole(const Cylinder& cy, double side, double Rc) {
+  const btVector3 f = cy.c + (side * cy.hc) * cy.u;
+  return cy.rc >= Rc + std::sqrt(f.x() * f.x() + f.y() * f.y());
+}
+
 // Contact of the plate's edge sample at angle (cos, sin) on the circle at height z_e.
 // An edge point under an end face whose disk covers the whole hole is left out: that face
-// rests on the plate around the hole, and its rim (family 1) already carries it.
-bool edge_contact(const HolePlateShape& p, const Cylinder& cy, double z_e, double cs, double sn, PlateContact& out) {
+// rests on the plate around the hole, and its rim (family 1) already carries it. `covers`
+// holds face_covers_hole for the side −1 and +1 (the same for every sample of a circle).
+bool edge_contact(const HolePlateShape& p, const Cylinder& cy, double z_e, const bool (&covers)[2], double cs,
+                  double sn, PlateContact& out) {
   const double Rc = p.bore_radius() + p.margin();
   const btVector3 P(Rc * cs, Rc * sn, z_e);
   double d, side;
   btVector3 n_cyl;
   bool via_face;
-  cylinder_core_distance(cy, P, d, n_cyl, via_face, side);
-  if (via_face) {
-    const btVector3 f = cy.c + (side * cy.hc) * cy.u;
-    if (cy.rc >= Rc + std::sqrt(f.x() * f.x() + f.y() * f.y())) return false;
-  }
+  cylinder_core_distance<true>(cy, P, d, n_cyl, via_face, side);
+  if (via_face && covers[side > 0 ? 1 : 0]) return false;
   out.normal = -n_cyl;
   out.on_plate = P - p.margin() * n_cyl;
   out.distance = d - p.margin() - cy.m;
   return true;
+}
+
+// edge_contact's distance alone (+inf where it finds no contact).
+double edge_distance(const HolePlateShape& p, const Cylinder& cy, double z_e, const bool (&covers)[2], double cs,
+                     double sn) {
+  const double Rc = p.bore_radius() + p.margin();
+  const btVector3 P(Rc * cs, Rc * sn, z_e);
+  double d, side;
+  btVector3 unused;
+  bool via_face;
+  cylinder_core_distance<false>(cy, P, d, unused, via_face, side);
+  if (via_face && covers[side > 0 ? 1 : 0]) return kInf;
+  return d - p.margin() - cy.m;
 }
 
 struct Candidates {
@@ -142,18 +179,20 @@ struct Candidates {
   }
 };
 
-// One circle of N samples: eval(cos, sin, contact) -> valid. Adds the fixed samples (if
-// `fixed`), then up to kMinimaPerCircle (3) local minima of the distance, refined; all below
-// threshold.
-template <int N, class Eval>
+// One circle of N samples: distance(cos, sin) -> the sample's distance (+inf: none),
+// eval(cos, sin, contact) -> valid, the same distance and the rest of the contact. Adds
+// the fixed samples (if `fixed`), then up to kMinimaPerCircle (3) local minima of the
+// distance, refined; all below threshold. The whole contact is built only for the samples
+// kept: most of a circle's samples are only compared.
+template <int N, class Distance, class Eval>
 void scan_circle(const std::array<double, N>& cs, const std::array<double, N>& sn, bool fixed, double threshold,
-                 Eval&& eval, Candidates& out) {
+                 Distance&& distance, Eval&& eval, Candidates& out) {
   double D[N];
-  PlateContact pc[N];
-  for (int i = 0; i < N; ++i) D[i] = eval(cs[i], sn[i], pc[i]) ? pc[i].distance : kInf;
+  for (int i = 0; i < N; ++i) D[i] = distance(cs[i], sn[i]);
+  PlateContact pc;
   if (fixed)
     for (int i = 0; i < N; i += N / 4)
-      if (D[i] < threshold) out.add(pc[i]);
+      if (D[i] < threshold && eval(cs[i], sn[i], pc)) out.add(pc);
   int minima[kMinimaPerCircle];
   std::fill(minima, minima + kMinimaPerCircle, -1);
   for (int i = 0; i < N; ++i) {  // the deepest kMinimaPerCircle local minima, deepest first
@@ -167,7 +206,8 @@ void scan_circle(const std::array<double, N>& cs, const std::array<double, N>& s
   for (int i : minima) {
     if (i < 0) continue;
     const double prev = D[(i + N - 1) % N], next = D[(i + 1) % N];
-    PlateContact best = pc[i];
+    PlateContact best;
+    eval(cs[i], sn[i], best);  // valid: D[i] is finite
     const double curvature = prev - 2 * D[i] + next;
     if (std::isfinite(curvature) && curvature > 0) {
       const double delta = std::clamp(0.5 * (prev - next) / curvature, -0.5, 0.5);
@@ -229,14 +269,18 @@ int cylinder_plate_contacts(const HolePlateShape& plate, const btTransform& X_P_
       continue;
     scan_circle<kRimSamples>(
         plate.rim_cos(), plate.rim_sin(), true, threshold,
+        [&](double cs, double sn) { return rim_distance(plate, cy, k, cs, sn); },
         [&](double cs, double sn, PlateContact& pc) { return rim_contact(plate, cy, k, cs, sn, pc); }, cand);
   }
   const double cyl_half_z = cy.hc * std::abs(cy.u.z()) + rim_half_z;
+  const double Rc = plate.bore_radius() + plate.margin();
+  const bool covers[2] = {face_covers_hole(cy, -1.0, Rc), face_covers_hole(cy, 1.0, Rc)};
   for (double z_e : {-plate.margin(), -plate.thickness() + plate.margin()}) {
     if (std::abs(z_e - cy.c.z()) > cyl_half_z + reach) continue;
     scan_circle<kEdgeSamples>(
         plate.edge_cos(), plate.edge_sin(), false, threshold,
-        [&](double cs, double sn, PlateContact& pc) { return edge_contact(plate, cy, z_e, cs, sn, pc); }, cand);
+        [&](double cs, double sn) { return edge_distance(plate, cy, z_e, covers, cs, sn); },
+        [&](double cs, double sn, PlateContact& pc) { return edge_contact(plate, cy, z_e, covers, cs, sn, pc); }, cand);
   }
   // Deepest first (insertion sort: at most kMaxCandidates).
   for (int i = 1; i < cand.n; ++i)
