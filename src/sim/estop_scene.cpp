@@ -63,6 +63,11 @@ EstopScene::Impl::Impl(const SceneConfig& cfg, const Uncertainty& u, const Eigen
   world->setGravity(btVector3(0, 0, -cfg.simulation.gravity));
   btContactSolverInfo& info = world->getSolverInfo();
   info.m_numIterations = cfg.simulation.solver_iterations;
+  // Bullet stops a step's iterations (and its split-impulse ones) once the sum over rows of
+  // the squared velocity change of one pass is at most this: the default 0 waits for an
+  // exactly repeated pass or the iteration count.
+  info.m_leastSquaresResidualThreshold =
+      cfg.simulation.solver_converged_velocity * cfg.simulation.solver_converged_velocity;
   info.m_erp = cfg.simulation.contact_erp;
   info.m_erp2 = cfg.simulation.contact_erp;
   // Penetration recovery (scene_config.hpp, PenetrationRecovery). Bullet splits only

@@ -287,6 +287,10 @@ void validate_servo_and_simulation(const Checker& ck, const SceneConfig& c) {
   if (m.solver_iterations < 1 || m.solver_iterations > 10000)
     ck.fail("simulation.solver_iterations",
             "expected an integer in [1, 10000], got " + std::to_string(m.solver_iterations));
+  ck.non_negative("simulation.solver_converged_velocity_m_s", m.solver_converged_velocity);
+  if (m.solver_converged_velocity > 1e-3)
+    ck.fail("simulation.solver_converged_velocity_m_s",
+            "expected a number in [0, 1e-3] (a convergence tolerance), got " + num(m.solver_converged_velocity));
   ck.positive("simulation.contact_erp", m.contact_erp);
   if (m.contact_erp > 1) ck.fail("simulation.contact_erp", "expected a number in (0, 1], got " + num(m.contact_erp));
   if (m.penetration_recovery != PenetrationRecovery::kBaumgarte &&

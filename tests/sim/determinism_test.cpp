@@ -237,4 +237,38 @@ TEST(Determinism, ControllerSeesNominalGroundTruthSeesTrue) {
 }
 
 }  // namespace
+TEST(Determinism, SolverStopChangesThePressedReadingFarBelowTheNoise) {
+  // The tip tared 1 mm over the case's top face, away from the hole, then lowered 1.5 mm in
+  // 0.2 s and held (the sensor spring presses it on the face with ~5 N): with the solver
+  // stopping at 1e-10 m/s and with every pass (0, Bullet's default) the readings (the same
+  // noise stream) agree to far below the 0.2 N noise.
+  SceneConfig c = load_scene(testing::scene_file());
+  ASSERT_DOUBLE_EQ(c.simulation.solver_converged_velocity, 1e-10);
+  c.simulation.settle_time = 0.05;
+  const Eigen::Isometry3d X_W_T =
+      pose(c.casing.X_W_C_nominal.linear(), c.casing.X_W_C_nominal * Eigen::Vector3d(-0.03, 0.0, 0.001));
+  const Eigen::Isometry3d X_W_F0 = testing::flange_for_tip_nominal(c, X_W_T, c.gripper.X_G_T_nominal);
+  auto readings = [&](double converged_velocity) {
+    SceneConfig cv = c;
+    cv.simulation.solver_converged_velocity = converged_velocity;
+    EstopScene s(cv, X_W_F0, no_uncertainty(3));
+    std::vector<Vector6d> out;
+    for (int k = 1; k <= 100; ++k) {
+      Eigen::Isometry3d X = X_W_F0;
+      X.translation().z() -= 0.0015 * std::min(k, 50) / 50.0;
+      out.push_back(s.step_flange(X).wrench);
+    }
+    return out;
+  };
+  const std::vector<Vector6d> every_pass = readings(0.0), stopped = readings(1e-10);
+  double worst_force = 0, worst_torque = 0;
+  for (std::size_t k = 0; k < every_pass.size(); ++k) {
+    worst_force = std::max(worst_force, (every_pass[k].head<3>() - stopped[k].head<3>()).norm());
+    worst_torque = std::max(worst_torque, (every_pass[k].tail<3>() - stopped[k].tail<3>()).norm());
+  }
+  EXPECT_GT(every_pass.back().head<3>().norm(), 2.0) << "the tip does not press on the face";
+  EXPECT_LT(worst_force, 1e-3);
+  EXPECT_LT(worst_torque, 1e-4);
+}
+
 }  // namespace quatasc::sim

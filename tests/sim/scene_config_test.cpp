@@ -309,5 +309,24 @@ TEST(SceneConfig, PenetrationRecoveryKey) {
   EXPECT_EQ(unchanged, PenetrationRecovery::kSplitImpulse);
 }
 
+TEST(SceneConfig, SolverConvergedVelocityKey) {
+  EXPECT_DOUBLE_EQ(load_scene(testing::scene_file()).simulation.solver_converged_velocity, 1e-10);
+  const std::string shipped = "solver_converged_velocity_m_s: 1.0e-10";
+  {
+    const Edited e = edited("converged_zero", shipped, "solver_converged_velocity_m_s: 0");
+    EXPECT_DOUBLE_EQ(load_scene(e.path).simulation.solver_converged_velocity, 0.0);
+  }
+  for (const char* bad : {"-1.0e-10", "0.01"}) {
+    const Edited e = edited("converged_bad", shipped, std::string("solver_converged_velocity_m_s: ") + bad);
+    const std::string m = load_error(e.path);
+    expect_contains(m, e.path + ":");
+    expect_contains(m, "simulation.solver_converged_velocity_m_s");
+  }
+  {  // required like every key
+    const Edited e = edited("missing_converged", "  " + shipped, "");
+    expect_contains(load_error(e.path), "solver_converged_velocity_m_s");
+  }
+}
+
 }  // namespace
 }  // namespace quatasc::sim
