@@ -255,6 +255,17 @@ int run(const Options& o) {
   std::printf("| part (median of %d runs) | wall [ms] |\n|---|---:|\n", o.runs);
   std::printf("| whole run (run_assembly, no logs) | %.1f |\n", 1e3 * median(whole_wall));
   std::printf("| whole run, thread CPU | %.1f |\n", 1e3 * median(whole_cpu));
+  const auto print_fingerprints = [&] {
+    if (o.fingerprints) {
+      std::printf("\n| seed | fingerprint (q and reading of every sample) |\n|---|---|\n");
+      for (const auto& [seed, h] : prints)
+        std::printf("| %llu | %016llx |\n", static_cast<unsigned long long>(seed), static_cast<unsigned long long>(h));
+    }
+  };
+  if (o.whole_only) {
+    print_fingerprints();
+    return 0;
+  }
   std::printf("| set-up: task file | %.2f |\n", 1e3 * median(task_s));
   std::printf("| set-up: URDF | %.2f |\n", 1e3 * median(urdf_s));
   std::printf("| set-up: scene file | %.2f |\n", 1e3 * median(scene_s));
@@ -263,20 +274,23 @@ int run(const Options& o) {
   std::printf("| samples: controller, state machine, metrics (%ld samples) | %.1f |\n", periods,
               1e3 * median(control_s));
   std::printf("| samples: simulation (EstopScene::step, %ld periods) | %.1f |\n\n", periods, 1e3 * median(plant_s));
+  const double bullet =
+      zone_s.count("internalSingleStepSimulation") ? median(zone_s["internalSingleStepSimulation"]) : 0;
+  std::printf("| of which outside Bullet's step (servo, forward kinematics, flange, sensor model) | %.1f |\n\n",
+              1e3 * (median(plant_s) - bullet));
   std::printf(
-      "Bullet's profile zones during the samples (inclusive; timing them adds ~40 ns per zone):\n\n| zone | inside "
-      "| calls | wall [ms] | per call [us] |\n|---|---|---:|---:|---:|\n");
-  for (const auto& [name, v] : zone_s) {
-    const double t = median(v);
+      "Bullet's profile zones during the samples, inclusive, slowest first (the run with the zones timed is "
+      "slower than the plain one: each timed zone adds two clock reads):\n\n| zone | inside | calls | wall [ms] | "
+      "per call [us] |\n|---|---|---:|---:|---:|\n");
+  std::vector<std::pair<double, std::string>> order;
+  for (const auto& [name, v] : zone_s) order.emplace_back(median(v), name);
+  std::sort(order.rbegin(), order.rend());
+  for (const auto& [t, name] : order) {
     const long n = zone_calls[name];
     std::printf("| %s | %s | %ld | %.1f | %.2f |\n", name.c_str(), zone_parent[name].c_str(), n, 1e3 * t,
                 n ? 1e6 * t / static_cast<double>(n) : 0.0);
   }
-  if (o.fingerprints) {
-    std::printf("\n| seed | fingerprint (q and reading of every sample) |\n|---|---|\n");
-    for (const auto& [seed, h] : prints)
-      std::printf("| %llu | %016llx |\n", static_cast<unsigned long long>(seed), static_cast<unsigned long long>(h));
-  }
+  print_fingerprints();
   return 0;
 }
 

@@ -31,7 +31,7 @@ function(quatasc_add_program_options_page)
   set(programs)
   set(depends)
   foreach(program quatasc-bench quatasc-qp quatasc-fk quatasc-qp-count quatasc-sim-bench quatasc-sim-robot
-                  quatasc-egm-link-bench quatasc-hierarchy-microbench)
+                  quatasc-egm-link-bench quatasc-hierarchy-microbench quatasc-run-profile)
     if(TARGET ${program})
       list(APPEND programs "${program}=$<TARGET_FILE:${program}>")
       list(APPEND depends ${program})
