@@ -33,6 +33,11 @@
 # centring's dwell to 0.3 s and x2 fell to 192/200 on 8201-8400. So the x2 set now runs on 80
 # draws of its own (8121-8200), the x1.25 sets on 20; and the search's speed and the spiral's
 # drop height, which no tune has moved, are left as they are.
+# That tune (18 min 52 s, 101 evaluations) reached a median of 5.42 s at 1x on 8201-8400 but
+# only 196/200 and 190/200 at x2 on 8201-8400 and 8401-8600: a success rate of 0.99 over 120
+# pooled runs lets one of the 80 x2 runs fail, and it bought speed with a centring dwell of
+# 0.36 s (at x2 every failure is the centring's: the rim not on the hole's centre line yet).
+# So every tuning run must now insert (min_success_rate 1), and the dwell starts at 0.5 s.
 version: 1
 description: the fast task, robust across weightings and at twice the case error
 task: ../tasks/estop_insertion_fast_retry.yaml
@@ -52,7 +57,7 @@ parameters:
   - {keys: [states.centre.guards.0.when.any.0.all.2.time_in_state.at_least,
             states.retry_centre.guards.0.when.any.0.all.2.time_in_state.at_least], min: 0.1, max: 1.5}
   - {keys: [states.centre.guards.0.when.any.1.time_in_state.at_least,
-            states.retry_centre.guards.0.when.any.1.time_in_state.at_least], min: 0.3, max: 3.0}
+            states.retry_centre.guards.0.when.any.1.time_in_state.at_least], min: 0.5, max: 3.0}
   # ... and its x force gain [m/(N s)]: how fast a rim pressed on the curved wall moves to
   # the hole's centre line (on the 1e4 N/m series stiffness of sensor and grasp the loop at 250 Hz
   # stays stable below 2/(0.004 s * 1e4 N/m) = 0.05)
@@ -73,7 +78,7 @@ parameters:
 
 objective: {sigma_weight: 3, failure_penalty_s: 30}
 constraints:
-  min_success_rate: 0.99
+  min_success_rate: 1.0
   wilson_lower_bound: false
   max_peak_force_N: 30
   no_qp_failure: true
