@@ -1,24 +1,24 @@
-# Tuned by quatasc 0.1.0 (quatasc-bench tune) on 2026-12-24 12:36 UTC from
+# Tuned by quatasc 0.1.0 (quatasc-bench tune, build commit b2cdebdd453f7e0525bb1c8b88dc098e8db3677c) on 2026-12-24 15:45 UTC from
 #   task file   data/tasks/estop_insertion_fast_retry.yaml
 #   tuning file data/tuning/estop_fast_robust.yaml
-#   tuning seeds 8101-8120, confirmation seeds 10001-10500
+#   tuning seeds 8101-8120 (runs.2: 8121-8200), confirmation seeds 11001-11500
 #   runs active_set, paper, quaternion, uncertainty scale 1.25
 #   runs active_set, inertia, quaternion, uncertainty scale 1.25
-#   runs active_set, paper, quaternion, uncertainty scale 2
+#   runs active_set, paper, quaternion, uncertainty scale 2, tuning seeds 8121-8200
 # Tuned values:
-#   gains.x.position, gains.y.position, gains.z.position: 10 -> 5.463865498818545
-#   gains.wx.position, gains.wy.position: 10 -> 15.408398395016189
-#   states.search.outputs.z.velocity: -0.029827449993498657 -> -0.029827449993498657
-#   states.spiral.guards.0.when.output.below: 0.003 -> 0.00375
-#   states.spiral.guards.1.when.force.above: 15 -> 11.175000000000002
-#   states.centre.guards.0.when.any.0.all.2.time_in_state.at_least, states.retry_centre.guards.0.when.any.0.all.2.time_in_state.at_least: 0.8104430334828713 -> 1.0729430334828713
+#   gains.x.position, gains.y.position, gains.z.position: 5.463865498818545 -> 6.878599123088079
+#   gains.wx.position, gains.wy.position: 15.408398395016189 -> 11.490156396852438
+#   states.spiral.guards.1.when.force.above: 11.175000000000002 -> 10.759960937500002
+#   states.centre.guards.0.when.any.0.all.2.time_in_state.at_least, states.retry_centre.guards.0.when.any.0.all.2.time_in_state.at_least: 1.0729430334828713 -> 1.0550328772328714
 #   states.centre.guards.0.when.any.1.time_in_state.at_least, states.retry_centre.guards.0.when.any.1.time_in_state.at_least: 0.5 -> 0.5
-#   states.reorient.outputs.y.force, states.retry_reorient.outputs.y.force: 2 -> 6.4 (started from 4)
-#   states.reorient.outputs.wx.gain, states.reorient.outputs.wy.gain, states.retry_reorient.outputs.wx.gain, states.retry_reorient.outputs.wy.gain: 1.5607876182140175 -> 1.2430031879319146
-#   states.reorient.outputs.wz.limit, states.retry_reorient.outputs.wz.limit: 0.2 -> 0.5999999999999999
-#   states.align.outputs.z.gain, states.retry_align.outputs.z.gain: 0.004 -> 0.007464263932294463
+#   states.centre.outputs.x.gain, states.retry_centre.outputs.x.gain: 5e-04 -> 0.029999999999999995 (started from 0.01)
+#   states.reorient.outputs.y.force: 6.4 -> 7.7
+#   states.retry_reorient.outputs.y.force: -6.4 -> -5.95
+#   states.reorient.outputs.wx.gain, states.reorient.outputs.wy.gain, states.retry_reorient.outputs.wx.gain, states.retry_reorient.outputs.wy.gain: 1.2430031879319146 -> 1.2531056150736035
+#   states.reorient.outputs.wz.limit, states.retry_reorient.outputs.wz.limit: 0.5999999999999999 -> 0.77151154952651
+#   states.align.outputs.z.gain, states.retry_align.outputs.z.gain: 0.007464263932294463 -> 0.007999999999999997
 #   states.align.guards.1.when.all.0.time_in_state.at_least: 1 -> 1
-#   states.release.outputs.z.velocity: 0.1 -> 0.09999999999999998
+#   states.release.outputs.z.velocity: 0.09999999999999998 -> 0.09999999999999998
 #
 # Tuned by quatasc 0.1.0 (quatasc-bench tune) on 2026-12-24 09:04 UTC from
 #   task file   data/tasks/estop_insertion.yaml
@@ -41,6 +41,15 @@
 # recovery after 'align' (retry_tilt, then retry_centre, retry_reorient and retry_align, copies
 # of centre, reorient and align) for a button that stands on the face beside the hole, and a
 # guard that leaves the spiral for the centring when the rim is caught on the hole's wall.
+# Its numbers are those of the first tune of this structure (2026-12-24 12:36 UTC, commit
+# 0ee46b0's data/tasks/estop_insertion_fast.yaml), which the tune now starts from. Two changes
+# by hand since, from a study of the failures at twice the case error (draws 8201-8400):
+#  - 'centre' and 'retry_centre' write their x force gain out, for the tuner: at 5e-4 m/(N s)
+#    a rim 2-4 mm off the hole centre in x is not centred within the 0.5 s dwell, and the
+#    button then slides past the hole while it straightens;
+#  - the recovery tilts the rim towards +y and leans it that way: a button that missed the
+#    hole has slid past its -y wall under the lean of 'reorient', so the hole lies at +y of
+#    where it stands (17 of 17 recoveries failed when they tilted towards -y again).
 #
 # The emergency-stop button insertion of Stolt et al., §4 (the paper's experiment).
 #
@@ -123,11 +132,11 @@ gains:
   # loop closes at 5 rad/s, far below the 2/h = 500 rad/s stability bound of the sampled loop.
   # Torque 0.05: with the 100 N m/rad grasp and sensor spring (the softest link) the
   # torque loop also closes at 5 rad/s.
-  x: {position: 5.463865498818545, force: 5.0e-4}
-  y: {position: 5.463865498818545, force: 5.0e-4}
-  z: {position: 5.463865498818545, force: 5.0e-4}
-  wx: {position: 15.408398395016189, torque: 0.05}  # position: the eq. (8) gain about x_Q
-  wy: {position: 15.408398395016189, torque: 0.05}
+  x: {position: 6.878599123088079, force: 5.0e-4}
+  y: {position: 6.878599123088079, force: 5.0e-4}
+  z: {position: 6.878599123088079, force: 5.0e-4}
+  wx: {position: 11.490156396852438, torque: 0.05}  # position: the eq. (8) gain about x_Q
+  wy: {position: 11.490156396852438, torque: 0.05}
 
 initial: go_to_start
 
@@ -208,14 +217,14 @@ states:
       # Added with the recovery: a rim caught on the hole's wall, the spiral dragging it (the
       # case off by twice the scene's range: 38.9 N on seed 7033, 30.3 N on 8119). The rim is
       # then partly in the hole: centre on it. Draws 7001-7040 at x2: peak 18.0 N instead of 38.9.
-      - when: {force: {component: xy, above: 11.175000000000002}}   # [N] 3x the 5 N press: no friction of the face
+      - when: {force: {component: xy, above: 10.759960937500002}}   # [N] 3x the 5 N press: no friction of the face
         next: centre
     timeout: 12.0                    # [s] no drop within 4.8 mm of the contact: the case is not where the strategy can find it
 
   - name: centre
     description: (3) force control to the hole centre (F_x, F_y -> 0, F_z -> 10 N)
     outputs:
-      x: {mode: force, force: 0.0}
+      x: {mode: force, force: 0.0, gain: 0.029999999999999995}  # [m/(N s)] the gains' force gain, written out for the tuner
       y: {mode: force, force: 0.0}
       z: {mode: force, force: 10.0}  # [N] the paper's pressing force
       wx: {mode: position}
@@ -235,7 +244,7 @@ states:
             - all:
                 - force: {component: xy, below: 1.0}   # [N] lateral force 10 % of the press: centred
                 - output: {name: z, below: -0.002}     # [m] tip 2 mm below the top face: the tilted button is in the hole
-                - time_in_state: {at_least: 1.0729430334828713}       # [s] 2.5 force-loop time constants: not a transient
+                - time_in_state: {at_least: 1.0550328772328714}       # [s] 2.5 force-loop time constants: not a transient
             - time_in_state: {at_least: 0.5}           # [s] 15 time constants: centred as well as it will be
         next: reorient
     timeout: 6.0                     # [s] never reached (the 3 s guard fires first); kept because every state has one
@@ -255,11 +264,11 @@ states:
       # 0 N, 500 with 1 N and with 2 N; seeds 2001-2200 with the inertia weighting: 199
       # with 1 N, 200 with 2 N (data/reference/lean_tuning_2001_2500). Other draws:
       # `docs/results.md#shipped-physics`.
-      y: {mode: force, force: 6.4}
+      y: {mode: force, force: 7.7}
       z: {mode: force, force: 10.0}  # [N] keep pressing: the button slides down as it straightens
-      wx: {mode: position, gain: 1.2430031879319146}  # [1/s] slow: the rim must slide along the hole edge, not be levered against it
-      wy: {mode: position, gain: 1.2430031879319146}
-      wz: {mode: free, limit: 0.5999999999999999}    # [rad/s]
+      wx: {mode: position, gain: 1.2531056150736035}  # [1/s] slow: the rim must slide along the hole edge, not be levered against it
+      wy: {mode: position, gain: 1.2531056150736035}
+      wz: {mode: free, limit: 0.77151154952651}    # [rad/s]
     # Upright. In ZYZ this is theta = 0, the representation singularity; as a quaternion
     # it is the identity and perfectly regular (the point of the paper).
     orientation: {euler: ZYZ, angles_deg: [-90, 0, 90]}
@@ -273,7 +282,7 @@ states:
     outputs:
       x: {mode: force, force: 0.0}
       y: {mode: force, force: 0.0}
-      z: {mode: force, force: 15.0, gain: 0.007464263932294463}  # [N]; the gains' force gain, written out for the tuner. The head on the case carries up to F r ~ 0.15 N m
+      z: {mode: force, force: 15.0, gain: 0.007999999999999997}  # [N]; the gains' force gain, written out for the tuner. The head on the case carries up to F r ~ 0.15 N m
       wx: {mode: torque, torque: 0.0, gain: 0.1}  # [rad/(N m s)] loop at 10 rad/s on the 100 N m/rad grasp
       wy: {mode: torque, torque: 0.0, gain: 0.1}
       wz: {mode: free, limit: 0.2}    # [rad/s]
@@ -310,7 +319,7 @@ states:
       wx: {mode: position, gain: 3.0}  # [1/s] 20 deg in about 1 s
       wy: {mode: position, gain: 3.0}
       wz: {mode: free, limit: 0.2}    # [rad/s]
-    orientation: {euler: ZYZ, angles_deg: [-90, 20, 90]}  # the start's tilt about x_f1, less of it
+    orientation: {euler: ZYZ, angles_deg: [-90, -20, 90]}  # 20 deg about -x_f1: the rim goes down at +y, where the hole is
     guards:
       - when: {orientation_reached: {tolerance_deg: 1.0}}
         next: retry_centre
@@ -319,7 +328,7 @@ states:
   - name: retry_centre
     description: (5c) as (3), force control to the hole centre (F_x, F_y -> 0, F_z -> 10 N)
     outputs:
-      x: {mode: force, force: 0.0}
+      x: {mode: force, force: 0.0, gain: 0.029999999999999995}  # [m/(N s)] the gains' force gain, written out for the tuner
       y: {mode: force, force: 0.0}
       z: {mode: force, force: 10.0}  # [N] the paper's pressing force
       wx: {mode: position}
@@ -339,7 +348,7 @@ states:
             - all:
                 - force: {component: xy, below: 1.0}   # [N] lateral force 10 % of the press: centred
                 - output: {name: z, below: -0.002}     # [m] tip 2 mm below the top face: the tilted button is in the hole
-                - time_in_state: {at_least: 1.0729430334828713}       # [s] 2.5 force-loop time constants: not a transient
+                - time_in_state: {at_least: 1.0550328772328714}       # [s] 2.5 force-loop time constants: not a transient
             - time_in_state: {at_least: 0.5}           # [s] 15 time constants: centred as well as it will be
         next: retry_reorient
     timeout: 6.0                     # [s] never reached (the 3 s guard fires first); kept because every state has one
@@ -359,11 +368,11 @@ states:
       # 0 N, 500 with 1 N and with 2 N; seeds 2001-2200 with the inertia weighting: 199
       # with 1 N, 200 with 2 N (data/reference/lean_tuning_2001_2500). Other draws:
       # `docs/results.md#shipped-physics`.
-      y: {mode: force, force: 6.4}
+      y: {mode: force, force: -5.95}  # [N] the lean of reorient, towards +y as the tilt
       z: {mode: force, force: 10.0}  # [N] keep pressing: the button slides down as it straightens
-      wx: {mode: position, gain: 1.2430031879319146}  # [1/s] slow: the rim must slide along the hole edge, not be levered against it
-      wy: {mode: position, gain: 1.2430031879319146}
-      wz: {mode: free, limit: 0.5999999999999999}    # [rad/s]
+      wx: {mode: position, gain: 1.2531056150736035}  # [1/s] slow: the rim must slide along the hole edge, not be levered against it
+      wy: {mode: position, gain: 1.2531056150736035}
+      wz: {mode: free, limit: 0.77151154952651}    # [rad/s]
     # Upright. In ZYZ this is theta = 0, the representation singularity; as a quaternion
     # it is the identity and perfectly regular (the point of the paper).
     orientation: {euler: ZYZ, angles_deg: [-90, 0, 90]}
@@ -377,7 +386,7 @@ states:
     outputs:
       x: {mode: force, force: 0.0}
       y: {mode: force, force: 0.0}
-      z: {mode: force, force: 15.0, gain: 0.007464263932294463}  # [N]; the gains' force gain, written out for the tuner. The head on the case carries up to F r ~ 0.15 N m
+      z: {mode: force, force: 15.0, gain: 0.007999999999999997}  # [N]; the gains' force gain, written out for the tuner. The head on the case carries up to F r ~ 0.15 N m
       wx: {mode: torque, torque: 0.0, gain: 0.1}  # [rad/(N m s)] loop at 10 rad/s on the 100 N m/rad grasp
       wy: {mode: torque, torque: 0.0, gain: 0.1}
       wz: {mode: free, limit: 0.2}    # [rad/s]

@@ -1,4 +1,4 @@
-# Tuned by quatasc 0.1.0 (quatasc-bench tune) on 2026-12-24 15:21 UTC from
+# Tuned by quatasc 0.1.0 (quatasc-bench tune, build commit 4dd39073e7eefce867277b9c3f17d31281625cfc) on 2026-12-24 15:21 UTC from
 #   task file   data/tasks/estop_insertion_panda_retry.yaml
 #   tuning file data/tuning/estop_fast_panda.yaml
 #   tuning seeds 8501-8520, confirmation seeds 9701-9800

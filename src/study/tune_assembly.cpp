@@ -271,7 +271,8 @@ void append_cache(const std::string& path, const std::string& fingerprint, const
 std::string tuned_task_text(const TuningFile& file, const std::vector<double>& values, const std::string& date,
                             const std::string& destination) {
   std::ostringstream header;
-  header << "# Tuned by quatasc " << kVersion << " (quatasc-bench tune) on " << date << " from\n"
+  header << "# Tuned by quatasc " << kVersion << " (quatasc-bench tune, build commit " << detail::build_commit()
+         << ") on " << date << " from\n"
          << "#   task file   " << file.task_file << "\n"
          << "#   tuning file " << file.path << "\n"
          << "#   tuning seeds " << tuning_seeds_text(file) << ", confirmation seeds "

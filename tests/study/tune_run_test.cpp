@@ -63,6 +63,9 @@ TEST(TuneRun, ATinyRealTuneWritesItsTaskAndReportAndResumes) {
   // file names rewritten) and holds the best values.
   const std::string tuned = read(r.tuned_task_path);
   EXPECT_NE(tuned.find("# Tuned by quatasc"), std::string::npos);
+  // ... which build made it (a commit, or the words for a build outside a git checkout).
+  EXPECT_NE(tuned.find("(quatasc-bench tune, build commit "), std::string::npos);
+  EXPECT_EQ(tuned.find("build commit )"), std::string::npos);
   EXPECT_NE(tuned.find("tuning seeds 8001-8002, confirmation seeds 9001-9001"), std::string::npos);
   EXPECT_NO_THROW(assembly::load_task_file(r.tuned_task_path));
   EXPECT_EQ(find_task_value(tuned, "states.release.outputs.z.velocity").value, r.result.best.values[0]);
