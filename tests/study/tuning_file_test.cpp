@@ -77,17 +77,21 @@ TEST(TuningFile, TheShippedTuningFileLoads) {
 }
 
 TEST(TuningFile, EveryShippedTuningFileLoadsWithDisjointSeeds) {
-  int files = 0;
-  for (const auto& entry : fs::directory_iterator(std::string(QUATASC_TEST_DATA_DIR) + "/tuning")) {
-    if (entry.path().extension() != ".yaml") continue;
-    SCOPED_TRACE(entry.path().string());
-    const TuningFile f = load_tuning_file(entry.path().string());
-    EXPECT_FALSE(f.runs.empty());
-    EXPECT_FALSE(f.tuning_seeds.overlaps(f.confirmation_seeds));
-    for (const TuningRuns& set : f.runs) EXPECT_FALSE(tuning_seeds_of(f, set).overlaps(f.confirmation_seeds));
-    ++files;
+  // data/tuning/: stage 1 and 2 of the fast task, and the Panda's; data/reference/
+  // tuning_methods/: the three files of the method comparison.
+  for (const std::string dir : {"/tuning", "/reference/tuning_methods"}) {
+    int files = 0;
+    for (const auto& entry : fs::directory_iterator(std::string(QUATASC_TEST_DATA_DIR) + dir)) {
+      if (entry.path().extension() != ".yaml") continue;
+      SCOPED_TRACE(entry.path().string());
+      const TuningFile f = load_tuning_file(entry.path().string());
+      EXPECT_FALSE(f.runs.empty());
+      EXPECT_FALSE(f.tuning_seeds.overlaps(f.confirmation_seeds));
+      for (const TuningRuns& set : f.runs) EXPECT_FALSE(tuning_seeds_of(f, set).overlaps(f.confirmation_seeds));
+      ++files;
+    }
+    EXPECT_GE(files, 3) << dir;
   }
-  EXPECT_GE(files, 3);  // stage 1 and 2 of the fast task, and the Panda's
 }
 
 struct BadCase {
