@@ -1,4 +1,4 @@
-# The method comparison of docs/tuning.md#which-method: a reduced stage 1 of the fast task
+# The method comparison of docs/tuning.md#tuning-methods: a reduced stage 1 of the fast task
 # (10 tuning draws instead of 30, narrower ranges, 60 evaluations), the same in all three
 # files but for `optimizer.method` (subplex here). Run as
 #   quatasc-bench tune --tuning data/reference/tuning_methods/subplex.yaml --out DIR --no-confirm
