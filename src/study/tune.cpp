@@ -307,6 +307,10 @@ TuneResult tune(const std::vector<TunedParameter>& parameters, const std::vector
   return std::move(r);
 }
 
+std::string range_text(const SeedRange& range) {
+  return std::to_string(range.first) + "-" + std::to_string(range.last());
+}
+
 std::string to_string(TuningMethod method) {
   switch (method) {
     case TuningMethod::kBobyqa: return "bobyqa";

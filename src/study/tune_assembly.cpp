@@ -62,8 +62,6 @@ std::string file_contents(const std::string& path) {
   return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
 }
 
-std::string range_text(const SeedRange& r) { return std::to_string(r.first) + "-" + std::to_string(r.last()); }
-
 std::vector<std::pair<std::string, double>> edits(const TuningFile& file, const std::vector<double>& values) {
   std::vector<std::pair<std::string, double>> out;
   for (std::size_t i = 0; i < file.parameters.size(); ++i) {
@@ -206,12 +204,6 @@ std::vector<RunOutcome> run_task_text(const TuningFile& file, const std::string&
 std::vector<RunOutcome> run_task_text_on_tuning_seeds(const TuningFile& file, const std::string& task_text, int jobs) {
   return run_sets(
       file, task_text, [&file](const TuningRuns& set) { return tuning_seeds_of(file, set); }, jobs);
-}
-
-Evaluator make_assembly_evaluator(const TuningFile& file, const SeedRange& seeds, int jobs) {
-  return [&file, seeds, jobs](const std::vector<double>& values) {
-    return run_task_text(file, replace_task_values(file.task_text, edits(file, values)), seeds, jobs);
-  };
 }
 
 Evaluator make_tuning_evaluator(const TuningFile& file, int jobs) {

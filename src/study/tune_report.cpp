@@ -47,8 +47,6 @@ std::string json_string(const std::string& s) {
   return out + "\"";
 }
 
-std::string range_text(const SeedRange& r) { return std::to_string(r.first) + "-" + std::to_string(r.last()); }
-
 void write_text(const fs::path& path, const std::string& text) {
   std::ofstream out(path, std::ios::binary);
   out << text;

@@ -304,9 +304,8 @@ class Reader {
     f.confirmation_seeds = seed_range(m.require("confirmation", "{first, count}"), "seeds.confirmation");
     if (f.tuning_seeds.overlaps(f.confirmation_seeds))
       m.fail(m.find("confirmation"), "confirmation",
-             "seeds " + std::to_string(f.confirmation_seeds.first) + "-" + std::to_string(f.confirmation_seeds.last()) +
-                 " overlap the tuning seeds " + std::to_string(f.tuning_seeds.first) + "-" +
-                 std::to_string(f.tuning_seeds.last()) + ": the confirmation must use draws the tune never saw");
+             "seeds " + range_text(f.confirmation_seeds) + " overlap the tuning seeds " + range_text(f.tuning_seeds) +
+                 ": the confirmation must use draws the tune never saw");
     // A set's own tuning seeds (read before the confirmation's range was known).
     for (std::size_t i = 0; i < f.runs.size() && i < run_set_nodes_.size(); ++i) {
       const SeedRange& own = f.runs[i].tuning_seeds;
@@ -314,9 +313,7 @@ class Reader {
       const auto& [set_node, where] = run_set_nodes_[i];
       Map set(style_, set_node, where, nullptr);
       set.fail(set.find("tuning_seeds"), "tuning_seeds",
-               "seeds " + std::to_string(own.first) + "-" + std::to_string(own.last()) +
-                   " overlap the confirmation seeds " + std::to_string(f.confirmation_seeds.first) + "-" +
-                   std::to_string(f.confirmation_seeds.last()) +
+               "seeds " + range_text(own) + " overlap the confirmation seeds " + range_text(f.confirmation_seeds) +
                    ": the confirmation must use draws the tune never saw");
     }
   }
@@ -360,8 +357,7 @@ std::string describe(const TuningRuns& runs) {
   std::ostringstream os;
   os << runs.solver << ", " << runs.weighting << ", " << runs.representation << ", uncertainty scale "
      << shortest_decimal(runs.uncertainty_scale);
-  if (runs.tuning_seeds.count > 0)
-    os << ", tuning seeds " << runs.tuning_seeds.first << "-" << runs.tuning_seeds.last();
+  if (runs.tuning_seeds.count > 0) os << ", tuning seeds " << range_text(runs.tuning_seeds);
   return os.str();
 }
 
@@ -370,13 +366,12 @@ SeedRange tuning_seeds_of(const TuningFile& file, const TuningRuns& set) {
 }
 
 std::string tuning_seeds_text(const TuningFile& file) {
-  const auto range = [](const SeedRange& r) { return std::to_string(r.first) + "-" + std::to_string(r.last()); };
   std::string own;
   for (std::size_t i = 0; i < file.runs.size(); ++i)
     if (file.runs[i].tuning_seeds.count > 0)
       own += (own.empty() ? "" : ", ") + (file.runs.size() > 1 ? "runs." + std::to_string(i) : std::string("runs")) +
-             ": " + range(file.runs[i].tuning_seeds);
-  return range(file.tuning_seeds) + (own.empty() ? "" : " (" + own + ")");
+             ": " + range_text(file.runs[i].tuning_seeds);
+  return range_text(file.tuning_seeds) + (own.empty() ? "" : " (" + own + ")");
 }
 
 TuningFile parse_tuning_file(const std::string& text, const std::string& source_name,

@@ -50,6 +50,9 @@ struct SeedRange {
   }
 };
 
+/// "8101-8130", as reports and messages name a range.
+std::string range_text(const SeedRange& range);
+
 /// What one run of a point gave (a RunSummary's few figures the score reads).
 struct RunOutcome {
   std::uint64_t seed = 0;

@@ -1,8 +1,8 @@
 #pragma once
 /// \file
 /// A tune of a task file with assembly runs: the evaluator that runs the tuning file's task,
-/// with the candidate values written in, on one seed range (one run per seed, the same seeds
-/// for every point), the cache of evaluations on disk, and the whole tune with its
+/// with the candidate values written in, on the tuning seeds (one run per seed and set of
+/// runs, the same seeds for every point), the cache of evaluations on disk, and the whole tune with its
 /// confirmation on the other seed range and its report.
 
 #include <quatasc/study/tune.hpp>
@@ -23,11 +23,9 @@ namespace quatasc::study {
 std::vector<RunOutcome> run_task_text(const TuningFile& file, const std::string& task_text, const SeedRange& seeds,
                                       int jobs);
 
-/// The evaluator of `file`'s parameters on `seeds` (run_task_text of the edited task).
-Evaluator make_assembly_evaluator(const TuningFile& file, const SeedRange& seeds, int jobs);
-
 /// The same on the tuning seeds: each set of runs on its own (`tuning_seeds`) or the file's.
 std::vector<RunOutcome> run_task_text_on_tuning_seeds(const TuningFile& file, const std::string& task_text, int jobs);
+/// The evaluator of `file`'s parameters (run_task_text_on_tuning_seeds of the edited task).
 Evaluator make_tuning_evaluator(const TuningFile& file, int jobs);
 
 /// The evaluations cache: one line per evaluation, after a first line that fingerprints the
