@@ -85,7 +85,35 @@ struct ZoneTimes {
 };
 ZoneTimes* g_zones = nullptr;
 
+// Physics steps and solver passes so far, counted from their zones' entries (the per-state
+// table). Their names are found once by content, then compared by address.
+long g_physics_steps = 0;
+long g_solver_passes = 0;
+// Steps whose passes reached the scene's solver_iterations (the solver's stop never came).
+long g_pass_limit = 0;
+long g_steps_at_limit = 0;
+long g_passes_at_step_start = 0;
+const char* g_step_zone = nullptr;
+
+void count_zone(const char* name) {
+  static const char* pass_zone = nullptr;
+  if (name == g_step_zone) {
+    ++g_physics_steps;
+    g_passes_at_step_start = g_solver_passes;
+  } else if (name == pass_zone) {
+    ++g_solver_passes;
+  } else if (!g_step_zone && std::strcmp(name, "internalSingleStepSimulation") == 0) {
+    g_step_zone = name;
+    ++g_physics_steps;
+    g_passes_at_step_start = g_solver_passes;
+  } else if (!pass_zone && std::strcmp(name, "solveSingleIteration") == 0) {
+    pass_zone = name;
+    ++g_solver_passes;
+  }
+}
+
 void enter_zone(const char* name) {
+  count_zone(name);
   ZoneTimes* z = g_zones;
   if (!z || z->depth >= static_cast<int>(z->stack.size())) return;
   const int i = z->find(name);
@@ -102,11 +130,24 @@ void leave_zone() {
   const ZoneTimes::Open o = z->stack[static_cast<std::size_t>(--z->depth)];
   ZoneTimes::Zone& zone = z->zones[static_cast<std::size_t>(o.zone)];
   zone.inclusive += now_s() - o.start;
+  if (zone.name == g_step_zone && g_solver_passes - g_passes_at_step_start >= g_pass_limit) ++g_steps_at_limit;
   ++zone.calls;
 }
 
+// What the control periods of one state cost: their number, the physics steps and solver
+// passes in them, and the wall time of their simulation.
+struct StateCost {
+  long periods = 0;
+  long physics_steps = 0;
+  long solver_passes = 0;
+  long steps_at_limit = 0;
+  double stepping_s = 0.0;
+};
+
 // The Bullet scene as a plant, as the runner builds it, with the time of each command
-// (one control period: servo, forward kinematics, physics sub-steps, sensor) summed.
+// (one control period: servo, forward kinematics, physics sub-steps, sensor) summed, in all
+// and per state (`state` is set by the run's sample observer, which runs right before the
+// sample's command).
 class TimingPlant final : public assembly::Plant {
  public:
   TimingPlant(const sim::SceneConfig& config, const robot::RobotModel& model, const Eigen::VectorXd& q0,
@@ -119,10 +160,18 @@ class TimingPlant final : public assembly::Plant {
   const Eigen::VectorXd& q() const override { return scene_.q(); }
   const task::WrenchReading& sensor() const override { return scene_.sensor(); }
   void command(const Eigen::VectorXd& qdot) override {
+    const long steps0 = g_physics_steps, passes0 = g_solver_passes, limited0 = g_steps_at_limit;
     const double t0 = now_s();
     scene_.step(qdot);
-    stepping_s += now_s() - t0;
+    const double dt = now_s() - t0;
+    stepping_s += dt;
     ++periods;
+    StateCost& c = per_state[state];
+    ++c.periods;
+    c.physics_steps += g_physics_steps - steps0;
+    c.solver_passes += g_solver_passes - passes0;
+    c.steps_at_limit += g_steps_at_limit - limited0;
+    c.stepping_s += dt;
   }
   const Eigen::VectorXd& metric_qdot() const override { return scene_.qdot(); }
   void tare_sensor() override { scene_.tare_sensor(); }
@@ -131,6 +180,8 @@ class TimingPlant final : public assembly::Plant {
 
   double stepping_s = 0.0;
   long periods = 0;
+  int state = -1;
+  std::map<int, StateCost> per_state;
 
  private:
   sim::EstopScene scene_;
@@ -174,6 +225,8 @@ int run(const Options& o) {
   std::map<std::string, std::vector<double>> zone_s;
   std::map<std::string, long> zone_calls;
   std::map<std::string, std::string> zone_parent;
+  std::map<int, std::vector<StateCost>> state_costs;
+  std::vector<std::string> state_names;
   long periods = 0;
   int inserted = 0;
   std::vector<std::pair<std::uint64_t, std::uint64_t>> prints;
@@ -222,7 +275,9 @@ int run(const Options& o) {
     ZoneTimes zones;
     TimingPlant plant(scene, model, spec.robot.initial_q, u);
     assembly::RunOptions ro2 = run_options(o, seed);
+    ro2.on_sample = [&plant](const assembly::StepRecord& r) { plant.state = r.state; };
     g_zones = &zones;
+    g_pass_limit = scene.simulation.solver_iterations;
     btEnterProfileZoneFunc* const previous_enter = btGetCurrentEnterProfileZoneFunc();
     btLeaveProfileZoneFunc* const previous_leave = btGetCurrentLeaveProfileZoneFunc();
     btSetCustomEnterProfileZoneFunc(enter_zone);
@@ -238,6 +293,9 @@ int run(const Options& o) {
                    static_cast<unsigned long long>(seed), s2.cycle_time_s, summary.cycle_time_s);
     plant_s.push_back(plant.stepping_s);
     control_s.push_back(total - plant.stepping_s);
+    for (const auto& [state, cost] : plant.per_state) state_costs[state].push_back(cost);
+    if (state_names.empty())
+      for (const assembly::StateSpec& st : spec.states) state_names.push_back(st.name);
     periods = plant.periods;
     for (int z = 0; z < zones.count; ++z) {
       const ZoneTimes::Zone& zone = zones.zones[static_cast<std::size_t>(z)];
@@ -278,6 +336,34 @@ int run(const Options& o) {
       zone_s.count("internalSingleStepSimulation") ? median(zone_s["internalSingleStepSimulation"]) : 0;
   std::printf("| of which outside Bullet's step (servo, forward kinematics, flange, sensor model) | %.1f |\n\n",
               1e3 * (median(plant_s) - bullet));
+  // Per state: counts summed over the runs, the wall a median over the runs that reached it.
+  std::printf(
+      "Per state, with the zones timed (steps and passes: the sum over the %d runs; wall: the median over the "
+      "runs that reached the state; at the limit: steps whose passes reached solver_iterations, %ld):\n\n"
+      "| state | periods | physics steps | solver passes | passes per step | steps at the limit | "
+      "simulation wall [ms] | per period [us] |\n|---|---:|---:|---:|---:|---:|---:|---:|\n",
+      o.runs, g_pass_limit);
+  for (const auto& [state, costs] : state_costs) {
+    StateCost sum;
+    std::vector<double> wall;
+    for (const StateCost& c : costs) {
+      sum.periods += c.periods;
+      sum.physics_steps += c.physics_steps;
+      sum.solver_passes += c.solver_passes;
+      sum.steps_at_limit += c.steps_at_limit;
+      sum.stepping_s += c.stepping_s;
+      wall.push_back(c.stepping_s);
+    }
+    const std::string name = state >= 0 && state < static_cast<int>(state_names.size())
+                                 ? state_names[static_cast<std::size_t>(state)]
+                                 : "state " + std::to_string(state);
+    std::printf("| %s | %ld | %ld | %ld | %.1f | %ld | %.1f | %.1f |\n", name.c_str(), sum.periods,
+                sum.physics_steps, sum.solver_passes,
+                sum.physics_steps ? static_cast<double>(sum.solver_passes) / static_cast<double>(sum.physics_steps) : 0.0,
+                sum.steps_at_limit,
+                1e3 * median(wall), sum.periods ? 1e6 * sum.stepping_s / static_cast<double>(sum.periods) : 0.0);
+  }
+  std::printf("\n");
   std::printf(
       "Bullet's profile zones during the samples, inclusive, slowest first (the run with the zones timed is "
       "slower than the plain one: each timed zone adds two clock reads):\n\n| zone | inside | calls | wall [ms] | "
