@@ -357,11 +357,12 @@ int run(const Options& o) {
     const std::string name = state >= 0 && state < static_cast<int>(state_names.size())
                                  ? state_names[static_cast<std::size_t>(state)]
                                  : "state " + std::to_string(state);
-    std::printf("| %s | %ld | %ld | %ld | %.1f | %ld | %.1f | %.1f |\n", name.c_str(), sum.periods,
-                sum.physics_steps, sum.solver_passes,
-                sum.physics_steps ? static_cast<double>(sum.solver_passes) / static_cast<double>(sum.physics_steps) : 0.0,
-                sum.steps_at_limit,
-                1e3 * median(wall), sum.periods ? 1e6 * sum.stepping_s / static_cast<double>(sum.periods) : 0.0);
+    std::printf(
+        "| %s | %ld | %ld | %ld | %.1f | %ld | %.1f | %.1f |\n", name.c_str(), sum.periods, sum.physics_steps,
+        sum.solver_passes,
+        sum.physics_steps ? static_cast<double>(sum.solver_passes) / static_cast<double>(sum.physics_steps) : 0.0,
+        sum.steps_at_limit, 1e3 * median(wall),
+        sum.periods ? 1e6 * sum.stepping_s / static_cast<double>(sum.periods) : 0.0);
   }
   std::printf("\n");
   std::printf(
