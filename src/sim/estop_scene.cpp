@@ -4,7 +4,9 @@
 
 #include "estop_scene_impl.hpp"
 #include "hole_contact.hpp"
+#include "separated_pairs.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace quatasc::sim {
@@ -45,17 +47,19 @@ EstopScene::Impl::Impl(const SceneConfig& cfg, const Uncertainty& u, const Eigen
   X_W_H_true.translation() +=
       X_W_C_true.linear() * Eigen::Vector3d(cfg.casing.hole_center.x(), cfg.casing.hole_center.y(), 0);
 
+  // The pool of collision algorithms must hold ours (else Bullet writes past an element).
+  btDefaultCollisionConstructionInfo pool;
+  pool.m_customCollisionAlgorithmMaxElementSize = detail::SeparatedPairAlgorithms::max_algorithm_size();
   if (cfg.casing.hole_model == HoleModel::kAnalytic) {
     hole_algorithms = std::make_unique<detail::HoleContactAlgorithms>();
-    // The pool of collision algorithms must hold ours (else Bullet writes past an element).
-    btDefaultCollisionConstructionInfo info;
-    info.m_customCollisionAlgorithmMaxElementSize = detail::HoleContactAlgorithms::max_algorithm_size();
-    collision_config = std::make_unique<btDefaultCollisionConfiguration>(info);
-  } else {
-    collision_config = std::make_unique<btDefaultCollisionConfiguration>();
+    pool.m_customCollisionAlgorithmMaxElementSize =
+        std::max(pool.m_customCollisionAlgorithmMaxElementSize, detail::HoleContactAlgorithms::max_algorithm_size());
   }
+  collision_config = std::make_unique<btDefaultCollisionConfiguration>(pool);
+  separated_pairs = std::make_unique<detail::SeparatedPairAlgorithms>(*collision_config);
   dispatcher = std::make_unique<btCollisionDispatcher>(collision_config.get());
   if (hole_algorithms) hole_algorithms->register_with(*dispatcher);
+  separated_pairs->register_with(*dispatcher);
   broadphase = std::make_unique<btDbvtBroadphase>();
   solver = std::make_unique<btSequentialImpulseConstraintSolver>();
   world = std::make_unique<btDiscreteDynamicsWorld>(dispatcher.get(), broadphase.get(), solver.get(),

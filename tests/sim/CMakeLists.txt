@@ -12,3 +12,5 @@ quatasc_add_gtest(quatasc_sim_hole_agreement_test SOURCES hole_agreement_test.cp
 pkg_check_modules(QUATASC_TEST_BULLET REQUIRED IMPORTED_TARGET bullet-float64)
 quatasc_add_gtest(quatasc_sim_hole_contact_test SOURCES hole_contact_test.cpp LIBS quatasc_sim PkgConfig::QUATASC_TEST_BULLET LABELS sim)
 target_include_directories(quatasc_sim_hole_contact_test PRIVATE ${PROJECT_SOURCE_DIR}/src)
+quatasc_add_gtest(quatasc_sim_separated_pairs_test SOURCES separated_pairs_test.cpp LIBS quatasc_sim PkgConfig::QUATASC_TEST_BULLET LABELS sim)
+target_include_directories(quatasc_sim_separated_pairs_test PRIVATE ${PROJECT_SOURCE_DIR}/src)
