@@ -24,6 +24,7 @@
 // (CylinderPlateAlgorithm says why no old point is kept otherwise).
 
 #include "hole_contact.hpp"
+#include "hole_distances.hpp"
 
 #include <BulletCollision/CollisionDispatch/btActivatingCollisionAlgorithm.h>
 #include <BulletCollision/CollisionDispatch/btCollisionObjectWrapper.h>
@@ -33,7 +34,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
 #include <new>
 #include <stdexcept>
 
@@ -41,7 +41,6 @@ namespace quatasc::sim::detail {
 namespace {
 
 constexpr double kTwoPi = 6.283185307179586476925286766559;
-constexpr double kInf = std::numeric_limits<double>::infinity();
 // A rim's refined minimum joins its fixed samples only when deeper by this [m]: below it
 // the face is flat to within a micrometre and the four fixed anchors carry it.
 constexpr double kRefineGain = 2e-6;
@@ -50,66 +49,6 @@ constexpr double kRefineGain = 2e-6;
 constexpr int kMinimaPerCircle = 3;
 constexpr int kMaxCandidates = 2 * (4 + kMinimaPerCircle) + 2 * kMinimaPerCircle;
 constexpr int kReported = 4;  // deepest candidates handed to the manifold per step (its size)
-
-// Signed distance of point q (plate frame) to the plate's core (shrunk by m), its outward
-// normal n and whether q lies over the plate's square. Exact for the core: a rectangle
-// ρ >= Rc, z_bot <= z <= z_top in the (ρ, z) half-plane, rotated about z. With kNormal
-// false only d is computed (the sample scans need no more), by the same arithmetic, so it
-// is the same number to the last bit.
-template <bool kNormal>
-bool plate_core_distance(const HolePlateShape& p, const btVector3& q, double& d, btVector3& n) {
-  const double a = p.half_size();
-  if (std::abs(q.x()) > a || std::abs(q.y()) > a) return false;  // the plate boxes beyond carry it
-  const double m = p.margin(), Rc = p.bore_radius() + m, z_top = -m, z_bot = -p.thickness() + m;
-  const double rho = std::sqrt(q.x() * q.x() + q.y() * q.y());
-  const double d_bore = Rc - rho, d_top = q.z() - z_top, d_bot = z_bot - q.z();
-  if (d_bore <= 0 && d_top <= 0 && d_bot <= 0) {  // inside: leave by the nearest face
-    d = std::max({d_bore, d_top, d_bot});
-    if constexpr (kNormal) {
-      const btVector3 radial = rho > 1e-12 ? btVector3(q.x() / rho, q.y() / rho, 0) : btVector3(1, 0, 0);
-      n = d == d_bore ? -radial : (d == d_top ? btVector3(0, 0, 1) : btVector3(0, 0, -1));
-    }
-    return true;
-  }
-  const double ex = std::max(d_bore, 0.0);
-  const double ez = d_top > 0 ? d_top : std::max(d_bot, 0.0), sz = d_top > 0 ? 1.0 : -1.0;
-  d = std::sqrt(ex * ex + ez * ez);
-  if constexpr (kNormal) {
-    const btVector3 radial = rho > 1e-12 ? btVector3(q.x() / rho, q.y() / rho, 0) : btVector3(1, 0, 0);
-    n = (-ex * radial + btVector3(0, 0, sz * ez)) / d;
-  }
-  return true;
-}
-
-// The cylinder in the plate frame: centre c, unit axis u, radial axes e1, e2; core radius
-// rc and half-length hc; margin m.
-struct Cylinder {
-  btVector3 c, u, e1, e2;
-  double rc, hc, m;
-};
-
-// Signed distance of point P to the cylinder's core and its outward normal there (kNormal
-// false: d, via_face and side only, by the same arithmetic).
-template <bool kNormal>
-void cylinder_core_distance(const Cylinder& cy, const btVector3& P, double& d, btVector3& n, bool& via_face,
-                            double& side) {
-  const btVector3 w = P - cy.c;
-  const double s = w.dot(cy.u);
-  const btVector3 v = w - s * cy.u;
-  const double rho = v.length();
-  side = s >= 0 ? 1.0 : -1.0;
-  const double dx = rho - cy.rc, dz = std::abs(s) - cy.hc;
-  if (dx <= 0 && dz <= 0) {
-    via_face = dz > dx;
-    d = std::max(dx, dz);
-    if constexpr (kNormal) n = via_face ? side * cy.u : (rho > 1e-12 ? v / rho : cy.e1);
-    return;
-  }
-  const double ex = std::max(dx, 0.0), ez = std::max(dz, 0.0);
-  via_face = ex == 0.0;
-  d = std::sqrt(ex * ex + ez * ez);
-  if constexpr (kNormal) n = (ex * (rho > 1e-12 ? v / rho : cy.e1) + (side * ez) * cy.u) / d;
-}
 
 // Contact of the rim sample at angle (cos, sin) of rim k (±1) with the plate.
 bool rim_contact(const HolePlateShape& p, const Cylinder& cy, double k, double cs, double sn, PlateContact& out) {
@@ -121,15 +60,6 @@ bool rim_contact(const HolePlateShape& p, const Cylinder& cy, double k, double c
   out.on_plate = q - (d - p.margin()) * n;
   out.distance = d - p.margin() - cy.m;
   return true;
-}
-
-// rim_contact's distance alone (+inf where it finds no contact).
-double rim_distance(const HolePlateShape& p, const Cylinder& cy, double k, double cs, double sn) {
-  const btVector3 q = cy.c + (k * cy.hc) * cy.u + cy.rc * (cs * cy.e1 + sn * cy.e2);
-  double d;
-  btVector3 unused;
-  if (!plate_core_distance<false>(p, q, d, unused)) return kInf;
-  return d - p.margin() - cy.m;
 }
 
 // Whether the end face on `side` (±1) of the cylinder covers the whole hole (edge circle
@@ -158,19 +88,6 @@ bool edge_contact(const HolePlateShape& p, const Cylinder& cy, double z_e, const
   return true;
 }
 
-// edge_contact's distance alone (+inf where it finds no contact).
-double edge_distance(const HolePlateShape& p, const Cylinder& cy, double z_e, const bool (&covers)[2], double cs,
-                     double sn) {
-  const double Rc = p.bore_radius() + p.margin();
-  const btVector3 P(Rc * cs, Rc * sn, z_e);
-  double d, side;
-  btVector3 unused;
-  bool via_face;
-  cylinder_core_distance<false>(cy, P, d, unused, via_face, side);
-  if (via_face && covers[side > 0 ? 1 : 0]) return kInf;
-  return d - p.margin() - cy.m;
-}
-
 struct Candidates {
   PlateContact c[kMaxCandidates];
   int n = 0;
@@ -179,16 +96,14 @@ struct Candidates {
   }
 };
 
-// One circle of N samples: distance(cos, sin) -> the sample's distance (+inf: none),
+// One circle of N samples: D, every sample's distance (+inf: none; hole_distances.hpp),
 // eval(cos, sin, contact) -> valid, the same distance and the rest of the contact. Adds
 // the fixed samples (if `fixed`), then up to kMinimaPerCircle (3) local minima of the
 // distance, refined; all below threshold. The whole contact is built only for the samples
 // kept: most of a circle's samples are only compared.
-template <int N, class Distance, class Eval>
+template <int N, class Eval>
 void scan_circle(const std::array<double, N>& cs, const std::array<double, N>& sn, bool fixed, double threshold,
-                 Distance&& distance, Eval&& eval, Candidates& out) {
-  double D[N];
-  for (int i = 0; i < N; ++i) D[i] = distance(cs[i], sn[i]);
+                 const double (&D)[N], Eval&& eval, Candidates& out) {
   PlateContact pc;
   if (fixed)
     for (int i = 0; i < N; i += N / 4)
@@ -267,9 +182,10 @@ int cylinder_plate_contacts(const HolePlateShape& plate, const btTransform& X_P_
     const double z = cy.c.z() + k * cy.hc * cy.u.z();
     if (z - rim_half_z > reach - plate.margin() || z + rim_half_z < -plate.thickness() + plate.margin() - reach)
       continue;
+    double D[kRimSamples];
+    rim_distances<kRimSamples>(plate, cy, k, plate.rim_cos(), plate.rim_sin(), D);
     scan_circle<kRimSamples>(
-        plate.rim_cos(), plate.rim_sin(), true, threshold,
-        [&](double cs, double sn) { return rim_distance(plate, cy, k, cs, sn); },
+        plate.rim_cos(), plate.rim_sin(), true, threshold, D,
         [&](double cs, double sn, PlateContact& pc) { return rim_contact(plate, cy, k, cs, sn, pc); }, cand);
   }
   const double cyl_half_z = cy.hc * std::abs(cy.u.z()) + rim_half_z;
@@ -277,9 +193,10 @@ int cylinder_plate_contacts(const HolePlateShape& plate, const btTransform& X_P_
   const bool covers[2] = {face_covers_hole(cy, -1.0, Rc), face_covers_hole(cy, 1.0, Rc)};
   for (double z_e : {-plate.margin(), -plate.thickness() + plate.margin()}) {
     if (std::abs(z_e - cy.c.z()) > cyl_half_z + reach) continue;
+    double D[kEdgeSamples];
+    edge_distances<kEdgeSamples>(plate, cy, z_e, covers, plate.edge_cos(), plate.edge_sin(), D);
     scan_circle<kEdgeSamples>(
-        plate.edge_cos(), plate.edge_sin(), false, threshold,
-        [&](double cs, double sn) { return edge_distance(plate, cy, z_e, covers, cs, sn); },
+        plate.edge_cos(), plate.edge_sin(), false, threshold, D,
         [&](double cs, double sn, PlateContact& pc) { return edge_contact(plate, cy, z_e, covers, cs, sn, pc); }, cand);
   }
   // Deepest first (insertion sort: at most kMaxCandidates).

@@ -4,6 +4,7 @@
 // those of the true (margin-rounded) surfaces.
 
 #include "sim/hole_contact.hpp"
+#include "sim/hole_distances.hpp"
 
 #include <BulletCollision/BroadphaseCollision/btDbvtBroadphase.h>
 #include <BulletCollision/CollisionDispatch/btCollisionWorld.h>
@@ -13,6 +14,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <random>
 
 namespace quatasc::sim::detail {
@@ -221,6 +223,52 @@ TEST(HoleContact, TheManifoldKeepsOnlyTheCurrentContacts) {
   cylinder_object.setWorldTransform(cylinder_at(btVector3(0, 0, kh - 2e-5)));
   EXPECT_EQ(points(), 4);
   for (btCollisionObject* o : {&plate_object, &cylinder_object}) world.removeCollisionObject(o);
+}
+
+// The batch distances (two samples at a time) are the scalar ones to the last bit, on
+// cylinders drawn around the hole: in the bore, on the top face, tilted across the edge,
+// beyond the plate's square, with either end face covering the hole or neither.
+TEST(HoleContact, BatchDistancesAreTheScalarOnesBitForBit) {
+  const HolePlateShape plate(kR, kA, kT, kM);
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> xy(-0.025, 0.025), z(-0.02, 0.02), tilt(-1.2, 1.2), spin(-3.2, 3.2),
+      radius(0.008, 0.02), half(0.002, 0.012);
+  const auto same = [](double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; };
+  int rim_finite = 0, edge_finite = 0, edge_covered = 0;
+  for (int k = 0; k < 4000; ++k) {
+    btTransform X;
+    X.setOrigin(btVector3(k % 4 == 0 ? 0.1 * xy(rng) : xy(rng), xy(rng), z(rng)));
+    X.setBasis(btMatrix3x3(btQuaternion(spin(rng), tilt(rng), spin(rng))));
+    const double r = radius(rng), h = half(rng), m = kM;
+    const btMatrix3x3& B = X.getBasis();
+    const Cylinder cy{X.getOrigin(), B.getColumn(2), B.getColumn(0), B.getColumn(1), r - m, h - m, m};
+    for (double side : {-1.0, 1.0}) {
+      double D[kRimSamples];
+      rim_distances<kRimSamples>(plate, cy, side, plate.rim_cos(), plate.rim_sin(), D);
+      for (int i = 0; i < kRimSamples; ++i) {
+        const double scalar = rim_distance(plate, cy, side, plate.rim_cos()[i], plate.rim_sin()[i]);
+        ASSERT_TRUE(same(D[i], scalar)) << "rim, case " << k << " sample " << i << ": " << D[i] << " vs " << scalar;
+        rim_finite += std::isfinite(scalar);
+      }
+    }
+    const bool covers_cases[3][2] = {{false, false}, {true, false}, {false, true}};
+    for (const auto& covers : covers_cases)
+      for (double z_e : {-plate.margin(), -plate.thickness() + plate.margin()}) {
+        double D[kEdgeSamples];
+        edge_distances<kEdgeSamples>(plate, cy, z_e, covers, plate.edge_cos(), plate.edge_sin(), D);
+        for (int i = 0; i < kEdgeSamples; ++i) {
+          const double scalar = edge_distance(plate, cy, z_e, covers, plate.edge_cos()[i], plate.edge_sin()[i]);
+          ASSERT_TRUE(same(D[i], scalar)) << "edge, case " << k << " sample " << i << ": " << D[i] << " vs " << scalar;
+          edge_finite += std::isfinite(scalar);
+          edge_covered += (covers[0] || covers[1]) && !std::isfinite(scalar);
+        }
+      }
+  }
+  // Every branch was taken: rims over the square and beyond it, edge samples left out.
+  EXPECT_GT(rim_finite, 50000);
+  EXPECT_LT(rim_finite, 4000 * 2 * kRimSamples);
+  EXPECT_GT(edge_finite, 100000);
+  EXPECT_GT(edge_covered, 1000);
 }
 
 }  // namespace
