@@ -11,6 +11,7 @@
 #include <limits>
 #include <stdexcept>
 #include <thread>
+#include <utility>
 #include <vector>
 
 namespace quatasc::sim {
@@ -237,19 +238,22 @@ TEST(Determinism, ControllerSeesNominalGroundTruthSeesTrue) {
 }
 
 }  // namespace
-TEST(Determinism, SolverStopChangesThePressedReadingFarBelowTheNoise) {
+TEST(Determinism, TheShippedSolverStopChangesThePressedReadingFarBelowTheNoise) {
   // The tip tared 1 mm over the case's top face, away from the hole, then lowered 1.5 mm in
-  // 0.2 s and held (the sensor spring presses it on the face with ~5 N): with the solver
-  // stopping at 1e-10 m/s and with every pass (0, Bullet's default) the readings (the same
-  // noise stream) agree to far below the 0.2 N noise.
+  // 0.2 s and held (the sensor spring presses it on the face with ~5 N), three times: with
+  // the shipped solver settings (at most 50 passes, a step's passes stop once one changes the
+  // row velocities by at most 1e-5 m/s rms), with the same 50 passes and no stop, and with
+  // 200 passes and no stop (the converged reference). The same noise stream throughout.
   SceneConfig c = load_scene(testing::scene_file());
-  ASSERT_DOUBLE_EQ(c.simulation.solver_converged_velocity, 1e-10);
+  ASSERT_EQ(c.simulation.solver_iterations, 50);
+  ASSERT_DOUBLE_EQ(c.simulation.solver_converged_velocity, 1e-5);
   c.simulation.settle_time = 0.05;
   const Eigen::Isometry3d X_W_T =
       pose(c.casing.X_W_C_nominal.linear(), c.casing.X_W_C_nominal * Eigen::Vector3d(-0.03, 0.0, 0.001));
   const Eigen::Isometry3d X_W_F0 = testing::flange_for_tip_nominal(c, X_W_T, c.gripper.X_G_T_nominal);
-  auto readings = [&](double converged_velocity) {
+  auto readings = [&](int passes, double converged_velocity) {
     SceneConfig cv = c;
+    cv.simulation.solver_iterations = passes;
     cv.simulation.solver_converged_velocity = converged_velocity;
     EstopScene s(cv, X_W_F0, no_uncertainty(3));
     std::vector<Vector6d> out;
@@ -260,15 +264,29 @@ TEST(Determinism, SolverStopChangesThePressedReadingFarBelowTheNoise) {
     }
     return out;
   };
-  const std::vector<Vector6d> every_pass = readings(0.0), stopped = readings(1e-10);
-  double worst_force = 0, worst_torque = 0;
-  for (std::size_t k = 0; k < every_pass.size(); ++k) {
-    worst_force = std::max(worst_force, (every_pass[k].head<3>() - stopped[k].head<3>()).norm());
-    worst_torque = std::max(worst_torque, (every_pass[k].tail<3>() - stopped[k].tail<3>()).norm());
-  }
-  EXPECT_GT(every_pass.back().head<3>().norm(), 2.0) << "the tip does not press on the face";
-  EXPECT_LT(worst_force, 1e-3);
-  EXPECT_LT(worst_torque, 1e-4);
+  const std::vector<Vector6d> shipped = readings(50, 1e-5), every_pass = readings(50, 0.0),
+                              converged = readings(200, 0.0);
+  // Largest force and torque difference over the samples.
+  const auto worst = [](const std::vector<Vector6d>& a, const std::vector<Vector6d>& b) {
+    std::pair<double, double> w{0, 0};
+    for (std::size_t k = 0; k < a.size(); ++k) {
+      w.first = std::max(w.first, (a[k].head<3>() - b[k].head<3>()).norm());
+      w.second = std::max(w.second, (a[k].tail<3>() - b[k].tail<3>()).norm());
+    }
+    return w;
+  };
+  EXPECT_GT(converged.back().head<3>().norm(), 2.0) << "the tip does not press on the face";
+  // The stop itself: far below the 0.2 N and 3e-3 Nm noise (measured 0.006 N, 0.9e-3 Nm).
+  const auto [stop_force, stop_torque] = worst(shipped, every_pass);
+  EXPECT_LT(stop_force, 0.02);
+  EXPECT_LT(stop_torque, 1.5e-3);
+  // Against the converged reference the pass limit dominates (the press's first samples):
+  // the stop adds nothing to it (measured 0.048 N with the stop, 0.050 N without).
+  const auto [shipped_force, shipped_torque] = worst(shipped, converged);
+  const auto [limit_force, limit_torque] = worst(every_pass, converged);
+  EXPECT_LT(shipped_force, 1.1 * limit_force + 0.005);
+  EXPECT_LT(shipped_force, 0.1);
+  EXPECT_LT(shipped_torque, 1.1 * limit_torque + 5e-4);
 }
 
 }  // namespace quatasc::sim

@@ -310,8 +310,8 @@ TEST(SceneConfig, PenetrationRecoveryKey) {
 }
 
 TEST(SceneConfig, SolverConvergedVelocityKey) {
-  EXPECT_DOUBLE_EQ(load_scene(testing::scene_file()).simulation.solver_converged_velocity, 1e-10);
-  const std::string shipped = "solver_converged_velocity_m_s: 1.0e-10";
+  EXPECT_DOUBLE_EQ(load_scene(testing::scene_file()).simulation.solver_converged_velocity, 1e-5);
+  const std::string shipped = "solver_converged_velocity_m_s: 1.0e-5";
   {
     const Edited e = edited("converged_zero", shipped, "solver_converged_velocity_m_s: 0");
     EXPECT_DOUBLE_EQ(load_scene(e.path).simulation.solver_converged_velocity, 0.0);
