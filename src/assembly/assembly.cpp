@@ -6,6 +6,7 @@
 #include <quatasc/robot/urdf.hpp>
 #include <quatasc/solvers/registry/registry.hpp>
 
+#include "parsed_tasks.hpp"
 #include "sim_plant.hpp"
 #include "task_io.hpp"
 
@@ -193,10 +194,11 @@ void explain_end(const StateMachine& machine, const SensorMonitor& monitor, bool
 }
 
 // Every state's timeout plus a second: no run is longer.
-// The task file, or RunOptions::task_text standing in for its contents.
+// The task file, or RunOptions::task_text standing in for its contents (parsed once per
+// text in a process: the runs of a sweep share it).
 TaskSpec load_file(const RunOptions& options) {
   const std::string file = options.task_file.empty() ? default_task_file() : options.task_file;
-  return options.task_text.empty() ? load_task_file(file) : parse_task_as_file(options.task_text, file);
+  return detail::parsed_task(file, options.task_text);
 }
 
 // The task with what earlier repetitions learned (o1 correction, start height), if any.

@@ -139,3 +139,10 @@ if(TARGET quatasc-bench)
   set_tests_properties(assembly.cli_no_speedup_needs_learn PROPERTIES LABELS assembly
     PASS_REGULAR_EXPRESSION "quatasc-bench run: --no-speedup: only with --learn")
 endif()
+
+# Task files parsed once per process and text (an internal header of src/assembly).
+quatasc_add_gtest(assembly_parsed_tasks_test
+  SOURCES parsed_tasks_test.cpp
+  LIBS quatasc_assembly
+  LABELS assembly)
+target_include_directories(assembly_parsed_tasks_test PRIVATE ${PROJECT_SOURCE_DIR}/src)
