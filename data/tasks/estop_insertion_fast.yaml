@@ -1,3 +1,15 @@
+# Tuned by quatasc 0.1.0 (quatasc-bench tune, build commit a4e88d419634f5d32ac51d1e4b521a64ca6dec9a) on 2026-12-24 19:25 UTC from
+#   task file   data/tasks/estop_insertion_fast_stage2.yaml (stage 2, below)
+#   tuning file data/tuning/estop_fast_stage3.yaml
+#   tuning seeds 8101-8120 (runs.2: 8121-8200), confirmation seeds 12001-12500
+#   runs active_set, paper, quaternion, uncertainty scale 1.25
+#   runs active_set, inertia, quaternion, uncertainty scale 1.25
+#   runs active_set, paper, quaternion, uncertainty scale 2, tuning seeds 8121-8200
+# Tuned values:
+#   states.reorient.outputs.wx.gain, states.reorient.outputs.wy.gain, states.retry_reorient.outputs.wx.gain, states.retry_reorient.outputs.wy.gain: 1.2531056150736035 -> 1.2558519545042244
+#   states.reorient.outputs.y.force: 7.7 -> 7.622243924709243
+#   states.release.outputs.z.velocity: 0.09999999999999998 -> 0.2999999999999999
+#
 # Tuned by quatasc 0.1.0 (quatasc-bench tune, build commit b2cdebdd453f7e0525bb1c8b88dc098e8db3677c) on 2026-12-24 15:45 UTC from
 #   task file   data/tasks/estop_insertion_fast_retry.yaml
 #   tuning file data/tuning/estop_fast_robust.yaml
@@ -264,10 +276,10 @@ states:
       # 0 N, 500 with 1 N and with 2 N; seeds 2001-2200 with the inertia weighting: 199
       # with 1 N, 200 with 2 N (data/reference/lean_tuning_2001_2500). Other draws:
       # `docs/results.md#shipped-physics`.
-      y: {mode: force, force: 7.7}
+      y: {mode: force, force: 7.622243924709243}
       z: {mode: force, force: 10.0}  # [N] keep pressing: the button slides down as it straightens
-      wx: {mode: position, gain: 1.2531056150736035}  # [1/s] slow: the rim must slide along the hole edge, not be levered against it
-      wy: {mode: position, gain: 1.2531056150736035}
+      wx: {mode: position, gain: 1.2558519545042244}  # [1/s] slow: the rim must slide along the hole edge, not be levered against it
+      wy: {mode: position, gain: 1.2558519545042244}
       wz: {mode: free, limit: 0.77151154952651}    # [rad/s]
     # Upright. In ZYZ this is theta = 0, the representation singularity; as a quaternion
     # it is the identity and perfectly regular (the point of the paper).
@@ -370,8 +382,8 @@ states:
       # `docs/results.md#shipped-physics`.
       y: {mode: force, force: -5.95}  # [N] the lean of reorient, towards +y as the tilt
       z: {mode: force, force: 10.0}  # [N] keep pressing: the button slides down as it straightens
-      wx: {mode: position, gain: 1.2531056150736035}  # [1/s] slow: the rim must slide along the hole edge, not be levered against it
-      wy: {mode: position, gain: 1.2531056150736035}
+      wx: {mode: position, gain: 1.2558519545042244}  # [1/s] slow: the rim must slide along the hole edge, not be levered against it
+      wy: {mode: position, gain: 1.2558519545042244}
       wz: {mode: free, limit: 0.77151154952651}    # [rad/s]
     # Upright. In ZYZ this is theta = 0, the representation singularity; as a quaternion
     # it is the identity and perfectly regular (the point of the paper).
@@ -409,7 +421,7 @@ states:
     outputs:
       x: {mode: position, position: hold}
       y: {mode: position, position: hold}
-      z: {mode: velocity, velocity: 0.09999999999999998}  # [m/s] 20 mm/s up
+      z: {mode: velocity, velocity: 0.2999999999999999}  # [m/s] up: the retreat (stage 3 took it to the top of its range)
       wx: {mode: position}
       wy: {mode: position}
       wz: {mode: free}
