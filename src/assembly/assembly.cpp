@@ -193,7 +193,6 @@ void explain_end(const StateMachine& machine, const SensorMonitor& monitor, bool
   }
 }
 
-// Every state's timeout plus a second: no run is longer.
 // The task file, or RunOptions::task_text standing in for its contents (parsed once per
 // text in a process: the runs of a sweep share it).
 TaskSpec load_file(const RunOptions& options) {
@@ -207,6 +206,7 @@ TaskSpec load_task(const RunOptions& options) {
   return options.learned ? options.learned->corrected(spec) : spec;
 }
 
+// Every state's timeout plus a second: no run is longer.
 int sample_budget(const TaskSpec& spec) {
   double horizon = 1.0;
   for (const auto& s : spec.states) horizon += s.timeout;
