@@ -5,7 +5,6 @@
 #include <quatasc/assembly/task_file.hpp>
 
 #include <fstream>
-#include <iterator>
 #include <list>
 #include <mutex>
 #include <optional>

@@ -91,5 +91,24 @@ TEST(ParsedTasks, ATextThatFailsFailsEveryTimeWithTheSameMessage) {
   EXPECT_THROW(parsed_task("/nonexistent/task.yaml", ""), TaskFileError);
 }
 
+// A path that cannot be read as a task file gets load_task_file's own message.
+TEST(ParsedTasks, AFolderOrAMissingFileGetsLoadTaskFilesMessage) {
+  for (const std::string path : {fs::temp_directory_path().string(), std::string("/nonexistent/task.yaml")}) {
+    std::string ours, theirs;
+    try {
+      parsed_task(path, "");
+    } catch (const TaskFileError& e) {
+      ours = e.what();
+    }
+    try {
+      load_task_file(path);
+    } catch (const TaskFileError& e) {
+      theirs = e.what();
+    }
+    EXPECT_FALSE(theirs.empty()) << path;
+    EXPECT_EQ(ours, theirs) << path;
+  }
+}
+
 }  // namespace
 }  // namespace quatasc::assembly::detail
