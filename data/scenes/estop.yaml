@@ -81,7 +81,7 @@ simulation:
   control_period_s: 0.004                 # 250 Hz, as ABB's external motion interfaces
   substeps_per_control_period: 8          # physics step 0.5 ms; must be <= 0.25/omega of the sensor spring
   solver_iterations: 50                   # recipe: 10 gave 0.3 N spread in edge contact
-  solver_converged_velocity_m_s: 1.0e-5   # a pass that changes the velocities less (rms) ends the iterations (0: only an exact repeat; why 1e-5: docs/performance.md#solver-stop)
+  solver_converged_velocity_m_s: 1.0e-5   # a pass that changes no row's velocity more ends the iterations (0: only an exact repeat; why 1e-5: docs/performance.md#solver-stop)
   contact_erp: 0.2
   penetration_recovery: split_impulse     # the analytic hole model needs it; baumgarte for the wedges (`docs/task_files.md#penetration-recovery`)
   settle_time_s: 0.3                      # free-hanging settling before the tare

@@ -4,6 +4,7 @@
 
 #include "estop_scene_impl.hpp"
 #include "hole_contact.hpp"
+#include "inlined_pass_solver.hpp"
 #include "separated_pairs.hpp"
 
 #include <algorithm>
@@ -61,15 +62,15 @@ EstopScene::Impl::Impl(const SceneConfig& cfg, const Uncertainty& u, const Eigen
   if (hole_algorithms) hole_algorithms->register_with(*dispatcher);
   separated_pairs->register_with(*dispatcher);
   broadphase = std::make_unique<btDbvtBroadphase>();
-  solver = std::make_unique<btSequentialImpulseConstraintSolver>();
+  solver = std::make_unique<detail::InlinedPassSolver>();  // Bullet's solver, its pass inlined
   world = std::make_unique<btDiscreteDynamicsWorld>(dispatcher.get(), broadphase.get(), solver.get(),
                                                     collision_config.get());
   world->setGravity(btVector3(0, 0, -cfg.simulation.gravity));
   btContactSolverInfo& info = world->getSolverInfo();
   info.m_numIterations = cfg.simulation.solver_iterations;
-  // Bullet stops a step's iterations (and its split-impulse ones) once the sum over rows of
-  // the squared velocity change of one pass is at most this: the default 0 waits for an
-  // exactly repeated pass or the iteration count.
+  // Bullet stops a step's iterations (and its split-impulse ones) once the largest squared
+  // velocity change of one row in a pass is at most this (its btMax, not a sum): the
+  // default 0 waits for an exactly repeated pass or the iteration count.
   info.m_leastSquaresResidualThreshold =
       cfg.simulation.solver_converged_velocity * cfg.simulation.solver_converged_velocity;
   info.m_erp = cfg.simulation.contact_erp;

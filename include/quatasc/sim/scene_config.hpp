@@ -131,10 +131,10 @@ struct SimulationConfig {
   double control_period = 0.004;  ///< h [s]
   int substeps = 8;               ///< physics steps per control period (dt = h / substeps)
   int solver_iterations = 50;     ///< sequential-impulse iterations per step (at most)
-  /// The iterations of a step stop early once one whole pass changes the constraint rows'
-  /// relative velocities by less than this (root of the sum of squares over the rows: m/s
-  /// for linear rows, rad/s for angular ones) [m/s]. 0: only an exactly converged pass
-  /// stops them early (Bullet's default).
+  /// The iterations of a step stop early once one whole pass changes no constraint row's
+  /// relative velocity by more than this (Bullet's residual is the largest squared change
+  /// of one row: m/s for linear rows, rad/s for angular ones) [m/s]. 0: only an exactly
+  /// converged pass stops them early (Bullet's default).
   double solver_converged_velocity = 0.0;
   double contact_erp = 0.2;  ///< contact error reduction parameter [-]
   PenetrationRecovery penetration_recovery = PenetrationRecovery::kBaumgarte;  ///< how penetration is removed
