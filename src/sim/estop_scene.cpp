@@ -3,6 +3,7 @@
 // estop_scene_ground_truth.cpp, the Bullet bodies in estop_scene_bodies.cpp.
 
 #include "estop_scene_impl.hpp"
+#include "compound_pairs.hpp"
 #include "hole_contact.hpp"
 #include "inlined_pass_solver.hpp"
 #include "separated_pairs.hpp"
@@ -50,7 +51,8 @@ EstopScene::Impl::Impl(const SceneConfig& cfg, const Uncertainty& u, const Eigen
 
   // The pool of collision algorithms must hold ours (else Bullet writes past an element).
   btDefaultCollisionConstructionInfo pool;
-  pool.m_customCollisionAlgorithmMaxElementSize = detail::SeparatedPairAlgorithms::max_algorithm_size();
+  pool.m_customCollisionAlgorithmMaxElementSize = std::max(detail::SeparatedPairAlgorithms::max_algorithm_size(),
+                                                           detail::CompoundPairAlgorithms::max_algorithm_size());
   if (cfg.casing.hole_model == HoleModel::kAnalytic) {
     hole_algorithms = std::make_unique<detail::HoleContactAlgorithms>();
     pool.m_customCollisionAlgorithmMaxElementSize =
@@ -61,6 +63,8 @@ EstopScene::Impl::Impl(const SceneConfig& cfg, const Uncertainty& u, const Eigen
   dispatcher = std::make_unique<btCollisionDispatcher>(collision_config.get());
   if (hole_algorithms) hole_algorithms->register_with(*dispatcher);
   separated_pairs->register_with(*dispatcher);
+  compound_pairs = std::make_unique<detail::CompoundPairAlgorithms>(*collision_config);
+  compound_pairs->register_with(*dispatcher);
   broadphase = std::make_unique<btDbvtBroadphase>();
   solver = std::make_unique<detail::InlinedPassSolver>();  // Bullet's solver, its pass inlined
   world = std::make_unique<btDiscreteDynamicsWorld>(dispatcher.get(), broadphase.get(), solver.get(),

@@ -22,6 +22,7 @@ namespace quatasc::sim::detail {
 
 class HoleContactAlgorithms;
 class SeparatedPairAlgorithms;  // separated_pairs.hpp
+class CompoundPairAlgorithms;   // compound_pairs.hpp
 
 inline btVector3 to_bt(const Eigen::Vector3d& v) { return btVector3(v.x(), v.y(), v.z()); }
 inline Eigen::Vector3d to_eigen(const btVector3& v) { return Eigen::Vector3d(v.x(), v.y(), v.z()); }
@@ -87,11 +88,12 @@ struct EstopScene::Impl {
   int substeps;
 
   // Bullet (declaration order = construction order; ~Impl tears down explicitly). The
-  // analytic hole model's and the cylinder–box pairs' create functions outlive the
+  // analytic hole model's, the cylinder–box pairs' and the compound pairs' create functions outlive the
   // dispatcher that calls them; the latter use the configuration's own.
   std::unique_ptr<detail::HoleContactAlgorithms> hole_algorithms;
   std::unique_ptr<btDefaultCollisionConfiguration> collision_config;
   std::unique_ptr<detail::SeparatedPairAlgorithms> separated_pairs;
+  std::unique_ptr<detail::CompoundPairAlgorithms> compound_pairs;
   std::unique_ptr<btCollisionDispatcher> dispatcher;
   std::unique_ptr<btDbvtBroadphase> broadphase;
   std::unique_ptr<btSequentialImpulseConstraintSolver> solver;
