@@ -2,6 +2,8 @@
 
 #include "compound_pairs.hpp"
 
+#include "algorithm_pool.hpp"
+
 #include <BulletCollision/BroadphaseCollision/btBroadphaseProxy.h>
 #include <BulletCollision/CollisionDispatch/btActivatingCollisionAlgorithm.h>
 #include <BulletCollision/CollisionDispatch/btCollisionObjectWrapper.h>
@@ -10,10 +12,6 @@
 #include <LinearMath/btAabbUtil2.h>
 
 #include <LinearMath/btAlignedObjectArray.h>
-#include <LinearMath/btPoolAllocator.h>
-
-#include <stdexcept>
-#include <string>
 
 namespace quatasc::sim::detail {
 namespace {
@@ -189,22 +187,14 @@ struct CompoundPairAlgorithms::Create : btCollisionAlgorithmCreateFunc {
 
 CompoundPairAlgorithms::CompoundPairAlgorithms(btCollisionConfiguration& config)
     : create_(std::make_unique<Create>(
-          *config.getCollisionAlgorithmCreateFunc(COMPOUND_SHAPE_PROXYTYPE, COMPOUND_SHAPE_PROXYTYPE))) {
-  // Bullet's pool hands out elements of its size without a check: a smaller one would be
-  // overrun by every pair.
-  if (config.getCollisionAlgorithmPool()->getElementSize() < max_algorithm_size())
-    throw std::invalid_argument(
-        "CompoundPairAlgorithms: the collision configuration's algorithm pool holds elements of " +
-        std::to_string(config.getCollisionAlgorithmPool()->getElementSize()) + " bytes, the algorithm needs " +
-        std::to_string(max_algorithm_size()) +
-        " (btDefaultCollisionConstructionInfo::m_customCollisionAlgorithmMaxElementSize)");
-}
+          *config.getCollisionAlgorithmCreateFunc(COMPOUND_SHAPE_PROXYTYPE, COMPOUND_SHAPE_PROXYTYPE))) {}
 
 CompoundPairAlgorithms::~CompoundPairAlgorithms() = default;
 
 int CompoundPairAlgorithms::max_algorithm_size() { return static_cast<int>(sizeof(CompoundPairAlgorithm)); }
 
 void CompoundPairAlgorithms::register_with(btCollisionDispatcher& dispatcher) {
+  require_pool_holds(dispatcher, max_algorithm_size(), "CompoundPairAlgorithms");
   dispatcher.registerCollisionCreateFunc(COMPOUND_SHAPE_PROXYTYPE, COMPOUND_SHAPE_PROXYTYPE, create_.get());
 }
 

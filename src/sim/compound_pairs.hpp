@@ -14,10 +14,10 @@
 // What each pair does is the same: a child pair gets its own algorithm (Bullet's, or the
 // hole contact's, separated_pairs' ...) while the two children's boxes overlap, and that
 // algorithm makes the pair's contacts; the manifolds with contacts are refreshed first, as
-// Bullet's algorithm does. Two things differ, neither of them physics: a pair whose boxes
-// overlap is processed even in the rare step where Bullet's looser tree test would have left
-// it out (its algorithm finds no contact then: the boxes contain the shapes), and pairs begin
-// in the order of their child indices, so the manifolds, and with them the solver's rows,
+// Bullet's algorithm does. Two things differ, neither of them the contact model: a pair whose
+// boxes overlap is processed even in the rare step where Bullet's other test, of the
+// children's boxes in the other compound's axes, leaves it out (the shapes are apart then:
+// shapes that touch overlap in any axes), and pairs begin in the order of their child indices, so the manifolds, and with them the solver's rows,
 // come in another order than Bullet's: the runs are not the same to the last bit.
 
 #include <BulletCollision/CollisionDispatch/btCollisionConfiguration.h>
@@ -39,6 +39,8 @@ class CompoundPairAlgorithms {
   CompoundPairAlgorithms(const CompoundPairAlgorithms&) = delete;
   CompoundPairAlgorithms& operator=(const CompoundPairAlgorithms&) = delete;
 
+  /// Throws std::invalid_argument if the dispatcher's algorithm pool has elements smaller than
+  /// max_algorithm_size() (algorithm_pool.hpp).
   void register_with(btCollisionDispatcher& dispatcher);
   /// The algorithm's size: the collision configuration's pool must hold it.
   static int max_algorithm_size();

@@ -25,6 +25,7 @@
 
 #include "hole_contact.hpp"
 #include "hole_distances.hpp"
+#include "algorithm_pool.hpp"
 
 #include <BulletCollision/CollisionDispatch/btActivatingCollisionAlgorithm.h>
 #include <BulletCollision/CollisionDispatch/btCollisionObjectWrapper.h>
@@ -431,6 +432,7 @@ int HoleContactAlgorithms::max_algorithm_size() {
 }
 
 void HoleContactAlgorithms::register_with(btCollisionDispatcher& dispatcher) {
+  require_pool_holds(dispatcher, max_algorithm_size(), "HoleContactAlgorithms");
   // Every convex shape type but the cylinder meets the plate as a box; the cylinder analytically.
   for (int type = 0; type < CONCAVE_SHAPES_START_HERE; ++type) {
     if (type == CYLINDER_SHAPE_PROXYTYPE) continue;

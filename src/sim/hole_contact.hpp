@@ -96,6 +96,8 @@ class HoleContactAlgorithms {
   HoleContactAlgorithms(const HoleContactAlgorithms&) = delete;
   HoleContactAlgorithms& operator=(const HoleContactAlgorithms&) = delete;
 
+  /// Throws std::invalid_argument if the dispatcher's algorithm pool has elements smaller than
+  /// max_algorithm_size() (algorithm_pool.hpp).
   void register_with(btCollisionDispatcher& dispatcher);
   /// The largest algorithm's size: the collision configuration's pool must hold it
   /// (btDefaultCollisionConstructionInfo::m_customCollisionAlgorithmMaxElementSize).

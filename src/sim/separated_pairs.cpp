@@ -3,6 +3,8 @@
 
 #include "separated_pairs.hpp"
 
+#include "algorithm_pool.hpp"
+
 #include <BulletCollision/CollisionDispatch/btActivatingCollisionAlgorithm.h>
 #include <BulletCollision/CollisionDispatch/btCollisionObjectWrapper.h>
 #include <BulletCollision/CollisionDispatch/btConvexConvexAlgorithm.h>
@@ -114,6 +116,7 @@ SeparatedPairAlgorithms::~SeparatedPairAlgorithms() {
 int SeparatedPairAlgorithms::max_algorithm_size() { return static_cast<int>(sizeof(CylinderBoxAlgorithm)); }
 
 void SeparatedPairAlgorithms::register_with(btCollisionDispatcher& dispatcher) {
+  require_pool_holds(dispatcher, max_algorithm_size(), "SeparatedPairAlgorithms");
   dispatcher.registerCollisionCreateFunc(CYLINDER_SHAPE_PROXYTYPE, BOX_SHAPE_PROXYTYPE, create_[0]);
   dispatcher.registerCollisionCreateFunc(BOX_SHAPE_PROXYTYPE, CYLINDER_SHAPE_PROXYTYPE, create_[1]);
 }

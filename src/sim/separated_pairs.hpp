@@ -35,6 +35,8 @@ class SeparatedPairAlgorithms {
   SeparatedPairAlgorithms(const SeparatedPairAlgorithms&) = delete;
   SeparatedPairAlgorithms& operator=(const SeparatedPairAlgorithms&) = delete;
 
+  /// Throws std::invalid_argument if the dispatcher's algorithm pool has elements smaller than
+  /// max_algorithm_size() (algorithm_pool.hpp).
   void register_with(btCollisionDispatcher& dispatcher);
   /// The algorithm's size: the collision configuration's pool must hold it.
   static int max_algorithm_size();

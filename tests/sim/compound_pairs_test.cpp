@@ -14,6 +14,8 @@
 
 #include <cmath>
 #include <memory>
+#include <stdexcept>
+#include <string>
 #include <vector>
 
 namespace quatasc::sim::detail {
@@ -193,9 +195,16 @@ TEST(CompoundPairs, ARefusesAPoolTooSmallForIt) {
   btDefaultCollisionConstructionInfo info;
   info.m_customCollisionAlgorithmMaxElementSize = 0;  // Bullet's own algorithms' size
   btDefaultCollisionConfiguration small(info);
-  if (small.getCollisionAlgorithmPool()->getElementSize() >= CompoundPairAlgorithms::max_algorithm_size())
-    GTEST_SKIP() << "Bullet's algorithms are as large";
-  EXPECT_THROW(CompoundPairAlgorithms{small}, std::invalid_argument);
+  btCollisionDispatcher dispatcher(&small);
+  ASSERT_LT(small.getCollisionAlgorithmPool()->getElementSize(), CompoundPairAlgorithms::max_algorithm_size());
+  CompoundPairAlgorithms algorithms(small);
+  try {
+    algorithms.register_with(dispatcher);
+    FAIL() << "a pool too small was taken";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("CompoundPairAlgorithms"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("m_customCollisionAlgorithmMaxElementSize"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace
