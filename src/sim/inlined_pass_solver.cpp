@@ -82,14 +82,16 @@ inline double apply(const RowBodies& rb, const btSolverConstraint& c, double del
   return delta * (1. / c.m_jacDiagABInv);
 }
 
-// A row whose impulse stays within [lower, upper] (joints, friction).
-inline double bounded_row(const RowBodies& rb, const btSolverConstraint& c) {
+// A row's impulse kept within [lower, upper] (kUpper: joints, friction) or at least lower
+// (a contact's normal: it pushes, never pulls; Bullet's lower-limit row ignores the upper).
+template <bool kUpper>
+inline double row(const RowBodies& rb, const btSolverConstraint& c) {
   double delta = unclamped_impulse_change(rb, c);
   const double sum = double(c.m_appliedImpulse) + delta;
   if (sum < c.m_lowerLimit) {
     delta = c.m_lowerLimit - c.m_appliedImpulse;
     c.m_appliedImpulse = c.m_lowerLimit;
-  } else if (sum > c.m_upperLimit) {
+  } else if (kUpper && sum > c.m_upperLimit) {
     delta = c.m_upperLimit - c.m_appliedImpulse;
     c.m_appliedImpulse = c.m_upperLimit;
   } else {
@@ -97,19 +99,8 @@ inline double bounded_row(const RowBodies& rb, const btSolverConstraint& c) {
   }
   return apply(rb, c, delta);
 }
-
-// A row whose impulse stays at least lower (a contact's normal: it pushes, never pulls).
-inline double pushing_row(const RowBodies& rb, const btSolverConstraint& c) {
-  double delta = unclamped_impulse_change(rb, c);
-  const double sum = double(c.m_appliedImpulse) + delta;
-  if (sum < c.m_lowerLimit) {
-    delta = c.m_lowerLimit - c.m_appliedImpulse;
-    c.m_appliedImpulse = c.m_lowerLimit;
-  } else {
-    c.m_appliedImpulse = sum;
-  }
-  return apply(rb, c, delta);
-}
+inline double bounded_row(const RowBodies& rb, const btSolverConstraint& c) { return row<true>(rb, c); }
+inline double pushing_row(const RowBodies& rb, const btSolverConstraint& c) { return row<false>(rb, c); }
 
 // Bullet's residual: the largest squared row velocity change (its btMax, NaN included).
 inline void keep_largest(double& residual, double row_change) {
