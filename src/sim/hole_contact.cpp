@@ -35,6 +35,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <new>
 #include <stdexcept>
 
@@ -111,9 +112,9 @@ void scan_circle(const std::array<double, N>& cs, const std::array<double, N>& s
       if (D[i] < threshold && eval(cs[i], sn[i], pc)) out.add(pc);
   int minima[kMinimaPerCircle];
   std::fill(minima, minima + kMinimaPerCircle, -1);
-  for (int i = 0; i < N; ++i) {  // the deepest kMinimaPerCircle local minima, deepest first
-    const double prev = D[(i + N - 1) % N], next = D[(i + 1) % N];
-    if (!(D[i] < threshold && D[i] < prev && D[i] <= next)) continue;
+  // The deepest kMinimaPerCircle local minima, deepest first; ties to the earlier sample.
+  for (std::uint64_t below = local_minima<N>(D, threshold); below != 0; below &= below - 1) {
+    const int i = __builtin_ctzll(below);  // in increasing i, as a loop over the samples (C++17: no <bit>)
     int k = kMinimaPerCircle - 1;
     if (minima[k] >= 0 && !(D[i] < D[minima[k]])) continue;
     for (; k > 0 && (minima[k - 1] < 0 || D[i] < D[minima[k - 1]]); --k) minima[k] = minima[k - 1];

@@ -4,13 +4,15 @@
 //
 // The scans of hole_contact.cpp compare the distance of every sample of a circle (32 on a
 // rim, 64 on an edge circle) and build a contact for the few they keep. The batch
-// functions here compute a circle's distances two samples at a time (SSE2, part of every
-// x86-64), with no branch: both sides of each branch are computed and the one the scalar
-// function takes is selected. The operations and their order are those of the scalar
-// functions (IEEE add, multiply, square root and compare give the same bits in a vector
-// register; no fused multiply-add), so each batch distance equals the scalar one to the
-// last bit (tests/sim/hole_contact_test.cpp checks it on drawn cylinders). Without SSE2
-// the batch functions call the scalar ones.
+// functions here compute a circle's distances several samples at a time with no branch:
+// both sides of each branch are computed and the one the scalar function takes is
+// selected. Two at a time by SSE2 (part of every x86-64), four at a time by AVX where the
+// processor has it (hole_distances_avx.hpp, chosen at run time). The operations and their
+// order are those of the scalar functions (IEEE add, multiply, square root and compare
+// give the same bits in a vector register; no fused multiply-add), so each batch distance
+// equals the scalar one to the last bit whichever way it was computed
+// (tests/sim/hole_contact_test.cpp checks every way on drawn cylinders). Without SSE2 the
+// batch functions call the scalar ones.
 
 #include "hole_contact.hpp"
 
@@ -19,6 +21,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 
 #if defined(__SSE2__) && !defined(QUATASC_HOLE_SCALAR)
@@ -119,10 +122,10 @@ inline __m128d abs(__m128d x) { return _mm_andnot_pd(_mm_set1_pd(-0.0), x); }
 }  // namespace simd
 #endif
 
-/// rim_distance of every sample i of rim k: D[i] for (cs[i], sn[i]).
+/// rim_distance of every sample i of rim k: D[i] for (cs[i], sn[i]), two at a time.
 template <int N>
-void rim_distances(const HolePlateShape& p, const Cylinder& cy, double k, const std::array<double, N>& cs,
-                   const std::array<double, N>& sn, double (&D)[N]) {
+void rim_distances_sse2(const HolePlateShape& p, const Cylinder& cy, double k, const std::array<double, N>& cs,
+                        const std::array<double, N>& sn, double (&D)[N]) {
 #ifdef QUATASC_HOLE_SSE2
   static_assert(N % 2 == 0, "two samples at a time");
   using namespace simd;
@@ -160,10 +163,11 @@ void rim_distances(const HolePlateShape& p, const Cylinder& cy, double k, const 
 #endif
 }
 
-/// edge_distance of every sample i of the edge circle at height z_e: D[i] for (cs[i], sn[i]).
+/// edge_distance of every sample i of the edge circle at height z_e: D[i] for (cs[i], sn[i]),
+/// two at a time.
 template <int N>
-void edge_distances(const HolePlateShape& p, const Cylinder& cy, double z_e, const bool (&covers)[2],
-                    const std::array<double, N>& cs, const std::array<double, N>& sn, double (&D)[N]) {
+void edge_distances_sse2(const HolePlateShape& p, const Cylinder& cy, double z_e, const bool (&covers)[2],
+                         const std::array<double, N>& cs, const std::array<double, N>& sn, double (&D)[N]) {
 #ifdef QUATASC_HOLE_SSE2
   static_assert(N % 2 == 0, "two samples at a time");
   using namespace simd;
@@ -200,6 +204,61 @@ void edge_distances(const HolePlateShape& p, const Cylinder& cy, double z_e, con
   for (int i = 0; i < N; ++i)
     D[i] = edge_distance(p, cy, z_e, covers, cs[static_cast<std::size_t>(i)], sn[static_cast<std::size_t>(i)]);
 #endif
+}
+
+/// The samples i of a circle of N (<= 64) distances that are below threshold and a local
+/// minimum, D[i] < D[i-1] and D[i] <= D[i+1] (around the circle): bit i of the result.
+/// The scans' test, two samples at a time; +inf (no contact) is never below threshold.
+template <int N>
+std::uint64_t local_minima(const double (&D)[N], double threshold) {
+  static_assert(N >= 2 && N <= 64, "a bit per sample");
+  double around[N + 2];  // D with its last sample before it and its first after it
+  around[0] = D[N - 1];
+  std::copy(D, D + N, around + 1);
+  around[N + 1] = D[0];
+  std::uint64_t mask = 0;
+#ifdef QUATASC_HOLE_SSE2
+  static_assert(N % 2 == 0, "two samples at a time");
+  const __m128d limit = _mm_set1_pd(threshold);
+  for (int i = 0; i < N; i += 2) {
+    const __m128d d = _mm_loadu_pd(around + i + 1), prev = _mm_loadu_pd(around + i),
+                  next = _mm_loadu_pd(around + i + 2);
+    const __m128d kept = _mm_and_pd(_mm_and_pd(_mm_cmplt_pd(d, limit), _mm_cmplt_pd(d, prev)), _mm_cmple_pd(d, next));
+    mask |= static_cast<std::uint64_t>(_mm_movemask_pd(kept)) << i;
+  }
+#else
+  for (int i = 0; i < N; ++i) {
+    const double d = around[i + 1];
+    if (d < threshold && d < around[i] && d <= around[i + 2]) mask |= std::uint64_t{1} << i;
+  }
+#endif
+  return mask;
+}
+
+}  // namespace quatasc::sim::detail
+
+#include "hole_distances_avx.hpp"
+
+namespace quatasc::sim::detail {
+
+/// rim_distance of every sample of rim k, by the widest way the processor has.
+template <int N>
+void rim_distances(const HolePlateShape& p, const Cylinder& cy, double k, const std::array<double, N>& cs,
+                   const std::array<double, N>& sn, double (&D)[N]) {
+#ifdef QUATASC_HOLE_AVX
+  if (cpu_has_avx()) return rim_distances_avx<N>(p, cy, k, cs, sn, D);
+#endif
+  rim_distances_sse2<N>(p, cy, k, cs, sn, D);
+}
+
+/// edge_distance of every sample of the edge circle at z_e, by the widest way the processor has.
+template <int N>
+void edge_distances(const HolePlateShape& p, const Cylinder& cy, double z_e, const bool (&covers)[2],
+                    const std::array<double, N>& cs, const std::array<double, N>& sn, double (&D)[N]) {
+#ifdef QUATASC_HOLE_AVX
+  if (cpu_has_avx()) return edge_distances_avx<N>(p, cy, z_e, covers, cs, sn, D);
+#endif
+  edge_distances_sse2<N>(p, cy, z_e, covers, cs, sn, D);
 }
 
 }  // namespace quatasc::sim::detail

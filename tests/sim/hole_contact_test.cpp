@@ -14,7 +14,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
 #include <cstring>
+#include <string>
+#include <limits>
 #include <random>
 
 namespace quatasc::sim::detail {
@@ -228,7 +231,44 @@ TEST(HoleContact, TheManifoldKeepsOnlyTheCurrentContacts) {
 // The batch distances (two samples at a time) are the scalar ones to the last bit, on
 // cylinders drawn around the hole: in the bore, on the top face, tilted across the edge,
 // beyond the plate's square, with either end face covering the hole or neither.
-TEST(HoleContact, BatchDistancesAreTheScalarOnesBitForBit) {
+// The batch distances, computed one way: by SSE2, by AVX or as hole_contact.cpp calls them.
+enum class BatchWay { kSse2, kAvx, kChosen };
+
+void batch_rim(BatchWay way, const HolePlateShape& p, const Cylinder& cy, double k, double (&D)[kRimSamples]) {
+  switch (way) {
+    case BatchWay::kSse2: return rim_distances_sse2<kRimSamples>(p, cy, k, p.rim_cos(), p.rim_sin(), D);
+#ifdef QUATASC_HOLE_AVX
+    case BatchWay::kAvx: return rim_distances_avx<kRimSamples>(p, cy, k, p.rim_cos(), p.rim_sin(), D);
+#else
+    case BatchWay::kAvx: break;
+#endif
+    case BatchWay::kChosen: return rim_distances<kRimSamples>(p, cy, k, p.rim_cos(), p.rim_sin(), D);
+  }
+}
+
+void batch_edge(BatchWay way, const HolePlateShape& p, const Cylinder& cy, double z_e, const bool (&covers)[2],
+                double (&D)[kEdgeSamples]) {
+  switch (way) {
+    case BatchWay::kSse2: return edge_distances_sse2<kEdgeSamples>(p, cy, z_e, covers, p.edge_cos(), p.edge_sin(), D);
+#ifdef QUATASC_HOLE_AVX
+    case BatchWay::kAvx: return edge_distances_avx<kEdgeSamples>(p, cy, z_e, covers, p.edge_cos(), p.edge_sin(), D);
+#else
+    case BatchWay::kAvx: break;
+#endif
+    case BatchWay::kChosen: return edge_distances<kEdgeSamples>(p, cy, z_e, covers, p.edge_cos(), p.edge_sin(), D);
+  }
+}
+
+class HoleBatchDistances : public ::testing::TestWithParam<BatchWay> {};
+
+TEST_P(HoleBatchDistances, AreTheScalarOnesBitForBit) {
+  if (GetParam() == BatchWay::kAvx) {
+#ifdef QUATASC_HOLE_AVX
+    if (!cpu_has_avx()) GTEST_SKIP() << "this processor has no AVX";
+#else
+    GTEST_SKIP() << "AVX batch distances not built (not GCC or Clang on x86-64)";
+#endif
+  }
   const HolePlateShape plate(kR, kA, kT, kM);
   std::mt19937_64 rng(5);
   std::uniform_real_distribution<double> xy(-0.025, 0.025), z(-0.02, 0.02), tilt(-1.2, 1.2), spin(-3.2, 3.2),
@@ -244,7 +284,7 @@ TEST(HoleContact, BatchDistancesAreTheScalarOnesBitForBit) {
     const Cylinder cy{X.getOrigin(), B.getColumn(2), B.getColumn(0), B.getColumn(1), r - m, h - m, m};
     for (double side : {-1.0, 1.0}) {
       double D[kRimSamples];
-      rim_distances<kRimSamples>(plate, cy, side, plate.rim_cos(), plate.rim_sin(), D);
+      batch_rim(GetParam(), plate, cy, side, D);
       for (int i = 0; i < kRimSamples; ++i) {
         const double scalar = rim_distance(plate, cy, side, plate.rim_cos()[i], plate.rim_sin()[i]);
         ASSERT_TRUE(same(D[i], scalar)) << "rim, case " << k << " sample " << i << ": " << D[i] << " vs " << scalar;
@@ -255,7 +295,7 @@ TEST(HoleContact, BatchDistancesAreTheScalarOnesBitForBit) {
     for (const auto& covers : covers_cases)
       for (double z_e : {-plate.margin(), -plate.thickness() + plate.margin()}) {
         double D[kEdgeSamples];
-        edge_distances<kEdgeSamples>(plate, cy, z_e, covers, plate.edge_cos(), plate.edge_sin(), D);
+        batch_edge(GetParam(), plate, cy, z_e, covers, D);
         for (int i = 0; i < kEdgeSamples; ++i) {
           const double scalar = edge_distance(plate, cy, z_e, covers, plate.edge_cos()[i], plate.edge_sin()[i]);
           ASSERT_TRUE(same(D[i], scalar)) << "edge, case " << k << " sample " << i << ": " << D[i] << " vs " << scalar;
@@ -270,6 +310,51 @@ TEST(HoleContact, BatchDistancesAreTheScalarOnesBitForBit) {
   EXPECT_GT(edge_finite, 100000);
   EXPECT_GT(edge_covered, 1000);
 }
+
+// The scans' local minima, against the test written out: drawn circles with ties (values
+// from a small set), +inf samples and samples at the threshold, around the wrap.
+template <int N>
+void expect_local_minima_as_written(std::mt19937_64& rng) {
+  const double levels[] = {0.001, 0.002, 0.003, 0.004, std::numeric_limits<double>::infinity()};
+  std::uniform_int_distribution<int> level(0, 4);
+  const double threshold = 0.003;
+  for (int k = 0; k < 2000; ++k) {
+    double D[N];
+    for (double& d : D) d = levels[level(rng)];
+    std::uint64_t expected = 0;
+    for (int i = 0; i < N; ++i) {
+      const double prev = D[(i + N - 1) % N], next = D[(i + 1) % N];
+      if (D[i] < threshold && D[i] < prev && D[i] <= next) expected |= std::uint64_t{1} << i;
+    }
+    ASSERT_EQ(local_minima<N>(D, threshold), expected) << N << " samples, circle " << k;
+  }
+}
+
+TEST(HoleContact, LocalMinimaAreTheScansTestAsWritten) {
+  std::mt19937_64 rng(11);
+  expect_local_minima_as_written<kRimSamples>(rng);
+  expect_local_minima_as_written<kEdgeSamples>(rng);
+  // A single minimum at either end of the circle, where the test wraps around.
+  double D[kRimSamples];
+  std::fill(D, D + kRimSamples, 0.002);
+  D[0] = 0.001;
+  EXPECT_EQ(local_minima<kRimSamples>(D, 0.003), std::uint64_t{1});
+  D[0] = 0.002;
+  D[kRimSamples - 1] = 0.001;
+  EXPECT_EQ(local_minima<kRimSamples>(D, 0.003), std::uint64_t{1} << (kRimSamples - 1));
+  EXPECT_EQ(local_minima<kRimSamples>(D, 0.001), std::uint64_t{0});  // not below the threshold
+}
+
+INSTANTIATE_TEST_SUITE_P(EveryWay, HoleBatchDistances,
+                         ::testing::Values(BatchWay::kSse2, BatchWay::kAvx, BatchWay::kChosen),
+                         [](const ::testing::TestParamInfo<BatchWay>& info) {
+                           switch (info.param) {
+                             case BatchWay::kSse2: return std::string("Sse2");
+                             case BatchWay::kAvx: return std::string("Avx");
+                             case BatchWay::kChosen: return std::string("Chosen");
+                           }
+                           return std::string("Unknown");
+                         });
 
 }  // namespace
 }  // namespace quatasc::sim::detail
