@@ -6,6 +6,7 @@
 #include <quatasc/robot/urdf.hpp>
 #include <quatasc/solvers/registry/registry.hpp>
 
+#include "parsed_models.hpp"
 #include "parsed_tasks.hpp"
 #include "sim_plant.hpp"
 #include "task_io.hpp"
@@ -22,13 +23,10 @@ namespace {
 // Lenient: the controller needs kinematics and M(q), which an inertia breaking the
 // triangle inequality leaves well defined; the simulation does not use link inertias.
 robot::RobotModel load_robot(const TaskSpec& spec, bool verbose) {
-  std::vector<std::string> urdf_warnings;
-  robot::UrdfOptions urdf_options;
-  urdf_options.warnings = &urdf_warnings;
-  robot::RobotModel model = robot::load_urdf(spec.robot.urdf, spec.robot.base_link, spec.robot.tip_link, urdf_options);
+  detail::ParsedUrdf urdf = detail::parsed_urdf(spec.robot.urdf, spec.robot.base_link, spec.robot.tip_link);
   if (verbose)
-    for (const std::string& w : urdf_warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
-  return model;
+    for (const std::string& w : urdf.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
+  return std::move(urdf.model);
 }
 
 // The start configuration, checked here and not only by the servo, so that the message
@@ -52,7 +50,7 @@ void check_initial_q(const TaskSpec& spec, const robot::RobotModel& model) {
 
 // The scene of the task file, checked against it (period, start configuration).
 sim::SceneConfig load_checked_scene(const TaskSpec& spec, const robot::RobotModel& model) {
-  sim::SceneConfig scene = sim::load_scene(spec.scene);
+  sim::SceneConfig scene = detail::parsed_scene(spec.scene);
   if (std::abs(scene.simulation.control_period - spec.control.period) > 1e-12)
     throw TaskFileError(spec.source_file, spec.control.line,
                         "control.period differs from the scene's control period (" + scene.source_file + ")");

@@ -4,24 +4,14 @@
 
 #include <quatasc/assembly/task_file.hpp>
 
+#include "kept_parses.hpp"
+
 #include <fstream>
-#include <list>
-#include <mutex>
 #include <optional>
+#include <utility>
 
 namespace quatasc::assembly::detail {
 namespace {
-
-// A compare sweep runs one text, a tune one per candidate at a time: a few entries suffice.
-constexpr std::size_t kKept = 4;
-
-struct Parsed {
-  std::string path, text;
-  TaskSpec spec;
-};
-
-std::mutex g_mutex;
-std::list<Parsed> g_parsed;  // most recently used first
 
 // The file's whole text, or nothing when it cannot be read whole within the size limit
 // (load_task_file() then reports why).
@@ -44,20 +34,9 @@ TaskSpec parsed_task(const std::string& path, const std::string& given_text) {
     text = read_whole(path);
     if (!text) return load_task_file(path);  // throws its own message
   }
-  {
-    const std::lock_guard<std::mutex> lock(g_mutex);
-    for (auto it = g_parsed.begin(); it != g_parsed.end(); ++it)
-      if (it->path == path && it->text == *text) {
-        g_parsed.splice(g_parsed.begin(), g_parsed, it);
-        return it->spec;
-      }
-  }
-  // Parsed outside the lock: two threads may parse the same text once each, no harm.
-  TaskSpec spec = parse_task_as_file(*text, path);
-  const std::lock_guard<std::mutex> lock(g_mutex);
-  g_parsed.push_front(Parsed{path, std::move(*text), spec});
-  if (g_parsed.size() > kKept) g_parsed.pop_back();
-  return spec;
+  // A compare sweep runs one text, a tune one per candidate at a time: a few entries suffice.
+  static KeptParses<std::pair<std::string, std::string>, TaskSpec> kept;
+  return kept.get({path, *text}, [&] { return parse_task_as_file(*text, path); });
 }
 
 }  // namespace quatasc::assembly::detail

@@ -1,6 +1,7 @@
-// load_scene(): the YAML scene file → SceneConfig. Structural checks (unknown, missing,
-// wrongly typed, non-finite values) happen here with the node's line; range and
-// cross-field checks are validate_scene()'s, re-thrown here with the key's line.
+// load_scene(), load_scene_string(): the YAML scene file (or its text) → SceneConfig.
+// Structural checks (unknown, missing, wrongly typed, non-finite values) happen here with
+// the node's line; range and cross-field checks are validate_scene()'s, re-thrown here
+// with the key's line.
 
 #include <quatasc/sim/scene_config.hpp>
 
@@ -11,6 +12,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
+#include <fstream>
 #include <limits>
 #include <map>
 #include <sstream>
@@ -253,11 +255,17 @@ int line_of(const LineMap& lines, const std::string& key) {
 }  // namespace
 
 SceneConfig load_scene(const std::string& file) {
+  std::ifstream in(file, std::ios::binary);
+  std::ostringstream text;
+  if (in) text << in.rdbuf();
+  if (!in || in.bad()) throw std::runtime_error(file + ": cannot open the scene file");
+  return load_scene_string(text.str(), file);
+}
+
+SceneConfig load_scene_string(const std::string& yaml, const std::string& file) {
   YAML::Node root;
   try {
-    root = YAML::LoadFile(file);
-  } catch (const YAML::BadFile&) {
-    throw std::runtime_error(file + ": cannot open the scene file");
+    root = YAML::Load(yaml);
   } catch (const YAML::Exception& e) {
     std::ostringstream os;
     os << file;

@@ -146,3 +146,12 @@ quatasc_add_gtest(assembly_parsed_tasks_test
   LIBS quatasc_assembly
   LABELS assembly)
 target_include_directories(assembly_parsed_tasks_test PRIVATE ${PROJECT_SOURCE_DIR}/src)
+
+# The URDF and the scene file parsed once per process and text (src/assembly/parsed_models.hpp).
+quatasc_add_gtest(assembly_parsed_models_test
+  SOURCES parsed_models_test.cpp
+  LIBS quatasc_assembly
+  LABELS assembly)
+target_include_directories(assembly_parsed_models_test PRIVATE ${PROJECT_SOURCE_DIR}/src)
+target_compile_definitions(assembly_parsed_models_test PRIVATE QUATASC_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
+                           QUATASC_ROBOT_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/robot/data")

@@ -203,6 +203,9 @@ Vector6d sensor_damping(const SceneConfig& config, bool with_button);
 /// non-finite values, non-positive masses, stiffnesses, sizes; inconsistent geometry;
 /// a physics step above 0.25/ω).
 SceneConfig load_scene(const std::string& file);
+/// The same from a scene file's text (`name_for_messages` stands for the file name in the
+/// messages and in SceneConfig::source_file).
+SceneConfig load_scene_string(const std::string& yaml, const std::string& name_for_messages = "<string>");
 
 /// Validate a configuration (load_scene() calls it; call it after editing one in code).
 /// Throws std::invalid_argument naming config.source_file and the offending field.
