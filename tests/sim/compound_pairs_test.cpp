@@ -1,10 +1,12 @@
 // Compound against compound, child pair by child pair (src/sim/compound_pairs.hpp): a
 // compound peg with fingers dropped into a compound frame comes to rest where it does with
 // Bullet's own algorithm; child pairs begin and end with their boxes' overlap; a static
-// compound that is moved is seen where it is.
+// compound that is moved is seen where it is; compounds with more child pairs than it takes
+// go to Bullet's algorithm.
 
 #include "sim/compound_pairs.hpp"
 
+#include <BulletCollision/CollisionDispatch/btCompoundCompoundCollisionAlgorithm.h>
 #include <BulletCollision/CollisionShapes/btBoxShape.h>
 #include <BulletCollision/CollisionShapes/btCompoundShape.h>
 #include <BulletCollision/CollisionShapes/btCylinderShape.h>
@@ -189,6 +191,58 @@ TEST(CompoundPairs, PairsEndWhenTheirBoxesPartAndBeginAgain) {
   w.world->stepSimulation(5e-4, 0, 5e-4);
   EXPECT_EQ(w.dispatcher.getNumManifolds(), manifolds);
   EXPECT_EQ(w.touching_manifolds(), touching);
+}
+
+// A compound of n small boxes (5 mm cubes) side by side in a row along x, 6 mm apart.
+struct Row {
+  explicit Row(int n, double mass, const btTransform& X) : cube(btVector3(0.0025, 0.0025, 0.0025)) {
+    cube.setMargin(kMargin);
+    for (int i = 0; i < n; ++i) shape.addChildShape(at(0.006 * (i - 0.5 * (n - 1)), 0, 0), &cube);
+    btVector3 inertia(0, 0, 0);
+    if (mass > 0) shape.calculateLocalInertia(mass, inertia);
+    body = std::make_unique<btRigidBody>(btRigidBody::btRigidBodyConstructionInfo(mass, nullptr, &shape, inertia));
+    body->setWorldTransform(X);
+    body->setActivationState(DISABLE_DEACTIVATION);
+  }
+  btBoxShape cube;
+  btCompoundShape shape;
+  std::unique_ptr<btRigidBody> body;
+};
+
+// Whether the pair's algorithm is Bullet's compound-compound one, and where the upper row
+// came to rest, after a row of `upper` cubes is dropped 1 mm onto a static row of `lower`.
+struct RowDrop {
+  bool bullets_algorithm = false;
+  double rest_z = 0;
+};
+RowDrop drop_row(int upper, int lower) {
+  World w(true);
+  Row floor(lower, 0.0, at(0, 0, 0)), top(upper, 0.05, at(0, 0, 0.006));
+  w.add(*floor.body);
+  w.add(*top.body);
+  RowDrop out;
+  for (int k = 0; k < 400; ++k) {
+    w.world->stepSimulation(5e-4, 0, 5e-4);
+    if (k == 0) {
+      btBroadphasePairArray& pairs = w.world->getPairCache()->getOverlappingPairArray();
+      EXPECT_EQ(pairs.size(), 1);
+      out.bullets_algorithm =
+          pairs.size() == 1 && dynamic_cast<btCompoundCompoundCollisionAlgorithm*>(pairs[0].m_algorithm) != nullptr;
+    }
+  }
+  out.rest_z = top.body->getWorldTransform().getOrigin().z();
+  return out;
+}
+
+TEST(CompoundPairs, CompoundsWithMoreChildPairsThanItTakesGoToBulletsAlgorithm) {
+  // 64 x 64 = 4096 child pairs: this algorithm's; 65 x 64: Bullet's. Either way the upper
+  // row comes to rest on the lower one (centres 5 mm apart, one cube's height).
+  static_assert(CompoundPairAlgorithms::kMaxChildPairs == 64 * 64, "the sizes below straddle the limit");
+  const RowDrop ours = drop_row(64, 64), bullets = drop_row(65, 64);
+  EXPECT_FALSE(ours.bullets_algorithm);
+  EXPECT_TRUE(bullets.bullets_algorithm);
+  EXPECT_NEAR(ours.rest_z, 0.005, 2e-4);
+  EXPECT_NEAR(bullets.rest_z, 0.005, 2e-4);
 }
 
 TEST(CompoundPairs, ARefusesAPoolTooSmallForIt) {
