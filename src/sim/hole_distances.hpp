@@ -11,8 +11,10 @@
 // order are those of the scalar functions (IEEE add, multiply, square root and compare
 // give the same bits in a vector register; no fused multiply-add), so each batch distance
 // equals the scalar one to the last bit whichever way it was computed
-// (tests/sim/hole_contact_test.cpp checks every way on drawn cylinders). Without SSE2 the
-// batch functions call the scalar ones.
+// (tests/sim/hole_contact_test.cpp checks every way on drawn cylinders). The vector max
+// takes its operands in the order that makes it std::max's (a < b ? b : a is max_pd(b, a)),
+// so a NaN or a signed zero comes out as the scalar code's does. Without SSE2 the batch
+// functions call the scalar ones.
 
 #include "hole_contact.hpp"
 
@@ -150,9 +152,9 @@ void rim_distances_sse2(const HolePlateShape& p, const Cylinder& cy, double k, c
     const __m128d d_bore = _mm_sub_pd(Rc, rho), d_top = _mm_sub_pd(qz, z_top), d_bot = _mm_sub_pd(z_bot, qz);
     const __m128d inside =
         _mm_and_pd(_mm_and_pd(_mm_cmple_pd(d_bore, zero), _mm_cmple_pd(d_top, zero)), _mm_cmple_pd(d_bot, zero));
-    const __m128d d_in = _mm_max_pd(_mm_max_pd(d_bore, d_top), d_bot);
-    const __m128d ex = _mm_max_pd(d_bore, zero);
-    const __m128d ez = select(_mm_cmpgt_pd(d_top, zero), d_top, _mm_max_pd(d_bot, zero));
+    const __m128d d_in = _mm_max_pd(d_bot, _mm_max_pd(d_top, d_bore));
+    const __m128d ex = _mm_max_pd(zero, d_bore);
+    const __m128d ez = select(_mm_cmpgt_pd(d_top, zero), d_top, _mm_max_pd(zero, d_bot));
     const __m128d d_out = _mm_sqrt_pd(_mm_add_pd(_mm_mul_pd(ex, ex), _mm_mul_pd(ez, ez)));
     const __m128d d = _mm_sub_pd(_mm_sub_pd(select(inside, d_in, d_out), margin), m_cyl);
     _mm_storeu_pd(&D[i], select(beyond, inf, d));
@@ -192,9 +194,9 @@ void edge_distances_sse2(const HolePlateShape& p, const Cylinder& cy, double z_e
     const __m128d rho = _mm_sqrt_pd(_mm_add_pd(_mm_add_pd(_mm_mul_pd(vx, vx), _mm_mul_pd(vy, vy)), _mm_mul_pd(vz, vz)));
     const __m128d dx = _mm_sub_pd(rho, rc), dz = _mm_sub_pd(abs(su), hc);
     const __m128d inside = _mm_and_pd(_mm_cmple_pd(dx, zero), _mm_cmple_pd(dz, zero));
-    const __m128d ex = _mm_max_pd(dx, zero), ez = _mm_max_pd(dz, zero);
+    const __m128d ex = _mm_max_pd(zero, dx), ez = _mm_max_pd(zero, dz);
     const __m128d via_face = select(inside, _mm_cmpgt_pd(dz, dx), _mm_cmpeq_pd(ex, zero));
-    const __m128d d_in = _mm_max_pd(dx, dz);
+    const __m128d d_in = _mm_max_pd(dz, dx);
     const __m128d d_out = _mm_sqrt_pd(_mm_add_pd(_mm_mul_pd(ex, ex), _mm_mul_pd(ez, ez)));
     const __m128d covered = select(_mm_cmpge_pd(su, zero), covers_pos, covers_neg);
     const __m128d d = _mm_sub_pd(_mm_sub_pd(select(inside, d_in, d_out), margin), m_cyl);

@@ -67,9 +67,9 @@ __attribute__((target("avx"))) void rim_distances_avx(const HolePlateShape& p, c
     const __m256d rho = _mm256_sqrt_pd(_mm256_add_pd(_mm256_mul_pd(qx, qx), _mm256_mul_pd(qy, qy)));
     const __m256d d_bore = _mm256_sub_pd(Rc, rho), d_top = _mm256_sub_pd(qz, z_top), d_bot = _mm256_sub_pd(z_bot, qz);
     const __m256d inside = _mm256_and_pd(_mm256_and_pd(le(d_bore, zero), le(d_top, zero)), le(d_bot, zero));
-    const __m256d d_in = _mm256_max_pd(_mm256_max_pd(d_bore, d_top), d_bot);
-    const __m256d ex = _mm256_max_pd(d_bore, zero);
-    const __m256d ez = select(gt(d_top, zero), d_top, _mm256_max_pd(d_bot, zero));
+    const __m256d d_in = _mm256_max_pd(d_bot, _mm256_max_pd(d_top, d_bore));
+    const __m256d ex = _mm256_max_pd(zero, d_bore);
+    const __m256d ez = select(gt(d_top, zero), d_top, _mm256_max_pd(zero, d_bot));
     const __m256d d_out = _mm256_sqrt_pd(_mm256_add_pd(_mm256_mul_pd(ex, ex), _mm256_mul_pd(ez, ez)));
     const __m256d d = _mm256_sub_pd(_mm256_sub_pd(select(inside, d_in, d_out), margin), m_cyl);
     _mm256_storeu_pd(&D[i], select(beyond, inf, d));
@@ -105,9 +105,9 @@ __attribute__((target("avx"))) void edge_distances_avx(const HolePlateShape& p, 
         _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(vx, vx), _mm256_mul_pd(vy, vy)), _mm256_mul_pd(vz, vz)));
     const __m256d dx = _mm256_sub_pd(rho, rc), dz = _mm256_sub_pd(abs(su), hc);
     const __m256d inside = _mm256_and_pd(le(dx, zero), le(dz, zero));
-    const __m256d ex = _mm256_max_pd(dx, zero), ez = _mm256_max_pd(dz, zero);
+    const __m256d ex = _mm256_max_pd(zero, dx), ez = _mm256_max_pd(zero, dz);
     const __m256d via_face = select(inside, gt(dz, dx), eq(ex, zero));
-    const __m256d d_in = _mm256_max_pd(dx, dz);
+    const __m256d d_in = _mm256_max_pd(dz, dx);
     const __m256d d_out = _mm256_sqrt_pd(_mm256_add_pd(_mm256_mul_pd(ex, ex), _mm256_mul_pd(ez, ez)));
     const __m256d covered = select(ge(su, zero), covers_pos, covers_neg);
     const __m256d d = _mm256_sub_pd(_mm256_sub_pd(select(inside, d_in, d_out), margin), m_cyl);

@@ -228,9 +228,6 @@ TEST(HoleContact, TheManifoldKeepsOnlyTheCurrentContacts) {
   for (btCollisionObject* o : {&plate_object, &cylinder_object}) world.removeCollisionObject(o);
 }
 
-// The batch distances (two samples at a time) are the scalar ones to the last bit, on
-// cylinders drawn around the hole: in the bore, on the top face, tilted across the edge,
-// beyond the plate's square, with either end face covering the hole or neither.
 // The batch distances, computed one way: by SSE2, by AVX or as hole_contact.cpp calls them.
 enum class BatchWay { kSse2, kAvx, kChosen };
 
@@ -261,6 +258,11 @@ void batch_edge(BatchWay way, const HolePlateShape& p, const Cylinder& cy, doubl
 
 class HoleBatchDistances : public ::testing::TestWithParam<BatchWay> {};
 
+// The batch distances (several samples at a time) are the scalar ones to the last bit, on
+// cylinders drawn around the hole: in the bore, on the top face, tilted across the edge,
+// beyond the plate's square, with either end face covering the hole or neither, and a few
+// with a NaN in their pose.
+
 TEST_P(HoleBatchDistances, AreTheScalarOnesBitForBit) {
   if (GetParam() == BatchWay::kAvx) {
 #ifdef QUATASC_HOLE_AVX
@@ -273,11 +275,15 @@ TEST_P(HoleBatchDistances, AreTheScalarOnesBitForBit) {
   std::mt19937_64 rng(5);
   std::uniform_real_distribution<double> xy(-0.025, 0.025), z(-0.02, 0.02), tilt(-1.2, 1.2), spin(-3.2, 3.2),
       radius(0.008, 0.02), half(0.002, 0.012);
-  const auto same = [](double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; };
-  int rim_finite = 0, edge_finite = 0, edge_covered = 0;
+  // The same bits, or both NaN (a NaN's payload may come from either operand of a sum).
+  const auto same = [](double a, double b) {
+    return std::memcmp(&a, &b, sizeof a) == 0 || (std::isnan(a) && std::isnan(b));
+  };
+  int rim_finite = 0, edge_finite = 0, edge_covered = 0, nan = 0;
   for (int k = 0; k < 4000; ++k) {
     btTransform X;
     X.setOrigin(btVector3(k % 4 == 0 ? 0.1 * xy(rng) : xy(rng), xy(rng), z(rng)));
+    if (k % 101 == 7) X.getOrigin()[k % 3] = std::numeric_limits<double>::quiet_NaN();  // a pose gone bad
     X.setBasis(btMatrix3x3(btQuaternion(spin(rng), tilt(rng), spin(rng))));
     const double r = radius(rng), h = half(rng), m = kM;
     const btMatrix3x3& B = X.getBasis();
@@ -289,6 +295,7 @@ TEST_P(HoleBatchDistances, AreTheScalarOnesBitForBit) {
         const double scalar = rim_distance(plate, cy, side, plate.rim_cos()[i], plate.rim_sin()[i]);
         ASSERT_TRUE(same(D[i], scalar)) << "rim, case " << k << " sample " << i << ": " << D[i] << " vs " << scalar;
         rim_finite += std::isfinite(scalar);
+        nan += std::isnan(scalar);
       }
     }
     const bool covers_cases[3][2] = {{false, false}, {true, false}, {false, true}};
@@ -300,6 +307,7 @@ TEST_P(HoleBatchDistances, AreTheScalarOnesBitForBit) {
           const double scalar = edge_distance(plate, cy, z_e, covers, plate.edge_cos()[i], plate.edge_sin()[i]);
           ASSERT_TRUE(same(D[i], scalar)) << "edge, case " << k << " sample " << i << ": " << D[i] << " vs " << scalar;
           edge_finite += std::isfinite(scalar);
+          nan += std::isnan(scalar);
           edge_covered += (covers[0] || covers[1]) && !std::isfinite(scalar);
         }
       }
@@ -309,6 +317,7 @@ TEST_P(HoleBatchDistances, AreTheScalarOnesBitForBit) {
   EXPECT_LT(rim_finite, 4000 * 2 * kRimSamples);
   EXPECT_GT(edge_finite, 100000);
   EXPECT_GT(edge_covered, 1000);
+  EXPECT_GT(nan, 1000);  // the bad poses' samples: NaN, not a contact, by every way
 }
 
 // The scans' local minima, against the test written out: drawn circles with ties (values
