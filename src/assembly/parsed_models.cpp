@@ -6,6 +6,7 @@
 
 #include "kept_parses.hpp"
 
+#include <filesystem>
 #include <fstream>
 #include <optional>
 #include <sstream>
@@ -14,13 +15,14 @@
 namespace quatasc::assembly::detail {
 namespace {
 
-// The file's text, or nothing when it cannot be opened (the loader then says why).
+// The file's text, or nothing when it cannot be opened or is a folder (the loader then
+// says why, in its own words).
 std::optional<std::string> read_text(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
-  if (!in) return std::nullopt;
+  std::error_code ec;
+  if (!in || std::filesystem::is_directory(path, ec)) return std::nullopt;
   std::ostringstream text;
   text << in.rdbuf();
-  if (in.bad()) return std::nullopt;
   return text.str();
 }
 

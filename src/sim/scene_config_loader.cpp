@@ -12,6 +12,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <limits>
 #include <map>
@@ -256,9 +257,10 @@ int line_of(const LineMap& lines, const std::string& key) {
 
 SceneConfig load_scene(const std::string& file) {
   std::ifstream in(file, std::ios::binary);
+  std::error_code ec;  // a folder opens as a stream, and reads as an empty file
+  if (!in || std::filesystem::is_directory(file, ec)) throw std::runtime_error(file + ": cannot open the scene file");
   std::ostringstream text;
-  if (in) text << in.rdbuf();
-  if (!in || in.bad()) throw std::runtime_error(file + ": cannot open the scene file");
+  text << in.rdbuf();  // an empty file sets text's failbit, and parses as an empty document
   return load_scene_string(text.str(), file);
 }
 

@@ -101,7 +101,7 @@ TEST(ParsedModels, AUrdfThatCannotBeLoadedGetsLoadUrdfsMessageEveryTime) {
   const Folder folder;
   const std::string missing = (folder.dir / "none.urdf").string();
   const std::string broken = folder.write("broken.urdf", replaced(read(kIrb140), "</robot>", ""));
-  for (const std::string& path : {missing, broken}) {
+  for (const std::string& path : {missing, folder.dir.string(), broken}) {
     const std::string theirs = message_of([&] { robot::load_urdf(path, "base_link", "tool0"); });
     ASSERT_NE(theirs, "no error") << path;
     for (int k = 0; k < 2; ++k) EXPECT_EQ(message_of([&] { parsed_urdf(path, "base_link", "tool0"); }), theirs);
@@ -134,13 +134,15 @@ TEST(ParsedModels, ASceneThatCannotBeLoadedGetsLoadScenesMessageEveryTime) {
   const std::string bad_value =
       folder.write("bad.yaml", replaced(read(kScene), "hole_diameter_m: 0.0223", "hole_diameter_m: -1"));
   const std::string bad_yaml = folder.write("syntax.yaml", read(kScene) + "\n  : [\n");
-  for (const std::string& path : {missing, bad_value, bad_yaml}) {
+  const std::string folder_path = folder.dir.string();
+  for (const std::string& path : {missing, folder_path, bad_value, bad_yaml}) {
     const std::string theirs = message_of([&] { sim::load_scene(path); });
     ASSERT_NE(theirs, "no error") << path;
     EXPECT_EQ(theirs.rfind(path + ":", 0), 0u) << theirs;  // the message names the file first
     for (int k = 0; k < 2; ++k) EXPECT_EQ(message_of([&] { parsed_scene(path); }), theirs);
   }
   EXPECT_NE(message_of([&] { sim::load_scene(missing); }).find("cannot open the scene file"), std::string::npos);
+  EXPECT_NE(message_of([&] { sim::load_scene(folder_path); }).find("cannot open the scene file"), std::string::npos);
   EXPECT_NE(message_of([&] { sim::load_scene(bad_value); }).find("hole_diameter"), std::string::npos);
   EXPECT_NE(message_of([&] { sim::load_scene(bad_yaml); }).find("YAML syntax error"), std::string::npos);
 }
