@@ -32,7 +32,8 @@ btTransform at(double x, double y, double z) {
   return X;
 }
 
-// A world with either Bullet's compound–compound algorithm or this one.
+// A world with either Bullet's compound–compound algorithm or this one. It removes the
+// bodies added to it when it goes, so it must be declared after them.
 struct World {
   static btDefaultCollisionConstructionInfo pool() {
     btDefaultCollisionConstructionInfo info;
@@ -114,11 +115,11 @@ struct Drop {
 // gap (1 mm clearance) and it comes to rest with both fingers on the frame (the cylinder is
 // 30 mm long, the frame 10 mm deep over a floor 33 mm below its top).
 Drop drop(bool ours) {
-  World w(ours);
   Frame frame;
   btTransform X = at(0.0005, -0.0003, 0.035);
   X.setBasis(btMatrix3x3(btQuaternion(btVector3(1, 0.5, 0).normalized(), 0.03)));
   Peg peg(X);
+  World w(ours);  // after the bodies: it removes them from its world before they go
   w.add(*frame.body);
   w.add(*peg.body);
   Drop out;
@@ -150,9 +151,9 @@ TEST(CompoundPairs, AMovedStaticCompoundIsSeenWhereItIs) {
   // The peg resting on the frame's slabs; the frame (static) is then raised by 5 mm, 0.05 mm
   // a step: the pairs must see it where it is (the static side's child boxes are kept only
   // while it stays), and the peg rises with it.
-  World w(true);
   Frame frame;
   Peg peg(at(0.0, 0.0, -0.0085));
+  World w(true);
   w.add(*frame.body);
   w.add(*peg.body);
   for (int k = 0; k < 1000; ++k) w.world->stepSimulation(5e-4, 0, 5e-4);
@@ -172,9 +173,9 @@ TEST(CompoundPairs, PairsEndWhenTheirBoxesPartAndBeginAgain) {
   // (the cylinder clears the gap's walls by 1 mm and the floor by 6 mm) while the two
   // compounds' boxes still do, so the algorithm stays and its pairs' manifolds go; lowered
   // again, they come back.
-  World w(true);
   Frame frame;
   Peg peg(at(0.0, 0.0, -0.0091));
+  World w(true);
   w.world->setGravity(btVector3(0, 0, 0));  // placed by hand (a kinematic peg would not meet a static frame)
   w.add(*frame.body);
   w.add(*peg.body);
@@ -216,8 +217,8 @@ struct RowDrop {
   double rest_z = 0;
 };
 RowDrop drop_row(int upper, int lower) {
-  World w(true);
   Row floor(lower, 0.0, at(0, 0, 0)), top(upper, 0.05, at(0, 0, 0.006));
+  World w(true);
   w.add(*floor.body);
   w.add(*top.body);
   RowDrop out;
