@@ -33,10 +33,10 @@ add_library(quatasc_sanitize INTERFACE)
 if(QUATASC_SANITIZE)
   target_compile_options(quatasc_sanitize INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   target_link_options(quatasc_sanitize INTERFACE -fsanitize=address,undefined)
-  # Line tables only (overrides RelWithDebInfo's -g; the project's own targets, not exported):
-  # a sanitizer's report needs functions, files and lines, not types and variables, and full
-  # debug info was about 30 % of the sanitized tree's compile time on CI's two cores.
-  add_compile_options(-g1)
+  # Line tables only in RelWithDebInfo, CI's sanitized build (after its -g; the project's own
+  # targets, not exported): a sanitizer's report needs functions, files and lines, not types
+  # and variables, and full debug info was about 30 % of that tree's compile time on two cores.
+  add_compile_options($<$<CONFIG:RelWithDebInfo>:-g1>)
 endif()
 install(TARGETS quatasc_sanitize EXPORT quatasc_coreTargets)
 
