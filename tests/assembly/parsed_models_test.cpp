@@ -10,26 +10,19 @@
 
 #include <gtest/gtest.h>
 
+#include "support/run_files.hpp"
+
 #include <filesystem>
 #include <fstream>
 #include <functional>
-#include <sstream>
 #include <string>
 #include <vector>
-
-#include <unistd.h>
 
 namespace quatasc::assembly::detail {
 namespace {
 
 namespace fs = std::filesystem;
-
-std::string read(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using quatasc::test::read_text;
 
 std::string replaced(std::string text, const std::string& what, const std::string& by) {
   const std::size_t at = text.find(what);
@@ -46,11 +39,11 @@ std::string message_of(const std::function<void()>& f) {
   return "no error";
 }
 
-// A folder of its own, removed at the end, with copies of the files a test edits.
+// The test's own fresh folder in the build tree (test_runs/parsed_models_<test>), with
+// copies of the files it edits.
 struct Folder {
-  fs::path dir = fs::temp_directory_path() / ("quatasc_parsed_models_" + std::to_string(::getpid()));
-  Folder() { fs::create_directories(dir); }
-  ~Folder() { fs::remove_all(dir); }
+  fs::path dir = quatasc::test::fresh_run_dir(std::string("parsed_models_") +
+                                              ::testing::UnitTest::GetInstance()->current_test_info()->name());
   std::string write(const std::string& name, const std::string& text) const {
     const std::string path = (dir / name).string();
     std::ofstream(path, std::ios::binary) << text;
@@ -65,7 +58,7 @@ const std::string kRobotTestData = QUATASC_ROBOT_TEST_DATA_DIR;
 
 TEST(ParsedModels, TheUrdfIsAFreshLoadsWithItsWarningsAndAnEditedFileIsParsedAgain) {
   const Folder folder;
-  const std::string path = folder.write("robot.urdf", read(kIrb140));
+  const std::string path = folder.write("robot.urdf", read_text(kIrb140));
   const robot::RobotModel fresh = robot::load_urdf(path, "base_link", "tool0");
   const ParsedUrdf first = parsed_urdf(path, "base_link", "tool0"), again = parsed_urdf(path, "base_link", "tool0");
   ASSERT_EQ(first.model.dof(), fresh.dof());
@@ -81,7 +74,7 @@ TEST(ParsedModels, TheUrdfIsAFreshLoadsWithItsWarningsAndAnEditedFileIsParsedAga
   EXPECT_EQ(parsed_urdf(path, "base_link", "link_3").model.dof(), 3);
 
   // Edited between two runs: the first joint's upper limit changed.
-  folder.write("robot.urdf", replaced(read(path), "upper=\"3.141592653589793\"", "upper=\"1.5\""));
+  folder.write("robot.urdf", replaced(read_text(path), "upper=\"3.141592653589793\"", "upper=\"1.5\""));
   EXPECT_EQ(parsed_urdf(path, "base_link", "tool0").model.joints[0].upper, 1.5);
   EXPECT_EQ(parsed_urdf(path, "base_link", "tool0").model.joints[0].upper, 1.5);
 }
@@ -100,7 +93,7 @@ TEST(ParsedModels, AUrdfsWarningsComeWithItEveryTime) {
 TEST(ParsedModels, AUrdfThatCannotBeLoadedGetsLoadUrdfsMessageEveryTime) {
   const Folder folder;
   const std::string missing = (folder.dir / "none.urdf").string();
-  const std::string broken = folder.write("broken.urdf", replaced(read(kIrb140), "</robot>", ""));
+  const std::string broken = folder.write("broken.urdf", replaced(read_text(kIrb140), "</robot>", ""));
   for (const std::string& path : {missing, folder.dir.string(), broken}) {
     const std::string theirs = message_of([&] { robot::load_urdf(path, "base_link", "tool0"); });
     ASSERT_NE(theirs, "no error") << path;
@@ -114,7 +107,7 @@ TEST(ParsedModels, AUrdfThatCannotBeLoadedGetsLoadUrdfsMessageEveryTime) {
 
 TEST(ParsedModels, TheSceneIsAFreshLoadsAndAnEditedFileIsParsedAgain) {
   const Folder folder;
-  const std::string path = folder.write("scene.yaml", read(kScene));
+  const std::string path = folder.write("scene.yaml", read_text(kScene));
   const sim::SceneConfig fresh = sim::load_scene(path);
   const sim::SceneConfig first = parsed_scene(path), again = parsed_scene(path);
   EXPECT_EQ(first.source_file, path);
@@ -123,7 +116,7 @@ TEST(ParsedModels, TheSceneIsAFreshLoadsAndAnEditedFileIsParsedAgain) {
   EXPECT_EQ(again.simulation.solver_iterations, fresh.simulation.solver_iterations);
   EXPECT_TRUE(again.X_W_B.isApprox(fresh.X_W_B, 0.0));
 
-  folder.write("scene.yaml", replaced(read(path), "hole_diameter_m: 0.0223", "hole_diameter_m: 0.0224"));
+  folder.write("scene.yaml", replaced(read_text(path), "hole_diameter_m: 0.0223", "hole_diameter_m: 0.0224"));
   EXPECT_EQ(parsed_scene(path).casing.hole_diameter, 0.0224);
   EXPECT_EQ(parsed_scene(path).casing.hole_diameter, 0.0224);
 }
@@ -132,8 +125,8 @@ TEST(ParsedModels, ASceneThatCannotBeLoadedGetsLoadScenesMessageEveryTime) {
   const Folder folder;
   const std::string missing = (folder.dir / "none.yaml").string();
   const std::string bad_value =
-      folder.write("bad.yaml", replaced(read(kScene), "hole_diameter_m: 0.0223", "hole_diameter_m: -1"));
-  const std::string bad_yaml = folder.write("syntax.yaml", read(kScene) + "\n  : [\n");
+      folder.write("bad.yaml", replaced(read_text(kScene), "hole_diameter_m: 0.0223", "hole_diameter_m: -1"));
+  const std::string bad_yaml = folder.write("syntax.yaml", read_text(kScene) + "\n  : [\n");
   const std::string folder_path = folder.dir.string();
   for (const std::string& path : {missing, folder_path, bad_value, bad_yaml}) {
     const std::string theirs = message_of([&] { sim::load_scene(path); });
@@ -149,11 +142,11 @@ TEST(ParsedModels, ASceneThatCannotBeLoadedGetsLoadScenesMessageEveryTime) {
 
 // load_scene_string names what it was given to stand for the file.
 TEST(ParsedModels, ASceneFromTextNamesWhatItStandsFor) {
-  const sim::SceneConfig scene = sim::load_scene_string(read(kScene), "my-scene");
+  const sim::SceneConfig scene = sim::load_scene_string(read_text(kScene), "my-scene");
   EXPECT_EQ(scene.source_file, "my-scene");
   EXPECT_EQ(scene.casing.hole_diameter, sim::load_scene(kScene).casing.hole_diameter);
   const std::string m = message_of(
-      [] { sim::load_scene_string(replaced(read(kScene), "hole_diameter_m: 0.0223", "hole_diameter_m: -1")); });
+      [] { sim::load_scene_string(replaced(read_text(kScene), "hole_diameter_m: 0.0223", "hole_diameter_m: -1")); });
   EXPECT_EQ(m.rfind("<string>:", 0), 0u) << m;
 }
 
