@@ -66,7 +66,9 @@ EstopScene::Impl::Impl(const SceneConfig& cfg, const Uncertainty& u, const Eigen
   compound_pairs = std::make_unique<detail::CompoundPairAlgorithms>(*collision_config);
   compound_pairs->register_with(*dispatcher);
   broadphase = std::make_unique<btDbvtBroadphase>();
-  solver = std::make_unique<detail::InlinedPassSolver>();  // Bullet's solver, its pass inlined
+  auto inlined = std::make_unique<detail::InlinedPassSolver>();  // Bullet's solver, its pass inlined
+  inlined->set_extrapolation_every(cfg.simulation.solver_extrapolation_every);
+  solver = std::move(inlined);
   world = std::make_unique<btDiscreteDynamicsWorld>(dispatcher.get(), broadphase.get(), solver.get(),
                                                     collision_config.get());
   world->setGravity(btVector3(0, 0, -cfg.simulation.gravity));

@@ -291,6 +291,10 @@ void validate_servo_and_simulation(const Checker& ck, const SceneConfig& c) {
   if (m.solver_converged_velocity > 1e-3)
     ck.fail("simulation.solver_converged_velocity_m_s",
             "expected a number in [0, 1e-3] (a convergence tolerance), got " + num(m.solver_converged_velocity));
+  if (m.solver_extrapolation_every != 0 && (m.solver_extrapolation_every < 3 || m.solver_extrapolation_every > 10000))
+    ck.fail("simulation.solver_extrapolation_every_passes",
+            "expected 0 (never) or an integer in [3, 10000] (the rate needs two passes' changes), got " +
+                std::to_string(m.solver_extrapolation_every));
   ck.positive("simulation.contact_erp", m.contact_erp);
   if (m.contact_erp > 1) ck.fail("simulation.contact_erp", "expected a number in (0, 1], got " + num(m.contact_erp));
   if (m.penetration_recovery != PenetrationRecovery::kBaumgarte &&

@@ -218,6 +218,7 @@ void read_simulation(MapReader r, SimulationConfig& m) {
   m.substeps = r.small_integer("substeps_per_control_period");
   m.solver_iterations = r.small_integer("solver_iterations");
   m.solver_converged_velocity = r.number("solver_converged_velocity_m_s");
+  m.solver_extrapolation_every = r.small_integer("solver_extrapolation_every_passes");
   m.contact_erp = r.number("contact_erp");
   {
     const YAML::Node n = r.get("penetration_recovery", "baumgarte or split_impulse");

@@ -14,7 +14,7 @@ quatasc_add_gtest(quatasc_sim_hole_contact_test SOURCES hole_contact_test.cpp LI
 target_include_directories(quatasc_sim_hole_contact_test PRIVATE ${PROJECT_SOURCE_DIR}/src)
 quatasc_add_gtest(quatasc_sim_separated_pairs_test SOURCES separated_pairs_test.cpp LIBS quatasc_sim PkgConfig::QUATASC_TEST_BULLET LABELS sim)
 target_include_directories(quatasc_sim_separated_pairs_test PRIVATE ${PROJECT_SOURCE_DIR}/src)
-quatasc_add_gtest(quatasc_sim_inlined_pass_solver_test SOURCES inlined_pass_solver_test.cpp LIBS quatasc_sim PkgConfig::QUATASC_TEST_BULLET LABELS sim)
+quatasc_add_gtest(quatasc_sim_inlined_pass_solver_test SOURCES inlined_pass_solver_test.cpp extrapolated_passes_test.cpp LIBS quatasc_sim PkgConfig::QUATASC_TEST_BULLET LABELS sim)
 target_include_directories(quatasc_sim_inlined_pass_solver_test PRIVATE ${PROJECT_SOURCE_DIR}/src)
 quatasc_add_gtest(quatasc_sim_compound_pairs_test SOURCES compound_pairs_test.cpp LIBS quatasc_sim PkgConfig::QUATASC_TEST_BULLET LABELS sim)
 target_include_directories(quatasc_sim_compound_pairs_test PRIVATE ${PROJECT_SOURCE_DIR}/src)

@@ -328,5 +328,32 @@ TEST(SceneConfig, SolverConvergedVelocityKey) {
   }
 }
 
+TEST(SceneConfig, SolverExtrapolationKey) {
+  EXPECT_EQ(load_scene(testing::scene_file()).simulation.solver_extrapolation_every, 0);  // off
+  const std::string shipped = "solver_extrapolation_every_passes: 0";
+  for (const int every : {0, 3, 4, 50}) {
+    const Edited e = edited("extrapolation_ok", shipped, "solver_extrapolation_every_passes: " + std::to_string(every));
+    EXPECT_EQ(load_scene(e.path).simulation.solver_extrapolation_every, every);
+  }
+  for (const char* bad : {"1", "2", "-4", "10001"}) {
+    const Edited e = edited("extrapolation_bad", shipped, std::string("solver_extrapolation_every_passes: ") + bad);
+    const std::string m = load_error(e.path);
+    expect_contains(m, e.path + ":");
+    expect_contains(m,
+                    "'simulation.solver_extrapolation_every_passes': expected 0 (never) or an integer in [3, 10000]");
+  }
+  {  // not a number
+    const Edited e = edited("extrapolation_text", shipped, "solver_extrapolation_every_passes: often");
+    const std::string m = load_error(e.path);
+    expect_contains(m,
+                    e.path + ":" + std::to_string(line_of(e.text, "solver_extrapolation_every_passes: often")) + ":");
+    expect_contains(m, "solver_extrapolation_every_passes");
+  }
+  {  // required like every key
+    const Edited e = edited("missing_extrapolation", "  " + shipped, "");
+    expect_contains(load_error(e.path), "is missing 'solver_extrapolation_every_passes'");
+  }
+}
+
 }  // namespace
 }  // namespace quatasc::sim

@@ -136,6 +136,10 @@ struct SimulationConfig {
   /// of one row: m/s for linear rows, rad/s for angular ones) [m/s]. 0: only an exactly
   /// converged pass stops them early (Bullet's default).
   double solver_converged_velocity = 0.0;
+  /// After every this many passes of a step that has not stopped, the rows' impulses are
+  /// extrapolated along the passes' path (Aitken's Δ², within the rows' limits; the passes
+  /// that follow check it). 0: never (Bullet's passes); else at least 3.
+  int solver_extrapolation_every = 0;
   double contact_erp = 0.2;  ///< contact error reduction parameter [-]
   PenetrationRecovery penetration_recovery = PenetrationRecovery::kBaumgarte;  ///< how penetration is removed
   double settle_time = 0.3;  ///< free-hanging settling before the tare [s]

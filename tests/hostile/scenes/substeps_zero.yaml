@@ -79,6 +79,7 @@ simulation:
   substeps_per_control_period: 0          # physics step 0.5 ms; must be <= 0.25/omega of the sensor spring
   solver_iterations: 50                   # recipe: 10 gave 0.3 N spread in edge contact
   solver_converged_velocity_m_s: 1.0e-10  # a pass that changes the velocities less (rms) ends the iterations (0: only an exact repeat)
+  solver_extrapolation_every_passes: 0
   contact_erp: 0.2
   penetration_recovery: baumgarte         # or split_impulse, which the analytic hole model needs (`docs/task_files.md#penetration-recovery`)
   settle_time_s: 0.3                      # free-hanging settling before the tare
