@@ -293,7 +293,7 @@ TEST(Determinism, ExtrapolatedPassesReadThePressCloserToConverged) {
   // The press above, with the scene key solver_extrapolation_every_passes at 4 (off in the
   // shipped scenes; src/sim/inlined_pass_solver.hpp): against 1000 passes without a stop or an
   // extrapolation, the 50 passes with the stop at 1e-5 m/s read the press closer with the
-  // extrapolation than without it (measured 0.044 against 0.075 N, 2.5e-3 against 6.5e-3 Nm),
+  // extrapolation than without it (measured 0.044 against 0.075 N, 2.7e-3 against 6.5e-3 Nm),
   // and extrapolated to convergence they read what the plain passes converge to (0.005 N: the
   // extrapolation stops at 1e-6 m/s, where the plain passes creep on).
   SceneConfig c = load_scene(testing::scene_file());
