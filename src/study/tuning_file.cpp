@@ -66,11 +66,12 @@ class Reader {
     if (yaml_values::read_integer<int>(top.style(), version, "version", "1") != 1)
       top.fail(&version, "version", "only version 1 exists");
     read_task(top, f);
-    if (const YAML::Node* runs = top.find("runs")) read_runs(*runs, f);
+    RunSetNodes run_sets;  // for the seeds' check of each set's own tuning seeds
+    if (const YAML::Node* runs = top.find("runs")) run_sets = read_runs(*runs, f);
     read_parameters(top.require("parameters", "a list of {key, min, max[, scale]}"), f);
     if (const YAML::Node* o = top.find("objective")) read_objective(*o, f.objective);
     if (const YAML::Node* c = top.find("constraints")) read_constraints(*c, f.constraints);
-    read_seeds(top.require("seeds", "{tuning: {first, count}, confirmation: {first, count}}"), f);
+    read_seeds(top.require("seeds", "{tuning: {first, count}, confirmation: {first, count}}"), run_sets, f);
     if (const YAML::Node* o = top.find("optimizer")) read_optimizer(*o, f);
     top.find("description");
     return f;
@@ -114,8 +115,12 @@ class Reader {
     }
   }
 
-  void read_runs(const YAML::Node& node, TuningFile& f) const {
+  /// Each set of runs' node and its name in messages, for checks that need the seeds section.
+  using RunSetNodes = std::vector<std::pair<YAML::Node, std::string>>;
+
+  RunSetNodes read_runs(const YAML::Node& node, TuningFile& f) const {
     f.runs.clear();
+    RunSetNodes sets;
     if (node.IsSequence()) {
       if (node.size() == 0)
         throw std::runtime_error(source_ + ":" + std::to_string(yaml_values::line_of(node)) +
@@ -123,12 +128,13 @@ class Reader {
                                  "uncertainty_scale} or a non-empty list of them");
       for (std::size_t i = 0; i < node.size(); ++i) {
         f.runs.push_back(read_run_set(node[i], "runs." + std::to_string(i)));
-        run_set_nodes_.push_back({node[i], "runs." + std::to_string(i)});
+        sets.push_back({node[i], "runs." + std::to_string(i)});
       }
     } else {
       f.runs.push_back(read_run_set(node, "runs"));
-      run_set_nodes_.push_back({node, "runs"});
+      sets.push_back({node, "runs"});
     }
+    return sets;
   }
 
   TuningRuns read_run_set(const YAML::Node& node, const std::string& where) const {
@@ -297,7 +303,7 @@ class Reader {
     return r;
   }
 
-  void read_seeds(const YAML::Node& node, TuningFile& f) const {
+  void read_seeds(const YAML::Node& node, const RunSetNodes& run_sets, TuningFile& f) const {
     static const std::vector<std::string> keys{"tuning", "confirmation"};
     Map m(style_, node, "seeds", &keys);
     f.tuning_seeds = seed_range(m.require("tuning", "{first, count}"), "seeds.tuning");
@@ -307,10 +313,10 @@ class Reader {
              "seeds " + range_text(f.confirmation_seeds) + " overlap the tuning seeds " + range_text(f.tuning_seeds) +
                  ": the confirmation must use draws the tune never saw");
     // A set's own tuning seeds (read before the confirmation's range was known).
-    for (std::size_t i = 0; i < f.runs.size() && i < run_set_nodes_.size(); ++i) {
+    for (std::size_t i = 0; i < f.runs.size() && i < run_sets.size(); ++i) {
       const SeedRange& own = f.runs[i].tuning_seeds;
       if (!own.overlaps(f.confirmation_seeds)) continue;
-      const auto& [set_node, where] = run_set_nodes_[i];
+      const auto& [set_node, where] = run_sets[i];
       Map set(style_, set_node, where, nullptr);
       set.fail(set.find("tuning_seeds"), "tuning_seeds",
                "seeds " + range_text(own) + " overlap the confirmation seeds " + range_text(f.confirmation_seeds) +
@@ -347,8 +353,6 @@ class Reader {
   KeyPathStyle style_;
   std::string source_;
   std::string base_;
-  /// Each set of runs' node and its name in messages, for checks that need the seeds section.
-  mutable std::vector<std::pair<YAML::Node, std::string>> run_set_nodes_;
 };
 
 }  // namespace
