@@ -55,7 +55,6 @@ class InlinedPassSolver : public btSequentialImpulseConstraintSolver {
   /// Extrapolate the rows' impulses after every `passes` passes (0: never, Bullet's passes;
   /// else at least 3: the rate needs the changes of two passes).
   void set_extrapolation_every(int passes) { extrapolate_every_ = passes; }
-  int extrapolation_every() const { return extrapolate_every_; }
 
   /// The largest extrapolation, in changes of the last pass (ρ = 0.95). At 50 a soft-spring
   /// press overshot by 8 N (AdaptivePress.QuarterStiffness; docs/performance.md).

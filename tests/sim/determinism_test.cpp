@@ -237,24 +237,23 @@ TEST(Determinism, ControllerSeesNominalGroundTruthSeesTrue) {
   EXPECT_NEAR(Eigen::AngleAxisd(dG.linear()).angle(), 0.01, 1e-12);
 }
 
-}  // namespace
-TEST(Determinism, TheShippedSolverStopChangesThePressedReadingFarBelowTheNoise) {
-  // The tip tared 1 mm over the case's top face, away from the hole, then lowered 1.5 mm in
-  // 0.2 s and held (the sensor spring presses it on the face with ~5 N), three times: with
-  // the shipped solver settings (at most 50 passes, a step's passes stop once one changes the
-  // row velocities by at most 1e-5 m/s rms), with the same 50 passes and no stop, and with
-  // 200 passes and no stop (the converged reference). The same noise stream throughout.
+// The press of the two solver tests below: the tip tared 1 mm over the case's top face, away
+// from the hole, then lowered 1.5 mm in 0.2 s and held (the sensor spring presses it on the
+// face with ~5 N), with the given solver settings and the same noise stream every time.
+struct Press {
   SceneConfig c = load_scene(testing::scene_file());
-  ASSERT_EQ(c.simulation.solver_iterations, 50);
-  ASSERT_DOUBLE_EQ(c.simulation.solver_converged_velocity, 1e-5);
-  c.simulation.settle_time = 0.05;
-  const Eigen::Isometry3d X_W_T =
-      pose(c.casing.X_W_C_nominal.linear(), c.casing.X_W_C_nominal * Eigen::Vector3d(-0.03, 0.0, 0.001));
-  const Eigen::Isometry3d X_W_F0 = testing::flange_for_tip_nominal(c, X_W_T, c.gripper.X_G_T_nominal);
-  auto readings = [&](int passes, double converged_velocity) {
+  Eigen::Isometry3d X_W_F0;
+  Press() {
+    c.simulation.settle_time = 0.05;
+    const Eigen::Isometry3d X_W_T =
+        pose(c.casing.X_W_C_nominal.linear(), c.casing.X_W_C_nominal * Eigen::Vector3d(-0.03, 0.0, 0.001));
+    X_W_F0 = testing::flange_for_tip_nominal(c, X_W_T, c.gripper.X_G_T_nominal);
+  }
+  std::vector<Vector6d> readings(int passes, double converged_velocity, int extrapolate_every) const {
     SceneConfig cv = c;
     cv.simulation.solver_iterations = passes;
     cv.simulation.solver_converged_velocity = converged_velocity;
+    cv.simulation.solver_extrapolation_every = extrapolate_every;
     EstopScene s(cv, X_W_F0, no_uncertainty(3));
     std::vector<Vector6d> out;
     for (int k = 1; k <= 100; ++k) {
@@ -263,18 +262,31 @@ TEST(Determinism, TheShippedSolverStopChangesThePressedReadingFarBelowTheNoise) 
       out.push_back(s.step_flange(X).wrench);
     }
     return out;
-  };
-  const std::vector<Vector6d> shipped = readings(50, 1e-5), every_pass = readings(50, 0.0),
-                              converged = readings(200, 0.0);
-  // Largest force and torque difference over the samples.
-  const auto worst = [](const std::vector<Vector6d>& a, const std::vector<Vector6d>& b) {
-    std::pair<double, double> w{0, 0};
-    for (std::size_t k = 0; k < a.size(); ++k) {
-      w.first = std::max(w.first, (a[k].head<3>() - b[k].head<3>()).norm());
-      w.second = std::max(w.second, (a[k].tail<3>() - b[k].tail<3>()).norm());
-    }
-    return w;
-  };
+  }
+};
+
+// The largest force and torque difference of two presses over their samples.
+std::pair<double, double> worst(const std::vector<Vector6d>& a, const std::vector<Vector6d>& b) {
+  std::pair<double, double> w{0, 0};
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    w.first = std::max(w.first, (a[k].head<3>() - b[k].head<3>()).norm());
+    w.second = std::max(w.second, (a[k].tail<3>() - b[k].tail<3>()).norm());
+  }
+  return w;
+}
+
+}  // namespace
+
+TEST(Determinism, TheShippedSolverStopChangesThePressedReadingFarBelowTheNoise) {
+  // The press three times: with the shipped solver settings (at most 50 passes, a step's
+  // passes stop once one changes the row velocities by at most 1e-5 m/s), with the same 50
+  // passes and no stop, and with 200 passes and no stop (the converged reference).
+  const Press press;
+  ASSERT_EQ(press.c.simulation.solver_iterations, 50);
+  ASSERT_DOUBLE_EQ(press.c.simulation.solver_converged_velocity, 1e-5);
+  const int every = press.c.simulation.solver_extrapolation_every;  // 0: the plain passes
+  const std::vector<Vector6d> shipped = press.readings(50, 1e-5, every), every_pass = press.readings(50, 0.0, every),
+                              converged = press.readings(200, 0.0, every);
   EXPECT_GT(converged.back().head<3>().norm(), 2.0) << "the tip does not press on the face";
   // The stop itself: far below the 0.2 N and 3e-3 Nm noise (measured 0.006 N, 0.9e-3 Nm).
   const auto [stop_force, stop_torque] = worst(shipped, every_pass);
@@ -290,48 +302,22 @@ TEST(Determinism, TheShippedSolverStopChangesThePressedReadingFarBelowTheNoise) 
 }
 
 TEST(Determinism, ExtrapolatedPassesReadThePressCloserToConverged) {
-  // The press above, with the scene key solver_extrapolation_every_passes at 4 (off in the
-  // shipped scenes; src/sim/inlined_pass_solver.hpp): against 1000 passes without a stop or an
+  // The press with the scene key solver_extrapolation_every_passes at 4 (off in the shipped
+  // scenes; src/sim/inlined_pass_solver.hpp): against 1000 passes without a stop or an
   // extrapolation, the 50 passes with the stop at 1e-5 m/s read the press closer with the
   // extrapolation than without it (measured 0.044 against 0.075 N, 2.7e-3 against 6.5e-3 Nm),
   // and extrapolated to convergence they read what the plain passes converge to (0.005 N: the
   // extrapolation stops at 1e-6 m/s, where the plain passes creep on).
-  SceneConfig c = load_scene(testing::scene_file());
-  ASSERT_EQ(c.simulation.solver_extrapolation_every, 0);
-  c.simulation.settle_time = 0.05;
-  const Eigen::Isometry3d X_W_T =
-      pose(c.casing.X_W_C_nominal.linear(), c.casing.X_W_C_nominal * Eigen::Vector3d(-0.03, 0.0, 0.001));
-  const Eigen::Isometry3d X_W_F0 = testing::flange_for_tip_nominal(c, X_W_T, c.gripper.X_G_T_nominal);
-  auto readings = [&](int passes, double converged_velocity, int extrapolate_every) {
-    SceneConfig cv = c;
-    cv.simulation.solver_iterations = passes;
-    cv.simulation.solver_converged_velocity = converged_velocity;
-    cv.simulation.solver_extrapolation_every = extrapolate_every;
-    EstopScene s(cv, X_W_F0, no_uncertainty(3));
-    std::vector<Vector6d> out;
-    for (int k = 1; k <= 100; ++k) {
-      Eigen::Isometry3d X = X_W_F0;
-      X.translation().z() -= 0.0015 * std::min(k, 50) / 50.0;
-      out.push_back(s.step_flange(X).wrench);
-    }
-    return out;
-  };
-  const auto worst = [](const std::vector<Vector6d>& a, const std::vector<Vector6d>& b) {
-    std::pair<double, double> w{0, 0};
-    for (std::size_t k = 0; k < a.size(); ++k) {
-      w.first = std::max(w.first, (a[k].head<3>() - b[k].head<3>()).norm());
-      w.second = std::max(w.second, (a[k].tail<3>() - b[k].tail<3>()).norm());
-    }
-    return w;
-  };
-  const std::vector<Vector6d> converged = readings(1000, 0.0, 0);
+  const Press press;
+  ASSERT_EQ(press.c.simulation.solver_extrapolation_every, 0);
+  const std::vector<Vector6d> converged = press.readings(1000, 0.0, 0);
   EXPECT_GT(converged.back().head<3>().norm(), 2.0) << "the tip does not press on the face";
-  const auto [extrapolated_force, extrapolated_torque] = worst(readings(50, 1e-5, 4), converged);
-  const auto [plain_force, plain_torque] = worst(readings(50, 1e-5, 0), converged);
+  const auto [extrapolated_force, extrapolated_torque] = worst(press.readings(50, 1e-5, 4), converged);
+  const auto [plain_force, plain_torque] = worst(press.readings(50, 1e-5, 0), converged);
   EXPECT_LT(extrapolated_force, plain_force);
   EXPECT_LT(extrapolated_torque, plain_torque);
   EXPECT_LT(extrapolated_force, 0.06);
-  const auto [to_convergence_force, to_convergence_torque] = worst(readings(1000, 0.0, 4), converged);
+  const auto [to_convergence_force, to_convergence_torque] = worst(press.readings(1000, 0.0, 4), converged);
   EXPECT_LT(to_convergence_force, 0.02);
   EXPECT_LT(to_convergence_torque, 1.5e-3);
 }

@@ -7,8 +7,8 @@
 // passes do; without it the passes are Bullet's to the last bit.
 
 #include "sim/inlined_pass_solver.hpp"
+#include "sensor_like_spring.hpp"
 
-#include <BulletDynamics/ConstraintSolver/btGeneric6DofSpring2Constraint.h>
 #include <btBulletDynamicsCommon.h>
 #include <gtest/gtest.h>
 
@@ -101,11 +101,7 @@ GrooveRun run(int extrapolate_every, int passes, double stop) {
   right.setWorldTransform(wall_pose(+1, 0.04, 0.01));
   for (btRigidBody* wall : {&left, &right}) wall->setFriction(0.5);
 
-  btSphereShape flange_shape(0.005);
-  btDefaultMotionState flange_motion;
-  btRigidBody flange(btRigidBody::btRigidBodyConstructionInfo(0.0, &flange_motion, &flange_shape));
-  flange.setCollisionFlags(flange.getCollisionFlags() | btCollisionObject::CF_KINEMATIC_OBJECT);
-  flange.setActivationState(DISABLE_DEACTIVATION);
+  KinematicFlange flange;
 
   // 3 cm wide: its bottom edges meet the walls at z = 1.5 cm · tan 35° = 10.5 mm.
   btBoxShape block_shape(btVector3(0.02, 0.015, 0.01));
@@ -122,25 +118,17 @@ GrooveRun run(int extrapolate_every, int passes, double stop) {
   X.setOrigin(btVector3(0, 0, 0.025));  // 4.5 mm above the walls
   block.setWorldTransform(X);
   X.setOrigin(btVector3(0, 0, 0.025 + rest));
-  flange.setWorldTransform(X);
-  flange_motion.setWorldTransform(X);
-  flange.setInterpolationWorldTransform(X);
+  flange.start_at(X);
 
   btTransform frame_in_flange, frame_in_block;
   frame_in_flange.setIdentity();
   frame_in_block.setIdentity();
   frame_in_block.setOrigin(btVector3(0, 0, rest));
-  btGeneric6DofSpring2Constraint spring(flange, block, frame_in_flange, frame_in_block, RO_XYZ);
-  for (int i = 0; i < 6; ++i) {
-    spring.setLimit(i, 1.0, -1.0);  // free axis: only the spring acts, as the scenes' sensor
-    spring.enableSpring(i, true);
-    spring.setStiffness(i, i < 3 ? 1e4 : 5.0, false);   // ωdt ≤ 0.25, as the scenes' rule
-    spring.setDamping(i, i < 3 ? 60.0 : 0.015, false);  // damping ratio ~0.5
-    spring.setEquilibriumPoint(i, 0.0);
-  }
+  btGeneric6DofSpring2Constraint spring(flange.body, block, frame_in_flange, frame_in_block, RO_XYZ);
+  make_sensor_like(spring);
   world.addRigidBody(&left);
   world.addRigidBody(&right);
-  world.addRigidBody(&flange, btBroadphaseProxy::StaticFilter, 0);
+  world.addRigidBody(&flange.body, btBroadphaseProxy::StaticFilter, 0);
   world.addRigidBody(&block);
   world.addConstraint(&spring, true);
 
@@ -153,7 +141,7 @@ GrooveRun run(int extrapolate_every, int passes, double stop) {
     btTransform F;
     F.setIdentity();
     F.setOrigin(btVector3(along, 0.02 * along, 0.025 + rest - down));
-    flange_motion.setWorldTransform(F);
+    flange.move_to(F);
     world.stepSimulation(dt, 0, dt);
     out.block.push_back(block.getWorldTransform().getOrigin());
     out.spring_z.push_back(F.getOrigin().z() - block.getWorldTransform().getOrigin().z() - rest);
@@ -181,7 +169,7 @@ GrooveRun run(int extrapolate_every, int passes, double stop) {
   out.rows_outside_limits = solver.rows_outside_limits;
   world.removeConstraint(&spring);
   world.removeRigidBody(&block);
-  world.removeRigidBody(&flange);
+  world.removeRigidBody(&flange.body);
   world.removeRigidBody(&right);
   world.removeRigidBody(&left);
   return out;

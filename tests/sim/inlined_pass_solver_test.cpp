@@ -3,8 +3,8 @@
 // without the residual stop, and the pass is left to Bullet where it would not be Bullet's.
 
 #include "sim/inlined_pass_solver.hpp"
+#include "sensor_like_spring.hpp"
 
-#include <BulletDynamics/ConstraintSolver/btGeneric6DofSpring2Constraint.h>
 #include <btBulletDynamicsCommon.h>
 #include <gtest/gtest.h>
 
@@ -49,11 +49,7 @@ Trajectory run(bool inlined, double stop) {
   slab.setFriction(0.6);
   slab.setRollingFriction(0.001);
 
-  btSphereShape flange_shape(0.005);
-  btDefaultMotionState flange_motion;
-  btRigidBody flange(btRigidBody::btRigidBodyConstructionInfo(0.0, &flange_motion, &flange_shape));
-  flange.setCollisionFlags(flange.getCollisionFlags() | btCollisionObject::CF_KINEMATIC_OBJECT);
-  flange.setActivationState(DISABLE_DEACTIVATION);
+  KinematicFlange flange;
 
   btBoxShape block_shape(btVector3(0.02, 0.015, 0.01));
   btVector3 block_inertia;
@@ -84,9 +80,7 @@ Trajectory run(bool inlined, double stop) {
   X.setOrigin(btVector3(0.005, 0.0, 0.0425));  // 2 mm above the tilted block
   rider.setWorldTransform(X);
   X.setOrigin(btVector3(0, 0, 0.04));
-  flange.setWorldTransform(X);
-  flange_motion.setWorldTransform(X);
-  flange.setInterpolationWorldTransform(X);  // else its first step moves it from the origin
+  flange.start_at(X);
   X.setOrigin(btVector3(0, 0, 0.025));
   X.setBasis(btMatrix3x3(btQuaternion(btVector3(1, 0.3, 0).normalized(), 0.05)));
   block.setWorldTransform(X);
@@ -100,17 +94,11 @@ Trajectory run(bool inlined, double stop) {
   frame_in_flange.setIdentity();
   frame_in_block.setIdentity();
   frame_in_block.setOrigin(btVector3(0, 0, 0.015));
-  btGeneric6DofSpring2Constraint spring(flange, block, frame_in_flange, frame_in_block, RO_XYZ);
-  for (int i = 0; i < 6; ++i) {
-    spring.setLimit(i, 1.0, -1.0);  // free axis: only the spring acts, as the scene's sensor
-    spring.enableSpring(i, true);
-    spring.setStiffness(i, i < 3 ? 1e4 : 5.0, false);   // ωdt ≤ 0.25, as the scenes' rule
-    spring.setDamping(i, i < 3 ? 60.0 : 0.015, false);  // damping ratio ~0.5
-    spring.setEquilibriumPoint(i, 0.0);
-  }
+  btGeneric6DofSpring2Constraint spring(flange.body, block, frame_in_flange, frame_in_block, RO_XYZ);
+  make_sensor_like(spring);
 
   world.addRigidBody(&slab);
-  world.addRigidBody(&flange, btBroadphaseProxy::StaticFilter, 0);  // touches nothing, as the scene's
+  world.addRigidBody(&flange.body, btBroadphaseProxy::StaticFilter, 0);  // touches nothing, as the scene's
   world.addRigidBody(&block);
   world.addRigidBody(&wheel);
   world.addRigidBody(&rider);
@@ -124,7 +112,7 @@ Trajectory run(bool inlined, double stop) {
     btTransform F;
     F.setIdentity();
     F.setOrigin(btVector3(side, 0.3 * side, 0.04 - down));
-    flange_motion.setWorldTransform(F);
+    flange.move_to(F);
     world.stepSimulation(dt, 0, dt);
     out.pressed.push_back(block.getWorldTransform());
     out.rolling.push_back(wheel.getWorldTransform());
@@ -140,7 +128,7 @@ Trajectory run(bool inlined, double stop) {
   world.removeRigidBody(&rider);
   world.removeRigidBody(&wheel);
   world.removeRigidBody(&block);
-  world.removeRigidBody(&flange);
+  world.removeRigidBody(&flange.body);
   world.removeRigidBody(&slab);
   return out;
 }
