@@ -182,65 +182,83 @@ btScalar InlinedPassSolver::solveSingleIteration(int iteration, btCollisionObjec
   return residual;
 }
 
-void InlinedPassSolver::extrapolate_after(int iteration, const btContactSolverInfo& info, double residual) {
-  btAlignedObjectArray<btSolverConstraint>& joints = m_tmpSolverNonContactConstraintPool;
-  btAlignedObjectArray<btSolverConstraint>& contacts = m_tmpSolverContactConstraintPool;
-  btAlignedObjectArray<btSolverConstraint>& frictions = m_tmpSolverContactFrictionConstraintPool;
-  const int num_joints = joints.size(), num_contacts = contacts.size();
-  const int n = num_joints + num_contacts + frictions.size();
-  if (n > kMaxExtrapolatedRows || m_tmpSolverContactRollingFrictionConstraintPool.size() > 0) return;
-  const auto row = [&](int i) -> btSolverConstraint& {
-    return i < num_joints                  ? joints[i]
-           : i < num_joints + num_contacts ? contacts[i - num_joints]
-                                           : frictions[i - num_joints - num_contacts];
-  };
-  double now[kMaxExtrapolatedRows];
-  for (int i = 0; i < n; ++i) now[i] = row(i).m_appliedImpulse;
+int InlinedPassSolver::gather_impulses(double* impulses) const {
+  const btAlignedObjectArray<btSolverConstraint>* pools[] = {&m_tmpSolverNonContactConstraintPool,
+                                                             &m_tmpSolverContactConstraintPool,
+                                                             &m_tmpSolverContactFrictionConstraintPool};
+  int n = 0;
+  for (const btAlignedObjectArray<btSolverConstraint>* pool : pools) {
+    const int size = pool->size();
+    if (n + size > kMaxExtrapolatedRows) return -1;
+    for (int i = 0; i < size; ++i) impulses[n++] = (*pool)[i].m_appliedImpulse;
+  }
+  return n;
+}
 
+void InlinedPassSolver::extrapolate_after(int iteration, const btContactSolverInfo& info, double residual) {
   // Due after passes every−1, 2·every−1, …, from the third pass on (the rate needs two
   // changes), with at least `every` passes left after it to check and correct it, and only
   // while a pass still changes a row's velocity by more than kExtrapolationFloor: below it
   // the changes are too small for their rate to mean anything (a solver run without a stop
-  // would otherwise extrapolate rounding, and drift).
-  const bool due = iteration >= 2 && (iteration + 1) % extrapolate_every_ == 0 &&
-                   iteration + extrapolate_every_ < info.m_numIterations &&
-                   residual > kExtrapolationFloor * kExtrapolationFloor;
-  bool same_passes = true;  // every joint row runs the solver's passes (no row with its own count)
-  for (int j = 0; j < num_joints; ++j) same_passes &= joints[j].m_overrideNumSolverIterations == info.m_numIterations;
-  if (due && same_passes) {
-    double along = 0, before = 0;
-    for (int i = 0; i < n; ++i) {
-      const double change = now[i] - last_[i], change_before = last_[i] - before_last_[i];
-      along += change * change_before;
-      before += change_before * change_before;
-    }
-    const double rate = before > 0 ? along / before : 0;
-    if (rate > 0 && rate < 1) {
-      const double factor = std::min(rate / (1 - rate), kMaxExtrapolation);
-      btAlignedObjectArray<btSolverBody>& body = m_tmpSolverBodyPool;
-      for (int i = 0; i < n; ++i) {
-        btSolverConstraint& c = row(i);
-        double target = now[i] + factor * (now[i] - last_[i]);
-        if (i < num_joints) {
-          target = std::clamp(target, double(c.m_lowerLimit), double(c.m_upperLimit));
-        } else if (i < num_joints + num_contacts) {
-          target = std::max(target, double(c.m_lowerLimit));  // a contact pushes, never pulls
-        } else {
-          // The friction limit from the normal's impulse as it now is (the contact rows came
-          // first); a row whose contact does not push is one the pass leaves as it is.
-          const double normal = contacts[c.m_frictionIndex].m_appliedImpulse;
-          if (!(normal > 0)) continue;
-          target = std::clamp(target, -(c.m_friction * normal), c.m_friction * normal);
-        }
-        const RowBodies rb{body[c.m_solverBodyIdA], body[c.m_solverBodyIdB], moves(c.m_solverBodyIdA),
-                           moves(c.m_solverBodyIdB)};
-        apply(rb, c, target - c.m_appliedImpulse);
-        c.m_appliedImpulse = target;
-        now[i] = target;
-      }
-    }
+  // would otherwise extrapolate rounding, and drift). An extrapolation after pass k reads the
+  // impulses after passes k−2, k−1 and k, so only those two passes before it keep theirs
+  // (every ≥ 3: the two come after the last extrapolation).
+  const int every = extrapolate_every_;
+  const int phase = (iteration + 1) % every;  // 0: due now; every − 1: next pass; every − 2: the one after
+  if (m_tmpSolverContactRollingFrictionConstraintPool.size() > 0) return;
+  if (phase == every - 2) {
+    gather_impulses(before_last_);
+    return;
   }
-  for (int i = 0; i < n; ++i) before_last_[i] = last_[i], last_[i] = now[i];
+  if (phase == every - 1) {
+    gather_impulses(last_);
+    return;
+  }
+  if (phase != 0) return;
+  const bool due = iteration >= 2 && iteration + every < info.m_numIterations &&
+                   residual > kExtrapolationFloor * kExtrapolationFloor;
+  if (!due) return;
+  btAlignedObjectArray<btSolverConstraint>& joints = m_tmpSolverNonContactConstraintPool;
+  btAlignedObjectArray<btSolverConstraint>& contacts = m_tmpSolverContactConstraintPool;
+  btAlignedObjectArray<btSolverConstraint>& frictions = m_tmpSolverContactFrictionConstraintPool;
+  const int num_joints = joints.size(), num_contacts = contacts.size();
+  for (int j = 0; j < num_joints; ++j)  // every joint row runs the solver's passes (none with its own count)
+    if (joints[j].m_overrideNumSolverIterations != info.m_numIterations) return;
+  double now[kMaxExtrapolatedRows];
+  const int n = gather_impulses(now);
+  if (n < 0) return;
+
+  double along = 0, before = 0;
+  for (int i = 0; i < n; ++i) {
+    const double change = now[i] - last_[i], change_before = last_[i] - before_last_[i];
+    along += change * change_before;
+    before += change_before * change_before;
+  }
+  const double rate = before > 0 ? along / before : 0;
+  if (!(rate > 0 && rate < 1)) return;
+  const double factor = std::min(rate / (1 - rate), kMaxExtrapolation);
+  btAlignedObjectArray<btSolverBody>& body = m_tmpSolverBodyPool;
+  for (int i = 0; i < n; ++i) {
+    btSolverConstraint& c = i < num_joints                  ? joints[i]
+                            : i < num_joints + num_contacts ? contacts[i - num_joints]
+                                                            : frictions[i - num_joints - num_contacts];
+    double target = now[i] + factor * (now[i] - last_[i]);
+    if (i < num_joints) {
+      target = std::clamp(target, double(c.m_lowerLimit), double(c.m_upperLimit));
+    } else if (i < num_joints + num_contacts) {
+      target = std::max(target, double(c.m_lowerLimit));  // a contact pushes, never pulls
+    } else {
+      // The friction limit from the normal's impulse as it now is (the contact rows came
+      // first); a row whose contact does not push is one the pass leaves as it is.
+      const double normal = contacts[c.m_frictionIndex].m_appliedImpulse;
+      if (!(normal > 0)) continue;
+      target = std::clamp(target, -(c.m_friction * normal), c.m_friction * normal);
+    }
+    const RowBodies rb{body[c.m_solverBodyIdA], body[c.m_solverBodyIdB], moves(c.m_solverBodyIdA),
+                       moves(c.m_solverBodyIdB)};
+    apply(rb, c, target - c.m_appliedImpulse);
+    c.m_appliedImpulse = target;
+  }
 }
 
 void InlinedPassSolver::find_fixed_bodies() {

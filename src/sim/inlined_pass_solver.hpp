@@ -76,14 +76,17 @@ class InlinedPassSolver : public btSequentialImpulseConstraintSolver {
   void find_fixed_bodies();
   bool moves(int body) const { return body >= 64 || !((fixed_ >> body) & 1); }
 
-  // After the pass `iteration`, where it did not end the step: keeps the impulses of the last
-  // two passes and, every extrapolate_every_ passes, extrapolates them.
+  // After the pass `iteration`, where it did not end the step: keeps the impulses of the two
+  // passes before a due extrapolation and, every extrapolate_every_ passes, extrapolates them.
   void extrapolate_after(int iteration, const btContactSolverInfo& info, double residual);
+  // The joint, contact and friction rows' impulses, in that order, into `impulses`; their
+  // count, or −1 (nothing written past kMaxExtrapolatedRows) if there are more rows.
+  int gather_impulses(double* impulses) const;
 
   std::uint64_t fixed_ = 0;
   int extrapolate_every_ = 0;
-  // The rows' impulses after the last pass and the one before it (joint rows, then contact
-  // rows, then friction rows, in their pools' order).
+  // The rows' impulses after the two passes before a due extrapolation (joint rows, then
+  // contact rows, then friction rows, in their pools' order).
   double last_[kMaxExtrapolatedRows] = {}, before_last_[kMaxExtrapolatedRows] = {};
 };
 
