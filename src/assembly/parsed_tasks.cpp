@@ -18,11 +18,15 @@ namespace {
 std::optional<std::string> read_whole(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) return std::nullopt;
+  // In blocks, not into one buffer of the limit's size: a sweep reads the file once per run,
+  // and zeroing 4 MB cost more than the rest of the read.
   std::string text;
-  text.resize(kMaxTaskFileBytes + 1);
-  in.read(text.data(), static_cast<std::streamsize>(text.size()));
-  if (in.bad() || static_cast<std::size_t>(in.gcount()) > kMaxTaskFileBytes) return std::nullopt;
-  text.resize(static_cast<std::size_t>(in.gcount()));
+  char block[16384];
+  while (in.read(block, sizeof block), in.gcount() > 0) {
+    text.append(block, static_cast<std::size_t>(in.gcount()));
+    if (text.size() > kMaxTaskFileBytes) return std::nullopt;
+  }
+  if (in.bad()) return std::nullopt;
   return text;
 }
 
