@@ -90,7 +90,7 @@ simulation:
   substeps_per_control_period: 8          # physics step 0.5 ms; must be <= 0.25/omega of the sensor spring
   solver_iterations: 50                   # recipe: 10 gave 0.3 N spread in edge contact
   solver_converged_velocity_m_s: 1.0e-5   # a pass that changes no row's velocity more ends the iterations (0: only an exact repeat; why 1e-5: docs/performance.md#solver-stop)
-  solver_extrapolation_every_passes: 0     # 4: extrapolate the rows' impulses after every 4 passes, 7 % fewer instructions, physics within the stop (why 0: docs/performance.md#extrapolated-passes)
+  solver_extrapolation_every_passes: 0     # 4: extrapolate the rows' impulses after every 4 passes, 9 % fewer instructions, physics within the stop (why 0: docs/performance.md#extrapolated-passes)
   contact_erp: 0.2
   penetration_recovery: split_impulse     # the analytic hole model needs it; baumgarte for the wedges (`docs/task_files.md#penetration-recovery`)
   settle_time_s: 0.3                      # free-hanging settling before the tare

@@ -38,7 +38,7 @@
 // velocity changes by more than the scene's tolerance. It follows the passes towards the fixed
 // point they were approaching rather than solving for one: a direct solve of the rows found
 // other fixed points in wedged steps (large opposed normal impulses). It is not shipped: it
-// saves 7 % of a fast-task run and is the plain passes' physics only to within the passes'
+// saves 9 % of a fast-task run and is the plain passes' physics only to within the passes'
 // own tolerance (docs/performance.md#extrapolated-passes has both, and the held-out runs).
 
 #include <BulletDynamics/ConstraintSolver/btSequentialImpulseConstraintSolver.h>
