@@ -190,8 +190,76 @@ TaskValue find_task_value(const std::string& task_text, const std::string& key_p
   return v;
 }
 
+namespace {
+
+// The offset of the '#' that opens the comment on the line of `from` (a '#' outside quotes
+// after a space or a tab), or npos when the line has none.
+std::size_t comment_on_line(const std::string& text, std::size_t from) {
+  char quote = 0;
+  for (std::size_t i = from; i < text.size() && text[i] != '\n'; ++i) {
+    const char c = text[i];
+    if (quote != 0) {
+      if (c == quote) quote = 0;
+    } else if (c == '\'' || c == '"') {
+      quote = c;
+    } else if (c == '#' && i > 0 && (text[i - 1] == ' ' || text[i - 1] == '\t')) {
+      return i;
+    }
+  }
+  return std::string::npos;
+}
+
+// The edits that mark the comments of the lines whose numbers change (ChangedLineComments):
+// one per line, at the comment's start, with each changed number's last key segment and its
+// old text.
+std::vector<std::pair<Located, std::string>> comment_marks(
+    const std::string& task_text, const std::vector<std::pair<std::string, double>>& values) {
+  struct Changed {
+    std::size_t offset;
+    std::string name, old_text;
+  };
+  std::vector<std::pair<std::size_t, std::vector<Changed>>> lines;  // comment offset, its line's changes
+  for (const auto& [key_path, value] : values) {
+    const TaskValue old = find_task_value(task_text, key_path);
+    if (old.value == value) continue;
+    const std::size_t hash = comment_on_line(task_text, old.offset + old.length);
+    if (hash == std::string::npos) continue;
+    const auto line = std::find_if(lines.begin(), lines.end(), [&](const auto& l) { return l.first == hash; });
+    Changed changed{old.offset, split_path(key_path).back(), task_text.substr(old.offset, old.length)};
+    if (line == lines.end())
+      lines.push_back({hash, {changed}});
+    else
+      line->second.push_back(changed);
+  }
+  std::vector<std::pair<Located, std::string>> edits;
+  for (auto& [hash, changes] : lines) {
+    const bool space = hash + 1 < task_text.size() && task_text[hash + 1] == ' ';
+    const std::size_t start = hash + (space ? 2 : 1);
+    if (task_text.compare(start, 12, "(tuned from ") == 0 || task_text.compare(start, 8, "(tuned: ") == 0) continue;
+    std::sort(changes.begin(), changes.end(), [](const Changed& a, const Changed& b) { return a.offset < b.offset; });
+    std::string mark;
+    if (changes.size() == 1) {
+      mark = "(tuned from " + changes[0].old_text + ")";
+    } else {
+      mark = "(tuned: ";
+      for (std::size_t i = 0; i < changes.size(); ++i)
+        mark += (i > 0 ? ", " : "") + changes[i].name + " from " + changes[i].old_text;
+      mark += ")";
+    }
+    Located at;
+    at.offset = start;
+    at.length = 0;
+    const bool text_follows = start < task_text.size() && task_text[start] != '\n' && task_text[start] != '\r';
+    edits.emplace_back(at, (space ? "" : " ") + mark + (text_follows ? " " : ""));
+  }
+  return edits;
+}
+
+}  // namespace
+
 std::string replace_task_values(const std::string& task_text,
-                                const std::vector<std::pair<std::string, double>>& values) {
+                                const std::vector<std::pair<std::string, double>>& values,
+                                ChangedLineComments comments) {
   std::vector<std::pair<Located, std::string>> edits;
   std::set<std::string> seen;
   for (const auto& [key_path, value] : values) {
@@ -200,6 +268,8 @@ std::string replace_task_values(const std::string& task_text,
     find_task_value(task_text, key_path);  // a number is what is replaced
     edits.emplace_back(locate(task_text, key_path), shortest_decimal(value));
   }
+  if (comments == ChangedLineComments::kMarkTunedFrom)
+    for (auto& mark : comment_marks(task_text, values)) edits.push_back(std::move(mark));
   return apply_edits(task_text, std::move(edits));
 }
 

@@ -279,7 +279,7 @@ std::string tuned_task_text(const TuningFile& file, const std::vector<double>& v
            << "\n";
   }
   header << "#\n";
-  std::string text = replace_task_values(file.task_text, edits(file, values));
+  std::string text = replace_task_values(file.task_text, edits(file, values), ChangedLineComments::kMarkTunedFrom);
   // The task's files (URDF, scene), when relative, are relative to its folder: written
   // elsewhere, the copy names them from its own folder.
   const fs::path from = fs::absolute(fs::path(file.task_file)).parent_path();

@@ -61,6 +61,48 @@ TEST(TaskValues, ReplacesOnlyTheNumbers) {
   EXPECT_EQ(find_task_value(replace_task_values(kText, {{"gains.z.force", awkward}}), "gains.z.force").value, awkward);
 }
 
+TEST(TaskValues, ATunedFilesChangedLinesSayInTheirCommentsWhatTheNumbersWere) {
+  const std::string text =
+      "gains:\n"
+      "  z: {position: 2.0, force: 5.0e-4}   # force gain\n"
+      "  wx: {position: 2.0, torque: 0.05}   #gain about x\n"
+      "  wy: {position: 2.0}\n"
+      "states:\n"
+      "  - name: release\n"
+      "    outputs:\n"
+      "      z: {mode: velocity, velocity: 0.02}  # [m/s] 20 mm/s up\n"
+      "      x: {mode: velocity, velocity: 0.0, note: 'a # in quotes'}\n"
+      "    timeout: 5.0   # (tuned from 4.0) written for 4 s\n"
+      "    dwell: 1.0     #\n";
+  const std::string out = replace_task_values(text,
+                                              {{"states.release.outputs.z.velocity", 0.1},
+                                               {"gains.z.position", 10.0},
+                                               {"gains.z.force", 1e-3},
+                                               {"gains.wx.position", 2.0},  // unchanged: its comment stays
+                                               {"gains.wy.position", 3.0},  // no comment to mark
+                                               {"states.release.outputs.x.velocity", 0.5},  // '#' inside quotes
+                                               {"states.release.timeout", 6.0},            // marked before
+                                               {"states.release.dwell", 2.0}},             // an empty comment
+                                              ChangedLineComments::kMarkTunedFrom);
+  EXPECT_EQ(out,
+            "gains:\n"
+            "  z: {position: 10, force: 0.001}   # (tuned: position from 2.0, force from 5.0e-4) force gain\n"
+            "  wx: {position: 2, torque: 0.05}   #gain about x\n"
+            "  wy: {position: 3}\n"
+            "states:\n"
+            "  - name: release\n"
+            "    outputs:\n"
+            "      z: {mode: velocity, velocity: 0.1}  # (tuned from 0.02) [m/s] 20 mm/s up\n"
+            "      x: {mode: velocity, velocity: 0.5, note: 'a # in quotes'}\n"
+            "    timeout: 6   # (tuned from 4.0) written for 4 s\n"
+            "    dwell: 2     # (tuned from 1.0)\n");
+  // Without the mark only the numbers change; with it, a comment without a space after '#'.
+  EXPECT_EQ(replace_task_values(text, {{"states.release.outputs.z.velocity", 0.1}}),
+            std::string(text).replace(text.find("0.02"), 4, "0.1"));
+  EXPECT_EQ(replace_task_values("a: 1 #x\nb: 2\n", {{"a", 5.0}}, ChangedLineComments::kMarkTunedFrom),
+            "a: 5 # (tuned from 1) x\nb: 2\n");
+}
+
 TEST(TaskValues, WrongPathsSayWhatIsThere) {
   EXPECT_NE(error_of("gains.q.force").find("'gains' has no key 'q'; its keys are [z]"), std::string::npos);
   EXPECT_NE(error_of("states.serch.timeout").find("no element named 'serch'; its elements are [search, centre]"),

@@ -69,6 +69,10 @@ TEST(TuneRun, ATinyRealTuneWritesItsTaskAndReportAndResumes) {
   EXPECT_NE(tuned.find("tuning seeds 8001-8002, confirmation seeds 9001-9001"), std::string::npos);
   EXPECT_NO_THROW(assembly::load_task_file(r.tuned_task_path));
   EXPECT_EQ(find_task_value(tuned, "states.release.outputs.z.velocity").value, r.result.best.values[0]);
+  // The retreat's comment was written for 20 mm/s: once tuned, it says so.
+  const bool retreat_tuned = r.result.best.values[0] != 0.02;
+  EXPECT_EQ(tuned.find("# (tuned from 0.02) [m/s] 20 mm/s up") != std::string::npos, retreat_tuned);
+  EXPECT_EQ(tuned.find("# [m/s] 20 mm/s up") != std::string::npos, !retreat_tuned);
 
   // The report names both seed ranges and holds the confirmation.
   ASSERT_TRUE(r.confirmed);

@@ -2,7 +2,8 @@
 /// \file
 /// Numbers in a task file's text, named by their key path: read one, or write a copy of the
 /// text with some of them replaced and every other byte (comments, layout) kept. The tuner
-/// (tune.hpp) edits task files this way, so a tuned task file reads as its source does.
+/// (tune.hpp) edits task files this way, so a tuned task file reads as its source does; in
+/// the tuned file it writes, the comments beside changed numbers say what they were.
 ///
 /// A key path is the keys from the document's root, joined by '.': a map's key selects its
 /// value; in a sequence, a segment selects the element whose `name` is that segment, or,
@@ -29,11 +30,25 @@ struct TaskValue {
 /// that is not a plain number (a map, a list, a quoted string, `hold`, ...).
 TaskValue find_task_value(const std::string& task_text, const std::string& key_path);
 
+/// What replace_task_values() does with the end-of-line comment of a line whose number it
+/// changes. A comment written for the old value may describe it ("# 20 mm/s up" beside a tuned
+/// 0.1 m/s), so a tuned task file marks it: "# (tuned from 0.02) 20 mm/s up", or, for several
+/// numbers on the line, "# (tuned: position from 2.0, force from 5.0e-4) ...". A comment that
+/// already begins with such a mark (the file was tuned before) keeps it as it is: it names the
+/// value the comment was written for. A line without a comment, or whose numbers keep their
+/// values, is not marked.
+enum class ChangedLineComments {
+  kKeep,          ///< every comment as it is (the texts a tune runs)
+  kMarkTunedFrom  ///< each changed line's comment marked (the tuned task file a tune writes)
+};
+
 /// A copy of `task_text` with the number at each key path replaced by its value, written in
-/// the shortest form that reads back as the same double. Throws as find_task_value does, and
-/// std::invalid_argument for a non-finite value or a key path given twice.
+/// the shortest form that reads back as the same double, and the changed lines' comments
+/// treated as `comments` says. Throws as find_task_value does, and std::invalid_argument for a
+/// non-finite value or a key path given twice.
 std::string replace_task_values(const std::string& task_text,
-                                const std::vector<std::pair<std::string, double>>& values);
+                                const std::vector<std::pair<std::string, double>>& values,
+                                ChangedLineComments comments = ChangedLineComments::kKeep);
 
 /// The scalar at `key_path` (a file name, a state name): a plain one-word scalar, or a
 /// quoted one ('...' or "...", in block or flow style), as YAML reads it. Throws as
