@@ -343,36 +343,29 @@ class CylinderPlateAlgorithm : public btActivatingCollisionAlgorithm {
 
 // Any other convex shape against the plate taken as its full square box (bore filled):
 // Bullet's own algorithm for that shape and a box does the work.
-class PlateAsBoxAlgorithm : public btActivatingCollisionAlgorithm {
+class PlateAsBoxAlgorithm : public WrappingAlgorithm {
  public:
   PlateAsBoxAlgorithm(const btCollisionAlgorithmConstructionInfo& ci, const btCollisionObjectWrapper* w0,
                       const btCollisionObjectWrapper* w1, bool swapped)
-      : btActivatingCollisionAlgorithm(ci, w0, w1), swapped_(swapped) {
+      : WrappingAlgorithm(ci, w0, w1), swapped_(swapped) {
     with_box(swapped ? w0 : w1, [&](const btCollisionObjectWrapper& box_w) {
-      child_ = swapped ? m_dispatcher->findAlgorithm(&box_w, w1, nullptr, BT_CONTACT_POINT_ALGORITHMS)
+      inner_ = swapped ? m_dispatcher->findAlgorithm(&box_w, w1, nullptr, BT_CONTACT_POINT_ALGORITHMS)
                        : m_dispatcher->findAlgorithm(w0, &box_w, nullptr, BT_CONTACT_POINT_ALGORITHMS);
     });
   }
-  ~PlateAsBoxAlgorithm() override {
-    if (child_) {
-      child_->~btCollisionAlgorithm();
-      m_dispatcher->freeCollisionAlgorithm(child_);
-    }
-  }
-
   void processCollision(const btCollisionObjectWrapper* w0, const btCollisionObjectWrapper* w1,
                         const btDispatcherInfo& info, btManifoldResult* result) override {
-    if (!child_) return;
+    if (!inner_) return;
     with_box(swapped_ ? w0 : w1, [&](const btCollisionObjectWrapper& box_w) {
       if (swapped_) {
         const btCollisionObjectWrapper* saved = result->getBody0Wrap();
         result->setBody0Wrap(&box_w);
-        child_->processCollision(&box_w, w1, info, result);
+        inner_->processCollision(&box_w, w1, info, result);
         result->setBody0Wrap(saved);
       } else {
         const btCollisionObjectWrapper* saved = result->getBody1Wrap();
         result->setBody1Wrap(&box_w);
-        child_->processCollision(w0, &box_w, info, result);
+        inner_->processCollision(w0, &box_w, info, result);
         result->setBody1Wrap(saved);
       }
     });
@@ -381,9 +374,6 @@ class PlateAsBoxAlgorithm : public btActivatingCollisionAlgorithm {
   btScalar calculateTimeOfImpact(btCollisionObject*, btCollisionObject*, const btDispatcherInfo&,
                                  btManifoldResult*) override {
     return 1.0;
-  }
-  void getAllContactManifolds(btManifoldArray& manifolds) override {
-    if (child_) child_->getAllContactManifolds(manifolds);
   }
 
  private:
@@ -397,7 +387,6 @@ class PlateAsBoxAlgorithm : public btActivatingCollisionAlgorithm {
     f(box_w);
   }
 
-  btCollisionAlgorithm* child_ = nullptr;
   bool swapped_;
 };
 

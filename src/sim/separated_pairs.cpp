@@ -35,23 +35,16 @@ namespace {
 // breaking threshold by it before GJK is left out.
 constexpr double kSafety = 1e-9;
 
-class CylinderBoxAlgorithm : public btActivatingCollisionAlgorithm {
+class CylinderBoxAlgorithm : public WrappingAlgorithm {
  public:
   CylinderBoxAlgorithm(btCollisionAlgorithmConstructionInfo& ci, const btCollisionObjectWrapper* w0,
                        const btCollisionObjectWrapper* w1, btCollisionAlgorithmCreateFunc& bullets, bool swapped)
-      : btActivatingCollisionAlgorithm(ci, w0, w1), swapped_(swapped) {
+      : WrappingAlgorithm(ci, w0, w1), swapped_(swapped) {
     inner_ = bullets.CreateCollisionAlgorithm(ci, w0, w1);
     // Bullet's own choice for a cylinder and a box is its convex–convex algorithm; were it
     // another, every call goes to it (no manifold to look at).
     convex_ = dynamic_cast<btConvexConvexAlgorithm*>(inner_);
   }
-  ~CylinderBoxAlgorithm() override {
-    if (inner_) {
-      inner_->~btCollisionAlgorithm();
-      m_dispatcher->freeCollisionAlgorithm(inner_);
-    }
-  }
-
   void processCollision(const btCollisionObjectWrapper* w0, const btCollisionObjectWrapper* w1,
                         const btDispatcherInfo& info, btManifoldResult* result) override {
     if (!inner_) return;
@@ -65,9 +58,6 @@ class CylinderBoxAlgorithm : public btActivatingCollisionAlgorithm {
   btScalar calculateTimeOfImpact(btCollisionObject* b0, btCollisionObject* b1, const btDispatcherInfo& info,
                                  btManifoldResult* result) override {
     return inner_ ? inner_->calculateTimeOfImpact(b0, b1, info, result) : 1.0;
-  }
-  void getAllContactManifolds(btManifoldArray& manifolds) override {
-    if (inner_) inner_->getAllContactManifolds(manifolds);
   }
 
  private:
@@ -84,7 +74,6 @@ class CylinderBoxAlgorithm : public btActivatingCollisionAlgorithm {
     return cylinder_box_gap(c, u, r, he[up], ext);
   }
 
-  btCollisionAlgorithm* inner_ = nullptr;
   btConvexConvexAlgorithm* convex_ = nullptr;
   bool swapped_;
 };
