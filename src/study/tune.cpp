@@ -22,7 +22,11 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 double to_value(const TunedParameter& p, double u) {
   u = std::clamp(u, 0.0, 1.0);
-  // Clamped again: exp(log max) may round to just above max (10.000000000000002).
+  // The ends of the range are its own numbers: min + 1·(max − min) and exp(log max) round to
+  // a neighbour of max (0.029999999999999995, 0.2999999999999999), which a tuned file would
+  // then carry. Clamped again: exp(log max) may also round to just above max (10.000000000000002).
+  if (u == 0.0) return p.min;
+  if (u == 1.0) return p.max;
   if (p.scale == ParameterScale::kLog)
     return std::clamp(std::exp(std::log(p.min) + u * (std::log(p.max) - std::log(p.min))), p.min, p.max);
   return std::clamp(p.min + u * (p.max - p.min), p.min, p.max);

@@ -69,6 +69,30 @@ INSTANTIATE_TEST_SUITE_P(Methods, TuneMethods,
                          ::testing::Values(TuningMethod::kSubplex, TuningMethod::kBobyqa, TuningMethod::kCobyla),
                          [](const auto& info) { return to_string(info.param); });
 
+TEST(Tune, AnOptimumAtTheEndOfARangeIsTheRangesOwnNumber) {
+  // Shorter runs the larger both numbers are: the optimum is at the top of both ranges, which
+  // exp(log max) misses by a rounding (0.2999999999999999 for [0.02, 0.3], 0.007999999999999997
+  // for [1e-3, 8e-3]); the tuned values must be 0.3 and 8e-3 themselves.
+  const std::vector<TunedParameter> parameters = {{"a.v", 0.02, 0.3, ParameterScale::kLog, {}},
+                                                  {"a.g", 1e-3, 8e-3, ParameterScale::kLog, {}}};
+  const auto faster_when_larger = [](const std::vector<double>& v) {
+    std::vector<RunOutcome> runs(3);
+    for (int s = 0; s < 3; ++s) {
+      runs[s].seed = static_cast<std::uint64_t>(s + 1);
+      runs[s].success = true;
+      runs[s].cycle_time_s = 10.0 - 10.0 * v[0] - 100.0 * v[1] + 0.1 * s;
+      runs[s].peak_force_N = 10.0;
+    }
+    return runs;
+  };
+  TuningOptimizer o;
+  o.max_evaluations = 100;
+  const TuneResult r = tune(parameters, {0.05, 2e-3}, faster_when_larger, {}, {}, o);
+  ASSERT_TRUE(r.best.score.feasible);
+  EXPECT_EQ(r.best.values[0], 0.3);
+  EXPECT_EQ(r.best.values[1], 8e-3);
+}
+
 TEST(Tune, AGlobalStageFirstStillEndsAtTheOptimum) {
   TuningOptimizer o;
   o.global_evaluations = 40;
