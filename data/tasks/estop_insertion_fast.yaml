@@ -147,7 +147,7 @@ gains:
   x: {position: 6.878599123088079, force: 5.0e-4}
   y: {position: 6.878599123088079, force: 5.0e-4}
   z: {position: 6.878599123088079, force: 5.0e-4}
-  wx: {position: 11.490156396852438, torque: 0.05}  # (tuned from 2) position: the eq. (8) gain about x_Q
+  wx: {position: 11.490156396852438, torque: 0.05}  # position: the eq. (8) gain about x_Q
   wy: {position: 11.490156396852438, torque: 0.05}
 
 initial: go_to_start
@@ -188,7 +188,7 @@ states:
     outputs:
       x: {mode: position, position: hold}
       y: {mode: position, position: hold}
-      z: {mode: velocity, velocity: -0.029827449993498657}   # (tuned from -0.01) 10 mm/s down: contact at k = 1e4 N/m grows 0.4 N per 4 ms sample, so 3 N is seen within 8 samples
+      z: {mode: velocity, velocity: -0.029827449993498657}   # 10 mm/s down: contact at k = 1e4 N/m grows 0.4 N per 4 ms sample, so 3 N is seen within 8 samples
       wx: {mode: position}
       wy: {mode: position}
       wz: {mode: free}
@@ -229,14 +229,14 @@ states:
       # Added with the recovery: a rim caught on the hole's wall, the spiral dragging it (the
       # case off by twice the scene's range: 38.9 N on seed 7033, 30.3 N on 8119). The rim is
       # then partly in the hole: centre on it. Draws 7001-7040 at x2: peak 18.0 N instead of 38.9.
-      - when: {force: {component: xy, above: 10.759960937500002}}   # (tuned from 11.175000000000002) [N] 3x the 5 N press: no friction of the face
+      - when: {force: {component: xy, above: 10.759960937500002}}   # [N] 3x the 5 N press: no friction of the face
         next: centre
     timeout: 12.0                    # [s] no drop within 4.8 mm of the contact: the case is not where the strategy can find it
 
   - name: centre
     description: (3) force control to the hole centre (F_x, F_y -> 0, F_z -> 10 N)
     outputs:
-      x: {mode: force, force: 0.0, gain: 0.029999999999999995}  # (tuned from 5e-04) [m/(N s)] the gains' force gain, written out for the tuner
+      x: {mode: force, force: 0.0, gain: 0.029999999999999995}  # [m/(N s)] the gains' force gain, written out for the tuner
       y: {mode: force, force: 0.0}
       z: {mode: force, force: 10.0}  # [N] the paper's pressing force
       wx: {mode: position}
@@ -256,8 +256,8 @@ states:
             - all:
                 - force: {component: xy, below: 1.0}   # [N] lateral force 10 % of the press: centred
                 - output: {name: z, below: -0.002}     # [m] tip 2 mm below the top face: the tilted button is in the hole
-                - time_in_state: {at_least: 1.0550328772328714}       # (tuned from 0.5) [s] 2.5 force-loop time constants: not a transient
-            - time_in_state: {at_least: 0.5}           # (tuned from 3) [s] 15 time constants: centred as well as it will be
+                - time_in_state: {at_least: 1.0550328772328714}       # [s] 2.5 force-loop time constants: not a transient
+            - time_in_state: {at_least: 0.5}           # [s] 15 time constants: centred as well as it will be
         next: reorient
     timeout: 6.0                     # [s] never reached (the 3 s guard fires first); kept because every state has one
 
@@ -276,25 +276,25 @@ states:
       # 0 N, 500 with 1 N and with 2 N; seeds 2001-2200 with the inertia weighting: 199
       # with 1 N, 200 with 2 N (data/reference/lean_tuning_2001_2500). Other draws:
       # `docs/results.md#shipped-physics`.
-      y: {mode: force, force: 7.622243924709243}  # (tuned from 6.4) [N] the lean; the comment above is the paper's task's, with its 2 N
+      y: {mode: force, force: 7.622243924709243}
       z: {mode: force, force: 10.0}  # [N] keep pressing: the button slides down as it straightens
-      wx: {mode: position, gain: 1.2558519545042244}  # (tuned from 0.5) [1/s] slow: the rim must slide along the hole edge, not be levered against it
+      wx: {mode: position, gain: 1.2558519545042244}  # [1/s] slow: the rim must slide along the hole edge, not be levered against it
       wy: {mode: position, gain: 1.2558519545042244}
-      wz: {mode: free, limit: 0.77151154952651}    # (tuned from 0.5999999999999999) [rad/s]
+      wz: {mode: free, limit: 0.77151154952651}    # [rad/s]
     # Upright. In ZYZ this is theta = 0, the representation singularity; as a quaternion
     # it is the identity and perfectly regular (the point of the paper).
     orientation: {euler: ZYZ, angles_deg: [-90, 0, 90]}
     guards:
       - when: {orientation_reached: {tolerance_deg: 1.0}}  # 1 deg, the tilt the issue accepts after insertion
         next: align
-    timeout: 15.0                    # [s] 36 deg at the paper's 0.5/s decays to 1 deg in 7.2 s free (sooner at this file's rate); contact friction slows it
+    timeout: 15.0                    # [s] 36 deg at 0.5/s decays to 1 deg in 7.2 s free; contact friction slows it
 
   - name: align
     description: (5) torques about x and y -> 0, pushing the button fully down
     outputs:
       x: {mode: force, force: 0.0}
       y: {mode: force, force: 0.0}
-      z: {mode: force, force: 15.0, gain: 0.007999999999999997}  # (tuned from 5e-04) [N]; the gains' force gain, written out for the tuner. The head on the case carries up to F r ~ 0.15 N m
+      z: {mode: force, force: 15.0, gain: 0.007999999999999997}  # [N]; the gains' force gain, written out for the tuner. The head on the case carries up to F r ~ 0.15 N m
       wx: {mode: torque, torque: 0.0, gain: 0.1}  # [rad/(N m s)] loop at 10 rad/s on the 100 N m/rad grasp
       wy: {mode: torque, torque: 0.0, gain: 0.1}
       wz: {mode: free, limit: 0.2}    # [rad/s]
@@ -340,7 +340,7 @@ states:
   - name: retry_centre
     description: (5c) as (3), force control to the hole centre (F_x, F_y -> 0, F_z -> 10 N)
     outputs:
-      x: {mode: force, force: 0.0, gain: 0.029999999999999995}  # (tuned from 5e-04) [m/(N s)] the gains' force gain, written out for the tuner
+      x: {mode: force, force: 0.0, gain: 0.029999999999999995}  # [m/(N s)] the gains' force gain, written out for the tuner
       y: {mode: force, force: 0.0}
       z: {mode: force, force: 10.0}  # [N] the paper's pressing force
       wx: {mode: position}
@@ -360,7 +360,7 @@ states:
             - all:
                 - force: {component: xy, below: 1.0}   # [N] lateral force 10 % of the press: centred
                 - output: {name: z, below: -0.002}     # [m] tip 2 mm below the top face: the tilted button is in the hole
-                - time_in_state: {at_least: 1.0550328772328714}       # (tuned from 1.0729430334828713) [s] 2.5 force-loop time constants: not a transient
+                - time_in_state: {at_least: 1.0550328772328714}       # [s] 2.5 force-loop time constants: not a transient
             - time_in_state: {at_least: 0.5}           # [s] 15 time constants: centred as well as it will be
         next: retry_reorient
     timeout: 6.0                     # [s] never reached (the 3 s guard fires first); kept because every state has one
@@ -380,25 +380,25 @@ states:
       # 0 N, 500 with 1 N and with 2 N; seeds 2001-2200 with the inertia weighting: 199
       # with 1 N, 200 with 2 N (data/reference/lean_tuning_2001_2500). Other draws:
       # `docs/results.md#shipped-physics`.
-      y: {mode: force, force: -5.95}  # (tuned from -6.4) [N] the lean of reorient, towards +y as the tilt
+      y: {mode: force, force: -5.95}  # [N] the lean of reorient, towards +y as the tilt
       z: {mode: force, force: 10.0}  # [N] keep pressing: the button slides down as it straightens
-      wx: {mode: position, gain: 1.2558519545042244}  # (tuned from 1.2430031879319146) [1/s] slow: the rim must slide along the hole edge, not be levered against it
+      wx: {mode: position, gain: 1.2558519545042244}  # [1/s] slow: the rim must slide along the hole edge, not be levered against it
       wy: {mode: position, gain: 1.2558519545042244}
-      wz: {mode: free, limit: 0.77151154952651}    # (tuned from 0.5999999999999999) [rad/s]
+      wz: {mode: free, limit: 0.77151154952651}    # [rad/s]
     # Upright. In ZYZ this is theta = 0, the representation singularity; as a quaternion
     # it is the identity and perfectly regular (the point of the paper).
     orientation: {euler: ZYZ, angles_deg: [-90, 0, 90]}
     guards:
       - when: {orientation_reached: {tolerance_deg: 1.0}}  # 1 deg, the tilt the issue accepts after insertion
         next: retry_align
-    timeout: 15.0                    # [s] 36 deg at the paper's 0.5/s decays to 1 deg in 7.2 s free (sooner at this file's rate); contact friction slows it
+    timeout: 15.0                    # [s] 36 deg at 0.5/s decays to 1 deg in 7.2 s free; contact friction slows it
 
   - name: retry_align
     description: (5e) as (5) without a further retry, torques about x and y -> 0, pushing the button fully down
     outputs:
       x: {mode: force, force: 0.0}
       y: {mode: force, force: 0.0}
-      z: {mode: force, force: 15.0, gain: 0.007999999999999997}  # (tuned from 0.007464263932294463) [N]; the gains' force gain, written out for the tuner. The head on the case carries up to F r ~ 0.15 N m
+      z: {mode: force, force: 15.0, gain: 0.007999999999999997}  # [N]; the gains' force gain, written out for the tuner. The head on the case carries up to F r ~ 0.15 N m
       wx: {mode: torque, torque: 0.0, gain: 0.1}  # [rad/(N m s)] loop at 10 rad/s on the 100 N m/rad grasp
       wy: {mode: torque, torque: 0.0, gain: 0.1}
       wz: {mode: free, limit: 0.2}    # [rad/s]
@@ -421,7 +421,7 @@ states:
     outputs:
       x: {mode: position, position: hold}
       y: {mode: position, position: hold}
-      z: {mode: velocity, velocity: 0.2999999999999999}  # (tuned from 0.02) [m/s] up: the retreat (stage 3 took it to the top of its range)
+      z: {mode: velocity, velocity: 0.2999999999999999}  # [m/s] up: the retreat (stage 3 took it to the top of its range)
       wx: {mode: position}
       wy: {mode: position}
       wz: {mode: free}

@@ -113,7 +113,7 @@ gains:
   x: {position: 5.463865498818545, force: 5.0e-4}
   y: {position: 5.463865498818545, force: 5.0e-4}
   z: {position: 5.463865498818545, force: 5.0e-4}
-  wx: {position: 15.408398395016189, torque: 0.05}  # (tuned from 2) position: the eq. (8) gain about x_Q
+  wx: {position: 15.408398395016189, torque: 0.05}  # position: the eq. (8) gain about x_Q
   wy: {position: 15.408398395016189, torque: 0.05}
 
 initial: go_to_start
@@ -154,7 +154,7 @@ states:
     outputs:
       x: {mode: position, position: hold}
       y: {mode: position, position: hold}
-      z: {mode: velocity, velocity: -0.029827449993498657}   # (tuned from -0.01) 10 mm/s down: contact at k = 1e4 N/m grows 0.4 N per 4 ms sample, so 3 N is seen within 8 samples
+      z: {mode: velocity, velocity: -0.029827449993498657}   # 10 mm/s down: contact at k = 1e4 N/m grows 0.4 N per 4 ms sample, so 3 N is seen within 8 samples
       wx: {mode: position}
       wy: {mode: position}
       wz: {mode: free}
@@ -222,8 +222,8 @@ states:
             - all:
                 - force: {component: xy, below: 1.0}   # [N] lateral force 10 % of the press: centred
                 - output: {name: z, below: -0.002}     # [m] tip 2 mm below the top face: the tilted button is in the hole
-                - time_in_state: {at_least: 1.0729430334828713}       # (tuned from 0.5) [s] 2.5 force-loop time constants: not a transient
-            - time_in_state: {at_least: 0.5}           # (tuned from 3) [s] 15 time constants: centred as well as it will be
+                - time_in_state: {at_least: 1.0729430334828713}       # [s] 2.5 force-loop time constants: not a transient
+            - time_in_state: {at_least: 0.5}           # [s] 15 time constants: centred as well as it will be
         next: reorient
     timeout: 6.0                     # [s] never reached (the 3 s guard fires first); kept because every state has one
 
@@ -242,9 +242,9 @@ states:
       # 0 N, 500 with 1 N and with 2 N; seeds 2001-2200 with the inertia weighting: 199
       # with 1 N, 200 with 2 N (data/reference/lean_tuning_2001_2500). Other draws:
       # `docs/results.md#shipped-physics`.
-      y: {mode: force, force: 6.4}  # [N] the lean, raised from the 2 N above with the recovery (docs/tuning.md#the-fast-task)
+      y: {mode: force, force: 6.4}
       z: {mode: force, force: 10.0}  # [N] keep pressing: the button slides down as it straightens
-      wx: {mode: position, gain: 1.2430031879319146}  # (tuned from 0.5) [1/s] slow: the rim must slide along the hole edge, not be levered against it
+      wx: {mode: position, gain: 1.2430031879319146}  # [1/s] slow: the rim must slide along the hole edge, not be levered against it
       wy: {mode: position, gain: 1.2430031879319146}
       wz: {mode: free, limit: 0.5999999999999999}    # [rad/s]
     # Upright. In ZYZ this is theta = 0, the representation singularity; as a quaternion
@@ -253,14 +253,14 @@ states:
     guards:
       - when: {orientation_reached: {tolerance_deg: 1.0}}  # 1 deg, the tilt the issue accepts after insertion
         next: align
-    timeout: 15.0                    # [s] 36 deg at the paper's 0.5/s decays to 1 deg in 7.2 s free (sooner at this file's rate); contact friction slows it
+    timeout: 15.0                    # [s] 36 deg at 0.5/s decays to 1 deg in 7.2 s free; contact friction slows it
 
   - name: align
     description: (5) torques about x and y -> 0, pushing the button fully down
     outputs:
       x: {mode: force, force: 0.0}
       y: {mode: force, force: 0.0}
-      z: {mode: force, force: 15.0, gain: 0.007464263932294463}  # (tuned from 5e-04) [N]; the gains' force gain, written out for the tuner. The head on the case carries up to F r ~ 0.15 N m
+      z: {mode: force, force: 15.0, gain: 0.007464263932294463}  # [N]; the gains' force gain, written out for the tuner. The head on the case carries up to F r ~ 0.15 N m
       wx: {mode: torque, torque: 0.0, gain: 0.1}  # [rad/(N m s)] loop at 10 rad/s on the 100 N m/rad grasp
       wy: {mode: torque, torque: 0.0, gain: 0.1}
       wz: {mode: free, limit: 0.2}    # [rad/s]
@@ -357,7 +357,7 @@ states:
     guards:
       - when: {orientation_reached: {tolerance_deg: 1.0}}  # 1 deg, the tilt the issue accepts after insertion
         next: retry_align
-    timeout: 15.0                    # [s] 36 deg at the paper's 0.5/s decays to 1 deg in 7.2 s free (sooner at this file's rate); contact friction slows it
+    timeout: 15.0                    # [s] 36 deg at 0.5/s decays to 1 deg in 7.2 s free; contact friction slows it
 
   - name: retry_align
     description: (5e) as (5) without a further retry, torques about x and y -> 0, pushing the button fully down
@@ -387,7 +387,7 @@ states:
     outputs:
       x: {mode: position, position: hold}
       y: {mode: position, position: hold}
-      z: {mode: velocity, velocity: 0.09999999999999998}  # (tuned from 0.02) [m/s] 20 mm/s up
+      z: {mode: velocity, velocity: 0.09999999999999998}  # [m/s] 20 mm/s up
       wx: {mode: position}
       wy: {mode: position}
       wz: {mode: free}
