@@ -20,6 +20,7 @@
 #   states.align.outputs.z.gain, states.retry_align.outputs.z.gain: 5e-04 -> 0.0020000000000000005 (started from 0.002)
 #   states.align.guards.1.when.all.0.time_in_state.at_least: 1 -> 1
 #   states.release.outputs.z.velocity: 0.02 -> 0.10000000000000002 (started from 0.1)
+# The comments below are the source's: beside a tuned number they describe its old value.
 #
 # The Panda's e-stop task (data/tasks/estop_insertion_panda.yaml) with the IRB140 fast task's
 # stage-2 structure, by hand: the recovery after 'align' (retry_tilt, retry_centre,

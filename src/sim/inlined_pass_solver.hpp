@@ -53,8 +53,9 @@ class InlinedPassSolver : public btSequentialImpulseConstraintSolver {
   bool writes_out_the_pass(const btContactSolverInfo& info);
 
   /// Extrapolate the rows' impulses after every `passes` passes (0: never, Bullet's passes;
-  /// else at least 3: the rate needs the changes of two passes).
-  void set_extrapolation_every(int passes) { extrapolate_every_ = passes; }
+  /// else at least 3: the rate needs the changes of the two passes before it; 1 and 2 are
+  /// taken as 0, as the scene's validation refuses them).
+  void set_extrapolation_every(int passes) { extrapolate_every_ = passes >= 3 ? passes : 0; }
 
   /// The largest extrapolation, in changes of the last pass (ρ = 0.95). At 50 a soft-spring
   /// press overshot by 8 N (AdaptivePress.QuarterStiffness; docs/performance.md).
@@ -77,7 +78,8 @@ class InlinedPassSolver : public btSequentialImpulseConstraintSolver {
   bool moves(int body) const { return body >= 64 || !((fixed_ >> body) & 1); }
 
   // After the pass `iteration`, where it did not end the step: keeps the impulses of the two
-  // passes before a due extrapolation and, every extrapolate_every_ passes, extrapolates them.
+  // passes before each scheduled extrapolation and, every extrapolate_every_ passes,
+  // extrapolates them where it is due.
   void extrapolate_after(int iteration, const btContactSolverInfo& info, double residual);
   // The joint, contact and friction rows' impulses, in that order, into `impulses`; their
   // count, or −1 (nothing written past kMaxExtrapolatedRows) if there are more rows.
@@ -85,8 +87,8 @@ class InlinedPassSolver : public btSequentialImpulseConstraintSolver {
 
   std::uint64_t fixed_ = 0;
   int extrapolate_every_ = 0;
-  // The rows' impulses after the two passes before a due extrapolation (joint rows, then
-  // contact rows, then friction rows, in their pools' order).
+  // The rows' impulses after the two passes before the next scheduled extrapolation (joint
+  // rows, then contact rows, then friction rows, in their pools' order).
   double last_[kMaxExtrapolatedRows] = {}, before_last_[kMaxExtrapolatedRows] = {};
 };
 

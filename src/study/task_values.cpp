@@ -192,17 +192,25 @@ TaskValue find_task_value(const std::string& task_text, const std::string& key_p
 
 namespace {
 
-// The offset of the '#' that opens the comment on the line of `from` (a '#' outside quotes
-// after a space or a tab), or npos when the line has none.
+// The offset of the '#' that opens the comment on the line of `from` (a '#' after a space or
+// a tab, outside a quoted scalar), or npos when the line has none. A quote opens a scalar
+// only where one can begin (after a space, a tab, '[', '{' or ','): the apostrophe of
+// `note: it's` is part of a plain scalar. Inside "...", a backslash escapes the next
+// character; inside '...', '' is a quote (it closes and reopens, to the same effect).
 std::size_t comment_on_line(const std::string& text, std::size_t from) {
   char quote = 0;
   for (std::size_t i = from; i < text.size() && text[i] != '\n'; ++i) {
     const char c = text[i];
+    const char before = i > 0 ? text[i - 1] : ' ';
     if (quote != 0) {
-      if (c == quote) quote = 0;
-    } else if (c == '\'' || c == '"') {
+      if (quote == '"' && c == '\\' && i + 1 < text.size() && text[i + 1] != '\n')
+        ++i;  // the escaped character (a line's end stays one)
+      else if (c == quote)
+        quote = 0;
+    } else if ((c == '\'' || c == '"') &&
+               (before == ' ' || before == '\t' || before == '[' || before == '{' || before == ',')) {
       quote = c;
-    } else if (c == '#' && i > 0 && (text[i - 1] == ' ' || text[i - 1] == '\t')) {
+    } else if (c == '#' && (before == ' ' || before == '\t')) {
       return i;
     }
   }
@@ -210,13 +218,13 @@ std::size_t comment_on_line(const std::string& text, std::size_t from) {
 }
 
 // The edits that mark the comments of the lines whose numbers change (ChangedLineComments):
-// one per line, at the comment's start, with each changed number's last key segment and its
-// old text.
+// one per line, at the comment's start, naming each changed number by its key's last segment
+// (by its whole key path where two on the line share it) with its old text.
 std::vector<std::pair<Located, std::string>> comment_marks(
     const std::string& task_text, const std::vector<std::pair<std::string, double>>& values) {
   struct Changed {
     std::size_t offset;
-    std::string name, old_text;
+    std::string key_path, name, old_text;
   };
   std::vector<std::pair<std::size_t, std::vector<Changed>>> lines;  // comment offset, its line's changes
   for (const auto& [key_path, value] : values) {
@@ -225,7 +233,7 @@ std::vector<std::pair<Located, std::string>> comment_marks(
     const std::size_t hash = comment_on_line(task_text, old.offset + old.length);
     if (hash == std::string::npos) continue;
     const auto line = std::find_if(lines.begin(), lines.end(), [&](const auto& l) { return l.first == hash; });
-    Changed changed{old.offset, split_path(key_path).back(), task_text.substr(old.offset, old.length)};
+    Changed changed{old.offset, key_path, split_path(key_path).back(), task_text.substr(old.offset, old.length)};
     if (line == lines.end())
       lines.push_back({hash, {changed}});
     else
@@ -237,15 +245,13 @@ std::vector<std::pair<Located, std::string>> comment_marks(
     const std::size_t start = hash + (space ? 2 : 1);
     if (task_text.compare(start, 12, "(tuned from ") == 0 || task_text.compare(start, 8, "(tuned: ") == 0) continue;
     std::sort(changes.begin(), changes.end(), [](const Changed& a, const Changed& b) { return a.offset < b.offset; });
-    std::string mark;
-    if (changes.size() == 1) {
-      mark = "(tuned from " + changes[0].old_text + ")";
-    } else {
-      mark = "(tuned: ";
-      for (std::size_t i = 0; i < changes.size(); ++i)
-        mark += (i > 0 ? ", " : "") + changes[i].name + " from " + changes[i].old_text;
-      mark += ")";
+    std::string mark = "(tuned: ";
+    for (std::size_t i = 0; i < changes.size(); ++i) {
+      const bool shared = std::count_if(changes.begin(), changes.end(),
+                                        [&](const Changed& c) { return c.name == changes[i].name; }) > 1;
+      mark += (i > 0 ? ", " : "") + (shared ? changes[i].key_path : changes[i].name) + " from " + changes[i].old_text;
     }
+    mark += ")";
     Located at;
     at.offset = start;
     at.length = 0;

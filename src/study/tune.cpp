@@ -22,9 +22,10 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 double to_value(const TunedParameter& p, double u) {
   u = std::clamp(u, 0.0, 1.0);
-  // The ends of the range are its own numbers: min + 1·(max − min) and exp(log max) round to
-  // a neighbour of max (0.029999999999999995, 0.2999999999999999), which a tuned file would
-  // then carry. Clamped again: exp(log max) may also round to just above max (10.000000000000002).
+  // The ends of the range are its own numbers: exp(log max) and min + 1·(max − min) round to
+  // a neighbour of max (0.2999999999999999 for [0.02, 0.3] on a log scale,
+  // −0.005000000000000001 for [−0.03, −0.005] on a linear one), which a tuned file would then
+  // carry. Clamped again: exp(log max) may also round to just above max (10.000000000000002).
   if (u == 0.0) return p.min;
   if (u == 1.0) return p.max;
   if (p.scale == ParameterScale::kLog)

@@ -72,6 +72,8 @@ TEST(TaskValues, ATunedFilesChangedLinesSayInTheirCommentsWhatTheNumbersWere) {
       "    outputs:\n"
       "      z: {mode: velocity, velocity: 0.02}  # [m/s] 20 mm/s up\n"
       "      x: {mode: velocity, velocity: 0.0, note: 'a # in quotes'}\n"
+      "      y: {mode: velocity, velocity: 0.0, note: \"a \\\" # in quotes\"}\n"
+      "      wx: {mode: velocity, velocity: 0.0, note: it's a plain word}   # wx's\n"
       "    timeout: 5.0   # (tuned from 4.0) written for 4 s\n"
       "    dwell: 1.0     #\n";
   const std::string out = replace_task_values(text,
@@ -81,6 +83,8 @@ TEST(TaskValues, ATunedFilesChangedLinesSayInTheirCommentsWhatTheNumbersWere) {
                                                {"gains.wx.position", 2.0},  // unchanged: its comment stays
                                                {"gains.wy.position", 3.0},  // no comment to mark
                                                {"states.release.outputs.x.velocity", 0.5},  // '#' inside quotes
+                                               {"states.release.outputs.y.velocity", 0.5},  // ... after an escaped quote
+                                               {"states.release.outputs.wx.velocity", 0.5},  // an apostrophe opens nothing
                                                {"states.release.timeout", 6.0},            // marked before
                                                {"states.release.dwell", 2.0}},             // an empty comment
                                               ChangedLineComments::kMarkTunedFrom);
@@ -92,15 +96,21 @@ TEST(TaskValues, ATunedFilesChangedLinesSayInTheirCommentsWhatTheNumbersWere) {
             "states:\n"
             "  - name: release\n"
             "    outputs:\n"
-            "      z: {mode: velocity, velocity: 0.1}  # (tuned from 0.02) [m/s] 20 mm/s up\n"
+            "      z: {mode: velocity, velocity: 0.1}  # (tuned: velocity from 0.02) [m/s] 20 mm/s up\n"
             "      x: {mode: velocity, velocity: 0.5, note: 'a # in quotes'}\n"
+            "      y: {mode: velocity, velocity: 0.5, note: \"a \\\" # in quotes\"}\n"
+            "      wx: {mode: velocity, velocity: 0.5, note: it's a plain word}   # (tuned: velocity from 0.0) wx's\n"
             "    timeout: 6   # (tuned from 4.0) written for 4 s\n"
-            "    dwell: 2     # (tuned from 1.0)\n");
+            "    dwell: 2     # (tuned: dwell from 1.0)\n");
   // Without the mark only the numbers change; with it, a comment without a space after '#'.
   EXPECT_EQ(replace_task_values(text, {{"states.release.outputs.z.velocity", 0.1}}),
             std::string(text).replace(text.find("0.02"), 4, "0.1"));
   EXPECT_EQ(replace_task_values("a: 1 #x\nb: 2\n", {{"a", 5.0}}, ChangedLineComments::kMarkTunedFrom),
-            "a: 5 # (tuned from 1) x\nb: 2\n");
+            "a: 5 # (tuned: a from 1) x\nb: 2\n");
+  // Two changed numbers of one line whose keys end alike are named by their whole paths.
+  EXPECT_EQ(replace_task_values("p: {a: {g: 1}, b: {g: 2}}  # gains\n", {{"p.a.g", 3.0}, {"p.b.g", 4.0}},
+                                ChangedLineComments::kMarkTunedFrom),
+            "p: {a: {g: 3}, b: {g: 4}}  # (tuned: p.a.g from 1, p.b.g from 2) gains\n");
 }
 
 TEST(TaskValues, WrongPathsSayWhatIsThere) {

@@ -71,7 +71,7 @@ TEST(TuneRun, ATinyRealTuneWritesItsTaskAndReportAndResumes) {
   EXPECT_EQ(find_task_value(tuned, "states.release.outputs.z.velocity").value, r.result.best.values[0]);
   // The retreat's comment was written for 20 mm/s: once tuned, it says so.
   const bool retreat_tuned = r.result.best.values[0] != 0.02;
-  EXPECT_EQ(tuned.find("# (tuned from 0.02) [m/s] 20 mm/s up") != std::string::npos, retreat_tuned);
+  EXPECT_EQ(tuned.find("# (tuned: velocity from 0.02) [m/s] 20 mm/s up") != std::string::npos, retreat_tuned);
   EXPECT_EQ(tuned.find("# [m/s] 20 mm/s up") != std::string::npos, !retreat_tuned);
 
   // The report names both seed ranges and holds the confirmation.

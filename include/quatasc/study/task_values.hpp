@@ -32,11 +32,12 @@ TaskValue find_task_value(const std::string& task_text, const std::string& key_p
 
 /// What replace_task_values() does with the end-of-line comment of a line whose number it
 /// changes. A comment written for the old value may describe it ("# 20 mm/s up" beside a tuned
-/// 0.1 m/s), so a tuned task file marks it: "# (tuned from 0.02) 20 mm/s up", or, for several
-/// numbers on the line, "# (tuned: position from 2.0, force from 5.0e-4) ...". A comment that
-/// already begins with such a mark (the file was tuned before) keeps it as it is: it names the
-/// value the comment was written for. A line without a comment, or whose numbers keep their
-/// values, is not marked.
+/// 0.1 m/s), so a tuned task file marks it with the number the source had, named by its key's
+/// last segment (its whole key path where two on the line share one): "# (tuned: velocity
+/// from 0.02) 20 mm/s up", "# (tuned: position from 2.0, force from 5.0e-4) ...". A comment
+/// that already begins with a mark ("(tuned: " or "(tuned from ") keeps it as it is: the file
+/// was tuned before, and the first mark names what the comment was written for. A line
+/// without a comment, or whose numbers keep their values, is not marked.
 enum class ChangedLineComments {
   kKeep,          ///< every comment as it is (the texts a tune runs)
   kMarkTunedFrom  ///< each changed line's comment marked (the tuned task file a tune writes)
