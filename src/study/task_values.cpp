@@ -220,8 +220,8 @@ std::size_t comment_on_line(const std::string& text, std::size_t from) {
 // The edits that mark the comments of the lines whose numbers change (ChangedLineComments):
 // one per line, at the comment's start, naming each changed number by its key's last segment
 // (by its whole key path where two on the line share it) with its old text.
-std::vector<std::pair<Located, std::string>> comment_marks(
-    const std::string& task_text, const std::vector<std::pair<std::string, double>>& values) {
+std::vector<std::pair<Located, std::string>> comment_marks(const std::string& task_text,
+                                                           const std::vector<std::pair<std::string, double>>& values) {
   struct Changed {
     std::size_t offset;
     std::string key_path, name, old_text;
@@ -263,8 +263,7 @@ std::vector<std::pair<Located, std::string>> comment_marks(
 
 }  // namespace
 
-std::string replace_task_values(const std::string& task_text,
-                                const std::vector<std::pair<std::string, double>>& values,
+std::string replace_task_values(const std::string& task_text, const std::vector<std::pair<std::string, double>>& values,
                                 ChangedLineComments comments) {
   std::vector<std::pair<Located, std::string>> edits;
   std::set<std::string> seen;

@@ -76,18 +76,19 @@ TEST(TaskValues, ATunedFilesChangedLinesSayInTheirCommentsWhatTheNumbersWere) {
       "      wx: {mode: velocity, velocity: 0.0, note: it's a plain word}   # wx's\n"
       "    timeout: 5.0   # (tuned from 4.0) written for 4 s\n"
       "    dwell: 1.0     #\n";
-  const std::string out = replace_task_values(text,
-                                              {{"states.release.outputs.z.velocity", 0.1},
-                                               {"gains.z.position", 10.0},
-                                               {"gains.z.force", 1e-3},
-                                               {"gains.wx.position", 2.0},  // unchanged: its comment stays
-                                               {"gains.wy.position", 3.0},  // no comment to mark
-                                               {"states.release.outputs.x.velocity", 0.5},  // '#' inside quotes
-                                               {"states.release.outputs.y.velocity", 0.5},  // ... after an escaped quote
-                                               {"states.release.outputs.wx.velocity", 0.5},  // an apostrophe opens nothing
-                                               {"states.release.timeout", 6.0},            // marked before
-                                               {"states.release.dwell", 2.0}},             // an empty comment
-                                              ChangedLineComments::kMarkTunedFrom);
+  const std::string out =
+      replace_task_values(text,
+                          {{"states.release.outputs.z.velocity", 0.1},
+                           {"gains.z.position", 10.0},
+                           {"gains.z.force", 1e-3},
+                           {"gains.wx.position", 2.0},                   // unchanged: its comment stays
+                           {"gains.wy.position", 3.0},                   // no comment to mark
+                           {"states.release.outputs.x.velocity", 0.5},   // '#' inside quotes
+                           {"states.release.outputs.y.velocity", 0.5},   // ... after an escaped quote
+                           {"states.release.outputs.wx.velocity", 0.5},  // an apostrophe opens nothing
+                           {"states.release.timeout", 6.0},              // marked before
+                           {"states.release.dwell", 2.0}},               // an empty comment
+                          ChangedLineComments::kMarkTunedFrom);
   EXPECT_EQ(out,
             "gains:\n"
             "  z: {position: 10, force: 0.001}   # (tuned: position from 2.0, force from 5.0e-4) force gain\n"

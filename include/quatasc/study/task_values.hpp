@@ -47,8 +47,7 @@ enum class ChangedLineComments {
 /// the shortest form that reads back as the same double, and the changed lines' comments
 /// treated as `comments` says. Throws as find_task_value does, and std::invalid_argument for a
 /// non-finite value or a key path given twice.
-std::string replace_task_values(const std::string& task_text,
-                                const std::vector<std::pair<std::string, double>>& values,
+std::string replace_task_values(const std::string& task_text, const std::vector<std::pair<std::string, double>>& values,
                                 ChangedLineComments comments = ChangedLineComments::kKeep);
 
 /// The scalar at `key_path` (a file name, a state name): a plain one-word scalar, or a
