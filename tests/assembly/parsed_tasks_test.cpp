@@ -110,5 +110,34 @@ TEST(ParsedTasks, AFolderOrAMissingFileGetsLoadTaskFilesMessage) {
   }
 }
 
+// The file is read in blocks: one of exactly the size limit is read whole (its last block
+// full), one byte more gets load_task_file's size message.
+TEST(ParsedTasks, AFileOfTheSizeLimitIsReadWholeAndOneByteMoreIsRefused) {
+  const TaskCopy copy;
+  const std::string shipped = read(default_task_file());
+  ASSERT_LT(shipped.size() + 3, kMaxTaskFileBytes);
+  const auto padded = [&](std::size_t size) {
+    return shipped + "#" + std::string(size - shipped.size() - 2, 'x') + "\n";
+  };
+  copy.write(padded(kMaxTaskFileBytes));
+  ASSERT_EQ(fs::file_size(copy.file), kMaxTaskFileBytes);
+  EXPECT_EQ(parsed_task(copy.file, "").states.size(), load_task_file(default_task_file()).states.size());
+
+  copy.write(padded(kMaxTaskFileBytes + 1));
+  std::string ours, theirs;
+  try {
+    parsed_task(copy.file, "");
+  } catch (const TaskFileError& e) {
+    ours = e.what();
+  }
+  try {
+    load_task_file(copy.file);
+  } catch (const TaskFileError& e) {
+    theirs = e.what();
+  }
+  EXPECT_NE(theirs.find("bytes; a task file has at most"), std::string::npos) << theirs;
+  EXPECT_EQ(ours, theirs);
+}
+
 }  // namespace
 }  // namespace quatasc::assembly::detail
